@@ -1,0 +1,75 @@
+#include "cli/commands.hpp"
+#include "worlds/scenario_loader.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace hybridnav::cli {
+
+namespace {
+
+struct ValidateOptions {
+  std::vector<std::string> files;
+  bool describe{false};
+};
+
+void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
+  const controller::VariableSet xy = controller::VariableSet::planar();
+  out << "  " << (s.description.empty() ? s.name : s.description) << "\n";
+  out << "  robots (pose of the point P: x m, y m, theta rad; collision radius; look-ahead L):\n";
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    out << "    " << i + 1 << ": (" << r.initial.x_m << ", " << r.initial.y_m << ", " << r.initial.theta_rad
+        << ")  r = " << r.collision_radius_m << " m  L = " << r.lookahead_m << " m\n";
+  }
+  for (const auto& p : s.patrol) {
+    out << "  patrol, robots";
+    for (auto i : p.robots) out << " " << i + 1;
+    out << ":";
+    for (const auto& q : p.polynomials) out << "  " << q.polynomial.to_string(xy) << " = 0";
+    out << "\n";
+  }
+  const auto agents = controller::VariableSet::agents(s.robots.size());
+  for (const auto& q : s.formation) out << "  formation: " << q.polynomial.to_string(agents) << " = 0\n";
+  for (const auto& o : s.obstacles) {
+    out << "  obstacle " << o.name << ": " << o.boundary.polynomial.to_string(xy) << " = 0\n";
+  }
+  const auto& c = s.controller;
+  out << "  controller: mu = " << c.mu << ", gamma1 in [" << c.gamma1.min << ", " << c.gamma1.max
+      << "], gamma2 in [" << c.gamma2.min << ", " << c.gamma2.max << "], k(0) = (" << c.gamma1.initial
+      << ", " << c.gamma2.initial;
+  for (const auto& chi : c.chi) out << ", " << chi.initial;
+  out << ")" << (c.explicit_design ? ", explicit f_b, g, Lambda" : ", closed-form design") << "\n";
+  out << "  timing: " << s.timing.duration_s << " s, control period " << s.timing.control_period_s
+      << " s, " << s.timing.physics_substeps << " physics steps per tick\n";
+}
+
+}  // namespace
+
+CommandRunner add_validate_command(CLI::App& app) {
+  auto opts = std::make_shared<ValidateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Check scenario files strictly (unknown, missing, mistyped, duplicate or out-of-range keys,\n"
+      "polynomial syntax). Exits 0 when every file is valid, 2 otherwise, printing every error as\n"
+      "file:line:col: error: key.path: message.");
+  cmd->add_option("FILE", opts->files, "scenario files (YAML, schema version 1)")->required();
+  cmd->add_flag("--describe", opts->describe, "also describe each valid scenario");
+  return [opts]() {
+    int status = kOk;
+    for (const auto& file : opts->files) {
+      try {
+        const worlds::Scenario s = worlds::load_scenario_file(file);
+        std::cout << file << ": ok (" << s.robots.size() << " robots, " << worlds::target_polynomial_count(s)
+                  << " target polynomials, " << s.obstacles.size() << " obstacles)\n";
+        if (opts->describe) describe_scenario(s, std::cout);
+      } catch (const worlds::ScenarioError& e) {
+        std::cerr << e.what() << "\n";
+        status = kInvalidInput;
+      }
+    }
+    return status;
+  };
+}
+
+}  // namespace hybridnav::cli

@@ -1,0 +1,9 @@
+# controller/: pure math (polynomials, Algorithm 1, barrier, field, hybrid jumps, unicycle map).
+# No Bullet, no GL, no files.
+add_library(hybridnav_controller
+  rational.cpp
+  polynomial.cpp
+  polynomial_parser.cpp
+  compiled_polynomials.cpp
+)
+target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)

@@ -1,0 +1,285 @@
+#include "controller/polynomial_parser.hpp"
+#include "worlds/scenario_loader.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+
+using namespace hybridnav;
+using namespace hybridnav::worlds;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string source_dir() { return HYBRIDNAV_SOURCE_DIR; }
+std::string paper(const std::string& name) { return source_dir() + "/scenarios/paper/" + name; }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+controller::Polynomial local(const std::string& text) {
+  return controller::parse_polynomial(text, controller::VariableSet::planar());
+}
+
+std::vector<ScenarioDiagnostic> errors_of(const std::string& text, const std::string& name = "t.yaml",
+                                          const std::vector<ScenarioOverride>& overrides = {}) {
+  try {
+    load_scenario_text(text, name, overrides);
+  } catch (const ScenarioError& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+const char* kMinimal =
+    "version: 1\n"
+    "robots:\n"
+    "  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
+    "  - {x_m: 1, y_m: 0, theta_rad: 0}\n"
+    "patrol:\n"
+    "  - {robots: [1, 2], polynomials: [\"x^2 + y^2 - 1\"]}\n";
+
+}  // namespace
+
+TEST_CASE("example 1 loads to the paper's values", "[scenario]") {
+  const Scenario s = load_scenario_file(paper("example1.yaml"));
+  REQUIRE(s.robots.size() == 4);
+  const double x0[] = {-1.2, -0.4, 0.4, 1.2};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(s.robots[i].initial.x_m == x0[i]);
+    CHECK(s.robots[i].initial.y_m == 0.0);
+    CHECK(s.robots[i].collision_radius_m == 0.15);  // pair threshold 0.3 (NOTES 5)
+  }
+  REQUIRE(s.patrol.size() == 4);
+  CHECK(s.patrol[0].robots == std::vector<std::size_t>{0});
+  CHECK(s.patrol[0].polynomials[0].polynomial == local("x + 1"));
+  CHECK(s.patrol[0].polynomials[1].polynomial == local("y + 1/2"));
+  CHECK(s.patrol[3].polynomials[1].polynomial == local("y + 0.5"));
+  CHECK(target_polynomial_count(s) == 8);
+  REQUIRE(s.obstacles.size() == 4);
+  CHECK(s.obstacles[0].boundary.polynomial == local("x - 7/5"));
+  CHECK(s.obstacles[3].boundary.polynomial == local("y - 4/5"));
+  CHECK(s.obstacles[0].free_side == FreeSide::Initial);
+  CHECK(s.controller.mu == 0.01);
+  CHECK(s.controller.gamma1.min == 1e-3);
+  CHECK(s.controller.gamma1.max == 1e3);
+  CHECK(s.controller.gamma1.initial == 1.0);
+  CHECK(s.controller.gamma2.initial == 0.5);
+  CHECK(s.controller.gamma1.weight == 1.0);
+  CHECK(s.controller.gamma1.target == 0.0);
+  CHECK(s.controller.chi.empty());
+  CHECK_FALSE(s.controller.explicit_design.has_value());
+}
+
+TEST_CASE("example 2 loads to the paper's values", "[scenario]") {
+  const Scenario s = load_scenario_file(paper("example2.yaml"));
+  REQUIRE(s.robots.size() == 3);
+  CHECK(s.robots[0].initial.x_m == -0.5);
+  CHECK(s.robots[2].initial.y_m == 0.5);
+  REQUIRE(s.patrol.size() == 1);
+  CHECK(s.patrol[0].robots == std::vector<std::size_t>{0, 1, 2});
+  CHECK(s.patrol[0].polynomials[0].polynomial ==
+        local("x^4 - x^2 + y^2") - controller::Polynomial(controller::Rational(1, 100)));
+  CHECK(s.controller.gamma1.min == 1e3);
+  CHECK(s.controller.gamma1.max == 1e6);
+  CHECK(s.controller.gamma1.initial == 1e3);
+  CHECK(s.controller.gamma2.initial == 1e-2);
+  REQUIRE(s.controller.chi.size() == 1);
+  CHECK(s.controller.chi[0].initial == 1.0);
+  CHECK(s.controller.chi[0].target == 1.0);
+  REQUIRE(s.controller.explicit_design.has_value());
+  const auto& d = *s.controller.explicit_design;
+  CHECK(d.f_b.size() == 6);
+  CHECK(d.g.size() == 6);
+  CHECK(d.g[0].size() == 3);
+  CHECK(d.lambda.size() == 3);
+  const auto vars = controller::VariableSet::agents(3);
+  CHECK(d.g[1][2].polynomial == controller::parse_polynomial("x1 - 2*x1^3", vars));
+}
+
+TEST_CASE("example 3 and the experiments load to the paper's values", "[scenario]") {
+  const Scenario s = load_scenario_file(paper("example3.yaml"));
+  const auto vars = controller::VariableSet::agents(3);
+  REQUIRE(s.formation.size() == 2);
+  CHECK(s.formation[0].polynomial == controller::parse_polynomial("(x1 - x2)^2 + (y1 - y2)^2 - 1/4", vars));
+  CHECK(s.patrol[0].polynomials[0].polynomial == local("x^2 + y^2 - 1/8"));
+  CHECK(s.robots[0].initial.x_m == -1.0);
+  CHECK(s.robots[0].initial.y_m == -0.6);
+  CHECK(s.robots[2].initial.y_m == 0.6);
+  REQUIRE(s.controller.chi.size() == 3);
+  CHECK(s.controller.chi[0].initial == 0.0);
+  CHECK(s.controller.chi[2].initial == 1.0);
+  CHECK(s.controller.gamma2.initial == 1e-3);
+
+  const Scenario e1 = load_scenario_file(paper("experiment1.yaml"));
+  CHECK(e1.robots[0].initial.theta_rad == 0.0);
+  CHECK(e1.robots[1].initial.theta_rad == Approx(M_PI / 2));
+  CHECK(e1.robots[2].initial.theta_rad == Approx(M_PI));
+  CHECK(e1.robots[3].initial.theta_rad == Approx(1.5 * M_PI));
+  CHECK(e1.robots[3].lookahead_m == 0.1);
+  const Scenario e2 = load_scenario_file(paper("experiment2.yaml"));
+  CHECK(e2.robots[0].initial.theta_rad == Approx(M_PI));
+  CHECK(e2.robots[1].initial.theta_rad == Approx(M_PI / 2));
+  CHECK(e2.robots[2].initial.theta_rad == Approx(1.5 * M_PI));
+  const Scenario e3 = load_scenario_file(paper("experiment3.yaml"));
+  for (const auto& r : e3.robots) CHECK(r.initial.theta_rad == 0.0);
+  CHECK(e3.robots[1].initial.x_m == -0.5);
+  // GRITSbot defaults.
+  CHECK(e3.robots[0].body.wheel_radius_m == 0.016);
+  CHECK(e3.robots[0].body.axle_length_m == 0.105);
+  CHECK(e3.robots[0].body.wheel_speed_max_radps == 12.5);
+  CHECK(e3.robots[0].body.v_max_mps == 0.2);
+  CHECK(e3.robots[0].body.chassis_radius_m * 2 == 0.11);
+}
+
+TEST_CASE("every broken file of the corpus yields its message at its line and column", "[scenario]") {
+  const fs::path dir = fs::path(source_dir()) / "tests/worlds/broken";
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const std::string text = read_file(entry.path().string());
+    const std::string name = entry.path().filename().string();
+    const auto diags = errors_of(text, name);
+    CAPTURE(name);
+    REQUIRE_FALSE(diags.empty());
+    // Each "# expect: LINE:COL: text" line names one diagnostic that must be present.
+    std::istringstream lines(text);
+    std::string line;
+    std::size_t expectations = 0;
+    const std::regex expect_re("^# expect: ([0-9]+):([0-9]+): (.*)$");
+    while (std::getline(lines, line)) {
+      std::smatch m;
+      if (!std::regex_match(line, m, expect_re)) continue;
+      ++expectations;
+      const int want_line = std::stoi(m[1]);
+      const int want_col = std::stoi(m[2]);
+      const std::string want_text = m[3];
+      bool found = false;
+      std::string all;
+      for (const auto& d : diags) {
+        const std::string formatted = d.format();
+        all += formatted + "\n";
+        const std::string head = name + ":" + std::to_string(want_line) + ":" + std::to_string(want_col) + ": error: ";
+        if (formatted.rfind(head, 0) == 0 && formatted.find(want_text) != std::string::npos) found = true;
+      }
+      CAPTURE(line, all);
+      CHECK(found);
+    }
+    CHECK(expectations > 0);
+  }
+  CHECK(files >= 15);
+}
+
+TEST_CASE("a polynomial error carries a caret under the offending character", "[scenario]") {
+  const std::string text =
+      "version: 1\n"
+      "robots:\n"
+      "  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
+      "patrol:\n"
+      "  - robots: [1]\n"
+      "    polynomials: ['x + w']\n";
+  const auto diags = errors_of(text);
+  REQUIRE(diags.size() == 1);
+  CHECK(diags[0].location.line == 6);
+  CHECK(diags[0].location.column == 24);  // the 'w'
+  CHECK(diags[0].detail == "    polynomials: ['x + w']\n" + std::string(23, ' ') + "^");
+}
+
+TEST_CASE("random mutations of valid files end in clean errors", "[scenario][fuzz]") {
+  std::mt19937_64 rng(2024);
+  const char* files[] = {"example1.yaml", "example2.yaml", "example3.yaml", "experiment2.yaml"};
+  const char* words[] = {"robots", "x_m", "mu", "gamma1", "chi", "polynomials", "boundary", "timing"};
+  std::size_t loaded = 0;
+  std::size_t rejected = 0;
+  for (const char* f : files) {
+    const std::string original = read_file(paper(f));
+    for (int trial = 0; trial < 150; ++trial) {
+      std::string text = original;
+      const int kind = trial % 5;
+      std::uniform_int_distribution<std::size_t> pos(0, text.size() - 1);
+      if (kind == 0) {  // flip bytes
+        for (int k = 0; k < 3; ++k) text[pos(rng)] = static_cast<char>(rng() & 0xFF);
+      } else if (kind == 1) {  // cut a line
+        std::size_t a = text.rfind('\n', pos(rng));
+        a = a == std::string::npos ? 0 : a;
+        const std::size_t b = text.find('\n', a + 1);
+        text.erase(a, b == std::string::npos ? std::string::npos : b - a);
+      } else if (kind == 2) {  // rename a key
+        const std::string w = words[rng() % 8];
+        const std::size_t at = text.find(w + ":", pos(rng) / 2);
+        if (at != std::string::npos) text.replace(at, w.size(), w + "z");
+      } else if (kind == 3) {  // cut the text short
+        text.resize(pos(rng));
+      } else {  // duplicate a line
+        std::size_t a = text.rfind('\n', pos(rng));
+        a = a == std::string::npos ? 0 : a + 1;
+        const std::size_t b = text.find('\n', a);
+        const std::string line = text.substr(a, b == std::string::npos ? std::string::npos : b - a + 1);
+        text.insert(a, line);
+      }
+      try {
+        load_scenario_text(text, f);
+        ++loaded;
+      } catch (const ScenarioError& e) {
+        ++rejected;
+        CHECK(!e.diagnostics().empty());
+        for (const auto& d : e.diagnostics()) CHECK(!d.message.empty());
+      }
+      // Any other exception type, a crash or a hang fails the test.
+    }
+  }
+  CHECK(rejected > 100);
+  CHECK(loaded + rejected == 600);
+}
+
+TEST_CASE("the resolved scenario loads back to the same values", "[scenario]") {
+  for (const char* f : {"example1.yaml", "example2.yaml", "example3.yaml", "experiment1.yaml"}) {
+    CAPTURE(f);
+    const Scenario a = load_scenario_file(paper(f));
+    const std::string emitted = emit_scenario(a);
+    const Scenario b = load_scenario_text(emitted, "resolved.yaml");
+    CHECK(emit_scenario(b) == emitted);
+    REQUIRE(b.robots.size() == a.robots.size());
+    for (std::size_t i = 0; i < a.robots.size(); ++i) {
+      CHECK(b.robots[i].initial.theta_rad == a.robots[i].initial.theta_rad);  // bit-exact
+      CHECK(b.robots[i].body.chassis_mass_kg == a.robots[i].body.chassis_mass_kg);
+    }
+    CHECK(b.controller.gamma1.max == a.controller.gamma1.max);
+    CHECK(b.controller.explicit_design.has_value() == a.controller.explicit_design.has_value());
+    CHECK(b.patrol.size() == a.patrol.size());
+    CHECK(b.patrol[0].polynomials[0].polynomial == a.patrol[0].polynomials[0].polynomial);
+    CHECK(b.obstacles.size() == a.obstacles.size());
+  }
+}
+
+TEST_CASE("overrides change values and are checked like the file", "[scenario]") {
+  const Scenario s = load_scenario_text(kMinimal, "m.yaml",
+                                        {parse_override("noise.pose_sigma_m=0.01"),
+                                         parse_override("robots[2].x_m=0.75"), parse_override("ground.wheel_friction=0.3"),
+                                         parse_override("timing.duration_s=5")});
+  CHECK(s.noise.pose_sigma_m == 0.01);
+  CHECK(s.robots[1].initial.x_m == 0.75);
+  CHECK(s.ground.wheel_friction == 0.3);
+  CHECK(s.timing.duration_s == 5.0);
+  // A misspelt override key is an unknown key like any other.
+  const auto diags = errors_of(kMinimal, "m.yaml", {parse_override("noise.pose_sigma=0.01")});
+  REQUIRE(diags.size() == 1);
+  CHECK(diags[0].message == "unknown key 'pose_sigma' (did you mean 'pose_sigma_m'?)");
+  CHECK(diags[0].key_path == "noise.pose_sigma");
+  // A bad value is a type error; an index past the list is refused.
+  CHECK(errors_of(kMinimal, "m.yaml", {parse_override("controller.mu=abc")}).at(0).message ==
+        "expected a number, got 'abc'");
+  CHECK(errors_of(kMinimal, "m.yaml", {parse_override("robots[3].x_m=1")}).at(0).message.find("has no item 3") !=
+        std::string::npos);
+  CHECK_THROWS_AS(parse_override("no-equals-sign"), std::invalid_argument);
+}

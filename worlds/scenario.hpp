@@ -1,0 +1,175 @@
+#pragma once
+// What a scenario describes, as plain structs with defaults: robots, patrol curves, formation,
+// obstacles, controller settings, timing, noise, ground, rendering. Units are in the names.
+// Loaded from YAML by worlds/scenario_loader.hpp (schema: docs/scenarios.md).
+
+#include "controller/polynomial.hpp"
+#include "worlds/arena.hpp"
+#include "worlds/robot_params.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hybridnav::worlds {
+
+/// A place in a scenario file (1-based line and column; line 0 when unknown).
+struct SourceLocation {
+  std::string file;
+  int line{0};
+  int column{0};
+};
+
+/// A polynomial together with the text it was written as.
+struct PolynomialText {
+  std::string text;
+  controller::Polynomial polynomial;
+};
+
+/// One robot: its initial pose and its controller-facing geometry.
+struct RobotSpec {
+  std::string name;                 ///< label; empty means its number
+  Pose2 initial;                    ///< initial pose of the controlled point P (m, m, rad)
+  double collision_radius_m{0.15};  ///< r_i: pairs collide when |x_i - x_j| <= r_i + r_j
+  double lookahead_m{0.1};          ///< L_i: distance of P ahead of the wheel axle
+  RobotBodyParams body;             ///< physical parameters (GRITSbot defaults)
+};
+
+/// Patrol polynomials p_{i,j}(x, y), written in one robot's local x, y, for some robots.
+struct PatrolSpec {
+  std::vector<std::size_t> robots;           ///< 0-based robot indices the curve applies to
+  std::vector<PolynomialText> polynomials;   ///< in variables x, y
+};
+
+/// Which side of an obstacle's boundary polynomial is free space.
+enum class FreeSide { Initial, Positive, Negative };
+
+/// An obstacle: a boundary polynomial s(x, y) for the controller, and an optional body.
+struct ObstacleSpec {
+  std::string name;
+  PolynomialText boundary;                ///< in variables x, y
+  FreeSide free_side{FreeSide::Initial};  ///< Initial: the side each robot starts on
+  ObstacleGeometry geometry;              ///< physical body (Kind::None: controller only)
+};
+
+/// One component of the hybrid parameter k: its interval in A and its term in Pi.
+struct ParameterSpec {
+  double min{1e-3};      ///< lower end of the interval in A
+  double max{1e3};       ///< upper end
+  double initial{1.0};   ///< value in k(0)
+  double weight{1.0};    ///< w_j in Pi = sum_j w_j (kappa_j - c_j)^2
+  double target{0.0};    ///< c_j
+};
+
+/// How chi enters the field: as the constant in k (paper), or scaled per column to a unit-speed
+/// patrol, chi_c(x) = k_chi_c / |g_c(x)|.
+enum class ChiMode { Constant, UnitSpeed };
+
+/// The b_min in rho (24): b at the initial state, the minimum of b over sampled points of V, or a
+/// given value.
+enum class BMinMode { Initial, Target, Value };
+
+/// How the unicycle commands are scaled to the actuator limits (Section 5).
+enum class VelocityScaling {
+  SlowOnly,  ///< F = min{1, s vmax / max|v_i|, s wmax / max|w_i|} (as printed, s = 1/2)
+  ToLimit,   ///< F = min{s vmax / max|v_i|, s wmax / max|w_i|}: also speeds up
+};
+
+/// The constant positive definite W of the closed-form design Lambda = J W J^T, f_b = -W J^T p.
+struct WeightMatrixSpec {
+  enum class Kind { Identity, Scalar, Diagonal, AgentBlocks, Full };
+  Kind kind{Kind::Identity};
+  std::vector<controller::Rational> values;  ///< Scalar: 1; Diagonal: 2N; AgentBlocks: N*N; Full: 4N^2
+};
+
+/// Explicit Algorithm 1 output, to reproduce a paper's printed f_b, g and Lambda.
+struct ExplicitDesignSpec {
+  std::vector<PolynomialText> f_b;                  ///< 2N entries, in x1, y1, ..., xN, yN
+  std::vector<std::vector<PolynomialText>> g;       ///< 2N rows of h columns
+  std::vector<std::vector<PolynomialText>> lambda;  ///< s rows of s columns
+};
+
+/// Settings of the hybrid navigation controller.
+struct ControllerSpec {
+  double mu{0.01};  ///< flow while l <= -mu rho, jump when l >= -mu rho; in (0, 1)
+  ParameterSpec gamma1{1e-3, 1e3, 1.0, 1.0, 0.0};
+  ParameterSpec gamma2{1e-3, 1e3, 1.0, 1.0, 0.0};
+  /// One entry per column of g, or a single entry used for every column; empty: chi_default.
+  std::vector<ParameterSpec> chi;
+  ChiMode chi_mode{ChiMode::Constant};
+  BMinMode b_min_mode{BMinMode::Initial};
+  double b_min_value{0.0};           ///< used when b_min_mode is Value
+  WeightMatrixSpec weight_matrix;    ///< W
+  std::optional<ExplicitDesignSpec> explicit_design;
+  double dwell_time_s{0.0};          ///< least time between two jumps (0: none beyond a tick)
+  double jump_v_tolerance{1e-10};    ///< no jumps once V = |p|^2 is below this
+  VelocityScaling velocity_scaling{VelocityScaling::SlowOnly};
+  double speed_fraction{0.5};        ///< s in the scaling F (the paper's 1/2)
+};
+
+/// Fixed rates and duration.
+struct TimingSpec {
+  double duration_s{30.0};         ///< simulated time
+  double control_period_s{0.033};  ///< controller tick (zero-order hold between ticks)
+  int physics_substeps{16};        ///< physics steps per control tick (dt = period / substeps)
+  int solver_iterations{10};       ///< Bullet constraint-solver iterations per step
+  double output_period_s{0.033};   ///< trajectory.csv sample period
+};
+
+/// Kinematic-mode integration.
+struct KinematicSpec {
+  enum class Model { Point, Unicycle };
+  enum class Integrator { Adaptive, FixedStep };
+  Model model{Model::Point};
+  Integrator integrator{Integrator::Adaptive};
+  double rel_tol{1e-8};        ///< adaptive: relative error tolerance per step
+  double abs_tol{1e-10};       ///< adaptive: absolute error tolerance per step (m)
+  double max_step_s{0.01};     ///< adaptive: largest step
+  double fixed_step_s{1e-4};   ///< fixed-step: RK4 step
+};
+
+/// Sensing and actuation noise.
+struct NoiseSpec {
+  double pose_sigma_m{0.0};            ///< Gaussian noise on each measured coordinate of P
+  double heading_sigma_rad{0.0};       ///< Gaussian noise on the measured heading
+  int delay_ticks{0};                  ///< measurement delay, in control ticks
+  double wheel_gain_sigma{0.0};        ///< wheel noise a = f (w + b): f ~ N(1, sigma) per tick
+  double wheel_bias_sigma_radps{0.0};  ///< b ~ N(0, sigma), drawn once per wheel per run
+};
+
+/// Snapshot pictures written during a run.
+struct SnapshotSpec {
+  std::vector<double> times_s;  ///< simulated times of the snapshots
+  int width_px{1280};
+  int height_px{800};
+  double trail_s{0.0};          ///< trail length behind each robot (0: the whole path)
+};
+
+/// A whole scenario.
+struct Scenario {
+  int version{1};
+  std::string name;
+  std::string description;
+  std::uint64_t seed{1};
+  Arena arena;
+  std::vector<RobotSpec> robots;
+  std::vector<PatrolSpec> patrol;
+  std::vector<PolynomialText> formation;  ///< in x1, y1, ..., xN, yN
+  std::vector<ObstacleSpec> obstacles;
+  ControllerSpec controller;
+  TimingSpec timing;
+  KinematicSpec kinematic;
+  NoiseSpec noise;
+  Ground ground;
+  SnapshotSpec snapshots;
+
+  std::string source_file;                          ///< the file it was read from
+  std::map<std::string, SourceLocation> locations;  ///< where each key path was written
+};
+
+/// The location recorded for a key path, or one naming just the file.
+SourceLocation location_of(const Scenario& s, const std::string& key_path);
+
+}  // namespace hybridnav::worlds

@@ -1,0 +1,1500 @@
+#include "worlds/scenario_loader.hpp"
+
+#include "controller/polynomial_parser.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace hybridnav::worlds {
+
+using controller::Polynomial;
+using controller::PolynomialParseError;
+using controller::Rational;
+using controller::VariableSet;
+
+std::string ScenarioDiagnostic::format() const {
+  std::string out = location.file.empty() ? std::string("<scenario>") : location.file;
+  if (location.line > 0) {
+    out += ":" + std::to_string(location.line) + ":" + std::to_string(location.column);
+  }
+  out += ": error: ";
+  if (!key_path.empty()) out += key_path + ": ";
+  out += message;
+  if (!detail.empty()) out += "\n" + detail;
+  return out;
+}
+
+namespace {
+std::string join_diagnostics(const std::vector<ScenarioDiagnostic>& diags) {
+  std::string out;
+  for (std::size_t i = 0; i < diags.size(); ++i) {
+    if (i) out += "\n";
+    out += diags[i].format();
+  }
+  return out;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(std::vector<ScenarioDiagnostic> diagnostics)
+    : std::runtime_error(join_diagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+SourceLocation location_of(const Scenario& s, const std::string& key_path) {
+  const auto it = s.locations.find(key_path);
+  if (it != s.locations.end()) return it->second;
+  return SourceLocation{s.source_file, 0, 0};
+}
+
+std::size_t target_polynomial_count(const Scenario& scenario) {
+  std::size_t s = scenario.formation.size();
+  for (const auto& p : scenario.patrol) s += p.robots.size() * p.polynomials.size();
+  return s;
+}
+
+ScenarioOverride parse_override(std::string_view text) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw std::invalid_argument("override '" + std::string(text) + "' is not of the form key.path=value");
+  }
+  return ScenarioOverride{std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
+}
+
+namespace {
+
+// ---------- small utilities ----------
+
+// One error as an exception (built step by step: GCC 12 warns falsely on the braced form).
+ScenarioError single_error(const std::string& file, int line, int column, const std::string& path,
+                           const std::string& message) {
+  std::vector<ScenarioDiagnostic> diags(1);
+  diags[0].location.file = file;
+  diags[0].location.line = line;
+  diags[0].location.column = column;
+  diags[0].key_path = path;
+  diags[0].message = message;
+  return ScenarioError(std::move(diags));
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string did_you_mean(std::string_view key, const std::vector<std::string_view>& allowed) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (auto a : allowed) {
+    const std::size_t d = edit_distance(key, a);
+    if (d < best_d) {
+      best_d = d;
+      best = std::string(a);
+    }
+  }
+  const std::size_t limit = std::max<std::size_t>(2, key.size() / 3);
+  if (!best.empty() && best_d <= limit) return " (did you mean '" + best + "'?)";
+  std::string list;
+  for (auto a : allowed) {
+    if (!list.empty()) list += ", ";
+    list += a;
+  }
+  return " (allowed: " + list + ")";
+}
+
+std::string child_path(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string item_path(const std::string& path, std::size_t index0) {
+  return path + "[" + std::to_string(index0 + 1) + "]";
+}
+
+std::string type_name(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    default: return "an undefined value";
+  }
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, res.ptr);
+  // Keep a decimal point or exponent so YAML readers see a float, not an int.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+// ---------- the reader ----------
+
+struct NumberRule {
+  enum class Kind { Any, Positive, NonNegative, Fraction01Open, AtLeastOne };
+  Kind kind{Kind::Any};
+};
+
+class Reader {
+ public:
+  Reader(std::string file, std::string_view text, std::vector<ScenarioDiagnostic>& diags,
+         std::map<std::string, SourceLocation>& locations)
+      : file_(std::move(file)), text_(text), diags_(diags), locations_(locations) {}
+
+  SourceLocation loc(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    if (m.is_null() || m.line < 0) return SourceLocation{file_, 0, 0};
+    return SourceLocation{file_, m.line + 1, m.column + 1};
+  }
+
+  void error(const SourceLocation& at, const std::string& path, const std::string& message,
+             const std::string& detail = "") {
+    if (diags_.size() >= kMaxDiagnostics) return;
+    diags_.push_back(ScenarioDiagnostic{at, path, message, detail});
+    if (diags_.size() == kMaxDiagnostics) {
+      diags_.push_back(ScenarioDiagnostic{at, "", "too many errors; stopping here", ""});
+    }
+  }
+  void error(const YAML::Node& at, const std::string& path, const std::string& message,
+             const std::string& detail = "") {
+    error(loc(at), path, message, detail);
+  }
+
+  void remember(const std::string& path, const YAML::Node& n) { locations_[path] = loc(n); }
+
+  /// Checks that node is a map and that its keys are allowed and unique.
+  bool check_map(const YAML::Node& node, const std::string& path,
+                 const std::vector<std::string_view>& allowed) {
+    if (!node.IsMap()) {
+      error(node, path, "expected a map of keys, got " + type_name(node));
+      return false;
+    }
+    std::map<std::string, int> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) {
+        error(key, path, "keys must be plain names, got " + type_name(key));
+        continue;
+      }
+      const std::string& k = key.Scalar();
+      const auto [pos, inserted] = seen.emplace(k, loc(key).line);
+      if (!inserted) {
+        error(key, child_path(path, k),
+              "duplicate key '" + k + "' (first written at line " + std::to_string(pos->second) + ")");
+      }
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+        error(key, child_path(path, k), "unknown key '" + k + "'" + did_you_mean(k, allowed));
+      }
+    }
+    remember(path, node);
+    return true;
+  }
+
+  static YAML::Node get(const YAML::Node& map, std::string_view key) {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+    }
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+
+  bool present(const YAML::Node& map, std::string_view key) const {
+    return get(map, key).IsDefined();
+  }
+
+  void require(const YAML::Node& map, const std::string& path, std::string_view key) {
+    if (!present(map, key)) error(map, path, "missing required key '" + std::string(key) + "'");
+  }
+
+  bool is_quoted(const YAML::Node& n) const {
+    if (n.Tag() != "!") return false;
+    const YAML::Mark m = n.Mark();
+    if (m.is_null() || m.pos < 0 || static_cast<std::size_t>(m.pos) >= text_.size()) return true;
+    const char c = text_[static_cast<std::size_t>(m.pos)];
+    return c == '"' || c == '\'';
+  }
+
+  // Column offset (0-based) from the node's mark to the first character of its text, or -1 when
+  // the text does not map one-to-one onto the source line (block scalars, overrides).
+  int text_offset(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    if (m.is_null() || m.pos < 0 || static_cast<std::size_t>(m.pos) >= text_.size()) return -1;
+    const char c = text_[static_cast<std::size_t>(m.pos)];
+    if (c == '|' || c == '>') return -1;
+    if (n.Scalar().find('\n') != std::string::npos) return -1;
+    return (c == '"' || c == '\'') ? 1 : 0;
+  }
+
+  std::optional<double> parse_double(const YAML::Node& n, const std::string& path) {
+    if (!n.IsScalar() || is_quoted(n)) {
+      error(n, path, "expected a number, got " + (n.IsScalar() ? "the string '" + n.Scalar() + "'"
+                                                                 : type_name(n)));
+      return std::nullopt;
+    }
+    std::string s = n.Scalar();
+    if (!s.empty() && s[0] == '+') s.erase(0, 1);
+    double v = 0.0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || res.ec == std::errc::invalid_argument || res.ptr != s.data() + s.size() ||
+        s.find_first_of("xXpP") != std::string::npos) {
+      error(n, path, "expected a number, got '" + n.Scalar() + "'");
+      return std::nullopt;
+    }
+    if (res.ec == std::errc::result_out_of_range || !std::isfinite(v)) {
+      error(n, path, "number '" + n.Scalar() + "' is out of the range of a double");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  bool check_rule(const YAML::Node& n, const std::string& path, double v, NumberRule rule) {
+    switch (rule.kind) {
+      case NumberRule::Kind::Any: return true;
+      case NumberRule::Kind::Positive:
+        if (v > 0) return true;
+        error(n, path, "must be positive, got " + shortest(v));
+        return false;
+      case NumberRule::Kind::NonNegative:
+        if (v >= 0) return true;
+        error(n, path, "must not be negative, got " + shortest(v));
+        return false;
+      case NumberRule::Kind::Fraction01Open:
+        if (v > 0 && v < 1) return true;
+        error(n, path, "must lie strictly between 0 and 1, got " + shortest(v));
+        return false;
+      case NumberRule::Kind::AtLeastOne:
+        if (v >= 1) return true;
+        error(n, path, "must be at least 1, got " + shortest(v));
+        return false;
+    }
+    return true;
+  }
+
+  /// Reads map[key] as a number into out when present.
+  bool number(const YAML::Node& map, const std::string& path, std::string_view key, double& out,
+              NumberRule rule = {}) {
+    const YAML::Node n = get(map, key);
+    if (!n.IsDefined()) return false;
+    const std::string p = child_path(path, key);
+    remember(p, n);
+    const auto v = parse_double(n, p);
+    if (!v || !check_rule(n, p, *v, rule)) return false;
+    out = *v;
+    return true;
+  }
+
+  bool integer(const YAML::Node& map, const std::string& path, std::string_view key, long long& out,
+               long long min_value, long long max_value) {
+    const YAML::Node n = get(map, key);
+    if (!n.IsDefined()) return false;
+    const std::string p = child_path(path, key);
+    remember(p, n);
+    if (!n.IsScalar() || is_quoted(n)) {
+      error(n, p, "expected an integer, got " + type_name(n));
+      return false;
+    }
+    const std::string& s = n.Scalar();
+    long long v = 0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+      error(n, p, "expected an integer, got '" + s + "'");
+      return false;
+    }
+    if (v < min_value || v > max_value) {
+      error(n, p, "must be between " + std::to_string(min_value) + " and " + std::to_string(max_value) +
+                      ", got " + s);
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  bool integer(const YAML::Node& map, const std::string& path, std::string_view key, int& out,
+               int min_value, int max_value) {
+    long long v = out;
+    if (!integer(map, path, key, v, min_value, max_value)) return false;
+    out = static_cast<int>(v);
+    return true;
+  }
+
+  bool unsigned64(const YAML::Node& map, const std::string& path, std::string_view key,
+                  std::uint64_t& out) {
+    const YAML::Node n = get(map, key);
+    if (!n.IsDefined()) return false;
+    const std::string p = child_path(path, key);
+    remember(p, n);
+    if (!n.IsScalar() || is_quoted(n)) {
+      error(n, p, "expected a non-negative integer, got " + type_name(n));
+      return false;
+    }
+    const std::string& s = n.Scalar();
+    std::uint64_t v = 0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+      error(n, p, "expected a non-negative integer below 2^64, got '" + s + "'");
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  bool boolean(const YAML::Node& map, const std::string& path, std::string_view key, bool& out) {
+    const YAML::Node n = get(map, key);
+    if (!n.IsDefined()) return false;
+    const std::string p = child_path(path, key);
+    remember(p, n);
+    if (n.IsScalar() && !is_quoted(n) && (n.Scalar() == "true" || n.Scalar() == "false")) {
+      out = n.Scalar() == "true";
+      return true;
+    }
+    error(n, p, "expected true or false, got " + type_name(n));
+    return false;
+  }
+
+  bool string(const YAML::Node& map, const std::string& path, std::string_view key, std::string& out) {
+    const YAML::Node n = get(map, key);
+    if (!n.IsDefined()) return false;
+    const std::string p = child_path(path, key);
+    remember(p, n);
+    if (!n.IsScalar()) {
+      error(n, p, "expected text, got " + type_name(n));
+      return false;
+    }
+    out = n.Scalar();
+    return true;
+  }
+
+  /// One of the given words.
+  template <class E>
+  bool choice(const YAML::Node& map, const std::string& path, std::string_view key, E& out,
+              const std::vector<std::pair<std::string_view, E>>& options) {
+    const YAML::Node n = get(map, key);
+    if (!n.IsDefined()) return false;
+    const std::string p = child_path(path, key);
+    remember(p, n);
+    std::vector<std::string_view> names;
+    for (const auto& o : options) names.push_back(o.first);
+    if (n.IsScalar()) {
+      for (const auto& o : options) {
+        if (n.Scalar() == o.first) {
+          out = o.second;
+          return true;
+        }
+      }
+      error(n, p, "unknown value '" + n.Scalar() + "'" + did_you_mean(n.Scalar(), names));
+      return false;
+    }
+    error(n, p, "expected one of the words" + did_you_mean("", names) + ", got " + type_name(n));
+    return false;
+  }
+
+  /// An angle: a number, or an expression of pi such as "pi/2", "-3*pi/4", "1.5*pi".
+  bool angle(const YAML::Node& map, const std::string& path, std::string_view key, double& out) {
+    const YAML::Node n = get(map, key);
+    if (!n.IsDefined()) return false;
+    const std::string p = child_path(path, key);
+    remember(p, n);
+    if (n.IsScalar() && n.Scalar().find("pi") != std::string::npos) {
+      const auto v = parse_pi_expression(n.Scalar());
+      if (v) {
+        out = *v;
+        return true;
+      }
+      error(n, p, "expected an angle in radians, a number or a multiple of pi like 'pi/2' or '-3*pi/4', got '" +
+                      n.Scalar() + "'");
+      return false;
+    }
+    const auto v = parse_double(n, p);
+    if (!v) return false;
+    out = *v;
+    return true;
+  }
+
+  static std::optional<double> parse_pi_expression(std::string s) {
+    s.erase(std::remove_if(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); }), s.end());
+    double sign = 1.0;
+    std::size_t i = 0;
+    if (i < s.size() && (s[i] == '-' || s[i] == '+')) sign = s[i++] == '-' ? -1.0 : 1.0;
+    double factor = 1.0;
+    const auto pi_pos = s.find("pi", i);
+    if (pi_pos == std::string::npos) return std::nullopt;
+    if (pi_pos > i) {
+      if (s[pi_pos - 1] != '*') return std::nullopt;
+      const std::string num = s.substr(i, pi_pos - 1 - i);
+      const auto res = std::from_chars(num.data(), num.data() + num.size(), factor);
+      if (num.empty() || res.ec != std::errc() || res.ptr != num.data() + num.size()) return std::nullopt;
+    }
+    std::size_t j = pi_pos + 2;
+    double divisor = 1.0;
+    if (j < s.size()) {
+      if (s[j] != '/') return std::nullopt;
+      const std::string num = s.substr(j + 1);
+      const auto res = std::from_chars(num.data(), num.data() + num.size(), divisor);
+      if (num.empty() || res.ec != std::errc() || res.ptr != num.data() + num.size() || divisor == 0) {
+        return std::nullopt;
+      }
+    }
+    return sign * factor * M_PI / divisor;
+  }
+
+  /// A polynomial in the given variables; syntax errors get a caret inside the YAML value.
+  std::optional<PolynomialText> polynomial(const YAML::Node& n, const std::string& path,
+                                           const VariableSet& vars) {
+    remember(path, n);
+    if (!n.IsScalar()) {
+      error(n, path, "expected a polynomial (text), got " + type_name(n));
+      return std::nullopt;
+    }
+    const std::string text = n.Scalar();
+    try {
+      return PolynomialText{text, controller::parse_polynomial(text, vars)};
+    } catch (const PolynomialParseError& e) {
+      SourceLocation at = loc(n);
+      const int offset = text_offset(n);
+      std::string detail;
+      if (offset >= 0 && at.line > 0) {
+        at.column += offset + static_cast<int>(e.column()) - 1;
+        // Show the source line with the caret under the offending character.
+        detail = source_line(at.line) + "\n" + std::string(static_cast<std::size_t>(at.column - 1), ' ') + "^";
+      } else {
+        detail = e.caret_lines("  ") + "\n  (at column " + std::to_string(e.column()) + " of the expression)";
+      }
+      error(at, path, e.reason(), detail);
+      return std::nullopt;
+    } catch (const std::exception& e) {
+      error(n, path, std::string("cannot read polynomial: ") + e.what());
+      return std::nullopt;
+    }
+  }
+
+  /// An exact rational constant: a number or a fraction like "1/4".
+  std::optional<Rational> rational(const YAML::Node& n, const std::string& path) {
+    auto p = polynomial(n, path, VariableSet());
+    if (!p) return std::nullopt;
+    return p->polynomial.constant_term();
+  }
+
+  std::string source_line(int line1) const {
+    std::size_t start = 0;
+    for (int l = 1; l < line1 && start < text_.size(); ++l) {
+      const auto nl = text_.find('\n', start);
+      if (nl == std::string_view::npos) return "";
+      start = nl + 1;
+    }
+    const auto end = text_.find('\n', start);
+    return std::string(text_.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
+  }
+
+  /// The elements of a list node; reports non-lists.
+  bool check_list(const YAML::Node& n, const std::string& path) {
+    remember(path, n);
+    if (n.IsSequence()) return true;
+    error(n, path, "expected a list, got " + type_name(n));
+    return false;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  static constexpr std::size_t kMaxDiagnostics = 200;
+  std::string file_;
+  std::string_view text_;
+  std::vector<ScenarioDiagnostic>& diags_;
+  std::map<std::string, SourceLocation>& locations_;
+};
+
+// ---------- sections ----------
+
+using Keys = std::vector<std::string_view>;
+
+void read_parameter(Reader& r, const YAML::Node& n, const std::string& path, ParameterSpec& out,
+                    bool positive) {
+  if (!r.check_map(n, path, Keys{"min", "max", "initial", "weight", "target"})) return;
+  const NumberRule rule{positive ? NumberRule::Kind::Positive : NumberRule::Kind::Any};
+  r.number(n, path, "min", out.min, rule);
+  r.number(n, path, "max", out.max, rule);
+  r.number(n, path, "initial", out.initial, rule);
+  r.number(n, path, "weight", out.weight, {NumberRule::Kind::NonNegative});
+  r.number(n, path, "target", out.target);
+  if (out.min > out.max) {
+    r.error(n, path, "min " + shortest(out.min) + " is larger than max " + shortest(out.max));
+  } else if (out.initial < out.min || out.initial > out.max) {
+    r.error(n, path, "initial " + shortest(out.initial) + " lies outside [min, max] = [" +
+                         shortest(out.min) + ", " + shortest(out.max) + "]");
+  }
+}
+
+void read_body(Reader& r, const YAML::Node& n, const std::string& path, RobotBodyParams& b) {
+  if (!r.check_map(n, path, Keys{"chassis_radius_m", "chassis_height_m", "chassis_clearance_m",
+                                 "chassis_mass_kg", "wheel_radius_m", "wheel_mass_kg", "axle_length_m",
+                                 "caster_radius_m", "caster_offset_m", "wheel_speed_max_radps",
+                                 "wheel_torque_max_Nm", "v_max_mps", "omega_max_radps"})) {
+    return;
+  }
+  const NumberRule pos{NumberRule::Kind::Positive};
+  r.number(n, path, "chassis_radius_m", b.chassis_radius_m, pos);
+  r.number(n, path, "chassis_height_m", b.chassis_height_m, pos);
+  r.number(n, path, "chassis_clearance_m", b.chassis_clearance_m, {NumberRule::Kind::NonNegative});
+  r.number(n, path, "chassis_mass_kg", b.chassis_mass_kg, pos);
+  r.number(n, path, "wheel_radius_m", b.wheel_radius_m, pos);
+  r.number(n, path, "wheel_mass_kg", b.wheel_mass_kg, pos);
+  r.number(n, path, "axle_length_m", b.axle_length_m, pos);
+  r.number(n, path, "caster_radius_m", b.caster_radius_m, pos);
+  r.number(n, path, "caster_offset_m", b.caster_offset_m);
+  r.number(n, path, "wheel_speed_max_radps", b.wheel_speed_max_radps, pos);
+  r.number(n, path, "wheel_torque_max_Nm", b.wheel_torque_max_Nm, pos);
+  r.number(n, path, "v_max_mps", b.v_max_mps, pos);
+  r.number(n, path, "omega_max_radps", b.omega_max_radps, pos);
+}
+
+struct RobotDefaults {
+  double collision_radius_m{0.15};
+  double lookahead_m{0.1};
+  RobotBodyParams body;
+};
+
+void read_robot_fields(Reader& r, const YAML::Node& n, const std::string& path, double& radius,
+                       double& lookahead, RobotBodyParams& body) {
+  r.number(n, path, "collision_radius_m", radius, {NumberRule::Kind::Positive});
+  r.number(n, path, "lookahead_m", lookahead, {NumberRule::Kind::Positive});
+  const YAML::Node b = Reader::get(n, "body");
+  if (b.IsDefined()) read_body(r, b, child_path(path, "body"), body);
+}
+
+void read_robots(Reader& r, const YAML::Node& root, Scenario& s) {
+  RobotDefaults defaults;
+  const YAML::Node d = Reader::get(root, "robot_defaults");
+  if (d.IsDefined() && r.check_map(d, "robot_defaults", Keys{"collision_radius_m", "lookahead_m", "body"})) {
+    read_robot_fields(r, d, "robot_defaults", defaults.collision_radius_m, defaults.lookahead_m, defaults.body);
+  }
+  const YAML::Node list = Reader::get(root, "robots");
+  if (!list.IsDefined()) return;  // reported as missing by the caller
+  if (!r.check_list(list, "robots")) return;
+  if (list.size() == 0) {
+    r.error(list, "robots", "the scenario needs at least one robot");
+    return;
+  }
+  if (list.size() > 1000) {
+    r.error(list, "robots", "at most 1000 robots are supported, got " + std::to_string(list.size()));
+    return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string path = item_path("robots", i);
+    RobotSpec robot;
+    robot.collision_radius_m = defaults.collision_radius_m;
+    robot.lookahead_m = defaults.lookahead_m;
+    robot.body = defaults.body;
+    if (r.check_map(n, path, Keys{"name", "x_m", "y_m", "theta_rad", "collision_radius_m", "lookahead_m", "body"})) {
+      for (const char* k : {"x_m", "y_m", "theta_rad"}) r.require(n, path, k);
+      r.string(n, path, "name", robot.name);
+      r.number(n, path, "x_m", robot.initial.x_m);
+      r.number(n, path, "y_m", robot.initial.y_m);
+      r.angle(n, path, "theta_rad", robot.initial.theta_rad);
+      read_robot_fields(r, n, path, robot.collision_radius_m, robot.lookahead_m, robot.body);
+    }
+    s.robots.push_back(robot);
+  }
+}
+
+void read_patrol(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node list = Reader::get(root, "patrol");
+  if (!list.IsDefined() || !r.check_list(list, "patrol")) return;
+  const VariableSet xy = VariableSet::planar();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string path = item_path("patrol", i);
+    if (!r.check_map(n, path, Keys{"robots", "polynomials"})) continue;
+    r.require(n, path, "robots");
+    r.require(n, path, "polynomials");
+    PatrolSpec spec;
+    const YAML::Node robots = Reader::get(n, "robots");
+    const std::string rpath = child_path(path, "robots");
+    if (robots.IsDefined()) {
+      if (robots.IsScalar() && robots.Scalar() == "all") {
+        for (std::size_t k = 0; k < s.robots.size(); ++k) spec.robots.push_back(k);
+      } else if (r.check_list(robots, rpath)) {
+        std::set<std::size_t> seen;
+        for (std::size_t k = 0; k < robots.size(); ++k) {
+          const YAML::Node rn = robots[k];
+          const std::string ipath = item_path(rpath, k);
+          long long idx = 0;
+          if (!rn.IsScalar() || rn.Tag() == "!") {
+            r.error(rn, ipath, "expected a robot number (1 to " + std::to_string(s.robots.size()) +
+                                   "), got " + type_name(rn));
+            continue;
+          }
+          const std::string& t = rn.Scalar();
+          const auto res = std::from_chars(t.data(), t.data() + t.size(), idx);
+          if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size() || idx < 1 ||
+              static_cast<std::size_t>(idx) > s.robots.size()) {
+            r.error(rn, ipath, "expected a robot number from 1 to " + std::to_string(s.robots.size()) +
+                                   ", got '" + t + "'");
+            continue;
+          }
+          if (!seen.insert(static_cast<std::size_t>(idx - 1)).second) {
+            r.error(rn, ipath, "robot " + t + " is listed twice");
+            continue;
+          }
+          spec.robots.push_back(static_cast<std::size_t>(idx - 1));
+        }
+      }
+    }
+    const YAML::Node polys = Reader::get(n, "polynomials");
+    const std::string ppath = child_path(path, "polynomials");
+    if (polys.IsDefined()) {
+      if (polys.IsScalar()) {
+        if (auto p = r.polynomial(polys, ppath, xy)) spec.polynomials.push_back(*p);
+      } else if (r.check_list(polys, ppath)) {
+        if (polys.size() == 0) r.error(polys, ppath, "needs at least one polynomial");
+        for (std::size_t k = 0; k < polys.size(); ++k) {
+          if (auto p = r.polynomial(polys[k], item_path(ppath, k), xy)) spec.polynomials.push_back(*p);
+        }
+      }
+    }
+    for (const auto& p : spec.polynomials) {
+      if (p.polynomial.is_constant()) {
+        r.error(polys, ppath, "polynomial '" + p.text + "' is a constant: it describes no curve");
+      }
+    }
+    s.patrol.push_back(spec);
+  }
+}
+
+void read_formation(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node list = Reader::get(root, "formation");
+  if (!list.IsDefined() || !r.check_list(list, "formation")) return;
+  const VariableSet vars = VariableSet::agents(s.robots.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = item_path("formation", i);
+    if (auto p = r.polynomial(list[i], path, vars)) {
+      if (p->polynomial.is_constant()) {
+        r.error(list[i], path, "polynomial '" + p->text + "' is a constant: it constrains nothing");
+      }
+      s.formation.push_back(*p);
+    }
+  }
+}
+
+bool read_pair(Reader& r, const YAML::Node& map, const std::string& path, std::string_view key,
+               double& a, double& b, NumberRule rule) {
+  const YAML::Node n = Reader::get(map, key);
+  if (!n.IsDefined()) return false;
+  const std::string p = child_path(path, key);
+  r.remember(p, n);
+  if (!n.IsSequence() || n.size() != 2) {
+    r.error(n, p, "expected a list of two numbers, got " + type_name(n));
+    return false;
+  }
+  const auto va = r.parse_double(n[0], item_path(p, 0));
+  const auto vb = r.parse_double(n[1], item_path(p, 1));
+  if (!va || !vb) return false;
+  if (!r.check_rule(n[0], item_path(p, 0), *va, rule) || !r.check_rule(n[1], item_path(p, 1), *vb, rule)) {
+    return false;
+  }
+  a = *va;
+  b = *vb;
+  return true;
+}
+
+void read_geometry(Reader& r, const YAML::Node& n, const std::string& path, ObstacleGeometry& g) {
+  if (!r.check_map(n, path, Keys{"type", "center_m", "size_m", "radius_m", "radii_m", "yaw_rad", "height_m"})) {
+    return;
+  }
+  r.require(n, path, "type");
+  using K = ObstacleGeometry::Kind;
+  r.choice<K>(n, path, "type", g.kind,
+              {{"none", K::None}, {"box", K::Box}, {"disc", K::Disc}, {"ellipse", K::Ellipse}});
+  const NumberRule pos{NumberRule::Kind::Positive};
+  read_pair(r, n, path, "center_m", g.center_x_m, g.center_y_m, {});
+  r.angle(n, path, "yaw_rad", g.yaw_rad);
+  r.number(n, path, "height_m", g.height_m, pos);
+  const bool has_size = read_pair(r, n, path, "size_m", g.size_x_m, g.size_y_m, pos);
+  const bool has_radius = r.number(n, path, "radius_m", g.radius_m, pos);
+  const bool has_radii = read_pair(r, n, path, "radii_m", g.radius_x_m, g.radius_y_m, pos);
+  auto need = [&](bool has, const char* key, const char* kind) {
+    if (!has && !r.present(n, key)) r.error(n, path, std::string("a ") + kind + " needs '" + key + "'");
+  };
+  auto forbid = [&](const char* key, const char* kind) {
+    if (r.present(n, key)) {
+      r.error(Reader::get(n, key), child_path(path, key), std::string("'") + key + "' does not apply to a " + kind);
+    }
+  };
+  switch (g.kind) {
+    case K::Box: need(has_size, "size_m", "box"); forbid("radius_m", "box"); forbid("radii_m", "box"); break;
+    case K::Disc: need(has_radius, "radius_m", "disc"); forbid("size_m", "disc"); forbid("radii_m", "disc"); break;
+    case K::Ellipse: need(has_radii, "radii_m", "ellipse"); forbid("size_m", "ellipse"); forbid("radius_m", "ellipse"); break;
+    case K::None: break;
+  }
+  if (g.kind != K::None) r.require(n, path, "center_m");
+}
+
+void read_obstacles(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node list = Reader::get(root, "obstacles");
+  if (!list.IsDefined() || !r.check_list(list, "obstacles")) return;
+  const VariableSet xy = VariableSet::planar();
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string path = item_path("obstacles", i);
+    ObstacleSpec o;
+    o.name = "obstacle " + std::to_string(i + 1);
+    if (!r.check_map(n, path, Keys{"name", "boundary", "free_side", "geometry"})) continue;
+    r.require(n, path, "boundary");
+    r.string(n, path, "name", o.name);
+    const YAML::Node b = Reader::get(n, "boundary");
+    if (b.IsDefined()) {
+      if (auto p = r.polynomial(b, child_path(path, "boundary"), xy)) {
+        o.boundary = *p;
+        if (o.boundary.polynomial.is_constant()) {
+          r.error(b, child_path(path, "boundary"), "a constant boundary describes no obstacle");
+        }
+      }
+    }
+    r.choice<FreeSide>(n, path, "free_side", o.free_side,
+                       {{"initial", FreeSide::Initial}, {"positive", FreeSide::Positive},
+                        {"negative", FreeSide::Negative}});
+    const YAML::Node g = Reader::get(n, "geometry");
+    if (g.IsDefined()) read_geometry(r, g, child_path(path, "geometry"), o.geometry);
+    const auto [it, inserted] = names.emplace(o.name, i);
+    if (!inserted) {
+      r.error(n, child_path(path, "name"), "name '" + o.name + "' is already used by obstacles[" +
+                                               std::to_string(it->second + 1) + "]");
+    }
+    s.obstacles.push_back(o);
+  }
+}
+
+std::vector<std::vector<PolynomialText>> read_poly_matrix(Reader& r, const YAML::Node& n,
+                                                          const std::string& path,
+                                                          const VariableSet& vars) {
+  std::vector<std::vector<PolynomialText>> rows;
+  if (!r.check_list(n, path)) return rows;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string rp = item_path(path, i);
+    std::vector<PolynomialText> row;
+    const YAML::Node rn = n[i];
+    if (!r.check_list(rn, rp)) {
+      rows.push_back(row);
+      continue;
+    }
+    for (std::size_t j = 0; j < rn.size(); ++j) {
+      auto p = r.polynomial(rn[j], item_path(rp, j), vars);
+      row.push_back(p ? *p : PolynomialText{"0", Polynomial()});
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void read_weight_matrix(Reader& r, const YAML::Node& n, const std::string& path, std::size_t n_robots,
+                        WeightMatrixSpec& w) {
+  r.remember(path, n);
+  using K = WeightMatrixSpec::Kind;
+  if (n.IsScalar()) {
+    if (n.Scalar() == "identity") {
+      w.kind = K::Identity;
+      return;
+    }
+    if (auto q = r.rational(n, path)) {
+      if (*q <= 0) r.error(n, path, "a scalar W must be positive");
+      w.kind = K::Scalar;
+      w.values = {*q};
+    }
+    return;
+  }
+  if (!r.check_map(n, path, Keys{"diagonal", "agent_blocks", "full"})) return;
+  if (n.size() != 1) {
+    r.error(n, path, "give exactly one of 'diagonal', 'agent_blocks' or 'full'");
+    return;
+  }
+  const std::string key = n.begin()->first.Scalar();
+  const YAML::Node v = n.begin()->second;
+  const std::string vp = child_path(path, key);
+  auto read_list = [&](const YAML::Node& list, const std::string& lp, std::size_t expected) {
+    std::vector<Rational> out;
+    if (!r.check_list(list, lp)) return out;
+    if (list.size() != expected) {
+      r.error(list, lp, "expected " + std::to_string(expected) + " entries, got " + std::to_string(list.size()));
+      return out;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      auto q = r.rational(list[i], item_path(lp, i));
+      out.push_back(q ? *q : Rational(0));
+    }
+    return out;
+  };
+  auto read_square = [&](std::size_t dim) {
+    std::vector<Rational> out;
+    if (!r.check_list(v, vp)) return out;
+    if (v.size() != dim) {
+      r.error(v, vp, "expected " + std::to_string(dim) + " rows, got " + std::to_string(v.size()));
+      return out;
+    }
+    for (std::size_t i = 0; i < dim; ++i) {
+      auto row = read_list(v[i], item_path(vp, i), dim);
+      if (row.size() != dim) return std::vector<Rational>{};
+      out.insert(out.end(), row.begin(), row.end());
+    }
+    return out;
+  };
+  if (key == "diagonal") {
+    w.kind = K::Diagonal;
+    w.values = read_list(v, vp, 2 * n_robots);
+    for (const auto& q : w.values) {
+      if (q <= 0) {
+        r.error(v, vp, "diagonal entries of W must be positive");
+        break;
+      }
+    }
+  } else if (key == "agent_blocks") {
+    w.kind = K::AgentBlocks;
+    w.values = read_square(n_robots);
+  } else if (key == "full") {
+    w.kind = K::Full;
+    w.values = read_square(2 * n_robots);
+  }
+}
+
+void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "controller");
+  if (!n.IsDefined()) return;
+  const std::string path = "controller";
+  if (!r.check_map(n, path, Keys{"mu", "gamma1", "gamma2", "chi", "chi_mode", "b_min", "W", "explicit",
+                                 "dwell_time_s", "jump_v_tolerance", "velocity_scaling", "speed_fraction"})) {
+    return;
+  }
+  ControllerSpec& c = s.controller;
+  r.number(n, path, "mu", c.mu, {NumberRule::Kind::Fraction01Open});
+  if (auto g = Reader::get(n, "gamma1"); g.IsDefined()) read_parameter(r, g, "controller.gamma1", c.gamma1, true);
+  if (auto g = Reader::get(n, "gamma2"); g.IsDefined()) read_parameter(r, g, "controller.gamma2", c.gamma2, true);
+  if (auto chi = Reader::get(n, "chi"); chi.IsDefined() && r.check_list(chi, "controller.chi")) {
+    for (std::size_t i = 0; i < chi.size(); ++i) {
+      ParameterSpec p{-1e3, 1e3, 1.0, 1.0, 1.0};
+      read_parameter(r, chi[i], item_path("controller.chi", i), p, false);
+      c.chi.push_back(p);
+    }
+  }
+  r.choice<ChiMode>(n, path, "chi_mode", c.chi_mode,
+                    {{"constant", ChiMode::Constant}, {"unit_speed", ChiMode::UnitSpeed}});
+  if (auto b = Reader::get(n, "b_min"); b.IsDefined()) {
+    r.remember("controller.b_min", b);
+    if (b.IsScalar() && (b.Scalar() == "initial" || b.Scalar() == "target")) {
+      c.b_min_mode = b.Scalar() == "initial" ? BMinMode::Initial : BMinMode::Target;
+    } else if (b.IsScalar() && !r.is_quoted(b)) {
+      if (auto v = r.parse_double(b, "controller.b_min")) {
+        if (r.check_rule(b, "controller.b_min", *v, {NumberRule::Kind::Positive})) {
+          c.b_min_mode = BMinMode::Value;
+          c.b_min_value = *v;
+        }
+      }
+    } else {
+      r.error(b, "controller.b_min", "expected 'initial', 'target' or a positive number, got " + type_name(b));
+    }
+  }
+  if (auto w = Reader::get(n, "W"); w.IsDefined()) {
+    read_weight_matrix(r, w, "controller.W", s.robots.size(), c.weight_matrix);
+  }
+  if (auto e = Reader::get(n, "explicit"); e.IsDefined()) {
+    const std::string ep = "controller.explicit";
+    if (r.check_map(e, ep, Keys{"f_b", "g", "Lambda"})) {
+      for (const char* k : {"f_b", "g", "Lambda"}) r.require(e, ep, k);
+      const VariableSet vars = VariableSet::agents(s.robots.size());
+      ExplicitDesignSpec d;
+      const std::size_t n_state = 2 * s.robots.size();
+      if (auto fb = Reader::get(e, "f_b"); fb.IsDefined() && r.check_list(fb, ep + ".f_b")) {
+        if (fb.size() != n_state) {
+          r.error(fb, ep + ".f_b", "expected " + std::to_string(n_state) + " entries (2 per robot), got " +
+                                       std::to_string(fb.size()));
+        }
+        for (std::size_t i = 0; i < fb.size(); ++i) {
+          auto p = r.polynomial(fb[i], item_path(ep + ".f_b", i), vars);
+          d.f_b.push_back(p ? *p : PolynomialText{"0", Polynomial()});
+        }
+      }
+      if (auto g = Reader::get(e, "g"); g.IsDefined()) {
+        d.g = read_poly_matrix(r, g, ep + ".g", vars);
+        if (g.IsSequence() && d.g.size() != n_state) {
+          r.error(g, ep + ".g", "expected " + std::to_string(n_state) + " rows (2 per robot), got " +
+                                    std::to_string(d.g.size()));
+        }
+        for (std::size_t i = 1; i < d.g.size(); ++i) {
+          if (d.g[i].size() != d.g[0].size()) {
+            r.error(g[i], item_path(ep + ".g", i), "has " + std::to_string(d.g[i].size()) +
+                                                       " columns, row 1 has " + std::to_string(d.g[0].size()));
+          }
+        }
+      }
+      if (auto l = Reader::get(e, "Lambda"); l.IsDefined()) {
+        const std::size_t s_count = target_polynomial_count(s);
+        d.lambda = read_poly_matrix(r, l, ep + ".Lambda", vars);
+        if (l.IsSequence()) {
+          bool square = d.lambda.size() == s_count;
+          for (const auto& row : d.lambda) square = square && row.size() == s_count;
+          if (!square) {
+            r.error(l, ep + ".Lambda", "expected a " + std::to_string(s_count) + " x " + std::to_string(s_count) +
+                                           " matrix (one row and column per target polynomial)");
+          }
+        }
+      }
+      c.explicit_design = d;
+    }
+  }
+  r.number(n, path, "dwell_time_s", c.dwell_time_s, {NumberRule::Kind::NonNegative});
+  r.number(n, path, "jump_v_tolerance", c.jump_v_tolerance, {NumberRule::Kind::NonNegative});
+  r.choice<VelocityScaling>(n, path, "velocity_scaling", c.velocity_scaling,
+                            {{"slow_only", VelocityScaling::SlowOnly}, {"to_limit", VelocityScaling::ToLimit}});
+  r.number(n, path, "speed_fraction", c.speed_fraction, {NumberRule::Kind::Positive});
+  if (c.speed_fraction > 1.0) {
+    r.error(Reader::get(n, "speed_fraction"), "controller.speed_fraction",
+            "must be at most 1 (a fraction of the limits), got " + shortest(c.speed_fraction));
+  }
+}
+
+void read_timing(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "timing");
+  if (!n.IsDefined()) return;
+  const std::string path = "timing";
+  if (!r.check_map(n, path, Keys{"duration_s", "control_period_s", "physics_substeps", "physics_dt_s",
+                                 "solver_iterations", "output_period_s"})) {
+    return;
+  }
+  TimingSpec& t = s.timing;
+  const NumberRule pos{NumberRule::Kind::Positive};
+  r.number(n, path, "duration_s", t.duration_s, pos);
+  r.number(n, path, "control_period_s", t.control_period_s, pos);
+  const bool has_output = r.number(n, path, "output_period_s", t.output_period_s, pos);
+  if (!has_output) t.output_period_s = t.control_period_s;
+  r.integer(n, path, "physics_substeps", t.physics_substeps, 1, 100000);
+  r.integer(n, path, "solver_iterations", t.solver_iterations, 1, 10000);
+  double dt = 0.0;
+  if (r.number(n, path, "physics_dt_s", dt, pos)) {
+    if (r.present(n, "physics_substeps")) {
+      r.error(Reader::get(n, "physics_dt_s"), "timing.physics_dt_s",
+              "give either physics_dt_s or physics_substeps, not both");
+    } else {
+      const double ratio = t.control_period_s / dt;
+      const double whole = std::round(ratio);
+      if (whole < 1 || std::abs(ratio - whole) > 1e-9 * ratio) {
+        r.error(Reader::get(n, "physics_dt_s"), "timing.physics_dt_s",
+                shortest(dt) + " s does not divide control_period_s " + shortest(t.control_period_s) +
+                    " s a whole number of times (ratio " + shortest(ratio) + ")");
+      } else {
+        t.physics_substeps = static_cast<int>(whole);
+      }
+    }
+  }
+  if (t.control_period_s > t.duration_s) {
+    r.error(n, path, "control_period_s " + shortest(t.control_period_s) + " is longer than duration_s " +
+                         shortest(t.duration_s));
+  }
+  if (t.duration_s / t.control_period_s > 1e8) {
+    r.error(n, path, "duration_s / control_period_s exceeds 1e8 ticks");
+  }
+}
+
+void read_kinematic(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "kinematic");
+  if (!n.IsDefined()) return;
+  const std::string path = "kinematic";
+  if (!r.check_map(n, path, Keys{"model", "integrator", "rel_tol", "abs_tol", "max_step_s", "fixed_step_s"})) {
+    return;
+  }
+  KinematicSpec& k = s.kinematic;
+  r.choice<KinematicSpec::Model>(n, path, "model", k.model,
+                                 {{"point", KinematicSpec::Model::Point}, {"unicycle", KinematicSpec::Model::Unicycle}});
+  r.choice<KinematicSpec::Integrator>(
+      n, path, "integrator", k.integrator,
+      {{"adaptive", KinematicSpec::Integrator::Adaptive}, {"fixed_step", KinematicSpec::Integrator::FixedStep}});
+  const NumberRule pos{NumberRule::Kind::Positive};
+  r.number(n, path, "rel_tol", k.rel_tol, pos);
+  r.number(n, path, "abs_tol", k.abs_tol, pos);
+  r.number(n, path, "max_step_s", k.max_step_s, pos);
+  r.number(n, path, "fixed_step_s", k.fixed_step_s, pos);
+}
+
+void read_noise(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "noise");
+  if (!n.IsDefined()) return;
+  const std::string path = "noise";
+  if (!r.check_map(n, path, Keys{"pose_sigma_m", "heading_sigma_rad", "delay_ticks", "wheel_gain_sigma",
+                                 "wheel_bias_sigma_radps"})) {
+    return;
+  }
+  const NumberRule nn{NumberRule::Kind::NonNegative};
+  r.number(n, path, "pose_sigma_m", s.noise.pose_sigma_m, nn);
+  r.number(n, path, "heading_sigma_rad", s.noise.heading_sigma_rad, nn);
+  r.integer(n, path, "delay_ticks", s.noise.delay_ticks, 0, 1000);
+  r.number(n, path, "wheel_gain_sigma", s.noise.wheel_gain_sigma, nn);
+  r.number(n, path, "wheel_bias_sigma_radps", s.noise.wheel_bias_sigma_radps, nn);
+}
+
+void read_ground(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "ground");
+  if (!n.IsDefined()) return;
+  const std::string path = "ground";
+  if (!r.check_map(n, path, Keys{"wheel_friction", "patches"})) return;
+  const NumberRule nn{NumberRule::Kind::NonNegative};
+  r.number(n, path, "wheel_friction", s.ground.wheel_friction, nn);
+  const YAML::Node list = Reader::get(n, "patches");
+  if (!list.IsDefined() || !r.check_list(list, "ground.patches")) return;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string pp = item_path("ground.patches", i);
+    FrictionPatch patch;
+    if (r.check_map(list[i], pp, Keys{"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wheel_friction"})) {
+      for (const char* k : {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wheel_friction"}) r.require(list[i], pp, k);
+      r.number(list[i], pp, "x_min_m", patch.x_min_m);
+      r.number(list[i], pp, "x_max_m", patch.x_max_m);
+      r.number(list[i], pp, "y_min_m", patch.y_min_m);
+      r.number(list[i], pp, "y_max_m", patch.y_max_m);
+      r.number(list[i], pp, "wheel_friction", patch.wheel_friction, nn);
+      if (patch.x_min_m >= patch.x_max_m || patch.y_min_m >= patch.y_max_m) {
+        r.error(list[i], pp, "needs x_min_m < x_max_m and y_min_m < y_max_m");
+      }
+    }
+    s.ground.patches.push_back(patch);
+  }
+}
+
+void read_arena(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "arena");
+  if (!n.IsDefined()) return;
+  const std::string path = "arena";
+  if (!r.check_map(n, path, Keys{"x_min_m", "x_max_m", "y_min_m", "y_max_m", "walls", "wall_height_m",
+                                 "wall_thickness_m"})) {
+    return;
+  }
+  Arena& a = s.arena;
+  r.number(n, path, "x_min_m", a.x_min_m);
+  r.number(n, path, "x_max_m", a.x_max_m);
+  r.number(n, path, "y_min_m", a.y_min_m);
+  r.number(n, path, "y_max_m", a.y_max_m);
+  r.boolean(n, path, "walls", a.walls);
+  r.number(n, path, "wall_height_m", a.wall_height_m, {NumberRule::Kind::Positive});
+  r.number(n, path, "wall_thickness_m", a.wall_thickness_m, {NumberRule::Kind::Positive});
+  if (a.x_min_m >= a.x_max_m) r.error(n, path, "needs x_min_m < x_max_m");
+  if (a.y_min_m >= a.y_max_m) r.error(n, path, "needs y_min_m < y_max_m");
+}
+
+void read_snapshots(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "snapshots");
+  if (!n.IsDefined()) return;
+  const std::string path = "snapshots";
+  if (!r.check_map(n, path, Keys{"times_s", "width_px", "height_px", "trail_s"})) return;
+  SnapshotSpec& sn = s.snapshots;
+  if (auto t = Reader::get(n, "times_s"); t.IsDefined() && r.check_list(t, "snapshots.times_s")) {
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const std::string tp = item_path("snapshots.times_s", i);
+      if (auto v = r.parse_double(t[i], tp)) {
+        if (*v < 0 || *v > s.timing.duration_s + 1e-9) {
+          r.error(t[i], tp, "time " + shortest(*v) + " s lies outside the run [0, " +
+                                shortest(s.timing.duration_s) + "] s");
+        } else {
+          sn.times_s.push_back(*v);
+        }
+      }
+    }
+    std::sort(sn.times_s.begin(), sn.times_s.end());
+  }
+  r.integer(n, path, "width_px", sn.width_px, 16, 16384);
+  r.integer(n, path, "height_px", sn.height_px, 16, 16384);
+  r.number(n, path, "trail_s", sn.trail_s, {NumberRule::Kind::NonNegative});
+}
+
+// Applies one override to the YAML tree, creating maps on the way.
+void apply_override(YAML::Node root, const ScenarioOverride& o) {
+  std::vector<std::pair<std::string, long>> steps;  // key, list index (-1 none)
+  std::string key;
+  const std::string& p = o.key_path;
+  for (std::size_t i = 0; i <= p.size(); ++i) {
+    if (i == p.size() || p[i] == '.') {
+      if (key.empty()) throw std::invalid_argument("override '" + p + "': empty key in path");
+      long index = -1;
+      const auto br = key.find('[');
+      if (br != std::string::npos) {
+        if (key.back() != ']') throw std::invalid_argument("override '" + p + "': malformed index");
+        const std::string num = key.substr(br + 1, key.size() - br - 2);
+        long v = 0;
+        const auto res = std::from_chars(num.data(), num.data() + num.size(), v);
+        if (num.empty() || res.ec != std::errc() || res.ptr != num.data() + num.size() || v < 1) {
+          throw std::invalid_argument("override '" + p + "': list index must count from 1");
+        }
+        index = v - 1;
+        key = key.substr(0, br);
+      }
+      steps.emplace_back(key, index);
+      key.clear();
+    } else {
+      key.push_back(p[i]);
+    }
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("override '" + p + "': value '" + o.value + "' is not valid YAML");
+  }
+  std::function<void(YAML::Node, std::size_t)> descend = [&](YAML::Node node, std::size_t k) {
+    const auto& [name, index] = steps[k];
+    const bool last = k + 1 == steps.size();
+    if (!node.IsMap() && node.IsDefined() && !node.IsNull()) {
+      throw std::invalid_argument("override '" + p + "': '" + name + "' is not inside a map");
+    }
+    if (index < 0) {
+      if (last) {
+        node[name] = value;
+      } else {
+        YAML::Node child = node[name];
+        descend(child, k + 1);
+      }
+      return;
+    }
+    YAML::Node list = node[name];
+    if (!list.IsSequence() || static_cast<std::size_t>(index) >= list.size()) {
+      throw std::invalid_argument("override '" + p + "': '" + name + "' has no item " + std::to_string(index + 1));
+    }
+    if (last) {
+      list[static_cast<std::size_t>(index)] = value;
+    } else {
+      descend(list[static_cast<std::size_t>(index)], k + 1);
+    }
+  };
+  descend(root, 0);
+}
+
+}  // namespace
+
+Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_name,
+                            const std::vector<ScenarioOverride>& overrides) {
+  Scenario s;
+  s.source_file = file_name;
+  std::vector<ScenarioDiagnostic> diags;
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::ParserException& e) {
+    throw single_error(file_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1,
+                       "", "YAML syntax: " + e.msg);
+  } catch (const std::exception& e) {
+    throw single_error(file_name, 1, 1, "", std::string("cannot read YAML: ") + e.what());
+  }
+  for (const auto& o : overrides) {
+    try {
+      apply_override(root, o);
+    } catch (const std::exception& e) {
+      throw single_error(file_name, 0, 0, o.key_path, e.what());
+    }
+  }
+  Reader r(file_name, yaml_text, diags, s.locations);
+  try {
+    if (!root.IsDefined() || root.IsNull()) {
+      r.error(SourceLocation{file_name, 1, 1}, "", "the file is empty: expected a scenario (a map with 'version' and 'robots')");
+      throw ScenarioError(diags);
+    }
+    if (!r.check_map(root, "", Keys{"version", "name", "description", "seed", "arena", "robot_defaults", "robots",
+                                    "patrol", "formation", "obstacles", "controller", "timing", "kinematic",
+                                    "noise", "ground", "snapshots"})) {
+      throw ScenarioError(diags);
+    }
+    r.require(root, "", "version");
+    r.require(root, "", "robots");
+    long long version = 1;
+    if (r.integer(root, "", "version", version, 0, 1000000) && version != 1) {
+      r.error(Reader::get(root, "version"), "version",
+              "unsupported schema version " + std::to_string(version) + " (this hybridnav reads version 1)");
+    }
+    r.string(root, "", "name", s.name);
+    r.string(root, "", "description", s.description);
+    r.unsigned64(root, "", "seed", s.seed);
+    read_arena(r, root, s);
+    read_robots(r, root, s);
+    // Sections that depend on the robot count are read only once the robots are known.
+    if (!s.robots.empty()) {
+      read_patrol(r, root, s);
+      read_formation(r, root, s);
+      read_controller(r, root, s);
+    }
+    read_obstacles(r, root, s);
+    read_timing(r, root, s);
+    read_kinematic(r, root, s);
+    read_noise(r, root, s);
+    read_ground(r, root, s);
+    read_snapshots(r, root, s);
+    if (!s.robots.empty() && s.patrol.empty() && s.formation.empty() && diags.empty()) {
+      r.error(root, "", "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set");
+    }
+    if (s.noise.delay_ticks > 0 && s.noise.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
+      r.error(root, "noise.delay_ticks", "the delay is longer than the run");
+    }
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const std::exception& e) {
+    r.error(SourceLocation{file_name, 0, 0}, "", std::string("internal error while reading: ") + e.what());
+  }
+  if (!diags.empty()) throw ScenarioError(std::move(diags));
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw single_error(path, 0, 0, "", "cannot open the file");
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return load_scenario_text(buf.str(), path, overrides);
+}
+
+// ---------- emitting ----------
+
+namespace {
+
+void emit_number(YAML::Emitter& e, double v) { e << YAML::Value << shortest(v); }
+
+void emit_parameter(YAML::Emitter& e, const ParameterSpec& p) {
+  e << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "min"; emit_number(e, p.min);
+  e << YAML::Key << "max"; emit_number(e, p.max);
+  e << YAML::Key << "initial"; emit_number(e, p.initial);
+  e << YAML::Key << "weight"; emit_number(e, p.weight);
+  e << YAML::Key << "target"; emit_number(e, p.target);
+  e << YAML::EndMap;
+}
+
+void emit_body(YAML::Emitter& e, const RobotBodyParams& b) {
+  e << YAML::BeginMap;
+  const std::pair<const char*, double> fields[] = {
+      {"chassis_radius_m", b.chassis_radius_m}, {"chassis_height_m", b.chassis_height_m},
+      {"chassis_clearance_m", b.chassis_clearance_m}, {"chassis_mass_kg", b.chassis_mass_kg},
+      {"wheel_radius_m", b.wheel_radius_m}, {"wheel_mass_kg", b.wheel_mass_kg},
+      {"axle_length_m", b.axle_length_m}, {"caster_radius_m", b.caster_radius_m},
+      {"caster_offset_m", b.caster_offset_m}, {"wheel_speed_max_radps", b.wheel_speed_max_radps},
+      {"wheel_torque_max_Nm", b.wheel_torque_max_Nm}, {"v_max_mps", b.v_max_mps},
+      {"omega_max_radps", b.omega_max_radps}};
+  for (const auto& [k, v] : fields) {
+    e << YAML::Key << k;
+    emit_number(e, v);
+  }
+  e << YAML::EndMap;
+}
+
+void emit_poly_matrix(YAML::Emitter& e, const std::vector<std::vector<PolynomialText>>& m) {
+  e << YAML::BeginSeq;
+  for (const auto& row : m) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (const auto& p : row) e << YAML::DoubleQuoted << p.text;
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndSeq;
+}
+
+}  // namespace
+
+std::string emit_scenario(const Scenario& s) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "version" << YAML::Value << s.version;
+  e << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << s.name;
+  e << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << s.description;
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+
+  e << YAML::Key << "arena" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "x_min_m"; emit_number(e, s.arena.x_min_m);
+  e << YAML::Key << "x_max_m"; emit_number(e, s.arena.x_max_m);
+  e << YAML::Key << "y_min_m"; emit_number(e, s.arena.y_min_m);
+  e << YAML::Key << "y_max_m"; emit_number(e, s.arena.y_max_m);
+  e << YAML::Key << "walls" << YAML::Value << (s.arena.walls ? "true" : "false");
+  e << YAML::Key << "wall_height_m"; emit_number(e, s.arena.wall_height_m);
+  e << YAML::Key << "wall_thickness_m"; emit_number(e, s.arena.wall_thickness_m);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
+  for (const auto& r : s.robots) {
+    e << YAML::BeginMap;
+    if (!r.name.empty()) e << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << r.name;
+    e << YAML::Key << "x_m"; emit_number(e, r.initial.x_m);
+    e << YAML::Key << "y_m"; emit_number(e, r.initial.y_m);
+    e << YAML::Key << "theta_rad"; emit_number(e, r.initial.theta_rad);
+    e << YAML::Key << "collision_radius_m"; emit_number(e, r.collision_radius_m);
+    e << YAML::Key << "lookahead_m"; emit_number(e, r.lookahead_m);
+    e << YAML::Key << "body" << YAML::Value;
+    emit_body(e, r.body);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+
+  e << YAML::Key << "patrol" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : s.patrol) {
+    e << YAML::BeginMap << YAML::Key << "robots" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (auto i : p.robots) e << i + 1;
+    e << YAML::EndSeq << YAML::Key << "polynomials" << YAML::Value << YAML::BeginSeq;
+    for (const auto& q : p.polynomials) e << YAML::DoubleQuoted << q.text;
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+
+  e << YAML::Key << "formation" << YAML::Value << YAML::BeginSeq;
+  for (const auto& q : s.formation) e << YAML::DoubleQuoted << q.text;
+  e << YAML::EndSeq;
+
+  e << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+  for (const auto& o : s.obstacles) {
+    e << YAML::BeginMap;
+    e << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << o.name;
+    e << YAML::Key << "boundary" << YAML::Value << YAML::DoubleQuoted << o.boundary.text;
+    e << YAML::Key << "free_side" << YAML::Value
+      << (o.free_side == FreeSide::Initial ? "initial" : o.free_side == FreeSide::Positive ? "positive" : "negative");
+    const auto& g = o.geometry;
+    e << YAML::Key << "geometry" << YAML::Value << YAML::BeginMap;
+    using K = ObstacleGeometry::Kind;
+    e << YAML::Key << "type" << YAML::Value
+      << (g.kind == K::None ? "none" : g.kind == K::Box ? "box" : g.kind == K::Disc ? "disc" : "ellipse");
+    if (g.kind != K::None) {
+      e << YAML::Key << "center_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest(g.center_x_m)
+        << shortest(g.center_y_m) << YAML::EndSeq;
+      e << YAML::Key << "height_m"; emit_number(e, g.height_m);
+    }
+    if (g.kind == K::Box) {
+      e << YAML::Key << "size_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest(g.size_x_m)
+        << shortest(g.size_y_m) << YAML::EndSeq;
+    }
+    if (g.kind == K::Disc) {
+      e << YAML::Key << "radius_m"; emit_number(e, g.radius_m);
+    }
+    if (g.kind == K::Ellipse) {
+      e << YAML::Key << "radii_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest(g.radius_x_m)
+        << shortest(g.radius_y_m) << YAML::EndSeq;
+    }
+    if (g.kind == K::Box || g.kind == K::Ellipse) {
+      e << YAML::Key << "yaw_rad"; emit_number(e, g.yaw_rad);
+    }
+    e << YAML::EndMap << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+
+  const ControllerSpec& c = s.controller;
+  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mu"; emit_number(e, c.mu);
+  e << YAML::Key << "gamma1" << YAML::Value; emit_parameter(e, c.gamma1);
+  e << YAML::Key << "gamma2" << YAML::Value; emit_parameter(e, c.gamma2);
+  e << YAML::Key << "chi" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : c.chi) emit_parameter(e, p);
+  e << YAML::EndSeq;
+  e << YAML::Key << "chi_mode" << YAML::Value << (c.chi_mode == ChiMode::Constant ? "constant" : "unit_speed");
+  e << YAML::Key << "b_min" << YAML::Value;
+  if (c.b_min_mode == BMinMode::Value) {
+    e << shortest(c.b_min_value);
+  } else {
+    e << (c.b_min_mode == BMinMode::Initial ? "initial" : "target");
+  }
+  e << YAML::Key << "W" << YAML::Value;
+  {
+    using WK = WeightMatrixSpec::Kind;
+    const auto& w = c.weight_matrix;
+    auto qs = [](const Rational& q) { return controller::to_string(q); };
+    if (w.kind == WK::Identity) {
+      e << "identity";
+    } else if (w.kind == WK::Scalar) {
+      e << YAML::DoubleQuoted << qs(w.values.at(0));
+    } else if (w.kind == WK::Diagonal) {
+      e << YAML::BeginMap << YAML::Key << "diagonal" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const auto& q : w.values) e << YAML::DoubleQuoted << qs(q);
+      e << YAML::EndSeq << YAML::EndMap;
+    } else {
+      const std::size_t dim = w.kind == WK::AgentBlocks ? s.robots.size() : 2 * s.robots.size();
+      e << YAML::BeginMap << YAML::Key << (w.kind == WK::AgentBlocks ? "agent_blocks" : "full") << YAML::Value
+        << YAML::BeginSeq;
+      for (std::size_t i = 0; i < dim; ++i) {
+        e << YAML::Flow << YAML::BeginSeq;
+        for (std::size_t j = 0; j < dim; ++j) e << YAML::DoubleQuoted << qs(w.values.at(i * dim + j));
+        e << YAML::EndSeq;
+      }
+      e << YAML::EndSeq << YAML::EndMap;
+    }
+  }
+  if (c.explicit_design) {
+    e << YAML::Key << "explicit" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "f_b" << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : c.explicit_design->f_b) e << YAML::DoubleQuoted << p.text;
+    e << YAML::EndSeq;
+    e << YAML::Key << "g" << YAML::Value;
+    emit_poly_matrix(e, c.explicit_design->g);
+    e << YAML::Key << "Lambda" << YAML::Value;
+    emit_poly_matrix(e, c.explicit_design->lambda);
+    e << YAML::EndMap;
+  }
+  e << YAML::Key << "dwell_time_s"; emit_number(e, c.dwell_time_s);
+  e << YAML::Key << "jump_v_tolerance"; emit_number(e, c.jump_v_tolerance);
+  e << YAML::Key << "velocity_scaling" << YAML::Value
+    << (c.velocity_scaling == VelocityScaling::SlowOnly ? "slow_only" : "to_limit");
+  e << YAML::Key << "speed_fraction"; emit_number(e, c.speed_fraction);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "timing" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "duration_s"; emit_number(e, s.timing.duration_s);
+  e << YAML::Key << "control_period_s"; emit_number(e, s.timing.control_period_s);
+  e << YAML::Key << "physics_substeps" << YAML::Value << s.timing.physics_substeps;
+  e << YAML::Key << "solver_iterations" << YAML::Value << s.timing.solver_iterations;
+  e << YAML::Key << "output_period_s"; emit_number(e, s.timing.output_period_s);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "kinematic" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "model" << YAML::Value << (s.kinematic.model == KinematicSpec::Model::Point ? "point" : "unicycle");
+  e << YAML::Key << "integrator" << YAML::Value
+    << (s.kinematic.integrator == KinematicSpec::Integrator::Adaptive ? "adaptive" : "fixed_step");
+  e << YAML::Key << "rel_tol"; emit_number(e, s.kinematic.rel_tol);
+  e << YAML::Key << "abs_tol"; emit_number(e, s.kinematic.abs_tol);
+  e << YAML::Key << "max_step_s"; emit_number(e, s.kinematic.max_step_s);
+  e << YAML::Key << "fixed_step_s"; emit_number(e, s.kinematic.fixed_step_s);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "pose_sigma_m"; emit_number(e, s.noise.pose_sigma_m);
+  e << YAML::Key << "heading_sigma_rad"; emit_number(e, s.noise.heading_sigma_rad);
+  e << YAML::Key << "delay_ticks" << YAML::Value << s.noise.delay_ticks;
+  e << YAML::Key << "wheel_gain_sigma"; emit_number(e, s.noise.wheel_gain_sigma);
+  e << YAML::Key << "wheel_bias_sigma_radps"; emit_number(e, s.noise.wheel_bias_sigma_radps);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "ground" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "wheel_friction"; emit_number(e, s.ground.wheel_friction);
+  e << YAML::Key << "patches" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : s.ground.patches) {
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "x_min_m"; emit_number(e, p.x_min_m);
+    e << YAML::Key << "x_max_m"; emit_number(e, p.x_max_m);
+    e << YAML::Key << "y_min_m"; emit_number(e, p.y_min_m);
+    e << YAML::Key << "y_max_m"; emit_number(e, p.y_max_m);
+    e << YAML::Key << "wheel_friction"; emit_number(e, p.wheel_friction);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+
+  e << YAML::Key << "snapshots" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "times_s" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double t : s.snapshots.times_s) e << shortest(t);
+  e << YAML::EndSeq;
+  e << YAML::Key << "width_px" << YAML::Value << s.snapshots.width_px;
+  e << YAML::Key << "height_px" << YAML::Value << s.snapshots.height_px;
+  e << YAML::Key << "trail_s"; emit_number(e, s.snapshots.trail_s);
+  e << YAML::EndMap;
+
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace hybridnav::worlds
