@@ -1,0 +1,71 @@
+// Cost of bare Bullet stepping of the physics world: N robots on a grid, each driving a constant
+// arc, at the default dt = 0.033 / 16 s and 10 solver iterations. Reports physics steps per
+// second and the real-time factor (simulated seconds per wall-clock second).
+//
+//   build-physics/bench/bench_physics --benchmark_min_time=2
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "engine/physics_world.hpp"
+
+namespace {
+
+using hybridnav::engine::PhysicsWorld;
+using hybridnav::engine::PhysicsWorldConfig;
+
+// Robots on a square grid with `spacing` between start points, all facing +x. Each drives a
+// circle of radius 0.26 m (wheels 4 and 6 rad/s) centred 0.26 m to its left, so neighbouring
+// circles (swept width 2 * (0.26 + 0.055) = 0.63 m) never touch and nobody reaches a wall: the
+// steps measure driving robots without robot-robot or wall contacts.
+PhysicsWorldConfig grid_config(int n) {
+  constexpr double spacing = 0.7;
+  constexpr double margin = 0.7;  // start point to wall, beyond the swept circle
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double half = 0.5 * spacing * (side - 1) + margin;
+  PhysicsWorldConfig c;
+  c.arena.x_min_m = -half;
+  c.arena.x_max_m = half;
+  c.arena.y_min_m = -half;
+  c.arena.y_max_m = half;
+  for (int i = 0; i < n; ++i) {
+    const double x = -half + margin + spacing * (i % side);
+    const double y = -half + margin + spacing * (i / side);
+    std::string name = "r";
+    name += std::to_string(i);
+    c.robots.push_back({name, {}, {x, y, 0.0}});
+  }
+  return c;
+}
+
+void BM_PhysicsStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  auto world = std::make_unique<PhysicsWorld>(grid_config(n));
+  for (std::size_t i = 0; i < world->robot_count(); ++i)
+    world->robot(i).command_wheel_speeds(4.0, 6.0);
+  for (int k = 0; k < 100; ++k) world->step();  // past the start-up transient
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    world->step();
+    contacts += world->contacts().size();
+    benchmark::DoNotOptimize(world->robot(0).pose());
+  }
+  const double dt = world->dt_s();
+  state.counters["robots"] = n;
+  state.counters["steps_per_s"] =
+      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(dt, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["contacts_per_step"] =
+      benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
+}
+
+}  // namespace
+
+BENCHMARK(BM_PhysicsStep)->Arg(4)->Arg(20)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,596 @@
+#include "engine/physics_world.hpp"
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+
+namespace hybridnav::engine {
+namespace {
+
+using worlds::ObstacleGeometry;
+using Kind = worlds::ObstacleGeometry::Kind;
+
+// Bullet clamps combined friction to this value (btManifoldResult.cpp, MAX_FRICTION).
+constexpr double kBulletMaxFriction = 10.0;
+// Thickness of the friction-patch boxes (their top is kFrictionPatchLift_m above the ground).
+constexpr double kPatchThickness_m = 0.01;
+// Vertices per ring of the ellipse convex hull.
+constexpr int kEllipseHullSegments = 64;
+// Largest convex collision margin used for static shapes (m).
+constexpr double kMaxMargin_m = 0.001;
+// User-index tags of the world's static collision objects.
+constexpr int kTagGround = 1;
+constexpr int kTagStatic = 2;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+std::string robot_label(const PhysicsWorldConfig& config, std::size_t i) {
+  const std::string& name = config.robots[i].name;
+  std::string label = "robot " + std::to_string(i);
+  if (!name.empty()) label += " ('" + name + "')";
+  return label;
+}
+
+std::string obstacle_label(const std::string& name, std::size_t i) {
+  return name.empty() ? "obstacle " + std::to_string(i) : "obstacle '" + name + "'";
+}
+
+bool is_physical(const ObstacleGeometry& g) { return g.kind != Kind::None; }
+
+double robust_length(double a, double b) { return std::hypot(a, b); }
+
+// Eberly, "Distance from a Point to an Ellipse, an Ellipsoid, or a Hyperellipsoid": root of
+// F(s) = (r0 z0 / (s + r0))^2 + (z1 / (s + 1))^2 - 1 by bisection (exact to the last bit).
+double ellipse_root(double r0, double z0, double z1, double g) {
+  const double n0 = r0 * z0;
+  double s0 = z1 - 1.0;
+  double s1 = g < 0.0 ? 0.0 : robust_length(n0, z1) - 1.0;
+  double s = 0.0;
+  for (int i = 0; i < 2200; ++i) {
+    s = 0.5 * (s0 + s1);
+    if (s == s0 || s == s1) break;
+    const double ratio0 = n0 / (s + r0);
+    const double ratio1 = z1 / (s + 1.0);
+    const double value = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
+    if (value > 0.0) {
+      s0 = s;
+    } else if (value < 0.0) {
+      s1 = s;
+    } else {
+      break;
+    }
+  }
+  return s;
+}
+
+// Unsigned distance from (y0, y1), y0, y1 >= 0, to the ellipse with semi-axes e0 >= e1 > 0.
+double point_ellipse_distance_quadrant(double e0, double e1, double y0, double y1) {
+  if (y1 > 0.0) {
+    if (y0 > 0.0) {
+      const double z0 = y0 / e0;
+      const double z1 = y1 / e1;
+      const double g = z0 * z0 + z1 * z1 - 1.0;
+      if (g == 0.0) return 0.0;
+      const double r0 = (e0 / e1) * (e0 / e1);
+      const double sbar = ellipse_root(r0, z0, z1, g);
+      const double x0 = r0 * y0 / (sbar + r0);
+      const double x1 = y1 / (sbar + 1.0);
+      return std::hypot(x0 - y0, x1 - y1);
+    }
+    return std::abs(y1 - e1);
+  }
+  const double numer0 = e0 * y0;
+  const double denom0 = e0 * e0 - e1 * e1;
+  if (numer0 < denom0) {
+    const double xde0 = numer0 / denom0;
+    const double x0 = e0 * xde0;
+    const double x1 = e1 * std::sqrt(std::max(0.0, 1.0 - xde0 * xde0));
+    return std::hypot(x0 - y0, x1);
+  }
+  return std::abs(y0 - e0);
+}
+
+// Signed distance from a point (ellipse frame) to the ellipse boundary: negative inside.
+double point_ellipse_signed_distance(double rx, double ry, double px, double py) {
+  double e0 = rx;
+  double e1 = ry;
+  double y0 = std::abs(px);
+  double y1 = std::abs(py);
+  if (e1 > e0) {
+    std::swap(e0, e1);
+    std::swap(y0, y1);
+  }
+  const double d = point_ellipse_distance_quadrant(e0, e1, y0, y1);
+  const double inside = (y0 / e0) * (y0 / e0) + (y1 / e1) * (y1 / e1) - 1.0;
+  return inside < 0.0 ? -d : d;
+}
+
+void to_local(const ObstacleGeometry& g, double x, double y, double& lx, double& ly) {
+  const double dx = x - g.center_x_m;
+  const double dy = y - g.center_y_m;
+  const double c = std::cos(g.yaw_rad);
+  const double s = std::sin(g.yaw_rad);
+  lx = c * dx + s * dy;
+  ly = -s * dx + c * dy;
+}
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+void validate_obstacle(const NamedObstacle& o, std::size_t i) {
+  const auto& g = o.geometry;
+  const std::string who = obstacle_label(o.name, i);
+  if (!is_physical(g)) return;
+  require(std::isfinite(g.center_x_m) && std::isfinite(g.center_y_m) && std::isfinite(g.yaw_rad),
+          who + ": centre and yaw must be finite");
+  require(finite_positive(g.height_m),
+          who + ": height_m = " + num(g.height_m) + " must be positive");
+  switch (g.kind) {
+    case Kind::Box:
+      require(
+          finite_positive(g.size_x_m) && finite_positive(g.size_y_m),
+          who + ": box size (" + num(g.size_x_m) + " x " + num(g.size_y_m) + ") must be positive");
+      break;
+    case Kind::Disc:
+      require(finite_positive(g.radius_m),
+              who + ": disc radius_m = " + num(g.radius_m) + " must be positive");
+      break;
+    case Kind::Ellipse:
+      require(finite_positive(g.radius_x_m) && finite_positive(g.radius_y_m),
+              who + ": ellipse semi-axes (" + num(g.radius_x_m) + ", " + num(g.radius_y_m) +
+                  ") must be positive");
+      break;
+    case Kind::None:
+      break;
+  }
+}
+
+ObstacleGeometry wall_box(double cx, double cy, double sx, double sy, double h) {
+  ObstacleGeometry g;
+  g.kind = Kind::Box;
+  g.center_x_m = cx;
+  g.center_y_m = cy;
+  g.size_x_m = sx;
+  g.size_y_m = sy;
+  g.height_m = h;
+  return g;
+}
+
+// The four walls: static boxes whose inner faces lie on the arena bounds. The x walls span the
+// full outer height of the arena, so the corners are closed.
+std::vector<StaticBody> make_walls(const worlds::Arena& a) {
+  const double t = a.wall_thickness_m;
+  const double h = a.wall_height_m;
+  const double w = a.x_max_m - a.x_min_m;
+  const double l = a.y_max_m - a.y_min_m;
+  const double cx = 0.5 * (a.x_min_m + a.x_max_m);
+  const double cy = 0.5 * (a.y_min_m + a.y_max_m);
+  std::vector<StaticBody> walls;
+  walls.push_back({"wall_x_min", wall_box(a.x_min_m - 0.5 * t, cy, t, l + 2.0 * t, h), true, -1});
+  walls.push_back({"wall_x_max", wall_box(a.x_max_m + 0.5 * t, cy, t, l + 2.0 * t, h), true, -1});
+  walls.push_back({"wall_y_min", wall_box(cx, a.y_min_m - 0.5 * t, w, t, h), true, -1});
+  walls.push_back({"wall_y_max", wall_box(cx, a.y_max_m + 0.5 * t, w, t, h), true, -1});
+  return walls;
+}
+
+double safe_margin(double smallest_half_extent) {
+  return std::min(kMaxMargin_m, 0.1 * smallest_half_extent);
+}
+
+std::unique_ptr<btCollisionShape> make_obstacle_shape(const ObstacleGeometry& g) {
+  const double hz = 0.5 * g.height_m;
+  switch (g.kind) {
+    case Kind::Box: {
+      const btVector3 half(0.5 * g.size_x_m, 0.5 * g.size_y_m, hz);
+      auto shape = std::make_unique<btBoxShape>(half);
+      shape->setMargin(safe_margin(std::min({half.x(), half.y(), half.z()})));
+      return shape;
+    }
+    case Kind::Disc: {
+      auto shape = std::make_unique<btCylinderShapeZ>(btVector3(g.radius_m, g.radius_m, hz));
+      shape->setMargin(safe_margin(std::min(g.radius_m, hz)));
+      return shape;
+    }
+    case Kind::Ellipse: {
+      // Convex hull of an extruded polygon inscribed in the ellipse shrunk by the margin; the
+      // hull margin (added outside by Bullet) brings the surface back to the nominal ellipse.
+      const double m = safe_margin(std::min({g.radius_x_m, g.radius_y_m, hz}));
+      auto shape = std::make_unique<btConvexHullShape>();
+      for (int k = 0; k < kEllipseHullSegments; ++k) {
+        const double a = 2.0 * std::numbers::pi * k / kEllipseHullSegments;
+        const double x = (g.radius_x_m - m) * std::cos(a);
+        const double y = (g.radius_y_m - m) * std::sin(a);
+        shape->addPoint(btVector3(x, y, hz - m), false);
+        shape->addPoint(btVector3(x, y, -(hz - m)), false);
+      }
+      shape->recalcLocalAabb();
+      shape->setMargin(m);
+      return shape;
+    }
+    case Kind::None:
+      break;
+  }
+  return nullptr;
+}
+
+btTransform obstacle_transform(const ObstacleGeometry& g) {
+  return btTransform(btQuaternion(btVector3(0, 0, 1), g.yaw_rad),
+                     btVector3(g.center_x_m, g.center_y_m, 0.5 * g.height_m));
+}
+
+}  // namespace
+
+double circle_circle_distance(double ax, double ay, double ar, double bx, double by, double br) {
+  return std::hypot(ax - bx, ay - by) - ar - br;
+}
+
+double circle_obstacle_distance(double cx, double cy, double r, const ObstacleGeometry& g) {
+  switch (g.kind) {
+    case Kind::None:
+      return std::numeric_limits<double>::infinity();
+    case Kind::Disc:
+      return circle_circle_distance(cx, cy, r, g.center_x_m, g.center_y_m, g.radius_m);
+    case Kind::Box: {
+      double lx = 0.0;
+      double ly = 0.0;
+      to_local(g, cx, cy, lx, ly);
+      const double qx = std::abs(lx) - 0.5 * g.size_x_m;
+      const double qy = std::abs(ly) - 0.5 * g.size_y_m;
+      const double outside = std::hypot(std::max(qx, 0.0), std::max(qy, 0.0));
+      const double inside = std::min(std::max(qx, qy), 0.0);
+      return outside + inside - r;
+    }
+    case Kind::Ellipse: {
+      double lx = 0.0;
+      double ly = 0.0;
+      to_local(g, cx, cy, lx, ly);
+      return point_ellipse_signed_distance(g.radius_x_m, g.radius_y_m, lx, ly) - r;
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+void validate_config(const PhysicsWorldConfig& c) {
+  require(std::isfinite(c.dt_s) && c.dt_s > 0.0,
+          "physics dt_s = " + num(c.dt_s) + " s: must be positive");
+  require(c.solver_iterations >= 1,
+          "physics solver_iterations = " + std::to_string(c.solver_iterations) + ": must be >= 1");
+  require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 &&
+              c.warmstarting_factor <= 1.0,
+          "physics warmstarting_factor = " + num(c.warmstarting_factor) + ": must be in [0, 1]");
+  require(std::isfinite(c.gravity_mps2) && c.gravity_mps2 >= 0.0,
+          "gravity_mps2 = " + num(c.gravity_mps2) + ": must be finite and non-negative");
+
+  const auto& a = c.arena;
+  require(std::isfinite(a.x_min_m) && std::isfinite(a.x_max_m) && a.x_min_m < a.x_max_m,
+          "arena x bounds [" + num(a.x_min_m) + ", " + num(a.x_max_m) + "] are empty");
+  require(std::isfinite(a.y_min_m) && std::isfinite(a.y_max_m) && a.y_min_m < a.y_max_m,
+          "arena y bounds [" + num(a.y_min_m) + ", " + num(a.y_max_m) + "] are empty");
+  if (a.walls) {
+    require(finite_positive(a.wall_height_m),
+            "arena wall_height_m = " + num(a.wall_height_m) + ": must be positive");
+    require(finite_positive(a.wall_thickness_m),
+            "arena wall_thickness_m = " + num(a.wall_thickness_m) + ": must be positive");
+  }
+
+  const auto friction_ok = [](double mu) {
+    return std::isfinite(mu) && mu >= 0.0 && mu <= kBulletMaxFriction;
+  };
+  require(friction_ok(c.ground.wheel_friction),
+          "ground wheel_friction = " + num(c.ground.wheel_friction) + ": must be in [0, 10]");
+  for (std::size_t i = 0; i < c.ground.patches.size(); ++i) {
+    const auto& p = c.ground.patches[i];
+    const std::string who = "friction patch " + std::to_string(i);
+    require(std::isfinite(p.x_min_m) && std::isfinite(p.x_max_m) && p.x_min_m < p.x_max_m &&
+                std::isfinite(p.y_min_m) && std::isfinite(p.y_max_m) && p.y_min_m < p.y_max_m,
+            who + ": empty rectangle [" + num(p.x_min_m) + ", " + num(p.x_max_m) + "] x [" +
+                num(p.y_min_m) + ", " + num(p.y_max_m) + "]");
+    require(friction_ok(p.wheel_friction),
+            who + ": wheel_friction = " + num(p.wheel_friction) + ": must be in [0, 10]");
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto& q = c.ground.patches[j];
+      const bool overlap = p.x_min_m < q.x_max_m && q.x_min_m < p.x_max_m &&
+                           p.y_min_m < q.y_max_m && q.y_min_m < p.y_max_m;
+      require(!overlap, who + " overlaps friction patch " + std::to_string(j) +
+                            " (the wheel friction there would be ambiguous)");
+    }
+  }
+
+  for (std::size_t i = 0; i < c.obstacles.size(); ++i) validate_obstacle(c.obstacles[i], i);
+
+  for (std::size_t i = 0; i < c.robots.size(); ++i) {
+    const auto& r = c.robots[i];
+    const std::string who = robot_label(c, i);
+    try {
+      robots::validate_body_params(r.body);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(who + ": " + e.what());
+    }
+    const auto& p = r.axle_pose;
+    require(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad),
+            who + ": pose is not finite");
+    const double R = r.body.chassis_radius_m;
+    require(p.x_m - R >= a.x_min_m && p.x_m + R <= a.x_max_m && p.y_m - R >= a.y_min_m &&
+                p.y_m + R <= a.y_max_m,
+            who + " at (" + num(p.x_m) + ", " + num(p.y_m) + ") with chassis radius " + num(R) +
+                " m is not inside the arena [" + num(a.x_min_m) + ", " + num(a.x_max_m) + "] x [" +
+                num(a.y_min_m) + ", " + num(a.y_max_m) + "]");
+    for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
+      const double d = circle_obstacle_distance(p.x_m, p.y_m, R, c.obstacles[k].geometry);
+      require(!(d < 0.0), who + " overlaps " + obstacle_label(c.obstacles[k].name, k) + " by " +
+                              num(-d) + " m");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto& q = c.robots[j];
+      const double d = circle_circle_distance(p.x_m, p.y_m, R, q.axle_pose.x_m, q.axle_pose.y_m,
+                                              q.body.chassis_radius_m);
+      require(!(d < 0.0), robot_label(c, j) + " and " + who + " overlap by " + num(-d) + " m");
+    }
+  }
+}
+
+PhysicsWorld::PhysicsWorld(const PhysicsWorldConfig& config) : config_(config), dt_s_(config.dt_s) {
+  validate_config(config_);
+
+  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                      solver_.get(), collision_config_.get());
+  world_->setGravity(btVector3(0.0, 0.0, -config_.gravity_mps2));
+  auto& info = world_->getSolverInfo();
+  info.m_numIterations = config_.solver_iterations;
+  // Two friction directions per contact, solved against the implicit friction cone (isotropic
+  // Coulomb); the multibody world enables it already, keep it explicit. No randomised
+  // constraint order: deterministic.
+  info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  if (config_.warmstarting_factor > 0.0) {
+    info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    info.m_articulatedWarmstartingFactor = config_.warmstarting_factor;
+  } else {
+    info.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
+  }
+
+  try {
+    build_bodies();
+  } catch (...) {
+    teardown();
+    throw;
+  }
+}
+
+void PhysicsWorld::build_bodies() {
+  namespace cg = robots::collision_group;
+  // Ground plane z = 0. Wheel colliders have friction 1.0, so the product Bullet forms equals
+  // the configured wheel-ground coefficient.
+  add_static(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0),
+             btTransform::getIdentity(), config_.ground.wheel_friction, cg::kGround,
+             cg::kGroundMask, -1);
+  // Friction patches: thin static boxes whose top is kFrictionPatchLift_m above the plane, so a
+  // wheel on a patch rests on the patch (the plane contact stays separated and carries no load).
+  for (const auto& p : config_.ground.patches) {
+    const btVector3 half(0.5 * (p.x_max_m - p.x_min_m), 0.5 * (p.y_max_m - p.y_min_m),
+                         0.5 * kPatchThickness_m);
+    auto shape = std::make_unique<btBoxShape>(half);
+    shape->setMargin(safe_margin(std::min({half.x(), half.y(), half.z()})));
+    const btTransform tf(btQuaternion::getIdentity(),
+                         btVector3(0.5 * (p.x_min_m + p.x_max_m), 0.5 * (p.y_min_m + p.y_max_m),
+                                   kFrictionPatchLift_m - half.z()));
+    add_static(std::move(shape), tf, p.wheel_friction, cg::kGround, cg::kGroundMask, -1);
+  }
+
+  for (std::size_t i = 0; i < config_.obstacles.size(); ++i) {
+    const auto& o = config_.obstacles[i];
+    if (!is_physical(o.geometry)) continue;
+    static_bodies_.push_back({o.name, o.geometry, false, static_cast<std::ptrdiff_t>(i)});
+  }
+  if (config_.arena.walls) {
+    for (auto& w : make_walls(config_.arena)) static_bodies_.push_back(std::move(w));
+  }
+  for (std::size_t k = 0; k < static_bodies_.size(); ++k) {
+    const auto& g = static_bodies_[k].geometry;
+    add_static(make_obstacle_shape(g), obstacle_transform(g), kObstacleFriction, cg::kObstacle,
+               cg::kObstacleMask, static_cast<int>(k));
+  }
+
+  robots_.reserve(config_.robots.size());
+  for (const auto& r : config_.robots) {
+    robots_.push_back(
+        std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_));
+    robot_index_.emplace(&robots_.back()->multibody(), robots_.size() - 1);
+  }
+}
+
+PhysicsWorld::~PhysicsWorld() { teardown(); }
+
+void PhysicsWorld::teardown() noexcept {
+  robots_.clear();  // each robot removes its parts from the world
+  if (world_) {
+    for (auto& object : static_objects_) world_->removeRigidBody(object.get());
+  }
+  static_objects_.clear();
+}
+
+void PhysicsWorld::add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& transform,
+                              double friction, int group, int mask, int static_index) {
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
+  info.m_startWorldTransform = transform;
+  info.m_friction = friction;
+  info.m_restitution = 0.0;
+  info.m_rollingFriction = 0.0;
+  info.m_spinningFriction = 0.0;
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setUserIndex(static_index < 0 ? kTagGround : kTagStatic);
+  body->setUserIndex2(static_index);
+  shapes_.push_back(std::move(shape));
+  static_objects_.push_back(std::move(body));
+  world_->addRigidBody(static_objects_.back().get(), group, mask);
+}
+
+robots::DiffDriveRobot& PhysicsWorld::robot(std::size_t i) {
+  if (i >= robots_.size())
+    throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
+  return *robots_[i];
+}
+
+const robots::DiffDriveRobot& PhysicsWorld::robot(std::size_t i) const {
+  if (i >= robots_.size())
+    throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
+  return *robots_[i];
+}
+
+const std::string& PhysicsWorld::robot_name(std::size_t i) const {
+  if (i >= robots_.size())
+    throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
+  return config_.robots[i].name;
+}
+
+int PhysicsWorld::solver_iterations() const { return world_->getSolverInfo().m_numIterations; }
+
+void PhysicsWorld::set_time_step(double dt_s) {
+  require(std::isfinite(dt_s) && dt_s > 0.0,
+          "physics dt_s = " + num(dt_s) + " s: must be positive");
+  dt_s_ = dt_s;
+  for (auto& r : robots_) r->set_time_step(dt_s_);
+}
+
+void PhysicsWorld::step() {
+  // maxSubSteps = 0: Bullet's variable-step mode, which runs exactly one internal step of dt
+  // (no accumulator, no motion-state interpolation).
+  world_->stepSimulation(dt_s_, 0, dt_s_);
+  time_s_ += dt_s_;
+  ++steps_;
+  collect_contacts();
+}
+
+void PhysicsWorld::collect_contacts() {
+  contacts_.clear();
+  struct Ref {
+    bool robot{false};
+    bool chassis{false};
+    std::size_t index{0};
+    bool valid{false};
+  };
+  const auto classify = [this](const btCollisionObject* o) {
+    Ref ref;
+    if (const auto* link = btMultiBodyLinkCollider::upcast(o)) {
+      const auto it = robot_index_.find(link->m_multiBody);
+      if (it != robot_index_.end()) {
+        ref.robot = true;
+        ref.chassis = link->m_link < 0;
+        ref.index = it->second;
+        ref.valid = true;
+      }
+    } else if (o->getUserIndex() == kTagStatic) {
+      ref.index = static_cast<std::size_t>(o->getUserIndex2());
+      ref.valid = true;
+    }
+    return ref;  // ground and patches: not valid (not events)
+  };
+
+  std::map<std::tuple<int, std::size_t, std::size_t>, ContactEvent> events;
+  btDispatcher* dispatcher = world_->getDispatcher();
+  const int n = dispatcher->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    int points = 0;
+    int loaded = 0;
+    double deepest = 0.0;
+    double impulse = 0.0;
+    for (int k = 0; k < manifold->getNumContacts(); ++k) {
+      const btManifoldPoint& cp = manifold->getContactPoint(k);
+      const double d = cp.getDistance();
+      if (d < 0.0) {
+        ++points;
+        deepest = std::max(deepest, -d);
+      }
+      if (cp.getAppliedImpulse() > 0.0) {
+        ++loaded;
+        impulse += cp.getAppliedImpulse();
+      }
+    }
+    if (points == 0 && loaded == 0) continue;
+    const Ref a = classify(manifold->getBody0());
+    const Ref b = classify(manifold->getBody1());
+    if (!a.valid || !b.valid || (!a.robot && !b.robot)) continue;
+    ContactEvent e;
+    std::tuple<int, std::size_t, std::size_t> key;
+    if (a.robot && b.robot) {
+      if (a.index == b.index) continue;
+      e.kind = PairKind::RobotRobot;
+      e.robot_a = std::min(a.index, b.index);
+      e.robot_b = std::max(a.index, b.index);
+      key = {0, e.robot_a, e.robot_b};
+    } else {
+      const Ref& r = a.robot ? a : b;
+      const Ref& s = a.robot ? b : a;
+      e.kind = PairKind::RobotObstacle;
+      e.robot_a = r.index;
+      e.static_body = s.index;
+      e.obstacle_name = static_bodies_[s.index].name;
+      key = {1, e.robot_a, e.static_body};
+    }
+    auto [it, inserted] = events.try_emplace(key, e);
+    it->second.penetrating_points += points;
+    it->second.max_penetration_m = std::max(it->second.max_penetration_m, deepest);
+    it->second.loaded_points += loaded;
+    it->second.normal_impulse_Ns += impulse;
+  }
+  contacts_.reserve(events.size());
+  for (auto& [key, e] : events) contacts_.push_back(std::move(e));
+}
+
+BodyDistance PhysicsWorld::min_body_distance() const {
+  BodyDistance best;
+  std::vector<worlds::Pose2> poses;
+  poses.reserve(robots_.size());
+  for (const auto& r : robots_) poses.push_back(r->pose());
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const double ri = robots_[i]->params().chassis_radius_m;
+    for (std::size_t j = i + 1; j < robots_.size(); ++j) {
+      const double d = circle_circle_distance(poses[i].x_m, poses[i].y_m, ri, poses[j].x_m,
+                                              poses[j].y_m, robots_[j]->params().chassis_radius_m);
+      if (d < best.distance_m) {
+        best = BodyDistance{d, PairKind::RobotRobot, i, j, 0, {}};
+      }
+    }
+    for (std::size_t k = 0; k < static_bodies_.size(); ++k) {
+      const double d =
+          circle_obstacle_distance(poses[i].x_m, poses[i].y_m, ri, static_bodies_[k].geometry);
+      if (d < best.distance_m) {
+        best = BodyDistance{d, PairKind::RobotObstacle, i, 0, k, static_bodies_[k].name};
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace hybridnav::engine

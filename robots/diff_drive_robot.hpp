@@ -1,0 +1,164 @@
+#pragma once
+// A differential-drive robot (GRITSbot-sized by default) as one Bullet Featherstone btMultiBody.
+//
+// Body model (details and the reasoning behind each number: docs/physics.md):
+//   base    the chassis: an upright solid cylinder (z axis) of chassis_radius_m, chassis_height_m,
+//           raised by chassis_clearance_m; its centre of mass sits chassis_com_x_m along body x;
+//   link 0  left drive wheel  (body +y side), revolute joint about body y, velocity motor;
+//   link 1  right drive wheel (body -y side), revolute joint about body y, velocity motor;
+//   link 2  the passive caster: a massless, frictionless sphere fixed to the chassis.
+// Wheels collide as SPHERES of wheel_radius_m, and only with the ground (they model the wheel's
+// ground contact); the chassis cylinder is the robot's envelope against other robots and obstacles.
+//
+// Body frame: x forward, y left, z up; origin at the wheel-axle midpoint on the ground.
+
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <array>
+#include <memory>
+
+#include "worlds/arena.hpp"
+#include "worlds/robot_params.hpp"
+
+namespace hybridnav::robots {
+
+/// Bullet collision filter groups used by robots and by the world's static bodies. A pair collides
+/// when each one's group is in the other's mask (Bullet's default broadphase filter).
+namespace collision_group {
+inline constexpr int kGround = 1 << 6;       ///< ground plane and friction patches
+inline constexpr int kObstacle = 1 << 7;     ///< arena walls and obstacle bodies
+inline constexpr int kChassis = 1 << 8;      ///< robot chassis cylinders
+inline constexpr int kRunningGear = 1 << 9;  ///< drive wheels and casters (ground contact only)
+
+inline constexpr int kGroundMask = kChassis | kRunningGear;
+inline constexpr int kObstacleMask = kChassis;
+inline constexpr int kChassisMask = kGround | kObstacle | kChassis;
+inline constexpr int kRunningGearMask = kGround;
+}  // namespace collision_group
+
+/// Friction coefficient given to the drive-wheel colliders. Bullet combines two bodies' friction
+/// by multiplying them, so with 1.0 here the wheel-ground coefficient equals the ground's value.
+inline constexpr double kWheelColliderFriction = 1.0;
+
+/// Result of saturating a wheel speed command (rad/s, wheel relative to the chassis).
+struct WheelSpeedCommand {
+  double left_radps{0.0};   ///< applied (saturated) left wheel speed
+  double right_radps{0.0};  ///< applied (saturated) right wheel speed
+  bool left_clipped{false};
+  bool right_clipped{false};
+  [[nodiscard]] bool clipped() const { return left_clipped || right_clipped; }
+};
+
+/// Clips each wheel speed to [-max_radps, +max_radps] independently (the Robotarium's per-wheel
+/// saturation) and reports which wheel was clipped. Throws std::invalid_argument on a NaN command
+/// or a non-positive / non-finite limit.
+[[nodiscard]] WheelSpeedCommand saturate_wheel_speeds(double left_radps, double right_radps,
+                                                      double max_radps);
+
+/// Checks every field of the body parameters; throws std::invalid_argument naming the first bad
+/// parameter and its value (non-positive masses, radii, axle length, speed or torque limits, ...).
+void validate_body_params(const worlds::RobotBodyParams& params);
+
+/// Unicycle wheel speeds for a body twist: wR = (v + w*axle/2)/r, wL = (v - w*axle/2)/r.
+struct WheelSpeeds {
+  double left_radps{0.0};
+  double right_radps{0.0};
+};
+[[nodiscard]] WheelSpeeds unicycle_to_wheel_speeds(double v_mps, double omega_radps,
+                                                   const worlds::RobotBodyParams& params);
+
+/// State of one drive wheel, read back from the simulation.
+struct WheelState {
+  double omega_radps{0.0};       ///< wheel angular velocity relative to the chassis (encoder)
+  double rim_speed_mps{0.0};     ///< omega * wheel radius
+  double ground_speed_mps{0.0};  ///< velocity of the wheel centre along the robot's forward axis
+  /// Longitudinal slip speed: rim speed minus ground speed (0 when rolling without slip).
+  [[nodiscard]] double slip_speed_mps() const { return rim_speed_mps - ground_speed_mps; }
+};
+
+/// The robot's state: axle-centre pose and twist, and both wheels.
+struct RobotState {
+  worlds::Pose2 pose;             ///< axle midpoint (x, y) and yaw in the world frame
+  double forward_speed_mps{0.0};  ///< velocity of the axle midpoint along the forward axis
+  double yaw_rate_radps{0.0};     ///< chassis angular velocity about world z
+  WheelState left;
+  WheelState right;
+};
+
+/// One robot in a btMultiBodyDynamicsWorld. The constructor builds the body and adds it to the
+/// world; the destructor removes it, so the robot must not outlive the world. Not copyable or
+/// movable (Bullet keeps raw pointers to its parts).
+class DiffDriveRobot {
+ public:
+  static constexpr int kLeftWheelLink = 0;
+  static constexpr int kRightWheelLink = 1;
+  static constexpr int kCasterLink = 2;
+
+  /// Builds the robot with its axle midpoint at `axle_pose` (resting on the ground plane z = 0)
+  /// and the motor impulse cap for the time step `dt_s`. Throws std::invalid_argument on bad
+  /// parameters or a non-positive dt.
+  DiffDriveRobot(btMultiBodyDynamicsWorld& world, const worlds::RobotBodyParams& params,
+                 const worlds::Pose2& axle_pose, double dt_s);
+  ~DiffDriveRobot();
+  DiffDriveRobot(const DiffDriveRobot&) = delete;
+  DiffDriveRobot& operator=(const DiffDriveRobot&) = delete;
+  DiffDriveRobot(DiffDriveRobot&&) = delete;
+  DiffDriveRobot& operator=(DiffDriveRobot&&) = delete;
+
+  /// Sets the wheel motor velocity targets after saturating each wheel to
+  /// +-wheel_speed_max_radps; returns the applied speeds and which wheel was clipped.
+  WheelSpeedCommand command_wheel_speeds(double left_radps, double right_radps);
+  /// The last applied (saturated) command.
+  [[nodiscard]] const WheelSpeedCommand& last_command() const { return command_; }
+
+  /// Recomputes the motor impulse cap (wheel_torque_max_Nm * dt_s). Call whenever dt changes.
+  void set_time_step(double dt_s);
+  [[nodiscard]] double time_step() const { return dt_s_; }
+  /// The impulse cap currently set on each wheel motor (N m s); {left, right}.
+  [[nodiscard]] std::array<double, 2> motor_max_impulse() const;
+
+  [[nodiscard]] worlds::Pose2 pose() const;
+  [[nodiscard]] RobotState state() const;
+  [[nodiscard]] WheelState left_wheel() const { return wheel_state(kLeftWheelLink); }
+  [[nodiscard]] WheelState right_wheel() const { return wheel_state(kRightWheelLink); }
+  /// Height of the body-frame origin above the ground and the chassis tilt (angle between the
+  /// body z axis and world z, rad): diagnostics for pitching or tipping.
+  [[nodiscard]] double origin_height_m() const;
+  [[nodiscard]] double tilt_rad() const;
+
+  [[nodiscard]] const worlds::RobotBodyParams& params() const { return params_; }
+  [[nodiscard]] const btMultiBody& multibody() const { return *body_; }
+  [[nodiscard]] const btCollisionObject& chassis_collider() const { return *colliders_[0]; }
+  /// Whether a collision object belongs to this robot, and whether it is its chassis.
+  [[nodiscard]] bool owns(const btCollisionObject* object) const;
+  [[nodiscard]] bool is_chassis(const btCollisionObject* object) const {
+    return object == colliders_[0].get();
+  }
+
+ private:
+  [[nodiscard]] WheelState wheel_state(int link) const;
+  [[nodiscard]] btTransform body_frame() const;
+
+  btMultiBodyDynamicsWorld* world_;
+  worlds::RobotBodyParams params_;
+  double dt_s_{0.0};
+  WheelSpeedCommand command_{};
+  btVector3 com_in_body_;  ///< chassis centre of mass in the body frame (m)
+
+  std::unique_ptr<btCylinderShapeZ> chassis_cylinder_;
+  std::unique_ptr<btCompoundShape> chassis_shape_;
+  std::unique_ptr<btSphereShape> wheel_shape_;
+  std::unique_ptr<btSphereShape> caster_shape_;
+  std::unique_ptr<btMultiBody> body_;
+  std::array<std::unique_ptr<btMultiBodyLinkCollider>, 4>
+      colliders_;                                                 ///< base, left, right, caster
+  std::array<std::unique_ptr<btMultiBodyJointMotor>, 2> motors_;  ///< left, right
+};
+
+}  // namespace hybridnav::robots

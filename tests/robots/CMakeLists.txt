@@ -1,0 +1,2 @@
+# Robot body and physics world tests (Bullet).
+hybridnav_add_test(test_robots SOURCES test_diff_drive_robot.cpp test_physics_world.cpp LIBS hybridnav_physics)
