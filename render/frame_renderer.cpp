@@ -1,0 +1,276 @@
+#include "render/frame_renderer.hpp"
+
+#include "render/palette.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace hybridnav::render {
+
+namespace {
+
+constexpr float ghost_fade = 0.62F;
+
+std::vector<Vec2> to_pixels(const ViewTransform& view, std::span<const Vec2> world) {
+  std::vector<Vec2> out;
+  out.reserve(world.size());
+  for (const Vec2& p : world) out.push_back(view.to_pixel(p));
+  return out;
+}
+
+// A point given in the robot's own frame (m, x forward, y left) in image pixels.
+Vec2 robot_point(const ViewTransform& view, const RobotDrawing& robot, Vec2 local_m) {
+  return view.to_pixel(robot.position_m + rotated(local_m, robot.theta_rad));
+}
+
+Vec2 controlled_point(const RobotDrawing& robot) {
+  if (!robot.lookahead_m) return robot.position_m;
+  return robot.position_m + unit_vector(robot.theta_rad) * *robot.lookahead_m;
+}
+
+void draw_obstacle(Canvas& canvas, const ObstacleBody& body, const ViewTransform& view) {
+  std::vector<Vec2> outline_m;
+  switch (body.shape) {
+    case ObstacleBody::Shape::Box: {
+      const double hx = 0.5 * body.size_x_m;
+      const double hy = 0.5 * body.size_y_m;
+      for (const Vec2 corner : {Vec2{hx, hy}, Vec2{-hx, hy}, Vec2{-hx, -hy}, Vec2{hx, -hy}}) {
+        outline_m.push_back(body.center_m + rotated(corner, body.yaw_rad));
+      }
+      break;
+    }
+    case ObstacleBody::Shape::Disc:
+      outline_m = ellipse_outline(body.center_m, body.radius_m, body.radius_m, 0.0,
+                                  circle_segments(view.to_pixels(body.radius_m)));
+      break;
+    case ObstacleBody::Shape::Ellipse:
+      outline_m = ellipse_outline(body.center_m, body.radius_x_m, body.radius_y_m, body.yaw_rad,
+                                  circle_segments(view.to_pixels(std::max(body.radius_x_m, body.radius_y_m))));
+      break;
+    case ObstacleBody::Shape::Polygon: outline_m = body.polygon_m; break;
+  }
+  if (outline_m.size() < 3) return;
+  const std::vector<Vec2> outline = to_pixels(view, outline_m);
+  if (body.shape == ObstacleBody::Shape::Polygon) {
+    canvas.fill_polygon(outline, body.fill);
+  } else {
+    canvas.fill_convex(outline, body.fill);
+  }
+  if (body.outline_width_px > 0.0) {
+    canvas.stroke_polyline(outline, {body.outline, body.outline_width_px, true, 0.0, 0.0});
+  }
+}
+
+void draw_robot_body(Canvas& canvas, const RobotDrawing& robot, Color accent, const ViewTransform& view) {
+  const float fade = robot.ghost ? ghost_fade : 0.0F;
+  const double r = robot.body_radius_m;
+  const Vec2 center = view.to_pixel(robot.position_m);
+  const double r_px = view.to_pixels(r);
+  const Color body = faded(robot.body_color, fade);
+  const Color edge = faded(mix(robot.body_color, colors::black, 0.45F), fade);
+  const Color dark = faded(Color::rgb8(30, 30, 30), fade);
+
+  // Body: a disc with a darker rim.
+  canvas.fill_circle(center, r_px, body);
+  canvas.stroke_circle(center, r_px, {edge, std::clamp(0.03 * r_px, 1.0, 2.0), true, 0.0, 0.0});
+
+  // Wheels: black rounded-off rectangles on the axle, straddling the body edge.
+  const double half_len = robot.wheel_radius_m;
+  const double half_w = 0.5 * robot.wheel_width_m;
+  for (const double side : {1.0, -1.0}) {
+    const double yc = side * 0.5 * robot.axle_length_m;
+    const Vec2 quad[4] = {robot_point(view, robot, {half_len, yc - half_w}), robot_point(view, robot, {half_len, yc + half_w}),
+                          robot_point(view, robot, {-half_len, yc + half_w}), robot_point(view, robot, {-half_len, yc - half_w})};
+    canvas.fill_convex(quad, dark);
+  }
+
+  // Heading: a dark wedge pointing forward.
+  const Vec2 wedge[3] = {robot_point(view, robot, {0.82 * r, 0.0}), robot_point(view, robot, {0.38 * r, 0.30 * r}),
+                         robot_point(view, robot, {0.38 * r, -0.30 * r})};
+  canvas.fill_convex(wedge, faded(Color::rgb8(40, 40, 40), fade));
+
+  // LED: a dot in the robot's accent colour towards the back, with a white ring.
+  const Vec2 led = robot_point(view, robot, {-0.45 * r, 0.0});
+  const double led_r = std::max(1.5, 0.17 * r_px);
+  canvas.fill_circle(led, led_r + std::max(1.0, 0.05 * r_px), faded(colors::white, fade));
+  canvas.fill_circle(led, led_r, faded(accent, fade));
+}
+
+void draw_caption(Canvas& canvas, const Frame& frame, const ViewTransform& view, const FrameStyle& style) {
+  if (frame.caption.empty()) return;
+  const PixelRect arena = view.arena_rect();
+  const double inset = 0.5 * style.border_width_px + 8.0;
+  const double pad = 5.0;
+  const TextExtent extent = canvas.measure_text(frame.caption, style.caption_size_px);
+  const bool left = frame.caption_corner == Corner::TopLeft || frame.caption_corner == Corner::BottomLeft;
+  const bool top = frame.caption_corner == Corner::TopLeft || frame.caption_corner == Corner::TopRight;
+  const double x0 = left ? arena.left + inset : arena.right - inset - extent.width_px - 2.0 * pad;
+  const double y0 = top ? arena.top + inset : arena.bottom - inset - extent.height_px - 2.0 * pad;
+  const PixelRect box{x0, y0, x0 + extent.width_px + 2.0 * pad, y0 + extent.height_px + 2.0 * pad};
+  canvas.fill_rect(box, colors::white.with_alpha(0.85F));
+  TextStyle text;
+  text.size_px = style.caption_size_px;
+  text.color = style.caption_color;
+  text.anchor = TextAnchor::TopLeft;
+  canvas.draw_text({box.left + pad, box.top + pad}, frame.caption, text);
+}
+
+}  // namespace
+
+Color robot_accent(const Frame& frame, std::size_t index) {
+  if (index < frame.robots.size() && frame.robots[index].accent_color) return *frame.robots[index].accent_color;
+  return robot_color(index);
+}
+
+void draw_frame(Canvas& canvas, const Frame& frame, const ViewTransform& view, const FrameStyle& style) {
+  const PixelRect arena = view.arena_rect();
+  if (!(style.arena_fill == style.background)) canvas.fill_rect(arena, style.arena_fill);
+
+  if (style.grid_spacing_m > 0.0) {
+    const WorldBounds& b = view.bounds();
+    const StrokeStyle grid{style.grid_color, 1.0, false, 0.0, 0.0};
+    for (double x = std::ceil(b.x_min_m / style.grid_spacing_m) * style.grid_spacing_m; x <= b.x_max_m;
+         x += style.grid_spacing_m) {
+      const Vec2 line[2] = {view.to_pixel({x, b.y_min_m}), view.to_pixel({x, b.y_max_m})};
+      canvas.stroke_polyline(line, grid);
+    }
+    for (double y = std::ceil(b.y_min_m / style.grid_spacing_m) * style.grid_spacing_m; y <= b.y_max_m;
+         y += style.grid_spacing_m) {
+      const Vec2 line[2] = {view.to_pixel({b.x_min_m, y}), view.to_pixel({b.x_max_m, y})};
+      canvas.stroke_polyline(line, grid);
+    }
+  }
+
+  for (const ObstacleBody& body : frame.obstacles) draw_obstacle(canvas, body, view);
+
+  for (const Curve& curve : frame.curves) {
+    canvas.stroke_polyline(to_pixels(view, curve.points_m),
+                           {curve.color, curve.width_px, curve.closed, curve.dash_px, curve.gap_px});
+  }
+
+  for (std::size_t i = 0; i < frame.robots.size(); ++i) {
+    if (frame.robots[i].ghost) draw_robot_body(canvas, frame.robots[i], robot_accent(frame, i), view);
+  }
+
+  for (const Trail& trail : frame.trails) {
+    const Color color = trail.color.value_or(robot_accent(frame, trail.robot));
+    canvas.stroke_polyline(to_pixels(view, trail.points_m), {color, trail.width_px, false, 0.0, 0.0});
+  }
+
+  for (const FormationLink& link : frame.links) {
+    for (const std::size_t index : {link.robot_a, link.robot_b}) {
+      if (index >= frame.robots.size()) {
+        throw std::out_of_range("formation link " + std::to_string(link.robot_a) + "-" + std::to_string(link.robot_b) +
+                                ": robot " + std::to_string(index) + " does not exist (the frame has " +
+                                std::to_string(frame.robots.size()) + " robots)");
+      }
+    }
+    auto end = [&](std::size_t index) {
+      const RobotDrawing& robot = frame.robots[index];
+      return view.to_pixel(link.between_controlled_points ? controlled_point(robot) : robot.position_m);
+    };
+    const Vec2 segment[2] = {end(link.robot_a), end(link.robot_b)};
+    canvas.stroke_polyline(segment, {link.color, link.width_px, false, link.dash_px, link.gap_px});
+  }
+
+  for (const GoalMarker& goal : frame.goals) {
+    const Color color = goal.color.value_or(goal.robot ? robot_accent(frame, *goal.robot) : colors::black);
+    const Vec2 c = view.to_pixel(goal.position_m);
+    const double h = 0.5 * goal.size_px;
+    switch (goal.style) {
+      case GoalMarker::Style::Cross: {
+        const double w = std::max(1.5, goal.size_px / 6.0);
+        const Vec2 d1[2] = {{c.x - h, c.y - h}, {c.x + h, c.y + h}};
+        const Vec2 d2[2] = {{c.x - h, c.y + h}, {c.x + h, c.y - h}};
+        canvas.stroke_polyline(d1, {color, w, false, 0.0, 0.0});
+        canvas.stroke_polyline(d2, {color, w, false, 0.0, 0.0});
+        break;
+      }
+      case GoalMarker::Style::Target:
+        canvas.stroke_circle(c, h, {color, std::max(1.5, goal.size_px / 8.0), true, 0.0, 0.0});
+        canvas.fill_circle(c, std::max(1.5, goal.size_px / 7.0), color);
+        break;
+      case GoalMarker::Style::Dot: canvas.fill_circle(c, h, color); break;
+    }
+  }
+
+  // Collision circles under the live robots, then the robots, then their controlled points.
+  for (std::size_t i = 0; i < frame.robots.size(); ++i) {
+    const RobotDrawing& robot = frame.robots[i];
+    if (robot.ghost || !robot.collision_radius_m) continue;
+    canvas.stroke_circle(view.to_pixel(controlled_point(robot)), view.to_pixels(*robot.collision_radius_m),
+                         {robot_accent(frame, i).with_alpha(0.45F), 1.0, true, 0.0, 0.0});
+  }
+  for (std::size_t i = 0; i < frame.robots.size(); ++i) {
+    if (!frame.robots[i].ghost) draw_robot_body(canvas, frame.robots[i], robot_accent(frame, i), view);
+  }
+  for (const RobotDrawing& robot : frame.robots) {
+    if (robot.ghost || !robot.lookahead_m) continue;
+    const Vec2 p = view.to_pixel(controlled_point(robot));
+    const double r = std::max(2.0, view.to_pixels(0.006));
+    canvas.fill_circle(p, r + 1.0, colors::white);
+    canvas.fill_circle(p, r, Color::rgb8(20, 20, 20));
+  }
+
+  // Labels: robot numbers up-right of each body, then free labels; all with a white halo.
+  for (std::size_t i = 0; i < frame.robots.size(); ++i) {
+    const RobotDrawing& robot = frame.robots[i];
+    const std::string text = robot.label.value_or(std::to_string(i + 1));
+    if (robot.ghost || text.empty()) continue;
+    const Vec2 c = view.to_pixel(robot.position_m);
+    const double d = 0.71 * view.to_pixels(robot.body_radius_m) + 1.0;
+    TextStyle label;
+    label.size_px = style.robot_label_size_px;
+    label.weight = FontWeight::Bold;
+    label.color = robot_accent(frame, i);
+    label.anchor = TextAnchor::BottomLeft;
+    label.halo = colors::white;
+    label.halo_px = 2;
+    canvas.draw_text({c.x + d, c.y - d + 0.2 * style.robot_label_size_px}, text, label);
+  }
+  for (const TextLabel& free_label : frame.labels) {
+    TextStyle label;
+    label.size_px = free_label.size_px;
+    label.weight = free_label.weight;
+    label.color = free_label.color;
+    label.anchor = free_label.anchor;
+    if (free_label.halo) label.halo = colors::white;
+    canvas.draw_text(view.to_pixel(free_label.position_m), free_label.text, label);
+  }
+
+  if (style.border_width_px > 0.0) canvas.stroke_rect(arena, {style.border_color, style.border_width_px, true, 0.0, 0.0});
+  draw_caption(canvas, frame, view, style);
+}
+
+FrameRenderer::FrameRenderer(ImageSize size, FrameStyle style) : size_(size), style_(std::move(style)) {
+  validate_image_size(size_);
+  fonts_ = std::make_unique<FontAtlas>(style_.fonts);
+  canvas_ = std::make_unique<Canvas>(*fonts_);
+  rasterizer_ = std::make_unique<Rasterizer>(create_offscreen_gl_context(), style_.msaa_samples);
+  validate_image_size(size_, rasterizer_->max_image_side());
+}
+
+FrameRenderer::~FrameRenderer() = default;
+
+ViewTransform FrameRenderer::view_transform(const WorldBounds& view) const {
+  return ViewTransform(view, size_, style_.margin_px);
+}
+
+Image FrameRenderer::render(const Frame& frame) {
+  Image image;
+  render_into(frame, image);
+  return image;
+}
+
+void FrameRenderer::render_into(const Frame& frame, Image& out) {
+  const ViewTransform view = view_transform(frame.view);
+  canvas_->clear();
+  draw_frame(*canvas_, frame, view, style_);
+  rasterizer_->rasterize(canvas_->draw_list(), *fonts_, size_, style_.background, out);
+}
+
+std::string FrameRenderer::gl_description() const { return rasterizer_->gl_description(); }
+
+}  // namespace hybridnav::render
