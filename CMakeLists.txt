@@ -17,6 +17,10 @@ option(HYBRIDNAV_WERROR "Treat warnings as errors" OFF)
 # Warnings and floating-point rules for every target of ours (never -ffast-math).
 add_library(hybridnav_options INTERFACE)
 target_compile_options(hybridnav_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports "const char* + std::string" as overlapping memcpy (GCC bug 105329, fixed in 13).
+  target_compile_options(hybridnav_options INTERFACE -Wno-restrict)
+endif()
 if(HYBRIDNAV_WERROR)
   target_compile_options(hybridnav_options INTERFACE -Werror)
 endif()

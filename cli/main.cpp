@@ -16,6 +16,11 @@ int main(int argc, char** argv) {
   std::map<CLI::App*, CommandRunner> runners;
   auto add = [&](CommandRunner runner) { runners[app.get_subcommands({}).back()] = std::move(runner); };
   add(add_validate_command(app));
+  add(add_design_command(app));
+  add(add_run_command(app));
+  add(add_render_command(app));
+  add(add_sweep_command(app));
+  add(add_merge_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,5 +5,12 @@ add_library(hybridnav_controller
   polynomial.cpp
   polynomial_parser.cpp
   compiled_polynomials.cpp
+  algorithm1.cpp
+  navigation_model.cpp
+  navigation_field.cpp
+  hybrid_jump.cpp
+  controller_step.cpp
+  feasibility.cpp
+  boundary_shape.cpp
 )
 target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)

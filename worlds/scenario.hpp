@@ -147,6 +147,15 @@ struct SnapshotSpec {
   double trail_s{0.0};          ///< trail length behind each robot (0: the whole path)
 };
 
+/// How a run is judged.
+struct MetricsSpec {
+  double convergence_v_tolerance{1e-4};  ///< converged once V = |p|^2 stays below this
+  double too_close_m{0.135};             ///< Robotarium check: robot centres closer than this...
+  double too_close_offset_m{0.025};      ///< ...each centre taken this far ahead of the axle
+  double laps_center_x_m{0.0};           ///< laps are counted as turns of P about this point
+  double laps_center_y_m{0.0};
+};
+
 /// A whole scenario.
 struct Scenario {
   int version{1};
@@ -164,6 +173,7 @@ struct Scenario {
   NoiseSpec noise;
   Ground ground;
   SnapshotSpec snapshots;
+  MetricsSpec metrics;
 
   std::string source_file;                          ///< the file it was read from
   std::map<std::string, SourceLocation> locations;  ///< where each key path was written

@@ -542,7 +542,8 @@ void read_body(Reader& r, const YAML::Node& n, const std::string& path, RobotBod
   if (!r.check_map(n, path, Keys{"chassis_radius_m", "chassis_height_m", "chassis_clearance_m",
                                  "chassis_mass_kg", "wheel_radius_m", "wheel_mass_kg", "axle_length_m",
                                  "caster_radius_m", "caster_offset_m", "wheel_speed_max_radps",
-                                 "wheel_torque_max_Nm", "v_max_mps", "omega_max_radps"})) {
+                                 "wheel_torque_max_Nm", "v_max_mps", "omega_max_radps", "chassis_com_x_m",
+                                 "chassis_friction"})) {
     return;
   }
   const NumberRule pos{NumberRule::Kind::Positive};
@@ -559,6 +560,8 @@ void read_body(Reader& r, const YAML::Node& n, const std::string& path, RobotBod
   r.number(n, path, "wheel_torque_max_Nm", b.wheel_torque_max_Nm, pos);
   r.number(n, path, "v_max_mps", b.v_max_mps, pos);
   r.number(n, path, "omega_max_radps", b.omega_max_radps, pos);
+  r.number(n, path, "chassis_com_x_m", b.chassis_com_x_m);
+  r.number(n, path, "chassis_friction", b.chassis_friction, {NumberRule::Kind::NonNegative});
 }
 
 struct RobotDefaults {
@@ -1115,6 +1118,20 @@ void read_snapshots(Reader& r, const YAML::Node& root, Scenario& s) {
   r.number(n, path, "trail_s", sn.trail_s, {NumberRule::Kind::NonNegative});
 }
 
+void read_metrics(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node n = Reader::get(root, "metrics");
+  if (!n.IsDefined()) return;
+  const std::string path = "metrics";
+  if (!r.check_map(n, path, Keys{"convergence_v_tolerance", "too_close_m", "too_close_offset_m", "laps_center_m"})) {
+    return;
+  }
+  MetricsSpec& m = s.metrics;
+  r.number(n, path, "convergence_v_tolerance", m.convergence_v_tolerance, {NumberRule::Kind::Positive});
+  r.number(n, path, "too_close_m", m.too_close_m, {NumberRule::Kind::NonNegative});
+  r.number(n, path, "too_close_offset_m", m.too_close_offset_m);
+  read_pair(r, n, path, "laps_center_m", m.laps_center_x_m, m.laps_center_y_m, {});
+}
+
 // Applies one override to the YAML tree, creating maps on the way.
 void apply_override(YAML::Node root, const ScenarioOverride& o) {
   std::vector<std::pair<std::string, long>> steps;  // key, list index (-1 none)
@@ -1207,7 +1224,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     }
     if (!r.check_map(root, "", Keys{"version", "name", "description", "seed", "arena", "robot_defaults", "robots",
                                     "patrol", "formation", "obstacles", "controller", "timing", "kinematic",
-                                    "noise", "ground", "snapshots"})) {
+                                    "noise", "ground", "snapshots", "metrics"})) {
       throw ScenarioError(diags);
     }
     r.require(root, "", "version");
@@ -1234,6 +1251,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     read_noise(r, root, s);
     read_ground(r, root, s);
     read_snapshots(r, root, s);
+    read_metrics(r, root, s);
     if (!s.robots.empty() && s.patrol.empty() && s.formation.empty() && diags.empty()) {
       r.error(root, "", "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set");
     }
@@ -1284,7 +1302,8 @@ void emit_body(YAML::Emitter& e, const RobotBodyParams& b) {
       {"axle_length_m", b.axle_length_m}, {"caster_radius_m", b.caster_radius_m},
       {"caster_offset_m", b.caster_offset_m}, {"wheel_speed_max_radps", b.wheel_speed_max_radps},
       {"wheel_torque_max_Nm", b.wheel_torque_max_Nm}, {"v_max_mps", b.v_max_mps},
-      {"omega_max_radps", b.omega_max_radps}};
+      {"omega_max_radps", b.omega_max_radps}, {"chassis_com_x_m", b.chassis_com_x_m},
+      {"chassis_friction", b.chassis_friction}};
   for (const auto& [k, v] : fields) {
     e << YAML::Key << k;
     emit_number(e, v);
@@ -1491,6 +1510,14 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "width_px" << YAML::Value << s.snapshots.width_px;
   e << YAML::Key << "height_px" << YAML::Value << s.snapshots.height_px;
   e << YAML::Key << "trail_s"; emit_number(e, s.snapshots.trail_s);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "convergence_v_tolerance"; emit_number(e, s.metrics.convergence_v_tolerance);
+  e << YAML::Key << "too_close_m"; emit_number(e, s.metrics.too_close_m);
+  e << YAML::Key << "too_close_offset_m"; emit_number(e, s.metrics.too_close_offset_m);
+  e << YAML::Key << "laps_center_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest(s.metrics.laps_center_x_m)
+    << shortest(s.metrics.laps_center_y_m) << YAML::EndSeq;
   e << YAML::EndMap;
 
   e << YAML::EndMap;

@@ -1,0 +1,84 @@
+#include "cli/commands.hpp"
+#include "engine/run.hpp"
+#include "worlds/scenario_loader.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace hybridnav::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string file;
+  std::string mode{"physics"};
+  std::string out;
+  bool force{false};
+  bool quiet{false};
+  std::vector<std::string> sets;
+  double time_limit_s{0.0};
+};
+
+}  // namespace
+
+CommandRunner add_run_command(CLI::App& app) {
+  auto opts = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run a scenario headless and write DIR/summary.json, trajectory.csv, events.csv and\n"
+      "scenario.yaml (the resolved scenario). Exits 0 when the run completed, 1 when it failed\n"
+      "(the summary says why), 2 for invalid input.");
+  cmd->add_option("SCENARIO", opts->file, "scenario file")->required();
+  cmd->add_option("--mode", opts->mode, "physics (Bullet, the default) or kinematic (integrate f(x, k))")
+      ->check(CLI::IsMember({"physics", "kinematic"}));
+  cmd->add_option("--out", opts->out, "output folder (refused when not empty, unless --force)")->required();
+  cmd->add_flag("--force", opts->force, "write into a non-empty --out, replacing a previous run's files");
+  cmd->add_option("--set", opts->sets, "override a scenario key, e.g. --set noise.pose_sigma_m=0.01 (repeatable)");
+  cmd->add_option("--time-limit", opts->time_limit_s, "fail the run after this many wall-clock seconds")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", opts->quiet, "no progress line and no final report");
+  return [opts]() {
+    worlds::Scenario s;
+    engine::ControllerSetup setup;
+    try {
+      std::vector<worlds::ScenarioOverride> overrides;
+      for (const auto& o : opts->sets) overrides.push_back(worlds::parse_override(o));
+      s = worlds::load_scenario_file(opts->file, overrides);
+      setup = engine::build_controller(s);
+    } catch (const worlds::ScenarioError& e) {
+      std::cerr << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "hybridnav run: " << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    }
+    engine::RunSettings settings;
+    settings.out_dir = opts->out;
+    settings.force = opts->force;
+    settings.scenario_path = opts->file;
+    settings.progress = !opts->quiet && isatty(STDERR_FILENO);
+    settings.wall_time_limit_s = opts->time_limit_s;
+    const engine::RunMode mode = opts->mode == "kinematic" ? engine::RunMode::Kinematic : engine::RunMode::Physics;
+    engine::RunResult r;
+    try {
+      r = engine::run_scenario(s, setup, mode, settings);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "hybridnav run: " << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    }
+    if (!opts->quiet) {
+      const auto& j = r.summary;
+      std::cerr << "hybridnav run: " << (r.ok ? "done" : "FAILED: " + r.error) << "\n"
+                << "  " << j["mode"].get<std::string>() << ", " << j["sim_time_s"].get<double>() << " s simulated in "
+                << j["wall_time_s"].get<double>() << " s: real-time factor " << j["real_time_factor"].get<double>()
+                << "\n  jumps " << j["jump_count"] << ", collisions " << j["collisions"] << ", final V "
+                << j["final_V"] << ", converged " << j["converged"] << "\n  outputs in " << opts->out << "/\n";
+    }
+    return r.ok ? static_cast<int>(kOk) : static_cast<int>(kFailure);
+  };
+}
+
+}  // namespace hybridnav::cli

@@ -1,0 +1,84 @@
+#include "controller/controller_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hybridnav::controller {
+
+ControllerState initial_controller_state(const NavigationModel& model) {
+  ControllerState s;
+  s.k = model.initial_k();
+  return s;
+}
+
+ControllerCommand make_command(const NavigationModel& model) {
+  ControllerCommand c;
+  c.u.assign(model.n, 0.0);
+  c.unicycle.assign(model.n_agents, UnicycleCommand{});
+  c.k_before.assign(model.k_ranges.size(), 0.0);
+  return c;
+}
+
+void scale_to_unicycle(const NavigationModel& model, const CommandScaling& scaling, const FieldEvaluation& eval,
+                       std::span<const double> f_hat, std::span<const double> headings, ControllerCommand& cmd) {
+  // (26) on the mantissa f_hat, then one factor G for all robots: u = G f_hat.
+  const double S = eval.f_log_scale;
+  double log_limit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < model.n_agents; ++i) {
+    const UnicycleLimits& lim = model.unicycle[i];
+    const UnicycleCommand c = feedback_linearize(f_hat[2 * i], f_hat[2 * i + 1],
+                                                 headings[i], lim.lookahead_m);
+    cmd.unicycle[i] = c;
+    if (c.v_mps != 0.0) log_limit = std::min(log_limit, std::log(scaling.fraction * lim.v_max_mps / std::abs(c.v_mps)));
+    if (c.omega_radps != 0.0) {
+      log_limit = std::min(log_limit, std::log(scaling.fraction * lim.omega_max_radps / std::abs(c.omega_radps)));
+    }
+  }
+  double log_g = scaling.speed_up ? log_limit : std::min(S, log_limit);
+  if (!std::isfinite(log_g)) log_g = std::min(S, 700.0);  // f_hat == 0: nothing to scale
+  const double g = std::exp(std::min(log_g, 700.0));
+  double max_speed = 0.0;
+  for (std::size_t i = 0; i < model.n; ++i) {
+    cmd.u[i] = g * f_hat[i];
+  }
+  for (std::size_t i = 0; i < model.n_agents; ++i) {
+    cmd.unicycle[i].v_mps *= g;
+    cmd.unicycle[i].omega_radps *= g;
+    max_speed = std::max(max_speed, std::hypot(cmd.u[2 * i], cmd.u[2 * i + 1]));
+  }
+  cmd.log_scale = log_g - S;
+  cmd.stalled = eval.V > 1e-6 && max_speed < 1e-6;
+}
+
+bool starts_in_jump_set(const NavigationModel& model, std::span<const double> x0, ControllerWorkspace& ws) {
+  const std::vector<double> k = model.initial_k();
+  const FieldEvaluation e = evaluate_field(model, x0, k, ws.field);
+  return in_jump_set(model, e, k);
+}
+
+void controller_step(const NavigationModel& model, const CommandScaling& scaling, const ControllerState& state,
+                     const ControllerObservation& obs, ControllerState& next, ControllerCommand& cmd,
+                     ControllerWorkspace& ws) {
+  if (&next != &state) {
+    next.k.assign(state.k.begin(), state.k.end());
+    next.last_jump_time_s = state.last_jump_time_s;
+    next.jump_count = state.jump_count;
+  }
+  cmd.jumped = false;
+  cmd.xi_empty = false;
+  cmd.field = evaluate_field(model, obs.positions, next.k, ws.field);
+  const bool dwell_over = obs.time_s - next.last_jump_time_s >= model.hybrid.dwell_time_s;
+  if (dwell_over && in_jump_set(model, cmd.field, next.k)) {
+    std::copy(next.k.begin(), next.k.end(), cmd.k_before.begin());
+    cmd.xi_empty = jump_map(model, cmd.field, cmd.k_before, next.k);
+    cmd.jumped = true;
+    next.last_jump_time_s = obs.time_s;
+    ++next.jump_count;
+    cmd.field = evaluate_field(model, obs.positions, next.k, ws.field);
+  }
+
+  scale_to_unicycle(model, scaling, cmd.field, ws.field.f_hat, obs.headings, cmd);
+}
+
+
+}  // namespace hybridnav::controller

@@ -1,0 +1,33 @@
+#pragma once
+// Feasibility diagnostics before a run: points of the target set V (Newton projection from the
+// initial state), Lambda + Lambda^T positive definite there, Assumption 3 (the barrier factors on
+// their free sides on V), and a collision-free initial state.
+
+#include "controller/navigation_model.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hybridnav::controller {
+
+/// The outcome of the checks: errors stop a run, warnings are printed.
+struct FeasibilityReport {
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+  std::vector<std::vector<double>> target_samples;  ///< points of V found (2N coordinates each)
+  std::vector<bool> sample_collision_free;          ///< per sample: every factor > 0
+  double min_log_b_on_target{0.0};  ///< log of the smallest b over collision-free samples
+  bool target_found{false};
+  double log_b_initial{0.0};
+};
+
+/// Projects x onto V = {p = 0} by Gauss-Newton with the pseudo-inverse of J; true when |p| < tol.
+bool project_onto_target(const NavigationModel& model, std::vector<double>& x, double tol = 1e-11,
+                         int max_iterations = 100);
+
+/// Runs every check; samples up to max_samples points of V (seeded, deterministic).
+FeasibilityReport check_feasibility(const NavigationModel& model, const std::vector<double>& x0,
+                                    std::size_t max_samples = 40, std::uint64_t seed = 1);
+
+}  // namespace hybridnav::controller

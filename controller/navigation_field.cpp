@@ -1,0 +1,167 @@
+#include "controller/navigation_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hybridnav::controller {
+
+FieldWorkspace::FieldWorkspace(const NavigationModel& m)
+    : p(m.s),
+      jac(m.p.jacobian_nnz()),
+      grad_a(m.n),
+      grad_log_b(m.n),
+      fb(m.n),
+      g_values(m.g.size()),
+      lambda_values(m.lambda.size()),
+      h(m.n),
+      chi_effective(m.h),
+      obstacle_values(m.obstacle_names.size()),
+      obstacle_jac(m.obstacles.jacobian_nnz()),
+      f_hat(m.n) {}
+
+namespace {
+
+// Adds one oriented factor value and its gradient contribution; returns the value used.
+inline double use_factor(double value, std::size_t index, FieldEvaluation& e, double& log_b) {
+  if (value < e.min_factor) {
+    e.min_factor = value;
+    e.min_factor_index = index;
+  }
+  if (!(value > kFactorFloor)) {
+    if (!e.collision) {
+      e.collision = true;
+      e.collision_factor = index;
+    }
+    value = kFactorFloor;
+  }
+  log_b += std::log(value);
+  return value;
+}
+
+}  // namespace
+
+FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double> x, std::span<const double> k,
+                               FieldWorkspace& ws) {
+  FieldEvaluation e;
+  const std::size_t n = m.n;
+  // Targets: p, J, a = |p|^2, grad a = 2 J^T p.
+  m.p.evaluate(x, ws.p, ws.jac);
+  double a = 0.0;
+  for (std::size_t r = 0; r < m.s; ++r) a += ws.p[r] * ws.p[r];
+  e.V = a;
+  std::fill(ws.grad_a.begin(), ws.grad_a.end(), 0.0);
+  const auto jr = m.p.jacobian_rows();
+  const auto jc = m.p.jacobian_cols();
+  for (std::size_t z = 0; z < ws.jac.size(); ++z) ws.grad_a[jc[z]] += 2.0 * ws.jac[z] * ws.p[jr[z]];
+
+  // Barrier: log b = sum log(factor), grad log b = sum grad(factor) / factor.
+  std::fill(ws.grad_log_b.begin(), ws.grad_log_b.end(), 0.0);
+  double log_b = 0.0;
+  std::size_t f = 0;
+  const std::size_t w_count = m.obstacle_names.size();
+  if (w_count > 0) {
+    const auto orow = m.obstacles.jacobian_rows();
+    const auto ocol = m.obstacles.jacobian_cols();
+    for (std::size_t i = 0; i < m.n_agents; ++i) {
+      m.obstacles.evaluate(x.subspan(2 * i, 2), ws.obstacle_values, ws.obstacle_jac);
+      for (std::size_t w = 0; w < w_count; ++w) {
+        ws.obstacle_values[w] = use_factor(m.obstacle_sign[i * w_count + w] * ws.obstacle_values[w], f + w, e, log_b);
+      }
+      for (std::size_t z = 0; z < ws.obstacle_jac.size(); ++z) {
+        const std::size_t w = orow[z];
+        const double sign = m.obstacle_sign[i * w_count + w];
+        ws.grad_log_b[2 * i + ocol[z]] += sign * ws.obstacle_jac[z] / ws.obstacle_values[w];
+      }
+      f += w_count;
+    }
+  }
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    for (std::size_t j = i + 1; j < m.n_agents; ++j, ++f) {
+      const double dx = x[2 * i] - x[2 * j];
+      const double dy = x[2 * i + 1] - x[2 * j + 1];
+      const double r = m.radii_m[i] + m.radii_m[j];
+      const double c = use_factor(dx * dx + dy * dy - r * r, f, e, log_b);
+      const double gx = 2.0 * dx / c;
+      const double gy = 2.0 * dy / c;
+      ws.grad_log_b[2 * i] += gx;
+      ws.grad_log_b[2 * i + 1] += gy;
+      ws.grad_log_b[2 * j] -= gx;
+      ws.grad_log_b[2 * j + 1] -= gy;
+    }
+  }
+  e.log_b = log_b;
+
+  // h = f_b + g chi.
+  m.f_b.evaluate(x, ws.fb);
+  std::copy(ws.fb.begin(), ws.fb.end(), ws.h.begin());
+  if (m.h > 0) {
+    m.g.evaluate(x, ws.g_values);
+    if (m.hybrid.chi_scaling == ChiScaling::UnitSpeed) {
+      std::fill(ws.chi_effective.begin(), ws.chi_effective.end(), 0.0);
+      for (std::size_t z = 0; z < ws.g_values.size(); ++z) ws.chi_effective[m.g_col[z]] += ws.g_values[z] * ws.g_values[z];
+      for (std::size_t c = 0; c < m.h; ++c) {
+        ws.chi_effective[c] = k[2 + c] / std::max(std::sqrt(ws.chi_effective[c]), 1e-9);
+      }
+    } else {
+      for (std::size_t c = 0; c < m.h; ++c) ws.chi_effective[c] = k[2 + c];
+    }
+    for (std::size_t z = 0; z < ws.g_values.size(); ++z) ws.h[m.g_row[z]] += ws.g_values[z] * ws.chi_effective[m.g_col[z]];
+  }
+
+  // p^T Lambda p.
+  m.lambda.evaluate(x, ws.lambda_values);
+  double plp = 0.0;
+  for (std::size_t z = 0; z < ws.lambda_values.size(); ++z) {
+    plp += ws.p[m.lambda_row[z]] * ws.lambda_values[z] * ws.p[m.lambda_col[z]];
+  }
+  e.p_lambda_p = plp;
+
+  // f = gamma1 b^2 h - gamma2 a eta, eta = (grad a - a grad log b) / b, scaled by exp(S).
+  const double g1 = k[0];
+  const double g2 = k[1];
+  const double u1 = std::log(g1) + 2.0 * log_b;
+  const double u2 = std::log(g2) - log_b;
+  e.log_gamma1_b2 = u1;
+  e.log_barrier_scale = u2;
+  const double S = a > 0.0 ? std::max(u1, u2) : u1;
+  const double c1 = std::exp(u1 - S);
+  const double c2 = a > 0.0 ? std::exp(u2 - S) : 0.0;
+  double grad_a_dot_d = 0.0;  // grad a . (grad a - a grad log b)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = ws.grad_a[i] - a * ws.grad_log_b[i];
+    grad_a_dot_d += ws.grad_a[i] * d;
+    ws.f_hat[i] = c1 * ws.h[i] - c2 * a * d;
+  }
+  e.f_log_scale = S;
+
+  // l = gamma1 (-2 b^2 p'Lp) + gamma2 (-a grad a . d / b);  rho = 1/2 gamma1_min b_min p'Lp.
+  const double M = std::max({2.0 * log_b, -log_b, m.log_b_min});
+  e.l_log_scale = M;
+  e.a1 = -2.0 * std::exp(2.0 * log_b - M) * plp;
+  e.a2 = -a * std::exp(-log_b - M) * grad_a_dot_d;
+  e.rho_scaled = 0.5 * m.k_ranges[0].min * std::exp(m.log_b_min - M) * plp;
+  return e;
+}
+
+void field_velocity(const FieldEvaluation& e, const FieldWorkspace& ws, std::span<double> f, double max_abs) {
+  const double scale = std::exp(std::min(e.f_log_scale, 700.0));
+  for (std::size_t i = 0; i < ws.f_hat.size(); ++i) {
+    const double v = ws.f_hat[i] * scale;
+    f[i] = std::clamp(v, -max_abs, max_abs);
+  }
+}
+
+double scaled_l(const FieldEvaluation& e, std::span<const double> k) { return k[0] * e.a1 + k[1] * e.a2; }
+
+double jump_margin(const NavigationModel& m, const FieldEvaluation& e, std::span<const double> k) {
+  return scaled_l(e, k) + m.hybrid.mu * e.rho_scaled;
+}
+
+bool in_jump_set(const NavigationModel& m, const FieldEvaluation& e, std::span<const double> k) {
+  if (e.V <= m.hybrid.jump_v_tolerance) return false;
+  const double margin = jump_margin(m, e, k);
+  const double size = std::abs(k[0] * e.a1) + std::abs(k[1] * e.a2) + m.hybrid.mu * std::abs(e.rho_scaled);
+  return margin >= 1e-9 * size && size > 0.0;
+}
+
+}  // namespace hybridnav::controller

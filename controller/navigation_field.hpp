@@ -1,0 +1,62 @@
+#pragma once
+// The vector field f(x, k) (23), the barrier b and eta = grad(a / b) (20), V and rho (24) and
+// l = grad V . f (7), evaluated in log-scaled form so that no quantity overflows or underflows.
+
+#include "controller/navigation_model.hpp"
+
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace hybridnav::controller {
+
+/// Scratch buffers for one evaluation; sized once per model, reused every tick.
+struct FieldWorkspace {
+  explicit FieldWorkspace(const NavigationModel& model);
+  std::vector<double> p, jac, grad_a, grad_log_b, fb, g_values, lambda_values, h, chi_effective,
+      obstacle_values, obstacle_jac, f_hat;
+};
+
+/// The results of one evaluation at (x, k). Scaled quantities are mantissas of e^scale.
+struct FieldEvaluation {
+  bool collision{false};            ///< some barrier factor <= 0 at x (clamped to factor_floor)
+  std::size_t collision_factor{0};  ///< the first such factor
+  double min_factor{std::numeric_limits<double>::infinity()};  ///< smallest oriented factor
+  std::size_t min_factor_index{0};
+  double V{0.0};            ///< V = a = |p|^2
+  double log_b{0.0};        ///< log b (b > 0 in free space)
+  double p_lambda_p{0.0};   ///< p^T Lambda p
+  double f_log_scale{0.0};  ///< f = exp(f_log_scale) * workspace.f_hat (m/s)
+  double log_gamma1_b2{0.0};  ///< log(gamma1 b^2): the scale of the patrol/formation term
+  double log_barrier_scale{0.0};  ///< log(gamma2 / b): the scale of the collision term
+  /// l = grad V . f = exp(l_log_scale) (gamma1 a1 + gamma2 a2), rho = exp(l_log_scale) rho_scaled.
+  double l_log_scale{0.0};
+  double a1{0.0};
+  double a2{0.0};
+  double rho_scaled{0.0};
+};
+
+/// Oriented barrier factors at or below this value are treated as this value (m^2 or the
+/// obstacle polynomial's unit): a measured state inside an obstacle is pushed out, never NaN.
+inline constexpr double kFactorFloor = 1e-12;
+
+/// Evaluates everything at (x, k); x = (x1, y1, ..., xN, yN) (m), k = (gamma1, gamma2, chi...).
+/// Leaves f / exp(f_log_scale) in workspace.f_hat. Never allocates.
+FieldEvaluation evaluate_field(const NavigationModel& model, std::span<const double> x,
+                               std::span<const double> k, FieldWorkspace& workspace);
+
+/// f(x, k) in plain doubles (m/s), each component clamped to +-max_abs if the scale overflows.
+void field_velocity(const FieldEvaluation& eval, const FieldWorkspace& workspace, std::span<double> f,
+                    double max_abs = 1e300);
+
+/// l(x, k) / exp(l_log_scale): its sign is the sign of l.
+double scaled_l(const FieldEvaluation& eval, std::span<const double> k);
+
+/// The flow-set margin (l + mu rho) / exp(l_log_scale): (x, k) is in D when it is >= 0.
+double jump_margin(const NavigationModel& model, const FieldEvaluation& eval, std::span<const double> k);
+
+/// True when (x, k) is in the jump set D beyond round-off: V above the tolerance and the margin
+/// positive by more than a relative 1e-9 of the terms that form it.
+bool in_jump_set(const NavigationModel& model, const FieldEvaluation& eval, std::span<const double> k);
+
+}  // namespace hybridnav::controller

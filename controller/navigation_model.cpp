@@ -1,0 +1,167 @@
+#include "controller/navigation_model.hpp"
+
+#include <cmath>
+
+namespace hybridnav::controller {
+
+std::string NavigationModel::factor_name(std::size_t f) const {
+  const std::size_t w_count = obstacle_names.size();
+  if (f < n_agents * w_count) {
+    return "robot " + std::to_string(f / w_count + 1) + " / obstacle '" + obstacle_names[f % w_count] + "'";
+  }
+  std::size_t k = f - n_agents * w_count;
+  for (std::size_t i = 0; i < n_agents; ++i) {
+    const std::size_t row = n_agents - 1 - i;
+    if (k < row) return "robots " + std::to_string(i + 1) + " and " + std::to_string(i + 2 + k);
+    k -= row;
+  }
+  return "factor " + std::to_string(f);
+}
+
+std::vector<double> NavigationModel::initial_k() const {
+  std::vector<double> k(k_ranges.size());
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = k_ranges[i].initial;
+  return k;
+}
+
+void barrier_factors(const NavigationModel& m, std::span<const double> x, std::span<double> factors) {
+  const std::size_t w_count = m.obstacle_names.size();
+  double values[64];
+  std::vector<double> heap;
+  double* vals = values;
+  if (w_count > 64) {
+    heap.resize(w_count);
+    vals = heap.data();
+  }
+  std::size_t f = 0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    if (w_count > 0) {
+      m.obstacles.evaluate(x.subspan(2 * i, 2), std::span<double>(vals, w_count));
+      for (std::size_t w = 0; w < w_count; ++w) factors[f++] = m.obstacle_sign[i * w_count + w] * vals[w];
+    }
+  }
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    for (std::size_t j = i + 1; j < m.n_agents; ++j) {
+      const double dx = x[2 * i] - x[2 * j];
+      const double dy = x[2 * i + 1] - x[2 * j + 1];
+      const double r = m.radii_m[i] + m.radii_m[j];
+      factors[f++] = dx * dx + dy * dy - r * r;
+    }
+  }
+}
+
+NavigationModel compile_model(const NavigationProblem& problem, const Design& design,
+                              const std::vector<UnicycleLimits>& unicycle, double log_b_min_target) {
+  NavigationModel m;
+  m.n_agents = problem.n_agents;
+  m.n = 2 * problem.n_agents;
+  m.s = design.p.size();
+  m.h = design.g.cols;
+  if (problem.collision_radii_m.size() != m.n_agents) throw DesignError("one collision radius per robot is needed");
+  if (unicycle.size() != m.n_agents) throw DesignError("one set of unicycle limits per robot is needed");
+  m.p = CompiledPolynomials(design.p, m.n);
+  m.f_b = CompiledPolynomials(design.f_b, m.n);
+  {
+    std::vector<Polynomial> entries;
+    for (std::size_t r = 0; r < design.g.rows; ++r) {
+      for (std::size_t c = 0; c < design.g.cols; ++c) {
+        if (design.g(r, c).is_zero()) continue;
+        entries.push_back(design.g(r, c));
+        m.g_row.push_back(static_cast<std::uint32_t>(r));
+        m.g_col.push_back(static_cast<std::uint32_t>(c));
+      }
+    }
+    m.g = CompiledPolynomials(entries, m.n);
+  }
+  {
+    std::vector<Polynomial> entries;
+    for (std::size_t r = 0; r < design.lambda.rows; ++r) {
+      for (std::size_t c = 0; c < design.lambda.cols; ++c) {
+        if (design.lambda(r, c).is_zero()) continue;
+        entries.push_back(design.lambda(r, c));
+        m.lambda_row.push_back(static_cast<std::uint32_t>(r));
+        m.lambda_col.push_back(static_cast<std::uint32_t>(c));
+      }
+    }
+    m.lambda = CompiledPolynomials(entries, m.n);
+  }
+  {
+    std::vector<Polynomial> boundaries;
+    for (const auto& o : problem.obstacles) {
+      for (VarIndex v : o.boundary.variables()) {
+        if (v > 1) throw DesignError("obstacle '" + o.name + "' must be a polynomial in x and y only");
+      }
+      boundaries.push_back(o.boundary);
+      m.obstacle_names.push_back(o.name);
+    }
+    m.obstacles = CompiledPolynomials(boundaries, 2);
+  }
+  m.radii_m = problem.collision_radii_m;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    if (!(m.radii_m[i] > 0)) throw DesignError("robot " + std::to_string(i + 1) + ": the collision radius must be positive");
+  }
+  // Orientation of every obstacle factor, per agent.
+  const std::size_t w_count = problem.obstacles.size();
+  m.obstacle_sign.assign(m.n_agents * w_count, 1.0);
+  if (problem.initial_state.size() != m.n) throw DesignError("the initial state needs 2 coordinates per robot");
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    const std::vector<double> xi = {problem.initial_state[2 * i], problem.initial_state[2 * i + 1]};
+    for (std::size_t w = 0; w < w_count; ++w) {
+      const auto& o = problem.obstacles[w];
+      const double value = o.boundary.evaluate(std::span<const double>(xi));
+      if (o.free_side == 0) {
+        if (value == 0.0) {
+          throw DesignError("robot " + std::to_string(i + 1) + " starts on the boundary of obstacle '" + o.name +
+                            "', so its free side cannot be taken from the initial state");
+        }
+        m.obstacle_sign[i * w_count + w] = value > 0 ? 1.0 : -1.0;
+      } else {
+        m.obstacle_sign[i * w_count + w] = o.free_side > 0 ? 1.0 : -1.0;
+      }
+    }
+  }
+  m.hybrid = problem.hybrid;
+  m.k_ranges = {problem.hybrid.gamma1, problem.hybrid.gamma2};
+  const auto& chi = problem.hybrid.chi;
+  if (chi.empty()) {
+    for (std::size_t c = 0; c < m.h; ++c) m.k_ranges.push_back(ParameterRange{-1e3, 1e3, 1.0, 1.0, 1.0});
+  } else if (chi.size() == 1) {
+    for (std::size_t c = 0; c < m.h; ++c) m.k_ranges.push_back(chi[0]);
+  } else if (chi.size() == m.h) {
+    m.k_ranges.insert(m.k_ranges.end(), chi.begin(), chi.end());
+  } else {
+    throw DesignError("controller.chi has " + std::to_string(chi.size()) + " entries but g has " +
+                      std::to_string(m.h) + " columns: give one entry per column, or a single entry for all");
+  }
+  for (std::size_t j = 0; j < 2; ++j) {
+    if (!(m.k_ranges[j].min > 0)) throw DesignError("gamma" + std::to_string(j + 1) + " must be positive on A");
+  }
+  m.unicycle = unicycle;
+  // b_min of rho (24).
+  switch (problem.hybrid.b_min_choice) {
+    case BMinChoice::Initial: {
+      std::vector<double> factors(m.factor_count());
+      barrier_factors(m, problem.initial_state, factors);
+      double log_b = 0.0;
+      for (std::size_t f = 0; f < factors.size(); ++f) {
+        if (!(factors[f] > 0)) {
+          throw DesignError("the initial state is in collision: " + m.factor_name(f) +
+                            " (barrier factor " + std::to_string(factors[f]) + " <= 0)");
+        }
+        log_b += std::log(factors[f]);
+      }
+      m.log_b_min = log_b;
+      break;
+    }
+    case BMinChoice::Value:
+      if (!(problem.hybrid.b_min_value > 0)) throw DesignError("b_min must be positive");
+      m.log_b_min = std::log(problem.hybrid.b_min_value);
+      break;
+    case BMinChoice::Target:
+      m.log_b_min = log_b_min_target;
+      break;
+  }
+  return m;
+}
+
+}  // namespace hybridnav::controller

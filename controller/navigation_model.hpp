@@ -1,0 +1,66 @@
+#pragma once
+// The compiled, constant model of the navigation controller: the design's polynomials in flat
+// monomial tables, the barrier factors with their orientation, the parameter box A and Pi.
+
+#include "controller/algorithm1.hpp"
+#include "controller/compiled_polynomials.hpp"
+#include "controller/navigation_problem.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hybridnav::controller {
+
+/// Per-robot unicycle data for the feedback linearization (26) and the uniform scaling.
+struct UnicycleLimits {
+  double lookahead_m{0.1};     ///< L_i
+  double v_max_mps{0.2};       ///< vmax_i
+  double omega_max_radps{3.6}; ///< wmax_i
+};
+
+/// Everything the controller tick reads; built once, never changed.
+struct NavigationModel {
+  std::size_t n_agents{0};
+  std::size_t n{0};  ///< state dimension 2N
+  std::size_t s{0};  ///< number of target polynomials
+  std::size_t h{0};  ///< number of columns of g
+
+  CompiledPolynomials p;       ///< p(x) and its sparse Jacobian J
+  CompiledPolynomials f_b;     ///< f_b(x), n outputs
+  CompiledPolynomials g;       ///< the nonzero entries of g(x), entry e at (g_row[e], g_col[e])
+  std::vector<std::uint32_t> g_row, g_col;
+  CompiledPolynomials lambda;  ///< the nonzero entries of Lambda(x), at (lambda_row[e], lambda_col[e])
+  std::vector<std::uint32_t> lambda_row, lambda_col;
+
+  CompiledPolynomials obstacles;          ///< s_w(x, y), one output per obstacle, in local x, y
+  std::vector<std::string> obstacle_names;
+  std::vector<double> obstacle_sign;      ///< +-1 per (agent, obstacle): sign * s_w > 0 is free
+  std::vector<double> radii_m;            ///< collision radius r_i of each agent
+
+  HybridSettings hybrid;                  ///< mu, dwell, tolerances, chi scaling
+  std::vector<ParameterRange> k_ranges;   ///< A and Pi for k = (gamma1, gamma2, chi_1..chi_h)
+  double log_b_min{0.0};                  ///< log of b_min in rho (24)
+  std::vector<UnicycleLimits> unicycle;   ///< per agent
+
+  /// Number of barrier factors: N W + N (N - 1) / 2.
+  std::size_t factor_count() const {
+    return n_agents * obstacle_names.size() + n_agents * (n_agents - 1) / 2;
+  }
+  /// Human name of barrier factor index f (as enumerated by for_each_factor order).
+  std::string factor_name(std::size_t f) const;
+  /// The initial parameter k(0).
+  std::vector<double> initial_k() const;
+};
+
+/// Compiles problem and design into a model. Obstacle sides marked "initial" are taken from the
+/// initial state per agent; b_min follows the problem's choice (log_b_min_target is used for
+/// BMinChoice::Target and must then be given). Throws DesignError with a clear message.
+NavigationModel compile_model(const NavigationProblem& problem, const Design& design,
+                              const std::vector<UnicycleLimits>& unicycle, double log_b_min_target = 0.0);
+
+/// log b and the barrier factors at x: fills factor values (oriented; > 0 in free space) in
+/// enumeration order: for each agent i, each obstacle w; then each pair i < j.
+void barrier_factors(const NavigationModel& model, std::span<const double> x, std::span<double> factors);
+
+}  // namespace hybridnav::controller

@@ -1,0 +1,187 @@
+#include "engine/controller_setup.hpp"
+
+#include "worlds/scenario_loader.hpp"
+
+#include <algorithm>
+
+namespace hybridnav::engine {
+
+using controller::Polynomial;
+using controller::PolynomialMatrix;
+using controller::Rational;
+using controller::VarIndex;
+
+namespace {
+
+controller::ParameterRange to_range(const worlds::ParameterSpec& p) {
+  return controller::ParameterRange{p.min, p.max, p.initial, p.weight, p.target};
+}
+
+PolynomialMatrix to_matrix(const std::vector<std::vector<worlds::PolynomialText>>& rows) {
+  const std::size_t r = rows.size();
+  const std::size_t c = r ? rows[0].size() : 0;
+  PolynomialMatrix m(r, c);
+  for (std::size_t i = 0; i < r; ++i) {
+    for (std::size_t j = 0; j < c && j < rows[i].size(); ++j) m(i, j) = rows[i][j].polynomial;
+  }
+  return m;
+}
+
+std::vector<Rational> weight_matrix(const worlds::WeightMatrixSpec& w, std::size_t n_agents) {
+  using K = worlds::WeightMatrixSpec::Kind;
+  const std::size_t n = 2 * n_agents;
+  std::vector<Rational> out;
+  switch (w.kind) {
+    case K::Identity: return out;
+    case K::Scalar:
+      out.assign(n * n, Rational(0));
+      for (std::size_t i = 0; i < n; ++i) out[i * n + i] = w.values.at(0);
+      return out;
+    case K::Diagonal:
+      out.assign(n * n, Rational(0));
+      for (std::size_t i = 0; i < n; ++i) out[i * n + i] = w.values.at(i);
+      return out;
+    case K::AgentBlocks:
+      out.assign(n * n, Rational(0));
+      for (std::size_t a = 0; a < n_agents; ++a) {
+        for (std::size_t b = 0; b < n_agents; ++b) {
+          for (std::size_t d = 0; d < 2; ++d) out[(2 * a + d) * n + (2 * b + d)] = w.values.at(a * n_agents + b);
+        }
+      }
+      return out;
+    case K::Full: return w.values;
+  }
+  return out;
+}
+
+worlds::ScenarioDiagnostic diagnostic(const worlds::Scenario& s, const std::string& key, const std::string& message,
+                                      const std::string& detail = "") {
+  worlds::ScenarioDiagnostic d;
+  d.location = worlds::location_of(s, key);
+  d.key_path = key;
+  d.message = message;
+  d.detail = detail;
+  return d;
+}
+
+}  // namespace
+
+std::vector<double> initial_positions(const worlds::Scenario& s) {
+  std::vector<double> x;
+  for (const auto& r : s.robots) {
+    x.push_back(r.initial.x_m);
+    x.push_back(r.initial.y_m);
+  }
+  return x;
+}
+
+std::vector<double> initial_headings(const worlds::Scenario& s) {
+  std::vector<double> th;
+  for (const auto& r : s.robots) th.push_back(r.initial.theta_rad);
+  return th;
+}
+
+controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s) {
+  controller::NavigationProblem p;
+  const std::size_t n_agents = s.robots.size();
+  p.n_agents = n_agents;
+  const controller::VariableSet xy = controller::VariableSet::planar();
+  for (std::size_t i = 0; i < n_agents; ++i) {
+    const std::vector<VarIndex> to_agent = {static_cast<VarIndex>(2 * i), static_cast<VarIndex>(2 * i + 1)};
+    for (const auto& patrol : s.patrol) {
+      if (std::find(patrol.robots.begin(), patrol.robots.end(), i) == patrol.robots.end()) continue;
+      for (const auto& poly : patrol.polynomials) {
+        p.targets.push_back(poly.polynomial.rename(to_agent));
+        p.target_labels.push_back("robot " + std::to_string(i + 1) + " patrol " + poly.polynomial.to_string(xy));
+      }
+    }
+  }
+  for (std::size_t k = 0; k < s.formation.size(); ++k) {
+    p.targets.push_back(s.formation[k].polynomial);
+    p.target_labels.push_back("formation " + std::to_string(k + 1));
+  }
+  for (const auto& o : s.obstacles) {
+    controller::ObstacleBoundary b;
+    b.name = o.name;
+    b.boundary = o.boundary.polynomial;
+    b.free_side = o.free_side == worlds::FreeSide::Initial ? 0 : o.free_side == worlds::FreeSide::Positive ? 1 : -1;
+    p.obstacles.push_back(b);
+  }
+  for (const auto& r : s.robots) p.collision_radii_m.push_back(r.collision_radius_m);
+  p.initial_state = initial_positions(s);
+  if (s.controller.explicit_design) {
+    controller::ExplicitDesignData e;
+    for (const auto& f : s.controller.explicit_design->f_b) e.f_b.push_back(f.polynomial);
+    e.g = to_matrix(s.controller.explicit_design->g);
+    if (e.g.rows == 0) e.g = PolynomialMatrix(2 * n_agents, 0);
+    e.lambda = to_matrix(s.controller.explicit_design->lambda);
+    p.explicit_design = e;
+  }
+  p.weight_matrix = weight_matrix(s.controller.weight_matrix, n_agents);
+  auto& h = p.hybrid;
+  const auto& c = s.controller;
+  h.mu = c.mu;
+  h.gamma1 = to_range(c.gamma1);
+  h.gamma2 = to_range(c.gamma2);
+  for (const auto& chi : c.chi) h.chi.push_back(to_range(chi));
+  h.chi_scaling = c.chi_mode == worlds::ChiMode::UnitSpeed ? controller::ChiScaling::UnitSpeed
+                                                            : controller::ChiScaling::Constant;
+  h.b_min_choice = c.b_min_mode == worlds::BMinMode::Initial  ? controller::BMinChoice::Initial
+                   : c.b_min_mode == worlds::BMinMode::Target ? controller::BMinChoice::Target
+                                                              : controller::BMinChoice::Value;
+  h.b_min_value = c.b_min_value;
+  h.dwell_time_s = c.dwell_time_s;
+  h.jump_v_tolerance = c.jump_v_tolerance;
+  return p;
+}
+
+ControllerSetup build_controller(const worlds::Scenario& s) {
+  ControllerSetup setup;
+  std::vector<worlds::ScenarioDiagnostic> errors;
+  setup.problem = make_navigation_problem(s);
+  const controller::VariableSet vars = controller::VariableSet::agents(s.robots.size());
+  try {
+    setup.design = controller::build_design(setup.problem);
+  } catch (const controller::DesignError& e) {
+    errors.push_back(diagnostic(s, setup.problem.explicit_design ? "controller.explicit" : "controller", e.what()));
+    throw worlds::ScenarioError(errors);
+  }
+  const auto failures = controller::check_identities(setup.design);
+  for (const auto& f : failures) {
+    const bool fb = f.component.find("f_b") != std::string::npos;
+    errors.push_back(diagnostic(s, fb ? "controller.explicit.f_b" : "controller.explicit.g",
+                                std::string("the explicit design fails ") +
+                                    (fb ? "J f_b + Lambda p == 0" : "J g == 0") + ": " + f.component +
+                                    " has the residual " + f.residual.to_string(vars)));
+  }
+  if (!errors.empty()) throw worlds::ScenarioError(errors);
+
+  std::vector<controller::UnicycleLimits> unicycle;
+  for (const auto& r : s.robots) unicycle.push_back({r.lookahead_m, r.body.v_max_mps, r.body.omega_max_radps});
+  const std::vector<double> x0 = initial_positions(s);
+  try {
+    // Compile once with b_min at the initial state to run the diagnostics; recompile for Target.
+    controller::NavigationProblem probe = setup.problem;
+    probe.hybrid.b_min_choice = controller::BMinChoice::Value;
+    probe.hybrid.b_min_value = 1.0;
+    const controller::NavigationModel probe_model = controller::compile_model(probe, setup.design, unicycle);
+    setup.feasibility = controller::check_feasibility(probe_model, x0, 40, s.seed);
+    for (const auto& e : setup.feasibility.errors) {
+      errors.push_back(diagnostic(s, e.find("initial state") != std::string::npos ? "robots" : "patrol", e));
+    }
+    if (!errors.empty()) throw worlds::ScenarioError(errors);
+    setup.model = controller::compile_model(setup.problem, setup.design, unicycle,
+                                            setup.feasibility.min_log_b_on_target);
+  } catch (const controller::DesignError& e) {
+    const std::string what = e.what();
+    errors.push_back(diagnostic(s, what.find("chi") != std::string::npos ? "controller.chi" : "robots", what));
+    throw worlds::ScenarioError(errors);
+  }
+  setup.scaling.speed_up = s.controller.velocity_scaling == worlds::VelocityScaling::ToLimit;
+  setup.scaling.fraction = s.controller.speed_fraction;
+  controller::ControllerWorkspace ws(setup.model);
+  setup.starts_in_jump_set = controller::starts_in_jump_set(setup.model, x0, ws);
+  return setup;
+}
+
+}  // namespace hybridnav::engine

@@ -1,0 +1,38 @@
+#pragma once
+// From a scenario to a ready controller: the navigation problem, Algorithm 1's design (checked
+// exactly), the compiled model and the feasibility diagnostics. Errors name the scenario's
+// file:line:col and key path.
+
+#include "controller/algorithm1.hpp"
+#include "controller/controller_step.hpp"
+#include "controller/feasibility.hpp"
+#include "controller/navigation_model.hpp"
+#include "worlds/scenario.hpp"
+
+#include <string>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// A scenario turned into its controller.
+struct ControllerSetup {
+  controller::NavigationProblem problem;
+  controller::Design design;
+  controller::NavigationModel model;
+  controller::CommandScaling scaling;
+  controller::FeasibilityReport feasibility;
+  bool starts_in_jump_set{false};  ///< the jump condition already holds at t = 0
+};
+
+/// The navigation problem of a scenario (targets ordered robot by robot, then formation).
+controller::NavigationProblem make_navigation_problem(const worlds::Scenario& scenario);
+
+/// Builds and checks everything. Throws worlds::ScenarioError listing every error (identity
+/// failures with their residuals, infeasible targets, initial collisions, ...).
+ControllerSetup build_controller(const worlds::Scenario& scenario);
+
+/// P positions (x1, y1, ..., xN, yN) and headings of the scenario's initial poses.
+std::vector<double> initial_positions(const worlds::Scenario& scenario);
+std::vector<double> initial_headings(const worlds::Scenario& scenario);
+
+}  // namespace hybridnav::engine

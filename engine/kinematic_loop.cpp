@@ -1,0 +1,212 @@
+#include "engine/kinematic_loop.hpp"
+
+#include "engine/ode_integrators.hpp"
+#include "engine/run_clock.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hybridnav::engine {
+
+std::vector<std::string> kinematic_trajectory_columns() {
+  return {"t_s", "robot", "x_m", "y_m", "theta_rad", "v_mps", "omega_radps"};
+}
+
+namespace {
+
+// The sorted sample times: multiples of the output period, the snapshot times, the end.
+std::vector<double> output_times(const worlds::Scenario& s) {
+  std::vector<double> times;
+  const double T = s.timing.duration_s;
+  const double dt = s.timing.output_period_s;
+  const auto count = static_cast<std::size_t>(std::floor(T / dt + 1e-9));
+  for (std::size_t i = 0; i <= count; ++i) times.push_back(static_cast<double>(i) * dt);
+  for (double t : s.snapshots.times_s) times.push_back(t);
+  times.push_back(T);
+  std::sort(times.begin(), times.end());
+  std::vector<double> unique;
+  for (double t : times) {
+    if (t > T) continue;
+    if (unique.empty() || t - unique.back() > 1e-9) unique.push_back(t);
+  }
+  return unique;
+}
+
+template <class Stepper>
+double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
+                 Stepper& stepper, CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics) {
+  const controller::NavigationModel& m = setup.model;
+  const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
+  const std::size_t N = m.n_agents;
+  const std::size_t n = m.n;
+  const std::size_t dim = unicycle ? n + N : n;
+  const double T = s.timing.duration_s;
+
+  controller::ControllerState state = controller::initial_controller_state(m);
+  controller::ControllerWorkspace ws(m);
+  controller::ControllerCommand cmd = controller::make_command(m);
+  std::vector<double> z(dim), zi(dim), fbuf(n);
+  const std::vector<double> x0 = initial_positions(s);
+  const std::vector<double> th0 = initial_headings(s);
+  std::copy(x0.begin(), x0.end(), z.begin());
+  if (unicycle) std::copy(th0.begin(), th0.end(), z.begin() + static_cast<std::ptrdiff_t>(n));
+
+  const OdeRhs rhs = [&](double, std::span<const double> x, std::span<double> dx) {
+    const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
+    if (!unicycle) {
+      controller::field_velocity(e, ws.field, dx.first(n));
+      return;
+    }
+    controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
+    std::copy(cmd.u.begin(), cmd.u.end(), dx.begin());
+    for (std::size_t i = 0; i < N; ++i) dx[n + i] = cmd.unicycle[i].omega_radps;
+  };
+  auto in_d = [&](std::span<const double> x) {
+    const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
+    return controller::in_jump_set(m, e, state.k);
+  };
+  auto do_jump = [&](double t, std::span<const double> x) {
+    const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
+    JumpRecord r;
+    r.t_s = t;
+    r.k_before = state.k;
+    r.k_after.resize(state.k.size());
+    r.xi_empty = controller::jump_map(m, e, state.k, r.k_after);
+    state.k = r.k_after;
+    state.last_jump_time_s = t;
+    ++state.jump_count;
+    metrics.record_jump(r, events);
+  };
+
+  // Trajectory rows at one time, from the state x there.
+  std::vector<double> prev_theta = th0;
+  double prev_t = 0.0;
+  bool first_row = true;
+  auto write_rows = [&](double t, std::span<const double> x) {
+    const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
+    if (unicycle) controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
+    else controller::field_velocity(e, ws.field, fbuf);
+    for (std::size_t i = 0; i < N; ++i) {
+      double theta = 0.0, v = 0.0, w = 0.0;
+      if (unicycle) {
+        theta = x[n + i];
+        v = cmd.unicycle[i].v_mps;
+        w = cmd.unicycle[i].omega_radps;
+      } else {
+        // An ideal point has no heading: report the direction of travel and its rate.
+        const double fx = fbuf[2 * i], fy = fbuf[2 * i + 1];
+        v = std::hypot(fx, fy);
+        theta = v > 0 ? std::atan2(fy, fx) : prev_theta[i];
+        if (!first_row) {
+          theta = prev_theta[i] + std::remainder(theta - prev_theta[i], 2 * M_PI);
+          w = t > prev_t ? (theta - prev_theta[i]) / (t - prev_t) : 0.0;
+        }
+        prev_theta[i] = theta;
+      }
+      traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(theta).add(v).add(w);
+      traj.end_row();
+    }
+    prev_t = t;
+    first_row = false;
+  };
+
+  const std::vector<double> times = output_times(s);
+  std::size_t next_out = 0;
+  RunClock clock(settings);
+  double t = 0.0;
+  // D is closed: the initial state may already be in it.
+  if (in_d(z)) do_jump(0.0, z);
+  metrics.observe(0.0, std::span<const double>(z).first(n), events);
+  write_rows(0.0, z);
+  next_out = 1;
+  stepper.reset(rhs, 0.0, z);
+  double h = std::min(s.kinematic.max_step_s, 1e-3);
+  bool stall_reported = false;
+  std::uint64_t steps = 0;
+  while (t < T - 1e-12) {
+    clock.check(t, T, metrics.last_V(), state.jump_count);
+    if (++steps > 200000000ULL) throw RunAborted("more than 2e8 integration steps");
+    double h_try = std::min(h, T - t);
+    if (!stepper.try_step(rhs, h_try)) {
+      h = h_try;
+      if (h < 1e-14 * std::max(1.0, t)) {
+        throw RunAborted("integration step size underflow at t = " + format_number(t) +
+                         " s: the field is singular or too stiff here");
+      }
+      continue;
+    }
+    h = h_try;
+    const double t0 = stepper.step_start();
+    const double hl = stepper.last_step();
+    const double t1 = stepper.t();
+    // Locate a jump inside [max(t0, last jump + dwell), t1].
+    double t_jump = -1.0;
+    const double t_first = std::max(t0, state.last_jump_time_s + m.hybrid.dwell_time_s);
+    if (t_first <= t1 && in_d(stepper.state())) {
+      stepper.interpolate((t_first - t0) / hl, zi);
+      if (in_d(zi)) {
+        t_jump = t_first;
+      } else {
+        double lo = t_first, hi = t1;
+        for (int it = 0; it < 80 && hi - lo > 1e-13 * std::max(1.0, hi); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          stepper.interpolate((mid - t0) / hl, zi);
+          if (in_d(zi)) hi = mid; else lo = mid;
+        }
+        t_jump = hi;
+      }
+    }
+    const double seg_end = t_jump >= 0 ? t_jump : t1;
+    while (next_out < times.size() && times[next_out] <= seg_end + 1e-12) {
+      stepper.interpolate(std::clamp((times[next_out] - t0) / hl, 0.0, 1.0), zi);
+      write_rows(times[next_out], zi);
+      ++next_out;
+    }
+    if (t_jump >= 0) {
+      stepper.interpolate((t_jump - t0) / hl, zi);
+      z = zi;
+    } else {
+      std::copy(stepper.state().begin(), stepper.state().end(), z.begin());
+    }
+    for (double v : z) {
+      if (!std::isfinite(v)) throw RunAborted("the state became non-finite at t = " + format_number(seg_end));
+    }
+    metrics.observe(seg_end, std::span<const double>(z).first(n), events);
+    if (!stall_reported) {
+      const controller::FieldEvaluation e = controller::evaluate_field(m, std::span<const double>(z).first(n), state.k, ws.field);
+      controller::field_velocity(e, ws.field, fbuf);
+      double speed = 0.0;
+      for (std::size_t i = 0; i < N; ++i) speed = std::max(speed, std::hypot(fbuf[2 * i], fbuf[2 * i + 1]));
+      if (e.V > 1e-6 && speed < 1e-9) {
+        stall_reported = true;
+        events.push_back({seg_end, "stall",
+                          "the field has vanished away from V (V = " + format_number(e.V) + ", fastest robot " +
+                              format_number(speed) + " m/s): gamma1 b^2 = e^" + format_number(e.log_gamma1_b2) +
+                              ", gamma2 / b = e^" + format_number(e.log_barrier_scale)});
+      }
+    }
+    t = seg_end;
+    if (t_jump >= 0) {
+      do_jump(t_jump, z);
+      stepper.reset(rhs, t, z);
+    }
+  }
+  clock.finish();
+  return t;
+}
+
+}  // namespace
+
+double run_kinematic_loop(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
+                          CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics) {
+  const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
+  const std::size_t dim = setup.model.n + (unicycle ? setup.model.n_agents : 0);
+  if (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive) {
+    DormandPrince54 stepper(dim, s.kinematic.rel_tol, s.kinematic.abs_tol, s.kinematic.max_step_s);
+    return integrate(s, setup, settings, stepper, traj, events, metrics);
+  }
+  FixedStepRk4 stepper(dim, s.kinematic.fixed_step_s);
+  return integrate(s, setup, settings, stepper, traj, events, metrics);
+}
+
+}  // namespace hybridnav::engine

@@ -1,0 +1,22 @@
+#pragma once
+// The kinematic mode: integrates dx/dt = f(x, k) (ideal points) or the unicycles through (26)
+// and the uniform scaling, with the jumps of k located on the jump set.
+
+#include "engine/controller_setup.hpp"
+#include "engine/run_metrics.hpp"
+#include "engine/run_output.hpp"
+#include "engine/run.hpp"
+
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// Integrates the scenario in kinematic mode, writing trajectory rows to csv and events and
+/// metrics to the given sinks. Returns the simulated time reached. Throws RunAborted.
+double run_kinematic_loop(const worlds::Scenario& scenario, const ControllerSetup& setup, const RunSettings& settings,
+                          CsvWriter& trajectory, std::vector<RunEvent>& events, RunMetrics& metrics);
+
+/// The columns of trajectory.csv in kinematic mode.
+std::vector<std::string> kinematic_trajectory_columns();
+
+}  // namespace hybridnav::engine

@@ -1,0 +1,79 @@
+#include "engine/run.hpp"
+
+#include "engine/kinematic_loop.hpp"
+#include "engine/run_clock.hpp"
+#include "engine/run_metrics.hpp"
+#include "engine/run_output.hpp"
+#include "worlds/scenario_loader.hpp"
+
+#include <chrono>
+
+namespace hybridnav::engine {
+
+const char* to_string(RunMode mode) { return mode == RunMode::Kinematic ? "kinematic" : "physics"; }
+
+RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, RunMode mode,
+                       const RunSettings& settings) {
+  namespace fs = std::filesystem;
+  prepare_run_directory(settings.out_dir, settings.force);
+  write_file_atomically(settings.out_dir / "scenario.yaml", emit_scenario(s));
+
+  RunResult result;
+  std::vector<RunEvent> events;
+  RunMetrics metrics(s, setup.model);
+  nlohmann::json extra = nlohmann::json::object();
+  const auto start = std::chrono::steady_clock::now();
+  double sim_time = 0.0;
+  for (const auto& w : setup.feasibility.warnings) events.push_back({0.0, "warning", w});
+  try {
+    if (mode == RunMode::Kinematic) {
+      CsvWriter traj(settings.out_dir / "trajectory.csv", kinematic_trajectory_columns());
+      try {
+        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics);
+      } catch (...) {
+        traj.close();
+        throw;
+      }
+      traj.close();
+    } else {
+      throw RunAborted("physics mode is not available in this build");
+    }
+    result.ok = true;
+  } catch (const std::exception& e) {
+    result.ok = false;
+    result.error = e.what();
+    events.push_back({sim_time, "failed", result.error});
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (result.ok && metrics.converged()) {
+    events.push_back({metrics.time_to_converge_s(), "converged",
+                      "V stays below " + format_number(s.metrics.convergence_v_tolerance) + " from here on"});
+  }
+  std::stable_sort(events.begin(), events.end(), [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
+
+  nlohmann::json& j = result.summary;
+  j["scenario"] = s.name;
+  j["scenario_file"] = settings.scenario_path;
+  j["mode"] = to_string(mode);
+  j["seed"] = s.seed;
+  j["status"] = result.ok ? "ok" : "failed";
+  if (!result.ok) j["error"] = result.error;
+  j["robots"] = s.robots.size();
+  j["sim_time_s"] = sim_time;
+  j["wall_time_s"] = wall;
+  j["real_time_factor"] = wall > 0 ? sim_time / wall : 0.0;
+  metrics.write_summary(j, sim_time);
+  j["starts_in_jump_set"] = setup.starts_in_jump_set;
+  j["warnings"] = setup.feasibility.warnings;
+  for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+  try {
+    write_events(settings.out_dir / "events.csv", events);
+    write_file_atomically(settings.out_dir / "summary.json", j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    result.ok = false;
+    result.error = std::string("cannot write the run's outputs: ") + e.what();
+  }
+  return result;
+}
+
+}  // namespace hybridnav::engine

@@ -1,0 +1,78 @@
+#pragma once
+// What a run measures from the true positions of the controlled points P: distances between
+// robots, clearances from obstacles, barrier sign changes (collisions), V and convergence,
+// laps, and the jumps of k. Shared by the kinematic and the physics loop.
+
+#include "controller/boundary_shape.hpp"
+#include "controller/navigation_model.hpp"
+#include "engine/run_output.hpp"
+#include "worlds/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// One jump of the hybrid parameter.
+struct JumpRecord {
+  double t_s{0.0};
+  std::vector<double> k_before;
+  std::vector<double> k_after;
+  bool xi_empty{false};
+};
+
+/// Accumulates the metrics of one run.
+class RunMetrics {
+ public:
+  RunMetrics(const worlds::Scenario& scenario, const controller::NavigationModel& model);
+
+  /// Observes the true P positions (x1, y1, ..., xN, yN; m) at time t; appends a "collision"
+  /// event for every barrier factor that changes sign from free to not free.
+  void observe(double t_s, std::span<const double> positions, std::vector<RunEvent>& events);
+  /// Records a jump (and its event).
+  void record_jump(const JumpRecord& jump, std::vector<RunEvent>& events);
+
+  double last_V() const { return last_V_; }
+  std::size_t collisions() const { return collisions_; }
+  const std::vector<JumpRecord>& jumps() const { return jumps_; }
+  bool converged() const { return last_V_ < tolerance_; }
+  /// The first time after which V stayed below the tolerance (NaN-free: negative when never).
+  double time_to_converge_s() const { return converged() ? converge_since_s_ : -1.0; }
+
+  /// The summary fields: jumps, min_pair_distance_m, min_pair_margin_m, obstacle clearances,
+  /// collisions, final_V, converged, time_to_converge_s, laps.
+  void write_summary(nlohmann::json& summary, double sim_time_s) const;
+
+ private:
+  const controller::NavigationModel& model_;
+  double tolerance_;
+  double laps_cx_, laps_cy_;
+  std::vector<controller::BoundaryShape> shapes_;
+  std::vector<controller::Polynomial> boundaries_;
+  std::vector<double> factors_;
+  std::vector<char> factor_free_;
+  std::vector<double> p_values_;
+  std::size_t collisions_{0};
+  double min_pair_distance_{std::numeric_limits<double>::infinity()};
+  double min_pair_margin_{std::numeric_limits<double>::infinity()};
+  std::size_t min_pair_i_{0}, min_pair_j_{0};
+  double min_pair_t_{0.0};
+  std::vector<double> min_clearance_;       // per obstacle
+  std::vector<std::size_t> min_clearance_robot_;
+  std::vector<double> min_clearance_t_;
+  double last_V_{std::numeric_limits<double>::infinity()};
+  double converge_since_s_{0.0};
+  bool below_{false};
+  std::vector<double> angle_, start_angle_;
+  bool first_{true};
+  std::vector<JumpRecord> jumps_;
+};
+
+/// JSON array of doubles.
+nlohmann::json json_array(std::span<const double> values);
+
+}  // namespace hybridnav::engine

@@ -1,0 +1,56 @@
+#pragma once
+// The files of a run directory: summary.json, trajectory.csv, events.csv, scenario.yaml. Numbers
+// are written in their shortest round-trip form, so equal runs give equal bytes.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// Creates dir for a run. A non-empty dir is refused unless force; with force the previous run's
+/// outputs (summary.json, trajectory.csv, events.csv, scenario.yaml, snapshots/, frames/) are
+/// removed and anything else is left alone. Throws std::runtime_error with the reason.
+void prepare_run_directory(const std::filesystem::path& dir, bool force);
+
+/// The shortest text that reads back to v ("0.1", "1e-05", "3"); non-finite values are refused.
+std::string format_number(double v);
+
+/// Writes content to path through a temporary file and a rename.
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+/// One line of events.csv.
+struct RunEvent {
+  double t_s{0.0};
+  std::string kind;    ///< jump, xi_empty, collision, stall, converged, contact_robot_robot, ...
+  std::string detail;
+};
+
+/// A CSV file written row by row, with a fixed header.
+class CsvWriter {
+ public:
+  CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& columns);
+  /// Starts a row; fields are appended with add() and the row ends with end_row().
+  CsvWriter& add(double v);
+  CsvWriter& add(std::size_t v);
+  CsvWriter& add(std::string_view text);  ///< quoted when it holds a comma or a quote
+  void end_row();
+  void close();
+  std::size_t rows() const { return rows_; }
+
+ private:
+  void separator();
+  std::ofstream out_;
+  std::filesystem::path path_;
+  std::size_t columns_;
+  std::size_t field_{0};
+  std::size_t rows_{0};
+  std::string line_;
+};
+
+/// Writes events.csv (t_s, kind, detail).
+void write_events(const std::filesystem::path& path, const std::vector<RunEvent>& events);
+
+}  // namespace hybridnav::engine
