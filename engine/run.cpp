@@ -1,6 +1,7 @@
 #include "engine/run.hpp"
 
 #include "engine/kinematic_loop.hpp"
+#include "engine/physics_loop.hpp"
 #include "engine/run_clock.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
@@ -36,7 +37,14 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
       }
       traj.close();
     } else {
-      throw RunAborted("physics mode is not available in this build");
+      CsvWriter traj(settings.out_dir / "trajectory.csv", physics_trajectory_columns());
+      try {
+        sim_time = run_physics_loop(s, setup, settings, traj, events, metrics, extra);
+      } catch (...) {
+        traj.close();
+        throw;
+      }
+      traj.close();
     }
     result.ok = true;
   } catch (const std::exception& e) {

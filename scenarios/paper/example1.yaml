@@ -42,8 +42,9 @@ controller:
   gamma2: {min: 1.0e-3, max: 1.0e3, initial: 0.5, weight: 1, target: 0}
   b_min: initial
 timing:
-  duration_s: 30
+  duration_s: 2000
+  output_period_s: 0.5
 kinematic:
   model: point
 snapshots:
-  times_s: [0, 5, 10, 20, 30]
+  times_s: [0, 100, 500, 1000, 2000]

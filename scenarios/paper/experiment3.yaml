@@ -55,8 +55,9 @@ controller:
       - ["0", "(x1 - x2)^2 + (y1 - y2)^2", "0"]
       - ["0", "0", "(x1 - x3)^2 + (y1 - y3)^2"]
 timing:
-  duration_s: 60
+  duration_s: 400
+  output_period_s: 0.1
 kinematic:
   model: unicycle
 snapshots:
-  times_s: [0, 10, 20, 30, 40, 50, 60]
+  times_s: [0, 10, 20, 30, 40, 50, 400]
