@@ -17,7 +17,8 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       chi_effective(m.h),
       obstacle_values(m.obstacle_names.size()),
       obstacle_jac(m.obstacles.jacobian_nnz()),
-      f_hat(m.n) {}
+      f_hat(m.n),
+      eta_direction(m.n) {}
 
 namespace {
 
@@ -130,6 +131,7 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   for (std::size_t i = 0; i < n; ++i) {
     const double d = ws.grad_a[i] - a * ws.grad_log_b[i];
     grad_a_dot_d += ws.grad_a[i] * d;
+    ws.eta_direction[i] = d;
     ws.f_hat[i] = c1 * ws.h[i] - c2 * a * d;
   }
   e.f_log_scale = S;
@@ -149,6 +151,17 @@ void field_velocity(const FieldEvaluation& e, const FieldWorkspace& ws, std::spa
     const double v = ws.f_hat[i] * scale;
     f[i] = std::clamp(v, -max_abs, max_abs);
   }
+}
+
+double barrier_potential(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws,
+                         std::span<double> eta) {
+  std::vector<double> k(m.k_ranges.size(), 0.0);
+  k[0] = 1.0;
+  k[1] = 1.0;
+  const FieldEvaluation e = evaluate_field(m, x, k, ws);
+  const double inv_b = std::exp(-e.log_b);
+  for (std::size_t i = 0; i < m.n; ++i) eta[i] = ws.eta_direction[i] * inv_b;
+  return e.V * inv_b;
 }
 
 double scaled_l(const FieldEvaluation& e, std::span<const double> k) { return k[0] * e.a1 + k[1] * e.a2; }

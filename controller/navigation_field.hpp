@@ -15,6 +15,7 @@ struct FieldWorkspace {
   explicit FieldWorkspace(const NavigationModel& model);
   std::vector<double> p, jac, grad_a, grad_log_b, fb, g_values, lambda_values, h, chi_effective,
       obstacle_values, obstacle_jac, f_hat;
+  std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
 };
 
 /// The results of one evaluation at (x, k). Scaled quantities are mantissas of e^scale.
@@ -44,6 +45,11 @@ inline constexpr double kFactorFloor = 1e-12;
 /// Leaves f / exp(f_log_scale) in workspace.f_hat. Never allocates.
 FieldEvaluation evaluate_field(const NavigationModel& model, std::span<const double> x,
                                std::span<const double> k, FieldWorkspace& workspace);
+
+/// The collision potential r = a / b (19) at x and eta = grad r (20), in plain doubles (for
+/// states where b is representable). Returns r.
+double barrier_potential(const NavigationModel& model, std::span<const double> x, FieldWorkspace& workspace,
+                         std::span<double> eta);
 
 /// f(x, k) in plain doubles (m/s), each component clamped to +-max_abs if the scale overflows.
 void field_velocity(const FieldEvaluation& eval, const FieldWorkspace& workspace, std::span<double> f,
