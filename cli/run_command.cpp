@@ -1,4 +1,5 @@
 #include "cli/commands.hpp"
+#include "engine/physics_loop.hpp"
 #include "engine/run.hpp"
 #include "worlds/scenario_loader.hpp"
 
@@ -47,12 +48,17 @@ CommandRunner add_run_command(CLI::App& app) {
       std::vector<worlds::ScenarioOverride> overrides;
       for (const auto& o : opts->sets) overrides.push_back(worlds::parse_override(o));
       s = worlds::load_scenario_file(opts->file, overrides);
+      if (!opts->quiet) {
+        for (const auto& w : s.load_warnings) std::cerr << w << "\n";
+      }
       setup = engine::build_controller(s);
+      // Physics inputs are checked before any stepping (overlaps, robots outside the arena, ...).
+      if (opts->mode == "physics") engine::validate_config(engine::physics_config(s));
     } catch (const worlds::ScenarioError& e) {
       std::cerr << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "hybridnav run: " << e.what() << "\n";
+      std::cerr << opts->file << ": error: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }
     engine::RunSettings settings;

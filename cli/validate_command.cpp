@@ -60,6 +60,7 @@ CommandRunner add_validate_command(CLI::App& app) {
     for (const auto& file : opts->files) {
       try {
         const worlds::Scenario s = worlds::load_scenario_file(file);
+        for (const auto& w : s.load_warnings) std::cerr << w << "\n";
         std::cout << file << ": ok (" << s.robots.size() << " robots, " << worlds::target_polynomial_count(s)
                   << " target polynomials, " << s.obstacles.size() << " obstacles)\n";
         if (opts->describe) describe_scenario(s, std::cout);

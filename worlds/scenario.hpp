@@ -103,7 +103,7 @@ struct ControllerSpec {
   double b_min_value{0.0};           ///< used when b_min_mode is Value
   WeightMatrixSpec weight_matrix;    ///< W
   std::optional<ExplicitDesignSpec> explicit_design;
-  double dwell_time_s{0.0};          ///< least time between two jumps (0: none beyond a tick)
+  double dwell_time_s{0.1};          ///< least time between two jumps (s), against chattering
   double jump_v_tolerance{1e-10};    ///< no jumps once V = |p|^2 is below this
   VelocityScaling velocity_scaling{VelocityScaling::SlowOnly};
   double speed_fraction{0.5};        ///< s in the scaling F (the paper's 1/2)
@@ -175,6 +175,7 @@ struct Scenario {
   SnapshotSpec snapshots;
   MetricsSpec metrics;
 
+  std::vector<std::string> load_warnings;           ///< "file:line:col: warning: ..." lines
   std::string source_file;                          ///< the file it was read from
   std::map<std::string, SourceLocation> locations;  ///< where each key path was written
 };

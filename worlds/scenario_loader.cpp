@@ -1103,9 +1103,14 @@ void read_snapshots(Reader& r, const YAML::Node& root, Scenario& s) {
     for (std::size_t i = 0; i < t.size(); ++i) {
       const std::string tp = item_path("snapshots.times_s", i);
       if (auto v = r.parse_double(t[i], tp)) {
-        if (*v < 0 || *v > s.timing.duration_s + 1e-9) {
-          r.error(t[i], tp, "time " + shortest(*v) + " s lies outside the run [0, " +
-                                shortest(s.timing.duration_s) + "] s");
+        if (*v < 0) {
+          r.error(t[i], tp, "time " + shortest(*v) + " s is negative");
+        } else if (*v > s.timing.duration_s + 1e-9) {
+          // Not an error: a shorter run (e.g. --set timing.duration_s=...) just has fewer pictures.
+          const SourceLocation at = r.loc(t[i]);
+          s.load_warnings.push_back(at.file + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                                    ": warning: " + tp + ": " + shortest(*v) + " s lies after the end of the run (" +
+                                    shortest(s.timing.duration_s) + " s); no snapshot is taken then");
         } else {
           sn.times_s.push_back(*v);
         }
