@@ -1,0 +1,127 @@
+// Real-time factor of the physics mode (sense, control, actuate, 16 Bullet steps per tick, log)
+// against bare Bullet stepping of the same world driven by the same wheel commands (replayed
+// from the loop's own trajectory.csv, so both step identical motions). Scenarios:
+// the paper's Example 2 (3 robots) and N = 4, 20, 100 robots on a grid, each patrolling its own
+// circle. Reported: simulated seconds per wall second (real_time_factor) per benchmark, and
+// the overhead ratio loop / bare is the ratio of the two wall times per simulated second.
+//
+//   build/bench/bench_loop
+
+#include "engine/controller_setup.hpp"
+#include "engine/physics_loop.hpp"
+#include "engine/run.hpp"
+#include "worlds/scenario_loader.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace hybridnav;
+
+namespace {
+
+// N robots on a grid, 0.8 m apart, each to patrol a circle of radius 0.25 m around its start.
+std::string grid_scenario(int n, double duration_s) {
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double half = 0.4 * side + 0.6;
+  std::ostringstream y;
+  y << "version: 1\nname: grid" << n << "\n";
+  y << "arena: {x_min_m: " << -half << ", x_max_m: " << half << ", y_min_m: " << -half << ", y_max_m: " << half << "}\n";
+  y << "robots:\n";
+  for (int i = 0; i < n; ++i) {
+    const double cx = -half + 0.6 + 0.8 * (i % side) + 0.1;
+    const double cy = -half + 0.6 + 0.8 * (i / side);
+    y << "  - {x_m: " << cx + 0.25 << ", y_m: " << cy << ", theta_rad: pi/2}\n";
+  }
+  y << "patrol:\n";
+  for (int i = 0; i < n; ++i) {
+    const double cx = -half + 0.6 + 0.8 * (i % side) + 0.1;
+    const double cy = -half + 0.6 + 0.8 * (i / side);
+    y << "  - {robots: [" << i + 1 << "], polynomials: [\"(x - " << cx << ")^2 + (y - " << cy << ")^2 - 1/16\"]}\n";
+  }
+  y << "controller: {gamma1: {min: 1, max: 1000, initial: 1}, gamma2: {min: 0.001, max: 1, initial: 0.01}}\n";
+  y << "timing: {duration_s: " << duration_s << ", output_period_s: 0.1}\n";
+  return y.str();
+}
+
+worlds::Scenario scenario_for(int n, double duration_s) {
+  if (n == 3) {
+    return worlds::load_scenario_file(std::string(HYBRIDNAV_SOURCE_DIR) + "/scenarios/paper/example2.yaml",
+                                      {worlds::parse_override("timing.duration_s=" + std::to_string(duration_s))});
+  }
+  return worlds::load_scenario_text(grid_scenario(n, duration_s), "grid.yaml");
+}
+
+double duration_for(int n) { return n <= 4 ? 30.0 : n <= 20 ? 6.0 : 1.0; }
+
+void BM_PhysicsLoop(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double duration = duration_for(n);
+  const worlds::Scenario s = scenario_for(n, duration);
+  const engine::ControllerSetup setup = engine::build_controller(s);
+  const auto out = std::filesystem::temp_directory_path() / ("hybridnav-bench-loop-" + std::to_string(n));
+  engine::RunSettings settings;
+  settings.out_dir = out;
+  settings.force = true;
+  for (auto _ : state) {
+    const engine::RunResult r = engine::run_scenario(s, setup, engine::RunMode::Physics, settings);
+    if (!r.ok) state.SkipWithError(r.error.c_str());
+  }
+  state.counters["robots"] = n;
+  state.counters["real_time_factor"] = benchmark::Counter(duration, benchmark::Counter::kIsIterationInvariantRate);
+  std::filesystem::remove_all(out);
+}
+
+// The wheel commands of every tick of one loop run: commands[tick][robot] = (left, right).
+std::vector<std::vector<std::pair<double, double>>> recorded_commands(const worlds::Scenario& base, int n) {
+  worlds::Scenario s = base;
+  s.timing.output_period_s = s.timing.control_period_s;  // a trajectory row every tick
+  const engine::ControllerSetup setup = engine::build_controller(s);
+  const auto out = std::filesystem::temp_directory_path() / ("hybridnav-bench-record-" + std::to_string(n));
+  engine::RunSettings settings;
+  settings.out_dir = out;
+  settings.force = true;
+  engine::run_scenario(s, setup, engine::RunMode::Physics, settings);
+  std::ifstream in(out / "trajectory.csv");
+  std::string line;
+  std::getline(in, line);  // header: wheel_cmd_left_radps, wheel_cmd_right_radps are columns 15, 16
+  std::vector<std::vector<std::pair<double, double>>> commands;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string field;
+    while (std::getline(ls, field, ',')) f.push_back(field);
+    const int robot = std::stoi(f[1]);
+    if (robot == 1) commands.emplace_back();
+    commands.back().emplace_back(std::stod(f[14]), std::stod(f[15]));
+  }
+  std::filesystem::remove_all(out);
+  return commands;
+}
+
+void BM_BareBullet(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double duration = duration_for(n);
+  const worlds::Scenario s = scenario_for(n, duration);
+  const auto commands = recorded_commands(s, n);
+  for (auto _ : state) {
+    engine::PhysicsWorld world(engine::physics_config(s));
+    for (const auto& tick : commands) {
+      for (std::size_t i = 0; i < world.robot_count(); ++i) world.robot(i).command_wheel_speeds(tick[i].first, tick[i].second);
+      for (int k = 0; k < s.timing.physics_substeps; ++k) world.step();
+    }
+    benchmark::DoNotOptimize(world.robot(0).pose());
+  }
+  state.counters["robots"] = n;
+  state.counters["real_time_factor"] = benchmark::Counter(duration, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+}  // namespace
+
+BENCHMARK(BM_PhysicsLoop)->Arg(3)->Arg(4)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BareBullet)->Arg(3)->Arg(4)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
