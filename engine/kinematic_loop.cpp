@@ -65,7 +65,18 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
     return controller::in_jump_set(m, e, state.k);
   };
+  double burst_start = -1.0;
+  std::size_t burst_jumps = 0;
   auto do_jump = [&](double t, std::span<const double> x) {
+    // Zeno guard: with a zero dwell time and an empty Xi the state can stay in D after a jump.
+    if (burst_jumps == 0 || t - burst_start > 1e-9 * std::max(1.0, t)) {
+      burst_start = t;
+      burst_jumps = 0;
+    }
+    if (++burst_jumps > 100) {
+      throw RunAborted("Zeno behaviour: k jumped 100 times at t = " + format_number(t) +
+                       " s without flowing (Xi is empty there); set controller.dwell_time_s > 0");
+    }
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
     JumpRecord r;
     r.t_s = t;

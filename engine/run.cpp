@@ -51,6 +51,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   } catch (const std::exception& e) {
     result.ok = false;
     result.error = e.what();
+    sim_time = metrics.last_t();  // how far the run got
     events.push_back({sim_time, "failed", result.error});
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

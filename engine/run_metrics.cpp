@@ -31,6 +31,7 @@ RunMetrics::RunMetrics(const worlds::Scenario& s, const controller::NavigationMo
 
 void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEvent>& events) {
   const std::size_t n_agents = model_.n_agents;
+  last_t_ = t;
   // V and convergence.
   model_.p.evaluate(x, p_values_);
   double V = 0.0;

@@ -37,6 +37,8 @@ class RunMetrics {
   void record_jump(const JumpRecord& jump, std::vector<RunEvent>& events);
 
   double last_V() const { return last_V_; }
+  /// The time of the last observation (0 before the first).
+  double last_t() const { return last_t_; }
   std::size_t collisions() const { return collisions_; }
   const std::vector<JumpRecord>& jumps() const { return jumps_; }
   bool converged() const { return last_V_ < tolerance_; }
@@ -65,6 +67,7 @@ class RunMetrics {
   std::vector<std::size_t> min_clearance_robot_;
   std::vector<double> min_clearance_t_;
   double last_V_{std::numeric_limits<double>::infinity()};
+  double last_t_{0.0};
   double converge_since_s_{0.0};
   bool below_{false};
   std::vector<double> angle_, start_angle_;
