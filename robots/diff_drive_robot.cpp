@@ -103,13 +103,6 @@ void validate_body_params(const worlds::RobotBodyParams& p) {
   }
 }
 
-WheelSpeeds unicycle_to_wheel_speeds(double v_mps, double omega_radps,
-                                     const worlds::RobotBodyParams& params) {
-  const double half_axle = 0.5 * params.axle_length_m;
-  return {(v_mps - omega_radps * half_axle) / params.wheel_radius_m,
-          (v_mps + omega_radps * half_axle) / params.wheel_radius_m};
-}
-
 DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
                                const worlds::RobotBodyParams& params,
                                const worlds::Pose2& axle_pose, double dt_s)

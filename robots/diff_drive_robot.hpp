@@ -65,14 +65,6 @@ struct WheelSpeedCommand {
 /// parameter and its value (non-positive masses, radii, axle length, speed or torque limits, ...).
 void validate_body_params(const worlds::RobotBodyParams& params);
 
-/// Unicycle wheel speeds for a body twist: wR = (v + w*axle/2)/r, wL = (v - w*axle/2)/r.
-struct WheelSpeeds {
-  double left_radps{0.0};
-  double right_radps{0.0};
-};
-[[nodiscard]] WheelSpeeds unicycle_to_wheel_speeds(double v_mps, double omega_radps,
-                                                   const worlds::RobotBodyParams& params);
-
 /// State of one drive wheel, read back from the simulation.
 struct WheelState {
   double omega_radps{0.0};       ///< wheel angular velocity relative to the chassis (encoder)

@@ -2,6 +2,7 @@
 // slip against the Coulomb friction prediction, and the motor impulse cap.
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -9,15 +10,22 @@
 #include <utility>
 #include <vector>
 
+#include "controller/unicycle.hpp"
 #include "engine/physics_world.hpp"
 #include "robots/diff_drive_robot.hpp"
 #include "tests/robots/physics_test_helpers.hpp"
 
 using hybridnav::engine::PhysicsWorld;
 using hybridnav::robots::saturate_wheel_speeds;
-using hybridnav::robots::unicycle_to_wheel_speeds;
 using hybridnav::robots::validate_body_params;
 using hybridnav::worlds::RobotBodyParams;
+
+namespace {
+// Wheel speeds of a body twist: controller::wheel_speeds, the one the control loop uses.
+hybridnav::controller::WheelSpeeds unicycle_to_wheel_speeds(double v, double w, const RobotBodyParams& p) {
+  return hybridnav::controller::wheel_speeds({v, w}, p.wheel_radius_m, p.axle_length_m);
+}
+}  // namespace
 namespace test = hybridnav::test;
 
 TEST_CASE("saturate_wheel_speeds clips each wheel independently and reports it", "[robots]") {
