@@ -1,15 +1,185 @@
 #include "cli/commands.hpp"
+#include "cli/run_pictures.hpp"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
 #include <iostream>
+#include <memory>
+#include <sstream>
 
 namespace hybridnav::cli {
 
-// Placeholder until the subcommand is built.
+namespace {
+
+struct RenderOptions {
+  std::string run_dir;
+  std::vector<double> at;
+  bool overview{false};
+  double fps{0.0};
+  std::string size;
+  std::string out;
+  double trail_s{-1.0};
+  bool no_collision_circles{false};
+  bool no_links{false};
+  bool quiet{false};
+};
+
+// A path for a shell command line: quoted when it holds anything but safe characters.
+std::string shell_word(const std::string& s) {
+  const bool safe = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                                      "_-./%+=:,@") == std::string::npos;
+  if (safe) return s;
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+std::string join_times(const std::vector<double>& times) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < times.size(); ++i) s << (i ? ", " : "") << times[i];
+  return s.str();
+}
+
+}  // namespace
+
 CommandRunner add_render_command(CLI::App& app) {
-  app.add_subcommand("render", "(not available yet)")->allow_extras();
-  return []() {
-    std::cerr << "hybridnav render: not available yet\n";
-    return static_cast<int>(kFailure);
+  auto opts = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "render",
+      "Draw Robotarium-style pictures of a run folder (written by `hybridnav run`). Without options:\n"
+      "the snapshots at the scenario's snapshot times, RUN_DIR/snapshots/t_010.00.png, ... Exits 0 when\n"
+      "everything was written, 1 when drawing or writing failed, 2 for invalid input.");
+  cmd->add_option("RUN_DIR", opts->run_dir, "run folder (scenario.yaml, trajectory.csv)")->required()->type_name("DIR");
+  cmd->add_option("--at", opts->at, "snapshots at these times instead (s; repeatable: --at 5 12.5)")
+      ->expected(1, CLI::detail::expected_max_vector_size)
+      ->type_name("T");
+  cmd->add_flag("--overview", opts->overview,
+                "the whole run in one figure: paths, start poses as ghosts, end poses (RUN_DIR/overview.png)");
+  CLI::Option* frames =
+      cmd->add_option("--frames", opts->fps, "video frames at FPS frames per second (RUN_DIR/frames/000000.png, ...)")
+          ->type_name("FPS");
+  cmd->add_option("--size", opts->size, "image size WxH in px (default: the scenario's snapshots size, 1280x800)")
+      ->type_name("WxH");
+  cmd->add_option("--out", opts->out, "write the pictures here instead of RUN_DIR")->type_name("DIR");
+  cmd->add_option("--trail", opts->trail_s, "trail length behind each robot (s; 0: the whole path; default: the scenario's)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("S");
+  cmd->add_flag("--no-collision-circles", opts->no_collision_circles, "do not draw the collision radius around P");
+  cmd->add_flag("--no-links", opts->no_links, "do not draw the formation links");
+  cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
+
+  return [opts, frames]() {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string prefix = "hybridnav render: ";
+    const bool want_frames = frames->count() > 0;
+    std::unique_ptr<RunPictures> pictures;
+    std::vector<double> times;
+    std::filesystem::path out;
+    render::ImageSize size;
+    try {
+      if (!opts->size.empty()) size = parse_image_size(opts->size);
+      RunLog log = read_run_log(opts->run_dir);
+      for (const auto& note : log.notes) std::cerr << prefix << "note: " << note << "\n";
+      if (opts->size.empty()) size = {log.scenario.snapshots.width_px, log.scenario.snapshots.height_px};
+      bool overview = opts->overview;
+      if (!opts->at.empty()) {
+        for (double t : opts->at) times.push_back(log.checked_time(t));
+      } else if (!opts->overview && !want_frames) {
+        std::vector<double> skipped;
+        for (double t : log.scenario.snapshots.times_s) (log.covers(t) ? times : skipped).push_back(t);
+        if (!skipped.empty() && !opts->quiet) {
+          std::cerr << prefix << "note: the run ends at " << log.end_s() << " s; snapshot time(s) " << join_times(skipped)
+                    << " s left out\n";
+        }
+        if (times.empty()) {
+          if (!opts->quiet) std::cerr << prefix << "note: no snapshot times within the run: drawing the overview\n";
+          overview = true;
+        }
+      }
+      opts->overview = overview;
+      if (want_frames) video_times(log, opts->fps);  // checks the frame rate
+      out = opts->out.empty() ? std::filesystem::path(opts->run_dir) : std::filesystem::path(opts->out);
+      prepare_output_folder(out);
+      PictureStyle style;
+      style.collision_circles = !opts->no_collision_circles;
+      style.formation_links = !opts->no_links;
+      style.trail_s = opts->trail_s;
+      pictures = std::make_unique<RunPictures>(std::move(log), style);
+    } catch (const PictureInputError& e) {
+      std::cerr << prefix << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    }
+
+    std::unique_ptr<render::FrameRenderer> renderer;
+    try {
+      renderer = std::make_unique<render::FrameRenderer>(size);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << prefix << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    } catch (const std::exception& e) {
+      std::cerr << prefix << "cannot start the renderer: " << e.what() << "\n";
+      return static_cast<int>(kFailure);
+    }
+
+    bool progress_open = false;  // a progress line without its newline is on stderr
+    try {
+      if (!times.empty()) {
+        for (const auto& path : write_snapshots(*pictures, *renderer, times, out)) {
+          if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
+        }
+      }
+      if (opts->overview) {
+        const auto path = write_overview(*pictures, *renderer, out);
+        if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
+      }
+      if (want_frames) {
+        const bool show_progress = !opts->quiet && isatty(STDERR_FILENO);
+        auto last = std::chrono::steady_clock::now();
+        const FrameProgress progress = [&](std::size_t done, std::size_t total) {
+          if (!show_progress) return;
+          if (done == 1) std::cout.flush();
+          const auto now = std::chrono::steady_clock::now();
+          if (done != total && now - last < std::chrono::milliseconds(200)) return;
+          last = now;
+          std::fprintf(stderr, "\r%sframe %zu/%zu (%.0f %%)", prefix.c_str(), done, total,
+                       100.0 * static_cast<double>(done) / static_cast<double>(total));
+          progress_open = done != total;
+          if (done == total) std::fputc('\n', stderr);
+          std::fflush(stderr);
+        };
+        const std::size_t count = write_frames(*pictures, *renderer, opts->fps, out, progress);
+        if (!opts->quiet) {
+          const std::filesystem::path frames_dir = out / "frames";
+          std::cout << "wrote " << count << " frames: " << (frames_dir / frame_file_name(0)).string() << " .. "
+                    << (frames_dir / frame_file_name(count - 1)).string() << "\n";
+          std::ostringstream rate;
+          rate << opts->fps;
+          const bool odd = size.width % 2 != 0 || size.height % 2 != 0;
+          std::cout << "make the video with:\n  ffmpeg -framerate " << rate.str() << " -i "
+                    << shell_word((frames_dir / "%06d.png").string()) << " -c:v libx264 -pix_fmt yuv420p "
+                    << (odd ? "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' " : "") << shell_word((out / "video.mp4").string())
+                    << "\n";
+        }
+      }
+    } catch (const PictureInputError& e) {
+      std::cout.flush();
+      if (progress_open) std::cerr << "\n";
+      std::cerr << prefix << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    } catch (const std::exception& e) {
+      std::cout.flush();
+      if (progress_open) std::cerr << "\n";
+      std::cerr << prefix << e.what() << "\n";
+      return static_cast<int>(kFailure);
+    }
+    std::cout.flush();
+    if (!opts->quiet) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "%sdone in %.1f s\n", prefix.c_str(), wall);
+    }
+    return static_cast<int>(kOk);
   };
 }
 

@@ -1,4 +1,5 @@
 #include "cli/commands.hpp"
+#include "cli/run_pictures.hpp"
 #include "engine/physics_loop.hpp"
 #include "engine/run.hpp"
 #include "worlds/scenario_loader.hpp"
@@ -6,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -37,7 +39,8 @@ CommandRunner add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"physics", "kinematic"}));
   cmd->add_option("--out", opts->out, "output folder (refused when not empty, unless --force)")->required();
   cmd->add_flag("--force", opts->force, "write into a non-empty --out, replacing a previous run's files");
-  cmd->add_option("--set", opts->sets, "override a scenario key, e.g. --set noise.pose_sigma_m=0.01 (repeatable)");
+  cmd->add_option("--set", opts->sets, "override a scenario key, e.g. --set noise.pose_sigma_m=0.01 (repeatable)")
+      ->allow_extra_args(false);  // one KEY=VALUE per --set: a following SCENARIO stays positional
   cmd->add_option("--time-limit", opts->time_limit_s, "fail the run after this many wall-clock seconds")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", opts->quiet, "no progress line and no final report");
@@ -75,6 +78,18 @@ CommandRunner add_run_command(CLI::App& app) {
       std::cerr << "hybridnav run: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }
+    // Snapshots at the scenario's snapshot times (within the run); a failure here keeps the other outputs.
+    std::vector<std::filesystem::path> snapshots;
+    std::string snapshot_error;
+    std::error_code ec;
+    if (!s.snapshots.times_s.empty() && std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec) {
+      try {
+        snapshots = write_run_snapshots(settings.out_dir);
+      } catch (const std::exception& e) {
+        snapshot_error = e.what();
+      }
+    }
+    if (!snapshot_error.empty()) std::cerr << "hybridnav run: cannot draw the snapshots: " << snapshot_error << "\n";
     if (!opts->quiet) {
       const auto& j = r.summary;
       std::cerr << "hybridnav run: " << (r.ok ? "done" : "FAILED: " + r.error) << "\n"
@@ -82,8 +97,9 @@ CommandRunner add_run_command(CLI::App& app) {
                 << j["wall_time_s"].get<double>() << " s: real-time factor " << j["real_time_factor"].get<double>()
                 << "\n  jumps " << j["jump_count"] << ", collisions " << j["collisions"] << ", final V "
                 << j["final_V"] << ", converged " << j["converged"] << "\n  outputs in " << opts->out << "/\n";
+      for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";
     }
-    return r.ok ? static_cast<int>(kOk) : static_cast<int>(kFailure);
+    return r.ok && snapshot_error.empty() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
   };
 }
 

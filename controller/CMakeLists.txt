@@ -12,5 +12,6 @@ add_library(hybridnav_controller
   controller_step.cpp
   feasibility.cpp
   boundary_shape.cpp
+  zero_set.cpp
 )
 target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)

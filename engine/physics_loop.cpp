@@ -86,7 +86,8 @@ double run_physics_loop(const worlds::Scenario& s, const ControllerSetup& setup,
   std::vector<double> obs_pos(2 * N), obs_theta(N);
   std::vector<controller::WheelSpeeds> wheel_cmd(N);
 
-  const auto ticks = static_cast<std::uint64_t>(std::floor(s.timing.duration_s / period + 1e-9));
+  // Whole ticks covering the duration (400 s at 0.033 s: 12122 ticks, to 400.026 s).
+  const auto ticks = static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period - 1e-9));
   const auto out_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period)));
   std::set<std::uint64_t> snapshot_ticks;
   for (double t : s.snapshots.times_s) {

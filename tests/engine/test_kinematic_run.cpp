@@ -62,7 +62,7 @@ TEST_CASE("a kinematic run writes the output contract", "[kinematic][outputs]") 
   CHECK(back.robots.size() == 3);
 }
 
-TEST_CASE("--out refuses a non-empty folder unless forced", "[kinematic][outputs]") {
+TEST_CASE("the output folder is refused when not empty, unless forced", "[kinematic][outputs]") {
   const auto out = fresh_dir("force");
   std::filesystem::create_directories(out);
   { std::ofstream(out / "notes.txt") << "mine"; }
@@ -101,7 +101,7 @@ TEST_CASE("Example 1: the robots reach their targets without collisions", "[kine
   }
 }
 
-TEST_CASE("Example 2: the robots reach the curve and patrol it; unit-speed chi keeps them going", "[kinematic][paper]") {
+TEST_CASE("Example 2: the robots reach the curve and patrol it, unit-speed chi keeps them going", "[kinematic][paper]") {
   const auto out = fresh_dir("example2");
   const worlds::Scenario s = load("example2.yaml");
   REQUIRE(run(s, engine::RunMode::Kinematic, out).ok);

@@ -162,9 +162,9 @@ TEST_CASE("physics: bad input fails cleanly before any stepping", "[physics][err
     }
     return "";
   };
-  // P points 0.3 m apart (no barrier collision) but bodies overlapping: robot 1 faces west,
-  // robot 2 east, so their axles are 0.1 m apart.
-  CHECK_THAT(physics_error({"robots[1].x_m=0", "robots[1].y_m=0", "robots[1].theta_rad=pi", "robots[2].x_m=0.3",
+  // P points 0.305 m apart (no barrier collision) but bodies overlapping: robot 1 faces west,
+  // robot 2 east, so their axles are 0.105 m apart.
+  CHECK_THAT(physics_error({"robots[1].x_m=0", "robots[1].y_m=0", "robots[1].theta_rad=pi", "robots[2].x_m=0.305",
                             "robots[2].y_m=0", "robots[2].theta_rad=0"}),
              Catch::Contains("robot 1") && Catch::Contains("robot 2"));
   // A robot outside the arena.

@@ -1,0 +1,218 @@
+// `hybridnav render` and the snapshots of `hybridnav run`, through the built executable
+// (HYBRIDNAV_BINARY), on a real kinematic run folder. Headless.
+
+#include "render/frame_renderer.hpp"
+#include "render/png_file.hpp"
+#include "render/view_transform.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+namespace r = hybridnav::render;
+
+namespace {
+
+struct CommandResult {
+  int code{-1};
+  std::string output;  // stdout and stderr
+};
+
+// Runs `hybridnav ARGS` with stdout and stderr captured together.
+CommandResult run_binary(const std::string& args) {
+  const std::string command = std::string("'") + HYBRIDNAV_BINARY + "' " + args + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) result.output += buffer;
+  const int status = pclose(pipe);
+  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+fs::path test_root() {
+  return fs::temp_directory_path() / ("hybridnav-test-render-" + std::to_string(getpid()));
+}
+
+// Removes this process's temporary folders when the tests end.
+struct RemoveAtExit {
+  ~RemoveAtExit() {
+    std::error_code ec;
+    fs::remove_all(test_root(), ec);
+  }
+} remove_at_exit;
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::vector<char> file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Experiment 3 in kinematic mode (unicycle model: the logged heading at t = 0 is the scenario's 0),
+// 3 s long, snapshots at 0, 1.5 and 3 s. Made once for all test cases.
+const fs::path& real_run() {
+  static const fs::path dir = [] {
+    const fs::path d = test_root() / "run";
+    fs::remove_all(test_root());
+    fs::create_directories(test_root());
+    const CommandResult run = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+                                         q(d) + " --set timing.duration_s=3 --set 'snapshots.times_s=[0, 1.5, 3]'");
+    INFO(run.output);
+    REQUIRE(run.code == 0);
+    return d;
+  }();
+  return dir;
+}
+
+// Robot colour check at the pixel the view transform predicts.
+bool orange_at(const r::Image& image, const r::ViewTransform& view, r::Vec2 world) {
+  const r::Vec2 px = view.to_pixel(world);
+  const std::uint8_t* p = image.pixel(static_cast<int>(px.x), static_cast<int>(px.y));
+  return std::abs(p[0] - 242) <= 12 && std::abs(p[1] - 135) <= 12 && std::abs(p[2] - 34) <= 12;
+}
+
+}  // namespace
+
+TEST_CASE("render command: hybridnav run writes the scenario's snapshots", "[render_command]") {
+  const fs::path& run = real_run();
+  for (const char* name : {"t_000.00.png", "t_001.50.png", "t_003.00.png"}) {
+    INFO(name);
+    CHECK(fs::exists(run / "snapshots" / name));
+  }
+  // The other outputs are there too.
+  for (const char* name : {"summary.json", "trajectory.csv", "events.csv", "scenario.yaml"}) CHECK(fs::exists(run / name));
+  // The report lists them.
+  const fs::path again = test_root() / "run-again";
+  const CommandResult r2 = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+                                      q(again) + " --set timing.duration_s=1 --set 'snapshots.times_s=[0, 1, 50]'");
+  INFO(r2.output);
+  CHECK(r2.code == 0);
+  CHECK_THAT(r2.output, Catch::Contains("snapshot " + (again / "snapshots" / "t_001.00.png").string()));
+  CHECK_FALSE(fs::exists(again / "snapshots" / "t_050.00.png"));  // after the end of the run
+}
+
+TEST_CASE("render command: robots where the view transform puts them, sizes, letterboxing", "[render_command]") {
+  const fs::path& run = real_run();
+  const r::WorldBounds arena{-1.6, 1.6, -1.0, 1.0};
+  const double margin = r::FrameStyle{}.margin_px;
+  // Start poses of Experiment 3: P at (-1, -0.6), (-0.5, 0), (-1, 0.6), heading 0, L = 0.1.
+  const std::vector<r::Vec2> axles{{-1.1, -0.6}, {-0.6, 0.0}, {-1.1, 0.6}};
+  {
+    const r::Image image = r::read_png((run / "snapshots" / "t_000.00.png").string());
+    REQUIRE(image.size() == r::ImageSize{1280, 800});
+    const r::ViewTransform view(arena, image.size(), margin);
+    for (const auto& a : axles) CHECK(orange_at(image, view, a));
+    CHECK_FALSE(orange_at(image, view, {0.0, -0.6}));
+  }
+  for (const std::string size : {"640x400", "500x500", "301x173"}) {
+    const fs::path out = test_root() / ("size-" + size);
+    const CommandResult rc = run_binary("render " + q(run) + " --at 0 --size " + size + " --out " + q(out));
+    INFO(rc.output);
+    REQUIRE(rc.code == 0);
+    const r::Image image = r::read_png((out / "snapshots" / "t_000.00.png").string());
+    const auto x = size.find('x');
+    CHECK(image.width == std::stoi(size.substr(0, x)));
+    CHECK(image.height == std::stoi(size.substr(x + 1)));
+    const r::ViewTransform view(arena, image.size(), margin);
+    if (image.width >= 500) {
+      for (const auto& a : axles) CHECK(orange_at(image, view, a));
+    }
+    // Letterboxing: the square image has white bands above and below the arena.
+    if (size == "500x500") {
+      const std::uint8_t* top = image.pixel(250, 20);
+      CHECK((top[0] == 255 && top[1] == 255 && top[2] == 255));
+    }
+  }
+}
+
+TEST_CASE("render command: snapshots, --at, --overview, --frames", "[render_command]") {
+  const fs::path& run = real_run();
+  const fs::path out = test_root() / "all";
+  const CommandResult rc = run_binary("render " + q(run) + " --out " + q(out) + " --at 0.5 2 --overview --frames 10");
+  INFO(rc.output);
+  REQUIRE(rc.code == 0);
+  CHECK(fs::exists(out / "snapshots" / "t_000.50.png"));
+  CHECK(fs::exists(out / "snapshots" / "t_002.00.png"));
+  CHECK(fs::exists(out / "overview.png"));
+  CHECK(fs::exists(out / "frames" / "000000.png"));
+  CHECK(fs::exists(out / "frames" / "000030.png"));  // 0, 0.1, ..., 3 s
+  CHECK_FALSE(fs::exists(out / "frames" / "000031.png"));
+  CHECK_THAT(rc.output, Catch::Contains("wrote " + (out / "overview.png").string()));
+  CHECK_THAT(rc.output, Catch::Contains("wrote 31 frames"));
+  CHECK_THAT(rc.output, Catch::Contains("ffmpeg -framerate 10 -i " + (out / "frames" / "%06d.png").string() +
+                                        " -c:v libx264 -pix_fmt yuv420p " + (out / "video.mp4").string()));
+  // Default: the scenario's snapshot times, into the run folder.
+  const CommandResult def = run_binary("render " + q(run));
+  INFO(def.output);
+  REQUIRE(def.code == 0);
+  CHECK_THAT(def.output, Catch::Contains("wrote " + (run / "snapshots" / "t_001.50.png").string()));
+}
+
+TEST_CASE("render command: the same run folder gives the same PNG bytes", "[render_command]") {
+  const fs::path& run = real_run();
+  const fs::path a = test_root() / "same-a";
+  const fs::path b = test_root() / "same-b";
+  REQUIRE(run_binary("render " + q(run) + " --at 1.25 --overview --out " + q(a)).code == 0);
+  REQUIRE(run_binary("render " + q(run) + " --at 1.25 --overview --out " + q(b)).code == 0);
+  for (const fs::path rel : {fs::path("snapshots") / "t_001.25.png", fs::path("overview.png")}) {
+    INFO(rel);
+    const auto bytes = file_bytes(a / rel);
+    CHECK(bytes.size() > 1000);
+    CHECK(bytes == file_bytes(b / rel));
+  }
+  // The snapshot `run` wrote and the one `render` writes are the same too.
+  const fs::path c = test_root() / "same-c";
+  REQUIRE(run_binary("render " + q(run) + " --at 1.5 --out " + q(c)).code == 0);
+  CHECK(file_bytes(c / "snapshots" / "t_001.50.png") == file_bytes(run / "snapshots" / "t_001.50.png"));
+}
+
+TEST_CASE("render command: errors give one message and exit code 2", "[render_command]") {
+  const fs::path& run = real_run();
+  const fs::path root = test_root();
+  fs::create_directories(root / "empty");
+  // A run folder whose trajectory has a bad row.
+  const fs::path broken = root / "broken";
+  fs::create_directories(broken);
+  fs::copy_file(run / "scenario.yaml", broken / "scenario.yaml", fs::copy_options::overwrite_existing);
+  {
+    std::ofstream out(broken / "trajectory.csv");
+    out << "t_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps\n0,1,0,0,0,0,0\n0,2,0,oops,0,0,0\n";
+  }
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::vector<Case> cases{
+      {"render " + q(run) + " --size 0x800", "invalid size '0x800'"},
+      {"render " + q(run) + " --size 640by400", "expected WIDTHxHEIGHT"},
+      {"render " + q(root / "empty"), "has no scenario.yaml"},
+      {"render " + q(root / "nowhere"), "does not exist"},
+      {"render " + q(broken), "trajectory.csv:3: y_m 'oops' is not a finite number"},
+      {"render " + q(run) + " --at 99", "time 99 s is outside the run"},
+      {"render " + q(run) + " --at -1", "outside the run"},
+      {"render " + q(run) + " --frames 0", "invalid frame rate"},
+      {"render " + q(run) + " --out " + q(run / "summary.json" / "pictures"), "cannot write into"},
+  };
+  for (const auto& c : cases) {
+    const CommandResult rc = run_binary(c.args);
+    INFO(c.args << "\n" << rc.output);
+    CHECK(rc.code == 2);
+    CHECK_THAT(rc.output, Catch::Contains(c.message));
+    CHECK_THAT(rc.output, Catch::StartsWith("hybridnav render: "));
+    CHECK(std::count(rc.output.begin(), rc.output.end(), '\n') == 1);  // one line
+  }
+  // Nothing was written for refused requests.
+  CHECK_FALSE(fs::exists(run / "snapshots" / "t_099.00.png"));
+}
