@@ -8,13 +8,15 @@
 
 namespace hybridnav::engine {
 
-/// One step of splitmix64 (Steele, Lea, Flood 2014): advances state and returns a mixed value.
-inline std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+/// The finalizer of splitmix64 (Steele, Lea, Flood 2014; Vigna's splitmix64.c).
+inline std::uint64_t splitmix64_mix(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
+
+/// One step of splitmix64: advances state by the golden gamma and returns the mixed value.
+inline std::uint64_t splitmix64(std::uint64_t& state) { return splitmix64_mix(state += 0x9E3779B97F4A7C15ULL); }
 
 /// 64-bit FNV-1a hash of a name.
 inline std::uint64_t fnv1a64(std::string_view text) {

@@ -1,0 +1,108 @@
+#include "cli/campaign_plots.hpp"
+
+#include "render/plot.hpp"
+#include "render/png_file.hpp"
+
+#include <charconv>
+#include <stdexcept>
+
+namespace hybridnav::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr render::MarkerShape kMarkers[] = {render::MarkerShape::Circle, render::MarkerShape::Square,
+                                            render::MarkerShape::Triangle, render::MarkerShape::Diamond,
+                                            render::MarkerShape::Cross};
+
+render::LinePlot success_plot(const engine::CampaignData& data, const engine::SuccessPlotData& d) {
+  render::LinePlot plot;
+  plot.axes.title = "Success rate (" + std::to_string(data.plan.spec.runs_per_cell) + " runs per cell)";
+  plot.axes.x_label = d.x_label;
+  if (!d.numeric_x) {
+    plot.axes.x_label += " (value number:";
+    for (std::size_t i = 0; i < d.x_value_labels.size(); ++i) {
+      plot.axes.x_label += (i ? ", " : " ") + std::to_string(i + 1) + " = " + d.x_value_labels[i];
+    }
+    plot.axes.x_label += ")";
+  }
+  plot.axes.y_label = "success rate";
+  plot.axes.y_range = render::AxisRange{-0.05, 1.05};
+  for (std::size_t i = 0; i < d.series.size(); ++i) {
+    render::PlotSeries s;
+    s.name = d.series[i].name;
+    s.x = d.series[i].x;
+    s.y = d.series[i].rate;
+    s.marker = kMarkers[i % std::size(kMarkers)];
+    plot.series.push_back(std::move(s));
+  }
+  if (d.series.size() <= 1) plot.axes.legend = render::LegendPlacement::None;
+  return plot;
+}
+
+render::BoxPlot distance_plot(const engine::CampaignData& data, const std::vector<engine::CellSample>& samples) {
+  render::BoxPlot plot;
+  plot.axes.title = "Minimum pair distance per cell (completed runs)";
+  std::string varying;
+  for (const auto& a : data.plan.spec.axes) {
+    if (a.values.size() > 1) varying += (varying.empty() ? "" : ", ") + a.key;
+  }
+  plot.axes.x_label = varying.empty() ? std::string("cell") : (data.plan.cell_count <= 8 ? varying : "cell (see report.md)");
+  plot.axes.y_label = "min_pair_distance_m (m)";
+  plot.axes.legend = render::LegendPlacement::None;
+  for (const auto& s : samples) plot.groups.push_back({s.label, s.values, std::nullopt});
+  return plot;
+}
+
+}  // namespace
+
+std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignData& data,
+                                                       const std::vector<engine::CellStatistics>& stats,
+                                                       const fs::path& out, const CampaignPlotOptions& options) {
+  const int axis = engine::success_plot_axis(data.plan, options.x_key);
+  if (!options.enabled) return {};
+  render::PlotRenderer renderer(options.size);
+  const auto success = engine::success_plot_data(data, stats, axis);
+  render::write_png((out / kSuccessPlotFile).string(), renderer.render(success_plot(data, success)));
+  render::write_png((out / kMinDistancePlotFile).string(),
+                    renderer.render(distance_plot(data, engine::min_distance_samples(data))));
+  return {{"Success rate against " + success.x_label, kSuccessPlotFile},
+          {"Minimum pair distance per cell", kMinDistancePlotFile}};
+}
+
+engine::CampaignData merge_campaign(const std::vector<fs::path>& dirs, const fs::path& out,
+                                    const CampaignPlotOptions& options) {
+  engine::CampaignData data = engine::collect_campaign(dirs);
+  (void)engine::success_plot_axis(data.plan, options.x_key);  // a bad --plot-x fails before anything is written
+  engine::prepare_merge_output(data, out);
+  const auto stats = engine::cell_statistics(data);
+  std::vector<engine::ReportFigure> figures;
+  std::string plot_error;
+  try {
+    figures = write_campaign_plots(data, stats, out, options);
+  } catch (const std::runtime_error& e) {
+    plot_error = e.what();  // the tables are still written
+  }
+  engine::write_campaign_tables(data, out, figures);
+  if (!plot_error.empty()) {
+    throw std::runtime_error("cannot draw the plots: " + plot_error + " (campaign.csv, cells.csv, timings.csv and "
+                             "report.md were written; --no-plots skips the plots)");
+  }
+  return data;
+}
+
+render::ImageSize parse_plot_size(std::string_view text) {
+  const auto x = text.find('x');
+  int w = 0, h = 0;
+  const bool ok = x != std::string_view::npos &&
+                  std::from_chars(text.data(), text.data() + x, w).ptr == text.data() + x &&
+                  std::from_chars(text.data() + x + 1, text.data() + text.size(), h).ptr == text.data() + text.size();
+  if (!ok || w < 200 || h < 150 || w > 8192 || h > 8192) {
+    throw std::invalid_argument("--plot-size '" + std::string(text) + "' must be WxH with 200 <= W <= 8192 and "
+                                "150 <= H <= 8192 (px), e.g. 960x600");
+  }
+  return {w, h};
+}
+
+}  // namespace hybridnav::cli

@@ -1,0 +1,683 @@
+#include "engine/campaign_merge.hpp"
+
+#include "engine/campaign_runner.hpp"
+#include "engine/run_output.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+namespace hybridnav::engine {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+// "0, 3-5, 9" (at most `limit` items, then "... (N more)").
+std::string format_ranges(const std::vector<std::size_t>& sorted, std::size_t limit = 20) {
+  std::string out;
+  std::size_t items = 0;
+  std::size_t i = 0;
+  while (i < sorted.size()) {
+    std::size_t j = i;
+    while (j + 1 < sorted.size() && sorted[j + 1] == sorted[j] + 1) ++j;
+    if (items == limit) {
+      std::size_t rest = 0;
+      for (std::size_t k = i; k < sorted.size(); ++k) ++rest;
+      out += ", ... (" + std::to_string(rest) + " more)";
+      return out;
+    }
+    if (!out.empty()) out += ", ";
+    out += std::to_string(sorted[i]);
+    if (j > i) out += "-" + std::to_string(sorted[j]);
+    ++items;
+    i = j + 1;
+  }
+  return out;
+}
+
+// When the missing runs are exactly whole shards i/n of some n (2..64), names them.
+std::string shard_hint(const std::vector<std::size_t>& missing, std::size_t total) {
+  if (missing.empty() || total < 4 || total > 10000000) return "";
+  std::vector<char> is_missing(total, 0);
+  for (std::size_t m : missing) is_missing[m] = 1;
+  for (std::size_t n = 2; n <= 64 && 2 * n <= total; ++n) {
+    std::vector<std::size_t> class_missing(n, 0), class_size(n, 0);
+    for (std::size_t i = 0; i < total; ++i) {
+      ++class_size[i % n];
+      class_missing[i % n] += is_missing[i];
+    }
+    bool whole = true;
+    std::vector<std::size_t> shards;
+    for (std::size_t r = 0; r < n && whole; ++r) {
+      if (class_missing[r] == 0) continue;
+      if (class_missing[r] != class_size[r]) whole = false;
+      shards.push_back(r);
+    }
+    if (whole && shards.size() < n) {
+      std::string s = shards.size() == 1 ? "all runs of shard " : "all runs of shards ";
+      for (std::size_t k = 0; k < shards.size(); ++k) {
+        if (k) s += k + 1 == shards.size() ? " and " : ", ";
+        s += std::to_string(shards[k]) + "/" + std::to_string(n);
+      }
+      return s;
+    }
+  }
+  return "";
+}
+
+std::string csv_field(std::string_view text) {
+  std::string flat;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\r') continue;
+    if (c == '\n') {
+      if (i + 1 < text.size()) flat += " | ";
+      continue;
+    }
+    flat.push_back(c);
+  }
+  if (flat.find_first_of(",\"") == std::string::npos) return flat;
+  std::string q = "\"";
+  for (char c : flat) {
+    if (c == '"') q.push_back('"');
+    q.push_back(c);
+  }
+  q.push_back('"');
+  return q;
+}
+
+// A JSON value as a CSV cell: empty for null or absent.
+std::string json_cell(const nlohmann::json& j, const std::string& key) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return "";
+  if (it->is_boolean()) return it->get<bool>() ? "true" : "false";
+  if (it->is_number_unsigned()) return std::to_string(it->get<std::uint64_t>());
+  if (it->is_number_integer()) return std::to_string(it->get<std::int64_t>());
+  if (it->is_number_float()) {
+    const double v = it->get<double>();
+    return std::isfinite(v) ? format_number(v) : "";
+  }
+  if (it->is_string()) return csv_field(it->get<std::string>());
+  return "";
+}
+
+std::optional<double> json_number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string num4(double v) { return fmt("%.4g", v); }
+
+std::string md_cell(std::string_view text, std::size_t max_chars = 240) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      if (i + 1 < text.size()) out += " / ";
+    } else if (c == '|') {
+      out += "\\|";
+    } else if (c != '\r') {
+      out.push_back(c);
+    }
+  }
+  if (out.size() > max_chars) out = out.substr(0, max_chars) + "...";
+  return out;
+}
+
+std::optional<double> parse_number(const std::string& s) {
+  double v = 0;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::vector<std::size_t> varying_axes(const CampaignPlan& plan) {
+  std::vector<std::size_t> out;
+  for (std::size_t a = 0; a < plan.spec.axes.size(); ++a) {
+    if (plan.spec.axes[a].values.size() > 1) out.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace
+
+CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
+  if (dirs.empty()) throw CampaignMergeError("no campaign folders given");
+  std::vector<std::string> problems;
+  {
+    std::set<std::string> seen;
+    for (const auto& d : dirs) {
+      std::error_code ec;
+      const std::string canon = fs::weakly_canonical(d, ec).string();
+      if (!seen.insert(ec ? d.string() : canon).second) {
+        problems.push_back("the folder " + d.string() + " is given more than once");
+      }
+    }
+  }
+  struct Folder {
+    fs::path dir;
+    std::optional<CampaignPlan> plan;
+  };
+  std::vector<Folder> folders;
+  for (const auto& d : dirs) {
+    Folder f{d, std::nullopt};
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) {
+      problems.push_back(d.string() + " is not a folder");
+    } else if (!fs::exists(d / "plan.json", ec)) {
+      problems.push_back(d.string() + " has no plan.json: it is not a campaign folder written by hybridnav sweep");
+    } else {
+      try {
+        const auto pj = read_json_file(d / "plan.json");
+        const std::string stored = pj.value("plan_hash", std::string());
+        CampaignPlan plan = make_plan(read_text_file(d / "scenario.yaml"), pj.value("scenario_file", std::string()),
+                                      spec_from_json(pj));
+        if (plan.hash != stored) {
+          problems.push_back(d.string() + "/plan.json (plan hash " + stored + ") does not match " + d.string() +
+                             "/scenario.yaml (which gives plan hash " + plan.hash + "): the folder was edited");
+        } else {
+          f.plan = std::move(plan);
+        }
+      } catch (const std::exception& e) {
+        problems.push_back(d.string() + ": cannot read the campaign plan: " + e.what());
+      }
+    }
+    folders.push_back(std::move(f));
+  }
+  auto fail = [&](const std::string& headline) {
+    std::string msg = headline;
+    for (const auto& p : problems) msg += "\n  " + p;
+    throw CampaignMergeError(msg);
+  };
+  if (!problems.empty()) fail("cannot merge:");
+  {
+    std::set<std::string> hashes;
+    for (const auto& f : folders) hashes.insert(f.plan->hash);
+    if (hashes.size() > 1) {
+      for (const auto& f : folders) {
+        const auto& p = *f.plan;
+        problems.push_back(f.dir.string() + ": plan hash " + p.hash + " (" + p.scenario_file + ", " +
+                           std::to_string(p.run_count()) + " runs, --seed " + std::to_string(p.spec.base_seed) + ", " +
+                           to_string(p.spec.mode) + ")");
+      }
+      fail("the folders belong to different campaigns (mismatched plan hashes); merge only the shards of one sweep:");
+    }
+  }
+  CampaignData data;
+  data.plan = *folders.front().plan;
+  const std::size_t total = data.plan.run_count();
+  std::vector<std::vector<fs::path>> where(total);
+  std::vector<std::optional<CampaignRunRecord>> records(total);
+  std::size_t unfinished = 0;
+  for (const auto& f : folders) {
+    const fs::path runs = f.dir / "runs";
+    std::error_code ec;
+    if (!fs::is_directory(runs, ec)) continue;
+    std::vector<fs::path> entries;
+    for (const auto& e : fs::directory_iterator(runs, ec)) entries.push_back(e.path());
+    std::sort(entries.begin(), entries.end());
+    for (const auto& p : entries) {
+      const std::string name = p.filename().string();
+      if (name.size() > 4 && name.ends_with(".tmp")) {
+        ++unfinished;
+        continue;
+      }
+      if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+      if (!fs::is_directory(p, ec)) continue;
+      std::size_t index = 0;
+      const auto res = std::from_chars(name.data(), name.data() + name.size(), index);
+      if (res.ec != std::errc()) continue;
+      if (index >= total) {
+        problems.push_back(p.string() + ": run " + std::to_string(index) + " is not in the plan (" +
+                           std::to_string(total) + " runs)");
+        continue;
+      }
+      try {
+        if (!fs::exists(p / "run.json", ec)) throw std::runtime_error("no run.json (an incomplete run folder)");
+        const auto rj = read_json_file(p / "run.json");
+        const std::string h = rj.value("plan_hash", std::string());
+        if (h != data.plan.hash) {
+          throw std::runtime_error("belongs to another campaign (plan hash " + h + ", expected " + data.plan.hash + ")");
+        }
+        if (!rj.contains("index") || rj["index"].get<std::size_t>() != index) {
+          throw std::runtime_error("run.json names another run index");
+        }
+        CampaignRunRecord rec;
+        rec.run = data.plan.run(index);
+        rec.summary = read_json_file(p / "summary.json");
+        for (const char* bulky : {"jumps", "obstacle_clearance", "laps", "laps_per_minute", "warnings"}) {
+          rec.summary.erase(bulky);  // not used by the tables; keeps large campaigns small in memory
+        }
+        rec.dir = p;
+        where[index].push_back(p);
+        if (!records[index]) records[index] = std::move(rec);
+      } catch (const std::exception& e) {
+        problems.push_back(p.string() + ": " + e.what());
+      }
+    }
+  }
+  std::vector<std::size_t> missing, duplicated;
+  for (std::size_t i = 0; i < total; ++i) {
+    if (where[i].empty()) missing.push_back(i);
+    if (where[i].size() > 1) duplicated.push_back(i);
+  }
+  if (!duplicated.empty()) {
+    problems.push_back(std::to_string(duplicated.size()) + " run(s) are present more than once (overlapping shards, "
+                       "or a shard's folder given twice): " + format_ranges(duplicated));
+    for (std::size_t k = 0; k < duplicated.size() && k < 10; ++k) {
+      std::string line = "run " + std::to_string(duplicated[k]) + " is in";
+      for (std::size_t w = 0; w < where[duplicated[k]].size(); ++w) {
+        line += (w ? " and " : " ") + where[duplicated[k]][w].string();
+      }
+      problems.push_back(line);
+    }
+    if (duplicated.size() > 10) problems.push_back("... and " + std::to_string(duplicated.size() - 10) + " more");
+  }
+  if (!missing.empty()) {
+    std::string line = std::to_string(missing.size()) + " of " + std::to_string(total) +
+                       " planned runs are missing: " + format_ranges(missing);
+    const std::string hint = shard_hint(missing, total);
+    if (!hint.empty()) line += " (" + hint + ")";
+    problems.push_back(line);
+    if (unfinished > 0) {
+      problems.push_back(std::to_string(unfinished) + " unfinished run folder(s) (*.tmp) were found: a sweep was "
+                         "interrupted or is still running");
+    }
+    problems.push_back("finish the missing runs (rerun the shard's hybridnav sweep command: it resumes), or pass "
+                       "every shard's folder, then merge again");
+  }
+  if (!problems.empty()) fail("cannot merge the campaign (plan hash " + data.plan.hash + "):");
+  for (auto& r : records) data.runs.push_back(std::move(*r));
+  return data;
+}
+
+double quantile_sorted(const std::vector<double>& v, double q) {
+  if (v.empty()) throw std::invalid_argument("quantile of an empty sample");
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  const double frac = pos - static_cast<double>(lo);
+  return frac == 0.0 ? v[lo] : v[lo] + frac * (v[hi] - v[lo]);
+}
+
+Quantiles quantiles(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }), values.end());
+  Quantiles q;
+  q.n = values.size();
+  if (values.empty()) return q;
+  std::sort(values.begin(), values.end());
+  q.min = values.front();
+  q.p10 = quantile_sorted(values, 0.1);
+  q.median = quantile_sorted(values, 0.5);
+  q.p90 = quantile_sorted(values, 0.9);
+  q.max = values.back();
+  return q;
+}
+
+std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
+  const auto& plan = data.plan;
+  std::vector<CellStatistics> out(plan.cell_count);
+  std::vector<std::vector<double>> dist(plan.cell_count), ttc(plan.cell_count);
+  std::vector<std::map<std::string, std::size_t>> reasons(plan.cell_count);
+  for (std::size_t c = 0; c < plan.cell_count; ++c) {
+    out[c].cell = c;
+    out[c].values = plan.cell_values(c);
+  }
+  for (const auto& rec : data.runs) {
+    CellStatistics& s = out[rec.run.cell];
+    const auto& j = rec.summary;
+    ++s.runs;
+    const bool ok = j.value("status", std::string()) == "ok";
+    if (run_succeeded(j)) ++s.successes;
+    if (!ok) {
+      ++s.failed;
+      ++reasons[rec.run.cell][j.value("error", std::string("(no reason given)"))];
+    }
+    if (j.contains("converged") && j["converged"].is_boolean() && j["converged"].get<bool>()) ++s.converged;
+    if (const auto c = json_number(j, "collisions"); c && *c > 0) {
+      ++s.runs_with_collisions;
+      s.collisions += static_cast<std::size_t>(*c);
+    }
+    const auto rr = json_number(j, "contacts_robot_robot");
+    const auto ro = json_number(j, "contacts_robot_obstacle");
+    if ((rr && *rr > 0) || (ro && *ro > 0)) ++s.runs_with_contacts;
+    if (ok) {
+      if (const auto d = json_number(j, "min_pair_distance_m")) dist[rec.run.cell].push_back(*d);
+      if (const auto t = json_number(j, "time_to_converge_s")) ttc[rec.run.cell].push_back(*t);
+    }
+  }
+  constexpr double z = 1.959963984540054;
+  for (std::size_t c = 0; c < plan.cell_count; ++c) {
+    CellStatistics& s = out[c];
+    if (s.runs > 0) {
+      const double n = static_cast<double>(s.runs);
+      const double p = static_cast<double>(s.successes) / n;
+      s.success_rate = p;
+      const double denom = 1.0 + z * z / n;
+      const double centre = (p + z * z / (2 * n)) / denom;
+      const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom;
+      s.wilson_low = std::max(0.0, centre - half);
+      s.wilson_high = std::min(1.0, centre + half);
+    }
+    s.min_pair_distance_m = quantiles(dist[c]);
+    s.time_to_converge_s = quantiles(ttc[c]);
+    for (const auto& [reason, count] : reasons[c]) s.failure_reasons.emplace_back(reason, count);
+    std::stable_sort(s.failure_reasons.begin(), s.failure_reasons.end(),
+                     [](const auto& a, const auto& b) { return a.second > b.second; });
+  }
+  return out;
+}
+
+const std::vector<std::string>& campaign_metric_columns() {
+  static const std::vector<std::string> columns = {
+      "sim_time_s",          "jump_count",          "collisions",          "min_pair_distance_m",
+      "min_pair_margin_m",   "min_obstacle_clearance_m", "final_V",      "converged",
+      "time_to_converge_s",  "contacts_robot_robot", "contacts_robot_obstacle", "max_penetration_m", "too_close_steps",
+      "outside_arena_steps", "wheel_over_limit_steps", "saturation_fraction", "slip_mean_mps",
+      "slip_max_mps",        "min_body_distance_m"};
+  return columns;
+}
+
+std::string campaign_csv(const CampaignData& data) {
+  const auto& plan = data.plan;
+  std::string out = "run,cell,replicate";
+  for (const auto& a : plan.spec.axes) out += "," + csv_field(a.key);
+  out += ",seed,status,error,success";
+  for (const auto& c : campaign_metric_columns()) out += "," + c;
+  out += "\n";
+  for (const auto& rec : data.runs) {
+    const auto& j = rec.summary;
+    out += std::to_string(rec.run.index) + "," + std::to_string(rec.run.cell) + "," + std::to_string(rec.run.replicate);
+    for (const auto& v : plan.cell_values(rec.run.cell)) out += "," + csv_field(v);
+    out += "," + std::to_string(rec.run.seed);
+    out += "," + json_cell(j, "status");
+    out += "," + json_cell(j, "error");
+    out += run_succeeded(j) ? ",true" : ",false";
+    for (const auto& c : campaign_metric_columns()) out += "," + json_cell(j, c);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string timings_csv(const CampaignData& data) {
+  std::string out = "run,cell,status,sim_time_s,wall_time_s,real_time_factor\n";
+  for (const auto& rec : data.runs) {
+    const auto& j = rec.summary;
+    out += std::to_string(rec.run.index) + "," + std::to_string(rec.run.cell) + "," + json_cell(j, "status") + "," +
+           json_cell(j, "sim_time_s") + "," + json_cell(j, "wall_time_s") + "," + json_cell(j, "real_time_factor") + "\n";
+  }
+  return out;
+}
+
+std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics>& stats) {
+  std::string out = "cell";
+  for (const auto& a : data.plan.spec.axes) out += "," + csv_field(a.key);
+  out += ",runs,successes,success_rate,success_rate_low95,success_rate_high95,failed,converged,runs_with_collisions,"
+         "collisions,runs_with_contacts";
+  for (const char* m : {"min_pair_distance_m", "time_to_converge_s"}) {
+    for (const char* q : {"n", "min", "p10", "median", "p90", "max"}) out += std::string(",") + m + "_" + q;
+  }
+  out += "\n";
+  auto qcells = [](const Quantiles& q) {
+    std::string s = "," + std::to_string(q.n);
+    for (double v : {q.min, q.p10, q.median, q.p90, q.max}) s += "," + (q.n > 0 ? format_number(v) : std::string());
+    return s;
+  };
+  for (const auto& s : stats) {
+    out += std::to_string(s.cell);
+    for (const auto& v : s.values) out += "," + csv_field(v);
+    out += "," + std::to_string(s.runs) + "," + std::to_string(s.successes) + "," + format_number(s.success_rate) + "," +
+           format_number(s.wilson_low) + "," + format_number(s.wilson_high) + "," + std::to_string(s.failed) + "," +
+           std::to_string(s.converged) + "," + std::to_string(s.runs_with_collisions) + "," +
+           std::to_string(s.collisions) + "," + std::to_string(s.runs_with_contacts);
+    out += qcells(s.min_pair_distance_m) + qcells(s.time_to_converge_s) + "\n";
+  }
+  return out;
+}
+
+std::string campaign_report(const CampaignData& data, const std::vector<CellStatistics>& stats,
+                            const std::vector<ReportFigure>& figures) {
+  const auto& plan = data.plan;
+  const auto& spec = plan.spec;
+  std::string scenario_name = plan.scenario_file;
+  if (!data.runs.empty()) scenario_name = data.runs.front().summary.value("scenario", scenario_name);
+  std::ostringstream o;
+  o << "# Campaign report: " << md_cell(scenario_name) << "\n\n";
+  o << "- Scenario file: `" << plan.scenario_file << "` (mode " << to_string(spec.mode) << ")\n";
+  o << "- Plan hash: `" << plan.hash << "`; base seed " << spec.base_seed << "; " << spec.runs_per_cell
+    << " run(s) per cell; " << plan.cell_count << " cell(s); " << plan.run_count() << " run(s)\n";
+  if (spec.axes.empty()) {
+    o << "- Swept: nothing (one cell)\n";
+  } else {
+    o << "- Swept:";
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      o << (a ? ";" : "") << " `" << spec.axes[a].key << "` =";
+      for (std::size_t v = 0; v < spec.axes[a].values.size(); ++v) o << (v ? ", " : " ") << md_cell(spec.axes[a].values[v]);
+    }
+    o << "\n";
+  }
+  if (spec.perturb_pose_sigma_m > 0 || spec.perturb_heading_sigma_rad > 0) {
+    o << "- Initial poses perturbed by Gaussian noise: sigma " << format_number(spec.perturb_pose_sigma_m)
+      << " m on x and y, " << format_number(spec.perturb_heading_sigma_rad) << " rad on the heading\n";
+  } else {
+    o << "- Initial poses: as in the scenario\n";
+  }
+  o << "- A run is a success when it completed (status ok), converged, had no collisions (barrier sign changes) and, "
+       "in physics mode, no robot-robot or robot-obstacle contacts.\n";
+  o << "- Quantiles interpolate linearly between order statistics; min_pair_distance_m is taken over the completed "
+       "runs, time_to_converge_s over the converged ones (n says how many).\n\n";
+
+  o << "## Overview\n\n| cell |";
+  for (const auto& a : spec.axes) o << " " << md_cell(a.key) << " |";
+  o << " runs | successes | success rate (95 % CI) | failed | converged | runs with collisions | collisions |";
+  const bool physics = spec.mode == RunMode::Physics;
+  if (physics) o << " runs with contacts |";
+  o << "\n|---:|";
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) o << "---:|";
+  o << "---:|---:|---:|---:|---:|---:|---:|";
+  if (physics) o << "---:|";
+  o << "\n";
+  for (const auto& s : stats) {
+    o << "| " << s.cell << " |";
+    for (const auto& v : s.values) o << " " << md_cell(v) << " |";
+    o << " " << s.runs << " | " << s.successes << " | " << fmt("%.1f %%", 100.0 * s.success_rate) << " ("
+      << fmt("%.1f", 100.0 * s.wilson_low) << "-" << fmt("%.1f %%", 100.0 * s.wilson_high) << ") | " << s.failed << " | "
+      << s.converged << " | " << s.runs_with_collisions << " | " << s.collisions << " |";
+    if (physics) o << " " << s.runs_with_contacts << " |";
+    o << "\n";
+  }
+  o << "\n";
+  for (const auto& s : stats) {
+    o << "## Cell " << s.cell;
+    if (!spec.axes.empty()) {
+      o << ":";
+      for (std::size_t a = 0; a < spec.axes.size(); ++a) o << (a ? ", " : " ") << spec.axes[a].key << " = " << md_cell(s.values[a]);
+    }
+    o << "\n\n";
+    o << s.runs << " run(s), " << s.successes << " success(es) (" << fmt("%.1f %%", 100.0 * s.success_rate) << "), "
+      << s.failed << " failed, " << s.runs_with_collisions << " with collisions (" << s.collisions << " in all).\n\n";
+    o << "| metric | n | min | 10 % | median | 90 % | max |\n|---|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& [name, q] : {std::pair<const char*, const Quantiles*>{"min_pair_distance_m", &s.min_pair_distance_m},
+                                  {"time_to_converge_s", &s.time_to_converge_s}}) {
+      o << "| " << name << " | " << q->n;
+      if (q->n == 0) {
+        o << " | - | - | - | - | - |\n";
+      } else {
+        o << " | " << num4(q->min) << " | " << num4(q->p10) << " | " << num4(q->median) << " | " << num4(q->p90) << " | "
+          << num4(q->max) << " |\n";
+      }
+    }
+    o << "\n";
+    if (!s.failure_reasons.empty()) {
+      o << "Failures:\n\n";
+      for (std::size_t k = 0; k < s.failure_reasons.size() && k < 5; ++k) {
+        o << "- " << s.failure_reasons[k].second << " x " << md_cell(s.failure_reasons[k].first) << "\n";
+      }
+      if (s.failure_reasons.size() > 5) o << "- ... and " << s.failure_reasons.size() - 5 << " other reason(s)\n";
+      o << "\n";
+    }
+  }
+  if (!figures.empty()) {
+    o << "## Figures\n\n";
+    for (const auto& f : figures) o << "![" << f.title << "](" << f.file << ")\n\n";
+  }
+  o << "Per-run values: `campaign.csv`; per-cell statistics: `cells.csv`; wall-clock times: `timings.csv`.\n";
+  return o.str();
+}
+
+int success_plot_axis(const CampaignPlan& plan, const std::string& x_key) {
+  const auto& axes = plan.spec.axes;
+  if (!x_key.empty()) {
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      if (axes[a].key == x_key) return static_cast<int>(a);
+    }
+    std::string keys;
+    for (const auto& a : axes) keys += (keys.empty() ? "" : ", ") + a.key;
+    throw std::invalid_argument("--plot-x " + x_key + " is not a swept key (swept: " + (keys.empty() ? "none" : keys) + ")");
+  }
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    if (axes[a].values.size() > 1 && axes[a].key.starts_with("noise.")) return static_cast<int>(a);
+  }
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    if (axes[a].values.size() > 1) return static_cast<int>(a);
+  }
+  return -1;
+}
+
+SuccessPlotData success_plot_data(const CampaignData& data, const std::vector<CellStatistics>& stats, int axis) {
+  const auto& plan = data.plan;
+  SuccessPlotData out;
+  if (axis < 0) {
+    out.x_label = "cell";
+    SuccessSeries s;
+    for (const auto& c : stats) {
+      s.x.push_back(static_cast<double>(c.cell));
+      s.rate.push_back(c.success_rate);
+    }
+    out.series.push_back(std::move(s));
+    return out;
+  }
+  const auto& ax = plan.spec.axes[static_cast<std::size_t>(axis)];
+  out.x_label = ax.key;
+  out.x_value_labels = ax.values;
+  std::vector<double> xs;
+  for (std::size_t v = 0; v < ax.values.size(); ++v) {
+    const auto n = parse_number(ax.values[v]);
+    if (!n) out.numeric_x = false;
+    xs.push_back(n.value_or(0.0));
+  }
+  if (!out.numeric_x) {
+    for (std::size_t v = 0; v < xs.size(); ++v) xs[v] = static_cast<double>(v + 1);
+  }
+  std::vector<std::size_t> others;
+  for (std::size_t a : varying_axes(plan)) {
+    if (static_cast<int>(a) != axis) others.push_back(a);
+  }
+  std::map<std::string, std::size_t> series_of;
+  for (const auto& c : stats) {
+    const auto coords = plan.cell_coordinates(c.cell);
+    std::string name;
+    for (std::size_t a : others) {
+      name += (name.empty() ? "" : ", ") + plan.spec.axes[a].key + "=" + plan.spec.axes[a].values[coords[a]];
+    }
+    auto it = series_of.find(name);
+    if (it == series_of.end()) {
+      it = series_of.emplace(name, out.series.size()).first;
+      out.series.push_back({name, {}, {}});
+    }
+    auto& s = out.series[it->second];
+    s.x.push_back(xs[coords[static_cast<std::size_t>(axis)]]);
+    s.rate.push_back(c.success_rate);
+  }
+  for (auto& s : out.series) {
+    std::vector<std::size_t> order(s.x.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.x[a] < s.x[b]; });
+    SuccessSeries sorted{s.name, {}, {}};
+    for (std::size_t i : order) {
+      sorted.x.push_back(s.x[i]);
+      sorted.rate.push_back(s.rate[i]);
+    }
+    s = std::move(sorted);
+  }
+  return out;
+}
+
+std::vector<CellSample> min_distance_samples(const CampaignData& data) {
+  const auto& plan = data.plan;
+  const auto varying = varying_axes(plan);
+  std::vector<CellSample> out(plan.cell_count);
+  for (std::size_t c = 0; c < plan.cell_count; ++c) {
+    const auto values = plan.cell_values(c);
+    std::string label;
+    if (varying.empty()) {
+      label = "all runs";
+    } else if (plan.cell_count <= 8) {
+      for (std::size_t a : varying) label += (label.empty() ? "" : ", ") + values[a];
+    } else {
+      label = std::to_string(c);
+    }
+    out[c].label = label;
+  }
+  for (const auto& rec : data.runs) {
+    if (rec.summary.value("status", std::string()) != "ok") continue;
+    if (const auto d = json_number(rec.summary, "min_pair_distance_m")) out[rec.run.cell].values.push_back(*d);
+  }
+  return out;
+}
+
+void prepare_merge_output(const CampaignData& data, const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw std::runtime_error("cannot create " + out.string() + ": " + ec.message());
+  if (fs::exists(out / "plan.json", ec)) {
+    std::string hash;
+    try {
+      hash = read_json_file(out / "plan.json").value("plan_hash", std::string());
+    } catch (const std::exception&) {
+      hash = "unreadable";
+    }
+    if (hash != data.plan.hash) {
+      throw std::runtime_error("--out " + out.string() + " holds another campaign (plan hash " + hash +
+                               "; merging plan hash " + data.plan.hash + "); choose another --out");
+    }
+  } else {
+    write_file_replacing(out / "scenario.yaml", data.plan.scenario_text);
+    write_file_replacing(out / "plan.json", plan_to_json(data.plan).dump(1) + "\n");
+  }
+}
+
+void write_campaign_tables(const CampaignData& data, const fs::path& out, const std::vector<ReportFigure>& figures) {
+  prepare_merge_output(data, out);
+  const auto stats = cell_statistics(data);
+  write_file_replacing(out / "campaign.csv", campaign_csv(data));
+  write_file_replacing(out / "cells.csv", cells_csv(data, stats));
+  write_file_replacing(out / "timings.csv", timings_csv(data));
+  write_file_replacing(out / "report.md", campaign_report(data, stats, figures));
+}
+
+}  // namespace hybridnav::engine

@@ -1,0 +1,128 @@
+#pragma once
+// Merging a campaign's folders (shards) and summarising it (docs/campaigns.md): checks that every
+// planned run is present exactly once with the same plan hash, then writes campaign.csv (one row
+// per run, no wall-clock columns: the same bytes however the campaign was run), timings.csv (wall
+// times), cells.csv (per-cell statistics) and report.md. The plots are drawn by the cli/ glue
+// (cli/campaign_plots.hpp) from the series computed here.
+
+#include "engine/campaign_plan.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// A refused merge: missing, duplicate or mismatched runs or shards. what() lists every problem.
+class CampaignMergeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One finished run, as read back from its folder.
+struct CampaignRunRecord {
+  PlannedRun run;
+  nlohmann::json summary;
+  std::filesystem::path dir;
+};
+
+/// A whole campaign: its plan and every run, by index.
+struct CampaignData {
+  CampaignPlan plan;
+  std::vector<CampaignRunRecord> runs;  ///< runs[i].run.index == i
+};
+
+/// Reads the folders (each with plan.json, scenario.yaml and runs/). Throws CampaignMergeError when
+/// a folder is not a campaign, the plan hashes differ, a run belongs to another plan, or a planned
+/// index is missing or present more than once (the message names the indices and folders).
+CampaignData collect_campaign(const std::vector<std::filesystem::path>& dirs);
+
+/// Runs grouped by cell, with the statistics of report.md and cells.csv.
+struct Quantiles {
+  std::size_t n{0};  ///< finite values
+  double min{0}, p10{0}, median{0}, p90{0}, max{0};
+};
+struct CellStatistics {
+  std::size_t cell{0};
+  std::vector<std::string> values;  ///< of each axis
+  std::size_t runs{0};
+  std::size_t successes{0};
+  double success_rate{0.0};
+  double wilson_low{0.0}, wilson_high{0.0};  ///< 95 % Wilson score interval of the success rate
+  std::size_t failed{0};                     ///< status "failed"
+  std::size_t converged{0};
+  std::size_t runs_with_collisions{0};       ///< collisions > 0
+  std::size_t collisions{0};                 ///< sum of collisions
+  std::size_t runs_with_contacts{0};         ///< physics: robot-robot or robot-obstacle contacts > 0
+  Quantiles min_pair_distance_m;             ///< over the runs that completed (status ok)
+  Quantiles time_to_converge_s;              ///< over the runs that converged
+  std::vector<std::pair<std::string, std::size_t>> failure_reasons;  ///< error text, count (most frequent first)
+};
+
+/// Linear interpolation between order statistics (numpy's default); values must be sorted, non-empty.
+double quantile_sorted(const std::vector<double>& sorted, double q);
+/// min, 10 %, median, 90 %, max of the finite values.
+Quantiles quantiles(std::vector<double> values);
+
+std::vector<CellStatistics> cell_statistics(const CampaignData& data);
+
+/// The metric columns of campaign.csv, after run, cell, replicate, the swept keys, seed, status,
+/// error and success.
+const std::vector<std::string>& campaign_metric_columns();
+
+/// campaign.csv (one row per run, by index).
+std::string campaign_csv(const CampaignData& data);
+/// timings.csv: run, cell, status, sim_time_s, wall_time_s, real_time_factor.
+std::string timings_csv(const CampaignData& data);
+/// cells.csv: one row per cell with the statistics.
+std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics>& stats);
+
+/// A figure referenced by report.md.
+struct ReportFigure {
+  std::string title;
+  std::string file;  ///< relative to report.md
+};
+/// report.md: the campaign, an overview table, then a table per cell (quantiles, failure reasons).
+std::string campaign_report(const CampaignData& data, const std::vector<CellStatistics>& stats,
+                            const std::vector<ReportFigure>& figures);
+
+/// The axis the success-rate plot puts on x: x_key when given (must be swept; throws
+/// std::invalid_argument otherwise), else the first swept noise.* key with several values, else the
+/// first key with several values, else none (-1).
+int success_plot_axis(const CampaignPlan& plan, const std::string& x_key);
+
+/// Data of the success-rate plot: one series per combination of the other axes' values.
+struct SuccessSeries {
+  std::string name;        ///< "ground.wheel_friction=0.5" (empty for a single series)
+  std::vector<double> x;   ///< the axis value (or its position 1, 2, ... when not a number)
+  std::vector<double> rate;
+};
+struct SuccessPlotData {
+  std::string x_label;
+  std::vector<SuccessSeries> series;
+  std::vector<std::string> x_value_labels;  ///< the axis values (for non-numeric axes)
+  bool numeric_x{true};
+};
+SuccessPlotData success_plot_data(const CampaignData& data, const std::vector<CellStatistics>& stats, int axis);
+
+/// Data of the minimum-distance plot: min_pair_distance_m of the completed runs of each cell.
+struct CellSample {
+  std::string label;  ///< short: the values of the axes that vary, or "cell N"
+  std::vector<double> values;
+};
+std::vector<CellSample> min_distance_samples(const CampaignData& data);
+
+/// Creates out for the merged outputs; refuses (std::runtime_error) a folder holding another
+/// campaign's plan.json; writes plan.json and scenario.yaml there when it has none.
+void prepare_merge_output(const CampaignData& data, const std::filesystem::path& out);
+
+/// Writes campaign.csv, cells.csv, timings.csv and report.md into out (prepare_merge_output first).
+/// figures are listed in the report.
+void write_campaign_tables(const CampaignData& data, const std::filesystem::path& out,
+                           const std::vector<ReportFigure>& figures);
+
+}  // namespace hybridnav::engine

@@ -1,0 +1,346 @@
+#include "engine/campaign_runner.hpp"
+
+#include "engine/controller_setup.hpp"
+#include "engine/run_output.hpp"
+#include "worlds/scenario_loader.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <thread>
+
+namespace hybridnav::engine {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Files and folders a campaign writes into DIR (removed by prepare_campaign_directory with force).
+const char* const kCampaignEntries[] = {"plan.json",    "scenario.yaml",    "runs",           "campaign.csv",
+                                        "cells.csv",    "timings.csv",      "report.md",      "success_rate.png",
+                                        "min_distance.png"};
+
+void remove_or_throw(const fs::path& p) {
+  std::error_code ec;
+  fs::remove_all(p, ec);
+  if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+}
+
+// A number of a JSON object, or nullopt when absent or not a number.
+std::optional<double> number_of(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+nlohmann::json setup_failure_summary(const CampaignPlan& plan, const PlannedRun& r, const worlds::Scenario* s,
+                                     const std::string& error, double wall_s) {
+  nlohmann::json j;
+  j["scenario"] = s != nullptr ? s->name : plan.scenario_file;
+  j["scenario_file"] = plan.scenario_file;
+  j["mode"] = to_string(plan.spec.mode);
+  j["seed"] = r.seed;
+  j["status"] = "failed";
+  j["error"] = error;
+  j["failure_stage"] = "setup";
+  j["robots"] = s != nullptr ? s->robots.size() : 0;
+  j["sim_time_s"] = 0.0;
+  j["wall_time_s"] = wall_s;
+  j["real_time_factor"] = 0.0;
+  j["jumps"] = nlohmann::json::array();
+  j["jump_count"] = 0;
+  for (const char* k : {"min_pair_distance_m", "min_pair_margin_m", "min_obstacle_clearance_m", "collisions", "final_V",
+                        "time_to_converge_s"}) {
+    j[k] = nullptr;
+  }
+  j["converged"] = false;
+  return j;
+}
+
+// Whether dir holds anything but a campaign's own entries (and their temporary files): another
+// shard sharing the folder may have created runs/ before writing plan.json.
+bool has_foreign_entries(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    bool ours = name.starts_with("plan.json.tmp.") || name.starts_with("scenario.yaml.tmp.");
+    for (const char* c : kCampaignEntries) ours = ours || name == c;
+    if (!ours) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+nlohmann::json read_json_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  try {
+    return nlohmann::json::parse(buf.str());
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path.string() + " is not valid JSON: " + e.what());
+  }
+}
+
+void write_file_replacing(const fs::path& path, std::string_view content) {
+  static std::atomic<unsigned long> counter{0};
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string() + " (disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string());
+  }
+}
+
+void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw std::runtime_error("--out " + dir.string() + " exists and is not a folder");
+    const fs::path plan_file = dir / "plan.json";
+    bool other = false;
+    std::string why;
+    if (fs::exists(plan_file, ec)) {
+      std::string hash;
+      try {
+        hash = read_json_file(plan_file).value("plan_hash", std::string());
+      } catch (const std::exception&) {
+        hash = "unreadable";
+      }
+      if (hash != plan.hash) {
+        other = true;
+        why = dir.string() + " holds another campaign (plan hash " + hash + "; this sweep's plan hash is " + plan.hash +
+              ": different scenario, --set, --runs, --seed, --mode or perturbation)";
+      }
+    } else if (has_foreign_entries(dir)) {
+      other = true;
+      why = "--out " + dir.string() + " is not empty and holds no campaign (no plan.json)";
+    }
+    if (other && !force) throw std::runtime_error(why + "; choose another --out, or pass --force to discard it");
+    if (other) {
+      for (const char* name : kCampaignEntries) remove_or_throw(dir / name);
+    }
+  } else {
+    fs::create_directories(dir, ec);
+    if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  }
+  fs::create_directories(dir / "runs", ec);
+  if (ec) throw std::runtime_error("cannot create " + (dir / "runs").string() + ": " + ec.message());
+  write_file_replacing(dir / "scenario.yaml", plan.scenario_text);
+  write_file_replacing(dir / "plan.json", plan_to_json(plan).dump(1) + "\n");
+}
+
+bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t index, bool retry_failed) {
+  const fs::path run_dir = dir / "runs" / run_dir_name(index, plan.run_count());
+  std::error_code ec;
+  if (!fs::exists(run_dir / "run.json", ec) || !fs::exists(run_dir / "summary.json", ec)) return false;
+  try {
+    const auto rj = read_json_file(run_dir / "run.json");
+    if (rj.value("plan_hash", std::string()) != plan.hash) return false;
+    if (!rj.contains("index") || rj["index"].get<std::size_t>() != index) return false;
+    if (retry_failed) {
+      const auto sj = read_json_file(run_dir / "summary.json");
+      if (sj.value("status", std::string()) != "ok") return false;
+    }
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+nlohmann::json execute_planned_run(const CampaignPlan& plan, std::size_t index, const fs::path& out_dir,
+                                   double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text) {
+  const PlannedRun r = plan.run(index);
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + out_dir.string() + ": " + ec.message());
+
+  nlohmann::json rj;
+  rj["plan_hash"] = plan.hash;
+  rj["index"] = r.index;
+  rj["cell"] = r.cell;
+  rj["replicate"] = r.replicate;
+  rj["seed"] = r.seed;
+  nlohmann::json params = nlohmann::json::object();
+  const auto values = plan.cell_values(r.cell);
+  for (std::size_t a = 0; a < values.size(); ++a) params[plan.spec.axes[a].key] = values[a];
+  rj["parameters"] = params;
+  rj["shard"] = shard_text;
+  rj["time_limit_s"] = time_limit_s;
+
+  auto overrides = plan.run_overrides(index);
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const bool perturbed = plan.spec.perturb_pose_sigma_m > 0 || plan.spec.perturb_heading_sigma_rad > 0;
+  nlohmann::json summary;
+  worlds::Scenario s;
+  bool loaded = false;
+  ControllerSetup setup;
+  std::string setup_error;
+  try {
+    s = worlds::load_scenario_text(plan.scenario_text, plan.scenario_file, overrides);
+    loaded = true;
+    if (perturbed) {
+      const auto offsets = pose_perturbation(r.seed, s.robots.size(), plan.spec.perturb_pose_sigma_m,
+                                             plan.spec.perturb_heading_sigma_rad);
+      nlohmann::json pj = nlohmann::json::array();
+      for (std::size_t i = 0; i < offsets.size(); ++i) {
+        pj.push_back({{"robot", i + 1},
+                      {"dx_m", offsets[i].dx_m},
+                      {"dy_m", offsets[i].dy_m},
+                      {"dtheta_rad", offsets[i].dtheta_rad}});
+      }
+      rj["perturbation"] = pj;
+      const auto extra = perturbation_overrides(s, offsets, plan.spec.perturb_pose_sigma_m,
+                                                plan.spec.perturb_heading_sigma_rad);
+      overrides.insert(overrides.end(), extra.begin(), extra.end());
+      loaded = false;
+      s = worlds::load_scenario_text(plan.scenario_text, plan.scenario_file, overrides);
+      loaded = true;
+    }
+    setup = build_controller(s);
+  } catch (const std::exception& e) {
+    setup_error = std::string(perturbed ? "setup failed (perturbed start): " : "setup failed: ") + e.what();
+    while (!setup_error.empty() && setup_error.back() == '\n') setup_error.pop_back();
+  }
+  nlohmann::json ov = nlohmann::json::array();
+  for (const auto& o : overrides) ov.push_back(o.key_path + "=" + o.value);
+  rj["overrides"] = ov;
+
+  if (!setup_error.empty()) {
+    summary = setup_failure_summary(plan, r, loaded ? &s : nullptr, setup_error, elapsed());
+    if (loaded) write_file_atomically(out_dir / "scenario.yaml", worlds::emit_scenario(s));
+    write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
+  } else {
+    RunSettings settings;
+    settings.out_dir = out_dir;
+    settings.force = true;
+    settings.scenario_path = plan.scenario_file;
+    settings.progress = false;
+    settings.wall_time_limit_s = time_limit_s;
+    settings.cancel = cancel;
+    RunResult result = run_scenario(s, setup, plan.spec.mode, settings);
+    summary = std::move(result.summary);
+    if (!result.ok && summary.value("status", std::string()) != "failed") {
+      // The outputs could not be written: that is the campaign's problem, not the run's.
+      throw std::runtime_error(out_dir.string() + ": " + result.error);
+    }
+  }
+  write_file_atomically(out_dir / "run.json", rj.dump(2) + "\n");
+  return summary;
+}
+
+CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& options) {
+  CampaignRunReport report;
+  const fs::path runs_dir = options.dir / "runs";
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.run_count(); ++i) {
+    if (!options.shard.contains(i)) continue;
+    ++report.shard_runs;
+    if (run_is_finished(plan, options.dir, i, options.retry_failed)) {
+      ++report.already_done;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  CampaignProgress progress;
+  progress.shard_runs = report.shard_runs;
+  progress.already_done = report.already_done;
+  progress.to_run = todo.size();
+  if (options.on_progress) options.on_progress(progress);
+
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::string first_error;
+  const auto cancelled = [&]() { return options.cancel != nullptr && options.cancel->load(); };
+  const std::string shard_text = options.shard.text();
+
+  auto worker = [&]() {
+    while (!stop.load() && !cancelled()) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) return;
+      const std::size_t index = todo[k];
+      const std::string name = run_dir_name(index, plan.run_count());
+      const fs::path tmp = runs_dir / (name + ".tmp");
+      const fs::path final_dir = runs_dir / name;
+      try {
+        remove_or_throw(tmp);
+        nlohmann::json summary = execute_planned_run(plan, index, tmp, options.time_limit_s, options.cancel, shard_text);
+        if (cancelled()) {
+          // Stopped from outside: not a result of the run. It runs again on resume.
+          std::error_code ec;
+          fs::remove_all(tmp, ec);
+          std::lock_guard lock(mutex);
+          ++report.abandoned;
+          return;
+        }
+        if (!options.keep_trajectories) {
+          std::error_code ec;
+          fs::remove(tmp / "trajectory.csv", ec);
+        }
+        remove_or_throw(final_dir);  // a stale run of another plan, or a failed run being retried
+        std::error_code ec;
+        fs::rename(tmp, final_dir, ec);
+        if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + final_dir.string() + ": " + ec.message());
+        const bool failed = summary.value("status", std::string()) != "ok";
+        std::lock_guard lock(mutex);
+        ++report.ran;
+        if (failed) ++report.failed;
+        progress.done = report.ran;
+        progress.failed = report.failed;
+        progress.last_index = index;
+        progress.last_failed = failed;
+        progress.last_error = failed ? summary.value("error", std::string()) : std::string();
+        if (options.on_progress) options.on_progress(progress);
+      } catch (const std::exception& e) {
+        std::lock_guard lock(mutex);
+        if (first_error.empty()) first_error = e.what();
+        stop = true;
+        return;
+      }
+    }
+  };
+  const unsigned threads = static_cast<unsigned>(
+      std::max<std::size_t>(1, std::min<std::size_t>(options.threads == 0 ? 1 : options.threads, todo.size())));
+  if (!todo.empty()) {
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+  }
+  if (!first_error.empty()) throw std::runtime_error(first_error);
+  report.complete = report.already_done + report.ran == report.shard_runs;
+  return report;
+}
+
+bool run_succeeded(const nlohmann::json& summary) {
+  if (summary.value("status", std::string()) != "ok") return false;
+  const auto conv = summary.find("converged");
+  if (conv == summary.end() || !conv->is_boolean() || !conv->get<bool>()) return false;
+  const auto collisions = number_of(summary, "collisions");
+  if (!collisions || *collisions != 0) return false;
+  for (const char* k : {"contacts_robot_robot", "contacts_robot_obstacle"}) {
+    if (summary.contains(k) && !summary[k].is_null()) {
+      const auto v = number_of(summary, k);
+      if (!v || *v != 0) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace hybridnav::engine
