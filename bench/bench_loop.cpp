@@ -75,8 +75,13 @@ void BM_PhysicsLoop(benchmark::State& state) {
   std::filesystem::remove_all(out);
 }
 
-// The wheel commands of every tick of one loop run: commands[tick][robot] = (left, right).
-std::vector<std::vector<std::pair<double, double>>> recorded_commands(const worlds::Scenario& base, int n) {
+struct Recording {
+  std::vector<std::vector<std::pair<double, double>>> commands;  ///< [tick][robot] = (left, right)
+  std::vector<std::pair<double, double>> final_axles;            ///< the loop's last axle positions
+};
+
+// The wheel commands of every tick of one loop run, and where the robots ended.
+Recording recorded_commands(const worlds::Scenario& base, int n) {
   worlds::Scenario s = base;
   s.timing.output_period_s = s.timing.control_period_s;  // a trajectory row every tick
   const engine::ControllerSetup setup = engine::build_controller(s);
@@ -88,33 +93,41 @@ std::vector<std::vector<std::pair<double, double>>> recorded_commands(const worl
   std::ifstream in(out / "trajectory.csv");
   std::string line;
   std::getline(in, line);  // header: wheel_cmd_left_radps, wheel_cmd_right_radps are columns 15, 16
-  std::vector<std::vector<std::pair<double, double>>> commands;
+  Recording rec;
+  rec.final_axles.resize(static_cast<std::size_t>(n));
   while (std::getline(in, line)) {
     std::vector<std::string> f;
     std::stringstream ls(line);
     std::string field;
     while (std::getline(ls, field, ',')) f.push_back(field);
     const int robot = std::stoi(f[1]);
-    if (robot == 1) commands.emplace_back();
-    commands.back().emplace_back(std::stod(f[14]), std::stod(f[15]));
+    if (robot == 1) rec.commands.emplace_back();
+    rec.commands.back().emplace_back(std::stod(f[14]), std::stod(f[15]));
+    rec.final_axles[static_cast<std::size_t>(robot - 1)] = {std::stod(f[7]), std::stod(f[8])};
   }
+  rec.commands.pop_back();  // the last row is the end of the run: no step follows it
   std::filesystem::remove_all(out);
-  return commands;
+  return rec;
 }
 
 void BM_BareBullet(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double duration = duration_for(n);
   const worlds::Scenario s = scenario_for(n, duration);
-  const auto commands = recorded_commands(s, n);
+  const Recording rec = recorded_commands(s, n);
+  double deviation = 0.0;
   for (auto _ : state) {
     engine::PhysicsWorld world(engine::physics_config(s));
-    for (const auto& tick : commands) {
+    for (const auto& tick : rec.commands) {
       for (std::size_t i = 0; i < world.robot_count(); ++i) world.robot(i).command_wheel_speeds(tick[i].first, tick[i].second);
       for (int k = 0; k < s.timing.physics_substeps; ++k) world.step();
     }
-    benchmark::DoNotOptimize(world.robot(0).pose());
+    for (std::size_t i = 0; i < world.robot_count(); ++i) {
+      const auto p = world.robot(i).pose();
+      deviation = std::max(deviation, std::hypot(p.x_m - rec.final_axles[i].first, p.y_m - rec.final_axles[i].second));
+    }
   }
+  state.counters["replay_deviation_m"] = deviation;  // 0: the replay stepped the very same motion
   state.counters["robots"] = n;
   state.counters["real_time_factor"] = benchmark::Counter(duration, benchmark::Counter::kIsIterationInvariantRate);
 }
