@@ -166,7 +166,7 @@ TEST_CASE("render command: the same run folder gives the same PNG bytes", "[rend
   const fs::path b = test_root() / "same-b";
   REQUIRE(run_binary("render " + q(run) + " --at 1.25 --overview --out " + q(a)).code == 0);
   REQUIRE(run_binary("render " + q(run) + " --at 1.25 --overview --out " + q(b)).code == 0);
-  for (const fs::path rel : {fs::path("snapshots") / "t_001.25.png", fs::path("overview.png")}) {
+  for (const fs::path& rel : {fs::path("snapshots") / "t_001.25.png", fs::path("overview.png")}) {
     INFO(rel);
     const auto bytes = file_bytes(a / rel);
     CHECK(bytes.size() > 1000);
