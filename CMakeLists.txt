@@ -27,6 +27,8 @@ endif()
 if(HYBRIDNAV_SANITIZE)
   target_compile_options(hybridnav_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(hybridnav_options INTERFACE -fsanitize=address,undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside std::function under -fsanitize.
+  target_compile_options(hybridnav_options INTERFACE -Wno-maybe-uninitialized)
 endif()
 target_include_directories(hybridnav_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 

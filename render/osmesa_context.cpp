@@ -65,3 +65,11 @@ std::string OsMesaContext::backend_name() const {
 std::unique_ptr<GlContext> create_offscreen_gl_context() { return std::make_unique<OsMesaContext>(3, 3); }
 
 }  // namespace hybridnav::render
+
+#if defined(__SANITIZE_ADDRESS__)
+// LeakSanitizer (HYBRIDNAV_SANITIZE builds): Mesa's OSMesa keeps a small framebuffer record per
+// context (allocated in OSMesaMakeCurrent) that OSMesaDestroyContext never frees; it is not ours.
+// Defined here so that every program that renders gets it.
+extern "C" const char* __lsan_default_suppressions();  // NOLINT: the LSan hook has this exact name
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif

@@ -9,6 +9,8 @@ namespace hybridnav::test {
 void start_counting_allocations();
 std::size_t stop_counting_allocations();
 std::size_t allocations_so_far();
+/// False in sanitizer builds, where the global allocation functions cannot be replaced.
+bool allocation_counting_available();
 
 /// Counts operator new calls during its lifetime (single-threaded use).
 class AllocationCounter {

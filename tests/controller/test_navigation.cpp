@@ -400,6 +400,10 @@ TEST_CASE("unit-speed chi moves every column at the rate k_chi", "[field]") {
 }
 
 TEST_CASE("the controller step allocates nothing", "[hybrid][alloc]") {
+  if (!test::allocation_counting_available()) {
+    WARN("allocation counting is not available in sanitizer builds");
+    return;
+  }
   for (std::size_t n : {4u, 25u}) {
     const NavigationProblem p = test::grid_problem(n);
     const NavigationModel m = compile(p);

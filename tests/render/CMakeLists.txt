@@ -1,7 +1,6 @@
 # Tests of render/: pure geometry (no GL) and headless OSMesa rendering checked pixel by pixel.
 hybridnav_add_test(test_render
   SOURCES
-    lsan_suppressions.cpp
     test_canvas.cpp
     test_frame_renderer.cpp
     test_png_file.cpp
