@@ -34,12 +34,32 @@ double clamp_target(const ParameterRange& r, double current) {
   return std::clamp(current, r.min, r.max);
 }
 
-// Minimises w_u (u - c_u)^2 + w_v (v - c_v)^2 on the line v = b0 + m u, u in [lo, hi].
-double minimise_on_line(double w_u, double c_u, double w_v, double c_v, double b0, double m, double lo,
-                        double hi, double u_current) {
+// Minimises w_u (u - c_u)^2 + w_v (v - c_v)^2 on a_u u + a_v v = -r (|a_v| >= |a_u| > 0 or
+// a_u = 0) within the box, writing u and v; false when the line misses the box. Zero weights
+// fall back to the current values (Pi does not decide there).
+bool minimise_on_active_line(double a_u, double a_v, double r, const ParameterRange& range_u,
+                             const ParameterRange& range_v, double current_u, double current_v, double& u,
+                             double& v) {
+  const double m = -a_u / a_v;  // v = b0 + m u
+  const double b0 = -r / a_v;
+  double lo = range_u.min;
+  double hi = range_u.max;
+  if (m != 0.0) {
+    const double e1 = (range_v.min - b0) / m;
+    const double e2 = (range_v.max - b0) / m;
+    lo = std::max(lo, std::min(e1, e2));
+    hi = std::min(hi, std::max(e1, e2));
+  }
+  if (lo > hi) return false;
+  const bool any_weight = range_u.weight > 0 || range_v.weight > 0;
+  const double w_u = any_weight ? range_u.weight : 1.0;
+  const double w_v = range_v.weight;
+  const double c_u = range_u.weight > 0 ? range_u.target : current_u;
+  const double c_v = range_v.weight > 0 ? range_v.target : current_v;
   const double denom = w_u + w_v * m * m;
-  double u = denom > 0 ? (w_u * c_u - w_v * m * (b0 - c_v)) / denom : u_current;
-  return std::clamp(u, lo, hi);
+  u = std::clamp(denom > 0 ? (w_u * c_u - w_v * m * (b0 - c_v)) / denom : current_u, lo, hi);
+  v = std::clamp(b0 + m * u, range_v.min, range_v.max);
+  return true;
 }
 
 }  // namespace
@@ -61,44 +81,12 @@ GammaSolution solve_gamma_problem(const GammaProblem& p) {
     s.g2 = v0;
     return s;
   }
-  // Otherwise the constraint is active: minimise along a1 g1 + a2 g2 = -r inside the box.
-  const bool by_g1 = std::abs(p.a2) >= std::abs(p.a1);
-  if (by_g1) {
-    // g2 = b0 + m g1.
-    const double m = -p.a1 / p.a2;
-    const double b0 = -p.r / p.a2;
-    double lo = p.gamma1.min;
-    double hi = p.gamma1.max;
-    if (m != 0.0) {
-      const double e1 = (p.gamma2.min - b0) / m;
-      const double e2 = (p.gamma2.max - b0) / m;
-      lo = std::max(lo, std::min(e1, e2));
-      hi = std::min(hi, std::max(e1, e2));
-    }
-    if (lo > hi) return corner;  // only round-off separates the line from the box
-    const double w_u = p.gamma1.weight > 0 || p.gamma2.weight > 0 ? p.gamma1.weight : 1.0;
-    const double c_u = p.gamma1.weight > 0 ? p.gamma1.target : p.current_g1;
-    const double c_v = p.gamma2.weight > 0 ? p.gamma2.target : p.current_g2;
-    s.g1 = minimise_on_line(w_u, c_u, p.gamma2.weight, c_v, b0, m, lo, hi, p.current_g1);
-    s.g2 = std::clamp(b0 + m * s.g1, p.gamma2.min, p.gamma2.max);
-  } else {
-    const double m = -p.a2 / p.a1;
-    const double b0 = -p.r / p.a1;
-    double lo = p.gamma2.min;
-    double hi = p.gamma2.max;
-    if (m != 0.0) {
-      const double e1 = (p.gamma1.min - b0) / m;
-      const double e2 = (p.gamma1.max - b0) / m;
-      lo = std::max(lo, std::min(e1, e2));
-      hi = std::min(hi, std::max(e1, e2));
-    }
-    if (lo > hi) return corner;
-    const double w_u = p.gamma1.weight > 0 || p.gamma2.weight > 0 ? p.gamma2.weight : 1.0;
-    const double c_u = p.gamma2.weight > 0 ? p.gamma2.target : p.current_g2;
-    const double c_v = p.gamma1.weight > 0 ? p.gamma1.target : p.current_g1;
-    s.g2 = minimise_on_line(w_u, c_u, p.gamma1.weight, c_v, b0, m, lo, hi, p.current_g2);
-    s.g1 = std::clamp(b0 + m * s.g2, p.gamma1.min, p.gamma1.max);
-  }
+  // Otherwise the constraint is active: minimise along a1 g1 + a2 g2 = -r inside the box,
+  // parametrised by the component with the smaller coefficient.
+  const bool ok = std::abs(p.a2) >= std::abs(p.a1)
+                      ? minimise_on_active_line(p.a1, p.a2, p.r, p.gamma1, p.gamma2, p.current_g1, p.current_g2, s.g1, s.g2)
+                      : minimise_on_active_line(p.a2, p.a1, p.r, p.gamma2, p.gamma1, p.current_g2, p.current_g1, s.g2, s.g1);
+  if (!ok) return corner;  // only round-off separates the line from the box
   // Round-off on the active line can leave l a hair above -r: then take the feasible corner.
   if (p.a1 * s.g1 + p.a2 * s.g2 > -p.r + 1e-12 * (std::abs(p.a1 * s.g1) + std::abs(p.a2 * s.g2) + p.r)) {
     return corner;

@@ -666,18 +666,18 @@ void prepare_merge_output(const CampaignData& data, const fs::path& out) {
                                "; merging plan hash " + data.plan.hash + "); choose another --out");
     }
   } else {
-    write_file_replacing(out / "scenario.yaml", data.plan.scenario_text);
-    write_file_replacing(out / "plan.json", plan_to_json(data.plan).dump(1) + "\n");
+    write_file_atomically(out / "scenario.yaml", data.plan.scenario_text);
+    write_file_atomically(out / "plan.json", plan_to_json(data.plan).dump(1) + "\n");
   }
 }
 
 void write_campaign_tables(const CampaignData& data, const fs::path& out, const std::vector<ReportFigure>& figures) {
   prepare_merge_output(data, out);
   const auto stats = cell_statistics(data);
-  write_file_replacing(out / "campaign.csv", campaign_csv(data));
-  write_file_replacing(out / "cells.csv", cells_csv(data, stats));
-  write_file_replacing(out / "timings.csv", timings_csv(data));
-  write_file_replacing(out / "report.md", campaign_report(data, stats, figures));
+  write_file_atomically(out / "campaign.csv", campaign_csv(data));
+  write_file_atomically(out / "cells.csv", cells_csv(data, stats));
+  write_file_atomically(out / "timings.csv", timings_csv(data));
+  write_file_atomically(out / "report.md", campaign_report(data, stats, figures));
 }
 
 }  // namespace hybridnav::engine

@@ -89,24 +89,6 @@ nlohmann::json read_json_file(const fs::path& path) {
   }
 }
 
-void write_file_replacing(const fs::path& path, std::string_view content) {
-  static std::atomic<unsigned long> counter{0};
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string() + " (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string());
-  }
-}
-
 void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
@@ -140,8 +122,8 @@ void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, b
   }
   fs::create_directories(dir / "runs", ec);
   if (ec) throw std::runtime_error("cannot create " + (dir / "runs").string() + ": " + ec.message());
-  write_file_replacing(dir / "scenario.yaml", plan.scenario_text);
-  write_file_replacing(dir / "plan.json", plan_to_json(plan).dump(1) + "\n");
+  write_file_atomically(dir / "scenario.yaml", plan.scenario_text);
+  write_file_atomically(dir / "plan.json", plan_to_json(plan).dump(1) + "\n");
 }
 
 bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t index, bool retry_failed) {

@@ -80,7 +80,4 @@ bool run_succeeded(const nlohmann::json& summary);
 /// Reads a JSON file (throws std::runtime_error naming the file).
 nlohmann::json read_json_file(const std::filesystem::path& path);
 
-/// Writes a file through a temporary name unique to this process and thread, then renames it.
-void write_file_replacing(const std::filesystem::path& path, std::string_view content);
-
 }  // namespace hybridnav::engine

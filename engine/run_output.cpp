@@ -1,5 +1,8 @@
 #include "engine/run_output.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -38,7 +41,10 @@ std::string format_number(double v) {
 }
 
 void write_file_atomically(const fs::path& path, std::string_view content) {
-  const fs::path tmp = path.string() + ".tmp";
+  // A temporary name unique to this process and call, so that concurrent writers (shards of a
+  // campaign sharing a folder) never write into each other's temporary file.
+  static std::atomic<unsigned long> counter{0};
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
@@ -48,7 +54,11 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+  }
 }
 
 CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& columns)
