@@ -1,4 +1,6 @@
 #include "cli/commands.hpp"
+#include "engine/controller_setup.hpp"
+#include "engine/physics_loop.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <iostream>
@@ -11,6 +13,7 @@ namespace {
 struct ValidateOptions {
   std::vector<std::string> files;
   bool describe{false};
+  bool schema_only{false};
 };
 
 void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
@@ -51,21 +54,31 @@ CommandRunner add_validate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "validate",
       "Check scenario files strictly (unknown, missing, mistyped, duplicate or out-of-range keys,\n"
-      "polynomial syntax). Exits 0 when every file is valid, 2 otherwise, printing every error as\n"
-      "file:line:col: error: key.path: message.");
+      "polynomial syntax), then build each controller (Algorithm 1, the exact identity checks,\n"
+      "feasibility) and check its physics world. Exits 0 when every file is valid, 2 otherwise,\n"
+      "printing every error as file:line:col: error: key.path: message.");
   cmd->add_option("FILE", opts->files, "scenario files (YAML, schema version 1)")->required();
   cmd->add_flag("--describe", opts->describe, "also describe each valid scenario");
+  cmd->add_flag("--schema-only", opts->schema_only, "check the files only, without building the controllers");
   return [opts]() {
     int status = kOk;
     for (const auto& file : opts->files) {
       try {
         const worlds::Scenario s = worlds::load_scenario_file(file);
         for (const auto& w : s.load_warnings) std::cerr << w << "\n";
+        if (!opts->schema_only) {
+          const engine::ControllerSetup setup = engine::build_controller(s);
+          for (const auto& w : setup.feasibility.warnings) std::cerr << file << ": warning: " << w << "\n";
+          engine::validate_config(engine::physics_config(s));
+        }
         std::cout << file << ": ok (" << s.robots.size() << " robots, " << worlds::target_polynomial_count(s)
                   << " target polynomials, " << s.obstacles.size() << " obstacles)\n";
         if (opts->describe) describe_scenario(s, std::cout);
       } catch (const worlds::ScenarioError& e) {
         std::cerr << e.what() << "\n";
+        status = kInvalidInput;
+      } catch (const std::invalid_argument& e) {
+        std::cerr << file << ": error: physics: " << e.what() << "\n";
         status = kInvalidInput;
       }
     }

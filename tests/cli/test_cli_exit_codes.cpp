@@ -59,6 +59,16 @@ TEST_CASE("validate exits 0 for the paper's files and 2 with located messages ot
   CHECK_THAT(bad.output, Catch::Contains("several_errors.yaml:6:19: error: robots[1].y_m: expected a number, got 'up'"));
   CHECK_THAT(bad.output, Catch::Contains("several_errors.yaml:9:3: error: timing.duraton_s"));
   CHECK(hybridnav("validate /no/such/file.yaml").status == 2);
+  // A file that parses but whose controller cannot be built is invalid too.
+  const auto dir = scratch("validate");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bad_design.yaml") << "version: 1\n"
+                                           "robots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
+                                           "patrol:\n  - {robots: [1], polynomials: [\"x - 1\", \"x - 2\"]}\n";
+  const Outcome design = hybridnav("validate " + (dir / "bad_design.yaml").string());
+  CHECK(design.status == 2);
+  CHECK_THAT(design.output, Catch::Contains("appears empty"));
+  CHECK(hybridnav("validate --schema-only " + (dir / "bad_design.yaml").string()).status == 0);
 }
 
 TEST_CASE("design prints the design and --json is machine-readable", "[cli]") {
