@@ -54,7 +54,7 @@ struct HybridSettings {
   ChiScaling chi_scaling{ChiScaling::Constant};
   BMinChoice b_min_choice{BMinChoice::Initial};
   double b_min_value{0.0};
-  double dwell_time_s{0.01};      ///< least time between jumps (s)
+  double dwell_time_s{0.1};       ///< least time between jumps (s)
   double jump_v_tolerance{1e-10}; ///< no jumps while V = |p|^2 is below this
 };
 

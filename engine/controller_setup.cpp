@@ -13,10 +13,6 @@ using controller::VarIndex;
 
 namespace {
 
-controller::ParameterRange to_range(const worlds::ParameterSpec& p) {
-  return controller::ParameterRange{p.min, p.max, p.initial, p.weight, p.target};
-}
-
 PolynomialMatrix to_matrix(const std::vector<std::vector<worlds::PolynomialText>>& rows) {
   const std::size_t r = rows.size();
   const std::size_t c = r ? rows[0].size() : 0;
@@ -121,14 +117,11 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s)
   auto& h = p.hybrid;
   const auto& c = s.controller;
   h.mu = c.mu;
-  h.gamma1 = to_range(c.gamma1);
-  h.gamma2 = to_range(c.gamma2);
-  for (const auto& chi : c.chi) h.chi.push_back(to_range(chi));
-  h.chi_scaling = c.chi_mode == worlds::ChiMode::UnitSpeed ? controller::ChiScaling::UnitSpeed
-                                                            : controller::ChiScaling::Constant;
-  h.b_min_choice = c.b_min_mode == worlds::BMinMode::Initial  ? controller::BMinChoice::Initial
-                   : c.b_min_mode == worlds::BMinMode::Target ? controller::BMinChoice::Target
-                                                              : controller::BMinChoice::Value;
+  h.gamma1 = c.gamma1;
+  h.gamma2 = c.gamma2;
+  h.chi = c.chi;
+  h.chi_scaling = c.chi_mode;
+  h.b_min_choice = c.b_min_mode;
   h.b_min_value = c.b_min_value;
   h.dwell_time_s = c.dwell_time_s;
   h.jump_v_tolerance = c.jump_v_tolerance;

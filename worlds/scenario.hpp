@@ -3,6 +3,7 @@
 // obstacles, controller settings, timing, noise, ground, rendering. Units are in the names.
 // Loaded from YAML by worlds/scenario_loader.hpp (schema: docs/scenarios.md).
 
+#include "controller/navigation_problem.hpp"
 #include "controller/polynomial.hpp"
 #include "worlds/arena.hpp"
 #include "worlds/robot_params.hpp"
@@ -54,22 +55,15 @@ struct ObstacleSpec {
   ObstacleGeometry geometry;              ///< physical body (Kind::None: controller only)
 };
 
-/// One component of the hybrid parameter k: its interval in A and its term in Pi.
-struct ParameterSpec {
-  double min{1e-3};      ///< lower end of the interval in A
-  double max{1e3};       ///< upper end
-  double initial{1.0};   ///< value in k(0)
-  double weight{1.0};    ///< w_j in Pi = sum_j w_j (kappa_j - c_j)^2
-  double target{0.0};    ///< c_j
-};
+/// One component of the hybrid parameter k: its interval in A, k(0), and its term
+/// w (kappa - c)^2 in Pi (the controller's own type).
+using ParameterSpec = controller::ParameterRange;
 
-/// How chi enters the field: as the constant in k (paper), or scaled per column to a unit-speed
-/// patrol, chi_c(x) = k_chi_c / |g_c(x)|.
-enum class ChiMode { Constant, UnitSpeed };
+/// How chi enters the field: the constant in k (paper), or per column to a unit-speed patrol.
+using ChiMode = controller::ChiScaling;
 
-/// The b_min in rho (24): b at the initial state, the minimum of b over sampled points of V, or a
-/// given value.
-enum class BMinMode { Initial, Target, Value };
+/// The b_min in rho (24): b at the initial state, the least b over sampled points of V, a value.
+using BMinMode = controller::BMinChoice;
 
 /// How the unicycle commands are scaled to the actuator limits (Section 5).
 enum class VelocityScaling {
