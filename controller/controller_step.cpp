@@ -47,7 +47,15 @@ void scale_to_unicycle(const NavigationModel& model, const CommandScaling& scali
     max_speed = std::max(max_speed, std::hypot(cmd.u[2 * i], cmd.u[2 * i + 1]));
   }
   cmd.log_scale = log_g - S;
-  cmd.stalled = eval.V > 1e-6 && max_speed < 1e-6;
+  cmd.max_speed_mps = max_speed;
+}
+
+bool is_stalled(const NavigationModel& model, const FieldEvaluation& eval, std::span<const double> k,
+                double max_speed_mps) {
+  if (max_speed_mps >= kStallSpeed_mps) return false;
+  bool patrol = false;
+  for (std::size_t c = 2; c < k.size() && model.h > 0; ++c) patrol = patrol || k[c] != 0.0;
+  return eval.V > 1e-6 || patrol;
 }
 
 bool starts_in_jump_set(const NavigationModel& model, std::span<const double> x0, ControllerWorkspace& ws) {
@@ -78,6 +86,7 @@ void controller_step(const NavigationModel& model, const CommandScaling& scaling
   }
 
   scale_to_unicycle(model, scaling, cmd.field, ws.field.f_hat, obs.headings, cmd);
+  cmd.stalled = is_stalled(model, cmd.field, next.k, cmd.max_speed_mps);
 }
 
 

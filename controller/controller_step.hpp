@@ -45,7 +45,8 @@ struct ControllerCommand {
   bool xi_empty{false};
   std::vector<double> k_before;  ///< k before the jump (when jumped)
   FieldEvaluation field;         ///< the evaluation with the k that flows
-  bool stalled{false};           ///< V > 1e-6 but every commanded speed < 1e-6 m/s
+  double max_speed_mps{0.0};     ///< the fastest robot's commanded speed of P
+  bool stalled{false};           ///< see is_stalled
 };
 
 /// A command with buffers sized for model.
@@ -65,9 +66,18 @@ void controller_step(const NavigationModel& model, const CommandScaling& scaling
                      ControllerWorkspace& workspace);
 
 /// (26) and the uniform scaling for an evaluated field: fills command.u, command.unicycle,
-/// command.log_scale and command.stalled from f_hat = f / exp(eval.f_log_scale).
+/// command.log_scale and command.max_speed_mps from f_hat = f / exp(eval.f_log_scale).
 void scale_to_unicycle(const NavigationModel& model, const CommandScaling& scaling, const FieldEvaluation& eval,
                        std::span<const double> f_hat, std::span<const double> headings, ControllerCommand& command);
+
+/// Speeds below this count as stopped (m/s): 0.1 mm/s.
+inline constexpr double kStallSpeed_mps = 1e-4;
+
+/// The robots have stopped although the task asks them to move: the fastest speed is below
+/// kStallSpeed_mps while V > 1e-6 (not at the target set) or a patrol along g is requested
+/// (some chi nonzero). Typically gamma1 b^2 -> 0 freezing the field (NOTES.md).
+bool is_stalled(const NavigationModel& model, const FieldEvaluation& eval, std::span<const double> k,
+                double max_speed_mps);
 
 /// The jump decision at the initial state alone (D is closed: a state can start in it).
 bool starts_in_jump_set(const NavigationModel& model, std::span<const double> x0, ControllerWorkspace& workspace);

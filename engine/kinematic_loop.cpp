@@ -188,12 +188,9 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       controller::field_velocity(e, ws.field, fbuf);
       double speed = 0.0;
       for (std::size_t i = 0; i < N; ++i) speed = std::max(speed, std::hypot(fbuf[2 * i], fbuf[2 * i + 1]));
-      if (e.V > 1e-6 && speed < 1e-9) {
+      if (controller::is_stalled(m, e, state.k, speed)) {
         stall_reported = true;
-        events.push_back({seg_end, "stall",
-                          "the field has vanished away from V (V = " + format_number(e.V) + ", fastest robot " +
-                              format_number(speed) + " m/s): gamma1 b^2 = e^" + format_number(e.log_gamma1_b2) +
-                              ", gamma2 / b = e^" + format_number(e.log_barrier_scale)});
+        events.push_back({seg_end, "stall", stall_message(e, speed)});
       }
     }
     t = seg_end;

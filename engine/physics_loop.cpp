@@ -171,10 +171,7 @@ double run_physics_loop(const worlds::Scenario& s, const ControllerSetup& setup,
       }
       if (cmd.stalled && !stall_reported) {
         stall_reported = true;
-        events.push_back({t, "stall",
-                          "every commanded speed is below 1e-6 m/s while V = " + format_number(cmd.field.V) +
-                              ": gamma1 b^2 = e^" + format_number(cmd.field.log_gamma1_b2) + ", gamma2 / b = e^" +
-                              format_number(cmd.field.log_barrier_scale)});
+        events.push_back({t, "stall", stall_message(cmd.field, cmd.max_speed_mps)});
       }
       if (cmd.field.collision != measured_collision) {
         measured_collision = cmd.field.collision;

@@ -4,6 +4,7 @@
 // laps, and the jumps of k. Shared by the kinematic and the physics loop.
 
 #include "controller/boundary_shape.hpp"
+#include "controller/navigation_field.hpp"
 #include "controller/navigation_model.hpp"
 #include "engine/run_output.hpp"
 #include "worlds/scenario.hpp"
@@ -74,6 +75,9 @@ class RunMetrics {
   bool first_{true};
   std::vector<JumpRecord> jumps_;
 };
+
+/// The detail of a "stall" event: how slow, V, and the scales of the field's two terms.
+std::string stall_message(const controller::FieldEvaluation& eval, double max_speed_mps);
 
 /// JSON array of doubles.
 nlohmann::json json_array(std::span<const double> values);

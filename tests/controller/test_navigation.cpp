@@ -301,7 +301,6 @@ TEST_CASE("the field is finite for 100 robots at random collision-free states", 
   ControllerCommand cmd = make_command(m);
   const std::vector<double> headings(100, 0.3);
   std::mt19937_64 rng(3);
-  int stalled = 0;
   for (const auto& x : test::random_free_states(m, p.initial_state, 0.2, 30, 17)) {
     const std::vector<double> k = random_k(m, rng);
     const FieldEvaluation e = evaluate_field(m, x, k, ws.field);
@@ -316,14 +315,14 @@ TEST_CASE("the field is finite for 100 robots at random collision-free states", 
       CHECK(std::isfinite(c.v_mps));
       CHECK(std::isfinite(c.omega_radps));
     }
-    stalled += cmd.stalled ? 1 : 0;
+    // The two terms of f differ by thousands of decades: the barrier is numerically switched off.
+    CHECK(cmd.field.log_barrier_scale - cmd.field.log_gamma1_b2 < -1000.0);
   }
   // b spans hundreds of decades: the diagnostics say the method stalls or is far off balance.
   const FeasibilityReport report = check_feasibility(m, p.initial_state, 2);
   bool scale_warning = false;
   for (const auto& w : report.warnings) scale_warning = scale_warning || w.find("does not scale") != std::string::npos;
   CHECK(scale_warning);
-  CHECK(stalled >= 0);
 }
 
 TEST_CASE("uniform scaling keeps every direction of travel and the limits", "[unicycle]") {

@@ -124,6 +124,23 @@ TEST_CASE("Example 2: the robots reach the curve and patrol it, unit-speed chi k
   CHECK(ju["min_pair_distance_m"].get<double>() > j["min_pair_distance_m"].get<double>());
 }
 
+TEST_CASE("a frozen patrol is reported as a stall, not left silent", "[kinematic][paper][diagnostics]") {
+  // With a constant chi the queue of Example 2 slows below 0.1 mm/s after about 265 s.
+  auto stall_events = [](const std::filesystem::path& dir) {
+    std::size_t n = 0;
+    for (const auto& row : read_csv(dir / "events.csv").rows) n += row[1] == "stall" ? 1 : 0;
+    return n;
+  };
+  const auto out = fresh_dir("stall");
+  REQUIRE(run(load("example2.yaml", {"timing.duration_s=600"}), engine::RunMode::Kinematic, out).ok);
+  CHECK(stall_events(out) == 1);
+  CHECK_THAT(read_text(out / "events.csv"), Catch::Contains("try controller.chi_mode: unit_speed"));
+  const auto out_u = fresh_dir("stall-unit");
+  REQUIRE(run(load("example2.yaml", {"timing.duration_s=600", "controller.chi_mode=unit_speed"}),
+              engine::RunMode::Kinematic, out_u).ok);
+  CHECK(stall_events(out_u) == 0);
+}
+
 TEST_CASE("Example 3: the leader patrols the circle with the followers at 0.5", "[kinematic][paper]") {
   const auto out = fresh_dir("example3");
   const worlds::Scenario s = load("example3.yaml");
