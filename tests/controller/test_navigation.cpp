@@ -10,6 +10,8 @@
 
 #include "allocation_counter.hpp"
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <random>
 
@@ -79,6 +81,29 @@ TEST_CASE("closed-form Algorithm 1 satisfies both identities exactly", "[algorit
     // h = n - rank J = 6 - 3.
     CHECK(d.g.cols == 3);
   }
+}
+
+TEST_CASE("g falls back to generalized cross products when tangents and rotations do not span", "[algorithm1]") {
+  // x1 + x2 = 1 ties two robots by a constraint that no rotation or translation keeps: the local
+  // tangents give two fields, the third comes from J's minors.
+  NavigationProblem p;
+  p.n_agents = 2;
+  p.targets = {test::agents_poly("x1 + x2 - 1", 2)};
+  p.target_labels = {"sum"};
+  p.initial_state = {0.2, 0.3, 0.9, -0.4};
+  const Design d = build_design(p);
+  CHECK(check_identities(d).empty());
+  REQUIRE(d.g.cols == 3);
+  bool cross_product = false;
+  for (const auto& label : d.g_labels) cross_product = cross_product || label.find("generalized cross product") == 0;
+  CHECK(cross_product);
+  // And the columns span the null space: rank 3 at a generic point.
+  Eigen::MatrixXd g(4, 3);
+  const std::vector<double> x = {0.3, -0.7, 1.1, 0.2};
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 3; ++c) g(r, c) = d.g(r, c).is_zero() ? 0.0 : d.g(r, c).evaluate(std::span<const double>(x));
+  }
+  CHECK(Eigen::FullPivLU<Eigen::MatrixXd>(g).rank() == 3);
 }
 
 TEST_CASE("the closed form reproduces the paper's Lambda and g", "[algorithm1]") {
