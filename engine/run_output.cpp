@@ -2,7 +2,8 @@
 
 #include <unistd.h>
 
-#include <atomic>
+#include <functional>
+#include <thread>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -41,10 +42,10 @@ std::string format_number(double v) {
 }
 
 void write_file_atomically(const fs::path& path, std::string_view content) {
-  // A temporary name unique to this process and call, so that concurrent writers (shards of a
-  // campaign sharing a folder) never write into each other's temporary file.
-  static std::atomic<unsigned long> counter{0};
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  // A temporary name unique to this process and thread, so that concurrent writers (shards of a
+  // campaign sharing a folder, worker threads) never write into each other's temporary file.
+  const std::size_t thread = std::hash<std::thread::id>{}(std::this_thread::get_id());
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(thread);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
