@@ -19,14 +19,13 @@ class DormandPrince54 {
  public:
   DormandPrince54(std::size_t n, double rel_tol, double abs_tol, double max_step)
       : n_(n), rtol_(rel_tol), atol_(abs_tol), hmax_(max_step), k_(7, std::vector<double>(n)), y_(n), ynew_(n),
-        err_(n), rc_(5, std::vector<double>(n)) {}
+        rc_(5, std::vector<double>(n)) {}
 
   /// Starts (or restarts, after a jump) at (t, x).
   void reset(const OdeRhs& f, double t, std::span<const double> x) {
     std::copy(x.begin(), x.end(), y_.begin());
     t_ = t;
     f(t_, y_, k_[0]);
-    have_k1_ = true;
   }
 
   /// Tries one step of size h (clamped to max_step); returns true when accepted, and proposes the
@@ -126,10 +125,9 @@ class DormandPrince54 {
   std::size_t n_;
   double rtol_, atol_, hmax_;
   std::vector<std::vector<double>> k_;
-  std::vector<double> y_, ynew_, err_;
+  std::vector<double> y_, ynew_;
   std::vector<std::vector<double>> rc_;
   double t_{0.0}, t_old_{0.0}, h_last_{0.0};
-  bool have_k1_{false};
 };
 
 /// Classical RK4 with a fixed step; cubic Hermite interpolation inside a step.
