@@ -149,9 +149,9 @@ double run_physics_loop(const worlds::Scenario& s, const ControllerSetup& setup,
     // Sense: noisy, possibly delayed measurements.
     std::vector<double>& slot = ring[ring_head];
     for (std::size_t i = 0; i < N; ++i) {
-      slot[2 * i] = p_true[2 * i] + s.noise.pose_sigma_m * (s.noise.pose_sigma_m > 0 ? pose_noise[i].normal() : 0.0);
-      slot[2 * i + 1] = p_true[2 * i + 1] + (s.noise.pose_sigma_m > 0 ? s.noise.pose_sigma_m * pose_noise[i].normal() : 0.0);
-      slot[2 * N + i] = theta_true[i] + heading_noise[i].normal(0.0, s.noise.heading_sigma_rad);
+      slot[2 * i] = pose_noise[i].normal(p_true[2 * i], s.noise.pose_sigma_m);
+      slot[2 * i + 1] = pose_noise[i].normal(p_true[2 * i + 1], s.noise.pose_sigma_m);
+      slot[2 * N + i] = heading_noise[i].normal(theta_true[i], s.noise.heading_sigma_rad);
     }
     if (tick == 0) {
       for (auto& r : ring) r = slot;
