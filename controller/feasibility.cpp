@@ -32,6 +32,28 @@ Eigen::MatrixXd dense_jacobian(const NavigationModel& m, const std::vector<doubl
 
 }  // namespace
 
+void resolve_b_min(NavigationModel& m, const FeasibilityReport& report) {
+  switch (m.hybrid.b_min_choice) {
+    case BMinChoice::Initial:
+      if (!report.initial_collision_free) {
+        throw DesignError(report.errors.empty() ? "the initial state is in collision" : report.errors.front());
+      }
+      m.log_b_min = report.log_b_initial;
+      return;
+    case BMinChoice::Target:
+      if (!report.target_found || std::none_of(report.sample_collision_free.begin(), report.sample_collision_free.end(),
+                                               [](bool b) { return b; })) {
+        throw DesignError("b_min: target needs a collision-free point of V, and none was found");
+      }
+      m.log_b_min = report.min_log_b_on_target;
+      return;
+    case BMinChoice::Value:
+      if (!(m.hybrid.b_min_value > 0)) throw DesignError("b_min must be positive");
+      m.log_b_min = std::log(m.hybrid.b_min_value);
+      return;
+  }
+}
+
 bool project_onto_target(const NavigationModel& m, std::vector<double>& x, double tol, int max_iterations) {
   Eigen::VectorXd p;
   for (int it = 0; it < max_iterations; ++it) {
@@ -68,6 +90,7 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
     }
   }
   report.log_b_initial = log_b0;
+  report.initial_collision_free = initial_ok;
   if (initial_ok && std::abs(log_b0) > 30.0 * std::log(10.0)) {
     report.warnings.push_back("b at the initial state is 1e" + fmt(log_b0 / std::log(10.0)) +
                               ": the product of " + std::to_string(factors.size()) +

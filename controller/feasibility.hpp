@@ -19,8 +19,14 @@ struct FeasibilityReport {
   std::vector<bool> sample_collision_free;          ///< per sample: every factor > 0
   double min_log_b_on_target{0.0};  ///< log of the smallest b over collision-free samples
   bool target_found{false};
-  double log_b_initial{0.0};
+  double log_b_initial{0.0};        ///< log b(x0), when the initial state is collision-free
+  bool initial_collision_free{false};
 };
+
+/// Sets model.log_b_min as the model's hybrid settings choose: b at the initial state, the least b
+/// over the report's collision-free points of V, or the given value. Throws DesignError when the
+/// choice has no value (an initial collision, no collision-free point of V, a value <= 0).
+void resolve_b_min(NavigationModel& model, const FeasibilityReport& report);
 
 /// Projects x onto V = {p = 0} by Gauss-Newton with the pseudo-inverse of J; true when |p| < tol.
 bool project_onto_target(const NavigationModel& model, std::vector<double>& x, double tol = 1e-11,

@@ -51,7 +51,7 @@ void barrier_factors(const NavigationModel& m, std::span<const double> x, std::s
 }
 
 NavigationModel compile_model(const NavigationProblem& problem, const Design& design,
-                              const std::vector<UnicycleLimits>& unicycle, double log_b_min_target) {
+                              const std::vector<UnicycleLimits>& unicycle) {
   NavigationModel m;
   m.n_agents = problem.n_agents;
   m.n = 2 * problem.n_agents;
@@ -137,30 +137,6 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
     if (!(m.k_ranges[j].min > 0)) throw DesignError("gamma" + std::to_string(j + 1) + " must be positive on A");
   }
   m.unicycle = unicycle;
-  // b_min of rho (24).
-  switch (problem.hybrid.b_min_choice) {
-    case BMinChoice::Initial: {
-      std::vector<double> factors(m.factor_count());
-      barrier_factors(m, problem.initial_state, factors);
-      double log_b = 0.0;
-      for (std::size_t f = 0; f < factors.size(); ++f) {
-        if (!(factors[f] > 0)) {
-          throw DesignError("the initial state is in collision: " + m.factor_name(f) +
-                            " (barrier factor " + std::to_string(factors[f]) + " <= 0)");
-        }
-        log_b += std::log(factors[f]);
-      }
-      m.log_b_min = log_b;
-      break;
-    }
-    case BMinChoice::Value:
-      if (!(problem.hybrid.b_min_value > 0)) throw DesignError("b_min must be positive");
-      m.log_b_min = std::log(problem.hybrid.b_min_value);
-      break;
-    case BMinChoice::Target:
-      m.log_b_min = log_b_min_target;
-      break;
-  }
   return m;
 }
 

@@ -40,7 +40,7 @@ struct NavigationModel {
 
   HybridSettings hybrid;                  ///< mu, dwell, tolerances, chi scaling
   std::vector<ParameterRange> k_ranges;   ///< A and Pi for k = (gamma1, gamma2, chi_1..chi_h)
-  double log_b_min{0.0};                  ///< log of b_min in rho (24)
+  double log_b_min{0.0};                  ///< log of b_min in rho (24), see resolve_b_min
   std::vector<UnicycleLimits> unicycle;   ///< per agent
 
   /// Number of barrier factors: N W + N (N - 1) / 2.
@@ -54,10 +54,10 @@ struct NavigationModel {
 };
 
 /// Compiles problem and design into a model. Obstacle sides marked "initial" are taken from the
-/// initial state per agent; b_min follows the problem's choice (log_b_min_target is used for
-/// BMinChoice::Target and must then be given). Throws DesignError with a clear message.
+/// initial state per agent. b_min is left at 1 (log 0) until resolve_b_min (feasibility.hpp)
+/// sets it from the feasibility checks. Throws DesignError with a clear message.
 NavigationModel compile_model(const NavigationProblem& problem, const Design& design,
-                              const std::vector<UnicycleLimits>& unicycle, double log_b_min_target = 0.0);
+                              const std::vector<UnicycleLimits>& unicycle);
 
 /// log b and the barrier factors at x: fills factor values (oriented; > 0 in free space) in
 /// enumeration order: for each agent i, each obstacle w; then each pair i < j.

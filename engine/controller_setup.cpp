@@ -153,21 +153,19 @@ ControllerSetup build_controller(const worlds::Scenario& s) {
   for (const auto& r : s.robots) unicycle.push_back({r.lookahead_m, r.body.v_max_mps, r.body.omega_max_radps});
   const std::vector<double> x0 = initial_positions(s);
   try {
-    // Compile once with b_min at the initial state to run the diagnostics; recompile for Target.
-    controller::NavigationProblem probe = setup.problem;
-    probe.hybrid.b_min_choice = controller::BMinChoice::Value;
-    probe.hybrid.b_min_value = 1.0;
-    const controller::NavigationModel probe_model = controller::compile_model(probe, setup.design, unicycle);
-    setup.feasibility = controller::check_feasibility(probe_model, x0, 40, s.seed);
+    setup.model = controller::compile_model(setup.problem, setup.design, unicycle);
+    setup.feasibility = controller::check_feasibility(setup.model, x0, 40, s.seed);
     for (const auto& e : setup.feasibility.errors) {
       errors.push_back(diagnostic(s, e.find("initial state") != std::string::npos ? "robots" : "patrol", e));
     }
     if (!errors.empty()) throw worlds::ScenarioError(errors);
-    setup.model = controller::compile_model(setup.problem, setup.design, unicycle,
-                                            setup.feasibility.min_log_b_on_target);
+    controller::resolve_b_min(setup.model, setup.feasibility);
   } catch (const controller::DesignError& e) {
     const std::string what = e.what();
-    errors.push_back(diagnostic(s, what.find("chi") != std::string::npos ? "controller.chi" : "robots", what));
+    const char* key = what.find("chi") != std::string::npos     ? "controller.chi"
+                      : what.find("b_min") != std::string::npos ? "controller.b_min"
+                                                                 : "robots";
+    errors.push_back(diagnostic(s, key, what));
     throw worlds::ScenarioError(errors);
   }
   setup.scaling.speed_up = s.controller.velocity_scaling == worlds::VelocityScaling::ToLimit;

@@ -3,6 +3,7 @@
 // large random problem, for the controller tests.
 
 #include "controller/algorithm1.hpp"
+#include "controller/feasibility.hpp"
 #include "controller/navigation_model.hpp"
 #include "controller/polynomial_parser.hpp"
 
@@ -156,9 +157,13 @@ inline NavigationProblem grid_problem(std::size_t n_agents, double spacing = 1.0
   return p;
 }
 
+/// Design, compile and resolve b_min (from one sampled point of V: enough unless b_min is
+/// "target").
 inline controller::NavigationModel compile(const NavigationProblem& p) {
   const controller::Design d = controller::build_design(p);
-  return controller::compile_model(p, d, std::vector<controller::UnicycleLimits>(p.n_agents));
+  controller::NavigationModel m = controller::compile_model(p, d, std::vector<controller::UnicycleLimits>(p.n_agents));
+  controller::resolve_b_min(m, controller::check_feasibility(m, p.initial_state, 1));
+  return m;
 }
 
 /// Random collision-free states near x0 (each coordinate moved by up to +-spread).
