@@ -61,6 +61,18 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
     std::copy(cmd.u.begin(), cmd.u.end(), dx.begin());
     for (std::size_t i = 0; i < N; ++i) dx[n + i] = cmd.unicycle[i].omega_radps;
   };
+  // The fastest robot's speed of P for an evaluation at x: f itself for points, the scaled
+  // commands for unicycles (what the robots would do).
+  auto max_speed = [&](const controller::FieldEvaluation& e, std::span<const double> x) {
+    double speed = 0.0;
+    if (unicycle) {
+      controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
+      return cmd.max_speed_mps;
+    }
+    controller::field_velocity(e, ws.field, fbuf);
+    for (std::size_t i = 0; i < N; ++i) speed = std::max(speed, std::hypot(fbuf[2 * i], fbuf[2 * i + 1]));
+    return speed;
+  };
   auto in_d = [&](std::span<const double> x) {
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
     return controller::in_jump_set(m, e, state.k);
@@ -150,10 +162,13 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
     const double t0 = stepper.step_start();
     const double hl = stepper.last_step();
     const double t1 = stepper.t();
+    // One evaluation at the step's end serves the jump test and the stall check.
+    const controller::FieldEvaluation end_eval = controller::evaluate_field(m, stepper.state().first(n), state.k, ws.field);
+    const double end_speed = max_speed(end_eval, stepper.state());
     // Locate a jump inside [max(t0, last jump + dwell), t1].
     double t_jump = -1.0;
     const double t_first = std::max(t0, state.last_jump_time_s + m.hybrid.dwell_time_s);
-    if (t_first <= t1 && in_d(stepper.state())) {
+    if (t_first <= t1 && controller::in_jump_set(m, end_eval, state.k)) {
       stepper.interpolate((t_first - t0) / hl, zi);
       if (in_d(zi)) {
         t_jump = t_first;
@@ -183,15 +198,9 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       if (!std::isfinite(v)) throw RunAborted("the state became non-finite at t = " + format_number(seg_end));
     }
     metrics.observe(seg_end, std::span<const double>(z).first(n), events);
-    if (!stall_reported) {
-      const controller::FieldEvaluation e = controller::evaluate_field(m, std::span<const double>(z).first(n), state.k, ws.field);
-      controller::field_velocity(e, ws.field, fbuf);
-      double speed = 0.0;
-      for (std::size_t i = 0; i < N; ++i) speed = std::max(speed, std::hypot(fbuf[2 * i], fbuf[2 * i + 1]));
-      if (controller::is_stalled(m, e, state.k, speed)) {
-        stall_reported = true;
-        events.push_back({seg_end, "stall", stall_message(e, speed)});
-      }
+    if (!stall_reported && t_jump < 0 && controller::is_stalled(m, end_eval, state.k, end_speed)) {
+      stall_reported = true;
+      events.push_back({seg_end, "stall", stall_message(end_eval, end_speed)});
     }
     t = seg_end;
     if (t_jump >= 0) {
