@@ -8,7 +8,7 @@
 //   build/bench/bench_loop
 
 #include "engine/controller_setup.hpp"
-#include "engine/physics_loop.hpp"
+#include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "worlds/scenario_loader.hpp"
 

@@ -46,7 +46,7 @@ nlohmann::json design_json(const worlds::Scenario& s, const engine::ControllerSe
     j["g"].push_back(row);
   }
   j["g_columns"] = d.g_labels;
-  const auto& m = setup.model;
+  const auto& m = *setup.model;
   for (std::size_t i = 0; i < m.k_ranges.size(); ++i) {
     const auto& r = m.k_ranges[i];
     j["k"].push_back({{"name", i == 0 ? "gamma1" : i == 1 ? "gamma2" : "chi" + std::to_string(i - 1)},
@@ -69,7 +69,7 @@ nlohmann::json design_json(const worlds::Scenario& s, const engine::ControllerSe
 void print_design(const worlds::Scenario& s, const engine::ControllerSetup& setup, std::ostream& out) {
   const auto vars = controller::VariableSet::agents(s.robots.size());
   const auto& d = setup.design;
-  const auto& m = setup.model;
+  const auto& m = *setup.model;
   auto poly = [&](const controller::Polynomial& p) { return p.to_string(vars); };
   out << "scenario " << s.name << ": N = " << s.robots.size() << " robots, n = " << m.n << " states, s = " << m.s
       << " target polynomials, h = " << m.h << " columns of g\n";

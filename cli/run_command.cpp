@@ -1,6 +1,6 @@
 #include "cli/commands.hpp"
 #include "cli/run_pictures.hpp"
-#include "engine/physics_loop.hpp"
+#include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "worlds/scenario_loader.hpp"
 

@@ -1,6 +1,6 @@
 #include "cli/commands.hpp"
 #include "engine/controller_setup.hpp"
-#include "engine/physics_loop.hpp"
+#include "engine/physics_run.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <iostream>

@@ -9,6 +9,8 @@ add_library(hybridnav_controller
   navigation_model.cpp
   navigation_field.cpp
   hybrid_jump.cpp
+  controller.cpp
+  command_scaling.cpp
   controller_step.cpp
   feasibility.cpp
   boundary_shape.cpp

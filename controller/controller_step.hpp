@@ -1,59 +1,27 @@
 #pragma once
-// One control tick of the hybrid navigation controller, as a function:
-// (model, state, observation) -> (next state, command). The hybrid parameter k is in the state.
+// The paper's hybrid navigation controller: one control tick as a function
+// (model, state, observation) -> (next state, command), and the Controller that runs it.
+// The hybrid parameter k is in the state.
 
+#include "controller/command_scaling.hpp"
+#include "controller/controller.hpp"
 #include "controller/hybrid_jump.hpp"
 #include "controller/navigation_field.hpp"
-#include "controller/unicycle.hpp"
 
-#include <cstdint>
-#include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
 namespace hybridnav::controller {
 
-/// The controller's state: k and the jump bookkeeping.
-struct ControllerState {
-  std::vector<double> k;  ///< (gamma1, gamma2, chi_1, ..., chi_h)
-  double last_jump_time_s{-std::numeric_limits<double>::infinity()};
-  std::uint64_t jump_count{0};
-};
-
-/// The state at t = 0: k = k(0), no jumps yet.
+/// The hybrid state at t = 0: k = k(0), no jumps yet.
 ControllerState initial_controller_state(const NavigationModel& model);
-
-/// What the controller reads each tick (measured, possibly noisy).
-struct ControllerObservation {
-  double time_s{0.0};
-  std::span<const double> positions;  ///< P of each robot, (x1, y1, ..., xN, yN) (m, world frame)
-  std::span<const double> headings;   ///< theta of each robot (rad)
-};
-
-/// How the unicycle commands are scaled to the actuator limits (Section 5).
-struct CommandScaling {
-  bool speed_up{false};  ///< false: F <= 1 (as printed); true: F may exceed 1 (to the limit)
-  double fraction{0.5};  ///< s: the limits used are s vmax_i and s wmax_i (the paper's 1/2)
-};
-
-/// What one tick produces. Buffers are sized once (make_command) and reused.
-struct ControllerCommand {
-  std::vector<double> u;                  ///< velocity of each P after scaling (m/s, world frame)
-  std::vector<UnicycleCommand> unicycle;  ///< (v_i, w_i) after scaling
-  double log_scale{0.0};                  ///< log F: the factor applied to f(x, k)
-  bool jumped{false};
-  bool xi_empty{false};
-  std::vector<double> k_before;  ///< k before the jump (when jumped)
-  FieldEvaluation field;         ///< the evaluation with the k that flows
-  double max_speed_mps{0.0};     ///< the fastest robot's commanded speed of P
-  bool stalled{false};           ///< see is_stalled
-};
 
 /// A command with buffers sized for model.
 ControllerCommand make_command(const NavigationModel& model);
 
 /// Scratch space for controller_step.
-struct ControllerWorkspace {
+struct ControllerWorkspace : ControllerScratch {
   explicit ControllerWorkspace(const NavigationModel& model) : field(model) {}
   FieldWorkspace field;
 };
@@ -64,11 +32,6 @@ struct ControllerWorkspace {
 void controller_step(const NavigationModel& model, const CommandScaling& scaling, const ControllerState& state,
                      const ControllerObservation& observation, ControllerState& next, ControllerCommand& command,
                      ControllerWorkspace& workspace);
-
-/// (26) and the uniform scaling for an evaluated field: fills command.u, command.unicycle,
-/// command.log_scale and command.max_speed_mps from f_hat = f / exp(eval.f_log_scale).
-void scale_to_unicycle(const NavigationModel& model, const CommandScaling& scaling, const FieldEvaluation& eval,
-                       std::span<const double> f_hat, std::span<const double> headings, ControllerCommand& command);
 
 /// Speeds below this count as stopped (m/s): 0.1 mm/s.
 inline constexpr double kStallSpeed_mps = 1e-4;
@@ -81,5 +44,27 @@ bool is_stalled(const NavigationModel& model, const FieldEvaluation& eval, std::
 
 /// The jump decision at the initial state alone (D is closed: a state can start in it).
 bool starts_in_jump_set(const NavigationModel& model, std::span<const double> x0, ControllerWorkspace& workspace);
+
+/// The hybrid controller behind the Controller interface: controller_step on its model.
+class HybridController final : public Controller {
+ public:
+  HybridController(std::shared_ptr<const NavigationModel> model, CommandScaling scaling)
+      : model_(std::move(model)), scaling_(scaling) {}
+  ControllerType type() const override { return ControllerType::Hybrid; }
+  const NavigationModel& model() const override { return *model_; }
+  const CommandScaling& scaling() const { return scaling_; }
+  ControllerState initial_state() const override { return initial_controller_state(*model_); }
+  std::unique_ptr<ControllerScratch> make_scratch() const override {
+    return std::make_unique<ControllerWorkspace>(*model_);
+  }
+  void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
+            ControllerCommand& command, ControllerScratch& scratch) const override {
+    controller_step(*model_, scaling_, state, observation, next, command, static_cast<ControllerWorkspace&>(scratch));
+  }
+
+ private:
+  std::shared_ptr<const NavigationModel> model_;
+  CommandScaling scaling_;
+};
 
 }  // namespace hybridnav::controller

@@ -62,6 +62,17 @@ worlds::ScenarioDiagnostic diagnostic(const worlds::Scenario& s, const std::stri
 
 }  // namespace
 
+std::shared_ptr<const controller::Controller> make_controller(const worlds::Scenario& s,
+                                                              std::shared_ptr<const controller::NavigationModel> model,
+                                                              const controller::CommandScaling& scaling) {
+  switch (s.controller.type) {
+    case controller::ControllerType::Hybrid:
+      return std::make_shared<const controller::HybridController>(std::move(model), scaling);
+    default: break;
+  }
+  throw worlds::ScenarioError({diagnostic(s, "controller.type", "this controller is not available yet")});
+}
+
 std::vector<double> initial_positions(const worlds::Scenario& s) {
   std::vector<double> x;
   for (const auto& r : s.robots) {
@@ -152,14 +163,15 @@ ControllerSetup build_controller(const worlds::Scenario& s) {
   std::vector<controller::UnicycleLimits> unicycle;
   for (const auto& r : s.robots) unicycle.push_back({r.lookahead_m, r.body.v_max_mps, r.body.omega_max_radps});
   const std::vector<double> x0 = initial_positions(s);
+  controller::NavigationModel model;
   try {
-    setup.model = controller::compile_model(setup.problem, setup.design, unicycle);
-    setup.feasibility = controller::check_feasibility(setup.model, x0, 40, s.seed);
+    model = controller::compile_model(setup.problem, setup.design, unicycle);
+    setup.feasibility = controller::check_feasibility(model, x0, 40, s.seed);
     for (const auto& e : setup.feasibility.errors) {
       errors.push_back(diagnostic(s, e.find("initial state") != std::string::npos ? "robots" : "patrol", e));
     }
     if (!errors.empty()) throw worlds::ScenarioError(errors);
-    controller::resolve_b_min(setup.model, setup.feasibility);
+    controller::resolve_b_min(model, setup.feasibility);
   } catch (const controller::DesignError& e) {
     const std::string what = e.what();
     const char* key = what.find("chi") != std::string::npos     ? "controller.chi"
@@ -170,8 +182,10 @@ ControllerSetup build_controller(const worlds::Scenario& s) {
   }
   setup.scaling.speed_up = s.controller.velocity_scaling == worlds::VelocityScaling::ToLimit;
   setup.scaling.fraction = s.controller.speed_fraction;
-  controller::ControllerWorkspace ws(setup.model);
-  setup.starts_in_jump_set = controller::starts_in_jump_set(setup.model, x0, ws);
+  setup.model = std::make_shared<const controller::NavigationModel>(std::move(model));
+  controller::ControllerWorkspace ws(*setup.model);
+  setup.starts_in_jump_set = controller::starts_in_jump_set(*setup.model, x0, ws);
+  setup.controller = make_controller(s, setup.model, setup.scaling);
   return setup;
 }
 

@@ -4,11 +4,13 @@
 // file:line:col and key path.
 
 #include "controller/algorithm1.hpp"
+#include "controller/controller.hpp"
 #include "controller/controller_step.hpp"
 #include "controller/feasibility.hpp"
 #include "controller/navigation_model.hpp"
 #include "worlds/scenario.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,10 +20,11 @@ namespace hybridnav::engine {
 struct ControllerSetup {
   controller::NavigationProblem problem;
   controller::Design design;
-  controller::NavigationModel model;
+  std::shared_ptr<const controller::NavigationModel> model;  ///< compiled once; shared by the controller
   controller::CommandScaling scaling;
   controller::FeasibilityReport feasibility;
   bool starts_in_jump_set{false};  ///< the jump condition already holds at t = 0
+  std::shared_ptr<const controller::Controller> controller;  ///< the one controller.type picks
 };
 
 /// The navigation problem of a scenario (targets ordered robot by robot, then formation).
@@ -30,6 +33,11 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& sc
 /// Builds and checks everything. Throws worlds::ScenarioError listing every error (identity
 /// failures with their residuals, infeasible targets, initial collisions, ...).
 ControllerSetup build_controller(const worlds::Scenario& scenario);
+
+/// The controller that scenario.controller.type picks, on the compiled model.
+std::shared_ptr<const controller::Controller> make_controller(const worlds::Scenario& scenario,
+                                                              std::shared_ptr<const controller::NavigationModel> model,
+                                                              const controller::CommandScaling& scaling);
 
 /// P positions (x1, y1, ..., xN, yN) and headings of the scenario's initial poses.
 std::vector<double> initial_positions(const worlds::Scenario& scenario);

@@ -1,10 +1,13 @@
 #include "engine/kinematic_loop.hpp"
 
+#include "engine/controller_events.hpp"
 #include "engine/ode_integrators.hpp"
 #include "engine/run_clock.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <set>
 
 namespace hybridnav::engine {
 
@@ -35,7 +38,7 @@ std::vector<double> output_times(const worlds::Scenario& s) {
 template <class Stepper>
 double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
                  Stepper& stepper, CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics) {
-  const controller::NavigationModel& m = setup.model;
+  const controller::NavigationModel& m = *setup.model;
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
   const std::size_t N = m.n_agents;
   const std::size_t n = m.n;
@@ -212,12 +215,108 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
   return t;
 }
 
+
+// Any controller at the control period: the command is held for one period (zero-order hold)
+// and the motion over the period is integrated exactly (points move straight; unicycles move on
+// arcs of constant v and w, their P ahead of the axle).
+double run_sampled(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
+                   CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, nlohmann::json& extra) {
+  const controller::Controller& c = *setup.controller;
+  const controller::NavigationModel& m = c.model();
+  const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
+  const std::size_t N = m.n_agents;
+  const double period = s.timing.control_period_s;
+  const auto ticks = static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period - 1e-9));
+  const auto out_every =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period)));
+  std::set<std::uint64_t> snapshot_ticks;
+  for (double ts : s.snapshots.times_s) {
+    const auto k = static_cast<std::uint64_t>(std::floor(ts / period + 1e-9));
+    snapshot_ticks.insert(std::min(k, ticks));
+    snapshot_ticks.insert(std::min(k + 1, ticks));
+  }
+
+  controller::ControllerState state = c.initial_state();
+  const std::unique_ptr<controller::ControllerScratch> scratch = c.make_scratch();
+  controller::ControllerCommand cmd = c.make_command();
+  ControllerEvents tracker(c);
+  std::vector<double> x = initial_positions(s);
+  std::vector<double> theta = initial_headings(s);
+  std::vector<double> heading_out = theta;  // points: the direction of travel
+  RunClock clock(settings);
+  double t = 0.0;
+  for (std::uint64_t tick = 0;; ++tick) {
+    t = static_cast<double>(tick) * period;
+    clock.check(t, static_cast<double>(ticks) * period, metrics.last_V(), state.jump_count);
+    metrics.observe(t, x, events);
+    const bool last = tick == ticks;
+    if (!last) {
+      // Points have no heading: (26) is evaluated at the direction of travel of the last period.
+      const std::vector<double>& seen = unicycle ? theta : heading_out;
+      c.step(state, controller::ControllerObservation{t, x, seen}, state, cmd, *scratch);
+      for (double v : cmd.u) {
+        if (!std::isfinite(v)) {
+          throw RunAborted("the " + std::string(controller::to_string(c.type())) +
+                           " controller returned a non-finite velocity at t = " + format_number(t) + " s");
+        }
+      }
+      tracker.record(t, cmd, state, metrics, events);
+    }
+    if (tick % out_every == 0 || last || snapshot_ticks.count(tick)) {
+      for (std::size_t i = 0; i < N; ++i) {
+        const double th = unicycle ? theta[i] : heading_out[i];
+        const double v = unicycle ? cmd.unicycle[i].v_mps : std::hypot(cmd.u[2 * i], cmd.u[2 * i + 1]);
+        const double w = unicycle ? cmd.unicycle[i].omega_radps : 0.0;
+        traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(th).add(v).add(w);
+        traj.end_row();
+      }
+    }
+    if (last) break;
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!unicycle) {
+        const double ux = cmd.u[2 * i], uy = cmd.u[2 * i + 1];
+        x[2 * i] += ux * period;
+        x[2 * i + 1] += uy * period;
+        if (ux != 0.0 || uy != 0.0) heading_out[i] = std::atan2(uy, ux);
+        continue;
+      }
+      // Exact arc of the axle under constant (v, w); P is L ahead of it.
+      const double L = s.robots[i].lookahead_m;
+      const double v = cmd.unicycle[i].v_mps, w = cmd.unicycle[i].omega_radps;
+      const double th0 = theta[i], th1 = th0 + w * period;
+      double ax = x[2 * i] - L * std::cos(th0), ay = x[2 * i + 1] - L * std::sin(th0);
+      if (std::abs(w * period) < 1e-9) {
+        ax += v * period * std::cos(0.5 * (th0 + th1));
+        ay += v * period * std::sin(0.5 * (th0 + th1));
+      } else {
+        ax += v / w * (std::sin(th1) - std::sin(th0));
+        ay -= v / w * (std::cos(th1) - std::cos(th0));
+      }
+      theta[i] = th1;
+      x[2 * i] = ax + L * std::cos(th1);
+      x[2 * i + 1] = ay + L * std::sin(th1);
+    }
+  }
+  clock.finish();
+  tracker.write_summary(extra);
+  extra["kinematic_integrator"] = "sampled";
+  extra["control_ticks"] = ticks;
+  return t;
+}
+
 }  // namespace
 
+bool kinematic_loop_is_sampled(const worlds::Scenario& s, const ControllerSetup& setup) {
+  return s.kinematic.integrator == worlds::KinematicSpec::Integrator::Sampled ||
+         setup.controller->type() != controller::ControllerType::Hybrid;
+}
+
 double run_kinematic_loop(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
-                          CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics) {
+                          CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics,
+                          nlohmann::json& extra) {
+  if (kinematic_loop_is_sampled(s, setup)) return run_sampled(s, setup, settings, traj, events, metrics, extra);
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
-  const std::size_t dim = setup.model.n + (unicycle ? setup.model.n_agents : 0);
+  const std::size_t dim = setup.model->n + (unicycle ? setup.model->n_agents : 0);
   if (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive) {
     DormandPrince54 stepper(dim, s.kinematic.rel_tol, s.kinematic.abs_tol, s.kinematic.max_step_s);
     return integrate(s, setup, settings, stepper, traj, events, metrics);

@@ -1,7 +1,7 @@
 #include "engine/run.hpp"
 
 #include "engine/kinematic_loop.hpp"
-#include "engine/physics_loop.hpp"
+#include "engine/physics_run.hpp"
 #include "engine/run_clock.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
@@ -10,6 +10,24 @@
 #include <chrono>
 
 namespace hybridnav::engine {
+
+namespace {
+
+// The progress line, the wall-time limit and cancellation of a physics run.
+class ProgressObserver final : public PhysicsTickObserver {
+ public:
+  ProgressObserver(const RunSettings& settings, double sim_end_s, const RunMetrics& metrics)
+      : clock_(settings), end_s_(sim_end_s), metrics_(metrics) {}
+  void on_tick(const PhysicsTick& t) override { clock_.check(t.t_s, end_s_, metrics_.last_V(), t.state->jump_count); }
+  void finish() { clock_.finish(); }
+
+ private:
+  RunClock clock_;
+  double end_s_;
+  const RunMetrics& metrics_;
+};
+
+}  // namespace
 
 const char* to_string(RunMode mode) { return mode == RunMode::Kinematic ? "kinematic" : "physics"; }
 
@@ -21,7 +39,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
 
   RunResult result;
   std::vector<RunEvent> events;
-  RunMetrics metrics(s, setup.model);
+  RunMetrics metrics(s, *setup.model);
   nlohmann::json extra = nlohmann::json::object();
   const auto start = std::chrono::steady_clock::now();
   double sim_time = 0.0;
@@ -31,7 +49,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
     if (mode == RunMode::Kinematic) {
       CsvWriter traj(settings.out_dir / "trajectory.csv", kinematic_trajectory_columns());
       try {
-        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics);
+        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, extra);
       } catch (...) {
         traj.close();
         throw;
@@ -40,7 +58,15 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
     } else {
       CsvWriter traj(settings.out_dir / "trajectory.csv", physics_trajectory_columns());
       try {
-        sim_time = run_physics_loop(s, setup, settings, traj, events, metrics, extra);
+        PhysicsRun run(s, setup, events, metrics);
+        PhysicsTrajectoryLog log(s, run.tick_count(), traj);
+        ProgressObserver progress(settings, static_cast<double>(run.tick_count()) * s.timing.control_period_s, metrics);
+        run.add_observer(&progress);
+        run.add_observer(&log);
+        while (!run.finished()) run.step();
+        progress.finish();
+        sim_time = run.time_s();
+        run.write_summary(extra);
       } catch (...) {
         traj.close();
         throw;
@@ -73,6 +99,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   j["wall_time_s"] = wall;
   j["real_time_factor"] = wall > 0 ? sim_time / wall : 0.0;
   metrics.write_summary(j, sim_time);
+  j["controller"] = std::string(controller::to_string(setup.controller->type()));
   j["starts_in_jump_set"] = setup.starts_in_jump_set;
   j["warnings"] = setup.feasibility.warnings;
   for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();

@@ -3,6 +3,7 @@
 // obstacles, controller settings, timing, noise, ground, rendering. Units are in the names.
 // Loaded from YAML by worlds/scenario_loader.hpp (schema: docs/scenarios.md).
 
+#include "controller/controller.hpp"
 #include "controller/navigation_problem.hpp"
 #include "controller/polynomial.hpp"
 #include "worlds/arena.hpp"
@@ -85,8 +86,45 @@ struct ExplicitDesignSpec {
   std::vector<std::vector<PolynomialText>> lambda;  ///< s rows of s columns
 };
 
-/// Settings of the hybrid navigation controller.
+/// Which controller drives the robots (controller.type).
+using ControllerType = controller::ControllerType;
+
+/// How a baseline maps its single-integrator velocity of P to (v, w).
+enum class UnicycleMap {
+  FeedbackLinearization,  ///< (26) with the robot's lookahead L_i, as the hybrid controller does
+  SiToUni,                ///< the Robotarium's si_to_uni_dynamics: v = k u.e, w = w_lim atan2(u.n, v) / (pi/2)
+};
+
+/// Settings shared by the baseline controllers (barrier certificates, ORCA).
+struct BaselineSpec {
+  double task_gain{1.0};  ///< the nominal velocity is task_gain (f_b + g chi(0)), then scaled like the hybrid's f
+  UnicycleMap unicycle_map{UnicycleMap::FeedbackLinearization};
+  double si_to_uni_gain{1.0};                           ///< si_to_uni: linear gain k (1)
+  double si_to_uni_angular_limit_rad_s{3.141592653589793};  ///< si_to_uni: w_lim (rad/s)
+};
+
+/// The Robotarium's barrier certificates (controller.barrier_certificate).
+struct BarrierCertificateSpec {
+  double gamma{100.0};           ///< class-K gain: -2 dx.du <= gamma h^3 (1/(s m^4) for pairs)
+  double safety_radius_m{0.15};  ///< r in h_ij = |x_i - x_j|^2 - r^2: the least centre distance
+  double max_speed_mps{0.2};     ///< the octagon inscribed in |u_i| <= max_speed bounds each P's velocity
+};
+
+/// ORCA (controller.orca).
+struct OrcaSpec {
+  std::optional<double> radius_m;       ///< each robot's radius; unset: its collision_radius_m
+  double time_horizon_s{2.0};           ///< tau for robot neighbours
+  double obstacle_time_horizon_s{2.0};  ///< tau for the obstacles' line constraints
+  double neighbor_distance_m{1.0};      ///< robots farther apart than this are ignored
+  double max_speed_mps{0.2};            ///< the disc |v_i| <= max_speed of the LP
+};
+
+/// Settings of the controllers.
 struct ControllerSpec {
+  ControllerType type{ControllerType::Hybrid};
+  BaselineSpec baseline;
+  BarrierCertificateSpec barrier_certificate;
+  OrcaSpec orca;
   double mu{0.01};  ///< flow while l <= -mu rho, jump when l >= -mu rho; in (0, 1)
   ParameterSpec gamma1{1e-3, 1e3, 1.0, 1.0, 0.0};
   ParameterSpec gamma2{1e-3, 1e3, 1.0, 1.0, 0.0};
@@ -115,7 +153,10 @@ struct TimingSpec {
 /// Kinematic-mode integration.
 struct KinematicSpec {
   enum class Model { Point, Unicycle };
-  enum class Integrator { Adaptive, FixedStep };
+  /// Adaptive, FixedStep: the hybrid controller's flow integrated in continuous time with located
+  /// jumps (the paper's Section 4). Sampled: any controller at the control period with a
+  /// zero-order hold, integrated exactly (the baselines always run sampled).
+  enum class Integrator { Adaptive, FixedStep, Sampled };
   Model model{Model::Point};
   Integrator integrator{Integrator::Adaptive};
   double rel_tol{1e-8};        ///< adaptive: relative error tolerance per step

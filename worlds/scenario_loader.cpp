@@ -877,11 +877,49 @@ void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = Reader::get(root, "controller");
   if (!n.IsDefined()) return;
   const std::string path = "controller";
-  if (!r.check_map(n, path, Keys{"mu", "gamma1", "gamma2", "chi", "chi_mode", "b_min", "W", "explicit",
-                                 "dwell_time_s", "jump_v_tolerance", "velocity_scaling", "speed_fraction"})) {
+  if (!r.check_map(n, path, Keys{"type", "mu", "gamma1", "gamma2", "chi", "chi_mode", "b_min", "W", "explicit",
+                                 "dwell_time_s", "jump_v_tolerance", "velocity_scaling", "speed_fraction",
+                                 "task_gain", "unicycle_map", "si_to_uni", "barrier_certificate", "orca"})) {
     return;
   }
   ControllerSpec& c = s.controller;
+  r.choice<ControllerType>(n, path, "type", c.type,
+                           {{"hybrid", ControllerType::Hybrid},
+                            {"barrier_certificate", ControllerType::BarrierCertificate},
+                            {"orca", ControllerType::Orca}});
+  r.number(n, path, "task_gain", c.baseline.task_gain, {NumberRule::Kind::Positive});
+  r.choice<UnicycleMap>(n, path, "unicycle_map", c.baseline.unicycle_map,
+                        {{"feedback_linearization", UnicycleMap::FeedbackLinearization},
+                         {"si_to_uni", UnicycleMap::SiToUni}});
+  if (auto m = Reader::get(n, "si_to_uni"); m.IsDefined()) {
+    const std::string sp = "controller.si_to_uni";
+    if (r.check_map(m, sp, Keys{"gain", "angular_limit_rad_s"})) {
+      r.number(m, sp, "gain", c.baseline.si_to_uni_gain, {NumberRule::Kind::Positive});
+      r.number(m, sp, "angular_limit_rad_s", c.baseline.si_to_uni_angular_limit_rad_s, {NumberRule::Kind::Positive});
+    }
+  }
+  if (auto b = Reader::get(n, "barrier_certificate"); b.IsDefined()) {
+    const std::string bp = "controller.barrier_certificate";
+    auto& bc = c.barrier_certificate;
+    if (r.check_map(b, bp, Keys{"gamma", "safety_radius_m", "max_speed_mps"})) {
+      r.number(b, bp, "gamma", bc.gamma, {NumberRule::Kind::Positive});
+      r.number(b, bp, "safety_radius_m", bc.safety_radius_m, {NumberRule::Kind::Positive});
+      r.number(b, bp, "max_speed_mps", bc.max_speed_mps, {NumberRule::Kind::Positive});
+    }
+  }
+  if (auto o = Reader::get(n, "orca"); o.IsDefined()) {
+    const std::string op = "controller.orca";
+    auto& oc = c.orca;
+    if (r.check_map(o, op, Keys{"radius_m", "time_horizon_s", "obstacle_time_horizon_s", "neighbor_distance_m",
+                                "max_speed_mps"})) {
+      double radius = 0.0;
+      if (r.number(o, op, "radius_m", radius, {NumberRule::Kind::Positive})) oc.radius_m = radius;
+      r.number(o, op, "time_horizon_s", oc.time_horizon_s, {NumberRule::Kind::Positive});
+      r.number(o, op, "obstacle_time_horizon_s", oc.obstacle_time_horizon_s, {NumberRule::Kind::Positive});
+      r.number(o, op, "neighbor_distance_m", oc.neighbor_distance_m, {NumberRule::Kind::Positive});
+      r.number(o, op, "max_speed_mps", oc.max_speed_mps, {NumberRule::Kind::Positive});
+    }
+  }
   r.number(n, path, "mu", c.mu, {NumberRule::Kind::Fraction01Open});
   if (auto g = Reader::get(n, "gamma1"); g.IsDefined()) read_parameter(r, g, "controller.gamma1", c.gamma1, true);
   if (auto g = Reader::get(n, "gamma2"); g.IsDefined()) read_parameter(r, g, "controller.gamma2", c.gamma2, true);
@@ -1022,7 +1060,8 @@ void read_kinematic(Reader& r, const YAML::Node& root, Scenario& s) {
                                  {{"point", KinematicSpec::Model::Point}, {"unicycle", KinematicSpec::Model::Unicycle}});
   r.choice<KinematicSpec::Integrator>(
       n, path, "integrator", k.integrator,
-      {{"adaptive", KinematicSpec::Integrator::Adaptive}, {"fixed_step", KinematicSpec::Integrator::FixedStep}});
+      {{"adaptive", KinematicSpec::Integrator::Adaptive}, {"fixed_step", KinematicSpec::Integrator::FixedStep},
+       {"sampled", KinematicSpec::Integrator::Sampled}});
   const NumberRule pos{NumberRule::Kind::Positive};
   r.number(n, path, "rel_tol", k.rel_tol, pos);
   r.number(n, path, "abs_tol", k.abs_tol, pos);
@@ -1412,6 +1451,7 @@ std::string emit_scenario(const Scenario& s) {
 
   const ControllerSpec& c = s.controller;
   e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "type" << YAML::Value << std::string(controller::to_string(c.type));
   e << YAML::Key << "mu"; emit_number(e, c.mu);
   e << YAML::Key << "gamma1" << YAML::Value; emit_parameter(e, c.gamma1);
   e << YAML::Key << "gamma2" << YAML::Value; emit_parameter(e, c.gamma2);
@@ -1466,6 +1506,27 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "velocity_scaling" << YAML::Value
     << (c.velocity_scaling == VelocityScaling::SlowOnly ? "slow_only" : "to_limit");
   e << YAML::Key << "speed_fraction"; emit_number(e, c.speed_fraction);
+  e << YAML::Key << "task_gain"; emit_number(e, c.baseline.task_gain);
+  e << YAML::Key << "unicycle_map" << YAML::Value
+    << (c.baseline.unicycle_map == UnicycleMap::FeedbackLinearization ? "feedback_linearization" : "si_to_uni");
+  e << YAML::Key << "si_to_uni" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "gain"; emit_number(e, c.baseline.si_to_uni_gain);
+  e << YAML::Key << "angular_limit_rad_s"; emit_number(e, c.baseline.si_to_uni_angular_limit_rad_s);
+  e << YAML::EndMap;
+  e << YAML::Key << "barrier_certificate" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "gamma"; emit_number(e, c.barrier_certificate.gamma);
+  e << YAML::Key << "safety_radius_m"; emit_number(e, c.barrier_certificate.safety_radius_m);
+  e << YAML::Key << "max_speed_mps"; emit_number(e, c.barrier_certificate.max_speed_mps);
+  e << YAML::EndMap;
+  e << YAML::Key << "orca" << YAML::Value << YAML::BeginMap;
+  if (c.orca.radius_m) {
+    e << YAML::Key << "radius_m"; emit_number(e, *c.orca.radius_m);
+  }
+  e << YAML::Key << "time_horizon_s"; emit_number(e, c.orca.time_horizon_s);
+  e << YAML::Key << "obstacle_time_horizon_s"; emit_number(e, c.orca.obstacle_time_horizon_s);
+  e << YAML::Key << "neighbor_distance_m"; emit_number(e, c.orca.neighbor_distance_m);
+  e << YAML::Key << "max_speed_mps"; emit_number(e, c.orca.max_speed_mps);
+  e << YAML::EndMap;
   e << YAML::EndMap;
 
   e << YAML::Key << "timing" << YAML::Value << YAML::BeginMap;
@@ -1479,7 +1540,9 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "kinematic" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "model" << YAML::Value << (s.kinematic.model == KinematicSpec::Model::Point ? "point" : "unicycle");
   e << YAML::Key << "integrator" << YAML::Value
-    << (s.kinematic.integrator == KinematicSpec::Integrator::Adaptive ? "adaptive" : "fixed_step");
+    << (s.kinematic.integrator == KinematicSpec::Integrator::Adaptive    ? "adaptive"
+        : s.kinematic.integrator == KinematicSpec::Integrator::FixedStep ? "fixed_step"
+                                                                          : "sampled");
   e << YAML::Key << "rel_tol"; emit_number(e, s.kinematic.rel_tol);
   e << YAML::Key << "abs_tol"; emit_number(e, s.kinematic.abs_tol);
   e << YAML::Key << "max_step_s"; emit_number(e, s.kinematic.max_step_s);

@@ -3,7 +3,7 @@
 
 #include "engine_test_support.hpp"
 #include "engine/noise_streams.hpp"
-#include "engine/physics_loop.hpp"
+#include "engine/physics_run.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>

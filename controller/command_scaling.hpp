@@ -1,0 +1,30 @@
+#pragma once
+// From a velocity of every point P to unicycle commands: feedback linearization (26) and the
+// uniform scaling of Section 5, one factor for all robots so that the paths are kept.
+
+#include "controller/controller.hpp"
+#include "controller/navigation_model.hpp"
+
+#include <span>
+
+namespace hybridnav::controller {
+
+/// How the unicycle commands are scaled to the actuator limits (Section 5).
+struct CommandScaling {
+  bool speed_up{false};  ///< false: F <= 1 (as printed); true: F may exceed 1 (to the limit)
+  double fraction{0.5};  ///< s: the limits used are s vmax_i and s wmax_i (the paper's 1/2)
+};
+
+/// (26) and the uniform scaling of a velocity given as exp(log_scale) * u_hat (m/s, world frame):
+/// fills command.u, command.unicycle, command.log_scale (log F) and command.max_speed_mps.
+void scale_velocities(const NavigationModel& model, const CommandScaling& scaling, double log_scale,
+                      std::span<const double> u_hat, std::span<const double> headings, ControllerCommand& command);
+
+/// scale_velocities for an evaluated field: f_hat = f / exp(eval.f_log_scale).
+inline void scale_to_unicycle(const NavigationModel& model, const CommandScaling& scaling, const FieldEvaluation& eval,
+                              std::span<const double> f_hat, std::span<const double> headings,
+                              ControllerCommand& command) {
+  scale_velocities(model, scaling, eval.f_log_scale, f_hat, headings, command);
+}
+
+}  // namespace hybridnav::controller

@@ -1,0 +1,40 @@
+#pragma once
+// What every loop records of a controller's commands, identically for every controller: jumps of
+// k, the first stall, entering a barrier in the measured state, and the safety filter's failures.
+
+#include "controller/controller.hpp"
+#include "engine/run_metrics.hpp"
+#include "engine/run_output.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// Tracks one run's controller events; record() once per tick after the controller step.
+class ControllerEvents {
+ public:
+  explicit ControllerEvents(const controller::Controller& controller) : controller_(controller) {}
+
+  /// Records the command of the tick at t (s) made from state (after the step).
+  void record(double t_s, const controller::ControllerCommand& command, const controller::ControllerState& state,
+              RunMetrics& metrics, std::vector<RunEvent>& events);
+
+  /// safety_infeasible_ticks, safety_failed_ticks, safety_fallback_ticks, active_constraints_mean
+  /// (baselines only: the hybrid controller has no safety filter).
+  void write_summary(nlohmann::json& summary) const;
+
+ private:
+  const controller::Controller& controller_;
+  bool stall_reported_{false};
+  bool measured_collision_{false};
+  controller::SafetyStatus last_safety_{controller::SafetyStatus::Solved};
+  std::uint64_t infeasible_{0}, failed_{0}, fallback_{0}, ticks_{0}, active_sum_{0};
+};
+
+/// The detail of a "stall" event for this controller.
+std::string stall_message(const controller::Controller& controller, const controller::ControllerCommand& command);
+
+}  // namespace hybridnav::engine

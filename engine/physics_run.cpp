@@ -1,0 +1,276 @@
+#include "engine/physics_run.hpp"
+
+#include "controller/unicycle.hpp"
+#include "robots/diff_drive_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hybridnav::engine {
+
+std::vector<std::string> physics_trajectory_columns() {
+  return {"t_s",          "robot",        "x_m",          "y_m",
+          "theta_rad",    "v_mps",        "omega_radps",  "axle_x_m",
+          "axle_y_m",     "measured_x_m", "measured_y_m", "measured_theta_rad",
+          "v_cmd_mps",    "omega_cmd_radps", "wheel_cmd_left_radps", "wheel_cmd_right_radps",
+          "wheel_left_radps", "wheel_right_radps"};
+}
+
+PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
+  PhysicsWorldConfig c;
+  c.arena = s.arena;
+  c.ground = s.ground;
+  for (const auto& o : s.obstacles) c.obstacles.push_back(NamedObstacle{o.name, o.geometry});
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    RobotPlacement p;
+    p.name = r.name.empty() ? "robot " + std::to_string(i + 1) : r.name;
+    p.body = r.body;
+    p.axle_pose.x_m = r.initial.x_m - r.lookahead_m * std::cos(r.initial.theta_rad);
+    p.axle_pose.y_m = r.initial.y_m - r.lookahead_m * std::sin(r.initial.theta_rad);
+    p.axle_pose.theta_rad = r.initial.theta_rad;
+    c.robots.push_back(p);
+  }
+  c.dt_s = s.timing.control_period_s / s.timing.physics_substeps;
+  c.solver_iterations = s.timing.solver_iterations;
+  return c;
+}
+
+namespace {
+
+std::tuple<int, std::size_t, std::size_t> key_of(const ContactEvent& c) {
+  return {static_cast<int>(c.kind), c.robot_a, c.kind == PairKind::RobotRobot ? c.robot_b : c.static_body};
+}
+
+}  // namespace
+
+PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, std::vector<RunEvent>& events,
+                       RunMetrics& metrics)
+    : s_(s),
+      setup_(setup),
+      controller_(*setup.controller),
+      model_(controller_.model()),
+      events_(events),
+      metrics_(metrics),
+      n_(model_.n_agents),
+      period_(s.timing.control_period_s),
+      substeps_(s.timing.physics_substeps),
+      ticks_(static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period_ - 1e-9))),
+      world_(physics_config(s)),
+      state_(controller_.initial_state()),
+      scratch_(controller_.make_scratch()),
+      cmd_(controller_.make_command()),
+      p_true_(2 * n_),
+      theta_true_(n_),
+      axle_(2 * n_),
+      ring_(static_cast<std::size_t>(s.noise.delay_ticks) + 1, std::vector<double>(3 * n_)),
+      obs_pos_(2 * n_),
+      obs_theta_(n_),
+      wheel_cmd_(n_),
+      controller_events_(controller_) {
+  // Noise streams, one per source, robot and wheel.
+  for (std::size_t i = 0; i < n_; ++i) {
+    const std::string r = std::to_string(i + 1);
+    pose_noise_.emplace_back(stream_seed(s.seed, "pose/" + r));
+    heading_noise_.emplace_back(stream_seed(s.seed, "heading/" + r));
+    for (const char* side : {"left", "right"}) {
+      const std::string w = r + "/" + side;
+      gain_noise_.emplace_back(stream_seed(s.seed, "wheel_gain/" + w));
+      GaussianStream bias(stream_seed(s.seed, "wheel_bias/" + w));
+      wheel_bias_.push_back(bias.normal(0.0, s.noise.wheel_bias_sigma_radps));
+    }
+  }
+}
+
+void PhysicsRun::read_true() {
+  for (std::size_t i = 0; i < n_; ++i) {
+    const worlds::Pose2 a = world_.robot(i).pose();
+    const double L = s_.robots[i].lookahead_m;
+    axle_[2 * i] = a.x_m;
+    axle_[2 * i + 1] = a.y_m;
+    theta_true_[i] = a.theta_rad;
+    p_true_[2 * i] = a.x_m + L * std::cos(a.theta_rad);
+    p_true_[2 * i + 1] = a.y_m + L * std::sin(a.theta_rad);
+  }
+}
+
+void PhysicsRun::measure_true() {
+  metrics_.observe(t_, p_true_, events_);
+  // Robotarium-style checks on the robots' centres.
+  bool close = false;
+  for (std::size_t i = 0; i < n_ && !close; ++i) {
+    for (std::size_t j = i + 1; j < n_; ++j) {
+      const double o = s_.metrics.too_close_offset_m;
+      const double dx = (axle_[2 * i] + o * std::cos(theta_true_[i])) - (axle_[2 * j] + o * std::cos(theta_true_[j]));
+      const double dy = (axle_[2 * i + 1] + o * std::sin(theta_true_[i])) - (axle_[2 * j + 1] + o * std::sin(theta_true_[j]));
+      if (std::hypot(dx, dy) < s_.metrics.too_close_m) {
+        close = true;
+        break;
+      }
+    }
+  }
+  counters_.too_close_steps += close ? 1 : 0;
+  bool out = false;
+  for (std::size_t i = 0; i < n_; ++i) {
+    out = out || axle_[2 * i] < s_.arena.x_min_m || axle_[2 * i] > s_.arena.x_max_m || axle_[2 * i + 1] < s_.arena.y_min_m ||
+          axle_[2 * i + 1] > s_.arena.y_max_m;
+  }
+  counters_.outside_arena_steps += out ? 1 : 0;
+  const BodyDistance d = world_.min_body_distance();
+  if (d.distance_m < counters_.min_body.distance_m) counters_.min_body = d;
+}
+
+void PhysicsRun::sense() {
+  std::vector<double>& slot = ring_[ring_head_];
+  for (std::size_t i = 0; i < n_; ++i) {
+    slot[2 * i] = pose_noise_[i].normal(p_true_[2 * i], s_.noise.pose_sigma_m);
+    slot[2 * i + 1] = pose_noise_[i].normal(p_true_[2 * i + 1], s_.noise.pose_sigma_m);
+    slot[2 * n_ + i] = heading_noise_[i].normal(theta_true_[i], s_.noise.heading_sigma_rad);
+  }
+  if (tick_ == 0) {
+    for (auto& r : ring_) r = slot;
+  }
+  const std::vector<double>& measured = ring_[(ring_head_ + 1) % ring_.size()];  // delay ticks old
+  ring_head_ = (ring_head_ + 1) % ring_.size();
+  std::copy(measured.begin(), measured.begin() + static_cast<std::ptrdiff_t>(2 * n_), obs_pos_.begin());
+  std::copy(measured.begin() + static_cast<std::ptrdiff_t>(2 * n_), measured.end(), obs_theta_.begin());
+}
+
+void PhysicsRun::control() {
+  const controller::ControllerObservation obs{t_, obs_pos_, obs_theta_};
+  controller_.step(state_, obs, state_, cmd_, *scratch_);
+  for (double v : cmd_.u) {
+    if (!std::isfinite(v)) {
+      throw RunAborted("the " + std::string(controller::to_string(controller_.type())) +
+                       " controller returned a non-finite velocity at t = " + format_number(t_) + " s");
+    }
+  }
+  controller_events_.record(t_, cmd_, state_, metrics_, events_);
+  // Actuate: wheel speeds, saturation (counted), wheel noise, motors.
+  bool tick_over = false;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const auto& body = s_.robots[i].body;
+    wheel_cmd_[i] = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+    const robots::WheelSpeedCommand sat =
+        robots::saturate_wheel_speeds(wheel_cmd_[i].left_radps, wheel_cmd_[i].right_radps, body.wheel_speed_max_radps);
+    counters_.clipped_wheels += (sat.left_clipped ? 1 : 0) + (sat.right_clipped ? 1 : 0);
+    counters_.wheel_commands += 2;
+    tick_over = tick_over || sat.clipped();
+    double left = sat.left_radps;
+    double right = sat.right_radps;
+    if (s_.noise.wheel_gain_sigma > 0 || s_.noise.wheel_bias_sigma_radps > 0) {
+      left = gain_noise_[2 * i].normal(1.0, s_.noise.wheel_gain_sigma) * (left + wheel_bias_[2 * i]);
+      right = gain_noise_[2 * i + 1].normal(1.0, s_.noise.wheel_gain_sigma) * (right + wheel_bias_[2 * i + 1]);
+    }
+    world_.robot(i).command_wheel_speeds(left, right);
+  }
+  counters_.wheel_over_limit_steps += tick_over ? 1 : 0;
+}
+
+void PhysicsRun::step_physics() {
+  for (int k = 0; k < substeps_; ++k) {
+    world_.step();
+    now_.clear();
+    for (const ContactEvent& c : world_.contacts()) {
+      const ContactKey key = key_of(c);
+      now_.insert(key);
+      counters_.max_penetration_m = std::max(counters_.max_penetration_m, c.max_penetration_m);
+      if (active_.count(key)) continue;
+      const double tc = world_.time_s();
+      if (c.kind == PairKind::RobotRobot) {
+        ++counters_.contacts_robot_robot;
+        events_.push_back({tc, "contact_robot_robot",
+                           "robots " + std::to_string(c.robot_a + 1) + " and " + std::to_string(c.robot_b + 1)});
+      } else {
+        ++counters_.contacts_robot_obstacle;
+        events_.push_back({tc, "contact_robot_obstacle", "robot " + std::to_string(c.robot_a + 1) + " / " + c.obstacle_name});
+      }
+    }
+    std::swap(active_, now_);
+  }
+  // Slip: rim speed against ground speed, per wheel, once per tick.
+  for (std::size_t i = 0; i < n_; ++i) {
+    const robots::RobotState st = world_.robot(i).state();
+    for (const robots::WheelState* w : {&st.left, &st.right}) {
+      const double slip = std::abs(w->slip_speed_mps());
+      counters_.slip_sum_mps += slip;
+      counters_.slip_max_mps = std::max(counters_.slip_max_mps, slip);
+      ++counters_.slip_samples;
+    }
+  }
+}
+
+void PhysicsRun::step() {
+  if (finished_) throw std::logic_error("PhysicsRun::step after the final tick");
+  t_ = static_cast<double>(tick_) * period_;
+  read_true();
+  const bool last = tick_ == ticks_;
+  measure_true();
+  sense();
+  if (!last) control();
+  const PhysicsTick view{tick_, t_, last, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_};
+  for (PhysicsTickObserver* o : observers_) o->on_tick(view);
+  if (last) {
+    finished_ = true;
+    return;
+  }
+  step_physics();
+  ++tick_;
+}
+
+void PhysicsRun::write_summary(nlohmann::json& extra) const {
+  const PhysicsCounters& c = counters_;
+  extra["contacts_robot_robot"] = c.contacts_robot_robot;
+  extra["contacts_robot_obstacle"] = c.contacts_robot_obstacle;
+  extra["max_penetration_m"] = c.max_penetration_m;
+  extra["too_close_steps"] = c.too_close_steps;
+  extra["outside_arena_steps"] = c.outside_arena_steps;
+  extra["wheel_over_limit_steps"] = c.wheel_over_limit_steps;
+  extra["control_ticks"] = ticks_;
+  extra["saturation_fraction"] =
+      c.wheel_commands ? static_cast<double>(c.clipped_wheels) / static_cast<double>(c.wheel_commands) : 0.0;
+  extra["slip_mean_mps"] = c.slip_samples ? c.slip_sum_mps / static_cast<double>(c.slip_samples) : 0.0;
+  extra["slip_max_mps"] = c.slip_max_mps;
+  const BodyDistance& m = c.min_body;
+  if (std::isfinite(m.distance_m)) {
+    extra["min_body_distance_m"] = m.distance_m;
+    extra["min_body_distance"] = {
+        {"kind", m.kind == PairKind::RobotRobot ? "robot_robot" : "robot_obstacle"},
+        {"robot", m.robot_a + 1},
+        {"other", m.kind == PairKind::RobotRobot ? "robot " + std::to_string(m.robot_b + 1) : m.obstacle_name}};
+  } else {
+    extra["min_body_distance_m"] = nullptr;
+  }
+  extra["physics_dt_s"] = world_.dt_s();
+  extra["physics_substeps"] = substeps_;
+  extra["solver_iterations"] = s_.timing.solver_iterations;
+  controller_events_.write_summary(extra);
+}
+
+PhysicsTrajectoryLog::PhysicsTrajectoryLog(const worlds::Scenario& s, std::uint64_t ticks, CsvWriter& csv) : csv_(csv) {
+  const double period = s.timing.control_period_s;
+  out_every_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period)));
+  for (double t : s.snapshots.times_s) {
+    const auto k = static_cast<std::uint64_t>(std::floor(t / period + 1e-9));
+    snapshot_ticks_.insert(std::min(k, ticks));
+    snapshot_ticks_.insert(std::min(k + 1, ticks));
+  }
+}
+
+void PhysicsTrajectoryLog::on_tick(const PhysicsTick& v) {
+  if (!(v.tick % out_every_ == 0 || v.last || snapshot_ticks_.count(v.tick))) return;
+  const controller::ControllerCommand& cmd = *v.command;
+  for (std::size_t i = 0; i < v.headings.size(); ++i) {
+    const robots::RobotState st = v.world->robot(i).state();
+    const robots::WheelSpeedCommand& applied = v.world->robot(i).last_command();
+    csv_.add(v.t_s).add(i + 1).add(v.positions[2 * i]).add(v.positions[2 * i + 1]).add(v.headings[i]);
+    csv_.add(st.forward_speed_mps).add(st.yaw_rate_radps).add(v.axles[2 * i]).add(v.axles[2 * i + 1]);
+    csv_.add(v.measured_positions[2 * i]).add(v.measured_positions[2 * i + 1]).add(v.measured_headings[i]);
+    csv_.add(cmd.unicycle[i].v_mps).add(cmd.unicycle[i].omega_radps);
+    csv_.add(applied.left_radps).add(applied.right_radps).add(st.left.omega_radps).add(st.right.omega_radps);
+    csv_.end_row();
+  }
+}
+
+}  // namespace hybridnav::engine

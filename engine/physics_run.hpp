@@ -1,0 +1,155 @@
+#pragma once
+// The physics mode as a run object: a const configuration (scenario, controller), the run's state
+// (the Bullet world, the sensor ring buffer, the noise streams, contact tracking, counters) and a
+// step() that advances one control tick. Each tick (period T, zero-order hold):
+//   1. sense: the true pose of each robot's point P from Bullet, plus seeded Gaussian noise on
+//      position and heading, delayed by noise.delay_ticks ticks;
+//   2. control: the scenario's controller (through the Controller interface);
+//   3. actuate: wheel speeds from (v, w), saturation per wheel, optional wheel noise
+//      a = f (w + b), the motors;
+//   4. observe: the observers (trajectory log, progress) see the tick;
+//   5. step: physics_substeps Bullet steps of dt = T / substeps, contact onsets, slip.
+// Metrics from the true poses go to RunMetrics and the counters, identically for every controller.
+
+#include "controller/controller.hpp"
+#include "engine/controller_events.hpp"
+#include "engine/controller_setup.hpp"
+#include "engine/noise_streams.hpp"
+#include "engine/physics_world.hpp"
+#include "engine/run.hpp"
+#include "engine/run_metrics.hpp"
+#include "engine/run_output.hpp"
+#include "worlds/scenario.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <span>
+#include <tuple>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// The Bullet world of a scenario: walls, obstacle bodies, ground, robots with their axle at
+/// P - L (cos theta, sin theta), dt = control period / substeps.
+PhysicsWorldConfig physics_config(const worlds::Scenario& scenario);
+
+/// The columns of trajectory.csv in physics mode: the kinematic ones, then the axle pose, the
+/// measured pose, the commanded (v, w) and the commanded and actual wheel speeds.
+std::vector<std::string> physics_trajectory_columns();
+
+/// What the observers see of one tick (valid during the call only).
+struct PhysicsTick {
+  std::uint64_t tick{0};
+  double t_s{0.0};
+  bool last{false};                       ///< the final tick: sensed and logged, no command
+  std::span<const double> positions;      ///< true P (x1, y1, ...) (m, world frame)
+  std::span<const double> headings;       ///< true theta (rad)
+  std::span<const double> axles;          ///< true axle midpoints (m)
+  std::span<const double> measured_positions;  ///< what the controller read (m)
+  std::span<const double> measured_headings;   ///< (rad)
+  const controller::ControllerCommand* command{nullptr};
+  const controller::ControllerState* state{nullptr};
+  const PhysicsWorld* world{nullptr};
+};
+
+/// Sees every tick of a physics run (trajectory log, progress, a Python caller...).
+class PhysicsTickObserver {
+ public:
+  virtual ~PhysicsTickObserver() = default;
+  virtual void on_tick(const PhysicsTick& tick) = 0;
+};
+
+/// The counters a physics run keeps besides RunMetrics (summary.json fields of docs/outputs.md).
+struct PhysicsCounters {
+  std::uint64_t too_close_steps{0}, outside_arena_steps{0}, wheel_over_limit_steps{0};
+  std::uint64_t clipped_wheels{0}, wheel_commands{0};
+  std::uint64_t contacts_robot_robot{0}, contacts_robot_obstacle{0};
+  double max_penetration_m{0.0};
+  double slip_sum_mps{0.0}, slip_max_mps{0.0};
+  std::uint64_t slip_samples{0};
+  BodyDistance min_body;
+};
+
+/// One physics run, tick by tick.
+class PhysicsRun {
+ public:
+  /// Builds the world (throws std::invalid_argument when it cannot be built). events and metrics
+  /// receive what the run measures; both must outlive the run.
+  PhysicsRun(const worlds::Scenario& scenario, const ControllerSetup& setup, std::vector<RunEvent>& events,
+             RunMetrics& metrics);
+
+  /// Whole control ticks covering the duration (400 s at 0.033 s: 12122, to 400.026 s).
+  std::uint64_t tick_count() const { return ticks_; }
+  /// The next tick to run; finished() once the final one ran.
+  std::uint64_t tick() const { return tick_; }
+  bool finished() const { return finished_; }
+  /// The simulated time of the last tick run (s).
+  double time_s() const { return t_; }
+
+  void add_observer(PhysicsTickObserver* observer) { observers_.push_back(observer); }
+
+  /// One control tick: sense, control, actuate, observe, step physics. Throws RunAborted
+  /// (controller failure, an observer's limit) or std::logic_error when already finished.
+  void step();
+
+  const PhysicsCounters& counters() const { return counters_; }
+  const PhysicsWorld& world() const { return world_; }
+  const controller::ControllerState& controller_state() const { return state_; }
+  /// The physics-only summary fields (contacts, saturation, slip, safety-filter counts, ...).
+  void write_summary(nlohmann::json& summary) const;
+
+ private:
+  using ContactKey = std::tuple<int, std::size_t, std::size_t>;
+  void read_true();
+  void measure_true();
+  void sense();
+  void control();
+  void step_physics();
+
+  const worlds::Scenario& s_;
+  const ControllerSetup& setup_;
+  const controller::Controller& controller_;
+  const controller::NavigationModel& model_;
+  std::vector<RunEvent>& events_;
+  RunMetrics& metrics_;
+  std::vector<PhysicsTickObserver*> observers_;
+  std::size_t n_{0};
+  double period_{0.0};
+  int substeps_{0};
+  std::uint64_t ticks_{0};
+  PhysicsWorld world_;
+
+  std::vector<GaussianStream> pose_noise_, heading_noise_, gain_noise_;
+  std::vector<double> wheel_bias_;  // left, right per robot
+
+  controller::ControllerState state_;
+  std::unique_ptr<controller::ControllerScratch> scratch_;
+  controller::ControllerCommand cmd_;
+  std::vector<double> p_true_, theta_true_, axle_;
+  std::vector<std::vector<double>> ring_;  // measurements of the last delay + 1 ticks: positions then headings
+  std::size_t ring_head_{0};
+  std::vector<double> obs_pos_, obs_theta_;
+  std::vector<controller::WheelSpeeds> wheel_cmd_;
+
+  PhysicsCounters counters_;
+  std::set<ContactKey> active_, now_;
+  ControllerEvents controller_events_;
+  std::uint64_t tick_{0};
+  double t_{0.0};
+  bool finished_{false};
+};
+
+/// Writes the trajectory rows of physics mode at the output period and the snapshot ticks.
+class PhysicsTrajectoryLog final : public PhysicsTickObserver {
+ public:
+  PhysicsTrajectoryLog(const worlds::Scenario& scenario, std::uint64_t tick_count, CsvWriter& csv);
+  void on_tick(const PhysicsTick& tick) override;
+
+ private:
+  CsvWriter& csv_;
+  std::uint64_t out_every_{1};
+  std::set<std::uint64_t> snapshot_ticks_;
+};
+
+}  // namespace hybridnav::engine
