@@ -2,13 +2,25 @@
 // D), (26) and the uniform scaling. N = 3 and 4 are the paper's Examples 2 and 1; larger N are
 // robots on a grid, each patrolling its own circle. Also reports heap allocations per tick.
 //
+// BM_BarrierCertificate: one solve of the single-integrator barrier-certificate QP for N robots
+// in the middle of an antipodal swap: N robots start on a circle (spacing 0.35 m, radius at least
+// 0.8 m, positions jittered by up to 1 cm) and drive to the opposite point with
+// u_nom = clamp(goal - x) certified each 0.033 s tick; the benchmarked state is the one reached
+// when an unobstructed robot would be at the centre (the crowd), with that tick's nominal.
+//
 //   build/bench/bench_controller
 
 #include "allocation_counter.hpp"
+#include "controller/barrier_certificate.hpp"
 #include "controller/controller_step.hpp"
 #include "navigation_test_problems.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
 
 using namespace hybridnav;
 using namespace hybridnav::controller;
@@ -47,8 +59,68 @@ void BM_ControlTick(benchmark::State& state) {
   state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
 }
 
+// The mid-swap state of N robots (see the top of the file): positions and the nominal there.
+struct SwapSnapshot {
+  std::vector<double> x, u_nom;
+  double radius_m{0.0};
+};
+
+SwapSnapshot swap_snapshot(std::size_t n, const BarrierCertificateSettings& settings) {
+  constexpr double kPeriod = 0.033;
+  SwapSnapshot snap;
+  snap.radius_m = std::max(0.8, 0.35 * static_cast<double>(n) / (2.0 * std::numbers::pi));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  std::vector<double> goal(2 * n), u(2 * n);
+  snap.x.resize(2 * n);
+  snap.u_nom.resize(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    snap.x[2 * i] = snap.radius_m * std::cos(a) + jitter(rng);
+    snap.x[2 * i + 1] = snap.radius_m * std::sin(a) + jitter(rng);
+    goal[2 * i] = -snap.radius_m * std::cos(a);
+    goal[2 * i + 1] = -snap.radius_m * std::sin(a);
+  }
+  BarrierCertificateWorkspace ws(n, 0);
+  const double t_mid = snap.radius_m / speed_face_offset(settings);
+  for (double t = 0.0;; t += kPeriod) {
+    for (std::size_t k = 0; k < 2 * n; ++k) snap.u_nom[k] = goal[k] - snap.x[k];
+    clamp_to_speed_limit(settings, snap.u_nom);
+    if (t >= t_mid) break;
+    barrier_certificate(settings, snap.x, snap.u_nom, {}, {}, ws, u);
+    for (std::size_t k = 0; k < 2 * n; ++k) snap.x[k] += u[k] * kPeriod;
+  }
+  return snap;
+}
+
+void BM_BarrierCertificate(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0));
+  const BarrierCertificateSettings settings;
+  const SwapSnapshot snap = swap_snapshot(n, settings);
+  BarrierCertificateWorkspace ws(n, 0);
+  std::vector<double> u(2 * n);
+  std::size_t allocations = 0;
+  std::int64_t calls = 0;
+  BarrierCertificateResult r;
+  for (auto _ : state) {
+    test::start_counting_allocations();
+    r = barrier_certificate(settings, snap.x, snap.u_nom, {}, {}, ws, u);
+    allocations += test::stop_counting_allocations();
+    benchmark::DoNotOptimize(u.data());
+    ++calls;
+  }
+  if (r.status != QpStatus::Solved) state.SkipWithError(to_string(r.status));
+  state.counters["robots"] = static_cast<double>(n);
+  state.counters["rows"] = static_cast<double>(barrier_constraint_count(n, 0));
+  state.counters["candidate_rows"] = static_cast<double>(r.candidate_rows);
+  state.counters["active"] = static_cast<double>(r.active_constraints);
+  state.counters["iterations"] = r.iterations;
+  state.counters["allocs_per_call"] = calls ? static_cast<double>(allocations) / static_cast<double>(calls) : 0.0;
+}
+
 }  // namespace
 
+BENCHMARK(BM_BarrierCertificate)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlTick)->Arg(3)->Arg(4)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
