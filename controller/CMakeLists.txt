@@ -13,5 +13,6 @@ add_library(hybridnav_controller
   feasibility.cpp
   boundary_shape.cpp
   zero_set.cpp
+  orca.cpp
 )
 target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)
