@@ -1,14 +1,19 @@
 // Cost of one control tick: controller_step = f(x, k), l, rho, the jump test (and a jump when in
 // D), (26) and the uniform scaling. N = 3 and 4 are the paper's Examples 2 and 1; larger N are
 // robots on a grid, each patrolling its own circle. Also reports heap allocations per tick.
+// BM_Orca: one orca_velocities call for N robots mid-way through an antipodal swap on a circle.
 //
 //   build/bench/bench_controller
 
 #include "allocation_counter.hpp"
 #include "controller/controller_step.hpp"
+#include "controller/orca.hpp"
 #include "navigation_test_problems.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
 
 using namespace hybridnav;
 using namespace hybridnav::controller;
@@ -47,8 +52,88 @@ void BM_ControlTick(benchmark::State& state) {
   state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
 }
 
+// N robots of radius 0.08 m on a circle (0.8 m, or wider so that neighbours start 0.4 m apart)
+// swapping antipodal positions inside a circular arena 0.5 m wider (one obstacle,
+// s = R^2 - x^2 - y^2). Preferred: clamp to v_max of (goal - x), turned clockwise by 0.05 rad
+// (the keep-right convention of the tests: the exactly symmetric swap jams). Advanced in pure
+// math (x += v T, T = 33 ms) for circle / v_max seconds: the robots crowd around the centre.
+struct OrcaScene {
+  std::vector<double> x, v, goals, radii, pref, values, gradients, out;
+  double arena_m{0.0};
+  void update_inputs(double v_max) {
+    const std::size_t n = radii.size();
+    const double c = std::cos(0.05), s = std::sin(0.05);
+    for (std::size_t i = 0; i < n; ++i) {
+      double px = goals[2 * i] - x[2 * i], py = goals[2 * i + 1] - x[2 * i + 1];
+      const double m = std::hypot(px, py);
+      if (m > v_max) {
+        px *= v_max / m;
+        py *= v_max / m;
+      }
+      pref[2 * i] = c * px + s * py;
+      pref[2 * i + 1] = -s * px + c * py;
+      values[i] = arena_m * arena_m - x[2 * i] * x[2 * i] - x[2 * i + 1] * x[2 * i + 1];
+      gradients[2 * i] = -2.0 * x[2 * i];
+      gradients[2 * i + 1] = -2.0 * x[2 * i + 1];
+    }
+  }
+};
+
+OrcaScene orca_midway_swap(std::size_t n, const OrcaSettings& settings, OrcaWorkspace& ws, double period_s) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double circle = std::max(0.8, 0.4 * static_cast<double>(n) / (2 * kPi));
+  OrcaScene sc;
+  sc.arena_m = circle + 0.5;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+    sc.x.insert(sc.x.end(), {circle * std::cos(a), circle * std::sin(a)});
+    sc.goals.insert(sc.goals.end(), {-circle * std::cos(a), -circle * std::sin(a)});
+    sc.radii.push_back(0.08);
+  }
+  sc.v.assign(2 * n, 0.0);
+  sc.pref.assign(2 * n, 0.0);
+  sc.out.assign(2 * n, 0.0);
+  sc.values.assign(n, 0.0);
+  sc.gradients.assign(2 * n, 0.0);
+  for (double t = 0.0; t < circle / settings.max_speed_mps; t += period_s) {
+    sc.update_inputs(settings.max_speed_mps);
+    orca_velocities(settings, sc.x, sc.radii, sc.v, sc.pref, sc.values, sc.gradients, period_s, ws, sc.out);
+    for (std::size_t k = 0; k < 2 * n; ++k) sc.x[k] += sc.out[k] * period_s;
+    sc.v = sc.out;
+  }
+  sc.update_inputs(settings.max_speed_mps);
+  return sc;
+}
+
+void BM_Orca(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const OrcaSettings settings;  // tau 2 s, tau_obst 2 s, neighbours within 1 m, v_max 0.2 m/s
+  const double period = 0.033;
+  OrcaWorkspace ws(n, 1);
+  OrcaScene sc = orca_midway_swap(n, settings, ws, period);
+  std::size_t allocations = 0, lines = 0, fallbacks = 0;
+  std::int64_t calls = 0;
+  for (auto _ : state) {
+    sc.x[0] += 1e-7;  // a moving state, so nothing is trivially cached
+    test::start_counting_allocations();
+    const OrcaResult r =
+        orca_velocities(settings, sc.x, sc.radii, sc.v, sc.pref, sc.values, sc.gradients, period, ws, sc.out);
+    allocations += test::stop_counting_allocations();
+    benchmark::DoNotOptimize(sc.out.data());
+    lines += r.lines_total;
+    fallbacks += r.infeasible_robots;
+    ++calls;
+  }
+  const double c = calls ? static_cast<double>(calls) : 1.0;
+  state.counters["robots"] = static_cast<double>(n);
+  state.counters["lines_per_robot"] = static_cast<double>(lines) / c / static_cast<double>(n);
+  state.counters["fallback_robots"] = static_cast<double>(fallbacks) / c;
+  state.counters["allocs_per_call"] = static_cast<double>(allocations) / c;
+}
+
 }  // namespace
 
+BENCHMARK(BM_Orca)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlTick)->Arg(3)->Arg(4)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
