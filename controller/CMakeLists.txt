@@ -16,5 +16,7 @@ add_library(hybridnav_controller
   boundary_shape.cpp
   zero_set.cpp
   barrier_certificate.cpp
+  orca.cpp
+  baseline_controllers.cpp
 )
 target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)

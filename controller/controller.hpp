@@ -46,8 +46,8 @@ enum class SafetyStatus {
   NotUsed,     ///< the controller has none (hybrid)
   Solved,      ///< optimal
   Fallback,    ///< ORCA: some robot's 2-D LP was infeasible; the 3-D fallback LP chose its velocity
-  Infeasible,  ///< barrier QP: no velocity satisfies the constraints; the robots are stopped
-  Failed,      ///< the solver hit its iteration limit; the robots are stopped
+  Infeasible,  ///< barrier QP: no velocity satisfies the constraints; its last iterate, inside the speed limit, is used
+  Failed,      ///< the solver failed (iteration limit, non-finite data, inaccurate); its finite output is used
 };
 
 /// "not_used", "solved", "fallback", "infeasible" or "failed".

@@ -38,10 +38,10 @@ void ControllerEvents::record(double t, const controller::ControllerCommand& cmd
     const std::string name(controller::to_string(controller_.type()));
     switch (cmd.safety) {
       case SafetyStatus::Infeasible:
-        events.push_back({t, "safety_infeasible", "the " + name + " QP has no solution: the robots are stopped"});
+        events.push_back({t, "safety_infeasible", "the " + name + " QP has no solution: its last iterate, scaled into the speed limit, is used"});
         break;
       case SafetyStatus::Failed:
-        events.push_back({t, "safety_failed", "the " + name + " solver hit its iteration limit: the robots are stopped"});
+        events.push_back({t, "safety_failed", "the " + name + " solver failed (iteration limit or inaccurate): its finite output is used"});
         break;
       case SafetyStatus::Fallback:
         events.push_back({t, "orca_fallback", std::to_string(cmd.fallback_robots) +

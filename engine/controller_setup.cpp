@@ -1,5 +1,6 @@
 #include "engine/controller_setup.hpp"
 
+#include "controller/baseline_controllers.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <algorithm>
@@ -65,12 +66,37 @@ worlds::ScenarioDiagnostic diagnostic(const worlds::Scenario& s, const std::stri
 std::shared_ptr<const controller::Controller> make_controller(const worlds::Scenario& s,
                                                               std::shared_ptr<const controller::NavigationModel> model,
                                                               const controller::CommandScaling& scaling) {
-  switch (s.controller.type) {
+  const worlds::ControllerSpec& c = s.controller;
+  controller::BaselineSettings baseline;
+  baseline.task_gain = c.baseline.task_gain;
+  baseline.scaling = scaling;
+  baseline.mapping = c.baseline.unicycle_map == worlds::UnicycleMap::SiToUni ? controller::UnicycleMapping::SiToUni
+                                                                               : controller::UnicycleMapping::FeedbackLinearization;
+  baseline.si_to_uni_gain = c.baseline.si_to_uni_gain;
+  baseline.si_to_uni_angular_limit_rad_s = c.baseline.si_to_uni_angular_limit_rad_s;
+  switch (c.type) {
     case controller::ControllerType::Hybrid:
       return std::make_shared<const controller::HybridController>(std::move(model), scaling);
-    default: break;
+    case controller::ControllerType::BarrierCertificate: {
+      controller::BarrierCertificateSettings bc;
+      bc.gamma = c.barrier_certificate.gamma;
+      bc.safety_radius_m = c.barrier_certificate.safety_radius_m;
+      bc.max_speed_mps = c.barrier_certificate.max_speed_mps;
+      return std::make_shared<const controller::BarrierCertificateController>(std::move(model), baseline, bc);
+    }
+    case controller::ControllerType::Orca: {
+      controller::OrcaControllerSettings o;
+      o.lp.time_horizon_s = c.orca.time_horizon_s;
+      o.lp.obstacle_time_horizon_s = c.orca.obstacle_time_horizon_s;
+      o.lp.neighbor_distance_m = c.orca.neighbor_distance_m;
+      o.lp.max_speed_mps = c.orca.max_speed_mps;
+      o.keep_right_rad = c.orca.keep_right_rad;
+      o.period_s = s.timing.control_period_s;
+      for (const auto& r : s.robots) o.radii_m.push_back(c.orca.radius_m.value_or(r.collision_radius_m));
+      return std::make_shared<const controller::OrcaController>(std::move(model), baseline, std::move(o));
+    }
   }
-  throw worlds::ScenarioError({diagnostic(s, "controller.type", "this controller is not available yet")});
+  throw std::logic_error("unknown controller type");
 }
 
 std::vector<double> initial_positions(const worlds::Scenario& s) {

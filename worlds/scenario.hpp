@@ -117,6 +117,7 @@ struct OrcaSpec {
   double obstacle_time_horizon_s{2.0};  ///< tau for the obstacles' line constraints
   double neighbor_distance_m{1.0};      ///< robots farther apart than this are ignored
   double max_speed_mps{0.2};            ///< the disc |v_i| <= max_speed of the LP
+  double keep_right_rad{0.05};          ///< preferred velocities turned clockwise by this (rad); 0: textbook ORCA
 };
 
 /// Settings of the controllers.

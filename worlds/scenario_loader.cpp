@@ -911,13 +911,14 @@ void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
     const std::string op = "controller.orca";
     auto& oc = c.orca;
     if (r.check_map(o, op, Keys{"radius_m", "time_horizon_s", "obstacle_time_horizon_s", "neighbor_distance_m",
-                                "max_speed_mps"})) {
+                                "max_speed_mps", "keep_right_rad"})) {
       double radius = 0.0;
       if (r.number(o, op, "radius_m", radius, {NumberRule::Kind::Positive})) oc.radius_m = radius;
       r.number(o, op, "time_horizon_s", oc.time_horizon_s, {NumberRule::Kind::Positive});
       r.number(o, op, "obstacle_time_horizon_s", oc.obstacle_time_horizon_s, {NumberRule::Kind::Positive});
       r.number(o, op, "neighbor_distance_m", oc.neighbor_distance_m, {NumberRule::Kind::Positive});
       r.number(o, op, "max_speed_mps", oc.max_speed_mps, {NumberRule::Kind::Positive});
+      r.number(o, op, "keep_right_rad", oc.keep_right_rad, {NumberRule::Kind::NonNegative});
     }
   }
   r.number(n, path, "mu", c.mu, {NumberRule::Kind::Fraction01Open});
@@ -1526,6 +1527,7 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "obstacle_time_horizon_s"; emit_number(e, c.orca.obstacle_time_horizon_s);
   e << YAML::Key << "neighbor_distance_m"; emit_number(e, c.orca.neighbor_distance_m);
   e << YAML::Key << "max_speed_mps"; emit_number(e, c.orca.max_speed_mps);
+  e << YAML::Key << "keep_right_rad"; emit_number(e, c.orca.keep_right_rad);
   e << YAML::EndMap;
   e << YAML::EndMap;
 

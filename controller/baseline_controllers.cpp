@@ -1,0 +1,164 @@
+#include "controller/baseline_controllers.hpp"
+
+#include "controller/controller_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hybridnav::controller {
+
+BaselineScratch::BaselineScratch(const NavigationModel& m)
+    : field(m),
+      obstacle_values(m.n_agents * m.obstacle_names.size()),
+      obstacle_gradients(2 * m.n_agents * m.obstacle_names.size()),
+      obstacle_point(m.obstacle_names.size()),
+      obstacle_jac(m.obstacles.jacobian_nnz()),
+      u_nominal(m.n),
+      u_safe(m.n),
+      qp(m.n_agents, m.obstacle_names.size()),
+      orca(m.n_agents, m.obstacle_names.size()) {}
+
+namespace {
+
+// The nominal of docs/baselines.md into scratch.u_nominal; the field (k(0)) into command.field.
+void nominal_velocity(const NavigationModel& m, const BaselineSettings& b, std::span<const double> k0,
+                      const ControllerObservation& obs, BaselineScratch& ws, ControllerCommand& cmd) {
+  cmd.field = evaluate_field(m, obs.positions, k0, ws.field);
+  scale_velocities(m, b.scaling, std::log(b.task_gain), ws.field.h, obs.headings, cmd);
+  std::copy(cmd.u.begin(), cmd.u.end(), ws.u_nominal.begin());
+}
+
+// Oriented obstacle values s_w(x_i) and gradients for every robot and obstacle.
+void obstacle_data(const NavigationModel& m, std::span<const double> x, BaselineScratch& ws) {
+  const std::size_t W = m.obstacle_names.size();
+  if (W == 0) return;
+  const auto rows = m.obstacles.jacobian_rows();
+  const auto cols = m.obstacles.jacobian_cols();
+  std::fill(ws.obstacle_gradients.begin(), ws.obstacle_gradients.end(), 0.0);
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    m.obstacles.evaluate(x.subspan(2 * i, 2), ws.obstacle_point, ws.obstacle_jac);
+    for (std::size_t w = 0; w < W; ++w) ws.obstacle_values[i * W + w] = m.obstacle_sign[i * W + w] * ws.obstacle_point[w];
+    for (std::size_t z = 0; z < ws.obstacle_jac.size(); ++z) {
+      const std::size_t w = rows[z];
+      ws.obstacle_gradients[2 * (i * W + w) + cols[z]] += m.obstacle_sign[i * W + w] * ws.obstacle_jac[z];
+    }
+  }
+}
+
+// The safe velocity u to (v, w), scaled uniformly down to s vmax_i, s wmax_i; cmd.u is then the
+// velocity of P those (v, w) give.
+void map_to_unicycle(const NavigationModel& m, const BaselineSettings& b, std::span<const double> u,
+                     std::span<const double> headings, ControllerCommand& cmd) {
+  if (b.mapping == UnicycleMapping::FeedbackLinearization) {
+    CommandScaling slow = b.scaling;
+    slow.speed_up = false;
+    scale_velocities(m, slow, 0.0, u, headings, cmd);
+    return;
+  }
+  double g = 1.0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    const double c = std::cos(headings[i]), s = std::sin(headings[i]);
+    const double ux = u[2 * i], uy = u[2 * i + 1];
+    UnicycleCommand& uc = cmd.unicycle[i];
+    uc.v_mps = b.si_to_uni_gain * (c * ux + s * uy);
+    uc.omega_radps = b.si_to_uni_angular_limit_rad_s * std::atan2(-s * ux + c * uy, uc.v_mps) / (M_PI / 2);
+    const UnicycleLimits& lim = m.unicycle[i];
+    if (uc.v_mps != 0.0) g = std::min(g, b.scaling.fraction * lim.v_max_mps / std::abs(uc.v_mps));
+    if (uc.omega_radps != 0.0) g = std::min(g, b.scaling.fraction * lim.omega_max_radps / std::abs(uc.omega_radps));
+  }
+  double max_speed = 0.0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    UnicycleCommand& uc = cmd.unicycle[i];
+    uc.v_mps *= g;
+    uc.omega_radps *= g;
+    point_velocity(uc, headings[i], m.unicycle[i].lookahead_m, cmd.u[2 * i], cmd.u[2 * i + 1]);
+    max_speed = std::max(max_speed, std::hypot(cmd.u[2 * i], cmd.u[2 * i + 1]));
+  }
+  cmd.log_scale = std::log(g);
+  cmd.max_speed_mps = max_speed;
+}
+
+void reset_hybrid_fields(ControllerCommand& cmd) {
+  cmd.jumped = false;
+  cmd.xi_empty = false;
+  cmd.active_constraints = 0;
+  cmd.fallback_robots = 0;
+  cmd.solver_iterations = 0;
+}
+
+}  // namespace
+
+BarrierCertificateController::BarrierCertificateController(std::shared_ptr<const NavigationModel> model,
+                                                           BaselineSettings baseline,
+                                                           BarrierCertificateSettings settings)
+    : model_(std::move(model)), baseline_(baseline), settings_(settings), k0_(model_->initial_k()) {}
+
+std::unique_ptr<ControllerScratch> BarrierCertificateController::make_scratch() const {
+  return std::make_unique<BaselineScratch>(*model_);
+}
+
+void BarrierCertificateController::step(const ControllerState&, const ControllerObservation& obs, ControllerState&,
+                                        ControllerCommand& cmd, ControllerScratch& scratch) const {
+  auto& ws = static_cast<BaselineScratch&>(scratch);
+  const NavigationModel& m = *model_;
+  reset_hybrid_fields(cmd);
+  nominal_velocity(m, baseline_, k0_, obs, ws, cmd);
+  obstacle_data(m, obs.positions, ws);
+  const BarrierCertificateResult r =
+      barrier_certificate(settings_, obs.positions, ws.u_nominal, ws.obstacle_values, ws.obstacle_gradients, ws.qp, ws.u_safe);
+  switch (r.status) {
+    case QpStatus::Solved: cmd.safety = SafetyStatus::Solved; break;
+    case QpStatus::Infeasible: cmd.safety = SafetyStatus::Infeasible; break;
+    default: cmd.safety = SafetyStatus::Failed; break;
+  }
+  cmd.active_constraints = r.active_constraints;
+  cmd.solver_iterations = static_cast<std::uint32_t>(r.iterations);
+  map_to_unicycle(m, baseline_, ws.u_safe, obs.headings, cmd);
+  cmd.stalled = is_stalled(m, cmd.field, k0_, cmd.max_speed_mps);
+}
+
+OrcaController::OrcaController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
+                               OrcaControllerSettings settings)
+    : model_(std::move(model)), baseline_(baseline), settings_(std::move(settings)), k0_(model_->initial_k()) {}
+
+ControllerState OrcaController::initial_state() const {
+  ControllerState s;
+  s.velocity.assign(model_->n, 0.0);
+  return s;
+}
+
+std::unique_ptr<ControllerScratch> OrcaController::make_scratch() const {
+  return std::make_unique<BaselineScratch>(*model_);
+}
+
+void OrcaController::step(const ControllerState& state, const ControllerObservation& obs, ControllerState& next,
+                          ControllerCommand& cmd, ControllerScratch& scratch) const {
+  auto& ws = static_cast<BaselineScratch&>(scratch);
+  const NavigationModel& m = *model_;
+  reset_hybrid_fields(cmd);
+  nominal_velocity(m, baseline_, k0_, obs, ws, cmd);
+  if (settings_.keep_right_rad != 0.0) {
+    const double c = std::cos(settings_.keep_right_rad), s = std::sin(settings_.keep_right_rad);
+    for (std::size_t i = 0; i < m.n_agents; ++i) {
+      const double ux = ws.u_nominal[2 * i], uy = ws.u_nominal[2 * i + 1];
+      ws.u_nominal[2 * i] = c * ux + s * uy;  // clockwise
+      ws.u_nominal[2 * i + 1] = -s * ux + c * uy;
+    }
+  }
+  obstacle_data(m, obs.positions, ws);
+  const OrcaResult r = orca_velocities(settings_.lp, obs.positions, settings_.radii_m, state.velocity, ws.u_nominal,
+                                       ws.obstacle_values, ws.obstacle_gradients, settings_.period_s, ws.orca, ws.u_safe);
+  cmd.safety = r.infeasible_robots > 0 ? SafetyStatus::Fallback : SafetyStatus::Solved;
+  cmd.fallback_robots = r.infeasible_robots;
+  std::size_t bound = 0;
+  for (std::size_t i = 0; i < m.n; i += 2) {
+    bound += (ws.u_safe[i] != ws.u_nominal[i] || ws.u_safe[i + 1] != ws.u_nominal[i + 1]) ? 1 : 0;
+  }
+  cmd.active_constraints = bound;
+  map_to_unicycle(m, baseline_, ws.u_safe, obs.headings, cmd);
+  if (next.velocity.size() != m.n) next.velocity.assign(m.n, 0.0);
+  std::copy(cmd.u.begin(), cmd.u.end(), next.velocity.begin());
+  cmd.stalled = is_stalled(m, cmd.field, k0_, cmd.max_speed_mps);
+}
+
+}  // namespace hybridnav::controller

@@ -1,0 +1,99 @@
+#pragma once
+// The baselines a reader of the paper compares against, behind the Controller interface:
+// the Robotarium's single-integrator barrier certificates and ORCA. Both take their nominal
+// velocity from the same scenario as the hybrid controller, so that only the safety mechanism
+// differs (docs/baselines.md):
+//   u_nom = F task_gain (f_b(x) + g(x) chi(0)),
+// the task part of the field (23) without the barrier, with chi(0) from k(0) (constant or unit
+// speed as controller.chi_mode says) and F the hybrid's uniform scaling of Section 5, so that the
+// nominal moves at most at s vmax_i and s wmax_i like the hybrid. The safety filter turns u_nom
+// into u; then u is mapped to (v, w) by (26) with the lookahead L_i or by the Robotarium's
+// si_to_uni_dynamics, and scaled uniformly down (never up: a factor F <= 1 keeps every barrier
+// constraint) to s vmax_i, s wmax_i.
+
+#include "controller/barrier_certificate.hpp"
+#include "controller/command_scaling.hpp"
+#include "controller/controller.hpp"
+#include "controller/navigation_field.hpp"
+#include "controller/orca.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace hybridnav::controller {
+
+/// How a baseline maps the velocity of P to (v, w).
+enum class UnicycleMapping {
+  FeedbackLinearization,  ///< (26) with each robot's lookahead L_i
+  SiToUni,                ///< Robotarium: v = k (cos th ux + sin th uy), w = w_lim atan2(-sin th ux + cos th uy, v) / (pi/2)
+};
+
+/// What the baselines share: their nominal and their unicycle mapping.
+struct BaselineSettings {
+  double task_gain{1.0};  ///< u_nom = F task_gain (f_b + g chi(0)) (1/s for point targets)
+  CommandScaling scaling;  ///< the hybrid's scaling of the nominal (the final one is slow-only)
+  UnicycleMapping mapping{UnicycleMapping::FeedbackLinearization};
+  double si_to_uni_gain{1.0};                               ///< k of si_to_uni
+  double si_to_uni_angular_limit_rad_s{3.141592653589793};  ///< w_lim of si_to_uni (rad/s)
+};
+
+/// ORCA with the robots' radii and a keep-right rule (see OrcaController).
+struct OrcaControllerSettings {
+  OrcaSettings lp;
+  std::vector<double> radii_m;  ///< each robot's radius (m)
+  /// The preferred velocity is turned clockwise by this angle (rad) before the LP: the "keep
+  /// right" convention that breaks ORCA's deadlock in symmetric crossings (0: textbook ORCA).
+  double keep_right_rad{0.05};
+  double period_s{0.033};  ///< the control period: overlapping pairs are resolved within it (s)
+};
+
+/// Scratch of both baselines: the field, obstacle values and gradients, the solver buffers.
+struct BaselineScratch : ControllerScratch {
+  BaselineScratch(const NavigationModel& model);
+  FieldWorkspace field;
+  std::vector<double> obstacle_values, obstacle_gradients, obstacle_point, obstacle_jac;
+  std::vector<double> u_nominal, u_safe;
+  BarrierCertificateWorkspace qp;
+  OrcaWorkspace orca;
+};
+
+/// The Robotarium's barrier certificates: one QP a tick (controller/barrier_certificate.hpp).
+class BarrierCertificateController final : public Controller {
+ public:
+  BarrierCertificateController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
+                               BarrierCertificateSettings settings);
+  ControllerType type() const override { return ControllerType::BarrierCertificate; }
+  const NavigationModel& model() const override { return *model_; }
+  ControllerState initial_state() const override { return {}; }
+  std::unique_ptr<ControllerScratch> make_scratch() const override;
+  void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
+            ControllerCommand& command, ControllerScratch& scratch) const override;
+
+ private:
+  std::shared_ptr<const NavigationModel> model_;
+  BaselineSettings baseline_;
+  BarrierCertificateSettings settings_;
+  std::vector<double> k0_;
+};
+
+/// ORCA: one LP per robot a tick (controller/orca.hpp); the state keeps the velocities it
+/// commanded last tick, ORCA's "current velocities".
+class OrcaController final : public Controller {
+ public:
+  OrcaController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
+                 OrcaControllerSettings settings);
+  ControllerType type() const override { return ControllerType::Orca; }
+  const NavigationModel& model() const override { return *model_; }
+  ControllerState initial_state() const override;
+  std::unique_ptr<ControllerScratch> make_scratch() const override;
+  void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
+            ControllerCommand& command, ControllerScratch& scratch) const override;
+
+ private:
+  std::shared_ptr<const NavigationModel> model_;
+  BaselineSettings baseline_;
+  OrcaControllerSettings settings_;
+  std::vector<double> k0_;
+};
+
+}  // namespace hybridnav::controller
