@@ -137,23 +137,29 @@ void OrcaController::step(const ControllerState& state, const ControllerObservat
   const NavigationModel& m = *model_;
   reset_hybrid_fields(cmd);
   nominal_velocity(m, baseline_, k0_, obs, ws, cmd);
-  if (settings_.keep_right_rad != 0.0) {
-    const double c = std::cos(settings_.keep_right_rad), s = std::sin(settings_.keep_right_rad);
-    for (std::size_t i = 0; i < m.n_agents; ++i) {
-      const double ux = ws.u_nominal[2 * i], uy = ws.u_nominal[2 * i + 1];
-      ws.u_nominal[2 * i] = c * ux + s * uy;  // clockwise
-      ws.u_nominal[2 * i + 1] = -s * ux + c * uy;
-    }
-  }
   obstacle_data(m, obs.positions, ws);
-  const OrcaResult r = orca_velocities(settings_.lp, obs.positions, settings_.radii_m, state.velocity, ws.u_nominal,
-                                       ws.obstacle_values, ws.obstacle_gradients, settings_.period_s, ws.orca, ws.u_safe);
-  cmd.safety = r.infeasible_robots > 0 ? SafetyStatus::Fallback : SafetyStatus::Solved;
-  cmd.fallback_robots = r.infeasible_robots;
+  auto solve = [&] {
+    return orca_velocities(settings_.lp, obs.positions, settings_.radii_m, state.velocity, ws.u_nominal,
+                           ws.obstacle_values, ws.obstacle_gradients, settings_.period_s, ws.orca, ws.u_safe);
+  };
+  OrcaResult r = solve();
   std::size_t bound = 0;
   for (std::size_t i = 0; i < m.n; i += 2) {
     bound += (ws.u_safe[i] != ws.u_nominal[i] || ws.u_safe[i + 1] != ws.u_nominal[i + 1]) ? 1 : 0;
   }
+  if (settings_.keep_right_rad != 0.0 && bound > 0) {
+    // Keep right: robots whose velocity ORCA had to change prefer the right side, then solve again.
+    const double c = std::cos(settings_.keep_right_rad), s = std::sin(settings_.keep_right_rad);
+    for (std::size_t i = 0; i < m.n; i += 2) {
+      if (ws.u_safe[i] == ws.u_nominal[i] && ws.u_safe[i + 1] == ws.u_nominal[i + 1]) continue;
+      const double ux = ws.u_nominal[i], uy = ws.u_nominal[i + 1];
+      ws.u_nominal[i] = c * ux + s * uy;  // clockwise
+      ws.u_nominal[i + 1] = -s * ux + c * uy;
+    }
+    r = solve();
+  }
+  cmd.safety = r.infeasible_robots > 0 ? SafetyStatus::Fallback : SafetyStatus::Solved;
+  cmd.fallback_robots = r.infeasible_robots;
   cmd.active_constraints = bound;
   map_to_unicycle(m, baseline_, ws.u_safe, obs.headings, cmd);
   if (next.velocity.size() != m.n) next.velocity.assign(m.n, 0.0);

@@ -41,8 +41,10 @@ struct BaselineSettings {
 struct OrcaControllerSettings {
   OrcaSettings lp;
   std::vector<double> radii_m;  ///< each robot's radius (m)
-  /// The preferred velocity is turned clockwise by this angle (rad) before the LP: the "keep
-  /// right" convention that breaks ORCA's deadlock in symmetric crossings (0: textbook ORCA).
+  /// A robot whose velocity ORCA had to change from the preferred one has its preferred velocity
+  /// turned clockwise by this angle (rad), and the LPs are solved again: the "keep right"
+  /// convention that breaks ORCA's deadlock in crossings (0: textbook ORCA, which deadlocks the
+  /// 8-robot swap). Unconstrained robots keep their nominal exactly.
   double keep_right_rad{0.05};
   double period_s{0.033};  ///< the control period: overlapping pairs are resolved within it (s)
 };

@@ -299,7 +299,8 @@ OrcaResult orca_velocities(const OrcaSettings& settings, std::span<const double>
       const std::size_t idx = i * w_count + w;
       OrcaLine line;
       if (orca_obstacle_line(obstacle_values[idx], {obstacle_gradients[2 * idx], obstacle_gradients[2 * idx + 1]},
-                             radii_m[i], settings.obstacle_time_horizon_s, line) &&
+                             settings.obstacle_margin_m < 0.0 ? radii_m[i] : settings.obstacle_margin_m,
+                             settings.obstacle_time_horizon_s, line) &&
           cuts_disc(line)) {
         lines[m++] = line;
       }

@@ -57,6 +57,10 @@ struct OrcaSettings {
   /// combined radius up to 0.2 m whose VO reaches relative speeds up to 2 v_max at the defaults.
   double neighbor_distance_m{1.0};
   double max_speed_mps{0.2};  ///< v_max: the speed disc of every robot (m/s)
+  /// Distance kept from an obstacle's boundary (m). Scenario boundaries are already enlarged by
+  /// the robot's size (as in the paper), so the controller passes 0; a negative value means
+  /// "each robot's radius" (for boundaries that are the bare obstacle).
+  double obstacle_margin_m{-1.0};
 };
 
 /// What one call did.

@@ -90,6 +90,7 @@ std::shared_ptr<const controller::Controller> make_controller(const worlds::Scen
       o.lp.obstacle_time_horizon_s = c.orca.obstacle_time_horizon_s;
       o.lp.neighbor_distance_m = c.orca.neighbor_distance_m;
       o.lp.max_speed_mps = c.orca.max_speed_mps;
+      o.lp.obstacle_margin_m = 0.0;  // scenario boundaries are enlarged by the robot's size already
       o.keep_right_rad = c.orca.keep_right_rad;
       o.period_s = s.timing.control_period_s;
       for (const auto& r : s.robots) o.radii_m.push_back(c.orca.radius_m.value_or(r.collision_radius_m));
