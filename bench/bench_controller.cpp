@@ -1,6 +1,9 @@
 // Cost of one control tick: controller_step = f(x, k), l, rho, the jump test (and a jump when in
 // D), (26) and the uniform scaling. N = 3 and 4 are the paper's Examples 2 and 1; larger N are
 // robots on a grid, each patrolling its own circle. Also reports heap allocations per tick.
+// BM_ControllerTick/T/N: one whole tick of controller T (0 hybrid, 1 barrier certificates, 2 ORCA)
+// through the Controller interface (field, nominal, safety filter, (26), scaling) for N robots on
+// a grid 0.4 m apart, each patrolling its own circle (pairs near the safety distance).
 // BM_Orca: one orca_velocities call for N robots mid-way through an antipodal swap on a circle.
 //
 // BM_BarrierCertificate: one solve of the single-integrator barrier-certificate QP for N robots
@@ -12,6 +15,7 @@
 //   build/bench/bench_controller
 
 #include "allocation_counter.hpp"
+#include "controller/baseline_controllers.hpp"
 #include "controller/barrier_certificate.hpp"
 #include "controller/controller_step.hpp"
 #include "controller/orca.hpp"
@@ -59,6 +63,48 @@ void BM_ControlTick(benchmark::State& state) {
   }
   state.counters["robots"] = n;
   state.counters["barrier_factors"] = static_cast<double>(m.factor_count());
+  state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
+}
+
+
+std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const NavigationModel> m) {
+  BaselineSettings b;
+  if (type == 1) return std::make_shared<const BarrierCertificateController>(m, b, BarrierCertificateSettings{});
+  if (type == 2) {
+    OrcaControllerSettings o;
+    o.radii_m = m->radii_m;
+    o.lp.obstacle_margin_m = 0.0;
+    return std::make_shared<const OrcaController>(m, b, o);
+  }
+  return std::make_shared<const HybridController>(m, CommandScaling{});
+}
+
+void BM_ControllerTick(benchmark::State& state) {
+  const int type = static_cast<int>(state.range(0));
+  const int n = static_cast<int>(state.range(1));
+  const NavigationProblem p = test::grid_problem(static_cast<std::size_t>(n), 0.4);
+  const auto m = std::make_shared<const NavigationModel>(test::compile(p));
+  const auto c = controller_of(type, m);
+  ControllerState s = c->initial_state();
+  ControllerCommand cmd = c->make_command();
+  const auto scratch = c->make_scratch();
+  const std::vector<double> headings(static_cast<std::size_t>(n), 0.2);
+  std::vector<double> x = p.initial_state;
+  double t = 1.0;
+  std::size_t allocations = 0;
+  std::int64_t ticks = 0;
+  for (auto _ : state) {
+    x[0] += 1e-7;
+    t += 0.033;
+    test::start_counting_allocations();
+    c->step(s, {t, x, headings}, s, cmd, *scratch);
+    allocations += test::stop_counting_allocations();
+    benchmark::DoNotOptimize(cmd.u.data());
+    ++ticks;
+  }
+  state.SetLabel(std::string(to_string(c->type())));
+  state.counters["robots"] = n;
+  state.counters["active"] = static_cast<double>(cmd.active_constraints);
   state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
 }
 
@@ -119,6 +165,8 @@ void BM_BarrierCertificate(benchmark::State& state) {
   state.counters["active"] = static_cast<double>(r.active_constraints);
   state.counters["iterations"] = r.iterations;
   state.counters["allocs_per_call"] = calls ? static_cast<double>(allocations) / static_cast<double>(calls) : 0.0;
+}
+
 // N robots of radius 0.08 m on a circle (0.8 m, or wider so that neighbours start 0.4 m apart)
 // swapping antipodal positions inside a circular arena 0.5 m wider (one obstacle,
 // s = R^2 - x^2 - y^2). Preferred: clamp to v_max of (goal - x), turned clockwise by 0.05 rad
@@ -200,6 +248,7 @@ void BM_Orca(benchmark::State& state) {
 
 }  // namespace
 
+BENCHMARK(BM_ControllerTick)->ArgsProduct({{0, 1, 2}, {3, 20, 50, 100}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BarrierCertificate)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Orca)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlTick)->Arg(3)->Arg(4)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
