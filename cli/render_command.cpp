@@ -1,8 +1,11 @@
 #include "cli/commands.hpp"
 #include "cli/run_pictures.hpp"
+#include "controller/controller.hpp"
+#include "render/png_file.hpp"
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -24,7 +27,27 @@ struct RenderOptions {
   bool no_collision_circles{false};
   bool no_links{false};
   bool quiet{false};
+  std::vector<std::string> compare;
 };
+
+// Panels side by side, left to right, on one canvas (all of the same size).
+render::Image side_by_side(const std::vector<render::Image>& panels) {
+  const int w = panels.front().width, h = panels.front().height;
+  render::Image out = render::Image::filled({w * static_cast<int>(panels.size()), h}, 255, 255, 255);
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    for (int y = 0; y < h; ++y) {
+      std::copy(panels[k].pixel(0, y), panels[k].pixel(0, y) + 4 * w, out.pixel(static_cast<int>(k) * w, y));
+    }
+  }
+  return out;
+}
+
+// "barrier_certificate: t = 0.0 .. 90.0 s".
+render::Frame captioned_overview(const RunPictures& p) {
+  render::Frame f = p.overview();
+  f.caption = std::string(controller::to_string(p.log().scenario.controller.type)) + ": " + f.caption;
+  return f;
+}
 
 // A path for a shell command line: quoted when it holds anything but safe characters.
 std::string shell_word(const std::string& s) {
@@ -69,12 +92,18 @@ CommandRunner add_render_command(CLI::App& app) {
   cmd->add_flag("--no-collision-circles", opts->no_collision_circles, "do not draw the collision radius around P");
   cmd->add_flag("--no-links", opts->no_links, "do not draw the formation links");
   cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
+  cmd->add_option("--compare", opts->compare,
+                  "further runs (e.g. the same scenario with other controllers): their overviews beside RUN_DIR's, one "
+                  "panel each, captioned with the controller (OUT/overview_compare.png)")
+      ->expected(1, CLI::detail::expected_max_vector_size)
+      ->type_name("DIR");
 
   return [opts, frames]() {
     const auto start = std::chrono::steady_clock::now();
     const std::string prefix = "hybridnav render: ";
     const bool want_frames = frames->count() > 0;
     std::unique_ptr<RunPictures> pictures;
+    std::vector<std::unique_ptr<RunPictures>> compared;
     std::vector<double> times;
     std::filesystem::path out;
     render::ImageSize size;
@@ -107,6 +136,7 @@ CommandRunner add_render_command(CLI::App& app) {
       style.formation_links = !opts->no_links;
       style.trail_s = opts->trail_s;
       pictures = std::make_unique<RunPictures>(std::move(log), style);
+      for (const auto& dir : opts->compare) compared.push_back(std::make_unique<RunPictures>(read_run_log(dir), style));
     } catch (const PictureInputError& e) {
       std::cerr << prefix << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -132,6 +162,13 @@ CommandRunner add_render_command(CLI::App& app) {
       }
       if (opts->overview) {
         const auto path = write_overview(*pictures, *renderer, out);
+        if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
+      }
+      if (!compared.empty()) {
+        std::vector<render::Image> panels{renderer->render(captioned_overview(*pictures))};
+        for (const auto& c : compared) panels.push_back(renderer->render(captioned_overview(*c)));
+        const auto path = out / "overview_compare.png";
+        render::write_png(path.string(), side_by_side(panels));
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
       }
       if (want_frames) {

@@ -216,3 +216,30 @@ TEST_CASE("render command: errors give one message and exit code 2", "[render_co
   // Nothing was written for refused requests.
   CHECK_FALSE(fs::exists(run / "snapshots" / "t_099.00.png"));
 }
+
+TEST_CASE("render command: --compare puts the controllers' overviews side by side", "[render_command]") {
+  const fs::path& first = real_run();  // made first: it clears the test folder
+  const fs::path orca = test_root() / "run-orca";
+  const CommandResult run = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+                                       q(orca) + " --set timing.duration_s=3 --set controller.type=orca");
+  INFO(run.output);
+  REQUIRE(run.code == 0);
+  const fs::path out = test_root() / "compare";
+  const CommandResult r = run_binary("render " + q(first) + " --compare " + q(orca) + " --size 400x250 --out " +
+                                     q(out) + " --quiet");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const r::Image both = r::read_png((out / "overview_compare.png").string());
+  CHECK(both.width == 800);
+  CHECK(both.height == 250);
+  // The right panel differs from the left one (another controller's paths, its caption).
+  std::size_t differing = 0;
+  for (int y = 0; y < 250; ++y) {
+    for (int x = 0; x < 400; ++x) {
+      differing += std::equal(both.pixel(x, y), both.pixel(x, y) + 4, both.pixel(x + 400, y)) ? 0 : 1;
+    }
+  }
+  CHECK(differing > 100);
+  const CommandResult missing = run_binary("render " + q(real_run()) + " --compare " + q(test_root() / "nope") + " --quiet");
+  CHECK(missing.code == 2);
+}
