@@ -48,7 +48,6 @@ std::tuple<int, std::size_t, std::size_t> key_of(const ContactEvent& c) {
 PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, std::vector<RunEvent>& events,
                        RunMetrics& metrics)
     : s_(s),
-      setup_(setup),
       controller_(*setup.controller),
       model_(controller_.model()),
       events_(events),

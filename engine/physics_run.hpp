@@ -108,7 +108,6 @@ class PhysicsRun {
   void step_physics();
 
   const worlds::Scenario& s_;
-  const ControllerSetup& setup_;
   const controller::Controller& controller_;
   const controller::NavigationModel& model_;
   std::vector<RunEvent>& events_;
