@@ -42,9 +42,16 @@ PhysicsWorldConfig grid_config(int n) {
   return c;
 }
 
+// Args: robots, substeps per 0.033 s control period, solver iterations, contact model
+// (0 Coulomb, 1 creep). Time per Bullet step; real_time_factor = simulated s per wall s.
 void BM_PhysicsStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  auto world = std::make_unique<PhysicsWorld>(grid_config(n));
+  PhysicsWorldConfig config = grid_config(n);
+  config.dt_s = 0.033 / static_cast<double>(state.range(1));
+  config.solver_iterations = static_cast<int>(state.range(2));
+  config.ground.contact_model = state.range(3) == 0 ? hybridnav::worlds::WheelContactModel::Coulomb
+                                                    : hybridnav::worlds::WheelContactModel::Creep;
+  auto world = std::make_unique<PhysicsWorld>(config);
   for (std::size_t i = 0; i < world->robot_count(); ++i)
     world->robot(i).command_wheel_speeds(4.0, 6.0);
   for (int k = 0; k < 100; ++k) world->step();  // past the start-up transient
@@ -56,16 +63,29 @@ void BM_PhysicsStep(benchmark::State& state) {
   }
   const double dt = world->dt_s();
   state.counters["robots"] = n;
-  state.counters["steps_per_s"] =
-      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["us_per_robot_step"] = benchmark::Counter(
+      1e-6 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["real_time_factor"] =
       benchmark::Counter(dt, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["contacts_per_step"] =
       benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
 }
 
+// Reference (16 substeps, 10 iterations, Coulomb and creep) and the candidates side by side.
+void physics_args(benchmark::internal::Benchmark* b) {
+  for (int n : {4, 20, 100}) {
+    b->Args({n, 16, 10, 0});
+    b->Args({n, 16, 10, 1});
+    b->Args({n, 8, 10, 1});
+    b->Args({n, 8, 4, 1});
+    b->Args({n, 6, 5, 1});
+    b->Args({n, 6, 4, 1});
+  }
+  b->ArgNames({"robots", "substeps", "iterations", "creep"});
+}
+
 }  // namespace
 
-BENCHMARK(BM_PhysicsStep)->Arg(4)->Arg(20)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PhysicsStep)->Apply(physics_args)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -284,6 +284,9 @@ void validate_config(const PhysicsWorldConfig& c) {
   require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 &&
               c.warmstarting_factor <= 1.0,
           "physics warmstarting_factor = " + num(c.warmstarting_factor) + ": must be in [0, 1]");
+  require(c.calibrations.empty() || c.calibrations.size() == c.robots.size(),
+          "physics calibrations: " + std::to_string(c.calibrations.size()) +
+              " given for " + std::to_string(c.robots.size()) + " robots (give none or one each)");
   require(std::isfinite(c.gravity_mps2) && c.gravity_mps2 >= 0.0,
           "gravity_mps2 = " + num(c.gravity_mps2) + ": must be finite and non-negative");
 
@@ -302,6 +305,11 @@ void validate_config(const PhysicsWorldConfig& c) {
   const auto friction_ok = [](double mu) {
     return std::isfinite(mu) && mu >= 0.0 && mu <= kBulletMaxFriction;
   };
+  if (c.ground.contact_model == worlds::WheelContactModel::Creep) {
+    require(finite_positive(c.ground.slip_stiffness_N_per_mps),
+            "ground slip_stiffness_N_per_mps = " + num(c.ground.slip_stiffness_N_per_mps) +
+                ": must be positive");
+  }
   require(friction_ok(c.ground.wheel_friction),
           "ground wheel_friction = " + num(c.ground.wheel_friction) + ": must be in [0, 10]");
   for (std::size_t i = 0; i < c.ground.patches.size(); ++i) {
@@ -331,6 +339,14 @@ void validate_config(const PhysicsWorldConfig& c) {
       robots::validate_body_params(r.body);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(who + ": " + e.what());
+    }
+    if (i < c.calibrations.size()) {
+      const auto& k = c.calibrations[i];
+      for (double scale :
+           {k.left_wheel_radius_scale, k.right_wheel_radius_scale, k.axle_length_scale}) {
+        require(finite_positive(scale), who + ": calibration factor " + num(scale) +
+                                            " must be positive (a wheel radius or axle length)");
+      }
     }
     const auto& p = r.axle_pose;
     require(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad),
@@ -371,6 +387,14 @@ PhysicsWorld::PhysicsWorld(const PhysicsWorldConfig& config) : config_(config), 
   // Coulomb); the multibody world enables it already, keep it explicit. No randomised
   // constraint order: deterministic.
   info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  if (config_.ground.contact_model == worlds::WheelContactModel::Creep) {
+    // Under creep the wheel and caster contacts are frictionless: their friction rows carry
+    // nothing, yet with two directions Bullet projects each of them onto the (zero) friction
+    // cone every iteration (atan2, sincos), about a third of the step. One friction row per
+    // contact, along the sliding velocity, keeps chassis-wall and chassis-chassis friction
+    // Coulomb while sliding.
+    info.m_solverMode &= ~SOLVER_USE_2_FRICTION_DIRECTIONS;
+  }
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
   if (config_.warmstarting_factor > 0.0) {
     info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
@@ -422,9 +446,14 @@ void PhysicsWorld::build_bodies() {
   }
 
   robots_.reserve(config_.robots.size());
-  for (const auto& r : config_.robots) {
-    robots_.push_back(
-        std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_));
+  const robots::WheelTraction traction{config_.ground.contact_model,
+                                       config_.ground.slip_stiffness_N_per_mps};
+  for (std::size_t i = 0; i < config_.robots.size(); ++i) {
+    const auto& r = config_.robots[i];
+    const robots::BodyCalibration actual =
+        config_.calibrations.empty() ? robots::BodyCalibration{} : config_.calibrations[i];
+    robots_.push_back(std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_,
+                                                               traction, actual));
     robot_index_.emplace(&robots_.back()->multibody(), robots_.size() - 1);
   }
 }
@@ -482,7 +511,35 @@ void PhysicsWorld::set_time_step(double dt_s) {
   for (auto& r : robots_) r->set_time_step(dt_s_);
 }
 
+void PhysicsWorld::schedule_push(const ChassisPush& push) {
+  require(push.robot < robots_.size(),
+          "push: robot index " + std::to_string(push.robot) + " out of range");
+  require(std::isfinite(push.t_s) && std::isfinite(push.impulse_x_Ns) &&
+              std::isfinite(push.impulse_y_Ns),
+          "push: time and impulse must be finite");
+  // Insert after every push with t <= push.t (stable: equal times keep scheduling order).
+  const auto at = std::upper_bound(
+      pushes_.begin() + static_cast<std::ptrdiff_t>(next_push_), pushes_.end(), push.t_s,
+      [](double t, const ChassisPush& p) { return t < p.t_s; });
+  pushes_.insert(at, push);
+}
+
+std::vector<ChassisPush> PhysicsWorld::take_applied_pushes() {
+  std::vector<ChassisPush> out;
+  out.swap(applied_pushes_);
+  return out;
+}
+
 void PhysicsWorld::step() {
+  // Creep traction from the slip at the start of the step and the loads of the last step.
+  for (auto& r : robots_) r->apply_creep_traction();
+  // Pushes due in this step: the impulse as a force over one step.
+  while (next_push_ < pushes_.size() && pushes_[next_push_].t_s < time_s_ + 0.5 * dt_s_) {
+    ChassisPush p = pushes_[next_push_++];
+    robots_[p.robot]->add_chassis_force(p.impulse_x_Ns / dt_s_, p.impulse_y_Ns / dt_s_, true);
+    p.t_s = time_s_;
+    applied_pushes_.push_back(p);
+  }
   // maxSubSteps = 0: Bullet's variable-step mode, which runs exactly one internal step of dt
   // (no accumulator, no motion-state interpolation).
   world_->stepSimulation(dt_s_, 0, dt_s_);
@@ -517,10 +574,35 @@ void PhysicsWorld::collect_contacts() {
   };
 
   std::map<std::tuple<int, std::size_t, std::size_t>, ContactEvent> events;
+  for (auto& r : robots_) r->clear_ground_contacts();
   btDispatcher* dispatcher = world_->getDispatcher();
   const int n = dispatcher->getNumManifolds();
   for (int m = 0; m < n; ++m) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    // Wheel on the ground or a patch: the wheel's load and the surface's friction.
+    if (manifold->getNumContacts() > 0) {
+      const btCollisionObject* o0 = manifold->getBody0();
+      const btCollisionObject* o1 = manifold->getBody1();
+      const bool ground0 = o0->getUserIndex() == kTagGround;
+      const bool ground1 = o1->getUserIndex() == kTagGround;
+      if (ground0 != ground1) {
+        const btCollisionObject* ground = ground0 ? o0 : o1;
+        const auto* link = btMultiBodyLinkCollider::upcast(ground0 ? o1 : o0);
+        if (link != nullptr && (link->m_link == robots::DiffDriveRobot::kLeftWheelLink ||
+                                link->m_link == robots::DiffDriveRobot::kRightWheelLink)) {
+          const auto it = robot_index_.find(link->m_multiBody);
+          if (it != robot_index_.end()) {
+            double impulse = 0.0;
+            for (int k = 0; k < manifold->getNumContacts(); ++k) {
+              impulse += std::max(0.0, manifold->getContactPoint(k).getAppliedImpulse());
+            }
+            robots_[it->second]->add_ground_contact(link->m_link, impulse / dt_s_,
+                                                    ground->getFriction());
+          }
+          continue;
+        }
+      }
+    }
     int points = 0;
     int loaded = 0;
     double deepest = 0.0;

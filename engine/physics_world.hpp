@@ -40,12 +40,25 @@ struct RobotPlacement {
   worlds::Pose2 axle_pose;
 };
 
+/// An impulse on a robot's chassis (a push), world frame: applied as the force impulse / dt
+/// during the step that starts closest to t_s.
+struct ChassisPush {
+  double t_s{0.0};          ///< when (s of simulated time)
+  std::size_t robot{0};     ///< robot index (0-based)
+  double impulse_x_Ns{0.0};
+  double impulse_y_Ns{0.0};
+  bool random{false};       ///< drawn by the random-push process (else scripted)
+};
+
 /// Everything the physics world is built from.
 struct PhysicsWorldConfig {
   worlds::Arena arena;
   worlds::Ground ground;
   std::vector<NamedObstacle> obstacles;
   std::vector<RobotPlacement> robots;
+  /// The built bodies' calibration errors, one per robot in robots' order; empty: none (every
+  /// robot is built with its nominal body).
+  std::vector<robots::BodyCalibration> calibrations;
   double dt_s{0.033 / 16.0};  ///< fixed physics step: control period / substeps (s)
   int solver_iterations{10};  ///< sequential-impulse iterations per step
   /// Warm start of the contact impulses of articulated bodies from the previous step
@@ -144,6 +157,12 @@ class PhysicsWorld {
   [[nodiscard]] double dt_s() const { return dt_s_; }
   /// Changes dt for the following steps and recomputes every robot's motor impulse cap.
   void set_time_step(double dt_s);
+
+  /// Schedules a push (kept in time order; pushes before the current time act at the next step).
+  /// Throws std::invalid_argument on a bad robot index or a non-finite time or impulse.
+  void schedule_push(const ChassisPush& push);
+  /// The pushes applied since the last call, with t_s = the start of the step that applied them.
+  [[nodiscard]] std::vector<ChassisPush> take_applied_pushes();
   [[nodiscard]] int solver_iterations() const;
 
   /// Obstacle bodies (config order, Kind::None skipped) followed by the walls.
@@ -179,6 +198,9 @@ class PhysicsWorld {
   std::unordered_map<const btMultiBody*, std::size_t> robot_index_;
   std::vector<StaticBody> static_bodies_;
   std::vector<ContactEvent> contacts_;
+  std::vector<ChassisPush> pushes_;  ///< scheduled, in time order
+  std::size_t next_push_{0};
+  std::vector<ChassisPush> applied_pushes_;
 };
 
 }  // namespace hybridnav::engine

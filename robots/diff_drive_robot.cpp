@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -51,6 +52,25 @@ void configure_collider(btMultiBodyLinkCollider& collider, btCollisionShape* sha
 }
 
 }  // namespace
+
+double brush_traction_N(double slip_mps, double stiffness_N_per_mps, double mu_N) {
+  if (!(mu_N > 0.0) || !(slip_mps > 0.0)) return 0.0;
+  const double u = std::min(1.0, stiffness_N_per_mps * slip_mps / (3.0 * mu_N));
+  const double rest = 1.0 - u;
+  return mu_N * (1.0 - rest * rest * rest);
+}
+
+double brush_traction_slope(double slip_mps, double stiffness_N_per_mps, double mu_N) {
+  if (!(mu_N > 0.0)) return 0.0;
+  const double u = std::min(1.0, stiffness_N_per_mps * std::max(slip_mps, 0.0) / (3.0 * mu_N));
+  return stiffness_N_per_mps * (1.0 - u) * (1.0 - u);
+}
+
+double brush_slip_mps(double force_N, double stiffness_N_per_mps, double mu_N) {
+  if (!(force_N < mu_N)) return std::numeric_limits<double>::infinity();
+  if (!(force_N > 0.0)) return 0.0;
+  return 3.0 * mu_N / stiffness_N_per_mps * (1.0 - std::cbrt(1.0 - force_N / mu_N));
+}
 
 WheelSpeedCommand saturate_wheel_speeds(double left_radps, double right_radps, double max_radps) {
   if (!std::isfinite(max_radps) || !(max_radps > 0.0)) {
@@ -105,10 +125,20 @@ void validate_body_params(const worlds::RobotBodyParams& p) {
 
 DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
                                const worlds::RobotBodyParams& params,
-                               const worlds::Pose2& axle_pose, double dt_s)
-    : world_(&world), params_(params) {
+                               const worlds::Pose2& axle_pose, double dt_s,
+                               const WheelTraction& traction, const BodyCalibration& actual)
+    : world_(&world), params_(params), traction_(traction), actual_(actual) {
   validate_body_params(params_);
   require_positive_dt(dt_s);
+  require_positive("left_wheel_radius_scale", actual_.left_wheel_radius_scale);
+  require_positive("right_wheel_radius_scale", actual_.right_wheel_radius_scale);
+  require_positive("axle_length_scale", actual_.axle_length_scale);
+  if (traction_.model == worlds::WheelContactModel::Creep) {
+    require_positive("slip_stiffness_N_per_mps", traction_.slip_stiffness_N_per_mps);
+  }
+  wheel_radius_ = {params_.wheel_radius_m * actual_.left_wheel_radius_scale,
+                   params_.wheel_radius_m * actual_.right_wheel_radius_scale};
+  axle_length_ = params_.axle_length_m * actual_.axle_length_scale;
   if (!std::isfinite(axle_pose.x_m) || !std::isfinite(axle_pose.y_m) ||
       !std::isfinite(axle_pose.theta_rad)) {
     throw std::invalid_argument("robot pose is not finite (x = " + format_value(axle_pose.x_m) +
@@ -131,7 +161,9 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   cylinder_in_com.setIdentity();
   cylinder_in_com.setOrigin(btVector3(-p.chassis_com_x_m, 0.0, 0.0));  // centroid relative to COM
   chassis_shape_->addChildShape(cylinder_in_com, chassis_cylinder_.get());
-  wheel_shape_ = std::make_unique<btSphereShape>(p.wheel_radius_m);
+  for (std::size_t w = 0; w < 2; ++w) {
+    wheel_shapes_[w] = std::make_unique<btSphereShape>(wheel_radius_[w]);
+  }
   caster_shape_ = std::make_unique<btSphereShape>(p.caster_radius_m);
 
   // --- inertia ----------------------------------------------------------------------------
@@ -143,24 +175,36 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   const btVector3 chassis_inertia(mc * (3.0 * rc * rc + hc * hc) / 12.0,
                                   mc * (3.0 * rc * rc + hc * hc) / 12.0, 0.5 * mc * rc * rc);
   const double mw = p.wheel_mass_kg;
-  const double rw = p.wheel_radius_m;
-  const btVector3 wheel_inertia(0.25 * mw * rw * rw, 0.5 * mw * rw * rw, 0.25 * mw * rw * rw);
+  const auto wheel_inertia = [mw](double rw) {
+    return btVector3(0.25 * mw * rw * rw, 0.5 * mw * rw * rw, 0.25 * mw * rw * rw);
+  };
+  const double half_axle = 0.5 * axle_length_;
+  // The planar rigid body the creep traction is integrated against (implicitly, per step).
+  robot_mass_ = mc + 2.0 * mw;
+  robot_com_x_ = mc * p.chassis_com_x_m / robot_mass_;
+  robot_yaw_inertia_ = 0.5 * mc * rc * rc + mc * (p.chassis_com_x_m - robot_com_x_) *
+                                                 (p.chassis_com_x_m - robot_com_x_);
+  for (double rw : wheel_radius_) {
+    robot_yaw_inertia_ +=
+        0.25 * mw * rw * rw + mw * (half_axle * half_axle + robot_com_x_ * robot_com_x_);
+  }
 
   // --- multibody --------------------------------------------------------------------------
   body_ = std::make_unique<btMultiBody>(3, mc, chassis_inertia, /*fixedBase=*/false,
                                         /*canSleep=*/false);
   const btQuaternion identity = btQuaternion::getIdentity();
   const btVector3 spin_axis(0.0, 1.0, 0.0);  // body y
-  const double half_axle = 0.5 * p.axle_length_m;
   // Joint pivots (= wheel centres) relative to the chassis COM, in the chassis frame.
-  const btVector3 left_pivot(-p.chassis_com_x_m, half_axle, rw - chassis_z);
-  const btVector3 right_pivot(-p.chassis_com_x_m, -half_axle, rw - chassis_z);
+  const btVector3 left_pivot(-p.chassis_com_x_m, half_axle, wheel_radius_[0] - chassis_z);
+  const btVector3 right_pivot(-p.chassis_com_x_m, -half_axle, wheel_radius_[1] - chassis_z);
   const btVector3 caster_pivot(p.caster_offset_m - p.chassis_com_x_m, 0.0,
                                p.caster_radius_m - chassis_z);
-  body_->setupRevolute(kLeftWheelLink, mw, wheel_inertia, -1, identity, spin_axis, left_pivot,
-                       btVector3(0, 0, 0), /*disableParentCollision=*/true);
-  body_->setupRevolute(kRightWheelLink, mw, wheel_inertia, -1, identity, spin_axis, right_pivot,
-                       btVector3(0, 0, 0), /*disableParentCollision=*/true);
+  body_->setupRevolute(kLeftWheelLink, mw, wheel_inertia(wheel_radius_[0]), -1, identity,
+                       spin_axis, left_pivot, btVector3(0, 0, 0),
+                       /*disableParentCollision=*/true);
+  body_->setupRevolute(kRightWheelLink, mw, wheel_inertia(wheel_radius_[1]), -1, identity,
+                       spin_axis, right_pivot, btVector3(0, 0, 0),
+                       /*disableParentCollision=*/true);
   // Massless caster: its mass is part of chassis_mass_kg. A fixed joint has no degree of
   // freedom, so a zero-mass link only relays its contact impulses to the chassis.
   body_->setupFixed(kCasterLink, 0.0, btVector3(0, 0, 0), -1, identity, caster_pivot,
@@ -186,11 +230,13 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   colliders_[0] = std::make_unique<btMultiBodyLinkCollider>(body_.get(), -1);
   configure_collider(*colliders_[0], chassis_shape_.get(), p.chassis_friction);
   body_->setBaseCollider(colliders_[0].get());
+  const double wheel_friction =
+      traction_.model == worlds::WheelContactModel::Coulomb ? kWheelColliderFriction : 0.0;
   colliders_[1] = std::make_unique<btMultiBodyLinkCollider>(body_.get(), kLeftWheelLink);
-  configure_collider(*colliders_[1], wheel_shape_.get(), kWheelColliderFriction);
+  configure_collider(*colliders_[1], wheel_shapes_[0].get(), wheel_friction);
   body_->getLink(kLeftWheelLink).m_collider = colliders_[1].get();
   colliders_[2] = std::make_unique<btMultiBodyLinkCollider>(body_.get(), kRightWheelLink);
-  configure_collider(*colliders_[2], wheel_shape_.get(), kWheelColliderFriction);
+  configure_collider(*colliders_[2], wheel_shapes_[1].get(), wheel_friction);
   body_->getLink(kRightWheelLink).m_collider = colliders_[2].get();
   colliders_[3] = std::make_unique<btMultiBodyLinkCollider>(body_.get(), kCasterLink);
   configure_collider(*colliders_[3], caster_shape_.get(), 0.0);  // frictionless caster
@@ -235,6 +281,7 @@ WheelSpeedCommand DiffDriveRobot::command_wheel_speeds(double left_radps, double
 void DiffDriveRobot::set_time_step(double dt_s) {
   require_positive_dt(dt_s);
   dt_s_ = dt_s;
+  creep_history_ = false;  // the last step's accelerations were over another dt
   for (auto& motor : motors_) motor->setMaxAppliedImpulse(params_.wheel_torque_max_Nm * dt_s_);
 }
 
@@ -266,15 +313,214 @@ WheelState DiffDriveRobot::wheel_state(int link) const {
   btVector3 forward(forward3.x(), forward3.y(), 0.0);
   const double n = forward.length();
   if (n > 0.0) forward /= n;
+  const btVector3 left(-forward.y(), forward.x(), 0.0);
   // The wheel centre lies on the joint axis, so its velocity is the chassis velocity there.
   const btVector3 centre = body_->localPosToWorld(link, btVector3(0, 0, 0));
   const btVector3 velocity =
       body_->getBaseVel() + body_->getBaseOmega().cross(centre - body_->getBasePos());
+  const auto w = static_cast<std::size_t>(link);
   WheelState s;
   s.omega_radps = body_->getJointVel(link);
-  s.rim_speed_mps = s.omega_radps * params_.wheel_radius_m;
+  s.rim_speed_mps = s.omega_radps * wheel_radius_[w];
   s.ground_speed_mps = velocity.dot(forward);
+  s.lateral_speed_mps = velocity.dot(left);
+  const GroundContact& c = contacts_[w];
+  s.normal_load_N = c.load_N;
+  s.friction = c.load_N > 0.0 ? c.mu_load_N / c.load_N : c.mu_any;
+  s.traction_forward_N = traction_force_[w].dot(forward);
+  s.traction_lateral_N = traction_force_[w].dot(left);
   return s;
+}
+
+void DiffDriveRobot::clear_ground_contacts() { contacts_ = {}; }
+
+void DiffDriveRobot::add_ground_contact(int wheel, double normal_force_N, double friction) {
+  GroundContact& c = contacts_[static_cast<std::size_t>(wheel)];
+  if (normal_force_N > 0.0) {
+    c.load_N += normal_force_N;
+    c.mu_load_N += friction * normal_force_N;
+  }
+  c.mu_any = friction;
+}
+
+void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) {
+  body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
+  if (one_step) {
+    one_step_force_[0] += fx_N;
+    one_step_force_[1] += fy_N;
+  }
+}
+
+int DiffDriveRobot::wheel_of(const btCollisionObject* object) const {
+  if (object == colliders_[1].get()) return 0;
+  if (object == colliders_[2].get()) return 1;
+  return -1;
+}
+
+void DiffDriveRobot::apply_creep_traction() {
+  const std::array<btVector3, 2> applied = traction_force_;
+  traction_force_ = {btVector3(0, 0, 0), btVector3(0, 0, 0)};
+  if (traction_.model != worlds::WheelContactModel::Creep) return;
+  const double C = traction_.slip_stiffness_N_per_mps;
+  const btTransform frame = body_frame();
+  const btVector3 forward3 = frame.getBasis().getColumn(0);
+  btVector3 forward(forward3.x(), forward3.y(), 0.0);
+  const double fn = forward.length();
+  if (fn > 0.0) forward /= fn;
+  const btVector3 axle = frame.getBasis().getColumn(1);  // wheel spin axis (body y)
+  const btVector3 omega = body_->getBaseOmega();
+  const btVector3 base_pos = body_->getBasePos();
+  const btVector3 base_vel = body_->getBaseVel();
+  const btVector3 com = frame * btVector3(robot_com_x_, 0.0, 0.0);
+  const double spin[2] = {command_.left_radps, command_.right_radps};
+
+  // Per wheel: the velocity of the chassis-fixed point at the contact (vg) and the contact
+  // point's slip velocity v = vg + (spin axle) x (contact - centre), spin = the commanded wheel
+  // speed (the motor holds the wheel at its target within the step); t = z x r, r = contact
+  // point relative to the robot's COM.
+  double vg[4] = {0, 0, 0, 0};
+  double v[4] = {0, 0, 0, 0};
+  double t[4] = {0, 0, 0, 0};
+  for (int w = 0; w < 2; ++w) {
+    const auto wi = static_cast<std::size_t>(w);
+    const btVector3 centre = body_->localPosToWorld(w, btVector3(0, 0, 0));
+    const btVector3 to_contact(0.0, 0.0, -wheel_radius_[wi]);
+    const btVector3 ground = base_vel + omega.cross(centre + to_contact - base_pos);
+    const btVector3 vc = ground + (spin[w] * axle).cross(to_contact);
+    vg[2 * w] = ground.x();
+    vg[2 * w + 1] = ground.y();
+    v[2 * w] = vc.x();
+    v[2 * w + 1] = vc.y();
+    t[2 * w] = -(centre.y() - com.y());
+    t[2 * w + 1] = centre.x() - com.x();
+  }
+  // Planar inverse mass at the contact points: A_ij = I / m + t_i t_j^T / I_z.
+  const double inv_m = 1.0 / robot_mass_;
+  const double inv_i = 1.0 / robot_yaw_inertia_;
+  double A[4][4];
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      A[i][j] = ((i % 2) == (j % 2) ? inv_m : 0.0) + t[i] * t[j] * inv_i;
+    }
+  }
+  // Acceleration of the contact points by everything but the traction (contacts, drag, ...),
+  // from the last step: a = (vg - vg_prev) / dt - A F_prev - (one-step forces) / m. Predicting
+  // with it makes the step implicit Euler in the traction even under a sustained load.
+  double a_other[4] = {0, 0, 0, 0};
+  if (creep_history_) {
+    double Af[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) Af[i] += A[i][j] * applied[static_cast<std::size_t>(j / 2)][j % 2];
+    }
+    for (int i = 0; i < 4; ++i) {
+      a_other[i] = (vg[i] - previous_ground_vel_[static_cast<std::size_t>(i)]) / dt_s_ - Af[i] -
+                   one_step_force_[i % 2] * inv_m;
+    }
+  }
+  for (int i = 0; i < 4; ++i) previous_ground_vel_[static_cast<std::size_t>(i)] = vg[i];
+  one_step_force_ = {0.0, 0.0};
+  creep_history_ = true;
+
+  double mu_n[2] = {0.0, 0.0};
+  bool any = false;
+  for (int w = 0; w < 2; ++w) {
+    const GroundContact& c = contacts_[static_cast<std::size_t>(w)];
+    mu_n[w] = c.load_N > 0.0 ? c.mu_load_N : 0.0;
+    any = any || mu_n[w] > 0.0;
+  }
+  if (!any) return;
+  // Predicted slip without this step's traction: p = v + dt a_other.
+  double p[4];
+  for (int i = 0; i < 4; ++i) p[i] = v[i] + dt_s_ * a_other[i];
+
+  // Implicit Euler in the traction: F = -g(p + dt A F), g(q) = F_brush(|q|) q / |q| per wheel,
+  // solved by Newton's method on R(F) = F + g(q(F)) with Jacobian I + G dt A (G = dg/dq).
+  double F[4] = {0, 0, 0, 0};
+  for (int newton = 0; newton < 6; ++newton) {
+    double q[4];
+    for (int i = 0; i < 4; ++i) {
+      q[i] = p[i];
+      for (int j = 0; j < 4; ++j) q[i] += dt_s_ * A[i][j] * F[j];
+    }
+    double g[4] = {0, 0, 0, 0};
+    double G[2][2][2] = {};
+    for (int w = 0; w < 2; ++w) {
+      if (!(mu_n[w] > 0.0)) continue;
+      const double qx = q[2 * w];
+      const double qy = q[2 * w + 1];
+      const double speed = std::hypot(qx, qy);
+      const double slope = brush_traction_slope(speed, C, mu_n[w]);
+      if (speed > 0.0) {
+        const double f = brush_traction_N(speed, C, mu_n[w]);
+        const double ux = qx / speed;
+        const double uy = qy / speed;
+        const double secant = f / speed;
+        g[2 * w] = f * ux;
+        g[2 * w + 1] = f * uy;
+        // G = slope u u^T + (f / s) (I - u u^T)
+        G[w][0][0] = slope * ux * ux + secant * (1.0 - ux * ux);
+        G[w][0][1] = (slope - secant) * ux * uy;
+        G[w][1][0] = G[w][0][1];
+        G[w][1][1] = slope * uy * uy + secant * (1.0 - uy * uy);
+      } else {
+        G[w][0][0] = slope;
+        G[w][1][1] = slope;
+      }
+    }
+    // Newton step: (I + dt G A) dF = -(F + g).
+    double M[4][5];
+    double residual = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const int w = i / 2;
+      const int a = i % 2;
+      for (int j = 0; j < 4; ++j) {
+        M[i][j] = (i == j ? 1.0 : 0.0) +
+                  dt_s_ * (G[w][a][0] * A[2 * w][j] + G[w][a][1] * A[2 * w + 1][j]);
+      }
+      M[i][4] = -(F[i] + g[i]);
+      residual = std::max(residual, std::abs(M[i][4]));
+    }
+    if (residual < 1e-12) break;
+    for (int col = 0; col < 4; ++col) {  // Gaussian elimination with partial pivoting
+      int pivot = col;
+      for (int r = col + 1; r < 4; ++r) {
+        if (std::abs(M[r][col]) > std::abs(M[pivot][col])) pivot = r;
+      }
+      if (pivot != col) {
+        for (int k = 0; k < 5; ++k) std::swap(M[col][k], M[pivot][k]);
+      }
+      for (int r = col + 1; r < 4; ++r) {
+        const double factor = M[r][col] / M[col][col];
+        for (int k = col; k < 5; ++k) M[r][k] -= factor * M[col][k];
+      }
+    }
+    double dF[4];
+    for (int i = 3; i >= 0; --i) {
+      double sum = M[i][4];
+      for (int k = i + 1; k < 4; ++k) sum -= M[i][k] * dF[k];
+      dF[i] = sum / M[i][i];
+    }
+    for (int i = 0; i < 4; ++i) F[i] += dF[i];
+  }
+  for (int w = 0; w < 2; ++w) {
+    const auto wi = static_cast<std::size_t>(w);
+    btVector3 force(F[2 * w], F[2 * w + 1], 0.0);
+    const double magnitude = force.length();
+    if (!(mu_n[w] > 0.0)) {
+      force.setZero();
+    } else if (magnitude > mu_n[w]) {
+      force *= mu_n[w] / magnitude;  // never beyond the Coulomb limit
+    }
+    traction_force_[wi] = force;
+    // The force acts at the contact point: the same force at the wheel centre plus the moment
+    // (contact - centre) x F. That moment turns the wheel against its motor, which holds the
+    // commanded speed (its torque cap exceeds mu N r) and so passes it to the chassis: it is
+    // applied to the chassis directly, so the motor row need not cancel it every step (at
+    // dt = 8 ms the wheel's 1.3e-6 kg m^2 would gain ~10 rad/s per step and the 10-iteration
+    // solver would not quite take it back).
+    body_->addLinkForce(w, force);
+    body_->addBaseTorque(btVector3(0.0, 0.0, -wheel_radius_[wi]).cross(force));
+  }
 }
 
 RobotState DiffDriveRobot::state() const {

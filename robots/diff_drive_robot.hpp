@@ -42,9 +42,36 @@ inline constexpr int kChassisMask = kGround | kObstacle | kChassis;
 inline constexpr int kRunningGearMask = kGround;
 }  // namespace collision_group
 
-/// Friction coefficient given to the drive-wheel colliders. Bullet combines two bodies' friction
-/// by multiplying them, so with 1.0 here the wheel-ground coefficient equals the ground's value.
+/// Friction coefficient given to the drive-wheel colliders under the Coulomb model. Bullet combines
+/// two bodies' friction by multiplying them, so with 1.0 here the wheel-ground coefficient equals
+/// the ground's value. Under the creep model the wheel colliders get 0 (frictionless contact) and
+/// the traction is an applied force (brush_traction_N).
 inline constexpr double kWheelColliderFriction = 1.0;
+
+/// How a robot's wheels exert traction (copied from worlds::Ground by the physics world).
+struct WheelTraction {
+  worlds::WheelContactModel model{worlds::WheelContactModel::Creep};
+  double slip_stiffness_N_per_mps{5.0};  ///< creep: per-wheel C, traction per unit slip speed
+};
+
+/// Brush-model traction magnitude (N) of one wheel at slip speed slip_mps >= 0 (m/s), slip
+/// stiffness C (N per m/s) and Coulomb limit mu_N = mu * normal load (N):
+///   F = mu N (1 - (1 - u)^3),  u = min(1, C s / (3 mu N)),
+/// i.e. F = C s at small slip, saturating smoothly at mu N for s >= 3 mu N / C. 0 when mu N <= 0.
+[[nodiscard]] double brush_traction_N(double slip_mps, double stiffness_N_per_mps, double mu_N);
+/// dF/ds of brush_traction_N (N per m/s): C (1 - u)^2, 0 once saturated.
+[[nodiscard]] double brush_traction_slope(double slip_mps, double stiffness_N_per_mps, double mu_N);
+/// The inverse: the steady slip speed (m/s) at which one wheel transmits force_N < mu_N,
+///   s = (3 mu N / C) (1 - (1 - F / (mu N))^(1/3));  +infinity when force_N >= mu_N.
+[[nodiscard]] double brush_slip_mps(double force_N, double stiffness_N_per_mps, double mu_N);
+
+/// The built robot's deviations from its nominal body (calibration errors the controller does not
+/// know): each wheel's actual radius and the actual axle length, as factors of the nominal values.
+struct BodyCalibration {
+  double left_wheel_radius_scale{1.0};
+  double right_wheel_radius_scale{1.0};
+  double axle_length_scale{1.0};
+};
 
 /// Result of saturating a wheel speed command (rad/s, wheel relative to the chassis).
 struct WheelSpeedCommand {
@@ -68,8 +95,15 @@ void validate_body_params(const worlds::RobotBodyParams& params);
 /// State of one drive wheel, read back from the simulation.
 struct WheelState {
   double omega_radps{0.0};       ///< wheel angular velocity relative to the chassis (encoder)
-  double rim_speed_mps{0.0};     ///< omega * wheel radius
+  double rim_speed_mps{0.0};     ///< omega * actual wheel radius
   double ground_speed_mps{0.0};  ///< velocity of the wheel centre along the robot's forward axis
+  double lateral_speed_mps{0.0};  ///< velocity of the wheel centre along the robot's left axis
+  double normal_load_N{0.0};     ///< ground normal force of the last step (impulse / dt)
+  double friction{0.0};          ///< mu of the surface under the wheel (load-weighted)
+  /// Creep model: traction force from the ground on the wheel in the last step, along the
+  /// robot's forward and left axes (N); 0 under the Coulomb model.
+  double traction_forward_N{0.0};
+  double traction_lateral_N{0.0};
   /// Longitudinal slip speed: rim speed minus ground speed (0 when rolling without slip).
   [[nodiscard]] double slip_speed_mps() const { return rim_speed_mps - ground_speed_mps; }
 };
@@ -95,8 +129,11 @@ class DiffDriveRobot {
   /// Builds the robot with its axle midpoint at `axle_pose` (resting on the ground plane z = 0)
   /// and the motor impulse cap for the time step `dt_s`. Throws std::invalid_argument on bad
   /// parameters or a non-positive dt.
+  /// `traction` selects the wheel-ground model, `actual` the built body's calibration errors
+  /// (params stay the nominal ones).
   DiffDriveRobot(btMultiBodyDynamicsWorld& world, const worlds::RobotBodyParams& params,
-                 const worlds::Pose2& axle_pose, double dt_s);
+                 const worlds::Pose2& axle_pose, double dt_s, const WheelTraction& traction = {},
+                 const BodyCalibration& actual = {});
   ~DiffDriveRobot();
   DiffDriveRobot(const DiffDriveRobot&) = delete;
   DiffDriveRobot& operator=(const DiffDriveRobot&) = delete;
@@ -124,6 +161,31 @@ class DiffDriveRobot {
   [[nodiscard]] double origin_height_m() const;
   [[nodiscard]] double tilt_rad() const;
 
+  /// Creep model: computes each wheel's traction from its slip speed (rim speed of the commanded
+  /// wheel speed against the contact point's ground velocity, forward and lateral), implicitly
+  /// in the planar rigid-body dynamics over dt, and adds it to the wheel links for the next step
+  /// (force at the contact point: a force at the wheel centre plus its torque). No-op under Coulomb.
+  void apply_creep_traction();
+  /// Ground contact of a wheel (0 left, 1 right) measured in the last step: clears, then adds
+  /// one contact's normal force (N) with the surface's friction coefficient.
+  void clear_ground_contacts();
+  void add_ground_contact(int wheel, double normal_force_N, double friction);
+  /// Adds a force on the chassis centre of mass for the next step only (world frame, N).
+  /// one_step: call after apply_creep_traction() for a force of this step alone (a push), so that
+  /// the creep predictor does not expect it to last; otherwise call it before the step and the
+  /// predictor treats it as a sustained load.
+  void add_chassis_force(double fx_N, double fy_N, bool one_step = false);
+  /// Whether a collision object is this robot's wheel; returns 0 (left), 1 (right) or -1.
+  [[nodiscard]] int wheel_of(const btCollisionObject* object) const;
+
+  [[nodiscard]] const WheelTraction& traction() const { return traction_; }
+  [[nodiscard]] const BodyCalibration& calibration() const { return actual_; }
+  /// Actual (built) wheel radius (0 left, 1 right) and axle length (m).
+  [[nodiscard]] double actual_wheel_radius_m(int wheel) const {
+    return wheel_radius_[static_cast<std::size_t>(wheel)];
+  }
+  [[nodiscard]] double actual_axle_length_m() const { return axle_length_; }
+
   [[nodiscard]] const worlds::RobotBodyParams& params() const { return params_; }
   [[nodiscard]] const btMultiBody& multibody() const { return *body_; }
   [[nodiscard]] const btCollisionObject& chassis_collider() const { return *colliders_[0]; }
@@ -137,15 +199,35 @@ class DiffDriveRobot {
   [[nodiscard]] WheelState wheel_state(int link) const;
   [[nodiscard]] btTransform body_frame() const;
 
+  struct GroundContact {
+    double load_N{0.0};
+    double mu_load_N{0.0};  ///< sum of mu * load, for the load-weighted friction
+    double mu_any{0.0};     ///< mu of an unloaded touching surface
+  };
+
   btMultiBodyDynamicsWorld* world_;
   worlds::RobotBodyParams params_;
+  WheelTraction traction_;
+  BodyCalibration actual_;
+  std::array<double, 2> wheel_radius_{};  ///< actual radii, left and right (m)
+  double axle_length_{0.0};               ///< actual axle length (m)
   double dt_s_{0.0};
   WheelSpeedCommand command_{};
   btVector3 com_in_body_;  ///< chassis centre of mass in the body frame (m)
+  double robot_com_x_{0.0};    ///< whole robot's centre of mass along body x (m)
+  double robot_mass_{0.0};     ///< whole robot's mass (kg)
+  double robot_yaw_inertia_{0.0};  ///< whole robot's inertia about the vertical through its COM
+  std::array<GroundContact, 2> contacts_{};
+  std::array<btVector3, 2> traction_force_{};  ///< last applied traction, world frame (N)
+  // Creep predictor: the contact points' chassis velocities at the last step's start and the
+  // one-step forces of the last step (world x, y).
+  std::array<double, 4> previous_ground_vel_{};
+  std::array<double, 2> one_step_force_{};
+  bool creep_history_{false};
 
   std::unique_ptr<btCylinderShapeZ> chassis_cylinder_;
   std::unique_ptr<btCompoundShape> chassis_shape_;
-  std::unique_ptr<btSphereShape> wheel_shape_;
+  std::array<std::unique_ptr<btSphereShape>, 2> wheel_shapes_;
   std::unique_ptr<btSphereShape> caster_shape_;
   std::unique_ptr<btMultiBody> body_;
   std::array<std::unique_ptr<btMultiBodyLinkCollider>, 4>

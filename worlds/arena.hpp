@@ -50,9 +50,20 @@ struct FrictionPatch {
   double wheel_friction{0.1};
 };
 
-/// Ground contact: the wheel-ground friction coefficient and optional low-friction patches.
+/// How the drive wheels exert traction on the ground (docs/physics.md, "Wheel-ground contact").
+enum class WheelContactModel {
+  Coulomb,  ///< Bullet's rigid contact friction: no slip below the Coulomb limit mu N
+  Creep,    ///< frictionless Bullet contact plus a brush-model traction force from the slip speed
+};
+
+/// Ground contact: the wheel-ground friction coefficient, the contact model and optional
+/// low-friction patches.
 struct Ground {
   double wheel_friction{1.0};  ///< Coulomb coefficient between drive wheels and the ground
+  WheelContactModel contact_model{WheelContactModel::Creep};
+  /// Creep model: per-wheel slip stiffness C, the traction force per unit slip speed at small
+  /// slip (N per m/s); F = mu N (1 - (1 - min(1, C s / (3 mu N)))^3) along -slip.
+  double slip_stiffness_N_per_mps{5.0};
   std::vector<FrictionPatch> patches;
 };
 

@@ -23,6 +23,12 @@ inline engine::PhysicsWorldConfig single_robot_config(double ground_friction = 1
   return c;
 }
 
+/// The same world with Bullet's rigid Coulomb wheel contact instead of the creep model.
+inline engine::PhysicsWorldConfig coulomb(engine::PhysicsWorldConfig c) {
+  c.ground.contact_model = worlds::WheelContactModel::Coulomb;
+  return c;
+}
+
 inline double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 /// Mean forward speed and yaw rate of robot i measured from its pose between settle_s and

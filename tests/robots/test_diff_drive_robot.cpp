@@ -132,7 +132,7 @@ TEST_CASE("the robot tracks unicycle commands within 1 % at the default dt", "[r
     double w;
   };
   for (const Case c : {Case{0.15, 0.0}, Case{0.0, 2.0}, Case{0.1, 1.0}}) {
-    PhysicsWorld world(test::single_robot_config());
+    PhysicsWorld world(test::coulomb(test::single_robot_config()));
     REQUIRE(world.dt_s() == 0.033 / 16.0);
     REQUIRE(world.solver_iterations() == 10);
     auto& r = world.robot(0);
@@ -246,8 +246,8 @@ double coulomb_slip_acceleration(const RobotBodyParams& p, double mu, double g) 
 
 TEST_CASE("lower ground friction gives more wheel slip, as Coulomb friction predicts",
           "[robots][slip]") {
-  const SlipRun high = run_slip(test::single_robot_config(1.0));
-  const SlipRun low = run_slip(test::single_robot_config(0.1));
+  const SlipRun high = run_slip(test::coulomb(test::single_robot_config(1.0)));
+  const SlipRun low = run_slip(test::coulomb(test::single_robot_config(0.1)));
   std::printf(
       "slip mu=1.0: distance %.5f m, peak %.4f m/s, accel %.3f (2-12 ms) %.3f (20-60 ms) m/s^2\n",
       high.slip_distance_m, high.peak_slip_mps, high.early_accel_mps2, high.accel_mps2);
@@ -267,7 +267,7 @@ TEST_CASE("lower ground friction gives more wheel slip, as Coulomb friction pred
   CHECK(high.early_accel_mps2 == Approx(a_high).epsilon(0.05));
   CHECK(high.accel_mps2 <= 1.05 * a_high);
   // Once the transient is over, the wheels roll without slipping on either surface.
-  PhysicsWorld world(test::single_robot_config(0.1));
+  PhysicsWorld world(test::coulomb(test::single_robot_config(0.1)));
   world.robot(0).command_wheel_speeds(9.375, 9.375);
   while (world.time_s() < 1.0) world.step();
   CHECK(std::abs(world.robot(0).left_wheel().slip_speed_mps()) < 1e-4);
