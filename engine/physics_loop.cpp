@@ -2,6 +2,7 @@
 
 #include "controller/unicycle.hpp"
 #include "engine/noise_streams.hpp"
+#include "engine/robustness.hpp"
 #include "engine/run_clock.hpp"
 #include "robots/diff_drive_robot.hpp"
 
@@ -38,6 +39,7 @@ PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
   }
   c.dt_s = s.timing.control_period_s / s.timing.physics_substeps;
   c.solver_iterations = s.timing.solver_iterations;
+  c.calibrations = draw_calibration_errors(s);  // robustness: the built bodies' model errors
   return c;
 }
 
@@ -59,6 +61,10 @@ double run_physics_loop(const worlds::Scenario& s, const ControllerSetup& setup,
   const double period = s.timing.control_period_s;
   const int substeps = s.timing.physics_substeps;
   PhysicsWorld world(physics_config(s));
+  // Robustness: pushes on the chassis, the pushes applied, the realized wheel slip.
+  schedule_pushes(s, world);
+  std::vector<ChassisPush> pushes_applied;
+  SlipMonitor slip_monitor(N);
 
   // Noise streams, one per source, robot and wheel.
   std::vector<GaussianStream> pose_noise, heading_noise, gain_noise;
@@ -220,6 +226,10 @@ double run_physics_loop(const worlds::Scenario& s, const ControllerSetup& setup,
     // Step the physics.
     for (int k = 0; k < substeps; ++k) {
       world.step();
+      for (const ChassisPush& p : world.take_applied_pushes()) {  // robustness: push events
+        events.push_back({p.t_s, "push", push_detail(p)});
+        pushes_applied.push_back(p);
+      }
       now.clear();
       for (const ContactEvent& c : world.contacts()) {
         const ContactKey key = key_of(c);
@@ -248,6 +258,7 @@ double run_physics_loop(const worlds::Scenario& s, const ControllerSetup& setup,
         ++slip_samples;
       }
     }
+    slip_monitor.sample(world);  // robustness: slip ratios
   }
   clock.finish();
 
@@ -274,6 +285,7 @@ double run_physics_loop(const worlds::Scenario& s, const ControllerSetup& setup,
   extra["physics_dt_s"] = world.dt_s();
   extra["physics_substeps"] = substeps;
   extra["solver_iterations"] = s.timing.solver_iterations;
+  add_robustness_summary(extra, world, slip_monitor, pushes_applied);
   return t;
 }
 

@@ -103,12 +103,22 @@ struct ControllerSpec {
   double speed_fraction{0.5};        ///< s in the scaling F (the paper's 1/2)
 };
 
+/// Physics step settings: `reference` (16 substeps, 10 solver iterations) or `fast`
+/// (kFastSubsteps, kFastSolverIterations; accuracy against the reference: docs/physics.md).
+enum class PhysicsProfile { Reference, Fast };
+inline constexpr int kReferenceSubsteps = 16;
+inline constexpr int kReferenceSolverIterations = 10;
+inline constexpr int kFastSubsteps = 8;
+inline constexpr int kFastSolverIterations = 4;
+
 /// Fixed rates and duration.
 struct TimingSpec {
   double duration_s{30.0};         ///< simulated time
   double control_period_s{0.033};  ///< controller tick (zero-order hold between ticks)
-  int physics_substeps{16};        ///< physics steps per control tick (dt = period / substeps)
-  int solver_iterations{10};       ///< Bullet constraint-solver iterations per step
+  /// Sets the defaults of physics_substeps and solver_iterations (explicit keys win).
+  PhysicsProfile physics_profile{PhysicsProfile::Fast};
+  int physics_substeps{kFastSubsteps};  ///< physics steps per control tick (dt = period / substeps)
+  int solver_iterations{kFastSolverIterations};  ///< Bullet constraint-solver iterations per step
   double output_period_s{0.033};   ///< trajectory.csv sample period
 };
 
@@ -131,6 +141,20 @@ struct NoiseSpec {
   int delay_ticks{0};                  ///< measurement delay, in control ticks
   double wheel_gain_sigma{0.0};        ///< wheel noise a = f (w + b): f ~ N(1, sigma) per tick
   double wheel_bias_sigma_radps{0.0};  ///< b ~ N(0, sigma), drawn once per wheel per run
+  /// Calibration errors the controller does not know, drawn once per run from the seed: each
+  /// wheel's actual radius is nominal * (1 + e), e ~ N(0, sigma) (fraction, at most 0.1) ...
+  double wheel_radius_sigma{0.0};
+  double axle_length_sigma{0.0};  ///< ... and the actual axle length likewise (fraction)
+  double push_rate_per_s{0.0};    ///< random pushes: Poisson rate per robot (1/s)
+  double push_impulse_Ns{0.0};    ///< random pushes: impulse magnitude (N s), uniform direction
+};
+
+/// A scripted push: an impulse on a robot's chassis at a given time (world frame).
+struct DisturbanceSpec {
+  double t_s{0.0};
+  std::size_t robot{0};  ///< 0-based (1-based in the YAML file)
+  double impulse_x_Ns{0.0};
+  double impulse_y_Ns{0.0};
 };
 
 /// Snapshot pictures written during a run.
@@ -165,6 +189,7 @@ struct Scenario {
   TimingSpec timing;
   KinematicSpec kinematic;
   NoiseSpec noise;
+  std::vector<DisturbanceSpec> disturbances;  ///< scripted pushes (physics mode)
   Ground ground;
   SnapshotSpec snapshots;
   MetricsSpec metrics;

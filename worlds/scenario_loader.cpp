@@ -972,11 +972,17 @@ void read_timing(Reader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = Reader::get(root, "timing");
   if (!n.IsDefined()) return;
   const std::string path = "timing";
-  if (!r.check_map(n, path, Keys{"duration_s", "control_period_s", "physics_substeps", "physics_dt_s",
-                                 "solver_iterations", "output_period_s"})) {
+  if (!r.check_map(n, path, Keys{"duration_s", "control_period_s", "physics_profile", "physics_substeps",
+                                 "physics_dt_s", "solver_iterations", "output_period_s"})) {
     return;
   }
   TimingSpec& t = s.timing;
+  if (r.choice<PhysicsProfile>(n, path, "physics_profile", t.physics_profile,
+                               {{"reference", PhysicsProfile::Reference}, {"fast", PhysicsProfile::Fast}})) {
+    const bool reference = t.physics_profile == PhysicsProfile::Reference;
+    t.physics_substeps = reference ? kReferenceSubsteps : kFastSubsteps;
+    t.solver_iterations = reference ? kReferenceSolverIterations : kFastSolverIterations;
+  }
   const NumberRule pos{NumberRule::Kind::Positive};
   r.number(n, path, "duration_s", t.duration_s, pos);
   r.number(n, path, "control_period_s", t.control_period_s, pos);
@@ -1035,7 +1041,8 @@ void read_noise(Reader& r, const YAML::Node& root, Scenario& s) {
   if (!n.IsDefined()) return;
   const std::string path = "noise";
   if (!r.check_map(n, path, Keys{"pose_sigma_m", "heading_sigma_rad", "delay_ticks", "wheel_gain_sigma",
-                                 "wheel_bias_sigma_radps"})) {
+                                 "wheel_bias_sigma_radps", "wheel_radius_sigma", "axle_length_sigma",
+                                 "push_rate_per_s", "push_impulse_Ns"})) {
     return;
   }
   const NumberRule nn{NumberRule::Kind::NonNegative};
@@ -1044,15 +1051,80 @@ void read_noise(Reader& r, const YAML::Node& root, Scenario& s) {
   r.integer(n, path, "delay_ticks", s.noise.delay_ticks, 0, 1000);
   r.number(n, path, "wheel_gain_sigma", s.noise.wheel_gain_sigma, nn);
   r.number(n, path, "wheel_bias_sigma_radps", s.noise.wheel_bias_sigma_radps, nn);
+  for (const char* key : {"wheel_radius_sigma", "axle_length_sigma"}) {
+    double& out = std::string_view(key) == "wheel_radius_sigma" ? s.noise.wheel_radius_sigma : s.noise.axle_length_sigma;
+    if (r.number(n, path, key, out, nn) && out > 0.1) {
+      r.error(Reader::get(n, key), child_path(path, key),
+              "must be at most 0.1 (a fraction of the nominal value), got " + shortest(out));
+    }
+  }
+  if (r.number(n, path, "push_rate_per_s", s.noise.push_rate_per_s, nn) && s.noise.push_rate_per_s > 100.0) {
+    r.error(Reader::get(n, "push_rate_per_s"), "noise.push_rate_per_s",
+            "must be at most 100 pushes per second, got " + shortest(s.noise.push_rate_per_s));
+  }
+  if (r.number(n, path, "push_impulse_Ns", s.noise.push_impulse_Ns, nn) && s.noise.push_impulse_Ns > 10.0) {
+    r.error(Reader::get(n, "push_impulse_Ns"), "noise.push_impulse_Ns",
+            "must be at most 10 N s, got " + shortest(s.noise.push_impulse_Ns));
+  }
+  if (s.noise.push_rate_per_s > 0.0 && !r.present(n, "push_impulse_Ns")) {
+    r.error(Reader::get(n, "push_rate_per_s"), "noise.push_rate_per_s",
+            "random pushes need their magnitude noise.push_impulse_Ns");
+  }
+}
+
+void read_disturbances(Reader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node list = Reader::get(root, "disturbances");
+  if (!list.IsDefined() || !r.check_list(list, "disturbances")) return;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string dp = item_path("disturbances", i);
+    if (!r.check_map(list[i], dp, Keys{"t_s", "robot", "impulse_Ns"})) continue;
+    for (const char* k : {"t_s", "robot", "impulse_Ns"}) r.require(list[i], dp, k);
+    DisturbanceSpec d;
+    r.number(list[i], dp, "t_s", d.t_s, {NumberRule::Kind::NonNegative});
+    long long robot = 1;
+    if (r.integer(list[i], dp, "robot", robot, 1, 1000000)) {
+      if (static_cast<std::size_t>(robot) > s.robots.size()) {
+        r.error(Reader::get(list[i], "robot"), child_path(dp, "robot"),
+                "there is no robot " + std::to_string(robot) + " (the scenario has " +
+                    std::to_string(s.robots.size()) + ")");
+      }
+      d.robot = static_cast<std::size_t>(robot - 1);
+    }
+    if (r.present(list[i], "impulse_Ns")) {
+      read_pair(r, list[i], dp, "impulse_Ns", d.impulse_x_Ns, d.impulse_y_Ns, {});
+      if (std::hypot(d.impulse_x_Ns, d.impulse_y_Ns) > 10.0) {
+        r.error(Reader::get(list[i], "impulse_Ns"), child_path(dp, "impulse_Ns"),
+                "the impulse must be at most 10 N s, got " + shortest(std::hypot(d.impulse_x_Ns, d.impulse_y_Ns)));
+      }
+    }
+    if (d.t_s > s.timing.duration_s + 1e-9) {
+      const SourceLocation at = r.loc(list[i]);
+      s.load_warnings.push_back(at.file + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                                ": warning: " + dp + ": t_s " + shortest(d.t_s) +
+                                " s lies after the end of the run; the push never happens");
+    }
+    s.disturbances.push_back(d);
+  }
 }
 
 void read_ground(Reader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = Reader::get(root, "ground");
   if (!n.IsDefined()) return;
   const std::string path = "ground";
-  if (!r.check_map(n, path, Keys{"wheel_friction", "patches"})) return;
+  if (!r.check_map(n, path, Keys{"wheel_friction", "contact_model", "slip_stiffness_N_per_mps", "patches"})) return;
   const NumberRule nn{NumberRule::Kind::NonNegative};
   r.number(n, path, "wheel_friction", s.ground.wheel_friction, nn);
+  if (s.ground.wheel_friction > 10.0) {
+    r.error(Reader::get(n, "wheel_friction"), "ground.wheel_friction",
+            "must be at most 10 (Bullet's friction cap), got " + shortest(s.ground.wheel_friction));
+  }
+  r.choice<WheelContactModel>(n, path, "contact_model", s.ground.contact_model,
+                              {{"creep", WheelContactModel::Creep}, {"coulomb", WheelContactModel::Coulomb}});
+  if (r.number(n, path, "slip_stiffness_N_per_mps", s.ground.slip_stiffness_N_per_mps, {NumberRule::Kind::Positive}) &&
+      s.ground.slip_stiffness_N_per_mps > 1e4) {
+    r.error(Reader::get(n, "slip_stiffness_N_per_mps"), "ground.slip_stiffness_N_per_mps",
+            "must be at most 1e4 N per m/s, got " + shortest(s.ground.slip_stiffness_N_per_mps));
+  }
   const YAML::Node list = Reader::get(n, "patches");
   if (!list.IsDefined() || !r.check_list(list, "ground.patches")) return;
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -1229,7 +1301,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     }
     if (!r.check_map(root, "", Keys{"version", "name", "description", "seed", "arena", "robot_defaults", "robots",
                                     "patrol", "formation", "obstacles", "controller", "timing", "kinematic",
-                                    "noise", "ground", "snapshots", "metrics"})) {
+                                    "noise", "disturbances", "ground", "snapshots", "metrics"})) {
       throw ScenarioError(diags);
     }
     r.require(root, "", "version");
@@ -1254,6 +1326,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     read_timing(r, root, s);
     read_kinematic(r, root, s);
     read_noise(r, root, s);
+    read_disturbances(r, root, s);
     read_ground(r, root, s);
     read_snapshots(r, root, s);
     read_metrics(r, root, s);
@@ -1471,6 +1544,8 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "timing" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "duration_s"; emit_number(e, s.timing.duration_s);
   e << YAML::Key << "control_period_s"; emit_number(e, s.timing.control_period_s);
+  e << YAML::Key << "physics_profile" << YAML::Value
+    << (s.timing.physics_profile == PhysicsProfile::Reference ? "reference" : "fast");
   e << YAML::Key << "physics_substeps" << YAML::Value << s.timing.physics_substeps;
   e << YAML::Key << "solver_iterations" << YAML::Value << s.timing.solver_iterations;
   e << YAML::Key << "output_period_s"; emit_number(e, s.timing.output_period_s);
@@ -1492,10 +1567,28 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "delay_ticks" << YAML::Value << s.noise.delay_ticks;
   e << YAML::Key << "wheel_gain_sigma"; emit_number(e, s.noise.wheel_gain_sigma);
   e << YAML::Key << "wheel_bias_sigma_radps"; emit_number(e, s.noise.wheel_bias_sigma_radps);
+  e << YAML::Key << "wheel_radius_sigma"; emit_number(e, s.noise.wheel_radius_sigma);
+  e << YAML::Key << "axle_length_sigma"; emit_number(e, s.noise.axle_length_sigma);
+  e << YAML::Key << "push_rate_per_s"; emit_number(e, s.noise.push_rate_per_s);
+  e << YAML::Key << "push_impulse_Ns"; emit_number(e, s.noise.push_impulse_Ns);
   e << YAML::EndMap;
+
+  e << YAML::Key << "disturbances" << YAML::Value << YAML::BeginSeq;
+  for (const auto& d : s.disturbances) {
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "t_s"; emit_number(e, d.t_s);
+    e << YAML::Key << "robot" << YAML::Value << d.robot + 1;
+    e << YAML::Key << "impulse_Ns" << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest(d.impulse_x_Ns)
+      << shortest(d.impulse_y_Ns) << YAML::EndSeq;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
 
   e << YAML::Key << "ground" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "wheel_friction"; emit_number(e, s.ground.wheel_friction);
+  e << YAML::Key << "contact_model" << YAML::Value
+    << (s.ground.contact_model == WheelContactModel::Creep ? "creep" : "coulomb");
+  e << YAML::Key << "slip_stiffness_N_per_mps"; emit_number(e, s.ground.slip_stiffness_N_per_mps);
   e << YAML::Key << "patches" << YAML::Value << YAML::BeginSeq;
   for (const auto& p : s.ground.patches) {
     e << YAML::Flow << YAML::BeginMap;

@@ -1,0 +1,126 @@
+#include "engine/robustness.hpp"
+
+#include "engine/noise_streams.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace hybridnav::engine {
+
+std::vector<robots::BodyCalibration> draw_calibration_errors(const worlds::Scenario& s) {
+  const double sr = s.noise.wheel_radius_sigma;
+  const double sa = s.noise.axle_length_sigma;
+  if (sr == 0.0 && sa == 0.0) return {};
+  const auto factor = [](GaussianStream&& g, double sigma) {
+    return std::clamp(g.normal(1.0, sigma), 0.5, 1.5);
+  };
+  std::vector<robots::BodyCalibration> out;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const std::string r = "calibration/" + std::to_string(i + 1);
+    robots::BodyCalibration c;
+    c.left_wheel_radius_scale = factor(GaussianStream(stream_seed(s.seed, r + "/wheel_radius/left")), sr);
+    c.right_wheel_radius_scale = factor(GaussianStream(stream_seed(s.seed, r + "/wheel_radius/right")), sr);
+    c.axle_length_scale = factor(GaussianStream(stream_seed(s.seed, r + "/axle_length")), sa);
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<ChassisPush> plan_pushes(const worlds::Scenario& s) {
+  std::vector<ChassisPush> out;
+  for (const auto& d : s.disturbances) out.push_back({d.t_s, d.robot, d.impulse_x_Ns, d.impulse_y_Ns, false});
+  const double rate = s.noise.push_rate_per_s;
+  if (rate > 0.0 && s.noise.push_impulse_Ns > 0.0) {
+    const double end = s.timing.duration_s;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      GaussianStream g(stream_seed(s.seed, "push/" + std::to_string(i + 1)));
+      for (double t = -std::log(g.uniform()) / rate; t < end; t += -std::log(g.uniform()) / rate) {
+        const double a = 2.0 * std::numbers::pi * g.uniform();
+        out.push_back({t, i, s.noise.push_impulse_Ns * std::cos(a), s.noise.push_impulse_Ns * std::sin(a), true});
+      }
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const ChassisPush& a, const ChassisPush& b) { return a.t_s < b.t_s; });
+  return out;
+}
+
+void schedule_pushes(const worlds::Scenario& s, PhysicsWorld& world) {
+  for (const ChassisPush& p : plan_pushes(s)) world.schedule_push(p);
+}
+
+std::string push_detail(const ChassisPush& p) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "robot " << p.robot + 1 << ": impulse (" << p.impulse_x_Ns << ", " << p.impulse_y_Ns << ") N s ("
+     << (p.random ? "random" : "scripted") << ")";
+  return os.str();
+}
+
+void SlipMonitor::sample(const PhysicsWorld& world) {
+  for (std::size_t i = 0; i < robots_.size() && i < world.robot_count(); ++i) {
+    const robots::RobotState st = world.robot(i).state();
+    for (const robots::WheelState* w : {&st.left, &st.right}) {
+      const double speed = std::max(std::abs(w->rim_speed_mps), std::abs(w->ground_speed_mps));
+      if (speed < kMinSpeed_mps) continue;
+      const double ratio = std::abs(w->slip_speed_mps()) / speed;
+      const double lateral = std::abs(w->lateral_speed_mps) / speed;
+      Stats& s = robots_[i];
+      s.sum += ratio;
+      s.max = std::max(s.max, ratio);
+      s.lateral_sum += lateral;
+      s.lateral_max = std::max(s.lateral_max, lateral);
+      ++s.samples;
+    }
+  }
+}
+
+nlohmann::json SlipMonitor::summary() const {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const Stats& s = robots_[i];
+    const double n = s.samples ? static_cast<double>(s.samples) : 1.0;
+    list.push_back({{"robot", i + 1},
+                    {"slip_ratio_mean", s.sum / n},
+                    {"slip_ratio_max", s.max},
+                    {"lateral_slip_ratio_mean", s.lateral_sum / n},
+                    {"lateral_slip_ratio_max", s.lateral_max},
+                    {"samples", s.samples}});
+  }
+  return list;
+}
+
+void add_robustness_summary(nlohmann::json& extra, const PhysicsWorld& world, const SlipMonitor& slip,
+                            const std::vector<ChassisPush>& pushes) {
+  nlohmann::json r;
+  const auto& g = world.config().ground;
+  r["contact_model"] = g.contact_model == worlds::WheelContactModel::Creep ? "creep" : "coulomb";
+  if (g.contact_model == worlds::WheelContactModel::Creep) r["slip_stiffness_N_per_mps"] = g.slip_stiffness_N_per_mps;
+  r["slip"] = slip.summary();
+  nlohmann::json cal = nlohmann::json::array();
+  for (std::size_t i = 0; i < world.robot_count(); ++i) {
+    const auto& robot = world.robot(i);
+    const auto& p = robot.params();
+    cal.push_back({{"robot", i + 1},
+                   {"left_wheel_radius_m", robot.actual_wheel_radius_m(0)},
+                   {"right_wheel_radius_m", robot.actual_wheel_radius_m(1)},
+                   {"axle_length_m", robot.actual_axle_length_m()},
+                   {"left_wheel_radius_error", robot.actual_wheel_radius_m(0) / p.wheel_radius_m - 1.0},
+                   {"right_wheel_radius_error", robot.actual_wheel_radius_m(1) / p.wheel_radius_m - 1.0},
+                   {"axle_length_error", robot.actual_axle_length_m() / p.axle_length_m - 1.0}});
+  }
+  r["calibration"] = cal;
+  nlohmann::json list = nlohmann::json::array();
+  for (const ChassisPush& p : pushes) {
+    list.push_back({{"t_s", p.t_s},
+                    {"robot", p.robot + 1},
+                    {"impulse_Ns", {p.impulse_x_Ns, p.impulse_y_Ns}},
+                    {"kind", p.random ? "random" : "scripted"}});
+  }
+  r["pushes"] = list;
+  r["push_count"] = pushes.size();
+  extra["robustness"] = r;
+}
+
+}  // namespace hybridnav::engine
