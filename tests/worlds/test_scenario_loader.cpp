@@ -283,3 +283,52 @@ TEST_CASE("overrides change values and are checked like the file", "[scenario]")
         std::string::npos);
   CHECK_THROWS_AS(parse_override("no-equals-sign"), std::invalid_argument);
 }
+
+TEST_CASE("the robustness keys load, default and round-trip", "[scenario][robustness]") {
+  const Scenario d = load_scenario_text(kMinimal, "m.yaml");
+  CHECK(d.ground.contact_model == WheelContactModel::Creep);
+  CHECK(d.ground.slip_stiffness_N_per_mps == 5.0);
+  CHECK(d.timing.physics_profile == PhysicsProfile::Fast);
+  CHECK(d.timing.physics_substeps == kFastSubsteps);
+  CHECK(d.timing.solver_iterations == kFastSolverIterations);
+  CHECK(d.noise.wheel_radius_sigma == 0.0);
+  CHECK(d.disturbances.empty());
+
+  const std::string text = std::string(kMinimal) +
+                           "timing: {physics_profile: reference, solver_iterations: 20}\n"
+                           "ground: {contact_model: coulomb, slip_stiffness_N_per_mps: 12, wheel_friction: 0.3}\n"
+                           "noise: {wheel_radius_sigma: 0.01, axle_length_sigma: 0.02, push_rate_per_s: 0.1,"
+                           " push_impulse_Ns: 0.005}\n"
+                           "disturbances:\n"
+                           "  - {t_s: 2.5, robot: 2, impulse_Ns: [0.01, -0.02]}\n";
+  const Scenario s = load_scenario_text(text, "r.yaml");
+  CHECK(s.timing.physics_profile == PhysicsProfile::Reference);
+  CHECK(s.timing.physics_substeps == 16);
+  CHECK(s.timing.solver_iterations == 20);  // the explicit key wins over the profile
+  CHECK(s.ground.contact_model == WheelContactModel::Coulomb);
+  CHECK(s.ground.slip_stiffness_N_per_mps == 12.0);
+  CHECK(s.noise.wheel_radius_sigma == 0.01);
+  CHECK(s.noise.axle_length_sigma == 0.02);
+  CHECK(s.noise.push_rate_per_s == 0.1);
+  CHECK(s.noise.push_impulse_Ns == 0.005);
+  REQUIRE(s.disturbances.size() == 1);
+  CHECK(s.disturbances[0].t_s == 2.5);
+  CHECK(s.disturbances[0].robot == 1);
+  CHECK(s.disturbances[0].impulse_x_Ns == 0.01);
+  CHECK(s.disturbances[0].impulse_y_Ns == -0.02);
+  // The emitted scenario reads back to the same values.
+  const Scenario again = load_scenario_text(emit_scenario(s), "again.yaml");
+  CHECK(again.timing.physics_substeps == 16);
+  CHECK(again.timing.solver_iterations == 20);
+  CHECK(again.ground.contact_model == WheelContactModel::Coulomb);
+  CHECK(again.noise.axle_length_sigma == 0.02);
+  REQUIRE(again.disturbances.size() == 1);
+  CHECK(again.disturbances[0].robot == 1);
+  CHECK(again.disturbances[0].impulse_y_Ns == -0.02);
+  // --set reaches the new keys.
+  const Scenario o = load_scenario_text(kMinimal, "m.yaml", {parse_override("ground.contact_model=coulomb"),
+                                                             parse_override("timing.physics_profile=reference")});
+  CHECK(o.ground.contact_model == WheelContactModel::Coulomb);
+  CHECK(o.timing.physics_substeps == 16);
+  CHECK(o.timing.solver_iterations == 10);
+}
