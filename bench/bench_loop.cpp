@@ -1,9 +1,10 @@
-// Real-time factor of the physics mode (sense, control, actuate, 16 Bullet steps per tick, log)
-// against bare Bullet stepping of the same world driven by the same wheel commands (replayed
-// from the loop's own trajectory.csv, so both step identical motions). Scenarios:
-// the paper's Example 2 (3 robots) and N = 4, 20, 100 robots on a grid, each patrolling its own
-// circle. Reported: simulated seconds per wall second (real_time_factor) per benchmark, and
-// the overhead ratio loop / bare is the ratio of the two wall times per simulated second.
+// Real-time factor of the physics mode (sense, control, actuate, Bullet steps, log) against bare
+// Bullet stepping of the same world driven by the same wheel commands (replayed from the loop's
+// own trajectory.csv, so both step identical motions), for the reference physics profile
+// (16 substeps, 10 iterations; second argument 0) and the fast one (second argument 1), both
+// with the default creep contact. Scenarios: the paper's Example 2 (3 robots) and N = 4, 20,
+// 100 robots on a grid, each patrolling its own circle. Reported: simulated seconds per wall
+// second (real_time_factor); the overhead ratio loop / bare is the ratio of the two.
 //
 //   build/bench/bench_loop
 
@@ -47,12 +48,14 @@ std::string grid_scenario(int n, double duration_s) {
   return y.str();
 }
 
-worlds::Scenario scenario_for(int n, double duration_s) {
+worlds::Scenario scenario_for(int n, double duration_s, bool fast) {
+  const std::vector<worlds::ScenarioOverride> sets = {
+      worlds::parse_override("timing.duration_s=" + std::to_string(duration_s)),
+      worlds::parse_override(std::string("timing.physics_profile=") + (fast ? "fast" : "reference"))};
   if (n == 3) {
-    return worlds::load_scenario_file(std::string(HYBRIDNAV_SOURCE_DIR) + "/scenarios/paper/example2.yaml",
-                                      {worlds::parse_override("timing.duration_s=" + std::to_string(duration_s))});
+    return worlds::load_scenario_file(std::string(HYBRIDNAV_SOURCE_DIR) + "/scenarios/paper/example2.yaml", sets);
   }
-  return worlds::load_scenario_text(grid_scenario(n, duration_s), "grid.yaml");
+  return worlds::load_scenario_text(grid_scenario(n, duration_s), "grid.yaml", sets);
 }
 
 double duration_for(int n) { return n <= 4 ? 30.0 : n <= 20 ? 6.0 : 1.0; }
@@ -60,7 +63,7 @@ double duration_for(int n) { return n <= 4 ? 30.0 : n <= 20 ? 6.0 : 1.0; }
 void BM_PhysicsLoop(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double duration = duration_for(n);
-  const worlds::Scenario s = scenario_for(n, duration);
+  const worlds::Scenario s = scenario_for(n, duration, state.range(1) != 0);
   const engine::ControllerSetup setup = engine::build_controller(s);
   const auto out = std::filesystem::temp_directory_path() / ("hybridnav-bench-loop-" + std::to_string(n));
   engine::RunSettings settings;
@@ -113,7 +116,7 @@ Recording recorded_commands(const worlds::Scenario& base, int n) {
 void BM_BareBullet(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double duration = duration_for(n);
-  const worlds::Scenario s = scenario_for(n, duration);
+  const worlds::Scenario s = scenario_for(n, duration, state.range(1) != 0);
   const Recording rec = recorded_commands(s, n);
   double deviation = 0.0;
   for (auto _ : state) {
@@ -134,7 +137,16 @@ void BM_BareBullet(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_PhysicsLoop)->Arg(3)->Arg(4)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_BareBullet)->Arg(3)->Arg(4)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: robots, profile (0 reference, 1 fast).
+void loop_args(benchmark::internal::Benchmark* b) {
+  for (int n : {3, 4, 20, 100}) {
+    b->Args({n, 0});
+    b->Args({n, 1});
+  }
+  b->ArgNames({"robots", "fast"});
+}
+
+BENCHMARK(BM_PhysicsLoop)->Apply(loop_args)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BareBullet)->Apply(loop_args)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

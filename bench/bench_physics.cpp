@@ -1,6 +1,7 @@
 // Cost of bare Bullet stepping of the physics world: N robots on a grid, each driving a constant
-// arc, at the default dt = 0.033 / 16 s and 10 solver iterations. Reports physics steps per
-// second and the real-time factor (simulated seconds per wall-clock second).
+// arc, for the reference (16 substeps of 0.033 s, 10 iterations; Coulomb and creep contact) and
+// the fast profile (8 substeps, 10 iterations, creep) and two rejected candidates. Reports the
+// time per step and per robot-step and the real-time factor (simulated s per CPU s).
 //
 //   build-physics/bench/bench_physics --benchmark_min_time=2
 
@@ -76,10 +77,9 @@ void physics_args(benchmark::internal::Benchmark* b) {
   for (int n : {4, 20, 100}) {
     b->Args({n, 16, 10, 0});
     b->Args({n, 16, 10, 1});
-    b->Args({n, 8, 10, 1});
-    b->Args({n, 8, 4, 1});
-    b->Args({n, 6, 5, 1});
-    b->Args({n, 6, 4, 1});
+    b->Args({n, 8, 10, 1});  // the fast profile
+    b->Args({n, 8, 4, 1});   // fewer iterations: oscillates at 0.15 m/s (docs/physics.md)
+    b->Args({n, 4, 10, 1});  // unstable contact at dt = 8.25 ms
   }
   b->ArgNames({"robots", "substeps", "iterations", "creep"});
 }

@@ -455,6 +455,20 @@ void PhysicsWorld::build_bodies() {
     robots_.push_back(std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_,
                                                                traction, actual));
     robot_index_.emplace(&robots_.back()->multibody(), robots_.size() - 1);
+    // The first step has no measured wheel loads yet: start from the statics and the friction
+    // of the surface under each wheel.
+    auto& robot = *robots_.back();
+    for (int w = 0; w < 2; ++w) {
+      const btVector3 centre = robot.multibody().localPosToWorld(w, btVector3(0, 0, 0));
+      double mu = config_.ground.wheel_friction;
+      for (const auto& p : config_.ground.patches) {
+        if (centre.x() >= p.x_min_m && centre.x() <= p.x_max_m && centre.y() >= p.y_min_m &&
+            centre.y() <= p.y_max_m) {
+          mu = p.wheel_friction;
+        }
+      }
+      robot.add_ground_contact(w, robot.static_wheel_load_N(config_.gravity_mps2), mu);
+    }
   }
 }
 

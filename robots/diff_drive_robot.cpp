@@ -10,6 +10,10 @@
 namespace hybridnav::robots {
 namespace {
 
+// Where in the step the creep traction is evaluated: the slip predicted at t + theta dt
+// (1: implicit Euler, first order; 0.5: implicit midpoint, second order).
+double kCreepTheta = 0.5;
+
 std::string format_value(double v) {
   std::ostringstream os;
   os.precision(17);
@@ -343,6 +347,12 @@ void DiffDriveRobot::add_ground_contact(int wheel, double normal_force_N, double
   c.mu_any = friction;
 }
 
+double DiffDriveRobot::static_wheel_load_N(double gravity_mps2) const {
+  const double caster = params_.chassis_mass_kg * gravity_mps2 * std::abs(params_.chassis_com_x_m) /
+                        std::abs(params_.caster_offset_m);
+  return 0.5 * (robot_mass_ * gravity_mps2 - caster);
+}
+
 void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) {
   body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
   if (one_step) {
@@ -431,7 +441,8 @@ void DiffDriveRobot::apply_creep_traction() {
   if (!any) return;
   // Predicted slip without this step's traction: p = v + dt a_other.
   double p[4];
-  for (int i = 0; i < 4; ++i) p[i] = v[i] + dt_s_ * a_other[i];
+  const double h = kCreepTheta * dt_s_;
+  for (int i = 0; i < 4; ++i) p[i] = v[i] + h * a_other[i];
 
   // Implicit Euler in the traction: F = -g(p + dt A F), g(q) = F_brush(|q|) q / |q| per wheel,
   // solved by Newton's method on R(F) = F + g(q(F)) with Jacobian I + G dt A (G = dg/dq).
@@ -440,7 +451,7 @@ void DiffDriveRobot::apply_creep_traction() {
     double q[4];
     for (int i = 0; i < 4; ++i) {
       q[i] = p[i];
-      for (int j = 0; j < 4; ++j) q[i] += dt_s_ * A[i][j] * F[j];
+      for (int j = 0; j < 4; ++j) q[i] += h * A[i][j] * F[j];
     }
     double g[4] = {0, 0, 0, 0};
     double G[2][2][2] = {};
@@ -475,7 +486,7 @@ void DiffDriveRobot::apply_creep_traction() {
       const int a = i % 2;
       for (int j = 0; j < 4; ++j) {
         M[i][j] = (i == j ? 1.0 : 0.0) +
-                  dt_s_ * (G[w][a][0] * A[2 * w][j] + G[w][a][1] * A[2 * w + 1][j]);
+                  h * (G[w][a][0] * A[2 * w][j] + G[w][a][1] * A[2 * w + 1][j]);
       }
       M[i][4] = -(F[i] + g[i]);
       residual = std::max(residual, std::abs(M[i][4]));

@@ -170,6 +170,9 @@ class DiffDriveRobot {
   /// one contact's normal force (N) with the surface's friction coefficient.
   void clear_ground_contacts();
   void add_ground_contact(int wheel, double normal_force_N, double friction);
+  /// Each wheel's static normal load on flat ground under gravity g (N): the robot's weight less
+  /// the caster's share m_c g |x_com| / |x_caster|, halved. Used as the load of the first step.
+  [[nodiscard]] double static_wheel_load_N(double gravity_mps2) const;
   /// Adds a force on the chassis centre of mass for the next step only (world frame, N).
   /// one_step: call after apply_creep_traction() for a force of this step alone (a push), so that
   /// the creep predictor does not expect it to last; otherwise call it before the step and the

@@ -109,7 +109,7 @@ enum class PhysicsProfile { Reference, Fast };
 inline constexpr int kReferenceSubsteps = 16;
 inline constexpr int kReferenceSolverIterations = 10;
 inline constexpr int kFastSubsteps = 8;
-inline constexpr int kFastSolverIterations = 4;
+inline constexpr int kFastSolverIterations = 10;
 
 /// Fixed rates and duration.
 struct TimingSpec {
