@@ -1,6 +1,7 @@
 #include "engine/physics_run.hpp"
 
 #include "controller/unicycle.hpp"
+#include "engine/robustness.hpp"
 #include "robots/diff_drive_robot.hpp"
 
 #include <algorithm>
@@ -34,6 +35,7 @@ PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
   }
   c.dt_s = s.timing.control_period_s / s.timing.physics_substeps;
   c.solver_iterations = s.timing.solver_iterations;
+  c.calibrations = draw_calibration_errors(s);  // the built bodies' model errors
   return c;
 }
 
@@ -67,7 +69,9 @@ PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, 
       obs_pos_(2 * n_),
       obs_theta_(n_),
       wheel_cmd_(n_),
-      controller_events_(controller_) {
+      controller_events_(controller_),
+      slip_monitor_(n_) {
+  schedule_pushes(s, world_);
   // Noise streams, one per source, robot and wheel.
   for (std::size_t i = 0; i < n_; ++i) {
     const std::string r = std::to_string(i + 1);
@@ -170,6 +174,10 @@ void PhysicsRun::control() {
 void PhysicsRun::step_physics() {
   for (int k = 0; k < substeps_; ++k) {
     world_.step();
+    for (const ChassisPush& p : world_.take_applied_pushes()) {
+      events_.push_back({p.t_s, "push", push_detail(p)});
+      pushes_applied_.push_back(p);
+    }
     now_.clear();
     for (const ContactEvent& c : world_.contacts()) {
       const ContactKey key = key_of(c);
@@ -198,6 +206,7 @@ void PhysicsRun::step_physics() {
       ++counters_.slip_samples;
     }
   }
+  slip_monitor_.sample(world_);
 }
 
 void PhysicsRun::step() {
@@ -245,6 +254,7 @@ void PhysicsRun::write_summary(nlohmann::json& extra) const {
   extra["physics_substeps"] = substeps_;
   extra["solver_iterations"] = s_.timing.solver_iterations;
   controller_events_.write_summary(extra);
+  add_robustness_summary(extra, world_, slip_monitor_, pushes_applied_);
 }
 
 PhysicsTrajectoryLog::PhysicsTrajectoryLog(const worlds::Scenario& s, std::uint64_t ticks, CsvWriter& csv) : csv_(csv) {

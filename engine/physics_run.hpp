@@ -16,6 +16,7 @@
 #include "engine/controller_setup.hpp"
 #include "engine/noise_streams.hpp"
 #include "engine/physics_world.hpp"
+#include "engine/robustness.hpp"
 #include "engine/run.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
@@ -134,6 +135,8 @@ class PhysicsRun {
   PhysicsCounters counters_;
   std::set<ContactKey> active_, now_;
   ControllerEvents controller_events_;
+  SlipMonitor slip_monitor_;           // realized slip ratios
+  std::vector<ChassisPush> pushes_applied_;
   std::uint64_t tick_{0};
   double t_{0.0};
   bool finished_{false};
