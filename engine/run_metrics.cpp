@@ -89,6 +89,17 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
       }
     }
   }
+  // Path length of each P (for the mean speed).
+  if (!first_) {
+    for (std::size_t i = 0; i < n_agents; ++i) {
+      path_m_ += std::hypot(x[2 * i] - last_x_[2 * i], x[2 * i + 1] - last_x_[2 * i + 1]);
+    }
+    path_time_s_ = t - first_t_;
+  } else {
+    first_t_ = t;
+    last_x_.resize(x.size());
+  }
+  std::copy(x.begin(), x.end(), last_x_.begin());
   // Laps: unwrapped angle of each P about the centre.
   for (std::size_t i = 0; i < n_agents; ++i) {
     const double a = std::atan2(x[2 * i + 1] - laps_cy_, x[2 * i] - laps_cx_);
@@ -158,6 +169,7 @@ void RunMetrics::write_summary(nlohmann::json& j, double sim_time_s) const {
     lpm.push_back(sim_time_s > 0 ? 60.0 * l / sim_time_s : 0.0);
   }
   j["laps"] = laps;
+  j["mean_speed_mps"] = path_time_s_ > 0 && model_.n_agents > 0 ? path_m_ / path_time_s_ / static_cast<double>(model_.n_agents) : 0.0;
   j["laps_per_minute"] = lpm;
 }
 

@@ -47,7 +47,8 @@ class RunMetrics {
   double time_to_converge_s() const { return converged() ? converge_since_s_ : -1.0; }
 
   /// The summary fields: jumps, min_pair_distance_m, min_pair_margin_m, obstacle clearances,
-  /// collisions, final_V, converged, time_to_converge_s, laps.
+  /// collisions, final_V, converged, time_to_converge_s, laps, mean_speed_mps (the P's path
+  /// length between observations over the time, averaged over the robots).
   void write_summary(nlohmann::json& summary, double sim_time_s) const;
 
  private:
@@ -74,6 +75,8 @@ class RunMetrics {
   std::vector<double> angle_, start_angle_;
   bool first_{true};
   std::vector<JumpRecord> jumps_;
+  std::vector<double> last_x_;  // the previous observation
+  double path_m_{0.0}, path_time_s_{0.0}, first_t_{0.0};
 };
 
 /// The detail of a "stall" event: how slow, V, and the scales of the field's two terms.

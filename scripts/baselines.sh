@@ -10,18 +10,19 @@ bin=build/hybridnav
 jobs=${HYBRIDNAV_JOBS:-$(nproc)}
 # name, scenario file, extra settings: the barrier certificates keep the scenario's pair threshold
 # (0.3 m in the paper's scenarios, whose collision_radius_m is 0.15; 0.2 m in the baseline files,
-# which set it themselves); long paper runs are cut to keep the campaign within an hour.
+# which set it themselves); Experiment 1 is cut from 1200 s to 600 s to keep the campaign within
+# an hour on 2 cores.
 declare -A file=(
   [experiment1]=scenarios/paper/experiment1.yaml [experiment2]=scenarios/paper/experiment2.yaml
   [experiment3]=scenarios/paper/experiment3.yaml [swap8]=scenarios/baselines/swap8.yaml
   [ellipse4]=scenarios/baselines/ellipse4.yaml [formation_disc]=scenarios/baselines/formation_disc.yaml)
 declare -A extra=(
-  [experiment1]="--set timing.duration_s=400 --set controller.barrier_certificate.safety_radius_m=0.3"
+  [experiment1]="--set timing.duration_s=600 --set controller.barrier_certificate.safety_radius_m=0.3"
   [experiment2]="--set controller.barrier_certificate.safety_radius_m=0.3 --set controller.chi_mode=unit_speed"
-  [experiment3]="--set timing.duration_s=200 --set controller.barrier_certificate.safety_radius_m=0.3"
+  [experiment3]="--set controller.barrier_certificate.safety_radius_m=0.3"
   [swap8]="" [ellipse4]="" [formation_disc]="")
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(experiment1 experiment2 experiment3 swap8 ellipse4 formation_disc)
+[ ${#names[@]} -gt 0 ] || names=(swap8 ellipse4 formation_disc experiment2 experiment3 experiment1)
 for n in "${names[@]}"; do
   [ -n "${file[$n]:-}" ] || { echo "unknown scenario '$n' (known: ${!file[*]})" >&2; exit 2; }
   # shellcheck disable=SC2086
