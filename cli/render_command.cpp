@@ -1,6 +1,5 @@
 #include "cli/commands.hpp"
 #include "cli/run_pictures.hpp"
-#include "controller/controller.hpp"
 #include "render/png_file.hpp"
 
 #include <unistd.h>
@@ -42,12 +41,6 @@ render::Image side_by_side(const std::vector<render::Image>& panels) {
   return out;
 }
 
-// "barrier_certificate: t = 0.0 .. 90.0 s".
-render::Frame captioned_overview(const RunPictures& p) {
-  render::Frame f = p.overview();
-  f.caption = std::string(controller::to_string(p.log().scenario.controller.type)) + ": " + f.caption;
-  return f;
-}
 
 // A path for a shell command line: quoted when it holds anything but safe characters.
 std::string shell_word(const std::string& s) {
@@ -165,8 +158,8 @@ CommandRunner add_render_command(CLI::App& app) {
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
       }
       if (!compared.empty()) {
-        std::vector<render::Image> panels{renderer->render(captioned_overview(*pictures))};
-        for (const auto& c : compared) panels.push_back(renderer->render(captioned_overview(*c)));
+        std::vector<render::Image> panels{renderer->render(pictures->overview())};
+        for (const auto& c : compared) panels.push_back(renderer->render(c->overview()));
         const auto path = out / "overview_compare.png";
         render::write_png(path.string(), side_by_side(panels));
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";

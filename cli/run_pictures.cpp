@@ -1,5 +1,7 @@
 #include "cli/run_pictures.hpp"
 
+#include "controller/controller.hpp"
+
 #include "controller/zero_set.hpp"
 #include "render/palette.hpp"
 #include "render/png_file.hpp"
@@ -217,7 +219,7 @@ r::Frame RunPictures::snapshot(double t_s) const {
       f.links.push_back(link);
     }
   }
-  f.caption = time_caption(t);
+  f.caption = controller_prefix(log_) + time_caption(t);
   return f;
 }
 
@@ -234,7 +236,8 @@ r::Frame RunPictures::overview() const {
     ghost.collision_radius_m.reset();
     f.robots.push_back(ghost);
   }
-  f.caption = "t = " + format_fixed("%.1f", log_.start_s()) + " .. " + format_fixed("%.1f", log_.end_s()) + " s";
+  f.caption = controller_prefix(log_) + "t = " + format_fixed("%.1f", log_.start_s()) + " .. " +
+              format_fixed("%.1f", log_.end_s()) + " s";
   return f;
 }
 
@@ -246,6 +249,10 @@ std::string frame_file_name(std::size_t index) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%06zu.png", index);
   return buffer;
+}
+
+std::string controller_prefix(const RunLog& log) {
+  return std::string(controller::to_string(log.scenario.controller.type)) + ": ";
 }
 
 std::string time_caption(double t_s) { return "t = " + format_fixed("%.1f", t_s) + " s"; }

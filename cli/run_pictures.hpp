@@ -51,10 +51,10 @@ class RunPictures {
   explicit RunPictures(RunLog log, PictureStyle style = {});
 
   /// The arena at time t_s (checked against the run, see RunLog::checked_time): obstacles, curves,
-  /// goals, trails, links, robots; caption "t = 10.0 s".
+  /// goals, trails, links, robots; caption "hybrid: t = 10.0 s" (the controller, the time).
   render::Frame snapshot(double t_s) const;
   /// The whole run: whole paths, start poses as ghosts, end poses, curves, obstacles, goals; caption
-  /// "t = 0.0 .. 60.0 s".
+  /// "hybrid: t = 0.0 .. 60.0 s".
   render::Frame overview() const;
 
   const RunLog& log() const { return log_; }
@@ -84,6 +84,8 @@ class RunPictures {
 std::string snapshot_file_name(double t_s);
 /// "000123.png": the video frame file name for frame index i (6 digits).
 std::string frame_file_name(std::size_t index);
+/// "hybrid: ": the run's controller, as captions begin.
+std::string controller_prefix(const RunLog& log);
 /// The caption for time t_s: "t = 10.0 s".
 std::string time_caption(double t_s);
 

@@ -43,6 +43,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   nlohmann::json extra = nlohmann::json::object();
   const auto start = std::chrono::steady_clock::now();
   double sim_time = 0.0;
+  events.push_back({0.0, "controller", std::string(controller::to_string(setup.controller->type()))});
   for (const auto& w : s.load_warnings) events.push_back({0.0, "warning", w});
   for (const auto& w : setup.feasibility.warnings) events.push_back({0.0, "warning", w});
   try {

@@ -6,7 +6,7 @@
 #   scripts/baselines.sh [NAME...]     (default: all six; -j from HYBRIDNAV_JOBS, else every core)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bin=build/hybridnav
+bin=${HYBRIDNAV_BIN:-build/hybridnav}
 jobs=${HYBRIDNAV_JOBS:-$(nproc)}
 # name, scenario file, extra settings: the barrier certificates keep the scenario's pair threshold
 # (0.3 m in the paper's scenarios, whose collision_radius_m is 0.15; 0.2 m in the baseline files,

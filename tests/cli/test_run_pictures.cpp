@@ -200,7 +200,7 @@ TEST_CASE("run log: clear errors", "[pictures]") {
 TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
   const RunPictures pictures(read_run_log(synthetic_run("frame")));
   const r::Frame f = pictures.snapshot(1.0);
-  CHECK(f.caption == "t = 1.0 s");
+  CHECK(f.caption == "hybrid: t = 1.0 s");
   CHECK(f.view.x_min_m == -1.6);
   CHECK(f.view.y_max_m == 1.0);
   REQUIRE(f.robots.size() == 2);
@@ -261,7 +261,7 @@ TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
 TEST_CASE("run pictures: the overview", "[pictures]") {
   const RunPictures pictures(read_run_log(synthetic_run("overview")));
   const r::Frame f = pictures.overview();
-  CHECK(f.caption == "t = 0.0 .. 2.0 s");
+  CHECK(f.caption == "hybrid: t = 0.0 .. 2.0 s");
   REQUIRE(f.robots.size() == 4);  // end poses, then start poses as ghosts
   CHECK_FALSE(f.robots[0].ghost);
   CHECK(f.robots[2].ghost);
