@@ -3,7 +3,9 @@
 #include "render/plot.hpp"
 #include "render/png_file.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 
 namespace hybridnav::cli {
@@ -55,6 +57,44 @@ render::BoxPlot distance_plot(const engine::CampaignData& data, const std::vecto
   return plot;
 }
 
+// A metric of the controllers' comparison against the other swept key, one series per controller.
+render::LinePlot controller_plot(const engine::CampaignData& data, const engine::ControllerPlotData& d) {
+  render::LinePlot plot;
+  plot.axes.title = "Controllers: " + d.metric + " (" + std::to_string(data.plan.spec.runs_per_cell) + " runs per cell)";
+  plot.axes.x_label = d.x_label;
+  if (!d.numeric_x) {
+    std::string values;
+    for (std::size_t i = 0; i < d.x_value_labels.size(); ++i) {
+      values += (i ? ", " : " ") + std::to_string(i + 1) + " = " + d.x_value_labels[i];
+    }
+    // Long lists (several other keys) stay in report.md's table, numbered by row.
+    if (d.x_value_labels.size() > 1 && values.size() <= 90) plot.axes.x_label += " (" + values.substr(1) + ")";
+  }
+  plot.axes.y_label = d.metric;
+  if (d.file == std::string("controllers_success_rate.png")) {
+    plot.axes.y_range = render::AxisRange{-0.05, 1.05};
+  } else if (d.fraction) {
+    // From 0 to the largest value (at least 1 % and at most 1), so that small fractions stay visible.
+    double top = 0.01;
+    for (const auto& s : d.series) {
+      for (double y : s.y) top = std::isfinite(y) ? std::max(top, y) : top;
+    }
+    top = std::min(top, 1.0);
+    plot.axes.y_range = render::AxisRange{-0.05 * top, 1.05 * top};
+  }
+  if (!d.numeric_x && d.x_value_labels.size() == 1) plot.axes.x_range = render::AxisRange{0.5, 1.5};
+  for (std::size_t i = 0; i < d.series.size(); ++i) {
+    render::PlotSeries s;
+    s.name = d.series[i].name;
+    s.x = d.series[i].x;
+    s.y = d.series[i].y;
+    s.marker = kMarkers[i % std::size(kMarkers)];
+    s.marker_size_px = 10.0;
+    plot.series.push_back(std::move(s));
+  }
+  return plot;
+}
+
 }  // namespace
 
 std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignData& data,
@@ -67,8 +107,15 @@ std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignDat
   render::write_png((out / kSuccessPlotFile).string(), renderer.render(success_plot(data, success)));
   render::write_png((out / kMinDistancePlotFile).string(),
                     renderer.render(distance_plot(data, engine::min_distance_samples(data))));
-  return {{"Success rate against " + success.x_label, kSuccessPlotFile},
-          {"Minimum pair distance per cell", kMinDistancePlotFile}};
+  std::vector<engine::ReportFigure> figures = {{"Success rate against " + success.x_label, kSuccessPlotFile},
+                                               {"Minimum pair distance per cell", kMinDistancePlotFile}};
+  if (const auto cmp = engine::controller_comparison(data)) {
+    for (const auto& d : engine::controller_plot_data(data, *cmp)) {
+      render::write_png((out / d.file).string(), renderer.render(controller_plot(data, d)));
+      figures.push_back({"Controllers side by side: " + d.metric + " against " + d.x_label, d.file});
+    }
+  }
+  return figures;
 }
 
 engine::CampaignData merge_campaign(const std::vector<fs::path>& dirs, const fs::path& out,

@@ -1,6 +1,7 @@
 #pragma once
 // cli/ glue between engine/campaign_merge.hpp and render/plot.hpp: the PNG plots of a campaign
-// (success rate against noise, distribution of the minimum pair distance per cell) and the whole
+// (success rate against noise, distribution of the minimum pair distance per cell, the controllers
+// side by side when controller.type is swept) and the whole
 // merge step shared by `hybridnav merge` and the end of an unsharded `hybridnav sweep`.
 
 #include "engine/campaign_merge.hpp"
@@ -25,7 +26,8 @@ inline constexpr const char* kSuccessPlotFile = "success_rate.png";
 inline constexpr const char* kMinDistancePlotFile = "min_distance.png";
 
 /// Draws success_rate.png (one series per value of the other swept keys) and min_distance.png
-/// (a box plot per cell) into out; returns them as report figures. Throws std::invalid_argument
+/// (a box plot per cell) into out, and, when controller.type is swept, the controllers_*.png plots
+/// of the side-by-side comparison (one series per controller); returns them as report figures. Throws std::invalid_argument
 /// for a bad x_key and std::runtime_error when rendering or writing fails.
 std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignData& data,
                                                        const std::vector<engine::CellStatistics>& stats,

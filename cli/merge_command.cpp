@@ -61,7 +61,7 @@ CommandRunner add_merge_command(CLI::App& app) {
       std::size_t ok = 0, failed = 0;
       for (const auto& r : data.runs) {
         ok += engine::run_succeeded(r.summary) ? 1 : 0;
-        failed += r.summary.value("status", std::string()) == "ok" ? 0 : 1;
+        failed += r.summary.ok() ? 0 : 1;
       }
       std::cerr << me << data.runs.size() << " runs from " << dirs.size() << " folder(s), plan hash " << data.plan.hash
                 << ": " << ok << " succeeded, " << failed << " failed\n  wrote " << out.string()

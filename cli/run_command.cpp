@@ -93,10 +93,11 @@ CommandRunner add_run_command(CLI::App& app) {
     if (!opts->quiet) {
       const auto& j = r.summary;
       std::cerr << "hybridnav run: " << (r.ok ? "done" : "FAILED: " + r.error) << "\n"
-                << "  " << j["mode"].get<std::string>() << ", " << j["sim_time_s"].get<double>() << " s simulated in "
-                << j["wall_time_s"].get<double>() << " s: real-time factor " << j["real_time_factor"].get<double>()
-                << "\n  jumps " << j["jump_count"] << ", collisions " << j["collisions"] << ", final V "
-                << j["final_V"] << ", converged " << j["converged"] << "\n  outputs in " << opts->out << "/\n";
+                << "  " << engine::to_string(j.mode) << ", " << j.sim_time_s << " s simulated in " << j.wall_time_s
+                << " s: real-time factor " << j.real_time_factor << "\n  jumps " << j.jump_count << ", collisions "
+                << (j.collisions ? std::to_string(*j.collisions) : "null") << ", final V "
+                << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", converged "
+                << (j.converged ? "true" : "false") << "\n  outputs in " << opts->out << "/\n";
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";
     }
     return r.ok && snapshot_error.empty() ? static_cast<int>(kOk) : static_cast<int>(kFailure);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -101,27 +102,24 @@ std::string csv_field(std::string_view text) {
   return q;
 }
 
-// A JSON value as a CSV cell: empty for null or absent.
-std::string json_cell(const nlohmann::json& j, const std::string& key) {
-  const auto it = j.find(key);
-  if (it == j.end() || it->is_null()) return "";
-  if (it->is_boolean()) return it->get<bool>() ? "true" : "false";
-  if (it->is_number_unsigned()) return std::to_string(it->get<std::uint64_t>());
-  if (it->is_number_integer()) return std::to_string(it->get<std::int64_t>());
-  if (it->is_number_float()) {
-    const double v = it->get<double>();
-    return std::isfinite(v) ? format_number(v) : "";
-  }
-  if (it->is_string()) return csv_field(it->get<std::string>());
-  return "";
+// Summary values as CSV cells: empty for null or absent, numbers in their shortest round-trip form.
+std::string cell_of(double v) { return std::isfinite(v) ? format_number(v) : std::string(); }
+std::string cell_of(const std::optional<double>& v) { return v ? cell_of(*v) : std::string(); }
+std::string cell_of(std::uint64_t v) { return std::to_string(v); }
+std::string cell_of(const std::optional<std::uint64_t>& v) { return v ? cell_of(*v) : std::string(); }
+std::string cell_of(bool v) { return v ? "true" : "false"; }
+
+template <auto Member>
+std::string summary_cell(const RunSummary& s) {
+  return cell_of(s.*Member);
+}
+template <auto Member>
+std::string physics_cell(const RunSummary& s) {
+  return s.physics ? cell_of((*s.physics).*Member) : std::string();
 }
 
-std::optional<double> json_number(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) return std::nullopt;
-  const double v = it->get<double>();
-  if (!std::isfinite(v)) return std::nullopt;
-  return v;
+std::optional<double> finite_value(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? v : std::nullopt;
 }
 
 std::string fmt(const char* format, double v) {
@@ -268,15 +266,19 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
         }
         CampaignRunRecord rec;
         rec.run = data.plan.run(index);
-        rec.summary = read_json_file(p / "summary.json");
-        for (const char* bulky : {"jumps", "obstacle_clearance", "laps", "laps_per_minute", "warnings"}) {
-          rec.summary.erase(bulky);  // not used by the tables; keeps large campaigns small in memory
-        }
+        rec.summary = read_run_summary(p / "summary.json");
+        // Not used by the tables; dropping them keeps large campaigns small in memory.
+        rec.summary.jumps = {};
+        rec.summary.obstacle_clearance = {};
+        rec.summary.laps = {};
+        rec.summary.laps_per_minute = {};
+        rec.summary.warnings = {};
         rec.dir = p;
         where[index].push_back(p);
         if (!records[index]) records[index] = std::move(rec);
       } catch (const std::exception& e) {
-        problems.push_back(p.string() + ": " + e.what());
+        const std::string what = e.what();  // a summary's error already names its file
+        problems.push_back(what.starts_with(p.string()) ? what : p.string() + ": " + what);
       }
     }
   }
@@ -341,7 +343,8 @@ Quantiles quantiles(std::vector<double> values) {
 std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
   const auto& plan = data.plan;
   std::vector<CellStatistics> out(plan.cell_count);
-  std::vector<std::vector<double>> dist(plan.cell_count), ttc(plan.cell_count);
+  std::vector<std::vector<double>> dist(plan.cell_count), ttc(plan.cell_count), sat(plan.cell_count),
+      speed(plan.cell_count);
   std::vector<std::map<std::string, std::size_t>> reasons(plan.cell_count);
   for (std::size_t c = 0; c < plan.cell_count; ++c) {
     out[c].cell = c;
@@ -349,25 +352,26 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
   }
   for (const auto& rec : data.runs) {
     CellStatistics& s = out[rec.run.cell];
-    const auto& j = rec.summary;
+    const RunSummary& j = rec.summary;
     ++s.runs;
-    const bool ok = j.value("status", std::string()) == "ok";
     if (run_succeeded(j)) ++s.successes;
-    if (!ok) {
+    if (!j.ok()) {
       ++s.failed;
-      ++reasons[rec.run.cell][j.value("error", std::string("(no reason given)"))];
+      ++reasons[rec.run.cell][j.error.value_or("(no reason given)")];
     }
-    if (j.contains("converged") && j["converged"].is_boolean() && j["converged"].get<bool>()) ++s.converged;
-    if (const auto c = json_number(j, "collisions"); c && *c > 0) {
+    if (j.converged) ++s.converged;
+    if (j.collisions && *j.collisions > 0) {
       ++s.runs_with_collisions;
-      s.collisions += static_cast<std::size_t>(*c);
+      s.collisions += static_cast<std::size_t>(*j.collisions);
     }
-    const auto rr = json_number(j, "contacts_robot_robot");
-    const auto ro = json_number(j, "contacts_robot_obstacle");
-    if ((rr && *rr > 0) || (ro && *ro > 0)) ++s.runs_with_contacts;
-    if (ok) {
-      if (const auto d = json_number(j, "min_pair_distance_m")) dist[rec.run.cell].push_back(*d);
-      if (const auto t = json_number(j, "time_to_converge_s")) ttc[rec.run.cell].push_back(*t);
+    if (j.physics && (j.physics->contacts_robot_robot > 0 || j.physics->contacts_robot_obstacle > 0)) {
+      ++s.runs_with_contacts;
+    }
+    if (j.ok()) {
+      if (const auto d = finite_value(j.min_pair_distance_m)) dist[rec.run.cell].push_back(*d);
+      if (const auto t = finite_value(j.time_to_converge_s)) ttc[rec.run.cell].push_back(*t);
+      if (j.physics) sat[rec.run.cell].push_back(j.physics->saturation_fraction);
+      if (const auto v = finite_value(j.mean_speed_mps)) speed[rec.run.cell].push_back(*v);
     }
   }
   constexpr double z = 1.959963984540054;
@@ -385,6 +389,8 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
     }
     s.min_pair_distance_m = quantiles(dist[c]);
     s.time_to_converge_s = quantiles(ttc[c]);
+    s.saturation_fraction = quantiles(sat[c]);
+    s.mean_speed_mps = quantiles(speed[c]);
     for (const auto& [reason, count] : reasons[c]) s.failure_reasons.emplace_back(reason, count);
     std::stable_sort(s.failure_reasons.begin(), s.failure_reasons.end(),
                      [](const auto& a, const auto& b) { return a.second > b.second; });
@@ -392,14 +398,37 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
   return out;
 }
 
-const std::vector<std::string>& campaign_metric_columns() {
-  static const std::vector<std::string> columns = {
-      "sim_time_s",          "jump_count",          "collisions",          "min_pair_distance_m",
-      "min_pair_margin_m",   "min_obstacle_clearance_m", "final_V",      "converged",
-      "time_to_converge_s",  "contacts_robot_robot", "contacts_robot_obstacle", "max_penetration_m", "too_close_steps",
-      "outside_arena_steps", "wheel_over_limit_steps", "saturation_fraction", "slip_mean_mps",
-      "slip_max_mps",        "min_body_distance_m"};
+const std::vector<SummaryColumn>& campaign_summary_columns() {
+  static const std::vector<SummaryColumn> columns = {
+      {"controller",
+       [](const RunSummary& s) { return s.controller ? std::string(controller::to_string(*s.controller)) : std::string(); }},
+      {"sim_time_s", summary_cell<&RunSummary::sim_time_s>},
+      {"jump_count", summary_cell<&RunSummary::jump_count>},
+      {"collisions", summary_cell<&RunSummary::collisions>},
+      {"min_pair_distance_m", summary_cell<&RunSummary::min_pair_distance_m>},
+      {"min_pair_margin_m", summary_cell<&RunSummary::min_pair_margin_m>},
+      {"min_obstacle_clearance_m", summary_cell<&RunSummary::min_obstacle_clearance_m>},
+      {"final_V", summary_cell<&RunSummary::final_V>},
+      {"converged", summary_cell<&RunSummary::converged>},
+      {"time_to_converge_s", summary_cell<&RunSummary::time_to_converge_s>},
+      {"contacts_robot_robot", physics_cell<&PhysicsSummary::contacts_robot_robot>},
+      {"contacts_robot_obstacle", physics_cell<&PhysicsSummary::contacts_robot_obstacle>},
+      {"max_penetration_m", physics_cell<&PhysicsSummary::max_penetration_m>},
+      {"too_close_steps", physics_cell<&PhysicsSummary::too_close_steps>},
+      {"outside_arena_steps", physics_cell<&PhysicsSummary::outside_arena_steps>},
+      {"wheel_over_limit_steps", physics_cell<&PhysicsSummary::wheel_over_limit_steps>},
+      {"saturation_fraction", physics_cell<&PhysicsSummary::saturation_fraction>},
+      {"slip_mean_mps", physics_cell<&PhysicsSummary::slip_mean_mps>},
+      {"slip_max_mps", physics_cell<&PhysicsSummary::slip_max_mps>},
+      {"min_body_distance_m", physics_cell<&PhysicsSummary::min_body_distance_m>},
+  };
   return columns;
+}
+
+std::vector<std::string> campaign_metric_columns() {
+  std::vector<std::string> names;
+  for (const auto& c : campaign_summary_columns()) names.emplace_back(c.name);
+  return names;
 }
 
 std::string campaign_csv(const CampaignData& data) {
@@ -407,17 +436,17 @@ std::string campaign_csv(const CampaignData& data) {
   std::string out = "run,cell,replicate";
   for (const auto& a : plan.spec.axes) out += "," + csv_field(a.key);
   out += ",seed,status,error,success";
-  for (const auto& c : campaign_metric_columns()) out += "," + c;
+  for (const auto& c : campaign_summary_columns()) out += std::string(",") + c.name;
   out += "\n";
   for (const auto& rec : data.runs) {
-    const auto& j = rec.summary;
+    const RunSummary& j = rec.summary;
     out += std::to_string(rec.run.index) + "," + std::to_string(rec.run.cell) + "," + std::to_string(rec.run.replicate);
     for (const auto& v : plan.cell_values(rec.run.cell)) out += "," + csv_field(v);
     out += "," + std::to_string(rec.run.seed);
-    out += "," + json_cell(j, "status");
-    out += "," + json_cell(j, "error");
+    out += std::string(",") + to_string(j.status);
+    out += "," + (j.error ? csv_field(*j.error) : std::string());
     out += run_succeeded(j) ? ",true" : ",false";
-    for (const auto& c : campaign_metric_columns()) out += "," + json_cell(j, c);
+    for (const auto& c : campaign_summary_columns()) out += "," + c.cell(j);
     out += "\n";
   }
   return out;
@@ -426,9 +455,9 @@ std::string campaign_csv(const CampaignData& data) {
 std::string timings_csv(const CampaignData& data) {
   std::string out = "run,cell,status,sim_time_s,wall_time_s,real_time_factor\n";
   for (const auto& rec : data.runs) {
-    const auto& j = rec.summary;
-    out += std::to_string(rec.run.index) + "," + std::to_string(rec.run.cell) + "," + json_cell(j, "status") + "," +
-           json_cell(j, "sim_time_s") + "," + json_cell(j, "wall_time_s") + "," + json_cell(j, "real_time_factor") + "\n";
+    const RunSummary& j = rec.summary;
+    out += std::to_string(rec.run.index) + "," + std::to_string(rec.run.cell) + "," + to_string(j.status) + "," +
+           cell_of(j.sim_time_s) + "," + cell_of(j.wall_time_s) + "," + cell_of(j.real_time_factor) + "\n";
   }
   return out;
 }
@@ -459,12 +488,63 @@ std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics
   return out;
 }
 
+namespace {
+
+std::string median_cell(const Quantiles& q) { return q.n == 0 ? std::string("-") : num4(q.median); }
+
+// The "Controllers side by side" section of report.md.
+std::string controller_table(const CampaignData& data, const ControllerComparison& cmp) {
+  const auto& axes = data.plan.spec.axes;
+  const bool physics = data.plan.spec.mode == RunMode::Physics;
+  std::ostringstream o;
+  o << "## Controllers side by side\n\n";
+  o << "One row per cell of the other swept keys, one group of columns per value of `controller.type`: successes "
+       "(n/N), " << (physics ? "runs with contacts, " : "") << "runs with barrier collisions, and medians over the "
+       "completed runs of min_pair_distance_m, time_to_converge_s (converged runs), "
+    << (physics ? "saturation_fraction " : "")
+    << "and mean_speed_mps (the mean speed of the points P); - : no value. The figures below plot them against the "
+       "other swept key (or the row number #).\n\n| # |";
+  if (cmp.other_axes.empty()) o << " cells |";
+  for (std::size_t a : cmp.other_axes) o << " " << md_cell(axes[a].key) << " |";
+  for (const auto& c : cmp.controllers) {
+    const std::string n = md_cell(c);
+    o << " " << n << ": success |";
+    if (physics) o << " " << n << ": contacts |";
+    o << " " << n << ": collisions | " << n << ": min pair dist. (m) | " << n << ": t converge (s) |";
+    if (physics) o << " " << n << ": saturation |";
+    o << " " << n << ": speed (m/s) |";
+  }
+  o << "\n|---:|";
+  for (std::size_t k = 0; k < std::max<std::size_t>(1, cmp.other_axes.size()); ++k) o << "---:|";
+  for (std::size_t c = 0; c < cmp.controllers.size(); ++c) o << (physics ? "---:|---:|---:|---:|---:|---:|---:|" : "---:|---:|---:|---:|---:|");
+  o << "\n";
+  for (std::size_t r = 0; r < cmp.rows.size(); ++r) {
+    const auto& row = cmp.rows[r];
+    o << "| " << r + 1 << " |";
+    if (cmp.other_axes.empty()) o << " " << md_cell(row.label) << " |";
+    for (const auto& v : row.values) o << " " << md_cell(v) << " |";
+    for (const auto& g : row.groups) {
+      o << " " << g.successes << "/" << g.runs << " |";
+      if (physics) o << " " << g.runs_with_contacts << " |";
+      o << " " << g.runs_with_collisions << " | " << median_cell(g.min_pair_distance_m) << " | "
+        << median_cell(g.time_to_converge_s) << " |";
+      if (physics) o << " " << median_cell(g.saturation_fraction) << " |";
+      o << " " << median_cell(g.mean_speed_mps) << " |";
+    }
+    o << "\n";
+  }
+  o << "\n";
+  return o.str();
+}
+
+}  // namespace
+
 std::string campaign_report(const CampaignData& data, const std::vector<CellStatistics>& stats,
                             const std::vector<ReportFigure>& figures) {
   const auto& plan = data.plan;
   const auto& spec = plan.spec;
   std::string scenario_name = plan.scenario_file;
-  if (!data.runs.empty()) scenario_name = data.runs.front().summary.value("scenario", scenario_name);
+  if (!data.runs.empty()) scenario_name = data.runs.front().summary.scenario;
   std::ostringstream o;
   o << "# Campaign report: " << md_cell(scenario_name) << "\n\n";
   o << "- Scenario file: `" << plan.scenario_file << "` (mode " << to_string(spec.mode) << ")\n";
@@ -541,6 +621,7 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
       o << "\n";
     }
   }
+  if (const auto cmp = controller_comparison(data)) o << controller_table(data, *cmp);
   if (!figures.empty()) {
     o << "## Figures\n\n";
     for (const auto& f : figures) o << "![" << f.title << "](" << f.file << ")\n\n";
@@ -644,9 +725,140 @@ std::vector<CellSample> min_distance_samples(const CampaignData& data) {
     out[c].label = label;
   }
   for (const auto& rec : data.runs) {
-    if (rec.summary.value("status", std::string()) != "ok") continue;
-    if (const auto d = json_number(rec.summary, "min_pair_distance_m")) out[rec.run.cell].values.push_back(*d);
+    if (!rec.summary.ok()) continue;
+    if (const auto d = finite_value(rec.summary.min_pair_distance_m)) out[rec.run.cell].values.push_back(*d);
   }
+  return out;
+}
+
+std::optional<ControllerComparison> controller_comparison(const CampaignData& data) {
+  const auto& plan = data.plan;
+  const auto& axes = plan.spec.axes;
+  std::optional<std::size_t> axis;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    if (axes[a].key == "controller.type" && axes[a].values.size() > 1) axis = a;
+  }
+  if (!axis) return std::nullopt;
+  ControllerComparison cmp;
+  cmp.axis = *axis;
+  cmp.controllers = axes[*axis].values;
+  for (std::size_t a : varying_axes(plan)) {
+    if (a != *axis) cmp.other_axes.push_back(a);
+  }
+  // Rows in the order their first cell appears; a cell's row from its other coordinates.
+  std::map<std::vector<std::size_t>, std::size_t> row_of;
+  std::vector<std::size_t> cell_row(plan.cell_count);
+  for (std::size_t c = 0; c < plan.cell_count; ++c) {
+    const auto coords = plan.cell_coordinates(c);
+    std::vector<std::size_t> key;
+    for (std::size_t a : cmp.other_axes) key.push_back(coords[a]);
+    auto it = row_of.find(key);
+    if (it == row_of.end()) {
+      it = row_of.emplace(key, cmp.rows.size()).first;
+      ControllerComparisonRow row;
+      for (std::size_t a : cmp.other_axes) {
+        row.values.push_back(axes[a].values[coords[a]]);
+        row.label += (row.label.empty() ? "" : ", ") + axes[a].key + "=" + axes[a].values[coords[a]];
+      }
+      if (row.label.empty()) row.label = "all runs";
+      row.groups.resize(cmp.controllers.size());
+      cmp.rows.push_back(std::move(row));
+    }
+    cell_row[c] = it->second;
+  }
+  struct Samples {
+    std::vector<double> dist, ttc, sat, speed;
+  };
+  std::vector<std::vector<Samples>> samples(cmp.rows.size(), std::vector<Samples>(cmp.controllers.size()));
+  for (const auto& rec : data.runs) {
+    const std::size_t r = cell_row[rec.run.cell];
+    const std::size_t k = plan.cell_coordinates(rec.run.cell)[*axis];
+    ControllerGroup& g = cmp.rows[r].groups[k];
+    Samples& x = samples[r][k];
+    const RunSummary& j = rec.summary;
+    ++g.runs;
+    if (run_succeeded(j)) ++g.successes;
+    if (j.physics && (j.physics->contacts_robot_robot > 0 || j.physics->contacts_robot_obstacle > 0)) ++g.runs_with_contacts;
+    if (j.collisions && *j.collisions > 0) ++g.runs_with_collisions;
+    if (!j.ok()) continue;
+    if (const auto d = finite_value(j.min_pair_distance_m)) x.dist.push_back(*d);
+    if (const auto t = finite_value(j.time_to_converge_s)) x.ttc.push_back(*t);
+    if (j.physics) x.sat.push_back(j.physics->saturation_fraction);
+    if (const auto v = finite_value(j.mean_speed_mps)) x.speed.push_back(*v);
+  }
+  for (std::size_t r = 0; r < cmp.rows.size(); ++r) {
+    for (std::size_t k = 0; k < cmp.controllers.size(); ++k) {
+      ControllerGroup& g = cmp.rows[r].groups[k];
+      g.min_pair_distance_m = quantiles(samples[r][k].dist);
+      g.time_to_converge_s = quantiles(samples[r][k].ttc);
+      g.saturation_fraction = quantiles(samples[r][k].sat);
+      g.mean_speed_mps = quantiles(samples[r][k].speed);
+    }
+  }
+  return cmp;
+}
+
+std::vector<ControllerPlotData> controller_plot_data(const CampaignData& data, const ControllerComparison& cmp) {
+  const auto& axes = data.plan.spec.axes;
+  // x: the other axis's values when there is exactly one, else the row number.
+  std::vector<double> xs;
+  std::string x_label;
+  std::vector<std::string> x_value_labels;
+  bool numeric = true;
+  if (cmp.other_axes.size() == 1) {
+    x_label = axes[cmp.other_axes.front()].key;
+    for (const auto& row : cmp.rows) {
+      const auto n = parse_number(row.values.front());
+      if (!n) numeric = false;
+      xs.push_back(n.value_or(0.0));
+      x_value_labels.push_back(row.values.front());
+    }
+  } else {
+    x_label = cmp.other_axes.empty() ? "all runs" : "row of the side-by-side table in report.md";
+    numeric = false;
+    for (const auto& row : cmp.rows) x_value_labels.push_back(row.label);
+  }
+  if (!numeric) {
+    xs.clear();
+    for (std::size_t r = 0; r < cmp.rows.size(); ++r) xs.push_back(static_cast<double>(r + 1));
+  }
+  std::vector<std::size_t> order(cmp.rows.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return xs[a] < xs[b]; });
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto median = [nan](const Quantiles& q) { return q.n == 0 ? nan : q.median; };
+  std::vector<ControllerPlotData> out;
+  auto add = [&](const std::string& metric, const std::string& file, bool fraction, const auto& value) {
+    ControllerPlotData d;
+    d.metric = metric;
+    d.file = file;
+    d.fraction = fraction;
+    d.x_label = x_label;
+    d.numeric_x = numeric;
+    d.x_value_labels = x_value_labels;
+    for (std::size_t k = 0; k < cmp.controllers.size(); ++k) {
+      ControllerPlotData::Series s{cmp.controllers[k], {}, {}};
+      for (std::size_t r : order) {
+        s.x.push_back(xs[r]);
+        s.y.push_back(value(cmp.rows[r].groups[k]));
+      }
+      d.series.push_back(std::move(s));
+    }
+    out.push_back(std::move(d));
+  };
+  add("success rate", "controllers_success_rate.png", true, [nan](const ControllerGroup& g) {
+    return g.runs ? static_cast<double>(g.successes) / static_cast<double>(g.runs) : nan;
+  });
+  add("min_pair_distance_m, median (m)", "controllers_min_pair_distance.png", false,
+      [&](const ControllerGroup& g) { return median(g.min_pair_distance_m); });
+  add("time_to_converge_s, median (s)", "controllers_time_to_converge.png", false,
+      [&](const ControllerGroup& g) { return median(g.time_to_converge_s); });
+  if (data.plan.spec.mode == RunMode::Physics) {
+    add("saturation_fraction, median", "controllers_saturation_fraction.png", true,
+        [&](const ControllerGroup& g) { return median(g.saturation_fraction); });
+  }
+  add("mean_speed_mps, median (m/s)", "controllers_mean_speed.png", false,
+      [&](const ControllerGroup& g) { return median(g.mean_speed_mps); });
   return out;
 }
 

@@ -6,8 +6,7 @@
 // (cli/campaign_plots.hpp) from the series computed here.
 
 #include "engine/campaign_plan.hpp"
-
-#include <nlohmann/json.hpp>
+#include "engine/run_summary.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -26,7 +25,7 @@ class CampaignMergeError : public std::runtime_error {
 /// One finished run, as read back from its folder.
 struct CampaignRunRecord {
   PlannedRun run;
-  nlohmann::json summary;
+  RunSummary summary;  ///< without the lists the tables do not use (jumps, clearances, laps, warnings)
   std::filesystem::path dir;
 };
 
@@ -60,6 +59,8 @@ struct CellStatistics {
   std::size_t runs_with_contacts{0};         ///< physics: robot-robot or robot-obstacle contacts > 0
   Quantiles min_pair_distance_m;             ///< over the runs that completed (status ok)
   Quantiles time_to_converge_s;              ///< over the runs that converged
+  Quantiles saturation_fraction;             ///< physics: over the completed runs
+  Quantiles mean_speed_mps;                  ///< over the completed runs
   std::vector<std::pair<std::string, std::size_t>> failure_reasons;  ///< error text, count (most frequent first)
 };
 
@@ -70,9 +71,18 @@ Quantiles quantiles(std::vector<double> values);
 
 std::vector<CellStatistics> cell_statistics(const CampaignData& data);
 
-/// The metric columns of campaign.csv, after run, cell, replicate, the swept keys, seed, status,
-/// error and success.
-const std::vector<std::string>& campaign_metric_columns();
+/// One column of campaign.csv taken from the run summary: its name and its cell (empty for a
+/// value that is null or absent, such as the physics columns of a kinematic run).
+struct SummaryColumn {
+  const char* name;
+  std::string (*cell)(const RunSummary& summary);
+};
+
+/// The summary columns of campaign.csv (controller and the metrics), after run, cell, replicate,
+/// the swept keys, seed, status, error and success.
+const std::vector<SummaryColumn>& campaign_summary_columns();
+/// Their names.
+std::vector<std::string> campaign_metric_columns();
 
 /// campaign.csv (one row per run, by index).
 std::string campaign_csv(const CampaignData& data);
@@ -115,6 +125,51 @@ struct CellSample {
   std::vector<double> values;
 };
 std::vector<CellSample> min_distance_samples(const CampaignData& data);
+
+/// The "Controllers side by side" comparison, when the campaign sweeps controller.type over several
+/// values: one row per cell of the other axes, one group of statistics per controller.
+struct ControllerGroup {
+  std::size_t runs{0};
+  std::size_t successes{0};
+  std::size_t runs_with_contacts{0};    ///< physics: robot-robot or robot-obstacle contacts > 0
+  std::size_t runs_with_collisions{0};  ///< barrier sign changes > 0
+  Quantiles min_pair_distance_m;        ///< over the completed runs
+  Quantiles time_to_converge_s;         ///< over the converged completed runs
+  Quantiles saturation_fraction;        ///< physics: over the completed runs
+  Quantiles mean_speed_mps;             ///< over the completed runs
+};
+struct ControllerComparisonRow {
+  std::vector<std::string> values;      ///< of the other varying axes (other_axes order)
+  std::string label;                    ///< "key=value, ..." ("all runs" without other axes)
+  std::vector<ControllerGroup> groups;  ///< one per controller (controllers order)
+};
+struct ControllerComparison {
+  std::size_t axis{0};                  ///< index of the controller.type axis
+  std::vector<std::string> controllers; ///< its values, in sweep order
+  std::vector<std::size_t> other_axes;  ///< the other axes with several values
+  std::vector<ControllerComparisonRow> rows;
+};
+/// The comparison, or nullopt when controller.type is not swept over several values.
+std::optional<ControllerComparison> controller_comparison(const CampaignData& data);
+
+/// One plot of the comparison: a metric against the other swept axis (or the row number of the
+/// side-by-side table when several or none), one series per controller.
+struct ControllerPlotData {
+  std::string metric;        ///< "success rate", "min_pair_distance_m (median, m)", ...
+  std::string file;          ///< controllers_<metric>.png
+  bool fraction{false};      ///< the metric lies in [0, 1] (success rate, saturation fraction)
+  std::string x_label;
+  bool numeric_x{true};
+  std::vector<std::string> x_value_labels;  ///< what x = 1, 2, ... stand for when !numeric_x
+  struct Series {
+    std::string name;        ///< the controller
+    std::vector<double> x;
+    std::vector<double> y;   ///< the metric (NaN where no run gives a value)
+  };
+  std::vector<Series> series;
+};
+/// The five plots (success rate, min pair distance, time to converge, saturation fraction, mean speed).
+std::vector<ControllerPlotData> controller_plot_data(const CampaignData& data, const ControllerComparison& comparison);
 
 /// Creates out for the merged outputs; refuses (std::runtime_error) a folder holding another
 /// campaign's plan.json; writes plan.json and scenario.yaml there when it has none.

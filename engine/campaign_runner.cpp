@@ -21,9 +21,20 @@ namespace fs = std::filesystem;
 namespace {
 
 // Files and folders a campaign writes into DIR (removed by prepare_campaign_directory with force).
-const char* const kCampaignEntries[] = {"plan.json",    "scenario.yaml",    "runs",           "campaign.csv",
-                                        "cells.csv",    "timings.csv",      "report.md",      "success_rate.png",
-                                        "min_distance.png"};
+const char* const kCampaignEntries[] = {"plan.json",
+                                        "scenario.yaml",
+                                        "runs",
+                                        "campaign.csv",
+                                        "cells.csv",
+                                        "timings.csv",
+                                        "report.md",
+                                        "success_rate.png",
+                                        "min_distance.png",
+                                        "controllers_success_rate.png",
+                                        "controllers_min_pair_distance.png",
+                                        "controllers_time_to_converge.png",
+                                        "controllers_saturation_fraction.png",
+                                        "controllers_mean_speed.png"};
 
 void remove_or_throw(const fs::path& p) {
   std::error_code ec;
@@ -31,34 +42,25 @@ void remove_or_throw(const fs::path& p) {
   if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
 }
 
-// A number of a JSON object, or nullopt when absent or not a number.
-std::optional<double> number_of(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) return std::nullopt;
-  return it->get<double>();
-}
-
-nlohmann::json setup_failure_summary(const CampaignPlan& plan, const PlannedRun& r, const worlds::Scenario* s,
-                                     const std::string& error, double wall_s) {
-  nlohmann::json j;
-  j["scenario"] = s != nullptr ? s->name : plan.scenario_file;
-  j["scenario_file"] = plan.scenario_file;
-  j["mode"] = to_string(plan.spec.mode);
-  j["seed"] = r.seed;
-  j["status"] = "failed";
-  j["error"] = error;
-  j["failure_stage"] = "setup";
-  j["robots"] = s != nullptr ? s->robots.size() : 0;
-  j["sim_time_s"] = 0.0;
-  j["wall_time_s"] = wall_s;
-  j["real_time_factor"] = 0.0;
-  j["jumps"] = nlohmann::json::array();
-  j["jump_count"] = 0;
-  for (const char* k : {"min_pair_distance_m", "min_pair_margin_m", "min_obstacle_clearance_m", "collisions", "final_V",
-                        "time_to_converge_s"}) {
-    j[k] = nullptr;
-  }
-  j["converged"] = false;
+// The summary of a run that could not start (scenario or controller error): failed, with the
+// metrics null or empty.
+RunSummary setup_failure_summary(const CampaignPlan& plan, const PlannedRun& r, const worlds::Scenario* s,
+                                 const std::string& error, double wall_s) {
+  RunSummary j;
+  j.scenario = s != nullptr ? s->name : plan.scenario_file;
+  j.scenario_file = plan.scenario_file;
+  j.mode = plan.spec.mode;
+  if (s != nullptr) j.controller = s->controller.type;
+  j.seed = r.seed;
+  j.status = RunStatus::Failed;
+  j.error = error;
+  j.failure_stage = "setup";
+  j.robots = s != nullptr ? s->robots.size() : 0;
+  j.sim_time_s = 0.0;
+  j.wall_time_s = wall_s;
+  j.real_time_factor = 0.0;
+  j.jump_count = 0;
+  j.converged = false;
   return j;
 }
 
@@ -134,17 +136,14 @@ bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t 
     const auto rj = read_json_file(run_dir / "run.json");
     if (rj.value("plan_hash", std::string()) != plan.hash) return false;
     if (!rj.contains("index") || rj["index"].get<std::size_t>() != index) return false;
-    if (retry_failed) {
-      const auto sj = read_json_file(run_dir / "summary.json");
-      if (sj.value("status", std::string()) != "ok") return false;
-    }
+    if (retry_failed && !read_run_summary(run_dir / "summary.json").ok()) return false;
     return true;
   } catch (const std::exception&) {
     return false;
   }
 }
 
-nlohmann::json execute_planned_run(const CampaignPlan& plan, std::size_t index, const fs::path& out_dir,
+RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, const fs::path& out_dir,
                                    double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text) {
   const PlannedRun r = plan.run(index);
   std::error_code ec;
@@ -168,7 +167,7 @@ nlohmann::json execute_planned_run(const CampaignPlan& plan, std::size_t index, 
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const bool perturbed = plan.spec.perturb_pose_sigma_m > 0 || plan.spec.perturb_heading_sigma_rad > 0;
-  nlohmann::json summary;
+  RunSummary summary;
   worlds::Scenario s;
   bool loaded = false;
   ControllerSetup setup;
@@ -206,7 +205,7 @@ nlohmann::json execute_planned_run(const CampaignPlan& plan, std::size_t index, 
   if (!setup_error.empty()) {
     summary = setup_failure_summary(plan, r, loaded ? &s : nullptr, setup_error, elapsed());
     if (loaded) write_file_atomically(out_dir / "scenario.yaml", worlds::emit_scenario(s));
-    write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
+    write_file_atomically(out_dir / "summary.json", summary_text(summary));
   } else {
     RunSettings settings;
     settings.out_dir = out_dir;
@@ -217,7 +216,7 @@ nlohmann::json execute_planned_run(const CampaignPlan& plan, std::size_t index, 
     settings.cancel = cancel;
     RunResult result = run_scenario(s, setup, plan.spec.mode, settings);
     summary = std::move(result.summary);
-    if (!result.ok && summary.value("status", std::string()) != "failed") {
+    if (!result.ok && summary.ok()) {
       // The outputs could not be written: that is the campaign's problem, not the run's.
       throw std::runtime_error(out_dir.string() + ": " + result.error);
     }
@@ -262,7 +261,7 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
       const fs::path final_dir = runs_dir / name;
       try {
         remove_or_throw(tmp);
-        nlohmann::json summary = execute_planned_run(plan, index, tmp, options.time_limit_s, options.cancel, shard_text);
+        const RunSummary summary = execute_planned_run(plan, index, tmp, options.time_limit_s, options.cancel, shard_text);
         if (cancelled()) {
           // Stopped from outside: not a result of the run. It runs again on resume.
           std::error_code ec;
@@ -279,7 +278,7 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
         std::error_code ec;
         fs::rename(tmp, final_dir, ec);
         if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + final_dir.string() + ": " + ec.message());
-        const bool failed = summary.value("status", std::string()) != "ok";
+        const bool failed = !summary.ok();
         std::lock_guard lock(mutex);
         ++report.ran;
         if (failed) ++report.failed;
@@ -287,7 +286,7 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
         progress.failed = report.failed;
         progress.last_index = index;
         progress.last_failed = failed;
-        progress.last_error = failed ? summary.value("error", std::string()) : std::string();
+        progress.last_error = failed ? summary.error.value_or(std::string()) : std::string();
         if (options.on_progress) options.on_progress(progress);
       } catch (const std::exception& e) {
         std::lock_guard lock(mutex);
@@ -310,17 +309,10 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
   return report;
 }
 
-bool run_succeeded(const nlohmann::json& summary) {
-  if (summary.value("status", std::string()) != "ok") return false;
-  const auto conv = summary.find("converged");
-  if (conv == summary.end() || !conv->is_boolean() || !conv->get<bool>()) return false;
-  const auto collisions = number_of(summary, "collisions");
-  if (!collisions || *collisions != 0) return false;
-  for (const char* k : {"contacts_robot_robot", "contacts_robot_obstacle"}) {
-    if (summary.contains(k) && !summary[k].is_null()) {
-      const auto v = number_of(summary, k);
-      if (!v || *v != 0) return false;
-    }
+bool run_succeeded(const RunSummary& summary) {
+  if (!summary.ok() || !summary.converged || summary.collisions.value_or(1) != 0) return false;
+  if (summary.physics && (summary.physics->contacts_robot_robot != 0 || summary.physics->contacts_robot_obstacle != 0)) {
+    return false;
   }
   return true;
 }

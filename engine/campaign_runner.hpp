@@ -6,6 +6,7 @@
 // same plan are skipped, so an interrupted campaign resumes where it stopped.
 
 #include "engine/campaign_plan.hpp"
+#include "engine/run_summary.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -31,7 +32,7 @@ bool run_is_finished(const CampaignPlan& plan, const std::filesystem::path& dir,
 /// Never throws for a failing run: an infeasible start (scenario or controller error), a time
 /// limit, a non-finite state or a cancel end in a summary with "status": "failed" and "error".
 /// Throws std::runtime_error only when out_dir cannot be written. Returns the summary.
-nlohmann::json execute_planned_run(const CampaignPlan& plan, std::size_t index, const std::filesystem::path& out_dir,
+RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, const std::filesystem::path& out_dir,
                                    double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text);
 
 /// What run_campaign reports as it goes (after each finished run, from one thread at a time).
@@ -75,7 +76,7 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
 
 /// Whether a summary counts as a success: status "ok", converged, collisions == 0, and (when
 /// present) contacts_robot_robot == 0 and contacts_robot_obstacle == 0.
-bool run_succeeded(const nlohmann::json& summary);
+bool run_succeeded(const RunSummary& summary);
 
 /// Reads a JSON file (throws std::runtime_error naming the file).
 nlohmann::json read_json_file(const std::filesystem::path& path);

@@ -53,12 +53,13 @@ void ControllerEvents::record(double t, const controller::ControllerCommand& cmd
   last_safety_ = cmd.safety;
 }
 
-void ControllerEvents::write_summary(nlohmann::json& j) const {
+void ControllerEvents::write_summary(RunSummary& summary) const {
   if (controller_.type() == controller::ControllerType::Hybrid) return;
-  j["safety_infeasible_ticks"] = infeasible_;
-  j["safety_failed_ticks"] = failed_;
-  j["safety_fallback_ticks"] = fallback_;
-  j["active_constraints_mean"] = ticks_ ? static_cast<double>(active_sum_) / static_cast<double>(ticks_) : 0.0;
+  SafetySummary& f = summary.safety.emplace();
+  f.safety_infeasible_ticks = infeasible_;
+  f.safety_failed_ticks = failed_;
+  f.safety_fallback_ticks = fallback_;
+  f.active_constraints_mean = ticks_ ? static_cast<double>(active_sum_) / static_cast<double>(ticks_) : 0.0;
 }
 
 }  // namespace hybridnav::engine

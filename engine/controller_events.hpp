@@ -5,8 +5,7 @@
 #include "controller/controller.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
-
-#include <nlohmann/json.hpp>
+#include "engine/run_summary.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -22,9 +21,9 @@ class ControllerEvents {
   void record(double t_s, const controller::ControllerCommand& command, const controller::ControllerState& state,
               RunMetrics& metrics, std::vector<RunEvent>& events);
 
-  /// safety_infeasible_ticks, safety_failed_ticks, safety_fallback_ticks, active_constraints_mean
-  /// (baselines only: the hybrid controller has no safety filter).
-  void write_summary(nlohmann::json& summary) const;
+  /// Sets summary.safety (safety_infeasible_ticks, ..., active_constraints_mean) for the baselines;
+  /// leaves it unset for the hybrid controller, which has no safety filter.
+  void write_summary(RunSummary& summary) const;
 
  private:
   const controller::Controller& controller_;

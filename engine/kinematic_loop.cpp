@@ -220,7 +220,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
 // and the motion over the period is integrated exactly (points move straight; unicycles move on
 // arcs of constant v and w, their P ahead of the axle).
 double run_sampled(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
-                   CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, nlohmann::json& extra) {
+                   CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, RunSummary& summary) {
   const controller::Controller& c = *setup.controller;
   const controller::NavigationModel& m = c.model();
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
@@ -298,9 +298,9 @@ double run_sampled(const worlds::Scenario& s, const ControllerSetup& setup, cons
     }
   }
   clock.finish();
-  tracker.write_summary(extra);
-  extra["kinematic_integrator"] = "sampled";
-  extra["control_ticks"] = ticks;
+  tracker.write_summary(summary);
+  summary.kinematic_integrator = "sampled";
+  summary.control_ticks = ticks;
   return t;
 }
 
@@ -313,8 +313,8 @@ bool kinematic_loop_is_sampled(const worlds::Scenario& s, const ControllerSetup&
 
 double run_kinematic_loop(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
                           CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics,
-                          nlohmann::json& extra) {
-  if (kinematic_loop_is_sampled(s, setup)) return run_sampled(s, setup, settings, traj, events, metrics, extra);
+                          RunSummary& summary) {
+  if (kinematic_loop_is_sampled(s, setup)) return run_sampled(s, setup, settings, traj, events, metrics, summary);
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
   const std::size_t dim = setup.model->n + (unicycle ? setup.model->n_agents : 0);
   if (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive) {

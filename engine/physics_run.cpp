@@ -219,33 +219,31 @@ void PhysicsRun::step() {
   ++tick_;
 }
 
-void PhysicsRun::write_summary(nlohmann::json& extra) const {
+void PhysicsRun::write_summary(RunSummary& summary) const {
   const PhysicsCounters& c = counters_;
-  extra["contacts_robot_robot"] = c.contacts_robot_robot;
-  extra["contacts_robot_obstacle"] = c.contacts_robot_obstacle;
-  extra["max_penetration_m"] = c.max_penetration_m;
-  extra["too_close_steps"] = c.too_close_steps;
-  extra["outside_arena_steps"] = c.outside_arena_steps;
-  extra["wheel_over_limit_steps"] = c.wheel_over_limit_steps;
-  extra["control_ticks"] = ticks_;
-  extra["saturation_fraction"] =
+  PhysicsSummary& p = summary.physics.emplace();
+  p.contacts_robot_robot = c.contacts_robot_robot;
+  p.contacts_robot_obstacle = c.contacts_robot_obstacle;
+  p.max_penetration_m = c.max_penetration_m;
+  p.too_close_steps = c.too_close_steps;
+  p.outside_arena_steps = c.outside_arena_steps;
+  p.wheel_over_limit_steps = c.wheel_over_limit_steps;
+  summary.control_ticks = ticks_;
+  p.saturation_fraction =
       c.wheel_commands ? static_cast<double>(c.clipped_wheels) / static_cast<double>(c.wheel_commands) : 0.0;
-  extra["slip_mean_mps"] = c.slip_samples ? c.slip_sum_mps / static_cast<double>(c.slip_samples) : 0.0;
-  extra["slip_max_mps"] = c.slip_max_mps;
+  p.slip_mean_mps = c.slip_samples ? c.slip_sum_mps / static_cast<double>(c.slip_samples) : 0.0;
+  p.slip_max_mps = c.slip_max_mps;
   const BodyDistance& m = c.min_body;
   if (std::isfinite(m.distance_m)) {
-    extra["min_body_distance_m"] = m.distance_m;
-    extra["min_body_distance"] = {
-        {"kind", m.kind == PairKind::RobotRobot ? "robot_robot" : "robot_obstacle"},
-        {"robot", m.robot_a + 1},
-        {"other", m.kind == PairKind::RobotRobot ? "robot " + std::to_string(m.robot_b + 1) : m.obstacle_name}};
-  } else {
-    extra["min_body_distance_m"] = nullptr;
+    p.min_body_distance_m = m.distance_m;
+    p.min_body_distance = BodyDistanceAt{m.kind == PairKind::RobotRobot, m.robot_a + 1,
+                                         m.kind == PairKind::RobotRobot ? "robot " + std::to_string(m.robot_b + 1)
+                                                                        : m.obstacle_name};
   }
-  extra["physics_dt_s"] = world_.dt_s();
-  extra["physics_substeps"] = substeps_;
-  extra["solver_iterations"] = s_.timing.solver_iterations;
-  controller_events_.write_summary(extra);
+  p.physics_dt_s = world_.dt_s();
+  p.physics_substeps = substeps_;
+  p.solver_iterations = s_.timing.solver_iterations;
+  controller_events_.write_summary(summary);
 }
 
 PhysicsTrajectoryLog::PhysicsTrajectoryLog(const worlds::Scenario& s, std::uint64_t ticks, CsvWriter& csv) : csv_(csv) {

@@ -96,8 +96,9 @@ class PhysicsRun {
   const PhysicsCounters& counters() const { return counters_; }
   const PhysicsWorld& world() const { return world_; }
   const controller::ControllerState& controller_state() const { return state_; }
-  /// The physics-only summary fields (contacts, saturation, slip, safety-filter counts, ...).
-  void write_summary(nlohmann::json& summary) const;
+  /// Fills the physics-only summary fields (summary.physics: contacts, saturation, slip, ...),
+  /// control_ticks and the safety-filter counts (summary.safety).
+  void write_summary(RunSummary& summary) const;
 
  private:
   using ContactKey = std::tuple<int, std::size_t, std::size_t>;

@@ -29,8 +29,6 @@ class ProgressObserver final : public PhysicsTickObserver {
 
 }  // namespace
 
-const char* to_string(RunMode mode) { return mode == RunMode::Kinematic ? "kinematic" : "physics"; }
-
 RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, RunMode mode,
                        const RunSettings& settings) {
   namespace fs = std::filesystem;
@@ -40,7 +38,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   RunResult result;
   std::vector<RunEvent> events;
   RunMetrics metrics(s, *setup.model);
-  nlohmann::json extra = nlohmann::json::object();
+  RunSummary& summary = result.summary;
   const auto start = std::chrono::steady_clock::now();
   double sim_time = 0.0;
   for (const auto& w : s.load_warnings) events.push_back({0.0, "warning", w});
@@ -49,7 +47,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
     if (mode == RunMode::Kinematic) {
       CsvWriter traj(settings.out_dir / "trajectory.csv", kinematic_trajectory_columns());
       try {
-        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, extra);
+        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, summary);
       } catch (...) {
         traj.close();
         throw;
@@ -66,7 +64,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
         while (!run.finished()) run.step();
         progress.finish();
         sim_time = run.time_s();
-        run.write_summary(extra);
+        run.write_summary(summary);
       } catch (...) {
         traj.close();
         throw;
@@ -87,25 +85,23 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   }
   std::stable_sort(events.begin(), events.end(), [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
 
-  nlohmann::json& j = result.summary;
-  j["scenario"] = s.name;
-  j["scenario_file"] = settings.scenario_path;
-  j["mode"] = to_string(mode);
-  j["seed"] = s.seed;
-  j["status"] = result.ok ? "ok" : "failed";
-  if (!result.ok) j["error"] = result.error;
-  j["robots"] = s.robots.size();
-  j["sim_time_s"] = sim_time;
-  j["wall_time_s"] = wall;
-  j["real_time_factor"] = wall > 0 ? sim_time / wall : 0.0;
-  metrics.write_summary(j, sim_time);
-  j["controller"] = std::string(controller::to_string(setup.controller->type()));
-  j["starts_in_jump_set"] = setup.starts_in_jump_set;
-  j["warnings"] = setup.feasibility.warnings;
-  for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+  summary.scenario = s.name;
+  summary.scenario_file = settings.scenario_path;
+  summary.mode = mode;
+  summary.seed = s.seed;
+  summary.status = result.ok ? RunStatus::Ok : RunStatus::Failed;
+  if (!result.ok) summary.error = result.error;
+  summary.robots = s.robots.size();
+  summary.sim_time_s = sim_time;
+  summary.wall_time_s = wall;
+  summary.real_time_factor = wall > 0 ? sim_time / wall : 0.0;
+  metrics.write_summary(summary, sim_time);
+  summary.controller = setup.controller->type();
+  summary.starts_in_jump_set = setup.starts_in_jump_set;
+  summary.warnings = setup.feasibility.warnings;
   try {
     write_events(settings.out_dir / "events.csv", events);
-    write_file_atomically(settings.out_dir / "summary.json", j.dump(2) + "\n");
+    write_file_atomically(settings.out_dir / "summary.json", summary_text(summary));
   } catch (const std::exception& e) {
     result.ok = false;
     result.error = std::string("cannot write the run's outputs: ") + e.what();

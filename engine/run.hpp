@@ -3,20 +3,14 @@
 // summary.json, trajectory.csv, events.csv and scenario.yaml.
 
 #include "engine/controller_setup.hpp"
+#include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <filesystem>
 #include <string>
 
 namespace hybridnav::engine {
-
-enum class RunMode { Kinematic, Physics };
-
-/// "kinematic" or "physics".
-const char* to_string(RunMode mode);
 
 /// How to run.
 struct RunSettings {
@@ -28,11 +22,11 @@ struct RunSettings {
   const std::atomic<bool>* cancel{nullptr};  ///< set to stop the run (it then fails)
 };
 
-/// What a run produced. summary is also written to out_dir/summary.json.
+/// What a run produced. summary is also written to out_dir/summary.json (to_json).
 struct RunResult {
   bool ok{false};
   std::string error;  ///< why it failed (also in summary.json)
-  nlohmann::json summary;
+  RunSummary summary;
 };
 
 /// Runs a scenario whose controller is already built. Never throws for failures inside the run:

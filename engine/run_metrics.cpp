@@ -11,12 +11,6 @@ std::string stall_message(const controller::FieldEvaluation& e, double max_speed
          "); robots queued on one curve stop like this with a constant chi: try controller.chi_mode: unit_speed";
 }
 
-nlohmann::json json_array(std::span<const double> values) {
-  nlohmann::json a = nlohmann::json::array();
-  for (double v : values) a.push_back(v);
-  return a;
-}
-
 RunMetrics::RunMetrics(const worlds::Scenario& s, const controller::NavigationModel& m)
     : model_(m),
       tolerance_(s.metrics.convergence_v_tolerance),
@@ -29,7 +23,9 @@ RunMetrics::RunMetrics(const worlds::Scenario& s, const controller::NavigationMo
       min_clearance_robot_(s.obstacles.size(), 0),
       min_clearance_t_(s.obstacles.size(), 0.0),
       angle_(m.n_agents, 0.0),
-      start_angle_(m.n_agents, 0.0) {
+      start_angle_(m.n_agents, 0.0),
+      last_x_(2 * m.n_agents, 0.0),
+      path_length_(m.n_agents, 0.0) {
   for (const auto& o : s.obstacles) {
     boundaries_.push_back(o.boundary.polynomial);
     shapes_.push_back(controller::classify_boundary(o.boundary.polynomial));
@@ -89,7 +85,8 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
       }
     }
   }
-  // Laps: unwrapped angle of each P about the centre.
+  // Laps: unwrapped angle of each P about the centre; path lengths for the mean speed.
+  if (first_) first_t_ = t;
   for (std::size_t i = 0; i < n_agents; ++i) {
     const double a = std::atan2(x[2 * i + 1] - laps_cy_, x[2 * i] - laps_cx_);
     if (first_) {
@@ -99,7 +96,10 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
       double d = a - std::remainder(angle_[i], 2 * M_PI);
       d = std::remainder(d, 2 * M_PI);
       angle_[i] += d;
+      path_length_[i] += std::hypot(x[2 * i] - last_x_[2 * i], x[2 * i + 1] - last_x_[2 * i + 1]);
     }
+    last_x_[2 * i] = x[2 * i];
+    last_x_[2 * i + 1] = x[2 * i + 1];
   }
   first_ = false;
 }
@@ -118,47 +118,45 @@ void RunMetrics::record_jump(const JumpRecord& jump, std::vector<RunEvent>& even
   }
 }
 
-void RunMetrics::write_summary(nlohmann::json& j, double sim_time_s) const {
-  nlohmann::json jumps = nlohmann::json::array();
-  for (const auto& r : jumps_) {
-    jumps.push_back({{"t_s", r.t_s}, {"k_before", json_array(r.k_before)}, {"k_after", json_array(r.k_after)},
-                     {"xi_empty", r.xi_empty}});
-  }
-  j["jumps"] = jumps;
-  j["jump_count"] = jumps_.size();
-  const auto finite_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  j["min_pair_distance_m"] = finite_or_null(min_pair_distance_);
-  j["min_pair_margin_m"] = finite_or_null(min_pair_margin_);
-  if (std::isfinite(min_pair_margin_)) {
-    j["min_pair_margin"] = {{"robots", {min_pair_i_ + 1, min_pair_j_ + 1}}, {"t_s", min_pair_t_}};
-  }
-  nlohmann::json clearances = nlohmann::json::array();
+std::optional<double> RunMetrics::mean_speed_mps() const {
+  const double elapsed = last_t_ - first_t_;
+  if (first_ || !(elapsed > 0) || path_length_.empty()) return std::nullopt;
+  double sum = 0.0;
+  for (double l : path_length_) sum += l / elapsed;
+  return sum / static_cast<double>(path_length_.size());
+}
+
+void RunMetrics::write_summary(RunSummary& j, double sim_time_s) const {
+  const auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+  j.jumps = jumps_;
+  j.jump_count = jumps_.size();
+  j.min_pair_distance_m = finite(min_pair_distance_);
+  j.min_pair_margin_m = finite(min_pair_margin_);
+  j.min_pair_margin.reset();
+  if (std::isfinite(min_pair_margin_)) j.min_pair_margin = PairMarginAt{min_pair_i_ + 1, min_pair_j_ + 1, min_pair_t_};
+  j.obstacle_clearance.clear();
   double min_distance = std::numeric_limits<double>::infinity();
   for (std::size_t w = 0; w < boundaries_.size(); ++w) {
     const bool is_distance = shapes_[w].kind != controller::BoundaryShape::Kind::General;
     if (is_distance) min_distance = std::min(min_distance, min_clearance_[w]);
-    clearances.push_back({{"obstacle", model_.obstacle_names[w]},
-                          {"kind", is_distance ? "distance_m" : "factor_value"},
-                          {"min", finite_or_null(min_clearance_[w])},
-                          {"robot", min_clearance_robot_[w] + 1},
-                          {"t_s", min_clearance_t_[w]}});
+    j.obstacle_clearance.push_back({model_.obstacle_names[w],
+                                    is_distance ? ClearanceKind::DistanceM : ClearanceKind::FactorValue,
+                                    finite(min_clearance_[w]), min_clearance_robot_[w] + 1, min_clearance_t_[w]});
   }
-  j["min_obstacle_clearance_m"] = finite_or_null(min_distance);
-  j["obstacle_clearance"] = clearances;
-  j["collisions"] = collisions_;
-  j["final_V"] = finite_or_null(last_V_);
-  j["converged"] = converged();
-  j["convergence_v_tolerance"] = tolerance_;
-  j["time_to_converge_s"] = converged() ? nlohmann::json(converge_since_s_) : nlohmann::json(nullptr);
-  nlohmann::json laps = nlohmann::json::array();
-  nlohmann::json lpm = nlohmann::json::array();
+  j.min_obstacle_clearance_m = finite(min_distance);
+  j.collisions = collisions_;
+  j.final_V = finite(last_V_);
+  j.converged = converged();
+  j.convergence_v_tolerance = tolerance_;
+  j.time_to_converge_s = converged() ? std::optional<double>(converge_since_s_) : std::nullopt;
+  j.mean_speed_mps = mean_speed_mps();
+  j.laps.clear();
+  j.laps_per_minute.clear();
   for (std::size_t i = 0; i < angle_.size(); ++i) {
     const double l = (angle_[i] - start_angle_[i]) / (2 * M_PI);
-    laps.push_back(l);
-    lpm.push_back(sim_time_s > 0 ? 60.0 * l / sim_time_s : 0.0);
+    j.laps.push_back(l);
+    j.laps_per_minute.push_back(sim_time_s > 0 ? 60.0 * l / sim_time_s : 0.0);
   }
-  j["laps"] = laps;
-  j["laps_per_minute"] = lpm;
 }
 
 }  // namespace hybridnav::engine

@@ -7,24 +7,16 @@
 #include "controller/navigation_field.hpp"
 #include "controller/navigation_model.hpp"
 #include "engine/run_output.hpp"
+#include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 namespace hybridnav::engine {
-
-/// One jump of the hybrid parameter.
-struct JumpRecord {
-  double t_s{0.0};
-  std::vector<double> k_before;
-  std::vector<double> k_after;
-  bool xi_empty{false};
-};
 
 /// Accumulates the metrics of one run.
 class RunMetrics {
@@ -46,9 +38,13 @@ class RunMetrics {
   /// The first time after which V stayed below the tolerance (NaN-free: negative when never).
   double time_to_converge_s() const { return converged() ? converge_since_s_ : -1.0; }
 
-  /// The summary fields: jumps, min_pair_distance_m, min_pair_margin_m, obstacle clearances,
-  /// collisions, final_V, converged, time_to_converge_s, laps.
-  void write_summary(nlohmann::json& summary, double sim_time_s) const;
+  /// The mean over robots of each P's path length (between successive observations) divided by
+  /// the observed time (m/s); nullopt before two observations at different times.
+  std::optional<double> mean_speed_mps() const;
+
+  /// Fills its part of the summary: jumps, min_pair_distance_m, min_pair_margin_m, obstacle
+  /// clearances, collisions, final_V, converged, time_to_converge_s, mean_speed_mps, laps.
+  void write_summary(RunSummary& summary, double sim_time_s) const;
 
  private:
   const controller::NavigationModel& model_;
@@ -72,14 +68,14 @@ class RunMetrics {
   double converge_since_s_{0.0};
   bool below_{false};
   std::vector<double> angle_, start_angle_;
+  std::vector<double> last_x_;       // the previous observation (x1, y1, ...)
+  std::vector<double> path_length_;  // per robot (m)
+  double first_t_{0.0};
   bool first_{true};
   std::vector<JumpRecord> jumps_;
 };
 
 /// The detail of a "stall" event: how slow, V, and the scales of the field's two terms.
 std::string stall_message(const controller::FieldEvaluation& eval, double max_speed_mps);
-
-/// JSON array of doubles.
-nlohmann::json json_array(std::span<const double> values);
 
 }  // namespace hybridnav::engine

@@ -349,23 +349,26 @@ TEST_CASE("quantiles and the success rule and run folder names", "[campaign]") {
   CHECK(one.p10 == 0.3);
   CHECK(one.max == 0.3);
 
-  nlohmann::json ok = {{"status", "ok"}, {"converged", true}, {"collisions", 0}};
+  RunSummary ok;
+  ok.status = RunStatus::Ok;
+  ok.converged = true;
+  ok.collisions = 0;
   CHECK(run_succeeded(ok));
-  auto with = [&](const char* key, nlohmann::json v) {
-    nlohmann::json j = ok;
-    j[key] = std::move(v);
-    return run_succeeded(j);
+  auto with = [&](auto change) {
+    RunSummary s = ok;
+    change(s);
+    return run_succeeded(s);
   };
-  CHECK_FALSE(with("status", "failed"));
-  CHECK_FALSE(with("converged", false));
-  CHECK_FALSE(with("collisions", 1));
-  CHECK_FALSE(with("contacts_robot_robot", 2));
-  CHECK_FALSE(with("contacts_robot_obstacle", 1));
-  CHECK(with("contacts_robot_robot", 0));
-  CHECK(with("contacts_robot_obstacle", nullptr));  // not applicable
-  nlohmann::json no_collisions = ok;
-  no_collisions.erase("collisions");
-  CHECK_FALSE(run_succeeded(no_collisions));
+  CHECK_FALSE(with([](RunSummary& s) {
+    s.status = RunStatus::Failed;
+    s.error = "x";
+  }));
+  CHECK_FALSE(with([](RunSummary& s) { s.converged = false; }));
+  CHECK_FALSE(with([](RunSummary& s) { s.collisions = 1; }));
+  CHECK_FALSE(with([](RunSummary& s) { s.physics.emplace().contacts_robot_robot = 2; }));
+  CHECK_FALSE(with([](RunSummary& s) { s.physics.emplace().contacts_robot_obstacle = 1; }));
+  CHECK(with([](RunSummary& s) { s.physics.emplace(); }));  // physics, no contacts
+  CHECK_FALSE(with([](RunSummary& s) { s.collisions.reset(); }));  // a setup failure's null
 
   CHECK(run_dir_name(7, 12) == "000007");
   CHECK(run_dir_name(123, 1000000) == "000123");

@@ -278,10 +278,12 @@ TEST_CASE("failed runs are recorded with their reason and the campaign completes
     CHECK(r.failed == 6);
     const CampaignData data = collect_campaign({tmp.path});
     for (const auto& rec : data.runs) {
-      CHECK(rec.summary["status"] == "failed");
-      CHECK_THAT(rec.summary["error"].get<std::string>(), Catch::StartsWith("setup failed (perturbed start): "));
-      CHECK_THAT(rec.summary["error"].get<std::string>(), Catch::Contains("example3.yaml"));
-      CHECK(rec.summary["min_pair_distance_m"].is_null());
+      CHECK(rec.summary.status == RunStatus::Failed);
+      CHECK(rec.summary.failure_stage == "setup");
+      CHECK_THAT(rec.summary.error.value_or(""), Catch::StartsWith("setup failed (perturbed start): "));
+      CHECK_THAT(rec.summary.error.value_or(""), Catch::Contains("example3.yaml"));
+      CHECK_FALSE(rec.summary.min_pair_distance_m.has_value());
+      CHECK_FALSE(rec.summary.collisions.has_value());
       CHECK(fs::exists(rec.dir / "scenario.yaml"));  // the infeasible start, for inspection
     }
     const auto stats = cell_statistics(data);
@@ -298,7 +300,7 @@ TEST_CASE("failed runs are recorded with their reason and the campaign completes
     CHECK(r.complete);
     CHECK(r.failed == 6);
     const CampaignData data = collect_campaign({tmp.path});
-    for (const auto& rec : data.runs) CHECK_THAT(rec.summary["error"].get<std::string>(), Catch::Contains("time limit"));
+    for (const auto& rec : data.runs) CHECK_THAT(rec.summary.error.value_or(""), Catch::Contains("time limit"));
     // Without --retry-failed the failed runs count as finished; with it they run again.
     CHECK(run_into(plan, tmp.path, {}, 2).ran == 0);
     const auto retried = run_into(plan, tmp.path, {}, 2, 0.0, true);

@@ -175,7 +175,7 @@ TEST_CASE("physics: bad input fails cleanly before any stepping", "[physics][err
   const engine::RunResult r = run(s, engine::RunMode::Physics, out);
   CHECK_FALSE(r.ok);
   CHECK_THAT(r.error, Catch::Contains("robot 3"));
-  CHECK(r.summary["sim_time_s"] == 0.0);
+  CHECK(r.summary.sim_time_s == 0.0);
   // Non-positive masses and radii, and a physics step that does not divide the control period,
   // are refused by the scenario loader with their location.
   CHECK_THROWS_WITH(load("experiment2.yaml", {"robot_defaults.body.chassis_mass_kg=0"}),
