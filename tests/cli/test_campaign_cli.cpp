@@ -471,3 +471,52 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
   check_png(g / figures[0].file, 480, 300);
   check_png(g / figures[1].file, 480, 300);
 }
+
+TEST_CASE("a sweep over controller.type puts the controllers side by side", "[campaign][cli]") {
+  TempDir tmp;
+  const fs::path dir = tmp.path / "controllers";
+  REQUIRE(run_hybridnav("sweep " + scenario() +
+                            " --mode kinematic --set 'snapshots.times_s=[]' --set timing.duration_s=3"
+                            " --set controller.type=hybrid,barrier_certificate,orca --set controller.mu=0.01,0.02"
+                            " --perturb-poses 0.02 --runs 2 --seed 3 --quiet --out " + dir.string(),
+                        tmp.path)
+              .code == 0);
+  const std::string report = slurp(dir / "report.md");
+  CHECK_THAT(report, Catch::Contains("## Controllers side by side"));
+  CHECK_THAT(report, Catch::Contains("| # | controller.mu | hybrid: success | hybrid: collisions |"));
+  CHECK_THAT(report, Catch::Contains("| orca: speed (m/s) |\n"));
+  CHECK_THAT(report, Catch::Contains("| 2 | 0.02 | "));  // one row per value of the other axis
+  CHECK_THAT(report, !Catch::Contains("saturation"));    // a physics column: not in kinematic mode
+  for (const char* f : {"controllers_success_rate.png", "controllers_min_pair_distance.png",
+                        "controllers_time_to_converge.png", "controllers_mean_speed.png"}) {
+    check_png(dir / f, 960, 600);
+    CHECK_THAT(report, Catch::Contains(std::string("](") + f + ")"));
+  }
+  CHECK_FALSE(fs::exists(dir / "controllers_saturation_fraction.png"));  // kinematic mode
+
+  // campaign.csv names each run's controller; the statistics group by it.
+  const std::string csv = slurp(dir / "campaign.csv");
+  CHECK_THAT(csv, Catch::Contains(",success,controller,sim_time_s,"));
+  CHECK_THAT(csv, Catch::Contains(",barrier_certificate,"));
+  const auto data = hybridnav::engine::collect_campaign({dir});
+  const auto cmp = hybridnav::engine::controller_comparison(data);
+  REQUIRE(cmp.has_value());
+  CHECK(cmp->controllers == std::vector<std::string>{"hybrid", "barrier_certificate", "orca"});
+  REQUIRE(cmp->rows.size() == 2);
+  CHECK(cmp->rows[1].label == "controller.mu=0.02");
+  for (const auto& row : cmp->rows) {
+    for (const auto& g : row.groups) {
+      CHECK(g.runs == 2);
+      CHECK(g.mean_speed_mps.n == 2);
+    }
+  }
+  for (const auto& rec : data.runs) {
+    REQUIRE(rec.summary.controller.has_value());
+    CHECK(std::string(hybridnav::controller::to_string(*rec.summary.controller)) ==
+          cmp->controllers[data.plan.cell_coordinates(rec.run.cell)[2]]);
+  }
+  // A campaign that does not sweep controller.type has no such section.
+  const fs::path plain = tmp.path / "plain";
+  REQUIRE(run_hybridnav(small_sweep() + " --no-plots --out " + plain.string(), tmp.path).code == 0);
+  CHECK_THAT(slurp(plain / "report.md"), !Catch::Contains("Controllers side by side"));
+}
