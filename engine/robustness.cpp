@@ -76,51 +76,33 @@ void SlipMonitor::sample(const PhysicsWorld& world) {
   }
 }
 
-nlohmann::json SlipMonitor::summary() const {
-  nlohmann::json list = nlohmann::json::array();
+std::vector<WheelSlipStats> SlipMonitor::summary() const {
+  std::vector<WheelSlipStats> list;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const Stats& s = robots_[i];
     const double n = s.samples ? static_cast<double>(s.samples) : 1.0;
-    list.push_back({{"robot", i + 1},
-                    {"slip_ratio_mean", s.sum / n},
-                    {"slip_ratio_max", s.max},
-                    {"lateral_slip_ratio_mean", s.lateral_sum / n},
-                    {"lateral_slip_ratio_max", s.lateral_max},
-                    {"samples", s.samples}});
+    list.push_back({i + 1, s.sum / n, s.max, s.lateral_sum / n, s.lateral_max, s.samples});
   }
   return list;
 }
 
-void add_robustness_summary(nlohmann::json& extra, const PhysicsWorld& world, const SlipMonitor& slip,
-                            const std::vector<ChassisPush>& pushes) {
-  nlohmann::json r;
+RobustnessSummary robustness_summary(const PhysicsWorld& world, const SlipMonitor& slip,
+                                     const std::vector<ChassisPush>& pushes) {
+  RobustnessSummary r;
   const auto& g = world.config().ground;
-  r["contact_model"] = g.contact_model == worlds::WheelContactModel::Creep ? "creep" : "coulomb";
-  if (g.contact_model == worlds::WheelContactModel::Creep) r["slip_stiffness_N_per_mps"] = g.slip_stiffness_N_per_mps;
-  r["slip"] = slip.summary();
-  nlohmann::json cal = nlohmann::json::array();
+  r.contact_model = g.contact_model == worlds::WheelContactModel::Creep ? "creep" : "coulomb";
+  if (g.contact_model == worlds::WheelContactModel::Creep) r.slip_stiffness_N_per_mps = g.slip_stiffness_N_per_mps;
+  r.slip = slip.summary();
   for (std::size_t i = 0; i < world.robot_count(); ++i) {
     const auto& robot = world.robot(i);
     const auto& p = robot.params();
-    cal.push_back({{"robot", i + 1},
-                   {"left_wheel_radius_m", robot.actual_wheel_radius_m(0)},
-                   {"right_wheel_radius_m", robot.actual_wheel_radius_m(1)},
-                   {"axle_length_m", robot.actual_axle_length_m()},
-                   {"left_wheel_radius_error", robot.actual_wheel_radius_m(0) / p.wheel_radius_m - 1.0},
-                   {"right_wheel_radius_error", robot.actual_wheel_radius_m(1) / p.wheel_radius_m - 1.0},
-                   {"axle_length_error", robot.actual_axle_length_m() / p.axle_length_m - 1.0}});
+    r.calibration.push_back({i + 1, robot.actual_wheel_radius_m(0), robot.actual_wheel_radius_m(1),
+                             robot.actual_axle_length_m(), robot.actual_wheel_radius_m(0) / p.wheel_radius_m - 1.0,
+                             robot.actual_wheel_radius_m(1) / p.wheel_radius_m - 1.0,
+                             robot.actual_axle_length_m() / p.axle_length_m - 1.0});
   }
-  r["calibration"] = cal;
-  nlohmann::json list = nlohmann::json::array();
-  for (const ChassisPush& p : pushes) {
-    list.push_back({{"t_s", p.t_s},
-                    {"robot", p.robot + 1},
-                    {"impulse_Ns", {p.impulse_x_Ns, p.impulse_y_Ns}},
-                    {"kind", p.random ? "random" : "scripted"}});
-  }
-  r["pushes"] = list;
-  r["push_count"] = pushes.size();
-  extra["robustness"] = r;
+  for (const ChassisPush& p : pushes) r.pushes.push_back({p.t_s, p.robot + 1, p.impulse_x_Ns, p.impulse_y_Ns, p.random});
+  return r;
 }
 
 }  // namespace hybridnav::engine

@@ -5,9 +5,8 @@
 // run's seed ("calibration/<robot>/...", "push/<robot>"), so runs replay bit for bit.
 
 #include "engine/physics_world.hpp"
+#include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
@@ -41,8 +40,8 @@ class SlipMonitor {
   explicit SlipMonitor(std::size_t robots) : robots_(robots) {}
   /// Samples both wheels of every robot.
   void sample(const PhysicsWorld& world);
-  /// {"robots": [{mean, max slip ratios, samples}...]} (robots from 1).
-  [[nodiscard]] nlohmann::json summary() const;
+  /// Mean and max slip ratios and sample counts of each robot (robots from 1).
+  [[nodiscard]] std::vector<WheelSlipStats> summary() const;
 
  private:
   struct Stats {
@@ -55,9 +54,9 @@ class SlipMonitor {
   std::vector<Stats> robots_;
 };
 
-/// Writes extra["robustness"]: the contact model, the realized slip per robot, the drawn
+/// The summary's "robustness": the contact model, the realized slip per robot, the drawn
 /// calibration errors and the pushes applied (pushes: every push the world applied).
-void add_robustness_summary(nlohmann::json& extra, const PhysicsWorld& world, const SlipMonitor& slip,
-                            const std::vector<ChassisPush>& pushes);
+[[nodiscard]] RobustnessSummary robustness_summary(const PhysicsWorld& world, const SlipMonitor& slip,
+                                                   const std::vector<ChassisPush>& pushes);
 
 }  // namespace hybridnav::engine
