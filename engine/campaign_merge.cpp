@@ -502,8 +502,9 @@ std::string controller_table(const CampaignData& data, const ControllerCompariso
        "(n/N), " << (physics ? "runs with contacts, " : "") << "runs with barrier collisions, and medians over the "
        "completed runs of min_pair_distance_m, time_to_converge_s (converged runs), "
     << (physics ? "saturation_fraction " : "")
-    << "and mean_speed_mps (the mean speed of the points P); - : no value. The figures below plot them against the "
-       "other swept key (or the row number #).\n\n| # |";
+    << "mean_speed_mps (the mean speed of the points P) and the patrol rate (laps per minute of each P about "
+       "metrics.laps_center_m, absolute, averaged over the robots); - : no value. The figures below plot them "
+       "against the other swept key (or the row number #).\n\n| # |";
   if (cmp.other_axes.empty()) o << " cells |";
   for (std::size_t a : cmp.other_axes) o << " " << md_cell(axes[a].key) << " |";
   for (const auto& c : cmp.controllers) {
@@ -512,11 +513,11 @@ std::string controller_table(const CampaignData& data, const ControllerCompariso
     if (physics) o << " " << n << ": contacts |";
     o << " " << n << ": collisions | " << n << ": min pair dist. (m) | " << n << ": t converge (s) |";
     if (physics) o << " " << n << ": saturation |";
-    o << " " << n << ": speed (m/s) |";
+    o << " " << n << ": speed (m/s) | " << n << ": laps/min |";
   }
   o << "\n|---:|";
   for (std::size_t k = 0; k < std::max<std::size_t>(1, cmp.other_axes.size()); ++k) o << "---:|";
-  for (std::size_t c = 0; c < cmp.controllers.size(); ++c) o << (physics ? "---:|---:|---:|---:|---:|---:|---:|" : "---:|---:|---:|---:|---:|");
+  for (std::size_t c = 0; c < cmp.controllers.size(); ++c) o << (physics ? "---:|---:|---:|---:|---:|---:|---:|---:|" : "---:|---:|---:|---:|---:|---:|");
   o << "\n";
   for (std::size_t r = 0; r < cmp.rows.size(); ++r) {
     const auto& row = cmp.rows[r];
@@ -529,7 +530,7 @@ std::string controller_table(const CampaignData& data, const ControllerCompariso
       o << " " << g.runs_with_collisions << " | " << median_cell(g.min_pair_distance_m) << " | "
         << median_cell(g.time_to_converge_s) << " |";
       if (physics) o << " " << median_cell(g.saturation_fraction) << " |";
-      o << " " << median_cell(g.mean_speed_mps) << " |";
+      o << " " << median_cell(g.mean_speed_mps) << " | " << median_cell(g.patrol_rate_lpm) << " |";
     }
     o << "\n";
   }
@@ -767,7 +768,7 @@ std::optional<ControllerComparison> controller_comparison(const CampaignData& da
     cell_row[c] = it->second;
   }
   struct Samples {
-    std::vector<double> dist, ttc, sat, speed;
+    std::vector<double> dist, ttc, sat, speed, laps;
   };
   std::vector<std::vector<Samples>> samples(cmp.rows.size(), std::vector<Samples>(cmp.controllers.size()));
   for (const auto& rec : data.runs) {
@@ -785,6 +786,11 @@ std::optional<ControllerComparison> controller_comparison(const CampaignData& da
     if (const auto t = finite_value(j.time_to_converge_s)) x.ttc.push_back(*t);
     if (j.physics) x.sat.push_back(j.physics->saturation_fraction);
     if (const auto v = finite_value(j.mean_speed_mps)) x.speed.push_back(*v);
+    if (!j.laps_per_minute.empty()) {
+      double sum = 0.0;
+      for (double l : j.laps_per_minute) sum += std::abs(l);
+      x.laps.push_back(sum / static_cast<double>(j.laps_per_minute.size()));
+    }
   }
   for (std::size_t r = 0; r < cmp.rows.size(); ++r) {
     for (std::size_t k = 0; k < cmp.controllers.size(); ++k) {
@@ -793,6 +799,7 @@ std::optional<ControllerComparison> controller_comparison(const CampaignData& da
       g.time_to_converge_s = quantiles(samples[r][k].ttc);
       g.saturation_fraction = quantiles(samples[r][k].sat);
       g.mean_speed_mps = quantiles(samples[r][k].speed);
+      g.patrol_rate_lpm = quantiles(samples[r][k].laps);
     }
   }
   return cmp;
@@ -859,6 +866,8 @@ std::vector<ControllerPlotData> controller_plot_data(const CampaignData& data, c
   }
   add("mean_speed_mps, median (m/s)", "controllers_mean_speed.png", false,
       [&](const ControllerGroup& g) { return median(g.mean_speed_mps); });
+  add("patrol rate, median (laps/min)", "controllers_patrol_rate.png", false,
+      [&](const ControllerGroup& g) { return median(g.patrol_rate_lpm); });
   return out;
 }
 

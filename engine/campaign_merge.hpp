@@ -137,6 +137,7 @@ struct ControllerGroup {
   Quantiles time_to_converge_s;         ///< over the converged completed runs
   Quantiles saturation_fraction;        ///< physics: over the completed runs
   Quantiles mean_speed_mps;             ///< over the completed runs
+  Quantiles patrol_rate_lpm;            ///< mean over robots of |laps_per_minute|, over the completed runs
 };
 struct ControllerComparisonRow {
   std::vector<std::string> values;      ///< of the other varying axes (other_axes order)

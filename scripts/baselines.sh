@@ -3,7 +3,8 @@
 # certificates and ORCA, each over 10 seeds at pose noise 0, 1 and 2 cm and wheel friction 1.0
 # (the creep model's default) and 0.3 (low friction), in physics mode. One sweep per scenario;
 # each writes runs/baselines/NAME/report.md with the controllers side by side.
-#   scripts/baselines.sh [NAME...]     (default: all six; -j from HYBRIDNAV_JOBS, else every core)
+#   scripts/baselines.sh [NAME...]     (default: all six; -j from HYBRIDNAV_JOBS, else every core;
+#                                      seeds per cell from HYBRIDNAV_RUNS, else 10)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${HYBRIDNAV_BIN:-build/hybridnav}
@@ -28,5 +29,5 @@ for n in "${names[@]}"; do
   # shellcheck disable=SC2086
   "$bin" sweep "${file[$n]}" --set controller.type=hybrid,barrier_certificate,orca \
     --set noise.pose_sigma_m=0,0.01,0.02 --set ground.wheel_friction=1.0,0.3 --set 'snapshots.times_s=[]' \
-    ${extra[$n]} --runs 10 --seed 2023 --out "runs/baselines/$n" -j "$jobs"
+    ${extra[$n]} --runs "${HYBRIDNAV_RUNS:-10}" --seed 2023 --out "runs/baselines/$n" -j "$jobs"
 done

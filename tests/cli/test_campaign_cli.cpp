@@ -484,11 +484,12 @@ TEST_CASE("a sweep over controller.type puts the controllers side by side", "[ca
   const std::string report = slurp(dir / "report.md");
   CHECK_THAT(report, Catch::Contains("## Controllers side by side"));
   CHECK_THAT(report, Catch::Contains("| # | controller.mu | hybrid: success | hybrid: collisions |"));
-  CHECK_THAT(report, Catch::Contains("| orca: speed (m/s) |\n"));
+  CHECK_THAT(report, Catch::Contains("| orca: speed (m/s) | orca: laps/min |\n"));
   CHECK_THAT(report, Catch::Contains("| 2 | 0.02 | "));  // one row per value of the other axis
   CHECK_THAT(report, !Catch::Contains("saturation"));    // a physics column: not in kinematic mode
   for (const char* f : {"controllers_success_rate.png", "controllers_min_pair_distance.png",
-                        "controllers_time_to_converge.png", "controllers_mean_speed.png"}) {
+                        "controllers_time_to_converge.png", "controllers_mean_speed.png",
+                        "controllers_patrol_rate.png"}) {
     check_png(dir / f, 960, 600);
     CHECK_THAT(report, Catch::Contains(std::string("](") + f + ")"));
   }
