@@ -271,7 +271,6 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
         rec.summary.jumps = {};
         rec.summary.obstacle_clearance = {};
         rec.summary.laps = {};
-        rec.summary.laps_per_minute = {};
         rec.summary.warnings = {};
         rec.dir = p;
         where[index].push_back(p);
