@@ -35,6 +35,7 @@ PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
   }
   c.dt_s = s.timing.control_period_s / s.timing.physics_substeps;
   c.solver_iterations = s.timing.solver_iterations;
+  c.body_model = robots::BodyModel::Multibody;  // both profiles (docs/physics.md)
   c.calibrations = draw_calibration_errors(s);  // the built bodies' model errors
   return c;
 }

@@ -279,6 +279,10 @@ double circle_obstacle_distance(double cx, double cy, double r, const ObstacleGe
 void validate_config(const PhysicsWorldConfig& c) {
   require(std::isfinite(c.dt_s) && c.dt_s > 0.0,
           "physics dt_s = " + num(c.dt_s) + " s: must be positive");
+  require(c.body_model == robots::BodyModel::Multibody ||
+              c.ground.contact_model == worlds::WheelContactModel::Creep,
+          "the planar robot body needs ground.contact_model = creep (its wheels have no Bullet "
+          "contact)");
   require(c.solver_iterations >= 1,
           "physics solver_iterations = " + std::to_string(c.solver_iterations) + ": must be >= 1");
   require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 &&
@@ -453,21 +457,47 @@ void PhysicsWorld::build_bodies() {
     const robots::BodyCalibration actual =
         config_.calibrations.empty() ? robots::BodyCalibration{} : config_.calibrations[i];
     robots_.push_back(std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_,
-                                                               traction, actual));
-    robot_index_.emplace(&robots_.back()->multibody(), robots_.size() - 1);
+                                                               traction, actual,
+                                                               config_.body_model));
+    auto& robot = *robots_.back();
+    const std::size_t index = robots_.size() - 1;
+    robot_index_.emplace(&robot.chassis_collider(), index);
+    if (robot.body_model() == robots::BodyModel::Multibody) {
+      const btMultiBody& body = robot.multibody();
+      for (int link = 0; link < body.getNumLinks(); ++link) {
+        if (body.getLinkCollider(link) != nullptr) robot_index_.emplace(body.getLinkCollider(link), index);
+      }
+    }
     // The first step has no measured wheel loads yet: start from the statics and the friction
     // of the surface under each wheel.
-    auto& robot = *robots_.back();
     for (int w = 0; w < 2; ++w) {
-      const btVector3 centre = robot.multibody().localPosToWorld(w, btVector3(0, 0, 0));
-      double mu = config_.ground.wheel_friction;
-      for (const auto& p : config_.ground.patches) {
-        if (centre.x() >= p.x_min_m && centre.x() <= p.x_max_m && centre.y() >= p.y_min_m &&
-            centre.y() <= p.y_max_m) {
-          mu = p.wheel_friction;
-        }
-      }
-      robot.add_ground_contact(w, robot.static_wheel_load_N(config_.gravity_mps2), mu);
+      const btVector3 contact = robot.wheel_contact_point(w);
+      robot.add_ground_contact(w, robot.static_wheel_load_N(config_.gravity_mps2),
+                               surface_friction_at(contact.x(), contact.y()));
+    }
+  }
+}
+
+double PhysicsWorld::surface_friction_at(double x_m, double y_m) const {
+  double mu = config_.ground.wheel_friction;
+  for (const auto& p : config_.ground.patches) {
+    if (x_m >= p.x_min_m && x_m <= p.x_max_m && y_m >= p.y_min_m && y_m <= p.y_max_m) {
+      mu = p.wheel_friction;
+    }
+  }
+  return mu;
+}
+
+void PhysicsWorld::update_planar_loads() {
+  // Planar robots have no Bullet ground contact: each wheel's load is the quasi-static support
+  // load under this step's traction, on the surface under its contact point.
+  for (auto& r : robots_) {
+    if (r->body_model() != robots::BodyModel::Planar) continue;
+    const std::array<double, 2> loads = r->quasi_static_wheel_loads_N(config_.gravity_mps2);
+    for (int w = 0; w < 2; ++w) {
+      const btVector3 contact = r->wheel_contact_point(w);
+      r->add_ground_contact(w, loads[static_cast<std::size_t>(w)],
+                            surface_friction_at(contact.x(), contact.y()));
     }
   }
 }
@@ -546,7 +576,10 @@ std::vector<ChassisPush> PhysicsWorld::take_applied_pushes() {
 
 void PhysicsWorld::step() {
   // Creep traction from the slip at the start of the step and the loads of the last step.
-  for (auto& r : robots_) r->apply_creep_traction();
+  for (auto& r : robots_) {
+    r->advance_wheels();  // planar bodies: the motors
+    r->apply_creep_traction();
+  }
   // Pushes due in this step: the impulse as a force over one step.
   while (next_push_ < pushes_.size() && pushes_[next_push_].t_s < time_s_ + 0.5 * dt_s_) {
     ChassisPush p = pushes_[next_push_++];
@@ -572,14 +605,11 @@ void PhysicsWorld::collect_contacts() {
   };
   const auto classify = [this](const btCollisionObject* o) {
     Ref ref;
-    if (const auto* link = btMultiBodyLinkCollider::upcast(o)) {
-      const auto it = robot_index_.find(link->m_multiBody);
-      if (it != robot_index_.end()) {
-        ref.robot = true;
-        ref.chassis = link->m_link < 0;
-        ref.index = it->second;
-        ref.valid = true;
-      }
+    if (const auto it = robot_index_.find(o); it != robot_index_.end()) {
+      ref.robot = true;
+      ref.chassis = robots_[it->second]->is_chassis(o);
+      ref.index = it->second;
+      ref.valid = true;
     } else if (o->getUserIndex() == kTagStatic) {
       ref.index = static_cast<std::size_t>(o->getUserIndex2());
       ref.valid = true;
@@ -601,18 +631,15 @@ void PhysicsWorld::collect_contacts() {
       const bool ground1 = o1->getUserIndex() == kTagGround;
       if (ground0 != ground1) {
         const btCollisionObject* ground = ground0 ? o0 : o1;
-        const auto* link = btMultiBodyLinkCollider::upcast(ground0 ? o1 : o0);
-        if (link != nullptr && (link->m_link == robots::DiffDriveRobot::kLeftWheelLink ||
-                                link->m_link == robots::DiffDriveRobot::kRightWheelLink)) {
-          const auto it = robot_index_.find(link->m_multiBody);
-          if (it != robot_index_.end()) {
-            double impulse = 0.0;
-            for (int k = 0; k < manifold->getNumContacts(); ++k) {
-              impulse += std::max(0.0, manifold->getContactPoint(k).getAppliedImpulse());
-            }
-            robots_[it->second]->add_ground_contact(link->m_link, impulse / dt_s_,
-                                                    ground->getFriction());
+        const btCollisionObject* other = ground0 ? o1 : o0;
+        const auto it = robot_index_.find(other);
+        const int wheel = it == robot_index_.end() ? -1 : robots_[it->second]->wheel_of(other);
+        if (wheel >= 0) {
+          double impulse = 0.0;
+          for (int k = 0; k < manifold->getNumContacts(); ++k) {
+            impulse += std::max(0.0, manifold->getContactPoint(k).getAppliedImpulse());
           }
+          robots_[it->second]->add_ground_contact(wheel, impulse / dt_s_, ground->getFriction());
           continue;
         }
       }
@@ -660,6 +687,7 @@ void PhysicsWorld::collect_contacts() {
     it->second.loaded_points += loaded;
     it->second.normal_impulse_Ns += impulse;
   }
+  update_planar_loads();
   contacts_.reserve(events.size());
   for (auto& [key, e] : events) contacts_.push_back(std::move(e));
 }

@@ -67,6 +67,9 @@ struct PhysicsWorldConfig {
   /// left/right bias (docs/physics.md).
   double warmstarting_factor{1.0};
   double gravity_mps2{9.81};  ///< magnitude of gravity along -z
+  /// The robots' Bullet body: the multibody (reference) or the planar rigid body (the fast
+  /// profile; needs ground.contact_model = creep). docs/physics.md, "Physics profiles".
+  robots::BodyModel body_model{robots::BodyModel::Multibody};
 };
 
 /// Default ground-friction-patch lift: the patch top is this far above the ground plane (m).
@@ -195,7 +198,10 @@ class PhysicsWorld {
   std::vector<std::unique_ptr<btRigidBody>> static_objects_;
   std::vector<std::unique_ptr<robots::DiffDriveRobot>> robots_;
 
-  std::unordered_map<const btMultiBody*, std::size_t> robot_index_;
+  void update_planar_loads();
+  [[nodiscard]] double surface_friction_at(double x_m, double y_m) const;
+
+  std::unordered_map<const btCollisionObject*, std::size_t> robot_index_;  ///< every collider
   std::vector<StaticBody> static_bodies_;
   std::vector<ContactEvent> contacts_;
   std::vector<ChassisPush> pushes_;  ///< scheduled, in time order

@@ -130,10 +130,15 @@ void validate_body_params(const worlds::RobotBodyParams& p) {
 DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
                                const worlds::RobotBodyParams& params,
                                const worlds::Pose2& axle_pose, double dt_s,
-                               const WheelTraction& traction, const BodyCalibration& actual)
-    : world_(&world), params_(params), traction_(traction), actual_(actual) {
+                               const WheelTraction& traction, const BodyCalibration& actual,
+                               BodyModel model)
+    : world_(&world), model_(model), params_(params), traction_(traction), actual_(actual) {
   validate_body_params(params_);
   require_positive_dt(dt_s);
+  if (model_ == BodyModel::Planar && traction_.model != worlds::WheelContactModel::Creep) {
+    throw std::invalid_argument(
+        "the planar robot body needs the creep wheel contact (its wheels have no Bullet contact)");
+  }
   require_positive("left_wheel_radius_scale", actual_.left_wheel_radius_scale);
   require_positive("right_wheel_radius_scale", actual_.right_wheel_radius_scale);
   require_positive("axle_length_scale", actual_.axle_length_scale);
@@ -151,7 +156,6 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   }
   const auto& p = params_;
   const double chassis_z = p.chassis_clearance_m + 0.5 * p.chassis_height_m;  // centroid height
-  com_in_body_ = btVector3(p.chassis_com_x_m, 0.0, chassis_z);
 
   // --- shapes -----------------------------------------------------------------------------
   // Convex margins are kept small (1 mm at most) and, for the cylinder, inside the shape, so
@@ -170,7 +174,67 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   }
   caster_shape_ = std::make_unique<btSphereShape>(p.caster_radius_m);
 
-  // --- inertia ----------------------------------------------------------------------------
+  // --- the planar rigid body of the whole robot ---------------------------------------------
+  // The creep traction is integrated against it (implicitly, per step), and it is the Bullet
+  // body of BodyModel::Planar. Chassis: solid cylinder; wheels: thin uniform discs.
+  const double mc = p.chassis_mass_kg;
+  const double rc = p.chassis_radius_m;
+  const double mw = p.wheel_mass_kg;
+  const double half_axle = 0.5 * axle_length_;
+  robot_mass_ = mc + 2.0 * mw;
+  robot_com_x_ = mc * p.chassis_com_x_m / robot_mass_;
+  robot_yaw_inertia_ = 0.5 * mc * rc * rc + mc * (p.chassis_com_x_m - robot_com_x_) *
+                                                 (p.chassis_com_x_m - robot_com_x_);
+  for (double rw : wheel_radius_) {
+    robot_yaw_inertia_ +=
+        0.25 * mw * rw * rw + mw * (half_axle * half_axle + robot_com_x_ * robot_com_x_);
+  }
+
+  robot_com_z_ = (mc * chassis_z + mw * (wheel_radius_[0] + wheel_radius_[1])) / robot_mass_;
+  dt_s_ = dt_s;
+  if (model_ == BodyModel::Planar) {
+    build_planar(axle_pose, chassis_z);
+  } else {
+    build_multibody(axle_pose, chassis_z);
+  }
+}
+
+void DiffDriveRobot::build_planar(const worlds::Pose2& axle_pose, double chassis_z) {
+  const auto& p = params_;
+  // One rigid body for the whole robot, its origin at the robot's centre of mass (chassis
+  // centroid height); the chassis cylinder stays centred on the axle midpoint.
+  com_in_body_ = btVector3(robot_com_x_, 0.0, chassis_z);
+  btTransform cylinder_in_com;
+  cylinder_in_com.setIdentity();
+  cylinder_in_com.setOrigin(btVector3(-robot_com_x_, 0.0, 0.0));
+  chassis_shape_->updateChildTransform(0, cylinder_in_com);
+  // Only the yaw inertia: the body cannot pitch or roll (zero inverse inertia about x and y).
+  btRigidBody::btRigidBodyConstructionInfo info(robot_mass_, nullptr, chassis_shape_.get(),
+                                                btVector3(0.0, 0.0, robot_yaw_inertia_));
+  const btQuaternion yaw(btVector3(0, 0, 1), axle_pose.theta_rad);
+  const btTransform origin_tf(yaw, btVector3(axle_pose.x_m, axle_pose.y_m, 0.0));
+  info.m_startWorldTransform = btTransform(yaw, origin_tf * com_in_body_);
+  info.m_friction = p.chassis_friction;
+  info.m_restitution = 0.0;
+  info.m_rollingFriction = 0.0;
+  info.m_spinningFriction = 0.0;
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  planar_body_ = std::make_unique<btRigidBody>(info);
+  planar_body_->setLinearFactor(btVector3(1.0, 1.0, 0.0));   // x, y
+  planar_body_->setAngularFactor(btVector3(0.0, 0.0, 1.0));  // yaw
+  // No gravity (the ground carries it; the wheel loads are computed) and no gyroscopic term
+  // (the spin axis stays vertical).
+  planar_body_->setFlags(BT_DISABLE_WORLD_GRAVITY);
+  planar_body_->setActivationState(DISABLE_DEACTIVATION);
+  world_->addRigidBody(planar_body_.get(), collision_group::kChassis,
+                       collision_group::kPlanarChassisMask);
+  planar_body_->setGravity(btVector3(0.0, 0.0, 0.0));
+}
+
+void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chassis_z) {
+  const auto& p = params_;
+  com_in_body_ = btVector3(p.chassis_com_x_m, 0.0, chassis_z);
   // Chassis: solid cylinder (battery and electronics spread through it), centroidal inertia
   // used about the (slightly shifted) centre of mass. Wheels: thin uniform discs.
   const double mc = p.chassis_mass_kg;
@@ -183,16 +247,6 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
     return btVector3(0.25 * mw * rw * rw, 0.5 * mw * rw * rw, 0.25 * mw * rw * rw);
   };
   const double half_axle = 0.5 * axle_length_;
-  // The planar rigid body the creep traction is integrated against (implicitly, per step).
-  robot_mass_ = mc + 2.0 * mw;
-  robot_com_x_ = mc * p.chassis_com_x_m / robot_mass_;
-  robot_yaw_inertia_ = 0.5 * mc * rc * rc + mc * (p.chassis_com_x_m - robot_com_x_) *
-                                                 (p.chassis_com_x_m - robot_com_x_);
-  for (double rw : wheel_radius_) {
-    robot_yaw_inertia_ +=
-        0.25 * mw * rw * rw + mw * (half_axle * half_axle + robot_com_x_ * robot_com_x_);
-  }
-
   // --- multibody --------------------------------------------------------------------------
   body_ = std::make_unique<btMultiBody>(3, mc, chassis_inertia, /*fixedBase=*/false,
                                         /*canSleep=*/false);
@@ -252,7 +306,6 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   body_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 
   // --- motors -----------------------------------------------------------------------------
-  dt_s_ = dt_s;
   for (int w = 0; w < 2; ++w) {
     motors_[static_cast<std::size_t>(w)] =
         std::make_unique<btMultiBodyJointMotor>(body_.get(), w, 0.0, p.wheel_torque_max_Nm * dt_s_);
@@ -270,6 +323,10 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
 }
 
 DiffDriveRobot::~DiffDriveRobot() {
+  if (planar_body_) {
+    world_->removeRigidBody(planar_body_.get());
+    return;
+  }
   for (auto& motor : motors_) world_->removeMultiBodyConstraint(motor.get());
   for (auto& collider : colliders_) world_->removeCollisionObject(collider.get());
   world_->removeMultiBody(body_.get());
@@ -277,8 +334,10 @@ DiffDriveRobot::~DiffDriveRobot() {
 
 WheelSpeedCommand DiffDriveRobot::command_wheel_speeds(double left_radps, double right_radps) {
   command_ = saturate_wheel_speeds(left_radps, right_radps, params_.wheel_speed_max_radps);
-  motors_[0]->setVelocityTarget(command_.left_radps);
-  motors_[1]->setVelocityTarget(command_.right_radps);
+  if (model_ == BodyModel::Multibody) {
+    motors_[0]->setVelocityTarget(command_.left_radps);
+    motors_[1]->setVelocityTarget(command_.right_radps);
+  }
   return command_;
 }
 
@@ -286,15 +345,61 @@ void DiffDriveRobot::set_time_step(double dt_s) {
   require_positive_dt(dt_s);
   dt_s_ = dt_s;
   creep_history_ = false;  // the last step's accelerations were over another dt
-  for (auto& motor : motors_) motor->setMaxAppliedImpulse(params_.wheel_torque_max_Nm * dt_s_);
+  if (model_ == BodyModel::Multibody) {
+    for (auto& motor : motors_) motor->setMaxAppliedImpulse(params_.wheel_torque_max_Nm * dt_s_);
+  }
 }
 
 std::array<double, 2> DiffDriveRobot::motor_max_impulse() const {
+  if (model_ == BodyModel::Planar) {
+    const double cap = params_.wheel_torque_max_Nm * dt_s_;
+    return {cap, cap};
+  }
   return {motors_[0]->getMaxAppliedImpulse(), motors_[1]->getMaxAppliedImpulse()};
 }
 
+const btMultiBody& DiffDriveRobot::multibody() const {
+  if (!body_) throw std::logic_error("DiffDriveRobot::multibody: the robot is a planar rigid body");
+  return *body_;
+}
+
+const btRigidBody& DiffDriveRobot::rigid_body() const {
+  if (!planar_body_) throw std::logic_error("DiffDriveRobot::rigid_body: the robot is a multibody");
+  return *planar_body_;
+}
+
+const btCollisionObject* DiffDriveRobot::chassis_object() const {
+  if (planar_body_) return planar_body_.get();
+  return colliders_[0].get();
+}
+
+btTransform DiffDriveRobot::com_transform() const {
+  return planar_body_ ? planar_body_->getWorldTransform() : body_->getBaseWorldTransform();
+}
+
+btVector3 DiffDriveRobot::com_velocity() const {
+  return planar_body_ ? planar_body_->getLinearVelocity() : body_->getBaseVel();
+}
+
+btVector3 DiffDriveRobot::angular_velocity() const {
+  return planar_body_ ? planar_body_->getAngularVelocity() : body_->getBaseOmega();
+}
+
+btVector3 DiffDriveRobot::wheel_centre(int wheel) const {
+  if (planar_body_) {
+    const double side = wheel == kLeftWheelLink ? 0.5 : -0.5;
+    return body_frame() * btVector3(0.0, side * axle_length_,
+                                    wheel_radius_[static_cast<std::size_t>(wheel)]);
+  }
+  return body_->localPosToWorld(wheel, btVector3(0, 0, 0));
+}
+
+btVector3 DiffDriveRobot::wheel_contact_point(int wheel) const {
+  return wheel_centre(wheel) - btVector3(0.0, 0.0, wheel_radius_[static_cast<std::size_t>(wheel)]);
+}
+
 btTransform DiffDriveRobot::body_frame() const {
-  const btTransform base = body_->getBaseWorldTransform();
+  const btTransform base = com_transform();
   return btTransform(base.getRotation(), base * (-com_in_body_));
 }
 
@@ -307,24 +412,23 @@ worlds::Pose2 DiffDriveRobot::pose() const {
 double DiffDriveRobot::origin_height_m() const { return body_frame().getOrigin().z(); }
 
 double DiffDriveRobot::tilt_rad() const {
-  const double up_z = body_->getBaseWorldTransform().getBasis().getColumn(2).z();
+  const double up_z = com_transform().getBasis().getColumn(2).z();
   return std::acos(std::clamp(up_z, -1.0, 1.0));
 }
 
 WheelState DiffDriveRobot::wheel_state(int link) const {
-  const btTransform base = body_->getBaseWorldTransform();
+  const btTransform base = com_transform();
   const btVector3 forward3 = base.getBasis().getColumn(0);
   btVector3 forward(forward3.x(), forward3.y(), 0.0);
   const double n = forward.length();
   if (n > 0.0) forward /= n;
   const btVector3 left(-forward.y(), forward.x(), 0.0);
   // The wheel centre lies on the joint axis, so its velocity is the chassis velocity there.
-  const btVector3 centre = body_->localPosToWorld(link, btVector3(0, 0, 0));
-  const btVector3 velocity =
-      body_->getBaseVel() + body_->getBaseOmega().cross(centre - body_->getBasePos());
+  const btVector3 centre = wheel_centre(link);
+  const btVector3 velocity = com_velocity() + angular_velocity().cross(centre - base.getOrigin());
   const auto w = static_cast<std::size_t>(link);
   WheelState s;
-  s.omega_radps = body_->getJointVel(link);
+  s.omega_radps = planar_body_ ? wheel_omega_[w] : body_->getJointVel(link);
   s.rim_speed_mps = s.omega_radps * wheel_radius_[w];
   s.ground_speed_mps = velocity.dot(forward);
   s.lateral_speed_mps = velocity.dot(left);
@@ -353,8 +457,34 @@ double DiffDriveRobot::static_wheel_load_N(double gravity_mps2) const {
   return 0.5 * (robot_mass_ * gravity_mps2 - caster);
 }
 
+std::array<double, 2> DiffDriveRobot::quasi_static_wheel_loads_N(double gravity_mps2) const {
+  // Three support points in the body frame (axle midpoint origin): the wheels at (0, +-a/2), the
+  // caster at (x_c, 0); the robot's COM at (x_g, 0, h). Vertical equilibrium and no pitch or
+  // roll acceleration, with the traction F (body frame, at the ground) as the only horizontal
+  // force off the COM's height: W = N_L + N_R = (m g (x_c - x_g) + h F_x) / x_c,
+  // N_L - N_R = -2 h F_y / a.
+  const btMatrix3x3 basis = com_transform().getBasis();
+  const btVector3 total = traction_force_[0] + traction_force_[1];
+  const double fx = total.dot(basis.getColumn(0));
+  const double fy = total.dot(basis.getColumn(1));
+  const double weight = robot_mass_ * gravity_mps2;
+  const double xc = params_.caster_offset_m;
+  const double w_total =
+      std::clamp((weight * (xc - robot_com_x_) + robot_com_z_ * fx) / xc, 0.0, weight);
+  const double diff = -2.0 * robot_com_z_ * fy / axle_length_;
+  const double left = std::clamp(0.5 * (w_total + diff), 0.0, w_total);
+  return {left, w_total - left};
+}
+
 void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) {
-  body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
+  if (planar_body_) {
+    // At the chassis centre of mass, as on the multibody's base.
+    const btVector3 at = com_transform().getBasis() *
+                         btVector3(params_.chassis_com_x_m - robot_com_x_, 0.0, 0.0);
+    planar_body_->applyForce(btVector3(fx_N, fy_N, 0.0), at);
+  } else {
+    body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
+  }
   if (one_step) {
     one_step_force_[0] += fx_N;
     one_step_force_[1] += fy_N;
@@ -362,9 +492,25 @@ void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) 
 }
 
 int DiffDriveRobot::wheel_of(const btCollisionObject* object) const {
+  if (planar_body_) return -1;
   if (object == colliders_[1].get()) return 0;
   if (object == colliders_[2].get()) return 1;
   return -1;
+}
+
+void DiffDriveRobot::advance_wheels() {
+  if (!planar_body_) return;
+  // The velocity motor: the spin that reaches the target this step, within the torque cap
+  // (torque * dt of angular impulse). The traction's moment about the axle is passed to the
+  // chassis (as on the multibody, whose motor holds the wheel against it: its cap is far above
+  // mu N r).
+  const double cap = params_.wheel_torque_max_Nm * dt_s_;
+  const double target[2] = {command_.left_radps, command_.right_radps};
+  for (std::size_t w = 0; w < 2; ++w) {
+    const double inertia = 0.5 * params_.wheel_mass_kg * wheel_radius_[w] * wheel_radius_[w];
+    const double impulse = std::clamp(inertia * (target[w] - wheel_omega_[w]), -cap, cap);
+    wheel_omega_[w] += impulse / inertia;
+  }
 }
 
 void DiffDriveRobot::apply_creep_traction() {
@@ -378,11 +524,14 @@ void DiffDriveRobot::apply_creep_traction() {
   const double fn = forward.length();
   if (fn > 0.0) forward /= fn;
   const btVector3 axle = frame.getBasis().getColumn(1);  // wheel spin axis (body y)
-  const btVector3 omega = body_->getBaseOmega();
-  const btVector3 base_pos = body_->getBasePos();
-  const btVector3 base_vel = body_->getBaseVel();
+  const btVector3 omega = angular_velocity();
+  const btVector3 base_pos = com_transform().getOrigin();
+  const btVector3 base_vel = com_velocity();
   const btVector3 com = frame * btVector3(robot_com_x_, 0.0, 0.0);
-  const double spin[2] = {command_.left_radps, command_.right_radps};
+  // Multibody: the commanded speed (its motor holds the wheel at the target within the step);
+  // planar: the wheel's spin state, which is the command unless the torque cap limits it.
+  const double spin[2] = {planar_body_ ? wheel_omega_[0] : command_.left_radps,
+                          planar_body_ ? wheel_omega_[1] : command_.right_radps};
 
   // Per wheel: the velocity of the chassis-fixed point at the contact (vg) and the contact
   // point's slip velocity v = vg + (spin axle) x (contact - centre), spin = the commanded wheel
@@ -393,7 +542,7 @@ void DiffDriveRobot::apply_creep_traction() {
   double t[4] = {0, 0, 0, 0};
   for (int w = 0; w < 2; ++w) {
     const auto wi = static_cast<std::size_t>(w);
-    const btVector3 centre = body_->localPosToWorld(w, btVector3(0, 0, 0));
+    const btVector3 centre = wheel_centre(w);
     const btVector3 to_contact(0.0, 0.0, -wheel_radius_[wi]);
     const btVector3 ground = base_vel + omega.cross(centre + to_contact - base_pos);
     const btVector3 vc = ground + (spin[w] * axle).cross(to_contact);
@@ -529,30 +678,35 @@ void DiffDriveRobot::apply_creep_traction() {
     // applied to the chassis directly, so the motor row need not cancel it every step (at
     // dt = 8 ms the wheel's 1.3e-6 kg m^2 would gain ~10 rad/s per step and the 10-iteration
     // solver would not quite take it back).
-    body_->addLinkForce(w, force);
-    body_->addBaseTorque(btVector3(0.0, 0.0, -wheel_radius_[wi]).cross(force));
+    if (planar_body_) {
+      planar_body_->applyForce(force, wheel_contact_point(w) - base_pos);
+    } else {
+      body_->addLinkForce(w, force);
+      body_->addBaseTorque(btVector3(0.0, 0.0, -wheel_radius_[wi]).cross(force));
+    }
   }
 }
 
 RobotState DiffDriveRobot::state() const {
   RobotState s;
   s.pose = pose();
-  const btTransform base = body_->getBaseWorldTransform();
+  const btTransform base = com_transform();
   const btTransform frame = body_frame();
   const btVector3 forward3 = base.getBasis().getColumn(0);
   btVector3 forward(forward3.x(), forward3.y(), 0.0);
   const double n = forward.length();
   if (n > 0.0) forward /= n;
-  const btVector3 velocity =
-      body_->getBaseVel() + body_->getBaseOmega().cross(frame.getOrigin() - body_->getBasePos());
+  const btVector3 omega = angular_velocity();
+  const btVector3 velocity = com_velocity() + omega.cross(frame.getOrigin() - base.getOrigin());
   s.forward_speed_mps = velocity.dot(forward);
-  s.yaw_rate_radps = body_->getBaseOmega().z();
+  s.yaw_rate_radps = omega.z();
   s.left = wheel_state(kLeftWheelLink);
   s.right = wheel_state(kRightWheelLink);
   return s;
 }
 
 bool DiffDriveRobot::owns(const btCollisionObject* object) const {
+  if (planar_body_) return object == planar_body_.get();
   return std::any_of(colliders_.begin(), colliders_.end(),
                      [object](const auto& c) { return c.get() == object; });
 }

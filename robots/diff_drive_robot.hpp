@@ -1,7 +1,9 @@
 #pragma once
-// A differential-drive robot (GRITSbot-sized by default) as one Bullet Featherstone btMultiBody.
+// A differential-drive robot (GRITSbot-sized by default), built as one of two Bullet bodies
+// (BodyModel): a Featherstone btMultiBody (the reference) or a planar btRigidBody (the fast
+// profile's body, creep contact only; see below and docs/physics.md).
 //
-// Body model (details and the reasoning behind each number: docs/physics.md):
+// Multibody model (details and the reasoning behind each number: docs/physics.md):
 //   base    the chassis: an upright solid cylinder (z axis) of chassis_radius_m, chassis_height_m,
 //           raised by chassis_clearance_m; its centre of mass sits chassis_com_x_m along body x;
 //   link 0  left drive wheel  (body +y side), revolute joint about body y, velocity motor;
@@ -9,6 +11,13 @@
 //   link 2  the passive caster: a massless, frictionless sphere fixed to the chassis.
 // Wheels collide as SPHERES of wheel_radius_m, and only with the ground (they model the wheel's
 // ground contact); the chassis cylinder is the robot's envelope against other robots and obstacles.
+//
+// Planar model: the whole robot (chassis and wheels) is one btRigidBody with the robot's mass and
+// yaw inertia about its centre of mass, confined to the ground plane (x, y, yaw; Bullet's linear
+// and angular factors), colliding by the same chassis cylinder with robots, walls and obstacles
+// only. No Bullet ground contact: each wheel's spin is a 1-D state driven by the velocity motor
+// within its torque cap, the wheel loads are the quasi-static loads of the three support points
+// under the last step's traction, and the creep traction acts at the contact points.
 //
 // Body frame: x forward, y left, z up; origin at the wheel-axle midpoint on the ground.
 
@@ -19,6 +28,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
 
 #include <array>
 #include <memory>
@@ -40,7 +50,15 @@ inline constexpr int kGroundMask = kChassis | kRunningGear;
 inline constexpr int kObstacleMask = kChassis;
 inline constexpr int kChassisMask = kGround | kObstacle | kChassis;
 inline constexpr int kRunningGearMask = kGround;
+/// The planar robot's chassis: it never touches the ground (it cannot tip), so no ground pairs.
+inline constexpr int kPlanarChassisMask = kObstacle | kChassis;
 }  // namespace collision_group
+
+/// Which Bullet body a robot is built as.
+enum class BodyModel {
+  Multibody,  ///< btMultiBody: chassis, two motorised wheel links, caster link (the reference)
+  Planar,     ///< one btRigidBody in the ground plane; wheels and their loads analytic (creep only)
+};
 
 /// Friction coefficient given to the drive-wheel colliders under the Coulomb model. Bullet combines
 /// two bodies' friction by multiplying them, so with 1.0 here the wheel-ground coefficient equals
@@ -130,10 +148,10 @@ class DiffDriveRobot {
   /// and the motor impulse cap for the time step `dt_s`. Throws std::invalid_argument on bad
   /// parameters or a non-positive dt.
   /// `traction` selects the wheel-ground model, `actual` the built body's calibration errors
-  /// (params stay the nominal ones).
+  /// (params stay the nominal ones), `model` the Bullet body (Planar requires creep traction).
   DiffDriveRobot(btMultiBodyDynamicsWorld& world, const worlds::RobotBodyParams& params,
                  const worlds::Pose2& axle_pose, double dt_s, const WheelTraction& traction = {},
-                 const BodyCalibration& actual = {});
+                 const BodyCalibration& actual = {}, BodyModel model = BodyModel::Multibody);
   ~DiffDriveRobot();
   DiffDriveRobot(const DiffDriveRobot&) = delete;
   DiffDriveRobot& operator=(const DiffDriveRobot&) = delete;
@@ -161,6 +179,10 @@ class DiffDriveRobot {
   [[nodiscard]] double origin_height_m() const;
   [[nodiscard]] double tilt_rad() const;
 
+  /// Planar body: advances each wheel's spin one step towards its command (velocity motor,
+  /// torque capped at wheel_torque_max_Nm). Call before apply_creep_traction(); no-op for the
+  /// multibody, whose motors are Bullet constraints.
+  void advance_wheels();
   /// Creep model: computes each wheel's traction from its slip speed (rim speed of the commanded
   /// wheel speed against the contact point's ground velocity, forward and lateral), implicitly
   /// in the planar rigid-body dynamics over dt, and adds it to the wheel links for the next step
@@ -173,6 +195,12 @@ class DiffDriveRobot {
   /// Each wheel's static normal load on flat ground under gravity g (N): the robot's weight less
   /// the caster's share m_c g |x_com| / |x_caster|, halved. Used as the load of the first step.
   [[nodiscard]] double static_wheel_load_N(double gravity_mps2) const;
+  /// Planar body: the quasi-static normal loads {left, right} (N) of the wheels under gravity g
+  /// and the last step's traction (its moment about the ground shifts load between the wheels
+  /// and the caster; the caster never pulls, a wheel never pulls).
+  [[nodiscard]] std::array<double, 2> quasi_static_wheel_loads_N(double gravity_mps2) const;
+  /// World position of a wheel's ground contact point (below its centre), 0 left, 1 right (m).
+  [[nodiscard]] btVector3 wheel_contact_point(int wheel) const;
   /// Adds a force on the chassis centre of mass for the next step only (world frame, N).
   /// one_step: call after apply_creep_traction() for a force of this step alone (a push), so that
   /// the creep predictor does not expect it to last; otherwise call it before the step and the
@@ -190,17 +218,29 @@ class DiffDriveRobot {
   [[nodiscard]] double actual_axle_length_m() const { return axle_length_; }
 
   [[nodiscard]] const worlds::RobotBodyParams& params() const { return params_; }
-  [[nodiscard]] const btMultiBody& multibody() const { return *body_; }
-  [[nodiscard]] const btCollisionObject& chassis_collider() const { return *colliders_[0]; }
+  [[nodiscard]] BodyModel body_model() const { return model_; }
+  /// The Bullet multibody (BodyModel::Multibody) or rigid body (BodyModel::Planar); the other
+  /// throws std::logic_error.
+  [[nodiscard]] const btMultiBody& multibody() const;
+  [[nodiscard]] const btRigidBody& rigid_body() const;
+  [[nodiscard]] const btCollisionObject& chassis_collider() const { return *chassis_object(); }
   /// Whether a collision object belongs to this robot, and whether it is its chassis.
   [[nodiscard]] bool owns(const btCollisionObject* object) const;
   [[nodiscard]] bool is_chassis(const btCollisionObject* object) const {
-    return object == colliders_[0].get();
+    return object == chassis_object();
   }
 
  private:
   [[nodiscard]] WheelState wheel_state(int link) const;
   [[nodiscard]] btTransform body_frame() const;
+  [[nodiscard]] const btCollisionObject* chassis_object() const;
+  // The Bullet body's centre-of-mass transform and velocities (either model).
+  [[nodiscard]] btTransform com_transform() const;
+  [[nodiscard]] btVector3 com_velocity() const;
+  [[nodiscard]] btVector3 angular_velocity() const;
+  [[nodiscard]] btVector3 wheel_centre(int wheel) const;
+  void build_multibody(const worlds::Pose2& axle_pose, double chassis_z);
+  void build_planar(const worlds::Pose2& axle_pose, double chassis_z);
 
   struct GroundContact {
     double load_N{0.0};
@@ -209,6 +249,7 @@ class DiffDriveRobot {
   };
 
   btMultiBodyDynamicsWorld* world_;
+  BodyModel model_;
   worlds::RobotBodyParams params_;
   WheelTraction traction_;
   BodyCalibration actual_;
@@ -220,6 +261,8 @@ class DiffDriveRobot {
   double robot_com_x_{0.0};    ///< whole robot's centre of mass along body x (m)
   double robot_mass_{0.0};     ///< whole robot's mass (kg)
   double robot_yaw_inertia_{0.0};  ///< whole robot's inertia about the vertical through its COM
+  double robot_com_z_{0.0};        ///< whole robot's centre-of-mass height (m)
+  std::array<double, 2> wheel_omega_{};  ///< planar: wheel spin relative to the chassis (rad/s)
   std::array<GroundContact, 2> contacts_{};
   std::array<btVector3, 2> traction_force_{};  ///< last applied traction, world frame (N)
   // Creep predictor: the contact points' chassis velocities at the last step's start and the
@@ -236,6 +279,7 @@ class DiffDriveRobot {
   std::array<std::unique_ptr<btMultiBodyLinkCollider>, 4>
       colliders_;                                                 ///< base, left, right, caster
   std::array<std::unique_ptr<btMultiBodyJointMotor>, 2> motors_;  ///< left, right
+  std::unique_ptr<btRigidBody> planar_body_;  ///< BodyModel::Planar: the whole robot
 };
 
 }  // namespace hybridnav::robots

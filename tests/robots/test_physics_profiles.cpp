@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "engine/physics_world.hpp"
@@ -25,8 +26,10 @@ namespace {
 constexpr double kPeriod = 0.033;
 constexpr double kDuration = 60.0;
 
-PhysicsWorldConfig profile_world(int substeps, int iterations, worlds::WheelContactModel model) {
+PhysicsWorldConfig profile_world(int substeps, int iterations, worlds::WheelContactModel model,
+                                 hybridnav::robots::BodyModel body) {
   PhysicsWorldConfig c;
+  c.body_model = body;
   c.arena = {-2.0, 2.0, -2.0, 2.0, 0.1, 0.05, true};
   c.ground.contact_model = model;
   c.robots.push_back({"a", {}, {-1.0, -1.0, 0.0}});
@@ -111,10 +114,11 @@ Replay replay(const PhysicsWorldConfig& config) {
 TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
           "[robots][profiles]") {
   using worlds::WheelContactModel;
+  using hybridnav::robots::BodyModel;
   const Replay ref = replay(profile_world(worlds::kReferenceSubsteps, worlds::kReferenceSolverIterations,
-                                          WheelContactModel::Creep));
+                                          WheelContactModel::Creep, BodyModel::Multibody));
   const Replay fast = replay(profile_world(worlds::kFastSubsteps, worlds::kFastSolverIterations,
-                                           WheelContactModel::Creep));
+                                           WheelContactModel::Creep, BodyModel::Multibody));
   REQUIRE(ref.wall_contact_ticks > 100);  // robot c really pushed against the wall
   double max_pose = 0.0;
   for (std::size_t i = 0; i < ref.final_poses.size(); ++i) {
@@ -129,6 +133,7 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
   double worst_v = 0.0;
   double worst_w = 0.0;
   double worst_impact = 0.0;
+  std::pair<std::size_t, std::size_t> worst_v_at{0, 0};  // tick, robot
   double sum_v = 0.0;
   std::size_t samples = 0;
   for (std::size_t k = 0; k < ref.twist.size(); ++k) {
@@ -140,7 +145,10 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
         worst_impact = std::max(worst_impact, ev);
         continue;
       }
-      worst_v = std::max(worst_v, ev);
+      if (ev > worst_v) {
+        worst_v_at = {k, i};
+        worst_v = ev;
+      }
       worst_w = std::max(worst_w, ew);
       sum_v += ev;
       ++samples;
@@ -150,7 +158,41 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
               "yaw-rate error max %.3f %%; at contact onsets max %.2f %%; wall-contact ticks %d / %d\n",
               1e3 * max_pose, 100 * worst_v, 100 * sum_v / static_cast<double>(samples), 100 * worst_w,
               100 * worst_impact, ref.wall_contact_ticks, fast.wall_contact_ticks);
+  {
+    const auto [k, i] = worst_v_at;
+    std::printf("profiles: largest speed error at t = %.3f s, robot %zu: v %.5f (reference %.5f) m/s\n",
+                static_cast<double>(k + 1) * kPeriod, i, fast.twist[k][i].first, ref.twist[k][i].first);
+  }
   CHECK(max_pose <= 0.01);
   CHECK(worst_v <= 0.01);
   CHECK(worst_w <= 0.01);
+}
+
+TEST_CASE("diag", "[.diag]") {
+  using hybridnav::robots::BodyModel;
+  using worlds::WheelContactModel;
+  PhysicsWorld ref(profile_world(16, 10, WheelContactModel::Creep, BodyModel::Multibody));
+  const int fsub = std::getenv("FSUB") ? std::atoi(std::getenv("FSUB")) : 8;
+  PhysicsWorld fast(profile_world(fsub, 10, WheelContactModel::Creep, BodyModel::Planar));
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    for (PhysicsWorld* w : {&ref, &fast}) {
+      for (std::size_t i = 0; i < w->robot_count(); ++i) {
+        const auto [v, om] = command(i, k);
+        const double half = 0.5 * om * 0.105;
+        w->robot(i).command_wheel_speeds((v - half) / 0.016, (v + half) / 0.016);
+      }
+      const int sub = w == &ref ? 16 : fsub;
+      for (int s = 0; s < sub; ++s) w->step();
+    }
+    const double t = (k + 1) * kPeriod;
+    if (t > 29.9 && t < 30.5) {
+      const auto a = ref.robot(0).state();
+      const auto b = fast.robot(0).state();
+      std::printf("t %.3f v %.5f %.5f  NL %.3f %.3f NR %.3f %.3f FL %.3f %.3f tilt %.4f h %.5f gL %.5f %.5f wL %.3f %.3f\n", t,
+                  a.forward_speed_mps, b.forward_speed_mps, a.left.normal_load_N, b.left.normal_load_N,
+                  a.right.normal_load_N, b.right.normal_load_N, a.left.traction_forward_N,
+                  b.left.traction_forward_N, ref.robot(0).tilt_rad(), ref.robot(0).origin_height_m(),
+                  a.left.ground_speed_mps, b.left.ground_speed_mps, a.left.omega_radps, b.left.omega_radps);
+    }
+  }
 }
