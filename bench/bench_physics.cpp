@@ -1,7 +1,8 @@
 // Cost of bare Bullet stepping of the physics world: N robots on a grid, each driving a constant
-// arc, for the reference (16 substeps of 0.033 s, 10 iterations; Coulomb and creep contact) and
-// the fast profile (8 substeps, 10 iterations, creep) and two rejected candidates. Reports the
-// time per step and per robot-step and the real-time factor (simulated s per CPU s).
+// arc, for the reference (multibody robot, 16 substeps of 0.033 s, 10 iterations; Coulomb and
+// creep contact), the fast profile (rigid-body robot, 8 substeps, 5 iterations, creep) and other
+// candidates. Reports the time per step and per robot-step and the real-time factor (simulated s
+// per CPU s).
 //
 //   build-physics/bench/bench_physics --benchmark_min_time=2
 
@@ -44,7 +45,8 @@ PhysicsWorldConfig grid_config(int n) {
 }
 
 // Args: robots, substeps per 0.033 s control period, solver iterations, contact model
-// (0 Coulomb, 1 creep). Time per Bullet step; real_time_factor = simulated s per wall s.
+// (0 Coulomb, 1 creep), robot body (0 multibody, 1 rigid, 2 planar). Time per Bullet step;
+// real_time_factor = simulated s per wall s.
 void BM_PhysicsStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   PhysicsWorldConfig config = grid_config(n);
@@ -52,6 +54,10 @@ void BM_PhysicsStep(benchmark::State& state) {
   config.solver_iterations = static_cast<int>(state.range(2));
   config.ground.contact_model = state.range(3) == 0 ? hybridnav::worlds::WheelContactModel::Coulomb
                                                     : hybridnav::worlds::WheelContactModel::Creep;
+  using hybridnav::robots::BodyModel;
+  config.body_model = state.range(4) == 0   ? BodyModel::Multibody
+                      : state.range(4) == 1 ? BodyModel::Rigid
+                                            : BodyModel::Planar;
   auto world = std::make_unique<PhysicsWorld>(config);
   for (std::size_t i = 0; i < world->robot_count(); ++i)
     world->robot(i).command_wheel_speeds(4.0, 6.0);
@@ -72,16 +78,18 @@ void BM_PhysicsStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
 }
 
-// Reference (16 substeps, 10 iterations, Coulomb and creep) and the candidates side by side.
+// Reference (multibody, 16 substeps, 10 iterations, Coulomb and creep), the fast profile (rigid
+// body, 8 substeps, 5 iterations) and other candidates side by side (docs/physics.md).
 void physics_args(benchmark::internal::Benchmark* b) {
   for (int n : {4, 20, 100}) {
-    b->Args({n, 16, 10, 0});
-    b->Args({n, 16, 10, 1});
-    b->Args({n, 8, 10, 1});  // the fast profile
-    b->Args({n, 8, 4, 1});   // fewer iterations: oscillates at 0.15 m/s (docs/physics.md)
-    b->Args({n, 4, 10, 1});  // unstable contact at dt = 8.25 ms
+    b->Args({n, 16, 10, 0, 0});
+    b->Args({n, 16, 10, 1, 0});  // the reference profile
+    b->Args({n, 8, 10, 1, 0});   // the former fast profile (multibody at 8 substeps)
+    b->Args({n, 8, 5, 1, 1});    // the fast profile
+    b->Args({n, 8, 10, 1, 1});   // rigid body at 10 iterations
+    b->Args({n, 8, 5, 1, 2});    // planar body: misses the replay criterion at reversals
   }
-  b->ArgNames({"robots", "substeps", "iterations", "creep"});
+  b->ArgNames({"robots", "substeps", "iterations", "creep", "body"});
 }
 
 }  // namespace

@@ -35,7 +35,12 @@ PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
   }
   c.dt_s = s.timing.control_period_s / s.timing.physics_substeps;
   c.solver_iterations = s.timing.solver_iterations;
-  c.body_model = robots::BodyModel::Multibody;  // both profiles (docs/physics.md)
+  // The fast profile's robot is the rigid body, which needs the creep contact; the reference
+  // profile and the Coulomb contact keep the multibody (docs/physics.md).
+  c.body_model = s.timing.physics_profile == worlds::PhysicsProfile::Fast &&
+                         s.ground.contact_model == worlds::WheelContactModel::Creep
+                     ? robots::BodyModel::Rigid
+                     : robots::BodyModel::Multibody;
   c.calibrations = draw_calibration_errors(s);  // the built bodies' model errors
   return c;
 }
@@ -254,6 +259,8 @@ void PhysicsRun::write_summary(nlohmann::json& extra) const {
   extra["physics_dt_s"] = world_.dt_s();
   extra["physics_substeps"] = substeps_;
   extra["solver_iterations"] = s_.timing.solver_iterations;
+  const robots::BodyModel body = world_.config().body_model;
+  extra["physics_body"] = body == robots::BodyModel::Multibody ? "multibody" : body == robots::BodyModel::Rigid ? "rigid" : "planar";
   controller_events_.write_summary(extra);
   add_robustness_summary(extra, world_, slip_monitor_, pushes_applied_);
 }

@@ -281,8 +281,8 @@ void validate_config(const PhysicsWorldConfig& c) {
           "physics dt_s = " + num(c.dt_s) + " s: must be positive");
   require(c.body_model == robots::BodyModel::Multibody ||
               c.ground.contact_model == worlds::WheelContactModel::Creep,
-          "the planar robot body needs ground.contact_model = creep (its wheels have no Bullet "
-          "contact)");
+          "the rigid and planar robot bodies need ground.contact_model = creep (their wheels "
+          "have no Bullet friction)");
   require(c.solver_iterations >= 1,
           "physics solver_iterations = " + std::to_string(c.solver_iterations) + ": must be >= 1");
   require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 &&
@@ -403,6 +403,9 @@ PhysicsWorld::PhysicsWorld(const PhysicsWorldConfig& config) : config_(config), 
   if (config_.warmstarting_factor > 0.0) {
     info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
     info.m_articulatedWarmstartingFactor = config_.warmstarting_factor;
+    if (config_.body_model != robots::BodyModel::Multibody) {
+      info.m_warmstartingFactor = config_.warmstarting_factor;  // rigid-body contacts
+    }
   } else {
     info.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
   }
@@ -419,8 +422,11 @@ void PhysicsWorld::build_bodies() {
   namespace cg = robots::collision_group;
   // Ground plane z = 0. Wheel colliders have friction 1.0, so the product Bullet forms equals
   // the configured wheel-ground coefficient.
+  // The rigid robot body's wheels, caster and chassis share one friction factor: its ground
+  // contacts are made frictionless by the ground's factor 0 (the traction is the creep force).
+  const bool rigid = config_.body_model == robots::BodyModel::Rigid;
   add_static(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0),
-             btTransform::getIdentity(), config_.ground.wheel_friction, cg::kGround,
+             btTransform::getIdentity(), rigid ? 0.0 : config_.ground.wheel_friction, cg::kGround,
              cg::kGroundMask, -1);
   // Friction patches: thin static boxes whose top is kFrictionPatchLift_m above the plane, so a
   // wheel on a patch rests on the patch (the plane contact stays separated and carries no load).
@@ -432,7 +438,8 @@ void PhysicsWorld::build_bodies() {
     const btTransform tf(btQuaternion::getIdentity(),
                          btVector3(0.5 * (p.x_min_m + p.x_max_m), 0.5 * (p.y_min_m + p.y_max_m),
                                    kFrictionPatchLift_m - half.z()));
-    add_static(std::move(shape), tf, p.wheel_friction, cg::kGround, cg::kGroundMask, -1);
+    add_static(std::move(shape), tf, rigid ? 0.0 : p.wheel_friction, cg::kGround,
+               cg::kGroundMask, -1);
   }
 
   for (std::size_t i = 0; i < config_.obstacles.size(); ++i) {
@@ -633,6 +640,22 @@ void PhysicsWorld::collect_contacts() {
         const btCollisionObject* ground = ground0 ? o0 : o1;
         const btCollisionObject* other = ground0 ? o1 : o0;
         const auto it = robot_index_.find(other);
+        if (it != robot_index_.end() &&
+            robots_[it->second]->body_model() == robots::BodyModel::Rigid) {
+          // One body for the whole robot: each point's compound child tells the wheel (caster
+          // and chassis points carry no traction). Bullet's ground friction is 0 for this body
+          // (the wheels, the caster and the chassis slide freely on it); mu comes by position.
+          auto& robot = *robots_[it->second];
+          for (int k = 0; k < manifold->getNumContacts(); ++k) {
+            const btManifoldPoint& cp = manifold->getContactPoint(k);
+            const int wheel = robot.wheel_of(other, ground0 ? cp.m_index1 : cp.m_index0);
+            if (wheel < 0) continue;
+            const btVector3& at = ground0 ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA();
+            robot.add_ground_contact(wheel, std::max(0.0, cp.getAppliedImpulse()) / dt_s_,
+                                     surface_friction_at(at.x(), at.y()));
+          }
+          continue;
+        }
         const int wheel = it == robot_index_.end() ? -1 : robots_[it->second]->wheel_of(other);
         if (wheel >= 0) {
           double impulse = 0.0;

@@ -55,6 +55,45 @@ void configure_collider(btMultiBodyLinkCollider& collider, btCollisionShape* sha
   collider.setActivationState(DISABLE_DEACTIVATION);  // never sleep
 }
 
+// Lateral radius of the rigid body's wheel caps (m): the wheel sphere cut to a vertical cylinder
+// about the wheel centre, so the cap stays inside the chassis cylinder (wheel at 52.5 mm, chassis
+// radius 55 mm) while its contact with the ground stays straight below the wheel centre for
+// pitch and roll up to asin(2 / 16) = 7 degrees.
+constexpr double kWheelCapRadius_m = 0.002;
+
+// A sphere of `radius` intersected with the vertical cylinder of `lateral` radius through its
+// centre: the rigid body's wheel collider. Exact support mapping, no margin.
+class WheelCapShape : public btConvexInternalShape {
+ public:
+  WheelCapShape(double radius, double lateral)
+      : radius_(radius), lateral_(std::min(lateral, radius)),
+        rim_z_(std::sqrt(radius * radius - lateral_ * lateral_)) {
+    m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
+    setMargin(0.0);
+  }
+  btVector3 localGetSupportingVertexWithoutMargin(const btVector3& dir) const override {
+    const double n = std::hypot(dir.x(), dir.y());
+    const double len = dir.length();
+    if (!(len > 0.0)) return btVector3(0.0, 0.0, -radius_);
+    if (radius_ * n <= lateral_ * len) return dir * (radius_ / len);  // on the sphere
+    return btVector3(lateral_ * dir.x() / n, lateral_ * dir.y() / n,
+                     dir.z() < 0.0 ? -rim_z_ : rim_z_);  // on the cut's rim
+  }
+  void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* dirs, btVector3* out,
+                                                         int count) const override {
+    for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(dirs[i]);
+  }
+  void calculateLocalInertia(btScalar, btVector3& inertia) const override {
+    inertia.setZero();  // the robot body's inertia is set explicitly
+  }
+  const char* getName() const override { return "WheelCap"; }
+
+ private:
+  double radius_;
+  double lateral_;
+  double rim_z_;
+};
+
 }  // namespace
 
 double brush_traction_N(double slip_mps, double stiffness_N_per_mps, double mu_N) {
@@ -135,9 +174,10 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
     : world_(&world), model_(model), params_(params), traction_(traction), actual_(actual) {
   validate_body_params(params_);
   require_positive_dt(dt_s);
-  if (model_ == BodyModel::Planar && traction_.model != worlds::WheelContactModel::Creep) {
+  if (model_ != BodyModel::Multibody && traction_.model != worlds::WheelContactModel::Creep) {
     throw std::invalid_argument(
-        "the planar robot body needs the creep wheel contact (its wheels have no Bullet contact)");
+        "the rigid and planar robot bodies need the creep wheel contact (their wheels have no "
+        "Bullet friction)");
   }
   require_positive("left_wheel_radius_scale", actual_.left_wheel_radius_scale);
   require_positive("right_wheel_radius_scale", actual_.right_wheel_radius_scale);
@@ -192,25 +232,54 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
 
   robot_com_z_ = (mc * chassis_z + mw * (wheel_radius_[0] + wheel_radius_[1])) / robot_mass_;
   dt_s_ = dt_s;
-  if (model_ == BodyModel::Planar) {
-    build_planar(axle_pose, chassis_z);
-  } else {
+  if (model_ == BodyModel::Multibody) {
     build_multibody(axle_pose, chassis_z);
+  } else {
+    build_rigid(axle_pose, chassis_z, model_ == BodyModel::Planar);
   }
 }
 
-void DiffDriveRobot::build_planar(const worlds::Pose2& axle_pose, double chassis_z) {
+void DiffDriveRobot::build_rigid(const worlds::Pose2& axle_pose, double chassis_z, bool planar) {
   const auto& p = params_;
-  // One rigid body for the whole robot, its origin at the robot's centre of mass (chassis
-  // centroid height); the chassis cylinder stays centred on the axle midpoint.
-  com_in_body_ = btVector3(robot_com_x_, 0.0, chassis_z);
-  btTransform cylinder_in_com;
-  cylinder_in_com.setIdentity();
-  cylinder_in_com.setOrigin(btVector3(-robot_com_x_, 0.0, 0.0));
-  chassis_shape_->updateChildTransform(0, cylinder_in_com);
-  // Only the yaw inertia: the body cannot pitch or roll (zero inverse inertia about x and y).
+  // One rigid body for the whole robot, its origin at the robot's centre of mass (planar: at the
+  // chassis centroid height); the chassis cylinder stays centred on the axle midpoint.
+  com_in_body_ = btVector3(robot_com_x_, 0.0, planar ? chassis_z : robot_com_z_);
+  btTransform child;
+  child.setIdentity();
+  child.setOrigin(btVector3(0.0, 0.0, chassis_z) - com_in_body_);
+  chassis_shape_->updateChildTransform(0, child);
+  btVector3 inertia(0.0, 0.0, robot_yaw_inertia_);  // planar: no pitch or roll (zero inverse)
+  if (!planar) {
+    // Wheel caps (children 1, 2) and the caster sphere (child 3) carry the robot on the ground.
+    const double side[2] = {0.5, -0.5};
+    for (std::size_t w = 0; w < 2; ++w) {
+      wheel_caps_[w] = std::make_unique<WheelCapShape>(wheel_radius_[w], kWheelCapRadius_m);
+      child.setOrigin(btVector3(0.0, side[w] * axle_length_, wheel_radius_[w]) - com_in_body_);
+      chassis_shape_->addChildShape(child, wheel_caps_[w].get());
+    }
+    child.setOrigin(btVector3(p.caster_offset_m, 0.0, p.caster_radius_m) - com_in_body_);
+    chassis_shape_->addChildShape(child, caster_shape_.get());
+    // The multibody's inertia about the robot's COM with the wheels locked to the chassis (as
+    // their motors hold them): chassis cylinder about its COM plus the parallel-axis terms,
+    // wheel discs (spin about y) at their centres; products of inertia (< 1e-7 kg m^2) dropped.
+    const double mc = p.chassis_mass_kg;
+    const double rc = p.chassis_radius_m;
+    const double hc = p.chassis_height_m;
+    const double mw = p.wheel_mass_kg;
+    const double dxc = p.chassis_com_x_m - robot_com_x_;
+    const double dzc = chassis_z - robot_com_z_;
+    double ixx = mc * (3.0 * rc * rc + hc * hc) / 12.0 + mc * dzc * dzc;
+    double iyy = ixx + mc * dxc * dxc;
+    for (std::size_t w = 0; w < 2; ++w) {
+      const double rw = wheel_radius_[w];
+      const double dz = rw - robot_com_z_;
+      ixx += 0.25 * mw * rw * rw + mw * (0.25 * axle_length_ * axle_length_ + dz * dz);
+      iyy += 0.5 * mw * rw * rw + mw * (robot_com_x_ * robot_com_x_ + dz * dz);
+    }
+    inertia = btVector3(ixx, iyy, robot_yaw_inertia_);
+  }
   btRigidBody::btRigidBodyConstructionInfo info(robot_mass_, nullptr, chassis_shape_.get(),
-                                                btVector3(0.0, 0.0, robot_yaw_inertia_));
+                                                inertia);
   const btQuaternion yaw(btVector3(0, 0, 1), axle_pose.theta_rad);
   const btTransform origin_tf(yaw, btVector3(axle_pose.x_m, axle_pose.y_m, 0.0));
   info.m_startWorldTransform = btTransform(yaw, origin_tf * com_in_body_);
@@ -220,16 +289,21 @@ void DiffDriveRobot::build_planar(const worlds::Pose2& axle_pose, double chassis
   info.m_spinningFriction = 0.0;
   info.m_linearDamping = 0.0;
   info.m_angularDamping = 0.0;
-  planar_body_ = std::make_unique<btRigidBody>(info);
-  planar_body_->setLinearFactor(btVector3(1.0, 1.0, 0.0));   // x, y
-  planar_body_->setAngularFactor(btVector3(0.0, 0.0, 1.0));  // yaw
-  // No gravity (the ground carries it; the wheel loads are computed) and no gyroscopic term
-  // (the spin axis stays vertical).
-  planar_body_->setFlags(BT_DISABLE_WORLD_GRAVITY);
-  planar_body_->setActivationState(DISABLE_DEACTIVATION);
-  world_->addRigidBody(planar_body_.get(), collision_group::kChassis,
-                       collision_group::kPlanarChassisMask);
-  planar_body_->setGravity(btVector3(0.0, 0.0, 0.0));
+  rigid_body_ = std::make_unique<btRigidBody>(info);
+  rigid_body_->setActivationState(DISABLE_DEACTIVATION);
+  if (planar) {
+    rigid_body_->setLinearFactor(btVector3(1.0, 1.0, 0.0));   // x, y
+    rigid_body_->setAngularFactor(btVector3(0.0, 0.0, 1.0));  // yaw
+    // No gravity (the ground carries it; the wheel loads are computed) and no gyroscopic term
+    // (the spin axis stays vertical).
+    rigid_body_->setFlags(BT_DISABLE_WORLD_GRAVITY);
+    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis,
+                         collision_group::kPlanarChassisMask);
+    rigid_body_->setGravity(btVector3(0.0, 0.0, 0.0));
+  } else {
+    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis,
+                         collision_group::kChassisMask);
+  }
 }
 
 void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chassis_z) {
@@ -323,8 +397,8 @@ void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chas
 }
 
 DiffDriveRobot::~DiffDriveRobot() {
-  if (planar_body_) {
-    world_->removeRigidBody(planar_body_.get());
+  if (rigid_body_) {
+    world_->removeRigidBody(rigid_body_.get());
     return;
   }
   for (auto& motor : motors_) world_->removeMultiBodyConstraint(motor.get());
@@ -364,29 +438,29 @@ const btMultiBody& DiffDriveRobot::multibody() const {
 }
 
 const btRigidBody& DiffDriveRobot::rigid_body() const {
-  if (!planar_body_) throw std::logic_error("DiffDriveRobot::rigid_body: the robot is a multibody");
-  return *planar_body_;
+  if (!rigid_body_) throw std::logic_error("DiffDriveRobot::rigid_body: the robot is a multibody");
+  return *rigid_body_;
 }
 
 const btCollisionObject* DiffDriveRobot::chassis_object() const {
-  if (planar_body_) return planar_body_.get();
+  if (rigid_body_) return rigid_body_.get();
   return colliders_[0].get();
 }
 
 btTransform DiffDriveRobot::com_transform() const {
-  return planar_body_ ? planar_body_->getWorldTransform() : body_->getBaseWorldTransform();
+  return rigid_body_ ? rigid_body_->getWorldTransform() : body_->getBaseWorldTransform();
 }
 
 btVector3 DiffDriveRobot::com_velocity() const {
-  return planar_body_ ? planar_body_->getLinearVelocity() : body_->getBaseVel();
+  return rigid_body_ ? rigid_body_->getLinearVelocity() : body_->getBaseVel();
 }
 
 btVector3 DiffDriveRobot::angular_velocity() const {
-  return planar_body_ ? planar_body_->getAngularVelocity() : body_->getBaseOmega();
+  return rigid_body_ ? rigid_body_->getAngularVelocity() : body_->getBaseOmega();
 }
 
 btVector3 DiffDriveRobot::wheel_centre(int wheel) const {
-  if (planar_body_) {
+  if (rigid_body_) {
     const double side = wheel == kLeftWheelLink ? 0.5 : -0.5;
     return body_frame() * btVector3(0.0, side * axle_length_,
                                     wheel_radius_[static_cast<std::size_t>(wheel)]);
@@ -428,7 +502,7 @@ WheelState DiffDriveRobot::wheel_state(int link) const {
   const btVector3 velocity = com_velocity() + angular_velocity().cross(centre - base.getOrigin());
   const auto w = static_cast<std::size_t>(link);
   WheelState s;
-  s.omega_radps = planar_body_ ? wheel_omega_[w] : body_->getJointVel(link);
+  s.omega_radps = rigid_body_ ? wheel_omega_[w] : body_->getJointVel(link);
   s.rim_speed_mps = s.omega_radps * wheel_radius_[w];
   s.ground_speed_mps = velocity.dot(forward);
   s.lateral_speed_mps = velocity.dot(left);
@@ -477,11 +551,11 @@ std::array<double, 2> DiffDriveRobot::quasi_static_wheel_loads_N(double gravity_
 }
 
 void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) {
-  if (planar_body_) {
+  if (rigid_body_) {
     // At the chassis centre of mass, as on the multibody's base.
     const btVector3 at = com_transform().getBasis() *
                          btVector3(params_.chassis_com_x_m - robot_com_x_, 0.0, 0.0);
-    planar_body_->applyForce(btVector3(fx_N, fy_N, 0.0), at);
+    rigid_body_->applyForce(btVector3(fx_N, fy_N, 0.0), at);
   } else {
     body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
   }
@@ -491,25 +565,31 @@ void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) 
   }
 }
 
-int DiffDriveRobot::wheel_of(const btCollisionObject* object) const {
-  if (planar_body_) return -1;
+int DiffDriveRobot::wheel_of(const btCollisionObject* object, int child_index) const {
+  if (rigid_body_) {
+    if (object != rigid_body_.get() || model_ != BodyModel::Rigid) return -1;
+    return child_index == 1 ? 0 : child_index == 2 ? 1 : -1;  // the wheel caps
+  }
   if (object == colliders_[1].get()) return 0;
   if (object == colliders_[2].get()) return 1;
   return -1;
 }
 
 void DiffDriveRobot::advance_wheels() {
-  if (!planar_body_) return;
+  if (!rigid_body_) return;
   // The velocity motor: the spin that reaches the target this step, within the torque cap
   // (torque * dt of angular impulse). The traction's moment about the axle is passed to the
   // chassis (as on the multibody, whose motor holds the wheel against it: its cap is far above
   // mu N r).
   const double cap = params_.wheel_torque_max_Nm * dt_s_;
   const double target[2] = {command_.left_radps, command_.right_radps};
+  const btVector3 axle = com_transform().getBasis().getColumn(1);
   for (std::size_t w = 0; w < 2; ++w) {
     const double inertia = 0.5 * params_.wheel_mass_kg * wheel_radius_[w] * wheel_radius_[w];
     const double impulse = std::clamp(inertia * (target[w] - wheel_omega_[w]), -cap, cap);
     wheel_omega_[w] += impulse / inertia;
+    // The motor's reaction on the chassis (pitch; masked for the planar body).
+    if (impulse != 0.0) rigid_body_->applyTorqueImpulse(-impulse * axle);
   }
 }
 
@@ -530,8 +610,8 @@ void DiffDriveRobot::apply_creep_traction() {
   const btVector3 com = frame * btVector3(robot_com_x_, 0.0, 0.0);
   // Multibody: the commanded speed (its motor holds the wheel at the target within the step);
   // planar: the wheel's spin state, which is the command unless the torque cap limits it.
-  const double spin[2] = {planar_body_ ? wheel_omega_[0] : command_.left_radps,
-                          planar_body_ ? wheel_omega_[1] : command_.right_radps};
+  const double spin[2] = {rigid_body_ ? wheel_omega_[0] : command_.left_radps,
+                          rigid_body_ ? wheel_omega_[1] : command_.right_radps};
 
   // Per wheel: the velocity of the chassis-fixed point at the contact (vg) and the contact
   // point's slip velocity v = vg + (spin axle) x (contact - centre), spin = the commanded wheel
@@ -678,8 +758,8 @@ void DiffDriveRobot::apply_creep_traction() {
     // applied to the chassis directly, so the motor row need not cancel it every step (at
     // dt = 8 ms the wheel's 1.3e-6 kg m^2 would gain ~10 rad/s per step and the 10-iteration
     // solver would not quite take it back).
-    if (planar_body_) {
-      planar_body_->applyForce(force, wheel_contact_point(w) - base_pos);
+    if (rigid_body_) {
+      rigid_body_->applyForce(force, wheel_contact_point(w) - base_pos);
     } else {
       body_->addLinkForce(w, force);
       body_->addBaseTorque(btVector3(0.0, 0.0, -wheel_radius_[wi]).cross(force));
@@ -706,7 +786,7 @@ RobotState DiffDriveRobot::state() const {
 }
 
 bool DiffDriveRobot::owns(const btCollisionObject* object) const {
-  if (planar_body_) return object == planar_body_.get();
+  if (rigid_body_) return object == rigid_body_.get();
   return std::any_of(colliders_.begin(), colliders_.end(),
                      [object](const auto& c) { return c.get() == object; });
 }

@@ -12,6 +12,14 @@
 // Wheels collide as SPHERES of wheel_radius_m, and only with the ground (they model the wheel's
 // ground contact); the chassis cylinder is the robot's envelope against other robots and obstacles.
 //
+// Rigid model: the whole robot is one 6-DOF btRigidBody (the multibody's mass and inertia with
+// the wheels locked to the chassis, as their motors hold them) whose compound collider holds the
+// chassis cylinder, the caster sphere and, for each wheel, a narrow cap of the wheel's sphere
+// (radius wheel_radius_m about the wheel centre, cut to a vertical cylinder of 2 mm radius so it
+// stays inside the chassis envelope): Bullet carries the normal loads and the pitch and roll;
+// each wheel's spin is a 1-D state driven by the velocity motor within its torque cap (its
+// reaction on the chassis included), and the creep traction acts at the contact points.
+//
 // Planar model: the whole robot (chassis and wheels) is one btRigidBody with the robot's mass and
 // yaw inertia about its centre of mass, confined to the ground plane (x, y, yaw; Bullet's linear
 // and angular factors), colliding by the same chassis cylinder with robots, walls and obstacles
@@ -57,6 +65,7 @@ inline constexpr int kPlanarChassisMask = kObstacle | kChassis;
 /// Which Bullet body a robot is built as.
 enum class BodyModel {
   Multibody,  ///< btMultiBody: chassis, two motorised wheel links, caster link (the reference)
+  Rigid,      ///< one 6-DOF btRigidBody on wheel-cap and caster contacts; wheel spin analytic (creep only)
   Planar,     ///< one btRigidBody in the ground plane; wheels and their loads analytic (creep only)
 };
 
@@ -179,7 +188,7 @@ class DiffDriveRobot {
   [[nodiscard]] double origin_height_m() const;
   [[nodiscard]] double tilt_rad() const;
 
-  /// Planar body: advances each wheel's spin one step towards its command (velocity motor,
+  /// Rigid and planar bodies: advances each wheel's spin one step towards its command (velocity motor,
   /// torque capped at wheel_torque_max_Nm). Call before apply_creep_traction(); no-op for the
   /// multibody, whose motors are Bullet constraints.
   void advance_wheels();
@@ -206,8 +215,9 @@ class DiffDriveRobot {
   /// the creep predictor does not expect it to last; otherwise call it before the step and the
   /// predictor treats it as a sustained load.
   void add_chassis_force(double fx_N, double fy_N, bool one_step = false);
-  /// Whether a collision object is this robot's wheel; returns 0 (left), 1 (right) or -1.
-  [[nodiscard]] int wheel_of(const btCollisionObject* object) const;
+  /// Whether a collision object is this robot's wheel; returns 0 (left), 1 (right) or -1. For the
+  /// rigid body, pass the contact point's compound child index (btManifoldPoint::m_index0/1).
+  [[nodiscard]] int wheel_of(const btCollisionObject* object, int child_index = -1) const;
 
   [[nodiscard]] const WheelTraction& traction() const { return traction_; }
   [[nodiscard]] const BodyCalibration& calibration() const { return actual_; }
@@ -219,7 +229,7 @@ class DiffDriveRobot {
 
   [[nodiscard]] const worlds::RobotBodyParams& params() const { return params_; }
   [[nodiscard]] BodyModel body_model() const { return model_; }
-  /// The Bullet multibody (BodyModel::Multibody) or rigid body (BodyModel::Planar); the other
+  /// The Bullet multibody (BodyModel::Multibody) or rigid body (Rigid, Planar); the other
   /// throws std::logic_error.
   [[nodiscard]] const btMultiBody& multibody() const;
   [[nodiscard]] const btRigidBody& rigid_body() const;
@@ -240,7 +250,7 @@ class DiffDriveRobot {
   [[nodiscard]] btVector3 angular_velocity() const;
   [[nodiscard]] btVector3 wheel_centre(int wheel) const;
   void build_multibody(const worlds::Pose2& axle_pose, double chassis_z);
-  void build_planar(const worlds::Pose2& axle_pose, double chassis_z);
+  void build_rigid(const worlds::Pose2& axle_pose, double chassis_z, bool planar);
 
   struct GroundContact {
     double load_N{0.0};
@@ -279,7 +289,8 @@ class DiffDriveRobot {
   std::array<std::unique_ptr<btMultiBodyLinkCollider>, 4>
       colliders_;                                                 ///< base, left, right, caster
   std::array<std::unique_ptr<btMultiBodyJointMotor>, 2> motors_;  ///< left, right
-  std::unique_ptr<btRigidBody> planar_body_;  ///< BodyModel::Planar: the whole robot
+  std::array<std::unique_ptr<btConvexInternalShape>, 2> wheel_caps_;  ///< BodyModel::Rigid
+  std::unique_ptr<btRigidBody> rigid_body_;  ///< BodyModel::Rigid, Planar: the whole robot
 };
 
 }  // namespace hybridnav::robots

@@ -142,13 +142,14 @@ struct ControllerSpec {
   double speed_fraction{0.5};        ///< s in the scaling F (the paper's 1/2)
 };
 
-/// Physics step settings: `reference` (16 substeps, 10 solver iterations) or `fast`
-/// (kFastSubsteps, kFastSolverIterations; accuracy against the reference: docs/physics.md).
+/// Physics settings: `reference` (multibody robots, 16 substeps, 10 solver iterations) or `fast`
+/// (rigid-body robots under the creep contact, kFastSubsteps, kFastSolverIterations; accuracy
+/// against the reference: docs/physics.md).
 enum class PhysicsProfile { Reference, Fast };
 inline constexpr int kReferenceSubsteps = 16;
 inline constexpr int kReferenceSolverIterations = 10;
 inline constexpr int kFastSubsteps = 8;
-inline constexpr int kFastSolverIterations = 10;
+inline constexpr int kFastSolverIterations = 5;
 
 /// Fixed rates and duration.
 struct TimingSpec {

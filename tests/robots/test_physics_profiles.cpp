@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 #include "engine/physics_world.hpp"
@@ -118,7 +117,7 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
   const Replay ref = replay(profile_world(worlds::kReferenceSubsteps, worlds::kReferenceSolverIterations,
                                           WheelContactModel::Creep, BodyModel::Multibody));
   const Replay fast = replay(profile_world(worlds::kFastSubsteps, worlds::kFastSolverIterations,
-                                           WheelContactModel::Creep, BodyModel::Multibody));
+                                           WheelContactModel::Creep, BodyModel::Rigid));
   REQUIRE(ref.wall_contact_ticks > 100);  // robot c really pushed against the wall
   double max_pose = 0.0;
   for (std::size_t i = 0; i < ref.final_poses.size(); ++i) {
@@ -168,31 +167,3 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
   CHECK(worst_w <= 0.01);
 }
 
-TEST_CASE("diag", "[.diag]") {
-  using hybridnav::robots::BodyModel;
-  using worlds::WheelContactModel;
-  PhysicsWorld ref(profile_world(16, 10, WheelContactModel::Creep, BodyModel::Multibody));
-  const int fsub = std::getenv("FSUB") ? std::atoi(std::getenv("FSUB")) : 8;
-  PhysicsWorld fast(profile_world(fsub, 10, WheelContactModel::Creep, BodyModel::Planar));
-  for (std::uint64_t k = 0; k < 1000; ++k) {
-    for (PhysicsWorld* w : {&ref, &fast}) {
-      for (std::size_t i = 0; i < w->robot_count(); ++i) {
-        const auto [v, om] = command(i, k);
-        const double half = 0.5 * om * 0.105;
-        w->robot(i).command_wheel_speeds((v - half) / 0.016, (v + half) / 0.016);
-      }
-      const int sub = w == &ref ? 16 : fsub;
-      for (int s = 0; s < sub; ++s) w->step();
-    }
-    const double t = (k + 1) * kPeriod;
-    if (t > 29.9 && t < 30.5) {
-      const auto a = ref.robot(0).state();
-      const auto b = fast.robot(0).state();
-      std::printf("t %.3f v %.5f %.5f  NL %.3f %.3f NR %.3f %.3f FL %.3f %.3f tilt %.4f h %.5f gL %.5f %.5f wL %.3f %.3f\n", t,
-                  a.forward_speed_mps, b.forward_speed_mps, a.left.normal_load_N, b.left.normal_load_N,
-                  a.right.normal_load_N, b.right.normal_load_N, a.left.traction_forward_N,
-                  b.left.traction_forward_N, ref.robot(0).tilt_rad(), ref.robot(0).origin_height_m(),
-                  a.left.ground_speed_mps, b.left.ground_speed_mps, a.left.omega_radps, b.left.omega_radps);
-    }
-  }
-}

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/physics_world.hpp"
+#include "worlds/scenario.hpp"
 #include "tests/robots/physics_test_helpers.hpp"
 
 using hybridnav::engine::BodyDistance;
@@ -17,6 +18,7 @@ using hybridnav::engine::circle_obstacle_distance;
 using hybridnav::engine::ContactEvent;
 using hybridnav::engine::PairKind;
 using hybridnav::engine::PhysicsWorld;
+using hybridnav::robots::BodyModel;
 using hybridnav::engine::PhysicsWorldConfig;
 using hybridnav::worlds::ObstacleGeometry;
 using hybridnav::worlds::Pose2;
@@ -65,6 +67,18 @@ PhysicsWorldConfig arena_config() {
   return c;
 }
 
+// The same arena with the given robot body; the rigid body at the fast profile's step and
+// iterations (the configuration it is used in).
+PhysicsWorldConfig arena_config(BodyModel body) {
+  PhysicsWorldConfig c;
+  c.body_model = body;
+  if (body == BodyModel::Rigid) {
+    c.dt_s = 0.033 / hybridnav::worlds::kFastSubsteps;
+    c.solver_iterations = hybridnav::worlds::kFastSolverIterations;
+  }
+  return c;
+}
+
 // Drives every robot straight at `wheel_radps` until the first step with a contact event (or
 // `max_s`); returns that step's events.
 std::vector<ContactEvent> drive_until_contact(PhysicsWorld& world, double wheel_radps,
@@ -92,7 +106,7 @@ std::string message_of(const PhysicsWorldConfig& c) {
 
 TEST_CASE("two robots driven into each other register robot-robot contacts",
           "[physics][contacts]") {
-  auto c = arena_config();
+  auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.robots.push_back({"alice", {}, {-0.2, 0.0, 0.0}});
   c.robots.push_back({"bob", {}, {0.2, 0.0, kPi}});
   PhysicsWorld world(c);
@@ -132,7 +146,7 @@ TEST_CASE("two robots driven into each other register robot-robot contacts",
 
 TEST_CASE("a robot driven into a wall registers a robot-obstacle contact with the wall",
           "[physics][contacts]") {
-  auto c = arena_config();
+  auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.robots.push_back({"walker", {}, {1.3, 0.5, 0.0}});  // x_max = 1.6
   PhysicsWorld world(c);
   REQUIRE(world.static_bodies().size() == 4);
@@ -162,9 +176,10 @@ TEST_CASE(
       {"pillar", disc(0.0, 0.6, 0.08), {0.0, 0.2, kPi / 2.0}},
       {"rock", ellipse(-0.6, -0.3, 0.15, 0.07, 0.5), {-0.1, -0.1, kPi + 0.3}},
   };
+  const BodyModel body = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   for (const auto& k : cases) {
     INFO(k.name);
-    auto c = arena_config();
+    auto c = arena_config(body);
     c.obstacles.push_back({"virtual", ObstacleGeometry{}});  // Kind::None: no body
     c.obstacles.push_back({k.name, k.geometry});
     c.robots.push_back({"r", {}, k.start});
@@ -183,7 +198,7 @@ TEST_CASE(
 }
 
 TEST_CASE("driving on open ground produces no contact events", "[physics][contacts]") {
-  auto c = arena_config();
+  auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.ground.patches.push_back({-0.5, 0.5, -0.5, 0.5, 0.3});
   c.robots.push_back({"a", {}, {-0.8, 0.0, 0.0}});
   PhysicsWorld world(c);
@@ -351,6 +366,7 @@ TEST_CASE("bad configurations fail before stepping with clear messages", "[physi
 TEST_CASE("two worlds from the same config give bit-identical trajectories",
           "[physics][determinism]") {
   auto c = arena_config();
+  c.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   c.ground.patches.push_back({-0.3, 0.3, -0.6, 0.6, 0.2});
   c.obstacles.push_back({"crate", box(0.6, 0.0, 0.2, 0.3, 0.4)});
   c.obstacles.push_back({"rock", ellipse(-0.7, 0.4, 0.15, 0.08, 0.2)});

@@ -1,6 +1,7 @@
 // The creep (brush-model) wheel-ground contact: the traction law itself, the steady slip under a
 // known load against the law's own prediction (three stiffnesses, linear and saturated regime),
-// graded slip over a friction sweep, calibration errors and chassis pushes.
+// graded slip over a friction sweep, calibration errors and chassis pushes; each for the
+// multibody robot (reference profile) and the rigid-body robot (fast profile).
 
 #include <catch2/catch.hpp>
 
@@ -13,10 +14,17 @@
 
 using hybridnav::engine::ChassisPush;
 using hybridnav::engine::PhysicsWorld;
+using hybridnav::robots::BodyModel;
 using hybridnav::robots::brush_slip_mps;
 using hybridnav::robots::brush_traction_N;
 using hybridnav::robots::brush_traction_slope;
 namespace test = hybridnav::test;
+
+namespace {
+
+const char* body_name(BodyModel b) { return b == BodyModel::Multibody ? "multibody" : "rigid"; }
+
+}  // namespace
 
 TEST_CASE("the brush traction law: linear at small slip, saturating at mu N, and its inverse",
           "[robots][creep]") {
@@ -49,8 +57,10 @@ struct SteadySlip {
 
 // Straight driving at constant wheel speeds against a constant drag on the chassis (along
 // -heading): in steady state each wheel transmits drag / 2.
-SteadySlip steady_slip_under_drag(double stiffness, double mu, double drag_N, double dt_s) {
+SteadySlip steady_slip_under_drag(double stiffness, double mu, double drag_N, double dt_s,
+                                  BodyModel body) {
   auto config = test::single_robot_config(mu);
+  config.body_model = body;
   config.ground.slip_stiffness_N_per_mps = stiffness;
   config.dt_s = dt_s;
   PhysicsWorld world(config);
@@ -85,17 +95,18 @@ TEST_CASE("creep: the steady slip under a known load is the brush model's predic
     double force_fraction;  ///< per-wheel traction / (mu N_static)
   };
   const double static_load = 1.0214;  // per wheel, from the body's statics (docs/physics.md)
+  const BodyModel body = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   for (double dt : {0.033 / 16.0, 0.033 / 8.0, 0.033 / 6.0}) {
     for (double C : {2.0, 5.0, 20.0}) {
       for (const Regime& g : {Regime{"linear", 1.0, 0.1}, Regime{"saturated", 0.1, 0.85}}) {
         const double drag = 2.0 * g.force_fraction * g.mu * static_load;
-        const SteadySlip s = steady_slip_under_drag(C, g.mu, drag, dt);
+        const SteadySlip s = steady_slip_under_drag(C, g.mu, drag, dt, body);
         const double predicted = brush_slip_mps(0.5 * drag, C, g.mu * s.load_N);
         const double linear = 0.5 * drag / C;
-        std::printf("creep dt %.5f C %4.1f %-9s mu %.1f: load %.4f N, slip %.5f m/s, brush %.5f "
-                    "(linear %.5f)\n",
-                    dt, C, g.name, g.mu, s.load_N, s.slip_mps, predicted, linear);
-        CAPTURE(dt, C, g.name, s.load_N);
+        std::printf("creep %-9s dt %.5f C %4.1f %-9s mu %.1f: load %.4f N, slip %.5f m/s, brush "
+                    "%.5f (linear %.5f)\n",
+                    body_name(body), dt, C, g.name, g.mu, s.load_N, s.slip_mps, predicted, linear);
+        CAPTURE(body_name(body), dt, C, g.name, s.load_N);
         CHECK(s.slip_mps == Approx(predicted).epsilon(0.02));
         CHECK(s.load_N == Approx(static_load).epsilon(0.1));  // the drag pitches the robot
         CHECK(s.lateral_mps < 1e-4);
@@ -108,8 +119,10 @@ TEST_CASE("creep: the steady slip under a known load is the brush model's predic
 namespace {
 
 // Mean slip speed (forward and lateral together) of both wheels on a steady circle.
-double circle_slip(double mu) {
-  PhysicsWorld world(test::single_robot_config(mu));
+double circle_slip(double mu, BodyModel body) {
+  auto config = test::single_robot_config(mu);
+  config.body_model = body;
+  PhysicsWorld world(config);
   auto& r = world.robot(0);
   r.command_wheel_speeds(4.0, 12.5);
   double sum = 0.0;
@@ -127,10 +140,12 @@ double circle_slip(double mu) {
 }  // namespace
 
 TEST_CASE("creep: a friction sweep gives graded slip", "[robots][creep]") {
+  const BodyModel body = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   double previous = 0.0;
   for (double mu : {1.0, 0.5, 0.3, 0.1}) {
-    const double slip = circle_slip(mu);
-    std::printf("circle (4, 12.5) rad/s, mu %.1f: mean slip %.5f m/s\n", mu, slip);
+    const double slip = circle_slip(mu, body);
+    std::printf("circle (4, 12.5) rad/s, %s, mu %.1f: mean slip %.5f m/s\n", body_name(body), mu,
+                slip);
     CHECK(slip > previous);
     if (previous > 0.0) CHECK(slip > 1.005 * previous);
     previous = slip;
@@ -139,6 +154,7 @@ TEST_CASE("creep: a friction sweep gives graded slip", "[robots][creep]") {
 
 TEST_CASE("creep: a low-friction patch makes the robot slide", "[robots][creep]") {
   auto config = test::single_robot_config(1.0);
+  config.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   config.ground.patches.push_back({-0.5, 1.0, -0.5, 0.5, 0.05});
   PhysicsWorld world(config);
   auto& r = world.robot(0);
@@ -157,6 +173,7 @@ TEST_CASE("creep: a low-friction patch makes the robot slide", "[robots][creep]"
 
 TEST_CASE("calibration errors: the built robot has the actual radii and axle", "[robots][calibration]") {
   auto config = test::single_robot_config(1.0);
+  config.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   config.calibrations.push_back({1.02, 0.99, 1.03});
   PhysicsWorld world(config);
   auto& r = world.robot(0);
@@ -178,6 +195,7 @@ TEST_CASE("calibration errors: the built robot has the actual radii and axle", "
 
 TEST_CASE("a push is an impulse on the chassis", "[robots][push]") {
   auto config = test::single_robot_config(1.0);
+  config.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   PhysicsWorld world(config);
   for (int k = 0; k < 50; ++k) world.step();  // settle the contact loads
   world.schedule_push({world.time_s() + 0.01, 0, 0.0, 0.027, false});
@@ -189,8 +207,7 @@ TEST_CASE("a push is an impulse on the chassis", "[robots][push]") {
     if (!applied.empty()) {
       REQUIRE(applied.size() == 1);
       CHECK(applied[0].impulse_y_Ns == 0.027);
-      const btVector3 v = world.robot(0).multibody().getBaseVel();
-      vy_after = v.y();
+      vy_after = world.robot(0).state().left.lateral_speed_mps;  // heading +x: left is +y
       break;
     }
   }
