@@ -71,6 +71,7 @@ PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, 
       p_true_(2 * n_),
       theta_true_(n_),
       axle_(2 * n_),
+      centres_(2 * n_),
       ring_(static_cast<std::size_t>(s.noise.delay_ticks) + 1, std::vector<double>(3 * n_)),
       obs_pos_(2 * n_),
       obs_theta_(n_),
@@ -108,12 +109,18 @@ void PhysicsRun::measure_true() {
   metrics_.observe(t_, p_true_, events_);
   // Robotarium-style checks on the robots' centres.
   bool close = false;
+  const double o = s_.metrics.too_close_offset_m;
+  const double limit = s_.metrics.too_close_m;
+  for (std::size_t i = 0; i < n_; ++i) {  // the offset centres, once per robot
+    centres_[2 * i] = axle_[2 * i] + o * std::cos(theta_true_[i]);
+    centres_[2 * i + 1] = axle_[2 * i + 1] + o * std::sin(theta_true_[i]);
+  }
   for (std::size_t i = 0; i < n_ && !close; ++i) {
     for (std::size_t j = i + 1; j < n_; ++j) {
-      const double o = s_.metrics.too_close_offset_m;
-      const double dx = (axle_[2 * i] + o * std::cos(theta_true_[i])) - (axle_[2 * j] + o * std::cos(theta_true_[j]));
-      const double dy = (axle_[2 * i + 1] + o * std::sin(theta_true_[i])) - (axle_[2 * j + 1] + o * std::sin(theta_true_[j]));
-      if (std::hypot(dx, dy) < s_.metrics.too_close_m) {
+      const double dx = centres_[2 * i] - centres_[2 * j];
+      const double dy = centres_[2 * i + 1] - centres_[2 * j + 1];
+      if (dx * dx + dy * dy > 1.000001 * limit * limit) continue;  // clearly apart: no hypot
+      if (std::hypot(dx, dy) < limit) {
         close = true;
         break;
       }

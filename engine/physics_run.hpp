@@ -127,6 +127,7 @@ class PhysicsRun {
   std::unique_ptr<controller::ControllerScratch> scratch_;
   controller::ControllerCommand cmd_;
   std::vector<double> p_true_, theta_true_, axle_;
+  std::vector<double> centres_;  ///< the too-close check's offset robot centres (m), x y per robot
   std::vector<std::vector<double>> ring_;  // measurements of the last delay + 1 ticks: positions then headings
   std::size_t ring_head_{0};
   std::vector<double> obs_pos_, obs_theta_;

@@ -723,8 +723,17 @@ BodyDistance PhysicsWorld::min_body_distance() const {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const double ri = robots_[i]->params().chassis_radius_m;
     for (std::size_t j = i + 1; j < robots_.size(); ++j) {
-      const double d = circle_circle_distance(poses[i].x_m, poses[i].y_m, ri, poses[j].x_m,
-                                              poses[j].y_m, robots_[j]->params().chassis_radius_m);
+      const double rj = robots_[j]->params().chassis_radius_m;
+      // Cheap rejection on the squared centre distance (with a margin for rounding), so the
+      // O(N^2) loop evaluates the exact distance only for pairs that may beat the best one.
+      const double dx = poses[i].x_m - poses[j].x_m;
+      const double dy = poses[i].y_m - poses[j].y_m;
+      const double reach = best.distance_m + ri + rj;
+      if (std::isfinite(reach) && reach > 0.0 && dx * dx + dy * dy > 1.000001 * reach * reach) {
+        continue;
+      }
+      const double d =
+          circle_circle_distance(poses[i].x_m, poses[i].y_m, ri, poses[j].x_m, poses[j].y_m, rj);
       if (d < best.distance_m) {
         best = BodyDistance{d, PairKind::RobotRobot, i, j, 0, {}};
       }

@@ -1,5 +1,7 @@
 #include "robots/diff_drive_robot.hpp"
 
+#include <LinearMath/btAabbUtil2.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -72,7 +74,7 @@ class WheelCapShape : public btConvexInternalShape {
     setMargin(0.0);
   }
   btVector3 localGetSupportingVertexWithoutMargin(const btVector3& dir) const override {
-    const double n = std::hypot(dir.x(), dir.y());
+    const double n = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
     const double len = dir.length();
     if (!(len > 0.0)) return btVector3(0.0, 0.0, -radius_);
     if (radius_ * n <= lateral_ * len) return dir * (radius_ / len);  // on the sphere
@@ -82,6 +84,10 @@ class WheelCapShape : public btConvexInternalShape {
   void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* dirs, btVector3* out,
                                                          int count) const override {
     for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(dirs[i]);
+  }
+  void getAabb(const btTransform& t, btVector3& aabb_min, btVector3& aabb_max) const override {
+    // The box around the cap (the compound recomputes its children's boxes every step).
+    btTransformAabb(btVector3(lateral_, lateral_, radius_), 0.0, t, aabb_min, aabb_max);
   }
   void calculateLocalInertia(btScalar, btVector3& inertia) const override {
     inertia.setZero();  // the robot body's inertia is set explicitly
@@ -688,7 +694,7 @@ void DiffDriveRobot::apply_creep_traction() {
       if (!(mu_n[w] > 0.0)) continue;
       const double qx = q[2 * w];
       const double qy = q[2 * w + 1];
-      const double speed = std::hypot(qx, qy);
+      const double speed = std::sqrt(qx * qx + qy * qy);  // (std::hypot: 12 % of a fast step)
       const double slope = brush_traction_slope(speed, C, mu_n[w]);
       if (speed > 0.0) {
         const double f = brush_traction_N(speed, C, mu_n[w]);
