@@ -1,12 +1,14 @@
 // Real-time factor of the physics mode (sense, control, actuate, Bullet steps, log) against bare
 // Bullet stepping of the same world driven by the same wheel commands (replayed from the loop's
 // own trajectory.csv, so both step identical motions), for the reference physics profile
-// (16 substeps, 10 iterations; second argument 0) and the fast one (second argument 1), both
-// with the default creep contact. Scenarios: the paper's Example 2 (3 robots) and N = 4, 20,
+// (multibody robots, 16 substeps, 10 iterations; second argument 0) and the fast one (rigid-body
+// robots, 8 substeps, 5 iterations; second argument 1), side by side, both with the default creep
+// contact. Scenarios: the paper's Example 2 (3 robots) and N = 4, 20,
 // 100 robots on a grid, each patrolling its own circle. Reported: simulated seconds per wall
-// second (real_time_factor); the overhead ratio loop / bare is the ratio of the two.
+// second (real_time_factor, from wall time: on a loaded machine compare the CPU time column
+// too); the overhead ratio loop / bare is the ratio of the two.
 //
-//   build/bench/bench_loop
+//   build/bench/bench_loop --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
 
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
@@ -58,7 +60,9 @@ worlds::Scenario scenario_for(int n, double duration_s, bool fast) {
   return worlds::load_scenario_text(grid_scenario(n, duration_s), "grid.yaml", sets);
 }
 
-double duration_for(int n) { return n <= 4 ? 30.0 : n <= 20 ? 6.0 : 1.0; }
+// Simulated seconds per run: long enough that the per-run fixed costs (output folder, scenario.yaml,
+// summary) stay small against the stepping, short enough for the slow reference at N = 100.
+double duration_for(int n) { return n <= 4 ? 30.0 : n <= 20 ? 6.0 : 3.0; }
 
 void BM_PhysicsLoop(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

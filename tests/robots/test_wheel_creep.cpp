@@ -215,3 +215,12 @@ TEST_CASE("a push is an impulse on the chassis", "[robots][push]") {
   CHECK(vy_after == Approx(0.027 / mass).epsilon(0.1));
   CHECK_THROWS(world.schedule_push({1.0, 5, 0.0, 0.0, false}));
 }
+
+TEST_CASE("the planar body: steady slip of the brush law on quasi-static loads", "[robots][creep][planar]") {
+  // Not used by a profile (docs/physics.md): checked so that it stays a working benchmark body.
+  const double drag = 0.2;
+  const SteadySlip s = steady_slip_under_drag(5.0, 1.0, drag, 0.033 / 8.0, BodyModel::Planar);
+  CHECK(s.slip_mps == Approx(brush_slip_mps(0.5 * drag, 5.0, s.load_N)).epsilon(0.02));
+  CHECK(s.load_N == Approx(0.9698).epsilon(0.01));  // the drag's moment unloads the wheels
+  CHECK(s.lateral_mps < 1e-4);
+}
