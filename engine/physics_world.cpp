@@ -279,6 +279,10 @@ double circle_obstacle_distance(double cx, double cy, double r, const ObstacleGe
 void validate_config(const PhysicsWorldConfig& c) {
   require(std::isfinite(c.dt_s) && c.dt_s > 0.0,
           "physics dt_s = " + num(c.dt_s) + " s: must be positive");
+  require(c.body_model == robots::BodyModel::Multibody ||
+              c.ground.contact_model == worlds::WheelContactModel::Creep,
+          "the rigid and planar robot bodies need ground.contact_model = creep (their wheels "
+          "have no Bullet friction)");
   require(c.solver_iterations >= 1,
           "physics solver_iterations = " + std::to_string(c.solver_iterations) + ": must be >= 1");
   require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 &&
@@ -399,6 +403,9 @@ PhysicsWorld::PhysicsWorld(const PhysicsWorldConfig& config) : config_(config), 
   if (config_.warmstarting_factor > 0.0) {
     info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
     info.m_articulatedWarmstartingFactor = config_.warmstarting_factor;
+    if (config_.body_model != robots::BodyModel::Multibody) {
+      info.m_warmstartingFactor = config_.warmstarting_factor;  // rigid-body contacts
+    }
   } else {
     info.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
   }
@@ -415,8 +422,11 @@ void PhysicsWorld::build_bodies() {
   namespace cg = robots::collision_group;
   // Ground plane z = 0. Wheel colliders have friction 1.0, so the product Bullet forms equals
   // the configured wheel-ground coefficient.
+  // The rigid robot body's wheels, caster and chassis share one friction factor: its ground
+  // contacts are made frictionless by the ground's factor 0 (the traction is the creep force).
+  const bool rigid = config_.body_model == robots::BodyModel::Rigid;
   add_static(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0),
-             btTransform::getIdentity(), config_.ground.wheel_friction, cg::kGround,
+             btTransform::getIdentity(), rigid ? 0.0 : config_.ground.wheel_friction, cg::kGround,
              cg::kGroundMask, -1);
   // Friction patches: thin static boxes whose top is kFrictionPatchLift_m above the plane, so a
   // wheel on a patch rests on the patch (the plane contact stays separated and carries no load).
@@ -428,7 +438,8 @@ void PhysicsWorld::build_bodies() {
     const btTransform tf(btQuaternion::getIdentity(),
                          btVector3(0.5 * (p.x_min_m + p.x_max_m), 0.5 * (p.y_min_m + p.y_max_m),
                                    kFrictionPatchLift_m - half.z()));
-    add_static(std::move(shape), tf, p.wheel_friction, cg::kGround, cg::kGroundMask, -1);
+    add_static(std::move(shape), tf, rigid ? 0.0 : p.wheel_friction, cg::kGround,
+               cg::kGroundMask, -1);
   }
 
   for (std::size_t i = 0; i < config_.obstacles.size(); ++i) {
@@ -453,21 +464,47 @@ void PhysicsWorld::build_bodies() {
     const robots::BodyCalibration actual =
         config_.calibrations.empty() ? robots::BodyCalibration{} : config_.calibrations[i];
     robots_.push_back(std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_,
-                                                               traction, actual));
-    robot_index_.emplace(&robots_.back()->multibody(), robots_.size() - 1);
+                                                               traction, actual,
+                                                               config_.body_model));
+    auto& robot = *robots_.back();
+    const std::size_t index = robots_.size() - 1;
+    robot_index_.emplace(&robot.chassis_collider(), index);
+    if (robot.body_model() == robots::BodyModel::Multibody) {
+      const btMultiBody& body = robot.multibody();
+      for (int link = 0; link < body.getNumLinks(); ++link) {
+        if (body.getLinkCollider(link) != nullptr) robot_index_.emplace(body.getLinkCollider(link), index);
+      }
+    }
     // The first step has no measured wheel loads yet: start from the statics and the friction
     // of the surface under each wheel.
-    auto& robot = *robots_.back();
     for (int w = 0; w < 2; ++w) {
-      const btVector3 centre = robot.multibody().localPosToWorld(w, btVector3(0, 0, 0));
-      double mu = config_.ground.wheel_friction;
-      for (const auto& p : config_.ground.patches) {
-        if (centre.x() >= p.x_min_m && centre.x() <= p.x_max_m && centre.y() >= p.y_min_m &&
-            centre.y() <= p.y_max_m) {
-          mu = p.wheel_friction;
-        }
-      }
-      robot.add_ground_contact(w, robot.static_wheel_load_N(config_.gravity_mps2), mu);
+      const btVector3 contact = robot.wheel_contact_point(w);
+      robot.add_ground_contact(w, robot.static_wheel_load_N(config_.gravity_mps2),
+                               surface_friction_at(contact.x(), contact.y()));
+    }
+  }
+}
+
+double PhysicsWorld::surface_friction_at(double x_m, double y_m) const {
+  double mu = config_.ground.wheel_friction;
+  for (const auto& p : config_.ground.patches) {
+    if (x_m >= p.x_min_m && x_m <= p.x_max_m && y_m >= p.y_min_m && y_m <= p.y_max_m) {
+      mu = p.wheel_friction;
+    }
+  }
+  return mu;
+}
+
+void PhysicsWorld::update_planar_loads() {
+  // Planar robots have no Bullet ground contact: each wheel's load is the quasi-static support
+  // load under this step's traction, on the surface under its contact point.
+  for (auto& r : robots_) {
+    if (r->body_model() != robots::BodyModel::Planar) continue;
+    const std::array<double, 2> loads = r->quasi_static_wheel_loads_N(config_.gravity_mps2);
+    for (int w = 0; w < 2; ++w) {
+      const btVector3 contact = r->wheel_contact_point(w);
+      r->add_ground_contact(w, loads[static_cast<std::size_t>(w)],
+                            surface_friction_at(contact.x(), contact.y()));
     }
   }
 }
@@ -546,7 +583,10 @@ std::vector<ChassisPush> PhysicsWorld::take_applied_pushes() {
 
 void PhysicsWorld::step() {
   // Creep traction from the slip at the start of the step and the loads of the last step.
-  for (auto& r : robots_) r->apply_creep_traction();
+  for (auto& r : robots_) {
+    r->advance_wheels();  // planar bodies: the motors
+    r->apply_creep_traction();
+  }
   // Pushes due in this step: the impulse as a force over one step.
   while (next_push_ < pushes_.size() && pushes_[next_push_].t_s < time_s_ + 0.5 * dt_s_) {
     ChassisPush p = pushes_[next_push_++];
@@ -572,14 +612,11 @@ void PhysicsWorld::collect_contacts() {
   };
   const auto classify = [this](const btCollisionObject* o) {
     Ref ref;
-    if (const auto* link = btMultiBodyLinkCollider::upcast(o)) {
-      const auto it = robot_index_.find(link->m_multiBody);
-      if (it != robot_index_.end()) {
-        ref.robot = true;
-        ref.chassis = link->m_link < 0;
-        ref.index = it->second;
-        ref.valid = true;
-      }
+    if (const auto it = robot_index_.find(o); it != robot_index_.end()) {
+      ref.robot = true;
+      ref.chassis = robots_[it->second]->is_chassis(o);
+      ref.index = it->second;
+      ref.valid = true;
     } else if (o->getUserIndex() == kTagStatic) {
       ref.index = static_cast<std::size_t>(o->getUserIndex2());
       ref.valid = true;
@@ -601,18 +638,31 @@ void PhysicsWorld::collect_contacts() {
       const bool ground1 = o1->getUserIndex() == kTagGround;
       if (ground0 != ground1) {
         const btCollisionObject* ground = ground0 ? o0 : o1;
-        const auto* link = btMultiBodyLinkCollider::upcast(ground0 ? o1 : o0);
-        if (link != nullptr && (link->m_link == robots::DiffDriveRobot::kLeftWheelLink ||
-                                link->m_link == robots::DiffDriveRobot::kRightWheelLink)) {
-          const auto it = robot_index_.find(link->m_multiBody);
-          if (it != robot_index_.end()) {
-            double impulse = 0.0;
-            for (int k = 0; k < manifold->getNumContacts(); ++k) {
-              impulse += std::max(0.0, manifold->getContactPoint(k).getAppliedImpulse());
-            }
-            robots_[it->second]->add_ground_contact(link->m_link, impulse / dt_s_,
-                                                    ground->getFriction());
+        const btCollisionObject* other = ground0 ? o1 : o0;
+        const auto it = robot_index_.find(other);
+        if (it != robot_index_.end() &&
+            robots_[it->second]->body_model() == robots::BodyModel::Rigid) {
+          // One body for the whole robot: each point's compound child tells the wheel (caster
+          // and chassis points carry no traction). Bullet's ground friction is 0 for this body
+          // (the wheels, the caster and the chassis slide freely on it); mu comes by position.
+          auto& robot = *robots_[it->second];
+          for (int k = 0; k < manifold->getNumContacts(); ++k) {
+            const btManifoldPoint& cp = manifold->getContactPoint(k);
+            const int wheel = robot.wheel_of(other, ground0 ? cp.m_index1 : cp.m_index0);
+            if (wheel < 0) continue;
+            const btVector3& at = ground0 ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA();
+            robot.add_ground_contact(wheel, std::max(0.0, cp.getAppliedImpulse()) / dt_s_,
+                                     surface_friction_at(at.x(), at.y()));
           }
+          continue;
+        }
+        const int wheel = it == robot_index_.end() ? -1 : robots_[it->second]->wheel_of(other);
+        if (wheel >= 0) {
+          double impulse = 0.0;
+          for (int k = 0; k < manifold->getNumContacts(); ++k) {
+            impulse += std::max(0.0, manifold->getContactPoint(k).getAppliedImpulse());
+          }
+          robots_[it->second]->add_ground_contact(wheel, impulse / dt_s_, ground->getFriction());
           continue;
         }
       }
@@ -660,6 +710,7 @@ void PhysicsWorld::collect_contacts() {
     it->second.loaded_points += loaded;
     it->second.normal_impulse_Ns += impulse;
   }
+  update_planar_loads();
   contacts_.reserve(events.size());
   for (auto& [key, e] : events) contacts_.push_back(std::move(e));
 }
@@ -672,8 +723,17 @@ BodyDistance PhysicsWorld::min_body_distance() const {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const double ri = robots_[i]->params().chassis_radius_m;
     for (std::size_t j = i + 1; j < robots_.size(); ++j) {
-      const double d = circle_circle_distance(poses[i].x_m, poses[i].y_m, ri, poses[j].x_m,
-                                              poses[j].y_m, robots_[j]->params().chassis_radius_m);
+      const double rj = robots_[j]->params().chassis_radius_m;
+      // Cheap rejection on the squared centre distance (with a margin for rounding), so the
+      // O(N^2) loop evaluates the exact distance only for pairs that may beat the best one.
+      const double dx = poses[i].x_m - poses[j].x_m;
+      const double dy = poses[i].y_m - poses[j].y_m;
+      const double reach = best.distance_m + ri + rj;
+      if (std::isfinite(reach) && reach > 0.0 && dx * dx + dy * dy > 1.000001 * reach * reach) {
+        continue;
+      }
+      const double d =
+          circle_circle_distance(poses[i].x_m, poses[i].y_m, ri, poses[j].x_m, poses[j].y_m, rj);
       if (d < best.distance_m) {
         best = BodyDistance{d, PairKind::RobotRobot, i, j, 0, {}};
       }

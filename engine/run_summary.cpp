@@ -139,7 +139,7 @@ constexpr const char* kPhysicsKeys[] = {"contacts_robot_robot", "contacts_robot_
                                         "too_close_steps",      "outside_arena_steps",     "wheel_over_limit_steps",
                                         "saturation_fraction",  "slip_mean_mps",           "slip_max_mps",
                                         "min_body_distance_m",  "physics_dt_s",            "physics_substeps",
-                                        "solver_iterations",    "robustness"};
+                                        "solver_iterations",    "physics_body",            "robustness"};
 constexpr const char* kSafetyKeys[] = {"safety_infeasible_ticks", "safety_failed_ticks", "safety_fallback_ticks",
                                        "active_constraints_mean"};
 
@@ -284,6 +284,7 @@ json to_json(const RunSummary& s) {
     j["physics_dt_s"] = p.physics_dt_s;
     j["physics_substeps"] = p.physics_substeps;
     j["solver_iterations"] = p.solver_iterations;
+    j["physics_body"] = p.physics_body;
     const RobustnessSummary& rb = p.robustness;
     json r;
     r["contact_model"] = rb.contact_model;
@@ -448,6 +449,10 @@ RunSummary from_json(const json& j, const std::string& source) {
     p.physics_dt_s = r.get_double("physics_dt_s");
     p.physics_substeps = r.get_int("physics_substeps");
     p.solver_iterations = r.get_int("solver_iterations");
+    p.physics_body = r.get_string("physics_body");
+    if (p.physics_body != "multibody" && p.physics_body != "rigid" && p.physics_body != "planar") {
+      r.fail("physics_body", "\"" + p.physics_body + "\" is not multibody, rigid or planar");
+    }
     p.robustness = read_robustness(r.required("robustness"), source);
     s.physics = p;
   } else if (r.has("min_body_distance")) {

@@ -129,6 +129,7 @@ struct PhysicsSummary {
   double physics_dt_s{0.0};                  ///< Bullet step (s)
   std::int64_t physics_substeps{0};          ///< Bullet steps per control tick
   std::int64_t solver_iterations{0};         ///< Bullet solver iterations
+  std::string physics_body;                  ///< "multibody", "rigid" or "planar" (docs/physics.md)
   RobustnessSummary robustness;              ///< "robustness": slip, calibration, pushes
 
   friend bool operator==(const PhysicsSummary&, const PhysicsSummary&) = default;

@@ -1,5 +1,7 @@
 #include "robots/diff_drive_robot.hpp"
 
+#include <LinearMath/btAabbUtil2.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,6 +56,49 @@ void configure_collider(btMultiBodyLinkCollider& collider, btCollisionShape* sha
   collider.setSpinningFriction(0.0);
   collider.setActivationState(DISABLE_DEACTIVATION);  // never sleep
 }
+
+// Lateral radius of the rigid body's wheel caps (m): the wheel sphere cut to a vertical cylinder
+// about the wheel centre, so the cap stays inside the chassis cylinder (wheel at 52.5 mm, chassis
+// radius 55 mm) while its contact with the ground stays straight below the wheel centre for
+// pitch and roll up to asin(2 / 16) = 7 degrees.
+constexpr double kWheelCapRadius_m = 0.002;
+
+// A sphere of `radius` intersected with the vertical cylinder of `lateral` radius through its
+// centre: the rigid body's wheel collider. Exact support mapping, no margin.
+class WheelCapShape : public btConvexInternalShape {
+ public:
+  WheelCapShape(double radius, double lateral)
+      : radius_(radius), lateral_(std::min(lateral, radius)),
+        rim_z_(std::sqrt(radius * radius - lateral_ * lateral_)) {
+    m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
+    setMargin(0.0);
+  }
+  btVector3 localGetSupportingVertexWithoutMargin(const btVector3& dir) const override {
+    const double n = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
+    const double len = dir.length();
+    if (!(len > 0.0)) return btVector3(0.0, 0.0, -radius_);
+    if (radius_ * n <= lateral_ * len) return dir * (radius_ / len);  // on the sphere
+    return btVector3(lateral_ * dir.x() / n, lateral_ * dir.y() / n,
+                     dir.z() < 0.0 ? -rim_z_ : rim_z_);  // on the cut's rim
+  }
+  void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* dirs, btVector3* out,
+                                                         int count) const override {
+    for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(dirs[i]);
+  }
+  void getAabb(const btTransform& t, btVector3& aabb_min, btVector3& aabb_max) const override {
+    // The box around the cap (the compound recomputes its children's boxes every step).
+    btTransformAabb(btVector3(lateral_, lateral_, radius_), 0.0, t, aabb_min, aabb_max);
+  }
+  void calculateLocalInertia(btScalar, btVector3& inertia) const override {
+    inertia.setZero();  // the robot body's inertia is set explicitly
+  }
+  const char* getName() const override { return "WheelCap"; }
+
+ private:
+  double radius_;
+  double lateral_;
+  double rim_z_;
+};
 
 }  // namespace
 
@@ -130,10 +175,16 @@ void validate_body_params(const worlds::RobotBodyParams& p) {
 DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
                                const worlds::RobotBodyParams& params,
                                const worlds::Pose2& axle_pose, double dt_s,
-                               const WheelTraction& traction, const BodyCalibration& actual)
-    : world_(&world), params_(params), traction_(traction), actual_(actual) {
+                               const WheelTraction& traction, const BodyCalibration& actual,
+                               BodyModel model)
+    : world_(&world), model_(model), params_(params), traction_(traction), actual_(actual) {
   validate_body_params(params_);
   require_positive_dt(dt_s);
+  if (model_ != BodyModel::Multibody && traction_.model != worlds::WheelContactModel::Creep) {
+    throw std::invalid_argument(
+        "the rigid and planar robot bodies need the creep wheel contact (their wheels have no "
+        "Bullet friction)");
+  }
   require_positive("left_wheel_radius_scale", actual_.left_wheel_radius_scale);
   require_positive("right_wheel_radius_scale", actual_.right_wheel_radius_scale);
   require_positive("axle_length_scale", actual_.axle_length_scale);
@@ -151,7 +202,6 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   }
   const auto& p = params_;
   const double chassis_z = p.chassis_clearance_m + 0.5 * p.chassis_height_m;  // centroid height
-  com_in_body_ = btVector3(p.chassis_com_x_m, 0.0, chassis_z);
 
   // --- shapes -----------------------------------------------------------------------------
   // Convex margins are kept small (1 mm at most) and, for the cylinder, inside the shape, so
@@ -170,7 +220,101 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   }
   caster_shape_ = std::make_unique<btSphereShape>(p.caster_radius_m);
 
-  // --- inertia ----------------------------------------------------------------------------
+  // --- the planar rigid body of the whole robot ---------------------------------------------
+  // The creep traction is integrated against it (implicitly, per step), and it is the Bullet
+  // body of BodyModel::Planar. Chassis: solid cylinder; wheels: thin uniform discs.
+  const double mc = p.chassis_mass_kg;
+  const double rc = p.chassis_radius_m;
+  const double mw = p.wheel_mass_kg;
+  const double half_axle = 0.5 * axle_length_;
+  robot_mass_ = mc + 2.0 * mw;
+  robot_com_x_ = mc * p.chassis_com_x_m / robot_mass_;
+  robot_yaw_inertia_ = 0.5 * mc * rc * rc + mc * (p.chassis_com_x_m - robot_com_x_) *
+                                                 (p.chassis_com_x_m - robot_com_x_);
+  for (double rw : wheel_radius_) {
+    robot_yaw_inertia_ +=
+        0.25 * mw * rw * rw + mw * (half_axle * half_axle + robot_com_x_ * robot_com_x_);
+  }
+
+  robot_com_z_ = (mc * chassis_z + mw * (wheel_radius_[0] + wheel_radius_[1])) / robot_mass_;
+  dt_s_ = dt_s;
+  if (model_ == BodyModel::Multibody) {
+    build_multibody(axle_pose, chassis_z);
+  } else {
+    build_rigid(axle_pose, chassis_z, model_ == BodyModel::Planar);
+  }
+}
+
+void DiffDriveRobot::build_rigid(const worlds::Pose2& axle_pose, double chassis_z, bool planar) {
+  const auto& p = params_;
+  // One rigid body for the whole robot, its origin at the robot's centre of mass (planar: at the
+  // chassis centroid height); the chassis cylinder stays centred on the axle midpoint.
+  com_in_body_ = btVector3(robot_com_x_, 0.0, planar ? chassis_z : robot_com_z_);
+  btTransform child;
+  child.setIdentity();
+  child.setOrigin(btVector3(0.0, 0.0, chassis_z) - com_in_body_);
+  chassis_shape_->updateChildTransform(0, child);
+  btVector3 inertia(0.0, 0.0, robot_yaw_inertia_);  // planar: no pitch or roll (zero inverse)
+  if (!planar) {
+    // Wheel caps (children 1, 2) and the caster sphere (child 3) carry the robot on the ground.
+    const double side[2] = {0.5, -0.5};
+    for (std::size_t w = 0; w < 2; ++w) {
+      wheel_caps_[w] = std::make_unique<WheelCapShape>(wheel_radius_[w], kWheelCapRadius_m);
+      child.setOrigin(btVector3(0.0, side[w] * axle_length_, wheel_radius_[w]) - com_in_body_);
+      chassis_shape_->addChildShape(child, wheel_caps_[w].get());
+    }
+    child.setOrigin(btVector3(p.caster_offset_m, 0.0, p.caster_radius_m) - com_in_body_);
+    chassis_shape_->addChildShape(child, caster_shape_.get());
+    // The multibody's inertia about the robot's COM with the wheels locked to the chassis (as
+    // their motors hold them): chassis cylinder about its COM plus the parallel-axis terms,
+    // wheel discs (spin about y) at their centres; products of inertia (< 1e-7 kg m^2) dropped.
+    const double mc = p.chassis_mass_kg;
+    const double rc = p.chassis_radius_m;
+    const double hc = p.chassis_height_m;
+    const double mw = p.wheel_mass_kg;
+    const double dxc = p.chassis_com_x_m - robot_com_x_;
+    const double dzc = chassis_z - robot_com_z_;
+    double ixx = mc * (3.0 * rc * rc + hc * hc) / 12.0 + mc * dzc * dzc;
+    double iyy = ixx + mc * dxc * dxc;
+    for (std::size_t w = 0; w < 2; ++w) {
+      const double rw = wheel_radius_[w];
+      const double dz = rw - robot_com_z_;
+      ixx += 0.25 * mw * rw * rw + mw * (0.25 * axle_length_ * axle_length_ + dz * dz);
+      iyy += 0.5 * mw * rw * rw + mw * (robot_com_x_ * robot_com_x_ + dz * dz);
+    }
+    inertia = btVector3(ixx, iyy, robot_yaw_inertia_);
+  }
+  btRigidBody::btRigidBodyConstructionInfo info(robot_mass_, nullptr, chassis_shape_.get(),
+                                                inertia);
+  const btQuaternion yaw(btVector3(0, 0, 1), axle_pose.theta_rad);
+  const btTransform origin_tf(yaw, btVector3(axle_pose.x_m, axle_pose.y_m, 0.0));
+  info.m_startWorldTransform = btTransform(yaw, origin_tf * com_in_body_);
+  info.m_friction = p.chassis_friction;
+  info.m_restitution = 0.0;
+  info.m_rollingFriction = 0.0;
+  info.m_spinningFriction = 0.0;
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  rigid_body_ = std::make_unique<btRigidBody>(info);
+  rigid_body_->setActivationState(DISABLE_DEACTIVATION);
+  if (planar) {
+    rigid_body_->setLinearFactor(btVector3(1.0, 1.0, 0.0));   // x, y
+    rigid_body_->setAngularFactor(btVector3(0.0, 0.0, 1.0));  // yaw
+    // No gravity (the ground carries it; the wheel loads are computed) and no gyroscopic term
+    // (the spin axis stays vertical).
+    rigid_body_->setFlags(BT_DISABLE_WORLD_GRAVITY);
+    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis,
+                         collision_group::kPlanarChassisMask);
+    rigid_body_->setGravity(btVector3(0.0, 0.0, 0.0));
+  } else {
+    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis,
+                         collision_group::kChassisMask);
+  }
+}
+
+void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chassis_z) {
+  const auto& p = params_;
+  com_in_body_ = btVector3(p.chassis_com_x_m, 0.0, chassis_z);
   // Chassis: solid cylinder (battery and electronics spread through it), centroidal inertia
   // used about the (slightly shifted) centre of mass. Wheels: thin uniform discs.
   const double mc = p.chassis_mass_kg;
@@ -183,16 +327,6 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
     return btVector3(0.25 * mw * rw * rw, 0.5 * mw * rw * rw, 0.25 * mw * rw * rw);
   };
   const double half_axle = 0.5 * axle_length_;
-  // The planar rigid body the creep traction is integrated against (implicitly, per step).
-  robot_mass_ = mc + 2.0 * mw;
-  robot_com_x_ = mc * p.chassis_com_x_m / robot_mass_;
-  robot_yaw_inertia_ = 0.5 * mc * rc * rc + mc * (p.chassis_com_x_m - robot_com_x_) *
-                                                 (p.chassis_com_x_m - robot_com_x_);
-  for (double rw : wheel_radius_) {
-    robot_yaw_inertia_ +=
-        0.25 * mw * rw * rw + mw * (half_axle * half_axle + robot_com_x_ * robot_com_x_);
-  }
-
   // --- multibody --------------------------------------------------------------------------
   body_ = std::make_unique<btMultiBody>(3, mc, chassis_inertia, /*fixedBase=*/false,
                                         /*canSleep=*/false);
@@ -252,7 +386,6 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   body_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 
   // --- motors -----------------------------------------------------------------------------
-  dt_s_ = dt_s;
   for (int w = 0; w < 2; ++w) {
     motors_[static_cast<std::size_t>(w)] =
         std::make_unique<btMultiBodyJointMotor>(body_.get(), w, 0.0, p.wheel_torque_max_Nm * dt_s_);
@@ -270,6 +403,10 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
 }
 
 DiffDriveRobot::~DiffDriveRobot() {
+  if (rigid_body_) {
+    world_->removeRigidBody(rigid_body_.get());
+    return;
+  }
   for (auto& motor : motors_) world_->removeMultiBodyConstraint(motor.get());
   for (auto& collider : colliders_) world_->removeCollisionObject(collider.get());
   world_->removeMultiBody(body_.get());
@@ -277,8 +414,10 @@ DiffDriveRobot::~DiffDriveRobot() {
 
 WheelSpeedCommand DiffDriveRobot::command_wheel_speeds(double left_radps, double right_radps) {
   command_ = saturate_wheel_speeds(left_radps, right_radps, params_.wheel_speed_max_radps);
-  motors_[0]->setVelocityTarget(command_.left_radps);
-  motors_[1]->setVelocityTarget(command_.right_radps);
+  if (model_ == BodyModel::Multibody) {
+    motors_[0]->setVelocityTarget(command_.left_radps);
+    motors_[1]->setVelocityTarget(command_.right_radps);
+  }
   return command_;
 }
 
@@ -286,15 +425,61 @@ void DiffDriveRobot::set_time_step(double dt_s) {
   require_positive_dt(dt_s);
   dt_s_ = dt_s;
   creep_history_ = false;  // the last step's accelerations were over another dt
-  for (auto& motor : motors_) motor->setMaxAppliedImpulse(params_.wheel_torque_max_Nm * dt_s_);
+  if (model_ == BodyModel::Multibody) {
+    for (auto& motor : motors_) motor->setMaxAppliedImpulse(params_.wheel_torque_max_Nm * dt_s_);
+  }
 }
 
 std::array<double, 2> DiffDriveRobot::motor_max_impulse() const {
+  if (model_ == BodyModel::Planar) {
+    const double cap = params_.wheel_torque_max_Nm * dt_s_;
+    return {cap, cap};
+  }
   return {motors_[0]->getMaxAppliedImpulse(), motors_[1]->getMaxAppliedImpulse()};
 }
 
+const btMultiBody& DiffDriveRobot::multibody() const {
+  if (!body_) throw std::logic_error("DiffDriveRobot::multibody: the robot is a planar rigid body");
+  return *body_;
+}
+
+const btRigidBody& DiffDriveRobot::rigid_body() const {
+  if (!rigid_body_) throw std::logic_error("DiffDriveRobot::rigid_body: the robot is a multibody");
+  return *rigid_body_;
+}
+
+const btCollisionObject* DiffDriveRobot::chassis_object() const {
+  if (rigid_body_) return rigid_body_.get();
+  return colliders_[0].get();
+}
+
+btTransform DiffDriveRobot::com_transform() const {
+  return rigid_body_ ? rigid_body_->getWorldTransform() : body_->getBaseWorldTransform();
+}
+
+btVector3 DiffDriveRobot::com_velocity() const {
+  return rigid_body_ ? rigid_body_->getLinearVelocity() : body_->getBaseVel();
+}
+
+btVector3 DiffDriveRobot::angular_velocity() const {
+  return rigid_body_ ? rigid_body_->getAngularVelocity() : body_->getBaseOmega();
+}
+
+btVector3 DiffDriveRobot::wheel_centre(int wheel) const {
+  if (rigid_body_) {
+    const double side = wheel == kLeftWheelLink ? 0.5 : -0.5;
+    return body_frame() * btVector3(0.0, side * axle_length_,
+                                    wheel_radius_[static_cast<std::size_t>(wheel)]);
+  }
+  return body_->localPosToWorld(wheel, btVector3(0, 0, 0));
+}
+
+btVector3 DiffDriveRobot::wheel_contact_point(int wheel) const {
+  return wheel_centre(wheel) - btVector3(0.0, 0.0, wheel_radius_[static_cast<std::size_t>(wheel)]);
+}
+
 btTransform DiffDriveRobot::body_frame() const {
-  const btTransform base = body_->getBaseWorldTransform();
+  const btTransform base = com_transform();
   return btTransform(base.getRotation(), base * (-com_in_body_));
 }
 
@@ -307,24 +492,23 @@ worlds::Pose2 DiffDriveRobot::pose() const {
 double DiffDriveRobot::origin_height_m() const { return body_frame().getOrigin().z(); }
 
 double DiffDriveRobot::tilt_rad() const {
-  const double up_z = body_->getBaseWorldTransform().getBasis().getColumn(2).z();
+  const double up_z = com_transform().getBasis().getColumn(2).z();
   return std::acos(std::clamp(up_z, -1.0, 1.0));
 }
 
 WheelState DiffDriveRobot::wheel_state(int link) const {
-  const btTransform base = body_->getBaseWorldTransform();
+  const btTransform base = com_transform();
   const btVector3 forward3 = base.getBasis().getColumn(0);
   btVector3 forward(forward3.x(), forward3.y(), 0.0);
   const double n = forward.length();
   if (n > 0.0) forward /= n;
   const btVector3 left(-forward.y(), forward.x(), 0.0);
   // The wheel centre lies on the joint axis, so its velocity is the chassis velocity there.
-  const btVector3 centre = body_->localPosToWorld(link, btVector3(0, 0, 0));
-  const btVector3 velocity =
-      body_->getBaseVel() + body_->getBaseOmega().cross(centre - body_->getBasePos());
+  const btVector3 centre = wheel_centre(link);
+  const btVector3 velocity = com_velocity() + angular_velocity().cross(centre - base.getOrigin());
   const auto w = static_cast<std::size_t>(link);
   WheelState s;
-  s.omega_radps = body_->getJointVel(link);
+  s.omega_radps = rigid_body_ ? wheel_omega_[w] : body_->getJointVel(link);
   s.rim_speed_mps = s.omega_radps * wheel_radius_[w];
   s.ground_speed_mps = velocity.dot(forward);
   s.lateral_speed_mps = velocity.dot(left);
@@ -353,18 +537,66 @@ double DiffDriveRobot::static_wheel_load_N(double gravity_mps2) const {
   return 0.5 * (robot_mass_ * gravity_mps2 - caster);
 }
 
+std::array<double, 2> DiffDriveRobot::quasi_static_wheel_loads_N(double gravity_mps2) const {
+  // Three support points in the body frame (axle midpoint origin): the wheels at (0, +-a/2), the
+  // caster at (x_c, 0); the robot's COM at (x_g, 0, h). Vertical equilibrium and no pitch or
+  // roll acceleration, with the traction F (body frame, at the ground) as the only horizontal
+  // force off the COM's height: W = N_L + N_R = (m g (x_c - x_g) + h F_x) / x_c,
+  // N_L - N_R = -2 h F_y / a.
+  const btMatrix3x3 basis = com_transform().getBasis();
+  const btVector3 total = traction_force_[0] + traction_force_[1];
+  const double fx = total.dot(basis.getColumn(0));
+  const double fy = total.dot(basis.getColumn(1));
+  const double weight = robot_mass_ * gravity_mps2;
+  const double xc = params_.caster_offset_m;
+  const double w_total =
+      std::clamp((weight * (xc - robot_com_x_) + robot_com_z_ * fx) / xc, 0.0, weight);
+  const double diff = -2.0 * robot_com_z_ * fy / axle_length_;
+  const double left = std::clamp(0.5 * (w_total + diff), 0.0, w_total);
+  return {left, w_total - left};
+}
+
 void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) {
-  body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
+  if (rigid_body_) {
+    // At the chassis centre of mass, as on the multibody's base.
+    const btVector3 at = com_transform().getBasis() *
+                         btVector3(params_.chassis_com_x_m - robot_com_x_, 0.0, 0.0);
+    rigid_body_->applyForce(btVector3(fx_N, fy_N, 0.0), at);
+  } else {
+    body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
+  }
   if (one_step) {
     one_step_force_[0] += fx_N;
     one_step_force_[1] += fy_N;
   }
 }
 
-int DiffDriveRobot::wheel_of(const btCollisionObject* object) const {
+int DiffDriveRobot::wheel_of(const btCollisionObject* object, int child_index) const {
+  if (rigid_body_) {
+    if (object != rigid_body_.get() || model_ != BodyModel::Rigid) return -1;
+    return child_index == 1 ? 0 : child_index == 2 ? 1 : -1;  // the wheel caps
+  }
   if (object == colliders_[1].get()) return 0;
   if (object == colliders_[2].get()) return 1;
   return -1;
+}
+
+void DiffDriveRobot::advance_wheels() {
+  if (!rigid_body_) return;
+  // The velocity motor: the spin that reaches the target this step, within the torque cap
+  // (torque * dt of angular impulse). The traction's moment about the axle is passed to the
+  // chassis (as on the multibody, whose motor holds the wheel against it: its cap is far above
+  // mu N r).
+  const double cap = params_.wheel_torque_max_Nm * dt_s_;
+  const double target[2] = {command_.left_radps, command_.right_radps};
+  const btVector3 axle = com_transform().getBasis().getColumn(1);
+  for (std::size_t w = 0; w < 2; ++w) {
+    const double inertia = 0.5 * params_.wheel_mass_kg * wheel_radius_[w] * wheel_radius_[w];
+    const double impulse = std::clamp(inertia * (target[w] - wheel_omega_[w]), -cap, cap);
+    wheel_omega_[w] += impulse / inertia;
+    // The motor's reaction on the chassis (pitch; masked for the planar body).
+    if (impulse != 0.0) rigid_body_->applyTorqueImpulse(-impulse * axle);
+  }
 }
 
 void DiffDriveRobot::apply_creep_traction() {
@@ -378,11 +610,14 @@ void DiffDriveRobot::apply_creep_traction() {
   const double fn = forward.length();
   if (fn > 0.0) forward /= fn;
   const btVector3 axle = frame.getBasis().getColumn(1);  // wheel spin axis (body y)
-  const btVector3 omega = body_->getBaseOmega();
-  const btVector3 base_pos = body_->getBasePos();
-  const btVector3 base_vel = body_->getBaseVel();
+  const btVector3 omega = angular_velocity();
+  const btVector3 base_pos = com_transform().getOrigin();
+  const btVector3 base_vel = com_velocity();
   const btVector3 com = frame * btVector3(robot_com_x_, 0.0, 0.0);
-  const double spin[2] = {command_.left_radps, command_.right_radps};
+  // Multibody: the commanded speed (its motor holds the wheel at the target within the step);
+  // planar: the wheel's spin state, which is the command unless the torque cap limits it.
+  const double spin[2] = {rigid_body_ ? wheel_omega_[0] : command_.left_radps,
+                          rigid_body_ ? wheel_omega_[1] : command_.right_radps};
 
   // Per wheel: the velocity of the chassis-fixed point at the contact (vg) and the contact
   // point's slip velocity v = vg + (spin axle) x (contact - centre), spin = the commanded wheel
@@ -393,7 +628,7 @@ void DiffDriveRobot::apply_creep_traction() {
   double t[4] = {0, 0, 0, 0};
   for (int w = 0; w < 2; ++w) {
     const auto wi = static_cast<std::size_t>(w);
-    const btVector3 centre = body_->localPosToWorld(w, btVector3(0, 0, 0));
+    const btVector3 centre = wheel_centre(w);
     const btVector3 to_contact(0.0, 0.0, -wheel_radius_[wi]);
     const btVector3 ground = base_vel + omega.cross(centre + to_contact - base_pos);
     const btVector3 vc = ground + (spin[w] * axle).cross(to_contact);
@@ -459,7 +694,7 @@ void DiffDriveRobot::apply_creep_traction() {
       if (!(mu_n[w] > 0.0)) continue;
       const double qx = q[2 * w];
       const double qy = q[2 * w + 1];
-      const double speed = std::hypot(qx, qy);
+      const double speed = std::sqrt(qx * qx + qy * qy);  // (std::hypot: 12 % of a fast step)
       const double slope = brush_traction_slope(speed, C, mu_n[w]);
       if (speed > 0.0) {
         const double f = brush_traction_N(speed, C, mu_n[w]);
@@ -529,30 +764,35 @@ void DiffDriveRobot::apply_creep_traction() {
     // applied to the chassis directly, so the motor row need not cancel it every step (at
     // dt = 8 ms the wheel's 1.3e-6 kg m^2 would gain ~10 rad/s per step and the 10-iteration
     // solver would not quite take it back).
-    body_->addLinkForce(w, force);
-    body_->addBaseTorque(btVector3(0.0, 0.0, -wheel_radius_[wi]).cross(force));
+    if (rigid_body_) {
+      rigid_body_->applyForce(force, wheel_contact_point(w) - base_pos);
+    } else {
+      body_->addLinkForce(w, force);
+      body_->addBaseTorque(btVector3(0.0, 0.0, -wheel_radius_[wi]).cross(force));
+    }
   }
 }
 
 RobotState DiffDriveRobot::state() const {
   RobotState s;
   s.pose = pose();
-  const btTransform base = body_->getBaseWorldTransform();
+  const btTransform base = com_transform();
   const btTransform frame = body_frame();
   const btVector3 forward3 = base.getBasis().getColumn(0);
   btVector3 forward(forward3.x(), forward3.y(), 0.0);
   const double n = forward.length();
   if (n > 0.0) forward /= n;
-  const btVector3 velocity =
-      body_->getBaseVel() + body_->getBaseOmega().cross(frame.getOrigin() - body_->getBasePos());
+  const btVector3 omega = angular_velocity();
+  const btVector3 velocity = com_velocity() + omega.cross(frame.getOrigin() - base.getOrigin());
   s.forward_speed_mps = velocity.dot(forward);
-  s.yaw_rate_radps = body_->getBaseOmega().z();
+  s.yaw_rate_radps = omega.z();
   s.left = wheel_state(kLeftWheelLink);
   s.right = wheel_state(kRightWheelLink);
   return s;
 }
 
 bool DiffDriveRobot::owns(const btCollisionObject* object) const {
+  if (rigid_body_) return object == rigid_body_.get();
   return std::any_of(colliders_.begin(), colliders_.end(),
                      [object](const auto& c) { return c.get() == object; });
 }

@@ -25,8 +25,10 @@ namespace {
 constexpr double kPeriod = 0.033;
 constexpr double kDuration = 60.0;
 
-PhysicsWorldConfig profile_world(int substeps, int iterations, worlds::WheelContactModel model) {
+PhysicsWorldConfig profile_world(int substeps, int iterations, worlds::WheelContactModel model,
+                                 hybridnav::robots::BodyModel body) {
   PhysicsWorldConfig c;
+  c.body_model = body;
   c.arena = {-2.0, 2.0, -2.0, 2.0, 0.1, 0.05, true};
   c.ground.contact_model = model;
   c.robots.push_back({"a", {}, {-1.0, -1.0, 0.0}});
@@ -111,10 +113,11 @@ Replay replay(const PhysicsWorldConfig& config) {
 TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
           "[robots][profiles]") {
   using worlds::WheelContactModel;
+  using hybridnav::robots::BodyModel;
   const Replay ref = replay(profile_world(worlds::kReferenceSubsteps, worlds::kReferenceSolverIterations,
-                                          WheelContactModel::Creep));
+                                          WheelContactModel::Creep, BodyModel::Multibody));
   const Replay fast = replay(profile_world(worlds::kFastSubsteps, worlds::kFastSolverIterations,
-                                           WheelContactModel::Creep));
+                                           WheelContactModel::Creep, BodyModel::Rigid));
   REQUIRE(ref.wall_contact_ticks > 100);  // robot c really pushed against the wall
   double max_pose = 0.0;
   for (std::size_t i = 0; i < ref.final_poses.size(); ++i) {
@@ -129,6 +132,7 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
   double worst_v = 0.0;
   double worst_w = 0.0;
   double worst_impact = 0.0;
+  std::pair<std::size_t, std::size_t> worst_v_at{0, 0};  // tick, robot
   double sum_v = 0.0;
   std::size_t samples = 0;
   for (std::size_t k = 0; k < ref.twist.size(); ++k) {
@@ -140,7 +144,10 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
         worst_impact = std::max(worst_impact, ev);
         continue;
       }
-      worst_v = std::max(worst_v, ev);
+      if (ev > worst_v) {
+        worst_v_at = {k, i};
+        worst_v = ev;
+      }
       worst_w = std::max(worst_w, ew);
       sum_v += ev;
       ++samples;
@@ -150,7 +157,13 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
               "yaw-rate error max %.3f %%; at contact onsets max %.2f %%; wall-contact ticks %d / %d\n",
               1e3 * max_pose, 100 * worst_v, 100 * sum_v / static_cast<double>(samples), 100 * worst_w,
               100 * worst_impact, ref.wall_contact_ticks, fast.wall_contact_ticks);
+  {
+    const auto [k, i] = worst_v_at;
+    std::printf("profiles: largest speed error at t = %.3f s, robot %zu: v %.5f (reference %.5f) m/s\n",
+                static_cast<double>(k + 1) * kPeriod, i, fast.twist[k][i].first, ref.twist[k][i].first);
+  }
   CHECK(max_pose <= 0.01);
   CHECK(worst_v <= 0.01);
   CHECK(worst_w <= 0.01);
 }
+
