@@ -145,6 +145,40 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
     }
   }
 
+  // None of the samples collision-free? Robots that start bunched on one curve stay bunched in
+  // the samples above; walk each robot alone along its column of g, by steps up to 1 m, until the
+  // robots spread out (or 400 steps), and keep the first collision-free point found.
+  auto collision_free_at = [&](const std::vector<double>& x) {
+    barrier_factors(m, x, factors);
+    return std::all_of(factors.begin(), factors.end(), [](double f) { return f > 0; });
+  };
+  if (m.h > 0 && std::none_of(report.target_samples.begin(), report.target_samples.end(), collision_free_at)) {
+    std::vector<double> gvals(m.g.size());
+    std::vector<double> x = report.target_samples.front();
+    std::uniform_real_distribution<double> length(0.05, 1.0);
+    for (int step = 0; step < 400; ++step) {
+      m.g.evaluate(x, gvals);
+      const std::size_t c = rng() % m.h;
+      std::vector<double> dir(m.n, 0.0);
+      for (std::size_t z = 0; z < gvals.size(); ++z) {
+        if (m.g_col[z] == c) dir[m.g_row[z]] += gvals[z];
+      }
+      double norm = 0.0;
+      for (double d : dir) norm += d * d;
+      norm = std::sqrt(norm);
+      if (norm == 0.0) continue;
+      const double signed_step = (gauss(rng) < 0 ? -1.0 : 1.0) * length(rng) / norm;
+      std::vector<double> y = x;
+      for (std::size_t i = 0; i < m.n; ++i) y[i] += signed_step * dir[i];
+      if (!project_onto_target(m, y)) continue;
+      x = y;
+      if (collision_free_at(x)) {
+        report.target_samples.push_back(x);
+        break;
+      }
+    }
+  }
+
   // Lambda + Lambda^T positive definite, and Assumption 3, at every sample.
   std::vector<double> lam(m.lambda.size());
   std::size_t not_pd = 0;

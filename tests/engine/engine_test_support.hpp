@@ -6,6 +6,8 @@
 #include "engine/run.hpp"
 #include "worlds/scenario_loader.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,9 +21,10 @@ inline std::string paper_scenario(const std::string& name) {
   return std::string(HYBRIDNAV_SOURCE_DIR) + "/scenarios/paper/" + name;
 }
 
-/// A fresh, empty folder under the system temp directory.
+/// A fresh, empty folder under the system temp directory (named by the process: test programs
+/// running at once do not share it).
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hybridnav-test-" + name);
+  const auto dir = std::filesystem::temp_directory_path() / ("hybridnav-test-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
   return dir;
 }
