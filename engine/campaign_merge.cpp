@@ -420,6 +420,7 @@ const std::vector<SummaryColumn>& campaign_summary_columns() {
       {"slip_mean_mps", physics_cell<&PhysicsSummary::slip_mean_mps>},
       {"slip_max_mps", physics_cell<&PhysicsSummary::slip_max_mps>},
       {"min_body_distance_m", physics_cell<&PhysicsSummary::min_body_distance_m>},
+      {"mean_speed_mps", summary_cell<&RunSummary::mean_speed_mps>},
   };
   return columns;
 }
