@@ -4,6 +4,9 @@
 // BM_ControllerTick/T/N: one whole tick of controller T (0 hybrid, 1 barrier certificates, 2 ORCA)
 // through the Controller interface (field, nominal, safety filter, (26), scaling) for N robots on
 // a grid 0.4 m apart, each patrolling its own circle (pairs near the safety distance).
+// BM_LocalBarrierTick/N: one controller_step with controller.barrier: local (margin 0.4 m) for N
+// robots on a grid 0.5 m apart (pair threshold 0.3 m: each robot's 4 grid neighbours are near
+// pairs), each patrolling its own circle; the near pairs come from the uniform grid.
 // BM_Orca: one orca_velocities call for N robots mid-way through an antipodal swap on a circle.
 //
 // BM_BarrierCertificate: one solve of the single-integrator barrier-certificate QP for N robots
@@ -66,6 +69,33 @@ void BM_ControlTick(benchmark::State& state) {
   state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
 }
 
+void BM_LocalBarrierTick(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  NavigationProblem p = test::grid_problem(static_cast<std::size_t>(n), 0.5);
+  p.hybrid.barrier = BarrierKind::Local;
+  p.hybrid.local_barrier.margin_m = 0.4;
+  const NavigationModel m = test::compile(p);
+  ControllerWorkspace ws(m);
+  ControllerState s = initial_controller_state(m);
+  ControllerCommand cmd = make_command(m);
+  const std::vector<double> headings(static_cast<std::size_t>(n), 0.2);
+  std::vector<double> x = p.initial_state;
+  double t = 1.0;
+  std::size_t allocations = 0;
+  std::int64_t ticks = 0;
+  for (auto _ : state) {
+    x[0] += 1e-7;
+    t += 0.033;
+    test::start_counting_allocations();
+    controller_step(m, CommandScaling{}, s, {t, x, headings}, s, cmd, ws);
+    allocations += test::stop_counting_allocations();
+    benchmark::DoNotOptimize(cmd.u.data());
+    ++ticks;
+  }
+  state.counters["robots"] = n;
+  state.counters["log_b"] = cmd.field.log_b;
+  state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
+}
 
 std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const NavigationModel> m) {
   BaselineSettings b;
@@ -251,6 +281,7 @@ void BM_Orca(benchmark::State& state) {
 BENCHMARK(BM_ControllerTick)->ArgsProduct({{0, 1, 2}, {3, 20, 50, 100}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BarrierCertificate)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Orca)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalBarrierTick)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlTick)->Arg(3)->Arg(4)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -15,7 +15,37 @@ namespace {
 struct DesignOptions {
   std::string file;
   bool json{false};
+  bool suggest{false};
 };
+
+// The controller keys controller.tuning: auto derives, as YAML to paste, and the reasons.
+void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
+  const auto& t = *setup.tuning;
+  const auto& m = *setup.model;
+  out << "\nsuggested parameters (controller.tuning: auto derives them at every run; or paste):\n";
+  out << "controller:\n  mu: " << t.mu << "\n";
+  auto range = [&](const controller::ParameterRange& r) {
+    out << "{min: " << r.min << ", max: " << r.max << ", initial: " << r.initial << ", weight: " << r.weight
+        << ", target: " << r.target << "}";
+  };
+  out << "  gamma1: ";
+  range(t.k_ranges[0]);
+  out << "\n  gamma2: ";
+  range(t.k_ranges[1]);
+  out << "\n";
+  if (m.h > 0) {
+    out << "  chi:\n";
+    for (std::size_t c = 2; c < t.k_ranges.size(); ++c) {
+      out << "    - ";
+      range(t.k_ranges[c]);
+      out << "\n";
+    }
+    out << "  chi_mode: " << (t.chi_scaling == controller::ChiScaling::UnitSpeed ? "unit_speed" : "constant") << "\n";
+  }
+  out << "  b_min: " << std::exp(t.log_b_min) << "\n\nwhy:\n";
+  for (const auto& line : t.reasons) out << "  " << line << "\n";
+  for (const auto& c : t.checks) out << "  " << c.summary << "\n";
+}
 
 std::string var_name(std::size_t i) { return (i % 2 == 0 ? "x" : "y") + std::to_string(i / 2 + 1); }
 
@@ -134,12 +164,15 @@ CommandRunner add_design_command(CLI::App& app) {
       "collision-free start, jump condition at t = 0).");
   cmd->add_option("SCENARIO", opts->file, "scenario file")->required();
   cmd->add_flag("--json", opts->json, "print the same as JSON");
+  cmd->add_flag("--suggest", opts->suggest,
+                "derive A, k(0), b_min and mu from the scenario's scales (as controller.tuning: auto), check them "
+                "with a short kinematic run, and print them with the reasons");
   return [opts]() {
     worlds::Scenario s;
     engine::ControllerSetup setup;
     try {
       s = worlds::load_scenario_file(opts->file);
-      setup = engine::build_controller(s);
+      setup = engine::build_controller(s, opts->suggest);
     } catch (const worlds::ScenarioError& e) {
       std::cerr << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -148,6 +181,7 @@ CommandRunner add_design_command(CLI::App& app) {
       std::cout << design_json(s, setup).dump(2) << "\n";
     } else {
       print_design(s, setup, std::cout);
+      if (setup.tuning) print_suggestion(setup, std::cout);
     }
     return static_cast<int>(kOk);
   };

@@ -55,6 +55,11 @@ CommandRunner add_run_command(CLI::App& app) {
         for (const auto& w : s.load_warnings) std::cerr << w << "\n";
       }
       setup = engine::build_controller(s);
+      if (setup.tuning && !opts->quiet) {
+        std::cerr << "controller.tuning: auto:\n";
+        for (const auto& line : setup.tuning->reasons) std::cerr << "  " << line << "\n";
+        for (const auto& c : setup.tuning->checks) std::cerr << "  " << c.summary << "\n";
+      }
       // Physics inputs are checked before any stepping (overlaps, robots outside the arena, ...).
       if (opts->mode == "physics") engine::validate_config(engine::physics_config(s));
     } catch (const worlds::ScenarioError& e) {

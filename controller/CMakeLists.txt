@@ -7,12 +7,14 @@ add_library(hybridnav_controller
   compiled_polynomials.cpp
   algorithm1.cpp
   navigation_model.cpp
+  local_barrier.cpp
   navigation_field.cpp
   hybrid_jump.cpp
   controller.cpp
   command_scaling.cpp
   controller_step.cpp
   feasibility.cpp
+  auto_tuning.cpp
   boundary_shape.cpp
   zero_set.cpp
   barrier_certificate.cpp

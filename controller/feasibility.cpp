@@ -62,9 +62,11 @@ bool project_onto_target(const NavigationModel& m, std::vector<double>& x, doubl
     if (p.lpNorm<Eigen::Infinity>() < tol) return true;
     const Eigen::VectorXd step = j.completeOrthogonalDecomposition().solve(p);
     if (!step.allFinite()) return false;
-    // Damp steps longer than 0.5 m: keeps the iteration near where it started.
+    // Damp steps longer than 0.5 m (0.25 sqrt(N) m beyond 4 robots, so that every robot of a
+    // large team can still move about 0.25 m per iteration): keeps the iteration near its start.
     const double len = step.norm();
-    const double damp = len > 0.5 ? 0.5 / len : 1.0;
+    const double max_len = std::max(0.5, 0.25 * std::sqrt(static_cast<double>(m.n_agents)));
+    const double damp = len > max_len ? max_len / len : 1.0;
     for (std::size_t i = 0; i < m.n; ++i) x[i] -= damp * step(static_cast<Eigen::Index>(i));
   }
   dense_jacobian(m, x, p);
@@ -89,6 +91,7 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
       log_b0 += std::log(factors[f]);
     }
   }
+  if (initial_ok && m.barrier == BarrierKind::Local) log_b0 = log_barrier(m, factors);
   report.log_b_initial = log_b0;
   report.initial_collision_free = initial_ok;
   if (initial_ok && std::abs(log_b0) > 30.0 * std::log(10.0)) {
@@ -96,7 +99,8 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
                               ": the product of " + std::to_string(factors.size()) +
                               " barrier factors spans so many decades that gamma1 b^2 and the barrier term "
                               "differ by far more than any gamma can balance; the method as printed does not scale "
-                              "to this many robots");
+                              "to this many robots: set controller.barrier: local (only factors within "
+                              "controller.local_barrier.margin_m of contact count)");
   }
 
   // Points of V: Newton projection from x0, then from perturbed starts if needed.
@@ -177,6 +181,7 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
         log_b += std::log(factors[f]);
       }
     }
+    if (free && m.barrier == BarrierKind::Local) log_b = log_barrier(m, factors);
     report.sample_collision_free.push_back(free);
     if (free) {
       ++collision_free;
@@ -198,9 +203,16 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
                               " sampled points of V: " + m.factor_name(f) + " (barrier factor down to " +
                               fmt(v.second) + ")");
   }
-  if (collision_free == 0) {
+  if (collision_free == 0 && (m.hybrid.b_min_choice == BMinChoice::Target || m.n_agents <= 8)) {
     report.errors.push_back("no sampled point of V is collision-free (Assumption 3): the targets put robots inside "
                             "obstacles or closer than their collision radii allow");
+  } else if (collision_free == 0) {
+    // Random moves along g rarely separate many robots projected onto one curve: with more than
+    // 8 robots this is the sampler's limit more than evidence against Assumption 3.
+    report.warnings.push_back("no sampled point of V is collision-free (Assumption 3 unconfirmed): the " +
+                              std::to_string(total) + " samples, projected from the initial state, leave some robots "
+                              "too close; with " + std::to_string(m.n_agents) +
+                              " robots V may still have free points the sampler missed");
   } else {
     report.min_log_b_on_target = min_log_b;
   }

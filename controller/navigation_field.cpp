@@ -18,7 +18,8 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       obstacle_values(m.obstacle_names.size()),
       obstacle_jac(m.obstacles.jacobian_nnz()),
       f_hat(m.n),
-      eta_direction(m.n) {}
+      eta_direction(m.n),
+      grid(m.barrier == BarrierKind::Local ? m.n_agents : 0) {}
 
 namespace {
 
@@ -39,7 +40,81 @@ inline double use_factor(double value, std::size_t index, FieldEvaluation& e, do
   return value;
 }
 
+// The obstacle factors of the local barrier: log sigma and grad log sigma for every robot.
+void local_obstacle_factors(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws,
+                            FieldEvaluation& e, double& log_b) {
+  const std::size_t w_count = m.obstacle_names.size();
+  if (w_count == 0) return;
+  const auto orow = m.obstacles.jacobian_rows();
+  const auto ocol = m.obstacles.jacobian_cols();
+  std::size_t f = 0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    m.obstacles.evaluate(x.subspan(2 * i, 2), ws.obstacle_values, ws.obstacle_jac);
+    for (std::size_t w = 0; w < w_count; ++w) {
+      const double delta = m.obstacle_delta[i * w_count + w];
+      double unused = 0.0;
+      const double value = use_factor(m.obstacle_sign[i * w_count + w] * ws.obstacle_values[w], f + w, e, unused);
+      const Saturation sat = saturation(value / delta);
+      double coef = 0.0;  // d log sigma / d factor
+      if (sat.value < 1.0) {
+        log_b += std::log(sat.value);
+        coef = sat.d1 / (sat.value * delta);
+      }
+      ws.obstacle_values[w] = coef;
+    }
+    for (std::size_t z = 0; z < ws.obstacle_jac.size(); ++z) {
+      const std::size_t w = orow[z];
+      const double coef = ws.obstacle_values[w];
+      if (coef != 0.0) ws.grad_log_b[2 * i + ocol[z]] += m.obstacle_sign[i * w_count + w] * ws.obstacle_jac[z] * coef;
+    }
+    f += w_count;
+  }
+}
+
+// One pair factor of the local barrier (skipped when at or beyond its delta).
+inline void local_pair_factor(const NavigationModel& m, std::span<const double> x, std::size_t i, std::size_t j,
+                              std::size_t index, std::span<double> grad_log_b, FieldEvaluation& e, double& log_b) {
+  const double dx = x[2 * i] - x[2 * j];
+  const double dy = x[2 * i + 1] - x[2 * j + 1];
+  const double r = m.radii_m[i] + m.radii_m[j];
+  const double raw = dx * dx + dy * dy - r * r;
+  const double delta = pair_delta(m, i, j);
+  if (raw >= delta) return;
+  double unused = 0.0;
+  const double c = use_factor(raw, index, e, unused);
+  const Saturation sat = saturation(c / delta);
+  if (!(sat.value < 1.0)) return;
+  log_b += std::log(sat.value);
+  const double w = sat.d1 / (sat.value * delta);
+  const double gx = 2.0 * dx * w;
+  const double gy = 2.0 * dy * w;
+  grad_log_b[2 * i] += gx;
+  grad_log_b[2 * i + 1] += gy;
+  grad_log_b[2 * j] -= gx;
+  grad_log_b[2 * j + 1] -= gy;
+}
+
+// The index of pair (i, j), i < j, in the factor enumeration.
+inline std::size_t pair_index(const NavigationModel& m, std::size_t i, std::size_t j) {
+  const std::size_t n = m.n_agents;
+  return n * m.obstacle_names.size() + i * (2 * n - i - 1) / 2 + (j - i - 1);
+}
+
 }  // namespace
+
+double local_barrier_all_pairs(const NavigationModel& m, std::span<const double> x, std::span<double> grad_log_b) {
+  FieldWorkspace ws(m);
+  FieldEvaluation e;
+  double log_b = 0.0;
+  local_obstacle_factors(m, x, ws, e, log_b);
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    for (std::size_t j = i + 1; j < m.n_agents; ++j) {
+      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b);
+    }
+  }
+  std::copy(ws.grad_log_b.begin(), ws.grad_log_b.end(), grad_log_b.begin());
+  return log_b;
+}
 
 FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double> x, std::span<const double> k,
                                FieldWorkspace& ws) {
@@ -60,7 +135,13 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   double log_b = 0.0;
   std::size_t f = 0;
   const std::size_t w_count = m.obstacle_names.size();
-  if (w_count > 0) {
+  if (m.barrier == BarrierKind::Local) {
+    local_obstacle_factors(m, x, ws, e, log_b);
+    ws.grid.build(x, m.local_cutoff_m);
+    ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
+      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b);
+    });
+  } else if (w_count > 0) {
     const auto orow = m.obstacles.jacobian_rows();
     const auto ocol = m.obstacles.jacobian_cols();
     for (std::size_t i = 0; i < m.n_agents; ++i) {
@@ -76,7 +157,7 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
       f += w_count;
     }
   }
-  for (std::size_t i = 0; i < m.n_agents; ++i) {
+  for (std::size_t i = 0; i < m.n_agents && m.barrier == BarrierKind::Product; ++i) {
     for (std::size_t j = i + 1; j < m.n_agents; ++j, ++f) {
       const double dx = x[2 * i] - x[2 * j];
       const double dy = x[2 * i + 1] - x[2 * j + 1];

@@ -2,6 +2,7 @@
 // The vector field f(x, k) (23), the barrier b and eta = grad(a / b) (20), V and rho (24) and
 // l = grad V . f (7), evaluated in log-scaled form so that no quantity overflows or underflows.
 
+#include "controller/local_barrier.hpp"
 #include "controller/navigation_model.hpp"
 
 #include <limits>
@@ -16,6 +17,7 @@ struct FieldWorkspace {
   std::vector<double> p, jac, grad_a, grad_log_b, fb, g_values, lambda_values, h, chi_effective,
       obstacle_values, obstacle_jac, f_hat;
   std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
+  NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
 };
 
 /// The results of one evaluation at (x, k). Scaled quantities are mantissas of e^scale.
@@ -45,6 +47,10 @@ inline constexpr double kFactorFloor = 1e-12;
 /// Leaves f / exp(f_log_scale) in workspace.f_hat. Never allocates.
 FieldEvaluation evaluate_field(const NavigationModel& model, std::span<const double> x,
                                std::span<const double> k, FieldWorkspace& workspace);
+
+/// Local barrier, reference evaluation over all N (N - 1) / 2 pairs (O(N^2), for tests): writes
+/// grad log b (n entries) and returns log b. evaluate_field finds the same near pairs on a grid.
+double local_barrier_all_pairs(const NavigationModel& model, std::span<const double> x, std::span<double> grad_log_b);
 
 /// The collision potential r = a / b (19) at x and eta = grad r (20), in plain doubles (for
 /// states where b is representable). Returns r.

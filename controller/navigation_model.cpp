@@ -1,5 +1,9 @@
 #include "controller/navigation_model.hpp"
 
+#include "controller/boundary_shape.hpp"
+#include "controller/local_barrier.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 namespace hybridnav::controller {
@@ -49,6 +53,45 @@ void barrier_factors(const NavigationModel& m, std::span<const double> x, std::s
     }
   }
 }
+
+double log_barrier(const NavigationModel& m, std::span<const double> factors) {
+  double log_b = 0.0;
+  if (m.barrier == BarrierKind::Product) {
+    for (double f : factors) log_b += std::log(f);
+    return log_b;
+  }
+  const std::size_t ow = m.n_agents * m.obstacle_names.size();
+  for (std::size_t f = 0; f < ow; ++f) log_b += std::log(saturation(factors[f] / m.obstacle_delta[f]).value);
+  std::size_t f = ow;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    for (std::size_t j = i + 1; j < m.n_agents; ++j, ++f) {
+      log_b += std::log(saturation(factors[f] / pair_delta(m, i, j)).value);
+    }
+  }
+  return log_b;
+}
+
+namespace {
+
+// The default delta of obstacle w for agent i: the oriented factor's value at local margin
+// distance from the boundary on the free side (lines, circles), or margin times the median
+// |grad s| at the robots' initial positions (other polynomials).
+double default_obstacle_delta(const Polynomial& s, double sign, double margin, double median_grad) {
+  const BoundaryShape shape = classify_boundary(s);
+  switch (shape.kind) {
+    case BoundaryShape::Kind::Line: return margin * std::hypot(shape.a, shape.b);
+    case BoundaryShape::Kind::Circle: {
+      const double alpha = std::abs(shape.alpha);
+      const double r = shape.radius;
+      if (sign * shape.alpha > 0) return alpha * margin * (2.0 * r + margin);  // free outside
+      return margin < r ? alpha * margin * (2.0 * r - margin) : alpha * r * r;  // free inside
+    }
+    case BoundaryShape::Kind::General: break;
+  }
+  return margin * (median_grad > 0 ? median_grad : 1.0);
+}
+
+}  // namespace
 
 NavigationModel compile_model(const NavigationProblem& problem, const Design& design,
                               const std::vector<UnicycleLimits>& unicycle) {
@@ -119,6 +162,40 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
         m.obstacle_sign[i * w_count + w] = o.free_side > 0 ? 1.0 : -1.0;
       }
     }
+  }
+  m.barrier = problem.hybrid.barrier;
+  if (m.barrier == BarrierKind::Local) {
+    const LocalBarrierSettings& lb = problem.hybrid.local_barrier;
+    if (!(lb.margin_m > 0)) throw DesignError("controller.local_barrier.margin_m must be positive");
+    if (!lb.obstacle_delta.empty() && lb.obstacle_delta.size() != w_count) {
+      throw DesignError("controller.local_barrier.obstacle_delta needs one value per obstacle");
+    }
+    m.local_margin_m = lb.margin_m;
+    m.local_pair_delta_m2 = lb.pair_delta_m2;
+    m.obstacle_delta.assign(m.n_agents * w_count, 1.0);
+    for (std::size_t w = 0; w < w_count; ++w) {
+      const Polynomial& s = problem.obstacles[w].boundary;
+      std::vector<double> grads;
+      for (std::size_t i = 0; i < m.n_agents; ++i) {
+        const std::vector<double> xi = {problem.initial_state[2 * i], problem.initial_state[2 * i + 1]};
+        const double gx = s.derivative(0).evaluate(std::span<const double>(xi));
+        const double gy = s.derivative(1).evaluate(std::span<const double>(xi));
+        grads.push_back(std::hypot(gx, gy));
+      }
+      std::nth_element(grads.begin(), grads.begin() + static_cast<std::ptrdiff_t>(grads.size() / 2), grads.end());
+      const double median = grads.empty() ? 1.0 : grads[grads.size() / 2];
+      for (std::size_t i = 0; i < m.n_agents; ++i) {
+        const double given = lb.obstacle_delta.empty() ? 0.0 : lb.obstacle_delta[w];
+        m.obstacle_delta[i * w_count + w] =
+            given > 0 ? given : default_obstacle_delta(s, m.obstacle_sign[i * w_count + w], lb.margin_m, median);
+      }
+    }
+    // The largest distance at which a pair factor is still below its delta.
+    double r_max = 0.0;
+    for (double r : m.radii_m) r_max = std::max(r_max, r);
+    const double r2 = 2.0 * r_max;
+    const double delta_max = lb.pair_delta_m2 > 0 ? lb.pair_delta_m2 : lb.margin_m * (2.0 * r2 + lb.margin_m);
+    m.local_cutoff_m = std::sqrt(r2 * r2 + delta_max);
   }
   m.hybrid = problem.hybrid;
   m.k_ranges = {problem.hybrid.gamma1, problem.hybrid.gamma2};

@@ -38,6 +38,12 @@ struct NavigationModel {
   std::vector<double> obstacle_sign;      ///< +-1 per (agent, obstacle): sign * s_w > 0 is free
   std::vector<double> radii_m;            ///< collision radius r_i of each agent
 
+  BarrierKind barrier{BarrierKind::Product};  ///< how the factors combine into b
+  double local_margin_m{0.0};             ///< local barrier: the margin the default deltas come from (m)
+  double local_pair_delta_m2{0.0};        ///< local barrier: delta of every pair factor (m^2); 0: from the margin
+  std::vector<double> obstacle_delta;     ///< local barrier: delta per (agent, obstacle), like obstacle_sign
+  double local_cutoff_m{0.0};             ///< local barrier: pairs farther apart than this have factor >= delta
+
   HybridSettings hybrid;                  ///< mu, dwell, tolerances, chi scaling
   std::vector<ParameterRange> k_ranges;   ///< A and Pi for k = (gamma1, gamma2, chi_1..chi_h)
   double log_b_min{0.0};                  ///< log of b_min in rho (24), see resolve_b_min
@@ -52,6 +58,17 @@ struct NavigationModel {
   /// The initial parameter k(0).
   std::vector<double> initial_k() const;
 };
+
+/// Local barrier: delta of the pair factor of robots i and j (m^2).
+inline double pair_delta(const NavigationModel& m, std::size_t i, std::size_t j) {
+  if (m.local_pair_delta_m2 > 0) return m.local_pair_delta_m2;
+  const double r = m.radii_m[i] + m.radii_m[j];
+  return m.local_margin_m * (2.0 * r + m.local_margin_m);
+}
+
+/// log b from all factors in enumeration order (each > 0): sum log(factor) for the product
+/// barrier, sum log sigma_delta(factor) for the local one.
+double log_barrier(const NavigationModel& model, std::span<const double> factors);
 
 /// Compiles problem and design into a model. Obstacle sides marked "initial" are taken from the
 /// initial state per agent. b_min is left at 1 (log 0) until resolve_b_min (feasibility.hpp)

@@ -43,6 +43,25 @@ enum class ChiScaling {
 /// The b_min of rho (24).
 enum class BMinChoice { Initial, Target, Value };
 
+/// How the barrier b combines its factors.
+enum class BarrierKind {
+  Product,  ///< b = the product of every factor (the paper, Lemma 1)
+  Local,    ///< b = the product of sigma_delta(factor): 1 for every factor beyond its delta
+};
+
+/// The local barrier's deltas (docs/controller.md, "The local barrier").
+struct LocalBarrierSettings {
+  /// Distance margin (m) beyond contact at which a factor stops counting; the defaults of the
+  /// deltas below are derived from it. engine/ sets it from the speed limit and control period.
+  double margin_m{0.4};
+  /// delta of every pair factor |x_i - x_j|^2 - (r_i + r_j)^2 (m^2); 0: (r_i + r_j + margin)^2 - (r_i + r_j)^2.
+  double pair_delta_m2{0.0};
+  /// delta of each obstacle's factor, in its polynomial's units; empty or 0 entries: from margin_m
+  /// (lines: margin |grad s|; circles: s at margin_m from the boundary on the free side; other
+  /// polynomials: margin times the median |grad s| at the robots' initial positions).
+  std::vector<double> obstacle_delta;
+};
+
 /// Settings of the hybrid implementation (10).
 struct HybridSettings {
   double mu{0.01};
@@ -56,6 +75,8 @@ struct HybridSettings {
   double b_min_value{0.0};
   double dwell_time_s{0.1};       ///< least time between jumps (s)
   double jump_v_tolerance{1e-10}; ///< no jumps while V = |p|^2 is below this
+  BarrierKind barrier{BarrierKind::Product};
+  LocalBarrierSettings local_barrier;  ///< used when barrier is Local
 };
 
 /// Everything needed to build the controller.

@@ -4,6 +4,7 @@
 #include "worlds/scenario_loader.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace hybridnav::engine {
 
@@ -115,6 +116,13 @@ std::vector<double> initial_headings(const worlds::Scenario& s) {
   return th;
 }
 
+double local_barrier_margin_m(const worlds::Scenario& s) {
+  if (s.controller.local_barrier.margin_m) return *s.controller.local_barrier.margin_m;
+  double v_max = 0.0;
+  for (const auto& r : s.robots) v_max = std::max(v_max, r.body.v_max_mps);
+  return 2.0 * v_max * kLocalBarrierReactionTicks * s.timing.control_period_s;
+}
+
 controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s) {
   controller::NavigationProblem p;
   const std::size_t n_agents = s.robots.size();
@@ -163,13 +171,32 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s)
   h.b_min_value = c.b_min_value;
   h.dwell_time_s = c.dwell_time_s;
   h.jump_v_tolerance = c.jump_v_tolerance;
+  h.barrier = c.barrier;
+  h.local_barrier.margin_m = local_barrier_margin_m(s);
+  h.local_barrier.pair_delta_m2 = c.local_barrier.pair_delta_m2.value_or(0.0);
+  if (!c.local_barrier.obstacle_delta.empty()) {
+    for (const auto& o : s.obstacles) {
+      const auto it = c.local_barrier.obstacle_delta.find(o.name);
+      h.local_barrier.obstacle_delta.push_back(it == c.local_barrier.obstacle_delta.end() ? 0.0 : it->second);
+    }
+  }
   return p;
 }
 
 ControllerSetup build_controller(const worlds::Scenario& s) {
+  return build_controller(s, false);
+}
+
+ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuning) {
   ControllerSetup setup;
   std::vector<worlds::ScenarioDiagnostic> errors;
   setup.problem = make_navigation_problem(s);
+  const bool auto_tuning = force_auto_tuning || s.controller.tuning == worlds::Tuning::Auto;
+  if (auto_tuning && s.controller.type == controller::ControllerType::Hybrid && !s.locations.count("controller.barrier")) {
+    // The product barrier spans many decades between the start and V, which no constant gamma
+    // bridges: auto tuning uses the local barrier unless controller.barrier is written.
+    setup.problem.hybrid.barrier = controller::BarrierKind::Local;
+  }
   const controller::VariableSet vars = controller::VariableSet::agents(s.robots.size());
   try {
     setup.design = controller::build_design(setup.problem);
@@ -209,6 +236,17 @@ ControllerSetup build_controller(const worlds::Scenario& s) {
   }
   setup.scaling.speed_up = s.controller.velocity_scaling == worlds::VelocityScaling::ToLimit;
   setup.scaling.fraction = s.controller.speed_fraction;
+  if (auto_tuning) {
+    controller::TuningInputs in;
+    double v_min = std::numeric_limits<double>::infinity();
+    for (const auto& r : s.robots) v_min = std::min(v_min, r.body.v_max_mps);
+    in.patrol_speed_mps = s.controller.speed_fraction * v_min;
+    in.control_period_s = s.timing.control_period_s;
+    in.check_duration_s = std::min(20.0, s.timing.duration_s);
+    in.chi_given = !s.controller.chi.empty();
+    setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
+    controller::apply_tuning(model, *setup.tuning);
+  }
   setup.model = std::make_shared<const controller::NavigationModel>(std::move(model));
   controller::ControllerWorkspace ws(*setup.model);
   setup.starts_in_jump_set = controller::starts_in_jump_set(*setup.model, x0, ws);

@@ -120,6 +120,24 @@ struct OrcaSpec {
   double keep_right_rad{0.05};          ///< preferred velocities turned clockwise by this (rad); 0: textbook ORCA
 };
 
+/// How the barrier combines its factors (controller.barrier).
+using BarrierKind = controller::BarrierKind;
+
+/// The local barrier's deltas (controller.local_barrier); unset values come from the margin.
+struct LocalBarrierSpec {
+  /// Distance beyond contact at which a factor stops counting (m); unset: 2 v_max (15 T), the
+  /// distance two robots at the largest speed limit v_max close in 15 control periods T (0.198 m).
+  std::optional<double> margin_m;
+  std::optional<double> pair_delta_m2;          ///< delta of every pair factor (m^2); unset: from the margin
+  std::map<std::string, double> obstacle_delta; ///< per obstacle name, in its polynomial's units
+};
+
+/// Where the hybrid controller's A, k(0), b_min and mu come from (controller.tuning).
+enum class Tuning {
+  Manual,  ///< as written (and the defaults)
+  Auto,    ///< derived from the scenario's own scales, then checked by a short kinematic run
+};
+
 /// Settings of the controllers.
 struct ControllerSpec {
   ControllerType type{ControllerType::Hybrid};
@@ -140,6 +158,9 @@ struct ControllerSpec {
   double jump_v_tolerance{1e-10};    ///< no jumps once V = |p|^2 is below this
   VelocityScaling velocity_scaling{VelocityScaling::SlowOnly};
   double speed_fraction{0.5};        ///< s in the scaling F (the paper's 1/2)
+  BarrierKind barrier{BarrierKind::Product};
+  LocalBarrierSpec local_barrier;
+  Tuning tuning{Tuning::Manual};
 };
 
 /// Fixed rates and duration.

@@ -176,6 +176,11 @@ class Reader {
   }
 
   void remember(const std::string& path, const YAML::Node& n) { locations_[path] = loc(n); }
+  /// Where a remembered key path was written (the file alone when unknown).
+  SourceLocation location(const std::string& path) const {
+    const auto it = locations_.find(path);
+    return it != locations_.end() ? it->second : SourceLocation{file_, 0, 0};
+  }
 
   /// Checks that node is a map and that its keys are allowed and unique.
   bool check_map(const YAML::Node& node, const std::string& path,
@@ -879,7 +884,8 @@ void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
   const std::string path = "controller";
   if (!r.check_map(n, path, Keys{"type", "mu", "gamma1", "gamma2", "chi", "chi_mode", "b_min", "W", "explicit",
                                  "dwell_time_s", "jump_v_tolerance", "velocity_scaling", "speed_fraction",
-                                 "task_gain", "unicycle_map", "si_to_uni", "barrier_certificate", "orca"})) {
+                                 "task_gain", "unicycle_map", "si_to_uni", "barrier_certificate", "orca", "barrier",
+                                 "local_barrier", "tuning"})) {
     return;
   }
   ControllerSpec& c = s.controller;
@@ -922,6 +928,36 @@ void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
     }
   }
   r.number(n, path, "mu", c.mu, {NumberRule::Kind::Fraction01Open});
+  r.choice<BarrierKind>(n, path, "barrier", c.barrier, {{"product", BarrierKind::Product}, {"local", BarrierKind::Local}});
+  r.choice<Tuning>(n, path, "tuning", c.tuning, {{"manual", Tuning::Manual}, {"auto", Tuning::Auto}});
+  if (auto lb = Reader::get(n, "local_barrier"); lb.IsDefined()) {
+    const std::string lp = "controller.local_barrier";
+    if (r.check_map(lb, lp, Keys{"margin_m", "pair_delta_m2", "obstacle_delta"})) {
+      double v = 0.0;
+      if (r.number(lb, lp, "margin_m", v, {NumberRule::Kind::Positive})) c.local_barrier.margin_m = v;
+      if (r.number(lb, lp, "pair_delta_m2", v, {NumberRule::Kind::Positive})) c.local_barrier.pair_delta_m2 = v;
+      if (auto od = Reader::get(lb, "obstacle_delta"); od.IsDefined()) {
+        // Keys are obstacle names, checked against the obstacles once they are read.
+        const std::string odp = lp + ".obstacle_delta";
+        if (!od.IsMap()) {
+          r.error(od, odp, "expected a map from obstacle names to deltas, got " + type_name(od));
+        } else {
+          std::vector<std::string_view> keys;
+          for (auto it = od.begin(); it != od.end(); ++it) {
+            if (it->first.IsScalar()) keys.push_back(it->first.Scalar());
+          }
+          if (r.check_map(od, odp, keys)) {
+            for (auto it = od.begin(); it != od.end(); ++it) {
+              if (!it->first.IsScalar()) continue;
+              const std::string name = it->first.Scalar();
+              if (r.number(od, odp, name, v, {NumberRule::Kind::Positive})) c.local_barrier.obstacle_delta[name] = v;
+              r.remember(odp + "." + name, it->first);  // a wrong name is reported at the name
+            }
+          }
+        }
+      }
+    }
+  }
   if (auto g = Reader::get(n, "gamma1"); g.IsDefined()) read_parameter(r, g, "controller.gamma1", c.gamma1, true);
   if (auto g = Reader::get(n, "gamma2"); g.IsDefined()) read_parameter(r, g, "controller.gamma2", c.gamma2, true);
   if (auto chi = Reader::get(n, "chi"); chi.IsDefined() && r.check_list(chi, "controller.chi")) {
@@ -1004,6 +1040,18 @@ void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
   if (c.speed_fraction > 1.0) {
     r.error(Reader::get(n, "speed_fraction"), "controller.speed_fraction",
             "must be at most 1 (a fraction of the limits), got " + shortest(c.speed_fraction));
+  }
+}
+
+// controller.local_barrier.obstacle_delta names obstacles, which are read after the controller.
+void check_obstacle_delta_names(Reader& r, const Scenario& s) {
+  std::vector<std::string> names;
+  for (const auto& o : s.obstacles) names.push_back(o.name);
+  const std::vector<std::string_view> allowed(names.begin(), names.end());
+  for (const auto& [name, v] : s.controller.local_barrier.obstacle_delta) {
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    const std::string path = "controller.local_barrier.obstacle_delta." + name;
+    r.error(r.location(path), path, "no obstacle is named '" + name + "'" + did_you_mean(name, allowed));
   }
 }
 
@@ -1291,6 +1339,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
       read_controller(r, root, s);
     }
     read_obstacles(r, root, s);
+    check_obstacle_delta_names(r, s);
     read_timing(r, root, s);
     read_kinematic(r, root, s);
     read_noise(r, root, s);
@@ -1507,6 +1556,26 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "velocity_scaling" << YAML::Value
     << (c.velocity_scaling == VelocityScaling::SlowOnly ? "slow_only" : "to_limit");
   e << YAML::Key << "speed_fraction"; emit_number(e, c.speed_fraction);
+  e << YAML::Key << "barrier" << YAML::Value << (c.barrier == BarrierKind::Product ? "product" : "local");
+  if (c.barrier == BarrierKind::Local || c.local_barrier.margin_m || c.local_barrier.pair_delta_m2 ||
+      !c.local_barrier.obstacle_delta.empty()) {
+    e << YAML::Key << "local_barrier" << YAML::Value << YAML::BeginMap;
+    if (c.local_barrier.margin_m) {
+      e << YAML::Key << "margin_m"; emit_number(e, *c.local_barrier.margin_m);
+    }
+    if (c.local_barrier.pair_delta_m2) {
+      e << YAML::Key << "pair_delta_m2"; emit_number(e, *c.local_barrier.pair_delta_m2);
+    }
+    if (!c.local_barrier.obstacle_delta.empty()) {
+      e << YAML::Key << "obstacle_delta" << YAML::Value << YAML::BeginMap;
+      for (const auto& [name, v] : c.local_barrier.obstacle_delta) {
+        e << YAML::Key << name; emit_number(e, v);
+      }
+      e << YAML::EndMap;
+    }
+    e << YAML::EndMap;
+  }
+  e << YAML::Key << "tuning" << YAML::Value << (c.tuning == Tuning::Manual ? "manual" : "auto");
   e << YAML::Key << "task_gain"; emit_number(e, c.baseline.task_gain);
   e << YAML::Key << "unicycle_map" << YAML::Value
     << (c.baseline.unicycle_map == UnicycleMap::FeedbackLinearization ? "feedback_linearization" : "si_to_uni");

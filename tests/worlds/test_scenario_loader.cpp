@@ -283,3 +283,56 @@ TEST_CASE("overrides change values and are checked like the file", "[scenario]")
         std::string::npos);
   CHECK_THROWS_AS(parse_override("no-equals-sign"), std::invalid_argument);
 }
+
+TEST_CASE("controller.barrier, local_barrier and tuning load, default and fail with file:line:col", "[scenario]") {
+  const Scenario d = load_scenario_text(kMinimal, "m.yaml");
+  CHECK(d.controller.barrier == BarrierKind::Product);
+  CHECK(d.controller.tuning == Tuning::Manual);
+  CHECK(!d.controller.local_barrier.margin_m);
+  const std::string text = std::string(kMinimal) +
+                           "obstacles:\n"
+                           "  - {name: disc, boundary: \"x^2 + y^2 - 0.04\"}\n"
+                           "controller:\n"
+                           "  barrier: local\n"
+                           "  tuning: auto\n"
+                           "  local_barrier: {margin_m: 0.3, pair_delta_m2: 0.2, obstacle_delta: {disc: 0.05}}\n";
+  const Scenario s = load_scenario_text(text, "l.yaml");
+  CHECK(s.controller.barrier == BarrierKind::Local);
+  CHECK(s.controller.tuning == Tuning::Auto);
+  CHECK(*s.controller.local_barrier.margin_m == 0.3);
+  CHECK(*s.controller.local_barrier.pair_delta_m2 == 0.2);
+  CHECK(s.controller.local_barrier.obstacle_delta.at("disc") == 0.05);
+  // The resolved scenario keeps them.
+  const Scenario back = load_scenario_text(emit_scenario(s), "back.yaml");
+  CHECK(back.controller.barrier == BarrierKind::Local);
+  CHECK(back.controller.tuning == Tuning::Auto);
+  CHECK(back.controller.local_barrier.obstacle_delta.at("disc") == 0.05);
+  CHECK(emit_scenario(back) == emit_scenario(s));
+
+  auto one_error = [](const std::string& t) {
+    const auto diags = errors_of(t, "e.yaml");
+    REQUIRE(diags.size() == 1);
+    return diags[0];
+  };
+  const std::string head = std::string(kMinimal) + "obstacles:\n  - {name: disc, boundary: \"x^2 + y^2 - 0.04\"}\n";
+  auto e = one_error(head + "controller: {barrier: locl}\n");
+  CHECK(e.message == "unknown value 'locl' (did you mean 'local'?)");
+  CHECK(e.key_path == "controller.barrier");
+  CHECK(e.location.line == 9);
+  CHECK(e.location.column == 23);
+  e = one_error(head + "controller: {tuning: automatic}\n");
+  CHECK(e.key_path == "controller.tuning");
+  e = one_error(head + "controller:\n  local_barrier: {margin_m: -1}\n");
+  CHECK(e.key_path == "controller.local_barrier.margin_m");
+  CHECK(e.message == "must be positive, got -1.0");
+  CHECK(e.location.line == 10);
+  e = one_error(head + "controller:\n  local_barrier: {margin: 1}\n");
+  CHECK(e.message == "unknown key 'margin' (did you mean 'margin_m'?)");
+  e = one_error(head + "controller:\n  local_barrier:\n    obstacle_delta: {dsic: 0.1}\n");
+  CHECK(e.key_path == "controller.local_barrier.obstacle_delta.dsic");
+  CHECK(e.message == "no obstacle is named 'dsic' (did you mean 'disc'?)");
+  CHECK(e.location.line == 11);
+  CHECK(e.location.column == 22);
+  e = one_error(head + "controller:\n  local_barrier:\n    obstacle_delta: {disc: \"0.1\"}\n");
+  CHECK(e.message == "expected a number, got the string '0.1'");
+}

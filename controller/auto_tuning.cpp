@@ -1,0 +1,295 @@
+#include "controller/auto_tuning.hpp"
+
+#include "controller/controller_step.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace hybridnav::controller {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+// The ratio c when column col of g at x equals c (y_i, -x_i)_i (the rigid rotation), else 0.
+double rotation_ratio(const NavigationModel& m, std::span<const double> gvals, std::span<const double> x,
+                      std::size_t col) {
+  std::vector<double> v(m.n, 0.0);
+  for (std::size_t z = 0; z < gvals.size(); ++z) {
+    if (m.g_col[z] == col) v[m.g_row[z]] += gvals[z];
+  }
+  double dot = 0.0, rr = 0.0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    dot += v[2 * i] * x[2 * i + 1] - v[2 * i + 1] * x[2 * i];
+    rr += x[2 * i] * x[2 * i] + x[2 * i + 1] * x[2 * i + 1];
+  }
+  if (!(rr > 0)) return 0.0;
+  const double c = dot / rr;
+  double res = 0.0, norm = 0.0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    res += std::pow(v[2 * i] - c * x[2 * i + 1], 2) + std::pow(v[2 * i + 1] + c * x[2 * i], 2);
+    norm += v[2 * i] * v[2 * i] + v[2 * i + 1] * v[2 * i + 1];
+  }
+  return norm > 0 && res <= 1e-18 * norm && c != 0.0 ? c : 0.0;
+}
+
+ParameterRange around(double nominal, double spread) {
+  // Pi = (kappa - c)^2 / c^2: relative deviations, so that gamma1 and gamma2 of very different
+  // sizes count alike.
+  return ParameterRange{nominal / spread, nominal * spread, nominal, 1.0 / (nominal * nominal), nominal};
+}
+
+double max_agent_norm(const NavigationModel& m, std::span<const double> v) {
+  double best = 0.0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) best = std::max(best, std::hypot(v[2 * i], v[2 * i + 1]));
+  return best;
+}
+
+}  // namespace
+
+TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, std::span<const double> x0,
+                      double period_s, double duration_s) {
+  TuningCheck c;
+  c.duration_s = duration_s;
+  std::vector<double> x(x0.begin(), x0.end()), headings(m.n_agents, 0.0), factors(m.factor_count());
+  ControllerWorkspace ws(m);
+  ControllerState state = initial_controller_state(m);
+  ControllerCommand cmd = make_command(m);
+  std::vector<char> free(m.factor_count(), 1);
+  bool patrol = false;
+  const auto steps = static_cast<std::size_t>(std::ceil(duration_s / period_s - 1e-9));
+  double stopped = 0.0, speed_sum = 0.0;
+  std::size_t speed_count = 0;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * period_s;
+    controller_step(m, scaling, state, {t, x, headings}, state, cmd, ws);
+    if (k == 0) c.V_start = cmd.field.V;
+    c.V_end = cmd.field.V;
+    if (cmd.jumped) ++c.jumps;
+    if (cmd.xi_empty) ++c.xi_empty;
+    patrol = false;
+    for (std::size_t j = 2; j < state.k.size(); ++j) patrol = patrol || state.k[j] != 0.0;
+    const bool should_move = cmd.field.V > 1e-6 || patrol;
+    if (should_move && cmd.max_speed_mps < 1e-3) {
+      stopped += period_s;
+      c.stopped_s = std::max(c.stopped_s, stopped);
+    } else {
+      stopped = 0.0;
+    }
+    if (2 * k >= steps) {
+      speed_sum += cmd.max_speed_mps;
+      ++speed_count;
+    }
+    for (std::size_t i = 0; i < m.n_agents; ++i) {
+      const double ux = cmd.u[2 * i], uy = cmd.u[2 * i + 1];
+      x[2 * i] += ux * period_s;
+      x[2 * i + 1] += uy * period_s;
+      if (ux * ux + uy * uy > 1e-12) headings[i] = std::atan2(uy, ux);
+    }
+    barrier_factors(m, x, factors);
+    for (std::size_t f = 0; f < factors.size(); ++f) {
+      const char now = factors[f] > 0 ? 1 : 0;
+      if (free[f] && !now) ++c.collisions;
+      free[f] = now;
+    }
+  }
+  c.mean_speed_mps = speed_count ? speed_sum / static_cast<double>(speed_count) : 0.0;
+  const bool decreasing = c.V_end < 1e-4 || c.V_end < 0.9 * c.V_start;
+  const bool xi_ok = c.xi_empty * 10 <= c.jumps + 10 && c.xi_empty * 2 <= c.jumps + 1;
+  c.passed = c.collisions == 0 && xi_ok && decreasing && c.stopped_s < 1.0;
+  c.summary = "check run of " + fmt(duration_s) + " s: V " + fmt(c.V_start) + " -> " + fmt(c.V_end) + ", " +
+              std::to_string(c.jumps) + " jumps (" + std::to_string(c.xi_empty) + " with Xi empty), " +
+              std::to_string(c.collisions) + " collisions, longest stop " + fmt(c.stopped_s) +
+              " s, mean top speed " + fmt(c.mean_speed_mps) + " m/s: " + (c.passed ? "passed" : "failed");
+  return c;
+}
+
+void apply_tuning(NavigationModel& m, const TuningResult& r) {
+  m.k_ranges = r.k_ranges;
+  m.hybrid.chi_scaling = r.chi_scaling;
+  m.hybrid.mu = r.mu;
+  m.hybrid.gamma1 = r.k_ranges[0];
+  m.hybrid.gamma2 = r.k_ranges[1];
+  m.hybrid.chi.assign(r.k_ranges.begin() + 2, r.k_ranges.end());
+  m.hybrid.b_min_choice = BMinChoice::Value;
+  m.hybrid.b_min_value = std::exp(r.log_b_min);
+  m.log_b_min = r.log_b_min;
+}
+
+TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& report, std::span<const double> x0,
+                       const CommandScaling& scaling, const TuningInputs& in) {
+  TuningResult r;
+  const NavigationModel& m = model;
+  const double v = in.patrol_speed_mps;
+
+  // Scales at the start: p, f_b (the speed scale of the convergence term), the barrier.
+  std::vector<double> p(m.s), fb(m.n), gvals(m.g.size());
+  m.p.evaluate(x0, p);
+  double a0 = 0.0;
+  for (double q : p) a0 += q * q;
+  m.f_b.evaluate(x0, fb);
+  if (m.h > 0) m.g.evaluate(x0, gvals);
+  const double fb_max = max_agent_norm(m, fb);
+  const double log_b0 = report.log_b_initial;
+  // log b on the collision-free sampled points of V: the least and the median.
+  std::vector<double> logs, factors(m.factor_count());
+  for (std::size_t k = 0; k < report.target_samples.size(); ++k) {
+    if (!report.sample_collision_free[k]) continue;
+    barrier_factors(m, report.target_samples[k], factors);
+    logs.push_back(log_barrier(m, factors));
+  }
+  std::sort(logs.begin(), logs.end());
+  const double log_bv_min = logs.empty() ? log_b0 : logs.front();
+  const double log_bv = logs.empty() ? log_b0 : logs[logs.size() / 2];
+  const double log_b_lo = std::min(log_b0, log_bv_min);
+
+  // gamma1: the convergence term gamma1 b^2 f_b moves the fastest robot at v at the start, and
+  // near V, where dp/dt = -gamma1 b^2 Lambda p, p decays at least at the rate v / l (l = the
+  // first-order distance |p| / |J| to V at the start, b its median on V, Lambda's least eigenvalue
+  // at a sampled point of V).
+  double lambda_min = 0.0, lambda_max0 = 0.0;
+  {
+    auto eig = [&](std::span<const double> x, bool least) {
+      std::vector<double> lam(m.lambda.size());
+      m.lambda.evaluate(x, lam);
+      Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m.s), static_cast<Eigen::Index>(m.s));
+      for (std::size_t z = 0; z < lam.size(); ++z) l(m.lambda_row[z], m.lambda_col[z]) += lam[z];
+      const Eigen::MatrixXd sym = 0.5 * (l + l.transpose());
+      const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
+      return ev.size() == 0 ? 0.0 : least ? ev.minCoeff() : ev.maxCoeff();
+    };
+    if (report.target_found) lambda_min = eig(report.target_samples.front(), true);
+    lambda_max0 = eig(x0, false);
+  }
+  const double dist0 = lambda_max0 > 0 ? std::sqrt(a0 / lambda_max0) : 0.0;
+  double log_g1 = fb_max > 0 ? std::log(v / fb_max) - 2.0 * log_b0 : -2.0 * log_b0;
+  if (lambda_min > 0 && dist0 > 0) {
+    log_g1 = std::max(log_g1, std::log(v / std::max(dist0, 0.05) / lambda_min) - 2.0 * log_bv);
+  }
+  double g1 = std::exp(std::clamp(log_g1, -600.0, 600.0));
+  // The patrol term gamma1 b^2 g chi moves at v where b is its value at the start: chi carries
+  // the factor 1 / (gamma1 b0^2); the check run corrects it to the b reached near V.
+  const double chi_gain = std::exp(std::clamp(-std::log(g1) - 2.0 * log_b0, -600.0, 600.0));
+
+  // chi: a patrol at the speed limit's share v.
+  std::vector<ParameterRange> chi;
+  r.chi_scaling = m.hybrid.chi_scaling;
+  if (m.h > 0) {
+    if (in.chi_given) {
+      chi.assign(m.k_ranges.begin() + 2, m.k_ranges.end());
+      r.reasons.push_back("chi: as the scenario gives it (controller.chi is set)");
+    } else {
+      std::size_t rotation = m.h;
+      double ratio = 0.0;
+      for (std::size_t c = 0; c < m.h && rotation == m.h; ++c) {
+        ratio = rotation_ratio(m, gvals, x0, c);
+        if (ratio != 0.0) rotation = c;
+      }
+      if (rotation < m.h) {
+        // Every constraint is invariant under rotation about the origin: turning all robots at
+        // one angular rate patrols without ever changing their spacing (no queueing).
+        double r_max = 0.0;
+        const auto& xs = report.target_found ? report.target_samples.front() : std::vector<double>(x0.begin(), x0.end());
+        for (std::size_t i = 0; i < m.n_agents; ++i) r_max = std::max(r_max, std::hypot(xs[2 * i], xs[2 * i + 1]));
+        const double omega = v / std::max(r_max, 1e-3);
+        const double k_rot = chi_gain * omega / ratio;
+        r.chi_scaling = ChiScaling::Constant;
+        for (std::size_t c = 0; c < m.h; ++c) {
+          const double value = c == rotation ? k_rot : 0.0;
+          const double half = std::max(std::abs(k_rot) * 100.0, 1.0);
+          chi.push_back(ParameterRange{-half, half, value, 1.0, value});
+        }
+        r.reasons.push_back("chi: column " + std::to_string(rotation + 1) +
+                            " turns every robot about the origin; chi = " + fmt(k_rot) + " (" + fmt(omega) +
+                            " rad/s / (gamma1 b0^2), " + fmt(v) + " m/s at the outermost radius " + fmt(r_max) +
+                            " m of V), the other columns 0: all robots patrol at one angular rate and never queue");
+      } else {
+        r.chi_scaling = ChiScaling::UnitSpeed;
+        const double k = chi_gain * v;
+        for (std::size_t c = 0; c < m.h; ++c) chi.push_back(ParameterRange{-100.0 * k, 100.0 * k, k, 1.0, k});
+        r.reasons.push_back("chi: chi_mode unit_speed, every column " + fmt(k) + " = " + fmt(v) +
+                            " m/s (speed_fraction x the smallest v_max) / (gamma1 b0^2): robots on one curve "
+                            "move at equal speeds, " + fmt(v) + " m/s where b is its value at the start");
+      }
+    }
+  }
+
+  // gamma2: the barrier term gamma2 a eta is a tenth of the convergence term at the start.
+  std::vector<double> x(x0.begin(), x0.end());
+  std::vector<double> k0(2 + m.h, 0.0);
+  k0[0] = 1.0;
+  k0[1] = 1.0;
+  FieldWorkspace fws(m);
+  const FieldEvaluation e0 = evaluate_field(m, x, k0, fws);
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    d_max = std::max(d_max, std::hypot(fws.eta_direction[2 * i], fws.eta_direction[2 * i + 1]));
+  }
+  double g2 = 1.0;
+  if (a0 > 0 && d_max > 0 && fb_max > 0) {
+    const double log_g2 = std::log(0.1 * g1 * fb_max) + 3.0 * e0.log_b - std::log(a0 * d_max);
+    g2 = std::exp(std::clamp(log_g2, -600.0, 600.0));
+  }
+  double spread = 1e3;
+  double log_b_min = 2.0 * log_b_lo;
+  r.mu = 0.01;
+
+  for (int round = 0; round < 4; ++round) {
+    r.k_ranges = {around(g1, spread), around(g2, spread)};
+    r.k_ranges.insert(r.k_ranges.end(), chi.begin(), chi.end());
+    r.log_b_min = log_b_min;
+    NavigationModel trial = model;
+    apply_tuning(trial, r);
+    const TuningCheck c = check_run(trial, scaling, x0, in.control_period_s, in.check_duration_s);
+    r.checks.push_back(c);
+    bool patrol = false;
+    for (const auto& q : chi) patrol = patrol || q.target != 0.0;
+    if (c.passed && patrol && !in.chi_given && c.mean_speed_mps < 0.5 * v && c.mean_speed_mps > 0 && round < 3) {
+      // Near V the patrol moves at gamma1 b^2 |g chi|, slower than v where b is below b0: scale chi.
+      const double gain = std::min(100.0, v / c.mean_speed_mps);
+      for (auto& q : chi) q = ParameterRange{q.min * gain, q.max * gain, q.initial * gain, q.weight, q.target * gain};
+      r.reasons.push_back("chi x " + fmt(gain) + ": the check run's robots patrolled at " + fmt(c.mean_speed_mps) +
+                          " m/s instead of " + fmt(v) + " m/s");
+      continue;
+    }
+    if (c.passed) break;
+    if (c.xi_empty * 2 > c.jumps) {
+      spread *= 100.0;
+      log_b_min -= std::log(1e4);
+    } else if (c.collisions > 0) {
+      g2 *= 10.0;
+    } else if (c.stopped_s >= 1.0 || !(c.V_end < 0.9 * c.V_start)) {
+      g1 *= 100.0;
+      g2 /= 10.0;
+    } else {
+      spread *= 10.0;
+    }
+  }
+  r.reasons.insert(r.reasons.begin(),
+                   {"gamma1: k(0) = Pi's target = " + fmt(g1) + ", the larger of: gamma1 b^2 |f_b| = " + fmt(v) +
+                        " m/s for the fastest robot at the start, and p decaying near V at the rate v / l = " +
+                        fmt(v / std::max(dist0, 0.05)) + " /s (l = |p| / |J| = " + fmt(dist0) +
+                        " m at the start, Lambda's least eigenvalue on V " + fmt(lambda_min) + ") (|f_b| = " + fmt(fb_max) + ", b = 1e" +
+                        fmt(log_b0 / std::log(10.0)) + "; median b on V 1e" + fmt(log_bv / std::log(10.0)) +
+                        "); box x/" + fmt(spread) + "; Pi weighs relative deviations",
+                    "gamma2: k(0) = Pi's target = " + fmt(g2) +
+                        " so that the barrier term gamma2 a eta is a tenth of the convergence term at the start; box x/" +
+                        fmt(spread),
+                    "b_min = 1e" + fmt(log_b_min / std::log(10.0)) +
+                        " = (least b over the start and sampled points of V)^2" +
+                        (log_b_min < 2.0 * log_b_lo ? " x 1e-4 per widening" : "") +
+                        ": rho = 1/2 gamma1_min b_min p'Lambda p stays below the decrease gamma1_max b^2 can give "
+                        "(Xi not empty) while b is above 1/" + fmt(std::sqrt(4.0 * spread * spread)) + " of it",
+                    "mu = 0.01: any mu in (0, 1) keeps the decrease; a small one jumps least"});
+  return r;
+}
+
+}  // namespace hybridnav::controller

@@ -1,0 +1,211 @@
+// The local barrier (controller.barrier: local): the saturation sigma_delta, its agreement with the
+// product barrier where every factor is in sigma's linear range, the grid's near pairs against all
+// pairs, the properties that carry over (b > 0 on free space, no factor changes sign, l <= -mu rho
+// while flowing) on 100 robots patrolling one circle, zero allocations, and controller.tuning: auto.
+
+#include "controller/auto_tuning.hpp"
+#include "controller/controller_step.hpp"
+#include "controller/local_barrier.hpp"
+#include "navigation_test_problems.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "allocation_counter.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+using namespace hybridnav;
+using namespace hybridnav::controller;
+
+namespace {
+
+NavigationModel compile_local(NavigationProblem p, double margin_m = 0.4) {
+  p.hybrid.barrier = BarrierKind::Local;
+  p.hybrid.local_barrier.margin_m = margin_m;
+  return test::compile(p);
+}
+
+// N robots patrolling one circle of radius R (0.45 m of arc per robot), each started up to 0.3 m
+// inside or outside it near its own angle (jittered), pair threshold 0.2 m, no obstacles. (From
+// a square grid, robots that share a direction from the centre head for the same point of the
+// circle and, patrolling at equal speeds, one stays queued off it: docs/scaling.md.)
+NavigationProblem circle_patrol(std::size_t n, double spacing, std::uint64_t seed) {
+  NavigationProblem p;
+  p.n_agents = n;
+  const double radius = std::max(1.0, spacing * static_cast<double>(n) / (2.0 * std::numbers::pi));
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> radial(-0.3, 0.3), angular(-0.01, 0.01);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string s = std::to_string(i + 1);
+    p.targets.push_back(test::agents_poly("x" + s + "^2 + y" + s + "^2 - " + std::to_string(radius * radius), n));
+    p.target_labels.push_back("robot " + s + " circle");
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n) + angular(rng);
+    const double r = radius + radial(rng);
+    p.initial_state.push_back(r * std::cos(a));
+    p.initial_state.push_back(r * std::sin(a));
+  }
+  p.collision_radii_m.assign(n, 0.1);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("sigma_delta: S(t) = t near 0, 1 beyond 1, increasing, with S, S', S'' continuous", "[local_barrier]") {
+  CHECK(saturation(0.0).value == 0.0);
+  CHECK(saturation(0.25).value == 0.25);
+  CHECK(saturation(0.25).d1 == 1.0);
+  CHECK(saturation(1.0).value == 1.0);
+  CHECK(saturation(7.0).value == 1.0);
+  CHECK(saturation(7.0).d1 == 0.0);
+  for (double knot : {0.5, 1.0}) {
+    const double eps = 1e-9;
+    const Saturation lo = saturation(knot - eps), hi = saturation(knot + eps);
+    CHECK(std::abs(lo.value - hi.value) < 1e-8);
+    CHECK(std::abs(lo.d1 - hi.d1) < 1e-7);
+    CHECK(std::abs(lo.d2 - hi.d2) < 1e-6);
+  }
+  // Derivatives against central differences, and monotone on (0, 1).
+  double previous = 0.0;
+  for (int k = 1; k < 1000; ++k) {
+    const double t = k / 1000.0, h = 1e-6;
+    const Saturation s = saturation(t);
+    CHECK(s.d1 > 0.0);
+    CHECK(s.value > previous);
+    previous = s.value;
+    CHECK(std::abs((saturation(t + h).value - saturation(t - h).value) / (2 * h) - s.d1) < 1e-6);
+    CHECK(std::abs((saturation(t + h).d1 - saturation(t - h).d1) / (2 * h) - s.d2) < 1e-4);  // O(h) at the knots, where S''' jumps
+  }
+}
+
+TEST_CASE("the local barrier equals the product barrier where every factor is in sigma's linear range",
+          "[local_barrier]") {
+  // Example 2 (3 robots, 4 walls) with every delta 8: all factors stay below 4 = delta / 2 in the
+  // workspace, where sigma(h) = h / delta, so b_local = b_product / 8^F, grad log b is the same,
+  // and f_local(gamma1, gamma2) = f_product(gamma1 / D^2, gamma2 D) with D = 8^F.
+  NavigationProblem p = test::example2_problem(false);
+  const NavigationModel product = test::compile(p);
+  p.hybrid.barrier = BarrierKind::Local;
+  p.hybrid.local_barrier.pair_delta_m2 = 8.0;
+  p.hybrid.local_barrier.obstacle_delta.assign(4, 8.0);
+  const NavigationModel local = test::compile(p);
+  const double log_d = static_cast<double>(product.factor_count()) * std::log(8.0);
+  FieldWorkspace wp(product), wl(local);
+  const auto states = test::random_free_states(product, p.initial_state, 0.3, 50, 5);
+  for (const auto& x : states) {
+    const std::vector<double> k = {2e3, 0.05, 0.7, -0.3, 1.1};
+    const std::vector<double> k_product = {k[0] * std::exp(-2 * log_d), k[1] * std::exp(log_d), k[2], k[3], k[4]};
+    const FieldEvaluation el = evaluate_field(local, x, k, wl);
+    const FieldEvaluation ep = evaluate_field(product, x, k_product, wp);
+    CHECK(el.log_b == Approx(ep.log_b - log_d).epsilon(1e-12));
+    std::vector<double> fl(local.n), fp(product.n);
+    field_velocity(el, wl, fl);
+    field_velocity(ep, wp, fp);
+    for (std::size_t i = 0; i < local.n; ++i) {
+      CHECK(wl.grad_log_b[i] == Approx(wp.grad_log_b[i]).epsilon(1e-12).margin(1e-12));
+      CHECK(fl[i] == Approx(fp[i]).epsilon(1e-9).margin(1e-12));
+    }
+    CHECK(scaled_l(el, k) * std::exp(el.l_log_scale) ==
+          Approx(scaled_l(ep, k_product) * std::exp(ep.l_log_scale)).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("grad log b from the grid's near pairs equals the all-pairs computation (N = 100)", "[local_barrier]") {
+  const NavigationProblem p = test::grid_problem(100, 0.4);
+  const NavigationModel m = compile_local(p);
+  FieldWorkspace ws(m);
+  std::vector<double> all(m.n);
+  const std::vector<double> k = {1.0, 1.0};
+  std::vector<double> kk(m.k_ranges.size(), 1.0);
+  const auto states = test::random_free_states(m, p.initial_state, 0.04, 20, 9);
+  for (const auto& x : states) {
+    const FieldEvaluation e = evaluate_field(m, x, kk, ws);
+    const double log_b_all = local_barrier_all_pairs(m, x, all);
+    CHECK(e.log_b == Approx(log_b_all).epsilon(1e-13).margin(1e-13));
+    double scale = 0.0;
+    for (double g : all) scale = std::max(scale, std::abs(g));
+    for (std::size_t i = 0; i < m.n; ++i) CHECK(std::abs(ws.grad_log_b[i] - all[i]) <= 1e-13 * scale);
+  }
+  // A team spread far beyond its interaction distance still finds every near pair (cells grow).
+  std::vector<double> x = states.front();
+  for (std::size_t i = 0; i < 50; ++i) x[2 * i] += 1e4;
+  const FieldEvaluation e = evaluate_field(m, x, kk, ws);
+  CHECK(e.log_b == Approx(local_barrier_all_pairs(m, x, all)).epsilon(1e-13).margin(1e-13));
+  (void)k;
+}
+
+TEST_CASE("the local barrier's b is in (0, 1] and its range does not grow with N", "[local_barrier]") {
+  for (std::size_t n : {10u, 50u, 100u}) {
+    const NavigationProblem p = test::grid_problem(n, 1.0);
+    const NavigationModel m = compile_local(p);
+    FieldWorkspace ws(m);
+    std::vector<double> k(m.k_ranges.size(), 1.0);
+    const FieldEvaluation e = evaluate_field(m, p.initial_state, k, ws);
+    CHECK(e.log_b <= 0.0);
+    CHECK(e.log_b > -1.0);  // robots 1 m apart: only the walls near the edge of the grid count
+  }
+}
+
+TEST_CASE("local barrier, 100 robots patrolling one circle (kinematic): no factor changes sign, l <= -mu rho "
+          "while flowing, V converges",
+          "[local_barrier][slow]") {
+  const NavigationProblem p = circle_patrol(100, 0.45, 3);
+  NavigationModel m = compile_local(p, 0.198);
+  CommandScaling scaling;
+  scaling.speed_up = true;  // velocity_scaling: to_limit, so that the robots near the centre keep moving
+  // Parameters as controller.tuning: auto derives them (the defaults' gamma box does not fit).
+  TuningInputs in;
+  in.check_duration_s = 10.0;
+  const TuningResult tuning = auto_tune(m, check_feasibility(m, p.initial_state, 5), p.initial_state, scaling, in);
+  apply_tuning(m, tuning);
+  ControllerWorkspace ws(m);
+  ControllerState state = initial_controller_state(m);
+  ControllerCommand cmd = make_command(m);
+  std::vector<double> x = p.initial_state, headings(m.n_agents, 0.0), factors(m.factor_count());
+  barrier_factors(m, x, factors);
+  for (double f : factors) REQUIRE(f > 0);
+  const double period = 0.033;
+  double V = 0.0;
+  std::size_t flow_violations = 0, sign_changes = 0;
+  double t = 0.0;
+  for (; t < 600.0; t += period) {
+    controller_step(m, scaling, state, {t, x, headings}, state, cmd, ws);
+    REQUIRE(std::isfinite(cmd.field.log_b));
+    V = cmd.field.V;
+    // After the tick's jump (if any), (x, k) is in the flow set: l <= -mu rho.
+    if (V > m.hybrid.jump_v_tolerance && t - state.last_jump_time_s >= m.hybrid.dwell_time_s &&
+        in_jump_set(m, cmd.field, state.k)) {
+      ++flow_violations;
+    }
+    for (std::size_t i = 0; i < m.n_agents; ++i) {
+      x[2 * i] += cmd.u[2 * i] * period;
+      x[2 * i + 1] += cmd.u[2 * i + 1] * period;
+      headings[i] = std::atan2(cmd.u[2 * i + 1], cmd.u[2 * i]);
+    }
+    barrier_factors(m, x, factors);
+    for (double f : factors) sign_changes += f > 0 ? 0 : 1;
+    if (V < 1e-4) break;
+  }
+  INFO("t = " << t << " s, V = " << V << ", jumps " << state.jump_count);
+  CHECK(sign_changes == 0);
+  CHECK(flow_violations == 0);
+  CHECK(V < 1e-4);
+}
+
+TEST_CASE("the local barrier's controller step allocates nothing (N = 100)", "[local_barrier][alloc]") {
+  const NavigationProblem p = test::grid_problem(100, 0.4);
+  const NavigationModel m = compile_local(p);
+  ControllerWorkspace ws(m);
+  ControllerState s = initial_controller_state(m);
+  ControllerCommand cmd = make_command(m);
+  const std::vector<double> headings(100, 0.3);
+  std::vector<double> x = p.initial_state;
+  controller_step(m, CommandScaling{}, s, {0.0, x, headings}, s, cmd, ws);
+  test::start_counting_allocations();
+  for (int i = 0; i < 20; ++i) {
+    x[3] += 1e-4;
+    controller_step(m, CommandScaling{}, s, {0.1 * i, x, headings}, s, cmd, ws);
+  }
+  CHECK(test::stop_counting_allocations() == 0);
+}
