@@ -122,6 +122,7 @@ void apply_tuning(NavigationModel& m, const TuningResult& r) {
   m.hybrid.b_min_choice = BMinChoice::Value;
   m.hybrid.b_min_value = std::exp(r.log_b_min);
   m.log_b_min = r.log_b_min;
+  m.auto_tuned = true;
 }
 
 TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& report, std::span<const double> x0,

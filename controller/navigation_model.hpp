@@ -47,6 +47,7 @@ struct NavigationModel {
   HybridSettings hybrid;                  ///< mu, dwell, tolerances, chi scaling
   std::vector<ParameterRange> k_ranges;   ///< A and Pi for k = (gamma1, gamma2, chi_1..chi_h)
   double log_b_min{0.0};                  ///< log of b_min in rho (24), see resolve_b_min
+  bool auto_tuned{false};                 ///< k_ranges, chi scaling, mu and b_min come from auto_tune
   std::vector<UnicycleLimits> unicycle;   ///< per agent
 
   /// Number of barrier factors: N W + N (N - 1) / 2.

@@ -1,11 +1,55 @@
 #include "engine/controller_events.hpp"
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 namespace hybridnav::engine {
 
+std::string hybrid_stall_message(const controller::NavigationModel& m, const controller::FieldEvaluation& e,
+                                 std::span<const double> k, double max_speed_mps) {
+  using controller::BarrierKind;
+  std::string text = "the robots have stopped (fastest " + format_number(max_speed_mps) + " m/s) with V = " +
+                     format_number(e.V) + ": gamma1 b^2 = e^" + format_number(e.log_gamma1_b2) + " and gamma2 / b = e^" +
+                     format_number(e.log_barrier_scale) + " freeze the field (b = e^" + format_number(e.log_b) + ")";
+  bool patrol = false;
+  for (std::size_t c = 2; c < k.size(); ++c) patrol = patrol || k[c] != 0.0;
+  std::vector<std::string> tries;
+  if (patrol && m.hybrid.chi_scaling == controller::ChiScaling::Constant && !m.auto_tuned) {
+    tries.push_back("controller.chi_mode: unit_speed (robots queued on one curve stop like this with a constant chi)");
+  }
+  if (m.barrier == BarrierKind::Product && m.factor_count() > 10) {
+    tries.push_back("controller.barrier: local (only factors near contact count, so b stays near 1)");
+  }
+  if (!m.auto_tuned) tries.push_back("controller.tuning: auto (gamma1's box from the scales of b and f_b)");
+  if (e.log_gamma1_b2 < std::log(m.k_ranges[0].max) + 2.0 * e.log_b - 1e-9 || tries.empty()) {
+    tries.push_back("a larger controller.gamma1 max than " + format_number(m.k_ranges[0].max) +
+                    " (gamma1 b^2 is what moves the robots)");
+  }
+  text += "; try ";
+  for (std::size_t i = 0; i < tries.size(); ++i) text += (i ? ", or " : "") + tries[i];
+  return text;
+}
+
+std::string xi_empty_hint(const controller::NavigationModel& m) {
+  std::vector<std::string> tries;
+  if (m.barrier == controller::BarrierKind::Product && m.factor_count() > 10) {
+    tries.push_back("controller.barrier: local (b no longer spans decades, so gamma1 b^2 can reach rho)");
+  }
+  if (!m.auto_tuned) tries.push_back("controller.tuning: auto (b_min and the gamma boxes from b at the start and on V)");
+  tries.push_back("a smaller controller.b_min than " + format_number(std::exp(m.log_b_min)) +
+                  " (rho = 1/2 gamma1_min b_min p'Lambda p must stay below what gamma1_max b^2 can give)");
+  tries.push_back("a wider gamma1 box (max above " + format_number(m.k_ranges[0].max) + ", min below " +
+                  format_number(m.k_ranges[0].min) + ")");
+  std::string text = "Xi is empty: no k in A reaches l <= -rho here; try ";
+  for (std::size_t i = 0; i < tries.size(); ++i) text += (i ? ", or " : "") + tries[i];
+  return text;
+}
+
 std::string stall_message(const controller::Controller& c, const controller::ControllerCommand& cmd) {
-  if (c.type() == controller::ControllerType::Hybrid) return stall_message(cmd.field, cmd.max_speed_mps);
+  if (c.type() == controller::ControllerType::Hybrid) {
+    return hybrid_stall_message(c.model(), cmd.field, std::span<const double>(), cmd.max_speed_mps);
+  }
   return "the robots have stopped (fastest " + format_number(cmd.max_speed_mps) + " m/s) with V = " +
          format_number(cmd.field.V) + ": the " + std::string(controller::to_string(c.type())) +
          " safety filter cancels the nominal task (a deadlock between robots or against an obstacle)";
@@ -15,9 +59,15 @@ void ControllerEvents::record(double t, const controller::ControllerCommand& cmd
                               RunMetrics& metrics, std::vector<RunEvent>& events) {
   using controller::SafetyStatus;
   if (cmd.jumped) metrics.record_jump(JumpRecord{t, cmd.k_before, state.k, cmd.xi_empty}, events);
+  if (cmd.jumped && cmd.xi_empty && !xi_hint_reported_ && controller_.type() == controller::ControllerType::Hybrid) {
+    xi_hint_reported_ = true;
+    events.push_back({t, "hint", xi_empty_hint(controller_.model())});
+  }
   if (cmd.stalled && !stall_reported_) {
     stall_reported_ = true;
-    events.push_back({t, "stall", stall_message(controller_, cmd)});
+    events.push_back({t, "stall", controller_.type() == controller::ControllerType::Hybrid
+                                      ? hybrid_stall_message(controller_.model(), cmd.field, state.k, cmd.max_speed_mps)
+                                      : stall_message(controller_, cmd)});
   }
   if (cmd.field.collision != measured_collision_) {
     measured_collision_ = cmd.field.collision;

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <vector>
 
 namespace hybridnav::engine {
@@ -29,10 +31,19 @@ class ControllerEvents {
  private:
   const controller::Controller& controller_;
   bool stall_reported_{false};
+  bool xi_hint_reported_{false};
   bool measured_collision_{false};
   controller::SafetyStatus last_safety_{controller::SafetyStatus::Solved};
   std::uint64_t infeasible_{0}, failed_{0}, fallback_{0}, ticks_{0}, active_sum_{0};
 };
+
+/// The hybrid controller's "stall" detail: how slow, V, the scales of the field's two terms, and
+/// what to change, naming only settings the model does not already have.
+std::string hybrid_stall_message(const controller::NavigationModel& model, const controller::FieldEvaluation& eval,
+                                 std::span<const double> k, double max_speed_mps);
+
+/// The "hint" event after the first empty Xi: what to change, naming only settings not already set.
+std::string xi_empty_hint(const controller::NavigationModel& model);
 
 /// The detail of a "stall" event for this controller.
 std::string stall_message(const controller::Controller& controller, const controller::ControllerCommand& command);

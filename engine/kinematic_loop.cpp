@@ -82,6 +82,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
   };
   double burst_start = -1.0;
   std::size_t burst_jumps = 0;
+  bool xi_hint_reported = false;
   auto do_jump = [&](double t, std::span<const double> x) {
     // Zeno guard: with a zero dwell time and an empty Xi the state can stay in D after a jump.
     if (burst_jumps == 0 || t - burst_start > 1e-9 * std::max(1.0, t)) {
@@ -102,6 +103,10 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
     state.last_jump_time_s = t;
     ++state.jump_count;
     metrics.record_jump(r, events);
+    if (r.xi_empty && !xi_hint_reported) {
+      xi_hint_reported = true;
+      events.push_back({t, "hint", xi_empty_hint(m)});
+    }
   };
 
   // Trajectory rows at one time, from the state x there.
@@ -203,7 +208,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
     metrics.observe(seg_end, std::span<const double>(z).first(n), events);
     if (!stall_reported && t_jump < 0 && controller::is_stalled(m, end_eval, state.k, end_speed)) {
       stall_reported = true;
-      events.push_back({seg_end, "stall", stall_message(end_eval, end_speed)});
+      events.push_back({seg_end, "stall", hybrid_stall_message(m, end_eval, state.k, end_speed)});
     }
     t = seg_end;
     if (t_jump >= 0) {

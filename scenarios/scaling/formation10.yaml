@@ -3,38 +3,38 @@
 # and the barrier to controller.barrier: local (the product barrier of the paper is the default).
 version: 1
 name: formation10
-description: "a chain of 10 robots 0.3 m apart behind a leader on a circle, passing two discs"
+description: "a leader on a circle with 9 followers at 0.3 m and 0.6 m from it, passing two discs"
 seed: 1
-arena: {x_min_m: -2.20, x_max_m: 2.20, y_min_m: -2.20, y_max_m: 2.20}
+arena: {x_min_m: -2.50, x_max_m: 2.50, y_min_m: -2.50, y_max_m: 2.50}
 robot_defaults:
   collision_radius_m: 0.1
   lookahead_m: 0.1
 robots:
   - {x_m: 1.0000, y_m: 0.0000, theta_rad: 1.5708}
-  - {x_m: 0.9553, y_m: -0.2945, theta_rad: 1.2708}
-  - {x_m: 0.8253, y_m: -0.5626, theta_rad: 0.9708}
-  - {x_m: 0.6216, y_m: -0.7803, theta_rad: 0.6708}
-  - {x_m: 0.3624, y_m: -0.9280, theta_rad: 0.3708}
-  - {x_m: 0.0707, y_m: -0.9925, theta_rad: 0.0708}
-  - {x_m: -0.2272, y_m: -0.9678, theta_rad: -0.2292}
-  - {x_m: -0.5048, y_m: -0.8562, theta_rad: -0.5292}
-  - {x_m: -0.7374, y_m: -0.6675, theta_rad: -0.8292}
-  - {x_m: -0.9041, y_m: -0.4184, theta_rad: -1.1292}
+  - {x_m: 1.2121, y_m: 0.2121, theta_rad: 1.5708}
+  - {x_m: 0.7879, y_m: 0.2121, theta_rad: 1.5708}
+  - {x_m: 0.7879, y_m: -0.2121, theta_rad: 1.5708}
+  - {x_m: 1.2121, y_m: -0.2121, theta_rad: 1.5708}
+  - {x_m: 1.5970, y_m: 0.0599, theta_rad: 1.5708}
+  - {x_m: 1.1275, y_m: 0.5863, theta_rad: 1.5708}
+  - {x_m: 0.4818, y_m: 0.3024, theta_rad: 1.5708}
+  - {x_m: 0.5522, y_m: -0.3994, theta_rad: 1.5708}
+  - {x_m: 1.2415, y_m: -0.5493, theta_rad: 1.5708}
 patrol:
   - {robots: [1], polynomials: ["x^2 + y^2 - 1"]}
 formation:
   - "(x1 - x2)^2 + (y1 - y2)^2 - 0.09"
-  - "(x2 - x3)^2 + (y2 - y3)^2 - 0.09"
-  - "(x3 - x4)^2 + (y3 - y4)^2 - 0.09"
-  - "(x4 - x5)^2 + (y4 - y5)^2 - 0.09"
-  - "(x5 - x6)^2 + (y5 - y6)^2 - 0.09"
-  - "(x6 - x7)^2 + (y6 - y7)^2 - 0.09"
-  - "(x7 - x8)^2 + (y7 - y8)^2 - 0.09"
-  - "(x8 - x9)^2 + (y8 - y9)^2 - 0.09"
-  - "(x9 - x10)^2 + (y9 - y10)^2 - 0.09"
+  - "(x1 - x3)^2 + (y1 - y3)^2 - 0.09"
+  - "(x1 - x4)^2 + (y1 - y4)^2 - 0.09"
+  - "(x1 - x5)^2 + (y1 - y5)^2 - 0.09"
+  - "(x1 - x6)^2 + (y1 - y6)^2 - 0.36"
+  - "(x1 - x7)^2 + (y1 - y7)^2 - 0.36"
+  - "(x1 - x8)^2 + (y1 - y8)^2 - 0.36"
+  - "(x1 - x9)^2 + (y1 - y9)^2 - 0.36"
+  - "(x1 - x10)^2 + (y1 - y10)^2 - 0.36"
 obstacles:
-  - {name: north, boundary: "x^2 + (y - 1.55)^2 - 0.09", geometry: {type: disc, center_m: [0, 1.55], radius_m: 0.2}}
-  - {name: south, boundary: "x^2 + (y + 1.55)^2 - 0.09", geometry: {type: disc, center_m: [0, -1.55], radius_m: 0.2}}
+  - {name: north, boundary: "x^2 + (y - 1.9)^2 - 0.09", geometry: {type: disc, center_m: [0, 1.9], radius_m: 0.2}}
+  - {name: south, boundary: "x^2 + (y + 1.9)^2 - 0.09", geometry: {type: disc, center_m: [0, -1.9], radius_m: 0.2}}
 controller:
   barrier: local
   tuning: auto

@@ -67,17 +67,28 @@ def swap(n):
 
 
 def formation10():
-    out = header("formation10", "a chain of 10 robots 0.3 m apart behind a leader on a circle, passing two discs", 10, 2.2, 2.2)
+    # A leader on a circle of radius 1 m and 9 followers held at fixed distances from it (4 at
+    # 0.3 m, 5 at 0.6 m): each follower may turn about the leader, so the formation bends to pass
+    # two discs that the outer ring would otherwise sweep through.
+    out = header("formation10", "a leader on a circle with 9 followers at 0.3 m and 0.6 m from it, passing two discs", 10, 2.5, 2.5)
     out += "robots:\n"
-    for i in range(10):
-        a = -0.3 * i
-        out += f"  - {{x_m: {1.0 * math.cos(a):.4f}, y_m: {1.0 * math.sin(a) + 0.001 * i:.4f}, theta_rad: {a + math.pi / 2:.4f}}}\n"
+    lx, ly = 1.0, 0.0
+    pts = [(lx, ly)]
+    for k in range(4):
+        a = math.pi / 4 + k * math.pi / 2
+        pts.append((lx + 0.3 * math.cos(a), ly + 0.3 * math.sin(a)))
+    for k in range(5):
+        a = 2 * math.pi * k / 5 + 0.1
+        pts.append((lx + 0.6 * math.cos(a), ly + 0.6 * math.sin(a)))
+    for (x, y) in pts:
+        out += f"  - {{x_m: {x:.4f}, y_m: {y:.4f}, theta_rad: 1.5708}}\n"
     out += "patrol:\n  - {robots: [1], polynomials: [\"x^2 + y^2 - 1\"]}\nformation:\n"
     for i in range(2, 11):
-        out += f"  - \"(x{i - 1} - x{i})^2 + (y{i - 1} - y{i})^2 - 0.09\"\n"
+        d2 = 0.09 if i <= 5 else 0.36
+        out += f"  - \"(x1 - x{i})^2 + (y1 - y{i})^2 - {d2}\"\n"
     out += ("obstacles:\n"
-            "  - {name: north, boundary: \"x^2 + (y - 1.55)^2 - 0.09\", geometry: {type: disc, center_m: [0, 1.55], radius_m: 0.2}}\n"
-            "  - {name: south, boundary: \"x^2 + (y + 1.55)^2 - 0.09\", geometry: {type: disc, center_m: [0, -1.55], radius_m: 0.2}}\n")
+            "  - {name: north, boundary: \"x^2 + (y - 1.9)^2 - 0.09\", geometry: {type: disc, center_m: [0, 1.9], radius_m: 0.2}}\n"
+            "  - {name: south, boundary: \"x^2 + (y + 1.9)^2 - 0.09\", geometry: {type: disc, center_m: [0, -1.9], radius_m: 0.2}}\n")
     out += controller_block()
     out += "timing:\n  duration_s: 120\n  output_period_s: 0.1\nkinematic:\n  model: unicycle\n  integrator: sampled\n"
     out += "snapshots:\n  times_s: [0, 30, 120]\n"

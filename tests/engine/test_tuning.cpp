@@ -1,0 +1,90 @@
+// controller.tuning: auto on scenarios written from docs/scenarios.md with only robots, targets
+// and obstacles (scenarios/tuning/): the defaults do not converge, auto converges and keeps the
+// robots moving; the stall and empty-Xi hints never suggest a setting that is already set.
+
+#include "engine/controller_events.hpp"
+#include "engine_test_support.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+using namespace hybridnav;
+using namespace hybridnav::test;
+
+namespace {
+
+nlohmann::json summary(const std::filesystem::path& dir) { return nlohmann::json::parse(read_text(dir / "summary.json")); }
+
+// The speed of every robot in the last trajectory row (m/s).
+std::vector<double> final_speeds(const std::filesystem::path& dir) {
+  const Csv t = read_csv(dir / "trajectory.csv");
+  std::map<int, double> v;
+  for (const auto& row : t.rows) v[std::stoi(row[1])] = std::abs(std::stod(row[5]));
+  std::vector<double> out;
+  for (const auto& [robot, speed] : v) out.push_back(speed);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("tuning: auto converges and patrols where the defaults fail", "[tuning][kinematic]") {
+  for (const char* name : {"circle5", "quartic3", "leader3"}) {
+    INFO(name);
+    const std::string file = std::string("../tuning/") + name + ".yaml";
+    const auto out_d = fresh_dir(std::string("tuning-default-") + name);
+    REQUIRE(run(load(file, {"snapshots.times_s=[]"}), engine::RunMode::Kinematic, out_d).ok);
+    CHECK(summary(out_d)["converged"] == false);
+    const auto out_a = fresh_dir(std::string("tuning-auto-") + name);
+    REQUIRE(run(load(file, {"snapshots.times_s=[]", "controller.tuning=auto"}), engine::RunMode::Kinematic, out_a).ok);
+    const nlohmann::json j = summary(out_a);
+    CHECK(j["converged"] == true);
+    CHECK(j["collisions"] == 0);
+    // Every robot on a curve keeps going round it (laps about the origin, where the curves are).
+    const auto& lpm = j["laps_per_minute"];
+    for (std::size_t i = 0; i < lpm.size(); ++i) CHECK(std::abs(lpm[i].get<double>()) > 0.3);
+  }
+}
+
+TEST_CASE("tuning: auto on two circles and on the 5-robot circle in physics", "[tuning][physics]") {
+  const auto out = fresh_dir("tuning-two-circles");
+  REQUIRE(run(load("../tuning/two_circles6.yaml", {"snapshots.times_s=[]", "controller.tuning=auto", "timing.duration_s=60"}),
+              engine::RunMode::Kinematic, out).ok);
+  const nlohmann::json j = summary(out);
+  CHECK(j["converged"] == true);
+  CHECK(j["collisions"] == 0);
+  for (double v : final_speeds(out)) CHECK(v > 0.02);  // still patrolling at the end
+  const auto out_p = fresh_dir("tuning-circle5-physics");
+  REQUIRE(run(load("../tuning/circle5.yaml", {"snapshots.times_s=[]", "controller.tuning=auto"}), engine::RunMode::Physics,
+              out_p).ok);
+  const nlohmann::json jp = summary(out_p);
+  CHECK(jp["converged"] == true);
+  CHECK(jp["collisions"] == 0);
+  CHECK(jp["contacts_robot_robot"] == 0);
+  for (std::size_t i = 0; i < 5; ++i) CHECK(std::abs(jp["laps_per_minute"][i].get<double>()) > 0.3);
+}
+
+TEST_CASE("the stall and empty-Xi hints never suggest a setting that is already set", "[tuning][diagnostics]") {
+  const worlds::Scenario plain = load("example2.yaml");
+  const engine::ControllerSetup a = engine::build_controller(plain);
+  const std::vector<double> k = a.model->initial_k();
+  controller::FieldEvaluation e;
+  e.V = 0.3;
+  std::string m = engine::hybrid_stall_message(*a.model, e, k, 0.0);
+  CHECK_THAT(m, Catch::Contains("controller.chi_mode: unit_speed"));
+  CHECK_THAT(m, Catch::Contains("controller.barrier: local"));
+  CHECK_THAT(m, Catch::Contains("controller.tuning: auto"));
+  CHECK_THAT(engine::xi_empty_hint(*a.model), Catch::Contains("controller.tuning: auto"));
+  const engine::ControllerSetup b =
+      engine::build_controller(load("example2.yaml", {"controller.chi_mode=unit_speed", "controller.barrier=local"}));
+  m = engine::hybrid_stall_message(*b.model, e, k, 0.0);
+  CHECK_THAT(m, !Catch::Contains("chi_mode"));
+  CHECK_THAT(m, !Catch::Contains("controller.barrier"));
+  CHECK_THAT(engine::xi_empty_hint(*b.model), !Catch::Contains("controller.barrier"));
+  const engine::ControllerSetup c = engine::build_controller(load("example2.yaml", {"controller.tuning=auto"}));
+  m = engine::hybrid_stall_message(*c.model, e, c.model->initial_k(), 0.0);
+  CHECK_THAT(m, !Catch::Contains("tuning"));
+  CHECK_THAT(m, !Catch::Contains("chi_mode"));
+  CHECK_THAT(engine::xi_empty_hint(*c.model), !Catch::Contains("tuning"));
+}
