@@ -43,43 +43,15 @@ NavigationProblem problem_for(int n) {
   return test::grid_problem(static_cast<std::size_t>(n));
 }
 
-void BM_ControlTick(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const NavigationProblem p = problem_for(n);
-  const NavigationModel m = test::compile(p);
-  ControllerWorkspace ws(m);
-  ControllerState s = initial_controller_state(m);
-  ControllerCommand cmd = make_command(m);
-  const std::vector<double> headings(static_cast<std::size_t>(n), 0.2);
-  std::vector<double> x = p.initial_state;
-  double t = 1.0;
-  std::size_t allocations = 0;
-  std::int64_t ticks = 0;
-  for (auto _ : state) {
-    x[0] += 1e-7;  // a moving state, so nothing is trivially cached
-    t += 0.033;
-    test::start_counting_allocations();
-    controller_step(m, CommandScaling{}, s, {t, x, headings}, s, cmd, ws);
-    allocations += test::stop_counting_allocations();
-    benchmark::DoNotOptimize(cmd.u.data());
-    ++ticks;
-  }
-  state.counters["robots"] = n;
-  state.counters["barrier_factors"] = static_cast<double>(m.factor_count());
-  state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
-}
-
-void BM_LocalBarrierTick(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  NavigationProblem p = test::grid_problem(static_cast<std::size_t>(n), 0.5);
-  p.hybrid.barrier = BarrierKind::Local;
-  p.hybrid.local_barrier.margin_m = 0.4;
-  const NavigationModel m = test::compile(p);
-  ControllerWorkspace ws(m);
-  ControllerState s = initial_controller_state(m);
-  ControllerCommand cmd = make_command(m);
-  const std::vector<double> headings(static_cast<std::size_t>(n), 0.2);
-  std::vector<double> x = p.initial_state;
+// Times controller c's tick from x0 (the first robot drifting, so nothing is cached) and sets
+// the counters robots and allocs_per_tick; returns the last command.
+ControllerCommand time_ticks(benchmark::State& state, const Controller& c, const std::vector<double>& x0) {
+  const std::size_t n = x0.size() / 2;
+  ControllerState s = c.initial_state();
+  ControllerCommand cmd = c.make_command();
+  const auto scratch = c.make_scratch();
+  const std::vector<double> headings(n, 0.2);
+  std::vector<double> x = x0;
   double t = 1.0;
   std::size_t allocations = 0;
   std::int64_t ticks = 0;
@@ -87,14 +59,30 @@ void BM_LocalBarrierTick(benchmark::State& state) {
     x[0] += 1e-7;
     t += 0.033;
     test::start_counting_allocations();
-    controller_step(m, CommandScaling{}, s, {t, x, headings}, s, cmd, ws);
+    c.step(s, {t, x, headings}, s, cmd, *scratch);
     allocations += test::stop_counting_allocations();
     benchmark::DoNotOptimize(cmd.u.data());
     ++ticks;
   }
-  state.counters["robots"] = n;
-  state.counters["log_b"] = cmd.field.log_b;
+  state.counters["robots"] = static_cast<double>(n);
   state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
+  return cmd;
+}
+
+void BM_ControlTick(benchmark::State& state) {
+  const NavigationProblem p = problem_for(static_cast<int>(state.range(0)));
+  const auto m = std::make_shared<const NavigationModel>(test::compile(p));
+  time_ticks(state, HybridController(m, CommandScaling{}), p.initial_state);
+  state.counters["barrier_factors"] = static_cast<double>(m->factor_count());
+}
+
+void BM_LocalBarrierTick(benchmark::State& state) {
+  NavigationProblem p = test::grid_problem(static_cast<std::size_t>(state.range(0)), 0.5);
+  p.hybrid.barrier = BarrierKind::Local;
+  p.hybrid.local_barrier.margin_m = 0.4;
+  const auto m = std::make_shared<const NavigationModel>(test::compile(p));
+  const ControllerCommand cmd = time_ticks(state, HybridController(m, CommandScaling{}), p.initial_state);
+  state.counters["log_b"] = cmd.field.log_b;
 }
 
 std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const NavigationModel> m) {
@@ -110,32 +98,11 @@ std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const 
 }
 
 void BM_ControllerTick(benchmark::State& state) {
-  const int type = static_cast<int>(state.range(0));
-  const int n = static_cast<int>(state.range(1));
-  const NavigationProblem p = test::grid_problem(static_cast<std::size_t>(n), 0.4);
-  const auto m = std::make_shared<const NavigationModel>(test::compile(p));
-  const auto c = controller_of(type, m);
-  ControllerState s = c->initial_state();
-  ControllerCommand cmd = c->make_command();
-  const auto scratch = c->make_scratch();
-  const std::vector<double> headings(static_cast<std::size_t>(n), 0.2);
-  std::vector<double> x = p.initial_state;
-  double t = 1.0;
-  std::size_t allocations = 0;
-  std::int64_t ticks = 0;
-  for (auto _ : state) {
-    x[0] += 1e-7;
-    t += 0.033;
-    test::start_counting_allocations();
-    c->step(s, {t, x, headings}, s, cmd, *scratch);
-    allocations += test::stop_counting_allocations();
-    benchmark::DoNotOptimize(cmd.u.data());
-    ++ticks;
-  }
+  const NavigationProblem p = test::grid_problem(static_cast<std::size_t>(state.range(1)), 0.4);
+  const auto c = controller_of(static_cast<int>(state.range(0)), std::make_shared<const NavigationModel>(test::compile(p)));
+  const ControllerCommand cmd = time_ticks(state, *c, p.initial_state);
   state.SetLabel(std::string(to_string(c->type())));
-  state.counters["robots"] = n;
   state.counters["active"] = static_cast<double>(cmd.active_constraints);
-  state.counters["allocs_per_tick"] = ticks ? static_cast<double>(allocations) / static_cast<double>(ticks) : 0.0;
 }
 
 // The mid-swap state of N robots (see the top of the file): positions and the nominal there.
