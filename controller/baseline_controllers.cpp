@@ -88,12 +88,7 @@ void reset_hybrid_fields(ControllerCommand& cmd) {
 
 }  // namespace
 
-BarrierCertificateController::BarrierCertificateController(std::shared_ptr<const NavigationModel> model,
-                                                           BaselineSettings baseline,
-                                                           BarrierCertificateSettings settings)
-    : model_(std::move(model)), baseline_(baseline), settings_(settings), k0_(model_->initial_k()) {}
-
-std::unique_ptr<ControllerScratch> BarrierCertificateController::make_scratch() const {
+std::unique_ptr<ControllerScratch> BaselineController::make_scratch() const {
   return std::make_unique<BaselineScratch>(*model_);
 }
 
@@ -117,18 +112,10 @@ void BarrierCertificateController::step(const ControllerState&, const Controller
   cmd.stalled = is_stalled(m, cmd.field, k0_, cmd.max_speed_mps);
 }
 
-OrcaController::OrcaController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
-                               OrcaControllerSettings settings)
-    : model_(std::move(model)), baseline_(baseline), settings_(std::move(settings)), k0_(model_->initial_k()) {}
-
 ControllerState OrcaController::initial_state() const {
   ControllerState s;
   s.velocity.assign(model_->n, 0.0);
   return s;
-}
-
-std::unique_ptr<ControllerScratch> OrcaController::make_scratch() const {
-  return std::make_unique<BaselineScratch>(*model_);
 }
 
 void OrcaController::step(const ControllerState& state, const ControllerObservation& obs, ControllerState& next,

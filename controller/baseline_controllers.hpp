@@ -59,43 +59,49 @@ struct BaselineScratch : ControllerScratch {
   OrcaWorkspace orca;
 };
 
+/// What both baselines share: the model, the nominal's settings, k(0) and the scratch.
+class BaselineController : public Controller {
+ public:
+  BaselineController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline)
+      : model_(std::move(model)), baseline_(baseline), k0_(model_->initial_k()) {}
+  const NavigationModel& model() const override { return *model_; }
+  std::unique_ptr<ControllerScratch> make_scratch() const override;
+
+ protected:
+  std::shared_ptr<const NavigationModel> model_;
+  BaselineSettings baseline_;
+  std::vector<double> k0_;  ///< the nominal's chi(0), and the patrol test of is_stalled
+};
+
 /// The Robotarium's barrier certificates: one QP a tick (controller/barrier_certificate.hpp).
-class BarrierCertificateController final : public Controller {
+class BarrierCertificateController final : public BaselineController {
  public:
   BarrierCertificateController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
-                               BarrierCertificateSettings settings);
+                               BarrierCertificateSettings settings)
+      : BaselineController(std::move(model), baseline), settings_(settings) {}
   ControllerType type() const override { return ControllerType::BarrierCertificate; }
-  const NavigationModel& model() const override { return *model_; }
   ControllerState initial_state() const override { return {}; }
-  std::unique_ptr<ControllerScratch> make_scratch() const override;
   void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
             ControllerCommand& command, ControllerScratch& scratch) const override;
 
  private:
-  std::shared_ptr<const NavigationModel> model_;
-  BaselineSettings baseline_;
   BarrierCertificateSettings settings_;
-  std::vector<double> k0_;
 };
 
 /// ORCA: one LP per robot a tick (controller/orca.hpp); the state keeps the velocities it
 /// commanded last tick, ORCA's "current velocities".
-class OrcaController final : public Controller {
+class OrcaController final : public BaselineController {
  public:
   OrcaController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
-                 OrcaControllerSettings settings);
+                 OrcaControllerSettings settings)
+      : BaselineController(std::move(model), baseline), settings_(std::move(settings)) {}
   ControllerType type() const override { return ControllerType::Orca; }
-  const NavigationModel& model() const override { return *model_; }
   ControllerState initial_state() const override;
-  std::unique_ptr<ControllerScratch> make_scratch() const override;
   void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
             ControllerCommand& command, ControllerScratch& scratch) const override;
 
  private:
-  std::shared_ptr<const NavigationModel> model_;
-  BaselineSettings baseline_;
   OrcaControllerSettings settings_;
-  std::vector<double> k0_;
 };
 
 }  // namespace hybridnav::controller
