@@ -60,9 +60,10 @@ worlds::Scenario scenario_for(int n, double duration_s, bool fast) {
   return worlds::load_scenario_text(grid_scenario(n, duration_s), "grid.yaml", sets);
 }
 
-// Simulated seconds per run: long enough that the per-run fixed costs (output folder, scenario.yaml,
-// summary) stay small against the stepping, short enough for the slow reference at N = 100.
-double duration_for(int n) { return n <= 4 ? 30.0 : n <= 20 ? 6.0 : 3.0; }
+// Simulated seconds per run: long enough that the per-run fixed costs (output folder, scenario.yaml
+// of 100 robots, summary) stay a few percent of the stepping, short enough for the slow reference
+// at N = 100 (about 4 s a run).
+double duration_for(int n) { return n <= 4 ? 30.0 : 6.0; }
 
 void BM_PhysicsLoop(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

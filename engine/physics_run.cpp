@@ -217,8 +217,8 @@ void PhysicsRun::step_physics() {
       counters_.slip_max_mps = std::max(counters_.slip_max_mps, slip);
       ++counters_.slip_samples;
     }
+    slip_monitor_.sample(i, st);
   }
-  slip_monitor_.sample(world_);
 }
 
 void PhysicsRun::step() {

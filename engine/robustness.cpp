@@ -58,21 +58,19 @@ std::string push_detail(const ChassisPush& p) {
   return os.str();
 }
 
-void SlipMonitor::sample(const PhysicsWorld& world) {
-  for (std::size_t i = 0; i < robots_.size() && i < world.robot_count(); ++i) {
-    const robots::RobotState st = world.robot(i).state();
-    for (const robots::WheelState* w : {&st.left, &st.right}) {
-      const double speed = std::max(std::abs(w->rim_speed_mps), std::abs(w->ground_speed_mps));
-      if (speed < kMinSpeed_mps) continue;
-      const double ratio = std::abs(w->slip_speed_mps()) / speed;
-      const double lateral = std::abs(w->lateral_speed_mps) / speed;
-      Stats& s = robots_[i];
-      s.sum += ratio;
-      s.max = std::max(s.max, ratio);
-      s.lateral_sum += lateral;
-      s.lateral_max = std::max(s.lateral_max, lateral);
-      ++s.samples;
-    }
+void SlipMonitor::sample(std::size_t robot, const robots::RobotState& st) {
+  if (robot >= robots_.size()) return;
+  for (const robots::WheelState* w : {&st.left, &st.right}) {
+    const double speed = std::max(std::abs(w->rim_speed_mps), std::abs(w->ground_speed_mps));
+    if (speed < kMinSpeed_mps) continue;
+    const double ratio = std::abs(w->slip_speed_mps()) / speed;
+    const double lateral = std::abs(w->lateral_speed_mps) / speed;
+    Stats& s = robots_[robot];
+    s.sum += ratio;
+    s.max = std::max(s.max, ratio);
+    s.lateral_sum += lateral;
+    s.lateral_max = std::max(s.lateral_max, lateral);
+    ++s.samples;
   }
 }
 

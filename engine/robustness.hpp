@@ -38,8 +38,8 @@ class SlipMonitor {
  public:
   static constexpr double kMinSpeed_mps = 0.01;
   explicit SlipMonitor(std::size_t robots) : robots_(robots) {}
-  /// Samples both wheels of every robot.
-  void sample(const PhysicsWorld& world);
+  /// Samples both wheels of one robot (index from 0) from its state this tick.
+  void sample(std::size_t robot, const robots::RobotState& st);
   /// Mean and max slip ratios and sample counts of each robot (robots from 1).
   [[nodiscard]] std::vector<WheelSlipStats> summary() const;
 

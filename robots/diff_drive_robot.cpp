@@ -466,10 +466,14 @@ btVector3 DiffDriveRobot::angular_velocity() const {
 }
 
 btVector3 DiffDriveRobot::wheel_centre(int wheel) const {
+  if (rigid_body_) return wheel_centre(body_frame(), wheel);
+  return body_->localPosToWorld(wheel, btVector3(0, 0, 0));
+}
+
+btVector3 DiffDriveRobot::wheel_centre(const btTransform& frame, int wheel) const {
   if (rigid_body_) {
     const double side = wheel == kLeftWheelLink ? 0.5 : -0.5;
-    return body_frame() * btVector3(0.0, side * axle_length_,
-                                    wheel_radius_[static_cast<std::size_t>(wheel)]);
+    return frame * btVector3(0.0, side * axle_length_, wheel_radius_[static_cast<std::size_t>(wheel)]);
   }
   return body_->localPosToWorld(wheel, btVector3(0, 0, 0));
 }
@@ -496,15 +500,16 @@ double DiffDriveRobot::tilt_rad() const {
   return std::acos(std::clamp(up_z, -1.0, 1.0));
 }
 
-WheelState DiffDriveRobot::wheel_state(int link) const {
-  const btTransform base = com_transform();
+WheelState DiffDriveRobot::wheel_state(int link) const { return wheel_state(link, com_transform(), body_frame()); }
+
+WheelState DiffDriveRobot::wheel_state(int link, const btTransform& base, const btTransform& frame) const {
   const btVector3 forward3 = base.getBasis().getColumn(0);
   btVector3 forward(forward3.x(), forward3.y(), 0.0);
   const double n = forward.length();
   if (n > 0.0) forward /= n;
   const btVector3 left(-forward.y(), forward.x(), 0.0);
   // The wheel centre lies on the joint axis, so its velocity is the chassis velocity there.
-  const btVector3 centre = wheel_centre(link);
+  const btVector3 centre = wheel_centre(frame, link);
   const btVector3 velocity = com_velocity() + angular_velocity().cross(centre - base.getOrigin());
   const auto w = static_cast<std::size_t>(link);
   WheelState s;
@@ -628,7 +633,7 @@ void DiffDriveRobot::apply_creep_traction() {
   double t[4] = {0, 0, 0, 0};
   for (int w = 0; w < 2; ++w) {
     const auto wi = static_cast<std::size_t>(w);
-    const btVector3 centre = wheel_centre(w);
+    const btVector3 centre = wheel_centre(frame, w);
     const btVector3 to_contact(0.0, 0.0, -wheel_radius_[wi]);
     const btVector3 ground = base_vel + omega.cross(centre + to_contact - base_pos);
     const btVector3 vc = ground + (spin[w] * axle).cross(to_contact);
@@ -775,9 +780,10 @@ void DiffDriveRobot::apply_creep_traction() {
 
 RobotState DiffDriveRobot::state() const {
   RobotState s;
-  s.pose = pose();
   const btTransform base = com_transform();
   const btTransform frame = body_frame();
+  const btVector3 heading = frame.getBasis().getColumn(0);
+  s.pose = {frame.getOrigin().x(), frame.getOrigin().y(), std::atan2(heading.y(), heading.x())};  // as pose()
   const btVector3 forward3 = base.getBasis().getColumn(0);
   btVector3 forward(forward3.x(), forward3.y(), 0.0);
   const double n = forward.length();
@@ -786,8 +792,8 @@ RobotState DiffDriveRobot::state() const {
   const btVector3 velocity = com_velocity() + omega.cross(frame.getOrigin() - base.getOrigin());
   s.forward_speed_mps = velocity.dot(forward);
   s.yaw_rate_radps = omega.z();
-  s.left = wheel_state(kLeftWheelLink);
-  s.right = wheel_state(kRightWheelLink);
+  s.left = wheel_state(kLeftWheelLink, base, frame);
+  s.right = wheel_state(kRightWheelLink, base, frame);
   return s;
 }
 

@@ -242,6 +242,8 @@ class DiffDriveRobot {
 
  private:
   [[nodiscard]] WheelState wheel_state(int link) const;
+  /// The same, given the COM transform and the body frame (world) already computed.
+  [[nodiscard]] WheelState wheel_state(int link, const btTransform& base, const btTransform& frame) const;
   [[nodiscard]] btTransform body_frame() const;
   [[nodiscard]] const btCollisionObject* chassis_object() const;
   // The Bullet body's centre-of-mass transform and velocities (either model).
@@ -249,6 +251,8 @@ class DiffDriveRobot {
   [[nodiscard]] btVector3 com_velocity() const;
   [[nodiscard]] btVector3 angular_velocity() const;
   [[nodiscard]] btVector3 wheel_centre(int wheel) const;
+  /// The same, given the body frame (world) already computed.
+  [[nodiscard]] btVector3 wheel_centre(const btTransform& frame, int wheel) const;
   void build_multibody(const worlds::Pose2& axle_pose, double chassis_z);
   void build_rigid(const worlds::Pose2& axle_pose, double chassis_z, bool planar);
 
