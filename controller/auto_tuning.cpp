@@ -213,12 +213,13 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
                             " rad/s / (gamma1 b0^2), " + fmt(v) + " m/s at the outermost radius " + fmt(r_max) +
                             " m of V), the other columns 0: all robots patrol at one angular rate and never queue");
       } else {
-        r.chi_scaling = ChiScaling::UnitSpeed;
+        r.chi_scaling = ChiScaling::ArriveThenPatrol;
         const double k = chi_gain * v;
         for (std::size_t c = 0; c < m.h; ++c) chi.push_back(ParameterRange{-100.0 * k, 100.0 * k, k, 1.0, k});
-        r.reasons.push_back("chi: chi_mode unit_speed, every column " + fmt(k) + " = " + fmt(v) +
-                            " m/s (speed_fraction x the smallest v_max) / (gamma1 b0^2): robots on one curve "
-                            "move at equal speeds, " + fmt(v) + " m/s where b is its value at the start");
+        r.reasons.push_back("chi: chi_mode arrive_then_patrol, every column " + fmt(k) + " = " + fmt(v) +
+                             " m/s (speed_fraction x the smallest v_max) / (gamma1 b0^2): robots on their curves move at equal "
+                            "speeds, " + fmt(v) + " m/s where b is its value at the start, and slower until they have "
+                            "arrived, so that robots arriving side by side do not queue");
       }
     }
   }
@@ -253,9 +254,11 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
     r.checks.push_back(c);
     bool patrol = false;
     for (const auto& q : chi) patrol = patrol || q.target != 0.0;
-    if (c.passed && patrol && !in.chi_given && c.mean_speed_mps < 0.5 * v && c.mean_speed_mps > 0 && round < 3) {
+    // Arrived (V at the tolerance) without a collision, but too slow: a stop there is the patrol's.
+    const bool arrived = c.passed || (c.collisions == 0 && c.V_end < 1e-4);
+    if (arrived && patrol && !in.chi_given && c.mean_speed_mps < 0.5 * v && c.mean_speed_mps > 0 && round < 3) {
       // Near V the patrol moves at gamma1 b^2 |g chi|, slower than v where b is below b0: scale chi.
-      const double gain = std::min(100.0, v / c.mean_speed_mps);
+      const double gain = std::min(c.passed ? 100.0 : 1e4, v / c.mean_speed_mps);
       for (auto& q : chi) q = ParameterRange{q.min * gain, q.max * gain, q.initial * gain, q.weight, q.target * gain};
       r.reasons.push_back("chi x " + fmt(gain) + ": the check run's robots patrolled at " + fmt(c.mean_speed_mps) +
                           " m/s instead of " + fmt(v) + " m/s");

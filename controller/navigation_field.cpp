@@ -18,6 +18,7 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       obstacle_values(m.obstacle_names.size()),
       obstacle_jac(m.obstacles.jacobian_nnz()),
       f_hat(m.n),
+      row_distance2(m.s),
       eta_direction(m.n),
       grid(m.barrier == BarrierKind::Local ? m.n_agents : 0) {}
 
@@ -178,11 +179,25 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   std::copy(ws.fb.begin(), ws.fb.end(), ws.h.begin());
   if (m.h > 0) {
     m.g.evaluate(x, ws.g_values);
-    if (m.hybrid.chi_scaling == ChiScaling::UnitSpeed) {
+    if (m.hybrid.chi_scaling == ChiScaling::UnitSpeed || m.hybrid.chi_scaling == ChiScaling::ArriveThenPatrol) {
       std::fill(ws.chi_effective.begin(), ws.chi_effective.end(), 0.0);
       for (std::size_t z = 0; z < ws.g_values.size(); ++z) ws.chi_effective[m.g_col[z]] += ws.g_values[z] * ws.g_values[z];
       for (std::size_t c = 0; c < m.h; ++c) {
         ws.chi_effective[c] = k[2 + c] / std::max(std::sqrt(ws.chi_effective[c]), 1e-9);
+      }
+      if (m.hybrid.chi_scaling == ChiScaling::ArriveThenPatrol) {
+        // Squared first-order distance of each target row, p_r^2 / |grad p_r|^2 (m^2).
+        std::fill(ws.row_distance2.begin(), ws.row_distance2.end(), 0.0);
+        for (std::size_t z = 0; z < ws.jac.size(); ++z) ws.row_distance2[jr[z]] += ws.jac[z] * ws.jac[z];
+        for (std::size_t r = 0; r < m.s; ++r) {
+          ws.row_distance2[r] = ws.p[r] * ws.p[r] / std::max(ws.row_distance2[r], 1e-18);
+        }
+        const double d0 = m.hybrid.chi_arrival_distance_m;
+        for (std::size_t c = 0; c < m.h; ++c) {
+          double D = 0.0;
+          for (std::uint32_t q = m.column_row_offsets[c]; q < m.column_row_offsets[c + 1]; ++q) D += ws.row_distance2[m.column_rows[q]];
+          ws.chi_effective[c] /= 1.0 + D / (d0 * d0);
+        }
       }
     } else {
       for (std::size_t c = 0; c < m.h; ++c) ws.chi_effective[c] = k[2 + c];

@@ -16,6 +16,7 @@ struct FieldWorkspace {
   explicit FieldWorkspace(const NavigationModel& model);
   std::vector<double> p, jac, grad_a, grad_log_b, fb, g_values, lambda_values, h, chi_effective,
       obstacle_values, obstacle_jac, f_hat;
+  std::vector<double> row_distance2;  ///< ArriveThenPatrol: p_r^2 / |grad p_r|^2 per target row (m^2)
   std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
   NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
 };

@@ -117,6 +117,26 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
     m.g = CompiledPolynomials(entries, m.n);
   }
   {
+    // The robots each column moves and each target row involves, then their intersections.
+    std::vector<std::vector<char>> column_robot(m.h, std::vector<char>(m.n_agents, 0));
+    for (std::size_t z = 0; z < m.g_row.size(); ++z) column_robot[m.g_col[z]][m.g_row[z] / 2] = 1;
+    std::vector<std::vector<char>> row_robot(m.s, std::vector<char>(m.n_agents, 0));
+    for (std::size_t r = 0; r < m.s; ++r) {
+      for (VarIndex v : design.p[r].variables()) {
+        if (v < m.n) row_robot[r][v / 2] = 1;
+      }
+    }
+    m.column_row_offsets.push_back(0);
+    for (std::size_t c = 0; c < m.h; ++c) {
+      for (std::size_t r = 0; r < m.s; ++r) {
+        bool shared = false;
+        for (std::size_t i = 0; i < m.n_agents && !shared; ++i) shared = column_robot[c][i] && row_robot[r][i];
+        if (shared) m.column_rows.push_back(static_cast<std::uint32_t>(r));
+      }
+      m.column_row_offsets.push_back(static_cast<std::uint32_t>(m.column_rows.size()));
+    }
+  }
+  {
     std::vector<Polynomial> entries;
     for (std::size_t r = 0; r < design.lambda.rows; ++r) {
       for (std::size_t c = 0; c < design.lambda.cols; ++c) {

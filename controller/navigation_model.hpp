@@ -45,6 +45,9 @@ struct NavigationModel {
   double local_cutoff_m{0.0};             ///< local barrier: pairs farther apart than this have factor >= delta
 
   HybridSettings hybrid;                  ///< mu, dwell, tolerances, chi scaling
+  /// For each column c of g, the target rows r (of p) sharing a robot with the column:
+  /// column_rows[column_row_offsets[c] .. column_row_offsets[c + 1]) (ArriveThenPatrol).
+  std::vector<std::uint32_t> column_row_offsets, column_rows;
   std::vector<ParameterRange> k_ranges;   ///< A and Pi for k = (gamma1, gamma2, chi_1..chi_h)
   double log_b_min{0.0};                  ///< log of b_min in rho (24), see resolve_b_min
   bool auto_tuned{false};                 ///< k_ranges, chi scaling, mu and b_min come from auto_tune

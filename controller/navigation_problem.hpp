@@ -38,6 +38,12 @@ struct ParameterRange {
 enum class ChiScaling {
   Constant,   ///< chi = the chi components of k (the paper)
   UnitSpeed,  ///< chi_c(x) = k_chi_c / |g_c(x)|: every column moves its agents at the same rate
+  /// chi_c(x) = k_chi_c / |g_c(x)| / (1 + D_c(x) / d0^2), D_c the summed squared distance
+  /// (first order, |p_r| / |grad p_r|) of column c's robots to their target sets: a robot patrols
+  /// at full speed once it has arrived, so robots arriving on one curve side by side do not queue.
+  /// Since J g = 0, chi never enters V's derivative: the Lyapunov decrease and the jump logic
+  /// are those of the other modes.
+  ArriveThenPatrol,
 };
 
 /// The b_min of rho (24).
@@ -71,6 +77,7 @@ struct HybridSettings {
   /// {min -1e3, max 1e3, initial 1, weight 1, target 1}.
   std::vector<ParameterRange> chi;
   ChiScaling chi_scaling{ChiScaling::Constant};
+  double chi_arrival_distance_m{0.05};  ///< d0 of ArriveThenPatrol (m)
   BMinChoice b_min_choice{BMinChoice::Initial};
   double b_min_value{0.0};
   double dwell_time_s{0.1};       ///< least time between jumps (s)

@@ -167,6 +167,7 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s)
   h.gamma2 = c.gamma2;
   h.chi = c.chi;
   h.chi_scaling = c.chi_mode;
+  h.chi_arrival_distance_m = c.chi_arrival_distance_m;
   h.b_min_choice = c.b_min_mode;
   h.b_min_value = c.b_min_value;
   h.dwell_time_s = c.dwell_time_s;

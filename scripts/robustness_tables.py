@@ -5,12 +5,13 @@ factor level, from runs/robustness/EXPERIMENT/*/campaign.csv and the runs' summa
     scripts/robustness_tables.py [runs/robustness/EXPERIMENT ...]   (default: all three)
 
 Columns: successes (the campaign's criterion: converged, no barrier collision, no contact), runs
-with a contact, the least pair distance (median, min), final V (median), time to converge
+whose true positions crossed a barrier factor's zero, runs with a physical contact, the least pair distance (median, min), final V (median), time to converge
 (median of the converged runs), patrol rate (laps per minute, median over runs of the robots'
 mean; patrols only), realized slip ratio (mean over runs of the robots' mean, max over all).
 """
 import csv
 import json
+import re
 import statistics
 import sys
 from pathlib import Path
@@ -31,6 +32,16 @@ def fmt(x, spec=".3g"):
     return "-" if x is None else format(x, spec)
 
 
+def patrols_in(scenario: Path) -> bool:
+    """Whether some robot of the campaign's scenario (as hybridnav writes it) moves along a curve:
+    a patrol entry with a single polynomial (two make a point target) or a formation."""
+    text = scenario.read_text()
+    entries = re.findall(r"polynomials: \[([^\]]*)\]", text.split("\nformation:")[0])
+    curves = any(len(re.findall(r'"[^"]*"', e)) == 1 for e in entries)
+    formation = re.search(r"^formation:\s*\n\s+-", text, re.M) is not None
+    return curves or formation
+
+
 def cell_rows(folder: Path, key):
     with open(folder / "campaign.csv", newline="") as f:
         rows = list(csv.DictReader(f))
@@ -43,40 +54,42 @@ def cell_rows(folder: Path, key):
     return cells
 
 
-def row(label, level, runs):
+def row(label, level, runs, patrols):
     ok = [r for r, _ in runs if r["status"] == "ok"]
     n = len(runs)
     succ = sum(r["success"] == "true" for r, _ in runs)
     contact = sum(int(r["contacts_robot_robot"] or 0) + int(r["contacts_robot_obstacle"] or 0) > 0 for r in ok)
+    crossed = sum(int(r["collisions"] or 0) > 0 for r in ok)
     dist = [float(r["min_pair_distance_m"]) for r in ok if r["min_pair_distance_m"]]
     V = [float(r["final_V"]) for r in ok if r["final_V"]]
     ttc = [float(r["time_to_converge_s"]) for r in ok if r["time_to_converge_s"]]
     rate, slip_mean, slip_max = [], [], 0.0
     for _, s in runs:
         lpm = s.get("laps_per_minute") or []
-        if lpm:
+        if lpm and patrols:
             rate.append(statistics.mean(abs(x) for x in lpm))
         slip = (s.get("robustness") or {}).get("slip") or []
         if slip:
             slip_mean.append(statistics.mean(w["slip_ratio_mean"] for w in slip))
             slip_max = max(slip_max, max(w["slip_ratio_max"] for w in slip))
     med = lambda xs: statistics.median(xs) if xs else None
-    return (f"| {label} | {level} | {succ}/{n} | {contact} | {fmt(med(dist))} m ({fmt(min(dist) if dist else None)}) "
-            f"| {fmt(med(V), '.2g')} | {fmt(med(ttc), '.0f')} s | {fmt(med(rate), '.2f')} "
+    return (f"| {label} | {level} | {succ}/{n} | {crossed} | {contact} | {fmt(med(dist))} m ({fmt(min(dist) if dist else None)}) "
+            f"| {fmt(med(V), '.2g')} | {fmt(med(ttc), '.0f') + ' s' if ttc else '-'} | {fmt(med(rate), '.2f')} "
             f"| {fmt(statistics.mean(slip_mean) * 100 if slip_mean else None, '.2f')} % / {slip_max * 100:.0f} % |")
 
 
 def table(folder: Path) -> str:
-    lines = ["| factor | level | success | runs with contact | min pair distance, median (min) | final V, median "
+    lines = ["| factor | level | success | runs with a barrier crossing | runs with contact | min pair distance, median (min) | final V, median "
              "| time to converge, median | patrol rate, laps/min | slip ratio, mean / max |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for sub, key, label, unit in AXES:
         path = folder / sub
         if not (path / "campaign.csv").exists():
             continue
+        patrols = patrols_in(path / "scenario.yaml")
         for level, runs in cell_rows(path, key).items():
             name = "nominal" if sub == "noise" and float(level) == 0 else label
-            lines.append(row(name, unit(level) if level or not key else level, runs))
+            lines.append(row(name, unit(level) if level or not key else level, runs, patrols))
     return "\n".join(lines)
 
 

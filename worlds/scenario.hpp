@@ -150,6 +150,7 @@ struct ControllerSpec {
   /// One entry per column of g, or a single entry used for every column; empty: chi_default.
   std::vector<ParameterSpec> chi;
   ChiMode chi_mode{ChiMode::Constant};
+  double chi_arrival_distance_m{0.05};  ///< arrive_then_patrol: d0, the distance to the target set below which a robot patrols at full speed (m)
   BMinMode b_min_mode{BMinMode::Initial};
   double b_min_value{0.0};           ///< used when b_min_mode is Value
   WeightMatrixSpec weight_matrix;    ///< W

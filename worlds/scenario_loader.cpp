@@ -882,7 +882,7 @@ void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = Reader::get(root, "controller");
   if (!n.IsDefined()) return;
   const std::string path = "controller";
-  if (!r.check_map(n, path, Keys{"type", "mu", "gamma1", "gamma2", "chi", "chi_mode", "b_min", "W", "explicit",
+  if (!r.check_map(n, path, Keys{"type", "mu", "gamma1", "gamma2", "chi", "chi_mode", "chi_arrival_distance_m", "b_min", "W", "explicit",
                                  "dwell_time_s", "jump_v_tolerance", "velocity_scaling", "speed_fraction",
                                  "task_gain", "unicycle_map", "si_to_uni", "barrier_certificate", "orca", "barrier",
                                  "local_barrier", "tuning"})) {
@@ -968,7 +968,10 @@ void read_controller(Reader& r, const YAML::Node& root, Scenario& s) {
     }
   }
   r.choice<ChiMode>(n, path, "chi_mode", c.chi_mode,
-                    {{"constant", ChiMode::Constant}, {"unit_speed", ChiMode::UnitSpeed}});
+                    {{"constant", ChiMode::Constant},
+                     {"unit_speed", ChiMode::UnitSpeed},
+                     {"arrive_then_patrol", ChiMode::ArriveThenPatrol}});
+  r.number(n, path, "chi_arrival_distance_m", c.chi_arrival_distance_m, {NumberRule::Kind::Positive});
   if (auto b = Reader::get(n, "b_min"); b.IsDefined()) {
     r.remember("controller.b_min", b);
     if (b.IsScalar() && (b.Scalar() == "initial" || b.Scalar() == "target")) {
@@ -1581,7 +1584,10 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "chi" << YAML::Value << YAML::BeginSeq;
   for (const auto& p : c.chi) emit_parameter(e, p);
   e << YAML::EndSeq;
-  e << YAML::Key << "chi_mode" << YAML::Value << (c.chi_mode == ChiMode::Constant ? "constant" : "unit_speed");
+  e << YAML::Key << "chi_mode" << YAML::Value << (c.chi_mode == ChiMode::Constant    ? "constant"
+                                                                   : c.chi_mode == ChiMode::UnitSpeed ? "unit_speed"
+                                                                                                      : "arrive_then_patrol");
+  e << YAML::Key << "chi_arrival_distance_m"; emit_number(e, c.chi_arrival_distance_m);
   e << YAML::Key << "b_min" << YAML::Value;
   if (c.b_min_mode == BMinMode::Value) {
     e << shortest(c.b_min_value);

@@ -208,3 +208,40 @@ TEST_CASE("the local barrier's controller step allocates nothing (N = 100)", "[l
   }
   CHECK(test::stop_counting_allocations() == 0);
 }
+
+TEST_CASE("arrive_then_patrol: the unit-speed chi divided by 1 + D / d0^2, with l and V' unchanged", "[chi]") {
+  // Two robots on circles of radius 1 about (0, 0) and (5, 0): robot 1 at r = 1.1 (0.1 m out),
+  // robot 2 on its circle. Each column of g moves one robot, so D_c is that robot's own
+  // p^2 / |grad p|^2 = 0.21^2 / 2.2^2 for robot 1 and 0 for robot 2.
+  NavigationProblem p;
+  p.n_agents = 2;
+  p.targets = {test::agents_poly("x1^2 + y1^2 - 1", 2), test::agents_poly("(x2 - 5)^2 + y2^2 - 1", 2)};
+  p.target_labels = {"robot 1 circle", "robot 2 circle"};
+  p.initial_state = {1.1, 0.0, 5.0, 1.0};
+  p.collision_radii_m = {0.1, 0.1};
+  p.hybrid.chi_scaling = ChiScaling::UnitSpeed;
+  const NavigationModel unit = test::compile(p);
+  p.hybrid.chi_scaling = ChiScaling::ArriveThenPatrol;
+  p.hybrid.chi_arrival_distance_m = 0.05;
+  const NavigationModel arrive = test::compile(p);
+  REQUIRE(unit.h == 2);
+  const std::vector<double> x = p.initial_state;
+  const std::vector<double> k = unit.initial_k();
+  FieldWorkspace wu(unit), wa(arrive);
+  const FieldEvaluation eu = evaluate_field(unit, x, k, wu);
+  const FieldEvaluation ea = evaluate_field(arrive, x, k, wa);
+  // Which column moves which robot: the column with a nonzero entry in robot 1's rows.
+  std::size_t col1 = unit.h;
+  for (std::size_t z = 0; z < unit.g_row.size(); ++z) {
+    if (unit.g_row[z] < 2) col1 = unit.g_col[z];
+  }
+  REQUIRE(col1 < 2);
+  const double D1 = (0.21 * 0.21) / (2.2 * 2.2);
+  CHECK(wa.chi_effective[col1] == Approx(wu.chi_effective[col1] / (1.0 + D1 / 0.0025)).epsilon(1e-12));
+  CHECK(wa.chi_effective[1 - col1] == Approx(wu.chi_effective[1 - col1]).epsilon(1e-12));
+  CHECK(wa.chi_effective[col1] < 0.25 * wu.chi_effective[col1]);  // 0.1 m out: under a quarter speed
+  // chi never enters l = grad V . f (J g = 0): the jump test sees the same numbers.
+  CHECK(ea.a1 == Approx(eu.a1).epsilon(1e-12));
+  CHECK(ea.a2 == Approx(eu.a2).epsilon(1e-12));
+  CHECK(ea.rho_scaled == Approx(eu.rho_scaled).epsilon(1e-12));
+}

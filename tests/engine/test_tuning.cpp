@@ -88,3 +88,32 @@ TEST_CASE("the stall and empty-Xi hints never suggest a setting that is already 
   CHECK_THAT(m, !Catch::Contains("chi_mode"));
   CHECK_THAT(engine::xi_empty_hint(*c.model), !Catch::Contains("tuning"));
 }
+
+TEST_CASE("tuning: auto arrives, then patrols: the ring between two discs and 10 robots from a grid", "[tuning][kinematic]") {
+  // Both fail with the defaults (ring8: V = 1.16 and 17 barrier crossings; circle10 with the
+  // product barrier: V = 1.8e-3 after 120 s). With auto (chi_mode arrive_then_patrol) the robot
+  // still arriving falls behind the one already on the curve instead of riding beside it.
+  struct Case {
+    const char* file;
+    std::vector<std::string> manual;
+  };
+  for (const Case& c : {Case{"../tuning/ring8.yaml", {}},
+                        Case{"../scaling/circle10.yaml", {"controller.tuning=manual", "controller.barrier=product"}}}) {
+    INFO(c.file);
+    std::vector<std::string> base = {"snapshots.times_s=[]", "kinematic.integrator=sampled"};
+    std::vector<std::string> manual = base;
+    manual.insert(manual.end(), c.manual.begin(), c.manual.end());
+    const auto out_d = fresh_dir("tuning-arrive-default");
+    REQUIRE(run(load(c.file, manual), engine::RunMode::Kinematic, out_d).ok);
+    CHECK(summary(out_d)["converged"] == false);
+    std::vector<std::string> tuned = base;
+    tuned.push_back("controller.tuning=auto");
+    const auto out_a = fresh_dir("tuning-arrive-auto");
+    REQUIRE(run(load(c.file, tuned), engine::RunMode::Kinematic, out_a).ok);
+    const nlohmann::json j = summary(out_a);
+    CHECK(j["converged"] == true);
+    CHECK(j["collisions"] == 0);
+    const auto& lpm = j["laps_per_minute"];
+    for (std::size_t i = 0; i < lpm.size(); ++i) CHECK(std::abs(lpm[i].get<double>()) > 0.3);
+  }
+}
