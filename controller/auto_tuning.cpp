@@ -66,8 +66,8 @@ TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, s
   std::vector<char> free(m.factor_count(), 1);
   bool patrol = false;
   const auto steps = static_cast<std::size_t>(std::ceil(duration_s / period_s - 1e-9));
-  double stopped = 0.0, speed_sum = 0.0;
-  std::size_t speed_count = 0;
+  double stopped = 0.0, speed_sum = 0.0, arrived_sum = 0.0;
+  std::size_t speed_count = 0, arrived_count = 0;
   for (std::size_t k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * period_s;
     controller_step(m, scaling, state, {t, x, headings}, state, cmd, ws);
@@ -88,6 +88,10 @@ TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, s
       speed_sum += cmd.max_speed_mps;
       ++speed_count;
     }
+    if (cmd.field.V < 1e-4) {  // arrived: the speed there is the patrol's alone
+      arrived_sum += cmd.max_speed_mps;
+      ++arrived_count;
+    }
     for (std::size_t i = 0; i < m.n_agents; ++i) {
       const double ux = cmd.u[2 * i], uy = cmd.u[2 * i + 1];
       x[2 * i] += ux * period_s;
@@ -101,7 +105,10 @@ TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, s
       free[f] = now;
     }
   }
-  c.mean_speed_mps = speed_count ? speed_sum / static_cast<double>(speed_count) : 0.0;
+  // The top speed once V is at the tolerance (the patrol's), else over the second half.
+  c.mean_speed_mps = arrived_count >= 10 ? arrived_sum / static_cast<double>(arrived_count)
+                     : speed_count       ? speed_sum / static_cast<double>(speed_count)
+                                         : 0.0;
   const bool decreasing = c.V_end < 1e-4 || c.V_end < 0.9 * c.V_start;
   const bool xi_ok = c.xi_empty * 10 <= c.jumps + 10 && c.xi_empty * 2 <= c.jumps + 1;
   c.passed = c.collisions == 0 && xi_ok && decreasing && c.stopped_s < 1.0;
@@ -177,8 +184,11 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
   }
   double g1 = std::exp(std::clamp(log_g1, -600.0, 600.0));
   // The patrol term gamma1 b^2 g chi moves at v where b is its value at the start: chi carries
-  // the factor 1 / (gamma1 b0^2); the check run corrects it to the b reached near V.
-  const double chi_gain = std::exp(std::clamp(-std::log(g1) - 2.0 * log_b0, -600.0, 600.0));
+  // the factor 1 / (gamma1 b0^2); the check run corrects it to the b reached near V. (Not the
+  // larger of b0 and b on V: the check runs the scaled loop, and where b on V is larger the
+  // uniform scaling caps the patrol anyway, while a chi for b on V can starve it.)
+  const double log_b_chi = log_b0;
+  const double chi_gain = std::exp(std::clamp(-std::log(g1) - 2.0 * log_b_chi, -600.0, 600.0));
 
   // chi: a patrol at the speed limit's share v.
   std::vector<ParameterRange> chi;
@@ -210,16 +220,17 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
         }
         r.reasons.push_back("chi: column " + std::to_string(rotation + 1) +
                             " turns every robot about the origin; chi = " + fmt(k_rot) + " (" + fmt(omega) +
-                            " rad/s / (gamma1 b0^2), " + fmt(v) + " m/s at the outermost radius " + fmt(r_max) +
+                            " rad/s / (gamma1 b^2), " + fmt(v) + " m/s at the outermost radius " + fmt(r_max) +
                             " m of V), the other columns 0: all robots patrol at one angular rate and never queue");
       } else {
         r.chi_scaling = ChiScaling::ArriveThenPatrol;
         const double k = chi_gain * v;
         for (std::size_t c = 0; c < m.h; ++c) chi.push_back(ParameterRange{-100.0 * k, 100.0 * k, k, 1.0, k});
         r.reasons.push_back("chi: chi_mode arrive_then_patrol, every column " + fmt(k) + " = " + fmt(v) +
-                             " m/s (speed_fraction x the smallest v_max) / (gamma1 b0^2): robots on their curves move at equal "
-                            "speeds, " + fmt(v) + " m/s where b is its value at the start, and slower until they have "
-                            "arrived, so that robots arriving side by side do not queue");
+                              " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" + fmt(log_b_chi / std::log(10.0)) +
+                            " at the start: robots on their curves move at equal speeds, " + fmt(v) +
+                            " m/s where b is its value at the start, and slower until they have arrived, so that "
+                            "robots arriving side by side do not queue");
       }
     }
   }

@@ -32,7 +32,7 @@ struct TuningCheck {
   std::size_t xi_empty{0};
   std::size_t collisions{0};     ///< factor sign changes
   double stopped_s{0.0};         ///< longest stretch with every robot below 1 mm/s while it should move
-  double mean_speed_mps{0.0};    ///< mean over the last half of the run of the fastest robot's speed
+  double mean_speed_mps{0.0};    ///< the fastest robot's speed, averaged over the ticks with V < 1e-4 (at least 10), else over the last half
   bool passed{false};
   std::string summary;           ///< one line
 };
