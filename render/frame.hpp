@@ -99,11 +99,32 @@ struct TextLabel {
   bool halo{true};                  ///< white outline for legibility over lines
 };
 
+/// One entry of a frame's legend: a small symbol and its text.
+struct LegendItem {
+  enum class Symbol {
+    Line,    ///< a line sample (width, colour, dashes)
+    Robot,   ///< a small robot body with an LED in `color`
+    Ghost,   ///< a faded robot body (start poses)
+    Circle,  ///< an open circle (collision radius)
+    Cross,   ///< a goal cross
+    Patch,   ///< a filled square with an outline (obstacle bodies)
+  };
+  Symbol symbol{Symbol::Line};
+  std::string text{};
+  Color color{colors::dark_gray};     ///< line, LED, outline colour
+  Color fill{Color::rgb8(190, 190, 190)};  ///< Patch fill
+  double width_px{2.0};             ///< Line width (px)
+  double dash_px{0.0};              ///< Line dashes (px); 0: solid
+  double gap_px{0.0};
+};
+
 /// Which corner of the arena the caption goes in.
 enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight };
 
 /// One picture: the arena and everything in it. Drawing order, bottom to top: obstacles, curves,
-/// ghost robots, trails, formation links, goals, robots, labels, arena border, caption.
+/// ghost robots, trails, formation links, goals, robots, labels, arena border, caption. With a
+/// legend or a scale bar, a band below the arena holds the caption, the scale bar and the legend,
+/// so that none of them covers the arena.
 struct Frame {
   WorldBounds view{};                 ///< the arena (world frame, m), fitted into the image with margins
   std::vector<ObstacleBody> obstacles{};
@@ -115,6 +136,9 @@ struct Frame {
   std::vector<TextLabel> labels{};
   std::string caption{};              ///< e.g. "t = 10.0 s"; empty: none
   Corner caption_corner{Corner::TopLeft};
+  std::vector<LegendItem> legend{};   ///< entries in the band below the arena, left to right
+  double scale_bar_m{0.0};          ///< length of a scale bar in the band (m); 0: none
+  std::string note{};                 ///< a smaller second text in the band (e.g. the arena's bounds)
 };
 
 }  // namespace hybridnav::render

@@ -3,6 +3,7 @@
 #include "render/palette.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -117,7 +118,138 @@ void draw_caption(Canvas& canvas, const Frame& frame, const ViewTransform& view,
   canvas.draw_text({box.left + pad, box.top + pad}, frame.caption, text);
 }
 
+constexpr double band_pad_px = 8.0;
+constexpr double symbol_w_px = 30.0;
+constexpr double item_gap_px = 22.0;
+
+double band_row_px(const FrameStyle& style) { return std::round(1.55 * std::max(style.legend_size_px, style.caption_size_px * 0.8)); }
+
+// Legend entries in rows that fit `width` px: the index of each row's first entry.
+std::vector<std::size_t> legend_rows(Canvas& canvas, const Frame& frame, const FrameStyle& style, double width) {
+  std::vector<std::size_t> starts;
+  double x = 0.0;
+  for (std::size_t i = 0; i < frame.legend.size(); ++i) {
+    const double w = symbol_w_px + 6.0 + canvas.measure_text(frame.legend[i].text, style.legend_size_px).width_px;
+    if (starts.empty() || (x > 0.0 && x + w > width)) {
+      starts.push_back(i);
+      x = 0.0;
+    }
+    x += w + item_gap_px;
+  }
+  return starts;
+}
+
+void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c) {
+  const double h = 0.5 * symbol_w_px;
+  switch (item.symbol) {
+    case LegendItem::Symbol::Line: {
+      const Vec2 line[2] = {{c.x - h, c.y}, {c.x + h, c.y}};
+      canvas.stroke_polyline(line, {item.color, item.width_px, false, item.dash_px, item.gap_px});
+      break;
+    }
+    case LegendItem::Symbol::Robot:
+    case LegendItem::Symbol::Ghost: {
+      const float fade = item.symbol == LegendItem::Symbol::Ghost ? ghost_fade : 0.0F;
+      canvas.fill_circle(c, 8.0, faded(colors::robotarium_orange, fade));
+      canvas.stroke_circle(c, 8.0, {faded(mix(colors::robotarium_orange, colors::black, 0.45F), fade), 1.0, true, 0.0, 0.0});
+      canvas.fill_circle({c.x - 3.5, c.y}, 3.0, faded(colors::white, fade));
+      canvas.fill_circle({c.x - 3.5, c.y}, 2.2, faded(item.color, fade));
+      break;
+    }
+    case LegendItem::Symbol::Circle:
+      canvas.stroke_circle(c, 8.0, {item.color, 1.2, true, 0.0, 0.0});
+      break;
+    case LegendItem::Symbol::Cross: {
+      const Vec2 d1[2] = {{c.x - 6.0, c.y - 6.0}, {c.x + 6.0, c.y + 6.0}};
+      const Vec2 d2[2] = {{c.x - 6.0, c.y + 6.0}, {c.x + 6.0, c.y - 6.0}};
+      canvas.stroke_polyline(d1, {item.color, 2.0, false, 0.0, 0.0});
+      canvas.stroke_polyline(d2, {item.color, 2.0, false, 0.0, 0.0});
+      break;
+    }
+    case LegendItem::Symbol::Patch:
+      canvas.fill_rect({c.x - 9.0, c.y - 6.0, c.x + 9.0, c.y + 6.0}, item.fill);
+      canvas.stroke_rect({c.x - 9.0, c.y - 6.0, c.x + 9.0, c.y + 6.0}, {item.color, 1.2, true, 0.0, 0.0});
+      break;
+  }
+}
+
+// The band below the arena: caption and scale bar on the first row, the legend below.
+void draw_band(Canvas& canvas, const Frame& frame, const ViewTransform& view, const FrameStyle& style) {
+  const PixelRect arena = view.arena_rect();
+  const double left = std::max(band_pad_px, arena.left);
+  const double right = std::min(static_cast<double>(view.image_size().width) - band_pad_px, arena.right);
+  const double row = band_row_px(style);
+  double y = arena.bottom + 0.5 * style.border_width_px + band_pad_px + 0.5 * row;
+  TextStyle text;
+  text.color = style.caption_color;
+  text.anchor = TextAnchor::Left;
+  double caption_right = left;
+  if (!frame.caption.empty()) {
+    text.size_px = style.caption_size_px * 0.8;
+    text.weight = FontWeight::Bold;
+    caption_right = canvas.draw_text({left, y}, frame.caption, text).right;
+  }
+  double bar_left = right;
+  if (frame.scale_bar_m > 0.0) {
+    const double len = view.to_pixels(frame.scale_bar_m);
+    char label[32];
+    std::snprintf(label, sizeof label, "%g m", frame.scale_bar_m);
+    text.size_px = style.legend_size_px;
+    text.weight = FontWeight::Regular;
+    const double label_w = canvas.measure_text(label, style.legend_size_px).width_px;
+    const double x1 = std::round(right - label_w - 8.0);
+    const double x0 = std::round(x1 - len);
+    bar_left = x0;
+    canvas.fill_rect({x0, y - 2.0, x1, y + 2.0}, colors::black);
+    canvas.fill_rect({x0, y - 6.0, x0 + 2.0, y + 6.0}, colors::black);
+    canvas.fill_rect({x1 - 2.0, y - 6.0, x1, y + 6.0}, colors::black);
+    canvas.draw_text({x1 + 6.0, y}, label, text);
+  }
+  if (!frame.note.empty()) {
+    text.size_px = style.legend_size_px * 0.9;
+    text.weight = FontWeight::Regular;
+    text.color = Color::rgb8(90, 90, 90);
+    const double w = canvas.measure_text(frame.note, text.size_px).width_px;
+    // Between the caption and the scale bar when it fits, else on a row of its own below.
+    if (caption_right + 24.0 + w < bar_left - 24.0) {
+      canvas.draw_text({0.5 * (caption_right + bar_left) - 0.5 * w, y}, frame.note, text);
+    } else {
+      y += row;
+      canvas.draw_text({left, y}, frame.note, text);
+    }
+    text.color = style.caption_color;
+  }
+  const std::vector<std::size_t> rows = legend_rows(canvas, frame, style, right - left);
+  text.size_px = style.legend_size_px;
+  text.weight = FontWeight::Regular;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    y += row;
+    const std::size_t end = r + 1 < rows.size() ? rows[r + 1] : frame.legend.size();
+    double x = left;
+    for (std::size_t i = rows[r]; i < end; ++i) {
+      const LegendItem& item = frame.legend[i];
+      draw_legend_symbol(canvas, item, {x + 0.5 * symbol_w_px, y});
+      x = canvas.draw_text({x + symbol_w_px + 6.0, y}, item.text, text).right + item_gap_px;
+    }
+  }
+}
+
+bool has_band(const Frame& frame) { return !frame.legend.empty() || frame.scale_bar_m > 0.0; }
+
 }  // namespace
+
+double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& style, int width) {
+  if (!has_band(frame)) return 0.0;
+  const double room = static_cast<double>(width) - 2.0 * std::max(band_pad_px, style.margin_px);
+  double rows = 1.0 + static_cast<double>(legend_rows(canvas, frame, style, room).size());
+  if (!frame.note.empty()) {
+    const double w = canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px +
+                     canvas.measure_text(frame.note, style.legend_size_px * 0.9).width_px +
+                     (frame.scale_bar_m > 0.0 ? 200.0 : 0.0) + 96.0;
+    if (w > room) rows += 1.0;  // the note's own row (an estimate on the safe side)
+  }
+  return std::ceil(rows * band_row_px(style) + band_pad_px + 0.5 * style.border_width_px);
+}
 
 Color robot_accent(const Frame& frame, std::size_t index) {
   if (index < frame.robots.size() && frame.robots[index].accent_color) return *frame.robots[index].accent_color;
@@ -241,7 +373,11 @@ void draw_frame(Canvas& canvas, const Frame& frame, const ViewTransform& view, c
   }
 
   if (style.border_width_px > 0.0) canvas.stroke_rect(arena, {style.border_color, style.border_width_px, true, 0.0, 0.0});
-  draw_caption(canvas, frame, view, style);
+  if (has_band(frame)) {
+    draw_band(canvas, frame, view, style);
+  } else {
+    draw_caption(canvas, frame, view, style);
+  }
 }
 
 FrameRenderer::FrameRenderer(ImageSize size, FrameStyle style) : size_(size), style_(std::move(style)) {
@@ -258,6 +394,10 @@ ViewTransform FrameRenderer::view_transform(const WorldBounds& view) const {
   return ViewTransform(view, size_, style_.margin_px);
 }
 
+ViewTransform FrameRenderer::view_transform(const Frame& frame) {
+  return ViewTransform(frame.view, size_, style_.margin_px, legend_band_px(*canvas_, frame, style_, size_.width));
+}
+
 Image FrameRenderer::render(const Frame& frame) {
   Image image;
   render_into(frame, image);
@@ -265,7 +405,7 @@ Image FrameRenderer::render(const Frame& frame) {
 }
 
 void FrameRenderer::render_into(const Frame& frame, Image& out) {
-  const ViewTransform view = view_transform(frame.view);
+  const ViewTransform view = view_transform(frame);
   canvas_->clear();
   draw_frame(*canvas_, frame, view, style_);
   rasterizer_->rasterize(canvas_->draw_list(), *fonts_, size_, style_.background, out);

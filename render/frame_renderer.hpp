@@ -25,10 +25,15 @@ struct FrameStyle {
   Color grid_color{Color::rgb8(235, 235, 235)};
   double robot_label_size_px{15.0}; ///< robot number font size (px, bold)
   double caption_size_px{20.0};     ///< caption font size (px)
+  double legend_size_px{15.0};      ///< legend, scale bar and note font size (px)
   Color caption_color{Color::rgb8(20, 20, 20)};
   int msaa_samples{4};              ///< multisample antialiasing samples per pixel (1 = off)
   FontFiles fonts{};
 };
+
+/// Height of the band below the arena for the frame's caption, scale bar and legend in an image of
+/// `width` px (0 when the frame has neither legend nor scale bar).
+double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& style, int width);
 
 /// Appends the drawing of `frame` to `canvas` (px via `view`); pure geometry, no GL. Throws
 /// std::out_of_range when a formation link names a robot the frame does not have.
@@ -54,6 +59,8 @@ class FrameRenderer {
   void render_into(const Frame& frame, Image& out);
   /// Where world points of a frame with these view bounds land in this renderer's images.
   ViewTransform view_transform(const WorldBounds& view) const;
+  /// Where world points of `frame` land (room kept for its legend band).
+  ViewTransform view_transform(const Frame& frame);
 
   /// Size of every rendered image (px).
   ImageSize size() const { return size_; }

@@ -22,6 +22,9 @@ enum class MarkerShape { None, Circle, Square, Triangle, Diamond, Cross };
 /// Where the legend box goes, inside the plot area; Best picks the corner hiding the least data.
 enum class LegendPlacement { None, Best, TopRight, TopLeft, BottomRight, BottomLeft };
 
+/// How an axis maps data to pixels: linear, or log10 (data > 0; ticks at powers of ten).
+enum class AxisScale { Linear, Log10 };
+
 /// An axis interval in data units (min < max).
 struct AxisRange {
   double min{0.0};
@@ -37,6 +40,10 @@ struct PlotAxes {
   std::optional<AxisRange> y_range{};   ///< unset: the data range plus 5 % (histograms: 0 to max count)
   bool grid{true};                    ///< light grid lines at the ticks
   LegendPlacement legend{LegendPlacement::Best};
+  AxisScale x_scale{AxisScale::Linear};  ///< Log10: values <= 0 are left out (break the line)
+  AxisScale y_scale{AxisScale::Linear};
+  /// Best only: when every corner of the plot area would cover data, put the legend right of it.
+  bool legend_outside_if_covering{true};
 };
 
 /// One line-plot series: points (x[i], y[i]); a non-finite value breaks the line there.
@@ -49,12 +56,39 @@ struct PlotSeries {
   double line_width_px{2.0};          ///< (px)
   MarkerShape marker{MarkerShape::Circle};
   double marker_size_px{7.0};         ///< marker width (px)
+  std::vector<double> y_low{};          ///< error bars from y_low[i] to y_high[i] (empty: none; same length as x)
+  std::vector<double> y_high{};
+  double x_offset_px{0.0};            ///< shifts the whole series sideways (px), so equal series stay apart
+  double dash_px{0.0};                ///< dashed line (px); 0: solid
+  double gap_px{0.0};
+};
+
+/// A horizontal (threshold) or vertical (event) line across the plot area, drawn under the data.
+struct ReferenceLine {
+  std::string name{};                   ///< legend entry; lines sharing a name share one entry; empty: none
+  bool vertical{false};               ///< true: x = value; false: y = value
+  double value{0.0};                  ///< data units
+  Color color{Color::rgb8(120, 120, 120)};
+  double width_px{1.5};
+  double dash_px{6.0};                ///< 0: solid
+  double gap_px{4.0};
 };
 
 /// Several series against shared axes.
 struct LinePlot {
   PlotAxes axes{};
   std::vector<PlotSeries> series{};
+  std::vector<ReferenceLine> references{};
+};
+
+/// Where a line plot's data lands: the plot area (px) and the axes' ranges and scales.
+struct PlotLayout {
+  PixelRect area{};                     ///< inside the axis frame (px)
+  AxisRange x{}, y{};                   ///< data ranges shown
+  AxisScale x_scale{AxisScale::Linear}, y_scale{AxisScale::Linear};
+  bool legend_outside{false};         ///< the legend sits right of the area
+  /// Pixel position of a data point (px).
+  Vec2 to_pixel(double x, double y) const;
 };
 
 /// A sample of values (histogram series or box-plot group).
@@ -95,6 +129,10 @@ BoxStatistics box_statistics(std::vector<double> values);
 /// "Nice" tick positions (multiples of 1, 2 or 5 times a power of ten) inside [min, max], about target_count.
 std::vector<double> nice_ticks(double min, double max, int target_count = 6);
 
+/// Ticks of a log10 axis over [min, max] (min > 0): powers of ten (every 1, 2, 3... decades, about
+/// target_count), or 1-2-5 steps inside a range spanning less than a decade.
+std::vector<double> log_ticks(double min, double max, int target_count = 6);
+
 /// A tick label for value with just enough decimals for tick spacing step ("0.25", "10", "1e-07").
 std::string format_tick(double value, double step);
 
@@ -108,8 +146,9 @@ struct PlotStyle {
   FontFiles fonts{};
 };
 
-/// Appends a line plot filling an image of `size` to `canvas` (px); pure geometry, no GL.
-void draw_plot(Canvas& canvas, const LinePlot& plot, ImageSize size, const PlotStyle& style);
+/// Appends a line plot filling an image of `size` to `canvas` (px); pure geometry, no GL. Returns
+/// where the data went.
+PlotLayout draw_plot(Canvas& canvas, const LinePlot& plot, ImageSize size, const PlotStyle& style);
 /// Appends a histogram filling an image of `size` to `canvas` (px).
 void draw_plot(Canvas& canvas, const Histogram& plot, ImageSize size, const PlotStyle& style);
 /// Appends box plots filling an image of `size` to `canvas` (px).

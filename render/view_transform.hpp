@@ -27,7 +27,8 @@ class ViewTransform {
  public:
   /// Fits `bounds` into an image of `size` leaving at least margin_px on each side, centred, same scale on
   /// both axes; throws std::invalid_argument for empty or non-finite bounds or a margin leaving no room.
-  ViewTransform(const WorldBounds& bounds, ImageSize size, double margin_px);
+  /// bottom_reserve_px keeps that many pixels free below the margin (a legend band under the arena).
+  ViewTransform(const WorldBounds& bounds, ImageSize size, double margin_px, double bottom_reserve_px = 0.0);
 
   /// Pixel position (px, y down) of a world point (m, y up).
   Vec2 to_pixel(Vec2 world_m) const {

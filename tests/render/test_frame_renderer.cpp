@@ -372,3 +372,44 @@ TEST_CASE("a renderer is reused across many frames", "[render][frame]") {
     REQUIRE(image.size() == ImageSize{320, 200});
   }
 }
+
+TEST_CASE("the legend band sits below the arena with a scale bar of the right length", "[render][frame][legend]") {
+  FrameRenderer renderer({1280, 800});
+  Frame frame = frame_with_robot({0.0, 0.0}, 0.0);
+  frame.caption = "scenario \u00b7 hybrid \u00b7 t = 1.0 s";
+  frame.scale_bar_m = 0.5;
+  frame.note = "arena x -1.6 .. 1.6 m, y -1 .. 1 m";
+  LegendItem robot{LegendItem::Symbol::Robot, "robots"};
+  LegendItem curve{LegendItem::Symbol::Line, "patrol curve"};
+  curve.color = Color::rgb8(0, 160, 0);
+  frame.legend = {robot, curve};
+  const Image image = renderer.render(frame);
+  const ViewTransform view = renderer.view_transform(frame);
+  const PixelRect a = view.arena_rect();
+  // Room was made: the arena is shorter than without the band and keeps its aspect ratio.
+  CHECK(a.bottom < 800 - 40);
+  CHECK(a.width() / a.height() == Approx(1.6).epsilon(1e-9));
+  // Inside the arena only the robot is drawn: the band's curve sample lies below it.
+  int green_in_arena = 0, green_below = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      if (!pixel_near(image, x, y, 0, 160, 0, 30)) continue;
+      (y < a.bottom + 1 ? green_in_arena : green_below) += 1;
+    }
+  }
+  CHECK(green_in_arena == 0);
+  CHECK(green_below > 20);
+  // The scale bar: the longest black horizontal run below the arena is 0.5 m long.
+  int longest = 0;
+  for (int y = ipx(a.bottom) + 4; y < image.height; ++y) {
+    int run = 0;
+    for (int x = image.width / 2; x < image.width; ++x) {
+      run = pixel_dark(image, x, y, 60) ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  CHECK(std::abs(longest - view.to_pixels(0.5)) <= 2.0);
+  // Same frame, same bytes.
+  const Image again = renderer.render(frame);
+  CHECK(again.rgba == image.rgba);
+}

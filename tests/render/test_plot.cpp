@@ -159,3 +159,217 @@ TEST_CASE("an empty plot still draws axes", "[render][plot]") {
   for (int y = 0; y < image.height; ++y) long_rows += dark_run_row(image, y) > 250 ? 1 : 0;
   CHECK(long_rows >= 2);  // top and bottom of the frame
 }
+
+namespace {
+
+// The plot area's frame found in the pixels: the outermost long dark rows and columns.
+struct FoundFrame {
+  int left{-1}, top{-1}, right{-1}, bottom{-1};
+};
+
+FoundFrame find_frame(const Image& image) {
+  FoundFrame f;
+  for (int y = 0; y < image.height; ++y) {
+    if (dark_run_row(image, y) > image.width / 2) {
+      if (f.top < 0) f.top = y;
+      f.bottom = y;
+    }
+  }
+  for (int x = 0; x < image.width; ++x) {
+    if (dark_run_column(image, x) > image.height / 2) {
+      if (f.left < 0) f.left = x;
+      f.right = x;
+    }
+  }
+  return f;
+}
+
+// Mean row (or column) of the pixels near colour c in column x (row y) (px, pixel centres); -1 if none.
+double colour_centroid_in_column(const Image& image, int x, Color c, int tol = 40) {
+  double sum = 0.0;
+  int n = 0;
+  for (int y = 0; y < image.height; ++y) {
+    if (pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), tol)) {
+      sum += y + 0.5;
+      ++n;
+    }
+  }
+  return n ? sum / n : -1.0;
+}
+
+double colour_centroid_in_row(const Image& image, int y, Color c, int tol = 40) {
+  double sum = 0.0;
+  int n = 0;
+  for (int x = 0; x < image.width; ++x) {
+    if (pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), tol)) {
+      sum += x + 0.5;
+      ++n;
+    }
+  }
+  return n ? sum / n : -1.0;
+}
+
+// The extent (first, last row) of colour c in column x; {-1, -1} if none.
+std::pair<int, int> colour_extent_in_column(const Image& image, int x, Color c, int tol = 40) {
+  int first = -1, last = -1;
+  for (int y = 0; y < image.height; ++y) {
+    if (pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), tol)) {
+      if (first < 0) first = y;
+      last = y;
+    }
+  }
+  return {first, last};
+}
+
+constexpr Color kRed = Color::rgb8(220, 0, 0);
+constexpr Color kBlue = Color::rgb8(0, 0, 220);
+constexpr Color kGreen = Color::rgb8(0, 160, 0);
+
+}  // namespace
+
+TEST_CASE("log ticks are powers of ten, or 1-2-5 steps inside a decade", "[render][plot]") {
+  const std::vector<double> t = log_ticks(1e-6, 10.0, 6);
+  REQUIRE(t.size() >= 3);
+  for (double v : t) {
+    const double e = std::log10(v);
+    CHECK(e == Approx(std::round(e)).margin(1e-9));
+    CHECK(v >= 1e-6);
+    CHECK(v <= 10.0 * (1 + 1e-12));
+  }
+  CHECK(t.size() <= 8);
+  const std::vector<double> u = log_ticks(0.3, 4.0, 6);
+  REQUIRE(u.size() >= 3);
+  CHECK(u.front() == Approx(0.5));
+  CHECK(u[1] == Approx(1.0));
+  CHECK(u[2] == Approx(2.0));
+  CHECK(log_ticks(-1.0, 10.0).empty());
+}
+
+TEST_CASE("plot pixels: series land within 2 px of their axis positions, linear and log", "[render][plot]") {
+  PlotRenderer renderer({800, 500});
+  for (const bool log : {false, true}) {
+    INFO((log ? "log axes" : "linear axes"));
+    LinePlot plot;
+    plot.axes.grid = false;
+    plot.axes.legend = LegendPlacement::None;
+    plot.axes.x_label = "x";
+    plot.axes.y_label = "y";
+    const AxisRange xr = log ? AxisRange{1e-2, 1e3} : AxisRange{-2.0, 8.0};
+    const AxisRange yr = log ? AxisRange{1e-6, 1e2} : AxisRange{0.0, 50.0};
+    plot.axes.x_range = xr;
+    plot.axes.y_range = yr;
+    if (log) {
+      plot.axes.x_scale = AxisScale::Log10;
+      plot.axes.y_scale = AxisScale::Log10;
+    }
+    const std::vector<double> y_values = log ? std::vector<double>{1e-4, 3.0} : std::vector<double>{12.5, 41.0};
+    const double x_value = log ? 2.0 : 5.5;
+    const double x_series_from = log ? 1e-2 : -2.0, x_series_to = log ? 1e3 : 8.0;
+    PlotSeries a{"a", {x_series_from, x_series_to}, {y_values[0], y_values[0]}, kRed, true, 2.0, MarkerShape::None};
+    PlotSeries b{"b", {x_series_from, x_series_to}, {y_values[1], y_values[1]}, kBlue, true, 2.0, MarkerShape::None};
+    plot.series = {a, b};
+    plot.references.push_back({"", true, x_value, kGreen, 2.0, 0.0, 0.0});
+    const Image image = renderer.render(plot);
+    const FoundFrame f = find_frame(image);
+    REQUIRE(f.left > 0);
+    REQUIRE(f.top > 0);
+    REQUIRE(f.right > f.left + 300);
+    REQUIRE(f.bottom > f.top + 200);
+    const auto map = [log](double v, const AxisRange& r) {
+      return log ? (std::log10(v) - std::log10(r.min)) / (std::log10(r.max) - std::log10(r.min)) : (v - r.min) / (r.max - r.min);
+    };
+    // The frame lines are about 1 px wide at the area's edges: their centres.
+    const double left = f.left + 0.5, right = f.right + 0.5, top = f.top + 0.5, bottom = f.bottom + 0.5;
+    const int probe_x = (f.left + f.right) / 3;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double expected = bottom - map(y_values[i], yr) * (bottom - top);
+      const double found = colour_centroid_in_column(image, probe_x, i == 0 ? kRed : kBlue);
+      INFO("y value " << y_values[i] << ": expected row " << expected << ", found " << found);
+      CHECK(std::abs(found - expected) <= 2.0);
+    }
+    const double expected_x = left + map(x_value, xr) * (right - left);
+    const double found_x = colour_centroid_in_row(image, (f.top + f.bottom) / 2, kGreen);
+    INFO("x value " << x_value << ": expected column " << expected_x << ", found " << found_x);
+    CHECK(std::abs(found_x - expected_x) <= 2.0);
+  }
+}
+
+TEST_CASE("plot legend: one entry per series, none over the data", "[render][plot]") {
+  PlotRenderer renderer({800, 500});
+  LinePlot plot;
+  plot.axes.grid = false;
+  plot.axes.x_range = AxisRange{0.0, 10.0};
+  plot.axes.y_range = AxisRange{0.0, 10.0};
+  const Color colours[3] = {kRed, kBlue, kGreen};
+  for (int i = 0; i < 3; ++i) {
+    // Short lines in the lower-left corner only.
+    plot.series.push_back({"series " + std::to_string(i), {0.5, 2.0}, {1.0 + 0.5 * i, 1.0 + 0.5 * i}, colours[i], true, 2.0,
+                           MarkerShape::Square});
+  }
+  plot.axes.legend = LegendPlacement::None;
+  const Image without = renderer.render(plot);
+  plot.axes.legend = LegendPlacement::Best;
+  const Image with = renderer.render(plot);
+  // Each colour appears in the upper half of the plot only in the legend.
+  const auto count_upper = [](const Image& image, Color c) {
+    int n = 0;
+    for (int y = 0; y < image.height / 2; ++y) {
+      for (int x = 0; x < image.width; ++x) n += pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), 40) ? 1 : 0;
+    }
+    return n;
+  };
+  for (const Color c : colours) {
+    CHECK(count_upper(without, c) == 0);
+    CHECK(count_upper(with, c) >= 20);
+  }
+  // Data filling every corner: the legend moves right of the plot area (nothing of it inside).
+  LinePlot full = plot;
+  full.series.clear();
+  for (int i = 0; i < 3; ++i) {
+    PlotSeries s{"filling " + std::to_string(i), {}, {}, colours[i], true, 2.0, MarkerShape::None};
+    for (int k = 0; k <= 200; ++k) {
+      s.x.push_back(k * 0.05);
+      s.y.push_back(5.0 + 4.9 * std::sin(k * 0.05 * 3.0 + i));
+    }
+    full.series.push_back(s);
+  }
+  FontAtlas atlas;
+  Canvas probe_canvas(atlas);
+  const PlotLayout layout = draw_plot(probe_canvas, full, {800, 500}, PlotStyle{});
+  CHECK(layout.legend_outside);
+  const Image outside = renderer.render(full);
+  const FoundFrame f = find_frame(outside);
+  int legend_text = 0;
+  for (int y = 0; y < outside.height; ++y) {
+    for (int x = f.right + 4; x < outside.width; ++x) legend_text += pixel_dark(outside, x, y, 100) ? 1 : 0;
+  }
+  CHECK(legend_text > 50);
+}
+
+TEST_CASE("plot error bars span their interval", "[render][plot]") {
+  PlotRenderer renderer({600, 400});
+  LinePlot plot;
+  plot.axes.grid = false;
+  plot.axes.legend = LegendPlacement::None;
+  plot.axes.x_range = AxisRange{0.0, 4.0};
+  plot.axes.y_range = AxisRange{-0.05, 1.05};
+  // 7 of 10: the 95 % Wilson interval is [0.3968, 0.8922] (z = 1.96).
+  const double n = 10.0, p = 0.7, z = 1.959963984540054;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n);
+  REQUIRE(centre - half == Approx(0.3968).margin(1e-4));
+  REQUIRE(centre + half == Approx(0.8922).margin(1e-4));
+  PlotSeries s{"", {2.0}, {p}, kRed, false, 2.0, MarkerShape::None};
+  s.y_low = {centre - half};
+  s.y_high = {centre + half};
+  plot.series = {s};
+  const Image image = renderer.render(plot);
+  const FoundFrame f = find_frame(image);
+  const double top = f.top + 0.5, bottom = f.bottom + 0.5, left = f.left + 0.5, right = f.right + 0.5;
+  const int x = static_cast<int>(left + 0.5 * (right - left));
+  const auto [first, last] = colour_extent_in_column(image, x, kRed, 60);
+  const auto row = [&](double v) { return bottom - (v + 0.05) / 1.1 * (bottom - top); };
+  INFO("bar rows " << first << " .. " << last << ", expected " << row(centre + half) << " .. " << row(centre - half));
+  CHECK(std::abs((first + 0.5) - row(centre + half)) <= 2.0);
+  CHECK(std::abs((last + 0.5) - row(centre - half)) <= 2.0);
+}
