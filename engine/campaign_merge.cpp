@@ -659,6 +659,8 @@ SuccessPlotData success_plot_data(const CampaignData& data, const std::vector<Ce
     for (const auto& c : stats) {
       s.x.push_back(static_cast<double>(c.cell));
       s.rate.push_back(c.success_rate);
+      s.low.push_back(c.wilson_low);
+      s.high.push_back(c.wilson_high);
     }
     out.series.push_back(std::move(s));
     return out;
@@ -689,20 +691,24 @@ SuccessPlotData success_plot_data(const CampaignData& data, const std::vector<Ce
     auto it = series_of.find(name);
     if (it == series_of.end()) {
       it = series_of.emplace(name, out.series.size()).first;
-      out.series.push_back({name, {}, {}});
+      out.series.push_back({name, {}, {}, {}, {}});
     }
     auto& s = out.series[it->second];
     s.x.push_back(xs[coords[static_cast<std::size_t>(axis)]]);
     s.rate.push_back(c.success_rate);
+    s.low.push_back(c.wilson_low);
+    s.high.push_back(c.wilson_high);
   }
   for (auto& s : out.series) {
     std::vector<std::size_t> order(s.x.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.x[a] < s.x[b]; });
-    SuccessSeries sorted{s.name, {}, {}};
+    SuccessSeries sorted{s.name, {}, {}, {}, {}};
     for (std::size_t i : order) {
       sorted.x.push_back(s.x[i]);
       sorted.rate.push_back(s.rate[i]);
+      sorted.low.push_back(s.low[i]);
+      sorted.high.push_back(s.high[i]);
     }
     s = std::move(sorted);
   }

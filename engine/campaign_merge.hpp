@@ -110,6 +110,7 @@ struct SuccessSeries {
   std::string name;        ///< "ground.wheel_friction=0.5" (empty for a single series)
   std::vector<double> x;   ///< the axis value (or its position 1, 2, ... when not a number)
   std::vector<double> rate;
+  std::vector<double> low, high;  ///< the 95 % Wilson interval of each rate
 };
 struct SuccessPlotData {
   std::string x_label;

@@ -37,7 +37,8 @@ std::vector<double> output_times(const worlds::Scenario& s) {
 
 template <class Stepper>
 double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
-                 Stepper& stepper, CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics) {
+                 Stepper& stepper, CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics,
+                 TimeSeriesLog* series) {
   const controller::NavigationModel& m = *setup.model;
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
   const std::size_t N = m.n_agents;
@@ -137,6 +138,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(theta).add(v).add(w);
       traj.end_row();
     }
+    if (series != nullptr) series->write_row({t, e.V, &e, state.k, nullptr}, metrics, x.first(n));
     prev_t = t;
     first_row = false;
   };
@@ -191,21 +193,22 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       }
     }
     const double seg_end = t_jump >= 0 ? t_jump : t1;
-    while (next_out < times.size() && times[next_out] <= seg_end + 1e-12) {
-      stepper.interpolate(std::clamp((times[next_out] - t0) / hl, 0.0, 1.0), zi);
-      write_rows(times[next_out], zi);
-      ++next_out;
-    }
     if (t_jump >= 0) {
       stepper.interpolate((t_jump - t0) / hl, zi);
       z = zi;
     } else {
       std::copy(stepper.state().begin(), stepper.state().end(), z.begin());
     }
-    for (double v : z) {
-      if (!std::isfinite(v)) throw RunAborted("the state became non-finite at t = " + format_number(seg_end));
+    const bool finite = std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); });
+    // Observed before the rows of this step, so that the time series' window minima include it
+    // (the rows do not depend on the metrics).
+    if (finite) metrics.observe(seg_end, std::span<const double>(z).first(n), events);
+    while (next_out < times.size() && times[next_out] <= seg_end + 1e-12) {
+      stepper.interpolate(std::clamp((times[next_out] - t0) / hl, 0.0, 1.0), zi);
+      write_rows(times[next_out], zi);
+      ++next_out;
     }
-    metrics.observe(seg_end, std::span<const double>(z).first(n), events);
+    if (!finite) throw RunAborted("the state became non-finite at t = " + format_number(seg_end));
     if (!stall_reported && t_jump < 0 && controller::is_stalled(m, end_eval, state.k, end_speed)) {
       stall_reported = true;
       events.push_back({seg_end, "stall", hybrid_stall_message(m, end_eval, state.k, end_speed)});
@@ -225,7 +228,8 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
 // and the motion over the period is integrated exactly (points move straight; unicycles move on
 // arcs of constant v and w, their P ahead of the axle).
 double run_sampled(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
-                   CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, RunSummary& summary) {
+                   CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, RunSummary& summary,
+                   TimeSeriesLog* series) {
   const controller::Controller& c = *setup.controller;
   const controller::NavigationModel& m = c.model();
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
@@ -275,6 +279,7 @@ double run_sampled(const worlds::Scenario& s, const ControllerSetup& setup, cons
         traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(th).add(v).add(w);
         traj.end_row();
       }
+      if (series != nullptr) series->write_row({t, metrics.last_V(), &cmd.field, state.k, &cmd}, metrics, x);
     }
     if (last) break;
     for (std::size_t i = 0; i < N; ++i) {
@@ -318,16 +323,16 @@ bool kinematic_loop_is_sampled(const worlds::Scenario& s, const ControllerSetup&
 
 double run_kinematic_loop(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
                           CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics,
-                          RunSummary& summary) {
-  if (kinematic_loop_is_sampled(s, setup)) return run_sampled(s, setup, settings, traj, events, metrics, summary);
+                          RunSummary& summary, TimeSeriesLog* series) {
+  if (kinematic_loop_is_sampled(s, setup)) return run_sampled(s, setup, settings, traj, events, metrics, summary, series);
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
   const std::size_t dim = setup.model->n + (unicycle ? setup.model->n_agents : 0);
   if (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive) {
     DormandPrince54 stepper(dim, s.kinematic.rel_tol, s.kinematic.abs_tol, s.kinematic.max_step_s);
-    return integrate(s, setup, settings, stepper, traj, events, metrics);
+    return integrate(s, setup, settings, stepper, traj, events, metrics, series);
   }
   FixedStepRk4 stepper(dim, s.kinematic.fixed_step_s);
-  return integrate(s, setup, settings, stepper, traj, events, metrics);
+  return integrate(s, setup, settings, stepper, traj, events, metrics, series);
 }
 
 }  // namespace hybridnav::engine

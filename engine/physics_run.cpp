@@ -209,12 +209,14 @@ void PhysicsRun::step_physics() {
     std::swap(active_, now_);
   }
   // Slip: rim speed against ground speed, per wheel, once per tick.
+  counters_.slip_tick_max_mps = 0.0;
   for (std::size_t i = 0; i < n_; ++i) {
     const robots::RobotState st = world_.robot(i).state();
     for (const robots::WheelState* w : {&st.left, &st.right}) {
       const double slip = std::abs(w->slip_speed_mps());
       counters_.slip_sum_mps += slip;
       counters_.slip_max_mps = std::max(counters_.slip_max_mps, slip);
+      counters_.slip_tick_max_mps = std::max(counters_.slip_tick_max_mps, slip);
       ++counters_.slip_samples;
     }
   }
@@ -229,7 +231,8 @@ void PhysicsRun::step() {
   measure_true();
   sense();
   if (!last) control();
-  const PhysicsTick view{tick_, t_, last, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_};
+  const PhysicsTick view{tick_, t_, last, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_,
+                         &counters_};
   for (PhysicsTickObserver* o : observers_) o->on_tick(view);
   if (last) {
     finished_ = true;
@@ -267,6 +270,38 @@ void PhysicsRun::write_summary(RunSummary& summary) const {
   p.physics_body = body == robots::BodyModel::Multibody ? "multibody" : body == robots::BodyModel::Rigid ? "rigid" : "planar";
   p.robustness = robustness_summary(world_, slip_monitor_, pushes_applied_);
   controller_events_.write_summary(summary);
+}
+
+namespace {
+
+std::set<std::uint64_t> snapshot_tick_set(const worlds::Scenario& s, std::uint64_t ticks) {
+  std::set<std::uint64_t> out;
+  const double period = s.timing.control_period_s;
+  for (double t : s.snapshots.times_s) {
+    const auto k = static_cast<std::uint64_t>(std::floor(t / period + 1e-9));
+    out.insert(std::min(k, ticks));
+    out.insert(std::min(k + 1, ticks));
+  }
+  return out;
+}
+
+}  // namespace
+
+PhysicsTimeSeriesLog::PhysicsTimeSeriesLog(const worlds::Scenario& s, std::uint64_t ticks, RunMetrics& metrics,
+                                           TimeSeriesLog& log)
+    : metrics_(metrics), log_(log), snapshot_ticks_(snapshot_tick_set(s, ticks)) {
+  out_every_ = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / s.timing.control_period_s)));
+}
+
+void PhysicsTimeSeriesLog::on_tick(const PhysicsTick& v) {
+  const PhysicsCounters& c = *v.counters;
+  if (v.tick > 0) slip_max_ = std::max(slip_max_, c.slip_tick_max_mps);  // the previous tick's step
+  if (!(v.tick % out_every_ == 0 || v.last || snapshot_ticks_.count(v.tick))) return;
+  const WheelTotals wheels{c.clipped_wheels, c.wheel_commands, c.slip_sum_mps, slip_max_, c.slip_samples};
+  const TimeSeriesSample sample{v.t_s, metrics_.last_V(), &v.command->field, v.state->k, v.command};
+  log_.write_row(sample, metrics_, v.positions, &wheels);
+  slip_max_ = 0.0;
 }
 
 PhysicsTrajectoryLog::PhysicsTrajectoryLog(const worlds::Scenario& s, std::uint64_t ticks, CsvWriter& csv) : csv_(csv) {

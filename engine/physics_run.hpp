@@ -20,6 +20,7 @@
 #include "engine/run.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
+#include "engine/time_series_log.hpp"
 #include "worlds/scenario.hpp"
 
 #include <cstdint>
@@ -39,6 +40,18 @@ PhysicsWorldConfig physics_config(const worlds::Scenario& scenario);
 /// measured pose, the commanded (v, w) and the commanded and actual wheel speeds.
 std::vector<std::string> physics_trajectory_columns();
 
+/// The counters a physics run keeps besides RunMetrics (summary.json fields of docs/outputs.md).
+struct PhysicsCounters {
+  std::uint64_t too_close_steps{0}, outside_arena_steps{0}, wheel_over_limit_steps{0};
+  std::uint64_t clipped_wheels{0}, wheel_commands{0};
+  std::uint64_t contacts_robot_robot{0}, contacts_robot_obstacle{0};
+  double max_penetration_m{0.0};
+  double slip_sum_mps{0.0}, slip_max_mps{0.0};
+  std::uint64_t slip_samples{0};
+  double slip_tick_max_mps{0.0};  ///< the largest wheel slip of the last physics step (m/s)
+  BodyDistance min_body;
+};
+
 /// What the observers see of one tick (valid during the call only).
 struct PhysicsTick {
   std::uint64_t tick{0};
@@ -52,6 +65,7 @@ struct PhysicsTick {
   const controller::ControllerCommand* command{nullptr};
   const controller::ControllerState* state{nullptr};
   const PhysicsWorld* world{nullptr};
+  const PhysicsCounters* counters{nullptr};  ///< the run's counters up to this tick
 };
 
 /// Sees every tick of a physics run (trajectory log, progress, a Python caller...).
@@ -59,17 +73,6 @@ class PhysicsTickObserver {
  public:
   virtual ~PhysicsTickObserver() = default;
   virtual void on_tick(const PhysicsTick& tick) = 0;
-};
-
-/// The counters a physics run keeps besides RunMetrics (summary.json fields of docs/outputs.md).
-struct PhysicsCounters {
-  std::uint64_t too_close_steps{0}, outside_arena_steps{0}, wheel_over_limit_steps{0};
-  std::uint64_t clipped_wheels{0}, wheel_commands{0};
-  std::uint64_t contacts_robot_robot{0}, contacts_robot_obstacle{0};
-  double max_penetration_m{0.0};
-  double slip_sum_mps{0.0}, slip_max_mps{0.0};
-  std::uint64_t slip_samples{0};
-  BodyDistance min_body;
 };
 
 /// One physics run, tick by tick.
@@ -142,6 +145,21 @@ class PhysicsRun {
   std::uint64_t tick_{0};
   double t_{0.0};
   bool finished_{false};
+};
+
+/// Writes timeseries.csv rows of physics mode at the ticks of trajectory.csv.
+class PhysicsTimeSeriesLog final : public PhysicsTickObserver {
+ public:
+  PhysicsTimeSeriesLog(const worlds::Scenario& scenario, std::uint64_t tick_count, RunMetrics& metrics,
+                       TimeSeriesLog& log);
+  void on_tick(const PhysicsTick& tick) override;
+
+ private:
+  RunMetrics& metrics_;
+  TimeSeriesLog& log_;
+  std::uint64_t out_every_{1};
+  std::set<std::uint64_t> snapshot_ticks_;
+  double slip_max_{0.0};  // since the previous row
 };
 
 /// Writes the trajectory rows of physics mode at the output period and the snapshot ticks.

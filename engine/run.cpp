@@ -47,18 +47,24 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   try {
     if (mode == RunMode::Kinematic) {
       CsvWriter traj(settings.out_dir / "trajectory.csv", kinematic_trajectory_columns());
+      TimeSeriesLog series(s, *setup.controller, mode, settings.out_dir / "timeseries.csv");
       try {
-        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, summary);
+        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, summary, &series);
       } catch (...) {
         traj.close();
+        series.close();
         throw;
       }
       traj.close();
+      series.close();
     } else {
       CsvWriter traj(settings.out_dir / "trajectory.csv", physics_trajectory_columns());
+      TimeSeriesLog series(s, *setup.controller, mode, settings.out_dir / "timeseries.csv");
       try {
         PhysicsRun run(s, setup, events, metrics);
         PhysicsTrajectoryLog log(s, run.tick_count(), traj);
+        PhysicsTimeSeriesLog series_log(s, run.tick_count(), metrics, series);
+        run.add_observer(&series_log);
         ProgressObserver progress(settings, static_cast<double>(run.tick_count()) * s.timing.control_period_s, metrics);
         run.add_observer(&progress);
         run.add_observer(&log);
@@ -68,9 +74,11 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
         run.write_summary(summary);
       } catch (...) {
         traj.close();
+        series.close();
         throw;
       }
       traj.close();
+      series.close();
     }
     result.ok = true;
   } catch (const std::exception& e) {

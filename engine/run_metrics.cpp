@@ -63,6 +63,11 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
     for (std::size_t j = i + 1; j < n_agents; ++j) {
       const double d = std::hypot(x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]);
       if (d < min_pair_distance_) min_pair_distance_ = d;
+      if (d < window_.min_pair_distance_m) {
+        window_.min_pair_distance_m = d;
+        window_.pair_a = i;
+        window_.pair_b = j;
+      }
       const double margin = d - model_.radii_m[i] - model_.radii_m[j];
       if (margin < min_pair_margin_) {
         min_pair_margin_ = margin;
@@ -83,8 +88,13 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
         min_clearance_robot_[w] = i;
         min_clearance_t_[w] = t;
       }
+      if (shapes_[w].kind != controller::BoundaryShape::Kind::General && c < window_.min_clearance_m) {
+        window_.min_clearance_m = c;
+        window_.obstacle = w;
+      }
     }
   }
+  ++window_.observations;
   // Laps: unwrapped angle of each P about the centre; path lengths for the mean speed.
   if (first_) first_t_ = t;
   for (std::size_t i = 0; i < n_agents; ++i) {
@@ -102,6 +112,34 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
     last_x_[2 * i + 1] = x[2 * i + 1];
   }
   first_ = false;
+}
+
+ObservationWindow RunMetrics::measure(std::span<const double> x) const {
+  ObservationWindow w;
+  const std::size_t n_agents = model_.n_agents;
+  for (std::size_t i = 0; i < n_agents; ++i) {
+    for (std::size_t j = i + 1; j < n_agents; ++j) {
+      const double d = std::hypot(x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]);
+      if (d < w.min_pair_distance_m) {
+        w.min_pair_distance_m = d;
+        w.pair_a = i;
+        w.pair_b = j;
+      }
+    }
+  }
+  const std::size_t w_count = boundaries_.size();
+  for (std::size_t o = 0; o < w_count; ++o) {
+    if (shapes_[o].kind == controller::BoundaryShape::Kind::General) continue;
+    for (std::size_t i = 0; i < n_agents; ++i) {
+      const double c = controller::boundary_clearance(shapes_[o], boundaries_[o], model_.obstacle_sign[i * w_count + o],
+                                                      x[2 * i], x[2 * i + 1]);
+      if (c < w.min_clearance_m) {
+        w.min_clearance_m = c;
+        w.obstacle = o;
+      }
+    }
+  }
+  return w;
 }
 
 void RunMetrics::record_jump(const JumpRecord& jump, std::vector<RunEvent>& events) {

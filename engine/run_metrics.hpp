@@ -18,6 +18,15 @@
 
 namespace hybridnav::engine {
 
+/// The least pair distance and obstacle clearance over some observations (a row of timeseries.csv).
+struct ObservationWindow {
+  std::size_t observations{0};                     ///< how many observations it covers
+  double min_pair_distance_m{std::numeric_limits<double>::infinity()};  ///< least |P_i - P_j| (m); inf: < 2 robots
+  std::size_t pair_a{0}, pair_b{0};                ///< 0-based robots of that pair (a < b)
+  double min_clearance_m{std::numeric_limits<double>::infinity()};  ///< least distance_m clearance (m); inf: none
+  std::size_t obstacle{0};                         ///< 0-based obstacle of that clearance
+};
+
 /// Accumulates the metrics of one run.
 class RunMetrics {
  public:
@@ -26,6 +35,13 @@ class RunMetrics {
   /// Observes the true P positions (x1, y1, ..., xN, yN; m) at time t; appends a "collision"
   /// event for every barrier factor that changes sign from free to not free.
   void observe(double t_s, std::span<const double> positions, std::vector<RunEvent>& events);
+  /// The minima of the observations since the last reset_window() (the ones the summary's
+  /// min_pair_distance_m and min_obstacle_clearance_m are the least of).
+  const ObservationWindow& window() const { return window_; }
+  /// Starts a new window (after a timeseries row is written).
+  void reset_window() { window_ = ObservationWindow{}; }
+  /// The same minima at one state P (m) without recording it (rows between two observations).
+  ObservationWindow measure(std::span<const double> positions) const;
   /// Records a jump (and its event).
   void record_jump(const JumpRecord& jump, std::vector<RunEvent>& events);
 
@@ -73,6 +89,7 @@ class RunMetrics {
   double first_t_{0.0};
   bool first_{true};
   std::vector<JumpRecord> jumps_;
+  ObservationWindow window_;
 };
 
 /// The detail of a "stall" event: how slow, V, and the scales of the field's two terms.

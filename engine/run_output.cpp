@@ -22,7 +22,8 @@ void prepare_run_directory(const fs::path& dir, bool force) {
       throw std::runtime_error("--out " + dir.string() + " is not empty; choose another folder or pass --force");
     }
     if (!empty) {
-      for (const char* name : {"summary.json", "trajectory.csv", "events.csv", "scenario.yaml", "snapshots", "frames"}) {
+      for (const char* name : {"summary.json", "trajectory.csv", "timeseries.csv", "events.csv", "scenario.yaml", "snapshots",
+                               "frames", "plots"}) {
         fs::remove_all(dir / name, ec);
         if (ec) throw std::runtime_error("cannot remove " + (dir / name).string() + ": " + ec.message());
       }

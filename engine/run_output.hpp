@@ -11,7 +11,8 @@
 namespace hybridnav::engine {
 
 /// Creates dir for a run. A non-empty dir is refused unless force; with force the previous run's
-/// outputs (summary.json, trajectory.csv, events.csv, scenario.yaml, snapshots/, frames/) are
+/// outputs (summary.json, trajectory.csv, timeseries.csv, events.csv, scenario.yaml, snapshots/,
+/// frames/, plots/) are
 /// removed and anything else is left alone. Throws std::runtime_error with the reason.
 void prepare_run_directory(const std::filesystem::path& dir, bool force);
 

@@ -101,7 +101,7 @@ TEST_CASE("physics: the same scenario and seed give byte-identical outputs", "[p
     dirs.push_back(fresh_dir("determinism-" + std::to_string(i)));
     REQUIRE(run(load("experiment2.yaml", sets), engine::RunMode::Physics, dirs.back()).ok);
   }
-  for (const char* f : {"trajectory.csv", "events.csv", "scenario.yaml"}) {
+  for (const char* f : {"trajectory.csv", "timeseries.csv", "events.csv", "scenario.yaml"}) {
     CAPTURE(f);
     CHECK(read_text(dirs[0] / f) == read_text(dirs[1] / f));
   }
