@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace hybridnav::cli {
@@ -31,12 +32,20 @@ render::LinePlot success_plot(const engine::CampaignData& data, const engine::Su
   }
   plot.axes.y_label = "success rate";
   plot.axes.y_range = render::AxisRange{-0.05, 1.05};
+  plot.axes.title += ", 95 % Wilson intervals";
+  // Series a few pixels apart, so that equal rates (e.g. all 1) stay visible side by side.
+  const double spread_px = 7.0;
+  const double n = static_cast<double>(d.series.size());
   for (std::size_t i = 0; i < d.series.size(); ++i) {
     render::PlotSeries s;
     s.name = d.series[i].name;
     s.x = d.series[i].x;
     s.y = d.series[i].rate;
+    s.y_low = d.series[i].low;
+    s.y_high = d.series[i].high;
     s.marker = kMarkers[i % std::size(kMarkers)];
+    s.marker_size_px = 9.0;
+    s.x_offset_px = (static_cast<double>(i) - 0.5 * (n - 1.0)) * spread_px;
     plot.series.push_back(std::move(s));
   }
   if (d.series.size() <= 1) plot.axes.legend = render::LegendPlacement::None;
@@ -83,6 +92,18 @@ render::LinePlot controller_plot(const engine::CampaignData& data, const engine:
     plot.axes.y_range = render::AxisRange{-0.05 * top, 1.05 * top};
   }
   if (!d.numeric_x && d.x_value_labels.size() == 1) plot.axes.x_range = render::AxisRange{0.5, 1.5};
+  // Metrics spanning decades (time to converge, speeds of very different controllers) on a log axis.
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const auto& s : d.series) {
+    for (double y : s.y) {
+      if (std::isfinite(y) && y > 0.0) {
+        lo = std::min(lo, y);
+        hi = std::max(hi, y);
+      }
+    }
+  }
+  if (!d.fraction && lo > 0.0 && hi / lo >= 100.0) plot.axes.y_scale = render::AxisScale::Log10;
+  const double n = static_cast<double>(d.series.size());
   for (std::size_t i = 0; i < d.series.size(); ++i) {
     render::PlotSeries s;
     s.name = d.series[i].name;
@@ -90,6 +111,7 @@ render::LinePlot controller_plot(const engine::CampaignData& data, const engine:
     s.y = d.series[i].y;
     s.marker = kMarkers[i % std::size(kMarkers)];
     s.marker_size_px = 10.0;
+    s.x_offset_px = (static_cast<double>(i) - 0.5 * (n - 1.0)) * 7.0;
     plot.series.push_back(std::move(s));
   }
   return plot;

@@ -1,5 +1,7 @@
 #include "cli/commands.hpp"
 #include "cli/run_pictures.hpp"
+#include "cli/run_plots.hpp"
+#include "cli/run_video.hpp"
 #include "render/png_file.hpp"
 
 #include <unistd.h>
@@ -16,7 +18,16 @@ namespace hybridnav::cli {
 namespace {
 
 struct RenderOptions {
+  std::vector<std::string> run_dirs;
   std::string run_dir;
+  bool plots{false};
+  std::string video;
+  std::string gif;
+  double video_fps{30.0};
+  double speed{1.0};
+  bool no_legend{false};
+  bool crop{false};
+  double scale{1.0};
   std::vector<double> at;
   bool overview{false};
   double fps{0.0};
@@ -58,6 +69,44 @@ std::string join_times(const std::vector<double>& times) {
   return s.str();
 }
 
+// Progress of a long sequence on stderr: a line rewritten in place every 0.2 s on a terminal, a
+// line every 5 s (and the first and the last) otherwise, with the time left.
+class Progress {
+ public:
+  Progress(std::string prefix, std::string what, bool quiet)
+      : prefix_(std::move(prefix)), what_(std::move(what)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0),
+        start_(std::chrono::steady_clock::now()), last_(start_) {}
+  bool open() const { return open_; }
+  void operator()(std::size_t done, std::size_t total) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const bool final = done == total;
+    const auto every = tty_ ? std::chrono::milliseconds(200) : std::chrono::milliseconds(5000);
+    if (!final && done != 1 && now - last_ < every) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double left = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+    std::cout.flush();
+    std::fprintf(stderr, "%s%s%s %zu/%zu (%.0f %%), %.0f s elapsed%s", tty_ ? "\r" : "", prefix_.c_str(), what_.c_str(),
+                 done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total), elapsed,
+                 final ? "" : (", about " + std::to_string(static_cast<long>(std::ceil(left))) + " s left").c_str());
+    if (tty_ && !final) {
+      std::fputs("   ", stderr);
+      open_ = true;
+    } else {
+      std::fputc('\n', stderr);
+      open_ = false;
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string prefix_, what_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point start_, last_;
+  bool open_{false};
+};
+
 }  // namespace
 
 CommandRunner add_render_command(CLI::App& app) {
@@ -67,7 +116,11 @@ CommandRunner add_render_command(CLI::App& app) {
       "Draw Robotarium-style pictures of a run folder (written by `hybridnav run`). Without options:\n"
       "the snapshots at the scenario's snapshot times, RUN_DIR/snapshots/t_010.00.png, ... Exits 0 when\n"
       "everything was written, 1 when drawing or writing failed, 2 for invalid input.");
-  cmd->add_option("RUN_DIR", opts->run_dir, "run folder (scenario.yaml, trajectory.csv)")->required()->type_name("DIR");
+  cmd->add_option("RUN_DIR", opts->run_dirs,
+                  "run folder (scenario.yaml, trajectory.csv, timeseries.csv); with --plots several runs share each plot")
+      ->required()
+      ->expected(1, CLI::detail::expected_max_vector_size)
+      ->type_name("DIR");
   cmd->add_option("--at", opts->at, "snapshots at these times instead (s; repeatable: --at 5 12.5)")
       ->expected(1, CLI::detail::expected_max_vector_size)
       ->type_name("T");
@@ -84,6 +137,20 @@ CommandRunner add_render_command(CLI::App& app) {
       ->type_name("S");
   cmd->add_flag("--no-collision-circles", opts->no_collision_circles, "do not draw the collision radius around P");
   cmd->add_flag("--no-links", opts->no_links, "do not draw the formation links");
+  cmd->add_flag("--plots", opts->plots,
+                "plots of the run(s) over time into OUT/plots/: V (log axis, jumps), distances and thresholds, gains "
+                "and chi, wheel speeds, saturation, slip, the baselines' safety filter");
+  cmd->add_option("--video", opts->video, "an MP4 video (H.264 through ffmpeg) of the run at --fps, --speed times real time")
+      ->type_name("FILE");
+  cmd->add_option("--gif", opts->gif, "an animated GIF (through ffmpeg) like --video")->type_name("FILE");
+  cmd->add_option("--fps", opts->video_fps, "video frame rate (default 30)")->type_name("FPS");
+  cmd->add_option("--speed", opts->speed, "simulated seconds per video second (default 1; 10 makes a 400 s run a 40 s clip)")
+      ->type_name("X");
+  cmd->add_flag("--no-legend", opts->no_legend, "pictures without the legend band (caption in the corner, no scale bar)");
+  cmd->add_flag("--crop", opts->crop, "show the robots' extent over the run instead of the whole arena");
+  cmd->add_option("--scale", opts->scale, "line widths, markers and text times this (0.25..8; e.g. 2 for --size 2560x1600)")
+      ->check(CLI::Range(0.25, 8.0))
+      ->type_name("X");
   cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
   cmd->add_option("--compare", opts->compare,
                   "further runs (e.g. the same scenario with other controllers): their overviews beside RUN_DIR's, one "
@@ -95,8 +162,15 @@ CommandRunner add_render_command(CLI::App& app) {
     const auto start = std::chrono::steady_clock::now();
     const std::string prefix = "hybridnav render: ";
     const bool want_frames = frames->count() > 0;
+    opts->run_dir = opts->run_dirs.front();
+    const bool want_video = !opts->video.empty() || !opts->gif.empty();
+    if (opts->run_dirs.size() > 1 && !opts->plots) {
+      std::cerr << prefix << "several run folders are drawn together only with --plots (use --compare for overviews)\n";
+      return static_cast<int>(kInvalidInput);
+    }
     std::unique_ptr<RunPictures> pictures;
     std::vector<std::unique_ptr<RunPictures>> compared;
+    std::vector<RunSeries> series;  // --plots
     std::vector<double> times;
     std::filesystem::path out;
     render::ImageSize size;
@@ -108,7 +182,7 @@ CommandRunner add_render_command(CLI::App& app) {
       bool overview = opts->overview;
       if (!opts->at.empty()) {
         for (double t : opts->at) times.push_back(log.checked_time(t));
-      } else if (!opts->overview && !want_frames) {
+      } else if (!opts->overview && !want_frames && !want_video && !opts->plots && opts->compare.empty()) {
         std::vector<double> skipped;
         for (double t : log.scenario.snapshots.times_s) (log.covers(t) ? times : skipped).push_back(t);
         if (!skipped.empty() && !opts->quiet) {
@@ -122,13 +196,22 @@ CommandRunner add_render_command(CLI::App& app) {
       }
       opts->overview = overview;
       if (want_frames) video_times(log, opts->fps);  // checks the frame rate
+      if (want_video) video_frame_times(log, opts->video_fps, opts->speed);
       out = opts->out.empty() ? std::filesystem::path(opts->run_dir) : std::filesystem::path(opts->out);
       prepare_output_folder(out);
       PictureStyle style;
       style.collision_circles = !opts->no_collision_circles;
       style.formation_links = !opts->no_links;
       style.trail_s = opts->trail_s;
-      pictures = std::make_unique<RunPictures>(std::move(log), style);
+      style.legend = !opts->no_legend;
+      style.crop = opts->crop;
+      style.scale = opts->scale;
+      if (opts->plots) {
+        const std::vector<std::filesystem::path> dirs(opts->run_dirs.begin(), opts->run_dirs.end());
+        series = read_run_series(dirs);
+      }
+      const bool need_pictures = !times.empty() || opts->overview || want_frames || want_video || !opts->compare.empty();
+      if (need_pictures) pictures = std::make_unique<RunPictures>(std::move(log), style);
       for (const auto& dir : opts->compare) compared.push_back(std::make_unique<RunPictures>(read_run_log(dir), style));
     } catch (const PictureInputError& e) {
       std::cerr << prefix << e.what() << "\n";
@@ -137,7 +220,7 @@ CommandRunner add_render_command(CLI::App& app) {
 
     std::unique_ptr<render::FrameRenderer> renderer;
     try {
-      renderer = std::make_unique<render::FrameRenderer>(size);
+      if (pictures) renderer = std::make_unique<render::FrameRenderer>(size, scaled_frame_style(opts->scale));
     } catch (const std::invalid_argument& e) {
       std::cerr << prefix << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -164,22 +247,45 @@ CommandRunner add_render_command(CLI::App& app) {
         render::write_png(path.string(), side_by_side(panels));
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
       }
-      if (want_frames) {
-        const bool show_progress = !opts->quiet && isatty(STDERR_FILENO);
-        auto last = std::chrono::steady_clock::now();
-        const FrameProgress progress = [&](std::size_t done, std::size_t total) {
-          if (!show_progress) return;
-          if (done == 1) std::cout.flush();
-          const auto now = std::chrono::steady_clock::now();
-          if (done != total && now - last < std::chrono::milliseconds(200)) return;
-          last = now;
-          std::fprintf(stderr, "\r%sframe %zu/%zu (%.0f %%)", prefix.c_str(), done, total,
-                       100.0 * static_cast<double>(done) / static_cast<double>(total));
-          progress_open = done != total;
-          if (done == total) std::fputc('\n', stderr);
-          std::fflush(stderr);
+      if (opts->plots) {
+        for (const auto& path : write_run_plots(series, out)) {
+          if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
+        }
+      }
+      for (const auto& [file, gif] : {std::pair{opts->video, false}, std::pair{opts->gif, true}}) {
+        if (file.empty()) continue;
+        VideoSettings v;
+        v.file = file;
+        v.gif = gif;
+        v.fps = opts->video_fps;
+        v.speed = opts->speed;
+        const std::size_t total = video_frame_times(pictures->log(), v.fps, v.speed).size();
+        if (!opts->quiet) {
+          std::fprintf(stderr, "%s%s: %zu frames (%g s of simulation at %g x real time, %g fps): a %.1f s clip\n",
+                       prefix.c_str(), file.c_str(), total, pictures->log().end_s() - pictures->log().start_s(), v.speed,
+                       v.fps, static_cast<double>(total) / v.fps);
+        }
+        Progress progress(prefix, "video frame", opts->quiet);
+        const FrameProgress report = [&](std::size_t done, std::size_t all) {
+          progress(done, all);
+          progress_open = progress.open();
         };
-        const std::size_t count = write_frames(*pictures, *renderer, opts->fps, out, progress);
+        const std::size_t count = write_video(*pictures, *renderer, v, report);
+        if (!opts->quiet) std::cout << "wrote " << file << " (" << count << " frames)\n";
+      }
+      if (want_frames) {
+        const std::size_t total = video_times(pictures->log(), opts->fps).size();
+        if (!opts->quiet) {
+          std::fprintf(stderr, "%swriting %zu PNG frames (%g s at %g fps) into %s%s\n", prefix.c_str(), total,
+                       pictures->log().end_s() - pictures->log().start_s(), opts->fps, (out / "frames").string().c_str(),
+                       total > 1000 ? "; --video FILE --speed X makes a shorter clip directly" : "");
+        }
+        Progress progress(prefix, "frame", opts->quiet);
+        const FrameProgress report = [&](std::size_t done, std::size_t all) {
+          progress(done, all);
+          progress_open = progress.open();
+        };
+        const std::size_t count = write_frames(*pictures, *renderer, opts->fps, out, report);
         if (!opts->quiet) {
           const std::filesystem::path frames_dir = out / "frames";
           std::cout << "wrote " << count << " frames: " << (frames_dir / frame_file_name(0)).string() << " .. "

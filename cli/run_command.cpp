@@ -1,5 +1,6 @@
 #include "cli/commands.hpp"
 #include "cli/run_pictures.hpp"
+#include "cli/run_plots.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "worlds/scenario_loader.hpp"
@@ -95,6 +96,15 @@ CommandRunner add_run_command(CLI::App& app) {
       }
     }
     if (!snapshot_error.empty()) std::cerr << "hybridnav run: cannot draw the snapshots: " << snapshot_error << "\n";
+    // snapshots.plots: the run's plots into plots/ (as hybridnav render --plots).
+    if (s.snapshots.plots && std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec) {
+      try {
+        const auto plots = write_run_plots(read_run_series({settings.out_dir}), settings.out_dir);
+        snapshots.insert(snapshots.end(), plots.begin(), plots.end());
+      } catch (const std::exception& e) {
+        std::cerr << "hybridnav run: cannot draw the plots: " << e.what() << "\n";
+      }
+    }
     if (!opts->quiet) {
       const auto& j = r.summary;
       std::cerr << "hybridnav run: " << (r.ok ? "done" : "FAILED: " + r.error) << "\n"

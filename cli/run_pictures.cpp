@@ -74,11 +74,32 @@ std::string format_fixed(const char* format, double v) {
   return buffer;
 }
 
+std::string format_g(double v) { return format_fixed("%g", v); }
+
 }  // namespace
+
+r::FrameStyle scaled_frame_style(double scale) {
+  r::FrameStyle f;
+  const double k = std::clamp(scale, 0.25, 8.0);
+  f.margin_px *= k;
+  f.border_width_px *= k;
+  f.robot_label_size_px *= k;
+  f.caption_size_px *= k;
+  f.legend_size_px *= k;
+  return f;
+}
 
 // ---------------------------------------------------------------------------------------------
 
 RunPictures::RunPictures(RunLog log, PictureStyle style) : log_(std::move(log)), style_(style) {
+  const double k = std::clamp(style_.scale, 0.25, 8.0);
+  style_.patrol_width_px *= k;
+  style_.workspace_width_px *= k;
+  style_.obstacle_zero_set_width_px *= k;
+  style_.dash_px *= k;
+  style_.gap_px *= k;
+  style_.goal_size_px *= k;
+  style_.trail_width_px *= k;
   const worlds::Scenario& s = log_.scenario;
   const c::PlaneBox box = arena_box(s.arena);
   const c::ZeroSetOptions options = curve_options();
@@ -152,6 +173,23 @@ r::Frame RunPictures::static_frame() const {
   const worlds::Arena& a = log_.scenario.arena;
   r::Frame f;
   f.view = {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m};
+  if (style_.crop) {
+    // The robots' extent over the run, their bodies and collision circles included, plus 0.1 m.
+    double pad = 0.1;
+    for (const auto& robot : log_.scenario.robots) {
+      pad = std::max(pad, 0.1 + std::max(robot.body.chassis_radius_m + robot.lookahead_m, robot.collision_radius_m));
+    }
+    r::WorldBounds b{1e300, -1e300, 1e300, -1e300};
+    for (const RobotSample& p : log_.samples) {
+      for (const auto& [x, y] : {std::pair{p.x_m, p.y_m}, std::pair{p.axle_x_m, p.axle_y_m}}) {
+        b.x_min_m = std::min(b.x_min_m, x - pad);
+        b.x_max_m = std::max(b.x_max_m, x + pad);
+        b.y_min_m = std::min(b.y_min_m, y - pad);
+        b.y_max_m = std::max(b.y_max_m, y + pad);
+      }
+    }
+    if (b.x_max_m > b.x_min_m && b.y_max_m > b.y_min_m) f.view = b;
+  }
   f.obstacles = bodies_;
   f.curves = curves_;
   f.goals = goals_;
@@ -220,7 +258,84 @@ r::Frame RunPictures::snapshot(double t_s) const {
     }
   }
   f.caption = controller_prefix(log_) + time_caption(t);
+  add_legend(f, false);
   return f;
+}
+
+void RunPictures::add_legend(r::Frame& f, bool overview) const {
+  if (!style_.legend) return;
+  using Symbol = r::LegendItem::Symbol;
+  const worlds::Arena& a = log_.scenario.arena;
+  const double k = std::clamp(style_.scale, 0.25, 8.0);
+  f.scale_bar_m = std::min(a.x_max_m - a.x_min_m, a.y_max_m - a.y_min_m) >= 1.0 ? 0.5 : 0.1;
+  f.note = "arena x " + format_g(a.x_min_m) + " .. " + format_g(a.x_max_m) + " m, y " + format_g(a.y_min_m) + " .. " +
+           format_g(a.y_max_m) + " m" + (style_.crop ? " (cropped to the robots)" : "");
+  const std::size_t n = log_.robot_count;
+  r::LegendItem robots{Symbol::Robot, n == 1 ? "robot 1" : "robots 1-" + std::to_string(n) + " (LED = number colour)"};
+  robots.color = r::robot_color(0);
+  f.legend.push_back(robots);
+  if (overview || trail_s() != 0.0 || !f.trails.empty()) {
+    r::LegendItem trail{Symbol::Line, overview ? "path" : "trail"};
+    trail.color = r::robot_color(0);
+    trail.width_px = style_.trail_width_px;
+    f.legend.push_back(trail);
+  }
+  if (overview) f.legend.push_back({Symbol::Ghost, "start pose"});
+  bool patrol_line = false, goal = false;
+  for (const auto& pc : patrol_) {
+    patrol_line = patrol_line || !pc.lines.empty();
+    goal = goal || !pc.goals.empty();
+  }
+  if (patrol_line) {
+    r::LegendItem item{Symbol::Line, "patrol curve"};
+    item.color = style_.patrol_curve;
+    item.width_px = style_.patrol_width_px;
+    f.legend.push_back(item);
+  }
+  if (goal) {
+    r::LegendItem item{Symbol::Cross, "goal point"};
+    item.color = r::robot_color(0);
+    f.legend.push_back(item);
+  }
+  bool body = !bodies_.empty(), bound = false, zero_set = false;
+  for (const auto& c : curves_) {
+    bound = bound || (c.dash_px > 0.0 && c.color == style_.workspace_bound);
+    zero_set = zero_set || (c.dash_px > 0.0 && c.color == style_.obstacle_zero_set);
+  }
+  if (body) {
+    r::LegendItem item{Symbol::Patch, "obstacle"};
+    item.color = r::Color::rgb8(90, 90, 90);
+    f.legend.push_back(item);
+  }
+  if (zero_set) {
+    r::LegendItem item{Symbol::Line, "obstacle boundary (zero set)"};
+    item.color = style_.obstacle_zero_set;
+    item.width_px = style_.obstacle_zero_set_width_px;
+    item.dash_px = 6.0 * k;
+    item.gap_px = 4.0 * k;
+    f.legend.push_back(item);
+  }
+  if (bound) {
+    r::LegendItem item{Symbol::Line, "workspace bound (zero set)"};
+    item.color = style_.workspace_bound;
+    item.width_px = style_.workspace_width_px;
+    item.dash_px = 6.0 * k;
+    item.gap_px = 4.0 * k;
+    f.legend.push_back(item);
+  }
+  if (style_.collision_circles) {
+    r::LegendItem item{Symbol::Circle, "collision radius around P"};
+    item.color = r::robot_color(0).with_alpha(0.7F);
+    f.legend.push_back(item);
+  }
+  if (style_.formation_links && !pairs_.empty()) {
+    r::LegendItem item{Symbol::Line, "formation link"};
+    item.color = r::Color::rgb8(110, 110, 110);
+    item.width_px = 1.5;
+    item.dash_px = 6.0;
+    item.gap_px = 4.0;
+    f.legend.push_back(item);
+  }
 }
 
 r::Frame RunPictures::overview() const {
@@ -238,6 +353,8 @@ r::Frame RunPictures::overview() const {
   }
   f.caption = controller_prefix(log_) + "t = " + format_fixed("%.1f", log_.start_s()) + " .. " +
               format_fixed("%.1f", log_.end_s()) + " s";
+  f.legend.clear();
+  add_legend(f, true);
   return f;
 }
 
@@ -252,7 +369,9 @@ std::string frame_file_name(std::size_t index) {
 }
 
 std::string controller_prefix(const RunLog& log) {
-  return std::string(controller::to_string(log.scenario.controller.type)) + ": ";
+  const std::string controller(controller::to_string(log.scenario.controller.type));
+  if (log.scenario.name.empty()) return controller + " \u00b7 ";
+  return log.scenario.name + " \u00b7 " + controller + " \u00b7 ";
 }
 
 std::string time_caption(double t_s) { return "t = " + format_fixed("%.1f", t_s) + " s"; }

@@ -35,7 +35,13 @@ struct PictureStyle {
   bool formation_links{true};     ///< dashed links between robots tied by a formation polynomial
   double trail_s{-1.0};           ///< trail length (s); negative: the scenario's snapshots.trail_s (0: whole path)
   double trail_spacing_m{5e-4};   ///< trail vertices closer than this to the previous one are skipped
+  bool legend{true};              ///< a band below the arena: caption, 0.5 m scale bar, arena bounds, legend
+  bool crop{false};               ///< show only the robots' extent over the run (plus a margin), not the arena
+  double scale{1.0};              ///< multiplies line widths and marker sizes (large figures; see scaled_frame_style)
 };
+
+/// FrameStyle with every font size, border and margin multiplied by scale (0.25..8).
+render::FrameStyle scaled_frame_style(double scale);
 
 /// A curve, a goal point or a link derived from the scenario's polynomials.
 struct PatrolCurve {
@@ -51,10 +57,11 @@ class RunPictures {
   explicit RunPictures(RunLog log, PictureStyle style = {});
 
   /// The arena at time t_s (checked against the run, see RunLog::checked_time): obstacles, curves,
-  /// goals, trails, links, robots; caption "hybrid: t = 10.0 s" (the controller, the time).
+  /// goals, trails, links, robots; caption "experiment2 - hybrid - t = 10.0 s" (the scenario, the
+  /// controller, the time); with style.legend the legend, scale bar and bounds below the arena.
   render::Frame snapshot(double t_s) const;
   /// The whole run: whole paths, start poses as ghosts, end poses, curves, obstacles, goals; caption
-  /// "hybrid: t = 0.0 .. 60.0 s".
+  /// "experiment2 - hybrid - t = 0.0 .. 60.0 s".
   render::Frame overview() const;
 
   const RunLog& log() const { return log_; }
@@ -68,6 +75,7 @@ class RunPictures {
 
  private:
   render::Frame static_frame() const;
+  void add_legend(render::Frame& frame, bool overview) const;
   render::RobotDrawing robot_drawing(std::size_t robot, const RobotSample& pose) const;
   render::Trail trail(std::size_t robot, double from_s, double to_s) const;
 
@@ -84,7 +92,7 @@ class RunPictures {
 std::string snapshot_file_name(double t_s);
 /// "000123.png": the video frame file name for frame index i (6 digits).
 std::string frame_file_name(std::size_t index);
-/// "hybrid: ": the run's controller, as captions begin.
+/// "experiment2 \u00b7 hybrid \u00b7 ": the scenario and the controller, as captions begin.
 std::string controller_prefix(const RunLog& log);
 /// The caption for time t_s: "t = 10.0 s".
 std::string time_caption(double t_s);

@@ -238,17 +238,31 @@ bool has_band(const Frame& frame) { return !frame.legend.empty() || frame.scale_
 
 }  // namespace
 
-double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& style, int width) {
+double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& style, int width, int height) {
   if (!has_band(frame)) return 0.0;
-  const double room = static_cast<double>(width) - 2.0 * std::max(band_pad_px, style.margin_px);
-  double rows = 1.0 + static_cast<double>(legend_rows(canvas, frame, style, room).size());
-  if (!frame.note.empty()) {
-    const double w = canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px +
-                     canvas.measure_text(frame.note, style.legend_size_px * 0.9).width_px +
-                     (frame.scale_bar_m > 0.0 ? 200.0 : 0.0) + 96.0;
-    if (w > room) rows += 1.0;  // the note's own row (an estimate on the safe side)
+  // The band is laid out over the arena's width, which depends on the band's height: iterate.
+  const double margin = style.margin_px;
+  const double aspect = frame.view.width_m() > 0.0 && frame.view.height_m() > 0.0
+                            ? frame.view.width_m() / frame.view.height_m() : 1.6;
+  double band = 0.0;
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    const double room_x = static_cast<double>(width) - 2.0 * margin;
+    const double room_y = static_cast<double>(height) - 2.0 * margin - band;
+    const double arena_w = std::max(1.0, std::min(room_x, room_y * aspect));
+    const double room = std::min(static_cast<double>(width) - 2.0 * band_pad_px, arena_w);
+    double rows = 1.0 + static_cast<double>(legend_rows(canvas, frame, style, room).size());
+    if (!frame.note.empty()) {
+      const double w = canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px +
+                       canvas.measure_text(frame.note, style.legend_size_px * 0.9).width_px +
+                       (frame.scale_bar_m > 0.0 ? arena_w / std::max(frame.view.width_m(), 1e-9) * frame.scale_bar_m + 60.0 : 0.0) +
+                       48.0;
+      if (w > room) rows += 1.0;  // the note's own row
+    }
+    const double next = std::ceil(rows * band_row_px(style) + band_pad_px + 0.5 * style.border_width_px);
+    if (next <= band) break;
+    band = next;
   }
-  return std::ceil(rows * band_row_px(style) + band_pad_px + 0.5 * style.border_width_px);
+  return band;
 }
 
 Color robot_accent(const Frame& frame, std::size_t index) {
@@ -394,8 +408,23 @@ ViewTransform FrameRenderer::view_transform(const WorldBounds& view) const {
   return ViewTransform(view, size_, style_.margin_px);
 }
 
+const Frame& FrameRenderer::fitted(const Frame& frame) {
+  // Small images: the legend entries go first, then the whole band (caption back in the corner),
+  // so that the arena keeps at least 60 % of the height.
+  const double limit = 0.4 * static_cast<double>(size_.height);
+  if (legend_band_px(*canvas_, frame, style_, size_.width, size_.height) <= limit) return frame;
+  fitted_ = frame;
+  fitted_.legend.clear();
+  if (legend_band_px(*canvas_, fitted_, style_, size_.width, size_.height) > limit) {
+    fitted_.scale_bar_m = 0.0;
+    fitted_.note.clear();
+  }
+  return fitted_;
+}
+
 ViewTransform FrameRenderer::view_transform(const Frame& frame) {
-  return ViewTransform(frame.view, size_, style_.margin_px, legend_band_px(*canvas_, frame, style_, size_.width));
+  const Frame& f = fitted(frame);
+  return ViewTransform(f.view, size_, style_.margin_px, legend_band_px(*canvas_, f, style_, size_.width, size_.height));
 }
 
 Image FrameRenderer::render(const Frame& frame) {
@@ -406,8 +435,9 @@ Image FrameRenderer::render(const Frame& frame) {
 
 void FrameRenderer::render_into(const Frame& frame, Image& out) {
   const ViewTransform view = view_transform(frame);
+  const Frame& f = fitted(frame);
   canvas_->clear();
-  draw_frame(*canvas_, frame, view, style_);
+  draw_frame(*canvas_, f, view, style_);
   rasterizer_->rasterize(canvas_->draw_list(), *fonts_, size_, style_.background, out);
 }
 

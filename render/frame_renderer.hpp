@@ -32,8 +32,8 @@ struct FrameStyle {
 };
 
 /// Height of the band below the arena for the frame's caption, scale bar and legend in an image of
-/// `width` px (0 when the frame has neither legend nor scale bar).
-double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& style, int width);
+/// width x height px (0 when the frame has neither legend nor scale bar).
+double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& style, int width, int height);
 
 /// Appends the drawing of `frame` to `canvas` (px via `view`); pure geometry, no GL. Throws
 /// std::out_of_range when a formation link names a robot the frame does not have.
@@ -59,7 +59,8 @@ class FrameRenderer {
   void render_into(const Frame& frame, Image& out);
   /// Where world points of a frame with these view bounds land in this renderer's images.
   ViewTransform view_transform(const WorldBounds& view) const;
-  /// Where world points of `frame` land (room kept for its legend band).
+  /// Where world points of `frame` land (room kept for its legend band; in small images the
+  /// legend entries, then the band, are left out so that the arena keeps 60 % of the height).
   ViewTransform view_transform(const Frame& frame);
 
   /// Size of every rendered image (px).
@@ -70,8 +71,11 @@ class FrameRenderer {
   std::string gl_description() const;
 
  private:
+  const Frame& fitted(const Frame& frame);
+
   ImageSize size_{};
   FrameStyle style_;
+  Frame fitted_{};  // a copy of the frame with less legend, for small images
   std::unique_ptr<FontAtlas> fonts_;
   std::unique_ptr<Canvas> canvas_;
   std::unique_ptr<Rasterizer> rasterizer_;

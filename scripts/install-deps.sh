@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libbullet-dev libeigen3-dev libosmesa6-dev libyaml-cpp-dev catch2 libpng-dev zlib1g-dev
   libgmp-dev libcli11-dev nlohmann-json3-dev libfreetype-dev fonts-dejavu-core
-  libbenchmark-dev parallel
+  libbenchmark-dev parallel ffmpeg
 )
 
 missing=()

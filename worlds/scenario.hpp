@@ -227,6 +227,7 @@ struct SnapshotSpec {
   int width_px{1280};
   int height_px{800};
   double trail_s{0.0};          ///< trail length behind each robot (0: the whole path)
+  bool plots{false};            ///< also write the run's plots (hybridnav render --plots) into plots/
 };
 
 /// How a run is judged.

@@ -1257,7 +1257,7 @@ void read_snapshots(Reader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = Reader::get(root, "snapshots");
   if (!n.IsDefined()) return;
   const std::string path = "snapshots";
-  if (!r.check_map(n, path, Keys{"times_s", "width_px", "height_px", "trail_s"})) return;
+  if (!r.check_map(n, path, Keys{"times_s", "width_px", "height_px", "trail_s", "plots"})) return;
   SnapshotSpec& sn = s.snapshots;
   if (auto t = Reader::get(n, "times_s"); t.IsDefined() && r.check_list(t, "snapshots.times_s")) {
     for (std::size_t i = 0; i < t.size(); ++i) {
@@ -1281,6 +1281,7 @@ void read_snapshots(Reader& r, const YAML::Node& root, Scenario& s) {
   r.integer(n, path, "width_px", sn.width_px, 16, 16384);
   r.integer(n, path, "height_px", sn.height_px, 16, 16384);
   r.number(n, path, "trail_s", sn.trail_s, {NumberRule::Kind::NonNegative});
+  r.boolean(n, path, "plots", sn.plots);
 }
 
 void read_metrics(Reader& r, const YAML::Node& root, Scenario& s) {
@@ -1742,6 +1743,7 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "width_px" << YAML::Value << s.snapshots.width_px;
   e << YAML::Key << "height_px" << YAML::Value << s.snapshots.height_px;
   e << YAML::Key << "trail_s"; emit_number(e, s.snapshots.trail_s);
+  if (s.snapshots.plots) e << YAML::Key << "plots" << YAML::Value << true;  // only when set: older runs' files stay as they were
   e << YAML::EndMap;
 
   e << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;

@@ -110,7 +110,9 @@ TEST_CASE("render command: robots where the view transform puts them, sizes, let
   // Start poses of Experiment 3: P at (-1, -0.6), (-0.5, 0), (-1, 0.6), heading 0, L = 0.1.
   const std::vector<r::Vec2> axles{{-1.1, -0.6}, {-0.6, 0.0}, {-1.1, 0.6}};
   {
-    const r::Image image = r::read_png((run / "snapshots" / "t_000.00.png").string());
+    const fs::path plain = test_root() / "no-legend";
+    REQUIRE(run_binary("render " + q(run) + " --at 0 --no-legend --quiet --out " + q(plain)).code == 0);
+    const r::Image image = r::read_png((plain / "snapshots" / "t_000.00.png").string());
     REQUIRE(image.size() == r::ImageSize{1280, 800});
     const r::ViewTransform view(arena, image.size(), margin);
     for (const auto& a : axles) CHECK(orange_at(image, view, a));
@@ -118,7 +120,7 @@ TEST_CASE("render command: robots where the view transform puts them, sizes, let
   }
   for (const std::string size : {"640x400", "500x500", "301x173"}) {
     const fs::path out = test_root() / ("size-" + size);
-    const CommandResult rc = run_binary("render " + q(run) + " --at 0 --size " + size + " --out " + q(out));
+    const CommandResult rc = run_binary("render " + q(run) + " --at 0 --no-legend --size " + size + " --out " + q(out));
     INFO(rc.output);
     REQUIRE(rc.code == 0);
     const r::Image image = r::read_png((out / "snapshots" / "t_000.00.png").string());
@@ -242,4 +244,104 @@ TEST_CASE("render command: --compare puts the controllers' overviews side by sid
   CHECK(differing > 100);
   const CommandResult missing = run_binary("render " + q(real_run()) + " --compare " + q(test_root() / "nope") + " --quiet");
   CHECK(missing.code == 2);
+}
+
+TEST_CASE("render command: --plots of one run and of several runs", "[render_command][plots]") {
+  const fs::path& run = real_run();
+  const fs::path out = test_root() / "plots";
+  const CommandResult rc = run_binary("render " + q(run) + " --plots --out " + q(out));
+  INFO(rc.output);
+  REQUIRE(rc.code == 0);
+  for (const char* name : {"V.png", "distances.png", "gains.png", "chi.png", "wheels.png"}) {
+    INFO(name);
+    REQUIRE(fs::exists(out / "plots" / name));
+    const r::Image image = r::read_png((out / "plots" / name).string());
+    CHECK(image.size() == r::ImageSize{960, 600});
+  }
+  CHECK_FALSE(fs::exists(out / "plots" / "slip.png"));  // a kinematic run has no slip
+  CHECK_FALSE(fs::exists(out / "snapshots"));           // --plots alone draws no snapshots
+  // Same input, same bytes.
+  const fs::path again = test_root() / "plots-again";
+  REQUIRE(run_binary("render " + q(run) + " --plots --quiet --out " + q(again)).code == 0);
+  for (const char* name : {"V.png", "distances.png", "wheels.png"}) CHECK(file_bytes(out / "plots" / name) == file_bytes(again / "plots" / name));
+  // Two runs on one plot: another controller.
+  const fs::path orca = test_root() / "plots-orca";
+  REQUIRE(run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --quiet --out " +
+                     q(orca) + " --set timing.duration_s=3 --set controller.type=orca")
+              .code == 0);
+  const fs::path both = test_root() / "plots-both";
+  const CommandResult two = run_binary("render " + q(run) + " " + q(orca) + " --plots --out " + q(both));
+  INFO(two.output);
+  REQUIRE(two.code == 0);
+  CHECK(fs::exists(both / "plots" / "V.png"));
+  CHECK(fs::exists(both / "plots" / "safety.png"));  // the ORCA run's active constraints
+  CHECK(file_bytes(both / "plots" / "V.png") != file_bytes(out / "plots" / "V.png"));
+  // Several runs without --plots are refused; a run without timeseries.csv says what to do.
+  const CommandResult refused = run_binary("render " + q(run) + " " + q(orca));
+  CHECK(refused.code == 2);
+  CHECK_THAT(refused.output, Catch::Contains("only with --plots"));
+  const fs::path old = test_root() / "plots-old-run";
+  fs::create_directories(old);
+  for (const char* f : {"scenario.yaml", "trajectory.csv"}) fs::copy_file(run / f, old / f);
+  const CommandResult missing = run_binary("render " + q(old) + " --plots");
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.output, Catch::Contains("timeseries.csv does not exist"));
+}
+
+TEST_CASE("render command: --video through ffmpeg, frame count and duration by ffprobe", "[render_command][video]") {
+  const fs::path& run = real_run();  // 3 s
+  if (std::system("command -v ffprobe >/dev/null 2>&1") != 0) {
+    FAIL("ffmpeg/ffprobe are not installed: scripts/install-deps.sh installs them");
+  }
+  const fs::path out = test_root() / "video";
+  fs::create_directories(out);
+  // 3 s at speed 2 and 10 fps: frames at 0, 0.2, ..., 3.0 s of simulation: 16 frames, 1.6 s of video.
+  const CommandResult rc = run_binary("render " + q(run) + " --video " + q(out / "a.mp4") +
+                                      " --fps 10 --speed 2 --size 320x200");
+  INFO(rc.output);
+  REQUIRE(rc.code == 0);
+  CHECK_THAT(rc.output, Catch::Contains("16 frames"));
+  CHECK_THAT(rc.output, Catch::Contains("video frame 16/16"));  // progress, also off a terminal
+  const auto probe = [](const std::string& args) {
+    std::string text;
+    FILE* pipe = popen(("ffprobe -v error " + args + " 2>&1").c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    char buffer[256];
+    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
+    pclose(pipe);
+    return text;
+  };
+  const std::string frames = probe("-count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + q(out / "a.mp4"));
+  CHECK(std::stoi(frames) == 16);
+  const std::string duration = probe("-show_entries format=duration -of csv=p=0 " + q(out / "a.mp4"));
+  CHECK(std::stod(duration) == Approx(1.6).margin(0.05));
+  // Same input, same bytes; and a GIF.
+  REQUIRE(run_binary("render " + q(run) + " --video " + q(out / "b.mp4") + " --fps 10 --speed 2 --size 320x200 --quiet").code == 0);
+  CHECK(file_bytes(out / "a.mp4") == file_bytes(out / "b.mp4"));
+  REQUIRE(run_binary("render " + q(run) + " --gif " + q(out / "c.gif") + " --fps 5 --speed 3 --size 160x100 --quiet").code == 0);
+  const std::string gif_frames = probe("-count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + q(out / "c.gif"));
+  CHECK(std::stoi(gif_frames) == 6);  // 0, 0.6, ..., 3.0 s
+  // A missing ffmpeg is a clear error.
+  const std::string no_ffmpeg = std::string("env PATH=/nonexistent '") + HYBRIDNAV_BINARY + "' render " + q(run) +
+                                " --video " + q(out / "e.mp4") + " --size 160x100 2>&1";
+  FILE* pipe = popen(no_ffmpeg.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string text;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
+  const int status = pclose(pipe);
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK_THAT(text, Catch::Contains("ffmpeg is not installed"));
+  CHECK_FALSE(fs::exists(out / "e.mp4"));
+}
+
+TEST_CASE("render command: --frames reports progress off a terminal", "[render_command]") {
+  const fs::path& run = real_run();
+  const fs::path out = test_root() / "frames-progress";
+  const CommandResult rc = run_binary("render " + q(run) + " --frames 5 --size 160x100 --out " + q(out));
+  INFO(rc.output);
+  REQUIRE(rc.code == 0);
+  CHECK_THAT(rc.output, Catch::Contains("writing 16 PNG frames"));
+  CHECK_THAT(rc.output, Catch::Contains("frame 1/16"));
+  CHECK_THAT(rc.output, Catch::Contains("frame 16/16 (100 %)"));
 }

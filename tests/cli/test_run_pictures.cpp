@@ -200,7 +200,9 @@ TEST_CASE("run log: clear errors", "[pictures]") {
 TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
   const RunPictures pictures(read_run_log(synthetic_run("frame")));
   const r::Frame f = pictures.snapshot(1.0);
-  CHECK(f.caption == "hybrid: t = 1.0 s");
+  CHECK(f.caption == pictures.log().scenario.name + " \u00b7 hybrid \u00b7 t = 1.0 s");
+  CHECK(f.scale_bar_m == 0.5);
+  CHECK_FALSE(f.legend.empty());
   CHECK(f.view.x_min_m == -1.6);
   CHECK(f.view.y_max_m == 1.0);
   REQUIRE(f.robots.size() == 2);
@@ -261,7 +263,17 @@ TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
 TEST_CASE("run pictures: the overview", "[pictures]") {
   const RunPictures pictures(read_run_log(synthetic_run("overview")));
   const r::Frame f = pictures.overview();
-  CHECK(f.caption == "hybrid: t = 0.0 .. 2.0 s");
+  CHECK(f.caption == pictures.log().scenario.name + " \u00b7 hybrid \u00b7 t = 0.0 .. 2.0 s");
+  // The legend names the start poses (ghosts) and the paths.
+  std::vector<std::string> texts;
+  for (const auto& item : f.legend) texts.push_back(item.text);
+  CHECK(std::find(texts.begin(), texts.end(), "start pose") != texts.end());
+  CHECK(std::find(texts.begin(), texts.end(), "path") != texts.end());
+  PictureStyle plain;
+  plain.legend = false;
+  const RunPictures without(read_run_log(synthetic_run("overview-plain")), plain);
+  CHECK(without.overview().legend.empty());
+  CHECK(without.overview().scale_bar_m == 0.0);
   REQUIRE(f.robots.size() == 4);  // end poses, then start poses as ghosts
   CHECK_FALSE(f.robots[0].ghost);
   CHECK(f.robots[2].ghost);
@@ -302,7 +314,7 @@ TEST_CASE("run pictures: a robot shows its body colour where the view transform 
   for (double t : {0.0, 1.0, 1.5, 2.0}) {
     const r::Frame f = pictures.snapshot(t);
     const r::Image image = renderer.render(f);
-    const r::ViewTransform view = renderer.view_transform(f.view);
+    const r::ViewTransform view = renderer.view_transform(f);
     for (std::size_t i = 0; i < f.robots.size(); ++i) {
       const RobotSample pose = pictures.log().pose_at(i, t);
       INFO("t = " << t << ", robot " << i + 1);
@@ -314,7 +326,7 @@ TEST_CASE("run pictures: a robot shows its body colour where the view transform 
   // The disc obstacle's fill at its centre.
   const r::Frame f = pictures.snapshot(0.0);
   const r::Image image = renderer.render(f);
-  const r::ViewTransform view = renderer.view_transform(f.view);
+  const r::ViewTransform view = renderer.view_transform(f);
   CHECK(near_color(pixel(image, view.to_pixel({0.9, -0.6})), f.obstacles[0].fill, 6));
   // Empty arena: white.
   CHECK(near_color(pixel(image, view.to_pixel({-0.3, -0.8})), r::colors::white, 0));
@@ -325,7 +337,7 @@ TEST_CASE("run pictures: patrol curve pixels lie on the polynomial's zero set", 
   r::FrameRenderer& renderer = shared_renderer();
   const r::Frame f = pictures.snapshot(0.0);
   const r::Image image = renderer.render(f);
-  const r::ViewTransform view = renderer.view_transform(f.view);
+  const r::ViewTransform view = renderer.view_transform(f);
   const double px_m = 1.0 / view.scale_px_per_m();
   const hybridnav::controller::PlanarPolynomial s(pictures.log().scenario.patrol[0].polynomials[0].polynomial);
   const r::Color curve = pictures.style().patrol_curve;
@@ -352,8 +364,8 @@ TEST_CASE("run pictures: patrol curve pixels lie on the polynomial's zero set", 
     }
   }
   INFO("curve pixels " << count << ", worst distance " << worst_px << " px at (" << worst_at.x << ", " << worst_at.y << ") m");
-  // A 2 px line around a circle of 0.5 m at 384 px/m: about 2 * 2 pi * 0.5 * 384 core pixels.
-  CHECK(count > 1500);
+  // A 2 px line around a circle of 0.5 m: about 2 * 2 pi * 0.5 * scale core pixels (2400 at 384 px/m).
+  CHECK(static_cast<double>(count) > 0.6 * 2.0 * 2.0 * std::numbers::pi * 0.5 * view.scale_px_per_m());
   CHECK(worst_px <= 2.0);
   // And the other way round: every point of the circle has curve pixels next to it.
   for (int k = 0; k < 360; ++k) {
