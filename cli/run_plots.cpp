@@ -194,11 +194,15 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
     plots.emplace_back("V.png", std::move(p));
   }
 
-  {  // Distances with thresholds.
-    r::LinePlot p;
-    p.axes.title = title_of(runs, "least pair distance and obstacle clearance");
-    p.axes.x_label = t_label;
-    p.axes.y_label = "distance (m)";
+  {  // Distances with thresholds: one plot for a single run; pair distances and clearances apart for several.
+    r::LinePlot p, q;
+    p.axes.title = title_of(runs, single ? "least pair distance and obstacle clearance" : "least pair distance");
+    q.axes.title = title_of(runs, "least obstacle clearance");
+    for (r::LinePlot* plot : {&p, &q}) {
+      plot->axes.x_label = t_label;
+      plot->axes.y_label = "distance (m)";
+    }
+    r::LinePlot& clearance_plot = single ? p : q;
     std::size_t colour = 0;
     double least_sum = std::numeric_limits<double>::infinity();
     bool any = false, clearance = false;
@@ -206,8 +210,8 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
       const RunSeries& run = runs[k];
       if (run.series.has("min_pair_distance_m")) {
         any = true;
-        p.series.push_back(line(single ? "least pair distance |P_i - P_j|" : run.label + ": pair distance",
-                                run.series.column("t_s"), run.series.column("min_pair_distance_m"), colour++));
+        p.series.push_back(line(single ? "least pair distance |P_i - P_j|" : run.label, run.series.column("t_s"),
+                                run.series.column("min_pair_distance_m"), single ? colour++ : k));
         const auto& robots = run.log.scenario.robots;
         for (std::size_t i = 0; i < robots.size(); ++i) {
           for (std::size_t j = i + 1; j < robots.size(); ++j) {
@@ -216,26 +220,28 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
         }
       }
       if (run.series.has("min_obstacle_clearance_m")) {
-        any = clearance = true;
-        r::PlotSeries s = line(single ? "least obstacle clearance" : run.label + ": obstacle clearance",
-                               run.series.column("t_s"), run.series.column("min_obstacle_clearance_m"),
-                               single ? colour++ : k);
-        s.dash_px = 8.0;
-        s.gap_px = 4.0;
-        p.series.push_back(std::move(s));
+        clearance = true;
+        r::PlotSeries s = line(single ? "least obstacle clearance" : run.label, run.series.column("t_s"),
+                               run.series.column("min_obstacle_clearance_m"), single ? colour++ : k);
+        if (single) {
+          s.dash_px = 8.0;
+          s.gap_px = 4.0;
+        }
+        clearance_plot.series.push_back(std::move(s));
       }
     }
-    if (any) {
-      // Each threshold in the colour of the distance it bounds (single run: pair blue, clearance red).
-      if (std::isfinite(least_sum)) {
-        p.references.push_back({"pair collision: r_i + r_j = " + r::format_tick(least_sum, least_sum / 100.0) + " m", false,
-                                least_sum, r::robot_color(0), 1.2, 3.0, 3.0});
-      }
-      if (clearance) {
-        p.references.push_back({"obstacle boundary (clearance 0)", false, 0.0, r::robot_color(single ? 1 : 0), 1.2, 3.0, 3.0});
-      }
-      plots.emplace_back("distances.png", std::move(p));
+    // Thresholds: in the colour of the distance they bound for one run, dark grey for several.
+    const r::Color grey = r::Color::rgb8(70, 70, 70);
+    if (any && std::isfinite(least_sum)) {
+      p.references.push_back({"pair collision: r_i + r_j = " + r::format_tick(least_sum, least_sum / 100.0) + " m", false,
+                              least_sum, single ? r::robot_color(0) : grey, 1.2, 3.0, 3.0});
     }
+    if (clearance) {
+      clearance_plot.references.push_back(
+          {"obstacle boundary (clearance 0)", false, 0.0, single ? r::robot_color(1) : grey, 1.2, 3.0, 3.0});
+    }
+    if (any || (single && clearance)) plots.emplace_back("distances.png", std::move(p));
+    if (!single && clearance) plots.emplace_back("clearance.png", std::move(q));
   }
 
   {  // gamma1, gamma2 on a log axis; chi linear.
@@ -291,7 +297,15 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
         p.series.push_back(line(single ? "fastest wheel" : runs[k].label, times, fastest, k));
       }
     }
-    if (limit > 0.0) p.references.push_back({"wheel speed limit", false, limit, r::Color::rgb8(200, 60, 60), 1.5, 8.0, 4.0});
+    if (limit > 0.0) {
+      p.references.push_back({"wheel speed limit", false, limit, r::Color::rgb8(200, 60, 60), 1.5, 8.0, 4.0});
+      // Head room above the limit for the legend.
+      double top = 1.35 * limit;
+      for (const auto& s : p.series) {
+        for (double y : s.y) top = std::isfinite(y) ? std::max(top, 1.05 * y) : top;
+      }
+      p.axes.y_range = r::AxisRange{-0.03 * top, top};
+    }
     plots.emplace_back("wheels.png", std::move(p));
   }
 

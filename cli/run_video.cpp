@@ -97,7 +97,7 @@ std::size_t write_video(const RunPictures& pictures, r::FrameRenderer& renderer,
     command += "-vf 'split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none' -loop 0 ";
   } else {
     if (odd) command += "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white' ";
-    command += "-c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -threads 1 -movflags +faststart ";
+    command += "-c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart ";
   }
   command += "-fflags +bitexact -flags:v +bitexact -map_metadata -1 " + quoted(v.file.string());
 

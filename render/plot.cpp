@@ -419,15 +419,15 @@ std::vector<double> log_ticks(double min, double max, int target_count) {
   if (!std::isfinite(min) || !std::isfinite(max) || !(min > 0.0) || !(max > min)) return ticks;
   const double a = std::log10(min), b = std::log10(max);
   const double lo = std::ceil(a - 1e-9), hi = std::floor(b + 1e-9);
-  if (hi - lo >= 1.0) {  // at least two powers of ten: every step-th decade
+  if (hi - lo >= 2.0) {  // at least three powers of ten: every step-th decade
     const double step = std::max(1.0, std::ceil((hi - lo + 1.0) / std::max(1, target_count + 1)));
     for (double e = std::ceil(lo / step) * step; e <= hi + 1e-9 && ticks.size() < 100; e += step) {
       ticks.push_back(std::pow(10.0, e));
     }
-    if (ticks.size() >= 2) return ticks;
+    if (ticks.size() >= 3) return ticks;
     ticks.clear();
   }
-  // Less than two decades: 1, 2, 5 times powers of ten inside, or plain nice ticks.
+  // Fewer than three powers of ten inside: 1, 2, 5 times powers of ten, or plain nice ticks.
   for (double e = std::floor(a); e <= std::ceil(b); e += 1.0) {
     for (double m : {1.0, 2.0, 5.0}) {
       const double v = m * std::pow(10.0, e);

@@ -130,7 +130,7 @@ BoxStatistics box_statistics(std::vector<double> values);
 std::vector<double> nice_ticks(double min, double max, int target_count = 6);
 
 /// Ticks of a log10 axis over [min, max] (min > 0): powers of ten (every 1, 2, 3... decades, about
-/// target_count), or 1-2-5 steps inside a range spanning less than a decade.
+/// target_count), or 1-2-5 steps when fewer than three powers of ten lie inside.
 std::vector<double> log_ticks(double min, double max, int target_count = 6);
 
 /// A tick label for value with just enough decimals for tick spacing step ("0.25", "10", "1e-07").
