@@ -76,6 +76,53 @@ std::string format_fixed(const char* format, double v) {
 
 std::string format_g(double v) { return format_fixed("%g", v); }
 
+// Liang-Barsky: clips segment ab to the bounds; false when nothing is left.
+bool clip_segment(r::Vec2& a, r::Vec2& b, const r::WorldBounds& w) {
+  double t0 = 0.0, t1 = 1.0;
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {a.x - w.x_min_m, w.x_max_m - a.x, a.y - w.y_min_m, w.y_max_m - a.y};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+      continue;
+    }
+    const double t = q[i] / p[i];
+    if (p[i] < 0.0) t0 = std::max(t0, t); else t1 = std::min(t1, t);
+  }
+  if (t0 > t1) return false;
+  const r::Vec2 a0 = a;
+  a = {a0.x + t0 * dx, a0.y + t0 * dy};
+  b = {a0.x + t1 * dx, a0.y + t1 * dy};
+  return true;
+}
+
+// The parts of a curve inside the bounds (cropped views), as open polylines.
+std::vector<r::Curve> clipped(const r::Curve& curve, const r::WorldBounds& w) {
+  std::vector<r::Curve> out;
+  std::vector<r::Vec2> pts = curve.points_m;
+  if (curve.closed && !pts.empty()) pts.push_back(pts.front());
+  r::Curve piece = curve;
+  piece.closed = false;
+  piece.points_m.clear();
+  const auto flush = [&] {
+    if (piece.points_m.size() >= 2) out.push_back(piece);
+    piece.points_m.clear();
+  };
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    r::Vec2 a = pts[i], b = pts[i + 1];
+    if (!clip_segment(a, b, w)) {
+      flush();
+      continue;
+    }
+    if (!piece.points_m.empty() && (piece.points_m.back().x != a.x || piece.points_m.back().y != a.y)) flush();
+    if (piece.points_m.empty()) piece.points_m.push_back(a);
+    piece.points_m.push_back(b);
+  }
+  flush();
+  return out;
+}
+
 }  // namespace
 
 r::FrameStyle scaled_frame_style(double scale) {
@@ -173,6 +220,9 @@ r::Frame RunPictures::static_frame() const {
   const worlds::Arena& a = log_.scenario.arena;
   r::Frame f;
   f.view = {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m};
+  f.obstacles = bodies_;
+  f.curves = curves_;
+  f.goals = goals_;
   if (style_.crop) {
     // The robots' extent over the run, their bodies and collision circles included, plus 0.1 m.
     double pad = 0.1;
@@ -188,11 +238,15 @@ r::Frame RunPictures::static_frame() const {
         b.y_max_m = std::max(b.y_max_m, y + pad);
       }
     }
-    if (b.x_max_m > b.x_min_m && b.y_max_m > b.y_min_m) f.view = b;
+    if (b.x_max_m > b.x_min_m && b.y_max_m > b.y_min_m) {
+      f.view = b;
+      std::vector<r::Curve> inside;
+      for (const r::Curve& c : f.curves) {
+        for (r::Curve& part : clipped(c, b)) inside.push_back(std::move(part));
+      }
+      f.curves = std::move(inside);
+    }
   }
-  f.obstacles = bodies_;
-  f.curves = curves_;
-  f.goals = goals_;
   return f;
 }
 

@@ -119,8 +119,11 @@ void draw_caption(Canvas& canvas, const Frame& frame, const ViewTransform& view,
 }
 
 constexpr double band_pad_px = 8.0;
-constexpr double symbol_w_px = 30.0;
-constexpr double item_gap_px = 22.0;
+constexpr double symbol_w_base_px = 30.0;
+constexpr double item_gap_base_px = 22.0;
+
+// Legend symbols grow with the legend's font (FrameStyle::legend_size_px, 15 px by default).
+double legend_k(const FrameStyle& style) { return style.legend_size_px / 15.0; }
 
 double band_row_px(const FrameStyle& style) { return std::round(1.55 * std::max(style.legend_size_px, style.caption_size_px * 0.8)); }
 
@@ -129,18 +132,19 @@ std::vector<std::size_t> legend_rows(Canvas& canvas, const Frame& frame, const F
   std::vector<std::size_t> starts;
   double x = 0.0;
   for (std::size_t i = 0; i < frame.legend.size(); ++i) {
-    const double w = symbol_w_px + 6.0 + canvas.measure_text(frame.legend[i].text, style.legend_size_px).width_px;
+    const double k = legend_k(style);
+    const double w = k * (symbol_w_base_px + 6.0) + canvas.measure_text(frame.legend[i].text, style.legend_size_px).width_px;
     if (starts.empty() || (x > 0.0 && x + w > width)) {
       starts.push_back(i);
       x = 0.0;
     }
-    x += w + item_gap_px;
+    x += w + k * item_gap_base_px;
   }
   return starts;
 }
 
-void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c) {
-  const double h = 0.5 * symbol_w_px;
+void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c, double k) {
+  const double h = 0.5 * symbol_w_base_px * k;
   switch (item.symbol) {
     case LegendItem::Symbol::Line: {
       const Vec2 line[2] = {{c.x - h, c.y}, {c.x + h, c.y}};
@@ -150,25 +154,26 @@ void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c) {
     case LegendItem::Symbol::Robot:
     case LegendItem::Symbol::Ghost: {
       const float fade = item.symbol == LegendItem::Symbol::Ghost ? ghost_fade : 0.0F;
-      canvas.fill_circle(c, 8.0, faded(colors::robotarium_orange, fade));
-      canvas.stroke_circle(c, 8.0, {faded(mix(colors::robotarium_orange, colors::black, 0.45F), fade), 1.0, true, 0.0, 0.0});
-      canvas.fill_circle({c.x - 3.5, c.y}, 3.0, faded(colors::white, fade));
-      canvas.fill_circle({c.x - 3.5, c.y}, 2.2, faded(item.color, fade));
+      canvas.fill_circle(c, 8.0 * k, faded(colors::robotarium_orange, fade));
+      canvas.stroke_circle(c, 8.0 * k, {faded(mix(colors::robotarium_orange, colors::black, 0.45F), fade), k, true, 0.0, 0.0});
+      canvas.fill_circle({c.x - 3.5 * k, c.y}, 3.0 * k, faded(colors::white, fade));
+      canvas.fill_circle({c.x - 3.5 * k, c.y}, 2.2 * k, faded(item.color, fade));
       break;
     }
     case LegendItem::Symbol::Circle:
-      canvas.stroke_circle(c, 8.0, {item.color, 1.2, true, 0.0, 0.0});
+      canvas.stroke_circle(c, 8.0 * k, {item.color, 1.2 * k, true, 0.0, 0.0});
       break;
     case LegendItem::Symbol::Cross: {
-      const Vec2 d1[2] = {{c.x - 6.0, c.y - 6.0}, {c.x + 6.0, c.y + 6.0}};
-      const Vec2 d2[2] = {{c.x - 6.0, c.y + 6.0}, {c.x + 6.0, c.y - 6.0}};
-      canvas.stroke_polyline(d1, {item.color, 2.0, false, 0.0, 0.0});
-      canvas.stroke_polyline(d2, {item.color, 2.0, false, 0.0, 0.0});
+      const double d = 6.0 * k;
+      const Vec2 d1[2] = {{c.x - d, c.y - d}, {c.x + d, c.y + d}};
+      const Vec2 d2[2] = {{c.x - d, c.y + d}, {c.x + d, c.y - d}};
+      canvas.stroke_polyline(d1, {item.color, 2.0 * k, false, 0.0, 0.0});
+      canvas.stroke_polyline(d2, {item.color, 2.0 * k, false, 0.0, 0.0});
       break;
     }
     case LegendItem::Symbol::Patch:
-      canvas.fill_rect({c.x - 9.0, c.y - 6.0, c.x + 9.0, c.y + 6.0}, item.fill);
-      canvas.stroke_rect({c.x - 9.0, c.y - 6.0, c.x + 9.0, c.y + 6.0}, {item.color, 1.2, true, 0.0, 0.0});
+      canvas.fill_rect({c.x - 9.0 * k, c.y - 6.0 * k, c.x + 9.0 * k, c.y + 6.0 * k}, item.fill);
+      canvas.stroke_rect({c.x - 9.0 * k, c.y - 6.0 * k, c.x + 9.0 * k, c.y + 6.0 * k}, {item.color, 1.2 * k, true, 0.0, 0.0});
       break;
   }
 }
@@ -200,9 +205,11 @@ void draw_band(Canvas& canvas, const Frame& frame, const ViewTransform& view, co
     const double x1 = std::round(right - label_w - 8.0);
     const double x0 = std::round(x1 - len);
     bar_left = x0;
-    canvas.fill_rect({x0, y - 2.0, x1, y + 2.0}, colors::black);
-    canvas.fill_rect({x0, y - 6.0, x0 + 2.0, y + 6.0}, colors::black);
-    canvas.fill_rect({x1 - 2.0, y - 6.0, x1, y + 6.0}, colors::black);
+    const double k = legend_k(style);
+    const double t = std::round(2.0 * k);
+    canvas.fill_rect({x0, y - t, x1, y + t}, colors::black);
+    canvas.fill_rect({x0, y - 3.0 * t, x0 + t, y + 3.0 * t}, colors::black);
+    canvas.fill_rect({x1 - t, y - 3.0 * t, x1, y + 3.0 * t}, colors::black);
     canvas.draw_text({x1 + 6.0, y}, label, text);
   }
   if (!frame.note.empty()) {
@@ -226,10 +233,11 @@ void draw_band(Canvas& canvas, const Frame& frame, const ViewTransform& view, co
     y += row;
     const std::size_t end = r + 1 < rows.size() ? rows[r + 1] : frame.legend.size();
     double x = left;
+    const double k = legend_k(style);
     for (std::size_t i = rows[r]; i < end; ++i) {
       const LegendItem& item = frame.legend[i];
-      draw_legend_symbol(canvas, item, {x + 0.5 * symbol_w_px, y});
-      x = canvas.draw_text({x + symbol_w_px + 6.0, y}, item.text, text).right + item_gap_px;
+      draw_legend_symbol(canvas, item, {x + 0.5 * k * symbol_w_base_px, y}, k);
+      x = canvas.draw_text({x + k * (symbol_w_base_px + 6.0), y}, item.text, text).right + k * item_gap_base_px;
     }
   }
 }

@@ -472,3 +472,32 @@ TEST_CASE("run pictures: zero sets of the paper's scenarios", "[pictures]") {
     CHECK(p.formation_pairs()[1] == std::pair<std::size_t, std::size_t>{0, 2});
   }
 }
+
+TEST_CASE("run pictures: --crop shows the robots' extent and clips the curves to it", "[pictures]") {
+  PictureStyle style;
+  style.crop = true;
+  const RunPictures pictures(read_run_log(synthetic_run("crop")), style);
+  const r::Frame f = pictures.snapshot(1.0);
+  const r::WorldBounds& v = f.view;
+  // Inside the arena, around every logged sample.
+  CHECK(v.width_m() < 3.2);
+  for (const auto& p : pictures.log().samples) {
+    CHECK(p.x_m > v.x_min_m);
+    CHECK(p.x_m < v.x_max_m);
+    CHECK(p.y_m > v.y_min_m);
+    CHECK(p.y_m < v.y_max_m);
+  }
+  std::size_t points = 0;
+  for (const auto& c : f.curves) {
+    CHECK_FALSE(c.closed);
+    for (const auto& q : c.points_m) {
+      ++points;
+      CHECK(q.x >= v.x_min_m - 1e-12);
+      CHECK(q.x <= v.x_max_m + 1e-12);
+      CHECK(q.y >= v.y_min_m - 1e-12);
+      CHECK(q.y <= v.y_max_m + 1e-12);
+    }
+  }
+  CHECK(points > 0);
+  CHECK_THAT(f.note, Catch::Contains("cropped"));
+}

@@ -385,3 +385,17 @@ TEST_CASE("controller.barrier, local_barrier and tuning load, default and fail w
   e = one_error(head + "controller:\n  local_barrier:\n    obstacle_delta: {disc: \"0.1\"}\n");
   CHECK(e.message == "expected a number, got the string '0.1'");
 }
+
+TEST_CASE("snapshots.plots: a boolean, false by default, emitted only when set", "[scenario]") {
+  const Scenario plain = load_scenario_text(kMinimal, "t.yaml");
+  CHECK_FALSE(plain.snapshots.plots);
+  CHECK(emit_scenario(plain).find("plots") == std::string::npos);  // older runs' scenario.yaml unchanged
+  const Scenario with = load_scenario_text(std::string(kMinimal) + "snapshots: {plots: true}\n", "t.yaml");
+  CHECK(with.snapshots.plots);
+  CHECK(load_scenario_text(emit_scenario(with), "resolved.yaml").snapshots.plots);
+  const auto errors = errors_of(std::string(kMinimal) + "snapshots: {plots: 1}\n");
+  REQUIRE(errors.size() == 1);
+  CHECK_THAT(errors[0].message, Catch::Contains("expected true or false"));
+  CHECK(errors[0].location.line == 7);
+  CHECK(errors[0].key_path == "snapshots.plots");
+}
