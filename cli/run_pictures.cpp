@@ -308,6 +308,10 @@ r::Frame RunPictures::snapshot(double t_s) const {
       r::FormationLink link;
       link.robot_a = a;
       link.robot_b = b;
+      const double k = std::clamp(style_.scale, 0.25, 8.0);
+      link.width_px *= k;
+      link.dash_px *= k;
+      link.gap_px *= k;
       f.links.push_back(link);
     }
   }
@@ -385,9 +389,9 @@ void RunPictures::add_legend(r::Frame& f, bool overview) const {
   if (style_.formation_links && !pairs_.empty()) {
     r::LegendItem item{Symbol::Line, "formation link"};
     item.color = r::Color::rgb8(110, 110, 110);
-    item.width_px = 1.5;
-    item.dash_px = 6.0;
-    item.gap_px = 4.0;
+    item.width_px = 1.5 * k;
+    item.dash_px = 6.0 * k;
+    item.gap_px = 4.0 * k;
     f.legend.push_back(item);
   }
 }
