@@ -41,7 +41,7 @@ void BM_RenderPlots(benchmark::State& state) {
   const std::string command = std::string("'") + HYBRIDNAV_BINARY + "' render '" + run.string() + "' --plots --quiet --out '" +
                               (root() / "plots").string() + "'";
   for (auto _ : state) sh(command);
-  state.counters["plots"] = 5;
+  state.counters["plots"] = 7;  // V, distances, gains, chi, wheels, saturation, slip
 }
 
 void BM_RenderVideo(benchmark::State& state) {
