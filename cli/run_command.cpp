@@ -97,12 +97,14 @@ CommandRunner add_run_command(CLI::App& app) {
     }
     if (!snapshot_error.empty()) std::cerr << "hybridnav run: cannot draw the snapshots: " << snapshot_error << "\n";
     // snapshots.plots: the run's plots into plots/ (as hybridnav render --plots).
+    std::vector<std::filesystem::path> plots;
+    std::string plot_error;
     if (s.snapshots.plots && std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec) {
       try {
-        const auto plots = write_run_plots(read_run_series({settings.out_dir}), settings.out_dir);
-        snapshots.insert(snapshots.end(), plots.begin(), plots.end());
+        plots = write_run_plots(read_run_series({settings.out_dir}), settings.out_dir);
       } catch (const std::exception& e) {
-        std::cerr << "hybridnav run: cannot draw the plots: " << e.what() << "\n";
+        plot_error = e.what();
+        std::cerr << "hybridnav run: cannot draw the plots: " << plot_error << "\n";
       }
     }
     if (!opts->quiet) {
@@ -114,8 +116,9 @@ CommandRunner add_run_command(CLI::App& app) {
                 << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", converged "
                 << (j.converged ? "true" : "false") << "\n  outputs in " << opts->out << "/\n";
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";
+      for (const auto& p : plots) std::cerr << "  plot " << p.string() << "\n";
     }
-    return r.ok && snapshot_error.empty() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
+    return r.ok && snapshot_error.empty() && plot_error.empty() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
   };
 }
 

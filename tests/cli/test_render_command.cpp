@@ -276,6 +276,14 @@ TEST_CASE("render command: --plots of one run and of several runs", "[render_com
   CHECK(fs::exists(both / "plots" / "V.png"));
   CHECK(fs::exists(both / "plots" / "safety.png"));  // the ORCA run's active constraints
   CHECK(file_bytes(both / "plots" / "V.png") != file_bytes(out / "plots" / "V.png"));
+  // snapshots.plots: true makes `run` write them too.
+  const fs::path with_plots = test_root() / "run-with-plots";
+  const CommandResult ran = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+                                       q(with_plots) + " --set timing.duration_s=1 --set 'snapshots.times_s=[]' --set snapshots.plots=true");
+  INFO(ran.output);
+  CHECK(ran.code == 0);
+  CHECK(fs::exists(with_plots / "plots" / "V.png"));
+  CHECK_THAT(ran.output, Catch::Contains("plot " + (with_plots / "plots" / "V.png").string()));
   // Several runs without --plots are refused; a run without timeseries.csv says what to do.
   const CommandResult refused = run_binary("render " + q(run) + " " + q(orca));
   CHECK(refused.code == 2);
