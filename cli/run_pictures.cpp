@@ -332,7 +332,7 @@ void RunPictures::add_legend(r::Frame& f, bool overview) const {
   r::LegendItem robots{Symbol::Robot, n == 1 ? "robot 1" : "robots 1-" + std::to_string(n) + " (LED = number colour)"};
   robots.color = r::robot_color(0);
   f.legend.push_back(robots);
-  if (overview || trail_s() != 0.0 || !f.trails.empty()) {
+  {  // Always listed (also at t = 0, before any trail): video frames keep one layout.
     r::LegendItem trail{Symbol::Line, overview ? "path" : "trail"};
     trail.color = r::robot_color(0);
     trail.width_px = style_.trail_width_px;

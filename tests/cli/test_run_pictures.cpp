@@ -501,3 +501,16 @@ TEST_CASE("run pictures: --crop shows the robots' extent and clips the curves to
   CHECK(points > 0);
   CHECK_THAT(f.note, Catch::Contains("cropped"));
 }
+
+TEST_CASE("run pictures: every snapshot of a run has the same legend (video frames keep one layout)", "[pictures]") {
+  const RunPictures pictures(read_run_log(synthetic_run("legend-stable")));
+  const auto texts = [&](double t) {
+    std::vector<std::string> out;
+    for (const auto& item : pictures.snapshot(t).legend) out.push_back(item.text);
+    return out;
+  };
+  const auto first = texts(0.0);
+  CHECK(std::find(first.begin(), first.end(), "trail") != first.end());
+  CHECK(texts(1.0) == first);
+  CHECK(texts(2.0) == first);
+}
