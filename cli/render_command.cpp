@@ -196,7 +196,13 @@ CommandRunner add_render_command(CLI::App& app) {
       }
       opts->overview = overview;
       if (want_frames) video_times(log, opts->fps);  // checks the frame rate
-      if (want_video) video_frame_times(log, opts->video_fps, opts->speed);
+      if (want_video) {
+        video_frame_times(log, opts->video_fps, opts->speed);  // checks --fps and --speed
+        if (find_program("ffmpeg").empty()) {  // before anything is written
+          throw PictureInputError("cannot make the video: ffmpeg is not installed (Debian: apt-get install ffmpeg, or "
+                                  "scripts/install-deps.sh); --frames FPS writes the frames as PNG files instead");
+        }
+      }
       out = opts->out.empty() ? std::filesystem::path(opts->run_dir) : std::filesystem::path(opts->out);
       prepare_output_folder(out);
       PictureStyle style;
