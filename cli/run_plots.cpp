@@ -323,11 +323,49 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
                                 colour++));
       }
     }
-    if (!p.series.empty()) plots.emplace_back(file, std::move(p));
+    if (p.series.empty()) return;
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (const auto& series : p.series) {
+      for (double y : series.y) {
+        if (std::isfinite(y) && y > 0.0) {
+          lo = std::min(lo, y);
+          hi = std::max(hi, y);
+        }
+      }
+    }
+    if (file == "saturation.png") {
+      // A fraction: from 0 to the largest value (at least 1 %, at most 1).
+      const double top = std::clamp(hi, 0.01, 1.0);
+      p.axes.y_range = r::AxisRange{-0.05 * top, 1.05 * top};
+    } else if (file == "slip.png" && hi > 0.0 && hi / lo >= 100.0) {
+      p.axes.y_scale = r::AxisScale::Log10;  // slip spans decades (start-up transients, then creep)
+    }
+    plots.emplace_back(file, std::move(p));
   };
   simple("saturation.png", "wheel saturation", "clipped wheel commands (fraction)", {{"saturation_fraction", "saturated wheels"}});
   simple("slip.png", "wheel slip", "|rim speed - ground speed| (m/s)", {{"slip_mean_mps", "mean slip"}, {"slip_max_mps", "max slip"}});
-  simple("safety.png", "safety filter", "count", {{"active_constraints", "active constraints"}, {"solver_iterations", "QP iterations"}});
+  {  // The baselines' safety filter: active constraints (solid) and, for the QP, its iterations (dashed), per run.
+    r::LinePlot p;
+    p.axes.title = title_of(runs, "safety filter");
+    p.axes.x_label = t_label;
+    p.axes.y_label = "count per tick";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const RunSeries& run = runs[k];
+      if (!run.series.has("active_constraints")) continue;
+      const std::string pre = single ? "" : run.label + ": ";
+      const bool orca = run.log.scenario.controller.type == controller::ControllerType::Orca;
+      p.series.push_back(line(pre + (orca ? "robots bound by their LP" : "active constraints"), run.series.column("t_s"),
+                              run.series.column("active_constraints"), k));
+      if (!orca) {
+        r::PlotSeries it = line(pre + "QP iterations", run.series.column("t_s"), run.series.column("solver_iterations"), k);
+        it.dash_px = 6.0;
+        it.gap_px = 4.0;
+        it.line_width_px = 1.5;
+        p.series.push_back(std::move(it));
+      }
+    }
+    if (!p.series.empty()) plots.emplace_back("safety.png", std::move(p));
+  }
   return plots;
 }
 
