@@ -3,6 +3,7 @@
 #include "render/palette.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -117,7 +118,160 @@ void draw_caption(Canvas& canvas, const Frame& frame, const ViewTransform& view,
   canvas.draw_text({box.left + pad, box.top + pad}, frame.caption, text);
 }
 
+constexpr double band_pad_px = 8.0;
+constexpr double symbol_w_base_px = 30.0;
+constexpr double item_gap_base_px = 22.0;
+
+// Legend symbols grow with the legend's font (FrameStyle::legend_size_px, 15 px by default).
+double legend_k(const FrameStyle& style) { return style.legend_size_px / 15.0; }
+
+double band_row_px(const FrameStyle& style) { return std::round(1.55 * std::max(style.legend_size_px, style.caption_size_px * 0.8)); }
+
+// Legend entries in rows that fit `width` px: the index of each row's first entry.
+std::vector<std::size_t> legend_rows(Canvas& canvas, const Frame& frame, const FrameStyle& style, double width) {
+  std::vector<std::size_t> starts;
+  double x = 0.0;
+  for (std::size_t i = 0; i < frame.legend.size(); ++i) {
+    const double k = legend_k(style);
+    const double w = k * (symbol_w_base_px + 6.0) + canvas.measure_text(frame.legend[i].text, style.legend_size_px).width_px;
+    if (starts.empty() || (x > 0.0 && x + w > width)) {
+      starts.push_back(i);
+      x = 0.0;
+    }
+    x += w + k * item_gap_base_px;
+  }
+  return starts;
+}
+
+void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c, double k) {
+  const double h = 0.5 * symbol_w_base_px * k;
+  switch (item.symbol) {
+    case LegendItem::Symbol::Line: {
+      const Vec2 line[2] = {{c.x - h, c.y}, {c.x + h, c.y}};
+      canvas.stroke_polyline(line, {item.color, item.width_px, false, item.dash_px, item.gap_px});
+      break;
+    }
+    case LegendItem::Symbol::Robot:
+    case LegendItem::Symbol::Ghost: {
+      const float fade = item.symbol == LegendItem::Symbol::Ghost ? ghost_fade : 0.0F;
+      canvas.fill_circle(c, 8.0 * k, faded(colors::robotarium_orange, fade));
+      canvas.stroke_circle(c, 8.0 * k, {faded(mix(colors::robotarium_orange, colors::black, 0.45F), fade), k, true, 0.0, 0.0});
+      canvas.fill_circle({c.x - 3.5 * k, c.y}, 3.0 * k, faded(colors::white, fade));
+      canvas.fill_circle({c.x - 3.5 * k, c.y}, 2.2 * k, faded(item.color, fade));
+      break;
+    }
+    case LegendItem::Symbol::Circle:
+      canvas.stroke_circle(c, 8.0 * k, {item.color, 1.2 * k, true, 0.0, 0.0});
+      break;
+    case LegendItem::Symbol::Cross: {
+      const double d = 6.0 * k;
+      const Vec2 d1[2] = {{c.x - d, c.y - d}, {c.x + d, c.y + d}};
+      const Vec2 d2[2] = {{c.x - d, c.y + d}, {c.x + d, c.y - d}};
+      canvas.stroke_polyline(d1, {item.color, 2.0 * k, false, 0.0, 0.0});
+      canvas.stroke_polyline(d2, {item.color, 2.0 * k, false, 0.0, 0.0});
+      break;
+    }
+    case LegendItem::Symbol::Patch:
+      canvas.fill_rect({c.x - 9.0 * k, c.y - 6.0 * k, c.x + 9.0 * k, c.y + 6.0 * k}, item.fill);
+      canvas.stroke_rect({c.x - 9.0 * k, c.y - 6.0 * k, c.x + 9.0 * k, c.y + 6.0 * k}, {item.color, 1.2 * k, true, 0.0, 0.0});
+      break;
+  }
+}
+
+// The band below the arena: caption and scale bar on the first row, the legend below.
+void draw_band(Canvas& canvas, const Frame& frame, const ViewTransform& view, const FrameStyle& style) {
+  const PixelRect arena = view.arena_rect();
+  const double left = std::max(band_pad_px, arena.left);
+  const double right = std::min(static_cast<double>(view.image_size().width) - band_pad_px, arena.right);
+  const double row = band_row_px(style);
+  double y = arena.bottom + 0.5 * style.border_width_px + band_pad_px + 0.5 * row;
+  TextStyle text;
+  text.color = style.caption_color;
+  text.anchor = TextAnchor::Left;
+  double caption_right = left;
+  if (!frame.caption.empty()) {
+    text.size_px = style.caption_size_px * 0.8;
+    text.weight = FontWeight::Bold;
+    caption_right = canvas.draw_text({left, y}, frame.caption, text).right;
+  }
+  double bar_left = right;
+  if (frame.scale_bar_m > 0.0) {
+    const double len = view.to_pixels(frame.scale_bar_m);
+    char label[32];
+    std::snprintf(label, sizeof label, "%g m", frame.scale_bar_m);
+    text.size_px = style.legend_size_px;
+    text.weight = FontWeight::Regular;
+    const double label_w = canvas.measure_text(label, style.legend_size_px).width_px;
+    const double x1 = std::round(right - label_w - 8.0);
+    const double x0 = std::round(x1 - len);
+    bar_left = x0;
+    const double k = legend_k(style);
+    const double t = std::round(2.0 * k);
+    canvas.fill_rect({x0, y - t, x1, y + t}, colors::black);
+    canvas.fill_rect({x0, y - 3.0 * t, x0 + t, y + 3.0 * t}, colors::black);
+    canvas.fill_rect({x1 - t, y - 3.0 * t, x1, y + 3.0 * t}, colors::black);
+    canvas.draw_text({x1 + 6.0, y}, label, text);
+  }
+  if (!frame.note.empty()) {
+    text.size_px = style.legend_size_px * 0.9;
+    text.weight = FontWeight::Regular;
+    text.color = Color::rgb8(90, 90, 90);
+    const double w = canvas.measure_text(frame.note, text.size_px).width_px;
+    // Between the caption and the scale bar when it fits, else on a row of its own below.
+    if (caption_right + 24.0 + w < bar_left - 24.0) {
+      canvas.draw_text({0.5 * (caption_right + bar_left) - 0.5 * w, y}, frame.note, text);
+    } else {
+      y += row;
+      canvas.draw_text({left, y}, frame.note, text);
+    }
+    text.color = style.caption_color;
+  }
+  const std::vector<std::size_t> rows = legend_rows(canvas, frame, style, right - left);
+  text.size_px = style.legend_size_px;
+  text.weight = FontWeight::Regular;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    y += row;
+    const std::size_t end = r + 1 < rows.size() ? rows[r + 1] : frame.legend.size();
+    double x = left;
+    const double k = legend_k(style);
+    for (std::size_t i = rows[r]; i < end; ++i) {
+      const LegendItem& item = frame.legend[i];
+      draw_legend_symbol(canvas, item, {x + 0.5 * k * symbol_w_base_px, y}, k);
+      x = canvas.draw_text({x + k * (symbol_w_base_px + 6.0), y}, item.text, text).right + k * item_gap_base_px;
+    }
+  }
+}
+
+bool has_band(const Frame& frame) { return !frame.legend.empty() || frame.scale_bar_m > 0.0; }
+
 }  // namespace
+
+double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& style, int width, int height) {
+  if (!has_band(frame)) return 0.0;
+  // The band is laid out over the arena's width, which depends on the band's height: iterate.
+  const double margin = style.margin_px;
+  const double aspect = frame.view.width_m() > 0.0 && frame.view.height_m() > 0.0
+                            ? frame.view.width_m() / frame.view.height_m() : 1.6;
+  double band = 0.0;
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    const double room_x = static_cast<double>(width) - 2.0 * margin;
+    const double room_y = static_cast<double>(height) - 2.0 * margin - band;
+    const double arena_w = std::max(1.0, std::min(room_x, room_y * aspect));
+    const double room = std::min(static_cast<double>(width) - 2.0 * band_pad_px, arena_w);
+    double rows = 1.0 + static_cast<double>(legend_rows(canvas, frame, style, room).size());
+    if (!frame.note.empty()) {
+      const double w = canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px +
+                       canvas.measure_text(frame.note, style.legend_size_px * 0.9).width_px +
+                       (frame.scale_bar_m > 0.0 ? arena_w / std::max(frame.view.width_m(), 1e-9) * frame.scale_bar_m + 60.0 : 0.0) +
+                       48.0;
+      if (w > room) rows += 1.0;  // the note's own row
+    }
+    const double next = std::ceil(rows * band_row_px(style) + band_pad_px + 0.5 * style.border_width_px);
+    if (next <= band) break;
+    band = next;
+  }
+  return band;
+}
 
 Color robot_accent(const Frame& frame, std::size_t index) {
   if (index < frame.robots.size() && frame.robots[index].accent_color) return *frame.robots[index].accent_color;
@@ -241,7 +395,11 @@ void draw_frame(Canvas& canvas, const Frame& frame, const ViewTransform& view, c
   }
 
   if (style.border_width_px > 0.0) canvas.stroke_rect(arena, {style.border_color, style.border_width_px, true, 0.0, 0.0});
-  draw_caption(canvas, frame, view, style);
+  if (has_band(frame)) {
+    draw_band(canvas, frame, view, style);
+  } else {
+    draw_caption(canvas, frame, view, style);
+  }
 }
 
 FrameRenderer::FrameRenderer(ImageSize size, FrameStyle style) : size_(size), style_(std::move(style)) {
@@ -258,6 +416,25 @@ ViewTransform FrameRenderer::view_transform(const WorldBounds& view) const {
   return ViewTransform(view, size_, style_.margin_px);
 }
 
+const Frame& FrameRenderer::fitted(const Frame& frame) {
+  // Small images: the legend entries go first, then the whole band (caption back in the corner),
+  // so that the arena keeps at least 60 % of the height.
+  const double limit = 0.4 * static_cast<double>(size_.height);
+  if (legend_band_px(*canvas_, frame, style_, size_.width, size_.height) <= limit) return frame;
+  fitted_ = frame;
+  fitted_.legend.clear();
+  if (legend_band_px(*canvas_, fitted_, style_, size_.width, size_.height) > limit) {
+    fitted_.scale_bar_m = 0.0;
+    fitted_.note.clear();
+  }
+  return fitted_;
+}
+
+ViewTransform FrameRenderer::view_transform(const Frame& frame) {
+  const Frame& f = fitted(frame);
+  return ViewTransform(f.view, size_, style_.margin_px, legend_band_px(*canvas_, f, style_, size_.width, size_.height));
+}
+
 Image FrameRenderer::render(const Frame& frame) {
   Image image;
   render_into(frame, image);
@@ -265,9 +442,10 @@ Image FrameRenderer::render(const Frame& frame) {
 }
 
 void FrameRenderer::render_into(const Frame& frame, Image& out) {
-  const ViewTransform view = view_transform(frame.view);
+  const ViewTransform view = view_transform(frame);
+  const Frame& f = fitted(frame);
   canvas_->clear();
-  draw_frame(*canvas_, frame, view, style_);
+  draw_frame(*canvas_, f, view, style_);
   rasterizer_->rasterize(canvas_->draw_list(), *fonts_, size_, style_.background, out);
 }
 
