@@ -62,14 +62,15 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
   for (std::size_t i = 0; i < n_agents; ++i) {
     for (std::size_t j = i + 1; j < n_agents; ++j) {
       // Cheap rejection on the squared distance (with a margin for rounding): the exact hypot only
-      // for pairs that may beat the closest distance or the smallest margin so far.
+      // for pairs that may beat the closest distance of the run or of the time-series window, or
+      // the smallest margin so far.
       const double dx = x[2 * i] - x[2 * j];
       const double dy = x[2 * i + 1] - x[2 * j + 1];
       const double d2 = dx * dx + dy * dy;
+      const auto may_beat = [d2](double best) { return !std::isfinite(best) || d2 <= 1.000001 * best * best; };
       const double reach = min_pair_margin_ + model_.radii_m[i] + model_.radii_m[j];
-      const bool beats_distance = !std::isfinite(min_pair_distance_) || d2 <= 1.000001 * min_pair_distance_ * min_pair_distance_;
       const bool beats_margin = !std::isfinite(reach) || (reach > 0.0 && d2 <= 1.000001 * reach * reach);
-      if (!beats_distance && !beats_margin) continue;
+      if (!may_beat(min_pair_distance_) && !may_beat(window_.min_pair_distance_m) && !beats_margin) continue;
       const double d = std::hypot(dx, dy);
       if (d < min_pair_distance_) min_pair_distance_ = d;
       if (d < window_.min_pair_distance_m) {
