@@ -75,6 +75,7 @@ PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, 
       obs_pos_(2 * n_),
       obs_theta_(n_),
       wheel_cmd_(n_),
+      saturated_(n_, 0),
       controller_events_(controller_),
       slip_monitor_(n_) {
   schedule_pushes(s, world_);
@@ -152,25 +153,45 @@ void PhysicsRun::sense() {
   std::copy(measured.begin() + static_cast<std::ptrdiff_t>(2 * n_), measured.end(), obs_theta_.begin());
 }
 
-void PhysicsRun::control() {
-  const controller::ControllerObservation obs{t_, obs_pos_, obs_theta_};
-  controller_.step(state_, obs, state_, cmd_, *scratch_);
-  for (double v : cmd_.u) {
+void PhysicsRun::decide(std::span<const double> positions, std::span<const double> headings,
+                        controller::ControllerState& next, controller::ControllerCommand& command) {
+  const controller::ControllerObservation obs{t_, positions, headings};
+  controller_.step(state_, obs, next, command, *scratch_);
+  for (double v : command.u) {
     if (!std::isfinite(v)) {
       throw RunAborted("the " + std::string(controller::to_string(controller_.type())) +
                        " controller returned a non-finite velocity at t = " + format_number(t_) + " s");
     }
   }
-  controller_events_.record(t_, cmd_, state_, metrics_, events_);
-  // Actuate: wheel speeds, saturation (counted), wheel noise, motors.
+}
+
+void PhysicsRun::adopt_decision(controller::ControllerState& next, controller::ControllerCommand& command) {
+  if (!sensed_ || finished_) throw std::logic_error("PhysicsRun::adopt_decision outside a sensed tick");
+  std::swap(state_, next);
+  std::swap(cmd_, command);
+  decided_ = true;
+}
+
+void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
+  if (decided_) controller_events_.record(t_, cmd_, state_, metrics_, events_);
+  // Actuate: saturation (counted), wheel noise, motors.
   bool tick_over = false;
   for (std::size_t i = 0; i < n_; ++i) {
     const auto& body = s_.robots[i].body;
-    wheel_cmd_[i] = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+    wheel_cmd_[i] = wheels[i];
+    if (!decided_) {
+      cmd_.unicycle[i] = controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m);
+    } else {
+      const controller::WheelSpeeds own = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+      if (own.left_radps != wheels[i].left_radps || own.right_radps != wheels[i].right_radps) {
+        cmd_.unicycle[i] = controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m);
+      }
+    }
     const robots::WheelSpeedCommand sat =
         robots::saturate_wheel_speeds(wheel_cmd_[i].left_radps, wheel_cmd_[i].right_radps, body.wheel_speed_max_radps);
     counters_.clipped_wheels += (sat.left_clipped ? 1 : 0) + (sat.right_clipped ? 1 : 0);
     counters_.wheel_commands += 2;
+    saturated_[i] = sat.clipped() ? 1 : 0;
     tick_over = tick_over || sat.clipped();
     double left = sat.left_radps;
     double right = sat.right_radps;
@@ -221,22 +242,46 @@ void PhysicsRun::step_physics() {
   slip_monitor_.sample(world_);
 }
 
-void PhysicsRun::step() {
-  if (finished_) throw std::logic_error("PhysicsRun::step after the final tick");
+void PhysicsRun::sense_tick() {
+  if (finished_) throw std::logic_error("PhysicsRun::sense_tick after the final tick");
+  if (sensed_) return;
   t_ = static_cast<double>(tick_) * period_;
   read_true();
-  const bool last = tick_ == ticks_;
   measure_true();
   sense();
-  if (!last) control();
-  const PhysicsTick view{tick_, t_, last, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_};
-  for (PhysicsTickObserver* o : observers_) o->on_tick(view);
-  if (last) {
+  sensed_ = true;
+  decided_ = false;
+  if (tick_ == ticks_) {  // the final tick: sensed and logged, no command
+    const PhysicsTick view{tick_, t_, true, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_};
+    for (PhysicsTickObserver* o : observers_) o->on_tick(view);
     finished_ = true;
-    return;
   }
+}
+
+void PhysicsRun::advance(std::span<const controller::WheelSpeeds> wheels) {
+  if (finished_) throw std::logic_error("PhysicsRun::advance after the final tick");
+  if (!sensed_) throw std::logic_error("PhysicsRun::advance before sense_tick");
+  if (wheels.size() != n_) throw std::invalid_argument("PhysicsRun::advance: one wheel-speed pair per robot");
+  actuate(wheels);
+  const PhysicsTick view{tick_, t_, false, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_};
+  for (PhysicsTickObserver* o : observers_) o->on_tick(view);
+  sensed_ = false;
+  decided_ = false;
   step_physics();
   ++tick_;
+}
+
+void PhysicsRun::step() {
+  if (finished_) throw std::logic_error("PhysicsRun::step after the final tick");
+  sense_tick();
+  if (finished_) return;
+  decide(obs_pos_, obs_theta_, state_, cmd_);
+  decided_ = true;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const auto& body = s_.robots[i].body;
+    wheel_cmd_[i] = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+  }
+  advance(wheel_cmd_);  // actuate() copies each pair onto itself
 }
 
 void PhysicsRun::write_summary(RunSummary& summary) const {

@@ -92,7 +92,38 @@ class PhysicsRun {
 
   /// One control tick: sense, control, actuate, observe, step physics. Throws RunAborted
   /// (controller failure, an observer's limit) or std::logic_error when already finished.
+  /// Exactly sense_tick(), decide() into the run's own state and command, then advance().
   void step();
+
+  // The same tick in parts, for a caller that chooses the wheel speeds (engine/simulation.hpp).
+  /// Senses tick(): true poses, metrics, the measured (noisy, delayed) poses. On the final tick the
+  /// observers see it and the run finishes. Does nothing when tick() is already sensed.
+  void sense_tick();
+  bool sensed() const { return sensed_; }
+  /// The built-in controller at an observation (positions m, headings rad) at time_s(): writes next
+  /// and command (buffers from the controller; next may be the run's own state). Throws RunAborted
+  /// for a non-finite velocity. Changes nothing else.
+  void decide(std::span<const double> positions, std::span<const double> headings, controller::ControllerState& next,
+              controller::ControllerCommand& command);
+  /// Makes a decision of decide() (made at this tick) the run's: its state becomes the controller
+  /// state; advance() then records its events and logs its (v, w). The arguments are swapped in.
+  void adopt_decision(controller::ControllerState& next, controller::ControllerCommand& command);
+  /// Ends the sensed tick with wheel speeds (rad/s, before saturation, one pair per robot):
+  /// saturation, wheel noise, motors, the observers, physics_substeps Bullet steps. The logged
+  /// (v, w) are the adopted decision's when its wheel speeds are exactly these, else the wheels'
+  /// forward kinematics. Throws std::logic_error when no tick is sensed or the run is finished.
+  void advance(std::span<const controller::WheelSpeeds> wheels);
+  /// The measured poses of the sensed tick (what the controller reads).
+  std::span<const double> measured_positions() const { return obs_pos_; }
+  std::span<const double> measured_headings() const { return obs_theta_; }
+  /// The true P positions, headings and axle midpoints of the sensed tick (m, rad).
+  std::span<const double> true_positions() const { return p_true_; }
+  std::span<const double> true_headings() const { return theta_true_; }
+  std::span<const double> axles() const { return axle_; }
+  /// Per robot: whether a wheel of the last applied command was clipped at the speed limit.
+  const std::vector<char>& saturated() const { return saturated_; }
+  /// The contact pairs touching after the last physics step (kind, robot, other robot or static body).
+  const std::set<std::tuple<int, std::size_t, std::size_t>>& active_contacts() const { return active_; }
 
   const PhysicsCounters& counters() const { return counters_; }
   const PhysicsWorld& world() const { return world_; }
@@ -106,7 +137,7 @@ class PhysicsRun {
   void read_true();
   void measure_true();
   void sense();
-  void control();
+  void actuate(std::span<const controller::WheelSpeeds> wheels);
   void step_physics();
 
   const worlds::Scenario& s_;
@@ -133,6 +164,9 @@ class PhysicsRun {
   std::size_t ring_head_{0};
   std::vector<double> obs_pos_, obs_theta_;
   std::vector<controller::WheelSpeeds> wheel_cmd_;
+  std::vector<char> saturated_;
+  bool decided_{false};  // the controller decided this tick (state_, cmd_ are its)
+  bool sensed_{false};
 
   PhysicsCounters counters_;
   std::set<ContactKey> active_, now_;

@@ -5,8 +5,10 @@
 #include "engine/run_clock.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
+#include "engine/simulation.hpp"
 #include "worlds/scenario_loader.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace hybridnav::engine {
@@ -29,24 +31,65 @@ class ProgressObserver final : public PhysicsTickObserver {
 
 }  // namespace
 
-RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, RunMode mode,
-                       const RunSettings& settings) {
-  namespace fs = std::filesystem;
-  prepare_run_directory(settings.out_dir, settings.force);
-  write_file_atomically(settings.out_dir / "scenario.yaml", emit_scenario(s));
-
-  RunResult result;
+std::vector<RunEvent> initial_run_events(const worlds::Scenario& s, const ControllerSetup& setup) {
   std::vector<RunEvent> events;
-  RunMetrics metrics(s, *setup.model);
-  RunSummary& summary = result.summary;
-  const auto start = std::chrono::steady_clock::now();
-  double sim_time = 0.0;
   events.push_back({0.0, "controller", std::string(controller::to_string(setup.controller->type()))});
   for (const auto& w : s.load_warnings) events.push_back({0.0, "warning", w});
   for (const auto& w : setup.feasibility.warnings) events.push_back({0.0, "warning", w});
+  return events;
+}
+
+void finish_run_events(std::vector<RunEvent>& events, const worlds::Scenario& s, const RunMetrics& metrics,
+                       const std::string& error, double sim_time_s) {
+  if (!error.empty()) events.push_back({sim_time_s, "failed", error});
+  if (error.empty() && metrics.converged()) {
+    events.push_back({metrics.time_to_converge_s(), "converged",
+                      "V stays below " + format_number(s.metrics.convergence_v_tolerance) + " from here on"});
+  }
+  std::stable_sort(events.begin(), events.end(), [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
+}
+
+void finish_run_summary(RunSummary& summary, const worlds::Scenario& s, const ControllerSetup& setup, RunMode mode,
+                        const RunMetrics& metrics, const std::string& error, double sim_time, double wall,
+                        const std::string& scenario_path) {
+  const bool ok = error.empty();
+  summary.scenario = s.name;
+  summary.scenario_file = scenario_path;
+  summary.mode = mode;
+  summary.seed = s.seed;
+  summary.status = ok ? RunStatus::Ok : RunStatus::Failed;
+  if (!ok) summary.error = error;
+  summary.robots = s.robots.size();
+  summary.sim_time_s = sim_time;
+  summary.wall_time_s = wall;
+  summary.real_time_factor = wall > 0 ? sim_time / wall : 0.0;
+  metrics.write_summary(summary, sim_time);
+  summary.controller = setup.controller->type();
+  summary.starts_in_jump_set = setup.starts_in_jump_set;
+  summary.warnings = setup.feasibility.warnings;
+}
+
+RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, RunMode mode,
+                       const RunSettings& settings) {
+  namespace fs = std::filesystem;
+  const bool files = !settings.out_dir.empty();
+  const auto file = [&](const char* name) { return files ? settings.out_dir / name : fs::path(); };
+  if (files) {
+    prepare_run_directory(settings.out_dir, settings.force);
+    write_file_atomically(settings.out_dir / "scenario.yaml", emit_scenario(s));
+  }
+
+  RunResult result;
+  std::vector<RunEvent>& events = result.events;
+  RunMetrics metrics(s, *setup.model);
+  metrics.record_series(settings.series);
+  RunSummary& summary = result.summary;
+  const auto start = std::chrono::steady_clock::now();
+  double sim_time = 0.0;
+  events = initial_run_events(s, setup);
   try {
     if (mode == RunMode::Kinematic) {
-      CsvWriter traj(settings.out_dir / "trajectory.csv", kinematic_trajectory_columns());
+      CsvWriter traj(file("trajectory.csv"), kinematic_trajectory_columns(), settings.trajectory);
       try {
         sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, summary);
       } catch (...) {
@@ -55,17 +98,18 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
       }
       traj.close();
     } else {
-      CsvWriter traj(settings.out_dir / "trajectory.csv", physics_trajectory_columns());
+      CsvWriter traj(file("trajectory.csv"), physics_trajectory_columns(), settings.trajectory);
       try {
-        PhysicsRun run(s, setup, events, metrics);
-        PhysicsTrajectoryLog log(s, run.tick_count(), traj);
-        ProgressObserver progress(settings, static_cast<double>(run.tick_count()) * s.timing.control_period_s, metrics);
-        run.add_observer(&progress);
-        run.add_observer(&log);
-        while (!run.finished()) run.step();
+        PhysicsSimulation sim(s, setup, events, metrics);
+        PhysicsTrajectoryLog log(s, sim.run().tick_count(), traj);
+        ProgressObserver progress(settings, static_cast<double>(sim.run().tick_count()) * s.timing.control_period_s,
+                                  metrics);
+        sim.run().add_observer(&progress);
+        sim.run().add_observer(&log);
+        while (!sim.finished()) sim.step_controller();
         progress.finish();
-        sim_time = run.time_s();
-        run.write_summary(summary);
+        sim_time = sim.run().time_s();
+        sim.run().write_summary(summary);
       } catch (...) {
         traj.close();
         throw;
@@ -77,29 +121,11 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
     result.ok = false;
     result.error = e.what();
     sim_time = metrics.last_t();  // how far the run got
-    events.push_back({sim_time, "failed", result.error});
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (result.ok && metrics.converged()) {
-    events.push_back({metrics.time_to_converge_s(), "converged",
-                      "V stays below " + format_number(s.metrics.convergence_v_tolerance) + " from here on"});
-  }
-  std::stable_sort(events.begin(), events.end(), [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
-
-  summary.scenario = s.name;
-  summary.scenario_file = settings.scenario_path;
-  summary.mode = mode;
-  summary.seed = s.seed;
-  summary.status = result.ok ? RunStatus::Ok : RunStatus::Failed;
-  if (!result.ok) summary.error = result.error;
-  summary.robots = s.robots.size();
-  summary.sim_time_s = sim_time;
-  summary.wall_time_s = wall;
-  summary.real_time_factor = wall > 0 ? sim_time / wall : 0.0;
-  metrics.write_summary(summary, sim_time);
-  summary.controller = setup.controller->type();
-  summary.starts_in_jump_set = setup.starts_in_jump_set;
-  summary.warnings = setup.feasibility.warnings;
+  finish_run_events(events, s, metrics, result.error, sim_time);
+  finish_run_summary(summary, s, setup, mode, metrics, result.error, sim_time, wall, settings.scenario_path);
+  if (!files) return result;
   try {
     write_events(settings.out_dir / "events.csv", events);
     write_file_atomically(settings.out_dir / "summary.json", summary_text(summary));

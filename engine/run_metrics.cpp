@@ -1,5 +1,6 @@
 #include "engine/run_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hybridnav::engine {
@@ -59,10 +60,12 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
     factor_free_[f] = free;
   }
   // Pairs.
+  double min_now = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n_agents; ++i) {
     for (std::size_t j = i + 1; j < n_agents; ++j) {
       const double d = std::hypot(x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]);
       if (d < min_pair_distance_) min_pair_distance_ = d;
+      min_now = std::min(min_now, d);
       const double margin = d - model_.radii_m[i] - model_.radii_m[j];
       if (margin < min_pair_margin_) {
         min_pair_margin_ = margin;
@@ -71,6 +74,11 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
         min_pair_t_ = t;
       }
     }
+  }
+  if (series_) {
+    series_->t_s.push_back(t);
+    series_->V.push_back(V);
+    if (n_agents > 1) series_->min_pair_distance_m.push_back(min_now);
   }
   // Obstacle clearances.
   const std::size_t w_count = boundaries_.size();

@@ -18,6 +18,13 @@
 
 namespace hybridnav::engine {
 
+/// V and the least pair distance at every observation of a run (for plots; Python's run()).
+struct RunSeries {
+  std::vector<double> t_s;                  ///< observation times (s)
+  std::vector<double> V;                    ///< V at the true positions
+  std::vector<double> min_pair_distance_m;  ///< the closest pair of points P (m); empty series for one robot
+};
+
 /// Accumulates the metrics of one run.
 class RunMetrics {
  public:
@@ -26,6 +33,8 @@ class RunMetrics {
   /// Observes the true P positions (x1, y1, ..., xN, yN; m) at time t; appends a "collision"
   /// event for every barrier factor that changes sign from free to not free.
   void observe(double t_s, std::span<const double> positions, std::vector<RunEvent>& events);
+  /// Also appends every observation to series (which must outlive the metrics); nullptr: none.
+  void record_series(RunSeries* series) { series_ = series; }
   /// Records a jump (and its event).
   void record_jump(const JumpRecord& jump, std::vector<RunEvent>& events);
 
@@ -73,6 +82,7 @@ class RunMetrics {
   double first_t_{0.0};
   bool first_{true};
   std::vector<JumpRecord> jumps_;
+  RunSeries* series_{nullptr};
 };
 
 /// The detail of a "stall" event: how slow, V, and the scales of the field's two terms.

@@ -5,6 +5,7 @@
 #include <functional>
 #include <thread>
 #include <charconv>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
@@ -62,8 +63,14 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
   }
 }
 
-CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& columns)
-    : out_(path, std::ios::binary | std::ios::trunc), path_(path), columns_(columns.size()) {
+CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& columns, NumericTable* capture)
+    : path_(path), columns_(columns.size()), capture_(capture), file_(!path.empty()) {
+  if (capture_) {
+    capture_->columns = columns;
+    capture_->values.clear();
+  }
+  if (!file_) return;
+  out_.open(path, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write " + path.string());
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i) out_ << ',';
@@ -78,18 +85,22 @@ void CsvWriter::separator() {
 
 CsvWriter& CsvWriter::add(double v) {
   separator();
-  line_ += format_number(v);
+  if (capture_) capture_->values.push_back(v);
+  if (file_) line_ += format_number(v);
   return *this;
 }
 
 CsvWriter& CsvWriter::add(std::size_t v) {
   separator();
-  line_ += std::to_string(v);
+  if (capture_) capture_->values.push_back(static_cast<double>(v));
+  if (file_) line_ += std::to_string(v);
   return *this;
 }
 
 CsvWriter& CsvWriter::add(std::string_view text) {
   separator();
+  if (capture_) capture_->values.push_back(std::numeric_limits<double>::quiet_NaN());
+  if (!file_) return *this;
   if (text.find_first_of(",\"\n") == std::string_view::npos) {
     line_ += text;
   } else {
@@ -109,13 +120,14 @@ void CsvWriter::end_row() {
                            std::to_string(columns_));
   }
   line_.push_back('\n');
-  out_ << line_;
+  if (file_) out_ << line_;
   line_.clear();
   field_ = 0;
   ++rows_;
 }
 
 void CsvWriter::close() {
+  if (!file_) return;
   out_.flush();
   if (!out_) throw std::runtime_error("cannot write " + path_.string() + " (disk full?)");
   out_.close();

@@ -28,14 +28,25 @@ struct RunEvent {
   std::string detail;
 };
 
-/// A CSV file written row by row, with a fixed header.
+/// Numeric rows kept in memory (a trajectory for Python): values row by row, columns.size() per row.
+struct NumericTable {
+  std::vector<std::string> columns;
+  std::vector<double> values;
+  std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+};
+
+/// A CSV file written row by row, with a fixed header; optionally the numbers also (or only) go
+/// to a NumericTable.
 class CsvWriter {
  public:
-  CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& columns);
+  /// Writes path (none when path is empty) and, when capture is given, appends every number to it
+  /// (its columns are set here). Throws std::runtime_error when path cannot be written.
+  CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& columns,
+            NumericTable* capture = nullptr);
   /// Starts a row; fields are appended with add() and the row ends with end_row().
   CsvWriter& add(double v);
   CsvWriter& add(std::size_t v);
-  CsvWriter& add(std::string_view text);  ///< quoted when it holds a comma or a quote
+  CsvWriter& add(std::string_view text);  ///< quoted when it holds a comma or a quote (not captured: NaN)
   void end_row();
   void close();
   std::size_t rows() const { return rows_; }
@@ -48,6 +59,8 @@ class CsvWriter {
   std::size_t field_{0};
   std::size_t rows_{0};
   std::string line_;
+  NumericTable* capture_{nullptr};
+  bool file_{true};
 };
 
 /// Writes events.csv (t_s, kind, detail).

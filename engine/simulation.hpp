@@ -1,0 +1,127 @@
+#pragma once
+// A physics run stepped one control tick at a time by whoever chooses the wheel speeds: the
+// scenario's own controller (`hybridnav run`, through step_controller) or a caller's controller
+// (the Python module's Simulation). Both go through the same calls, so a caller that steps with
+// controller_wheel_speeds() reproduces `hybridnav run` tick for tick:
+//   sense (true poses, metrics, noisy delayed measurement) -> [controller decides] ->
+//   step(wheel speeds): saturation, wheel noise, motors, observers, Bullet -> sense the next tick.
+
+#include "controller/controller.hpp"
+#include "controller/unicycle.hpp"
+#include "engine/controller_setup.hpp"
+#include "engine/physics_run.hpp"
+#include "engine/run_metrics.hpp"
+#include "engine/run_output.hpp"
+#include "worlds/scenario.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <span>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// One physics run, stepped from outside. scenario, setup, events and metrics must outlive it.
+class PhysicsSimulation {
+ public:
+  /// Builds the Bullet world (throws std::invalid_argument when it cannot be built).
+  PhysicsSimulation(const worlds::Scenario& scenario, const ControllerSetup& setup, std::vector<RunEvent>& events,
+                    RunMetrics& metrics);
+
+  PhysicsRun& run() { return run_; }
+  const PhysicsRun& run() const { return run_; }
+  std::size_t robot_count() const { return n_; }
+  /// Whether the final tick has been sensed (no more commands are taken).
+  bool finished() const { return run_.finished(); }
+
+  /// Senses the current tick unless it already is (the observers see the final tick here).
+  void sense();
+
+  /// The built-in controller's wheel speeds (rad/s, before saturation) at the measured poses of
+  /// the current tick. Its new state is kept pending: the next step() adopts it (jumps, events).
+  /// Calling it again in the same tick recomputes from the same state. Throws RunAborted
+  /// (non-finite velocity) or std::logic_error when finished.
+  std::span<const controller::WheelSpeeds> controller_wheel_speeds();
+  /// The same at given poses (P positions x1 y1 ... in m, headings in rad), e.g. filtered ones.
+  /// Throws std::invalid_argument for wrong sizes or non-finite values.
+  std::span<const controller::WheelSpeeds> controller_wheel_speeds(std::span<const double> positions,
+                                                                   std::span<const double> headings);
+
+  /// Applies one wheel-speed pair per robot (rad/s) for the current tick, steps the physics and
+  /// senses the next tick. Throws std::invalid_argument (wrong count, non-finite speed; nothing
+  /// changes), std::logic_error when finished, RunAborted when an observer stops the run.
+  void step(std::span<const controller::WheelSpeeds> wheels);
+  /// step(controller_wheel_speeds()): what `hybridnav run` does every tick.
+  void step_controller();
+
+  /// Wheel speeds for (v, w) per robot (m/s, rad/s), with each robot's wheel radius and axle.
+  std::vector<controller::WheelSpeeds> unicycle_wheel_speeds(std::span<const controller::UnicycleCommand> commands) const;
+  /// Wheel speeds for velocities of the points P (ux1, uy1, ...; m/s, world frame) through (26) at
+  /// the measured headings of the current tick and each robot's lookahead (no scaling, no clipping:
+  /// the wheels saturate as usual). Throws std::invalid_argument for a wrong size or non-finite value.
+  std::vector<controller::WheelSpeeds> single_integrator_wheel_speeds(std::span<const double> velocities);
+
+ private:
+  const worlds::Scenario& s_;
+  std::size_t n_{0};
+  PhysicsRun run_;
+  controller::ControllerState pending_state_;
+  controller::ControllerCommand pending_cmd_;
+  std::vector<controller::WheelSpeeds> pending_wheels_;
+  bool pending_{false};  // controller_wheel_speeds ran in this tick
+};
+
+/// A physics simulation that owns everything a run needs (the scenario, its controller, events,
+/// metrics, the trajectory rows of trajectory.csv in memory): what the Python module's Simulation
+/// wraps. Any exception of the engine while stepping (RunAborted) leaves it failed() until reset().
+class SimulationSession {
+ public:
+  /// Builds the Bullet world (throws std::invalid_argument when it cannot be built).
+  SimulationSession(worlds::Scenario scenario, ControllerSetup setup);
+
+  /// Starts again at t = 0 with the same seed (a fresh world, noise streams, metrics and logs).
+  void reset();
+
+  const worlds::Scenario& scenario() const { return scenario_; }
+  PhysicsSimulation& simulation() { return *sim_; }
+  const PhysicsSimulation& simulation() const { return *sim_; }
+  const RunMetrics& metrics() const { return *metrics_; }
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+
+  /// PhysicsSimulation::step; a RunAborted marks the session failed and is rethrown.
+  void step(std::span<const controller::WheelSpeeds> wheels);
+  /// PhysicsSimulation::controller_wheel_speeds (at the measured or at the given poses).
+  std::span<const controller::WheelSpeeds> controller_wheel_speeds();
+  std::span<const controller::WheelSpeeds> controller_wheel_speeds(std::span<const double> positions,
+                                                                   std::span<const double> headings);
+
+  /// The summary of the run so far, as summary.json would hold it after a run that ended now.
+  RunSummary summary() const;
+  /// The events so far as events.csv would list them (with "converged" or "failed", sorted).
+  std::vector<RunEvent> events() const;
+  /// trajectory.csv's rows so far (the same rows, at the output period and the snapshot ticks).
+  const NumericTable& trajectory() const { return trajectory_; }
+  /// V and the least pair distance at every tick so far.
+  const RunSeries& series() const { return series_; }
+
+ private:
+  template <class F>
+  auto guarded(F&& f) -> decltype(f());
+
+  worlds::Scenario scenario_;
+  ControllerSetup setup_;
+  std::vector<RunEvent> events_;
+  RunSeries series_;
+  NumericTable trajectory_;
+  std::unique_ptr<RunMetrics> metrics_;
+  std::unique_ptr<CsvWriter> csv_;
+  std::unique_ptr<PhysicsSimulation> sim_;
+  std::unique_ptr<PhysicsTrajectoryLog> log_;
+  std::chrono::steady_clock::time_point start_;
+  std::string error_;
+};
+
+}  // namespace hybridnav::engine
