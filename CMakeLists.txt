@@ -5,6 +5,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -13,24 +16,29 @@ option(HYBRIDNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(HYBRIDNAV_BUILD_TESTS "Build the Catch2 tests" ON)
 option(HYBRIDNAV_BUILD_BENCH "Build the Google Benchmark programs (when the library is found)" ON)
 option(HYBRIDNAV_WERROR "Treat warnings as errors" OFF)
+option(HYBRIDNAV_BUILD_PYTHON "Build the Python module (when pybind11 and the Python headers are found)" ON)
 
-# Warnings and floating-point rules for every target of ours (never -ffast-math).
+# Warnings and floating-point rules for every target of ours (never -ffast-math). Installed as
+# hybridnav::options with the include root and -ffp-contract=off only (no warnings for consumers).
 add_library(hybridnav_options INTERFACE)
-target_compile_options(hybridnav_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+target_compile_options(hybridnav_options INTERFACE $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow> -ffp-contract=off)
+target_compile_features(hybridnav_options INTERFACE cxx_std_20)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports "const char* + std::string" as overlapping memcpy (GCC bug 105329, fixed in 13).
-  target_compile_options(hybridnav_options INTERFACE -Wno-restrict)
+  target_compile_options(hybridnav_options INTERFACE $<BUILD_INTERFACE:-Wno-restrict>)
 endif()
 if(HYBRIDNAV_WERROR)
-  target_compile_options(hybridnav_options INTERFACE -Werror)
+  target_compile_options(hybridnav_options INTERFACE $<BUILD_INTERFACE:-Werror>)
 endif()
 if(HYBRIDNAV_SANITIZE)
-  target_compile_options(hybridnav_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(hybridnav_options INTERFACE -fsanitize=address,undefined)
+  target_compile_options(hybridnav_options INTERFACE
+    $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined>)
+  target_link_options(hybridnav_options INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined>)
   # GCC 12 reports false maybe-uninitialized warnings inside std::function under -fsanitize.
-  target_compile_options(hybridnav_options INTERFACE -Wno-maybe-uninitialized)
+  target_compile_options(hybridnav_options INTERFACE $<BUILD_INTERFACE:-Wno-maybe-uninitialized>)
 endif()
-target_include_directories(hybridnav_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(hybridnav_options INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hybridnav>)
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
@@ -53,6 +61,11 @@ add_subdirectory(robots)
 add_subdirectory(render)
 add_subdirectory(engine)
 add_subdirectory(cli)
+if(HYBRIDNAV_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+# Install rules and the CMake package (find_package(hybridnav) -> hybridnav::engine, ...).
+include(cmake/install.cmake)
 
 if(HYBRIDNAV_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@ packages=(
   libbullet-dev libeigen3-dev libosmesa6-dev libyaml-cpp-dev catch2 libpng-dev zlib1g-dev
   libgmp-dev libcli11-dev nlohmann-json3-dev libfreetype-dev fonts-dejavu-core
   libbenchmark-dev parallel
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 missing=()

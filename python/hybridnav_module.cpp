@@ -1,0 +1,690 @@
+// The hybridnav Python module (pybind11): strict scenario loading, whole runs with their outputs as
+// numpy arrays, and a step-by-step physics Simulation for one's own controller. Every call into the
+// engine releases the GIL. docs/python.md describes the API.
+
+#include "cli/run_log.hpp"
+#include "cli/run_pictures.hpp"
+#include "engine/controller_setup.hpp"
+#include "engine/physics_run.hpp"
+#include "engine/run.hpp"
+#include "engine/simulation.hpp"
+#include "render/frame_renderer.hpp"
+#include "render/png_file.hpp"
+#include "worlds/scenario_loader.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+namespace hn = hybridnav;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Python exception types, created in the module init.
+PyObject* g_scenario_error = nullptr;    // hybridnav.ScenarioError(ValueError)
+PyObject* g_simulation_ended = nullptr;  // hybridnav.SimulationEnded(RuntimeError)
+PyObject* g_run_failed = nullptr;        // hybridnav.RunFailed(RuntimeError)
+PyObject* g_simulation_closed = nullptr; // hybridnav.SimulationClosed(RuntimeError)
+
+struct SimulationEnded : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct SimulationClosed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---- numpy helpers ------------------------------------------------------------------------------
+
+// A 1-D or 2-D float64 array that owns a moved-in vector (no copy).
+py::array_t<double> owned_array(std::vector<double>&& values, std::vector<py::ssize_t> shape) {
+  auto* holder = new std::vector<double>(std::move(values));
+  py::capsule free_when_done(holder, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>(shape, holder->data(), free_when_done);
+}
+
+py::array_t<double> copy_array(std::span<const double> values, std::vector<py::ssize_t> shape) {
+  return owned_array(std::vector<double>(values.begin(), values.end()), std::move(shape));
+}
+
+// A table as {column: 1-D view}, all views into one (rows, columns) array owned by a capsule.
+py::dict table_dict(std::vector<std::string> columns, std::vector<double>&& values) {
+  const auto cols = static_cast<py::ssize_t>(columns.size());
+  const py::ssize_t rows = cols ? static_cast<py::ssize_t>(values.size()) / cols : 0;
+  py::array_t<double> whole = owned_array(std::move(values), {rows, cols});
+  py::dict d;
+  py::object slice = py::module_::import("builtins").attr("slice")(py::none(), py::none(), py::none());
+  for (py::ssize_t c = 0; c < cols; ++c) {
+    py::array column = whole[py::make_tuple(slice, c)];
+    column.attr("flags").attr("writeable") = false;
+    d[py::str(columns[static_cast<std::size_t>(c)])] = column;
+  }
+  return d;
+}
+
+py::dict events_dict(const std::vector<hn::engine::RunEvent>& events) {
+  std::vector<double> t;
+  py::list kinds, details;
+  for (const auto& e : events) {
+    t.push_back(e.t_s);
+    kinds.append(e.kind);
+    details.append(e.detail);
+  }
+  py::dict d;
+  const auto n = static_cast<py::ssize_t>(t.size());
+  d["t_s"] = owned_array(std::move(t), {n});
+  py::module_ np = py::module_::import("numpy");
+  d["kind"] = np.attr("array")(kinds, py::arg("dtype") = "str");
+  d["detail"] = np.attr("array")(details, py::arg("dtype") = "str");
+  return d;
+}
+
+py::dict series_dict(hn::engine::RunSeries&& s) {
+  py::dict d;
+  const auto n = static_cast<py::ssize_t>(s.t_s.size());
+  const auto m = static_cast<py::ssize_t>(s.min_pair_distance_m.size());
+  d["t_s"] = owned_array(std::move(s.t_s), {n});
+  d["V"] = owned_array(std::move(s.V), {n});
+  d["min_pair_distance_m"] = owned_array(std::move(s.min_pair_distance_m), {m});
+  return d;
+}
+
+py::object summary_dict(const hn::engine::RunSummary& summary) {
+  return py::module_::import("json").attr("loads")(hn::engine::summary_text(summary));
+}
+
+// An (N, 2) float64 array from any array-like, with a clear error for another shape.
+py::array_t<double, py::array::c_style | py::array::forcecast> pairs_array(const py::handle& value, std::size_t n,
+                                                                            const char* what) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  } catch (const py::error_already_set&) {
+    a = {};
+  }
+  if (!a) throw py::type_error(std::string(what) + " must be an array of numbers of shape (" + std::to_string(n) + ", 2)");
+  if (a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(n) || a.shape(1) != 2) {
+    std::string shape = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    shape += a.ndim() == 1 ? ",)" : ")";
+    throw py::value_error(std::string(what) + " must have shape (" + std::to_string(n) + ", 2) (one row per robot), got " +
+                          shape);
+  }
+  return a;
+}
+
+py::array_t<double, py::array::c_style | py::array::forcecast> vector_array(const py::handle& value, std::size_t n,
+                                                                             const char* what) {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a) throw py::type_error(std::string(what) + " must be an array of " + std::to_string(n) + " numbers");
+  if (a.ndim() == 0 && n == 1) return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a.attr("reshape")(1));
+  if (a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(n)) {
+    throw py::value_error(std::string(what) + " must have shape (" + std::to_string(n) + ",) (one value per robot), got " +
+                          std::to_string(a.ndim()) + "-D with " + std::to_string(a.size()) + " values");
+  }
+  return a;
+}
+
+// ---- scenarios ----------------------------------------------------------------------------------
+
+std::vector<hn::worlds::ScenarioOverride> to_overrides(const std::optional<py::dict>& overrides) {
+  std::vector<hn::worlds::ScenarioOverride> out;
+  if (!overrides) return out;
+  for (const auto& [k, v] : *overrides) {
+    hn::worlds::ScenarioOverride o;
+    o.key_path = py::str(k);
+    // Values are YAML text, as with --set; plain numbers and booleans are turned into that text.
+    if (py::isinstance<py::bool_>(v)) o.value = v.cast<bool>() ? "true" : "false";
+    else if (py::isinstance<py::str>(v)) o.value = v.cast<std::string>();
+    else if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) o.value = py::str(py::repr(v));
+    else throw py::type_error("override " + o.key_path + ": the value must be YAML text (str), a number or a bool");
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+/// A loaded, checked scenario (hybridnav.Scenario).
+struct PyScenario {
+  hn::worlds::Scenario scenario;
+  std::string path;
+  std::shared_ptr<const hn::engine::ControllerSetup> setup;  // built on first use
+  std::mutex mutex;
+
+  const hn::engine::ControllerSetup& controller_setup() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!setup) setup = std::make_shared<hn::engine::ControllerSetup>(hn::engine::build_controller(scenario));
+    return *setup;
+  }
+};
+
+std::shared_ptr<PyScenario> load(const std::string& path, const std::vector<hn::worlds::ScenarioOverride>& overrides) {
+  auto s = std::make_shared<PyScenario>();
+  s->scenario = hn::worlds::load_scenario_file(path, overrides);
+  s->path = path;
+  return s;
+}
+
+std::shared_ptr<PyScenario> scenario_arg(const py::object& scenario) {
+  if (py::isinstance<PyScenario>(scenario)) return scenario.cast<std::shared_ptr<PyScenario>>();
+  if (py::isinstance<py::str>(scenario) || py::hasattr(scenario, "__fspath__")) {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(scenario));
+    py::gil_scoped_release nogil;
+    return load(path, {});
+  }
+  throw py::type_error("scenario must be a hybridnav.Scenario or a path to a scenario file");
+}
+
+hn::engine::RunMode mode_arg(const std::string& mode) {
+  if (mode == "physics") return hn::engine::RunMode::Physics;
+  if (mode == "kinematic") return hn::engine::RunMode::Kinematic;
+  throw py::value_error("mode must be \"physics\" or \"kinematic\", got \"" + mode + "\"");
+}
+
+// ---- run ----------------------------------------------------------------------------------------
+
+py::dict run(const py::object& scenario_obj, const std::string& mode_name, const std::optional<py::object>& out,
+             bool force, double time_limit_s) {
+  const hn::engine::RunMode mode = mode_arg(mode_name);
+  std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
+  hn::engine::RunSettings settings;
+  if (out && !out->is_none()) settings.out_dir = std::string(py::str(py::module_::import("os").attr("fspath")(*out)));
+  settings.force = force;
+  settings.scenario_path = sc->path;
+  settings.wall_time_limit_s = time_limit_s;
+  hn::engine::NumericTable trajectory;
+  hn::engine::RunSeries series;
+  settings.trajectory = &trajectory;
+  settings.series = &series;
+  hn::engine::RunResult r;
+  std::vector<fs::path> snapshots;
+  {
+    py::gil_scoped_release nogil;
+    const hn::engine::ControllerSetup& setup = sc->controller_setup();
+    if (mode == hn::engine::RunMode::Physics) hn::engine::validate_config(hn::engine::physics_config(sc->scenario));
+    r = hn::engine::run_scenario(sc->scenario, setup, mode, settings);
+    // As `hybridnav run`: the scenario's snapshots into the run folder.
+    if (!settings.out_dir.empty() && !sc->scenario.snapshots.times_s.empty() && trajectory.rows() > 0) {
+      snapshots = hn::cli::write_run_snapshots(settings.out_dir);
+    }
+  }
+  py::dict d;
+  d["ok"] = r.ok;
+  d["error"] = r.error;
+  d["summary"] = summary_dict(r.summary);
+  d["trajectory"] = table_dict(trajectory.columns, std::move(trajectory.values));
+  d["events"] = events_dict(r.events);
+  d["series"] = series_dict(std::move(series));
+  py::list snaps;
+  for (const auto& p : snapshots) snaps.append(p.string());
+  d["snapshots"] = snaps;
+  return d;
+}
+
+// ---- Simulation ---------------------------------------------------------------------------------
+
+/// hybridnav.Simulation: a physics run stepped from Python.
+class PySimulation {
+ public:
+  PySimulation(std::shared_ptr<PyScenario> scenario, const std::string& mode, std::optional<std::uint64_t> seed)
+      : scenario_(std::move(scenario)) {
+    if (mode_arg(mode) != hn::engine::RunMode::Physics) {
+      throw py::value_error(
+          "Simulation steps the physics mode only (mode=\"physics\"); use hybridnav.run(scenario, mode=\"kinematic\") for a "
+          "kinematic run");
+    }
+    py::gil_scoped_release nogil;
+    hn::worlds::Scenario s = scenario_->scenario;
+    std::shared_ptr<const hn::engine::ControllerSetup> setup;
+    if (seed && *seed != s.seed) {
+      s.seed = *seed;
+      setup = std::make_shared<hn::engine::ControllerSetup>(hn::engine::build_controller(s));
+    } else {
+      scenario_->controller_setup();
+      setup = scenario_->setup;
+    }
+    hn::engine::validate_config(hn::engine::physics_config(s));
+    session_ = std::make_unique<hn::engine::SimulationSession>(std::move(s), *setup);
+  }
+
+  py::dict reset() {
+    {
+      py::gil_scoped_release nogil;
+      std::lock_guard<std::mutex> lock(mutex_);
+      open_check();
+      session_->reset();
+      external_ = commanded_ = false;
+    }
+    return observation();
+  }
+
+  py::dict step(const py::handle& wheel_speeds) {
+    const std::size_t n = robots();
+    auto a = pairs_array(wheel_speeds, n, "wheel_speeds");
+    std::vector<hn::controller::WheelSpeeds> w(n);
+    for (std::size_t i = 0; i < n; ++i) w[i] = {a.at(i, 0), a.at(i, 1)};
+    return step_wheels(w);
+  }
+
+  py::dict step_unicycle(const py::handle& v, const py::handle& omega) {
+    const std::size_t n = robots();
+    auto va = vector_array(v, n, "v");
+    auto wa = vector_array(omega, n, "omega");
+    std::vector<hn::controller::UnicycleCommand> c(n);
+    for (std::size_t i = 0; i < n; ++i) c[i] = {va.at(i), wa.at(i)};
+    std::vector<hn::controller::WheelSpeeds> w;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      usable_check();
+      w = session_->simulation().unicycle_wheel_speeds(c);
+    }
+    return step_wheels(w);
+  }
+
+  py::dict step_single_integrator(const py::handle& u) {
+    const std::size_t n = robots();
+    auto a = pairs_array(u, n, "u");
+    std::vector<double> flat(a.data(), a.data() + 2 * n);
+    std::vector<hn::controller::WheelSpeeds> w;
+    {
+      py::gil_scoped_release nogil;
+      std::lock_guard<std::mutex> lock(mutex_);
+      usable_check();
+      ended_check();
+      w = session_->simulation().single_integrator_wheel_speeds(flat);
+    }
+    return step_wheels(w);
+  }
+
+  py::array_t<double> controller_command(const std::optional<py::dict>& obs) {
+    const std::size_t n = robots();
+    std::vector<double> pos, head;
+    if (obs) {
+      auto p = pairs_array((*obs)["measured_positions"], n, "obs[\"measured_positions\"]");
+      auto h = vector_array((*obs)["measured_headings"], n, "obs[\"measured_headings\"]");
+      pos.assign(p.data(), p.data() + 2 * n);
+      head.assign(h.data(), h.data() + n);
+    }
+    std::vector<double> out(2 * n);
+    {
+      py::gil_scoped_release nogil;
+      std::lock_guard<std::mutex> lock(mutex_);
+      usable_check();
+      ended_check();
+      const auto w = obs ? session_->controller_wheel_speeds(pos, head) : session_->controller_wheel_speeds();
+      for (std::size_t i = 0; i < n; ++i) {
+        out[2 * i] = w[i].left_radps;
+        out[2 * i + 1] = w[i].right_radps;
+      }
+      commanded_ = true;
+    }
+    return owned_array(std::move(out), {static_cast<py::ssize_t>(n), 2});
+  }
+
+  py::dict observation() {
+    std::lock_guard<std::mutex> lock(mutex_);  // the GIL stays held: never wait for it holding the lock
+    open_check();
+    session_->simulation().sense();
+    const hn::engine::PhysicsRun& run = session_->simulation().run();
+    const auto n = static_cast<py::ssize_t>(robots());
+    py::dict d;
+    d["tick"] = run.tick();
+    d["t_s"] = run.time_s();
+    d["finished"] = run.finished();
+    d["measured_positions"] = copy_array(run.measured_positions(), {n, 2});
+    d["measured_headings"] = copy_array(run.measured_headings(), {n});
+    d["positions"] = copy_array(run.true_positions(), {n, 2});
+    d["headings"] = copy_array(run.true_headings(), {n});
+    d["axles"] = copy_array(run.axles(), {n, 2});
+    std::vector<double> wheels, speeds;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const hn::robots::RobotState st = run.world().robot(static_cast<std::size_t>(i)).state();
+      wheels.push_back(st.left.omega_radps);
+      wheels.push_back(st.right.omega_radps);
+      speeds.push_back(st.forward_speed_mps);
+      speeds.push_back(st.yaw_rate_radps);
+    }
+    d["wheel_speeds"] = owned_array(std::move(wheels), {n, 2});
+    d["velocities"] = owned_array(std::move(speeds), {n, 2});
+    py::array_t<bool> sat(n);
+    for (py::ssize_t i = 0; i < n; ++i) sat.mutable_at(i) = run.saturated()[static_cast<std::size_t>(i)] != 0;
+    d["saturated"] = sat;
+    py::list contacts;
+    for (const auto& [kind, a, b] : run.active_contacts()) {
+      const bool rr = kind == static_cast<int>(hn::engine::PairKind::RobotRobot);
+      contacts.append(py::make_tuple(a + 1, rr ? "robot " + std::to_string(b + 1) : run.world().static_bodies()[b].name));
+    }
+    d["contacts"] = contacts;
+    d["V"] = session_->metrics().last_V();
+    return d;
+  }
+
+  py::object summary() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    return summary_dict(session_->summary());
+  }
+
+  py::dict trajectory() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    const hn::engine::NumericTable& t = session_->trajectory();
+    return table_dict(t.columns, std::vector<double>(t.values));
+  }
+
+  py::dict events() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    return events_dict(session_->events());
+  }
+
+  py::dict series() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    hn::engine::RunSeries copy = session_->series();
+    return series_dict(std::move(copy));
+  }
+
+  std::string snapshot(const py::object& path_obj, std::optional<std::pair<int, int>> size) {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(path_obj));
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    session_->simulation().sense();
+    hn::cli::RunLog log = current_log();
+    const hn::render::ImageSize image{size ? size->first : log.scenario.snapshots.width_px,
+                                      size ? size->second : log.scenario.snapshots.height_px};
+    if (image.width < 1 || image.height < 1 || image.width > 16384 || image.height > 16384) {
+      throw std::invalid_argument("snapshot size must be 1..16384 px per side");
+    }
+    const double t = log.end_s();
+    hn::render::FrameRenderer renderer(image);
+    const hn::cli::RunPictures pictures(std::move(log));
+    hn::render::Frame frame = pictures.snapshot(t);
+    if (external_) frame.caption = "python: " + hn::cli::time_caption(t);  // not the scenario's controller
+    const fs::path p(path);
+    if (p.has_parent_path()) fs::create_directories(p.parent_path());
+    hn::render::write_png(p.string(), renderer.render(frame));
+    return p.string();
+  }
+
+  void close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    session_.reset();
+  }
+
+  std::size_t robots() const {
+    if (!session_) throw SimulationClosed("the simulation is closed");
+    return session_->scenario().robots.size();
+  }
+  bool closed() const { return !session_; }
+  bool finished() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    session_->simulation().sense();
+    return session_->simulation().finished();
+  }
+  std::uint64_t tick() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    return session_->simulation().run().tick();
+  }
+  double time_s() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    return session_->simulation().run().time_s();
+  }
+  std::uint64_t tick_count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    return session_->simulation().run().tick_count();
+  }
+  double control_period_s() const {
+    if (!session_) throw SimulationClosed("the simulation is closed");
+    return session_->scenario().timing.control_period_s;
+  }
+  std::shared_ptr<PyScenario> scenario() const { return scenario_; }
+
+ private:
+  // Closed: nothing works. Failed: the run's records and reset() still do.
+  void open_check() const {
+    if (!session_) throw SimulationClosed("the simulation is closed");
+  }
+  void usable_check() const {
+    open_check();
+    if (session_->failed()) {
+      throw SimulationClosed("the simulation failed earlier (" + session_->error() + "); call reset() to start again");
+    }
+  }
+  void ended_check() {
+    session_->simulation().sense();
+    if (session_->simulation().finished()) {
+      throw SimulationEnded("the simulation has ended at t = " + hn::engine::format_number(session_->simulation().run().time_s()) +
+                            " s (tick " + std::to_string(session_->simulation().run().tick()) +
+                            "); call reset() to start again");
+    }
+  }
+
+  py::dict step_wheels(const std::vector<hn::controller::WheelSpeeds>& w) {
+    {
+      py::gil_scoped_release nogil;
+      std::lock_guard<std::mutex> lock(mutex_);
+      usable_check();
+      ended_check();
+      session_->step(w);  // RunAborted: the session is failed, the exception goes to Python
+      external_ = external_ || !commanded_;
+      commanded_ = false;
+    }
+    return observation();
+  }
+
+  // The trajectory rows so far, plus the current poses when they are later than the last row.
+  hn::cli::RunLog current_log() const {
+    const hn::engine::NumericTable& t = session_->trajectory();
+    const hn::engine::PhysicsRun& run = session_->simulation().run();
+    const std::size_t n = robots();
+    const std::size_t cols = t.columns.size();
+    hn::cli::RunLog log;
+    log.scenario = session_->scenario();
+    log.robot_count = n;
+    log.logged_axle = true;
+    // Column indices of trajectory.csv (physics): t_s robot x_m y_m theta_rad ... axle_x_m axle_y_m.
+    const std::size_t rows = t.rows();
+    for (std::size_t r = 0; r + n <= rows; r += n) {
+      const double time = t.values[r * cols];
+      log.times_s.push_back(time);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* row = &t.values[(r + i) * cols];
+        log.samples.push_back({row[2], row[3], row[4], row[7], row[8]});
+      }
+    }
+    if (log.times_s.empty() || run.time_s() > log.times_s.back() + 1e-12) {
+      log.times_s.push_back(run.time_s());
+      for (std::size_t i = 0; i < n; ++i) {
+        log.samples.push_back({run.true_positions()[2 * i], run.true_positions()[2 * i + 1], run.true_headings()[i],
+                               run.axles()[2 * i], run.axles()[2 * i + 1]});
+      }
+    }
+    return log;
+  }
+
+  std::shared_ptr<PyScenario> scenario_;
+  std::unique_ptr<hn::engine::SimulationSession> session_;
+  mutable std::mutex mutex_;
+  bool commanded_{false};  // controller_command ran in this tick
+  bool external_{false};   // some tick was commanded without the scenario's controller
+};
+
+void set_error_with_text(PyObject* type, const std::string& text) { PyErr_SetString(type, text.c_str()); }
+
+}  // namespace
+
+PYBIND11_MODULE(hybridnav, m) {
+  m.doc() = "hybridnav: physics simulation of differential-drive robot teams (Bullet) with the hybrid navigation "
+            "controller; scenario loading, whole runs and a step-by-step Simulation (docs/python.md).";
+
+  py::handle value_error = PyExc_ValueError;
+  py::handle runtime_error = PyExc_RuntimeError;
+  g_scenario_error = PyErr_NewExceptionWithDoc("hybridnav.ScenarioError",
+                                               "A scenario has errors; the message lists each as "
+                                               "file:line:col: error: key.path: message. .diagnostics has them as dicts.",
+                                               value_error.ptr(), nullptr);
+  g_simulation_ended = PyErr_NewExceptionWithDoc("hybridnav.SimulationEnded",
+                                                 "A command was given after the final tick (call reset()).",
+                                                 runtime_error.ptr(), nullptr);
+  g_run_failed = PyErr_NewExceptionWithDoc("hybridnav.RunFailed",
+                                           "The run failed inside the engine (e.g. a controller returned a non-finite "
+                                           "velocity); the simulation is failed until reset().",
+                                           runtime_error.ptr(), nullptr);
+  g_simulation_closed = PyErr_NewExceptionWithDoc("hybridnav.SimulationClosed",
+                                                  "The simulation is closed or failed; create a new one or reset().",
+                                                  runtime_error.ptr(), nullptr);
+  m.attr("ScenarioError") = py::handle(g_scenario_error);
+  m.attr("SimulationEnded") = py::handle(g_simulation_ended);
+  m.attr("RunFailed") = py::handle(g_run_failed);
+  m.attr("SimulationClosed") = py::handle(g_simulation_closed);
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const hn::worlds::ScenarioError& e) {
+      py::gil_scoped_acquire gil;
+      py::list diags;
+      for (const auto& d : e.diagnostics()) {
+        py::dict item;
+        item["file"] = d.location.file;
+        item["line"] = d.location.line;
+        item["column"] = d.location.column;
+        item["key_path"] = d.key_path;
+        item["message"] = d.message;
+        item["text"] = d.format();
+        diags.append(item);
+      }
+      py::object exc = py::reinterpret_borrow<py::object>(g_scenario_error)(std::string(e.what()));
+      exc.attr("diagnostics") = diags;
+      PyErr_SetObject(g_scenario_error, exc.ptr());
+    } catch (const SimulationEnded& e) {
+      set_error_with_text(g_simulation_ended, e.what());
+    } catch (const SimulationClosed& e) {
+      set_error_with_text(g_simulation_closed, e.what());
+    } catch (const hn::engine::RunAborted& e) {
+      set_error_with_text(g_run_failed, e.what());
+    } catch (const hn::cli::PictureInputError& e) {
+      set_error_with_text(PyExc_ValueError, e.what());
+    } catch (const std::invalid_argument& e) {
+      set_error_with_text(PyExc_ValueError, e.what());
+    } catch (const std::logic_error& e) {
+      set_error_with_text(PyExc_RuntimeError, e.what());
+    }
+  });
+
+  py::class_<PyScenario, std::shared_ptr<PyScenario>>(m, "Scenario",
+                                                      "A loaded and checked scenario (hybridnav.load_scenario).")
+      .def_property_readonly("name", [](const PyScenario& s) { return s.scenario.name; })
+      .def_property_readonly("path", [](const PyScenario& s) { return s.path; })
+      .def_property_readonly("seed", [](const PyScenario& s) { return s.scenario.seed; })
+      .def_property_readonly("robot_count", [](const PyScenario& s) { return s.scenario.robots.size(); })
+      .def_property_readonly("duration_s", [](const PyScenario& s) { return s.scenario.timing.duration_s; })
+      .def_property_readonly("control_period_s", [](const PyScenario& s) { return s.scenario.timing.control_period_s; })
+      .def_property_readonly("snapshot_times_s", [](const PyScenario& s) { return s.scenario.snapshots.times_s; })
+      .def_property_readonly("warnings", [](const PyScenario& s) { return s.scenario.load_warnings; })
+      .def_property_readonly("lookahead_m", [](const PyScenario& s) {
+        std::vector<double> l;
+        for (const auto& r : s.scenario.robots) l.push_back(r.lookahead_m);
+        return l;
+      })
+      .def("yaml", [](const PyScenario& s) { return hn::worlds::emit_scenario(s.scenario); },
+           "The whole resolved scenario as YAML (every default written out).")
+      .def("__repr__", [](const PyScenario& s) {
+        return "<hybridnav.Scenario '" + s.scenario.name + "' from " + s.path + ": " +
+               std::to_string(s.scenario.robots.size()) + " robots, " + hn::engine::format_number(s.scenario.timing.duration_s) +
+               " s>";
+      });
+
+  m.def(
+      "load_scenario",
+      [](const py::object& path, const std::optional<py::dict>& overrides) {
+        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const auto o = to_overrides(overrides);
+        py::gil_scoped_release nogil;
+        return load(p, o);
+      },
+      py::arg("path"), py::arg("overrides") = py::none(),
+      "Loads a scenario file with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
+      "YAML text, as `--set` (e.g. {\"timing.duration_s\": \"20\"}). Raises ScenarioError.");
+
+  m.def(
+      "validate",
+      [](const py::object& path, const std::optional<py::dict>& overrides) {
+        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const auto o = to_overrides(overrides);
+        std::shared_ptr<PyScenario> s;
+        {
+          py::gil_scoped_release nogil;
+          s = load(p, o);
+          const hn::engine::ControllerSetup& setup = s->controller_setup();
+          (void)setup;
+          hn::engine::validate_config(hn::engine::physics_config(s->scenario));
+        }
+        py::dict d;
+        d["scenario"] = s;
+        std::vector<std::string> warnings = s->scenario.load_warnings;
+        for (const auto& w : s->setup->feasibility.warnings) warnings.push_back(p + ": warning: " + w);
+        d["warnings"] = warnings;
+        return d;
+      },
+      py::arg("path"), py::arg("overrides") = py::none(),
+      "The checks of `hybridnav validate`: the file, then the controller (Algorithm 1, the exact identity checks, "
+      "feasibility) and the physics world. Returns {'scenario', 'warnings'}; raises ScenarioError or ValueError.");
+
+  m.def("run", &run, py::arg("scenario"), py::arg("mode") = "physics", py::arg("out") = py::none(),
+        py::arg("force") = false, py::arg("time_limit_s") = 0.0,
+        "Runs a scenario (a Scenario or a path) as `hybridnav run` does. Returns a dict: ok, error, summary (the "
+        "summary.json dict), trajectory ({column: array}, the trajectory.csv columns), events ({t_s, kind, detail}), "
+        "series ({t_s, V, min_pair_distance_m} at every observation) and snapshots (files written). Writes a run folder "
+        "(with snapshots) only when out is given.");
+
+  py::class_<PySimulation>(m, "Simulation",
+                           "A physics run stepped tick by tick: your controller sets the wheel speeds (docs/python.md).")
+      .def(py::init([](const py::object& scenario, const std::string& mode, std::optional<std::uint64_t> seed) {
+             return std::make_unique<PySimulation>(scenario_arg(scenario), mode, seed);
+           }),
+           py::arg("scenario"), py::arg("mode") = "physics", py::arg("seed") = py::none())
+      .def("reset", &PySimulation::reset, "Starts the run again from t = 0 (same seed); returns the first observation.")
+      .def("step", &PySimulation::step, py::arg("wheel_speeds"),
+           "Applies wheel speeds (N, 2) [left, right] rad/s for one control tick; returns the next observation.")
+      .def("step_unicycle", &PySimulation::step_unicycle, py::arg("v"), py::arg("omega"),
+           "Applies (v m/s, omega rad/s) per robot (arrays of N) through each robot's wheel radius and axle.")
+      .def("step_single_integrator", &PySimulation::step_single_integrator, py::arg("u"),
+           "Applies velocities of the points P (N, 2) m/s through (26) at the measured headings and the lookahead.")
+      .def("controller_command", &PySimulation::controller_command, py::arg("obs") = py::none(),
+           "The scenario's controller's wheel speeds (N, 2) rad/s at obs (default: the current measured poses); the "
+           "next step adopts its new state.")
+      .def("observation", &PySimulation::observation, "The current observation (as step returns it).")
+      .def("summary", &PySimulation::summary, "The summary.json dict of the run so far.")
+      .def("trajectory", &PySimulation::trajectory, "The trajectory.csv rows so far as {column: array}.")
+      .def("events", &PySimulation::events, "The events so far as {t_s, kind, detail}.")
+      .def("series", &PySimulation::series, "V and the least pair distance at every tick so far.")
+      .def("snapshot", &PySimulation::snapshot, py::arg("path"), py::arg("size") = py::none(),
+           "Writes a PNG of the arena now (trails from the logged trajectory); size (w, h) px defaults to the "
+           "scenario's. Returns the path.")
+      .def("close", &PySimulation::close, "Frees the simulation; later calls raise SimulationClosed.")
+      .def("__enter__", [](py::object self) { return self; })
+      .def("__exit__", [](PySimulation& s, py::args) { s.close(); })
+      .def_property_readonly("robot_count", &PySimulation::robots)
+      .def_property_readonly("closed", &PySimulation::closed)
+      .def_property_readonly("finished", &PySimulation::finished)
+      .def_property_readonly("tick", &PySimulation::tick, "The current tick (0 at reset).")
+      .def_property_readonly("time_s", &PySimulation::time_s)
+      .def_property_readonly("tick_count", &PySimulation::tick_count, "The final tick's index.")
+      .def_property_readonly("control_period_s", &PySimulation::control_period_s)
+      .def_property_readonly("scenario", &PySimulation::scenario);
+}
