@@ -37,6 +37,8 @@ def main():
     parser.add_argument("campaign", help="a campaign folder (with campaign.csv)")
     args = parser.parse_args()
     folder = pathlib.Path(args.campaign)
+    if not (folder / "campaign.csv").is_file():
+        raise SystemExit(f"{folder}: no campaign.csv here (hybridnav sweep or hybridnav merge writes it)")
     t = read_campaign(folder / "campaign.csv")
 
     # The swept keys are the columns between `replicate` and `seed`.
