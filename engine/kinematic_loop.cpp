@@ -1,13 +1,17 @@
 #include "engine/kinematic_loop.hpp"
 
+#include "controller/unicycle.hpp"
 #include "engine/controller_events.hpp"
 #include "engine/ode_integrators.hpp"
 #include "engine/run_clock.hpp"
+#include "engine/simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 namespace hybridnav::engine {
 
@@ -221,95 +225,154 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
 }
 
 
-// Any controller at the control period: the command is held for one period (zero-order hold)
-// and the motion over the period is integrated exactly (points move straight; unicycles move on
-// arcs of constant v and w, their P ahead of the axle).
+// Any controller at the control period, tick by tick through KinematicSimulation: the calls a
+// stepped kinematic Simulation makes (controller_wheel_speeds, then step).
 double run_sampled(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
                    CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, RunSummary& summary) {
-  const controller::Controller& c = *setup.controller;
-  const controller::NavigationModel& m = c.model();
-  const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
-  const std::size_t N = m.n_agents;
-  const double period = s.timing.control_period_s;
-  const auto ticks = static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period - 1e-9));
-  const auto out_every =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period)));
-  std::set<std::uint64_t> snapshot_ticks;
-  for (double ts : s.snapshots.times_s) {
-    const auto k = static_cast<std::uint64_t>(std::floor(ts / period + 1e-9));
-    snapshot_ticks.insert(std::min(k, ticks));
-    snapshot_ticks.insert(std::min(k + 1, ticks));
-  }
-
-  controller::ControllerState state = c.initial_state();
-  const std::unique_ptr<controller::ControllerScratch> scratch = c.make_scratch();
-  controller::ControllerCommand cmd = c.make_command();
-  ControllerEvents tracker(c);
-  std::vector<double> x = initial_positions(s);
-  std::vector<double> theta = initial_headings(s);
-  std::vector<double> heading_out = theta;  // points: the direction of travel
+  KinematicSimulation sim(s, setup, traj, events, metrics);
+  const SampledKinematicRun& run = sim.run();
+  const double end = static_cast<double>(run.tick_count()) * s.timing.control_period_s;
   RunClock clock(settings);
-  double t = 0.0;
-  for (std::uint64_t tick = 0;; ++tick) {
-    t = static_cast<double>(tick) * period;
-    clock.check(t, static_cast<double>(ticks) * period, metrics.last_V(), state.jump_count);
-    metrics.observe(t, x, events);
-    const bool last = tick == ticks;
-    if (!last) {
-      // Points have no heading: (26) is evaluated at the direction of travel of the last period.
-      const std::vector<double>& seen = unicycle ? theta : heading_out;
-      c.step(state, controller::ControllerObservation{t, x, seen}, state, cmd, *scratch);
-      for (double v : cmd.u) {
-        if (!std::isfinite(v)) {
-          throw RunAborted("the " + std::string(controller::to_string(c.type())) +
-                           " controller returned a non-finite velocity at t = " + format_number(t) + " s");
-        }
-      }
-      tracker.record(t, cmd, state, metrics, events);
-    }
-    if (tick % out_every == 0 || last || snapshot_ticks.count(tick)) {
-      for (std::size_t i = 0; i < N; ++i) {
-        const double th = unicycle ? theta[i] : heading_out[i];
-        const double v = unicycle ? cmd.unicycle[i].v_mps : std::hypot(cmd.u[2 * i], cmd.u[2 * i + 1]);
-        const double w = unicycle ? cmd.unicycle[i].omega_radps : 0.0;
-        traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(th).add(v).add(w);
-        traj.end_row();
-      }
-    }
-    if (last) break;
-    for (std::size_t i = 0; i < N; ++i) {
-      if (!unicycle) {
-        const double ux = cmd.u[2 * i], uy = cmd.u[2 * i + 1];
-        x[2 * i] += ux * period;
-        x[2 * i + 1] += uy * period;
-        if (ux != 0.0 || uy != 0.0) heading_out[i] = std::atan2(uy, ux);
-        continue;
-      }
-      // Exact arc of the axle under constant (v, w); P is L ahead of it.
-      const double L = s.robots[i].lookahead_m;
-      const double v = cmd.unicycle[i].v_mps, w = cmd.unicycle[i].omega_radps;
-      const double th0 = theta[i], th1 = th0 + w * period;
-      double ax = x[2 * i] - L * std::cos(th0), ay = x[2 * i + 1] - L * std::sin(th0);
-      if (std::abs(w * period) < 1e-9) {
-        ax += v * period * std::cos(0.5 * (th0 + th1));
-        ay += v * period * std::sin(0.5 * (th0 + th1));
-      } else {
-        ax += v / w * (std::sin(th1) - std::sin(th0));
-        ay -= v / w * (std::cos(th1) - std::cos(th0));
-      }
-      theta[i] = th1;
-      x[2 * i] = ax + L * std::cos(th1);
-      x[2 * i + 1] = ay + L * std::sin(th1);
-    }
+  for (;;) {
+    const double t = static_cast<double>(run.tick()) * s.timing.control_period_s;
+    clock.check(t, end, metrics.last_V(), run.controller_state().jump_count);
+    sim.sense();
+    if (sim.finished()) break;
+    sim.step_controller();
   }
   clock.finish();
-  tracker.write_summary(summary);
-  summary.kinematic_integrator = "sampled";
-  summary.control_ticks = ticks;
-  return t;
+  run.write_summary(summary);
+  return run.time_s();
 }
 
 }  // namespace
+
+SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& traj,
+                                         std::vector<RunEvent>& events, RunMetrics& metrics)
+    : s_(s),
+      controller_(*setup.controller),
+      traj_(traj),
+      events_(events),
+      metrics_(metrics),
+      unicycle_(s.kinematic.model == worlds::KinematicSpec::Model::Unicycle),
+      n_(controller_.model().n_agents),
+      period_(s.timing.control_period_s),
+      ticks_(static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period_ - 1e-9))),
+      out_every_(std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period_)))),
+      state_(controller_.initial_state()),
+      scratch_(controller_.make_scratch()),
+      cmd_(controller_.make_command()),
+      tracker_(controller_),
+      x_(initial_positions(s)),
+      theta_(initial_headings(s)),
+      heading_out_(theta_) {
+  for (double ts : s.snapshots.times_s) {
+    const auto k = static_cast<std::uint64_t>(std::floor(ts / period_ + 1e-9));
+    snapshot_ticks_.insert(std::min(k, ticks_));
+    snapshot_ticks_.insert(std::min(k + 1, ticks_));
+  }
+}
+
+void SampledKinematicRun::step() {
+  if (finished_) throw std::logic_error("SampledKinematicRun::step after the final tick");
+  sense_tick();
+  if (finished_) return;
+  decide(x_, headings(), state_, cmd_);  // in place
+  decided_ = true;
+  advance();
+}
+
+void SampledKinematicRun::sense_tick() {
+  if (finished_) throw std::logic_error("SampledKinematicRun::sense_tick after the final tick");
+  if (sensed_) return;
+  t_ = static_cast<double>(tick_) * period_;
+  metrics_.observe(t_, x_, events_);
+  sensed_ = true;
+  decided_ = false;
+  if (tick_ == ticks_) {  // the final tick: observed and logged, no command
+    write_rows();
+    finished_ = true;
+  }
+}
+
+void SampledKinematicRun::decide(std::span<const double> positions, std::span<const double> headings,
+                                 controller::ControllerState& next, controller::ControllerCommand& command) const {
+  controller_.step(state_, controller::ControllerObservation{t_, positions, headings}, next, command, *scratch_);
+  for (double v : command.u) {
+    if (!std::isfinite(v)) {
+      throw RunAborted("the " + std::string(controller::to_string(controller_.type())) +
+                       " controller returned a non-finite velocity at t = " + format_number(t_) + " s");
+    }
+  }
+}
+
+void SampledKinematicRun::adopt_decision(controller::ControllerState& next, controller::ControllerCommand& command) {
+  std::swap(state_, next);
+  std::swap(cmd_, command);
+  decided_ = true;
+}
+
+void SampledKinematicRun::set_unicycle_command(std::size_t i, const controller::UnicycleCommand& c) {
+  cmd_.unicycle.at(i) = c;
+  controller::point_velocity(c, headings()[i], s_.robots[i].lookahead_m, cmd_.u[2 * i], cmd_.u[2 * i + 1]);
+}
+
+void SampledKinematicRun::set_velocity_command(std::size_t i, double ux, double uy) {
+  cmd_.unicycle.at(i) = controller::feedback_linearize(ux, uy, headings()[i], s_.robots[i].lookahead_m);
+  cmd_.u[2 * i] = ux;
+  cmd_.u[2 * i + 1] = uy;
+}
+
+void SampledKinematicRun::write_rows() {
+  if (!(tick_ % out_every_ == 0 || tick_ == ticks_ || snapshot_ticks_.count(tick_))) return;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double th = unicycle_ ? theta_[i] : heading_out_[i];
+    const double v = unicycle_ ? cmd_.unicycle[i].v_mps : std::hypot(cmd_.u[2 * i], cmd_.u[2 * i + 1]);
+    const double w = unicycle_ ? cmd_.unicycle[i].omega_radps : 0.0;
+    traj_.add(t_).add(i + 1).add(x_[2 * i]).add(x_[2 * i + 1]).add(th).add(v).add(w);
+    traj_.end_row();
+  }
+}
+
+void SampledKinematicRun::advance() {
+  if (finished_) throw std::logic_error("SampledKinematicRun::advance after the final tick");
+  if (!sensed_) throw std::logic_error("SampledKinematicRun::advance before sense_tick");
+  if (decided_) tracker_.record(t_, cmd_, state_, metrics_, events_);
+  write_rows();
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!unicycle_) {
+      const double ux = cmd_.u[2 * i], uy = cmd_.u[2 * i + 1];
+      x_[2 * i] += ux * period_;
+      x_[2 * i + 1] += uy * period_;
+      if (ux != 0.0 || uy != 0.0) heading_out_[i] = std::atan2(uy, ux);
+      continue;
+    }
+    // Exact arc of the axle under constant (v, w); P is L ahead of it.
+    const double L = s_.robots[i].lookahead_m;
+    const double v = cmd_.unicycle[i].v_mps, w = cmd_.unicycle[i].omega_radps;
+    const double th0 = theta_[i], th1 = th0 + w * period_;
+    double ax = x_[2 * i] - L * std::cos(th0), ay = x_[2 * i + 1] - L * std::sin(th0);
+    if (std::abs(w * period_) < 1e-9) {
+      ax += v * period_ * std::cos(0.5 * (th0 + th1));
+      ay += v * period_ * std::sin(0.5 * (th0 + th1));
+    } else {
+      ax += v / w * (std::sin(th1) - std::sin(th0));
+      ay -= v / w * (std::cos(th1) - std::cos(th0));
+    }
+    theta_[i] = th1;
+    x_[2 * i] = ax + L * std::cos(th1);
+    x_[2 * i + 1] = ay + L * std::sin(th1);
+  }
+  sensed_ = false;
+  decided_ = false;
+  ++tick_;
+}
+
+void SampledKinematicRun::write_summary(RunSummary& summary) const {
+  tracker_.write_summary(summary);
+  summary.kinematic_integrator = "sampled";
+  summary.control_ticks = ticks_;
+}
 
 bool kinematic_loop_is_sampled(const worlds::Scenario& s, const ControllerSetup& setup) {
   return s.kinematic.integrator == worlds::KinematicSpec::Integrator::Sampled ||

@@ -1,5 +1,6 @@
 #include "engine/simulation.hpp"
 
+#include "controller/unicycle.hpp"
 #include "engine/run.hpp"
 
 #include <cmath>
@@ -17,6 +18,50 @@ void check_finite(std::span<const double> values, const char* what) {
       throw std::invalid_argument(std::string(what) + "[" + std::to_string(i) + "] is not finite");
     }
   }
+}
+
+void check_wheels(std::span<const controller::WheelSpeeds> wheels, std::size_t n) {
+  if (wheels.size() != n) {
+    throw std::invalid_argument("wheel speeds for " + std::to_string(wheels.size()) + " robots, the scenario has " +
+                                std::to_string(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(wheels[i].left_radps) || !std::isfinite(wheels[i].right_radps)) {
+      throw std::invalid_argument("the wheel speeds of robot " + std::to_string(i + 1) + " are not finite (" +
+                                  std::to_string(wheels[i].left_radps) + ", " + std::to_string(wheels[i].right_radps) +
+                                  " rad/s)");
+    }
+  }
+}
+
+void check_unicycle(std::span<const controller::UnicycleCommand> commands, std::size_t n) {
+  if (commands.size() != n) {
+    throw std::invalid_argument("unicycle commands for " + std::to_string(commands.size()) + " robots, the scenario has " +
+                                std::to_string(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(commands[i].v_mps) || !std::isfinite(commands[i].omega_radps)) {
+      throw std::invalid_argument("the (v, omega) of robot " + std::to_string(i + 1) + " is not finite");
+    }
+  }
+}
+
+void check_velocities(std::span<const double> u, std::size_t n) {
+  if (u.size() != 2 * n) {
+    throw std::invalid_argument("velocities of " + std::to_string(u.size() / 2) + " points (" + std::to_string(u.size()) +
+                                " values), the scenario has " + std::to_string(n) + " robots");
+  }
+  check_finite(u, "velocities");
+}
+
+void check_observation(std::span<const double> positions, std::span<const double> headings, std::size_t n) {
+  if (positions.size() != 2 * n || headings.size() != n) {
+    throw std::invalid_argument("an observation of " + std::to_string(n) + " robots needs " + std::to_string(2 * n) +
+                                " position values and " + std::to_string(n) + " headings, got " +
+                                std::to_string(positions.size()) + " and " + std::to_string(headings.size()));
+  }
+  check_finite(positions, "positions");
+  check_finite(headings, "headings");
 }
 
 }  // namespace
@@ -50,13 +95,7 @@ std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_spe
 
 std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_speeds(std::span<const double> positions,
                                                                                     std::span<const double> headings) {
-  if (positions.size() != 2 * n_ || headings.size() != n_) {
-    throw std::invalid_argument("an observation of " + std::to_string(n_) + " robots needs " + std::to_string(2 * n_) +
-                                " position values and " + std::to_string(n_) + " headings, got " +
-                                std::to_string(positions.size()) + " and " + std::to_string(headings.size()));
-  }
-  check_finite(positions, "positions");
-  check_finite(headings, "headings");
+  check_observation(positions, headings, n_);
   sense();
   if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
   pending_state_ = run_.controller_state();
@@ -70,17 +109,7 @@ std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_spe
 }
 
 void PhysicsSimulation::step(std::span<const controller::WheelSpeeds> wheels) {
-  if (wheels.size() != n_) {
-    throw std::invalid_argument("wheel speeds for " + std::to_string(wheels.size()) + " robots, the scenario has " +
-                                std::to_string(n_));
-  }
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (!std::isfinite(wheels[i].left_radps) || !std::isfinite(wheels[i].right_radps)) {
-      throw std::invalid_argument("the wheel speeds of robot " + std::to_string(i + 1) + " are not finite (" +
-                                  std::to_string(wheels[i].left_radps) + ", " + std::to_string(wheels[i].right_radps) +
-                                  " rad/s)");
-    }
-  }
+  check_wheels(wheels, n_);
   sense();
   if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + format_number(run_.time_s()) + " s");
   if (pending_) run_.adopt_decision(pending_state_, pending_cmd_);
@@ -97,15 +126,9 @@ void PhysicsSimulation::step_controller() {
 
 std::vector<controller::WheelSpeeds> PhysicsSimulation::unicycle_wheel_speeds(
     std::span<const controller::UnicycleCommand> commands) const {
-  if (commands.size() != n_) {
-    throw std::invalid_argument("unicycle commands for " + std::to_string(commands.size()) + " robots, the scenario has " +
-                                std::to_string(n_));
-  }
+  check_unicycle(commands, n_);
   std::vector<controller::WheelSpeeds> w(n_);
   for (std::size_t i = 0; i < n_; ++i) {
-    if (!std::isfinite(commands[i].v_mps) || !std::isfinite(commands[i].omega_radps)) {
-      throw std::invalid_argument("the (v, omega) of robot " + std::to_string(i + 1) + " is not finite");
-    }
     const auto& body = s_.robots[i].body;
     w[i] = controller::wheel_speeds(commands[i], body.wheel_radius_m, body.axle_length_m);
   }
@@ -113,11 +136,7 @@ std::vector<controller::WheelSpeeds> PhysicsSimulation::unicycle_wheel_speeds(
 }
 
 std::vector<controller::WheelSpeeds> PhysicsSimulation::single_integrator_wheel_speeds(std::span<const double> u) {
-  if (u.size() != 2 * n_) {
-    throw std::invalid_argument("velocities of " + std::to_string(u.size() / 2) + " points (" + std::to_string(u.size()) +
-                                " values), the scenario has " + std::to_string(n_) + " robots");
-  }
-  check_finite(u, "velocities");
+  check_velocities(u, n_);
   sense();
   std::vector<controller::UnicycleCommand> c(n_);
   const auto theta = run_.measured_headings();
@@ -127,12 +146,106 @@ std::vector<controller::WheelSpeeds> PhysicsSimulation::single_integrator_wheel_
   return unicycle_wheel_speeds(c);
 }
 
-SimulationSession::SimulationSession(worlds::Scenario scenario, ControllerSetup setup)
-    : scenario_(std::move(scenario)), setup_(std::move(setup)) {
+KinematicSimulation::KinematicSimulation(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& trajectory,
+                                         std::vector<RunEvent>& events, RunMetrics& metrics)
+    : s_(s),
+      n_(s.robots.size()),
+      run_(s, setup, trajectory, events, metrics),
+      pending_state_(setup.controller->initial_state()),
+      pending_cmd_(setup.controller->make_command()),
+      pending_wheels_(n_) {}
+
+void KinematicSimulation::sense() {
+  if (run_.finished()) return;
+  run_.sense_tick();
+}
+
+std::span<const controller::WheelSpeeds> KinematicSimulation::decide_at(std::span<const double> positions,
+                                                                      std::span<const double> headings) {
+  if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
+  // As in place: fields a controller leaves alone keep the run's values.
+  pending_state_ = run_.controller_state();
+  pending_cmd_ = run_.command();
+  run_.decide(positions, headings, pending_state_, pending_cmd_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const auto& body = s_.robots[i].body;
+    pending_wheels_[i] = controller::wheel_speeds(pending_cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+  }
+  pending_ = true;
+  return pending_wheels_;
+}
+
+std::span<const controller::WheelSpeeds> KinematicSimulation::controller_wheel_speeds() {
+  sense();
+  return decide_at(run_.positions(), run_.headings());
+}
+
+std::span<const controller::WheelSpeeds> KinematicSimulation::controller_wheel_speeds(std::span<const double> positions,
+                                                                                      std::span<const double> headings) {
+  check_observation(positions, headings, n_);
+  sense();
+  return decide_at(positions, headings);
+}
+
+void KinematicSimulation::begin_step() {
+  sense();
+  if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + format_number(run_.time_s()) + " s");
+  if (pending_) run_.adopt_decision(pending_state_, pending_cmd_);
+}
+
+void KinematicSimulation::step(std::span<const controller::WheelSpeeds> wheels) {
+  check_wheels(wheels, n_);
+  const bool decided = pending_;
+  begin_step();
+  for (std::size_t i = 0; i < n_; ++i) {
+    // The adopted decision's wheels are pending_wheels_ still (adopting swaps the command only).
+    if (decided && wheels[i].left_radps == pending_wheels_[i].left_radps &&
+        wheels[i].right_radps == pending_wheels_[i].right_radps) {
+      continue;
+    }
+    const auto& body = s_.robots[i].body;
+    run_.set_unicycle_command(i, controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m));
+  }
+  pending_ = false;
+  run_.advance();
+  run_.sense_tick();
+}
+
+void KinematicSimulation::step_unicycle(std::span<const controller::UnicycleCommand> commands) {
+  check_unicycle(commands, n_);
+  begin_step();
+  for (std::size_t i = 0; i < n_; ++i) run_.set_unicycle_command(i, commands[i]);
+  pending_ = false;
+  run_.advance();
+  run_.sense_tick();
+}
+
+void KinematicSimulation::step_single_integrator(std::span<const double> u) {
+  check_velocities(u, n_);
+  begin_step();
+  for (std::size_t i = 0; i < n_; ++i) run_.set_velocity_command(i, u[2 * i], u[2 * i + 1]);
+  pending_ = false;
+  run_.advance();
+  run_.sense_tick();
+}
+
+void KinematicSimulation::step_controller() {
+  sense();
+  if (run_.finished()) return;
+  step(controller_wheel_speeds());
+}
+
+SimulationSession::SimulationSession(worlds::Scenario scenario, ControllerSetup setup, RunMode mode)
+    : scenario_(std::move(scenario)), setup_(std::move(setup)), mode_(mode) {
+  if (mode_ == RunMode::Kinematic) {
+    integrator_replaced_ = !kinematic_loop_is_sampled(scenario_, setup_);
+    scenario_.kinematic.integrator = worlds::KinematicSpec::Integrator::Sampled;
+  }
   reset();
 }
 
 void SimulationSession::reset() {
+  kin_.reset();
   log_.reset();
   sim_.reset();
   csv_.reset();
@@ -142,10 +255,15 @@ void SimulationSession::reset() {
   events_ = initial_run_events(scenario_, setup_);
   metrics_ = std::make_unique<RunMetrics>(scenario_, *setup_.model);
   metrics_->record_series(&series_);
-  csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), physics_trajectory_columns(), &trajectory_);
-  sim_ = std::make_unique<PhysicsSimulation>(scenario_, setup_, events_, *metrics_);
-  log_ = std::make_unique<PhysicsTrajectoryLog>(scenario_, sim_->run().tick_count(), *csv_);
-  sim_->run().add_observer(log_.get());
+  if (mode_ == RunMode::Kinematic) {
+    csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), kinematic_trajectory_columns(), &trajectory_);
+    kin_ = std::make_unique<KinematicSimulation>(scenario_, setup_, *csv_, events_, *metrics_);
+  } else {
+    csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), physics_trajectory_columns(), &trajectory_);
+    sim_ = std::make_unique<PhysicsSimulation>(scenario_, setup_, events_, *metrics_);
+    log_ = std::make_unique<PhysicsTrajectoryLog>(scenario_, sim_->run().tick_count(), *csv_);
+    sim_->run().add_observer(log_.get());
+  }
   start_ = std::chrono::steady_clock::now();
 }
 
@@ -160,32 +278,83 @@ auto SimulationSession::guarded(F&& f) -> decltype(f()) {
   }
 }
 
+PhysicsSimulation& SimulationSession::simulation() {
+  if (!sim_) throw std::logic_error("not a physics simulation");
+  return *sim_;
+}
+
+const PhysicsSimulation& SimulationSession::simulation() const {
+  if (!sim_) throw std::logic_error("not a physics simulation");
+  return *sim_;
+}
+
+KinematicSimulation& SimulationSession::kinematic() {
+  if (!kin_) throw std::logic_error("not a kinematic simulation");
+  return *kin_;
+}
+
+const KinematicSimulation& SimulationSession::kinematic() const {
+  if (!kin_) throw std::logic_error("not a kinematic simulation");
+  return *kin_;
+}
+
+void SimulationSession::sense() {
+  if (kin_) kin_->sense();
+  else sim_->sense();
+}
+
+bool SimulationSession::finished() const { return kin_ ? kin_->finished() : sim_->finished(); }
+std::uint64_t SimulationSession::tick() const { return kin_ ? kin_->run().tick() : sim_->run().tick(); }
+double SimulationSession::time_s() const { return kin_ ? kin_->run().time_s() : sim_->run().time_s(); }
+std::uint64_t SimulationSession::tick_count() const { return kin_ ? kin_->run().tick_count() : sim_->run().tick_count(); }
+
 void SimulationSession::step(std::span<const controller::WheelSpeeds> wheels) {
-  guarded([&] { sim_->step(wheels); });
+  guarded([&] {
+    if (kin_) kin_->step(wheels);
+    else sim_->step(wheels);
+  });
+}
+
+void SimulationSession::step_unicycle(std::span<const controller::UnicycleCommand> commands) {
+  guarded([&] {
+    if (kin_) kin_->step_unicycle(commands);
+    else sim_->step(sim_->unicycle_wheel_speeds(commands));
+  });
+}
+
+void SimulationSession::step_single_integrator(std::span<const double> velocities) {
+  guarded([&] {
+    if (kin_) kin_->step_single_integrator(velocities);
+    else sim_->step(sim_->single_integrator_wheel_speeds(velocities));
+  });
 }
 
 std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_speeds() {
-  return guarded([&] { return sim_->controller_wheel_speeds(); });
+  return guarded([&] { return kin_ ? kin_->controller_wheel_speeds() : sim_->controller_wheel_speeds(); });
 }
 
 std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_speeds(std::span<const double> positions,
                                                                                     std::span<const double> headings) {
-  return guarded([&] { return sim_->controller_wheel_speeds(positions, headings); });
+  return guarded([&] {
+    return kin_ ? kin_->controller_wheel_speeds(positions, headings) : sim_->controller_wheel_speeds(positions, headings);
+  });
 }
 
 RunSummary SimulationSession::summary() const {
   RunSummary summary;
-  const double sim_time = failed() ? metrics_->last_t() : sim_->run().time_s();
-  if (!failed()) sim_->run().write_summary(summary);
+  const double sim_time = failed() ? metrics_->last_t() : time_s();
+  if (!failed()) {
+    if (kin_) kin_->run().write_summary(summary);
+    else sim_->run().write_summary(summary);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  finish_run_summary(summary, scenario_, setup_, RunMode::Physics, *metrics_, error_, sim_time, wall,
-                     scenario_.source_file);
+  finish_run_summary(summary, scenario_, setup_, mode_, *metrics_, error_, sim_time, wall, scenario_.source_file);
   return summary;
 }
 
 std::vector<RunEvent> SimulationSession::events() const {
   std::vector<RunEvent> events = events_;
-  finish_run_events(events, scenario_, *metrics_, error_, failed() ? metrics_->last_t() : sim_->run().time_s());
+  finish_run_events(events, scenario_, *metrics_, error_, failed() ? metrics_->last_t() : time_s());
   return events;
 }
 

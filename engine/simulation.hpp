@@ -1,14 +1,17 @@
 #pragma once
-// A physics run stepped one control tick at a time by whoever chooses the wheel speeds: the
+// A run stepped one control tick at a time by whoever chooses the wheel speeds: the
 // scenario's own controller (`hybridnav run`, through step_controller) or a caller's controller
 // (the Python module's Simulation). Both go through the same calls, so a caller that steps with
 // controller_wheel_speeds() reproduces `hybridnav run` tick for tick:
 //   sense (true poses, metrics, noisy delayed measurement) -> [controller decides] ->
 //   step(wheel speeds): saturation, wheel noise, motors, observers, Bullet -> sense the next tick.
+// KinematicSimulation does the same for the sampled kinematic loop (SampledKinematicRun): the
+// kinematic mode of `hybridnav run` with kinematic.integrator: sampled (and every baseline).
 
 #include "controller/controller.hpp"
 #include "controller/unicycle.hpp"
 #include "engine/controller_setup.hpp"
+#include "engine/kinematic_loop.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
@@ -73,27 +76,94 @@ class PhysicsSimulation {
   bool pending_{false};  // controller_wheel_speeds ran in this tick
 };
 
+/// One sampled kinematic run, stepped from outside: the same calls as PhysicsSimulation. Wheel
+/// speeds are turned into (v, w) with each robot's wheel radius and axle (no saturation, no noise:
+/// the kinematic mode has none). scenario, setup, trajectory, events and metrics must outlive it.
+class KinematicSimulation {
+ public:
+  KinematicSimulation(const worlds::Scenario& scenario, const ControllerSetup& setup, CsvWriter& trajectory,
+                      std::vector<RunEvent>& events, RunMetrics& metrics);
+
+  SampledKinematicRun& run() { return run_; }
+  const SampledKinematicRun& run() const { return run_; }
+  std::size_t robot_count() const { return n_; }
+  bool finished() const { return run_.finished(); }
+  /// Senses the current tick unless it already is.
+  void sense();
+
+  /// The built-in controller's wheel speeds (rad/s) at the true poses of the current tick (or at
+  /// given ones); pending for the next step as in PhysicsSimulation. Throws as it does.
+  std::span<const controller::WheelSpeeds> controller_wheel_speeds();
+  std::span<const controller::WheelSpeeds> controller_wheel_speeds(std::span<const double> positions,
+                                                                   std::span<const double> headings);
+  /// Applies wheel speeds (rad/s) for the current tick: a robot whose pair is exactly the pending
+  /// decision's moves by the controller's own command, any other by the (v, w) of its wheels. Then
+  /// senses the next tick. Throws std::invalid_argument (nothing changes) or std::logic_error (finished).
+  void step(std::span<const controller::WheelSpeeds> wheels);
+  /// Applies (v, w) per robot (m/s, rad/s); see SampledKinematicRun::set_unicycle_command.
+  void step_unicycle(std::span<const controller::UnicycleCommand> commands);
+  /// Applies velocities of P (ux1, uy1, ...; m/s, world frame); see set_velocity_command.
+  void step_single_integrator(std::span<const double> velocities);
+  /// step(controller_wheel_speeds()): what `hybridnav run` does every tick.
+  void step_controller();
+
+ private:
+  void begin_step();  // checks the run is not finished, adopts a pending decision
+  std::span<const controller::WheelSpeeds> decide_at(std::span<const double> positions, std::span<const double> headings);
+
+  const worlds::Scenario& s_;
+  std::size_t n_{0};
+  SampledKinematicRun run_;
+  controller::ControllerState pending_state_;
+  controller::ControllerCommand pending_cmd_;
+  std::vector<controller::WheelSpeeds> pending_wheels_;
+  bool pending_{false};
+};
+
 /// A physics simulation that owns everything a run needs (the scenario, its controller, events,
 /// metrics, the trajectory rows of trajectory.csv in memory): what the Python module's Simulation
-/// wraps. Any exception of the engine while stepping (RunAborted) leaves it failed() until reset().
+/// wraps; in kinematic mode a KinematicSimulation instead, always the sampled loop (the scenario's
+/// kinematic.integrator becomes sampled). Any exception of the engine while stepping (RunAborted)
+/// leaves it failed() until reset().
 class SimulationSession {
  public:
-  /// Builds the Bullet world (throws std::invalid_argument when it cannot be built).
-  SimulationSession(worlds::Scenario scenario, ControllerSetup setup);
+  /// Builds the Bullet world in physics mode (throws std::invalid_argument when it cannot be built).
+  SimulationSession(worlds::Scenario scenario, ControllerSetup setup, RunMode mode = RunMode::Physics);
 
   /// Starts again at t = 0 with the same seed (a fresh world, noise streams, metrics and logs).
   void reset();
 
   const worlds::Scenario& scenario() const { return scenario_; }
-  PhysicsSimulation& simulation() { return *sim_; }
-  const PhysicsSimulation& simulation() const { return *sim_; }
+  RunMode mode() const { return mode_; }
+  /// The physics simulation (physics mode; std::logic_error otherwise).
+  PhysicsSimulation& simulation();
+  const PhysicsSimulation& simulation() const;
+  /// The kinematic simulation (kinematic mode; std::logic_error otherwise).
+  KinematicSimulation& kinematic();
+  const KinematicSimulation& kinematic() const;
+  /// True when the scenario asked for the continuous-time integrator (the hybrid controller with
+  /// kinematic.integrator adaptive or fixed_step) and this kinematic session samples instead.
+  bool integrator_replaced() const { return integrator_replaced_; }
+
+  /// Senses the current tick unless it already is; whether the final tick is sensed.
+  void sense();
+  bool finished() const;
+  /// The next tick to command, its time (s) and the final tick's index.
+  std::uint64_t tick() const;
+  double time_s() const;
+  std::uint64_t tick_count() const;
   const RunMetrics& metrics() const { return *metrics_; }
   bool failed() const { return !error_.empty(); }
   const std::string& error() const { return error_; }
 
   /// PhysicsSimulation::step; a RunAborted marks the session failed and is rethrown.
   void step(std::span<const controller::WheelSpeeds> wheels);
-  /// PhysicsSimulation::controller_wheel_speeds (at the measured or at the given poses).
+  /// (v, w) per robot (m/s, rad/s): physics through the wheel speeds, kinematic directly.
+  void step_unicycle(std::span<const controller::UnicycleCommand> commands);
+  /// Velocities of P (m/s, world frame): physics through (26) at the measured headings and the
+  /// wheel speeds, kinematic directly (points) or through (26) (unicycles).
+  void step_single_integrator(std::span<const double> velocities);
+  /// The controller's wheel speeds (at the measured or at the given poses).
   std::span<const controller::WheelSpeeds> controller_wheel_speeds();
   std::span<const controller::WheelSpeeds> controller_wheel_speeds(std::span<const double> positions,
                                                                    std::span<const double> headings);
@@ -113,6 +183,8 @@ class SimulationSession {
 
   worlds::Scenario scenario_;
   ControllerSetup setup_;
+  RunMode mode_{RunMode::Physics};
+  bool integrator_replaced_{false};
   std::vector<RunEvent> events_;
   RunSeries series_;
   NumericTable trajectory_;
@@ -120,6 +192,7 @@ class SimulationSession {
   std::unique_ptr<CsvWriter> csv_;
   std::unique_ptr<PhysicsSimulation> sim_;
   std::unique_ptr<PhysicsTrajectoryLog> log_;
+  std::unique_ptr<KinematicSimulation> kin_;
   std::chrono::steady_clock::time_point start_;
   std::string error_;
 };
