@@ -1,9 +1,10 @@
 // The hybridnav Python module (pybind11): strict scenario loading, whole runs with their outputs as
-// numpy arrays, and a step-by-step physics Simulation for one's own controller. Every call into the
-// engine releases the GIL. docs/python.md describes the API.
+// numpy arrays, and a step-by-step (physics or sampled kinematic) Simulation for one's own
+// controller. Every call into the engine releases the GIL. docs/python.md describes the API.
 
 #include "cli/run_log.hpp"
 #include "cli/run_pictures.hpp"
+#include "controller/unicycle.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
@@ -231,28 +232,35 @@ py::dict run(const py::object& scenario_obj, const std::string& mode_name, const
 
 // ---- Simulation ---------------------------------------------------------------------------------
 
-/// hybridnav.Simulation: a physics run stepped from Python.
+/// hybridnav.Simulation: a physics run or a sampled kinematic run stepped from Python.
 class PySimulation {
  public:
   PySimulation(std::shared_ptr<PyScenario> scenario, const std::string& mode, std::optional<std::uint64_t> seed)
-      : scenario_(std::move(scenario)) {
-    if (mode_arg(mode) != hn::engine::RunMode::Physics) {
-      throw py::value_error(
-          "Simulation steps the physics mode only (mode=\"physics\"); use hybridnav.run(scenario, mode=\"kinematic\") for a "
-          "kinematic run");
+      : scenario_(std::move(scenario)), mode_(mode_arg(mode)) {
+    {
+      py::gil_scoped_release nogil;
+      hn::worlds::Scenario s = scenario_->scenario;
+      std::shared_ptr<const hn::engine::ControllerSetup> setup;
+      if (seed && *seed != s.seed) {
+        s.seed = *seed;
+        setup = std::make_shared<hn::engine::ControllerSetup>(hn::engine::build_controller(s));
+      } else {
+        scenario_->controller_setup();
+        setup = scenario_->setup;
+      }
+      if (mode_ == hn::engine::RunMode::Physics) hn::engine::validate_config(hn::engine::physics_config(s));
+      session_ = std::make_unique<hn::engine::SimulationSession>(std::move(s), *setup, mode_);
     }
-    py::gil_scoped_release nogil;
-    hn::worlds::Scenario s = scenario_->scenario;
-    std::shared_ptr<const hn::engine::ControllerSetup> setup;
-    if (seed && *seed != s.seed) {
-      s.seed = *seed;
-      setup = std::make_shared<hn::engine::ControllerSetup>(hn::engine::build_controller(s));
-    } else {
-      scenario_->controller_setup();
-      setup = scenario_->setup;
+    if (session_->integrator_replaced()) {
+      // The continuous-time flow cannot take a command per tick: say that this is the sampled loop.
+      if (PyErr_WarnEx(PyExc_UserWarning,
+                   "a kinematic Simulation steps the sampled loop (zero-order hold at the control period, exact "
+                   "motion between ticks), not the scenario's continuous-time kinematic.integrator; it reproduces "
+                   "`hybridnav run --mode kinematic --set kinematic.integrator=sampled`",
+                   1) < 0) {
+        throw py::error_already_set();  // warnings are errors here
+      }
     }
-    hn::engine::validate_config(hn::engine::physics_config(s));
-    session_ = std::make_unique<hn::engine::SimulationSession>(std::move(s), *setup);
   }
 
   py::dict reset() {
@@ -280,28 +288,14 @@ class PySimulation {
     auto wa = vector_array(omega, n, "omega");
     std::vector<hn::controller::UnicycleCommand> c(n);
     for (std::size_t i = 0; i < n; ++i) c[i] = {va.at(i), wa.at(i)};
-    std::vector<hn::controller::WheelSpeeds> w;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      usable_check();
-      w = session_->simulation().unicycle_wheel_speeds(c);
-    }
-    return step_wheels(w);
+    return step_with([&] { session_->step_unicycle(c); });
   }
 
   py::dict step_single_integrator(const py::handle& u) {
     const std::size_t n = robots();
     auto a = pairs_array(u, n, "u");
     std::vector<double> flat(a.data(), a.data() + 2 * n);
-    std::vector<hn::controller::WheelSpeeds> w;
-    {
-      py::gil_scoped_release nogil;
-      std::lock_guard<std::mutex> lock(mutex_);
-      usable_check();
-      ended_check();
-      w = session_->simulation().single_integrator_wheel_speeds(flat);
-    }
-    return step_wheels(w);
+    return step_with([&] { session_->step_single_integrator(flat); });
   }
 
   py::array_t<double> controller_command(const std::optional<py::dict>& obs) {
@@ -332,7 +326,8 @@ class PySimulation {
   py::dict observation() {
     std::lock_guard<std::mutex> lock(mutex_);  // the GIL stays held: never wait for it holding the lock
     open_check();
-    session_->simulation().sense();
+    session_->sense();
+    if (mode_ == hn::engine::RunMode::Kinematic) return kinematic_observation();
     const hn::engine::PhysicsRun& run = session_->simulation().run();
     const auto n = static_cast<py::ssize_t>(robots());
     py::dict d;
@@ -398,7 +393,7 @@ class PySimulation {
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> lock(mutex_);
     open_check();
-    session_->simulation().sense();
+    session_->sense();
     hn::cli::RunLog log = current_log();
     const hn::render::ImageSize image{size ? size->first : log.scenario.snapshots.width_px,
                                       size ? size->second : log.scenario.snapshots.height_px};
@@ -429,24 +424,25 @@ class PySimulation {
   bool finished() {
     std::lock_guard<std::mutex> lock(mutex_);
     open_check();
-    session_->simulation().sense();
-    return session_->simulation().finished();
+    session_->sense();
+    return session_->finished();
   }
   std::uint64_t tick() {
     std::lock_guard<std::mutex> lock(mutex_);
     open_check();
-    return session_->simulation().run().tick();
+    return session_->tick();
   }
   double time_s() {
     std::lock_guard<std::mutex> lock(mutex_);
     open_check();
-    return session_->simulation().run().time_s();
+    return session_->time_s();
   }
   std::uint64_t tick_count() {
     std::lock_guard<std::mutex> lock(mutex_);
     open_check();
-    return session_->simulation().run().tick_count();
+    return session_->tick_count();
   }
+  std::string mode() const { return mode_ == hn::engine::RunMode::Kinematic ? "kinematic" : "physics"; }
   double control_period_s() const {
     if (!session_) throw SimulationClosed("the simulation is closed");
     return session_->scenario().timing.control_period_s;
@@ -465,58 +461,115 @@ class PySimulation {
     }
   }
   void ended_check() {
-    session_->simulation().sense();
-    if (session_->simulation().finished()) {
-      throw SimulationEnded("the simulation has ended at t = " + hn::engine::format_number(session_->simulation().run().time_s()) +
-                            " s (tick " + std::to_string(session_->simulation().run().tick()) +
-                            "); call reset() to start again");
+    session_->sense();
+    if (session_->finished()) {
+      throw SimulationEnded("the simulation has ended at t = " + hn::engine::format_number(session_->time_s()) +
+                            " s (tick " + std::to_string(session_->tick()) + "); call reset() to start again");
     }
   }
 
-  py::dict step_wheels(const std::vector<hn::controller::WheelSpeeds>& w) {
+  // One step by f() on the session, with the GIL released; returns the next observation.
+  template <class F>
+  py::dict step_with(F&& f) {
     {
       py::gil_scoped_release nogil;
       std::lock_guard<std::mutex> lock(mutex_);
       usable_check();
       ended_check();
-      session_->step(w);  // RunAborted: the session is failed, the exception goes to Python
+      f();  // RunAborted: the session is failed, the exception goes to Python
       external_ = external_ || !commanded_;
       commanded_ = false;
     }
     return observation();
   }
 
+  py::dict step_wheels(const std::vector<hn::controller::WheelSpeeds>& w) {
+    return step_with([&] { session_->step(w); });
+  }
+
+  // The observation of a kinematic run: the true poses are what the controller sees (no noise, no
+  // delay), the wheels and velocities are those of the command applied over the last period.
+  py::dict kinematic_observation() const {
+    const hn::engine::SampledKinematicRun& run = session_->kinematic().run();
+    const auto n = static_cast<py::ssize_t>(robots());
+    const auto pos = run.positions();
+    const auto head = run.headings();
+    std::vector<double> axles, wheels, speeds;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const auto& robot = session_->scenario().robots[i];
+      axles.push_back(pos[2 * i] - robot.lookahead_m * std::cos(head[i]));
+      axles.push_back(pos[2 * i + 1] - robot.lookahead_m * std::sin(head[i]));
+      const hn::controller::UnicycleCommand c = run.command().unicycle[i];
+      const hn::controller::WheelSpeeds w = hn::controller::wheel_speeds(c, robot.body.wheel_radius_m, robot.body.axle_length_m);
+      wheels.push_back(w.left_radps);
+      wheels.push_back(w.right_radps);
+      speeds.push_back(c.v_mps);
+      speeds.push_back(c.omega_radps);
+    }
+    py::dict d;
+    d["tick"] = run.tick();
+    d["t_s"] = run.time_s();
+    d["finished"] = run.finished();
+    d["measured_positions"] = copy_array(pos, {n, 2});
+    d["measured_headings"] = copy_array(head, {n});
+    d["positions"] = copy_array(pos, {n, 2});
+    d["headings"] = copy_array(head, {n});
+    d["axles"] = owned_array(std::move(axles), {n, 2});
+    d["wheel_speeds"] = owned_array(std::move(wheels), {n, 2});
+    d["velocities"] = owned_array(std::move(speeds), {n, 2});
+    py::array_t<bool> sat(n);
+    for (py::ssize_t i = 0; i < n; ++i) sat.mutable_at(i) = false;
+    d["saturated"] = sat;
+    d["contacts"] = py::list();
+    d["V"] = session_->metrics().last_V();
+    return d;
+  }
+
   // The trajectory rows so far, plus the current poses when they are later than the last row.
   hn::cli::RunLog current_log() const {
     const hn::engine::NumericTable& t = session_->trajectory();
-    const hn::engine::PhysicsRun& run = session_->simulation().run();
+    const bool physics = mode_ == hn::engine::RunMode::Physics;
+    const hn::worlds::Scenario& sc = session_->scenario();
     const std::size_t n = robots();
     const std::size_t cols = t.columns.size();
     hn::cli::RunLog log;
-    log.scenario = session_->scenario();
+    log.scenario = sc;
     log.robot_count = n;
-    log.logged_axle = true;
-    // Column indices of trajectory.csv (physics): t_s robot x_m y_m theta_rad ... axle_x_m axle_y_m.
+    log.logged_axle = physics;
+    // A sample of P and heading; the axle as logged (physics: columns 7, 8) or P - L (cos, sin).
+    auto sample = [&](std::size_t i, double x, double y, double th, const double* axle) {
+      const double L = sc.robots[i].lookahead_m;
+      return hn::cli::RobotSample{x, y, th, axle ? axle[0] : x - L * std::cos(th), axle ? axle[1] : y - L * std::sin(th)};
+    };
+    // Column indices of trajectory.csv: t_s robot x_m y_m theta_rad ... (physics: axle_x_m axle_y_m at 7, 8).
     const std::size_t rows = t.rows();
     for (std::size_t r = 0; r + n <= rows; r += n) {
-      const double time = t.values[r * cols];
-      log.times_s.push_back(time);
+      log.times_s.push_back(t.values[r * cols]);
       for (std::size_t i = 0; i < n; ++i) {
         const double* row = &t.values[(r + i) * cols];
-        log.samples.push_back({row[2], row[3], row[4], row[7], row[8]});
+        log.samples.push_back(sample(i, row[2], row[3], row[4], physics ? row + 7 : nullptr));
       }
     }
-    if (log.times_s.empty() || run.time_s() > log.times_s.back() + 1e-12) {
-      log.times_s.push_back(run.time_s());
+    const double now = session_->time_s();
+    if (log.times_s.empty() || now > log.times_s.back() + 1e-12) {
+      log.times_s.push_back(now);
       for (std::size_t i = 0; i < n; ++i) {
-        log.samples.push_back({run.true_positions()[2 * i], run.true_positions()[2 * i + 1], run.true_headings()[i],
-                               run.axles()[2 * i], run.axles()[2 * i + 1]});
+        if (physics) {
+          const hn::engine::PhysicsRun& run = session_->simulation().run();
+          const double* axle = run.axles().data() + 2 * i;
+          log.samples.push_back(sample(i, run.true_positions()[2 * i], run.true_positions()[2 * i + 1], run.true_headings()[i], axle));
+        } else {
+          const hn::engine::SampledKinematicRun& run = session_->kinematic().run();
+          log.samples.push_back(sample(i, run.positions()[2 * i], run.positions()[2 * i + 1], run.headings()[i], nullptr));
+        }
       }
     }
     return log;
   }
 
   std::shared_ptr<PyScenario> scenario_;
+  hn::engine::RunMode mode_{hn::engine::RunMode::Physics};
   std::unique_ptr<hn::engine::SimulationSession> session_;
   mutable std::mutex mutex_;
   bool commanded_{false};  // controller_command ran in this tick
@@ -686,5 +739,6 @@ PYBIND11_MODULE(hybridnav, m) {
       .def_property_readonly("time_s", &PySimulation::time_s)
       .def_property_readonly("tick_count", &PySimulation::tick_count, "The final tick's index.")
       .def_property_readonly("control_period_s", &PySimulation::control_period_s)
+      .def_property_readonly("mode", &PySimulation::mode, "\"physics\" or \"kinematic\" (always the sampled loop).")
       .def_property_readonly("scenario", &PySimulation::scenario);
 }

@@ -135,8 +135,6 @@ def test_bad_input_raises_and_leaves_the_simulation_usable():
     assert sim.closed
     with pytest.raises(hybridnav.SimulationClosed):
         sim.step(np.zeros((3, 2)))
-    with pytest.raises(ValueError, match="physics"):
-        hybridnav.Simulation(EXPERIMENT2, mode="kinematic")
 
 
 def test_snapshot_draws_the_current_state(tmp_path):
