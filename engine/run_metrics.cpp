@@ -1,5 +1,6 @@
 #include "engine/run_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hybridnav::engine {
@@ -59,18 +60,21 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
     factor_free_[f] = free;
   }
   // Pairs.
+  double min_now = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n_agents; ++i) {
     for (std::size_t j = i + 1; j < n_agents; ++j) {
       // Cheap rejection on the squared distance (with a margin for rounding): the exact hypot only
-      // for pairs that may beat the closest distance of the run or of the time-series window, or
-      // the smallest margin so far.
+      // for pairs that may beat the closest distance of the run, of the time-series window or of
+      // this observation, or the smallest margin so far.
       const double dx = x[2 * i] - x[2 * j];
       const double dy = x[2 * i + 1] - x[2 * j + 1];
       const double d2 = dx * dx + dy * dy;
       const auto may_beat = [d2](double best) { return !std::isfinite(best) || d2 <= 1.000001 * best * best; };
       const double reach = min_pair_margin_ + model_.radii_m[i] + model_.radii_m[j];
       const bool beats_margin = !std::isfinite(reach) || (reach > 0.0 && d2 <= 1.000001 * reach * reach);
-      if (!may_beat(min_pair_distance_) && !may_beat(window_.min_pair_distance_m) && !beats_margin) continue;
+      if (!may_beat(min_pair_distance_) && !may_beat(window_.min_pair_distance_m) && !may_beat(min_now) && !beats_margin) {
+        continue;
+      }
       const double d = std::hypot(dx, dy);
       if (d < min_pair_distance_) min_pair_distance_ = d;
       if (d < window_.min_pair_distance_m) {
@@ -78,6 +82,7 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
         window_.pair_a = i;
         window_.pair_b = j;
       }
+      min_now = std::min(min_now, d);
       const double margin = d - model_.radii_m[i] - model_.radii_m[j];
       if (margin < min_pair_margin_) {
         min_pair_margin_ = margin;
@@ -86,6 +91,11 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
         min_pair_t_ = t;
       }
     }
+  }
+  if (series_) {
+    series_->t_s.push_back(t);
+    series_->V.push_back(V);
+    if (n_agents > 1) series_->min_pair_distance_m.push_back(min_now);
   }
   // Obstacle clearances.
   const std::size_t w_count = boundaries_.size();

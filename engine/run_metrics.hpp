@@ -27,6 +27,13 @@ struct ObservationWindow {
   std::size_t obstacle{0};                         ///< 0-based obstacle of that clearance
 };
 
+/// V and the least pair distance at every observation of a run (for plots; Python's run()).
+struct RunSeries {
+  std::vector<double> t_s;                  ///< observation times (s)
+  std::vector<double> V;                    ///< V at the true positions
+  std::vector<double> min_pair_distance_m;  ///< the closest pair of points P (m); empty series for one robot
+};
+
 /// Accumulates the metrics of one run.
 class RunMetrics {
  public:
@@ -42,6 +49,8 @@ class RunMetrics {
   void reset_window() { window_ = ObservationWindow{}; }
   /// The same minima at one state P (m) without recording it (rows between two observations).
   ObservationWindow measure(std::span<const double> positions) const;
+  /// Also appends every observation to series (which must outlive the metrics); nullptr: none.
+  void record_series(RunSeries* series) { series_ = series; }
   /// Records a jump (and its event).
   void record_jump(const JumpRecord& jump, std::vector<RunEvent>& events);
 
@@ -90,6 +99,7 @@ class RunMetrics {
   bool first_{true};
   std::vector<JumpRecord> jumps_;
   ObservationWindow window_;
+  RunSeries* series_{nullptr};
 };
 
 /// The detail of a "stall" event: how slow, V, and the scales of the field's two terms.
