@@ -47,7 +47,7 @@ def test_run_writes_a_folder_only_when_asked(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
     r = hybridnav.run(s, out=tmp_path / "run", force=True)
     names = sorted(p.name for p in (tmp_path / "run").iterdir())
-    assert names == ["events.csv", "scenario.yaml", "snapshots", "summary.json", "trajectory.csv"]
+    assert names == ["events.csv", "scenario.yaml", "snapshots", "summary.json", "timeseries.csv", "trajectory.csv"]
     assert [os.path.basename(p) for p in r["snapshots"]] == ["t_000.00.png"]
     with pytest.raises(RuntimeError, match="not empty"):
         hybridnav.run(s, out=tmp_path / "run")
@@ -59,7 +59,8 @@ def test_run_rejects_an_unknown_mode():
 
 
 def test_run_releases_the_gil():
-    s = hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": "20", "snapshots.times_s": "[]"})
+    # 90 simulated s: a few tenths of a second of physics even at several hundred times real time.
+    s = hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": "90", "snapshots.times_s": "[]"})
     hybridnav.run(s, mode="kinematic")  # builds the controller once
     done = threading.Event()
     ticks = []
