@@ -3,12 +3,44 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 namespace hybridnav::cli {
 
 /// Exit codes shared by every subcommand.
 enum ExitCode : int { kOk = 0, kFailure = 1, kInvalidInput = 2 };
+
+/// A finite number >= 0 (CLI11's NonNegativeNumber lets "nan" and "inf" through).
+inline CLI::Validator finite_non_negative() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v) || v < 0.0) {
+          return "expected a finite number >= 0, got '" + text + "'";
+        }
+        return {};
+      },
+      "NUMBER >= 0");
+}
+
+/// A decimal integer in 0 .. 2^64 - 1 (CLI11 turns "-1" and "18446744073709551616" into 2^64 - 1).
+inline CLI::Validator unsigned_64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) {
+          return "expected an integer from 0 to 18446744073709551615, got '" + text + "'";
+        }
+        return {};
+      },
+      "UINT64");
+}
 
 /// A registered subcommand: run() is called when the user chose it and returns the exit code.
 using CommandRunner = std::function<int()>;

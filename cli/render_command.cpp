@@ -101,10 +101,30 @@ CommandRunner add_render_command(CLI::App& app) {
     std::filesystem::path out;
     render::ImageSize size;
     try {
-      if (!opts->size.empty()) size = parse_image_size(opts->size);
+      // What can be drawn, checked before anything is read or written: the frame's margins need
+      // kMinDrawableSide px, and an image beyond kMaxDrawablePixels does not fit in memory with
+      // its multisampled buffers.
+      constexpr int kMinDrawableSide = 33;  // 2 x the 16 px margin + 1
+      constexpr long long kMaxDrawablePixels = 40'000'000;
+      const auto check_drawable = [&](render::ImageSize sz) {
+        if (sz.width < kMinDrawableSide || sz.height < kMinDrawableSide ||
+            static_cast<long long>(sz.width) * sz.height > kMaxDrawablePixels) {
+          throw PictureInputError("cannot draw a " + std::to_string(sz.width) + "x" + std::to_string(sz.height) +
+                                  " px picture: each side must be at least " + std::to_string(kMinDrawableSide) +
+                                  " px and the picture at most " + std::to_string(kMaxDrawablePixels / 1'000'000) +
+                                  " million px");
+        }
+      };
+      if (!opts->size.empty()) {
+        size = parse_image_size(opts->size);
+        check_drawable(size);
+      }
       RunLog log = read_run_log(opts->run_dir);
       for (const auto& note : log.notes) std::cerr << prefix << "note: " << note << "\n";
-      if (opts->size.empty()) size = {log.scenario.snapshots.width_px, log.scenario.snapshots.height_px};
+      if (opts->size.empty()) {
+        size = {log.scenario.snapshots.width_px, log.scenario.snapshots.height_px};
+        check_drawable(size);
+      }
       bool overview = opts->overview;
       if (!opts->at.empty()) {
         for (double t : opts->at) times.push_back(log.checked_time(t));

@@ -2,6 +2,7 @@
 #include "cli/run_pictures.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
+#include "engine/run_output.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <unistd.h>
@@ -42,7 +43,7 @@ CommandRunner add_run_command(CLI::App& app) {
   cmd->add_option("--set", opts->sets, "override a scenario key, e.g. --set noise.pose_sigma_m=0.01 (repeatable)")
       ->allow_extra_args(false);  // one KEY=VALUE per --set: a following SCENARIO stays positional
   cmd->add_option("--time-limit", opts->time_limit_s, "fail the run after this many wall-clock seconds")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   cmd->add_flag("--quiet", opts->quiet, "no progress line and no final report");
   return [opts]() {
     worlds::Scenario s;
@@ -69,9 +70,23 @@ CommandRunner add_run_command(CLI::App& app) {
       std::cerr << opts->file << ": error: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }
+    // The run is written into a staging folder beside --out and moved into place when complete:
+    // --out is either absent or a whole run, even when the process is killed.
+    std::filesystem::path staging;
+    try {
+      engine::check_run_directory(opts->out, opts->force);
+      staging = engine::make_staging_directory(opts->out);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "hybridnav run: " << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    }
+    const auto discard_staging = [&]() {
+      std::error_code ignored;
+      std::filesystem::remove_all(staging, ignored);
+    };
     engine::RunSettings settings;
-    settings.out_dir = opts->out;
-    settings.force = opts->force;
+    settings.out_dir = staging;
+    settings.force = true;
     settings.scenario_path = opts->file;
     settings.progress = !opts->quiet && isatty(STDERR_FILENO);
     settings.wall_time_limit_s = opts->time_limit_s;
@@ -80,6 +95,7 @@ CommandRunner add_run_command(CLI::App& app) {
     try {
       r = engine::run_scenario(s, setup, mode, settings);
     } catch (const std::runtime_error& e) {
+      discard_staging();
       std::cerr << "hybridnav run: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }
@@ -95,6 +111,21 @@ CommandRunner add_run_command(CLI::App& app) {
       }
     }
     if (!snapshot_error.empty()) std::cerr << "hybridnav run: cannot draw the snapshots: " << snapshot_error << "\n";
+    std::vector<std::string> removed;
+    try {
+      engine::commit_run_directory(staging, opts->out, removed);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "hybridnav run: " << e.what() << " (the complete run is in " << staging.string() << ")\n";
+      return static_cast<int>(kFailure);
+    }
+    if (!removed.empty() && !opts->quiet) {
+      std::cerr << "hybridnav run: --force replaced " << removed.size() << " file(s) of the previous run in " << opts->out
+                << "/:";
+      for (std::size_t i = 0; i < removed.size() && i < 12; ++i) std::cerr << " " << removed[i];
+      if (removed.size() > 12) std::cerr << " ...";
+      std::cerr << "\n";
+    }
+    for (auto& p : snapshots) p = std::filesystem::path(opts->out) / "snapshots" / p.filename();
     if (!opts->quiet) {
       const auto& j = r.summary;
       std::cerr << "hybridnav run: " << (r.ok ? "done" : "FAILED: " + r.error) << "\n"

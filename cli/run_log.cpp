@@ -77,9 +77,15 @@ bool RunLog::covers(double t_s) const {
 
 double RunLog::checked_time(double t_s) const {
   if (!covers(t_s)) {
+    // The shortest text that reads back to each value: 5.0000001 must not print as 5.
+    const auto text = [](double v) {
+      char buf[64];
+      const auto res = std::to_chars(buf, buf + sizeof buf, v);
+      return std::string(buf, res.ptr);
+    };
     std::ostringstream m;
-    m << "time " << t_s << " s is outside the run in " << dir.string() << " (it covers " << start_s() << " .. "
-      << end_s() << " s)";
+    m << "time " << text(t_s) << " s is outside the run in " << dir.string() << " (it covers " << text(start_s())
+      << " .. " << text(end_s()) << " s)";
     throw PictureInputError(m.str());
   }
   return std::clamp(t_s, start_s(), end_s());

@@ -155,7 +155,9 @@ CommandRunner add_sweep_command(CLI::App& app) {
                   "(repeatable: the grid is the cartesian product; one value just overrides)")
       ->allow_extra_args(false);  // one KEY=V1,V2,... per --set: a following SCENARIO stays positional
   cmd->add_option("--runs", o->runs, "runs (seeds) per grid cell")->required()->check(CLI::Range(1, 1000000000));
-  cmd->add_option("--seed", o->seed, "base seed; run i gets seed splitmix64(base + (i + 1) * golden)")->required();
+  cmd->add_option("--seed", o->seed, "base seed; run i gets seed splitmix64(base + (i + 1) * golden)")
+      ->required()
+      ->check(unsigned_64());
   cmd->add_option("--out", o->out, "campaign folder")->required();
   cmd->add_option("-j,--jobs", o->jobs, "threads (default: the cores this process may use)")->check(CLI::Range(1, 4096));
   cmd->add_option("--shard", o->shard,
@@ -165,12 +167,12 @@ CommandRunner add_sweep_command(CLI::App& app) {
       ->check(CLI::IsMember({"physics", "kinematic"}));
   cmd->add_option("--perturb-poses", o->perturb_poses_m,
                   "add Gaussian noise of this sigma (m) to every robot's initial x_m and y_m, drawn from the run's seed")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   cmd->add_option("--perturb-heading", o->perturb_heading_rad,
                   "add Gaussian noise of this sigma (rad) to every robot's initial theta_rad")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   cmd->add_option("--time-limit", o->time_limit_s, "fail a run after this many wall-clock seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   cmd->add_flag("--force", o->force, "discard another campaign found in --out");
   cmd->add_flag("--retry-failed", o->retry_failed, "rerun the failed runs of a previous (interrupted) sweep");
   cmd->add_flag("--drop-trajectories", o->drop_trajectories, "delete each run's trajectory.csv (saves disk space)");

@@ -37,7 +37,23 @@ class DesignError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An upper estimate of the exact work of the design and its identity checks, in term products
+/// (one product of two terms of exact rational arithmetic, about 0.1-1 us).
+struct DesignWork {
+  double term_products{0.0};
+  std::size_t worst_target{0};  ///< the target polynomial with the largest share
+};
+
+/// Estimates the work of build_design + check_identities from the targets' sizes (terms, degrees,
+/// shared variables), without doing it.
+DesignWork estimate_design_work(const NavigationProblem& problem);
+
+/// Largest estimated work build_design accepts (term products): a few seconds at most.
+inline constexpr double kMaxDesignTermProducts = 3e7;
+
 /// Builds the design: the explicit data when the problem has them, else the closed form with W.
+/// Throws DesignError, naming the largest target polynomial, when the estimated work exceeds
+/// kMaxDesignTermProducts.
 Design build_design(const NavigationProblem& problem);
 
 /// Checks J f_b + Lambda p == 0 and J g == 0 exactly; returns every failing component.

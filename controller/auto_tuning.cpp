@@ -1,10 +1,12 @@
 #include "controller/auto_tuning.hpp"
 
 #include "controller/controller_step.hpp"
+#include "controller/feasibility.hpp"
 
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <sstream>
 
@@ -53,6 +55,54 @@ double max_agent_norm(const NavigationModel& m, std::span<const double> v) {
   return best;
 }
 
+// The robot pairs (i < j, sorted) whose pair factor |x_i - x_j|^2 - (r_i + r_j)^2 is not positive,
+// found on a grid of cells as wide as the largest contact distance (all pairs when a position is
+// not finite).
+std::vector<std::pair<std::size_t, std::size_t>> overlapping_pairs(const NavigationModel& m, std::span<const double> x) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  const std::size_t n = m.n_agents;
+  const auto touching = [&](std::size_t i, std::size_t j) {
+    const double dx = x[2 * i] - x[2 * j];
+    const double dy = x[2 * i + 1] - x[2 * j + 1];
+    const double r = m.radii_m[i] + m.radii_m[j];
+    return !(dx * dx + dy * dy - r * r > 0);
+  };
+  double reach = 0.0;
+  bool finite = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    reach = std::max(reach, 2.0 * m.radii_m[i]);
+    finite = finite && std::isfinite(x[2 * i]) && std::isfinite(x[2 * i + 1]);
+  }
+  if (!finite || !(reach > 0)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (touching(i, j)) out.emplace_back(i, j);
+      }
+    }
+    return out;
+  }
+  std::map<std::pair<long long, long long>, std::vector<std::size_t>> cells;
+  const auto cell_of = [&](std::size_t i) {
+    return std::pair<long long, long long>{static_cast<long long>(std::floor(x[2 * i] / reach)),
+                                           static_cast<long long>(std::floor(x[2 * i + 1] / reach))};
+  };
+  for (std::size_t i = 0; i < n; ++i) cells[cell_of(i)].push_back(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [cx, cy] = cell_of(i);
+    for (long long dx = -1; dx <= 1; ++dx) {
+      for (long long dy = -1; dy <= 1; ++dy) {
+        const auto it = cells.find({cx + dx, cy + dy});
+        if (it == cells.end()) continue;
+        for (std::size_t j : it->second) {
+          if (j > i && touching(i, j)) out.emplace_back(i, j);
+        }
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, std::span<const double> x0,
@@ -63,7 +113,9 @@ TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, s
   ControllerWorkspace ws(m);
   ControllerState state = initial_controller_state(m);
   ControllerCommand cmd = make_command(m);
-  std::vector<char> free(m.factor_count(), 1);
+  const bool large = works_by_components(m);
+  std::vector<char> free(large ? m.n_agents * m.obstacle_names.size() : m.factor_count(), 1);
+  std::vector<std::pair<std::size_t, std::size_t>> colliding;  // large teams: pairs in contact, sorted
   bool patrol = false;
   const auto steps = static_cast<std::size_t>(std::ceil(duration_s / period_s - 1e-9));
   double stopped = 0.0, speed_sum = 0.0;
@@ -94,11 +146,31 @@ TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, s
       x[2 * i + 1] += uy * period_s;
       if (ux * ux + uy * uy > 1e-12) headings[i] = std::atan2(uy, ux);
     }
-    barrier_factors(m, x, factors);
-    for (std::size_t f = 0; f < factors.size(); ++f) {
-      const char now = factors[f] > 0 ? 1 : 0;
-      if (free[f] && !now) ++c.collisions;
-      free[f] = now;
+    if (large) {
+      // A large team: the obstacle factors as always, the pairs from a grid (the same count).
+      const std::size_t w_count = m.obstacle_names.size();
+      std::vector<double> vals(w_count);
+      for (std::size_t i = 0; i < m.n_agents && w_count > 0; ++i) {
+        m.obstacles.evaluate(std::span<const double>(x).subspan(2 * i, 2), vals);
+        for (std::size_t w = 0; w < w_count; ++w) {
+          const std::size_t f = i * w_count + w;
+          const char now = m.obstacle_sign[f] * vals[w] > 0 ? 1 : 0;
+          if (free[f] && !now) ++c.collisions;
+          free[f] = now;
+        }
+      }
+      std::vector<std::pair<std::size_t, std::size_t>> now = overlapping_pairs(m, x);
+      for (const auto& pr : now) {
+        if (!std::binary_search(colliding.begin(), colliding.end(), pr)) ++c.collisions;
+      }
+      colliding = std::move(now);
+    } else {
+      barrier_factors(m, x, factors);
+      for (std::size_t f = 0; f < factors.size(); ++f) {
+        const char now = factors[f] > 0 ? 1 : 0;
+        if (free[f] && !now) ++c.collisions;
+        free[f] = now;
+      }
     }
   }
   c.mean_speed_mps = speed_count ? speed_sum / static_cast<double>(speed_count) : 0.0;
@@ -161,6 +233,10 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
     auto eig = [&](std::span<const double> x, bool least) {
       std::vector<double> lam(m.lambda.size());
       m.lambda.evaluate(x, lam);
+      if (works_by_components(m)) {  // a large team: block by block (0.5 of Lambda + Lambda^T's range)
+        const auto [lo, hi] = lambda_eigen_range_by_components(m, lam);
+        return least ? 0.5 * lo : 0.5 * hi;
+      }
       Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m.s), static_cast<Eigen::Index>(m.s));
       for (std::size_t z = 0; z < lam.size(); ++z) l(m.lambda_row[z], m.lambda_col[z]) += lam[z];
       const Eigen::MatrixXd sym = 0.5 * (l + l.transpose());

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <tuple>
 #include <random>
 #include <sstream>
 
@@ -30,7 +32,142 @@ Eigen::MatrixXd dense_jacobian(const NavigationModel& m, const std::vector<doubl
   return j;
 }
 
+// Above this many state dimensions (128 robots) the projection and the check of Lambda work on
+// the connected components of the problem (targets that share a variable or a Lambda entry), one
+// small dense block at a time; below it, on the dense J and Lambda as always (the same numbers as
+// before for every smaller scenario).
+constexpr std::size_t kComponentThreshold = 256;
+
+// Targets and state coordinates of each connected component.
+struct Components {
+  std::vector<std::vector<std::size_t>> rows;  // target indices
+  std::vector<std::vector<std::size_t>> cols;  // state indices (sorted)
+  std::vector<std::size_t> of_row;             // component of each target
+};
+
+Components components_of(const NavigationModel& m) {
+  std::vector<std::size_t> parent(m.s);
+  for (std::size_t i = 0; i < m.s; ++i) parent[i] = i;
+  const auto find = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const auto unite = [&](std::size_t a, std::size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  std::vector<std::ptrdiff_t> first_row(m.n, -1);
+  const auto rows = m.p.jacobian_rows();
+  const auto cols = m.p.jacobian_cols();
+  for (std::size_t z = 0; z < rows.size(); ++z) {
+    if (first_row[cols[z]] < 0) first_row[cols[z]] = rows[z];
+    unite(static_cast<std::size_t>(first_row[cols[z]]), rows[z]);
+  }
+  for (std::size_t z = 0; z < m.lambda_row.size(); ++z) unite(m.lambda_row[z], m.lambda_col[z]);
+  Components c;
+  c.of_row.assign(m.s, 0);
+  std::map<std::size_t, std::size_t> index;
+  for (std::size_t i = 0; i < m.s; ++i) {
+    const auto [it, fresh] = index.emplace(find(i), c.rows.size());
+    if (fresh) {
+      c.rows.emplace_back();
+      c.cols.emplace_back();
+    }
+    c.of_row[i] = it->second;
+    c.rows[it->second].push_back(i);
+  }
+  std::vector<bool> seen(m.n, false);
+  for (std::size_t z = 0; z < rows.size(); ++z) {
+    if (seen[cols[z]]) continue;
+    seen[cols[z]] = true;
+    c.cols[c.of_row[rows[z]]].push_back(cols[z]);
+  }
+  for (auto& v : c.cols) std::sort(v.begin(), v.end());
+  return c;
+}
+
+// Gauss-Newton projection of each component on its own block of J: the least-squares step of a
+// block-diagonal J is the blocks' steps side by side. Each component's step is damped to
+// max(1, 0.25 sqrt(its robots)) m, so a robot of a large team moves up to 1 m per iteration.
+bool project_by_components(const NavigationModel& m, const Components& c, std::vector<double>& x, double tol,
+                           int max_iterations) {
+  std::vector<double> vals(m.s), nz(m.p.jacobian_nnz());
+  const auto rows = m.p.jacobian_rows();
+  const auto cols = m.p.jacobian_cols();
+  // Position of each target and coordinate inside its component's block.
+  std::vector<std::size_t> row_pos(m.s), col_pos(m.n, 0);
+  for (const auto& r : c.rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) row_pos[r[k]] = k;
+  }
+  for (const auto& v : c.cols) {
+    for (std::size_t k = 0; k < v.size(); ++k) col_pos[v[k]] = k;
+  }
+  std::vector<std::vector<std::size_t>> entries(c.rows.size());  // nonzeros of each block
+  for (std::size_t z = 0; z < rows.size(); ++z) entries[c.of_row[rows[z]]].push_back(z);
+  for (int it = 0; it <= max_iterations; ++it) {
+    m.p.evaluate(x, vals, nz);
+    double worst = 0.0;
+    for (double v : vals) {
+      if (!std::isfinite(v)) return false;
+      worst = std::max(worst, std::abs(v));
+    }
+    if (worst < tol) return true;
+    if (it == max_iterations) return false;
+    for (std::size_t k = 0; k < c.rows.size(); ++k) {
+      const auto& r = c.rows[k];
+      double block_worst = 0.0;
+      for (std::size_t i : r) block_worst = std::max(block_worst, std::abs(vals[i]));
+      if (block_worst < tol || c.cols[k].empty()) continue;
+      Eigen::MatrixXd j = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(r.size()), static_cast<Eigen::Index>(c.cols[k].size()));
+      for (std::size_t z : entries[k]) j(static_cast<Eigen::Index>(row_pos[rows[z]]), static_cast<Eigen::Index>(col_pos[cols[z]])) = nz[z];
+      Eigen::VectorXd p(static_cast<Eigen::Index>(r.size()));
+      for (std::size_t q = 0; q < r.size(); ++q) p(static_cast<Eigen::Index>(q)) = vals[r[q]];
+      const Eigen::VectorXd step = j.completeOrthogonalDecomposition().solve(p);
+      if (!step.allFinite()) return false;
+      const double len = step.norm();
+      const double max_len = std::max(1.0, 0.25 * std::sqrt(0.5 * static_cast<double>(c.cols[k].size())));
+      const double damp = len > max_len ? max_len / len : 1.0;
+      for (std::size_t q = 0; q < c.cols[k].size(); ++q) x[c.cols[k][q]] -= damp * step(static_cast<Eigen::Index>(q));
+    }
+  }
+  return false;
+}
+
+// Smallest and largest eigenvalue of Lambda + Lambda^T from its components' blocks.
+std::pair<double, double> lambda_eigen_range(const NavigationModel& m, const Components& c, const std::vector<double>& lam) {
+  std::vector<std::size_t> row_pos(m.s);
+  for (const auto& r : c.rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) row_pos[r[k]] = k;
+  }
+  std::vector<Eigen::MatrixXd> blocks;
+  for (const auto& r : c.rows) {
+    blocks.push_back(Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(r.size()), static_cast<Eigen::Index>(r.size())));
+  }
+  for (std::size_t z = 0; z < lam.size(); ++z) {
+    const std::size_t a = m.lambda_row[z], b = m.lambda_col[z];
+    blocks[c.of_row[a]](static_cast<Eigen::Index>(row_pos[a]), static_cast<Eigen::Index>(row_pos[b])) += lam[z];
+  }
+  double emin = std::numeric_limits<double>::infinity();
+  double emax = -std::numeric_limits<double>::infinity();
+  for (const auto& l : blocks) {
+    const Eigen::MatrixXd sym = l + l.transpose();
+    const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
+    if (eig.size() == 0) continue;
+    emin = std::min(emin, eig.minCoeff());
+    emax = std::max(emax, eig.maxCoeff());
+  }
+  if (!std::isfinite(emin)) return {1.0, 1.0};
+  return {emin, std::max(emax, 0.0)};
+}
+
 }  // namespace
+
+bool works_by_components(const NavigationModel& m) { return m.n > kComponentThreshold; }
+
+std::pair<double, double> lambda_eigen_range_by_components(const NavigationModel& m, std::span<const double> lam) {
+  return lambda_eigen_range(m, components_of(m), std::vector<double>(lam.begin(), lam.end()));
+}
 
 void resolve_b_min(NavigationModel& m, const FeasibilityReport& report) {
   switch (m.hybrid.b_min_choice) {
@@ -55,6 +192,7 @@ void resolve_b_min(NavigationModel& m, const FeasibilityReport& report) {
 }
 
 bool project_onto_target(const NavigationModel& m, std::vector<double>& x, double tol, int max_iterations) {
+  if (m.n > kComponentThreshold) return project_by_components(m, components_of(m), x, tol, max_iterations);
   Eigen::VectorXd p;
   for (int it = 0; it < max_iterations; ++it) {
     const Eigen::MatrixXd j = dense_jacobian(m, x, p);
@@ -87,6 +225,11 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
       initial_ok = false;
       report.errors.push_back("the initial state is in collision: " + m.factor_name(f) + " (barrier factor " +
                               fmt(factors[f]) + ", must be > 0)");
+    } else if (!std::isfinite(factors[f])) {
+      // Coordinates so large that a polynomial overflows: nothing downstream could be finite.
+      initial_ok = false;
+      report.errors.push_back("the initial state gives a barrier factor beyond the range of a double: " +
+                              m.factor_name(f) + " (the positions or the polynomial are too large)");
     } else {
       log_b0 += std::log(factors[f]);
     }
@@ -116,8 +259,9 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
     if (project_onto_target(m, x)) {
       base = x;
     } else {
-      Eigen::VectorXd p;
-      dense_jacobian(m, x, p);
+      std::vector<double> vals(m.s), nz(m.p.jacobian_nnz());
+      m.p.evaluate(x, vals, nz);
+      const Eigen::Map<const Eigen::VectorXd> p(vals.data(), static_cast<Eigen::Index>(vals.size()));
       if (p.allFinite()) best_residual = std::min(best_residual, p.norm());
     }
   }
@@ -190,14 +334,22 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
   std::map<std::size_t, std::pair<std::size_t, double>> violations;  // factor -> (count, worst value)
   std::size_t collision_free = 0;
   double min_log_b = std::numeric_limits<double>::infinity();
+  const bool by_components = m.n > kComponentThreshold;
+  const Components comps = by_components ? components_of(m) : Components{};
   for (const auto& x : report.target_samples) {
     m.lambda.evaluate(x, lam);
-    Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m.s), static_cast<Eigen::Index>(m.s));
-    for (std::size_t z = 0; z < lam.size(); ++z) l(m.lambda_row[z], m.lambda_col[z]) += lam[z];
-    const Eigen::MatrixXd sym = l + l.transpose();
-    const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
-    const double emin = eig.size() ? eig.minCoeff() : 1.0;
-    const double emax = eig.size() ? std::max(eig.maxCoeff(), 0.0) : 1.0;
+    double emin = 1.0;
+    double emax = 1.0;
+    if (by_components) {
+      std::tie(emin, emax) = lambda_eigen_range(m, comps, lam);
+    } else {
+      Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m.s), static_cast<Eigen::Index>(m.s));
+      for (std::size_t z = 0; z < lam.size(); ++z) l(m.lambda_row[z], m.lambda_col[z]) += lam[z];
+      const Eigen::MatrixXd sym = l + l.transpose();
+      const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
+      emin = eig.size() ? eig.minCoeff() : 1.0;
+      emax = eig.size() ? std::max(eig.maxCoeff(), 0.0) : 1.0;
+    }
     if (!(emin > 1e-12 * std::max(emax, 1.0))) {
       ++not_pd;
       worst_eig = std::min(worst_eig, emin);

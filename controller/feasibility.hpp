@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <string>
+#include <span>
+#include <utility>
 #include <vector>
 
 namespace hybridnav::controller {
@@ -27,6 +29,14 @@ struct FeasibilityReport {
 /// over the report's collision-free points of V, or the given value. Throws DesignError when the
 /// choice has no value (an initial collision, no collision-free point of V, a value <= 0).
 void resolve_b_min(NavigationModel& model, const FeasibilityReport& report);
+
+/// Whether the problem is large enough (more than 256 state dimensions) that the projection onto
+/// V and the eigenvalues of Lambda are computed on its connected components, block by block.
+bool works_by_components(const NavigationModel& model);
+
+/// Smallest and largest (at least 0) eigenvalue of Lambda + Lambda^T, from the nonzero entries lam
+/// of Lambda at a point, computed block by block over the problem's connected components.
+std::pair<double, double> lambda_eigen_range_by_components(const NavigationModel& model, std::span<const double> lam);
 
 /// Projects x onto V = {p = 0} by Gauss-Newton with the pseudo-inverse of J; true when |p| < tol.
 bool project_onto_target(const NavigationModel& model, std::vector<double>& x, double tol = 1e-11,

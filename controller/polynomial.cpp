@@ -333,14 +333,20 @@ PolynomialMatrix jacobian(std::span<const Polynomial> p, std::size_t n_vars) {
 
 PolynomialMatrix multiply(const PolynomialMatrix& a, const PolynomialMatrix& b) {
   if (a.cols != b.rows) throw std::invalid_argument("multiply: dimension mismatch");
+  // The nonzero columns of each row of b, so that sparse products (J W J^T of a large team) visit
+  // only their nonzero terms; the sums are exact, so the order does not matter.
+  std::vector<std::vector<std::size_t>> b_nonzero(b.rows);
+  for (std::size_t k = 0; k < b.rows; ++k) {
+    for (std::size_t j = 0; j < b.cols; ++j) {
+      if (!b(k, j).is_zero()) b_nonzero[k].push_back(j);
+    }
+  }
   PolynomialMatrix out(a.rows, b.cols);
   for (std::size_t i = 0; i < a.rows; ++i) {
     for (std::size_t k = 0; k < a.cols; ++k) {
       const Polynomial& aik = a(i, k);
       if (aik.is_zero()) continue;
-      for (std::size_t j = 0; j < b.cols; ++j) {
-        if (!b(k, j).is_zero()) out(i, j) += aik * b(k, j);
-      }
+      for (std::size_t j : b_nonzero[k]) out(i, j) += aik * b(k, j);
     }
   }
   return out;
@@ -348,10 +354,14 @@ PolynomialMatrix multiply(const PolynomialMatrix& a, const PolynomialMatrix& b) 
 
 std::vector<Polynomial> multiply(const PolynomialMatrix& a, std::span<const Polynomial> v) {
   if (a.cols != v.size()) throw std::invalid_argument("multiply: dimension mismatch");
+  std::vector<std::size_t> nonzero;  // only v's nonzero entries are visited (a column of g: a few)
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (!v[k].is_zero()) nonzero.push_back(k);
+  }
   std::vector<Polynomial> out(a.rows);
   for (std::size_t i = 0; i < a.rows; ++i) {
-    for (std::size_t k = 0; k < a.cols; ++k) {
-      if (!a(i, k).is_zero() && !v[k].is_zero()) out[i] += a(i, k) * v[k];
+    for (std::size_t k : nonzero) {
+      if (!a(i, k).is_zero()) out[i] += a(i, k) * v[k];
     }
   }
   return out;

@@ -1,5 +1,6 @@
 #include "controller/polynomial_parser.hpp"
 
+#include <algorithm>
 #include <cctype>
 
 namespace hybridnav::controller {
@@ -20,6 +21,14 @@ std::string PolynomialParseError::caret_lines(std::string_view indent) const {
   out += std::string(column_ > 0 ? column_ - 1 : 0, ' ');
   out += "^";
   return out;
+}
+
+std::size_t coefficient_bits(const Polynomial& p) {
+  std::size_t bits = 0;
+  for (const auto& [m, c] : p.terms()) {
+    bits = std::max({bits, mpz_sizeinbase(c.get_num_mpz_t(), 2), mpz_sizeinbase(c.get_den_mpz_t(), 2)});
+  }
+  return bits;
 }
 
 namespace {
@@ -147,7 +156,17 @@ class Parser {
       fail(pos, "polynomial too large to expand (more than " +
                     std::to_string(limits_.max_term_products) + " term products)");
     }
+    check_bits(coefficient_bits(a) + coefficient_bits(b), pos);
     return a * b;
+  }
+
+  // Refuses a result whose coefficients would need more than the limit's bits (checked before
+  // the product is formed: a tower of powers of 1e4000 would otherwise exhaust memory).
+  void check_bits(std::size_t bits, std::size_t pos) const {
+    if (bits > limits_.max_coefficient_bits) {
+      fail(pos, "coefficients too large (more than " + std::to_string(limits_.max_coefficient_bits) +
+                    " bits, about 10^" + std::to_string(limits_.max_coefficient_bits * 3 / 10) + ")");
+    }
   }
 
   Polynomial parse_sum() {
@@ -178,6 +197,7 @@ class Parser {
         if (!rhs.is_constant()) fail(rhs_pos, "division by a non-constant polynomial");
         const Rational divisor = rhs.constant_term();
         if (divisor == 0) fail(rhs_pos, "division by zero");
+        check_bits(coefficient_bits(acc) + coefficient_bits(rhs), op.pos);
         acc = acc * Polynomial(Rational(1) / divisor);
       }
     }
@@ -204,11 +224,14 @@ class Parser {
         current_.text.find_first_not_of("0123456789") != std::string_view::npos) {
       fail(current_.pos, "exponent must be a non-negative integer");
     }
-    if (current_.text.size() > 9) {
-      fail(current_.pos, "exponent " + std::string(current_.text) + " exceeds the limit " +
+    // Leading zeros do not count: x^0000000064 is x^64.
+    std::string_view digits = current_.text;
+    while (digits.size() > 1 && digits.front() == '0') digits.remove_prefix(1);
+    if (digits.size() > 9) {
+      fail(current_.pos, "exponent " + std::string(digits) + " exceeds the limit " +
                              std::to_string(limits_.max_exponent));
     }
-    const auto exponent = static_cast<std::uint32_t>(std::stoul(std::string(current_.text)));
+    const auto exponent = static_cast<std::uint32_t>(std::stoul(std::string(digits)));
     if (exponent > limits_.max_exponent) {
       fail(current_.pos, "exponent " + std::to_string(exponent) + " exceeds the limit " +
                              std::to_string(limits_.max_exponent));

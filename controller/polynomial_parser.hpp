@@ -35,7 +35,11 @@ struct PolynomialParseLimits {
   std::size_t max_term_products{4000000};  ///< largest term-by-term product count of one multiply
   std::size_t max_nesting{128};          ///< deepest allowed nesting of parentheses and signs
   std::size_t max_length{65536};         ///< longest accepted expression, in characters
+  std::size_t max_coefficient_bits{16384};  ///< largest numerator or denominator of a coefficient, in bits
 };
+
+/// The largest numerator or denominator among p's coefficients, in bits (0 for the zero polynomial).
+std::size_t coefficient_bits(const Polynomial& p);
 
 /// Parses text as a polynomial in the given variables. Grammar: + - * / ^, parentheses, unary
 /// minus; decimals and scientific notation are read exactly; '/' divides by a nonzero constant;

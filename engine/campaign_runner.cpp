@@ -6,11 +6,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 #include <thread>
 
@@ -40,6 +42,26 @@ void remove_or_throw(const fs::path& p) {
   std::error_code ec;
   fs::remove_all(p, ec);
   if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+}
+
+// Removes from runs/ only the run folders a campaign makes (NNNNNN and NNNNNN.tmp, holding a
+// run.json or summary.json, or a staging folder): a user's files there stay, and runs/ too then.
+void remove_run_folders(const fs::path& runs) {
+  std::error_code ec;
+  if (!fs::is_directory(runs, ec)) return;
+  std::vector<fs::path> ours;
+  for (const auto& e : fs::directory_iterator(runs, ec)) {
+    std::string name = e.path().filename().string();
+    const bool staging = name.ends_with(".tmp");
+    if (staging) name.resize(name.size() - 4);
+    const bool digits = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits || !e.is_directory(ec)) continue;
+    if (staging || fs::exists(e.path() / "run.json", ec) || fs::exists(e.path() / "summary.json", ec)) {
+      ours.push_back(e.path());
+    }
+  }
+  for (const auto& p : ours) remove_or_throw(p);
+  if (fs::is_empty(runs, ec)) remove_or_throw(runs);
 }
 
 // The summary of a run that could not start (scenario or controller error): failed, with the
@@ -116,7 +138,13 @@ void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, b
     }
     if (other && !force) throw std::runtime_error(why + "; choose another --out, or pass --force to discard it");
     if (other) {
-      for (const char* name : kCampaignEntries) remove_or_throw(dir / name);
+      for (const char* name : kCampaignEntries) {
+        if (std::string_view(name) == "runs") {
+          remove_run_folders(dir / name);
+        } else if (!fs::is_directory(dir / name, ec)) {
+          remove_or_throw(dir / name);
+        }
+      }
     }
   } else {
     fs::create_directories(dir, ec);

@@ -55,7 +55,13 @@ std::vector<Rational> weight_matrix(const worlds::WeightMatrixSpec& w, std::size
 worlds::ScenarioDiagnostic diagnostic(const worlds::Scenario& s, const std::string& key, const std::string& message,
                                       const std::string& detail = "") {
   worlds::ScenarioDiagnostic d;
-  d.location = worlds::location_of(s, key);
+  // The key's own place, else its closest written parent, else the top of the file.
+  std::string at = key;
+  while (!at.empty() && !s.locations.count(at)) {
+    const std::size_t cut = at.find_last_of(".[");
+    at = cut == std::string::npos ? std::string() : at.substr(0, cut);
+  }
+  d.location = worlds::location_of(s, at);
   d.key_path = key;
   d.message = message;
   d.detail = detail;
@@ -201,7 +207,12 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
   try {
     setup.design = controller::build_design(setup.problem);
   } catch (const controller::DesignError& e) {
-    errors.push_back(diagnostic(s, setup.problem.explicit_design ? "controller.explicit" : "controller", e.what()));
+    const std::string what = e.what();
+    std::string key = setup.problem.explicit_design ? "controller.explicit" : "controller";
+    if (what.starts_with("the exact design")) {  // too large: located at the targets
+      key = what.find("share is formation") != std::string::npos ? "formation" : "patrol";
+    }
+    errors.push_back(diagnostic(s, key, what));
     throw worlds::ScenarioError(errors);
   }
   const auto failures = controller::check_identities(setup.design);

@@ -13,6 +13,7 @@
 
 #include "robots/diff_drive_robot.hpp"
 #include "worlds/arena.hpp"
+#include "worlds/obstacle_distance.hpp"
 #include "worlds/robot_params.hpp"
 
 class btBroadphaseInterface;
@@ -117,13 +118,9 @@ struct BodyDistance {
   std::string obstacle_name;   ///< RobotObstacle only
 };
 
-/// Signed 2D distances between a chassis circle (centre cx, cy; radius r) and a shape (m).
-/// Ellipse: exact point-to-ellipse distance (Newton on Eberly's root function), minus r; exact
-/// for separated bodies, the centre's depth minus r when overlapping. None: +infinity.
-[[nodiscard]] double circle_circle_distance(double ax, double ay, double ar, double bx, double by,
-                                            double br);
-[[nodiscard]] double circle_obstacle_distance(double cx, double cy, double r,
-                                              const worlds::ObstacleGeometry& g);
+/// Signed 2D distances between chassis circles and shapes (worlds/obstacle_distance.hpp).
+using worlds::circle_circle_distance;
+using worlds::circle_obstacle_distance;
 
 /// Checks a configuration without building anything; throws std::invalid_argument with a message
 /// naming the robots / obstacles involved (dt <= 0, solver iterations < 1, bad body parameters,

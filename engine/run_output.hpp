@@ -11,9 +11,30 @@
 namespace hybridnav::engine {
 
 /// Creates dir for a run. A non-empty dir is refused unless force; with force the previous run's
-/// outputs (summary.json, trajectory.csv, events.csv, scenario.yaml, snapshots/, frames/) are
-/// removed and anything else is left alone. Throws std::runtime_error with the reason.
+/// outputs are removed (remove_run_outputs) and anything else is left alone. Throws
+/// std::runtime_error with the reason.
 void prepare_run_directory(const std::filesystem::path& dir, bool force);
+
+/// Checks that dir can take a run's outputs (absent, an empty folder, or with force any folder),
+/// without changing anything. Throws std::runtime_error with the reason.
+void check_run_directory(const std::filesystem::path& dir, bool force);
+
+/// Removes from dir only the files hybridnav writes into a run folder: summary.json,
+/// trajectory.csv, events.csv, scenario.yaml, overview.png, snapshots/t_*.png and
+/// frames/NNNNNN.png (then snapshots/ and frames/ when they are left empty). Returns the removed
+/// paths, relative to dir. Anything else (a user's notes, other pictures) stays.
+std::vector<std::string> remove_run_outputs(const std::filesystem::path& dir);
+
+/// A fresh staging folder beside dir ("DIR.tmp.PID") for a run that appears in dir only when it
+/// is complete; stale staging folders of dead processes are removed first.
+std::filesystem::path make_staging_directory(const std::filesystem::path& dir);
+
+/// Moves a complete run from staging into dir: a rename when dir is absent or empty (or holds
+/// only a previous run's outputs, which are removed first); otherwise, with the user's files in
+/// dir, the previous outputs are removed and the new files moved in one by one, summary.json
+/// last. removed receives what was removed. Throws std::runtime_error.
+void commit_run_directory(const std::filesystem::path& staging, const std::filesystem::path& dir,
+                          std::vector<std::string>& removed);
 
 /// The shortest text that reads back to v ("0.1", "1e-05", "3"); non-finite values are refused.
 std::string format_number(double v);

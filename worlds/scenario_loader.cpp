@@ -1,12 +1,15 @@
 #include "worlds/scenario_loader.hpp"
 
 #include "controller/polynomial_parser.hpp"
+#include "worlds/obstacle_distance.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -82,6 +85,48 @@ ScenarioError single_error(const std::string& file, int line, int column, const 
   return ScenarioError(std::move(diags));
 }
 
+// Offset of the first byte that is not part of a valid UTF-8 sequence, or npos.
+std::size_t first_invalid_utf8(std::string_view t) {
+  std::size_t i = 0;
+  while (i < t.size()) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    std::size_t len = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+      cp = c & 0x1Fu;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      cp = c & 0x0Fu;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      cp = c & 0x07u;
+    } else {
+      return i;
+    }
+    if (i + len > t.size()) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(t[i + k]);
+      if ((cc & 0xC0u) != 0x80u) return i;
+      cp = (cp << 6) | (cc & 0x3Fu);
+    }
+    // Overlong forms, surrogates and code points beyond U+10FFFF.
+    if ((len == 3 && cp < 0x800) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)) || (cp >= 0xD800 && cp <= 0xDFFF)) {
+      return i;
+    }
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+std::string hex_byte(unsigned v) {
+  const char* digits = "0123456789abcdef";
+  return std::string{digits[(v >> 4) & 0xF], digits[v & 0xF]};
+}
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -145,6 +190,12 @@ std::string shortest(double v) {
 
 // ---------- the reader ----------
 
+// Size bounds of one polynomial of a scenario (docs/scenarios.md, "Limits").
+constexpr std::size_t kMaxPolynomialTerms = 2000;
+constexpr std::uint32_t kMaxPolynomialDegree = 32;
+// Largest scenario file read (bytes).
+constexpr std::uintmax_t kMaxScenarioFileBytes = 16u << 20;
+
 struct NumberRule {
   enum class Kind { Any, Positive, NonNegative, Fraction01Open, AtLeastOne };
   Kind kind{Kind::Any};
@@ -153,8 +204,32 @@ struct NumberRule {
 class Reader {
  public:
   Reader(std::string file, std::string_view text, std::vector<ScenarioDiagnostic>& diags,
-         std::map<std::string, SourceLocation>& locations)
-      : file_(std::move(file)), text_(text), diags_(diags), locations_(locations) {}
+         std::map<std::string, SourceLocation>& locations, std::vector<ScenarioOverride> overrides = {})
+      : file_(std::move(file)), text_(text), diags_(diags), locations_(locations), overrides_(std::move(overrides)) {}
+
+  /// The last --set override that wrote below key path (path itself a map it created), or nullptr.
+  const ScenarioOverride* override_below(const std::string& path) const {
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+      const std::string& k = it->key_path;
+      if (path.empty() || (k.size() > path.size() && k.compare(0, path.size(), path) == 0 &&
+                           (k[path.size()] == '.' || k[path.size()] == '['))) {
+        return &*it;
+      }
+    }
+    return nullptr;
+  }
+
+  /// The --set override that wrote key path (or a parent of it), or nullptr.
+  const ScenarioOverride* override_for(const std::string& path) const {
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+      const std::string& k = it->key_path;
+      if (path == k || (path.size() > k.size() && path.compare(0, k.size(), k) == 0 &&
+                        (path[k.size()] == '.' || path[k.size()] == '['))) {
+        return &*it;
+      }
+    }
+    return nullptr;
+  }
 
   SourceLocation loc(const YAML::Node& n) const {
     const YAML::Mark m = n.Mark();
@@ -165,7 +240,17 @@ class Reader {
   void error(const SourceLocation& at, const std::string& path, const std::string& message,
              const std::string& detail = "") {
     if (diags_.size() >= kMaxDiagnostics) return;
-    diags_.push_back(ScenarioDiagnostic{at, path, message, detail});
+    // A value written by --set is located at the override, not at a line of the file; so is a
+    // map that only an override created (it has no place in the file).
+    const ScenarioOverride* o = override_for(path);
+    if (o == nullptr && at.line == 0 && at.file == file_) o = override_below(path);
+    if (o != nullptr) {
+      diags_.push_back(ScenarioDiagnostic{override_location(*o), path, message, ""});
+    } else if (at.line == 0 && at.file == file_) {
+      diags_.push_back(ScenarioDiagnostic{SourceLocation{file_, 1, 1}, path, message, detail});
+    } else {
+      diags_.push_back(ScenarioDiagnostic{at, path, message, detail});
+    }
     if (diags_.size() == kMaxDiagnostics) {
       diags_.push_back(ScenarioDiagnostic{at, "", "too many errors; stopping here", ""});
     }
@@ -175,7 +260,10 @@ class Reader {
     error(loc(at), path, message, detail);
   }
 
-  void remember(const std::string& path, const YAML::Node& n) { locations_[path] = loc(n); }
+  void remember(const std::string& path, const YAML::Node& n) {
+    const ScenarioOverride* o = override_for(path);
+    locations_[path] = o != nullptr ? override_location(*o) : loc(n);
+  }
   /// Where a remembered key path was written (the file alone when unknown).
   SourceLocation location(const std::string& path) const {
     const auto it = locations_.find(path);
@@ -415,6 +503,10 @@ class Reader {
     remember(p, n);
     if (n.IsScalar() && n.Scalar().find("pi") != std::string::npos) {
       const auto v = parse_pi_expression(n.Scalar());
+      if (v && !std::isfinite(*v)) {
+        error(n, p, "angle '" + n.Scalar() + "' is not a finite number");
+        return false;
+      }
       if (v) {
         out = *v;
         return true;
@@ -466,12 +558,14 @@ class Reader {
     }
     const std::string text = n.Scalar();
     try {
-      return PolynomialText{text, controller::parse_polynomial(text, vars)};
+      PolynomialText out{text, controller::parse_polynomial(text, vars)};
+      if (!check_polynomial_size(n, path, out)) return std::nullopt;
+      return out;
     } catch (const PolynomialParseError& e) {
       SourceLocation at = loc(n);
       const int offset = text_offset(n);
       std::string detail;
-      if (offset >= 0 && at.line > 0) {
+      if (offset >= 0 && at.line > 0 && override_for(path) == nullptr) {
         at.column += offset + static_cast<int>(e.column()) - 1;
         // Show the source line with the caret under the offending character.
         detail = source_line(at.line) + "\n" + std::string(static_cast<std::size_t>(at.column - 1), ' ') + "^";
@@ -484,6 +578,35 @@ class Reader {
       error(n, path, std::string("cannot read polynomial: ") + e.what());
       return std::nullopt;
     }
+  }
+
+  /// Bounds on a polynomial's size that keep the exact design (Algorithm 1) and the double
+  /// evaluation of the controller in reach: terms, total degree, coefficients within double range.
+  bool check_polynomial_size(const YAML::Node& n, const std::string& path, const PolynomialText& p) {
+    if (p.polynomial.term_count() > kMaxPolynomialTerms) {
+      error(n, path, "polynomial '" + abbreviated(p.text) + "' has " + std::to_string(p.polynomial.term_count()) +
+                         " terms once expanded; at most " + std::to_string(kMaxPolynomialTerms) + " are supported");
+      return false;
+    }
+    if (p.polynomial.degree() > kMaxPolynomialDegree) {
+      error(n, path, "polynomial '" + abbreviated(p.text) + "' has total degree " +
+                         std::to_string(p.polynomial.degree()) + "; at most " + std::to_string(kMaxPolynomialDegree) +
+                         " is supported");
+      return false;
+    }
+    for (const auto& [m, c] : p.polynomial.terms()) {
+      const double d = controller::to_double_nearest(c);
+      if (!std::isfinite(d)) {
+        error(n, path, "polynomial '" + abbreviated(p.text) + "' has a coefficient beyond the range of a double (" +
+                           "about 1.8e308); the controller evaluates it in double precision");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  static std::string abbreviated(const std::string& text) {
+    return text.size() <= 60 ? text : text.substr(0, 57) + "...";
   }
 
   /// An exact rational constant: a number or a fraction like "1/4".
@@ -513,13 +636,23 @@ class Reader {
   }
 
   const std::string& file() const { return file_; }
+  /// Whether a key path was written (in the file or by --set).
+  bool knows(const std::string& path) const { return locations_.count(path) > 0; }
+  /// Whether no more errors are recorded.
+  bool full() const { return diags_.size() >= kMaxDiagnostics; }
+  bool has_errors() const { return !diags_.empty(); }
 
  private:
+  static SourceLocation override_location(const ScenarioOverride& o) {
+    return SourceLocation{"--set '" + o.key_path + "=" + o.value + "'", 0, 0};
+  }
+
   static constexpr std::size_t kMaxDiagnostics = 200;
   std::string file_;
   std::string_view text_;
   std::vector<ScenarioDiagnostic>& diags_;
   std::map<std::string, SourceLocation>& locations_;
+  std::vector<ScenarioOverride> overrides_;
 };
 
 // ---------- sections ----------
@@ -1278,8 +1411,13 @@ void read_snapshots(Reader& r, const YAML::Node& root, Scenario& s) {
     }
     std::sort(sn.times_s.begin(), sn.times_s.end());
   }
-  r.integer(n, path, "width_px", sn.width_px, 16, 16384);
-  r.integer(n, path, "height_px", sn.height_px, 16, 16384);
+  // What the renderer can draw (cli/render_command.cpp): sides of 33 px and more, 40 million px at most.
+  r.integer(n, path, "width_px", sn.width_px, 33, 16384);
+  r.integer(n, path, "height_px", sn.height_px, 33, 16384);
+  if (static_cast<long long>(sn.width_px) * sn.height_px > 40'000'000) {
+    r.error(n, path, "a " + std::to_string(sn.width_px) + "x" + std::to_string(sn.height_px) +
+                         " px snapshot is more than 40 million px");
+  }
   r.number(n, path, "trail_s", sn.trail_s, {NumberRule::Kind::NonNegative});
 }
 
@@ -1295,6 +1433,193 @@ void read_metrics(Reader& r, const YAML::Node& root, Scenario& s) {
   r.number(n, path, "too_close_m", m.too_close_m, {NumberRule::Kind::NonNegative});
   r.number(n, path, "too_close_offset_m", m.too_close_offset_m);
   read_pair(r, n, path, "laps_center_m", m.laps_center_x_m, m.laps_center_y_m, {});
+}
+
+// ---------- step counts ----------
+
+// Largest number of integration steps (kinematic) or physics steps a run may take, like the
+// cap of 1e8 control ticks: a tiny step must be refused before a run that would never end.
+constexpr double kMaxRunSteps = 1e8;
+
+void check_step_counts(Reader& r, const Scenario& s) {
+  const double T = s.timing.duration_s;
+  const auto check = [&](const std::string& step_key, double step_s, const std::string& what) {
+    if (!(T / step_s <= kMaxRunSteps)) {
+      const std::string key = r.knows(step_key) ? step_key : "timing.duration_s";
+      r.error(r.location(key), key,
+              what + " " + shortest(step_s) + " s gives duration_s / step = " + shortest(T / step_s) +
+                  " steps; a run takes at most 1e8 (a larger step or a shorter run)");
+    }
+  };
+  using I = KinematicSpec::Integrator;
+  if (s.kinematic.integrator == I::Adaptive) check("kinematic.max_step_s", s.kinematic.max_step_s, "max_step_s");
+  if (s.kinematic.integrator == I::FixedStep) check("kinematic.fixed_step_s", s.kinematic.fixed_step_s, "fixed_step_s");
+  const double physics_dt = s.timing.control_period_s / s.timing.physics_substeps;
+  if (!(T / physics_dt <= kMaxRunSteps)) {
+    const std::string key = r.knows("timing.physics_substeps") ? "timing.physics_substeps"
+                            : r.knows("timing.physics_dt_s")   ? "timing.physics_dt_s"
+                                                                : "timing.duration_s";
+    r.error(r.location(key), key,
+            "the physics step " + shortest(physics_dt) + " s gives " + shortest(T / physics_dt) +
+                " physics steps; a run takes at most 1e8");
+  }
+}
+
+// ---------- physical checks ----------
+
+std::string robot_label(const Scenario& s, std::size_t i) {
+  std::string label = "robot " + std::to_string(i + 1);
+  if (!s.robots[i].name.empty()) label += " ('" + s.robots[i].name + "')";
+  return label;
+}
+
+// A position in messages, to 6 significant digits (an axle at 0.19999999999999998 reads 0.2).
+std::string point_text(double x, double y) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", x, y);
+  return buf;
+}
+
+// The physical range checks the physics world makes (engine/physics_world.cpp, validate_config;
+// robots/diff_drive_robot.cpp, validate_body_params), made here so that each error names the
+// file:line:col and the key path it comes from. Run on a scenario that read without errors.
+void check_physical_setup(Reader& r, const Scenario& s) {
+  // The first of the key paths that was written, else the last one.
+  const auto first_known = [&](std::initializer_list<std::string> paths) {
+    for (const auto& p : paths) {
+      if (r.knows(p)) return p;
+    }
+    return *(paths.end() - 1);
+  };
+  std::set<std::string> reported;  // a robot_defaults error is reported once, not per robot
+  const auto report = [&](const std::string& path, const std::string& message) {
+    if (!reported.insert(path + "\n" + message).second) return;
+    r.error(r.location(path), path, message);
+  };
+
+  // Each robot's body: the caster and the centre of mass (static stability on two wheels and a caster).
+  for (std::size_t i = 0; i < s.robots.size() && !r.full(); ++i) {
+    const RobotBodyParams& b = s.robots[i].body;
+    const std::string rp = item_path("robots", i);
+    const auto body_key = [&](const char* key) {
+      const std::string k = std::string("body.") + key;
+      return first_known({rp + "." + k, "robot_defaults." + k, rp});
+    };
+    // A robot_defaults value is reported once, for every robot that takes it.
+    const auto who_for = [&](const std::string& key) {
+      return key.starts_with("robot_defaults") ? std::string("the robots' body") : robot_label(s, i);
+    };
+    const std::string caster_key = body_key("caster_offset_m");
+    if (b.caster_offset_m == 0.0) {
+      report(caster_key, who_for(caster_key) + ": the caster must be off the wheel axle (caster_offset_m = 0)");
+    } else if (std::abs(b.caster_offset_m) + b.caster_radius_m > b.chassis_radius_m) {
+      report(caster_key,
+             who_for(caster_key) + ": the caster sphere must lie within the chassis footprint: |caster_offset_m| + caster_radius_m = " +
+                 shortest(std::abs(b.caster_offset_m) + b.caster_radius_m) + " m is more than chassis_radius_m = " +
+                 shortest(b.chassis_radius_m) + " m");
+    } else {
+      const bool same_side =
+          b.chassis_com_x_m == 0.0 || ((b.chassis_com_x_m > 0.0) == (b.caster_offset_m > 0.0));
+      if (!same_side || std::abs(b.chassis_com_x_m) >= std::abs(b.caster_offset_m)) {
+        const std::string com_key = body_key("chassis_com_x_m");
+        report(com_key,
+               who_for(com_key) + ": the centre of mass (chassis_com_x_m = " + shortest(b.chassis_com_x_m) +
+                   " m) must lie between the wheel axle and the caster (caster_offset_m = " +
+                   shortest(b.caster_offset_m) + " m)");
+      }
+    }
+  }
+
+  // Ground patches: friction within Bullet's cap, no two overlapping.
+  for (std::size_t i = 0; i < s.ground.patches.size() && !r.full(); ++i) {
+    const FrictionPatch& p = s.ground.patches[i];
+    const std::string pp = item_path("ground.patches", i);
+    if (p.wheel_friction > 10.0) {
+      report(first_known({pp + ".wheel_friction", pp}),
+             "must be at most 10 (Bullet's friction cap), got " + shortest(p.wheel_friction));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const FrictionPatch& q = s.ground.patches[j];
+      if (p.x_min_m < q.x_max_m && q.x_min_m < p.x_max_m && p.y_min_m < q.y_max_m && q.y_min_m < p.y_max_m) {
+        report(pp, "overlaps ground.patches[" + std::to_string(j + 1) +
+                       "] (the wheel friction there would be ambiguous)");
+      }
+    }
+  }
+
+  // Robot placement: the chassis circle around the wheel axle (P minus the look-ahead L along the
+  // heading) inside the arena, clear of the obstacle bodies and of the other robots.
+  const Arena& a = s.arena;
+  std::vector<Pose2> axle(s.robots.size());
+  std::vector<bool> placed(s.robots.size(), false);
+  for (std::size_t i = 0; i < s.robots.size() && !r.full(); ++i) {
+    const RobotSpec& rb = s.robots[i];
+    const std::string rp = item_path("robots", i);
+    const std::string who = robot_label(s, i);
+    const double L = rb.lookahead_m;
+    const double R = rb.body.chassis_radius_m;
+    axle[i] = Pose2{rb.initial.x_m - L * std::cos(rb.initial.theta_rad), rb.initial.y_m - L * std::sin(rb.initial.theta_rad),
+                    rb.initial.theta_rad};
+    const std::string where = "its chassis (radius " + shortest(R) + " m) around the wheel axle at " +
+                              point_text(axle[i].x_m, axle[i].y_m) + " (P at " +
+                              point_text(rb.initial.x_m, rb.initial.y_m) + " minus the look-ahead " + shortest(L) +
+                              " m along the heading)";
+    if (!std::isfinite(axle[i].x_m) || !std::isfinite(axle[i].y_m)) {
+      report(first_known({rp + ".x_m", rp}), who + ": the wheel axle position " + point_text(axle[i].x_m, axle[i].y_m) +
+                                                 " is not finite (P at " + point_text(rb.initial.x_m, rb.initial.y_m) +
+                                                 ", look-ahead " + shortest(L) + " m)");
+      continue;
+    }
+    if (!(axle[i].x_m - R >= a.x_min_m && axle[i].x_m + R <= a.x_max_m && axle[i].y_m - R >= a.y_min_m &&
+          axle[i].y_m + R <= a.y_max_m)) {
+      const bool x_out = !(axle[i].x_m - R >= a.x_min_m && axle[i].x_m + R <= a.x_max_m);
+      report(first_known({rp + (x_out ? ".x_m" : ".y_m"), rp}),
+             who + ": " + where + " is not inside the arena [" + shortest(a.x_min_m) + ", " + shortest(a.x_max_m) +
+                 "] x [" + shortest(a.y_min_m) + ", " + shortest(a.y_max_m) + "]");
+      continue;
+    }
+    placed[i] = true;
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      const double d = circle_obstacle_distance(axle[i].x_m, axle[i].y_m, R, s.obstacles[k].geometry);
+      if (d < 0.0) {
+        report(rp, who + ": " + where + " overlaps the body of obstacle '" + s.obstacles[k].name + "' (obstacles[" +
+                       std::to_string(k + 1) + "]) by " + shortest(-d) + " m");
+      }
+    }
+  }
+  // Pairs: a sweep over x keeps this near-linear for spread-out robots (1000 robots in well under a second).
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    if (placed[i]) order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t u, std::size_t v) {
+    return axle[u].x_m < axle[v].x_m || (axle[u].x_m == axle[v].x_m && u < v);
+  });
+  double max_r = 0.0;
+  for (std::size_t i : order) max_r = std::max(max_r, s.robots[i].body.chassis_radius_m);
+  std::vector<std::pair<std::size_t, std::size_t>> overlaps;
+  for (std::size_t u = 0; u < order.size(); ++u) {
+    const std::size_t i = order[u];
+    for (std::size_t v = u + 1; v < order.size() && axle[order[v]].x_m - axle[i].x_m <= 2.0 * max_r; ++v) {
+      const std::size_t j = order[v];
+      const double d = circle_circle_distance(axle[i].x_m, axle[i].y_m, s.robots[i].body.chassis_radius_m, axle[j].x_m,
+                                              axle[j].y_m, s.robots[j].body.chassis_radius_m);
+      if (d < 0.0) overlaps.emplace_back(std::min(i, j), std::max(i, j));
+    }
+    if (overlaps.size() > 200) break;
+  }
+  std::sort(overlaps.begin(), overlaps.end(), [](const auto& p, const auto& q) {
+    return p.second < q.second || (p.second == q.second && p.first < q.first);
+  });
+  for (const auto& [i, j] : overlaps) {
+    if (r.full()) break;
+    const double d = circle_circle_distance(axle[i].x_m, axle[i].y_m, s.robots[i].body.chassis_radius_m, axle[j].x_m,
+                                            axle[j].y_m, s.robots[j].body.chassis_radius_m);
+    report(item_path("robots", j),
+           robot_label(s, i) + " and " + robot_label(s, j) + ": their chassis around the wheel axles at " +
+               point_text(axle[i].x_m, axle[i].y_m) + " and " + point_text(axle[j].x_m, axle[j].y_m) +
+               " overlap by " + shortest(-d) + " m");
+  }
 }
 
 // Applies one override to the YAML tree, creating maps on the way.
@@ -1365,6 +1690,30 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
   Scenario s;
   s.source_file = file_name;
   std::vector<ScenarioDiagnostic> diags;
+  const auto override_file = [](const ScenarioOverride& o) { return "--set '" + o.key_path + "=" + o.value + "'"; };
+  // Text is UTF-8: an invalid byte would end up in names and messages that no JSON reader accepts.
+  if (const std::size_t bad = first_invalid_utf8(yaml_text); bad != std::string_view::npos) {
+    int line = 1;
+    int column = 1;
+    for (std::size_t i = 0; i < bad; ++i) {
+      if (yaml_text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    throw single_error(file_name, line, column, "",
+                       "invalid UTF-8 (byte 0x" + hex_byte(static_cast<unsigned char>(yaml_text[bad])) +
+                           "): scenario files are UTF-8 text");
+  }
+  for (const auto& o : overrides) {
+    const std::string both = o.key_path + "=" + o.value;
+    if (const std::size_t bad = first_invalid_utf8(both); bad != std::string_view::npos) {
+      throw single_error("--set", 0, 0, "", "invalid UTF-8 (byte 0x" + hex_byte(static_cast<unsigned char>(both[bad])) +
+                                                 ") in an override");
+    }
+  }
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml_text));
@@ -1378,10 +1727,10 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     try {
       apply_override(root, o);
     } catch (const std::exception& e) {
-      throw single_error(file_name, 0, 0, o.key_path, e.what());
+      throw single_error(override_file(o), 0, 0, o.key_path, e.what());
     }
   }
-  Reader r(file_name, yaml_text, diags, s.locations);
+  Reader r(file_name, yaml_text, diags, s.locations, overrides);
   try {
     if (!root.IsDefined() || root.IsNull()) {
       r.error(SourceLocation{file_name, 1, 1}, "", "the file is empty: expected a scenario (a map with 'version' and 'robots')");
@@ -1423,8 +1772,10 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
       r.error(root, "", "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set");
     }
     if (s.noise.delay_ticks > 0 && s.noise.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
-      r.error(root, "noise.delay_ticks", "the delay is longer than the run");
+      r.error(r.location("noise.delay_ticks"), "noise.delay_ticks", "the delay is longer than the run");
     }
+    check_step_counts(r, s);
+    if (!r.has_errors()) check_physical_setup(r, s);
   } catch (const ScenarioError&) {
     throw;
   } catch (const std::exception& e) {
@@ -1435,13 +1786,26 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
 }
 
 Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw single_error(path, 0, 0, "", "is a folder, not a scenario file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw single_error(path, 0, 0, "", "cannot open the file");
   }
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return load_scenario_text(buf.str(), path, overrides);
+  // Read at most the cap (and one byte more to tell): /dev/zero or a pipe has no size to ask.
+  std::string text;
+  std::vector<char> chunk(1 << 16);
+  while (in && text.size() <= kMaxScenarioFileBytes) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (text.size() > kMaxScenarioFileBytes) {
+    throw single_error(path, 0, 0, "", "the file is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
+                                           " MiB; a scenario file is at most that long");
+  }
+  return load_scenario_text(text, path, overrides);
 }
 
 // ---------- emitting ----------

@@ -369,10 +369,11 @@ TEST_CASE("shards run by GNU parallel merge to the same campaign.csv", "[campaig
 
 TEST_CASE("failed runs are recorded with their reason and the sweep completes", "[campaign][cli]") {
   TempDir tmp;
-  // Robot 1 at x = -1.45 is beyond the wall x = -1.4: that cell's controller cannot be built.
+  // Robot 1 at x = -1.42 is beyond the wall x = -1.4 (its chassis still inside the arena, which the
+  // loader checks): that cell's controller cannot be built.
   Result r = run_hybridnav("sweep " + scenario() +
                            " --mode kinematic --set 'snapshots.times_s=[]' --set timing.duration_s=3"
-                           " --set 'robots[1].x_m=-1.0,-1.45' --runs 2 --seed 1 --quiet --out " +
+                           " --set 'robots[1].x_m=-1.0,-1.42' --runs 2 --seed 1 --quiet --out " +
                            (tmp.path / "grid").string(),
                        tmp.path);
   REQUIRE(r.code == 0);
@@ -386,7 +387,7 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
     if (i < 2) {
       CHECK_THAT(line, Catch::Contains(",-1.0,") && Catch::Contains(",ok,,"));
     } else {
-      CHECK_THAT(line, Catch::Contains(",-1.45,") && Catch::Contains(",failed,") &&
+      CHECK_THAT(line, Catch::Contains(",-1.42,") && Catch::Contains(",failed,") &&
                            Catch::Contains("setup failed: example3.yaml:") && Catch::Contains(",false,"));
     }
   }

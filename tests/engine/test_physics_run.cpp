@@ -154,24 +154,30 @@ TEST_CASE("physics: noise streams are independent per robot and per source", "[p
 }
 
 TEST_CASE("physics: bad input fails cleanly before any stepping", "[physics][errors]") {
-  auto physics_error = [](const std::vector<std::string>& sets) -> std::string {
+  auto load_error = [](const std::vector<std::string>& sets) -> std::string {
     try {
-      engine::validate_config(engine::physics_config(load("experiment2.yaml", sets)));
-    } catch (const std::invalid_argument& e) {
+      load("experiment2.yaml", sets);
+    } catch (const worlds::ScenarioError& e) {
       return e.what();
     }
     return "";
   };
+  // The scenario loader makes the physics world's placement checks, located at the robots.
   // P points 0.305 m apart (no barrier collision) but bodies overlapping: robot 1 faces west,
   // robot 2 east, so their axles are 0.105 m apart.
-  CHECK_THAT(physics_error({"robots[1].x_m=0", "robots[1].y_m=0", "robots[1].theta_rad=pi", "robots[2].x_m=0.305",
-                            "robots[2].y_m=0", "robots[2].theta_rad=0"}),
-             Catch::Contains("robot 1") && Catch::Contains("robot 2"));
+  CHECK_THAT(load_error({"robots[1].x_m=0", "robots[1].y_m=0", "robots[1].theta_rad=pi", "robots[2].x_m=0.305",
+                         "robots[2].y_m=0", "robots[2].theta_rad=0"}),
+             Catch::Contains("robot 1 and robot 2: their chassis around the wheel axles") &&
+                 Catch::Contains("error: robots[2]: "));
   // A robot outside the arena.
-  CHECK_THAT(physics_error({"arena.x_max_m=0.45"}), Catch::Contains("robot 3") && Catch::Contains("arena"));
-  // A run of such a world fails before its first step and says why.
+  CHECK_THAT(load_error({"arena.x_max_m=0.45"}), Catch::Contains("robot 3") && Catch::Contains("arena"));
+  // The physics world checks again (a scenario changed after loading): a run of such a world
+  // fails before its first step and says why.
+  worlds::Scenario s = load("experiment2.yaml", {});
+  s.arena.x_max_m = 0.45;
+  CHECK_THROWS_WITH(engine::validate_config(engine::physics_config(s)),
+                    Catch::Contains("robot 3") && Catch::Contains("arena"));
   const auto out = fresh_dir("physics-bad");
-  const worlds::Scenario s = load("experiment2.yaml", {"arena.x_max_m=0.45"});
   const engine::RunResult r = run(s, engine::RunMode::Physics, out);
   CHECK_FALSE(r.ok);
   CHECK_THAT(r.error, Catch::Contains("robot 3"));
