@@ -217,9 +217,23 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
       const auto extra = perturbation_overrides(s, offsets, plan.spec.perturb_pose_sigma_m,
                                                 plan.spec.perturb_heading_sigma_rad);
       overrides.insert(overrides.end(), extra.begin(), extra.end());
-      loaded = false;
-      s = worlds::load_scenario_text(plan.scenario_text, plan.scenario_file, overrides);
-      loaded = true;
+      worlds::Scenario unperturbed = std::move(s);
+      try {
+        s = worlds::load_scenario_text(plan.scenario_text, plan.scenario_file, overrides);
+      } catch (const worlds::ScenarioError&) {
+        // The loader refuses the start (a chassis outside the arena, on another, ...): keep the
+        // infeasible start for inspection, the scenario with the perturbed poses.
+        s = std::move(unperturbed);
+        for (std::size_t i = 0; i < s.robots.size() && i < offsets.size(); ++i) {
+          auto& p = s.robots[i].initial;
+          if (plan.spec.perturb_pose_sigma_m > 0) {
+            p.x_m += offsets[i].dx_m;
+            p.y_m += offsets[i].dy_m;
+          }
+          if (plan.spec.perturb_heading_sigma_rad > 0) p.theta_rad += offsets[i].dtheta_rad;
+        }
+        throw;
+      }
     }
     setup = build_controller(s);
   } catch (const std::exception& e) {

@@ -414,8 +414,10 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
   csv = slurp(tmp.path / "big/campaign.csv");
   CHECK(count_lines(csv) == 7);
   failed = 0;
-  const std::string reason = "setup failed (perturbed start): example3.yaml:";
-  for (std::size_t p = csv.find(reason); p != std::string::npos; p = csv.find(reason, p + 1)) ++failed;
+  // Located in the file, or at the perturbation's override when the loader refuses the start.
+  for (const std::string reason : {"setup failed (perturbed start): example3.yaml:", "setup failed (perturbed start): --set 'robots["}) {
+    for (std::size_t p = csv.find(reason); p != std::string::npos; p = csv.find(reason, p + 1)) ++failed;
+  }
   CHECK(failed == 6);
   failed = 0;
   for (std::size_t p = csv.find(",failed,"); p != std::string::npos; p = csv.find(",failed,", p + 1)) ++failed;

@@ -260,7 +260,7 @@ TEST_CASE("the physics checks are located: arena, obstacles, robots, caster, pat
   }
 }
 
-TEST_CASE("--set errors point at the override, not at a line of the file", "[hostile]") {
+TEST_CASE("override errors point at the --set, not at a line of the file", "[hostile]") {
   const std::string text = "# a comment\n" + one_robot("");
   auto e = load_errors(text, {{"timing.duration_s", "-1"}});
   REQUIRE(e.size() == 1);
@@ -357,7 +357,7 @@ TEST_CASE("merge refuses a summary whose status is not a run status", "[hostile]
   CHECK_THAT(o.output, Catch::Contains("is not a run status"));
 }
 
-TEST_CASE("--force removes only what hybridnav wrote, and says so", "[hostile]") {
+TEST_CASE("run and sweep with --force remove only what hybridnav wrote, and say so", "[hostile]") {
   const fs::path dir = scratch("force");
   const fs::path out = dir / "run";
   const std::string run = "run scenarios/paper/example3.yaml --mode kinematic --set timing.duration_s=1 "

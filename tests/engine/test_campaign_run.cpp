@@ -281,7 +281,9 @@ TEST_CASE("failed runs are recorded with their reason and the campaign completes
       CHECK(rec.summary.status == RunStatus::Failed);
       CHECK(rec.summary.failure_stage == "setup");
       CHECK_THAT(rec.summary.error.value_or(""), Catch::StartsWith("setup failed (perturbed start): "));
-      CHECK_THAT(rec.summary.error.value_or(""), Catch::Contains("example3.yaml"));
+      // Located in the file, or (a chassis outside the arena, refused by the loader) at the
+      // perturbation's override of the robot's position.
+      CHECK_THAT(rec.summary.error.value_or(""), Catch::Contains("example3.yaml") || Catch::Contains("--set 'robots["));
       CHECK_FALSE(rec.summary.min_pair_distance_m.has_value());
       CHECK_FALSE(rec.summary.collisions.has_value());
       CHECK(fs::exists(rec.dir / "scenario.yaml"));  // the infeasible start, for inspection
