@@ -245,7 +245,14 @@ CommandRunner add_sweep_command(CLI::App& app) {
     }
     const fs::path dir = o->out;
     try {
-      engine::prepare_campaign_directory(plan, dir, o->force);
+      const std::vector<std::string> removed = engine::prepare_campaign_directory(plan, dir, o->force);
+      if (!removed.empty()) {
+        std::cerr << "hybridnav sweep: --force discarded another campaign in " << dir.string() << ": removed "
+                  << removed.size() << " of its files and run folders:";
+        for (std::size_t i = 0; i < removed.size() && i < 12; ++i) std::cerr << " " << removed[i];
+        if (removed.size() > 12) std::cerr << " ...";
+        std::cerr << "\n";
+      }
     } catch (const std::exception& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kInvalidInput);

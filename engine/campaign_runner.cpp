@@ -46,7 +46,7 @@ void remove_or_throw(const fs::path& p) {
 
 // Removes from runs/ only the run folders a campaign makes (NNNNNN and NNNNNN.tmp, holding a
 // run.json or summary.json, or a staging folder): a user's files there stay, and runs/ too then.
-void remove_run_folders(const fs::path& runs) {
+void remove_run_folders(const fs::path& runs, std::vector<std::string>& removed) {
   std::error_code ec;
   if (!fs::is_directory(runs, ec)) return;
   std::vector<fs::path> ours;
@@ -60,7 +60,11 @@ void remove_run_folders(const fs::path& runs) {
       ours.push_back(e.path());
     }
   }
-  for (const auto& p : ours) remove_or_throw(p);
+  std::sort(ours.begin(), ours.end());
+  for (const auto& p : ours) {
+    remove_or_throw(p);
+    removed.push_back("runs/" + p.filename().string() + "/");
+  }
   if (fs::is_empty(runs, ec)) remove_or_throw(runs);
 }
 
@@ -113,7 +117,8 @@ nlohmann::json read_json_file(const fs::path& path) {
   }
 }
 
-void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force) {
+std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force) {
+  std::vector<std::string> removed;
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw std::runtime_error("--out " + dir.string() + " exists and is not a folder");
@@ -140,9 +145,10 @@ void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, b
     if (other) {
       for (const char* name : kCampaignEntries) {
         if (std::string_view(name) == "runs") {
-          remove_run_folders(dir / name);
-        } else if (!fs::is_directory(dir / name, ec)) {
+          remove_run_folders(dir / name, removed);
+        } else if (fs::is_regular_file(dir / name, ec)) {
           remove_or_throw(dir / name);
+          removed.push_back(name);
         }
       }
     }
@@ -154,6 +160,7 @@ void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, b
   if (ec) throw std::runtime_error("cannot create " + (dir / "runs").string() + ": " + ec.message());
   write_file_atomically(dir / "scenario.yaml", plan.scenario_text);
   write_file_atomically(dir / "plan.json", plan_to_json(plan).dump(1) + "\n");
+  return removed;
 }
 
 bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t index, bool retry_failed) {

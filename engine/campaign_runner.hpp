@@ -14,14 +14,18 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace hybridnav::engine {
 
 /// Writes DIR/plan.json and DIR/scenario.yaml (the scenario's bytes) and creates DIR/runs/.
 /// A DIR whose plan.json has another plan hash, or a non-empty DIR without plan.json, is refused
 /// (std::runtime_error) unless force; with force the other campaign's files are removed (files
-/// that are not a campaign's are left alone). Several shards may share one DIR.
-void prepare_campaign_directory(const CampaignPlan& plan, const std::filesystem::path& dir, bool force);
+/// that are not a campaign's are left alone; in runs/ only run folders). Several shards may share
+/// one DIR.
+/// Returns what force removed of another campaign (paths relative to dir; empty otherwise).
+std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, const std::filesystem::path& dir,
+                                                    bool force);
 
 /// Whether DIR/runs/<name> holds a finished run of this plan (run.json with the plan's hash and
 /// the index, and a summary.json). With retry_failed, failed runs do not count as finished.

@@ -387,7 +387,9 @@ TEST_CASE("run and sweep with --force remove only what hybridnav wrote, and say 
   std::ofstream(c / "runs" / "README.txt") << "mine";
   fs::create_directories(c / "runs" / "analysis");
   std::ofstream(c / "runs" / "analysis" / "fit.py") << "mine";
-  REQUIRE(run_cli(sweep + " --seed 2 --force").status == 0);
+  const Outcome swept = run_cli(sweep + " --seed 2 --force");
+  REQUIRE(swept.status == 0);
+  CHECK_THAT(swept.output, Catch::Contains("--force discarded another campaign") && Catch::Contains("runs/000000/"));
   CHECK(read_text(c / "runs" / "README.txt") == "mine");
   CHECK(read_text(c / "runs" / "analysis" / "fit.py") == "mine");
   CHECK(nlohmann::json::parse(read_text(c / "runs" / "000000" / "summary.json"))["seed"] != nullptr);
@@ -422,6 +424,10 @@ TEST_CASE("kill tests: a single run killed at random moments leaves its folder a
     if (!fs::exists(out)) {
       CHECK(run_cli("run scenarios/paper/experiment2.yaml --quiet --set timing.duration_s=0.2 --out " + out.string())
                 .status == 0);
+    }
+    // The killed run's staging folder is gone (renamed into place, or removed by the rerun).
+    for (const auto& e : fs::directory_iterator(dir)) {
+      CHECK_FALSE(e.path().filename().string().starts_with(out.filename().string() + ".tmp."));
     }
   }
 }
