@@ -424,7 +424,7 @@ Design build_design(const NavigationProblem& problem) {
                             : "target " + std::to_string(work.worst_target + 1);
     if (label.size() > 80) label = label.substr(0, 77) + "...";
     char figure[64];
-    std::snprintf(figure, sizeof figure, "%.2g", work.term_products);
+    std::snprintf(figure, sizeof figure, "%.3g", work.term_products);
     char limit[64];
     std::snprintf(limit, sizeof limit, "%.2g", kMaxDesignTermProducts);
     throw DesignError("the exact design (Algorithm 1 and its identity checks) would take about " + std::string(figure) +

@@ -48,8 +48,9 @@ struct DesignWork {
 /// shared variables), without doing it.
 DesignWork estimate_design_work(const NavigationProblem& problem);
 
-/// Largest estimated work build_design accepts (term products): a few seconds at most.
-inline constexpr double kMaxDesignTermProducts = 3e7;
+/// Largest estimated work build_design accepts (term products): about 2 s (measured 0.5-0.7 us
+/// per estimated product for (x1 + y1 + x2 + y2 + x3 + y3 + 1)^4 and ^5).
+inline constexpr double kMaxDesignTermProducts = 3e6;
 
 /// Builds the design: the explicit data when the problem has them, else the closed form with W.
 /// Throws DesignError, naming the largest target polynomial, when the estimated work exceeds

@@ -132,6 +132,11 @@ TEST_CASE("exact work is bounded: large expansions are refused quickly, naming t
              Catch::Contains("term products of rational arithmetic, more than the limit"));
   CHECK_THAT(validate_errors(three_robots("(x1 + y1 + x2 + y2 + x3 + y3 + 1)^7 - 1")),
              Catch::Contains("formation 1 (1715 terms, degree 7)"));
+  // 461 terms, degree 5: about 6.6e6 estimated products (4.5 s of exact arithmetic), refused; 210
+  // terms, degree 4 (1.2e6, 0.6 s) is designed.
+  CHECK_THAT(validate_errors(three_robots("(x1 + y1 + x2 + y2 + x3 + y3 + 1)^5 - 1")),
+             Catch::Contains("more than the limit 3e+06"));
+  CHECK(validate_errors(three_robots("(x1 + y1 + x2 + y2 + x3 + y3 + 1)^4 - 1")).empty());
   // Degree 50 and 64.
   CHECK_THAT(validate_errors(three_robots("(x1 - x2)^50 - 1")), Catch::Contains("total degree 50; at most 32"));
   CHECK_THAT(validate_errors(one_robot("", "(x + y + 1)^64")), Catch::Contains("terms once expanded"));
