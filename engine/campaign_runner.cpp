@@ -6,11 +6,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 #include <thread>
 
@@ -40,6 +42,30 @@ void remove_or_throw(const fs::path& p) {
   std::error_code ec;
   fs::remove_all(p, ec);
   if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+}
+
+// Removes from runs/ only the run folders a campaign makes (NNNNNN and NNNNNN.tmp, holding a
+// run.json or summary.json, or a staging folder): a user's files there stay, and runs/ too then.
+void remove_run_folders(const fs::path& runs, std::vector<std::string>& removed) {
+  std::error_code ec;
+  if (!fs::is_directory(runs, ec)) return;
+  std::vector<fs::path> ours;
+  for (const auto& e : fs::directory_iterator(runs, ec)) {
+    std::string name = e.path().filename().string();
+    const bool staging = name.ends_with(".tmp");
+    if (staging) name.resize(name.size() - 4);
+    const bool digits = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits || !e.is_directory(ec)) continue;
+    if (staging || fs::exists(e.path() / "run.json", ec) || fs::exists(e.path() / "summary.json", ec)) {
+      ours.push_back(e.path());
+    }
+  }
+  std::sort(ours.begin(), ours.end());
+  for (const auto& p : ours) {
+    remove_or_throw(p);
+    removed.push_back("runs/" + p.filename().string() + "/");
+  }
+  if (fs::is_empty(runs, ec)) remove_or_throw(runs);
 }
 
 // The summary of a run that could not start (scenario or controller error): failed, with the
@@ -91,7 +117,8 @@ nlohmann::json read_json_file(const fs::path& path) {
   }
 }
 
-void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force) {
+std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force) {
+  std::vector<std::string> removed;
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw std::runtime_error("--out " + dir.string() + " exists and is not a folder");
@@ -116,7 +143,14 @@ void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, b
     }
     if (other && !force) throw std::runtime_error(why + "; choose another --out, or pass --force to discard it");
     if (other) {
-      for (const char* name : kCampaignEntries) remove_or_throw(dir / name);
+      for (const char* name : kCampaignEntries) {
+        if (std::string_view(name) == "runs") {
+          remove_run_folders(dir / name, removed);
+        } else if (fs::is_regular_file(dir / name, ec)) {
+          remove_or_throw(dir / name);
+          removed.push_back(name);
+        }
+      }
     }
   } else {
     fs::create_directories(dir, ec);
@@ -126,6 +160,7 @@ void prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, b
   if (ec) throw std::runtime_error("cannot create " + (dir / "runs").string() + ": " + ec.message());
   write_file_atomically(dir / "scenario.yaml", plan.scenario_text);
   write_file_atomically(dir / "plan.json", plan_to_json(plan).dump(1) + "\n");
+  return removed;
 }
 
 bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t index, bool retry_failed) {
@@ -189,9 +224,23 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
       const auto extra = perturbation_overrides(s, offsets, plan.spec.perturb_pose_sigma_m,
                                                 plan.spec.perturb_heading_sigma_rad);
       overrides.insert(overrides.end(), extra.begin(), extra.end());
-      loaded = false;
-      s = worlds::load_scenario_text(plan.scenario_text, plan.scenario_file, overrides);
-      loaded = true;
+      worlds::Scenario unperturbed = std::move(s);
+      try {
+        s = worlds::load_scenario_text(plan.scenario_text, plan.scenario_file, overrides);
+      } catch (const worlds::ScenarioError&) {
+        // The loader refuses the start (a chassis outside the arena, on another, ...): keep the
+        // infeasible start for inspection, the scenario with the perturbed poses.
+        s = std::move(unperturbed);
+        for (std::size_t i = 0; i < s.robots.size() && i < offsets.size(); ++i) {
+          auto& p = s.robots[i].initial;
+          if (plan.spec.perturb_pose_sigma_m > 0) {
+            p.x_m += offsets[i].dx_m;
+            p.y_m += offsets[i].dy_m;
+          }
+          if (plan.spec.perturb_heading_sigma_rad > 0) p.theta_rad += offsets[i].dtheta_rad;
+        }
+        throw;
+      }
     }
     setup = build_controller(s);
   } catch (const std::exception& e) {
