@@ -4,7 +4,8 @@
 include(CMakePackageConfigHelpers)
 
 set(HYBRIDNAV_PACKAGE_TARGETS
-  hybridnav_options:options hybridnav_controller:controller hybridnav_worlds:worlds hybridnav_robots:robots
+  hybridnav_options:options hybridnav_controller:controller hybridnav_world_geometry:world_geometry
+  hybridnav_worlds:worlds hybridnav_robots:robots
   hybridnav_physics:physics hybridnav_engine:engine hybridnav_render:render hybridnav_pictures:pictures)
 foreach(entry ${HYBRIDNAV_PACKAGE_TARGETS})
   string(REPLACE ":" ";" pair ${entry})
