@@ -90,7 +90,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   try {
     if (mode == RunMode::Kinematic) {
       CsvWriter traj(file("trajectory.csv"), kinematic_trajectory_columns(), settings.trajectory);
-      TimeSeriesLog series(s, *setup.controller, mode, file("timeseries.csv"));
+      TimeSeriesLog series(s, *setup.controller, mode, file("timeseries.csv"), settings.timeseries);
       try {
         sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, summary, &series);
       } catch (...) {
@@ -102,7 +102,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
       series.close();
     } else {
       CsvWriter traj(file("trajectory.csv"), physics_trajectory_columns(), settings.trajectory);
-      TimeSeriesLog series(s, *setup.controller, mode, file("timeseries.csv"));
+      TimeSeriesLog series(s, *setup.controller, mode, file("timeseries.csv"), settings.timeseries);
       try {
         PhysicsSimulation sim(s, setup, events, metrics);
         PhysicsTrajectoryLog log(s, sim.run().tick_count(), traj);

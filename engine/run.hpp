@@ -26,6 +26,7 @@ struct RunSettings {
   double wall_time_limit_s{0.0};      ///< 0: none; otherwise the run fails when it takes longer
   const std::atomic<bool>* cancel{nullptr};  ///< set to stop the run (it then fails)
   NumericTable* trajectory{nullptr};  ///< receives trajectory.csv's rows too (nullptr: not kept)
+  NumericTable* timeseries{nullptr};  ///< receives timeseries.csv's rows too (text columns as NaN; nullptr: not kept)
   RunSeries* series{nullptr};         ///< receives V and the least pair distance at every observation
 };
 

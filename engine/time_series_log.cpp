@@ -42,14 +42,14 @@ std::vector<std::string> time_series_columns(const worlds::Scenario& s, const co
 }
 
 TimeSeriesLog::TimeSeriesLog(const worlds::Scenario& s, const controller::Controller& c, RunMode mode,
-                             const std::filesystem::path& path)
+                             const std::filesystem::path& path, NumericTable* capture)
     : s_(s),
       controller_(c),
       mode_(mode),
       hybrid_(c.type() == controller::ControllerType::Hybrid),
       pairs_(s.robots.size() >= 2),
       clearance_(has_distance_obstacle(s)),
-      csv_(path, time_series_columns(s, c, mode)) {}
+      csv_(path, time_series_columns(s, c, mode), capture) {}
 
 void TimeSeriesLog::write_row(const TimeSeriesSample& sample, RunMetrics& metrics, std::span<const double> positions,
                               const WheelTotals* wheels) {

@@ -38,8 +38,9 @@ struct TimeSeriesSample {
 class TimeSeriesLog {
  public:
   /// Columns for this scenario, controller and mode (see time_series_columns).
+  /// Writes path (none when empty); capture, when given, also receives the rows (text columns as NaN).
   TimeSeriesLog(const worlds::Scenario& scenario, const controller::Controller& controller, RunMode mode,
-                const std::filesystem::path& path);
+                const std::filesystem::path& path, NumericTable* capture = nullptr);
 
   /// Writes one row: the sample, the metrics' window (or, when no observation fell since the previous
   /// row, the minima at `positions`), the wheels since the previous row; then starts a new window.

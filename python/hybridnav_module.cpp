@@ -202,8 +202,10 @@ py::dict run(const py::object& scenario_obj, const std::string& mode_name, const
   settings.scenario_path = sc->path;
   settings.wall_time_limit_s = time_limit_s;
   hn::engine::NumericTable trajectory;
+  hn::engine::NumericTable timeseries;
   hn::engine::RunSeries series;
   settings.trajectory = &trajectory;
+  settings.timeseries = &timeseries;
   settings.series = &series;
   hn::engine::RunResult r;
   std::vector<fs::path> snapshots;
@@ -224,6 +226,7 @@ py::dict run(const py::object& scenario_obj, const std::string& mode_name, const
   d["trajectory"] = table_dict(trajectory.columns, std::move(trajectory.values));
   d["events"] = events_dict(r.events);
   d["series"] = series_dict(std::move(series));
+  d["timeseries"] = table_dict(timeseries.columns, std::move(timeseries.values));
   py::list snaps;
   for (const auto& p : snapshots) snaps.append(p.string());
   d["snapshots"] = snaps;

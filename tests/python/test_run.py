@@ -53,6 +53,25 @@ def test_run_writes_a_folder_only_when_asked(tmp_path, monkeypatch):
         hybridnav.run(s, out=tmp_path / "run")
 
 
+def test_run_returns_the_time_series_of_timeseries_csv(tmp_path):
+    s = hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": "5", "snapshots.times_s": "[]"})
+    r = hybridnav.run(s, out=tmp_path / "run", force=True)
+    with open(tmp_path / "run" / "timeseries.csv") as f:
+        header = f.readline().strip().split(",")
+        rows = [line.strip().split(",") for line in f]
+    ts = r["timeseries"]
+    assert list(ts.keys()) == header
+    assert len(ts["t_s"]) == len(rows) > 10
+    for c, name in enumerate(header):
+        for i, row in enumerate(rows):
+            try:
+                expected = float(row[c])
+            except ValueError:  # a text column (which pair, which obstacle): NaN in the table
+                assert np.isnan(ts[name][i])
+                continue
+            assert ts[name][i] == expected, (name, i)
+
+
 def test_run_rejects_an_unknown_mode():
     with pytest.raises(ValueError, match="physics"):
         hybridnav.run(EXPERIMENT2, mode="bullet")
