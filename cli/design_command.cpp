@@ -40,7 +40,7 @@ void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
       range(t.k_ranges[c]);
       out << "\n";
     }
-    out << "  chi_mode: " << (t.chi_scaling == controller::ChiScaling::UnitSpeed ? "unit_speed" : "constant") << "\n";
+    out << "  chi_mode: " << controller::to_string(t.chi_scaling) << "\n";
   }
   out << "  b_min: " << std::exp(t.log_b_min) << "\n\nwhy:\n";
   for (const auto& line : t.reasons) out << "  " << line << "\n";

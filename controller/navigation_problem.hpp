@@ -46,6 +46,11 @@ enum class ChiScaling {
   ArriveThenPatrol,
 };
 
+/// The scenario name of a chi scaling: "constant", "unit_speed", "arrive_then_patrol".
+constexpr const char* to_string(ChiScaling c) {
+  return c == ChiScaling::Constant ? "constant" : c == ChiScaling::UnitSpeed ? "unit_speed" : "arrive_then_patrol";
+}
+
 /// The b_min of rho (24).
 enum class BMinChoice { Initial, Target, Value };
 

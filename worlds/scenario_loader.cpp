@@ -1949,9 +1949,7 @@ std::string emit_scenario(const Scenario& s) {
   e << YAML::Key << "chi" << YAML::Value << YAML::BeginSeq;
   for (const auto& p : c.chi) emit_parameter(e, p);
   e << YAML::EndSeq;
-  e << YAML::Key << "chi_mode" << YAML::Value << (c.chi_mode == ChiMode::Constant    ? "constant"
-                                                                   : c.chi_mode == ChiMode::UnitSpeed ? "unit_speed"
-                                                                                                      : "arrive_then_patrol");
+  e << YAML::Key << "chi_mode" << YAML::Value << controller::to_string(c.chi_mode);
   e << YAML::Key << "chi_arrival_distance_m"; emit_number(e, c.chi_arrival_distance_m);
   e << YAML::Key << "b_min" << YAML::Value;
   if (c.b_min_mode == BMinMode::Value) {
