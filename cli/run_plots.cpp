@@ -3,6 +3,7 @@
 #include "cli/run_pictures.hpp"
 
 #include "controller/controller.hpp"
+#include "engine/run_output.hpp"
 #include "render/palette.hpp"
 #include "render/png_file.hpp"
 
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <stdexcept>
 #include <set>
 #include <sstream>
 
@@ -375,6 +377,8 @@ std::vector<fs::path> write_run_plots(const std::vector<RunSeries>& runs, const 
   r::PlotRenderer renderer(size);
   std::vector<fs::path> written;
   for (const auto& [file, plot] : run_plots(runs)) {
+    // run --force removes exactly these names again (engine::remove_run_outputs).
+    if (!engine::is_run_plot_file(file)) throw std::logic_error("plot file " + file + " is not in engine::kRunPlotFiles");
     const fs::path path = dir / file;
     r::write_png(path.string(), renderer.render(plot));
     written.push_back(path);

@@ -263,8 +263,7 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
   // the factor 1 / (gamma1 b0^2); the check run corrects it to the b reached near V. (Not the
   // larger of b0 and b on V: the check runs the scaled loop, and where b on V is larger the
   // uniform scaling caps the patrol anyway, while a chi for b on V can starve it.)
-  const double log_b_chi = log_b0;
-  const double chi_gain = std::exp(std::clamp(-std::log(g1) - 2.0 * log_b_chi, -600.0, 600.0));
+  const double chi_gain = std::exp(std::clamp(-std::log(g1) - 2.0 * log_b0, -600.0, 600.0));
 
   // chi: a patrol at the speed limit's share v.
   std::vector<ParameterRange> chi;
@@ -303,7 +302,7 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
         const double k = chi_gain * v;
         for (std::size_t c = 0; c < m.h; ++c) chi.push_back(ParameterRange{-100.0 * k, 100.0 * k, k, 1.0, k});
         r.reasons.push_back("chi: chi_mode arrive_then_patrol, every column " + fmt(k) + " = " + fmt(v) +
-                              " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" + fmt(log_b_chi / std::log(10.0)) +
+                              " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" + fmt(log_b0 / std::log(10.0)) +
                             " at the start: robots on their curves move at equal speeds, " + fmt(v) +
                             " m/s where b is its value at the start, and slower until they have arrived, so that "
                             "robots arriving side by side do not queue");

@@ -117,22 +117,30 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
     m.g = CompiledPolynomials(entries, m.n);
   }
   {
-    // The robots each column moves and each target row involves, then their intersections.
-    std::vector<std::vector<char>> column_robot(m.h, std::vector<char>(m.n_agents, 0));
-    for (std::size_t z = 0; z < m.g_row.size(); ++z) column_robot[m.g_col[z]][m.g_row[z] / 2] = 1;
-    std::vector<std::vector<char>> row_robot(m.s, std::vector<char>(m.n_agents, 0));
+    // The target rows of each robot, then for each column the rows of the robots it moves
+    // (sorted, each once): O(nonzeros), not O(columns x rows x robots).
+    std::vector<std::vector<std::uint32_t>> robot_rows(m.n_agents);
     for (std::size_t r = 0; r < m.s; ++r) {
       for (VarIndex v : design.p[r].variables()) {
-        if (v < m.n) row_robot[r][v / 2] = 1;
+        if (v < m.n && (robot_rows[v / 2].empty() || robot_rows[v / 2].back() != r)) {
+          robot_rows[v / 2].push_back(static_cast<std::uint32_t>(r));
+        }
       }
     }
+    std::vector<std::vector<std::uint32_t>> column_robots(m.h);
+    for (std::size_t z = 0; z < m.g_row.size(); ++z) column_robots[m.g_col[z]].push_back(m.g_row[z] / 2);
+    std::vector<std::size_t> seen(m.s, m.h);  // the last column that took row r
     m.column_row_offsets.push_back(0);
     for (std::size_t c = 0; c < m.h; ++c) {
-      for (std::size_t r = 0; r < m.s; ++r) {
-        bool shared = false;
-        for (std::size_t i = 0; i < m.n_agents && !shared; ++i) shared = column_robot[c][i] && row_robot[r][i];
-        if (shared) m.column_rows.push_back(static_cast<std::uint32_t>(r));
+      const std::size_t begin = m.column_rows.size();
+      for (std::uint32_t i : column_robots[c]) {
+        for (std::uint32_t r : robot_rows[i]) {
+          if (seen[r] == c) continue;
+          seen[r] = c;
+          m.column_rows.push_back(r);
+        }
       }
+      std::sort(m.column_rows.begin() + static_cast<std::ptrdiff_t>(begin), m.column_rows.end());
       m.column_row_offsets.push_back(static_cast<std::uint32_t>(m.column_rows.size()));
     }
   }

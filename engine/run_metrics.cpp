@@ -64,17 +64,15 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
   for (std::size_t i = 0; i < n_agents; ++i) {
     for (std::size_t j = i + 1; j < n_agents; ++j) {
       // Cheap rejection on the squared distance (with a margin for rounding): the exact hypot only
-      // for pairs that may beat the closest distance of the run, of the time-series window or of
-      // this observation, or the smallest margin so far.
+      // for pairs that may beat this observation's closest pair so far (the run's and the window's
+      // minima are at most that) or the smallest margin so far.
       const double dx = x[2 * i] - x[2 * j];
       const double dy = x[2 * i + 1] - x[2 * j + 1];
       const double d2 = dx * dx + dy * dy;
-      const auto may_beat = [d2](double best) { return !std::isfinite(best) || d2 <= 1.000001 * best * best; };
+      const bool beats_now = !std::isfinite(min_now) || d2 <= 1.000001 * min_now * min_now;
       const double reach = min_pair_margin_ + model_.radii_m[i] + model_.radii_m[j];
       const bool beats_margin = !std::isfinite(reach) || (reach > 0.0 && d2 <= 1.000001 * reach * reach);
-      if (!may_beat(min_pair_distance_) && !may_beat(window_.min_pair_distance_m) && !may_beat(min_now) && !beats_margin) {
-        continue;
-      }
+      if (!beats_now && !beats_margin) continue;
       const double d = std::hypot(dx, dy);
       if (d < min_pair_distance_) min_pair_distance_ = d;
       if (d < window_.min_pair_distance_m) {

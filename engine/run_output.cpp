@@ -39,15 +39,13 @@ bool is_frame_name(const std::string& n) {  // 000123.png
          std::all_of(n.begin(), n.end() - 4, [](char c) { return c >= '0' && c <= '9'; });
 }
 
-bool is_plot_name(const std::string& n) {  // the run plots of render --plots / snapshots.plots
-  for (const char* p : {"V.png", "distances.png", "clearance.png", "gains.png", "chi.png", "wheels.png", "saturation.png",
-                        "slip.png", "safety.png"}) {
-    if (n == p) return true;
-  }
-  return false;
-}
+bool is_plot_name(const std::string& n) { return is_run_plot_file(n); }
 
 }  // namespace
+
+bool is_run_plot_file(std::string_view name) {
+  return std::find(kRunPlotFiles.begin(), kRunPlotFiles.end(), name) != kRunPlotFiles.end();
+}
 
 std::vector<std::string> remove_run_outputs(const fs::path& dir) {
   std::vector<std::string> removed;

@@ -2,6 +2,7 @@
 // The files of a run directory: summary.json, trajectory.csv, events.csv, scenario.yaml. Numbers
 // are written in their shortest round-trip form, so equal runs give equal bytes.
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -25,6 +26,13 @@ void check_run_directory(const std::filesystem::path& dir, bool force);
 /// slip,safety}.png (then snapshots/, frames/ and plots/ when they are left empty). Returns the removed
 /// paths, relative to dir. Anything else (a user's notes, other pictures) stays.
 std::vector<std::string> remove_run_outputs(const std::filesystem::path& dir);
+
+/// The file names of a run's plots in DIR/plots/ (hybridnav render --plots, snapshots.plots): the
+/// only names the plot writer may use, so that remove_run_outputs knows them.
+inline constexpr std::array<std::string_view, 9> kRunPlotFiles{
+    "V.png", "distances.png", "clearance.png", "gains.png", "chi.png", "wheels.png", "saturation.png", "slip.png", "safety.png"};
+/// Whether name is one of kRunPlotFiles.
+bool is_run_plot_file(std::string_view name);
 
 /// A fresh staging folder beside dir ("DIR.tmp.PID") for a run that appears in dir only when it
 /// is complete; stale staging folders of dead processes are removed first.

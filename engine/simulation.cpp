@@ -54,6 +54,15 @@ void check_velocities(std::span<const double> u, std::size_t n) {
   check_finite(u, "velocities");
 }
 
+// Wheel speeds (rad/s) of each robot's (v, w), with its own wheel radius and axle.
+void to_wheel_speeds(const worlds::Scenario& s, std::span<const controller::UnicycleCommand> commands,
+                     std::span<controller::WheelSpeeds> wheels) {
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    const auto& body = s.robots[i].body;
+    wheels[i] = controller::wheel_speeds(commands[i], body.wheel_radius_m, body.axle_length_m);
+  }
+}
+
 void check_observation(std::span<const double> positions, std::span<const double> headings, std::size_t n) {
   if (positions.size() != 2 * n || headings.size() != n) {
     throw std::invalid_argument("an observation of " + std::to_string(n) + " robots needs " + std::to_string(2 * n) +
@@ -80,32 +89,26 @@ void PhysicsSimulation::sense() {
   run_.sense_tick();
 }
 
-std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_speeds() {
-  sense();
+std::span<const controller::WheelSpeeds> PhysicsSimulation::decide_at(std::span<const double> positions,
+                                                                    std::span<const double> headings) {
   if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
   pending_state_ = run_.controller_state();  // as in place: fields a controller leaves alone stay
-  run_.decide(run_.measured_positions(), run_.measured_headings(), pending_state_, pending_cmd_);
-  for (std::size_t i = 0; i < n_; ++i) {
-    const auto& body = s_.robots[i].body;
-    pending_wheels_[i] = controller::wheel_speeds(pending_cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
-  }
+  run_.decide(positions, headings, pending_state_, pending_cmd_);
+  to_wheel_speeds(s_, pending_cmd_.unicycle, pending_wheels_);
   pending_ = true;
   return pending_wheels_;
+}
+
+std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_speeds() {
+  sense();
+  return decide_at(run_.measured_positions(), run_.measured_headings());
 }
 
 std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_speeds(std::span<const double> positions,
                                                                                     std::span<const double> headings) {
   check_observation(positions, headings, n_);
   sense();
-  if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
-  pending_state_ = run_.controller_state();
-  run_.decide(positions, headings, pending_state_, pending_cmd_);
-  for (std::size_t i = 0; i < n_; ++i) {
-    const auto& body = s_.robots[i].body;
-    pending_wheels_[i] = controller::wheel_speeds(pending_cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
-  }
-  pending_ = true;
-  return pending_wheels_;
+  return decide_at(positions, headings);
 }
 
 void PhysicsSimulation::step(std::span<const controller::WheelSpeeds> wheels) {
@@ -128,10 +131,7 @@ std::vector<controller::WheelSpeeds> PhysicsSimulation::unicycle_wheel_speeds(
     std::span<const controller::UnicycleCommand> commands) const {
   check_unicycle(commands, n_);
   std::vector<controller::WheelSpeeds> w(n_);
-  for (std::size_t i = 0; i < n_; ++i) {
-    const auto& body = s_.robots[i].body;
-    w[i] = controller::wheel_speeds(commands[i], body.wheel_radius_m, body.axle_length_m);
-  }
+  to_wheel_speeds(s_, commands, w);
   return w;
 }
 
@@ -167,10 +167,7 @@ std::span<const controller::WheelSpeeds> KinematicSimulation::decide_at(std::spa
   pending_state_ = run_.controller_state();
   pending_cmd_ = run_.command();
   run_.decide(positions, headings, pending_state_, pending_cmd_);
-  for (std::size_t i = 0; i < n_; ++i) {
-    const auto& body = s_.robots[i].body;
-    pending_wheels_[i] = controller::wheel_speeds(pending_cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
-  }
+  to_wheel_speeds(s_, pending_cmd_.unicycle, pending_wheels_);
   pending_ = true;
   return pending_wheels_;
 }

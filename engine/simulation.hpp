@@ -67,6 +67,9 @@ class PhysicsSimulation {
   std::vector<controller::WheelSpeeds> single_integrator_wheel_speeds(std::span<const double> velocities);
 
  private:
+  // The built-in controller at these poses: its decision pending, its wheel speeds returned.
+  std::span<const controller::WheelSpeeds> decide_at(std::span<const double> positions, std::span<const double> headings);
+
   const worlds::Scenario& s_;
   std::size_t n_{0};
   PhysicsRun run_;

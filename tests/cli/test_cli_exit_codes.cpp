@@ -1,34 +1,18 @@
 // The hybridnav executable end to end: help, exit codes, messages, and no outputs on bad input.
 
+#include "cli_test_support.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+using hybridnav::test::CliOutcome;
+using hybridnav::test::run_hybridnav;
+
 namespace {
-
-struct Outcome {
-  int status{-1};
-  std::string output;  // stdout and stderr together
-};
-
-Outcome hybridnav(const std::string& args) {
-  const std::string cmd = std::string("cd '") + HYBRIDNAV_SOURCE_DIR + "' && '" + HYBRIDNAV_BINARY + "' " + args + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) o.output += buf.data();
-  const int rc = pclose(pipe);
-  o.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return o;
-}
 
 std::filesystem::path scratch(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("hybridnav-cli-" + name);
@@ -39,44 +23,44 @@ std::filesystem::path scratch(const std::string& name) {
 }  // namespace
 
 TEST_CASE("help describes the subcommands", "[cli]") {
-  const Outcome top = hybridnav("--help");
+  const CliOutcome top = run_hybridnav("--help");
   CHECK(top.status == 0);
   for (const char* sub : {"validate", "design", "run", "render", "sweep", "merge"}) CHECK_THAT(top.output, Catch::Contains(sub));
-  const Outcome v = hybridnav("validate --help");
+  const CliOutcome v = run_hybridnav("validate --help");
   CHECK(v.status == 0);
   CHECK_THAT(v.output, Catch::Contains("FILE"));
-  CHECK(hybridnav("no-such-command").status == 2);
+  CHECK(run_hybridnav("no-such-command").status == 2);
 }
 
 TEST_CASE("validate exits 0 for the paper's files and 2 with located messages otherwise", "[cli]") {
-  const Outcome ok = hybridnav("validate scenarios/paper/example1.yaml scenarios/paper/example2.yaml "
+  const CliOutcome ok = run_hybridnav("validate scenarios/paper/example1.yaml scenarios/paper/example2.yaml "
                                "scenarios/paper/example3.yaml scenarios/paper/experiment1.yaml "
                                "scenarios/paper/experiment2.yaml scenarios/paper/experiment3.yaml");
   CHECK(ok.status == 0);
   CHECK_THAT(ok.output, Catch::Contains("example2.yaml: ok (3 robots"));
-  const Outcome bad = hybridnav("validate scenarios/paper/example1.yaml tests/worlds/broken/several_errors.yaml");
+  const CliOutcome bad = run_hybridnav("validate scenarios/paper/example1.yaml tests/worlds/broken/several_errors.yaml");
   CHECK(bad.status == 2);
   CHECK_THAT(bad.output, Catch::Contains("several_errors.yaml:6:19: error: robots[1].y_m: expected a number, got 'up'"));
   CHECK_THAT(bad.output, Catch::Contains("several_errors.yaml:9:3: error: timing.duraton_s"));
-  CHECK(hybridnav("validate /no/such/file.yaml").status == 2);
+  CHECK(run_hybridnav("validate /no/such/file.yaml").status == 2);
   // A file that parses but whose controller cannot be built is invalid too.
   const auto dir = scratch("validate");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "bad_design.yaml") << "version: 1\n"
                                            "robots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
                                            "patrol:\n  - {robots: [1], polynomials: [\"x - 1\", \"x - 2\"]}\n";
-  const Outcome design = hybridnav("validate " + (dir / "bad_design.yaml").string());
+  const CliOutcome design = run_hybridnav("validate " + (dir / "bad_design.yaml").string());
   CHECK(design.status == 2);
   CHECK_THAT(design.output, Catch::Contains("appears empty"));
-  CHECK(hybridnav("validate --schema-only " + (dir / "bad_design.yaml").string()).status == 0);
+  CHECK(run_hybridnav("validate --schema-only " + (dir / "bad_design.yaml").string()).status == 0);
 }
 
 TEST_CASE("design prints the design and --json is machine-readable", "[cli]") {
-  const Outcome text = hybridnav("design scenarios/paper/example3.yaml");
+  const CliOutcome text = run_hybridnav("design scenarios/paper/example3.yaml");
   CHECK(text.status == 0);
   CHECK_THAT(text.output, Catch::Contains("Lambda[2,2] = "));
   CHECK_THAT(text.output, Catch::Contains("jump condition at t = 0"));
-  const Outcome json = hybridnav("design scenarios/paper/example1.yaml --json");
+  const CliOutcome json = run_hybridnav("design scenarios/paper/example1.yaml --json");
   REQUIRE(json.status == 0);
   const auto j = nlohmann::json::parse(json.output);
   CHECK(j["p"].size() == 8);
@@ -88,30 +72,30 @@ TEST_CASE("design prints the design and --json is machine-readable", "[cli]") {
 TEST_CASE("run refuses bad input with exit 2 and writes nothing", "[cli]") {
   const auto out = scratch("bad-run");
   // An initial collision (robots 1 and 2 moved onto each other).
-  const Outcome collide = hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() +
+  const CliOutcome collide = run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() +
                                     " --set 'robots[2].x_m=-0.45' --quiet");
   CHECK(collide.status == 2);
   CHECK_THAT(collide.output, Catch::Contains("initial state is in collision: robots 1 and 2"));
   CHECK_FALSE(std::filesystem::exists(out));
   // Bodies that overlap in the physics world although the controller's points are apart: P 0.305 m
   // apart (threshold 0.3), robot 1 facing west and robot 2 east, so the axles are 0.105 m apart.
-  const Outcome overlap = hybridnav("run --set 'robots[1].x_m=0' --set 'robots[1].y_m=0' --set 'robots[1].theta_rad=pi'"
+  const CliOutcome overlap = run_hybridnav("run --set 'robots[1].x_m=0' --set 'robots[1].y_m=0' --set 'robots[1].theta_rad=pi'"
                                     " --set 'robots[2].x_m=0.305' --set 'robots[2].y_m=0' --set 'robots[2].theta_rad=0'"
                                     " scenarios/paper/experiment2.yaml --quiet --out " + out.string());
   CHECK(overlap.status == 2);
   CHECK_THAT(overlap.output, Catch::Contains("robot 1") && Catch::Contains("robot 2") && Catch::Contains("overlap"));
   CHECK_FALSE(std::filesystem::exists(out));
   // A malformed override and an unknown mode.
-  CHECK(hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --set nonsense --quiet").status == 2);
-  CHECK(hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --mode warp --quiet").status == 2);
+  CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --set nonsense --quiet").status == 2);
+  CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --mode warp --quiet").status == 2);
   // A non-empty output folder without --force.
   std::filesystem::create_directories(out);
   { std::ofstream(out / "keep.txt") << "x"; }
-  const Outcome busy = hybridnav("run scenarios/paper/example3.yaml --mode kinematic --out " + out.string() +
+  const CliOutcome busy = run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --out " + out.string() +
                                  " --set timing.duration_s=1 --quiet");
   CHECK(busy.status == 2);
   CHECK_THAT(busy.output, Catch::Contains("not empty"));
-  CHECK(hybridnav("run scenarios/paper/example3.yaml --mode kinematic --out " + out.string() +
+  CHECK(run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --out " + out.string() +
                   " --set timing.duration_s=1 --force --quiet").status == 0);
   CHECK(std::filesystem::exists(out / "summary.json"));
 }
@@ -119,7 +103,7 @@ TEST_CASE("run refuses bad input with exit 2 and writes nothing", "[cli]") {
 TEST_CASE("a run that fails inside exits 1 and keeps its outputs", "[cli]") {
   const auto out = scratch("failed-run");
   // Zero dwell time and a b_min that empties Xi: a Zeno burst stops the run with a reason.
-  const Outcome o = hybridnav("run scenarios/paper/example2.yaml --mode kinematic --out " + out.string() +
+  const CliOutcome o = run_hybridnav("run scenarios/paper/example2.yaml --mode kinematic --out " + out.string() +
                               " --set controller.b_min=0.2 --set controller.dwell_time_s=0 --set timing.duration_s=30");
   CHECK(o.status == 1);
   CHECK_THAT(o.output, Catch::Contains("Zeno"));

@@ -2,6 +2,7 @@
 // attack (bounded exact work, located errors, no non-finite values, refused command lines), and
 // kill tests of a single run (its folder is absent or complete) and of --force (user files stay).
 
+#include "cli_test_support.hpp"
 #include "scenario_mutator.hpp"
 
 #include <catch2/catch.hpp>
@@ -11,10 +12,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -24,24 +23,10 @@
 using namespace hybridnav;
 namespace fs = std::filesystem;
 
+using hybridnav::test::CliOutcome;
+using hybridnav::test::run_hybridnav;
+
 namespace {
-
-struct Outcome {
-  int status{-1};
-  std::string output;  // stdout and stderr together
-};
-
-Outcome run_cli(const std::string& args) {
-  const std::string cmd = std::string("cd '") + HYBRIDNAV_SOURCE_DIR + "' && '" + HYBRIDNAV_BINARY + "' " + args + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) o.output += buf.data();
-  const int rc = pclose(pipe);
-  o.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return o;
-}
 
 fs::path scratch(const std::string& name) {
   const auto dir = fs::temp_directory_path() / ("hybridnav-hostile-" + name);
@@ -198,10 +183,10 @@ TEST_CASE("a step size that would take more than 1e8 steps is refused with its l
 }
 
 TEST_CASE("validate refuses /dev/zero and a folder, with the reason", "[hostile]") {
-  const Outcome zero = run_cli("validate /dev/zero");
+  const CliOutcome zero = run_hybridnav("validate /dev/zero");
   CHECK(zero.status == 2);
   CHECK_THAT(zero.output, Catch::Contains("/dev/zero: error: the file is larger than 16 MiB"));
-  const Outcome folder = run_cli("validate scenarios");
+  const CliOutcome folder = run_hybridnav("validate scenarios");
   CHECK(folder.status == 2);
   CHECK_THAT(folder.output, Catch::Contains("scenarios: error: is a folder, not a scenario file"));
 }
@@ -254,10 +239,10 @@ TEST_CASE("the physics checks are located: arena, obstacles, robots, caster, pat
   SECTION("ground.wheel_friction = 20 through validate") {
     const fs::path dir = scratch("friction");
     std::ofstream(dir / "f.yaml") << one_robot("ground: {wheel_friction: 20}\n");
-    const Outcome o = run_cli("validate " + (dir / "f.yaml").string());
+    const CliOutcome o = run_hybridnav("validate " + (dir / "f.yaml").string());
     CHECK(o.status == 2);
     CHECK_THAT(o.output, Catch::Contains("f.yaml:6:26: error: ground.wheel_friction: must be at most 10"));
-    const Outcome run = run_cli("run " + (dir / "f.yaml").string() + " --out " + (dir / "out").string() +
+    const CliOutcome run = run_hybridnav("run " + (dir / "f.yaml").string() + " --out " + (dir / "out").string() +
                                   " --set ground.wheel_friction=30");
     CHECK(run.status == 2);
     CHECK_THAT(run.output, Catch::Contains("--set 'ground.wheel_friction=30': error: ground.wheel_friction: must be at most 10"));
@@ -294,9 +279,9 @@ TEST_CASE("small messages: leading zeros of an exponent, a time just past the en
   CHECK_THAT(e[0].message, Catch::Contains("exponent 65 exceeds the limit 64"));
   CHECK(load_errors(one_robot("", "x^0000000002 + y^2 - 0.25")).empty());
   const fs::path dir = scratch("render-at");
-  REQUIRE(run_cli("run scenarios/paper/example3.yaml --mode kinematic --quiet --set timing.duration_s=5 --out " +
+  REQUIRE(run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --quiet --set timing.duration_s=5 --out " +
                     (dir / "run").string()).status == 0);
-  const Outcome at = run_cli("render " + (dir / "run").string() + " --at 5.0000001");
+  const CliOutcome at = run_hybridnav("render " + (dir / "run").string() + " --at 5.0000001");
   CHECK(at.status == 2);
   CHECK_THAT(at.output, Catch::Contains("time 5.0000001 s is outside the run"));
 }
@@ -323,7 +308,7 @@ TEST_CASE("non-finite angles and invalid UTF-8 are refused with their location",
 TEST_CASE("command lines: seeds out of range, a NaN time limit, image sizes that cannot be drawn", "[hostile]") {
   const fs::path dir = scratch("cli");
   for (const char* seed : {"-1", "18446744073709551616", "1.5"}) {
-    const Outcome o = run_cli("sweep scenarios/paper/example3.yaml --runs 1 --seed " + std::string(seed) +
+    const CliOutcome o = run_hybridnav("sweep scenarios/paper/example3.yaml --runs 1 --seed " + std::string(seed) +
                                 " --mode kinematic --out " + (dir / "sweep").string());
     INFO(seed);
     CHECK(o.status == 2);
@@ -331,17 +316,17 @@ TEST_CASE("command lines: seeds out of range, a NaN time limit, image sizes that
   }
   CHECK(!fs::exists(dir / "sweep"));
   for (const char* limit : {"nan", "inf", "-1"}) {
-    const Outcome o = run_cli("run scenarios/paper/example3.yaml --mode kinematic --time-limit " + std::string(limit) +
+    const CliOutcome o = run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --time-limit " + std::string(limit) +
                                 " --out " + (dir / "run").string());
     INFO(limit);
     CHECK(o.status == 2);
     CHECK_THAT(o.output, Catch::Contains("expected a finite number >= 0"));
   }
   CHECK(!fs::exists(dir / "run"));
-  REQUIRE(run_cli("run scenarios/paper/example3.yaml --mode kinematic --quiet --set timing.duration_s=1 --out " +
+  REQUIRE(run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --quiet --set timing.duration_s=1 --out " +
                     (dir / "run").string()).status == 0);
   for (const char* size : {"1x1", "16x16", "31x200", "16384x16384"}) {
-    const Outcome o = run_cli("render " + (dir / "run").string() + " --overview --size " + size);
+    const CliOutcome o = run_hybridnav("render " + (dir / "run").string() + " --overview --size " + size);
     INFO(size);
     CHECK(o.status == 2);
     CHECK_THAT(o.output, Catch::Contains("cannot draw"));
@@ -351,13 +336,13 @@ TEST_CASE("command lines: seeds out of range, a NaN time limit, image sizes that
 
 TEST_CASE("merge refuses a summary whose status is not a run status", "[hostile]") {
   const fs::path dir = scratch("merge");
-  REQUIRE(run_cli("sweep scenarios/paper/example3.yaml --runs 2 --seed 1 --mode kinematic --quiet "
+  REQUIRE(run_hybridnav("sweep scenarios/paper/example3.yaml --runs 2 --seed 1 --mode kinematic --quiet "
                     "--set timing.duration_s=1 --out " + (dir / "c").string()).status == 0);
   const fs::path summary = dir / "c" / "runs" / "000000" / "summary.json";
   nlohmann::json j = nlohmann::json::parse(read_text(summary));
   j["status"] = "victorious";
   std::ofstream(summary) << j.dump(1);
-  const Outcome o = run_cli("merge " + (dir / "c").string() + " --out " + (dir / "m").string());
+  const CliOutcome o = run_hybridnav("merge " + (dir / "c").string() + " --out " + (dir / "m").string());
   CHECK(o.status == 2);
   CHECK_THAT(o.output, Catch::Contains("is not a run status"));
 }
@@ -367,14 +352,14 @@ TEST_CASE("run and sweep with --force remove only what hybridnav wrote, and say 
   const fs::path out = dir / "run";
   const std::string run = "run scenarios/paper/example3.yaml --mode kinematic --set timing.duration_s=1 "
                           "--set snapshots.times_s=[0,1] --out " + out.string();
-  REQUIRE(run_cli(run).status == 0);
+  REQUIRE(run_hybridnav(run).status == 0);
   REQUIRE(fs::exists(out / "snapshots" / "t_001.00.png"));
   std::ofstream(out / "notes.txt") << "mine";
   std::ofstream(out / "snapshots" / "my_sketch.png") << "mine";
   fs::create_directories(out / "frames");
   std::ofstream(out / "frames" / "draft.txt") << "mine";
-  CHECK(run_cli(run).status == 2);  // not empty: refused without --force
-  const Outcome forced = run_cli(run + " --force");
+  CHECK(run_hybridnav(run).status == 2);  // not empty: refused without --force
+  const CliOutcome forced = run_hybridnav(run + " --force");
   REQUIRE(forced.status == 0);
   CHECK_THAT(forced.output, Catch::Contains("--force replaced"));
   CHECK_THAT(forced.output, Catch::Contains("snapshots/t_000.00.png"));
@@ -388,11 +373,11 @@ TEST_CASE("run and sweep with --force remove only what hybridnav wrote, and say 
   const fs::path c = dir / "campaign";
   const std::string sweep = "sweep scenarios/paper/example3.yaml --runs 1 --mode kinematic --quiet "
                             "--set timing.duration_s=1 --out " + c.string();
-  REQUIRE(run_cli(sweep + " --seed 1").status == 0);
+  REQUIRE(run_hybridnav(sweep + " --seed 1").status == 0);
   std::ofstream(c / "runs" / "README.txt") << "mine";
   fs::create_directories(c / "runs" / "analysis");
   std::ofstream(c / "runs" / "analysis" / "fit.py") << "mine";
-  const Outcome swept = run_cli(sweep + " --seed 2 --force");
+  const CliOutcome swept = run_hybridnav(sweep + " --seed 2 --force");
   REQUIRE(swept.status == 0);
   CHECK_THAT(swept.output, Catch::Contains("--force discarded another campaign") && Catch::Contains("runs/000000/"));
   CHECK(read_text(c / "runs" / "README.txt") == "mine");
@@ -427,7 +412,7 @@ TEST_CASE("kill tests: a single run killed at random moments leaves its folder a
     }
     // A rerun (no --force needed when the killed run left nothing) completes.
     if (!fs::exists(out)) {
-      CHECK(run_cli("run scenarios/paper/experiment2.yaml --quiet --set timing.duration_s=0.2 --out " + out.string())
+      CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --quiet --set timing.duration_s=0.2 --out " + out.string())
                 .status == 0);
     }
     // The killed run's staging folder is gone (renamed into place, or removed by the rerun).

@@ -1,6 +1,7 @@
 // `hybridnav render` and the snapshots of `hybridnav run`, through the built executable
 // (HYBRIDNAV_BINARY), on a real kinematic run folder. Headless.
 
+#include "cli_test_support.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
 #include "render/view_transform.hpp"
@@ -21,25 +22,10 @@
 namespace fs = std::filesystem;
 namespace r = hybridnav::render;
 
+using hybridnav::test::CliOutcome;
+using hybridnav::test::run_hybridnav;
+
 namespace {
-
-struct CommandResult {
-  int code{-1};
-  std::string output;  // stdout and stderr
-};
-
-// Runs `hybridnav ARGS` with stdout and stderr captured together.
-CommandResult run_binary(const std::string& args) {
-  const std::string command = std::string("'") + HYBRIDNAV_BINARY + "' " + args + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) result.output += buffer;
-  const int status = pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
 
 fs::path test_root() {
   return fs::temp_directory_path() / ("hybridnav-test-render-" + std::to_string(getpid()));
@@ -67,10 +53,10 @@ const fs::path& real_run() {
     const fs::path d = test_root() / "run";
     fs::remove_all(test_root());
     fs::create_directories(test_root());
-    const CommandResult run = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+    const CliOutcome run = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
                                          q(d) + " --set timing.duration_s=3 --set 'snapshots.times_s=[0, 1.5, 3]'");
     INFO(run.output);
-    REQUIRE(run.code == 0);
+    REQUIRE(run.status == 0);
     return d;
   }();
   return dir;
@@ -95,10 +81,10 @@ TEST_CASE("render command: hybridnav run writes the scenario's snapshots", "[ren
   for (const char* name : {"summary.json", "trajectory.csv", "events.csv", "scenario.yaml"}) CHECK(fs::exists(run / name));
   // The report lists them.
   const fs::path again = test_root() / "run-again";
-  const CommandResult r2 = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+  const CliOutcome r2 = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
                                       q(again) + " --set timing.duration_s=1 --set 'snapshots.times_s=[0, 1, 50]'");
   INFO(r2.output);
-  CHECK(r2.code == 0);
+  CHECK(r2.status == 0);
   CHECK_THAT(r2.output, Catch::Contains("snapshot " + (again / "snapshots" / "t_001.00.png").string()));
   CHECK_FALSE(fs::exists(again / "snapshots" / "t_050.00.png"));  // after the end of the run
 }
@@ -111,7 +97,7 @@ TEST_CASE("render command: robots where the view transform puts them, sizes, let
   const std::vector<r::Vec2> axles{{-1.1, -0.6}, {-0.6, 0.0}, {-1.1, 0.6}};
   {
     const fs::path plain = test_root() / "no-legend";
-    REQUIRE(run_binary("render " + q(run) + " --at 0 --no-legend --quiet --out " + q(plain)).code == 0);
+    REQUIRE(run_hybridnav("render " + q(run) + " --at 0 --no-legend --quiet --out " + q(plain)).status == 0);
     const r::Image image = r::read_png((plain / "snapshots" / "t_000.00.png").string());
     REQUIRE(image.size() == r::ImageSize{1280, 800});
     const r::ViewTransform view(arena, image.size(), margin);
@@ -120,9 +106,9 @@ TEST_CASE("render command: robots where the view transform puts them, sizes, let
   }
   for (const std::string size : {"640x400", "500x500", "301x173"}) {
     const fs::path out = test_root() / ("size-" + size);
-    const CommandResult rc = run_binary("render " + q(run) + " --at 0 --no-legend --size " + size + " --out " + q(out));
+    const CliOutcome rc = run_hybridnav("render " + q(run) + " --at 0 --no-legend --size " + size + " --out " + q(out));
     INFO(rc.output);
-    REQUIRE(rc.code == 0);
+    REQUIRE(rc.status == 0);
     const r::Image image = r::read_png((out / "snapshots" / "t_000.00.png").string());
     const auto x = size.find('x');
     CHECK(image.width == std::stoi(size.substr(0, x)));
@@ -142,9 +128,9 @@ TEST_CASE("render command: robots where the view transform puts them, sizes, let
 TEST_CASE("render command: snapshots, --at, --overview, --frames", "[render_command]") {
   const fs::path& run = real_run();
   const fs::path out = test_root() / "all";
-  const CommandResult rc = run_binary("render " + q(run) + " --out " + q(out) + " --at 0.5 2 --overview --frames 10");
+  const CliOutcome rc = run_hybridnav("render " + q(run) + " --out " + q(out) + " --at 0.5 2 --overview --frames 10");
   INFO(rc.output);
-  REQUIRE(rc.code == 0);
+  REQUIRE(rc.status == 0);
   CHECK(fs::exists(out / "snapshots" / "t_000.50.png"));
   CHECK(fs::exists(out / "snapshots" / "t_002.00.png"));
   CHECK(fs::exists(out / "overview.png"));
@@ -156,9 +142,9 @@ TEST_CASE("render command: snapshots, --at, --overview, --frames", "[render_comm
   CHECK_THAT(rc.output, Catch::Contains("ffmpeg -framerate 10 -i " + (out / "frames" / "%06d.png").string() +
                                         " -c:v libx264 -pix_fmt yuv420p " + (out / "video.mp4").string()));
   // Default: the scenario's snapshot times, into the run folder.
-  const CommandResult def = run_binary("render " + q(run));
+  const CliOutcome def = run_hybridnav("render " + q(run));
   INFO(def.output);
-  REQUIRE(def.code == 0);
+  REQUIRE(def.status == 0);
   CHECK_THAT(def.output, Catch::Contains("wrote " + (run / "snapshots" / "t_001.50.png").string()));
 }
 
@@ -166,8 +152,8 @@ TEST_CASE("render command: the same run folder gives the same PNG bytes", "[rend
   const fs::path& run = real_run();
   const fs::path a = test_root() / "same-a";
   const fs::path b = test_root() / "same-b";
-  REQUIRE(run_binary("render " + q(run) + " --at 1.25 --overview --out " + q(a)).code == 0);
-  REQUIRE(run_binary("render " + q(run) + " --at 1.25 --overview --out " + q(b)).code == 0);
+  REQUIRE(run_hybridnav("render " + q(run) + " --at 1.25 --overview --out " + q(a)).status == 0);
+  REQUIRE(run_hybridnav("render " + q(run) + " --at 1.25 --overview --out " + q(b)).status == 0);
   for (const fs::path& rel : {fs::path("snapshots") / "t_001.25.png", fs::path("overview.png")}) {
     INFO(rel);
     const auto bytes = file_bytes(a / rel);
@@ -176,7 +162,7 @@ TEST_CASE("render command: the same run folder gives the same PNG bytes", "[rend
   }
   // The snapshot `run` wrote and the one `render` writes are the same too.
   const fs::path c = test_root() / "same-c";
-  REQUIRE(run_binary("render " + q(run) + " --at 1.5 --out " + q(c)).code == 0);
+  REQUIRE(run_hybridnav("render " + q(run) + " --at 1.5 --out " + q(c)).status == 0);
   CHECK(file_bytes(c / "snapshots" / "t_001.50.png") == file_bytes(run / "snapshots" / "t_001.50.png"));
 }
 
@@ -208,9 +194,9 @@ TEST_CASE("render command: errors give one message and exit code 2", "[render_co
       {"render " + q(run) + " --out " + q(run / "summary.json" / "pictures"), "cannot write into"},
   };
   for (const auto& c : cases) {
-    const CommandResult rc = run_binary(c.args);
+    const CliOutcome rc = run_hybridnav(c.args);
     INFO(c.args << "\n" << rc.output);
-    CHECK(rc.code == 2);
+    CHECK(rc.status == 2);
     CHECK_THAT(rc.output, Catch::Contains(c.message));
     CHECK_THAT(rc.output, Catch::StartsWith("hybridnav render: "));
     CHECK(std::count(rc.output.begin(), rc.output.end(), '\n') == 1);  // one line
@@ -222,15 +208,15 @@ TEST_CASE("render command: errors give one message and exit code 2", "[render_co
 TEST_CASE("render command: --compare puts the controllers' overviews side by side", "[render_command]") {
   const fs::path& first = real_run();  // made first: it clears the test folder
   const fs::path orca = test_root() / "run-orca";
-  const CommandResult run = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+  const CliOutcome run = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
                                        q(orca) + " --set timing.duration_s=3 --set controller.type=orca");
   INFO(run.output);
-  REQUIRE(run.code == 0);
+  REQUIRE(run.status == 0);
   const fs::path out = test_root() / "compare";
-  const CommandResult r = run_binary("render " + q(first) + " --compare " + q(orca) + " --size 400x250 --out " +
+  const CliOutcome r = run_hybridnav("render " + q(first) + " --compare " + q(orca) + " --size 400x250 --out " +
                                      q(out) + " --quiet");
   INFO(r.output);
-  REQUIRE(r.code == 0);
+  REQUIRE(r.status == 0);
   const r::Image both = r::read_png((out / "overview_compare.png").string());
   CHECK(both.width == 800);
   CHECK(both.height == 250);
@@ -242,16 +228,16 @@ TEST_CASE("render command: --compare puts the controllers' overviews side by sid
     }
   }
   CHECK(differing > 100);
-  const CommandResult missing = run_binary("render " + q(real_run()) + " --compare " + q(test_root() / "nope") + " --quiet");
-  CHECK(missing.code == 2);
+  const CliOutcome missing = run_hybridnav("render " + q(real_run()) + " --compare " + q(test_root() / "nope") + " --quiet");
+  CHECK(missing.status == 2);
 }
 
 TEST_CASE("render command: --plots of one run and of several runs", "[render_command][plots]") {
   const fs::path& run = real_run();
   const fs::path out = test_root() / "plots";
-  const CommandResult rc = run_binary("render " + q(run) + " --plots --out " + q(out));
+  const CliOutcome rc = run_hybridnav("render " + q(run) + " --plots --out " + q(out));
   INFO(rc.output);
-  REQUIRE(rc.code == 0);
+  REQUIRE(rc.status == 0);
   for (const char* name : {"V.png", "distances.png", "gains.png", "chi.png", "wheels.png"}) {
     INFO(name);
     REQUIRE(fs::exists(out / "plots" / name));
@@ -262,37 +248,37 @@ TEST_CASE("render command: --plots of one run and of several runs", "[render_com
   CHECK_FALSE(fs::exists(out / "snapshots"));           // --plots alone draws no snapshots
   // Same input, same bytes.
   const fs::path again = test_root() / "plots-again";
-  REQUIRE(run_binary("render " + q(run) + " --plots --quiet --out " + q(again)).code == 0);
+  REQUIRE(run_hybridnav("render " + q(run) + " --plots --quiet --out " + q(again)).status == 0);
   for (const char* name : {"V.png", "distances.png", "wheels.png"}) CHECK(file_bytes(out / "plots" / name) == file_bytes(again / "plots" / name));
   // Two runs on one plot: another controller.
   const fs::path orca = test_root() / "plots-orca";
-  REQUIRE(run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --quiet --out " +
+  REQUIRE(run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --quiet --out " +
                      q(orca) + " --set timing.duration_s=3 --set controller.type=orca")
-              .code == 0);
+              .status == 0);
   const fs::path both = test_root() / "plots-both";
-  const CommandResult two = run_binary("render " + q(run) + " " + q(orca) + " --plots --out " + q(both));
+  const CliOutcome two = run_hybridnav("render " + q(run) + " " + q(orca) + " --plots --out " + q(both));
   INFO(two.output);
-  REQUIRE(two.code == 0);
+  REQUIRE(two.status == 0);
   CHECK(fs::exists(both / "plots" / "V.png"));
   CHECK(fs::exists(both / "plots" / "safety.png"));  // the ORCA run's active constraints
   CHECK(file_bytes(both / "plots" / "V.png") != file_bytes(out / "plots" / "V.png"));
   // snapshots.plots: true makes `run` write them too.
   const fs::path with_plots = test_root() / "run-with-plots";
-  const CommandResult ran = run_binary("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+  const CliOutcome ran = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
                                        q(with_plots) + " --set timing.duration_s=1 --set 'snapshots.times_s=[]' --set snapshots.plots=true");
   INFO(ran.output);
-  CHECK(ran.code == 0);
+  CHECK(ran.status == 0);
   CHECK(fs::exists(with_plots / "plots" / "V.png"));
   CHECK_THAT(ran.output, Catch::Contains("plot " + (with_plots / "plots" / "V.png").string()));
   // Several runs without --plots are refused; a run without timeseries.csv says what to do.
-  const CommandResult refused = run_binary("render " + q(run) + " " + q(orca));
-  CHECK(refused.code == 2);
+  const CliOutcome refused = run_hybridnav("render " + q(run) + " " + q(orca));
+  CHECK(refused.status == 2);
   CHECK_THAT(refused.output, Catch::Contains("only with --plots"));
   const fs::path old = test_root() / "plots-old-run";
   fs::create_directories(old);
   for (const char* f : {"scenario.yaml", "trajectory.csv"}) fs::copy_file(run / f, old / f);
-  const CommandResult missing = run_binary("render " + q(old) + " --plots");
-  CHECK(missing.code == 2);
+  const CliOutcome missing = run_hybridnav("render " + q(old) + " --plots");
+  CHECK(missing.status == 2);
   CHECK_THAT(missing.output, Catch::Contains("timeseries.csv does not exist"));
 }
 
@@ -304,10 +290,10 @@ TEST_CASE("render command: --video through ffmpeg, frame count and duration by f
   const fs::path out = test_root() / "video";
   fs::create_directories(out);
   // 3 s at speed 2 and 10 fps: frames at 0, 0.2, ..., 3.0 s of simulation: 16 frames, 1.6 s of video.
-  const CommandResult rc = run_binary("render " + q(run) + " --video " + q(out / "a.mp4") +
+  const CliOutcome rc = run_hybridnav("render " + q(run) + " --video " + q(out / "a.mp4") +
                                       " --fps 10 --speed 2 --size 320x200");
   INFO(rc.output);
-  REQUIRE(rc.code == 0);
+  REQUIRE(rc.status == 0);
   CHECK_THAT(rc.output, Catch::Contains("16 frames"));
   CHECK_THAT(rc.output, Catch::Contains("video frame 16/16"));  // progress, also off a terminal
   const auto probe = [](const std::string& args) {
@@ -324,9 +310,9 @@ TEST_CASE("render command: --video through ffmpeg, frame count and duration by f
   const std::string duration = probe("-show_entries format=duration -of csv=p=0 " + q(out / "a.mp4"));
   CHECK(std::stod(duration) == Approx(1.6).margin(0.05));
   // Same input, same bytes; and a GIF.
-  REQUIRE(run_binary("render " + q(run) + " --video " + q(out / "b.mp4") + " --fps 10 --speed 2 --size 320x200 --quiet").code == 0);
+  REQUIRE(run_hybridnav("render " + q(run) + " --video " + q(out / "b.mp4") + " --fps 10 --speed 2 --size 320x200 --quiet").status == 0);
   CHECK(file_bytes(out / "a.mp4") == file_bytes(out / "b.mp4"));
-  REQUIRE(run_binary("render " + q(run) + " --gif " + q(out / "c.gif") + " --fps 5 --speed 3 --size 160x100 --quiet").code == 0);
+  REQUIRE(run_hybridnav("render " + q(run) + " --gif " + q(out / "c.gif") + " --fps 5 --speed 3 --size 160x100 --quiet").status == 0);
   const std::string gif_frames = probe("-count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + q(out / "c.gif"));
   CHECK(std::stoi(gif_frames) == 6);  // 0, 0.6, ..., 3.0 s
   // A missing ffmpeg is a clear error.
@@ -346,9 +332,9 @@ TEST_CASE("render command: --video through ffmpeg, frame count and duration by f
 TEST_CASE("render command: --frames reports progress off a terminal", "[render_command]") {
   const fs::path& run = real_run();
   const fs::path out = test_root() / "frames-progress";
-  const CommandResult rc = run_binary("render " + q(run) + " --frames 5 --size 160x100 --out " + q(out));
+  const CliOutcome rc = run_hybridnav("render " + q(run) + " --frames 5 --size 160x100 --out " + q(out));
   INFO(rc.output);
-  REQUIRE(rc.code == 0);
+  REQUIRE(rc.status == 0);
   CHECK_THAT(rc.output, Catch::Contains("writing 16 PNG frames"));
   CHECK_THAT(rc.output, Catch::Contains("frame 1/16"));
   CHECK_THAT(rc.output, Catch::Contains("frame 16/16 (100 %)"));
