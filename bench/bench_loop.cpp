@@ -125,7 +125,7 @@ void BM_BareBullet(benchmark::State& state) {
   const Recording rec = recorded_commands(s, n);
   double deviation = 0.0;
   for (auto _ : state) {
-    engine::PhysicsWorld world(engine::physics_config(s));
+    robots::PhysicsWorld world(engine::physics_config(s));
     for (const auto& tick : rec.commands) {
       for (std::size_t i = 0; i < world.robot_count(); ++i) world.robot(i).command_wheel_speeds(tick[i].first, tick[i].second);
       for (int k = 0; k < s.timing.physics_substeps; ++k) world.step();

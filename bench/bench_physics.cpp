@@ -13,23 +13,23 @@
 #include <memory>
 #include <string>
 
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 
 namespace {
 
-using hybridnav::engine::PhysicsWorld;
-using hybridnav::engine::PhysicsWorldConfig;
+using hybridnav::robots::PhysicsWorld;
+using hybridnav::robots::PhysicsWorldConfig;
 
 // Robots on a square grid with `spacing` between start points, all facing +x. Each drives a
 // circle of radius 0.26 m (wheels 4 and 6 rad/s) centred 0.26 m to its left, so neighbouring
 // circles (swept width 2 * (0.26 + 0.055) = 0.63 m) never touch and nobody reaches a wall: the
 // steps measure driving robots without robot-robot or wall contacts.
-PhysicsWorldConfig grid_config(int n) {
+hybridnav::robots::PhysicsWorldConfig grid_config(int n) {
   constexpr double spacing = 0.7;
   constexpr double margin = 0.7;  // start point to wall, beyond the swept circle
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   const double half = 0.5 * spacing * (side - 1) + margin;
-  PhysicsWorldConfig c;
+  hybridnav::robots::PhysicsWorldConfig c;
   c.arena.x_min_m = -half;
   c.arena.x_max_m = half;
   c.arena.y_min_m = -half;
@@ -49,7 +49,7 @@ PhysicsWorldConfig grid_config(int n) {
 // real_time_factor = simulated s per wall s.
 void BM_PhysicsStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  PhysicsWorldConfig config = grid_config(n);
+  hybridnav::robots::PhysicsWorldConfig config = grid_config(n);
   config.dt_s = 0.033 / static_cast<double>(state.range(1));
   config.solver_iterations = static_cast<int>(state.range(2));
   config.ground.contact_model = state.range(3) == 0 ? hybridnav::worlds::WheelContactModel::Coulomb
@@ -58,7 +58,7 @@ void BM_PhysicsStep(benchmark::State& state) {
   config.body_model = state.range(4) == 0   ? BodyModel::Multibody
                       : state.range(4) == 1 ? BodyModel::Rigid
                                             : BodyModel::Planar;
-  auto world = std::make_unique<PhysicsWorld>(config);
+  auto world = std::make_unique<hybridnav::robots::PhysicsWorld>(config);
   for (std::size_t i = 0; i < world->robot_count(); ++i)
     world->robot(i).command_wheel_speeds(4.0, 6.0);
   for (int k = 0; k < 100; ++k) world->step();  // past the start-up transient

@@ -1,4 +1,4 @@
-# Bare Bullet stepping cost of the physics world (engine/physics_world).
-if(TARGET hybridnav_physics)
-  hybridnav_add_bench(bench_physics SOURCES ${CMAKE_CURRENT_LIST_DIR}/bench_physics.cpp LIBS hybridnav_physics)
+# Bare Bullet stepping cost of the physics world (robots/physics_world).
+if(TARGET hybridnav_robots)
+  hybridnav_add_bench(bench_physics SOURCES ${CMAKE_CURRENT_LIST_DIR}/bench_physics.cpp LIBS hybridnav_robots)
 endif()

@@ -1,7 +1,7 @@
-#include "cli/campaign_plots.hpp"
+#include "pictures/campaign_plots.hpp"
 #include "cli/commands.hpp"
-#include "engine/campaign_merge.hpp"
-#include "engine/campaign_runner.hpp"
+#include "engine/campaigns/campaign_merge.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
 
 #include <iostream>
 #include <memory>
@@ -38,15 +38,15 @@ CommandRunner add_merge_command(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no report line");
   return [o]() {
     const char* me = "hybridnav merge: ";
-    CampaignPlotOptions plots;
+    pictures::CampaignPlotOptions plots;
     std::vector<std::filesystem::path> dirs(o->dirs.begin(), o->dirs.end());
     const std::filesystem::path out = o->out.empty() ? dirs.front() : std::filesystem::path(o->out);
     engine::CampaignData data;
     try {
       plots.enabled = !o->no_plots;
-      plots.size = parse_plot_size(o->plot_size);
+      plots.size = pictures::parse_plot_size(o->plot_size);
       plots.x_key = o->plot_x;
-      data = merge_campaign(dirs, out, plots);
+      data = pictures::merge_campaign(dirs, out, plots);
     } catch (const engine::CampaignMergeError& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kInvalidInput);

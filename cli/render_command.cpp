@@ -1,7 +1,7 @@
 #include "cli/commands.hpp"
-#include "cli/run_pictures.hpp"
-#include "cli/run_plots.hpp"
-#include "cli/run_video.hpp"
+#include "pictures/run_pictures.hpp"
+#include "pictures/run_plots.hpp"
+#include "pictures/run_video.hpp"
 #include "render/png_file.hpp"
 
 #include <unistd.h>
@@ -161,6 +161,12 @@ CommandRunner add_render_command(CLI::App& app) {
   return [opts, frames]() {
     const auto start = std::chrono::steady_clock::now();
     const std::string prefix = "hybridnav render: ";
+    // The user's input was wrong (the run folder, a time, a size): say so, exit code 2.
+    const auto input_error = [&prefix](const std::exception& e) {
+      std::cout.flush();
+      std::cerr << prefix << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
+    };
     const bool want_frames = frames->count() > 0;
     opts->run_dir = opts->run_dirs.front();
     const bool want_video = !opts->video.empty() || !opts->gif.empty();
@@ -168,9 +174,9 @@ CommandRunner add_render_command(CLI::App& app) {
       std::cerr << prefix << "several run folders are drawn together only with --plots (use --compare for overviews)\n";
       return static_cast<int>(kInvalidInput);
     }
-    std::unique_ptr<RunPictures> pictures;
-    std::vector<std::unique_ptr<RunPictures>> compared;
-    std::vector<RunSeries> series;  // --plots
+    std::unique_ptr<pictures::RunPictures> pictures;
+    std::vector<std::unique_ptr<pictures::RunPictures>> compared;
+    std::vector<pictures::RunSeries> series;  // --plots
     std::vector<double> times;
     std::filesystem::path out;
     render::ImageSize size;
@@ -183,17 +189,17 @@ CommandRunner add_render_command(CLI::App& app) {
       const auto check_drawable = [&](render::ImageSize sz) {
         if (sz.width < kMinDrawableSide || sz.height < kMinDrawableSide ||
             static_cast<long long>(sz.width) * sz.height > kMaxDrawablePixels) {
-          throw PictureInputError("cannot draw a " + std::to_string(sz.width) + "x" + std::to_string(sz.height) +
+          throw pictures::PictureInputError("cannot draw a " + std::to_string(sz.width) + "x" + std::to_string(sz.height) +
                                   " px picture: each side must be at least " + std::to_string(kMinDrawableSide) +
                                   " px and the picture at most " + std::to_string(kMaxDrawablePixels / 1'000'000) +
                                   " million px");
         }
       };
       if (!opts->size.empty()) {
-        size = parse_image_size(opts->size);
+        size = pictures::parse_image_size(opts->size);
         check_drawable(size);
       }
-      RunLog log = read_run_log(opts->run_dir);
+      engine::RunLog log = engine::read_run_log(opts->run_dir);
       for (const auto& note : log.notes) std::cerr << prefix << "note: " << note << "\n";
       if (opts->size.empty()) {
         size = {log.scenario.snapshots.width_px, log.scenario.snapshots.height_px};
@@ -215,17 +221,17 @@ CommandRunner add_render_command(CLI::App& app) {
         }
       }
       opts->overview = overview;
-      if (want_frames) video_times(log, opts->fps);  // checks the frame rate
+      if (want_frames) pictures::video_times(log, opts->fps);  // checks the frame rate
       if (want_video) {
-        video_frame_times(log, opts->video_fps, opts->speed);  // checks --fps and --speed
-        if (find_program("ffmpeg").empty()) {  // before anything is written
-          throw PictureInputError("cannot make the video: ffmpeg is not installed (Debian: apt-get install ffmpeg, or "
+        pictures::video_frame_times(log, opts->video_fps, opts->speed);  // checks --fps and --speed
+        if (pictures::find_program("ffmpeg").empty()) {  // before anything is written
+          throw pictures::PictureInputError("cannot make the video: ffmpeg is not installed (Debian: apt-get install ffmpeg, or "
                                   "scripts/install-deps.sh); --frames FPS writes the frames as PNG files instead");
         }
       }
       out = opts->out.empty() ? std::filesystem::path(opts->run_dir) : std::filesystem::path(opts->out);
-      prepare_output_folder(out);
-      PictureStyle style;
+      pictures::prepare_output_folder(out);
+      pictures::PictureStyle style;
       style.collision_circles = !opts->no_collision_circles;
       style.formation_links = !opts->no_links;
       style.trail_s = opts->trail_s;
@@ -234,19 +240,20 @@ CommandRunner add_render_command(CLI::App& app) {
       style.scale = opts->scale;
       if (opts->plots) {
         const std::vector<std::filesystem::path> dirs(opts->run_dirs.begin(), opts->run_dirs.end());
-        series = read_run_series(dirs);
+        series = pictures::read_run_series(dirs);
       }
       const bool need_pictures = !times.empty() || opts->overview || want_frames || want_video || !opts->compare.empty();
-      if (need_pictures) pictures = std::make_unique<RunPictures>(std::move(log), style);
-      for (const auto& dir : opts->compare) compared.push_back(std::make_unique<RunPictures>(read_run_log(dir), style));
-    } catch (const PictureInputError& e) {
-      std::cerr << prefix << e.what() << "\n";
-      return static_cast<int>(kInvalidInput);
+      if (need_pictures) pictures = std::make_unique<pictures::RunPictures>(std::move(log), style);
+      for (const auto& dir : opts->compare) compared.push_back(std::make_unique<pictures::RunPictures>(engine::read_run_log(dir), style));
+    } catch (const engine::RunLogError& e) {
+      return input_error(e);
+    } catch (const pictures::PictureInputError& e) {
+      return input_error(e);
     }
 
     std::unique_ptr<render::FrameRenderer> renderer;
     try {
-      if (pictures) renderer = std::make_unique<render::FrameRenderer>(size, scaled_frame_style(opts->scale));
+      if (pictures) renderer = std::make_unique<render::FrameRenderer>(size, pictures::scaled_frame_style(opts->scale));
     } catch (const std::invalid_argument& e) {
       std::cerr << prefix << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -258,12 +265,12 @@ CommandRunner add_render_command(CLI::App& app) {
     bool progress_open = false;  // a progress line without its newline is on stderr
     try {
       if (!times.empty()) {
-        for (const auto& path : write_snapshots(*pictures, *renderer, times, out)) {
+        for (const auto& path : pictures::write_snapshots(*pictures, *renderer, times, out)) {
           if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
         }
       }
       if (opts->overview) {
-        const auto path = write_overview(*pictures, *renderer, out);
+        const auto path = pictures::write_overview(*pictures, *renderer, out);
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
       }
       if (!compared.empty()) {
@@ -274,48 +281,48 @@ CommandRunner add_render_command(CLI::App& app) {
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
       }
       if (opts->plots) {
-        for (const auto& path : write_run_plots(series, out)) {
+        for (const auto& path : pictures::write_run_plots(series, out)) {
           if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
         }
       }
       for (const auto& [file, gif] : {std::pair{opts->video, false}, std::pair{opts->gif, true}}) {
         if (file.empty()) continue;
-        VideoSettings v;
+        pictures::VideoSettings v;
         v.file = file;
         v.gif = gif;
         v.fps = opts->video_fps;
         v.speed = opts->speed;
-        const std::size_t total = video_frame_times(pictures->log(), v.fps, v.speed).size();
+        const std::size_t total = pictures::video_frame_times(pictures->log(), v.fps, v.speed).size();
         if (!opts->quiet) {
           std::fprintf(stderr, "%s%s: %zu frames (%g s of simulation at %g x real time, %g fps): a %.1f s clip\n",
                        prefix.c_str(), file.c_str(), total, pictures->log().end_s() - pictures->log().start_s(), v.speed,
                        v.fps, static_cast<double>(total) / v.fps);
         }
         Progress progress(prefix, "video frame", opts->quiet);
-        const FrameProgress report = [&](std::size_t done, std::size_t all) {
+        const pictures::FrameProgress report = [&](std::size_t done, std::size_t all) {
           progress(done, all);
           progress_open = progress.open();
         };
-        const std::size_t count = write_video(*pictures, *renderer, v, report);
+        const std::size_t count = pictures::write_video(*pictures, *renderer, v, report);
         if (!opts->quiet) std::cout << "wrote " << file << " (" << count << " frames)\n";
       }
       if (want_frames) {
-        const std::size_t total = video_times(pictures->log(), opts->fps).size();
+        const std::size_t total = pictures::video_times(pictures->log(), opts->fps).size();
         if (!opts->quiet) {
           std::fprintf(stderr, "%swriting %zu PNG frames (%g s at %g fps) into %s%s\n", prefix.c_str(), total,
                        pictures->log().end_s() - pictures->log().start_s(), opts->fps, (out / "frames").string().c_str(),
                        total > 1000 ? "; --video FILE --speed X makes a shorter clip directly" : "");
         }
         Progress progress(prefix, "frame", opts->quiet);
-        const FrameProgress report = [&](std::size_t done, std::size_t all) {
+        const pictures::FrameProgress report = [&](std::size_t done, std::size_t all) {
           progress(done, all);
           progress_open = progress.open();
         };
-        const std::size_t count = write_frames(*pictures, *renderer, opts->fps, out, report);
+        const std::size_t count = pictures::write_frames(*pictures, *renderer, opts->fps, out, report);
         if (!opts->quiet) {
           const std::filesystem::path frames_dir = out / "frames";
-          std::cout << "wrote " << count << " frames: " << (frames_dir / frame_file_name(0)).string() << " .. "
-                    << (frames_dir / frame_file_name(count - 1)).string() << "\n";
+          std::cout << "wrote " << count << " frames: " << (frames_dir / pictures::frame_file_name(0)).string() << " .. "
+                    << (frames_dir / pictures::frame_file_name(count - 1)).string() << "\n";
           std::ostringstream rate;
           rate << opts->fps;
           const bool odd = size.width % 2 != 0 || size.height % 2 != 0;
@@ -325,11 +332,12 @@ CommandRunner add_render_command(CLI::App& app) {
                     << "\n";
         }
       }
-    } catch (const PictureInputError& e) {
-      std::cout.flush();
+    } catch (const engine::RunLogError& e) {
       if (progress_open) std::cerr << "\n";
-      std::cerr << prefix << e.what() << "\n";
-      return static_cast<int>(kInvalidInput);
+      return input_error(e);
+    } catch (const pictures::PictureInputError& e) {
+      if (progress_open) std::cerr << "\n";
+      return input_error(e);
     } catch (const std::exception& e) {
       std::cout.flush();
       if (progress_open) std::cerr << "\n";

@@ -1,6 +1,6 @@
 #include "cli/commands.hpp"
-#include "cli/run_pictures.hpp"
-#include "cli/run_plots.hpp"
+#include "pictures/run_pictures.hpp"
+#include "pictures/run_plots.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "engine/run_output.hpp"
@@ -63,7 +63,7 @@ CommandRunner add_run_command(CLI::App& app) {
         for (const auto& c : setup.tuning->checks) std::cerr << "  " << c.summary << "\n";
       }
       // Physics inputs are checked before any stepping (overlaps, robots outside the arena, ...).
-      if (opts->mode == "physics") engine::validate_config(engine::physics_config(s));
+      if (opts->mode == "physics") robots::validate_config(engine::physics_config(s));
     } catch (const worlds::ScenarioError& e) {
       std::cerr << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -106,7 +106,7 @@ CommandRunner add_run_command(CLI::App& app) {
     std::error_code ec;
     if (!s.snapshots.times_s.empty() && std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec) {
       try {
-        snapshots = write_run_snapshots(settings.out_dir);
+        snapshots = pictures::write_run_snapshots(settings.out_dir);
       } catch (const std::exception& e) {
         snapshot_error = e.what();
       }
@@ -117,7 +117,7 @@ CommandRunner add_run_command(CLI::App& app) {
     std::string plot_error;
     if (s.snapshots.plots && std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec) {
       try {
-        plots = write_run_plots(read_run_series({settings.out_dir}), settings.out_dir);
+        plots = pictures::write_run_plots(pictures::read_run_series({settings.out_dir}), settings.out_dir);
       } catch (const std::exception& e) {
         plot_error = e.what();
         std::cerr << "hybridnav run: cannot draw the plots: " << plot_error << "\n";

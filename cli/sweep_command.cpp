@@ -1,8 +1,8 @@
-#include "cli/campaign_plots.hpp"
+#include "pictures/campaign_plots.hpp"
 #include "cli/commands.hpp"
-#include "engine/campaign_merge.hpp"
-#include "engine/campaign_plan.hpp"
-#include "engine/campaign_runner.hpp"
+#include "engine/campaigns/campaign_merge.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
 
 #include <sched.h>
 #include <unistd.h>
@@ -192,7 +192,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
     engine::CampaignPlan plan;
     engine::Shard shard;
     std::string shard_source;
-    CampaignPlotOptions plots;
+    pictures::CampaignPlotOptions plots;
     try {
       engine::SweepSpec spec;
       for (const auto& s : o->sets) spec.axes.push_back(engine::parse_sweep_axis(s));
@@ -204,7 +204,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
       plan = engine::make_plan(read_file_bytes(o->file), fs::path(o->file).filename().string(), std::move(spec));
       engine::validate_plan_scenarios(plan);
       plots.enabled = !o->no_plots;
-      plots.size = parse_plot_size(o->plot_size);
+      plots.size = pictures::parse_plot_size(o->plot_size);
       plots.x_key = o->plot_x;
       (void)engine::success_plot_axis(plan, plots.x_key);
       if (!o->shard.empty()) {
@@ -313,7 +313,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
       return static_cast<int>(kOk);
     }
     try {
-      const auto data = merge_campaign({dir}, dir, plots);
+      const auto data = pictures::merge_campaign({dir}, dir, plots);
       if (!o->quiet) {
         std::size_t ok = 0;
         for (const auto& r : data.runs) ok += engine::run_succeeded(r.summary) ? 1 : 0;

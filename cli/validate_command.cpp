@@ -69,7 +69,7 @@ CommandRunner add_validate_command(CLI::App& app) {
         if (!opts->schema_only) {
           const engine::ControllerSetup setup = engine::build_controller(s);
           for (const auto& w : setup.feasibility.warnings) std::cerr << file << ": warning: " << w << "\n";
-          engine::validate_config(engine::physics_config(s));
+          robots::validate_config(engine::physics_config(s));
         }
         std::cout << file << ": ok (" << s.robots.size() << " robots, " << worlds::target_polynomial_count(s)
                   << " target polynomials, " << s.obstacles.size() << " obstacles)\n";

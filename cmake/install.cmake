@@ -6,7 +6,7 @@ include(CMakePackageConfigHelpers)
 set(HYBRIDNAV_PACKAGE_TARGETS
   hybridnav_options:options hybridnav_controller:controller hybridnav_world_geometry:world_geometry
   hybridnav_worlds:worlds hybridnav_robots:robots
-  hybridnav_physics:physics hybridnav_engine:engine hybridnav_render:render hybridnav_pictures:pictures)
+  hybridnav_engine:engine hybridnav_campaigns:campaigns hybridnav_render:render hybridnav_pictures:pictures)
 foreach(entry ${HYBRIDNAV_PACKAGE_TARGETS})
   string(REPLACE ":" ";" pair ${entry})
   list(GET pair 0 target)
@@ -21,12 +21,10 @@ install(TARGETS ${HYBRIDNAV_EXPORTED} EXPORT hybridnavTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hybridnav)
 install(TARGETS hybridnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(layer controller worlds robots engine render)
+foreach(layer controller worlds robots engine render pictures)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hybridnav/${layer}
           FILES_MATCHING PATTERN "*.hpp" PATTERN "tools" EXCLUDE)
 endforeach()
-install(FILES ${PROJECT_SOURCE_DIR}/cli/run_log.hpp ${PROJECT_SOURCE_DIR}/cli/run_pictures.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hybridnav/cli)
 
 set(HYBRIDNAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hybridnav)
 install(EXPORT hybridnavTargets NAMESPACE hybridnav:: DESTINATION ${HYBRIDNAV_CMAKE_DIR})

@@ -16,7 +16,6 @@ add_library(hybridnav_controller
   feasibility.cpp
   auto_tuning.cpp
   boundary_shape.cpp
-  zero_set.cpp
   barrier_certificate.cpp
   orca.cpp
   baseline_controllers.cpp

@@ -17,14 +17,14 @@ std::vector<std::string> physics_trajectory_columns() {
           "wheel_left_radps", "wheel_right_radps"};
 }
 
-PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
-  PhysicsWorldConfig c;
+robots::PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
+  robots::PhysicsWorldConfig c;
   c.arena = s.arena;
   c.ground = s.ground;
-  for (const auto& o : s.obstacles) c.obstacles.push_back(NamedObstacle{o.name, o.geometry});
+  for (const auto& o : s.obstacles) c.obstacles.push_back(robots::NamedObstacle{o.name, o.geometry});
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
-    RobotPlacement p;
+    robots::RobotPlacement p;
     p.name = r.name.empty() ? "robot " + std::to_string(i + 1) : r.name;
     p.body = r.body;
     p.axle_pose.x_m = r.initial.x_m - r.lookahead_m * std::cos(r.initial.theta_rad);
@@ -46,8 +46,8 @@ PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
 
 namespace {
 
-std::tuple<int, std::size_t, std::size_t> key_of(const ContactEvent& c) {
-  return {static_cast<int>(c.kind), c.robot_a, c.kind == PairKind::RobotRobot ? c.robot_b : c.static_body};
+std::tuple<int, std::size_t, std::size_t> key_of(const robots::ContactEvent& c) {
+  return {static_cast<int>(c.kind), c.robot_a, c.kind == robots::PairKind::RobotRobot ? c.robot_b : c.static_body};
 }
 
 }  // namespace
@@ -133,7 +133,7 @@ void PhysicsRun::measure_true() {
           axle_[2 * i + 1] > s_.arena.y_max_m;
   }
   counters_.outside_arena_steps += out ? 1 : 0;
-  const BodyDistance d = world_.min_body_distance();
+  const robots::BodyDistance d = world_.min_body_distance();
   if (d.distance_m < counters_.min_body.distance_m) counters_.min_body = d;
 }
 
@@ -207,18 +207,18 @@ void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
 void PhysicsRun::step_physics() {
   for (int k = 0; k < substeps_; ++k) {
     world_.step();
-    for (const ChassisPush& p : world_.take_applied_pushes()) {
+    for (const robots::ChassisPush& p : world_.take_applied_pushes()) {
       events_.push_back({p.t_s, "push", push_detail(p)});
       pushes_applied_.push_back(p);
     }
     now_.clear();
-    for (const ContactEvent& c : world_.contacts()) {
+    for (const robots::ContactEvent& c : world_.contacts()) {
       const ContactKey key = key_of(c);
       now_.insert(key);
       counters_.max_penetration_m = std::max(counters_.max_penetration_m, c.max_penetration_m);
       if (active_.count(key)) continue;
       const double tc = world_.time_s();
-      if (c.kind == PairKind::RobotRobot) {
+      if (c.kind == robots::PairKind::RobotRobot) {
         ++counters_.contacts_robot_robot;
         events_.push_back({tc, "contact_robot_robot",
                            "robots " + std::to_string(c.robot_a + 1) + " and " + std::to_string(c.robot_b + 1)});
@@ -302,11 +302,11 @@ void PhysicsRun::write_summary(RunSummary& summary) const {
       c.wheel_commands ? static_cast<double>(c.clipped_wheels) / static_cast<double>(c.wheel_commands) : 0.0;
   p.slip_mean_mps = c.slip_samples ? c.slip_sum_mps / static_cast<double>(c.slip_samples) : 0.0;
   p.slip_max_mps = c.slip_max_mps;
-  const BodyDistance& m = c.min_body;
+  const robots::BodyDistance& m = c.min_body;
   if (std::isfinite(m.distance_m)) {
     p.min_body_distance_m = m.distance_m;
-    p.min_body_distance = BodyDistanceAt{m.kind == PairKind::RobotRobot, m.robot_a + 1,
-                                         m.kind == PairKind::RobotRobot ? "robot " + std::to_string(m.robot_b + 1)
+    p.min_body_distance = BodyDistanceAt{m.kind == robots::PairKind::RobotRobot, m.robot_a + 1,
+                                         m.kind == robots::PairKind::RobotRobot ? "robot " + std::to_string(m.robot_b + 1)
                                                                         : m.obstacle_name};
   }
   p.physics_dt_s = world_.dt_s();

@@ -15,7 +15,7 @@
 #include "engine/controller_events.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/noise_streams.hpp"
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 #include "engine/robustness.hpp"
 #include "engine/run.hpp"
 #include "engine/run_metrics.hpp"
@@ -34,7 +34,7 @@ namespace hybridnav::engine {
 
 /// The Bullet world of a scenario: walls, obstacle bodies, ground, robots with their axle at
 /// P - L (cos theta, sin theta), dt = control period / substeps.
-PhysicsWorldConfig physics_config(const worlds::Scenario& scenario);
+robots::PhysicsWorldConfig physics_config(const worlds::Scenario& scenario);
 
 /// The columns of trajectory.csv in physics mode: the kinematic ones, then the axle pose, the
 /// measured pose, the commanded (v, w) and the commanded and actual wheel speeds.
@@ -49,7 +49,7 @@ struct PhysicsCounters {
   double slip_sum_mps{0.0}, slip_max_mps{0.0};
   std::uint64_t slip_samples{0};
   double slip_tick_max_mps{0.0};  ///< the largest wheel slip of the last physics step (m/s)
-  BodyDistance min_body;
+  robots::BodyDistance min_body;
 };
 
 /// What the observers see of one tick (valid during the call only).
@@ -64,7 +64,7 @@ struct PhysicsTick {
   std::span<const double> measured_headings;   ///< (rad)
   const controller::ControllerCommand* command{nullptr};
   const controller::ControllerState* state{nullptr};
-  const PhysicsWorld* world{nullptr};
+  const robots::PhysicsWorld* world{nullptr};
   const PhysicsCounters* counters{nullptr};  ///< the run's counters up to this tick
 };
 
@@ -129,7 +129,7 @@ class PhysicsRun {
   const std::set<std::tuple<int, std::size_t, std::size_t>>& active_contacts() const { return active_; }
 
   const PhysicsCounters& counters() const { return counters_; }
-  const PhysicsWorld& world() const { return world_; }
+  const robots::PhysicsWorld& world() const { return world_; }
   const controller::ControllerState& controller_state() const { return state_; }
   /// Fills the physics-only summary fields (summary.physics: contacts, saturation, slip, ...),
   /// control_ticks and the safety-filter counts (summary.safety).
@@ -153,7 +153,7 @@ class PhysicsRun {
   double period_{0.0};
   int substeps_{0};
   std::uint64_t ticks_{0};
-  PhysicsWorld world_;
+  robots::PhysicsWorld world_;
 
   std::vector<GaussianStream> pose_noise_, heading_noise_, gain_noise_;
   std::vector<double> wheel_bias_;  // left, right per robot
@@ -175,7 +175,7 @@ class PhysicsRun {
   std::set<ContactKey> active_, now_;
   ControllerEvents controller_events_;
   SlipMonitor slip_monitor_;           // realized slip ratios
-  std::vector<ChassisPush> pushes_applied_;
+  std::vector<robots::ChassisPush> pushes_applied_;
   std::uint64_t tick_{0};
   double t_{0.0};
   bool finished_{false};

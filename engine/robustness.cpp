@@ -28,8 +28,8 @@ std::vector<robots::BodyCalibration> draw_calibration_errors(const worlds::Scena
   return out;
 }
 
-std::vector<ChassisPush> plan_pushes(const worlds::Scenario& s) {
-  std::vector<ChassisPush> out;
+std::vector<robots::ChassisPush> plan_pushes(const worlds::Scenario& s) {
+  std::vector<robots::ChassisPush> out;
   for (const auto& d : s.disturbances) out.push_back({d.t_s, d.robot, d.impulse_x_Ns, d.impulse_y_Ns, false});
   const double rate = s.noise.push_rate_per_s;
   if (rate > 0.0 && s.noise.push_impulse_Ns > 0.0) {
@@ -42,15 +42,15 @@ std::vector<ChassisPush> plan_pushes(const worlds::Scenario& s) {
       }
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const ChassisPush& a, const ChassisPush& b) { return a.t_s < b.t_s; });
+  std::stable_sort(out.begin(), out.end(), [](const robots::ChassisPush& a, const robots::ChassisPush& b) { return a.t_s < b.t_s; });
   return out;
 }
 
-void schedule_pushes(const worlds::Scenario& s, PhysicsWorld& world) {
-  for (const ChassisPush& p : plan_pushes(s)) world.schedule_push(p);
+void schedule_pushes(const worlds::Scenario& s, robots::PhysicsWorld& world) {
+  for (const robots::ChassisPush& p : plan_pushes(s)) world.schedule_push(p);
 }
 
-std::string push_detail(const ChassisPush& p) {
+std::string push_detail(const robots::ChassisPush& p) {
   std::ostringstream os;
   os.precision(6);
   os << "robot " << p.robot + 1 << ": impulse (" << p.impulse_x_Ns << ", " << p.impulse_y_Ns << ") N s ("
@@ -84,8 +84,8 @@ std::vector<WheelSlipStats> SlipMonitor::summary() const {
   return list;
 }
 
-RobustnessSummary robustness_summary(const PhysicsWorld& world, const SlipMonitor& slip,
-                                     const std::vector<ChassisPush>& pushes) {
+RobustnessSummary robustness_summary(const robots::PhysicsWorld& world, const SlipMonitor& slip,
+                                     const std::vector<robots::ChassisPush>& pushes) {
   RobustnessSummary r;
   const auto& g = world.config().ground;
   r.contact_model = g.contact_model == worlds::WheelContactModel::Creep ? "creep" : "coulomb";
@@ -99,7 +99,7 @@ RobustnessSummary robustness_summary(const PhysicsWorld& world, const SlipMonito
                              robot.actual_wheel_radius_m(1) / p.wheel_radius_m - 1.0,
                              robot.actual_axle_length_m() / p.axle_length_m - 1.0});
   }
-  for (const ChassisPush& p : pushes) r.pushes.push_back({p.t_s, p.robot + 1, p.impulse_x_Ns, p.impulse_y_Ns, p.random});
+  for (const robots::ChassisPush& p : pushes) r.pushes.push_back({p.t_s, p.robot + 1, p.impulse_x_Ns, p.impulse_y_Ns, p.random});
   return r;
 }
 

@@ -4,7 +4,7 @@
 // the chassis, and the realized wheel slip. Every random draw comes from its own stream of the
 // run's seed ("calibration/<robot>/...", "push/<robot>"), so runs replay bit for bit.
 
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 #include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
 
@@ -22,13 +22,13 @@ namespace hybridnav::engine {
 /// The scripted disturbances and the random pushes (a Poisson process of rate
 /// noise.push_rate_per_s per robot, magnitude noise.push_impulse_Ns, direction uniform in
 /// [0, 2 pi); stream push/<i>) up to the end of the run, in time order.
-[[nodiscard]] std::vector<ChassisPush> plan_pushes(const worlds::Scenario& s);
+[[nodiscard]] std::vector<robots::ChassisPush> plan_pushes(const worlds::Scenario& s);
 
 /// Schedules plan_pushes(s) in the world.
-void schedule_pushes(const worlds::Scenario& s, PhysicsWorld& world);
+void schedule_pushes(const worlds::Scenario& s, robots::PhysicsWorld& world);
 
 /// The detail text of a push event: "robot 2: impulse (0.01, 0) N s (scripted)".
-[[nodiscard]] std::string push_detail(const ChassisPush& p);
+[[nodiscard]] std::string push_detail(const robots::ChassisPush& p);
 
 /// Per-robot wheel slip statistics, sampled once per control tick. Slip ratio of a wheel:
 /// |rim - ground| / max(|rim|, |ground|) (longitudinal) and |lateral| / max(|rim|, |ground|)
@@ -56,7 +56,7 @@ class SlipMonitor {
 
 /// The summary's "robustness": the contact model, the realized slip per robot, the drawn
 /// calibration errors and the pushes applied (pushes: every push the world applied).
-[[nodiscard]] RobustnessSummary robustness_summary(const PhysicsWorld& world, const SlipMonitor& slip,
-                                                   const std::vector<ChassisPush>& pushes);
+[[nodiscard]] RobustnessSummary robustness_summary(const robots::PhysicsWorld& world, const SlipMonitor& slip,
+                                                   const std::vector<robots::ChassisPush>& pushes);
 
 }  // namespace hybridnav::engine

@@ -2,8 +2,8 @@
 // numpy arrays, and a step-by-step (physics or sampled kinematic) Simulation for one's own
 // controller. Every call into the engine releases the GIL. docs/python.md describes the API.
 
-#include "cli/run_log.hpp"
-#include "cli/run_pictures.hpp"
+#include "engine/run_log.hpp"
+#include "pictures/run_pictures.hpp"
 #include "controller/unicycle.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
@@ -212,11 +212,11 @@ py::dict run(const py::object& scenario_obj, const std::string& mode_name, const
   {
     py::gil_scoped_release nogil;
     const hn::engine::ControllerSetup& setup = sc->controller_setup();
-    if (mode == hn::engine::RunMode::Physics) hn::engine::validate_config(hn::engine::physics_config(sc->scenario));
+    if (mode == hn::engine::RunMode::Physics) hn::robots::validate_config(hn::engine::physics_config(sc->scenario));
     r = hn::engine::run_scenario(sc->scenario, setup, mode, settings);
     // As `hybridnav run`: the scenario's snapshots into the run folder.
     if (!settings.out_dir.empty() && !sc->scenario.snapshots.times_s.empty() && trajectory.rows() > 0) {
-      snapshots = hn::cli::write_run_snapshots(settings.out_dir);
+      snapshots = hn::pictures::write_run_snapshots(settings.out_dir);
     }
   }
   py::dict d;
@@ -251,7 +251,7 @@ class PySimulation {
         scenario_->controller_setup();
         setup = scenario_->setup;
       }
-      if (mode_ == hn::engine::RunMode::Physics) hn::engine::validate_config(hn::engine::physics_config(s));
+      if (mode_ == hn::engine::RunMode::Physics) hn::robots::validate_config(hn::engine::physics_config(s));
       session_ = std::make_unique<hn::engine::SimulationSession>(std::move(s), *setup, mode_);
     }
     if (session_->integrator_replaced()) {
@@ -357,7 +357,7 @@ class PySimulation {
     d["saturated"] = sat;
     py::list contacts;
     for (const auto& [kind, a, b] : run.active_contacts()) {
-      const bool rr = kind == static_cast<int>(hn::engine::PairKind::RobotRobot);
+      const bool rr = kind == static_cast<int>(hn::robots::PairKind::RobotRobot);
       contacts.append(py::make_tuple(a + 1, rr ? "robot " + std::to_string(b + 1) : run.world().static_bodies()[b].name));
     }
     d["contacts"] = contacts;
@@ -397,7 +397,7 @@ class PySimulation {
     std::lock_guard<std::mutex> lock(mutex_);
     open_check();
     session_->sense();
-    hn::cli::RunLog log = current_log();
+    hn::engine::RunLog log = current_log();
     const hn::render::ImageSize image{size ? size->first : log.scenario.snapshots.width_px,
                                       size ? size->second : log.scenario.snapshots.height_px};
     if (image.width < 1 || image.height < 1 || image.width > 16384 || image.height > 16384) {
@@ -405,9 +405,9 @@ class PySimulation {
     }
     const double t = log.end_s();
     hn::render::FrameRenderer renderer(image);
-    const hn::cli::RunPictures pictures(std::move(log));
+    const hn::pictures::RunPictures pictures(std::move(log));
     hn::render::Frame frame = pictures.snapshot(t);
-    if (external_) frame.caption = "python: " + hn::cli::time_caption(t);  // not the scenario's controller
+    if (external_) frame.caption = "python: " + hn::pictures::time_caption(t);  // not the scenario's controller
     const fs::path p(path);
     if (p.has_parent_path()) fs::create_directories(p.parent_path());
     hn::render::write_png(p.string(), renderer.render(frame));
@@ -530,20 +530,20 @@ class PySimulation {
   }
 
   // The trajectory rows so far, plus the current poses when they are later than the last row.
-  hn::cli::RunLog current_log() const {
+  hn::engine::RunLog current_log() const {
     const hn::engine::NumericTable& t = session_->trajectory();
     const bool physics = mode_ == hn::engine::RunMode::Physics;
     const hn::worlds::Scenario& sc = session_->scenario();
     const std::size_t n = robots();
     const std::size_t cols = t.columns.size();
-    hn::cli::RunLog log;
+    hn::engine::RunLog log;
     log.scenario = sc;
     log.robot_count = n;
     log.logged_axle = physics;
     // A sample of P and heading; the axle as logged (physics: columns 7, 8) or P - L (cos, sin).
     auto sample = [&](std::size_t i, double x, double y, double th, const double* axle) {
       const double L = sc.robots[i].lookahead_m;
-      return hn::cli::RobotSample{x, y, th, axle ? axle[0] : x - L * std::cos(th), axle ? axle[1] : y - L * std::sin(th)};
+      return hn::engine::RobotSample{x, y, th, axle ? axle[0] : x - L * std::cos(th), axle ? axle[1] : y - L * std::sin(th)};
     };
     // Column indices of trajectory.csv: t_s robot x_m y_m theta_rad ... (physics: axle_x_m axle_y_m at 7, 8).
     const std::size_t rows = t.rows();
@@ -633,7 +633,9 @@ PYBIND11_MODULE(hybridnav, m) {
       set_error_with_text(g_simulation_closed, e.what());
     } catch (const hn::engine::RunAborted& e) {
       set_error_with_text(g_run_failed, e.what());
-    } catch (const hn::cli::PictureInputError& e) {
+    } catch (const hn::pictures::PictureInputError& e) {
+      set_error_with_text(PyExc_ValueError, e.what());
+    } catch (const hn::engine::RunLogError& e) {
       set_error_with_text(PyExc_ValueError, e.what());
     } catch (const std::invalid_argument& e) {
       set_error_with_text(PyExc_ValueError, e.what());
@@ -688,7 +690,7 @@ PYBIND11_MODULE(hybridnav, m) {
           s = load(p, o);
           const hn::engine::ControllerSetup& setup = s->controller_setup();
           (void)setup;
-          hn::engine::validate_config(hn::engine::physics_config(s->scenario));
+          hn::robots::validate_config(hn::engine::physics_config(s->scenario));
         }
         py::dict d;
         d["scenario"] = s;

@@ -1484,7 +1484,7 @@ std::string point_text(double x, double y) {
   return buf;
 }
 
-// The physical range checks the physics world makes (engine/physics_world.cpp, validate_config;
+// The physical range checks the physics world makes (robots/physics_world.cpp, validate_config;
 // robots/diff_drive_robot.cpp, validate_body_params), made here so that each error names the
 // file:line:col and the key path it comes from. Run on a scenario that read without errors.
 void check_physical_setup(Reader& r, const Scenario& s) {

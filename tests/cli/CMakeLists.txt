@@ -1,11 +1,9 @@
-# Tests of the hybridnav executable and of the cli/ glue (pictures from runs, campaigns through
-# the command line). HYBRIDNAV_BINARY is the path of the built executable.
+# Tests of the hybridnav executable (campaigns, rendering, exit codes, hostile input through the
+# command line). HYBRIDNAV_BINARY is the path of the built executable.
 file(GLOB HYBRIDNAV_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-file(GLOB HYBRIDNAV_CLI_GLUE CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
-list(FILTER HYBRIDNAV_CLI_GLUE EXCLUDE REGEX "(main|_command|run_log|run_pictures)\\.cpp$")
 if(HYBRIDNAV_CLI_TESTS)
-  hybridnav_add_test(test_cli SOURCES ${HYBRIDNAV_CLI_TESTS} ${HYBRIDNAV_CLI_GLUE}
-    LIBS hybridnav_pictures hybridnav_engine hybridnav_render CLI11::CLI11)
+  hybridnav_add_test(test_cli SOURCES ${HYBRIDNAV_CLI_TESTS} LIBS hybridnav_pictures hybridnav_campaigns
+    hybridnav_engine hybridnav_render)
   target_compile_definitions(test_cli PRIVATE HYBRIDNAV_BINARY="$<TARGET_FILE:hybridnav>")
   add_dependencies(test_cli hybridnav)
 endif()

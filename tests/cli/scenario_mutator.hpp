@@ -6,7 +6,7 @@
 
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <algorithm>
@@ -267,7 +267,7 @@ inline Verdict validate_mutant(const Mutant& m, const std::string& file_name = "
   try {
     const worlds::Scenario s = worlds::load_scenario_text(m.text, file_name, m.overrides);
     const engine::ControllerSetup setup = engine::build_controller(s);
-    engine::validate_config(engine::physics_config(s));
+    robots::validate_config(engine::physics_config(s));
     v.valid = true;
   } catch (const worlds::ScenarioError& e) {
     for (const auto& d : e.diagnostics()) {

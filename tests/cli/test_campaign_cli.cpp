@@ -2,10 +2,10 @@
 // kinematic mode with tiny grids and short runs: shards, threads, GNU parallel, a SIGKILLed and
 // resumed campaign, refused merges, failed runs and the plots.
 
-#include "cli/campaign_plots.hpp"
-#include "engine/campaign_merge.hpp"
-#include "engine/campaign_plan.hpp"
-#include "engine/campaign_runner.hpp"
+#include "pictures/campaign_plots.hpp"
+#include "engine/campaigns/campaign_merge.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
 #include "render/png_file.hpp"
 
 #include <catch2/catch.hpp>
@@ -467,9 +467,9 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
   REQUIRE(sp.series.size() == 2);
   CHECK(sp.series[0].name == "controller.mu=0.01");
   CHECK(sp.series[1].x == std::vector<double>{0, 0.01, 0.02});
-  hybridnav::cli::CampaignPlotOptions opts;
+  hybridnav::pictures::CampaignPlotOptions opts;
   opts.size = {480, 300};
-  const auto figures = hybridnav::cli::write_campaign_plots(data, stats, g, opts);
+  const auto figures = hybridnav::pictures::write_campaign_plots(data, stats, g, opts);
   REQUIRE(figures.size() == 2);
   check_png(g / figures[0].file, 480, 300);
   check_png(g / figures[1].file, 480, 300);

@@ -175,7 +175,7 @@ TEST_CASE("physics: bad input fails cleanly before any stepping", "[physics][err
   // fails before its first step and says why.
   worlds::Scenario s = load("experiment2.yaml", {});
   s.arena.x_max_m = 0.45;
-  CHECK_THROWS_WITH(engine::validate_config(engine::physics_config(s)),
+  CHECK_THROWS_WITH(robots::validate_config(engine::physics_config(s)),
                     Catch::Contains("robot 3") && Catch::Contains("arena"));
   const auto out = fresh_dir("physics-bad");
   const engine::RunResult r = run(s, engine::RunMode::Physics, out);

@@ -6,14 +6,14 @@
 #include <numbers>
 #include <string>
 
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 
 namespace hybridnav::test {
 
 /// A world with one robot far from any wall (6 m x 6 m arena), default GRITSbot body.
-inline engine::PhysicsWorldConfig single_robot_config(double ground_friction = 1.0,
+inline robots::PhysicsWorldConfig single_robot_config(double ground_friction = 1.0,
                                                       worlds::Pose2 pose = {}) {
-  engine::PhysicsWorldConfig c;
+  robots::PhysicsWorldConfig c;
   c.arena.x_min_m = -3.0;
   c.arena.x_max_m = 3.0;
   c.arena.y_min_m = -3.0;
@@ -24,7 +24,7 @@ inline engine::PhysicsWorldConfig single_robot_config(double ground_friction = 1
 }
 
 /// The same world with Bullet's rigid Coulomb wheel contact instead of the creep model.
-inline engine::PhysicsWorldConfig coulomb(engine::PhysicsWorldConfig c) {
+inline robots::PhysicsWorldConfig coulomb(robots::PhysicsWorldConfig c) {
   c.ground.contact_model = worlds::WheelContactModel::Coulomb;
   return c;
 }
@@ -39,7 +39,7 @@ struct MeanTwist {
   double omega_radps{0.0};
 };
 
-inline MeanTwist measure_mean_twist(engine::PhysicsWorld& world, std::size_t i, double settle_s,
+inline MeanTwist measure_mean_twist(robots::PhysicsWorld& world, std::size_t i, double settle_s,
                                     double end_s) {
   while (world.time_s() < settle_s - 1e-12) world.step();
   const double t0 = world.time_s();

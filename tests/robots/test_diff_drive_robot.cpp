@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "controller/unicycle.hpp"
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 #include "robots/diff_drive_robot.hpp"
 #include "tests/robots/physics_test_helpers.hpp"
 
-using hybridnav::engine::PhysicsWorld;
+using hybridnav::robots::PhysicsWorld;
 using hybridnav::robots::saturate_wheel_speeds;
 using hybridnav::robots::validate_body_params;
 using hybridnav::worlds::RobotBodyParams;
@@ -107,7 +107,7 @@ TEST_CASE("body parameters are validated with the parameter's name and value", "
 }
 
 TEST_CASE("the robot starts at the given axle pose and stays put without a command", "[robots]") {
-  PhysicsWorld world(test::single_robot_config(1.0, {0.3, -0.2, 2.5}));
+  hybridnav::robots::PhysicsWorld world(test::single_robot_config(1.0, {0.3, -0.2, 2.5}));
   auto& r = world.robot(0);
   const auto p0 = r.pose();
   CHECK(p0.x_m == Approx(0.3).margin(1e-12));
@@ -132,7 +132,7 @@ TEST_CASE("the robot tracks unicycle commands within 1 % at the default dt", "[r
     double w;
   };
   for (const Case c : {Case{0.15, 0.0}, Case{0.0, 2.0}, Case{0.1, 1.0}}) {
-    PhysicsWorld world(test::coulomb(test::single_robot_config()));
+    hybridnav::robots::PhysicsWorld world(test::coulomb(test::single_robot_config()));
     REQUIRE(world.dt_s() == 0.033 / 16.0);
     REQUIRE(world.solver_iterations() == 10);
     auto& r = world.robot(0);
@@ -158,7 +158,7 @@ TEST_CASE("the robot tracks unicycle commands within 1 % at the default dt", "[r
 
 TEST_CASE("a wheel command above the limit is clipped, reported, and the wheel obeys the limit",
           "[robots]") {
-  PhysicsWorld world(test::single_robot_config());
+  hybridnav::robots::PhysicsWorld world(test::single_robot_config());
   auto& r = world.robot(0);
   const auto cmd = r.command_wheel_speeds(20.0, -30.0);
   CHECK(cmd.left_clipped);
@@ -186,8 +186,8 @@ struct SlipRun {
 };
 
 // Step command from rest to 0.15 m/s straight; measures slip over the first 0.5 s.
-SlipRun run_slip(const hybridnav::engine::PhysicsWorldConfig& config) {
-  PhysicsWorld world(config);
+SlipRun run_slip(const hybridnav::robots::PhysicsWorldConfig& config) {
+  hybridnav::robots::PhysicsWorld world(config);
   auto& r = world.robot(0);
   const auto ws = unicycle_to_wheel_speeds(0.15, 0.0, r.params());
   r.command_wheel_speeds(ws.left_radps, ws.right_radps);
@@ -267,7 +267,7 @@ TEST_CASE("lower ground friction gives more wheel slip, as Coulomb friction pred
   CHECK(high.early_accel_mps2 == Approx(a_high).epsilon(0.05));
   CHECK(high.accel_mps2 <= 1.05 * a_high);
   // Once the transient is over, the wheels roll without slipping on either surface.
-  PhysicsWorld world(test::coulomb(test::single_robot_config(0.1)));
+  hybridnav::robots::PhysicsWorld world(test::coulomb(test::single_robot_config(0.1)));
   world.robot(0).command_wheel_speeds(9.375, 9.375);
   while (world.time_s() < 1.0) world.step();
   CHECK(std::abs(world.robot(0).left_wheel().slip_speed_mps()) < 1e-4);
@@ -285,7 +285,7 @@ TEST_CASE("a low-friction patch slips like a low-friction ground", "[robots][sli
 TEST_CASE("the motor impulse cap is torque * dt and follows dt changes", "[robots][motor]") {
   auto config = test::single_robot_config(0.0);      // frictionless ground: wheels spin freely
   config.robots[0].body.wheel_torque_max_Nm = 1e-5;  // slow spin-up, measurable over steps
-  PhysicsWorld world(config);
+  hybridnav::robots::PhysicsWorld world(config);
   auto& r = world.robot(0);
   const double tau = r.params().wheel_torque_max_Nm;
   const double dt = world.dt_s();
@@ -321,7 +321,7 @@ TEST_CASE("the motor impulse cap is torque * dt and follows dt changes", "[robot
 TEST_CASE("no velocity damping and no sleeping", "[robots]") {
   SECTION("a robot coasting on frictionless ground keeps its speed") {
     auto config = test::single_robot_config(0.0);
-    PhysicsWorld world(config);
+    hybridnav::robots::PhysicsWorld world(config);
     btMultiBody* body = world.bullet_world().getMultiBody(0);
     REQUIRE(body == &world.robot(0).multibody());
     body->setBaseVel(btVector3(0.1, 0.0, 0.0));
@@ -330,7 +330,7 @@ TEST_CASE("no velocity damping and no sleeping", "[robots]") {
     CHECK(world.robot(0).pose().x_m == Approx(0.1 * world.time_s()).epsilon(1e-4));
   }
   SECTION("a robot left still for 5 s still responds to a command") {
-    PhysicsWorld world(test::single_robot_config());
+    hybridnav::robots::PhysicsWorld world(test::single_robot_config());
     while (world.time_s() < 5.0) world.step();  // Bullet would deactivate it after 2 s
     world.robot(0).command_wheel_speeds(5.0, 5.0);
     while (world.time_s() < 5.5) world.step();

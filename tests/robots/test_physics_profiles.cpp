@@ -11,12 +11,12 @@
 #include <cstdio>
 #include <vector>
 
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 #include "physics_test_helpers.hpp"
 #include "worlds/scenario.hpp"
 
-using hybridnav::engine::PhysicsWorld;
-using hybridnav::engine::PhysicsWorldConfig;
+using hybridnav::robots::PhysicsWorld;
+using hybridnav::robots::PhysicsWorldConfig;
 namespace test = hybridnav::test;
 namespace worlds = hybridnav::worlds;
 
@@ -25,9 +25,9 @@ namespace {
 constexpr double kPeriod = 0.033;
 constexpr double kDuration = 60.0;
 
-PhysicsWorldConfig profile_world(int substeps, int iterations, worlds::WheelContactModel model,
+hybridnav::robots::PhysicsWorldConfig profile_world(int substeps, int iterations, worlds::WheelContactModel model,
                                  hybridnav::robots::BodyModel body) {
-  PhysicsWorldConfig c;
+  hybridnav::robots::PhysicsWorldConfig c;
   c.body_model = body;
   c.arena = {-2.0, 2.0, -2.0, 2.0, 0.1, 0.05, true};
   c.ground.contact_model = model;
@@ -71,8 +71,8 @@ struct Replay {
   int wall_contact_ticks{0};
 };
 
-Replay replay(const PhysicsWorldConfig& config) {
-  PhysicsWorld world(config);
+Replay replay(const hybridnav::robots::PhysicsWorldConfig& config) {
+  hybridnav::robots::PhysicsWorld world(config);
   const int substeps = static_cast<int>(std::lround(kPeriod / config.dt_s));
   const auto ticks = static_cast<std::uint64_t>(std::llround(kDuration / kPeriod));
   Replay out;

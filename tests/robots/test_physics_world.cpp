@@ -9,17 +9,17 @@
 #include <string>
 #include <vector>
 
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 #include "worlds/scenario.hpp"
 #include "tests/robots/physics_test_helpers.hpp"
 
-using hybridnav::engine::BodyDistance;
-using hybridnav::engine::circle_obstacle_distance;
-using hybridnav::engine::ContactEvent;
-using hybridnav::engine::PairKind;
-using hybridnav::engine::PhysicsWorld;
+using hybridnav::robots::BodyDistance;
+using hybridnav::worlds::circle_obstacle_distance;
+using hybridnav::robots::ContactEvent;
+using hybridnav::robots::PairKind;
+using hybridnav::robots::PhysicsWorld;
 using hybridnav::robots::BodyModel;
-using hybridnav::engine::PhysicsWorldConfig;
+using hybridnav::robots::PhysicsWorldConfig;
 using hybridnav::worlds::ObstacleGeometry;
 using hybridnav::worlds::Pose2;
 using hybridnav::worlds::RobotBodyParams;
@@ -62,15 +62,15 @@ ObstacleGeometry ellipse(double cx, double cy, double rx, double ry, double yaw 
   return g;
 }
 
-PhysicsWorldConfig arena_config() {
-  PhysicsWorldConfig c;  // default Robotarium arena 3.2 m x 2 m with walls
+hybridnav::robots::PhysicsWorldConfig arena_config() {
+  hybridnav::robots::PhysicsWorldConfig c;  // default Robotarium arena 3.2 m x 2 m with walls
   return c;
 }
 
 // The same arena with the given robot body; the rigid body at the fast profile's step and
 // iterations (the configuration it is used in).
-PhysicsWorldConfig arena_config(BodyModel body) {
-  PhysicsWorldConfig c;
+hybridnav::robots::PhysicsWorldConfig arena_config(BodyModel body) {
+  hybridnav::robots::PhysicsWorldConfig c;
   c.body_model = body;
   if (body == BodyModel::Rigid) {
     c.dt_s = 0.033 / hybridnav::worlds::kFastSubsteps;
@@ -81,7 +81,7 @@ PhysicsWorldConfig arena_config(BodyModel body) {
 
 // Drives every robot straight at `wheel_radps` until the first step with a contact event (or
 // `max_s`); returns that step's events.
-std::vector<ContactEvent> drive_until_contact(PhysicsWorld& world, double wheel_radps,
+std::vector<hybridnav::robots::ContactEvent> drive_until_contact(hybridnav::robots::PhysicsWorld& world, double wheel_radps,
                                               double max_s) {
   for (std::size_t i = 0; i < world.robot_count(); ++i) {
     world.robot(i).command_wheel_speeds(wheel_radps, wheel_radps);
@@ -93,9 +93,9 @@ std::vector<ContactEvent> drive_until_contact(PhysicsWorld& world, double wheel_
   return {};
 }
 
-std::string message_of(const PhysicsWorldConfig& c) {
+std::string message_of(const hybridnav::robots::PhysicsWorldConfig& c) {
   try {
-    PhysicsWorld world(c);
+    hybridnav::robots::PhysicsWorld world(c);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -109,22 +109,22 @@ TEST_CASE("two robots driven into each other register robot-robot contacts",
   auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.robots.push_back({"alice", {}, {-0.2, 0.0, 0.0}});
   c.robots.push_back({"bob", {}, {0.2, 0.0, kPi}});
-  PhysicsWorld world(c);
-  const BodyDistance d0 = world.min_body_distance();
-  CHECK(d0.kind == PairKind::RobotRobot);
+  hybridnav::robots::PhysicsWorld world(c);
+  const hybridnav::robots::BodyDistance d0 = world.min_body_distance();
+  CHECK(d0.kind == hybridnav::robots::PairKind::RobotRobot);
   CHECK(d0.distance_m == Approx(0.4 - 2.0 * kR).margin(1e-12));
 
   // Closing speed 2 * 0.15 m/s over a gap of 0.29 m: contact after about 1 s.
   const auto events = drive_until_contact(world, 9.375, 3.0);
   REQUIRE(events.size() == 1);
-  CHECK(events[0].kind == PairKind::RobotRobot);
+  CHECK(events[0].kind == hybridnav::robots::PairKind::RobotRobot);
   CHECK(events[0].robot_a == 0);
   CHECK(events[0].robot_b == 1);
   CHECK(events[0].loaded_points + events[0].penetrating_points >= 1);
   CHECK(world.time_s() == Approx(0.29 / 0.30).margin(0.05));
   // The analytic chassis distance agrees with Bullet's contact geometry at first contact.
-  const BodyDistance d = world.min_body_distance();
-  CHECK(d.kind == PairKind::RobotRobot);
+  const hybridnav::robots::BodyDistance d = world.min_body_distance();
+  CHECK(d.kind == hybridnav::robots::PairKind::RobotRobot);
   CHECK(d.distance_m == Approx(0.0).margin(2e-3));
 
   // Pushing against each other is a contact in every step (penetrating at first, then held
@@ -134,8 +134,8 @@ TEST_CASE("two robots driven into each other register robot-robot contacts",
   for (int k = 0; k < 500; ++k) {
     world.step();
     REQUIRE(world.contacts().size() == 1);
-    const ContactEvent& e = world.contacts()[0];
-    CHECK(e.kind == PairKind::RobotRobot);
+    const hybridnav::robots::ContactEvent& e = world.contacts()[0];
+    CHECK(e.kind == hybridnav::robots::PairKind::RobotRobot);
     CHECK(e.loaded_points >= 1);
     CHECK(e.normal_impulse_Ns > 0.0);
     if (e.penetrating_points > 0) ++penetrating_steps;
@@ -148,11 +148,11 @@ TEST_CASE("a robot driven into a wall registers a robot-obstacle contact with th
           "[physics][contacts]") {
   auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.robots.push_back({"walker", {}, {1.3, 0.5, 0.0}});  // x_max = 1.6
-  PhysicsWorld world(c);
+  hybridnav::robots::PhysicsWorld world(c);
   REQUIRE(world.static_bodies().size() == 4);
   const auto events = drive_until_contact(world, 9.375, 4.0);
   REQUIRE(events.size() == 1);
-  CHECK(events[0].kind == PairKind::RobotObstacle);
+  CHECK(events[0].kind == hybridnav::robots::PairKind::RobotObstacle);
   CHECK(events[0].robot_a == 0);
   CHECK(events[0].obstacle_name == "wall_x_max");
   const auto& wall = world.static_bodies().at(events[0].static_body);
@@ -183,15 +183,15 @@ TEST_CASE(
     c.obstacles.push_back({"virtual", ObstacleGeometry{}});  // Kind::None: no body
     c.obstacles.push_back({k.name, k.geometry});
     c.robots.push_back({"r", {}, k.start});
-    PhysicsWorld world(c);
+    hybridnav::robots::PhysicsWorld world(c);
     REQUIRE(world.static_bodies().size() == 5);  // the obstacle and four walls
     CHECK(world.static_bodies()[0].config_index == 1);
     const auto events = drive_until_contact(world, 4.0, 8.0);  // 0.064 m/s
     REQUIRE(events.size() == 1);
-    CHECK(events[0].kind == PairKind::RobotObstacle);
+    CHECK(events[0].kind == hybridnav::robots::PairKind::RobotObstacle);
     CHECK(events[0].obstacle_name == k.name);
-    const BodyDistance d = world.min_body_distance();
-    CHECK(d.kind == PairKind::RobotObstacle);
+    const hybridnav::robots::BodyDistance d = world.min_body_distance();
+    CHECK(d.kind == hybridnav::robots::PairKind::RobotObstacle);
     CHECK(d.obstacle_name == k.name);
     CHECK(d.distance_m == Approx(0.0).margin(2e-3));
   }
@@ -201,7 +201,7 @@ TEST_CASE("driving on open ground produces no contact events", "[physics][contac
   auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.ground.patches.push_back({-0.5, 0.5, -0.5, 0.5, 0.3});
   c.robots.push_back({"a", {}, {-0.8, 0.0, 0.0}});
-  PhysicsWorld world(c);
+  hybridnav::robots::PhysicsWorld world(c);
   world.robot(0).command_wheel_speeds(9.0, 10.0);  // gentle left arc over the patch
   for (int k = 0; k < 1000; ++k) {
     world.step();
@@ -260,25 +260,25 @@ TEST_CASE("analytic chassis distances match the geometry", "[physics][distance]"
   c.robots.push_back({"b", {}, {0.5, 0.0, 1.0}});
   c.robots.push_back({"c", {}, {0.0, 0.93, 0.0}});  // 1.0 - 0.93 - 0.055 = 0.015 from the wall
   c.obstacles.push_back({"post", disc(-0.5, 0.0, 0.1)});
-  PhysicsWorld world(c);
-  const BodyDistance d = world.min_body_distance();
-  CHECK(d.kind == PairKind::RobotObstacle);
+  hybridnav::robots::PhysicsWorld world(c);
+  const hybridnav::robots::BodyDistance d = world.min_body_distance();
+  CHECK(d.kind == hybridnav::robots::PairKind::RobotObstacle);
   CHECK(d.robot_a == 2);
   CHECK(d.obstacle_name == "wall_y_max");
   CHECK(d.distance_m == Approx(1.0 - 0.93 - kR).margin(1e-12));
 
   c.arena.walls = false;
-  PhysicsWorld no_walls(c);
-  const BodyDistance d2 = no_walls.min_body_distance();
-  CHECK(d2.kind == PairKind::RobotObstacle);
+  hybridnav::robots::PhysicsWorld no_walls(c);
+  const hybridnav::robots::BodyDistance d2 = no_walls.min_body_distance();
+  CHECK(d2.kind == hybridnav::robots::PairKind::RobotObstacle);
   CHECK(d2.obstacle_name == "post");
   CHECK(d2.distance_m == Approx(0.5 - 0.1 - kR).margin(1e-12));
 
-  PhysicsWorldConfig lonely = c;
+  hybridnav::robots::PhysicsWorldConfig lonely = c;
   lonely.obstacles.clear();
   lonely.robots.resize(1);
-  PhysicsWorld alone(lonely);
-  CHECK(alone.min_body_distance().kind == PairKind::None);
+  hybridnav::robots::PhysicsWorld alone(lonely);
+  CHECK(alone.min_body_distance().kind == hybridnav::robots::PairKind::None);
   CHECK(std::isinf(alone.min_body_distance().distance_m));
 }
 
@@ -373,8 +373,8 @@ TEST_CASE("two worlds from the same config give bit-identical trajectories",
   c.robots.push_back({"a", {}, {-0.25, 0.0, 0.0}});
   c.robots.push_back({"b", {}, {0.25, 0.0, kPi}});
   c.robots.push_back({"c", {}, {0.0, -0.5, kPi / 2.0}});
-  PhysicsWorld w1(c);
-  PhysicsWorld w2(c);
+  hybridnav::robots::PhysicsWorld w1(c);
+  hybridnav::robots::PhysicsWorld w2(c);
   std::size_t events = 0;
   for (int k = 0; k < 2000; ++k) {
     if (k % 50 == 0) {  // time-varying commands, identical for both worlds
@@ -408,7 +408,7 @@ TEST_CASE("two worlds from the same config give bit-identical trajectories",
 TEST_CASE("step() advances exactly one dt", "[physics]") {
   auto c = test::single_robot_config();
   c.dt_s = 0.001;
-  PhysicsWorld world(c);
+  hybridnav::robots::PhysicsWorld world(c);
   auto& r = world.robot(0);
   r.command_wheel_speeds(10.0, 10.0);
   for (int k = 0; k < 400; ++k) world.step();  // reach steady rolling

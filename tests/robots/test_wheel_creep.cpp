@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <limits>
 
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 #include "physics_test_helpers.hpp"
 
-using hybridnav::engine::ChassisPush;
-using hybridnav::engine::PhysicsWorld;
+using hybridnav::robots::ChassisPush;
+using hybridnav::robots::PhysicsWorld;
 using hybridnav::robots::BodyModel;
 using hybridnav::robots::brush_slip_mps;
 using hybridnav::robots::brush_traction_N;
@@ -63,7 +63,7 @@ SteadySlip steady_slip_under_drag(double stiffness, double mu, double drag_N, do
   config.body_model = body;
   config.ground.slip_stiffness_N_per_mps = stiffness;
   config.dt_s = dt_s;
-  PhysicsWorld world(config);
+  hybridnav::robots::PhysicsWorld world(config);
   auto& r = world.robot(0);
   r.command_wheel_speeds(6.0, 6.0);
   SteadySlip out;
@@ -122,7 +122,7 @@ namespace {
 double circle_slip(double mu, BodyModel body) {
   auto config = test::single_robot_config(mu);
   config.body_model = body;
-  PhysicsWorld world(config);
+  hybridnav::robots::PhysicsWorld world(config);
   auto& r = world.robot(0);
   r.command_wheel_speeds(4.0, 12.5);
   double sum = 0.0;
@@ -156,7 +156,7 @@ TEST_CASE("creep: a low-friction patch makes the robot slide", "[robots][creep]"
   auto config = test::single_robot_config(1.0);
   config.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   config.ground.patches.push_back({-0.5, 1.0, -0.5, 0.5, 0.05});
-  PhysicsWorld world(config);
+  hybridnav::robots::PhysicsWorld world(config);
   auto& r = world.robot(0);
   r.command_wheel_speeds(12.5, 12.5);  // full speed from rest: more than mu g on the patch
   double peak = 0.0;
@@ -175,7 +175,7 @@ TEST_CASE("calibration errors: the built robot has the actual radii and axle", "
   auto config = test::single_robot_config(1.0);
   config.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   config.calibrations.push_back({1.02, 0.99, 1.03});
-  PhysicsWorld world(config);
+  hybridnav::robots::PhysicsWorld world(config);
   auto& r = world.robot(0);
   CHECK(r.actual_wheel_radius_m(0) == Approx(0.016 * 1.02));
   CHECK(r.actual_wheel_radius_m(1) == Approx(0.016 * 0.99));
@@ -190,13 +190,13 @@ TEST_CASE("calibration errors: the built robot has the actual radii and axle", "
   CHECK(m.v_mps == Approx(v_expected).epsilon(0.01));
 
   config.calibrations[0].axle_length_scale = 0.0;
-  CHECK_THROWS_WITH(PhysicsWorld(config), Catch::Contains("calibration factor 0"));
+  CHECK_THROWS_WITH(hybridnav::robots::PhysicsWorld(config), Catch::Contains("calibration factor 0"));
 }
 
 TEST_CASE("a push is an impulse on the chassis", "[robots][push]") {
   auto config = test::single_robot_config(1.0);
   config.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
-  PhysicsWorld world(config);
+  hybridnav::robots::PhysicsWorld world(config);
   for (int k = 0; k < 50; ++k) world.step();  // settle the contact loads
   world.schedule_push({world.time_s() + 0.01, 0, 0.0, 0.027, false});
   const double mass = 0.27;

@@ -3,9 +3,9 @@
 // planned run is present exactly once with the same plan hash, then writes campaign.csv (one row
 // per run, no wall-clock columns: the same bytes however the campaign was run), timings.csv (wall
 // times), cells.csv (per-cell statistics) and report.md. The plots are drawn by the cli/ glue
-// (cli/campaign_plots.hpp) from the series computed here.
+// (pictures/campaign_plots.hpp) from the series computed here.
 
-#include "engine/campaign_plan.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
 #include "engine/run_summary.hpp"
 
 #include <filesystem>

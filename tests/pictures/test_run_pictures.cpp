@@ -1,9 +1,9 @@
 // Pictures of runs, in process: reading run folders, interpolation, what a frame holds, and
 // pixels checked against the world through render::ViewTransform.
 
-#include "cli/run_log.hpp"
-#include "cli/run_pictures.hpp"
-#include "controller/zero_set.hpp"
+#include "engine/run_log.hpp"
+#include "pictures/run_pictures.hpp"
+#include "pictures/zero_set.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/palette.hpp"
 #include "render/png_file.hpp"
@@ -21,7 +21,12 @@
 
 namespace fs = std::filesystem;
 namespace r = hybridnav::render;
-using namespace hybridnav::cli;
+using namespace hybridnav::pictures;
+using hybridnav::engine::read_run_log;
+using hybridnav::engine::RunLog;
+using hybridnav::engine::RunLogError;
+using hybridnav::engine::RobotSample;
+using hybridnav::engine::interpolate_angle;
 
 namespace {
 
@@ -86,7 +91,7 @@ fs::path synthetic_run(const std::string& name, const std::string& trajectory = 
 std::string error_of(const fs::path& dir) {
   try {
     read_run_log(dir);
-  } catch (const PictureInputError& e) {
+  } catch (const RunLogError& e) {
     return e.what();
   }
   return "(no error)";
@@ -255,8 +260,8 @@ TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
     CHECK(g.trails.empty());  // nothing driven yet
   }
   SECTION("times outside the run are refused") {
-    CHECK_THROWS_AS(pictures.snapshot(2.5), PictureInputError);
-    CHECK_THROWS_AS(pictures.snapshot(-1.0), PictureInputError);
+    CHECK_THROWS_AS(pictures.snapshot(2.5), RunLogError);
+    CHECK_THROWS_AS(pictures.snapshot(-1.0), RunLogError);
   }
 }
 
@@ -339,7 +344,7 @@ TEST_CASE("run pictures: patrol curve pixels lie on the polynomial's zero set", 
   const r::Image image = renderer.render(f);
   const r::ViewTransform view = renderer.view_transform(f);
   const double px_m = 1.0 / view.scale_px_per_m();
-  const hybridnav::controller::PlanarPolynomial s(pictures.log().scenario.patrol[0].polynomials[0].polynomial);
+  const hybridnav::pictures::PlanarPolynomial s(pictures.log().scenario.patrol[0].polynomials[0].polynomial);
   const r::Color curve = pictures.style().patrol_curve;
   std::size_t count = 0;
   double worst_px = 0.0;
@@ -418,7 +423,7 @@ TEST_CASE("run pictures: files written, identical bytes for the same run", "[pic
   CHECK(a == b);
   CHECK(a == c);
   // Times are checked before anything is written.
-  CHECK_THROWS_AS(write_snapshots(pictures, renderer, {1.0, 9.0}, dir / "other"), PictureInputError);
+  CHECK_THROWS_AS(write_snapshots(pictures, renderer, {1.0, 9.0}, dir / "other"), RunLogError);
   CHECK_FALSE(fs::exists(dir / "other"));
   // An output folder that cannot be created.
   CHECK_THROWS_WITH(prepare_output_folder(dir / "trajectory.csv" / "sub"), Catch::Contains("cannot write into"));
@@ -459,7 +464,7 @@ TEST_CASE("run pictures: zero sets of the paper's scenarios", "[pictures]") {
     CHECK(p.patrol()[0].robots.size() == 3);
     REQUIRE(p.patrol()[0].lines.size() == 1);
     CHECK(p.patrol()[0].closed[0]);
-    const hybridnav::controller::PlanarPolynomial s(p.log().scenario.patrol[0].polynomials[0].polynomial);
+    const hybridnav::pictures::PlanarPolynomial s(p.log().scenario.patrol[0].polynomials[0].polynomial);
     for (const auto& v : p.patrol()[0].lines[0]) CHECK(s.distance_estimate(v.x, v.y) <= 1e-9);
   }
   SECTION("Example 3: the leader's circle and two formation links") {

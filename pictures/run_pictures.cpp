@@ -1,8 +1,8 @@
-#include "cli/run_pictures.hpp"
+#include "pictures/run_pictures.hpp"
 
 #include "controller/controller.hpp"
 
-#include "controller/zero_set.hpp"
+#include "pictures/zero_set.hpp"
 #include "render/palette.hpp"
 #include "render/png_file.hpp"
 
@@ -18,7 +18,7 @@
 #include <set>
 #include <system_error>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
 
 namespace fs = std::filesystem;
 namespace r = hybridnav::render;
@@ -26,16 +26,16 @@ namespace c = hybridnav::controller;
 
 namespace {
 
-c::PlaneBox arena_box(const worlds::Arena& a) { return {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m}; }
+PlaneBox arena_box(const worlds::Arena& a) { return {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m}; }
 
-c::ZeroSetOptions curve_options() {
-  c::ZeroSetOptions o;
+ZeroSetOptions curve_options() {
+  ZeroSetOptions o;
   o.cells_along_longer_side = 1200;  // ~2.7 mm cells on a 3.2 m arena (about 1 px at 384 px/m)
   o.simplify_tolerance = 1e-5;       // 0.004 px at 384 px/m: straight runs collapse, curves stay smooth
   return o;
 }
 
-std::vector<r::Vec2> to_vec2(const std::vector<c::PlanePoint>& points) {
+std::vector<r::Vec2> to_vec2(const std::vector<PlanePoint>& points) {
   std::vector<r::Vec2> out;
   out.reserve(points.size());
   for (const auto& p : points) out.push_back({p.x, p.y});
@@ -138,7 +138,7 @@ r::FrameStyle scaled_frame_style(double scale) {
 
 // ---------------------------------------------------------------------------------------------
 
-RunPictures::RunPictures(RunLog log, PictureStyle style) : log_(std::move(log)), style_(style) {
+RunPictures::RunPictures(engine::RunLog log, PictureStyle style) : log_(std::move(log)), style_(style) {
   const double k = std::clamp(style_.scale, 0.25, 8.0);
   style_.patrol_width_px *= k;
   style_.workspace_width_px *= k;
@@ -148,14 +148,14 @@ RunPictures::RunPictures(RunLog log, PictureStyle style) : log_(std::move(log)),
   style_.goal_size_px *= k;
   style_.trail_width_px *= k;
   const worlds::Scenario& s = log_.scenario;
-  const c::PlaneBox box = arena_box(s.arena);
-  const c::ZeroSetOptions options = curve_options();
+  const PlaneBox box = arena_box(s.arena);
+  const ZeroSetOptions options = curve_options();
 
   // Obstacles: the physical body (if any) and the zero set of the boundary polynomial.
   for (const auto& o : s.obstacles) {
     const bool has_body = o.geometry.kind != worlds::ObstacleGeometry::Kind::None;
     if (has_body) bodies_.push_back(obstacle_body(o.geometry));
-    for (const auto& line : c::zero_set(o.boundary.polynomial, box, options)) {
+    for (const auto& line : zero_set(o.boundary.polynomial, box, options)) {
       r::Curve curve;
       curve.points_m = to_vec2(line.points);
       curve.closed = line.closed;
@@ -171,7 +171,7 @@ RunPictures::RunPictures(RunLog log, PictureStyle style) : log_(std::move(log)),
   for (const auto& spec : s.patrol) {
     std::vector<c::Polynomial> polys;
     for (const auto& p : spec.polynomials) polys.push_back(p.polynomial);
-    const c::CommonZeroSet z = c::common_zero_set(polys, box, options);
+    const CommonZeroSet z = common_zero_set(polys, box, options);
     PatrolCurve pc;
     pc.robots = spec.robots;
     for (const auto& line : z.curves) {
@@ -230,7 +230,7 @@ r::Frame RunPictures::static_frame() const {
       pad = std::max(pad, 0.1 + std::max(robot.body.chassis_radius_m + robot.lookahead_m, robot.collision_radius_m));
     }
     r::WorldBounds b{1e300, -1e300, 1e300, -1e300};
-    for (const RobotSample& p : log_.samples) {
+    for (const engine::RobotSample& p : log_.samples) {
       for (const auto& [x, y] : {std::pair{p.x_m, p.y_m}, std::pair{p.axle_x_m, p.axle_y_m}}) {
         b.x_min_m = std::min(b.x_min_m, x - pad);
         b.x_max_m = std::max(b.x_max_m, x + pad);
@@ -250,7 +250,7 @@ r::Frame RunPictures::static_frame() const {
   return f;
 }
 
-r::RobotDrawing RunPictures::robot_drawing(std::size_t robot, const RobotSample& pose) const {
+r::RobotDrawing RunPictures::robot_drawing(std::size_t robot, const engine::RobotSample& pose) const {
   const worlds::RobotSpec& spec = log_.scenario.robots[robot];
   r::RobotDrawing d;
   d.position_m = {pose.axle_x_m, pose.axle_y_m};
@@ -276,15 +276,15 @@ r::Trail RunPictures::trail(std::size_t robot, double from_s, double to_s) const
     }
     t.points_m.push_back({x, y});
   };
-  const RobotSample first = log_.pose_at(robot, from_s);
+  const engine::RobotSample first = log_.pose_at(robot, from_s);
   push(first.x_m, first.y_m, true);
   const auto begin = std::upper_bound(log_.times_s.begin(), log_.times_s.end(), from_s);
   const auto end = std::lower_bound(log_.times_s.begin(), log_.times_s.end(), to_s);
   for (auto it = begin; it < end; ++it) {
-    const RobotSample& s = log_.sample(static_cast<std::size_t>(it - log_.times_s.begin()), robot);
+    const engine::RobotSample& s = log_.sample(static_cast<std::size_t>(it - log_.times_s.begin()), robot);
     push(s.x_m, s.y_m, false);
   }
-  const RobotSample last = log_.pose_at(robot, to_s);
+  const engine::RobotSample last = log_.pose_at(robot, to_s);
   if (t.points_m.size() >= 2) {
     // Replace a too-close last point rather than skipping the true end.
     const r::Vec2 prev = t.points_m.back();
@@ -426,7 +426,7 @@ std::string frame_file_name(std::size_t index) {
   return buffer;
 }
 
-std::string controller_prefix(const RunLog& log) {
+std::string controller_prefix(const engine::RunLog& log) {
   const std::string controller(controller::to_string(log.scenario.controller.type));
   if (log.scenario.name.empty()) return controller + " \u00b7 ";
   return log.scenario.name + " \u00b7 " + controller + " \u00b7 ";
@@ -434,7 +434,7 @@ std::string controller_prefix(const RunLog& log) {
 
 std::string time_caption(double t_s) { return "t = " + format_fixed("%.1f", t_s) + " s"; }
 
-std::vector<double> video_times(const RunLog& log, double fps) {
+std::vector<double> video_times(const engine::RunLog& log, double fps) {
   if (!std::isfinite(fps) || !(fps > 0.0) || fps > 1000.0) {
     throw PictureInputError("invalid frame rate " + format_fixed("%g", fps) + ": it must be in (0, 1000] frames per second");
   }
@@ -538,7 +538,7 @@ std::size_t write_frames(const RunPictures& pictures, r::FrameRenderer& renderer
 }
 
 std::vector<fs::path> write_run_snapshots(const fs::path& run_dir) {
-  RunLog log = read_run_log(run_dir);
+  engine::RunLog log = engine::read_run_log(run_dir);
   std::vector<double> times;
   for (double t : log.scenario.snapshots.times_s) {
     if (log.covers(t)) times.push_back(t);
@@ -550,4 +550,4 @@ std::vector<fs::path> write_run_snapshots(const fs::path& run_dir) {
   return write_snapshots(pictures, renderer, times, run_dir);
 }
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures

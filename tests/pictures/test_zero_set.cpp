@@ -1,6 +1,6 @@
 #include "controller/polynomial.hpp"
 #include "controller/polynomial_parser.hpp"
-#include "controller/zero_set.hpp"
+#include "pictures/zero_set.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+using namespace hybridnav::pictures;
 using namespace hybridnav::controller;
 
 namespace {

@@ -1,10 +1,10 @@
 #pragma once
-// cli/ glue between engine/campaign_merge.hpp and render/plot.hpp: the PNG plots of a campaign
+// cli/ glue between engine/campaigns/campaign_merge.hpp and render/plot.hpp: the PNG plots of a campaign
 // (success rate against noise, distribution of the minimum pair distance per cell, the controllers
 // side by side when controller.type is swept) and the whole
 // merge step shared by `hybridnav merge` and the end of an unsharded `hybridnav sweep`.
 
-#include "engine/campaign_merge.hpp"
+#include "engine/campaigns/campaign_merge.hpp"
 #include "render/image.hpp"
 
 #include <filesystem>
@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
 
 /// How the plots are drawn.
 struct CampaignPlotOptions {
@@ -44,4 +44,4 @@ engine::CampaignData merge_campaign(const std::vector<std::filesystem::path>& di
 /// Parses "WxH" (px); throws std::invalid_argument.
 render::ImageSize parse_plot_size(std::string_view text);
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures

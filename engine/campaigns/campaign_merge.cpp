@@ -1,6 +1,6 @@
-#include "engine/campaign_merge.hpp"
+#include "engine/campaigns/campaign_merge.hpp"
 
-#include "engine/campaign_runner.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
 #include "engine/run_output.hpp"
 
 #include <algorithm>

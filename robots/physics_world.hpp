@@ -26,7 +26,7 @@ class btMultiBodyConstraintSolver;
 class btMultiBodyDynamicsWorld;
 class btRigidBody;
 
-namespace hybridnav::engine {
+namespace hybridnav::robots {
 
 /// An obstacle of the scenario with its physical shape (Kind::None: no body).
 struct NamedObstacle {
@@ -206,4 +206,4 @@ class PhysicsWorld {
   std::vector<ChassisPush> applied_pushes_;
 };
 
-}  // namespace hybridnav::engine
+}  // namespace hybridnav::robots

@@ -1,10 +1,10 @@
 #pragma once
 // Pictures of a run (the glue between engine/ outputs and render/): Robotarium-style snapshots at
 // any time, an overview figure of the whole run (like the paper's Figures 3-5), and video frames.
-// Curves are zero sets of the scenario's polynomials (controller/zero_set.hpp), computed once per
+// Curves are zero sets of the scenario's polynomials (pictures/zero_set.hpp), computed once per
 // run; robots come from trajectory.csv, interpolated linearly between samples.
 
-#include "cli/run_log.hpp"
+#include "engine/run_log.hpp"
 #include "render/color.hpp"
 #include "render/frame.hpp"
 #include "render/frame_renderer.hpp"
@@ -13,11 +13,20 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
+
+/// A picture request that cannot be met: a time outside the run, a bad size, a style out of range,
+/// an output folder that cannot be written (the user's input: exit code 2). Reading the run folder
+/// itself throws engine::RunLogError.
+class PictureInputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// How run pictures look, on top of render::FrameStyle.
 struct PictureStyle {
@@ -54,9 +63,9 @@ struct PatrolCurve {
 /// Every picture of one run; the zero sets are extracted once, in the constructor.
 class RunPictures {
  public:
-  explicit RunPictures(RunLog log, PictureStyle style = {});
+  explicit RunPictures(engine::RunLog log, PictureStyle style = {});
 
-  /// The arena at time t_s (checked against the run, see RunLog::checked_time): obstacles, curves,
+  /// The arena at time t_s (checked against the run, see engine::RunLog::checked_time): obstacles, curves,
   /// goals, trails, links, robots; caption "experiment2 - hybrid - t = 10.0 s" (the scenario, the
   /// controller, the time); with style.legend the legend, scale bar and bounds below the arena.
   render::Frame snapshot(double t_s) const;
@@ -64,7 +73,7 @@ class RunPictures {
   /// "experiment2 - hybrid - t = 0.0 .. 60.0 s".
   render::Frame overview() const;
 
-  const RunLog& log() const { return log_; }
+  const engine::RunLog& log() const { return log_; }
   const PictureStyle& style() const { return style_; }
   /// The patrol curves and goal points (one entry per patrol item of the scenario).
   const std::vector<PatrolCurve>& patrol() const { return patrol_; }
@@ -76,10 +85,10 @@ class RunPictures {
  private:
   render::Frame static_frame() const;
   void add_legend(render::Frame& frame, bool overview) const;
-  render::RobotDrawing robot_drawing(std::size_t robot, const RobotSample& pose) const;
+  render::RobotDrawing robot_drawing(std::size_t robot, const engine::RobotSample& pose) const;
   render::Trail trail(std::size_t robot, double from_s, double to_s) const;
 
-  RunLog log_;
+  engine::RunLog log_;
   PictureStyle style_;
   std::vector<render::Curve> curves_;             // obstacles' and patrol zero sets
   std::vector<render::ObstacleBody> bodies_;
@@ -93,13 +102,13 @@ std::string snapshot_file_name(double t_s);
 /// "000123.png": the video frame file name for frame index i (6 digits).
 std::string frame_file_name(std::size_t index);
 /// "experiment2 \u00b7 hybrid \u00b7 ": the scenario and the controller, as captions begin.
-std::string controller_prefix(const RunLog& log);
+std::string controller_prefix(const engine::RunLog& log);
 /// The caption for time t_s: "t = 10.0 s".
 std::string time_caption(double t_s);
 
 /// Video frame times: start, start + 1/fps, ... up to the end of the run. Throws
 /// PictureInputError unless fps is finite and in (0, 1000].
-std::vector<double> video_times(const RunLog& log, double fps);
+std::vector<double> video_times(const engine::RunLog& log, double fps);
 
 /// Parses "WxH" (e.g. "1280x800"); throws PictureInputError for anything else or a side outside
 /// 1..16384 px.
@@ -128,4 +137,4 @@ std::size_t write_frames(const RunPictures& pictures, render::FrameRenderer& ren
 /// when the scenario lists no snapshot times); throws on failure.
 std::vector<std::filesystem::path> write_run_snapshots(const std::filesystem::path& run_dir);
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures

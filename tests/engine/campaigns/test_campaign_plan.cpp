@@ -1,9 +1,9 @@
 // The campaign plan: grid expansion, purity and hash, seeds, shards (incl. Slurm), perturbation,
 // quantiles and the success rule. Pure functions, no runs.
 
-#include "engine/campaign_merge.hpp"
-#include "engine/campaign_plan.hpp"
-#include "engine/campaign_runner.hpp"
+#include "engine/campaigns/campaign_merge.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
-#include "cli/run_plots.hpp"
+#include "pictures/run_plots.hpp"
 
-#include "cli/run_pictures.hpp"
+#include "pictures/run_pictures.hpp"
 
 #include "controller/controller.hpp"
 #include "engine/run_output.hpp"
@@ -16,7 +16,7 @@
 #include <set>
 #include <sstream>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
 
 namespace fs = std::filesystem;
 namespace r = hybridnav::render;
@@ -136,7 +136,7 @@ std::vector<RunSeries> read_run_series(const std::vector<fs::path>& dirs) {
   std::map<std::string, int> controller_count;
   for (const auto& dir : dirs) {
     RunSeries run;
-    run.log = read_run_log(dir);
+    run.log = engine::read_run_log(dir);
     const fs::path ts = dir / "timeseries.csv";
     if (!fs::exists(ts)) {
       throw PictureInputError(ts.string() + " does not exist: the run was made before timeseries.csv was written; "
@@ -386,4 +386,4 @@ std::vector<fs::path> write_run_plots(const std::vector<RunSeries>& runs, const 
   return written;
 }
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures

@@ -3,13 +3,13 @@
 // piped as raw RGBA to ffmpeg (H.264 MP4, or an animated GIF with its own palette). Nothing is
 // written to disk but the video itself.
 
-#include "cli/run_pictures.hpp"
+#include "pictures/run_pictures.hpp"
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
 
 /// How a video is made.
 struct VideoSettings {
@@ -22,7 +22,7 @@ struct VideoSettings {
 
 /// The simulated times of the frames: start, start + speed / fps, ... up to the end (the last
 /// frame at or before it). Throws PictureInputError for a bad fps or speed.
-std::vector<double> video_frame_times(const RunLog& log, double fps, double speed);
+std::vector<double> video_frame_times(const engine::RunLog& log, double fps, double speed);
 
 /// The full path of ffmpeg (PATH search), or "" when it is not installed.
 std::string find_program(const std::string& name);
@@ -33,4 +33,4 @@ std::string find_program(const std::string& name);
 std::size_t write_video(const RunPictures& pictures, render::FrameRenderer& renderer, const VideoSettings& settings,
                         const FrameProgress& progress = {});
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures

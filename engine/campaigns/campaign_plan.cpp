@@ -1,4 +1,4 @@
-#include "engine/campaign_plan.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
 
 #include "engine/run_output.hpp"
 

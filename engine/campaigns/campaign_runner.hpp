@@ -5,7 +5,7 @@
 // run's outputs (summary.json, trajectory.csv, events.csv, scenario.yaml). Finished runs of the
 // same plan are skipped, so an interrupted campaign resumes where it stopped.
 
-#include "engine/campaign_plan.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
 #include "engine/run_summary.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "cli/run_log.hpp"
+#include "engine/run_log.hpp"
 
 #include "worlds/scenario_loader.hpp"
 
@@ -12,7 +12,7 @@
 #include <string_view>
 #include <system_error>
 
-namespace hybridnav::cli {
+namespace hybridnav::engine {
 
 namespace fs = std::filesystem;
 
@@ -50,7 +50,7 @@ std::optional<long> parse_integer(std::string_view text) {
 
 std::string read_text_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw PictureInputError("cannot read " + path.string());
+  if (!in) throw RunLogError("cannot read " + path.string());
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
@@ -86,7 +86,7 @@ double RunLog::checked_time(double t_s) const {
     std::ostringstream m;
     m << "time " << text(t_s) << " s is outside the run in " << dir.string() << " (it covers " << text(start_s())
       << " .. " << text(end_s()) << " s)";
-    throw PictureInputError(m.str());
+    throw RunLogError(m.str());
   }
   return std::clamp(t_s, start_s(), end_s());
 }
@@ -122,15 +122,15 @@ RobotSample RunLog::pose_at(std::size_t robot, double t_s) const {
 
 RunLog read_run_log(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::exists(dir, ec)) throw PictureInputError("run folder " + dir.string() + " does not exist");
-  if (!fs::is_directory(dir, ec)) throw PictureInputError(dir.string() + " is not a folder (expected a run folder)");
+  if (!fs::exists(dir, ec)) throw RunLogError("run folder " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec)) throw RunLogError(dir.string() + " is not a folder (expected a run folder)");
   const fs::path scenario_path = dir / "scenario.yaml";
   const fs::path trajectory_path = dir / "trajectory.csv";
   if (!fs::is_regular_file(scenario_path, ec)) {
-    throw PictureInputError(dir.string() + " has no scenario.yaml: is it a run folder written by `hybridnav run`?");
+    throw RunLogError(dir.string() + " has no scenario.yaml: is it a run folder written by `hybridnav run`?");
   }
   if (!fs::is_regular_file(trajectory_path, ec)) {
-    throw PictureInputError(dir.string() + " has no trajectory.csv: the run wrote no trajectory");
+    throw RunLogError(dir.string() + " has no trajectory.csv: the run wrote no trajectory");
   }
 
   RunLog log;
@@ -138,7 +138,7 @@ RunLog read_run_log(const fs::path& dir) {
   try {
     log.scenario = worlds::load_scenario_file(scenario_path.string());
   } catch (const worlds::ScenarioError& e) {
-    throw PictureInputError(std::string("cannot load the run's scenario: ") + e.what());
+    throw RunLogError(std::string("cannot load the run's scenario: ") + e.what());
   }
   log.robot_count = log.scenario.robots.size();
   const std::size_t n = log.robot_count;
@@ -156,13 +156,13 @@ RunLog read_run_log(const fs::path& dir) {
     ++line_number;
     return true;
   };
-  auto fail = [&](const std::string& message) -> PictureInputError {
-    return PictureInputError(file + ":" + std::to_string(line_number) + ": " + message);
+  auto fail = [&](const std::string& message) -> RunLogError {
+    return RunLogError(file + ":" + std::to_string(line_number) + ": " + message);
   };
 
   std::string_view header;
   if (!next_line(header) || header.empty()) {
-    throw PictureInputError(file + " is empty: the run wrote no trajectory");
+    throw RunLogError(file + " is empty: the run wrote no trajectory");
   }
   const std::vector<std::string_view> columns = split_fields(header);
   auto column = [&](std::string_view name) -> long {
@@ -228,7 +228,7 @@ RunLog read_run_log(const fs::path& dir) {
       if (have_block) {
         if (t < block_t) throw fail("time " + format_time(t) + " s comes after " + format_time(block_t) + " s");
         if (filled_count != n) {
-          throw PictureInputError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
+          throw RunLogError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
                                   " s has no rows for robot(s) " + missing_robots());
         }
         finish_block();
@@ -260,12 +260,12 @@ RunLog read_run_log(const fs::path& dir) {
       log.notes.push_back("the last rows of " + file + " (t = " + format_time(block_t) + " s) lack robot(s) " +
                           missing_robots() + ": that time is left out");
     } else {
-      throw PictureInputError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
+      throw RunLogError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
                               " s has no rows for robot(s) " + missing_robots());
     }
   }
-  if (log.times_s.empty()) throw PictureInputError(file + " has a header but no samples: the run wrote no trajectory");
+  if (log.times_s.empty()) throw RunLogError(file + " has a header but no samples: the run wrote no trajectory");
   return log;
 }
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::engine

@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-namespace hybridnav::cli {
+namespace hybridnav::engine {
 
-/// A problem with what the user gave: a run folder without logs, a malformed trajectory row, a time
-/// outside the run, a bad size, an output folder that cannot be written (exit code 2).
-class PictureInputError : public std::runtime_error {
+/// A run folder that cannot be read: no logs, a malformed trajectory row, a robot or time that the
+/// run does not have (the user's input: exit code 2).
+class RunLogError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -53,7 +53,7 @@ struct RunLog {
   RobotSample pose_at(std::size_t robot, double t_s) const;
 };
 
-/// Reads dir/scenario.yaml and dir/trajectory.csv. Throws PictureInputError with one clear message:
+/// Reads dir/scenario.yaml and dir/trajectory.csv. Throws RunLogError with one clear message:
 /// missing folder, no scenario.yaml (or one that does not load), no or empty trajectory.csv, rows
 /// with the wrong number of fields, non-numbers, unknown robots, decreasing times
 /// ("<dir>/trajectory.csv:<line>: ..."). An incomplete last block of rows (a run cut short while
@@ -63,4 +63,4 @@ RunLog read_run_log(const std::filesystem::path& dir);
 /// The angle a + t (b - a) along the shorter arc from a to b (rad).
 double interpolate_angle(double a_rad, double b_rad, double t);
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::engine

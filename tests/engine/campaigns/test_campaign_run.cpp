@@ -2,9 +2,9 @@
 // same campaign.csv, resuming skips finished runs, failed runs are recorded, merges refuse missing,
 // duplicate and mismatched runs.
 
-#include "engine/campaign_merge.hpp"
-#include "engine/campaign_plan.hpp"
-#include "engine/campaign_runner.hpp"
+#include "engine/campaigns/campaign_merge.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-#include "cli/run_video.hpp"
+#include "pictures/run_video.hpp"
 
 #include <unistd.h>
 
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
 
 namespace fs = std::filesystem;
 namespace r = hybridnav::render;
@@ -47,7 +47,7 @@ class IgnoreSigpipe {
 
 }  // namespace
 
-std::vector<double> video_frame_times(const RunLog& log, double fps, double speed) {
+std::vector<double> video_frame_times(const engine::RunLog& log, double fps, double speed) {
   if (!std::isfinite(fps) || !(fps > 0.0) || fps > 120.0) {
     throw PictureInputError("invalid video frame rate " + number(fps) + ": it must be in (0, 120] frames per second");
   }
@@ -137,4 +137,4 @@ std::size_t write_video(const RunPictures& pictures, r::FrameRenderer& renderer,
   return times.size();
 }
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures

@@ -1,4 +1,4 @@
-#include "engine/physics_world.hpp"
+#include "robots/physics_world.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
@@ -22,7 +22,7 @@
 #include <unordered_map>
 #include <utility>
 
-namespace hybridnav::engine {
+namespace hybridnav::robots {
 namespace {
 
 using worlds::ObstacleGeometry;
@@ -642,4 +642,4 @@ BodyDistance PhysicsWorld::min_body_distance() const {
   return best;
 }
 
-}  // namespace hybridnav::engine
+}  // namespace hybridnav::robots

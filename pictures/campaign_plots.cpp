@@ -1,4 +1,4 @@
-#include "cli/campaign_plots.hpp"
+#include "pictures/campaign_plots.hpp"
 
 #include "render/plot.hpp"
 #include "render/png_file.hpp"
@@ -9,7 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
 
 namespace fs = std::filesystem;
 
@@ -174,4 +174,4 @@ render::ImageSize parse_plot_size(std::string_view text) {
   return {w, h};
 }
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures

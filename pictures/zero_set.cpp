@@ -1,4 +1,4 @@
-#include "controller/zero_set.hpp"
+#include "pictures/zero_set.hpp"
 
 #include "controller/rational.hpp"
 
@@ -10,12 +10,12 @@
 #include <stdexcept>
 #include <string>
 
-namespace hybridnav::controller {
+namespace hybridnav::pictures {
 
 // ---------------------------------------------------------------------------------------------
 // PlanarPolynomial
 
-PlanarPolynomial::PlanarPolynomial(const Polynomial& s, VarIndex x_var, VarIndex y_var, std::span<const double> fixed) {
+PlanarPolynomial::PlanarPolynomial(const controller::Polynomial& s, controller::VarIndex x_var, controller::VarIndex y_var, std::span<const double> fixed) {
   if (x_var == y_var) throw std::invalid_argument("zero set: the x and y variables must differ");
   // First pass: degrees in x and y.
   for (const auto& [mono, coeff] : s.terms()) {
@@ -24,7 +24,7 @@ PlanarPolynomial::PlanarPolynomial(const Polynomial& s, VarIndex x_var, VarIndex
   }
   coeff_.assign(static_cast<std::size_t>(degree_x_ + 1) * (degree_y_ + 1), 0.0);
   for (const auto& [mono, coeff] : s.terms()) {
-    double c = to_double_nearest(coeff);
+    double c = controller::to_double_nearest(coeff);
     unsigned ex = 0;
     unsigned ey = 0;
     for (const auto& [var, exponent] : mono.factors()) {
@@ -295,7 +295,7 @@ void simplify(ZeroSetPolyline& line, double tol) {
 
 }  // namespace
 
-std::vector<ZeroSetPolyline> zero_set(const Polynomial& s, const PlaneBox& box, const ZeroSetOptions& options) {
+std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetOptions& options) {
   return zero_set(PlanarPolynomial(s), box, options);
 }
 
@@ -465,7 +465,7 @@ bool newton_pair(const PlanarPolynomial& p, const PlanarPolynomial& q, PlanePoin
 
 }  // namespace
 
-CommonZeroSet common_zero_set(std::span<const Polynomial> polys, const PlaneBox& box, const ZeroSetOptions& options,
+CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, const PlaneBox& box, const ZeroSetOptions& options,
                               double point_tolerance) {
   CommonZeroSet out;
   if (polys.empty()) return out;
@@ -567,4 +567,4 @@ double polyline_length(const ZeroSetPolyline& line) {
   return total;
 }
 
-}  // namespace hybridnav::controller
+}  // namespace hybridnav::pictures

@@ -1,4 +1,4 @@
-#include "engine/campaign_runner.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
 
 #include "engine/controller_setup.hpp"
 #include "engine/run_output.hpp"

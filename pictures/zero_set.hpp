@@ -15,7 +15,7 @@
 #include <span>
 #include <vector>
 
-namespace hybridnav::controller {
+namespace hybridnav::pictures {
 
 /// A point of the plane (the units of the polynomial's variables, m for scenarios).
 struct PlanePoint {
@@ -60,7 +60,7 @@ class PlanarPolynomial {
   /// s with variable x_var as x and y_var as y; every other variable i is fixed at fixed[i]
   /// (fixed may be shorter than the variables that occur only when they are x_var or y_var;
   /// throws std::invalid_argument otherwise). Coefficients are rounded to the nearest double.
-  PlanarPolynomial(const Polynomial& s, VarIndex x_var = 0, VarIndex y_var = 1,
+  PlanarPolynomial(const controller::Polynomial& s, controller::VarIndex x_var = 0, controller::VarIndex y_var = 1,
                    std::span<const double> fixed = {});
 
   /// s(x, y).
@@ -87,7 +87,7 @@ class PlanarPolynomial {
 /// give several polylines; an empty zero set gives none; a constant s gives none. Every vertex v
 /// satisfies |s(v)| <= ~1e-12 |grad s(v)| (checked by the tests at 1e-9) unless grad s(v) is 0.
 /// Throws std::invalid_argument for an empty or non-finite box or a bad cell size.
-std::vector<ZeroSetPolyline> zero_set(const Polynomial& s, const PlaneBox& box, const ZeroSetOptions& options = {});
+std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetOptions& options = {});
 
 /// The same for an already converted polynomial (e.g. one variable pair of a multi-agent
 /// polynomial with the others fixed).
@@ -102,10 +102,10 @@ struct CommonZeroSet {
   std::vector<ZeroSetPolyline> curves;
   std::vector<PlanePoint> points;
 };
-CommonZeroSet common_zero_set(std::span<const Polynomial> polys, const PlaneBox& box,
+CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, const PlaneBox& box,
                               const ZeroSetOptions& options = {}, double point_tolerance = 1e-9);
 
 /// Total length of a polyline (closing segment included when closed).
 double polyline_length(const ZeroSetPolyline& line);
 
-}  // namespace hybridnav::controller
+}  // namespace hybridnav::pictures

@@ -5,7 +5,7 @@
 // and their limit, saturation, slip, and the baselines' active constraints. Several runs (e.g.
 // three controllers on one scenario) share each plot, one series per run.
 
-#include "cli/run_log.hpp"
+#include "engine/run_log.hpp"
 #include "render/image.hpp"
 #include "render/plot.hpp"
 
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace hybridnav::cli {
+namespace hybridnav::pictures {
 
 /// A CSV file read as numbers: one column per header name; non-numeric and empty fields are NaN.
 struct CsvTable {
@@ -34,7 +34,7 @@ CsvTable read_csv_table(const std::filesystem::path& path);
 /// One run's data for plots.
 struct RunSeries {
   std::string label;          ///< series name: the controller, or the folder when controllers repeat
-  RunLog log;
+  engine::RunLog log;
   CsvTable series;            ///< timeseries.csv
   CsvTable trajectory;        ///< trajectory.csv (wheel speeds)
   std::vector<double> jump_times_s;  ///< from events.csv
@@ -52,4 +52,4 @@ std::vector<std::pair<std::string, render::LinePlot>> run_plots(const std::vecto
 std::vector<std::filesystem::path> write_run_plots(const std::vector<RunSeries>& runs, const std::filesystem::path& out_dir,
                                                    render::ImageSize size = {960, 600});
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::pictures
