@@ -1,8 +1,9 @@
-#include "pictures/campaign_plots.hpp"
 #include "cli/commands.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
+#include "pictures/campaign_plots.hpp"
+#include "worlds/text_file.hpp"
 
 #include <sched.h>
 #include <unistd.h>
@@ -130,14 +131,6 @@ class ProgressPrinter {
   std::size_t last_tenth_{0};
 };
 
-std::string read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
 }  // namespace
 
 CommandRunner add_sweep_command(CLI::App& app) {
@@ -201,7 +194,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
       spec.mode = o->mode == "kinematic" ? engine::RunMode::Kinematic : engine::RunMode::Physics;
       spec.perturb_pose_sigma_m = o->perturb_poses_m;
       spec.perturb_heading_sigma_rad = o->perturb_heading_rad;
-      plan = engine::make_plan(read_file_bytes(o->file), fs::path(o->file).filename().string(), std::move(spec));
+      plan = engine::make_plan(worlds::read_text_file(o->file), fs::path(o->file).filename().string(), std::move(spec));
       engine::validate_plan_scenarios(plan);
       plots.enabled = !o->no_plots;
       plots.size = pictures::parse_plot_size(o->plot_size);

@@ -1,6 +1,7 @@
 # controller/: pure math (polynomials, Algorithm 1, barrier, field, hybrid jumps, unicycle map).
 # No Bullet, no GL, no files.
 add_library(hybridnav_controller
+  number_text.cpp
   rational.cpp
   polynomial.cpp
   polynomial_parser.cpp

@@ -1,9 +1,10 @@
 #include "controller/algorithm1.hpp"
 
+#include "controller/number_text.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <cstdio>
 #include <map>
 #include <numeric>
 
@@ -423,12 +424,9 @@ Design build_design(const NavigationProblem& problem) {
                             ? problem.target_labels[work.worst_target]
                             : "target " + std::to_string(work.worst_target + 1);
     if (label.size() > 80) label = label.substr(0, 77) + "...";
-    char figure[64];
-    std::snprintf(figure, sizeof figure, "%.3g", work.term_products);
-    char limit[64];
-    std::snprintf(limit, sizeof limit, "%.2g", kMaxDesignTermProducts);
-    throw DesignError("the exact design (Algorithm 1 and its identity checks) would take about " + std::string(figure) +
-                      " term products of rational arithmetic, more than the limit " + limit + "; the largest share is " +
+    throw DesignError("the exact design (Algorithm 1 and its identity checks) would take about " +
+                      significant_text(work.term_products, 3) + " term products of rational arithmetic, more than the limit " +
+                      significant_text(kMaxDesignTermProducts, 2) + "; the largest share is " +
                       label + " (" + std::to_string(worst.term_count()) + " terms, degree " +
                       std::to_string(worst.degree()) + "): use fewer terms or a lower degree");
   }

@@ -1,3 +1,4 @@
+#include "controller/number_text.hpp"
 #include "controller/feasibility.hpp"
 
 #include <Eigen/Dense>
@@ -8,18 +9,12 @@
 #include <map>
 #include <tuple>
 #include <random>
-#include <sstream>
 
 namespace hybridnav::controller {
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
+std::string fmt(double v) { return significant_text(v, 4); }
 
 Eigen::MatrixXd dense_jacobian(const NavigationModel& m, const std::vector<double>& x, Eigen::VectorXd& p) {
   std::vector<double> vals(m.s), nz(m.p.jacobian_nnz());

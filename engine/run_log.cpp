@@ -1,6 +1,8 @@
 #include "engine/run_log.hpp"
 
+#include "controller/number_text.hpp"
 #include "worlds/scenario_loader.hpp"
+#include "worlds/text_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -49,11 +51,11 @@ std::optional<long> parse_integer(std::string_view text) {
 }
 
 std::string read_text_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RunLogError("cannot read " + path.string());
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  try {
+    return worlds::read_text_file(path);
+  } catch (const worlds::TextFileError& e) {
+    throw RunLogError(e.what());
+  }
 }
 
 std::string format_time(double t) {
@@ -78,11 +80,7 @@ bool RunLog::covers(double t_s) const {
 double RunLog::checked_time(double t_s) const {
   if (!covers(t_s)) {
     // The shortest text that reads back to each value: 5.0000001 must not print as 5.
-    const auto text = [](double v) {
-      char buf[64];
-      const auto res = std::to_chars(buf, buf + sizeof buf, v);
-      return std::string(buf, res.ptr);
-    };
+    const auto text = [](double v) { return controller::shortest_text(v); };
     std::ostringstream m;
     m << "time " << text(t_s) << " s is outside the run in " << dir.string() << " (it covers " << text(start_s())
       << " .. " << text(end_s()) << " s)";

@@ -1,5 +1,7 @@
 #include "engine/run_output.hpp"
 
+#include "controller/number_text.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -155,9 +157,7 @@ void commit_run_directory(const fs::path& staging, const fs::path& dir, std::vec
 std::string format_number(double v) {
   if (!std::isfinite(v)) throw std::runtime_error("refusing to write a non-finite number to a run file");
   if (v == 0.0) return "0";  // also -0
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  return controller::shortest_text(v);
 }
 
 void write_file_atomically(const fs::path& path, std::string_view content) {

@@ -1,5 +1,7 @@
 #include "engine/run_summary.hpp"
 
+#include "worlds/text_file.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -471,13 +473,10 @@ RunSummary from_json(const json& j, const std::string& source) {
 }
 
 RunSummary read_run_summary(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream buf;
-  buf << in.rdbuf();
+  const std::string text = worlds::read_text_file(path);
   json j;
   try {
-    j = json::parse(buf.str());
+    j = json::parse(text);
   } catch (const json::exception& e) {
     throw std::runtime_error(path.string() + " is not valid JSON: " + e.what());
   }

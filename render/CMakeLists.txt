@@ -7,6 +7,7 @@ add_library(hybridnav_render STATIC
   frame_renderer.cpp
   gl_api.cpp
   image.cpp
+  offscreen_painter.cpp
   osmesa_context.cpp
   palette.cpp
   plot.cpp

@@ -402,13 +402,8 @@ void draw_frame(Canvas& canvas, const Frame& frame, const ViewTransform& view, c
   }
 }
 
-FrameRenderer::FrameRenderer(ImageSize size, FrameStyle style) : size_(size), style_(std::move(style)) {
-  validate_image_size(size_);
-  fonts_ = std::make_unique<FontAtlas>(style_.fonts);
-  canvas_ = std::make_unique<Canvas>(*fonts_);
-  rasterizer_ = std::make_unique<Rasterizer>(create_offscreen_gl_context(), style_.msaa_samples);
-  validate_image_size(size_, rasterizer_->max_image_side());
-}
+FrameRenderer::FrameRenderer(ImageSize size, FrameStyle style)
+    : size_(size), style_(std::move(style)), painter_(std::make_unique<OffscreenPainter>(size, style_.fonts, style_.msaa_samples)) {}
 
 FrameRenderer::~FrameRenderer() = default;
 
@@ -420,10 +415,10 @@ const Frame& FrameRenderer::fitted(const Frame& frame) {
   // Small images: the legend entries go first, then the whole band (caption back in the corner),
   // so that the arena keeps at least 60 % of the height.
   const double limit = 0.4 * static_cast<double>(size_.height);
-  if (legend_band_px(*canvas_, frame, style_, size_.width, size_.height) <= limit) return frame;
+  if (legend_band_px(painter_->canvas(), frame, style_, size_.width, size_.height) <= limit) return frame;
   fitted_ = frame;
   fitted_.legend.clear();
-  if (legend_band_px(*canvas_, fitted_, style_, size_.width, size_.height) > limit) {
+  if (legend_band_px(painter_->canvas(), fitted_, style_, size_.width, size_.height) > limit) {
     fitted_.scale_bar_m = 0.0;
     fitted_.note.clear();
   }
@@ -432,7 +427,7 @@ const Frame& FrameRenderer::fitted(const Frame& frame) {
 
 ViewTransform FrameRenderer::view_transform(const Frame& frame) {
   const Frame& f = fitted(frame);
-  return ViewTransform(f.view, size_, style_.margin_px, legend_band_px(*canvas_, f, style_, size_.width, size_.height));
+  return ViewTransform(f.view, size_, style_.margin_px, legend_band_px(painter_->canvas(), f, style_, size_.width, size_.height));
 }
 
 Image FrameRenderer::render(const Frame& frame) {
@@ -444,11 +439,10 @@ Image FrameRenderer::render(const Frame& frame) {
 void FrameRenderer::render_into(const Frame& frame, Image& out) {
   const ViewTransform view = view_transform(frame);
   const Frame& f = fitted(frame);
-  canvas_->clear();
-  draw_frame(*canvas_, f, view, style_);
-  rasterizer_->rasterize(canvas_->draw_list(), *fonts_, size_, style_.background, out);
+  draw_frame(painter_->begin(), f, view, style_);
+  painter_->finish(style_.background, out);
 }
 
-std::string FrameRenderer::gl_description() const { return rasterizer_->gl_description(); }
+std::string FrameRenderer::gl_description() const { return painter_->gl_description(); }
 
 }  // namespace hybridnav::render

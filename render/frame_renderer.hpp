@@ -6,7 +6,7 @@
 #include "render/font_atlas.hpp"
 #include "render/frame.hpp"
 #include "render/image.hpp"
-#include "render/rasterizer.hpp"
+#include "render/offscreen_painter.hpp"
 #include "render/view_transform.hpp"
 
 #include <memory>
@@ -76,9 +76,7 @@ class FrameRenderer {
   ImageSize size_{};
   FrameStyle style_;
   Frame fitted_{};  // a copy of the frame with less legend, for small images
-  std::unique_ptr<FontAtlas> fonts_;
-  std::unique_ptr<Canvas> canvas_;
-  std::unique_ptr<Rasterizer> rasterizer_;
+  std::unique_ptr<OffscreenPainter> painter_;
 };
 
 }  // namespace hybridnav::render

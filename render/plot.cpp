@@ -1,6 +1,7 @@
 #include "render/plot.hpp"
 
 #include "render/palette.hpp"
+#include "render/sample_quantile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -387,14 +388,6 @@ void collect_range(const std::vector<double>& values, double& lo, double& hi) {
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
-}
-
-double quantile_sorted(const std::vector<double>& s, double q) {
-  const double pos = q * static_cast<double>(s.size() - 1);
-  const auto i = static_cast<std::size_t>(std::floor(pos));
-  const double frac = pos - static_cast<double>(i);
-  if (i + 1 >= s.size()) return s.back();
-  return s[i] + (s[i + 1] - s[i]) * frac;
 }
 
 }  // namespace
@@ -787,22 +780,16 @@ void draw_plot(Canvas& canvas, const BoxPlot& plot, ImageSize size, const PlotSt
   finish_axes(canvas, a, plot.axes, size, style, plot.axes.y_label);
 }
 
-PlotRenderer::PlotRenderer(ImageSize size, PlotStyle style) : size_(size), style_(std::move(style)) {
-  validate_image_size(size_);
-  fonts_ = std::make_unique<FontAtlas>(style_.fonts);
-  canvas_ = std::make_unique<Canvas>(*fonts_);
-  rasterizer_ = std::make_unique<Rasterizer>(create_offscreen_gl_context(), style_.msaa_samples);
-  validate_image_size(size_, rasterizer_->max_image_side());
-}
+PlotRenderer::PlotRenderer(ImageSize size, PlotStyle style)
+    : size_(size), style_(std::move(style)), painter_(std::make_unique<OffscreenPainter>(size, style_.fonts, style_.msaa_samples)) {}
 
 PlotRenderer::~PlotRenderer() = default;
 
 template <class Plot>
 Image PlotRenderer::render_any(const Plot& plot) {
-  canvas_->clear();
-  draw_plot(*canvas_, plot, size_, style_);
+  draw_plot(painter_->begin(), plot, size_, style_);
   Image image;
-  rasterizer_->rasterize(canvas_->draw_list(), *fonts_, size_, colors::white, image);
+  painter_->finish(colors::white, image);
   return image;
 }
 

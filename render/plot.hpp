@@ -7,7 +7,7 @@
 #include "render/color.hpp"
 #include "render/font_atlas.hpp"
 #include "render/image.hpp"
-#include "render/rasterizer.hpp"
+#include "render/offscreen_painter.hpp"
 
 #include <memory>
 #include <optional>
@@ -179,9 +179,7 @@ class PlotRenderer {
 
   ImageSize size_{};
   PlotStyle style_;
-  std::unique_ptr<FontAtlas> fonts_;
-  std::unique_ptr<Canvas> canvas_;
-  std::unique_ptr<Rasterizer> rasterizer_;
+  std::unique_ptr<OffscreenPainter> painter_;
 };
 
 }  // namespace hybridnav::render

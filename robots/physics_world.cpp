@@ -1,5 +1,7 @@
 #include "robots/physics_world.hpp"
 
+#include "controller/number_text.hpp"
+
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
@@ -16,7 +18,6 @@
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 #include <unordered_map>
@@ -39,13 +40,6 @@ constexpr double kMaxMargin_m = 0.001;
 // User-index tags of the world's static collision objects.
 constexpr int kTagGround = 1;
 constexpr int kTagStatic = 2;
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
 
 std::string robot_label(const PhysicsWorldConfig& config, std::size_t i) {
   const std::string& name = config.robots[i].name;
@@ -73,20 +67,20 @@ void validate_obstacle(const NamedObstacle& o, std::size_t i) {
   require(std::isfinite(g.center_x_m) && std::isfinite(g.center_y_m) && std::isfinite(g.yaw_rad),
           who + ": centre and yaw must be finite");
   require(finite_positive(g.height_m),
-          who + ": height_m = " + num(g.height_m) + " must be positive");
+          who + ": height_m = " + controller::shortest_text(g.height_m) + " must be positive");
   switch (g.kind) {
     case Kind::Box:
       require(
           finite_positive(g.size_x_m) && finite_positive(g.size_y_m),
-          who + ": box size (" + num(g.size_x_m) + " x " + num(g.size_y_m) + ") must be positive");
+          who + ": box size (" + controller::shortest_text(g.size_x_m) + " x " + controller::shortest_text(g.size_y_m) + ") must be positive");
       break;
     case Kind::Disc:
       require(finite_positive(g.radius_m),
-              who + ": disc radius_m = " + num(g.radius_m) + " must be positive");
+              who + ": disc radius_m = " + controller::shortest_text(g.radius_m) + " must be positive");
       break;
     case Kind::Ellipse:
       require(finite_positive(g.radius_x_m) && finite_positive(g.radius_y_m),
-              who + ": ellipse semi-axes (" + num(g.radius_x_m) + ", " + num(g.radius_y_m) +
+              who + ": ellipse semi-axes (" + controller::shortest_text(g.radius_x_m) + ", " + controller::shortest_text(g.radius_y_m) +
                   ") must be positive");
       break;
     case Kind::None:
@@ -171,7 +165,7 @@ btTransform obstacle_transform(const ObstacleGeometry& g) {
 
 void validate_config(const PhysicsWorldConfig& c) {
   require(std::isfinite(c.dt_s) && c.dt_s > 0.0,
-          "physics dt_s = " + num(c.dt_s) + " s: must be positive");
+          "physics dt_s = " + controller::shortest_text(c.dt_s) + " s: must be positive");
   require(c.body_model == robots::BodyModel::Multibody ||
               c.ground.contact_model == worlds::WheelContactModel::Creep,
           "the rigid and planar robot bodies need ground.contact_model = creep (their wheels "
@@ -180,23 +174,23 @@ void validate_config(const PhysicsWorldConfig& c) {
           "physics solver_iterations = " + std::to_string(c.solver_iterations) + ": must be >= 1");
   require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 &&
               c.warmstarting_factor <= 1.0,
-          "physics warmstarting_factor = " + num(c.warmstarting_factor) + ": must be in [0, 1]");
+          "physics warmstarting_factor = " + controller::shortest_text(c.warmstarting_factor) + ": must be in [0, 1]");
   require(c.calibrations.empty() || c.calibrations.size() == c.robots.size(),
           "physics calibrations: " + std::to_string(c.calibrations.size()) +
               " given for " + std::to_string(c.robots.size()) + " robots (give none or one each)");
   require(std::isfinite(c.gravity_mps2) && c.gravity_mps2 >= 0.0,
-          "gravity_mps2 = " + num(c.gravity_mps2) + ": must be finite and non-negative");
+          "gravity_mps2 = " + controller::shortest_text(c.gravity_mps2) + ": must be finite and non-negative");
 
   const auto& a = c.arena;
   require(std::isfinite(a.x_min_m) && std::isfinite(a.x_max_m) && a.x_min_m < a.x_max_m,
-          "arena x bounds [" + num(a.x_min_m) + ", " + num(a.x_max_m) + "] are empty");
+          "arena x bounds [" + controller::shortest_text(a.x_min_m) + ", " + controller::shortest_text(a.x_max_m) + "] are empty");
   require(std::isfinite(a.y_min_m) && std::isfinite(a.y_max_m) && a.y_min_m < a.y_max_m,
-          "arena y bounds [" + num(a.y_min_m) + ", " + num(a.y_max_m) + "] are empty");
+          "arena y bounds [" + controller::shortest_text(a.y_min_m) + ", " + controller::shortest_text(a.y_max_m) + "] are empty");
   if (a.walls) {
     require(finite_positive(a.wall_height_m),
-            "arena wall_height_m = " + num(a.wall_height_m) + ": must be positive");
+            "arena wall_height_m = " + controller::shortest_text(a.wall_height_m) + ": must be positive");
     require(finite_positive(a.wall_thickness_m),
-            "arena wall_thickness_m = " + num(a.wall_thickness_m) + ": must be positive");
+            "arena wall_thickness_m = " + controller::shortest_text(a.wall_thickness_m) + ": must be positive");
   }
 
   const auto friction_ok = [](double mu) {
@@ -204,20 +198,20 @@ void validate_config(const PhysicsWorldConfig& c) {
   };
   if (c.ground.contact_model == worlds::WheelContactModel::Creep) {
     require(finite_positive(c.ground.slip_stiffness_N_per_mps),
-            "ground slip_stiffness_N_per_mps = " + num(c.ground.slip_stiffness_N_per_mps) +
+            "ground slip_stiffness_N_per_mps = " + controller::shortest_text(c.ground.slip_stiffness_N_per_mps) +
                 ": must be positive");
   }
   require(friction_ok(c.ground.wheel_friction),
-          "ground wheel_friction = " + num(c.ground.wheel_friction) + ": must be in [0, 10]");
+          "ground wheel_friction = " + controller::shortest_text(c.ground.wheel_friction) + ": must be in [0, 10]");
   for (std::size_t i = 0; i < c.ground.patches.size(); ++i) {
     const auto& p = c.ground.patches[i];
     const std::string who = "friction patch " + std::to_string(i + 1);
     require(std::isfinite(p.x_min_m) && std::isfinite(p.x_max_m) && p.x_min_m < p.x_max_m &&
                 std::isfinite(p.y_min_m) && std::isfinite(p.y_max_m) && p.y_min_m < p.y_max_m,
-            who + ": empty rectangle [" + num(p.x_min_m) + ", " + num(p.x_max_m) + "] x [" +
-                num(p.y_min_m) + ", " + num(p.y_max_m) + "]");
+            who + ": empty rectangle [" + controller::shortest_text(p.x_min_m) + ", " + controller::shortest_text(p.x_max_m) + "] x [" +
+                controller::shortest_text(p.y_min_m) + ", " + controller::shortest_text(p.y_max_m) + "]");
     require(friction_ok(p.wheel_friction),
-            who + ": wheel_friction = " + num(p.wheel_friction) + ": must be in [0, 10]");
+            who + ": wheel_friction = " + controller::shortest_text(p.wheel_friction) + ": must be in [0, 10]");
     for (std::size_t j = 0; j < i; ++j) {
       const auto& q = c.ground.patches[j];
       const bool overlap = p.x_min_m < q.x_max_m && q.x_min_m < p.x_max_m &&
@@ -241,7 +235,7 @@ void validate_config(const PhysicsWorldConfig& c) {
       const auto& k = c.calibrations[i];
       for (double scale :
            {k.left_wheel_radius_scale, k.right_wheel_radius_scale, k.axle_length_scale}) {
-        require(finite_positive(scale), who + ": calibration factor " + num(scale) +
+        require(finite_positive(scale), who + ": calibration factor " + controller::shortest_text(scale) +
                                             " must be positive (a wheel radius or axle length)");
       }
     }
@@ -251,19 +245,19 @@ void validate_config(const PhysicsWorldConfig& c) {
     const double R = r.body.chassis_radius_m;
     require(p.x_m - R >= a.x_min_m && p.x_m + R <= a.x_max_m && p.y_m - R >= a.y_min_m &&
                 p.y_m + R <= a.y_max_m,
-            who + " at (" + num(p.x_m) + ", " + num(p.y_m) + ") with chassis radius " + num(R) +
-                " m is not inside the arena [" + num(a.x_min_m) + ", " + num(a.x_max_m) + "] x [" +
-                num(a.y_min_m) + ", " + num(a.y_max_m) + "]");
+            who + " at (" + controller::shortest_text(p.x_m) + ", " + controller::shortest_text(p.y_m) + ") with chassis radius " + controller::shortest_text(R) +
+                " m is not inside the arena [" + controller::shortest_text(a.x_min_m) + ", " + controller::shortest_text(a.x_max_m) + "] x [" +
+                controller::shortest_text(a.y_min_m) + ", " + controller::shortest_text(a.y_max_m) + "]");
     for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
       const double d = circle_obstacle_distance(p.x_m, p.y_m, R, c.obstacles[k].geometry);
       require(!(d < 0.0), who + " overlaps " + obstacle_label(c.obstacles[k].name, k) + " by " +
-                              num(-d) + " m");
+                              controller::shortest_text(-d) + " m");
     }
     for (std::size_t j = 0; j < i; ++j) {
       const auto& q = c.robots[j];
       const double d = circle_circle_distance(p.x_m, p.y_m, R, q.axle_pose.x_m, q.axle_pose.y_m,
                                               q.body.chassis_radius_m);
-      require(!(d < 0.0), robot_label(c, j) + " and " + who + " overlap by " + num(-d) + " m");
+      require(!(d < 0.0), robot_label(c, j) + " and " + who + " overlap by " + controller::shortest_text(-d) + " m");
     }
   }
 }
@@ -450,7 +444,7 @@ int PhysicsWorld::solver_iterations() const { return world_->getSolverInfo().m_n
 
 void PhysicsWorld::set_time_step(double dt_s) {
   require(std::isfinite(dt_s) && dt_s > 0.0,
-          "physics dt_s = " + num(dt_s) + " s: must be positive");
+          "physics dt_s = " + controller::shortest_text(dt_s) + " s: must be positive");
   dt_s_ = dt_s;
   for (auto& r : robots_) r->set_time_step(dt_s_);
 }

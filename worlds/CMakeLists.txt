@@ -6,5 +6,6 @@ add_library(hybridnav_world_geometry STATIC obstacle_distance.cpp)
 target_link_libraries(hybridnav_world_geometry PUBLIC hybridnav_options)
 add_library(hybridnav_worlds
   scenario_loader.cpp
+  text_file.cpp
 )
 target_link_libraries(hybridnav_worlds PUBLIC hybridnav_world_geometry hybridnav_controller hybridnav_options yaml-cpp)

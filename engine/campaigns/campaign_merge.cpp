@@ -1,7 +1,10 @@
 #include "engine/campaigns/campaign_merge.hpp"
 
+#include "controller/number_text.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 #include "engine/run_output.hpp"
+#include "render/sample_quantile.hpp"
+#include "worlds/text_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -19,14 +22,6 @@ namespace hybridnav::engine {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read_text_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
 
 // "0, 3-5, 9" (at most `limit` items, then "... (N more)").
 std::string format_ranges(const std::vector<std::size_t>& sorted, std::size_t limit = 20) {
@@ -122,13 +117,8 @@ std::optional<double> finite_value(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? v : std::nullopt;
 }
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-std::string num4(double v) { return fmt("%.4g", v); }
+std::string num4(double v) { return controller::significant_text(v, 4); }
+std::string percent1(double fraction) { return controller::fixed_text(100.0 * fraction, 1); }
 
 std::string md_cell(std::string_view text, std::size_t max_chars = 240) {
   std::string out;
@@ -192,7 +182,7 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
       try {
         const auto pj = read_json_file(d / "plan.json");
         const std::string stored = pj.value("plan_hash", std::string());
-        CampaignPlan plan = make_plan(read_text_file(d / "scenario.yaml"), pj.value("scenario_file", std::string()),
+        CampaignPlan plan = make_plan(worlds::read_text_file(d / "scenario.yaml"), pj.value("scenario_file", std::string()),
                                       spec_from_json(pj));
         if (plan.hash != stored) {
           problems.push_back(d.string() + "/plan.json (plan hash " + stored + ") does not match " + d.string() +
@@ -316,15 +306,6 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
   return data;
 }
 
-double quantile_sorted(const std::vector<double>& v, double q) {
-  if (v.empty()) throw std::invalid_argument("quantile of an empty sample");
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  const double frac = pos - static_cast<double>(lo);
-  return frac == 0.0 ? v[lo] : v[lo] + frac * (v[hi] - v[lo]);
-}
-
 Quantiles quantiles(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }), values.end());
   Quantiles q;
@@ -332,9 +313,9 @@ Quantiles quantiles(std::vector<double> values) {
   if (values.empty()) return q;
   std::sort(values.begin(), values.end());
   q.min = values.front();
-  q.p10 = quantile_sorted(values, 0.1);
-  q.median = quantile_sorted(values, 0.5);
-  q.p90 = quantile_sorted(values, 0.9);
+  q.p10 = render::quantile_sorted(values, 0.1);
+  q.median = render::quantile_sorted(values, 0.5);
+  q.p90 = render::quantile_sorted(values, 0.9);
   q.max = values.back();
   return q;
 }
@@ -585,8 +566,8 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
   for (const auto& s : stats) {
     o << "| " << s.cell << " |";
     for (const auto& v : s.values) o << " " << md_cell(v) << " |";
-    o << " " << s.runs << " | " << s.successes << " | " << fmt("%.1f %%", 100.0 * s.success_rate) << " ("
-      << fmt("%.1f", 100.0 * s.wilson_low) << "-" << fmt("%.1f %%", 100.0 * s.wilson_high) << ") | " << s.failed << " | "
+    o << " " << s.runs << " | " << s.successes << " | " << percent1(s.success_rate) << " %" << " ("
+      << percent1(s.wilson_low) << "-" << percent1(s.wilson_high) << " %" << ") | " << s.failed << " | "
       << s.converged << " | " << s.runs_with_collisions << " | " << s.collisions << " |";
     if (physics) o << " " << s.runs_with_contacts << " |";
     o << "\n";
@@ -599,7 +580,7 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
       for (std::size_t a = 0; a < spec.axes.size(); ++a) o << (a ? ", " : " ") << spec.axes[a].key << " = " << md_cell(s.values[a]);
     }
     o << "\n\n";
-    o << s.runs << " run(s), " << s.successes << " success(es) (" << fmt("%.1f %%", 100.0 * s.success_rate) << "), "
+    o << s.runs << " run(s), " << s.successes << " success(es) (" << percent1(s.success_rate) << " %" << "), "
       << s.failed << " failed, " << s.runs_with_collisions << " with collisions (" << s.collisions << " in all).\n\n";
     o << "| metric | n | min | 10 % | median | 90 % | max |\n|---|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& [name, q] : {std::pair<const char*, const Quantiles*>{"min_pair_distance_m", &s.min_pair_distance_m},

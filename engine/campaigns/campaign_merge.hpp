@@ -64,8 +64,6 @@ struct CellStatistics {
   std::vector<std::pair<std::string, std::size_t>> failure_reasons;  ///< error text, count (most frequent first)
 };
 
-/// Linear interpolation between order statistics (numpy's default); values must be sorted, non-empty.
-double quantile_sorted(const std::vector<double>& sorted, double q);
 /// min, 10 %, median, 90 %, max of the finite values.
 Quantiles quantiles(std::vector<double> values);
 

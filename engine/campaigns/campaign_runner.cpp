@@ -3,6 +3,7 @@
 #include "engine/controller_setup.hpp"
 #include "engine/run_output.hpp"
 #include "worlds/scenario_loader.hpp"
+#include "worlds/text_file.hpp"
 
 #include <unistd.h>
 
@@ -106,12 +107,9 @@ bool has_foreign_entries(const fs::path& dir) {
 }  // namespace
 
 nlohmann::json read_json_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream buf;
-  buf << in.rdbuf();
+  const std::string text = worlds::read_text_file(path);
   try {
-    return nlohmann::json::parse(buf.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path.string() + " is not valid JSON: " + e.what());
   }

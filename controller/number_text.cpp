@@ -1,0 +1,27 @@
+#include "controller/number_text.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+
+namespace hybridnav::controller {
+
+std::string shortest_text(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string significant_text(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", std::clamp(digits, 1, 17), v);
+  return buf;
+}
+
+std::string fixed_text(double v, int decimals) {
+  char buf[352];  // DBL_MAX with 17 decimals fits
+  std::snprintf(buf, sizeof buf, "%.*f", std::clamp(decimals, 0, 17), v);
+  return buf;
+}
+
+}  // namespace hybridnav::controller

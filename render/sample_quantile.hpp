@@ -1,0 +1,23 @@
+#pragma once
+// The one quantile routine of the project (box plots here, campaign tables in engine/campaigns/):
+// linear interpolation between order statistics (R's type 7, numpy's default). Header-only and in
+// render/ because render/ includes no other layer, so every layer can share it.
+
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+
+namespace hybridnav::render {
+
+/// The q-quantile (0 <= q <= 1) of values sorted ascending; throws std::invalid_argument when empty.
+inline double quantile_sorted(std::span<const double> sorted, double q) {
+  if (sorted.empty()) throw std::invalid_argument("quantile of an empty sample");
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  const double frac = pos - static_cast<double>(lo);
+  return frac == 0.0 ? sorted[lo] : sorted[lo] + frac * (sorted[lo + 1] - sorted[lo]);
+}
+
+}  // namespace hybridnav::render

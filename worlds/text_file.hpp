@@ -1,0 +1,31 @@
+#pragma once
+// Reading a whole file into memory, one way for the whole project (scenarios, run folders,
+// campaign files): a folder, an unreadable file and a file over the cap each get their own message.
+
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace hybridnav::worlds {
+
+/// A file that cannot be read whole; what() names the path and the reason.
+class TextFileError : public std::runtime_error {
+ public:
+  /// reason without the path, e.g. "is a folder, not a file"; what() is "cannot read <path>: <reason>".
+  TextFileError(const std::filesystem::path& path, const std::string& reason)
+      : std::runtime_error("cannot read " + path.string() + ": " + reason), reason_(reason) {}
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string reason_;
+};
+
+/// The bytes of the file at path. Reads at most max_bytes (and one more to tell: a pipe or
+/// /dev/zero has no size to ask) and throws TextFileError when the file is longer, is a folder or
+/// cannot be opened.
+std::string read_text_file(const std::filesystem::path& path,
+                           std::size_t max_bytes = std::numeric_limits<std::size_t>::max());
+
+}  // namespace hybridnav::worlds
