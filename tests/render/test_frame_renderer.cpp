@@ -11,6 +11,7 @@
 #include <iterator>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 using namespace hybridnav::render;
 using namespace hybridnav::render::test;
@@ -361,15 +362,54 @@ TEST_CASE("robot labels and free labels are drawn as text", "[render][frame][tex
   CHECK(count_dark(with_text, ipx(t.x) - 40, ipx(t.y) - 12, ipx(t.x) + 40, ipx(t.y) + 12) > 40);
 }
 
-TEST_CASE("a renderer is reused across many frames", "[render][frame]") {
+TEST_CASE("a reused renderer draws every frame as a fresh one does, in any order", "[render][frame]") {
+  // 30 frames through one renderer into one image (as a video does) against a second renderer
+  // drawing them backwards: nothing of a frame may leak into the next.
   FrameRenderer renderer({320, 200});
-  Frame frame = busy_frame();
-  Image image;
+  std::vector<Frame> frames;
   for (int i = 0; i < 30; ++i) {
+    Frame frame = busy_frame();
     frame.caption = "t = " + std::to_string(i) + ".0 s";
     frame.robots[0].position_m.x = -1.0 + 0.05 * i;
+    if (i % 3 == 0) frame.curves.clear();  // some frames have less to draw than the one before
+    if (i % 4 == 1) frame.trails.clear();
+    frames.push_back(frame);
+  }
+  Image image;
+  std::vector<Image> forward;
+  for (const Frame& frame : frames) {
     renderer.render_into(frame, image);
     REQUIRE(image.size() == ImageSize{320, 200});
+    forward.push_back(image);
+  }
+  FrameRenderer backward_renderer({320, 200});
+  for (std::size_t i = frames.size(); i-- > 0;) {
+    CAPTURE(i);
+    CHECK(backward_renderer.render(frames[i]).rgba == forward[i].rgba);
+    if (i + 1 < frames.size()) CHECK(forward[i].rgba != forward[i + 1].rgba);  // each frame is new
+  }
+
+  // A lone robot moving 0.3 m per frame through one renderer (large enough to see its body): its
+  // body colour where it is now, white where it was.
+  FrameRenderer large({1280, 800});
+  const ViewTransform view = large.view_transform(arena);
+  const Color orange = colors::robotarium_orange;
+  const double rb = RobotDrawing{}.body_radius_m;
+  Vec2 previous{};
+  for (int i = 0; i < 6; ++i) {
+    CAPTURE(i);
+    const Vec2 position{-0.75 + 0.3 * i, 0.2};
+    large.render_into(frame_with_robot(position, 0.0), image);
+    // The centre and a point beside it, clear of the wheels, LED and heading marker (as in the
+    // first test).
+    for (const Vec2 p : {view.to_pixel(position), view.to_pixel(position + Vec2{0.0, 0.45 * rb})}) {
+      CHECK(pixel_near(image, ipx(p.x), ipx(p.y), to_byte(orange.r), to_byte(orange.g), to_byte(orange.b), 3));
+    }
+    if (i > 0) {
+      const Vec2 before = view.to_pixel(previous);
+      CHECK(pixel_white(image, ipx(before.x), ipx(before.y)));
+    }
+    previous = position;
   }
 }
 

@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 using namespace hybridnav::render;
 using namespace hybridnav::render::test;
@@ -116,18 +118,12 @@ TEST_CASE("a line plot renders with axes, tick labels and its series", "[render]
   CHECK(count_color(image, robot_color(1), 10) > 300);
 }
 
-TEST_CASE("histograms and box plots render", "[render][plot]") {
+TEST_CASE("box plots render; bad histograms and line plots are refused", "[render][plot]") {
   PlotRenderer renderer({640, 400});
   Histogram hist;
-  hist.axes.x_label = "distance (m)";
   Distribution d;
-  d.name = "min distance";
-  for (int i = 0; i < 200; ++i) d.values.push_back(0.1 + 0.001 * (i % 50) + 0.002 * (i % 7));
+  for (int i = 0; i < 20; ++i) d.values.push_back(0.1 * i);
   hist.series.push_back(d);
-  hist.bins = 15;
-  const Image h = renderer.render(hist);
-  CHECK(count_dark(h, 0, 0, h.width, h.height) > 500);
-  CHECK(count_color(h, mix(colors::white, robot_color(0), 0.7F), 12) > 1000);  // bar fill
 
   BoxPlot box;
   box.axes.y_label = "time (s)";
@@ -226,6 +222,75 @@ constexpr Color kBlue = Color::rgb8(0, 0, 220);
 constexpr Color kGreen = Color::rgb8(0, 160, 0);
 
 }  // namespace
+
+TEST_CASE("histogram bars: one per bin, as high as the bin's count, over the bin's x range", "[render][plot]") {
+  PlotRenderer renderer({800, 500});
+  Histogram hist;
+  hist.axes.grid = false;
+  hist.axes.legend = LegendPlacement::None;
+  hist.axes.x_label = "distance (m)";
+  hist.axes.x_range = AxisRange{0.0, 10.0};
+  hist.bins = 5;  // [0, 2), [2, 4), [4, 6), [6, 8), [8, 10]
+  const int counts[5] = {3, 12, 0, 7, 18};
+  Distribution d;
+  d.name = "min distance";
+  d.color = kBlue;
+  for (int b = 0; b < 5; ++b) {
+    for (int i = 0; i < counts[b]; ++i) d.values.push_back(2.0 * b + 0.1 + 1.8 * i / std::max(1, counts[b]));
+  }
+  d.values.back() = 10.0;  // the range's end belongs to the last bin
+  // Outside the x range or not finite: in no bin.
+  for (const double v : {-0.5, 10.5, std::nan(""), std::numeric_limits<double>::infinity()}) d.values.push_back(v);
+  hist.series.push_back(d);
+
+  for (const bool fixed_y : {true, false}) {
+    INFO((fixed_y ? "y range 0..20" : "automatic y range (0 to 1.08 x the largest count)"));
+    if (fixed_y) hist.axes.y_range = AxisRange{0.0, 20.0};
+    else hist.axes.y_range.reset();
+    const double y_max = fixed_y ? 20.0 : 18.0 * 1.08;
+    const Image image = renderer.render(hist);
+    const FoundFrame f = find_frame(image);
+    REQUIRE(f.left > 0);
+    REQUIRE(f.right > f.left + 300);
+    REQUIRE(f.bottom > f.top + 200);
+    const double left = f.left + 0.5, right = f.right + 0.5, top = f.top + 0.5, bottom = f.bottom + 0.5;
+    const auto column_of = [&](double x) { return left + x / 10.0 * (right - left); };
+    const auto row_of = [&](double count) { return bottom - count / y_max * (bottom - top); };
+    // A bar is the series colour at 70 % over white, outlined in the colour itself: bluish pixels.
+    const auto bluish = [&](int x, int y) {
+      const std::uint8_t* p = image.pixel(x, y);
+      return p[2] > 150 && p[2] - p[0] > 100 && p[2] - p[1] > 100;
+    };
+    for (int b = 0; b < 5; ++b) {
+      CAPTURE(b, counts[b]);
+      const int x = static_cast<int>(column_of(2.0 * b + 1.0));  // the bin's centre column
+      int first = -1, last = -1;
+      for (int y = 0; y < image.height; ++y) {
+        if (!bluish(x, y)) continue;
+        if (first < 0) first = y;
+        last = y;
+      }
+      if (counts[b] == 0) {
+        CHECK(first == -1);
+        continue;
+      }
+      REQUIRE(first >= 0);
+      INFO("bar top row " << first << ", expected " << row_of(counts[b]) << "; bottom row " << last << ", axis "
+                          << bottom);
+      CHECK(std::abs(first + 0.5 - row_of(counts[b])) <= 2.0);
+      CHECK(std::abs(last + 0.5 - bottom) <= 2.0);
+      // The bar spans its bin: bluish just inside both bin edges, halfway up the bar.
+      const int y = static_cast<int>(0.5 * (row_of(counts[b]) + bottom));
+      CHECK(bluish(static_cast<int>(column_of(2.0 * b + 0.1)), y));
+      CHECK(bluish(static_cast<int>(column_of(2.0 * b + 1.9)), y));
+    }
+    // Nothing bluish left of the first bin or above the tallest bar.
+    for (int y = f.top + 1; y < f.bottom; ++y) CHECK_FALSE(bluish(static_cast<int>(column_of(0.0)) - 3, y));
+    for (int x = f.left + 1; x < f.right; ++x) {
+      for (int y = f.top + 1; y < static_cast<int>(row_of(18.0)) - 2; ++y) REQUIRE_FALSE(bluish(x, y));
+    }
+  }
+}
 
 TEST_CASE("log ticks are powers of ten, or 1-2-5 steps inside a decade", "[render][plot]") {
   const std::vector<double> t = log_ticks(1e-6, 10.0, 6);
