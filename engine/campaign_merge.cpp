@@ -358,7 +358,7 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
       ++s.failed;
       ++reasons[rec.run.cell][j.error.value_or("(no reason given)")];
     }
-    if (j.converged) ++s.converged;
+    if (j.ok() && j.converged) ++s.converged;  // failed runs never converge (older summaries may say so)
     if (j.collisions && *j.collisions > 0) {
       ++s.runs_with_collisions;
       s.collisions += static_cast<std::size_t>(*j.collisions);

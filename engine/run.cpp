@@ -63,7 +63,7 @@ void finish_run_summary(RunSummary& summary, const worlds::Scenario& s, const Co
   summary.sim_time_s = sim_time;
   summary.wall_time_s = wall;
   summary.real_time_factor = wall > 0 ? sim_time / wall : 0.0;
-  metrics.write_summary(summary, sim_time);
+  metrics.write_summary(summary, sim_time, ok);
   summary.controller = setup.controller->type();
   summary.starts_in_jump_set = setup.starts_in_jump_set;
   summary.warnings = setup.feasibility.warnings;

@@ -12,9 +12,12 @@ std::string stall_message(const controller::FieldEvaluation& e, double max_speed
          "); robots queued on one curve stop like this with a constant chi: try controller.chi_mode: unit_speed";
 }
 
+double convergence_hold_s(const worlds::Scenario& s) { return kConvergenceHoldFraction * s.timing.duration_s; }
+
 RunMetrics::RunMetrics(const worlds::Scenario& s, const controller::NavigationModel& m)
     : model_(m),
       tolerance_(s.metrics.convergence_v_tolerance),
+      hold_s_(convergence_hold_s(s)),
       laps_cx_(s.metrics.laps_center_x_m),
       laps_cy_(s.metrics.laps_center_y_m),
       factors_(m.factor_count()),
@@ -182,7 +185,7 @@ std::optional<double> RunMetrics::mean_speed_mps() const {
   return sum / static_cast<double>(path_length_.size());
 }
 
-void RunMetrics::write_summary(RunSummary& j, double sim_time_s) const {
+void RunMetrics::write_summary(RunSummary& j, double sim_time_s, bool completed) const {
   const auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
   j.jumps = jumps_;
   j.jump_count = jumps_.size();
@@ -202,9 +205,10 @@ void RunMetrics::write_summary(RunSummary& j, double sim_time_s) const {
   j.min_obstacle_clearance_m = finite(min_distance);
   j.collisions = collisions_;
   j.final_V = finite(last_V_);
-  j.converged = converged();
+  j.converged = completed && converged();
   j.convergence_v_tolerance = tolerance_;
-  j.time_to_converge_s = converged() ? std::optional<double>(converge_since_s_) : std::nullopt;
+  j.convergence_hold_s = hold_s_;
+  j.time_to_converge_s = j.converged ? std::optional<double>(converge_since_s_) : std::nullopt;
   j.mean_speed_mps = mean_speed_mps();
   j.laps.clear();
   j.laps_per_minute.clear();

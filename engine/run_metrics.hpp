@@ -34,6 +34,16 @@ struct RunSeries {
   std::vector<double> min_pair_distance_m;  ///< the closest pair of points P (m); empty series for one robot
 };
 
+/// The share of timing.duration_s that V must stay below the tolerance, at the end, for a run to
+/// count as converged (convergence_hold_s).
+inline constexpr double kConvergenceHoldFraction = 0.05;
+
+/// The hold time of the convergence test (s): kConvergenceHoldFraction of the scenario's
+/// timing.duration_s. A run has converged when it completed and V stayed below
+/// metrics.convergence_v_tolerance at every observation from time_to_converge_s to the end of
+/// the run, and that stretch lasted at least this long (docs/outputs.md).
+double convergence_hold_s(const worlds::Scenario& scenario);
+
 /// Accumulates the metrics of one run.
 class RunMetrics {
  public:
@@ -59,21 +69,28 @@ class RunMetrics {
   double last_t() const { return last_t_; }
   std::size_t collisions() const { return collisions_; }
   const std::vector<JumpRecord>& jumps() const { return jumps_; }
-  bool converged() const { return last_V_ < tolerance_; }
-  /// The first time after which V stayed below the tolerance (NaN-free: negative when never).
+  /// V has been below the tolerance at every observation for at least the hold time
+  /// (convergence_hold_s) up to the last observation. Says nothing about whether the run failed.
+  bool converged() const { return below_ && last_t_ - converge_since_s_ >= hold_s_; }
+  /// The first time after which V stayed below the tolerance (NaN-free: negative when not converged).
   double time_to_converge_s() const { return converged() ? converge_since_s_ : -1.0; }
+  /// The hold time this run's convergence test needs (s).
+  double hold_s() const { return hold_s_; }
 
   /// The mean over robots of each P's path length (between successive observations) divided by
   /// the observed time (m/s); nullopt before two observations at different times.
   std::optional<double> mean_speed_mps() const;
 
   /// Fills its part of the summary: jumps, min_pair_distance_m, min_pair_margin_m, obstacle
-  /// clearances, collisions, final_V, converged, time_to_converge_s, mean_speed_mps, laps.
-  void write_summary(RunSummary& summary, double sim_time_s) const;
+  /// clearances, collisions, final_V, converged, convergence_v_tolerance, convergence_hold_s,
+  /// time_to_converge_s, mean_speed_mps, laps. A run that did not complete (completed false:
+  /// status failed) has not converged, whatever V did.
+  void write_summary(RunSummary& summary, double sim_time_s, bool completed) const;
 
  private:
   const controller::NavigationModel& model_;
   double tolerance_;
+  double hold_s_;
   double laps_cx_, laps_cy_;
   std::vector<controller::BoundaryShape> shapes_;
   std::vector<controller::Polynomial> boundaries_;

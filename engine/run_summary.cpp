@@ -256,6 +256,7 @@ json to_json(const RunSummary& s) {
   j["final_V"] = number_or_null(s.final_V);
   j["converged"] = s.converged;
   if (s.convergence_v_tolerance) j["convergence_v_tolerance"] = *s.convergence_v_tolerance;
+  if (s.convergence_hold_s) j["convergence_hold_s"] = *s.convergence_hold_s;
   j["time_to_converge_s"] = number_or_null(s.time_to_converge_s);
   j["mean_speed_mps"] = number_or_null(s.mean_speed_mps);
   j["laps"] = doubles(s.laps);
@@ -410,6 +411,7 @@ RunSummary from_json(const json& j, const std::string& source) {
   s.final_V = r.opt_double("final_V");
   s.converged = r.get_bool("converged");
   s.convergence_v_tolerance = r.opt_double("convergence_v_tolerance");
+  s.convergence_hold_s = r.opt_double("convergence_hold_s");
   s.time_to_converge_s = r.opt_double("time_to_converge_s");
   s.mean_speed_mps = r.opt_double("mean_speed_mps");
   s.laps = r.opt_doubles("laps");

@@ -169,9 +169,10 @@ struct RunSummary {
   std::vector<ObstacleClearance> obstacle_clearance;  ///< per obstacle
   std::optional<std::uint64_t> collisions;     ///< barrier factor sign changes on the true state
   std::optional<double> final_V;               ///< V = |p|^2 at the end
-  bool converged{false};
+  bool converged{false};  ///< completed, and V below the tolerance for the last convergence_hold_s or longer
   std::optional<double> convergence_v_tolerance;  ///< metrics.convergence_v_tolerance
-  std::optional<double> time_to_converge_s;    ///< from when V stays below the tolerance (s)
+  std::optional<double> convergence_hold_s;    ///< the hold time converged needs (s): 5 % of timing.duration_s
+  std::optional<double> time_to_converge_s;    ///< from when V stays below the tolerance to the end (s; converged runs)
   std::optional<double> mean_speed_mps;        ///< mean speed of the points P over robots and time (m/s)
   std::vector<double> laps;                    ///< signed turns of each P about metrics.laps_center_m
   std::vector<double> laps_per_minute;         ///< laps / simulated minutes
