@@ -174,7 +174,7 @@ void PhysicsRun::adopt_decision(controller::ControllerState& next, controller::C
 
 void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
   if (decided_) controller_events_.record(t_, cmd_, state_, metrics_, events_);
-  // Actuate: saturation (counted), wheel noise, motors.
+  // Actuate: wheel noise, then the motors, which clip each wheel once (counted here).
   bool tick_over = false;
   for (std::size_t i = 0; i < n_; ++i) {
     const auto& body = s_.robots[i].body;
@@ -187,19 +187,19 @@ void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
         cmd_.unicycle[i] = controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m);
       }
     }
-    const robots::WheelSpeedCommand sat =
-        robots::saturate_wheel_speeds(wheel_cmd_[i].left_radps, wheel_cmd_[i].right_radps, body.wheel_speed_max_radps);
-    counters_.clipped_wheels += (sat.left_clipped ? 1 : 0) + (sat.right_clipped ? 1 : 0);
-    counters_.wheel_commands += 2;
-    saturated_[i] = sat.clipped() ? 1 : 0;
-    tick_over = tick_over || sat.clipped();
-    double left = sat.left_radps;
-    double right = sat.right_radps;
+    double left = wheel_cmd_[i].left_radps;
+    double right = wheel_cmd_[i].right_radps;
     if (s_.noise.wheel_gain_sigma > 0 || s_.noise.wheel_bias_sigma_radps > 0) {
       left = gain_noise_[2 * i].normal(1.0, s_.noise.wheel_gain_sigma) * (left + wheel_bias_[2 * i]);
       right = gain_noise_[2 * i + 1].normal(1.0, s_.noise.wheel_gain_sigma) * (right + wheel_bias_[2 * i + 1]);
     }
-    world_.robot(i).command_wheel_speeds(left, right);
+    // The one clip, at the motor's wheel_speed_max_radps: of the noisy command, so a wheel that
+    // the noise pushes over the limit is clipped and counted like any other.
+    const robots::WheelSpeedCommand sat = world_.robot(i).command_wheel_speeds(left, right);
+    counters_.clipped_wheels += (sat.left_clipped ? 1 : 0) + (sat.right_clipped ? 1 : 0);
+    counters_.wheel_commands += 2;
+    saturated_[i] = sat.clipped() ? 1 : 0;
+    tick_over = tick_over || sat.clipped();
   }
   counters_.wheel_over_limit_steps += tick_over ? 1 : 0;
 }

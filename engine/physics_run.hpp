@@ -5,8 +5,8 @@
 //   1. sense: the true pose of each robot's point P from Bullet, plus seeded Gaussian noise on
 //      position and heading, delayed by noise.delay_ticks ticks;
 //   2. control: the scenario's controller (through the Controller interface);
-//   3. actuate: wheel speeds from (v, w), saturation per wheel, optional wheel noise
-//      a = f (w + b), the motors;
+//   3. actuate: wheel speeds from (v, w), optional wheel noise a = f (w + b), the motors
+//      (which clip each wheel to its limit: the one saturation, counted);
 //   4. observe: the observers (trajectory log, progress) see the tick;
 //   5. step: physics_substeps Bullet steps of dt = T / substeps, contact onsets, slip.
 // Metrics from the true poses go to RunMetrics and the counters, identically for every controller.
@@ -112,7 +112,7 @@ class PhysicsRun {
   /// state; advance() then records its events and logs its (v, w). The arguments are swapped in.
   void adopt_decision(controller::ControllerState& next, controller::ControllerCommand& command);
   /// Ends the sensed tick with wheel speeds (rad/s, before saturation, one pair per robot):
-  /// saturation, wheel noise, motors, the observers, physics_substeps Bullet steps. The logged
+  /// wheel noise, motors (saturation), the observers, physics_substeps Bullet steps. The logged
   /// (v, w) are the adopted decision's when its wheel speeds are exactly these, else the wheels'
   /// forward kinematics. Throws std::logic_error when no tick is sensed or the run is finished.
   void advance(std::span<const controller::WheelSpeeds> wheels);

@@ -4,6 +4,7 @@
 #include "engine_test_support.hpp"
 #include "engine/noise_streams.hpp"
 #include "engine/physics_run.hpp"
+#include "engine/simulation.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -190,4 +191,53 @@ TEST_CASE("physics: bad input fails cleanly before any stepping", "[physics][err
                     Catch::Contains("wheel_radius_m: must be positive"));
   CHECK_THROWS_WITH(load("experiment2.yaml", {"timing.physics_dt_s=0.002"}),
                     Catch::Contains("does not divide control_period_s"));
+}
+
+TEST_CASE("physics: each wheel is clipped once, after the wheel noise, and every clip is counted",
+          "[physics][noise][saturation]") {
+  // Every robot commands both wheels at 12 rad/s, just under the 12.5 rad/s limit. Without wheel
+  // noise nothing is clipped; with a gain noise of 0.1 the noisy command exceeds the limit when
+  // f > 12.5 / 12 (z > 0.417: 34 % of the wheel commands), and those clips are counted, per tick
+  // in saturated() and over the run in saturation_fraction and wheel_over_limit_steps.
+  for (const double gain_sigma : {0.0, 0.1}) {
+    CAPTURE(gain_sigma);
+    const worlds::Scenario s = load("experiment2.yaml", {"timing.duration_s=10", "snapshots.times_s=[]",
+                                                         "noise.wheel_gain_sigma=" + std::to_string(gain_sigma)});
+    const double limit = s.robots[0].body.wheel_speed_max_radps;
+    REQUIRE(limit == 12.5);
+    const engine::ControllerSetup setup = engine::build_controller(s);
+    std::vector<engine::RunEvent> events;
+    engine::RunMetrics metrics(s, *setup.model);
+    engine::PhysicsSimulation sim(s, setup, events, metrics);
+    const std::vector<controller::WheelSpeeds> wheels(sim.robot_count(), controller::WheelSpeeds{12.0, 12.0});
+    std::uint64_t clipped = 0, commands = 0, ticks_over = 0;
+    while (!sim.finished()) {
+      sim.step(wheels);
+      bool over = false;
+      for (std::size_t i = 0; i < sim.robot_count(); ++i) {
+        const robots::WheelSpeedCommand& applied = sim.run().world().robot(i).last_command();
+        // What the motor got is within the limit, and clipped exactly where it says so.
+        REQUIRE(std::abs(applied.left_radps) <= limit);
+        REQUIRE(std::abs(applied.right_radps) <= limit);
+        CHECK(applied.left_clipped == (applied.left_radps == limit));
+        CHECK(applied.right_clipped == (applied.right_radps == limit));
+        CHECK((sim.run().saturated()[i] != 0) == applied.clipped());
+        clipped += (applied.left_clipped ? 1 : 0) + (applied.right_clipped ? 1 : 0);
+        commands += 2;
+        over = over || applied.clipped();
+      }
+      ticks_over += over ? 1 : 0;
+    }
+    engine::RunSummary summary;
+    sim.run().write_summary(summary);
+    REQUIRE(summary.physics.has_value());
+    CHECK(summary.physics->wheel_over_limit_steps == ticks_over);
+    CHECK(summary.physics->saturation_fraction == Approx(static_cast<double>(clipped) / static_cast<double>(commands)));
+    if (gain_sigma == 0.0) {
+      CHECK(clipped == 0);
+    } else {
+      // 303 ticks x 6 wheels: 34 % +- 4 points (over 6 binomial standard deviations).
+      CHECK(static_cast<double>(clipped) / static_cast<double>(commands) == Approx(0.338).margin(0.04));
+    }
+  }
 }
