@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <cstring>
 #include <numbers>
 #include <stdexcept>
@@ -405,18 +406,44 @@ TEST_CASE("two worlds from the same config give bit-identical trajectories",
   CHECK(events > 0);  // the trajectories include collisions
 }
 
-TEST_CASE("step() advances exactly one dt", "[physics]") {
-  auto c = test::single_robot_config();
-  c.dt_s = 0.001;
-  PhysicsWorld world(c);
-  auto& r = world.robot(0);
-  r.command_wheel_speeds(10.0, 10.0);
-  for (int k = 0; k < 400; ++k) world.step();  // reach steady rolling
-  CHECK(world.step_count() == 400);
-  CHECK(world.time_s() == Approx(0.4).epsilon(1e-12));
-  // In steady rolling one step moves the robot by v * dt: one internal step, no accumulation.
-  const double x0 = r.pose().x_m;
-  world.step();
-  const double dx = r.pose().x_m - x0;
-  CHECK(dx == Approx(10.0 * 0.016 * 0.001).epsilon(1e-3));
+TEST_CASE("step() advances the physics by exactly one dt, whatever dt is", "[physics]") {
+  // In steady rolling at 10 rad/s (0.16 m/s) the robot moves v dt per step: Bullet runs one
+  // internal step of dt per step() (not its fixed 1/60 s, nor several, nor none), also after
+  // set_time_step, and time_s() is the physical time the robot has travelled for.
+  const double v = 10.0 * 0.016;
+  const auto rolling_world = [](double dt_s) {
+    auto c = test::single_robot_config();
+    c.dt_s = dt_s;
+    auto world = std::make_unique<PhysicsWorld>(c);
+    world->robot(0).command_wheel_speeds(10.0, 10.0);
+    return world;
+  };
+  const auto world = rolling_world(0.001);
+  auto& r = world->robot(0);
+  for (int k = 0; k < 400; ++k) world->step();  // reach steady rolling
+  for (const double dt : {0.001, 0.0025, 0.0005}) {
+    CAPTURE(dt);
+    world->set_time_step(dt);
+    world->step();  // settle at the new step
+    const double x0 = r.pose().x_m;
+    const double t0 = world->time_s();
+    world->step();
+    CHECK(r.pose().x_m - x0 == Approx(v * dt).epsilon(2e-3));
+    for (int k = 0; k < 99; ++k) world->step();
+    CHECK(r.pose().x_m - x0 == Approx(v * 100 * dt).epsilon(2e-3));
+    CHECK(r.pose().x_m - x0 == Approx(v * (world->time_s() - t0)).epsilon(2e-3));
+  }
+  // The same 0.4 s of physical time in 400 steps of 1 ms or 800 of 0.5 ms: the same distance
+  // (start-up included), and twice as far as 200 steps of 1 ms.
+  const auto distance_after = [&](double dt_s, int steps) {
+    const auto w = rolling_world(dt_s);
+    const double x0 = w->robot(0).pose().x_m;
+    for (int k = 0; k < steps; ++k) w->step();
+    return w->robot(0).pose().x_m - x0;
+  };
+  const double d_fine = distance_after(0.0005, 800);
+  const double d_coarse = distance_after(0.001, 400);
+  CHECK(d_coarse > 0.8 * v * 0.4);
+  CHECK(d_fine == Approx(d_coarse).epsilon(0.02));
+  CHECK(distance_after(0.001, 200) < 0.55 * d_coarse);
 }
