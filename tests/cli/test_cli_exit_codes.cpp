@@ -79,11 +79,14 @@ TEST_CASE("run refuses bad input with exit 2 and writes nothing", "[cli]") {
   CHECK_FALSE(std::filesystem::exists(out));
   // Bodies that overlap in the physics world although the controller's points are apart: P 0.305 m
   // apart (threshold 0.3), robot 1 facing west and robot 2 east, so the axles are 0.105 m apart.
+  // The robots are named without numbers, so only the 1-based numbers can match.
   const CliOutcome overlap = run_hybridnav("run --set 'robots[1].x_m=0' --set 'robots[1].y_m=0' --set 'robots[1].theta_rad=pi'"
                                     " --set 'robots[2].x_m=0.305' --set 'robots[2].y_m=0' --set 'robots[2].theta_rad=0'"
+                                    " --set robots[1].name=alice --set robots[2].name=bob --set robots[3].name=carol"
                                     " scenarios/paper/experiment2.yaml --quiet --out " + out.string());
   CHECK(overlap.status == 2);
-  CHECK_THAT(overlap.output, Catch::Contains("robot 1") && Catch::Contains("robot 2") && Catch::Contains("overlap"));
+  CHECK_THAT(overlap.output, Catch::Contains("robot 1 ('alice') and robot 2 ('bob')") && Catch::Contains("overlap") &&
+                                 !Catch::Contains("robot 3") && !Catch::Contains("carol"));
   CHECK_FALSE(std::filesystem::exists(out));
   // A malformed override and an unknown mode.
   CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --set nonsense --quiet").status == 2);

@@ -170,18 +170,34 @@ TEST_CASE("physics: bad input fails cleanly before any stepping", "[physics][err
                          "robots[2].y_m=0", "robots[2].theta_rad=0"}),
              Catch::Contains("robot 1 and robot 2: their chassis around the wheel axles") &&
                  Catch::Contains("error: robots[2]: "));
-  // A robot outside the arena.
-  CHECK_THAT(load_error({"arena.x_max_m=0.45"}), Catch::Contains("robot 3") && Catch::Contains("arena"));
+  // A robot outside the arena: the third (P at (0.5, 0.5)), numbered from 1. The robots get
+  // names that hold no number, so that a message numbering from 0 ("robot 2 ('robot 3')" with
+  // the default names) cannot pass for the right one.
+  const std::vector<std::string> named = {"robots[1].name=alice", "robots[2].name=bob", "robots[3].name=carol"};
+  std::vector<std::string> narrow = named;
+  narrow.push_back("arena.x_max_m=0.45");
+  const auto names_only_robot_3 = [](const std::string& message) {
+    INFO(message);
+    CHECK_THAT(message, Catch::Contains("robot 3 ('carol')") && Catch::Contains("not inside the arena [-1.6, 0.45]"));
+    CHECK_THAT(message, !Catch::Contains("robot 1") && !Catch::Contains("robot 2") && !Catch::Contains("alice") &&
+                            !Catch::Contains("bob"));
+  };
+  names_only_robot_3(load_error(narrow));
   // The physics world checks again (a scenario changed after loading): a run of such a world
   // fails before its first step and says why.
-  worlds::Scenario s = load("experiment2.yaml", {});
+  worlds::Scenario s = load("experiment2.yaml", named);
   s.arena.x_max_m = 0.45;
-  CHECK_THROWS_WITH(engine::validate_config(engine::physics_config(s)),
-                    Catch::Contains("robot 3") && Catch::Contains("arena"));
+  std::string world_error;
+  try {
+    engine::validate_config(engine::physics_config(s));
+  } catch (const std::invalid_argument& e) {
+    world_error = e.what();
+  }
+  names_only_robot_3(world_error);
   const auto out = fresh_dir("physics-bad");
   const engine::RunResult r = run(s, engine::RunMode::Physics, out);
   CHECK_FALSE(r.ok);
-  CHECK_THAT(r.error, Catch::Contains("robot 3"));
+  names_only_robot_3(r.error);
   CHECK(r.summary.sim_time_s == 0.0);
   // Non-positive masses and radii, and a physics step that does not divide the control period,
   // are refused by the scenario loader with their location.
