@@ -181,6 +181,27 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
   }
 }
 
+std::string csv_field(std::string_view text) {
+  std::string flat;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\r') continue;
+    if (c == '\n') {
+      if (i + 1 < text.size()) flat += " | ";
+      continue;
+    }
+    flat.push_back(c);
+  }
+  if (flat.find_first_of(",\"") == std::string::npos) return flat;
+  std::string quoted = "\"";
+  for (char c : flat) {
+    if (c == '"') quoted.push_back('"');
+    quoted.push_back(c);
+  }
+  quoted.push_back('"');
+  return quoted;
+}
+
 CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& columns, NumericTable* capture)
     : path_(path), columns_(columns.size()), capture_(capture), file_(!path.empty()) {
   if (capture_) {
@@ -190,11 +211,20 @@ CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& colum
   if (!file_) return;
   out_.open(path, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write " + path.string());
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (i) out_ << ',';
-    out_ << columns[i];
-  }
-  out_ << '\n';
+  write_header(columns);
+}
+
+CsvWriter::CsvWriter(std::string& text, const std::vector<std::string>& columns)
+    : text_(&text), columns_(columns.size()) {
+  write_header(columns);
+}
+
+void CsvWriter::write_header(const std::vector<std::string>& columns) {
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + csv_field(columns[i]);
+  header.push_back('\n');
+  if (file_) out_ << header;
+  if (text_) *text_ += header;
 }
 
 void CsvWriter::separator() {
@@ -204,31 +234,21 @@ void CsvWriter::separator() {
 CsvWriter& CsvWriter::add(double v) {
   separator();
   if (capture_) capture_->values.push_back(v);
-  if (file_) line_ += format_number(v);
+  if (file_ || text_) line_ += format_number(v);
   return *this;
 }
 
 CsvWriter& CsvWriter::add(std::size_t v) {
   separator();
   if (capture_) capture_->values.push_back(static_cast<double>(v));
-  if (file_) line_ += std::to_string(v);
+  if (file_ || text_) line_ += std::to_string(v);
   return *this;
 }
 
 CsvWriter& CsvWriter::add(std::string_view text) {
   separator();
   if (capture_) capture_->values.push_back(std::numeric_limits<double>::quiet_NaN());
-  if (!file_) return *this;
-  if (text.find_first_of(",\"\n") == std::string_view::npos) {
-    line_ += text;
-  } else {
-    line_.push_back('"');
-    for (char c : text) {
-      if (c == '"') line_.push_back('"');
-      line_.push_back(c == '\n' ? ' ' : c);
-    }
-    line_.push_back('"');
-  }
+  if (file_ || text_) line_ += csv_field(text);
   return *this;
 }
 
@@ -239,6 +259,7 @@ void CsvWriter::end_row() {
   }
   line_.push_back('\n');
   if (file_) out_ << line_;
+  if (text_) *text_ += line_;
   line_.clear();
   field_ = 0;
   ++rows_;

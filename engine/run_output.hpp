@@ -67,23 +67,31 @@ struct NumericTable {
 
 /// A CSV file written row by row, with a fixed header; optionally the numbers also (or only) go
 /// to a NumericTable.
+/// One CSV field: text as is, or quoted (quotes doubled) when it holds a comma or a quote; line
+/// breaks inside become " | " (a trailing one is dropped, carriage returns too), so a row stays one line.
+std::string csv_field(std::string_view text);
+
 class CsvWriter {
  public:
   /// Writes path (none when path is empty) and, when capture is given, appends every number to it
   /// (its columns are set here). Throws std::runtime_error when path cannot be written.
   CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& columns,
             NumericTable* capture = nullptr);
+  /// Appends the header and every row to text (for files written whole, e.g. atomically).
+  CsvWriter(std::string& text, const std::vector<std::string>& columns);
   /// Starts a row; fields are appended with add() and the row ends with end_row().
   CsvWriter& add(double v);
   CsvWriter& add(std::size_t v);
-  CsvWriter& add(std::string_view text);  ///< quoted when it holds a comma or a quote (not captured: NaN)
+  CsvWriter& add(std::string_view text);  ///< as csv_field(text) (not captured: NaN)
   void end_row();
   void close();
   std::size_t rows() const { return rows_; }
 
  private:
   void separator();
+  void write_header(const std::vector<std::string>& columns);
   std::ofstream out_;
+  std::string* text_{nullptr};
   std::filesystem::path path_;
   std::size_t columns_;
   std::size_t field_{0};

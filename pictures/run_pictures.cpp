@@ -1,6 +1,7 @@
 #include "pictures/run_pictures.hpp"
 
 #include "controller/controller.hpp"
+#include "controller/number_text.hpp"
 
 #include "pictures/zero_set.hpp"
 #include "render/palette.hpp"
@@ -68,13 +69,18 @@ r::ObstacleBody obstacle_body(const worlds::ObstacleGeometry& g) {
   return b;
 }
 
-std::string format_fixed(const char* format, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
+std::string format_g(double v) { return controller::significant_text(v, 6); }
+
+// Decimals (1..3) that write t exactly, to a micro-second; 3 for anything finer.
+int time_decimals(double t_s) {
+  for (int d = 1; d < 3; ++d) {
+    const double scaled = t_s * std::pow(10.0, d);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, std::abs(scaled))) return d;
+  }
+  return 3;
 }
 
-std::string format_g(double v) { return format_fixed("%g", v); }
+std::string time_text(double t_s) { return controller::fixed_text(t_s, time_decimals(t_s)); }
 
 // Liang-Barsky: clips segment ab to the bounds; false when nothing is left.
 bool clip_segment(r::Vec2& a, r::Vec2& b, const r::WorldBounds& w) {
@@ -409,8 +415,7 @@ r::Frame RunPictures::overview() const {
     ghost.collision_radius_m.reset();
     f.robots.push_back(ghost);
   }
-  f.caption = controller_prefix(log_) + "t = " + format_fixed("%.1f", log_.start_s()) + " .. " +
-              format_fixed("%.1f", log_.end_s()) + " s";
+  f.caption = controller_prefix(log_) + "t = " + time_text(log_.start_s()) + " .. " + time_text(log_.end_s()) + " s";
   f.legend.clear();
   add_legend(f, true);
   return f;
@@ -418,7 +423,19 @@ r::Frame RunPictures::overview() const {
 
 // ---------------------------------------------------------------------------------------------
 
-std::string snapshot_file_name(double t_s) { return "t_" + format_fixed("%06.2f", t_s) + ".png"; }
+int snapshot_decimals(const std::vector<double>& times_s) {
+  int decimals = 2;
+  for (double t : times_s) decimals = std::max(decimals, time_decimals(t));
+  return decimals;
+}
+
+std::string snapshot_file_name(double t_s, double last_s, int decimals) {
+  const double widest = std::max({std::abs(t_s), std::abs(last_s), 1.0});
+  const int integer_digits = std::max(3, static_cast<int>(std::floor(std::log10(widest))) + 1);
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "t_%0*.*f.png", integer_digits + 1 + decimals, decimals, t_s);
+  return buffer;
+}
 
 std::string frame_file_name(std::size_t index) {
   char buffer[32];
@@ -432,11 +449,11 @@ std::string controller_prefix(const engine::RunLog& log) {
   return log.scenario.name + " \u00b7 " + controller + " \u00b7 ";
 }
 
-std::string time_caption(double t_s) { return "t = " + format_fixed("%.1f", t_s) + " s"; }
+std::string time_caption(double t_s) { return "t = " + time_text(t_s) + " s"; }
 
 std::vector<double> video_times(const engine::RunLog& log, double fps) {
   if (!std::isfinite(fps) || !(fps > 0.0) || fps > 1000.0) {
-    throw PictureInputError("invalid frame rate " + format_fixed("%g", fps) + ": it must be in (0, 1000] frames per second");
+    throw PictureInputError("invalid frame rate " + format_g(fps) + ": it must be in (0, 1000] frames per second");
   }
   const double span = log.end_s() - log.start_s();
   const auto count = static_cast<std::size_t>(std::floor(span * fps + 1e-9));
@@ -490,8 +507,9 @@ std::vector<fs::path> write_snapshots(const RunPictures& pictures, r::FrameRende
   prepare_output_folder(dir);
   std::vector<fs::path> written;
   r::Image image;
+  const int decimals = snapshot_decimals(times);
   for (double t : times) {
-    const fs::path path = dir / snapshot_file_name(t);
+    const fs::path path = dir / snapshot_file_name(t, pictures.log().end_s(), decimals);
     renderer.render_into(pictures.snapshot(t), image);
     r::write_png(path.string(), image);
     written.push_back(path);

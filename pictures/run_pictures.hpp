@@ -97,13 +97,17 @@ class RunPictures {
   std::vector<std::pair<std::size_t, std::size_t>> pairs_;
 };
 
-/// "t_010.00.png": the snapshot file name for time t_s (%06.2f).
-std::string snapshot_file_name(double t_s);
+/// The snapshot file name of time t_s (s) in a run that ends at last_s (s): "t_010.00.png". The
+/// integer part is padded to last_s's digits (at least 3) so that names sort by time; `decimals`
+/// is the same for every snapshot of a folder (snapshot_decimals).
+std::string snapshot_file_name(double t_s, double last_s, int decimals = 2);
+/// Decimals for the file names of snapshots at these times (s): 2, or 3 when a time needs them.
+int snapshot_decimals(const std::vector<double>& times_s);
 /// "000123.png": the video frame file name for frame index i (6 digits).
 std::string frame_file_name(std::size_t index);
 /// "experiment2 \u00b7 hybrid \u00b7 ": the scenario and the controller, as captions begin.
 std::string controller_prefix(const engine::RunLog& log);
-/// The caption for time t_s: "t = 10.0 s".
+/// The caption for time t_s: "t = 10.0 s", "t = 0.05 s" (as many decimals as t has, 1 to 3, like the file name).
 std::string time_caption(double t_s);
 
 /// Video frame times: start, start + 1/fps, ... up to the end of the run. Throws

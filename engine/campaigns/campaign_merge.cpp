@@ -76,27 +76,6 @@ std::string shard_hint(const std::vector<std::size_t>& missing, std::size_t tota
   return "";
 }
 
-std::string csv_field(std::string_view text) {
-  std::string flat;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\r') continue;
-    if (c == '\n') {
-      if (i + 1 < text.size()) flat += " | ";
-      continue;
-    }
-    flat.push_back(c);
-  }
-  if (flat.find_first_of(",\"") == std::string::npos) return flat;
-  std::string q = "\"";
-  for (char c : flat) {
-    if (c == '"') q.push_back('"');
-    q.push_back(c);
-  }
-  q.push_back('"');
-  return q;
-}
-
 // Summary values as CSV cells: empty for null or absent, numbers in their shortest round-trip form.
 std::string cell_of(double v) { return std::isfinite(v) ? format_number(v) : std::string(); }
 std::string cell_of(const std::optional<double>& v) { return v ? cell_of(*v) : std::string(); }
@@ -414,57 +393,66 @@ std::vector<std::string> campaign_metric_columns() {
 
 std::string campaign_csv(const CampaignData& data) {
   const auto& plan = data.plan;
-  std::string out = "run,cell,replicate";
-  for (const auto& a : plan.spec.axes) out += "," + csv_field(a.key);
-  out += ",seed,status,error,success";
-  for (const auto& c : campaign_summary_columns()) out += std::string(",") + c.name;
-  out += "\n";
+  std::vector<std::string> columns{"run", "cell", "replicate"};
+  for (const auto& a : plan.spec.axes) columns.push_back(a.key);
+  for (const char* c : {"seed", "status", "error", "success"}) columns.emplace_back(c);
+  for (const auto& c : campaign_summary_columns()) columns.emplace_back(c.name);
+  std::string out;
+  CsvWriter csv(out, columns);
   for (const auto& rec : data.runs) {
     const RunSummary& j = rec.summary;
-    out += std::to_string(rec.run.index) + "," + std::to_string(rec.run.cell) + "," + std::to_string(rec.run.replicate);
-    for (const auto& v : plan.cell_values(rec.run.cell)) out += "," + csv_field(v);
-    out += "," + std::to_string(rec.run.seed);
-    out += std::string(",") + to_string(j.status);
-    out += "," + (j.error ? csv_field(*j.error) : std::string());
-    out += run_succeeded(j) ? ",true" : ",false";
-    for (const auto& c : campaign_summary_columns()) out += "," + c.cell(j);
-    out += "\n";
+    csv.add(rec.run.index).add(rec.run.cell).add(rec.run.replicate);
+    for (const auto& v : plan.cell_values(rec.run.cell)) csv.add(v);
+    csv.add(std::to_string(rec.run.seed)).add(to_string(j.status)).add(j.error ? *j.error : std::string());
+    csv.add(run_succeeded(j) ? "true" : "false");
+    for (const auto& c : campaign_summary_columns()) csv.add(c.cell(j));
+    csv.end_row();
   }
   return out;
 }
 
 std::string timings_csv(const CampaignData& data) {
-  std::string out = "run,cell,status,sim_time_s,wall_time_s,real_time_factor\n";
+  std::string out;
+  CsvWriter csv(out, {"run", "cell", "status", "sim_time_s", "wall_time_s", "real_time_factor"});
   for (const auto& rec : data.runs) {
     const RunSummary& j = rec.summary;
-    out += std::to_string(rec.run.index) + "," + std::to_string(rec.run.cell) + "," + to_string(j.status) + "," +
-           cell_of(j.sim_time_s) + "," + cell_of(j.wall_time_s) + "," + cell_of(j.real_time_factor) + "\n";
+    csv.add(rec.run.index).add(rec.run.cell).add(to_string(j.status));
+    csv.add(cell_of(j.sim_time_s)).add(cell_of(j.wall_time_s)).add(cell_of(j.real_time_factor));
+    csv.end_row();
   }
   return out;
 }
 
 std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics>& stats) {
-  std::string out = "cell";
-  for (const auto& a : data.plan.spec.axes) out += "," + csv_field(a.key);
-  out += ",runs,successes,success_rate,success_rate_low95,success_rate_high95,failed,converged,runs_with_collisions,"
-         "collisions,runs_with_contacts";
-  for (const char* m : {"min_pair_distance_m", "time_to_converge_s"}) {
-    for (const char* q : {"n", "min", "p10", "median", "p90", "max"}) out += std::string(",") + m + "_" + q;
+  std::vector<std::string> columns{"cell"};
+  for (const auto& a : data.plan.spec.axes) columns.push_back(a.key);
+  for (const char* c : {"runs", "successes", "success_rate", "success_rate_low95", "success_rate_high95", "failed",
+                        "converged", "runs_with_collisions", "collisions", "runs_with_contacts"}) {
+    columns.emplace_back(c);
   }
-  out += "\n";
-  auto qcells = [](const Quantiles& q) {
-    std::string s = "," + std::to_string(q.n);
-    for (double v : {q.min, q.p10, q.median, q.p90, q.max}) s += "," + (q.n > 0 ? format_number(v) : std::string());
-    return s;
+  for (const char* m : {"min_pair_distance_m", "time_to_converge_s"}) {
+    for (const char* q : {"n", "min", "p10", "median", "p90", "max"}) columns.push_back(std::string(m) + "_" + q);
+  }
+  std::string out;
+  CsvWriter csv(out, columns);
+  const auto add_quantiles = [&csv](const Quantiles& q) {
+    csv.add(q.n);
+    for (double v : {q.min, q.p10, q.median, q.p90, q.max}) {
+      if (q.n > 0) {
+        csv.add(v);
+      } else {
+        csv.add("");
+      }
+    }
   };
   for (const auto& s : stats) {
-    out += std::to_string(s.cell);
-    for (const auto& v : s.values) out += "," + csv_field(v);
-    out += "," + std::to_string(s.runs) + "," + std::to_string(s.successes) + "," + format_number(s.success_rate) + "," +
-           format_number(s.wilson_low) + "," + format_number(s.wilson_high) + "," + std::to_string(s.failed) + "," +
-           std::to_string(s.converged) + "," + std::to_string(s.runs_with_collisions) + "," +
-           std::to_string(s.collisions) + "," + std::to_string(s.runs_with_contacts);
-    out += qcells(s.min_pair_distance_m) + qcells(s.time_to_converge_s) + "\n";
+    csv.add(s.cell);
+    for (const auto& v : s.values) csv.add(v);
+    csv.add(s.runs).add(s.successes).add(s.success_rate).add(s.wilson_low).add(s.wilson_high).add(s.failed);
+    csv.add(s.converged).add(s.runs_with_collisions).add(s.collisions).add(s.runs_with_contacts);
+    add_quantiles(s.min_pair_distance_m);
+    add_quantiles(s.time_to_converge_s);
+    csv.end_row();
   }
   return out;
 }

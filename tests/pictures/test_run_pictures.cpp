@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -291,12 +292,29 @@ TEST_CASE("run pictures: the overview", "[pictures]") {
 }
 
 TEST_CASE("run pictures: file names, captions, frame times, sizes", "[pictures]") {
-  CHECK(snapshot_file_name(10.0) == "t_010.00.png");
-  CHECK(snapshot_file_name(0.0) == "t_000.00.png");
-  CHECK(snapshot_file_name(2.5) == "t_002.50.png");
-  CHECK(snapshot_file_name(1500.0) == "t_1500.00.png");
+  CHECK(snapshot_file_name(10.0, 400.0) == "t_010.00.png");
+  CHECK(snapshot_file_name(0.0, 20.0) == "t_000.00.png");
+  CHECK(snapshot_file_name(2.5, 20.0) == "t_002.50.png");
+  CHECK(snapshot_file_name(1500.0, 2000.0) == "t_1500.00.png");
   CHECK(frame_file_name(123) == "000123.png");
+  // Past 999 s the integer part is padded to the run's last time, so names sort by time.
+  std::vector<std::string> names;
+  for (double t : {2000.0, 500.0, 20.0, 1999.5}) names.push_back(snapshot_file_name(t, 2000.0));
+  CHECK(names == std::vector<std::string>{"t_2000.00.png", "t_0500.00.png", "t_0020.00.png", "t_1999.50.png"});
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{"t_0020.00.png", "t_0500.00.png", "t_1999.50.png", "t_2000.00.png"});
+  CHECK(snapshot_file_name(12000.0, 12000.0) == "t_12000.00.png");
+  // The caption and the name say the same time: --at 0.05 is "t = 0.05 s" in t_000.05.png.
   CHECK(time_caption(10.0) == "t = 10.0 s");
+  CHECK(time_caption(0.05) == "t = 0.05 s");
+  CHECK(snapshot_file_name(0.05, 20.0) == "t_000.05.png");
+  CHECK(time_caption(12.5) == "t = 12.5 s");
+  // A time with a third decimal gets it in every name of the folder and in its caption.
+  CHECK(snapshot_decimals({1.0, 2.5}) == 2);
+  CHECK(snapshot_decimals({1.0, 0.125}) == 3);
+  CHECK(snapshot_file_name(0.125, 20.0, 3) == "t_000.125.png");
+  CHECK(snapshot_file_name(1.0, 20.0, 3) == "t_001.000.png");
+  CHECK(time_caption(0.125) == "t = 0.125 s");
   const RunLog log = read_run_log(synthetic_run("times"));
   const auto times = video_times(log, 4.0);
   REQUIRE(times.size() == 9);
