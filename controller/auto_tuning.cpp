@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <cmath>
 #include <sstream>
@@ -201,12 +202,16 @@ void apply_tuning(NavigationModel& m, const TuningResult& r) {
   m.hybrid.b_min_choice = BMinChoice::Value;
   m.hybrid.b_min_value = std::exp(r.log_b_min);
   m.log_b_min = r.log_b_min;
+  m.grouped_barrier = r.grouped_barrier;
   m.auto_tuned = true;
 }
 
-TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& report, std::span<const double> x0,
-                       const CommandScaling& scaling, const TuningInputs& in) {
+namespace {
+
+TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& report, std::span<const double> x0,
+                      const CommandScaling& scaling, const TuningInputs& in) {
   TuningResult r;
+  r.grouped_barrier = model.grouped_barrier;
   const NavigationModel& m = model;
   const double v = in.patrol_speed_mps;
 
@@ -254,16 +259,52 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
     lambda_max0 = eig(x0, false);
   }
   const double dist0 = lambda_max0 > 0 ? std::sqrt(a0 / lambda_max0) : 0.0;
-  double log_g1 = fb_max > 0 ? std::log(v / fb_max) - 2.0 * log_b0 : -2.0 * log_b0;
+  // The local barrier moves each robot group with its own b_G: the scales are per robot.
+  std::vector<double> k_unit(2 + m.h, 0.0);
+  k_unit[0] = 1.0;
+  k_unit[1] = 1.0;
+  FieldWorkspace fws(m);
+  const bool grouped = m.barrier == BarrierKind::Local && m.grouped_barrier && m.n_groups > 0;
+  const auto robot_log_b = [&](std::span<const double> x, std::vector<double>& out) {
+    out.assign(m.n_agents, 0.0);
+    const FieldEvaluation e = evaluate_field(m, x, k_unit, fws);
+    for (std::size_t i = 0; i < m.n_agents; ++i) out[i] = grouped ? fws.log_b_group[m.robot_group[i]] : e.log_b;
+  };
+  const auto median_of = [](std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values.empty() ? 0.0 : values[values.size() / 2];
+  };
+  std::vector<double> lb_robot0;
+  robot_log_b(x0, lb_robot0);
+  // log of the largest convergence speed b_i^2 |f_b,i| over the robots at the start.
+  double log_conv0 = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    const double norm = std::hypot(fb[2 * i], fb[2 * i + 1]);
+    if (norm > 0) log_conv0 = std::max(log_conv0, 2.0 * lb_robot0[i] + std::log(norm));
+  }
+  // The typical robot's b at the start and on V (the whole team's b for the product barrier).
+  double log_b_typical0 = log_b0, log_b_typical_v = log_bv;
+  if (grouped) {
+    log_b_typical0 = median_of(lb_robot0);
+    std::vector<double> per_sample, lb;
+    for (std::size_t k = 0; k < report.target_samples.size(); ++k) {
+      if (!report.sample_collision_free[k]) continue;
+      robot_log_b(report.target_samples[k], lb);
+      per_sample.push_back(median_of(lb));
+    }
+    log_b_typical_v = per_sample.empty() ? log_b_typical0 : median_of(per_sample);
+  }
+  double log_g1 = grouped ? (std::isfinite(log_conv0) ? std::log(v) - log_conv0 : 0.0)
+                  : fb_max > 0 ? std::log(v / fb_max) - 2.0 * log_b0 : -2.0 * log_b0;
   if (lambda_min > 0 && dist0 > 0) {
-    log_g1 = std::max(log_g1, std::log(v / std::max(dist0, 0.05) / lambda_min) - 2.0 * log_bv);
+    log_g1 = std::max(log_g1, std::log(v / std::max(dist0, 0.05) / lambda_min) - 2.0 * log_b_typical_v);
   }
   double g1 = std::exp(std::clamp(log_g1, -600.0, 600.0));
   // The patrol term gamma1 b^2 g chi moves at v where b is its value at the start: chi carries
   // the factor 1 / (gamma1 b0^2); the check run corrects it to the b reached near V. (Not the
   // larger of b0 and b on V: the check runs the scaled loop, and where b on V is larger the
   // uniform scaling caps the patrol anyway, while a chi for b on V can starve it.)
-  const double chi_gain = std::exp(std::clamp(-std::log(g1) - 2.0 * log_b0, -600.0, 600.0));
+  const double chi_gain = std::exp(std::clamp(-std::log(g1) - 2.0 * log_b_typical0, -600.0, 600.0));
 
   // chi: a patrol at the speed limit's share v.
   std::vector<ParameterRange> chi;
@@ -302,7 +343,7 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
         const double k = chi_gain * v;
         for (std::size_t c = 0; c < m.h; ++c) chi.push_back(ParameterRange{-100.0 * k, 100.0 * k, k, 1.0, k});
         r.reasons.push_back("chi: chi_mode arrive_then_patrol, every column " + fmt(k) + " = " + fmt(v) +
-                              " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" + fmt(log_b0 / std::log(10.0)) +
+                              " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" + fmt(log_b_typical0 / std::log(10.0)) +
                             " at the start: robots on their curves move at equal speeds, " + fmt(v) +
                             " m/s where b is its value at the start, and slower until they have arrived, so that "
                             "robots arriving side by side do not queue");
@@ -312,17 +353,19 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
 
   // gamma2: the barrier term gamma2 a eta is a tenth of the convergence term at the start.
   std::vector<double> x(x0.begin(), x0.end());
-  std::vector<double> k0(2 + m.h, 0.0);
-  k0[0] = 1.0;
-  k0[1] = 1.0;
-  FieldWorkspace fws(m);
-  const FieldEvaluation e0 = evaluate_field(m, x, k0, fws);
-  double d_max = 0.0;
+  const FieldEvaluation e0 = evaluate_field(m, x, k_unit, fws);
+  double d_max = 0.0, log_d_over_b = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < m.n_agents; ++i) {
-    d_max = std::max(d_max, std::hypot(fws.eta_direction[2 * i], fws.eta_direction[2 * i + 1]));
+    const double d = std::hypot(fws.eta_direction[2 * i], fws.eta_direction[2 * i + 1]);
+    d_max = std::max(d_max, d);
+    if (d > 0) log_d_over_b = std::max(log_d_over_b, std::log(d) - lb_robot0[i]);
   }
   double g2 = 1.0;
-  if (a0 > 0 && d_max > 0 && fb_max > 0) {
+  if (grouped && a0 > 0 && std::isfinite(log_d_over_b) && std::isfinite(log_conv0)) {
+    // The largest barrier speed gamma2 a |d_i| / b_i is a tenth of the largest convergence speed.
+    const double log_g2 = std::log(0.1 * g1) + log_conv0 - std::log(a0) - log_d_over_b;
+    g2 = std::exp(std::clamp(log_g2, -600.0, 600.0));
+  } else if (!grouped && a0 > 0 && d_max > 0 && fb_max > 0) {
     const double log_g2 = std::log(0.1 * g1 * fb_max) + 3.0 * e0.log_b - std::log(a0 * d_max);
     g2 = std::exp(std::clamp(log_g2, -600.0, 600.0));
   }
@@ -368,8 +411,8 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
                         " m/s for the fastest robot at the start, and p decaying near V at the rate v / l = " +
                         fmt(v / std::max(dist0, 0.05)) + " /s (l = |p| / |J| = " + fmt(dist0) +
                         " m at the start, Lambda's least eigenvalue on V " + fmt(lambda_min) + ") (|f_b| = " + fmt(fb_max) + ", b = 1e" +
-                        fmt(log_b0 / std::log(10.0)) + "; median b on V 1e" + fmt(log_bv / std::log(10.0)) +
-                        "); box x/" + fmt(spread) + "; Pi weighs relative deviations",
+                        fmt(log_b_typical0 / std::log(10.0)) + "; median b on V 1e" + fmt(log_b_typical_v / std::log(10.0)) +
+                        (grouped ? "; b_G of each robot's group, the median robot's" : "") + "); box x/" + fmt(spread) + "; Pi weighs relative deviations",
                     "gamma2: k(0) = Pi's target = " + fmt(g2) +
                         " so that the barrier term gamma2 a eta is a tenth of the convergence term at the start; box x/" +
                         fmt(spread),
@@ -380,6 +423,40 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
                         "(Xi not empty) while b is above 1/" + fmt(std::sqrt(4.0 * spread * spread)) + " of it",
                     "mu = 0.01: any mu in (0, 1) keeps the decrease; a small one jumps least"});
   return r;
+}
+
+// The better of two tunings: a passing last check first, then the smaller V at its end.
+bool better(const TuningResult& a, const TuningResult& b) {
+  const TuningCheck& ca = a.checks.back();
+  const TuningCheck& cb = b.checks.back();
+  if (ca.passed != cb.passed) return ca.passed;
+  const double va = std::max(ca.V_end, 1e-4), vb = std::max(cb.V_end, 1e-4);
+  if (va != vb) return va < vb;
+  return ca.mean_speed_mps > cb.mean_speed_mps;
+}
+
+}  // namespace
+
+TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& report, std::span<const double> x0,
+                       const CommandScaling& scaling, const TuningInputs& in) {
+  NavigationModel whole = model;
+  whole.grouped_barrier = in.grouped_barrier == 1 && model.barrier == BarrierKind::Local && model.n_groups > 0;
+  TuningResult r = tune_for(whole, report, x0, scaling, in);
+  if (model.barrier != BarrierKind::Local || model.n_groups < 2 || in.grouped_barrier >= 0) return r;
+  // The local barrier also tries b per robot group (docs/controller.md, "Grouped local barrier")
+  // and keeps the one whose check ends better.
+  NavigationModel grouped = model;
+  grouped.grouped_barrier = true;
+  TuningResult g = tune_for(grouped, report, x0, scaling, in);
+  TuningResult& chosen = better(g, r) ? g : r;
+  const TuningResult& other = &chosen == &g ? r : g;
+  chosen.reasons.push_back(std::string("barrier: b ") +
+                           (chosen.grouped_barrier ? "per robot group (each group's block of f uses b_G, the product of the factors that touch it)"
+                                                   : "of the whole team") +
+                           ": its check run ended at V = " + fmt(chosen.checks.back().V_end) + " against V = " +
+                           fmt(other.checks.back().V_end) + " with b " +
+                           (other.grouped_barrier ? "per robot group" : "of the whole team"));
+  return chosen;
 }
 
 }  // namespace hybridnav::controller

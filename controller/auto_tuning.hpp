@@ -21,6 +21,9 @@ struct TuningInputs {
   double control_period_s{0.033}; ///< the check run's tick
   double check_duration_s{20.0};  ///< length of the check run (simulated s)
   bool chi_given{false};          ///< the scenario wrote controller.chi: keep its signs and zeros
+  /// Local barrier: -1 tries b of the whole team and b per robot group and keeps the better
+  /// check; 0 or 1 takes the one (1: per group).
+  int grouped_barrier{-1};
 };
 
 /// The outcome of the short check run.
@@ -43,6 +46,7 @@ struct TuningResult {
   ChiScaling chi_scaling{ChiScaling::Constant};
   double mu{0.01};
   double log_b_min{0.0};
+  bool grouped_barrier{false};           ///< local barrier: each robot group moves with its own b_G
   std::vector<std::string> reasons;      ///< one line per derived value
   std::vector<TuningCheck> checks;       ///< every check run, the last one decides
 };

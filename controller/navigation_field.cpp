@@ -20,6 +20,7 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       f_hat(m.n),
       row_distance2(m.s),
       eta_direction(m.n),
+      log_b_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       grid(m.barrier == BarrierKind::Local ? m.n_agents : 0) {}
 
 namespace {
@@ -43,7 +44,7 @@ inline double use_factor(double value, std::size_t index, FieldEvaluation& e, do
 
 // The obstacle factors of the local barrier: log sigma and grad log sigma for every robot.
 void local_obstacle_factors(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws,
-                            FieldEvaluation& e, double& log_b) {
+                            FieldEvaluation& e, double& log_b, std::span<double> log_b_group) {
   const std::size_t w_count = m.obstacle_names.size();
   if (w_count == 0) return;
   const auto orow = m.obstacles.jacobian_rows();
@@ -58,7 +59,9 @@ void local_obstacle_factors(const NavigationModel& m, std::span<const double> x,
       const Saturation sat = saturation(value / delta);
       double coef = 0.0;  // d log sigma / d factor
       if (sat.value < 1.0) {
-        log_b += std::log(sat.value);
+        const double log_sigma = std::log(sat.value);
+        log_b += log_sigma;
+        if (!log_b_group.empty()) log_b_group[m.robot_group[i]] += log_sigma;
         coef = sat.d1 / (sat.value * delta);
       }
       ws.obstacle_values[w] = coef;
@@ -74,7 +77,8 @@ void local_obstacle_factors(const NavigationModel& m, std::span<const double> x,
 
 // One pair factor of the local barrier (skipped when at or beyond its delta).
 inline void local_pair_factor(const NavigationModel& m, std::span<const double> x, std::size_t i, std::size_t j,
-                              std::size_t index, std::span<double> grad_log_b, FieldEvaluation& e, double& log_b) {
+                              std::size_t index, std::span<double> grad_log_b, FieldEvaluation& e, double& log_b,
+                              std::span<double> log_b_group) {
   const double dx = x[2 * i] - x[2 * j];
   const double dy = x[2 * i + 1] - x[2 * j + 1];
   const double r = m.radii_m[i] + m.radii_m[j];
@@ -85,7 +89,14 @@ inline void local_pair_factor(const NavigationModel& m, std::span<const double> 
   const double c = use_factor(raw, index, e, unused);
   const Saturation sat = saturation(c / delta);
   if (!(sat.value < 1.0)) return;
-  log_b += std::log(sat.value);
+  const double log_sigma = std::log(sat.value);
+  log_b += log_sigma;
+  if (!log_b_group.empty()) {
+    // The factor touches the groups of i and of j (once when they share one).
+    const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
+    log_b_group[gi] += log_sigma;
+    if (gj != gi) log_b_group[gj] += log_sigma;
+  }
   const double w = sat.d1 / (sat.value * delta);
   const double gx = 2.0 * dx * w;
   const double gy = 2.0 * dy * w;
@@ -101,16 +112,66 @@ inline std::size_t pair_index(const NavigationModel& m, std::size_t i, std::size
   return n * m.obstacle_names.size() + i * (2 * n - i - 1) / 2 + (j - i - 1);
 }
 
+// The local barrier's field, group by group: block G of f is (23) with b replaced by b_G, the
+// product of the saturated factors that touch G, f_G = gamma1 b_G^2 h_G - gamma2 a grad_G(a / b_G)
+// (grad_G log b_G is block G of grad log b: the factors that do not touch G do not depend on its
+// robots). l = gamma1 (-2 sum_G b_G^2 p_G'Lambda_G p_G) + gamma2 (-a sum_G grad_G a . d_G / b_G).
+void local_group_field(const NavigationModel& m, std::span<const double> k, double a, double plp, double log_b,
+                       FieldWorkspace& ws, FieldEvaluation& e) {
+  const double g1 = k[0];
+  const double g2 = k[1];
+  const double log_g1 = std::log(g1);
+  const double log_g2 = std::log(g2);
+  // The largest and least log b_G decide the common scales.
+  double lb_max = -std::numeric_limits<double>::infinity(), lb_min = std::numeric_limits<double>::infinity();
+  for (double v : ws.log_b_group) {
+    lb_max = std::max(lb_max, v);
+    lb_min = std::min(lb_min, v);
+  }
+  const double u1 = log_g1 + 2.0 * lb_max;
+  const double u2 = log_g2 - lb_min;
+  e.log_gamma1_b2 = u1;
+  e.log_barrier_scale = u2;
+  const double S = a > 0.0 ? std::max(u1, u2) : u1;
+  double grad_a_dot_d_scaled = 0.0;  // sum_G grad_G a . d_G / b_G, times exp(-M)
+  const double M = std::max({2.0 * lb_max, -lb_min, m.log_b_min});
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    const double lb = ws.log_b_group[m.robot_group[i]];
+    const double c1 = std::exp(log_g1 + 2.0 * lb - S);
+    const double c2 = a > 0.0 ? std::exp(log_g2 - lb - S) : 0.0;
+    const double w2 = std::exp(-lb - M);
+    for (std::size_t q = 2 * i; q < 2 * i + 2; ++q) {
+      const double d = ws.grad_a[q] - a * ws.grad_log_b[q];
+      grad_a_dot_d_scaled += ws.grad_a[q] * d * w2;
+      ws.eta_direction[q] = d;
+      ws.f_hat[q] = c1 * ws.h[q] - c2 * a * d;
+    }
+  }
+  e.f_log_scale = S;
+  e.log_b = log_b;
+  // p'Lambda p weighted by b_G^2 of each row's group (Lambda is block diagonal by group).
+  double plp_weighted = 0.0;
+  for (std::size_t z = 0; z < ws.lambda_values.size(); ++z) {
+    const std::uint32_t row = m.lambda_row[z];
+    const double lb = ws.log_b_group[m.row_group[row]];
+    plp_weighted += std::exp(2.0 * lb - M) * ws.p[row] * ws.lambda_values[z] * ws.p[m.lambda_col[z]];
+  }
+  e.l_log_scale = M;
+  e.a1 = -2.0 * plp_weighted;
+  e.a2 = -a * grad_a_dot_d_scaled;
+  e.rho_scaled = 0.5 * m.k_ranges[0].min * std::exp(m.log_b_min - M) * plp;
+}
+
 }  // namespace
 
 double local_barrier_all_pairs(const NavigationModel& m, std::span<const double> x, std::span<double> grad_log_b) {
   FieldWorkspace ws(m);
   FieldEvaluation e;
   double log_b = 0.0;
-  local_obstacle_factors(m, x, ws, e, log_b);
+  local_obstacle_factors(m, x, ws, e, log_b, {});
   for (std::size_t i = 0; i < m.n_agents; ++i) {
     for (std::size_t j = i + 1; j < m.n_agents; ++j) {
-      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b);
+      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b, {});
     }
   }
   std::copy(ws.grad_log_b.begin(), ws.grad_log_b.end(), grad_log_b.begin());
@@ -137,10 +198,11 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   std::size_t f = 0;
   const std::size_t w_count = m.obstacle_names.size();
   if (m.barrier == BarrierKind::Local) {
-    local_obstacle_factors(m, x, ws, e, log_b);
+    std::fill(ws.log_b_group.begin(), ws.log_b_group.end(), 0.0);
+    local_obstacle_factors(m, x, ws, e, log_b, ws.log_b_group);
     ws.grid.build(x, m.local_cutoff_m);
     ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
-      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b);
+      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b, ws.log_b_group);
     });
   } else if (w_count > 0) {
     const auto orow = m.obstacles.jacobian_rows();
@@ -212,6 +274,11 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
     plp += ws.p[m.lambda_row[z]] * ws.lambda_values[z] * ws.p[m.lambda_col[z]];
   }
   e.p_lambda_p = plp;
+
+  if (m.barrier == BarrierKind::Local && m.grouped_barrier && ws.log_b_group.size() == m.n_groups && m.n_groups > 0) {
+    local_group_field(m, k, a, plp, log_b, ws, e);
+    return e;
+  }
 
   // f = gamma1 b^2 h - gamma2 a eta, eta = (grad a - a grad log b) / b, scaled by exp(S).
   const double g1 = k[0];

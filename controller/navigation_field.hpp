@@ -18,6 +18,7 @@ struct FieldWorkspace {
       obstacle_values, obstacle_jac, f_hat;
   std::vector<double> row_distance2;  ///< ArriveThenPatrol: p_r^2 / |grad p_r|^2 per target row (m^2)
   std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
+  std::vector<double> log_b_group;    ///< local barrier: log b_G of each robot group
   NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
 };
 

@@ -4,6 +4,7 @@
 #include "controller/local_barrier.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace hybridnav::controller {
@@ -91,6 +92,37 @@ double default_obstacle_delta(const Polynomial& s, double sign, double margin, d
   return margin * (median_grad > 0 ? median_grad : 1.0);
 }
 
+// Union-find over robots (path halving).
+class RobotUnion {
+ public:
+  explicit RobotUnion(std::size_t n) : parent_(n) {
+    for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
+  }
+  std::uint32_t find(std::uint32_t i) {
+    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+    return i;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+  /// Group labels 0, 1, ... in the order of each group's first robot.
+  std::vector<std::uint32_t> labels() {
+    std::vector<std::uint32_t> label(parent_.size()), out(parent_.size());
+    std::uint32_t next = 0;
+    for (std::size_t i = 0; i < parent_.size(); ++i) {
+      const std::uint32_t root = find(static_cast<std::uint32_t>(i));
+      if (root == i) label[i] = next++;
+      out[i] = label[root];
+    }
+    return out;
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
 }  // namespace
 
 NavigationModel compile_model(const NavigationProblem& problem, const Design& design,
@@ -116,6 +148,9 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
     }
     m.g = CompiledPolynomials(entries, m.n);
   }
+  constexpr std::uint32_t kNoRobot = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> row_robot(m.s, kNoRobot);  // one robot of each target row
+  RobotUnion groups(m.n_agents);
   {
     // The target rows of each robot, then for each column the rows of the robots it moves
     // (sorted, each once): O(nonzeros), not O(columns x rows x robots).
@@ -125,6 +160,13 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
         if (v < m.n && (robot_rows[v / 2].empty() || robot_rows[v / 2].back() != r)) {
           robot_rows[v / 2].push_back(static_cast<std::uint32_t>(r));
         }
+      }
+    }
+    // Robot groups: the robots of one target row share a group (Lambda's coupling is added below).
+    for (std::size_t i = 0; i < m.n_agents; ++i) {
+      for (std::uint32_t r : robot_rows[i]) {
+        if (row_robot[r] == kNoRobot) row_robot[r] = static_cast<std::uint32_t>(i);
+        groups.unite(row_robot[r], static_cast<std::uint32_t>(i));
       }
     }
     std::vector<std::vector<std::uint32_t>> column_robots(m.h);
@@ -155,6 +197,17 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
       }
     }
     m.lambda = CompiledPolynomials(entries, m.n);
+    // Rows coupled by Lambda tie their robots too, so that Lambda is block diagonal by group.
+    for (std::size_t z = 0; z < m.lambda_row.size(); ++z) {
+      const std::uint32_t a = row_robot[m.lambda_row[z]], b = row_robot[m.lambda_col[z]];
+      if (a != kNoRobot && b != kNoRobot) groups.unite(a, b);
+    }
+    m.robot_group = groups.labels();
+    m.n_groups = m.robot_group.empty() ? 0 : *std::max_element(m.robot_group.begin(), m.robot_group.end()) + 1;
+    m.row_group.assign(m.s, 0);
+    for (std::size_t r = 0; r < m.s; ++r) {
+      if (row_robot[r] != kNoRobot) m.row_group[r] = m.robot_group[row_robot[r]];
+    }
   }
   {
     std::vector<Polynomial> boundaries;

@@ -43,6 +43,12 @@ struct NavigationModel {
   double local_pair_delta_m2{0.0};        ///< local barrier: delta of every pair factor (m^2); 0: from the margin
   std::vector<double> obstacle_delta;     ///< local barrier: delta per (agent, obstacle), like obstacle_sign
   double local_cutoff_m{0.0};             ///< local barrier: pairs farther apart than this have factor >= delta
+  /// Local barrier: the group of each robot (robots tied by a target row or by Lambda share one;
+  /// each group's block of f uses b_G, the product of the factors that touch the group).
+  std::vector<std::uint32_t> robot_group;
+  std::vector<std::uint32_t> row_group;   ///< the group of each target row's robots
+  bool grouped_barrier{false};            ///< local barrier: each group's block of f uses its own b_G (tuning: auto chooses)
+  std::size_t n_groups{0};
 
   HybridSettings hybrid;                  ///< mu, dwell, tolerances, chi scaling
   /// For each column c of g, the target rows r (of p) sharing a robot with the column:

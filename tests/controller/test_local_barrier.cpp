@@ -12,6 +12,7 @@
 
 #include "allocation_counter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -147,8 +148,50 @@ TEST_CASE("the local barrier's b satisfies 0 < b <= 1 and its range does not gro
   }
 }
 
-TEST_CASE("local barrier, 100 robots on one circle (kinematic): no sign change, l <= -mu rho, V converges",
-          "[local_barrier][slow]") {
+TEST_CASE("grouped local barrier: groups follow the target rows, l = grad V . f is chi-free, its gamma1 part <= 0",
+          "[local_barrier]") {
+  // 20 robots on one circle, robots 1 and 2 also held 0.45 m apart: 19 groups.
+  NavigationProblem p = circle_patrol(20, 0.45, 7);
+  p.targets.push_back(test::agents_poly("(x1 - x2)^2 + (y1 - y2)^2 - 0.2025", p.n_agents));
+  p.target_labels.push_back("robots 1 and 2 apart");
+  NavigationModel m = compile_local(p, 0.3);
+  m.grouped_barrier = true;
+  REQUIRE(m.n_groups == 19);
+  CHECK(m.robot_group[0] == m.robot_group[1]);
+  for (std::size_t i = 2; i < m.n_agents; ++i) CHECK(m.robot_group[i] != m.robot_group[0]);
+  FieldWorkspace ws(m);
+  // Crowded states (0.5 m jitter): many pairs below delta, so the groups' b_G differ.
+  const auto states = test::random_free_states(m, p.initial_state, 0.5, 40, 11);
+  std::size_t distinct = 0;
+  for (const auto& x : states) {
+    std::vector<double> k(m.k_ranges.size(), 0.0);
+    k[0] = 0.3;
+    k[1] = 0.02;
+    double l_first = 0.0;
+    for (int trial = 0; trial < 2; ++trial) {
+      for (std::size_t c = 2; c < k.size(); ++c) k[c] = trial == 0 ? 0.5 : -1.7 + 0.1 * static_cast<double>(c);
+      const FieldEvaluation e = evaluate_field(m, x, k, ws);
+      std::vector<double> f(m.n);
+      field_velocity(e, ws, f);
+      double l_direct = 0.0;
+      for (std::size_t q = 0; q < m.n; ++q) l_direct += ws.grad_a[q] * f[q];
+      const double l = scaled_l(e, k) * std::exp(e.l_log_scale);
+      CHECK(l == Approx(l_direct).epsilon(1e-8).margin(1e-12 * std::abs(e.a1 * k[0]) * std::exp(e.l_log_scale)));
+      CHECK(e.a1 <= 0.0);
+      if (trial == 0) l_first = l;
+      else CHECK(l == Approx(l_first).epsilon(1e-10));  // chi does not enter l
+    }
+    const auto [lo, hi] = std::minmax_element(ws.log_b_group.begin(), ws.log_b_group.end());
+    distinct += *hi - *lo > 0.1 ? 1 : 0;
+  }
+  CHECK(distinct > 10);
+}
+
+namespace {
+
+// 100 robots on one circle from near their own angles, tuned as controller.tuning: auto with b of
+// the whole team (grouped 0) or per robot group (1), stepped at 33 ms until V < 1e-4 or 600 s.
+void circle100_run(int grouped) {
   const NavigationProblem p = circle_patrol(100, 0.45, 3);
   NavigationModel m = compile_local(p, 0.198);
   CommandScaling scaling;
@@ -156,8 +199,10 @@ TEST_CASE("local barrier, 100 robots on one circle (kinematic): no sign change, 
   // Parameters as controller.tuning: auto derives them (the defaults' gamma box does not fit).
   TuningInputs in;
   in.check_duration_s = 10.0;
+  in.grouped_barrier = grouped;
   const TuningResult tuning = auto_tune(m, check_feasibility(m, p.initial_state, 5), p.initial_state, scaling, in);
   apply_tuning(m, tuning);
+  REQUIRE(m.grouped_barrier == (grouped == 1));
   ControllerWorkspace ws(m);
   ControllerState state = initial_controller_state(m);
   ControllerCommand cmd = make_command(m);
@@ -186,10 +231,22 @@ TEST_CASE("local barrier, 100 robots on one circle (kinematic): no sign change, 
     for (double f : factors) sign_changes += f > 0 ? 0 : 1;
     if (V < 1e-4) break;
   }
-  INFO("t = " << t << " s, V = " << V << ", jumps " << state.jump_count);
+  INFO("grouped " << grouped << ": t = " << t << " s, V = " << V << ", jumps " << state.jump_count);
   CHECK(sign_changes == 0);
   CHECK(flow_violations == 0);
   CHECK(V < 1e-4);
+}
+
+}  // namespace
+
+TEST_CASE("local barrier, 100 robots on one circle (kinematic): no sign change, l <= -mu rho, V converges",
+          "[local_barrier][slow]") {
+  circle100_run(0);
+}
+
+TEST_CASE("grouped local barrier, 100 robots on one circle (kinematic): no sign change, l <= -mu rho, V converges",
+          "[local_barrier][slow]") {
+  circle100_run(1);
 }
 
 TEST_CASE("the local barrier's controller step allocates nothing (N = 100)", "[local_barrier][alloc]") {
