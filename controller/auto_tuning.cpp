@@ -455,7 +455,10 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
                                                    : "of the whole team") +
                            ": its check run ended at V = " + fmt(chosen.checks.back().V_end) + " against V = " +
                            fmt(other.checks.back().V_end) + " with b " +
-                           (other.grouped_barrier ? "per robot group" : "of the whole team"));
+                           (other.grouped_barrier ? "per robot group" : "of the whole team") +
+                           (chosen.grouped_barrier ? " (no scenario key asks for it yet: these values with tuning: manual "
+                                                     "run b of the whole team)"
+                                                   : ""));
   return chosen;
 }
 
