@@ -5,6 +5,11 @@
 add_library(hybridnav_world_geometry STATIC obstacle_distance.cpp)
 target_link_libraries(hybridnav_world_geometry PUBLIC hybridnav_options)
 add_library(hybridnav_worlds
+  scenario_diagnostics.cpp
+  strict_yaml_reader.cpp
+  scenario_sections.cpp
+  scenario_overrides.cpp
+  scenario_emitter.cpp
   scenario_loader.cpp
 )
 target_link_libraries(hybridnav_worlds PUBLIC hybridnav_world_geometry hybridnav_controller hybridnav_options yaml-cpp)
