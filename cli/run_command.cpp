@@ -1,6 +1,7 @@
 #include "cli/commands.hpp"
 #include "cli/run_pictures.hpp"
 #include "cli/run_plots.hpp"
+#include "engine/kinematic_loop.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "engine/run_output.hpp"
@@ -55,6 +56,10 @@ CommandRunner add_run_command(CLI::App& app) {
       s = worlds::load_scenario_file(opts->file, overrides);
       if (!opts->quiet) {
         for (const auto& w : s.load_warnings) std::cerr << w << "\n";
+        // The mode actually run decides what is ignored (--mode, not the file).
+        if (opts->mode == "kinematic") {
+          if (const std::string w = worlds::kinematic_mode_warning(s); !w.empty()) std::cerr << w << "\n";
+        }
       }
       setup = engine::build_controller(s);
       if (setup.tuning && !opts->quiet) {
@@ -146,7 +151,15 @@ CommandRunner add_run_command(CLI::App& app) {
                 << " s: real-time factor " << j.real_time_factor << "\n  jumps " << j.jump_count << ", collisions "
                 << (j.collisions ? std::to_string(*j.collisions) : "null") << ", final V "
                 << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", converged "
-                << (j.converged ? "true" : "false") << "\n  outputs in " << opts->out << "/\n";
+                << (j.converged ? "true" : "false") << "\n";
+      if (mode == engine::RunMode::Kinematic && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
+          !engine::kinematic_loop_is_sampled(s, setup)) {
+        std::cerr << (s.kinematic.limit_speed
+                          ? "  point model: P's velocity scaled to speed_fraction x v_max (kinematic.limit_speed)\n"
+                          : "  point model: P moves at the unscaled f, without a speed limit "
+                            "(kinematic.limit_speed: true scales it to speed_fraction x v_max)\n");
+      }
+      std::cerr << "  outputs in " << opts->out << "/\n";
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";
       for (const auto& p : plots) std::cerr << "  plot " << p.string() << "\n";
     }

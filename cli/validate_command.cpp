@@ -1,6 +1,7 @@
 #include "cli/commands.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
+#include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <iostream>
@@ -14,7 +15,23 @@ struct ValidateOptions {
   std::vector<std::string> files;
   bool describe{false};
   bool schema_only{false};
+  bool keys{false};
 };
+
+// The settings of one section that differ from its defaults, from its field table: "key = value unit".
+template <class T>
+void describe_changed(std::ostream& out, const char* section, const worlds::FieldTable<T>& table, const T& value) {
+  const T defaults{};
+  std::string line;
+  for (const auto& f : table) {
+    if (f.type == worlds::FieldType::Custom) continue;
+    const std::string v = worlds::field_value_text(f, value);
+    if (v == worlds::field_value_text(f, defaults)) continue;
+    line += std::string(line.empty() ? "" : ", ") + std::string(f.key) + " = " + v +
+            (f.unit.empty() ? "" : " " + std::string(f.unit));
+  }
+  if (!line.empty()) out << "  " << section << ": " << line << "\n";
+}
 
 void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
   const controller::VariableSet xy = controller::VariableSet::planar();
@@ -38,13 +55,20 @@ void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
     out << "  obstacle " << o.name << ": " << o.boundary.polynomial.to_string(xy) << " = 0\n";
   }
   const auto& c = s.controller;
-  out << "  controller: mu = " << c.mu << ", gamma1 in [" << c.gamma1.min << ", " << c.gamma1.max
-      << "], gamma2 in [" << c.gamma2.min << ", " << c.gamma2.max << "], k(0) = (" << c.gamma1.initial
-      << ", " << c.gamma2.initial;
-  for (const auto& chi : c.chi) out << ", " << chi.initial;
+  out << "  controller: mu = " << c.hybrid.mu << ", gamma1 in [" << c.hybrid.gamma1.min << ", " << c.hybrid.gamma1.max
+      << "], gamma2 in [" << c.hybrid.gamma2.min << ", " << c.hybrid.gamma2.max << "], k(0) = (" << c.hybrid.gamma1.initial
+      << ", " << c.hybrid.gamma2.initial;
+  for (const auto& chi : c.hybrid.chi) out << ", " << chi.initial;
   out << ")" << (c.explicit_design ? ", explicit f_b, g, Lambda" : ", closed-form design") << "\n";
-  out << "  timing: " << s.timing.duration_s << " s, control period " << s.timing.control_period_s
-      << " s, " << s.timing.physics_substeps << " physics steps per tick\n";
+  out << "  settings other than the defaults (docs/scenarios.md):\n";
+  describe_changed(out, "arena", worlds::arena_fields(), s.arena);
+  describe_changed(out, "controller", worlds::controller_fields(), s.controller);
+  describe_changed(out, "timing", worlds::timing_fields(), s.timing);
+  describe_changed(out, "kinematic", worlds::kinematic_fields(), s.kinematic);
+  describe_changed(out, "noise", worlds::noise_fields(), s.noise);
+  describe_changed(out, "ground", worlds::ground_fields(), s.ground);
+  describe_changed(out, "snapshots", worlds::snapshot_fields(), s.snapshots);
+  describe_changed(out, "metrics", worlds::metrics_fields(), s.metrics);
 }
 
 }  // namespace
@@ -57,10 +81,23 @@ CommandRunner add_validate_command(CLI::App& app) {
       "polynomial syntax), then build each controller (Algorithm 1, the exact identity checks,\n"
       "feasibility) and check its physics world. Exits 0 when every file is valid, 2 otherwise,\n"
       "printing every error as file:line:col: error: key.path: message.");
-  cmd->add_option("FILE", opts->files, "scenario files (YAML, schema version 1)")->required();
-  cmd->add_flag("--describe", opts->describe, "also describe each valid scenario");
+  cmd->add_option("FILE", opts->files, "scenario files (YAML, schema version 1)");
+  cmd->add_flag("--describe", opts->describe,
+                "also describe each valid scenario: robots, targets, obstacles and every setting that differs from "
+                "its default");
+  cmd->add_flag("--keys", opts->keys, "print the key tables of every section (docs/scenarios.md) and exit");
   cmd->add_flag("--schema-only", opts->schema_only, "check the files only, without building the controllers");
   return [opts]() {
+    if (opts->keys) {
+      for (const auto& section : worlds::schema_markdown()) {
+        std::cout << "### " << section.heading << "\n\n" << section.markdown << "\n";
+      }
+      return static_cast<int>(kOk);
+    }
+    if (opts->files.empty()) {
+      std::cerr << "hybridnav validate: FILE is required (or --keys)\n";
+      return static_cast<int>(kInvalidInput);
+    }
     int status = kOk;
     for (const auto& file : opts->files) {
       try {

@@ -438,7 +438,10 @@ Design build_design(const NavigationProblem& problem) {
   d.p = problem.targets;
   d.p_labels = problem.target_labels;
   d.jacobian = jacobian(d.p, n);
-  if (problem.explicit_design) {
+  // Explicit g alone (no f_b, no Lambda): f_b and Lambda come from the closed form below.
+  const bool explicit_g_only =
+      problem.explicit_design && problem.explicit_design->f_b.empty() && problem.explicit_design->lambda.rows == 0;
+  if (problem.explicit_design && !explicit_g_only) {
     const auto& e = *problem.explicit_design;
     if (e.f_b.size() != n) throw DesignError("explicit f_b needs " + std::to_string(n) + " entries");
     if (e.g.rows != n) throw DesignError("explicit g needs " + std::to_string(n) + " rows");
@@ -495,6 +498,14 @@ Design build_design(const NavigationProblem& problem) {
     const std::vector<Polynomial> wjtp = multiply(wjt, d.p);
     d.f_b.resize(n);
     for (std::size_t i = 0; i < n; ++i) d.f_b[i] = -wjtp[i];
+  }
+  if (explicit_g_only) {
+    const auto& e = *problem.explicit_design;
+    if (e.g.rows != n) throw DesignError("explicit g needs " + std::to_string(n) + " rows");
+    d.g = e.g;
+    d.explicit_data = true;
+    for (std::size_t c = 0; c < d.g.cols; ++c) d.g_labels.push_back("explicit column " + std::to_string(c + 1));
+    return d;
   }
   // A probe point near x(0), moved off special positions so the generic rank shows.
   std::vector<double> probe = problem.initial_state;

@@ -22,7 +22,7 @@ struct Design {
   std::vector<Polynomial> f_b;             ///< n
   PolynomialMatrix g;                      ///< n x h
   std::vector<std::string> g_labels;       ///< what each column of g moves
-  bool explicit_data{false};               ///< f_b, g, Lambda came from the scenario
+  bool explicit_data{false};               ///< g (and f_b, Lambda unless g alone was given) came from the scenario
 };
 
 /// A failed identity: the component and its nonzero residual polynomial.
@@ -52,7 +52,8 @@ DesignWork estimate_design_work(const NavigationProblem& problem);
 /// per estimated product for (x1 + y1 + x2 + y2 + x3 + y3 + 1)^4 and ^5).
 inline constexpr double kMaxDesignTermProducts = 3e6;
 
-/// Builds the design: the explicit data when the problem has them, else the closed form with W.
+/// Builds the design: the explicit data when the problem has them (g alone: f_b and Lambda from
+/// the closed form with W), else the closed form with W.
 /// Throws DesignError, naming the largest target polynomial, when the estimated work exceeds
 /// kMaxDesignTermProducts.
 Design build_design(const NavigationProblem& problem);

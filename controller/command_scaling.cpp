@@ -36,4 +36,20 @@ void scale_velocities(const NavigationModel& model, const CommandScaling& scalin
   cmd.max_speed_mps = max_speed;
 }
 
+double scale_point_velocities(const NavigationModel& model, const CommandScaling& scaling, double S,
+                              std::span<const double> f_hat, std::span<double> u) {
+  double log_limit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < model.n_agents; ++i) {
+    const double speed = std::hypot(f_hat[2 * i], f_hat[2 * i + 1]);
+    if (speed != 0.0) log_limit = std::min(log_limit, std::log(scaling.fraction * model.unicycle[i].v_max_mps / speed));
+  }
+  double log_g = scaling.speed_up ? log_limit : std::min(S, log_limit);
+  if (!std::isfinite(log_g)) log_g = std::min(S, 700.0);  // f_hat == 0: nothing to scale
+  const double g = std::exp(std::min(log_g, 700.0));
+  double max_speed = 0.0;
+  for (std::size_t i = 0; i < model.n; ++i) u[i] = g * f_hat[i];
+  for (std::size_t i = 0; i < model.n_agents; ++i) max_speed = std::max(max_speed, std::hypot(u[2 * i], u[2 * i + 1]));
+  return max_speed;
+}
+
 }  // namespace hybridnav::controller

@@ -20,6 +20,12 @@ struct CommandScaling {
 void scale_velocities(const NavigationModel& model, const CommandScaling& scaling, double log_scale,
                       std::span<const double> u_hat, std::span<const double> headings, ControllerCommand& command);
 
+/// The uniform scaling of ideal points (no heading, no turn rate): u = G f_hat with one factor G for
+/// all robots, so that no P is faster than scaling.fraction x its v_max_mps (and G <= exp(log_scale),
+/// the unscaled f, unless scaling.speed_up). u in m/s, world frame; returns the largest speed of P.
+double scale_point_velocities(const NavigationModel& model, const CommandScaling& scaling, double log_scale,
+                              std::span<const double> f_hat, std::span<double> u);
+
 /// scale_velocities for an evaluated field: f_hat = f / exp(eval.f_log_scale).
 inline void scale_to_unicycle(const NavigationModel& model, const CommandScaling& scaling, const FieldEvaluation& eval,
                               std::span<const double> f_hat, std::span<const double> headings,

@@ -2,14 +2,7 @@
 
 namespace hybridnav::controller {
 
-std::string_view to_string(ControllerType type) {
-  switch (type) {
-    case ControllerType::Hybrid: return "hybrid";
-    case ControllerType::BarrierCertificate: return "barrier_certificate";
-    case ControllerType::Orca: return "orca";
-  }
-  return "hybrid";
-}
+std::string_view to_string(ControllerType type) { return kControllerTypeNames[static_cast<std::size_t>(type)]; }
 
 std::string_view to_string(SafetyStatus status) {
   switch (status) {

@@ -24,6 +24,9 @@ enum class ControllerType {
 };
 
 /// "hybrid", "barrier_certificate" or "orca".
+/// The scenario names of the controller types, indexed by ControllerType (read and written by worlds/).
+inline constexpr std::string_view kControllerTypeNames[] = {"hybrid", "barrier_certificate", "orca"};
+
 std::string_view to_string(ControllerType type);
 
 /// A controller's state. Copyable; the loop owns it. Fields a controller does not use stay empty.

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hybridnav::controller {
@@ -18,11 +19,12 @@ struct ObstacleBoundary {
   int free_side{0};
 };
 
-/// f_b, g and Lambda given explicitly (in x1, y1, ..., xN, yN).
+/// f_b, g and Lambda given explicitly (in x1, y1, ..., xN, yN); f_b empty and Lambda 0 x 0: g
+/// alone, with f_b and Lambda from the closed form.
 struct ExplicitDesignData {
-  std::vector<Polynomial> f_b;  ///< n = 2N entries
+  std::vector<Polynomial> f_b;  ///< n = 2N entries (or none)
   PolynomialMatrix g;           ///< n x h
-  PolynomialMatrix lambda;      ///< s x s
+  PolynomialMatrix lambda;      ///< s x s (or 0 x 0)
 };
 
 /// One component of k = (gamma1, gamma2, chi_1..chi_h): its interval in A and its term of Pi.
@@ -46,10 +48,11 @@ enum class ChiScaling {
   ArriveThenPatrol,
 };
 
+/// The scenario names of the chi scalings, indexed by ChiScaling (read and written by worlds/).
+inline constexpr std::string_view kChiScalingNames[] = {"constant", "unit_speed", "arrive_then_patrol"};
+
 /// The scenario name of a chi scaling: "constant", "unit_speed", "arrive_then_patrol".
-constexpr const char* to_string(ChiScaling c) {
-  return c == ChiScaling::Constant ? "constant" : c == ChiScaling::UnitSpeed ? "unit_speed" : "arrive_then_patrol";
-}
+constexpr std::string_view to_string(ChiScaling c) { return kChiScalingNames[static_cast<std::size_t>(c)]; }
 
 /// The b_min of rho (24).
 enum class BMinChoice { Initial, Target, Value };

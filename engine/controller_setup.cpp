@@ -166,19 +166,11 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s)
     p.explicit_design = e;
   }
   p.weight_matrix = weight_matrix(s.controller.weight_matrix, n_agents);
+  // The hybrid settings as the scenario holds them; the local barrier's margin and deltas from its
+  // scenario form (the speed limits, the obstacles' names).
   auto& h = p.hybrid;
   const auto& c = s.controller;
-  h.mu = c.mu;
-  h.gamma1 = c.gamma1;
-  h.gamma2 = c.gamma2;
-  h.chi = c.chi;
-  h.chi_scaling = c.chi_mode;
-  h.chi_arrival_distance_m = c.chi_arrival_distance_m;
-  h.b_min_choice = c.b_min_mode;
-  h.b_min_value = c.b_min_value;
-  h.dwell_time_s = c.dwell_time_s;
-  h.jump_v_tolerance = c.jump_v_tolerance;
-  h.barrier = c.barrier;
+  h = c.hybrid;
   h.local_barrier.margin_m = local_barrier_margin_m(s);
   h.local_barrier.pair_delta_m2 = c.local_barrier.pair_delta_m2.value_or(0.0);
   if (!c.local_barrier.obstacle_delta.empty()) {
@@ -237,6 +229,16 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
       errors.push_back(diagnostic(s, e.find("initial state") != std::string::npos ? "robots" : "patrol", e));
     }
     if (!errors.empty()) throw worlds::ScenarioError(errors);
+    // chi scales the columns of g: without columns a chi list or chi_mode is written in vain.
+    if (setup.design.g.cols == 0 && s.controller.type == controller::ControllerType::Hybrid) {
+      for (const char* key : {"controller.chi", "controller.chi_mode"}) {
+        if (!s.locations.count(key)) continue;
+        const worlds::SourceLocation at = worlds::location_of(s, key);
+        setup.feasibility.warnings.push_back(
+            std::string(key) + (at.line > 0 ? " (line " + std::to_string(at.line) + ")" : " (" + at.file + ")") +
+            " is unused: g has no columns (the targets leave no motion along the target set), so there is no chi");
+      }
+    }
     controller::resolve_b_min(model, setup.feasibility);
   } catch (const controller::DesignError& e) {
     const std::string what = e.what();
@@ -246,16 +248,15 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     errors.push_back(diagnostic(s, key, what));
     throw worlds::ScenarioError(errors);
   }
-  setup.scaling.speed_up = s.controller.velocity_scaling == worlds::VelocityScaling::ToLimit;
-  setup.scaling.fraction = s.controller.speed_fraction;
+  setup.scaling = s.controller.scaling;
   if (auto_tuning) {
     controller::TuningInputs in;
     double v_min = std::numeric_limits<double>::infinity();
     for (const auto& r : s.robots) v_min = std::min(v_min, r.body.v_max_mps);
-    in.patrol_speed_mps = s.controller.speed_fraction * v_min;
+    in.patrol_speed_mps = s.controller.scaling.fraction * v_min;
     in.control_period_s = s.timing.control_period_s;
     in.check_duration_s = std::min(20.0, s.timing.duration_s);
-    in.chi_given = !s.controller.chi.empty();
+    in.chi_given = !s.controller.hybrid.chi.empty();
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
     controller::apply_tuning(model, *setup.tuning);
   }

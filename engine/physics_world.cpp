@@ -251,7 +251,7 @@ void validate_config(const PhysicsWorldConfig& c) {
     const double R = r.body.chassis_radius_m;
     require(p.x_m - R >= a.x_min_m && p.x_m + R <= a.x_max_m && p.y_m - R >= a.y_min_m &&
                 p.y_m + R <= a.y_max_m,
-            who + " at (" + num(p.x_m) + ", " + num(p.y_m) + ") with chassis radius " + num(R) +
+            who + ": its wheel axle at (" + num(p.x_m) + ", " + num(p.y_m) + ") with chassis radius " + num(R) +
                 " m is not inside the arena [" + num(a.x_min_m) + ", " + num(a.x_max_m) + "] x [" +
                 num(a.y_min_m) + ", " + num(a.y_max_m) + "]");
     for (std::size_t k = 0; k < c.obstacles.size(); ++k) {

@@ -87,6 +87,9 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   const auto start = std::chrono::steady_clock::now();
   double sim_time = 0.0;
   events = initial_run_events(s, setup);
+  if (mode == RunMode::Kinematic) {
+    if (const std::string w = worlds::kinematic_mode_warning(s); !w.empty()) events.push_back({0.0, "warning", w});
+  }
   try {
     if (mode == RunMode::Kinematic) {
       CsvWriter traj(file("trajectory.csv"), kinematic_trajectory_columns(), settings.trajectory);

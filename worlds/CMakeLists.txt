@@ -6,6 +6,7 @@ add_library(hybridnav_world_geometry STATIC obstacle_distance.cpp)
 target_link_libraries(hybridnav_world_geometry PUBLIC hybridnav_options)
 add_library(hybridnav_worlds
   scenario_diagnostics.cpp
+  scenario_fields.cpp
   strict_yaml_reader.cpp
   scenario_sections.cpp
   scenario_overrides.cpp

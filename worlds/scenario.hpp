@@ -3,6 +3,7 @@
 // obstacles, controller settings, timing, noise, ground, rendering. Units are in the names.
 // Loaded from YAML by worlds/scenario_loader.hpp (schema: docs/scenarios.md).
 
+#include "controller/command_scaling.hpp"
 #include "controller/controller.hpp"
 #include "controller/navigation_problem.hpp"
 #include "controller/polynomial.hpp"
@@ -54,22 +55,6 @@ struct ObstacleSpec {
   PolynomialText boundary;                ///< in variables x, y
   FreeSide free_side{FreeSide::Initial};  ///< Initial: the side each robot starts on
   ObstacleGeometry geometry;              ///< physical body (Kind::None: controller only)
-};
-
-/// One component of the hybrid parameter k: its interval in A, k(0), and its term
-/// w (kappa - c)^2 in Pi (the controller's own type).
-using ParameterSpec = controller::ParameterRange;
-
-/// How chi enters the field: the constant in k (paper), or per column to a unit-speed patrol.
-using ChiMode = controller::ChiScaling;
-
-/// The b_min in rho (24): b at the initial state, the least b over sampled points of V, a value.
-using BMinMode = controller::BMinChoice;
-
-/// How the unicycle commands are scaled to the actuator limits (Section 5).
-enum class VelocityScaling {
-  SlowOnly,  ///< F = min{1, s vmax / max|v_i|, s wmax / max|w_i|} (as printed, s = 1/2)
-  ToLimit,   ///< F = min{s vmax / max|v_i|, s wmax / max|w_i|}: also speeds up
 };
 
 /// The constant positive definite W of the closed-form design Lambda = J W J^T, f_b = -W J^T p.
@@ -144,22 +129,17 @@ struct ControllerSpec {
   BaselineSpec baseline;
   BarrierCertificateSpec barrier_certificate;
   OrcaSpec orca;
-  double mu{0.01};  ///< flow while l <= -mu rho, jump when l >= -mu rho; in (0, 1)
-  ParameterSpec gamma1{1e-3, 1e3, 1.0, 1.0, 0.0};
-  ParameterSpec gamma2{1e-3, 1e3, 1.0, 1.0, 0.0};
-  /// One entry per column of g, or a single entry used for every column; empty: chi_default.
-  std::vector<ParameterSpec> chi;
-  ChiMode chi_mode{ChiMode::Constant};
-  double chi_arrival_distance_m{0.05};  ///< arrive_then_patrol: d0, the distance to the target set below which a robot patrols at full speed (m)
-  BMinMode b_min_mode{BMinMode::Initial};
-  double b_min_value{0.0};           ///< used when b_min_mode is Value
+  /// The hybrid controller's settings as the controller takes them: mu, gamma1, gamma2, chi (one
+  /// entry per column of g, or one for all; empty: the default), the chi scaling and its d0,
+  /// b_min, the dwell time, the jump tolerance and the barrier kind. Its local_barrier is derived
+  /// by engine/ from local_barrier below (margins from the speed limits, deltas by obstacle name).
+  controller::HybridSettings hybrid;
   WeightMatrixSpec weight_matrix;    ///< W
   std::optional<ExplicitDesignSpec> explicit_design;
-  double dwell_time_s{0.1};          ///< least time between two jumps (s), against chattering
-  double jump_v_tolerance{1e-10};    ///< no jumps once V = |p|^2 is below this
-  VelocityScaling velocity_scaling{VelocityScaling::SlowOnly};
-  double speed_fraction{0.5};        ///< s in the scaling F (the paper's 1/2)
-  BarrierKind barrier{BarrierKind::Product};
+  /// How the unicycle commands are scaled to the actuator limits (Section 5): velocity_scaling
+  /// slow_only (speed_up false: F = min{1, s vmax / max|v_i|, s wmax / max|w_i|}) or to_limit,
+  /// and speed_fraction s (the paper's 1/2).
+  controller::CommandScaling scaling;
   LocalBarrierSpec local_barrier;
   Tuning tuning{Tuning::Manual};
 };
@@ -197,6 +177,9 @@ struct KinematicSpec {
   double abs_tol{1e-10};       ///< adaptive: absolute error tolerance per step (m)
   double max_step_s{0.01};     ///< adaptive: largest step
   double fixed_step_s{1e-4};   ///< fixed-step: RK4 step
+  /// Point model, adaptive or fixed-step: scale every P's velocity by one factor so that none
+  /// exceeds speed_fraction x its v_max_mps (off: f unscaled, as in the paper's Section 4).
+  bool limit_speed{false};
 };
 
 /// Sensing and actuation noise.

@@ -1,5 +1,6 @@
 #include "worlds/scenario_loader.hpp"
 
+#include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_sections.hpp"
 #include "worlds/strict_yaml_reader.hpp"
 
@@ -20,6 +21,33 @@ std::size_t target_polynomial_count(const Scenario& scenario) {
   std::size_t s = scenario.formation.size();
   for (const auto& p : scenario.patrol) s += p.robots.size() * p.polynomials.size();
   return s;
+}
+
+std::string kinematic_mode_warning(const Scenario& s) {
+  std::vector<std::string> keys;
+  const SourceLocation* first = nullptr;
+  const auto consider = [&](const std::string& key, const SourceLocation& at) {
+    keys.push_back(key);
+    const bool earlier = first == nullptr || (at.file == s.source_file && first->file != s.source_file) ||
+                         (at.file == first->file && at.line < first->line);
+    if (earlier) first = &at;
+  };
+  for (const auto& [key, at] : s.locations) {
+    for (const char* section : {"noise.", "ground."}) {
+      // The keys of the section itself (ground.patches, not each patch's keys).
+      if (key.starts_with(section) && key.find_first_of(".[", std::string_view(section).size()) == std::string::npos) {
+        consider(key, at);
+      }
+    }
+  }
+  if (!s.disturbances.empty()) consider("disturbances", location_of(s, "disturbances"));
+  if (keys.empty()) return "";
+  std::string list;
+  for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
+  SourceLocation at = *first;
+  if (at.line == 0 && at.file == s.source_file) at = SourceLocation{s.source_file, 1, 1};
+  return format_warning(at, "", list + ": ignored in kinematic mode (noise, ground friction and pushes act on the "
+                                       "physics world only)");
 }
 
 Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_name,
@@ -72,13 +100,10 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
       r.error(SourceLocation{file_name, 1, 1}, "", "the file is empty: expected a scenario (a map with 'version' and 'robots')");
       throw ScenarioError(diags);
     }
-    if (!r.check_map(root, "", Keys{"version", "name", "description", "seed", "arena", "robot_defaults", "robots",
-                                    "patrol", "formation", "obstacles", "controller", "timing", "kinematic",
-                                    "noise", "disturbances", "ground", "snapshots", "metrics"})) {
-      throw ScenarioError(diags);
+    if (!r.check_map(root, "", field_keys(top_level_fields()))) throw ScenarioError(diags);
+    for (const auto& f : top_level_fields()) {
+      if (f.required) r.require(root, "", f.key);
     }
-    r.require(root, "", "version");
-    r.require(root, "", "robots");
     long long version = 1;
     if (r.integer(root, "", "version", version, 0, 1000000) && version != 1) {
       r.error(StrictYamlReader::get(root, "version"), "version",

@@ -24,6 +24,10 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
 Scenario load_scenario_file(const std::string& path,
                             const std::vector<ScenarioOverride>& overrides = {});
 
+/// The warning for the settings a kinematic run ignores (noise.*, ground.*, disturbances, written
+/// in the file or by --set): one "file:line:col: warning: ..." line at the first of them, or "".
+std::string kinematic_mode_warning(const Scenario& scenario);
+
 /// Total number of target polynomials s (patrol polynomials of each robot, then formation).
 std::size_t target_polynomial_count(const Scenario& scenario);
 

@@ -493,6 +493,8 @@ class StrictYamlReader {
   /// Whether no more errors are recorded.
   bool full() const { return diags_.size() >= kMaxDiagnostics; }
   bool has_errors() const { return !diags_.empty(); }
+  /// Number of errors recorded so far.
+  std::size_t error_count() const { return diags_.size(); }
 
  private:
   static SourceLocation override_location(const ScenarioOverride& o) {

@@ -230,11 +230,18 @@ TEST_CASE("the physics checks are located: arena, obstacles, robots, caster, pat
     const auto e = load_errors(one_robot("ground:\n  patches:\n"
                                          "    - {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 1, wheel_friction: 20}\n"
                                          "    - {x_min_m: 0.5, x_max_m: 2, y_min_m: 0.5, y_max_m: 2, wheel_friction: 0.5}\n"));
-    REQUIRE(e.size() == 2);
+    // The friction is a range of the field table, refused as the file is read; the overlap is a
+    // check across patches, made once everything read cleanly.
+    REQUIRE(e.size() == 1);
     CHECK(e[0].key_path == "ground.patches[1].wheel_friction");
     CHECK(e[0].location.line == 8);
-    CHECK(e[1].key_path == "ground.patches[2]");
-    CHECK_THAT(e[1].message, Catch::Contains("overlaps ground.patches[1]"));
+    CHECK(e[0].message == "must be at most 10 (Bullet's friction cap), got 20.0");
+    const auto overlap = load_errors(one_robot("ground:\n  patches:\n"
+                                               "    - {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 1, wheel_friction: 2}\n"
+                                               "    - {x_min_m: 0.5, x_max_m: 2, y_min_m: 0.5, y_max_m: 2, wheel_friction: 0.5}\n"));
+    REQUIRE(overlap.size() == 1);
+    CHECK(overlap[0].key_path == "ground.patches[2]");
+    CHECK_THAT(overlap[0].message, Catch::Contains("overlaps ground.patches[1]"));
   }
   SECTION("ground.wheel_friction = 20 through validate") {
     const fs::path dir = scratch("friction");

@@ -254,3 +254,87 @@ TEST_CASE("bad input gives a clear error before any run", "[kinematic][errors]")
                              "{min: -1, max: 1, initial: 0}]\n"),
              Catch::Contains("controller.chi has 3 entries but g has 2 columns"));
 }
+
+TEST_CASE("kinematic.limit_speed scales the points to the speed limits, off by default", "[kinematic][speed]") {
+  // Example 2's unscaled field moves P faster than speed_fraction 1/2 of v_max 0.2 m/s within 3 s.
+  const auto fast_out = fresh_dir("unlimited");
+  REQUIRE(run(load("example2.yaml", {"timing.duration_s=3"}), engine::RunMode::Kinematic, fast_out).ok);
+  const Csv fast = read_csv(fast_out / "trajectory.csv");
+  const std::size_t v = fast.column("v_mps");
+  double fastest = 0.0;
+  for (const auto& row : fast.rows) fastest = std::max(fastest, std::stod(row.at(v)));
+  CHECK(fastest > 0.3);
+  const auto slow_out = fresh_dir("limited");
+  const worlds::Scenario s = load("example2.yaml", {"timing.duration_s=3", "kinematic.limit_speed=true"});
+  REQUIRE(run(s, engine::RunMode::Kinematic, slow_out).ok);
+  const Csv slow = read_csv(slow_out / "trajectory.csv");
+  REQUIRE(slow.rows.size() == fast.rows.size());
+  // No P faster than 0.1 m/s; where the limit acts, the fastest robot of that time is at it (one
+  // factor for all robots), and where it does not the run is the unscaled one.
+  std::size_t limited_times = 0;
+  for (std::size_t r = 0; r < slow.rows.size(); r += 3) {
+    double fastest_now = 0.0;
+    for (std::size_t i = r; i < r + 3; ++i) {
+      CHECK(std::stod(slow.rows[i].at(v)) <= 0.1 * (1 + 1e-12));
+      fastest_now = std::max(fastest_now, std::stod(slow.rows[i].at(v)));
+    }
+    if (fastest_now > 0.1 * (1 - 1e-9)) ++limited_times;
+  }
+  CHECK(limited_times > 5);
+  CHECK(slow.rows.at(0) == fast.rows.at(0));  // at t = 0 the field is slower than the limit
+  // scenario.yaml keeps the key (written only when set).
+  CHECK(worlds::load_scenario_file((slow_out / "scenario.yaml").string()).kinematic.limit_speed);
+  CHECK(read_text(fast_out / "scenario.yaml").find("limit_speed") == std::string::npos);
+}
+
+TEST_CASE("physics-only settings in a kinematic run give one warning naming them", "[kinematic][warnings]") {
+  const auto out = fresh_dir("ignored");
+  const worlds::Scenario s =
+      load("example3.yaml", {"timing.duration_s=1", "noise.pose_sigma_m=0.01", "ground.wheel_friction=0.5"});
+  REQUIRE(run(s, engine::RunMode::Kinematic, out).ok);
+  const Csv e = read_csv(out / "events.csv");
+  std::size_t warnings = 0;
+  for (const auto& row : e.rows) {
+    if (row.at(1) == "warning" && row.at(2).find("ignored in kinematic mode") != std::string::npos) {
+      ++warnings;
+      CHECK(row.at(2).find("noise.pose_sigma_m") != std::string::npos);
+      CHECK(row.at(2).find("ground.wheel_friction") != std::string::npos);
+      CHECK(row.at(2).starts_with("--set '"));  // located at the override that wrote it
+    }
+  }
+  CHECK(warnings == 1);
+  // Physics mode uses them: no such warning.
+  CHECK(worlds::kinematic_mode_warning(load("example3.yaml")).empty());
+}
+
+TEST_CASE("controller.explicit with g alone takes f_b and Lambda from the closed form", "[kinematic][explicit]") {
+  const std::string head =
+      "version: 1\n"
+      "robots:\n"
+      "  - {x_m: 0.5, y_m: 0.2, theta_rad: 0}\n"
+      "patrol:\n"
+      "  - {robots: [1], polynomials: [\"x^2 + y^2 - 1\"]}\n"
+      "timing: {duration_s: 2}\n";
+  // The tangent of the circle: J g = 2 x1 y1 - 2 y1 x1 = 0.
+  const worlds::Scenario s = worlds::load_scenario_text(head + "controller:\n  explicit: {g: [[\"y1\"], [\"-x1\"]]}\n", "g.yaml");
+  const engine::ControllerSetup setup = engine::build_controller(s);
+  CHECK(setup.design.explicit_data);
+  REQUIRE(setup.design.g.cols == 1);
+  const engine::ControllerSetup closed = engine::build_controller(worlds::load_scenario_text(head, "c.yaml"));
+  CHECK(setup.design.f_b == closed.design.f_b);
+  CHECK(setup.design.lambda(0, 0) == closed.design.lambda(0, 0));
+  // scenario.yaml writes g alone and loads back to it.
+  const worlds::Scenario back = worlds::load_scenario_text(worlds::emit_scenario(s), "scenario.yaml");
+  REQUIRE(back.controller.explicit_design);
+  CHECK(back.controller.explicit_design->f_b.empty());
+  CHECK(back.controller.explicit_design->g.size() == 2);
+  // A g that is not tangent is refused by the exact check, at controller.explicit.g.
+  try {
+    engine::build_controller(worlds::load_scenario_text(head + "controller:\n  explicit: {g: [[\"x1\"], [\"y1\"]]}\n", "bad.yaml"));
+    FAIL("a non-tangent g was accepted");
+  } catch (const worlds::ScenarioError& e) {
+    REQUIRE(!e.diagnostics().empty());
+    CHECK(e.diagnostics()[0].key_path == "controller.explicit.g");
+    CHECK_THAT(e.diagnostics()[0].message, Catch::Contains("J g == 0"));
+  }
+}
