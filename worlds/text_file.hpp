@@ -13,12 +13,15 @@ namespace hybridnav::worlds {
 /// A file that cannot be read whole; what() names the path and the reason.
 class TextFileError : public std::runtime_error {
  public:
+  enum class Kind { Folder, Missing, Unreadable, TooLong };
   /// reason without the path, e.g. "is a folder, not a file"; what() is "cannot read <path>: <reason>".
-  TextFileError(const std::filesystem::path& path, const std::string& reason)
-      : std::runtime_error("cannot read " + path.string() + ": " + reason), reason_(reason) {}
+  TextFileError(Kind kind, const std::filesystem::path& path, const std::string& reason)
+      : std::runtime_error("cannot read " + path.string() + ": " + reason), kind_(kind), reason_(reason) {}
+  Kind kind() const { return kind_; }
   const std::string& reason() const { return reason_; }
 
  private:
+  Kind kind_;
   std::string reason_;
 };
 
