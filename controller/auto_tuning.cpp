@@ -187,7 +187,8 @@ TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, s
   return c;
 }
 
-void apply_tuning(NavigationModel& m, const TuningResult& r) {
+NavigationModel tuned_model(const NavigationModel& model, const TuningResult& r) {
+  NavigationModel m = model;
   m.k_ranges = r.k_ranges;
   m.hybrid.chi_scaling = r.chi_scaling;
   m.hybrid.mu = r.mu;
@@ -199,6 +200,7 @@ void apply_tuning(NavigationModel& m, const TuningResult& r) {
   m.log_b_min = r.log_b_min;
   m.grouped_barrier = r.grouped_barrier;
   m.auto_tuned = true;
+  return m;
 }
 
 namespace {
@@ -372,8 +374,7 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
     r.k_ranges = {around(g1, spread), around(g2, spread)};
     r.k_ranges.insert(r.k_ranges.end(), chi.begin(), chi.end());
     r.log_b_min = log_b_min;
-    NavigationModel trial = model;
-    apply_tuning(trial, r);
+    const NavigationModel trial = tuned_model(model, r);
     const TuningCheck c = check_run(trial, scaling, x0, in.control_period_s, in.check_duration_s);
     r.checks.push_back(c);
     bool patrol = false;

@@ -56,8 +56,9 @@ struct TuningResult {
 TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& report, std::span<const double> x0,
                        const CommandScaling& scaling, const TuningInputs& inputs);
 
-/// Writes the result into the model (k ranges, chi scaling, mu, b_min).
-void apply_tuning(NavigationModel& model, const TuningResult& result);
+/// The model with the tuning's parameters (k ranges, chi scaling, mu, b_min, grouped barrier); the
+/// given model is not changed.
+NavigationModel tuned_model(const NavigationModel& model, const TuningResult& result);
 
 /// The short check: controller_step at the control period with the points P moving exactly as
 /// commanded (zero-order hold), from x0 for the given duration.

@@ -164,26 +164,31 @@ std::pair<double, double> lambda_eigen_range_by_components(const NavigationModel
   return lambda_eigen_range(m, components_of(m), std::vector<double>(lam.begin(), lam.end()));
 }
 
-void resolve_b_min(NavigationModel& m, const FeasibilityReport& report) {
+double resolved_log_b_min(const NavigationModel& m, const FeasibilityReport& report) {
   switch (m.hybrid.b_min_choice) {
     case BMinChoice::Initial:
       if (!report.initial_collision_free) {
         throw DesignError(report.errors.empty() ? "the initial state is in collision" : report.errors.front());
       }
-      m.log_b_min = report.log_b_initial;
-      return;
+      return report.log_b_initial;
     case BMinChoice::Target:
       if (!report.target_found || std::none_of(report.sample_collision_free.begin(), report.sample_collision_free.end(),
                                                [](bool b) { return b; })) {
         throw DesignError("b_min: target needs a collision-free point of V, and none was found");
       }
-      m.log_b_min = report.min_log_b_on_target;
-      return;
+      return report.min_log_b_on_target;
     case BMinChoice::Value:
       if (!(m.hybrid.b_min_value > 0)) throw DesignError("b_min must be positive");
-      m.log_b_min = std::log(m.hybrid.b_min_value);
-      return;
+      return std::log(m.hybrid.b_min_value);
   }
+  throw DesignError("b_min: unknown choice");
+}
+
+NavigationModel with_resolved_b_min(const NavigationModel& draft, const FeasibilityReport& report) {
+  const double log_b_min = resolved_log_b_min(draft, report);
+  NavigationModel model = draft;
+  model.log_b_min = log_b_min;
+  return model;
 }
 
 bool project_onto_target(const NavigationModel& m, std::vector<double>& x, double tol, int max_iterations) {

@@ -25,10 +25,14 @@ struct FeasibilityReport {
   bool initial_collision_free{false};
 };
 
-/// Sets model.log_b_min as the model's hybrid settings choose: b at the initial state, the least b
-/// over the report's collision-free points of V, or the given value. Throws DesignError when the
-/// choice has no value (an initial collision, no collision-free point of V, a value <= 0).
-void resolve_b_min(NavigationModel& model, const FeasibilityReport& report);
+/// log b_min as the draft model's hybrid settings choose: b at the initial state, the least b over
+/// the report's collision-free points of V, or the given value. Throws DesignError when the choice
+/// has no value (an initial collision, no collision-free point of V, a value <= 0).
+double resolved_log_b_min(const NavigationModel& draft, const FeasibilityReport& report);
+
+/// The model to run: the draft (compile_model's, b_min = 1, which the feasibility check reads)
+/// with log b_min = resolved_log_b_min(draft, report). The draft is not changed.
+NavigationModel with_resolved_b_min(const NavigationModel& draft, const FeasibilityReport& report);
 
 /// Whether the problem is large enough (more than 256 state dimensions) that the projection onto
 /// V and the eigenvalues of Lambda are computed on its connected components, block by block.

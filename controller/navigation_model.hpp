@@ -55,7 +55,7 @@ struct NavigationModel {
   /// column_rows[column_row_offsets[c] .. column_row_offsets[c + 1]) (ArriveThenPatrol).
   std::vector<std::uint32_t> column_row_offsets, column_rows;
   std::vector<ParameterRange> k_ranges;   ///< A and Pi for k = (gamma1, gamma2, chi_1..chi_h)
-  double log_b_min{0.0};                  ///< log of b_min in rho (24), see resolve_b_min
+  double log_b_min{0.0};                  ///< log of b_min in rho (24), see with_resolved_b_min
   bool auto_tuned{false};                 ///< k_ranges, chi scaling, mu and b_min come from auto_tune
   std::vector<UnicycleLimits> unicycle;   ///< per agent
 
@@ -81,8 +81,8 @@ inline double pair_delta(const NavigationModel& m, std::size_t i, std::size_t j)
 double log_barrier(const NavigationModel& model, std::span<const double> factors);
 
 /// Compiles problem and design into a model. Obstacle sides marked "initial" are taken from the
-/// initial state per agent. b_min is left at 1 (log 0) until resolve_b_min (feasibility.hpp)
-/// sets it from the feasibility checks. Throws DesignError with a clear message.
+/// initial state per agent. b_min is 1 (log 0) in this draft: with_resolved_b_min (feasibility.hpp)
+/// makes the model to run from it and the feasibility checks. Throws DesignError with a clear message.
 NavigationModel compile_model(const NavigationProblem& problem, const Design& design,
                               const std::vector<UnicycleLimits>& unicycle);
 

@@ -221,10 +221,12 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
   std::vector<controller::UnicycleLimits> unicycle;
   for (const auto& r : s.robots) unicycle.push_back({r.lookahead_m, r.body.v_max_mps, r.body.omega_max_radps});
   const std::vector<double> x0 = initial_positions(s);
+  // The draft model (b_min = 1) is what the feasibility check and the tuning read; the model that
+  // runs is made from it, with b_min (and the tuning) resolved, and is const from then on.
   controller::NavigationModel model;
   try {
-    model = controller::compile_model(setup.problem, setup.design, unicycle);
-    setup.feasibility = controller::check_feasibility(model, x0, 40, s.seed);
+    const controller::NavigationModel draft = controller::compile_model(setup.problem, setup.design, unicycle);
+    setup.feasibility = controller::check_feasibility(draft, x0, 40, s.seed);
     for (const auto& e : setup.feasibility.errors) {
       errors.push_back(diagnostic(s, e.find("initial state") != std::string::npos ? "robots" : "patrol", e));
     }
@@ -239,7 +241,7 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
             " is unused: g has no columns (the targets leave no motion along the target set), so there is no chi");
       }
     }
-    controller::resolve_b_min(model, setup.feasibility);
+    model = controller::with_resolved_b_min(draft, setup.feasibility);
   } catch (const controller::DesignError& e) {
     const std::string what = e.what();
     const char* key = what.find("chi") != std::string::npos     ? "controller.chi"
@@ -258,9 +260,9 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     in.check_duration_s = std::min(20.0, s.timing.duration_s);
     in.chi_given = !s.controller.hybrid.chi.empty();
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
-    controller::apply_tuning(model, *setup.tuning);
   }
-  setup.model = std::make_shared<const controller::NavigationModel>(std::move(model));
+  setup.model = std::make_shared<const controller::NavigationModel>(
+      setup.tuning ? controller::tuned_model(model, *setup.tuning) : std::move(model));
   controller::ControllerWorkspace ws(*setup.model);
   setup.starts_in_jump_set = controller::starts_in_jump_set(*setup.model, x0, ws);
   setup.controller = make_controller(s, setup.model, setup.scaling);

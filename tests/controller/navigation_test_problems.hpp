@@ -161,9 +161,9 @@ inline NavigationProblem grid_problem(std::size_t n_agents, double spacing = 1.0
 /// "target").
 inline controller::NavigationModel compile(const NavigationProblem& p) {
   const controller::Design d = controller::build_design(p);
-  controller::NavigationModel m = controller::compile_model(p, d, std::vector<controller::UnicycleLimits>(p.n_agents));
-  controller::resolve_b_min(m, controller::check_feasibility(m, p.initial_state, 1));
-  return m;
+  const controller::NavigationModel draft =
+      controller::compile_model(p, d, std::vector<controller::UnicycleLimits>(p.n_agents));
+  return controller::with_resolved_b_min(draft, controller::check_feasibility(draft, p.initial_state, 1));
 }
 
 /// Random collision-free states near x0 (each coordinate moved by up to +-spread).

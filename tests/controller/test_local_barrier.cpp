@@ -201,7 +201,7 @@ void circle100_run(int grouped) {
   in.check_duration_s = 10.0;
   in.grouped_barrier = grouped;
   const TuningResult tuning = auto_tune(m, check_feasibility(m, p.initial_state, 5), p.initial_state, scaling, in);
-  apply_tuning(m, tuning);
+  m = tuned_model(m, tuning);
   REQUIRE(m.grouped_barrier == (grouped == 1));
   ControllerWorkspace ws(m);
   ControllerState state = initial_controller_state(m);
