@@ -77,20 +77,15 @@ std::shared_ptr<const controller::Controller> make_controller(const worlds::Scen
   controller::BaselineSettings baseline;
   baseline.task_gain = c.baseline.task_gain;
   baseline.scaling = scaling;
-  baseline.mapping = c.baseline.unicycle_map == worlds::UnicycleMap::SiToUni ? controller::UnicycleMapping::SiToUni
-                                                                               : controller::UnicycleMapping::FeedbackLinearization;
+  baseline.mapping = c.baseline.unicycle_map;
   baseline.si_to_uni_gain = c.baseline.si_to_uni_gain;
   baseline.si_to_uni_angular_limit_rad_s = c.baseline.si_to_uni_angular_limit_rad_s;
   switch (c.type) {
     case controller::ControllerType::Hybrid:
       return std::make_shared<const controller::HybridController>(std::move(model), scaling);
-    case controller::ControllerType::BarrierCertificate: {
-      controller::BarrierCertificateSettings bc;
-      bc.gamma = c.barrier_certificate.gamma;
-      bc.safety_radius_m = c.barrier_certificate.safety_radius_m;
-      bc.max_speed_mps = c.barrier_certificate.max_speed_mps;
-      return std::make_shared<const controller::BarrierCertificateController>(std::move(model), baseline, bc);
-    }
+    case controller::ControllerType::BarrierCertificate:
+      return std::make_shared<const controller::BarrierCertificateController>(std::move(model), baseline,
+                                                                              c.barrier_certificate);
     case controller::ControllerType::Orca: {
       controller::OrcaControllerSettings o;
       o.lp.time_horizon_s = c.orca.time_horizon_s;

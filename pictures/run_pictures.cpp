@@ -371,22 +371,16 @@ void RunPictures::add_legend(r::Frame& f, bool overview) const {
     item.color = r::Color::rgb8(90, 90, 90);
     f.legend.push_back(item);
   }
-  if (zero_set) {
-    r::LegendItem item{Symbol::Line, "obstacle boundary (zero set)"};
-    item.color = style_.obstacle_zero_set;
-    item.width_px = style_.obstacle_zero_set_width_px;
+  const auto dashed = [&f, k](const char* name, r::Color color, double width_px) {
+    r::LegendItem item{Symbol::Line, name};
+    item.color = color;
+    item.width_px = width_px;
     item.dash_px = 6.0 * k;
     item.gap_px = 4.0 * k;
     f.legend.push_back(item);
-  }
-  if (bound) {
-    r::LegendItem item{Symbol::Line, "workspace bound (zero set)"};
-    item.color = style_.workspace_bound;
-    item.width_px = style_.workspace_width_px;
-    item.dash_px = 6.0 * k;
-    item.gap_px = 4.0 * k;
-    f.legend.push_back(item);
-  }
+  };
+  if (zero_set) dashed("obstacle boundary (zero set)", style_.obstacle_zero_set, style_.obstacle_zero_set_width_px);
+  if (bound) dashed("workspace bound (zero set)", style_.workspace_bound, style_.workspace_width_px);
   if (style_.collision_circles) {
     r::LegendItem item{Symbol::Circle, "collision radius around P"};
     item.color = r::robot_color(0).with_alpha(0.7F);

@@ -3,6 +3,8 @@
 // obstacles, controller settings, timing, noise, ground, rendering. Units are in the names.
 // Loaded from YAML by worlds/scenario_loader.hpp (schema: docs/scenarios.md).
 
+#include "controller/barrier_certificate.hpp"
+#include "controller/baseline_controllers.hpp"
 #include "controller/command_scaling.hpp"
 #include "controller/controller.hpp"
 #include "controller/navigation_problem.hpp"
@@ -75,10 +77,9 @@ struct ExplicitDesignSpec {
 using ControllerType = controller::ControllerType;
 
 /// How a baseline maps its single-integrator velocity of P to (v, w).
-enum class UnicycleMap {
-  FeedbackLinearization,  ///< (26) with the robot's lookahead L_i, as the hybrid controller does
-  SiToUni,                ///< the Robotarium's si_to_uni_dynamics: v = k u.e, w = w_lim atan2(u.n, v) / (pi/2)
-};
+/// How the baselines turn P's velocity into (v, w): (26) with the robot's lookahead L_i, as the
+/// hybrid controller does, or the Robotarium's si_to_uni_dynamics (controller.baseline.unicycle_map).
+using UnicycleMap = controller::UnicycleMapping;
 
 /// Settings shared by the baseline controllers (barrier certificates, ORCA).
 struct BaselineSpec {
@@ -88,12 +89,9 @@ struct BaselineSpec {
   double si_to_uni_angular_limit_rad_s{3.141592653589793};  ///< si_to_uni: w_lim (rad/s)
 };
 
-/// The Robotarium's barrier certificates (controller.barrier_certificate).
-struct BarrierCertificateSpec {
-  double gamma{100.0};           ///< class-K gain: -2 dx.du <= gamma h^3 (1/(s m^4) for pairs)
-  double safety_radius_m{0.15};  ///< r in h_ij = |x_i - x_j|^2 - r^2: the least centre distance
-  double max_speed_mps{0.2};     ///< the octagon inscribed in |u_i| <= max_speed bounds each P's velocity
-};
+/// The Robotarium's barrier certificates (controller.barrier_certificate: gamma, safety_radius_m,
+/// max_speed_mps; the solver's own tolerances keep their defaults).
+using BarrierCertificateSpec = controller::BarrierCertificateSettings;
 
 /// ORCA (controller.orca).
 struct OrcaSpec {

@@ -89,16 +89,23 @@ using FieldTable = std::vector<Field<T>>;
 
 /// Field builders: the key, the accessor, the unit, the range and the doc line.
 template <class T>
-Field<T> number_field(std::string_view key, std::function<double&(T&)> get, std::string_view unit, FieldRange range,
-                      std::string_view doc, std::string_view default_text = {}) {
+Field<T> make_field(std::string_view key, FieldType type, std::string_view unit, FieldRange range, std::string_view doc,
+                    std::string_view default_text = {}) {
   Field<T> f;
   f.key = key;
-  f.type = FieldType::Number;
-  f.number = std::move(get);
+  f.type = type;
   f.unit = unit;
   f.range = range;
   f.doc = doc;
   f.default_text = default_text;
+  return f;
+}
+
+template <class T>
+Field<T> number_field(std::string_view key, std::function<double&(T&)> get, std::string_view unit, FieldRange range,
+                      std::string_view doc, std::string_view default_text = {}) {
+  Field<T> f = make_field<T>(key, FieldType::Number, unit, range, doc, default_text);
+  f.number = std::move(get);
   return f;
 }
 
@@ -112,14 +119,8 @@ Field<T> angle_field(std::string_view key, std::function<double&(T&)> get, std::
 template <class T>
 Field<T> optional_field(std::string_view key, std::function<std::optional<double>&(T&)> get, std::string_view unit,
                         FieldRange range, std::string_view doc, std::string_view default_text) {
-  Field<T> f;
-  f.key = key;
-  f.type = FieldType::OptionalNumber;
+  Field<T> f = make_field<T>(key, FieldType::OptionalNumber, unit, range, doc, default_text);
   f.optional = std::move(get);
-  f.unit = unit;
-  f.range = range;
-  f.doc = doc;
-  f.default_text = default_text;
   f.emitted = [g = f.optional](const T& t) { return g(const_cast<T&>(t)).has_value(); };
   return f;
 }
@@ -127,49 +128,31 @@ Field<T> optional_field(std::string_view key, std::function<std::optional<double
 template <class T>
 Field<T> integer_field(std::string_view key, std::function<int&(T&)> get, std::string_view unit, FieldRange range,
                        std::string_view doc, std::string_view default_text = {}) {
-  Field<T> f;
-  f.key = key;
-  f.type = FieldType::Integer;
+  Field<T> f = make_field<T>(key, FieldType::Integer, unit, range, doc, default_text);
   f.integer = std::move(get);
-  f.unit = unit;
-  f.range = range;
-  f.doc = doc;
-  f.default_text = default_text;
   return f;
 }
 
 template <class T>
 Field<T> boolean_field(std::string_view key, std::function<bool&(T&)> get, std::string_view doc) {
-  Field<T> f;
-  f.key = key;
-  f.type = FieldType::Boolean;
+  Field<T> f = make_field<T>(key, FieldType::Boolean, {}, {}, doc);
   f.boolean = std::move(get);
-  f.doc = doc;
   return f;
 }
 
 template <class T>
 Field<T> text_field(std::string_view key, std::function<std::string&(T&)> get, std::string_view doc,
                     std::string_view default_text = {}) {
-  Field<T> f;
-  f.key = key;
-  f.type = FieldType::Text;
+  Field<T> f = make_field<T>(key, FieldType::Text, {}, {}, doc, default_text);
   f.text = std::move(get);
-  f.doc = doc;
-  f.default_text = default_text;
   return f;
 }
 
 template <class T>
 Field<T> pair_field(std::string_view key, std::function<std::array<double*, 2>(T&)> get, std::string_view unit,
                     FieldRange range, std::string_view doc) {
-  Field<T> f;
-  f.key = key;
-  f.type = FieldType::Pair;
+  Field<T> f = make_field<T>(key, FieldType::Pair, unit, range, doc);
   f.pair = std::move(get);
-  f.unit = unit;
-  f.range = range;
-  f.doc = doc;
   return f;
 }
 
@@ -177,12 +160,8 @@ Field<T> pair_field(std::string_view key, std::function<std::array<double*, 2>(T
 template <class T>
 Field<T> custom_field(std::string_view key, std::string_view type, std::string_view doc,
                       std::string_view default_text = {}, bool required = false) {
-  Field<T> f;
-  f.key = key;
-  f.type = FieldType::Custom;
+  Field<T> f = make_field<T>(key, FieldType::Custom, {}, {}, doc, default_text);
   f.custom_type = type;
-  f.doc = doc;
-  f.default_text = default_text;
   f.required = required;
   return f;
 }
@@ -237,13 +216,10 @@ std::string_view name_of(E value) {
 /// A Choice field over an enum member.
 template <class T, class E>
 Field<T> choice_field(std::string_view key, std::function<E&(T&)> get, std::string_view doc) {
-  Field<T> f;
-  f.key = key;
-  f.type = FieldType::Choice;
+  Field<T> f = make_field<T>(key, FieldType::Choice, {}, {}, doc);
   f.choices = enum_names<E>();
   f.get_choice = [get](const T& t) { return static_cast<std::size_t>(get(const_cast<T&>(t))); };
   f.set_choice = [get](T& t, std::size_t i) { get(t) = static_cast<E>(i); };
-  f.doc = doc;
   return f;
 }
 
