@@ -1,11 +1,11 @@
 #include "engine/robustness.hpp"
 
+#include "controller/number_text.hpp"
 #include "engine/noise_streams.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 namespace hybridnav::engine {
 
@@ -51,11 +51,8 @@ void schedule_pushes(const worlds::Scenario& s, robots::PhysicsWorld& world) {
 }
 
 std::string push_detail(const robots::ChassisPush& p) {
-  std::ostringstream os;
-  os.precision(6);
-  os << "robot " << p.robot + 1 << ": impulse (" << p.impulse_x_Ns << ", " << p.impulse_y_Ns << ") N s ("
-     << (p.random ? "random" : "scripted") << ")";
-  return os.str();
+  return "robot " + std::to_string(p.robot + 1) + ": impulse (" + controller::significant_text(p.impulse_x_Ns, 6) + ", " +
+         controller::significant_text(p.impulse_y_Ns, 6) + ") N s (" + (p.random ? "random" : "scripted") + ")";
 }
 
 void SlipMonitor::sample(std::size_t robot, const robots::RobotState& st) {

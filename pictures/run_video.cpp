@@ -1,5 +1,7 @@
 #include "pictures/run_video.hpp"
 
+#include "controller/number_text.hpp"
+
 #include <unistd.h>
 
 #include <array>
@@ -26,12 +28,7 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+std::string number(double v) { return controller::shortest_text(v); }
 
 // SIGPIPE ignored while writing into ffmpeg (a failed write is reported instead), restored after.
 class IgnoreSigpipe {
