@@ -198,11 +198,13 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   std::size_t f = 0;
   const std::size_t w_count = m.obstacle_names.size();
   if (m.barrier == BarrierKind::Local) {
-    std::fill(ws.log_b_group.begin(), ws.log_b_group.end(), 0.0);
-    local_obstacle_factors(m, x, ws, e, log_b, ws.log_b_group);
+    // b per group is summed only when the model uses it (grouped_barrier).
+    const std::span<double> log_b_group = m.grouped_barrier ? std::span<double>(ws.log_b_group) : std::span<double>();
+    std::fill(log_b_group.begin(), log_b_group.end(), 0.0);
+    local_obstacle_factors(m, x, ws, e, log_b, log_b_group);
     ws.grid.build(x, m.local_cutoff_m);
     ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
-      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b, ws.log_b_group);
+      local_pair_factor(m, x, i, j, pair_index(m, i, j), ws.grad_log_b, e, log_b, log_b_group);
     });
   } else if (w_count > 0) {
     const auto orow = m.obstacles.jacobian_rows();

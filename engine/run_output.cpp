@@ -234,21 +234,21 @@ void CsvWriter::separator() {
 CsvWriter& CsvWriter::add(double v) {
   separator();
   if (capture_) capture_->values.push_back(v);
-  if (file_ || text_) line_ += format_number(v);
+  if (writes_text()) line_ += format_number(v);
   return *this;
 }
 
 CsvWriter& CsvWriter::add(std::size_t v) {
   separator();
   if (capture_) capture_->values.push_back(static_cast<double>(v));
-  if (file_ || text_) line_ += std::to_string(v);
+  if (writes_text()) line_ += std::to_string(v);
   return *this;
 }
 
 CsvWriter& CsvWriter::add(std::string_view text) {
   separator();
   if (capture_) capture_->values.push_back(std::numeric_limits<double>::quiet_NaN());
-  if (file_ || text_) line_ += csv_field(text);
+  if (writes_text()) line_ += csv_field(text);
   return *this;
 }
 

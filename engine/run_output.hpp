@@ -90,6 +90,7 @@ class CsvWriter {
  private:
   void separator();
   void write_header(const std::vector<std::string>& columns);
+  bool writes_text() const { return file_ || text_ != nullptr; }  // a file or a string receives the rows
   std::ofstream out_;
   std::string* text_{nullptr};
   std::filesystem::path path_;
