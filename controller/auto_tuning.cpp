@@ -199,6 +199,7 @@ NavigationModel tuned_model(const NavigationModel& model, const TuningResult& r)
   m.hybrid.b_min_value = std::exp(r.log_b_min);
   m.log_b_min = r.log_b_min;
   m.grouped_barrier = r.grouped_barrier;
+  m.hybrid.chi_arrival_distance_m = r.chi_arrival_distance_m;
   m.auto_tuned = true;
   return m;
 }
@@ -209,6 +210,7 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
                       const CommandScaling& scaling, const TuningInputs& in) {
   TuningResult r;
   r.grouped_barrier = model.grouped_barrier;
+  r.chi_arrival_distance_m = model.hybrid.chi_arrival_distance_m;
   const NavigationModel& m = model;
   const double v = in.patrol_speed_mps;
 
@@ -337,13 +339,24 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
                             " m of V), the other columns 0: all robots patrol at one angular rate and never queue");
       } else {
         r.chi_scaling = ChiScaling::ArriveThenPatrol;
+        // d0 at least the largest contact distance r_i + r_j: a robot that a neighbour holds off its
+        // curve sits about that far from it and still patrols at half speed, so a queue's leading
+        // robot, not yet arrived, does not stall the robots behind it.
+        double contact = 0.0;
+        for (double radius : m.radii_m) contact = std::max(contact, 2.0 * radius);
+        std::string arrival = "d0 = " + fmt(r.chi_arrival_distance_m) + " m as written";
+        if (!in.arrival_distance_given && contact > r.chi_arrival_distance_m) {
+          r.chi_arrival_distance_m = contact;
+          arrival = "d0 = " + fmt(contact) + " m, the largest contact distance r_i + r_j (a robot held off its curve by "
+                    "a neighbour still patrols at half speed, so it does not stall a queue behind it)";
+        }
         const double k = chi_gain * v;
         for (std::size_t c = 0; c < m.h; ++c) chi.push_back(ParameterRange{-100.0 * k, 100.0 * k, k, 1.0, k});
         r.reasons.push_back("chi: chi_mode arrive_then_patrol, every column " + fmt(k) + " = " + fmt(v) +
                               " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" + fmt(log_b_typical0 / std::log(10.0)) +
                             " at the start: robots on their curves move at equal speeds, " + fmt(v) +
                             " m/s where b is its value at the start, and slower until they have arrived, so that "
-                            "robots arriving side by side do not queue");
+                            "robots arriving side by side do not queue; " + arrival);
       }
     }
   }
@@ -421,14 +434,15 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
   return r;
 }
 
-// The better of two tunings: a passing last check first, then the smaller V at its end.
-bool better(const TuningResult& a, const TuningResult& b) {
-  const TuningCheck& ca = a.checks.back();
-  const TuningCheck& cb = b.checks.back();
-  if (ca.passed != cb.passed) return ca.passed;
-  const double va = std::max(ca.V_end, 1e-4), vb = std::max(cb.V_end, 1e-4);
-  if (va != vb) return va < vb;
-  return ca.mean_speed_mps > cb.mean_speed_mps;
+// b per group unless the team's check is clearly better: it passes where the group's fails, ends
+// at under half the group's V, or both arrive and the team patrols faster. When the check cannot tell them apart (no factor near during
+// it), b per group never slows a robot for a pair it is not part of.
+bool group_preferred(const TuningResult& group, const TuningResult& team) {
+  const TuningCheck& cg = group.checks.back();
+  const TuningCheck& ct = team.checks.back();
+  if (cg.passed != ct.passed) return cg.passed;
+  if (cg.V_end < 1e-4 && ct.V_end < 1e-4) return cg.mean_speed_mps >= ct.mean_speed_mps;  // both arrived: the faster patrol
+  return !(std::max(ct.V_end, 1e-4) < 0.5 * std::max(cg.V_end, 1e-4));
 }
 
 }  // namespace
@@ -439,12 +453,12 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
   whole.grouped_barrier = in.grouped_barrier == 1 && model.barrier == BarrierKind::Local && model.n_groups > 0;
   TuningResult r = tune_for(whole, report, x0, scaling, in);
   if (model.barrier != BarrierKind::Local || model.n_groups < 2 || in.grouped_barrier >= 0) return r;
-  // The local barrier also tries b per robot group (docs/controller.md, "Grouped local barrier")
-  // and keeps the one whose check ends better.
+  // The local barrier also tries b per robot group (docs/controller.md, "b per robot group") and
+  // keeps it unless the team's check is clearly better.
   NavigationModel grouped = model;
   grouped.grouped_barrier = true;
   TuningResult g = tune_for(grouped, report, x0, scaling, in);
-  TuningResult& chosen = better(g, r) ? g : r;
+  TuningResult& chosen = group_preferred(g, r) ? g : r;
   const TuningResult& other = &chosen == &g ? r : g;
   chosen.reasons.push_back(std::string("barrier: b ") +
                            (chosen.grouped_barrier ? "per robot group (each group's block of f uses b_G, the product of the factors that touch it)"
@@ -452,8 +466,7 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
                            ": its check run ended at V = " + fmt(chosen.checks.back().V_end) + " against V = " +
                            fmt(other.checks.back().V_end) + " with b " +
                            (other.grouped_barrier ? "per robot group" : "of the whole team") +
-                           (chosen.grouped_barrier ? " (no scenario key asks for it yet: these values with tuning: manual "
-                                                     "run b of the whole team)"
+                           (chosen.grouped_barrier ? " (controller.local_barrier.scope: group asks for it with tuning: manual)"
                                                    : ""));
   return chosen;
 }

@@ -24,6 +24,7 @@ struct TuningInputs {
   /// Local barrier: -1 tries b of the whole team and b per robot group and keeps the better
   /// check; 0 or 1 takes the one (1: per group).
   int grouped_barrier{-1};
+  bool arrival_distance_given{false};  ///< the scenario wrote controller.chi_arrival_distance_m
 };
 
 /// The outcome of the short check run.
@@ -47,6 +48,7 @@ struct TuningResult {
   double mu{0.01};
   double log_b_min{0.0};
   bool grouped_barrier{false};           ///< local barrier: each robot group moves with its own b_G
+  double chi_arrival_distance_m{0.05};   ///< d0 of arrive_then_patrol (m)
   std::vector<std::string> reasons;      ///< one line per derived value
   std::vector<TuningCheck> checks;       ///< every check run, the last one decides
 };

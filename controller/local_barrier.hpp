@@ -31,6 +31,22 @@ inline Saturation saturation(double t) {
   return {0.5 + 0.5 * r, r1, 2.0 * r2};
 }
 
+/// b per group: the weight y of one near factor (saturation sigma in (0, 1)) on the patrol term of
+/// a robot whose patrol velocity is v, the factor's gradient in that robot's coordinates being g:
+/// 1 while the patrol opens the factor, sigma^2 once it closes it with approach cosine u >= sigma,
+/// a C^1 step between (so a closing patrol moves at most O(sigma) toward contact); sigma^2 for v = 0.
+inline double patrol_yield(double sigma, double gx, double gy, double vx, double vy) {
+  if (!(sigma < 1.0)) return 1.0;
+  const double s2 = sigma * sigma;
+  const double norm = std::hypot(gx, gy) * std::hypot(vx, vy);
+  if (!(norm > 0.0)) return s2;
+  const double u = -(gx * vx + gy * vy) / norm;  // > 0: the patrol closes the factor
+  if (u <= 0.0) return 1.0;
+  const double t = u / sigma;
+  if (t >= 1.0) return s2;
+  return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t));
+}
+
 /// A uniform grid over the robots' bounding box, rebuilt every tick, whose cells are at least
 /// as wide as the largest interaction distance: every pair closer than that lies in the same or
 /// adjacent cells. Sized once for N robots; build and the pair scan never allocate.

@@ -21,6 +21,7 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       row_distance2(m.s),
       eta_direction(m.n),
       log_b_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      log_yield_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       grid(m.barrier == BarrierKind::Local ? m.n_agents : 0) {}
 
 namespace {
@@ -112,6 +113,60 @@ inline std::size_t pair_index(const NavigationModel& m, std::size_t i, std::size
   return n * m.obstacle_names.size() + i * (2 * n - i - 1) / 2 + (j - i - 1);
 }
 
+// b per group: log Y_G, the barrier weight of each group's patrol term g chi (instead of b_G^2):
+// for a near factor with a robot outside G, patrol_yield of G's patrol velocity; for a pair
+// inside G, sigma^2 as in b_G^2. The patrol of the robot that closes a near pair yields; the one
+// that opens it does not. ws.h - ws.fb is the patrol velocity (before gamma1).
+void local_patrol_yield(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws) {
+  std::fill(ws.log_yield_group.begin(), ws.log_yield_group.end(), 0.0);
+  const auto patrol = [&](std::size_t i, double& vx, double& vy) {
+    vx = ws.h[2 * i] - ws.fb[2 * i];
+    vy = ws.h[2 * i + 1] - ws.fb[2 * i + 1];
+  };
+  const std::size_t w_count = m.obstacle_names.size();
+  if (w_count > 0) {
+    const auto orow = m.obstacles.jacobian_rows();
+    const auto ocol = m.obstacles.jacobian_cols();
+    for (std::size_t i = 0; i < m.n_agents; ++i) {
+      m.obstacles.evaluate(x.subspan(2 * i, 2), ws.obstacle_values, ws.obstacle_jac);
+      double vx = 0.0, vy = 0.0;
+      patrol(i, vx, vy);
+      for (std::size_t w = 0; w < w_count; ++w) {
+        const double sign = m.obstacle_sign[i * w_count + w];
+        const double value = std::max(sign * ws.obstacle_values[w], kFactorFloor);
+        const double sigma = saturation(value / m.obstacle_delta[i * w_count + w]).value;
+        if (!(sigma < 1.0)) continue;
+        double gx = 0.0, gy = 0.0;
+        for (std::size_t z = 0; z < ws.obstacle_jac.size(); ++z) {
+          if (orow[z] != w) continue;
+          (ocol[z] == 0 ? gx : gy) += sign * ws.obstacle_jac[z];
+        }
+        ws.log_yield_group[m.robot_group[i]] += std::log(patrol_yield(sigma, gx, gy, vx, vy));
+      }
+    }
+  }
+  ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
+    const double dx = x[2 * i] - x[2 * j];
+    const double dy = x[2 * i + 1] - x[2 * j + 1];
+    const double r = m.radii_m[i] + m.radii_m[j];
+    const double delta = pair_delta(m, i, j);
+    const double raw = dx * dx + dy * dy - r * r;
+    if (raw >= delta) return;
+    const double sigma = saturation(std::max(raw, kFactorFloor) / delta).value;
+    if (!(sigma < 1.0)) return;
+    const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
+    if (gi == gj) {
+      ws.log_yield_group[gi] += 2.0 * std::log(sigma);
+      return;
+    }
+    double vx = 0.0, vy = 0.0;
+    patrol(i, vx, vy);
+    ws.log_yield_group[gi] += std::log(patrol_yield(sigma, dx, dy, vx, vy));
+    patrol(j, vx, vy);
+    ws.log_yield_group[gj] += std::log(patrol_yield(sigma, -dx, -dy, vx, vy));
+  });
+}
+
 // The local barrier's field, group by group: block G of f is (23) with b replaced by b_G, the
 // product of the saturated factors that touch G, f_G = gamma1 b_G^2 h_G - gamma2 a grad_G(a / b_G)
 // (grad_G log b_G is block G of grad log b: the factors that do not touch G do not depend on its
@@ -128,7 +183,10 @@ void local_group_field(const NavigationModel& m, std::span<const double> k, doub
     lb_max = std::max(lb_max, v);
     lb_min = std::min(lb_min, v);
   }
-  const double u1 = log_g1 + 2.0 * lb_max;
+  double ly_max = -std::numeric_limits<double>::infinity();
+  for (double v : ws.log_yield_group) ly_max = std::max(ly_max, v);
+  const bool yield = m.h > 0;
+  const double u1 = log_g1 + (yield ? std::max(2.0 * lb_max, ly_max) : 2.0 * lb_max);
   const double u2 = log_g2 - lb_min;
   e.log_gamma1_b2 = u1;
   e.log_barrier_scale = u2;
@@ -140,11 +198,12 @@ void local_group_field(const NavigationModel& m, std::span<const double> k, doub
     const double c1 = std::exp(log_g1 + 2.0 * lb - S);
     const double c2 = a > 0.0 ? std::exp(log_g2 - lb - S) : 0.0;
     const double w2 = std::exp(-lb - M);
+    const double cp = yield ? std::exp(log_g1 + ws.log_yield_group[m.robot_group[i]] - S) : c1;
     for (std::size_t q = 2 * i; q < 2 * i + 2; ++q) {
       const double d = ws.grad_a[q] - a * ws.grad_log_b[q];
       grad_a_dot_d_scaled += ws.grad_a[q] * d * w2;
       ws.eta_direction[q] = d;
-      ws.f_hat[q] = c1 * ws.h[q] - c2 * a * d;
+      ws.f_hat[q] = yield ? c1 * ws.fb[q] + cp * (ws.h[q] - ws.fb[q]) - c2 * a * d : c1 * ws.h[q] - c2 * a * d;
     }
   }
   e.f_log_scale = S;
@@ -278,6 +337,7 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   e.p_lambda_p = plp;
 
   if (m.barrier == BarrierKind::Local && m.grouped_barrier && ws.log_b_group.size() == m.n_groups && m.n_groups > 0) {
+    if (m.h > 0) local_patrol_yield(m, x, ws);
     local_group_field(m, k, a, plp, log_b, ws, e);
     return e;
   }

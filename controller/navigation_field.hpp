@@ -19,6 +19,7 @@ struct FieldWorkspace {
   std::vector<double> row_distance2;  ///< ArriveThenPatrol: p_r^2 / |grad p_r|^2 per target row (m^2)
   std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
   std::vector<double> log_b_group;    ///< local barrier: log b_G of each robot group
+  std::vector<double> log_yield_group;  ///< b per group: log Y_G, the barrier weight of G's patrol term
   NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
 };
 

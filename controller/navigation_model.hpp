@@ -47,7 +47,9 @@ struct NavigationModel {
   /// each group's block of f uses b_G, the product of the factors that touch the group).
   std::vector<std::uint32_t> robot_group;
   std::vector<std::uint32_t> row_group;   ///< the group of each target row's robots
-  bool grouped_barrier{false};            ///< local barrier: each group's block of f uses its own b_G (tuning: auto chooses)
+  /// Local barrier: each group's block of f uses its own b_G, and its patrol term yields
+  /// (docs/controller.md, "b per robot group"); controller.local_barrier.scope or tuning: auto.
+  bool grouped_barrier{false};
   std::size_t n_groups{0};
 
   HybridSettings hybrid;                  ///< mu, dwell, tolerances, chi scaling

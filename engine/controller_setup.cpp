@@ -246,6 +246,9 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     throw worlds::ScenarioError(errors);
   }
   setup.scaling = s.controller.scaling;
+  // b per robot group as written (tuning: manual); tuning: auto decides it below unless written.
+  model.grouped_barrier = model.barrier == controller::BarrierKind::Local && model.n_groups > 0 &&
+                          s.controller.local_barrier.scope == worlds::LocalBarrierScope::Group;
   if (auto_tuning) {
     controller::TuningInputs in;
     double v_min = std::numeric_limits<double>::infinity();
@@ -254,6 +257,10 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     in.control_period_s = s.timing.control_period_s;
     in.check_duration_s = std::min(20.0, s.timing.duration_s);
     in.chi_given = !s.controller.hybrid.chi.empty();
+    in.grouped_barrier = s.controller.local_barrier.scope == worlds::LocalBarrierScope::Auto    ? -1
+                         : s.controller.local_barrier.scope == worlds::LocalBarrierScope::Group ? 1
+                                                                                                 : 0;
+    in.arrival_distance_given = s.locations.count("controller.chi_arrival_distance_m") > 0;
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
   }
   setup.model = std::make_shared<const controller::NavigationModel>(

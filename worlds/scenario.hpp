@@ -106,6 +106,13 @@ struct OrcaSpec {
 /// How the barrier combines its factors (controller.barrier).
 using BarrierKind = controller::BarrierKind;
 
+/// Which b each robot's block of the local barrier's field uses (controller.local_barrier.scope).
+enum class LocalBarrierScope {
+  Auto,   ///< tuning: auto chooses by its check runs; tuning: manual takes Team
+  Team,   ///< b of the whole team (the paper's field with the local b)
+  Group,  ///< b_G per robot group, and each group's patrol yields to the robots it closes in on
+};
+
 /// The local barrier's deltas (controller.local_barrier); unset values come from the margin.
 struct LocalBarrierSpec {
   /// Distance beyond contact at which a factor stops counting (m); unset: 2 v_max (15 T), the
@@ -113,6 +120,7 @@ struct LocalBarrierSpec {
   std::optional<double> margin_m;
   std::optional<double> pair_delta_m2;          ///< delta of every pair factor (m^2); unset: from the margin
   std::map<std::string, double> obstacle_delta; ///< per obstacle name, in its polynomial's units
+  LocalBarrierScope scope{LocalBarrierScope::Auto};
 };
 
 /// Where the hybrid controller's A, k(0), b_min and mu come from (controller.tuning).

@@ -94,7 +94,8 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
       out << YAML::EndMap;
     } else if (key == "local_barrier") {
       const LocalBarrierSpec& lb = c.local_barrier;
-      if (h.barrier != controller::BarrierKind::Local && !lb.margin_m && !lb.pair_delta_m2 && lb.obstacle_delta.empty()) {
+      if (h.barrier != controller::BarrierKind::Local && !lb.margin_m && !lb.pair_delta_m2 && lb.obstacle_delta.empty() &&
+          lb.scope == LocalBarrierScope::Auto) {
         return;
       }
       out << YAML::Key << "local_barrier" << YAML::Value;

@@ -438,6 +438,12 @@ const FieldTable<LocalBarrierSpec>& local_barrier_fields() {
       optional_field<L>("pair_delta_m2", FIELD_REF(L, pair_delta_m2), "m^2", positive(),
                         "delta of every pair factor \\|x_i - x_j\\|^2 - (r_i + r_j)^2",
                         "(r_i + r_j + margin)^2 - (r_i + r_j)^2"),
+      choice_field<L, LocalBarrierScope>(
+          "scope", FIELD_REF(L, scope),
+          "`team`: one b for the whole team; `group`: each robot group (robots tied by a target row) moves with "
+          "b_G of the factors that touch it, and its patrol slows only for the near robots it closes in on "
+          "(docs/controller.md, \"b per robot group\"); `auto`: `tuning: auto` chooses by its check runs, "
+          "`tuning: manual` takes `team`"),
       custom_field<L>("obstacle_delta", "map",
                       "`{obstacle name: delta}` in the obstacle polynomial's units; default: lines margin \\|grad s\\|, "
                       "circles s at margin from the boundary on the free side, other polynomials margin x the median "

@@ -187,10 +187,90 @@ TEST_CASE("grouped local barrier: groups follow the target rows, l = grad V . f 
   CHECK(distinct > 10);
 }
 
+TEST_CASE("patrol yield: 1 while the patrol opens a factor, sigma^2 head-on, C^1 and monotone in between",
+          "[local_barrier]") {
+  for (double sigma : {0.05, 0.3, 0.7, 0.95}) {
+    const double s2 = sigma * sigma;
+    CHECK(patrol_yield(sigma, 1.0, 0.0, 1.0, 0.0) == 1.0);              // moving along grad h: opens
+    CHECK(patrol_yield(sigma, 1.0, 0.0, 0.0, 2.0) == 1.0);              // tangential (u = 0)
+    CHECK(patrol_yield(sigma, 1.0, 0.0, -1.0, 0.0) == Approx(s2));      // head-on
+    CHECK(patrol_yield(sigma, 1.0, 0.0, 0.0, 0.0) == Approx(s2));       // no patrol velocity
+    CHECK(patrol_yield(1.0, 1.0, 0.0, -1.0, 0.0) == 1.0);               // beyond delta
+    // y at approach cosine u: a patrol velocity at angle acos(-u) to grad h = (1, 0).
+    const auto y_at = [&](double u) { return patrol_yield(sigma, 1.0, 0.0, -u, std::sqrt(std::max(0.0, 1.0 - u * u))); };
+    double previous = 1.0;
+    for (double u = 0.0; u <= 1.0; u += 1e-3) {
+      const double y = y_at(u);
+      CHECK(y >= s2 - 1e-15);
+      CHECK(y <= 1.0);
+      CHECK(y <= previous + 1e-15);  // more head-on never yields less
+      CHECK(u * y <= sigma + 1e-12);  // the closing rate u y stays within sigma: O(h) near contact
+      previous = y;
+    }
+    // C^1: the one-sided slopes at the ends of the step (u = 0 and u = sigma) vanish like the
+    // constant pieces' beside them.
+    const double eps = 1e-7 * sigma;
+    CHECK(std::abs(y_at(eps) - 1.0) / eps < 1e-4 / (sigma * sigma));
+    CHECK(std::abs(y_at(sigma) - y_at(sigma - eps)) / eps < 1e-4 / (sigma * sigma));
+    CHECK(y_at(sigma) == Approx(s2));
+    CHECK(y_at(0.5 * sigma) == Approx(s2 + 0.5 * (1.0 - s2)));  // the step's midpoint
+  }
+}
+
+TEST_CASE("b per group: the robot whose patrol closes a near pair yields, the one ahead keeps its speed; Y_G from "
+          "the grid equals all pairs",
+          "[local_barrier]") {
+  // 8 robots on V (the unit circle): robots 1 and 2 0.3 m apart (below the pair's delta at margin
+  // 0.3 m), the others 0.9 m apart and farther than the margin from both.
+  NavigationProblem p = circle_patrol(8, 0.45, 5);
+  NavigationModel m = compile_local(p, 0.3);
+  m.grouped_barrier = true;
+  m.hybrid.chi_scaling = ChiScaling::UnitSpeed;
+  FieldWorkspace ws(m);
+  std::vector<double> x(m.n);
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    const double a = i == 0 ? 0.0 : i == 1 ? 0.3 : 1.2 + 0.896 * static_cast<double>(i - 2);
+    x[2 * i] = std::cos(a);
+    x[2 * i + 1] = std::sin(a);
+  }
+  std::vector<double> k(m.k_ranges.size(), 1.0);
+  const FieldEvaluation e = evaluate_field(m, x, k, ws);
+  std::vector<double> f(m.n);
+  field_velocity(e, ws, f);
+  // The patrol's sense along the circle: robot 1 moves toward robot 2 (ahead) or away from it.
+  const double v1x = ws.h[0] - ws.fb[0], v1y = ws.h[1] - ws.fb[1];
+  const bool one_closes = (x[2] - x[0]) * v1x + (x[3] - x[1]) * v1y > 0.0;
+  const double s1 = std::hypot(f[0], f[1]), s2 = std::hypot(f[2], f[3]), free_speed = std::hypot(f[8], f[9]);
+  INFO("speeds " << s1 << " " << s2 << " free " << free_speed);
+  REQUIRE(free_speed > 0.0);
+  const double behind = one_closes ? s1 : s2, ahead = one_closes ? s2 : s1;
+  CHECK(ahead == Approx(free_speed).epsilon(1e-9));  // the robot ahead is not slowed
+  CHECK(behind < 0.5 * free_speed);                    // the one behind yields (sigma^2 on its patrol)
+
+  // Y_G against an all-pairs reference on crowded random states.
+  const auto states = test::random_free_states(m, p.initial_state, 0.5, 20, 3);
+  for (const auto& xs : states) {
+    evaluate_field(m, xs, k, ws);
+    std::vector<double> ref(m.n_groups, 0.0);
+    for (std::size_t i = 0; i < m.n_agents; ++i) {
+      for (std::size_t j = i + 1; j < m.n_agents; ++j) {
+        const double dx = xs[2 * i] - xs[2 * j], dy = xs[2 * i + 1] - xs[2 * j + 1];
+        const double r = m.radii_m[i] + m.radii_m[j];
+        const double sigma = saturation((dx * dx + dy * dy - r * r) / pair_delta(m, i, j)).value;
+        if (!(sigma < 1.0)) continue;
+        ref[m.robot_group[i]] += std::log(patrol_yield(sigma, dx, dy, ws.h[2 * i] - ws.fb[2 * i], ws.h[2 * i + 1] - ws.fb[2 * i + 1]));
+        ref[m.robot_group[j]] += std::log(patrol_yield(sigma, -dx, -dy, ws.h[2 * j] - ws.fb[2 * j], ws.h[2 * j + 1] - ws.fb[2 * j + 1]));
+      }
+    }
+    for (std::size_t g = 0; g < m.n_groups; ++g) CHECK(ws.log_yield_group[g] == Approx(ref[g]).margin(1e-12));
+  }
+}
+
 namespace {
 
 // 100 robots on one circle from near their own angles, tuned as controller.tuning: auto with b of
-// the whole team (grouped 0) or per robot group (1), stepped at 33 ms until V < 1e-4 or 600 s.
+// the whole team (grouped 0) or per robot group (1), stepped at 33 ms as unicycles (P 0.1 m ahead,
+// each (v, w) held over the period) until V < 1e-4 or 600 s.
 void circle100_run(int grouped) {
   const NavigationProblem p = circle_patrol(100, 0.45, 3);
   NavigationModel m = compile_local(p, 0.198);
@@ -222,10 +302,22 @@ void circle100_run(int grouped) {
         in_jump_set(m, cmd.field, state.k)) {
       ++flow_violations;
     }
+    // Each robot's unicycle (v, w) held over the period and integrated exactly (arcs), as the
+    // sampled kinematic loop does; P sits L ahead of the axle.
     for (std::size_t i = 0; i < m.n_agents; ++i) {
-      x[2 * i] += cmd.u[2 * i] * period;
-      x[2 * i + 1] += cmd.u[2 * i + 1] * period;
-      headings[i] = std::atan2(cmd.u[2 * i + 1], cmd.u[2 * i]);
+      const double L = m.unicycle[i].lookahead_m, th = headings[i];
+      const double v = cmd.unicycle[i].v_mps, w = cmd.unicycle[i].omega_radps, th1 = th + w * period;
+      double cx = x[2 * i] - L * std::cos(th), cy = x[2 * i + 1] - L * std::sin(th);
+      if (std::abs(w) > 1e-9) {
+        cx += v / w * (std::sin(th1) - std::sin(th));
+        cy += v / w * (std::cos(th) - std::cos(th1));
+      } else {
+        cx += v * period * std::cos(th);
+        cy += v * period * std::sin(th);
+      }
+      headings[i] = th1;
+      x[2 * i] = cx + L * std::cos(th1);
+      x[2 * i + 1] = cy + L * std::sin(th1);
     }
     barrier_factors(m, x, factors);
     for (double f : factors) sign_changes += f > 0 ? 0 : 1;

@@ -117,3 +117,34 @@ TEST_CASE("tuning: auto arrives, then patrols: the ring between two discs and 10
     for (std::size_t i = 0; i < lpm.size(); ++i) CHECK(std::abs(lpm[i].get<double>()) > 0.3);
   }
 }
+
+TEST_CASE("the scaling gallery's circles, 20 to 100 robots from a jittered grid, converge and patrol with tuning: auto",
+          "[tuning][kinematic][scaling]") {
+  // docs/scaling.md: before b per group with the patrol yield (and d0 at the contact distance)
+  // these ended at V = 1.2e-4, 16 and 670 with robots queued off the circle.
+  for (const char* name : {"circle20", "circle50", "circle100"}) {
+    INFO(name);
+    const auto out = fresh_dir(std::string("scaling-") + name);
+    REQUIRE(run(load(std::string("../scaling/") + name + ".yaml", {"snapshots.times_s=[]"}), engine::RunMode::Kinematic,
+                out).ok);
+    const nlohmann::json j = summary(out);
+    CHECK(j["converged"] == true);
+    CHECK(j["collisions"] == 0);
+    CHECK(j["min_pair_distance_m"].get<double>() > 0.25);
+    for (double v : final_speeds(out)) CHECK(v > 0.09);  // everyone at the patrol speed (0.1 m/s) at the end
+  }
+}
+
+TEST_CASE("controller.local_barrier.scope: group with tuning: manual, team with tuning: auto", "[tuning][scope]") {
+  const worlds::Scenario manual =
+      load("../scaling/circle10.yaml", {"controller.tuning=manual", "controller.local_barrier.scope=group"});
+  CHECK(engine::build_controller(manual).model->grouped_barrier);
+  CHECK_FALSE(engine::build_controller(load("../scaling/circle10.yaml", {"controller.tuning=manual"})).model->grouped_barrier);
+  const engine::ControllerSetup team = engine::build_controller(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=team"}));
+  CHECK_FALSE(team.model->grouped_barrier);
+  REQUIRE(team.tuning);
+  for (const auto& reason : team.tuning->reasons) CHECK_THAT(reason, !Catch::StartsWith("barrier: b per robot group"));
+  CHECK(engine::build_controller(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=group"})).model->grouped_barrier);
+  CHECK_THROWS_WITH(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=each"}),
+                    Catch::Contains("controller.local_barrier.scope"));
+}
