@@ -193,16 +193,20 @@ void local_group_field(const NavigationModel& m, std::span<const double> k, doub
   const double S = a > 0.0 ? std::max(u1, u2) : u1;
   double grad_a_dot_d_scaled = 0.0;  // sum_G grad_G a . d_G / b_G, times exp(-M)
   const double M = std::max({2.0 * lb_max, -lb_min, m.log_b_min});
+  const double kappa = m.local_swirl;
   for (std::size_t i = 0; i < m.n_agents; ++i) {
     const double lb = ws.log_b_group[m.robot_group[i]];
     const double c1 = std::exp(log_g1 + 2.0 * lb - S);
     const double c2 = a > 0.0 ? std::exp(log_g2 - lb - S) : 0.0;
     const double w2 = std::exp(-lb - M);
     const double cp = yield ? std::exp(log_g1 + ws.log_yield_group[m.robot_group[i]] - S) : c1;
+    const double dx = ws.grad_a[2 * i] - a * ws.grad_log_b[2 * i];
+    const double dy = ws.grad_a[2 * i + 1] - a * ws.grad_log_b[2 * i + 1];
+    ws.eta_direction[2 * i] = dx - kappa * dy;  // (I + kappa R) b eta
+    ws.eta_direction[2 * i + 1] = dy + kappa * dx;
     for (std::size_t q = 2 * i; q < 2 * i + 2; ++q) {
-      const double d = ws.grad_a[q] - a * ws.grad_log_b[q];
+      const double d = ws.eta_direction[q];
       grad_a_dot_d_scaled += ws.grad_a[q] * d * w2;
-      ws.eta_direction[q] = d;
       ws.f_hat[q] = yield ? c1 * ws.fb[q] + cp * (ws.h[q] - ws.fb[q]) - c2 * a * d : c1 * ws.h[q] - c2 * a * d;
     }
   }
@@ -353,10 +357,20 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   const double c1 = std::exp(u1 - S);
   const double c2 = a > 0.0 ? std::exp(u2 - S) : 0.0;
   double grad_a_dot_d = 0.0;  // grad a . (grad a - a grad log b)
+  if (m.barrier == BarrierKind::Local && m.local_swirl != 0.0) {
+    // The swirl: (I + kappa R) in each robot's block.
+    for (std::size_t i = 0; i + 1 < n; i += 2) {
+      const double dx = ws.grad_a[i] - a * ws.grad_log_b[i];
+      const double dy = ws.grad_a[i + 1] - a * ws.grad_log_b[i + 1];
+      ws.eta_direction[i] = dx - m.local_swirl * dy;
+      ws.eta_direction[i + 1] = dy + m.local_swirl * dx;
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) ws.eta_direction[i] = ws.grad_a[i] - a * ws.grad_log_b[i];
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = ws.grad_a[i] - a * ws.grad_log_b[i];
+    const double d = ws.eta_direction[i];
     grad_a_dot_d += ws.grad_a[i] * d;
-    ws.eta_direction[i] = d;
     ws.f_hat[i] = c1 * ws.h[i] - c2 * a * d;
   }
   e.f_log_scale = S;

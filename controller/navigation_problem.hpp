@@ -74,6 +74,10 @@ struct LocalBarrierSettings {
   /// (lines: margin |grad s|; circles: s at margin_m from the boundary on the free side; other
   /// polynomials: margin times the median |grad s| at the robots' initial positions).
   std::vector<double> obstacle_delta;
+  /// kappa of the swirl: the collision term -gamma2 a eta becomes -gamma2 a (eta + kappa R eta),
+  /// R the quarter turn counterclockwise in each robot's block (skew: r = a / b still decreases
+  /// along it, and l keeps its form). 0: the paper's term.
+  double swirl{0.0};
 };
 
 /// Settings of the hybrid implementation (10).

@@ -168,6 +168,7 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s)
   h = c.hybrid;
   h.local_barrier.margin_m = local_barrier_margin_m(s);
   h.local_barrier.pair_delta_m2 = c.local_barrier.pair_delta_m2.value_or(0.0);
+  h.local_barrier.swirl = c.local_barrier.swirl_kappa.value_or(0.0);
   if (!c.local_barrier.obstacle_delta.empty()) {
     for (const auto& o : s.obstacles) {
       const auto it = c.local_barrier.obstacle_delta.find(o.name);
@@ -249,6 +250,12 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
   // b per robot group as written (tuning: manual); tuning: auto decides it below unless written.
   model.grouped_barrier = model.barrier == controller::BarrierKind::Local && model.n_groups > 0 &&
                           s.controller.local_barrier.scope == worlds::LocalBarrierScope::Group;
+  // tuning: auto turns the collision term (swirl kappa = 1) where g has no columns (point targets:
+  // no patrol breaks a symmetric jam) unless controller.local_barrier.swirl_kappa is written.
+  const bool auto_swirl = auto_tuning && s.controller.type == controller::ControllerType::Hybrid &&
+                          model.barrier == controller::BarrierKind::Local && setup.design.g.cols == 0 &&
+                          !s.controller.local_barrier.swirl_kappa;
+  if (auto_swirl) model.local_swirl = 1.0;
   if (auto_tuning) {
     controller::TuningInputs in;
     double v_min = std::numeric_limits<double>::infinity();
@@ -262,6 +269,13 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
                                                                                                  : 0;
     in.arrival_distance_given = s.locations.count("controller.chi_arrival_distance_m") > 0;
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
+    if (auto_swirl) {
+      setup.tuning->reasons.push_back(
+          "local_barrier.swirl_kappa = 1 (not written; g has no columns, so no patrol breaks a symmetric jam): the "
+          "collision term -gamma2 a eta turns by 45 degrees (eta + R eta, R the quarter turn), so robots that meet "
+          "head-on pass each other instead of stopping; R is skew, so a / b still decreases along it and l keeps "
+          "its form");
+    }
   }
   setup.model = std::make_shared<const controller::NavigationModel>(
       setup.tuning ? controller::tuned_model(model, *setup.tuning) : std::move(model));

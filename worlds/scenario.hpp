@@ -121,6 +121,9 @@ struct LocalBarrierSpec {
   std::optional<double> pair_delta_m2;          ///< delta of every pair factor (m^2); unset: from the margin
   std::map<std::string, double> obstacle_delta; ///< per obstacle name, in its polynomial's units
   LocalBarrierScope scope{LocalBarrierScope::Auto};
+  /// kappa of the swirl: the collision term -gamma2 a eta becomes -gamma2 a (eta + kappa R eta), R
+  /// the quarter turn counterclockwise per robot; unset: 0, or 1 under tuning: auto.
+  std::optional<double> swirl_kappa;
 };
 
 /// Where the hybrid controller's A, k(0), b_min and mu come from (controller.tuning).

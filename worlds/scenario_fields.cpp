@@ -444,6 +444,11 @@ const FieldTable<LocalBarrierSpec>& local_barrier_fields() {
           "b_G of the factors that touch it, and its patrol slows only for the near robots it closes in on "
           "(docs/controller.md, \"b per robot group\"); `auto`: `tuning: auto` chooses by its check runs, "
           "`tuning: manual` takes `team`"),
+      optional_field<L>("swirl_kappa", FIELD_REF(L, swirl_kappa), "", non_negative(),
+                        "kappa: the collision term -gamma2 a eta becomes -gamma2 a (eta + kappa R eta), R the quarter "
+                        "turn counterclockwise in each robot's block, so that robots meeting head-on pass each other; R "
+                        "is skew, so a / b still decreases along it (docs/controller.md, \"The swirl\")",
+                        "0; 1 with `tuning: auto`"),
       custom_field<L>("obstacle_delta", "map",
                       "`{obstacle name: delta}` in the obstacle polynomial's units; default: lines margin \\|grad s\\|, "
                       "circles s at margin from the boundary on the free side, other polynomials margin x the median "

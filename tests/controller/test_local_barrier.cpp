@@ -394,3 +394,86 @@ TEST_CASE("arrive_then_patrol: the unit-speed chi divided by 1 + D / d0^2, with 
   CHECK(ea.a2 == Approx(eu.a2).epsilon(1e-12));
   CHECK(ea.rho_scaled == Approx(eu.rho_scaled).epsilon(1e-12));
 }
+
+namespace {
+
+// Two robots swapping places head-on (point targets: g has no columns), local barrier with b of
+// the team, kappa as given, tuned as tuning: auto derives it; stepped as points at 33 ms for 200 s.
+struct SwapOutcome {
+  double V{0.0};
+  std::size_t sign_changes{0};
+  double min_distance{1e9};
+};
+SwapOutcome head_on_swap(double kappa) {
+  NavigationProblem p;
+  p.n_agents = 2;
+  for (const char* row : {"x1 - 1", "y1", "x2 + 1", "y2"}) p.targets.push_back(test::agents_poly(row, 2));
+  p.target_labels = {"x1", "y1", "x2", "y2"};
+  p.initial_state = {-1.0, 0.0, 1.0, 0.0};
+  p.collision_radii_m = {0.1, 0.1};
+  p.hybrid.local_barrier.swirl = kappa;
+  NavigationModel m = compile_local(p, 0.2);
+  TuningInputs in;
+  in.check_duration_s = 5.0;
+  in.grouped_barrier = 0;
+  m = tuned_model(m, auto_tune(m, check_feasibility(m, p.initial_state, 5), p.initial_state, CommandScaling{}, in));
+  ControllerWorkspace ws(m);
+  ControllerState state = initial_controller_state(m);
+  ControllerCommand cmd = make_command(m);
+  std::vector<double> x = p.initial_state, headings(2, 0.0), factors(m.factor_count());
+  SwapOutcome out;
+  for (double t = 0.0; t < 200.0; t += 0.033) {
+    controller_step(m, CommandScaling{}, state, {t, x, headings}, state, cmd, ws);
+    out.V = cmd.field.V;
+    for (std::size_t q = 0; q < 4; ++q) x[q] += cmd.u[q] * 0.033;
+    barrier_factors(m, x, factors);
+    for (double f : factors) out.sign_changes += f > 0 ? 0 : 1;
+    out.min_distance = std::min(out.min_distance, std::hypot(x[0] - x[2], x[1] - x[3]));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("swirl: robots meeting head-on pass each other; without it they stop facing each other", "[local_barrier][swirl]") {
+  const SwapOutcome still = head_on_swap(0.0);
+  const SwapOutcome swirl = head_on_swap(1.0);
+  INFO("kappa 0: V " << still.V << ", kappa 1: V " << swirl.V << ", least distance " << swirl.min_distance);
+  CHECK(still.V > 1.0);     // the symmetric deadlock: both stop short of each other on the x axis
+  CHECK(swirl.V < 1e-4);    // both arrive
+  CHECK(swirl.sign_changes == 0);
+  CHECK(swirl.min_distance > 0.2);
+}
+
+TEST_CASE("swirl: the turned collision term keeps l = grad V . f and the decrease of r = a / b along it",
+          "[local_barrier][swirl]") {
+  for (int grouped = 0; grouped < 2; ++grouped) {
+    NavigationProblem p = circle_patrol(20, 0.45, 9);
+    NavigationModel plain = compile_local(p, 0.3);
+    plain.grouped_barrier = grouped == 1;
+    NavigationModel turned = plain;
+    turned.local_swirl = 1.5;
+    FieldWorkspace ws_plain(plain), ws_turned(turned);
+    for (const auto& x : test::random_free_states(plain, p.initial_state, 0.5, 20, 21)) {
+      std::vector<double> k(plain.k_ranges.size(), 0.4);
+      k[1] = 0.05;
+      const FieldEvaluation e = evaluate_field(turned, x, k, ws_turned);
+      evaluate_field(plain, x, k, ws_plain);
+      std::vector<double> f(turned.n);
+      field_velocity(e, ws_turned, f);
+      double l_direct = 0.0, along = 0.0, plain2 = 0.0, turned2 = 0.0;
+      for (std::size_t q = 0; q < turned.n; ++q) {
+        l_direct += ws_turned.grad_a[q] * f[q];
+        along += ws_plain.eta_direction[q] * ws_turned.eta_direction[q];
+        plain2 += ws_plain.eta_direction[q] * ws_plain.eta_direction[q];
+        turned2 += ws_turned.eta_direction[q] * ws_turned.eta_direction[q];
+      }
+      const double l = scaled_l(e, k) * std::exp(e.l_log_scale);
+      CHECK(l == Approx(l_direct).epsilon(1e-8).margin(1e-12 * std::abs(e.a1 * k[0]) * std::exp(e.l_log_scale)));
+      // (I + kappa R) with R skew: eta . (I + kappa R) eta = |eta|^2 (r = a / b decreases as fast),
+      // and the turned direction is sqrt(1 + kappa^2) as long.
+      CHECK(along == Approx(plain2).epsilon(1e-12));
+      CHECK(turned2 == Approx((1.0 + 1.5 * 1.5) * plain2).epsilon(1e-12));
+    }
+  }
+}
