@@ -148,3 +148,20 @@ TEST_CASE("controller.local_barrier.scope: group with tuning: manual, team with 
   CHECK_THROWS_WITH(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=each"}),
                     Catch::Contains("controller.local_barrier.scope"));
 }
+
+TEST_CASE("the product barrier on swap50: b(x0) = 10^992 is named, not overflowed, and the run ends", "[tuning][diagnostics]") {
+  // Its first empty Xi (at 7.26 s) used to abort the run: the hint wrote b_min = exp(2284) (10^992).
+  const worlds::Scenario s =
+      load("../scaling/swap50.yaml", {"snapshots.times_s=[]", "controller.barrier=product", "controller.tuning=manual"});
+  const engine::ControllerSetup setup = engine::build_controller(s);
+  REQUIRE(setup.model->log_b_min > 700.0);
+  const std::string hint = engine::xi_empty_hint(*setup.model);
+  CHECK_THAT(hint, Catch::Contains("a smaller controller.b_min than e^2284."));
+  const auto out = fresh_dir("swap50-product");
+  const auto result = run(s, engine::RunMode::Kinematic, out);
+  CHECK(result.ok);
+  const nlohmann::json j = summary(out);
+  CHECK(j["status"] == "ok");
+  CHECK(j["sim_time_s"].get<double>() > 89.9);
+  CHECK_THAT(read_text(out / "events.csv"), Catch::Contains("a smaller controller.b_min than e^"));
+}
