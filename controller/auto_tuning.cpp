@@ -200,6 +200,7 @@ NavigationModel tuned_model(const NavigationModel& model, const TuningResult& r)
   m.log_b_min = r.log_b_min;
   m.grouped_barrier = r.grouped_barrier;
   m.hybrid.chi_arrival_distance_m = r.chi_arrival_distance_m;
+  m.local_slide = r.slide;
   m.auto_tuned = true;
   return m;
 }
@@ -211,6 +212,7 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
   TuningResult r;
   r.grouped_barrier = model.grouped_barrier;
   r.chi_arrival_distance_m = model.hybrid.chi_arrival_distance_m;
+  r.slide = model.local_slide;
   const NavigationModel& m = model;
   const double v = in.patrol_speed_mps;
 
@@ -239,7 +241,7 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
   // near V, where dp/dt = -gamma1 b^2 Lambda p, p decays at least at the rate v / l (l = the
   // first-order distance |p| / |J| to V at the start, b its median on V, Lambda's least eigenvalue
   // at a sampled point of V).
-  double lambda_min = 0.0, lambda_max0 = 0.0;
+  double lambda_min = 0.0, lambda_max0 = 0.0, lambda_max_v = 0.0;
   {
     auto eig = [&](std::span<const double> x, bool least) {
       std::vector<double> lam(m.lambda.size());
@@ -254,7 +256,10 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
       const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
       return ev.size() == 0 ? 0.0 : least ? ev.minCoeff() : ev.maxCoeff();
     };
-    if (report.target_found) lambda_min = eig(report.target_samples.front(), true);
+    if (report.target_found) {
+      lambda_min = eig(report.target_samples.front(), true);
+      lambda_max_v = eig(report.target_samples.front(), false);
+    }
     lambda_max0 = eig(x0, false);
   }
   const double dist0 = lambda_max0 > 0 ? std::sqrt(a0 / lambda_max0) : 0.0;
@@ -297,6 +302,27 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
                   : fb_max > 0 ? std::log(v / fb_max) - 2.0 * log_b0 : -2.0 * log_b0;
   if (lambda_min > 0 && dist0 > 0) {
     log_g1 = std::max(log_g1, std::log(v / std::max(dist0, 0.05) / lambda_min) - 2.0 * log_b_typical_v);
+  }
+  // The sampled loop: near V, p decays as dp/dt = -gamma1 b^2 Lambda p, and a hold of one control
+  // period T is stable and without overshoot only while gamma1 b^2 lambda_max T stays below 1/2.
+  // (A start on V has f_b ~ 0, and the first rule above then asks for an absurd gamma1 that makes
+  // the loop chatter: formation10, 4.7e7.) b: at the start, as in the first rule (the largest b_G
+  // with b per group).
+  std::string stability;
+  {
+    const double log_b_hi = grouped ? *std::max_element(lb_robot0.begin(), lb_robot0.end()) : log_b0;
+    const double lambda_hi = std::max(lambda_max0, lambda_max_v);
+    if (lambda_hi > 0 && in.control_period_s > 0) {
+      const double log_cap = std::log(0.5 / (in.control_period_s * lambda_hi)) - 2.0 * log_b_hi;
+      if (log_g1 > log_cap) {
+        stability = "; capped at " + fmt(std::exp(std::clamp(log_cap, -600.0, 600.0))) + " from " +
+                    fmt(std::exp(std::clamp(log_g1, -600.0, 600.0))) +
+                    " so that the sampled loop stays stable near V: gamma1 b^2 lambda_max T <= 1/2 (T = " +
+                    fmt(in.control_period_s) + " s, lambda_max of Lambda " + fmt(lambda_hi) + ", b = 1e" +
+                    fmt(log_b_hi / std::log(10.0)) + " at the start)";
+        log_g1 = log_cap;
+      }
+    }
   }
   double g1 = std::exp(std::clamp(log_g1, -600.0, 600.0));
   // The patrol term gamma1 b^2 g chi moves at v where b is its value at the start: chi carries
@@ -361,6 +387,19 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
     }
   }
 
+  // The slide along the columns that do not patrol (chi 0): at v where b is its value at the start.
+  if (m.barrier == BarrierKind::Local && m.h > 0 && !in.chi_given && !in.slide_given) {
+    std::size_t idle = 0;
+    for (const auto& q : chi) idle += q.target == 0.0 ? 1 : 0;
+    if (idle > 0) {
+      r.slide = chi_gain * v;
+      r.reasons.push_back("slide: kappa = " + fmt(r.slide) + " along the " + std::to_string(idle) +
+                          " column(s) of g that do not patrol (chi 0): up to " + fmt(v) +
+                          " m/s along V toward larger b, so that robots free to move along V (followers about their "
+                          "leader) make way around obstacles and each other instead of stopping in front of them");
+    }
+  }
+
   // gamma2: the barrier term gamma2 a eta is a tenth of the convergence term at the start.
   std::vector<double> x(x0.begin(), x0.end());
   const FieldEvaluation e0 = evaluate_field(m, x, k_unit, fws);
@@ -421,7 +460,7 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
                         fmt(v / std::max(dist0, 0.05)) + " /s (l = |p| / |J| = " + fmt(dist0) +
                         " m at the start, Lambda's least eigenvalue on V " + fmt(lambda_min) + ") (|f_b| = " + fmt(fb_max) + ", b = 1e" +
                         fmt(log_b_typical0 / std::log(10.0)) + "; median b on V 1e" + fmt(log_b_typical_v / std::log(10.0)) +
-                        (grouped ? "; b_G of each robot's group, the median robot's" : "") + "); box x/" + fmt(spread) + "; Pi weighs relative deviations",
+                        (grouped ? "; b_G of each robot's group, the median robot's" : "") + ")" + stability + "; box x/" + fmt(spread) + "; Pi weighs relative deviations",
                     "gamma2: k(0) = Pi's target = " + fmt(g2) +
                         " so that the barrier term gamma2 a eta is a tenth of the convergence term at the start; box x/" +
                         fmt(spread),

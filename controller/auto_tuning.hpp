@@ -25,6 +25,7 @@ struct TuningInputs {
   /// check; 0 or 1 takes the one (1: per group).
   int grouped_barrier{-1};
   bool arrival_distance_given{false};  ///< the scenario wrote controller.chi_arrival_distance_m
+  bool slide_given{false};             ///< the scenario wrote controller.local_barrier.slide_kappa
 };
 
 /// The outcome of the short check run.
@@ -49,6 +50,7 @@ struct TuningResult {
   double log_b_min{0.0};
   bool grouped_barrier{false};           ///< local barrier: each robot group moves with its own b_G
   double chi_arrival_distance_m{0.05};   ///< d0 of arrive_then_patrol (m)
+  double slide{0.0};                     ///< local barrier: kappa of the slide along the idle columns of g
   std::vector<std::string> reasons;      ///< one line per derived value
   std::vector<TuningCheck> checks;       ///< every check run, the last one decides
 };

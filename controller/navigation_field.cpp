@@ -19,6 +19,8 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       obstacle_jac(m.obstacles.jacobian_nnz()),
       f_hat(m.n),
       row_distance2(m.s),
+      column_dot(m.h),
+      column_norm2(m.h),
       eta_direction(m.n),
       log_b_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       log_yield_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
@@ -111,6 +113,24 @@ inline void local_pair_factor(const NavigationModel& m, std::span<const double> 
 inline std::size_t pair_index(const NavigationModel& m, std::size_t i, std::size_t j) {
   const std::size_t n = m.n_agents;
   return n * m.obstacle_names.size() + i * (2 * n - i - 1) / 2 + (j - i - 1);
+}
+
+// The slide: along every column c of g whose chi is 0 (a motion along V that does not patrol), chi
+// gains kappa tanh(margin g_c . grad log b / |g_c|) / |g_c|: the robots move along V toward larger
+// b (d log b / dt >= 0 from it), e.g. followers turning about their leader around an obstacle.
+// J g = 0, so l is unchanged.
+void add_slide(const NavigationModel& m, std::span<const double> k, FieldWorkspace& ws) {
+  std::fill(ws.column_dot.begin(), ws.column_dot.end(), 0.0);
+  std::fill(ws.column_norm2.begin(), ws.column_norm2.end(), 0.0);
+  for (std::size_t z = 0; z < ws.g_values.size(); ++z) {
+    ws.column_dot[m.g_col[z]] += ws.g_values[z] * ws.grad_log_b[m.g_row[z]];
+    ws.column_norm2[m.g_col[z]] += ws.g_values[z] * ws.g_values[z];
+  }
+  for (std::size_t c = 0; c < m.h; ++c) {
+    if (k[2 + c] != 0.0 || !(ws.column_norm2[c] > 0.0) || ws.column_dot[c] == 0.0) continue;
+    const double norm = std::sqrt(ws.column_norm2[c]);
+    ws.chi_effective[c] += m.local_slide * std::tanh(m.local_margin_m * ws.column_dot[c] / norm) / norm;
+  }
 }
 
 // b per group: log Y_G, the barrier weight of each group's patrol term g chi (instead of b_G^2):
@@ -329,6 +349,7 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
     } else {
       for (std::size_t c = 0; c < m.h; ++c) ws.chi_effective[c] = k[2 + c];
     }
+    if (m.barrier == BarrierKind::Local && m.local_slide > 0.0) add_slide(m, k, ws);
     for (std::size_t z = 0; z < ws.g_values.size(); ++z) ws.h[m.g_row[z]] += ws.g_values[z] * ws.chi_effective[m.g_col[z]];
   }
 

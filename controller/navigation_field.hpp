@@ -17,6 +17,7 @@ struct FieldWorkspace {
   std::vector<double> p, jac, grad_a, grad_log_b, fb, g_values, lambda_values, h, chi_effective,
       obstacle_values, obstacle_jac, f_hat;
   std::vector<double> row_distance2;  ///< ArriveThenPatrol: p_r^2 / |grad p_r|^2 per target row (m^2)
+  std::vector<double> column_dot, column_norm2;  ///< the slide: g_c . grad log b and |g_c|^2 per column
   std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
   std::vector<double> log_b_group;    ///< local barrier: log b_G of each robot group
   std::vector<double> log_yield_group;  ///< b per group: log Y_G, the barrier weight of G's patrol term

@@ -42,6 +42,7 @@ struct NavigationModel {
   double local_margin_m{0.0};             ///< local barrier: the margin the default deltas come from (m)
   double local_pair_delta_m2{0.0};        ///< local barrier: delta of every pair factor (m^2); 0: from the margin
   std::vector<double> obstacle_delta;     ///< local barrier: delta per (agent, obstacle), like obstacle_sign
+  double local_slide{0.0};                ///< local barrier: kappa of the slide along g's idle columns (chi units), 0: off
   double local_swirl{0.0};                ///< local barrier: kappa of the swirl (LocalBarrierSettings::swirl)
   double local_cutoff_m{0.0};             ///< local barrier: pairs farther apart than this have factor >= delta
   /// Local barrier: the group of each robot (robots tied by a target row or by Lambda share one;

@@ -78,6 +78,9 @@ struct LocalBarrierSettings {
   /// R the quarter turn counterclockwise in each robot's block (skew: r = a / b still decreases
   /// along it, and l keeps its form). 0: the paper's term.
   double swirl{0.0};
+  /// kappa of the slide (chi units): along every column of g whose chi is 0, chi gains
+  /// kappa tanh(margin g_c . grad log b / |g_c|) / |g_c|, a motion along V toward larger b. 0: off.
+  double slide{0.0};
 };
 
 /// Settings of the hybrid implementation (10).

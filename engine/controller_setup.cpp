@@ -169,6 +169,7 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s)
   h.local_barrier.margin_m = local_barrier_margin_m(s);
   h.local_barrier.pair_delta_m2 = c.local_barrier.pair_delta_m2.value_or(0.0);
   h.local_barrier.swirl = c.local_barrier.swirl_kappa.value_or(0.0);
+  h.local_barrier.slide = c.local_barrier.slide_kappa.value_or(0.0);
   if (!c.local_barrier.obstacle_delta.empty()) {
     for (const auto& o : s.obstacles) {
       const auto it = c.local_barrier.obstacle_delta.find(o.name);
@@ -268,6 +269,7 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
                          : s.controller.local_barrier.scope == worlds::LocalBarrierScope::Group ? 1
                                                                                                  : 0;
     in.arrival_distance_given = s.locations.count("controller.chi_arrival_distance_m") > 0;
+    in.slide_given = s.controller.local_barrier.slide_kappa.has_value();
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
     if (auto_swirl) {
       setup.tuning->reasons.push_back(

@@ -124,6 +124,9 @@ struct LocalBarrierSpec {
   /// kappa of the swirl: the collision term -gamma2 a eta becomes -gamma2 a (eta + kappa R eta), R
   /// the quarter turn counterclockwise per robot; unset: 0, or 1 under tuning: auto.
   std::optional<double> swirl_kappa;
+  /// kappa of the slide along the columns of g whose chi is 0 (chi units: gamma1 b^2 kappa m/s);
+  /// unset: 0, or from the scales under tuning: auto.
+  std::optional<double> slide_kappa;
 };
 
 /// Where the hybrid controller's A, k(0), b_min and mu come from (controller.tuning).

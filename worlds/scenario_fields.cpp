@@ -449,6 +449,12 @@ const FieldTable<LocalBarrierSpec>& local_barrier_fields() {
                         "turn counterclockwise in each robot's block, so that robots meeting head-on pass each other; R "
                         "is skew, so a / b still decreases along it (docs/controller.md, \"The swirl\")",
                         "0; 1 with `tuning: auto`"),
+      optional_field<L>("slide_kappa", FIELD_REF(L, slide_kappa), "", non_negative(),
+                        "kappa of the slide: along every column of g whose chi is 0 (a motion along V that does not "
+                        "patrol) chi gains kappa tanh(margin g_c . grad log b / \\|g_c\\|) / \\|g_c\\|, so robots free to "
+                        "move along V make way toward larger b (gamma1 b^2 kappa m/s at most; docs/controller.md, \"The "
+                        "slide\")",
+                        "0; with `tuning: auto`: v / (gamma1 b^2) when a column of g does not patrol"),
       custom_field<L>("obstacle_delta", "map",
                       "`{obstacle name: delta}` in the obstacle polynomial's units; default: lines margin \\|grad s\\|, "
                       "circles s at margin from the boundary on the free side, other polynomials margin x the median "

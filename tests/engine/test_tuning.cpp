@@ -8,7 +8,9 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 using namespace hybridnav;
 using namespace hybridnav::test;
@@ -164,4 +166,50 @@ TEST_CASE("the product barrier on swap50: b(x0) = 10^992 is named, not overflowe
   CHECK(j["status"] == "ok");
   CHECK(j["sim_time_s"].get<double>() > 89.9);
   CHECK_THAT(read_text(out / "events.csv"), Catch::Contains("a smaller controller.b_min than e^"));
+}
+
+TEST_CASE("the slide: formation10 bends around the discs and patrols; l is unchanged and b does not decrease along it",
+          "[tuning][kinematic][slide]") {
+  // Before the slide (and the gamma1 cap of the sampled loop) the formation either chattered in
+  // place (0.01 laps/min) or stopped with robot 6 at the south disc.
+  const auto out = fresh_dir("formation10-slide");
+  REQUIRE(run(load("../scaling/formation10.yaml", {"snapshots.times_s=[]"}), engine::RunMode::Kinematic, out).ok);
+  const nlohmann::json j = summary(out);
+  CHECK(j["converged"] == true);
+  CHECK(j["collisions"] == 0);
+  CHECK(j["min_obstacle_clearance_m"].get<double>() > 0.05);
+  for (const auto& lpm : j["laps_per_minute"]) CHECK(std::abs(lpm.get<double>()) > 0.5);
+
+  const engine::ControllerSetup setup = engine::build_controller(load("../scaling/formation10.yaml"));
+  const controller::NavigationModel& with = *setup.model;
+  REQUIRE(with.local_slide > 0.0);
+  controller::NavigationModel without = with;
+  without.local_slide = 0.0;
+  controller::FieldWorkspace ws_with(with), ws_without(without);
+  const std::vector<double> k = with.initial_k();
+  std::size_t sliding = 0;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.6, 0.6);
+  std::vector<double> factors(with.factor_count());
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> x = setup.problem.initial_state;
+    for (double& c : x) c += jitter(rng);
+    controller::barrier_factors(with, x, factors);
+    if (*std::min_element(factors.begin(), factors.end()) <= 0.0) continue;  // collision-free states only
+    const controller::FieldEvaluation e1 = controller::evaluate_field(with, x, k, ws_with);
+    const controller::FieldEvaluation e0 = controller::evaluate_field(without, x, k, ws_without);
+    CHECK(controller::scaled_l(e1, k) * std::exp(e1.l_log_scale) ==
+          Approx(controller::scaled_l(e0, k) * std::exp(e0.l_log_scale)).epsilon(1e-12));
+    std::vector<double> f1(with.n), f0(with.n);
+    controller::field_velocity(e1, ws_with, f1);
+    controller::field_velocity(e0, ws_without, f0);
+    double dlogb = 0.0, moved = 0.0;
+    for (std::size_t q = 0; q < with.n; ++q) {
+      dlogb += ws_with.grad_log_b[q] * (f1[q] - f0[q]);
+      moved += std::abs(f1[q] - f0[q]);
+    }
+    CHECK(dlogb >= -1e-12 * moved);
+    sliding += moved > 0.0 ? 1 : 0;
+  }
+  CHECK(sliding > 5);
 }
