@@ -7,6 +7,7 @@
 // BM_LocalBarrierTick/N: one controller_step with controller.barrier: local (margin 0.4 m) for N
 // robots on a grid 0.5 m apart (pair threshold 0.3 m: each robot's 4 grid neighbours are near
 // pairs), each patrolling its own circle; the near pairs come from the uniform grid.
+// BM_LocalBarrierGroupTick/N: the same with b per robot group (the patrol yield) and the swirl.
 // BM_Orca: one orca_velocities call for N robots mid-way through an antipodal swap on a circle.
 //
 // BM_BarrierCertificate: one solve of the single-integrator barrier-certificate QP for N robots
@@ -81,6 +82,20 @@ void BM_LocalBarrierTick(benchmark::State& state) {
   p.hybrid.barrier = BarrierKind::Local;
   p.hybrid.local_barrier.margin_m = 0.4;
   const auto m = std::make_shared<const NavigationModel>(test::compile(p));
+  const ControllerCommand cmd = time_ticks(state, HybridController(m, CommandScaling{}), p.initial_state);
+  state.counters["log_b"] = cmd.field.log_b;
+}
+
+// The same with b per robot group (each robot its own group): the patrol yield's second pass over
+// the near pairs, and the swirl (kappa = 1) in the collision term.
+void BM_LocalBarrierGroupTick(benchmark::State& state) {
+  NavigationProblem p = test::grid_problem(static_cast<std::size_t>(state.range(0)), 0.5);
+  p.hybrid.barrier = BarrierKind::Local;
+  p.hybrid.local_barrier.margin_m = 0.4;
+  p.hybrid.local_barrier.swirl = 1.0;
+  NavigationModel model = test::compile(p);
+  model.grouped_barrier = true;
+  const auto m = std::make_shared<const NavigationModel>(std::move(model));
   const ControllerCommand cmd = time_ticks(state, HybridController(m, CommandScaling{}), p.initial_state);
   state.counters["log_b"] = cmd.field.log_b;
 }
@@ -248,7 +263,8 @@ void BM_Orca(benchmark::State& state) {
 BENCHMARK(BM_ControllerTick)->ArgsProduct({{0, 1, 2}, {3, 20, 50, 100}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BarrierCertificate)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Orca)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LocalBarrierTick)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalBarrierTick)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalBarrierGroupTick)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlTick)->Arg(3)->Arg(4)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

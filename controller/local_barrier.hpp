@@ -38,10 +38,11 @@ inline Saturation saturation(double t) {
 inline double patrol_yield(double sigma, double gx, double gy, double vx, double vy) {
   if (!(sigma < 1.0)) return 1.0;
   const double s2 = sigma * sigma;
-  const double norm = std::hypot(gx, gy) * std::hypot(vx, vy);
+  const double dot = gx * vx + gy * vy;  // < 0: the patrol closes the factor
+  const double norm = std::sqrt((gx * gx + gy * gy) * (vx * vx + vy * vy));
   if (!(norm > 0.0)) return s2;
-  const double u = -(gx * vx + gy * vy) / norm;  // > 0: the patrol closes the factor
-  if (u <= 0.0) return 1.0;
+  if (dot >= 0.0) return 1.0;
+  const double u = -dot / norm;
   const double t = u / sigma;
   if (t >= 1.0) return s2;
   return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t));

@@ -24,6 +24,7 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       eta_direction(m.n),
       log_b_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       log_yield_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      yield_product(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       grid(m.barrier == BarrierKind::Local ? m.n_agents : 0) {}
 
 namespace {
@@ -139,6 +140,16 @@ void add_slide(const NavigationModel& m, std::span<const double> k, FieldWorkspa
 // that opens it does not. ws.h - ws.fb is the patrol velocity (before gamma1).
 void local_patrol_yield(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws) {
   std::fill(ws.log_yield_group.begin(), ws.log_yield_group.end(), 0.0);
+  std::fill(ws.yield_product.begin(), ws.yield_product.end(), 1.0);
+  // Y_G as a running product (one log per group at the end), folded into the log before it underflows.
+  const auto multiply = [&](std::uint32_t g, double y) {
+    double& q = ws.yield_product[g];
+    q *= y;
+    if (q < 1e-200) {
+      ws.log_yield_group[g] += std::log(q);
+      q = 1.0;
+    }
+  };
   const auto patrol = [&](std::size_t i, double& vx, double& vy) {
     vx = ws.h[2 * i] - ws.fb[2 * i];
     vy = ws.h[2 * i + 1] - ws.fb[2 * i + 1];
@@ -161,7 +172,7 @@ void local_patrol_yield(const NavigationModel& m, std::span<const double> x, Fie
           if (orow[z] != w) continue;
           (ocol[z] == 0 ? gx : gy) += sign * ws.obstacle_jac[z];
         }
-        ws.log_yield_group[m.robot_group[i]] += std::log(patrol_yield(sigma, gx, gy, vx, vy));
+        multiply(m.robot_group[i], patrol_yield(sigma, gx, gy, vx, vy));
       }
     }
   }
@@ -176,15 +187,18 @@ void local_patrol_yield(const NavigationModel& m, std::span<const double> x, Fie
     if (!(sigma < 1.0)) return;
     const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
     if (gi == gj) {
-      ws.log_yield_group[gi] += 2.0 * std::log(sigma);
+      multiply(gi, sigma * sigma);
       return;
     }
     double vx = 0.0, vy = 0.0;
     patrol(i, vx, vy);
-    ws.log_yield_group[gi] += std::log(patrol_yield(sigma, dx, dy, vx, vy));
+    multiply(gi, patrol_yield(sigma, dx, dy, vx, vy));
     patrol(j, vx, vy);
-    ws.log_yield_group[gj] += std::log(patrol_yield(sigma, -dx, -dy, vx, vy));
+    multiply(gj, patrol_yield(sigma, -dx, -dy, vx, vy));
   });
+  for (std::size_t g = 0; g < ws.yield_product.size(); ++g) {
+    if (ws.yield_product[g] != 1.0) ws.log_yield_group[g] += std::log(ws.yield_product[g]);
+  }
 }
 
 // The local barrier's field, group by group: block G of f is (23) with b replaced by b_G, the
@@ -214,12 +228,18 @@ void local_group_field(const NavigationModel& m, std::span<const double> k, doub
   double grad_a_dot_d_scaled = 0.0;  // sum_G grad_G a . d_G / b_G, times exp(-M)
   const double M = std::max({2.0 * lb_max, -lb_min, m.log_b_min});
   const double kappa = m.local_swirl;
+  // The weights of a robot whose factors are all saturated (log b_G = log Y_G = 0), computed once.
+  const double c1_free = std::exp(log_g1 - S);
+  const double c2_free = a > 0.0 ? std::exp(log_g2 - S) : 0.0;
+  const double w2_free = std::exp(-M);
   for (std::size_t i = 0; i < m.n_agents; ++i) {
     const double lb = ws.log_b_group[m.robot_group[i]];
-    const double c1 = std::exp(log_g1 + 2.0 * lb - S);
-    const double c2 = a > 0.0 ? std::exp(log_g2 - lb - S) : 0.0;
-    const double w2 = std::exp(-lb - M);
-    const double cp = yield ? std::exp(log_g1 + ws.log_yield_group[m.robot_group[i]] - S) : c1;
+    const double ly = yield ? ws.log_yield_group[m.robot_group[i]] : 0.0;
+    const bool free = lb == 0.0;
+    const double c1 = free ? c1_free : std::exp(log_g1 + 2.0 * lb - S);
+    const double c2 = a > 0.0 ? (free ? c2_free : std::exp(log_g2 - lb - S)) : 0.0;
+    const double w2 = free ? w2_free : std::exp(-lb - M);
+    const double cp = yield ? (ly == 0.0 ? c1_free : std::exp(log_g1 + ly - S)) : c1;
     const double dx = ws.grad_a[2 * i] - a * ws.grad_log_b[2 * i];
     const double dy = ws.grad_a[2 * i + 1] - a * ws.grad_log_b[2 * i + 1];
     ws.eta_direction[2 * i] = dx - kappa * dy;  // (I + kappa R) b eta

@@ -21,6 +21,7 @@ struct FieldWorkspace {
   std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
   std::vector<double> log_b_group;    ///< local barrier: log b_G of each robot group
   std::vector<double> log_yield_group;  ///< b per group: log Y_G, the barrier weight of G's patrol term
+  std::vector<double> yield_product;    ///< b per group: Y_G's running product (scratch)
   NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
 };
 
