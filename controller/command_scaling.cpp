@@ -7,7 +7,8 @@
 namespace hybridnav::controller {
 
 void scale_velocities(const NavigationModel& model, const CommandScaling& scaling, double S,
-                      std::span<const double> f_hat, std::span<const double> headings, ControllerCommand& cmd) {
+                      std::span<const double> f_hat, std::span<const double> headings, ControllerCommand& cmd,
+                      double log_cap) {
   // (26) on the mantissa f_hat, then one factor G for all robots: u = G f_hat.
   double log_limit = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < model.n_agents; ++i) {
@@ -20,7 +21,7 @@ void scale_velocities(const NavigationModel& model, const CommandScaling& scalin
       log_limit = std::min(log_limit, std::log(scaling.fraction * lim.omega_max_radps / std::abs(c.omega_radps)));
     }
   }
-  double log_g = scaling.speed_up ? log_limit : std::min(S, log_limit);
+  double log_g = scaling.speed_up ? std::min(log_limit, S + log_cap) : std::min(S, log_limit);
   if (!std::isfinite(log_g)) log_g = std::min(S, 700.0);  // f_hat == 0: nothing to scale
   const double g = std::exp(std::min(log_g, 700.0));
   double max_speed = 0.0;
@@ -37,13 +38,13 @@ void scale_velocities(const NavigationModel& model, const CommandScaling& scalin
 }
 
 double scale_point_velocities(const NavigationModel& model, const CommandScaling& scaling, double S,
-                              std::span<const double> f_hat, std::span<double> u) {
+                              std::span<const double> f_hat, std::span<double> u, double log_cap) {
   double log_limit = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < model.n_agents; ++i) {
     const double speed = std::hypot(f_hat[2 * i], f_hat[2 * i + 1]);
     if (speed != 0.0) log_limit = std::min(log_limit, std::log(scaling.fraction * model.unicycle[i].v_max_mps / speed));
   }
-  double log_g = scaling.speed_up ? log_limit : std::min(S, log_limit);
+  double log_g = scaling.speed_up ? std::min(log_limit, S + log_cap) : std::min(S, log_limit);
   if (!std::isfinite(log_g)) log_g = std::min(S, 700.0);  // f_hat == 0: nothing to scale
   const double g = std::exp(std::min(log_g, 700.0));
   double max_speed = 0.0;

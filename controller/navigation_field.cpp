@@ -25,6 +25,7 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       log_b_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       log_yield_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       yield_product(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      group_distance2(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       grid(m.barrier == BarrierKind::Local ? m.n_agents : 0) {}
 
 namespace {
@@ -384,6 +385,20 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   if (m.barrier == BarrierKind::Local && m.grouped_barrier && ws.log_b_group.size() == m.n_groups && m.n_groups > 0) {
     if (m.h > 0) local_patrol_yield(m, x, ws);
     local_group_field(m, k, a, plp, log_b, ws, e);
+    // The speed-up cap of velocity_scaling barrier_bounded: -(the largest 2 log b_G over the groups
+    // still away from their targets, first-order distance above d0); 0 once every group has arrived.
+    std::fill(ws.group_distance2.begin(), ws.group_distance2.end(), 0.0);
+    std::fill(ws.row_distance2.begin(), ws.row_distance2.end(), 0.0);
+    for (std::size_t z = 0; z < ws.jac.size(); ++z) ws.row_distance2[jr[z]] += ws.jac[z] * ws.jac[z];
+    for (std::size_t r = 0; r < m.s; ++r) {
+      ws.group_distance2[m.row_group[r]] += ws.p[r] * ws.p[r] / std::max(ws.row_distance2[r], 1e-18);
+    }
+    const double d0 = m.hybrid.chi_arrival_distance_m;
+    double lb_away = -std::numeric_limits<double>::infinity();
+    for (std::size_t g = 0; g < m.n_groups; ++g) {
+      if (ws.group_distance2[g] > d0 * d0) lb_away = std::max(lb_away, ws.log_b_group[g]);
+    }
+    e.speed_up_cap = std::isfinite(lb_away) ? std::max(0.0, -2.0 * lb_away) : 0.0;
     return e;
   }
 

@@ -22,6 +22,7 @@ struct FieldWorkspace {
   std::vector<double> log_b_group;    ///< local barrier: log b_G of each robot group
   std::vector<double> log_yield_group;  ///< b per group: log Y_G, the barrier weight of G's patrol term
   std::vector<double> yield_product;    ///< b per group: Y_G's running product (scratch)
+  std::vector<double> group_distance2;  ///< b per group: summed p_r^2 / |grad p_r|^2 of each group's rows (m^2)
   NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
 };
 
@@ -36,6 +37,9 @@ struct FieldEvaluation {
   double p_lambda_p{0.0};   ///< p^T Lambda p
   double f_log_scale{0.0};  ///< f = exp(f_log_scale) * workspace.f_hat (m/s)
   double log_gamma1_b2{0.0};  ///< log(gamma1 b^2): the scale of the patrol/formation term
+  /// b per group: -(the largest 2 log b_G over the groups not yet within chi_arrival_distance_m of
+  /// their targets), 0 once all have arrived; the bound on log F of velocity_scaling barrier_bounded.
+  double speed_up_cap{0.0};
   double log_barrier_scale{0.0};  ///< log(gamma2 / b): the scale of the collision term
   /// l = grad V . f = exp(l_log_scale) (gamma1 a1 + gamma2 a2), rho = exp(l_log_scale) rho_scaled.
   double l_log_scale{0.0};

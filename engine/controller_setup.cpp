@@ -248,6 +248,15 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     throw worlds::ScenarioError(errors);
   }
   setup.scaling = s.controller.scaling;
+  // tuning: auto undoes the barrier's slowdown of the groups still arriving (velocity_scaling:
+  // barrier_bounded; with b of the team it is slow_only) unless velocity_scaling is written.
+  const bool auto_speed_up = auto_tuning && s.controller.type == controller::ControllerType::Hybrid &&
+                             model.barrier == controller::BarrierKind::Local &&
+                             !s.locations.count("controller.velocity_scaling");
+  if (auto_speed_up) {
+    setup.scaling.speed_up = true;
+    setup.scaling.barrier_bounded = true;
+  }
   // b per robot group as written (tuning: manual); tuning: auto decides it below unless written.
   model.grouped_barrier = model.barrier == controller::BarrierKind::Local && model.n_groups > 0 &&
                           s.controller.local_barrier.scope == worlds::LocalBarrierScope::Group;

@@ -64,7 +64,8 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
   const OdeRhs rhs = [&](double, std::span<const double> x, std::span<double> dx) {
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
     if (limit_points) {
-      controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, dx.first(n));
+      controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, dx.first(n),
+                                         controller::speed_up_cap(setup.scaling, e));
       return;
     }
     if (!unicycle) {
@@ -83,7 +84,8 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
       return cmd.max_speed_mps;
     }
-    if (limit_points) return controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf);
+    if (limit_points) return controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf,
+                                                                controller::speed_up_cap(setup.scaling, e));
     controller::field_velocity(e, ws.field, fbuf);
     for (std::size_t i = 0; i < N; ++i) speed = std::max(speed, std::hypot(fbuf[2 * i], fbuf[2 * i + 1]));
     return speed;
@@ -128,7 +130,9 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
   auto write_rows = [&](double t, std::span<const double> x) {
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
     if (unicycle) controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
-    else if (limit_points) controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf);
+    else if (limit_points) {
+      controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf, controller::speed_up_cap(setup.scaling, e));
+    }
     else controller::field_velocity(e, ws.field, fbuf);
     for (std::size_t i = 0; i < N; ++i) {
       double theta = 0.0, v = 0.0, w = 0.0;

@@ -336,15 +336,22 @@ const FieldTable<ControllerSpec>& controller_fields() {
       number_field<C>("jump_v_tolerance", FIELD_REF(C, hybrid.jump_v_tolerance), "", non_negative(),
                       "no jumps while V = \\|p\\|^2 is below it (there l + mu rho is round-off)"),
       [] {
-        static constexpr std::string_view kNames[] = {"slow_only", "to_limit"};
+        static constexpr std::string_view kNames[] = {"slow_only", "to_limit", "barrier_bounded"};
         Field<C> f;
         f.key = "velocity_scaling";
         f.type = FieldType::Choice;
         f.choices = kNames;
-        f.get_choice = [](const C& c) { return std::size_t{c.scaling.speed_up ? 1u : 0u}; };
-        f.set_choice = [](C& c, std::size_t i) { c.scaling.speed_up = i == 1; };
+        f.get_choice = [](const C& c) {
+          return std::size_t{c.scaling.speed_up ? (c.scaling.barrier_bounded ? 2u : 1u) : 0u};
+        };
+        f.set_choice = [](C& c, std::size_t i) {
+          c.scaling.speed_up = i >= 1;
+          c.scaling.barrier_bounded = i == 2;
+        };
         f.doc = "`slow_only`: F = min{1, s vmax / max\\|v_i\\|, s wmax / max\\|w_i\\|} (Section 5); `to_limit`: "
-                "without the 1, so also speeds up (same paths)";
+                "without the 1, so also speeds up (same paths); `barrier_bounded` (local barrier, b per group): "
+                "F at most 1 / b_G^2 of the least slowed group still away from its targets, 1 once all have "
+                "arrived (docs/controller.md)";
         return f;
       }(),
       number_field<C>("speed_fraction", FIELD_REF(C, scaling.fraction), "", FieldRange{0.0, 1.0, true, false, "a fraction of the limits"},

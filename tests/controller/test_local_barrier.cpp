@@ -477,3 +477,39 @@ TEST_CASE("swirl: the turned collision term keeps l = grad V . f and the decreas
     }
   }
 }
+
+TEST_CASE("velocity_scaling barrier_bounded: F undoes b_G^2 of the groups still arriving, and is at most 1 once all "
+          "have arrived",
+          "[local_barrier][scaling]") {
+  NavigationProblem p = circle_patrol(8, 0.45, 5);
+  NavigationModel m = compile_local(p, 0.3);
+  m.grouped_barrier = true;
+  ControllerWorkspace ws(m);
+  ControllerCommand cmd = make_command(m);
+  CommandScaling bounded;
+  bounded.speed_up = true;
+  bounded.barrier_bounded = true;
+  std::vector<double> k(m.k_ranges.size(), 1e-3);
+  k[1] = 1e-6;
+  const std::vector<double> headings(m.n_agents, 0.0);
+  // On V, robots 1 and 2 0.3 m apart (a near pair), the others far apart: all arrived.
+  std::vector<double> x(m.n);
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    const double a = i == 0 ? 0.0 : i == 1 ? 0.3 : 1.2 + 0.896 * static_cast<double>(i - 2);
+    x[2 * i] = std::cos(a);
+    x[2 * i + 1] = std::sin(a);
+  }
+  FieldEvaluation e = evaluate_field(m, x, k, ws.field);
+  CHECK(e.speed_up_cap == 0.0);
+  scale_to_unicycle(m, bounded, e, ws.field.f_hat, headings, cmd);
+  CHECK(cmd.log_scale <= 1e-12);  // never faster than the field itself
+  // Robot 1 moved 0.2 m inward (away from its circle, still near robot 2): its group is away.
+  x[0] = 0.8;
+  e = evaluate_field(m, x, k, ws.field);
+  const double lb1 = ws.field.log_b_group[m.robot_group[0]];
+  REQUIRE(lb1 < 0.0);
+  CHECK(e.speed_up_cap == Approx(-2.0 * lb1));
+  scale_to_unicycle(m, bounded, e, ws.field.f_hat, headings, cmd);
+  CHECK(cmd.log_scale > 1e-3);               // sped up ...
+  CHECK(cmd.log_scale <= e.speed_up_cap + 1e-12);  // ... by at most 1 / b_G^2 of the group still arriving
+}
