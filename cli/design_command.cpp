@@ -1,4 +1,5 @@
 #include "cli/commands.hpp"
+#include "controller/number_text.hpp"
 #include "engine/controller_setup.hpp"
 #include "worlds/scenario_loader.hpp"
 
@@ -22,11 +23,13 @@ struct DesignOptions {
 void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
   const auto& t = *setup.tuning;
   const auto& m = *setup.model;
-  out << "\nsuggested parameters (controller.tuning: auto derives them at every run; or paste):\n";
-  out << "controller:\n  mu: " << t.mu << "\n";
+  using controller::shortest_text;
+  out << "\nsuggested parameters (controller.tuning: auto derives them at every run; or paste them with "
+         "tuning: manual, which then runs the same):\n";
+  out << "controller:\n  mu: " << shortest_text(t.mu) << "\n";
   auto range = [&](const controller::ParameterRange& r) {
-    out << "{min: " << r.min << ", max: " << r.max << ", initial: " << r.initial << ", weight: " << r.weight
-        << ", target: " << r.target << "}";
+    out << "{min: " << shortest_text(r.min) << ", max: " << shortest_text(r.max) << ", initial: " << shortest_text(r.initial)
+        << ", weight: " << shortest_text(r.weight) << ", target: " << shortest_text(r.target) << "}";
   };
   out << "  gamma1: ";
   range(t.k_ranges[0]);
@@ -41,8 +44,16 @@ void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
       out << "\n";
     }
     out << "  chi_mode: " << controller::to_string(t.chi_scaling) << "\n";
+    out << "  chi_arrival_distance_m: " << shortest_text(t.chi_arrival_distance_m) << "\n";
   }
-  out << "  b_min: " << std::exp(t.log_b_min) << "\n\nwhy:\n";
+  out << "  b_min: " << shortest_text(std::exp(t.log_b_min)) << "\n";
+  out << "  velocity_scaling: "
+      << (setup.scaling.speed_up ? (setup.scaling.barrier_bounded ? "barrier_bounded" : "to_limit") : "slow_only") << "\n";
+  if (m.barrier == controller::BarrierKind::Local) {
+    out << "  barrier: local\n  local_barrier: {scope: " << (t.grouped_barrier ? "group" : "team")
+        << ", swirl_kappa: " << shortest_text(m.local_swirl) << ", slide_kappa: " << shortest_text(t.slide) << "}\n";
+  }
+  out << "\nwhy:\n";
   for (const auto& line : t.reasons) out << "  " << line << "\n";
   for (const auto& c : t.checks) out << "  " << c.summary << "\n";
 }

@@ -18,7 +18,7 @@ struct FieldWorkspace {
       obstacle_values, obstacle_jac, f_hat;
   std::vector<double> row_distance2;  ///< ArriveThenPatrol: p_r^2 / |grad p_r|^2 per target row (m^2)
   std::vector<double> column_dot, column_norm2;  ///< the slide: g_c . grad log b and |g_c|^2 per column
-  std::vector<double> eta_direction;  ///< grad a - a grad log b = b eta
+  std::vector<double> eta_direction;  ///< (I + kappa R)(grad a - a grad log b) = (I + kappa R) b eta; kappa: the swirl (0: b eta)
   std::vector<double> log_b_group;    ///< local barrier: log b_G of each robot group
   std::vector<double> log_yield_group;  ///< b per group: log Y_G, the barrier weight of G's patrol term
   std::vector<double> yield_product;    ///< b per group: Y_G's running product (scratch)
@@ -62,7 +62,7 @@ FieldEvaluation evaluate_field(const NavigationModel& model, std::span<const dou
 double local_barrier_all_pairs(const NavigationModel& model, std::span<const double> x, std::span<double> grad_log_b);
 
 /// The collision potential r = a / b (19) at x and eta = grad r (20), in plain doubles (for
-/// states where b is representable). Returns r.
+/// states where b is representable; with the swirl, (I + kappa R) grad r). Returns r.
 double barrier_potential(const NavigationModel& model, std::span<const double> x, FieldWorkspace& workspace,
                          std::span<double> eta);
 

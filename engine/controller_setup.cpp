@@ -280,6 +280,12 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     in.arrival_distance_given = s.locations.count("controller.chi_arrival_distance_m") > 0;
     in.slide_given = s.controller.local_barrier.slide_kappa.has_value();
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
+    if (auto_speed_up) {
+      setup.tuning->reasons.push_back(
+          "velocity_scaling: barrier_bounded (not written): F may exceed 1 by up to 1 / b_G^2 of the least slowed "
+          "robot group still away from its targets, and not once all have arrived (with b of the whole team it is "
+          "slow_only): a crowd its barrier slows everywhere keeps moving, and at the goals the commands decay");
+    }
     if (auto_swirl) {
       setup.tuning->reasons.push_back(
           "local_barrier.swirl_kappa = 1 (not written; g has no columns, so no patrol breaks a symmetric jam): the "

@@ -117,3 +117,41 @@ TEST_CASE("a run that fails inside exits 1 and keeps its outputs", "[cli]") {
   CHECK(j["sim_time_s"].get<double>() > 15.0);
   CHECK(std::filesystem::file_size(out / "trajectory.csv") > 1000);
 }
+
+TEST_CASE("design --suggest prints settings that, pasted with tuning: manual, run exactly as tuning: auto", "[cli]") {
+  // formation10 (b of the team, the slide) and swap10 (b per group, the swirl, no chi).
+  for (const std::string name : {"formation10", "swap10"}) {
+    INFO(name);
+    const std::string file = "scenarios/scaling/" + name + ".yaml";
+    const CliOutcome design = run_hybridnav("design " + file + " --suggest");
+    REQUIRE(design.status == 0);
+    const auto start = design.output.find("controller:\n");
+    const auto end = design.output.find("\nwhy:\n");
+    REQUIRE(start != std::string::npos);
+    REQUIRE(end != std::string::npos);
+    const std::string block = design.output.substr(start, end - start);
+    CHECK_THAT(block, Catch::Contains("velocity_scaling: barrier_bounded"));
+    CHECK_THAT(block, Catch::Contains("local_barrier: {scope: "));
+    // The scenario with its controller block replaced by the suggestion and tuning: manual.
+    std::ifstream in(file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string original = "controller:\n  barrier: local\n  tuning: auto\n";
+    const auto at = text.find(original);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, original.size(), block + "  tuning: manual\n");
+    const auto dir = scratch("suggest-" + name);
+    std::filesystem::create_directories(dir);
+    const auto manual_file = dir / "manual.yaml";
+    std::ofstream(manual_file) << text;
+    const std::string common = " --mode kinematic --set timing.duration_s=20 --set 'snapshots.times_s=[]' --quiet --out ";
+    REQUIRE(run_hybridnav("run " + file + common + (dir / "auto").string()).status == 0);
+    const CliOutcome manual = run_hybridnav("run " + manual_file.string() + common + (dir / "manual").string());
+    INFO(manual.output);
+    REQUIRE(manual.status == 0);
+    auto read = [](const std::filesystem::path& p) {
+      std::ifstream f(p);
+      return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    };
+    CHECK(read(dir / "auto" / "trajectory.csv") == read(dir / "manual" / "trajectory.csv"));
+  }
+}

@@ -51,6 +51,18 @@ NavigationProblem circle_patrol(std::size_t n, double spacing, std::uint64_t see
   return p;
 }
 
+// 8 robots on V (the unit circle of circle_patrol(8, ...)): robots 1 and 2 0.3 m apart (below the
+// pair's delta at margin 0.3 m), the others 0.9 m apart and farther than the margin from both.
+std::vector<double> two_close_on_unit_circle() {
+  std::vector<double> x(16);
+  for (std::size_t i = 0; i < 8; ++i) {
+    const double a = i == 0 ? 0.0 : i == 1 ? 0.3 : 1.2 + 0.896 * static_cast<double>(i - 2);
+    x[2 * i] = std::cos(a);
+    x[2 * i + 1] = std::sin(a);
+  }
+  return x;
+}
+
 }  // namespace
 
 TEST_CASE("sigma_delta: S(t) = t near 0, 1 beyond 1, increasing, with S, S', S'' continuous", "[local_barrier]") {
@@ -220,19 +232,12 @@ TEST_CASE("patrol yield: 1 while the patrol opens a factor, sigma^2 head-on, C^1
 TEST_CASE("b per group: the robot whose patrol closes a near pair yields, the one ahead keeps its speed; Y_G from "
           "the grid equals all pairs",
           "[local_barrier]") {
-  // 8 robots on V (the unit circle): robots 1 and 2 0.3 m apart (below the pair's delta at margin
-  // 0.3 m), the others 0.9 m apart and farther than the margin from both.
   NavigationProblem p = circle_patrol(8, 0.45, 5);
   NavigationModel m = compile_local(p, 0.3);
   m.grouped_barrier = true;
   m.hybrid.chi_scaling = ChiScaling::UnitSpeed;
   FieldWorkspace ws(m);
-  std::vector<double> x(m.n);
-  for (std::size_t i = 0; i < m.n_agents; ++i) {
-    const double a = i == 0 ? 0.0 : i == 1 ? 0.3 : 1.2 + 0.896 * static_cast<double>(i - 2);
-    x[2 * i] = std::cos(a);
-    x[2 * i + 1] = std::sin(a);
-  }
+  const std::vector<double> x = two_close_on_unit_circle();
   std::vector<double> k(m.k_ranges.size(), 1.0);
   const FieldEvaluation e = evaluate_field(m, x, k, ws);
   std::vector<double> f(m.n);
@@ -493,12 +498,7 @@ TEST_CASE("velocity_scaling barrier_bounded: F undoes b_G^2 of the groups still 
   k[1] = 1e-6;
   const std::vector<double> headings(m.n_agents, 0.0);
   // On V, robots 1 and 2 0.3 m apart (a near pair), the others far apart: all arrived.
-  std::vector<double> x(m.n);
-  for (std::size_t i = 0; i < m.n_agents; ++i) {
-    const double a = i == 0 ? 0.0 : i == 1 ? 0.3 : 1.2 + 0.896 * static_cast<double>(i - 2);
-    x[2 * i] = std::cos(a);
-    x[2 * i + 1] = std::sin(a);
-  }
+  std::vector<double> x = two_close_on_unit_circle();
   FieldEvaluation e = evaluate_field(m, x, k, ws.field);
   CHECK(e.speed_up_cap == 0.0);
   scale_to_unicycle(m, bounded, e, ws.field.f_hat, headings, cmd);
