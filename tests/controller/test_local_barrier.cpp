@@ -63,6 +63,13 @@ std::vector<double> two_close_on_unit_circle() {
   return x;
 }
 
+// circle_patrol(8, ...) with the local barrier (margin 0.3 m) and b per robot group.
+NavigationModel grouped_circle8() {
+  NavigationModel m = compile_local(circle_patrol(8, 0.45, 5), 0.3);
+  m.grouped_barrier = true;
+  return m;
+}
+
 }  // namespace
 
 TEST_CASE("sigma_delta: S(t) = t near 0, 1 beyond 1, increasing, with S, S', S'' continuous", "[local_barrier]") {
@@ -232,9 +239,8 @@ TEST_CASE("patrol yield: 1 while the patrol opens a factor, sigma^2 head-on, C^1
 TEST_CASE("b per group: the robot whose patrol closes a near pair yields, the one ahead keeps its speed; Y_G from "
           "the grid equals all pairs",
           "[local_barrier]") {
-  NavigationProblem p = circle_patrol(8, 0.45, 5);
-  NavigationModel m = compile_local(p, 0.3);
-  m.grouped_barrier = true;
+  const NavigationProblem p = circle_patrol(8, 0.45, 5);
+  NavigationModel m = grouped_circle8();
   m.hybrid.chi_scaling = ChiScaling::UnitSpeed;
   FieldWorkspace ws(m);
   const std::vector<double> x = two_close_on_unit_circle();
@@ -486,9 +492,7 @@ TEST_CASE("swirl: the turned collision term keeps l = grad V . f and the decreas
 TEST_CASE("velocity_scaling barrier_bounded: F undoes b_G^2 of the groups still arriving, and is at most 1 once all "
           "have arrived",
           "[local_barrier][scaling]") {
-  NavigationProblem p = circle_patrol(8, 0.45, 5);
-  NavigationModel m = compile_local(p, 0.3);
-  m.grouped_barrier = true;
+  const NavigationModel m = grouped_circle8();
   ControllerWorkspace ws(m);
   ControllerCommand cmd = make_command(m);
   CommandScaling bounded;
