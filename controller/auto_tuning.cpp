@@ -474,8 +474,9 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
 }
 
 // b per group unless the team's check is clearly better: it passes where the group's fails, ends
-// at under half the group's V, or both arrive and the team patrols faster. When the check cannot tell them apart (no factor near during
-// it), b per group never slows a robot for a pair it is not part of.
+// at under half the group's V, or both arrive and the team patrols faster. When the check cannot
+// tell them apart (no factor near during it), b per group never slows a robot for a pair it is
+// not part of.
 bool group_preferred(const TuningResult& group, const TuningResult& team) {
   const TuningCheck& cg = group.checks.back();
   const TuningCheck& ct = team.checks.back();

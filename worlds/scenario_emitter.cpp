@@ -94,9 +94,9 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
       out << YAML::EndMap;
     } else if (key == "local_barrier") {
       const LocalBarrierSpec& lb = c.local_barrier;
-      if (h.barrier != controller::BarrierKind::Local && !lb.margin_m && !lb.pair_delta_m2 && lb.obstacle_delta.empty() &&
-          lb.scope == LocalBarrierScope::Auto && !lb.swirl_kappa &&
-          !lb.slide_kappa) {
+      const bool written = lb.margin_m || lb.pair_delta_m2 || !lb.obstacle_delta.empty() ||
+                           lb.scope != LocalBarrierScope::Auto || lb.swirl_kappa || lb.slide_kappa;
+      if (h.barrier != controller::BarrierKind::Local && !written) {
         return;
       }
       out << YAML::Key << "local_barrier" << YAML::Value;
