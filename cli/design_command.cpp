@@ -46,7 +46,7 @@ void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
     out << "  chi_mode: " << controller::to_string(t.chi_scaling) << "\n";
     out << "  chi_arrival_distance_m: " << shortest_text(t.chi_arrival_distance_m) << "\n";
   }
-  out << "  b_min: " << shortest_text(std::exp(t.log_b_min)) << "\n";
+  out << "  b_min: " << controller::exp_text(t.log_b_min) << "\n";
   out << "  velocity_scaling: "
       << (setup.scaling.speed_up ? (setup.scaling.barrier_bounded ? "barrier_bounded" : "to_limit") : "slow_only") << "\n";
   if (m.barrier == controller::BarrierKind::Local) {

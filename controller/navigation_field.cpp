@@ -117,6 +117,28 @@ inline std::size_t pair_index(const NavigationModel& m, std::size_t i, std::size
   return n * m.obstacle_names.size() + i * (2 * n - i - 1) / 2 + (j - i - 1);
 }
 
+// The squared first-order distance of each target row to its level set, p_r^2 / |grad p_r|^2
+// (m^2), into ws.row_distance2 (p and its Jacobian evaluated).
+void row_distances2(const NavigationModel& m, FieldWorkspace& ws) {
+  const auto jr = m.p.jacobian_rows();
+  std::fill(ws.row_distance2.begin(), ws.row_distance2.end(), 0.0);
+  for (std::size_t z = 0; z < ws.jac.size(); ++z) ws.row_distance2[jr[z]] += ws.jac[z] * ws.jac[z];
+  for (std::size_t r = 0; r < m.s; ++r) ws.row_distance2[r] = ws.p[r] * ws.p[r] / std::max(ws.row_distance2[r], 1e-18);
+}
+
+// b per group, the bound on log F of velocity_scaling barrier_bounded: -(the largest 2 log b_G over
+// the groups still away from their targets, summed row distance above d0^2); 0 once all have arrived.
+double arrival_speed_up_cap(const NavigationModel& m, FieldWorkspace& ws) {
+  std::fill(ws.group_distance2.begin(), ws.group_distance2.end(), 0.0);
+  for (std::size_t r = 0; r < m.s; ++r) ws.group_distance2[m.row_group[r]] += ws.row_distance2[r];
+  const double d0 = m.hybrid.chi_arrival_distance_m;
+  double lb_away = -std::numeric_limits<double>::infinity();
+  for (std::size_t g = 0; g < m.n_groups; ++g) {
+    if (ws.group_distance2[g] > d0 * d0) lb_away = std::max(lb_away, ws.log_b_group[g]);
+  }
+  return std::isfinite(lb_away) ? std::max(0.0, -2.0 * lb_away) : 0.0;
+}
+
 // The slide: along every column c of g whose chi is 0 (a motion along V that does not patrol), chi
 // gains kappa tanh(margin g_c . grad log b / |g_c|) / |g_c|: the robots move along V toward larger
 // b (d log b / dt >= 0 from it), e.g. followers turning about their leader around an obstacle.
@@ -354,12 +376,7 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
         ws.chi_effective[c] = k[2 + c] / std::max(std::sqrt(ws.chi_effective[c]), 1e-9);
       }
       if (m.hybrid.chi_scaling == ChiScaling::ArriveThenPatrol) {
-        // Squared first-order distance of each target row, p_r^2 / |grad p_r|^2 (m^2).
-        std::fill(ws.row_distance2.begin(), ws.row_distance2.end(), 0.0);
-        for (std::size_t z = 0; z < ws.jac.size(); ++z) ws.row_distance2[jr[z]] += ws.jac[z] * ws.jac[z];
-        for (std::size_t r = 0; r < m.s; ++r) {
-          ws.row_distance2[r] = ws.p[r] * ws.p[r] / std::max(ws.row_distance2[r], 1e-18);
-        }
+        row_distances2(m, ws);
         const double d0 = m.hybrid.chi_arrival_distance_m;
         for (std::size_t c = 0; c < m.h; ++c) {
           double D = 0.0;
@@ -385,20 +402,9 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   if (m.barrier == BarrierKind::Local && m.grouped_barrier && ws.log_b_group.size() == m.n_groups && m.n_groups > 0) {
     if (m.h > 0) local_patrol_yield(m, x, ws);
     local_group_field(m, k, a, plp, log_b, ws, e);
-    // The speed-up cap of velocity_scaling barrier_bounded: -(the largest 2 log b_G over the groups
-    // still away from their targets, first-order distance above d0); 0 once every group has arrived.
-    std::fill(ws.group_distance2.begin(), ws.group_distance2.end(), 0.0);
-    std::fill(ws.row_distance2.begin(), ws.row_distance2.end(), 0.0);
-    for (std::size_t z = 0; z < ws.jac.size(); ++z) ws.row_distance2[jr[z]] += ws.jac[z] * ws.jac[z];
-    for (std::size_t r = 0; r < m.s; ++r) {
-      ws.group_distance2[m.row_group[r]] += ws.p[r] * ws.p[r] / std::max(ws.row_distance2[r], 1e-18);
-    }
-    const double d0 = m.hybrid.chi_arrival_distance_m;
-    double lb_away = -std::numeric_limits<double>::infinity();
-    for (std::size_t g = 0; g < m.n_groups; ++g) {
-      if (ws.group_distance2[g] > d0 * d0) lb_away = std::max(lb_away, ws.log_b_group[g]);
-    }
-    e.speed_up_cap = std::isfinite(lb_away) ? std::max(0.0, -2.0 * lb_away) : 0.0;
+    // arrive_then_patrol has filled the row distances already.
+    if (!(m.h > 0 && m.hybrid.chi_scaling == ChiScaling::ArriveThenPatrol)) row_distances2(m, ws);
+    e.speed_up_cap = arrival_speed_up_cap(m, ws);
     return e;
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 
 namespace hybridnav::controller {
@@ -10,6 +11,11 @@ std::string shortest_text(double v) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
+}
+
+std::string exp_text(double log_value) {
+  if (std::abs(log_value) < 700.0) return shortest_text(std::exp(log_value));
+  return "e^" + shortest_text(log_value);
 }
 
 std::string significant_text(double v, int digits) {

@@ -5,13 +5,6 @@
 
 namespace hybridnav::engine {
 
-std::string stall_message(const controller::FieldEvaluation& e, double max_speed_mps) {
-  return "the robots have stopped (fastest " + format_number(max_speed_mps) + " m/s) with V = " + format_number(e.V) +
-         ": gamma1 b^2 = e^" + format_number(e.log_gamma1_b2) + " and gamma2 / b = e^" +
-         format_number(e.log_barrier_scale) + " freeze the field (b = e^" + format_number(e.log_b) +
-         "); robots queued on one curve stop like this with a constant chi: try controller.chi_mode: unit_speed";
-}
-
 double convergence_hold_s(const worlds::Scenario& s) { return kConvergenceHoldFraction * s.timing.duration_s; }
 
 RunMetrics::RunMetrics(const worlds::Scenario& s, const controller::NavigationModel& m)

@@ -119,7 +119,4 @@ class RunMetrics {
   RunSeries* series_{nullptr};
 };
 
-/// The detail of a "stall" event: how slow, V, and the scales of the field's two terms.
-std::string stall_message(const controller::FieldEvaluation& eval, double max_speed_mps);
-
 }  // namespace hybridnav::engine

@@ -19,6 +19,20 @@ constexpr render::MarkerShape kMarkers[] = {render::MarkerShape::Circle, render:
                                             render::MarkerShape::Triangle, render::MarkerShape::Diamond,
                                             render::MarkerShape::Cross};
 
+// Series i of n: its marker, and an x offset a few pixels from the others', so that equal values
+// (e.g. rates of 1) stay visible side by side.
+render::PlotSeries campaign_series(std::size_t i, std::size_t n, const std::string& name, const std::vector<double>& x,
+                                   const std::vector<double>& y, double marker_size_px) {
+  render::PlotSeries s;
+  s.name = name;
+  s.x = x;
+  s.y = y;
+  s.marker = kMarkers[i % std::size(kMarkers)];
+  s.marker_size_px = marker_size_px;
+  s.x_offset_px = (static_cast<double>(i) - 0.5 * (static_cast<double>(n) - 1.0)) * 7.0;
+  return s;
+}
+
 render::LinePlot success_plot(const engine::CampaignData& data, const engine::SuccessPlotData& d) {
   render::LinePlot plot;
   plot.axes.title = "Success rate (" + std::to_string(data.plan.spec.runs_per_cell) + " runs per cell)";
@@ -33,19 +47,10 @@ render::LinePlot success_plot(const engine::CampaignData& data, const engine::Su
   plot.axes.y_label = "success rate";
   plot.axes.y_range = render::AxisRange{-0.05, 1.05};
   plot.axes.title += ", 95 % Wilson intervals";
-  // Series a few pixels apart, so that equal rates (e.g. all 1) stay visible side by side.
-  const double spread_px = 7.0;
-  const double n = static_cast<double>(d.series.size());
   for (std::size_t i = 0; i < d.series.size(); ++i) {
-    render::PlotSeries s;
-    s.name = d.series[i].name;
-    s.x = d.series[i].x;
-    s.y = d.series[i].rate;
+    render::PlotSeries s = campaign_series(i, d.series.size(), d.series[i].name, d.series[i].x, d.series[i].rate, 9.0);
     s.y_low = d.series[i].low;
     s.y_high = d.series[i].high;
-    s.marker = kMarkers[i % std::size(kMarkers)];
-    s.marker_size_px = 9.0;
-    s.x_offset_px = (static_cast<double>(i) - 0.5 * (n - 1.0)) * spread_px;
     plot.series.push_back(std::move(s));
   }
   if (d.series.size() <= 1) plot.axes.legend = render::LegendPlacement::None;
@@ -103,16 +108,8 @@ render::LinePlot controller_plot(const engine::CampaignData& data, const engine:
     }
   }
   if (!d.fraction && lo > 0.0 && hi / lo >= 100.0) plot.axes.y_scale = render::AxisScale::Log10;
-  const double n = static_cast<double>(d.series.size());
   for (std::size_t i = 0; i < d.series.size(); ++i) {
-    render::PlotSeries s;
-    s.name = d.series[i].name;
-    s.x = d.series[i].x;
-    s.y = d.series[i].y;
-    s.marker = kMarkers[i % std::size(kMarkers)];
-    s.marker_size_px = 10.0;
-    s.x_offset_px = (static_cast<double>(i) - 0.5 * (n - 1.0)) * 7.0;
-    plot.series.push_back(std::move(s));
+    plot.series.push_back(campaign_series(i, d.series.size(), d.series[i].name, d.series[i].x, d.series[i].y, 10.0));
   }
   return plot;
 }

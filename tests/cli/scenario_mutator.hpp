@@ -8,6 +8,7 @@
 #include "engine/physics_run.hpp"
 #include "robots/physics_world.hpp"
 #include "worlds/scenario_loader.hpp"
+#include "test_files.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -34,10 +35,7 @@ inline std::vector<std::pair<std::string, std::string>> paper_scenarios(const st
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& e : std::filesystem::directory_iterator(source_dir / "scenarios" / "paper")) {
     if (e.path().extension() != ".yaml") continue;
-    std::ifstream in(e.path(), std::ios::binary);
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    out.emplace_back(e.path().filename().string(), buf.str());
+    out.emplace_back(e.path().filename().string(), test::read_text(e.path()));
   }
   std::sort(out.begin(), out.end());
   return out;

@@ -7,6 +7,7 @@
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 #include "render/png_file.hpp"
+#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -34,12 +35,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
+using hybridnav::test::read_text;
 
 // Sweeps in these tests must not pick up the shard of a Slurm job the tests happen to run in.
 void clear_slurm_environment() {
@@ -77,7 +73,7 @@ Result run_hybridnav(const std::string& args, const fs::path& tmp, const std::st
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err);
+  r.err = read_text(err);
   return r;
 }
 
@@ -107,7 +103,7 @@ bool gnu_parallel_available(const fs::path& tmp) {
   const fs::path out = tmp / "parallel-version.txt";
   const std::string cmd = "parallel --version >'" + out.string() + "' 2>/dev/null";
   if (std::system(cmd.c_str()) != 0) return false;
-  return slurp(out).find("GNU parallel") != std::string::npos;
+  return read_text(out).find("GNU parallel") != std::string::npos;
 }
 
 std::size_t non_white_pixels(const hybridnav::render::Image& img) {
@@ -124,7 +120,7 @@ std::size_t non_white_pixels(const hybridnav::render::Image& img) {
 void check_png(const fs::path& path, int width, int height) {
   INFO(path.string());
   REQUIRE(fs::exists(path));
-  const std::string bytes = slurp(path);
+  const std::string bytes = read_text(path);
   REQUIRE(bytes.size() > 8);
   CHECK(bytes.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
   const auto img = hybridnav::render::read_png(path.string());
@@ -156,11 +152,11 @@ TEST_CASE("sweep: one process gives the same campaign.csv as two merged shards",
   // Merge into the first folder (the default --out).
   r = run_hybridnav("merge " + s0.string() + " " + s1.string(), tmp.path);
   REQUIRE(r.code == 0);
-  const std::string csv = slurp(one / "campaign.csv");
+  const std::string csv = read_text(one / "campaign.csv");
   CHECK(count_lines(csv) == 7);
-  CHECK(slurp(s0 / "campaign.csv") == csv);
-  CHECK(slurp(s0 / "report.md") == slurp(one / "report.md"));
-  CHECK(slurp(s0 / "cells.csv") == slurp(one / "cells.csv"));
+  CHECK(read_text(s0 / "campaign.csv") == csv);
+  CHECK(read_text(s0 / "report.md") == read_text(one / "report.md"));
+  CHECK(read_text(s0 / "cells.csv") == read_text(one / "cells.csv"));
   // The seeds in the table are the runs' own, derived from (--seed, index) whatever the shard.
   for (std::size_t i = 0; i < 6; ++i) {
     const std::string seed = std::to_string(hybridnav::engine::campaign_run_seed(5, i));
@@ -173,13 +169,13 @@ TEST_CASE("sweep: -j 1 gives the same campaign.csv as -j 2", "[campaign][cli]") 
   TempDir tmp;
   REQUIRE(run_hybridnav(small_sweep() + " -j 1 --out " + (tmp.path / "j1").string(), tmp.path).code == 0);
   REQUIRE(run_hybridnav(small_sweep() + " -j 2 --out " + (tmp.path / "j2").string(), tmp.path).code == 0);
-  const std::string a = slurp(tmp.path / "j1/campaign.csv");
+  const std::string a = read_text(tmp.path / "j1/campaign.csv");
   CHECK(count_lines(a) == 7);
-  CHECK(a == slurp(tmp.path / "j2/campaign.csv"));
-  CHECK(slurp(tmp.path / "j1/report.md") == slurp(tmp.path / "j2/report.md"));
+  CHECK(a == read_text(tmp.path / "j2/campaign.csv"));
+  CHECK(read_text(tmp.path / "j1/report.md") == read_text(tmp.path / "j2/report.md"));
   // Wall times are only in timings.csv.
   CHECK(a.find("wall") == std::string::npos);
-  CHECK_THAT(slurp(tmp.path / "j1/timings.csv"), Catch::StartsWith("run,cell,status,sim_time_s,wall_time_s"));
+  CHECK_THAT(read_text(tmp.path / "j1/timings.csv"), Catch::StartsWith("run,cell,status,sim_time_s,wall_time_s"));
 }
 
 TEST_CASE("sweep: a campaign killed midway resumes and reuses its finished runs and ends the same", "[campaign][cli]") {
@@ -242,9 +238,9 @@ TEST_CASE("sweep: a campaign killed midway resumes and reuses its finished runs 
     CHECK(fs::last_write_time(dir / "runs" / n / "summary.json") == t);  // reused, not rerun
   }
   REQUIRE(run_hybridnav(shell_args(tmp.path / "straight", "2"), tmp.path).code == 0);
-  const std::string csv = slurp(dir / "campaign.csv");
+  const std::string csv = read_text(dir / "campaign.csv");
   CHECK(count_lines(csv) == 11);
-  CHECK(csv == slurp(tmp.path / "straight/campaign.csv"));
+  CHECK(csv == read_text(tmp.path / "straight/campaign.csv"));
 }
 
 TEST_CASE("merge refuses missing or duplicate or mismatched shards with clear messages", "[campaign][cli]") {
@@ -299,7 +295,7 @@ TEST_CASE("merge refuses missing or duplicate or mismatched shards with clear me
   r = run_hybridnav("merge " + s0.string() + " " + s1.string() + " " + s2.string() + " --out " + (tmp.path / "m").string(),
                 tmp.path);
   CHECK(r.code == 0);
-  CHECK(count_lines(slurp(tmp.path / "m/campaign.csv")) == 7);
+  CHECK(count_lines(read_text(tmp.path / "m/campaign.csv")) == 7);
 }
 
 TEST_CASE("sweep refuses bad input with clear messages and takes its shard from Slurm", "[campaign][cli]") {
@@ -355,7 +351,7 @@ TEST_CASE("shards run by GNU parallel merge to the same campaign.csv", "[campaig
                           " -j 1 --shard {}/3 --out '" + tmp.path.string() + "/shard-{}'\" ::: 0 1 2 2>'" +
                           (tmp.path / "parallel.txt").string() + "'";
   const int status = std::system(cmd.c_str());
-  INFO(slurp(tmp.path / "parallel.txt"));
+  INFO(read_text(tmp.path / "parallel.txt"));
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 0);
   for (int i = 0; i < 3; ++i) CHECK(committed_runs(tmp.path / ("shard-" + std::to_string(i))).size() == 2);
@@ -363,8 +359,8 @@ TEST_CASE("shards run by GNU parallel merge to the same campaign.csv", "[campaig
                                  (tmp.path / "shard-2").string() + " --out " + (tmp.path / "merged").string(),
                              tmp.path);
   REQUIRE(r.code == 0);
-  CHECK(slurp(tmp.path / "merged/campaign.csv") == slurp(tmp.path / "one/campaign.csv"));
-  CHECK(slurp(tmp.path / "merged/report.md") == slurp(tmp.path / "one/report.md"));
+  CHECK(read_text(tmp.path / "merged/campaign.csv") == read_text(tmp.path / "one/campaign.csv"));
+  CHECK(read_text(tmp.path / "merged/report.md") == read_text(tmp.path / "one/report.md"));
 }
 
 TEST_CASE("failed runs are recorded with their reason and the sweep completes", "[campaign][cli]") {
@@ -377,7 +373,7 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
                            (tmp.path / "grid").string(),
                        tmp.path);
   REQUIRE(r.code == 0);
-  std::string csv = slurp(tmp.path / "grid/campaign.csv");
+  std::string csv = read_text(tmp.path / "grid/campaign.csv");
   REQUIRE(count_lines(csv) == 5);
   std::istringstream lines(csv);
   std::string line;
@@ -391,14 +387,14 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
                            Catch::Contains("setup failed: example3.yaml:") && Catch::Contains(",false,"));
     }
   }
-  const std::string report = slurp(tmp.path / "grid/report.md");
+  const std::string report = read_text(tmp.path / "grid/report.md");
   CHECK_THAT(report, Catch::Contains("Failures:"));
   CHECK_THAT(report, Catch::Contains("- 2 x setup failed: example3.yaml:"));
 
   // A time limit no run can meet: every run fails with the reason, and the campaign still ends.
   r = run_hybridnav(small_sweep() + " --time-limit 0.000000001 --out " + (tmp.path / "slow").string(), tmp.path);
   REQUIRE(r.code == 0);
-  csv = slurp(tmp.path / "slow/campaign.csv");
+  csv = read_text(tmp.path / "slow/campaign.csv");
   CHECK(count_lines(csv) == 7);
   std::size_t failed = 0;
   for (std::size_t p = csv.find(",failed,time limit of"); p != std::string::npos; p = csv.find(",failed,time limit of", p + 1)) {
@@ -411,7 +407,7 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
   big.replace(big.find("--perturb-poses 0.02"), 20, "--perturb-poses 5");
   r = run_hybridnav(big + " --out " + (tmp.path / "big").string(), tmp.path);
   REQUIRE(r.code == 0);
-  csv = slurp(tmp.path / "big/campaign.csv");
+  csv = read_text(tmp.path / "big/campaign.csv");
   CHECK(count_lines(csv) == 7);
   failed = 0;
   // Located in the file, or at the perturbation's override when the loader refuses the start.
@@ -430,13 +426,13 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
   REQUIRE(run_hybridnav(small_sweep() + " --out " + one.string(), tmp.path).code == 0);
   check_png(one / "success_rate.png", 960, 600);
   check_png(one / "min_distance.png", 960, 600);
-  CHECK_THAT(slurp(one / "report.md"), Catch::Contains("](success_rate.png)") && Catch::Contains("](min_distance.png)"));
+  CHECK_THAT(read_text(one / "report.md"), Catch::Contains("](success_rate.png)") && Catch::Contains("](min_distance.png)"));
 
   const fs::path m = tmp.path / "small";
   REQUIRE(run_hybridnav("merge " + one.string() + " --plot-size 640x400 --out " + m.string(), tmp.path).code == 0);
   check_png(m / "success_rate.png", 640, 400);
   check_png(m / "min_distance.png", 640, 400);
-  CHECK(slurp(m / "campaign.csv") == slurp(one / "campaign.csv"));
+  CHECK(read_text(m / "campaign.csv") == read_text(one / "campaign.csv"));
 
   REQUIRE(run_hybridnav("merge " + one.string() + " --no-plots --out " + (tmp.path / "none").string(), tmp.path).code == 0);
   CHECK_FALSE(fs::exists(tmp.path / "none/success_rate.png"));
@@ -451,7 +447,7 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
                {"noise.pose_sigma_m", {"0", "0.01", "0.02"}}};
   spec.runs_per_cell = 1;
   spec.mode = hybridnav::engine::RunMode::Kinematic;
-  const auto plan = hybridnav::engine::make_plan(slurp(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml"),
+  const auto plan = hybridnav::engine::make_plan(read_text(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml"),
                                                  "example3.yaml", spec);
   CHECK(hybridnav::engine::success_plot_axis(plan, "") == 3);  // the noise key, though not the first
   const fs::path g = tmp.path / "glue";
@@ -484,7 +480,7 @@ TEST_CASE("a sweep over controller.type puts the controllers side by side", "[ca
                             " --perturb-poses 0.02 --runs 2 --seed 3 --quiet --out " + dir.string(),
                         tmp.path)
               .code == 0);
-  const std::string report = slurp(dir / "report.md");
+  const std::string report = read_text(dir / "report.md");
   CHECK_THAT(report, Catch::Contains("## Controllers side by side"));
   CHECK_THAT(report, Catch::Contains("| # | controller.mu | hybrid: success | hybrid: collisions |"));
   CHECK_THAT(report, Catch::Contains("| orca: speed (m/s) | orca: laps/min |\n"));
@@ -499,7 +495,7 @@ TEST_CASE("a sweep over controller.type puts the controllers side by side", "[ca
   CHECK_FALSE(fs::exists(dir / "controllers_saturation_fraction.png"));  // kinematic mode
 
   // campaign.csv names each run's controller; the statistics group by it.
-  const std::string csv = slurp(dir / "campaign.csv");
+  const std::string csv = read_text(dir / "campaign.csv");
   CHECK_THAT(csv, Catch::Contains(",success,controller,sim_time_s,"));
   CHECK_THAT(csv, Catch::Contains(",barrier_certificate,"));
   const auto data = hybridnav::engine::collect_campaign({dir});
@@ -522,5 +518,5 @@ TEST_CASE("a sweep over controller.type puts the controllers side by side", "[ca
   // A campaign that does not sweep controller.type has no such section.
   const fs::path plain = tmp.path / "plain";
   REQUIRE(run_hybridnav(small_sweep() + " --no-plots --out " + plain.string(), tmp.path).code == 0);
-  CHECK_THAT(slurp(plain / "report.md"), !Catch::Contains("Controllers side by side"));
+  CHECK_THAT(read_text(plain / "report.md"), !Catch::Contains("Controllers side by side"));
 }

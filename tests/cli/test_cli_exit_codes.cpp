@@ -1,6 +1,7 @@
 // The hybridnav executable end to end: help, exit codes, messages, and no outputs on bad input.
 
 #include "cli_test_support.hpp"
+#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -133,8 +134,7 @@ TEST_CASE("design --suggest prints settings that, pasted with tuning: manual, ru
     CHECK_THAT(block, Catch::Contains("velocity_scaling: barrier_bounded"));
     CHECK_THAT(block, Catch::Contains("local_barrier: {scope: "));
     // The scenario with its controller block replaced by the suggestion and tuning: manual.
-    std::ifstream in(file);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text = hybridnav::test::read_text(file);
     const std::string original = "controller:\n  barrier: local\n  tuning: auto\n";
     const auto at = text.find(original);
     REQUIRE(at != std::string::npos);
@@ -148,10 +148,7 @@ TEST_CASE("design --suggest prints settings that, pasted with tuning: manual, ru
     const CliOutcome manual = run_hybridnav("run " + manual_file.string() + common + (dir / "manual").string());
     INFO(manual.output);
     REQUIRE(manual.status == 0);
-    auto read = [](const std::filesystem::path& p) {
-      std::ifstream f(p);
-      return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    };
-    CHECK(read(dir / "auto" / "trajectory.csv") == read(dir / "manual" / "trajectory.csv"));
+    CHECK(hybridnav::test::read_text(dir / "auto" / "trajectory.csv") ==
+          hybridnav::test::read_text(dir / "manual" / "trajectory.csv"));
   }
 }

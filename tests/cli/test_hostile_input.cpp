@@ -4,6 +4,7 @@
 
 #include "cli_test_support.hpp"
 #include "scenario_mutator.hpp"
+#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -35,12 +36,7 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hybridnav::test::read_text;
 
 // The diagnostics of loading text (empty when it loads).
 std::vector<worlds::ScenarioDiagnostic> load_errors(const std::string& text,

@@ -3,6 +3,7 @@
 // the CSV it wrote.
 
 #include "engine/controller_setup.hpp"
+#include "test_files.hpp"
 #include "engine/run.hpp"
 #include "worlds/scenario_loader.hpp"
 
@@ -43,12 +44,6 @@ inline engine::RunResult run(const worlds::Scenario& s, engine::RunMode mode, co
   return engine::run_scenario(s, setup, mode, settings);
 }
 
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// A CSV file as header names and rows of fields.
 struct Csv {

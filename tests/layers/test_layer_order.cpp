@@ -1,6 +1,9 @@
 // The layer rule, enforced rather than only commented: a source file in layer L includes headers
 // of L and of the layers before L in CMakeLists.txt's add_subdirectory order only; render/
 // includes no other layer; nothing in engine/ outside engine/campaigns/ includes engine/campaigns/.
+
+#include "test_files.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -16,10 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using hybridnav::test::read_text;
 
 /// The layers in include order: the top-level folders that CMakeLists.txt adds as subdirectories,
 /// in the order it adds them (tests/ and bench/ are not layers: they may include anything).

@@ -1,5 +1,6 @@
 #include "controller/polynomial_parser.hpp"
 #include "worlds/scenario_loader.hpp"
+#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -19,12 +20,7 @@ namespace {
 std::string source_dir() { return HYBRIDNAV_SOURCE_DIR; }
 std::string paper(const std::string& name) { return source_dir() + "/scenarios/paper/" + name; }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hybridnav::test::read_text;
 
 controller::Polynomial local(const std::string& text) {
   return controller::parse_polynomial(text, controller::VariableSet::planar());
@@ -147,7 +143,7 @@ TEST_CASE("every broken file of the corpus yields its message at its line and co
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().extension() != ".yaml") continue;
     ++files;
-    const std::string text = read_file(entry.path().string());
+    const std::string text = read_text(entry.path().string());
     const std::string name = entry.path().filename().string();
     const auto diags = errors_of(text, name);
     CAPTURE(name);

@@ -3,6 +3,7 @@
 
 #include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_loader.hpp"
+#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -20,12 +21,7 @@ namespace {
 
 std::string source_dir() { return HYBRIDNAV_SOURCE_DIR; }
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hybridnav::test::read_text;
 
 // The first table after the line "### heading..." (its contiguous lines starting with '|').
 std::string doc_table(const std::string& doc, const std::string& heading) {
@@ -60,7 +56,7 @@ std::vector<fs::path> scenario_files() {
 }  // namespace
 
 TEST_CASE("docs/scenarios.md's key tables are the loader's field tables", "[scenario][schema]") {
-  const std::string doc = read_file(source_dir() + "/docs/scenarios.md");
+  const std::string doc = read_text(source_dir() + "/docs/scenarios.md");
   REQUIRE(!doc.empty());
   const auto sections = schema_markdown();
   CHECK(sections.size() >= 20);
@@ -151,7 +147,7 @@ TEST_CASE("mutated files are refused at a place inside the file and a key, or ro
   std::size_t loaded = 0;
   std::size_t rejected = 0;
   for (const char* f : files) {
-    const std::string original = read_file(source_dir() + "/scenarios/paper/" + f);
+    const std::string original = read_text(source_dir() + "/scenarios/paper/" + f);
     for (int trial = 0; trial < 150; ++trial) {
       std::string text = original;
       const int kind = trial % 5;
@@ -217,7 +213,7 @@ std::vector<ScenarioDiagnostic> errors_in(const std::string& text, const std::ve
 }  // namespace
 
 TEST_CASE("a bad polynomial is one error, not also the sizes that follow from it", "[scenario][schema]") {
-  std::string text = read_file(source_dir() + "/scenarios/paper/example2.yaml");
+  std::string text = read_text(source_dir() + "/scenarios/paper/example2.yaml");
   const std::string good = "\"x^4 - x^2 + y^2 - 1/100\"";
   REQUIRE(text.find(good) != std::string::npos);
   text.replace(text.find(good), good.size(), "\"x^4 - x^2 + y^2 - 1/100)\"");
@@ -226,7 +222,7 @@ TEST_CASE("a bad polynomial is one error, not also the sizes that follow from it
   CHECK(diags[0].key_path == "patrol[1].polynomials[1]");
   CHECK(diags[0].message == "unexpected ')'");
   // A Lambda of the wrong size is still refused when the targets are fine.
-  std::string wrong = read_file(source_dir() + "/scenarios/paper/example2.yaml");
+  std::string wrong = read_text(source_dir() + "/scenarios/paper/example2.yaml");
   const std::string row = "      - [\"0\", \"0\", \"x3^2*(1 - 2*x3^2)^2 + y3^2\"]\n";
   REQUIRE(wrong.find(row) != std::string::npos);
   wrong.erase(wrong.find(row), row.size());

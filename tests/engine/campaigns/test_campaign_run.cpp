@@ -5,6 +5,7 @@
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
+#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -24,15 +25,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
+using hybridnav::test::read_text;
 
 std::string scenario_text() {
-  return slurp(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml");
+  return read_text(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml");
 }
 
 struct TempDir {
@@ -168,7 +164,7 @@ TEST_CASE("a campaign gives the same campaign.csv in one process and in shards a
     // The perturbed start was used: the run's resolved scenario has the perturbed pose.
     const double dx = rj["perturbation"][0]["dx_m"].get<double>();
     CHECK(dx != 0.0);
-    CHECK_THAT(slurp(from_full / "scenario.yaml"), Catch::Contains("seed: " + std::to_string(campaign_run_seed(11, i))));
+    CHECK_THAT(read_text(from_full / "scenario.yaml"), Catch::Contains("seed: " + std::to_string(campaign_run_seed(11, i))));
   }
   CHECK(distances.size() == 6);  // every run had its own perturbation
 
@@ -208,7 +204,7 @@ TEST_CASE("an interrupted campaign resumes: finished runs are skipped and unfini
   run_into(plan, dir, Shard{0, 2}, 1);
   const fs::path run0 = dir / "runs/000000/summary.json";
   const auto stamp = fs::last_write_time(run0);
-  const std::string bytes0 = slurp(run0);
+  const std::string bytes0 = read_text(run0);
   // Leftovers of a killed process: a half-written run and a run folder of another plan.
   fs::create_directories(dir / "runs/000001.tmp");
   std::ofstream(dir / "runs/000001.tmp/summary.json") << "{ half";
@@ -228,7 +224,7 @@ TEST_CASE("an interrupted campaign resumes: finished runs are skipped and unfini
   CHECK(r.ran == 3);
   CHECK(r.complete);
   CHECK(fs::last_write_time(run0) == stamp);  // reused, not rerun
-  CHECK(slurp(run0) == bytes0);
+  CHECK(read_text(run0) == bytes0);
   CHECK(run_folders(dir) == std::vector<std::string>{"000000", "000001", "000002", "000003", "000004", "000005"});
   CHECK(read_json_file(dir / "runs/000003/run.json")["plan_hash"] == plan.hash);
 

@@ -1,0 +1,42 @@
+// controller/number_text: the project's one way of writing numbers.
+
+#include "controller/number_text.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+
+using namespace hybridnav::controller;
+
+TEST_CASE("shortest_text reads back to the same double and is the shortest such text", "[number_text]") {
+  CHECK(shortest_text(0.1) == "0.1");
+  CHECK(shortest_text(1e-07) == "1e-07");
+  CHECK(shortest_text(-0.0) == "-0");
+  CHECK(shortest_text(std::numeric_limits<double>::infinity()) == "inf");
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> exponent(-300.0, 300.0), mantissa(-1.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double v = mantissa(rng) * std::pow(10.0, exponent(rng));
+    CHECK(std::stod(shortest_text(v)) == v);
+  }
+}
+
+TEST_CASE("significant_text and fixed_text round as printf does", "[number_text]") {
+  CHECK(significant_text(0.000123456, 3) == "0.000123");
+  CHECK(significant_text(1234567.0, 3) == "1.23e+06");
+  CHECK(significant_text(2.5, 0) == "2");  // digits clamp to at least 1 (%.1g rounds half to even)
+  CHECK(fixed_text(12.5, 1) == "12.5");
+  CHECK(fixed_text(2.0 / 3.0, 3) == "0.667");
+  CHECK(fixed_text(1.0, -4) == "1");  // decimals clamp to at least 0
+}
+
+TEST_CASE("exp_text writes e^x as a number inside a double's range and as e^x beyond it", "[number_text]") {
+  CHECK(exp_text(0.0) == "1");
+  CHECK(std::stod(exp_text(std::log(0.25))) == Approx(0.25).epsilon(1e-15));
+  CHECK(std::stod(exp_text(-699.0)) > 0.0);
+  CHECK(exp_text(2284.5) == "e^2284.5");     // the product barrier's b(x0) on swap50 is about e^2284
+  CHECK(exp_text(-1000.25) == "e^-1000.25");
+}
