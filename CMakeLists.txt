@@ -54,9 +54,10 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 
-# Layers, in include order: each may use only the ones listed before it, and render/ uses none
-# (tests/layers checks every #include against this list). engine/campaigns/ is a sub-layer of
-# engine/ that the rest of engine/ does not include.
+# Layers, in include order: each may use only the ones listed before it, and render/ uses only
+# common/ (tests/layers checks every #include against this list). engine/campaigns/ is a sub-layer
+# of engine/ that the rest of engine/ does not include.
+add_subdirectory(common)
 add_subdirectory(controller)
 add_subdirectory(worlds)
 add_subdirectory(robots)

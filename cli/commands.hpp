@@ -11,8 +11,9 @@
 
 namespace hybridnav::cli {
 
-/// Exit codes shared by every subcommand.
-enum ExitCode : int { kOk = 0, kFailure = 1, kInvalidInput = 2 };
+/// Exit codes shared by every subcommand: 3 when a file could not be written (a full disk, a quota,
+/// an I/O error; what was there before is left as it was).
+enum ExitCode : int { kOk = 0, kFailure = 1, kInvalidInput = 2, kIoFailure = 3 };
 
 /// A finite number >= 0 (CLI11's NonNegativeNumber lets "nan" and "inf" through).
 inline CLI::Validator finite_non_negative() {

@@ -2,6 +2,7 @@
 // formation-patrolling controller of Cen Cheng et al. (2023).
 
 #include "cli/commands.hpp"
+#include "common/file_output.hpp"
 
 #include <iostream>
 #include <map>
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
     if (sub->parsed()) {
       try {
         return run();
+      } catch (const hybridnav::common::OutputError& e) {
+        std::cerr << "hybridnav: error: " << e.what() << "\n";
+        return kIoFailure;
       } catch (const std::exception& e) {
         std::cerr << "hybridnav: error: " << e.what() << "\n";
         return kFailure;

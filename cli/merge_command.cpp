@@ -1,5 +1,6 @@
 #include "pictures/campaign_plots.hpp"
 #include "cli/commands.hpp"
+#include "common/file_output.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 
@@ -53,6 +54,9 @@ CommandRunner add_merge_command(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
+    } catch (const common::OutputError& e) {
+      std::cerr << me << e.what() << "\n";
+      return static_cast<int>(kIoFailure);
     } catch (const std::exception& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kFailure);

@@ -1,4 +1,5 @@
 #include "cli/commands.hpp"
+#include "common/file_output.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
 #include "pictures/run_video.hpp"
@@ -115,7 +116,8 @@ CommandRunner add_render_command(CLI::App& app) {
       "render",
       "Draw Robotarium-style pictures of a run folder (written by `hybridnav run`). Without options:\n"
       "the snapshots at the scenario's snapshot times, RUN_DIR/snapshots/t_010.00.png, ... Exits 0 when\n"
-      "everything was written, 1 when drawing or writing failed, 2 for invalid input.");
+      "everything was written, 1 when drawing failed, 2 for invalid input, 3 when a file could not be\n"
+      "written (each picture is whole or absent).");
   cmd->add_option("RUN_DIR", opts->run_dirs,
                   "run folder (scenario.yaml, trajectory.csv, timeseries.csv); with --plots several runs share each plot")
       ->required()
@@ -338,6 +340,11 @@ CommandRunner add_render_command(CLI::App& app) {
     } catch (const pictures::PictureInputError& e) {
       if (progress_open) std::cerr << "\n";
       return input_error(e);
+    } catch (const common::OutputError& e) {
+      std::cout.flush();
+      if (progress_open) std::cerr << "\n";
+      std::cerr << prefix << e.what() << " (every picture written before is whole)\n";
+      return static_cast<int>(kIoFailure);
     } catch (const std::exception& e) {
       std::cout.flush();
       if (progress_open) std::cerr << "\n";

@@ -1,7 +1,9 @@
 #include "cli/commands.hpp"
+#include "common/file_output.hpp"
 #include "engine/kinematic_loop.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
+#include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
@@ -13,6 +15,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <cerrno>
 
 namespace hybridnav::cli {
 
@@ -36,7 +40,8 @@ CommandRunner add_run_command(CLI::App& app) {
       "run",
       "Run a scenario headless and write DIR/summary.json, trajectory.csv, events.csv and\n"
       "scenario.yaml (the resolved scenario). Exits 0 when the run completed, 1 when it failed\n"
-      "(the summary says why), 2 for invalid input.");
+      "(the summary says why), 2 for invalid input or an --out in use, 3 when a file could not be\n"
+      "written (--out is then left as it was).");
   cmd->add_option("SCENARIO", opts->file, "scenario file")->required();
   cmd->add_option("--mode", opts->mode, "physics (Bullet, the default) or kinematic (integrate f(x, k))")
       ->check(CLI::IsMember({"physics", "kinematic"}));
@@ -76,64 +81,71 @@ CommandRunner add_run_command(CLI::App& app) {
       std::cerr << opts->file << ": error: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }
-    // The run is written into a staging folder beside --out and moved into place when complete:
-    // --out is either absent or a whole run, even when the process is killed.
-    std::filesystem::path staging;
+    // The run is written into a staging folder beside --out, under a lock on --out, and moved into
+    // place when complete: --out is either absent, the previous run or the whole new run, even
+    // when the process is killed or the disk fills.
+    std::optional<engine::StagedRunFolder> folder;
     try {
-      engine::check_run_directory(opts->out, opts->force);
-      staging = engine::make_staging_directory(opts->out);
-    } catch (const std::runtime_error& e) {
+      folder.emplace(opts->out, opts->force);
+    } catch (const common::OutputError& e) {
+      std::cerr << "hybridnav run: " << e.what() << "\n";
+      return static_cast<int>(kIoFailure);
+    } catch (const std::runtime_error& e) {  // RunFolderRefused, FolderBusy
       std::cerr << "hybridnav run: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }
-    const auto discard_staging = [&]() {
-      std::error_code ignored;
-      std::filesystem::remove_all(staging, ignored);
-    };
     engine::RunSettings settings;
-    settings.out_dir = staging;
+    settings.out_dir = folder->staging();
     settings.force = true;
     settings.scenario_path = opts->file;
     settings.progress = !opts->quiet && isatty(STDERR_FILENO);
     settings.wall_time_limit_s = opts->time_limit_s;
     const engine::RunMode mode = opts->mode == "kinematic" ? engine::RunMode::Kinematic : engine::RunMode::Physics;
     engine::RunResult r;
-    try {
-      r = engine::run_scenario(s, setup, mode, settings);
-    } catch (const std::runtime_error& e) {
-      discard_staging();
-      std::cerr << "hybridnav run: " << e.what() << "\n";
-      return static_cast<int>(kInvalidInput);
-    }
-    // Snapshots at the scenario's snapshot times (within the run); a failure here keeps the other outputs.
     std::vector<std::filesystem::path> snapshots;
-    std::string snapshot_error;
-    std::error_code ec;
-    if (!s.snapshots.times_s.empty() && std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec) {
-      try {
-        snapshots = pictures::write_run_snapshots(settings.out_dir);
-      } catch (const std::exception& e) {
-        snapshot_error = e.what();
-      }
-    }
-    if (!snapshot_error.empty()) std::cerr << "hybridnav run: cannot draw the snapshots: " << snapshot_error << "\n";
-    // snapshots.plots: the run's plots into plots/ (as hybridnav render --plots).
     std::vector<std::filesystem::path> plots;
-    std::string plot_error;
-    if (s.snapshots.plots && std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec) {
-      try {
-        plots = pictures::write_run_plots(pictures::read_run_series({settings.out_dir}), settings.out_dir);
-      } catch (const std::exception& e) {
-        plot_error = e.what();
-        std::cerr << "hybridnav run: cannot draw the plots: " << plot_error << "\n";
-      }
-    }
+    std::string picture_error;
     std::vector<std::string> removed;
     try {
-      engine::commit_run_directory(staging, opts->out, removed);
+      r = engine::run_scenario(s, setup, mode, settings);
+      std::error_code ec;
+      const bool traced = std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec;
+      // Snapshots at the scenario's snapshot times, and snapshots.plots: the run's plots into
+      // plots/ (as hybridnav render --plots). A picture that cannot be drawn keeps the other
+      // outputs; one that cannot be written fails the whole run (exit 3).
+      if (!s.snapshots.times_s.empty() && traced) {
+        try {
+          snapshots = pictures::write_run_snapshots(settings.out_dir);
+        } catch (const common::OutputError&) {
+          throw;
+        } catch (const std::exception& e) {
+          picture_error = std::string("cannot draw the snapshots: ") + e.what();
+          std::cerr << "hybridnav run: " << picture_error << "\n";
+        }
+      }
+      if (s.snapshots.plots && traced) {
+        try {
+          plots = pictures::write_run_plots(pictures::read_run_series({settings.out_dir}), settings.out_dir);
+        } catch (const common::OutputError&) {
+          throw;
+        } catch (const std::exception& e) {
+          picture_error = std::string("cannot draw the plots: ") + e.what();
+          std::cerr << "hybridnav run: " << picture_error << "\n";
+        }
+      }
+      removed = folder->commit();
+    } catch (const common::OutputError& e) {
+      // A folder that appeared at --out meanwhile is not replaced: the complete run stays in staging.
+      const bool appeared = e.error_number() == EEXIST || e.error_number() == ENOTEMPTY;
+      if (appeared) folder->keep_staging();
+      std::cerr << "hybridnav run: " << e.what()
+                << (appeared ? " (the complete run is in " + folder->staging().string() + ")"
+                             : std::string("; nothing was written to ") + opts->out)
+                << "\n";
+      return static_cast<int>(kIoFailure);
     } catch (const std::runtime_error& e) {
-      std::cerr << "hybridnav run: " << e.what() << " (the complete run is in " << staging.string() << ")\n";
-      return static_cast<int>(kFailure);
+      std::cerr << "hybridnav run: " << e.what() << "\n";
+      return static_cast<int>(kInvalidInput);
     }
     if (!removed.empty() && !opts->quiet) {
       std::cerr << "hybridnav run: --force replaced " << removed.size() << " file(s) of the previous run in " << opts->out
@@ -163,7 +175,7 @@ CommandRunner add_run_command(CLI::App& app) {
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";
       for (const auto& p : plots) std::cerr << "  plot " << p.string() << "\n";
     }
-    return r.ok && snapshot_error.empty() && plot_error.empty() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
+    return r.ok && picture_error.empty() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
   };
 }
 

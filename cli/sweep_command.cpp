@@ -1,4 +1,5 @@
 #include "cli/commands.hpp"
+#include "common/file_output.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
@@ -182,6 +183,14 @@ CommandRunner add_sweep_command(CLI::App& app) {
 
   return [o]() {
     const char* me = "hybridnav sweep: ";
+    // A user's files in run folders that were rerun: left where they were, and said so.
+    const auto print_kept = [&](const std::vector<std::string>& kept) {
+      if (kept.empty() || o->quiet) return;
+      std::cerr << me << "left " << kept.size() << " file(s) of yours in place (hybridnav did not make them):";
+      for (std::size_t i = 0; i < kept.size() && i < 12; ++i) std::cerr << " " << kept[i];
+      if (kept.size() > 12) std::cerr << " ...";
+      std::cerr << "\n";
+    };
     engine::CampaignPlan plan;
     engine::Shard shard;
     std::string shard_source;
@@ -238,7 +247,9 @@ CommandRunner add_sweep_command(CLI::App& app) {
     }
     const fs::path dir = o->out;
     try {
-      const std::vector<std::string> removed = engine::prepare_campaign_directory(plan, dir, o->force);
+      std::vector<std::string> kept;
+      const std::vector<std::string> removed = engine::prepare_campaign_directory(plan, dir, o->force, &kept);
+      print_kept(kept);
       if (!removed.empty()) {
         std::cerr << "hybridnav sweep: --force discarded another campaign in " << dir.string() << ": removed "
                   << removed.size() << " of its files and run folders:";
@@ -246,6 +257,9 @@ CommandRunner add_sweep_command(CLI::App& app) {
         if (removed.size() > 12) std::cerr << " ...";
         std::cerr << "\n";
       }
+    } catch (const common::OutputError& e) {
+      std::cerr << me << e.what() << "\n";
+      return static_cast<int>(kIoFailure);
     } catch (const std::exception& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -281,12 +295,17 @@ CommandRunner add_sweep_command(CLI::App& app) {
       printer.close();
       std::signal(SIGINT, old_int);
       std::signal(SIGTERM, old_term);
-      std::cerr << me << e.what() << "\n";
-      return static_cast<int>(kFailure);
+      const bool io = dynamic_cast<const common::OutputError*>(&e) != nullptr;
+      std::cerr << me << e.what()
+                << (io ? "; the runs finished before are kept, none is half-written: rerun the same command to resume"
+                       : "")
+                << "\n";
+      return static_cast<int>(io ? kIoFailure : kFailure);
     }
     printer.close();
     std::signal(SIGINT, old_int);
     std::signal(SIGTERM, old_term);
+    print_kept(report.kept);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!report.complete) {
       std::cerr << me << "interrupted: " << report.already_done + report.ran << " of " << report.shard_runs
@@ -316,6 +335,9 @@ CommandRunner add_sweep_command(CLI::App& app) {
     } catch (const engine::CampaignMergeError& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kFailure);
+    } catch (const common::OutputError& e) {
+      std::cerr << me << "cannot write the campaign outputs: " << e.what() << "\n";
+      return static_cast<int>(kIoFailure);
     } catch (const std::exception& e) {
       std::cerr << me << "cannot write the campaign outputs: " << e.what() << "\n";
       return static_cast<int>(kFailure);

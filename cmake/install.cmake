@@ -4,7 +4,7 @@
 include(CMakePackageConfigHelpers)
 
 set(HYBRIDNAV_PACKAGE_TARGETS
-  hybridnav_options:options hybridnav_controller:controller hybridnav_world_geometry:world_geometry
+  hybridnav_options:options hybridnav_common:common hybridnav_controller:controller hybridnav_world_geometry:world_geometry
   hybridnav_worlds:worlds hybridnav_robots:robots
   hybridnav_engine:engine hybridnav_campaigns:campaigns hybridnav_render:render hybridnav_pictures:pictures)
 foreach(entry ${HYBRIDNAV_PACKAGE_TARGETS})
@@ -21,7 +21,7 @@ install(TARGETS ${HYBRIDNAV_EXPORTED} EXPORT hybridnavTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hybridnav)
 install(TARGETS hybridnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(layer controller worlds robots engine render pictures)
+foreach(layer common controller worlds robots engine render pictures)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hybridnav/${layer}
           FILES_MATCHING PATTERN "*.hpp" PATTERN "tools" EXCLUDE)
 endforeach()

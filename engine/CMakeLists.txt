@@ -3,6 +3,6 @@
 # in the run engine includes.
 file(GLOB HYBRIDNAV_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(hybridnav_engine ${HYBRIDNAV_ENGINE_SOURCES})
-target_link_libraries(hybridnav_engine PUBLIC hybridnav_worlds hybridnav_controller hybridnav_robots
+target_link_libraries(hybridnav_engine PUBLIC hybridnav_common hybridnav_worlds hybridnav_controller hybridnav_robots
   hybridnav_options nlohmann_json::nlohmann_json Threads::Threads)
 add_subdirectory(campaigns)

@@ -4,6 +4,7 @@
 #include "engine/physics_run.hpp"
 #include "engine/run_clock.hpp"
 #include "engine/run_metrics.hpp"
+#include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
 #include "engine/simulation.hpp"
 #include "worlds/scenario_loader.hpp"
@@ -128,6 +129,8 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
       series.close();
     }
     result.ok = true;
+  } catch (const common::OutputError&) {
+    throw;  // not the run's failure: its folder cannot hold it (the caller discards the staging)
   } catch (const std::exception& e) {
     result.ok = false;
     result.error = e.what();
@@ -137,13 +140,8 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   finish_run_events(events, s, metrics, result.error, sim_time);
   finish_run_summary(summary, s, setup, mode, metrics, result.error, sim_time, wall, settings.scenario_path);
   if (!files) return result;
-  try {
-    write_events(settings.out_dir / "events.csv", events);
-    write_file_atomically(settings.out_dir / "summary.json", summary_text(summary));
-  } catch (const std::exception& e) {
-    result.ok = false;
-    result.error = std::string("cannot write the run's outputs: ") + e.what();
-  }
+  write_events(settings.out_dir / "events.csv", events);
+  write_file_atomically(settings.out_dir / "summary.json", summary_text(summary));
   return result;
 }
 

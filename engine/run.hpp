@@ -40,7 +40,8 @@ struct RunResult {
 
 /// Runs a scenario whose controller is already built. Never throws for failures inside the run:
 /// they end in a summary with "status": "failed" (outputs written so far are kept). Throws
-/// std::runtime_error only when out_dir cannot be prepared.
+/// RunFolderRefused when out_dir cannot take a run and common::OutputError when a file cannot be
+/// written (out_dir is then incomplete: write into a StagedRunFolder to keep --out whole).
 RunResult run_scenario(const worlds::Scenario& scenario, const ControllerSetup& setup, RunMode mode,
                        const RunSettings& settings);
 

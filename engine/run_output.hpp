@@ -2,54 +2,20 @@
 // The files of a run directory: summary.json, trajectory.csv, events.csv, scenario.yaml. Numbers
 // are written in their shortest round-trip form, so equal runs give equal bytes.
 
-#include <array>
+#include "common/file_output.hpp"
+
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace hybridnav::engine {
 
-/// Creates dir for a run. A non-empty dir is refused unless force; with force the previous run's
-/// outputs are removed (remove_run_outputs) and anything else is left alone. Throws
-/// std::runtime_error with the reason.
-void prepare_run_directory(const std::filesystem::path& dir, bool force);
-
-/// Checks that dir can take a run's outputs (absent, an empty folder, or with force any folder),
-/// without changing anything. Throws std::runtime_error with the reason.
-void check_run_directory(const std::filesystem::path& dir, bool force);
-
-/// Removes from dir only the files hybridnav writes into a run folder: summary.json,
-/// trajectory.csv, timeseries.csv, events.csv, scenario.yaml, overview.png, snapshots/t_*.png,
-/// frames/NNNNNN.png and the run plots plots/{V,distances,clearance,gains,chi,wheels,saturation,
-/// slip,safety}.png (then snapshots/, frames/ and plots/ when they are left empty). Returns the removed
-/// paths, relative to dir. Anything else (a user's notes, other pictures) stays.
-std::vector<std::string> remove_run_outputs(const std::filesystem::path& dir);
-
-/// The file names of a run's plots in DIR/plots/ (hybridnav render --plots, snapshots.plots): the
-/// only names the plot writer may use, so that remove_run_outputs knows them.
-inline constexpr std::array<std::string_view, 9> kRunPlotFiles{
-    "V.png", "distances.png", "clearance.png", "gains.png", "chi.png", "wheels.png", "saturation.png", "slip.png", "safety.png"};
-/// Whether name is one of kRunPlotFiles.
-bool is_run_plot_file(std::string_view name);
-
-/// A fresh staging folder beside dir ("DIR.tmp.PID") for a run that appears in dir only when it
-/// is complete; stale staging folders of dead processes are removed first.
-std::filesystem::path make_staging_directory(const std::filesystem::path& dir);
-
-/// Moves a complete run from staging into dir: a rename when dir is absent or empty (or holds
-/// only a previous run's outputs, which are removed first); otherwise, with the user's files in
-/// dir, the previous outputs are removed and the new files moved in one by one, summary.json
-/// last. removed receives what was removed. Throws std::runtime_error.
-void commit_run_directory(const std::filesystem::path& staging, const std::filesystem::path& dir,
-                          std::vector<std::string>& removed);
-
 /// The shortest text that reads back to v ("0.1", "1e-05", "3"); non-finite values are refused.
 std::string format_number(double v);
 
-/// Writes content to path through a temporary file and a rename.
-void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+/// Writes content to path whole or not at all (common/file_output.hpp).
+using common::write_file_atomically;
 
 /// One line of events.csv.
 struct RunEvent {
@@ -74,7 +40,7 @@ std::string csv_field(std::string_view text);
 class CsvWriter {
  public:
   /// Writes path (none when path is empty) and, when capture is given, appends every number to it
-  /// (its columns are set here). Throws std::runtime_error when path cannot be written.
+  /// (its columns are set here). Throws common::OutputError when path cannot be written.
   CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& columns,
             NumericTable* capture = nullptr);
   /// Appends the header and every row to text (for files written whole, e.g. atomically).
@@ -84,6 +50,7 @@ class CsvWriter {
   CsvWriter& add(std::size_t v);
   CsvWriter& add(std::string_view text);  ///< as csv_field(text) (not captured: NaN)
   void end_row();
+  /// Writes out, fsyncs and closes the file; throws common::OutputError (a full disk shows here).
   void close();
   std::size_t rows() const { return rows_; }
 
@@ -91,7 +58,7 @@ class CsvWriter {
   void separator();
   void write_header(const std::vector<std::string>& columns);
   bool writes_text() const { return file_ || text_ != nullptr; }  // a file or a string receives the rows
-  std::ofstream out_;
+  common::OutputFile out_;
   std::string* text_{nullptr};
   std::filesystem::path path_;
   std::size_t columns_;

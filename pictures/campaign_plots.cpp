@@ -1,9 +1,12 @@
 #include "pictures/campaign_plots.hpp"
 
+#include "common/file_output.hpp"
+
 #include "render/plot.hpp"
 #include "render/png_file.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -145,12 +148,16 @@ engine::CampaignData merge_campaign(const std::vector<fs::path>& dirs, const fs:
   const auto stats = engine::cell_statistics(data);
   std::vector<engine::ReportFigure> figures;
   std::string plot_error;
+  std::exception_ptr write_error;
   try {
     figures = write_campaign_plots(data, stats, out, options);
+  } catch (const common::OutputError&) {
+    write_error = std::current_exception();  // the tables are still written, then the I/O error is told
   } catch (const std::runtime_error& e) {
     plot_error = e.what();  // the tables are still written
   }
   engine::write_campaign_tables(data, out, figures);
+  if (write_error) std::rethrow_exception(write_error);
   if (!plot_error.empty()) {
     throw std::runtime_error("cannot draw the plots: " + plot_error + " (campaign.csv, cells.csv, timings.csv and "
                              "report.md were written; --no-plots skips the plots)");

@@ -1,5 +1,7 @@
 #include "pictures/run_pictures.hpp"
 
+#include "common/file_output.hpp"
+
 #include "controller/controller.hpp"
 #include "controller/number_text.hpp"
 
@@ -480,15 +482,11 @@ r::ImageSize parse_image_size(std::string_view text) {
 void prepare_output_folder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw PictureInputError("cannot write into " + dir.string() + ": " + ec.message());
+  if (ec) throw common::OutputError("create", dir, ec.value());
   if (!fs::is_directory(dir, ec)) throw PictureInputError("cannot write into " + dir.string() + ": not a folder");
+  // Told now, before any drawing, when nothing can be written there.
   const fs::path probe = dir / ".hybridnav-write-test";
-  {
-    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw PictureInputError("cannot write into " + dir.string() + ": " + std::strerror(errno));
-    }
-  }
+  common::OutputFile(probe).close(false);
   fs::remove(probe, ec);
 }
 

@@ -3,6 +3,7 @@
 #include "pictures/run_pictures.hpp"
 
 #include "controller/controller.hpp"
+#include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
 #include "render/palette.hpp"
 #include "render/png_file.hpp"

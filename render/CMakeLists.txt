@@ -1,5 +1,5 @@
 # render/: offscreen OpenGL (OSMesa, core profile) drawing of frame descriptions and plots to PNG.
-# Uses no other layer of the project. OSMesa only: linking libGL as well leaves GL_VERSION null.
+# Uses no other layer of the project but common/ (checked file output). OSMesa only: linking libGL as well leaves GL_VERSION null.
 add_library(hybridnav_render STATIC
   canvas.cpp
   color.cpp
@@ -18,7 +18,7 @@ add_library(hybridnav_render STATIC
 )
 target_link_libraries(hybridnav_render
   PUBLIC hybridnav_options
-  PRIVATE PkgConfig::OSMESA PkgConfig::FREETYPE PkgConfig::LIBPNG)
+  PRIVATE hybridnav_common PkgConfig::OSMESA PkgConfig::FREETYPE PkgConfig::LIBPNG)
 
 # A sample frame and plots written to /tmp (render-sample*.png), for looking at the style.
 add_executable(render_sample EXCLUDE_FROM_ALL tools/render_sample.cpp)

@@ -55,14 +55,30 @@ Offsets anchor_offsets(TextAnchor anchor) {
   return {0.0, 3};
 }
 
+// What one text may draw: longer lines end in an ellipsis and further lines are dropped, so that
+// no label (a robot's name, a run's folder, a caption) costs more than a picture can show.
+constexpr std::size_t kMaxLineChars = 300;
+constexpr std::size_t kMaxLines = 40;
+
 std::vector<std::u32string> split_lines(std::string_view text) {
   std::vector<std::u32string> lines(1);
-  for (char32_t c : decode_utf8(text)) {
+  // Enough bytes for kMaxLines full lines of 4-byte characters: the rest is never decoded.
+  const std::size_t max_bytes = 4 * (kMaxLineChars + 1) * kMaxLines;
+  for (char32_t c : decode_utf8(text.substr(0, std::min(text.size(), max_bytes)))) {
     if (c == U'\n') {
+      if (lines.size() == kMaxLines) break;
       lines.emplace_back();
     } else if (c != U'\r') {
-      lines.back().push_back(c);
+      if (lines.back().size() < kMaxLineChars) {
+        lines.back().push_back(c);
+      } else if (lines.back().size() == kMaxLineChars) {
+        lines.back().back() = U'\u2026';
+        lines.back().push_back(U'\0');  // marks the line as cut
+      }
     }
+  }
+  for (auto& line : lines) {
+    if (!line.empty() && line.back() == U'\0') line.pop_back();
   }
   return lines;
 }

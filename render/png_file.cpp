@@ -1,5 +1,7 @@
 #include "render/png_file.hpp"
 
+#include "common/file_output.hpp"
+
 #include <png.h>
 
 #include <cerrno>
@@ -100,17 +102,8 @@ std::vector<std::uint8_t> encode_png(const Image& image, int zlib_level) {
 
 void write_png(const std::string& path, const Image& image, int zlib_level) {
   const std::vector<std::uint8_t> bytes = encode_png(image, zlib_level);
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) {
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  }
-  const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), file);
-  const int write_errno = errno;
-  const bool closed = std::fclose(file) == 0;
-  if (written != bytes.size() || !closed) {
-    const int err = written != bytes.size() ? write_errno : errno;
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
-  }
+  // Whole or not at all: a full disk never leaves a truncated PNG behind.
+  common::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Image read_png(const std::string& path) {

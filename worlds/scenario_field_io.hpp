@@ -48,7 +48,7 @@ bool read_field(StrictYamlReader& r, const YAML::Node& map, const std::string& p
       return true;
     }
     case FieldType::Boolean: return r.boolean(map, path, f.key, f.boolean(out));
-    case FieldType::Text: return r.string(map, path, f.key, f.text(out));
+    case FieldType::Text: return r.string(map, path, f.key, f.text(out), f.max_bytes, f.one_line);
     case FieldType::Choice: {
       std::size_t index = 0;
       std::vector<std::pair<std::string_view, std::size_t>> options;

@@ -120,7 +120,9 @@ std::string markdown_table(const FieldTable<T>& table) {
       if (f.type == FieldType::Text) def = "\"" + def + "\"";
     }
     out += "| `" + std::string(f.key) + "`" + (f.required ? "*" : "") + " | " + cell(type) + " | " +
-           cell(f.unit) + " | " + cell(def) + " | " + cell(f.range.text(f.type == FieldType::Integer)) + " | " +
+           cell(f.unit) + " | " + cell(def) + " | " +
+           cell(f.max_bytes > 0 ? "<= " + std::to_string(f.max_bytes) + " bytes" + (f.one_line ? ", one line" : "")
+                                : f.range.text(f.type == FieldType::Integer)) + " | " +
            cell(f.doc) + " |\n";
   }
   return out;
@@ -135,8 +137,8 @@ const FieldTable<Scenario>& top_level_fields() {
   using S = Scenario;
   static const FieldTable<S> table = {
       custom_field<S>("version", "integer", "must be 1", "", true),
-      text_field<S>("name", FIELD_REF(S, name), "shown in outputs"),
-      text_field<S>("description", FIELD_REF(S, description), "free text"),
+      text_field<S>("name", FIELD_REF(S, name), "shown in outputs and captions", {}, kMaxScenarioNameBytes, true),
+      text_field<S>("description", FIELD_REF(S, description), "free text", {}, kMaxDescriptionBytes),
       custom_field<S>("seed", "integer", "the run's only seed; every noise source has its own stream derived from it",
                       "1"),
       custom_field<S>("arena", "map", "the arena, below"),
@@ -164,7 +166,7 @@ FieldTable<RobotSpec> make_robot_fields(bool defaults_only) {
   using R = RobotSpec;
   FieldTable<R> t;
   if (!defaults_only) {
-    Field<R> name = text_field<R>("name", FIELD_REF(R, name), "label", "the robot's number");
+    Field<R> name = text_field<R>("name", FIELD_REF(R, name), "label", "the robot's number", kMaxRobotNameBytes, true);
     name.emitted = [](const R& r) { return !r.name.empty(); };
     t.push_back(name);
     t.push_back(required(number_field<R>(
@@ -240,7 +242,7 @@ const FieldTable<PatrolSpec>& patrol_fields() {
 const FieldTable<ObstacleSpec>& obstacle_fields() {
   using O = ObstacleSpec;
   static const FieldTable<O> table = {
-      text_field<O>("name", FIELD_REF(O, name), "unique name used in messages", "\"obstacle i\""),
+      text_field<O>("name", FIELD_REF(O, name), "unique name used in messages", "\"obstacle i\"", kMaxObstacleNameBytes, true),
       custom_field<O>("boundary", "polynomial",
                       "s(x, y), whose zero set is the obstacle's boundary (enlarged by the robot's size, as in the "
                       "paper)",

@@ -79,6 +79,8 @@ struct Field {
   std::function<std::size_t(const T&)> get_choice;    ///< Choice: the enum value's index
   std::function<void(T&, std::size_t)> set_choice;    ///< Choice: set from an index
   std::string_view custom_type;                       ///< Custom: the type as the docs show it
+  std::size_t max_bytes{0};  ///< Text: the longest value in bytes (0: no limit of its own)
+  bool one_line{false};      ///< Text: no line break or other control character (a name)
 
   /// Written back into scenario.yaml only when this holds (unset: always).
   std::function<bool(const T&)> emitted;
@@ -140,13 +142,24 @@ Field<T> boolean_field(std::string_view key, std::function<bool&(T&)> get, std::
   return f;
 }
 
+/// A text of at most max_bytes bytes (0: no limit of its own); one_line for names that pictures
+/// and messages show (no line break or other control character).
 template <class T>
 Field<T> text_field(std::string_view key, std::function<std::string&(T&)> get, std::string_view doc,
-                    std::string_view default_text = {}) {
+                    std::string_view default_text = {}, std::size_t max_bytes = 0, bool one_line = false) {
   Field<T> f = make_field<T>(key, FieldType::Text, {}, {}, doc, default_text);
   f.text = std::move(get);
+  f.max_bytes = max_bytes;
+  f.one_line = one_line;
   return f;
 }
+
+/// The longest names (bytes of UTF-8): a robot's and an obstacle's label, the scenario's caption.
+inline constexpr std::size_t kMaxRobotNameBytes = 40;
+inline constexpr std::size_t kMaxObstacleNameBytes = 40;
+inline constexpr std::size_t kMaxScenarioNameBytes = 120;
+/// The longest description (not drawn, kept in scenario.yaml).
+inline constexpr std::size_t kMaxDescriptionBytes = 10000;
 
 template <class T>
 Field<T> pair_field(std::string_view key, std::function<std::array<double*, 2>(T&)> get, std::string_view unit,

@@ -136,8 +136,8 @@ Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioO
       case Kind::TooLong:
         throw single_error(path, 0, 0, "", "the file is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
                                                " MiB; a scenario file is at most that long");
-      case Kind::Missing:
-      case Kind::Unreadable: throw single_error(path, 0, 0, "", "cannot open the file");
+      case Kind::Missing: throw single_error(path, 0, 0, "", "cannot open the file");
+      case Kind::Unreadable: throw single_error(path, 0, 0, "", e.reason());
     }
     throw;
   }

@@ -310,7 +310,9 @@ class StrictYamlReader {
     return false;
   }
 
-  bool string(const YAML::Node& map, const std::string& path, std::string_view key, std::string& out) {
+  /// A text of at most max_bytes bytes (0: any), with one_line no control characters.
+  bool string(const YAML::Node& map, const std::string& path, std::string_view key, std::string& out,
+              std::size_t max_bytes = 0, bool one_line = false) {
     const YAML::Node n = get(map, key);
     if (!n.IsDefined()) return false;
     const std::string p = child_path(path, key);
@@ -319,7 +321,16 @@ class StrictYamlReader {
       error(n, p, "expected text, got " + type_name(n));
       return false;
     }
-    out = n.Scalar();
+    const std::string& text = n.Scalar();
+    if (max_bytes > 0 && text.size() > max_bytes) {
+      error(n, p, "is " + std::to_string(text.size()) + " bytes long; at most " + std::to_string(max_bytes) + " are allowed");
+      return false;
+    }
+    if (one_line && std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+      error(n, p, "holds a line break or another control character; a name is one line");
+      return false;
+    }
+    out = text;
     return true;
   }
 

@@ -26,8 +26,9 @@ class TextFileError : public std::runtime_error {
 };
 
 /// The bytes of the file at path. Reads at most max_bytes (and one more to tell: a pipe or
-/// /dev/zero has no size to ask) and throws TextFileError when the file is longer, is a folder or
-/// cannot be opened.
+/// /dev/zero has no size to ask) and throws TextFileError when the file is longer, is a folder, a
+/// socket or a block device, or cannot be opened. A named pipe (FIFO) is read to its writer's end;
+/// one with no writer is refused at once ("nothing written to it"), never waited for.
 std::string read_text_file(const std::filesystem::path& path,
                            std::size_t max_bytes = std::numeric_limits<std::size_t>::max());
 

@@ -1,7 +1,10 @@
 #include "engine/campaigns/campaign_runner.hpp"
 
 #include "engine/controller_setup.hpp"
+#include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
+#include "common/file_output.hpp"
+#include "common/folder_lock.hpp"
 #include "worlds/scenario_loader.hpp"
 #include "worlds/text_file.hpp"
 
@@ -9,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -45,26 +49,26 @@ void remove_or_throw(const fs::path& p) {
   if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
 }
 
-// Removes from runs/ only the run folders a campaign makes (NNNNNN and NNNNNN.tmp, holding a
-// run.json or summary.json, or a staging folder): a user's files there stay, and runs/ too then.
-void remove_run_folders(const fs::path& runs, std::vector<std::string>& removed) {
+// Removes from runs/ only what a campaign made: its staging folders (NNNNNN.tmp) and the run
+// outputs of its run folders (NNNNNN with the marker); a user's files there stay, and so do their
+// folders (kept receives them), and runs/ too then.
+void remove_run_folders(const fs::path& runs, std::vector<std::string>& removed, std::vector<std::string>& kept) {
   std::error_code ec;
   if (!fs::is_directory(runs, ec)) return;
   std::vector<fs::path> ours;
   for (const auto& e : fs::directory_iterator(runs, ec)) {
     std::string name = e.path().filename().string();
-    const bool staging = name.ends_with(".tmp");
-    if (staging) name.resize(name.size() - 4);
+    if (name.ends_with(".tmp")) name.resize(name.size() - 4);
     const bool digits = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
-    if (!digits || !e.is_directory(ec)) continue;
-    if (staging || fs::exists(e.path() / "run.json", ec) || fs::exists(e.path() / "summary.json", ec)) {
-      ours.push_back(e.path());
-    }
+    if (digits && e.is_directory(ec) && is_hybridnav_run_folder(e.path())) ours.push_back(e.path());
   }
   std::sort(ours.begin(), ours.end());
   for (const auto& p : ours) {
-    remove_or_throw(p);
-    removed.push_back("runs/" + p.filename().string() + "/");
+    const std::string rel = "runs/" + p.filename().string() + "/";
+    for (const auto& f : foreign_entries(p)) kept.push_back(rel + f);
+    remove_run_outputs(p);
+    if (fs::is_empty(p, ec)) remove_or_throw(p);
+    removed.push_back(rel);
   }
   if (fs::is_empty(runs, ec)) remove_or_throw(runs);
 }
@@ -97,7 +101,8 @@ bool has_foreign_entries(const fs::path& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    bool ours = name.starts_with("plan.json.tmp.") || name.starts_with("scenario.yaml.tmp.");
+    bool ours = name.starts_with("plan.json.tmp.") || name.starts_with("scenario.yaml.tmp.") ||
+                name.starts_with(std::string(kCampaignMarkerFile)) || (name.starts_with(".") && name.ends_with(".lock"));
     for (const char* c : kCampaignEntries) ours = ours || name == c;
     if (!ours) return true;
   }
@@ -115,8 +120,10 @@ nlohmann::json read_json_file(const fs::path& path) {
   }
 }
 
-std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force) {
+std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, const fs::path& dir, bool force,
+                                                    std::vector<std::string>* kept) {
   std::vector<std::string> removed;
+  std::vector<std::string> kept_here;
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw std::runtime_error("--out " + dir.string() + " exists and is not a folder");
@@ -140,10 +147,14 @@ std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, co
       why = "--out " + dir.string() + " is not empty and holds no campaign (no plan.json)";
     }
     if (other && !force) throw std::runtime_error(why + "; choose another --out, or pass --force to discard it");
+    if (other && fs::exists(plan_file, ec) && !fs::exists(dir / kCampaignMarkerFile, ec)) {
+      throw std::runtime_error(why + "; it was not made by hybridnav (no " + std::string(kCampaignMarkerFile) +
+                               "), so --force discards nothing in it: choose another --out");
+    }
     if (other) {
       for (const char* name : kCampaignEntries) {
         if (std::string_view(name) == "runs") {
-          remove_run_folders(dir / name, removed);
+          remove_run_folders(dir / name, removed, kept_here);
         } else if (fs::is_regular_file(dir / name, ec)) {
           remove_or_throw(dir / name);
           removed.push_back(name);
@@ -152,12 +163,16 @@ std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, co
     }
   } else {
     fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+    if (ec) throw common::OutputError("create", dir, ec.value());
   }
   fs::create_directories(dir / "runs", ec);
-  if (ec) throw std::runtime_error("cannot create " + (dir / "runs").string() + ": " + ec.message());
+  if (ec) throw common::OutputError("create", dir / "runs", ec.value());
+  write_file_atomically(dir / kCampaignMarkerFile,
+                        "A campaign folder made by hybridnav (docs/campaigns.md). --force and resumed sweeps\n"
+                        "replace only the files hybridnav wrote here; anything else of yours stays.\n");
   write_file_atomically(dir / "scenario.yaml", plan.scenario_text);
   write_file_atomically(dir / "plan.json", plan_to_json(plan).dump(1) + "\n");
+  if (kept != nullptr) *kept = std::move(kept_here);
   return removed;
 }
 
@@ -179,9 +194,7 @@ bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t 
 RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, const fs::path& out_dir,
                                    double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text) {
   const PlannedRun r = plan.run(index);
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw std::runtime_error("cannot create " + out_dir.string() + ": " + ec.message());
+  prepare_run_directory(out_dir, false);
 
   nlohmann::json rj;
   rj["plan_hash"] = plan.hash;
@@ -256,17 +269,13 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
   } else {
     RunSettings settings;
     settings.out_dir = out_dir;
-    settings.force = true;
+    settings.force = true;  // the folder was just made, with its marker
     settings.scenario_path = plan.scenario_file;
     settings.progress = false;
     settings.wall_time_limit_s = time_limit_s;
     settings.cancel = cancel;
     RunResult result = run_scenario(s, setup, plan.spec.mode, settings);
     summary = std::move(result.summary);
-    if (!result.ok && summary.ok()) {
-      // The outputs could not be written: that is the campaign's problem, not the run's.
-      throw std::runtime_error(out_dir.string() + ": " + result.error);
-    }
   }
   write_file_atomically(out_dir / "run.json", rj.dump(2) + "\n");
   return summary;
@@ -294,51 +303,92 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
-  std::string first_error;
+  std::exception_ptr first_error;
   const auto cancelled = [&]() { return options.cancel != nullptr && options.cancel->load(); };
   const std::string shard_text = options.shard.text();
 
+  // One run: under its lock (another sweep into the same folder may be running it: then it is
+  // left to that one, busy), in runs/NNNNNN.tmp, committed into runs/NNNNNN keeping a user's files.
+  enum class Outcome { Done, Busy, Cancelled };
+  const auto run_one = [&](std::size_t index) -> Outcome {
+    const std::string name = run_dir_name(index, plan.run_count());
+    const fs::path tmp = runs_dir / (name + ".tmp");
+    const fs::path final_dir = runs_dir / name;
+    common::FolderLock lock;
+    try {
+      lock = common::FolderLock(final_dir);
+    } catch (const common::FolderBusy&) {
+      return Outcome::Busy;
+    }
+    if (run_is_finished(plan, options.dir, index, options.retry_failed)) {
+      std::lock_guard guard(mutex);
+      ++report.already_done;
+      return Outcome::Done;
+    }
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(tmp, ec))) {
+      if (!is_hybridnav_run_folder(tmp)) {
+        throw RunFolderRefused(tmp.string() + " was not made by hybridnav (no " + std::string(kRunMarkerFile) +
+                               "); move it away and resume");
+      }
+      fs::remove_all(tmp, ec);
+      if (ec) throw common::OutputError("remove", tmp, ec.value());
+    }
+    if (fs::exists(fs::symlink_status(final_dir, ec))) check_run_directory(final_dir, true);
+    try {
+      const RunSummary summary = execute_planned_run(plan, index, tmp, options.time_limit_s, options.cancel, shard_text);
+      if (cancelled()) {
+        // Stopped from outside: not a result of the run. It runs again on resume.
+        fs::remove_all(tmp, ec);
+        std::lock_guard guard(mutex);
+        ++report.abandoned;
+        return Outcome::Cancelled;
+      }
+      if (!options.keep_trajectories) {
+        fs::remove(tmp / "trajectory.csv", ec);
+      }
+      const std::vector<std::string> theirs =
+          fs::exists(final_dir, ec) ? foreign_entries(final_dir) : std::vector<std::string>{};
+      std::vector<std::string> replaced;
+      commit_run_directory(tmp, final_dir, replaced, "run.json");
+      const bool failed = !summary.ok();
+      std::lock_guard guard(mutex);
+      for (const auto& f : theirs) report.kept.push_back("runs/" + name + "/" + f);
+      ++report.ran;
+      if (failed) ++report.failed;
+      progress.done = report.ran;
+      progress.failed = report.failed;
+      progress.last_index = index;
+      progress.last_failed = failed;
+      progress.last_error = failed ? summary.error.value_or(std::string()) : std::string();
+      if (options.on_progress) options.on_progress(progress);
+      return Outcome::Done;
+    } catch (...) {
+      std::error_code ignored;
+      fs::remove_all(tmp, ignored);  // absent before this attempt, made under the lock: never half a run
+      throw;
+    }
+  };
+
+  std::vector<std::size_t> busy;
+  const auto fail = [&](std::exception_ptr e) {
+    std::lock_guard guard(mutex);
+    if (!first_error) first_error = e;
+    stop = true;
+  };
   auto worker = [&]() {
     while (!stop.load() && !cancelled()) {
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
-      const std::size_t index = todo[k];
-      const std::string name = run_dir_name(index, plan.run_count());
-      const fs::path tmp = runs_dir / (name + ".tmp");
-      const fs::path final_dir = runs_dir / name;
       try {
-        remove_or_throw(tmp);
-        const RunSummary summary = execute_planned_run(plan, index, tmp, options.time_limit_s, options.cancel, shard_text);
-        if (cancelled()) {
-          // Stopped from outside: not a result of the run. It runs again on resume.
-          std::error_code ec;
-          fs::remove_all(tmp, ec);
-          std::lock_guard lock(mutex);
-          ++report.abandoned;
-          return;
+        const Outcome o = run_one(todo[k]);
+        if (o == Outcome::Cancelled) return;
+        if (o == Outcome::Busy) {
+          std::lock_guard guard(mutex);
+          busy.push_back(todo[k]);
         }
-        if (!options.keep_trajectories) {
-          std::error_code ec;
-          fs::remove(tmp / "trajectory.csv", ec);
-        }
-        remove_or_throw(final_dir);  // a stale run of another plan, or a failed run being retried
-        std::error_code ec;
-        fs::rename(tmp, final_dir, ec);
-        if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + final_dir.string() + ": " + ec.message());
-        const bool failed = !summary.ok();
-        std::lock_guard lock(mutex);
-        ++report.ran;
-        if (failed) ++report.failed;
-        progress.done = report.ran;
-        progress.failed = report.failed;
-        progress.last_index = index;
-        progress.last_failed = failed;
-        progress.last_error = failed ? summary.error.value_or(std::string()) : std::string();
-        if (options.on_progress) options.on_progress(progress);
-      } catch (const std::exception& e) {
-        std::lock_guard lock(mutex);
-        if (first_error.empty()) first_error = e.what();
-        stop = true;
+      } catch (...) {
+        fail(std::current_exception());
         return;
       }
     }
@@ -351,7 +401,21 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
     worker();
     for (auto& t : pool) t.join();
   }
-  if (!first_error.empty()) throw std::runtime_error(first_error);
+  // The runs another process was running: wait for each, then take its result (or run it, when
+  // that process stopped without finishing it).
+  std::sort(busy.begin(), busy.end());
+  for (std::size_t index : busy) {
+    while (!stop.load() && !cancelled()) {
+      try {
+        if (run_one(index) != Outcome::Busy) break;
+      } catch (...) {
+        fail(std::current_exception());
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  if (first_error) std::rethrow_exception(first_error);
   report.complete = report.already_done + report.ran == report.shard_runs;
   return report;
 }

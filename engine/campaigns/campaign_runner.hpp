@@ -14,18 +14,23 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hybridnav::engine {
 
-/// Writes DIR/plan.json and DIR/scenario.yaml (the scenario's bytes) and creates DIR/runs/.
-/// A DIR whose plan.json has another plan hash, or a non-empty DIR without plan.json, is refused
-/// (std::runtime_error) unless force; with force the other campaign's files are removed (files
-/// that are not a campaign's are left alone; in runs/ only run folders). Several shards may share
-/// one DIR.
-/// Returns what force removed of another campaign (paths relative to dir; empty otherwise).
+/// The marker file of a campaign folder hybridnav made.
+inline constexpr std::string_view kCampaignMarkerFile = ".hybridnav-campaign";
+
+/// Writes DIR/plan.json, DIR/scenario.yaml (the scenario's bytes) and the marker, and creates
+/// DIR/runs/. A DIR whose plan.json has another plan hash, or a non-empty DIR without plan.json,
+/// is refused (std::runtime_error) unless force; with force the other campaign's files are
+/// removed when hybridnav made the folder (files that are not a campaign's are left alone; in
+/// runs/ only what hybridnav wrote into its run folders). Several shards may share one DIR.
+/// Returns what force removed of another campaign (paths relative to dir; empty otherwise);
+/// kept, when given, receives a user's files it left in those run folders.
 std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, const std::filesystem::path& dir,
-                                                    bool force);
+                                                    bool force, std::vector<std::string>* kept = nullptr);
 
 /// Whether DIR/runs/<name> holds a finished run of this plan (run.json with the plan's hash and
 /// the index, and a summary.json). With retry_failed, failed runs do not count as finished.
@@ -71,11 +76,14 @@ struct CampaignRunReport {
   std::size_t failed{0};     ///< of ran, failed
   std::size_t abandoned{0};  ///< started but cancelled: not committed, they run again on resume
   bool complete{false};      ///< every run of the shard is finished
+  std::vector<std::string> kept;  ///< a user's files in the run folders rerun now, left in place
 };
 
 /// Runs the shard's unfinished runs in options.threads threads (the campaign folder must have been
-/// prepared). Throws std::runtime_error when a run folder cannot be written (after the other
-/// threads stopped).
+/// prepared). Each run holds the lock of its folder: a run that another process (a second sweep
+/// into the same folder) is running is waited for and taken as it finished. Throws
+/// common::OutputError when a run folder cannot be written (no half-written run is left) and
+/// RunFolderRefused when a run folder is in the way, after the other threads stopped.
 CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& options);
 
 /// Whether a summary counts as a success: status "ok", converged, collisions == 0, and (when

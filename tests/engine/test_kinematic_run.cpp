@@ -2,6 +2,7 @@
 // input.
 
 #include "engine_test_support.hpp"
+#include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
 
 #include <catch2/catch.hpp>
@@ -67,6 +68,9 @@ TEST_CASE("the output folder is refused when not empty, unless forced", "[kinema
   std::filesystem::create_directories(out);
   { std::ofstream(out / "notes.txt") << "mine"; }
   CHECK_THROWS_WITH(engine::prepare_run_directory(out, false), Catch::Contains("is not empty"));
+  // --force into a user's folder holding none of a run's files: the run goes in beside them.
+  engine::prepare_run_directory(out, true);
+  CHECK(engine::is_hybridnav_run_folder(out));
   { std::ofstream(out / "summary.json") << "old"; }
   engine::prepare_run_directory(out, true);
   CHECK_FALSE(std::filesystem::exists(out / "summary.json"));  // a previous run's output is replaced
@@ -75,6 +79,17 @@ TEST_CASE("the output folder is refused when not empty, unless forced", "[kinema
   const auto empty = fresh_dir("force-empty");
   std::filesystem::create_directories(empty);
   CHECK_NOTHROW(engine::prepare_run_directory(empty, false));
+}
+
+TEST_CASE("force: replaces nothing in a folder hybridnav did not make", "[kinematic][outputs]") {
+  const auto out = fresh_dir("force-foreign");
+  std::filesystem::create_directories(out);
+  { std::ofstream(out / "summary.json") << "the user's own"; }
+  CHECK_THROWS_WITH(engine::prepare_run_directory(out, true), Catch::Contains("was not made by hybridnav") &&
+                                                                  Catch::Contains("summary.json"));
+  CHECK(read_text(out / "summary.json") == "the user's own");
+  CHECK(engine::remove_run_outputs(out).empty());
+  CHECK(std::filesystem::exists(out / "summary.json"));
 }
 
 TEST_CASE("Example 1: the robots reach their targets without collisions", "[kinematic][paper]") {

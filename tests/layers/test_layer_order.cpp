@@ -1,6 +1,6 @@
 // The layer rule, enforced rather than only commented: a source file in layer L includes headers
 // of L and of the layers before L in CMakeLists.txt's add_subdirectory order only; render/
-// includes no other layer; nothing in engine/ outside engine/campaigns/ includes engine/campaigns/.
+// includes no other layer but the base layer common/; nothing in engine/ outside engine/campaigns/ includes engine/campaigns/.
 
 #include "test_files.hpp"
 
@@ -61,8 +61,8 @@ std::vector<std::string> layer_violations(const std::vector<std::string>& order,
       const long other = rank(target);
       if (other == static_cast<long>(order.size())) continue;  // not a layer's header
       const std::string where = f.path + ": includes \"" + header + "\"";
-      if (layer == "render" && target != "render") {
-        found.push_back(where + " (render/ includes no other layer)");
+      if (layer == "render" && target != "render" && target != "common") {
+        found.push_back(where + " (render/ includes no other layer but common/)");
       } else if (other > own) {
         found.push_back(where + " (" + target + "/ comes after " + layer + "/ in the layer order)");
       } else if (target == "engine" && header.starts_with("engine/campaigns/") && layer == "engine" &&
@@ -91,11 +91,13 @@ std::vector<SourceFile> project_sources(const fs::path& root, const std::vector<
 }  // namespace
 
 TEST_CASE("layer order: the checker finds each kind of violation", "[layers]") {
-  const std::vector<std::string> order{"controller", "worlds", "robots", "render", "engine", "pictures", "cli"};
+  const std::vector<std::string> order{"common", "controller", "worlds", "robots", "render", "engine", "pictures", "cli"};
   const std::vector<SourceFile> files{
       {"controller/a.cpp", "#include \"controller/b.hpp\"\n#include <vector>\n"},        // fine
       {"controller/c.cpp", "#include \"worlds/scenario.hpp\"\n"},                          // upward
-      {"render/d.cpp", "  #  include \"controller/polynomial.hpp\"\n"},                   // render uses none
+      {"render/d.cpp", "  #  include \"controller/polynomial.hpp\"\n"},                   // render uses common only
+      {"render/k.cpp", "#include \"common/file_output.hpp\"\n"},                           // fine
+      {"common/l.cpp", "#include \"render/image.hpp\"\n"},                                 // upward
       {"engine/e.cpp", "#include \"engine/campaigns/campaign_plan.hpp\"\n"},              // campaigns
       {"engine/campaigns/f.cpp", "#include \"engine/run.hpp\"\n#include \"engine/campaigns/g.hpp\"\n"},  // fine
       {"cli/h.cpp", "#include \"pictures/run_pictures.hpp\"\n#include \"render/frame.hpp\"\n"},        // fine
@@ -103,18 +105,19 @@ TEST_CASE("layer order: the checker finds each kind of violation", "[layers]") {
       {"tests/j.cpp", "#include \"cli/commands.hpp\"\n"},                                 // tests: free
   };
   const auto found = layer_violations(order, files);
-  REQUIRE(found.size() == 4);
+  REQUIRE(found.size() == 5);
   CHECK_THAT(found[0], Catch::StartsWith("controller/c.cpp: includes \"worlds/scenario.hpp\""));
-  CHECK_THAT(found[1], Catch::Contains("render/ includes no other layer"));
-  CHECK_THAT(found[2], Catch::Contains("does not include the campaigns"));
-  CHECK_THAT(found[3], Catch::Contains("cli/ comes after pictures/"));
+  CHECK_THAT(found[1], Catch::Contains("render/ includes no other layer but common/"));
+  CHECK_THAT(found[2], Catch::StartsWith("common/l.cpp: includes \"render/image.hpp\""));
+  CHECK_THAT(found[3], Catch::Contains("does not include the campaigns"));
+  CHECK_THAT(found[4], Catch::Contains("cli/ comes after pictures/"));
 }
 
 TEST_CASE("layer order: every #include of the sources follows CMakeLists.txt", "[layers]") {
   const fs::path root(HYBRIDNAV_SOURCE_DIR);
   const std::vector<std::string> order = layer_order(read_text(root / "CMakeLists.txt"));
   // The order the design names; a new layer must be placed in CMakeLists.txt deliberately.
-  const std::vector<std::string> expected{"controller", "worlds", "robots", "render", "engine", "pictures", "cli", "python"};
+  const std::vector<std::string> expected{"common", "controller", "worlds", "robots", "render", "engine", "pictures", "cli", "python"};
   REQUIRE(order == expected);
   const auto files = project_sources(root, order);
   REQUIRE(files.size() > 100);

@@ -299,7 +299,7 @@ TEST_CASE("bad sizes and bad output paths give messages, not crashes", "[render]
   FrameRenderer renderer({320, 200});
   const Image image = renderer.render(busy_frame());
   CHECK_THROWS_WITH(write_png("/nonexistent-hybridnav-output/frames/f0001.png", image),
-                    "cannot write /nonexistent-hybridnav-output/frames/f0001.png: No such file or directory");
+                    "cannot write /nonexistent-hybridnav-output/frames/f0001.png: No such file or directory (ENOENT)");
   Frame bad_link = busy_frame();
   bad_link.links.push_back({0, 9});
   CHECK_THROWS_WITH(renderer.render(bad_link), Catch::Contains("robot 9 does not exist"));

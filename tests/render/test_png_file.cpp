@@ -80,7 +80,7 @@ TEST_CASE("PNG encoding is deterministic and the zlib level matters", "[render][
 TEST_CASE("PNG errors name the file and the reason", "[render][png][errors]") {
   const Image image = gradient(8, 8, false);
   CHECK_THROWS_WITH(write_png("/nonexistent-hybridnav-dir/out/frame.png", image),
-                    "cannot write /nonexistent-hybridnav-dir/out/frame.png: No such file or directory");
+                    "cannot write /nonexistent-hybridnav-dir/out/frame.png: No such file or directory (ENOENT)");
   CHECK_THROWS_AS(read_png("/nonexistent-hybridnav-dir/in.png"), std::runtime_error);
   CHECK_THROWS_WITH(read_png("/nonexistent-hybridnav-dir/in.png"), Catch::Contains("No such file or directory"));
   Image broken = image;

@@ -5,6 +5,7 @@
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
+#include "engine/run_folder.hpp"
 #include "test_files.hpp"
 
 #include <catch2/catch.hpp>
@@ -207,6 +208,7 @@ TEST_CASE("an interrupted campaign resumes: finished runs are skipped and unfini
   const std::string bytes0 = read_text(run0);
   // Leftovers of a killed process: a half-written run and a run folder of another plan.
   fs::create_directories(dir / "runs/000001.tmp");
+  std::ofstream(dir / "runs/000001.tmp" / std::string(kRunMarkerFile)) << "made by hybridnav\n";  // written first
   std::ofstream(dir / "runs/000001.tmp/summary.json") << "{ half";
   fs::copy(dir / "runs/000002", dir / "runs/000003", fs::copy_options::recursive);
   {
