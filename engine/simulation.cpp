@@ -3,6 +3,7 @@
 #include "controller/unicycle.hpp"
 #include "engine/run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -63,6 +64,11 @@ void to_wheel_speeds(const worlds::Scenario& s, std::span<const controller::Unic
   }
 }
 
+// Whether two arrays hold the same doubles (bit for bit, as the controller would see them).
+bool same_values(std::span<const double> a, std::span<const double> b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
 void check_observation(std::span<const double> positions, std::span<const double> headings, std::size_t n) {
   if (positions.size() != 2 * n || headings.size() != n) {
     throw std::invalid_argument("an observation of " + std::to_string(n) + " robots needs " + std::to_string(2 * n) +
@@ -92,8 +98,12 @@ void PhysicsSimulation::sense() {
 std::span<const controller::WheelSpeeds> PhysicsSimulation::decide_at(std::span<const double> positions,
                                                                     std::span<const double> headings) {
   if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
-  pending_state_ = run_.controller_state();  // as in place: fields a controller leaves alone stay
-  run_.decide(positions, headings, pending_state_, pending_cmd_);
+  // Decided on copies: a throw leaves the pending decision as it was.
+  controller::ControllerState next = run_.controller_state();  // as in place: fields a controller leaves alone stay
+  controller::ControllerCommand cmd = pending_cmd_;
+  run_.decide(positions, headings, next, cmd);
+  std::swap(pending_state_, next);
+  std::swap(pending_cmd_, cmd);
   to_wheel_speeds(s_, pending_cmd_.unicycle, pending_wheels_);
   pending_ = true;
   return pending_wheels_;
@@ -163,10 +173,13 @@ void KinematicSimulation::sense() {
 std::span<const controller::WheelSpeeds> KinematicSimulation::decide_at(std::span<const double> positions,
                                                                       std::span<const double> headings) {
   if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
-  // As in place: fields a controller leaves alone keep the run's values.
-  pending_state_ = run_.controller_state();
-  pending_cmd_ = run_.command();
-  run_.decide(positions, headings, pending_state_, pending_cmd_);
+  // As in place: fields a controller leaves alone keep the run's values. Decided on copies: a
+  // throw leaves the pending decision as it was.
+  controller::ControllerState next = run_.controller_state();
+  controller::ControllerCommand cmd = run_.command();
+  run_.decide(positions, headings, next, cmd);
+  std::swap(pending_state_, next);
+  std::swap(pending_cmd_, cmd);
   to_wheel_speeds(s_, pending_cmd_.unicycle, pending_wheels_);
   pending_ = true;
   return pending_wheels_;
@@ -266,12 +279,17 @@ void SimulationSession::reset() {
 
 template <class F>
 auto SimulationSession::guarded(F&& f) -> decltype(f()) {
-  if (failed()) throw std::logic_error("the simulation failed earlier: " + error_);
+  if (failed()) throw RunAborted("the simulation failed earlier (" + error_ + "); call reset() to start again");
   try {
     return f();
   } catch (const RunAborted& e) {
     error_ = e.what();
     throw;
+  } catch (const std::logic_error&) {
+    throw;  // a refused argument or a finished run: checked before anything changed
+  } catch (const std::exception& e) {
+    error_ = e.what();  // anything else stopped a step half-way (e.g. a non-finite number to log)
+    throw RunAborted(error_);
   }
 }
 
@@ -332,9 +350,18 @@ std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_spe
 
 std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_speeds(std::span<const double> positions,
                                                                                     std::span<const double> headings) {
-  return guarded([&] {
+  if (failed()) throw RunAborted("the simulation failed earlier (" + error_ + "); call reset() to start again");
+  guarded([&] { sense(); });
+  const bool current = kin_ ? same_values(positions, kin_->run().positions()) && same_values(headings, kin_->run().headings())
+                            : same_values(positions, sim_->run().measured_positions()) &&
+                                  same_values(headings, sim_->run().measured_headings());
+  if (current) return controller_wheel_speeds();  // the run's own measurement: as `hybridnav run`
+  // Other poses are hypothetical: a controller that fails there changes nothing.
+  try {
     return kin_ ? kin_->controller_wheel_speeds(positions, headings) : sim_->controller_wheel_speeds(positions, headings);
-  });
+  } catch (const RunAborted& e) {
+    throw std::invalid_argument(std::string(e.what()) + " at the given observation (the run is unchanged)");
+  }
 }
 
 RunSummary SimulationSession::summary() const {

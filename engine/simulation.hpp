@@ -126,8 +126,9 @@ class KinematicSimulation {
 /// A physics simulation that owns everything a run needs (the scenario, its controller, events,
 /// metrics, the trajectory rows of trajectory.csv in memory): what the Python module's Simulation
 /// wraps; in kinematic mode a KinematicSimulation instead, always the sampled loop (the scenario's
-/// kinematic.integrator becomes sampled). Any exception of the engine while stepping (RunAborted)
-/// leaves it failed() until reset().
+/// kinematic.integrator becomes sampled). Any exception of the engine while stepping (RunAborted,
+/// or another error that is not a refused argument, rethrown as RunAborted) leaves it failed()
+/// until reset(); a failed session refuses steps with RunAborted.
 class SimulationSession {
  public:
   /// Builds the Bullet world in physics mode (throws std::invalid_argument when it cannot be built).
@@ -166,7 +167,9 @@ class SimulationSession {
   /// Velocities of P (m/s, world frame): physics through (26) at the measured headings and the
   /// wheel speeds, kinematic directly (points) or through (26) (unicycles).
   void step_single_integrator(std::span<const double> velocities);
-  /// The controller's wheel speeds (at the measured or at the given poses).
+  /// The controller's wheel speeds (at the measured or at the given poses). At the measured poses
+  /// a RunAborted fails the session; at other poses (hypothetical) the controller's failure is a
+  /// std::invalid_argument and nothing changes. A throw leaves the pending decision as it was.
   std::span<const controller::WheelSpeeds> controller_wheel_speeds();
   std::span<const controller::WheelSpeeds> controller_wheel_speeds(std::span<const double> positions,
                                                                    std::span<const double> headings);

@@ -1,8 +1,10 @@
 // The hybridnav Python module (pybind11): strict scenario loading, whole runs with their outputs as
 // numpy arrays, and a step-by-step (physics or sampled kinematic) Simulation for one's own
-// controller. Every call into the engine releases the GIL. docs/python.md describes the API.
+// controller. Every call into the engine releases the GIL; a Simulation's lock is only ever taken
+// without the GIL (PySimulation::locked). docs/python.md describes the API.
 
 #include "engine/run_log.hpp"
+#include "python/argument_checks.hpp"
 #include "pictures/run_pictures.hpp"
 #include "controller/unicycle.hpp"
 #include "engine/controller_setup.hpp"
@@ -28,6 +30,7 @@
 namespace py = pybind11;
 namespace hn = hybridnav;
 namespace fs = std::filesystem;
+namespace args = hybridnav::python;
 
 namespace {
 
@@ -53,7 +56,7 @@ py::array_t<double> owned_array(std::vector<double>&& values, std::vector<py::ss
   return py::array_t<double>(shape, holder->data(), free_when_done);
 }
 
-py::array_t<double> copy_array(std::span<const double> values, std::vector<py::ssize_t> shape) {
+[[maybe_unused]] py::array_t<double> copy_array(std::span<const double> values, std::vector<py::ssize_t> shape) {
   return owned_array(std::vector<double>(values.begin(), values.end()), std::move(shape));
 }
 
@@ -106,13 +109,7 @@ py::object summary_dict(const hn::engine::RunSummary& summary) {
 // An (N, 2) float64 array from any array-like, with a clear error for another shape.
 py::array_t<double, py::array::c_style | py::array::forcecast> pairs_array(const py::handle& value, std::size_t n,
                                                                             const char* what) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a;
-  try {
-    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  } catch (const py::error_already_set&) {
-    a = {};
-  }
-  if (!a) throw py::type_error(std::string(what) + " must be an array of numbers of shape (" + std::to_string(n) + ", 2)");
+  auto a = args::real_array(value, what);
   if (a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(n) || a.shape(1) != 2) {
     std::string shape = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
@@ -125,8 +122,7 @@ py::array_t<double, py::array::c_style | py::array::forcecast> pairs_array(const
 
 py::array_t<double, py::array::c_style | py::array::forcecast> vector_array(const py::handle& value, std::size_t n,
                                                                              const char* what) {
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  if (!a) throw py::type_error(std::string(what) + " must be an array of " + std::to_string(n) + " numbers");
+  auto a = args::real_array(value, what);
   if (a.ndim() == 0 && n == 1) return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a.attr("reshape")(1));
   if (a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(n)) {
     throw py::value_error(std::string(what) + " must have shape (" + std::to_string(n) + ",) (one value per robot), got " +
@@ -142,12 +138,14 @@ std::vector<hn::worlds::ScenarioOverride> to_overrides(const std::optional<py::d
   if (!overrides) return out;
   for (const auto& [k, v] : *overrides) {
     hn::worlds::ScenarioOverride o;
-    o.key_path = py::str(k);
+    o.key_path = args::text_arg(k, "an overrides key");
+    const std::string what = "overrides[\"" + o.key_path + "\"]";
     // Values are YAML text, as with --set; plain numbers and booleans are turned into that text.
     if (py::isinstance<py::bool_>(v)) o.value = v.cast<bool>() ? "true" : "false";
-    else if (py::isinstance<py::str>(v)) o.value = v.cast<std::string>();
-    else if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) o.value = py::str(py::repr(v));
-    else throw py::type_error("override " + o.key_path + ": the value must be YAML text (str), a number or a bool");
+    else if (py::isinstance<py::str>(v)) o.value = args::text_arg(v, what);
+    else if (py::isinstance<py::int_>(v)) o.value = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
+    else if (py::isinstance<py::float_>(v)) o.value = args::number_text(args::number_arg(v, what, -HUGE_VAL, HUGE_VAL, "a finite number"));
+    else throw py::type_error(what + ": the value must be YAML text (str), a number or a bool");
     out.push_back(std::move(o));
   }
   return out;
@@ -176,15 +174,16 @@ std::shared_ptr<PyScenario> load(const std::string& path, const std::vector<hn::
 
 std::shared_ptr<PyScenario> scenario_arg(const py::object& scenario) {
   if (py::isinstance<PyScenario>(scenario)) return scenario.cast<std::shared_ptr<PyScenario>>();
-  if (py::isinstance<py::str>(scenario) || py::hasattr(scenario, "__fspath__")) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(scenario));
+  if (py::isinstance<py::str>(scenario) || py::isinstance<py::bytes>(scenario) || py::hasattr(scenario, "__fspath__")) {
+    const std::string path = args::path_arg(scenario, "scenario");
     py::gil_scoped_release nogil;
     return load(path, {});
   }
   throw py::type_error("scenario must be a hybridnav.Scenario or a path to a scenario file");
 }
 
-hn::engine::RunMode mode_arg(const std::string& mode) {
+hn::engine::RunMode mode_arg(const py::handle& mode_obj) {
+  const std::string mode = args::text_arg(mode_obj, "mode");
   if (mode == "physics") return hn::engine::RunMode::Physics;
   if (mode == "kinematic") return hn::engine::RunMode::Kinematic;
   throw py::value_error("mode must be \"physics\" or \"kinematic\", got \"" + mode + "\"");
@@ -192,15 +191,17 @@ hn::engine::RunMode mode_arg(const std::string& mode) {
 
 // ---- run ----------------------------------------------------------------------------------------
 
-py::dict run(const py::object& scenario_obj, const std::string& mode_name, const std::optional<py::object>& out,
-             bool force, double time_limit_s) {
+py::dict run(const py::object& scenario_obj, const py::object& mode_name, const std::optional<py::object>& out,
+             bool force, const py::object& time_limit_s) {
   const hn::engine::RunMode mode = mode_arg(mode_name);
-  std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
+  // As `hybridnav run --time-limit`: a finite number >= 0, 0 for none.
+  const double time_limit = args::number_arg(time_limit_s, "time_limit_s", 0.0, HUGE_VAL, "a finite number >= 0 (0: no limit)");
   hn::engine::RunSettings settings;
-  if (out && !out->is_none()) settings.out_dir = std::string(py::str(py::module_::import("os").attr("fspath")(*out)));
+  if (out && !out->is_none()) settings.out_dir = args::path_arg(*out, "out");
+  std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
   settings.force = force;
   settings.scenario_path = sc->path;
-  settings.wall_time_limit_s = time_limit_s;
+  settings.wall_time_limit_s = time_limit;
   hn::engine::NumericTable trajectory;
   hn::engine::NumericTable timeseries;
   hn::engine::RunSeries series;
@@ -236,10 +237,17 @@ py::dict run(const py::object& scenario_obj, const std::string& mode_name, const
 // ---- Simulation ---------------------------------------------------------------------------------
 
 /// hybridnav.Simulation: a physics run or a sampled kinematic run stepped from Python.
+///
+/// Locking: every method converts and checks its arguments with the GIL, then releases the GIL and
+/// only then takes the simulation's mutex (locked()); under the mutex it touches no Python object
+/// and copies what it returns into plain C++ values, turned into Python objects after the mutex is
+/// released. So no thread ever waits for the mutex holding the GIL, nor for the GIL holding the mutex.
 class PySimulation {
  public:
-  PySimulation(std::shared_ptr<PyScenario> scenario, const std::string& mode, std::optional<std::uint64_t> seed)
+  PySimulation(std::shared_ptr<PyScenario> scenario, const py::object& mode, const py::object& seed_obj)
       : scenario_(std::move(scenario)), mode_(mode_arg(mode)) {
+    std::optional<std::uint64_t> seed;
+    if (!seed_obj.is_none()) seed = args::integer_arg(seed_obj, "seed", 0, UINT64_MAX);  // as --seed
     {
       py::gil_scoped_release nogil;
       hn::worlds::Scenario s = scenario_->scenario;
@@ -254,6 +262,8 @@ class PySimulation {
       if (mode_ == hn::engine::RunMode::Physics) hn::robots::validate_config(hn::engine::physics_config(s));
       session_ = std::make_unique<hn::engine::SimulationSession>(std::move(s), *setup, mode_);
     }
+    n_ = session_->scenario().robots.size();
+    control_period_s_ = session_->scenario().timing.control_period_s;
     if (session_->integrator_replaced()) {
       // The continuous-time flow cannot take a command per tick: say that this is the sampled loop.
       if (PyErr_WarnEx(PyExc_UserWarning,
@@ -267,192 +277,223 @@ class PySimulation {
   }
 
   py::dict reset() {
-    {
-      py::gil_scoped_release nogil;
-      std::lock_guard<std::mutex> lock(mutex_);
+    return observation_dict(locked([&] {
       open_check();
       session_->reset();
       external_ = commanded_ = false;
-    }
-    return observation();
+      return observe();
+    }));
   }
 
   py::dict step(const py::handle& wheel_speeds) {
-    const std::size_t n = robots();
-    auto a = pairs_array(wheel_speeds, n, "wheel_speeds");
-    std::vector<hn::controller::WheelSpeeds> w(n);
-    for (std::size_t i = 0; i < n; ++i) w[i] = {a.at(i, 0), a.at(i, 1)};
+    static constexpr const char* parts[] = {"left wheel speed", "right wheel speed"};
+    std::vector<double> a = robot_values(wheel_speeds, 2, "wheel_speeds", parts, args::kWheelSpeedLimitRadps, "rad/s");
+    std::vector<hn::controller::WheelSpeeds> w(n_);
+    for (std::size_t i = 0; i < n_; ++i) w[i] = {a[2 * i], a[2 * i + 1]};
     return step_wheels(w);
   }
 
   py::dict step_unicycle(const py::handle& v, const py::handle& omega) {
-    const std::size_t n = robots();
-    auto va = vector_array(v, n, "v");
-    auto wa = vector_array(omega, n, "omega");
-    std::vector<hn::controller::UnicycleCommand> c(n);
-    for (std::size_t i = 0; i < n; ++i) c[i] = {va.at(i), wa.at(i)};
+    std::vector<double> va = robot_values(v, 1, "v", {}, args::kSpeedLimitMps, "m/s");
+    std::vector<double> wa = robot_values(omega, 1, "omega", {}, args::kTurnRateLimitRadps, "rad/s");
+    std::vector<hn::controller::UnicycleCommand> c(n_);
+    for (std::size_t i = 0; i < n_; ++i) c[i] = {va[i], wa[i]};
     return step_with([&] { session_->step_unicycle(c); });
   }
 
   py::dict step_single_integrator(const py::handle& u) {
-    const std::size_t n = robots();
-    auto a = pairs_array(u, n, "u");
-    std::vector<double> flat(a.data(), a.data() + 2 * n);
+    static constexpr const char* parts[] = {"x velocity", "y velocity"};
+    std::vector<double> flat = robot_values(u, 2, "u", parts, args::kSpeedLimitMps, "m/s");
     return step_with([&] { session_->step_single_integrator(flat); });
   }
 
-  py::array_t<double> controller_command(const std::optional<py::dict>& obs) {
-    const std::size_t n = robots();
+  py::array_t<double> controller_command(const py::object& obs) {
     std::vector<double> pos, head;
-    if (obs) {
-      auto p = pairs_array((*obs)["measured_positions"], n, "obs[\"measured_positions\"]");
-      auto h = vector_array((*obs)["measured_headings"], n, "obs[\"measured_headings\"]");
-      pos.assign(p.data(), p.data() + 2 * n);
-      head.assign(h.data(), h.data() + n);
+    const bool given = !obs.is_none();
+    if (given) {
+      if (!py::hasattr(obs, "__getitem__")) {
+        throw py::type_error("obs must be an observation dict (with \"measured_positions\" and \"measured_headings\") or None");
+      }
+      static constexpr const char* xy[] = {"x position", "y position"};
+      static constexpr const char* heading[] = {"heading"};
+      pos = robot_values(observation_item(obs, "measured_positions"), 2, "obs[\"measured_positions\"]", xy,
+                         args::kPositionLimitM, "m");
+      head = robot_values(observation_item(obs, "measured_headings"), 1, "obs[\"measured_headings\"]", heading,
+                          args::kHeadingLimitRad, "rad");
     }
-    std::vector<double> out(2 * n);
-    {
-      py::gil_scoped_release nogil;
-      std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<double> out = locked([&] {
       usable_check();
       ended_check();
-      const auto w = obs ? session_->controller_wheel_speeds(pos, head) : session_->controller_wheel_speeds();
-      for (std::size_t i = 0; i < n; ++i) {
-        out[2 * i] = w[i].left_radps;
-        out[2 * i + 1] = w[i].right_radps;
+      const auto w = given ? session_->controller_wheel_speeds(pos, head) : session_->controller_wheel_speeds();
+      std::vector<double> flat(2 * n_);
+      for (std::size_t i = 0; i < n_; ++i) {
+        flat[2 * i] = w[i].left_radps;
+        flat[2 * i + 1] = w[i].right_radps;
       }
       commanded_ = true;
-    }
-    return owned_array(std::move(out), {static_cast<py::ssize_t>(n), 2});
+      return flat;
+    });
+    return owned_array(std::move(out), {static_cast<py::ssize_t>(n_), 2});
   }
 
   py::dict observation() {
-    std::lock_guard<std::mutex> lock(mutex_);  // the GIL stays held: never wait for it holding the lock
-    open_check();
-    session_->sense();
-    if (mode_ == hn::engine::RunMode::Kinematic) return kinematic_observation();
-    const hn::engine::PhysicsRun& run = session_->simulation().run();
-    const auto n = static_cast<py::ssize_t>(robots());
-    py::dict d;
-    d["tick"] = run.tick();
-    d["t_s"] = run.time_s();
-    d["finished"] = run.finished();
-    d["measured_positions"] = copy_array(run.measured_positions(), {n, 2});
-    d["measured_headings"] = copy_array(run.measured_headings(), {n});
-    d["positions"] = copy_array(run.true_positions(), {n, 2});
-    d["headings"] = copy_array(run.true_headings(), {n});
-    d["axles"] = copy_array(run.axles(), {n, 2});
-    std::vector<double> wheels, speeds;
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const hn::robots::RobotState st = run.world().robot(static_cast<std::size_t>(i)).state();
-      wheels.push_back(st.left.omega_radps);
-      wheels.push_back(st.right.omega_radps);
-      speeds.push_back(st.forward_speed_mps);
-      speeds.push_back(st.yaw_rate_radps);
-    }
-    d["wheel_speeds"] = owned_array(std::move(wheels), {n, 2});
-    d["velocities"] = owned_array(std::move(speeds), {n, 2});
-    py::array_t<bool> sat(n);
-    for (py::ssize_t i = 0; i < n; ++i) sat.mutable_at(i) = run.saturated()[static_cast<std::size_t>(i)] != 0;
-    d["saturated"] = sat;
-    py::list contacts;
-    for (const auto& [kind, a, b] : run.active_contacts()) {
-      const bool rr = kind == static_cast<int>(hn::robots::PairKind::RobotRobot);
-      contacts.append(py::make_tuple(a + 1, rr ? "robot " + std::to_string(b + 1) : run.world().static_bodies()[b].name));
-    }
-    d["contacts"] = contacts;
-    d["V"] = session_->metrics().last_V();
-    return d;
+    return observation_dict(locked([&] {
+      open_check();
+      return observe();
+    }));
   }
 
   py::object summary() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    return summary_dict(session_->summary());
+    const hn::engine::RunSummary s = locked([&] {
+      open_check();
+      return session_->summary();
+    });
+    return summary_dict(s);
   }
 
   py::dict trajectory() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    const hn::engine::NumericTable& t = session_->trajectory();
-    return table_dict(t.columns, std::vector<double>(t.values));
+    hn::engine::NumericTable t = locked([&] {
+      open_check();
+      return session_->trajectory();
+    });
+    return table_dict(std::move(t.columns), std::move(t.values));
   }
 
   py::dict events() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    return events_dict(session_->events());
+    const std::vector<hn::engine::RunEvent> e = locked([&] {
+      open_check();
+      return session_->events();
+    });
+    return events_dict(e);
   }
 
   py::dict series() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    hn::engine::RunSeries copy = session_->series();
+    hn::engine::RunSeries copy = locked([&] {
+      open_check();
+      return session_->series();
+    });
     return series_dict(std::move(copy));
   }
 
-  std::string snapshot(const py::object& path_obj, std::optional<std::pair<int, int>> size) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(path_obj));
-    py::gil_scoped_release nogil;
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    session_->sense();
-    hn::engine::RunLog log = current_log();
-    const hn::render::ImageSize image{size ? size->first : log.scenario.snapshots.width_px,
-                                      size ? size->second : log.scenario.snapshots.height_px};
-    if (image.width < 1 || image.height < 1 || image.width > 16384 || image.height > 16384) {
-      throw std::invalid_argument("snapshot size must be 1..16384 px per side");
+  py::str snapshot(const py::object& path_obj, const py::object& size_obj) {
+    const std::string path = args::path_arg(path_obj, "path");
+    std::optional<std::pair<int, int>> size;
+    if (!size_obj.is_none()) {
+      if (!PySequence_Check(size_obj.ptr()) || PyUnicode_Check(size_obj.ptr()) || py::len(size_obj) != 2) {
+        throw py::type_error("size must be (width, height) in px or None");
+      }
+      const auto side = [&](int i, const char* what) {
+        return static_cast<int>(args::integer_arg(py::sequence(size_obj)[i], what, 1, 16384));
+      };
+      size = std::make_pair(side(0, "size[0] (width)"), side(1, "size[1] (height)"));
     }
-    const double t = log.end_s();
-    hn::render::FrameRenderer renderer(image);
-    const hn::pictures::RunPictures pictures(std::move(log));
-    hn::render::Frame frame = pictures.snapshot(t);
-    if (external_) frame.caption = "python: " + hn::pictures::time_caption(t);  // not the scenario's controller
-    const fs::path p(path);
-    if (p.has_parent_path()) fs::create_directories(p.parent_path());
-    hn::render::write_png(p.string(), renderer.render(frame));
-    return p.string();
+    const std::string written = locked([&] {
+      open_check();
+      session_->sense();
+      hn::engine::RunLog log = current_log();
+      const hn::render::ImageSize image{size ? size->first : log.scenario.snapshots.width_px,
+                                        size ? size->second : log.scenario.snapshots.height_px};
+      if (image.width < 1 || image.height < 1 || image.width > 16384 || image.height > 16384) {
+        throw std::invalid_argument("snapshot size must be 1..16384 px per side");
+      }
+      const double t = log.end_s();
+      hn::render::FrameRenderer renderer(image);
+      const hn::pictures::RunPictures pictures(std::move(log));
+      hn::render::Frame frame = pictures.snapshot(t);
+      if (external_) frame.caption = "python: " + hn::pictures::time_caption(t);  // not the scenario's controller
+      const fs::path p(path);
+      if (p.has_parent_path()) fs::create_directories(p.parent_path());
+      hn::render::write_png(p.string(), renderer.render(frame));
+      return p.string();
+    });
+    return py::str(written);
   }
 
   void close() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    session_.reset();
+    locked([&] { session_.reset(); });
   }
 
-  std::size_t robots() const {
-    if (!session_) throw SimulationClosed("the simulation is closed");
-    return session_->scenario().robots.size();
+  std::size_t robots() {
+    return locked([&] {
+      open_check();
+      return n_;
+    });
   }
-  bool closed() const { return !session_; }
+  bool closed() {
+    return locked([&] { return !session_; });
+  }
   bool finished() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    session_->sense();
-    return session_->finished();
+    return locked([&] {
+      open_check();
+      session_->sense();
+      return session_->finished();
+    });
   }
   std::uint64_t tick() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    return session_->tick();
+    return locked([&] {
+      open_check();
+      return session_->tick();
+    });
   }
   double time_s() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    return session_->time_s();
+    return locked([&] {
+      open_check();
+      return session_->time_s();
+    });
   }
   std::uint64_t tick_count() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    open_check();
-    return session_->tick_count();
+    return locked([&] {
+      open_check();
+      return session_->tick_count();
+    });
   }
   std::string mode() const { return mode_ == hn::engine::RunMode::Kinematic ? "kinematic" : "physics"; }
-  double control_period_s() const {
-    if (!session_) throw SimulationClosed("the simulation is closed");
-    return session_->scenario().timing.control_period_s;
+  double control_period_s() {
+    return locked([&] {
+      open_check();
+      return control_period_s_;
+    });
   }
   std::shared_ptr<PyScenario> scenario() const { return scenario_; }
 
  private:
+  // The observation of this tick as plain values (built under the lock, turned into a dict after).
+  struct Observation {
+    std::uint64_t tick{0};
+    double t_s{0.0};
+    bool finished{false};
+    std::vector<double> measured_positions, measured_headings, positions, headings, axles, wheel_speeds, velocities;
+    std::vector<char> saturated;
+    std::vector<std::pair<int, std::string>> contacts;  // (robot from 1, "robot 2" or a body name)
+    double V{0.0};
+  };
+
+  // f() with the GIL released and the simulation's lock held; f returns plain C++ values.
+  template <class F>
+  auto locked(F&& f) -> decltype(f()) {
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    return f();
+  }
+
+  // An (N, per_robot) or (N,) argument as N * per_robot doubles, each finite and within +-limit.
+  std::vector<double> robot_values(const py::handle& value, std::size_t per_robot, const char* what,
+                                   std::span<const char* const> parts, double limit, const char* unit) const {
+    auto a = per_robot == 2 ? pairs_array(value, n_, what) : vector_array(value, n_, what);
+    std::vector<double> v(a.data(), a.data() + per_robot * n_);
+    args::check_robot_values(v, per_robot, what, parts, limit, unit);
+    return v;
+  }
+
+  static py::object observation_item(const py::object& obs, const char* key) {
+    try {
+      return obs[key];
+    } catch (const py::error_already_set& e) {
+      if (!e.matches(PyExc_KeyError)) throw;
+      throw py::key_error(std::string("obs has no \"") + key + "\" (pass an observation dict, or None for the current one)");
+    }
+  }
+
   // Closed: nothing works. Failed: the run's records and reset() still do.
   void open_check() const {
     if (!session_) throw SimulationClosed("the simulation is closed");
@@ -460,7 +501,7 @@ class PySimulation {
   void usable_check() const {
     open_check();
     if (session_->failed()) {
-      throw SimulationClosed("the simulation failed earlier (" + session_->error() + "); call reset() to start again");
+      throw hn::engine::RunAborted("the simulation failed earlier (" + session_->error() + "); call reset() to start again");
     }
   }
   void ended_check() {
@@ -471,61 +512,105 @@ class PySimulation {
     }
   }
 
-  // One step by f() on the session, with the GIL released; returns the next observation.
+  // One step by f() on the session; returns the next observation (taken under the same lock).
   template <class F>
   py::dict step_with(F&& f) {
-    {
-      py::gil_scoped_release nogil;
-      std::lock_guard<std::mutex> lock(mutex_);
+    return observation_dict(locked([&] {
       usable_check();
       ended_check();
       f();  // RunAborted: the session is failed, the exception goes to Python
       external_ = external_ || !commanded_;
       commanded_ = false;
-    }
-    return observation();
+      return observe();
+    }));
   }
 
   py::dict step_wheels(const std::vector<hn::controller::WheelSpeeds>& w) {
     return step_with([&] { session_->step(w); });
   }
 
+  // The current observation (under the lock).
+  Observation observe() {
+    session_->sense();
+    if (mode_ == hn::engine::RunMode::Kinematic) return kinematic_observation();
+    const hn::engine::PhysicsRun& run = session_->simulation().run();
+    const auto vec = [](std::span<const double> s) { return std::vector<double>(s.begin(), s.end()); };
+    Observation o;
+    o.tick = run.tick();
+    o.t_s = run.time_s();
+    o.finished = run.finished();
+    o.measured_positions = vec(run.measured_positions());
+    o.measured_headings = vec(run.measured_headings());
+    o.positions = vec(run.true_positions());
+    o.headings = vec(run.true_headings());
+    o.axles = vec(run.axles());
+    for (std::size_t i = 0; i < n_; ++i) {
+      const hn::robots::RobotState st = run.world().robot(i).state();
+      o.wheel_speeds.push_back(st.left.omega_radps);
+      o.wheel_speeds.push_back(st.right.omega_radps);
+      o.velocities.push_back(st.forward_speed_mps);
+      o.velocities.push_back(st.yaw_rate_radps);
+      o.saturated.push_back(run.saturated()[i] != 0);
+    }
+    for (const auto& [kind, a, b] : run.active_contacts()) {
+      const bool rr = kind == static_cast<int>(hn::robots::PairKind::RobotRobot);
+      o.contacts.emplace_back(static_cast<int>(a + 1), rr ? "robot " + std::to_string(b + 1) : run.world().static_bodies()[b].name);
+    }
+    o.V = session_->metrics().last_V();
+    return o;
+  }
+
   // The observation of a kinematic run: the true poses are what the controller sees (no noise, no
   // delay), the wheels and velocities are those of the command applied over the last period.
-  py::dict kinematic_observation() const {
+  Observation kinematic_observation() const {
     const hn::engine::SampledKinematicRun& run = session_->kinematic().run();
-    const auto n = static_cast<py::ssize_t>(robots());
     const auto pos = run.positions();
     const auto head = run.headings();
-    std::vector<double> axles, wheels, speeds;
-    for (py::ssize_t k = 0; k < n; ++k) {
-      const auto i = static_cast<std::size_t>(k);
+    Observation o;
+    for (std::size_t i = 0; i < n_; ++i) {
       const auto& robot = session_->scenario().robots[i];
-      axles.push_back(pos[2 * i] - robot.lookahead_m * std::cos(head[i]));
-      axles.push_back(pos[2 * i + 1] - robot.lookahead_m * std::sin(head[i]));
+      o.axles.push_back(pos[2 * i] - robot.lookahead_m * std::cos(head[i]));
+      o.axles.push_back(pos[2 * i + 1] - robot.lookahead_m * std::sin(head[i]));
       const hn::controller::UnicycleCommand c = run.command().unicycle[i];
       const hn::controller::WheelSpeeds w = hn::controller::wheel_speeds(c, robot.body.wheel_radius_m, robot.body.axle_length_m);
-      wheels.push_back(w.left_radps);
-      wheels.push_back(w.right_radps);
-      speeds.push_back(c.v_mps);
-      speeds.push_back(c.omega_radps);
+      o.wheel_speeds.push_back(w.left_radps);
+      o.wheel_speeds.push_back(w.right_radps);
+      o.velocities.push_back(c.v_mps);
+      o.velocities.push_back(c.omega_radps);
     }
+    o.tick = run.tick();
+    o.t_s = run.time_s();
+    o.finished = run.finished();
+    o.measured_positions.assign(pos.begin(), pos.end());
+    o.measured_headings.assign(head.begin(), head.end());
+    o.positions = o.measured_positions;
+    o.headings = o.measured_headings;
+    o.saturated.assign(n_, 0);
+    o.V = session_->metrics().last_V();
+    return o;
+  }
+
+  // The observation dict (with the GIL, without the lock).
+  py::dict observation_dict(Observation&& o) const {
+    const auto n = static_cast<py::ssize_t>(n_);
     py::dict d;
-    d["tick"] = run.tick();
-    d["t_s"] = run.time_s();
-    d["finished"] = run.finished();
-    d["measured_positions"] = copy_array(pos, {n, 2});
-    d["measured_headings"] = copy_array(head, {n});
-    d["positions"] = copy_array(pos, {n, 2});
-    d["headings"] = copy_array(head, {n});
-    d["axles"] = owned_array(std::move(axles), {n, 2});
-    d["wheel_speeds"] = owned_array(std::move(wheels), {n, 2});
-    d["velocities"] = owned_array(std::move(speeds), {n, 2});
+    d["tick"] = o.tick;
+    d["t_s"] = o.t_s;
+    d["finished"] = o.finished;
+    d["measured_positions"] = owned_array(std::move(o.measured_positions), {n, 2});
+    d["measured_headings"] = owned_array(std::move(o.measured_headings), {n});
+    d["positions"] = owned_array(std::move(o.positions), {n, 2});
+    d["headings"] = owned_array(std::move(o.headings), {n});
+    d["axles"] = owned_array(std::move(o.axles), {n, 2});
+    d["wheel_speeds"] = owned_array(std::move(o.wheel_speeds), {n, 2});
+    d["velocities"] = owned_array(std::move(o.velocities), {n, 2});
     py::array_t<bool> sat(n);
-    for (py::ssize_t i = 0; i < n; ++i) sat.mutable_at(i) = false;
+    for (py::ssize_t i = 0; i < n; ++i) sat.mutable_at(i) = o.saturated[static_cast<std::size_t>(i)] != 0;
     d["saturated"] = sat;
-    d["contacts"] = py::list();
-    d["V"] = session_->metrics().last_V();
+    py::list contacts;
+    for (const auto& [robot, other] : o.contacts) contacts.append(py::make_tuple(robot, args::text_str(other)));
+    d["contacts"] = contacts;
+    d["V"] = o.V;
     return d;
   }
 
@@ -534,7 +619,7 @@ class PySimulation {
     const hn::engine::NumericTable& t = session_->trajectory();
     const bool physics = mode_ == hn::engine::RunMode::Physics;
     const hn::worlds::Scenario& sc = session_->scenario();
-    const std::size_t n = robots();
+    const std::size_t n = n_;
     const std::size_t cols = t.columns.size();
     hn::engine::RunLog log;
     log.scenario = sc;
@@ -574,12 +659,14 @@ class PySimulation {
   std::shared_ptr<PyScenario> scenario_;
   hn::engine::RunMode mode_{hn::engine::RunMode::Physics};
   std::unique_ptr<hn::engine::SimulationSession> session_;
-  mutable std::mutex mutex_;
+  std::size_t n_{0};               // robots (fixed at construction)
+  double control_period_s_{0.0};   // s
+  mutable std::mutex mutex_;       // taken only without the GIL (locked())
   bool commanded_{false};  // controller_command ran in this tick
   bool external_{false};   // some tick was commanded without the scenario's controller
 };
 
-void set_error_with_text(PyObject* type, const std::string& text) { PyErr_SetString(type, text.c_str()); }
+void set_error_with_text(PyObject* type, const std::string& text) { PyErr_SetObject(type, args::text_str(text).ptr()); }
 
 }  // namespace
 
@@ -598,10 +685,11 @@ PYBIND11_MODULE(hybridnav, m) {
                                                  runtime_error.ptr(), nullptr);
   g_run_failed = PyErr_NewExceptionWithDoc("hybridnav.RunFailed",
                                            "The run failed inside the engine (e.g. a controller returned a non-finite "
-                                           "velocity); the simulation is failed until reset().",
+                                           "velocity); every later step or controller_command raises it too until "
+                                           "reset().",
                                            runtime_error.ptr(), nullptr);
   g_simulation_closed = PyErr_NewExceptionWithDoc("hybridnav.SimulationClosed",
-                                                  "The simulation is closed or failed; create a new one or reset().",
+                                                  "The simulation is closed (close() or a with block); create a new one.",
                                                   runtime_error.ptr(), nullptr);
   m.attr("ScenarioError") = py::handle(g_scenario_error);
   m.attr("SimulationEnded") = py::handle(g_simulation_ended);
@@ -616,15 +704,15 @@ PYBIND11_MODULE(hybridnav, m) {
       py::list diags;
       for (const auto& d : e.diagnostics()) {
         py::dict item;
-        item["file"] = d.location.file;
+        item["file"] = args::text_str(d.location.file);
         item["line"] = d.location.line;
         item["column"] = d.location.column;
-        item["key_path"] = d.key_path;
-        item["message"] = d.message;
-        item["text"] = d.format();
+        item["key_path"] = args::text_str(d.key_path);
+        item["message"] = args::text_str(d.message);
+        item["text"] = args::text_str(d.format());
         diags.append(item);
       }
-      py::object exc = py::reinterpret_borrow<py::object>(g_scenario_error)(std::string(e.what()));
+      py::object exc = py::reinterpret_borrow<py::object>(g_scenario_error)(args::text_str(e.what()));
       exc.attr("diagnostics") = diags;
       PyErr_SetObject(g_scenario_error, exc.ptr());
     } catch (const SimulationEnded& e) {
@@ -670,7 +758,7 @@ PYBIND11_MODULE(hybridnav, m) {
   m.def(
       "load_scenario",
       [](const py::object& path, const std::optional<py::dict>& overrides) {
-        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const std::string p = args::path_arg(path, "path");
         const auto o = to_overrides(overrides);
         py::gil_scoped_release nogil;
         return load(p, o);
@@ -682,7 +770,7 @@ PYBIND11_MODULE(hybridnav, m) {
   m.def(
       "validate",
       [](const py::object& path, const std::optional<py::dict>& overrides) {
-        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const std::string p = args::path_arg(path, "path");
         const auto o = to_overrides(overrides);
         std::shared_ptr<PyScenario> s;
         {
@@ -712,7 +800,7 @@ PYBIND11_MODULE(hybridnav, m) {
 
   py::class_<PySimulation>(m, "Simulation",
                            "A physics run stepped tick by tick: your controller sets the wheel speeds (docs/python.md).")
-      .def(py::init([](const py::object& scenario, const std::string& mode, std::optional<std::uint64_t> seed) {
+      .def(py::init([](const py::object& scenario, const py::object& mode, const py::object& seed) {
              return std::make_unique<PySimulation>(scenario_arg(scenario), mode, seed);
            }),
            py::arg("scenario"), py::arg("mode") = "physics", py::arg("seed") = py::none())

@@ -19,3 +19,7 @@ foreach(test_file ${HYBRIDNAV_PYTHON_TESTS})
     ENVIRONMENT "PYTHONPATH=${HYBRIDNAV_PYTHON_DIR};HYBRIDNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};HYBRIDNAV_BINARY=$<TARGET_FILE:hybridnav>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300)
 endforeach()
+# The threads test fails by itself on a freeze (a watchdog in the test); this is the last resort.
+if(TEST python.test_simulation_threads)
+  set_tests_properties(python.test_simulation_threads PROPERTIES TIMEOUT 150)
+endif()
