@@ -104,7 +104,7 @@ def test_bad_input_raises_and_leaves_the_simulation_usable():
     sim.reset()
     with pytest.raises(ValueError, match=r"shape \(3, 2\).*got \(2, 2\)"):
         sim.step(np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="robot 2 are not finite"):
+    with pytest.raises(ValueError, match="wheel_speeds: robot 2: the left wheel speed nan is not finite"):
         sim.step([[0, 0], [math.nan, 0], [0, 0]])
     with pytest.raises(ValueError, match="not finite"):
         sim.step_unicycle([0, 0, math.inf], [0, 0, 0])
@@ -127,14 +127,12 @@ def test_bad_input_raises_and_leaves_the_simulation_usable():
         sim.controller_command()
     assert sim.summary()["status"] == "ok"
     assert sim.reset()["tick"] == 0
-    # A failure inside the run fails the simulation until reset().
+    # A hypothetical observation far away is refused and changes nothing (test_arguments.py has
+    # a failure inside the run).
     far = dict(sim.observation(), measured_positions=np.full((3, 2), 1e200))
-    with pytest.raises(hybridnav.RunFailed, match="non-finite velocity at t = 0 s"):
+    with pytest.raises(ValueError, match="beyond the limit"):
         sim.controller_command(far)
-    with pytest.raises(hybridnav.SimulationClosed, match="failed earlier"):
-        sim.step(np.zeros((3, 2)))
-    assert sim.summary()["status"] == "failed"
-    assert sim.reset()["tick"] == 0
+    assert sim.summary()["status"] == "ok"
     assert sim.step(sim.controller_command())["tick"] == 1
     sim.close()
     with pytest.raises(hybridnav.SimulationClosed):

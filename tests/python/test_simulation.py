@@ -110,7 +110,7 @@ def test_bad_input_raises_and_leaves_the_simulation_usable():
         sim.step(np.zeros((2, 2)))
     with pytest.raises(ValueError, match=r"shape \(3, 2\).*got \(6,\)"):
         sim.step(np.zeros(6))
-    with pytest.raises(ValueError, match="robot 2 are not finite"):
+    with pytest.raises(ValueError, match="wheel_speeds: robot 2: the left wheel speed nan is not finite"):
         sim.step([[0, 0], [math.nan, 0], [0, 0]])
     with pytest.raises(ValueError, match="not finite"):
         sim.step_unicycle([0, 0, math.inf], [0, 0, 0])
@@ -149,16 +149,12 @@ def test_snapshot_draws_the_current_state(tmp_path):
     assert (width, height) == (320, 200)
 
 
-def test_a_failure_inside_the_run_fails_the_simulation_until_reset():
+def test_a_hypothetical_observation_far_away_changes_nothing():
+    # Before: the field overflowed at 1e200 and the run failed (RunFailed) although obs is only a question.
     sim = hybridnav.Simulation(hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": "1"}))
     obs = sim.reset()
-    far = dict(obs, measured_positions=np.full((3, 2), 1e200))  # the field overflows there
-    with pytest.raises(hybridnav.RunFailed, match="non-finite velocity at t = 0 s"):
+    far = dict(obs, measured_positions=np.full((3, 2), 1e200))
+    with pytest.raises(ValueError, match=r"robot 1: the x position 1e\+200 m is beyond the limit"):
         sim.controller_command(far)
-    with pytest.raises(hybridnav.SimulationClosed, match="failed earlier"):
-        sim.step(np.zeros((3, 2)))
-    summary = sim.summary()
-    assert summary["status"] == "failed" and "non-finite" in summary["error"]
-    assert sim.events()["kind"][-1] == "failed"
-    assert sim.reset()["tick"] == 0
+    assert sim.summary()["status"] == "ok"
     assert sim.step(sim.controller_command())["tick"] == 1
