@@ -103,6 +103,16 @@ inline std::string path_arg(const py::handle& value, const std::string& what) {
   return text;
 }
 
+/// A flag argument: True, False or a numpy bool (not 1, not None, not a str).
+inline bool bool_arg(const py::handle& value, const std::string& what) {
+  if (PyBool_Check(value.ptr())) return value.ptr() == Py_True;
+  if (py::hasattr(value, "dtype") && std::string(py::str(value.attr("dtype").attr("kind"))) == "b" &&
+      py::hasattr(value, "ndim") && value.attr("ndim").cast<int>() == 0) {
+    return PyObject_IsTrue(value.ptr()) == 1;
+  }
+  throw py::type_error(what + " must be True or False, got " + std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+}
+
 /// A real number argument (int, float or a numpy real scalar; not bool, not complex), finite and
 /// in [lo, hi]; `rule` says the range in the message (e.g. "a finite number >= 0").
 inline double number_arg(const py::handle& value, const std::string& what, double lo, double hi, const std::string& rule) {

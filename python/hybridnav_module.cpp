@@ -192,14 +192,14 @@ hn::engine::RunMode mode_arg(const py::handle& mode_obj) {
 // ---- run ----------------------------------------------------------------------------------------
 
 py::dict run(const py::object& scenario_obj, const py::object& mode_name, const std::optional<py::object>& out,
-             bool force, const py::object& time_limit_s) {
+             const py::object& force, const py::object& time_limit_s) {
   const hn::engine::RunMode mode = mode_arg(mode_name);
   // As `hybridnav run --time-limit`: a finite number >= 0, 0 for none.
   const double time_limit = args::number_arg(time_limit_s, "time_limit_s", 0.0, HUGE_VAL, "a finite number >= 0 (0: no limit)");
   hn::engine::RunSettings settings;
   if (out && !out->is_none()) settings.out_dir = args::path_arg(*out, "out");
   std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
-  settings.force = force;
+  settings.force = args::bool_arg(force, "force");
   settings.scenario_path = sc->path;
   settings.wall_time_limit_s = time_limit;
   hn::engine::NumericTable trajectory;

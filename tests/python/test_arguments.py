@@ -312,6 +312,15 @@ def test_a_bad_override_is_refused(overrides, error, message):
         hybridnav.load_scenario(EXPERIMENT2, overrides)
 
 
+def test_force_is_a_bool(tmp_path):
+    s = hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": "0.1"})
+    for force in (1, None, "yes", math.nan):
+        with pytest.raises(TypeError, match="^force must be True or False, got "):
+            hybridnav.run(s, out=tmp_path / "run", force=force)
+    assert not (tmp_path / "run").exists()
+    assert hybridnav.run(s, out=tmp_path / "run", force=np.bool_(True))["ok"]
+
+
 def test_a_bad_mode_is_refused():
     with pytest.raises(ValueError, match=r"^mode is not valid text: a lone surrogate"):
         hybridnav.Simulation(EXPERIMENT2, mode="physics\ud800")
