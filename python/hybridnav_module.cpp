@@ -198,8 +198,8 @@ py::dict run(const py::object& scenario_obj, const py::object& mode_name, const 
   const double time_limit = args::number_arg(time_limit_s, "time_limit_s", 0.0, HUGE_VAL, "a finite number >= 0 (0: no limit)");
   hn::engine::RunSettings settings;
   if (out && !out->is_none()) settings.out_dir = args::path_arg(*out, "out");
-  std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
   settings.force = args::bool_arg(force, "force");
+  std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
   settings.scenario_path = sc->path;
   settings.wall_time_limit_s = time_limit;
   hn::engine::NumericTable trajectory;

@@ -95,6 +95,14 @@ class Tracker:
         with self.lock:
             del self.running[thread]
 
+    def wait_until_running(self, names, deadline):
+        """Waits (polling) until a thread is inside each of names, or the deadline passes."""
+        while time.monotonic() < deadline:
+            with self.lock:
+                if set(names) <= set(self.running.values()):
+                    return
+            time.sleep(0.0001)
+
     def error(self, text):
         with self.lock:
             if len(self.errors) < 20:
@@ -163,6 +171,8 @@ def one_window(index, window, seconds, out_dir, tracker):
         name = window[k]
         if name == "close":
             time.sleep(max(0.0, start + seconds / 3 - time.monotonic()))
+            # close() comes while every other method of the window is in the middle of a call.
+            tracker.wait_until_running([m for m in window if m != "close"], start + 0.9 * seconds)
             closing.set()
             call(tracker, k, "close", sim.close, closing, closed)
             closed.set()
