@@ -145,6 +145,12 @@ std::vector<hn::worlds::ScenarioOverride> to_overrides(const std::optional<py::d
     else if (py::isinstance<py::str>(v)) o.value = args::text_arg(v, what);
     else if (py::isinstance<py::int_>(v)) o.value = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
     else if (py::isinstance<py::float_>(v)) o.value = args::number_text(args::number_arg(v, what, -HUGE_VAL, HUGE_VAL, "a finite number"));
+    else if (py::hasattr(v, "dtype") && py::hasattr(v, "ndim") && v.attr("ndim").cast<int>() == 0) {  // a numpy scalar
+      const std::string kind = py::str(v.attr("dtype").attr("kind"));
+      if (kind == "i" || kind == "u") o.value = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
+      else if (kind == "b") o.value = v.attr("item")().cast<bool>() ? "true" : "false";
+      else o.value = args::number_text(args::number_arg(v, what, -HUGE_VAL, HUGE_VAL, "a finite number"));
+    }
     else throw py::type_error(what + ": the value must be YAML text (str), a number or a bool");
     out.push_back(std::move(o));
   }

@@ -321,6 +321,15 @@ def test_force_is_a_bool(tmp_path):
     assert hybridnav.run(s, out=tmp_path / "run", force=np.bool_(True))["ok"]
 
 
+def test_numpy_scalars_are_override_values():
+    s = hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": np.float32(2.5), "seed": np.uint64(2 ** 63 + 1)})
+    assert s.duration_s == 2.5 and s.seed == 2 ** 63 + 1
+    with pytest.raises(ValueError, match=r'overrides\["timing.duration_s"\] must be a finite number, got nan'):
+        hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": np.float32("nan")})
+    with pytest.raises(TypeError, match="complex"):
+        hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": np.complex64(1)})
+
+
 def test_a_bad_mode_is_refused():
     with pytest.raises(ValueError, match=r"^mode is not valid text: a lone surrogate"):
         hybridnav.Simulation(EXPERIMENT2, mode="physics\ud800")
