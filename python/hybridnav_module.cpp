@@ -6,10 +6,14 @@
 #include "engine/run_log.hpp"
 #include "python/argument_checks.hpp"
 #include "pictures/run_pictures.hpp"
+#include "pictures/run_plots.hpp"
 #include "controller/unicycle.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
+#include "common/file_output.hpp"
+#include "common/folder_lock.hpp"
 #include "engine/run.hpp"
+#include "engine/run_folder.hpp"
 #include "engine/simulation.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
@@ -203,8 +207,9 @@ py::dict run(const py::object& scenario_obj, const py::object& mode_name, const 
   // As `hybridnav run --time-limit`: a finite number >= 0, 0 for none.
   const double time_limit = args::number_arg(time_limit_s, "time_limit_s", 0.0, HUGE_VAL, "a finite number >= 0 (0: no limit)");
   hn::engine::RunSettings settings;
-  if (out && !out->is_none()) settings.out_dir = args::path_arg(*out, "out");
-  settings.force = args::bool_arg(force, "force");
+  fs::path out_path;
+  if (out && !out->is_none()) out_path = args::path_arg(*out, "out");
+  const bool force_flag = args::bool_arg(force, "force");
   std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
   settings.scenario_path = sc->path;
   settings.wall_time_limit_s = time_limit;
@@ -220,10 +225,24 @@ py::dict run(const py::object& scenario_obj, const py::object& mode_name, const 
     py::gil_scoped_release nogil;
     const hn::engine::ControllerSetup& setup = sc->controller_setup();
     if (mode == hn::engine::RunMode::Physics) hn::robots::validate_config(hn::engine::physics_config(sc->scenario));
+    // As `hybridnav run`: written in a staging folder under a lock on out, moved there when whole.
+    std::optional<hn::engine::StagedRunFolder> folder;
+    if (!out_path.empty()) {
+      folder.emplace(out_path, force_flag);
+      settings.out_dir = folder->staging();
+      settings.force = true;
+    }
     r = hn::engine::run_scenario(sc->scenario, setup, mode, settings);
-    // As `hybridnav run`: the scenario's snapshots into the run folder.
-    if (!settings.out_dir.empty() && !sc->scenario.snapshots.times_s.empty() && trajectory.rows() > 0) {
-      snapshots = hn::pictures::write_run_snapshots(settings.out_dir);
+    // The scenario's snapshots and (snapshots.plots) plots into the run folder.
+    if (folder && trajectory.rows() > 0) {
+      if (!sc->scenario.snapshots.times_s.empty()) snapshots = hn::pictures::write_run_snapshots(settings.out_dir);
+      if (sc->scenario.snapshots.plots) {
+        hn::pictures::write_run_plots(hn::pictures::read_run_series({settings.out_dir}), settings.out_dir);
+      }
+    }
+    if (folder) {
+      folder->commit();
+      for (auto& p : snapshots) p = folder->destination() / "snapshots" / p.filename();
     }
   }
   py::dict d;
@@ -727,6 +746,16 @@ PYBIND11_MODULE(hybridnav, m) {
       set_error_with_text(g_simulation_closed, e.what());
     } catch (const hn::engine::RunAborted& e) {
       set_error_with_text(g_run_failed, e.what());
+    } catch (const hn::common::OutputError& e) {
+      // OSError(errno, message, filename): a full disk is ENOSPC as in Python's own I/O.
+      py::gil_scoped_acquire gil;
+      py::object exc = py::reinterpret_borrow<py::object>(PyExc_OSError)(e.error_number(), args::text_str(e.what()),
+                                                                        args::text_str(e.path().string()));
+      PyErr_SetObject(PyExc_OSError, exc.ptr());
+    } catch (const hn::common::FolderBusy& e) {
+      set_error_with_text(PyExc_RuntimeError, e.what());
+    } catch (const hn::engine::RunFolderRefused& e) {
+      set_error_with_text(PyExc_ValueError, e.what());
     } catch (const hn::pictures::PictureInputError& e) {
       set_error_with_text(PyExc_ValueError, e.what());
     } catch (const hn::engine::RunLogError& e) {

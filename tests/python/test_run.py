@@ -47,10 +47,19 @@ def test_run_writes_a_folder_only_when_asked(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
     r = hybridnav.run(s, out=tmp_path / "run", force=True)
     names = sorted(p.name for p in (tmp_path / "run").iterdir())
-    assert names == ["events.csv", "scenario.yaml", "snapshots", "summary.json", "timeseries.csv", "trajectory.csv"]
+    assert names == [".hybridnav-run", "events.csv", "scenario.yaml", "snapshots", "summary.json", "timeseries.csv",
+                     "trajectory.csv"]
     assert [os.path.basename(p) for p in r["snapshots"]] == ["t_000.00.png"]
-    with pytest.raises(RuntimeError, match="not empty"):
+    assert all(os.path.exists(p) for p in r["snapshots"])  # where the run landed, not its staging folder
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no staging folder, no lock file left
+    with pytest.raises(ValueError, match="not empty"):
         hybridnav.run(s, out=tmp_path / "run")
+    # As `hybridnav run --force`: only a folder hybridnav made is replaced.
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "summary.json").write_text("the user's own")
+    with pytest.raises(ValueError, match="not made by hybridnav"):
+        hybridnav.run(s, out=tmp_path / "mine", force=True)
+    assert (tmp_path / "mine" / "summary.json").read_text() == "the user's own"
 
 
 def test_run_returns_the_time_series_of_timeseries_csv(tmp_path):
