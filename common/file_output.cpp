@@ -28,6 +28,10 @@ std::string describe(const std::string& operation, const fs::path& path, int err
 OutputError::OutputError(const std::string& operation, const fs::path& path, int error_number)
     : std::runtime_error(describe(operation, path, error_number)), path_(path), error_number_(error_number) {}
 
+bool is_storage_failure(int error_number) {
+  return error_number == ENOSPC || error_number == EDQUOT || error_number == EIO || error_number == EFBIG;
+}
+
 std::string errno_name(int error_number) {
   switch (error_number) {
     case ENOSPC: return "ENOSPC";

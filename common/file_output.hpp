@@ -22,6 +22,10 @@ class OutputError : public std::runtime_error {
   int error_number_;
 };
 
+/// Whether an errno is the storage failing (ENOSPC, EDQUOT, EIO, EFBIG) rather than a path that
+/// cannot be used (ENOTDIR, EACCES, ...: the user's input).
+bool is_storage_failure(int error_number);
+
 /// errno's symbolic name ("ENOSPC", "EIO", ...), or its number for the rare ones.
 std::string errno_name(int error_number);
 

@@ -482,11 +482,17 @@ r::ImageSize parse_image_size(std::string_view text) {
 void prepare_output_folder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw common::OutputError("create", dir, ec.value());
+  if (ec && common::is_storage_failure(ec.value())) throw common::OutputError("create", dir, ec.value());
+  if (ec) throw PictureInputError("cannot write into " + dir.string() + ": " + ec.message());
   if (!fs::is_directory(dir, ec)) throw PictureInputError("cannot write into " + dir.string() + ": not a folder");
   // Told now, before any drawing, when nothing can be written there.
   const fs::path probe = dir / ".hybridnav-write-test";
-  common::OutputFile(probe).close(false);
+  try {
+    common::OutputFile(probe).close(false);
+  } catch (const common::OutputError& e) {
+    if (common::is_storage_failure(e.error_number())) throw;
+    throw PictureInputError("cannot write into " + dir.string() + ": " + std::strerror(e.error_number()));
+  }
   fs::remove(probe, ec);
 }
 

@@ -119,7 +119,8 @@ std::vector<double> video_times(const engine::RunLog& log, double fps);
 render::ImageSize parse_image_size(std::string_view text);
 
 /// Creates dir (and its parents) and checks that a file can be written there; throws
-/// common::OutputError (cannot create or write, with the cause) or PictureInputError (not a folder).
+/// common::OutputError when the storage fails (ENOSPC, EIO, ...) and PictureInputError("cannot write
+/// into <dir>: <reason>") when the path cannot be used (not a folder, no permission).
 void prepare_output_folder(const std::filesystem::path& dir);
 
 /// Renders a snapshot per time into out_dir/snapshots/ and returns the files written.

@@ -60,7 +60,7 @@ TEST_CASE("a sweep keeps a user's file in a run folder it (re)runs, and says so"
   CHECK(fs::exists(c / "runs/000000/run.json"));
 }
 
-TEST_CASE("--force never replaces the files of a folder hybridnav did not make", "[cli][folders]") {
+TEST_CASE("run --force never replaces the files of a folder hybridnav did not make", "[cli][folders]") {
   const fs::path out = fresh("force-foreign") / "out";
   fs::create_directories(out);
   std::ofstream(out / "trajectory.csv") << "mine";

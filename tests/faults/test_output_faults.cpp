@@ -140,7 +140,7 @@ TEST_CASE("a run whose n-th write fails leaves no --out at all, for every n", "[
   }
 }
 
-TEST_CASE("--force over a complete run keeps it byte for byte when any write fails", "[faults]") {
+TEST_CASE("run --force over a complete run keeps it byte for byte when any write fails", "[faults]") {
   const fs::path root = fresh_root("force-run");
   const fs::path out = root / "run";
   REQUIRE(hybridnav_with_fault(root, "run '" + kScenario + "' --out " + quoted(out) +
