@@ -20,5 +20,6 @@ add_library(hybridnav_controller
   barrier_certificate.cpp
   orca.cpp
   baseline_controllers.cpp
+  external_controller.cpp
 )
 target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)

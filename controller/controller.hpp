@@ -21,11 +21,12 @@ enum class ControllerType {
   Hybrid,              ///< the paper's hybrid navigation controller
   BarrierCertificate,  ///< the Robotarium's single-integrator barrier certificates (a QP per tick)
   Orca,                ///< optimal reciprocal collision avoidance (an LP per robot per tick)
+  External,            ///< commanded from outside (Python); the built-in one stands still
 };
 
 /// "hybrid", "barrier_certificate" or "orca".
 /// The scenario names of the controller types, indexed by ControllerType (read and written by worlds/).
-inline constexpr std::string_view kControllerTypeNames[] = {"hybrid", "barrier_certificate", "orca"};
+inline constexpr std::string_view kControllerTypeNames[] = {"hybrid", "barrier_certificate", "orca", "external"};
 
 std::string_view to_string(ControllerType type);
 

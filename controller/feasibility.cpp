@@ -237,6 +237,7 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
   if (initial_ok && m.barrier == BarrierKind::Local) log_b0 = log_barrier(m, factors);
   report.log_b_initial = log_b0;
   report.initial_collision_free = initial_ok;
+  if (m.s == 0) return report;  // no target set (controller.type external): nothing on it to check
   if (initial_ok && std::abs(log_b0) > 30.0 * std::log(10.0)) {
     report.warnings.push_back("b at the initial state is 1e" + fmt(log_b0 / std::log(10.0)) +
                               ": the product of " + std::to_string(factors.size()) +

@@ -1,6 +1,7 @@
 #include "engine/controller_setup.hpp"
 
 #include "controller/baseline_controllers.hpp"
+#include "controller/external_controller.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <algorithm>
@@ -68,6 +69,17 @@ worlds::ScenarioDiagnostic diagnostic(const worlds::Scenario& s, const std::stri
   return d;
 }
 
+// The design of a problem without targets: J 0 x n, Lambda 0 x 0, f_b = 0 and g with no columns.
+controller::Design empty_design(const controller::NavigationProblem& problem) {
+  controller::Design d;
+  d.n_agents = problem.n_agents;
+  d.jacobian = PolynomialMatrix(0, 2 * problem.n_agents);
+  d.lambda = PolynomialMatrix(0, 0);
+  d.f_b.assign(2 * problem.n_agents, Polynomial());
+  d.g = PolynomialMatrix(2 * problem.n_agents, 0);
+  return d;
+}
+
 }  // namespace
 
 std::shared_ptr<const controller::Controller> make_controller(const worlds::Scenario& s,
@@ -98,6 +110,8 @@ std::shared_ptr<const controller::Controller> make_controller(const worlds::Scen
       for (const auto& r : s.robots) o.radii_m.push_back(c.orca.radius_m.value_or(r.collision_radius_m));
       return std::make_shared<const controller::OrcaController>(std::move(model), baseline, std::move(o));
     }
+    case controller::ControllerType::External:
+      return std::make_shared<const controller::ExternalController>(std::move(model));
   }
   throw std::logic_error("unknown controller type");
 }
@@ -195,7 +209,11 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
   }
   const controller::VariableSet vars = controller::VariableSet::agents(s.robots.size());
   try {
-    setup.design = controller::build_design(setup.problem);
+    if (setup.problem.targets.empty() && s.controller.type == controller::ControllerType::External) {
+      setup.design = empty_design(setup.problem);  // driven from outside: no target set to design for
+    } else {
+      setup.design = controller::build_design(setup.problem);
+    }
   } catch (const controller::DesignError& e) {
     const std::string what = e.what();
     std::string key = setup.problem.explicit_design ? "controller.explicit" : "controller";

@@ -22,6 +22,9 @@ robots::PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
   c.arena = s.arena;
   c.ground = s.ground;
   for (const auto& o : s.obstacles) c.obstacles.push_back(robots::NamedObstacle{o.name, o.geometry});
+  for (std::size_t i = 0; i < s.segments.size(); ++i) {  // thin walls, after the scenario's obstacles
+    c.obstacles.push_back(robots::NamedObstacle{"segment " + std::to_string(i + 1), worlds::segment_geometry(s.segments[i])});
+  }
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
     robots::RobotPlacement p;

@@ -197,10 +197,10 @@ void RunMetrics::write_summary(RunSummary& j, double sim_time_s, bool completed)
   }
   j.min_obstacle_clearance_m = finite(min_distance);
   j.collisions = collisions_;
-  j.final_V = finite(last_V_);
+  j.final_V = has_targets() ? finite(last_V_) : std::nullopt;
   j.converged = completed && converged();
-  j.convergence_v_tolerance = tolerance_;
-  j.convergence_hold_s = hold_s_;
+  j.convergence_v_tolerance = has_targets() ? std::optional<double>(tolerance_) : std::nullopt;
+  j.convergence_hold_s = has_targets() ? std::optional<double>(hold_s_) : std::nullopt;
   j.time_to_converge_s = j.converged ? std::optional<double>(converge_since_s_) : std::nullopt;
   j.mean_speed_mps = mean_speed_mps();
   j.laps.clear();

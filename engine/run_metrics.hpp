@@ -71,7 +71,10 @@ class RunMetrics {
   const std::vector<JumpRecord>& jumps() const { return jumps_; }
   /// V has been below the tolerance at every observation for at least the hold time
   /// (convergence_hold_s) up to the last observation. Says nothing about whether the run failed.
-  bool converged() const { return below_ && last_t_ - converge_since_s_ >= hold_s_; }
+  /// Never without targets (controller.type external with no patrol or formation: V is 0 always).
+  bool converged() const { return has_targets() && below_ && last_t_ - converge_since_s_ >= hold_s_; }
+  /// Whether the scenario has a target set (else V, final_V and convergence say nothing).
+  bool has_targets() const { return model_.s > 0; }
   /// The first time after which V stayed below the tolerance (NaN-free: negative when not converged).
   double time_to_converge_s() const { return converged() ? converge_since_s_ : -1.0; }
   /// The hold time this run's convergence test needs (s).

@@ -347,13 +347,13 @@ RunSummary from_json(const json& j, const std::string& source) {
   if (const auto c = r.opt_string("controller")) {
     bool known = false;
     for (auto t : {controller::ControllerType::Hybrid, controller::ControllerType::BarrierCertificate,
-                   controller::ControllerType::Orca}) {
+                   controller::ControllerType::Orca, controller::ControllerType::External}) {
       if (*c == controller::to_string(t)) {
         s.controller = t;
         known = true;
       }
     }
-    if (!known) r.fail("controller", "\"" + *c + "\" is not a controller (hybrid, barrier_certificate or orca)");
+    if (!known) r.fail("controller", "\"" + *c + "\" is not a controller (hybrid, barrier_certificate, orca or external)");
   }
   s.seed = r.get_count("seed");
   s.error = r.opt_string("error");

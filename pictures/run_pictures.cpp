@@ -172,6 +172,7 @@ RunPictures::RunPictures(engine::RunLog log, PictureStyle style) : log_(std::mov
       curves_.push_back(std::move(curve));
     }
   }
+  for (const auto& w : s.segments) bodies_.push_back(obstacle_body(worlds::segment_geometry(w)));
 
   // Patrol curves (in each robot's own x, y, i.e. its position in the world) and goal points.
   for (const auto& spec : s.patrol) {

@@ -174,6 +174,14 @@ std::shared_ptr<PyScenario> load(const std::string& path, const std::vector<hn::
   return s;
 }
 
+std::shared_ptr<PyScenario> load_text(const std::string& text, const std::string& name,
+                                      const std::vector<hn::worlds::ScenarioOverride>& overrides) {
+  auto s = std::make_shared<PyScenario>();
+  s->scenario = hn::worlds::load_scenario_text(text, name, overrides);
+  s->path = name;
+  return s;
+}
+
 std::shared_ptr<PyScenario> scenario_arg(const py::object& scenario) {
   if (py::isinstance<PyScenario>(scenario)) return scenario.cast<std::shared_ptr<PyScenario>>();
   if (py::isinstance<py::str>(scenario) || py::hasattr(scenario, "__fspath__")) {
@@ -669,14 +677,22 @@ PYBIND11_MODULE(hybridnav, m) {
 
   m.def(
       "load_scenario",
-      [](const py::object& path, const std::optional<py::dict>& overrides) {
-        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+      [](const py::object& path, const std::optional<py::dict>& overrides, const std::optional<std::string>& text,
+         const std::string& name) {
+        if (path.is_none() == !text.has_value()) throw py::type_error("load_scenario takes a path or text=, not both");
         const auto o = to_overrides(overrides);
+        if (text) {
+          py::gil_scoped_release nogil;
+          return load_text(*text, name, o);
+        }
+        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
         py::gil_scoped_release nogil;
         return load(p, o);
       },
-      py::arg("path"), py::arg("overrides") = py::none(),
-      "Loads a scenario file with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
+      py::arg("path") = py::none(), py::arg("overrides") = py::none(), py::kw_only(), py::arg("text") = py::none(),
+      py::arg("name") = "<text>",
+      "Loads a scenario file, or YAML text given as text= (its errors then say name:line:col, \"<text>\" unless "
+      "name= is given), with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
       "YAML text, as `--set` (e.g. {\"timing.duration_s\": \"20\"}). Raises ScenarioError.");
 
   m.def(

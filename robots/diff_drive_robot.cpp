@@ -481,6 +481,19 @@ btTransform DiffDriveRobot::body_frame() const {
   return btTransform(base.getRotation(), base * (-com_in_body_));
 }
 
+double DiffDriveRobot::wheel_angle_rad(int wheel) const {
+  if (wheel != 0 && wheel != 1) throw std::out_of_range("wheel must be 0 (left) or 1 (right)");
+  if (rigid_body_) return wheel_angle_[static_cast<std::size_t>(wheel)];
+  return body_->getJointPos(wheel == 0 ? kLeftWheelLink : kRightWheelLink);
+}
+
+DiffDriveRobot::BodyMotion DiffDriveRobot::body_motion() const {
+  const btTransform base = com_transform();
+  const btTransform frame(base.getRotation(), base * (-com_in_body_));
+  const btVector3 omega = angular_velocity();
+  return {frame, omega, com_velocity() + omega.cross(frame.getOrigin() - base.getOrigin())};
+}
+
 worlds::Pose2 DiffDriveRobot::pose() const {
   const btTransform frame = body_frame();
   const btVector3 forward = frame.getBasis().getColumn(0);
@@ -593,6 +606,7 @@ void DiffDriveRobot::advance_wheels() {
     const double inertia = 0.5 * params_.wheel_mass_kg * wheel_radius_[w] * wheel_radius_[w];
     const double impulse = std::clamp(inertia * (target[w] - wheel_omega_[w]), -cap, cap);
     wheel_omega_[w] += impulse / inertia;
+    wheel_angle_[w] += wheel_omega_[w] * dt_s_;  // the spin it holds through the coming step
     // The motor's reaction on the chassis (pitch; masked for the planar body).
     if (impulse != 0.0) rigid_body_->applyTorqueImpulse(-impulse * axle);
   }

@@ -181,6 +181,18 @@ class DiffDriveRobot {
 
   [[nodiscard]] worlds::Pose2 pose() const;
   [[nodiscard]] RobotState state() const;
+  /// A wheel's rotation relative to the chassis since the robot was built (rad, the sign of
+  /// WheelState::omega_radps), 0 left, 1 right: the multibody's joint position, or the rigid and
+  /// planar bodies' spin state integrated over their steps. What the encoders count.
+  [[nodiscard]] double wheel_angle_rad(int wheel) const;
+  /// The body frame's motion: its pose in the world (origin at the axle midpoint on the ground),
+  /// its angular velocity (world frame, rad/s) and the world velocity of its origin (m/s).
+  struct BodyMotion {
+    btTransform frame;
+    btVector3 angular_velocity;
+    btVector3 origin_velocity;
+  };
+  [[nodiscard]] BodyMotion body_motion() const;
   [[nodiscard]] WheelState left_wheel() const { return wheel_state(kLeftWheelLink); }
   [[nodiscard]] WheelState right_wheel() const { return wheel_state(kRightWheelLink); }
   /// Height of the body-frame origin above the ground and the chassis tilt (angle between the
@@ -277,6 +289,7 @@ class DiffDriveRobot {
   double robot_yaw_inertia_{0.0};  ///< whole robot's inertia about the vertical through its COM
   double robot_com_z_{0.0};        ///< whole robot's centre-of-mass height (m)
   std::array<double, 2> wheel_omega_{};  ///< planar: wheel spin relative to the chassis (rad/s)
+  std::array<double, 2> wheel_angle_{};  ///< rigid, planar: wheel_omega_ integrated over the steps (rad)
   std::array<GroundContact, 2> contacts_{};
   std::array<btVector3, 2> traction_force_{};  ///< last applied traction, world frame (N)
   // Creep predictor: the contact points' chassis velocities at the last step's start and the

@@ -2,7 +2,7 @@
 # place YAML is read).
 # The distances between chassis circles and obstacle shapes: plain geometry, shared by the
 # loader's placement checks and the physics world (which links it without the loader).
-add_library(hybridnav_world_geometry STATIC obstacle_distance.cpp)
+add_library(hybridnav_world_geometry STATIC obstacle_distance.cpp robotarium_sensors.cpp)
 target_link_libraries(hybridnav_world_geometry PUBLIC hybridnav_options)
 add_library(hybridnav_worlds
   scenario_diagnostics.cpp

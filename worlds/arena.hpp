@@ -2,6 +2,7 @@
 // The physical world a scenario describes: arena walls, obstacle bodies, ground friction.
 // Plain data, filled by the scenario loader; engine/ builds the Bullet world from it.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,31 @@ struct ObstacleGeometry {
   double yaw_rad{0.0};     ///< Box, Ellipse: rotation about z
   double height_m{0.1};    ///< extrusion height
 };
+
+/// A line-segment obstacle as the Robotarium gives them (its M x 2 x 2 `obstacles`): a thin wall
+/// from (x0, y0) to (x1, y1) (world frame, m). The physics world makes it a box of the segment's
+/// length, thickness_m across and height_m tall, centred on the segment; the range sensors see it.
+struct WallSegment {
+  double x0_m{0.0};
+  double y0_m{0.0};
+  double x1_m{0.0};
+  double y1_m{0.0};
+  double thickness_m{0.01};  ///< across the segment (m); its faces lie thickness_m / 2 off the line
+  double height_m{0.1};      ///< extrusion height (m)
+};
+
+/// The body of a wall segment: a Box centred on its midpoint, size (length, thickness), yawed along it.
+inline ObstacleGeometry segment_geometry(const WallSegment& w) {
+  ObstacleGeometry g;
+  g.kind = ObstacleGeometry::Kind::Box;
+  g.center_x_m = 0.5 * (w.x0_m + w.x1_m);
+  g.center_y_m = 0.5 * (w.y0_m + w.y1_m);
+  g.size_x_m = std::hypot(w.x1_m - w.x0_m, w.y1_m - w.y0_m);
+  g.size_y_m = w.thickness_m;
+  g.yaw_rad = std::atan2(w.y1_m - w.y0_m, w.x1_m - w.x0_m);
+  g.height_m = w.height_m;
+  return g;
+}
 
 /// A rectangle of the ground with its own wheel friction coefficient (world frame, m).
 struct FrictionPatch {

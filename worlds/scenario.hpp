@@ -246,6 +246,7 @@ struct Scenario {
   std::vector<PatrolSpec> patrol;
   std::vector<PolynomialText> formation;  ///< in x1, y1, ..., xN, yN
   std::vector<ObstacleSpec> obstacles;
+  std::vector<WallSegment> segments;  ///< the Robotarium's line-segment obstacles (physics, sensors, pictures)
   ControllerSpec controller;
   TimingSpec timing;
   KinematicSpec kinematic;

@@ -192,6 +192,14 @@ std::string emit_scenario(const Scenario& s) {
                      [&](YAML::Emitter& o, std::string_view) { o << YAML::Key << "robot" << YAML::Value << d.robot + 1; });
       }
       out << YAML::EndSeq;
+    } else if (key == "segments") {
+      if (s.segments.empty()) return;  // scenario.yaml of a scenario without segments stays as it was
+      out << YAML::Key << "segments" << YAML::Value << YAML::BeginSeq;
+      for (const auto& w : s.segments) {
+        out << YAML::Flow;
+        emit_section(out, segment_fields(), w);
+      }
+      out << YAML::EndSeq;
     } else if (key == "ground") {
       out << YAML::Key << "ground" << YAML::Value;
       emit_section(out, ground_fields(), s.ground, [&](YAML::Emitter& o, std::string_view) {

@@ -147,6 +147,10 @@ const FieldTable<Scenario>& top_level_fields() {
       custom_field<S>("patrol", "list", "patrol curves of some or all robots", "[]"),
       custom_field<S>("formation", "list", "formation polynomials", "[]"),
       custom_field<S>("obstacles", "list", "obstacle boundaries and bodies", "[]"),
+      custom_field<S>("segments", "list",
+                      "line-segment obstacles (the Robotarium's `obstacles`): thin walls in physics, seen by the range "
+                      "sensors, drawn; the controllers do not know them, below",
+                      "[]"),
       custom_field<S>("controller", "map", "the controllers' settings, below"),
       custom_field<S>("timing", "map", "rates and duration, below"),
       custom_field<S>("kinematic", "map", "kinematic-mode integration, below"),
@@ -298,7 +302,8 @@ const FieldTable<ControllerSpec>& controller_fields() {
       choice_field<C, controller::ControllerType>(
           "type", FIELD_REF(C, type),
           "`hybrid` (the paper), `barrier_certificate` (the Robotarium's single-integrator barrier certificates, a "
-          "QP per tick), `orca` (optimal reciprocal collision avoidance, an LP per robot per tick)"),
+          "QP per tick), `orca` (optimal reciprocal collision avoidance, an LP per robot per tick), `external` (the "
+          "robots are commanded from Python; no patrol or formation needed; the built-in command is standstill)"),
       number_field<C>("mu", FIELD_REF(C, hybrid.mu), "", FieldRange{0.0, 1.0, true, true, {}},
                       "flow while l <= -mu rho, jump when l >= -mu rho"),
       custom_field<C>("gamma1", "map", "its interval in A, k(0), and its term w (kappa - c)^2 of Pi (below)",
@@ -561,6 +566,18 @@ const FieldTable<DisturbanceSpec>& disturbance_fields() {
   return table;
 }
 
+const FieldTable<WallSegment>& segment_fields() {
+  using W = WallSegment;
+  static const FieldTable<W> table = {
+      required(pair_field<W>("from_m", FIELD_PAIR(W, x0_m, y0_m), "m", {}, "[x, y] of one end, world frame")),
+      required(pair_field<W>("to_m", FIELD_PAIR(W, x1_m, y1_m), "m", {}, "[x, y] of the other end")),
+      number_field<W>("thickness_m", FIELD_REF(W, thickness_m), "m", between(1e-4, 1),
+                      "the wall's thickness across the segment (its faces lie half of it off the line)"),
+      number_field<W>("height_m", FIELD_REF(W, height_m), "m", positive(), ""),
+  };
+  return table;
+}
+
 const FieldTable<Ground>& ground_fields() {
   using G = Ground;
   static const FieldTable<G> table = {
@@ -651,6 +668,7 @@ std::vector<SectionDoc> schema_markdown() {
       {"`kinematic`", markdown_table(kinematic_fields())},
       {"`noise`", markdown_table(noise_fields())},
       {"`disturbances[i]`", markdown_table(disturbance_fields())},
+      {"`segments[i]`", markdown_table(segment_fields())},
       {"`ground`", markdown_table(ground_fields())},
       {"`ground.patches[i]`", markdown_table(patch_fields())},
       {"`snapshots`", markdown_table(snapshot_fields())},

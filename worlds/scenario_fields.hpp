@@ -250,6 +250,7 @@ const FieldTable<TimingSpec>& timing_fields();
 const FieldTable<KinematicSpec>& kinematic_fields();
 const FieldTable<NoiseSpec>& noise_fields();
 const FieldTable<DisturbanceSpec>& disturbance_fields();
+const FieldTable<WallSegment>& segment_fields();
 const FieldTable<Ground>& ground_fields();
 const FieldTable<FrictionPatch>& patch_fields();
 const FieldTable<SnapshotSpec>& snapshot_fields();

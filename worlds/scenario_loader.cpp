@@ -53,6 +53,10 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
   Scenario s;
   s.source_file = file_name;
   std::vector<ScenarioDiagnostic> diags;
+  if (yaml_text.size() > kMaxScenarioFileBytes) {  // files are refused at this size before reading
+    throw single_error(file_name, 0, 0, "", "the text is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
+                                                " MiB; a scenario is at most that long");
+  }
   // Text is UTF-8: an invalid byte would end up in names and messages that no JSON reader accepts.
   if (const std::size_t bad = first_invalid_utf8(yaml_text); bad != std::string_view::npos) {
     int line = 1;
@@ -108,8 +112,10 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
               "unsupported schema version " + std::to_string(version) + " (this hybridnav reads version 1)");
     }
     read_scenario_sections(r, root, s);
-    if (!s.robots.empty() && s.patrol.empty() && s.formation.empty() && diags.empty()) {
-      r.error(root, "", "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set");
+    if (!s.robots.empty() && s.patrol.empty() && s.formation.empty() && diags.empty() &&
+        s.controller.type != controller::ControllerType::External) {
+      r.error(root, "", "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set "
+                        "(controller.type: external drives the robots from Python without one)");
     }
     if (s.noise.delay_ticks > 0 && s.noise.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
       r.error(r.location("noise.delay_ticks"), "noise.delay_ticks", "the delay is longer than the run");

@@ -510,6 +510,22 @@ void read_disturbances(StrictYamlReader& r, const YAML::Node& root, Scenario& s)
   }
 }
 
+void read_segments(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
+  const YAML::Node list = StrictYamlReader::get(root, "segments");
+  if (!list.IsDefined() || !r.check_list(list, "segments")) return;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = item_path("segments", i);
+    WallSegment w;
+    if (!read_fields(r, list[i], path, segment_fields(), w)) continue;
+    if (!(std::hypot(w.x1_m - w.x0_m, w.y1_m - w.y0_m) >= 1e-6)) {
+      r.error(StrictYamlReader::get(list[i], "to_m"), child_path(path, "to_m"),
+              "the segment has no length: from_m and to_m are the same point");
+      continue;
+    }
+    s.segments.push_back(w);
+  }
+}
+
 void read_ground(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = StrictYamlReader::get(root, "ground");
   if (!n.IsDefined()) return;
@@ -599,6 +615,7 @@ void read_scenario_sections(StrictYamlReader& r, const YAML::Node& root, Scenari
   read_plain_section(r, root, "kinematic", kinematic_fields(), s.kinematic);
   read_noise(r, root, s);
   read_disturbances(r, root, s);
+  read_segments(r, root, s);
   read_ground(r, root, s);
   read_snapshots(r, root, s);
   read_plain_section(r, root, "metrics", metrics_fields(), s.metrics);
