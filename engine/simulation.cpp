@@ -261,7 +261,31 @@ void SimulationSession::reset() {
     log_ = std::make_unique<PhysicsTrajectoryLog>(scenario_, sim_->run().tick_count(), *csv_);
     sim_->run().add_observer(log_.get());
   }
+  sensors_ = std::make_unique<RobotSensors>(scenario_);
+  if (kin_) sensors_->start(axle_poses());
+  else sensors_->start(sim_->run().world());
   start_ = std::chrono::steady_clock::now();
+}
+
+std::vector<double> SimulationSession::axle_poses() const {
+  const auto x = kin_->run().positions();
+  const auto th = kin_->run().headings();
+  std::vector<double> poses;
+  for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
+    const double l = scenario_.robots[i].lookahead_m;
+    poses.insert(poses.end(), {x[2 * i] - l * std::cos(th[i]), x[2 * i + 1] - l * std::sin(th[i]), th[i]});
+  }
+  return poses;
+}
+
+void SimulationSession::update_sensors() {
+  const double period = scenario_.timing.control_period_s;
+  if (kin_) sensors_->update(axle_poses(), period);
+  else sensors_->update(sim_->run().world(), period);
+}
+
+std::span<const double> SimulationSession::distances() {
+  return kin_ ? sensors_->distances() : sensors_->distances(sim_->run().world());
 }
 
 template <class F>
@@ -309,6 +333,7 @@ void SimulationSession::step(std::span<const controller::WheelSpeeds> wheels) {
   guarded([&] {
     if (kin_) kin_->step(wheels);
     else sim_->step(wheels);
+    update_sensors();
   });
 }
 
@@ -316,6 +341,7 @@ void SimulationSession::step_unicycle(std::span<const controller::UnicycleComman
   guarded([&] {
     if (kin_) kin_->step_unicycle(commands);
     else sim_->step(sim_->unicycle_wheel_speeds(commands));
+    update_sensors();
   });
 }
 
@@ -323,6 +349,7 @@ void SimulationSession::step_single_integrator(std::span<const double> velocitie
   guarded([&] {
     if (kin_) kin_->step_single_integrator(velocities);
     else sim_->step(sim_->single_integrator_wheel_speeds(velocities));
+    update_sensors();
   });
 }
 

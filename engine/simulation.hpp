@@ -13,6 +13,7 @@
 #include "engine/controller_setup.hpp"
 #include "engine/kinematic_loop.hpp"
 #include "engine/physics_run.hpp"
+#include "engine/robot_sensors.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
 #include "worlds/scenario.hpp"
@@ -171,6 +172,11 @@ class SimulationSession {
   std::span<const controller::WheelSpeeds> controller_wheel_speeds(std::span<const double> positions,
                                                                    std::span<const double> headings);
 
+  /// The Robotarium's sensors at the current tick (engine/robot_sensors.hpp): updated by every step.
+  const RobotSensors& sensors() const { return *sensors_; }
+  /// The range readings of the current tick (7 x N, m; -1: none), drawn at the first call in a tick.
+  std::span<const double> distances();
+
   /// The summary of the run so far, as summary.json would hold it after a run that ended now.
   RunSummary summary() const;
   /// The events so far as events.csv would list them (with "converged" or "failed", sorted).
@@ -183,6 +189,8 @@ class SimulationSession {
  private:
   template <class F>
   auto guarded(F&& f) -> decltype(f());
+  std::vector<double> axle_poses() const;  // kinematic: x, y, theta of each robot's axle midpoint
+  void update_sensors();
 
   worlds::Scenario scenario_;
   ControllerSetup setup_;
@@ -196,6 +204,7 @@ class SimulationSession {
   std::unique_ptr<PhysicsSimulation> sim_;
   std::unique_ptr<PhysicsTrajectoryLog> log_;
   std::unique_ptr<KinematicSimulation> kin_;
+  std::unique_ptr<RobotSensors> sensors_;
   std::chrono::steady_clock::time_point start_;
   std::string error_;
 };

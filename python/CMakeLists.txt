@@ -13,7 +13,7 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(hybridnav_python NO_EXTRAS hybridnav_module.cpp)  # no LTO: the libraries are not LTO objects
+pybind11_add_module(hybridnav_python NO_EXTRAS hybridnav_module.cpp sensor_bindings.cpp)  # no LTO: the libraries are not LTO objects
 set_target_properties(hybridnav_python PROPERTIES OUTPUT_NAME hybridnav LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(hybridnav_python PRIVATE hybridnav_pictures hybridnav_campaigns hybridnav_engine hybridnav_render hybridnav_options)
 # For tests/python: where the module is and the interpreter it is built for.

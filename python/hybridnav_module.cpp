@@ -9,6 +9,7 @@
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "engine/simulation.hpp"
+#include "python/sensor_bindings.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
 #include "worlds/scenario_loader.hpp"
@@ -460,6 +461,15 @@ class PySimulation {
   }
   std::shared_ptr<PyScenario> scenario() const { return scenario_; }
 
+  /// f(session) under the lock, the GIL released, for python/sensor_bindings.cpp.
+  void with_session(const std::function<void(hn::engine::SimulationSession&)>& f) {
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    usable_check();
+    session_->sense();
+    f(*session_);
+  }
+
  private:
   // Closed: nothing works. Failed: the run's records and reset() still do.
   void open_check() const {
@@ -762,4 +772,8 @@ PYBIND11_MODULE(hybridnav, m) {
       .def_property_readonly("control_period_s", &PySimulation::control_period_s)
       .def_property_readonly("mode", &PySimulation::mode, "\"physics\" or \"kinematic\" (always the sampled loop).")
       .def_property_readonly("scenario", &PySimulation::scenario);
+
+  hn::python::register_sensor_bindings(m, m.attr("Simulation"), [](py::handle self, const auto& f) {
+    self.cast<PySimulation&>().with_session(f);
+  });
 }

@@ -171,6 +171,7 @@ class PhysicsWorld {
 
   /// Bullet access for diagnostics and tests.
   [[nodiscard]] btMultiBodyDynamicsWorld& bullet_world() { return *world_; }
+  [[nodiscard]] const btMultiBodyDynamicsWorld& bullet_world() const { return *world_; }
 
  private:
   void build_bodies();
