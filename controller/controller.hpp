@@ -24,7 +24,7 @@ enum class ControllerType {
   External,            ///< commanded from outside (Python); the built-in one stands still
 };
 
-/// "hybrid", "barrier_certificate" or "orca".
+/// "hybrid", "barrier_certificate", "orca" or "external".
 /// The scenario names of the controller types, indexed by ControllerType (read and written by worlds/).
 inline constexpr std::string_view kControllerTypeNames[] = {"hybrid", "barrier_certificate", "orca", "external"};
 
