@@ -447,6 +447,10 @@ const btCollisionObject* DiffDriveRobot::chassis_object() const {
   return colliders_[0].get();
 }
 
+btTransform DiffDriveRobot::chassis_cylinder_transform() const {
+  return chassis_object()->getWorldTransform() * chassis_shape_->getChildTransform(0);
+}
+
 btTransform DiffDriveRobot::com_transform() const {
   return rigid_body_ ? rigid_body_->getWorldTransform() : body_->getBaseWorldTransform();
 }

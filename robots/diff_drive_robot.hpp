@@ -246,6 +246,10 @@ class DiffDriveRobot {
   [[nodiscard]] const btMultiBody& multibody() const;
   [[nodiscard]] const btRigidBody& rigid_body() const;
   [[nodiscard]] const btCollisionObject& chassis_collider() const { return *chassis_object(); }
+  /// The chassis cylinder alone (the robot's envelope, without the wheel caps and caster of its
+  /// compound) and its world transform: what a range sensor's ray meets.
+  [[nodiscard]] const btConvexShape& chassis_cylinder() const { return *chassis_cylinder_; }
+  [[nodiscard]] btTransform chassis_cylinder_transform() const;
   /// Whether a collision object belongs to this robot, and whether it is its chassis.
   [[nodiscard]] bool owns(const btCollisionObject* object) const;
   [[nodiscard]] bool is_chassis(const btCollisionObject* object) const {
