@@ -54,12 +54,20 @@ void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
   for (const auto& o : s.obstacles) {
     out << "  obstacle " << o.name << ": " << o.boundary.polynomial.to_string(xy) << " = 0\n";
   }
+  for (std::size_t k = 0; k < s.segments.size(); ++k) {
+    const auto& w = s.segments[k];
+    out << "  segment " << k + 1 << ": (" << w.x0_m << ", " << w.y0_m << ") to (" << w.x1_m << ", " << w.y1_m << ")\n";
+  }
   const auto& c = s.controller;
-  out << "  controller: mu = " << c.hybrid.mu << ", gamma1 in [" << c.hybrid.gamma1.min << ", " << c.hybrid.gamma1.max
-      << "], gamma2 in [" << c.hybrid.gamma2.min << ", " << c.hybrid.gamma2.max << "], k(0) = (" << c.hybrid.gamma1.initial
-      << ", " << c.hybrid.gamma2.initial;
-  for (const auto& chi : c.hybrid.chi) out << ", " << chi.initial;
-  out << ")" << (c.explicit_design ? ", explicit f_b, g, Lambda" : ", closed-form design") << "\n";
+  if (c.type == controller::ControllerType::External) {
+    out << "  controller: external (the robots are commanded from Python; the built-in command is standstill)\n";
+  } else {
+    out << "  controller: mu = " << c.hybrid.mu << ", gamma1 in [" << c.hybrid.gamma1.min << ", " << c.hybrid.gamma1.max
+        << "], gamma2 in [" << c.hybrid.gamma2.min << ", " << c.hybrid.gamma2.max << "], k(0) = ("
+        << c.hybrid.gamma1.initial << ", " << c.hybrid.gamma2.initial;
+    for (const auto& chi : c.hybrid.chi) out << ", " << chi.initial;
+    out << ")" << (c.explicit_design ? ", explicit f_b, g, Lambda" : ", closed-form design") << "\n";
+  }
   out << "  settings other than the defaults (docs/scenarios.md):\n";
   describe_changed(out, "arena", worlds::arena_fields(), s.arena);
   describe_changed(out, "controller", worlds::controller_fields(), s.controller);
