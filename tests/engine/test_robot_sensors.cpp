@@ -261,3 +261,36 @@ TEST_CASE("segments: located errors, a body in physics, a round trip through sce
   const worlds::Scenario across = sensor_scenario("  - {x_m: 0.8, y_m: 0.0, theta_rad: 0, lookahead_m: 0.01}\n");
   CHECK_THROWS_WITH(robots::validate_config(engine::physics_config(across)), Catch::Contains("segment 1"));
 }
+
+TEST_CASE("kinematic sensors read the motion between ticks by rps's formulas", "[sensors][kinematic]") {
+  const worlds::Scenario s = sensor_scenario(kTwoRobots);
+  engine::RobotSensors sensors(s, noiseless_range(), noiseless_inertial());
+  const double T = 0.033;
+  // Robot 1 drives 0.1 m/s along x; robot 2 turns in place at 1 rad/s.
+  std::vector<double> poses = {0.0, 0.0, 0.0, 0.0, 0.6, 0.0};
+  sensors.start(poses);
+  for (int k = 1; k <= 10; ++k) {
+    poses[0] = 0.1 * T * k;
+    poses[5] = 1.0 * T * k;
+    sensors.update(poses, T);
+  }
+  const double per_m = 28.0 * 100.37 / (2 * std::numbers::pi) / 0.016;
+  CHECK(std::abs(static_cast<double>(sensors.encoders()[0]) - 0.1 * T * 10 * per_m) <= 0.5);
+  CHECK(sensors.encoders()[0] == sensors.encoders()[2]);
+  CHECK(std::abs(static_cast<double>(sensors.encoders()[3]) - 0.5 * 0.105 * T * 10 * per_m) <= 0.5);
+  CHECK(sensors.encoders()[1] == -sensors.encoders()[3]);
+  CHECK(sensors.gyros()[2 * 2 + 1] == Approx(1.0).epsilon(1e-9));
+  // Constant (v, w): rps's accelerometer reads the centripetal term at its IMU position, and gravity.
+  const worlds::InertialSensorModel m;
+  CHECK(sensors.accelerations()[1] == Approx(-m.imu_x_m).epsilon(1e-9));
+  CHECK(sensors.accelerations()[2 + 1] == Approx(-m.imu_y_m).epsilon(1e-9));
+  CHECK(sensors.accelerations()[0] == Approx(0.0).margin(1e-9));
+  CHECK(sensors.accelerations()[4] == -9.81);
+  CHECK(sensors.magnetic_fields()[1] == Approx(6.0712 * std::cos(0.33)).epsilon(1e-9));
+  CHECK(sensors.magnetic_fields()[2 + 1] == Approx(-6.0712 * std::sin(0.33)).epsilon(1e-9));
+  CHECK(sensors.orientations()[1] == Approx(0.33 * 180 / std::numbers::pi).epsilon(1e-9));
+  // The range geometry of the last poses: robot 1's front sensor to the segment at x = 0.8
+  // (rps's line; the kinematic mode has no wall thickness), from 0.033 m further on.
+  const auto d = sensors.distances();
+  CHECK(d[3 * 2 + 0] == Approx(0.8 - 0.06 - 0.033).margin(1e-12));
+}
