@@ -687,23 +687,27 @@ PYBIND11_MODULE(hybridnav, m) {
 
   m.def(
       "load_scenario",
-      [](const py::object& path, const std::optional<py::dict>& overrides, const std::optional<std::string>& text,
-         const std::string& name) {
-        if (path.is_none() == !text.has_value()) throw py::type_error("load_scenario takes a path or text=, not both");
-        const auto o = to_overrides(overrides);
-        if (text) {
-          py::gil_scoped_release nogil;
-          return load_text(*text, name, o);
-        }
+      [](const py::object& path, const std::optional<py::dict>& overrides) {
         const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const auto o = to_overrides(overrides);
         py::gil_scoped_release nogil;
         return load(p, o);
       },
-      py::arg("path") = py::none(), py::arg("overrides") = py::none(), py::kw_only(), py::arg("text") = py::none(),
-      py::arg("name") = "<text>",
-      "Loads a scenario file, or YAML text given as text= (its errors then say name:line:col, \"<text>\" unless "
-      "name= is given), with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
+      py::arg("path"), py::arg("overrides") = py::none(),
+      "Loads a scenario file with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
       "YAML text, as `--set` (e.g. {\"timing.duration_s\": \"20\"}). Raises ScenarioError.");
+
+  // The same from YAML text: an overload taking text= (keyword only) instead of a path.
+  m.def(
+      "load_scenario",
+      [](const std::string& text, const std::optional<py::dict>& overrides, const std::string& name) {
+        const auto o = to_overrides(overrides);
+        py::gil_scoped_release nogil;
+        return load_text(text, name, o);
+      },
+      py::kw_only(), py::arg("text"), py::arg("overrides") = py::none(), py::arg("name") = "<text>",
+      "Loads a scenario from YAML text with the same checks; its errors say name:line:col (\"<text>\" unless name= "
+      "is given), and Scenario.path is that name. Raises ScenarioError.");
 
   m.def(
       "validate",
