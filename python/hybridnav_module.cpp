@@ -15,6 +15,7 @@
 #include "engine/run.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/simulation.hpp"
+#include "python/sensor_bindings.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
 #include "worlds/scenario_loader.hpp"
@@ -179,6 +180,14 @@ std::shared_ptr<PyScenario> load(const std::string& path, const std::vector<hn::
   auto s = std::make_shared<PyScenario>();
   s->scenario = hn::worlds::load_scenario_file(path, overrides);
   s->path = path;
+  return s;
+}
+
+std::shared_ptr<PyScenario> load_text(const std::string& text, const std::string& name,
+                                      const std::vector<hn::worlds::ScenarioOverride>& overrides) {
+  auto s = std::make_shared<PyScenario>();
+  s->scenario = hn::worlds::load_scenario_text(text, name, overrides);
+  s->path = name;
   return s;
 }
 
@@ -480,6 +489,15 @@ class PySimulation {
     });
   }
   std::shared_ptr<PyScenario> scenario() const { return scenario_; }
+
+  /// f(session) under the lock, the GIL released, for python/sensor_bindings.cpp.
+  void with_session(const std::function<void(hn::engine::SimulationSession&)>& f) {
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    usable_check();
+    session_->sense();
+    f(*session_);
+  }
 
  private:
   // The observation of this tick as plain values (built under the lock, turned into a dict after).
@@ -802,6 +820,18 @@ PYBIND11_MODULE(hybridnav, m) {
       "Loads a scenario file with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
       "YAML text, as `--set` (e.g. {\"timing.duration_s\": \"20\"}). Raises ScenarioError.");
 
+  // The same from YAML text: an overload taking text= (keyword only) instead of a path.
+  m.def(
+      "load_scenario",
+      [](const std::string& text, const std::optional<py::dict>& overrides, const std::string& name) {
+        const auto o = to_overrides(overrides);
+        py::gil_scoped_release nogil;
+        return load_text(text, name, o);
+      },
+      py::kw_only(), py::arg("text"), py::arg("overrides") = py::none(), py::arg("name") = "<text>",
+      "Loads a scenario from YAML text with the same checks; its errors say name:line:col (\"<text>\" unless name= "
+      "is given), and Scenario.path is that name. Raises ScenarioError.");
+
   m.def(
       "validate",
       [](const py::object& path, const std::optional<py::dict>& overrides) {
@@ -869,4 +899,8 @@ PYBIND11_MODULE(hybridnav, m) {
       .def_property_readonly("control_period_s", &PySimulation::control_period_s)
       .def_property_readonly("mode", &PySimulation::mode, "\"physics\" or \"kinematic\" (always the sampled loop).")
       .def_property_readonly("scenario", &PySimulation::scenario);
+
+  hn::python::register_sensor_bindings(m, m.attr("Simulation"), [](py::handle self, const auto& f) {
+    self.cast<PySimulation&>().with_session(f);
+  });
 }
