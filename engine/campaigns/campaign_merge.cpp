@@ -23,34 +23,40 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Runs of consecutive indices (first, last) of sorted indices.
+std::vector<std::pair<std::size_t, std::size_t>> index_ranges(const std::vector<std::size_t>& sorted) {
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  for (std::size_t i : sorted) {
+    if (!ranges.empty() && ranges.back().second + 1 == i) {
+      ranges.back().second = i;
+    } else {
+      ranges.emplace_back(i, i);
+    }
+  }
+  return ranges;
+}
+
 // "0, 3-5, 9" (at most `limit` items, then "... (N more)").
-std::string format_ranges(const std::vector<std::size_t>& sorted, std::size_t limit = 20) {
+std::string format_ranges(const std::vector<std::pair<std::size_t, std::size_t>>& ranges, std::size_t limit = 20) {
   std::string out;
-  std::size_t items = 0;
-  std::size_t i = 0;
-  while (i < sorted.size()) {
-    std::size_t j = i;
-    while (j + 1 < sorted.size() && sorted[j + 1] == sorted[j] + 1) ++j;
-    if (items == limit) {
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    if (k == limit) {
       std::size_t rest = 0;
-      for (std::size_t k = i; k < sorted.size(); ++k) ++rest;
-      out += ", ... (" + std::to_string(rest) + " more)";
-      return out;
+      for (std::size_t r = k; r < ranges.size(); ++r) rest += ranges[r].second - ranges[r].first + 1;
+      return out + ", ... (" + std::to_string(rest) + " more)";
     }
     if (!out.empty()) out += ", ";
-    out += std::to_string(sorted[i]);
-    if (j > i) out += "-" + std::to_string(sorted[j]);
-    ++items;
-    i = j + 1;
+    out += std::to_string(ranges[k].first);
+    if (ranges[k].second > ranges[k].first) out += "-" + std::to_string(ranges[k].second);
   }
   return out;
 }
 
 // When the missing runs are exactly whole shards i/n of some n (2..64), names them.
-std::string shard_hint(const std::vector<std::size_t>& missing, std::size_t total) {
+std::string shard_hint(const std::vector<std::pair<std::size_t, std::size_t>>& missing, std::size_t total) {
   if (missing.empty() || total < 4 || total > 10000000) return "";
   std::vector<char> is_missing(total, 0);
-  for (std::size_t m : missing) is_missing[m] = 1;
+  for (const auto& [first, last] : missing) std::fill(is_missing.begin() + first, is_missing.begin() + last + 1, 1);
   for (std::size_t n = 2; n <= 64 && 2 * n <= total; ++n) {
     std::vector<std::size_t> class_missing(n, 0), class_size(n, 0);
     for (std::size_t i = 0; i < total; ++i) {
@@ -197,8 +203,9 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
   CampaignData data;
   data.plan = *folders.front().plan;
   const std::size_t total = data.plan.run_count();
-  std::vector<std::vector<fs::path>> where(total);
-  std::vector<std::optional<CampaignRunRecord>> records(total);
+  // Only the runs found: a plan may have up to 10^9 runs (issue 27: dense arrays took 6 GB and more).
+  std::map<std::size_t, std::vector<fs::path>> where;
+  std::map<std::size_t, CampaignRunRecord> records;
   std::size_t unfinished = 0;
   for (const auto& f : folders) {
     const fs::path runs = f.dir / "runs";
@@ -243,32 +250,39 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
         rec.summary.warnings = {};
         rec.dir = p;
         where[index].push_back(p);
-        if (!records[index]) records[index] = std::move(rec);
+        records.emplace(index, std::move(rec));
       } catch (const std::exception& e) {
         const std::string what = e.what();  // a summary's error already names its file
         problems.push_back(what.starts_with(p.string()) ? what : p.string() + ": " + what);
       }
     }
   }
-  std::vector<std::size_t> missing, duplicated;
-  for (std::size_t i = 0; i < total; ++i) {
-    if (where[i].empty()) missing.push_back(i);
-    if (where[i].size() > 1) duplicated.push_back(i);
+  std::vector<std::size_t> duplicated;
+  for (const auto& [i, found] : where) {
+    if (found.size() > 1) duplicated.push_back(i);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> missing;  // ranges of the indices not found
+  {
+    std::size_t next = 0;
+    for (const auto& [i, found] : where) {
+      if (i > next) missing.emplace_back(next, i - 1);
+      next = i + 1;
+    }
+    if (next < total) missing.emplace_back(next, total - 1);
   }
   if (!duplicated.empty()) {
     problems.push_back(std::to_string(duplicated.size()) + " run(s) are present more than once (overlapping shards, "
-                       "or a shard's folder given twice): " + format_ranges(duplicated));
+                       "or a shard's folder given twice): " + format_ranges(index_ranges(duplicated)));
     for (std::size_t k = 0; k < duplicated.size() && k < 10; ++k) {
       std::string line = "run " + std::to_string(duplicated[k]) + " is in";
-      for (std::size_t w = 0; w < where[duplicated[k]].size(); ++w) {
-        line += (w ? " and " : " ") + where[duplicated[k]][w].string();
-      }
+      const auto& found = where[duplicated[k]];
+      for (std::size_t w = 0; w < found.size(); ++w) line += (w ? " and " : " ") + found[w].string();
       problems.push_back(line);
     }
     if (duplicated.size() > 10) problems.push_back("... and " + std::to_string(duplicated.size() - 10) + " more");
   }
   if (!missing.empty()) {
-    std::string line = std::to_string(missing.size()) + " of " + std::to_string(total) +
+    std::string line = std::to_string(total - where.size()) + " of " + std::to_string(total) +
                        " planned runs are missing: " + format_ranges(missing);
     const std::string hint = shard_hint(missing, total);
     if (!hint.empty()) line += " (" + hint + ")";
@@ -281,7 +295,7 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
                        "every shard's folder, then merge again");
   }
   if (!problems.empty()) fail("cannot merge the campaign (plan hash " + data.plan.hash + "):");
-  for (auto& r : records) data.runs.push_back(std::move(*r));
+  for (auto& [i, r] : records) data.runs.push_back(std::move(r));
   return data;
 }
 

@@ -7,6 +7,6 @@ if(HYBRIDNAV_CLI_TESTS)
   target_compile_definitions(test_cli PRIVATE HYBRIDNAV_BINARY="$<TARGET_FILE:hybridnav>")
   add_dependencies(test_cli hybridnav)
 endif()
-# The long fuzzing run's driver (scripts/fuzz.sh builds it on demand).
+# The long fuzzing run's driver (scripts/fuzz.sh mutants builds it on demand).
 add_executable(fuzz_validate EXCLUDE_FROM_ALL fuzz_validate.cpp)
 target_link_libraries(fuzz_validate PRIVATE hybridnav_engine hybridnav_options)

@@ -1,4 +1,4 @@
-// The long fuzzing run (scripts/fuzz.sh): N seeded mutants of the paper scenarios, each validated
+// The long fuzzing run (scripts/fuzz.sh mutants): N seeded mutants of the paper scenarios, each validated
 // as `hybridnav validate` does, with its wall time. Prints a summary: how many were valid, how
 // many refused, the slowest, every unlocated error and every mutant over the time budget. A
 // crash or a hang shows as the mutant written to CURRENT before it is validated.

@@ -1,6 +1,6 @@
 #pragma once
 // Seeded mutants of scenario files for the fuzzing test (test_hostile_input.cpp) and the long
-// fuzzing run (scripts/fuzz.sh, fuzz_validate.cpp): hostile numbers, angles and polynomials,
+// fuzzing run (scripts/fuzz.sh mutants, fuzz_validate.cpp): hostile numbers, angles and polynomials,
 // deleted, doubled and swapped lines, stray bytes, truncation and --set overrides. Each mutant is
 // validated as `hybridnav validate` does (load, build the controller, check the physics world).
 
