@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 namespace hybridnav::controller {
 
@@ -156,8 +157,21 @@ class Parser {
       fail(pos, "polynomial too large to expand (more than " +
                     std::to_string(limits_.max_term_products) + " term products)");
     }
-    check_bits(coefficient_bits(a) + coefficient_bits(b), pos);
+    const std::size_t bits = coefficient_bits(a) + coefficient_bits(b);
+    check_bits(bits, pos);
+    const double words = (64.0 + static_cast<double>(bits)) / 64.0;
+    work_ += static_cast<double>(a.term_count() * b.term_count()) * words * words;
+    if (work_ > limits_.max_expansion_work) {
+      fail(pos, "polynomial too costly to expand exactly (term products weighted by the size of their coefficients: "
+                "more than " + shortest_work(limits_.max_expansion_work) + "); use smaller exponents or simpler coefficients");
+    }
     return a * b;
+  }
+
+  static std::string shortest_work(double w) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", w);
+    return buf;
   }
 
   // Refuses a result whose coefficients would need more than the limit's bits (checked before
@@ -294,6 +308,7 @@ class Parser {
   Token current_;
   std::size_t next_{0};
   std::size_t depth_{0};
+  double work_{0.0};  // of the products so far (PolynomialParseLimits::max_expansion_work)
 };
 
 }  // namespace

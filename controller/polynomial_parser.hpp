@@ -36,6 +36,10 @@ struct PolynomialParseLimits {
   std::size_t max_nesting{128};          ///< deepest allowed nesting of parentheses and signs
   std::size_t max_length{65536};         ///< longest accepted expression, in characters
   std::size_t max_coefficient_bits{16384};  ///< largest numerator or denominator of a coefficient, in bits
+  /// Largest work of all the expression's products together: each product's term products times
+  /// ((64 + the operands' coefficient bits) / 64)^2, the cost of exact rational arithmetic in 64-bit
+  /// words (1e7: about 1 s; (1/3 - (1/7 - x)^64*x)^32 took 190 s, issue 27).
+  double max_expansion_work{1e7};
 };
 
 /// The largest numerator or denominator among p's coefficients, in bits (0 for the zero polynomial).

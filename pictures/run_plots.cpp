@@ -85,7 +85,11 @@ std::vector<std::vector<double>> wheel_speeds(const RunSeries& run, std::vector<
 const std::vector<double>& CsvTable::column(const std::string& name) const {
   const auto it = std::find(columns.begin(), columns.end(), name);
   if (it == columns.end()) throw PictureInputError(path.string() + " has no column '" + name + "'");
-  return values[static_cast<std::size_t>(it - columns.begin())];
+  const auto c = static_cast<std::size_t>(it - columns.begin());
+  if (c < not_numbers.size() && !not_numbers[c].empty()) {
+    throw PictureInputError(path.string() + ":" + not_numbers[c] + " in column '" + name + "' is not a finite number");
+  }
+  return values[c];
 }
 
 bool CsvTable::has(const std::string& name) const {
@@ -105,15 +109,23 @@ CsvTable read_csv_table(const fs::path& path) {
     while (std::getline(header, name, ',')) t.columns.push_back(name);
   }
   t.values.assign(t.columns.size(), {});
+  t.not_numbers.assign(t.columns.size(), {});
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // as read_run_log reads trajectory.csv
     if (line.empty()) continue;
     std::size_t field = 0, start = 0;
     while (true) {
       const std::size_t comma = line.find(',', start);
       const std::string_view text = std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      if (field < t.columns.size()) t.values[field].push_back(to_number(text));
+      if (field < t.columns.size()) {
+        const double v = to_number(text);
+        t.values[field].push_back(v);
+        if (std::isnan(v) && !text.empty() && t.not_numbers[field].empty()) {
+          t.not_numbers[field] = std::to_string(line_no) + ": '" + std::string(text.substr(0, 40)) + "'";
+        }
+      }
       ++field;
       if (comma == std::string::npos) break;
       start = comma + 1;
@@ -121,7 +133,10 @@ CsvTable read_csv_table(const fs::path& path) {
     if (field != t.columns.size()) {
       // A run cut short while writing: drop the partial last line, refuse anything else.
       if (in.peek() == std::char_traits<char>::eof()) {
-        for (std::size_t c = 0; c < std::min(field, t.columns.size()); ++c) t.values[c].pop_back();
+        for (std::size_t c = 0; c < std::min(field, t.columns.size()); ++c) {
+          t.values[c].pop_back();
+          if (t.not_numbers[c].starts_with(std::to_string(line_no) + ":")) t.not_numbers[c].clear();
+        }
         break;
       }
       throw PictureInputError(path.string() + ":" + std::to_string(line_no) + ": expected " +
@@ -151,11 +166,17 @@ std::vector<RunSeries> read_run_series(const std::vector<fs::path>& dirs) {
       std::ifstream in(dir / "events.csv");
       std::string line;
       std::getline(in, line);
-      while (std::getline(in, line)) {
+      for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
         const std::size_t c1 = line.find(',');
         if (c1 == std::string::npos) continue;
         const std::size_t c2 = line.find(',', c1 + 1);
-        if (line.substr(c1 + 1, c2 - c1 - 1) == "jump") run.jump_times_s.push_back(to_number(line.substr(0, c1)));
+        if (line.substr(c1 + 1, c2 - c1 - 1) != "jump") continue;
+        const double t = to_number(line.substr(0, c1));
+        if (std::isnan(t)) {
+          throw PictureInputError((dir / "events.csv").string() + ":" + std::to_string(line_no) + ": the time '" +
+                                  line.substr(0, std::min<std::size_t>(c1, 40)) + "' of a jump is not a finite number");
+        }
+        run.jump_times_s.push_back(t);
       }
     }
     run.label = std::string(controller::to_string(run.log.scenario.controller.type));

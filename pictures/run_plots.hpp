@@ -20,8 +20,13 @@ namespace hybridnav::pictures {
 struct CsvTable {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> values;  ///< values[column][row]
+  /// Per column, the first field that is neither empty nor a finite number, as "LINE: 'TEXT'"
+  /// ("" when there is none): text columns (min_pair) have them, number columns must not.
+  std::vector<std::string> not_numbers;
 
-  /// The column's values; throws PictureInputError naming the file when it has no such column.
+  /// The column's values as numbers; throws PictureInputError naming the file when it has no such
+  /// column, or the file and line of a field in it that is not a finite number (only empty fields,
+  /// not captured, are NaN).
   const std::vector<double>& column(const std::string& name) const;
   bool has(const std::string& name) const;
   std::size_t rows() const { return values.empty() ? 0 : values.front().size(); }

@@ -237,7 +237,7 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
         if (h != data.plan.hash) {
           throw std::runtime_error("belongs to another campaign (plan hash " + h + ", expected " + data.plan.hash + ")");
         }
-        if (!rj.contains("index") || rj["index"].get<std::size_t>() != index) {
+        if (!rj.contains("index") || !rj["index"].is_number_unsigned() || rj["index"].get<std::size_t>() != index) {
           throw std::runtime_error("run.json names another run index");
         }
         CampaignRunRecord rec;

@@ -258,6 +258,15 @@ nlohmann::json plan_to_json(const CampaignPlan& plan) {
 }
 
 SweepSpec spec_from_json(const nlohmann::json& j) {
+  // A count read as it was written: nlohmann's get<std::uint64_t> casts a float (1e30: undefined
+  // behaviour) and wraps a negative number.
+  const auto count = [&j](const char* key) {
+    const nlohmann::json& v = j.at(key);
+    if (!v.is_number_unsigned()) {
+      throw std::runtime_error(std::string(key) + " must be a non-negative integer, not " + v.dump().substr(0, 40));
+    }
+    return v.get<std::uint64_t>();
+  };
   try {
     if (j.value("format", std::string()) != "hybridnav-campaign-plan/1") {
       throw std::runtime_error("unknown format '" + j.value("format", std::string()) + "'");
@@ -266,8 +275,8 @@ SweepSpec spec_from_json(const nlohmann::json& j) {
     const std::string mode = j.at("mode").get<std::string>();
     if (mode != "kinematic" && mode != "physics") throw std::runtime_error("unknown mode '" + mode + "'");
     s.mode = mode == "kinematic" ? RunMode::Kinematic : RunMode::Physics;
-    s.base_seed = j.at("base_seed").get<std::uint64_t>();
-    s.runs_per_cell = j.at("runs_per_cell").get<std::size_t>();
+    s.base_seed = count("base_seed");
+    s.runs_per_cell = count("runs_per_cell");
     s.perturb_pose_sigma_m = j.at("perturb_pose_sigma_m").get<double>();
     s.perturb_heading_sigma_rad = j.at("perturb_heading_sigma_rad").get<double>();
     for (const auto& a : j.at("axes")) {

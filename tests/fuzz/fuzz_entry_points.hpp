@@ -242,7 +242,8 @@ inline bool all_finite(const std::vector<double>& v) {
 
 // ---------------------------------------------------------------- run folder
 
-/// Reads a run folder as `render` (the run log, --plots' series) and `merge` (summary.json) do.
+/// Reads a run folder as `render` (the run log, --plots' series and plot data) and `merge`
+/// (summary.json) do.
 inline void check_run_folder_input(std::string_view data, const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   fs::remove_all(dir);
@@ -278,6 +279,7 @@ inline void check_run_folder_input(std::string_view data, const std::filesystem:
   // render --plots: timeseries.csv, trajectory.csv and events.csv as series.
   try {
     const auto series = pictures::read_run_series({dir});
+    (void)pictures::run_plots(series);  // the plots' data (drawing them needs OSMesa)
     for (const auto& run : series) {
       require(all_finite(run.jump_times_s), "a non-finite jump time in events.csv was accepted");
       for (const auto* table : {&run.series, &run.trajectory}) {

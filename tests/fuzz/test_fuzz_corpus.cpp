@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -39,11 +40,14 @@ void replay(const std::string& target, const std::function<void(const std::strin
     for (const auto& file : inputs_of(target, kind)) {
       INFO(file.string());
       const std::string data = hybridnav::test::read_text(file);
+      const auto start = std::chrono::steady_clock::now();
       try {
         check(data);
       } catch (const ContractViolation& v) {
         FAIL_CHECK(v.what);
       }
+      // The fuzzers' hang limit is 10 s with sanitizers; an optimized build takes a fraction of it.
+      CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 5.0);
     }
   }
 }

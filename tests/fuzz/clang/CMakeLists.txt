@@ -1,7 +1,8 @@
 # The libFuzzer build (scripts/fuzz.sh, ctest's fuzz.* tests): clang with
 # -fsanitize=fuzzer,address,undefined, a project of its own (the main build may use gcc). It
 # compiles only what the four targets reach: controller/ and worlds/ whole, and from engine/,
-# engine/campaigns/ and pictures/ the readers of run folders and campaign folders. No Bullet and no
+# engine/campaigns/ and pictures/ the readers of run folders and campaign folders, and from render/
+# the plot data the run plots are built into (palette, color, plot). No Bullet and no
 # OSMesa: lld drops the functions of those files that the readers never call (--gc-sections), and
 # the one call into the run pipeline they leave, engine::run_scenario from campaign_runner.cpp's
 # execute_planned_run (which merge never reaches), stays unresolved with a warning
@@ -28,17 +29,27 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 
-add_subdirectory(${HYBRIDNAV_ROOT}/controller controller)
+# Of controller/, what the loader, the readers and the plots call: numbers, polynomials and the
+# controller's names (controller.cpp).
+add_library(hybridnav_controller STATIC
+  ${HYBRIDNAV_ROOT}/controller/number_text.cpp
+  ${HYBRIDNAV_ROOT}/controller/rational.cpp
+  ${HYBRIDNAV_ROOT}/controller/polynomial.cpp
+  ${HYBRIDNAV_ROOT}/controller/polynomial_parser.cpp
+  ${HYBRIDNAV_ROOT}/controller/controller.cpp)
+target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)
 add_subdirectory(${HYBRIDNAV_ROOT}/worlds worlds)
 add_library(hybridnav_fuzz_readers STATIC
   ${HYBRIDNAV_ROOT}/engine/run_log.cpp
   ${HYBRIDNAV_ROOT}/engine/run_summary.cpp
   ${HYBRIDNAV_ROOT}/engine/run_output.cpp
-  ${HYBRIDNAV_ROOT}/engine/controller_setup.cpp
   ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_plan.cpp
   ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_merge.cpp
   ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_runner.cpp
-  ${HYBRIDNAV_ROOT}/pictures/run_plots.cpp)
+  ${HYBRIDNAV_ROOT}/pictures/run_plots.cpp
+  ${HYBRIDNAV_ROOT}/render/palette.cpp
+  ${HYBRIDNAV_ROOT}/render/color.cpp
+  ${HYBRIDNAV_ROOT}/render/plot.cpp)
 target_link_libraries(hybridnav_fuzz_readers PUBLIC hybridnav_worlds hybridnav_controller hybridnav_options
   nlohmann_json::nlohmann_json)
 
