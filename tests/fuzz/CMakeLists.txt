@@ -9,7 +9,7 @@ hybridnav_add_test(test_fuzz_corpus SOURCES test_fuzz_corpus.cpp LIBS hybridnav_
 # skipped with the reason (scripts/fuzz.sh exits 77).
 set(HYBRIDNAV_FUZZ_ENV "HYBRIDNAV_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
 add_test(NAME fuzz.build COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh build)
-# Started first: it is the longest test (about N min of compiling on a fresh clone).
+# Started first: the longest test (about 200 s of CPU compiling on a fresh clone).
 set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP fuzz_build SKIP_RETURN_CODE 77 COST 10000
   ENVIRONMENT "${HYBRIDNAV_FUZZ_ENV}" TIMEOUT 1200)
 foreach(target scenario polynomial run_folder plan)

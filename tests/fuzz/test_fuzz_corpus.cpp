@@ -84,3 +84,24 @@ TEST_CASE("fuzz corpus: the input formats split as documented", "[fuzz]") {
   CHECK(hybridnav::fuzz::has_non_finite_cell("a,b\n-inf,2"));
   CHECK_FALSE(hybridnav::fuzz::has_non_finite_cell("a,b\ninfo,\"x,nan,\"\"inf\"\"\"\n"));
 }
+
+TEST_CASE("fuzz regressions: a plotted field that is not a number is refused with its file and line", "[fuzz]") {
+  const hybridnav::fuzz::ScratchFolder scratch("replay-plots");
+  const fs::path regressions = fs::path(HYBRIDNAV_SOURCE_DIR) / "tests" / "fuzz" / "regressions" / "run_folder";
+  const auto message_of = [&](const std::string& name) {
+    const auto files = hybridnav::fuzz::split_files(hybridnav::test::read_text(regressions / name));
+    fs::remove_all(scratch.dir);
+    fs::create_directories(scratch.dir);
+    hybridnav::fuzz::write_files(scratch.dir, files, std::regex(".*"));
+    try {
+      (void)hybridnav::pictures::run_plots(hybridnav::pictures::read_run_series({scratch.dir}));
+    } catch (const hybridnav::pictures::PictureInputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(message_of("events_jump_time_1e999") ==
+        (scratch.dir / "events.csv").string() + ":7: the time '1e999' of a jump is not a finite number");
+  CHECK(message_of("timeseries_V_not_a_number") ==
+        (scratch.dir / "timeseries.csv").string() + ":2: 'abc' in column 'V' is not a finite number");
+}

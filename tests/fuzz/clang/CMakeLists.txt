@@ -1,12 +1,12 @@
 # The libFuzzer build (scripts/fuzz.sh, ctest's fuzz.* tests): clang with
 # -fsanitize=fuzzer,address,undefined, a project of its own (the main build may use gcc). It
-# compiles only what the four targets reach: controller/ and worlds/ whole, and from engine/,
+# compiles only what the four targets reach: worlds/ whole, five files of controller/, and from engine/,
 # engine/campaigns/ and pictures/ the readers of run folders and campaign folders, and from render/
 # the plot data the run plots are built into (palette, color, plot). No Bullet and no
 # OSMesa: lld drops the functions of those files that the readers never call (--gc-sections), and
-# the one call into the run pipeline they leave, engine::run_scenario from campaign_runner.cpp's
-# execute_planned_run (which merge never reaches), stays unresolved with a warning
-# (--warn-unresolved-symbols; a call would jump to address 0, a crash the fuzzer reports).
+# the two calls into the run pipeline they leave, engine::build_controller and engine::run_scenario
+# from campaign_runner.cpp's execute_planned_run (which merge never reaches), stay unresolved with
+# a warning (--warn-unresolved-symbols; a call would jump to address 0, a crash the fuzzer reports).
 cmake_minimum_required(VERSION 3.25)
 project(hybridnav_fuzz LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
