@@ -12,7 +12,7 @@
 # (tests/fuzz/clang/) with the compiler $HYBRIDNAV_FUZZ_CXX (default: clang++). Each run starts
 # from the committed seeds and regression inputs (tests/fuzz/corpus/TARGET, tests/fuzz/regressions/
 # TARGET; read only) and keeps what it finds in BUILD/corpus/TARGET; a finding (a crash, a hang
-# over 10 s, a broken contract) is saved in BUILD/artifacts/TARGET/ and replayed with
+# over 30 s, a broken contract) is saved in BUILD/artifacts/TARGET/ and replayed with
 # `BUILD/fuzz_TARGET FILE`. Extra libFuzzer flags: $HYBRIDNAV_FUZZ_FLAGS (e.g. "-fork=1
 # -ignore_crashes=1" to go on after a finding).
 #
@@ -84,11 +84,13 @@ status=0
 for t in $want; do
   mkdir -p "$build/corpus/$t" "$build/artifacts/$t"
   log="$build/$t.log"
+  inputs="$here/tests/fuzz/corpus/$t"
+  [ ! -d "$here/tests/fuzz/regressions/$t" ] || inputs="$inputs $here/tests/fuzz/regressions/$t"
   set +e
-  # shellcheck disable=SC2086 # HYBRIDNAV_FUZZ_FLAGS is a list of flags
-  "$build/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$build/artifacts/$t/" ${HYBRIDNAV_FUZZ_FLAGS:-} \
-    "$build/corpus/$t" "$here/tests/fuzz/corpus/$t" "$here/tests/fuzz/regressions/$t" >"$log" 2>&1
+  # 30 s per input under the sanitizers (an optimized build takes a tenth: test_fuzz_corpus allows 5 s).
+  # shellcheck disable=SC2086 # HYBRIDNAV_FUZZ_FLAGS and inputs are lists
+  "$build/fuzz_$t" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$build/artifacts/$t/" ${HYBRIDNAV_FUZZ_FLAGS:-} "$build/corpus/$t" $inputs >"$log" 2>&1
   rc=$?
   set -e
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
