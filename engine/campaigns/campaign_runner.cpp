@@ -183,7 +183,7 @@ bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t 
   try {
     const auto rj = read_json_file(run_dir / "run.json");
     if (rj.value("plan_hash", std::string()) != plan.hash) return false;
-    if (!rj.contains("index") || rj["index"].get<std::size_t>() != index) return false;
+    if (!rj.contains("index") || !rj["index"].is_number_unsigned() || rj["index"].get<std::size_t>() != index) return false;
     if (retry_failed && !read_run_summary(run_dir / "summary.json").ok()) return false;
     return true;
   } catch (const std::exception&) {
