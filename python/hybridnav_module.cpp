@@ -8,6 +8,7 @@
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
+#include "engine/session_output.hpp"
 #include "engine/simulation.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
@@ -414,6 +415,17 @@ class PySimulation {
     return p.string();
   }
 
+  // The run so far as a run folder (engine/session_output.hpp); returns the path.
+  std::string write_run(const py::object& path_obj, bool force) {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(path_obj));
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_check();
+    session_->sense();
+    hn::engine::write_session_run(*session_, path, force, scenario_->path);
+    return path;
+  }
+
   void close() {
     std::lock_guard<std::mutex> lock(mutex_);
     session_.reset();
@@ -583,7 +595,7 @@ void set_error_with_text(PyObject* type, const std::string& text) { PyErr_SetStr
 
 }  // namespace
 
-PYBIND11_MODULE(hybridnav, m) {
+PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (python/hybridnav/__init__.py)
   m.doc() = "hybridnav: physics simulation of differential-drive robot teams (Bullet) with the hybrid navigation "
             "controller; scenario loading, whole runs and a step-by-step Simulation (docs/python.md).";
 
@@ -734,6 +746,9 @@ PYBIND11_MODULE(hybridnav, m) {
       .def("snapshot", &PySimulation::snapshot, py::arg("path"), py::arg("size") = py::none(),
            "Writes a PNG of the arena now (trails from the logged trajectory); size (w, h) px defaults to the "
            "scenario's. Returns the path.")
+      .def("write_run", &PySimulation::write_run, py::arg("out"), py::arg("force") = false,
+           "Writes the run so far as a run folder (scenario.yaml, trajectory.csv, events.csv, summary.json), as "
+           "`hybridnav run --out` does; `hybridnav render` draws it. Refuses a non-empty folder unless force.")
       .def("close", &PySimulation::close, "Frees the simulation; later calls raise SimulationClosed.")
       .def("__enter__", [](py::object self) { return self; })
       .def("__exit__", [](PySimulation& s, py::args) { s.close(); })

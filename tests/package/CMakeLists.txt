@@ -6,3 +6,11 @@ add_test(NAME package.install_and_consume
                  -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300)
+# The Python package: cmake --install into a prefix and into a venv, pip install into a venv
+# (reusing this build's extension), a Robotarium example run from the venv (python_install.py).
+if(HYBRIDNAV_PYTHON_DIR)
+  add_test(NAME package.python_install
+           COMMAND ${HYBRIDNAV_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_install.py ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_install_test)
+  set_tests_properties(package.python_install PROPERTIES TIMEOUT 300)
+endif()

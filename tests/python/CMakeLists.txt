@@ -19,3 +19,13 @@ foreach(test_file ${HYBRIDNAV_PYTHON_TESTS})
     ENVIRONMENT "PYTHONPATH=${HYBRIDNAV_PYTHON_DIR};HYBRIDNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};HYBRIDNAV_BINARY=$<TARGET_FILE:hybridnav>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300)
 endforeach()
+# Every rps example folder on hybridnav.robotarium (about 80 s of CPU; the default run takes three).
+option(HYBRIDNAV_LONG_TESTS "Also register the long tests (python.robotarium_examples_all)" OFF)
+if(HYBRIDNAV_LONG_TESTS)
+  add_test(NAME python.robotarium_examples_all
+           COMMAND ${HYBRIDNAV_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_robotarium_examples.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(python.robotarium_examples_all PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${HYBRIDNAV_PYTHON_DIR};HYBRIDNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;HYBRIDNAV_ROBOTARIUM_EXAMPLES=all"
+    TIMEOUT 900)
+endif()

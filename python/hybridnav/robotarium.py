@@ -1,0 +1,715 @@
+"""hybridnav.robotarium: the Robotarium simulator's API (rps V2.0.0's ``rps.robotarium``) over
+hybridnav's simulations.
+
+A Robotarium script runs here with one line changed::
+
+    import rps.robotarium as robotarium        # before
+    from hybridnav import robotarium           # after
+
+and keeps importing ``rps.utilities`` (barrier certificates, controllers, transformations, graphs)
+from wherever rps is installed. ``Robotarium(...)`` takes rps's keywords with rps's defaults, checks
+and messages, and these of hybridnav:
+
+- ``mode="physics"`` (default): the Bullet GRITSbots (docs/physics.md), stepped by
+  hybridnav.Simulation; ``"kinematic"``: hybridnav's sampled unicycle (exact arcs between ticks);
+  ``"robotarium"``: forward Euler exactly as rps steps it, sensors and random draws included, so a
+  script gives rps's poses.
+- ``scenario=``: a scenario file or YAML text whose noise, delay, ground, calibration errors, pushes
+  and obstacles apply (physics and kinematic modes); its robots are replaced by the script's.
+- ``seed=``: the run's seed (hybridnav's noise streams and the sensors' noise outside robotarium
+  mode; numpy's global generator is never touched).
+- ``out=``: a run folder written at ``debug()`` (or when the object is closed), as ``hybridnav run``
+  writes it, so that ``hybridnav render`` draws it.
+
+docs/robotarium.md says what differs between the modes.
+"""
+
+import math
+import os
+import tempfile
+import time
+import warnings
+
+import numpy as np
+
+from . import _hybridnav
+from . import robotarium_init as _init
+
+MODES = ("physics", "kinematic", "robotarium")
+
+
+def _step_limit():
+    """HYBRIDNAV_ROBOTARIUM_MAX_STEPS: the steps after the initialization a script may take (0 or
+    unset: no limit)."""
+    text = os.environ.get("HYBRIDNAV_ROBOTARIUM_MAX_STEPS", "")
+    try:
+        return max(0, int(text)) if text else 0
+    except ValueError:
+        raise ValueError(f"HYBRIDNAV_ROBOTARIUM_MAX_STEPS must be a whole number of steps, got {text!r}") from None
+
+
+class StepLimitReached(SystemExit):
+    """Raised by step() once HYBRIDNAV_ROBOTARIUM_MAX_STEPS steps were taken after the
+    initialization (exit status 0: the script is cut short on purpose; debug() has reported)."""
+
+
+class Robotarium:
+    """The Robotarium (rps V2) over hybridnav: get_poses, set_velocities, step, debug and the sensors.
+
+    Poses are 3 x N: x, y (m) of the wheel axle's midpoint and the heading theta (rad), as rps
+    defines them; velocities are 2 x N: v (m/s) and omega (rad/s).
+    """
+
+    # The Robotarium's constants (rps V2, ARobotarium.m).
+    TIME_STEP = 0.033                      # s
+    MAX_LINEAR_VELOCITY = 0.2              # m/s
+    ROBOT_DIAMETER = 0.11                  # m
+    WHEEL_RADIUS = 0.016                   # m
+    BASE_LENGTH = 0.11                     # m
+    COLLISION_DIAMETER = 0.135             # m
+    COLLISION_OFFSET = 0.025               # m, ahead of the axle
+    BOUNDARIES = np.array([-1.6, 1.6, -1.0, 1.0])  # m: x_min, x_max, y_min, y_max
+    CENTER_OFFSET = 0.01                   # m, where a robot's circle is for the range sensors
+    DISTANCE_SENSOR_ERROR = 0.03           # fraction of the distance (standard deviation)
+    DISTANCE_SENSOR_DROPOUT_PROB = 0.035
+    DISTANCE_SENSOR_OUTLIER_PROB = 0.014
+    DISTANCE_SENSOR_RANGE = 1.2            # m
+    DISTANCE_SENSORS_ORIENTATION = np.array([   # body frame: x m, y m, direction rad
+        [-0.04, 0.0, 0.04, 0.05, 0.04, 0.0, -0.04],
+        [0.04, 0.06, 0.05, 0.0, -0.05, -0.06, -0.04],
+        [math.pi, math.pi / 2, math.pi / 4, 0.0, -math.pi / 4, -math.pi / 2, -math.pi],
+    ])
+    ENCODER_COUNTS_PER_REVOLUTION = 28
+    MOTOR_GEAR_RATIO = 100.37
+    IMU_ORIENTATION = np.array([0.0594 - 0.00319, 0.0344628 - 0.0475, 0.0])  # m from the axle, rad
+    ENCODER_NOISE_STD = 0.25               # counts
+    ACCELEROMETER_NOISE_STDS = np.array([0.012929, 0.012127, 0.052979])  # m/s^2
+    GYRO_NOISE_STDS = np.array([0.001663, 0.001216, 0.002372])           # rad/s
+    MAGNETOMETER_NOISE_STDS = np.array([3.275843, 2.365798, 5.232685])   # uT
+    MAGNETOMETER_Z_AVG = -39.8594          # uT
+    MAGNETOMETER_XY_AVG = 6.0712           # uT
+    ORIENTATION_NOISE_STD = 0.310830       # degrees
+    MAX_WHEEL_VELOCITY = MAX_LINEAR_VELOCITY / WHEEL_RADIUS
+    MAX_ANGULAR_VELOCITY = 2.0 * (WHEEL_RADIUS / ROBOT_DIAMETER) * (MAX_LINEAR_VELOCITY / WHEEL_RADIUS)
+
+    _RPS_KEYS = ("number_of_robots", "show_figure", "initial_conditions", "use_distance_sensors", "obstacles",
+                 "sim_in_real_time", "skip_initialization", "show_arena_boundaries", "show_robot_patches",
+                 "show_distance_endpoints", "show_distance_rays", "show_obstacles")
+    _OWN_KEYS = ("mode", "scenario", "seed", "out", "force")
+
+    def __init__(self, **kwargs):
+        unknown = sorted(set(kwargs) - set(self._RPS_KEYS) - set(self._OWN_KEYS))
+        if unknown:
+            # rps ignores unknown keywords; say so rather than fail, as a drop-in must run the script.
+            warnings.warn(f"Robotarium: unknown keyword(s) {', '.join(unknown)} ignored (as rps does)", stacklevel=2)
+        number_of_robots = kwargs.get("number_of_robots", -1)
+        show_figure = kwargs.get("show_figure", False)
+        initial_conditions = kwargs.get("initial_conditions", np.array([]))
+        use_distance_sensors = kwargs.get("use_distance_sensors", False)
+        obstacles = kwargs.get("obstacles", None)
+        sim_in_real_time = kwargs.get("sim_in_real_time", True)
+        skip_initialization = kwargs.get("skip_initialization", False)
+        self.show_obstacles = kwargs.get("show_obstacles", True)
+        self.show_arena_boundaries = kwargs.get("show_arena_boundaries", True)
+        self.show_robot_patches = kwargs.get("show_robot_patches", True)
+        self.show_distance_endpoints = kwargs.get("show_distance_endpoints", True)
+        self.show_distance_rays = kwargs.get("show_distance_rays", False)
+        self.mode = kwargs.get("mode", "physics")
+        self.seed = kwargs.get("seed", None)
+        self._out = kwargs.get("out", None)
+        self._force = bool(kwargs.get("force", False))
+
+        assert isinstance(number_of_robots, int), f"NumberOfRobots must be an integer. Received type {type(number_of_robots).__name__}."
+        assert isinstance(show_figure, bool), f"ShowFigure must be a boolean. Received type {type(show_figure).__name__}."
+        assert isinstance(sim_in_real_time, bool), f"SimInRealTime must be a boolean. Received type {type(sim_in_real_time).__name__}."
+        assert isinstance(use_distance_sensors, bool), f"UseDistanceSensors must be a boolean. Received type {type(use_distance_sensors).__name__}."
+        assert isinstance(initial_conditions, np.ndarray), f"InitialConditions must be a numpy ndarray. Received type {type(initial_conditions).__name__}."
+        if self.mode not in MODES:
+            raise ValueError(f'mode must be "physics", "kinematic" or "robotarium", got {self.mode!r}')
+        if self.seed is not None and (not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0):
+            raise ValueError(f"seed must be a non-negative integer, got {self.seed!r}")
+        if obstacles is not None:
+            obstacles = np.asarray(obstacles, dtype=float)
+            if obstacles.size and (obstacles.ndim != 3 or obstacles.shape[1:] != (2, 2)):
+                raise ValueError(f"obstacles must be an M x 2 x 2 array of line segments (start, end), got shape {obstacles.shape}")
+
+        # The start on the chargers and, unless given, random initial conditions: the same draws as rps.
+        b = self.BOUNDARIES
+        initial_poses = _init.charger_poses(number_of_robots, width=b[1] - b[0] - self.ROBOT_DIAMETER,
+                                            height=b[3] - b[2] - self.ROBOT_DIAMETER)
+        if initial_conditions.size == 0:
+            initial_conditions = _init.random_poses(number_of_robots, spacing=0.5, width=2.75, height=1.75)
+        assert 0 <= number_of_robots <= 50, "Number of robots must be >= 0 and <= 50"
+        initial_conditions = np.asarray(initial_conditions, dtype=float)
+        if initial_conditions.shape != (3, number_of_robots):
+            raise ValueError(f"InitialConditions must be 3 x {number_of_robots} (x; y; theta per robot), got shape "
+                             f"{initial_conditions.shape}")
+
+        N = number_of_robots
+        self.number_of_robots = N
+        self.show_figure = show_figure
+        self.obstacles = obstacles
+        self._velocities = np.zeros((2, N))
+        self._velocities_old = np.zeros((2, N))
+        self._distances = np.full((7, N), np.nan)
+        self._distance_endpoints = np.full((2, 7, N), np.nan)
+        self._accelerations = np.zeros((3, N))
+        self._orientations = np.zeros(N)
+        self._magnetic_fields = np.zeros((3, N))
+        self._gyros = np.zeros((3, N))
+        self._initial_encoders = np.zeros((2, N))
+        self._encoders = np.zeros((2, N))
+        self._leds = np.zeros((3, N))
+        self._distance_sensors_enabled = use_distance_sensors
+        self._sim_in_real_time = sim_in_real_time
+        self._called_step_already = True
+        self._checked_poses_already = False
+        self._errors = {}
+        self._iteration = 0
+        self._max_steps = _step_limit()
+        self._closed = False
+        self._rng = np.random.default_rng(self.seed if self.seed is not None else 1)  # sensors outside robotarium mode
+        self.initializing = True
+
+        start = initial_conditions.copy() if skip_initialization else initial_poses.astype(float)
+        self._poses = start.copy()
+        self._sim = None
+        self._run_dir = None
+        if self.mode != "robotarium":
+            self._sim = self._make_simulation(start, kwargs.get("scenario", None))
+            self._observe(self._sim.reset())
+        elif kwargs.get("scenario", None) is not None:
+            warnings.warn("Robotarium: mode=\"robotarium\" steps rps's ideal unicycle; the scenario is not used", stacklevel=2)
+        self._figure = _Figure(self) if show_figure else None
+        self._previous_render_time = time.time()
+
+        if not skip_initialization:
+            self.initialize(initial_conditions)
+        self.initializing = False
+        self._init_iterations = self._iteration
+
+    # ---- rps's API -------------------------------------------------------------------------------
+
+    def initialize(self, initial_conditions):
+        """Drives the robots from the chargers to initial_conditions (3 x N) as the Robotarium does
+        before every experiment: a pose controller under the unicycle barrier certificate, with
+        random waypoints for robots that stay stuck. In robotarium mode rps's own controller and
+        barrier are used when rps is importable (cvxopt's inexact QP solutions cannot be reproduced
+        otherwise); else, and in the other modes, hybridnav's (robotarium_init)."""
+        print(f"Initializing {self.number_of_robots} robots to initial conditions...")
+        barrier, controller, arrived = self._initialization_tools()
+        x = self.get_poses()
+        step = 0
+        deadlock_steps = 5 * 30
+        deadlock_epsilon = 0.1
+        n = self.number_of_robots
+        timers = np.zeros(n, dtype=int)
+        last_poses = x.copy()
+        waypointing = np.zeros(n, dtype=bool)
+        waypoints = _init.random_poses(n, spacing=0.4, width=2.75, height=1.75) if n > 0 else np.zeros((3, 0))
+        b = self.BOUNDARIES
+
+        def random_waypoint(pose):
+            return np.array([np.random.uniform(low=min(pose[0] + 0.25, b[1]), high=max(pose[0] - 0.25, b[0])),
+                             np.random.uniform(low=min(pose[1] + 0.25, b[3]), high=max(pose[1] - 0.25, b[2])),
+                             np.random.uniform(low=-np.pi, high=np.pi)])
+
+        self.step()
+        while not arrived(x, initial_conditions)[0]:
+            x = self.get_poses()
+            dxu = controller(x, initial_conditions)
+            done = arrived(x, initial_conditions)[1]
+            for i in np.arange(n)[~np.isin(np.arange(n), done)]:
+                moved = np.linalg.norm(last_poses[:2, i] - x[:2, i])
+                if waypointing[i]:
+                    dxu[:, i] = controller(x[:, i].reshape(-1, 1), waypoints[:, i].reshape(-1, 1)).squeeze(1)
+                    if moved > 0.1:
+                        waypointing[i] = False
+                    elif step - timers[i] > deadlock_steps:
+                        waypoints[:, i] = random_waypoint(x[:, i])
+                        timers[i] = step
+                elif step - timers[i] > deadlock_steps and moved < deadlock_epsilon:
+                    waypointing[i] = True
+                    waypoints[:, i] = random_waypoint(x[:, i])
+                    timers[i] = step
+                elif moved > deadlock_epsilon or np.linalg.norm(
+                        controller(x[:, i].reshape(-1, 1), initial_conditions[:, i].reshape(-1, 1)).squeeze(1)) <= 0.1:
+                    timers[i] = step
+                    last_poses[:, i] = x[:, i].copy()
+            step += 1
+            self.set_velocities(np.arange(n), barrier(dxu, x))
+            self.step()
+        print("At initial conditions... Starting Experiment")
+
+    def get_poses(self):
+        """The poses (3 x N: x m, y m, theta rad; the axle midpoint and heading). Once per step."""
+        assert not self._checked_poses_already, "Can only call get_poses() once per call of step()!"
+        self._called_step_already = False
+        self._checked_poses_already = True
+        return self._poses.copy()
+
+    def set_velocities(self, ids, velocities):
+        """Sets (v m/s; omega rad/s) of the robots ids (velocities 2 x len(ids)); applied at step()."""
+        assert velocities.shape[1] <= self.number_of_robots, (
+            f"Column count of velocities ({velocities.shape[1]}) must be <= number_of_robots ({self.number_of_robots})")
+        self._velocities[:, ids] = velocities
+
+    def step(self):
+        """Counts the checks, thresholds the wheels and advances one TIME_STEP."""
+        assert not self._called_step_already, "Make sure you call get_poses before calling step()!"
+        if not self.initializing and self._max_steps and self._iteration_after_init() >= self._max_steps:
+            print(f"HYBRIDNAV_ROBOTARIUM_MAX_STEPS={self._max_steps}: the script is stopped after that many steps")
+            self.debug()
+            raise StepLimitReached(0)
+        self._called_step_already = True
+        self._checked_poses_already = False
+        self._errors = self._validate(self._errors)
+        self._iteration += 1
+        self._velocities = self._threshold(self._velocities)
+        if self.mode == "robotarium":
+            self._velocities_old = self._velocities.copy()  # as rps: its accelerations see no change
+            self._euler_step()
+            self._sense_as_rps()
+        else:
+            self._velocities_old = self._measured_velocities.copy()
+            self._observe(self._sim.step_unicycle(self._velocities[0, :], self._velocities[1, :]))
+            self._sense()
+        if self._figure is not None:
+            self._figure.draw()
+        if self._sim_in_real_time:
+            while time.time() - self._previous_render_time < self.TIME_STEP:
+                time.sleep(0.001)
+            self._previous_render_time = time.time()
+
+    _init_iterations = 0
+
+    def _iteration_after_init(self):
+        return self._iteration - self._init_iterations
+
+    def debug(self):
+        """Prints rps's end-of-run report of the counted checks; writes the run folder (out=)."""
+        elapsed = self._iteration * self.TIME_STEP
+        print(f"Your simulation took approximately {elapsed:.2f} real seconds to execute.\n")
+        too_close = self._errors.get("robots_too_close", 0)
+        outside = self._errors.get("robots_outside_boundaries", 0)
+        actuator = self._errors.get("exceeded_actuator_limits", 0)
+        if too_close + outside == 0 and actuator == 0:
+            print("No errors or warnings in your simulation!  Your script will run on the Robotarium!\n")
+        elif too_close + outside == 0:
+            print("No hard errors detected, your script will run on the Robotarium!\n")
+            print(f"WARNING: {actuator} out of {self._iteration} (~{100 * actuator / max(self._iteration, 1):.0f}%) "
+                  "timesteps had velocity command(s) exceed actuator limits.\n"
+                  "         A large percentage of exceeded actuator commands will cause noticeable\n"
+                  "         differences between this simulation and the physical Robotarium.")
+        else:
+            print("Errors detected, your script will NOT run on the Robotarium!\n")
+            print("Errors:")
+            if too_close:
+                print(f"\t Simulation had {too_close} time steps where robots were too close (potential collision).")
+            if outside:
+                print(f"\t Simulation had {outside} time steps where robots were outside boundaries.")
+            print("\nPlease fix the noted errors in your simulation; otherwise, your experiment will be rejected.")
+        if self.mode == "physics" and self._sim is not None:
+            s = self._sim.summary()
+            print(f"hybridnav physics: {s.get('contacts_robot_robot', 0)} robot-robot and "
+                  f"{s.get('contacts_robot_obstacle', 0)} robot-wall contacts, least body distance "
+                  f"{_metres(s.get('min_body_distance_m'))}")
+        self.save()
+
+    def robot_colormap(self):
+        import matplotlib.pyplot as plt
+        return plt.get_cmap("tab20")
+
+    def get_distances(self):
+        """The 7 range sensors of every robot (7 x N, m; -1: nothing in range or a dropout)."""
+        return self._distances.copy()
+
+    def get_distance_endpoints(self):
+        """Where each range reading ends (2 x 7 x N, m; NaN without a reading)."""
+        return self._distance_endpoints.copy()
+
+    def get_accelerations(self):
+        """The IMU's accelerometer (3 x N, m/s^2, gravity included)."""
+        return self._accelerations.copy()
+
+    def get_orientations(self):
+        """The IMU's heading (N, degrees in [0, 360))."""
+        return self._orientations.copy()
+
+    def get_magnetic_fields(self):
+        """The magnetometer (3 x N, uT)."""
+        return self._magnetic_fields.copy()
+
+    def get_gyros(self):
+        """The gyroscope (3 x N, rad/s)."""
+        return self._gyros.copy()
+
+    def get_encoders(self):
+        """Wheel encoder counts since the start (2 x N: left, right)."""
+        return np.int32(self._encoders) - np.int32(self._initial_encoders)
+
+    # ---- hybridnav's additions -------------------------------------------------------------------
+
+    @property
+    def errors(self):
+        """The counted checks so far: {'robots_too_close', 'robots_outside_boundaries',
+        'exceeded_actuator_limits': steps}, only those that fired."""
+        return dict(self._errors)
+
+    @property
+    def simulation(self):
+        """The hybridnav.Simulation underneath (None in robotarium mode)."""
+        return self._sim
+
+    @property
+    def run_dir(self):
+        """The run folder written by save() (None until then)."""
+        return self._run_dir
+
+    def save(self, out=None, force=None):
+        """Writes the run so far as a run folder (out=, or the constructor's) and returns its path;
+        nothing without one."""
+        out = out if out is not None else self._out
+        if out is None:
+            return None
+        force = self._force if force is None else force
+        self._run_dir = os.fspath(out)
+        if self._sim is not None:
+            self._sim.write_run(self._run_dir, force=force)
+        else:
+            self._write_robotarium_run(self._run_dir, force)
+        return self._run_dir
+
+    # ---- internals -------------------------------------------------------------------------------
+
+    def _initialization_tools(self):
+        if self.mode == "robotarium":
+            try:
+                from rps.utilities.barrier_certificates import create_uni_barrier_certificate
+                from rps.utilities.controllers import create_pose_controller_hybrid
+                from rps.utilities.misc import create_at_pose
+                return (create_uni_barrier_certificate(),
+                        create_pose_controller_hybrid(angular_velocity_limit=np.pi / 3.0, position_epsilon=0.03,
+                                                      position_error=0.05, rotation_error=0.1),
+                        create_at_pose(position_error=0.05, rotation_error=0.2))
+            except ImportError:
+                pass
+        return (_init.uni_barrier(),
+                _init.pose_controller(angular_limit=np.pi / 3.0, position_epsilon=0.03, position_error=0.05,
+                                      rotation_error=0.1),
+                _init.at_pose(position_error=0.05, rotation_error=0.2))
+
+    def _validate(self, errors):
+        if self.initializing:
+            return errors
+        p = self._true_poses if self._sim is not None else self._poses
+        b = self.BOUNDARIES
+        if np.any((p[0] < b[0]) | (p[0] > b[1]) | (p[1] < b[2]) | (p[1] > b[3])):
+            errors["robots_outside_boundaries"] = errors.get("robots_outside_boundaries", 0) + 1
+        centres = p[:2, :] + self.COLLISION_OFFSET * np.vstack([np.cos(p[2, :]), np.sin(p[2, :])])
+        n = self.number_of_robots
+        for i in range(n - 1):
+            for j in range(i + 1, n):
+                if np.linalg.norm(centres[:, i] - centres[:, j]) <= self.COLLISION_DIAMETER:
+                    errors["robots_too_close"] = errors.get("robots_too_close", 0) + 1
+        if np.any(np.abs(self._uni_to_diff(self._velocities)) > self.MAX_WHEEL_VELOCITY):
+            errors["exceeded_actuator_limits"] = errors.get("exceeded_actuator_limits", 0) + 1
+        return errors
+
+    def _uni_to_diff(self, dxu):
+        r, l = self.WHEEL_RADIUS, self.BASE_LENGTH
+        return np.vstack([(1 / (2 * r)) * (2 * dxu[0, :] - l * dxu[1, :]),
+                          (1 / (2 * r)) * (2 * dxu[0, :] + l * dxu[1, :])])
+
+    def _diff_to_uni(self, dxdd):
+        r, l = self.WHEEL_RADIUS, self.BASE_LENGTH
+        return np.vstack([(r / 2) * (dxdd[0, :] + dxdd[1, :]), (r / l) * (dxdd[1, :] - dxdd[0, :])])
+
+    def _threshold(self, dxu):
+        wheels = self._uni_to_diff(dxu)
+        over = np.abs(wheels) > self.MAX_WHEEL_VELOCITY
+        wheels[over] = self.MAX_WHEEL_VELOCITY * np.sign(wheels[over])
+        return self._diff_to_uni(wheels)
+
+    # mode="robotarium": rps's integration and sensors, with numpy's global generator.
+    def _euler_step(self):
+        i = np.arange(self.number_of_robots)
+        advance = self.TIME_STEP * self._velocities[0, i]
+        self._poses[0, i] += advance * np.cos(self._poses[2, i])
+        self._poses[1, i] += advance * np.sin(self._poses[2, i])
+        self._poses[2, i] += self.TIME_STEP * self._velocities[1, i]
+        self._poses[2, i] = np.arctan2(np.sin(self._poses[2, i]), np.cos(self._poses[2, i]))
+        if not self.initializing:
+            self._log.append(self._poses.copy())
+
+    def _sense_as_rps(self):
+        n = self.number_of_robots
+        if self._distance_sensors_enabled:
+            self._distances = self._range_readings(self._poses, np.random)
+            self._distance_endpoints = self._endpoints(self._distances)
+        counts = self._encoder_counts(self._uni_to_diff(self._velocities))
+        self._encoders += np.round(counts + self.ENCODER_NOISE_STD * np.sqrt(np.maximum(np.abs(counts), 1.0))
+                                   * np.random.randn(*counts.shape))
+        self._accelerations = self._imu_accelerations(self._velocities, self._velocities_old) + \
+            self.ACCELEROMETER_NOISE_STDS.reshape(3, 1) * np.random.randn(3, n)
+        self._gyros = np.vstack([np.zeros(n), np.zeros(n), self._velocities[1, :]]) + \
+            self.GYRO_NOISE_STDS.reshape(3, 1) * np.random.randn(3, n)
+        self._magnetic_fields = self._magnetic(self._poses[2, :]) + \
+            self.MAGNETOMETER_NOISE_STDS.reshape(3, 1) * np.random.randn(3, n)
+        self._orientations = np.mod(self._poses[2, :] * (180.0 / np.pi) + self.ORIENTATION_NOISE_STD * np.random.randn(n),
+                                    360.0)
+
+    # physics and kinematic modes: the sensors from the simulated state, with the run's own stream.
+    def _sense(self):
+        n = self.number_of_robots
+        g = self._rng
+        if self._distance_sensors_enabled:
+            self._distances = self._range_readings(self._true_poses, g)
+            self._distance_endpoints = self._endpoints(self._distances)
+        counts = self._encoder_counts(self._wheel_speeds)
+        self._encoders += np.round(counts + self.ENCODER_NOISE_STD * np.sqrt(np.maximum(np.abs(counts), 1.0))
+                                   * g.standard_normal(counts.shape))
+        self._accelerations = self._imu_accelerations(self._measured_velocities, self._velocities_old) + \
+            self.ACCELEROMETER_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
+        self._gyros = np.vstack([np.zeros(n), np.zeros(n), self._measured_velocities[1, :]]) + \
+            self.GYRO_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
+        theta = self._true_poses[2, :]
+        self._magnetic_fields = self._magnetic(theta) + self.MAGNETOMETER_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
+        self._orientations = np.mod(theta * (180.0 / np.pi) + self.ORIENTATION_NOISE_STD * g.standard_normal(n), 360.0)
+
+    def _encoder_counts(self, wheel_radps):
+        """Counts over one TIME_STEP at these wheel speeds (2 x N rad/s), before noise."""
+        return wheel_radps * self.TIME_STEP * self.ENCODER_COUNTS_PER_REVOLUTION * self.MOTOR_GEAR_RATIO / (2 * np.pi)
+
+    def _imu_accelerations(self, now, before):
+        """The IMU's acceleration (3 x N, m/s^2) at its mounting point for (v, omega) now and a
+        TIME_STEP before, gravity included."""
+        n = self.number_of_robots
+        dv = (now[0, :] - before[0, :]) / self.TIME_STEP
+        dw = (now[1, :] - before[1, :]) / self.TIME_STEP
+        w = now[1, :]
+        zero = np.zeros(n)
+        return (np.vstack([dv, zero, zero])
+                + np.vstack([-dw * self.IMU_ORIENTATION[1], dw * self.IMU_ORIENTATION[0], zero])
+                + np.vstack([-np.square(w) * self.IMU_ORIENTATION[0], -np.square(w) * self.IMU_ORIENTATION[1], zero])
+                + np.vstack([zero, zero, -9.81 * np.ones(n)]))
+
+    def _magnetic(self, theta):
+        n = self.number_of_robots
+        return np.vstack([self.MAGNETOMETER_XY_AVG * np.cos(theta), -self.MAGNETOMETER_XY_AVG * np.sin(theta),
+                          self.MAGNETOMETER_Z_AVG * np.ones(n)])
+
+    def _range_readings(self, poses, g):
+        """The 7 x N range readings at these poses: the nearest line-segment obstacle or robot
+        circle (diameter ROBOT_DIAMETER, CENTER_OFFSET ahead) along each ray, then rps's mixture of
+        dropouts, outliers and proportional Gaussian error drawn from g (numpy's global generator
+        in robotarium mode, in rps's order)."""
+        n = self.number_of_robots
+        rng = self.DISTANCE_SENSOR_RANGE
+        c, s = np.cos(poses[2, :]), np.sin(poses[2, :])
+        centres = poses[:2, :] + self.CENTER_OFFSET * np.vstack([c, s])
+        nearest = self._ray_distances(centres, poses[2, :])
+        out = np.zeros((7, n))
+        uniform = g.uniform if hasattr(g, "uniform") else None
+        for i in range(n):
+            for j in range(7):
+                d = nearest[j, i]
+                if d < rng:
+                    if _rand(g) < self.DISTANCE_SENSOR_DROPOUT_PROB:
+                        out[j, i] = -1
+                    elif _rand(g) < self.DISTANCE_SENSOR_OUTLIER_PROB:
+                        out[j, i] = uniform(0, rng)
+                    else:
+                        out[j, i] = np.clip(d + self.DISTANCE_SENSOR_ERROR * d * _randn(g), 0, rng)
+                else:
+                    out[j, i] = -1
+        return out
+
+    def _ray_distances(self, centres, headings):
+        """The true distance (m, at most DISTANCE_SENSOR_RANGE) along every ray (7 x N)."""
+        n = self.number_of_robots
+        o = self.DISTANCE_SENSORS_ORIENTATION
+        rng = self.DISTANCE_SENSOR_RANGE
+        result = np.full((7, n), rng)
+        segments = self.obstacles if self.obstacles is not None and self.obstacles.size > 0 else np.zeros((0, 2, 2))
+        radius = self.ROBOT_DIAMETER / 2
+        for i in range(n):
+            c, s = np.cos(headings[i]), np.sin(headings[i])
+            starts = np.vstack([c * o[0] - s * o[1], s * o[0] + c * o[1]]).T + centres[:, i]
+            dirs = np.vstack([np.cos(headings[i] + o[2]), np.sin(headings[i] + o[2])]).T  # unit
+            rays = rng * dirs
+            for k in range(segments.shape[0]):
+                a, e = segments[k, 0, :], segments[k, 1, :]
+                seg = e - a
+                cross = rays[:, 0] * seg[1] - rays[:, 1] * seg[0]
+                rel = a - starts
+                ok = np.abs(cross) >= 1e-10
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    t = (rel[:, 0] * seg[1] - rel[:, 1] * seg[0]) / cross
+                    u = (rel[:, 0] * rays[:, 1] - rel[:, 1] * rays[:, 0]) / cross
+                hit = ok & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
+                result[hit, i] = np.minimum(result[hit, i], np.linalg.norm(t[hit, None] * rays[hit], axis=1))
+            for m in range(n):
+                if m == i:
+                    continue
+                to = centres[:, m] - starts
+                along = to @ dirs.T if False else np.sum(to * dirs, axis=1)
+                inside = (along >= 0) & (along <= rng)
+                perp = np.linalg.norm(starts + along[:, None] * dirs - centres[:, m], axis=1)
+                inside &= perp <= radius
+                d = along - np.sqrt(np.maximum(radius ** 2 - perp ** 2, 0.0))
+                inside &= d >= 0
+                result[inside, i] = np.minimum(result[inside, i], d[inside])
+        return result
+
+    def _endpoints(self, distances):
+        n = self.number_of_robots
+        ends = np.full((2, 7, n), np.nan)
+        o = self.DISTANCE_SENSORS_ORIENTATION
+        p = self._poses
+        for i in range(n):
+            c, s = np.cos(p[2, i]), np.sin(p[2, i])
+            for j in range(7):
+                if distances[j, i] >= 0:
+                    start = np.array([c * o[0, j] - s * o[1, j], s * o[0, j] + c * o[1, j]]) + p[:2, i]
+                    ends[:, j, i] = start + distances[j, i] * np.array([np.cos(p[2, i] + o[2, j]), np.sin(p[2, i] + o[2, j])])
+        return ends
+
+    # physics and kinematic modes: the Simulation underneath.
+    def _make_simulation(self, start, scenario):
+        n = self.number_of_robots
+        lookahead = self.COLLISION_OFFSET  # P is the Robotarium's collision centre
+        robots = ", ".join(
+            f"{{x_m: {start[0, i] + lookahead * math.cos(start[2, i])!r}, "
+            f"y_m: {start[1, i] + lookahead * math.sin(start[2, i])!r}, theta_rad: {float(start[2, i])!r}, "
+            f"lookahead_m: {lookahead!r}, collision_radius_m: {self.COLLISION_DIAMETER / 2!r}}}"
+            for i in range(n))
+        # Python drives the robots: each robot's own start is its (unused) target.
+        patrol = ", ".join(
+            f"{{robots: [{i + 1}], polynomials: [\"x - ({start[0, i] + lookahead * math.cos(start[2, i])!r})\", "
+            f"\"y - ({start[1, i] + lookahead * math.sin(start[2, i])!r})\"]}}" for i in range(n))
+        b = self.BOUNDARIES
+        overrides = {
+            "robots": f"[{robots}]",
+            "timing.control_period_s": repr(self.TIME_STEP),
+            "kinematic.model": "unicycle",
+            "kinematic.integrator": "sampled",
+        }
+        base = ("version: 1\nname: robotarium\ndescription: a Robotarium script (hybridnav.robotarium)\n"
+                f"arena: {{x_min_m: {b[0]!r}, x_max_m: {b[1]!r}, y_min_m: {b[2]!r}, y_max_m: {b[3]!r}}}\n"
+                "timing: {duration_s: 86400}\n")
+        if scenario is None:
+            text = base + f"robots: [{robots}]\npatrol: [{patrol}]\n"
+            path = None
+        elif isinstance(scenario, (str, os.PathLike)) and os.path.exists(os.fspath(scenario)):
+            path, text = os.fspath(scenario), None
+        elif isinstance(scenario, str):
+            text, path = scenario, None
+        else:
+            raise TypeError("scenario must be a path to a scenario file or YAML text")
+        if path is None:
+            handle, path = tempfile.mkstemp(prefix="robotarium-", suffix=".yaml")
+            with os.fdopen(handle, "w") as f:
+                f.write(text)
+            self._scenario_file = path
+        if scenario is not None:
+            # The script's robots and the Robotarium's tick replace the scenario's.
+            overrides["patrol"] = f"[{patrol}]"
+            overrides.setdefault("timing.duration_s", "86400")
+        loaded = _hybridnav.load_scenario(path, overrides=overrides)
+        return _hybridnav.Simulation(loaded, mode=self.mode, seed=self.seed)
+
+    def _observe(self, obs):
+        """The poses and wheel state from a Simulation observation."""
+        heads = _init.wrap(obs["measured_headings"])
+        axle = obs["measured_positions"] - self.COLLISION_OFFSET * np.column_stack([np.cos(heads), np.sin(heads)])
+        self._poses = np.vstack([axle.T, heads])
+        self._true_poses = np.vstack([obs["axles"].T, _init.wrap(obs["headings"])])
+        self._wheel_speeds = obs["wheel_speeds"].T
+        self._measured_velocities = obs["velocities"].T
+        if not self.initializing:
+            self._log.append(self._poses.copy())
+
+    def _write_robotarium_run(self, out, force):
+        raise NotImplementedError("out= in mode=\"robotarium\" needs the C++ robotarium integrator (not yet merged)")
+
+    @property
+    def _log(self):
+        """The poses after every step of the experiment (list of 3 x N)."""
+        if "_pose_log" not in self.__dict__:
+            self.__dict__["_pose_log"] = []
+        return self.__dict__["_pose_log"]
+
+    @property
+    def pose_history(self):
+        """The poses after every step since the initialization ended (steps x 3 x N)."""
+        return np.array(self._log).reshape(-1, 3, self.number_of_robots)
+
+
+def _rand(g):
+    return g.rand() if hasattr(g, "rand") else g.random()
+
+
+def _randn(g):
+    return g.randn() if hasattr(g, "randn") else g.standard_normal()
+
+
+def _metres(value):
+    return "n/a" if value is None else f"{value:.3f} m"
+
+
+class _Figure:
+    """show_figure=True: rps's figure (its axes are r._axes_handle, its figure r._fig, where scripts
+    draw their goals). With a display the robots are drawn every step; without one (a
+    non-interactive matplotlib backend such as Agg, or matplotlib missing) a warning says so once
+    and nothing is drawn per step: pass out= and draw the run with `hybridnav render`."""
+
+    def __init__(self, r):
+        self._r = r
+        self._patches = []
+        try:
+            import matplotlib
+            import matplotlib.pyplot as plt
+            import matplotlib.patches as patches
+        except ImportError:
+            warnings.warn("Robotarium: show_figure=True but matplotlib is missing: no figure (use out= and "
+                          "`hybridnav render`)", stacklevel=3)
+            self._live = False
+            return
+        b = r.BOUNDARIES
+        pad = 0.05
+        r._fig, r._axes_handle = plt.subplots(figsize=((b[1] - b[0] + 2 * pad) * 2.5, (b[3] - b[2] + 2 * pad) * 2.5))
+        ax = r._axes_handle
+        ax.set_aspect("equal")
+        ax.set_xlim([b[0] - pad, b[1] + pad])
+        ax.set_ylim([b[2] - pad, b[3] + pad])
+        ax.axis("off")
+        if r.show_arena_boundaries:
+            ax.add_patch(patches.Rectangle((b[0], b[2]), b[1] - b[0], b[3] - b[2], linewidth=2, edgecolor="k",
+                                           facecolor="none"))
+        if r.show_obstacles and r.obstacles is not None:
+            for seg in r.obstacles:
+                ax.plot(seg[:, 0], seg[:, 1], linewidth=4, color="0.5")
+        self._live = matplotlib.get_backend().lower() not in ("agg", "pdf", "ps", "svg", "cairo", "template") \
+            and not matplotlib.get_backend().startswith("module://")
+        if not self._live:
+            warnings.warn(f"Robotarium: show_figure=True without a display (matplotlib backend "
+                          f"{matplotlib.get_backend()}): the figure is kept for the script but not drawn each step; "
+                          "pass out= and draw the run with `hybridnav render`", stacklevel=3)
+            return
+        if r.show_robot_patches:
+            cmap = plt.get_cmap("tab20")
+            for i in range(r.number_of_robots):
+                p = patches.Circle(r._poses[:2, i], r.ROBOT_DIAMETER / 2, color=cmap(i % 20), zorder=2)
+                ax.add_patch(p)
+                self._patches.append(p)
+        plt.ion()
+        plt.show()
+
+    def draw(self):
+        if not self._live:
+            return
+        for i, p in enumerate(self._patches):
+            p.center = tuple(self._r._poses[:2, i])
+        self._r._fig.canvas.draw_idle()
+        self._r._fig.canvas.flush_events()
