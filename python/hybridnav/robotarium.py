@@ -126,6 +126,9 @@ class Robotarium:
         assert isinstance(initial_conditions, np.ndarray), f"InitialConditions must be a numpy ndarray. Received type {type(initial_conditions).__name__}."
         if self.mode not in MODES:
             raise ValueError(f'mode must be "physics", "kinematic" or "robotarium", got {self.mode!r}')
+        if self.mode == "robotarium" and self._out is not None:
+            raise ValueError('out= needs mode="physics" or "kinematic": mode="robotarium" steps rps\'s unicycle in '
+                             'numpy, without a hybridnav Simulation to record')
         if self.seed is not None and (not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0):
             raise ValueError(f"seed must be a non-negative integer, got {self.seed!r}")
         if obstacles is not None:
@@ -159,6 +162,10 @@ class Robotarium:
         self._gyros = np.zeros((3, N))
         self._initial_encoders = np.zeros((2, N))
         self._encoders = np.zeros((2, N))
+        self._encoder_counts_true = np.zeros((2, N))  # physics, kinematic: since the last reading
+        self._encoder_variance = np.zeros((2, N))     # of the counting noise, counts^2 / ENCODER_NOISE_STD^2
+        self._sensed = 0                              # the step the sensors were last computed for
+        self._pairs = np.triu_indices(N, 1)
         self._leds = np.zeros((3, N))
         self._distance_sensors_enabled = use_distance_sensors
         self._sim_in_real_time = sim_in_real_time
@@ -263,17 +270,21 @@ class Robotarium:
             raise StepLimitReached(0)
         self._called_step_already = True
         self._checked_poses_already = False
-        self._errors = self._validate(self._errors)
+        wheels = self._uni_to_diff(self._velocities)
+        self._errors = self._validate(self._errors, wheels)
         self._iteration += 1
-        self._velocities = self._threshold(self._velocities)
+        self._velocities = self._threshold(wheels)
         if self.mode == "robotarium":
             self._velocities_old = self._velocities.copy()  # as rps: its accelerations see no change
             self._euler_step()
             self._sense_as_rps()
         else:
-            self._velocities_old = self._measured_velocities.copy()
-            self._observe(self._sim.step_unicycle(self._velocities[0, :], self._velocities[1, :]))
-            self._sense()
+            before = self._measured_velocities
+            self._observe(self._sim.step_unicycle(self._velocities[0], self._velocities[1]))
+            self._velocities_old = before
+            counts = self._encoder_counts(self._wheel_speeds)
+            self._encoder_counts_true += counts
+            self._encoder_variance += np.maximum(np.abs(counts), 1.0)
         if self._figure is not None:
             self._figure.draw()
         if self._sim_in_real_time:
@@ -322,30 +333,37 @@ class Robotarium:
 
     def get_distances(self):
         """The 7 range sensors of every robot (7 x N, m; -1: nothing in range or a dropout)."""
+        self._refresh()
         return self._distances.copy()
 
     def get_distance_endpoints(self):
         """Where each range reading ends (2 x 7 x N, m; NaN without a reading)."""
+        self._refresh()
         return self._distance_endpoints.copy()
 
     def get_accelerations(self):
         """The IMU's accelerometer (3 x N, m/s^2, gravity included)."""
+        self._refresh()
         return self._accelerations.copy()
 
     def get_orientations(self):
         """The IMU's heading (N, degrees in [0, 360))."""
+        self._refresh()
         return self._orientations.copy()
 
     def get_magnetic_fields(self):
         """The magnetometer (3 x N, uT)."""
+        self._refresh()
         return self._magnetic_fields.copy()
 
     def get_gyros(self):
         """The gyroscope (3 x N, rad/s)."""
+        self._refresh()
         return self._gyros.copy()
 
     def get_encoders(self):
         """Wheel encoder counts since the start (2 x N: left, right)."""
+        self._refresh()
         return np.int32(self._encoders) - np.int32(self._initial_encoders)
 
     # ---- hybridnav's additions -------------------------------------------------------------------
@@ -374,10 +392,9 @@ class Robotarium:
             return None
         force = self._force if force is None else force
         self._run_dir = os.fspath(out)
-        if self._sim is not None:
-            self._sim.write_run(self._run_dir, force=force)
-        else:
-            self._write_robotarium_run(self._run_dir, force)
+        if self._sim is None:
+            raise ValueError('save() needs mode="physics" or "kinematic" (mode="robotarium" has no hybridnav Simulation)')
+        self._sim.write_run(self._run_dir, force=force)
         return self._run_dir
 
     # ---- internals -------------------------------------------------------------------------------
@@ -399,46 +416,56 @@ class Robotarium:
                                       rotation_error=0.1),
                 _init.at_pose(position_error=0.05, rotation_error=0.2))
 
-    def _validate(self, errors):
+    def _validate(self, errors, wheels):
+        """rps's checks on the poses before the step and the wheel speeds commanded (2 x N rad/s)."""
         if self.initializing:
             return errors
         p = self._true_poses if self._sim is not None else self._poses
         b = self.BOUNDARIES
         if np.any((p[0] < b[0]) | (p[0] > b[1]) | (p[1] < b[2]) | (p[1] > b[3])):
             errors["robots_outside_boundaries"] = errors.get("robots_outside_boundaries", 0) + 1
-        centres = p[:2, :] + self.COLLISION_OFFSET * np.vstack([np.cos(p[2, :]), np.sin(p[2, :])])
-        n = self.number_of_robots
-        for i in range(n - 1):
-            for j in range(i + 1, n):
-                if np.linalg.norm(centres[:, i] - centres[:, j]) <= self.COLLISION_DIAMETER:
-                    errors["robots_too_close"] = errors.get("robots_too_close", 0) + 1
-        if np.any(np.abs(self._uni_to_diff(self._velocities)) > self.MAX_WHEEL_VELOCITY):
+        # rps counts every pair too close (its centres COLLISION_OFFSET ahead) once per step.
+        cx = p[0] + self.COLLISION_OFFSET * np.cos(p[2])
+        cy = p[1] + self.COLLISION_OFFSET * np.sin(p[2])
+        i, j = self._pairs
+        dx, dy = cx[i] - cx[j], cy[i] - cy[j]
+        close = int(np.count_nonzero(np.sqrt(dx * dx + dy * dy) <= self.COLLISION_DIAMETER))
+        if close:
+            errors["robots_too_close"] = errors.get("robots_too_close", 0) + close
+        if np.any(np.abs(wheels) > self.MAX_WHEEL_VELOCITY):
             errors["exceeded_actuator_limits"] = errors.get("exceeded_actuator_limits", 0) + 1
         return errors
 
     def _uni_to_diff(self, dxu):
+        """(v m/s; omega rad/s) -> (left; right) wheel speeds (rad/s), 2 x N."""
         r, l = self.WHEEL_RADIUS, self.BASE_LENGTH
-        return np.vstack([(1 / (2 * r)) * (2 * dxu[0, :] - l * dxu[1, :]),
-                          (1 / (2 * r)) * (2 * dxu[0, :] + l * dxu[1, :])])
+        out = np.empty((2, dxu.shape[1]))
+        np.multiply(1 / (2 * r), 2 * dxu[0] - l * dxu[1], out=out[0])
+        np.multiply(1 / (2 * r), 2 * dxu[0] + l * dxu[1], out=out[1])
+        return out
 
     def _diff_to_uni(self, dxdd):
+        """(left; right) wheel speeds (rad/s) -> (v m/s; omega rad/s), 2 x N."""
         r, l = self.WHEEL_RADIUS, self.BASE_LENGTH
-        return np.vstack([(r / 2) * (dxdd[0, :] + dxdd[1, :]), (r / l) * (dxdd[1, :] - dxdd[0, :])])
+        out = np.empty((2, dxdd.shape[1]))
+        np.multiply(r / 2, dxdd[0] + dxdd[1], out=out[0])
+        np.multiply(r / l, dxdd[1] - dxdd[0], out=out[1])
+        return out
 
-    def _threshold(self, dxu):
-        wheels = self._uni_to_diff(dxu)
-        over = np.abs(wheels) > self.MAX_WHEEL_VELOCITY
-        wheels[over] = self.MAX_WHEEL_VELOCITY * np.sign(wheels[over])
+    def _threshold(self, wheels):
+        """(v; omega) of these wheel speeds (2 x N rad/s, overwritten) each clipped at MAX_WHEEL_VELOCITY
+        (rps's thresholding, the same doubles)."""
+        np.clip(wheels, -self.MAX_WHEEL_VELOCITY, self.MAX_WHEEL_VELOCITY, out=wheels)
         return self._diff_to_uni(wheels)
 
     # mode="robotarium": rps's integration and sensors, with numpy's global generator.
     def _euler_step(self):
-        i = np.arange(self.number_of_robots)
-        advance = self.TIME_STEP * self._velocities[0, i]
-        self._poses[0, i] += advance * np.cos(self._poses[2, i])
-        self._poses[1, i] += advance * np.sin(self._poses[2, i])
-        self._poses[2, i] += self.TIME_STEP * self._velocities[1, i]
-        self._poses[2, i] = np.arctan2(np.sin(self._poses[2, i]), np.cos(self._poses[2, i]))
+        p = self._poses
+        advance = self.TIME_STEP * self._velocities[0]
+        p[0] += advance * np.cos(p[2])
+        p[1] += advance * np.sin(p[2])
+        p[2] += self.TIME_STEP * self._velocities[1]
+        p[2] = np.arctan2(np.sin(p[2]), np.cos(p[2]))
         if not self.initializing:
             self._log.append(self._poses.copy())
 
@@ -447,32 +474,40 @@ class Robotarium:
         if self._distance_sensors_enabled:
             self._distances = self._range_readings(self._poses, np.random)
             self._distance_endpoints = self._endpoints(self._distances)
+        # rps draws the encoders' 2N normals, then 3N for each of the accelerometer, gyroscope and
+        # magnetometer and N for the heading, one after another: one call gives the same numbers.
+        z = np.random.randn(12 * n)
         counts = self._encoder_counts(self._uni_to_diff(self._velocities))
         self._encoders += np.round(counts + self.ENCODER_NOISE_STD * np.sqrt(np.maximum(np.abs(counts), 1.0))
-                                   * np.random.randn(*counts.shape))
+                                   * z[:2 * n].reshape(2, n))
         self._accelerations = self._imu_accelerations(self._velocities, self._velocities_old) + \
-            self.ACCELEROMETER_NOISE_STDS.reshape(3, 1) * np.random.randn(3, n)
-        self._gyros = np.vstack([np.zeros(n), np.zeros(n), self._velocities[1, :]]) + \
-            self.GYRO_NOISE_STDS.reshape(3, 1) * np.random.randn(3, n)
-        self._magnetic_fields = self._magnetic(self._poses[2, :]) + \
-            self.MAGNETOMETER_NOISE_STDS.reshape(3, 1) * np.random.randn(3, n)
-        self._orientations = np.mod(self._poses[2, :] * (180.0 / np.pi) + self.ORIENTATION_NOISE_STD * np.random.randn(n),
-                                    360.0)
+            self.ACCELEROMETER_NOISE_STDS.reshape(3, 1) * z[2 * n:5 * n].reshape(3, n)
+        self._gyros = self.GYRO_NOISE_STDS.reshape(3, 1) * z[5 * n:8 * n].reshape(3, n)
+        self._gyros[2] += self._velocities[1]
+        self._magnetic_fields = self._magnetic(self._poses[2]) + \
+            self.MAGNETOMETER_NOISE_STDS.reshape(3, 1) * z[8 * n:11 * n].reshape(3, n)
+        self._orientations = np.mod(self._poses[2] * (180.0 / np.pi) + self.ORIENTATION_NOISE_STD * z[11 * n:], 360.0)
 
-    # physics and kinematic modes: the sensors from the simulated state, with the run's own stream.
-    def _sense(self):
+    # physics and kinematic modes: the sensors from the simulated state, with the run's own stream,
+    # computed when first read in a step (the encoders count every step).
+    def _refresh(self):
+        if self.mode == "robotarium" or self._sensed == self._iteration:
+            return
+        self._sensed = self._iteration
         n = self.number_of_robots
         g = self._rng
         if self._distance_sensors_enabled:
             self._distances = self._range_readings(self._true_poses, g)
             self._distance_endpoints = self._endpoints(self._distances)
-        counts = self._encoder_counts(self._wheel_speeds)
-        self._encoders += np.round(counts + self.ENCODER_NOISE_STD * np.sqrt(np.maximum(np.abs(counts), 1.0))
-                                   * g.standard_normal(counts.shape))
+        # The noise of every step since the last reading at once (a sum of independent normals).
+        self._encoders += np.round(self._encoder_counts_true + self.ENCODER_NOISE_STD * np.sqrt(self._encoder_variance)
+                                   * g.standard_normal((2, n)))
+        self._encoder_counts_true[:] = 0.0
+        self._encoder_variance[:] = 0.0
         self._accelerations = self._imu_accelerations(self._measured_velocities, self._velocities_old) + \
             self.ACCELEROMETER_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
-        self._gyros = np.vstack([np.zeros(n), np.zeros(n), self._measured_velocities[1, :]]) + \
-            self.GYRO_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
+        self._gyros = self.GYRO_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
+        self._gyros[2] += self._measured_velocities[1]
         theta = self._true_poses[2, :]
         self._magnetic_fields = self._magnetic(theta) + self.MAGNETOMETER_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
         self._orientations = np.mod(theta * (180.0 / np.pi) + self.ORIENTATION_NOISE_STD * g.standard_normal(n), 360.0)
@@ -484,20 +519,21 @@ class Robotarium:
     def _imu_accelerations(self, now, before):
         """The IMU's acceleration (3 x N, m/s^2) at its mounting point for (v, omega) now and a
         TIME_STEP before, gravity included."""
-        n = self.number_of_robots
-        dv = (now[0, :] - before[0, :]) / self.TIME_STEP
-        dw = (now[1, :] - before[1, :]) / self.TIME_STEP
-        w = now[1, :]
-        zero = np.zeros(n)
-        return (np.vstack([dv, zero, zero])
-                + np.vstack([-dw * self.IMU_ORIENTATION[1], dw * self.IMU_ORIENTATION[0], zero])
-                + np.vstack([-np.square(w) * self.IMU_ORIENTATION[0], -np.square(w) * self.IMU_ORIENTATION[1], zero])
-                + np.vstack([zero, zero, -9.81 * np.ones(n)]))
+        dv = (now[0] - before[0]) / self.TIME_STEP
+        dw = (now[1] - before[1]) / self.TIME_STEP
+        w2 = np.square(now[1])
+        a = np.empty((3, self.number_of_robots))
+        a[0] = dv + -dw * self.IMU_ORIENTATION[1] + -w2 * self.IMU_ORIENTATION[0]  # translation, tangential, centripetal
+        a[1] = dw * self.IMU_ORIENTATION[0] + -w2 * self.IMU_ORIENTATION[1]
+        a[2] = -9.81
+        return a
 
     def _magnetic(self, theta):
-        n = self.number_of_robots
-        return np.vstack([self.MAGNETOMETER_XY_AVG * np.cos(theta), -self.MAGNETOMETER_XY_AVG * np.sin(theta),
-                          self.MAGNETOMETER_Z_AVG * np.ones(n)])
+        m = np.empty((3, self.number_of_robots))
+        m[0] = self.MAGNETOMETER_XY_AVG * np.cos(theta)
+        m[1] = -self.MAGNETOMETER_XY_AVG * np.sin(theta)
+        m[2] = self.MAGNETOMETER_Z_AVG
+        return m
 
     def _range_readings(self, poses, g):
         """The 7 x N range readings at these poses: the nearest line-segment obstacle or robot
@@ -615,23 +651,29 @@ class Robotarium:
         if scenario is not None:
             # The script's robots and the Robotarium's tick replace the scenario's.
             overrides["patrol"] = f"[{patrol}]"
+            overrides["formation"] = "[]"
+            overrides["controller"] = "{type: hybrid}"  # Python commands the robots; the scenario's controller is unused
             overrides.setdefault("timing.duration_s", "86400")
         loaded = _hybridnav.load_scenario(path, overrides=overrides)
         return _hybridnav.Simulation(loaded, mode=self.mode, seed=self.seed)
 
     def _observe(self, obs):
         """The poses and wheel state from a Simulation observation."""
-        heads = _init.wrap(obs["measured_headings"])
-        axle = obs["measured_positions"] - self.COLLISION_OFFSET * np.column_stack([np.cos(heads), np.sin(heads)])
-        self._poses = np.vstack([axle.T, heads])
-        self._true_poses = np.vstack([obs["axles"].T, _init.wrap(obs["headings"])])
+        heads = obs["measured_headings"]
+        measured = obs["measured_positions"]
+        p = np.empty((3, self.number_of_robots))
+        p[0] = measured[:, 0] - self.COLLISION_OFFSET * np.cos(heads)
+        p[1] = measured[:, 1] - self.COLLISION_OFFSET * np.sin(heads)
+        p[2] = np.arctan2(np.sin(heads), np.cos(heads))
+        self._poses = p
+        t = np.empty((3, self.number_of_robots))
+        t[:2] = obs["axles"].T
+        t[2] = obs["headings"]
+        self._true_poses = t  # heading not wrapped: only its cos and sin are used
         self._wheel_speeds = obs["wheel_speeds"].T
         self._measured_velocities = obs["velocities"].T
         if not self.initializing:
             self._log.append(self._poses.copy())
-
-    def _write_robotarium_run(self, out, force):
-        raise NotImplementedError("out= in mode=\"robotarium\" needs the C++ robotarium integrator (not yet merged)")
 
     @property
     def _log(self):

@@ -96,6 +96,7 @@ def test_robotarium_mode_reproduces_rps(runs, name):
     assert (~ref["initializing"]).sum() == STEPS
     tolerance = 1e-6 if SCRIPTS[name][1] else 1e-9
     worst = np.max(np.abs(got["poses"][:, :2, :] - ref["poses"][:, :2, :]))
+    print(f"{name}: robotarium mode {worst:.3g} m from rps over {len(ref['poses'])} steps")
     assert worst <= tolerance, f"{name}: poses {worst:.3g} m from rps's"
     heading = np.max(np.abs(np.angle(np.exp(1j * (got["poses"][:, 2, :] - ref["poses"][:, 2, :])))))
     assert heading <= tolerance
