@@ -615,10 +615,17 @@ class Robotarium:
     def _make_simulation(self, start, scenario):
         n = self.number_of_robots
         lookahead = self.COLLISION_OFFSET  # P is the Robotarium's collision centre
+        # The pair threshold is rps's 0.135 m unless robots start closer (rps only counts that).
+        px = start[0] + lookahead * np.cos(start[2])
+        py = start[1] + lookahead * np.sin(start[2])
+        radius = self.COLLISION_DIAMETER / 2
+        if n > 1:
+            i, j = self._pairs
+            radius = min(radius, 0.49 * float(np.min(np.hypot(px[i] - px[j], py[i] - py[j]))))
         robots = ", ".join(
             f"{{x_m: {start[0, i] + lookahead * math.cos(start[2, i])!r}, "
             f"y_m: {start[1, i] + lookahead * math.sin(start[2, i])!r}, theta_rad: {float(start[2, i])!r}, "
-            f"lookahead_m: {lookahead!r}, collision_radius_m: {self.COLLISION_DIAMETER / 2!r}}}"
+            f"lookahead_m: {lookahead!r}, collision_radius_m: {max(radius, 1e-6)!r}}}"
             for i in range(n))
         # Python drives the robots: each robot's own start is its (unused) target.
         patrol = ", ".join(

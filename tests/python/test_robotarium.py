@@ -142,3 +142,11 @@ def test_step_limit(monkeypatch):
     with pytest.raises(robotarium.StepLimitReached) as e:
         r.step()
     assert e.value.code == 0
+
+
+@pytest.mark.parametrize("mode", ["physics", "kinematic"])
+def test_robots_starting_too_close_are_counted_not_refused(mode):
+    r = make(mode=mode, initial_conditions=np.array([[0.0, 0.12], [0.0, 0.0], [0.0, 0.0]]))
+    for _ in range(3):
+        step(r, [0.0, 0.0], [0.0, 0.0])
+    assert r.errors == {"robots_too_close": 3}
