@@ -10,6 +10,7 @@
 #include "engine/run.hpp"
 #include "engine/session_output.hpp"
 #include "engine/simulation.hpp"
+#include "python/sensor_bindings.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
 #include "worlds/scenario_loader.hpp"
@@ -172,6 +173,14 @@ std::shared_ptr<PyScenario> load(const std::string& path, const std::vector<hn::
   auto s = std::make_shared<PyScenario>();
   s->scenario = hn::worlds::load_scenario_file(path, overrides);
   s->path = path;
+  return s;
+}
+
+std::shared_ptr<PyScenario> load_text(const std::string& text, const std::string& name,
+                                      const std::vector<hn::worlds::ScenarioOverride>& overrides) {
+  auto s = std::make_shared<PyScenario>();
+  s->scenario = hn::worlds::load_scenario_text(text, name, overrides);
+  s->path = name;
   return s;
 }
 
@@ -464,6 +473,15 @@ class PySimulation {
   }
   std::shared_ptr<PyScenario> scenario() const { return scenario_; }
 
+  /// f(session) under the lock, the GIL released, for python/sensor_bindings.cpp.
+  void with_session(const std::function<void(hn::engine::SimulationSession&)>& f) {
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    usable_check();
+    session_->sense();
+    f(*session_);
+  }
+
  private:
   // Closed: nothing works. Failed: the run's records and reset() still do.
   void open_check() const {
@@ -681,14 +699,22 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
 
   m.def(
       "load_scenario",
-      [](const py::object& path, const std::optional<py::dict>& overrides) {
-        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+      [](const py::object& path, const std::optional<py::dict>& overrides, const std::optional<std::string>& text,
+         const std::string& name) {
+        if (path.is_none() == !text.has_value()) throw py::type_error("load_scenario takes a path or text=, not both");
         const auto o = to_overrides(overrides);
+        if (text) {
+          py::gil_scoped_release nogil;
+          return load_text(*text, name, o);
+        }
+        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
         py::gil_scoped_release nogil;
         return load(p, o);
       },
-      py::arg("path"), py::arg("overrides") = py::none(),
-      "Loads a scenario file with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
+      py::arg("path") = py::none(), py::arg("overrides") = py::none(), py::kw_only(), py::arg("text") = py::none(),
+      py::arg("name") = "<text>",
+      "Loads a scenario file, or YAML text given as text= (its errors then say name:line:col, \"<text>\" unless "
+      "name= is given), with the strict checks of `hybridnav validate --schema-only`. overrides maps key paths to "
       "YAML text, as `--set` (e.g. {\"timing.duration_s\": \"20\"}). Raises ScenarioError.");
 
   m.def(
@@ -761,4 +787,8 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       .def_property_readonly("control_period_s", &PySimulation::control_period_s)
       .def_property_readonly("mode", &PySimulation::mode, "\"physics\" or \"kinematic\" (always the sampled loop).")
       .def_property_readonly("scenario", &PySimulation::scenario);
+
+  hn::python::register_sensor_bindings(m, m.attr("Simulation"), [](py::handle self, const auto& f) {
+    self.cast<PySimulation&>().with_session(f);
+  });
 }
