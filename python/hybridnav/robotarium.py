@@ -26,7 +26,6 @@ docs/robotarium.md says what differs between the modes.
 
 import math
 import os
-import tempfile
 import time
 import warnings
 
@@ -95,7 +94,7 @@ class Robotarium:
     _RPS_KEYS = ("number_of_robots", "show_figure", "initial_conditions", "use_distance_sensors", "obstacles",
                  "sim_in_real_time", "skip_initialization", "show_arena_boundaries", "show_robot_patches",
                  "show_distance_endpoints", "show_distance_rays", "show_obstacles")
-    _OWN_KEYS = ("mode", "scenario", "seed", "out", "force")
+    _OWN_KEYS = ("mode", "scenario", "seed", "out", "force", "physical_obstacles")
 
     def __init__(self, **kwargs):
         unknown = sorted(set(kwargs) - set(self._RPS_KEYS) - set(self._OWN_KEYS))
@@ -118,6 +117,7 @@ class Robotarium:
         self.seed = kwargs.get("seed", None)
         self._out = kwargs.get("out", None)
         self._force = bool(kwargs.get("force", False))
+        self._physical_obstacles = bool(kwargs.get("physical_obstacles", False))
 
         assert isinstance(number_of_robots, int), f"NumberOfRobots must be an integer. Received type {type(number_of_robots).__name__}."
         assert isinstance(show_figure, bool), f"ShowFigure must be a boolean. Received type {type(show_figure).__name__}."
@@ -162,9 +162,6 @@ class Robotarium:
         self._gyros = np.zeros((3, N))
         self._initial_encoders = np.zeros((2, N))
         self._encoders = np.zeros((2, N))
-        self._encoder_counts_true = np.zeros((2, N))  # physics, kinematic: since the last reading
-        self._encoder_variance = np.zeros((2, N))     # of the counting noise, counts^2 / ENCODER_NOISE_STD^2
-        self._sensed = 0                              # the step the sensors were last computed for
         self._pairs = np.triu_indices(N, 1)
         self._leds = np.zeros((3, N))
         self._distance_sensors_enabled = use_distance_sensors
@@ -175,7 +172,6 @@ class Robotarium:
         self._iteration = 0
         self._max_steps = _step_limit()
         self._closed = False
-        self._rng = np.random.default_rng(self.seed if self.seed is not None else 1)  # sensors outside robotarium mode
         self.initializing = True
 
         start = initial_conditions.copy() if skip_initialization else initial_poses.astype(float)
@@ -279,12 +275,7 @@ class Robotarium:
             self._euler_step()
             self._sense_as_rps()
         else:
-            before = self._measured_velocities
             self._observe(self._sim.step_unicycle(self._velocities[0], self._velocities[1]))
-            self._velocities_old = before
-            counts = self._encoder_counts(self._wheel_speeds)
-            self._encoder_counts_true += counts
-            self._encoder_variance += np.maximum(np.abs(counts), 1.0)
         if self._figure is not None:
             self._figure.draw()
         if self._sim_in_real_time:
@@ -333,37 +324,36 @@ class Robotarium:
 
     def get_distances(self):
         """The 7 range sensors of every robot (7 x N, m; -1: nothing in range or a dropout)."""
-        self._refresh()
+        if self._sim is not None and self._distance_sensors_enabled:
+            return self._sim_distances().copy()
         return self._distances.copy()
 
     def get_distance_endpoints(self):
         """Where each range reading ends (2 x 7 x N, m; NaN without a reading)."""
-        self._refresh()
+        if self._sim is not None and self._distance_sensors_enabled:
+            return self._endpoints(self._sim_distances())
         return self._distance_endpoints.copy()
 
     def get_accelerations(self):
         """The IMU's accelerometer (3 x N, m/s^2, gravity included)."""
-        self._refresh()
-        return self._accelerations.copy()
+        return self._sim.get_accelerations() if self._sim is not None else self._accelerations.copy()
 
     def get_orientations(self):
         """The IMU's heading (N, degrees in [0, 360))."""
-        self._refresh()
-        return self._orientations.copy()
+        return self._sim.get_orientations() if self._sim is not None else self._orientations.copy()
 
     def get_magnetic_fields(self):
         """The magnetometer (3 x N, uT)."""
-        self._refresh()
-        return self._magnetic_fields.copy()
+        return self._sim.get_magnetic_fields() if self._sim is not None else self._magnetic_fields.copy()
 
     def get_gyros(self):
         """The gyroscope (3 x N, rad/s)."""
-        self._refresh()
-        return self._gyros.copy()
+        return self._sim.get_gyros() if self._sim is not None else self._gyros.copy()
 
     def get_encoders(self):
         """Wheel encoder counts since the start (2 x N: left, right)."""
-        self._refresh()
+        if self._sim is not None:
+            return self._sim.get_encoders()
         return np.int32(self._encoders) - np.int32(self._initial_encoders)
 
     # ---- hybridnav's additions -------------------------------------------------------------------
@@ -472,7 +462,7 @@ class Robotarium:
     def _sense_as_rps(self):
         n = self.number_of_robots
         if self._distance_sensors_enabled:
-            self._distances = self._range_readings(self._poses, np.random)
+            self._distances = self._range_readings(self._poses)
             self._distance_endpoints = self._endpoints(self._distances)
         # rps draws the encoders' 2N normals, then 3N for each of the accelerometer, gyroscope and
         # magnetometer and N for the heading, one after another: one call gives the same numbers.
@@ -487,30 +477,6 @@ class Robotarium:
         self._magnetic_fields = self._magnetic(self._poses[2]) + \
             self.MAGNETOMETER_NOISE_STDS.reshape(3, 1) * z[8 * n:11 * n].reshape(3, n)
         self._orientations = np.mod(self._poses[2] * (180.0 / np.pi) + self.ORIENTATION_NOISE_STD * z[11 * n:], 360.0)
-
-    # physics and kinematic modes: the sensors from the simulated state, with the run's own stream,
-    # computed when first read in a step (the encoders count every step).
-    def _refresh(self):
-        if self.mode == "robotarium" or self._sensed == self._iteration:
-            return
-        self._sensed = self._iteration
-        n = self.number_of_robots
-        g = self._rng
-        if self._distance_sensors_enabled:
-            self._distances = self._range_readings(self._true_poses, g)
-            self._distance_endpoints = self._endpoints(self._distances)
-        # The noise of every step since the last reading at once (a sum of independent normals).
-        self._encoders += np.round(self._encoder_counts_true + self.ENCODER_NOISE_STD * np.sqrt(self._encoder_variance)
-                                   * g.standard_normal((2, n)))
-        self._encoder_counts_true[:] = 0.0
-        self._encoder_variance[:] = 0.0
-        self._accelerations = self._imu_accelerations(self._measured_velocities, self._velocities_old) + \
-            self.ACCELEROMETER_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
-        self._gyros = self.GYRO_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
-        self._gyros[2] += self._measured_velocities[1]
-        theta = self._true_poses[2, :]
-        self._magnetic_fields = self._magnetic(theta) + self.MAGNETOMETER_NOISE_STDS.reshape(3, 1) * g.standard_normal((3, n))
-        self._orientations = np.mod(theta * (180.0 / np.pi) + self.ORIENTATION_NOISE_STD * g.standard_normal(n), 360.0)
 
     def _encoder_counts(self, wheel_radps):
         """Counts over one TIME_STEP at these wheel speeds (2 x N rad/s), before noise."""
@@ -535,68 +501,42 @@ class Robotarium:
         m[2] = self.MAGNETOMETER_Z_AVG
         return m
 
-    def _range_readings(self, poses, g):
-        """The 7 x N range readings at these poses: the nearest line-segment obstacle or robot
-        circle (diameter ROBOT_DIAMETER, CENTER_OFFSET ahead) along each ray, then rps's mixture of
-        dropouts, outliers and proportional Gaussian error drawn from g (numpy's global generator
-        in robotarium mode, in rps's order)."""
+    def _sim_distances(self):
+        """Physics and kinematic modes: the Simulation's range sensors (physics: Bullet rays against
+        the robots, the arena walls and, with physical_obstacles, the segments), unless obstacles
+        are given for the sensors only (rps's meaning, the default): then rps's geometry at the
+        true poses (the segments and the robots) with rps's noise from the run's own generator.
+        Computed once per step."""
+        if self._physical_obstacles or self.obstacles is None or self.obstacles.size == 0:
+            return self._sim.get_distances()
+        if getattr(self, "_range_step", None) != self._iteration:
+            if not hasattr(self, "_range_rng"):
+                self._range_rng = np.random.default_rng([self.seed if self.seed is not None else 1, 21])
+            self._range_cache = self._range_readings(self._true_poses, self._range_rng)
+            self._range_step = self._iteration
+        return self._range_cache
+
+    def _range_readings(self, poses, g=np.random):
+        """rps's 7 x N range readings at these poses: the true distances of rps's geometry
+        (hybridnav.robotarium_range_geometry: the line-segment obstacles and the other robots'
+        discs), then rps's mixture of dropouts, outliers and proportional Gaussian error drawn
+        from numpy's global generator in rps's order (robot by robot, sensor by sensor, hits only)."""
         n = self.number_of_robots
         rng = self.DISTANCE_SENSOR_RANGE
-        c, s = np.cos(poses[2, :]), np.sin(poses[2, :])
-        centres = poses[:2, :] + self.CENTER_OFFSET * np.vstack([c, s])
-        nearest = self._ray_distances(centres, poses[2, :])
-        out = np.zeros((7, n))
-        uniform = g.uniform if hasattr(g, "uniform") else None
+        obstacles = self.obstacles if self.obstacles is not None and self.obstacles.size > 0 else None
+        nearest = _hybridnav.robotarium_range_geometry(poses, obstacles)
+        out = np.full((7, n), -1.0)
         for i in range(n):
             for j in range(7):
                 d = nearest[j, i]
                 if d < rng:
-                    if _rand(g) < self.DISTANCE_SENSOR_DROPOUT_PROB:
+                    if g.random() < self.DISTANCE_SENSOR_DROPOUT_PROB:
                         out[j, i] = -1
-                    elif _rand(g) < self.DISTANCE_SENSOR_OUTLIER_PROB:
-                        out[j, i] = uniform(0, rng)
+                    elif g.random() < self.DISTANCE_SENSOR_OUTLIER_PROB:
+                        out[j, i] = g.uniform(0, rng)
                     else:
-                        out[j, i] = np.clip(d + self.DISTANCE_SENSOR_ERROR * d * _randn(g), 0, rng)
-                else:
-                    out[j, i] = -1
+                        out[j, i] = np.clip(d + self.DISTANCE_SENSOR_ERROR * d * g.standard_normal(), 0, rng)
         return out
-
-    def _ray_distances(self, centres, headings):
-        """The true distance (m, at most DISTANCE_SENSOR_RANGE) along every ray (7 x N)."""
-        n = self.number_of_robots
-        o = self.DISTANCE_SENSORS_ORIENTATION
-        rng = self.DISTANCE_SENSOR_RANGE
-        result = np.full((7, n), rng)
-        segments = self.obstacles if self.obstacles is not None and self.obstacles.size > 0 else np.zeros((0, 2, 2))
-        radius = self.ROBOT_DIAMETER / 2
-        for i in range(n):
-            c, s = np.cos(headings[i]), np.sin(headings[i])
-            starts = np.vstack([c * o[0] - s * o[1], s * o[0] + c * o[1]]).T + centres[:, i]
-            dirs = np.vstack([np.cos(headings[i] + o[2]), np.sin(headings[i] + o[2])]).T  # unit
-            rays = rng * dirs
-            for k in range(segments.shape[0]):
-                a, e = segments[k, 0, :], segments[k, 1, :]
-                seg = e - a
-                cross = rays[:, 0] * seg[1] - rays[:, 1] * seg[0]
-                rel = a - starts
-                ok = np.abs(cross) >= 1e-10
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    t = (rel[:, 0] * seg[1] - rel[:, 1] * seg[0]) / cross
-                    u = (rel[:, 0] * rays[:, 1] - rel[:, 1] * rays[:, 0]) / cross
-                hit = ok & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
-                result[hit, i] = np.minimum(result[hit, i], np.linalg.norm(t[hit, None] * rays[hit], axis=1))
-            for m in range(n):
-                if m == i:
-                    continue
-                to = centres[:, m] - starts
-                along = to @ dirs.T if False else np.sum(to * dirs, axis=1)
-                inside = (along >= 0) & (along <= rng)
-                perp = np.linalg.norm(starts + along[:, None] * dirs - centres[:, m], axis=1)
-                inside &= perp <= radius
-                d = along - np.sqrt(np.maximum(radius ** 2 - perp ** 2, 0.0))
-                inside &= d >= 0
-                result[inside, i] = np.minimum(result[inside, i], d[inside])
-        return result
 
     def _endpoints(self, distances):
         n = self.number_of_robots
@@ -613,55 +553,50 @@ class Robotarium:
 
     # physics and kinematic modes: the Simulation underneath.
     def _make_simulation(self, start, scenario):
+        """The Simulation of these start poses (3 x N), of the scenario's world when one is given:
+        its robots are the script's (P 0.025 m ahead of the axle, the Robotarium's collision
+        centre), commanded from Python (controller.type external), the obstacles its segments."""
         n = self.number_of_robots
-        lookahead = self.COLLISION_OFFSET  # P is the Robotarium's collision centre
-        # The pair threshold is rps's 0.135 m unless robots start closer (rps only counts that).
+        lookahead = self.COLLISION_OFFSET
         px = start[0] + lookahead * np.cos(start[2])
         py = start[1] + lookahead * np.sin(start[2])
+        # The pair threshold is rps's 0.135 m unless robots start closer (rps only counts that).
         radius = self.COLLISION_DIAMETER / 2
         if n > 1:
             i, j = self._pairs
             radius = min(radius, 0.49 * float(np.min(np.hypot(px[i] - px[j], py[i] - py[j]))))
-        robots = ", ".join(
-            f"{{x_m: {start[0, i] + lookahead * math.cos(start[2, i])!r}, "
-            f"y_m: {start[1, i] + lookahead * math.sin(start[2, i])!r}, theta_rad: {float(start[2, i])!r}, "
-            f"lookahead_m: {lookahead!r}, collision_radius_m: {max(radius, 1e-6)!r}}}"
-            for i in range(n))
-        # Python drives the robots: each robot's own start is its (unused) target.
-        patrol = ", ".join(
-            f"{{robots: [{i + 1}], polynomials: [\"x - ({start[0, i] + lookahead * math.cos(start[2, i])!r})\", "
-            f"\"y - ({start[1, i] + lookahead * math.sin(start[2, i])!r})\"]}}" for i in range(n))
-        b = self.BOUNDARIES
+        robots = ", ".join(f"{{x_m: {float(px[i])!r}, y_m: {float(py[i])!r}, theta_rad: {float(start[2, i])!r}, "
+                           f"lookahead_m: {lookahead!r}, collision_radius_m: {max(radius, 1e-6)!r}}}" for i in range(n))
+        segments = ""
+        if self.obstacles is not None and self.obstacles.size > 0:
+            segments = ", ".join(f"{{from_m: [{float(a[0])!r}, {float(a[1])!r}], to_m: [{float(e[0])!r}, {float(e[1])!r}]}}"
+                                 for a, e in self.obstacles)
         overrides = {
             "robots": f"[{robots}]",
+            "controller": "{type: external}",
             "timing.control_period_s": repr(self.TIME_STEP),
             "kinematic.model": "unicycle",
             "kinematic.integrator": "sampled",
         }
-        base = ("version: 1\nname: robotarium\ndescription: a Robotarium script (hybridnav.robotarium)\n"
-                f"arena: {{x_min_m: {b[0]!r}, x_max_m: {b[1]!r}, y_min_m: {b[2]!r}, y_max_m: {b[3]!r}}}\n"
-                "timing: {duration_s: 86400}\n")
+        if segments and self._physical_obstacles:
+            overrides["segments"] = f"[{segments}]"
         if scenario is None:
-            text = base + f"robots: [{robots}]\npatrol: [{patrol}]\n"
-            path = None
-        elif isinstance(scenario, (str, os.PathLike)) and os.path.exists(os.fspath(scenario)):
-            path, text = os.fspath(scenario), None
-        elif isinstance(scenario, str):
-            text, path = scenario, None
+            b = self.BOUNDARIES
+            text = ("version: 1\nname: robotarium\ndescription: a Robotarium script (hybridnav.robotarium)\n"
+                    f"arena: {{x_min_m: {b[0]!r}, x_max_m: {b[1]!r}, y_min_m: {b[2]!r}, y_max_m: {b[3]!r}}}\n"
+                    "timing: {duration_s: 86400}\n"
+                    f"robots: [{robots}]\n")
+            loaded = _hybridnav.load_scenario(text=text, name="<robotarium>", overrides=overrides)
         else:
-            raise TypeError("scenario must be a path to a scenario file or YAML text")
-        if path is None:
-            handle, path = tempfile.mkstemp(prefix="robotarium-", suffix=".yaml")
-            with os.fdopen(handle, "w") as f:
-                f.write(text)
-            self._scenario_file = path
-        if scenario is not None:
-            # The script's robots and the Robotarium's tick replace the scenario's.
-            overrides["patrol"] = f"[{patrol}]"
-            overrides["formation"] = "[]"
-            overrides["controller"] = "{type: hybrid}"  # Python commands the robots; the scenario's controller is unused
-            overrides.setdefault("timing.duration_s", "86400")
-        loaded = _hybridnav.load_scenario(path, overrides=overrides)
+            # The script's robots, tick and commands replace the scenario's; the rest is its world.
+            overrides.update({"patrol": "[]", "formation": "[]", "timing.duration_s": "86400"})
+            if isinstance(scenario, os.PathLike) or (isinstance(scenario, str) and "\n" not in scenario
+                                                     and os.path.exists(scenario)):
+                loaded = _hybridnav.load_scenario(os.fspath(scenario), overrides=overrides)
+            elif isinstance(scenario, str):
+                loaded = _hybridnav.load_scenario(text=scenario, name="<scenario>", overrides=overrides)
+            else:
+                raise TypeError("scenario must be a path to a scenario file or YAML text")
         return _hybridnav.Simulation(loaded, mode=self.mode, seed=self.seed)
 
     def _observe(self, obs):
@@ -677,8 +612,6 @@ class Robotarium:
         t[:2] = obs["axles"].T
         t[2] = obs["headings"]
         self._true_poses = t  # heading not wrapped: only its cos and sin are used
-        self._wheel_speeds = obs["wheel_speeds"].T
-        self._measured_velocities = obs["velocities"].T
         if not self.initializing:
             self._log.append(self._poses.copy())
 
@@ -693,14 +626,6 @@ class Robotarium:
     def pose_history(self):
         """The poses after every step since the initialization ended (steps x 3 x N)."""
         return np.array(self._log).reshape(-1, 3, self.number_of_robots)
-
-
-def _rand(g):
-    return g.rand() if hasattr(g, "rand") else g.random()
-
-
-def _randn(g):
-    return g.randn() if hasattr(g, "randn") else g.standard_normal()
 
 
 def _metres(value):

@@ -120,17 +120,31 @@ def test_initialization_drive_with_hybridnav_s_own_tools(capsys):
     assert r.errors == {}
 
 
-def test_range_sensors_see_segments_and_robots():
+@pytest.mark.parametrize("mode,physical", [("robotarium", False), ("physics", False), ("physics", True),
+                                           ("kinematic", False)])
+def test_range_sensors_see_segments(mode, physical):
     wall = np.array([[[0.0, -1.0], [0.0, 1.0]]])
-    r = make(use_distance_sensors=True, obstacles=wall, initial_conditions=np.array([[-0.5, 0.9], [0.0, 0.9], [0.0, 0.0]]))
+    r = make(mode=mode, use_distance_sensors=True, obstacles=wall, physical_obstacles=physical,
+             initial_conditions=np.array([[-0.5, 0.9], [0.0, 0.9], [0.0, 0.0]]))
     hits = []
     for _ in range(40):
         step(r, [0.0, 0.0], [0.0, 0.0])
         hits.append(r.get_distances()[3, 0])  # robot 1's front sensor, 0.05 m ahead of its centre
+    assert r.get_distance_endpoints().shape == (2, 7, 2)
     hits = np.array(hits)
     good = hits[hits >= 0]
-    true = 0.5 - r.CENTER_OFFSET - 0.05
+    true = 0.5 - r.CENTER_OFFSET - 0.05 - (0.005 if physical else 0.0)  # a physical segment is 0.01 m thick
     assert len(good) > 30 and abs(np.median(good) - true) < 0.02
+
+
+def test_physical_obstacles_stop_the_robots():
+    wall = np.array([[[0.0, -1.0], [0.0, 1.0]]])
+    for physical, passes in ((True, False), (False, True)):
+        r = make(mode="physics", obstacles=wall, physical_obstacles=physical,
+                 initial_conditions=np.array([[-0.3, 0.9], [0.0, 0.9], [0.0, 0.0]]))
+        for _ in range(150):
+            x = step(r, [0.15, 0.0], [0.0, 0.0])
+        assert (x[0, 0] > 0.1) == passes, x[:, 0]
 
 
 def test_step_limit(monkeypatch):
