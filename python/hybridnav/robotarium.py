@@ -15,7 +15,10 @@ and messages, and these of hybridnav:
   ``"robotarium"``: forward Euler exactly as rps steps it, sensors and random draws included, so a
   script gives rps's poses.
 - ``scenario=``: a scenario file or YAML text whose noise, delay, ground, calibration errors, pushes
-  and obstacles apply (physics and kinematic modes); its robots are replaced by the script's.
+  and obstacles apply (physics and kinematic modes); its robots are replaced by the script's,
+  commanded from Python (``controller.type: external``).
+- ``physical_obstacles=True``: rps's line-segment ``obstacles`` are also walls of the Bullet world
+  (by default they are seen by the range sensors only, as in rps).
 - ``seed=``: the run's seed (hybridnav's noise streams and the sensors' noise outside robotarium
   mode; numpy's global generator is never touched).
 - ``out=``: a run folder written at ``debug()`` (or when the object is closed), as ``hybridnav run``
