@@ -27,13 +27,20 @@ constexpr double kS8 = 0.38268343236508978178;
 // The 8 face normals n_k = (cos(k pi/4 + pi/8), sin(k pi/4 + pi/8)).
 constexpr double kFaceX[kSpeedFaces] = {kC8, kS8, -kS8, -kC8, -kC8, -kS8, kS8, kC8};
 constexpr double kFaceY[kSpeedFaces] = {kS8, kC8, kC8, kS8, -kS8, -kC8, -kC8, -kS8};
+// rps's normals (cos(k pi/4), sin(k pi/4)), its diagonals written as 1/np.sqrt(2).
+constexpr double kH = 1.0 / std::numbers::sqrt2;
+constexpr double kAxisFaceX[kSpeedFaces] = {1.0, kH, 0.0, -kH, -1.0, -kH, 0.0, kH};
+constexpr double kAxisFaceY[kSpeedFaces] = {0.0, kH, 1.0, kH, 0.0, -kH, -1.0, -kH};
+
+const double* face_x(SpeedOctagon o) { return o == SpeedOctagon::FacesOnAxes ? kAxisFaceX : kFaceX; }
+const double* face_y(SpeedOctagon o) { return o == SpeedOctagon::FacesOnAxes ? kAxisFaceY : kFaceY; }
 
 }  // namespace
 
-void speed_face_normal(std::size_t k, double& nx, double& ny) {
+void speed_face_normal(std::size_t k, double& nx, double& ny, SpeedOctagon octagon) {
   if (k >= kSpeedFaces) throw std::invalid_argument("speed_face_normal: face index out of range");
-  nx = kFaceX[k];
-  ny = kFaceY[k];
+  nx = face_x(octagon)[k];
+  ny = face_y(octagon)[k];
 }
 
 double speed_face_offset(const BarrierCertificateSettings& settings) {
@@ -43,15 +50,17 @@ double speed_face_offset(const BarrierCertificateSettings& settings) {
 namespace {
 
 // max_k n_k . v: the octagon's gauge times its face offset.
-double max_face_product(double vx, double vy) {
+double max_face_product(SpeedOctagon o, double vx, double vy) {
+  const double* fx = face_x(o);
+  const double* fy = face_y(o);
   double m = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < kSpeedFaces; ++k) m = std::max(m, kFaceX[k] * vx + kFaceY[k] * vy);
+  for (std::size_t k = 0; k < kSpeedFaces; ++k) m = std::max(m, fx[k] * vx + fy[k] * vy);
   return m;
 }
 
-void clamp_robots(double offset, std::span<double> u) {
+void clamp_robots(SpeedOctagon o, double offset, std::span<double> u) {
   for (std::size_t i = 0; 2 * i + 1 < u.size(); ++i) {
-    const double m = max_face_product(u[2 * i], u[2 * i + 1]);
+    const double m = max_face_product(o, u[2 * i], u[2 * i + 1]);
     if (m > offset) {
       const double s = offset / m;
       u[2 * i] *= s;
@@ -71,7 +80,7 @@ bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 }  // namespace
 
 void clamp_to_speed_limit(const BarrierCertificateSettings& settings, std::span<double> u) {
-  clamp_robots(speed_face_offset(settings), u);
+  clamp_robots(settings.octagon, speed_face_offset(settings), u);
 }
 
 BarrierCertificateWorkspace::BarrierCertificateWorkspace(std::size_t robots, std::size_t obstacles)
@@ -281,14 +290,16 @@ struct BarrierCertificateSolver {
   }
 
   BarrierCertificateResult run(const BarrierCertificateSettings& settings, std::span<const double> positions,
-                               std::span<const double> obstacle_values, std::span<const double> obstacle_gradients);
+                               std::span<const double> obstacle_values, std::span<const double> obstacle_gradients,
+                               std::span<const double> obstacle_gains);
 
   // Checks the data, copies u_nominal (so that u may alias it), runs, copies u out.
   BarrierCertificateResult solve(const BarrierCertificateSettings& settings, std::span<const double> positions,
                                  std::span<const double> u_nominal, std::span<const double> obstacle_values,
-                                 std::span<const double> obstacle_gradients, std::span<double> u) {
+                                 std::span<const double> obstacle_gradients, std::span<const double> obstacle_gains,
+                                 std::span<double> u) {
     if (!all_finite(positions) || !all_finite(u_nominal) || !all_finite(obstacle_values) ||
-        !all_finite(obstacle_gradients)) {
+        !all_finite(obstacle_gradients) || !all_finite(obstacle_gains)) {
       std::fill(u.begin(), u.end(), 0.0);
       ws.active_out_count_ = 0;
       ws.active_count_ = 0;
@@ -298,7 +309,7 @@ struct BarrierCertificateSolver {
       return r;
     }
     std::copy(u_nominal.begin(), u_nominal.end(), ws.u_nom_.begin());
-    const BarrierCertificateResult r = run(settings, positions, obstacle_values, obstacle_gradients);
+    const BarrierCertificateResult r = run(settings, positions, obstacle_values, obstacle_gradients, obstacle_gains);
     std::copy(ws.u_.begin(), ws.u_.end(), u.begin());
     return r;
   }
@@ -307,8 +318,11 @@ struct BarrierCertificateSolver {
 BarrierCertificateResult BarrierCertificateSolver::run(const BarrierCertificateSettings& settings,
                                                        std::span<const double> positions,
                                                        std::span<const double> obstacle_values,
-                                                       std::span<const double> obstacle_gradients) {
+                                                       std::span<const double> obstacle_gradients,
+                                                       std::span<const double> obstacle_gains) {
   BarrierCertificateResult result;
+  const double* face_nx = face_x(settings.octagon);
+  const double* face_ny = face_y(settings.octagon);
   const std::size_t N = ws.robots_;
   const std::size_t W = ws.obstacles_;
   const double gamma = settings.gamma;
@@ -358,7 +372,7 @@ BarrierCertificateResult BarrierCertificateSolver::run(const BarrierCertificateS
       const double s = obstacle_values[k];
       const double gx = obstacle_gradients[2 * k];
       const double gy = obstacle_gradients[2 * k + 1];
-      const double b = gamma * s * s * s;
+      const double b = (obstacle_gains.empty() ? gamma : obstacle_gains[w] * gamma) * s * s * s;
       const double norm = std::sqrt(gx * gx + gy * gy);
       if (b > norm * vmax * kPruneMargin) continue;
       if (!(norm > 0.0) || !std::isfinite(norm)) {
@@ -382,8 +396,8 @@ BarrierCertificateResult BarrierCertificateSolver::run(const BarrierCertificateS
       row.ra = static_cast<std::uint32_t>(i);
       row.rb = row.ra;
       row.pair = false;
-      row.ax = kFaceX[k];
-      row.ay = kFaceY[k];
+      row.ax = face_nx[k];
+      row.ay = face_ny[k];
       row.b = offset;
       row.norm = 1.0;
       row.index = barrier_speed_index(i, k, N, W);
@@ -478,7 +492,7 @@ BarrierCertificateResult BarrierCertificateSolver::run(const BarrierCertificateS
     }
     if (result.max_violation > tol) status = QpStatus::Inaccurate;  // reported, not hidden
   } else {
-    clamp_robots(offset, ws.u_);
+    clamp_robots(settings.octagon, offset, ws.u_);
     result.max_violation = max_violation(u);
   }
   if (!all_finite(ws.u_)) {  // not expected (steps are bounded by 1 / dependence_tolerance); never return NaN
@@ -501,17 +515,30 @@ BarrierCertificateResult barrier_certificate(const BarrierCertificateSettings& s
                                              std::span<const double> obstacle_values,
                                              std::span<const double> obstacle_gradients,
                                              BarrierCertificateWorkspace& workspace, std::span<double> u) {
+  return barrier_certificate(settings, positions, u_nominal, obstacle_values, obstacle_gradients, {}, workspace, u);
+}
+
+BarrierCertificateResult barrier_certificate(const BarrierCertificateSettings& settings,
+                                             std::span<const double> positions, std::span<const double> u_nominal,
+                                             std::span<const double> obstacle_values,
+                                             std::span<const double> obstacle_gradients,
+                                             std::span<const double> obstacle_gains,
+                                             BarrierCertificateWorkspace& workspace, std::span<double> u) {
   const std::size_t N = workspace.robots();
   const std::size_t W = workspace.obstacles();
   if (positions.size() != 2 * N || u_nominal.size() != 2 * N || u.size() != 2 * N ||
-      obstacle_values.size() != N * W || obstacle_gradients.size() != 2 * N * W)
+      obstacle_values.size() != N * W || obstacle_gradients.size() != 2 * N * W ||
+      (!obstacle_gains.empty() && obstacle_gains.size() != W))
     throw std::invalid_argument("barrier_certificate: span sizes do not match the workspace");
+  for (double c : obstacle_gains) {
+    if (!positive_finite(c)) throw std::invalid_argument("barrier_certificate: an obstacle gain is not positive");
+  }
   if (!positive_finite(settings.gamma) || !positive_finite(settings.max_speed_mps) ||
       !std::isfinite(settings.safety_radius_m) || settings.safety_radius_m < 0.0 ||
       !positive_finite(settings.tolerance) || !positive_finite(settings.dependence_tolerance))
     throw std::invalid_argument("barrier_certificate: invalid settings");
   BarrierCertificateSolver solver{workspace, 2 * N};
-  return solver.solve(settings, positions, u_nominal, obstacle_values, obstacle_gradients, u);
+  return solver.solve(settings, positions, u_nominal, obstacle_values, obstacle_gradients, obstacle_gains, u);
 }
 
 }  // namespace hybridnav::controller

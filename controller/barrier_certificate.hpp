@@ -40,6 +40,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -57,11 +58,36 @@ enum class QpStatus {
 /// Printable name of a status ("solved", "infeasible", "iteration_limit", "invalid_input", "inaccurate").
 const char* to_string(QpStatus status);
 
+/// How the speed octagon sits: both are inscribed in the disc |u_i| <= v_max, with faces at
+/// distance v_max cos(pi/8); hybridnav's has its vertices on the axes and the diagonals, the
+/// Robotarium's (rps's create_si_barrier_certificate_with_boundary) its face normals there, the
+/// same octagon turned by 22.5 degrees.
+enum class SpeedOctagon {
+  VerticesOnAxes,  ///< normals (cos(k pi/4 + pi/8), sin(k pi/4 + pi/8)) (hybridnav)
+  FacesOnAxes,     ///< normals (cos(k pi/4), sin(k pi/4)) (rps)
+};
+
+/// Which steps turn the nominal into (v, w) around the QP (BarrierCertificateController;
+/// docs/baselines.md compares them). The solver itself does not read it.
+enum class BarrierPipeline {
+  Hybridnav,           ///< nominal scaled uniformly, barrier on P, (26), uniform output scaling
+  Robotarium,          ///< rps's si_barriers example: all at the axle midpoint, wheels thresholded
+  RobotariumUnicycle,  ///< rps's uni_barriers example: create_uni_barrier_certificate_with_boundary
+};
+
 /// Parameters of the barrier certificate and of its solver.
 struct BarrierCertificateSettings {
   double gamma{100.0};           ///< barrier gain (1/(m^4 s) for the pair barrier h in m^2)
   double safety_radius_m{0.15};  ///< r: pairs are kept at |x_i - x_j| >= r (m)
   double max_speed_mps{0.2};     ///< v_max: radius of the disc the speed octagon is inscribed in (m/s)
+  SpeedOctagon octagon{SpeedOctagon::VerticesOnAxes};
+  // The pipeline around the QP (read by BarrierCertificateController only):
+  BarrierPipeline pipeline{BarrierPipeline::Hybridnav};
+  double nominal_limit_mps{0.15};  ///< robotarium pipelines: each robot's nominal clipped to this norm (m/s)
+  /// robotarium pipelines: the boundary rows' rectangle is the arena grown by this (m); unset: 0.1
+  /// for robotarium (rps's example passes [-1.7, 1.7, -1.1, 1.1]), 0 for robotarium_unicycle.
+  std::optional<double> boundary_margin_m;
+  double projection_distance_m{0.03};  ///< robotarium_unicycle: the projection distance d (m)
   int max_iterations{0};         ///< add/drop steps per call; 0: 20 (2N) + 100
   double tolerance{1e-12};       ///< primal tolerance on unit-normalised rows (m/s), times max(1, |u_nom|_inf)
   double dependence_tolerance{1e-9};  ///< a unit row within this distance of the active rows' span counts as dependent
@@ -99,8 +125,9 @@ inline constexpr std::size_t barrier_constraint_count(std::size_t robots, std::s
   return barrier_pair_count(robots) + robots * obstacles + kSpeedFaces * robots;
 }
 
-/// The unit outward normal of speed face k (0..7): (cos(k pi/4 + pi/8), sin(k pi/4 + pi/8)).
-void speed_face_normal(std::size_t k, double& nx, double& ny);
+/// The unit outward normal of speed face k (0..7): (cos(k pi/4 + pi/8), sin(k pi/4 + pi/8)),
+/// or (cos(k pi/4), sin(k pi/4)) for SpeedOctagon::FacesOnAxes.
+void speed_face_normal(std::size_t k, double& nx, double& ny, SpeedOctagon octagon = SpeedOctagon::VerticesOnAxes);
 
 /// The right-hand side of every speed row, v_max cos(pi/8) (m/s).
 double speed_face_offset(const BarrierCertificateSettings& settings);
@@ -186,6 +213,15 @@ BarrierCertificateResult barrier_certificate(const BarrierCertificateSettings& s
                                              std::span<const double> positions, std::span<const double> u_nominal,
                                              std::span<const double> obstacle_values,
                                              std::span<const double> obstacle_gradients,
+                                             BarrierCertificateWorkspace& workspace, std::span<double> u);
+
+/// The same with a gain factor per obstacle row: grad s_w(x_i) . u_i >= -c_w gamma s_w(x_i)^3,
+/// obstacle_gains[w] = c_w > 0 (W values; the Robotarium's boundary rows have c = 0.4).
+BarrierCertificateResult barrier_certificate(const BarrierCertificateSettings& settings,
+                                             std::span<const double> positions, std::span<const double> u_nominal,
+                                             std::span<const double> obstacle_values,
+                                             std::span<const double> obstacle_gradients,
+                                             std::span<const double> obstacle_gains,
                                              BarrierCertificateWorkspace& workspace, std::span<double> u);
 
 }  // namespace hybridnav::controller

@@ -1,6 +1,7 @@
 #include "controller/baseline_controllers.hpp"
 
 #include "controller/controller_step.hpp"
+#include "controller/robotarium.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +17,14 @@ BaselineScratch::BaselineScratch(const NavigationModel& m)
       u_nominal(m.n),
       u_safe(m.n),
       qp(m.n_agents, m.obstacle_names.size()),
-      orca(m.n_agents, m.obstacle_names.size()) {}
+      orca(m.n_agents, m.obstacle_names.size()),
+      points(m.n),
+      walled_values(m.n_agents * (m.obstacle_names.size() + 4)),
+      walled_gradients(2 * m.n_agents * (m.obstacle_names.size() + 4)),
+      walled_gains(m.obstacle_names.size() + 4, 1.0),
+      walled_qp(m.n_agents, m.obstacle_names.size() + 4) {
+  for (std::size_t w = m.obstacle_names.size(); w < walled_gains.size(); ++w) walled_gains[w] = 0.4;
+}
 
 namespace {
 
@@ -92,11 +100,111 @@ std::unique_ptr<ControllerScratch> BaselineController::make_scratch() const {
   return std::make_unique<BaselineScratch>(*model_);
 }
 
+void BarrierCertificateController::step_robotarium(const ControllerObservation& obs, ControllerCommand& cmd,
+                                                   BaselineScratch& ws) const {
+  const NavigationModel& m = *model_;
+  const std::size_t N = m.n_agents;
+  const std::size_t W = m.obstacle_names.size();
+  const std::size_t WB = W + 4;
+  const bool unicycle_barrier = settings_.pipeline == BarrierPipeline::RobotariumUnicycle;
+  // rps's poses: the axle midpoints.
+  for (std::size_t i = 0; i < N; ++i) {
+    const double L = m.unicycle[i].lookahead_m, th = obs.headings[i];
+    ws.points[2 * i] = obs.positions[2 * i] - L * std::cos(th);
+    ws.points[2 * i + 1] = obs.positions[2 * i + 1] - L * std::sin(th);
+  }
+  // The position controller: task_gain (f_b + g chi(0)) at the poses, clipped per robot.
+  cmd.field = evaluate_field(m, ws.points, k0_, ws.field);
+  for (std::size_t i = 0; i < N; ++i) {
+    double& ux = ws.u_nominal[2 * i];
+    double& uy = ws.u_nominal[2 * i + 1];
+    ux = baseline_.task_gain * ws.field.h[2 * i];
+    uy = baseline_.task_gain * ws.field.h[2 * i + 1];
+    const double norm = std::sqrt(ux * ux + uy * uy);
+    if (norm > settings_.nominal_limit_mps) {
+      ux = settings_.nominal_limit_mps * ux / norm;
+      uy = settings_.nominal_limit_mps * uy / norm;
+    }
+  }
+  BarrierCertificateSettings qp = settings_;
+  qp.octagon = SpeedOctagon::FacesOnAxes;
+  const double d = settings_.projection_distance_m;
+  if (unicycle_barrier) {
+    // create_uni_barrier_certificate_with_boundary: si_to_uni first, then the barrier on the
+    // projected points c + d e(theta) with radius r + 2 d.
+    qp.safety_radius_m = settings_.safety_radius_m + 2.0 * d;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double th = obs.headings[i];
+      const UnicycleCommand u = robotarium_si_to_uni(ws.u_nominal[2 * i], ws.u_nominal[2 * i + 1], th,
+                                                     baseline_.si_to_uni_gain, baseline_.si_to_uni_angular_limit_rad_s);
+      point_velocity(u, th, d, ws.u_nominal[2 * i], ws.u_nominal[2 * i + 1]);
+      ws.points[2 * i] += d * std::cos(th);
+      ws.points[2 * i + 1] += d * std::sin(th);
+    }
+  }
+  SafetyStatus status = SafetyStatus::Solved;
+  if (N < 2) {
+    std::copy(ws.u_nominal.begin(), ws.u_nominal.end(), ws.u_safe.begin());  // rps returns dxi as is
+  } else {
+    obstacle_data(m, ws.points, ws);
+    const double margin = settings_.boundary_margin_m.value_or(unicycle_barrier ? 0.0 : 0.1);
+    const double half = qp.safety_radius_m / 2.0;
+    const double x_min = arena_.x_min_m - margin, x_max = arena_.x_max_m + margin;
+    const double y_min = arena_.y_min_m - margin, y_max = arena_.y_max_m + margin;
+    for (std::size_t i = 0; i < N; ++i) {
+      for (std::size_t w = 0; w < W; ++w) {
+        ws.walled_values[i * WB + w] = ws.obstacle_values[i * W + w];
+        ws.walled_gradients[2 * (i * WB + w)] = ws.obstacle_gradients[2 * (i * W + w)];
+        ws.walled_gradients[2 * (i * WB + w) + 1] = ws.obstacle_gradients[2 * (i * W + w) + 1];
+      }
+      const double x = ws.points[2 * i], y = ws.points[2 * i + 1];
+      // The walls +y, -y, +x, -x as rows grad s . u >= -0.4 gamma s^3.
+      const double s[4] = {y_max - half - y, y - y_min - half, x_max - half - x, x - x_min - half};
+      const double g[4][2] = {{0.0, -1.0}, {0.0, 1.0}, {-1.0, 0.0}, {1.0, 0.0}};
+      for (std::size_t k = 0; k < 4; ++k) {
+        const std::size_t row = i * WB + W + k;
+        ws.walled_values[row] = s[k];
+        ws.walled_gradients[2 * row] = g[k][0];
+        ws.walled_gradients[2 * row + 1] = g[k][1];
+      }
+    }
+    const BarrierCertificateResult r = barrier_certificate(qp, ws.points, ws.u_nominal, ws.walled_values,
+                                                           ws.walled_gradients, ws.walled_gains, ws.walled_qp, ws.u_safe);
+    cmd.active_constraints = r.active_constraints;
+    cmd.solver_iterations = static_cast<std::uint32_t>(r.iterations);
+    switch (r.status) {
+      case QpStatus::Solved: break;
+      case QpStatus::Infeasible: status = SafetyStatus::Infeasible; break;
+      default: status = SafetyStatus::Failed; break;
+    }
+    if (status != SafetyStatus::Solved) std::fill(ws.u_safe.begin(), ws.u_safe.end(), 0.0);  // rps: zero on failure
+  }
+  cmd.safety = status;
+  double max_speed = 0.0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const double th = obs.headings[i];
+    const double ux = ws.u_safe[2 * i], uy = ws.u_safe[2 * i + 1];
+    const UnicycleCommand u = unicycle_barrier ? feedback_linearize(ux, uy, th, d)
+                                               : robotarium_si_to_uni(ux, uy, th, baseline_.si_to_uni_gain,
+                                                                      baseline_.si_to_uni_angular_limit_rad_s);
+    cmd.unicycle[i] = robotarium_threshold(u);
+    point_velocity(cmd.unicycle[i], th, m.unicycle[i].lookahead_m, cmd.u[2 * i], cmd.u[2 * i + 1]);
+    max_speed = std::max(max_speed, std::hypot(cmd.u[2 * i], cmd.u[2 * i + 1]));
+  }
+  cmd.log_scale = 0.0;
+  cmd.max_speed_mps = max_speed;
+}
+
 void BarrierCertificateController::step(const ControllerState&, const ControllerObservation& obs, ControllerState&,
                                         ControllerCommand& cmd, ControllerScratch& scratch) const {
   auto& ws = static_cast<BaselineScratch&>(scratch);
   const NavigationModel& m = *model_;
   reset_hybrid_fields(cmd);
+  if (settings_.pipeline != BarrierPipeline::Hybridnav) {
+    step_robotarium(obs, cmd, ws);
+    cmd.stalled = is_stalled(m, cmd.field, k0_, cmd.max_speed_mps);
+    return;
+  }
   nominal_velocity(m, baseline_, k0_, obs, ws, cmd);
   obstacle_data(m, obs.positions, ws);
   const BarrierCertificateResult r =

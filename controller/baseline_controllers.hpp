@@ -57,6 +57,15 @@ struct BaselineScratch : ControllerScratch {
   std::vector<double> u_nominal, u_safe;
   BarrierCertificateWorkspace qp;
   OrcaWorkspace orca;
+  // The robotarium pipelines: the points the barrier acts on, its rows for the scenario's
+  // obstacles and the 4 boundary walls (gain 1 and 0.4), its own QP workspace.
+  std::vector<double> points, walled_values, walled_gradients, walled_gains;
+  BarrierCertificateWorkspace walled_qp;
+};
+
+/// The rectangle the robotarium pipelines' boundary rows are built from: the scenario's arena (m).
+struct ArenaRectangle {
+  double x_min_m{-1.6}, x_max_m{1.6}, y_min_m{-1.0}, y_max_m{1.0};
 };
 
 /// What both baselines share: the model, the nominal's settings, k(0) and the scratch.
@@ -73,19 +82,34 @@ class BaselineController : public Controller {
   std::vector<double> k0_;  ///< the nominal's chi(0), and the patrol test of is_stalled
 };
 
-/// The Robotarium's barrier certificates: one QP a tick (controller/barrier_certificate.hpp).
+/// The Robotarium's barrier certificates: one QP a tick (controller/barrier_certificate.hpp),
+/// inside the pipeline settings.pipeline names (docs/baselines.md):
+///  - Hybridnav: the nominal above (uniform F), the QP on the points P with the scenario's
+///    obstacles and hybridnav's octagon, (26) (si_to_uni is refused by the scenario's checks: it
+///    maps a velocity of the axle midpoint, not of P), uniform scaling down to s vmax_i, s wmax_i.
+///  - Robotarium, as rps's si_barriers example with a position controller: at the axle midpoints
+///    c_i = P_i - L_i e(theta_i) (rps's poses), u_nom,i = task_gain (f_b + g chi(0))(c) clipped per
+///    robot to nominal_limit_mps; the QP on c with rps's octagon and the boundary rows
+///    u_y <= 0.4 gamma (y_max + m - r/2 - y)^3 (and the 3 others; m = boundary_margin_m) besides
+///    the scenario's obstacles; rps's si_to_uni at c; rps's wheel thresholding. With fewer than
+///    2 robots the nominal passes unfiltered, and a failed QP commands zero, as rps does.
+///  - RobotariumUnicycle, as rps's uni_barriers example: the same nominal mapped by si_to_uni,
+///    then create_uni_barrier_certificate_with_boundary: the QP on the points c + d e(theta) with
+///    radius r + 2 d (their velocities by (26) with lookahead d), back by (26)'s inverse, thresholded.
 class BarrierCertificateController final : public BaselineController {
  public:
   BarrierCertificateController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
-                               BarrierCertificateSettings settings)
-      : BaselineController(std::move(model), baseline), settings_(settings) {}
+                               BarrierCertificateSettings settings, ArenaRectangle arena = {})
+      : BaselineController(std::move(model), baseline), settings_(settings), arena_(arena) {}
   ControllerType type() const override { return ControllerType::BarrierCertificate; }
   ControllerState initial_state() const override { return {}; }
   void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
             ControllerCommand& command, ControllerScratch& scratch) const override;
 
  private:
+  void step_robotarium(const ControllerObservation& observation, ControllerCommand& command, BaselineScratch& ws) const;
   BarrierCertificateSettings settings_;
+  ArenaRectangle arena_;
 };
 
 /// ORCA: one LP per robot a tick (controller/orca.hpp); the state keeps the velocities it

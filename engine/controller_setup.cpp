@@ -84,8 +84,9 @@ std::shared_ptr<const controller::Controller> make_controller(const worlds::Scen
     case controller::ControllerType::Hybrid:
       return std::make_shared<const controller::HybridController>(std::move(model), scaling);
     case controller::ControllerType::BarrierCertificate:
-      return std::make_shared<const controller::BarrierCertificateController>(std::move(model), baseline,
-                                                                              c.barrier_certificate);
+      return std::make_shared<const controller::BarrierCertificateController>(
+          std::move(model), baseline, c.barrier_certificate,
+          controller::ArenaRectangle{s.arena.x_min_m, s.arena.x_max_m, s.arena.y_min_m, s.arena.y_max_m});
     case controller::ControllerType::Orca: {
       controller::OrcaControllerSettings o;
       o.lp.time_horizon_s = c.orca.time_horizon_s;

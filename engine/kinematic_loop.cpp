@@ -1,5 +1,6 @@
 #include "engine/kinematic_loop.hpp"
 
+#include "controller/robotarium.hpp"
 #include "controller/unicycle.hpp"
 #include "engine/controller_events.hpp"
 #include "engine/ode_integrators.hpp"
@@ -272,6 +273,7 @@ SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const Contro
       events_(events),
       metrics_(metrics),
       unicycle_(s.kinematic.model == worlds::KinematicSpec::Model::Unicycle),
+      robotarium_(unicycle_ && s.kinematic.integrator == worlds::KinematicSpec::Integrator::Robotarium),
       n_(controller_.model().n_agents),
       period_(s.timing.control_period_s),
       ticks_(static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period_ - 1e-9))),
@@ -283,6 +285,14 @@ SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const Contro
       x_(initial_positions(s)),
       theta_(initial_headings(s)),
       heading_out_(theta_) {
+  if (robotarium_) {
+    axle_.resize(2 * n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double L = s.robots[i].lookahead_m;
+      axle_[2 * i] = x_[2 * i] - L * std::cos(theta_[i]);
+      axle_[2 * i + 1] = x_[2 * i + 1] - L * std::sin(theta_[i]);
+    }
+  }
   for (double ts : s.snapshots.times_s) {
     const auto k = static_cast<std::uint64_t>(std::floor(ts / period_ + 1e-9));
     snapshot_ticks_.insert(std::min(k, ticks_));
@@ -356,8 +366,22 @@ void SampledKinematicRun::advance() {
   if (finished_) throw std::logic_error("SampledKinematicRun::advance after the final tick");
   if (!sensed_) throw std::logic_error("SampledKinematicRun::advance before sense_tick");
   if (decided_) tracker_.record(t_, cmd_, state_, metrics_, events_);
+  if (robotarium_) {
+    // rps thresholds the commands before it logs and applies them.
+    for (std::size_t i = 0; i < n_; ++i) {
+      cmd_.unicycle[i] = controller::robotarium_threshold(cmd_.unicycle[i]);
+      controller::point_velocity(cmd_.unicycle[i], theta_[i], s_.robots[i].lookahead_m, cmd_.u[2 * i], cmd_.u[2 * i + 1]);
+    }
+  }
   write_rows();
   for (std::size_t i = 0; i < n_; ++i) {
+    if (robotarium_) {
+      const double L = s_.robots[i].lookahead_m;
+      controller::robotarium_euler_step(axle_[2 * i], axle_[2 * i + 1], theta_[i], cmd_.unicycle[i], period_);
+      x_[2 * i] = axle_[2 * i] + L * std::cos(theta_[i]);
+      x_[2 * i + 1] = axle_[2 * i + 1] + L * std::sin(theta_[i]);
+      continue;
+    }
     if (!unicycle_) {
       const double ux = cmd_.u[2 * i], uy = cmd_.u[2 * i + 1];
       x_[2 * i] += ux * period_;
@@ -388,12 +412,24 @@ void SampledKinematicRun::advance() {
 
 void SampledKinematicRun::write_summary(RunSummary& summary) const {
   tracker_.write_summary(summary);
-  summary.kinematic_integrator = "sampled";
+  summary.kinematic_integrator = robotarium_ ? "robotarium" : "sampled";
   summary.control_ticks = ticks_;
+}
+
+void SampledKinematicRun::axle_position(std::size_t i, double& x, double& y) const {
+  if (robotarium_) {
+    x = axle_.at(2 * i);
+    y = axle_.at(2 * i + 1);
+    return;
+  }
+  const double L = s_.robots.at(i).lookahead_m;
+  x = x_[2 * i] - L * std::cos(headings()[i]);
+  y = x_[2 * i + 1] - L * std::sin(headings()[i]);
 }
 
 bool kinematic_loop_is_sampled(const worlds::Scenario& s, const ControllerSetup& setup) {
   return s.kinematic.integrator == worlds::KinematicSpec::Integrator::Sampled ||
+         s.kinematic.integrator == worlds::KinematicSpec::Integrator::Robotarium ||
          setup.controller->type() != controller::ControllerType::Hybrid;
 }
 

@@ -32,7 +32,10 @@ double run_kinematic_loop(const worlds::Scenario& scenario, const ControllerSetu
 ///   2. control: the scenario's controller at the true poses (decide), or a caller's command;
 ///   3. log: the controller's events, the trajectory rows at the output period and snapshot ticks;
 ///   4. move: exact motion over T (points straight at u; unicycles on arcs of constant (v, w),
-///      P ahead of the axle) (advance).
+///      P ahead of the axle) (advance). With kinematic.integrator: robotarium, unicycles move as the
+///      Robotarium simulator `rps` steps instead: (v, w) thresholded at its wheel limit (the command
+///      logged and applied), forward Euler of the axle midpoint (rps's pose) over T, heading
+///      wrapped to (-pi, pi] (controller/robotarium.hpp); P is lookahead_m ahead of that pose.
 /// Points have no heading: the controller sees the direction of travel of the last period.
 class SampledKinematicRun {
  public:
@@ -78,10 +81,15 @@ class SampledKinematicRun {
   /// direction of travel of the last period).
   std::span<const double> positions() const { return x_; }
   std::span<const double> headings() const { return unicycle_ ? theta_ : heading_out_; }
+  /// Whether unicycles step as rps does (kinematic.integrator: robotarium).
+  bool robotarium() const { return robotarium_; }
+  /// Robot i's axle midpoint (m, world frame): rps's pose; P - lookahead_m (cos, sin)(heading).
+  /// Under the robotarium integrator it is the integrated state itself (P is derived from it).
+  void axle_position(std::size_t robot, double& x_m, double& y_m) const;
   /// The command of this tick (after advance: the one applied over the last period).
   const controller::ControllerCommand& command() const { return cmd_; }
   const controller::ControllerState& controller_state() const { return state_; }
-  /// Fills safety (baselines), kinematic_integrator ("sampled") and control_ticks.
+  /// Fills safety (baselines), kinematic_integrator ("sampled" or "robotarium") and control_ticks.
   void write_summary(RunSummary& summary) const;
   /// Also writes a timeseries.csv row with every trajectory sample (nullptr: none; must outlive the run).
   void set_time_series(TimeSeriesLog* series) { series_ = series; }
@@ -94,6 +102,7 @@ class SampledKinematicRun {
   RunMetrics& metrics_;
   TimeSeriesLog* series_{nullptr};
   bool unicycle_{false};
+  bool robotarium_{false};
   std::size_t n_{0};
   double period_{0.0};
   std::uint64_t ticks_{0};
@@ -105,6 +114,7 @@ class SampledKinematicRun {
   controller::ControllerCommand cmd_;
   ControllerEvents tracker_;
   std::vector<double> x_, theta_, heading_out_;
+  std::vector<double> axle_;  ///< robotarium: the axle midpoints (rps's poses), integrated
   std::uint64_t tick_{0};
   double t_{0.0};
   bool sensed_{false}, decided_{false}, finished_{false};

@@ -126,7 +126,7 @@ class KinematicSimulation {
 /// A physics simulation that owns everything a run needs (the scenario, its controller, events,
 /// metrics, the trajectory rows of trajectory.csv in memory): what the Python module's Simulation
 /// wraps; in kinematic mode a KinematicSimulation instead, always the sampled loop (the scenario's
-/// kinematic.integrator becomes sampled). Any exception of the engine while stepping (RunAborted)
+/// kinematic.integrator becomes sampled unless it is robotarium). Any exception of the engine while stepping (RunAborted)
 /// leaves it failed() until reset().
 class SimulationSession {
  public:

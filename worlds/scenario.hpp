@@ -181,8 +181,11 @@ struct KinematicSpec {
   enum class Model { Point, Unicycle };
   /// Adaptive, FixedStep: the hybrid controller's flow integrated in continuous time with located
   /// jumps (the paper's Section 4). Sampled: any controller at the control period with a
-  /// zero-order hold, integrated exactly (the baselines always run sampled).
-  enum class Integrator { Adaptive, FixedStep, Sampled };
+  /// zero-order hold, integrated exactly (the baselines always run sampled). Robotarium: as
+  /// Sampled, but each tick steps as the Robotarium simulator (`rps`) does: wheels thresholded,
+  /// forward Euler of the axle midpoint, heading wrapped (controller/robotarium.hpp); unicycles at
+  /// a control period of 0.033 s only.
+  enum class Integrator { Adaptive, FixedStep, Sampled, Robotarium };
   Model model{Model::Point};
   Integrator integrator{Integrator::Adaptive};
   double rel_tol{1e-8};        ///< adaptive: relative error tolerance per step

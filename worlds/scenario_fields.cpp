@@ -371,7 +371,9 @@ const FieldTable<ControllerSpec>& controller_fields() {
                       "scaling F (1/s for point targets)"),
       choice_field<C, UnicycleMap>("unicycle_map", FIELD_REF(C, baseline.unicycle_map),
                                    "baselines: `feedback_linearization`: (26) with each robot's `lookahead_m`; "
-                                   "`si_to_uni`: the Robotarium's si_to_uni_dynamics"),
+                                   "`si_to_uni`: the Robotarium's si_to_uni_dynamics, a map of the axle midpoint's "
+                                   "velocity: refused where the safety filter acts on P (ORCA, the `hybridnav` barrier "
+                                   "pipeline); the `robotarium` pipelines map by it whatever this says"),
       custom_field<C>("si_to_uni", "map", "baselines: the si_to_uni map's gains, below"),
       custom_field<C>("barrier_certificate", "map", "the barrier certificates' settings, below"),
       custom_field<C>("orca", "map", "ORCA's settings, below"),
@@ -403,7 +405,8 @@ const FieldTable<BaselineSpec>& si_to_uni_fields() {
 
 const FieldTable<BarrierCertificateSpec>& barrier_certificate_fields() {
   using B = BarrierCertificateSpec;
-  static const FieldTable<B> table = {
+  static const FieldTable<B> table = [] {
+    FieldTable<B> t = {
       number_field<B>("gamma", FIELD_REF(B, gamma), "", positive(),
                       "-2 (x_i - x_j).(u_i - u_j) <= gamma h_ij^3, grad s_w.u_i >= -gamma s_w^3"),
       number_field<B>("safety_radius_m", FIELD_REF(B, safety_radius_m), "m", positive(),
@@ -411,7 +414,35 @@ const FieldTable<BarrierCertificateSpec>& barrier_certificate_fields() {
                       "default; set it to the scenario's pair threshold r_i + r_j to compare like with like)"),
       number_field<B>("max_speed_mps", FIELD_REF(B, max_speed_mps), "m/s", positive(),
                       "the octagon inscribed in \\|u_i\\| <= this bounds each P's velocity"),
-  };
+      choice_field<B, controller::BarrierPipeline>(
+          "pipeline", FIELD_REF(B, pipeline),
+          "`hybridnav`: the nominal scaled uniformly, the QP on P (octagon vertices on the axes), (26), the output "
+          "scaled uniformly; `robotarium`: as the Robotarium's si_barriers example (rps): all at the axle midpoint, "
+          "the nominal clipped per robot, the arena's boundary rows, rps's octagon, si_to_uni, rps's wheel "
+          "thresholding; `robotarium_unicycle`: as rps's uni_barriers example (its unicycle barrier certificate; "
+          "rps uses `gamma` 150, `safety_radius_m` 0.12 there) (docs/baselines.md)"),
+      number_field<B>("nominal_limit_mps", FIELD_REF(B, nominal_limit_mps), "m/s", positive(),
+                      "robotarium pipelines: each robot's nominal task_gain (f_b + g chi(0)) clipped to this norm (rps's "
+                      "velocity_magnitude_limit)"),
+      optional_field<B>("boundary_margin_m", FIELD_REF(B, boundary_margin_m), "m", non_negative(),
+                        "robotarium pipelines: the boundary rows keep each point r/2 inside the arena grown by this",
+                        "0.1 (`robotarium`: rps's [-1.7, 1.7, -1.1, 1.1]), 0 (`robotarium_unicycle`)"),
+      number_field<B>("projection_distance_m", FIELD_REF(B, projection_distance_m), "m", positive(),
+                      "`robotarium_unicycle`: the barrier acts on the points this far ahead of the axle midpoint, with "
+                      "radius `safety_radius_m` + 2 x this"),
+    };
+    // The pipeline's keys are written back only when not at their defaults, so that older runs'
+    // scenario files stay as they were.
+    const B d{};
+    for (auto& f : t) {
+      if (f.key == "pipeline") f.emitted = [d](const B& b) { return b.pipeline != d.pipeline; };
+      if (f.key == "nominal_limit_mps") f.emitted = [d](const B& b) { return b.nominal_limit_mps != d.nominal_limit_mps; };
+      if (f.key == "projection_distance_m") {
+        f.emitted = [d](const B& b) { return b.projection_distance_m != d.projection_distance_m; };
+      }
+    }
+    return t;
+  }();
   return table;
 }
 
@@ -506,7 +537,11 @@ const FieldTable<KinematicSpec>& kinematic_fields() {
       choice_field<K, K::Integrator>("integrator", FIELD_REF(K, integrator),
                                      "`adaptive`: Dormand-Prince 5(4) with error control and located jumps; "
                                      "`fixed_step`: classical RK4, jumps at step ends; `sampled`: the control period, "
-                                     "zero-order hold (the scaled commands, also for points)"),
+                                     "zero-order hold (the scaled commands, also for points); `robotarium`: the control period as "
+                                     "the Robotarium simulator `rps` steps: wheels of (v, w) clipped to 12.5 rad/s with rps's "
+                                     "radius 0.016 m and base 0.11 m, forward Euler of the axle midpoint (P - `lookahead_m` "
+                                     "along the heading), heading wrapped to (-pi, pi]; `unicycle` model and "
+                                     "`control_period_s` 0.033 only (docs/baselines.md)"),
       number_field<K>("rel_tol", FIELD_REF(K, rel_tol), "", positive(), "adaptive: relative error tolerance per step"),
       number_field<K>("abs_tol", FIELD_REF(K, abs_tol), "m", positive(), "adaptive: absolute error tolerance per step"),
       number_field<K>("max_step_s", FIELD_REF(K, max_step_s), "s", positive(), "adaptive: largest step"),

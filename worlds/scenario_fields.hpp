@@ -200,11 +200,12 @@ HYBRIDNAV_ENUM_NAMES(controller::BarrierKind, "product", "local")
 HYBRIDNAV_ENUM_NAMES(Tuning, "manual", "auto")
 HYBRIDNAV_ENUM_NAMES(LocalBarrierScope, "auto", "team", "group")
 HYBRIDNAV_ENUM_NAMES(UnicycleMap, "feedback_linearization", "si_to_uni")
+HYBRIDNAV_ENUM_NAMES(controller::BarrierPipeline, "hybridnav", "robotarium", "robotarium_unicycle")
 HYBRIDNAV_ENUM_NAMES(FreeSide, "initial", "positive", "negative")
 HYBRIDNAV_ENUM_NAMES(ObstacleGeometry::Kind, "none", "box", "disc", "ellipse")
 HYBRIDNAV_ENUM_NAMES(PhysicsProfile, "reference", "fast")
 HYBRIDNAV_ENUM_NAMES(KinematicSpec::Model, "point", "unicycle")
-HYBRIDNAV_ENUM_NAMES(KinematicSpec::Integrator, "adaptive", "fixed_step", "sampled")
+HYBRIDNAV_ENUM_NAMES(KinematicSpec::Integrator, "adaptive", "fixed_step", "sampled", "robotarium")
 HYBRIDNAV_ENUM_NAMES(WheelContactModel, "coulomb", "creep")
 #undef HYBRIDNAV_ENUM_NAMES
 

@@ -115,6 +115,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
       r.error(r.location("noise.delay_ticks"), "noise.delay_ticks", "the delay is longer than the run");
     }
     check_step_counts(r, s);
+    check_controller_combinations(r, s);
     if (!r.has_errors()) check_physical_setup(r, s);
   } catch (const ScenarioError&) {
     throw;

@@ -623,6 +623,21 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
   using I = KinematicSpec::Integrator;
   if (s.kinematic.integrator == I::Adaptive) check("kinematic.max_step_s", s.kinematic.max_step_s, "max_step_s");
   if (s.kinematic.integrator == I::FixedStep) check("kinematic.fixed_step_s", s.kinematic.fixed_step_s, "fixed_step_s");
+  if (s.kinematic.integrator == I::Robotarium) {
+    // rps steps unicycles at its TIME_STEP; anything else would not be its step.
+    if (s.kinematic.model != KinematicSpec::Model::Unicycle) {
+      const std::string key = r.knows("kinematic.model") ? "kinematic.model" : "kinematic.integrator";
+      r.error(r.location(key), key,
+              "kinematic.integrator: robotarium steps unicycles as the Robotarium simulator does; set kinematic.model: "
+              "unicycle");
+    }
+    if (s.timing.control_period_s != 0.033) {
+      const std::string key = r.knows("timing.control_period_s") ? "timing.control_period_s" : "kinematic.integrator";
+      r.error(r.location(key), key,
+              "kinematic.integrator: robotarium steps at the Robotarium's TIME_STEP 0.033 s, but control_period_s is " +
+                  shortest(s.timing.control_period_s) + " s (use kinematic.integrator: sampled for other periods)");
+    }
+  }
   const double physics_dt = s.timing.control_period_s / s.timing.physics_substeps;
   if (!(T / physics_dt <= kMaxRunSteps)) {
     const std::string key = r.knows("timing.physics_substeps") ? "timing.physics_substeps"
@@ -631,6 +646,25 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
     r.error(r.location(key), key,
             "the physics step " + shortest(physics_dt) + " s gives " + shortest(T / physics_dt) +
                 " physics steps; a run takes at most 1e8");
+  }
+}
+
+void check_controller_combinations(StrictYamlReader& r, const Scenario& s) {
+  const ControllerSpec& c = s.controller;
+  const char* key = "controller.unicycle_map";
+  const bool robotarium_pipeline = c.type == controller::ControllerType::BarrierCertificate &&
+                                   c.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav;
+  if (c.baseline.unicycle_map == UnicycleMap::SiToUni && !robotarium_pipeline &&
+      c.type != controller::ControllerType::Hybrid) {
+    const std::string filter = c.type == controller::ControllerType::Orca
+                                   ? std::string("ORCA acts")
+                                   : std::string("the barrier certificates' `hybridnav` pipeline acts");
+    r.error(r.location(key), key,
+            "si_to_uni maps a velocity of the robot's axle midpoint, but " + filter +
+                " on the points P (lookahead_m ahead of it), so P would not move as the safety filter says "
+                "(on swap8 pairs came 0.12 m apart under a 0.15 m barrier); use unicycle_map: "
+                "feedback_linearization, or controller.barrier_certificate.pipeline: robotarium (the barrier and "
+                "si_to_uni both at the axle midpoint, as the Robotarium)");
   }
 }
 
