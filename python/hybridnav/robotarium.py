@@ -129,9 +129,6 @@ class Robotarium:
         assert isinstance(initial_conditions, np.ndarray), f"InitialConditions must be a numpy ndarray. Received type {type(initial_conditions).__name__}."
         if self.mode not in MODES:
             raise ValueError(f'mode must be "physics", "kinematic" or "robotarium", got {self.mode!r}')
-        if self.mode == "robotarium" and self._out is not None:
-            raise ValueError('out= needs mode="physics" or "kinematic": mode="robotarium" steps rps\'s unicycle in '
-                             'numpy, without a hybridnav Simulation to record')
         if self.seed is not None and (not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0):
             raise ValueError(f"seed must be a non-negative integer, got {self.seed!r}")
         if obstacles is not None:
@@ -180,11 +177,17 @@ class Robotarium:
         start = initial_conditions.copy() if skip_initialization else initial_poses.astype(float)
         self._poses = start.copy()
         self._sim = None
+        self._recorder = None
         self._run_dir = None
         if self.mode != "robotarium":
-            self._sim = self._make_simulation(start, kwargs.get("scenario", None))
+            self._sim = self._make_simulation(start, kwargs.get("scenario", None), self.mode)
             self._observe(self._sim.reset())
-        elif kwargs.get("scenario", None) is not None:
+        elif self._out is not None:
+            # out= in robotarium mode: a kinematic Simulation with kinematic.integrator robotarium (rps's
+            # Euler in C++) takes the same commands alongside, for the run folder; the poses stay numpy's.
+            self._recorder = self._make_simulation(start, None, "kinematic", integrator="robotarium")
+            self._recorder.reset()
+        if self.mode == "robotarium" and kwargs.get("scenario", None) is not None:
             warnings.warn("Robotarium: mode=\"robotarium\" steps rps's ideal unicycle; the scenario is not used", stacklevel=2)
         self._figure = _Figure(self) if show_figure else None
         self._previous_render_time = time.time()
@@ -276,6 +279,8 @@ class Robotarium:
         if self.mode == "robotarium":
             self._velocities_old = self._velocities.copy()  # as rps: its accelerations see no change
             self._euler_step()
+            if self._recorder is not None:
+                self._recorder.step_unicycle(self._velocities[0], self._velocities[1])
             self._sense_as_rps()
         else:
             self._observe(self._sim.step_unicycle(self._velocities[0], self._velocities[1]))
@@ -385,9 +390,10 @@ class Robotarium:
             return None
         force = self._force if force is None else force
         self._run_dir = os.fspath(out)
-        if self._sim is None:
-            raise ValueError('save() needs mode="physics" or "kinematic" (mode="robotarium" has no hybridnav Simulation)')
-        self._sim.write_run(self._run_dir, force=force)
+        sim = self._sim if self._sim is not None else self._recorder
+        if sim is None:
+            raise ValueError("save() in robotarium mode needs out= at construction (its recording starts there)")
+        sim.write_run(self._run_dir, force=force)
         return self._run_dir
 
     # ---- internals -------------------------------------------------------------------------------
@@ -555,7 +561,7 @@ class Robotarium:
         return ends
 
     # physics and kinematic modes: the Simulation underneath.
-    def _make_simulation(self, start, scenario):
+    def _make_simulation(self, start, scenario, mode, integrator="sampled"):
         """The Simulation of these start poses (3 x N), of the scenario's world when one is given:
         its robots are the script's (P 0.025 m ahead of the axle, the Robotarium's collision
         centre), commanded from Python (controller.type external), the obstacles its segments."""
@@ -579,7 +585,7 @@ class Robotarium:
             "controller": "{type: external}",
             "timing.control_period_s": repr(self.TIME_STEP),
             "kinematic.model": "unicycle",
-            "kinematic.integrator": "sampled",
+            "kinematic.integrator": integrator,
         }
         if segments and self._physical_obstacles:
             overrides["segments"] = f"[{segments}]"
@@ -600,7 +606,7 @@ class Robotarium:
                 loaded = _hybridnav.load_scenario(text=scenario, name="<scenario>", overrides=overrides)
             else:
                 raise TypeError("scenario must be a path to a scenario file or YAML text")
-        return _hybridnav.Simulation(loaded, mode=self.mode, seed=self.seed)
+        return _hybridnav.Simulation(loaded, mode=mode, seed=self.seed)
 
     def _observe(self, obs):
         """The poses and wheel state from a Simulation observation."""

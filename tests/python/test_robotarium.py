@@ -37,8 +37,6 @@ def test_constructor_checks_are_rps_s():
         robotarium.Robotarium(number_of_robots=2, initial_conditions=[[0], [0], [0]])
     with pytest.raises(ValueError, match='mode must be "physics", "kinematic" or "robotarium"'):
         make(mode="euler")
-    with pytest.raises(ValueError, match="out= needs mode"):
-        make(out="/tmp/never")
     assert robotarium.Robotarium.TIME_STEP == 0.033 and robotarium.Robotarium.MAX_WHEEL_VELOCITY == 12.5
 
 
@@ -164,3 +162,24 @@ def test_robots_starting_too_close_are_counted_not_refused(mode):
     for _ in range(3):
         step(r, [0.0, 0.0], [0.0, 0.0])
     assert r.errors == {"robots_too_close": 3}
+
+
+def test_robotarium_mode_records_a_run_folder(tmp_path):
+    r = make(out=tmp_path / "run")
+    for k in range(50):
+        x = step(r, [0.1, 0.15], [0.4, -0.3])
+    x = r.get_poses()
+    r.set_velocities(np.arange(2), np.zeros((2, 2)))
+    r.step()
+    r.debug()
+    import json
+    import conftest
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["kinematic_integrator"] == "robotarium"
+    t = conftest.read_csv(tmp_path / "run" / "trajectory.csv")
+    last = t["t_s"] == t["t_s"].max()
+    # The recorded P (0.025 m ahead of the axle) of the last row is the facade's pose moved ahead.
+    p = np.column_stack([t["x_m"][last], t["y_m"][last]])
+    expected = (x[:2] + r.COLLISION_OFFSET * np.vstack([np.cos(x[2]), np.sin(x[2])])).T
+    assert np.max(np.abs(p - expected)) < 1e-9
+    subprocess.run([BINARY, "render", str(tmp_path / "run")], check=True, capture_output=True, timeout=120)
