@@ -21,8 +21,9 @@ and messages, and these of hybridnav:
   (by default they are seen by the range sensors only, as in rps).
 - ``seed=``: the run's seed (hybridnav's noise streams and the sensors' noise outside robotarium
   mode; numpy's global generator is never touched).
-- ``out=``: a run folder written at ``debug()`` (or when the object is closed), as ``hybridnav run``
-  writes it, so that ``hybridnav render`` draws it.
+- ``out=``: a run folder written at ``debug()`` (or ``save()``), as ``hybridnav run`` writes it,
+  so that ``hybridnav render`` draws it (robotarium mode: through a kinematic Simulation with
+  ``kinematic.integrator: robotarium`` stepped alongside).
 
 docs/robotarium.md says what differs between the modes.
 """
