@@ -127,9 +127,9 @@ class KinematicSimulation {
 /// A physics simulation that owns everything a run needs (the scenario, its controller, events,
 /// metrics, the trajectory rows of trajectory.csv in memory): what the Python module's Simulation
 /// wraps; in kinematic mode a KinematicSimulation instead, always the sampled loop (the scenario's
-/// kinematic.integrator becomes sampled). Any exception of the engine while stepping (RunAborted,
-/// or another error that is not a refused argument, rethrown as RunAborted) leaves it failed()
-/// until reset(); a failed session refuses steps with RunAborted.
+/// kinematic.integrator becomes sampled unless it is robotarium). Any exception of the engine while
+/// stepping (RunAborted, or another error that is not a refused argument, rethrown as RunAborted)
+/// leaves it failed() until reset(); a failed session refuses steps with RunAborted.
 class SimulationSession {
  public:
   /// Builds the Bullet world in physics mode (throws std::invalid_argument when it cannot be built).

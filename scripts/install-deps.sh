@@ -10,6 +10,7 @@ packages=(
   libbenchmark-dev parallel ffmpeg
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   clang lld libclang-rt-14-dev
+  python3-cvxopt python3-venv python3-pip python3-setuptools python3-wheel
 )
 
 missing=()
