@@ -158,7 +158,7 @@ std::vector<RunSeries> read_run_series(const std::vector<fs::path>& dirs) {
         if (line.substr(c1 + 1, c2 - c1 - 1) == "jump") run.jump_times_s.push_back(to_number(line.substr(0, c1)));
       }
     }
-    run.label = std::string(controller::to_string(run.log.scenario.controller.type));
+    run.label = controller_label(run.log);
     ++controller_count[run.label];
     runs.push_back(std::move(run));
   }

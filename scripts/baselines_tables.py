@@ -24,7 +24,11 @@ def table(folder: Path) -> str:
     rows = list(csv.DictReader(open(folder / "campaign.csv", newline="")))
     groups = {}
     for r in rows:
-        key = (r["controller.type"], float(r["noise.pose_sigma_m"]), float(r["ground.wheel_friction"]))
+        controller = r["controller.type"]
+        pipeline = r.get("controller.barrier_certificate.pipeline", "hybridnav")
+        if pipeline != "hybridnav":
+            controller += f" ({pipeline})"
+        key = (controller, float(r["noise.pose_sigma_m"]), float(r["ground.wheel_friction"]))
         summary = json.load(open(folder / "runs" / f"{int(r['run']):06d}" / "summary.json"))
         g = groups.setdefault(key, {"n": 0, "ok": 0, "contacts": 0, "coll": 0, "dist": [], "ttc": [], "V": [],
                                     "sat": [], "speed": [], "laps": []})

@@ -32,7 +32,14 @@ baselines() {  # name, scenario file, extra settings...
     [ -n "${HYBRIDNAV_RENDER_ONLY:-}" ] || "$bin" run "$file" --out "$runs/$name-$c" --force --quiet --set controller.type=$c "$@"
     dirs+=("$runs/$name-$c")
   done
-  "$bin" render "${dirs[0]}" --compare "${dirs[1]}" "${dirs[2]}" --size 960x600 --out "$runs/$name-compare" --quiet
+  if [ "$name" = swap8 ]; then
+    # The barrier certificates through the Robotarium's own pipeline too (scripts/baselines.sh's settings).
+    [ -n "${HYBRIDNAV_RENDER_ONLY:-}" ] || "$bin" run "$file" --out "$runs/$name-robotarium" --force --quiet \
+      --set controller.type=barrier_certificate --set controller.barrier_certificate.pipeline=robotarium \
+      --set controller.task_gain=0.8 --set robot_defaults.lookahead_m=0.001 "$@"
+    dirs+=("$runs/$name-robotarium")
+  fi
+  "$bin" render "${dirs[0]}" --compare "${dirs[@]:1}" --size 960x600 --out "$runs/$name-compare" --quiet
   cp "$runs/$name-compare/overview_compare.png" "$fig/baselines_$name.png"
   "$bin" render "${dirs[@]}" --plots --out "$runs/$name-compare" --quiet
   for p in V distances clearance; do cp "$runs/$name-compare/plots/$p.png" "$fig/baselines_${name}_$p.png"; done

@@ -8,8 +8,8 @@ same poses to the same goals. rps's pose is hybridnav's axle midpoint, P - looka
 Every tick's poses must agree within 1e-6 m.
 
 rps solves its QP with cvxopt at reltol = feastol = 1e-2 (barrier_certificates.py), which leaves
-its own answer up to ~1e-3 m/s from the QP's optimum (its trajectory drifts 0.6 mm from the exact
-QP's in 10 ticks). The test tightens cvxopt's tolerances (reltol = feastol = 1e-9, abstol =
+its own answer up to ~1e-3 m/s from the QP's optimum (on swap4 its trajectory is 0.25 mm from the
+exact QP's after 10 ticks, up to 23 mm during the crossing). The test tightens cvxopt's tolerances (reltol = feastol = 1e-9, abstol =
 1e-11; at 1e-10 cvxopt fails on swap8) after importing rps, so that it compares the pipelines and not cvxopt's stopping rule.
 
 rps comes from ../shared/robotarium_python_simulator (or HYBRIDNAV_RPS_DIR); without it, or
