@@ -9,6 +9,7 @@ packages=(
   libgmp-dev libcli11-dev nlohmann-json3-dev libfreetype-dev fonts-dejavu-core
   libbenchmark-dev parallel ffmpeg
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  python3-cvxopt  # the Robotarium simulator rps (tests/python/test_rps_equivalence.py)
 )
 
 missing=()
