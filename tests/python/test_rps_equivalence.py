@@ -147,3 +147,35 @@ def test_the_robotarium_pipeline_reproduces_rps_at_every_tick(name, pipeline, ov
     # The run is not trivial: every robot moved past the centre, where the barrier acts.
     travelled = np.linalg.norm(theirs[-1, :2, :] - theirs[0, :2, :], axis=0)
     assert travelled.min() > 0.5
+
+
+def test_the_robotarium_integration_steps_as_rps_for_any_command():
+    """Simulation(mode="kinematic") with kinematic.integrator: robotarium against Robotarium.step,
+    with commands far beyond the wheel limit (thresholded): the same poses to round-off."""
+    robotarium = rps_modules()[0]
+    s = hybridnav.load_scenario(str(SOURCE_DIR / "scenarios" / "baselines" / "swap4.yaml"), {"timing.duration_s": "10"})
+    sim = hybridnav.Simulation(s, mode="kinematic")
+    obs = sim.reset()
+    n = s.robot_count
+    initial = np.vstack([obs["axles"].T, obs["headings"]])
+    r = robotarium.Robotarium(number_of_robots=n, show_figure=False, initial_conditions=initial.copy(),
+                              sim_in_real_time=False, skip_initialization=True)
+    commands = np.random.default_rng(7)
+    worst = 0.0
+    ticks = 0
+    while not obs["finished"]:
+        x = r.get_poses()
+        worst = max(worst, np.abs(obs["axles"].T - x[:2]).max(),
+                    np.abs(np.angle(np.exp(1j * (obs["headings"] - x[2])))).max())
+        v = commands.uniform(-0.4, 0.4, n)
+        w = commands.uniform(-6.0, 6.0, n)
+        r.set_velocities(np.arange(n), np.vstack([v, w]))
+        r.step()
+        obs = sim.step_unicycle(v, w)
+        ticks += 1
+    assert ticks == 304
+    assert sim.summary()["kinematic_integrator"] == "robotarium"
+    print(f"largest pose difference over {ticks} ticks: {worst:.3g}")
+    assert worst <= 1e-12, f"{worst:.3g}"
+    # rps counted commands beyond the wheel limit: the thresholding was exercised.
+    assert r._errors.get("exceeded_actuator_limits", 0) > 0
