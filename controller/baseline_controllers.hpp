@@ -8,8 +8,11 @@
 // speed as controller.chi_mode says) and F the hybrid's uniform scaling of Section 5, so that the
 // nominal moves at most at s vmax_i and s wmax_i like the hybrid. The safety filter turns u_nom
 // into u; then u is mapped to (v, w) by (26) with the lookahead L_i or by the Robotarium's
-// si_to_uni_dynamics, and scaled uniformly down (never up: a factor F <= 1 keeps every barrier
-// constraint) to s vmax_i, s wmax_i.
+// si_to_uni_dynamics (ORCA only with (26): si_to_uni maps the axle midpoint's velocity, and the
+// scenario checks refuse it where the filter acts on P), and scaled uniformly down (never up: a
+// factor F <= 1 keeps every barrier constraint) to s vmax_i, s wmax_i. The barrier certificates'
+// robotarium pipelines replace all of this by the Robotarium's own steps (see
+// BarrierCertificateController).
 
 #include "controller/barrier_certificate.hpp"
 #include "controller/command_scaling.hpp"
