@@ -65,11 +65,8 @@ void map_to_unicycle(const NavigationModel& m, const BaselineSettings& b, std::s
   }
   double g = 1.0;
   for (std::size_t i = 0; i < m.n_agents; ++i) {
-    const double c = std::cos(headings[i]), s = std::sin(headings[i]);
-    const double ux = u[2 * i], uy = u[2 * i + 1];
     UnicycleCommand& uc = cmd.unicycle[i];
-    uc.v_mps = b.si_to_uni_gain * (c * ux + s * uy);
-    uc.omega_radps = b.si_to_uni_angular_limit_rad_s * std::atan2(-s * ux + c * uy, uc.v_mps) / (M_PI / 2);
+    uc = robotarium_si_to_uni(u[2 * i], u[2 * i + 1], headings[i], b.si_to_uni_gain, b.si_to_uni_angular_limit_rad_s);
     const UnicycleLimits& lim = m.unicycle[i];
     if (uc.v_mps != 0.0) g = std::min(g, b.scaling.fraction * lim.v_max_mps / std::abs(uc.v_mps));
     if (uc.omega_radps != 0.0) g = std::min(g, b.scaling.fraction * lim.omega_max_radps / std::abs(uc.omega_radps));

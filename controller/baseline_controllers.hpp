@@ -28,7 +28,7 @@ namespace hybridnav::controller {
 /// How a baseline maps the velocity of P to (v, w).
 enum class UnicycleMapping {
   FeedbackLinearization,  ///< (26) with each robot's lookahead L_i
-  SiToUni,                ///< Robotarium: v = k (cos th ux + sin th uy), w = w_lim atan2(-sin th ux + cos th uy, v) / (pi/2)
+  SiToUni,                ///< Robotarium: robotarium_si_to_uni (v = k e.u, w = w_lim atan2(e_perp.u, e.u) / (pi/2))
 };
 
 /// What the baselines share: their nominal and their unicycle mapping.
