@@ -180,7 +180,7 @@ std::vector<RunSeries> read_run_series(const std::vector<fs::path>& dirs) {
         run.jump_times_s.push_back(t);
       }
     }
-    run.label = std::string(controller::to_string(run.log.scenario.controller.type));
+    run.label = controller_label(run.log);
     ++controller_count[run.label];
     runs.push_back(std::move(run));
   }
