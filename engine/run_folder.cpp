@@ -75,16 +75,6 @@ fs::path resolve_out(const fs::path& out) {
   return target;
 }
 
-// A staging folder hybridnav made: it has the marker, or was killed before the marker was in
-// place (empty, or only the marker's temporary file).
-bool is_own_staging(const fs::path& dir) {
-  if (is_hybridnav_run_folder(dir)) return true;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (!e.path().filename().string().starts_with(std::string(kRunMarkerFile) + ".tmp.")) return false;
-  }
-  return !ec;
-}
 
 }  // namespace
 
@@ -95,6 +85,15 @@ bool is_run_plot_file(std::string_view name) {
 bool is_hybridnav_run_folder(const fs::path& dir) {
   std::error_code ec;
   return fs::is_regular_file(fs::symlink_status(dir / kRunMarkerFile, ec));
+}
+
+bool is_hybridnav_staging(const fs::path& dir) {
+  if (is_hybridnav_run_folder(dir)) return true;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.path().filename().string().starts_with(std::string(kRunMarkerFile) + ".tmp.")) return false;
+  }
+  return !ec;
 }
 
 void write_run_marker(const fs::path& dir) {
@@ -187,7 +186,7 @@ fs::path make_staging_directory(const fs::path& dir) {
     const std::string digits = name.substr(prefix.size());
     const auto [ptr, err] = std::from_chars(digits.data(), digits.data() + digits.size(), pid);
     if (err != std::errc() || ptr != digits.data() + digits.size() || pid <= 0) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH && is_own_staging(e.path())) {
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH && is_hybridnav_staging(e.path())) {
       std::error_code ignored;
       fs::remove_all(e.path(), ignored);
     }

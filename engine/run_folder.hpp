@@ -35,6 +35,10 @@ bool is_run_plot_file(std::string_view name);
 /// Whether dir holds the marker of a folder hybridnav made.
 bool is_hybridnav_run_folder(const std::filesystem::path& dir);
 
+/// Whether dir is a staging folder hybridnav made: it has the marker, or its process was killed
+/// before the marker was in place (empty, or holding only the marker's temporary file).
+bool is_hybridnav_staging(const std::filesystem::path& dir);
+
 /// Writes dir's marker (fsynced). Throws common::OutputError.
 void write_run_marker(const std::filesystem::path& dir);
 

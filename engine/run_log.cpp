@@ -1,6 +1,8 @@
 #include "engine/run_log.hpp"
 
+#include "controller/controller.hpp"
 #include "controller/number_text.hpp"
+#include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_loader.hpp"
 #include "worlds/text_file.hpp"
 
@@ -264,6 +266,16 @@ RunLog read_run_log(const fs::path& dir) {
   }
   if (log.times_s.empty()) throw RunLogError(file + " has a header but no samples: the run wrote no trajectory");
   return log;
+}
+
+std::string controller_label(const RunLog& log) {
+  const auto& c = log.scenario.controller;
+  std::string label(controller::to_string(c.type));
+  if (c.type == controller::ControllerType::BarrierCertificate &&
+      c.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav) {
+    label += " (" + std::string(worlds::name_of(c.barrier_certificate.pipeline)) + ")";
+  }
+  return label;
 }
 
 }  // namespace hybridnav::engine

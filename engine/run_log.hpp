@@ -63,4 +63,8 @@ RunLog read_run_log(const std::filesystem::path& dir);
 /// The angle a + t (b - a) along the shorter arc from a to b (rad).
 double interpolate_angle(double a_rad, double b_rad, double t);
 
+/// The run's controller as captions and plots name it: controller.type, and the barrier
+/// certificates' pipeline when it is not the default ("barrier_certificate (robotarium)").
+std::string controller_label(const RunLog& log);
+
 }  // namespace hybridnav::engine

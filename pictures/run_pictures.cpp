@@ -441,18 +441,9 @@ std::string frame_file_name(std::size_t index) {
   return buffer;
 }
 
-std::string controller_label(const engine::RunLog& log) {
-  const auto& c = log.scenario.controller;
-  std::string label(controller::to_string(c.type));
-  if (c.type == controller::ControllerType::BarrierCertificate &&
-      c.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav) {
-    label += " (" + std::string(worlds::name_of(c.barrier_certificate.pipeline)) + ")";
-  }
-  return label;
-}
 
 std::string controller_prefix(const engine::RunLog& log) {
-  const std::string controller = controller_label(log);
+  const std::string controller = engine::controller_label(log);
   if (log.scenario.name.empty()) return controller + " \u00b7 ";
   return log.scenario.name + " \u00b7 " + controller + " \u00b7 ";
 }

@@ -106,9 +106,6 @@ int snapshot_decimals(const std::vector<double>& times_s);
 /// "000123.png": the video frame file name for frame index i (6 digits).
 std::string frame_file_name(std::size_t index);
 /// "experiment2 \u00b7 hybrid \u00b7 ": the scenario and the controller, as captions begin.
-/// The run's controller as captions name it: controller.type, and the barrier certificates'
-/// pipeline when it is not the default ("barrier_certificate (robotarium)").
-std::string controller_label(const engine::RunLog& log);
 std::string controller_prefix(const engine::RunLog& log);
 /// The caption for time t_s: "t = 10.0 s", "t = 0.05 s" (as many decimals as t has, 1 to 3, like the file name).
 std::string time_caption(double t_s);

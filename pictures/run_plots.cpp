@@ -180,7 +180,7 @@ std::vector<RunSeries> read_run_series(const std::vector<fs::path>& dirs) {
         run.jump_times_s.push_back(t);
       }
     }
-    run.label = controller_label(run.log);
+    run.label = engine::controller_label(run.log);
     ++controller_count[run.label];
     runs.push_back(std::move(run));
   }

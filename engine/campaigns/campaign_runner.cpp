@@ -327,7 +327,7 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& 
     }
     std::error_code ec;
     if (fs::exists(fs::symlink_status(tmp, ec))) {
-      if (!is_hybridnav_run_folder(tmp)) {
+      if (!is_hybridnav_staging(tmp)) {
         throw RunFolderRefused(tmp.string() + " was not made by hybridnav (no " + std::string(kRunMarkerFile) +
                                "); move it away and resume");
       }
