@@ -17,9 +17,9 @@ struct CliOutcome {
   std::string output;  // stdout and stderr together
 };
 
-/// Runs `hybridnav ARGS` (ARGS as shell words) from the source folder, stdout and stderr captured together.
-inline CliOutcome run_hybridnav(const std::string& args) {
-  const std::string cmd = std::string("cd '") + HYBRIDNAV_SOURCE_DIR + "' && '" + HYBRIDNAV_BINARY + "' " + args + " 2>&1";
+/// Runs a shell command, stdout and stderr captured together.
+inline CliOutcome run_shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CliOutcome o;
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
@@ -28,6 +28,11 @@ inline CliOutcome run_hybridnav(const std::string& args) {
   const int rc = pclose(pipe);
   o.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   return o;
+}
+
+/// Runs `hybridnav ARGS` (ARGS as shell words) from the source folder, stdout and stderr captured together.
+inline CliOutcome run_hybridnav(const std::string& args) {
+  return run_shell(std::string("cd '") + HYBRIDNAV_SOURCE_DIR + "' && '" + HYBRIDNAV_BINARY + "' " + args);
 }
 
 }  // namespace hybridnav::test

@@ -96,6 +96,21 @@ __attribute__((destructor)) void write_count() {
   }
 }
 
+// open and open64: a created file counts.
+}  // namespace
+
+namespace {
+
+template <class Open>
+int counted_open(Open next, const char* path, int flags, va_list args) {
+  mode_t mode = 0;
+  if (flags & O_CREAT) {
+    mode = static_cast<mode_t>(va_arg(args, int));
+    if (under_dir(path) && fails_now()) return -1;
+  }
+  return next(path, flags, mode);
+}
+
 }  // namespace
 
 extern "C" {
@@ -138,28 +153,20 @@ int mkdir(const char* path, mode_t mode) {
 
 int open(const char* path, int flags, ...) {
   static auto next = real<int (*)(const char*, int, ...)>("open");
-  mode_t mode = 0;
-  if (flags & O_CREAT) {
-    va_list args;
-    va_start(args, flags);
-    mode = static_cast<mode_t>(va_arg(args, int));
-    va_end(args);
-    if (under_dir(path) && fails_now()) return -1;
-  }
-  return next(path, flags, mode);
+  va_list args;
+  va_start(args, flags);
+  const int fd = counted_open(next, path, flags, args);
+  va_end(args);
+  return fd;
 }
 
 int open64(const char* path, int flags, ...) {
   static auto next = real<int (*)(const char*, int, ...)>("open64");
-  mode_t mode = 0;
-  if (flags & O_CREAT) {
-    va_list args;
-    va_start(args, flags);
-    mode = static_cast<mode_t>(va_arg(args, int));
-    va_end(args);
-    if (under_dir(path) && fails_now()) return -1;
-  }
-  return next(path, flags, mode);
+  va_list args;
+  va_start(args, flags);
+  const int fd = counted_open(next, path, flags, args);
+  va_end(args);
+  return fd;
 }
 
 }  // extern "C"

@@ -4,16 +4,15 @@
 // physics run, a render and a 4-run sweep. Each must leave the old state or a complete new one,
 // never a mix, and exit with the I/O status 3.
 
+#include "cli/cli_test_support.hpp"
 #include "render/png_file.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <sys/mount.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,21 +25,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int status{-1};
-  std::string output;
-};
+using Outcome = hybridnav::test::CliOutcome;
 
-Outcome shell(const std::string& cmd) {
-  Outcome o;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) o.output += buf.data();
-  const int rc = pclose(pipe);
-  o.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return o;
-}
+Outcome shell(const std::string& cmd) { return hybridnav::test::run_shell(cmd); }
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
