@@ -23,13 +23,6 @@ endforeach()
 if(TEST python.test_simulation_threads)
   set_tests_properties(python.test_simulation_threads PROPERTIES TIMEOUT 150)
 endif()
-# Every rps example folder on hybridnav.robotarium (about 80 s of CPU; the default run takes three).
-option(HYBRIDNAV_LONG_TESTS "Also register the long tests (python.robotarium_examples_all)" OFF)
-if(HYBRIDNAV_LONG_TESTS)
-  add_test(NAME python.robotarium_examples_all
-           COMMAND ${HYBRIDNAV_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_robotarium_examples.py
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(python.robotarium_examples_all PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${HYBRIDNAV_PYTHON_DIR};HYBRIDNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;HYBRIDNAV_ROBOTARIUM_EXAMPLES=all"
-    TIMEOUT 900)
+if(TEST python.test_robotarium_examples)
+  set_tests_properties(python.test_robotarium_examples PROPERTIES TIMEOUT 900)
 endif()

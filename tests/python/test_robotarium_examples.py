@@ -37,7 +37,8 @@ for _module in ("cvxopt", "matplotlib"):
 
 RUNNER = pathlib.Path(__file__).resolve().parent / "robotarium_runner.py"
 STEPS = 40
-# One script of each folder of rps/examples that needs no figure window; True: it solves a QP.
+# Every script of rps/examples that needs no figure window (the plotting/ folder draws); True: it
+# solves a QP.
 SCRIPTS = {
     "go_to_goal": ("go_to_goal/go_to_point_si.py", True),
     "consensus": ("consensus/consensus.py", False),
@@ -47,12 +48,20 @@ SCRIPTS = {
     "sensors": ("sensors/sensor_readings.py", False),
     "state_estimation": ("state_estimation/dead_reckoning/dead_reckoning.py", True),
     "data_saving": ("data_saving/leader_follower_save_data.py", True),
+    # The other scripts of those folders.
+    "go_to_point_uni": ("go_to_goal/go_to_point_uni.py", True),
+    "go_to_pose_clf": ("go_to_goal/go_to_pose_clf.py", True),
+    "go_to_pose_hybrid": ("go_to_goal/go_to_pose_hybrid.py", True),
+    "consensus_fewer_errors": ("consensus/consensus_fewer_errors.py", True),
+    "uni_barriers": ("barrier_certificates/uni_barriers.py", True),
+    "distance_sensor_avoidance": ("sensors/distance_sensor_avoidance.py", True),
+    "ekf_experiment": ("state_estimation/extended_kalman_filter/ekf_experiment.py", True),
 }
 HARD = ("robots_too_close", "robots_outside_boundaries")
-# By default three of them (about 25 s of CPU: each run drives its robots onto the arena first,
-# 400-1500 steps of rps's QP); HYBRIDNAV_ROBOTARIUM_EXAMPLES=all runs every one (about 80 s;
-# ctest -R robotarium_examples_all when configured with -DHYBRIDNAV_LONG_TESTS=ON).
-if os.environ.get("HYBRIDNAV_ROBOTARIUM_EXAMPLES", "") != "all":
+# Every script by default (about 190 s of CPU, 100 s of wall time in the thread pool: each run
+# drives its robots onto the arena first, 400-1500 steps of rps's QP);
+# HYBRIDNAV_ROBOTARIUM_EXAMPLES=quick runs three of them (about 25 s of CPU) while iterating.
+if os.environ.get("HYBRIDNAV_ROBOTARIUM_EXAMPLES", "") == "quick":
     SCRIPTS = {k: SCRIPTS[k] for k in ("go_to_goal", "leader_follower", "sensors")}
 
 
