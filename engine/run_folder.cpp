@@ -178,7 +178,7 @@ fs::path make_staging_directory(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw common::OutputError("create", parent, ec.value());
-  // Staging folders left by killed runs: their process is gone, and they hold the marker.
+  // Staging folders left by killed runs: their process is gone, and hybridnav made them.
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string name = e.path().filename().string();
     if (!name.starts_with(prefix)) continue;
@@ -193,7 +193,7 @@ fs::path make_staging_directory(const fs::path& dir) {
   }
   const fs::path staging = parent / (prefix + std::to_string(::getpid()));
   if (fs::exists(fs::symlink_status(staging, ec))) {
-    if (!is_hybridnav_run_folder(staging)) {
+    if (!is_hybridnav_staging(staging)) {
       throw RunFolderRefused(staging.string() + " exists and was not made by hybridnav; move it away");
     }
     fs::remove_all(staging, ec);
