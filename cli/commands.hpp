@@ -1,6 +1,8 @@
 #pragma once
 // The hybridnav subcommands. Each registers its options on the CLI11 app and runs when chosen.
 
+#include "common/file_output.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <charconv>
@@ -14,6 +16,12 @@ namespace hybridnav::cli {
 /// Exit codes shared by every subcommand: 3 when a file could not be written (a full disk, a quota,
 /// an I/O error; what was there before is left as it was).
 enum ExitCode : int { kOk = 0, kFailure = 1, kInvalidInput = 2, kIoFailure = 3 };
+
+/// The exit code of a file that could not be written: 3 when the storage failed (ENOSPC, EDQUOT,
+/// EIO, EFBIG), 2 when the path cannot be used (ENOTDIR, EACCES, EROFS, ...: the user's input).
+inline int exit_code_for(const common::OutputError& e) {
+  return common::is_storage_failure(e.error_number()) ? kIoFailure : kInvalidInput;
+}
 
 /// A finite number >= 0 (CLI11's NonNegativeNumber lets "nan" and "inf" through).
 inline CLI::Validator finite_non_negative() {

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
         return run();
       } catch (const hybridnav::common::OutputError& e) {
         std::cerr << "hybridnav: error: " << e.what() << "\n";
-        return kIoFailure;
+        return exit_code_for(e);
       } catch (const std::exception& e) {
         std::cerr << "hybridnav: error: " << e.what() << "\n";
         return kFailure;

@@ -56,7 +56,7 @@ CommandRunner add_merge_command(CLI::App& app) {
       return static_cast<int>(kInvalidInput);
     } catch (const common::OutputError& e) {
       std::cerr << me << e.what() << "\n";
-      return static_cast<int>(kIoFailure);
+      return exit_code_for(e);
     } catch (const std::exception& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kFailure);

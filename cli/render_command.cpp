@@ -344,7 +344,7 @@ CommandRunner add_render_command(CLI::App& app) {
       std::cout.flush();
       if (progress_open) std::cerr << "\n";
       std::cerr << prefix << e.what() << " (every picture written before is whole)\n";
-      return static_cast<int>(kIoFailure);
+      return exit_code_for(e);
     } catch (const std::exception& e) {
       std::cout.flush();
       if (progress_open) std::cerr << "\n";

@@ -89,7 +89,7 @@ CommandRunner add_run_command(CLI::App& app) {
       folder.emplace(opts->out, opts->force);
     } catch (const common::OutputError& e) {
       std::cerr << "hybridnav run: " << e.what() << "\n";
-      return static_cast<int>(kIoFailure);
+      return exit_code_for(e);
     } catch (const std::runtime_error& e) {  // RunFolderRefused, FolderBusy
       std::cerr << "hybridnav run: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -142,7 +142,7 @@ CommandRunner add_run_command(CLI::App& app) {
                 << (appeared ? " (the complete run is in " + folder->staging().string() + ")"
                              : std::string("; nothing was written to ") + opts->out)
                 << "\n";
-      return static_cast<int>(kIoFailure);
+      return exit_code_for(e);
     } catch (const std::runtime_error& e) {
       std::cerr << "hybridnav run: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);

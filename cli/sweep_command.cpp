@@ -259,7 +259,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
       }
     } catch (const common::OutputError& e) {
       std::cerr << me << e.what() << "\n";
-      return static_cast<int>(kIoFailure);
+      return exit_code_for(e);
     } catch (const std::exception& e) {
       std::cerr << me << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -295,12 +295,12 @@ CommandRunner add_sweep_command(CLI::App& app) {
       printer.close();
       std::signal(SIGINT, old_int);
       std::signal(SIGTERM, old_term);
-      const bool io = dynamic_cast<const common::OutputError*>(&e) != nullptr;
+      const auto* io = dynamic_cast<const common::OutputError*>(&e);
       std::cerr << me << e.what()
                 << (io ? "; the runs finished before are kept, none is half-written: rerun the same command to resume"
                        : "")
                 << "\n";
-      return static_cast<int>(io ? kIoFailure : kFailure);
+      return io ? exit_code_for(*io) : static_cast<int>(kFailure);
     }
     printer.close();
     std::signal(SIGINT, old_int);
@@ -337,7 +337,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
       return static_cast<int>(kFailure);
     } catch (const common::OutputError& e) {
       std::cerr << me << "cannot write the campaign outputs: " << e.what() << "\n";
-      return static_cast<int>(kIoFailure);
+      return exit_code_for(e);
     } catch (const std::exception& e) {
       std::cerr << me << "cannot write the campaign outputs: " << e.what() << "\n";
       return static_cast<int>(kFailure);

@@ -283,12 +283,12 @@ void SimulationSession::reset() {
 }
 
 std::vector<double> SimulationSession::axle_poses() const {
-  const auto x = kin_->run().positions();
   const auto th = kin_->run().headings();
   std::vector<double> poses;
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
-    const double l = scenario_.robots[i].lookahead_m;
-    poses.insert(poses.end(), {x[2 * i] - l * std::cos(th[i]), x[2 * i + 1] - l * std::sin(th[i]), th[i]});
+    double x = 0.0, y = 0.0;
+    kin_->run().axle_position(i, x, y);
+    poses.insert(poses.end(), {x, y, th[i]});
   }
   return poses;
 }

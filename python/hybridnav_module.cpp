@@ -625,8 +625,10 @@ class PySimulation {
     Observation o;
     for (std::size_t i = 0; i < n_; ++i) {
       const auto& robot = session_->scenario().robots[i];
-      o.axles.push_back(pos[2 * i] - robot.lookahead_m * std::cos(head[i]));
-      o.axles.push_back(pos[2 * i + 1] - robot.lookahead_m * std::sin(head[i]));
+      double axle_x = 0.0, axle_y = 0.0;
+      run.axle_position(i, axle_x, axle_y);
+      o.axles.push_back(axle_x);
+      o.axles.push_back(axle_y);
       const hn::controller::UnicycleCommand c = run.command().unicycle[i];
       const hn::controller::WheelSpeeds w = hn::controller::wheel_speeds(c, robot.body.wheel_radius_m, robot.body.axle_length_m);
       o.wheel_speeds.push_back(w.left_radps);

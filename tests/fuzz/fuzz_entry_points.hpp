@@ -219,9 +219,11 @@ struct ScratchFolder {
   ScratchFolder& operator=(const ScratchFolder&) = delete;
 };
 
-/// Writes the input's files whose names are in allowed (a name may be a pattern) into dir.
+/// Makes dir afresh and writes into it the input's files whose names are in allowed (a pattern).
 inline void write_files(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& files,
                         const std::regex& allowed) {
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
   for (const auto& [name, bytes] : files) {
     if (!std::regex_match(name, allowed)) continue;
     const std::filesystem::path path = dir / name;
@@ -246,8 +248,6 @@ inline bool all_finite(const std::vector<double>& v) {
 /// (summary.json) do.
 inline void check_run_folder_input(std::string_view data, const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
   static const std::regex names("scenario\\.yaml|trajectory\\.csv|timeseries\\.csv|events\\.csv|summary\\.json");
   write_files(dir, split_files(data), names);
 
@@ -321,8 +321,6 @@ inline void check_run_folder_input(std::string_view data, const std::filesystem:
 /// tables hold no non-finite number.
 inline void check_plan_input(std::string_view data, const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
   static const std::regex names("plan\\.json|scenario\\.yaml|runs/[0-9]{1,10}(\\.tmp)?/(run|summary)\\.json");
   write_files(dir, split_files(data), names);
   try {

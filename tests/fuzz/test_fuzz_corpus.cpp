@@ -90,8 +90,6 @@ TEST_CASE("fuzz regressions: a plotted field that is not a number is refused wit
   const fs::path regressions = fs::path(HYBRIDNAV_SOURCE_DIR) / "tests" / "fuzz" / "regressions" / "run_folder";
   const auto message_of = [&](const std::string& name) {
     const auto files = hybridnav::fuzz::split_files(hybridnav::test::read_text(regressions / name));
-    fs::remove_all(scratch.dir);
-    fs::create_directories(scratch.dir);
     hybridnav::fuzz::write_files(scratch.dir, files, std::regex(".*"));
     try {
       (void)hybridnav::pictures::run_plots(hybridnav::pictures::read_run_series({scratch.dir}));
