@@ -72,4 +72,10 @@ CommandRunner add_sweep_command(CLI::App& app);
 /// Registers `merge DIR... [--out MERGED]` on app.
 CommandRunner add_merge_command(CLI::App& app);
 
+/// Registers `export robotarium SCENARIO [--set K=V]... --out DIR` on app.
+CommandRunner add_export_command(CLI::App& app);
+
+/// Registers `import robotarium DATA.npy --scenario SCENARIO --out RUN` on app.
+CommandRunner add_import_command(CLI::App& app);
+
 }  // namespace hybridnav::cli

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   add(add_render_command(app));
   add(add_sweep_command(app));
   add(add_merge_command(app));
+  add(add_export_command(app));
+  add(add_import_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -26,6 +26,17 @@ class CompiledPolynomials {
   std::span<const std::uint32_t> jacobian_cols() const { return jac_col_; }
   std::size_t jacobian_nnz() const { return jac_row_.size(); }
 
+  /// The monomial table (for code generators): term t is coefficients()[t] * prod over its
+  /// factors k in [term_factor_begin()[t], term_factor_begin()[t + 1]) of x[factor_vars()[k]] ^
+  /// factor_exponents()[k], added to output term_outputs()[t]; its derivative by that factor's
+  /// variable goes to Jacobian nonzero factor_jacobian_slots()[k]. evaluate() sums in this order.
+  std::span<const double> coefficients() const { return coeff_; }
+  std::span<const std::uint32_t> term_outputs() const { return term_output_; }
+  std::span<const std::uint32_t> term_factor_begin() const { return term_factor_begin_; }
+  std::span<const std::uint32_t> factor_vars() const { return factor_var_; }
+  std::span<const std::uint32_t> factor_exponents() const { return factor_exp_; }
+  std::span<const std::uint32_t> factor_jacobian_slots() const { return factor_jac_slot_; }
+
   /// values[i] = p_i(x). x.size() >= n_vars(), values.size() >= size().
   void evaluate(std::span<const double> x, std::span<double> values) const;
   /// Values and the Jacobian's nonzeros (in the order of jacobian_rows/cols).

@@ -1,0 +1,207 @@
+#!/usr/bin/env python3
+"""The exported Robotarium script against hybridnav, side by side.
+
+For a scenario: `hybridnav export robotarium` writes main.py; it runs in rps (the Robotarium's
+simulator, MPLBACKEND=Agg, no real-time wait, no figure) for ITERATIONS iterations, from the
+exported initial conditions (skip_initialization, so that both start at the same poses) or after
+rps's initialization drive (--initialize: the submission as the Robotarium runs it, for the error
+counts); `hybridnav run --mode kinematic` runs the same scenario with the Robotarium integration
+(kinematic.model=unicycle, kinematic.integrator=robotarium) with a trajectory row every tick. The
+check: every iteration's pose of rps equals hybridnav's (the axle midpoint, P - L e(theta)) within
+the tolerance, and k jumps at the same iterations.
+
+    python3 tests/python/robotarium_export_check.py scenarios/paper/experiment2.yaml [--iterations 300]
+
+Used by tests/python/test_robotarium_export.py (short cuts) and scripts/robotarium_export_equivalence.sh
+(whole runs). Prints one JSON line per scenario.
+"""
+import argparse
+import contextlib
+import importlib.util
+import io
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+SOURCE_DIR = pathlib.Path(os.environ.get("HYBRIDNAV_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+BINARY = os.environ.get("HYBRIDNAV_BINARY", str(SOURCE_DIR / "build" / "hybridnav"))
+RPS_DIR = pathlib.Path(os.environ.get("HYBRIDNAV_RPS_DIR", SOURCE_DIR.parent / "shared" / "robotarium_python_simulator"))
+TIME_STEP = 0.033
+
+
+def rps_available():
+    """None when rps can run here, else why not."""
+    if not (RPS_DIR / "rps" / "robotarium.py").is_file():
+        return f"the Robotarium simulator rps is not at {RPS_DIR} (set HYBRIDNAV_RPS_DIR)"
+    for module in ("matplotlib", "cvxopt"):
+        if importlib.util.find_spec(module) is None:
+            return f"rps needs {module} (Debian python3-{module})"
+    return None
+
+
+def export(scenario, out_dir, sets=()):
+    """hybridnav export robotarium: the path of main.py."""
+    cmd = [BINARY, "export", "robotarium", str(scenario), "--out", str(out_dir), "--force", "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, timeout=120)
+    return pathlib.Path(out_dir) / "main.py"
+
+
+def load_module(main_py):
+    spec = importlib.util.spec_from_file_location("hybridnav_export_main", main_py)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def run_in_rps(main_py, iterations=None, initialize=False, quiet=True):
+    """Runs main.py's main() in rps in its folder; returns (poses, log, errors, seconds per iteration).
+
+    iterations cuts the run (None: the script's own count). Without initialize the robots start at
+    the initial conditions (rps's skip_initialization)."""
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    if str(RPS_DIR) not in sys.path:
+        sys.path.insert(0, str(RPS_DIR))
+    import rps.robotarium as robotarium
+
+    module = load_module(main_py)
+    if iterations is not None:
+        module.ITERATIONS = iterations
+    made = []
+    original = robotarium.Robotarium
+
+    class Checked(original):
+        def __init__(self, **kwargs):
+            kwargs.update(sim_in_real_time=False, show_figure=False, skip_initialization=not initialize)
+            super().__init__(**kwargs)
+            made.append(self)
+
+        def call_at_scripts_end(self):
+            pass  # rps's report is read from _errors below
+
+    module.robotarium.Robotarium = Checked
+    cwd = os.getcwd()
+    os.chdir(pathlib.Path(main_py).parent)
+    stdout = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(stdout) if quiet else contextlib.nullcontext():
+            start = time.process_time()
+            module.main()
+            cpu = time.process_time() - start
+        poses = np.load(module.POSES_FILE)
+        log = np.load(module.LOG_FILE)
+    finally:
+        os.chdir(cwd)
+        module.robotarium.Robotarium = original
+    return poses, log, dict(made[0]._errors), cpu / max(1, module.ITERATIONS)
+
+
+def read_csv(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [line.rstrip("\n").split(",") for line in f]
+    return header, rows
+
+
+def hybridnav_run(scenario, out_dir, iterations, sets=()):
+    """hybridnav run --mode kinematic with the Robotarium integration, a trajectory row every tick:
+    (poses (iterations + 1) x 3 x N of the axle midpoints, jump iterations, summary)."""
+    cmd = [BINARY, "run", str(scenario), "--mode", "kinematic", "--out", str(out_dir), "--force", "--quiet",
+           "--set", "kinematic.model=unicycle", "--set", "kinematic.integrator=robotarium",
+           "--set", f"timing.duration_s={iterations * TIME_STEP!r}", "--set", f"timing.output_period_s={TIME_STEP!r}",
+           "--set", "snapshots.times_s=[]"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=False, timeout=3600)
+    header, rows = read_csv(pathlib.Path(out_dir) / "trajectory.csv")
+    col = {c: i for i, c in enumerate(header)}
+    lookahead = None
+    samples = {}
+    for r in rows:
+        t, robot = float(r[col["t_s"]]), int(r[col["robot"]])
+        samples.setdefault(round(t / TIME_STEP), {})[robot] = (float(r[col["x_m"]]), float(r[col["y_m"]]),
+                                                               float(r[col["theta_rad"]]))
+    ticks = sorted(samples)
+    n = len(samples[ticks[0]])
+    scenario_yaml = (pathlib.Path(out_dir) / "scenario.yaml").read_text()
+    lookahead = lookaheads(scenario_yaml, n)
+    poses = np.full((ticks[-1] + 1, 3, n), np.nan)
+    for tick in ticks:
+        for robot, (x, y, th) in samples[tick].items():
+            i = robot - 1
+            poses[tick, :, i] = (x - lookahead[i] * math.cos(th), y - lookahead[i] * math.sin(th), th)
+    jumps = []
+    header, rows = read_csv(pathlib.Path(out_dir) / "events.csv")
+    for r in rows:
+        if r[1] == "jump":
+            jumps.append(round(float(r[0]) / TIME_STEP))
+    summary = json.loads((pathlib.Path(out_dir) / "summary.json").read_text())
+    return poses, jumps, summary
+
+
+def lookaheads(scenario_yaml, n):
+    """Each robot's lookahead_m from the resolved scenario.yaml of a run."""
+    values = []
+    for line in scenario_yaml.splitlines():
+        if "lookahead_m:" in line:
+            values.append(float(line.split("lookahead_m:")[1].split(",")[0].split("}")[0]))
+    # robot_defaults comes first when it is written, then one per robot.
+    return values[-n:]
+
+
+def compare(scenario, iterations=None, sets=(), work=None, initialize=False):
+    """Exports, runs both and compares: a dict of figures."""
+    work = pathlib.Path(work or tempfile.mkdtemp(prefix="hybridnav-export-"))
+    main_py = export(scenario, work / "export", sets)
+    start = time.perf_counter()
+    poses, log, errors, cpu_per_iteration = run_in_rps(main_py, iterations, initialize=initialize)
+    rps_wall = time.perf_counter() - start
+    count = log.shape[0]
+    rps_jumps = [i for i in range(count) if log[i, 1] == 1.0]
+    result = {"scenario": str(scenario), "sets": list(sets), "iterations": count, "rps_errors": errors,
+              "rps_jumps": len(rps_jumps), "rps_wall_s": round(rps_wall, 2),
+              "step_cpu_ms": round(1e3 * cpu_per_iteration, 3)}
+    if initialize:
+        return result
+    hn_poses, hn_jumps, summary = hybridnav_run(scenario, work / "run", count, sets)
+    m = min(hn_poses.shape[0], poses.shape[0])
+    gap = np.hypot(hn_poses[:m, 0, :] - poses[:m, 0, :], hn_poses[:m, 1, :] - poses[:m, 1, :])
+    result.update(max_deviation_m=float(np.nanmax(gap)), compared_iterations=int(m),
+                  hybridnav_jumps=len(hn_jumps), same_jumps=hn_jumps == rps_jumps,
+                  first_jump_difference=next((a for a, b in zip(hn_jumps + [None], rps_jumps + [None]) if a != b), None),
+                  hybridnav_status=summary.get("status"))
+    return result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("scenarios", nargs="+")
+    parser.add_argument("--iterations", type=int, default=None, help="cut each run (default: the whole duration)")
+    parser.add_argument("--set", action="append", default=[], help="a scenario override for both (repeatable)")
+    parser.add_argument("--initialize", action="store_true",
+                        help="rps's initialization drive first (as the Robotarium runs it); only rps's error counts")
+    parser.add_argument("--tolerance", type=float, default=1e-6)
+    args = parser.parse_args()
+    why = rps_available()
+    if why:
+        print("skipped: " + why)
+        return 0
+    failed = 0
+    for s in args.scenarios:
+        r = compare(s, args.iterations, args.set, initialize=args.initialize)
+        ok = args.initialize or (r["max_deviation_m"] <= args.tolerance and r["same_jumps"])
+        failed += not ok
+        print(json.dumps(r), flush=True)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
