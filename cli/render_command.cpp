@@ -1,4 +1,6 @@
 #include "cli/commands.hpp"
+#include "engine/run_comparison.hpp"
+#include "pictures/run_overlay.hpp"
 #include "common/file_output.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
@@ -281,6 +283,20 @@ CommandRunner add_render_command(CLI::App& app) {
         const auto path = out / "overview_compare.png";
         render::write_png(path.string(), side_by_side(panels));
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
+        // The runs drawn over each other, and their comparison table (engine/run_comparison.hpp).
+        std::vector<const pictures::RunPictures*> others;
+        std::vector<std::string> labels;
+        for (const auto& c : compared) {
+          others.push_back(c.get());
+          labels.push_back(c->log().dir.filename().string() + " (" + engine::controller_label(c->log()) + ")");
+        }
+        const auto overlay = out / "overlay_compare.png";
+        render::write_png(overlay.string(), renderer->render(pictures::overlay_frame(*pictures, others, labels)));
+        if (!opts->quiet) std::cout << "wrote " << overlay.string() << "\n";
+        std::string table;
+        for (const auto& dir : opts->compare) table += engine::compare_runs_table(opts->run_dir, dir) + "\n";
+        common::write_file_atomically(out / "compare.txt", table);
+        if (!opts->quiet) std::cout << table << "wrote " << (out / "compare.txt").string() << "\n";
       }
       if (opts->plots) {
         for (const auto& path : pictures::write_run_plots(series, out)) {
