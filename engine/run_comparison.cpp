@@ -91,10 +91,16 @@ std::string compare_runs_table(const std::filesystem::path& a_dir, const std::fi
   std::vector<std::vector<std::string>> rows;
   const auto row = [&](std::string name, std::string x, std::string y) { rows.push_back({std::move(name), std::move(x), std::move(y)}); };
   row("", a_dir.filename().string(), b_dir.filename().string());
-  const auto source = [](const nlohmann::json& s) {
-    return s.value("mode", std::string("?")) + (s.contains("kinematic_integrator") ? " (" + s.value("kinematic_integrator", std::string()) + ")" : "");
+  // An imported run (hybridnav import) says so in its events.
+  const auto source = [](const nlohmann::json& s, const std::filesystem::path& dir) {
+    std::ifstream events(dir / "events.csv");
+    for (std::string line; std::getline(events, line);) {
+      if (line.find(",imported,") != std::string::npos) return std::string("imported (Robotarium poses)");
+    }
+    return s.value("mode", std::string("?")) +
+           (s.contains("kinematic_integrator") ? " (" + s.value("kinematic_integrator", std::string()) + ")" : "");
   };
-  row("mode", source(sa), source(sb));
+  row("mode", source(sa, a_dir), source(sb, b_dir));
   row("controller", text(sa, "controller"), text(sb, "controller"));
   row("simulated time (s)", text(sa, "sim_time_s"), text(sb, "sim_time_s"));
   row("status", text(sa, "status"), text(sb, "status"));

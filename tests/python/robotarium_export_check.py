@@ -56,6 +56,10 @@ def export(scenario, out_dir, sets=()):
 
 
 def load_module(main_py):
+    """main.py as a module (its main() not run), with rps importable."""
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    if str(RPS_DIR) not in sys.path:
+        sys.path.insert(0, str(RPS_DIR))
     spec = importlib.util.spec_from_file_location("hybridnav_export_main", main_py)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -67,12 +71,9 @@ def run_in_rps(main_py, iterations=None, initialize=False, quiet=True):
 
     iterations cuts the run (None: the script's own count). Without initialize the robots start at
     the initial conditions (rps's skip_initialization)."""
-    os.environ.setdefault("MPLBACKEND", "Agg")
-    if str(RPS_DIR) not in sys.path:
-        sys.path.insert(0, str(RPS_DIR))
+    module = load_module(main_py)
     import rps.robotarium as robotarium
 
-    module = load_module(main_py)
     if iterations is not None:
         module.ITERATIONS = iterations
     made = []

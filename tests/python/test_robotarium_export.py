@@ -1,0 +1,197 @@
+"""`hybridnav export robotarium` and `hybridnav import robotarium` against rps (the Robotarium's
+simulator) and `hybridnav run --mode kinematic` with the Robotarium integration.
+
+Short cuts (90 iterations, 3 s) of every exportable case; scripts/robotarium_export_equivalence.sh
+runs them whole. rps comes from ../shared/robotarium_python_simulator (HYBRIDNAV_RPS_DIR); without
+it, cvxopt or matplotlib the rps tests are skipped with the reason.
+"""
+import json
+import math
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import robotarium_export_check as check
+from conftest import BINARY, SOURCE_DIR, read_csv
+
+CUT = 90
+PAPER = SOURCE_DIR / "scenarios" / "paper"
+BASELINES = SOURCE_DIR / "scenarios" / "baselines"
+CASES = [PAPER / f"{s}.yaml" for s in ("example2", "example3", "experiment1", "experiment2", "experiment3")] + [
+    BASELINES / f"{s}.yaml" for s in ("ellipse4", "formation_disc", "swap8", "swap4")]
+
+
+@pytest.fixture(scope="module")
+def rps():
+    why = check.rps_available()
+    if why:
+        pytest.skip(why)
+
+
+@pytest.mark.parametrize("scenario", CASES, ids=lambda p: p.stem)
+def test_the_exported_script_in_rps_steps_as_hybridnav(rps, scenario, tmp_path):
+    r = check.compare(scenario, CUT, work=tmp_path)
+    assert r["compared_iterations"] == CUT + 1
+    assert r["max_deviation_m"] <= 1e-6, r
+    assert r["same_jumps"], r
+    assert r["rps_errors"] == {}, r
+
+
+def test_the_jumps_of_k_equal_hybridnavs(rps, tmp_path):
+    """formation_disc jumps 3 times in its first 2 s onto the active line of the jump QP (and
+    Experiment 1 at t = 0): the exported QP solver gives hybridnav's k to the last bits."""
+    for scenario, cut in ((BASELINES / "formation_disc.yaml", 70), (PAPER / "experiment1.yaml", 5)):
+        main_py = check.export(scenario, tmp_path / scenario.stem / "export")
+        _, log, _, _ = check.run_in_rps(main_py, cut)
+        check.hybridnav_run(scenario, tmp_path / scenario.stem / "run", cut)
+        series = read_csv(tmp_path / scenario.stem / "run" / "timeseries.csv")
+        columns = json.loads(json.dumps(check.load_module(main_py).LOG_COLUMNS))
+        jumped = log[:, columns.index("jumped")] == 1.0
+        assert jumped.any()
+        for name in ("gamma1", "gamma2"):
+            mine = log[:, columns.index(name)]
+            theirs = series[name][: len(mine)]
+            assert np.allclose(mine, theirs, rtol=1e-12, atol=0), name
+        nontrivial = log[jumped, columns.index("gamma1")]
+        assert len(set(nontrivial.tolist())) >= 1
+
+
+def test_the_jump_qp_is_exact_on_random_problems(rps, tmp_path):
+    """The script's jump QP (box + one half-plane in (gamma1, gamma2), Pi quadratic) against a
+    fine search of the feasible set: never worse, always feasible when Xi is not empty."""
+    main_py = check.export(PAPER / "experiment1.yaml", tmp_path / "export")
+    m = check.load_module(main_py)
+    rng = np.random.default_rng(7)
+    for trial in range(300):
+        lo1, lo2 = 10 ** rng.uniform(-3, 1), 10 ** rng.uniform(-3, 1)
+        r1 = (lo1, lo1 * 10 ** rng.uniform(0.5, 3), 1.0, float(rng.choice([0.0, 1.0, 3.0])), lo1 * rng.uniform(0, 20))
+        r2 = (lo2, lo2 * 10 ** rng.uniform(0.5, 3), 1.0, float(rng.choice([0.0, 1.0, 0.5])), lo2 * rng.uniform(0, 20))
+        m.K_RANGES = [r1, r2]
+        e = m.Field()
+        e.a1, e.a2 = rng.normal(size=2)
+        e.rho_scaled = abs(rng.normal())
+        k = [rng.uniform(r1[0], r1[1]), rng.uniform(r2[0], r2[1])]
+        k_plus, empty = m.jump_map(e, k)
+        g1, g2 = k_plus
+        assert r1[0] <= g1 <= r1[1] and r2[0] <= g2 <= r2[1]
+        G1, G2 = np.meshgrid(np.linspace(r1[0], r1[1], 301), np.linspace(r2[0], r2[1], 301))
+        feasible = e.a1 * G1 + e.a2 * G2 <= -e.rho_scaled
+        if empty:
+            assert not feasible.any()
+            continue
+        scale = abs(e.a1 * g1) + abs(e.a2 * g2) + e.rho_scaled
+        assert e.a1 * g1 + e.a2 * g2 <= -e.rho_scaled + 1e-9 * scale
+        if r1[3] == 0 and r2[3] == 0:
+            continue
+        pi = r1[3] * (G1 - r1[4]) ** 2 + r2[3] * (G2 - r2[4]) ** 2
+        best = pi[feasible].min()
+        mine = r1[3] * (g1 - r1[4]) ** 2 + r2[3] * (g2 - r2[4]) ** 2
+        assert mine <= best * (1 + 1e-9) + 1e-12, (trial, mine, best)
+
+
+def run_export(scenario, out, *sets):
+    cmd = [BINARY, "export", "robotarium", str(scenario), "--out", str(out)]
+    for s in sets:
+        cmd += ["--set", s]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize("scenario,sets,message", [
+    (PAPER / "experiment2.yaml", ["controller.type=orca"], "controller.type orca has no export"),
+    (PAPER / "experiment2.yaml", ["controller.type=barrier_certificate"], "pipeline: hybridnav has no export"),
+    (PAPER / "experiment2.yaml", ["controller.type=barrier_certificate", "controller.barrier_certificate.pipeline=robotarium"],
+     "only without obstacles"),
+    (SOURCE_DIR / "scenarios" / "scaling" / "circle10.yaml", [], "controller.barrier: local"),
+    (PAPER / "experiment2.yaml", ["arena.x_max_m=2"], "is not inside the Robotarium's boundaries"),
+    (PAPER / "experiment2.yaml", ["robots[3].x_m=1.58"], "robot 3 starts with its axle midpoint"),
+    (BASELINES / "swap4.yaml", ["robots[2].x_m=0.702", "robots[2].y_m=0.2"], "too close for the Robotarium's initialization"),
+    (PAPER / "experiment2.yaml", ["timing.control_period_s=0.05"], "timing.control_period_s"),
+], ids=["orca", "bc-hybridnav", "bc-obstacles", "local-barrier", "arena", "pose", "init-drive", "period"])
+def test_what_has_no_export_is_refused_and_nothing_is_written(tmp_path, scenario, sets, message):
+    out = tmp_path / "out"
+    r = run_export(scenario, out, *sets)
+    assert r.returncode == 2, r.stderr
+    assert message in r.stderr
+    assert not out.exists()
+
+
+def test_more_robots_than_the_robotarium_has_are_refused(tmp_path):
+    robots = "\n".join(f"  - {{x_m: {-1.2 + 0.4 * (i % 7):.1f}, y_m: {-0.5 + 0.5 * (i // 7):.1f}, theta_rad: 0}}"
+                       for i in range(21))
+    scenario = tmp_path / "many.yaml"
+    scenario.write_text(f"version: 1\ncontroller: {{type: external}}\nrobots:\n{robots}\n")
+    r = run_export(scenario, tmp_path / "out")
+    assert r.returncode == 2 and "21 robots; the Robotarium has 20" in r.stderr, r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_export_needs_only_numpy_and_rps(tmp_path):
+    main_py = check.export(PAPER / "experiment3.yaml", tmp_path)
+    imports = {line.split()[1].split(".")[0] for line in main_py.read_text().splitlines()
+               if line.startswith(("import ", "from "))}
+    assert imports <= {"math", "numpy", "rps"}, imports
+
+
+def test_an_imported_rps_run_is_a_run_folder_with_the_same_metrics(rps, tmp_path):
+    scenario = PAPER / "experiment2.yaml"
+    main_py = check.export(scenario, tmp_path / "export")
+    poses, log, _, _ = check.run_in_rps(main_py, CUT)
+    data = main_py.parent / check.load_module(main_py).POSES_FILE
+    duration = f"timing.duration_s={CUT * check.TIME_STEP!r}"
+    imported = tmp_path / "imported"
+    subprocess.run([BINARY, "import", "robotarium", str(data), "--scenario", str(scenario), "--set", duration,
+                    "--set", "timing.output_period_s=0.033", "--out", str(imported), "--quiet"], check=True, timeout=60)
+    simulated = tmp_path / "simulated"
+    check.hybridnav_run(scenario, simulated, CUT)
+    traj = read_csv(imported / "trajectory.csv")
+    lookahead = 0.1
+    for i in range(3):
+        rows = traj["robot"] == i + 1
+        x = poses[:, 0, i] + lookahead * np.cos(poses[:, 2, i])
+        assert np.array_equal(traj["x_m"][rows], x)
+        assert np.array_equal(traj["theta_rad"][rows], poses[:, 2, i])
+    # The controller replayed on the measured poses gives the script's own log.
+    series = read_csv(imported / "timeseries.csv")
+    assert np.allclose(series["V"][:CUT], log[:, 3], rtol=1e-12, atol=0)
+    a = json.loads((imported / "summary.json").read_text())
+    b = json.loads((simulated / "summary.json").read_text())
+    for key in ("min_pair_distance_m", "min_obstacle_clearance_m", "final_V", "mean_speed_mps"):
+        assert math.isclose(a[key], b[key], rel_tol=1e-9), key
+    for key in ("jump_count", "collisions", "converged", "robots", "sim_time_s"):
+        assert a[key] == b[key], key
+    events = (imported / "events.csv").read_text()
+    assert ",imported," in events
+    # The pictures of a run work on it, and the comparison with the simulation.
+    out = tmp_path / "pictures"
+    subprocess.run([BINARY, "render", str(imported), "--plots", "--out", str(out), "--quiet"], check=True, timeout=120)
+    assert (out / "plots" / "V.png").is_file()
+    subprocess.run([BINARY, "render", str(simulated), "--compare", str(imported), "--out", str(out), "--quiet"],
+                   check=True, timeout=120)
+    table = (out / "compare.txt").read_text()
+    assert "path distance: largest (m)" in table and "imported" in table
+    assert (out / "overlay_compare.png").is_file()
+
+
+def test_import_refuses_data_that_do_not_fit(tmp_path):
+    scenario = PAPER / "experiment2.yaml"
+    wrong = tmp_path / "four.npy"
+    np.save(wrong, np.zeros((5, 3, 4)))
+    r = subprocess.run([BINARY, "import", "robotarium", str(wrong), "--scenario", str(scenario), "--out",
+                        str(tmp_path / "run")], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "4 robots" in r.stderr, r.stderr
+    ints = tmp_path / "ints.npy"
+    np.save(ints, np.zeros((5, 3, 3), dtype=np.int32))
+    r = subprocess.run([BINARY, "import", "robotarium", str(ints), "--scenario", str(scenario), "--out",
+                        str(tmp_path / "run")], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "not float64" in r.stderr, r.stderr
+    assert not (tmp_path / "run").exists()
+    # A run cut short: the rows not reached are NaN; the import keeps the whole samples and says so.
+    cut = np.full((10, 3, 3), np.nan)
+    cut[:4] = [[[-0.4, 0.0, 0.5], [0.5, 0.4, 0.6], [math.pi, math.pi / 2, -math.pi / 2]]] * 4
+    short = tmp_path / "short.npy"
+    np.save(short, cut)
+    subprocess.run([BINARY, "import", "robotarium", str(short), "--scenario", str(scenario), "--out",
+                    str(tmp_path / "run"), "--quiet"], check=True, timeout=60)
+    assert "the data end here" in (tmp_path / "run" / "events.csv").read_text()
