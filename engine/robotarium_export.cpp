@@ -514,7 +514,7 @@ def main():
     controller_log.flush()
     del poses_log, controller_log
     print("hybridnav export: %d iterations, %d jumps of k" % (ITERATIONS, state.jumps))
-    r.call_at_scripts_end()
+    r.debug()  # rps's end-of-run report: the counted errors
 
 
 if __name__ == "__main__":

@@ -85,9 +85,6 @@ def run_in_rps(main_py, iterations=None, initialize=False, quiet=True):
             super().__init__(**kwargs)
             made.append(self)
 
-        def call_at_scripts_end(self):
-            pass  # rps's report is read from _errors below
-
     module.robotarium.Robotarium = Checked
     cwd = os.getcwd()
     os.chdir(pathlib.Path(main_py).parent)
@@ -198,7 +195,7 @@ def main():
     failed = 0
     for s in args.scenarios:
         r = compare(s, args.iterations, args.set, initialize=args.initialize)
-        ok = args.initialize or (r["max_deviation_m"] <= args.tolerance and r["same_jumps"])
+        ok = not r["rps_errors"] and (args.initialize or (r["max_deviation_m"] <= args.tolerance and r["same_jumps"]))
         failed += not ok
         print(json.dumps(r), flush=True)
     return 1 if failed else 0

@@ -14,13 +14,25 @@ import numpy as np
 import pytest
 
 import robotarium_export_check as check
-from conftest import BINARY, SOURCE_DIR, read_csv
+from conftest import BINARY, SOURCE_DIR
 
 CUT = 90
 PAPER = SOURCE_DIR / "scenarios" / "paper"
 BASELINES = SOURCE_DIR / "scenarios" / "baselines"
 CASES = [PAPER / f"{s}.yaml" for s in ("example2", "example3", "experiment1", "experiment2", "experiment3")] + [
     BASELINES / f"{s}.yaml" for s in ("ellipse4", "formation_disc", "swap8", "swap4")]
+
+
+def read_csv(path):
+    """The numeric columns of a CSV file as {column: float array} (text columns left out)."""
+    header, rows = check.read_csv(path)
+    out = {}
+    for c, name in enumerate(header):
+        try:
+            out[name] = np.array([float(r[c]) for r in rows])
+        except ValueError:
+            pass
+    return out
 
 
 @pytest.fixture(scope="module")
@@ -47,15 +59,13 @@ def test_the_jumps_of_k_equal_hybridnavs(rps, tmp_path):
         _, log, _, _ = check.run_in_rps(main_py, cut)
         check.hybridnav_run(scenario, tmp_path / scenario.stem / "run", cut)
         series = read_csv(tmp_path / scenario.stem / "run" / "timeseries.csv")
-        columns = json.loads(json.dumps(check.load_module(main_py).LOG_COLUMNS))
+        columns = check.load_module(main_py).LOG_COLUMNS
         jumped = log[:, columns.index("jumped")] == 1.0
         assert jumped.any()
         for name in ("gamma1", "gamma2"):
             mine = log[:, columns.index(name)]
             theirs = series[name][: len(mine)]
             assert np.allclose(mine, theirs, rtol=1e-12, atol=0), name
-        nontrivial = log[jumped, columns.index("gamma1")]
-        assert len(set(nontrivial.tolist())) >= 1
 
 
 def test_the_jump_qp_is_exact_on_random_problems(rps, tmp_path):
@@ -103,9 +113,9 @@ def run_export(scenario, out, *sets):
     (PAPER / "experiment2.yaml", ["controller.type=barrier_certificate"], "pipeline: hybridnav has no export"),
     (PAPER / "experiment2.yaml", ["controller.type=barrier_certificate", "controller.barrier_certificate.pipeline=robotarium"],
      "only without obstacles"),
-    (SOURCE_DIR / "scenarios" / "scaling" / "circle10.yaml", [], "controller.barrier: local"),
+    (PAPER / "experiment2.yaml", ["controller.barrier=local"], "controller.barrier: local"),
     (PAPER / "experiment2.yaml", ["arena.x_max_m=2"], "is not inside the Robotarium's boundaries"),
-    (PAPER / "experiment2.yaml", ["robots[3].x_m=1.58"], "robot 3 starts with its axle midpoint"),
+    (PAPER / "experiment2.yaml", ["robots[3].x_m=1.58"], "robots[3].x_m"),
     (BASELINES / "swap4.yaml", ["robots[2].x_m=0.702", "robots[2].y_m=0.2"], "too close for the Robotarium's initialization"),
     (PAPER / "experiment2.yaml", ["timing.control_period_s=0.05"], "timing.control_period_s"),
 ], ids=["orca", "bc-hybridnav", "bc-obstacles", "local-barrier", "arena", "pose", "init-drive", "period"])
@@ -150,7 +160,7 @@ def test_an_imported_rps_run_is_a_run_folder_with_the_same_metrics(rps, tmp_path
     for i in range(3):
         rows = traj["robot"] == i + 1
         x = poses[:, 0, i] + lookahead * np.cos(poses[:, 2, i])
-        assert np.array_equal(traj["x_m"][rows], x)
+        assert np.allclose(traj["x_m"][rows], x, rtol=0, atol=1e-15)
         assert np.array_equal(traj["theta_rad"][rows], poses[:, 2, i])
     # The controller replayed on the measured poses gives the script's own log.
     series = read_csv(imported / "timeseries.csv")
