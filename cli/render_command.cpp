@@ -284,19 +284,32 @@ CommandRunner add_render_command(CLI::App& app) {
         render::write_png(path.string(), side_by_side(panels));
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
         // The runs drawn over each other, and their comparison table (engine/run_comparison.hpp).
+        // Only runs of RUN_DIR's robots (the same scenario) are drawn over it and tabulated.
         std::vector<const pictures::RunPictures*> others;
         std::vector<std::string> labels;
-        for (const auto& c : compared) {
-          others.push_back(c.get());
-          labels.push_back(c->log().dir.filename().string() + " (" + engine::controller_label(c->log()) + ")");
-        }
-        const auto overlay = out / "overlay_compare.png";
-        render::write_png(overlay.string(), renderer->render(pictures::overlay_frame(*pictures, others, labels)));
-        if (!opts->quiet) std::cout << "wrote " << overlay.string() << "\n";
         std::string table;
-        for (const auto& dir : opts->compare) table += engine::compare_runs_table(opts->run_dir, dir) + "\n";
-        common::write_file_atomically(out / "compare.txt", table);
-        if (!opts->quiet) std::cout << table << "wrote " << (out / "compare.txt").string() << "\n";
+        for (std::size_t c = 0; c < compared.size(); ++c) {
+          if (compared[c]->log().robot_count != pictures->log().robot_count) {
+            if (!opts->quiet) std::cerr << prefix << "note: " << opts->compare[c] << " has other robots: not overlaid\n";
+            continue;
+          }
+          others.push_back(compared[c].get());
+          labels.push_back(compared[c]->log().dir.filename().string() + " (" + engine::controller_label(compared[c]->log()) + ")");
+          try {
+            table += engine::compare_runs_table(opts->run_dir, opts->compare[c]) + "\n";
+          } catch (const engine::RunLogError& e) {
+            if (!opts->quiet) std::cerr << prefix << "note: no comparison table: " << e.what() << "\n";
+          }
+        }
+        if (!others.empty()) {
+          const auto overlay = out / "overlay_compare.png";
+          render::write_png(overlay.string(), renderer->render(pictures::overlay_frame(*pictures, others, labels)));
+          if (!opts->quiet) std::cout << "wrote " << overlay.string() << "\n";
+        }
+        if (!table.empty()) {
+          common::write_file_atomically(out / "compare.txt", table);
+          if (!opts->quiet) std::cout << table << "wrote " << (out / "compare.txt").string() << "\n";
+        }
       }
       if (opts->plots) {
         for (const auto& path : pictures::write_run_plots(series, out)) {
