@@ -5,7 +5,7 @@
 #include "engine/controller_events.hpp"
 #include "engine/ode_integrators.hpp"
 #include "engine/run_clock.hpp"
-#include "engine/simulation.hpp"
+#include "engine/tick_clock.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,24 +21,6 @@ std::vector<std::string> kinematic_trajectory_columns() {
 }
 
 namespace {
-
-// The sorted sample times: multiples of the output period, the snapshot times, the end.
-std::vector<double> output_times(const worlds::Scenario& s) {
-  std::vector<double> times;
-  const double T = s.timing.duration_s;
-  const double dt = s.timing.output_period_s;
-  const auto count = static_cast<std::size_t>(std::floor(T / dt + 1e-9));
-  for (std::size_t i = 0; i <= count; ++i) times.push_back(static_cast<double>(i) * dt);
-  for (double t : s.snapshots.times_s) times.push_back(t);
-  times.push_back(T);
-  std::sort(times.begin(), times.end());
-  std::vector<double> unique;
-  for (double t : times) {
-    if (t > T) continue;
-    if (unique.empty() || t - unique.back() > 1e-9) unique.push_back(t);
-  }
-  return unique;
-}
 
 template <class Stepper>
 double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
@@ -128,6 +110,8 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
   std::vector<double> prev_theta = th0;
   double prev_t = 0.0;
   bool first_row = true;
+  std::vector<double> sample_theta(N);
+  double t_last = T;  // the last sample time (set below)
   auto write_rows = [&](double t, std::span<const double> x) {
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
     if (unicycle) controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
@@ -154,13 +138,19 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       }
       traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(theta).add(v).add(w);
       traj.end_row();
+      sample_theta[i] = theta;
     }
     if (series != nullptr) series->write_row({t, e.V, &e, state.k, nullptr}, metrics, x.first(n));
+    if (!settings.observers.empty()) {
+      const RunSample sample{RunMode::Kinematic, t, t == t_last, x.first(n), sample_theta, e.V, nullptr};
+      for (RunObserver* o : settings.observers) o->on_sample(sample);
+    }
     prev_t = t;
     first_row = false;
   };
 
-  const std::vector<double> times = output_times(s);
+  const std::vector<double> times = continuous_output_times(s);
+  t_last = times.back();
   std::size_t next_out = 0;
   RunClock clock(settings);
   double t = 0.0;
@@ -241,47 +231,14 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
 }
 
 
-// Any controller at the control period, tick by tick through KinematicSimulation: the calls a
-// stepped kinematic Simulation makes (controller_wheel_speeds, then step).
-double run_sampled(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
-                   CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, RunSummary& summary,
-                   TimeSeriesLog* series) {
-  KinematicSimulation sim(s, setup, traj, events, metrics);
-  sim.run().set_time_series(series);
-  const SampledKinematicRun& run = sim.run();
-  const double end = static_cast<double>(run.tick_count()) * s.timing.control_period_s;
-  RunClock clock(settings);
-  for (;;) {
-    const double t = static_cast<double>(run.tick()) * s.timing.control_period_s;
-    clock.check(t, end, metrics.last_V(), run.controller_state().jump_count);
-    sim.sense();
-    if (sim.finished()) break;
-    sim.step_controller();
-  }
-  clock.finish();
-  run.write_summary(summary);
-  return run.time_s();
-}
-
 }  // namespace
 
 SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& traj,
                                          std::vector<RunEvent>& events, RunMetrics& metrics)
-    : s_(s),
-      controller_(*setup.controller),
+    : SteppedRun(RunMode::Kinematic, s, setup, SenseNoise{}, events, metrics),
       traj_(traj),
-      events_(events),
-      metrics_(metrics),
       unicycle_(s.kinematic.model == worlds::KinematicSpec::Model::Unicycle),
       robotarium_(unicycle_ && s.kinematic.integrator == worlds::KinematicSpec::Integrator::Robotarium),
-      n_(controller_.model().n_agents),
-      period_(s.timing.control_period_s),
-      ticks_(static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period_ - 1e-9))),
-      out_every_(std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period_)))),
-      state_(controller_.initial_state()),
-      scratch_(controller_.make_scratch()),
-      cmd_(controller_.make_command()),
-      tracker_(controller_),
       x_(initial_positions(s)),
       theta_(initial_headings(s)),
       heading_out_(theta_) {
@@ -293,50 +250,13 @@ SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const Contro
       axle_[2 * i + 1] = x_[2 * i + 1] - L * std::sin(theta_[i]);
     }
   }
-  for (double ts : s.snapshots.times_s) {
-    const auto k = static_cast<std::uint64_t>(std::floor(ts / period_ + 1e-9));
-    snapshot_ticks_.insert(std::min(k, ticks_));
-    snapshot_ticks_.insert(std::min(k + 1, ticks_));
-  }
 }
 
-void SampledKinematicRun::step() {
-  if (finished_) throw std::logic_error("SampledKinematicRun::step after the final tick");
-  sense_tick();
-  if (finished_) return;
-  decide(x_, headings(), state_, cmd_);  // in place
-  decided_ = true;
-  advance();
-}
+void SampledKinematicRun::measure_true() { metrics_.observe(t_, x_, events_); }
 
-void SampledKinematicRun::sense_tick() {
-  if (finished_) throw std::logic_error("SampledKinematicRun::sense_tick after the final tick");
-  if (sensed_) return;
-  t_ = static_cast<double>(tick_) * period_;
-  metrics_.observe(t_, x_, events_);
-  sensed_ = true;
-  decided_ = false;
-  if (tick_ == ticks_) {  // the final tick: observed and logged, no command
-    write_rows();
-    finished_ = true;
-  }
-}
-
-void SampledKinematicRun::decide(std::span<const double> positions, std::span<const double> headings,
-                                 controller::ControllerState& next, controller::ControllerCommand& command) const {
-  controller_.step(state_, controller::ControllerObservation{t_, positions, headings}, next, command, *scratch_);
-  for (double v : command.u) {
-    if (!std::isfinite(v)) {
-      throw RunAborted("the " + std::string(controller::to_string(controller_.type())) +
-                       " controller returned a non-finite velocity at t = " + format_number(t_) + " s");
-    }
-  }
-}
-
-void SampledKinematicRun::adopt_decision(controller::ControllerState& next, controller::ControllerCommand& command) {
-  std::swap(state_, next);
-  std::swap(cmd_, command);
-  decided_ = true;
+RunTick SampledKinematicRun::tick_view(bool last) const {
+  return RunTick{RunMode::Kinematic, tick_, t_, last, x_, headings(), axle_, observed_positions(), observed_headings(),
+                 &cmd_, &state_, nullptr, nullptr};
 }
 
 void SampledKinematicRun::set_unicycle_command(std::size_t i, const controller::UnicycleCommand& c) {
@@ -351,7 +271,7 @@ void SampledKinematicRun::set_velocity_command(std::size_t i, double ux, double 
 }
 
 void SampledKinematicRun::write_rows() {
-  if (!(tick_ % out_every_ == 0 || tick_ == ticks_ || snapshot_ticks_.count(tick_))) return;
+  if (!clock_.is_output_tick(tick_)) return;
   for (std::size_t i = 0; i < n_; ++i) {
     const double th = unicycle_ ? theta_[i] : heading_out_[i];
     const double v = unicycle_ ? cmd_.unicycle[i].v_mps : std::hypot(cmd_.u[2 * i], cmd_.u[2 * i + 1]);
@@ -365,7 +285,7 @@ void SampledKinematicRun::write_rows() {
 void SampledKinematicRun::advance() {
   if (finished_) throw std::logic_error("SampledKinematicRun::advance after the final tick");
   if (!sensed_) throw std::logic_error("SampledKinematicRun::advance before sense_tick");
-  if (decided_) tracker_.record(t_, cmd_, state_, metrics_, events_);
+  if (decided_) controller_events_.record(t_, cmd_, state_, metrics_, events_);
   if (robotarium_) {
     // rps thresholds the commands before it logs and applies them.
     for (std::size_t i = 0; i < n_; ++i) {
@@ -374,6 +294,7 @@ void SampledKinematicRun::advance() {
     }
   }
   write_rows();
+  notify_observers(false);
   for (std::size_t i = 0; i < n_; ++i) {
     if (robotarium_) {
       const double L = s_.robots[i].lookahead_m;
@@ -405,15 +326,14 @@ void SampledKinematicRun::advance() {
     x_[2 * i] = ax + L * std::cos(th1);
     x_[2 * i + 1] = ay + L * std::sin(th1);
   }
-  sensed_ = false;
-  decided_ = false;
+  end_tick();
   ++tick_;
 }
 
 void SampledKinematicRun::write_summary(RunSummary& summary) const {
-  tracker_.write_summary(summary);
+  controller_events_.write_summary(summary);
   summary.kinematic_integrator = robotarium_ ? "robotarium" : "sampled";
-  summary.control_ticks = ticks_;
+  summary.control_ticks = tick_count();
 }
 
 void SampledKinematicRun::axle_position(std::size_t i, double& x, double& y) const {
@@ -433,10 +353,9 @@ bool kinematic_loop_is_sampled(const worlds::Scenario& s, const ControllerSetup&
          setup.controller->type() != controller::ControllerType::Hybrid;
 }
 
-double run_kinematic_loop(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
-                          CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics,
-                          RunSummary& summary, TimeSeriesLog* series) {
-  if (kinematic_loop_is_sampled(s, setup)) return run_sampled(s, setup, settings, traj, events, metrics, summary, series);
+double run_continuous_kinematic_loop(const worlds::Scenario& s, const ControllerSetup& setup,
+                                     const RunSettings& settings, CsvWriter& traj, std::vector<RunEvent>& events,
+                                     RunMetrics& metrics, TimeSeriesLog* series) {
   const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
   const std::size_t dim = setup.model->n + (unicycle ? setup.model->n_agents : 0);
   if (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive) {

@@ -57,36 +57,21 @@ std::tuple<int, std::size_t, std::size_t> key_of(const robots::ContactEvent& c) 
 
 PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, std::vector<RunEvent>& events,
                        RunMetrics& metrics)
-    : s_(s),
-      controller_(*setup.controller),
+    : SteppedRun(RunMode::Physics, s, setup, SenseNoise::of_scenario(s), events, metrics),
       model_(controller_.model()),
-      events_(events),
-      metrics_(metrics),
-      n_(model_.n_agents),
-      period_(s.timing.control_period_s),
       substeps_(s.timing.physics_substeps),
-      ticks_(static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period_ - 1e-9))),
       world_(physics_config(s)),
-      state_(controller_.initial_state()),
-      scratch_(controller_.make_scratch()),
-      cmd_(controller_.make_command()),
       p_true_(2 * n_),
       theta_true_(n_),
       axle_(2 * n_),
       centres_(2 * n_),
-      ring_(static_cast<std::size_t>(s.noise.delay_ticks) + 1, std::vector<double>(3 * n_)),
-      obs_pos_(2 * n_),
-      obs_theta_(n_),
       wheel_cmd_(n_),
       saturated_(n_, 0),
-      controller_events_(controller_),
       slip_monitor_(n_) {
   schedule_pushes(s, world_);
-  // Noise streams, one per source, robot and wheel.
+  // Wheel noise streams, one per robot and wheel (the sense step has the pose and heading ones).
   for (std::size_t i = 0; i < n_; ++i) {
     const std::string r = std::to_string(i + 1);
-    pose_noise_.emplace_back(stream_seed(s.seed, "pose/" + r));
-    heading_noise_.emplace_back(stream_seed(s.seed, "heading/" + r));
     for (const char* side : {"left", "right"}) {
       const std::string w = r + "/" + side;
       gain_noise_.emplace_back(stream_seed(s.seed, "wheel_gain/" + w));
@@ -138,41 +123,6 @@ void PhysicsRun::measure_true() {
   counters_.outside_arena_steps += out ? 1 : 0;
   const robots::BodyDistance d = world_.min_body_distance();
   if (d.distance_m < counters_.min_body.distance_m) counters_.min_body = d;
-}
-
-void PhysicsRun::sense() {
-  std::vector<double>& slot = ring_[ring_head_];
-  for (std::size_t i = 0; i < n_; ++i) {
-    slot[2 * i] = pose_noise_[i].normal(p_true_[2 * i], s_.noise.pose_sigma_m);
-    slot[2 * i + 1] = pose_noise_[i].normal(p_true_[2 * i + 1], s_.noise.pose_sigma_m);
-    slot[2 * n_ + i] = heading_noise_[i].normal(theta_true_[i], s_.noise.heading_sigma_rad);
-  }
-  if (tick_ == 0) {
-    for (auto& r : ring_) r = slot;
-  }
-  const std::vector<double>& measured = ring_[(ring_head_ + 1) % ring_.size()];  // delay ticks old
-  ring_head_ = (ring_head_ + 1) % ring_.size();
-  std::copy(measured.begin(), measured.begin() + static_cast<std::ptrdiff_t>(2 * n_), obs_pos_.begin());
-  std::copy(measured.begin() + static_cast<std::ptrdiff_t>(2 * n_), measured.end(), obs_theta_.begin());
-}
-
-void PhysicsRun::decide(std::span<const double> positions, std::span<const double> headings,
-                        controller::ControllerState& next, controller::ControllerCommand& command) {
-  const controller::ControllerObservation obs{t_, positions, headings};
-  controller_.step(state_, obs, next, command, *scratch_);
-  for (double v : command.u) {
-    if (!std::isfinite(v)) {
-      throw RunAborted("the " + std::string(controller::to_string(controller_.type())) +
-                       " controller returned a non-finite velocity at t = " + format_number(t_) + " s");
-    }
-  }
-}
-
-void PhysicsRun::adopt_decision(controller::ControllerState& next, controller::ControllerCommand& command) {
-  if (!sensed_ || finished_) throw std::logic_error("PhysicsRun::adopt_decision outside a sensed tick");
-  std::swap(state_, next);
-  std::swap(cmd_, command);
-  decided_ = true;
 }
 
 void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
@@ -247,21 +197,9 @@ void PhysicsRun::step_physics() {
   }
 }
 
-void PhysicsRun::sense_tick() {
-  if (finished_) throw std::logic_error("PhysicsRun::sense_tick after the final tick");
-  if (sensed_) return;
-  t_ = static_cast<double>(tick_) * period_;
-  read_true();
-  measure_true();
-  sense();
-  sensed_ = true;
-  decided_ = false;
-  if (tick_ == ticks_) {  // the final tick: sensed and logged, no command
-    const PhysicsTick view{tick_, t_, true, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_,
-                           &counters_};
-    for (PhysicsTickObserver* o : observers_) o->on_tick(view);
-    finished_ = true;
-  }
+RunTick PhysicsRun::tick_view(bool last) const {
+  return RunTick{RunMode::Physics, tick_, t_, last, p_true_, theta_true_, axle_, observed_positions(),
+                 observed_headings(), &cmd_, &state_, &world_, &counters_};
 }
 
 void PhysicsRun::advance(std::span<const controller::WheelSpeeds> wheels) {
@@ -269,21 +207,13 @@ void PhysicsRun::advance(std::span<const controller::WheelSpeeds> wheels) {
   if (!sensed_) throw std::logic_error("PhysicsRun::advance before sense_tick");
   if (wheels.size() != n_) throw std::invalid_argument("PhysicsRun::advance: one wheel-speed pair per robot");
   actuate(wheels);
-  const PhysicsTick view{tick_, t_, false, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_,
-                         &counters_};
-  for (PhysicsTickObserver* o : observers_) o->on_tick(view);
-  sensed_ = false;
-  decided_ = false;
+  notify_observers(false);
+  end_tick();
   step_physics();
   ++tick_;
 }
 
-void PhysicsRun::step() {
-  if (finished_) throw std::logic_error("PhysicsRun::step after the final tick");
-  sense_tick();
-  if (finished_) return;
-  decide(obs_pos_, obs_theta_, state_, cmd_);
-  decided_ = true;
+void PhysicsRun::act_on_command() {
   for (std::size_t i = 0; i < n_; ++i) {
     const auto& body = s_.robots[i].body;
     wheel_cmd_[i] = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
@@ -300,7 +230,7 @@ void PhysicsRun::write_summary(RunSummary& summary) const {
   p.too_close_steps = c.too_close_steps;
   p.outside_arena_steps = c.outside_arena_steps;
   p.wheel_over_limit_steps = c.wheel_over_limit_steps;
-  summary.control_ticks = ticks_;
+  summary.control_ticks = tick_count();
   p.saturation_fraction =
       c.wheel_commands ? static_cast<double>(c.clipped_wheels) / static_cast<double>(c.wheel_commands) : 0.0;
   p.slip_mean_mps = c.slip_samples ? c.slip_sum_mps / static_cast<double>(c.slip_samples) : 0.0;
@@ -321,50 +251,21 @@ void PhysicsRun::write_summary(RunSummary& summary) const {
   controller_events_.write_summary(summary);
 }
 
-namespace {
-
-std::set<std::uint64_t> snapshot_tick_set(const worlds::Scenario& s, std::uint64_t ticks) {
-  std::set<std::uint64_t> out;
-  const double period = s.timing.control_period_s;
-  for (double t : s.snapshots.times_s) {
-    const auto k = static_cast<std::uint64_t>(std::floor(t / period + 1e-9));
-    out.insert(std::min(k, ticks));
-    out.insert(std::min(k + 1, ticks));
-  }
-  return out;
+void PhysicsTimeSeriesLog::on_tick(const RunTick& v) {
+  if (v.tick > 0) slip_max_ = std::max(slip_max_, v.counters->slip_tick_max_mps);  // the previous tick's step
 }
 
-}  // namespace
-
-PhysicsTimeSeriesLog::PhysicsTimeSeriesLog(const worlds::Scenario& s, std::uint64_t ticks, RunMetrics& metrics,
-                                           TimeSeriesLog& log)
-    : metrics_(metrics), log_(log), snapshot_ticks_(snapshot_tick_set(s, ticks)) {
-  out_every_ = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / s.timing.control_period_s)));
-}
-
-void PhysicsTimeSeriesLog::on_tick(const PhysicsTick& v) {
+void PhysicsTimeSeriesLog::on_sample(const RunSample& sample) {
+  const RunTick& v = *sample.tick;
   const PhysicsCounters& c = *v.counters;
-  if (v.tick > 0) slip_max_ = std::max(slip_max_, c.slip_tick_max_mps);  // the previous tick's step
-  if (!(v.tick % out_every_ == 0 || v.last || snapshot_ticks_.count(v.tick))) return;
   const WheelTotals wheels{c.clipped_wheels, c.wheel_commands, c.slip_sum_mps, slip_max_, c.slip_samples};
-  const TimeSeriesSample sample{v.t_s, metrics_.last_V(), &v.command->field, v.state->k, v.command};
-  log_.write_row(sample, metrics_, v.positions, &wheels);
+  const TimeSeriesSample row{v.t_s, metrics_.last_V(), &v.command->field, v.state->k, v.command};
+  log_.write_row(row, metrics_, v.positions, &wheels);
   slip_max_ = 0.0;
 }
 
-PhysicsTrajectoryLog::PhysicsTrajectoryLog(const worlds::Scenario& s, std::uint64_t ticks, CsvWriter& csv) : csv_(csv) {
-  const double period = s.timing.control_period_s;
-  out_every_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period)));
-  for (double t : s.snapshots.times_s) {
-    const auto k = static_cast<std::uint64_t>(std::floor(t / period + 1e-9));
-    snapshot_ticks_.insert(std::min(k, ticks));
-    snapshot_ticks_.insert(std::min(k + 1, ticks));
-  }
-}
-
-void PhysicsTrajectoryLog::on_tick(const PhysicsTick& v) {
-  if (!(v.tick % out_every_ == 0 || v.last || snapshot_ticks_.count(v.tick))) return;
+void PhysicsTrajectoryLog::on_sample(const RunSample& sample) {
+  const RunTick& v = *sample.tick;
   const controller::ControllerCommand& cmd = *v.command;
   for (std::size_t i = 0; i < v.headings.size(); ++i) {
     const robots::RobotState st = v.world->robot(i).state();

@@ -1,9 +1,11 @@
 #pragma once
-// The physics mode as a run object: a const configuration (scenario, controller), the run's state
-// (the Bullet world, the sensor ring buffer, the noise streams, contact tracking, counters) and a
-// step() that advances one control tick. Each tick (period T, zero-order hold):
-//   1. sense: the true pose of each robot's point P from Bullet, plus seeded Gaussian noise on
-//      position and heading, delayed by noise.delay_ticks ticks;
+// The physics mode as a run object (the SteppedRun shape of engine/stepped_run.hpp): a const
+// configuration (scenario, controller), the run's state (the Bullet world, the sense step, the
+// wheel noise streams, contact tracking, counters) and a step() that advances one control tick.
+// Each tick (period T, zero-order hold):
+//   1. sense: the true pose of each robot's point P from Bullet, then the sense step
+//      (engine/sense_stage.hpp): seeded Gaussian noise on position and heading, delayed by
+//      noise.delay_ticks ticks, [a pose estimator];
 //   2. control: the scenario's controller (through the Controller interface);
 //   3. actuate: wheel speeds from (v, w), optional wheel noise a = f (w + b), the motors
 //      (which clip each wheel to its limit: the one saturation, counted);
@@ -17,7 +19,8 @@
 #include "engine/noise_streams.hpp"
 #include "robots/physics_world.hpp"
 #include "engine/robustness.hpp"
-#include "engine/run.hpp"
+#include "engine/run_settings.hpp"
+#include "engine/stepped_run.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
 #include "engine/time_series_log.hpp"
@@ -52,76 +55,26 @@ struct PhysicsCounters {
   robots::BodyDistance min_body;
 };
 
-/// What the observers see of one tick (valid during the call only).
-struct PhysicsTick {
-  std::uint64_t tick{0};
-  double t_s{0.0};
-  bool last{false};                       ///< the final tick: sensed and logged, no command
-  std::span<const double> positions;      ///< true P (x1, y1, ...) (m, world frame)
-  std::span<const double> headings;       ///< true theta (rad)
-  std::span<const double> axles;          ///< true axle midpoints (m)
-  std::span<const double> measured_positions;  ///< what the controller read (m)
-  std::span<const double> measured_headings;   ///< (rad)
-  const controller::ControllerCommand* command{nullptr};
-  const controller::ControllerState* state{nullptr};
-  const robots::PhysicsWorld* world{nullptr};
-  const PhysicsCounters* counters{nullptr};  ///< the run's counters up to this tick
-};
-
-/// Sees every tick of a physics run (trajectory log, progress, a Python caller...).
-class PhysicsTickObserver {
- public:
-  virtual ~PhysicsTickObserver() = default;
-  virtual void on_tick(const PhysicsTick& tick) = 0;
-};
-
-/// One physics run, tick by tick.
-class PhysicsRun {
+/// One physics run, tick by tick (the SteppedRun shape; its observation is the noisy, delayed
+/// measurement of the sense step).
+class PhysicsRun final : public SteppedRun {
  public:
   /// Builds the world (throws std::invalid_argument when it cannot be built). events and metrics
   /// receive what the run measures; both must outlive the run.
   PhysicsRun(const worlds::Scenario& scenario, const ControllerSetup& setup, std::vector<RunEvent>& events,
              RunMetrics& metrics);
 
-  /// Whole control ticks covering the duration (400 s at 0.033 s: 12122, to 400.026 s).
-  std::uint64_t tick_count() const { return ticks_; }
-  /// The next tick to run; finished() once the final one ran.
-  std::uint64_t tick() const { return tick_; }
-  bool finished() const { return finished_; }
-  /// The simulated time of the last tick run (s).
-  double time_s() const { return t_; }
-
-  void add_observer(PhysicsTickObserver* observer) { observers_.push_back(observer); }
-
-  /// One control tick: sense, control, actuate, observe, step physics. Throws RunAborted
-  /// (controller failure, an observer's limit) or std::logic_error when already finished.
-  /// Exactly sense_tick(), decide() into the run's own state and command, then advance().
-  void step();
-
-  // The same tick in parts, for a caller that chooses the wheel speeds (engine/simulation.hpp).
-  /// Senses tick(): true poses, metrics, the measured (noisy, delayed) poses. On the final tick the
-  /// observers see it and the run finishes. Does nothing when tick() is already sensed.
-  void sense_tick();
-  bool sensed() const { return sensed_; }
-  /// The built-in controller at an observation (positions m, headings rad) at time_s(): writes next
-  /// and command (buffers from the controller; next may be the run's own state). Throws RunAborted
-  /// for a non-finite velocity. Changes nothing else.
-  void decide(std::span<const double> positions, std::span<const double> headings, controller::ControllerState& next,
-              controller::ControllerCommand& command);
-  /// Makes a decision of decide() (made at this tick) the run's: its state becomes the controller
-  /// state; advance() then records its events and logs its (v, w). The arguments are swapped in.
-  void adopt_decision(controller::ControllerState& next, controller::ControllerCommand& command);
   /// Ends the sensed tick with wheel speeds (rad/s, before saturation, one pair per robot):
   /// wheel noise, motors (saturation), the observers, physics_substeps Bullet steps. The logged
   /// (v, w) are the adopted decision's when its wheel speeds are exactly these, else the wheels'
   /// forward kinematics. Throws std::logic_error when no tick is sensed or the run is finished.
   void advance(std::span<const controller::WheelSpeeds> wheels);
-  /// The measured poses of the sensed tick (what the controller reads).
-  std::span<const double> measured_positions() const { return obs_pos_; }
-  std::span<const double> measured_headings() const { return obs_theta_; }
+  /// The measured poses of the sensed tick (what the controller reads: observed_positions()).
+  std::span<const double> measured_positions() const { return observed_positions(); }
+  std::span<const double> measured_headings() const { return observed_headings(); }
   /// The true P positions, headings and axle midpoints of the sensed tick (m, rad).
-  std::span<const double> true_positions() const { return p_true_; }
-  std::span<const double> true_headings() const { return theta_true_; }
+  std::span<const double> true_positions() const override { return p_true_; }
+  std::span<const double> true_headings() const override { return theta_true_; }
   std::span<const double> axles() const { return axle_; }
   /// Per robot: whether a wheel of the last applied command was clipped at the speed limit.
   const std::vector<char>& saturated() const { return saturated_; }
@@ -130,82 +83,58 @@ class PhysicsRun {
 
   const PhysicsCounters& counters() const { return counters_; }
   const robots::PhysicsWorld& world() const { return world_; }
-  const controller::ControllerState& controller_state() const { return state_; }
   /// Fills the physics-only summary fields (summary.physics: contacts, saturation, slip, ...),
   /// control_ticks and the safety-filter counts (summary.safety).
-  void write_summary(RunSummary& summary) const;
+  void write_summary(RunSummary& summary) const override;
 
  private:
   using ContactKey = std::tuple<int, std::size_t, std::size_t>;
-  void read_true();
-  void measure_true();
-  void sense();
+  void read_true() override;
+  void measure_true() override;
+  void act_on_command() override;
+  RunTick tick_view(bool last) const override;
   void actuate(std::span<const controller::WheelSpeeds> wheels);
   void step_physics();
 
-  const worlds::Scenario& s_;
-  const controller::Controller& controller_;
   const controller::NavigationModel& model_;
-  std::vector<RunEvent>& events_;
-  RunMetrics& metrics_;
-  std::vector<PhysicsTickObserver*> observers_;
-  std::size_t n_{0};
-  double period_{0.0};
   int substeps_{0};
-  std::uint64_t ticks_{0};
   robots::PhysicsWorld world_;
 
-  std::vector<GaussianStream> pose_noise_, heading_noise_, gain_noise_;
+  std::vector<GaussianStream> gain_noise_;
   std::vector<double> wheel_bias_;  // left, right per robot
 
-  controller::ControllerState state_;
-  std::unique_ptr<controller::ControllerScratch> scratch_;
-  controller::ControllerCommand cmd_;
   std::vector<double> p_true_, theta_true_, axle_;
   std::vector<double> centres_;  ///< the too-close check's offset robot centres (m), x y per robot
-  std::vector<std::vector<double>> ring_;  // measurements of the last delay + 1 ticks: positions then headings
-  std::size_t ring_head_{0};
-  std::vector<double> obs_pos_, obs_theta_;
   std::vector<controller::WheelSpeeds> wheel_cmd_;
   std::vector<char> saturated_;
-  bool decided_{false};  // the controller decided this tick (state_, cmd_ are its)
-  bool sensed_{false};
 
   PhysicsCounters counters_;
   std::set<ContactKey> active_, now_;
-  ControllerEvents controller_events_;
   SlipMonitor slip_monitor_;           // realized slip ratios
   std::vector<robots::ChassisPush> pushes_applied_;
-  std::uint64_t tick_{0};
-  double t_{0.0};
-  bool finished_{false};
 };
 
 /// Writes timeseries.csv rows of physics mode at the ticks of trajectory.csv.
-class PhysicsTimeSeriesLog final : public PhysicsTickObserver {
+class PhysicsTimeSeriesLog final : public RunObserver {
  public:
-  PhysicsTimeSeriesLog(const worlds::Scenario& scenario, std::uint64_t tick_count, RunMetrics& metrics,
-                       TimeSeriesLog& log);
-  void on_tick(const PhysicsTick& tick) override;
+  PhysicsTimeSeriesLog(RunMetrics& metrics, TimeSeriesLog& log) : metrics_(metrics), log_(log) {}
+  void on_tick(const RunTick& tick) override;
+  void on_sample(const RunSample& sample) override;
 
  private:
   RunMetrics& metrics_;
   TimeSeriesLog& log_;
-  std::uint64_t out_every_{1};
-  std::set<std::uint64_t> snapshot_ticks_;
   double slip_max_{0.0};  // since the previous row
 };
 
 /// Writes the trajectory rows of physics mode at the output period and the snapshot ticks.
-class PhysicsTrajectoryLog final : public PhysicsTickObserver {
+class PhysicsTrajectoryLog final : public RunObserver {
  public:
-  PhysicsTrajectoryLog(const worlds::Scenario& scenario, std::uint64_t tick_count, CsvWriter& csv);
-  void on_tick(const PhysicsTick& tick) override;
+  explicit PhysicsTrajectoryLog(CsvWriter& csv) : csv_(csv) {}
+  void on_sample(const RunSample& sample) override;
 
  private:
   CsvWriter& csv_;
-  std::uint64_t out_every_{1};
-  std::set<std::uint64_t> snapshot_ticks_;
 };
 
 }  // namespace hybridnav::engine

@@ -3,6 +3,8 @@
 #include "engine/kinematic_loop.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run_clock.hpp"
+#include "engine/run_observer.hpp"
+#include "engine/stepped_run.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
@@ -16,12 +18,12 @@ namespace hybridnav::engine {
 
 namespace {
 
-// The progress line, the wall-time limit and cancellation of a physics run.
-class ProgressObserver final : public PhysicsTickObserver {
+// The progress line, the wall-time limit and cancellation of a stepped run.
+class ProgressObserver final : public RunObserver {
  public:
   ProgressObserver(const RunSettings& settings, double sim_end_s, const RunMetrics& metrics)
       : clock_(settings), end_s_(sim_end_s), metrics_(metrics) {}
-  void on_tick(const PhysicsTick& t) override { clock_.check(t.t_s, end_s_, metrics_.last_V(), t.state->jump_count); }
+  void on_tick(const RunTick& t) override { clock_.check(t.t_s, end_s_, metrics_.last_V(), t.state->jump_count); }
   void finish() { clock_.finish(); }
 
  private:
@@ -30,45 +32,21 @@ class ProgressObserver final : public PhysicsTickObserver {
   const RunMetrics& metrics_;
 };
 
+// Steps a run to its end with the scenario's controller, the progress and the caller's observers
+// after the run's own logs; fills the loop's summary fields. Returns the simulated time reached.
+template <class Simulation>
+double run_stepped(Simulation& sim, const RunSettings& settings, const RunMetrics& metrics, RunSummary& summary) {
+  SteppedRun& run = sim.run();
+  ProgressObserver progress(settings, run.clock().time_s(run.tick_count()), metrics);
+  run.add_observer(&progress);
+  for (RunObserver* o : settings.observers) run.add_observer(o);
+  while (!sim.finished()) sim.step_controller();
+  progress.finish();
+  run.write_summary(summary);
+  return run.time_s();
+}
+
 }  // namespace
-
-std::vector<RunEvent> initial_run_events(const worlds::Scenario& s, const ControllerSetup& setup) {
-  std::vector<RunEvent> events;
-  events.push_back({0.0, "controller", std::string(controller::to_string(setup.controller->type()))});
-  for (const auto& w : s.load_warnings) events.push_back({0.0, "warning", w});
-  for (const auto& w : setup.feasibility.warnings) events.push_back({0.0, "warning", w});
-  return events;
-}
-
-void finish_run_events(std::vector<RunEvent>& events, const worlds::Scenario& s, const RunMetrics& metrics,
-                       const std::string& error, double sim_time_s) {
-  if (!error.empty()) events.push_back({sim_time_s, "failed", error});
-  if (error.empty() && metrics.converged()) {
-    events.push_back({metrics.time_to_converge_s(), "converged",
-                      "V stays below " + format_number(s.metrics.convergence_v_tolerance) + " from here on"});
-  }
-  std::stable_sort(events.begin(), events.end(), [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
-}
-
-void finish_run_summary(RunSummary& summary, const worlds::Scenario& s, const ControllerSetup& setup, RunMode mode,
-                        const RunMetrics& metrics, const std::string& error, double sim_time, double wall,
-                        const std::string& scenario_path) {
-  const bool ok = error.empty();
-  summary.scenario = s.name;
-  summary.scenario_file = scenario_path;
-  summary.mode = mode;
-  summary.seed = s.seed;
-  summary.status = ok ? RunStatus::Ok : RunStatus::Failed;
-  if (!ok) summary.error = error;
-  summary.robots = s.robots.size();
-  summary.sim_time_s = sim_time;
-  summary.wall_time_s = wall;
-  summary.real_time_factor = wall > 0 ? sim_time / wall : 0.0;
-  metrics.write_summary(summary, sim_time, ok);
-  summary.controller = setup.controller->type();
-  summary.starts_in_jump_set = setup.starts_in_jump_set;
-  summary.warnings = setup.feasibility.warnings;
-}
 
 RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, RunMode mode,
                        const RunSettings& settings) {
@@ -92,42 +70,32 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
     if (const std::string w = worlds::kinematic_mode_warning(s); !w.empty()) events.push_back({0.0, "warning", w});
   }
   try {
-    if (mode == RunMode::Kinematic) {
-      CsvWriter traj(file("trajectory.csv"), kinematic_trajectory_columns(), settings.trajectory);
-      TimeSeriesLog series(s, *setup.controller, mode, file("timeseries.csv"), settings.timeseries);
-      try {
-        sim_time = run_kinematic_loop(s, setup, settings, traj, events, metrics, summary, &series);
-      } catch (...) {
-        traj.close();
-        series.close();
-        throw;
-      }
-      traj.close();
-      series.close();
-    } else {
-      CsvWriter traj(file("trajectory.csv"), physics_trajectory_columns(), settings.trajectory);
-      TimeSeriesLog series(s, *setup.controller, mode, file("timeseries.csv"), settings.timeseries);
-      try {
+    const bool kinematic = mode == RunMode::Kinematic;
+    CsvWriter traj(file("trajectory.csv"), kinematic ? kinematic_trajectory_columns() : physics_trajectory_columns(),
+                   settings.trajectory);
+    TimeSeriesLog series(s, *setup.controller, mode, file("timeseries.csv"), settings.timeseries);
+    try {
+      if (kinematic && !kinematic_loop_is_sampled(s, setup)) {
+        sim_time = run_continuous_kinematic_loop(s, setup, settings, traj, events, metrics, &series);
+      } else if (kinematic) {
+        KinematicSimulation sim(s, setup, traj, events, metrics);
+        sim.run().set_time_series(&series);
+        sim_time = run_stepped(sim, settings, metrics, summary);
+      } else {
         PhysicsSimulation sim(s, setup, events, metrics);
-        PhysicsTrajectoryLog log(s, sim.run().tick_count(), traj);
-        PhysicsTimeSeriesLog series_log(s, sim.run().tick_count(), metrics, series);
+        PhysicsTimeSeriesLog series_log(metrics, series);
+        PhysicsTrajectoryLog log(traj);
         sim.run().add_observer(&series_log);
-        ProgressObserver progress(settings, static_cast<double>(sim.run().tick_count()) * s.timing.control_period_s,
-                                  metrics);
-        sim.run().add_observer(&progress);
         sim.run().add_observer(&log);
-        while (!sim.finished()) sim.step_controller();
-        progress.finish();
-        sim_time = sim.run().time_s();
-        sim.run().write_summary(summary);
-      } catch (...) {
-        traj.close();
-        series.close();
-        throw;
+        sim_time = run_stepped(sim, settings, metrics, summary);
       }
+    } catch (...) {
       traj.close();
       series.close();
+      throw;
     }
+    traj.close();
+    series.close();
     result.ok = true;
   } catch (const common::OutputError&) {
     throw;  // not the run's failure: its folder cannot hold it (the caller discards the staging)

@@ -5,30 +5,16 @@
 #include "engine/controller_setup.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
+#include "engine/run_record.hpp"
+#include "engine/run_settings.hpp"
 #include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
 
-#include <atomic>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace hybridnav::engine {
-
-/// How to run.
-struct RunSettings {
-  std::filesystem::path out_dir;      ///< empty: no run folder, nothing is written
-
-  bool force{false};                  ///< allow a non-empty out_dir (previous outputs are replaced)
-  std::string scenario_path;          ///< recorded in summary.json
-  bool progress{false};               ///< a progress line on stderr
-  double wall_time_limit_s{0.0};      ///< 0: none; otherwise the run fails when it takes longer
-  const std::atomic<bool>* cancel{nullptr};  ///< set to stop the run (it then fails)
-  NumericTable* trajectory{nullptr};  ///< receives trajectory.csv's rows too (nullptr: not kept)
-  NumericTable* timeseries{nullptr};  ///< receives timeseries.csv's rows too (text columns as NaN; nullptr: not kept)
-  RunSeries* series{nullptr};         ///< receives V and the least pair distance at every observation
-};
 
 /// What a run produced. summary is also written to out_dir/summary.json (to_json).
 struct RunResult {
@@ -44,24 +30,5 @@ struct RunResult {
 /// written (out_dir is then incomplete: write into a StagedRunFolder to keep --out whole).
 RunResult run_scenario(const worlds::Scenario& scenario, const ControllerSetup& setup, RunMode mode,
                        const RunSettings& settings);
-
-/// The events a run starts with: its controller, the scenario's and the feasibility warnings.
-std::vector<RunEvent> initial_run_events(const worlds::Scenario& scenario, const ControllerSetup& setup);
-
-/// The end of a run's events: "failed" (when error is not empty) or "converged", then sorted by time.
-void finish_run_events(std::vector<RunEvent>& events, const worlds::Scenario& scenario, const RunMetrics& metrics,
-                       const std::string& error, double sim_time_s);
-
-/// The summary fields every run has (identity, status, times, metrics, controller), as written to
-/// summary.json; the loop's own fields (physics, safety, control_ticks) are filled before.
-void finish_run_summary(RunSummary& summary, const worlds::Scenario& scenario, const ControllerSetup& setup,
-                        RunMode mode, const RunMetrics& metrics, const std::string& error, double sim_time_s,
-                        double wall_time_s, const std::string& scenario_path);
-
-/// Raised inside a loop to stop it (time limit, cancel, non-finite state).
-class RunAborted : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 }  // namespace hybridnav::engine

@@ -1,7 +1,7 @@
 #pragma once
 // Wall-clock bookkeeping of a run: the progress line on stderr, the time limit and cancellation.
 
-#include "engine/run.hpp"
+#include "engine/run_settings.hpp"
 
 #include <chrono>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include "controller/unicycle.hpp"
-#include "engine/run.hpp"
+#include "engine/run_record.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -187,7 +187,7 @@ std::span<const controller::WheelSpeeds> KinematicSimulation::decide_at(std::spa
 
 std::span<const controller::WheelSpeeds> KinematicSimulation::controller_wheel_speeds() {
   sense();
-  return decide_at(run_.positions(), run_.headings());
+  return decide_at(run_.observed_positions(), run_.observed_headings());
 }
 
 std::span<const controller::WheelSpeeds> KinematicSimulation::controller_wheel_speeds(std::span<const double> positions,
@@ -273,9 +273,10 @@ void SimulationSession::reset() {
   } else {
     csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), physics_trajectory_columns(), &trajectory_);
     sim_ = std::make_unique<PhysicsSimulation>(scenario_, setup_, events_, *metrics_);
-    log_ = std::make_unique<PhysicsTrajectoryLog>(scenario_, sim_->run().tick_count(), *csv_);
+    log_ = std::make_unique<PhysicsTrajectoryLog>(*csv_);
     sim_->run().add_observer(log_.get());
   }
+  for (RunObserver* o : observers_) stepped_run().add_observer(o);
   sensors_ = std::make_unique<RobotSensors>(scenario_);
   if (kin_) sensors_->start(axle_poses());
   else sensors_->start(sim_->run().world());
@@ -344,10 +345,25 @@ void SimulationSession::sense() {
   else sim_->sense();
 }
 
-bool SimulationSession::finished() const { return kin_ ? kin_->finished() : sim_->finished(); }
-std::uint64_t SimulationSession::tick() const { return kin_ ? kin_->run().tick() : sim_->run().tick(); }
-double SimulationSession::time_s() const { return kin_ ? kin_->run().time_s() : sim_->run().time_s(); }
-std::uint64_t SimulationSession::tick_count() const { return kin_ ? kin_->run().tick_count() : sim_->run().tick_count(); }
+const SteppedRun& SimulationSession::stepped_run() const {
+  if (kin_) return kin_->run();
+  return sim_->run();
+}
+
+SteppedRun& SimulationSession::stepped_run() {
+  if (kin_) return kin_->run();
+  return sim_->run();
+}
+
+void SimulationSession::add_observer(RunObserver* observer) {
+  observers_.push_back(observer);
+  stepped_run().add_observer(observer);
+}
+
+bool SimulationSession::finished() const { return stepped_run().finished(); }
+std::uint64_t SimulationSession::tick() const { return stepped_run().tick(); }
+double SimulationSession::time_s() const { return stepped_run().time_s(); }
+std::uint64_t SimulationSession::tick_count() const { return stepped_run().tick_count(); }
 
 void SimulationSession::step(std::span<const controller::WheelSpeeds> wheels) {
   guarded([&] {
@@ -381,9 +397,8 @@ std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_spe
                                                                                     std::span<const double> headings) {
   if (failed()) throw RunAborted("the simulation failed earlier (" + error_ + "); call reset() to start again");
   guarded([&] { sense(); });
-  const bool current = kin_ ? same_values(positions, kin_->run().positions()) && same_values(headings, kin_->run().headings())
-                            : same_values(positions, sim_->run().measured_positions()) &&
-                                  same_values(headings, sim_->run().measured_headings());
+  const SteppedRun& run = stepped_run();
+  const bool current = same_values(positions, run.observed_positions()) && same_values(headings, run.observed_headings());
   if (current) return controller_wheel_speeds();  // the run's own measurement: as `hybridnav run`
   // Other poses are hypothetical: a controller that fails there changes nothing.
   try {
@@ -396,10 +411,7 @@ std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_spe
 RunSummary SimulationSession::summary() const {
   RunSummary summary;
   const double sim_time = failed() ? metrics_->last_t() : time_s();
-  if (!failed()) {
-    if (kin_) kin_->run().write_summary(summary);
-    else sim_->run().write_summary(summary);
-  }
+  if (!failed()) stepped_run().write_summary(summary);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   finish_run_summary(summary, scenario_, setup_, mode_, *metrics_, error_, sim_time, wall, scenario_.source_file);
   return summary;

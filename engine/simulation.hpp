@@ -146,6 +146,12 @@ class SimulationSession {
   /// The kinematic simulation (kinematic mode; std::logic_error otherwise).
   KinematicSimulation& kinematic();
   const KinematicSimulation& kinematic() const;
+  /// The run object of either mode (engine/stepped_run.hpp): its observers, sense step, ticks.
+  SteppedRun& stepped_run();
+  const SteppedRun& stepped_run() const;
+  /// Adds an observer of every tick and output sample (a live view), kept across reset() (not
+  /// owned; must outlive the session).
+  void add_observer(RunObserver* observer);
   /// True when the scenario asked for the continuous-time integrator (the hybrid controller with
   /// kinematic.integrator adaptive or fixed_step) and this kinematic session samples instead.
   bool integrator_replaced() const { return integrator_replaced_; }
@@ -210,6 +216,7 @@ class SimulationSession {
   std::unique_ptr<RobotSensors> sensors_;
   std::chrono::steady_clock::time_point start_;
   std::string error_;
+  std::vector<RunObserver*> observers_;
 };
 
 }  // namespace hybridnav::engine

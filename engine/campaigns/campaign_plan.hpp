@@ -5,7 +5,7 @@
 // campaign, so that shards, resumed runs and merges can check that they belong together.
 
 #include "engine/noise_streams.hpp"
-#include "engine/run.hpp"
+#include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
 #include "worlds/scenario_loader.hpp"
 

@@ -1,6 +1,7 @@
 #include "engine/campaigns/campaign_runner.hpp"
 
 #include "engine/controller_setup.hpp"
+#include "engine/run.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
 #include "common/file_output.hpp"
