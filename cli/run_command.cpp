@@ -5,8 +5,8 @@
 #include "engine/run.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
-#include "pictures/run_pictures.hpp"
-#include "pictures/run_plots.hpp"
+#include "engine/run_pipeline.hpp"
+#include "pictures/run_folder_pictures.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <unistd.h>
@@ -15,8 +15,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <optional>
-#include <cerrno>
 
 namespace hybridnav::cli {
 
@@ -53,6 +51,7 @@ CommandRunner add_run_command(CLI::App& app) {
       ->check(finite_non_negative());
   cmd->add_flag("--quiet", opts->quiet, "no progress line and no final report");
   return [opts]() {
+    const engine::RunMode mode = opts->mode == "kinematic" ? engine::RunMode::Kinematic : engine::RunMode::Physics;
     worlds::Scenario s;
     engine::ControllerSetup setup;
     try {
@@ -73,7 +72,7 @@ CommandRunner add_run_command(CLI::App& app) {
         for (const auto& c : setup.tuning->checks) std::cerr << "  " << c.summary << "\n";
       }
       // Physics inputs are checked before any stepping (overlaps, robots outside the arena, ...).
-      if (opts->mode == "physics") robots::validate_config(engine::physics_config(s));
+      engine::check_physical_setup(s, mode);
     } catch (const worlds::ScenarioError& e) {
       std::cerr << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
@@ -83,70 +82,37 @@ CommandRunner add_run_command(CLI::App& app) {
     }
     // The run is written into a staging folder beside --out, under a lock on --out, and moved into
     // place when complete: --out is either absent, the previous run or the whole new run, even
-    // when the process is killed or the disk fills.
-    std::optional<engine::StagedRunFolder> folder;
+    // when the process is killed or the disk fills (engine/run_pipeline.hpp).
+    engine::RunRequest request;
+    request.mode = mode;
+    request.out = opts->out;
+    request.force = opts->force;
+    request.check_setup = false;  // checked above, with the scenario's errors
+    request.pictures = pictures::draw_run_folder_pictures;
+    request.settings.scenario_path = opts->file;
+    request.settings.progress = !opts->quiet && isatty(STDERR_FILENO);
+    request.settings.wall_time_limit_s = opts->time_limit_s;
+    std::filesystem::path kept;
+    request.kept_staging = &kept;
+    engine::PipelineResult result;
     try {
-      folder.emplace(opts->out, opts->force);
+      result = engine::run_pipeline(s, setup, request);
     } catch (const common::OutputError& e) {
-      std::cerr << "hybridnav run: " << e.what() << "\n";
+      // A folder that appeared at --out meanwhile is not replaced: the complete run stays in staging.
+      std::cerr << "hybridnav run: " << e.what()
+                << (!kept.empty() ? " (the complete run is in " + kept.string() + ")"
+                                  : std::string("; nothing was written to ") + opts->out)
+                << "\n";
       return exit_code_for(e);
     } catch (const std::runtime_error& e) {  // RunFolderRefused, FolderBusy
       std::cerr << "hybridnav run: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }
-    engine::RunSettings settings;
-    settings.out_dir = folder->staging();
-    settings.force = true;
-    settings.scenario_path = opts->file;
-    settings.progress = !opts->quiet && isatty(STDERR_FILENO);
-    settings.wall_time_limit_s = opts->time_limit_s;
-    const engine::RunMode mode = opts->mode == "kinematic" ? engine::RunMode::Kinematic : engine::RunMode::Physics;
-    engine::RunResult r;
-    std::vector<std::filesystem::path> snapshots;
-    std::vector<std::filesystem::path> plots;
-    std::string picture_error;
-    std::vector<std::string> removed;
-    try {
-      r = engine::run_scenario(s, setup, mode, settings);
-      std::error_code ec;
-      const bool traced = std::filesystem::file_size(settings.out_dir / "trajectory.csv", ec) > 0 && !ec;
-      // Snapshots at the scenario's snapshot times, and snapshots.plots: the run's plots into
-      // plots/ (as hybridnav render --plots). A picture that cannot be drawn keeps the other
-      // outputs; one that cannot be written fails the whole run (exit 3).
-      if (!s.snapshots.times_s.empty() && traced) {
-        try {
-          snapshots = pictures::write_run_snapshots(settings.out_dir);
-        } catch (const common::OutputError&) {
-          throw;
-        } catch (const std::exception& e) {
-          picture_error = std::string("cannot draw the snapshots: ") + e.what();
-          std::cerr << "hybridnav run: " << picture_error << "\n";
-        }
-      }
-      if (s.snapshots.plots && traced) {
-        try {
-          plots = pictures::write_run_plots(pictures::read_run_series({settings.out_dir}), settings.out_dir);
-        } catch (const common::OutputError&) {
-          throw;
-        } catch (const std::exception& e) {
-          picture_error = std::string("cannot draw the plots: ") + e.what();
-          std::cerr << "hybridnav run: " << picture_error << "\n";
-        }
-      }
-      removed = folder->commit();
-    } catch (const common::OutputError& e) {
-      // A folder that appeared at --out meanwhile is not replaced: the complete run stays in staging.
-      const bool appeared = e.error_number() == EEXIST || e.error_number() == ENOTEMPTY;
-      if (appeared) folder->keep_staging();
-      std::cerr << "hybridnav run: " << e.what()
-                << (appeared ? " (the complete run is in " + folder->staging().string() + ")"
-                             : std::string("; nothing was written to ") + opts->out)
-                << "\n";
-      return exit_code_for(e);
-    } catch (const std::runtime_error& e) {
-      std::cerr << "hybridnav run: " << e.what() << "\n";
-      return static_cast<int>(kInvalidInput);
-    }
+    for (const auto& e : result.picture_errors) std::cerr << "hybridnav run: " << e << "\n";
+    const engine::RunResult& r = result.run;
+    const std::vector<std::string>& removed = result.replaced;
+    const std::vector<std::filesystem::path>& snapshots = result.snapshots;
+    const std::vector<std::filesystem::path>& plots = result.plots;
     if (!removed.empty() && !opts->quiet) {
       std::cerr << "hybridnav run: --force replaced " << removed.size() << " file(s) of the previous run in " << opts->out
                 << "/:";
@@ -154,8 +120,6 @@ CommandRunner add_run_command(CLI::App& app) {
       if (removed.size() > 12) std::cerr << " ...";
       std::cerr << "\n";
     }
-    for (auto& p : snapshots) p = std::filesystem::path(opts->out) / "snapshots" / p.filename();
-    for (auto& p : plots) p = std::filesystem::path(opts->out) / "plots" / p.filename();
     if (!opts->quiet) {
       const auto& j = r.summary;
       std::cerr << "hybridnav run: " << (r.ok ? "done" : "FAILED: " + r.error) << "\n"
@@ -175,7 +139,7 @@ CommandRunner add_run_command(CLI::App& app) {
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";
       for (const auto& p : plots) std::cerr << "  plot " << p.string() << "\n";
     }
-    return r.ok && picture_error.empty() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
+    return result.ok() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
   };
 }
 

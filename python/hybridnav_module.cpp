@@ -5,6 +5,7 @@
 
 #include "engine/run_log.hpp"
 #include "python/argument_checks.hpp"
+#include "pictures/run_folder_pictures.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
 #include "controller/unicycle.hpp"
@@ -13,6 +14,7 @@
 #include "common/file_output.hpp"
 #include "common/folder_lock.hpp"
 #include "engine/run.hpp"
+#include "engine/run_pipeline.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/session_output.hpp"
 #include "engine/simulation.hpp"
@@ -216,45 +218,29 @@ py::dict run(const py::object& scenario_obj, const py::object& mode_name, const 
   const hn::engine::RunMode mode = mode_arg(mode_name);
   // As `hybridnav run --time-limit`: a finite number >= 0, 0 for none.
   const double time_limit = args::number_arg(time_limit_s, "time_limit_s", 0.0, HUGE_VAL, "a finite number >= 0 (0: no limit)");
-  hn::engine::RunSettings settings;
-  fs::path out_path;
-  if (out && !out->is_none()) out_path = args::path_arg(*out, "out");
-  const bool force_flag = args::bool_arg(force, "force");
+  hn::engine::RunRequest request;
+  request.mode = mode;
+  if (out && !out->is_none()) request.out = args::path_arg(*out, "out");
+  request.force = args::bool_arg(force, "force");
   std::shared_ptr<PyScenario> sc = scenario_arg(scenario_obj);
-  settings.scenario_path = sc->path;
-  settings.wall_time_limit_s = time_limit;
+  request.settings.scenario_path = sc->path;
+  request.settings.wall_time_limit_s = time_limit;
+  request.pictures = hn::pictures::draw_run_folder_pictures;
   hn::engine::NumericTable trajectory;
   hn::engine::NumericTable timeseries;
   hn::engine::RunSeries series;
-  settings.trajectory = &trajectory;
-  settings.timeseries = &timeseries;
-  settings.series = &series;
-  hn::engine::RunResult r;
-  std::vector<fs::path> snapshots;
+  request.settings.trajectory = &trajectory;
+  request.settings.timeseries = &timeseries;
+  request.settings.series = &series;
+  hn::engine::PipelineResult result;
   {
     py::gil_scoped_release nogil;
-    const hn::engine::ControllerSetup& setup = sc->controller_setup();
-    if (mode == hn::engine::RunMode::Physics) hn::robots::validate_config(hn::engine::physics_config(sc->scenario));
-    // As `hybridnav run`: written in a staging folder under a lock on out, moved there when whole.
-    std::optional<hn::engine::StagedRunFolder> folder;
-    if (!out_path.empty()) {
-      folder.emplace(out_path, force_flag);
-      settings.out_dir = folder->staging();
-      settings.force = true;
-    }
-    r = hn::engine::run_scenario(sc->scenario, setup, mode, settings);
-    // The scenario's snapshots and (snapshots.plots) plots into the run folder.
-    if (folder && trajectory.rows() > 0) {
-      if (!sc->scenario.snapshots.times_s.empty()) snapshots = hn::pictures::write_run_snapshots(settings.out_dir);
-      if (sc->scenario.snapshots.plots) {
-        hn::pictures::write_run_plots(hn::pictures::read_run_series({settings.out_dir}), settings.out_dir);
-      }
-    }
-    if (folder) {
-      folder->commit();
-      for (auto& p : snapshots) p = folder->destination() / "snapshots" / p.filename();
-    }
+    // As `hybridnav run` (engine/run_pipeline.hpp): checked, written in a staging folder under a
+    // lock on out, moved there when whole, with the scenario's snapshots and plots.
+    result = hn::engine::run_pipeline(sc->scenario, sc->controller_setup(), request);
   }
+  const hn::engine::RunResult& r = result.run;
+  const std::vector<fs::path>& snapshots = result.snapshots;
   py::dict d;
   d["ok"] = r.ok;
   d["error"] = r.error;
@@ -266,6 +252,12 @@ py::dict run(const py::object& scenario_obj, const py::object& mode_name, const 
   py::list snaps;
   for (const auto& p : snapshots) snaps.append(p.string());
   d["snapshots"] = snaps;
+  py::list plots;
+  for (const auto& p : result.plots) plots.append(p.string());
+  d["plots"] = plots;
+  py::list picture_errors;
+  for (const auto& e : result.picture_errors) picture_errors.append(e);
+  d["picture_errors"] = picture_errors;
   return d;
 }
 

@@ -1,7 +1,7 @@
 #include "engine/campaigns/campaign_runner.hpp"
 
 #include "engine/controller_setup.hpp"
-#include "engine/run.hpp"
+#include "engine/run_pipeline.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
 #include "common/file_output.hpp"
@@ -268,15 +268,17 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
     if (loaded) write_file_atomically(out_dir / "scenario.yaml", worlds::emit_scenario(s));
     write_file_atomically(out_dir / "summary.json", summary_text(summary));
   } else {
-    RunSettings settings;
-    settings.out_dir = out_dir;
-    settings.force = true;  // the folder was just made, with its marker
-    settings.scenario_path = plan.scenario_file;
-    settings.progress = false;
-    settings.wall_time_limit_s = time_limit_s;
-    settings.cancel = cancel;
-    RunResult result = run_scenario(s, setup, plan.spec.mode, settings);
-    summary = std::move(result.summary);
+    RunRequest request;
+    request.mode = plan.spec.mode;
+    request.out = out_dir;
+    request.force = true;       // the folder was just made, with its marker
+    request.staged = false;     // runs/NNNNNN.tmp is the campaign's own staging folder
+    request.check_setup = false;  // a setup Bullet refuses is a failed run, recorded in its folder
+    request.settings.scenario_path = plan.scenario_file;
+    request.settings.progress = false;
+    request.settings.wall_time_limit_s = time_limit_s;
+    request.settings.cancel = cancel;
+    summary = std::move(run_pipeline(s, setup, request).run.summary);
   }
   write_file_atomically(out_dir / "run.json", rj.dump(2) + "\n");
   return summary;
