@@ -1,5 +1,6 @@
 #include "cli/commands.hpp"
 #include "common/file_output.hpp"
+#include "common/image_limits.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
 #include "pictures/run_video.hpp"
@@ -186,11 +187,10 @@ CommandRunner add_render_command(CLI::App& app) {
       // What can be drawn, checked before anything is read or written: the frame's margins need
       // kMinDrawableSide px, and an image beyond kMaxDrawablePixels does not fit in memory with
       // its multisampled buffers.
-      constexpr int kMinDrawableSide = 33;  // 2 x the 16 px margin + 1
-      constexpr long long kMaxDrawablePixels = 40'000'000;
+      constexpr int kMinDrawableSide = common::kMinFrameSidePx;
+      constexpr long long kMaxDrawablePixels = common::kMaxImagePixels;
       const auto check_drawable = [&](render::ImageSize sz) {
-        if (sz.width < kMinDrawableSide || sz.height < kMinDrawableSide ||
-            static_cast<long long>(sz.width) * sz.height > kMaxDrawablePixels) {
+        if (!common::frame_size_fits(sz.width, sz.height)) {
           throw pictures::PictureInputError("cannot draw a " + std::to_string(sz.width) + "x" + std::to_string(sz.height) +
                                   " px picture: each side must be at least " + std::to_string(kMinDrawableSide) +
                                   " px and the picture at most " + std::to_string(kMaxDrawablePixels / 1'000'000) +

@@ -1,6 +1,7 @@
 #include "pictures/campaign_plots.hpp"
 
 #include "common/file_output.hpp"
+#include "common/image_limits.hpp"
 
 #include "render/plot.hpp"
 #include "render/png_file.hpp"
@@ -171,9 +172,12 @@ render::ImageSize parse_plot_size(std::string_view text) {
   const bool ok = x != std::string_view::npos &&
                   std::from_chars(text.data(), text.data() + x, w).ptr == text.data() + x &&
                   std::from_chars(text.data() + x + 1, text.data() + text.size(), h).ptr == text.data() + text.size();
-  if (!ok || w < 200 || h < 150 || w > 8192 || h > 8192) {
-    throw std::invalid_argument("--plot-size '" + std::string(text) + "' must be WxH with 200 <= W <= 8192 and "
-                                "150 <= H <= 8192 (px), e.g. 960x600");
+  using namespace common;
+  if (!ok || w < kMinPlotWidthPx || h < kMinPlotHeightPx || w > kMaxPlotSidePx || h > kMaxPlotSidePx) {
+    const std::string max = std::to_string(kMaxPlotSidePx);
+    throw std::invalid_argument("--plot-size '" + std::string(text) + "' must be WxH with " +
+                                std::to_string(kMinPlotWidthPx) + " <= W <= " + max + " and " +
+                                std::to_string(kMinPlotHeightPx) + " <= H <= " + max + " (px), e.g. 960x600");
   }
   return {w, h};
 }

@@ -3,6 +3,7 @@
 // controller. Every call into the engine releases the GIL; a Simulation's lock is only ever taken
 // without the GIL (PySimulation::locked). docs/python.md describes the API.
 
+#include "common/image_limits.hpp"
 #include "engine/run_log.hpp"
 #include "python/argument_checks.hpp"
 #include "pictures/run_folder_pictures.hpp"
@@ -410,7 +411,7 @@ class PySimulation {
         throw py::type_error("size must be (width, height) in px or None");
       }
       const auto side = [&](int i, const char* what) {
-        return static_cast<int>(args::integer_arg(py::sequence(size_obj)[i], what, 1, 16384));
+        return static_cast<int>(args::integer_arg(py::sequence(size_obj)[i], what, 1, hn::common::kMaxImageSidePx));
       };
       size = std::make_pair(side(0, "size[0] (width)"), side(1, "size[1] (height)"));
     }
@@ -420,9 +421,7 @@ class PySimulation {
       hn::engine::RunLog log = current_log();
       const hn::render::ImageSize image{size ? size->first : log.scenario.snapshots.width_px,
                                         size ? size->second : log.scenario.snapshots.height_px};
-      if (image.width < 1 || image.height < 1 || image.width > 16384 || image.height > 16384) {
-        throw std::invalid_argument("snapshot size must be 1..16384 px per side");
-      }
+      hn::render::validate_image_size(image);
       const double t = log.end_s();
       hn::render::FrameRenderer renderer(image);
       const hn::pictures::RunPictures pictures(std::move(log));

@@ -1,6 +1,8 @@
 #pragma once
 // A rendered picture in memory: RGBA8 pixels, rows stored top to bottom.
 
+#include "common/image_limits.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -16,7 +18,7 @@ struct ImageSize {
 };
 
 /// Largest width or height accepted anywhere in render/ (px); the GL driver may allow less.
-inline constexpr int max_image_side_px = 16384;
+inline constexpr int max_image_side_px = common::kMaxImageSidePx;
 
 /// Throws std::invalid_argument naming the size unless 1 <= width, height <= limit_px (px).
 void validate_image_size(ImageSize size, int limit_px = max_image_side_px);

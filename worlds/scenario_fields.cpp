@@ -1,5 +1,6 @@
 #include "worlds/scenario_fields.hpp"
 
+#include "common/image_limits.hpp"
 #include "controller/number_text.hpp"
 #include "worlds/strict_yaml_reader.hpp"
 
@@ -655,9 +656,10 @@ const FieldTable<SnapshotSpec>& snapshot_fields() {
                         "simulated times (s) of the snapshot PNGs written by `run` (`DIR/snapshots/t_010.00.png`); "
                         "after the end of the run: a warning",
                         "[]"),
-        integer_field<S>("width_px", FIELD_REF(S, width_px), "px", between(33, 16384),
+        integer_field<S>("width_px", FIELD_REF(S, width_px), "px", between(common::kMinFrameSidePx, common::kMaxImageSidePx),
                          "picture width (at most 40 million px in all)"),
-        integer_field<S>("height_px", FIELD_REF(S, height_px), "px", between(33, 16384), "picture height"),
+        integer_field<S>("height_px", FIELD_REF(S, height_px), "px",
+                         between(common::kMinFrameSidePx, common::kMaxImageSidePx), "picture height"),
         number_field<S>("trail_s", FIELD_REF(S, trail_s), "s", non_negative(), "trail behind each robot (0: the whole path)"),
         boolean_field<S>("plots", FIELD_REF(S, plots), "also write the run's plots (`render --plots`) into `DIR/plots/`"),
     };

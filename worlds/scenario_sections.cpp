@@ -1,5 +1,6 @@
 #include "worlds/scenario_sections.hpp"
 
+#include "common/image_limits.hpp"
 #include "controller/number_text.hpp"
 #include "worlds/obstacle_distance.hpp"
 #include "worlds/scenario_field_io.hpp"
@@ -577,10 +578,11 @@ void read_snapshots(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
     }
     std::sort(sn.times_s.begin(), sn.times_s.end());
   }
-  // What the renderer can draw (cli/render_command.cpp): 40 million px at most.
-  if (static_cast<long long>(sn.width_px) * sn.height_px > 40'000'000) {
+  // What the renderer can draw (common/image_limits.hpp).
+  if (static_cast<long long>(sn.width_px) * sn.height_px > common::kMaxImagePixels) {
     r.error(n, path, "a " + std::to_string(sn.width_px) + "x" + std::to_string(sn.height_px) +
-                         " px snapshot is more than 40 million px");
+                         " px snapshot is more than " + std::to_string(common::kMaxImagePixels / 1'000'000) +
+                         " million px");
   }
 }
 
