@@ -1,8 +1,8 @@
 #include "cli/commands.hpp"
-#include "engine/run_comparison.hpp"
-#include "pictures/run_overlay.hpp"
 #include "common/file_output.hpp"
 #include "common/image_limits.hpp"
+#include "engine/run_comparison.hpp"
+#include "pictures/run_overlay.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
 #include "pictures/run_video.hpp"
@@ -290,11 +290,13 @@ CommandRunner add_render_command(CLI::App& app) {
         std::string table;
         for (std::size_t c = 0; c < compared.size(); ++c) {
           if (compared[c]->log().robot_count != pictures->log().robot_count) {
-            if (!opts->quiet) std::cerr << prefix << "note: " << opts->compare[c] << " has other robots: not overlaid\n";
+            if (!opts->quiet)
+              std::cerr << prefix << "note: " << opts->compare[c] << " has other robots: not overlaid\n";
             continue;
           }
           others.push_back(compared[c].get());
-          labels.push_back(compared[c]->log().dir.filename().string() + " (" + engine::controller_label(compared[c]->log()) + ")");
+          labels.push_back(compared[c]->log().dir.filename().string() + " (" +
+                           engine::controller_label(compared[c]->log()) + ")");
           try {
             table += engine::compare_runs_table(opts->run_dir, opts->compare[c]) + "\n";
           } catch (const engine::RunLogError& e) {

@@ -2,6 +2,7 @@
 
 #include "controller/number_text.hpp"
 #include "controller/robotarium.hpp"
+#include "engine/tick_clock.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -81,9 +82,12 @@ std::string list_literal(const std::vector<T>& v) {
 
 const char* chi_scaling_name(controller::ChiScaling c) {
   switch (c) {
-    case controller::ChiScaling::Constant: return "constant";
-    case controller::ChiScaling::UnitSpeed: return "unit_speed";
-    case controller::ChiScaling::ArriveThenPatrol: return "arrive_then_patrol";
+    case controller::ChiScaling::Constant:
+      return "constant";
+    case controller::ChiScaling::UnitSpeed:
+      return "unit_speed";
+    case controller::ChiScaling::ArriveThenPatrol:
+      return "arrive_then_patrol";
   }
   return "constant";
 }
@@ -541,8 +545,8 @@ void check_limits(const worlds::Scenario& s, const RobotariumLimits& lim) {
     if (x < b[0] + m || x > b[1] - m || y < b[2] + m || y > b[3] - m) {
       throw ExportRefused("robot " + std::to_string(i + 1) + " starts with its axle midpoint at (" + num(x) + ", " +
                           num(y) + ") m, not " + num(m) +
-                          " m inside the Robotarium's boundaries [-1.6, 1.6] x [-1, 1] m (robots[" +
-                          std::to_string(i) + "])");
+                          " m inside the Robotarium's boundaries [-1.6, 1.6] x [-1, 1] m (robots[" + std::to_string(i) +
+                          "])");
     }
     px.push_back(x + lim.init_projection_m * std::cos(r.initial.theta_rad));
     py.push_back(y + lim.init_projection_m * std::sin(r.initial.theta_rad));
@@ -551,10 +555,11 @@ void check_limits(const worlds::Scenario& s, const RobotariumLimits& lim) {
     for (std::size_t j = i + 1; j < px.size(); ++j) {
       const double d = std::hypot(px[i] - px[j], py[i] - py[j]);
       if (d < lim.init_min_separation_m) {
-        throw ExportRefused("robots " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
-                            " start too close for the Robotarium's initialization drive: its barrier keeps the points " +
-                            num(lim.init_projection_m) + " m ahead of the axles " + num(lim.init_min_separation_m) +
-                            " m apart, and they are " + controller::significant_text(d, 3) + " m apart");
+        throw ExportRefused(
+            "robots " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
+            " start too close for the Robotarium's initialization drive: its barrier keeps the points " +
+            num(lim.init_projection_m) + " m ahead of the axles " + num(lim.init_min_separation_m) +
+            " m apart, and they are " + controller::significant_text(d, 3) + " m apart");
       }
     }
   }
@@ -563,7 +568,8 @@ void check_limits(const worlds::Scenario& s, const RobotariumLimits& lim) {
 void check_controller(const worlds::Scenario& s, const ControllerSetup& setup) {
   const auto& m = *setup.model;
   switch (s.controller.type) {
-    case controller::ControllerType::Hybrid: break;
+    case controller::ControllerType::Hybrid:
+      break;
     case controller::ControllerType::BarrierCertificate: {
       const auto& b = s.controller.barrier_certificate;
       if (b.pipeline == controller::BarrierPipeline::Hybridnav) {
@@ -572,9 +578,10 @@ void check_controller(const worlds::Scenario& s, const ControllerSetup& setup) {
             "pipeline: robotarium or robotarium_unicycle run rps's own barrier certificates and have one");
       }
       if (!m.obstacle_names.empty()) {
-        throw ExportRefused("the barrier certificates' robotarium pipelines export only without obstacles: rps's "
-                            "barrier certificates have no rows for the scenario's obstacle polynomials (" +
-                            m.obstacle_names.front() + ", ...)");
+        throw ExportRefused(
+            "the barrier certificates' robotarium pipelines export only without obstacles: rps's "
+            "barrier certificates have no rows for the scenario's obstacle polynomials (" +
+            m.obstacle_names.front() + ", ...)");
       }
       return;
     }
@@ -602,20 +609,20 @@ std::vector<std::string> robotarium_export_overrides() {
   return {"kinematic.model=unicycle", "kinematic.integrator=robotarium"};
 }
 
-RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSetup& setup,
-                                   const std::string& label, const RobotariumLimits& limits) {
+RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSetup& setup, const std::string& label,
+                                   const RobotariumLimits& limits) {
   check_limits(s, limits);
   check_controller(s, setup);
   const auto& m = *setup.model;
   RobotariumExport ex;
   const double T = s.timing.control_period_s;
-  ex.iterations = static_cast<std::size_t>(std::ceil(s.timing.duration_s / T - 1e-9));
+  ex.iterations = TickClock(s).tick_count();
   const std::size_t N = m.n_agents;
 
   std::ostringstream o;
   o << "#!/usr/bin/env python3\n"
-    << "\"\"\"Robotarium submission written by `hybridnav export robotarium` from " << label << " (scenario "
-    << s.name << ").\n\n"
+    << "\"\"\"Robotarium submission written by `hybridnav export robotarium` from " << label << " (scenario " << s.name
+    << ").\n\n"
     << "The scenario's hybrid controller (Cen Cheng et al. 2023) as `hybridnav design` resolves it: the\n"
     << "polynomials p, f_b, g, Lambda and the obstacles s_w as hybridnav compiled them, the barrier b\n"
     << "(Lemma 1) in log form, the field f(x, k) (23), V and rho (24), l = grad V . f (7), the jump test and\n"
@@ -631,7 +638,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     << "ITERATIONS = " << ex.iterations << "  # timing.duration_s = " << num(s.timing.duration_s) << " s\n"
     << "POSES_FILE = \"" << kExportPosesFile << "\"\n"
     << "LOG_FILE = \"" << kExportLogFile << "\"\n";
-  std::vector<std::string> cols = {"t_s", "jumped", "xi_empty", "V", "log_b", "jump_margin", "log_F", "gamma1", "gamma2"};
+  std::vector<std::string> cols = {"t_s",         "jumped", "xi_empty", "V",     "log_b",
+                                   "jump_margin", "log_F",  "gamma1",   "gamma2"};
   for (std::size_t c = 0; c < m.h; ++c) cols.push_back("chi_" + std::to_string(c + 1));
   o << "LOG_COLUMNS = [";
   for (std::size_t i = 0; i < cols.size(); ++i) o << (i ? ", " : "") << '"' << cols[i] << '"';
@@ -696,7 +704,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     const auto& b = s.controller.barrier_certificate;
     const bool uni = b.pipeline == controller::BarrierPipeline::RobotariumUnicycle;
     const double margin = b.boundary_margin_m.value_or(uni ? 0.0 : 0.1);
-    o << "PIPELINE = \"" << (uni ? "robotarium_unicycle" : "robotarium") << "\"  # controller.barrier_certificate.pipeline\n"
+    o << "PIPELINE = \"" << (uni ? "robotarium_unicycle" : "robotarium")
+      << "\"  # controller.barrier_certificate.pipeline\n"
       << "TASK_GAIN = " << num(s.controller.baseline.task_gain) << "\n"
       << "NOMINAL_LIMIT_MPS = " << num(b.nominal_limit_mps) << "\n"
       << "SAFETY_RADIUS_M = " << num(b.safety_radius_m) << "\n"

@@ -23,9 +23,9 @@ class ExportRefused : public std::runtime_error {
 
 /// The Robotarium's limits an export is checked against.
 struct RobotariumLimits {
-  std::size_t max_robots{20};             ///< GRITSbots one experiment may use
+  std::size_t max_robots{20};                  ///< GRITSbots one experiment may use
   double boundaries[4]{-1.6, 1.6, -1.0, 1.0};  ///< x_min, x_max, y_min, y_max (m)
-  double robot_radius_m{0.055};           ///< ROBOT_DIAMETER / 2: a pose this close to a boundary is refused
+  double robot_radius_m{0.055};                ///< ROBOT_DIAMETER / 2: a pose this close to a boundary is refused
   /// The initialization drive's unicycle barrier keeps the points 0.05 m ahead of the axles
   /// 0.15 + 2 x 0.05 m apart, and stops within 0.05 m of the target: targets closer than this
   /// cannot be reached (m).
@@ -39,9 +39,9 @@ std::vector<std::string> robotarium_export_overrides();
 
 /// What an export writes.
 struct RobotariumExport {
-  std::string main_py;                ///< DIR/main.py
-  std::size_t iterations{0};          ///< the loop's iterations: ceil(duration / 0.033)
-  std::vector<std::string> notes;     ///< what the export changed or the user should know
+  std::string main_py;             ///< DIR/main.py
+  std::size_t iterations{0};       ///< the loop's iterations: ceil(duration / 0.033)
+  std::vector<std::string> notes;  ///< what the export changed or the user should know
 };
 
 /// Writes the submission for a scenario loaded with robotarium_export_overrides() and its built

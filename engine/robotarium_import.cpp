@@ -5,6 +5,8 @@
 #include "engine/kinematic_loop.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
+#include "engine/run_record.hpp"
+#include "engine/tick_clock.hpp"
 #include "engine/time_series_log.hpp"
 #include "worlds/scenario_loader.hpp"
 
@@ -15,7 +17,6 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <set>
 #include <stdexcept>
 
 namespace hybridnav::engine {
@@ -69,11 +70,13 @@ RobotariumPoses read_robotarium_poses(const std::filesystem::path& path) {
   const unsigned major = static_cast<unsigned char>(bytes[6]);
   std::size_t header_len = 0, offset = 0;
   if (major == 1) {
-    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
+    header_len =
+        static_cast<unsigned char>(bytes[8]) | (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
     offset = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) bad(path, "a truncated .npy header");
-    for (int b = 0; b < 4; ++b) header_len |= static_cast<std::size_t>(static_cast<unsigned char>(bytes[8 + b])) << (8 * b);
+    for (int b = 0; b < 4; ++b)
+      header_len |= static_cast<std::size_t>(static_cast<unsigned char>(bytes[8 + b])) << (8 * b);
     offset = 12;
   } else {
     bad(path, "a .npy format version " + std::to_string(major) + " this reader does not know");
@@ -88,14 +91,16 @@ RobotariumPoses read_robotarium_poses(const std::filesystem::path& path) {
   std::vector<std::size_t> shape = parse_shape(header_value(header, "shape", path), path);
   if (shape.size() == 2) shape.insert(shape.begin(), 1);
   if (shape.size() != 3 || shape[1] != 3 || shape[2] == 0) {
-    bad(path, "poses must have the shape (samples, 3, robots) of hybridnav_poses.npy (or (3, robots) of one get_poses())");
+    bad(path,
+        "poses must have the shape (samples, 3, robots) of hybridnav_poses.npy (or (3, robots) of one get_poses())");
   }
   RobotariumPoses r;
   r.samples = shape[0];
   r.robots = shape[2];
   const std::size_t count = r.samples * 3 * r.robots;
   const std::size_t data = offset + header_len;
-  if (bytes.size() < data + 8 * count) bad(path, "is truncated: the data end before " + std::to_string(count) + " numbers");
+  if (bytes.size() < data + 8 * count)
+    bad(path, "is truncated: the data end before " + std::to_string(count) + " numbers");
   r.values.resize(count);
   for (std::size_t k = 0; k < count; ++k) {
     unsigned char b[8];
@@ -141,10 +146,11 @@ RunResult import_robotarium(const worlds::Scenario& s, const ControllerSetup& se
   RunResult result;
   std::vector<RunEvent>& events = result.events;
   events = initial_run_events(s, setup);
-  events.push_back({0.0, "imported", "Robotarium poses from " + source + ": " + std::to_string(samples) +
-                                         " samples every 0.033 s; V, log b, k and the distances recomputed on them"});
+  events.push_back({0.0, "imported",
+                    "Robotarium poses from " + source + ": " + std::to_string(samples) +
+                        " samples every 0.033 s; V, log b, k and the distances recomputed on them"});
   if (samples < poses.samples) {
-    events.push_back({static_cast<double>(samples - 1) * s.timing.control_period_s, "warning",
+    events.push_back({TickClock(s).time_s(samples - 1), "warning",
                       "the data end here: " + std::to_string(poses.samples - samples) + " samples without poses"});
   }
   RunMetrics metrics(s, *setup.model);
@@ -156,16 +162,8 @@ RunResult import_robotarium(const worlds::Scenario& s, const ControllerSetup& se
   controller::ControllerState state = ctrl.initial_state();
   controller::ControllerCommand cmd = ctrl.make_command();
   const auto scratch = ctrl.make_scratch();
-  const double T = s.timing.control_period_s;
-  const std::uint64_t out_every =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / T)));
-  const std::uint64_t last = samples - 1;
-  std::set<std::uint64_t> snapshot_ticks;
-  for (double ts : s.snapshots.times_s) {
-    const auto k = static_cast<std::uint64_t>(std::floor(ts / T + 1e-9));
-    snapshot_ticks.insert(std::min<std::uint64_t>(k, last));
-    snapshot_ticks.insert(std::min<std::uint64_t>(k + 1, last));
-  }
+  const TickClock clock(s);
+  const std::uint64_t last = samples - 1;  // the data's final tick (the scenario's, unless cut short)
   std::vector<double> x(2 * n), theta(n);
   double sim_time = 0.0;
   {
@@ -173,7 +171,7 @@ RunResult import_robotarium(const worlds::Scenario& s, const ControllerSetup& se
     TimeSeriesLog series(s, ctrl, RunMode::Kinematic, file("timeseries.csv"), settings.timeseries);
     try {
       for (std::uint64_t tick = 0; tick <= last; ++tick) {
-        const double t = static_cast<double>(tick) * T;
+        const double t = clock.time_s(tick);
         for (std::size_t i = 0; i < n; ++i) {
           const double L = s.robots[i].lookahead_m;
           theta[i] = poses.at(tick, 2, i);
@@ -187,10 +185,15 @@ RunResult import_robotarium(const worlds::Scenario& s, const ControllerSetup& se
           tracker.record(t, cmd, state, metrics, events);
           for (std::size_t i = 0; i < n; ++i) cmd.unicycle[i] = controller::robotarium_threshold(cmd.unicycle[i]);
         }
-        if (tick % out_every == 0 || tick == last || snapshot_ticks.count(tick)) {
+        if (clock.is_output_tick(tick) || tick == last) {
           for (std::size_t i = 0; i < n; ++i) {
-            traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(theta[i]).add(cmd.unicycle[i].v_mps).add(
-                cmd.unicycle[i].omega_radps);
+            traj.add(t)
+                .add(i + 1)
+                .add(x[2 * i])
+                .add(x[2 * i + 1])
+                .add(theta[i])
+                .add(cmd.unicycle[i].v_mps)
+                .add(cmd.unicycle[i].omega_radps);
             traj.end_row();
           }
           series.write_row({t, metrics.last_V(), &cmd.field, state.k, &cmd}, metrics, x);

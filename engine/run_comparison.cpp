@@ -68,7 +68,8 @@ std::string text(const nlohmann::json& j, const char* key, int digits = 4) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_array()) {
     std::string s;
-    for (const auto& e : v) s += (s.empty() ? "" : " ") + (e.is_number() ? significant_text(e.get<double>(), 3) : e.dump());
+    for (const auto& e : v)
+      s += (s.empty() ? "" : " ") + (e.is_number() ? significant_text(e.get<double>(), 3) : e.dump());
     return s;
   }
   return v.dump();
@@ -80,8 +81,9 @@ std::string compare_runs_table(const std::filesystem::path& a_dir, const std::fi
   const RunLog a = read_run_log(a_dir);
   const RunLog b = read_run_log(b_dir);
   if (a.robot_count != b.robot_count) {
-    throw std::runtime_error(a_dir.string() + " has " + std::to_string(a.robot_count) + " robots and " + b_dir.string() +
-                             " " + std::to_string(b.robot_count) + ": only runs of one scenario compare");
+    throw std::runtime_error(a_dir.string() + " has " + std::to_string(a.robot_count) + " robots and " +
+                             b_dir.string() + " " + std::to_string(b.robot_count) +
+                             ": only runs of one scenario compare");
   }
   const nlohmann::json sa = read_summary(a_dir), sb = read_summary(b_dir);
   std::vector<double> ta, va, tb, vb;
@@ -89,7 +91,9 @@ std::string compare_runs_table(const std::filesystem::path& a_dir, const std::fi
   read_v(b_dir, tb, vb);
 
   std::vector<std::vector<std::string>> rows;
-  const auto row = [&](std::string name, std::string x, std::string y) { rows.push_back({std::move(name), std::move(x), std::move(y)}); };
+  const auto row = [&](std::string name, std::string x, std::string y) {
+    rows.push_back({std::move(name), std::move(x), std::move(y)});
+  };
   row("", a_dir.filename().string(), b_dir.filename().string());
   // An imported run (hybridnav import) says so in its events.
   const auto source = [](const nlohmann::json& s, const std::filesystem::path& dir) {
@@ -135,7 +139,8 @@ std::string compare_runs_table(const std::filesystem::path& a_dir, const std::fi
       sum_gap += gap;
       ++count;
     }
-    row("path distance: largest (m)", significant_text(max_gap, 3) + " at t = " + significant_text(max_at, 4) + " s", "");
+    row("path distance: largest (m)", significant_text(max_gap, 3) + " at t = " + significant_text(max_at, 4) + " s",
+        "");
     row("path distance: mean (m)", significant_text(count ? sum_gap / static_cast<double>(count) : 0.0, 3), "");
     for (double frac : {0.0, 0.25, 0.5, 0.75, 1.0}) {
       const double t = t0 + frac * (t1 - t0);

@@ -24,13 +24,14 @@ worlds::Scenario exported(const std::string& file, std::vector<std::string> sets
 // A .npy file (format 1.0) of float64 values with the given header fields.
 void write_npy(const std::filesystem::path& p, const std::string& descr, bool fortran, const std::string& shape,
                const std::vector<double>& values, bool big_endian = false) {
-  std::string header = "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") +
-                       ", 'shape': " + shape + ", }";
+  std::string header =
+      "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': " + shape + ", }";
   while ((10 + header.size() + 1) % 64 != 0) header.push_back(' ');
   header.push_back('\n');
   std::ofstream out(p, std::ios::binary);
   out.write("\x93NUMPY\x01\x00", 8);
-  const unsigned char len[2] = {static_cast<unsigned char>(header.size() & 0xff), static_cast<unsigned char>(header.size() >> 8)};
+  const unsigned char len[2] = {static_cast<unsigned char>(header.size() & 0xff),
+                                static_cast<unsigned char>(header.size() >> 8)};
   out.write(reinterpret_cast<const char*>(len), 2);
   out << header;
   for (double v : values) {
@@ -94,9 +95,10 @@ TEST_CASE("the export writes the compiled model and the rps loop, and refuses wh
   // One table line per compiled term of each polynomial vector.
   const auto& m = *setup.model;
   std::size_t lines = 0;
-  for (std::size_t at = py.find("),  # output "); at != std::string::npos; at = py.find("),  # output ", at + 1)) ++lines;
-  CHECK(lines == m.p.term_count() + m.f_b.term_count() + m.g.term_count() + m.lambda.term_count() +
-                     m.obstacles.term_count());
+  for (std::size_t at = py.find("),  # output "); at != std::string::npos; at = py.find("),  # output ", at + 1))
+    ++lines;
+  CHECK(lines ==
+        m.p.term_count() + m.f_b.term_count() + m.g.term_count() + m.lambda.term_count() + m.obstacles.term_count());
   // The initial conditions are the axle midpoints: P - L e(theta) of robot 2 (P (0, 0.5), theta pi/2).
   CHECK_THAT(py, Catch::Contains("[-0.4, -6.123233995736766e-18, 0.5]"));
 
@@ -113,8 +115,8 @@ TEST_CASE("the export writes the compiled model and the rps loop, and refuses wh
 TEST_CASE("imported poses of a hybridnav run give that run's metrics", "[robotarium_export]") {
   // The Robotarium integration run of Experiment 3 for 20 s, its trajectory kept every tick; its
   // poses (the axle midpoints) imported as if the robots had returned them.
-  const worlds::Scenario s = exported("experiment3.yaml", {"timing.duration_s=20", "timing.output_period_s=0.033",
-                                                           "snapshots.times_s=[]"});
+  const worlds::Scenario s =
+      exported("experiment3.yaml", {"timing.duration_s=20", "timing.output_period_s=0.033", "snapshots.times_s=[]"});
   const engine::ControllerSetup setup = engine::build_controller(s);
   engine::NumericTable traj;
   engine::RunSettings settings;
