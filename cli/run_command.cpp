@@ -162,8 +162,11 @@ CommandRunner add_run_command(CLI::App& app) {
                 << "  " << engine::to_string(j.mode) << ", " << j.sim_time_s << " s simulated in " << j.wall_time_s
                 << " s: real-time factor " << j.real_time_factor << "\n  jumps " << j.jump_count << ", collisions "
                 << (j.collisions ? std::to_string(*j.collisions) : "null") << ", final V "
-                << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", converged "
-                << (j.converged ? "true" : "false") << "\n";
+                << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", farthest from target "
+                << (j.final_target_distance_m ? engine::format_number(*j.final_target_distance_m) + " m" : std::string("null")) << ", converged "
+                << (j.converged ? "true" : "false")
+                << (j.convergence_tolerance_m ? " (tolerance " + engine::format_number(*j.convergence_tolerance_m) + " m)" : std::string())
+                << "\n";
       if (mode == engine::RunMode::Kinematic && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
           !engine::kinematic_loop_is_sampled(s, setup)) {
         std::cerr << (s.kinematic.limit_speed

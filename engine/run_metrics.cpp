@@ -9,13 +9,15 @@ double convergence_hold_s(const worlds::Scenario& s) { return kConvergenceHoldFr
 
 RunMetrics::RunMetrics(const worlds::Scenario& s, const controller::NavigationModel& m)
     : model_(m),
-      tolerance_(s.metrics.convergence_v_tolerance),
+      tolerance_m_(s.timing.convergence_tolerance_m),
       hold_s_(convergence_hold_s(s)),
       laps_cx_(s.metrics.laps_center_x_m),
       laps_cy_(s.metrics.laps_center_y_m),
       factors_(m.factor_count()),
       factor_free_(m.factor_count(), 1),
-      p_values_(m.s),
+      distance_(m.p, m.n_agents),
+      robot_distance_(m.n_agents, 0.0),
+      scratch_distance_(m.n_agents, 0.0),
       min_clearance_(s.obstacles.size(), std::numeric_limits<double>::infinity()),
       min_clearance_robot_(s.obstacles.size(), 0),
       min_clearance_t_(s.obstacles.size(), 0.0),
@@ -32,12 +34,13 @@ RunMetrics::RunMetrics(const worlds::Scenario& s, const controller::NavigationMo
 void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEvent>& events) {
   const std::size_t n_agents = model_.n_agents;
   last_t_ = t;
-  // V and convergence.
-  model_.p.evaluate(x, p_values_);
+  // V, the target distances and convergence.
+  const double distance = distance_.measure(x, robot_distance_);
   double V = 0.0;
-  for (double p : p_values_) V += p * p;
+  for (double p : distance_.row_values()) V += p * p;
   last_V_ = V;
-  if (V < tolerance_) {
+  last_distance_ = distance;
+  if (distance <= tolerance_m_) {
     if (!below_) {
       below_ = true;
       converge_since_s_ = t;
@@ -89,6 +92,7 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
   if (series_) {
     series_->t_s.push_back(t);
     series_->V.push_back(V);
+    series_->target_distance_m.push_back(distance);
     if (n_agents > 1) series_->min_pair_distance_m.push_back(min_now);
   }
   // Obstacle clearances.
@@ -126,6 +130,12 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
     last_x_[2 * i + 1] = x[2 * i + 1];
   }
   first_ = false;
+}
+
+double RunMetrics::measure_target_distance(std::span<const double> x, std::size_t& robot) {
+  const double d = distance_.measure(x, scratch_distance_);
+  robot = distance_.farthest_robot();
+  return d;
 }
 
 ObservationWindow RunMetrics::measure(std::span<const double> x) const {
@@ -198,8 +208,11 @@ void RunMetrics::write_summary(RunSummary& j, double sim_time_s, bool completed)
   j.min_obstacle_clearance_m = finite(min_distance);
   j.collisions = collisions_;
   j.final_V = has_targets() ? finite(last_V_) : std::nullopt;
+  j.final_target_distance_m = has_targets() ? finite(last_distance_) : std::nullopt;
+  j.target_distance_m = has_targets() && std::isfinite(last_distance_) ? robot_distance_ : std::vector<double>{};
   j.converged = completed && converged();
-  j.convergence_v_tolerance = has_targets() ? std::optional<double>(tolerance_) : std::nullopt;
+  j.convergence_v_tolerance.reset();
+  j.convergence_tolerance_m = has_targets() ? std::optional<double>(tolerance_m_) : std::nullopt;
   j.convergence_hold_s = has_targets() ? std::optional<double>(hold_s_) : std::nullopt;
   j.time_to_converge_s = j.converged ? std::optional<double>(converge_since_s_) : std::nullopt;
   j.mean_speed_mps = mean_speed_mps();

@@ -256,7 +256,10 @@ json to_json(const RunSummary& s) {
   j["obstacle_clearance"] = clearances;
   j["collisions"] = s.collisions ? json(*s.collisions) : json(nullptr);
   j["final_V"] = number_or_null(s.final_V);
+  j["final_target_distance_m"] = number_or_null(s.final_target_distance_m);
+  if (!s.target_distance_m.empty()) j["target_distance_m"] = doubles(s.target_distance_m);
   j["converged"] = s.converged;
+  if (s.convergence_tolerance_m) j["convergence_tolerance_m"] = *s.convergence_tolerance_m;
   if (s.convergence_v_tolerance) j["convergence_v_tolerance"] = *s.convergence_v_tolerance;
   if (s.convergence_hold_s) j["convergence_hold_s"] = *s.convergence_hold_s;
   j["time_to_converge_s"] = number_or_null(s.time_to_converge_s);
@@ -411,7 +414,10 @@ RunSummary from_json(const json& j, const std::string& source) {
   }
   s.collisions = r.opt_count("collisions");
   s.final_V = r.opt_double("final_V");
+  s.final_target_distance_m = r.opt_double("final_target_distance_m");
+  s.target_distance_m = r.opt_doubles("target_distance_m");
   s.converged = r.get_bool("converged");
+  s.convergence_tolerance_m = r.opt_double("convergence_tolerance_m");
   s.convergence_v_tolerance = r.opt_double("convergence_v_tolerance");
   s.convergence_hold_s = r.opt_double("convergence_hold_s");
   s.time_to_converge_s = r.opt_double("time_to_converge_s");

@@ -169,10 +169,15 @@ struct RunSummary {
   std::vector<ObstacleClearance> obstacle_clearance;  ///< per obstacle
   std::optional<std::uint64_t> collisions;     ///< barrier factor sign changes on the true state
   std::optional<double> final_V;               ///< V = |p|^2 at the end
-  bool converged{false};  ///< completed, and V below the tolerance for the last convergence_hold_s or longer
-  std::optional<double> convergence_v_tolerance;  ///< metrics.convergence_v_tolerance
+  std::optional<double> final_target_distance_m;  ///< the largest robot's first-order distance to its targets at the end (m)
+  std::vector<double> target_distance_m;       ///< each robot's first-order distance to its targets at the end (m)
+  /// completed, and every robot's target distance at most convergence_tolerance_m for the last
+  /// convergence_hold_s or longer
+  bool converged{false};
+  std::optional<double> convergence_tolerance_m;  ///< timing.convergence_tolerance_m (m)
+  std::optional<double> convergence_v_tolerance;  ///< older summaries only (the verdict was V < this); never written
   std::optional<double> convergence_hold_s;    ///< the hold time converged needs (s): 5 % of timing.duration_s
-  std::optional<double> time_to_converge_s;    ///< from when V stays below the tolerance to the end (s; converged runs)
+  std::optional<double> time_to_converge_s;    ///< from when every target distance stays within the tolerance (s; converged runs)
   std::optional<double> mean_speed_mps;        ///< mean speed of the points P over robots and time (m/s)
   std::vector<double> laps;                    ///< signed turns of each P about metrics.laps_center_m
   std::vector<double> laps_per_minute;         ///< laps / simulated minutes

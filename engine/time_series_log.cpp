@@ -17,6 +17,9 @@ bool has_distance_obstacle(const worlds::Scenario& s) {
   });
 }
 
+// Whether the run has target rows (a verdict), as RunMetrics::has_targets says.
+bool has_target_rows(const worlds::Scenario&, const controller::Controller& c) { return c.model().s > 0; }
+
 // A finite value for the CSV: overflowing magnitudes are clamped to +-1e300.
 double clamped(double v) {
   if (std::isnan(v)) return 0.0;
@@ -27,6 +30,7 @@ double clamped(double v) {
 
 std::vector<std::string> time_series_columns(const worlds::Scenario& s, const controller::Controller& c, RunMode mode) {
   std::vector<std::string> cols{"t_s", "V", "log10_b"};
+  if (has_target_rows(s, c)) cols.insert(cols.end(), {"target_distance_m", "target_robot"});
   const bool hybrid = c.type() == controller::ControllerType::Hybrid;
   if (hybrid) {
     cols.insert(cols.end(), {"gamma1", "gamma2"});
@@ -48,6 +52,7 @@ TimeSeriesLog::TimeSeriesLog(const worlds::Scenario& s, const controller::Contro
       mode_(mode),
       hybrid_(c.type() == controller::ControllerType::Hybrid),
       pairs_(s.robots.size() >= 2),
+      targets_(has_target_rows(s, c)),
       clearance_(has_distance_obstacle(s)),
       csv_(path, time_series_columns(s, c, mode), capture) {}
 
@@ -56,6 +61,11 @@ void TimeSeriesLog::write_row(const TimeSeriesSample& sample, RunMetrics& metric
   const ObservationWindow w = metrics.window().observations > 0 ? metrics.window() : metrics.measure(positions);
   csv_.add(sample.t_s).add(clamped(sample.V));
   csv_.add(sample.field ? clamped(sample.field->log_b / std::numbers::ln10) : 0.0);
+  if (targets_) {
+    std::size_t robot = 0;
+    const double d = metrics.measure_target_distance(positions, robot);
+    csv_.add(d).add(robot + 1);
+  }
   if (hybrid_) {
     for (double k : sample.k) csv_.add(k);
     double margin = 0.0;

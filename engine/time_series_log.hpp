@@ -1,6 +1,7 @@
 #pragma once
 // timeseries.csv (docs/outputs.md): one row per output period (the same ticks or times as
-// trajectory.csv) with what the run's summary only reports at the end: V, log10 b, k (gamma1,
+// trajectory.csv) with what the run's summary only reports at the end: V, the target distance
+// (the verdict in metres), log10 b, k (gamma1,
 // gamma2, chi), the jump test's margin l + mu rho, the least pair distance and obstacle clearance
 // since the previous row (so the least row equals summary.json's minimum), and per mode and
 // controller the wheel saturation, the slip and the safety filter's active constraints and status.
@@ -52,12 +53,14 @@ class TimeSeriesLog {
   const worlds::Scenario& s_;
   const controller::Controller& controller_;
   RunMode mode_;
-  bool hybrid_, pairs_, clearance_;
+  bool hybrid_, pairs_, targets_, clearance_;
   CsvWriter csv_;
   WheelTotals last_{};
 };
 
-/// The header of timeseries.csv: t_s, V, log10_b, [hybrid: gamma1, gamma2, chi_1.., jump_margin],
+/// The header of timeseries.csv: t_s, V, log10_b, [target rows: target_distance_m, target_robot
+/// (the largest robot's first-order distance to its target set at the row's time and that robot,
+/// 1-based)], [hybrid: gamma1, gamma2, chi_1.., jump_margin],
 /// [2+ robots: min_pair_distance_m, min_pair], [line or circle obstacles: min_obstacle_clearance_m,
 /// min_obstacle], [physics: saturation_fraction, slip_mean_mps, slip_max_mps], [baselines:
 /// active_constraints, safety_status, solver_iterations].

@@ -213,9 +213,29 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
         p.references.push_back({"jump of k", true, t, r::Color::rgb8(200, 60, 60).with_alpha(0.45F), 1.0, 4.0, 3.0});
       }
     }
-    p.references.push_back({"convergence tolerance", false, runs.front().log.scenario.metrics.convergence_v_tolerance,
-                            r::Color::rgb8(90, 90, 90), 1.5, 8.0, 4.0});
+    p.references.push_back({"metrics.convergence_v_tolerance", false,
+                            runs.front().log.scenario.metrics.convergence_v_tolerance, r::Color::rgb8(90, 90, 90), 1.5,
+                            8.0, 4.0});
     plots.emplace_back("V.png", std::move(p));
+  }
+
+  {  // The verdict in metres: the farthest robot's first-order distance to its targets, the tolerance.
+    r::LinePlot p;
+    p.axes.title = title_of(runs, "distance to the target set");
+    p.axes.x_label = t_label;
+    p.axes.y_label = "farthest robot's |p_r| / |grad p_r| (m, log scale)";
+    p.axes.y_scale = r::AxisScale::Log10;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (!runs[k].series.has("target_distance_m")) continue;
+      p.series.push_back(line(single ? "farthest robot" : runs[k].label, runs[k].series.column("t_s"),
+                              runs[k].series.column("target_distance_m"), k));
+    }
+    if (!p.series.empty()) {
+      const double tol = runs.front().log.scenario.timing.convergence_tolerance_m;
+      p.references.push_back({"convergence tolerance " + r::format_tick(tol, tol / 100.0) + " m", false, tol,
+                              r::Color::rgb8(90, 90, 90), 1.5, 8.0, 4.0});
+      plots.emplace_back("target_distance.png", std::move(p));
+    }
   }
 
   {  // Distances with thresholds: one plot for a single run; pair distances and clearances apart for several.

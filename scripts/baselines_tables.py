@@ -5,7 +5,9 @@ Usage: scripts/baselines_tables.py runs/baselines/NAME [...]   (written by scrip
 
 One markdown table per campaign: a row per (controller, pose noise, friction) with the success
 rate, runs with contacts and with barrier collisions, and medians over the completed runs of the
-least pair distance, the time to converge (converged runs), the final V, the saturation fraction,
+least pair distance, the time to converge (converged runs: every robot within
+timing.convergence_tolerance_m of its target set for the hold time), the farthest robot's distance
+to its target set at the end (mm), the final V, the saturation fraction,
 the mean speed of the P's and the patrol rate (laps per minute, absolute, mean over the robots).
 """
 import csv
@@ -30,7 +32,7 @@ def table(folder: Path) -> str:
             controller += f" ({pipeline})"
         key = (controller, float(r["noise.pose_sigma_m"]), float(r["ground.wheel_friction"]))
         summary = json.load(open(folder / "runs" / f"{int(r['run']):06d}" / "summary.json"))
-        g = groups.setdefault(key, {"n": 0, "ok": 0, "contacts": 0, "coll": 0, "dist": [], "ttc": [], "V": [],
+        g = groups.setdefault(key, {"n": 0, "ok": 0, "contacts": 0, "coll": 0, "dist": [], "ttc": [], "far": [], "V": [],
                                     "sat": [], "speed": [], "laps": []})
         g["n"] += 1
         g["ok"] += r["success"] == "true"
@@ -42,17 +44,19 @@ def table(folder: Path) -> str:
         g["dist"].append(num("min_pair_distance_m"))
         g["ttc"].append(num("time_to_converge_s"))
         g["V"].append(num("final_V"))
+        far = num("final_target_distance_m") if r.get("final_target_distance_m") else None
+        g["far"].append(far * 1000 if far is not None else None)
         g["sat"].append(num("saturation_fraction"))
         g["speed"].append(summary.get("mean_speed_mps"))
         lpm = summary.get("laps_per_minute") or []
         g["laps"].append(sum(abs(x) for x in lpm) / len(lpm) if lpm else None)
     order = {"hybrid": 0, "barrier_certificate": 1, "orca": 2}
     out = ["| controller | noise (cm) | friction | success | contacts | collisions | min pair dist. (m) |"
-           " t converge (s) | final V | saturation | speed (m/s) | laps/min |",
-           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+           " t converge (s) | farthest (mm) | final V | saturation | speed (m/s) | laps/min |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for (c, noise, mu), g in sorted(groups.items(), key=lambda kv: (order.get(kv[0][0], 9), kv[0][1], -kv[0][2])):
         out.append(f"| {c} | {noise * 100:g} | {mu:g} | {g['ok']}/{g['n']} | {g['contacts']} | {g['coll']} | "
-                   f"{median(g['dist'], '.3f')} | {median(g['ttc'], '.1f')} | {median(g['V'], '.1e')} | "
+                   f"{median(g['dist'], '.3f')} | {median(g['ttc'], '.1f')} | {median(g['far'], '.2g')} | {median(g['V'], '.1e')} | "
                    f"{median(g['sat'], '.3f')} | {median(g['speed'], '.3f')} | {median(g['laps'], '.2f')} |")
     return "\n".join(out)
 

@@ -4,8 +4,10 @@ factor level, from runs/robustness/EXPERIMENT/*/campaign.csv and the runs' summa
 
     scripts/robustness_tables.py [runs/robustness/EXPERIMENT ...]   (default: all three)
 
-Columns: successes (the campaign's criterion: converged, no barrier collision, no contact), runs
-whose true positions crossed a barrier factor's zero, runs with a physical contact, the least pair distance (median, min), final V (median), time to converge
+Columns: successes (the campaign's criterion: converged, i.e. every robot within
+timing.convergence_tolerance_m of its target set for the hold time, no barrier collision, no contact), runs
+whose true positions crossed a barrier factor's zero, runs with a physical contact, the least pair distance (median, min),
+the farthest robot's distance to its target set at the end (median, mm), final V (median), time to converge
 (median of the converged runs), patrol rate (laps per minute, median over runs of the robots'
 mean; patrols only), realized slip ratio (mean over runs of the robots' mean, max over all).
 """
@@ -62,6 +64,7 @@ def row(label, level, runs, patrols):
     crossed = sum(int(r["collisions"] or 0) > 0 for r in ok)
     dist = [float(r["min_pair_distance_m"]) for r in ok if r["min_pair_distance_m"]]
     V = [float(r["final_V"]) for r in ok if r["final_V"]]
+    far = [float(r["final_target_distance_m"]) * 1000 for r in ok if r.get("final_target_distance_m")]
     ttc = [float(r["time_to_converge_s"]) for r in ok if r["time_to_converge_s"]]
     rate, slip_mean, slip_max = [], [], 0.0
     for _, s in runs:
@@ -74,14 +77,15 @@ def row(label, level, runs, patrols):
             slip_max = max(slip_max, max(w["slip_ratio_max"] for w in slip))
     med = lambda xs: statistics.median(xs) if xs else None
     return (f"| {label} | {level} | {succ}/{n} | {crossed} | {contact} | {fmt(med(dist))} m ({fmt(min(dist) if dist else None)}) "
-            f"| {fmt(med(V), '.2g')} | {fmt(med(ttc), '.0f') + ' s' if ttc else '-'} | {fmt(med(rate), '.2f')} "
+            f"| {fmt(med(far), '.2g')} mm | {fmt(med(V), '.2g')} | {fmt(med(ttc), '.0f') + ' s' if ttc else '-'} | {fmt(med(rate), '.2f')} "
             f"| {fmt(statistics.mean(slip_mean) * 100 if slip_mean else None, '.2f')} % / {slip_max * 100:.0f} % |")
 
 
 def table(folder: Path) -> str:
-    lines = ["| factor | level | success | runs with a barrier crossing | runs with contact | min pair distance, median (min) | final V, median "
+    lines = ["| factor | level | success | runs with a barrier crossing | runs with contact | min pair distance, median (min) "
+             "| farthest from target at the end, median | final V, median "
              "| time to converge, median | patrol rate, laps/min | slip ratio, mean / max |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for sub, key, label, unit in AXES:
         path = folder / sub
         if not (path / "campaign.csv").exists():

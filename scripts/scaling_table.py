@@ -5,8 +5,9 @@ Usage: scripts/scaling_table.py [runs/scaling]
 
 One markdown table per mode (kinematic, physics): a row per (scenario, controller) with the
 collisions (barrier-factor sign changes of the true positions), the physics contacts (robot-robot
-+ robot-obstacle), the least distance between two P's, the time after which V stayed below the
-convergence tolerance ("no" with the final V), the patrol rate (mean |laps per minute| about the
++ robot-obstacle), the least distance between two P's, the time after which every robot stayed within
+timing.convergence_tolerance_m of its target set ("no" with the farthest robot's distance at the
+end and the final V), the patrol rate (mean |laps per minute| about the
 origin), the jumps (with Xi empty), the barrier the tuning chose (local rows) and the real-time
 factor. A run that is missing or failed says so.
 """
@@ -28,7 +29,9 @@ def row(folder: Path, scenario: str, controller: str) -> str:
     if s.get("mode") == "physics":
         contacts = str(int(s.get("contacts_robot_robot") or 0) + int(s.get("contacts_robot_obstacle") or 0))
     ttc = s.get("time_to_converge_s")
-    converged = f"{ttc:.1f}" if ttc is not None else f"no (V={s.get('final_V', float('nan')):.2g})"
+    far = s.get("final_target_distance_m")
+    far = f"{far * 1000:.2g} mm off, " if far is not None else ""
+    converged = f"{ttc:.1f}" if ttc is not None else f"no ({far}V={s.get('final_V', float('nan')):.2g})"
     lpm = s.get("laps_per_minute") or []
     laps = f"{sum(abs(x) for x in lpm) / len(lpm):.2f}" if lpm else "-"
     jumps = s.get("jumps") or []

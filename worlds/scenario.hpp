@@ -174,6 +174,10 @@ struct TimingSpec {
   int physics_substeps{kFastSubsteps};  ///< physics steps per control tick (dt = period / substeps)
   int solver_iterations{kFastSolverIterations};  ///< Bullet constraint-solver iterations per step
   double output_period_s{0.033};   ///< trajectory.csv sample period
+  /// A run has converged when every robot's first-order distance to its target set stays at most
+  /// this (m) for the hold time (docs/outputs.md): 5 mm, a twentieth of a GRITSbot's width and
+  /// several times the pose noise of the Robotarium's tracking (about 1 mm).
+  double convergence_tolerance_m{0.005};
 };
 
 /// Kinematic-mode integration.
@@ -231,7 +235,9 @@ struct SnapshotSpec {
 
 /// How a run is judged.
 struct MetricsSpec {
-  double convergence_v_tolerance{1e-4};  ///< converged once V = |p|^2 stays below this
+  /// V = |p|^2 (the polynomials' units): the reference line of the V plot only; the verdict is
+  /// timing.convergence_tolerance_m (m)
+  double convergence_v_tolerance{1e-4};
   double too_close_m{0.135};             ///< Robotarium check: robot centres closer than this...
   double too_close_offset_m{0.025};      ///< ...each centre taken this far ahead of the axle
   double laps_center_x_m{0.0};           ///< laps are counted as turns of P about this point

@@ -530,6 +530,10 @@ const FieldTable<TimingSpec>& timing_fields() {
                        "Bullet solver iterations per step", "5 (fast), 10 (reference)"),
       number_field<T>("output_period_s", FIELD_REF(T, output_period_s), "s", positive(), "trajectory.csv sample period",
                       "the control period"),
+      number_field<T>("convergence_tolerance_m", FIELD_REF(T, convergence_tolerance_m), "m", positive(),
+                      "a run has converged when every robot's first-order distance to its target set, "
+                      "\\|p_r\\| / \\|grad p_r\\| over its rows, stays at most this for the hold time (5 % of "
+                      "`duration_s`); 5 mm: a twentieth of a GRITSbot, several times the tracking noise"),
   };
   return table;
 }
@@ -671,7 +675,7 @@ const FieldTable<MetricsSpec>& metrics_fields() {
   using M = MetricsSpec;
   static const FieldTable<M> table = {
       number_field<M>("convergence_v_tolerance", FIELD_REF(M, convergence_v_tolerance), "", positive(),
-                      "a run has converged when V = \\|p\\|^2 stays below this until the end"),
+                      "the reference line of the V plot; no longer the verdict (that is `timing.convergence_tolerance_m`)"),
       number_field<M>("too_close_m", FIELD_REF(M, too_close_m), "m", non_negative(),
                       "Robotarium check: robot centres closer than this..."),
       number_field<M>("too_close_offset_m", FIELD_REF(M, too_close_offset_m), "m", {},

@@ -317,7 +317,7 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
   const auto& plan = data.plan;
   std::vector<CellStatistics> out(plan.cell_count);
   std::vector<std::vector<double>> dist(plan.cell_count), ttc(plan.cell_count), sat(plan.cell_count),
-      speed(plan.cell_count);
+      speed(plan.cell_count), target(plan.cell_count);
   std::vector<std::map<std::string, std::size_t>> reasons(plan.cell_count);
   for (std::size_t c = 0; c < plan.cell_count; ++c) {
     out[c].cell = c;
@@ -333,6 +333,7 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
       ++reasons[rec.run.cell][j.error.value_or("(no reason given)")];
     }
     if (j.ok() && j.converged) ++s.converged;  // failed runs never converge (older summaries may say so)
+    if (j.convergence_v_tolerance && !j.convergence_tolerance_m) ++s.v_verdict_runs;
     if (j.collisions && *j.collisions > 0) {
       ++s.runs_with_collisions;
       s.collisions += static_cast<std::size_t>(*j.collisions);
@@ -345,6 +346,7 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
       if (const auto t = finite_value(j.time_to_converge_s)) ttc[rec.run.cell].push_back(*t);
       if (j.physics) sat[rec.run.cell].push_back(j.physics->saturation_fraction);
       if (const auto v = finite_value(j.mean_speed_mps)) speed[rec.run.cell].push_back(*v);
+      if (const auto d = finite_value(j.final_target_distance_m)) target[rec.run.cell].push_back(*d);
     }
   }
   constexpr double z = 1.959963984540054;
@@ -362,6 +364,7 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
     }
     s.min_pair_distance_m = quantiles(dist[c]);
     s.time_to_converge_s = quantiles(ttc[c]);
+    s.final_target_distance_m = quantiles(target[c]);
     s.saturation_fraction = quantiles(sat[c]);
     s.mean_speed_mps = quantiles(speed[c]);
     for (const auto& [reason, count] : reasons[c]) s.failure_reasons.emplace_back(reason, count);
@@ -382,6 +385,7 @@ const std::vector<SummaryColumn>& campaign_summary_columns() {
       {"min_pair_margin_m", summary_cell<&RunSummary::min_pair_margin_m>},
       {"min_obstacle_clearance_m", summary_cell<&RunSummary::min_obstacle_clearance_m>},
       {"final_V", summary_cell<&RunSummary::final_V>},
+      {"final_target_distance_m", summary_cell<&RunSummary::final_target_distance_m>},
       {"converged", summary_cell<&RunSummary::converged>},
       {"time_to_converge_s", summary_cell<&RunSummary::time_to_converge_s>},
       {"contacts_robot_robot", physics_cell<&PhysicsSummary::contacts_robot_robot>},
@@ -444,7 +448,7 @@ std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics
                         "converged", "runs_with_collisions", "collisions", "runs_with_contacts"}) {
     columns.emplace_back(c);
   }
-  for (const char* m : {"min_pair_distance_m", "time_to_converge_s"}) {
+  for (const char* m : {"min_pair_distance_m", "time_to_converge_s", "final_target_distance_m"}) {
     for (const char* q : {"n", "min", "p10", "median", "p90", "max"}) columns.push_back(std::string(m) + "_" + q);
   }
   std::string out;
@@ -466,6 +470,7 @@ std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics
     csv.add(s.converged).add(s.runs_with_collisions).add(s.collisions).add(s.runs_with_contacts);
     add_quantiles(s.min_pair_distance_m);
     add_quantiles(s.time_to_converge_s);
+    add_quantiles(s.final_target_distance_m);
     csv.end_row();
   }
   return out;
@@ -550,8 +555,20 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
   } else {
     o << "- Initial poses: as in the scenario\n";
   }
-  o << "- A run is a success when it completed (status ok), converged, had no collisions (barrier sign changes) and, "
+  o << "- A run is a success when it completed (status ok), converged (every robot's first-order distance to its "
+       "target set, |p_r| / |grad p_r|, at most timing.convergence_tolerance_m";
+  if (!data.runs.empty() && data.runs.front().summary.convergence_tolerance_m) {
+    o << " = " << format_number(*data.runs.front().summary.convergence_tolerance_m) << " m";
+  }
+  o << ", for the last 5 % of the run or longer), had no collisions (barrier sign changes) and, "
        "in physics mode, no robot-robot or robot-obstacle contacts.\n";
+  std::size_t v_verdict = 0;
+  for (const auto& s : stats) v_verdict += s.v_verdict_runs;
+  if (v_verdict > 0) {
+    o << "- **" << v_verdict << " run(s) were judged by an older hybridnav, on V < metrics.convergence_v_tolerance "
+         "(the polynomials' units) rather than in metres: rerun them for a verdict "
+         "in metres.**\n";
+  }
   o << "- Quantiles interpolate linearly between order statistics; min_pair_distance_m is taken over the completed "
        "runs, time_to_converge_s over the converged ones (n says how many).\n\n";
 
@@ -586,7 +603,8 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
       << s.failed << " failed, " << s.runs_with_collisions << " with collisions (" << s.collisions << " in all).\n\n";
     o << "| metric | n | min | 10 % | median | 90 % | max |\n|---|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& [name, q] : {std::pair<const char*, const Quantiles*>{"min_pair_distance_m", &s.min_pair_distance_m},
-                                  {"time_to_converge_s", &s.time_to_converge_s}}) {
+                                  {"time_to_converge_s", &s.time_to_converge_s},
+                                  {"final_target_distance_m", &s.final_target_distance_m}}) {
       o << "| " << name << " | " << q->n;
       if (q->n == 0) {
         o << " | - | - | - | - | - |\n";

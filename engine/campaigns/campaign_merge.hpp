@@ -59,6 +59,8 @@ struct CellStatistics {
   std::size_t runs_with_contacts{0};         ///< physics: robot-robot or robot-obstacle contacts > 0
   Quantiles min_pair_distance_m;             ///< over the runs that completed (status ok)
   Quantiles time_to_converge_s;              ///< over the runs that converged
+  Quantiles final_target_distance_m;         ///< over the completed runs: the farthest robot's distance at the end (m)
+  std::size_t v_verdict_runs{0};             ///< summaries from before the verdict in metres (converged meant V < tol)
   Quantiles saturation_fraction;             ///< physics: over the completed runs
   Quantiles mean_speed_mps;                  ///< over the completed runs
   std::vector<std::pair<std::string, std::size_t>> failure_reasons;  ///< error text, count (most frequent first)
