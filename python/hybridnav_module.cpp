@@ -105,6 +105,8 @@ py::dict series_dict(hn::engine::RunSeries&& s) {
   d["t_s"] = owned_array(std::move(s.t_s), {n});
   d["V"] = owned_array(std::move(s.V), {n});
   d["min_pair_distance_m"] = owned_array(std::move(s.min_pair_distance_m), {m});
+  const auto k = static_cast<py::ssize_t>(s.target_distance_m.size());
+  d["target_distance_m"] = owned_array(std::move(s.target_distance_m), {k});
   return d;
 }
 

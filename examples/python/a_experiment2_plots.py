@@ -47,9 +47,11 @@ def main():
 
     fig, (ax_v, ax_d) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, constrained_layout=True)
     series = result["series"]
-    ax_v.semilogy(series["t_s"], series["V"], color="tab:blue")
-    ax_v.axhline(summary["convergence_v_tolerance"], color="gray", linestyle="--", linewidth=1, label="convergence tolerance")
-    ax_v.set_ylabel("V")
+    ax_v.semilogy(series["t_s"], series["target_distance_m"], color="tab:blue", label="farthest robot")
+    ax_v.semilogy(series["t_s"], series["V"], color="tab:orange", linewidth=0.8, label="V = |p|^2")
+    ax_v.axhline(summary["convergence_tolerance_m"], color="gray", linestyle="--", linewidth=1,
+                 label="convergence tolerance (m)")
+    ax_v.set_ylabel("distance to target (m); V")
     ax_v.set_title(f"{scenario.name}: physics, {summary['sim_time_s']:.1f} s, {summary['jump_count']} jumps")
     ax_v.legend(loc="upper right")
     for i, j in itertools.combinations(range(n), 2):

@@ -163,13 +163,17 @@ TEST_CASE("Example 3: the leader patrols the circle with the followers at 0.5", 
   const nlohmann::json j = summary_of(out);
   CHECK(j["collisions"] == 0);
   CHECK(j["jump_count"] == 0);  // as in the paper: k never changes
-  CHECK(j["converged"] == true);
   CHECK(laps_of(j, 0) > 1.0);
   const auto pos = final_positions(read_csv(out / "trajectory.csv"));
   const auto [x1, y1] = pos.at(1);
   // V < 1e-4 still leaves the leader about 1 cm outside the circle after 400 s: the approach
-  // is slow (docs/paper-reproduction.md).
-  CHECK(std::hypot(x1, y1) == Approx(std::sqrt(1.0 / 8.0)).margin(0.015));
+  // is slow (docs/paper-reproduction.md), and the verdict in metres says so: not converged.
+  const double r = std::hypot(x1, y1), radius = std::sqrt(1.0 / 8.0);
+  CHECK(r == Approx(radius).margin(0.015));
+  CHECK(j["final_V"].get<double>() < 1e-4);
+  CHECK(j["converged"] == false);
+  CHECK(j["target_distance_m"][0].get<double>() == Approx(std::abs(r * r - radius * radius) / (2 * r)).epsilon(1e-6));
+  CHECK(j["final_target_distance_m"].get<double>() > 0.005);
   for (int f : {2, 3}) CHECK(std::hypot(pos.at(f).first - x1, pos.at(f).second - y1) == Approx(0.5).margin(0.002));
 }
 

@@ -383,7 +383,7 @@ TEST_CASE("cell statistics and report.md follow the runs", "[campaign]") {
   TempDir tmp;
   SweepSpec spec = small_spec();
   spec.axes = {{"snapshots.times_s", {"[]"}}, {"timing.duration_s", {"20"}},
-               {"metrics.convergence_v_tolerance", {"0.0001", "0.05"}}};
+               {"timing.convergence_tolerance_m", {"0.005", "0.3"}}};
   spec.runs_per_cell = 4;
   const CampaignPlan plan = make_plan(scenario_text(), "example3.yaml", spec);
   run_into(plan, tmp.path, {}, 2);
@@ -418,7 +418,7 @@ TEST_CASE("cell statistics and report.md follow the runs", "[campaign]") {
   const std::string report = campaign_report(data, stats, {{"Success", "success_rate.png"}});
   CHECK_THAT(report, Catch::Contains(plan.hash));
   CHECK_THAT(report, Catch::Contains("## Cell 0: snapshots.times_s = [], timing.duration_s = 20, "
-                                     "metrics.convergence_v_tolerance = 0.0001"));
+                                     "timing.convergence_tolerance_m = 0.005"));
   CHECK_THAT(report, Catch::Contains("## Cell 1:"));
   std::size_t tables = 0;
   for (std::size_t p = report.find("| metric | n | min | 10 % | median | 90 % | max |"); p != std::string::npos;
@@ -431,7 +431,7 @@ TEST_CASE("cell statistics and report.md follow the runs", "[campaign]") {
   const auto cells = parse_csv(cells_csv(data, stats));
   REQUIRE(cells.size() == 3);
   CHECK(cells[0][0] == "cell");
-  CHECK(cells[2][3] == "0.05");
+  CHECK(cells[2][3] == "0.3");
   CHECK(cells[2][4] == "4");
   CHECK(cells[2][5] == std::to_string(stats[1].successes));
 
@@ -440,11 +440,11 @@ TEST_CASE("cell statistics and report.md follow the runs", "[campaign]") {
   CHECK(axis == 2);
   const auto sp = success_plot_data(data, stats, axis);
   REQUIRE(sp.series.size() == 1);
-  CHECK(sp.series[0].x == std::vector<double>{0.0001, 0.05});
+  CHECK(sp.series[0].x == std::vector<double>{0.005, 0.3});
   CHECK(sp.series[0].rate == std::vector<double>{stats[0].success_rate, stats[1].success_rate});
   CHECK_THROWS_AS(success_plot_axis(plan, "noise.pose_sigma_m"), std::invalid_argument);
   const auto md = min_distance_samples(data);
   REQUIRE(md.size() == 2);
-  CHECK(md[0].label == "0.0001");
+  CHECK(md[0].label == "0.005");
   CHECK(md[1].values.size() == 4);
 }
