@@ -31,7 +31,8 @@ struct RenderOptions {
   double scale{1.0};
   std::vector<double> at;
   bool overview{false};
-  double fps{0.0};
+  double fps{0.0};                 // the frames' rate: --fps (or the old --frames FPS)
+  std::vector<std::string> frames_value;  // --frames' optional value (the old spelling --frames FPS)
   std::string size;
   std::string out;
   double trail_s{-1.0};
@@ -129,8 +130,11 @@ CommandRunner add_render_command(CLI::App& app) {
   cmd->add_flag("--overview", opts->overview,
                 "the whole run in one figure: paths, start poses as ghosts, end poses (RUN_DIR/overview.png)");
   CLI::Option* frames =
-      cmd->add_option("--frames", opts->fps, "video frames at FPS frames per second (RUN_DIR/frames/000000.png, ...)")
-          ->type_name("FPS");
+      cmd->add_option("--frames", opts->frames_value,
+                      "video frames as PNG files (RUN_DIR/frames/000000.png, ...) at --fps frames per second "
+                      "(default 30); the old spelling --frames FPS still works, with a notice")
+          ->expected(0, 1)
+          ->type_name("[FPS]");
   cmd->add_option("--size", opts->size, "image size WxH in px (default: the scenario's snapshots size, 1280x800)")
       ->type_name("WxH");
   cmd->add_option("--out", opts->out, "write the pictures here instead of RUN_DIR")->type_name("DIR");
@@ -145,7 +149,7 @@ CommandRunner add_render_command(CLI::App& app) {
   cmd->add_option("--video", opts->video, "an MP4 video (H.264 through ffmpeg) of the run at --fps, --speed times real time")
       ->type_name("FILE");
   cmd->add_option("--gif", opts->gif, "an animated GIF (through ffmpeg) like --video")->type_name("FILE");
-  cmd->add_option("--fps", opts->video_fps, "video frame rate (default 30)")->type_name("FPS");
+  cmd->add_option("--fps", opts->video_fps, "frame rate of --frames, --video and --gif (default 30)")->type_name("FPS");
   cmd->add_option("--speed", opts->speed, "simulated seconds per video second (default 1; 10 makes a 400 s run a 40 s clip)")
       ->type_name("X");
   cmd->add_flag("--no-legend", opts->no_legend, "pictures without the legend band (caption in the corner, no scale bar)");
@@ -170,6 +174,19 @@ CommandRunner add_render_command(CLI::App& app) {
       return static_cast<int>(kInvalidInput);
     };
     const bool want_frames = frames->count() > 0;
+    opts->fps = opts->video_fps;
+    if (want_frames && !opts->frames_value.empty()) {
+      const std::string& v = opts->frames_value.front();
+      char* end = nullptr;
+      const double rate = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0') {
+        std::cerr << prefix << "--frames takes no value now (the rate is --fps); '" << v << "' is not a frame rate\n";
+        return static_cast<int>(kInvalidInput);
+      }
+      opts->fps = rate;
+      std::cerr << prefix << "notice: --frames " << v << " is the old spelling of --frames --fps " << v
+                << " (--frames FPS will go away)\n";
+    }
     opts->run_dir = opts->run_dirs.front();
     const bool want_video = !opts->video.empty() || !opts->gif.empty();
     if (opts->run_dirs.size() > 1 && !opts->plots) {

@@ -4,6 +4,7 @@
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "engine/run_folder.hpp"
+#include "engine/run_hints.hpp"
 #include "engine/run_output.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
@@ -173,6 +174,9 @@ CommandRunner add_run_command(CLI::App& app) {
                           ? "  point model: P's velocity scaled to speed_fraction x v_max (kinematic.limit_speed)\n"
                           : "  point model: P moves at the unscaled f, without a speed limit "
                             "(kinematic.limit_speed: true scales it to speed_fraction x v_max)\n");
+      }
+      if (const auto hint = engine::next_step_hint(s, setup, r, opts->file, opts->mode)) {
+        std::cerr << "  hint: " << hint->text << "\n  try:  " << hint->command << "\n";
       }
       std::cerr << "  outputs in " << opts->out << "/\n";
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";

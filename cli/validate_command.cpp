@@ -67,6 +67,16 @@ void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
         << c.hybrid.gamma1.initial << ", " << c.hybrid.gamma2.initial;
     for (const auto& chi : c.hybrid.chi) out << ", " << chi.initial;
     out << ")" << (c.explicit_design ? ", explicit f_b, g, Lambda" : ", closed-form design") << "\n";
+    if (c.type == controller::ControllerType::Hybrid) {
+      out << "  tuning: "
+          << (c.tuning == worlds::Tuning::Auto
+                  ? (c.tuning_defaulted ? "auto (the default: the file writes none of controller.tuning, gamma1, gamma2, "
+                                          "chi, chi_mode, b_min, mu, explicit; the values above are replaced by the "
+                                          "scales of the scenario, and kinematic.limit_speed is on unless written)"
+                                        : "auto (controller.tuning: auto)")
+                  : "manual (the values written and the defaults)")
+          << "\n";
+    }
   }
   out << "  settings other than the defaults (docs/scenarios.md):\n";
   describe_changed(out, "arena", worlds::arena_fields(), s.arena);

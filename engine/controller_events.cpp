@@ -48,6 +48,34 @@ std::string xi_empty_hint(const controller::NavigationModel& m) {
   return text;
 }
 
+std::string singular_field_text(const controller::NavigationModel& m, std::span<const double> x,
+                                std::span<const double> k, controller::FieldWorkspace& ws) {
+  const controller::FieldEvaluation e = controller::evaluate_field(m, x, k, ws);
+  std::vector<double> f(2 * m.n_agents);
+  controller::field_velocity(e, ws, f);
+  std::size_t fastest = 0;
+  double speed = -1.0;
+  bool finite = true;
+  for (std::size_t i = 0; i < m.n_agents; ++i) {
+    const double v = std::hypot(f[2 * i], f[2 * i + 1]);
+    finite = finite && std::isfinite(v);
+    if (v > speed || !std::isfinite(v)) {
+      speed = v;
+      fastest = i;
+    }
+  }
+  std::string text = finite ? "robot " + std::to_string(fastest + 1) + " would move at " + format_number(speed) + " m/s"
+                            : "the field is not finite at robot " + std::to_string(fastest + 1);
+  const bool barrier_dominates = e.log_barrier_scale > e.log_gamma1_b2;
+  text += std::string(": the ") + (barrier_dominates ? "collision term (gamma2 / b = e^" + format_number(e.log_barrier_scale)
+                                                      : "convergence and patrol term (gamma1 b^2 = e^" + format_number(e.log_gamma1_b2)) +
+          ") dominates, b = e^" + format_number(e.log_b);
+  if (m.factor_count() > 0 && std::isfinite(e.min_factor)) {
+    text += ", the smallest barrier factor is " + m.factor_name(e.min_factor_index) + " (" + format_number(e.min_factor) + ")";
+  }
+  return text;
+}
+
 std::string stall_message(const controller::Controller& c, const controller::ControllerCommand& cmd) {
   if (c.type() == controller::ControllerType::Hybrid) {
     return hybrid_stall_message(c.model(), cmd.field, std::span<const double>(), cmd.max_speed_mps);

@@ -44,6 +44,12 @@ std::string hybrid_stall_message(const controller::NavigationModel& model, const
 /// The "hint" event after the first empty Xi: what to change, naming only settings not already set.
 std::string xi_empty_hint(const controller::NavigationModel& model);
 
+/// What makes the field singular or too stiff at x (for a failed integration step): the fastest
+/// robot's speed |f_i| (m/s), the term that dominates it (convergence and patrol, gamma1 b^2, or
+/// collision, gamma2 / b), log b and the smallest barrier factor by name. workspace: scratch.
+std::string singular_field_text(const controller::NavigationModel& model, std::span<const double> x,
+                                std::span<const double> k, controller::FieldWorkspace& workspace);
+
 /// The detail of a "stall" event for this controller.
 std::string stall_message(const controller::Controller& controller, const controller::ControllerCommand& command);
 

@@ -181,7 +181,8 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       h = h_try;
       if (h < 1e-14 * std::max(1.0, t)) {
         throw RunAborted("integration step size underflow at t = " + format_number(t) +
-                         " s: the field is singular or too stiff here");
+                         " s: the field is singular or too stiff here: " +
+                         singular_field_text(m, stepper.state().first(n), state.k, ws.field));
       }
       continue;
     }

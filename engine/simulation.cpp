@@ -13,10 +13,14 @@ namespace hybridnav::engine {
 
 namespace {
 
-void check_finite(std::span<const double> values, const char* what) {
+// Robots are numbered from 1 in every message (as in the scenario file); per_robot values per robot:
+// 2 (x, y) or 1.
+void check_finite(std::span<const double> values, const char* what, std::size_t per_robot) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      throw std::invalid_argument(std::string(what) + "[" + std::to_string(i) + "] is not finite");
+      const std::string robot = "robot " + std::to_string(i / per_robot + 1);
+      throw std::invalid_argument(std::string(what) + " of " + robot +
+                                  (per_robot == 2 ? (i % 2 == 0 ? " (x)" : " (y)") : std::string()) + " is not finite");
     }
   }
 }
@@ -52,7 +56,7 @@ void check_velocities(std::span<const double> u, std::size_t n) {
     throw std::invalid_argument("velocities of " + std::to_string(u.size() / 2) + " points (" + std::to_string(u.size()) +
                                 " values), the scenario has " + std::to_string(n) + " robots");
   }
-  check_finite(u, "velocities");
+  check_finite(u, "the velocity", 2);
 }
 
 // Wheel speeds (rad/s) of each robot's (v, w), with its own wheel radius and axle.
@@ -75,8 +79,8 @@ void check_observation(std::span<const double> positions, std::span<const double
                                 " position values and " + std::to_string(n) + " headings, got " +
                                 std::to_string(positions.size()) + " and " + std::to_string(headings.size()));
   }
-  check_finite(positions, "positions");
-  check_finite(headings, "headings");
+  check_finite(positions, "the position", 2);
+  check_finite(headings, "the heading", 1);
 }
 
 }  // namespace

@@ -154,7 +154,14 @@ struct ControllerSpec {
   controller::CommandScaling scaling;
   LocalBarrierSpec local_barrier;
   Tuning tuning{Tuning::Manual};
+  /// tuning is Auto because the scenario wrote none of kTuningKeys (not a key; validate --describe says so)
+  bool tuning_defaulted{false};
 };
+
+/// The controller keys that make a scenario's tuning its own: with none of them written, a hybrid
+/// scenario gets controller.tuning: auto (and kinematic.limit_speed: true unless written).
+inline constexpr const char* kTuningKeys[] = {"tuning", "gamma1", "gamma2", "chi", "chi_mode", "b_min", "mu",
+                                              "explicit"};
 
 /// Physics settings: `reference` (multibody robots, 16 substeps, 10 solver iterations) or `fast`
 /// (rigid-body robots under the creep contact, kFastSubsteps, kFastSolverIterations; accuracy

@@ -594,6 +594,22 @@ void read_plain_section(StrictYamlReader& r, const YAML::Node& root, const char*
 
 }  // namespace
 
+// A scenario that writes none of the hybrid controller's tuning keys gets controller.tuning: auto,
+// and then (unless written) kinematic.limit_speed: the continuous point model moves at the speed
+// limits the auto-tuned gains assume (docs/controller.md, "Defaults").
+void apply_tuning_default(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
+  ControllerSpec& c = s.controller;
+  if (c.type != controller::ControllerType::Hybrid) return;
+  const YAML::Node n = StrictYamlReader::get(root, "controller");
+  for (const char* key : kTuningKeys) {
+    if (n.IsDefined() && r.present(n, key)) return;
+  }
+  c.tuning = Tuning::Auto;
+  c.tuning_defaulted = true;
+  const YAML::Node k = StrictYamlReader::get(root, "kinematic");
+  if (!(k.IsDefined() && r.present(k, "limit_speed"))) s.kinematic.limit_speed = true;
+}
+
 void read_scenario_sections(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   // name, description (the top-level keys and the required ones are checked by the loader).
   for (const auto& f : top_level_fields()) {
@@ -619,6 +635,7 @@ void read_scenario_sections(StrictYamlReader& r, const YAML::Node& root, Scenari
   read_ground(r, root, s);
   read_snapshots(r, root, s);
   read_plain_section(r, root, "metrics", metrics_fields(), s.metrics);
+  apply_tuning_default(r, root, s);
 }
 
 // ---------- step counts ----------

@@ -128,7 +128,7 @@ TEST_CASE("render command: robots where the view transform puts them, sizes, let
 TEST_CASE("render command: snapshots, --at, --overview, --frames", "[render_command]") {
   const fs::path& run = real_run();
   const fs::path out = test_root() / "all";
-  const CliOutcome rc = run_hybridnav("render " + q(run) + " --out " + q(out) + " --at 0.5 2 --overview --frames 10");
+  const CliOutcome rc = run_hybridnav("render " + q(run) + " --out " + q(out) + " --at 0.5 2 --overview --frames --fps 10");
   INFO(rc.output);
   REQUIRE(rc.status == 0);
   CHECK(fs::exists(out / "snapshots" / "t_000.50.png"));
@@ -141,6 +141,14 @@ TEST_CASE("render command: snapshots, --at, --overview, --frames", "[render_comm
   CHECK_THAT(rc.output, Catch::Contains("wrote 31 frames"));
   CHECK_THAT(rc.output, Catch::Contains("ffmpeg -framerate 10 -i " + (out / "frames" / "%06d.png").string() +
                                         " -c:v libx264 -pix_fmt yuv420p " + (out / "video.mp4").string()));
+  // The old spelling --frames FPS: the same frames, with a notice.
+  const fs::path old = test_root() / "old-frames";
+  const CliOutcome legacy = run_hybridnav("render " + q(run) + " --out " + q(old) + " --frames 10");
+  INFO(legacy.output);
+  REQUIRE(legacy.status == 0);
+  CHECK(fs::exists(old / "frames" / "000030.png"));
+  CHECK_FALSE(fs::exists(old / "frames" / "000031.png"));
+  CHECK_THAT(legacy.output, Catch::Contains("--frames 10 is the old spelling of --frames --fps 10"));
   // Default: the scenario's snapshot times, into the run folder.
   const CliOutcome def = run_hybridnav("render " + q(run));
   INFO(def.output);
@@ -191,6 +199,8 @@ TEST_CASE("render command: errors give one message and exit code 2", "[render_co
       {"render " + q(run) + " --at 99", "time 99 s is outside the run"},
       {"render " + q(run) + " --at -1", "outside the run"},
       {"render " + q(run) + " --frames 0", "invalid frame rate"},
+      {"render " + q(run) + " --frames --fps 0", "invalid frame rate"},
+      {"render " + q(run) + " --frames ten", "'ten' is not a frame rate"},
       {"render " + q(run) + " --out " + q(run / "summary.json" / "pictures"), "cannot write into"},
   };
   for (const auto& c : cases) {
