@@ -175,7 +175,7 @@ CommandRunner add_render_command(CLI::App& app) {
     };
     const bool want_frames = frames->count() > 0;
     opts->fps = opts->video_fps;
-    if (want_frames && !opts->frames_value.empty()) {
+    if (want_frames && !opts->frames_value.empty() && !opts->frames_value.front().empty()) {
       const std::string& v = opts->frames_value.front();
       char* end = nullptr;
       const double rate = std::strtod(v.c_str(), &end);

@@ -76,25 +76,6 @@ struct Axes2D {
   bool valid(double vx, double vy) const { return std::isfinite(forward(vx, xs)) && std::isfinite(forward(vy, ys)); }
 };
 
-// "10⁻³" for exact powers of ten, else the shortest %g text.
-std::string log_tick_label(double v) {
-  const double e = std::round(std::log10(v));
-  if (std::abs(v / std::pow(10.0, e) - 1.0) < 1e-9) {
-    if (e == 0.0) return "1";
-    if (e == 1.0) return "10";
-    static const char* const digits[] = {"\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074",
-                                         "\u2075", "\u2076", "\u2077", "\u2078", "\u2079"};
-    std::string text = "10";
-    const long n = static_cast<long>(e);
-    if (n < 0) text += "\u207b";
-    for (char ch : std::to_string(std::labs(n))) text += digits[ch - '0'];
-    return text;
-  }
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
-
 std::vector<double> log_minor_ticks(const AxisRange& r) {
   std::vector<double> out;
   const double decades = std::log10(r.max) - std::log10(r.min);
@@ -127,7 +108,7 @@ Axes2D compute_layout(Canvas& canvas, const PlotAxes& axes, const std::string& y
   a.ys = axes.y_scale;
   if (a.ys == AxisScale::Log10) {
     a.y_ticks = log_ticks(yr.min, yr.max, 6);
-    for (double t : a.y_ticks) a.y_tick_labels.push_back(log_tick_label(t));
+    a.y_tick_labels = log_tick_labels(a.y_ticks);
     a.y_minor = log_minor_ticks(yr);
   } else {
     a.y_ticks = nice_ticks(yr.min, yr.max, 6);
@@ -138,7 +119,7 @@ Axes2D compute_layout(Canvas& canvas, const PlotAxes& axes, const std::string& y
     a.x_tick_labels = *categories;
   } else if (a.xs == AxisScale::Log10) {
     a.x_ticks = log_ticks(xr.min, xr.max, 7);
-    for (double t : a.x_ticks) a.x_tick_labels.push_back(log_tick_label(t));
+    a.x_tick_labels = log_tick_labels(a.x_ticks);
     a.x_minor = log_minor_ticks(xr);
   } else {
     a.x_ticks = nice_ticks(xr.min, xr.max, 7);
@@ -391,6 +372,49 @@ void collect_range(const std::vector<double>& values, double& lo, double& hi) {
 }
 
 }  // namespace
+
+// "10⁻³" for the power of ten 10^e.
+static std::string power_of_ten_text(long e) {
+  if (e == 0) return "1";
+  if (e == 1) return "10";
+  static const char* const digits[] = {"\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074",
+                                       "\u2075", "\u2076", "\u2077", "\u2078", "\u2079"};
+  std::string text = "10";
+  if (e < 0) text += "\u207b";
+  for (char ch : std::to_string(std::labs(e))) text += digits[ch - '0'];
+  return text;
+}
+
+// The labels of a log axis, every decade written the same way: all powers of ten as "10⁻³";
+// 1-2-5 ticks between 1e-3 and 1e4 as plain decimals (0.005, 0.01, 0.02); other 1-2-5 ticks as
+// "5·10⁻³", "10⁻²", "2·10⁻²".
+std::vector<std::string> log_tick_labels(const std::vector<double>& ticks) {
+  std::vector<std::string> labels;
+  bool powers = true, plain = true;
+  for (double v : ticks) {
+    const double e = std::floor(std::log10(v) + 1e-9);
+    powers = powers && std::abs(v / std::pow(10.0, e) - 1.0) < 1e-9;
+    plain = plain && v >= 1e-3 * (1 - 1e-12) && v <= 1e4 * (1 + 1e-12);
+  }
+  for (double v : ticks) {
+    const double e = std::floor(std::log10(v) + 1e-9);
+    const double m = std::round(v / std::pow(10.0, e) * 1e6) / 1e6;
+    char buffer[32];
+    if (powers) {
+      labels.push_back(power_of_ten_text(static_cast<long>(e)));
+    } else if (plain) {
+      std::snprintf(buffer, sizeof buffer, "%g", v);
+      labels.emplace_back(buffer);
+    } else if (m == 1.0) {
+      labels.push_back(power_of_ten_text(static_cast<long>(e)));
+    } else {
+      std::snprintf(buffer, sizeof buffer, "%g\u00b7", m);
+      labels.push_back(buffer + power_of_ten_text(static_cast<long>(e)));
+    }
+  }
+  return labels;
+}
+
 
 std::vector<double> nice_ticks(double min, double max, int target_count) {
   std::vector<double> ticks;

@@ -133,6 +133,10 @@ std::vector<double> nice_ticks(double min, double max, int target_count = 6);
 /// target_count), or 1-2-5 steps when fewer than three powers of ten lie inside.
 std::vector<double> log_ticks(double min, double max, int target_count = 6);
 
+/// The labels of log_ticks, every decade written the same way: "10⁻³" when all are powers of ten,
+/// plain decimals for 1-2-5 ticks within [1e-3, 1e4], else "5·10⁻³", "10⁻²", "2·10⁻²".
+std::vector<std::string> log_tick_labels(const std::vector<double>& ticks);
+
 /// A tick label for value with just enough decimals for tick spacing step ("0.25", "10", "1e-07").
 std::string format_tick(double value, double step);
 

@@ -372,7 +372,9 @@ const FieldTable<ControllerSpec>& controller_fields() {
           "tuning", FIELD_REF(C, tuning),
           "`manual`: the values written (and these defaults); `auto`: gamma1, gamma2, chi (and `chi_mode`), k(0), "
           "Pi's targets, `b_min` and `mu` derived from the scenario's scales and checked by a short kinematic run "
-          "(docs/controller.md); also picks `barrier: local` unless `barrier` is written"),
+          "(docs/controller.md); also picks `barrier: local` unless `barrier` is written. A hybrid scenario that "
+          "writes none of `tuning`, `gamma1`, `gamma2`, `chi`, `chi_mode`, `b_min`, `mu`, `explicit` gets `auto` "
+          "(and `kinematic.limit_speed: true` unless written)"),
       number_field<C>("task_gain", FIELD_REF(C, baseline.task_gain), "", positive(),
                       "baselines: nominal velocity u_nom = F task_gain (f_b + g chi(0)) with the hybrid's uniform "
                       "scaling F (1/s for point targets)"),

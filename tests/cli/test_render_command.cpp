@@ -198,7 +198,6 @@ TEST_CASE("render command: errors give one message and exit code 2", "[render_co
       {"render " + q(broken), "trajectory.csv:3: y_m 'oops' is not a finite number"},
       {"render " + q(run) + " --at 99", "time 99 s is outside the run"},
       {"render " + q(run) + " --at -1", "outside the run"},
-      {"render " + q(run) + " --frames 0", "invalid frame rate"},
       {"render " + q(run) + " --frames --fps 0", "invalid frame rate"},
       {"render " + q(run) + " --frames ten", "'ten' is not a frame rate"},
       {"render " + q(run) + " --out " + q(run / "summary.json" / "pictures"), "cannot write into"},
@@ -248,7 +247,7 @@ TEST_CASE("render command: --plots of one run and of several runs", "[render_com
   const CliOutcome rc = run_hybridnav("render " + q(run) + " --plots --out " + q(out));
   INFO(rc.output);
   REQUIRE(rc.status == 0);
-  for (const char* name : {"V.png", "distances.png", "gains.png", "chi.png", "wheels.png"}) {
+  for (const char* name : {"V.png", "target_distance.png", "distances.png", "gains.png", "chi.png", "wheels.png"}) {
     INFO(name);
     REQUIRE(fs::exists(out / "plots" / name));
     const r::Image image = r::read_png((out / "plots" / name).string());

@@ -31,13 +31,18 @@ std::vector<double> final_speeds(const std::filesystem::path& dir) {
 
 }  // namespace
 
-TEST_CASE("tuning: auto converges and patrols where the defaults fail", "[tuning][kinematic]") {
+TEST_CASE("tuning: auto converges and patrols where the manual defaults fail", "[tuning][kinematic]") {
+  // These files write no tuning key, so they run under tuning: auto by default now; the manual
+  // defaults are asked for explicitly.
   for (const char* name : {"circle5", "quartic3", "leader3"}) {
     INFO(name);
     const std::string file = std::string("../tuning/") + name + ".yaml";
     const auto out_d = fresh_dir(std::string("tuning-default-") + name);
-    REQUIRE(run(load(file, {"snapshots.times_s=[]"}), engine::RunMode::Kinematic, out_d).ok);
+    REQUIRE(run(load(file, {"snapshots.times_s=[]", "controller.tuning=manual"}), engine::RunMode::Kinematic, out_d).ok);
     CHECK(summary(out_d)["converged"] == false);
+    // Written without tuning keys, the file gets tuning: auto.
+    CHECK(load(file, {}).controller.tuning == worlds::Tuning::Auto);
+    CHECK(load(file, {}).controller.tuning_defaulted);
     const auto out_a = fresh_dir(std::string("tuning-auto-") + name);
     REQUIRE(run(load(file, {"snapshots.times_s=[]", "controller.tuning=auto"}), engine::RunMode::Kinematic, out_a).ok);
     const nlohmann::json j = summary(out_a);
@@ -99,7 +104,7 @@ TEST_CASE("tuning: auto arrives, then patrols: the ring between two discs and 10
     const char* file;
     std::vector<std::string> manual;
   };
-  for (const Case& c : {Case{"../tuning/ring8.yaml", {}},
+  for (const Case& c : {Case{"../tuning/ring8.yaml", {"controller.tuning=manual"}},
                         Case{"../scaling/circle10.yaml", {"controller.tuning=manual", "controller.barrier=product"}}}) {
     INFO(c.file);
     std::vector<std::string> base = {"snapshots.times_s=[]", "kinematic.integrator=sampled"};

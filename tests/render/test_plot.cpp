@@ -310,6 +310,20 @@ TEST_CASE("log ticks are powers of ten, or 1-2-5 steps inside a decade", "[rende
   CHECK(log_ticks(-1.0, 10.0).empty());
 }
 
+TEST_CASE("log tick labels write every decade the same way", "[render][plot]") {
+  // 0.005 .. 0.05 gives 1-2-5 ticks: plain decimals throughout, no "10⁻²" among them.
+  const std::vector<std::string> mid = log_tick_labels(log_ticks(0.004, 0.06, 6));
+  REQUIRE(mid.size() >= 3);
+  for (const auto& l : mid) CHECK(l.find("10\u207b") == std::string::npos);
+  CHECK(mid.front() == "0.005");
+  // Powers of ten only: all in the 10ⁿ form.
+  const std::vector<std::string> powers = log_tick_labels({1e-6, 1e-4, 1e-2, 1.0});
+  CHECK(powers == std::vector<std::string>{"10\u207b\u2076", "10\u207b\u2074", "10\u207b\u00b2", "1"});
+  // 1-2-5 ticks far from 1: every one as m·10ⁿ.
+  const std::vector<std::string> small = log_tick_labels({5e-6, 1e-5, 2e-5});
+  CHECK(small == std::vector<std::string>{"5\u00b710\u207b\u2076", "10\u207b\u2075", "2\u00b710\u207b\u2075"});
+}
+
 TEST_CASE("plot pixels: series land within 2 px of their axis positions, linear and log", "[render][plot]") {
   PlotRenderer renderer({800, 500});
   for (const bool log : {false, true}) {

@@ -285,7 +285,22 @@ TEST_CASE("the robustness keys load, default and round-trip", "[scenario][robust
 TEST_CASE("controller.barrier, local_barrier and tuning load, default and fail with file:line:col", "[scenario]") {
   const Scenario d = load_scenario_text(kMinimal, "m.yaml");
   CHECK(d.controller.hybrid.barrier == BarrierKind::Product);
-  CHECK(d.controller.tuning == Tuning::Manual);
+  // kMinimal writes no tuning key: tuning auto by default, and the point model's speed limit.
+  CHECK(d.controller.tuning == Tuning::Auto);
+  CHECK(d.controller.tuning_defaulted);
+  CHECK(d.kinematic.limit_speed);
+  // One tuning key written: manual, and no speed limit unless asked for.
+  for (const char* key : {"mu: 0.5", "gamma1: {min: 1, max: 10, initial: 2, weight: 1, target: 2}", "chi_mode: unit_speed",
+                          "b_min: initial", "tuning: manual"}) {
+    INFO(key);
+    const Scenario m = load_scenario_text(std::string(kMinimal) + "controller:\n  " + key + "\n", "m.yaml");
+    CHECK(m.controller.tuning == Tuning::Manual);
+    CHECK_FALSE(m.controller.tuning_defaulted);
+    CHECK_FALSE(m.kinematic.limit_speed);
+  }
+  // The baselines take no tuning: their scenarios stay as written.
+  CHECK(load_scenario_text(std::string(kMinimal) + "controller: {type: orca}\n", "m.yaml").controller.tuning ==
+        Tuning::Manual);
   CHECK(!d.controller.local_barrier.margin_m);
   const std::string text = std::string(kMinimal) +
                            "obstacles:\n"
