@@ -4,6 +4,7 @@
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
 #include "engine/run_folder.hpp"
+#include "engine/run_hints.hpp"
 #include "engine/run_output.hpp"
 #include "engine/run_pipeline.hpp"
 #include "pictures/run_folder_pictures.hpp"
@@ -126,14 +127,20 @@ CommandRunner add_run_command(CLI::App& app) {
                 << "  " << engine::to_string(j.mode) << ", " << j.sim_time_s << " s simulated in " << j.wall_time_s
                 << " s: real-time factor " << j.real_time_factor << "\n  jumps " << j.jump_count << ", collisions "
                 << (j.collisions ? std::to_string(*j.collisions) : "null") << ", final V "
-                << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", converged "
-                << (j.converged ? "true" : "false") << "\n";
+                << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", farthest from target "
+                << (j.final_target_distance_m ? engine::format_number(*j.final_target_distance_m) + " m" : std::string("null")) << ", converged "
+                << (j.converged ? "true" : "false")
+                << (j.convergence_tolerance_m ? " (tolerance " + engine::format_number(*j.convergence_tolerance_m) + " m)" : std::string())
+                << "\n";
       if (mode == engine::RunMode::Kinematic && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
           !engine::kinematic_loop_is_sampled(s, setup)) {
         std::cerr << (s.kinematic.limit_speed
                           ? "  point model: P's velocity scaled to speed_fraction x v_max (kinematic.limit_speed)\n"
                           : "  point model: P moves at the unscaled f, without a speed limit "
                             "(kinematic.limit_speed: true scales it to speed_fraction x v_max)\n");
+      }
+      if (const auto hint = engine::next_step_hint(s, setup, r, opts->file, opts->mode)) {
+        std::cerr << "  hint: " << hint->text << "\n  try:  " << hint->command << "\n";
       }
       std::cerr << "  outputs in " << opts->out << "/\n";
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";

@@ -373,7 +373,9 @@ const FieldTable<ControllerSpec>& controller_fields() {
           "tuning", FIELD_REF(C, tuning),
           "`manual`: the values written (and these defaults); `auto`: gamma1, gamma2, chi (and `chi_mode`), k(0), "
           "Pi's targets, `b_min` and `mu` derived from the scenario's scales and checked by a short kinematic run "
-          "(docs/controller.md); also picks `barrier: local` unless `barrier` is written"),
+          "(docs/controller.md); also picks `barrier: local` unless `barrier` is written. A hybrid scenario that "
+          "writes none of `tuning`, `gamma1`, `gamma2`, `chi`, `chi_mode`, `b_min`, `mu`, `explicit` gets `auto` "
+          "(and `kinematic.limit_speed: true` unless written)"),
       number_field<C>("task_gain", FIELD_REF(C, baseline.task_gain), "", positive(),
                       "baselines: nominal velocity u_nom = F task_gain (f_b + g chi(0)) with the hybrid's uniform "
                       "scaling F (1/s for point targets)"),
@@ -531,6 +533,10 @@ const FieldTable<TimingSpec>& timing_fields() {
                        "Bullet solver iterations per step", "5 (fast), 10 (reference)"),
       number_field<T>("output_period_s", FIELD_REF(T, output_period_s), "s", positive(), "trajectory.csv sample period",
                       "the control period"),
+      number_field<T>("convergence_tolerance_m", FIELD_REF(T, convergence_tolerance_m), "m", positive(),
+                      "a run has converged when every robot's first-order distance to its target set, "
+                      "\\|p_r\\| / \\|grad p_r\\| over its rows, stays at most this for the hold time (5 % of "
+                      "`duration_s`); 5 mm: a twentieth of a GRITSbot, several times the tracking noise"),
   };
   return table;
 }
@@ -673,7 +679,7 @@ const FieldTable<MetricsSpec>& metrics_fields() {
   using M = MetricsSpec;
   static const FieldTable<M> table = {
       number_field<M>("convergence_v_tolerance", FIELD_REF(M, convergence_v_tolerance), "", positive(),
-                      "a run has converged when V = \\|p\\|^2 stays below this until the end"),
+                      "the reference line of the V plot; no longer the verdict (that is `timing.convergence_tolerance_m`)"),
       number_field<M>("too_close_m", FIELD_REF(M, too_close_m), "m", non_negative(),
                       "Robotarium check: robot centres closer than this..."),
       number_field<M>("too_close_offset_m", FIELD_REF(M, too_close_offset_m), "m", {},
