@@ -1,5 +1,5 @@
 #include "cli/commands.hpp"
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "engine/controller_setup.hpp"
 #include "worlds/scenario_loader.hpp"
 
@@ -23,7 +23,7 @@ struct DesignOptions {
 void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
   const auto& t = *setup.tuning;
   const auto& m = *setup.model;
-  using controller::shortest_text;
+  using common::shortest_text;
   out << "\nsuggested parameters (controller.tuning: auto derives them at every run; or paste them with "
          "tuning: manual, which then runs the same):\n";
   out << "controller:\n  mu: " << shortest_text(t.mu) << "\n";
@@ -46,7 +46,7 @@ void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
     out << "  chi_mode: " << controller::to_string(t.chi_scaling) << "\n";
     out << "  chi_arrival_distance_m: " << shortest_text(t.chi_arrival_distance_m) << "\n";
   }
-  out << "  b_min: " << controller::exp_text(t.log_b_min) << "\n";
+  out << "  b_min: " << common::exp_text(t.log_b_min) << "\n";
   out << "  velocity_scaling: "
       << (setup.scaling.speed_up ? (setup.scaling.barrier_bounded ? "barrier_bounded" : "to_limit") : "slow_only") << "\n";
   if (m.barrier == controller::BarrierKind::Local) {

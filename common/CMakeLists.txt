@@ -1,7 +1,8 @@
 # common/: the base layer every other layer may use (and which uses none): checked file output,
-# folder locks. No Bullet, no GL, no YAML.
+# folder locks, numbers as text, image limits. No Bullet, no GL, no YAML.
 add_library(hybridnav_common STATIC
   file_output.cpp
   folder_lock.cpp
+  number_text.cpp
 )
 target_link_libraries(hybridnav_common PUBLIC hybridnav_options)

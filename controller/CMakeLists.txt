@@ -1,7 +1,6 @@
 # controller/: pure math (polynomials, Algorithm 1, barrier, field, hybrid jumps, unicycle map).
 # No Bullet, no GL, no files.
 add_library(hybridnav_controller
-  number_text.cpp
   rational.cpp
   polynomial.cpp
   polynomial_parser.cpp
@@ -22,4 +21,4 @@ add_library(hybridnav_controller
   baseline_controllers.cpp
   external_controller.cpp
 )
-target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)
+target_link_libraries(hybridnav_controller PUBLIC hybridnav_common hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)

@@ -1,6 +1,6 @@
 #include "controller/algorithm1.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <Eigen/Dense>
 
@@ -425,8 +425,8 @@ Design build_design(const NavigationProblem& problem) {
                             : "target " + std::to_string(work.worst_target + 1);
     if (label.size() > 80) label = label.substr(0, 77) + "...";
     throw DesignError("the exact design (Algorithm 1 and its identity checks) would take about " +
-                      significant_text(work.term_products, 3) + " term products of rational arithmetic, more than the limit " +
-                      significant_text(kMaxDesignTermProducts, 2) + "; the largest share is " +
+                      common::significant_text(work.term_products, 3) + " term products of rational arithmetic, more than the limit " +
+                      common::significant_text(kMaxDesignTermProducts, 2) + "; the largest share is " +
                       label + " (" + std::to_string(worst.term_count()) + " terms, degree " +
                       std::to_string(worst.degree()) + "): use fewer terms or a lower degree");
   }

@@ -1,4 +1,4 @@
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "controller/auto_tuning.hpp"
 
 #include "controller/controller_step.hpp"
@@ -15,7 +15,7 @@ namespace hybridnav::controller {
 
 namespace {
 
-std::string fmt(double v) { return significant_text(v, 3); }
+std::string fmt(double v) { return common::significant_text(v, 3); }
 
 // The ratio c when column col of g at x equals c (y_i, -x_i)_i (the rigid rotation), else 0.
 double rotation_ratio(const NavigationModel& m, std::span<const double> gvals, std::span<const double> x,

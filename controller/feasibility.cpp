@@ -1,4 +1,4 @@
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "controller/feasibility.hpp"
 
 #include <Eigen/Dense>
@@ -14,7 +14,7 @@ namespace hybridnav::controller {
 
 namespace {
 
-std::string fmt(double v) { return significant_text(v, 4); }
+std::string fmt(double v) { return common::significant_text(v, 4); }
 
 Eigen::MatrixXd dense_jacobian(const NavigationModel& m, const std::vector<double>& x, Eigen::VectorXd& p) {
   std::vector<double> vals(m.s), nz(m.p.jacobian_nnz());

@@ -1,6 +1,6 @@
 #include "engine/controller_events.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <cmath>
 #include <string>
@@ -39,7 +39,7 @@ std::string xi_empty_hint(const controller::NavigationModel& m) {
     tries.push_back("controller.barrier: local (b no longer spans decades, so gamma1 b^2 can reach rho)");
   }
   if (!m.auto_tuned) tries.push_back("controller.tuning: auto (b_min and the gamma boxes from b at the start and on V)");
-  tries.push_back("a smaller controller.b_min than " + controller::exp_text(m.log_b_min) +
+  tries.push_back("a smaller controller.b_min than " + common::exp_text(m.log_b_min) +
                   " (rho = 1/2 gamma1_min b_min p'Lambda p must stay below what gamma1_max b^2 can give)");
   tries.push_back("a wider gamma1 box (max above " + format_number(m.k_ranges[0].max) + ", min below " +
                   format_number(m.k_ranges[0].min) + ")");

@@ -74,8 +74,8 @@ PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, 
     const std::string r = std::to_string(i + 1);
     for (const char* side : {"left", "right"}) {
       const std::string w = r + "/" + side;
-      gain_noise_.emplace_back(stream_seed(s.seed, "wheel_gain/" + w));
-      GaussianStream bias(stream_seed(s.seed, "wheel_bias/" + w));
+      gain_noise_.emplace_back(common::stream_seed(s.seed, "wheel_gain/" + w));
+      common::GaussianStream bias(common::stream_seed(s.seed, "wheel_bias/" + w));
       wheel_bias_.push_back(bias.normal(0.0, s.noise.wheel_bias_sigma_radps));
     }
   }

@@ -16,7 +16,7 @@
 #include "controller/controller.hpp"
 #include "engine/controller_events.hpp"
 #include "engine/controller_setup.hpp"
-#include "engine/noise_streams.hpp"
+#include "common/random_streams.hpp"
 #include "robots/physics_world.hpp"
 #include "engine/robustness.hpp"
 #include "engine/run_settings.hpp"
@@ -100,7 +100,7 @@ class PhysicsRun final : public SteppedRun {
   int substeps_{0};
   robots::PhysicsWorld world_;
 
-  std::vector<GaussianStream> gain_noise_;
+  std::vector<common::GaussianStream> gain_noise_;
   std::vector<double> wheel_bias_;  // left, right per robot
 
   std::vector<double> p_true_, theta_true_, axle_;

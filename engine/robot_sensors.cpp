@@ -24,9 +24,9 @@ RobotSensors::RobotSensors(const worlds::Scenario& s, worlds::RangeSensorModel r
   }
   for (std::size_t i = 0; i < n_; ++i) {
     const std::string id = std::to_string(i);
-    range_noise_.emplace_back(stream_seed(s.seed, "sensors/range/" + id));
-    encoder_noise_.emplace_back(stream_seed(s.seed, "sensors/encoder/" + id));
-    imu_noise_.emplace_back(stream_seed(s.seed, "sensors/imu/" + id));
+    range_noise_.emplace_back(common::stream_seed(s.seed, "sensors/range/" + id));
+    encoder_noise_.emplace_back(common::stream_seed(s.seed, "sensors/encoder/" + id));
+    imu_noise_.emplace_back(common::stream_seed(s.seed, "sensors/imu/" + id));
     wheel_radius_m_.push_back(s.robots[i].body.wheel_radius_m);
     axle_length_m_.push_back(s.robots[i].body.axle_length_m);
   }
@@ -42,7 +42,7 @@ RobotSensors::RobotSensors(const worlds::Scenario& s, worlds::RangeSensorModel r
 }
 
 void RobotSensors::write_imu(std::size_t i, const Vec3& a, const Vec3& w, const Vec3& b, double yaw) {
-  GaussianStream& g = imu_noise_[i];
+  common::GaussianStream& g = imu_noise_[i];
   const auto& m = inertial_;
   accelerations_[i] = g.normal(a.x, m.accelerometer_sigma_mps2[0]);
   accelerations_[n_ + i] = g.normal(a.y, m.accelerometer_sigma_mps2[1]);
@@ -136,7 +136,7 @@ std::span<const double> RobotSensors::distances(const robots::PhysicsWorld& worl
     for (std::size_t j = 0; j < worlds::kRangeSensorCount; ++j) {
       const worlds::RangeRay ray = worlds::range_ray(range_, p.x_m, p.y_m, p.theta_rad, j);
       const double d = robots::ray_distance(world, i, ray.x_m, ray.y_m, z, ray.dx, ray.dy, range_.range_m);
-      GaussianStream& g = range_noise_[i];
+      common::GaussianStream& g = range_noise_[i];
       distances_[j * n_ + i] =
           worlds::noisy_range(range_, d, [&] { return 1.0 - g.uniform(); }, [&] { return g.normal(); });
     }
@@ -188,7 +188,7 @@ std::span<const double> RobotSensors::distances() {
   std::vector<double> truth(distances_.size());
   worlds::range_geometry(range_, poses_, segments_, truth);
   for (std::size_t i = 0; i < n_; ++i) {
-    GaussianStream& g = range_noise_[i];
+    common::GaussianStream& g = range_noise_[i];
     for (std::size_t j = 0; j < worlds::kRangeSensorCount; ++j) {
       distances_[j * n_ + i] = worlds::noisy_range(range_, truth[j * n_ + i], [&] { return 1.0 - g.uniform(); },
                                                    [&] { return g.normal(); });

@@ -9,7 +9,7 @@
 // any other stream and a run replays bit for bit. Layouts are rps's, row-major: 7 x N, 2 x N, 3 x N, N.
 
 #include "robots/physics_world.hpp"
-#include "engine/noise_streams.hpp"
+#include "common/random_streams.hpp"
 #include "worlds/robotarium_sensors.hpp"
 #include "worlds/scenario.hpp"
 
@@ -65,7 +65,7 @@ class RobotSensors {
   std::size_t n_{0};
   std::vector<worlds::WallSegment> segments_;  // kinematic: the scenario's segments and the arena's sides
   std::vector<double> wheel_radius_m_, axle_length_m_;  // kinematic: the wheels from the motion
-  std::vector<GaussianStream> range_noise_, encoder_noise_, imu_noise_;
+  std::vector<common::GaussianStream> range_noise_, encoder_noise_, imu_noise_;
   std::vector<double> distances_;
   bool distances_fresh_{false};
   std::vector<double> poses_;  // kinematic: the last axle poses

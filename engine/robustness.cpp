@@ -1,7 +1,7 @@
 #include "engine/robustness.hpp"
 
-#include "controller/number_text.hpp"
-#include "engine/noise_streams.hpp"
+#include "common/number_text.hpp"
+#include "common/random_streams.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,16 +13,16 @@ std::vector<robots::BodyCalibration> draw_calibration_errors(const worlds::Scena
   const double sr = s.noise.wheel_radius_sigma;
   const double sa = s.noise.axle_length_sigma;
   if (sr == 0.0 && sa == 0.0) return {};
-  const auto factor = [](GaussianStream&& g, double sigma) {
+  const auto factor = [](common::GaussianStream&& g, double sigma) {
     return std::clamp(g.normal(1.0, sigma), 0.5, 1.5);
   };
   std::vector<robots::BodyCalibration> out;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const std::string r = "calibration/" + std::to_string(i + 1);
     robots::BodyCalibration c;
-    c.left_wheel_radius_scale = factor(GaussianStream(stream_seed(s.seed, r + "/wheel_radius/left")), sr);
-    c.right_wheel_radius_scale = factor(GaussianStream(stream_seed(s.seed, r + "/wheel_radius/right")), sr);
-    c.axle_length_scale = factor(GaussianStream(stream_seed(s.seed, r + "/axle_length")), sa);
+    c.left_wheel_radius_scale = factor(common::GaussianStream(common::stream_seed(s.seed, r + "/wheel_radius/left")), sr);
+    c.right_wheel_radius_scale = factor(common::GaussianStream(common::stream_seed(s.seed, r + "/wheel_radius/right")), sr);
+    c.axle_length_scale = factor(common::GaussianStream(common::stream_seed(s.seed, r + "/axle_length")), sa);
     out.push_back(c);
   }
   return out;
@@ -35,7 +35,7 @@ std::vector<robots::ChassisPush> plan_pushes(const worlds::Scenario& s) {
   if (rate > 0.0 && s.noise.push_impulse_Ns > 0.0) {
     const double end = s.timing.duration_s;
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
-      GaussianStream g(stream_seed(s.seed, "push/" + std::to_string(i + 1)));
+      common::GaussianStream g(common::stream_seed(s.seed, "push/" + std::to_string(i + 1)));
       for (double t = -std::log(g.uniform()) / rate; t < end; t += -std::log(g.uniform()) / rate) {
         const double a = 2.0 * std::numbers::pi * g.uniform();
         out.push_back({t, i, s.noise.push_impulse_Ns * std::cos(a), s.noise.push_impulse_Ns * std::sin(a), true});
@@ -51,8 +51,8 @@ void schedule_pushes(const worlds::Scenario& s, robots::PhysicsWorld& world) {
 }
 
 std::string push_detail(const robots::ChassisPush& p) {
-  return "robot " + std::to_string(p.robot + 1) + ": impulse (" + controller::significant_text(p.impulse_x_Ns, 6) + ", " +
-         controller::significant_text(p.impulse_y_Ns, 6) + ") N s (" + (p.random ? "random" : "scripted") + ")";
+  return "robot " + std::to_string(p.robot + 1) + ": impulse (" + common::significant_text(p.impulse_x_Ns, 6) + ", " +
+         common::significant_text(p.impulse_y_Ns, 6) + ") N s (" + (p.random ? "random" : "scripted") + ")";
 }
 
 void SlipMonitor::sample(std::size_t robot, const robots::RobotState& st) {

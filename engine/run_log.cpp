@@ -1,7 +1,7 @@
 #include "engine/run_log.hpp"
 
 #include "controller/controller.hpp"
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_loader.hpp"
 #include "worlds/text_file.hpp"
@@ -82,7 +82,7 @@ bool RunLog::covers(double t_s) const {
 double RunLog::checked_time(double t_s) const {
   if (!covers(t_s)) {
     // The shortest text that reads back to each value: 5.0000001 must not print as 5.
-    const auto text = [](double v) { return controller::shortest_text(v); };
+    const auto text = [](double v) { return common::shortest_text(v); };
     std::ostringstream m;
     m << "time " << text(t_s) << " s is outside the run in " << dir.string() << " (it covers " << text(start_s())
       << " .. " << text(end_s()) << " s)";

@@ -1,6 +1,6 @@
 #include "engine/run_output.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <cmath>
 #include <limits>
@@ -9,12 +9,6 @@
 namespace hybridnav::engine {
 
 namespace fs = std::filesystem;
-
-std::string format_number(double v) {
-  if (!std::isfinite(v)) throw std::runtime_error("refusing to write a non-finite number to a run file");
-  if (v == 0.0) return "0";  // also -0
-  return controller::shortest_text(v);
-}
 
 std::string csv_field(std::string_view text) {
   std::string flat;

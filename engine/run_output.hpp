@@ -2,6 +2,7 @@
 // The files of a run directory: summary.json, trajectory.csv, events.csv, scenario.yaml. Numbers
 // are written in their shortest round-trip form, so equal runs give equal bytes.
 
+#include "common/number_text.hpp"
 #include "common/file_output.hpp"
 
 #include <filesystem>
@@ -11,8 +12,9 @@
 
 namespace hybridnav::engine {
 
-/// The shortest text that reads back to v ("0.1", "1e-05", "3"); non-finite values are refused.
-std::string format_number(double v);
+/// The shortest text that reads back to v ("0.1", "1e-05", "3"); non-finite values are refused
+/// (common::run_file_number, the engine's name for it).
+inline std::string format_number(double v) { return common::run_file_number(v); }
 
 /// Writes content to path whole or not at all (common/file_output.hpp).
 using common::write_file_atomically;

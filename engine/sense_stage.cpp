@@ -17,8 +17,8 @@ SenseStage::SenseStage(std::size_t n, std::uint64_t seed, const SenseNoise& nois
       theta_(n) {
   for (std::size_t i = 0; i < n_; ++i) {
     const std::string r = std::to_string(i + 1);
-    pose_noise_.emplace_back(stream_seed(seed, "pose/" + r));
-    heading_noise_.emplace_back(stream_seed(seed, "heading/" + r));
+    pose_noise_.emplace_back(common::stream_seed(seed, "pose/" + r));
+    heading_noise_.emplace_back(common::stream_seed(seed, "heading/" + r));
   }
 }
 

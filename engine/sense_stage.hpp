@@ -6,7 +6,7 @@
 // senses exactly (no noise, no delay). An estimator, when set, turns the measurement into the
 // observation (engine/sense_stage.hpp is where a pose filter goes in).
 
-#include "engine/noise_streams.hpp"
+#include "common/random_streams.hpp"
 #include "worlds/scenario.hpp"
 
 #include <cstdint>
@@ -59,7 +59,7 @@ class SenseStage {
  private:
   std::size_t n_{0};
   SenseNoise noise_;
-  std::vector<GaussianStream> pose_noise_, heading_noise_;
+  std::vector<common::GaussianStream> pose_noise_, heading_noise_;
   std::vector<std::vector<double>> ring_;  // measurements of the last delay + 1 ticks: positions then headings
   std::size_t ring_head_{0};
   std::vector<double> pos_, theta_;

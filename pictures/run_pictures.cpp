@@ -4,7 +4,7 @@
 #include "worlds/scenario_fields.hpp"
 
 #include "controller/controller.hpp"
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include "pictures/zero_set.hpp"
 #include "render/palette.hpp"
@@ -72,7 +72,7 @@ r::ObstacleBody obstacle_body(const worlds::ObstacleGeometry& g) {
   return b;
 }
 
-std::string format_g(double v) { return controller::significant_text(v, 6); }
+std::string format_g(double v) { return common::significant_text(v, 6); }
 
 // Decimals (1..3) that write t exactly, to a micro-second; 3 for anything finer.
 int time_decimals(double t_s) {
@@ -83,7 +83,7 @@ int time_decimals(double t_s) {
   return 3;
 }
 
-std::string time_text(double t_s) { return controller::fixed_text(t_s, time_decimals(t_s)); }
+std::string time_text(double t_s) { return common::fixed_text(t_s, time_decimals(t_s)); }
 
 // Liang-Barsky: clips segment ab to the bounds; false when nothing is left.
 bool clip_segment(r::Vec2& a, r::Vec2& b, const r::WorldBounds& w) {

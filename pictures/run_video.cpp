@@ -1,6 +1,6 @@
 #include "pictures/run_video.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <unistd.h>
 
@@ -28,7 +28,7 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-std::string number(double v) { return controller::shortest_text(v); }
+std::string number(double v) { return common::shortest_text(v); }
 
 // SIGPIPE ignored while writing into ffmpeg (a failed write is reported instead), restored after.
 class IgnoreSigpipe {

@@ -1,7 +1,7 @@
 #include "render/plot.hpp"
 
 #include "render/palette.hpp"
-#include "render/sample_quantile.hpp"
+#include "common/sample_quantile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -452,9 +452,9 @@ BoxStatistics box_statistics(std::vector<double> values) {
   s.count = values.size();
   if (values.empty()) return s;
   std::sort(values.begin(), values.end());
-  s.q1 = quantile_sorted(values, 0.25);
-  s.median = quantile_sorted(values, 0.5);
-  s.q3 = quantile_sorted(values, 0.75);
+  s.q1 = common::quantile_sorted(values, 0.25);
+  s.median = common::quantile_sorted(values, 0.5);
+  s.q3 = common::quantile_sorted(values, 0.75);
   const double iqr = s.q3 - s.q1;
   const double lo_fence = s.q1 - 1.5 * iqr;
   const double hi_fence = s.q3 + 1.5 * iqr;

@@ -1,6 +1,6 @@
 #include "robots/diff_drive_robot.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <LinearMath/btAabbUtil2.h>
 
@@ -18,7 +18,7 @@ namespace {
 double kCreepTheta = 0.5;
 
 [[noreturn]] void fail(const std::string& name, double value, const char* requirement) {
-  throw std::invalid_argument("robot body parameter " + name + " = " + controller::shortest_text(value) + ": " +
+  throw std::invalid_argument("robot body parameter " + name + " = " + common::shortest_text(value) + ": " +
                               requirement);
 }
 
@@ -36,7 +36,7 @@ void require_finite(const char* name, double value) {
 
 void require_positive_dt(double dt_s) {
   if (!std::isfinite(dt_s) || !(dt_s > 0.0)) {
-    throw std::invalid_argument("robot time step dt_s = " + controller::shortest_text(dt_s) +
+    throw std::invalid_argument("robot time step dt_s = " + common::shortest_text(dt_s) +
                                 ": must be positive and finite");
   }
 }
@@ -117,12 +117,12 @@ double brush_slip_mps(double force_N, double stiffness_N_per_mps, double mu_N) {
 
 WheelSpeedCommand saturate_wheel_speeds(double left_radps, double right_radps, double max_radps) {
   if (!std::isfinite(max_radps) || !(max_radps > 0.0)) {
-    throw std::invalid_argument("wheel speed limit = " + controller::shortest_text(max_radps) +
+    throw std::invalid_argument("wheel speed limit = " + common::shortest_text(max_radps) +
                                 " rad/s: must be positive and finite");
   }
   if (std::isnan(left_radps) || std::isnan(right_radps)) {
-    throw std::invalid_argument("wheel speed command is NaN (left = " + controller::shortest_text(left_radps) +
-                                ", right = " + controller::shortest_text(right_radps) + ")");
+    throw std::invalid_argument("wheel speed command is NaN (left = " + common::shortest_text(left_radps) +
+                                ", right = " + common::shortest_text(right_radps) + ")");
   }
   WheelSpeedCommand out;
   out.left_radps = std::clamp(left_radps, -max_radps, max_radps);
@@ -190,9 +190,9 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   axle_length_ = params_.axle_length_m * actual_.axle_length_scale;
   if (!std::isfinite(axle_pose.x_m) || !std::isfinite(axle_pose.y_m) ||
       !std::isfinite(axle_pose.theta_rad)) {
-    throw std::invalid_argument("robot pose is not finite (x = " + controller::shortest_text(axle_pose.x_m) +
-                                ", y = " + controller::shortest_text(axle_pose.y_m) +
-                                ", theta = " + controller::shortest_text(axle_pose.theta_rad) + ")");
+    throw std::invalid_argument("robot pose is not finite (x = " + common::shortest_text(axle_pose.x_m) +
+                                ", y = " + common::shortest_text(axle_pose.y_m) +
+                                ", theta = " + common::shortest_text(axle_pose.theta_rad) + ")");
   }
   const auto& p = params_;
   const double chassis_z = p.chassis_clearance_m + 0.5 * p.chassis_height_m;  // centroid height

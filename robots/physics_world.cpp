@@ -1,6 +1,6 @@
 #include "robots/physics_world.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
@@ -42,7 +42,7 @@ constexpr int kTagGround = 1;
 constexpr int kTagStatic = 2;
 
 // Numbers in messages: the shortest text that reads back exactly.
-std::string num(double v) { return controller::shortest_text(v); }
+std::string num(double v) { return common::shortest_text(v); }
 
 std::string robot_label(const PhysicsWorldConfig& config, std::size_t i) {
   const std::string& name = config.robots[i].name;

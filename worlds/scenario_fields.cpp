@@ -1,7 +1,7 @@
 #include "worlds/scenario_fields.hpp"
 
 #include "common/image_limits.hpp"
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "worlds/strict_yaml_reader.hpp"
 
 #include <charconv>
@@ -12,7 +12,7 @@ namespace hybridnav::worlds {
 namespace {
 
 // A number as the docs and range messages write it: the shortest round-trip text ("10", "0.1", "1e-10").
-std::string plain(double v) { return controller::shortest_text(v); }
+std::string plain(double v) { return common::shortest_text(v); }
 
 // A number as scenario.yaml writes it: with a '.' or exponent so that YAML readers see a float.
 std::string yaml_number(double v) { return shortest(v); }

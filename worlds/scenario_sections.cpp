@@ -1,7 +1,7 @@
 #include "worlds/scenario_sections.hpp"
 
 #include "common/image_limits.hpp"
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "worlds/obstacle_distance.hpp"
 #include "worlds/scenario_field_io.hpp"
 #include "worlds/scenario_loader.hpp"
@@ -697,7 +697,7 @@ std::string robot_label(const Scenario& s, std::size_t i) {
 
 // A position in messages, to 6 significant digits (an axle at 0.19999999999999998 reads 0.2).
 std::string point_text(double x, double y) {
-  return "(" + controller::significant_text(x, 6) + ", " + controller::significant_text(y, 6) + ")";
+  return "(" + common::significant_text(x, 6) + ", " + common::significant_text(y, 6) + ")";
 }
 
 // The physical range checks the physics world makes (robots/physics_world.cpp, validate_config;

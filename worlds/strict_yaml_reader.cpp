@@ -1,6 +1,6 @@
 #include "worlds/strict_yaml_reader.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -100,13 +100,6 @@ std::string type_name(const YAML::Node& n) {
     case YAML::NodeType::Map: return "a map";
     default: return "an undefined value";
   }
-}
-
-std::string shortest(double v) {
-  std::string s = controller::shortest_text(v);
-  // Keep a decimal point or exponent so YAML readers see a float, not an int.
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
 }
 
 }  // namespace hybridnav::worlds

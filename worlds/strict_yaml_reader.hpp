@@ -4,6 +4,8 @@
 // diagnostic, and remember where each key path was written (in the file or by --set). Used only
 // inside worlds/ (the one place YAML is read).
 
+#include "common/number_text.hpp"
+
 #include "controller/polynomial_parser.hpp"
 #include "worlds/scenario.hpp"
 #include "worlds/scenario_diagnostics.hpp"
@@ -35,8 +37,9 @@ std::string child_path(const std::string& path, std::string_view key);
 std::string item_path(const std::string& path, std::size_t index0);
 /// What a node is, for messages: "'text'", "a list", "a map", "nothing (null)".
 std::string type_name(const YAML::Node& n);
-/// The shortest text that reads back to the same double, with a '.' or exponent.
-std::string shortest(double v);
+/// The shortest text that reads back to the same double, with a '.' or exponent
+/// (common::yaml_float_text, the scenario files' name for it).
+inline std::string shortest(double v) { return common::yaml_float_text(v); }
 
 /// Size bounds of one polynomial of a scenario (docs/scenarios.md, "Limits").
 inline constexpr std::size_t kMaxPolynomialTerms = 2000;

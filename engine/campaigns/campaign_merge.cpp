@@ -1,9 +1,9 @@
 #include "engine/campaigns/campaign_merge.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 #include "engine/run_output.hpp"
-#include "render/sample_quantile.hpp"
+#include "common/sample_quantile.hpp"
 #include "worlds/text_file.hpp"
 
 #include <algorithm>
@@ -102,8 +102,8 @@ std::optional<double> finite_value(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? v : std::nullopt;
 }
 
-std::string num4(double v) { return controller::significant_text(v, 4); }
-std::string percent1(double fraction) { return controller::fixed_text(100.0 * fraction, 1); }
+std::string num4(double v) { return common::significant_text(v, 4); }
+std::string percent1(double fraction) { return common::fixed_text(100.0 * fraction, 1); }
 
 std::string md_cell(std::string_view text, std::size_t max_chars = 240) {
   std::string out;
@@ -306,9 +306,9 @@ Quantiles quantiles(std::vector<double> values) {
   if (values.empty()) return q;
   std::sort(values.begin(), values.end());
   q.min = values.front();
-  q.p10 = render::quantile_sorted(values, 0.1);
-  q.median = render::quantile_sorted(values, 0.5);
-  q.p90 = render::quantile_sorted(values, 0.9);
+  q.p10 = common::quantile_sorted(values, 0.1);
+  q.median = common::quantile_sorted(values, 0.5);
+  q.p90 = common::quantile_sorted(values, 0.9);
   q.max = values.back();
   return q;
 }

@@ -86,7 +86,7 @@ SweepAxis parse_sweep_axis(std::string_view text) {
 }
 
 std::uint64_t campaign_run_seed(std::uint64_t base_seed, std::uint64_t index) {
-  return splitmix64_mix(base_seed + (index + 1) * kGolden);
+  return common::splitmix64_mix(base_seed + (index + 1) * kGolden);
 }
 
 
@@ -193,7 +193,7 @@ CampaignPlan make_plan(std::string scenario_text, std::string scenario_file, Swe
   plan.scenario_file = std::move(scenario_file);
   plan.spec = std::move(spec);
   plan.cell_count = cells;
-  plan.hash = hex64(fnv1a64(plan.canonical_text()));
+  plan.hash = hex64(common::fnv1a64(plan.canonical_text()));
   return plan;
 }
 
@@ -227,7 +227,7 @@ nlohmann::json plan_to_json(const CampaignPlan& plan) {
   j["plan_hash"] = plan.hash;
   j["hash_function"] = "FNV-1a 64 of the canonical plan text (docs/campaigns.md)";
   j["scenario_file"] = plan.scenario_file;
-  j["scenario_fnv1a64"] = hex64(fnv1a64(plan.scenario_text));
+  j["scenario_fnv1a64"] = hex64(common::fnv1a64(plan.scenario_text));
   j["mode"] = to_string(plan.spec.mode);
   j["base_seed"] = plan.spec.base_seed;
   j["seed_function"] = "seed(i) = splitmix64_mix(base_seed + (i + 1) * 0x9E3779B97F4A7C15) mod 2^64";
@@ -348,7 +348,7 @@ std::optional<Shard> shard_from_slurm(const std::function<const char*(const char
 
 std::vector<PoseOffset> pose_perturbation(std::uint64_t seed, std::size_t robots, double pose_sigma_m,
                                           double heading_sigma_rad) {
-  GaussianStream rng(stream_seed(seed, "perturbation"));
+  common::GaussianStream rng(common::stream_seed(seed, "perturbation"));
   std::vector<PoseOffset> out(robots);
   for (auto& o : out) {
     o.dx_m = pose_sigma_m * rng.normal();

@@ -4,7 +4,7 @@
 // pure function of the scenario text, the sweep spec and the base seed; its hash identifies the
 // campaign, so that shards, resumed runs and merges can check that they belong together.
 
-#include "engine/noise_streams.hpp"
+#include "common/random_streams.hpp"
 #include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
 #include "worlds/scenario_loader.hpp"

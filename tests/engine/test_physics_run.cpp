@@ -2,7 +2,7 @@
 // noise, determinism, independent noise streams, bad input before any stepping.
 
 #include "engine_test_support.hpp"
-#include "engine/noise_streams.hpp"
+#include "common/random_streams.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/simulation.hpp"
 
@@ -123,11 +123,11 @@ TEST_CASE("physics: the same scenario and seed give byte-identical outputs", "[p
 }
 
 TEST_CASE("physics: noise streams are independent per robot and per source", "[physics][noise]") {
-  CHECK(engine::stream_seed(1, "pose/1") != engine::stream_seed(1, "pose/2"));
-  CHECK(engine::stream_seed(1, "pose/1") != engine::stream_seed(1, "heading/1"));
-  CHECK(engine::stream_seed(1, "pose/1") != engine::stream_seed(2, "pose/1"));
+  CHECK(common::stream_seed(1, "pose/1") != common::stream_seed(1, "pose/2"));
+  CHECK(common::stream_seed(1, "pose/1") != common::stream_seed(1, "heading/1"));
+  CHECK(common::stream_seed(1, "pose/1") != common::stream_seed(2, "pose/1"));
   // Draws are N(0, 1).
-  engine::GaussianStream g(engine::stream_seed(7, "test"));
+  common::GaussianStream g(common::stream_seed(7, "test"));
   double sum = 0, sum2 = 0;
   const int n = 200000;
   for (int i = 0; i < n; ++i) {

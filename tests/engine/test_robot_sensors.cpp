@@ -102,7 +102,7 @@ TEST_CASE("physics range rays hit a segment and another robot at the geometric d
 
 TEST_CASE("range dropouts and outliers come at the configured rates", "[sensors]") {
   worlds::RangeSensorModel m;
-  engine::GaussianStream g(engine::stream_seed(7, "test/range"));
+  common::GaussianStream g(common::stream_seed(7, "test/range"));
   const int n = 40000;
   int dropouts = 0, outliers = 0, noisy = 0;
   double sum = 0.0, sum2 = 0.0;

@@ -13,6 +13,7 @@
 #include <string>
 
 using namespace hybridnav::engine;
+namespace common = hybridnav::common;
 
 namespace {
 
@@ -37,9 +38,9 @@ TEST_CASE("SplitMix64 and FNV-1a match their published test vectors", "[campaign
   CHECK(campaign_run_seed(42, 0) == 0xBDD732262FEB6E95ULL);
   CHECK(campaign_run_seed(42, 1) == 0x28EFE333B266F103ULL);
   // FNV-1a 64 test vectors.
-  CHECK(fnv1a64("") == 0xcbf29ce484222325ULL);
-  CHECK(fnv1a64("a") == 0xaf63dc4c8601ec8cULL);
-  CHECK(fnv1a64("foobar") == 0x85944171f73967e8ULL);
+  CHECK(common::fnv1a64("") == 0xcbf29ce484222325ULL);
+  CHECK(common::fnv1a64("a") == 0xaf63dc4c8601ec8cULL);
+  CHECK(common::fnv1a64("foobar") == 0x85944171f73967e8ULL);
   CHECK(hex64(0x85944171f73967e8ULL) == "85944171f73967e8");
   CHECK(hex64(1) == "0000000000000001");
 }
@@ -103,7 +104,7 @@ TEST_CASE("the plan is pure and its hash changes with every part of the spec", "
   CHECK(a.hash.size() == 16);
   CHECK(a.hash.find_first_not_of("0123456789abcdef") == std::string::npos);
   CHECK(a.canonical_text() == b.canonical_text());
-  CHECK(a.hash == hex64(fnv1a64(a.canonical_text())));
+  CHECK(a.hash == hex64(common::fnv1a64(a.canonical_text())));
   CHECK(plan_to_json(a) == plan_to_json(b));
 
   std::map<std::string, std::string> hashes;

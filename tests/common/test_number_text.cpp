@@ -1,6 +1,6 @@
-// controller/number_text: the project's one way of writing numbers.
+// common/number_text: the project's one way of writing numbers.
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-using namespace hybridnav::controller;
+using namespace hybridnav::common;
 
 TEST_CASE("shortest_text reads back to the same double and is the shortest such text", "[number_text]") {
   CHECK(shortest_text(0.1) == "0.1");
@@ -39,4 +39,17 @@ TEST_CASE("exp_text writes e^x as a number inside a double's range and as e^x be
   CHECK(std::stod(exp_text(-699.0)) > 0.0);
   CHECK(exp_text(2284.5) == "e^2284.5");     // the product barrier's b(x0) on swap50 is about e^2284
   CHECK(exp_text(-1000.25) == "e^-1000.25");
+}
+
+TEST_CASE("the file forms: a YAML float and a run file's number", "[number_text]") {
+  CHECK(yaml_float_text(1.0) == "1.0");
+  CHECK(yaml_float_text(-3.0) == "-3.0");
+  CHECK(yaml_float_text(0.25) == "0.25");
+  CHECK(yaml_float_text(1e20) == "1e+20");
+  CHECK(yaml_float_text(std::numeric_limits<double>::infinity()) == "inf");
+  CHECK(run_file_number(-0.0) == "0");
+  CHECK(run_file_number(3.0) == "3");
+  CHECK(run_file_number(0.1) == shortest_text(0.1));
+  CHECK_THROWS_WITH(run_file_number(std::nan("")), Catch::Contains("non-finite"));
+  CHECK_THROWS(run_file_number(-std::numeric_limits<double>::infinity()));
 }

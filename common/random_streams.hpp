@@ -1,12 +1,13 @@
 #pragma once
-// Seeded random streams: one per noise source, all derived from the run's single seed, so that a
-// run replays bit for bit and streams stay independent of each other (no global state).
+// Seeded random streams, the project's one random-number idiom: one stream per noise source (or
+// sample), all derived from the run's single seed, so that a run replays bit for bit, on any C++
+// library, and streams stay independent of each other (no global state, no <random> engines).
 
 #include <cmath>
 #include <cstdint>
 #include <string_view>
 
-namespace hybridnav::engine {
+namespace hybridnav::common {
 
 /// The finalizer of splitmix64 (Steele, Lea, Flood 2014; Vigna's splitmix64.c).
 inline std::uint64_t splitmix64_mix(std::uint64_t z) {
@@ -80,4 +81,4 @@ class GaussianStream {
   bool has_spare_{false};
 };
 
-}  // namespace hybridnav::engine
+}  // namespace hybridnav::common

@@ -1,11 +1,12 @@
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
-namespace hybridnav::controller {
+namespace hybridnav::common {
 
 std::string shortest_text(double v) {
   char buf[64];
@@ -30,4 +31,17 @@ std::string fixed_text(double v, int decimals) {
   return buf;
 }
 
-}  // namespace hybridnav::controller
+std::string yaml_float_text(double v) {
+  std::string s = shortest_text(v);
+  // Keep a decimal point or exponent so YAML readers see a float, not an int.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string run_file_number(double v) {
+  if (!std::isfinite(v)) throw std::runtime_error("refusing to write a non-finite number to a run file");
+  if (v == 0.0) return "0";  // also -0
+  return shortest_text(v);
+}
+
+}  // namespace hybridnav::common

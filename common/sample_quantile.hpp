@@ -1,14 +1,13 @@
 #pragma once
-// The one quantile routine of the project (box plots here, campaign tables in engine/campaigns/):
-// linear interpolation between order statistics (R's type 7, numpy's default). Header-only and in
-// render/ because render/ includes no other layer, so every layer can share it.
+// The one quantile routine of the project (render/'s box plots, campaign tables in
+// engine/campaigns/): linear interpolation between order statistics (R's type 7, numpy's default).
 
 #include <cmath>
 #include <cstddef>
 #include <span>
 #include <stdexcept>
 
-namespace hybridnav::render {
+namespace hybridnav::common {
 
 /// The q-quantile (0 <= q <= 1) of values sorted ascending; throws std::invalid_argument when empty.
 inline double quantile_sorted(std::span<const double> sorted, double q) {
@@ -20,4 +19,4 @@ inline double quantile_sorted(std::span<const double> sorted, double q) {
   return frac == 0.0 ? sorted[lo] : sorted[lo] + frac * (sorted[lo + 1] - sorted[lo]);
 }
 
-}  // namespace hybridnav::render
+}  // namespace hybridnav::common
