@@ -54,9 +54,22 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 
-# Layers, in include order: each may use only the ones listed before it, and render/ uses only
-# common/ (tests/layers checks every #include against this list). engine/campaigns/ is a sub-layer
-# of engine/ that the rest of engine/ does not include.
+# The layer graph, declared once: "LAYER: the layers it may include". tests/layers checks every
+# #include of the sources against it, and that the add_subdirectory order below puts each layer
+# after the ones it uses. engine/campaigns/ is a layer of its own inside engine/ (the rest of
+# engine/ does not include it). The README's Layout section describes it.
+set(HYBRIDNAV_LAYER_GRAPH
+  "common:"
+  "controller: common"
+  "worlds: common controller"
+  "robots: common worlds"
+  "render: common"
+  "engine: common controller worlds robots"
+  "engine/campaigns: common controller worlds robots engine"
+  "pictures: common controller worlds render engine engine/campaigns"
+  "cli: common controller worlds render engine engine/campaigns pictures"
+  "python: common controller worlds render engine pictures"
+)
 add_subdirectory(common)
 add_subdirectory(controller)
 add_subdirectory(worlds)
