@@ -30,11 +30,12 @@ struct ControllerSetup {
   std::shared_ptr<const controller::Controller> controller;  ///< the one controller.type picks
 };
 
-/// Control periods in the default margin of the local barrier: 2 v_max (15 T).
+/// Control periods in the default margin of the local barrier: two robots closing at v_max each
+/// for this many periods T, 2 v_max (15 T).
 inline constexpr double kLocalBarrierReactionTicks = 15.0;
 
-/// The local barrier's margin (m): controller.local_barrier.margin_m, or 2 v_max (30 T) with the
-/// largest speed limit v_max and the control period T (0.198 m for GRITSbots at 33 ms).
+/// The local barrier's margin (m): controller.local_barrier.margin_m, or 2 v_max x 15 T (= 30 v_max T)
+/// with the largest speed limit v_max and the control period T (0.198 m for GRITSbots: 0.2 m/s, 33 ms).
 double local_barrier_margin_m(const worlds::Scenario& scenario);
 
 /// The navigation problem of a scenario (targets ordered robot by robot, then formation).

@@ -1,7 +1,8 @@
 #pragma once
-// A differential-drive robot (GRITSbot-sized by default), built as one of two Bullet bodies
-// (BodyModel): a Featherstone btMultiBody (the reference) or a planar btRigidBody (the fast
-// profile's body, creep contact only; see below and docs/physics.md).
+// A differential-drive robot (GRITSbot-sized by default), built as one of three Bullet bodies
+// (BodyModel): a Featherstone btMultiBody (the reference), a 6-DOF btRigidBody on wheel-cap and
+// caster contacts (the fast profile's body, creep contact only) or a btRigidBody held in the
+// ground plane (creep contact only); see below and docs/physics.md.
 //
 // Multibody model (details and the reasoning behind each number: docs/physics.md):
 //   base    the chassis: an upright solid cylinder (z axis) of chassis_radius_m, chassis_height_m,

@@ -1,2 +1,2 @@
-# The layer order of CMakeLists.txt, enforced: every #include of the sources follows it.
-hybridnav_add_test(test_layers SOURCES test_layer_order.cpp LIBS)
+# The source tree checked: every #include against the layer graph, every path a doc cites exists.
+hybridnav_add_test(test_layers SOURCES test_layer_order.cpp test_doc_paths.cpp LIBS)
