@@ -4,7 +4,7 @@
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 #include "pictures/campaign_plots.hpp"
-#include "worlds/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <sched.h>
 #include <unistd.h>
@@ -203,7 +203,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
       spec.mode = o->mode == "kinematic" ? engine::RunMode::Kinematic : engine::RunMode::Physics;
       spec.perturb_pose_sigma_m = o->perturb_poses_m;
       spec.perturb_heading_sigma_rad = o->perturb_heading_rad;
-      plan = engine::make_plan(worlds::read_text_file(o->file), fs::path(o->file).filename().string(), std::move(spec));
+      plan = engine::make_plan(common::read_text_file(o->file), fs::path(o->file).filename().string(), std::move(spec));
       engine::validate_plan_scenarios(plan);
       plots.enabled = !o->no_plots;
       plots.size = pictures::parse_plot_size(o->plot_size);

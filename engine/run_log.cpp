@@ -4,7 +4,7 @@
 #include "common/number_text.hpp"
 #include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_loader.hpp"
-#include "worlds/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -54,8 +54,8 @@ std::optional<long> parse_integer(std::string_view text) {
 
 std::string read_text_file(const fs::path& path) {
   try {
-    return worlds::read_text_file(path);
-  } catch (const worlds::TextFileError& e) {
+    return common::read_text_file(path);
+  } catch (const common::TextFileError& e) {
     throw RunLogError(e.what());
   }
 }

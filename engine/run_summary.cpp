@@ -1,6 +1,6 @@
 #include "engine/run_summary.hpp"
 
-#include "worlds/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -475,7 +475,7 @@ RunSummary from_json(const json& j, const std::string& source) {
 }
 
 RunSummary read_run_summary(const std::filesystem::path& path) {
-  const std::string text = worlds::read_text_file(path);
+  const std::string text = common::read_text_file(path);
   json j;
   try {
     j = json::parse(text);

@@ -12,6 +12,5 @@ add_library(hybridnav_worlds
   scenario_overrides.cpp
   scenario_emitter.cpp
   scenario_loader.cpp
-  text_file.cpp
 )
 target_link_libraries(hybridnav_worlds PUBLIC hybridnav_world_geometry hybridnav_controller hybridnav_options yaml-cpp)

@@ -3,7 +3,7 @@
 #include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_sections.hpp"
 #include "worlds/strict_yaml_reader.hpp"
-#include "worlds/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -135,9 +135,9 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
 Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
   std::string text;
   try {
-    text = read_text_file(path, kMaxScenarioFileBytes);
-  } catch (const TextFileError& e) {
-    using Kind = TextFileError::Kind;
+    text = common::read_text_file(path, kMaxScenarioFileBytes);
+  } catch (const common::TextFileError& e) {
+    using Kind = common::TextFileError::Kind;
     switch (e.kind()) {
       case Kind::Folder: throw single_error(path, 0, 0, "", "is a folder, not a scenario file");
       case Kind::TooLong:

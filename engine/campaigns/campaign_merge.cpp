@@ -4,7 +4,7 @@
 #include "engine/campaigns/campaign_runner.hpp"
 #include "engine/run_output.hpp"
 #include "common/sample_quantile.hpp"
-#include "worlds/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -167,7 +167,7 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
       try {
         const auto pj = read_json_file(d / "plan.json");
         const std::string stored = pj.value("plan_hash", std::string());
-        CampaignPlan plan = make_plan(worlds::read_text_file(d / "scenario.yaml"), pj.value("scenario_file", std::string()),
+        CampaignPlan plan = make_plan(common::read_text_file(d / "scenario.yaml"), pj.value("scenario_file", std::string()),
                                       spec_from_json(pj));
         if (plan.hash != stored) {
           problems.push_back(d.string() + "/plan.json (plan hash " + stored + ") does not match " + d.string() +

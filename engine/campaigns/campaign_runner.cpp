@@ -7,7 +7,7 @@
 #include "common/file_output.hpp"
 #include "common/folder_lock.hpp"
 #include "worlds/scenario_loader.hpp"
-#include "worlds/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <unistd.h>
 
@@ -113,7 +113,7 @@ bool has_foreign_entries(const fs::path& dir) {
 }  // namespace
 
 nlohmann::json read_json_file(const fs::path& path) {
-  const std::string text = worlds::read_text_file(path);
+  const std::string text = common::read_text_file(path);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {

@@ -1,6 +1,6 @@
 # The libFuzzer build (scripts/fuzz.sh, ctest's fuzz.* tests): clang with
 # -fsanitize=fuzzer,address,undefined, a project of its own (the main build may use gcc). It
-# compiles only what the four targets reach: worlds/ whole, four files of controller/ and common/number_text, and from engine/,
+# compiles only what the four targets reach: worlds/ whole, four files of controller/, common/number_text and text_file, and from engine/,
 # engine/campaigns/ and pictures/ the readers of run folders and campaign folders, and from render/
 # the plot data the run plots are built into (palette, color, plot). No Bullet and no
 # OSMesa: lld drops the functions of those files that the readers never call (--gc-sections), and
@@ -29,10 +29,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 
-# Of controller/ (and common/'s numbers as text), what the loader, the readers and the plots call:
-# numbers, polynomials and the controller's names (controller.cpp).
+# Of controller/ (and common/'s numbers as text and file reading, which worlds/ gets through
+# the controller library), what the loader, the readers and the plots call: numbers, polynomials
+# and the controller's names (controller.cpp).
 add_library(hybridnav_controller STATIC
   ${HYBRIDNAV_ROOT}/common/number_text.cpp
+  ${HYBRIDNAV_ROOT}/common/text_file.cpp
   ${HYBRIDNAV_ROOT}/controller/rational.cpp
   ${HYBRIDNAV_ROOT}/controller/polynomial.cpp
   ${HYBRIDNAV_ROOT}/controller/polynomial_parser.cpp

@@ -1,4 +1,4 @@
-#include "worlds/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,7 +9,7 @@
 #include <system_error>
 #include <vector>
 
-namespace hybridnav::worlds {
+namespace hybridnav::common {
 
 namespace {
 
@@ -65,4 +65,4 @@ std::string read_text_file(const std::filesystem::path& path, std::size_t max_by
   return text;
 }
 
-}  // namespace hybridnav::worlds
+}  // namespace hybridnav::common

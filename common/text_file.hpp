@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hybridnav::worlds {
+namespace hybridnav::common {
 
 /// A file that cannot be read whole; what() names the path and the reason.
 class TextFileError : public std::runtime_error {
@@ -32,4 +32,4 @@ class TextFileError : public std::runtime_error {
 std::string read_text_file(const std::filesystem::path& path,
                            std::size_t max_bytes = std::numeric_limits<std::size_t>::max());
 
-}  // namespace hybridnav::worlds
+}  // namespace hybridnav::common
