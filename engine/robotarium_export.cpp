@@ -1,6 +1,6 @@
 #include "engine/robotarium_export.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "controller/robotarium.hpp"
 #include "engine/tick_clock.hpp"
 
@@ -16,7 +16,7 @@ using controller::CompiledPolynomials;
 std::string num(double v) {
   if (std::isinf(v)) return v > 0 ? "math.inf" : "-math.inf";
   if (std::isnan(v)) return "math.nan";
-  std::string t = controller::shortest_text(v);
+  std::string t = common::shortest_text(v);
   // A Python float literal: "3" would be an int.
   if (t.find_first_of(".eE") == std::string::npos) t += ".0";
   return t;
@@ -559,7 +559,7 @@ void check_limits(const worlds::Scenario& s, const RobotariumLimits& lim) {
             "robots " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
             " start too close for the Robotarium's initialization drive: its barrier keeps the points " +
             num(lim.init_projection_m) + " m ahead of the axles " + num(lim.init_min_separation_m) +
-            " m apart, and they are " + controller::significant_text(d, 3) + " m apart");
+            " m apart, and they are " + common::significant_text(d, 3) + " m apart");
       }
     }
   }

@@ -1,6 +1,6 @@
 #include "engine/run_comparison.hpp"
 
-#include "controller/number_text.hpp"
+#include "common/number_text.hpp"
 #include "engine/run_log.hpp"
 
 #include <nlohmann/json.hpp>
@@ -16,7 +16,7 @@ namespace hybridnav::engine {
 
 namespace {
 
-using controller::significant_text;
+using common::significant_text;
 
 nlohmann::json read_summary(const std::filesystem::path& dir) {
   std::ifstream in(dir / "summary.json");
