@@ -21,5 +21,7 @@ add_library(hybridnav_controller
   orca.cpp
   baseline_controllers.cpp
   external_controller.cpp
+  pose_filter.cpp
+  wheel_calibration.cpp
 )
 target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)

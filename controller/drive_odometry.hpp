@@ -1,0 +1,64 @@
+#pragma once
+// The differential drive's odometry as the estimators see it: a robot's wheel geometry (each
+// wheel's own radius and the axle), the (v, w) its wheel speeds produce, and the exact motion of
+// the controlled point P (lookahead_m ahead of the axle) under (v, w) held over one tick.
+
+#include "controller/unicycle.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace hybridnav::controller {
+
+/// A pose of P in the world frame (m, m, rad).
+struct PointPose {
+  double x_m{0.0};
+  double y_m{0.0};
+  double theta_rad{0.0};
+};
+
+/// A differential drive's geometry: each wheel's effective radius and the axle length (m).
+struct DriveGeometry {
+  double left_wheel_radius_m{0.016};
+  double right_wheel_radius_m{0.016};
+  double axle_length_m{0.105};
+};
+
+/// (v, w) produced by wheel speeds (rad/s) on a drive with wheels of their own radii:
+/// v = (rL wL + rR wR) / 2, w = (rR wR - rL wL) / axle (m/s, rad/s).
+inline UnicycleCommand drive_motion(const WheelSpeeds& w, const DriveGeometry& g) {
+  const double vl = g.left_wheel_radius_m * w.left_radps;
+  const double vr = g.right_wheel_radius_m * w.right_radps;
+  return UnicycleCommand{0.5 * (vl + vr), (vr - vl) / g.axle_length_m};
+}
+
+/// Each wheel clipped to +-limit (rad/s), as the motors do.
+inline WheelSpeeds clip_wheels(const WheelSpeeds& w, double limit_radps) {
+  return WheelSpeeds{std::fmax(-limit_radps, std::fmin(limit_radps, w.left_radps)),
+                     std::fmax(-limit_radps, std::fmin(limit_radps, w.right_radps))};
+}
+
+/// The pose of P after dt (s) under (v, w) held constant: the axle midpoint moves on the exact arc
+/// (a straight line when w dt is below 1e-9 rad), P stays L (m) ahead of it along the heading.
+inline PointPose advance_point_pose(const PointPose& p, const UnicycleCommand& u, double lookahead_m, double dt_s) {
+  const double dtheta = u.omega_radps * dt_s;
+  const double theta1 = p.theta_rad + dtheta;
+  const double c0 = std::cos(p.theta_rad), s0 = std::sin(p.theta_rad);
+  const double c1 = std::cos(theta1), s1 = std::sin(theta1);
+  double dx, dy;  // the axle's displacement
+  if (std::abs(dtheta) < 1e-9) {
+    const double cm = std::cos(p.theta_rad + 0.5 * dtheta), sm = std::sin(p.theta_rad + 0.5 * dtheta);
+    dx = u.v_mps * dt_s * cm;
+    dy = u.v_mps * dt_s * sm;
+  } else {
+    const double radius = u.v_mps / u.omega_radps;
+    dx = radius * (s1 - s0);
+    dy = radius * (c0 - c1);
+  }
+  return PointPose{p.x_m + dx + lookahead_m * (c1 - c0), p.y_m + dy + lookahead_m * (s1 - s0), theta1};
+}
+
+/// An angle wrapped to (-pi, pi] (rad).
+inline double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+}  // namespace hybridnav::controller

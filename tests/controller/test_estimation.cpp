@@ -1,0 +1,218 @@
+// The pose filter and the online wheel calibration on a simulated GRITSbot (exact arcs of a drive
+// whose true wheels differ from the nominal ones, Gaussian noise on the measured pose of P):
+// the filter's error against the raw measurement's on a straight line and a circle under 10 mm of
+// noise (with and without a measurement delay), and the calibration's convergence on a patrol
+// of varying curvature. The figures the assertions hold are those of docs/estimation.md.
+
+#include "allocation_counter.hpp"
+#include "controller/pose_filter.hpp"
+#include "controller/wheel_calibration.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <vector>
+
+using namespace hybridnav::controller;
+
+namespace {
+
+constexpr double kT = 0.033;
+constexpr double kL = 0.03;
+constexpr DriveGeometry kNominal{0.016, 0.016, 0.105};
+
+// Gaussian draws from a fixed-seed engine, by Box-Muller (library-independent).
+struct Normal {
+  std::mt19937_64 engine;
+  explicit Normal(std::uint64_t seed) : engine(seed) {}
+  double operator()(double sigma) {
+    const double u1 = (static_cast<double>(engine() >> 11) + 1.0) * 0x1.0p-53;
+    const double u2 = (static_cast<double>(engine() >> 11) + 1.0) * 0x1.0p-53;
+    return sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+};
+
+struct FilterFigures {
+  double raw_rms_m{0.0};       // what the controller reads without the filter (delayed, noisy)
+  double filtered_rms_m{0.0};  // the filter's estimate of the current P
+  double heading_rms_rad{0.0};
+};
+
+// Runs `ticks` ticks of wheels(t) on a drive of geometry truth, the filter believing `believed`.
+FilterFigures run_filter(const std::function<WheelSpeeds(double)>& wheels, const DriveGeometry& truth,
+                         const DriveGeometry& believed, double sigma_m, int delay, int ticks, std::uint64_t seed) {
+  PoseFilterModel m;
+  m.period_s = kT;
+  m.lookahead_m = kL;
+  m.delay_ticks = delay;
+  m.position_sigma_m = sigma_m;
+  Normal noise(seed);
+  std::vector<PointPose> truth_path{PointPose{0.0, 0.0, 0.3}};
+  std::vector<PointPose> measured;
+  const auto measure = [&](const PointPose& p) {
+    return PointPose{p.x_m + noise(sigma_m), p.y_m + noise(sigma_m), p.theta_rad};
+  };
+  measured.push_back(measure(truth_path[0]));
+  PoseFilterState s = make_pose_filter_state(m, measured[0]);
+  double raw = 0.0, est = 0.0, head = 0.0;
+  int counted = 0;
+  for (int k = 0; k < ticks; ++k) {
+    const std::uint64_t mt = k > delay ? static_cast<std::uint64_t>(k - delay) : 0;
+    pose_filter_update(m, believed, s, static_cast<std::uint64_t>(k), mt, measured[mt]);
+    const PointPose& p = truth_path[static_cast<std::size_t>(k)];
+    if (k >= ticks / 5) {  // after the start
+      raw += std::pow(measured[mt].x_m - p.x_m, 2) + std::pow(measured[mt].y_m - p.y_m, 2);
+      est += std::pow(s.estimate.x_m - p.x_m, 2) + std::pow(s.estimate.y_m - p.y_m, 2);
+      head += std::pow(wrap_angle(s.estimate.theta_rad - p.theta_rad), 2);
+      ++counted;
+    }
+    const WheelSpeeds w = wheels(k * kT);
+    pose_filter_record_command(s, static_cast<std::uint64_t>(k), w);
+    truth_path.push_back(advance_point_pose(p, drive_motion(w, truth), kL, kT));
+    measured.push_back(measure(truth_path.back()));
+  }
+  return {std::sqrt(raw / counted), std::sqrt(est / counted), std::sqrt(head / counted)};
+}
+
+WheelSpeeds straight(double) { return {6.0, 6.0}; }                // 0.096 m/s
+WheelSpeeds circle(double) { return {5.0, 7.0}; }                  // 0.096 m/s, radius 0.42 m
+
+}  // namespace
+
+TEST_CASE("the pose filter divides the measurement error on a line and a circle under 10 mm of noise", "[estimation]") {
+  const int ticks = 1800;  // 59.4 s
+  for (const auto& [name, wheels] : {std::pair{"straight line", &straight}, std::pair{"circle", &circle}}) {
+    for (int delay : {0, 3}) {
+      const FilterFigures f = run_filter(wheels, kNominal, kNominal, 0.01, delay, ticks, 7);
+      INFO(name << ", delay " << delay << " ticks: raw " << f.raw_rms_m << " m, filtered " << f.filtered_rms_m
+                << " m, heading " << f.heading_rms_rad << " rad");
+      // docs/estimation.md: the factor is 4-5 with an exact model (raw 14 mm RMS of the 2-D error).
+      CHECK(f.raw_rms_m > 0.013);
+      CHECK(f.filtered_rms_m < f.raw_rms_m / 3.0);
+      CHECK(f.heading_rms_rad < 0.05);
+    }
+  }
+  SECTION("a 5 % calibration error the filter does not know costs part of the factor") {
+    const DriveGeometry truth{0.016 * 1.05, 0.016 * 0.95, 0.105 * 1.05};
+    const FilterFigures f = run_filter(&circle, truth, kNominal, 0.01, 0, ticks, 7);
+    INFO("raw " << f.raw_rms_m << " m, filtered " << f.filtered_rms_m << " m");
+    CHECK(f.filtered_rms_m < f.raw_rms_m / 1.5);
+    // With the true geometry (what the online calibration converges to), the full factor again.
+    const FilterFigures g = run_filter(&circle, truth, truth, 0.01, 0, ticks, 7);
+    CHECK(g.filtered_rms_m < g.raw_rms_m / 3.0);
+  }
+}
+
+TEST_CASE("the pose filter with exact measurements returns them (within 1e-5 m)", "[estimation]") {
+  const FilterFigures f = run_filter(&circle, kNominal, kNominal, 0.0, 0, 300, 1);
+  CHECK(f.raw_rms_m == 0.0);
+  CHECK(f.filtered_rms_m < 1e-5);
+}
+
+namespace {
+
+// A patrol of varying curvature: 0.1 m/s, the turn rate swinging between -0.1 and 0.7 rad/s every 20 s.
+UnicycleCommand patrol(double t) { return {0.1, 0.3 + 0.4 * std::sin(2.0 * M_PI * t / 20.0)}; }
+
+struct CalibrationRun {
+  double converged_s{-1.0};  // from then on every parameter within 0.5 % of the truth
+  double final_error{0.0};   // the largest relative error at the end
+};
+
+CalibrationRun run_calibration(const DriveGeometry& truth, double sigma_m, int delay, double duration_s,
+                               std::uint64_t seed) {
+  WheelCalibrationModel m;
+  m.period_s = kT;
+  m.lookahead_m = kL;
+  m.nominal = kNominal;
+  m.delay_ticks = delay;
+  m.position_sigma_m = sigma_m;
+  Normal noise(seed);
+  WheelCalibrationState s = make_wheel_calibration_state(m);
+  std::vector<PointPose> measured;
+  PointPose p{0.0, 0.0, 0.0};
+  const auto measure = [&](const PointPose& q) {
+    return PointPose{q.x_m + noise(sigma_m), q.y_m + noise(sigma_m), q.theta_rad};
+  };
+  measured.push_back(measure(p));
+  CalibrationRun out;
+  const int ticks = static_cast<int>(duration_s / kT);
+  for (int k = 0; k < ticks; ++k) {
+    const std::uint64_t mt = k > delay ? static_cast<std::uint64_t>(k - delay) : 0;
+    wheel_calibration_update(m, s, mt, measured[mt]);
+    const DriveGeometry e = calibration_estimate(m, s);
+    const double err = std::max({std::abs(e.left_wheel_radius_m / truth.left_wheel_radius_m - 1.0),
+                                 std::abs(e.right_wheel_radius_m / truth.right_wheel_radius_m - 1.0),
+                                 std::abs(e.axle_length_m / truth.axle_length_m - 1.0)});
+    if (err <= 0.005 && out.converged_s < 0.0) out.converged_s = k * kT;
+    if (err > 0.005) out.converged_s = -1.0;
+    out.final_error = err;
+    const WheelSpeeds w = corrected_wheel_speeds(patrol(k * kT), e, 12.5);
+    wheel_calibration_record_command(s, static_cast<std::uint64_t>(k), w);
+    p = advance_point_pose(p, drive_motion(w, truth), kL, kT);
+    measured.push_back(measure(p));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the online calibration converges within 0.5 % of the true radii and axle on a patrol", "[estimation]") {
+  const DriveGeometry truth{0.016 * 1.05, 0.016 * 0.96, 0.105 * 1.04};
+  for (int delay : {0, 3}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const CalibrationRun r = run_calibration(truth, 0.01, delay, 240.0, seed);
+      INFO("delay " << delay << ", seed " << seed << ": within 0.5 % from " << r.converged_s << " s, final error "
+                    << r.final_error);
+      CHECK(r.converged_s >= 0.0);
+      CHECK(r.converged_s < 30.0);  // docs/estimation.md: 4-14 s at 10 mm of noise
+      CHECK(r.final_error < 0.005);
+    }
+  }
+}
+
+TEST_CASE("the corrected wheel command never exceeds the wheel limit and keeps the turn radius", "[estimation]") {
+  const DriveGeometry g{0.015, 0.017, 0.11};
+  for (double v : {-0.3, -0.05, 0.0, 0.1, 0.25}) {
+    for (double w : {-6.0, -1.0, 0.0, 2.0, 8.0}) {
+      const WheelSpeeds s = corrected_wheel_speeds({v, w}, g, 12.5);
+      CHECK(std::abs(s.left_radps) <= 12.5);
+      CHECK(std::abs(s.right_radps) <= 12.5);
+      const UnicycleCommand back = drive_motion(s, g);
+      if (std::abs(v) > 0.0 && std::abs(w) > 0.0) CHECK(back.v_mps / back.omega_radps == Approx(v / w).epsilon(1e-12));
+      const double top = std::max(std::abs((v - 0.055 * w) / 0.015), std::abs((v + 0.055 * w) / 0.017));
+      if (top <= 12.5) {
+        CHECK(back.v_mps == Approx(v).margin(1e-12));
+        CHECK(back.omega_radps == Approx(w).margin(1e-12));
+      }
+    }
+  }
+}
+
+TEST_CASE("a filter and a calibration tick allocate nothing", "[estimation][alloc]") {
+  if (!hybridnav::test::allocation_counting_available()) {
+    WARN("allocation counting is not available in sanitizer builds");
+    return;
+  }
+  PoseFilterModel fm;
+  fm.delay_ticks = 2;
+  WheelCalibrationModel cm;
+  cm.delay_ticks = 2;
+  PoseFilterState f = make_pose_filter_state(fm, {});
+  WheelCalibrationState c = make_wheel_calibration_state(cm);
+  PointPose p{};
+  hybridnav::test::AllocationCounter counter;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const std::uint64_t mt = k > 2 ? k - 2 : 0;
+    pose_filter_update(fm, calibration_estimate(cm, c), f, k, mt, p);
+    wheel_calibration_update(cm, c, mt, p);
+    const WheelSpeeds w = corrected_wheel_speeds({0.1, 0.5}, calibration_estimate(cm, c), 12.5);
+    pose_filter_record_command(f, k, w);
+    wheel_calibration_record_command(c, k, w);
+    p = advance_point_pose(p, drive_motion(w, kNominal), fm.lookahead_m, fm.period_s);
+  }
+  CHECK(counter.count() == 0);
+}
