@@ -74,6 +74,7 @@ void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
   describe_changed(out, "timing", worlds::timing_fields(), s.timing);
   describe_changed(out, "kinematic", worlds::kinematic_fields(), s.kinematic);
   describe_changed(out, "noise", worlds::noise_fields(), s.noise);
+  describe_changed(out, "estimation", worlds::estimation_fields(), s.estimation);
   describe_changed(out, "ground", worlds::ground_fields(), s.ground);
   describe_changed(out, "snapshots", worlds::snapshot_fields(), s.snapshots);
   describe_changed(out, "metrics", worlds::metrics_fields(), s.metrics);

@@ -27,7 +27,7 @@ struct PoseFilterModel {
   double heading_sigma_rad{0.0};        ///< measurement noise on theta (rad; floored at 1e-6)
   double wheel_speed_fraction{0.02};    ///< process noise: each rim speed is off by this fraction (1 sigma)...
   double wheel_speed_sigma_mps{0.001};  ///< ... plus this much (m/s), white over a tick
-  double position_walk_m_per_sqrts{0.002};  ///< process noise: a random walk of P (m / sqrt(s))
+  double position_walk_m_per_sqrts{0.0005}; ///< process noise: a random walk of P (m / sqrt(s))
   double heading_walk_rad_per_sqrts{0.005}; ///< and of theta (rad / sqrt(s))
 };
 

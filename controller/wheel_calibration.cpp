@@ -81,6 +81,7 @@ void wheel_calibration_update(const WheelCalibrationModel& m, WheelCalibrationSt
   r.along_x_right = prev.along_x_right + tr * ex;
   r.along_y_left = prev.along_y_left + tl * ey;
   r.along_y_right = prev.along_y_right + tr * ey;
+  r.last = w;
   s.records[measured_tick % ring] = r;
   s.last_measured_tick = measured_tick;
   const auto M = static_cast<std::uint64_t>(ring - 1);
@@ -91,8 +92,12 @@ void wheel_calibration_update(const WheelCalibrationModel& m, WheelCalibrationSt
   if (travel < m.min_travel_m) return;
   const double sp = std::max(m.position_sigma_m, kMinPositionSigma);
   const double sh = std::max(m.heading_sigma_rad, kMinHeadingSigma);
-  const double sigma_t = std::sqrt(2.0 * (sp * sp + m.lookahead_m * m.lookahead_m * sh * sh));
-  const double sigma_r = std::sqrt(2.0) * sh;
+  // The lag of the wheels behind the window's net change of command, as a rim-speed error (m).
+  const double lag = m.wheel_lag_s * (s.radii(0) * std::abs(r.last.left_radps - a.last.left_radps) +
+                                      s.radii(1) * std::abs(r.last.right_radps - a.last.right_radps));
+  const double b = m.nominal.axle_length_m;
+  const double sigma_t = std::sqrt(2.0 * (sp * sp + m.lookahead_m * m.lookahead_m * sh * sh) + 0.25 * lag * lag);
+  const double sigma_r = std::sqrt(2.0 * sh * sh + lag * lag / (b * b));
   const double f = m.initial_sigma_fraction;
   const double radii_trace = f * f * (m.nominal.left_wheel_radius_m * m.nominal.left_wheel_radius_m +
                                       m.nominal.right_wheel_radius_m * m.nominal.right_wheel_radius_m);
@@ -123,6 +128,9 @@ DriveGeometry calibration_estimate(const WheelCalibrationModel& m, const WheelCa
   if (sum > 0.0) q(2) = std::clamp((s.radii(0) + s.radii(1)) / sum, 0.5 * n.axle_length_m, 1.5 * n.axle_length_m);
   const Eigen::Matrix2d Wr = s.radii_covariance.inverse();
   const Eigen::Matrix2d Wc = s.ratios_covariance.inverse();
+  const Eigen::Vector3d q0(n.left_wheel_radius_m, n.right_wheel_radius_m, n.axle_length_m);
+  const double f = m.initial_sigma_fraction;
+  const Eigen::Vector3d W0 = (f * q0).cwiseInverse().cwiseAbs2();  // the nominal prior's weights
   for (int it = 0; it < 3; ++it) {
     const double b = q(2);
     Eigen::Matrix<double, 2, 3> Jc;
@@ -131,8 +139,8 @@ DriveGeometry calibration_estimate(const WheelCalibrationModel& m, const WheelCa
     Jr(0, 0) = Jr(1, 1) = 1.0;
     const Eigen::Vector2d er = q.head<2>() - s.radii;
     const Eigen::Vector2d ec = q.head<2>() / b - s.ratios;
-    const Eigen::Matrix3d A = Jr.transpose() * Wr * Jr + Jc.transpose() * Wc * Jc;
-    const Eigen::Vector3d g = Jr.transpose() * Wr * er + Jc.transpose() * Wc * ec;
+    const Eigen::Matrix3d A = Jr.transpose() * Wr * Jr + Jc.transpose() * Wc * Jc + Eigen::Matrix3d(W0.asDiagonal());
+    const Eigen::Vector3d g = Jr.transpose() * Wr * er + Jc.transpose() * Wc * ec + W0.cwiseProduct(q - q0);
     const Eigen::Vector3d step = A.ldlt().solve(g);
     if (!step.allFinite()) break;
     q -= step;

@@ -10,8 +10,10 @@
 // rotation row, and b = (rL + rR) / (rL / b + rR / b). A window ends at every new measurement, so
 // consecutive samples share no measurement. Samples with under min_travel_m of wheel travel are
 // skipped (a robot at rest says nothing), so are those whose residual exceeds gate_sigmas standard
-// deviations of its prediction (a push, a collision); the covariance's trace never exceeds the
-// initial one (no wind-up while a direction is not excited). corrected_wheel_speeds turns the
+// deviations of its prediction (a push, a collision), and a window whose command changed is
+// trusted less (the wheels lag it); the covariance's trace never exceeds the initial one (no
+// wind-up while a direction is not excited), and the fusion keeps the nominal values as a weak
+// prior (initial_sigma_fraction), so that a direction no motion has excited stays near them. corrected_wheel_speeds turns the
 // controller's (v, w) into wheel speeds with the estimate, never beyond the wheel limit.
 //
 // A const model plus a copyable state; the steps allocate nothing.
@@ -38,6 +40,9 @@ struct WheelCalibrationModel {
   double initial_sigma_fraction{0.1};  ///< the starting uncertainty of each parameter (fraction of nominal)
   double gate_sigmas{5.0};             ///< residuals beyond this many sigma are outliers
   double min_travel_m{0.01};           ///< least wheel travel in a window for a sample (m)
+  /// The wheels' response time (s): a window whose command changes by dw is trusted less by
+  /// lag r dw (the wheels' rotation lags a commanded change by about that; the robot starts at rest).
+  double wheel_lag_s{0.1};
 };
 
 /// One measured tick of the window: the axle, the unwrapped heading and prefix sums of the regressors.
@@ -46,6 +51,7 @@ struct CalibrationRecord {
   double turn_left{0.0}, turn_right{0.0};              ///< sum T w (rad of wheel rotation)
   double along_x_left{0.0}, along_x_right{0.0};        ///< sum T w e_x / 2 (rad)
   double along_y_left{0.0}, along_y_right{0.0};        ///< sum T w e_y / 2 (rad)
+  WheelSpeeds last;                                    ///< the command of the tick before (rad/s; 0 at the start)
 };
 
 /// The calibration's state.

@@ -155,7 +155,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       traj.add(t).add(i + 1).add(x[2 * i]).add(x[2 * i + 1]).add(theta).add(v).add(w);
       traj.end_row();
     }
-    if (series != nullptr) series->write_row({t, e.V, &e, state.k, nullptr}, metrics, x.first(n));
+    if (series != nullptr) series->write_row({t, e.V, &e, state.k, nullptr, {}}, metrics, x.first(n));
     prev_t = t;
     first_row = false;
   };
@@ -359,7 +359,7 @@ void SampledKinematicRun::write_rows() {
     traj_.add(t_).add(i + 1).add(x_[2 * i]).add(x_[2 * i + 1]).add(th).add(v).add(w);
     traj_.end_row();
   }
-  if (series_ != nullptr) series_->write_row({t_, metrics_.last_V(), &cmd_.field, state_.k, &cmd_}, metrics_, x_);
+  if (series_ != nullptr) series_->write_row({t_, metrics_.last_V(), &cmd_.field, state_.k, &cmd_, {}}, metrics_, x_);
 }
 
 void SampledKinematicRun::advance() {

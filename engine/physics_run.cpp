@@ -82,6 +82,16 @@ PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, 
       controller_events_(controller_),
       slip_monitor_(n_) {
   schedule_pushes(s, world_);
+  if (estimation_enabled(s)) {
+    std::vector<controller::DriveGeometry> truth;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const auto& r = world_.robot(i);
+      truth.push_back({r.actual_wheel_radius_m(0), r.actual_wheel_radius_m(1), r.actual_axle_length_m()});
+    }
+    estimation_.emplace(s, std::move(truth));
+    raw_pos_.resize(2 * n_);
+    raw_theta_.resize(n_);
+  }
   // Noise streams, one per source, robot and wheel.
   for (std::size_t i = 0; i < n_; ++i) {
     const std::string r = std::to_string(i + 1);
@@ -154,6 +164,12 @@ void PhysicsRun::sense() {
   ring_head_ = (ring_head_ + 1) % ring_.size();
   std::copy(measured.begin(), measured.begin() + static_cast<std::ptrdiff_t>(2 * n_), obs_pos_.begin());
   std::copy(measured.begin() + static_cast<std::ptrdiff_t>(2 * n_), measured.end(), obs_theta_.begin());
+  if (estimation_) {  // the controller reads the estimate of this tick
+    raw_pos_ = obs_pos_;
+    raw_theta_ = obs_theta_;
+    const auto delay = static_cast<std::uint64_t>(s_.noise.delay_ticks);
+    estimation_->estimate(tick_, tick_ > delay ? tick_ - delay : 0, raw_pos_, raw_theta_, obs_pos_, obs_theta_);
+  }
 }
 
 void PhysicsRun::decide(std::span<const double> positions, std::span<const double> headings,
@@ -182,14 +198,21 @@ void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
   for (std::size_t i = 0; i < n_; ++i) {
     const auto& body = s_.robots[i].body;
     wheel_cmd_[i] = wheels[i];
+    // Wheels other than the decision's own are taken as meant for the nominal body (Python's, the facade's).
+    const bool calibrated = estimation_ && estimation_->calibrating();
     if (!decided_) {
       cmd_.unicycle[i] = controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m);
+      if (calibrated) wheel_cmd_[i] = estimation_->wheels(i, cmd_.unicycle[i]);
     } else {
-      const controller::WheelSpeeds own = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+      const controller::WheelSpeeds own =
+          calibrated ? estimation_->wheels(i, cmd_.unicycle[i])
+                     : controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
       if (own.left_radps != wheels[i].left_radps || own.right_radps != wheels[i].right_radps) {
         cmd_.unicycle[i] = controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m);
+        if (calibrated) wheel_cmd_[i] = estimation_->wheels(i, cmd_.unicycle[i]);
       }
     }
+    if (estimation_) estimation_->record(tick_, i, wheel_cmd_[i]);
     double left = wheel_cmd_[i].left_radps;
     double right = wheel_cmd_[i].right_radps;
     if (s_.noise.wheel_gain_sigma > 0 || s_.noise.wheel_bias_sigma_radps > 0) {
@@ -257,8 +280,8 @@ void PhysicsRun::sense_tick() {
   sensed_ = true;
   decided_ = false;
   if (tick_ == ticks_) {  // the final tick: sensed and logged, no command
-    const PhysicsTick view{tick_, t_, true, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_,
-                           &counters_};
+    const PhysicsTick view{tick_, t_, true, p_true_, theta_true_, axle_, measured_pos(), measured_theta(), &cmd_, &state_,
+                           &world_, &counters_, estimation_ ? &*estimation_ : nullptr};
     for (PhysicsTickObserver* o : observers_) o->on_tick(view);
     finished_ = true;
   }
@@ -269,8 +292,8 @@ void PhysicsRun::advance(std::span<const controller::WheelSpeeds> wheels) {
   if (!sensed_) throw std::logic_error("PhysicsRun::advance before sense_tick");
   if (wheels.size() != n_) throw std::invalid_argument("PhysicsRun::advance: one wheel-speed pair per robot");
   actuate(wheels);
-  const PhysicsTick view{tick_, t_, false, p_true_, theta_true_, axle_, obs_pos_, obs_theta_, &cmd_, &state_, &world_,
-                         &counters_};
+  const PhysicsTick view{tick_, t_, false, p_true_, theta_true_, axle_, measured_pos(), measured_theta(), &cmd_, &state_,
+                         &world_, &counters_, estimation_ ? &*estimation_ : nullptr};
   for (PhysicsTickObserver* o : observers_) o->on_tick(view);
   sensed_ = false;
   decided_ = false;
@@ -286,7 +309,8 @@ void PhysicsRun::step() {
   decided_ = true;
   for (std::size_t i = 0; i < n_; ++i) {
     const auto& body = s_.robots[i].body;
-    wheel_cmd_[i] = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+    wheel_cmd_[i] = estimation_ ? estimation_->wheels(i, cmd_.unicycle[i])
+                                : controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
   }
   advance(wheel_cmd_);  // actuate() copies each pair onto itself
 }
@@ -348,7 +372,11 @@ void PhysicsTimeSeriesLog::on_tick(const PhysicsTick& v) {
   if (v.tick > 0) slip_max_ = std::max(slip_max_, c.slip_tick_max_mps);  // the previous tick's step
   if (!(v.tick % out_every_ == 0 || v.last || snapshot_ticks_.count(v.tick))) return;
   const WheelTotals wheels{c.clipped_wheels, c.wheel_commands, c.slip_sum_mps, slip_max_, c.slip_samples};
-  const TimeSeriesSample sample{v.t_s, metrics_.last_V(), &v.command->field, v.state->k, v.command};
+  if (v.estimation) {
+    estimation_row_.resize(v.estimation->log_size());
+    v.estimation->log_values(v.positions, estimation_row_);
+  }
+  const TimeSeriesSample sample{v.t_s, metrics_.last_V(), &v.command->field, v.state->k, v.command, estimation_row_};
   log_.write_row(sample, metrics_, v.positions, &wheels);
   slip_max_ = 0.0;
 }

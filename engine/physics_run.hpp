@@ -5,7 +5,7 @@
 //   1. sense: the true pose of each robot's point P from Bullet, plus seeded Gaussian noise on
 //      position and heading, delayed by noise.delay_ticks ticks;
 //   2. control: the scenario's controller (through the Controller interface);
-//   3. actuate: wheel speeds from (v, w), optional wheel noise a = f (w + b), the motors
+//   3. actuate: wheel speeds from (v, w) (corrected by the calibration's estimate), optional wheel noise a = f (w + b), the motors
 //      (which clip each wheel to its limit: the one saturation, counted);
 //   4. observe: the observers (trajectory log, progress) see the tick;
 //   5. step: physics_substeps Bullet steps of dt = T / substeps, contact onsets, slip.
@@ -20,11 +20,13 @@
 #include "engine/run.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
+#include "engine/state_estimation.hpp"
 #include "engine/time_series_log.hpp"
 #include "worlds/scenario.hpp"
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 #include <span>
 #include <tuple>
@@ -60,12 +62,13 @@ struct PhysicsTick {
   std::span<const double> positions;      ///< true P (x1, y1, ...) (m, world frame)
   std::span<const double> headings;       ///< true theta (rad)
   std::span<const double> axles;          ///< true axle midpoints (m)
-  std::span<const double> measured_positions;  ///< what the controller read (m)
+  std::span<const double> measured_positions;  ///< the measurement (m): noisy, delayed, before any filter
   std::span<const double> measured_headings;   ///< (rad)
   const controller::ControllerCommand* command{nullptr};
   const controller::ControllerState* state{nullptr};
   const robots::PhysicsWorld* world{nullptr};
   const PhysicsCounters* counters{nullptr};  ///< the run's counters up to this tick
+  const StateEstimation* estimation{nullptr};  ///< the pose filter and wheel calibration (none: null)
 };
 
 /// Sees every tick of a physics run (trajectory log, progress, a Python caller...).
@@ -116,7 +119,7 @@ class PhysicsRun {
   /// (v, w) are the adopted decision's when its wheel speeds are exactly these, else the wheels'
   /// forward kinematics. Throws std::logic_error when no tick is sensed or the run is finished.
   void advance(std::span<const controller::WheelSpeeds> wheels);
-  /// The measured poses of the sensed tick (what the controller reads).
+  /// The poses the controller reads at the sensed tick: the measurement, or the pose filter's estimate.
   std::span<const double> measured_positions() const { return obs_pos_; }
   std::span<const double> measured_headings() const { return obs_theta_; }
   /// The true P positions, headings and axle midpoints of the sensed tick (m, rad).
@@ -142,6 +145,8 @@ class PhysicsRun {
   void sense();
   void actuate(std::span<const controller::WheelSpeeds> wheels);
   void step_physics();
+  std::span<const double> measured_pos() const { return estimation_ ? raw_pos_ : obs_pos_; }
+  std::span<const double> measured_theta() const { return estimation_ ? raw_theta_ : obs_theta_; }
 
   const worlds::Scenario& s_;
   const controller::Controller& controller_;
@@ -165,7 +170,9 @@ class PhysicsRun {
   std::vector<double> centres_;  ///< the too-close check's offset robot centres (m), x y per robot
   std::vector<std::vector<double>> ring_;  // measurements of the last delay + 1 ticks: positions then headings
   std::size_t ring_head_{0};
-  std::vector<double> obs_pos_, obs_theta_;
+  std::vector<double> obs_pos_, obs_theta_;     // what the controller reads
+  std::vector<double> raw_pos_, raw_theta_;     // the measurement, when an estimation layer reads it
+  std::optional<StateEstimation> estimation_;  // estimation.pose_filter / wheel_calibration
   std::vector<controller::WheelSpeeds> wheel_cmd_;
   std::vector<char> saturated_;
   bool decided_{false};  // the controller decided this tick (state_, cmd_ are its)
@@ -194,6 +201,7 @@ class PhysicsTimeSeriesLog final : public PhysicsTickObserver {
   std::uint64_t out_every_{1};
   std::set<std::uint64_t> snapshot_ticks_;
   double slip_max_{0.0};  // since the previous row
+  std::vector<double> estimation_row_;
 };
 
 /// Writes the trajectory rows of physics mode at the output period and the snapshot ticks.

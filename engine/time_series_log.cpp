@@ -1,6 +1,7 @@
 #include "engine/time_series_log.hpp"
 
 #include "controller/boundary_shape.hpp"
+#include "engine/state_estimation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +39,10 @@ std::vector<std::string> time_series_columns(const worlds::Scenario& s, const co
   if (has_distance_obstacle(s)) cols.insert(cols.end(), {"min_obstacle_clearance_m", "min_obstacle"});
   if (mode == RunMode::Physics) cols.insert(cols.end(), {"saturation_fraction", "slip_mean_mps", "slip_max_mps"});
   if (!hybrid) cols.insert(cols.end(), {"active_constraints", "safety_status", "solver_iterations"});
+  if (mode == RunMode::Physics) {
+    const std::vector<std::string> e = estimation_columns(s);
+    cols.insert(cols.end(), e.begin(), e.end());
+  }
   return cols;
 }
 
@@ -89,6 +94,9 @@ void TimeSeriesLog::write_row(const TimeSeriesSample& sample, RunMetrics& metric
     csv_.add(cmd ? cmd->active_constraints : std::size_t{0});
     csv_.add(controller::to_string(cmd ? cmd->safety : controller::SafetyStatus::NotUsed));
     csv_.add(static_cast<std::size_t>(cmd ? cmd->solver_iterations : 0U));
+  }
+  if (mode_ == RunMode::Physics) {
+    for (double v : sample.estimation) csv_.add(clamped(v));
   }
   csv_.end_row();
   metrics.reset_window();

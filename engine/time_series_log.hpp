@@ -32,6 +32,7 @@ struct TimeSeriesSample {
   const controller::FieldEvaluation* field{nullptr};  ///< the controller's field (log b, l, rho)
   std::span<const double> k;                        ///< hybrid: (gamma1, gamma2, chi...) that flows
   const controller::ControllerCommand* command{nullptr};  ///< sampled and physics runs: the tick's command
+  std::span<const double> estimation;  ///< physics with `estimation`: the values of estimation_columns
 };
 
 /// Writes timeseries.csv row by row.
@@ -60,7 +61,7 @@ class TimeSeriesLog {
 /// The header of timeseries.csv: t_s, V, log10_b, [hybrid: gamma1, gamma2, chi_1.., jump_margin],
 /// [2+ robots: min_pair_distance_m, min_pair], [line or circle obstacles: min_obstacle_clearance_m,
 /// min_obstacle], [physics: saturation_fraction, slip_mean_mps, slip_max_mps], [baselines:
-/// active_constraints, safety_status, solver_iterations].
+/// active_constraints, safety_status, solver_iterations], [physics with `estimation`: estimation_columns].
 std::vector<std::string> time_series_columns(const worlds::Scenario& scenario, const controller::Controller& controller,
                                              RunMode mode);
 

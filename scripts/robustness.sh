@@ -11,6 +11,20 @@
 # come from scripts/robustness_tables.py.
 #   scripts/robustness.sh [EXPERIMENT...]   (default all three; -j from HYBRIDNAV_JOBS, else every
 #                                           core; seeds per cell from HYBRIDNAV_RUNS, else 10)
+#
+# With --estimation first, the campaign of docs/robustness.md's estimation section (issue 26): each
+# controller (HYBRIDNAV_CONTROLLERS, default hybrid,barrier_certificate,orca) without and with the
+# pose filter and the online wheel calibration (estimation.pose_filter: kalman together with
+# estimation.wheel_calibration: online), on Experiments 1-3 and the baselines' scenarios (swap8,
+# ellipse4, formation_disc):
+#   target       calibration sigma 5 % and pose noise 10 mm at once, all four on/off combinations
+#   calibration  calibration sigma 2, 5, 10 % (no noise), without and with
+#   noise        pose noise 10, 20, 40 mm (exact calibration), without and with
+#   grid         (HYBRIDNAV_GRID=full only) the 3 x 3 product of the two, without and with
+# Output: runs/robustness/estimation/EXPERIMENT/AXIS[-LEVEL]-{without,with}/; which axes from
+# HYBRIDNAV_AXES (default "target calibration noise"), tables from scripts/robustness_tables.py --estimation.
+#   scripts/robustness.sh --estimation [EXPERIMENT...]   (default: experiment2 experiment3
+#                                                         experiment1 swap8 ellipse4 formation_disc)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${HYBRIDNAV_BIN:-build/hybridnav}
@@ -18,6 +32,64 @@ jobs=${HYBRIDNAV_JOBS:-$(nproc)}
 runs=${HYBRIDNAV_RUNS:-10}
 declare -A extra=(
   [experiment1]="" [experiment2]="--set controller.chi_mode=unit_speed" [experiment3]="")
+if [ "${1:-}" = --estimation ]; then
+  shift
+  controllers=${HYBRIDNAV_CONTROLLERS:-hybrid,barrier_certificate,orca}
+  axes=${HYBRIDNAV_AXES:-target calibration noise}
+  declare -A file=(
+    [experiment1]=scenarios/paper/experiment1.yaml [experiment2]=scenarios/paper/experiment2.yaml
+    [experiment3]=scenarios/paper/experiment3.yaml [swap8]=scenarios/baselines/swap8.yaml
+    [ellipse4]=scenarios/baselines/ellipse4.yaml [formation_disc]=scenarios/baselines/formation_disc.yaml)
+  # As scripts/baselines.sh: the barrier certificates keep the paper's 0.3 m pair threshold.
+  declare -A est_extra=(
+    [experiment1]="--set controller.barrier_certificate.safety_radius_m=0.3"
+    [experiment2]="--set controller.barrier_certificate.safety_radius_m=0.3 --set controller.chi_mode=unit_speed"
+    [experiment3]="--set controller.barrier_certificate.safety_radius_m=0.3" [swap8]="" [ellipse4]="" [formation_disc]="")
+  with="--set estimation.pose_filter=kalman --set estimation.wheel_calibration=online"
+  names=("$@")
+  [ ${#names[@]} -gt 0 ] || names=(experiment2 experiment3 experiment1 swap8 ellipse4 formation_disc)
+  esweep() {  # NAME OUT ARGS...
+    local n=$1 out=$2
+    shift 2
+    # shellcheck disable=SC2086
+    "$bin" sweep "${file[$n]}" --set 'snapshots.times_s=[]' --set controller.type="$controllers" ${est_extra[$n]} "$@" \
+      --runs "$runs" --seed 2023 --drop-trajectories --no-plots --quiet -j "$jobs" \
+      --out "runs/robustness/estimation/$n/$out"
+  }
+  for n in "${names[@]}"; do
+    [ -n "${file[$n]:-}" ] || { echo "unknown scenario '$n' (known: ${!file[*]})" >&2; exit 2; }
+    for axis in $axes; do
+      echo "robustness --estimation: $n $axis"
+      case $axis in
+        target)
+          esweep "$n" target --set noise.pose_sigma_m=0.01 --set noise.wheel_radius_sigma=0.05 \
+            --set noise.axle_length_sigma=0.05 --set estimation.pose_filter=none,kalman \
+            --set estimation.wheel_calibration=none,online ;;
+        calibration)
+          for s in 0.02 0.05 0.1; do
+            esweep "$n" "calibration-$s-without" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s
+            # shellcheck disable=SC2086
+            esweep "$n" "calibration-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s $with
+          done ;;
+        noise)
+          esweep "$n" noise-without --set noise.pose_sigma_m=0.01,0.02,0.04
+          # shellcheck disable=SC2086
+          esweep "$n" noise-with --set noise.pose_sigma_m=0.01,0.02,0.04 $with ;;
+        *) echo "unknown axis '$axis' (known: target calibration noise)" >&2; exit 2 ;;
+      esac
+    done
+    if [ "${HYBRIDNAV_GRID:-}" = full ]; then
+      for s in 0.02 0.05 0.1; do
+        esweep "$n" "grid-$s-without" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
+          --set noise.pose_sigma_m=0.01,0.02,0.04
+        # shellcheck disable=SC2086
+        esweep "$n" "grid-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
+          --set noise.pose_sigma_m=0.01,0.02,0.04 $with
+      done
+    fi
+  done
+  exit 0
+fi
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(experiment2 experiment3 experiment1)
 sweep() {  # NAME OUT ARGS...

@@ -212,6 +212,25 @@ struct NoiseSpec {
   double push_impulse_Ns{0.0};    ///< random pushes: impulse magnitude (N s), uniform direction
 };
 
+/// Estimation between the sensor and the controller (physics mode, docs/estimation.md): a pose
+/// filter and online wheel calibration per robot, for every controller. Unset noise figures come
+/// from the noise section.
+struct EstimationSpec {
+  enum class PoseFilter { None, Kalman };
+  enum class WheelCalibration { None, Online };
+  PoseFilter pose_filter{PoseFilter::None};
+  WheelCalibration wheel_calibration{WheelCalibration::None};
+  std::optional<double> measurement_sigma_m;          ///< filter's measurement noise on P (m); unset: noise.pose_sigma_m
+  std::optional<double> measurement_heading_sigma_rad; ///< on theta (rad); unset: noise.heading_sigma_rad
+  /// Filter's process noise on each rim speed, a fraction of it; unset: the root sum of squares of
+  /// noise.wheel_gain_sigma, wheel_radius_sigma and axle_length_sigma, at least 0.02.
+  std::optional<double> process_wheel_fraction;
+  double process_position_walk_m_per_sqrts{0.0005};  ///< random walk of P in the filter (m / sqrt(s))
+  double process_heading_walk_rad_per_sqrts{0.005};  ///< and of theta (rad / sqrt(s))
+  double calibration_forgetting{0.999};  ///< RLS forgetting factor per control tick, (0, 1]
+  double calibration_window_s{2.0};      ///< the pose-increment window of the calibration (s)
+};
+
 /// A scripted push: an impulse on a robot's chassis at a given time (world frame).
 struct DisturbanceSpec {
   double t_s{0.0};
@@ -254,6 +273,7 @@ struct Scenario {
   TimingSpec timing;
   KinematicSpec kinematic;
   NoiseSpec noise;
+  EstimationSpec estimation;  ///< pose filter and wheel calibration (physics mode)
   std::vector<DisturbanceSpec> disturbances;  ///< scripted pushes (physics mode)
   Ground ground;
   SnapshotSpec snapshots;

@@ -2,6 +2,7 @@
 
 #include "worlds/scenario_field_io.hpp"
 
+#include <algorithm>
 #include <yaml-cpp/yaml.h>
 
 namespace hybridnav::worlds {
@@ -184,6 +185,16 @@ std::string emit_scenario(const Scenario& s) {
     } else if (key == "noise") {
       out << YAML::Key << "noise" << YAML::Value;
       emit_section(out, noise_fields(), s.noise);
+    } else if (key == "estimation") {
+      // Only when set: scenario.yaml of a run without estimation stays as it was.
+      const EstimationSpec none{};
+      const auto& fields = estimation_fields();
+      if (std::all_of(fields.begin(), fields.end(),
+                      [&](const auto& f) { return field_value_text(f, s.estimation) == field_value_text(f, none); })) {
+        return;
+      }
+      out << YAML::Key << "estimation" << YAML::Value;
+      emit_section(out, estimation_fields(), s.estimation);
     } else if (key == "disturbances") {
       out << YAML::Key << "disturbances" << YAML::Value << YAML::BeginSeq;
       for (const auto& d : s.disturbances) {

@@ -157,6 +157,7 @@ const FieldTable<Scenario>& top_level_fields() {
       custom_field<S>("timing", "map", "rates and duration, below"),
       custom_field<S>("kinematic", "map", "kinematic-mode integration, below"),
       custom_field<S>("noise", "map", "sensing and actuation noise (physics mode), below"),
+      custom_field<S>("estimation", "map", "pose filter and online wheel calibration (physics mode), below"),
       custom_field<S>("disturbances", "list", "scripted pushes (physics mode), below", "[]"),
       custom_field<S>("ground", "map", "ground friction (physics mode), below"),
       custom_field<S>("snapshots", "map", "pictures written by `run`, below"),
@@ -591,6 +592,40 @@ const FieldTable<NoiseSpec>& noise_fields() {
   return table;
 }
 
+const FieldTable<EstimationSpec>& estimation_fields() {
+  using E = EstimationSpec;
+  static const FieldTable<E> table = {
+      choice_field<E, E::PoseFilter>("pose_filter", FIELD_REF(E, pose_filter),
+                                     "`kalman`: every controller reads each robot's pose from an extended Kalman filter "
+                                     "on the unicycle driven by the commanded wheel speeds, the measurement delay "
+                                     "predicted through the commands since ([estimation.md](estimation.md)); `none`: "
+                                     "the measured pose"),
+      choice_field<E, E::WheelCalibration>("wheel_calibration", FIELD_REF(E, wheel_calibration),
+                                           "`online`: recursive least squares of each robot's wheel radii and axle from "
+                                           "its pose increments, the wheel command corrected with the estimate (never "
+                                           "beyond the wheel limit); `none`: the nominal body"),
+      optional_field<E>("measurement_sigma_m", FIELD_REF(E, measurement_sigma_m), "m", non_negative(),
+                        "the filter's and the calibration's noise on each measured coordinate of P",
+                        "`noise.pose_sigma_m`"),
+      optional_field<E>("measurement_heading_sigma_rad", FIELD_REF(E, measurement_heading_sigma_rad), "rad",
+                        non_negative(), "their noise on the measured heading", "`noise.heading_sigma_rad`"),
+      optional_field<E>("process_wheel_fraction", FIELD_REF(E, process_wheel_fraction), "", between(0, 1),
+                        "the filter's process noise on each rim speed, a fraction of it",
+                        "root sum of squares of `noise.wheel_gain_sigma`, `wheel_radius_sigma`, `axle_length_sigma`, at "
+                        "least 0.02"),
+      number_field<E>("process_position_walk_m_per_sqrts", FIELD_REF(E, process_position_walk_m_per_sqrts), "m/sqrt(s)",
+                      non_negative(), "the filter's random walk of P (slip, pushes, what the wheels do not say)"),
+      number_field<E>("process_heading_walk_rad_per_sqrts", FIELD_REF(E, process_heading_walk_rad_per_sqrts),
+                      "rad/sqrt(s)", non_negative(), "and of the heading"),
+      number_field<E>("calibration_forgetting", FIELD_REF(E, calibration_forgetting), "",
+                      FieldRange{0.0, 1.0, true, false, {}},
+                      "the calibration's forgetting factor per control tick (memory about 1 / (1 - it) ticks)"),
+      number_field<E>("calibration_window_s", FIELD_REF(E, calibration_window_s), "s", between(0.01, 60),
+                      "the pose-increment window of the calibration (at least one control period)"),
+  };
+  return table;
+}
+
 const FieldTable<DisturbanceSpec>& disturbance_fields() {
   using D = DisturbanceSpec;
   static const FieldTable<D> table = {
@@ -704,6 +739,7 @@ std::vector<SectionDoc> schema_markdown() {
       {"`timing`", markdown_table(timing_fields())},
       {"`kinematic`", markdown_table(kinematic_fields())},
       {"`noise`", markdown_table(noise_fields())},
+      {"`estimation`", markdown_table(estimation_fields())},
       {"`disturbances[i]`", markdown_table(disturbance_fields())},
       {"`segments[i]`", markdown_table(segment_fields())},
       {"`ground`", markdown_table(ground_fields())},
@@ -732,6 +768,7 @@ HYBRIDNAV_FIELD_TEMPLATES(LocalBarrierSpec)
 HYBRIDNAV_FIELD_TEMPLATES(TimingSpec)
 HYBRIDNAV_FIELD_TEMPLATES(KinematicSpec)
 HYBRIDNAV_FIELD_TEMPLATES(NoiseSpec)
+HYBRIDNAV_FIELD_TEMPLATES(EstimationSpec)
 HYBRIDNAV_FIELD_TEMPLATES(DisturbanceSpec)
 HYBRIDNAV_FIELD_TEMPLATES(Ground)
 HYBRIDNAV_FIELD_TEMPLATES(FrictionPatch)

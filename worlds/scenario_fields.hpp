@@ -220,6 +220,8 @@ HYBRIDNAV_ENUM_NAMES(PhysicsProfile, "reference", "fast")
 HYBRIDNAV_ENUM_NAMES(KinematicSpec::Model, "point", "unicycle")
 HYBRIDNAV_ENUM_NAMES(KinematicSpec::Integrator, "adaptive", "fixed_step", "sampled", "robotarium")
 HYBRIDNAV_ENUM_NAMES(WheelContactModel, "coulomb", "creep")
+HYBRIDNAV_ENUM_NAMES(EstimationSpec::PoseFilter, "none", "kalman")
+HYBRIDNAV_ENUM_NAMES(EstimationSpec::WheelCalibration, "none", "online")
 #undef HYBRIDNAV_ENUM_NAMES
 
 /// The scenario word of an enum value.
@@ -263,6 +265,7 @@ const FieldTable<LocalBarrierSpec>& local_barrier_fields();
 const FieldTable<TimingSpec>& timing_fields();
 const FieldTable<KinematicSpec>& kinematic_fields();
 const FieldTable<NoiseSpec>& noise_fields();
+const FieldTable<EstimationSpec>& estimation_fields();
 const FieldTable<DisturbanceSpec>& disturbance_fields();
 const FieldTable<WallSegment>& segment_fields();
 const FieldTable<Ground>& ground_fields();

@@ -31,7 +31,7 @@ std::string kinematic_mode_warning(const Scenario& s) {
     if (earlier) first = &at;
   };
   for (const auto& [key, at] : s.locations) {
-    for (const char* section : {"noise.", "ground."}) {
+    for (const char* section : {"noise.", "estimation.", "ground."}) {
       // The keys of the section itself (ground.patches, not each patch's keys).
       if (key.starts_with(section) && key.find_first_of(".[", std::string_view(section).size()) == std::string::npos) {
         consider(key, at);
@@ -44,8 +44,8 @@ std::string kinematic_mode_warning(const Scenario& s) {
   for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
   SourceLocation at = *first;
   if (at.line == 0 && at.file == s.source_file) at = SourceLocation{s.source_file, 1, 1};
-  return format_warning(at, "", list + ": ignored in kinematic mode (noise, ground friction and pushes act on the "
-                                       "physics world only)");
+  return format_warning(at, "", list + ": ignored in kinematic mode (noise, estimation, ground friction and pushes "
+                                       "act on the physics world only)");
 }
 
 Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_name,
@@ -119,6 +119,11 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     }
     if (s.noise.delay_ticks > 0 && s.noise.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
       r.error(r.location("noise.delay_ticks"), "noise.delay_ticks", "the delay is longer than the run");
+    }
+    if (s.estimation.wheel_calibration == EstimationSpec::WheelCalibration::Online &&
+        s.estimation.calibration_window_s < s.timing.control_period_s) {
+      r.error(r.location("estimation.calibration_window_s"), "estimation.calibration_window_s",
+              "the calibration window is shorter than one control period (timing.control_period_s)");
     }
     check_step_counts(r, s);
     check_controller_combinations(r, s);

@@ -614,6 +614,7 @@ void read_scenario_sections(StrictYamlReader& r, const YAML::Node& root, Scenari
   read_timing(r, root, s);
   read_plain_section(r, root, "kinematic", kinematic_fields(), s.kinematic);
   read_noise(r, root, s);
+  read_plain_section(r, root, "estimation", estimation_fields(), s.estimation);
   read_disturbances(r, root, s);
   read_segments(r, root, s);
   read_ground(r, root, s);

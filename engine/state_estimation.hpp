@@ -1,0 +1,74 @@
+#pragma once
+// The sense step's estimation layer (scenario section `estimation`, docs/estimation.md): per robot,
+// the pose filter between the measurement and the controller and the online wheel calibration
+// between the controller's (v, w) and the wheels (controller/pose_filter.hpp,
+// controller/wheel_calibration.hpp). The run calls, each tick:
+//   estimate()  after sensing: the raw (noisy, delayed) poses in, the poses the controller reads out;
+//   wheels()    when actuating: the wheel speeds a command of (v, w), or of nominal wheel speeds,
+//               becomes (corrected with the calibration estimate, within the wheel limit);
+//   record()    the wheel speeds sent, for the filter's and the calibration's models.
+// Its figures (innovation, estimate errors, calibration estimates and their errors against the
+// true bodies, which only the simulator knows) go to timeseries.csv.
+
+#include "controller/pose_filter.hpp"
+#include "controller/wheel_calibration.hpp"
+#include "worlds/scenario.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hybridnav::engine {
+
+/// Whether a scenario asks for a pose filter or an online calibration.
+[[nodiscard]] bool estimation_enabled(const worlds::Scenario& s);
+
+/// The timeseries.csv columns of the estimation (empty when none): filter_innovation_max_m,
+/// filter_error_max_m, measurement_error_max_m (filter); per robot i wheel_radius_left_m_i,
+/// wheel_radius_right_m_i, axle_length_m_i, calibration_error_i, then calibration_error_max.
+[[nodiscard]] std::vector<std::string> estimation_columns(const worlds::Scenario& s);
+
+/// The filter and the calibration of every robot of a physics run.
+class StateEstimation {
+ public:
+  /// truth: each robot's actual geometry (for the logged errors only; the estimators never see it).
+  StateEstimation(const worlds::Scenario& s, std::vector<controller::DriveGeometry> truth);
+
+  bool filtering() const { return filter_; }
+  bool calibrating() const { return calibrate_; }
+
+  /// At tick `tick`: the raw measurement (taken at measured_tick; P positions x y per robot in m,
+  /// headings in rad) updates the calibration and the filter; positions/headings (what the
+  /// controller reads) become the filter's estimates (unchanged without a filter).
+  void estimate(std::uint64_t tick, std::uint64_t measured_tick, std::span<const double> raw_positions,
+                std::span<const double> raw_headings, std::span<double> positions, std::span<double> headings);
+
+  /// The wheel speeds (rad/s) that make robot i's (v, w): the nominal conversion without a
+  /// calibration, else the estimate's, scaled within the wheel limit.
+  [[nodiscard]] controller::WheelSpeeds wheels(std::size_t i, const controller::UnicycleCommand& u) const;
+
+  /// Records the wheel speeds (rad/s) sent to robot i at tick `tick` (before the motors' noise and clip).
+  void record(std::uint64_t tick, std::size_t i, const controller::WheelSpeeds& sent);
+
+  /// The row values of estimation_columns: true P (x y per robot, m) and headings at the row's tick.
+  void log_values(std::span<const double> true_positions, std::span<double> out) const;
+  std::size_t log_size() const { return log_size_; }
+
+  /// Robot i's current calibration estimate (the nominal geometry without a calibration).
+  [[nodiscard]] controller::DriveGeometry geometry(std::size_t i) const;
+
+ private:
+  bool filter_{false}, calibrate_{false};
+  std::size_t n_{0}, log_size_{0};
+  std::vector<controller::PoseFilterModel> filter_models_;
+  std::vector<controller::PoseFilterState> filters_;
+  std::vector<controller::WheelCalibrationModel> calibration_models_;
+  std::vector<controller::WheelCalibrationState> calibrations_;
+  std::vector<controller::DriveGeometry> nominal_, truth_;
+  std::vector<controller::DriveGeometry> geometry_;  // the calibration's estimate of this tick
+  std::vector<double> raw_positions_;  // the last raw measurement (m), for the logged measurement error
+  std::vector<double> estimates_;      // the last estimates of P (m)
+};
+
+}  // namespace hybridnav::engine
