@@ -22,6 +22,8 @@
 #include "controller/baseline_controllers.hpp"
 #include "controller/barrier_certificate.hpp"
 #include "controller/controller_step.hpp"
+#include "controller/pose_filter.hpp"
+#include "controller/wheel_calibration.hpp"
 #include "controller/orca.hpp"
 #include "navigation_test_problems.hpp"
 
@@ -260,6 +262,52 @@ void BM_Orca(benchmark::State& state) {
 
 }  // namespace
 
+// One robot's estimation per tick: the pose filter's update (delay 0 or 3 ticks: the prediction
+// through the commands since), the calibration's update and estimate, the corrected wheel command
+// and recording it, on a robot patrolling under 10 mm of noise.
+void BM_EstimationTick(benchmark::State& state) {
+  using namespace hybridnav::controller;
+  const int delay = static_cast<int>(state.range(0));
+  PoseFilterModel fm;
+  fm.delay_ticks = delay;
+  WheelCalibrationModel cm;
+  cm.delay_ticks = delay;
+  cm.nominal = {0.016, 0.016, 0.105};
+  // The measured path (precomputed: the loop times the estimation only): a patrol of varying
+  // curvature on wheels 5 % off, with a deterministic jitter of about +-1 cm.
+  const DriveGeometry truth{0.0168, 0.0152, 0.11};
+  std::vector<PointPose> measured;
+  std::vector<UnicycleCommand> commands;
+  PointPose p{};
+  std::uint64_t seed = 12345;
+  const auto jitter = [&seed] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (static_cast<double>(seed >> 11) * 0x1.0p-53 - 0.5) * 0.035;
+  };
+  for (int k = 0; k < 20000; ++k) {
+    measured.push_back({p.x_m + jitter(), p.y_m + jitter(), p.theta_rad});
+    commands.push_back({0.1, 0.3 + 0.4 * std::sin(0.011 * k)});
+    p = advance_point_pose(p, drive_motion(wheel_speeds(commands.back(), 0.016, 0.105), truth), fm.lookahead_m, fm.period_s);
+  }
+  PoseFilterState f = make_pose_filter_state(fm, measured[0]);
+  WheelCalibrationState c = make_wheel_calibration_state(cm);
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const std::uint64_t mt = k > static_cast<std::uint64_t>(delay) ? k - static_cast<std::uint64_t>(delay) : 0;
+    const PointPose& z = measured[mt % measured.size()];
+    wheel_calibration_update(cm, c, mt, z);
+    const DriveGeometry g = calibration_estimate(cm, c);
+    pose_filter_update(fm, g, f, k, mt, z);
+    const WheelSpeeds w = corrected_wheel_speeds(commands[k % commands.size()], g, 12.5);
+    pose_filter_record_command(f, k, w);
+    wheel_calibration_record_command(c, k, w);
+    benchmark::DoNotOptimize(f.estimate);
+    benchmark::DoNotOptimize(w);
+    ++k;
+  }
+}
+
+BENCHMARK(BM_EstimationTick)->Arg(0)->Arg(3)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_ControllerTick)->ArgsProduct({{0, 1, 2}, {3, 20, 50, 100}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BarrierCertificate)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Orca)->Arg(3)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);

@@ -83,6 +83,33 @@ void BM_PhysicsLoop(benchmark::State& state) {
   std::filesystem::remove_all(out);
 }
 
+// The estimation layer's cost: the same scenario (fast profile, 10 mm pose noise, 5 % calibration
+// errors) without (second argument 0) and with the pose filter and the online calibration (1).
+// The rate is from CPU time (this benchmark does not use real time), steadier on a shared machine.
+void BM_PhysicsLoopEstimation(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double duration = duration_for(n);
+  worlds::Scenario s = scenario_for(n, duration, true);
+  s.noise.pose_sigma_m = 0.01;
+  s.noise.wheel_radius_sigma = s.noise.axle_length_sigma = 0.05;
+  if (state.range(1) != 0) {
+    s.estimation.pose_filter = worlds::EstimationSpec::PoseFilter::Kalman;
+    s.estimation.wheel_calibration = worlds::EstimationSpec::WheelCalibration::Online;
+  }
+  const engine::ControllerSetup setup = engine::build_controller(s);
+  const auto out = std::filesystem::temp_directory_path() / ("hybridnav-bench-estimation-" + std::to_string(n));
+  engine::RunSettings settings;
+  settings.out_dir = out;
+  settings.force = true;
+  for (auto _ : state) {
+    const engine::RunResult r = engine::run_scenario(s, setup, engine::RunMode::Physics, settings);
+    if (!r.ok) state.SkipWithError(r.error.c_str());
+  }
+  state.counters["robots"] = n;
+  state.counters["real_time_factor"] = benchmark::Counter(duration, benchmark::Counter::kIsIterationInvariantRate);
+  std::filesystem::remove_all(out);
+}
+
 struct Recording {
   std::vector<std::vector<std::pair<double, double>>> commands;  ///< [tick][robot] = (left, right)
   std::vector<std::pair<double, double>> final_axles;            ///< the loop's last axle positions
@@ -153,5 +180,7 @@ void loop_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_PhysicsLoop)->Apply(loop_args)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareBullet)->Apply(loop_args)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: robots, estimation (0 none, 1 pose filter and online calibration).
+BENCHMARK(BM_PhysicsLoopEstimation)->ArgsProduct({{3, 20}, {0, 1}})->ArgNames({"robots", "estimation"})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -38,6 +38,37 @@ Eigen::Matrix2d initial_covariance(const WheelCalibrationModel& m, double a, dou
   return Eigen::Vector2d(f * f * a * a, f * f * b * b).asDiagonal();
 }
 
+// Fuses the two regressions into (rL, rR, b): weighted least squares of [rL, rR] - radii and
+// [rL, rR] / b - ratios with their covariances, plus the nominal values as a weak prior, by
+// Gauss-Newton from the last fused estimate. (Translation alone separates rL from rR poorly on a
+// gentle curve; the rotation's ratio rR / rL is sharp.)
+void fuse(const WheelCalibrationModel& m, WheelCalibrationState& s, int iterations) {
+  const DriveGeometry& n = m.nominal;
+  Eigen::Vector3d q(s.fused.left_wheel_radius_m, s.fused.right_wheel_radius_m, s.fused.axle_length_m);
+  const Eigen::Matrix2d Wr = s.radii_covariance.inverse();
+  const Eigen::Matrix2d Wc = s.ratios_covariance.inverse();
+  const Eigen::Vector3d q0(n.left_wheel_radius_m, n.right_wheel_radius_m, n.axle_length_m);
+  const double f = m.initial_sigma_fraction;
+  const Eigen::Vector3d W0 = (f * q0).cwiseInverse().cwiseAbs2();
+  for (int it = 0; it < iterations; ++it) {
+    const double b = q(2);
+    Eigen::Matrix<double, 2, 3> Jc;
+    Jc << 1.0 / b, 0.0, -q(0) / (b * b), 0.0, 1.0 / b, -q(1) / (b * b);
+    const Eigen::Vector2d er = q.head<2>() - s.radii;
+    const Eigen::Vector2d ec = q.head<2>() / b - s.ratios;
+    Eigen::Matrix3d A = Jc.transpose() * Wc * Jc;
+    A.topLeftCorner<2, 2>() += Wr;
+    A.diagonal() += W0;
+    Eigen::Vector3d g = Jc.transpose() * Wc * ec + W0.cwiseProduct(q - q0);
+    g.head<2>() += Wr * er;
+    const Eigen::Vector3d step = A.ldlt().solve(g);
+    if (!step.allFinite()) return;
+    q -= step;
+  }
+  if (!q.allFinite() || q(2) <= 0.0) return;
+  s.fused = DriveGeometry{q(0), q(1), q(2)};
+}
+
 }  // namespace
 
 WheelCalibrationState make_wheel_calibration_state(const WheelCalibrationModel& m) {
@@ -49,6 +80,7 @@ WheelCalibrationState make_wheel_calibration_state(const WheelCalibrationModel& 
   s.ratios_covariance = initial_covariance(m, s.ratios(0), s.ratios(1));
   s.records.assign(static_cast<std::size_t>(std::max(m.window_ticks, 1)) + 1, CalibrationRecord{});
   s.commands.assign(static_cast<std::size_t>(std::max(m.delay_ticks, 0)) + 2, WheelSpeeds{});
+  s.fused = g;
   return s;
 }
 
@@ -111,6 +143,7 @@ void wheel_calibration_update(const WheelCalibrationModel& m, WheelCalibrationSt
   forget(s.radii_covariance, m.forgetting, radii_trace);
   forget(s.ratios_covariance, m.forgetting, ratios_trace);
   ++(used ? s.samples : s.rejected);
+  fuse(m, s, 2);
 }
 
 void wheel_calibration_record_command(WheelCalibrationState& s, std::uint64_t tick, const WheelSpeeds& sent) {
@@ -119,37 +152,12 @@ void wheel_calibration_record_command(WheelCalibrationState& s, std::uint64_t ti
 
 DriveGeometry calibration_estimate(const WheelCalibrationModel& m, const WheelCalibrationState& s) {
   const DriveGeometry& n = m.nominal;
-  // Fuses the two regressions into (rL, rR, b): weighted least squares of [rL, rR] - radii and
-  // [rL, rR] / b - ratios with their covariances, by Gauss-Newton from b = sum radii / sum ratios.
-  // (Translation alone separates rL from rR poorly on a gentle curve; the rotation's ratio
-  // rR / rL is sharp.)
-  Eigen::Vector3d q(s.radii(0), s.radii(1), n.axle_length_m);
-  const double sum = s.ratios(0) + s.ratios(1);
-  if (sum > 0.0) q(2) = std::clamp((s.radii(0) + s.radii(1)) / sum, 0.5 * n.axle_length_m, 1.5 * n.axle_length_m);
-  const Eigen::Matrix2d Wr = s.radii_covariance.inverse();
-  const Eigen::Matrix2d Wc = s.ratios_covariance.inverse();
-  const Eigen::Vector3d q0(n.left_wheel_radius_m, n.right_wheel_radius_m, n.axle_length_m);
-  const double f = m.initial_sigma_fraction;
-  const Eigen::Vector3d W0 = (f * q0).cwiseInverse().cwiseAbs2();  // the nominal prior's weights
-  for (int it = 0; it < 3; ++it) {
-    const double b = q(2);
-    Eigen::Matrix<double, 2, 3> Jc;
-    Jc << 1.0 / b, 0.0, -q(0) / (b * b), 0.0, 1.0 / b, -q(1) / (b * b);
-    Eigen::Matrix<double, 2, 3> Jr = Eigen::Matrix<double, 2, 3>::Zero();
-    Jr(0, 0) = Jr(1, 1) = 1.0;
-    const Eigen::Vector2d er = q.head<2>() - s.radii;
-    const Eigen::Vector2d ec = q.head<2>() / b - s.ratios;
-    const Eigen::Matrix3d A = Jr.transpose() * Wr * Jr + Jc.transpose() * Wc * Jc + Eigen::Matrix3d(W0.asDiagonal());
-    const Eigen::Vector3d g = Jr.transpose() * Wr * er + Jc.transpose() * Wc * ec + W0.cwiseProduct(q - q0);
-    const Eigen::Vector3d step = A.ldlt().solve(g);
-    if (!step.allFinite()) break;
-    q -= step;
-  }
   const auto keep = [](double v, double nominal) {
     return std::isfinite(v) ? std::clamp(v, 0.5 * nominal, 1.5 * nominal) : nominal;
   };
-  return DriveGeometry{keep(q(0), n.left_wheel_radius_m), keep(q(1), n.right_wheel_radius_m),
-                       keep(q(2), n.axle_length_m)};
+  return DriveGeometry{keep(s.fused.left_wheel_radius_m, n.left_wheel_radius_m),
+                       keep(s.fused.right_wheel_radius_m, n.right_wheel_radius_m),
+                       keep(s.fused.axle_length_m, n.axle_length_m)};
 }
 
 WheelSpeeds corrected_wheel_speeds(const UnicycleCommand& u, const DriveGeometry& g, double limit_radps) {

@@ -64,6 +64,7 @@ struct WheelCalibrationState {
   std::vector<WheelSpeeds> commands;       ///< ring: the wheels sent at tick j at j % size (delay + 2)
   std::uint64_t last_measured_tick{0};
   bool started{false};
+  DriveGeometry fused;       ///< the estimate (m), refreshed after each window
   std::uint64_t samples{0};  ///< windows used
   std::uint64_t rejected{0}; ///< windows refused by the gate
 };
@@ -78,7 +79,7 @@ void wheel_calibration_update(const WheelCalibrationModel& model, WheelCalibrati
 /// Records the wheel speeds (rad/s) sent at tick `tick`.
 void wheel_calibration_record_command(WheelCalibrationState& state, std::uint64_t tick, const WheelSpeeds& sent);
 
-/// The current estimate (m), each value kept within [0.5, 1.5] x nominal.
+/// The current estimate (m), each value kept within [0.5, 1.5] x nominal (no work: the update fuses).
 [[nodiscard]] DriveGeometry calibration_estimate(const WheelCalibrationModel& model, const WheelCalibrationState& state);
 
 /// Wheel speeds (rad/s) that make (v, w) on a drive of geometry g; when a wheel would exceed
