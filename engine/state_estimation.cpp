@@ -33,6 +33,7 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
       calibrate_(s.estimation.wheel_calibration != EstimationSpec::WheelCalibration::None),
       n_(s.robots.size()),
       log_size_(estimation_columns(s).size()),
+      delay_(static_cast<std::uint64_t>(std::max(0, s.noise.delay_ticks))),
       truth_(std::move(truth)),
       raw_positions_(2 * n_),
       estimates_(2 * n_) {
@@ -80,18 +81,19 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
   }
   if (truth_.size() != n_) truth_ = nominal_;
   geometry_ = nominal_;
+  filters_.reserve(n_);
 }
 
 controller::DriveGeometry StateEstimation::geometry(std::size_t i) const {
   return geometry_[i];
 }
 
-void StateEstimation::estimate(std::uint64_t tick, std::uint64_t measured_tick, std::span<const double> raw_positions,
-                               std::span<const double> raw_headings, std::span<double> positions,
-                               std::span<double> headings) {
-  std::copy(raw_positions.begin(), raw_positions.end(), raw_positions_.begin());
+void StateEstimation::estimate(const SenseInput& in, std::span<double> positions, std::span<double> headings) {
+  const std::uint64_t tick = in.tick;
+  const std::uint64_t measured_tick = tick > delay_ ? tick - delay_ : 0;
+  std::copy(positions.begin(), positions.end(), raw_positions_.begin());
   for (std::size_t i = 0; i < n_; ++i) {
-    const controller::PointPose z{raw_positions[2 * i], raw_positions[2 * i + 1], raw_headings[i]};
+    const controller::PointPose z{positions[2 * i], positions[2 * i + 1], headings[i]};
     if (calibrate_) {
       controller::wheel_calibration_update(calibration_models_[i], calibrations_[i], measured_tick, z);
       geometry_[i] = controller::calibration_estimate(calibration_models_[i], calibrations_[i]);

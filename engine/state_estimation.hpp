@@ -3,7 +3,8 @@
 // the pose filter between the measurement and the controller and the online wheel calibration
 // between the controller's (v, w) and the wheels (controller/pose_filter.hpp,
 // controller/wheel_calibration.hpp). The run calls, each tick:
-//   estimate()  after sensing: the raw (noisy, delayed) poses in, the poses the controller reads out;
+//   estimate()  the sense step's estimator (engine/sense_stage.hpp): the raw (noisy, delayed)
+//               poses in, the poses the controller reads out;
 //   wheels()    when actuating: the wheel speeds a command of (v, w), or of nominal wheel speeds,
 //               becomes (corrected with the calibration estimate, within the wheel limit);
 //   record()    the wheel speeds sent, for the filter's and the calibration's models.
@@ -12,6 +13,7 @@
 
 #include "controller/pose_filter.hpp"
 #include "controller/wheel_calibration.hpp"
+#include "engine/sense_stage.hpp"
 #include "worlds/scenario.hpp"
 
 #include <cstdint>
@@ -30,7 +32,7 @@ namespace hybridnav::engine {
 [[nodiscard]] std::vector<std::string> estimation_columns(const worlds::Scenario& s);
 
 /// The filter and the calibration of every robot of a physics run.
-class StateEstimation {
+class StateEstimation final : public PoseEstimator {
  public:
   /// truth: each robot's actual geometry (for the logged errors only; the estimators never see it).
   StateEstimation(const worlds::Scenario& s, std::vector<controller::DriveGeometry> truth);
@@ -38,11 +40,10 @@ class StateEstimation {
   bool filtering() const { return filter_; }
   bool calibrating() const { return calibrate_; }
 
-  /// At tick `tick`: the raw measurement (taken at measured_tick; P positions x y per robot in m,
-  /// headings in rad) updates the calibration and the filter; positions/headings (what the
-  /// controller reads) become the filter's estimates (unchanged without a filter).
-  void estimate(std::uint64_t tick, std::uint64_t measured_tick, std::span<const double> raw_positions,
-                std::span<const double> raw_headings, std::span<double> positions, std::span<double> headings);
+  /// At tick input.tick: the raw measurement in positions (P, x y per robot, m) and headings (rad),
+  /// taken noise.delay_ticks ticks ago, updates the calibration and the filter; positions and
+  /// headings (what the controller reads) become the filter's estimates (unchanged without one).
+  void estimate(const SenseInput& input, std::span<double> positions, std::span<double> headings) override;
 
   /// The wheel speeds (rad/s) that make robot i's (v, w): the nominal conversion without a
   /// calibration, else the estimate's, scaled within the wheel limit.
@@ -61,6 +62,7 @@ class StateEstimation {
  private:
   bool filter_{false}, calibrate_{false};
   std::size_t n_{0}, log_size_{0};
+  std::uint64_t delay_{0};
   std::vector<controller::PoseFilterModel> filter_models_;
   std::vector<controller::PoseFilterState> filters_;
   std::vector<controller::WheelCalibrationModel> calibration_models_;
