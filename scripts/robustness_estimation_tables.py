@@ -101,7 +101,7 @@ def experiment_tables(folder: Path):
     # The axes, without and with.
     header = "| factor | level | " + " | ".join(f"{c} without | {c} with" for c in CONTROLLERS) + " |"
     lines = []
-    first = {}
+    first, seen = {}, set()
     for axis, value, sub, key, label in LEVELS:
         cells = []
         for c in CONTROLLERS:
@@ -112,6 +112,8 @@ def experiment_tables(folder: Path):
                 rows = select(rows, **{"controller.type": c})
                 st = stats(rows) if rows else None
                 cells.append(cell(st))
+                if st:
+                    seen.add((c, w, axis))
                 if st and broken(st) and (c, w, axis) not in first:
                     first[(c, w, axis)] = label
         if any(x != "-" for x in cells):
@@ -119,12 +121,13 @@ def experiment_tables(folder: Path):
     if lines:
         out += ["Success, runs with a barrier crossing and the least pair distance, without and with both layers:", "",
                 header, "|---|---|" + "---|" * (2 * len(CONTROLLERS)), *lines, ""]
-        out += ["First breaking level (fewer than 8/10 succeed, a crossing or a contact; '-': not broken at the "
-                "highest level):", "", "| factor | " + " | ".join(f"{c} without | {c} with" for c in CONTROLLERS) + " |",
+        out += ["First breaking level (fewer than 8/10 succeed, a crossing or a contact; 'not broken': not at "
+                "the highest level run; 'not run': no data):", "", "| factor | " + " | ".join(f"{c} without | {c} with" for c in CONTROLLERS) + " |",
                 "|---|" + "---|" * (2 * len(CONTROLLERS))]
         for axis in ("calibration", "noise"):
-            out.append(f"| {axis} | " + " | ".join(first.get((c, w, axis), "-") for c in CONTROLLERS
-                                                   for w in ("without", "with")) + " |")
+            out.append(f"| {axis} | " + " | ".join(
+                first.get((c, w, axis), "not broken" if (c, w, axis) in seen else "not run")
+                for c in CONTROLLERS for w in ("without", "with")) + " |")
         out.append("")
     return out
 
