@@ -140,7 +140,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       traj.end_row();
       sample_theta[i] = theta;
     }
-    if (series != nullptr) series->write_row({t, e.V, &e, state.k, nullptr}, metrics, x.first(n));
+    if (series != nullptr) series->write_row({t, e.V, &e, state.k, nullptr, {}}, metrics, x.first(n));
     if (!settings.observers.empty()) {
       const RunSample sample{RunMode::Kinematic, t, t == t_last, x.first(n), sample_theta, e.V, nullptr};
       for (RunObserver* o : settings.observers) o->on_sample(sample);
@@ -280,7 +280,7 @@ void SampledKinematicRun::write_rows() {
     traj_.add(t_).add(i + 1).add(x_[2 * i]).add(x_[2 * i + 1]).add(th).add(v).add(w);
     traj_.end_row();
   }
-  if (series_ != nullptr) series_->write_row({t_, metrics_.last_V(), &cmd_.field, state_.k, &cmd_}, metrics_, x_);
+  if (series_ != nullptr) series_->write_row({t_, metrics_.last_V(), &cmd_.field, state_.k, &cmd_, {}}, metrics_, x_);
 }
 
 void SampledKinematicRun::advance() {

@@ -69,6 +69,15 @@ PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, 
       saturated_(n_, 0),
       slip_monitor_(n_) {
   schedule_pushes(s, world_);
+  if (estimation_enabled(s)) {
+    std::vector<controller::DriveGeometry> truth;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const auto& r = world_.robot(i);
+      truth.push_back({r.actual_wheel_radius_m(0), r.actual_wheel_radius_m(1), r.actual_axle_length_m()});
+    }
+    estimation_.emplace(s, std::move(truth));
+    sense_stage().set_estimator(&*estimation_);
+  }
   // Wheel noise streams, one per robot and wheel (the sense step has the pose and heading ones).
   for (std::size_t i = 0; i < n_; ++i) {
     const std::string r = std::to_string(i + 1);
@@ -132,14 +141,21 @@ void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
   for (std::size_t i = 0; i < n_; ++i) {
     const auto& body = s_.robots[i].body;
     wheel_cmd_[i] = wheels[i];
+    // Wheels other than the decision's own are taken as meant for the nominal body (Python's, the facade's).
+    const bool calibrated = estimation_ && estimation_->calibrating();
     if (!decided_) {
       cmd_.unicycle[i] = controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m);
+      if (calibrated) wheel_cmd_[i] = estimation_->wheels(i, cmd_.unicycle[i]);
     } else {
-      const controller::WheelSpeeds own = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+      const controller::WheelSpeeds own =
+          calibrated ? estimation_->wheels(i, cmd_.unicycle[i])
+                     : controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
       if (own.left_radps != wheels[i].left_radps || own.right_radps != wheels[i].right_radps) {
         cmd_.unicycle[i] = controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m);
+        if (calibrated) wheel_cmd_[i] = estimation_->wheels(i, cmd_.unicycle[i]);
       }
     }
+    if (estimation_) estimation_->record(tick_, i, wheel_cmd_[i]);
     double left = wheel_cmd_[i].left_radps;
     double right = wheel_cmd_[i].right_radps;
     if (s_.noise.wheel_gain_sigma > 0 || s_.noise.wheel_bias_sigma_radps > 0) {
@@ -216,7 +232,8 @@ void PhysicsRun::advance(std::span<const controller::WheelSpeeds> wheels) {
 void PhysicsRun::act_on_command() {
   for (std::size_t i = 0; i < n_; ++i) {
     const auto& body = s_.robots[i].body;
-    wheel_cmd_[i] = controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
+    wheel_cmd_[i] = estimation_ ? estimation_->wheels(i, cmd_.unicycle[i])
+                                : controller::wheel_speeds(cmd_.unicycle[i], body.wheel_radius_m, body.axle_length_m);
   }
   advance(wheel_cmd_);  // actuate() copies each pair onto itself
 }
@@ -259,7 +276,11 @@ void PhysicsTimeSeriesLog::on_sample(const RunSample& sample) {
   const RunTick& v = *sample.tick;
   const PhysicsCounters& c = *v.counters;
   const WheelTotals wheels{c.clipped_wheels, c.wheel_commands, c.slip_sum_mps, slip_max_, c.slip_samples};
-  const TimeSeriesSample row{v.t_s, metrics_.last_V(), &v.command->field, v.state->k, v.command};
+  if (estimation_ != nullptr) {
+    estimation_row_.resize(estimation_->log_size());
+    estimation_->log_values(v.positions, estimation_row_);
+  }
+  const TimeSeriesSample row{v.t_s, metrics_.last_V(), &v.command->field, v.state->k, v.command, estimation_row_};
   log_.write_row(row, metrics_, v.positions, &wheels);
   slip_max_ = 0.0;
 }

@@ -5,9 +5,12 @@
 // Each tick (period T, zero-order hold):
 //   1. sense: the true pose of each robot's point P from Bullet, then the sense step
 //      (engine/sense_stage.hpp): seeded Gaussian noise on position and heading, delayed by
-//      noise.delay_ticks ticks, [a pose estimator];
+//      noise.delay_ticks ticks, [a pose estimator: with `estimation`, the pose filter and the wheel
+//      calibration of engine/state_estimation.hpp see the measurement; the controller reads the
+//      filter's estimate];
 //   2. control: the scenario's controller (through the Controller interface);
-//   3. actuate: wheel speeds from (v, w), optional wheel noise a = f (w + b), the motors
+//   3. actuate: wheel speeds from (v, w) (with `estimation.wheel_calibration`: corrected by the
+//      calibration's estimate), optional wheel noise a = f (w + b), the motors
 //      (which clip each wheel to its limit: the one saturation, counted);
 //   4. observe: the observers (trajectory log, progress) see the tick;
 //   5. step: physics_substeps Bullet steps of dt = T / substeps, contact onsets, slip.
@@ -20,6 +23,7 @@
 #include "robots/physics_world.hpp"
 #include "engine/robustness.hpp"
 #include "engine/run_settings.hpp"
+#include "engine/state_estimation.hpp"
 #include "engine/stepped_run.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_output.hpp"
@@ -28,6 +32,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 #include <span>
 #include <tuple>
@@ -83,6 +88,8 @@ class PhysicsRun final : public SteppedRun {
 
   const PhysicsCounters& counters() const { return counters_; }
   const robots::PhysicsWorld& world() const { return world_; }
+  /// The pose filter and wheel calibration (scenario section `estimation`); nullptr when both are none.
+  const StateEstimation* estimation() const { return estimation_ ? &*estimation_ : nullptr; }
   /// Fills the physics-only summary fields (summary.physics: contacts, saturation, slip, ...),
   /// control_ticks and the safety-filter counts (summary.safety).
   void write_summary(RunSummary& summary) const override;
@@ -107,6 +114,7 @@ class PhysicsRun final : public SteppedRun {
   std::vector<double> centres_;  ///< the too-close check's offset robot centres (m), x y per robot
   std::vector<controller::WheelSpeeds> wheel_cmd_;
   std::vector<char> saturated_;
+  std::optional<StateEstimation> estimation_;  // the sense step's estimator, estimation.* (none: empty)
 
   PhysicsCounters counters_;
   std::set<ContactKey> active_, now_;
@@ -117,14 +125,18 @@ class PhysicsRun final : public SteppedRun {
 /// Writes timeseries.csv rows of physics mode at the ticks of trajectory.csv.
 class PhysicsTimeSeriesLog final : public RunObserver {
  public:
-  PhysicsTimeSeriesLog(RunMetrics& metrics, TimeSeriesLog& log) : metrics_(metrics), log_(log) {}
+  /// estimation: the run's (PhysicsRun::estimation()), whose columns the log writes; may be null.
+  PhysicsTimeSeriesLog(RunMetrics& metrics, TimeSeriesLog& log, const StateEstimation* estimation = nullptr)
+      : metrics_(metrics), log_(log), estimation_(estimation) {}
   void on_tick(const RunTick& tick) override;
   void on_sample(const RunSample& sample) override;
 
  private:
   RunMetrics& metrics_;
   TimeSeriesLog& log_;
+  const StateEstimation* estimation_{nullptr};
   double slip_max_{0.0};  // since the previous row
+  std::vector<double> estimation_row_;
 };
 
 /// Writes the trajectory rows of physics mode at the output period and the snapshot ticks.

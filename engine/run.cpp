@@ -83,7 +83,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
         sim_time = run_stepped(sim, settings, metrics, summary);
       } else {
         PhysicsSimulation sim(s, setup, events, metrics);
-        PhysicsTimeSeriesLog series_log(metrics, series);
+        PhysicsTimeSeriesLog series_log(metrics, series, sim.run().estimation());
         PhysicsTrajectoryLog log(traj);
         sim.run().add_observer(&series_log);
         sim.run().add_observer(&log);
