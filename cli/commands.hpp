@@ -72,4 +72,7 @@ CommandRunner add_sweep_command(CLI::App& app);
 /// Registers `merge DIR... [--out MERGED]` on app.
 CommandRunner add_merge_command(CLI::App& app);
 
+/// Registers `view RUN... | CAMPAIGN [--html FILE] [--host H] [--port P]` on app.
+CommandRunner add_view_command(CLI::App& app);
+
 }  // namespace hybridnav::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(add_render_command(app));
   add(add_sweep_command(app));
   add(add_merge_command(app));
+  add(add_view_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,7 +11,10 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   clang lld libclang-rt-14-dev
   python3-cvxopt python3-venv python3-pip python3-setuptools python3-wheel
+  libcpp-httplib-dev chromium
 )
+# The browser view's npm packages (below) need node and npm; Debian's unless some node is there.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -21,15 +24,24 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null 2>&1 || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null 2>&1 || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-  sudo="sudo"
+# npm, exactly as locked in view/web/package-lock.json: uPlot (its dist files are built into the
+# program: the page needs no network) and playwright-core (the browser tests drive Debian's chromium).
+web="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/view/web"
+if [ -f "$web/node_modules/.package-lock.json" ] && [ "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
+  echo "install-deps: npm packages of view/web present"
+else
+  echo "install-deps: npm ci in view/web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
 fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -9,7 +9,7 @@ function(hybridnav_add_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES ENVIRONMENT "HYBRIDNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-foreach(layer layers controller worlds robots render engine pictures cli faults python package golden fuzz)
+foreach(layer layers controller worlds robots render engine pictures view cli faults python package golden fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

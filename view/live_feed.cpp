@@ -1,0 +1,44 @@
+#include "view/live_feed.hpp"
+
+namespace hybridnav::view {
+
+void LiveFeed::set_scene(std::string scene_json) {
+  {
+    std::lock_guard lock(mutex_);
+    scene_ = std::move(scene_json);
+  }
+  changed_.notify_all();
+}
+
+void LiveFeed::publish(std::string sample_json) {
+  {
+    std::lock_guard lock(mutex_);
+    samples_.push_back(std::move(sample_json));
+  }
+  changed_.notify_all();
+}
+
+void LiveFeed::finish() {
+  {
+    std::lock_guard lock(mutex_);
+    finished_ = true;
+  }
+  changed_.notify_all();
+}
+
+LiveFeed::Batch LiveFeed::read(std::size_t from, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] { return finished_ || samples_.size() > from; });
+  Batch b;
+  b.scene = scene_;
+  if (from < samples_.size()) b.samples.assign(samples_.begin() + static_cast<std::ptrdiff_t>(from), samples_.end());
+  b.finished = finished_;
+  return b;
+}
+
+std::size_t LiveFeed::size() const {
+  std::lock_guard lock(mutex_);
+  return samples_.size();
+}
+
+}  // namespace hybridnav::view
