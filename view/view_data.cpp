@@ -7,6 +7,8 @@
 #include "render/palette.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -38,6 +40,46 @@ std::string short_json(double v) {
   char buf[64];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
   return ec == std::errc{} ? std::string(buf, end) : std::string("null");
+}
+
+std::string base64(std::string_view bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += table[(v >> 6) & 63];
+    out += table[v & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string float_array_json(const std::vector<double>& values, bool single_precision) {
+  static_assert(std::endian::native == std::endian::little, "the page reads little-endian floats");
+  std::string bytes;
+  if (single_precision) {
+    bytes.resize(values.size() * sizeof(float));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const float f = static_cast<float>(values[i]);
+      std::memcpy(bytes.data() + i * sizeof(float), &f, sizeof f);
+    }
+  } else {
+    bytes.resize(values.size() * sizeof(double));
+    if (!values.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
+  }
+  return std::string(single_precision ? "{\"f32\":\"" : "{\"f64\":\"") + base64(bytes) + "\"}";
 }
 
 namespace {
@@ -178,8 +220,8 @@ std::string plots_json(const std::vector<std::pair<std::string, r::LinePlot>>& p
                 {"x", x_index(series.x)}};
       std::string m = meta.dump();
       m.pop_back();
-      text += m + ",\"y\":";
-      append_array(text, series.y, -1);
+      // Single precision, except on log axes (values there may lie below float's range).
+      text += m + ",\"y\":" + float_array_json(series.y, plot.axes.y_scale != r::AxisScale::Log10);
       text += '}';
     }
     text += "]}";
@@ -190,7 +232,7 @@ std::string plots_json(const std::vector<std::pair<std::string, r::LinePlot>>& p
   std::string out = "{\"xs\":[";
   for (std::size_t i = 0; i < xs.size(); ++i) {
     if (i) out += ',';
-    append_array(out, *xs[i], 6);
+    out += float_array_json(*xs[i], false);
   }
   out += "],\"plots\":" + body + "}";
   return out;
@@ -218,8 +260,7 @@ std::string run_json(const pictures::RunSeries& run, const std::string& label) {
 
   // The trajectory, sample-major ([k * n + i] is robot i at times[k]).
   const std::size_t n = log.robot_count;
-  out += ",\"traj\":{\"n\":" + std::to_string(n) + ",\"t\":";
-  append_array(out, log.times_s, 6);
+  out += ",\"traj\":{\"n\":" + std::to_string(n) + ",\"t\":" + float_array_json(log.times_s, false);
   std::vector<double> x, y, th, ax, ay;
   for (const auto& s : log.samples) {
     x.push_back(s.x_m);
@@ -230,17 +271,12 @@ std::string run_json(const pictures::RunSeries& run, const std::string& label) {
       ay.push_back(s.axle_y_m);
     }
   }
-  out += ",\"x\":";
-  append_array(out, x, kPositionDecimals);
-  out += ",\"y\":";
-  append_array(out, y, kPositionDecimals);
-  out += ",\"th\":";
-  append_array(out, th, kPositionDecimals);
+  out += ",\"x\":" + float_array_json(x, true);
+  out += ",\"y\":" + float_array_json(y, true);
+  out += ",\"th\":" + float_array_json(th, true);
   if (log.logged_axle) {
-    out += ",\"ax\":";
-    append_array(out, ax, kPositionDecimals);
-    out += ",\"ay\":";
-    append_array(out, ay, kPositionDecimals);
+    out += ",\"ax\":" + float_array_json(ax, true);
+    out += ",\"ay\":" + float_array_json(ay, true);
   }
   // Speeds and wheel speeds, when trajectory.csv has them and its rows match the samples.
   const pictures::CsvTable& t = run.trajectory;
@@ -253,8 +289,7 @@ std::string run_json(const pictures::RunSeries& run, const std::string& label) {
     const auto c = static_cast<std::size_t>(std::find(t.columns.begin(), t.columns.end(), column) - t.columns.begin());
     const std::vector<double> values(t.values[c].begin(),
                                      t.values[c].begin() + static_cast<std::ptrdiff_t>(log.samples.size()));
-    out += std::string(",\"") + key + "\":";
-    append_array(out, values, -1);
+    out += std::string(",\"") + key + "\":" + float_array_json(values, true);
   }
   out += "}";
 
@@ -269,8 +304,7 @@ std::string run_json(const pictures::RunSeries& run, const std::string& label) {
     if (!wanted) continue;
     if (!first) out += ',';
     first = false;
-    out += json(name).dump() + ":";
-    append_array(out, ts.values[c], name == "t_s" ? 6 : -1);
+    out += json(name).dump() + ":" + float_array_json(ts.values[c], name != "t_s" && name != "V");
   }
   out += "},\"plots\":" + plots_json(pictures::run_plots({run})) + "}";
   return out;

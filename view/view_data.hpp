@@ -16,7 +16,7 @@
 
 namespace hybridnav::view {
 
-/// Positions are written to 1e-5 m and angles to 1e-5 rad; other values to 6 significant digits.
+/// Positions and angles of live samples are written to 1e-5 m, 1e-5 rad.
 inline constexpr int kPositionDecimals = 5;
 
 /// The arena of a run as the page draws it: view bounds, obstacle bodies, zero-set curves, goals,
@@ -27,7 +27,8 @@ nlohmann::json scene_json(const pictures::RunPictures& pictures);
 nlohmann::json scenario_scene_json(const worlds::Scenario& scenario);
 
 /// One run folder's page data as JSON text: label, scenario, controller, scene, the trajectory
-/// (columns of numbers, sample-major), the run plots, events and summary.json. Throws
+/// (sample-major columns: times as f64, poses and speeds as f32 arrays), the series the read-out
+/// shows and the run plots (f64 arrays), events and summary.json. Throws
 /// engine::RunLogError / pictures::PictureInputError for a folder that is not a readable run.
 std::string run_json(const std::filesystem::path& run_dir, const std::string& label);
 
@@ -56,6 +57,12 @@ std::string campaign_cell_json(const std::filesystem::path& campaign_dir, std::s
 /// v as JSON number text with at most `decimals` decimals, trailing zeros dropped ("1.25", "-3");
 /// non-finite values give "null".
 std::string fixed_json(double v, int decimals);
+/// Numbers as {"f32": BASE64} or {"f64": BASE64}: the little-endian IEEE floats of values, base64
+/// encoded (the page decodes them into typed arrays far faster than it parses JSON numbers).
+std::string float_array_json(const std::vector<double>& values, bool single_precision);
+/// RFC 4648 base64 of bytes (with padding).
+std::string base64(std::string_view bytes);
+
 /// v as JSON number text with 6 significant digits ("0.0123457", "1.5e-07"); non-finite: "null".
 std::string short_json(double v);
 

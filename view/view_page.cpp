@@ -45,6 +45,7 @@ std::string page_html(const PageConfig& config, std::string_view data_json) {
   const nlohmann::json cfg{{"served", config.served}, {"live", config.live}, {"uplot", assets::uplot_version}};
   // Filled in document order, so a placeholder-like text inside an asset is never replaced.
   fill(page, "TITLE", escape_html(config.title));
+  fill(page, "CONFIG", escape_script_text(cfg.dump()));
   fill(page, "UPLOT_CSS", assets::uplot_css);
   fill(page, "VIEW_CSS", assets::view_css);
   const auto at = page.find("@UPLOT_JS@");
@@ -52,7 +53,6 @@ std::string page_html(const PageConfig& config, std::string_view data_json) {
   page.resize(at);
   page += assets::uplot_js;
   fill(tail, "DATA", escape_script_text(data_json));
-  fill(tail, "CONFIG", escape_script_text(cfg.dump()));
   const auto js = tail.find("@VIEW_JS@");
   tail.replace(js, 9, assets::view_js);
   return page + tail;

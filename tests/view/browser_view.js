@@ -94,6 +94,7 @@ const cases = {
     const server = await serve(['view', dir]);
     try {
       const page = await openPage(context, server.url, errors);
+      await page.waitForFunction(() => window.hybridnav.plotsReadyMs, null, { timeout: 30000 });
       const n = await checkPositions(page, dir, 20, 'slider at 20 s');
       // The slider itself moves the time too.
       await page.$eval('#slider', (s) => { s.value = '20'; s.dispatchEvent(new Event('input')); });

@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -59,6 +60,41 @@ fs::path short_run(const std::string& name, double duration_s) {
   settings.force = true;
   engine::run_scenario(s, engine::build_controller(s), engine::RunMode::Kinematic, settings);
   return dir;
+}
+
+// The numbers of a {"f32": BASE64} or {"f64": BASE64} array.
+std::vector<double> floats(const json& array) {
+  const bool single = array.contains("f32");
+  const std::string text = array[single ? "f32" : "f64"];
+  std::string bytes;
+  unsigned buffer = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    const auto at = std::string_view("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/").find(c);
+    REQUIRE(at != std::string_view::npos);
+    buffer = (buffer << 6) | static_cast<unsigned>(at);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes += static_cast<char>((buffer >> bits) & 0xFF);
+    }
+  }
+  std::vector<double> out;
+  const std::size_t size = single ? sizeof(float) : sizeof(double);
+  REQUIRE(bytes.size() % size == 0);
+  for (std::size_t i = 0; i < bytes.size(); i += size) {
+    if (single) {
+      float f;
+      std::memcpy(&f, bytes.data() + i, size);
+      out.push_back(f);
+    } else {
+      double d;
+      std::memcpy(&d, bytes.data() + i, size);
+      out.push_back(d);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -143,14 +179,16 @@ TEST_CASE("view: the page data mirrors the run folder, its snapshot scene and it
   const engine::RunLog log = engine::read_run_log(dir);
   CHECK(run["scenario"] == log.scenario.name);
 
-  // Every sample of trajectory.csv, to 1e-5 m.
+  // Every sample of trajectory.csv: times exact, positions as floats (within 1e-6 m in a 3 m arena).
   const json& traj = run["traj"];
   REQUIRE(traj["n"] == log.robot_count);
-  REQUIRE(traj["t"].size() == log.times_s.size());
-  REQUIRE(traj["x"].size() == log.samples.size());
+  CHECK(floats(traj["t"]) == log.times_s);
+  const auto x = floats(traj["x"]), y = floats(traj["y"]);
+  REQUIRE(x.size() == log.samples.size());
+  REQUIRE(y.size() == log.samples.size());
   for (std::size_t k = 0; k < log.samples.size(); ++k) {
-    REQUIRE(std::abs(traj["x"][k].get<double>() - log.samples[k].x_m) <= 0.5e-5 + 1e-12);
-    REQUIRE(std::abs(traj["y"][k].get<double>() - log.samples[k].y_m) <= 0.5e-5 + 1e-12);
+    REQUIRE(std::abs(x[k] - log.samples[k].x_m) <= 1e-6);
+    REQUIRE(std::abs(y[k] - log.samples[k].y_m) <= 1e-6);
   }
 
   // The arena is the snapshot's: the same curves (zero sets) and bodies.
@@ -204,4 +242,10 @@ TEST_CASE("view: numbers in the page data", "[view]") {
   CHECK(view::short_json(1.5e-7) == "1.5e-07");
   CHECK(view::short_json(0.0123456789) == "0.0123457");
   CHECK(view::short_json(INFINITY) == "null");
+  CHECK(view::base64("") == "");
+  CHECK(view::base64("f") == "Zg==");
+  CHECK(view::base64("fo") == "Zm8=");
+  CHECK(view::base64("foobar") == "Zm9vYmFy");
+  CHECK(floats(json::parse(view::float_array_json({1.5, -2.25, 1e-300}, false))) == std::vector<double>{1.5, -2.25, 1e-300});
+  CHECK(floats(json::parse(view::float_array_json({0.1}, true))).front() == static_cast<double>(0.1F));
 }

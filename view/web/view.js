@@ -15,12 +15,28 @@
   function embeddedData() {
     const el = document.getElementById('hybridnav-data');
     if (!el || !el.textContent.trim()) return null;
-    return JSON.parse(el.textContent);
+    return decodeArrays(JSON.parse(el.textContent));
   }
   async function fetchJson(url) {
     const r = await fetch(url);
     if (!r.ok) throw new Error(url + ': ' + r.status + ' ' + (await r.text()));
-    return r.json();
+    return decodeArrays(await r.json());
+  }
+  // {"f32": base64} and {"f64": base64} (little-endian floats, view_data.hpp) into typed arrays.
+  function b64buffer(s) {
+    if (Uint8Array.fromBase64) return Uint8Array.fromBase64(s).buffer;
+    const bin = atob(s), u = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; i++) u[i] = bin.charCodeAt(i);
+    return u.buffer;
+  }
+  function decodeArrays(v) {
+    if (Array.isArray(v)) { for (let i = 0; i < v.length; i++) v[i] = decodeArrays(v[i]); return v; }
+    if (v && typeof v === 'object') {
+      if (typeof v.f32 === 'string') return new Float32Array(b64buffer(v.f32));
+      if (typeof v.f64 === 'string') return new Float64Array(b64buffer(v.f64));
+      for (const k of Object.keys(v)) v[k] = decodeArrays(v[k]);
+    }
+    return v;
   }
 
   // Index of the last element of sorted a that is <= v (0 when v is before the first).
@@ -82,8 +98,15 @@
       const h = document.createElement('h3');
       h.textContent = title;
       this.box.appendChild(h);
-      this.canvas = document.createElement('canvas');
-      this.box.appendChild(this.canvas);
+      // Three stacked canvases: the arena (redrawn on pan/zoom only), the trails (extended as time
+      // moves on) and the robots (redrawn every frame), so that a frame repaints little.
+      this.stack = document.createElement('div');
+      this.stack.style.position = 'relative';
+      this.box.appendChild(this.stack);
+      const layer = () => { const c = document.createElement('canvas'); c.style.position = 'absolute'; c.style.left = '0'; c.style.top = '0'; this.stack.appendChild(c); return c; };
+      this.baseCanvas = layer();
+      this.trailCanvas = layer();
+      this.canvas = layer();
       const hint = document.createElement('div');
       hint.className = 'hint';
       hint.textContent = 'drag: pan · wheel: zoom · double-click: fit · hover/click a robot';
@@ -94,6 +117,8 @@
       this.box.appendChild(this.tip);
       container.appendChild(this.box);
       this.ctx = this.canvas.getContext('2d');
+      this.baseCtx = this.baseCanvas.getContext('2d');
+      this.trailCtx = this.trailCanvas.getContext('2d');
       this.zoom = 1; this.panX = 0; this.panY = 0;
       this.hover = null; this.pinned = null;
       this.staticLayer = null; this.trailLayer = null; this.trailUpTo = null;
@@ -108,12 +133,14 @@
       const h = Math.round(Math.max(220, Math.min(w * aspect, (window.innerHeight || 800) * 0.62)));
       const dpr = window.devicePixelRatio || 1;
       this.cssW = w; this.cssH = h; this.dpr = dpr;
-      this.canvas.style.height = h + 'px';
-      this.canvas.width = Math.round(w * dpr);
-      this.canvas.height = Math.round(h * dpr);
+      this.stack.style.height = h + 'px';
+      for (const c of [this.baseCanvas, this.trailCanvas, this.canvas]) {
+        c.style.width = w + 'px'; c.style.height = h + 'px';
+        c.width = Math.round(w * dpr); c.height = Math.round(h * dpr);
+      }
       this.invalidate();
     }
-    invalidate() { this.staticLayer = null; this.trailLayer = null; this.trailUpTo = null; }
+    invalidate() { this.staticDrawn = false; this.trailUpTo = null; }
     // World (m) to CSS pixels.
     transform() {
       const v = this.view, m = 14;
@@ -197,9 +224,7 @@
       api.tooltip = lines;
     }
     drawStatic(tf) {
-      const layer = document.createElement('canvas');
-      layer.width = this.canvas.width; layer.height = this.canvas.height;
-      const g = layer.getContext('2d');
+      const g = this.baseCtx;
       g.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
       g.fillStyle = '#ffffff'; g.fillRect(0, 0, this.cssW, this.cssH);
       const sc = this.runs[0].scene;
@@ -241,20 +266,21 @@
       const bar = Math.min(v[1] - v[0], v[3] - v[2]) >= 1 ? 0.5 : 0.1;
       g.fillStyle = '#333'; g.fillRect(10, this.cssH - 12, bar * tf.s, 3);
       g.font = '11px sans-serif'; g.fillText(bar + ' m', 14 + bar * tf.s, this.cssH - 8);
-      return layer;
     }
     trailStart(run, t) { const ts = run.scene.trail_s; return ts > 0 ? Math.max(runTimes(run)[0], t - ts) : runTimes(run)[0]; }
     // Trails are kept on a layer of their own and extended while time moves forward (whole-path trails).
-    drawTrails(g, tf) {
+    drawTrails(tf) {
       const fixedStart = this.runs.every((r) => !(r.scene.trail_s > 0));
       const t = state.t;
-      if (!fixedStart || !this.trailLayer || this.trailUpTo === null || t < this.trailUpTo) {
-        this.trailLayer = null; this.trailUpTo = null;
-      }
+      const lg = this.trailCtx;
+      lg.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+      lg.lineCap = 'round'; lg.lineJoin = 'round';
+      const fresh = !fixedStart || this.trailUpTo === null || t < this.trailUpTo;
+      if (fresh) lg.clearRect(0, 0, this.cssW, this.cssH);
       const draw = (ctx, from, to) => {
         this.runs.forEach((run, ri) => {
           const T = run.traj.t, n = run.traj.n, tr = run.traj;
-          const tt = clampT(run, to), tf0 = clampT(run, from);
+          const tt = clampT(run, to), tf0 = from === null ? this.trailStart(run, to) : clampT(run, from);
           const k0 = lastAtOrBefore(T, tf0), k1 = lastAtOrBefore(T, tt);
           for (let i = 0; i < n; i++) {
             ctx.beginPath();
@@ -272,20 +298,10 @@
         });
         ctx.globalAlpha = 1; ctx.setLineDash([]);
       };
-      if (!fixedStart) { draw(g, null, t); return; }
-      if (!this.trailLayer) {
-        this.trailLayer = document.createElement('canvas');
-        this.trailLayer.width = this.canvas.width; this.trailLayer.height = this.canvas.height;
-        const lg = this.trailLayer.getContext('2d');
-        lg.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
-        lg.lineCap = 'round'; lg.lineJoin = 'round';
-        draw(lg, -Infinity, t);
-      } else if (t > this.trailUpTo) {
-        const lg = this.trailLayer.getContext('2d');
-        draw(lg, this.trailUpTo, t);
-      }
+      if (!fixedStart) { draw(lg, null, t); this.trailUpTo = null; return; }
+      if (fresh) draw(lg, -Infinity, t);
+      else if (t > this.trailUpTo) draw(lg, this.trailUpTo, t);
       this.trailUpTo = t;
-      g.drawImage(this.trailLayer, 0, 0, this.cssW, this.cssH);
     }
     drawRobot(g, tf, run, ri, i, p) {
       const r = run.scene.robots[i], s = tf.s;
@@ -324,10 +340,10 @@
       const t0 = performance.now();
       const tf = this.transform();
       const g = this.ctx;
+      if (!this.staticDrawn) { this.drawStatic(tf); this.staticDrawn = true; }
+      if (state.t !== this.trailUpTo) this.drawTrails(tf);
       g.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
-      if (!this.staticLayer) this.staticLayer = this.drawStatic(tf);
-      g.drawImage(this.staticLayer, 0, 0, this.cssW, this.cssH);
-      this.drawTrails(g, tf);
+      g.clearRect(0, 0, this.cssW, this.cssH);
       this.runs.forEach((run, ri) => {
         const t = clampT(run, state.t);
         const poses = [];
@@ -352,7 +368,8 @@
   function plotData(model, plot, logY) {
     const groups = new Map();
     plot.series.forEach((s, i) => { if (!groups.has(s.x)) groups.set(s.x, []); groups.get(s.x).push(i); });
-    const clean = (y) => logY ? y.map((v) => (v > 0 ? v : null)) : y;
+    // uPlot wants null for gaps (NaN in the data; values <= 0 on a log axis).
+    const clean = (y) => Array.from(y, (v) => (v === null || Number.isNaN(v) || (logY && v <= 0) ? null : v));
     if (groups.size === 1) {
       const [xi] = groups.keys();
       return { data: [model.xs[xi], ...plot.series.map((s) => clean(s.y))], order: plot.series.map((_, i) => i) };
@@ -425,18 +442,19 @@
   function moveCursors() {
     for (const c of state.charts) {
       const x = c.u.valToPos(state.t, 'x');
-      c.line.style.left = x + 'px';
+      c.line.dataset.x = x;
+      c.line.style.transform = 'translateX(' + x + 'px)';
       c.line.style.display = x >= 0 && x <= c.u.over.clientWidth ? 'block' : 'none';
     }
   }
-  api.plotCursorTimes = () => state.charts.map((c) => c.u.posToVal(parseFloat(c.line.style.left), 'x'));
+  api.plotCursorTimes = () => state.charts.map((c) => c.u.posToVal(parseFloat(c.line.dataset.x), 'x'));
   api.plotIds = () => state.charts.map((c) => c.plot.id);
 
   // ---------------------------------------------------------------------------------------------
   // Time, play, readout
   let drawPending = false;
   function requestDraw() { if (!drawPending) { drawPending = true; requestAnimationFrame(frame); } }
-  let lastFrame = null, lastWall = null;
+  let lastFrame = null, lastWall = null, lastUi = -Infinity;
   function frame(now) {
     drawPending = false;
     if (state.playing && lastWall !== null) {
@@ -454,8 +472,9 @@
       api.drawTimes.push(drawMs);
     }
     lastFrame = state.playing ? now : null;
-    syncControls();
-    moveCursors();
+    // The slider, the read-out and the plot cursors follow at 10 Hz while playing, at once otherwise.
+    if (!state.playing || now - lastUi >= 100) { lastUi = now; syncControls(); moveCursors(); }
+    if (state.plotsPending) { state.plotsPending = false; setTimeout(() => { buildPlots(); api.plotsReadyMs = performance.now(); }, 0); }
     if (state.playing) requestDraw(); else lastWall = null;
   }
   function setPlaying(p) {
@@ -550,7 +569,7 @@
         .map((f) => '<a href="' + r.files + f + '">' + f + '</a>').join('')).join('<br>');
     }
     buildArenas();
-    buildPlots();
+    state.plotsPending = true;  // after the first frame of the arena
     requestDraw();
   }
   function buildArenas() {
@@ -678,7 +697,7 @@
   }
   function refreshLivePlots(run) {
     if (state.liveEnded) return;
-    if (!state.charts.length) buildPlots();
+    if (!state.charts.length && !state.plotsPending) buildPlots();
     for (const c of state.charts) c.u.setData(plotData(c.model, c.plot, c.plot.y_log).data);
     moveCursors();
   }
@@ -704,7 +723,8 @@
     try {
       let data = embeddedData();
       if (!data && CONFIG.live) { startLive(); api.ready = true; return; }
-      if (!data) data = await fetchJson('data.json');
+      if (!data) data = window.HYBRIDNAV_DATA ? decodeArrays(await window.HYBRIDNAV_DATA) : await fetchJson('data.json');
+      api.dataMs = performance.now();
       if (data.kind === 'campaign') showCampaign(data, data.cells_data || null);
       else showRuns(data);
       api.ready = true;

@@ -1,0 +1,111 @@
+// The browser view's figures, in headless chromium (not a ctest: run by hand, figures in docs/view.md):
+//   open  - Experiment 3's 400 s run: `hybridnav view` start to its address (the page data built),
+//           and page load to the first drawn frame;
+//   play  - circle100 (100 robots, 300 s): frame intervals and draw times measured in the page while
+//           it plays;
+//   live  - the real-time factor of `hybridnav run --live` against a plain run, N = 3 (Experiment 3)
+//           and N = 20 (circle20), each the median of REPEAT runs, a page following the live run.
+// Usage: node bench/view_page.js build/hybridnav [open] [play] [live]   (WORK=/tmp/hybridnav-bench-view)
+'use strict';
+const fs = require('fs');
+const os = require('os');
+const path = require('path');
+const { spawn, execFileSync } = require('child_process');
+const repo = path.resolve(__dirname, '..');
+const { chromium } = require(path.join(repo, 'view/web/node_modules/playwright-core'));
+const [hybridnavArg, ...which] = process.argv.slice(2);
+const hybridnav = path.resolve(hybridnavArg || 'build/hybridnav');
+const work = process.env.WORK || path.join(os.tmpdir(), 'hybridnav-bench-view');
+const REPEAT = parseInt(process.env.REPEAT || '3', 10);
+fs.mkdirSync(work, { recursive: true });
+const want = (w) => !which.length || which.includes(w);
+
+function runOnce(args) { execFileSync(hybridnav, args, { cwd: repo, stdio: ['ignore', 'ignore', 'inherit'] }); }
+function ensureRun(name, scenario, extra) {
+  const dir = path.join(work, name);
+  if (!fs.existsSync(path.join(dir, 'summary.json'))) runOnce(['run', scenario, '--out', dir, '--force', '--quiet', '--set', 'snapshots.times_s=[]', ...(extra || [])]);
+  return dir;
+}
+function serve(args) {
+  const t0 = Date.now();
+  return new Promise((resolve, reject) => {
+    const proc = spawn(hybridnav, args, { cwd: repo, stdio: ['ignore', 'pipe', 'inherit'] });
+    let out = '';
+    proc.stdout.on('data', (d) => { out += d; const m = out.match(/http:\/\/[0-9.]+:\d+\//); if (m) resolve({ proc, url: m[0], readyMs: Date.now() - t0 }); });
+    proc.on('exit', (c) => reject(new Error('exited ' + c)));
+  });
+}
+function stop(s) { return new Promise((r) => { s.proc.removeAllListeners('exit'); s.proc.on('exit', r); s.proc.kill('SIGTERM'); }); }
+const median = (a) => { const b = a.slice().sort((x, y) => x - y); return b[Math.floor(b.length / 2)]; };
+const pct = (a, p) => { const b = a.slice().sort((x, y) => x - y); return b[Math.min(b.length - 1, Math.floor(p * b.length))]; };
+
+(async () => {
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'hybridnav-bench-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1400, height: 1000 },
+    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  try {
+    if (want('open')) {
+      const dir = ensureRun('experiment3', 'scenarios/paper/experiment3.yaml');
+      const ready = [], first = [];
+      for (let i = 0; i < REPEAT; i++) {
+        const s = await serve(['view', dir]);
+        const page = await context.newPage();
+        await page.goto(s.url);
+        await page.waitForFunction(() => window.hybridnav && window.hybridnav.firstFrameMs !== null);
+        const f = await page.evaluate(() => window.hybridnav.firstFrameMs);
+        ready.push(s.readyMs); first.push(f);
+        await page.close();
+        await stop(s);
+      }
+      const size = execFileSync('du', ['-sk', path.join(dir, 'trajectory.csv')]).toString().split('\t')[0];
+      console.log('open experiment3 400 s (trajectory.csv ' + size + ' kB): hybridnav view to its address ' + median(ready) + ' ms (median of ' + REPEAT + '), page load to first drawn frame ' + median(first).toFixed(0) + ' ms (' + first.map((x) => x.toFixed(0)).join(', ') + ')');
+    }
+    if (want('play')) {
+      const dir = ensureRun('circle100', 'scenarios/scaling/circle100.yaml');
+      const s = await serve(['view', dir]);
+      const page = await context.newPage();
+      await page.goto(s.url);
+      await page.waitForFunction(() => window.hybridnav && window.hybridnav.firstFrameMs !== null);
+      const first = await page.evaluate(() => window.hybridnav.firstFrameMs);
+      const result = {};
+      for (const [label, from] of [['start', 0], ['late (long trails)', 250]]) {
+        await page.evaluate((t) => { window.hybridnav.setTime(t); window.hybridnav.play(1); }, from);
+        await page.waitForTimeout(5000);
+        result[label] = await page.evaluate(() => { window.hybridnav.pause(); return { frames: window.hybridnav.frameTimes.slice(1), draws: window.hybridnav.drawTimes.slice(1) }; });
+      }
+      await page.close();
+      await stop(s);
+      console.log('play circle100 (100 robots, 300 s; page load to first frame ' + first.toFixed(0) + ' ms, ' + s.readyMs + ' ms to the address):');
+      for (const [label, r] of Object.entries(result)) {
+        const f = r.frames, d = r.draws;
+        console.log('  ' + label + ': ' + f.length + ' frames in 5 s = ' + (1000 * f.length / f.reduce((a, b) => a + b, 0)).toFixed(1) + ' fps; frame interval median ' + median(f).toFixed(1) + ' ms, p95 ' + pct(f, 0.95).toFixed(1) + ' ms, max ' + Math.max(...f).toFixed(1) +
+          ' ms; draw time median ' + median(d).toFixed(2) + ' ms, p95 ' + pct(d, 0.95).toFixed(2) + ' ms, max ' + Math.max(...d).toFixed(2) + ' ms');
+      }
+    }
+    if (want('live')) {
+      for (const [name, scenario, extra] of [['N = 3 (experiment3, physics, 400 s)', 'scenarios/paper/experiment3.yaml', []],
+                                             ['N = 20 (circle20, kinematic sampled, 300 s)', 'scenarios/scaling/circle20.yaml', []]]) {
+        const plain = [], live = [];
+        for (let i = 0; i < REPEAT; i++) {
+          const a = path.join(work, 'plain'), b = path.join(work, 'live');
+          runOnce(['run', scenario, '--out', a, '--force', '--quiet', '--set', 'snapshots.times_s=[]', ...extra]);
+          plain.push(JSON.parse(fs.readFileSync(path.join(a, 'summary.json'))).real_time_factor);
+          const page = await context.newPage();
+          const s = await serve(['run', scenario, '--out', b, '--force', '--quiet', '--live', '--set', 'snapshots.times_s=[]', ...extra]);
+          await page.goto(s.url);
+          await page.waitForFunction(() => window.hybridnav && window.hybridnav.liveEnded, null, { timeout: 300000 });
+          live.push(JSON.parse(fs.readFileSync(path.join(b, 'summary.json'))).real_time_factor);
+          await page.close();
+          await stop(s);
+        }
+        const p = median(plain), l = median(live);
+        console.log('live ' + name + ': real-time factor ' + p.toFixed(1) + ' plain, ' + l.toFixed(1) + ' with --live and a page following (' + (100 * (p - l) / p).toFixed(1) + ' % cost; runs: plain ' + plain.map((x) => x.toFixed(0)).join(', ') + ' / live ' + live.map((x) => x.toFixed(0)).join(', ') + ')');
+      }
+    }
+  } finally {
+    await context.close();
+    fs.rmSync(profile, { recursive: true, force: true });
+  }
+})();
