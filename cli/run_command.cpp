@@ -7,6 +7,7 @@
 #include "engine/run_output.hpp"
 #include "engine/run_pipeline.hpp"
 #include "pictures/run_folder_pictures.hpp"
+#include "view/live_run.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <unistd.h>
@@ -28,6 +29,10 @@ struct RunOptions {
   bool quiet{false};
   std::vector<std::string> sets;
   double time_limit_s{0.0};
+  bool live{false};
+  double live_wait_s{0.0};
+  std::string host{"127.0.0.1"};
+  int port{0};
 };
 
 }  // namespace
@@ -50,7 +55,14 @@ CommandRunner add_run_command(CLI::App& app) {
   cmd->add_option("--time-limit", opts->time_limit_s, "fail the run after this many wall-clock seconds")
       ->check(finite_non_negative());
   cmd->add_flag("--quiet", opts->quiet, "no progress line and no final report");
-  return [opts]() {
+  cmd->add_flag("--live", opts->live,
+                "serve the browser view (as hybridnav view) while the run runs, following every output sample;\n"
+                "after the run it shows the finished run until Ctrl-C");
+  cmd->add_option("--live-wait", opts->live_wait_s, "with --live: wait up to this many seconds for a page to open before the run starts")
+      ->check(finite_non_negative());
+  cmd->add_option("--host", opts->host, "with --live: the address to listen on (default 127.0.0.1)");
+  cmd->add_option("--port", opts->port, "with --live: the port (default: a free one)")->check(CLI::Range(1, 65535));
+  return [opts, cmd]() {
     const engine::RunMode mode = opts->mode == "kinematic" ? engine::RunMode::Kinematic : engine::RunMode::Physics;
     worlds::Scenario s;
     engine::ControllerSetup setup;
@@ -94,6 +106,24 @@ CommandRunner add_run_command(CLI::App& app) {
     request.settings.wall_time_limit_s = opts->time_limit_s;
     std::filesystem::path kept;
     request.kept_staging = &kept;
+    std::unique_ptr<view::LiveRun> live;
+    if (opts->live) {
+      try {
+        live = std::make_unique<view::LiveRun>(s, opts->out, view::ViewServerOptions{opts->host, opts->port});
+      } catch (const view::ViewServerError& e) {
+        std::cerr << "hybridnav run: " << e.what() << "\n";
+        return static_cast<int>(kInvalidInput);
+      }
+      if (cmd->count("--host") && opts->host != "127.0.0.1") {
+        std::cerr << "hybridnav run: --live listens on " << opts->host << ", not only 127.0.0.1\n";
+      }
+      std::cout << "hybridnav run: live view at " << live->url() << std::endl;
+      if (opts->live_wait_s > 0.0 && !live->wait_for_viewer(opts->live_wait_s) && !opts->quiet) {
+        std::cerr << "hybridnav run: no page opened within --live-wait " << opts->live_wait_s << " s; running\n";
+      }
+      request.settings.observers.push_back(live->observer());
+      request.settings.cancel = live->cancel();
+    }
     engine::PipelineResult result;
     try {
       result = engine::run_pipeline(s, setup, request);
@@ -138,6 +168,13 @@ CommandRunner add_run_command(CLI::App& app) {
       std::cerr << "  outputs in " << opts->out << "/\n";
       for (const auto& p : snapshots) std::cerr << "  snapshot " << p.string() << "\n";
       for (const auto& p : plots) std::cerr << "  plot " << p.string() << "\n";
+    }
+    if (live) {
+      live->finished();
+      if (!live->interrupted()) {
+        std::cerr << "hybridnav run: the live view shows the finished run at " << live->url() << " until Ctrl-C\n";
+        live->wait_for_interrupt();
+      }
     }
     return result.ok() ? static_cast<int>(kOk) : static_cast<int>(kFailure);
   };

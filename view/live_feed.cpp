@@ -36,6 +36,19 @@ LiveFeed::Batch LiveFeed::read(std::size_t from, std::chrono::milliseconds timeo
   return b;
 }
 
+void LiveFeed::viewer_connected() {
+  {
+    std::lock_guard lock(mutex_);
+    viewer_ = true;
+  }
+  changed_.notify_all();
+}
+
+bool LiveFeed::wait_for_viewer(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  return changed_.wait_for(lock, timeout, [this] { return viewer_; });
+}
+
 std::size_t LiveFeed::size() const {
   std::lock_guard lock(mutex_);
   return samples_.size();

@@ -31,12 +31,18 @@ class LiveFeed {
   Batch read(std::size_t from, std::chrono::milliseconds timeout);
   std::size_t size() const;
 
+  /// A page opened the feed.
+  void viewer_connected();
+  /// Waits until a page has opened the feed or timeout passes; true when one has.
+  bool wait_for_viewer(std::chrono::milliseconds timeout);
+
  private:
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::string scene_;
   std::vector<std::string> samples_;
   bool finished_{false};
+  bool viewer_{false};
 };
 
 }  // namespace hybridnav::view

@@ -124,6 +124,7 @@ ViewServer::ViewServer(ViewContent content, ViewServerOptions options) : impl_(s
   });
   s.Get("/live", [c](const httplib::Request&, httplib::Response& res) {
     if (!c->live) return refuse(res, 404, "not a live run");
+    c->live->viewer_connected();
     serve_live(c->live, res);
   });
   s.Get(R"(/files/(\d{1,6})/(.+))", [c](const httplib::Request& req, httplib::Response& res) {

@@ -213,26 +213,29 @@ const cases = {
     const page = await context.newPage();
     page.on('console', (m) => { if (m.type() === 'error') errors.push('live: console: ' + m.text()); });
     page.on('pageerror', (e) => errors.push('live: page error: ' + e.message));
-    const server = await serve(['run', ...args, '--out', live, '--live']);
+    const server = await serve(['run', ...args, '--out', live, '--live', '--live-wait', '30']);
     try {
       await page.goto(server.url);
       await page.waitForFunction(() => window.hybridnav && window.hybridnav.ready && window.hybridnav.liveSamples > 0, null, { timeout: 30000 });
-      const first = await page.evaluate(() => ({ t1: window.hybridnav.range()[1], ended: !!window.hybridnav.liveEnded }));
-      await page.waitForTimeout(300);
-      const second = await page.evaluate(() => ({ t1: window.hybridnav.range()[1], ended: !!window.hybridnav.liveEnded, t: window.hybridnav.time() }));
       await page.screenshot({ path: path.join(outDir, 'live_running.png'), fullPage: true });
       await page.waitForFunction(() => window.hybridnav.liveEnded && window.hybridnav.range()[1] > 0, null, { timeout: 60000 });
       await page.waitForTimeout(500);
-      const end = await page.evaluate(() => ({ t1: window.hybridnav.range()[1], t: window.hybridnav.time() }));
+      const end = await page.evaluate(() => ({ t1: window.hybridnav.range()[1], t: window.hybridnav.time(), log: window.hybridnav.liveLog, endWall: window.hybridnav.liveEndWall }));
+      // The samples came while the run ran: over a second or more of wall time, the newest time
+      // growing, the page's time following it.
+      const log = end.log;
+      assert(log.length >= 4 && log[log.length - 1].wall - log[0].wall > 300, 'samples arrived over time: ' + JSON.stringify(log.slice(0, 5)));
+      for (let i = 1; i < log.length; i++) assert(log[i].t1 > log[i - 1].t1, 'the newest time grows');
+      assert(log[0].t1 < 150, 'the first samples arrived early in the run: ' + log[0].t1);
+      assert(Math.abs(end.t1 - 300) < 0.11 && Math.abs(end.t - end.t1) < 1e-6, 'the live page ends at the run\'s duration: ' + JSON.stringify({ t1: end.t1, t: end.t }));
+      const first = log[0], second = log[Math.floor(log.length / 2)];
       const summary = JSON.parse(fs.readFileSync(path.join(live, 'summary.json'), 'utf8'));
-      assert(Math.abs(end.t1 - 300) < 0.11 && Math.abs(end.t - end.t1) < 1e-6, 'the live page ends at the run\'s duration: ' + JSON.stringify(end));
-      if (!first.ended) assert(second.t1 > first.t1 || second.ended, 'the time advances while the run runs: ' + JSON.stringify([first, second]));
       await page.screenshot({ path: path.join(outDir, 'live_done.png'), fullPage: true });
       for (const f of ['trajectory.csv', 'events.csv', 'timeseries.csv']) {
         assert(fs.readFileSync(path.join(plain, f)).equals(fs.readFileSync(path.join(live, f))), f + ' is byte-identical with and without --live');
       }
       await page.close();
-      return 'live t_end ' + first.t1.toFixed(2) + ' -> ' + second.t1.toFixed(2) + ' s while running' + (first.ended ? ' (ended early)' : '') +
+      return 'live: newest t ' + first.t1.toFixed(1) + ' s, ' + ((second.wall - first.wall) / 1000).toFixed(2) + ' s later ' + second.t1.toFixed(1) + ' s (' + log.length + ' arrivals over ' + ((log[log.length - 1].wall - first.wall) / 1000).toFixed(2) + ' s)' +
         ', ended at ' + end.t1 + ' s; real-time factor ' + summary.real_time_factor.toFixed(0) + '; outputs byte-identical';
     } finally { await stop(server); }
   },

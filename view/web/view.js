@@ -661,6 +661,9 @@
       state.t0 = run.traj.t[0];
       if (wasAtEnd && !state.playing) state.t = s.t;
       api.liveSamples = (api.liveSamples || 0) + 1;
+      if (!api.liveLog) api.liveLog = [];
+      const now = performance.now();
+      if (!api.liveLog.length || now - api.liveLog[api.liveLog.length - 1].wall > 50) api.liveLog.push({ wall: now, t1: s.t, t: state.t });
       if (!pendingPlots) { pendingPlots = true; setTimeout(() => { pendingPlots = false; refreshLivePlots(run); }, 250); }
       requestDraw();
     });
@@ -668,6 +671,7 @@
       es.close();
       state.liveEnded = true;
       api.liveEnded = true;
+      api.liveEndWall = performance.now();
       try {
         const data = await fetchJson('data.json');
         const t = state.t, follow = state.follow;
