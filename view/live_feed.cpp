@@ -10,12 +10,10 @@ void LiveFeed::set_scene(std::string scene_json) {
   changed_.notify_all();
 }
 
-void LiveFeed::publish(std::string sample_json) {
-  {
-    std::lock_guard lock(mutex_);
-    samples_.push_back(std::move(sample_json));
-  }
-  changed_.notify_all();
+void LiveFeed::publish(LiveSample sample) {
+  std::lock_guard lock(mutex_);
+  samples_.push_back(std::move(sample));
+  // No wake-up per sample: readers poll (view_server.cpp: 20 times a second) or wait with a timeout.
 }
 
 void LiveFeed::finish() {

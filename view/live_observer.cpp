@@ -20,7 +20,8 @@ void append(std::string& out, const char* key, std::size_t n, Get get, int decim
   out += "\":[";
   for (std::size_t i = 0; i < n; ++i) {
     if (i) out += ',';
-    out += decimals >= 0 ? fixed_json(get(i), decimals) : short_json(get(i));
+    if (decimals >= 0) append_fixed_json(out, get(i), decimals);
+    else append_short_json(out, get(i));
   }
   out += ']';
 }
@@ -40,37 +41,65 @@ std::string live_scene_json(const worlds::Scenario& scenario, const std::string&
   return j.dump();
 }
 
-std::string live_sample_json(const engine::RunSample& s) {
+LiveSample live_sample(const engine::RunSample& s) {
+  LiveSample out;
+  out.t_s = s.t_s;
+  out.V = s.V;
+  out.positions.assign(s.positions.begin(), s.positions.end());
+  out.headings.assign(s.headings.begin(), s.headings.end());
   const std::size_t n = s.headings.size();
-  std::string out = "{\"t\":" + short_json(s.t_s);
-  append(out, "x", n, [&](std::size_t i) { return s.positions[2 * i]; }, kPositionDecimals);
-  append(out, "y", n, [&](std::size_t i) { return s.positions[2 * i + 1]; }, kPositionDecimals);
-  append(out, "th", n, [&](std::size_t i) { return s.headings[i]; }, kPositionDecimals);
-  const engine::RunTick* tick = s.tick;
-  if (tick && tick->axles.size() == 2 * n) {
-    append(out, "ax", n, [&](std::size_t i) { return tick->axles[2 * i]; }, kPositionDecimals);
-    append(out, "ay", n, [&](std::size_t i) { return tick->axles[2 * i + 1]; }, kPositionDecimals);
-  }
-  if (tick && tick->command && tick->command->unicycle.size() == n) {
-    append(out, "v", n, [&](std::size_t i) { return tick->command->unicycle[i].v_mps; }, -1);
-    append(out, "w", n, [&](std::size_t i) { return tick->command->unicycle[i].omega_radps; }, -1);
-  }
-  double least = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      least = std::min(least, std::hypot(s.positions[2 * i] - s.positions[2 * j], s.positions[2 * i + 1] - s.positions[2 * j + 1]));
+  if (const engine::RunTick* tick = s.tick) {
+    if (tick->axles.size() == 2 * n) out.axles.assign(tick->axles.begin(), tick->axles.end());
+    if (tick->command && tick->command->unicycle.size() == n) {
+      for (const auto& u : tick->command->unicycle) {
+        out.v_mps.push_back(u.v_mps);
+        out.omega_radps.push_back(u.omega_radps);
+      }
     }
+    if (tick->state) out.k = tick->state->k;
   }
-  out += ",\"series\":{\"V\":" + short_json(s.V) + ",\"min_pair_distance_m\":" + short_json(least);
-  if (tick && tick->state && tick->state->k.size() >= 2) {
-    const auto& k = tick->state->k;
-    out += ",\"gamma1\":" + short_json(k[0]) + ",\"gamma2\":" + short_json(k[1]);
-    for (std::size_t j = 2; j < k.size(); ++j) out += ",\"chi_" + std::to_string(j - 1) + "\":" + short_json(k[j]);
-  }
-  out += "}}";
   return out;
 }
 
-void LiveObserver::on_sample(const engine::RunSample& sample) { feed_->publish(live_sample_json(sample)); }
+void append_live_sample_json(std::string& out, const LiveSample& s) {
+  const std::size_t n = s.headings.size();
+  out += "{\"t\":";
+  append_short_json(out, s.t_s);
+  append(out, "x", n, [&](std::size_t i) { return s.positions[2 * i]; }, kPositionDecimals);
+  append(out, "y", n, [&](std::size_t i) { return s.positions[2 * i + 1]; }, kPositionDecimals);
+  append(out, "th", n, [&](std::size_t i) { return s.headings[i]; }, kPositionDecimals);
+  if (s.axles.size() == 2 * n) {
+    append(out, "ax", n, [&](std::size_t i) { return s.axles[2 * i]; }, kPositionDecimals);
+    append(out, "ay", n, [&](std::size_t i) { return s.axles[2 * i + 1]; }, kPositionDecimals);
+  }
+  if (s.v_mps.size() == n) {
+    append(out, "v", n, [&](std::size_t i) { return s.v_mps[i]; }, -1);
+    append(out, "w", n, [&](std::size_t i) { return s.omega_radps[i]; }, -1);
+  }
+  double least_sq = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dx = s.positions[2 * i] - s.positions[2 * j], dy = s.positions[2 * i + 1] - s.positions[2 * j + 1];
+      least_sq = std::min(least_sq, dx * dx + dy * dy);
+    }
+  }
+  out += ",\"series\":{\"V\":";
+  append_short_json(out, s.V);
+  out += ",\"min_pair_distance_m\":";
+  append_short_json(out, std::sqrt(least_sq));
+  if (s.k.size() >= 2) {
+    out += ",\"gamma1\":";
+    append_short_json(out, s.k[0]);
+    out += ",\"gamma2\":";
+    append_short_json(out, s.k[1]);
+    for (std::size_t j = 2; j < s.k.size(); ++j) {
+      out += ",\"chi_" + std::to_string(j - 1) + "\":";
+      append_short_json(out, s.k[j]);
+    }
+  }
+  out += "}}";
+}
+
+void LiveObserver::on_sample(const engine::RunSample& sample) { feed_->publish(live_sample(sample)); }
 
 }  // namespace hybridnav::view

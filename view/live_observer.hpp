@@ -16,11 +16,14 @@ namespace hybridnav::view {
 /// run into dir (the robots at their start poses).
 std::string live_scene_json(const worlds::Scenario& scenario, const std::string& dir);
 
-/// One output sample as the page's sample event: {t, x, y, th, [ax, ay], [v, w], series: {V,
-/// min_pair_distance_m, [gamma1, gamma2, chi_1...]}} (positions to 1e-5 m).
-std::string live_sample_json(const engine::RunSample& sample);
+/// The numbers of one output sample (what the observer copies on the run's thread).
+LiveSample live_sample(const engine::RunSample& sample);
 
-/// Publishes every output sample of a run to feed.
+/// One output sample as the page reads it: {t, x, y, th, [ax, ay], [v, w], series: {V,
+/// min_pair_distance_m, [gamma1, gamma2, chi_1...]}} (positions to 1e-5 m). Appended to out.
+void append_live_sample_json(std::string& out, const LiveSample& sample);
+
+/// Publishes every output sample of a run to feed (numbers only: the server formats them).
 class LiveObserver : public engine::RunObserver {
  public:
   explicit LiveObserver(std::shared_ptr<LiveFeed> feed) : feed_(std::move(feed)) {}

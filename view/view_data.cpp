@@ -21,25 +21,42 @@ namespace fs = std::filesystem;
 namespace r = hybridnav::render;
 using nlohmann::json;
 
-std::string fixed_json(double v, int decimals) {
-  if (!std::isfinite(v)) return "null";
+void append_short_json(std::string& out, double v) {
   char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  if (ec != std::errc{}) return short_json(v);
-  std::string_view s(buf, static_cast<std::size_t>(end - buf));
-  if (s.find('.') != std::string_view::npos) {
-    while (s.back() == '0') s.remove_suffix(1);
-    if (s.back() == '.') s.remove_suffix(1);
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
+  if (!std::isfinite(v) || ec != std::errc{}) {
+    out += "null";
+    return;
   }
-  if (s == "-0") s = "0";
-  return std::string(s);
+  out.append(buf, static_cast<std::size_t>(end - buf));
+}
+
+void append_fixed_json(std::string& out, double v, int decimals) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  if (!std::isfinite(v) || ec != std::errc{}) return append_short_json(out, v);
+  char* last = end;
+  if (std::find(buf, last, '.') != last) {
+    while (last[-1] == '0') --last;
+    if (last[-1] == '.') --last;
+  }
+  if (last - buf == 2 && buf[0] == '-' && buf[1] == '0') {
+    out += '0';
+    return;
+  }
+  out.append(buf, static_cast<std::size_t>(last - buf));
+}
+
+std::string fixed_json(double v, int decimals) {
+  std::string out;
+  append_fixed_json(out, v, decimals);
+  return out;
 }
 
 std::string short_json(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
-  return ec == std::errc{} ? std::string(buf, end) : std::string("null");
+  std::string out;
+  append_short_json(out, v);
+  return out;
 }
 
 std::string base64(std::string_view bytes) {

@@ -63,6 +63,10 @@ std::string float_array_json(const std::vector<double>& values, bool single_prec
 /// RFC 4648 base64 of bytes (with padding).
 std::string base64(std::string_view bytes);
 
+/// Appends fixed_json(v, decimals) / short_json(v) to out (no temporary strings).
+void append_fixed_json(std::string& out, double v, int decimals);
+void append_short_json(std::string& out, double v);
+
 /// v as JSON number text with 6 significant digits ("0.0123457", "1.5e-07"); non-finite: "null".
 std::string short_json(double v);
 

@@ -1,5 +1,6 @@
 #include "view/view_server.hpp"
 
+#include "view/live_observer.hpp"
 #include "view/served_folder.hpp"
 #include "view/view_page.hpp"
 
@@ -41,14 +42,24 @@ void serve_live(const std::shared_ptr<LiveFeed>& live, httplib::Response& res) {
   auto cursor = std::make_shared<Cursor>();
   res.set_chunked_content_provider("text/event-stream", [live, cursor](std::size_t, httplib::DataSink& sink) {
     if (cursor->ended) return false;
-    const LiveFeed::Batch b = live->read(cursor->next, std::chrono::milliseconds(400));
+    // At most 20 writes a second, each with every sample made since the last ("samples": a JSON
+    // array): the run's thread only appends, and the page handles few large events.
+    if (cursor->scene_sent) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const LiveFeed::Batch b = live->read(cursor->next, std::chrono::milliseconds(100));
     std::string out;
     if (!cursor->scene_sent && !b.scene.empty()) {
       out += "event: scene\ndata: " + b.scene + "\n\n";
       cursor->scene_sent = true;
     }
     if (cursor->scene_sent) {
-      for (const auto& s : b.samples) out += "event: sample\ndata: " + s + "\n\n";
+      if (!b.samples.empty()) {
+        out += "event: samples\ndata: [";
+        for (std::size_t i = 0; i < b.samples.size(); ++i) {
+          if (i) out += ',';
+          append_live_sample_json(out, b.samples[i]);
+        }
+        out += "]\n\n";
+      }
       cursor->next += b.samples.size();
       if (b.finished && cursor->next >= live->size()) {
         out += "event: end\ndata: {}\n\n";

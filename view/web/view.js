@@ -652,19 +652,20 @@
       run.plots = livePlots(run);
       showRuns({ runs: [run] });
     });
-    es.addEventListener('sample', (e) => {
+    es.addEventListener('samples', (e) => {
       if (!run) return;
-      const s = JSON.parse(e.data);
-      appendSample(run, s);
+      const batch = JSON.parse(e.data);
+      if (!batch.length) return;
+      for (const s of batch) appendSample(run, s);
+      const last = batch[batch.length - 1];
       const wasAtEnd = state.follow;
-      state.t1 = s.t;
+      state.t1 = last.t;
       state.t0 = run.traj.t[0];
-      if (wasAtEnd && !state.playing) state.t = s.t;
-      api.liveSamples = (api.liveSamples || 0) + 1;
+      if (wasAtEnd && !state.playing) state.t = last.t;
+      api.liveSamples = (api.liveSamples || 0) + batch.length;
       if (!api.liveLog) api.liveLog = [];
-      const now = performance.now();
-      if (!api.liveLog.length || now - api.liveLog[api.liveLog.length - 1].wall > 50) api.liveLog.push({ wall: now, t1: s.t, t: state.t });
-      if (!pendingPlots) { pendingPlots = true; setTimeout(() => { pendingPlots = false; refreshLivePlots(run); }, 250); }
+      api.liveLog.push({ wall: performance.now(), t1: last.t, t: state.t });
+      if (!pendingPlots) { pendingPlots = true; setTimeout(() => { pendingPlots = false; refreshLivePlots(run); }, 1000); }
       requestDraw();
     });
     es.addEventListener('end', async () => {
