@@ -117,7 +117,8 @@ TEST_CASE("layer order: every #include of the sources follows CMakeLists.txt", "
   const fs::path root(HYBRIDNAV_SOURCE_DIR);
   const std::vector<std::string> order = layer_order(read_text(root / "CMakeLists.txt"));
   // The order the design names; a new layer must be placed in CMakeLists.txt deliberately.
-  const std::vector<std::string> expected{"common", "controller", "worlds", "robots", "render", "engine", "pictures", "cli", "python"};
+  const std::vector<std::string> expected{"common", "controller", "worlds", "robots", "render",
+                                          "engine", "pictures",   "view",   "cli",    "python"};
   REQUIRE(order == expected);
   const auto files = project_sources(root, order);
   REQUIRE(files.size() > 100);
