@@ -67,7 +67,8 @@ set(HYBRIDNAV_LAYER_GRAPH
   "engine: common controller worlds robots"
   "engine/campaigns: common controller worlds robots engine"
   "pictures: common controller worlds render engine engine/campaigns"
-  "cli: common controller worlds render engine engine/campaigns pictures"
+  "view: common controller worlds render engine engine/campaigns pictures"
+  "cli: common controller worlds render engine engine/campaigns pictures view"
   "python: common controller worlds render engine pictures"
 )
 add_subdirectory(common)
@@ -77,6 +78,7 @@ add_subdirectory(robots)
 add_subdirectory(render)
 add_subdirectory(engine)
 add_subdirectory(pictures)
+add_subdirectory(view)
 add_subdirectory(cli)
 if(HYBRIDNAV_BUILD_PYTHON)
   add_subdirectory(python)

@@ -78,4 +78,7 @@ CommandRunner add_export_command(CLI::App& app);
 /// Registers `import robotarium DATA.npy --scenario SCENARIO --out RUN` on app.
 CommandRunner add_import_command(CLI::App& app);
 
+/// Registers `view RUN... | CAMPAIGN [--html FILE] [--host H] [--port P]` on app.
+CommandRunner add_view_command(CLI::App& app);
+
 }  // namespace hybridnav::cli

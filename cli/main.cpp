@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(add_merge_command(app));
   add(add_export_command(app));
   add(add_import_command(app));
+  add(add_view_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -186,7 +186,7 @@ TEST_CASE("layer graph: every #include of the sources has an arrow in CMakeLists
   const LayerGraph graph = declared_graph(cmake);
   const std::vector<std::string> order = build_order(cmake);
   // The layers the design names; a new layer must be declared deliberately.
-  const std::vector<std::string> expected{"common", "controller", "worlds", "robots", "render", "engine", "pictures", "cli", "python"};
+  const std::vector<std::string> expected{"common", "controller", "worlds", "robots", "render", "engine", "pictures", "view", "cli", "python"};
   REQUIRE(order == expected);
   const auto problems = graph_problems(graph, order);
   for (const auto& p : problems) UNSCOPED_INFO(p);
