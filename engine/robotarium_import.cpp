@@ -196,7 +196,7 @@ RunResult import_robotarium(const worlds::Scenario& s, const ControllerSetup& se
                 .add(cmd.unicycle[i].omega_radps);
             traj.end_row();
           }
-          series.write_row({t, metrics.last_V(), &cmd.field, state.k, &cmd}, metrics, x);
+          series.write_row({t, metrics.last_V(), &cmd.field, state.k, &cmd, {}}, metrics, x);
         }
         sim_time = t;
       }
