@@ -139,10 +139,7 @@ RunResult import_robotarium(const worlds::Scenario& s, const ControllerSetup& se
 
   const bool files = !settings.out_dir.empty();
   const auto file = [&](const char* name) { return files ? settings.out_dir / name : fs::path(); };
-  if (files) {
-    prepare_run_directory(settings.out_dir, settings.force);
-    write_file_atomically(settings.out_dir / "scenario.yaml", emit_scenario(s));
-  }
+  begin_run_folder(settings.out_dir, settings.force, s);
   RunResult result;
   std::vector<RunEvent>& events = result.events;
   events = initial_run_events(s, setup);

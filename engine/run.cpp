@@ -53,10 +53,7 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
   namespace fs = std::filesystem;
   const bool files = !settings.out_dir.empty();
   const auto file = [&](const char* name) { return files ? settings.out_dir / name : fs::path(); };
-  if (files) {
-    prepare_run_directory(settings.out_dir, settings.force);
-    write_file_atomically(settings.out_dir / "scenario.yaml", emit_scenario(s));
-  }
+  begin_run_folder(settings.out_dir, settings.force, s);
 
   RunResult result;
   std::vector<RunEvent>& events = result.events;

@@ -1,8 +1,18 @@
 #include "engine/run_record.hpp"
 
+#include "common/file_output.hpp"
+#include "engine/run_folder.hpp"
+#include "worlds/scenario_emitter.hpp"
+
 #include <algorithm>
 
 namespace hybridnav::engine {
+
+void begin_run_folder(const std::filesystem::path& out_dir, bool force, const worlds::Scenario& s) {
+  if (out_dir.empty()) return;
+  prepare_run_directory(out_dir, force);
+  common::write_file_atomically(out_dir / "scenario.yaml", worlds::emit_scenario(s));
+}
 
 std::vector<RunEvent> initial_run_events(const worlds::Scenario& s, const ControllerSetup& setup) {
   std::vector<RunEvent> events;

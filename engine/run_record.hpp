@@ -8,10 +8,15 @@
 #include "engine/run_summary.hpp"
 #include "worlds/scenario.hpp"
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace hybridnav::engine {
+
+/// Opens a run's folder (when out_dir is not empty): prepares it (force: replace a run there) and
+/// writes scenario.yaml, the scenario as resolved.
+void begin_run_folder(const std::filesystem::path& out_dir, bool force, const worlds::Scenario& scenario);
 
 /// The events a run starts with: its controller, the scenario's and the feasibility warnings.
 std::vector<RunEvent> initial_run_events(const worlds::Scenario& scenario, const ControllerSetup& setup);
