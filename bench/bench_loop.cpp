@@ -65,12 +65,12 @@ worlds::Scenario scenario_for(int n, double duration_s, bool fast) {
 // at N = 100 (about 4 s a run).
 double duration_for(int n) { return n <= 4 ? 30.0 : 6.0; }
 
-void BM_PhysicsLoop(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const double duration = duration_for(n);
-  const worlds::Scenario s = scenario_for(n, duration, state.range(1) != 0);
+// Runs s in physics mode once per iteration into a scratch folder named after tag, and reports the
+// robots and the real-time factor (simulated duration_s per iteration).
+void measure_physics_runs(benchmark::State& state, const worlds::Scenario& s, int n, double duration_s,
+                          const std::string& tag) {
   const engine::ControllerSetup setup = engine::build_controller(s);
-  const auto out = std::filesystem::temp_directory_path() / ("hybridnav-bench-loop-" + std::to_string(n));
+  const auto out = std::filesystem::temp_directory_path() / ("hybridnav-bench-" + tag + "-" + std::to_string(n));
   engine::RunSettings settings;
   settings.out_dir = out;
   settings.force = true;
@@ -79,8 +79,15 @@ void BM_PhysicsLoop(benchmark::State& state) {
     if (!r.ok) state.SkipWithError(r.error.c_str());
   }
   state.counters["robots"] = n;
-  state.counters["real_time_factor"] = benchmark::Counter(duration, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["real_time_factor"] = benchmark::Counter(duration_s, benchmark::Counter::kIsIterationInvariantRate);
   std::filesystem::remove_all(out);
+}
+
+void BM_PhysicsLoop(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double duration = duration_for(n);
+  const worlds::Scenario s = scenario_for(n, duration, state.range(1) != 0);
+  measure_physics_runs(state, s, n, duration, "loop");
 }
 
 // The estimation layer's cost: the same scenario (fast profile, 10 mm pose noise, 5 % calibration
@@ -96,18 +103,7 @@ void BM_PhysicsLoopEstimation(benchmark::State& state) {
     s.estimation.pose_filter = worlds::EstimationSpec::PoseFilter::Kalman;
     s.estimation.wheel_calibration = worlds::EstimationSpec::WheelCalibration::Online;
   }
-  const engine::ControllerSetup setup = engine::build_controller(s);
-  const auto out = std::filesystem::temp_directory_path() / ("hybridnav-bench-estimation-" + std::to_string(n));
-  engine::RunSettings settings;
-  settings.out_dir = out;
-  settings.force = true;
-  for (auto _ : state) {
-    const engine::RunResult r = engine::run_scenario(s, setup, engine::RunMode::Physics, settings);
-    if (!r.ok) state.SkipWithError(r.error.c_str());
-  }
-  state.counters["robots"] = n;
-  state.counters["real_time_factor"] = benchmark::Counter(duration, benchmark::Counter::kIsIterationInvariantRate);
-  std::filesystem::remove_all(out);
+  measure_physics_runs(state, s, n, duration, "estimation");
 }
 
 struct Recording {
