@@ -45,13 +45,32 @@ struct RenderOptions {
   std::vector<std::string> compare;
 };
 
-// Panels side by side, left to right, on one canvas (all of the same size).
-render::Image side_by_side(const std::vector<render::Image>& panels) {
+// Columns of the --compare grid for n panels: side by side up to two, then a near-square grid
+// (3 and 4 in 2 x 2, 5 to 9 in 3 columns, ...), so that the picture grows in both directions.
+int compare_columns(std::size_t n) {
+  if (n <= 2) return static_cast<int>(n);
+  int columns = 1;
+  while (static_cast<std::size_t>(columns) * static_cast<std::size_t>(columns) < n) ++columns;
+  return columns;
+}
+
+// The --compare picture's size (px) for n panels of panel size.
+render::ImageSize compare_grid_size(render::ImageSize panel, std::size_t n) {
+  const int columns = compare_columns(n);
+  const int rows = static_cast<int>((n + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
+  return {panel.width * columns, panel.height * rows};
+}
+
+// Panels in reading order on a grid (all of the same size), white where the last row is short.
+render::Image panel_grid(const std::vector<render::Image>& panels) {
   const int w = panels.front().width, h = panels.front().height;
-  render::Image out = render::Image::filled({w * static_cast<int>(panels.size()), h}, 255, 255, 255);
+  const int columns = compare_columns(panels.size());
+  render::Image out = render::Image::filled(compare_grid_size({w, h}, panels.size()), 255, 255, 255);
   for (std::size_t k = 0; k < panels.size(); ++k) {
+    const int x0 = static_cast<int>(k % static_cast<std::size_t>(columns)) * w;
+    const int y0 = static_cast<int>(k / static_cast<std::size_t>(columns)) * h;
     for (int y = 0; y < h; ++y) {
-      std::copy(panels[k].pixel(0, y), panels[k].pixel(0, y) + 4 * w, out.pixel(static_cast<int>(k) * w, y));
+      std::copy(panels[k].pixel(0, y), panels[k].pixel(0, y) + 4 * w, out.pixel(x0, y0 + y));
     }
   }
   return out;
@@ -163,7 +182,8 @@ CommandRunner add_render_command(CLI::App& app) {
   cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
   cmd->add_option("--compare", opts->compare,
                   "further runs (e.g. the same scenario with other controllers): their overviews beside RUN_DIR's, one "
-                  "panel each, captioned with the controller (OUT/overview_compare.png)")
+                  "panel each, captioned with the controller, side by side for two runs and on a near-square grid for "
+                  "more (OUT/overview_compare.png)")
       ->expected(1, CLI::detail::expected_max_vector_size)
       ->type_name("DIR");
 
@@ -225,6 +245,16 @@ CommandRunner add_render_command(CLI::App& app) {
       if (opts->size.empty()) {
         size = {log.scenario.snapshots.width_px, log.scenario.snapshots.height_px};
         check_drawable(size);
+      }
+      if (!opts->compare.empty()) {
+        const render::ImageSize grid = compare_grid_size(size, opts->compare.size() + 1);
+        if (!common::frame_size_fits(grid.width, grid.height)) {
+          throw pictures::PictureInputError("--compare with " + std::to_string(opts->compare.size() + 1) + " runs makes a " +
+                                            std::to_string(grid.width) + "x" + std::to_string(grid.height) +
+                                            " px picture, beyond " + std::to_string(kMaxDrawablePixels / 1'000'000) +
+                                            " million px or " + std::to_string(common::kMaxImageSidePx) +
+                                            " px a side: give a smaller --size");
+        }
       }
       bool overview = opts->overview;
       if (!opts->at.empty()) {
@@ -298,7 +328,7 @@ CommandRunner add_render_command(CLI::App& app) {
         std::vector<render::Image> panels{renderer->render(pictures->overview())};
         for (const auto& c : compared) panels.push_back(renderer->render(c->overview()));
         const auto path = out / "overview_compare.png";
-        render::write_png(path.string(), side_by_side(panels));
+        render::write_png(path.string(), panel_grid(panels));
         if (!opts->quiet) std::cout << "wrote " << path.string() << "\n";
         // The runs drawn over each other, and their comparison table (engine/run_comparison.hpp).
         // Only runs of RUN_DIR's robots (the same scenario) are drawn over it and tabulated.

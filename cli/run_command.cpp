@@ -1,5 +1,6 @@
 #include "cli/commands.hpp"
 #include "common/file_output.hpp"
+#include "common/number_text.hpp"
 #include "engine/kinematic_loop.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run.hpp"
@@ -154,13 +155,14 @@ CommandRunner add_run_command(CLI::App& app) {
     if (!opts->quiet) {
       const auto& j = r.summary;
       std::cerr << "hybridnav run: " << (r.ok ? "done" : "FAILED: " + r.error) << "\n"
-                << "  " << engine::to_string(j.mode) << ", " << j.sim_time_s << " s simulated in " << j.wall_time_s
-                << " s: real-time factor " << j.real_time_factor << "\n  jumps " << j.jump_count << ", collisions "
+                << "  " << engine::to_string(j.mode) << ", " << common::significant_text(j.sim_time_s, 6)
+                << " s simulated in " << common::significant_text(j.wall_time_s, 3) << " s: real-time factor "
+                << common::significant_text(j.real_time_factor, 3) << "\n  jumps " << j.jump_count << ", collisions "
                 << (j.collisions ? std::to_string(*j.collisions) : "null") << ", final V "
-                << (j.final_V ? nlohmann::json(*j.final_V).dump() : "null") << ", farthest from target "
-                << (j.final_target_distance_m ? engine::format_number(*j.final_target_distance_m) + " m" : std::string("null")) << ", converged "
-                << (j.converged ? "true" : "false")
-                << (j.convergence_tolerance_m ? " (tolerance " + engine::format_number(*j.convergence_tolerance_m) + " m)" : std::string())
+                << (j.final_V ? common::significant_text(*j.final_V, 3) : "null") << ", farthest from target "
+                << (j.final_target_distance_m ? common::distance_text(*j.final_target_distance_m) : std::string("null"))
+                << ", converged " << (j.converged ? "true" : "false")
+                << (j.convergence_tolerance_m ? " (tolerance " + common::distance_text(*j.convergence_tolerance_m) + ")" : std::string())
                 << "\n";
       if (mode == engine::RunMode::Kinematic && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
           !engine::kinematic_loop_is_sampled(s, setup)) {

@@ -25,6 +25,11 @@ std::string significant_text(double v, int digits) {
   return buf;
 }
 
+std::string distance_text(double metres) {
+  if (std::fabs(metres) < 1.0) return significant_text(1000.0 * metres, 3) + " mm";
+  return significant_text(metres, 3) + " m";
+}
+
 std::string fixed_text(double v, int decimals) {
   char buf[352];  // DBL_MAX with 17 decimals fits
   std::snprintf(buf, sizeof buf, "%.*f", std::clamp(decimals, 0, 17), v);

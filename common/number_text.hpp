@@ -13,6 +13,10 @@ std::string shortest_text(double v);
 /// v with at most `digits` significant digits, as printf's %g ("0.000123", "1.23e+06"); digits >= 1.
 std::string significant_text(double v, int digits);
 
+/// A length for a person to read, with three significant digits: millimetres below a metre
+/// ("11.5 mm", "0.25 mm"), metres above ("1.41 m").
+std::string distance_text(double metres);
+
 /// e^log_value as shortest_text, or as "e^<log_value>" where e^log_value is outside a double's
 /// range (|log_value| >= 700: a product barrier's b at 50 robots is e^2284).
 std::string exp_text(double log_value);

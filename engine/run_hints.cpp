@@ -2,6 +2,8 @@
 
 #include "engine/run_output.hpp"
 
+#include "common/number_text.hpp"
+
 #include <cmath>
 
 namespace hybridnav::engine {
@@ -51,19 +53,22 @@ std::optional<RunHint> next_step_hint(const worlds::Scenario& s, const Controlle
   } else if (!r.ok) {
     h.text = r.error;
   } else {
-    h.text = "the run ended with a robot " + format_number(*j.final_target_distance_m) +
-             " m from its target set (timing.convergence_tolerance_m " +
-             format_number(j.convergence_tolerance_m.value_or(s.timing.convergence_tolerance_m)) + " m)";
+    h.text = "the run ended with a robot " + common::distance_text(*j.final_target_distance_m) +
+             " from its target set (timing.convergence_tolerance_m is " +
+             common::distance_text(j.convergence_tolerance_m.value_or(s.timing.convergence_tolerance_m)) + ")";
   }
   const bool continuous_point = mode_name == "kinematic" && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
                                 (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive ||
                                  s.kinematic.integrator == worlds::KinematicSpec::Integrator::FixedStep);
-  const std::string setting = first_setting(s, setup, stall != nullptr);
+  // A run that ran cleanly and only ended short of the tolerance gets the longer run first; the
+  // settings are for runs the controller had trouble with.
+  const bool ended_short = r.ok && !hint && !stall;
+  const std::string setting = ended_short ? "" : first_setting(s, setup, stall != nullptr);
   if (!setting.empty()) {
     h.command = run + " --set " + setting;
   } else if (!r.ok && continuous_point && r.error.find("step size underflow") != std::string::npos) {
     h.command = run + " --set kinematic.integrator=sampled";
-  } else if (r.ok && !hint && !stall) {
+  } else if (ended_short) {
     h.command = run + " --set timing.duration_s=" + format_number(2 * s.timing.duration_s);
   } else {
     h.command = "hybridnav design " + quoted(scenario_path) + " --suggest";

@@ -178,13 +178,56 @@ void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c, double k
   }
 }
 
-// The band below the arena: caption and scale bar on the first row, the legend below.
+// Where the band's first rows put the scale bar and the note (rows counted from 0, the caption's).
+struct BandHead {
+  int bar_row{-1};   ///< row of the scale bar, right-aligned; -1: none
+  int note_row{-1};  ///< row of the note; -1: none
+  bool note_centred{false};  ///< the note sits between the caption and the scale bar on row 0
+  int rows{1};       ///< rows before the legend
+};
+
+std::string scale_bar_label(double length_m) {
+  char label[32];
+  std::snprintf(label, sizeof label, "%g m", length_m);
+  return label;
+}
+
+// The caption first; the scale bar on its row when both fit, else on the note's row or its own,
+// so that nothing is drawn over the caption however small the image.
+BandHead band_head(Canvas& canvas, const Frame& frame, const FrameStyle& style, double room_px, double bar_len_px) {
+  constexpr double gap = 24.0;
+  BandHead head;
+  const double caption_w = frame.caption.empty() ? 0.0
+                               : canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px;
+  const double bar_w = frame.scale_bar_m > 0.0
+                           ? bar_len_px + 8.0 + canvas.measure_text(scale_bar_label(frame.scale_bar_m), style.legend_size_px).width_px
+                           : 0.0;
+  const double note_w = frame.note.empty() ? 0.0 : canvas.measure_text(frame.note, style.legend_size_px * 0.9).width_px;
+  if (frame.scale_bar_m > 0.0 && caption_w + gap + bar_w <= room_px) head.bar_row = 0;
+  if (!frame.note.empty()) {
+    if (head.bar_row == 0 && caption_w + 2.0 * gap + note_w + bar_w <= room_px) {
+      head.note_row = 0;
+      head.note_centred = true;
+    } else {
+      head.note_row = 1;
+    }
+  }
+  if (frame.scale_bar_m > 0.0 && head.bar_row < 0) {
+    head.bar_row = head.note_row == 1 && note_w + gap + bar_w <= room_px ? 1 : (head.note_row == 1 ? 2 : 1);
+  }
+  head.rows = 1 + std::max({0, head.bar_row, head.note_row});
+  return head;
+}
+
+// The band below the arena: caption and (room permitting) scale bar on the first row, the legend below.
 void draw_band(Canvas& canvas, const Frame& frame, const ViewTransform& view, const FrameStyle& style) {
   const PixelRect arena = view.arena_rect();
   const double left = std::max(band_pad_px, arena.left);
   const double right = std::min(static_cast<double>(view.image_size().width) - band_pad_px, arena.right);
   const double row = band_row_px(style);
-  double y = arena.bottom + 0.5 * style.border_width_px + band_pad_px + 0.5 * row;
+  const double y0 = arena.bottom + 0.5 * style.border_width_px + band_pad_px + 0.5 * row;
+  const double bar_len = frame.scale_bar_m > 0.0 ? view.to_pixels(frame.scale_bar_m) : 0.0;
+  const BandHead head = band_head(canvas, frame, style, right - left, bar_len);
   TextStyle text;
   text.color = style.caption_color;
   text.anchor = TextAnchor::Left;
@@ -192,19 +235,18 @@ void draw_band(Canvas& canvas, const Frame& frame, const ViewTransform& view, co
   if (!frame.caption.empty()) {
     text.size_px = style.caption_size_px * 0.8;
     text.weight = FontWeight::Bold;
-    caption_right = canvas.draw_text({left, y}, frame.caption, text).right;
+    caption_right = canvas.draw_text({left, y0}, frame.caption, text).right;
   }
   double bar_left = right;
-  if (frame.scale_bar_m > 0.0) {
-    const double len = view.to_pixels(frame.scale_bar_m);
-    char label[32];
-    std::snprintf(label, sizeof label, "%g m", frame.scale_bar_m);
+  if (head.bar_row >= 0) {
+    const double y = y0 + head.bar_row * row;
+    const std::string label = scale_bar_label(frame.scale_bar_m);
     text.size_px = style.legend_size_px;
     text.weight = FontWeight::Regular;
     const double label_w = canvas.measure_text(label, style.legend_size_px).width_px;
     const double x1 = std::round(right - label_w - 8.0);
-    const double x0 = std::round(x1 - len);
-    bar_left = x0;
+    const double x0 = std::round(x1 - bar_len);
+    if (head.bar_row == 0) bar_left = x0;
     const double k = legend_k(style);
     const double t = std::round(2.0 * k);
     canvas.fill_rect({x0, y - t, x1, y + t}, colors::black);
@@ -212,20 +254,19 @@ void draw_band(Canvas& canvas, const Frame& frame, const ViewTransform& view, co
     canvas.fill_rect({x1 - t, y - 3.0 * t, x1, y + 3.0 * t}, colors::black);
     canvas.draw_text({x1 + 6.0, y}, label, text);
   }
-  if (!frame.note.empty()) {
+  if (head.note_row >= 0) {
     text.size_px = style.legend_size_px * 0.9;
     text.weight = FontWeight::Regular;
     text.color = Color::rgb8(90, 90, 90);
     const double w = canvas.measure_text(frame.note, text.size_px).width_px;
-    // Between the caption and the scale bar when it fits, else on a row of its own below.
-    if (caption_right + 24.0 + w < bar_left - 24.0) {
-      canvas.draw_text({0.5 * (caption_right + bar_left) - 0.5 * w, y}, frame.note, text);
+    if (head.note_centred) {
+      canvas.draw_text({0.5 * (caption_right + bar_left) - 0.5 * w, y0}, frame.note, text);
     } else {
-      y += row;
-      canvas.draw_text({left, y}, frame.note, text);
+      canvas.draw_text({left, y0 + head.note_row * row}, frame.note, text);
     }
     text.color = style.caption_color;
   }
+  double y = y0 + (head.rows - 1) * row;
   const std::vector<std::size_t> rows = legend_rows(canvas, frame, style, right - left);
   text.size_px = style.legend_size_px;
   text.weight = FontWeight::Regular;
@@ -258,14 +299,9 @@ double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& styl
     const double room_y = static_cast<double>(height) - 2.0 * margin - band;
     const double arena_w = std::max(1.0, std::min(room_x, room_y * aspect));
     const double room = std::min(static_cast<double>(width) - 2.0 * band_pad_px, arena_w);
-    double rows = 1.0 + static_cast<double>(legend_rows(canvas, frame, style, room).size());
-    if (!frame.note.empty()) {
-      const double w = canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px +
-                       canvas.measure_text(frame.note, style.legend_size_px * 0.9).width_px +
-                       (frame.scale_bar_m > 0.0 ? arena_w / std::max(frame.view.width_m(), 1e-9) * frame.scale_bar_m + 60.0 : 0.0) +
-                       48.0;
-      if (w > room) rows += 1.0;  // the note's own row
-    }
+    const double bar_len = frame.scale_bar_m > 0.0 ? arena_w / std::max(frame.view.width_m(), 1e-9) * frame.scale_bar_m : 0.0;
+    const double rows = static_cast<double>(band_head(canvas, frame, style, room, bar_len).rows) +
+                        static_cast<double>(legend_rows(canvas, frame, style, room).size());
     const double next = std::ceil(rows * band_row_px(style) + band_pad_px + 0.5 * style.border_width_px);
     if (next <= band) break;
     band = next;
@@ -413,8 +449,8 @@ ViewTransform FrameRenderer::view_transform(const WorldBounds& view) const {
 
 const Frame& FrameRenderer::fitted(const Frame& frame) {
   // Small images: the legend entries go first, then the whole band (caption back in the corner),
-  // so that the arena keeps at least 60 % of the height.
-  const double limit = 0.4 * static_cast<double>(size_.height);
+  // so that the band keeps to a fifth of the height.
+  const double limit = 0.2 * static_cast<double>(size_.height);
   if (legend_band_px(painter_->canvas(), frame, style_, size_.width, size_.height) <= limit) return frame;
   fitted_ = frame;
   fitted_.legend.clear();

@@ -237,6 +237,29 @@ TEST_CASE("render command: --compare puts the controllers' overviews side by sid
     }
   }
   CHECK(differing > 100);
+  // Three runs wrap onto a 2 x 2 grid instead of growing to three panels' width.
+  const fs::path out3 = test_root() / "compare3";
+  const CliOutcome r3 = run_hybridnav("render " + q(first) + " --compare " + q(orca) + " " + q(first) + " --size 400x250 --out " +
+                                      q(out3) + " --quiet");
+  INFO(r3.output);
+  REQUIRE(r3.status == 0);
+  const r::Image three = r::read_png((out3 / "overview_compare.png").string());
+  CHECK(three.width == 800);
+  CHECK(three.height == 500);
+  std::size_t third_equal_first = 0, empty_cell_white = 0;
+  for (int y = 0; y < 250; ++y) {
+    for (int x = 0; x < 400; ++x) {
+      third_equal_first += std::equal(three.pixel(x, y), three.pixel(x, y) + 4, three.pixel(x, y + 250)) ? 1 : 0;
+      const unsigned char* p = three.pixel(x + 400, y + 250);
+      empty_cell_white += p[0] == 255 && p[1] == 255 && p[2] == 255 ? 1 : 0;
+    }
+  }
+  CHECK(third_equal_first == 400u * 250u);  // the same run, drawn again below the first
+  CHECK(empty_cell_white == 400u * 250u);
+  const CliOutcome huge = run_hybridnav("render " + q(first) + " --compare " + q(orca) + " " + q(orca) + " " + q(orca) +
+                                        " --size 8000x5000 --out " + q(test_root() / "compare-huge") + " --quiet");
+  CHECK(huge.status == 2);
+  CHECK_THAT(huge.output, Catch::Contains("--compare with 4 runs makes a 16000x10000 px picture"));
   const CliOutcome missing = run_hybridnav("render " + q(real_run()) + " --compare " + q(test_root() / "nope") + " --quiet");
   CHECK(missing.status == 2);
 }

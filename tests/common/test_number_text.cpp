@@ -53,3 +53,12 @@ TEST_CASE("the file forms: a YAML float and a run file's number", "[number_text]
   CHECK_THROWS_WITH(run_file_number(std::nan("")), Catch::Contains("non-finite"));
   CHECK_THROWS(run_file_number(-std::numeric_limits<double>::infinity()));
 }
+
+TEST_CASE("distance_text gives millimetres below a metre and metres above, three digits", "[number_text]") {
+  CHECK(distance_text(0.011461106250432406) == "11.5 mm");
+  CHECK(distance_text(0.005) == "5 mm");
+  CHECK(distance_text(0.00025) == "0.25 mm");
+  CHECK(distance_text(0.0) == "0 mm");
+  CHECK(distance_text(1.41421356) == "1.41 m");
+  CHECK(distance_text(-0.0123) == "-12.3 mm");
+}

@@ -453,3 +453,39 @@ TEST_CASE("the legend band sits below the arena with a scale bar of the right le
   const Image again = renderer.render(frame);
   CHECK(again.rgba == image.rgba);
 }
+
+TEST_CASE("at 640x400 the scale bar leaves the caption clear and the band keeps to a fifth of the height",
+          "[render][frame][legend]") {
+  FrameRenderer renderer({640, 400});
+  Frame frame = frame_with_robot({0.0, 0.0}, 0.0);
+  frame.caption = "experiment3 \u00b7 hybrid \u00b7 t = 0.0 .. 20.031 s";
+  frame.scale_bar_m = 0.5;
+  frame.note = "arena x -1.6 .. 1.6 m, y -1 .. 1 m";
+  for (const char* text : {"path", "goal", "link"}) {
+    frame.legend.push_back(LegendItem{LegendItem::Symbol::Line, text});
+  }
+  const Image image = renderer.render(frame);
+  const PixelRect a = renderer.view_transform(frame).arena_rect();
+  CHECK(image.height - a.bottom <= 0.2 * image.height + FrameStyle{}.margin_px);
+  // The scale bar: the longest dark horizontal run below the arena.
+  int bar_y = -1, bar_x0 = 0, longest = 0;
+  for (int y = ipx(a.bottom) + 4; y < image.height; ++y) {
+    int run = 0;
+    for (int x = 0; x < image.width; ++x) {
+      run = pixel_dark(image, x, y, 60) ? run + 1 : 0;
+      if (run > longest) {
+        longest = run;
+        bar_y = y;
+        bar_x0 = x - run + 1;
+      }
+    }
+  }
+  REQUIRE(bar_y > 0);
+  CHECK(longest > 40);
+  // Nothing dark in the 12 px left of the bar over its height: the caption does not run under it.
+  int dark_beside = 0;
+  for (int y = bar_y - 7; y <= bar_y + 7; ++y) {
+    for (int x = bar_x0 - 12; x < bar_x0 - 1; ++x) dark_beside += pixel_dark(image, x, y, 60) ? 1 : 0;
+  }
+  CHECK(dark_beside == 0);
+}
