@@ -104,12 +104,9 @@ void BM_LocalBarrierGroupTick(benchmark::State& state) {
 
 std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const NavigationModel> m) {
   BaselineSettings b;
-  if (type == 1) return std::make_shared<const BarrierCertificateController>(m, b, BarrierCertificateSettings{});
+  if (type == 1) return std::make_shared<const BarrierCertificateController>(m, CommandScaling{}, b, BarrierCertificateSettings{});
   if (type == 2) {
-    OrcaControllerSettings o;
-    o.radii_m = m->radii_m;
-    o.lp.obstacle_margin_m = 0.0;
-    return std::make_shared<const OrcaController>(m, b, o);
+    return std::make_shared<const OrcaController>(m, CommandScaling{}, b, OrcaControllerSettings{}, 0.033);
   }
   return std::make_shared<const HybridController>(m, CommandScaling{});
 }

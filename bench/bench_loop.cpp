@@ -97,8 +97,8 @@ void BM_PhysicsLoopEstimation(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double duration = duration_for(n);
   worlds::Scenario s = scenario_for(n, duration, true);
-  s.noise.pose_sigma_m = 0.01;
-  s.noise.wheel_radius_sigma = s.noise.axle_length_sigma = 0.05;
+  s.noise.sensing.pose_sigma_m = 0.01;
+  s.noise.calibration.wheel_radius_sigma = s.noise.calibration.axle_length_sigma = 0.05;
   if (state.range(1) != 0) {
     s.estimation.pose_filter = worlds::EstimationSpec::PoseFilter::Kalman;
     s.estimation.wheel_calibration = worlds::EstimationSpec::WheelCalibration::Online;

@@ -29,10 +29,11 @@ BaselineScratch::BaselineScratch(const NavigationModel& m)
 namespace {
 
 // The nominal of docs/baselines.md into scratch.u_nominal; the field (k(0)) into command.field.
-void nominal_velocity(const NavigationModel& m, const BaselineSettings& b, std::span<const double> k0,
-                      const ControllerObservation& obs, BaselineScratch& ws, ControllerCommand& cmd) {
+void nominal_velocity(const NavigationModel& m, const CommandScaling& scaling, const BaselineSettings& b,
+                      std::span<const double> k0, const ControllerObservation& obs, BaselineScratch& ws,
+                      ControllerCommand& cmd) {
   cmd.field = evaluate_field(m, obs.positions, k0, ws.field);
-  scale_velocities(m, b.scaling, std::log(b.task_gain), ws.field.h, obs.headings, cmd);
+  scale_velocities(m, scaling, std::log(b.task_gain), ws.field.h, obs.headings, cmd);
   std::copy(cmd.u.begin(), cmd.u.end(), ws.u_nominal.begin());
 }
 
@@ -55,10 +56,10 @@ void obstacle_data(const NavigationModel& m, std::span<const double> x, Baseline
 
 // The safe velocity u to (v, w), scaled uniformly down to s vmax_i, s wmax_i; cmd.u is then the
 // velocity of P those (v, w) give.
-void map_to_unicycle(const NavigationModel& m, const BaselineSettings& b, std::span<const double> u,
-                     std::span<const double> headings, ControllerCommand& cmd) {
+void map_to_unicycle(const NavigationModel& m, const CommandScaling& scaling, const BaselineSettings& b,
+                     std::span<const double> u, std::span<const double> headings, ControllerCommand& cmd) {
   if (b.mapping == UnicycleMapping::FeedbackLinearization) {
-    CommandScaling slow = b.scaling;
+    CommandScaling slow = scaling;
     slow.speed_up = false;
     scale_velocities(m, slow, 0.0, u, headings, cmd);
     return;
@@ -68,8 +69,8 @@ void map_to_unicycle(const NavigationModel& m, const BaselineSettings& b, std::s
     UnicycleCommand& uc = cmd.unicycle[i];
     uc = robotarium_si_to_uni(u[2 * i], u[2 * i + 1], headings[i], b.si_to_uni_gain, b.si_to_uni_angular_limit_rad_s);
     const UnicycleLimits& lim = m.unicycle[i];
-    if (uc.v_mps != 0.0) g = std::min(g, b.scaling.fraction * lim.v_max_mps / std::abs(uc.v_mps));
-    if (uc.omega_radps != 0.0) g = std::min(g, b.scaling.fraction * lim.omega_max_radps / std::abs(uc.omega_radps));
+    if (uc.v_mps != 0.0) g = std::min(g, scaling.fraction * lim.v_max_mps / std::abs(uc.v_mps));
+    if (uc.omega_radps != 0.0) g = std::min(g, scaling.fraction * lim.omega_max_radps / std::abs(uc.omega_radps));
   }
   double max_speed = 0.0;
   for (std::size_t i = 0; i < m.n_agents; ++i) {
@@ -202,7 +203,7 @@ void BarrierCertificateController::step(const ControllerState&, const Controller
     cmd.stalled = is_stalled(m, cmd.field, k0_, cmd.max_speed_mps);
     return;
   }
-  nominal_velocity(m, baseline_, k0_, obs, ws, cmd);
+  nominal_velocity(m, scaling_, baseline_, k0_, obs, ws, cmd);
   obstacle_data(m, obs.positions, ws);
   const BarrierCertificateResult r =
       barrier_certificate(settings_, obs.positions, ws.u_nominal, ws.obstacle_values, ws.obstacle_gradients, ws.qp, ws.u_safe);
@@ -213,8 +214,16 @@ void BarrierCertificateController::step(const ControllerState&, const Controller
   }
   cmd.active_constraints = r.active_constraints;
   cmd.solver_iterations = static_cast<std::uint32_t>(r.iterations);
-  map_to_unicycle(m, baseline_, ws.u_safe, obs.headings, cmd);
+  map_to_unicycle(m, scaling_, baseline_, ws.u_safe, obs.headings, cmd);
   cmd.stalled = is_stalled(m, cmd.field, k0_, cmd.max_speed_mps);
+}
+
+OrcaController::OrcaController(std::shared_ptr<const NavigationModel> model, const CommandScaling& scaling,
+                               BaselineSettings baseline, OrcaControllerSettings settings, double period_s)
+    : BaselineController(std::move(model), scaling, baseline), settings_(std::move(settings)), period_s_(period_s) {
+  settings_.lp.obstacle_margin_m = 0.0;  // the model's obstacle boundaries are those of P already
+  radii_m_ = model_->radii_m;
+  if (settings_.radius_m) radii_m_.assign(radii_m_.size(), *settings_.radius_m);
 }
 
 ControllerState OrcaController::initial_state() const {
@@ -228,11 +237,11 @@ void OrcaController::step(const ControllerState& state, const ControllerObservat
   auto& ws = static_cast<BaselineScratch&>(scratch);
   const NavigationModel& m = *model_;
   reset_hybrid_fields(cmd);
-  nominal_velocity(m, baseline_, k0_, obs, ws, cmd);
+  nominal_velocity(m, scaling_, baseline_, k0_, obs, ws, cmd);
   obstacle_data(m, obs.positions, ws);
   auto solve = [&] {
-    return orca_velocities(settings_.lp, obs.positions, settings_.radii_m, state.velocity, ws.u_nominal,
-                           ws.obstacle_values, ws.obstacle_gradients, settings_.period_s, ws.orca, ws.u_safe);
+    return orca_velocities(settings_.lp, obs.positions, radii_m_, state.velocity, ws.u_nominal,
+                           ws.obstacle_values, ws.obstacle_gradients, period_s_, ws.orca, ws.u_safe);
   };
   OrcaResult r = solve();
   std::size_t bound = 0;
@@ -253,7 +262,7 @@ void OrcaController::step(const ControllerState& state, const ControllerObservat
   cmd.safety = r.infeasible_robots > 0 ? SafetyStatus::Fallback : SafetyStatus::Solved;
   cmd.fallback_robots = r.infeasible_robots;
   cmd.active_constraints = bound;
-  map_to_unicycle(m, baseline_, ws.u_safe, obs.headings, cmd);
+  map_to_unicycle(m, scaling_, baseline_, ws.u_safe, obs.headings, cmd);
   if (next.velocity.size() != m.n) next.velocity.assign(m.n, 0.0);
   std::copy(cmd.u.begin(), cmd.u.end(), next.velocity.begin());
   cmd.stalled = is_stalled(m, cmd.field, k0_, cmd.max_speed_mps);

@@ -21,6 +21,7 @@
 #include "controller/orca.hpp"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace hybridnav::controller {
@@ -31,25 +32,28 @@ enum class UnicycleMapping {
   SiToUni,                ///< Robotarium: robotarium_si_to_uni (v = k e.u, w = w_lim atan2(e_perp.u, e.u) / (pi/2))
 };
 
-/// What the baselines share: their nominal and their unicycle mapping.
+/// What the baselines share: their nominal and their unicycle mapping (the scenario's
+/// controller.task_gain, unicycle_map and si_to_uni keys). The command scaling F is the hybrid's,
+/// passed beside it.
 struct BaselineSettings {
   double task_gain{1.0};  ///< u_nom = F task_gain (f_b + g chi(0)) (1/s for point targets)
-  CommandScaling scaling;  ///< the hybrid's scaling of the nominal (the final one is slow-only)
   UnicycleMapping mapping{UnicycleMapping::FeedbackLinearization};
   double si_to_uni_gain{1.0};                               ///< k of si_to_uni
   double si_to_uni_angular_limit_rad_s{3.141592653589793};  ///< w_lim of si_to_uni (rad/s)
 };
 
-/// ORCA with the robots' radii and a keep-right rule (see OrcaController).
+/// ORCA with the robots' radii and a keep-right rule (see OrcaController): the scenario's
+/// controller.orca keys.
 struct OrcaControllerSettings {
+  /// The LP's horizons, neighbour distance and speed disc. Its obstacle_margin_m is not used: the
+  /// controller passes 0, the model's obstacle boundaries being those of the points P already.
   OrcaSettings lp;
-  std::vector<double> radii_m;  ///< each robot's radius (m)
+  std::optional<double> radius_m;  ///< every robot's radius (m); unset: its collision radius r_i
   /// A robot whose velocity ORCA had to change from the preferred one has its preferred velocity
   /// turned clockwise by this angle (rad), and the LPs are solved again: the "keep right"
   /// convention that breaks ORCA's deadlock in crossings (0: textbook ORCA, which deadlocks the
   /// 8-robot swap). Unconstrained robots keep their nominal exactly.
   double keep_right_rad{0.05};
-  double period_s{0.033};  ///< the control period: overlapping pairs are resolved within it (s)
 };
 
 /// Scratch of both baselines: the field, obstacle values and gradients, the solver buffers.
@@ -71,16 +75,19 @@ struct ArenaRectangle {
   double x_min_m{-1.6}, x_max_m{1.6}, y_min_m{-1.0}, y_max_m{1.0};
 };
 
-/// What both baselines share: the model, the nominal's settings, k(0) and the scratch.
+/// What both baselines share: the model, the nominal's settings and scaling, k(0) and the scratch.
 class BaselineController : public Controller {
  public:
-  BaselineController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline)
-      : model_(std::move(model)), baseline_(baseline), k0_(model_->initial_k()) {}
+  /// scaling: the hybrid's command scaling of the nominal (the final one is slow-only).
+  BaselineController(std::shared_ptr<const NavigationModel> model, const CommandScaling& scaling,
+                     BaselineSettings baseline)
+      : model_(std::move(model)), scaling_(scaling), baseline_(baseline), k0_(model_->initial_k()) {}
   const NavigationModel& model() const override { return *model_; }
   std::unique_ptr<ControllerScratch> make_scratch() const override;
 
  protected:
   std::shared_ptr<const NavigationModel> model_;
+  CommandScaling scaling_;
   BaselineSettings baseline_;
   std::vector<double> k0_;  ///< the nominal's chi(0), and the patrol test of is_stalled
 };
@@ -101,9 +108,10 @@ class BaselineController : public Controller {
 ///    radius r + 2 d (their velocities by (26) with lookahead d), back by (26)'s inverse, thresholded.
 class BarrierCertificateController final : public BaselineController {
  public:
-  BarrierCertificateController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
-                               BarrierCertificateSettings settings, ArenaRectangle arena = {})
-      : BaselineController(std::move(model), baseline), settings_(settings), arena_(arena) {}
+  BarrierCertificateController(std::shared_ptr<const NavigationModel> model, const CommandScaling& scaling,
+                               BaselineSettings baseline, BarrierCertificateSettings settings,
+                               ArenaRectangle arena = {})
+      : BaselineController(std::move(model), scaling, baseline), settings_(settings), arena_(arena) {}
   ControllerType type() const override { return ControllerType::BarrierCertificate; }
   ControllerState initial_state() const override { return {}; }
   void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
@@ -119,9 +127,9 @@ class BarrierCertificateController final : public BaselineController {
 /// commanded last tick, ORCA's "current velocities".
 class OrcaController final : public BaselineController {
  public:
-  OrcaController(std::shared_ptr<const NavigationModel> model, BaselineSettings baseline,
-                 OrcaControllerSettings settings)
-      : BaselineController(std::move(model), baseline), settings_(std::move(settings)) {}
+  /// period_s: the control period, within which overlapping pairs are resolved (s).
+  OrcaController(std::shared_ptr<const NavigationModel> model, const CommandScaling& scaling, BaselineSettings baseline,
+                 OrcaControllerSettings settings, double period_s);
   ControllerType type() const override { return ControllerType::Orca; }
   ControllerState initial_state() const override;
   void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
@@ -129,6 +137,8 @@ class OrcaController final : public BaselineController {
 
  private:
   OrcaControllerSettings settings_;
+  std::vector<double> radii_m_;  ///< each robot's radius (m)
+  double period_s_{0.033};
 };
 
 }  // namespace hybridnav::controller

@@ -86,31 +86,16 @@ std::shared_ptr<const controller::Controller> make_controller(const worlds::Scen
                                                               std::shared_ptr<const controller::NavigationModel> model,
                                                               const controller::CommandScaling& scaling) {
   const worlds::ControllerSpec& c = s.controller;
-  controller::BaselineSettings baseline;
-  baseline.task_gain = c.baseline.task_gain;
-  baseline.scaling = scaling;
-  baseline.mapping = c.baseline.unicycle_map;
-  baseline.si_to_uni_gain = c.baseline.si_to_uni_gain;
-  baseline.si_to_uni_angular_limit_rad_s = c.baseline.si_to_uni_angular_limit_rad_s;
   switch (c.type) {
     case controller::ControllerType::Hybrid:
       return std::make_shared<const controller::HybridController>(std::move(model), scaling);
     case controller::ControllerType::BarrierCertificate:
       return std::make_shared<const controller::BarrierCertificateController>(
-          std::move(model), baseline, c.barrier_certificate,
+          std::move(model), scaling, c.baseline, c.barrier_certificate,
           controller::ArenaRectangle{s.arena.x_min_m, s.arena.x_max_m, s.arena.y_min_m, s.arena.y_max_m});
-    case controller::ControllerType::Orca: {
-      controller::OrcaControllerSettings o;
-      o.lp.time_horizon_s = c.orca.time_horizon_s;
-      o.lp.obstacle_time_horizon_s = c.orca.obstacle_time_horizon_s;
-      o.lp.neighbor_distance_m = c.orca.neighbor_distance_m;
-      o.lp.max_speed_mps = c.orca.max_speed_mps;
-      o.lp.obstacle_margin_m = 0.0;  // scenario boundaries are enlarged by the robot's size already
-      o.keep_right_rad = c.orca.keep_right_rad;
-      o.period_s = s.timing.control_period_s;
-      for (const auto& r : s.robots) o.radii_m.push_back(c.orca.radius_m.value_or(r.collision_radius_m));
-      return std::make_shared<const controller::OrcaController>(std::move(model), baseline, std::move(o));
-    }
+    case controller::ControllerType::Orca:
+      return std::make_shared<const controller::OrcaController>(std::move(model), scaling, c.baseline, c.orca,
+                                                                s.timing.control_period_s);
     case controller::ControllerType::External:
       return std::make_shared<const controller::ExternalController>(std::move(model));
   }

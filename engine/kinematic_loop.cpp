@@ -236,7 +236,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
 
 SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& traj,
                                          std::vector<RunEvent>& events, RunMetrics& metrics)
-    : SteppedRun(RunMode::Kinematic, s, setup, SenseNoise{}, events, metrics),
+    : SteppedRun(RunMode::Kinematic, s, setup, worlds::SensingNoise{}, events, metrics),
       traj_(traj),
       unicycle_(s.kinematic.model == worlds::KinematicSpec::Model::Unicycle),
       robotarium_(unicycle_ && s.kinematic.integrator == worlds::KinematicSpec::Integrator::Robotarium),

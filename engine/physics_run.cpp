@@ -57,7 +57,7 @@ std::tuple<int, std::size_t, std::size_t> key_of(const robots::ContactEvent& c) 
 
 PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, std::vector<RunEvent>& events,
                        RunMetrics& metrics)
-    : SteppedRun(RunMode::Physics, s, setup, SenseNoise::of_scenario(s), events, metrics),
+    : SteppedRun(RunMode::Physics, s, setup, s.noise.sensing, events, metrics),
       model_(controller_.model()),
       substeps_(s.timing.physics_substeps),
       world_(physics_config(s)),
@@ -85,7 +85,7 @@ PhysicsRun::PhysicsRun(const worlds::Scenario& s, const ControllerSetup& setup, 
       const std::string w = r + "/" + side;
       gain_noise_.emplace_back(common::stream_seed(s.seed, "wheel_gain/" + w));
       common::GaussianStream bias(common::stream_seed(s.seed, "wheel_bias/" + w));
-      wheel_bias_.push_back(bias.normal(0.0, s.noise.wheel_bias_sigma_radps));
+      wheel_bias_.push_back(bias.normal(0.0, s.noise.actuation.wheel_bias_sigma_radps));
     }
   }
 }
@@ -158,9 +158,9 @@ void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
     if (estimation_) estimation_->record(tick_, i, wheel_cmd_[i]);
     double left = wheel_cmd_[i].left_radps;
     double right = wheel_cmd_[i].right_radps;
-    if (s_.noise.wheel_gain_sigma > 0 || s_.noise.wheel_bias_sigma_radps > 0) {
-      left = gain_noise_[2 * i].normal(1.0, s_.noise.wheel_gain_sigma) * (left + wheel_bias_[2 * i]);
-      right = gain_noise_[2 * i + 1].normal(1.0, s_.noise.wheel_gain_sigma) * (right + wheel_bias_[2 * i + 1]);
+    if (s_.noise.actuation.wheel_gain_sigma > 0 || s_.noise.actuation.wheel_bias_sigma_radps > 0) {
+      left = gain_noise_[2 * i].normal(1.0, s_.noise.actuation.wheel_gain_sigma) * (left + wheel_bias_[2 * i]);
+      right = gain_noise_[2 * i + 1].normal(1.0, s_.noise.actuation.wheel_gain_sigma) * (right + wheel_bias_[2 * i + 1]);
     }
     // The one clip, at the motor's wheel_speed_max_radps: of the noisy command, so a wheel that
     // the noise pushes over the limit is clipped and counted like any other.

@@ -10,8 +10,8 @@
 namespace hybridnav::engine {
 
 std::vector<robots::BodyCalibration> draw_calibration_errors(const worlds::Scenario& s) {
-  const double sr = s.noise.wheel_radius_sigma;
-  const double sa = s.noise.axle_length_sigma;
+  const double sr = s.noise.calibration.wheel_radius_sigma;
+  const double sa = s.noise.calibration.axle_length_sigma;
   if (sr == 0.0 && sa == 0.0) return {};
   const auto factor = [](common::GaussianStream&& g, double sigma) {
     return std::clamp(g.normal(1.0, sigma), 0.5, 1.5);
@@ -31,14 +31,14 @@ std::vector<robots::BodyCalibration> draw_calibration_errors(const worlds::Scena
 std::vector<robots::ChassisPush> plan_pushes(const worlds::Scenario& s) {
   std::vector<robots::ChassisPush> out;
   for (const auto& d : s.disturbances) out.push_back({d.t_s, d.robot, d.impulse_x_Ns, d.impulse_y_Ns, false});
-  const double rate = s.noise.push_rate_per_s;
-  if (rate > 0.0 && s.noise.push_impulse_Ns > 0.0) {
+  const double rate = s.noise.pushes.rate_per_s;
+  if (rate > 0.0 && s.noise.pushes.impulse_Ns > 0.0) {
     const double end = s.timing.duration_s;
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
       common::GaussianStream g(common::stream_seed(s.seed, "push/" + std::to_string(i + 1)));
       for (double t = -std::log(g.uniform()) / rate; t < end; t += -std::log(g.uniform()) / rate) {
         const double a = 2.0 * std::numbers::pi * g.uniform();
-        out.push_back({t, i, s.noise.push_impulse_Ns * std::cos(a), s.noise.push_impulse_Ns * std::sin(a), true});
+        out.push_back({t, i, s.noise.pushes.impulse_Ns * std::cos(a), s.noise.pushes.impulse_Ns * std::sin(a), true});
       }
     }
   }

@@ -5,11 +5,7 @@
 
 namespace hybridnav::engine {
 
-SenseNoise SenseNoise::of_scenario(const worlds::Scenario& s) {
-  return SenseNoise{s.noise.pose_sigma_m, s.noise.heading_sigma_rad, s.noise.delay_ticks};
-}
-
-SenseStage::SenseStage(std::size_t n, std::uint64_t seed, const SenseNoise& noise)
+SenseStage::SenseStage(std::size_t n, std::uint64_t seed, const worlds::SensingNoise& noise)
     : n_(n),
       noise_(noise),
       ring_(static_cast<std::size_t>(std::max(0, noise.delay_ticks)) + 1, std::vector<double>(3 * n)),

@@ -1,7 +1,7 @@
 #pragma once
 // The sense step of a stepped run, both modes: the true poses of the points P at a tick ->
 // sensor noise and delay -> [a pose estimator] -> the observation the controller reads. Physics
-// runs draw seeded Gaussian noise on position and heading (noise.pose_sigma_m, heading_sigma_rad;
+// runs draw seeded Gaussian noise on position and heading (noise.sensing: pose_sigma_m, heading_sigma_rad;
 // streams "pose/i", "heading/i") and delay it by noise.delay_ticks ticks; the kinematic mode
 // senses exactly (no noise, no delay). An estimator, when set, turns the measurement into the
 // observation (engine/sense_stage.hpp is where a pose filter goes in).
@@ -33,20 +33,12 @@ class PoseEstimator {
   virtual void estimate(const SenseInput& input, std::span<double> positions, std::span<double> headings) = 0;
 };
 
-/// Noise and delay of the sense step.
-struct SenseNoise {
-  double pose_sigma_m{0.0};      ///< per coordinate of P (m)
-  double heading_sigma_rad{0.0};
-  int delay_ticks{0};            ///< the controller reads the measurement of this many ticks ago
-  /// The physics mode's: the scenario's noise section.
-  static SenseNoise of_scenario(const worlds::Scenario& scenario);
-};
-
 /// The sense step of one run: measurement (noise, delay), then the estimator.
 class SenseStage {
  public:
-  /// n robots; streams derived from seed (only drawn from when a sigma is not 0).
-  SenseStage(std::size_t n, std::uint64_t seed, const SenseNoise& noise);
+  /// n robots; streams derived from seed (only drawn from when a sigma is not 0). noise: the
+  /// scenario's noise.sensing in physics mode, none (SensingNoise{}) in kinematic mode.
+  SenseStage(std::size_t n, std::uint64_t seed, const worlds::SensingNoise& noise);
 
   /// Senses tick input.tick from the true poses: the observation (positions(), headings()).
   void sense(const SenseInput& input);
@@ -58,7 +50,7 @@ class SenseStage {
 
  private:
   std::size_t n_{0};
-  SenseNoise noise_;
+  worlds::SensingNoise noise_;
   std::vector<common::GaussianStream> pose_noise_, heading_noise_;
   std::vector<std::vector<double>> ring_;  // measurements of the last delay + 1 ticks: positions then headings
   std::size_t ring_head_{0};

@@ -33,18 +33,18 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
       calibrate_(s.estimation.wheel_calibration != EstimationSpec::WheelCalibration::None),
       n_(s.robots.size()),
       log_size_(estimation_columns(s).size()),
-      delay_(static_cast<std::uint64_t>(std::max(0, s.noise.delay_ticks))),
+      delay_(static_cast<std::uint64_t>(std::max(0, s.noise.sensing.delay_ticks))),
       truth_(std::move(truth)),
       raw_positions_(2 * n_),
       estimates_(2 * n_) {
   const EstimationSpec& e = s.estimation;
   const worlds::NoiseSpec& noise = s.noise;
-  const double sigma_m = e.measurement_sigma_m.value_or(noise.pose_sigma_m);
-  const double sigma_rad = e.measurement_heading_sigma_rad.value_or(noise.heading_sigma_rad);
+  const double sigma_m = e.measurement_sigma_m.value_or(noise.sensing.pose_sigma_m);
+  const double sigma_rad = e.measurement_heading_sigma_rad.value_or(noise.sensing.heading_sigma_rad);
   const double fraction = e.process_wheel_fraction.value_or(
-      std::max(0.02, std::sqrt(noise.wheel_gain_sigma * noise.wheel_gain_sigma +
-                               noise.wheel_radius_sigma * noise.wheel_radius_sigma +
-                               noise.axle_length_sigma * noise.axle_length_sigma)));
+      std::max(0.02, std::sqrt(noise.actuation.wheel_gain_sigma * noise.actuation.wheel_gain_sigma +
+                               noise.calibration.wheel_radius_sigma * noise.calibration.wheel_radius_sigma +
+                               noise.calibration.axle_length_sigma * noise.calibration.axle_length_sigma)));
   const double T = s.timing.control_period_s;
   for (std::size_t i = 0; i < n_; ++i) {
     const worlds::RobotSpec& r = s.robots[i];
@@ -55,11 +55,11 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
       m.period_s = T;
       m.lookahead_m = r.lookahead_m;
       m.wheel_speed_max_radps = r.body.wheel_speed_max_radps;
-      m.delay_ticks = noise.delay_ticks;
+      m.delay_ticks = noise.sensing.delay_ticks;
       m.position_sigma_m = sigma_m;
       m.heading_sigma_rad = sigma_rad;
       m.wheel_speed_fraction = fraction;
-      m.wheel_speed_sigma_mps = 0.001 + r.body.wheel_radius_m * noise.wheel_bias_sigma_radps;
+      m.wheel_speed_sigma_mps = 0.001 + r.body.wheel_radius_m * noise.actuation.wheel_bias_sigma_radps;
       m.position_walk_m_per_sqrts = e.process_position_walk_m_per_sqrts;
       m.heading_walk_rad_per_sqrts = e.process_heading_walk_rad_per_sqrts;
       filter_models_.push_back(m);
@@ -70,7 +70,7 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
       m.lookahead_m = r.lookahead_m;
       m.nominal = nominal;
       m.wheel_speed_max_radps = r.body.wheel_speed_max_radps;
-      m.delay_ticks = noise.delay_ticks;
+      m.delay_ticks = noise.sensing.delay_ticks;
       m.window_ticks = std::max(1, static_cast<int>(std::lround(e.calibration_window_s / T)));
       m.forgetting = e.calibration_forgetting;
       m.position_sigma_m = sigma_m;

@@ -6,7 +6,7 @@
 
 namespace hybridnav::engine {
 
-SteppedRun::SteppedRun(RunMode mode, const worlds::Scenario& s, const ControllerSetup& setup, const SenseNoise& noise,
+SteppedRun::SteppedRun(RunMode mode, const worlds::Scenario& s, const ControllerSetup& setup, const worlds::SensingNoise& noise,
                        std::vector<RunEvent>& events, RunMetrics& metrics)
     : s_(s),
       controller_(*setup.controller),

@@ -76,33 +76,6 @@ struct ExplicitDesignSpec {
 /// Which controller drives the robots (controller.type).
 using ControllerType = controller::ControllerType;
 
-/// How a baseline maps its single-integrator velocity of P to (v, w).
-/// How the baselines turn P's velocity into (v, w): (26) with the robot's lookahead L_i, as the
-/// hybrid controller does, or the Robotarium's si_to_uni_dynamics (controller.baseline.unicycle_map).
-using UnicycleMap = controller::UnicycleMapping;
-
-/// Settings shared by the baseline controllers (barrier certificates, ORCA).
-struct BaselineSpec {
-  double task_gain{1.0};  ///< the nominal velocity is task_gain (f_b + g chi(0)), then scaled like the hybrid's f
-  UnicycleMap unicycle_map{UnicycleMap::FeedbackLinearization};
-  double si_to_uni_gain{1.0};                           ///< si_to_uni: linear gain k (1)
-  double si_to_uni_angular_limit_rad_s{3.141592653589793};  ///< si_to_uni: w_lim (rad/s)
-};
-
-/// The Robotarium's barrier certificates (controller.barrier_certificate: gamma, safety_radius_m,
-/// max_speed_mps; the solver's own tolerances keep their defaults).
-using BarrierCertificateSpec = controller::BarrierCertificateSettings;
-
-/// ORCA (controller.orca).
-struct OrcaSpec {
-  std::optional<double> radius_m;       ///< each robot's radius; unset: its collision_radius_m
-  double time_horizon_s{2.0};           ///< tau for robot neighbours
-  double obstacle_time_horizon_s{2.0};  ///< tau for the obstacles' line constraints
-  double neighbor_distance_m{1.0};      ///< robots farther apart than this are ignored
-  double max_speed_mps{0.2};            ///< the disc |v_i| <= max_speed of the LP
-  double keep_right_rad{0.05};          ///< preferred velocities turned clockwise by this (rad); 0: textbook ORCA
-};
-
 /// How the barrier combines its factors (controller.barrier).
 using BarrierKind = controller::BarrierKind;
 
@@ -138,9 +111,9 @@ enum class Tuning {
 /// Settings of the controllers.
 struct ControllerSpec {
   ControllerType type{ControllerType::Hybrid};
-  BaselineSpec baseline;
-  BarrierCertificateSpec barrier_certificate;
-  OrcaSpec orca;
+  controller::BaselineSettings baseline;  ///< the baselines' nominal and unicycle map (task_gain, unicycle_map, si_to_uni)
+  controller::BarrierCertificateSettings barrier_certificate;  ///< the solver's own tolerances keep their defaults
+  controller::OrcaControllerSettings orca;
   /// The hybrid controller's settings as the controller takes them: mu, gamma1, gamma2, chi (one
   /// entry per column of g, or one for all; empty: the default), the chi scaling and its d0,
   /// b_min, the dwell time, the jump tolerance and the barrier kind. Its local_barrier is derived
@@ -208,19 +181,41 @@ struct KinematicSpec {
   bool limit_speed{false};
 };
 
-/// Sensing and actuation noise.
+/// Sensing noise: what the sense step does to the measured poses (engine/sense_stage.hpp; physics
+/// mode only, the kinematic mode senses exactly).
+struct SensingNoise {
+  double pose_sigma_m{0.0};       ///< Gaussian noise on each measured coordinate of P (m)
+  double heading_sigma_rad{0.0};  ///< Gaussian noise on the measured heading (rad)
+  int delay_ticks{0};             ///< measurement delay, in control ticks
+};
+
+/// Actuation noise on the commanded wheel speeds (engine/physics_run.cpp): a = f (w + b).
+struct ActuationNoise {
+  double wheel_gain_sigma{0.0};        ///< f ~ N(1, sigma), drawn every tick per wheel
+  double wheel_bias_sigma_radps{0.0};  ///< b ~ N(0, sigma) (rad/s), drawn once per wheel per run
+};
+
+/// Calibration errors the controller does not know, drawn once per run from the seed
+/// (engine/robustness.hpp): each wheel's actual radius is nominal * (1 + e), e ~ N(0, sigma)
+/// (fraction, at most 0.1), and the actual axle length likewise.
+struct CalibrationError {
+  double wheel_radius_sigma{0.0};  ///< fraction of the nominal radius
+  double axle_length_sigma{0.0};   ///< fraction of the nominal axle length
+};
+
+/// Random pushes on the chassis (engine/robustness.hpp): a Poisson process per robot.
+struct RandomPushes {
+  double rate_per_s{0.0};  ///< Poisson rate per robot (1/s)
+  double impulse_Ns{0.0};  ///< impulse magnitude (N s), direction uniform
+};
+
+/// The scenario's noise section, split by what each part disturbs; its keys stay flat
+/// (noise.pose_sigma_m, noise.wheel_gain_sigma, ...: docs/scenarios.md).
 struct NoiseSpec {
-  double pose_sigma_m{0.0};            ///< Gaussian noise on each measured coordinate of P
-  double heading_sigma_rad{0.0};       ///< Gaussian noise on the measured heading
-  int delay_ticks{0};                  ///< measurement delay, in control ticks
-  double wheel_gain_sigma{0.0};        ///< wheel noise a = f (w + b): f ~ N(1, sigma) per tick
-  double wheel_bias_sigma_radps{0.0};  ///< b ~ N(0, sigma), drawn once per wheel per run
-  /// Calibration errors the controller does not know, drawn once per run from the seed: each
-  /// wheel's actual radius is nominal * (1 + e), e ~ N(0, sigma) (fraction, at most 0.1) ...
-  double wheel_radius_sigma{0.0};
-  double axle_length_sigma{0.0};  ///< ... and the actual axle length likewise (fraction)
-  double push_rate_per_s{0.0};    ///< random pushes: Poisson rate per robot (1/s)
-  double push_impulse_Ns{0.0};    ///< random pushes: impulse magnitude (N s), uniform direction
+  SensingNoise sensing;
+  ActuationNoise actuation;
+  CalibrationError calibration;
+  RandomPushes pushes;
 };
 
 /// Estimation between the sensor and the controller (physics mode, docs/estimation.md): a pose

@@ -380,7 +380,7 @@ const FieldTable<ControllerSpec>& controller_fields() {
       number_field<C>("task_gain", FIELD_REF(C, baseline.task_gain), "", positive(),
                       "baselines: nominal velocity u_nom = F task_gain (f_b + g chi(0)) with the hybrid's uniform "
                       "scaling F (1/s for point targets)"),
-      choice_field<C, UnicycleMap>("unicycle_map", FIELD_REF(C, baseline.unicycle_map),
+      choice_field<C, controller::UnicycleMapping>("unicycle_map", FIELD_REF(C, baseline.mapping),
                                    "baselines: `feedback_linearization`: (26) with each robot's `lookahead_m`; "
                                    "`si_to_uni`: the Robotarium's si_to_uni_dynamics, a map of the axle midpoint's "
                                    "velocity: refused where the safety filter acts on P (ORCA, the `hybridnav` barrier "
@@ -404,8 +404,8 @@ const FieldTable<controller::ParameterRange>& parameter_fields() {
   return table;
 }
 
-const FieldTable<BaselineSpec>& si_to_uni_fields() {
-  using B = BaselineSpec;
+const FieldTable<controller::BaselineSettings>& si_to_uni_fields() {
+  using B = controller::BaselineSettings;
   static const FieldTable<B> table = {
       number_field<B>("gain", FIELD_REF(B, si_to_uni_gain), "", positive(), "v = gain (cos th ux + sin th uy)"),
       number_field<B>("angular_limit_rad_s", FIELD_REF(B, si_to_uni_angular_limit_rad_s), "rad/s", positive(),
@@ -414,8 +414,8 @@ const FieldTable<BaselineSpec>& si_to_uni_fields() {
   return table;
 }
 
-const FieldTable<BarrierCertificateSpec>& barrier_certificate_fields() {
-  using B = BarrierCertificateSpec;
+const FieldTable<controller::BarrierCertificateSettings>& barrier_certificate_fields() {
+  using B = controller::BarrierCertificateSettings;
   static const FieldTable<B> table = [] {
     FieldTable<B> t = {
       number_field<B>("gamma", FIELD_REF(B, gamma), "", positive(),
@@ -457,18 +457,18 @@ const FieldTable<BarrierCertificateSpec>& barrier_certificate_fields() {
   return table;
 }
 
-const FieldTable<OrcaSpec>& orca_fields() {
-  using O = OrcaSpec;
+const FieldTable<controller::OrcaControllerSettings>& orca_fields() {
+  using O = controller::OrcaControllerSettings;
   static const FieldTable<O> table = {
       optional_field<O>("radius_m", FIELD_REF(O, radius_m), "m", positive(),
                         "ORCA's robot radius (pairs are kept r_i + r_j apart)", "each robot's `collision_radius_m`"),
-      number_field<O>("time_horizon_s", FIELD_REF(O, time_horizon_s), "s", positive(),
+      number_field<O>("time_horizon_s", FIELD_REF(O, lp.time_horizon_s), "s", positive(),
                       "tau of the velocity obstacles between robots"),
-      number_field<O>("obstacle_time_horizon_s", FIELD_REF(O, obstacle_time_horizon_s), "s", positive(),
+      number_field<O>("obstacle_time_horizon_s", FIELD_REF(O, lp.obstacle_time_horizon_s), "s", positive(),
                       "tau of the obstacle lines n.v >= -d / tau (d = s / \\|grad s\\|)"),
-      number_field<O>("neighbor_distance_m", FIELD_REF(O, neighbor_distance_m), "m", positive(),
+      number_field<O>("neighbor_distance_m", FIELD_REF(O, lp.neighbor_distance_m), "m", positive(),
                       "robots farther apart are ignored"),
-      number_field<O>("max_speed_mps", FIELD_REF(O, max_speed_mps), "m/s", positive(), "the speed disc of the LP"),
+      number_field<O>("max_speed_mps", FIELD_REF(O, lp.max_speed_mps), "m/s", positive(), "the speed disc of the LP"),
       number_field<O>("keep_right_rad", FIELD_REF(O, keep_right_rad), "rad", non_negative(),
                       "a robot whose velocity ORCA had to change prefers the right side by this angle (0: textbook "
                       "ORCA, which deadlocks a symmetric swap)"),
@@ -575,25 +575,25 @@ const FieldTable<KinematicSpec>& kinematic_fields() {
 const FieldTable<NoiseSpec>& noise_fields() {
   using N = NoiseSpec;
   static const FieldTable<N> table = {
-      number_field<N>("pose_sigma_m", FIELD_REF(N, pose_sigma_m), "m", non_negative(),
+      number_field<N>("pose_sigma_m", FIELD_REF(N, sensing.pose_sigma_m), "m", non_negative(),
                       "Gaussian noise on each measured coordinate of P"),
-      number_field<N>("heading_sigma_rad", FIELD_REF(N, heading_sigma_rad), "rad", non_negative(),
+      number_field<N>("heading_sigma_rad", FIELD_REF(N, sensing.heading_sigma_rad), "rad", non_negative(),
                       "Gaussian noise on the measured heading"),
-      integer_field<N>("delay_ticks", FIELD_REF(N, delay_ticks), "ticks", between(0, 1000),
+      integer_field<N>("delay_ticks", FIELD_REF(N, sensing.delay_ticks), "ticks", between(0, 1000),
                        "the controller sees the measurement of this many ticks ago (shorter than the run)"),
-      number_field<N>("wheel_gain_sigma", FIELD_REF(N, wheel_gain_sigma), "", non_negative(),
+      number_field<N>("wheel_gain_sigma", FIELD_REF(N, actuation.wheel_gain_sigma), "", non_negative(),
                       "wheel noise a = f (w + b): f ~ N(1, sigma), drawn every tick per wheel"),
-      number_field<N>("wheel_bias_sigma_radps", FIELD_REF(N, wheel_bias_sigma_radps), "rad/s", non_negative(),
+      number_field<N>("wheel_bias_sigma_radps", FIELD_REF(N, actuation.wheel_bias_sigma_radps), "rad/s", non_negative(),
                       "b ~ N(0, sigma), drawn once per wheel per run"),
-      number_field<N>("wheel_radius_sigma", FIELD_REF(N, wheel_radius_sigma), "",
+      number_field<N>("wheel_radius_sigma", FIELD_REF(N, calibration.wheel_radius_sigma), "",
                       between(0, 0.1, "a fraction of the nominal value"),
                       "calibration error the controller does not know: each wheel's actual radius is nominal (1 + e), "
                       "e ~ N(0, sigma), drawn once per run (the factor is clamped to [0.5, 1.5])"),
-      number_field<N>("axle_length_sigma", FIELD_REF(N, axle_length_sigma), "",
+      number_field<N>("axle_length_sigma", FIELD_REF(N, calibration.axle_length_sigma), "",
                       between(0, 0.1, "a fraction of the nominal value"), "the same for the actual axle length"),
-      number_field<N>("push_rate_per_s", FIELD_REF(N, push_rate_per_s), "1/s", between(0, 100, "pushes per second"),
+      number_field<N>("push_rate_per_s", FIELD_REF(N, pushes.rate_per_s), "1/s", between(0, 100, "pushes per second"),
                       "random pushes: a Poisson process of this rate per robot; needs `push_impulse_Ns`"),
-      number_field<N>("push_impulse_Ns", FIELD_REF(N, push_impulse_Ns), "N s", between(0, 10),
+      number_field<N>("push_impulse_Ns", FIELD_REF(N, pushes.impulse_Ns), "N s", between(0, 10),
                       "random pushes: the impulse magnitude, direction uniform in [0, 2 pi)"),
   };
   return table;
@@ -769,9 +769,9 @@ HYBRIDNAV_FIELD_TEMPLATES(ObstacleGeometry)
 HYBRIDNAV_FIELD_TEMPLATES(Arena)
 HYBRIDNAV_FIELD_TEMPLATES(ControllerSpec)
 HYBRIDNAV_FIELD_TEMPLATES(controller::ParameterRange)
-HYBRIDNAV_FIELD_TEMPLATES(BaselineSpec)
-HYBRIDNAV_FIELD_TEMPLATES(BarrierCertificateSpec)
-HYBRIDNAV_FIELD_TEMPLATES(OrcaSpec)
+HYBRIDNAV_FIELD_TEMPLATES(controller::BaselineSettings)
+HYBRIDNAV_FIELD_TEMPLATES(controller::BarrierCertificateSettings)
+HYBRIDNAV_FIELD_TEMPLATES(controller::OrcaControllerSettings)
 HYBRIDNAV_FIELD_TEMPLATES(LocalBarrierSpec)
 HYBRIDNAV_FIELD_TEMPLATES(TimingSpec)
 HYBRIDNAV_FIELD_TEMPLATES(KinematicSpec)

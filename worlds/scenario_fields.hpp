@@ -212,7 +212,7 @@ inline std::span<const std::string_view> enum_names<controller::ControllerType>(
 HYBRIDNAV_ENUM_NAMES(controller::BarrierKind, "product", "local")
 HYBRIDNAV_ENUM_NAMES(Tuning, "manual", "auto")
 HYBRIDNAV_ENUM_NAMES(LocalBarrierScope, "auto", "team", "group")
-HYBRIDNAV_ENUM_NAMES(UnicycleMap, "feedback_linearization", "si_to_uni")
+HYBRIDNAV_ENUM_NAMES(controller::UnicycleMapping, "feedback_linearization", "si_to_uni")
 HYBRIDNAV_ENUM_NAMES(controller::BarrierPipeline, "hybridnav", "robotarium", "robotarium_unicycle")
 HYBRIDNAV_ENUM_NAMES(FreeSide, "initial", "positive", "negative")
 HYBRIDNAV_ENUM_NAMES(ObstacleGeometry::Kind, "none", "box", "disc", "ellipse")
@@ -258,9 +258,9 @@ const FieldTable<ObstacleGeometry>& geometry_fields();
 const FieldTable<Arena>& arena_fields();
 const FieldTable<ControllerSpec>& controller_fields();
 const FieldTable<controller::ParameterRange>& parameter_fields();  ///< gamma1, gamma2, chi[i]
-const FieldTable<BaselineSpec>& si_to_uni_fields();
-const FieldTable<BarrierCertificateSpec>& barrier_certificate_fields();
-const FieldTable<OrcaSpec>& orca_fields();
+const FieldTable<controller::BaselineSettings>& si_to_uni_fields();
+const FieldTable<controller::BarrierCertificateSettings>& barrier_certificate_fields();
+const FieldTable<controller::OrcaControllerSettings>& orca_fields();
 const FieldTable<LocalBarrierSpec>& local_barrier_fields();
 const FieldTable<TimingSpec>& timing_fields();
 const FieldTable<KinematicSpec>& kinematic_fields();

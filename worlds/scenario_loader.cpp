@@ -117,7 +117,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
       r.error(root, "", "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set "
                         "(controller.type: external drives the robots from Python without one)");
     }
-    if (s.noise.delay_ticks > 0 && s.noise.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
+    if (s.noise.sensing.delay_ticks > 0 && s.noise.sensing.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
       r.error(r.location("noise.delay_ticks"), "noise.delay_ticks", "the delay is longer than the run");
     }
     if (s.estimation.wheel_calibration == EstimationSpec::WheelCalibration::Online &&

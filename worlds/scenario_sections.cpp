@@ -477,7 +477,7 @@ void read_noise(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = StrictYamlReader::get(root, "noise");
   if (!n.IsDefined()) return;
   if (!read_fields(r, n, "noise", noise_fields(), s.noise)) return;
-  if (s.noise.push_rate_per_s > 0.0 && !r.present(n, "push_impulse_Ns")) {
+  if (s.noise.pushes.rate_per_s > 0.0 && !r.present(n, "push_impulse_Ns")) {
     r.error(StrictYamlReader::get(n, "push_rate_per_s"), "noise.push_rate_per_s",
             "random pushes need their magnitude noise.push_impulse_Ns");
   }
@@ -691,7 +691,7 @@ void check_controller_combinations(StrictYamlReader& r, const Scenario& s) {
   const char* key = "controller.unicycle_map";
   const bool robotarium_pipeline = c.type == controller::ControllerType::BarrierCertificate &&
                                    c.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav;
-  if (c.baseline.unicycle_map == UnicycleMap::SiToUni && !robotarium_pipeline &&
+  if (c.baseline.mapping == controller::UnicycleMapping::SiToUni && !robotarium_pipeline &&
       c.type != controller::ControllerType::Hybrid) {
     const std::string filter = c.type == controller::ControllerType::Orca
                                    ? std::string("ORCA acts")

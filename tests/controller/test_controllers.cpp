@@ -21,12 +21,9 @@ std::vector<std::shared_ptr<const Controller>> all_controllers(std::shared_ptr<c
                                                                UnicycleMapping mapping) {
   BaselineSettings b;
   b.mapping = mapping;
-  OrcaControllerSettings o;
-  o.radii_m = m->radii_m;
-  o.lp.obstacle_margin_m = 0.0;
   return {std::make_shared<const HybridController>(m, CommandScaling{}),
-          std::make_shared<const BarrierCertificateController>(m, b, BarrierCertificateSettings{}),
-          std::make_shared<const OrcaController>(m, b, o)};
+          std::make_shared<const BarrierCertificateController>(m, CommandScaling{}, b, BarrierCertificateSettings{}),
+          std::make_shared<const OrcaController>(m, CommandScaling{}, b, OrcaControllerSettings{}, 0.033)};
 }
 
 }  // namespace

@@ -216,7 +216,7 @@ TEST_CASE("overrides change values and are checked like the file", "[scenario]")
                                         {parse_override("noise.pose_sigma_m=0.01"),
                                          parse_override("robots[2].x_m=0.75"), parse_override("ground.wheel_friction=0.3"),
                                          parse_override("timing.duration_s=5")});
-  CHECK(s.noise.pose_sigma_m == 0.01);
+  CHECK(s.noise.sensing.pose_sigma_m == 0.01);
   CHECK(s.robots[1].initial.x_m == 0.75);
   CHECK(s.ground.wheel_friction == 0.3);
   CHECK(s.timing.duration_s == 5.0);
@@ -240,7 +240,7 @@ TEST_CASE("the robustness keys load, default and round-trip", "[scenario][robust
   CHECK(d.timing.physics_profile == PhysicsProfile::Fast);
   CHECK(d.timing.physics_substeps == kFastSubsteps);
   CHECK(d.timing.solver_iterations == kFastSolverIterations);
-  CHECK(d.noise.wheel_radius_sigma == 0.0);
+  CHECK(d.noise.calibration.wheel_radius_sigma == 0.0);
   CHECK(d.disturbances.empty());
 
   const std::string text = std::string(kMinimal) +
@@ -256,10 +256,10 @@ TEST_CASE("the robustness keys load, default and round-trip", "[scenario][robust
   CHECK(s.timing.solver_iterations == 20);  // the explicit key wins over the profile
   CHECK(s.ground.contact_model == WheelContactModel::Coulomb);
   CHECK(s.ground.slip_stiffness_N_per_mps == 12.0);
-  CHECK(s.noise.wheel_radius_sigma == 0.01);
-  CHECK(s.noise.axle_length_sigma == 0.02);
-  CHECK(s.noise.push_rate_per_s == 0.1);
-  CHECK(s.noise.push_impulse_Ns == 0.005);
+  CHECK(s.noise.calibration.wheel_radius_sigma == 0.01);
+  CHECK(s.noise.calibration.axle_length_sigma == 0.02);
+  CHECK(s.noise.pushes.rate_per_s == 0.1);
+  CHECK(s.noise.pushes.impulse_Ns == 0.005);
   REQUIRE(s.disturbances.size() == 1);
   CHECK(s.disturbances[0].t_s == 2.5);
   CHECK(s.disturbances[0].robot == 1);
@@ -270,7 +270,7 @@ TEST_CASE("the robustness keys load, default and round-trip", "[scenario][robust
   CHECK(again.timing.physics_substeps == 16);
   CHECK(again.timing.solver_iterations == 20);
   CHECK(again.ground.contact_model == WheelContactModel::Coulomb);
-  CHECK(again.noise.axle_length_sigma == 0.02);
+  CHECK(again.noise.calibration.axle_length_sigma == 0.02);
   REQUIRE(again.disturbances.size() == 1);
   CHECK(again.disturbances[0].robot == 1);
   CHECK(again.disturbances[0].impulse_y_Ns == -0.02);
