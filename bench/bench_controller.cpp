@@ -106,7 +106,7 @@ std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const 
   BaselineSettings b;
   if (type == 1) return std::make_shared<const BarrierCertificateController>(m, CommandScaling{}, b, BarrierCertificateSettings{});
   if (type == 2) {
-    return std::make_shared<const OrcaController>(m, CommandScaling{}, b, OrcaControllerSettings{}, 0.033);
+    return std::make_shared<const OrcaController>(m, CommandScaling{}, b, OrcaSettings{}, 0.033);
   }
   return std::make_shared<const HybridController>(m, CommandScaling{});
 }
@@ -205,7 +205,7 @@ struct OrcaScene {
   }
 };
 
-OrcaScene orca_midway_swap(std::size_t n, const OrcaSettings& settings, OrcaWorkspace& ws, double period_s) {
+OrcaScene orca_midway_swap(std::size_t n, const OrcaLpSettings& settings, OrcaWorkspace& ws, double period_s) {
   constexpr double kPi = 3.14159265358979323846;
   const double circle = std::max(0.8, 0.4 * static_cast<double>(n) / (2 * kPi));
   OrcaScene sc;
@@ -233,7 +233,7 @@ OrcaScene orca_midway_swap(std::size_t n, const OrcaSettings& settings, OrcaWork
 
 void BM_Orca(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  const OrcaSettings settings;  // tau 2 s, tau_obst 2 s, neighbours within 1 m, v_max 0.2 m/s
+  const OrcaLpSettings settings;  // tau 2 s, tau_obst 2 s, neighbours within 1 m, v_max 0.2 m/s
   const double period = 0.033;
   OrcaWorkspace ws(n, 1);
   OrcaScene sc = orca_midway_swap(n, settings, ws, period);

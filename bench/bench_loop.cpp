@@ -100,8 +100,8 @@ void BM_PhysicsLoopEstimation(benchmark::State& state) {
   s.noise.sensing.pose_sigma_m = 0.01;
   s.noise.calibration.wheel_radius_sigma = s.noise.calibration.axle_length_sigma = 0.05;
   if (state.range(1) != 0) {
-    s.estimation.pose_filter = worlds::EstimationSpec::PoseFilter::Kalman;
-    s.estimation.wheel_calibration = worlds::EstimationSpec::WheelCalibration::Online;
+    s.estimation.pose_filter = worlds::EstimationSettings::PoseFilter::Kalman;
+    s.estimation.wheel_calibration = worlds::EstimationSettings::WheelCalibration::Online;
   }
   measure_physics_runs(state, s, n, duration, "estimation");
 }

@@ -18,18 +18,18 @@
 namespace {
 
 using hybridnav::robots::PhysicsWorld;
-using hybridnav::robots::PhysicsWorldConfig;
+using hybridnav::robots::PhysicsWorldSettings;
 
 // Robots on a square grid with `spacing` between start points, all facing +x. Each drives a
 // circle of radius 0.26 m (wheels 4 and 6 rad/s) centred 0.26 m to its left, so neighbouring
 // circles (swept width 2 * (0.26 + 0.055) = 0.63 m) never touch and nobody reaches a wall: the
 // steps measure driving robots without robot-robot or wall contacts.
-hybridnav::robots::PhysicsWorldConfig grid_config(int n) {
+hybridnav::robots::PhysicsWorldSettings grid_config(int n) {
   constexpr double spacing = 0.7;
   constexpr double margin = 0.7;  // start point to wall, beyond the swept circle
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   const double half = 0.5 * spacing * (side - 1) + margin;
-  hybridnav::robots::PhysicsWorldConfig c;
+  hybridnav::robots::PhysicsWorldSettings c;
   c.arena.x_min_m = -half;
   c.arena.x_max_m = half;
   c.arena.y_min_m = -half;
@@ -49,7 +49,7 @@ hybridnav::robots::PhysicsWorldConfig grid_config(int n) {
 // real_time_factor = simulated s per wall s.
 void BM_PhysicsStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  hybridnav::robots::PhysicsWorldConfig config = grid_config(n);
+  hybridnav::robots::PhysicsWorldSettings config = grid_config(n);
   config.dt_s = 0.033 / static_cast<double>(state.range(1));
   config.solver_iterations = static_cast<int>(state.range(2));
   config.ground.contact_model = state.range(3) == 0 ? hybridnav::worlds::WheelContactModel::Coulomb

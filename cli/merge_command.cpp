@@ -39,7 +39,7 @@ CommandRunner add_merge_command(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no report line");
   return [o]() {
     const char* me = "hybridnav merge: ";
-    pictures::CampaignPlotOptions plots;
+    pictures::CampaignPlotSettings plots;
     std::vector<std::filesystem::path> dirs(o->dirs.begin(), o->dirs.end());
     const std::filesystem::path out = o->out.empty() ? dirs.front() : std::filesystem::path(o->out);
     engine::CampaignData data;

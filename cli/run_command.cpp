@@ -110,7 +110,7 @@ CommandRunner add_run_command(CLI::App& app) {
     std::unique_ptr<view::LiveRun> live;
     if (opts->live) {
       try {
-        live = std::make_unique<view::LiveRun>(s, opts->out, view::ViewServerOptions{opts->host, opts->port});
+        live = std::make_unique<view::LiveRun>(s, opts->out, view::ViewServerSettings{opts->host, opts->port});
       } catch (const view::ViewServerError& e) {
         std::cerr << "hybridnav run: " << e.what() << "\n";
         return static_cast<int>(kInvalidInput);
@@ -162,7 +162,7 @@ CommandRunner add_run_command(CLI::App& app) {
                 << (j.converged ? "true" : "false")
                 << (j.convergence_tolerance_m ? " (tolerance " + engine::format_number(*j.convergence_tolerance_m) + " m)" : std::string())
                 << "\n";
-      if (mode == engine::RunMode::Kinematic && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
+      if (mode == engine::RunMode::Kinematic && s.kinematic.model == worlds::KinematicSettings::Model::Point &&
           !engine::kinematic_loop_is_sampled(s, setup)) {
         std::cerr << (s.kinematic.limit_speed
                           ? "  point model: P's velocity scaled to speed_fraction x v_max (kinematic.limit_speed)\n"

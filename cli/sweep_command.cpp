@@ -194,9 +194,9 @@ CommandRunner add_sweep_command(CLI::App& app) {
     engine::CampaignPlan plan;
     engine::Shard shard;
     std::string shard_source;
-    pictures::CampaignPlotOptions plots;
+    pictures::CampaignPlotSettings plots;
     try {
-      engine::SweepSpec spec;
+      engine::SweepSettings spec;
       for (const auto& s : o->sets) spec.axes.push_back(engine::parse_sweep_axis(s));
       spec.runs_per_cell = o->runs;
       spec.base_seed = o->seed;
@@ -266,7 +266,7 @@ CommandRunner add_sweep_command(CLI::App& app) {
     }
 
     ProgressPrinter printer(!o->quiet, isatty(STDERR_FILENO) != 0);
-    engine::CampaignOptions options;
+    engine::CampaignSettings options;
     options.dir = dir;
     options.threads = threads;
     options.shard = shard;

@@ -85,7 +85,7 @@ CommandRunner add_view_command(CLI::App& app) {
         }
         data.insert(data.size() - 1, cells + "}");
       }
-      view::PageConfig config;
+      view::PageSettings config;
       config.served = false;
       common::write_file_atomically(opts->html, view::page_html(config, data));
       std::cout << "hybridnav view: wrote " << opts->html << " (" << (source.campaign ? "a campaign" : std::to_string(source.dirs.size()) + " run(s)")
@@ -107,7 +107,7 @@ CommandRunner add_view_command(CLI::App& app) {
         return it->second;
       };
     }
-    view::ViewServerOptions server_options;
+    view::ViewServerSettings server_options;
     server_options.host = opts->host;
     server_options.port = opts->port;
     view::block_interrupts();

@@ -44,10 +44,10 @@ struct BaselineSettings {
 
 /// ORCA with the robots' radii and a keep-right rule (see OrcaController): the scenario's
 /// controller.orca keys.
-struct OrcaControllerSettings {
+struct OrcaSettings {
   /// The LP's horizons, neighbour distance and speed disc. Its obstacle_margin_m is not used: the
   /// controller passes 0, the model's obstacle boundaries being those of the points P already.
-  OrcaSettings lp;
+  OrcaLpSettings lp;
   std::optional<double> radius_m;  ///< every robot's radius (m); unset: its collision radius r_i
   /// A robot whose velocity ORCA had to change from the preferred one has its preferred velocity
   /// turned clockwise by this angle (rad), and the LPs are solved again: the "keep right"
@@ -129,14 +129,14 @@ class OrcaController final : public BaselineController {
  public:
   /// period_s: the control period, within which overlapping pairs are resolved (s).
   OrcaController(std::shared_ptr<const NavigationModel> model, const CommandScaling& scaling, BaselineSettings baseline,
-                 OrcaControllerSettings settings, double period_s);
+                 OrcaSettings settings, double period_s);
   ControllerType type() const override { return ControllerType::Orca; }
   ControllerState initial_state() const override;
   void step(const ControllerState& state, const ControllerObservation& observation, ControllerState& next,
             ControllerCommand& command, ControllerScratch& scratch) const override;
 
  private:
-  OrcaControllerSettings settings_;
+  OrcaSettings settings_;
   std::vector<double> radii_m_;  ///< each robot's radius (m)
   double period_s_{0.033};
 };

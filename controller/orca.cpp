@@ -251,7 +251,7 @@ OrcaSolveReport solve_orca_lp(std::span<const OrcaLine> lines, std::size_t hard_
   return report;
 }
 
-OrcaResult orca_velocities(const OrcaSettings& settings, std::span<const double> positions,
+OrcaResult orca_velocities(const OrcaLpSettings& settings, std::span<const double> positions,
                            std::span<const double> radii_m, std::span<const double> velocities,
                            std::span<const double> preferred, std::span<const double> obstacle_values,
                            std::span<const double> obstacle_gradients, double period_s, OrcaWorkspace& workspace,

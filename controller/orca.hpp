@@ -33,7 +33,7 @@
 
 namespace hybridnav::controller {
 
-struct OrcaSettings;
+struct OrcaLpSettings;
 struct OrcaResult;
 class OrcaWorkspace;
 
@@ -50,7 +50,7 @@ struct OrcaLine {
 };
 
 /// ORCA's parameters.
-struct OrcaSettings {
+struct OrcaLpSettings {
   double time_horizon_s{2.0};           ///< tau for robot pairs (s)
   double obstacle_time_horizon_s{2.0};  ///< tau_obst for the obstacle lines (s)
   /// Robots closer than this are neighbours (m). 1.0 m = 2 v_max tau + 0.2 m: every pair with a
@@ -80,7 +80,7 @@ class OrcaWorkspace {
   std::size_t obstacles() const { return obstacles_; }
 
  private:
-  friend OrcaResult orca_velocities(const OrcaSettings&, std::span<const double>, std::span<const double>,
+  friend OrcaResult orca_velocities(const OrcaLpSettings&, std::span<const double>, std::span<const double>,
                                     std::span<const double>, std::span<const double>, std::span<const double>,
                                     std::span<const double>, double, OrcaWorkspace&, std::span<double>);
   std::size_t robots_{0};
@@ -141,7 +141,7 @@ OrcaSolveReport solve_orca_lp(std::span<const OrcaLine> lines, std::size_t hard_
 /// obstacle_values: s_w(x_i) at index i W + w (> 0 free); obstacle_gradients: its gradient at
 /// 2 (i W + w) (per m, oriented); period_s: control period (s, the horizon of overlapping pairs);
 /// out: 2N (m/s, may not alias the inputs). Throws std::invalid_argument on mismatched sizes.
-OrcaResult orca_velocities(const OrcaSettings& settings, std::span<const double> positions,
+OrcaResult orca_velocities(const OrcaLpSettings& settings, std::span<const double> positions,
                            std::span<const double> radii_m, std::span<const double> velocities,
                            std::span<const double> preferred, std::span<const double> obstacle_values,
                            std::span<const double> obstacle_gradients, double period_s, OrcaWorkspace& workspace,

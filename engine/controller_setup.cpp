@@ -26,8 +26,8 @@ PolynomialMatrix to_matrix(const std::vector<std::vector<worlds::PolynomialText>
   return m;
 }
 
-std::vector<Rational> weight_matrix(const worlds::WeightMatrixSpec& w, std::size_t n_agents) {
-  using K = worlds::WeightMatrixSpec::Kind;
+std::vector<Rational> weight_matrix(const worlds::WeightMatrixSettings& w, std::size_t n_agents) {
+  using K = worlds::WeightMatrixSettings::Kind;
   const std::size_t n = 2 * n_agents;
   std::vector<Rational> out;
   switch (w.kind) {
@@ -85,7 +85,7 @@ controller::Design empty_design(const controller::NavigationProblem& problem) {
 std::shared_ptr<const controller::Controller> make_controller(const worlds::Scenario& s,
                                                               std::shared_ptr<const controller::NavigationModel> model,
                                                               const controller::CommandScaling& scaling) {
-  const worlds::ControllerSpec& c = s.controller;
+  const worlds::ControllerSettings& c = s.controller;
   switch (c.type) {
     case controller::ControllerType::Hybrid:
       return std::make_shared<const controller::HybridController>(std::move(model), scaling);

@@ -27,7 +27,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
                  Stepper& stepper, CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics,
                  TimeSeriesLog* series) {
   const controller::NavigationModel& m = *setup.model;
-  const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
+  const bool unicycle = s.kinematic.model == worlds::KinematicSettings::Model::Unicycle;
   // kinematic.limit_speed: the points' velocity scaled by one factor to the speed limits.
   const bool limit_points = !unicycle && s.kinematic.limit_speed;
   const std::size_t N = m.n_agents;
@@ -238,8 +238,8 @@ SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const Contro
                                          std::vector<RunEvent>& events, RunMetrics& metrics)
     : SteppedRun(RunMode::Kinematic, s, setup, worlds::SensingNoise{}, events, metrics),
       traj_(traj),
-      unicycle_(s.kinematic.model == worlds::KinematicSpec::Model::Unicycle),
-      robotarium_(unicycle_ && s.kinematic.integrator == worlds::KinematicSpec::Integrator::Robotarium),
+      unicycle_(s.kinematic.model == worlds::KinematicSettings::Model::Unicycle),
+      robotarium_(unicycle_ && s.kinematic.integrator == worlds::KinematicSettings::Integrator::Robotarium),
       x_(initial_positions(s)),
       theta_(initial_headings(s)),
       heading_out_(theta_) {
@@ -349,17 +349,17 @@ void SampledKinematicRun::axle_position(std::size_t i, double& x, double& y) con
 }
 
 bool kinematic_loop_is_sampled(const worlds::Scenario& s, const ControllerSetup& setup) {
-  return s.kinematic.integrator == worlds::KinematicSpec::Integrator::Sampled ||
-         s.kinematic.integrator == worlds::KinematicSpec::Integrator::Robotarium ||
+  return s.kinematic.integrator == worlds::KinematicSettings::Integrator::Sampled ||
+         s.kinematic.integrator == worlds::KinematicSettings::Integrator::Robotarium ||
          setup.controller->type() != controller::ControllerType::Hybrid;
 }
 
 double run_continuous_kinematic_loop(const worlds::Scenario& s, const ControllerSetup& setup,
                                      const RunSettings& settings, CsvWriter& traj, std::vector<RunEvent>& events,
                                      RunMetrics& metrics, TimeSeriesLog* series) {
-  const bool unicycle = s.kinematic.model == worlds::KinematicSpec::Model::Unicycle;
+  const bool unicycle = s.kinematic.model == worlds::KinematicSettings::Model::Unicycle;
   const std::size_t dim = setup.model->n + (unicycle ? setup.model->n_agents : 0);
-  if (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive) {
+  if (s.kinematic.integrator == worlds::KinematicSettings::Integrator::Adaptive) {
     DormandPrince54 stepper(dim, s.kinematic.rel_tol, s.kinematic.abs_tol, s.kinematic.max_step_s);
     return integrate(s, setup, settings, stepper, traj, events, metrics, series);
   }

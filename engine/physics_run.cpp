@@ -17,8 +17,8 @@ std::vector<std::string> physics_trajectory_columns() {
           "wheel_left_radps", "wheel_right_radps"};
 }
 
-robots::PhysicsWorldConfig physics_config(const worlds::Scenario& s) {
-  robots::PhysicsWorldConfig c;
+robots::PhysicsWorldSettings physics_config(const worlds::Scenario& s) {
+  robots::PhysicsWorldSettings c;
   c.arena = s.arena;
   c.ground = s.ground;
   for (const auto& o : s.obstacles) c.obstacles.push_back(robots::NamedObstacle{o.name, o.geometry});

@@ -42,7 +42,7 @@ namespace hybridnav::engine {
 
 /// The Bullet world of a scenario: walls, obstacle bodies, ground, robots with their axle at
 /// P - L (cos theta, sin theta), dt = control period / substeps.
-robots::PhysicsWorldConfig physics_config(const worlds::Scenario& scenario);
+robots::PhysicsWorldSettings physics_config(const worlds::Scenario& scenario);
 
 /// The columns of trajectory.csv in physics mode: the kinematic ones, then the axle pose, the
 /// measured pose, the commanded (v, w) and the commanded and actual wheel speeds.

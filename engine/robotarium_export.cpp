@@ -729,8 +729,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     << "OBSTACLES = " << polynomials_literal(m.obstacles, true) << "  # s_w(x, y) (17), in a robot's x, y\n";
   o << kMainLoop;
   ex.main_py = o.str();
-  if (s.kinematic.model != worlds::KinematicSpec::Model::Unicycle ||
-      s.kinematic.integrator != worlds::KinematicSpec::Integrator::Robotarium) {
+  if (s.kinematic.model != worlds::KinematicSettings::Model::Unicycle ||
+      s.kinematic.integrator != worlds::KinematicSettings::Integrator::Robotarium) {
     ex.notes.push_back("the scenario was not loaded with kinematic.model=unicycle, kinematic.integrator=robotarium");
   }
   return ex;

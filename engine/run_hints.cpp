@@ -55,9 +55,9 @@ std::optional<RunHint> next_step_hint(const worlds::Scenario& s, const Controlle
              " m from its target set (timing.convergence_tolerance_m " +
              format_number(j.convergence_tolerance_m.value_or(s.timing.convergence_tolerance_m)) + " m)";
   }
-  const bool continuous_point = mode_name == "kinematic" && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
-                                (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive ||
-                                 s.kinematic.integrator == worlds::KinematicSpec::Integrator::FixedStep);
+  const bool continuous_point = mode_name == "kinematic" && s.kinematic.model == worlds::KinematicSettings::Model::Point &&
+                                (s.kinematic.integrator == worlds::KinematicSettings::Integrator::Adaptive ||
+                                 s.kinematic.integrator == worlds::KinematicSettings::Integrator::FixedStep);
   const std::string setting = first_setting(s, setup, stall != nullptr);
   if (!setting.empty()) {
     h.command = run + " --set " + setting;

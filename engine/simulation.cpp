@@ -253,8 +253,8 @@ SimulationSession::SimulationSession(worlds::Scenario scenario, ControllerSetup 
     : scenario_(std::move(scenario)), setup_(std::move(setup)), mode_(mode) {
   if (mode_ == RunMode::Kinematic) {
     integrator_replaced_ = !kinematic_loop_is_sampled(scenario_, setup_);
-    if (scenario_.kinematic.integrator != worlds::KinematicSpec::Integrator::Robotarium) {
-      scenario_.kinematic.integrator = worlds::KinematicSpec::Integrator::Sampled;
+    if (scenario_.kinematic.integrator != worlds::KinematicSettings::Integrator::Robotarium) {
+      scenario_.kinematic.integrator = worlds::KinematicSettings::Integrator::Sampled;
     }
   }
   reset();

@@ -5,19 +5,19 @@
 
 namespace hybridnav::engine {
 
-using EstimationSpec = worlds::EstimationSpec;
+using EstimationSettings = worlds::EstimationSettings;
 
 bool estimation_enabled(const worlds::Scenario& s) {
-  return s.estimation.pose_filter != EstimationSpec::PoseFilter::None ||
-         s.estimation.wheel_calibration != EstimationSpec::WheelCalibration::None;
+  return s.estimation.pose_filter != EstimationSettings::PoseFilter::None ||
+         s.estimation.wheel_calibration != EstimationSettings::WheelCalibration::None;
 }
 
 std::vector<std::string> estimation_columns(const worlds::Scenario& s) {
   std::vector<std::string> cols;
-  if (s.estimation.pose_filter != EstimationSpec::PoseFilter::None) {
+  if (s.estimation.pose_filter != EstimationSettings::PoseFilter::None) {
     cols.insert(cols.end(), {"filter_innovation_max_m", "filter_error_max_m", "measurement_error_max_m"});
   }
-  if (s.estimation.wheel_calibration != EstimationSpec::WheelCalibration::None) {
+  if (s.estimation.wheel_calibration != EstimationSettings::WheelCalibration::None) {
     for (std::size_t i = 1; i <= s.robots.size(); ++i) {
       const std::string r = std::to_string(i);
       cols.insert(cols.end(), {"wheel_radius_left_m_" + r, "wheel_radius_right_m_" + r, "axle_length_m_" + r,
@@ -29,16 +29,16 @@ std::vector<std::string> estimation_columns(const worlds::Scenario& s) {
 }
 
 StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controller::DriveGeometry> truth)
-    : filter_(s.estimation.pose_filter != EstimationSpec::PoseFilter::None),
-      calibrate_(s.estimation.wheel_calibration != EstimationSpec::WheelCalibration::None),
+    : filter_(s.estimation.pose_filter != EstimationSettings::PoseFilter::None),
+      calibrate_(s.estimation.wheel_calibration != EstimationSettings::WheelCalibration::None),
       n_(s.robots.size()),
       log_size_(estimation_columns(s).size()),
       delay_(static_cast<std::uint64_t>(std::max(0, s.noise.sensing.delay_ticks))),
       truth_(std::move(truth)),
       raw_positions_(2 * n_),
       estimates_(2 * n_) {
-  const EstimationSpec& e = s.estimation;
-  const worlds::NoiseSpec& noise = s.noise;
+  const EstimationSettings& e = s.estimation;
+  const worlds::NoiseSettings& noise = s.noise;
   const double sigma_m = e.measurement_sigma_m.value_or(noise.sensing.pose_sigma_m);
   const double sigma_rad = e.measurement_heading_sigma_rad.value_or(noise.sensing.heading_sigma_rad);
   const double fraction = e.process_wheel_fraction.value_or(
@@ -47,7 +47,7 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
                                noise.calibration.axle_length_sigma * noise.calibration.axle_length_sigma)));
   const double T = s.timing.control_period_s;
   for (std::size_t i = 0; i < n_; ++i) {
-    const worlds::RobotSpec& r = s.robots[i];
+    const worlds::ScenarioRobot& r = s.robots[i];
     const controller::DriveGeometry nominal{r.body.wheel_radius_m, r.body.wheel_radius_m, r.body.axle_length_m};
     nominal_.push_back(nominal);
     if (filter_) {

@@ -122,7 +122,7 @@ render::LinePlot controller_plot(const engine::CampaignData& data, const engine:
 
 std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignData& data,
                                                        const std::vector<engine::CellStatistics>& stats,
-                                                       const fs::path& out, const CampaignPlotOptions& options) {
+                                                       const fs::path& out, const CampaignPlotSettings& options) {
   const int axis = engine::success_plot_axis(data.plan, options.x_key);
   if (!options.enabled) return {};
   render::PlotRenderer renderer(options.size);
@@ -142,7 +142,7 @@ std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignDat
 }
 
 engine::CampaignData merge_campaign(const std::vector<fs::path>& dirs, const fs::path& out,
-                                    const CampaignPlotOptions& options) {
+                                    const CampaignPlotSettings& options) {
   engine::CampaignData data = engine::collect_campaign(dirs);
   (void)engine::success_plot_axis(data.plan, options.x_key);  // a bad --plot-x fails before anything is written
   engine::prepare_merge_output(data, out);

@@ -15,7 +15,7 @@
 namespace hybridnav::pictures {
 
 /// How the plots are drawn.
-struct CampaignPlotOptions {
+struct CampaignPlotSettings {
   bool enabled{true};
   render::ImageSize size{960, 600};  ///< of each PNG (px)
   std::string x_key;                 ///< swept key on the success plot's x axis; empty: a noise.* key
@@ -32,14 +32,14 @@ inline constexpr const char* kMinDistancePlotFile = "min_distance.png";
 std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignData& data,
                                                        const std::vector<engine::CellStatistics>& stats,
                                                        const std::filesystem::path& out,
-                                                       const CampaignPlotOptions& options);
+                                                       const CampaignPlotSettings& options);
 
 /// Checks and reads the folders (engine::collect_campaign), then writes campaign.csv, cells.csv,
 /// timings.csv, report.md and the plots into out. Throws engine::CampaignMergeError for refused
 /// folders, std::invalid_argument for bad options, std::runtime_error for write failures (when
 /// only the plots fail, the tables are written before the error is thrown).
 engine::CampaignData merge_campaign(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
-                                    const CampaignPlotOptions& options);
+                                    const CampaignPlotSettings& options);
 
 /// Parses "WxH" (px); throws std::invalid_argument.
 render::ImageSize parse_plot_size(std::string_view text);

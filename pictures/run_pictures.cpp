@@ -32,8 +32,8 @@ namespace {
 
 PlaneBox arena_box(const worlds::Arena& a) { return {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m}; }
 
-ZeroSetOptions curve_options() {
-  ZeroSetOptions o;
+ZeroSetSettings curve_options() {
+  ZeroSetSettings o;
   o.cells_along_longer_side = 1200;  // ~2.7 mm cells on a 3.2 m arena (about 1 px at 384 px/m)
   o.simplify_tolerance = 1e-5;       // 0.004 px at 384 px/m: straight runs collapse, curves stay smooth
   return o;
@@ -158,7 +158,7 @@ RunPictures::RunPictures(engine::RunLog log, PictureStyle style) : log_(std::mov
   style_.trail_width_px *= k;
   const worlds::Scenario& s = log_.scenario;
   const PlaneBox box = arena_box(s.arena);
-  const ZeroSetOptions options = curve_options();
+  const ZeroSetSettings options = curve_options();
 
   // Obstacles: the physical body (if any) and the zero set of the boundary polynomial.
   for (const auto& o : s.obstacles) {
@@ -261,7 +261,7 @@ r::Frame RunPictures::static_frame() const {
 }
 
 r::RobotDrawing RunPictures::robot_drawing(std::size_t robot, const engine::RobotSample& pose) const {
-  const worlds::RobotSpec& spec = log_.scenario.robots[robot];
+  const worlds::ScenarioRobot& spec = log_.scenario.robots[robot];
   r::RobotDrawing d;
   d.position_m = {pose.axle_x_m, pose.axle_y_m};
   d.theta_rad = pose.theta_rad;

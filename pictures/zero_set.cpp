@@ -137,7 +137,7 @@ struct Grid {
   double y(std::size_t j) const { return j == ny ? box.y_max : box.y_min + static_cast<double>(j) * hy; }
 };
 
-Grid make_grid(const PlaneBox& box, const ZeroSetOptions& options) {
+Grid make_grid(const PlaneBox& box, const ZeroSetSettings& options) {
   const double w = box.x_max - box.x_min;
   const double h = box.y_max - box.y_min;
   if (!std::isfinite(box.x_min) || !std::isfinite(box.x_max) || !std::isfinite(box.y_min) ||
@@ -295,11 +295,11 @@ void simplify(ZeroSetPolyline& line, double tol) {
 
 }  // namespace
 
-std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetOptions& options) {
+std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetSettings& options) {
   return zero_set(PlanarPolynomial(s), box, options);
 }
 
-std::vector<ZeroSetPolyline> zero_set(const PlanarPolynomial& s, const PlaneBox& box, const ZeroSetOptions& options) {
+std::vector<ZeroSetPolyline> zero_set(const PlanarPolynomial& s, const PlaneBox& box, const ZeroSetSettings& options) {
   const Grid g = make_grid(box, options);
   if (s.is_constant()) return {};
   const std::size_t nx = g.nx;
@@ -465,7 +465,7 @@ bool newton_pair(const PlanarPolynomial& p, const PlanarPolynomial& q, PlanePoin
 
 }  // namespace
 
-CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, const PlaneBox& box, const ZeroSetOptions& options,
+CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, const PlaneBox& box, const ZeroSetSettings& options,
                               double point_tolerance) {
   CommonZeroSet out;
   if (polys.empty()) return out;
@@ -476,7 +476,7 @@ CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, con
     out.curves = zero_set(planar[0], box, options);
     return out;
   }
-  ZeroSetOptions fine = options;
+  ZeroSetSettings fine = options;
   fine.simplify_tolerance = 0.0;
   const double slack = 1e-9 * (1.0 + std::abs(box.x_max - box.x_min) + std::abs(box.y_max - box.y_min));
   const double curve_tolerance = 1e-7;

@@ -41,7 +41,7 @@ struct ZeroSetPolyline {
 };
 
 /// How finely the zero set is sampled and refined.
-struct ZeroSetOptions {
+struct ZeroSetSettings {
   /// Grid cell side; 0 chooses it from the rectangle: its longer side / cells_along_longer_side.
   double cell_size{0.0};
   /// Used when cell_size is 0: about 2.7 mm cells for a 3.2 m x 2 m arena.
@@ -87,12 +87,12 @@ class PlanarPolynomial {
 /// give several polylines; an empty zero set gives none; a constant s gives none. Every vertex v
 /// satisfies |s(v)| <= ~1e-12 |grad s(v)| (checked by the tests at 1e-9) unless grad s(v) is 0.
 /// Throws std::invalid_argument for an empty or non-finite box or a bad cell size.
-std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetOptions& options = {});
+std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetSettings& options = {});
 
 /// The same for an already converted polynomial (e.g. one variable pair of a multi-agent
 /// polynomial with the others fixed).
 std::vector<ZeroSetPolyline> zero_set(const PlanarPolynomial& s, const PlaneBox& box,
-                                      const ZeroSetOptions& options = {});
+                                      const ZeroSetSettings& options = {});
 
 /// The common zero set of several polynomials in x, y inside box: the pieces of the first one's
 /// zero set on which all others vanish too (curves), and the isolated common zeros (points), each
@@ -103,7 +103,7 @@ struct CommonZeroSet {
   std::vector<PlanePoint> points;
 };
 CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, const PlaneBox& box,
-                              const ZeroSetOptions& options = {}, double point_tolerance = 1e-9);
+                              const ZeroSetSettings& options = {}, double point_tolerance = 1e-9);
 
 /// Total length of a polyline (closing segment included when closed).
 double polyline_length(const ZeroSetPolyline& line);

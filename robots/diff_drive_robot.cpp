@@ -132,7 +132,7 @@ WheelSpeedCommand saturate_wheel_speeds(double left_radps, double right_radps, d
   return out;
 }
 
-void validate_body_params(const worlds::RobotBodyParams& p) {
+void validate_body_params(const worlds::RobotBodySettings& p) {
   require_positive("chassis_radius_m", p.chassis_radius_m);
   require_positive("chassis_height_m", p.chassis_height_m);
   require_non_negative("chassis_clearance_m", p.chassis_clearance_m);
@@ -167,7 +167,7 @@ void validate_body_params(const worlds::RobotBodyParams& p) {
 }
 
 DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
-                               const worlds::RobotBodyParams& params,
+                               const worlds::RobotBodySettings& params,
                                const worlds::Pose2& axle_pose, double dt_s,
                                const WheelTraction& traction, const BodyCalibration& actual,
                                BodyModel model)

@@ -118,7 +118,7 @@ struct WheelSpeedCommand {
 
 /// Checks every field of the body parameters; throws std::invalid_argument naming the first bad
 /// parameter and its value (non-positive masses, radii, axle length, speed or torque limits, ...).
-void validate_body_params(const worlds::RobotBodyParams& params);
+void validate_body_params(const worlds::RobotBodySettings& params);
 
 /// State of one drive wheel, read back from the simulation.
 struct WheelState {
@@ -159,7 +159,7 @@ class DiffDriveRobot {
   /// parameters or a non-positive dt.
   /// `traction` selects the wheel-ground model, `actual` the built body's calibration errors
   /// (params stay the nominal ones), `model` the Bullet body (Planar requires creep traction).
-  DiffDriveRobot(btMultiBodyDynamicsWorld& world, const worlds::RobotBodyParams& params,
+  DiffDriveRobot(btMultiBodyDynamicsWorld& world, const worlds::RobotBodySettings& params,
                  const worlds::Pose2& axle_pose, double dt_s, const WheelTraction& traction = {},
                  const BodyCalibration& actual = {}, BodyModel model = BodyModel::Multibody);
   ~DiffDriveRobot();
@@ -240,7 +240,7 @@ class DiffDriveRobot {
   }
   [[nodiscard]] double actual_axle_length_m() const { return axle_length_; }
 
-  [[nodiscard]] const worlds::RobotBodyParams& params() const { return params_; }
+  [[nodiscard]] const worlds::RobotBodySettings& params() const { return params_; }
   [[nodiscard]] BodyModel body_model() const { return model_; }
   /// The Bullet multibody (BodyModel::Multibody) or rigid body (Rigid, Planar); the other
   /// throws std::logic_error.
@@ -281,7 +281,7 @@ class DiffDriveRobot {
 
   btMultiBodyDynamicsWorld* world_;
   BodyModel model_;
-  worlds::RobotBodyParams params_;
+  worlds::RobotBodySettings params_;
   WheelTraction traction_;
   BodyCalibration actual_;
   std::array<double, 2> wheel_radius_{};  ///< actual radii, left and right (m)

@@ -44,7 +44,7 @@ constexpr int kTagStatic = 2;
 // Numbers in messages: the shortest text that reads back exactly.
 std::string num(double v) { return common::shortest_text(v); }
 
-std::string robot_label(const PhysicsWorldConfig& config, std::size_t i) {
+std::string robot_label(const PhysicsWorldSettings& config, std::size_t i) {
   const std::string& name = config.robots[i].name;
   std::string label = "robot " + std::to_string(i + 1);
   if (!name.empty() && name != label) label += " ('" + name + "')";
@@ -166,7 +166,7 @@ btTransform obstacle_transform(const ObstacleGeometry& g) {
 
 }  // namespace
 
-void validate_config(const PhysicsWorldConfig& c) {
+void validate_config(const PhysicsWorldSettings& c) {
   require(std::isfinite(c.dt_s) && c.dt_s > 0.0,
           "physics dt_s = " + num(c.dt_s) + " s: must be positive");
   require(c.body_model == robots::BodyModel::Multibody ||
@@ -265,7 +265,7 @@ void validate_config(const PhysicsWorldConfig& c) {
   }
 }
 
-PhysicsWorld::PhysicsWorld(const PhysicsWorldConfig& config) : config_(config), dt_s_(config.dt_s) {
+PhysicsWorld::PhysicsWorld(const PhysicsWorldSettings& config) : config_(config), dt_s_(config.dt_s) {
   validate_config(config_);
 
   collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();

@@ -1,7 +1,7 @@
 #pragma once
 // The Bullet physics world of one run: ground (with friction patches), arena walls, obstacle
 // bodies and differential-drive robots, stepped with a fixed dt. Built anew for every run from a
-// PhysicsWorldConfig; see docs/physics.md for the model and the measured figures.
+// PhysicsWorldSettings; see docs/physics.md for the model and the measured figures.
 
 #include <cstddef>
 #include <cstdint>
@@ -37,7 +37,7 @@ struct NamedObstacle {
 /// A robot to place: body parameters and the axle-midpoint pose on the ground.
 struct RobotPlacement {
   std::string name;  ///< used in messages; empty: "robot <index>"
-  worlds::RobotBodyParams body;
+  worlds::RobotBodySettings body;
   worlds::Pose2 axle_pose;
 };
 
@@ -52,7 +52,7 @@ struct ChassisPush {
 };
 
 /// Everything the physics world is built from.
-struct PhysicsWorldConfig {
+struct PhysicsWorldSettings {
   worlds::Arena arena;
   worlds::Ground ground;
   std::vector<NamedObstacle> obstacles;
@@ -83,7 +83,7 @@ struct StaticBody {
   std::string name;                   ///< obstacle name, or "wall_x_min" / "wall_x_max" / ...
   worlds::ObstacleGeometry geometry;  ///< Box for walls
   bool is_wall{false};
-  std::ptrdiff_t config_index{-1};  ///< index into PhysicsWorldConfig::obstacles; -1 for walls
+  std::ptrdiff_t config_index{-1};  ///< index into PhysicsWorldSettings::obstacles; -1 for walls
 };
 
 enum class PairKind { None, RobotRobot, RobotObstacle };
@@ -126,11 +126,11 @@ using worlds::circle_obstacle_distance;
 /// naming the robots / obstacles involved (dt <= 0, solver iterations < 1, bad body parameters,
 /// bad obstacle or patch geometry, robots outside the arena, overlapping each other or an
 /// obstacle body or a wall).
-void validate_config(const PhysicsWorldConfig& config);
+void validate_config(const PhysicsWorldSettings& config);
 
 class PhysicsWorld {
  public:
-  explicit PhysicsWorld(const PhysicsWorldConfig& config);  ///< validates, then builds
+  explicit PhysicsWorld(const PhysicsWorldSettings& config);  ///< validates, then builds
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;
@@ -167,7 +167,7 @@ class PhysicsWorld {
 
   /// Obstacle bodies (config order, Kind::None skipped) followed by the walls.
   [[nodiscard]] const std::vector<StaticBody>& static_bodies() const { return static_bodies_; }
-  [[nodiscard]] const PhysicsWorldConfig& config() const { return config_; }
+  [[nodiscard]] const PhysicsWorldSettings& config() const { return config_; }
 
   /// Bullet access for diagnostics and tests.
   [[nodiscard]] btMultiBodyDynamicsWorld& bullet_world() { return *world_; }
@@ -180,7 +180,7 @@ class PhysicsWorld {
                   double friction, int group, int mask, int static_index);
   void collect_contacts();
 
-  PhysicsWorldConfig config_;
+  PhysicsWorldSettings config_;
   double dt_s_;
   double time_s_{0.0};
   std::uint64_t steps_{0};

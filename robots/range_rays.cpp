@@ -50,7 +50,7 @@ double ray_distance(const PhysicsWorld& world, std::size_t self, double x, doubl
   return cb.m_closestHitFraction * max_m;
 }
 
-double range_sensor_height_m(const worlds::RobotBodyParams& body) {
+double range_sensor_height_m(const worlds::RobotBodySettings& body) {
   return body.chassis_clearance_m + 0.5 * body.chassis_height_m;
 }
 

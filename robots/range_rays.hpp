@@ -17,6 +17,6 @@ namespace hybridnav::robots {
                                   double dx, double dy, double max_m);
 
 /// The height of a robot's range sensors above the ground (m): the middle of its chassis cylinder.
-[[nodiscard]] double range_sensor_height_m(const worlds::RobotBodyParams& body);
+[[nodiscard]] double range_sensor_height_m(const worlds::RobotBodySettings& body);
 
 }  // namespace hybridnav::robots

@@ -8,7 +8,7 @@
 
 namespace hybridnav::view {
 
-LiveRun::LiveRun(const worlds::Scenario& scenario, const std::filesystem::path& out_dir, ViewServerOptions options)
+LiveRun::LiveRun(const worlds::Scenario& scenario, const std::filesystem::path& out_dir, ViewServerSettings options)
     : out_(out_dir), feed_(std::make_shared<LiveFeed>()), observer_(feed_), data_(std::make_shared<Data>()) {
   feed_->set_scene(live_scene_json(scenario, out_dir.string()));
   block_interrupts();

@@ -23,7 +23,7 @@ class LiveRun {
  public:
   /// Blocks SIGINT and SIGTERM (taken by a thread of its own from now on) and starts the server;
   /// throws ViewServerError when it cannot listen.
-  LiveRun(const worlds::Scenario& scenario, const std::filesystem::path& out_dir, ViewServerOptions options);
+  LiveRun(const worlds::Scenario& scenario, const std::filesystem::path& out_dir, ViewServerSettings options);
   ~LiveRun();
   LiveRun(const LiveRun&) = delete;
   LiveRun& operator=(const LiveRun&) = delete;

@@ -367,7 +367,7 @@ json scene_json(const pictures::RunPictures& pictures) {
   json robots = json::array();
   for (std::size_t i = 0; i < f.robots.size(); ++i) {
     const r::RobotDrawing& d = f.robots[i];
-    const worlds::RobotSpec& spec = log.scenario.robots[i];
+    const worlds::ScenarioRobot& spec = log.scenario.robots[i];
     robots.push_back({{"name", d.label.value_or(std::to_string(i + 1))},
                       {"color", hex(d.accent_color.value_or(r::robot_color(i)))},
                       {"body", hex(d.body_color)},

@@ -40,7 +40,7 @@ std::string escape_html(std::string_view s) {
 
 }  // namespace
 
-std::string page_html(const PageConfig& config, std::string_view data_json) {
+std::string page_html(const PageSettings& config, std::string_view data_json) {
   std::string page(assets::index_html);
   const nlohmann::json cfg{{"served", config.served}, {"live", config.live}, {"uplot", assets::uplot_version}};
   // Filled in document order, so a placeholder-like text inside an asset is never replaced.

@@ -9,7 +9,7 @@
 namespace hybridnav::view {
 
 /// How the page starts.
-struct PageConfig {
+struct PageSettings {
   bool served{true};   ///< from the server: links to the run's files; false for --html
   bool live{false};    ///< follow /live (server-sent events) instead of loading data.json
   std::string title{"hybridnav view"};
@@ -17,6 +17,6 @@ struct PageConfig {
 
 /// The page. With data_json (a text from view_data.hpp) the data is embedded (every '<' escaped as
 /// \u003c, so no text in it can end the script element); without it the page fetches data.json.
-std::string page_html(const PageConfig& config, std::string_view data_json = {});
+std::string page_html(const PageSettings& config, std::string_view data_json = {});
 
 }  // namespace hybridnav::view

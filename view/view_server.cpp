@@ -82,10 +82,10 @@ struct ViewServer::Impl {
   std::string page;
 };
 
-ViewServer::ViewServer(ViewContent content, ViewServerOptions options) : impl_(std::make_unique<Impl>()) {
+ViewServer::ViewServer(ViewContent content, ViewServerSettings options) : impl_(std::make_unique<Impl>()) {
   host_ = options.host;
   impl_->content = std::move(content);
-  PageConfig config;
+  PageSettings config;
   config.served = true;
   config.live = impl_->content.live != nullptr;
   config.title = impl_->content.title;

@@ -34,7 +34,7 @@ struct ViewContent {
 };
 
 /// Where to listen.
-struct ViewServerOptions {
+struct ViewServerSettings {
   std::string host{"127.0.0.1"};
   int port{0};  ///< 0: a free port chosen by the system
 };
@@ -43,7 +43,7 @@ class ViewServer {
  public:
   /// Binds (throws ViewServerError naming the host and port when it cannot) and starts serving on
   /// a thread of its own.
-  ViewServer(ViewContent content, ViewServerOptions options);
+  ViewServer(ViewContent content, ViewServerSettings options);
   ~ViewServer();
   ViewServer(const ViewServer&) = delete;
   ViewServer& operator=(const ViewServer&) = delete;

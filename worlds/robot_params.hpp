@@ -6,7 +6,7 @@ namespace hybridnav::worlds {
 
 /// Geometry, inertia and actuator limits of a differential-drive robot (SI units, body frame:
 /// x forward, y left, z up; origin at the wheel-axle midpoint on the ground).
-struct RobotBodyParams {
+struct RobotBodySettings {
   double chassis_radius_m{0.055};      ///< chassis cylinder radius (0.11 m diameter)
   double chassis_height_m{0.03};       ///< chassis cylinder height
   double chassis_clearance_m{0.004};   ///< gap between the ground and the chassis bottom

@@ -34,16 +34,16 @@ struct PolynomialText {
 };
 
 /// One robot: its initial pose and its controller-facing geometry.
-struct RobotSpec {
+struct ScenarioRobot {
   std::string name;                 ///< label; empty means its number
   Pose2 initial;                    ///< initial pose of the controlled point P (m, m, rad)
   double collision_radius_m{0.15};  ///< r_i: pairs collide when |x_i - x_j| <= r_i + r_j
   double lookahead_m{0.1};          ///< L_i: distance of P ahead of the wheel axle
-  RobotBodyParams body;             ///< physical parameters (GRITSbot defaults)
+  RobotBodySettings body;             ///< physical parameters (GRITSbot defaults)
 };
 
 /// Patrol polynomials p_{i,j}(x, y), written in one robot's local x, y, for some robots.
-struct PatrolSpec {
+struct ScenarioPatrol {
   std::vector<std::size_t> robots;           ///< 0-based robot indices the curve applies to
   std::vector<PolynomialText> polynomials;   ///< in variables x, y
 };
@@ -52,7 +52,7 @@ struct PatrolSpec {
 enum class FreeSide { Initial, Positive, Negative };
 
 /// An obstacle: a boundary polynomial s(x, y) for the controller, and an optional body.
-struct ObstacleSpec {
+struct ScenarioObstacle {
   std::string name;
   PolynomialText boundary;                ///< in variables x, y
   FreeSide free_side{FreeSide::Initial};  ///< Initial: the side each robot starts on
@@ -60,14 +60,14 @@ struct ObstacleSpec {
 };
 
 /// The constant positive definite W of the closed-form design Lambda = J W J^T, f_b = -W J^T p.
-struct WeightMatrixSpec {
+struct WeightMatrixSettings {
   enum class Kind { Identity, Scalar, Diagonal, AgentBlocks, Full };
   Kind kind{Kind::Identity};
   std::vector<controller::Rational> values;  ///< Scalar: 1; Diagonal: 2N; AgentBlocks: N*N; Full: 4N^2
 };
 
 /// Explicit Algorithm 1 output, to reproduce a paper's printed f_b, g and Lambda.
-struct ExplicitDesignSpec {
+struct ExplicitDesignSettings {
   std::vector<PolynomialText> f_b;                  ///< 2N entries, in x1, y1, ..., xN, yN
   std::vector<std::vector<PolynomialText>> g;       ///< 2N rows of h columns
   std::vector<std::vector<PolynomialText>> lambda;  ///< s rows of s columns
@@ -87,7 +87,7 @@ enum class LocalBarrierScope {
 };
 
 /// The local barrier's deltas (controller.local_barrier); unset values come from the margin.
-struct LocalBarrierSpec {
+struct LocalBarrierScenarioSettings {
   /// Distance beyond contact at which a factor stops counting (m); unset: 2 v_max (15 T), the
   /// distance two robots at the largest speed limit v_max close in 15 control periods T (0.198 m).
   std::optional<double> margin_m;
@@ -109,23 +109,23 @@ enum class Tuning {
 };
 
 /// Settings of the controllers.
-struct ControllerSpec {
+struct ControllerSettings {
   ControllerType type{ControllerType::Hybrid};
   controller::BaselineSettings baseline;  ///< the baselines' nominal and unicycle map (task_gain, unicycle_map, si_to_uni)
   controller::BarrierCertificateSettings barrier_certificate;  ///< the solver's own tolerances keep their defaults
-  controller::OrcaControllerSettings orca;
+  controller::OrcaSettings orca;
   /// The hybrid controller's settings as the controller takes them: mu, gamma1, gamma2, chi (one
   /// entry per column of g, or one for all; empty: the default), the chi scaling and its d0,
   /// b_min, the dwell time, the jump tolerance and the barrier kind. Its local_barrier is derived
   /// by engine/ from local_barrier below (margins from the speed limits, deltas by obstacle name).
   controller::HybridSettings hybrid;
-  WeightMatrixSpec weight_matrix;    ///< W
-  std::optional<ExplicitDesignSpec> explicit_design;
+  WeightMatrixSettings weight_matrix;    ///< W
+  std::optional<ExplicitDesignSettings> explicit_design;
   /// How the unicycle commands are scaled to the actuator limits (Section 5): velocity_scaling
   /// slow_only (speed_up false: F = min{1, s vmax / max|v_i|, s wmax / max|w_i|}) or to_limit,
   /// and speed_fraction s (the paper's 1/2).
   controller::CommandScaling scaling;
-  LocalBarrierSpec local_barrier;
+  LocalBarrierScenarioSettings local_barrier;
   Tuning tuning{Tuning::Manual};
   /// tuning is Auto because the scenario wrote none of kTuningKeys (not a key; validate --describe says so)
   bool tuning_defaulted{false};
@@ -146,7 +146,7 @@ inline constexpr int kFastSubsteps = 8;
 inline constexpr int kFastSolverIterations = 5;
 
 /// Fixed rates and duration.
-struct TimingSpec {
+struct TimingSettings {
   double duration_s{30.0};         ///< simulated time
   double control_period_s{0.033};  ///< controller tick (zero-order hold between ticks)
   /// Sets the defaults of physics_substeps and solver_iterations (explicit keys win).
@@ -161,7 +161,7 @@ struct TimingSpec {
 };
 
 /// Kinematic-mode integration.
-struct KinematicSpec {
+struct KinematicSettings {
   enum class Model { Point, Unicycle };
   /// Adaptive, FixedStep: the hybrid controller's flow integrated in continuous time with located
   /// jumps (the paper's Section 4). Sampled: any controller at the control period with a
@@ -211,7 +211,7 @@ struct RandomPushes {
 
 /// The scenario's noise section, split by what each part disturbs; its keys stay flat
 /// (noise.pose_sigma_m, noise.wheel_gain_sigma, ...: docs/scenarios.md).
-struct NoiseSpec {
+struct NoiseSettings {
   SensingNoise sensing;
   ActuationNoise actuation;
   CalibrationError calibration;
@@ -221,7 +221,7 @@ struct NoiseSpec {
 /// Estimation between the sensor and the controller (physics mode, docs/estimation.md): a pose
 /// filter and online wheel calibration per robot, for every controller. Unset noise figures come
 /// from the noise section.
-struct EstimationSpec {
+struct EstimationSettings {
   enum class PoseFilter { None, Kalman };
   enum class WheelCalibration { None, Online };
   PoseFilter pose_filter{PoseFilter::None};
@@ -238,7 +238,7 @@ struct EstimationSpec {
 };
 
 /// A scripted push: an impulse on a robot's chassis at a given time (world frame).
-struct DisturbanceSpec {
+struct ScriptedPush {
   double t_s{0.0};
   std::size_t robot{0};  ///< 0-based (1-based in the YAML file)
   double impulse_x_Ns{0.0};
@@ -246,7 +246,7 @@ struct DisturbanceSpec {
 };
 
 /// Snapshot pictures written during a run.
-struct SnapshotSpec {
+struct SnapshotSettings {
   std::vector<double> times_s;  ///< simulated times of the snapshots
   int width_px{1280};
   int height_px{800};
@@ -255,7 +255,7 @@ struct SnapshotSpec {
 };
 
 /// How a run is judged.
-struct MetricsSpec {
+struct MetricsSettings {
   /// V = |p|^2 (the polynomials' units): the reference line of the V plot only; the verdict is
   /// timing.convergence_tolerance_m (m)
   double convergence_v_tolerance{1e-4};
@@ -272,20 +272,20 @@ struct Scenario {
   std::string description;
   std::uint64_t seed{1};
   Arena arena;
-  std::vector<RobotSpec> robots;
-  std::vector<PatrolSpec> patrol;
+  std::vector<ScenarioRobot> robots;
+  std::vector<ScenarioPatrol> patrol;
   std::vector<PolynomialText> formation;  ///< in x1, y1, ..., xN, yN
-  std::vector<ObstacleSpec> obstacles;
+  std::vector<ScenarioObstacle> obstacles;
   std::vector<WallSegment> segments;  ///< the Robotarium's line-segment obstacles (physics, sensors, pictures)
-  ControllerSpec controller;
-  TimingSpec timing;
-  KinematicSpec kinematic;
-  NoiseSpec noise;
-  EstimationSpec estimation;  ///< pose filter and wheel calibration (physics mode)
-  std::vector<DisturbanceSpec> disturbances;  ///< scripted pushes (physics mode)
+  ControllerSettings controller;
+  TimingSettings timing;
+  KinematicSettings kinematic;
+  NoiseSettings noise;
+  EstimationSettings estimation;  ///< pose filter and wheel calibration (physics mode)
+  std::vector<ScriptedPush> disturbances;  ///< scripted pushes (physics mode)
   Ground ground;
-  SnapshotSpec snapshots;
-  MetricsSpec metrics;
+  SnapshotSettings snapshots;
+  MetricsSettings metrics;
 
   std::vector<std::string> load_warnings;           ///< "file:line:col: warning: ..." lines
   std::string source_file;                          ///< the file it was read from

@@ -34,8 +34,8 @@ void emit_poly_matrix(YAML::Emitter& e, const std::vector<std::vector<Polynomial
   e << YAML::EndSeq;
 }
 
-void emit_weight_matrix(YAML::Emitter& e, const WeightMatrixSpec& w, std::size_t n_robots) {
-  using WK = WeightMatrixSpec::Kind;
+void emit_weight_matrix(YAML::Emitter& e, const WeightMatrixSettings& w, std::size_t n_robots) {
+  using WK = WeightMatrixSettings::Kind;
   auto qs = [](const Rational& q) { return controller::to_string(q); };
   if (w.kind == WK::Identity) {
     e << "identity";
@@ -59,7 +59,7 @@ void emit_weight_matrix(YAML::Emitter& e, const WeightMatrixSpec& w, std::size_t
 }
 
 void emit_controller(YAML::Emitter& e, const Scenario& s) {
-  const ControllerSpec& c = s.controller;
+  const ControllerSettings& c = s.controller;
   const controller::HybridSettings& h = c.hybrid;
   const Hook custom = [&](YAML::Emitter& out, std::string_view key) {
     if (key == "gamma1" || key == "gamma2") {
@@ -80,7 +80,7 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
       out << YAML::Key << "W" << YAML::Value;
       emit_weight_matrix(out, c.weight_matrix, s.robots.size());
     } else if (key == "explicit" && c.explicit_design) {
-      const ExplicitDesignSpec& d = *c.explicit_design;
+      const ExplicitDesignSettings& d = *c.explicit_design;
       out << YAML::Key << "explicit" << YAML::Value << YAML::BeginMap;
       if (!d.f_b.empty() || !d.lambda.empty()) {  // g alone: f_b and Lambda from the closed form
         out << YAML::Key << "f_b" << YAML::Value;
@@ -94,7 +94,7 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
       }
       out << YAML::EndMap;
     } else if (key == "local_barrier") {
-      const LocalBarrierSpec& lb = c.local_barrier;
+      const LocalBarrierScenarioSettings& lb = c.local_barrier;
       const bool written = lb.margin_m || lb.pair_delta_m2 || !lb.obstacle_delta.empty() ||
                            lb.scope != LocalBarrierScope::Auto || lb.swirl_kappa || lb.slide_kappa;
       if (h.barrier != controller::BarrierKind::Local && !written) {
@@ -121,7 +121,7 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
   emit_section(e, controller_fields(), c, custom);
 }
 
-void emit_robot(YAML::Emitter& e, const RobotSpec& r) {
+void emit_robot(YAML::Emitter& e, const ScenarioRobot& r) {
   emit_section(e, robot_fields(), r, [&](YAML::Emitter& out, std::string_view key) {
     if (key != "body") return;
     out << YAML::Key << "body" << YAML::Value;
@@ -129,7 +129,7 @@ void emit_robot(YAML::Emitter& e, const RobotSpec& r) {
   });
 }
 
-void emit_obstacle(YAML::Emitter& e, const ObstacleSpec& o) {
+void emit_obstacle(YAML::Emitter& e, const ScenarioObstacle& o) {
   emit_section(e, obstacle_fields(), o, [&](YAML::Emitter& out, std::string_view key) {
     if (key == "boundary") {
       out << YAML::Key << "boundary" << YAML::Value << YAML::DoubleQuoted << o.boundary.text;
@@ -187,7 +187,7 @@ std::string emit_scenario(const Scenario& s) {
       emit_section(out, noise_fields(), s.noise);
     } else if (key == "estimation") {
       // Only when set: scenario.yaml of a run without estimation stays as it was.
-      const EstimationSpec none{};
+      const EstimationSettings none{};
       const auto& fields = estimation_fields();
       if (std::all_of(fields.begin(), fields.end(),
                       [&](const auto& f) { return field_value_text(f, s.estimation) == field_value_text(f, none); })) {

@@ -168,8 +168,8 @@ const FieldTable<Scenario>& top_level_fields() {
 }
 
 namespace {
-FieldTable<RobotSpec> make_robot_fields(bool defaults_only) {
-  using R = RobotSpec;
+FieldTable<ScenarioRobot> make_robot_fields(bool defaults_only) {
+  using R = ScenarioRobot;
   FieldTable<R> t;
   if (!defaults_only) {
     Field<R> name = text_field<R>("name", FIELD_REF(R, name), "label", "the robot's number", kMaxRobotNameBytes, true);
@@ -191,18 +191,18 @@ FieldTable<RobotSpec> make_robot_fields(bool defaults_only) {
 }
 }  // namespace
 
-const FieldTable<RobotSpec>& robot_fields() {
-  static const FieldTable<RobotSpec> table = make_robot_fields(false);
+const FieldTable<ScenarioRobot>& robot_fields() {
+  static const FieldTable<ScenarioRobot> table = make_robot_fields(false);
   return table;
 }
 
-const FieldTable<RobotSpec>& robot_default_fields() {
-  static const FieldTable<RobotSpec> table = make_robot_fields(true);
+const FieldTable<ScenarioRobot>& robot_default_fields() {
+  static const FieldTable<ScenarioRobot> table = make_robot_fields(true);
   return table;
 }
 
-const FieldTable<RobotBodyParams>& body_fields() {
-  using B = RobotBodyParams;
+const FieldTable<RobotBodySettings>& body_fields() {
+  using B = RobotBodySettings;
   static const FieldTable<B> table = {
       number_field<B>("chassis_radius_m", FIELD_REF(B, chassis_radius_m), "m", positive(),
                       "chassis cylinder radius (0.11 m across)"),
@@ -234,8 +234,8 @@ const FieldTable<RobotBodyParams>& body_fields() {
   return table;
 }
 
-const FieldTable<PatrolSpec>& patrol_fields() {
-  using P = PatrolSpec;
+const FieldTable<ScenarioPatrol>& patrol_fields() {
+  using P = ScenarioPatrol;
   static const FieldTable<P> table = {
       custom_field<P>("robots", "list or `all`", "robot numbers (1 to N) the curve applies to, or `all`", "", true),
       custom_field<P>("polynomials", "polynomial or list",
@@ -245,8 +245,8 @@ const FieldTable<PatrolSpec>& patrol_fields() {
   return table;
 }
 
-const FieldTable<ObstacleSpec>& obstacle_fields() {
-  using O = ObstacleSpec;
+const FieldTable<ScenarioObstacle>& obstacle_fields() {
+  using O = ScenarioObstacle;
   static const FieldTable<O> table = {
       text_field<O>("name", FIELD_REF(O, name), "unique name used in messages", "\"obstacle i\"", kMaxObstacleNameBytes, true),
       custom_field<O>("boundary", "polynomial",
@@ -300,8 +300,8 @@ const FieldTable<Arena>& arena_fields() {
   return table;
 }
 
-const FieldTable<ControllerSpec>& controller_fields() {
-  using C = ControllerSpec;
+const FieldTable<ControllerSettings>& controller_fields() {
+  using C = ControllerSettings;
   static const FieldTable<C> table = {
       choice_field<C, controller::ControllerType>(
           "type", FIELD_REF(C, type),
@@ -457,8 +457,8 @@ const FieldTable<controller::BarrierCertificateSettings>& barrier_certificate_fi
   return table;
 }
 
-const FieldTable<controller::OrcaControllerSettings>& orca_fields() {
-  using O = controller::OrcaControllerSettings;
+const FieldTable<controller::OrcaSettings>& orca_fields() {
+  using O = controller::OrcaSettings;
   static const FieldTable<O> table = {
       optional_field<O>("radius_m", FIELD_REF(O, radius_m), "m", positive(),
                         "ORCA's robot radius (pairs are kept r_i + r_j apart)", "each robot's `collision_radius_m`"),
@@ -476,8 +476,8 @@ const FieldTable<controller::OrcaControllerSettings>& orca_fields() {
   return table;
 }
 
-const FieldTable<LocalBarrierSpec>& local_barrier_fields() {
-  using L = LocalBarrierSpec;
+const FieldTable<LocalBarrierScenarioSettings>& local_barrier_fields() {
+  using L = LocalBarrierScenarioSettings;
   static const FieldTable<L> table = {
       optional_field<L>("margin_m", FIELD_REF(L, margin_m), "m", positive(),
                         "the distance beyond contact at which a factor stops counting: two robots at the largest "
@@ -513,8 +513,8 @@ const FieldTable<LocalBarrierSpec>& local_barrier_fields() {
   return table;
 }
 
-const FieldTable<TimingSpec>& timing_fields() {
-  using T = TimingSpec;
+const FieldTable<TimingSettings>& timing_fields() {
+  using T = TimingSettings;
   static const FieldTable<T> table = {
       number_field<T>("duration_s", FIELD_REF(T, duration_s), "s", positive(), "simulated time"),
       number_field<T>("control_period_s", FIELD_REF(T, control_period_s), "s", positive(),
@@ -542,8 +542,8 @@ const FieldTable<TimingSpec>& timing_fields() {
   return table;
 }
 
-const FieldTable<KinematicSpec>& kinematic_fields() {
-  using K = KinematicSpec;
+const FieldTable<KinematicSettings>& kinematic_fields() {
+  using K = KinematicSettings;
   static const FieldTable<K> table = [] {
     FieldTable<K> t = {
       choice_field<K, K::Model>("model", FIELD_REF(K, model),
@@ -572,8 +572,8 @@ const FieldTable<KinematicSpec>& kinematic_fields() {
   return table;
 }
 
-const FieldTable<NoiseSpec>& noise_fields() {
-  using N = NoiseSpec;
+const FieldTable<NoiseSettings>& noise_fields() {
+  using N = NoiseSettings;
   static const FieldTable<N> table = {
       number_field<N>("pose_sigma_m", FIELD_REF(N, sensing.pose_sigma_m), "m", non_negative(),
                       "Gaussian noise on each measured coordinate of P"),
@@ -599,8 +599,8 @@ const FieldTable<NoiseSpec>& noise_fields() {
   return table;
 }
 
-const FieldTable<EstimationSpec>& estimation_fields() {
-  using E = EstimationSpec;
+const FieldTable<EstimationSettings>& estimation_fields() {
+  using E = EstimationSettings;
   static const FieldTable<E> table = {
       choice_field<E, E::PoseFilter>("pose_filter", FIELD_REF(E, pose_filter),
                                      "`kalman`: every controller reads each robot's pose from an extended Kalman filter "
@@ -633,8 +633,8 @@ const FieldTable<EstimationSpec>& estimation_fields() {
   return table;
 }
 
-const FieldTable<DisturbanceSpec>& disturbance_fields() {
-  using D = DisturbanceSpec;
+const FieldTable<ScriptedPush>& disturbance_fields() {
+  using D = ScriptedPush;
   static const FieldTable<D> table = {
       required(number_field<D>("t_s", FIELD_REF(D, t_s), "s", non_negative(),
                                "when (after the end of the run: a warning)")),
@@ -689,8 +689,8 @@ const FieldTable<FrictionPatch>& patch_fields() {
   return table;
 }
 
-const FieldTable<SnapshotSpec>& snapshot_fields() {
-  using S = SnapshotSpec;
+const FieldTable<SnapshotSettings>& snapshot_fields() {
+  using S = SnapshotSettings;
   static const FieldTable<S> table = [] {
     FieldTable<S> t = {
         custom_field<S>("times_s", "list of numbers",
@@ -710,8 +710,8 @@ const FieldTable<SnapshotSpec>& snapshot_fields() {
   return table;
 }
 
-const FieldTable<MetricsSpec>& metrics_fields() {
-  using M = MetricsSpec;
+const FieldTable<MetricsSettings>& metrics_fields() {
+  using M = MetricsSettings;
   static const FieldTable<M> table = {
       number_field<M>("convergence_v_tolerance", FIELD_REF(M, convergence_v_tolerance), "", positive(),
                       "the reference line of the V plot; no longer the verdict (that is `timing.convergence_tolerance_m`)"),
@@ -761,27 +761,27 @@ std::vector<SectionDoc> schema_markdown() {
   template std::string field_value_text<T>(const Field<T>&, const T&);          \
   template std::string markdown_table<T>(const FieldTable<T>&);
 HYBRIDNAV_FIELD_TEMPLATES(Scenario)
-HYBRIDNAV_FIELD_TEMPLATES(RobotSpec)
-HYBRIDNAV_FIELD_TEMPLATES(RobotBodyParams)
-HYBRIDNAV_FIELD_TEMPLATES(PatrolSpec)
-HYBRIDNAV_FIELD_TEMPLATES(ObstacleSpec)
+HYBRIDNAV_FIELD_TEMPLATES(ScenarioRobot)
+HYBRIDNAV_FIELD_TEMPLATES(RobotBodySettings)
+HYBRIDNAV_FIELD_TEMPLATES(ScenarioPatrol)
+HYBRIDNAV_FIELD_TEMPLATES(ScenarioObstacle)
 HYBRIDNAV_FIELD_TEMPLATES(ObstacleGeometry)
 HYBRIDNAV_FIELD_TEMPLATES(Arena)
-HYBRIDNAV_FIELD_TEMPLATES(ControllerSpec)
+HYBRIDNAV_FIELD_TEMPLATES(ControllerSettings)
 HYBRIDNAV_FIELD_TEMPLATES(controller::ParameterRange)
 HYBRIDNAV_FIELD_TEMPLATES(controller::BaselineSettings)
 HYBRIDNAV_FIELD_TEMPLATES(controller::BarrierCertificateSettings)
-HYBRIDNAV_FIELD_TEMPLATES(controller::OrcaControllerSettings)
-HYBRIDNAV_FIELD_TEMPLATES(LocalBarrierSpec)
-HYBRIDNAV_FIELD_TEMPLATES(TimingSpec)
-HYBRIDNAV_FIELD_TEMPLATES(KinematicSpec)
-HYBRIDNAV_FIELD_TEMPLATES(NoiseSpec)
-HYBRIDNAV_FIELD_TEMPLATES(EstimationSpec)
-HYBRIDNAV_FIELD_TEMPLATES(DisturbanceSpec)
+HYBRIDNAV_FIELD_TEMPLATES(controller::OrcaSettings)
+HYBRIDNAV_FIELD_TEMPLATES(LocalBarrierScenarioSettings)
+HYBRIDNAV_FIELD_TEMPLATES(TimingSettings)
+HYBRIDNAV_FIELD_TEMPLATES(KinematicSettings)
+HYBRIDNAV_FIELD_TEMPLATES(NoiseSettings)
+HYBRIDNAV_FIELD_TEMPLATES(EstimationSettings)
+HYBRIDNAV_FIELD_TEMPLATES(ScriptedPush)
 HYBRIDNAV_FIELD_TEMPLATES(Ground)
 HYBRIDNAV_FIELD_TEMPLATES(FrictionPatch)
-HYBRIDNAV_FIELD_TEMPLATES(SnapshotSpec)
-HYBRIDNAV_FIELD_TEMPLATES(MetricsSpec)
+HYBRIDNAV_FIELD_TEMPLATES(SnapshotSettings)
+HYBRIDNAV_FIELD_TEMPLATES(MetricsSettings)
 #undef HYBRIDNAV_FIELD_TEMPLATES
 
 }  // namespace hybridnav::worlds

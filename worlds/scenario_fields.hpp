@@ -217,11 +217,11 @@ HYBRIDNAV_ENUM_NAMES(controller::BarrierPipeline, "hybridnav", "robotarium", "ro
 HYBRIDNAV_ENUM_NAMES(FreeSide, "initial", "positive", "negative")
 HYBRIDNAV_ENUM_NAMES(ObstacleGeometry::Kind, "none", "box", "disc", "ellipse")
 HYBRIDNAV_ENUM_NAMES(PhysicsProfile, "reference", "fast")
-HYBRIDNAV_ENUM_NAMES(KinematicSpec::Model, "point", "unicycle")
-HYBRIDNAV_ENUM_NAMES(KinematicSpec::Integrator, "adaptive", "fixed_step", "sampled", "robotarium")
+HYBRIDNAV_ENUM_NAMES(KinematicSettings::Model, "point", "unicycle")
+HYBRIDNAV_ENUM_NAMES(KinematicSettings::Integrator, "adaptive", "fixed_step", "sampled", "robotarium")
 HYBRIDNAV_ENUM_NAMES(WheelContactModel, "coulomb", "creep")
-HYBRIDNAV_ENUM_NAMES(EstimationSpec::PoseFilter, "none", "kalman")
-HYBRIDNAV_ENUM_NAMES(EstimationSpec::WheelCalibration, "none", "online")
+HYBRIDNAV_ENUM_NAMES(EstimationSettings::PoseFilter, "none", "kalman")
+HYBRIDNAV_ENUM_NAMES(EstimationSettings::WheelCalibration, "none", "online")
 #undef HYBRIDNAV_ENUM_NAMES
 
 /// The scenario word of an enum value.
@@ -249,29 +249,29 @@ struct SectionDoc {
 };
 
 const FieldTable<Scenario>& top_level_fields();
-const FieldTable<RobotSpec>& robot_fields();          ///< robots[i]
-const FieldTable<RobotSpec>& robot_default_fields();  ///< robot_defaults (a subset of robots[i])
-const FieldTable<RobotBodyParams>& body_fields();
-const FieldTable<PatrolSpec>& patrol_fields();
-const FieldTable<ObstacleSpec>& obstacle_fields();
+const FieldTable<ScenarioRobot>& robot_fields();          ///< robots[i]
+const FieldTable<ScenarioRobot>& robot_default_fields();  ///< robot_defaults (a subset of robots[i])
+const FieldTable<RobotBodySettings>& body_fields();
+const FieldTable<ScenarioPatrol>& patrol_fields();
+const FieldTable<ScenarioObstacle>& obstacle_fields();
 const FieldTable<ObstacleGeometry>& geometry_fields();
 const FieldTable<Arena>& arena_fields();
-const FieldTable<ControllerSpec>& controller_fields();
+const FieldTable<ControllerSettings>& controller_fields();
 const FieldTable<controller::ParameterRange>& parameter_fields();  ///< gamma1, gamma2, chi[i]
 const FieldTable<controller::BaselineSettings>& si_to_uni_fields();
 const FieldTable<controller::BarrierCertificateSettings>& barrier_certificate_fields();
-const FieldTable<controller::OrcaControllerSettings>& orca_fields();
-const FieldTable<LocalBarrierSpec>& local_barrier_fields();
-const FieldTable<TimingSpec>& timing_fields();
-const FieldTable<KinematicSpec>& kinematic_fields();
-const FieldTable<NoiseSpec>& noise_fields();
-const FieldTable<EstimationSpec>& estimation_fields();
-const FieldTable<DisturbanceSpec>& disturbance_fields();
+const FieldTable<controller::OrcaSettings>& orca_fields();
+const FieldTable<LocalBarrierScenarioSettings>& local_barrier_fields();
+const FieldTable<TimingSettings>& timing_fields();
+const FieldTable<KinematicSettings>& kinematic_fields();
+const FieldTable<NoiseSettings>& noise_fields();
+const FieldTable<EstimationSettings>& estimation_fields();
+const FieldTable<ScriptedPush>& disturbance_fields();
 const FieldTable<WallSegment>& segment_fields();
 const FieldTable<Ground>& ground_fields();
 const FieldTable<FrictionPatch>& patch_fields();
-const FieldTable<SnapshotSpec>& snapshot_fields();
-const FieldTable<MetricsSpec>& metrics_fields();
+const FieldTable<SnapshotSettings>& snapshot_fields();
+const FieldTable<MetricsSettings>& metrics_fields();
 
 /// Every section's key table as markdown, in the order of docs/scenarios.md.
 std::vector<SectionDoc> schema_markdown();

@@ -120,7 +120,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     if (s.noise.sensing.delay_ticks > 0 && s.noise.sensing.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
       r.error(r.location("noise.delay_ticks"), "noise.delay_ticks", "the delay is longer than the run");
     }
-    if (s.estimation.wheel_calibration == EstimationSpec::WheelCalibration::Online &&
+    if (s.estimation.wheel_calibration == EstimationSettings::WheelCalibration::Online &&
         s.estimation.calibration_window_s < s.timing.control_period_s) {
       r.error(r.location("estimation.calibration_window_s"), "estimation.calibration_window_s",
               "the calibration window is shorter than one control period (timing.control_period_s)");

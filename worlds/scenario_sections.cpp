@@ -46,15 +46,15 @@ void read_parameter(StrictYamlReader& r, const YAML::Node& n, const std::string&
 }
 
 // The fields of a robot (or of robot_defaults) and its body.
-void read_robot(StrictYamlReader& r, const YAML::Node& n, const std::string& path, const FieldTable<RobotSpec>& table,
-                RobotSpec& robot) {
+void read_robot(StrictYamlReader& r, const YAML::Node& n, const std::string& path, const FieldTable<ScenarioRobot>& table,
+                ScenarioRobot& robot) {
   if (!read_fields(r, n, path, table, robot)) return;
   const YAML::Node b = StrictYamlReader::get(n, "body");
   if (b.IsDefined()) read_fields(r, b, child_path(path, "body"), body_fields(), robot.body);
 }
 
 void read_robots(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
-  RobotSpec defaults;
+  ScenarioRobot defaults;
   const YAML::Node d = StrictYamlReader::get(root, "robot_defaults");
   if (d.IsDefined()) read_robot(r, d, "robot_defaults", robot_default_fields(), defaults);
   const YAML::Node list = StrictYamlReader::get(root, "robots");
@@ -69,7 +69,7 @@ void read_robots(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
     return;
   }
   for (std::size_t i = 0; i < list.size(); ++i) {
-    RobotSpec robot = defaults;
+    ScenarioRobot robot = defaults;
     read_robot(r, list[i], item_path("robots", i), robot_fields(), robot);
     s.robots.push_back(robot);
   }
@@ -82,7 +82,7 @@ void read_patrol(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     const std::string path = item_path("patrol", i);
-    PatrolSpec spec;
+    ScenarioPatrol spec;
     if (!read_fields(r, n, path, patrol_fields(), spec)) continue;
     const YAML::Node robots = StrictYamlReader::get(n, "robots");
     const std::string rpath = child_path(path, "robots");
@@ -181,7 +181,7 @@ void read_obstacles(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     const std::string path = item_path("obstacles", i);
-    ObstacleSpec o;
+    ScenarioObstacle o;
     o.name = "obstacle " + std::to_string(i + 1);
     if (!read_fields(r, n, path, obstacle_fields(), o)) continue;
     const YAML::Node b = StrictYamlReader::get(n, "boundary");
@@ -227,9 +227,9 @@ std::vector<std::vector<PolynomialText>> read_poly_matrix(StrictYamlReader& r, c
 }
 
 void read_weight_matrix(StrictYamlReader& r, const YAML::Node& n, const std::string& path, std::size_t n_robots,
-                        WeightMatrixSpec& w) {
+                        WeightMatrixSettings& w) {
   r.remember(path, n);
-  using K = WeightMatrixSpec::Kind;
+  using K = WeightMatrixSettings::Kind;
   if (n.IsScalar()) {
     if (n.Scalar() == "identity") {
       w.kind = K::Identity;
@@ -299,7 +299,7 @@ void read_weight_matrix(StrictYamlReader& r, const YAML::Node& n, const std::str
 // sizes are checked against the robots and, when the targets read without errors, against their
 // count (a refused polynomial would only make the expected size wrong).
 void read_explicit(StrictYamlReader& r, const YAML::Node& e, const Scenario& s, bool targets_ok,
-                   ExplicitDesignSpec& d) {
+                   ExplicitDesignSettings& d) {
   const std::string ep = "controller.explicit";
   if (!r.check_map(e, ep, Keys{"f_b", "g", "Lambda"})) return;
   r.require(e, ep, "g");
@@ -349,7 +349,7 @@ void read_explicit(StrictYamlReader& r, const YAML::Node& e, const Scenario& s, 
   }
 }
 
-void read_local_barrier(StrictYamlReader& r, const YAML::Node& lb, LocalBarrierSpec& out) {
+void read_local_barrier(StrictYamlReader& r, const YAML::Node& lb, LocalBarrierScenarioSettings& out) {
   const std::string lp = "controller.local_barrier";
   if (!read_fields(r, lb, lp, local_barrier_fields(), out)) return;
   const YAML::Node od = StrictYamlReader::get(lb, "obstacle_delta");
@@ -377,7 +377,7 @@ void read_local_barrier(StrictYamlReader& r, const YAML::Node& lb, LocalBarrierS
 void read_controller(StrictYamlReader& r, const YAML::Node& root, Scenario& s, bool targets_ok) {
   const YAML::Node n = StrictYamlReader::get(root, "controller");
   if (!n.IsDefined()) return;
-  ControllerSpec& c = s.controller;
+  ControllerSettings& c = s.controller;
   if (!read_fields(r, n, "controller", controller_fields(), c)) return;
   if (auto m = StrictYamlReader::get(n, "si_to_uni"); m.IsDefined()) {
     read_fields(r, m, "controller.si_to_uni", si_to_uni_fields(), c.baseline);
@@ -416,7 +416,7 @@ void read_controller(StrictYamlReader& r, const YAML::Node& root, Scenario& s, b
     read_weight_matrix(r, w, "controller.W", s.robots.size(), c.weight_matrix);
   }
   if (auto e = StrictYamlReader::get(n, "explicit"); e.IsDefined()) {
-    ExplicitDesignSpec d;
+    ExplicitDesignSettings d;
     read_explicit(r, e, s, targets_ok, d);
     c.explicit_design = d;
   }
@@ -438,7 +438,7 @@ void read_timing(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = StrictYamlReader::get(root, "timing");
   if (!n.IsDefined()) return;
   const std::string path = "timing";
-  TimingSpec& t = s.timing;
+  TimingSettings& t = s.timing;
   if (!read_fields(r, n, path, timing_fields(), t)) return;
   // The profile sets the defaults of the substeps and solver iterations; explicit keys win.
   const bool reference = t.physics_profile == PhysicsProfile::Reference;
@@ -488,7 +488,7 @@ void read_disturbances(StrictYamlReader& r, const YAML::Node& root, Scenario& s)
   if (!list.IsDefined() || !r.check_list(list, "disturbances")) return;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string dp = item_path("disturbances", i);
-    DisturbanceSpec d;
+    ScriptedPush d;
     if (!read_fields(r, list[i], dp, disturbance_fields(), d)) continue;
     long long robot = 1;
     if (r.integer(list[i], dp, "robot", robot, 1, 1000000)) {
@@ -558,7 +558,7 @@ void read_snapshots(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node n = StrictYamlReader::get(root, "snapshots");
   if (!n.IsDefined()) return;
   const std::string path = "snapshots";
-  SnapshotSpec& sn = s.snapshots;
+  SnapshotSettings& sn = s.snapshots;
   if (!read_fields(r, n, path, snapshot_fields(), sn)) return;
   if (auto t = StrictYamlReader::get(n, "times_s"); t.IsDefined() && r.check_list(t, "snapshots.times_s")) {
     for (std::size_t i = 0; i < t.size(); ++i) {
@@ -600,7 +600,7 @@ void read_plain_section(StrictYamlReader& r, const YAML::Node& root, const char*
 // and then (unless written) kinematic.limit_speed: the continuous point model moves at the speed
 // limits the auto-tuned gains assume (docs/controller.md, "Defaults").
 void apply_tuning_default(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
-  ControllerSpec& c = s.controller;
+  ControllerSettings& c = s.controller;
   if (c.type != controller::ControllerType::Hybrid) return;
   const YAML::Node n = StrictYamlReader::get(root, "controller");
   for (const char* key : kTuningKeys) {
@@ -657,12 +657,12 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
                   " steps; a run takes at most 1e8 (a larger step or a shorter run)");
     }
   };
-  using I = KinematicSpec::Integrator;
+  using I = KinematicSettings::Integrator;
   if (s.kinematic.integrator == I::Adaptive) check("kinematic.max_step_s", s.kinematic.max_step_s, "max_step_s");
   if (s.kinematic.integrator == I::FixedStep) check("kinematic.fixed_step_s", s.kinematic.fixed_step_s, "fixed_step_s");
   if (s.kinematic.integrator == I::Robotarium) {
     // rps steps unicycles at its TIME_STEP; anything else would not be its step.
-    if (s.kinematic.model != KinematicSpec::Model::Unicycle) {
+    if (s.kinematic.model != KinematicSettings::Model::Unicycle) {
       const std::string key = r.knows("kinematic.model") ? "kinematic.model" : "kinematic.integrator";
       r.error(r.location(key), key,
               "kinematic.integrator: robotarium steps unicycles as the Robotarium simulator does; set kinematic.model: "
@@ -687,7 +687,7 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
 }
 
 void check_controller_combinations(StrictYamlReader& r, const Scenario& s) {
-  const ControllerSpec& c = s.controller;
+  const ControllerSettings& c = s.controller;
   const char* key = "controller.unicycle_map";
   const bool robotarium_pipeline = c.type == controller::ControllerType::BarrierCertificate &&
                                    c.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav;
@@ -737,7 +737,7 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
 
   // Each robot's body: the caster and the centre of mass (static stability on two wheels and a caster).
   for (std::size_t i = 0; i < s.robots.size() && !r.full(); ++i) {
-    const RobotBodyParams& b = s.robots[i].body;
+    const RobotBodySettings& b = s.robots[i].body;
     const std::string rp = item_path("robots", i);
     const auto body_key = [&](const char* key) {
       const std::string k = std::string("body.") + key;
@@ -787,7 +787,7 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
   std::vector<Pose2> axle(s.robots.size());
   std::vector<bool> placed(s.robots.size(), false);
   for (std::size_t i = 0; i < s.robots.size() && !r.full(); ++i) {
-    const RobotSpec& rb = s.robots[i];
+    const ScenarioRobot& rb = s.robots[i];
     const std::string rp = item_path("robots", i);
     const std::string who = robot_label(s, i);
     const double L = rb.lookahead_m;

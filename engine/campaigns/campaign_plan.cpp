@@ -162,7 +162,7 @@ std::string CampaignPlan::canonical_text() const {
   return t;
 }
 
-CampaignPlan make_plan(std::string scenario_text, std::string scenario_file, SweepSpec spec) {
+CampaignPlan make_plan(std::string scenario_text, std::string scenario_file, SweepSettings spec) {
   if (spec.runs_per_cell < 1) throw std::invalid_argument("--runs must be at least 1");
   for (double s : {spec.perturb_pose_sigma_m, spec.perturb_heading_sigma_rad}) {
     if (!std::isfinite(s) || s < 0) throw std::invalid_argument("perturbation sigmas must be finite and >= 0");
@@ -257,7 +257,7 @@ nlohmann::json plan_to_json(const CampaignPlan& plan) {
   return j;
 }
 
-SweepSpec spec_from_json(const nlohmann::json& j) {
+SweepSettings spec_from_json(const nlohmann::json& j) {
   // A count read as it was written: nlohmann's get<std::uint64_t> casts a float (1e30: undefined
   // behaviour) and wraps a negative number.
   const auto count = [&j](const char* key) {
@@ -271,7 +271,7 @@ SweepSpec spec_from_json(const nlohmann::json& j) {
     if (j.value("format", std::string()) != "hybridnav-campaign-plan/1") {
       throw std::runtime_error("unknown format '" + j.value("format", std::string()) + "'");
     }
-    SweepSpec s;
+    SweepSettings s;
     const std::string mode = j.at("mode").get<std::string>();
     if (mode != "kinematic" && mode != "physics") throw std::runtime_error("unknown mode '" + mode + "'");
     s.mode = mode == "kinematic" ? RunMode::Kinematic : RunMode::Physics;

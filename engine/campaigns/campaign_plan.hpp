@@ -31,7 +31,7 @@ struct SweepAxis {
 SweepAxis parse_sweep_axis(std::string_view text);
 
 /// What a campaign sweeps. Everything here (and the scenario text) goes into the plan hash.
-struct SweepSpec {
+struct SweepSettings {
   std::vector<SweepAxis> axes;              ///< the grid; the first axis varies slowest
   std::size_t runs_per_cell{1};             ///< K
   std::uint64_t base_seed{1};               ///< S
@@ -52,7 +52,7 @@ struct PlannedRun {
 struct CampaignPlan {
   std::string scenario_text;  ///< the scenario file's bytes
   std::string scenario_file;  ///< its file name without folders (used in messages)
-  SweepSpec spec;
+  SweepSettings spec;
   std::size_t cell_count{1};
   std::string hash;           ///< 16 lowercase hex digits: FNV-1a 64 of canonical_text()
 
@@ -73,7 +73,7 @@ struct CampaignPlan {
 /// Checks the spec (no empty or duplicate axes, no "seed" axis, K >= 1, finite sigmas >= 0, at
 /// most 10^9 runs) and builds the plan. Pure: equal inputs give equal plans and hashes. Throws
 /// std::invalid_argument. Does not parse the scenario (see validate_plan_scenarios).
-CampaignPlan make_plan(std::string scenario_text, std::string scenario_file, SweepSpec spec);
+CampaignPlan make_plan(std::string scenario_text, std::string scenario_file, SweepSettings spec);
 
 /// Loads the scenario with each axis value in turn (the other axes at their first value) and
 /// throws worlds::ScenarioError (prefixed with the offending --set) for the first that fails.
@@ -88,7 +88,7 @@ std::string hex64(std::uint64_t v);
 /// plan.json: the spec, the hash, the counts, and every run (index, cell, replicate, seed).
 nlohmann::json plan_to_json(const CampaignPlan& plan);
 /// The spec stored in plan.json (throws std::runtime_error naming what is wrong).
-SweepSpec spec_from_json(const nlohmann::json& plan_json);
+SweepSettings spec_from_json(const nlohmann::json& plan_json);
 
 /// Which runs a process executes: those with index % count == index.
 struct Shard {

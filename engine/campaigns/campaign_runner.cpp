@@ -284,7 +284,7 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
   return summary;
 }
 
-CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& options) {
+CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignSettings& options) {
   CampaignRunReport report;
   const fs::path runs_dir = options.dir / "runs";
   std::vector<std::size_t> todo;

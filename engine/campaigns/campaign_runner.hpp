@@ -57,7 +57,7 @@ struct CampaignProgress {
 };
 
 /// How to run a campaign (the plan decides what).
-struct CampaignOptions {
+struct CampaignSettings {
   std::filesystem::path dir;
   unsigned threads{1};
   Shard shard{};
@@ -84,7 +84,7 @@ struct CampaignRunReport {
 /// into the same folder) is running is waited for and taken as it finished. Throws
 /// common::OutputError when a run folder cannot be written (no half-written run is left) and
 /// RunFolderRefused when a run folder is in the way, after the other threads stopped.
-CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignOptions& options);
+CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignSettings& options);
 
 /// Whether a summary counts as a success: status "ok", converged, collisions == 0, and (when
 /// present) contacts_robot_robot == 0 and contacts_robot_obstacle == 0.

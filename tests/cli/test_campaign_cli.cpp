@@ -440,7 +440,7 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
   CHECK(run_hybridnav("merge " + one.string() + " --plot-size 12x5", tmp.path).code == 2);
 
   // The glue in-process: two series (one per controller.mu) against the swept noise key.
-  hybridnav::engine::SweepSpec spec;
+  hybridnav::engine::SweepSettings spec;
   spec.axes = {{"snapshots.times_s", {"[]"}},
                {"timing.duration_s", {"3"}},
                {"controller.mu", {"0.01", "0.02"}},
@@ -463,7 +463,7 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
   REQUIRE(sp.series.size() == 2);
   CHECK(sp.series[0].name == "controller.mu=0.01");
   CHECK(sp.series[1].x == std::vector<double>{0, 0.01, 0.02});
-  hybridnav::pictures::CampaignPlotOptions opts;
+  hybridnav::pictures::CampaignPlotSettings opts;
   opts.size = {480, 300};
   const auto figures = hybridnav::pictures::write_campaign_plots(data, stats, g, opts);
   REQUIRE(figures.size() == 2);

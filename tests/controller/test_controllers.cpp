@@ -23,7 +23,7 @@ std::vector<std::shared_ptr<const Controller>> all_controllers(std::shared_ptr<c
   b.mapping = mapping;
   return {std::make_shared<const HybridController>(m, CommandScaling{}),
           std::make_shared<const BarrierCertificateController>(m, CommandScaling{}, b, BarrierCertificateSettings{}),
-          std::make_shared<const OrcaController>(m, CommandScaling{}, b, OrcaControllerSettings{}, 0.033)};
+          std::make_shared<const OrcaController>(m, CommandScaling{}, b, OrcaSettings{}, 0.033)};
 }
 
 }  // namespace

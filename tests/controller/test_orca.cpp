@@ -343,7 +343,7 @@ TEST_CASE("orca: the 3-D fallback minimizes the largest penetration", "[orca][lp
 }
 
 TEST_CASE("orca: reciprocity, two robots head-on with a tiny lateral offset", "[orca][sim]") {
-  const OrcaSettings settings;  // tau 2 s, v_max 0.2 m/s, neighbours within 1 m
+  const OrcaLpSettings settings;  // tau 2 s, v_max 0.2 m/s, neighbours within 1 m
   Sim s;
   // Point-symmetric about the origin: robot 1 is robot 0 turned by 180 degrees.
   s.x = {-0.8, -0.002, 0.8, 0.002};
@@ -418,7 +418,7 @@ struct SwapOutcome {
   std::size_t fallback_ticks{0};
 };
 
-SwapOutcome run_swap(Sim& s, const OrcaSettings& settings, double keep_right_rad, double duration_s) {
+SwapOutcome run_swap(Sim& s, const OrcaLpSettings& settings, double keep_right_rad, double duration_s) {
   const std::size_t n = s.radii.size();
   OrcaWorkspace ws(n, 0);
   SwapOutcome o;
@@ -443,7 +443,7 @@ SwapOutcome run_swap(Sim& s, const OrcaSettings& settings, double keep_right_rad
 }  // namespace
 
 TEST_CASE("orca: 8 robots swap antipodal positions on a 0.8 m circle", "[orca][sim]") {
-  const OrcaSettings settings;  // tau 2 s, v_max 0.2 m/s, neighbours within 1 m
+  const OrcaLpSettings settings;  // tau 2 s, v_max 0.2 m/s, neighbours within 1 m
   Sim s = antipodal_circle(8, 0.8, 0.08);
   const SwapOutcome o = run_swap(s, settings, 0.05, 60.0);
   INFO("min gap " << o.min_gap_m << " m, fallback ticks " << o.fallback_ticks << ", all within 5 cm at "
@@ -455,7 +455,7 @@ TEST_CASE("orca: 8 robots swap antipodal positions on a 0.8 m circle", "[orca][s
 }
 
 TEST_CASE("orca: the exactly symmetric swap is safe (it jams, see above)", "[orca][sim]") {
-  const OrcaSettings settings;
+  const OrcaLpSettings settings;
   Sim s = antipodal_circle(8, 0.8, 0.08);
   const SwapOutcome o = run_swap(s, settings, 0.0, 30.0);
   INFO("min gap " << o.min_gap_m << " m, arrived " << o.arrived_s << " s");
@@ -464,7 +464,7 @@ TEST_CASE("orca: the exactly symmetric swap is safe (it jams, see above)", "[orc
 
 TEST_CASE("orca: a robot driving at a disc obstacle stays outside", "[orca][sim]") {
   const double big_r = 0.3;  // s(x, y) = x^2 + y^2 - R^2, free where s > 0
-  const OrcaSettings settings;
+  const OrcaLpSettings settings;
   for (const double offset : {0.0, 0.03}) {
     Sim s;
     s.x = {-1.0, offset};
@@ -526,7 +526,7 @@ TEST_CASE("orca: no heap allocations per call, fallback included", "[orca][alloc
   s.out.assign(2 * n, 0.0);
   preferred_towards_goals(s, 1.0, 0.2);
   OrcaWorkspace ws(n, w);
-  const OrcaSettings settings;
+  const OrcaLpSettings settings;
   std::size_t fallbacks = 0, lines = 0;
   test::AllocationCounter counter;
   for (int tick = 0; tick < 100; ++tick) {

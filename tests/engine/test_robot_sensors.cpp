@@ -253,7 +253,7 @@ TEST_CASE("segments: located errors, a body in physics, a round trip through sce
   REQUIRE(back.segments.size() == 1);
   CHECK(back.segments[0].x0_m == 0.8);
   CHECK(back.segments[0].y1_m == 0.5);
-  const robots::PhysicsWorldConfig c = engine::physics_config(s);
+  const robots::PhysicsWorldSettings c = engine::physics_config(s);
   REQUIRE(c.obstacles.size() == 1);
   CHECK(c.obstacles[0].name == "segment 1");
   CHECK(c.obstacles[0].geometry.size_x_m == Approx(1.0));

@@ -98,7 +98,7 @@ TEST_CASE("zero set: the paper's curve x^4 - x^2 + y^2 - 1/100 is one closed cur
   CHECK(x_max == Approx(x_end).margin(1e-5));
   CHECK(x_min == Approx(-x_end).margin(1e-5));
   // The length agrees with a grid four times finer.
-  ZeroSetOptions fine;
+  ZeroSetSettings fine;
   fine.cells_along_longer_side = 4800;
   const auto reference = zero_set(s, kArena, fine);
   REQUIRE(reference.size() == 1);
@@ -119,7 +119,7 @@ TEST_CASE("zero set: a line through the box is one open polyline ending on the b
   CHECK(polyline_length(lines[0]) == Approx(std::hypot(0.6, 2.0)).epsilon(1e-9));
 
   SECTION("simplified, it keeps its two end points") {
-    ZeroSetOptions o;
+    ZeroSetSettings o;
     o.simplify_tolerance = 1e-6;
     const auto simple = zero_set(s, kArena, o);
     REQUIRE(simple.size() == 1);
@@ -175,7 +175,7 @@ TEST_CASE("zero set: curves touching the border are cut there", "[zero_set]") {
 
   // A zero set exactly on a row of grid nodes and on the box border.
   const PlaneBox square{-1.0, 1.0, -1.0, 1.0};
-  ZeroSetOptions even;
+  ZeroSetSettings even;
   even.cells_along_longer_side = 100;
   const auto on_nodes = zero_set(P("y"), square, even);
   REQUIRE(on_nodes.size() == 1);
@@ -200,7 +200,7 @@ TEST_CASE("zero set: singular points (grad s = 0) keep every vertex on the curve
     const auto lines = zero_set(s, kArena);
     REQUIRE(!lines.empty());
     require_on_zero_set(PlanarPolynomial(s), lines);
-    ZeroSetOptions fine;
+    ZeroSetSettings fine;
     fine.cells_along_longer_side = 4000;
     CHECK(total_length(lines) == Approx(total_length(zero_set(s, kArena, fine))).margin(0.01));
   }
@@ -287,7 +287,7 @@ TEST_CASE("zero set: bad rectangles and cell sizes are refused", "[zero_set]") {
   const Polynomial s = P("x - y");
   CHECK_THROWS_AS(zero_set(s, PlaneBox{1.0, 1.0, 0.0, 1.0}), std::invalid_argument);
   CHECK_THROWS_AS(zero_set(s, PlaneBox{0.0, 1.0, 0.0, std::nan("")}), std::invalid_argument);
-  ZeroSetOptions o;
+  ZeroSetSettings o;
   o.cell_size = -1.0;
   CHECK_THROWS_AS(zero_set(s, kArena, o), std::invalid_argument);
   o.cell_size = 1e-7;

@@ -11,20 +11,20 @@
 namespace hybridnav::test {
 
 /// A world with one robot far from any wall (6 m x 6 m arena), default GRITSbot body.
-inline robots::PhysicsWorldConfig single_robot_config(double ground_friction = 1.0,
+inline robots::PhysicsWorldSettings single_robot_config(double ground_friction = 1.0,
                                                       worlds::Pose2 pose = {}) {
-  robots::PhysicsWorldConfig c;
+  robots::PhysicsWorldSettings c;
   c.arena.x_min_m = -3.0;
   c.arena.x_max_m = 3.0;
   c.arena.y_min_m = -3.0;
   c.arena.y_max_m = 3.0;
   c.ground.wheel_friction = ground_friction;
-  c.robots.push_back({"solo", worlds::RobotBodyParams{}, pose});
+  c.robots.push_back({"solo", worlds::RobotBodySettings{}, pose});
   return c;
 }
 
 /// The same world with Bullet's rigid Coulomb wheel contact instead of the creep model.
-inline robots::PhysicsWorldConfig coulomb(robots::PhysicsWorldConfig c) {
+inline robots::PhysicsWorldSettings coulomb(robots::PhysicsWorldSettings c) {
   c.ground.contact_model = worlds::WheelContactModel::Coulomb;
   return c;
 }

@@ -18,11 +18,11 @@
 using hybridnav::robots::PhysicsWorld;
 using hybridnav::robots::saturate_wheel_speeds;
 using hybridnav::robots::validate_body_params;
-using hybridnav::worlds::RobotBodyParams;
+using hybridnav::worlds::RobotBodySettings;
 
 namespace {
 // Wheel speeds of a body twist: controller::wheel_speeds, the one the control loop uses.
-hybridnav::controller::WheelSpeeds unicycle_to_wheel_speeds(double v, double w, const RobotBodyParams& p) {
+hybridnav::controller::WheelSpeeds unicycle_to_wheel_speeds(double v, double w, const RobotBodySettings& p) {
   return hybridnav::controller::wheel_speeds({v, w}, p.wheel_radius_m, p.axle_length_m);
 }
 }  // namespace
@@ -57,30 +57,30 @@ TEST_CASE("saturate_wheel_speeds clips each wheel independently and reports it",
 }
 
 TEST_CASE("unicycle_to_wheel_speeds follows the differential-drive kinematics", "[robots]") {
-  RobotBodyParams p;  // r = 0.016 m, axle = 0.105 m
+  RobotBodySettings p;  // r = 0.016 m, axle = 0.105 m
   const auto w = unicycle_to_wheel_speeds(0.1, 1.0, p);
   CHECK(w.right_radps == Approx((0.1 + 1.0 * 0.105 / 2.0) / 0.016));
   CHECK(w.left_radps == Approx((0.1 - 1.0 * 0.105 / 2.0) / 0.016));
 }
 
 TEST_CASE("body parameters are validated with the parameter's name and value", "[robots]") {
-  CHECK_NOTHROW(validate_body_params(RobotBodyParams{}));
-  const std::vector<std::pair<const char*, double RobotBodyParams::*>> positive = {
-      {"chassis_radius_m", &RobotBodyParams::chassis_radius_m},
-      {"chassis_height_m", &RobotBodyParams::chassis_height_m},
-      {"chassis_mass_kg", &RobotBodyParams::chassis_mass_kg},
-      {"wheel_radius_m", &RobotBodyParams::wheel_radius_m},
-      {"wheel_mass_kg", &RobotBodyParams::wheel_mass_kg},
-      {"axle_length_m", &RobotBodyParams::axle_length_m},
-      {"caster_radius_m", &RobotBodyParams::caster_radius_m},
-      {"wheel_speed_max_radps", &RobotBodyParams::wheel_speed_max_radps},
-      {"wheel_torque_max_Nm", &RobotBodyParams::wheel_torque_max_Nm},
-      {"v_max_mps", &RobotBodyParams::v_max_mps},
-      {"omega_max_radps", &RobotBodyParams::omega_max_radps},
+  CHECK_NOTHROW(validate_body_params(RobotBodySettings{}));
+  const std::vector<std::pair<const char*, double RobotBodySettings::*>> positive = {
+      {"chassis_radius_m", &RobotBodySettings::chassis_radius_m},
+      {"chassis_height_m", &RobotBodySettings::chassis_height_m},
+      {"chassis_mass_kg", &RobotBodySettings::chassis_mass_kg},
+      {"wheel_radius_m", &RobotBodySettings::wheel_radius_m},
+      {"wheel_mass_kg", &RobotBodySettings::wheel_mass_kg},
+      {"axle_length_m", &RobotBodySettings::axle_length_m},
+      {"caster_radius_m", &RobotBodySettings::caster_radius_m},
+      {"wheel_speed_max_radps", &RobotBodySettings::wheel_speed_max_radps},
+      {"wheel_torque_max_Nm", &RobotBodySettings::wheel_torque_max_Nm},
+      {"v_max_mps", &RobotBodySettings::v_max_mps},
+      {"omega_max_radps", &RobotBodySettings::omega_max_radps},
   };
   for (const auto& [name, member] : positive) {
     for (const double bad : {0.0, -0.5, std::nan("")}) {
-      RobotBodyParams p;
+      RobotBodySettings p;
       p.*member = bad;
       INFO(name << " = " << bad);
       try {
@@ -94,13 +94,13 @@ TEST_CASE("body parameters are validated with the parameter's name and value", "
       }
     }
   }
-  RobotBodyParams com_beyond_caster;
+  RobotBodySettings com_beyond_caster;
   com_beyond_caster.chassis_com_x_m = -0.05;
   CHECK_THROWS_WITH(validate_body_params(com_beyond_caster), Catch::Contains("chassis_com_x_m"));
-  RobotBodyParams com_in_front;
+  RobotBodySettings com_in_front;
   com_in_front.chassis_com_x_m = 0.01;  // caster behind, COM in front: tips forward
   CHECK_THROWS_WITH(validate_body_params(com_in_front), Catch::Contains("chassis_com_x_m"));
-  RobotBodyParams negative_clearance;
+  RobotBodySettings negative_clearance;
   negative_clearance.chassis_clearance_m = -0.001;
   CHECK_THROWS_WITH(validate_body_params(negative_clearance),
                     Catch::Contains("chassis_clearance_m"));
@@ -186,7 +186,7 @@ struct SlipRun {
 };
 
 // Step command from rest to 0.15 m/s straight; measures slip over the first 0.5 s.
-SlipRun run_slip(const hybridnav::robots::PhysicsWorldConfig& config) {
+SlipRun run_slip(const hybridnav::robots::PhysicsWorldSettings& config) {
   hybridnav::robots::PhysicsWorld world(config);
   auto& r = world.robot(0);
   const auto ws = unicycle_to_wheel_speeds(0.15, 0.0, r.params());
@@ -232,7 +232,7 @@ SlipRun run_slip(const hybridnav::robots::PhysicsWorldConfig& config) {
 // Quasi-static Coulomb prediction of the forward acceleration while both drive wheels slip:
 // the wheels' friction mu * N_w drives the whole robot, and the normal load N_w on the wheels
 // drops as the pitching moment m a h moves weight onto the caster behind the axle.
-double coulomb_slip_acceleration(const RobotBodyParams& p, double mu, double g) {
+double coulomb_slip_acceleration(const RobotBodySettings& p, double mu, double g) {
   const double m = p.chassis_mass_kg + 2.0 * p.wheel_mass_kg;
   const double zc = p.chassis_clearance_m + 0.5 * p.chassis_height_m;
   const double h = (p.chassis_mass_kg * zc + 2.0 * p.wheel_mass_kg * p.wheel_radius_m) / m;
@@ -258,7 +258,7 @@ TEST_CASE("lower ground friction gives more wheel slip, as Coulomb friction pred
   CHECK(low.slip_distance_m > 0.005);  // measurable: several millimetres of wheel slip
 
   // While slipping, the robot accelerates at the friction limit of the configured coefficient.
-  const RobotBodyParams p;
+  const RobotBodySettings p;
   const double a_low = coulomb_slip_acceleration(p, 0.1, 9.81);
   CHECK(low.accel_mps2 == Approx(a_low).epsilon(0.05));
   CHECK(low.early_accel_mps2 == Approx(a_low).epsilon(0.05));

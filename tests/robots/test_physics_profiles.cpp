@@ -16,7 +16,7 @@
 #include "worlds/scenario.hpp"
 
 using hybridnav::robots::PhysicsWorld;
-using hybridnav::robots::PhysicsWorldConfig;
+using hybridnav::robots::PhysicsWorldSettings;
 namespace test = hybridnav::test;
 namespace worlds = hybridnav::worlds;
 
@@ -25,9 +25,9 @@ namespace {
 constexpr double kPeriod = 0.033;
 constexpr double kDuration = 60.0;
 
-hybridnav::robots::PhysicsWorldConfig profile_world(int substeps, int iterations, worlds::WheelContactModel model,
+hybridnav::robots::PhysicsWorldSettings profile_world(int substeps, int iterations, worlds::WheelContactModel model,
                                  hybridnav::robots::BodyModel body) {
-  hybridnav::robots::PhysicsWorldConfig c;
+  hybridnav::robots::PhysicsWorldSettings c;
   c.body_model = body;
   c.arena = {-2.0, 2.0, -2.0, 2.0, 0.1, 0.05, true};
   c.ground.contact_model = model;
@@ -71,7 +71,7 @@ struct Replay {
   int wall_contact_ticks{0};
 };
 
-Replay replay(const hybridnav::robots::PhysicsWorldConfig& config) {
+Replay replay(const hybridnav::robots::PhysicsWorldSettings& config) {
   hybridnav::robots::PhysicsWorld world(config);
   const int substeps = static_cast<int>(std::lround(kPeriod / config.dt_s));
   const auto ticks = static_cast<std::uint64_t>(std::llround(kDuration / kPeriod));

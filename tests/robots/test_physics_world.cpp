@@ -20,10 +20,10 @@ using hybridnav::robots::ContactEvent;
 using hybridnav::robots::PairKind;
 using hybridnav::robots::PhysicsWorld;
 using hybridnav::robots::BodyModel;
-using hybridnav::robots::PhysicsWorldConfig;
+using hybridnav::robots::PhysicsWorldSettings;
 using hybridnav::worlds::ObstacleGeometry;
 using hybridnav::worlds::Pose2;
-using hybridnav::worlds::RobotBodyParams;
+using hybridnav::worlds::RobotBodySettings;
 namespace test = hybridnav::test;
 using Kind = ObstacleGeometry::Kind;
 
@@ -63,15 +63,15 @@ ObstacleGeometry ellipse(double cx, double cy, double rx, double ry, double yaw 
   return g;
 }
 
-hybridnav::robots::PhysicsWorldConfig arena_config() {
-  hybridnav::robots::PhysicsWorldConfig c;  // default Robotarium arena 3.2 m x 2 m with walls
+hybridnav::robots::PhysicsWorldSettings arena_config() {
+  hybridnav::robots::PhysicsWorldSettings c;  // default Robotarium arena 3.2 m x 2 m with walls
   return c;
 }
 
 // The same arena with the given robot body; the rigid body at the fast profile's step and
 // iterations (the configuration it is used in).
-hybridnav::robots::PhysicsWorldConfig arena_config(BodyModel body) {
-  hybridnav::robots::PhysicsWorldConfig c;
+hybridnav::robots::PhysicsWorldSettings arena_config(BodyModel body) {
+  hybridnav::robots::PhysicsWorldSettings c;
   c.body_model = body;
   if (body == BodyModel::Rigid) {
     c.dt_s = 0.033 / hybridnav::worlds::kFastSubsteps;
@@ -94,7 +94,7 @@ std::vector<hybridnav::robots::ContactEvent> drive_until_contact(hybridnav::robo
   return {};
 }
 
-std::string message_of(const hybridnav::robots::PhysicsWorldConfig& c) {
+std::string message_of(const hybridnav::robots::PhysicsWorldSettings& c) {
   try {
     hybridnav::robots::PhysicsWorld world(c);
   } catch (const std::invalid_argument& e) {
@@ -275,7 +275,7 @@ TEST_CASE("analytic chassis distances match the geometry", "[physics][distance]"
   CHECK(d2.obstacle_name == "post");
   CHECK(d2.distance_m == Approx(0.5 - 0.1 - kR).margin(1e-12));
 
-  hybridnav::robots::PhysicsWorldConfig lonely = c;
+  hybridnav::robots::PhysicsWorldSettings lonely = c;
   lonely.obstacles.clear();
   lonely.robots.resize(1);
   hybridnav::robots::PhysicsWorld alone(lonely);

@@ -160,7 +160,7 @@ TEST_CASE("view: the server answers GET only, and a port in use is a clear error
   std::ifstream in(dir / "summary.json");
   CHECK(std::string(std::istreambuf_iterator<char>(in), {}) == "{\"ok\": 1}");
 
-  view::ViewServerOptions same;
+  view::ViewServerSettings same;
   same.port = server.port();
   try {
     view::ViewServer second(content, same);
@@ -220,7 +220,7 @@ TEST_CASE("view: the page data mirrors the run folder, its snapshot scene and it
 }
 
 TEST_CASE("view: the page embeds data so that no text in it ends the script", "[view]") {
-  view::PageConfig config;
+  view::PageSettings config;
   config.served = false;
   const std::string page = view::page_html(config, "{\"label\":\"</script><script>alert(1)</script>\"}");
   const auto data_at = page.find("id=\"hybridnav-data\">");

@@ -19,8 +19,8 @@ namespace {
 
 const char* kText = "version: 1\nname: plan-test\nrobots: []\n";  // never parsed by make_plan
 
-SweepSpec grid_spec() {
-  SweepSpec s;
+SweepSettings grid_spec() {
+  SweepSettings s;
   s.axes = {{"noise.pose_sigma_m", {"0", "0.01", "0.02"}}, {"ground.wheel_friction", {"1", "0.5"}}};
   s.runs_per_cell = 2;
   s.base_seed = 42;
@@ -89,7 +89,7 @@ TEST_CASE("the grid is the cartesian product with the first axis slowest and K r
   }
   CHECK_THROWS_AS(plan.run(12), std::out_of_range);
   // No axes: one cell.
-  SweepSpec none;
+  SweepSettings none;
   none.runs_per_cell = 3;
   const CampaignPlan single = make_plan(kText, "s.yaml", none);
   CHECK(single.cell_count == 1);
@@ -115,7 +115,7 @@ TEST_CASE("the plan is pure and its hash changes with every part of the spec", "
   add("base", a);
   add("scenario text", make_plan(std::string(kText) + " ", "s.yaml", grid_spec()));
   add("scenario file name", make_plan(kText, "t.yaml", grid_spec()));
-  SweepSpec s = grid_spec();
+  SweepSettings s = grid_spec();
   s.runs_per_cell = 3;
   add("runs", make_plan(kText, "s.yaml", s));
   s = grid_spec();
@@ -146,13 +146,13 @@ TEST_CASE("the plan is pure and its hash changes with every part of the spec", "
   add("one value with a comma", make_plan(kText, "s.yaml", s));
 
   // The spec survives plan.json.
-  const SweepSpec back = spec_from_json(nlohmann::json::parse(plan_to_json(a).dump()));
+  const SweepSettings back = spec_from_json(nlohmann::json::parse(plan_to_json(a).dump()));
   CHECK(make_plan(kText, "s.yaml", back).hash == a.hash);
 }
 
 TEST_CASE("the canonical plan text is the documented one", "[campaign]") {
   // docs/campaigns.md: name=<byte length>:<bytes> per line, in this order.
-  SweepSpec s;
+  SweepSettings s;
   s.axes = {{"controller.mu", {"0.01", "[1, 2]"}}};
   s.runs_per_cell = 25;
   s.base_seed = 7;
@@ -176,7 +176,7 @@ TEST_CASE("the canonical plan text is the documented one", "[campaign]") {
 }
 
 TEST_CASE("bad sweep specs are refused with reasons", "[campaign]") {
-  auto refused = [](SweepSpec s, const std::string& needle) {
+  auto refused = [](SweepSettings s, const std::string& needle) {
     try {
       (void)make_plan(kText, "s.yaml", std::move(s));
       FAIL("accepted: " << needle);
@@ -184,7 +184,7 @@ TEST_CASE("bad sweep specs are refused with reasons", "[campaign]") {
       CHECK_THAT(e.what(), Catch::Contains(needle));
     }
   };
-  SweepSpec s = grid_spec();
+  SweepSettings s = grid_spec();
   s.axes.push_back({"noise.pose_sigma_m", {"0.5"}});
   refused(s, "given twice");
   s = grid_spec();

@@ -47,8 +47,8 @@ struct TempDir {
   }
 };
 
-SweepSpec small_spec(std::uint64_t seed = 11) {
-  SweepSpec s;
+SweepSettings small_spec(std::uint64_t seed = 11) {
+  SweepSettings s;
   s.axes = {{"snapshots.times_s", {"[]"}}, {"timing.duration_s", {"3"}}, {"controller.mu", {"0.01", "0.02"}}};
   s.runs_per_cell = 3;
   s.base_seed = seed;
@@ -63,7 +63,7 @@ CampaignPlan small_plan(std::uint64_t seed = 11) { return make_plan(scenario_tex
 CampaignRunReport run_into(const CampaignPlan& plan, const fs::path& dir, Shard shard, unsigned threads,
                            double time_limit_s = 0.0, bool retry_failed = false) {
   prepare_campaign_directory(plan, dir, false);
-  CampaignOptions o;
+  CampaignSettings o;
   o.dir = dir;
   o.shard = shard;
   o.threads = threads;
@@ -245,7 +245,7 @@ TEST_CASE("a cancelled campaign keeps its finished runs and discards the cancell
   const CampaignPlan plan = small_plan();
   prepare_campaign_directory(plan, tmp.path, false);
   std::atomic<bool> cancel{false};
-  CampaignOptions o;
+  CampaignSettings o;
   o.dir = tmp.path;
   o.threads = 1;
   o.cancel = &cancel;
@@ -267,7 +267,7 @@ TEST_CASE("a cancelled campaign keeps its finished runs and discards the cancell
 TEST_CASE("failed runs are recorded with their reason and the campaign completes", "[campaign]") {
   TempDir tmp;
   SECTION("infeasible perturbed starts") {
-    SweepSpec spec = small_spec();
+    SweepSettings spec = small_spec();
     spec.perturb_pose_sigma_m = 5.0;  // robots land outside the workspace or on top of each other
     const CampaignPlan plan = make_plan(scenario_text(), "example3.yaml", spec);
     const auto r = run_into(plan, tmp.path, {}, 2);
@@ -381,7 +381,7 @@ TEST_CASE("a campaign folder of another plan is refused unless --force", "[campa
 
 TEST_CASE("cell statistics and report.md follow the runs", "[campaign]") {
   TempDir tmp;
-  SweepSpec spec = small_spec();
+  SweepSettings spec = small_spec();
   spec.axes = {{"snapshots.times_s", {"[]"}}, {"timing.duration_s", {"20"}},
                {"timing.convergence_tolerance_m", {"0.005", "0.3"}}};
   spec.runs_per_cell = 4;
