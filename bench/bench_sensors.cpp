@@ -1,6 +1,6 @@
 // The cost of the Robotarium's sensors in a physics run driven from outside (controller.type
 // external, N robots on a grid with one segment, constant wheel speeds):
-//   Tick:          SimulationSession::step (physics, the encoder and IMU update included);
+//   Tick:          RunSession::step (physics, the encoder and IMU update included);
 //   TickDistances: the same plus distances(): 7 N Bullet ray tests and rps's noise;
 //   SensorUpdate:  RobotSensors::update alone (encoders, IMU);
 //   RangeGeometry: worlds::range_geometry, rps's formulas (what robotarium_range_geometry runs).
@@ -35,19 +35,19 @@ worlds::Scenario grid(int n) {
                                     "<bench>");
 }
 
-engine::SimulationSession& session_for(int n) {
-  static std::map<int, std::unique_ptr<engine::SimulationSession>> sessions;
+engine::RunSession& session_for(int n) {
+  static std::map<int, std::unique_ptr<engine::RunSession>> sessions;
   auto& s = sessions[n];
   if (!s) {
     const worlds::Scenario sc = grid(n);
-    s = std::make_unique<engine::SimulationSession>(sc, engine::build_controller(sc));
+    s = std::make_unique<engine::RunSession>(sc, engine::build_controller(sc));
   }
   return *s;
 }
 
 void tick(benchmark::State& state, bool distances) {
   const int n = static_cast<int>(state.range(0));
-  engine::SimulationSession& session = session_for(n);
+  engine::RunSession& session = session_for(n);
   session.reset();
   const std::vector<controller::WheelSpeeds> wheels(static_cast<std::size_t>(n), controller::WheelSpeeds{2.0, 2.6});
   for (auto _ : state) {
@@ -66,7 +66,7 @@ void BM_TickDistances(benchmark::State& state) { tick(state, true); }
 
 void BM_SensorUpdate(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  engine::SimulationSession& session = session_for(n);
+  engine::RunSession& session = session_for(n);
   session.reset();
   engine::RobotSensors sensors(session.scenario());
   sensors.start(session.simulation().run().world());

@@ -23,14 +23,14 @@ using namespace hybridnav;
 namespace {
 
 // Built once per scenario (the auto tuning of circle20 takes seconds).
-engine::SimulationSession& session_for(int n) {
-  static std::map<int, std::unique_ptr<engine::SimulationSession>> sessions;
+engine::RunSession& session_for(int n) {
+  static std::map<int, std::unique_ptr<engine::RunSession>> sessions;
   auto& s = sessions[n];
   if (!s) {
     const std::string file = n == 3 ? "/scenarios/paper/experiment2.yaml" : "/scenarios/scaling/circle20.yaml";
     const worlds::Scenario sc = worlds::load_scenario_file(std::string(HYBRIDNAV_SOURCE_DIR) + file,
                                                            {worlds::parse_override("timing.duration_s=10")});
-    s = std::make_unique<engine::SimulationSession>(sc, engine::build_controller(sc));
+    s = std::make_unique<engine::RunSession>(sc, engine::build_controller(sc));
   }
   return *s;
 }
@@ -38,7 +38,7 @@ engine::SimulationSession& session_for(int n) {
 void BM_SimulationTick(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool builtin = state.range(1) != 0;
-  engine::SimulationSession& session = session_for(n);
+  engine::RunSession& session = session_for(n);
   session.reset();
   const std::vector<controller::WheelSpeeds> fixed(static_cast<std::size_t>(n), controller::WheelSpeeds{2.0, 2.2});
   for (auto _ : state) {

@@ -220,7 +220,7 @@ CommandRunner add_render_command(CLI::App& app) {
         size = pictures::parse_image_size(opts->size);
         check_drawable(size);
       }
-      engine::RunLog log = engine::read_run_log(opts->run_dir);
+      engine::RunFolderContents log = engine::read_run_folder(opts->run_dir);
       for (const auto& note : log.notes) std::cerr << prefix << "note: " << note << "\n";
       if (opts->size.empty()) {
         size = {log.scenario.snapshots.width_px, log.scenario.snapshots.height_px};
@@ -265,8 +265,8 @@ CommandRunner add_render_command(CLI::App& app) {
       }
       const bool need_pictures = !times.empty() || opts->overview || want_frames || want_video || !opts->compare.empty();
       if (need_pictures) pictures = std::make_unique<pictures::RunPictures>(std::move(log), style);
-      for (const auto& dir : opts->compare) compared.push_back(std::make_unique<pictures::RunPictures>(engine::read_run_log(dir), style));
-    } catch (const engine::RunLogError& e) {
+      for (const auto& dir : opts->compare) compared.push_back(std::make_unique<pictures::RunPictures>(engine::read_run_folder(dir), style));
+    } catch (const engine::RunFolderError& e) {
       return input_error(e);
     } catch (const pictures::PictureInputError& e) {
       return input_error(e);
@@ -316,7 +316,7 @@ CommandRunner add_render_command(CLI::App& app) {
                            engine::controller_label(compared[c]->log()) + ")");
           try {
             table += engine::compare_runs_table(opts->run_dir, opts->compare[c]) + "\n";
-          } catch (const engine::RunLogError& e) {
+          } catch (const engine::RunFolderError& e) {
             if (!opts->quiet) std::cerr << prefix << "note: no comparison table: " << e.what() << "\n";
           }
         }
@@ -382,7 +382,7 @@ CommandRunner add_render_command(CLI::App& app) {
                     << "\n";
         }
       }
-    } catch (const engine::RunLogError& e) {
+    } catch (const engine::RunFolderError& e) {
       if (progress_open) std::cerr << "\n";
       return input_error(e);
     } catch (const pictures::PictureInputError& e) {

@@ -1,6 +1,6 @@
 #include "cli/commands.hpp"
 #include "common/file_output.hpp"
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "pictures/run_pictures.hpp"
 #include "view/view_data.hpp"
 #include "view/view_page.hpp"
@@ -69,7 +69,7 @@ CommandRunner add_view_command(CLI::App& app) {
       source = read_source(opts->paths);
     } catch (const common::OutputError&) {
       throw;
-    } catch (const std::runtime_error& e) {  // RunLogError, PictureInputError, CampaignMergeError
+    } catch (const std::runtime_error& e) {  // RunFolderError, PictureInputError, CampaignMergeError
       std::cerr << "hybridnav view: " << e.what() << "\n";
       return static_cast<int>(kInvalidInput);
     }

@@ -75,11 +75,11 @@ RunResult run_scenario(const worlds::Scenario& s, const ControllerSetup& setup, 
       if (kinematic && !kinematic_loop_is_sampled(s, setup)) {
         sim_time = run_continuous_kinematic_loop(s, setup, settings, traj, events, metrics, &series);
       } else if (kinematic) {
-        KinematicSimulation sim(s, setup, traj, events, metrics);
+        KinematicRunStepper sim(s, setup, traj, events, metrics);
         sim.run().set_time_series(&series);
         sim_time = run_stepped(sim, settings, metrics, summary);
       } else {
-        PhysicsSimulation sim(s, setup, events, metrics);
+        PhysicsRunStepper sim(s, setup, events, metrics);
         PhysicsTimeSeriesLog series_log(metrics, series, sim.run().estimation());
         PhysicsTrajectoryLog log(traj);
         sim.run().add_observer(&series_log);

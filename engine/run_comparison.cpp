@@ -1,7 +1,7 @@
 #include "engine/run_comparison.hpp"
 
 #include "common/number_text.hpp"
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -20,11 +20,11 @@ using common::significant_text;
 
 nlohmann::json read_summary(const std::filesystem::path& dir) {
   std::ifstream in(dir / "summary.json");
-  if (!in) throw RunLogError(dir.string() + "/summary.json cannot be read");
+  if (!in) throw RunFolderError(dir.string() + "/summary.json cannot be read");
   try {
     return nlohmann::json::parse(in);
   } catch (const std::exception& e) {
-    throw RunLogError(dir.string() + "/summary.json: " + e.what());
+    throw RunFolderError(dir.string() + "/summary.json: " + e.what());
   }
 }
 
@@ -78,8 +78,8 @@ std::string text(const nlohmann::json& j, const char* key, int digits = 4) {
 }  // namespace
 
 std::string compare_runs_table(const std::filesystem::path& a_dir, const std::filesystem::path& b_dir) {
-  const RunLog a = read_run_log(a_dir);
-  const RunLog b = read_run_log(b_dir);
+  const RunFolderContents a = read_run_folder(a_dir);
+  const RunFolderContents b = read_run_folder(b_dir);
   if (a.robot_count != b.robot_count) {
     throw std::runtime_error(a_dir.string() + " has " + std::to_string(a.robot_count) + " robots and " +
                              b_dir.string() + " " + std::to_string(b.robot_count) +

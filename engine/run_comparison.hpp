@@ -9,7 +9,7 @@
 namespace hybridnav::engine {
 
 /// The comparison table of run folders a and b (their summary.json, trajectory.csv and
-/// timeseries.csv), as aligned text: a's column first. Throws RunLogError for a folder that
+/// timeseries.csv), as aligned text: a's column first. Throws RunFolderError for a folder that
 /// cannot be read and std::runtime_error for runs of different robot counts.
 std::string compare_runs_table(const std::filesystem::path& a, const std::filesystem::path& b);
 

@@ -1,6 +1,6 @@
 #pragma once
 // The events and summary fields every run has, whatever drives it (run_scenario, a stepped
-// SimulationSession): the first events, the closing ones and the common summary fields.
+// RunSession): the first events, the closing ones and the common summary fields.
 
 #include "engine/controller_setup.hpp"
 #include "engine/run_metrics.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// A run folder from a SimulationSession stepped by someone else (Python's Simulation, the
+// A run folder from a RunSession stepped by someone else (Python's Simulation, the
 // Robotarium facade): the same files `hybridnav run` writes, for the ticks stepped so far.
 
 #include "engine/simulation.hpp"
@@ -14,7 +14,7 @@ namespace hybridnav::engine {
 /// through a StagedRunFolder, as `hybridnav run --out dir` does; scenario_file goes into the
 /// summary. Refuses a non-empty dir unless force. Returns the files of a previous run it replaced.
 /// Throws RunFolderRefused, common::FolderBusy or common::OutputError.
-std::vector<std::string> write_session_run(const SimulationSession& session, const std::filesystem::path& dir,
+std::vector<std::string> write_session_run(const RunSession& session, const std::filesystem::path& dir,
                                            bool force, const std::string& scenario_file = "");
 
 }  // namespace hybridnav::engine

@@ -85,7 +85,7 @@ void check_observation(std::span<const double> positions, std::span<const double
 
 }  // namespace
 
-PhysicsSimulation::PhysicsSimulation(const worlds::Scenario& s, const ControllerSetup& setup,
+PhysicsRunStepper::PhysicsRunStepper(const worlds::Scenario& s, const ControllerSetup& setup,
                                      std::vector<RunEvent>& events, RunMetrics& metrics)
     : s_(s),
       n_(s.robots.size()),
@@ -94,12 +94,12 @@ PhysicsSimulation::PhysicsSimulation(const worlds::Scenario& s, const Controller
       pending_cmd_(setup.controller->make_command()),
       pending_wheels_(n_) {}
 
-void PhysicsSimulation::sense() {
+void PhysicsRunStepper::sense() {
   if (run_.finished()) return;
   run_.sense_tick();
 }
 
-std::span<const controller::WheelSpeeds> PhysicsSimulation::decide_at(std::span<const double> positions,
+std::span<const controller::WheelSpeeds> PhysicsRunStepper::decide_at(std::span<const double> positions,
                                                                     std::span<const double> headings) {
   if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
   // Decided on copies: a throw leaves the pending decision as it was.
@@ -113,19 +113,19 @@ std::span<const controller::WheelSpeeds> PhysicsSimulation::decide_at(std::span<
   return pending_wheels_;
 }
 
-std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_speeds() {
+std::span<const controller::WheelSpeeds> PhysicsRunStepper::controller_wheel_speeds() {
   sense();
   return decide_at(run_.measured_positions(), run_.measured_headings());
 }
 
-std::span<const controller::WheelSpeeds> PhysicsSimulation::controller_wheel_speeds(std::span<const double> positions,
+std::span<const controller::WheelSpeeds> PhysicsRunStepper::controller_wheel_speeds(std::span<const double> positions,
                                                                                     std::span<const double> headings) {
   check_observation(positions, headings, n_);
   sense();
   return decide_at(positions, headings);
 }
 
-void PhysicsSimulation::step(std::span<const controller::WheelSpeeds> wheels) {
+void PhysicsRunStepper::step(std::span<const controller::WheelSpeeds> wheels) {
   check_wheels(wheels, n_);
   sense();
   if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + format_number(run_.time_s()) + " s");
@@ -135,13 +135,13 @@ void PhysicsSimulation::step(std::span<const controller::WheelSpeeds> wheels) {
   run_.sense_tick();
 }
 
-void PhysicsSimulation::step_controller() {
+void PhysicsRunStepper::step_controller() {
   sense();
   if (run_.finished()) return;
   step(controller_wheel_speeds());
 }
 
-std::vector<controller::WheelSpeeds> PhysicsSimulation::unicycle_wheel_speeds(
+std::vector<controller::WheelSpeeds> PhysicsRunStepper::unicycle_wheel_speeds(
     std::span<const controller::UnicycleCommand> commands) const {
   check_unicycle(commands, n_);
   std::vector<controller::WheelSpeeds> w(n_);
@@ -149,7 +149,7 @@ std::vector<controller::WheelSpeeds> PhysicsSimulation::unicycle_wheel_speeds(
   return w;
 }
 
-std::vector<controller::WheelSpeeds> PhysicsSimulation::single_integrator_wheel_speeds(std::span<const double> u) {
+std::vector<controller::WheelSpeeds> PhysicsRunStepper::single_integrator_wheel_speeds(std::span<const double> u) {
   check_velocities(u, n_);
   sense();
   std::vector<controller::UnicycleCommand> c(n_);
@@ -160,7 +160,7 @@ std::vector<controller::WheelSpeeds> PhysicsSimulation::single_integrator_wheel_
   return unicycle_wheel_speeds(c);
 }
 
-KinematicSimulation::KinematicSimulation(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& trajectory,
+KinematicRunStepper::KinematicRunStepper(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& trajectory,
                                          std::vector<RunEvent>& events, RunMetrics& metrics)
     : s_(s),
       n_(s.robots.size()),
@@ -169,12 +169,12 @@ KinematicSimulation::KinematicSimulation(const worlds::Scenario& s, const Contro
       pending_cmd_(setup.controller->make_command()),
       pending_wheels_(n_) {}
 
-void KinematicSimulation::sense() {
+void KinematicRunStepper::sense() {
   if (run_.finished()) return;
   run_.sense_tick();
 }
 
-std::span<const controller::WheelSpeeds> KinematicSimulation::decide_at(std::span<const double> positions,
+std::span<const controller::WheelSpeeds> KinematicRunStepper::decide_at(std::span<const double> positions,
                                                                       std::span<const double> headings) {
   if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
   // As in place: fields a controller leaves alone keep the run's values. Decided on copies: a
@@ -189,25 +189,25 @@ std::span<const controller::WheelSpeeds> KinematicSimulation::decide_at(std::spa
   return pending_wheels_;
 }
 
-std::span<const controller::WheelSpeeds> KinematicSimulation::controller_wheel_speeds() {
+std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_speeds() {
   sense();
   return decide_at(run_.observed_positions(), run_.observed_headings());
 }
 
-std::span<const controller::WheelSpeeds> KinematicSimulation::controller_wheel_speeds(std::span<const double> positions,
+std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_speeds(std::span<const double> positions,
                                                                                       std::span<const double> headings) {
   check_observation(positions, headings, n_);
   sense();
   return decide_at(positions, headings);
 }
 
-void KinematicSimulation::begin_step() {
+void KinematicRunStepper::begin_step() {
   sense();
   if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + format_number(run_.time_s()) + " s");
   if (pending_) run_.adopt_decision(pending_state_, pending_cmd_);
 }
 
-void KinematicSimulation::step(std::span<const controller::WheelSpeeds> wheels) {
+void KinematicRunStepper::step(std::span<const controller::WheelSpeeds> wheels) {
   check_wheels(wheels, n_);
   const bool decided = pending_;
   begin_step();
@@ -225,7 +225,7 @@ void KinematicSimulation::step(std::span<const controller::WheelSpeeds> wheels) 
   run_.sense_tick();
 }
 
-void KinematicSimulation::step_unicycle(std::span<const controller::UnicycleCommand> commands) {
+void KinematicRunStepper::step_unicycle(std::span<const controller::UnicycleCommand> commands) {
   check_unicycle(commands, n_);
   begin_step();
   for (std::size_t i = 0; i < n_; ++i) run_.set_unicycle_command(i, commands[i]);
@@ -234,7 +234,7 @@ void KinematicSimulation::step_unicycle(std::span<const controller::UnicycleComm
   run_.sense_tick();
 }
 
-void KinematicSimulation::step_single_integrator(std::span<const double> u) {
+void KinematicRunStepper::step_single_integrator(std::span<const double> u) {
   check_velocities(u, n_);
   begin_step();
   for (std::size_t i = 0; i < n_; ++i) run_.set_velocity_command(i, u[2 * i], u[2 * i + 1]);
@@ -243,13 +243,13 @@ void KinematicSimulation::step_single_integrator(std::span<const double> u) {
   run_.sense_tick();
 }
 
-void KinematicSimulation::step_controller() {
+void KinematicRunStepper::step_controller() {
   sense();
   if (run_.finished()) return;
   step(controller_wheel_speeds());
 }
 
-SimulationSession::SimulationSession(worlds::Scenario scenario, ControllerSetup setup, RunMode mode)
+RunSession::RunSession(worlds::Scenario scenario, ControllerSetup setup, RunMode mode)
     : scenario_(std::move(scenario)), setup_(std::move(setup)), mode_(mode) {
   if (mode_ == RunMode::Kinematic) {
     integrator_replaced_ = !kinematic_loop_is_sampled(scenario_, setup_);
@@ -260,7 +260,7 @@ SimulationSession::SimulationSession(worlds::Scenario scenario, ControllerSetup 
   reset();
 }
 
-void SimulationSession::reset() {
+void RunSession::reset() {
   kin_.reset();
   log_.reset();
   sim_.reset();
@@ -273,10 +273,10 @@ void SimulationSession::reset() {
   metrics_->record_series(&series_);
   if (mode_ == RunMode::Kinematic) {
     csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), kinematic_trajectory_columns(), &trajectory_);
-    kin_ = std::make_unique<KinematicSimulation>(scenario_, setup_, *csv_, events_, *metrics_);
+    kin_ = std::make_unique<KinematicRunStepper>(scenario_, setup_, *csv_, events_, *metrics_);
   } else {
     csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), physics_trajectory_columns(), &trajectory_);
-    sim_ = std::make_unique<PhysicsSimulation>(scenario_, setup_, events_, *metrics_);
+    sim_ = std::make_unique<PhysicsRunStepper>(scenario_, setup_, events_, *metrics_);
     log_ = std::make_unique<PhysicsTrajectoryLog>(*csv_);
     sim_->run().add_observer(log_.get());
   }
@@ -287,7 +287,7 @@ void SimulationSession::reset() {
   start_ = std::chrono::steady_clock::now();
 }
 
-std::vector<double> SimulationSession::axle_poses() const {
+std::vector<double> RunSession::axle_poses() const {
   const auto th = kin_->run().headings();
   std::vector<double> poses;
   for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
@@ -298,18 +298,18 @@ std::vector<double> SimulationSession::axle_poses() const {
   return poses;
 }
 
-void SimulationSession::update_sensors() {
+void RunSession::update_sensors() {
   const double period = scenario_.timing.control_period_s;
   if (kin_) sensors_->update(axle_poses(), period);
   else sensors_->update(sim_->run().world(), period);
 }
 
-std::span<const double> SimulationSession::distances() {
+std::span<const double> RunSession::distances() {
   return kin_ ? sensors_->distances() : sensors_->distances(sim_->run().world());
 }
 
 template <class F>
-auto SimulationSession::guarded(F&& f) -> decltype(f()) {
+auto RunSession::guarded(F&& f) -> decltype(f()) {
   if (failed()) throw RunAborted("the simulation failed earlier (" + error_ + "); call reset() to start again");
   try {
     return f();
@@ -324,52 +324,52 @@ auto SimulationSession::guarded(F&& f) -> decltype(f()) {
   }
 }
 
-PhysicsSimulation& SimulationSession::simulation() {
+PhysicsRunStepper& RunSession::simulation() {
   if (!sim_) throw std::logic_error("not a physics simulation");
   return *sim_;
 }
 
-const PhysicsSimulation& SimulationSession::simulation() const {
+const PhysicsRunStepper& RunSession::simulation() const {
   if (!sim_) throw std::logic_error("not a physics simulation");
   return *sim_;
 }
 
-KinematicSimulation& SimulationSession::kinematic() {
+KinematicRunStepper& RunSession::kinematic() {
   if (!kin_) throw std::logic_error("not a kinematic simulation");
   return *kin_;
 }
 
-const KinematicSimulation& SimulationSession::kinematic() const {
+const KinematicRunStepper& RunSession::kinematic() const {
   if (!kin_) throw std::logic_error("not a kinematic simulation");
   return *kin_;
 }
 
-void SimulationSession::sense() {
+void RunSession::sense() {
   if (kin_) kin_->sense();
   else sim_->sense();
 }
 
-const SteppedRun& SimulationSession::stepped_run() const {
+const SteppedRun& RunSession::stepped_run() const {
   if (kin_) return kin_->run();
   return sim_->run();
 }
 
-SteppedRun& SimulationSession::stepped_run() {
+SteppedRun& RunSession::stepped_run() {
   if (kin_) return kin_->run();
   return sim_->run();
 }
 
-void SimulationSession::add_observer(RunObserver* observer) {
+void RunSession::add_observer(RunObserver* observer) {
   observers_.push_back(observer);
   stepped_run().add_observer(observer);
 }
 
-bool SimulationSession::finished() const { return stepped_run().finished(); }
-std::uint64_t SimulationSession::tick() const { return stepped_run().tick(); }
-double SimulationSession::time_s() const { return stepped_run().time_s(); }
-std::uint64_t SimulationSession::tick_count() const { return stepped_run().tick_count(); }
+bool RunSession::finished() const { return stepped_run().finished(); }
+std::uint64_t RunSession::tick() const { return stepped_run().tick(); }
+double RunSession::time_s() const { return stepped_run().time_s(); }
+std::uint64_t RunSession::tick_count() const { return stepped_run().tick_count(); }
 
-void SimulationSession::step(std::span<const controller::WheelSpeeds> wheels) {
+void RunSession::step(std::span<const controller::WheelSpeeds> wheels) {
   guarded([&] {
     if (kin_) kin_->step(wheels);
     else sim_->step(wheels);
@@ -377,7 +377,7 @@ void SimulationSession::step(std::span<const controller::WheelSpeeds> wheels) {
   });
 }
 
-void SimulationSession::step_unicycle(std::span<const controller::UnicycleCommand> commands) {
+void RunSession::step_unicycle(std::span<const controller::UnicycleCommand> commands) {
   guarded([&] {
     if (kin_) kin_->step_unicycle(commands);
     else sim_->step(sim_->unicycle_wheel_speeds(commands));
@@ -385,7 +385,7 @@ void SimulationSession::step_unicycle(std::span<const controller::UnicycleComman
   });
 }
 
-void SimulationSession::step_single_integrator(std::span<const double> velocities) {
+void RunSession::step_single_integrator(std::span<const double> velocities) {
   guarded([&] {
     if (kin_) kin_->step_single_integrator(velocities);
     else sim_->step(sim_->single_integrator_wheel_speeds(velocities));
@@ -393,11 +393,11 @@ void SimulationSession::step_single_integrator(std::span<const double> velocitie
   });
 }
 
-std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_speeds() {
+std::span<const controller::WheelSpeeds> RunSession::controller_wheel_speeds() {
   return guarded([&] { return kin_ ? kin_->controller_wheel_speeds() : sim_->controller_wheel_speeds(); });
 }
 
-std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_speeds(std::span<const double> positions,
+std::span<const controller::WheelSpeeds> RunSession::controller_wheel_speeds(std::span<const double> positions,
                                                                                     std::span<const double> headings) {
   if (failed()) throw RunAborted("the simulation failed earlier (" + error_ + "); call reset() to start again");
   guarded([&] { sense(); });
@@ -412,7 +412,7 @@ std::span<const controller::WheelSpeeds> SimulationSession::controller_wheel_spe
   }
 }
 
-RunSummary SimulationSession::summary() const {
+RunSummary RunSession::summary() const {
   RunSummary summary;
   const double sim_time = failed() ? metrics_->last_t() : time_s();
   if (!failed()) stepped_run().write_summary(summary);
@@ -421,7 +421,7 @@ RunSummary SimulationSession::summary() const {
   return summary;
 }
 
-std::vector<RunEvent> SimulationSession::events() const {
+std::vector<RunEvent> RunSession::events() const {
   std::vector<RunEvent> events = events_;
   finish_run_events(events, scenario_, *metrics_, error_, failed() ? metrics_->last_t() : time_s());
   return events;

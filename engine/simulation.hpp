@@ -5,7 +5,7 @@
 // controller_wheel_speeds() reproduces `hybridnav run` tick for tick:
 //   sense (true poses, metrics, noisy delayed measurement) -> [controller decides] ->
 //   step(wheel speeds): saturation, wheel noise, motors, observers, Bullet -> sense the next tick.
-// KinematicSimulation does the same for the sampled kinematic loop (SampledKinematicRun): the
+// KinematicRunStepper does the same for the sampled kinematic loop (SampledKinematicRun): the
 // kinematic mode of `hybridnav run` with kinematic.integrator: sampled (and every baseline).
 
 #include "controller/controller.hpp"
@@ -28,10 +28,10 @@
 namespace hybridnav::engine {
 
 /// One physics run, stepped from outside. scenario, setup, events and metrics must outlive it.
-class PhysicsSimulation {
+class PhysicsRunStepper {
  public:
   /// Builds the Bullet world (throws std::invalid_argument when it cannot be built).
-  PhysicsSimulation(const worlds::Scenario& scenario, const ControllerSetup& setup, std::vector<RunEvent>& events,
+  PhysicsRunStepper(const worlds::Scenario& scenario, const ControllerSetup& setup, std::vector<RunEvent>& events,
                     RunMetrics& metrics);
 
   PhysicsRun& run() { return run_; }
@@ -80,12 +80,12 @@ class PhysicsSimulation {
   bool pending_{false};  // controller_wheel_speeds ran in this tick
 };
 
-/// One sampled kinematic run, stepped from outside: the same calls as PhysicsSimulation. Wheel
+/// One sampled kinematic run, stepped from outside: the same calls as PhysicsRunStepper. Wheel
 /// speeds are turned into (v, w) with each robot's wheel radius and axle (no saturation, no noise:
 /// the kinematic mode has none). scenario, setup, trajectory, events and metrics must outlive it.
-class KinematicSimulation {
+class KinematicRunStepper {
  public:
-  KinematicSimulation(const worlds::Scenario& scenario, const ControllerSetup& setup, CsvWriter& trajectory,
+  KinematicRunStepper(const worlds::Scenario& scenario, const ControllerSetup& setup, CsvWriter& trajectory,
                       std::vector<RunEvent>& events, RunMetrics& metrics);
 
   SampledKinematicRun& run() { return run_; }
@@ -96,7 +96,7 @@ class KinematicSimulation {
   void sense();
 
   /// The built-in controller's wheel speeds (rad/s) at the true poses of the current tick (or at
-  /// given ones); pending for the next step as in PhysicsSimulation. Throws as it does.
+  /// given ones); pending for the next step as in PhysicsRunStepper. Throws as it does.
   std::span<const controller::WheelSpeeds> controller_wheel_speeds();
   std::span<const controller::WheelSpeeds> controller_wheel_speeds(std::span<const double> positions,
                                                                    std::span<const double> headings);
@@ -126,14 +126,14 @@ class KinematicSimulation {
 
 /// A physics simulation that owns everything a run needs (the scenario, its controller, events,
 /// metrics, the trajectory rows of trajectory.csv in memory): what the Python module's Simulation
-/// wraps; in kinematic mode a KinematicSimulation instead, always the sampled loop (the scenario's
+/// wraps; in kinematic mode a KinematicRunStepper instead, always the sampled loop (the scenario's
 /// kinematic.integrator becomes sampled unless it is robotarium). Any exception of the engine while
 /// stepping (RunAborted, or another error that is not a refused argument, rethrown as RunAborted)
 /// leaves it failed() until reset(); a failed session refuses steps with RunAborted.
-class SimulationSession {
+class RunSession {
  public:
   /// Builds the Bullet world in physics mode (throws std::invalid_argument when it cannot be built).
-  SimulationSession(worlds::Scenario scenario, ControllerSetup setup, RunMode mode = RunMode::Physics);
+  RunSession(worlds::Scenario scenario, ControllerSetup setup, RunMode mode = RunMode::Physics);
 
   /// Starts again at t = 0 with the same seed (a fresh world, noise streams, metrics and logs).
   void reset();
@@ -141,11 +141,11 @@ class SimulationSession {
   const worlds::Scenario& scenario() const { return scenario_; }
   RunMode mode() const { return mode_; }
   /// The physics simulation (physics mode; std::logic_error otherwise).
-  PhysicsSimulation& simulation();
-  const PhysicsSimulation& simulation() const;
+  PhysicsRunStepper& simulation();
+  const PhysicsRunStepper& simulation() const;
   /// The kinematic simulation (kinematic mode; std::logic_error otherwise).
-  KinematicSimulation& kinematic();
-  const KinematicSimulation& kinematic() const;
+  KinematicRunStepper& kinematic();
+  const KinematicRunStepper& kinematic() const;
   /// The run object of either mode (engine/stepped_run.hpp): its observers, sense step, ticks.
   SteppedRun& stepped_run();
   const SteppedRun& stepped_run() const;
@@ -167,7 +167,7 @@ class SimulationSession {
   bool failed() const { return !error_.empty(); }
   const std::string& error() const { return error_; }
 
-  /// PhysicsSimulation::step; a RunAborted marks the session failed and is rethrown.
+  /// PhysicsRunStepper::step; a RunAborted marks the session failed and is rethrown.
   void step(std::span<const controller::WheelSpeeds> wheels);
   /// (v, w) per robot (m/s, rad/s): physics through the wheel speeds, kinematic directly.
   void step_unicycle(std::span<const controller::UnicycleCommand> commands);
@@ -210,9 +210,9 @@ class SimulationSession {
   NumericTable trajectory_;
   std::unique_ptr<RunMetrics> metrics_;
   std::unique_ptr<CsvWriter> csv_;
-  std::unique_ptr<PhysicsSimulation> sim_;
+  std::unique_ptr<PhysicsRunStepper> sim_;
   std::unique_ptr<PhysicsTrajectoryLog> log_;
-  std::unique_ptr<KinematicSimulation> kin_;
+  std::unique_ptr<KinematicRunStepper> kin_;
   std::unique_ptr<RobotSensors> sensors_;
   std::chrono::steady_clock::time_point start_;
   std::string error_;

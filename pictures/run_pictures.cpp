@@ -147,7 +147,7 @@ r::FrameStyle scaled_frame_style(double scale) {
 
 // ---------------------------------------------------------------------------------------------
 
-RunPictures::RunPictures(engine::RunLog log, PictureStyle style) : log_(std::move(log)), style_(style) {
+RunPictures::RunPictures(engine::RunFolderContents log, PictureStyle style) : log_(std::move(log)), style_(style) {
   const double k = std::clamp(style_.scale, 0.25, 8.0);
   style_.patrol_width_px *= k;
   style_.workspace_width_px *= k;
@@ -442,7 +442,7 @@ std::string frame_file_name(std::size_t index) {
 }
 
 
-std::string controller_prefix(const engine::RunLog& log) {
+std::string controller_prefix(const engine::RunFolderContents& log) {
   const std::string controller = engine::controller_label(log);
   if (log.scenario.name.empty()) return controller + " \u00b7 ";
   return log.scenario.name + " \u00b7 " + controller + " \u00b7 ";
@@ -450,7 +450,7 @@ std::string controller_prefix(const engine::RunLog& log) {
 
 std::string time_caption(double t_s) { return "t = " + time_text(t_s) + " s"; }
 
-std::vector<double> video_times(const engine::RunLog& log, double fps) {
+std::vector<double> video_times(const engine::RunFolderContents& log, double fps) {
   if (!std::isfinite(fps) || !(fps > 0.0) || fps > 1000.0) {
     throw PictureInputError("invalid frame rate " + format_g(fps) + ": it must be in (0, 1000] frames per second");
   }
@@ -557,7 +557,7 @@ std::size_t write_frames(const RunPictures& pictures, r::FrameRenderer& renderer
 }
 
 std::vector<fs::path> write_run_snapshots(const fs::path& run_dir) {
-  engine::RunLog log = engine::read_run_log(run_dir);
+  engine::RunFolderContents log = engine::read_run_folder(run_dir);
   std::vector<double> times;
   for (double t : log.scenario.snapshots.times_s) {
     if (log.covers(t)) times.push_back(t);

@@ -4,7 +4,7 @@
 // Curves are zero sets of the scenario's polynomials (pictures/zero_set.hpp), computed once per
 // run; robots come from trajectory.csv, interpolated linearly between samples.
 
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "render/color.hpp"
 #include "render/frame.hpp"
 #include "render/frame_renderer.hpp"
@@ -22,7 +22,7 @@ namespace hybridnav::pictures {
 
 /// A picture request that cannot be met: a time outside the run, a bad size, a style out of range,
 /// an output folder that cannot be written (the user's input: exit code 2). Reading the run folder
-/// itself throws engine::RunLogError.
+/// itself throws engine::RunFolderError.
 class PictureInputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -63,9 +63,9 @@ struct PatrolCurve {
 /// Every picture of one run; the zero sets are extracted once, in the constructor.
 class RunPictures {
  public:
-  explicit RunPictures(engine::RunLog log, PictureStyle style = {});
+  explicit RunPictures(engine::RunFolderContents log, PictureStyle style = {});
 
-  /// The arena at time t_s (checked against the run, see engine::RunLog::checked_time): obstacles, curves,
+  /// The arena at time t_s (checked against the run, see engine::RunFolderContents::checked_time): obstacles, curves,
   /// goals, trails, links, robots; caption "experiment2 - hybrid - t = 10.0 s" (the scenario, the
   /// controller, the time); with style.legend the legend, scale bar and bounds below the arena.
   render::Frame snapshot(double t_s) const;
@@ -73,7 +73,7 @@ class RunPictures {
   /// "experiment2 - hybrid - t = 0.0 .. 60.0 s".
   render::Frame overview() const;
 
-  const engine::RunLog& log() const { return log_; }
+  const engine::RunFolderContents& log() const { return log_; }
   const PictureStyle& style() const { return style_; }
   /// The patrol curves and goal points (one entry per patrol item of the scenario).
   const std::vector<PatrolCurve>& patrol() const { return patrol_; }
@@ -88,7 +88,7 @@ class RunPictures {
   render::RobotDrawing robot_drawing(std::size_t robot, const engine::RobotSample& pose) const;
   render::Trail trail(std::size_t robot, double from_s, double to_s) const;
 
-  engine::RunLog log_;
+  engine::RunFolderContents log_;
   PictureStyle style_;
   std::vector<render::Curve> curves_;             // obstacles' and patrol zero sets
   std::vector<render::ObstacleBody> bodies_;
@@ -106,13 +106,13 @@ int snapshot_decimals(const std::vector<double>& times_s);
 /// "000123.png": the video frame file name for frame index i (6 digits).
 std::string frame_file_name(std::size_t index);
 /// "experiment2 \u00b7 hybrid \u00b7 ": the scenario and the controller, as captions begin.
-std::string controller_prefix(const engine::RunLog& log);
+std::string controller_prefix(const engine::RunFolderContents& log);
 /// The caption for time t_s: "t = 10.0 s", "t = 0.05 s" (as many decimals as t has, 1 to 3, like the file name).
 std::string time_caption(double t_s);
 
 /// Video frame times: start, start + 1/fps, ... up to the end of the run. Throws
 /// PictureInputError unless fps is finite and in (0, 1000].
-std::vector<double> video_times(const engine::RunLog& log, double fps);
+std::vector<double> video_times(const engine::RunFolderContents& log, double fps);
 
 /// Parses "WxH" (e.g. "1280x800"); throws PictureInputError for anything else or a side outside
 /// 1..16384 px.

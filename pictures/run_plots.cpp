@@ -114,7 +114,7 @@ CsvTable read_csv_table(const fs::path& path) {
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // as read_run_log reads trajectory.csv
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // as read_run_folder reads trajectory.csv
     if (line.empty()) continue;
     std::size_t field = 0, start = 0;
     while (true) {
@@ -152,7 +152,7 @@ std::vector<RunSeries> read_run_series(const std::vector<fs::path>& dirs) {
   std::map<std::string, int> controller_count;
   for (const auto& dir : dirs) {
     RunSeries run;
-    run.log = engine::read_run_log(dir);
+    run.log = engine::read_run_folder(dir);
     const fs::path ts = dir / "timeseries.csv";
     if (!fs::exists(ts)) {
       throw PictureInputError(ts.string() + " does not exist: the run was made before timeseries.csv was written; "

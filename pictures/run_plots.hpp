@@ -5,7 +5,7 @@
 // and their limit, saturation, slip, and the baselines' active constraints. Several runs (e.g.
 // three controllers on one scenario) share each plot, one series per run.
 
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "render/image.hpp"
 #include "render/plot.hpp"
 
@@ -39,7 +39,7 @@ CsvTable read_csv_table(const std::filesystem::path& path);
 /// One run's data for plots.
 struct RunSeries {
   std::string label;          ///< series name: the controller, or the folder when controllers repeat
-  engine::RunLog log;
+  engine::RunFolderContents log;
   CsvTable series;            ///< timeseries.csv
   CsvTable trajectory;        ///< trajectory.csv (wheel speeds)
   std::vector<double> jump_times_s;  ///< from events.csv

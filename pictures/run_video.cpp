@@ -44,7 +44,7 @@ class IgnoreSigpipe {
 
 }  // namespace
 
-std::vector<double> video_frame_times(const engine::RunLog& log, double fps, double speed) {
+std::vector<double> video_frame_times(const engine::RunFolderContents& log, double fps, double speed) {
   if (!std::isfinite(fps) || !(fps > 0.0) || fps > 120.0) {
     throw PictureInputError("invalid video frame rate " + number(fps) + ": it must be in (0, 120] frames per second");
   }

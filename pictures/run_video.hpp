@@ -22,7 +22,7 @@ struct VideoSettings {
 
 /// The simulated times of the frames: start, start + speed / fps, ... up to the end (the last
 /// frame at or before it). Throws PictureInputError for a bad fps or speed.
-std::vector<double> video_frame_times(const engine::RunLog& log, double fps, double speed);
+std::vector<double> video_frame_times(const engine::RunFolderContents& log, double fps, double speed);
 
 /// The full path of ffmpeg (PATH search), or "" when it is not installed.
 std::string find_program(const std::string& name);

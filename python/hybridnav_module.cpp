@@ -4,7 +4,7 @@
 // without the GIL (PySimulation::locked). docs/python.md describes the API.
 
 #include "common/image_limits.hpp"
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "python/argument_checks.hpp"
 #include "pictures/run_folder_pictures.hpp"
 #include "pictures/run_pictures.hpp"
@@ -290,7 +290,7 @@ class PySimulation {
         setup = scenario_->setup;
       }
       if (mode_ == hn::engine::RunMode::Physics) hn::robots::validate_config(hn::engine::physics_config(s));
-      session_ = std::make_unique<hn::engine::SimulationSession>(std::move(s), *setup, mode_);
+      session_ = std::make_unique<hn::engine::RunSession>(std::move(s), *setup, mode_);
     }
     n_ = session_->scenario().robots.size();
     control_period_s_ = session_->scenario().timing.control_period_s;
@@ -420,7 +420,7 @@ class PySimulation {
     const std::string written = locked([&] {
       open_check();
       session_->sense();
-      hn::engine::RunLog log = current_log();
+      hn::engine::RunFolderContents log = current_log();
       const hn::render::ImageSize image{size ? size->first : log.scenario.snapshots.width_px,
                                         size ? size->second : log.scenario.snapshots.height_px};
       hn::render::validate_image_size(image);
@@ -497,7 +497,7 @@ class PySimulation {
   std::shared_ptr<PyScenario> scenario() const { return scenario_; }
 
   /// f(session) under the lock, the GIL released, for python/sensor_bindings.cpp.
-  void with_session(const std::function<void(hn::engine::SimulationSession&)>& f) {
+  void with_session(const std::function<void(hn::engine::RunSession&)>& f) {
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> lock(mutex_);
     usable_check();
@@ -666,13 +666,13 @@ class PySimulation {
   }
 
   // The trajectory rows so far, plus the current poses when they are later than the last row.
-  hn::engine::RunLog current_log() const {
+  hn::engine::RunFolderContents current_log() const {
     const hn::engine::NumericTable& t = session_->trajectory();
     const bool physics = mode_ == hn::engine::RunMode::Physics;
     const hn::worlds::Scenario& sc = session_->scenario();
     const std::size_t n = n_;
     const std::size_t cols = t.columns.size();
-    hn::engine::RunLog log;
+    hn::engine::RunFolderContents log;
     log.scenario = sc;
     log.robot_count = n;
     log.logged_axle = physics;
@@ -709,7 +709,7 @@ class PySimulation {
 
   std::shared_ptr<PyScenario> scenario_;
   hn::engine::RunMode mode_{hn::engine::RunMode::Physics};
-  std::unique_ptr<hn::engine::SimulationSession> session_;
+  std::unique_ptr<hn::engine::RunSession> session_;
   std::size_t n_{0};               // robots (fixed at construction)
   double control_period_s_{0.0};   // s
   mutable std::mutex mutex_;       // taken only without the GIL (locked())
@@ -784,7 +784,7 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       set_error_with_text(PyExc_ValueError, e.what());
     } catch (const hn::pictures::PictureInputError& e) {
       set_error_with_text(PyExc_ValueError, e.what());
-    } catch (const hn::engine::RunLogError& e) {
+    } catch (const hn::engine::RunFolderError& e) {
       set_error_with_text(PyExc_ValueError, e.what());
     } catch (const std::invalid_argument& e) {
       set_error_with_text(PyExc_ValueError, e.what());

@@ -34,10 +34,10 @@ void add_method(py::object& cls, const char* name, F&& f, const char* doc) {
 // A reading of the session's sensors, copied under its lock: values and the robot count.
 template <class R>
 std::pair<std::vector<R>, std::size_t> read(const SessionAccess& access, py::handle self,
-                                            const std::function<std::vector<R>(engine::SimulationSession&)>& f) {
+                                            const std::function<std::vector<R>(engine::RunSession&)>& f) {
   std::vector<R> out;
   std::size_t n = 0;
-  access(self, [&](engine::SimulationSession& s) {
+  access(self, [&](engine::RunSession& s) {
     out = f(s);
     n = s.scenario().robots.size();
   });
@@ -132,7 +132,7 @@ void register_sensor_bindings(py::module_& m, py::object cls, SessionAccess acce
   add_method(
       cls, "get_distances",
       [access, n_of](py::handle self) {
-        auto [v, n] = read<double>(access, self, [](engine::SimulationSession& s) { return copy(s.distances()); });
+        auto [v, n] = read<double>(access, self, [](engine::RunSession& s) { return copy(s.distances()); });
         const py::ssize_t rows = n_of(v.size(), n);
         return array_of(std::move(v), {rows, static_cast<py::ssize_t>(n)});
       },
@@ -141,7 +141,7 @@ void register_sensor_bindings(py::module_& m, py::object cls, SessionAccess acce
   add_method(
       cls, "get_encoders",
       [access](py::handle self) {
-        auto [v, n] = read<std::int64_t>(access, self, [](engine::SimulationSession& s) { return copy(s.sensors().encoders()); });
+        auto [v, n] = read<std::int64_t>(access, self, [](engine::RunSession& s) { return copy(s.sensors().encoders()); });
         std::vector<std::int32_t> counts(v.begin(), v.end());
         return array_of(std::move(counts), {2, static_cast<py::ssize_t>(n)});
       },
@@ -152,7 +152,7 @@ void register_sensor_bindings(py::module_& m, py::object cls, SessionAccess acce
     add_method(
         c, name,
         [access, get](py::handle self) {
-          auto [v, n] = read<double>(access, self, [get](engine::SimulationSession& s) { return copy((s.sensors().*get)()); });
+          auto [v, n] = read<double>(access, self, [get](engine::RunSession& s) { return copy((s.sensors().*get)()); });
           return array_of(std::move(v), {3, static_cast<py::ssize_t>(n)});
         },
         doc);
@@ -167,7 +167,7 @@ void register_sensor_bindings(py::module_& m, py::object cls, SessionAccess acce
   add_method(
       cls, "get_orientations",
       [access](py::handle self) {
-        auto [v, n] = read<double>(access, self, [](engine::SimulationSession& s) { return copy(s.sensors().orientations()); });
+        auto [v, n] = read<double>(access, self, [](engine::RunSession& s) { return copy(s.sensors().orientations()); });
         return array_of(std::move(v), {static_cast<py::ssize_t>(n)});
       },
       "Headings, (N,) degrees in [0, 360), with rps's noise.");

@@ -15,7 +15,7 @@ namespace hybridnav::python {
 /// Runs a function on the session behind a Simulation object (under its lock, the GIL released);
 /// raises as the Simulation's own methods do when it is closed or failed.
 using SessionAccess =
-    std::function<void(pybind11::handle simulation, const std::function<void(engine::SimulationSession&)>& f)>;
+    std::function<void(pybind11::handle simulation, const std::function<void(engine::RunSession&)>& f)>;
 
 /// Adds the sensor methods to the Simulation class and the geometry to the module.
 void register_sensor_bindings(pybind11::module_& m, pybind11::object simulation_class, SessionAccess access);

@@ -1,7 +1,7 @@
 #include "view/live_observer.hpp"
 
 #include "controller/controller.hpp"
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "view/view_data.hpp"
 
 #include <nlohmann/json.hpp>
@@ -29,7 +29,7 @@ void append(std::string& out, const char* key, std::size_t n, Get get, int decim
 }  // namespace
 
 std::string live_scene_json(const worlds::Scenario& scenario, const std::string& dir) {
-  engine::RunLog log;
+  engine::RunFolderContents log;
   log.scenario = scenario;
   const std::string controller = engine::controller_label(log);
   nlohmann::json j;

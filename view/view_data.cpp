@@ -2,7 +2,7 @@
 
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "pictures/run_plots.hpp"
 #include "render/palette.hpp"
 
@@ -256,7 +256,7 @@ std::string plots_json(const std::vector<std::pair<std::string, r::LinePlot>>& p
 }
 
 std::string run_json(const pictures::RunSeries& run, const std::string& label) {
-  const engine::RunLog& log = run.log;
+  const engine::RunFolderContents& log = run.log;
   const pictures::RunPictures pictures(log);
   json head;
   head["label"] = label;
@@ -330,7 +330,7 @@ std::string run_json(const pictures::RunSeries& run, const std::string& label) {
 }  // namespace
 
 json scene_json(const pictures::RunPictures& pictures) {
-  const engine::RunLog& log = pictures.log();
+  const engine::RunFolderContents& log = pictures.log();
   const r::Frame f = pictures.snapshot(log.start_s());
   json scene;
   scene["view"] = {f.view.x_min_m, f.view.x_max_m, f.view.y_min_m, f.view.y_max_m};
@@ -386,7 +386,7 @@ json scene_json(const pictures::RunPictures& pictures) {
 }
 
 json scenario_scene_json(const worlds::Scenario& scenario) {
-  engine::RunLog log;
+  engine::RunFolderContents log;
   log.scenario = scenario;
   log.robot_count = scenario.robots.size();
   log.times_s = {0.0};

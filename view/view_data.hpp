@@ -29,7 +29,7 @@ nlohmann::json scenario_scene_json(const worlds::Scenario& scenario);
 /// One run folder's page data as JSON text: label, scenario, controller, scene, the trajectory
 /// (sample-major columns: times as f64, poses and speeds as f32 arrays), the series the read-out
 /// shows and the run plots (f64 arrays), events and summary.json. Throws
-/// engine::RunLogError / pictures::PictureInputError for a folder that is not a readable run.
+/// engine::RunFolderError / pictures::PictureInputError for a folder that is not a readable run.
 std::string run_json(const std::filesystem::path& run_dir, const std::string& label);
 
 /// The page data of run folders: {"kind": "runs", "runs": [...], "overlay": plots of all runs

@@ -100,7 +100,7 @@ TEST_CASE("estimation: wheels from outside are corrected with the calibration, w
   std::vector<engine::RunEvent> events;
   const engine::ControllerSetup setup = engine::build_controller(s);
   engine::RunMetrics metrics(s, setup.controller->model());
-  engine::PhysicsSimulation sim(s, setup, events, metrics);
+  engine::PhysicsRunStepper sim(s, setup, events, metrics);
   const std::vector<controller::WheelSpeeds> ahead(3, {6.0, 6.2});
   const std::vector<controller::WheelSpeeds> flat_out(3, {12.5, 12.5});
   bool corrected = false;

@@ -224,7 +224,7 @@ TEST_CASE("physics: each wheel is clipped once, after the wheel noise, and every
     const engine::ControllerSetup setup = engine::build_controller(s);
     std::vector<engine::RunEvent> events;
     engine::RunMetrics metrics(s, *setup.model);
-    engine::PhysicsSimulation sim(s, setup, events, metrics);
+    engine::PhysicsRunStepper sim(s, setup, events, metrics);
     const std::vector<controller::WheelSpeeds> wheels(sim.robot_count(), controller::WheelSpeeds{12.0, 12.0});
     std::uint64_t clipped = 0, commands = 0, ticks_over = 0;
     while (!sim.finished()) {

@@ -76,7 +76,7 @@ TEST_CASE("rps's range geometry: a segment ahead and a robot's disc", "[sensors]
 
 TEST_CASE("physics range rays hit a segment and another robot at the geometric distance", "[sensors][physics]") {
   const worlds::Scenario s = sensor_scenario(kTwoRobots);
-  engine::SimulationSession session(s, engine::build_controller(s));
+  engine::RunSession session(s, engine::build_controller(s));
   engine::RobotSensors sensors(s, noiseless_range(), noiseless_inertial());
   const robots::PhysicsWorld& world = session.simulation().run().world();
   sensors.start(world);
@@ -132,7 +132,7 @@ TEST_CASE("range dropouts and outliers come at the configured rates", "[sensors]
 
 TEST_CASE("encoders count the wheels' rotation; the IMU at rest reads gravity", "[sensors][physics]") {
   const worlds::Scenario s = sensor_scenario(kTwoRobots);
-  engine::SimulationSession session(s, engine::build_controller(s));
+  engine::RunSession session(s, engine::build_controller(s));
   engine::RobotSensors sensors(s, noiseless_range(), noiseless_inertial());
   const robots::PhysicsWorld& world = session.simulation().run().world();
   sensors.start(world);
@@ -183,7 +183,7 @@ TEST_CASE("encoders count the wheels' rotation; the IMU at rest reads gravity", 
 
 TEST_CASE("the session's sensors: seeded, replayed by reset, rps's noise", "[sensors][physics]") {
   const worlds::Scenario s = sensor_scenario(kTwoRobots);
-  engine::SimulationSession session(s, engine::build_controller(s));
+  engine::RunSession session(s, engine::build_controller(s));
   const std::vector<controller::WheelSpeeds> drive = {{5.0, 5.0}, {0.0, 0.0}};
   auto record = [&] {
     std::vector<double> all;
@@ -219,7 +219,7 @@ TEST_CASE("a scenario driven from outside needs no target set and gives no V ver
   CHECK(s.patrol.empty());
   CHECK(s.formation.empty());
   REQUIRE(s.segments.size() == 1);
-  engine::SimulationSession session(s, engine::build_controller(s));
+  engine::RunSession session(s, engine::build_controller(s));
   for (int k = 0; k < 30; ++k) session.step(std::vector<controller::WheelSpeeds>{{5.0, 5.0}, {5.0, 5.0}});
   const engine::RunSummary summary = session.summary();
   CHECK(summary.controller == controller::ControllerType::External);
@@ -229,7 +229,7 @@ TEST_CASE("a scenario driven from outside needs no target set and gives no V ver
   REQUIRE(summary.min_pair_distance_m.has_value());
   CHECK(*summary.min_pair_distance_m == Approx(0.6).margin(0.01));
   // The built-in command of an external controller is standstill.
-  engine::SimulationSession still(s, engine::build_controller(s));
+  engine::RunSession still(s, engine::build_controller(s));
   for (const auto& w : still.controller_wheel_speeds()) {
     CHECK(w.left_radps == 0.0);
     CHECK(w.right_radps == 0.0);

@@ -1,4 +1,4 @@
-// SimulationSession (what the Python module's Simulation wraps): the controller at a hypothetical
+// RunSession (what the Python module's Simulation wraps): the controller at a hypothetical
 // observation changes nothing, even where it fails; a failure at the run's own measurement fails
 // the session until reset().
 
@@ -21,17 +21,17 @@ worlds::Scenario overflowing() {
   return load("experiment2.yaml", {"timing.duration_s=10", "snapshots.times_s=[]", "obstacles[1].boundary=1e300*x^32 - 1e300"});
 }
 
-void step_builtin(engine::SimulationSession& s) {
+void step_builtin(engine::RunSession& s) {
   const auto w = s.controller_wheel_speeds();
   s.step(std::vector<controller::WheelSpeeds>(w.begin(), w.end()));
 }
 
-std::vector<double> measured_positions(const engine::SimulationSession& s) {
+std::vector<double> measured_positions(const engine::RunSession& s) {
   const auto p = s.mode() == engine::RunMode::Physics ? s.simulation().run().measured_positions() : s.kinematic().run().positions();
   return {p.begin(), p.end()};
 }
 
-std::vector<double> measured_headings(const engine::SimulationSession& s) {
+std::vector<double> measured_headings(const engine::RunSession& s) {
   const auto h = s.mode() == engine::RunMode::Physics ? s.simulation().run().measured_headings() : s.kinematic().run().headings();
   return {h.begin(), h.end()};
 }
@@ -42,8 +42,8 @@ TEST_CASE("simulation session: the controller at a hypothetical observation chan
   for (const auto mode : {engine::RunMode::Physics, engine::RunMode::Kinematic}) {
     CAPTURE(static_cast<int>(mode));
     const worlds::Scenario sc = overflowing();
-    engine::SimulationSession sim(sc, engine::build_controller(sc), mode);
-    engine::SimulationSession twin(sc, engine::build_controller(sc), mode);
+    engine::RunSession sim(sc, engine::build_controller(sc), mode);
+    engine::RunSession twin(sc, engine::build_controller(sc), mode);
     step_builtin(sim);
     step_builtin(twin);
     sim.sense();
@@ -72,7 +72,7 @@ TEST_CASE("simulation session: a failure at the run's own measurement fails it u
   for (const auto mode : {engine::RunMode::Physics, engine::RunMode::Kinematic}) {
     CAPTURE(static_cast<int>(mode));
     const worlds::Scenario sc = overflowing();
-    engine::SimulationSession sim(sc, engine::build_controller(sc), mode);
+    engine::RunSession sim(sc, engine::build_controller(sc), mode);
     const std::vector<double> push{0, 0, 0, 0, 0.2, 0};  // robot 3 drives in +x, past x = 1
     for (int k = 0; k < 200 && measured_positions(sim)[4] < 1.05; ++k) sim.step_single_integrator(push);
     REQUIRE(measured_positions(sim)[4] >= 1.05);

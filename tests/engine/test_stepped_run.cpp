@@ -114,8 +114,8 @@ TEST_CASE("stepped run: the sense step's estimator is what the controller reads"
   for (const auto mode : {engine::RunMode::Physics, engine::RunMode::Kinematic}) {
     CAPTURE(static_cast<int>(mode));
     const worlds::Scenario s = load("example1.yaml", {"timing.duration_s=2"});
-    engine::SimulationSession plain(s, engine::build_controller(s), mode);
-    engine::SimulationSession shifted(s, engine::build_controller(s), mode);
+    engine::RunSession plain(s, engine::build_controller(s), mode);
+    engine::RunSession shifted(s, engine::build_controller(s), mode);
     ShiftingEstimator zero, shift;
     shift.dx = 0.05;
     plain.stepped_run().sense_stage().set_estimator(&zero);

@@ -20,7 +20,7 @@
 #include "controller/polynomial_parser.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "engine/run_summary.hpp"
 #include "pictures/run_plots.hpp"
 #include "pictures/run_pictures.hpp"
@@ -253,7 +253,7 @@ inline void check_run_folder_input(std::string_view data, const std::filesystem:
 
   // render: the run log.
   try {
-    const engine::RunLog log = engine::read_run_log(dir);
+    const engine::RunFolderContents log = engine::read_run_folder(dir);
     require(!log.times_s.empty(), "a run log without samples");
     require(all_finite(log.times_s), "a non-finite sample time was accepted");
     require(std::adjacent_find(log.times_s.begin(), log.times_s.end(), std::greater_equal<double>()) == log.times_s.end(),
@@ -270,10 +270,10 @@ inline void check_run_folder_input(std::string_view data, const std::filesystem:
       require(std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.theta_rad) && std::isfinite(s.axle_x_m),
               "an interpolated pose is not finite");
     }
-  } catch (const engine::RunLogError& e) {
+  } catch (const engine::RunFolderError& e) {
     require(names_place(e.what(), dir), std::string("a run log error that names no file: ") + e.what());
   } catch (const std::exception& e) {
-    violation(std::string("read_run_log: exception outside RunLogError: ") + e.what());
+    violation(std::string("read_run_folder: exception outside RunFolderError: ") + e.what());
   }
 
   // render --plots: timeseries.csv, trajectory.csv and events.csv as series.
@@ -288,12 +288,12 @@ inline void check_run_folder_input(std::string_view data, const std::filesystem:
         }
       }
     }
-  } catch (const engine::RunLogError& e) {
+  } catch (const engine::RunFolderError& e) {
     require(names_place(e.what(), dir), std::string("a run log error that names no file: ") + e.what());
   } catch (const pictures::PictureInputError& e) {
     require(names_place(e.what(), dir), std::string("a picture input error that names no file: ") + e.what());
   } catch (const std::exception& e) {
-    violation(std::string("read_run_series: exception outside RunLogError and PictureInputError: ") + e.what());
+    violation(std::string("read_run_series: exception outside RunFolderError and PictureInputError: ") + e.what());
   }
 
   // merge: summary.json, strict; what it reads writes back to itself.

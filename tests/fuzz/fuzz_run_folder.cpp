@@ -1,4 +1,4 @@
-// libFuzzer target: the run-folder readers of render and merge (engine::read_run_log, pictures::read_run_series, engine::read_run_summary).
+// libFuzzer target: the run-folder readers of render and merge (engine::read_run_folder, pictures::read_run_series, engine::read_run_summary).
 // The input format and the contract: fuzz_entry_points.hpp. Built by tests/fuzz/clang/, run by
 // scripts/fuzz.sh run_folder SECONDS.
 

@@ -1,7 +1,7 @@
 // Pictures of runs, in process: reading run folders, interpolation, what a frame holds, and
 // pixels checked against the world through render::ViewTransform.
 
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/zero_set.hpp"
 #include "render/frame_renderer.hpp"
@@ -23,9 +23,9 @@
 namespace fs = std::filesystem;
 namespace r = hybridnav::render;
 using namespace hybridnav::pictures;
-using hybridnav::engine::read_run_log;
-using hybridnav::engine::RunLog;
-using hybridnav::engine::RunLogError;
+using hybridnav::engine::read_run_folder;
+using hybridnav::engine::RunFolderContents;
+using hybridnav::engine::RunFolderError;
 using hybridnav::engine::RobotSample;
 using hybridnav::engine::interpolate_angle;
 
@@ -91,8 +91,8 @@ fs::path synthetic_run(const std::string& name, const std::string& trajectory = 
 
 std::string error_of(const fs::path& dir) {
   try {
-    read_run_log(dir);
-  } catch (const RunLogError& e) {
+    read_run_folder(dir);
+  } catch (const RunFolderError& e) {
     return e.what();
   }
   return "(no error)";
@@ -118,7 +118,7 @@ bool near_color(Rgb a, r::Color c, int tol) {
 }  // namespace
 
 TEST_CASE("run log: reading a run folder", "[pictures]") {
-  const RunLog log = read_run_log(synthetic_run("read"));
+  const RunFolderContents log = read_run_folder(synthetic_run("read"));
   REQUIRE(log.robot_count == 2);
   REQUIRE(log.times_s == std::vector<double>{0.0, 1.0, 2.0});
   CHECK_FALSE(log.logged_axle);
@@ -132,7 +132,7 @@ TEST_CASE("run log: reading a run folder", "[pictures]") {
 }
 
 TEST_CASE("run log: linear interpolation, headings along the shorter arc", "[pictures]") {
-  const RunLog log = read_run_log(synthetic_run("interpolate"));
+  const RunFolderContents log = read_run_folder(synthetic_run("interpolate"));
   const RobotSample mid = log.pose_at(0, 1.5);
   CHECK(mid.x_m == Approx(1.0));
   CHECK(mid.y_m == Approx(0.5));
@@ -160,7 +160,7 @@ TEST_CASE("run log: axle columns of physics runs are used", "[pictures]") {
       "t_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,axle_x_m,axle_y_m,extra\n"
       "0,1,1.2,0.6,0,0,0,1.05,0.61,7\n"
       "0,2,-1.2,0.7,0,0,0,-1.3,0.7,7\n";
-  const RunLog log = read_run_log(synthetic_run("axle", csv));
+  const RunFolderContents log = read_run_folder(synthetic_run("axle", csv));
   CHECK(log.logged_axle);
   CHECK(log.sample(0, 0).axle_x_m == 1.05);
   CHECK(log.sample(0, 0).axle_y_m == 0.61);
@@ -197,14 +197,14 @@ TEST_CASE("run log: clear errors", "[pictures]") {
   }
   // A cut-short last block is left out with a note.
   write_text(base / "trajectory.csv", header + "0,1,0,0,0,0,0\n0,2,0,0,0,0,0\n1,1,0,0,0,0,0\n");
-  const RunLog log = read_run_log(base);
+  const RunFolderContents log = read_run_folder(base);
   CHECK(log.times_s.size() == 1);
   REQUIRE(log.notes.size() == 1);
   CHECK_THAT(log.notes[0], Catch::Contains("lack robot(s) 2"));
 }
 
 TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
-  const RunPictures pictures(read_run_log(synthetic_run("frame")));
+  const RunPictures pictures(read_run_folder(synthetic_run("frame")));
   const r::Frame f = pictures.snapshot(1.0);
   CHECK(f.caption == pictures.log().scenario.name + " \u00b7 hybrid \u00b7 t = 1.0 s");
   CHECK(f.scale_bar_m == 0.5);
@@ -245,7 +245,7 @@ TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
   SECTION("a trail length keeps the last seconds only") {
     PictureStyle style;
     style.trail_s = 0.5;
-    const RunPictures short_trail(read_run_log(synthetic_run("trail")), style);
+    const RunPictures short_trail(read_run_folder(synthetic_run("trail")), style);
     const r::Frame g = short_trail.snapshot(1.5);
     CHECK(g.trails[0].points_m.front().x == Approx(1.0));  // P at t = 1
     CHECK(g.trails[0].points_m.back().y == Approx(0.5));   // P at t = 1.5
@@ -254,20 +254,20 @@ TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
     PictureStyle style;
     style.collision_circles = false;
     style.formation_links = false;
-    const RunPictures plain(read_run_log(synthetic_run("plain")), style);
+    const RunPictures plain(read_run_folder(synthetic_run("plain")), style);
     const r::Frame g = plain.snapshot(0.0);
     CHECK_FALSE(g.robots[0].collision_radius_m.has_value());
     CHECK(g.links.empty());
     CHECK(g.trails.empty());  // nothing driven yet
   }
   SECTION("times outside the run are refused") {
-    CHECK_THROWS_AS(pictures.snapshot(2.5), RunLogError);
-    CHECK_THROWS_AS(pictures.snapshot(-1.0), RunLogError);
+    CHECK_THROWS_AS(pictures.snapshot(2.5), RunFolderError);
+    CHECK_THROWS_AS(pictures.snapshot(-1.0), RunFolderError);
   }
 }
 
 TEST_CASE("run pictures: the overview", "[pictures]") {
-  const RunPictures pictures(read_run_log(synthetic_run("overview")));
+  const RunPictures pictures(read_run_folder(synthetic_run("overview")));
   const r::Frame f = pictures.overview();
   CHECK(f.caption == pictures.log().scenario.name + " \u00b7 hybrid \u00b7 t = 0.0 .. 2.0 s");
   // The legend names the start poses (ghosts) and the paths.
@@ -277,7 +277,7 @@ TEST_CASE("run pictures: the overview", "[pictures]") {
   CHECK(std::find(texts.begin(), texts.end(), "path") != texts.end());
   PictureStyle plain;
   plain.legend = false;
-  const RunPictures without(read_run_log(synthetic_run("overview-plain")), plain);
+  const RunPictures without(read_run_folder(synthetic_run("overview-plain")), plain);
   CHECK(without.overview().legend.empty());
   CHECK(without.overview().scale_bar_m == 0.0);
   REQUIRE(f.robots.size() == 4);  // end poses, then start poses as ghosts
@@ -315,7 +315,7 @@ TEST_CASE("run pictures: file names, captions, frame times, sizes", "[pictures]"
   CHECK(snapshot_file_name(0.125, 20.0, 3) == "t_000.125.png");
   CHECK(snapshot_file_name(1.0, 20.0, 3) == "t_001.000.png");
   CHECK(time_caption(0.125) == "t = 0.125 s");
-  const RunLog log = read_run_log(synthetic_run("times"));
+  const RunFolderContents log = read_run_folder(synthetic_run("times"));
   const auto times = video_times(log, 4.0);
   REQUIRE(times.size() == 9);
   CHECK(times[1] == 0.25);
@@ -332,7 +332,7 @@ TEST_CASE("run pictures: file names, captions, frame times, sizes", "[pictures]"
 }
 
 TEST_CASE("run pictures: a robot shows its body colour where the view transform puts it", "[pictures]") {
-  const RunPictures pictures(read_run_log(synthetic_run("pixels")));
+  const RunPictures pictures(read_run_folder(synthetic_run("pixels")));
   r::FrameRenderer& renderer = shared_renderer();
   for (double t : {0.0, 1.0, 1.5, 2.0}) {
     const r::Frame f = pictures.snapshot(t);
@@ -356,7 +356,7 @@ TEST_CASE("run pictures: a robot shows its body colour where the view transform 
 }
 
 TEST_CASE("run pictures: patrol curve pixels lie on the polynomial's zero set", "[pictures]") {
-  const RunPictures pictures(read_run_log(synthetic_run("curve")));
+  const RunPictures pictures(read_run_folder(synthetic_run("curve")));
   r::FrameRenderer& renderer = shared_renderer();
   const r::Frame f = pictures.snapshot(0.0);
   const r::Image image = renderer.render(f);
@@ -408,7 +408,7 @@ TEST_CASE("run pictures: patrol curve pixels lie on the polynomial's zero set", 
 
 TEST_CASE("run pictures: files written, identical bytes for the same run", "[pictures]") {
   const fs::path dir = synthetic_run("files");
-  const RunPictures pictures(read_run_log(dir));
+  const RunPictures pictures(read_run_folder(dir));
   r::FrameRenderer& renderer = shared_renderer();
   const auto written = write_snapshots(pictures, renderer, {0.0, 1.0, 2.0}, dir);
   REQUIRE(written.size() == 3);
@@ -441,7 +441,7 @@ TEST_CASE("run pictures: files written, identical bytes for the same run", "[pic
   CHECK(a == b);
   CHECK(a == c);
   // Times are checked before anything is written.
-  CHECK_THROWS_AS(write_snapshots(pictures, renderer, {1.0, 9.0}, dir / "other"), RunLogError);
+  CHECK_THROWS_AS(write_snapshots(pictures, renderer, {1.0, 9.0}, dir / "other"), RunFolderError);
   CHECK_FALSE(fs::exists(dir / "other"));
   // An output folder that cannot be created.
   CHECK_THROWS_WITH(prepare_output_folder(dir / "trajectory.csv" / "sub"), Catch::Contains("cannot write into"));
@@ -457,7 +457,7 @@ TEST_CASE("run pictures: zero sets of the paper's scenarios", "[pictures]") {
     std::string csv = "t_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps\n";
     for (std::size_t i = 1; i <= n; ++i) csv += "0," + std::to_string(i) + ",0,0,0,0,0\n";
     write_text(dir / "trajectory.csv", csv);
-    return RunPictures(read_run_log(dir));
+    return RunPictures(read_run_folder(dir));
   };
   SECTION("Example 1: four goal points") {
     const RunPictures p = pictures_of("example1");
@@ -499,7 +499,7 @@ TEST_CASE("run pictures: zero sets of the paper's scenarios", "[pictures]") {
 TEST_CASE("run pictures: --crop shows the robots' extent and clips the curves to it", "[pictures]") {
   PictureStyle style;
   style.crop = true;
-  const RunPictures pictures(read_run_log(synthetic_run("crop")), style);
+  const RunPictures pictures(read_run_folder(synthetic_run("crop")), style);
   const r::Frame f = pictures.snapshot(1.0);
   const r::WorldBounds& v = f.view;
   // Inside the arena, around every logged sample.
@@ -526,7 +526,7 @@ TEST_CASE("run pictures: --crop shows the robots' extent and clips the curves to
 }
 
 TEST_CASE("run pictures: every snapshot of a run has the same legend (video frames keep one layout)", "[pictures]") {
-  const RunPictures pictures(read_run_log(synthetic_run("legend-stable")));
+  const RunPictures pictures(read_run_folder(synthetic_run("legend-stable")));
   const auto texts = [&](double t) {
     std::vector<std::string> out;
     for (const auto& item : pictures.snapshot(t).legend) out.push_back(item.text);

@@ -4,7 +4,7 @@
 
 #include "engine/controller_setup.hpp"
 #include "engine/run.hpp"
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 #include "pictures/run_pictures.hpp"
 #include "pictures/run_plots.hpp"
 #include "view/served_folder.hpp"
@@ -176,7 +176,7 @@ TEST_CASE("view: the page data mirrors the run folder, its snapshot scene and it
   REQUIRE(data["kind"] == "runs");
   REQUIRE(data["runs"].size() == 1);
   const json& run = data["runs"][0];
-  const engine::RunLog log = engine::read_run_log(dir);
+  const engine::RunFolderContents log = engine::read_run_folder(dir);
   CHECK(run["scenario"] == log.scenario.name);
 
   // Every sample of trajectory.csv: times exact, positions as floats (within 1e-6 m in a 3 m arena).

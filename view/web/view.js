@@ -53,7 +53,7 @@
     while (d < -Math.PI) d += 2 * Math.PI;
     return a + f * d;
   }
-  // Robot i of a run at time t: P, heading, axle centre (as engine::RunLog::pose_at), speeds.
+  // Robot i of a run at time t: P, heading, axle centre (as engine::RunFolderContents::pose_at), speeds.
   function poseAt(run, i, t) {
     const tr = run.traj, n = tr.n, T = tr.t;
     if (!T.length) return null;

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   if (argc != 3) return 2;
   namespace hn = hybridnav;
   const hn::worlds::Scenario s = hn::worlds::load_scenario_file(argv[1], {{"timing.duration_s", "0.3"}});
-  hn::engine::SimulationSession session(s, hn::engine::build_controller(s));
+  hn::engine::RunSession session(s, hn::engine::build_controller(s));
   while (!session.simulation().finished()) session.step(session.controller_wheel_speeds());
   const auto summary = session.summary();
   hn::engine::RunRequest request;

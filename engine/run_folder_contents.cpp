@@ -1,4 +1,4 @@
-#include "engine/run_log.hpp"
+#include "engine/run_folder_contents.hpp"
 
 #include "controller/controller.hpp"
 #include "common/number_text.hpp"
@@ -56,7 +56,7 @@ std::string read_text_file(const fs::path& path) {
   try {
     return common::read_text_file(path);
   } catch (const common::TextFileError& e) {
-    throw RunLogError(e.what());
+    throw RunFolderError(e.what());
   }
 }
 
@@ -73,25 +73,25 @@ double interpolate_angle(double a_rad, double b_rad, double t) {
   return a_rad + t * d;
 }
 
-bool RunLog::covers(double t_s) const {
+bool RunFolderContents::covers(double t_s) const {
   if (times_s.empty() || !std::isfinite(t_s)) return false;
   const double slack = 1e-9 * std::max(1.0, std::abs(end_s()));
   return t_s >= start_s() - slack && t_s <= end_s() + slack;
 }
 
-double RunLog::checked_time(double t_s) const {
+double RunFolderContents::checked_time(double t_s) const {
   if (!covers(t_s)) {
     // The shortest text that reads back to each value: 5.0000001 must not print as 5.
     const auto text = [](double v) { return common::shortest_text(v); };
     std::ostringstream m;
     m << "time " << text(t_s) << " s is outside the run in " << dir.string() << " (it covers " << text(start_s())
       << " .. " << text(end_s()) << " s)";
-    throw RunLogError(m.str());
+    throw RunFolderError(m.str());
   }
   return std::clamp(t_s, start_s(), end_s());
 }
 
-RobotSample RunLog::pose_at(std::size_t robot, double t_s) const {
+RobotSample RunFolderContents::pose_at(std::size_t robot, double t_s) const {
   const double t = std::clamp(t_s, start_s(), end_s());
   const auto it = std::upper_bound(times_s.begin(), times_s.end(), t);
   // it points past the last sample <= t.
@@ -120,25 +120,25 @@ RobotSample RunLog::pose_at(std::size_t robot, double t_s) const {
   return r;
 }
 
-RunLog read_run_log(const fs::path& dir) {
+RunFolderContents read_run_folder(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::exists(dir, ec)) throw RunLogError("run folder " + dir.string() + " does not exist");
-  if (!fs::is_directory(dir, ec)) throw RunLogError(dir.string() + " is not a folder (expected a run folder)");
+  if (!fs::exists(dir, ec)) throw RunFolderError("run folder " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec)) throw RunFolderError(dir.string() + " is not a folder (expected a run folder)");
   const fs::path scenario_path = dir / "scenario.yaml";
   const fs::path trajectory_path = dir / "trajectory.csv";
   if (!fs::is_regular_file(scenario_path, ec)) {
-    throw RunLogError(dir.string() + " has no scenario.yaml: is it a run folder written by `hybridnav run`?");
+    throw RunFolderError(dir.string() + " has no scenario.yaml: is it a run folder written by `hybridnav run`?");
   }
   if (!fs::is_regular_file(trajectory_path, ec)) {
-    throw RunLogError(dir.string() + " has no trajectory.csv: the run wrote no trajectory");
+    throw RunFolderError(dir.string() + " has no trajectory.csv: the run wrote no trajectory");
   }
 
-  RunLog log;
+  RunFolderContents log;
   log.dir = dir;
   try {
     log.scenario = worlds::load_scenario_file(scenario_path.string());
   } catch (const worlds::ScenarioError& e) {
-    throw RunLogError(std::string("cannot load the run's scenario: ") + e.what());
+    throw RunFolderError(std::string("cannot load the run's scenario: ") + e.what());
   }
   log.robot_count = log.scenario.robots.size();
   const std::size_t n = log.robot_count;
@@ -156,13 +156,13 @@ RunLog read_run_log(const fs::path& dir) {
     ++line_number;
     return true;
   };
-  auto fail = [&](const std::string& message) -> RunLogError {
-    return RunLogError(file + ":" + std::to_string(line_number) + ": " + message);
+  auto fail = [&](const std::string& message) -> RunFolderError {
+    return RunFolderError(file + ":" + std::to_string(line_number) + ": " + message);
   };
 
   std::string_view header;
   if (!next_line(header) || header.empty()) {
-    throw RunLogError(file + " is empty: the run wrote no trajectory");
+    throw RunFolderError(file + " is empty: the run wrote no trajectory");
   }
   const std::vector<std::string_view> columns = split_fields(header);
   auto column = [&](std::string_view name) -> long {
@@ -228,7 +228,7 @@ RunLog read_run_log(const fs::path& dir) {
       if (have_block) {
         if (t < block_t) throw fail("time " + format_time(t) + " s comes after " + format_time(block_t) + " s");
         if (filled_count != n) {
-          throw RunLogError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
+          throw RunFolderError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
                                   " s has no rows for robot(s) " + missing_robots());
         }
         finish_block();
@@ -260,15 +260,15 @@ RunLog read_run_log(const fs::path& dir) {
       log.notes.push_back("the last rows of " + file + " (t = " + format_time(block_t) + " s) lack robot(s) " +
                           missing_robots() + ": that time is left out");
     } else {
-      throw RunLogError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
+      throw RunFolderError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
                               " s has no rows for robot(s) " + missing_robots());
     }
   }
-  if (log.times_s.empty()) throw RunLogError(file + " has a header but no samples: the run wrote no trajectory");
+  if (log.times_s.empty()) throw RunFolderError(file + " has a header but no samples: the run wrote no trajectory");
   return log;
 }
 
-std::string controller_label(const RunLog& log) {
+std::string controller_label(const RunFolderContents& log) {
   const auto& c = log.scenario.controller;
   std::string label(controller::to_string(c.type));
   if (c.type == controller::ControllerType::BarrierCertificate &&

@@ -14,7 +14,7 @@ namespace hybridnav::engine {
 
 /// A run folder that cannot be read: no logs, a malformed trajectory row, a robot or time that the
 /// run does not have (the user's input: exit code 2).
-class RunLogError : public std::runtime_error {
+class RunFolderError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -29,7 +29,7 @@ struct RobotSample {
 };
 
 /// A run folder in memory.
-struct RunLog {
+struct RunFolderContents {
   std::filesystem::path dir;
   worlds::Scenario scenario;           ///< from scenario.yaml
   std::vector<double> times_s;         ///< sample times, strictly increasing
@@ -53,18 +53,18 @@ struct RunLog {
   RobotSample pose_at(std::size_t robot, double t_s) const;
 };
 
-/// Reads dir/scenario.yaml and dir/trajectory.csv. Throws RunLogError with one clear message:
+/// Reads dir/scenario.yaml and dir/trajectory.csv. Throws RunFolderError with one clear message:
 /// missing folder, no scenario.yaml (or one that does not load), no or empty trajectory.csv, rows
 /// with the wrong number of fields, non-numbers, unknown robots, decreasing times
 /// ("<dir>/trajectory.csv:<line>: ..."). An incomplete last block of rows (a run cut short while
 /// writing) is dropped with a note.
-RunLog read_run_log(const std::filesystem::path& dir);
+RunFolderContents read_run_folder(const std::filesystem::path& dir);
 
 /// The angle a + t (b - a) along the shorter arc from a to b (rad).
 double interpolate_angle(double a_rad, double b_rad, double t);
 
 /// The run's controller as captions and plots name it: controller.type, and the barrier
 /// certificates' pipeline when it is not the default ("barrier_certificate (robotarium)").
-std::string controller_label(const RunLog& log);
+std::string controller_label(const RunFolderContents& log);
 
 }  // namespace hybridnav::engine
