@@ -57,9 +57,9 @@ std::optional<RunHint> next_step_hint(const worlds::Scenario& s, const Controlle
              " from its target set (timing.convergence_tolerance_m is " +
              common::distance_text(j.convergence_tolerance_m.value_or(s.timing.convergence_tolerance_m)) + ")";
   }
-  const bool continuous_point = mode_name == "kinematic" && s.kinematic.model == worlds::KinematicSpec::Model::Point &&
-                                (s.kinematic.integrator == worlds::KinematicSpec::Integrator::Adaptive ||
-                                 s.kinematic.integrator == worlds::KinematicSpec::Integrator::FixedStep);
+  const bool continuous_point = mode_name == "kinematic" && s.kinematic.model == worlds::KinematicSettings::Model::Point &&
+                                (s.kinematic.integrator == worlds::KinematicSettings::Integrator::Adaptive ||
+                                 s.kinematic.integrator == worlds::KinematicSettings::Integrator::FixedStep);
   // A run that ran cleanly and only ended short of the tolerance gets the longer run first; the
   // settings are for runs the controller had trouble with.
   const bool ended_short = r.ok && !hint && !stall;

@@ -34,16 +34,16 @@ struct PolynomialText {
 };
 
 /// One robot: its initial pose and its controller-facing geometry.
-struct RobotSpec {
+struct ScenarioRobot {
   std::string name;                 ///< label; empty means its number
   Pose2 initial;                    ///< initial pose of the controlled point P (m, m, rad)
   double collision_radius_m{0.15};  ///< r_i: pairs collide when |x_i - x_j| <= r_i + r_j
   double lookahead_m{0.1};          ///< L_i: distance of P ahead of the wheel axle
-  RobotBodyParams body;             ///< physical parameters (GRITSbot defaults)
+  RobotBodySettings body;             ///< physical parameters (GRITSbot defaults)
 };
 
 /// Patrol polynomials p_{i,j}(x, y), written in one robot's local x, y, for some robots.
-struct PatrolSpec {
+struct ScenarioPatrol {
   std::vector<std::size_t> robots;           ///< 0-based robot indices the curve applies to
   std::vector<PolynomialText> polynomials;   ///< in variables x, y
 };
@@ -52,7 +52,7 @@ struct PatrolSpec {
 enum class FreeSide { Initial, Positive, Negative };
 
 /// An obstacle: a boundary polynomial s(x, y) for the controller, and an optional body.
-struct ObstacleSpec {
+struct ScenarioObstacle {
   std::string name;
   PolynomialText boundary;                ///< in variables x, y
   FreeSide free_side{FreeSide::Initial};  ///< Initial: the side each robot starts on
@@ -60,14 +60,14 @@ struct ObstacleSpec {
 };
 
 /// The constant positive definite W of the closed-form design Lambda = J W J^T, f_b = -W J^T p.
-struct WeightMatrixSpec {
+struct WeightMatrixSettings {
   enum class Kind { Identity, Scalar, Diagonal, AgentBlocks, Full };
   Kind kind{Kind::Identity};
   std::vector<controller::Rational> values;  ///< Scalar: 1; Diagonal: 2N; AgentBlocks: N*N; Full: 4N^2
 };
 
 /// Explicit Algorithm 1 output, to reproduce a paper's printed f_b, g and Lambda.
-struct ExplicitDesignSpec {
+struct ExplicitDesignSettings {
   std::vector<PolynomialText> f_b;                  ///< 2N entries, in x1, y1, ..., xN, yN
   std::vector<std::vector<PolynomialText>> g;       ///< 2N rows of h columns
   std::vector<std::vector<PolynomialText>> lambda;  ///< s rows of s columns
@@ -75,33 +75,6 @@ struct ExplicitDesignSpec {
 
 /// Which controller drives the robots (controller.type).
 using ControllerType = controller::ControllerType;
-
-/// How a baseline maps its single-integrator velocity of P to (v, w).
-/// How the baselines turn P's velocity into (v, w): (26) with the robot's lookahead L_i, as the
-/// hybrid controller does, or the Robotarium's si_to_uni_dynamics (controller.baseline.unicycle_map).
-using UnicycleMap = controller::UnicycleMapping;
-
-/// Settings shared by the baseline controllers (barrier certificates, ORCA).
-struct BaselineSpec {
-  double task_gain{1.0};  ///< the nominal velocity is task_gain (f_b + g chi(0)), then scaled like the hybrid's f
-  UnicycleMap unicycle_map{UnicycleMap::FeedbackLinearization};
-  double si_to_uni_gain{1.0};                           ///< si_to_uni: linear gain k (1)
-  double si_to_uni_angular_limit_rad_s{3.141592653589793};  ///< si_to_uni: w_lim (rad/s)
-};
-
-/// The Robotarium's barrier certificates (controller.barrier_certificate: gamma, safety_radius_m,
-/// max_speed_mps; the solver's own tolerances keep their defaults).
-using BarrierCertificateSpec = controller::BarrierCertificateSettings;
-
-/// ORCA (controller.orca).
-struct OrcaSpec {
-  std::optional<double> radius_m;       ///< each robot's radius; unset: its collision_radius_m
-  double time_horizon_s{2.0};           ///< tau for robot neighbours
-  double obstacle_time_horizon_s{2.0};  ///< tau for the obstacles' line constraints
-  double neighbor_distance_m{1.0};      ///< robots farther apart than this are ignored
-  double max_speed_mps{0.2};            ///< the disc |v_i| <= max_speed of the LP
-  double keep_right_rad{0.05};          ///< preferred velocities turned clockwise by this (rad); 0: textbook ORCA
-};
 
 /// How the barrier combines its factors (controller.barrier).
 using BarrierKind = controller::BarrierKind;
@@ -114,7 +87,7 @@ enum class LocalBarrierScope {
 };
 
 /// The local barrier's deltas (controller.local_barrier); unset values come from the margin.
-struct LocalBarrierSpec {
+struct LocalBarrierScenarioSettings {
   /// Distance beyond contact at which a factor stops counting (m); unset: 2 v_max (15 T), the
   /// distance two robots at the largest speed limit v_max close in 15 control periods T (0.198 m).
   std::optional<double> margin_m;
@@ -136,23 +109,23 @@ enum class Tuning {
 };
 
 /// Settings of the controllers.
-struct ControllerSpec {
+struct ControllerSettings {
   ControllerType type{ControllerType::Hybrid};
-  BaselineSpec baseline;
-  BarrierCertificateSpec barrier_certificate;
-  OrcaSpec orca;
+  controller::BaselineSettings baseline;  ///< the baselines' nominal and unicycle map (task_gain, unicycle_map, si_to_uni)
+  controller::BarrierCertificateSettings barrier_certificate;  ///< the solver's own tolerances keep their defaults
+  controller::OrcaSettings orca;
   /// The hybrid controller's settings as the controller takes them: mu, gamma1, gamma2, chi (one
   /// entry per column of g, or one for all; empty: the default), the chi scaling and its d0,
   /// b_min, the dwell time, the jump tolerance and the barrier kind. Its local_barrier is derived
   /// by engine/ from local_barrier below (margins from the speed limits, deltas by obstacle name).
   controller::HybridSettings hybrid;
-  WeightMatrixSpec weight_matrix;    ///< W
-  std::optional<ExplicitDesignSpec> explicit_design;
+  WeightMatrixSettings weight_matrix;    ///< W
+  std::optional<ExplicitDesignSettings> explicit_design;
   /// How the unicycle commands are scaled to the actuator limits (Section 5): velocity_scaling
   /// slow_only (speed_up false: F = min{1, s vmax / max|v_i|, s wmax / max|w_i|}) or to_limit,
   /// and speed_fraction s (the paper's 1/2).
   controller::CommandScaling scaling;
-  LocalBarrierSpec local_barrier;
+  LocalBarrierScenarioSettings local_barrier;
   Tuning tuning{Tuning::Manual};
   /// tuning is Auto because the scenario wrote none of kTuningKeys (not a key; validate --describe says so)
   bool tuning_defaulted{false};
@@ -173,7 +146,7 @@ inline constexpr int kFastSubsteps = 8;
 inline constexpr int kFastSolverIterations = 5;
 
 /// Fixed rates and duration.
-struct TimingSpec {
+struct TimingSettings {
   double duration_s{30.0};         ///< simulated time
   double control_period_s{0.033};  ///< controller tick (zero-order hold between ticks)
   /// Sets the defaults of physics_substeps and solver_iterations (explicit keys win).
@@ -188,7 +161,7 @@ struct TimingSpec {
 };
 
 /// Kinematic-mode integration.
-struct KinematicSpec {
+struct KinematicSettings {
   enum class Model { Point, Unicycle };
   /// Adaptive, FixedStep: the hybrid controller's flow integrated in continuous time with located
   /// jumps (the paper's Section 4). Sampled: any controller at the control period with a
@@ -208,25 +181,47 @@ struct KinematicSpec {
   bool limit_speed{false};
 };
 
-/// Sensing and actuation noise.
-struct NoiseSpec {
-  double pose_sigma_m{0.0};            ///< Gaussian noise on each measured coordinate of P
-  double heading_sigma_rad{0.0};       ///< Gaussian noise on the measured heading
-  int delay_ticks{0};                  ///< measurement delay, in control ticks
-  double wheel_gain_sigma{0.0};        ///< wheel noise a = f (w + b): f ~ N(1, sigma) per tick
-  double wheel_bias_sigma_radps{0.0};  ///< b ~ N(0, sigma), drawn once per wheel per run
-  /// Calibration errors the controller does not know, drawn once per run from the seed: each
-  /// wheel's actual radius is nominal * (1 + e), e ~ N(0, sigma) (fraction, at most 0.1) ...
-  double wheel_radius_sigma{0.0};
-  double axle_length_sigma{0.0};  ///< ... and the actual axle length likewise (fraction)
-  double push_rate_per_s{0.0};    ///< random pushes: Poisson rate per robot (1/s)
-  double push_impulse_Ns{0.0};    ///< random pushes: impulse magnitude (N s), uniform direction
+/// Sensing noise: what the sense step does to the measured poses (engine/sense_stage.hpp; physics
+/// mode only, the kinematic mode senses exactly).
+struct SensingNoise {
+  double pose_sigma_m{0.0};       ///< Gaussian noise on each measured coordinate of P (m)
+  double heading_sigma_rad{0.0};  ///< Gaussian noise on the measured heading (rad)
+  int delay_ticks{0};             ///< measurement delay, in control ticks
+};
+
+/// Actuation noise on the commanded wheel speeds (engine/physics_run.cpp): a = f (w + b).
+struct ActuationNoise {
+  double wheel_gain_sigma{0.0};        ///< f ~ N(1, sigma), drawn every tick per wheel
+  double wheel_bias_sigma_radps{0.0};  ///< b ~ N(0, sigma) (rad/s), drawn once per wheel per run
+};
+
+/// Calibration errors the controller does not know, drawn once per run from the seed
+/// (engine/robustness.hpp): each wheel's actual radius is nominal * (1 + e), e ~ N(0, sigma)
+/// (fraction, at most 0.1), and the actual axle length likewise.
+struct CalibrationError {
+  double wheel_radius_sigma{0.0};  ///< fraction of the nominal radius
+  double axle_length_sigma{0.0};   ///< fraction of the nominal axle length
+};
+
+/// Random pushes on the chassis (engine/robustness.hpp): a Poisson process per robot.
+struct RandomPushes {
+  double rate_per_s{0.0};  ///< Poisson rate per robot (1/s)
+  double impulse_Ns{0.0};  ///< impulse magnitude (N s), direction uniform
+};
+
+/// The scenario's noise section, split by what each part disturbs; its keys stay flat
+/// (noise.pose_sigma_m, noise.wheel_gain_sigma, ...: docs/scenarios.md).
+struct NoiseSettings {
+  SensingNoise sensing;
+  ActuationNoise actuation;
+  CalibrationError calibration;
+  RandomPushes pushes;
 };
 
 /// Estimation between the sensor and the controller (physics mode, docs/estimation.md): a pose
 /// filter and online wheel calibration per robot, for every controller. Unset noise figures come
 /// from the noise section.
-struct EstimationSpec {
+struct EstimationSettings {
   enum class PoseFilter { None, Kalman };
   enum class WheelCalibration { None, Online };
   PoseFilter pose_filter{PoseFilter::None};
@@ -243,7 +238,7 @@ struct EstimationSpec {
 };
 
 /// A scripted push: an impulse on a robot's chassis at a given time (world frame).
-struct DisturbanceSpec {
+struct ScriptedPush {
   double t_s{0.0};
   std::size_t robot{0};  ///< 0-based (1-based in the YAML file)
   double impulse_x_Ns{0.0};
@@ -251,7 +246,7 @@ struct DisturbanceSpec {
 };
 
 /// Snapshot pictures written during a run.
-struct SnapshotSpec {
+struct SnapshotSettings {
   std::vector<double> times_s;  ///< simulated times of the snapshots
   int width_px{1280};
   int height_px{800};
@@ -260,7 +255,7 @@ struct SnapshotSpec {
 };
 
 /// How a run is judged.
-struct MetricsSpec {
+struct MetricsSettings {
   /// V = |p|^2 (the polynomials' units): the reference line of the V plot only; the verdict is
   /// timing.convergence_tolerance_m (m)
   double convergence_v_tolerance{1e-4};
@@ -277,20 +272,20 @@ struct Scenario {
   std::string description;
   std::uint64_t seed{1};
   Arena arena;
-  std::vector<RobotSpec> robots;
-  std::vector<PatrolSpec> patrol;
+  std::vector<ScenarioRobot> robots;
+  std::vector<ScenarioPatrol> patrol;
   std::vector<PolynomialText> formation;  ///< in x1, y1, ..., xN, yN
-  std::vector<ObstacleSpec> obstacles;
+  std::vector<ScenarioObstacle> obstacles;
   std::vector<WallSegment> segments;  ///< the Robotarium's line-segment obstacles (physics, sensors, pictures)
-  ControllerSpec controller;
-  TimingSpec timing;
-  KinematicSpec kinematic;
-  NoiseSpec noise;
-  EstimationSpec estimation;  ///< pose filter and wheel calibration (physics mode)
-  std::vector<DisturbanceSpec> disturbances;  ///< scripted pushes (physics mode)
+  ControllerSettings controller;
+  TimingSettings timing;
+  KinematicSettings kinematic;
+  NoiseSettings noise;
+  EstimationSettings estimation;  ///< pose filter and wheel calibration (physics mode)
+  std::vector<ScriptedPush> disturbances;  ///< scripted pushes (physics mode)
   Ground ground;
-  SnapshotSpec snapshots;
-  MetricsSpec metrics;
+  SnapshotSettings snapshots;
+  MetricsSettings metrics;
 
   std::vector<std::string> load_warnings;           ///< "file:line:col: warning: ..." lines
   std::string source_file;                          ///< the file it was read from
