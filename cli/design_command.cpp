@@ -48,10 +48,15 @@ void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
   }
   out << "  b_min: " << common::exp_text(t.log_b_min) << "\n";
   out << "  velocity_scaling: "
-      << (setup.scaling.speed_up ? (setup.scaling.barrier_bounded ? "barrier_bounded" : "to_limit") : "slow_only") << "\n";
+      << (!setup.scaling.speed_up                  ? "slow_only"
+          : setup.scaling.barrier_bounded          ? "barrier_bounded"
+          : setup.scaling.rate_bound_per_s > 0.0   ? "rate_bounded"
+                                                   : "to_limit")
+      << "\n";
   if (m.barrier == controller::BarrierKind::Local) {
     out << "  barrier: local\n  local_barrier: {scope: " << (t.grouped_barrier ? "group" : "team")
-        << ", swirl_kappa: " << shortest_text(m.local_swirl) << ", slide_kappa: " << shortest_text(t.slide) << "}\n";
+        << ", swirl_kappa: " << shortest_text(m.local_swirl) << ", slide_kappa: " << shortest_text(t.slide)
+        << ", yield_release: " << (m.local_yield_release ? "on" : "off") << "}\n";
   }
   out << "\nwhy:\n";
   for (const auto& line : t.reasons) out << "  " << line << "\n";

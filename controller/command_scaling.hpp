@@ -5,10 +5,14 @@
 #include "controller/controller.hpp"
 #include "controller/navigation_model.hpp"
 
+#include <cmath>
 #include <limits>
 #include <span>
 
 namespace hybridnav::controller {
+
+/// The rate of velocity_scaling rate_bounded (1/s): the barrier certificates' default task gain.
+inline constexpr double kRateBoundPerS = 1.0;
 
 /// How the unicycle commands are scaled to the actuator limits (Section 5).
 struct CommandScaling {
@@ -18,6 +22,10 @@ struct CommandScaling {
   /// barrier's slowdown of the robots still arriving is undone and the commands decay once all have
   /// arrived (velocity_scaling: barrier_bounded; b per group only).
   bool barrier_bounded{false};
+  /// With speed_up: F is also at most what makes V decay at 2 x this rate, -F l <= 2 rate V, so that
+  /// near the targets the distance decays at most at this rate (1/s; velocity_scaling: rate_bounded).
+  /// 0: no such bound.
+  double rate_bound_per_s{0.0};
 };
 
 /// (26) and the uniform scaling of a velocity given as exp(log_scale) * u_hat (m/s, world frame):
@@ -34,9 +42,15 @@ double scale_point_velocities(const NavigationModel& model, const CommandScaling
                               std::span<const double> f_hat, std::span<double> u,
                               double log_cap = std::numeric_limits<double>::infinity());
 
-/// The log_cap of scaling for an evaluated field: eval.speed_up_cap for barrier_bounded, else inf.
+/// The log_cap of scaling for an evaluated field: eval.speed_up_cap for barrier_bounded; for
+/// rate_bound_per_s > 0, log(2 rate) - eval.log_v_decay_rate, at least 0 (0 where l >= 0); else inf.
 inline double speed_up_cap(const CommandScaling& scaling, const FieldEvaluation& eval) {
-  return scaling.barrier_bounded ? eval.speed_up_cap : std::numeric_limits<double>::infinity();
+  double cap = scaling.barrier_bounded ? eval.speed_up_cap : std::numeric_limits<double>::infinity();
+  if (scaling.rate_bound_per_s > 0.0) {
+    const double rate = std::log(2.0 * scaling.rate_bound_per_s) - eval.log_v_decay_rate;
+    cap = std::min(cap, std::isnan(rate) ? 0.0 : std::max(rate, 0.0));
+  }
+  return cap;
 }
 
 /// scale_velocities for an evaluated field: f_hat = f / exp(eval.f_log_scale).

@@ -48,6 +48,24 @@ inline double patrol_yield(double sigma, double gx, double gy, double vx, double
   return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t));
 }
 
+/// b per group with the yield release (local_barrier.yield_release): the weight of one near factor
+/// (saturation sigma) on the patrol term of a robot whose net approach cosine is u, the rate at which
+/// its patrol closes the factor less the neighbour's credited opening rate, over |grad h| |v|: 1 up
+/// to u = sigma / 4 (a gap that has stopped closing lets the robot behind go on at full speed),
+/// sigma^2 from u = sigma on, a C^1 step between. Non-increasing in u; u < sigma wherever it is > sigma^2.
+inline double release_yield(double sigma, double u) {
+  if (!(sigma < 1.0)) return 1.0;
+  const double lo = 0.25 * sigma;
+  if (u <= lo) return 1.0;
+  const double s2 = sigma * sigma;
+  if (u >= sigma) return s2;
+  const double t = (u - lo) / (sigma - lo);
+  return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t));
+}
+
+/// Passes of each fixed-point iteration of the yield release (docs/controller.md).
+inline constexpr int kYieldReleasePasses = 4;
+
 /// A uniform grid over the robots' bounding box, rebuilt every tick, whose cells are at least
 /// as wide as the largest interaction distance: every pair closer than that lies in the same or
 /// adjacent cells. Sized once for N robots; build and the pair scan never allocate.

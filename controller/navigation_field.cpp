@@ -26,6 +26,11 @@ FieldWorkspace::FieldWorkspace(const NavigationModel& m)
       log_yield_group(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       yield_product(m.barrier == BarrierKind::Local ? m.n_groups : 0),
       group_distance2(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      log_yield_fixed(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      yield_below(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      yield_above(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      yield_next(m.barrier == BarrierKind::Local ? m.n_groups : 0),
+      sigma_behind(m.barrier == BarrierKind::Local ? m.n_agents : 0),
       grid(m.barrier == BarrierKind::Local ? m.n_agents : 0) {}
 
 namespace {
@@ -161,7 +166,8 @@ void add_slide(const NavigationModel& m, std::span<const double> k, FieldWorkspa
 // for a near factor with a robot outside G, patrol_yield of G's patrol velocity; for a pair
 // inside G, sigma^2 as in b_G^2. The patrol of the robot that closes a near pair yields; the one
 // that opens it does not. ws.h - ws.fb is the patrol velocity (before gamma1).
-void local_patrol_yield(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws) {
+// fixed_only: only the obstacle factors and the pairs inside a group (the yield release adds the rest).
+void local_patrol_yield(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws, bool fixed_only) {
   std::fill(ws.log_yield_group.begin(), ws.log_yield_group.end(), 0.0);
   std::fill(ws.yield_product.begin(), ws.yield_product.end(), 1.0);
   // Y_G as a running product (one log per group at the end), folded into the log before it underflows.
@@ -213,6 +219,7 @@ void local_patrol_yield(const NavigationModel& m, std::span<const double> x, Fie
       multiply(gi, sigma * sigma);
       return;
     }
+    if (fixed_only) return;
     double vx = 0.0, vy = 0.0;
     patrol(i, vx, vy);
     multiply(gi, patrol_yield(sigma, dx, dy, vx, vy));
@@ -222,6 +229,100 @@ void local_patrol_yield(const NavigationModel& m, std::span<const double> x, Fie
   for (std::size_t g = 0; g < ws.yield_product.size(); ++g) {
     if (ws.yield_product[g] != 1.0) ws.log_yield_group[g] += std::log(ws.yield_product[g]);
   }
+}
+
+// b per group with the yield release: log Y_G from the fixed part (obstacle factors, pairs inside a
+// group) and, for each pair (i in G, j in H != G), release_yield of i's closing rate less j's opening
+// rate credited at exp(credit_log[H]) (credit_log empty: no credit), into out_log.
+void release_pass(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws,
+                  std::span<const double> credit_log, std::span<double> out_log) {
+  std::copy(ws.log_yield_fixed.begin(), ws.log_yield_fixed.end(), out_log.begin());
+  ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
+    const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
+    if (gi == gj) return;
+    const double dx = x[2 * i] - x[2 * j];
+    const double dy = x[2 * i + 1] - x[2 * j + 1];
+    const double r = m.radii_m[i] + m.radii_m[j];
+    const double delta = pair_delta(m, i, j);
+    const double raw = dx * dx + dy * dy - r * r;
+    if (raw >= delta) return;
+    const double sigma = saturation(std::max(raw, kFactorFloor) / delta).value;
+    if (!(sigma < 1.0)) return;
+    const double vix = ws.h[2 * i] - ws.fb[2 * i], viy = ws.h[2 * i + 1] - ws.fb[2 * i + 1];
+    const double vjx = ws.h[2 * j] - ws.fb[2 * j], vjy = ws.h[2 * j + 1] - ws.fb[2 * j + 1];
+    const double dot_i = dx * vix + dy * viy;     // < 0: i's patrol closes the pair
+    const double dot_j = -(dx * vjx + dy * vjy);  // < 0: j's patrol closes it
+    const double d = std::hypot(dx, dy);
+    // Robot self closes on other: other's opening is credited at its yield, times
+    // min(1, sigma / sigma_behind(self)), so that a robot whose gap ahead is tighter than the one
+    // behind it still slows and the gaps even out.
+    const auto yield = [&](std::size_t self, double dot_self, double dot_other, double v_norm, std::uint32_t g_other) {
+      if (!(dot_self < 0.0) || !(v_norm > 0.0) || !(d > 0.0)) return 1.0;
+      const double share = std::min(1.0, sigma / ws.sigma_behind[self]);
+      const double credit =
+          credit_log.empty() ? 0.0 : share * std::exp(credit_log[g_other]) * std::max(dot_other, 0.0);
+      return release_yield(sigma, std::max(-dot_self - credit, 0.0) / (d * v_norm));
+    };
+    const double yi = yield(i, dot_i, dot_j, std::hypot(vix, viy), gj);
+    const double yj = yield(j, dot_j, dot_i, std::hypot(vjx, vjy), gi);
+    if (yi != 1.0) out_log[gi] += std::log(yi);
+    if (yj != 1.0) out_log[gj] += std::log(yj);
+  });
+}
+
+// b per group with the yield release: Y = Phi(Y), Phi_G(Y) the product of G's yields with each
+// neighbour's opening credited at its own Y. Phi is non-decreasing, so {Y <= Phi(Y)} is closed under
+// max and has a greatest point; every Y in it keeps each near pair's net closing rate below
+// sigma |grad h| |v| (docs/controller.md). From below (Phi(0), the yield without credit, then
+// Phi of it) every iterate lies in the set; from above (Y = 1) the iterates decrease to the greatest
+// point and are used once one lies in the set (a ring moving as a whole: at once).
+void release_yield_group(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws) {
+  const std::size_t G = m.n_groups;
+  // sigma_behind: for each robot the least sigma of the near pairs whose other robot's patrol closes on it.
+  std::fill(ws.sigma_behind.begin(), ws.sigma_behind.end(), 1.0);
+  ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
+    if (m.robot_group[i] == m.robot_group[j]) return;
+    const double dx = x[2 * i] - x[2 * j];
+    const double dy = x[2 * i + 1] - x[2 * j + 1];
+    const double r = m.radii_m[i] + m.radii_m[j];
+    const double raw = dx * dx + dy * dy - r * r;
+    const double delta = pair_delta(m, i, j);
+    if (raw >= delta) return;
+    const double sigma = saturation(std::max(raw, kFactorFloor) / delta).value;
+    const double dot_i = dx * (ws.h[2 * i] - ws.fb[2 * i]) + dy * (ws.h[2 * i + 1] - ws.fb[2 * i + 1]);
+    const double dot_j = -(dx * (ws.h[2 * j] - ws.fb[2 * j]) + dy * (ws.h[2 * j + 1] - ws.fb[2 * j + 1]));
+    if (dot_i < 0.0) ws.sigma_behind[j] = std::min(ws.sigma_behind[j], sigma);
+    if (dot_j < 0.0) ws.sigma_behind[i] = std::min(ws.sigma_behind[i], sigma);
+  });
+  std::span<double> below(ws.yield_below), above(ws.yield_above), next(ws.yield_next);
+  release_pass(m, x, ws, {}, below);
+  for (int pass = 0; pass < kYieldReleasePasses; ++pass) {
+    release_pass(m, x, ws, below, next);
+    const bool same = std::equal(next.begin(), next.end(), below.begin());
+    std::copy(next.begin(), next.end(), below.begin());
+    if (same) break;
+  }
+  std::fill(above.begin(), above.end(), 0.0);
+  bool in_set = false;
+  for (int pass = 0; pass <= kYieldReleasePasses && !in_set; ++pass) {
+    release_pass(m, x, ws, above, next);
+    in_set = true;
+    for (std::size_t g = 0; g < G; ++g) in_set = in_set && above[g] <= next[g];
+    if (!in_set) std::copy(next.begin(), next.end(), above.begin());
+  }
+  const std::span<const double> chosen = in_set ? std::span<const double>(above) : std::span<const double>(below);
+  std::copy(chosen.begin(), chosen.end(), ws.log_yield_group.begin());
+}
+
+// b per group: log Y_G with the yield release or without (local_patrol_yield).
+void patrol_yield_group(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws) {
+  if (!m.local_yield_release) {
+    local_patrol_yield(m, x, ws, false);
+    return;
+  }
+  local_patrol_yield(m, x, ws, true);
+  std::copy(ws.log_yield_group.begin(), ws.log_yield_group.end(), ws.log_yield_fixed.begin());
+  release_yield_group(m, x, ws);
 }
 
 // The local barrier's field, group by group: block G of f is (23) with b replaced by b_G, the
@@ -286,6 +387,13 @@ void local_group_field(const NavigationModel& m, std::span<const double> k, doub
   e.a1 = -2.0 * plp_weighted;
   e.a2 = -a * grad_a_dot_d_scaled;
   e.rho_scaled = 0.5 * m.k_ranges[0].min * std::exp(m.log_b_min - M) * plp;
+}
+
+// log(-l / V) at k, NaN where l >= 0 or V = 0 (FieldEvaluation::log_v_decay_rate).
+void set_decay_rate(FieldEvaluation& e, std::span<const double> k) {
+  const double l_scaled = k[0] * e.a1 + k[1] * e.a2;
+  e.log_v_decay_rate = l_scaled < 0.0 && e.V > 0.0 ? e.l_log_scale + std::log(-l_scaled) - std::log(e.V)
+                                                   : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
@@ -400,11 +508,12 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   e.p_lambda_p = plp;
 
   if (m.barrier == BarrierKind::Local && m.grouped_barrier && ws.log_b_group.size() == m.n_groups && m.n_groups > 0) {
-    if (m.h > 0) local_patrol_yield(m, x, ws);
+    if (m.h > 0) patrol_yield_group(m, x, ws);
     local_group_field(m, k, a, plp, log_b, ws, e);
     // arrive_then_patrol has filled the row distances already.
     if (!(m.h > 0 && m.hybrid.chi_scaling == ChiScaling::ArriveThenPatrol)) row_distances2(m, ws);
     e.speed_up_cap = arrival_speed_up_cap(m, ws);
+    set_decay_rate(e, k);
     return e;
   }
 
@@ -443,6 +552,7 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
   e.a1 = -2.0 * std::exp(2.0 * log_b - M) * plp;
   e.a2 = -a * std::exp(-log_b - M) * grad_a_dot_d;
   e.rho_scaled = 0.5 * m.k_ranges[0].min * std::exp(m.log_b_min - M) * plp;
+  set_decay_rate(e, k);
   return e;
 }
 

@@ -23,6 +23,9 @@ struct FieldWorkspace {
   std::vector<double> log_yield_group;  ///< b per group: log Y_G, the barrier weight of G's patrol term
   std::vector<double> yield_product;    ///< b per group: Y_G's running product (scratch)
   std::vector<double> group_distance2;  ///< b per group: summed p_r^2 / |grad p_r|^2 of each group's rows (m^2)
+  /// b per group with the yield release: the fixed part of log Y_G, and Y_G of the iterations
+  std::vector<double> log_yield_fixed, yield_below, yield_above, yield_next;
+  std::vector<double> sigma_behind;  ///< yield release: per robot, the least sigma of the pairs closing on it
   NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
 };
 
@@ -41,6 +44,9 @@ struct FieldEvaluation {
   /// their targets), 0 once all have arrived; the bound on log F of velocity_scaling barrier_bounded.
   double speed_up_cap{0.0};
   double log_barrier_scale{0.0};  ///< log(gamma2 / b): the scale of the collision term
+  /// log(-l / V) (log 1/s): V's relative decay rate along f at the evaluated k; NaN where l >= 0
+  /// or V = 0 (the bound on log F of velocity_scaling rate_bounded).
+  double log_v_decay_rate{std::numeric_limits<double>::quiet_NaN()};
   /// l = grad V . f = exp(l_log_scale) (gamma1 a1 + gamma2 a2), rho = exp(l_log_scale) rho_scaled.
   double l_log_scale{0.0};
   double a1{0.0};

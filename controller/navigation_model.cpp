@@ -255,6 +255,7 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
     m.local_pair_delta_m2 = lb.pair_delta_m2;
     m.local_swirl = lb.swirl;
     m.local_slide = lb.slide;
+    m.local_yield_release = lb.yield_release;
     m.obstacle_delta.assign(m.n_agents * w_count, 1.0);
     for (std::size_t w = 0; w < w_count; ++w) {
       const Polynomial& s = problem.obstacles[w].boundary;

@@ -44,6 +44,7 @@ struct NavigationModel {
   std::vector<double> obstacle_delta;     ///< local barrier: delta per (agent, obstacle), like obstacle_sign
   double local_slide{0.0};                ///< local barrier: kappa of the slide along g's idle columns (chi units), 0: off
   double local_swirl{0.0};                ///< local barrier: kappa of the swirl (LocalBarrierSettings::swirl)
+  bool local_yield_release{false};        ///< b per group: the yield release (LocalBarrierSettings::yield_release)
   double local_cutoff_m{0.0};             ///< local barrier: pairs farther apart than this have factor >= delta
   /// Local barrier: the group of each robot (robots tied by a target row or by Lambda share one;
   /// each group's block of f uses b_G, the product of the factors that touch the group).

@@ -81,6 +81,10 @@ struct LocalBarrierSettings {
   /// kappa of the slide (chi units): along every column of g whose chi is 0, chi gains
   /// kappa tanh(margin g_c . grad log b / |g_c|) / |g_c|, a motion along V toward larger b. 0: off.
   double slide{0.0};
+  /// b per group: the yield release. A robot's yield on a near pair credits the neighbour's opening
+  /// at the neighbour's own yield, so the robot behind goes on once the gap stops closing (a full
+  /// ring moving as a whole patrols at full speed). false: each robot yields on its own patrol alone.
+  bool yield_release{false};
 };
 
 /// Settings of the hybrid implementation (10).

@@ -272,9 +272,13 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
   const bool auto_speed_up = auto_tuning && s.controller.type == controller::ControllerType::Hybrid &&
                              model.barrier == controller::BarrierKind::Local &&
                              !s.locations.count("controller.velocity_scaling");
+  // Point targets (g has no columns): rate_bounded instead, to the limit with V decaying at most at
+  // 2 kRateBoundPerS, so that the approach ends as fast as the barrier certificates' task gain.
+  const bool auto_rate_bounded = auto_speed_up && setup.design.g.cols == 0;
   if (auto_speed_up) {
     setup.scaling.speed_up = true;
-    setup.scaling.barrier_bounded = true;
+    setup.scaling.barrier_bounded = !auto_rate_bounded;
+    setup.scaling.rate_bound_per_s = auto_rate_bounded ? controller::kRateBoundPerS : 0.0;
   }
   // b per robot group as written (tuning: manual); tuning: auto decides it below unless written.
   model.grouped_barrier = model.barrier == controller::BarrierKind::Local && model.n_groups > 0 &&
@@ -285,6 +289,11 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
                           model.barrier == controller::BarrierKind::Local && setup.design.g.cols == 0 &&
                           !s.controller.local_barrier.swirl_kappa;
   if (auto_swirl) model.local_swirl = 1.0;
+  // The yield release (b per group): on under tuning: auto unless controller.local_barrier.yield_release is written.
+  const worlds::YieldRelease release = s.controller.local_barrier.yield_release;
+  model.local_yield_release = model.barrier == controller::BarrierKind::Local &&
+                              (release == worlds::YieldRelease::On ||
+                               (release == worlds::YieldRelease::Auto && auto_tuning));
   if (auto_tuning) {
     controller::TuningInputs in;
     double v_min = std::numeric_limits<double>::infinity();
@@ -299,7 +308,12 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     in.arrival_distance_given = s.locations.count("controller.chi_arrival_distance_m") > 0;
     in.slide_given = s.controller.local_barrier.slide_kappa.has_value();
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);
-    if (auto_speed_up) {
+    if (auto_rate_bounded) {
+      setup.tuning->reasons.push_back(
+          "velocity_scaling: rate_bounded (not written; g has no columns): F may exceed 1 up to the speed limits, "
+          "but V decays at most at 2/s, so every robot approaches its point at rate 1/s at most near the end (the "
+          "barrier certificates' task gain) instead of gamma1 b^2, and none jitters at its goal");
+    } else if (auto_speed_up) {
       setup.tuning->reasons.push_back(
           "velocity_scaling: barrier_bounded (not written): F may exceed 1 by up to 1 / b_G^2 of the least slowed "
           "robot group still away from its targets, and not once all have arrived (with b of the whole team it is "

@@ -595,6 +595,9 @@ void check_controller(const worlds::Scenario& s, const ControllerSetup& setup) {
                         (setup.tuning ? " (chosen by controller.tuning: auto)" : "") +
                         " has no export yet: only the product barrier of Lemma 1 (controller.barrier: product) has");
   }
+  if (setup.scaling.rate_bound_per_s > 0.0) {
+    throw ExportRefused("controller.velocity_scaling: rate_bounded has no export yet (docs/controller.md)");
+  }
   if (setup.scaling.barrier_bounded) {
     throw ExportRefused("controller.velocity_scaling: barrier_bounded has no export (it needs the local barrier)");
   }

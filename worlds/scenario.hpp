@@ -113,6 +113,13 @@ enum class LocalBarrierScope {
   Group,  ///< b_G per robot group, and each group's patrol yields to the robots it closes in on
 };
 
+/// b per group's yield release (controller.local_barrier.yield_release).
+enum class YieldRelease {
+  Auto,  ///< on with tuning: auto, off with tuning: manual
+  On,    ///< a robot's yield credits its neighbour's opening of the gap (LocalBarrierSettings::yield_release)
+  Off,   ///< each robot yields on its own patrol alone
+};
+
 /// The local barrier's deltas (controller.local_barrier); unset values come from the margin.
 struct LocalBarrierSpec {
   /// Distance beyond contact at which a factor stops counting (m); unset: 2 v_max (15 T), the
@@ -127,6 +134,7 @@ struct LocalBarrierSpec {
   /// kappa of the slide along the columns of g whose chi is 0 (chi units: gamma1 b^2 kappa m/s);
   /// unset: 0, or from the scales under tuning: auto.
   std::optional<double> slide_kappa;
+  YieldRelease yield_release{YieldRelease::Auto};  ///< b per group: credit the neighbour's opening
 };
 
 /// Where the hybrid controller's A, k(0), b_min and mu come from (controller.tuning).

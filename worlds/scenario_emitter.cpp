@@ -96,7 +96,8 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
     } else if (key == "local_barrier") {
       const LocalBarrierSpec& lb = c.local_barrier;
       const bool written = lb.margin_m || lb.pair_delta_m2 || !lb.obstacle_delta.empty() ||
-                           lb.scope != LocalBarrierScope::Auto || lb.swirl_kappa || lb.slide_kappa;
+                           lb.scope != LocalBarrierScope::Auto || lb.swirl_kappa || lb.slide_kappa ||
+                           lb.yield_release != YieldRelease::Auto;
       if (h.barrier != controller::BarrierKind::Local && !written) {
         return;
       }

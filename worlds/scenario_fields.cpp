@@ -345,22 +345,26 @@ const FieldTable<ControllerSpec>& controller_fields() {
       number_field<C>("jump_v_tolerance", FIELD_REF(C, hybrid.jump_v_tolerance), "", non_negative(),
                       "no jumps while V = \\|p\\|^2 is below it (there l + mu rho is round-off)"),
       [] {
-        static constexpr std::string_view kNames[] = {"slow_only", "to_limit", "barrier_bounded"};
+        static constexpr std::string_view kNames[] = {"slow_only", "to_limit", "barrier_bounded", "rate_bounded"};
         Field<C> f;
         f.key = "velocity_scaling";
         f.type = FieldType::Choice;
         f.choices = kNames;
         f.get_choice = [](const C& c) {
-          return std::size_t{c.scaling.speed_up ? (c.scaling.barrier_bounded ? 2u : 1u) : 0u};
+          if (!c.scaling.speed_up) return std::size_t{0};
+          return std::size_t{c.scaling.barrier_bounded ? 2u : c.scaling.rate_bound_per_s > 0.0 ? 3u : 1u};
         };
         f.set_choice = [](C& c, std::size_t i) {
           c.scaling.speed_up = i >= 1;
           c.scaling.barrier_bounded = i == 2;
+          c.scaling.rate_bound_per_s = i == 3 ? controller::kRateBoundPerS : 0.0;
         };
         f.doc = "`slow_only`: F = min{1, s vmax / max\\|v_i\\|, s wmax / max\\|w_i\\|} (Section 5); `to_limit`: "
                 "without the 1, so also speeds up (same paths); `barrier_bounded` (local barrier, b per group): "
                 "F at most 1 / b_G^2 of the least slowed group still away from its targets, 1 once all have "
-                "arrived (docs/controller.md)";
+                "arrived (docs/controller.md); `rate_bounded`: to the limit, but at most so fast that V decays at "
+                "2/s, -F l <= 2 V (the targets are approached at rate 1/s at most, as the barrier certificates' "
+                "task gain), so robots at their goals do not jitter";
         return f;
       }(),
       number_field<C>("speed_fraction", FIELD_REF(C, scaling.fraction), "", FieldRange{0.0, 1.0, true, false, "a fraction of the limits"},
@@ -504,6 +508,12 @@ const FieldTable<LocalBarrierSpec>& local_barrier_fields() {
                         "move along V make way toward larger b (gamma1 b^2 kappa m/s at most; docs/controller.md, \"The "
                         "slide\")",
                         "0; with `tuning: auto`: v / (gamma1 b^2) when a column of g does not patrol"),
+      choice_field<L, YieldRelease>(
+          "yield_release", FIELD_REF(L, yield_release),
+          "b per group: `on`: a robot that yields to a near robot ahead credits the gap's opening by that "
+          "robot's own (yielded) patrol, so it goes on at full speed once the gap stops closing (a full ring "
+          "patrols as a whole); `off`: it yields on its own patrol alone; `auto`: on with `tuning: auto`, off "
+          "with `tuning: manual` (docs/controller.md, \"The yield release\")"),
       custom_field<L>("obstacle_delta", "map",
                       "`{obstacle name: delta}` in the obstacle polynomial's units; default: lines margin \\|grad s\\|, "
                       "circles s at margin from the boundary on the free side, other polynomials margin x the median "

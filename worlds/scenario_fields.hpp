@@ -212,6 +212,7 @@ inline std::span<const std::string_view> enum_names<controller::ControllerType>(
 HYBRIDNAV_ENUM_NAMES(controller::BarrierKind, "product", "local")
 HYBRIDNAV_ENUM_NAMES(Tuning, "manual", "auto")
 HYBRIDNAV_ENUM_NAMES(LocalBarrierScope, "auto", "team", "group")
+HYBRIDNAV_ENUM_NAMES(YieldRelease, "auto", "on", "off")
 HYBRIDNAV_ENUM_NAMES(UnicycleMap, "feedback_linearization", "si_to_uni")
 HYBRIDNAV_ENUM_NAMES(controller::BarrierPipeline, "hybridnav", "robotarium", "robotarium_unicycle")
 HYBRIDNAV_ENUM_NAMES(FreeSide, "initial", "positive", "negative")
