@@ -231,12 +231,17 @@ void local_patrol_yield(const NavigationModel& m, std::span<const double> x, Fie
   }
 }
 
+// The yield release credits a neighbour's opening only between robot groups within this fraction
+// of chi_arrival_distance_m of their targets (arrived: robots still arriving queue and merge as before).
+constexpr double kReleaseArrivalFraction = 0.02;
+
 // b per group with the yield release: log Y_G from the fixed part (obstacle factors, pairs inside a
 // group) and, for each pair (i in G, j in H != G), release_yield of i's closing rate less j's opening
 // rate credited at exp(credit_log[H]) (credit_log empty: no credit), into out_log.
 void release_pass(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws,
                   std::span<const double> credit_log, std::span<double> out_log) {
   std::copy(ws.log_yield_fixed.begin(), ws.log_yield_fixed.end(), out_log.begin());
+  const double arrived2 = std::pow(kReleaseArrivalFraction * m.hybrid.chi_arrival_distance_m, 2);
   ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
     const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
     if (gi == gj) return;
@@ -259,8 +264,10 @@ void release_pass(const NavigationModel& m, std::span<const double> x, FieldWork
     const auto yield = [&](std::size_t self, double dot_self, double dot_other, double v_norm, std::uint32_t g_other) {
       if (!(dot_self < 0.0) || !(v_norm > 0.0) || !(d > 0.0)) return 1.0;
       const double share = std::min(1.0, sigma / ws.sigma_behind[self]);
-      const double credit =
-          credit_log.empty() ? 0.0 : share * std::exp(credit_log[g_other]) * std::max(dot_other, 0.0);
+      const bool arrived = ws.group_distance2[m.robot_group[self]] <= arrived2 && ws.group_distance2[g_other] <= arrived2;
+      const double credit = credit_log.empty() || !arrived
+                                ? 0.0
+                                : share * std::exp(credit_log[g_other]) * std::max(dot_other, 0.0);
       return release_yield(sigma, std::max(-dot_self - credit, 0.0) / (d * v_norm));
     };
     const double yi = yield(i, dot_i, dot_j, std::hypot(vix, viy), gj);
@@ -278,6 +285,10 @@ void release_pass(const NavigationModel& m, std::span<const double> x, FieldWork
 // point and are used once one lies in the set (a ring moving as a whole: at once).
 void release_yield_group(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws) {
   const std::size_t G = m.n_groups;
+  // Which groups have arrived (summed row distance^2 per group; the row distances may not be filled yet).
+  if (m.hybrid.chi_scaling != ChiScaling::ArriveThenPatrol) row_distances2(m, ws);
+  std::fill(ws.group_distance2.begin(), ws.group_distance2.end(), 0.0);
+  for (std::size_t r = 0; r < m.s; ++r) ws.group_distance2[m.row_group[r]] += ws.row_distance2[r];
   // sigma_behind: for each robot the least sigma of the near pairs whose other robot's patrol closes on it.
   std::fill(ws.sigma_behind.begin(), ws.sigma_behind.end(), 1.0);
   ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {

@@ -21,7 +21,7 @@ names=() controllers=()
 while [ $# -gt 0 ] && [ "$1" != "--" ]; do names+=("$1"); shift; done
 [ $# -gt 0 ] && shift
 while [ $# -gt 0 ]; do controllers+=("$1"); shift; done
-[ ${#names[@]} -gt 0 ] || names=(circle10 circle20 circle50 circle100 swap10 swap20 swap50 formation10)
+[ ${#names[@]} -gt 0 ] || names=(circle10 circle20 circle50 circle100 swap4 swap10 swap20 swap50 formation10 two_rings30)
 [ ${#controllers[@]} -gt 0 ] || controllers=(local product bc orca)
 settings() {
   case "$1" in
