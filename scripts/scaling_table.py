@@ -15,7 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-SCENARIOS = ["circle10", "circle20", "circle50", "circle100", "swap10", "swap20", "swap50", "formation10"]
+SCENARIOS = ["circle10", "circle20", "circle50", "circle100", "swap4", "swap10", "swap20", "swap50", "formation10", "two_rings30"]
 CONTROLLERS = ["local", "product", "bc", "orca"]
 
 

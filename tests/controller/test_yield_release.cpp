@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -111,9 +112,22 @@ TEST_CASE("yield release: a robot closing on a slower one still yields, and ever
     x0.push_back(0.8 * std::sin(a));
   }
   FieldWorkspace ws(m), ws_off(off);
-  // Crowded random states with random chi per column: the patrol speeds differ from robot to robot.
-  const auto states = test::random_free_states(m, x0, 0.12, 40, 11);
+  // Random states with random chi per column, so that the patrol speeds differ from robot to robot:
+  // half on the circle at jittered angles (all arrived: the credit acts), half off it (crowded).
+  std::vector<std::vector<double>> states = test::random_free_states(m, x0, 0.12, 20, 11);
   std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.12, 0.12);
+  std::vector<double> factors(m.factor_count());
+  while (states.size() < 40) {
+    std::vector<double> x(24);
+    for (std::size_t i = 0; i < 12; ++i) {
+      const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / 12.0 + jitter(rng);
+      x[2 * i] = 0.8 * std::cos(a);
+      x[2 * i + 1] = 0.8 * std::sin(a);
+    }
+    barrier_factors(m, x, factors);
+    if (*std::min_element(factors.begin(), factors.end()) > 1e-3) states.push_back(x);
+  }
   std::uniform_real_distribution<double> chi(-1.0, 1.0);
   std::size_t closing_pairs = 0, slowed = 0;
   for (const auto& x : states) {
