@@ -131,7 +131,8 @@ TEST_CASE("design --suggest prints settings that, pasted with tuning: manual, ru
     REQUIRE(start != std::string::npos);
     REQUIRE(end != std::string::npos);
     const std::string block = design.output.substr(start, end - start);
-    CHECK_THAT(block, Catch::Contains("velocity_scaling: barrier_bounded"));
+    // Point targets (swap10) get rate_bounded, patrols barrier_bounded (docs/controller.md).
+    CHECK_THAT(block, Catch::Contains(name == "swap10" ? "velocity_scaling: rate_bounded" : "velocity_scaling: barrier_bounded"));
     CHECK_THAT(block, Catch::Contains("local_barrier: {scope: "));
     // The scenario with its controller block replaced by the suggestion and tuning: manual.
     std::string text = hybridnav::test::read_text(file);
