@@ -180,7 +180,8 @@ TEST_CASE("velocity_scaling rate_bounded: to the limit far away, V decays at mos
   scaling.speed_up = true;
   scaling.rate_bound_per_s = kRateBoundPerS;
   std::vector<double> k(m.k_ranges.size(), 1e-2);
-  const std::vector<double> headings(2, 0.0);
+  // Each robot faces its goal, so that |u| of P is its forward speed v.
+  std::vector<double> headings = {std::atan2(-0.5, 1.0), std::atan2(0.5, -1.0)};
   // Far from the goals: the limit binds (0.1 m/s), far above the field's own 1e-2 x 1.1 m/s.
   std::vector<double> x = p.initial_state;
   FieldEvaluation e = evaluate_field(m, x, k, ws.field);
@@ -188,6 +189,7 @@ TEST_CASE("velocity_scaling rate_bounded: to the limit far away, V decays at mos
   CHECK(cmd.max_speed_mps == Approx(0.5 * m.unicycle[0].v_max_mps).epsilon(1e-9));
   // 1 cm from the goals: -F l = 2 kRateBoundPerS V, i.e. each P approaches at 1 cm x 1/s.
   x = {1.0 - 0.01, 0.0, -1.0 + 0.01, 0.0};
+  headings = {0.0, std::numbers::pi};
   e = evaluate_field(m, x, k, ws.field);
   scale_to_unicycle(m, scaling, e, ws.field.f_hat, headings, cmd);
   double decay = 0.0;  // -dV/dt = -2 p . J u

@@ -42,18 +42,19 @@ TEST_CASE("swap4 under the defaults converges within 1.5x the barrier certificat
 }
 
 TEST_CASE("two rings: the inner ring patrols at >= 80 % of the speed limit once on its curve", "[rings][kinematic]") {
-  // Without the yield release the inner ring settles at 0.027 m/s for good (docs/scaling.md).
+  // Without the yield release the inner ring settles at 0.027 m/s for good (docs/scaling.md); with it,
+  // once every inner robot is within 6 mm of its curve (at about 35 s), at 0.0995 m/s.
   const auto out = fresh_dir("two-rings");
-  REQUIRE(run(load("../scaling/two_rings30.yaml", {"snapshots.times_s=[]", "timing.duration_s=30"}),
+  REQUIRE(run(load("../scaling/two_rings30.yaml", {"snapshots.times_s=[]", "timing.duration_s=50"}),
               engine::RunMode::Kinematic, out).ok);
   CHECK(summary_of(out)["collisions"] == 0);
-  // Mean speed of each inner-ring robot (1-12) over the last 5 s.
+  // Mean speed of each inner-ring robot (1-12) over the last 8 s.
   const Csv t = read_csv(out / "trajectory.csv");
   const std::size_t ct = t.column("t_s"), cr = t.column("robot"), cv = t.column("v_mps");
   std::map<int, std::pair<double, int>> speed;
   for (const auto& row : t.rows) {
     const int robot = std::stoi(row[cr]);
-    if (robot > 12 || std::stod(row[ct]) < 25.0) continue;
+    if (robot > 12 || std::stod(row[ct]) < 42.0) continue;
     speed[robot].first += std::abs(std::stod(row[cv]));
     speed[robot].second += 1;
   }
