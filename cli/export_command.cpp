@@ -30,8 +30,12 @@ CommandRunner add_export_command(CLI::App& app) {
       "Write DIR/main.py, a Robotarium submission (numpy and rps only) that runs the scenario's controller\n"
       "as `hybridnav design` resolves it, on the robots stepped as the Robotarium steps them\n"
       "(kinematic.model=unicycle, kinematic.integrator=robotarium). It saves hybridnav_poses.npy and\n"
-      "hybridnav_log.npy for `hybridnav import robotarium`. Exits 2, writing nothing, when the scenario\n"
-      "has no export (too many robots, outside the Robotarium's boundaries, a controller without export).");
+      "hybridnav_log.npy for `hybridnav import robotarium`. Exports every controller.type but external:\n"
+      "hybrid (product or local barrier, as tuning: auto picks; every velocity_scaling, barrier_bounded\n"
+      "included), barrier_certificate (pipelines hybridnav, robotarium and robotarium_unicycle, with or\n"
+      "without obstacles) and orca. Exits 2, writing nothing, when the scenario has no export: more than\n"
+      "20 robots, outside the Robotarium's boundaries, a start the initialization drive cannot reach, a\n"
+      "control period other than 0.033 s, controller.type external (docs/robotarium.md).");
   rob->add_option("SCENARIO", opts->file, "scenario file")->required();
   rob->add_option("--out", opts->out, "output folder (created; an existing main.py is replaced only with --force)")
       ->required();

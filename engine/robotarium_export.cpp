@@ -2,6 +2,7 @@
 
 #include "common/number_text.hpp"
 #include "controller/robotarium.hpp"
+#include "engine/robotarium_export_python.hpp"
 #include "engine/tick_clock.hpp"
 
 #include <cmath>
@@ -186,10 +187,12 @@ class Field:
 def evaluate_field(x, k):
     """The field f(x, k) (23) in log-scaled form, with V = |p|^2, rho (24) and l = grad V . f (7).
 
-    x = (x1, y1, ..., xN, yN) of the points P (m); k = (gamma1, gamma2, chi_1, ...)."""
+    x = (x1, y1, ..., xN, yN) of the points P (m); k = (gamma1, gamma2, chi_1, ...). BARRIER says
+    how the factors make b: "product" (Lemma 1) or "local" (each factor saturated at its delta)."""
     e = Field()
     e.collision = False
     e.min_factor = math.inf
+    e.speed_up_cap = 0.0
     # Targets (14): p, J = dp/dx, a = V = |p|^2, grad a = 2 J^T p.
     p, jac = TARGETS.values_and_jacobian(x)
     e.p, e.jac = p, jac
@@ -200,45 +203,48 @@ def evaluate_field(x, k):
     grad_a = np.zeros(n)
     np.add.at(grad_a, TARGETS.jac_cols, 2.0 * jac * p[TARGETS.jac_rows])
 
-    # The barrier b (Lemma 1) in log form: log b = sum log(factor), grad log b = sum grad factor / factor.
+    # The barrier b in log form: log b = sum log(factor), grad log b = sum grad factor / factor.
     grad_log_b = np.zeros(n)
     log_b = 0.0
-
-    def use_factor(value):
-        nonlocal log_b
-        e.min_factor = min(e.min_factor, value)
-        if not (value > FACTOR_FLOOR):
-            e.collision = True
-            value = FACTOR_FLOOR
-        log_b += math.log(value)
-        return value
-
-    if W > 0:
-        # Obstacles (17): s_w(x_i, y_i) oriented so that sign * s_w > 0 is free.
-        values, ojac = OBSTACLES.values_and_jacobian(x.reshape(N, 2))
+    log_b_group = None
+    if BARRIER == "local":
+        log_b_group = [0.0] * N_GROUPS if GROUPED_BARRIER else None
+        GRID.build(x.tolist(), LOCAL_CUTOFF_M)
+        log_b = local_barrier(x, e, grad_log_b, log_b_group)
+    else:
+        if W > 0:
+            # Obstacles (17): s_w(x_i, y_i) oriented so that sign * s_w > 0 is free.
+            values, ojac = OBSTACLES.values_and_jacobian(x.reshape(N, 2))
+            for i in range(N):
+                oriented = []
+                for w in range(W):
+                    value = floor_factor(e, OBSTACLE_SIGN[i * W + w] * values[i, w])
+                    log_b += math.log(value)
+                    oriented.append(value)
+                for z in range(len(OBSTACLES.jac_rows)):
+                    w = OBSTACLES.jac_rows[z]
+                    grad_log_b[2 * i + OBSTACLES.jac_cols[z]] += OBSTACLE_SIGN[i * W + w] * ojac[i, z] / oriented[w]
+        # Pairs (18): c_ij = |x_i - x_j|^2 - (r_i + r_j)^2.
+        xs = x.tolist()
         for i in range(N):
-            oriented = [use_factor(OBSTACLE_SIGN[i * W + w] * values[i, w]) for w in range(W)]
-            for z in range(len(OBSTACLES.jac_rows)):
-                w = OBSTACLES.jac_rows[z]
-                grad_log_b[2 * i + OBSTACLES.jac_cols[z]] += OBSTACLE_SIGN[i * W + w] * ojac[i, z] / oriented[w]
-    # Pairs (18): c_ij = |x_i - x_j|^2 - (r_i + r_j)^2.
-    xs = x.tolist()
-    for i in range(N):
-        for j in range(i + 1, N):
-            dx = xs[2 * i] - xs[2 * j]
-            dy = xs[2 * i + 1] - xs[2 * j + 1]
-            r = RADII[i] + RADII[j]
-            c = use_factor(dx * dx + dy * dy - r * r)
-            gx = 2.0 * dx / c
-            gy = 2.0 * dy / c
-            grad_log_b[2 * i] += gx
-            grad_log_b[2 * i + 1] += gy
-            grad_log_b[2 * j] -= gx
-            grad_log_b[2 * j + 1] -= gy
+            for j in range(i + 1, N):
+                dx = xs[2 * i] - xs[2 * j]
+                dy = xs[2 * i + 1] - xs[2 * j + 1]
+                r = RADII[i] + RADII[j]
+                c = floor_factor(e, dx * dx + dy * dy - r * r)
+                log_b += math.log(c)
+                gx = 2.0 * dx / c
+                gy = 2.0 * dy / c
+                grad_log_b[2 * i] += gx
+                grad_log_b[2 * i + 1] += gy
+                grad_log_b[2 * j] -= gx
+                grad_log_b[2 * j + 1] -= gy
     e.log_b = log_b
 
     # h = f_b + g chi (Algorithm 1's fields; chi scaled as the scenario's chi_mode says).
-    h = F_B.values(x)
+    fb = F_B.values(x)
+    h = fb.copy()
+    rd = None
     if H > 0:
         g = G.values(x)
         if CHI_SCALING in ("unit_speed", "arrive_then_patrol"):
@@ -246,9 +252,7 @@ def evaluate_field(x, k):
             np.add.at(norm2, G_COL, g * g)
             chi = np.array([k[2 + c] / max(math.sqrt(norm2[c]), 1e-9) for c in range(H)])
             if CHI_SCALING == "arrive_then_patrol":
-                rd = np.zeros(S)
-                np.add.at(rd, TARGETS.jac_rows, jac * jac)
-                rd = np.array([p[r] * p[r] / max(rd[r], 1e-18) for r in range(S)])
+                rd = row_distances2(p, jac)
                 for c in range(H):
                     D = 0.0
                     for q in range(COLUMN_ROW_OFFSETS[c], COLUMN_ROW_OFFSETS[c + 1]):
@@ -256,6 +260,8 @@ def evaluate_field(x, k):
                     chi[c] /= 1.0 + D / (CHI_ARRIVAL_DISTANCE_M * CHI_ARRIVAL_DISTANCE_M)
         else:
             chi = np.array(k[2:2 + H], dtype=float)
+        if BARRIER == "local" and LOCAL_SLIDE > 0.0:
+            add_slide(k, g, grad_log_b, chi)
         np.add.at(h, G_ROW, g * chi[G_COL])
 
     e.h = h
@@ -266,6 +272,15 @@ def evaluate_field(x, k):
         plp += p[LAMBDA_ROW[z]] * lam[z] * p[LAMBDA_COL[z]]
     e.p_lambda_p = plp
 
+    if log_b_group is not None and N_GROUPS > 0:
+        # b per robot group (the local barrier's scope: group).
+        log_yield = local_patrol_yield(x, fb, h) if H > 0 else []
+        local_group_field(e, k, a, plp, log_b, log_b_group, log_yield, p, lam, fb, h, grad_a, grad_log_b)
+        if rd is None:
+            rd = row_distances2(p, jac)
+        e.speed_up_cap = arrival_speed_up_cap(rd, log_b_group)
+        return e
+
     # (23) f = gamma1 b^2 h - gamma2 a eta, eta = grad(a / b) = (grad a - a grad log b) / b (20),
     # as exp(S) f_hat.
     g1, g2 = k[0], k[1]
@@ -275,6 +290,15 @@ def evaluate_field(x, k):
     c1 = math.exp(u1 - S_)
     c2 = math.exp(u2 - S_) if a > 0.0 else 0.0
     d = grad_a - a * grad_log_b
+    if BARRIER == "local" and LOCAL_SWIRL != 0.0:
+        # The swirl: (I + kappa R) in each robot's block.
+        dd = d.copy()
+        for i in range(N):
+            dx, dy = d[2 * i], d[2 * i + 1]
+            dd[2 * i] = dx - LOCAL_SWIRL * dy
+            dd[2 * i + 1] = dy + LOCAL_SWIRL * dx
+        d = dd
+    e.eta_direction = d
     grad_a_dot_d = 0.0
     for ga, di in zip(grad_a.tolist(), d.tolist()):
         grad_a_dot_d += ga * di
@@ -287,6 +311,22 @@ def evaluate_field(x, k):
     e.a2 = -a * math.exp(-log_b - M) * grad_a_dot_d
     e.rho_scaled = 0.5 * K_RANGES[0][0] * math.exp(LOG_B_MIN - M) * plp
     return e
+
+
+def floor_factor(e, value):
+    """An oriented barrier factor as it enters b: at or below FACTOR_FLOOR a collision (clamped)."""
+    e.min_factor = min(e.min_factor, value)
+    if not (value > FACTOR_FLOOR):
+        e.collision = True
+        value = FACTOR_FLOOR
+    return value
+
+
+def row_distances2(p, jac):
+    """p_r^2 / |grad p_r|^2 of each target row: its squared first-order distance to its level set (m^2)."""
+    rd = np.zeros(S)
+    np.add.at(rd, TARGETS.jac_rows, jac * jac)
+    return [p[r] * p[r] / max(rd[r], 1e-18) for r in range(S)]
 
 
 def jump_margin(e, k):
@@ -375,29 +415,36 @@ def jump_map(e, k):
     return [g1, g2] + chi, False
 
 
-def unicycle_commands(e, theta):
-    """(26) v_i = e_i . u_i, w_i = e_i_perp . u_i / L_i on f_hat, then one factor F for all robots
-    (Section 5): F = min{exp(S), s vmax_i / |v_i|, s wmax_i / |w_i|} (to the limit with speed_up)."""
-    f_hat = e.f_hat.tolist()
+def scale_velocities(S_, u_hat, theta, speed_up, log_cap=math.inf):
+    """(26) v_i = e_i . u_i, w_i = e_i_perp . u_i / L_i on the mantissa u_hat of exp(S_) u_hat, then
+    one factor F for all robots (Section 5): F = min{exp(S_), s vmax_i / |v_i|, s wmax_i / |w_i|}
+    (with speed_up without exp(S_), at most exp(S_ + log_cap)). Returns (v, w, u = F u_hat, log F - S_)."""
     v = [0.0] * N
     w = [0.0] * N
     log_limit = math.inf
     for i in range(N):
         c = math.cos(theta[i])
         s = math.sin(theta[i])
-        ux, uy = f_hat[2 * i], f_hat[2 * i + 1]
+        ux, uy = u_hat[2 * i], u_hat[2 * i + 1]
         v[i] = c * ux + s * uy
         w[i] = (-s * ux + c * uy) / LOOKAHEAD_M[i]
         if v[i] != 0.0:
             log_limit = min(log_limit, math.log(SPEED_FRACTION * V_MAX_MPS[i] / abs(v[i])))
         if w[i] != 0.0:
             log_limit = min(log_limit, math.log(SPEED_FRACTION * OMEGA_MAX_RADPS[i] / abs(w[i])))
-    S_ = e.f_log_scale
-    log_g = min(log_limit, S_) if not SPEED_UP else log_limit
+    log_g = min(log_limit, S_ + log_cap) if speed_up else min(S_, log_limit)
     if not math.isfinite(log_g):
         log_g = min(S_, 700.0)
     gain = math.exp(min(log_g, 700.0))
-    return np.array([[vi * gain for vi in v], [wi * gain for wi in w]]), log_g - S_
+    return [vi * gain for vi in v], [wi * gain for wi in w], [gain * ui for ui in u_hat], log_g - S_
+
+
+def unicycle_commands(e, theta):
+    """(26) and the uniform scaling of Section 5 on the field f = exp(S) f_hat (velocity_scaling:
+    barrier_bounded caps F at exp(S + the field's speed-up bound)): (2 x N commands, log F - S)."""
+    cap = e.speed_up_cap if BARRIER_BOUNDED else math.inf
+    v, w, _, log_f = scale_velocities(e.f_log_scale, e.f_hat.tolist(), theta, SPEED_UP, cap)
+    return np.array([v, w]), log_f
 
 
 class ControllerState:
@@ -566,38 +613,28 @@ void check_limits(const worlds::Scenario& s, const RobotariumLimits& lim) {
 }
 
 void check_controller(const worlds::Scenario& s, const ControllerSetup& setup) {
-  const auto& m = *setup.model;
   switch (s.controller.type) {
     case controller::ControllerType::Hybrid:
       break;
-    case controller::ControllerType::BarrierCertificate: {
-      const auto& b = s.controller.barrier_certificate;
-      if (b.pipeline == controller::BarrierPipeline::Hybridnav) {
+    case controller::ControllerType::BarrierCertificate:
+      if (s.controller.barrier_certificate.pipeline == controller::BarrierPipeline::Hybridnav &&
+          s.controller.baseline.unicycle_map != worlds::UnicycleMap::FeedbackLinearization) {
         throw ExportRefused(
-            "controller.barrier_certificate.pipeline: hybridnav has no export (its QP is hybridnav's own solver); "
-            "pipeline: robotarium or robotarium_unicycle run rps's own barrier certificates and have one");
+            "controller.baseline.unicycle_map: si_to_uni with the barrier certificates' hybridnav pipeline has no "
+            "export (the scenario's checks refuse it too: si_to_uni maps the axle midpoint's velocity)");
       }
-      if (!m.obstacle_names.empty()) {
-        throw ExportRefused(
-            "the barrier certificates' robotarium pipelines export only without obstacles: rps's "
-            "barrier certificates have no rows for the scenario's obstacle polynomials (" +
-            m.obstacle_names.front() + ", ...)");
-      }
-      return;
-    }
+      break;
     case controller::ControllerType::Orca:
-      throw ExportRefused("controller.type orca has no export (ORCA's LPs are hybridnav's own solver; rps has none)");
+      if (s.controller.baseline.unicycle_map != worlds::UnicycleMap::FeedbackLinearization) {
+        throw ExportRefused(
+            "controller.baseline.unicycle_map: si_to_uni with controller.type orca has no export (the scenario's "
+            "checks refuse it too: si_to_uni maps the axle midpoint's velocity, ORCA acts on P)");
+      }
+      break;
     case controller::ControllerType::External:
       throw ExportRefused("controller.type external has no controller to export (Python commands the robots)");
   }
-  if (m.barrier == controller::BarrierKind::Local) {
-    throw ExportRefused(std::string("controller.barrier: local") +
-                        (setup.tuning ? " (chosen by controller.tuning: auto)" : "") +
-                        " has no export yet: only the product barrier of Lemma 1 (controller.barrier: product) has");
-  }
-  if (setup.scaling.barrier_bounded) {
-    throw ExportRefused("controller.velocity_scaling: barrier_bounded has no export (it needs the local barrier)");
-  }
+  (void)setup;
   if (s.timing.control_period_s != controller::RobotariumConstants::time_step_s) {
     throw ExportRefused("timing.control_period_s must be the Robotarium's 0.033 s");
   }
@@ -623,6 +660,11 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
   o << "#!/usr/bin/env python3\n"
     << "\"\"\"Robotarium submission written by `hybridnav export robotarium` from " << label << " (scenario " << s.name
     << ").\n\n"
+    << (s.controller.type == controller::ControllerType::Orca
+            ? "controller.type orca: ORCA on the points P with the nominal below, as hybridnav runs it (numpy only).\n"
+        : s.controller.type == controller::ControllerType::BarrierCertificate
+            ? "controller.type barrier_certificate: the barrier certificates on the nominal below, as hybridnav runs them.\n"
+            : "")
     << "The scenario's hybrid controller (Cen Cheng et al. 2023) as `hybridnav design` resolves it: the\n"
     << "polynomials p, f_b, g, Lambda and the obstacles s_w as hybridnav compiled them, the barrier b\n"
     << "(Lemma 1) in log form, the field f(x, k) (23), V and rho (24), l = grad V . f (7), the jump test and\n"
@@ -699,14 +741,52 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     << "LAMBDA_ROW = " << list_literal(m.lambda_row) << "\n"
     << "LAMBDA_COL = " << list_literal(m.lambda_col) << "\n";
   const bool barrier = s.controller.type == controller::ControllerType::BarrierCertificate;
-  o << "CONTROLLER = \"" << (barrier ? "barrier_certificate" : "hybrid") << "\"\n";
+  const bool orca = s.controller.type == controller::ControllerType::Orca;
+  const bool local = m.barrier == controller::BarrierKind::Local;
+  o << "BARRIER = \"" << (local ? "local" : "product") << "\"  # controller.barrier"
+    << (setup.tuning && local && !s.locations.count("controller.barrier") ? " (chosen by tuning: auto)" : "") << "\n"
+    << "BARRIER_BOUNDED = " << (setup.scaling.barrier_bounded ? "True" : "False")
+    << "  # velocity_scaling: barrier_bounded\n";
+  if (local) {
+    std::vector<double> deltas = m.obstacle_delta;
+    o << "# The local barrier: each factor enters b through its saturation at delta (docs/controller.md).\n"
+      << "LOCAL_MARGIN_M = " << num(m.local_margin_m) << "\n"
+      << "LOCAL_PAIR_DELTA_M2 = " << num(m.local_pair_delta_m2) << "  # 0: m (2 (r_i + r_j) + m)\n"
+      << "OBSTACLE_DELTA = " << list_literal(deltas) << "  # per (robot, obstacle) (obstacle units)\n"
+      << "LOCAL_CUTOFF_M = " << num(m.local_cutoff_m) << "  # pairs farther apart are beyond their delta\n"
+      << "LOCAL_SWIRL = " << num(m.local_swirl) << "  # kappa of (I + kappa R) on the collision term\n"
+      << "LOCAL_SLIDE = " << num(m.local_slide) << "  # kappa of the slide along g's idle columns\n"
+      << "GROUPED_BARRIER = " << (m.grouped_barrier ? "True" : "False") << "  # b per robot group\n"
+      << "N_GROUPS = " << m.n_groups << "\n"
+      << "ROBOT_GROUP = " << list_literal(m.robot_group) << "\n"
+      << "ROW_GROUP = " << list_literal(m.row_group) << "  # the group of each target row\n";
+  }
+  o << "CONTROLLER = \"" << (barrier ? "barrier_certificate" : orca ? "orca" : "hybrid") << "\"\n";
+  if (barrier || orca) {
+    o << "TASK_GAIN = " << num(s.controller.baseline.task_gain) << "  # u_nom = F task_gain (f_b + g chi(0))\n";
+  }
+  if (orca) {
+    const auto& c = s.controller.orca;
+    std::vector<double> radii;
+    for (const auto& r : s.robots) radii.push_back(c.radius_m.value_or(r.collision_radius_m));
+    o << "ORCA_TIME_HORIZON_S = " << num(c.time_horizon_s) << "\n"
+      << "ORCA_OBSTACLE_TIME_HORIZON_S = " << num(c.obstacle_time_horizon_s) << "\n"
+      << "ORCA_NEIGHBOR_DISTANCE_M = " << num(c.neighbor_distance_m) << "\n"
+      << "ORCA_MAX_SPEED_MPS = " << num(c.max_speed_mps) << "\n"
+      << "ORCA_OBSTACLE_MARGIN_M = 0.0  # the scenario's boundaries are grown by the robots' size already\n"
+      << "ORCA_RADII_M = " << list_literal(radii) << "\n"
+      << "KEEP_RIGHT_RAD = " << num(c.keep_right_rad) << "\n";
+  }
   if (barrier) {
     const auto& b = s.controller.barrier_certificate;
     const bool uni = b.pipeline == controller::BarrierPipeline::RobotariumUnicycle;
     const double margin = b.boundary_margin_m.value_or(uni ? 0.0 : 0.1);
-    o << "PIPELINE = \"" << (uni ? "robotarium_unicycle" : "robotarium")
+    const bool hn = b.pipeline == controller::BarrierPipeline::Hybridnav;
+    o << "PIPELINE = \"" << (hn ? "hybridnav" : uni ? "robotarium_unicycle" : "robotarium")
       << "\"  # controller.barrier_certificate.pipeline\n"
-      << "TASK_GAIN = " << num(s.controller.baseline.task_gain) << "\n"
+      << "QP_TOLERANCE = " << num(b.tolerance) << "\n"
+      << "QP_DEPENDENCE_TOLERANCE = " << num(b.dependence_tolerance) << "\n"
+      << "QP_MAX_ITERATIONS = " << b.max_iterations << "  # 0: 20 (2N) + 100\n"
       << "NOMINAL_LIMIT_MPS = " << num(b.nominal_limit_mps) << "\n"
       << "SAFETY_RADIUS_M = " << num(b.safety_radius_m) << "\n"
       << "BARRIER_GAIN = " << num(b.gamma) << "\n"
@@ -719,7 +799,21 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
       << "SI_TO_UNI_ANGULAR_LIMIT = " << num(s.controller.baseline.si_to_uni_angular_limit_rad_s) << "\n";
   }
   o << kHybridFunctions;
-  if (barrier) o << kBarrierFunctions;
+  if (local) o << export_python::kLocalBarrierPython;
+  if (orca || barrier) o << export_python::kBaselinePython;
+  if (orca) o << export_python::kOrcaPython;
+  if (barrier) {
+    const bool rps_own = s.controller.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav &&
+                         m.obstacle_names.empty();
+    if (rps_own) {
+      o << kBarrierFunctions;  // rps's own barrier certificates
+    } else {
+      o << export_python::kBarrierQpPython;
+      o << (s.controller.barrier_certificate.pipeline == controller::BarrierPipeline::Hybridnav
+                ? export_python::kBarrierHybridnavPython
+                : export_python::kBarrierWalledPython);
+    }
+  }
   o << "\n\n# The compiled polynomials (hybridnav's monomial tables; coefficients are the exact ones rounded to\n"
     << "# the nearest double).\n"
     << "TARGETS = " << polynomials_literal(m.p, false) << "  # p (14)\n"

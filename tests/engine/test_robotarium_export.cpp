@@ -105,11 +105,20 @@ TEST_CASE("the export writes the compiled model and the rps loop, and refuses wh
   engine::RobotariumLimits two;
   two.max_robots = 2;
   CHECK_THROWS_WITH(engine::export_robotarium(s, setup, "x", two), Catch::Contains("3 robots; the Robotarium has 2"));
+  const worlds::Scenario external = exported("experiment2.yaml", {"controller.type=external"});
+  CHECK_THROWS_WITH(engine::export_robotarium(external, engine::build_controller(external), "x"),
+                    Catch::Contains("controller.type external"));
+  // Every other controller type and key has an export: ORCA, the barrier certificates' pipelines with
+  // obstacles, the local barrier.
   const worlds::Scenario orca = exported("experiment2.yaml", {"controller.type=orca"});
-  CHECK_THROWS_AS(engine::export_robotarium(orca, engine::build_controller(orca), "x"), engine::ExportRefused);
+  CHECK_THAT(engine::export_robotarium(orca, engine::build_controller(orca), "x").main_py,
+             Catch::Contains("def orca_velocities("));
+  const worlds::Scenario bc = exported("experiment2.yaml", {"controller.type=barrier_certificate"});
+  CHECK_THAT(engine::export_robotarium(bc, engine::build_controller(bc), "x").main_py,
+             Catch::Contains("PIPELINE = \"hybridnav\""));
   const worlds::Scenario local = exported("experiment2.yaml", {"controller.barrier=local"});
-  CHECK_THROWS_WITH(engine::export_robotarium(local, engine::build_controller(local), "x"),
-                    Catch::Contains("controller.barrier: local"));
+  CHECK_THAT(engine::export_robotarium(local, engine::build_controller(local), "x").main_py,
+             Catch::Contains("BARRIER = \"local\""));
 }
 
 TEST_CASE("imported poses of a hybridnav run give that run's metrics", "[robotarium_export]") {

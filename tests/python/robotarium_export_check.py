@@ -158,7 +158,10 @@ def lookaheads(scenario_yaml, n):
 def compare(scenario, iterations=None, sets=(), work=None, initialize=False):
     """Exports, runs both and compares: a dict of figures."""
     work = pathlib.Path(work or tempfile.mkdtemp(prefix="hybridnav-export-"))
-    main_py = export(scenario, work / "export", sets)
+    # A cut is exported with its own duration, as the run below is made: under tuning: auto the
+    # parameters come from a check run of min(20 s, duration), so a cut is a scenario of its own.
+    cut = (f"timing.duration_s={iterations * TIME_STEP!r}",) if iterations is not None else ()
+    main_py = export(scenario, work / "export", tuple(sets) + cut)
     start = time.perf_counter()
     poses, log, errors, cpu_per_iteration = run_in_rps(main_py, iterations, initialize=initialize)
     rps_wall = time.perf_counter() - start

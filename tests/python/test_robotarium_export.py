@@ -17,10 +17,26 @@ import robotarium_export_check as check
 from conftest import BINARY, SOURCE_DIR
 
 CUT = 90
+SHORT = 30  # the other controllers' cases: 1 s each
 PAPER = SOURCE_DIR / "scenarios" / "paper"
 BASELINES = SOURCE_DIR / "scenarios" / "baselines"
-CASES = [PAPER / f"{s}.yaml" for s in ("example2", "example3", "experiment1", "experiment2", "experiment3")] + [
+SCENARIOS = [PAPER / f"{s}.yaml" for s in ("example2", "example3", "experiment1", "experiment2", "experiment3")] + [
     BASELINES / f"{s}.yaml" for s in ("ellipse4", "formation_disc", "swap8", "swap4")]
+# Each scenario with every controller type the export has, as the scenario writes it (swap8: tuning
+# auto, so the local barrier and barrier_bounded scaling; swap4: the barrier certificates' robotarium
+# pipeline), then the others (the barrier certificates with the pipeline the scenario gives: hybridnav
+# unless written), and the other keys with an export of their own.
+BY_TYPE = {"hybrid": ("controller.type=hybrid",), "barrier_certificate": ("controller.type=barrier_certificate",),
+           "orca": ("controller.type=orca",)}
+WRITTEN = {"swap4": "barrier_certificate"}  # the others are hybrid
+CASES = [(s, "as written", (), CUT) for s in SCENARIOS] + [
+    (s, kind, sets, SHORT) for s in SCENARIOS for kind, sets in BY_TYPE.items() if kind != WRITTEN.get(s.stem, "hybrid")] + [
+    (PAPER / "experiment2.yaml", "local barrier", ("controller.barrier=local",), SHORT),
+    (PAPER / "experiment3.yaml", "bc robotarium + obstacles",
+     ("controller.type=barrier_certificate", "controller.barrier_certificate.pipeline=robotarium"), SHORT),
+    (PAPER / "experiment2.yaml", "bc robotarium_unicycle + obstacles",
+     ("controller.type=barrier_certificate", "controller.barrier_certificate.pipeline=robotarium_unicycle"), SHORT),
+]
 
 
 def read_csv(path):
@@ -42,12 +58,10 @@ def rps():
         pytest.skip(why)
 
 
-@pytest.mark.parametrize("scenario", CASES, ids=lambda p: p.stem)
-def test_the_exported_script_in_rps_steps_as_hybridnav(rps, scenario, tmp_path):
-    # swap8 sets no tuning key, so it gets tuning: auto (local barrier, no export yet): run it as written.
-    sets = ("controller.tuning=manual",) if scenario.stem == "swap8" else ()
-    r = check.compare(scenario, CUT, sets=sets, work=tmp_path)
-    assert r["compared_iterations"] == CUT + 1
+@pytest.mark.parametrize("scenario,kind,sets,cut", CASES, ids=[f"{s.stem}-{k}" for s, k, _, _ in CASES])
+def test_the_exported_script_in_rps_steps_as_hybridnav(rps, scenario, kind, sets, cut, tmp_path):
+    r = check.compare(scenario, cut, sets=sets, work=tmp_path)
+    assert r["compared_iterations"] == cut + 1
     assert r["max_deviation_m"] <= 1e-6, r
     assert r["same_jumps"], r
     assert r["rps_errors"] == {}, r
@@ -111,16 +125,12 @@ def run_export(scenario, out, *sets):
 
 
 @pytest.mark.parametrize("scenario,sets,message", [
-    (PAPER / "experiment2.yaml", ["controller.type=orca"], "controller.type orca has no export"),
-    (PAPER / "experiment2.yaml", ["controller.type=barrier_certificate"], "pipeline: hybridnav has no export"),
-    (PAPER / "experiment2.yaml", ["controller.type=barrier_certificate", "controller.barrier_certificate.pipeline=robotarium"],
-     "only without obstacles"),
-    (PAPER / "experiment2.yaml", ["controller.barrier=local"], "controller.barrier: local"),
+    (PAPER / "experiment2.yaml", ["controller.type=external"], "controller.type external has no controller"),
     (PAPER / "experiment2.yaml", ["arena.x_max_m=2"], "is not inside the Robotarium's boundaries"),
     (PAPER / "experiment2.yaml", ["robots[3].x_m=1.58"], "robots[3].x_m"),
     (BASELINES / "swap4.yaml", ["robots[2].x_m=0.702", "robots[2].y_m=0.2"], "too close for the Robotarium's initialization"),
     (PAPER / "experiment2.yaml", ["timing.control_period_s=0.05"], "timing.control_period_s"),
-], ids=["orca", "bc-hybridnav", "bc-obstacles", "local-barrier", "arena", "pose", "init-drive", "period"])
+], ids=["external", "arena", "pose", "init-drive", "period"])
 def test_what_has_no_export_is_refused_and_nothing_is_written(tmp_path, scenario, sets, message):
     out = tmp_path / "out"
     r = run_export(scenario, out, *sets)
