@@ -823,6 +823,10 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     << "OBSTACLES = " << polynomials_literal(m.obstacles, true) << "  # s_w(x, y) (17), in a robot's x, y\n";
   o << kMainLoop;
   ex.main_py = o.str();
+  if (setup.tuning) {
+    ex.notes.push_back("controller.tuning: auto derived the parameters from a check run of min(20 s, timing.duration_s = " +
+                       num(s.timing.duration_s) + " s): export with the duration the robots will run");
+  }
   if (s.kinematic.model != worlds::KinematicSpec::Model::Unicycle ||
       s.kinematic.integrator != worlds::KinematicSpec::Integrator::Robotarium) {
     ex.notes.push_back("the scenario was not loaded with kinematic.model=unicycle, kinematic.integrator=robotarium");

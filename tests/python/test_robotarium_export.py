@@ -149,10 +149,12 @@ def test_more_robots_than_the_robotarium_has_are_refused(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
-def test_the_export_needs_only_numpy_and_rps(tmp_path):
-    main_py = check.export(PAPER / "experiment3.yaml", tmp_path)
+@pytest.mark.parametrize("sets", [(), ("controller.type=orca",), ("controller.type=barrier_certificate",),
+                                  ("controller.barrier=local",)], ids=["hybrid", "orca", "bc", "local"])
+def test_the_export_needs_only_numpy_and_rps(tmp_path, sets):
+    main_py = check.export(PAPER / "experiment3.yaml", tmp_path, sets)
     imports = {line.split()[1].split(".")[0] for line in main_py.read_text().splitlines()
-               if line.startswith(("import ", "from "))}
+               if line.lstrip().startswith(("import ", "from "))}
     assert imports <= {"math", "numpy", "rps"}, imports
 
 
