@@ -274,11 +274,12 @@ def evaluate_field(x, k):
 
     if log_b_group is not None and N_GROUPS > 0:
         # b per robot group (the local barrier's scope: group).
-        log_yield = local_patrol_yield(x, fb, h) if H > 0 else []
+        log_yield = patrol_yield_group(x, fb, h) if H > 0 else []
         local_group_field(e, k, a, plp, log_b, log_b_group, log_yield, p, lam, fb, h, grad_a, grad_log_b)
         if rd is None:
             rd = row_distances2(p, jac)
         e.speed_up_cap = arrival_speed_up_cap(rd, log_b_group)
+        e.log_v_decay_rate = decay_rate(e, k)
         return e
 
     # (23) f = gamma1 b^2 h - gamma2 a eta, eta = grad(a / b) = (grad a - a grad log b) / b (20),
@@ -307,10 +308,20 @@ def evaluate_field(x, k):
 
     # l = gamma1 (-2 b^2 p'Lambda p) + gamma2 (-a grad a . d / b) (7) and rho (24), times exp(-M).
     M = max(2.0 * log_b, -log_b, LOG_B_MIN)
+    e.l_log_scale = M
     e.a1 = -2.0 * math.exp(2.0 * log_b - M) * plp
     e.a2 = -a * math.exp(-log_b - M) * grad_a_dot_d
     e.rho_scaled = 0.5 * K_RANGES[0][0] * math.exp(LOG_B_MIN - M) * plp
+    e.log_v_decay_rate = decay_rate(e, k)
     return e
+
+
+def decay_rate(e, k):
+    """log(-l / V) at k (log 1/s): V's relative decay rate along f; NaN where l >= 0 or V = 0."""
+    l_scaled = k[0] * e.a1 + k[1] * e.a2
+    if l_scaled < 0.0 and e.V > 0.0:
+        return e.l_log_scale + math.log(-l_scaled) - math.log(e.V)
+    return math.nan
 
 
 def floor_factor(e, value):
@@ -443,6 +454,10 @@ def unicycle_commands(e, theta):
     """(26) and the uniform scaling of Section 5 on the field f = exp(S) f_hat (velocity_scaling:
     barrier_bounded caps F at exp(S + the field's speed-up bound)): (2 x N commands, log F - S)."""
     cap = e.speed_up_cap if BARRIER_BOUNDED else math.inf
+    if RATE_BOUND_PER_S > 0.0:
+        # velocity_scaling: rate_bounded: F no larger than makes V decay at 2 RATE_BOUND_PER_S.
+        rate = math.log(2.0 * RATE_BOUND_PER_S) - e.log_v_decay_rate
+        cap = min(cap, 0.0 if math.isnan(rate) else max(rate, 0.0))
     v, w, _, log_f = scale_velocities(e.f_log_scale, e.f_hat.tolist(), theta, SPEED_UP, cap)
     return np.array([v, w]), log_f
 
@@ -746,7 +761,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
   o << "BARRIER = \"" << (local ? "local" : "product") << "\"  # controller.barrier"
     << (setup.tuning && local && !s.locations.count("controller.barrier") ? " (chosen by tuning: auto)" : "") << "\n"
     << "BARRIER_BOUNDED = " << (setup.scaling.barrier_bounded ? "True" : "False")
-    << "  # velocity_scaling: barrier_bounded\n";
+    << "  # velocity_scaling: barrier_bounded\n"
+    << "RATE_BOUND_PER_S = 0.0  # velocity_scaling: rate_bounded (1/s; 0: off)\n";
   if (local) {
     std::vector<double> deltas = m.obstacle_delta;
     o << "# The local barrier: each factor enters b through its saturation at delta (docs/controller.md).\n"
@@ -757,6 +773,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
       << "LOCAL_SWIRL = " << num(m.local_swirl) << "  # kappa of (I + kappa R) on the collision term\n"
       << "LOCAL_SLIDE = " << num(m.local_slide) << "  # kappa of the slide along g's idle columns\n"
       << "GROUPED_BARRIER = " << (m.grouped_barrier ? "True" : "False") << "  # b per robot group\n"
+      << "YIELD_RELEASE = False  # local_barrier.yield_release\n"
+      << "YIELD_RELEASE_PASSES = 4\n"
       << "N_GROUPS = " << m.n_groups << "\n"
       << "ROBOT_GROUP = " << list_literal(m.robot_group) << "\n"
       << "ROW_GROUP = " << list_literal(m.row_group) << "  # the group of each target row\n";

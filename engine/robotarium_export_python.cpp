@@ -188,8 +188,9 @@ def patrol_yield(sigma, gx, gy, vx, vy):
     return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t))
 
 
-def local_patrol_yield(x, fb, h):
-    """log Y_G of each group: the barrier weight of its patrol term g chi (instead of b_G^2)."""
+def local_patrol_yield(x, fb, h, fixed_only=False):
+    """log Y_G of each group: the barrier weight of its patrol term g chi (instead of b_G^2).
+    fixed_only: only the obstacle factors and the pairs inside a group (the yield release adds the rest)."""
     log_yield = [0.0] * N_GROUPS
     product = [1.0] * N_GROUPS
 
@@ -236,12 +237,98 @@ def local_patrol_yield(x, fb, h):
         if gi == gj:
             multiply(gi, sigma * sigma)
             continue
+        if fixed_only:
+            continue
         multiply(gi, patrol_yield(sigma, dx, dy, hl[2 * i] - fbl[2 * i], hl[2 * i + 1] - fbl[2 * i + 1]))
         multiply(gj, patrol_yield(sigma, -dx, -dy, hl[2 * j] - fbl[2 * j], hl[2 * j + 1] - fbl[2 * j + 1]))
     for grp in range(N_GROUPS):
         if product[grp] != 1.0:
             log_yield[grp] += math.log(product[grp])
     return log_yield
+
+
+def release_yield(sigma, u):
+    """The yield release's weight of one near factor (saturation sigma) on the patrol of a robot whose
+    net approach cosine is u: 1 up to u = sigma / 4, sigma^2 from u = sigma on, a C^1 step between."""
+    if not (sigma < 1.0):
+        return 1.0
+    lo = 0.25 * sigma
+    if u <= lo:
+        return 1.0
+    s2 = sigma * sigma
+    if u >= sigma:
+        return s2
+    t = (u - lo) / (sigma - lo)
+    return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t))
+
+
+def release_pass(x, fb, h, fixed, credit_log):
+    """log Y_G from the fixed part and, for each pair (i in G, j in H != G), release_yield of i's closing
+    rate less j's opening rate credited at exp(credit_log[H]) (None: no credit)."""
+    out = list(fixed)
+    xs, fbl, hl = x.tolist(), fb.tolist(), h.tolist()
+    for i, j in GRID.candidate_pairs():
+        gi, gj = ROBOT_GROUP[i], ROBOT_GROUP[j]
+        if gi == gj:
+            continue
+        dx = xs[2 * i] - xs[2 * j]
+        dy = xs[2 * i + 1] - xs[2 * j + 1]
+        r = RADII[i] + RADII[j]
+        delta = pair_delta(i, j)
+        raw = dx * dx + dy * dy - r * r
+        if raw >= delta:
+            continue
+        sigma = saturation(max(raw, FACTOR_FLOOR) / delta)[0]
+        if not (sigma < 1.0):
+            continue
+        vix, viy = hl[2 * i] - fbl[2 * i], hl[2 * i + 1] - fbl[2 * i + 1]
+        vjx, vjy = hl[2 * j] - fbl[2 * j], hl[2 * j + 1] - fbl[2 * j + 1]
+        dot_i = dx * vix + dy * viy  # < 0: i's patrol closes the pair
+        dot_j = -(dx * vjx + dy * vjy)  # < 0: j's patrol closes it
+        d = float(np.hypot(dx, dy))  # the C library's hypot, as hybridnav's std::hypot
+
+        def yield_of(dot_self, dot_other, v_norm, g_other):
+            if not (dot_self < 0.0) or not (v_norm > 0.0) or not (d > 0.0):
+                return 1.0
+            credit = 0.0 if credit_log is None else math.exp(credit_log[g_other]) * max(dot_other, 0.0)
+            return release_yield(sigma, max(-dot_self - credit, 0.0) / (d * v_norm))
+
+        yi = yield_of(dot_i, dot_j, float(np.hypot(vix, viy)), gj)
+        yj = yield_of(dot_j, dot_i, float(np.hypot(vjx, vjy)), gi)
+        if yi != 1.0:
+            out[gi] += math.log(yi)
+        if yj != 1.0:
+            out[gj] += math.log(yj)
+    return out
+
+
+def release_yield_group(x, fb, h, fixed):
+    """b per group with the yield release: Y = Phi(Y), Phi_G(Y) the product of G's yields with each
+    neighbour's opening credited at its own Y; from below (Phi(0), then Phi of it) and from above
+    (Y = 1, used once an iterate lies in {Y <= Phi(Y)}), YIELD_RELEASE_PASSES passes each."""
+    below = release_pass(x, fb, h, fixed, None)
+    for _ in range(YIELD_RELEASE_PASSES):
+        nxt = release_pass(x, fb, h, fixed, below)
+        same = nxt == below
+        below = nxt
+        if same:
+            break
+    above = [0.0] * N_GROUPS
+    in_set = False
+    for _ in range(YIELD_RELEASE_PASSES + 1):
+        nxt = release_pass(x, fb, h, fixed, above)
+        in_set = all(above[g] <= nxt[g] for g in range(N_GROUPS))
+        if in_set:
+            break
+        above = nxt
+    return above if in_set else below
+
+
+def patrol_yield_group(x, fb, h):
+    """log Y_G with the yield release (local_barrier.yield_release) or without."""
+    if not YIELD_RELEASE:
+        return local_patrol_yield(x, fb, h)
+    return release_yield_group(x, fb, h, local_patrol_yield(x, fb, h, fixed_only=True))
 
 
 def local_group_field(e, k, a, plp, log_b, log_b_group, log_yield, p, lam, fb, h, grad_a, grad_log_b):
@@ -294,6 +381,7 @@ def local_group_field(e, k, a, plp, log_b, log_b_group, log_yield, p, lam, fb, h
         row = LAMBDA_ROW[z]
         lb = log_b_group[ROW_GROUP[row]]
         plp_weighted += math.exp(2.0 * lb - M) * p[row] * lam[z] * p[LAMBDA_COL[z]]
+    e.l_log_scale = M
     e.a1 = -2.0 * plp_weighted
     e.a2 = -a * grad_a_dot_d
     e.rho_scaled = 0.5 * K_RANGES[0][0] * math.exp(LOG_B_MIN - M) * plp

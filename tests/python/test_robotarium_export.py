@@ -32,6 +32,7 @@ WRITTEN = {"swap4": "barrier_certificate"}  # the others are hybrid
 CASES = [(s, "as written", (), CUT) for s in SCENARIOS] + [
     (s, kind, sets, SHORT) for s in SCENARIOS for kind, sets in BY_TYPE.items() if kind != WRITTEN.get(s.stem, "hybrid")] + [
     (PAPER / "experiment2.yaml", "local barrier", ("controller.barrier=local",), SHORT),
+    (BASELINES / "ellipse4.yaml", "tuning auto: local barrier, patrol, barrier_bounded", ("controller.tuning=auto",), SHORT),
     (PAPER / "experiment3.yaml", "bc robotarium + obstacles",
      ("controller.type=barrier_certificate", "controller.barrier_certificate.pipeline=robotarium"), SHORT),
     (PAPER / "experiment2.yaml", "bc robotarium_unicycle + obstacles",
