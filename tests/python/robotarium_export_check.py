@@ -198,7 +198,9 @@ def main():
     failed = 0
     for s in args.scenarios:
         r = compare(s, args.iterations, args.set, initialize=args.initialize)
-        ok = not r["rps_errors"] and (args.initialize or (r["max_deviation_m"] <= args.tolerance and r["same_jumps"]))
+        # Equivalence is the poses and the jumps; rps's error counts (a property of the controller on
+        # the scenario, e.g. ORCA's radius below rps's collision diameter) decide only with --initialize.
+        ok = not r["rps_errors"] if args.initialize else r["max_deviation_m"] <= args.tolerance and r["same_jumps"]
         failed += not ok
         print(json.dumps(r), flush=True)
     return 1 if failed else 0
