@@ -35,7 +35,8 @@ CommandRunner add_export_command(CLI::App& app) {
       "included), barrier_certificate (pipelines hybridnav, robotarium and robotarium_unicycle, with or\n"
       "without obstacles) and orca. Exits 2, writing nothing, when the scenario has no export: more than\n"
       "20 robots, outside the Robotarium's boundaries, a start the initialization drive cannot reach, a\n"
-      "control period other than 0.033 s, controller.type external (docs/robotarium.md).");
+      "control period other than 0.033 s, controller.type external, estimation.pose_filter or\n"
+      "estimation.wheel_calibration (docs/robotarium.md).");
   rob->add_option("SCENARIO", opts->file, "scenario file")->required();
   rob->add_option("--out", opts->out, "output folder (created; an existing main.py is replaced only with --force)")
       ->required();

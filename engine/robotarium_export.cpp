@@ -650,6 +650,17 @@ void check_controller(const worlds::Scenario& s, const ControllerSetup& setup) {
       throw ExportRefused("controller.type external has no controller to export (Python commands the robots)");
   }
   (void)setup;
+  // The pose filter and the wheel calibration run in hybridnav's physics runs (engine/state_estimation):
+  // the script would drop them without a word.
+  if (s.estimation.pose_filter != worlds::EstimationSpec::PoseFilter::None) {
+    throw ExportRefused(
+        "estimation.pose_filter: kalman has no export (the filter runs in hybridnav's physics runs only; the script "
+        "steers on rps's poses as they come)");
+  }
+  if (s.estimation.wheel_calibration != worlds::EstimationSpec::WheelCalibration::None) {
+    throw ExportRefused(
+        "estimation.wheel_calibration: online has no export (the calibration runs in hybridnav's physics runs only)");
+  }
   if (s.timing.control_period_s != controller::RobotariumConstants::time_step_s) {
     throw ExportRefused("timing.control_period_s must be the Robotarium's 0.033 s");
   }

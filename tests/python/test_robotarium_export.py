@@ -127,11 +127,12 @@ def run_export(scenario, out, *sets):
 
 @pytest.mark.parametrize("scenario,sets,message", [
     (PAPER / "experiment2.yaml", ["controller.type=external"], "controller.type external has no controller"),
+    (PAPER / "experiment2.yaml", ["estimation.pose_filter=kalman"], "estimation.pose_filter: kalman has no export"),
     (PAPER / "experiment2.yaml", ["arena.x_max_m=2"], "is not inside the Robotarium's boundaries"),
     (PAPER / "experiment2.yaml", ["robots[3].x_m=1.58"], "robots[3].x_m"),
     (BASELINES / "swap4.yaml", ["robots[2].x_m=0.702", "robots[2].y_m=0.2"], "too close for the Robotarium's initialization"),
     (PAPER / "experiment2.yaml", ["timing.control_period_s=0.05"], "timing.control_period_s"),
-], ids=["external", "arena", "pose", "init-drive", "period"])
+], ids=["external", "pose-filter", "arena", "pose", "init-drive", "period"])
 def test_what_has_no_export_is_refused_and_nothing_is_written(tmp_path, scenario, sets, message):
     out = tmp_path / "out"
     r = run_export(scenario, out, *sets)
