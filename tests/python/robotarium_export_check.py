@@ -158,7 +158,10 @@ def lookaheads(scenario_yaml, n):
 def compare(scenario, iterations=None, sets=(), work=None, initialize=False):
     """Exports, runs both and compares: a dict of figures."""
     work = pathlib.Path(work or tempfile.mkdtemp(prefix="hybridnav-export-"))
-    main_py = export(scenario, work / "export", sets)
+    # A cut is exported with its own duration, as the run below is made: under tuning: auto the
+    # parameters come from a check run of min(20 s, duration), so a cut is a scenario of its own.
+    cut = (f"timing.duration_s={iterations * TIME_STEP!r}",) if iterations is not None else ()
+    main_py = export(scenario, work / "export", tuple(sets) + cut)
     start = time.perf_counter()
     poses, log, errors, cpu_per_iteration = run_in_rps(main_py, iterations, initialize=initialize)
     rps_wall = time.perf_counter() - start
@@ -195,7 +198,9 @@ def main():
     failed = 0
     for s in args.scenarios:
         r = compare(s, args.iterations, args.set, initialize=args.initialize)
-        ok = not r["rps_errors"] and (args.initialize or (r["max_deviation_m"] <= args.tolerance and r["same_jumps"]))
+        # Equivalence is the poses and the jumps; rps's error counts (a property of the controller on
+        # the scenario, e.g. ORCA's radius below rps's collision diameter) decide only with --initialize.
+        ok = not r["rps_errors"] if args.initialize else r["max_deviation_m"] <= args.tolerance and r["same_jumps"]
         failed += not ok
         print(json.dumps(r), flush=True)
     return 1 if failed else 0
