@@ -69,7 +69,7 @@ set(HYBRIDNAV_LAYER_GRAPH
   "pictures: common controller worlds render engine engine/campaigns"
   "view: common controller worlds render engine engine/campaigns pictures"
   "cli: common controller worlds render engine engine/campaigns pictures view"
-  "python: common controller worlds render engine pictures"
+  "python: common controller worlds render engine pictures view"
 )
 add_subdirectory(common)
 add_subdirectory(controller)

@@ -17,7 +17,7 @@ endif()
 pybind11_add_module(hybridnav_python NO_EXTRAS hybridnav_module.cpp sensor_bindings.cpp)  # no LTO: the libraries are not LTO objects
 set(HYBRIDNAV_PACKAGE_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/hybridnav)
 set_target_properties(hybridnav_python PROPERTIES OUTPUT_NAME _hybridnav LIBRARY_OUTPUT_DIRECTORY ${HYBRIDNAV_PACKAGE_BUILD_DIR})
-target_link_libraries(hybridnav_python PRIVATE hybridnav_pictures hybridnav_campaigns hybridnav_engine hybridnav_render hybridnav_options)
+target_link_libraries(hybridnav_python PRIVATE hybridnav_view hybridnav_pictures hybridnav_campaigns hybridnav_engine hybridnav_render hybridnav_options)
 # The package's Python files, copied beside the extension (configure_file: re-copied when edited).
 file(GLOB HYBRIDNAV_PACKAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hybridnav/*.py)
 foreach(f ${HYBRIDNAV_PACKAGE_SOURCES})

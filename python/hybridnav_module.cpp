@@ -22,6 +22,7 @@
 #include "python/sensor_bindings.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
+#include "view/live_view.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <pybind11/numpy.h>
@@ -274,10 +275,12 @@ py::dict run(const py::object& scenario_obj, const py::object& mode_name, const 
 /// released. So no thread ever waits for the mutex holding the GIL, nor for the GIL holding the mutex.
 class PySimulation {
  public:
-  PySimulation(std::shared_ptr<PyScenario> scenario, const py::object& mode, const py::object& seed_obj)
+  PySimulation(std::shared_ptr<PyScenario> scenario, const py::object& mode, const py::object& seed_obj,
+               const py::object& live_obj)
       : scenario_(std::move(scenario)), mode_(mode_arg(mode)) {
     std::optional<std::uint64_t> seed;
     if (!seed_obj.is_none()) seed = args::integer_arg(seed_obj, "seed", 0, UINT64_MAX);  // as --seed
+    const bool live = args::bool_arg(live_obj, "live");
     {
       py::gil_scoped_release nogil;
       hn::worlds::Scenario s = scenario_->scenario;
@@ -291,7 +294,17 @@ class PySimulation {
       }
       if (mode_ == hn::engine::RunMode::Physics) hn::robots::validate_config(hn::engine::physics_config(s));
       session_ = std::make_unique<hn::engine::SimulationSession>(std::move(s), *setup, mode_);
+      if (live) {
+        // The page of `hybridnav run --live` on 127.0.0.1 and a free port, its server on threads
+        // of its own that never take the GIL; every output sample goes to it.
+        hn::view::ViewContent content;
+        content.title = "hybridnav Simulation (live): " + session_->scenario().name;
+        live_ = std::make_shared<hn::view::LiveView>(session_->scenario(), std::string(), std::move(content),
+                                                     hn::view::ViewServerOptions{});
+        session_->add_observer(live_->observer());
+      }
     }
+    if (live_) announce_live();
     n_ = session_->scenario().robots.size();
     control_period_s_ = session_->scenario().timing.control_period_s;
     if (session_->integrator_replaced()) {
@@ -309,6 +322,7 @@ class PySimulation {
   py::dict reset() {
     return observation_dict(locked([&] {
       open_check();
+      if (live_) live_->restart();  // before the reset: its first sample belongs to the new run
       session_->reset();
       external_ = commanded_ = false;
       return observe();
@@ -450,7 +464,17 @@ class PySimulation {
   }
 
   void close() {
-    locked([&] { session_.reset(); });
+    locked([&] {
+      session_.reset();
+      // The pages keep what they were sent (up to 0.5 s for them to take the end), then the server stops.
+      if (live_) live_->close(false, std::chrono::milliseconds(500));
+    });
+  }
+
+  /// The live page's address, or None.
+  py::object live_url() const {
+    if (!live_) return py::none();
+    return py::str(live_->url());
   }
 
   std::size_t robots() {
@@ -707,8 +731,24 @@ class PySimulation {
     return log;
   }
 
+  // Prints the live page's address once and stops its server at interpreter exit (atexit; a
+  // Simulation still alive then is not freed before the interpreter's end otherwise).
+  void announce_live() {
+    py::module_ sys = py::module_::import("sys");
+    sys.attr("stdout").attr("write")("hybridnav: live view at " + live_->url() + " (Simulation(live=True): open it in a browser)\n");
+    sys.attr("stdout").attr("flush")();
+    std::weak_ptr<hn::view::LiveView> weak = live_;
+    py::module_::import("atexit").attr("register")(py::cpp_function([weak] {
+      if (auto view = weak.lock()) {
+        py::gil_scoped_release nogil;
+        view->close(false, std::chrono::milliseconds(500));
+      }
+    }));
+  }
+
   std::shared_ptr<PyScenario> scenario_;
   hn::engine::RunMode mode_{hn::engine::RunMode::Physics};
+  std::shared_ptr<hn::view::LiveView> live_;  // before session_: outlives the session, which observes into it
   std::unique_ptr<hn::engine::SimulationSession> session_;
   std::size_t n_{0};               // robots (fixed at construction)
   double control_period_s_{0.0};   // s
@@ -873,10 +913,11 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
 
   py::class_<PySimulation>(m, "Simulation",
                            "A physics run stepped tick by tick: your controller sets the wheel speeds (docs/python.md).")
-      .def(py::init([](const py::object& scenario, const py::object& mode, const py::object& seed) {
-             return std::make_unique<PySimulation>(scenario_arg(scenario), mode, seed);
+      .def(py::init([](const py::object& scenario, const py::object& mode, const py::object& seed, const py::object& live) {
+             return std::make_unique<PySimulation>(scenario_arg(scenario), mode, seed, live);
            }),
-           py::arg("scenario"), py::arg("mode") = "physics", py::arg("seed") = py::none())
+           py::arg("scenario"), py::arg("mode") = "physics", py::arg("seed") = py::none(), py::kw_only(),
+           py::arg("live") = false)
       .def("reset", &PySimulation::reset, "Starts the run again from t = 0 (same seed); returns the first observation.")
       .def("step", &PySimulation::step, py::arg("wheel_speeds"),
            "Applies wheel speeds (N, 2) [left, right] rad/s for one control tick; returns the next observation.")
@@ -909,7 +950,9 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       .def_property_readonly("tick_count", &PySimulation::tick_count, "The final tick's index.")
       .def_property_readonly("control_period_s", &PySimulation::control_period_s)
       .def_property_readonly("mode", &PySimulation::mode, "\"physics\" or \"kinematic\" (always the sampled loop).")
-      .def_property_readonly("scenario", &PySimulation::scenario);
+      .def_property_readonly("scenario", &PySimulation::scenario)
+      .def_property_readonly("live_url", &PySimulation::live_url,
+                             "live=True: the live page's address (http://127.0.0.1:PORT/), else None.");
 
   hn::python::register_sensor_bindings(m, m.attr("Simulation"), [](py::handle self, const auto& f) {
     self.cast<PySimulation&>().with_session(f);

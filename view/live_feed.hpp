@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -28,25 +29,37 @@ class LiveFeed {
  public:
   /// The first event: {label, scenario, controller, scene} (view_data.hpp's scene_json).
   void set_scene(std::string scene_json);
+  /// The run starts again at t = 0 (a Python Simulation's reset()): the samples so far are dropped
+  /// and the pages start over from this scene.
+  void restart(std::string scene_json);
   /// One output sample.
   void publish(LiveSample sample);
-  /// The run is over; the page then loads data.json (the finished run).
-  void finish();
+  /// The run is over. data_follows: the page then loads data.json (the finished run folder);
+  /// false: it keeps what it was sent (a Python Simulation has no folder).
+  void finish(bool data_follows = true);
 
-  /// What a reader at position `from` gets: the scene, the samples from `from` on (waits up to
-  /// timeout for one when there is none yet) and whether the feed has finished.
+  /// What a reader at position `from` of generation `generation` gets: the scene, the samples from
+  /// `from` on (waits up to timeout for one when there is none yet), whether the feed has finished.
+  /// A reader of an older generation gets the new one from 0 (restarted: true).
   struct Batch {
     std::string scene;
     std::vector<LiveSample> samples;
     bool finished{false};
+    bool data_follows{true};
+    std::uint64_t generation{0};
+    bool restarted{false};
   };
-  Batch read(std::size_t from, std::chrono::milliseconds timeout);
+  Batch read(std::size_t from, std::uint64_t generation, std::chrono::milliseconds timeout);
   std::size_t size() const;
 
-  /// A page opened the feed.
-  void viewer_connected();
+  /// A page opened the feed (stream_opened) or its stream ended (stream_closed: the end was sent
+  /// or the page went away).
+  void stream_opened();
+  void stream_closed();
   /// Waits until a page has opened the feed or timeout passes; true when one has.
   bool wait_for_viewer(std::chrono::milliseconds timeout);
+  /// Waits until no stream is open (every page took the end) or timeout passes; true when none is.
+  bool wait_for_streams_closed(std::chrono::milliseconds timeout);
 
  private:
   mutable std::mutex mutex_;
@@ -54,7 +67,10 @@ class LiveFeed {
   std::string scene_;
   std::vector<LiveSample> samples_;
   bool finished_{false};
+  bool data_follows_{true};
+  std::uint64_t generation_{0};
   bool viewer_{false};
+  int open_streams_{0};
 };
 
 }  // namespace hybridnav::view

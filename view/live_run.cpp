@@ -9,8 +9,7 @@
 namespace hybridnav::view {
 
 LiveRun::LiveRun(const worlds::Scenario& scenario, const std::filesystem::path& out_dir, ViewServerOptions options)
-    : out_(out_dir), feed_(std::make_shared<LiveFeed>()), observer_(feed_), data_(std::make_shared<Data>()) {
-  feed_->set_scene(live_scene_json(scenario, out_dir.string()));
+    : out_(out_dir), data_(std::make_shared<Data>()) {
   block_interrupts();
   sigset_t wake;
   sigemptyset(&wake);
@@ -32,18 +31,23 @@ LiveRun::LiveRun(const worlds::Scenario& scenario, const std::filesystem::path& 
   });
   ViewContent content;
   content.title = "hybridnav run --live: " + scenario.name;
-  content.live = feed_;
   content.folders = {out_dir};
   content.data = [data = data_] {
     std::lock_guard lock(data->mutex);
     if (data->json.empty()) throw std::runtime_error("the run is still running");
     return data->json;
   };
-  server_ = std::make_unique<ViewServer>(std::move(content), options);
+  try {
+    view_ = std::make_unique<LiveView>(scenario, out_dir.string(), std::move(content), options);
+  } catch (...) {
+    pthread_kill(signals_.native_handle(), SIGUSR1);
+    signals_.join();
+    throw;
+  }
 }
 
 LiveRun::~LiveRun() {
-  server_->stop();
+  view_.reset();
   pthread_kill(signals_.native_handle(), SIGUSR1);
   signals_.join();
 }
@@ -56,7 +60,7 @@ void LiveRun::finished() {
   } catch (const std::exception&) {
     // A run that left no readable folder: the page keeps what it was sent live.
   }
-  feed_->finish();
+  view_->feed()->finish();
 }
 
 void LiveRun::wait_for_interrupt() {

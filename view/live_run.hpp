@@ -5,7 +5,7 @@
 // limit); after it, Ctrl-C stops the server.
 
 #include "engine/run_observer.hpp"
-#include "view/live_observer.hpp"
+#include "view/live_view.hpp"
 #include "view/view_server.hpp"
 #include "worlds/scenario.hpp"
 
@@ -28,14 +28,14 @@ class LiveRun {
   LiveRun(const LiveRun&) = delete;
   LiveRun& operator=(const LiveRun&) = delete;
 
-  std::string url() const { return server_->url(); }
+  std::string url() const { return view_->url(); }
   /// Add to RunSettings::observers.
-  engine::RunObserver* observer() { return &observer_; }
+  engine::RunObserver* observer() { return view_->observer(); }
   /// Set by Ctrl-C: use as RunSettings::cancel.
   const std::atomic<bool>* cancel() const { return &interrupted_; }
   /// Waits until a page has opened the live feed, at most timeout_s (s); true when one has.
   bool wait_for_viewer(double timeout_s) {
-    return feed_->wait_for_viewer(std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000.0)));
+    return view_->feed()->wait_for_viewer(std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000.0)));
   }
   /// The run is over: the page loads the folder's data (when the folder holds a readable run).
   void finished();
@@ -46,9 +46,6 @@ class LiveRun {
 
  private:
   std::filesystem::path out_;
-  std::shared_ptr<LiveFeed> feed_;
-  LiveObserver observer_;
-  std::unique_ptr<ViewServer> server_;
   struct Data {
     std::mutex mutex;
     std::string json;
@@ -58,6 +55,7 @@ class LiveRun {
   std::mutex mutex_;
   std::condition_variable signalled_;
   std::thread signals_;
+  std::unique_ptr<LiveView> view_;  // after signals_: stopped before it is joined
 };
 
 }  // namespace hybridnav::view

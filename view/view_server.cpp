@@ -6,7 +6,10 @@
 
 #include <httplib.h>
 
+#include <pthread.h>
+
 #include <csignal>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -16,6 +19,9 @@ namespace hybridnav::view {
 namespace fs = std::filesystem;
 
 namespace {
+
+// How often a live page's stream gets the samples made since its last write.
+constexpr std::chrono::milliseconds kLiveBatchInterval{50};
 
 std::string content_type(const fs::path& file) {
   const std::string ext = file.extension().string();
@@ -36,41 +42,50 @@ void serve_live(const std::shared_ptr<LiveFeed>& live, httplib::Response& res) {
   res.set_header("Cache-Control", "no-cache");
   struct Cursor {
     std::size_t next{0};
+    std::uint64_t generation{0};
     bool scene_sent{false};
     bool ended{false};
   };
   auto cursor = std::make_shared<Cursor>();
-  res.set_chunked_content_provider("text/event-stream", [live, cursor](std::size_t, httplib::DataSink& sink) {
-    if (cursor->ended) return false;
-    // At most 20 writes a second, each with every sample made since the last ("samples": a JSON
-    // array): the run's thread only appends, and the page handles few large events.
-    if (cursor->scene_sent) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    const LiveFeed::Batch b = live->read(cursor->next, std::chrono::milliseconds(100));
-    std::string out;
-    if (!cursor->scene_sent && !b.scene.empty()) {
-      out += "event: scene\ndata: " + b.scene + "\n\n";
-      cursor->scene_sent = true;
-    }
-    if (cursor->scene_sent) {
-      if (!b.samples.empty()) {
-        out += "event: samples\ndata: [";
-        for (std::size_t i = 0; i < b.samples.size(); ++i) {
-          if (i) out += ',';
-          append_live_sample_json(out, b.samples[i]);
+  live->stream_opened();
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [live, cursor](std::size_t, httplib::DataSink& sink) {
+        if (cursor->ended) return false;
+        // At most kLiveBatchInterval apart, each write with every sample made since the last
+        // ("samples": a JSON array): the run's thread only appends, and the page handles few
+        // large events.
+        if (cursor->scene_sent) std::this_thread::sleep_for(kLiveBatchInterval);
+        const LiveFeed::Batch b = live->read(cursor->next, cursor->generation, std::chrono::milliseconds(100));
+        std::string out;
+        if (b.restarted || (!cursor->scene_sent && !b.scene.empty())) {
+          // The first scene, or the run started again (Simulation.reset()): the page starts over.
+          out += "event: scene\ndata: " + b.scene + "\n\n";
+          cursor->scene_sent = true;
+          cursor->generation = b.generation;
+          cursor->next = 0;
         }
-        out += "]\n\n";
-      }
-      cursor->next += b.samples.size();
-      if (b.finished && cursor->next >= live->size()) {
-        out += "event: end\ndata: {}\n\n";
-        cursor->ended = true;
-      }
-    }
-    if (out.empty()) out = ": waiting\n\n";
-    if (!sink.write(out.data(), out.size())) return false;
-    if (cursor->ended) sink.done();
-    return true;
-  });
+        if (cursor->scene_sent) {
+          if (!b.samples.empty()) {
+            out += "event: samples\ndata: [";
+            for (std::size_t i = 0; i < b.samples.size(); ++i) {
+              if (i) out += ',';
+              append_live_sample_json(out, b.samples[i]);
+            }
+            out += "]\n\n";
+          }
+          cursor->next += b.samples.size();
+          if (b.finished) {
+            out += std::string("event: end\ndata: {\"data\":") + (b.data_follows ? "true" : "false") + "}\n\n";
+            cursor->ended = true;
+          }
+        }
+        if (out.empty()) out = ": waiting\n\n";
+        if (!sink.write(out.data(), out.size())) return false;
+        if (cursor->ended) sink.done();
+        return true;
+      },
+      [live](bool) { live->stream_closed(); });
 }
 
 }  // namespace
@@ -135,7 +150,6 @@ ViewServer::ViewServer(ViewContent content, ViewServerOptions options) : impl_(s
   });
   s.Get("/live", [c](const httplib::Request&, httplib::Response& res) {
     if (!c->live) return refuse(res, 404, "not a live run");
-    c->live->viewer_connected();
     serve_live(c->live, res);
   });
   s.Get(R"(/files/(\d{1,6})/(.+))", [c](const httplib::Request& req, httplib::Response& res) {
@@ -172,7 +186,15 @@ ViewServer::ViewServer(ViewContent content, ViewServerOptions options) : impl_(s
     }
     port_ = options.port;
   }
-  impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
+  impl_->thread = std::thread([this] {
+    // The server's threads (this one and cpp-httplib's pool, started from it) take no signal: a
+    // Ctrl-C goes to the program's own threads (Python's main thread, the CLI's signal thread).
+    sigset_t set;
+    sigfillset(&set);
+    for (int sync : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigdelset(&set, sync);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    impl_->server.listen_after_bind();
+  });
   // stop() before the loop runs would not end it: wait until it does.
   for (int i = 0; i < 2000 && !impl_->server.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }

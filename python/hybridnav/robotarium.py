@@ -21,6 +21,9 @@ and messages, and these of hybridnav:
   (by default they are seen by the range sensors only, as in rps).
 - ``seed=``: the run's seed (hybridnav's noise streams and the sensors' noise outside robotarium
   mode; numpy's global generator is never touched).
+- ``show_figure=True`` on a machine without a display (neither ``DISPLAY`` nor ``WAYLAND_DISPLAY``
+  set): the live page of ``hybridnav run --live`` instead of a window (``Simulation(live=True)``;
+  its address is printed, ``r.live_url`` holds it); with a display, rps's matplotlib figure.
 - ``out=``: a run folder written at ``debug()`` (or ``save()``), as ``hybridnav run`` writes it,
   so that ``hybridnav render`` draws it (robotarium mode: through a kinematic Simulation with
   ``kinematic.integrator: robotarium`` stepped alongside).
@@ -180,13 +183,15 @@ class Robotarium:
         self._sim = None
         self._recorder = None
         self._run_dir = None
+        live = show_figure and not _has_display()  # the live page instead of a window
         if self.mode != "robotarium":
-            self._sim = self._make_simulation(start, kwargs.get("scenario", None), self.mode)
+            self._sim = self._make_simulation(start, kwargs.get("scenario", None), self.mode, live=live)
             self._observe(self._sim.reset())
-        elif self._out is not None:
-            # out= in robotarium mode: a kinematic Simulation with kinematic.integrator robotarium (rps's
-            # Euler in C++) takes the same commands alongside, for the run folder; the poses stay numpy's.
-            self._recorder = self._make_simulation(start, None, "kinematic", integrator="robotarium")
+        elif self._out is not None or live:
+            # out= or the live page in robotarium mode: a kinematic Simulation with kinematic.integrator
+            # robotarium (rps's Euler in C++) takes the same commands alongside, for the run folder and
+            # the page; the poses stay numpy's.
+            self._recorder = self._make_simulation(start, None, "kinematic", integrator="robotarium", live=live)
             self._recorder.reset()
         if self.mode == "robotarium" and kwargs.get("scenario", None) is not None:
             warnings.warn("Robotarium: mode=\"robotarium\" steps rps's ideal unicycle; the scenario is not used", stacklevel=2)
@@ -379,6 +384,12 @@ class Robotarium:
         return self._sim
 
     @property
+    def live_url(self):
+        """The live page's address (show_figure=True without a display), else None."""
+        sim = self._sim if self._sim is not None else self._recorder
+        return sim.live_url if sim is not None else None
+
+    @property
     def run_dir(self):
         """The run folder written by save() (None until then)."""
         return self._run_dir
@@ -562,7 +573,7 @@ class Robotarium:
         return ends
 
     # physics and kinematic modes: the Simulation underneath.
-    def _make_simulation(self, start, scenario, mode, integrator="sampled"):
+    def _make_simulation(self, start, scenario, mode, integrator="sampled", live=False):
         """The Simulation of these start poses (3 x N), of the scenario's world when one is given:
         its robots are the script's (P 0.025 m ahead of the axle, the Robotarium's collision
         centre), commanded from Python (controller.type external), the obstacles its segments."""
@@ -607,7 +618,7 @@ class Robotarium:
                 loaded = _hybridnav.load_scenario(text=scenario, name="<scenario>", overrides=overrides)
             else:
                 raise TypeError("scenario must be a path to a scenario file or YAML text")
-        return _hybridnav.Simulation(loaded, mode=mode, seed=self.seed)
+        return _hybridnav.Simulation(loaded, mode=mode, seed=self.seed, live=live)
 
     def _observe(self, obs):
         """The poses and wheel state from a Simulation observation."""
@@ -638,15 +649,21 @@ class Robotarium:
         return np.array(self._log).reshape(-1, 3, self.number_of_robots)
 
 
+def _has_display():
+    """Whether a window can be shown (an X11 or Wayland display)."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 def _metres(value):
     return "n/a" if value is None else f"{value:.3f} m"
 
 
 class _Figure:
     """show_figure=True: rps's figure (its axes are r._axes_handle, its figure r._fig, where scripts
-    draw their goals). With a display the robots are drawn every step; without one (a
-    non-interactive matplotlib backend such as Agg, or matplotlib missing) a warning says so once
-    and nothing is drawn per step: pass out= and draw the run with `hybridnav render`."""
+    draw their goals). With a display the robots are drawn every step. Without one (no DISPLAY or
+    WAYLAND_DISPLAY) the live page shows them instead and the figure is only kept for the script;
+    with a display but a non-interactive matplotlib backend (Agg) or no matplotlib a warning says
+    so once and nothing is drawn per step: pass out= and draw the run with `hybridnav render`."""
 
     def __init__(self, r):
         self._r = r
@@ -656,6 +673,9 @@ class _Figure:
             import matplotlib.pyplot as plt
             import matplotlib.patches as patches
         except ImportError:
+            self._live = False
+            if r.live_url is not None:
+                return  # the live page shows the robots
             warnings.warn("Robotarium: show_figure=True but matplotlib is missing: no figure (use out= and "
                           "`hybridnav render`)", stacklevel=3)
             self._live = False
@@ -676,6 +696,8 @@ class _Figure:
                 ax.plot(seg[:, 0], seg[:, 1], linewidth=4, color="0.5")
         self._live = matplotlib.get_backend().lower() not in ("agg", "pdf", "ps", "svg", "cairo", "template") \
             and not matplotlib.get_backend().startswith("module://")
+        if not self._live and r.live_url is not None:
+            return  # no display: the live page shows the robots (Simulation(live=True))
         if not self._live:
             warnings.warn(f"Robotarium: show_figure=True without a display (matplotlib backend "
                           f"{matplotlib.get_backend()}): the figure is kept for the script but not drawn each step; "

@@ -5,7 +5,7 @@
 hybridnav_add_test(test_view SOURCES test_view.cpp LIBS hybridnav_view hybridnav_engine PkgConfig::HTTPLIB)
 
 find_program(HYBRIDNAV_NODE NAMES node nodejs)
-set(HYBRIDNAV_BROWSER_CASES run overlay campaign live html)
+set(HYBRIDNAV_BROWSER_CASES run overlay campaign live html python)
 foreach(case IN LISTS HYBRIDNAV_BROWSER_CASES)
   if(HYBRIDNAV_NODE)
     add_test(NAME view.browser.${case}
@@ -16,4 +16,9 @@ foreach(case IN LISTS HYBRIDNAV_BROWSER_CASES)
     add_test(NAME view.browser.${case} COMMAND sh -c "echo 'SKIPPED: node is missing (scripts/install-deps.sh)'; exit 77")
   endif()
   set_tests_properties(view.browser.${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS browser)
+  if(case STREQUAL "python" AND HYBRIDNAV_PYTHON_DIR)
+    # The live page of Python's Simulation(live=True) and Robotarium(show_figure=True) (tests/view/live_*.py).
+    set_tests_properties(view.browser.${case} PROPERTIES
+                         ENVIRONMENT "HYBRIDNAV_PYTHONPATH=${HYBRIDNAV_PYTHON_DIR};HYBRIDNAV_PYTHON=${HYBRIDNAV_PYTHON_EXECUTABLE}")
+  endif()
 endforeach()

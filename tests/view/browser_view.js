@@ -2,7 +2,9 @@
 // Usage: node browser_view.js HYBRIDNAV NODE_MODULES OUT_DIR [CASE...]
 // Cases: run (slider at 20 s = trajectory.csv, plot cursors, plot click, robot hover),
 // overlay (three controllers), campaign (cells, sort, open), live (--live, byte-identical results),
-// html (--html file from disk). Exits 77 (skipped) when chromium or playwright-core is absent.
+// html (--html file from disk), python (Simulation(live=True), reset, exit; then
+// Robotarium(show_figure=True) without a display, Ctrl-C). Exits 77 (skipped) when chromium or
+// playwright-core is absent (the python cases also when the Python module is: HYBRIDNAV_PYTHONPATH).
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -63,6 +65,57 @@ function raw(url, method, p) {
     req.end(method === 'GET' ? undefined : 'x');
   });
 }
+// Starts a Python script of this folder (HYBRIDNAV_PYTHON, PYTHONPATH=HYBRIDNAV_PYTHONPATH) that
+// prints a live page's address; resolves with {proc, url, lines (stdout so far), output()} then.
+function python(script, args) {
+  return new Promise((resolve, reject) => {
+    const env = { ...process.env, PYTHONPATH: process.env.HYBRIDNAV_PYTHONPATH, MPLBACKEND: 'Agg' };
+    delete env.DISPLAY; delete env.WAYLAND_DISPLAY;
+    const proc = spawn(process.env.HYBRIDNAV_PYTHON || 'python3', [path.join(__dirname, script), ...args], { cwd: repo, env, stdio: ['pipe', 'pipe', 'pipe'] });
+    let out = '', err = '', done = false;
+    const timer = setTimeout(() => reject(new Error('no address within 60 s: ' + out + err)), 60000);
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/http:\/\/127\.0\.0\.1:\d+\//);
+      if (m && !done) { done = true; clearTimeout(timer); resolve({ proc, url: m[0], stdout: () => out, output: () => out + err }); }
+    });
+    proc.stderr.on('data', (d) => { err += d; });
+    proc.on('exit', (code, sig) => { proc.exitInfo = { code, sig }; if (!done) { clearTimeout(timer); reject(new Error(script + ' exited ' + code + ': ' + out + err)); } });
+  });
+}
+function waitFor(cond, ms, what) {
+  return new Promise((resolve, reject) => {
+    const t0 = Date.now();
+    const poll = () => { const v = cond(); if (v) return resolve(v); if (Date.now() - t0 > ms) return reject(new Error('timed out: ' + what)); setTimeout(poll, 20); };
+    poll();
+  });
+}
+function exited(proc, ms) {
+  return waitFor(() => proc.exitInfo, ms, 'the Python process ends within ' + ms + ' ms');
+}
+// A live page of a Python script: time advances while it steps and ends at its last trajectory row.
+async function followPython(context, errors, name, script, args) {
+  if (!process.env.HYBRIDNAV_PYTHONPATH) skip('the Python module is not built (HYBRIDNAV_PYTHONPATH unset)');
+  const py = await python(script, args);
+  try {
+    const page = await context.newPage();
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(name + ': console: ' + m.text()); });
+    page.on('pageerror', (e) => errors.push(name + ': page error: ' + (e.stack || e.message)));
+    await page.goto(py.url);
+    await page.waitForFunction(() => window.hybridnav && window.hybridnav.ready && window.hybridnav.liveScenes >= 1, null, { timeout: 30000 });
+    py.proc.stdin.write('go\n');
+    const line = await waitFor(() => (py.stdout().match(/stepped (\S+)/) || [])[1], 60000, script + ' steps: ' + py.output());
+    const last = parseFloat(line);
+    await page.waitForFunction((t) => Math.abs(window.hybridnav.range()[1] - t) < 1e-9, last, { timeout: 10000 }).catch(() => {});
+    const end = await page.evaluate(() => ({ t1: window.hybridnav.range()[1], t: window.hybridnav.time(), log: window.hybridnav.liveLog || [], scenes: window.hybridnav.liveScenes }));
+    await page.screenshot({ path: path.join(outDir, name + '_live.png'), fullPage: true });
+    const log = end.log;
+    assert(log.length >= 3 && log[log.length - 1].wall - log[0].wall > 300, name + ': samples arrived over time: ' + JSON.stringify(log.slice(0, 4)));
+    assert(Math.abs(end.t1 - last) < 1e-9 && Math.abs(end.t - last) < 1e-9, name + ': the page ends at the last stepped time ' + last + ': ' + JSON.stringify({ t1: end.t1, t: end.t }));
+    return { py, page, end, last, log };
+  } catch (e) { py.proc.kill('SIGKILL'); throw e; }
+}
+
 function stop(server) { return new Promise((resolve) => { server.proc.removeAllListeners('exit'); server.proc.on('exit', resolve); server.proc.kill('SIGTERM'); }); }
 
 async function openPage(context, url, errors) {
@@ -85,6 +138,21 @@ async function checkPositions(page, dir, t, what) {
     assert(d <= 1e-3, what + ': robot ' + (i + 1) + ' is ' + d + ' m from trajectory.csv at ' + t + ' s');
   }
   return expected.length;
+}
+
+// Robotarium(show_figure=True) without a display: the live page follows its iterations; Ctrl-C ends it.
+async function robotariumLive(context, errors) {
+  const { py, page, last, log } = await followPython(context, errors, 'robotarium', 'live_robotarium.py', []);
+  assert(last > 2.9 && last < 3.0, '90 iterations of 0.033 s: ' + last);
+  // Ctrl-C still works: KeyboardInterrupt ends the script promptly, the server stops at exit.
+  const t0 = Date.now();
+  py.proc.kill('SIGINT');
+  const info = await exited(py.proc, 5000);
+  assert(/KeyboardInterrupt/.test(py.output()), 'Ctrl-C raised KeyboardInterrupt: ' + JSON.stringify(info) + ' ' + py.output());
+  await page.waitForFunction(() => window.hybridnav.liveEnded, null, { timeout: 5000 });
+  await page.waitForTimeout(300);
+  await page.close();
+  return 'Robotarium(show_figure=True): ' + log.length + ' arrivals, ended at ' + last + ' s; Ctrl-C ended it in ' + (Date.now() - t0) + ' ms';
 }
 
 const cases = {
@@ -238,6 +306,23 @@ const cases = {
       return 'live: newest t ' + first.t1.toFixed(1) + ' s, ' + ((second.wall - first.wall) / 1000).toFixed(2) + ' s later ' + second.t1.toFixed(1) + ' s (' + log.length + ' arrivals over ' + ((log[log.length - 1].wall - first.wall) / 1000).toFixed(2) + ' s)' +
         ', ended at ' + end.t1 + ' s; real-time factor ' + summary.real_time_factor.toFixed(0) + '; outputs byte-identical';
     } finally { await stop(server); }
+  },
+
+  async python(context, errors) {
+    const { py, page, end, last, log } = await followPython(context, errors, 'python', 'live_simulation.py', ['scenarios/paper/experiment3.yaml']);
+    // reset() started the page over: two scenes, and the times after the second one grow from 0 to 2 s.
+    assert(end.scenes === 2, 'reset() starts the page over (' + end.scenes + ' scenes)');
+    assert(last > 1.8 && last < 2.0 + 1e-9, 'the last trajectory row is the second run\'s: ' + last);
+    // Interpreter exit (no close()): the server stops at exit, the page keeps the run, no hang.
+    const t0 = Date.now();
+    py.proc.stdin.end();
+    const info = await exited(py.proc, 5000);
+    assert(info.code === 0, 'the script exits 0 (' + JSON.stringify(info) + '): ' + py.output());
+    await page.waitForFunction(() => window.hybridnav.liveEnded, null, { timeout: 5000 });
+    assert(Math.abs(await page.evaluate(() => window.hybridnav.range()[1]) - last) < 1e-9, 'the page keeps the run after the exit');
+    await page.close();
+    const what = 'Simulation(live=True): ' + log.length + ' arrivals over ' + ((log[log.length - 1].wall - log[0].wall) / 1000).toFixed(2) + ' s, ended at ' + last + ' s after a reset, exit in ' + (Date.now() - t0) + ' ms';
+    return what + '; ' + await robotariumLive(context, errors);
   },
 
   async html(context, errors) {

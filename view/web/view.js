@@ -280,6 +280,7 @@
       const draw = (ctx, from, to) => {
         this.runs.forEach((run, ri) => {
           const T = run.traj.t, n = run.traj.n, tr = run.traj;
+          if (!T.length) return;  // a live run before its first sample
           const tt = clampT(run, to), tf0 = from === null ? this.trailStart(run, to) : clampT(run, from);
           const k0 = lastAtOrBefore(T, tf0), k1 = lastAtOrBefore(T, tt);
           for (let i = 0; i < n; i++) {
@@ -646,11 +647,14 @@
     const es = new EventSource('live');
     let run = null, pendingPlots = false;
     es.addEventListener('scene', (e) => {
+      // The first event, and again when the run starts over (a Python Simulation's reset()).
       const m = JSON.parse(e.data);
       run = { label: m.label, scenario: m.scenario, controller: m.controller, dir: m.dir || '', scene: m.scene, events: [], jumps: [],
               traj: { n: m.scene.robots.length, t: [], x: [], y: [], th: [], v: [], w: [], wl: [], wr: [] }, series: { t_s: [], V: [], min_pair_distance_m: [] } };
       run.plots = livePlots(run);
+      state.follow = true;
       showRuns({ runs: [run] });
+      api.liveScenes = (api.liveScenes || 0) + 1;
     });
     es.addEventListener('samples', (e) => {
       if (!run) return;
@@ -668,11 +672,21 @@
       if (!pendingPlots) { pendingPlots = true; setTimeout(() => { pendingPlots = false; refreshLivePlots(run); }, 1000); }
       requestDraw();
     });
-    es.addEventListener('end', async () => {
+    es.addEventListener('end', async (e) => {
       es.close();
       state.liveEnded = true;
       api.liveEnded = true;
       api.liveEndWall = performance.now();
+      let dataFollows = true;
+      try { dataFollows = JSON.parse(e.data).data !== false; } catch (err) { /* an older server: {} */ }
+      if (!dataFollows) {
+        // No run folder (a Python Simulation closed): keep what was sent, plots brought up to date.
+        if (run) { for (const c of state.charts) c.u.setData(plotData(c.model, c.plot, c.plot.y_log).data); }
+        const note = document.querySelector('header .note');
+        if (note) note.textContent = 'the simulation was closed';
+        requestDraw();
+        return;
+      }
       try {
         const data = await fetchJson('data.json');
         const t = state.t, follow = state.follow;
