@@ -36,6 +36,23 @@ function serve(args) {
   });
 }
 function stop(s) { return new Promise((r) => { s.proc.removeAllListeners('exit'); s.proc.on('exit', r); s.proc.kill('SIGTERM'); }); }
+// CPU seconds (user + system) of every chromium process of this profile, and of a process's threads.
+function ticks(stat) { const f = stat.slice(stat.lastIndexOf(')') + 2).split(' '); return (+f[11] + +f[12]) / 100; }
+function cpuOf(profile) {
+  let sum = 0;
+  for (const pid of fs.readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try { if (fs.readFileSync('/proc/' + pid + '/cmdline', 'utf8').includes(profile)) sum += ticks(fs.readFileSync('/proc/' + pid + '/stat', 'utf8')); } catch (e) { /* gone */ }
+  }
+  return sum;
+}
+function threadCpu(pid) {
+  let main = 0, others = 0;
+  for (const tid of fs.readdirSync('/proc/' + pid + '/task')) {
+    const c = ticks(fs.readFileSync('/proc/' + pid + '/task/' + tid + '/stat', 'utf8'));
+    if (+tid === pid) main += c; else others += c;
+  }
+  return { main, others };
+}
 const median = (a) => { const b = a.slice().sort((x, y) => x - y); return b[Math.floor(b.length / 2)]; };
 const pct = (a, p) => { const b = a.slice().sort((x, y) => x - y); return b[Math.min(b.length - 1, Math.floor(p * b.length))]; };
 
@@ -85,23 +102,33 @@ const pct = (a, p) => { const b = a.slice().sort((x, y) => x - y); return b[Math
       }
     }
     if (want('live')) {
+      // The page opens before the run starts (--live-wait: its load is not counted) unless
+      // LIVE_OPEN=during (the page then loads while the run runs, as without --live-wait).
+      const during = process.env.LIVE_OPEN === 'during';
       for (const [name, scenario, extra] of [['N = 3 (experiment3, physics, 400 s)', 'scenarios/paper/experiment3.yaml', []],
                                              ['N = 20 (circle20, kinematic sampled, 300 s)', 'scenarios/scaling/circle20.yaml', []]]) {
-        const plain = [], live = [];
+        const plain = [], live = [], browserCpu = [], serverCpu = [], runCpu = [];
         for (let i = 0; i < REPEAT; i++) {
           const a = path.join(work, 'plain'), b = path.join(work, 'live');
           runOnce(['run', scenario, '--out', a, '--force', '--quiet', '--set', 'snapshots.times_s=[]', ...extra]);
           plain.push(JSON.parse(fs.readFileSync(path.join(a, 'summary.json'))).real_time_factor);
           const page = await context.newPage();
-          const s = await serve(['run', scenario, '--out', b, '--force', '--quiet', '--live', '--set', 'snapshots.times_s=[]', ...extra]);
+          const s = await serve(['run', scenario, '--out', b, '--force', '--quiet', '--live', ...(during ? [] : ['--live-wait', '30']), '--set', 'snapshots.times_s=[]', ...extra]);
           await page.goto(s.url);
+          if (!during) await page.waitForFunction(() => window.hybridnav && window.hybridnav.firstFrameMs !== null && (window.hybridnav.liveScenes >= 1 || window.hybridnav.liveSamples > 0 || window.hybridnav.liveEnded));
+          const c0 = cpuOf(profile), t0 = Date.now();
           await page.waitForFunction(() => window.hybridnav && window.hybridnav.liveEnded, null, { timeout: 300000 });
+          const wall = (Date.now() - t0) / 1000;
+          browserCpu.push((cpuOf(profile) - c0) / wall);
+          const threads = threadCpu(s.proc.pid);
+          runCpu.push(threads.main); serverCpu.push(threads.others);
           live.push(JSON.parse(fs.readFileSync(path.join(b, 'summary.json'))).real_time_factor);
           await page.close();
           await stop(s);
         }
         const p = median(plain), l = median(live);
-        console.log('live ' + name + ': real-time factor ' + p.toFixed(1) + ' plain, ' + l.toFixed(1) + ' with --live and a page following (' + (100 * (p - l) / p).toFixed(1) + ' % cost; runs: plain ' + plain.map((x) => x.toFixed(0)).join(', ') + ' / live ' + live.map((x) => x.toFixed(0)).join(', ') + ')');
+        console.log('live ' + name + (during ? ' (page opened during the run)' : '') + ': real-time factor ' + p.toFixed(1) + ' plain, ' + l.toFixed(1) + ' with --live and a page following (' + (100 * (p - l) / p).toFixed(1) + ' % cost; runs: plain ' + plain.map((x) => x.toFixed(0)).join(', ') + ' / live ' + live.map((x) => x.toFixed(0)).join(', ') + ')' +
+          '; chromium CPU ' + browserCpu.map((x) => (100 * x).toFixed(0) + ' %').join(', ') + ' of a core while following; the server\'s threads ' + serverCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms CPU, the run thread ' + runCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms');
       }
     }
   } finally {

@@ -19,7 +19,6 @@ struct LiveSample {
   double V{0.0};
   std::vector<double> positions;  ///< P (x1, y1, ...)
   std::vector<double> headings;   ///< theta
-  std::vector<double> axles;      ///< axle midpoints (x1, y1, ...), when the run has them
   std::vector<double> v_mps;      ///< commanded unicycle speeds, when the sample has a command
   std::vector<double> omega_radps;
   std::vector<double> k;          ///< hybrid: (gamma1, gamma2, chi_1, ...)

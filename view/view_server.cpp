@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // How often a live page's stream gets the samples made since its last write.
-constexpr std::chrono::milliseconds kLiveBatchInterval{50};
+constexpr std::chrono::milliseconds kLiveBatchInterval{100};
 
 std::string content_type(const fs::path& file) {
   const std::string ext = file.extension().string();
@@ -53,8 +53,8 @@ void serve_live(const std::shared_ptr<LiveFeed>& live, httplib::Response& res) {
       [live, cursor](std::size_t, httplib::DataSink& sink) {
         if (cursor->ended) return false;
         // At most kLiveBatchInterval apart, each write with every sample made since the last
-        // ("samples": a JSON array): the run's thread only appends, and the page handles few
-        // large events.
+        // (one "samples" event of columns, live_observer.hpp): the run's thread only appends,
+        // and the page handles few large events.
         if (cursor->scene_sent) std::this_thread::sleep_for(kLiveBatchInterval);
         const LiveFeed::Batch b = live->read(cursor->next, cursor->generation, std::chrono::milliseconds(100));
         std::string out;
@@ -67,12 +67,9 @@ void serve_live(const std::shared_ptr<LiveFeed>& live, httplib::Response& res) {
         }
         if (cursor->scene_sent) {
           if (!b.samples.empty()) {
-            out += "event: samples\ndata: [";
-            for (std::size_t i = 0; i < b.samples.size(); ++i) {
-              if (i) out += ',';
-              append_live_sample_json(out, b.samples[i]);
-            }
-            out += "]\n\n";
+            out += "event: samples\ndata: ";
+            append_live_batch_json(out, b.samples);
+            out += "\n\n";
           }
           cursor->next += b.samples.size();
           if (b.finished) {

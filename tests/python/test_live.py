@@ -1,5 +1,6 @@
 """Simulation(live=True) and Robotarium(show_figure=True) without a display: the live page's server
 (the browser side is tests/view/browser_view.js, cases python and robotarium)."""
+import base64
 import json
 import os
 import subprocess
@@ -7,6 +8,7 @@ import sys
 import urllib.error
 import urllib.request
 
+import numpy as np
 import pytest
 
 import hybridnav
@@ -33,7 +35,8 @@ def live_times(url, last_t, timeout=5):
                 if "event" in fields:
                     names.append(fields["event"])
                     if fields["event"] == "samples":
-                        times += [s["t"] for s in json.loads(fields["data"])]
+                        batch = json.loads(fields["data"])  # columns as base64 floats (view/live_observer.hpp)
+                        times += np.frombuffer(base64.b64decode(batch["t"]["f64"]), dtype="<f8").tolist()
     return names, times
 
 

@@ -445,7 +445,9 @@
       const x = c.u.valToPos(state.t, 'x');
       c.line.dataset.x = x;
       c.line.style.transform = 'translateX(' + x + 'px)';
-      c.line.style.display = x >= 0 && x <= c.u.over.clientWidth ? 'block' : 'none';
+      // The plot area's width as uPlot laid it out (CSS px): reading clientWidth here would force a
+      // layout on every call after the read-out changed.
+      c.line.style.display = x >= 0 && x <= c.u.bbox.width / (c.u.pxRatio || devicePixelRatio || 1) ? 'block' : 'none';
     }
   }
   api.plotCursorTimes = () => state.charts.map((c) => c.u.posToVal(parseFloat(c.line.dataset.x), 'x'));
@@ -455,7 +457,7 @@
   // Time, play, readout
   let drawPending = false;
   function requestDraw() { if (!drawPending) { drawPending = true; requestAnimationFrame(frame); } }
-  let lastFrame = null, lastWall = null, lastUi = -Infinity;
+  let lastFrame = null, lastWall = null, lastUi = -Infinity, uiPending = false;
   function frame(now) {
     drawPending = false;
     if (state.playing && lastWall !== null) {
@@ -473,8 +475,11 @@
       api.drawTimes.push(drawMs);
     }
     lastFrame = state.playing ? now : null;
-    // The slider, the read-out and the plot cursors follow at 10 Hz while playing, at once otherwise.
-    if (!state.playing || now - lastUi >= 100) { lastUi = now; syncControls(); moveCursors(); }
+    // The slider, the read-out and the plot cursors follow at 10 Hz while playing, 4 Hz while
+    // following a live run (each update lays out and repaints the page), at once otherwise.
+    const following = state.live && !state.liveEnded && state.follow;
+    if ((!state.playing && !following) || now - lastUi >= (following ? 250 : 100)) { lastUi = now; syncControls(); moveCursors(); }
+    else if (following && !uiPending) { uiPending = true; setTimeout(() => { uiPending = false; requestDraw(); }, 260); }
     if (state.plotsPending) { state.plotsPending = false; setTimeout(() => { buildPlots(); api.plotsReadyMs = performance.now(); }, 0); }
     if (state.playing) requestDraw(); else lastWall = null;
   }
@@ -644,8 +649,9 @@
   // Live: the scene first, then one event per output sample, then "end" (the finished run).
   function startLive() {
     state.live = true;
-    const es = new EventSource('live');
-    let run = null, pendingPlots = false;
+    const handlers = {};
+    const es = { addEventListener: (name, f) => { handlers[name] = f; }, closed: false, close() { this.closed = true; } };
+    let run = null, pendingPlots = false, lastPlotMs = 0;
     es.addEventListener('scene', (e) => {
       // The first event, and again when the run starts over (a Python Simulation's reset()).
       const m = JSON.parse(e.data);
@@ -658,18 +664,20 @@
     });
     es.addEventListener('samples', (e) => {
       if (!run) return;
-      const batch = JSON.parse(e.data);
-      if (!batch.length) return;
-      for (const s of batch) appendSample(run, s);
-      const last = batch[batch.length - 1];
+      const batch = decodeArrays(JSON.parse(e.data));
+      if (!batch.n) return;
+      appendBatch(run, batch);
+      const last = batch.t[batch.n - 1];
       const wasAtEnd = state.follow;
-      state.t1 = last.t;
+      state.t1 = last;
       state.t0 = run.traj.t[0];
-      if (wasAtEnd && !state.playing) state.t = last.t;
-      api.liveSamples = (api.liveSamples || 0) + batch.length;
+      if (wasAtEnd && !state.playing) state.t = last;
+      api.liveSamples = (api.liveSamples || 0) + batch.n;
       if (!api.liveLog) api.liveLog = [];
-      api.liveLog.push({ wall: performance.now(), t1: last.t, t: state.t });
-      if (!pendingPlots) { pendingPlots = true; setTimeout(() => { pendingPlots = false; refreshLivePlots(run); }, 1000); }
+      api.liveLog.push({ wall: performance.now(), t1: last, t: state.t });
+      // The plots are redrawn whole (uPlot), which costs in proportion to the samples so far: at
+      // most once a second, and then no more than 5 % of the page's time.
+      if (!pendingPlots) { pendingPlots = true; setTimeout(() => { pendingPlots = false; lastPlotMs = refreshLivePlots(run); }, Math.max(1000, 20 * lastPlotMs)); }
       requestDraw();
     });
     es.addEventListener('end', async (e) => {
@@ -681,7 +689,7 @@
       try { dataFollows = JSON.parse(e.data).data !== false; } catch (err) { /* an older server: {} */ }
       if (!dataFollows) {
         // No run folder (a Python Simulation closed): keep what was sent, plots brought up to date.
-        if (run) { for (const c of state.charts) c.u.setData(plotData(c.model, c.plot, c.plot.y_log).data); }
+        if (run) updateLivePlots(run);
         const note = document.querySelector('header .note');
         if (note) note.textContent = 'the simulation was closed';
         requestDraw();
@@ -694,19 +702,58 @@
         setTime(follow ? state.t1 : t);
       } catch (err) { api.errors.push(String(err)); }
     });
-    es.onerror = () => { if (!state.liveEnded) api.liveError = true; };
+    document.addEventListener('visibilitychange', () => { if (!document.hidden && run && !state.liveEnded) { updateLivePlots(run); requestDraw(); } });
+    readEvents('live', (name, data) => {
+      if (handlers[name]) handlers[name]({ data });
+      return !es.closed;
+    }).catch((err) => { if (!state.liveEnded) { api.liveError = true; api.errors.push(String(err)); } });
   }
-  function appendSample(run, s) {
-    const tr = run.traj;
-    tr.t.push(s.t);
-    for (const key of ['x', 'y', 'th', 'v', 'w', 'wl', 'wr', 'ax', 'ay']) {
-      if (!s[key]) continue;
-      if (!tr[key]) tr[key] = [];
-      for (const v of s[key]) tr[key].push(v);
+  // Server-sent events read with fetch (the page's own parser: Chromium's EventSource took most of
+  // the page's time on a fast run's stream). on(name, data) per event; false from it stops reading.
+  async function readEvents(url, on) {
+    const res = await fetch(url, { cache: 'no-store' });
+    if (!res.ok || !res.body) throw new Error('live: ' + url + ': HTTP ' + res.status);
+    const reader = res.body.getReader(), dec = new TextDecoder();
+    let buf = '';
+    for (;;) {
+      const { value, done } = await reader.read();
+      if (done) return;
+      buf += dec.decode(value, { stream: true });
+      let i;
+      while ((i = buf.indexOf('\n\n')) >= 0) {
+        const block = buf.slice(0, i);
+        buf = buf.slice(i + 2);
+        let name = '', data = '';
+        for (const line of block.split('\n')) {
+          if (line.startsWith('event: ')) name = line.slice(7);
+          else if (line.startsWith('data: ')) data += (data ? '\n' : '') + line.slice(6);
+        }
+        if (name && on(name, data) === false) { reader.cancel().catch(() => {}); return; }
+      }
     }
-    const se = run.series;
-    se.t_s.push(s.t);
-    for (const [k, v] of Object.entries(s.series || {})) { if (!se[k]) se[k] = []; se[k].push(v); }
+  }
+  // A batch of samples (columns of typed arrays, live_observer.hpp) appended to the run: each
+  // column grows in a typed array of doubling capacity, the run's arrays are views of its start.
+  const liveBuffers = new WeakMap();
+  function appendColumn(store, key, chunk) {
+    if (!liveBuffers.has(store)) liveBuffers.set(store, {});
+    const bufs = liveBuffers.get(store);
+    const old = store[key], len = old ? old.length : 0;
+    let buf = bufs[key];
+    if (!buf || buf.length < len + chunk.length) {
+      buf = new chunk.constructor(Math.max(1024, 2 * (len + chunk.length)));
+      if (old) buf.set(old);
+      bufs[key] = buf;
+    }
+    buf.set(chunk, len);
+    store[key] = buf.subarray(0, len + chunk.length);
+  }
+  function appendBatch(run, b) {
+    const tr = run.traj;
+    appendColumn(tr, 't', b.t);
+    for (const key of ['x', 'y', 'th', 'v', 'w', 'ax', 'ay']) if (b[key]) appendColumn(tr, key, b[key]);
+    appendColumn(run.series, 't_s', b.t);
+    for (const [k, v] of Object.entries(b.series)) appendColumn(run.series, k, v);
   }
   function livePlots(run) {
     return { xs: [run.series.t_s], plots: [
@@ -714,11 +761,22 @@
       { id: 'distances', title: 'least pair distance (live)', x_label: 'time t (s)', y_label: 'distance (m)', y_log: false, refs: [], series: [{ name: 'least pair distance', color: '#1f4e9a', x: 0, y: run.series.min_pair_distance_m }] },
     ] };
   }
-  function refreshLivePlots(run) {
-    if (state.liveEnded) return;
+  // The live plots brought up to date (their arrays are replaced as they grow): once a second.
+  function updateLivePlots(run) {
+    const m = run.plots;
+    m.xs[0] = run.series.t_s;
+    m.plots[0].series[0].y = run.series.V;
+    m.plots[1].series[0].y = run.series.min_pair_distance_m;
     if (!state.charts.length && !state.plotsPending) buildPlots();
     for (const c of state.charts) c.u.setData(plotData(c.model, c.plot, c.plot.y_log).data);
     moveCursors();
+  }
+  function refreshLivePlots(run) {
+    if (state.liveEnded) return 0;
+    if (document.hidden) return 0;  // no drawing while hidden (nor arena frames: no animation frames then)
+    const t0 = performance.now();
+    updateLivePlots(run);
+    return performance.now() - t0;
   }
 
   // ---------------------------------------------------------------------------------------------
