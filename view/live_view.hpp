@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 
 namespace hybridnav::view {
@@ -26,21 +27,24 @@ class LiveView {
   LiveView(const LiveView&) = delete;
   LiveView& operator=(const LiveView&) = delete;
 
-  std::string url() const { return server_->url(); }
+  /// "http://127.0.0.1:PORT/" (also after close()).
+  const std::string& url() const { return url_; }
   /// Add to the run's observers (RunSettings::observers, SimulationSession::add_observer).
   engine::RunObserver* observer() { return &observer_; }
   const std::shared_ptr<LiveFeed>& feed() const { return feed_; }
   /// The run starts again at t = 0: the pages drop what they have and start over.
   void restart();
   /// Ends the feed (the pages keep what they were sent; data_follows: they load data.json), waits
-  /// up to grace for the open pages to take the end, then stops the server. Idempotent.
+  /// up to grace for the open pages to take the end, then stops the server. Idempotent, and safe
+  /// from several threads (Simulation.close() and the interpreter's exit).
   void close(bool data_follows, std::chrono::milliseconds grace);
-  bool closed() const { return !server_; }
 
  private:
   std::string scene_;
+  std::string url_;
   std::shared_ptr<LiveFeed> feed_;
   LiveObserver observer_;
+  std::mutex close_mutex_;
   std::unique_ptr<ViewServer> server_;
 };
 

@@ -54,6 +54,7 @@ def test_live_serves_the_page_and_every_sample_then_stops_at_close(capsys):
     assert names[0] == "scene" and "samples" in names
     assert times == pytest.approx(rows, abs=1e-12)  # every output sample, in order
     sim.close()
+    assert sim.live_url == url  # still says where it was
     with pytest.raises((urllib.error.URLError, ConnectionError, OSError)):
         get(url, timeout=2)
 
