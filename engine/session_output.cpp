@@ -21,6 +21,7 @@ std::vector<std::string> write_session_run(const SimulationSession& session, con
     }
     csv.close();
   }
+  write_file_atomically(staging / "timeseries.csv", session.timeseries_csv());
   write_events(staging / "events.csv", session.events());
   RunSummary summary = session.summary();
   if (!scenario_file.empty()) summary.scenario_file = scenario_file;

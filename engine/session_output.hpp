@@ -10,7 +10,7 @@
 
 namespace hybridnav::engine {
 
-/// Writes session's run so far into dir (scenario.yaml, trajectory.csv, events.csv, summary.json)
+/// Writes session's run so far into dir (scenario.yaml, trajectory.csv, timeseries.csv, events.csv, summary.json)
 /// through a StagedRunFolder, as `hybridnav run --out dir` does; scenario_file goes into the
 /// summary. Refuses a non-empty dir unless force. Returns the files of a previous run it replaced.
 /// Throws RunFolderRefused, common::FolderBusy or common::OutputError.

@@ -261,6 +261,9 @@ SimulationSession::SimulationSession(worlds::Scenario scenario, ControllerSetup 
 }
 
 void SimulationSession::reset() {
+  physics_series_.reset();
+  series_log_.reset();
+  timeseries_.clear();
   kin_.reset();
   log_.reset();
   sim_.reset();
@@ -274,11 +277,17 @@ void SimulationSession::reset() {
   if (mode_ == RunMode::Kinematic) {
     csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), kinematic_trajectory_columns(), &trajectory_);
     kin_ = std::make_unique<KinematicSimulation>(scenario_, setup_, *csv_, events_, *metrics_);
+    series_log_ = std::make_unique<TimeSeriesLog>(scenario_, *setup_.controller, mode_, timeseries_);
+    kin_->run().set_time_series(series_log_.get());
   } else {
     csv_ = std::make_unique<CsvWriter>(std::filesystem::path(), physics_trajectory_columns(), &trajectory_);
     sim_ = std::make_unique<PhysicsSimulation>(scenario_, setup_, events_, *metrics_);
     log_ = std::make_unique<PhysicsTrajectoryLog>(*csv_);
     sim_->run().add_observer(log_.get());
+    // timeseries.csv's rows (the estimation's columns included) through the run's own observer.
+    series_log_ = std::make_unique<TimeSeriesLog>(scenario_, *setup_.controller, mode_, timeseries_);
+    physics_series_ = std::make_unique<PhysicsTimeSeriesLog>(*metrics_, *series_log_, sim_->run().estimation());
+    sim_->run().add_observer(physics_series_.get());
   }
   for (RunObserver* o : observers_) stepped_run().add_observer(o);
   sensors_ = std::make_unique<RobotSensors>(scenario_);

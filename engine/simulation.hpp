@@ -192,6 +192,8 @@ class SimulationSession {
   std::vector<RunEvent> events() const;
   /// trajectory.csv's rows so far (the same rows, at the output period and the snapshot ticks).
   const NumericTable& trajectory() const { return trajectory_; }
+  /// timeseries.csv's text so far (header and rows, as `hybridnav run` writes it).
+  const std::string& timeseries_csv() const { return timeseries_; }
   /// V and the least pair distance at every tick so far.
   const RunSeries& series() const { return series_; }
 
@@ -212,6 +214,9 @@ class SimulationSession {
   std::unique_ptr<CsvWriter> csv_;
   std::unique_ptr<PhysicsSimulation> sim_;
   std::unique_ptr<PhysicsTrajectoryLog> log_;
+  std::string timeseries_;
+  std::unique_ptr<TimeSeriesLog> series_log_;
+  std::unique_ptr<PhysicsTimeSeriesLog> physics_series_;
   std::unique_ptr<KinematicSimulation> kin_;
   std::unique_ptr<RobotSensors> sensors_;
   std::chrono::steady_clock::time_point start_;

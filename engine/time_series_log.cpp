@@ -61,6 +61,17 @@ TimeSeriesLog::TimeSeriesLog(const worlds::Scenario& s, const controller::Contro
       clearance_(has_distance_obstacle(s)),
       csv_(path, time_series_columns(s, c, mode), capture) {}
 
+TimeSeriesLog::TimeSeriesLog(const worlds::Scenario& s, const controller::Controller& c, RunMode mode,
+                             std::string& text)
+    : s_(s),
+      controller_(c),
+      mode_(mode),
+      hybrid_(c.type() == controller::ControllerType::Hybrid),
+      pairs_(s.robots.size() >= 2),
+      targets_(has_target_rows(s, c)),
+      clearance_(has_distance_obstacle(s)),
+      csv_(text, time_series_columns(s, c, mode)) {}
+
 void TimeSeriesLog::write_row(const TimeSeriesSample& sample, RunMetrics& metrics, std::span<const double> positions,
                               const WheelTotals* wheels) {
   const ObservationWindow w = metrics.window().observations > 0 ? metrics.window() : metrics.measure(positions);

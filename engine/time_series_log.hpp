@@ -43,6 +43,9 @@ class TimeSeriesLog {
   /// Writes path (none when empty); capture, when given, also receives the rows (text columns as NaN).
   TimeSeriesLog(const worlds::Scenario& scenario, const controller::Controller& controller, RunMode mode,
                 const std::filesystem::path& path, NumericTable* capture = nullptr);
+  /// The same columns, every row appended to text instead (a run stepped from outside, written whole later).
+  TimeSeriesLog(const worlds::Scenario& scenario, const controller::Controller& controller, RunMode mode,
+                std::string& text);
 
   /// Writes one row: the sample, the metrics' window (or, when no observation fell since the previous
   /// row, the minima at `positions`), the wheels since the previous row; then starts a new window.

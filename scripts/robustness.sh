@@ -17,14 +17,21 @@
 # pose filter and the online wheel calibration (estimation.pose_filter: kalman together with
 # estimation.wheel_calibration: online), on Experiments 1-3 and the baselines' scenarios (swap8,
 # ellipse4, formation_disc):
+#   nominal      no noise, exact calibration, without and with (one seed: nothing is drawn); it sets
+#                each scenario's reference tolerance (scripts/robustness_estimation_tables.py)
 #   target       calibration sigma 5 % and pose noise 10 mm at once, all four on/off combinations
 #   calibration  calibration sigma 2, 5, 10 % (no noise), without and with
 #   noise        pose noise 10, 20, 40 mm (exact calibration), without and with
-#   grid         (HYBRIDNAV_GRID=full only) the 3 x 3 product of the two, without and with
-# Output: runs/robustness/estimation/EXPERIMENT/AXIS[-LEVEL]-{without,with}/; which axes from
-# HYBRIDNAV_AXES (default "target calibration noise"), tables from scripts/robustness_tables.py --estimation.
-#   scripts/robustness.sh --estimation [EXPERIMENT...]   (default: experiment2 experiment3
-#                                                         experiment1 swap8 ellipse4 formation_disc)
+#   grid         the 3 x 3 product of the two, without and with
+# 10 seeds a level (HYBRIDNAV_RUNS); the whole grid is about 6,100 runs (some 40 CPU-hours here).
+# Output: runs/robustness/estimation/SCENARIO/AXIS[-LEVEL][-without|-with]/; which axes from
+# HYBRIDNAV_AXES (default all five; HYBRIDNAV_GRID=full is kept as a no-op), tables from
+# scripts/robustness_estimation_tables.py. Sharding, as campaigns do (docs/campaigns.md): with
+# HYBRIDNAV_SHARD=i/n each sweep runs its shard i into FOLDER/shard-i; after every shard ran,
+# HYBRIDNAV_MERGE=n with the same arguments merges FOLDER/shard-0..n-1 into FOLDER. HYBRIDNAV_TAG=T
+# writes FOLDER+T instead (a part of a cell run separately, e.g. one controller; the tables read both).
+#   scripts/robustness.sh --estimation [SCENARIO...]   (default: experiment2 experiment3
+#                                                       experiment1 swap8 ellipse4 formation_disc)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${HYBRIDNAV_BIN:-build/hybridnav}
@@ -35,7 +42,7 @@ declare -A extra=(
 if [ "${1:-}" = --estimation ]; then
   shift
   controllers=${HYBRIDNAV_CONTROLLERS:-hybrid,barrier_certificate,orca}
-  axes=${HYBRIDNAV_AXES:-target calibration noise}
+  axes=${HYBRIDNAV_AXES:-nominal target calibration noise grid}
   declare -A file=(
     [experiment1]=scenarios/paper/experiment1.yaml [experiment2]=scenarios/paper/experiment2.yaml
     [experiment3]=scenarios/paper/experiment3.yaml [swap8]=scenarios/baselines/swap8.yaml
@@ -48,25 +55,38 @@ if [ "${1:-}" = --estimation ]; then
   with="--set estimation.pose_filter=kalman --set estimation.wheel_calibration=online"
   names=("$@")
   [ ${#names[@]} -gt 0 ] || names=(experiment2 experiment3 experiment1 swap8 ellipse4 formation_disc)
-  esweep() {  # NAME OUT ARGS...
-    local n=$1 out=$2
+  esweep() {  # NAME OUT [--runs N] ARGS...
+    local n=$1 out=$2 r=$runs dir
     shift 2
+    if [ "${1:-}" = --runs ]; then r=$2; shift 2; fi
+    dir=runs/robustness/estimation/$n/$out${HYBRIDNAV_TAG:++$HYBRIDNAV_TAG}
+    if [ -n "${HYBRIDNAV_MERGE:-}" ]; then
+      local shards=()
+      for ((i = 0; i < HYBRIDNAV_MERGE; i++)); do shards+=("$dir/shard-$i"); done
+      "$bin" merge "${shards[@]}" --out "$dir"
+      return
+    fi
+    local shard=()
+    if [ -n "${HYBRIDNAV_SHARD:-}" ]; then shard=(--shard "$HYBRIDNAV_SHARD"); dir=$dir/shard-${HYBRIDNAV_SHARD%%/*}; fi
     # shellcheck disable=SC2086
     "$bin" sweep "${file[$n]}" --set 'snapshots.times_s=[]' --set controller.type="$controllers" ${est_extra[$n]} "$@" \
-      --runs "$runs" --seed 2023 --drop-trajectories --no-plots --quiet -j "$jobs" \
-      --out "runs/robustness/estimation/$n/$out"
+      --runs "$r" --seed 2023 --drop-trajectories --no-plots --quiet -j "$jobs" "${shard[@]}" --out "$dir"
   }
+  levels="0.02 0.05 0.1"
   for n in "${names[@]}"; do
     [ -n "${file[$n]:-}" ] || { echo "unknown scenario '$n' (known: ${!file[*]})" >&2; exit 2; }
     for axis in $axes; do
       echo "robustness --estimation: $n $axis"
       case $axis in
+        nominal)
+          esweep "$n" nominal --runs 1 --set estimation.pose_filter=none,kalman \
+            --set estimation.wheel_calibration=none,online ;;
         target)
           esweep "$n" target --set noise.pose_sigma_m=0.01 --set noise.wheel_radius_sigma=0.05 \
             --set noise.axle_length_sigma=0.05 --set estimation.pose_filter=none,kalman \
             --set estimation.wheel_calibration=none,online ;;
         calibration)
-          for s in 0.02 0.05 0.1; do
+          for s in $levels; do
             esweep "$n" "calibration-$s-without" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s
             # shellcheck disable=SC2086
             esweep "$n" "calibration-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s $with
@@ -75,18 +95,17 @@ if [ "${1:-}" = --estimation ]; then
           esweep "$n" noise-without --set noise.pose_sigma_m=0.01,0.02,0.04
           # shellcheck disable=SC2086
           esweep "$n" noise-with --set noise.pose_sigma_m=0.01,0.02,0.04 $with ;;
-        *) echo "unknown axis '$axis' (known: target calibration noise)" >&2; exit 2 ;;
+        grid)
+          for s in $levels; do
+            esweep "$n" "grid-$s-without" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
+              --set noise.pose_sigma_m=0.01,0.02,0.04
+            # shellcheck disable=SC2086
+            esweep "$n" "grid-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
+              --set noise.pose_sigma_m=0.01,0.02,0.04 $with
+          done ;;
+        *) echo "unknown axis '$axis' (known: nominal target calibration noise grid)" >&2; exit 2 ;;
       esac
     done
-    if [ "${HYBRIDNAV_GRID:-}" = full ]; then
-      for s in 0.02 0.05 0.1; do
-        esweep "$n" "grid-$s-without" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
-          --set noise.pose_sigma_m=0.01,0.02,0.04
-        # shellcheck disable=SC2086
-        esweep "$n" "grid-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
-          --set noise.pose_sigma_m=0.01,0.02,0.04 $with
-      done
-    fi
   done
   exit 0
 fi

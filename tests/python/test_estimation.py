@@ -76,3 +76,36 @@ def test_robotarium_facade_corrects_the_wheels(tmp_path):
     dv1, dw1 = facade_tracking_error(tmp_path, "online")
     # 5 % calibration errors: the robots do what the script asked much more closely once corrected.
     assert dv1 < dv0 / 2 and dw1 < dw0 / 2, (dv0, dv1, dw0, dw1)
+
+
+def test_robotarium_facade_logs_the_estimates(tmp_path):
+    """The facade's run folder has timeseries.csv, written through the run's own loop and
+    observers: the filter's innovation and errors and the calibration's estimates, every output period."""
+    facade_tracking_error(tmp_path, "online")
+    with open(tmp_path / "online" / "timeseries.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows and {"filter_innovation_max_m", "filter_error_max_m", "measurement_error_max_m",
+                     "wheel_radius_left_m_2", "axle_length_m_2", "calibration_error_max"} <= set(rows[0])
+    assert len(rows) >= 150  # 19.8 s at the default output period of 0.1 s
+    late = [x for x in rows if float(x["t_s"]) > 5.0]
+    filtered = np.mean([float(x["filter_error_max_m"]) for x in late])
+    raw = np.mean([float(x["measurement_error_max_m"]) for x in late])
+    assert filtered < raw / 2, (filtered, raw)
+    # The calibration's estimates move away from the nominal body towards the drawn 5 % errors.
+    assert float(late[-1]["calibration_error_max"]) < float(rows[0]["calibration_error_max"])
+
+
+def test_python_run_folder_has_the_same_timeseries_as_hybridnav_run(tmp_path):
+    """Simulation.write_run's timeseries.csv (estimation columns included) is the file `hybridnav run`
+    writes for the same scenario, row for row: both come from the run's own observer."""
+    from conftest import EXPERIMENT2, NOISY, cli_run
+    overrides = dict(NOISY, **{"estimation.pose_filter": "kalman", "estimation.wheel_calibration": "online"})
+    cli_dir = cli_run(EXPERIMENT2, tmp_path / "cli", overrides.items())
+    with hybridnav.Simulation(hybridnav.load_scenario(EXPERIMENT2, overrides)) as sim:
+        obs = sim.reset()
+        while not obs["finished"]:
+            obs = sim.step(sim.controller_command(obs))
+        sim.write_run(tmp_path / "python")
+    cli = (cli_dir / "timeseries.csv").read_text()
+    assert "filter_innovation_max_m" in cli.splitlines()[0] and "calibration_error_max" in cli.splitlines()[0]
+    assert (tmp_path / "python" / "timeseries.csv").read_text() == cli
