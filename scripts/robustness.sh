@@ -23,9 +23,11 @@
 #   calibration  calibration sigma 2, 5, 10 % (no noise), without and with
 #   noise        pose noise 10, 20, 40 mm (exact calibration), without and with
 #   grid         the 3 x 3 product of the two, without and with
-# 10 seeds a level (HYBRIDNAV_RUNS); the whole grid is about 6,100 runs (some 40 CPU-hours here).
+#   long         the target cell (all four combinations), run twice as long so that the undisturbed run
+#                meets the 5 mm verdict with margin (Experiment 3: 800 s; converged from 630 s; others: skipped)
+# 10 seeds a level (HYBRIDNAV_RUNS); the whole grid is 6,312 runs (see docs/robustness.md for its cost).
 # Output: runs/robustness/estimation/SCENARIO/AXIS[-LEVEL][-without|-with]/; which axes from
-# HYBRIDNAV_AXES (default all five; HYBRIDNAV_GRID=full is kept as a no-op), tables from
+# HYBRIDNAV_AXES (default all six; HYBRIDNAV_GRID=full is kept as a no-op), tables from
 # scripts/robustness_estimation_tables.py. Sharding, as campaigns do (docs/campaigns.md): with
 # HYBRIDNAV_SHARD=i/n each sweep runs its shard i into FOLDER/shard-i; after every shard ran,
 # HYBRIDNAV_MERGE=n with the same arguments merges FOLDER/shard-0..n-1 into FOLDER. HYBRIDNAV_TAG=T
@@ -42,7 +44,7 @@ declare -A extra=(
 if [ "${1:-}" = --estimation ]; then
   shift
   controllers=${HYBRIDNAV_CONTROLLERS:-hybrid,barrier_certificate,orca}
-  axes=${HYBRIDNAV_AXES:-nominal target calibration noise grid}
+  axes=${HYBRIDNAV_AXES:-nominal target calibration noise grid long}
   declare -A file=(
     [experiment1]=scenarios/paper/experiment1.yaml [experiment2]=scenarios/paper/experiment2.yaml
     [experiment3]=scenarios/paper/experiment3.yaml [swap8]=scenarios/baselines/swap8.yaml
@@ -53,6 +55,7 @@ if [ "${1:-}" = --estimation ]; then
     [experiment2]="--set controller.barrier_certificate.safety_radius_m=0.3 --set controller.chi_mode=unit_speed"
     [experiment3]="--set controller.barrier_certificate.safety_radius_m=0.3" [swap8]="" [ellipse4]="" [formation_disc]="")
   with="--set estimation.pose_filter=kalman --set estimation.wheel_calibration=online"
+  declare -A long=([experiment3]="--set timing.duration_s=800")
   names=("$@")
   [ ${#names[@]} -gt 0 ] || names=(experiment2 experiment3 experiment1 swap8 ellipse4 formation_disc)
   esweep() {  # NAME OUT [--runs N] ARGS...
@@ -103,7 +106,13 @@ if [ "${1:-}" = --estimation ]; then
             esweep "$n" "grid-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
               --set noise.pose_sigma_m=0.01,0.02,0.04 $with
           done ;;
-        *) echo "unknown axis '$axis' (known: nominal target calibration noise grid)" >&2; exit 2 ;;
+        long)
+          [ -z "${long[$n]:-}" ] && continue
+          # shellcheck disable=SC2086
+          esweep "$n" long ${long[$n]} --set noise.pose_sigma_m=0.01 --set noise.wheel_radius_sigma=0.05 \
+            --set noise.axle_length_sigma=0.05 --set estimation.pose_filter=none,kalman \
+            --set estimation.wheel_calibration=none,online ;;
+        *) echo "unknown axis '$axis' (known: nominal target calibration noise grid long)" >&2; exit 2 ;;
       esac
     done
   done

@@ -54,10 +54,14 @@ def controller(r):
 
 
 def timeseries(r):
-    p = Path(r["_folder"]) / "runs" / f"{int(r['run']):06d}" / "timeseries.csv"
+    folder, run = Path(r["_folder"]), f"{int(r['run']):06d}"
+    # A merged sharded cell keeps its runs in its shard folders (HYBRIDNAV_SHARD, HYBRIDNAV_MERGE).
+    found = [p for p in [folder / "runs" / run / "timeseries.csv", *folder.glob(f"shard-*/runs/{run}/timeseries.csv")]
+             if p.exists()]
     if "_series" not in r:
         rows = []
-        if p.exists():
+        if found:
+            p = found[0]
             with open(p, newline="") as f:
                 rows = list(csv.DictReader(f))
         r["_series"] = rows
@@ -133,6 +137,39 @@ def combo_rows(rows, c, pf, wc):
             r.get("estimation.wheel_calibration", "none") == wc]
 
 
+def target_table(target, tol, intro):
+    out = []
+    if not target:
+        return out
+    out += [f"{intro} (success at the reference tolerance and at 5 mm; runs "
+            "with a barrier crossing; least pair distance, min (median); the largest target distance over the last "
+            "5 %, median; the filter's error and the raw measurement's, mean over the run of the largest robot's; "
+            "the calibration's largest relative error at the end, median):", "",
+            "| controller | pose filter | calibration | success | at 5 mm | crossed | min pair (median) | target distance | "
+            "filter error | measurement error | calibration error |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for c in CONTROLLERS:
+        for pf, wc in COMBOS:
+            rows = combo_rows(target, c, pf, wc)
+            if not rows:
+                continue
+            st = stats(rows, tol)
+            fe, me, ce = [], [], []
+            for r in rows:
+                f, m, k = column(r, "filter_error_max_m"), column(r, "measurement_error_max_m"), column(r, "calibration_error_max")
+                if f:
+                    fe.append(statistics.mean(f))
+                    me.append(statistics.mean(m))
+                if k:
+                    ce.append(k[-1])
+            avg = lambda xs: mm(statistics.mean(xs)) if xs else "-"
+            dm = "-" if st["dist_min"] is None else f"{st['dist_min']:.3f} ({st['dist_med']:.3f}) m"
+            out.append(f"| {c} | {pf} | {wc} | {st['succ']}/{st['n']} | {st['succ5']}/{st['n']} | {st['crossed']} | "
+                       f"{dm} | {mm(st['held'])} | {avg(fe)} | {avg(me)} | "
+                       f"{(f'{statistics.median(ce) * 100:.2f} %') if ce else '-'} |")
+    out.append("")
+    return out
+
+
 def scenario_tables(scenario: Path):
     tol, nominal_d = reference_tolerance(scenario)
     out = [f"#### {scenario.name}", ""]
@@ -154,34 +191,9 @@ def scenario_tables(scenario: Path):
             if any(x != "-" for x in cells):
                 out.append(f"| {c} | " + " | ".join(cells) + " |")
         out.append("")
-    target = read(scenario, "target")
-    if target:
-        out += ["Calibration sigma 5 % and pose noise 10 mm at once (success at the reference tolerance and at 5 mm; runs "
-                "with a barrier crossing; least pair distance, min (median); the largest target distance over the last "
-                "5 %, median; the filter's error and the raw measurement's, mean over the run of the largest robot's; "
-                "the calibration's largest relative error at the end, median):", "",
-                "| controller | pose filter | calibration | success | at 5 mm | crossed | min pair (median) | target distance | "
-                "filter error | measurement error | calibration error |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-        for c in CONTROLLERS:
-            for pf, wc in COMBOS:
-                rows = combo_rows(target, c, pf, wc)
-                if not rows:
-                    continue
-                st = stats(rows, tol)
-                fe, me, ce = [], [], []
-                for r in rows:
-                    f, m, k = column(r, "filter_error_max_m"), column(r, "measurement_error_max_m"), column(r, "calibration_error_max")
-                    if f:
-                        fe.append(statistics.mean(f))
-                        me.append(statistics.mean(m))
-                    if k:
-                        ce.append(k[-1])
-                avg = lambda xs: mm(statistics.mean(xs)) if xs else "-"
-                dm = "-" if st["dist_min"] is None else f"{st['dist_min']:.3f} ({st['dist_med']:.3f}) m"
-                out.append(f"| {c} | {pf} | {wc} | {st['succ']}/{st['n']} | {st['succ5']}/{st['n']} | {st['crossed']} | "
-                           f"{dm} | {mm(st['held'])} | {avg(fe)} | {avg(me)} | "
-                           f"{(f'{statistics.median(ce) * 100:.2f} %') if ce else '-'} |")
-        out.append("")
+    for sub, intro in (("target", "Calibration sigma 5 % and pose noise 10 mm at once"),
+                       ("long", "The same cell run long enough for the undisturbed run to meet 5 mm (the `long` axis)")):
+        out += target_table(read(scenario, sub), tol, intro)
     header = "| factor | level | " + " | ".join(f"{c} without | {c} with" for c in CONTROLLERS) + " |"
     lines, first, seen = [], {}, set()
     for axis, value, sub, key, label in LEVELS:
