@@ -15,7 +15,7 @@ Success is judged twice, both by the verdict in metres (docs/outputs.md):
   the run, the hold time of the verdict), with the same no-crossing and no-contact conditions.
   The layers can at best give the disturbed run back its undisturbed behaviour; where that
   behaviour itself misses 5 mm (Experiments 2 and 3), this is the tolerance that asks for it.
-A level "breaks" a controller when fewer than 8 of its runs succeed at the reference tolerance,
+A level "breaks" a controller when under 80 % of its runs (8 of 10) succeed at the reference tolerance,
 a barrier is crossed or a body touches. A folder AXIS+TAG (a part of a cell run separately,
 HYBRIDNAV_TAG) is read with AXIS.
 """
@@ -40,12 +40,17 @@ def folders(scenario: Path, sub: str):
 
 
 def read(scenario: Path, sub: str):
-    rows = []
-    for folder in folders(scenario, sub):
+    """The rows of cell `sub`: of its folder and its tagged folders (sub+TAG). Each controller's rows
+    come from one folder only, the untagged one when it has that controller (a later full run)."""
+    rows, taken = [], set()
+    for folder in sorted(folders(scenario, sub), key=lambda p: p.name != sub):
         p = folder / "campaign.csv"
-        if p.exists():
-            with open(p, newline="") as f:
-                rows += [dict(r, _folder=str(folder)) for r in csv.DictReader(f)]
+        if not p.exists():
+            continue
+        with open(p, newline="") as f:
+            here = [dict(r, _folder=str(folder)) for r in csv.DictReader(f)]
+        rows += [r for r in here if controller(r) not in taken]
+        taken |= {controller(r) for r in here}
     return rows
 
 
@@ -173,8 +178,13 @@ def target_table(target, tol, intro):
 def scenario_tables(scenario: Path):
     tol, nominal_d = reference_tolerance(scenario)
     out = [f"#### {scenario.name}", ""]
-    out.append(f"Reference tolerance {tol * 1000:g} mm (the undisturbed hybrid run holds "
-               f"{mm(nominal_d) if nominal_d is not None else 'no nominal run: 5 mm assumed'} over its last 5 %). "
+    if nominal_d is None:
+        held = "no nominal run: 5 mm assumed"
+    elif nominal_d > TOLERANCES[-1]:
+        held = f"the undisturbed hybrid run holds only {mm(nominal_d)} over its last 5 %, beyond every tolerance"
+    else:
+        held = f"the undisturbed hybrid run holds {mm(nominal_d)} over its last 5 %"
+    out.append(f"Reference tolerance {tol * 1000:g} mm ({held}). "
                "Success is given as `at the reference tolerance/runs (at 5 mm)`.")
     out.append("")
     nominal = read(scenario, "nominal")
@@ -224,7 +234,7 @@ def scenario_tables(scenario: Path):
     if lines:
         out += ["One factor at a time, without and with both layers:", "", header,
                 "|---|---|" + "---|" * (2 * len(CONTROLLERS)), *lines, ""]
-        out += ["First breaking level (fewer than 8 of 10 succeed at the reference tolerance, a crossing or a contact; "
+        out += ["First breaking level (under 80 % of the runs succeed at the reference tolerance, a crossing or a contact; "
                 "'not broken': not at the highest level run; 'not run': no data):", "",
                 "| factor | " + " | ".join(f"{c} without | {c} with" for c in CONTROLLERS) + " |",
                 "|---|" + "---|" * (2 * len(CONTROLLERS))]
