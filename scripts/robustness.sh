@@ -25,7 +25,7 @@
 #   grid         the 3 x 3 product of the two, without and with
 #   long         the target cell (all four combinations), run twice as long so that the undisturbed run
 #                meets the 5 mm verdict with margin (Experiment 3: 800 s; converged from 630 s; others: skipped)
-# 10 seeds a level (HYBRIDNAV_RUNS); the whole grid is 6,312 runs (see docs/robustness.md for its cost).
+# 10 seeds a level (HYBRIDNAV_RUNS); the whole grid is 6,312 runs, about 10 job-hours on a loaded core here.
 # Output: runs/robustness/estimation/SCENARIO/AXIS[-LEVEL][-without|-with]/; which axes from
 # HYBRIDNAV_AXES (default all six; HYBRIDNAV_GRID=full is kept as a no-op), tables from
 # scripts/robustness_estimation_tables.py. Sharding, as campaigns do (docs/campaigns.md): with
