@@ -90,9 +90,9 @@ if [ "${1:-}" = --estimation ]; then
             --set estimation.wheel_calibration=none,online ;;
         calibration)
           for s in $levels; do
-            esweep "$n" "calibration-$s-without" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s
+            esweep "$n" "calibration-$s-without" --set noise.wheel_radius_sigma="$s" --set noise.axle_length_sigma="$s"
             # shellcheck disable=SC2086
-            esweep "$n" "calibration-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s $with
+            esweep "$n" "calibration-$s-with" --set noise.wheel_radius_sigma="$s" --set noise.axle_length_sigma="$s" $with
           done ;;
         noise)
           esweep "$n" noise-without --set noise.pose_sigma_m=0.01,0.02,0.04
@@ -100,10 +100,10 @@ if [ "${1:-}" = --estimation ]; then
           esweep "$n" noise-with --set noise.pose_sigma_m=0.01,0.02,0.04 $with ;;
         grid)
           for s in $levels; do
-            esweep "$n" "grid-$s-without" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
+            esweep "$n" "grid-$s-without" --set noise.wheel_radius_sigma="$s" --set noise.axle_length_sigma="$s" \
               --set noise.pose_sigma_m=0.01,0.02,0.04
             # shellcheck disable=SC2086
-            esweep "$n" "grid-$s-with" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s \
+            esweep "$n" "grid-$s-with" --set noise.wheel_radius_sigma="$s" --set noise.axle_length_sigma="$s" \
               --set noise.pose_sigma_m=0.01,0.02,0.04 $with
           done ;;
         long)
@@ -134,7 +134,7 @@ for n in "${names[@]}"; do
   sweep "$n" stiffness --set ground.slip_stiffness_N_per_mps=1,0.3,0.1
   sweep "$n" friction --set ground.wheel_friction=0.3,0.1,0.03
   for s in 0.02 0.05 0.1; do
-    sweep "$n" "calibration-$s" --set noise.wheel_radius_sigma=$s --set noise.axle_length_sigma=$s
+    sweep "$n" "calibration-$s" --set noise.wheel_radius_sigma="$s" --set noise.axle_length_sigma="$s"
   done
   sweep "$n" push --set noise.push_rate_per_s=0.05 --set noise.push_impulse_Ns=0.01,0.03
 done
