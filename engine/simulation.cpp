@@ -59,15 +59,6 @@ void check_velocities(std::span<const double> u, std::size_t n) {
   check_finite(u, "the velocity", 2);
 }
 
-// Wheel speeds (rad/s) of each robot's (v, w), with its own wheel radius and axle.
-void to_wheel_speeds(const worlds::Scenario& s, std::span<const controller::UnicycleCommand> commands,
-                     std::span<controller::WheelSpeeds> wheels) {
-  for (std::size_t i = 0; i < wheels.size(); ++i) {
-    const auto& body = s.robots[i].body;
-    wheels[i] = controller::wheel_speeds(commands[i], body.wheel_radius_m, body.axle_length_m);
-  }
-}
-
 // Whether two arrays hold the same doubles (bit for bit, as the controller would see them).
 bool same_values(std::span<const double> a, std::span<const double> b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
@@ -90,47 +81,31 @@ PhysicsRunStepper::PhysicsRunStepper(const worlds::Scenario& s, const Controller
     : s_(s),
       n_(s.robots.size()),
       run_(s, setup, events, metrics),
-      pending_state_(setup.controller->initial_state()),
-      pending_cmd_(setup.controller->make_command()),
-      pending_wheels_(n_) {}
+      pending_(s, *setup.controller) {}
 
 void PhysicsRunStepper::sense() {
   if (run_.finished()) return;
   run_.sense_tick();
 }
 
-std::span<const controller::WheelSpeeds> PhysicsRunStepper::decide_at(std::span<const double> positions,
-                                                                    std::span<const double> headings) {
-  if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
-  // Decided on copies: a throw leaves the pending decision as it was.
-  controller::ControllerState next = run_.controller_state();  // as in place: fields a controller leaves alone stay
-  controller::ControllerCommand cmd = pending_cmd_;
-  run_.decide(positions, headings, next, cmd);
-  std::swap(pending_state_, next);
-  std::swap(pending_cmd_, cmd);
-  to_wheel_speeds(s_, pending_cmd_.unicycle, pending_wheels_);
-  pending_ = true;
-  return pending_wheels_;
-}
-
 std::span<const controller::WheelSpeeds> PhysicsRunStepper::controller_wheel_speeds() {
   sense();
-  return decide_at(run_.measured_positions(), run_.measured_headings());
+  return pending_.decide(run_, run_.measured_positions(), run_.measured_headings(), pending_.command());
 }
 
 std::span<const controller::WheelSpeeds> PhysicsRunStepper::controller_wheel_speeds(std::span<const double> positions,
                                                                                     std::span<const double> headings) {
   check_observation(positions, headings, n_);
   sense();
-  return decide_at(positions, headings);
+  return pending_.decide(run_, positions, headings, pending_.command());
 }
 
 void PhysicsRunStepper::step(std::span<const controller::WheelSpeeds> wheels) {
   check_wheels(wheels, n_);
   sense();
-  if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + format_number(run_.time_s()) + " s");
-  if (pending_) run_.adopt_decision(pending_state_, pending_cmd_);
-  pending_ = false;
+  if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + common::run_file_number(run_.time_s()) + " s");
+  pending_.adopt(run_);
+  pending_.clear();
   run_.advance(wheels);
   run_.sense_tick();
 }
@@ -145,7 +120,7 @@ std::vector<controller::WheelSpeeds> PhysicsRunStepper::unicycle_wheel_speeds(
     std::span<const controller::UnicycleCommand> commands) const {
   check_unicycle(commands, n_);
   std::vector<controller::WheelSpeeds> w(n_);
-  to_wheel_speeds(s_, commands, w);
+  unicycle_to_wheel_speeds(s_, commands, w);
   return w;
 }
 
@@ -165,62 +140,44 @@ KinematicRunStepper::KinematicRunStepper(const worlds::Scenario& s, const Contro
     : s_(s),
       n_(s.robots.size()),
       run_(s, setup, trajectory, events, metrics),
-      pending_state_(setup.controller->initial_state()),
-      pending_cmd_(setup.controller->make_command()),
-      pending_wheels_(n_) {}
+      pending_(s, *setup.controller) {}
 
 void KinematicRunStepper::sense() {
   if (run_.finished()) return;
   run_.sense_tick();
 }
 
-std::span<const controller::WheelSpeeds> KinematicRunStepper::decide_at(std::span<const double> positions,
-                                                                      std::span<const double> headings) {
-  if (run_.finished()) throw std::logic_error("the simulation has ended: no command after the final tick");
-  // As in place: fields a controller leaves alone keep the run's values. Decided on copies: a
-  // throw leaves the pending decision as it was.
-  controller::ControllerState next = run_.controller_state();
-  controller::ControllerCommand cmd = run_.command();
-  run_.decide(positions, headings, next, cmd);
-  std::swap(pending_state_, next);
-  std::swap(pending_cmd_, cmd);
-  to_wheel_speeds(s_, pending_cmd_.unicycle, pending_wheels_);
-  pending_ = true;
-  return pending_wheels_;
-}
-
 std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_speeds() {
   sense();
-  return decide_at(run_.observed_positions(), run_.observed_headings());
+  return pending_.decide(run_, run_.observed_positions(), run_.observed_headings(), run_.command());
 }
 
 std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_speeds(std::span<const double> positions,
                                                                                       std::span<const double> headings) {
   check_observation(positions, headings, n_);
   sense();
-  return decide_at(positions, headings);
+  return pending_.decide(run_, positions, headings, run_.command());
 }
 
-void KinematicRunStepper::begin_step() {
+bool KinematicRunStepper::begin_step() {
   sense();
-  if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + format_number(run_.time_s()) + " s");
-  if (pending_) run_.adopt_decision(pending_state_, pending_cmd_);
+  if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + common::run_file_number(run_.time_s()) + " s");
+  return pending_.adopt(run_);
 }
 
 void KinematicRunStepper::step(std::span<const controller::WheelSpeeds> wheels) {
   check_wheels(wheels, n_);
-  const bool decided = pending_;
-  begin_step();
+  const bool decided = begin_step();
+  const auto decided_wheels = pending_.wheels();  // adopting swaps the command, not these wheels
   for (std::size_t i = 0; i < n_; ++i) {
-    // The adopted decision's wheels are pending_wheels_ still (adopting swaps the command only).
-    if (decided && wheels[i].left_radps == pending_wheels_[i].left_radps &&
-        wheels[i].right_radps == pending_wheels_[i].right_radps) {
+    if (decided && wheels[i].left_radps == decided_wheels[i].left_radps &&
+        wheels[i].right_radps == decided_wheels[i].right_radps) {
       continue;
     }
     const auto& body = s_.robots[i].body;
     run_.set_unicycle_command(i, controller::from_wheel_speeds(wheels[i], body.wheel_radius_m, body.axle_length_m));
   }
-  pending_ = false;
+  pending_.clear();
   run_.advance();
   run_.sense_tick();
 }
@@ -229,7 +186,7 @@ void KinematicRunStepper::step_unicycle(std::span<const controller::UnicycleComm
   check_unicycle(commands, n_);
   begin_step();
   for (std::size_t i = 0; i < n_; ++i) run_.set_unicycle_command(i, commands[i]);
-  pending_ = false;
+  pending_.clear();
   run_.advance();
   run_.sense_tick();
 }
@@ -238,7 +195,7 @@ void KinematicRunStepper::step_single_integrator(std::span<const double> u) {
   check_velocities(u, n_);
   begin_step();
   for (std::size_t i = 0; i < n_; ++i) run_.set_velocity_command(i, u[2 * i], u[2 * i + 1]);
-  pending_ = false;
+  pending_.clear();
   run_.advance();
   run_.sense_tick();
 }

@@ -12,6 +12,7 @@
 #include "controller/unicycle.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/kinematic_loop.hpp"
+#include "engine/pending_decision.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/robot_sensors.hpp"
 #include "engine/run_metrics.hpp"
@@ -68,16 +69,10 @@ class PhysicsRunStepper {
   std::vector<controller::WheelSpeeds> single_integrator_wheel_speeds(std::span<const double> velocities);
 
  private:
-  // The built-in controller at these poses: its decision pending, its wheel speeds returned.
-  std::span<const controller::WheelSpeeds> decide_at(std::span<const double> positions, std::span<const double> headings);
-
   const worlds::Scenario& s_;
   std::size_t n_{0};
   PhysicsRun run_;
-  controller::ControllerState pending_state_;
-  controller::ControllerCommand pending_cmd_;
-  std::vector<controller::WheelSpeeds> pending_wheels_;
-  bool pending_{false};  // controller_wheel_speeds ran in this tick
+  PendingDecision pending_;  // controller_wheel_speeds' decision in this tick
 };
 
 /// One sampled kinematic run, stepped from outside: the same calls as PhysicsRunStepper. Wheel
@@ -112,16 +107,12 @@ class KinematicRunStepper {
   void step_controller();
 
  private:
-  void begin_step();  // checks the run is not finished, adopts a pending decision
-  std::span<const controller::WheelSpeeds> decide_at(std::span<const double> positions, std::span<const double> headings);
+  bool begin_step();  // checks the run is not finished, adopts a pending decision (whether there was one)
 
   const worlds::Scenario& s_;
   std::size_t n_{0};
   SampledKinematicRun run_;
-  controller::ControllerState pending_state_;
-  controller::ControllerCommand pending_cmd_;
-  std::vector<controller::WheelSpeeds> pending_wheels_;
-  bool pending_{false};
+  PendingDecision pending_;
 };
 
 /// A physics simulation that owns everything a run needs (the scenario, its controller, events,
