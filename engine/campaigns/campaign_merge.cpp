@@ -102,6 +102,14 @@ std::optional<double> finite_value(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? v : std::nullopt;
 }
 
+// The patrol rate of a run: |laps per minute| of each P, averaged over the robots (none: no laps).
+std::optional<double> patrol_rate_lpm(const RunSummary& j) {
+  if (j.laps_per_minute.empty()) return std::nullopt;
+  double sum = 0.0;
+  for (double l : j.laps_per_minute) sum += std::abs(l);
+  return sum / static_cast<double>(j.laps_per_minute.size());
+}
+
 std::string num4(double v) { return common::significant_text(v, 4); }
 std::string percent1(double fraction) { return common::fixed_text(100.0 * fraction, 1); }
 
@@ -317,7 +325,7 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
   const auto& plan = data.plan;
   std::vector<CellStatistics> out(plan.cell_count);
   std::vector<std::vector<double>> dist(plan.cell_count), ttc(plan.cell_count), sat(plan.cell_count),
-      speed(plan.cell_count), target(plan.cell_count);
+      speed(plan.cell_count), target(plan.cell_count), final_v(plan.cell_count), laps(plan.cell_count);
   std::vector<std::map<std::string, std::size_t>> reasons(plan.cell_count);
   for (std::size_t c = 0; c < plan.cell_count; ++c) {
     out[c].cell = c;
@@ -347,6 +355,8 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
       if (j.physics) sat[rec.run.cell].push_back(j.physics->saturation_fraction);
       if (const auto v = finite_value(j.mean_speed_mps)) speed[rec.run.cell].push_back(*v);
       if (const auto d = finite_value(j.final_target_distance_m)) target[rec.run.cell].push_back(*d);
+      if (const auto v = finite_value(j.final_V)) final_v[rec.run.cell].push_back(*v);
+      if (const auto l = patrol_rate_lpm(j)) laps[rec.run.cell].push_back(*l);
     }
   }
   constexpr double z = 1.959963984540054;
@@ -367,6 +377,8 @@ std::vector<CellStatistics> cell_statistics(const CampaignData& data) {
     s.final_target_distance_m = quantiles(target[c]);
     s.saturation_fraction = quantiles(sat[c]);
     s.mean_speed_mps = quantiles(speed[c]);
+    s.final_V = quantiles(final_v[c]);
+    s.patrol_rate_lpm = quantiles(laps[c]);
     for (const auto& [reason, count] : reasons[c]) s.failure_reasons.emplace_back(reason, count);
     std::stable_sort(s.failure_reasons.begin(), s.failure_reasons.end(),
                      [](const auto& a, const auto& b) { return a.second > b.second; });
@@ -448,7 +460,8 @@ std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics
                         "converged", "runs_with_collisions", "collisions", "runs_with_contacts"}) {
     columns.emplace_back(c);
   }
-  for (const char* m : {"min_pair_distance_m", "time_to_converge_s", "final_target_distance_m"}) {
+  for (const char* m : {"min_pair_distance_m", "time_to_converge_s", "final_target_distance_m", "saturation_fraction",
+                        "mean_speed_mps", "final_V", "patrol_rate_lpm"}) {
     for (const char* q : {"n", "min", "p10", "median", "p90", "max"}) columns.push_back(std::string(m) + "_" + q);
   }
   std::string out;
@@ -471,6 +484,10 @@ std::string cells_csv(const CampaignData& data, const std::vector<CellStatistics
     add_quantiles(s.min_pair_distance_m);
     add_quantiles(s.time_to_converge_s);
     add_quantiles(s.final_target_distance_m);
+    add_quantiles(s.saturation_fraction);
+    add_quantiles(s.mean_speed_mps);
+    add_quantiles(s.final_V);
+    add_quantiles(s.patrol_rate_lpm);
     csv.end_row();
   }
   return out;
@@ -793,11 +810,7 @@ std::optional<ControllerComparison> controller_comparison(const CampaignData& da
     if (const auto t = finite_value(j.time_to_converge_s)) x.ttc.push_back(*t);
     if (j.physics) x.sat.push_back(j.physics->saturation_fraction);
     if (const auto v = finite_value(j.mean_speed_mps)) x.speed.push_back(*v);
-    if (!j.laps_per_minute.empty()) {
-      double sum = 0.0;
-      for (double l : j.laps_per_minute) sum += std::abs(l);
-      x.laps.push_back(sum / static_cast<double>(j.laps_per_minute.size()));
-    }
+    if (const auto l = patrol_rate_lpm(j)) x.laps.push_back(*l);
   }
   for (std::size_t r = 0; r < cmp.rows.size(); ++r) {
     for (std::size_t k = 0; k < cmp.controllers.size(); ++k) {

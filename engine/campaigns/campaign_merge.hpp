@@ -63,6 +63,8 @@ struct CellStatistics {
   std::size_t v_verdict_runs{0};             ///< summaries from before the verdict in metres (converged meant V < tol)
   Quantiles saturation_fraction;             ///< physics: over the completed runs
   Quantiles mean_speed_mps;                  ///< over the completed runs
+  Quantiles final_V;                         ///< over the completed runs
+  Quantiles patrol_rate_lpm;                 ///< over the completed runs: |laps per minute|, mean over the robots
   std::vector<std::pair<std::string, std::size_t>> failure_reasons;  ///< error text, count (most frequent first)
 };
 
