@@ -50,7 +50,7 @@ def cell_rows(folder: Path, key):
     cells = {}
     for r in rows:
         level = r[key] if key else ""
-        summary = folder / "runs" / f"{int(r['run']):06d}" / "summary.json"
+        summary = folder / "runs" / r["run_folder"] / "summary.json"
         s = json.loads(summary.read_text()) if summary.exists() else {}
         cells.setdefault(level, []).append((r, s))
     return cells

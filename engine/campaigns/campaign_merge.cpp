@@ -427,6 +427,7 @@ std::string campaign_csv(const CampaignData& data) {
   for (const auto& a : plan.spec.axes) columns.push_back(a.key);
   for (const char* c : {"seed", "status", "error", "success"}) columns.emplace_back(c);
   for (const auto& c : campaign_summary_columns()) columns.emplace_back(c.name);
+  columns.emplace_back("run_folder");
   std::string out;
   CsvWriter csv(out, columns);
   for (const auto& rec : data.runs) {
@@ -436,6 +437,7 @@ std::string campaign_csv(const CampaignData& data) {
     csv.add(std::to_string(rec.run.seed)).add(to_string(j.status)).add(j.error ? *j.error : std::string());
     csv.add(run_succeeded(j) ? "true" : "false");
     for (const auto& c : campaign_summary_columns()) csv.add(c.cell(j));
+    csv.add(rec.dir.filename().string());
     csv.end_row();
   }
   return out;
