@@ -49,7 +49,9 @@ add_library(hybridnav_fuzz_readers STATIC
   ${HYBRIDNAV_ROOT}/engine/run_summary.cpp
   ${HYBRIDNAV_ROOT}/engine/run_output.cpp
   ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_plan.cpp
-  ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_merge.cpp
+  ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_collect.cpp
+  ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_statistics.cpp
+  ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_report.cpp
   ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_runner.cpp
   ${HYBRIDNAV_ROOT}/pictures/run_plots.cpp
   ${HYBRIDNAV_ROOT}/render/palette.cpp
