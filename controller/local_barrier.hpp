@@ -66,6 +66,10 @@ inline double release_yield(double sigma, double u) {
 /// Passes of each fixed-point iteration of the yield release (docs/controller.md).
 inline constexpr int kYieldReleasePasses = 4;
 
+/// The yield release credits a neighbour's opening only between robot groups within this fraction
+/// of chi_arrival_distance_m of their targets (arrived: robots still arriving queue and merge as before).
+inline constexpr double kReleaseArrivalFraction = 0.02;
+
 /// A uniform grid over the robots' bounding box, rebuilt every tick, whose cells are at least
 /// as wide as the largest interaction distance: every pair closer than that lies in the same or
 /// adjacent cells. Sized once for N robots; build and the pair scan never allocate.

@@ -231,10 +231,6 @@ void local_patrol_yield(const NavigationModel& m, std::span<const double> x, Fie
   }
 }
 
-// The yield release credits a neighbour's opening only between robot groups within this fraction
-// of chi_arrival_distance_m of their targets (arrived: robots still arriving queue and merge as before).
-constexpr double kReleaseArrivalFraction = 0.02;
-
 // b per group with the yield release: log Y_G from the fixed part (obstacle factors, pairs inside a
 // group) and, for each pair (i in G, j in H != G), release_yield of i's closing rate less j's opening
 // rate credited at exp(credit_log[H]) (credit_log empty: no credit), into out_log.

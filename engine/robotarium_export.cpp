@@ -275,10 +275,10 @@ def evaluate_field(x, k):
 
     if log_b_group is not None and N_GROUPS > 0:
         # b per robot group (the local barrier's scope: group).
-        log_yield = patrol_yield_group(x, fb, h) if H > 0 else []
-        local_group_field(e, k, a, plp, log_b, log_b_group, log_yield, p, lam, fb, h, grad_a, grad_log_b)
         if rd is None:
             rd = row_distances2(p, jac)
+        log_yield = patrol_yield_group(x, fb, h, rd) if H > 0 else []
+        local_group_field(e, k, a, plp, log_b, log_b_group, log_yield, p, lam, fb, h, grad_a, grad_log_b)
         e.speed_up_cap = arrival_speed_up_cap(rd, log_b_group)
         e.log_v_decay_rate = decay_rate(e, k)
         return e
@@ -787,6 +787,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
       << "GROUPED_BARRIER = " << (m.grouped_barrier ? "True" : "False") << "  # b per robot group\n"
       << "YIELD_RELEASE = " << (m.local_yield_release ? "True" : "False") << "  # local_barrier.yield_release\n"
       << "YIELD_RELEASE_PASSES = " << controller::kYieldReleasePasses << "\n"
+      << "RELEASE_ARRIVAL_FRACTION = " << num(controller::kReleaseArrivalFraction)
+      << "  # the release credits only groups within this fraction of CHI_ARRIVAL_DISTANCE_M\n"
       << "N_GROUPS = " << m.n_groups << "\n"
       << "ROBOT_GROUP = " << list_literal(m.robot_group) << "\n"
       << "ROW_GROUP = " << list_literal(m.row_group) << "  # the group of each target row\n";

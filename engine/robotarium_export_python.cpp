@@ -262,10 +262,12 @@ def release_yield(sigma, u):
     return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t))
 
 
-def release_pass(x, fb, h, fixed, credit_log):
+def release_pass(x, fb, h, fixed, credit_log, dist2, sigma_behind):
     """log Y_G from the fixed part and, for each pair (i in G, j in H != G), release_yield of i's closing
-    rate less j's opening rate credited at exp(credit_log[H]) (None: no credit)."""
+    rate less j's opening rate credited at exp(credit_log[H]) (None: no credit), times
+    min(1, sigma / sigma_behind[i]), and only between groups that have arrived (dist2[G] <= arrived2)."""
     out = list(fixed)
+    arrived2 = (RELEASE_ARRIVAL_FRACTION * CHI_ARRIVAL_DISTANCE_M) ** 2
     xs, fbl, hl = x.tolist(), fb.tolist(), h.tolist()
     for i, j in GRID.candidate_pairs():
         gi, gj = ROBOT_GROUP[i], ROBOT_GROUP[j]
@@ -287,14 +289,17 @@ def release_pass(x, fb, h, fixed, credit_log):
         dot_j = -(dx * vjx + dy * vjy)  # < 0: j's patrol closes it
         d = float(np.hypot(dx, dy))  # the C library's hypot, as hybridnav's std::hypot
 
-        def yield_of(dot_self, dot_other, v_norm, g_other):
+        def yield_of(me, dot_self, dot_other, v_norm, g_other):
             if not (dot_self < 0.0) or not (v_norm > 0.0) or not (d > 0.0):
                 return 1.0
-            credit = 0.0 if credit_log is None else math.exp(credit_log[g_other]) * max(dot_other, 0.0)
+            share = min(1.0, sigma / sigma_behind[me])
+            arrived = dist2[ROBOT_GROUP[me]] <= arrived2 and dist2[g_other] <= arrived2
+            credit = (0.0 if credit_log is None or not arrived
+                      else share * math.exp(credit_log[g_other]) * max(dot_other, 0.0))
             return release_yield(sigma, max(-dot_self - credit, 0.0) / (d * v_norm))
 
-        yi = yield_of(dot_i, dot_j, float(np.hypot(vix, viy)), gj)
-        yj = yield_of(dot_j, dot_i, float(np.hypot(vjx, vjy)), gi)
+        yi = yield_of(i, dot_i, dot_j, float(np.hypot(vix, viy)), gj)
+        yj = yield_of(j, dot_j, dot_i, float(np.hypot(vjx, vjy)), gi)
         if yi != 1.0:
             out[gi] += math.log(yi)
         if yj != 1.0:
@@ -302,13 +307,37 @@ def release_pass(x, fb, h, fixed, credit_log):
     return out
 
 
-def release_yield_group(x, fb, h, fixed):
+def release_yield_group(x, fb, h, fixed, rd):
     """b per group with the yield release: Y = Phi(Y), Phi_G(Y) the product of G's yields with each
     neighbour's opening credited at its own Y; from below (Phi(0), then Phi of it) and from above
-    (Y = 1, used once an iterate lies in {Y <= Phi(Y)}), YIELD_RELEASE_PASSES passes each."""
-    below = release_pass(x, fb, h, fixed, None)
+    (Y = 1, used once an iterate lies in {Y <= Phi(Y)}), YIELD_RELEASE_PASSES passes each.
+    rd: the target rows' squared distances (row_distances2)."""
+    dist2 = [0.0] * N_GROUPS
+    for r in range(S):
+        dist2[ROW_GROUP[r]] += rd[r]
+    # sigma_behind: for each robot the least sigma of the near pairs whose other robot's patrol closes on it.
+    sigma_behind = [1.0] * N
+    xs, fbl, hl = x.tolist(), fb.tolist(), h.tolist()
+    for i, j in GRID.candidate_pairs():
+        if ROBOT_GROUP[i] == ROBOT_GROUP[j]:
+            continue
+        dx = xs[2 * i] - xs[2 * j]
+        dy = xs[2 * i + 1] - xs[2 * j + 1]
+        r = RADII[i] + RADII[j]
+        raw = dx * dx + dy * dy - r * r
+        delta = pair_delta(i, j)
+        if raw >= delta:
+            continue
+        sigma = saturation(max(raw, FACTOR_FLOOR) / delta)[0]
+        dot_i = dx * (hl[2 * i] - fbl[2 * i]) + dy * (hl[2 * i + 1] - fbl[2 * i + 1])
+        dot_j = -(dx * (hl[2 * j] - fbl[2 * j]) + dy * (hl[2 * j + 1] - fbl[2 * j + 1]))
+        if dot_i < 0.0:
+            sigma_behind[j] = min(sigma_behind[j], sigma)
+        if dot_j < 0.0:
+            sigma_behind[i] = min(sigma_behind[i], sigma)
+    below = release_pass(x, fb, h, fixed, None, dist2, sigma_behind)
     for _ in range(YIELD_RELEASE_PASSES):
-        nxt = release_pass(x, fb, h, fixed, below)
+        nxt = release_pass(x, fb, h, fixed, below, dist2, sigma_behind)
         same = nxt == below
         below = nxt
         if same:
@@ -316,7 +345,7 @@ def release_yield_group(x, fb, h, fixed):
     above = [0.0] * N_GROUPS
     in_set = False
     for _ in range(YIELD_RELEASE_PASSES + 1):
-        nxt = release_pass(x, fb, h, fixed, above)
+        nxt = release_pass(x, fb, h, fixed, above, dist2, sigma_behind)
         in_set = all(above[g] <= nxt[g] for g in range(N_GROUPS))
         if in_set:
             break
@@ -324,11 +353,11 @@ def release_yield_group(x, fb, h, fixed):
     return above if in_set else below
 
 
-def patrol_yield_group(x, fb, h):
-    """log Y_G with the yield release (local_barrier.yield_release) or without."""
+def patrol_yield_group(x, fb, h, rd):
+    """log Y_G with the yield release (local_barrier.yield_release) or without; rd: row_distances2."""
     if not YIELD_RELEASE:
         return local_patrol_yield(x, fb, h)
-    return release_yield_group(x, fb, h, local_patrol_yield(x, fb, h, fixed_only=True))
+    return release_yield_group(x, fb, h, local_patrol_yield(x, fb, h, fixed_only=True), rd)
 
 
 def local_group_field(e, k, a, plp, log_b, log_b_group, log_yield, p, lam, fb, h, grad_a, grad_log_b):
