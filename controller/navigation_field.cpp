@@ -162,6 +162,22 @@ void add_slide(const NavigationModel& m, std::span<const double> k, FieldWorkspa
   }
 }
 
+// A robot pair as the patrol yields see it: d = x_i - x_j and its saturated factor sigma (1 at or
+// beyond the pair's delta).
+struct NearPair {
+  double dx, dy, sigma;
+};
+
+inline NearPair near_pair(const NavigationModel& m, std::span<const double> x, std::size_t i, std::size_t j) {
+  const double dx = x[2 * i] - x[2 * j];
+  const double dy = x[2 * i + 1] - x[2 * j + 1];
+  const double r = m.radii_m[i] + m.radii_m[j];
+  const double delta = pair_delta(m, i, j);
+  const double raw = dx * dx + dy * dy - r * r;
+  if (raw >= delta) return {dx, dy, 1.0};
+  return {dx, dy, saturation(std::max(raw, kFactorFloor) / delta).value};
+}
+
 // b per group: log Y_G, the barrier weight of each group's patrol term g chi (instead of b_G^2):
 // for a near factor with a robot outside G, patrol_yield of G's patrol velocity; for a pair
 // inside G, sigma^2 as in b_G^2. The patrol of the robot that closes a near pair yields; the one
@@ -206,13 +222,7 @@ void local_patrol_yield(const NavigationModel& m, std::span<const double> x, Fie
     }
   }
   ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
-    const double dx = x[2 * i] - x[2 * j];
-    const double dy = x[2 * i + 1] - x[2 * j + 1];
-    const double r = m.radii_m[i] + m.radii_m[j];
-    const double delta = pair_delta(m, i, j);
-    const double raw = dx * dx + dy * dy - r * r;
-    if (raw >= delta) return;
-    const double sigma = saturation(std::max(raw, kFactorFloor) / delta).value;
+    const auto [dx, dy, sigma] = near_pair(m, x, i, j);
     if (!(sigma < 1.0)) return;
     const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
     if (gi == gj) {
@@ -241,13 +251,7 @@ void release_pass(const NavigationModel& m, std::span<const double> x, FieldWork
   ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
     const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
     if (gi == gj) return;
-    const double dx = x[2 * i] - x[2 * j];
-    const double dy = x[2 * i + 1] - x[2 * j + 1];
-    const double r = m.radii_m[i] + m.radii_m[j];
-    const double delta = pair_delta(m, i, j);
-    const double raw = dx * dx + dy * dy - r * r;
-    if (raw >= delta) return;
-    const double sigma = saturation(std::max(raw, kFactorFloor) / delta).value;
+    const auto [dx, dy, sigma] = near_pair(m, x, i, j);
     if (!(sigma < 1.0)) return;
     const double vix = ws.h[2 * i] - ws.fb[2 * i], viy = ws.h[2 * i + 1] - ws.fb[2 * i + 1];
     const double vjx = ws.h[2 * j] - ws.fb[2 * j], vjy = ws.h[2 * j + 1] - ws.fb[2 * j + 1];
@@ -289,13 +293,8 @@ void release_yield_group(const NavigationModel& m, std::span<const double> x, Fi
   std::fill(ws.sigma_behind.begin(), ws.sigma_behind.end(), 1.0);
   ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
     if (m.robot_group[i] == m.robot_group[j]) return;
-    const double dx = x[2 * i] - x[2 * j];
-    const double dy = x[2 * i + 1] - x[2 * j + 1];
-    const double r = m.radii_m[i] + m.radii_m[j];
-    const double raw = dx * dx + dy * dy - r * r;
-    const double delta = pair_delta(m, i, j);
-    if (raw >= delta) return;
-    const double sigma = saturation(std::max(raw, kFactorFloor) / delta).value;
+    const auto [dx, dy, sigma] = near_pair(m, x, i, j);
+    if (!(sigma < 1.0)) return;
     const double dot_i = dx * (ws.h[2 * i] - ws.fb[2 * i]) + dy * (ws.h[2 * i + 1] - ws.fb[2 * i + 1]);
     const double dot_j = -(dx * (ws.h[2 * j] - ws.fb[2 * j]) + dy * (ws.h[2 * j + 1] - ws.fb[2 * j + 1]));
     if (dot_i < 0.0) ws.sigma_behind[j] = std::min(ws.sigma_behind[j], sigma);

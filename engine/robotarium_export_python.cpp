@@ -188,6 +188,19 @@ def patrol_yield(sigma, gx, gy, vx, vy):
     return s2 + (1.0 - s2) * (1.0 - t * t * (3.0 - 2.0 * t))
 
 
+def near_pair(xs, i, j):
+    """A robot pair as the patrol yields see it: d = x_i - x_j and its saturated factor sigma (1 at or
+    beyond the pair's delta)."""
+    dx = xs[2 * i] - xs[2 * j]
+    dy = xs[2 * i + 1] - xs[2 * j + 1]
+    r = RADII[i] + RADII[j]
+    delta = pair_delta(i, j)
+    raw = dx * dx + dy * dy - r * r
+    if raw >= delta:
+        return dx, dy, 1.0
+    return dx, dy, saturation(max(raw, FACTOR_FLOOR) / delta)[0]
+
+
 def local_patrol_yield(x, fb, h, fixed_only=False):
     """log Y_G of each group: the barrier weight of its patrol term g chi (instead of b_G^2).
     fixed_only: only the obstacle factors and the pairs inside a group (the yield release adds the rest)."""
@@ -223,14 +236,7 @@ def local_patrol_yield(x, fb, h, fixed_only=False):
                 multiply(ROBOT_GROUP[i], patrol_yield(sigma, gx, gy, vx, vy))
     xs = x.tolist()
     for i, j in GRID.candidate_pairs():
-        dx = xs[2 * i] - xs[2 * j]
-        dy = xs[2 * i + 1] - xs[2 * j + 1]
-        r = RADII[i] + RADII[j]
-        delta = pair_delta(i, j)
-        raw = dx * dx + dy * dy - r * r
-        if raw >= delta:
-            continue
-        sigma = saturation(max(raw, FACTOR_FLOOR) / delta)[0]
+        dx, dy, sigma = near_pair(xs, i, j)
         if not (sigma < 1.0):
             continue
         gi, gj = ROBOT_GROUP[i], ROBOT_GROUP[j]
@@ -273,14 +279,7 @@ def release_pass(x, fb, h, fixed, credit_log, dist2, sigma_behind):
         gi, gj = ROBOT_GROUP[i], ROBOT_GROUP[j]
         if gi == gj:
             continue
-        dx = xs[2 * i] - xs[2 * j]
-        dy = xs[2 * i + 1] - xs[2 * j + 1]
-        r = RADII[i] + RADII[j]
-        delta = pair_delta(i, j)
-        raw = dx * dx + dy * dy - r * r
-        if raw >= delta:
-            continue
-        sigma = saturation(max(raw, FACTOR_FLOOR) / delta)[0]
+        dx, dy, sigma = near_pair(xs, i, j)
         if not (sigma < 1.0):
             continue
         vix, viy = hl[2 * i] - fbl[2 * i], hl[2 * i + 1] - fbl[2 * i + 1]
@@ -321,14 +320,9 @@ def release_yield_group(x, fb, h, fixed, rd):
     for i, j in GRID.candidate_pairs():
         if ROBOT_GROUP[i] == ROBOT_GROUP[j]:
             continue
-        dx = xs[2 * i] - xs[2 * j]
-        dy = xs[2 * i + 1] - xs[2 * j + 1]
-        r = RADII[i] + RADII[j]
-        raw = dx * dx + dy * dy - r * r
-        delta = pair_delta(i, j)
-        if raw >= delta:
+        dx, dy, sigma = near_pair(xs, i, j)
+        if not (sigma < 1.0):
             continue
-        sigma = saturation(max(raw, FACTOR_FLOOR) / delta)[0]
         dot_i = dx * (hl[2 * i] - fbl[2 * i]) + dy * (hl[2 * i + 1] - fbl[2 * i + 1])
         dot_j = -(dx * (hl[2 * j] - fbl[2 * j]) + dy * (hl[2 * j + 1] - fbl[2 * j + 1]))
         if dot_i < 0.0:
