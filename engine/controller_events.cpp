@@ -11,9 +11,9 @@ namespace hybridnav::engine {
 std::string hybrid_stall_message(const controller::NavigationModel& m, const controller::FieldEvaluation& e,
                                  std::span<const double> k, double max_speed_mps) {
   using controller::BarrierKind;
-  std::string text = "the robots have stopped (fastest " + format_number(max_speed_mps) + " m/s) with V = " +
-                     format_number(e.V) + ": gamma1 b^2 = e^" + format_number(e.log_gamma1_b2) + " and gamma2 / b = e^" +
-                     format_number(e.log_barrier_scale) + " freeze the field (b = e^" + format_number(e.log_b) + ")";
+  std::string text = "the robots have stopped (fastest " + common::run_file_number(max_speed_mps) + " m/s) with V = " +
+                     common::run_file_number(e.V) + ": gamma1 b^2 = e^" + common::run_file_number(e.log_gamma1_b2) + " and gamma2 / b = e^" +
+                     common::run_file_number(e.log_barrier_scale) + " freeze the field (b = e^" + common::run_file_number(e.log_b) + ")";
   bool patrol = false;
   for (std::size_t c = 2; c < k.size(); ++c) patrol = patrol || k[c] != 0.0;
   std::vector<std::string> tries;
@@ -25,7 +25,7 @@ std::string hybrid_stall_message(const controller::NavigationModel& m, const con
   }
   if (!m.auto_tuned) tries.push_back("controller.tuning: auto (gamma1's box from the scales of b and f_b)");
   if (e.log_gamma1_b2 < std::log(m.k_ranges[0].max) + 2.0 * e.log_b - 1e-9 || tries.empty()) {
-    tries.push_back("a larger controller.gamma1 max than " + format_number(m.k_ranges[0].max) +
+    tries.push_back("a larger controller.gamma1 max than " + common::run_file_number(m.k_ranges[0].max) +
                     " (gamma1 b^2 is what moves the robots)");
   }
   text += "; try ";
@@ -41,8 +41,8 @@ std::string xi_empty_hint(const controller::NavigationModel& m) {
   if (!m.auto_tuned) tries.push_back("controller.tuning: auto (b_min and the gamma boxes from b at the start and on V)");
   tries.push_back("a smaller controller.b_min than " + common::exp_text(m.log_b_min) +
                   " (rho = 1/2 gamma1_min b_min p'Lambda p must stay below what gamma1_max b^2 can give)");
-  tries.push_back("a wider gamma1 box (max above " + format_number(m.k_ranges[0].max) + ", min below " +
-                  format_number(m.k_ranges[0].min) + ")");
+  tries.push_back("a wider gamma1 box (max above " + common::run_file_number(m.k_ranges[0].max) + ", min below " +
+                  common::run_file_number(m.k_ranges[0].min) + ")");
   std::string text = "Xi is empty: no k in A reaches l <= -rho here; try ";
   for (std::size_t i = 0; i < tries.size(); ++i) text += (i ? ", or " : "") + tries[i];
   return text;
@@ -64,14 +64,14 @@ std::string singular_field_text(const controller::NavigationModel& m, std::span<
       fastest = i;
     }
   }
-  std::string text = finite ? "robot " + std::to_string(fastest + 1) + " would move at " + format_number(speed) + " m/s"
+  std::string text = finite ? "robot " + std::to_string(fastest + 1) + " would move at " + common::run_file_number(speed) + " m/s"
                             : "the field is not finite at robot " + std::to_string(fastest + 1);
   const bool barrier_dominates = e.log_barrier_scale > e.log_gamma1_b2;
-  text += std::string(": the ") + (barrier_dominates ? "collision term (gamma2 / b = e^" + format_number(e.log_barrier_scale)
-                                                      : "convergence and patrol term (gamma1 b^2 = e^" + format_number(e.log_gamma1_b2)) +
-          ") dominates, b = e^" + format_number(e.log_b);
+  text += std::string(": the ") + (barrier_dominates ? "collision term (gamma2 / b = e^" + common::run_file_number(e.log_barrier_scale)
+                                                      : "convergence and patrol term (gamma1 b^2 = e^" + common::run_file_number(e.log_gamma1_b2)) +
+          ") dominates, b = e^" + common::run_file_number(e.log_b);
   if (m.factor_count() > 0 && std::isfinite(e.min_factor)) {
-    text += ", the smallest barrier factor is " + m.factor_name(e.min_factor_index) + " (" + format_number(e.min_factor) + ")";
+    text += ", the smallest barrier factor is " + m.factor_name(e.min_factor_index) + " (" + common::run_file_number(e.min_factor) + ")";
   }
   return text;
 }
@@ -80,8 +80,8 @@ std::string stall_message(const controller::Controller& c, const controller::Con
   if (c.type() == controller::ControllerType::Hybrid) {
     return hybrid_stall_message(c.model(), cmd.field, std::span<const double>(), cmd.max_speed_mps);
   }
-  return "the robots have stopped (fastest " + format_number(cmd.max_speed_mps) + " m/s) with V = " +
-         format_number(cmd.field.V) + ": the " + std::string(controller::to_string(c.type())) +
+  return "the robots have stopped (fastest " + common::run_file_number(cmd.max_speed_mps) + " m/s) with V = " +
+         common::run_file_number(cmd.field.V) + ": the " + std::string(controller::to_string(c.type())) +
          " safety filter cancels the nominal task (a deadlock between robots or against an obstacle)";
 }
 

@@ -87,7 +87,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       burst_jumps = 0;
     }
     if (++burst_jumps > 100) {
-      throw RunAborted("Zeno behaviour: k jumped 100 times at t = " + format_number(t) +
+      throw RunAborted("Zeno behaviour: k jumped 100 times at t = " + common::run_file_number(t) +
                        " s without flowing (Xi is empty there); set controller.dwell_time_s > 0");
     }
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
@@ -170,7 +170,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
     if (!stepper.try_step(rhs, h_try)) {
       h = h_try;
       if (h < 1e-14 * std::max(1.0, t)) {
-        throw RunAborted("integration step size underflow at t = " + format_number(t) +
+        throw RunAborted("integration step size underflow at t = " + common::run_file_number(t) +
                          " s: the field is singular or too stiff here: " +
                          singular_field_text(m, stepper.state().first(n), state.k, ws.field));
       }
@@ -216,7 +216,7 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       write_rows(times[next_out], zi);
       ++next_out;
     }
-    if (!finite) throw RunAborted("the state became non-finite at t = " + format_number(seg_end));
+    if (!finite) throw RunAborted("the state became non-finite at t = " + common::run_file_number(seg_end));
     if (!stall_reported && t_jump < 0 && controller::is_stalled(m, end_eval, state.k, end_speed)) {
       stall_reported = true;
       events.push_back({seg_end, "stall", hybrid_stall_message(m, end_eval, state.k, end_speed)});

@@ -47,9 +47,9 @@ std::optional<RunHint> next_step_hint(const worlds::Scenario& s, const Controlle
   const RunEvent* stall = first_event(r, "stall");
   RunHint h;
   if (hint) {
-    h.text = hint->detail + " (at t = " + format_number(hint->t_s) + " s)";
+    h.text = hint->detail + " (at t = " + common::run_file_number(hint->t_s) + " s)";
   } else if (stall) {
-    h.text = stall->detail + " (at t = " + format_number(stall->t_s) + " s)";
+    h.text = stall->detail + " (at t = " + common::run_file_number(stall->t_s) + " s)";
   } else if (!r.ok) {
     h.text = r.error;
   } else {
@@ -69,7 +69,7 @@ std::optional<RunHint> next_step_hint(const worlds::Scenario& s, const Controlle
   } else if (!r.ok && continuous_point && r.error.find("step size underflow") != std::string::npos) {
     h.command = run + " --set kinematic.integrator=sampled";
   } else if (ended_short) {
-    h.command = run + " --set timing.duration_s=" + format_number(2 * s.timing.duration_s);
+    h.command = run + " --set timing.duration_s=" + common::run_file_number(2 * s.timing.duration_s);
   } else {
     h.command = "hybridnav design " + quoted(scenario_path) + " --suggest";
   }

@@ -62,7 +62,7 @@ void CsvWriter::separator() {
 CsvWriter& CsvWriter::add(double v) {
   separator();
   if (capture_) capture_->values.push_back(v);
-  if (writes_text()) line_ += format_number(v);
+  if (writes_text()) line_ += common::run_file_number(v);
   return *this;
 }
 

@@ -12,9 +12,6 @@
 
 namespace hybridnav::engine {
 
-/// The shortest text that reads back to v ("0.1", "1e-05", "3"); non-finite values are refused
-/// (common::run_file_number, the engine's name for it).
-inline std::string format_number(double v) { return common::run_file_number(v); }
 
 /// Writes content to path whole or not at all (common/file_output.hpp).
 using common::write_file_atomically;

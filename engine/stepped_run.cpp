@@ -53,7 +53,7 @@ void SteppedRun::decide(std::span<const double> positions, std::span<const doubl
   for (double v : command.u) {
     if (!std::isfinite(v)) {
       throw RunAborted("the " + std::string(controller::to_string(controller_.type())) +
-                       " controller returned a non-finite velocity at t = " + format_number(t_) + " s");
+                       " controller returned a non-finite velocity at t = " + common::run_file_number(t_) + " s");
     }
   }
 }

@@ -580,7 +580,7 @@ class PySimulation {
   void ended_check() {
     session_->sense();
     if (session_->finished()) {
-      throw SimulationEnded("the simulation has ended at t = " + hn::engine::format_number(session_->time_s()) +
+      throw SimulationEnded("the simulation has ended at t = " + hn::common::run_file_number(session_->time_s()) +
                             " s (tick " + std::to_string(session_->tick()) + "); call reset() to start again");
     }
   }
@@ -852,7 +852,7 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
            "The whole resolved scenario as YAML (every default written out).")
       .def("__repr__", [](const PyScenario& s) {
         return "<hybridnav.Scenario '" + s.scenario.name + "' from " + s.path + ": " +
-               std::to_string(s.scenario.robots.size()) + " robots, " + hn::engine::format_number(s.scenario.timing.duration_s) +
+               std::to_string(s.scenario.robots.size()) + " robots, " + hn::common::run_file_number(s.scenario.timing.duration_s) +
                " s>";
       });
 

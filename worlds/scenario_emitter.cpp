@@ -72,7 +72,7 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
     } else if (key == "b_min") {
       out << YAML::Key << "b_min" << YAML::Value;
       if (h.b_min_choice == controller::BMinChoice::Value) {
-        out << shortest(h.b_min_value);
+        out << common::yaml_float_text(h.b_min_value);
       } else {
         out << (h.b_min_choice == controller::BMinChoice::Initial ? "initial" : "target");
       }
@@ -105,7 +105,7 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
       emit_section(out, local_barrier_fields(), lb, [&](YAML::Emitter& o, std::string_view) {
         if (lb.obstacle_delta.empty()) return;
         o << YAML::Key << "obstacle_delta" << YAML::Value << YAML::BeginMap;
-        for (const auto& [name, v] : lb.obstacle_delta) o << YAML::Key << name << YAML::Value << shortest(v);
+        for (const auto& [name, v] : lb.obstacle_delta) o << YAML::Key << name << YAML::Value << common::yaml_float_text(v);
         o << YAML::EndMap;
       });
     } else if (key == "si_to_uni") {
@@ -226,7 +226,7 @@ std::string emit_scenario(const Scenario& s) {
       out << YAML::Key << "snapshots" << YAML::Value;
       emit_section(out, snapshot_fields(), s.snapshots, [&](YAML::Emitter& o, std::string_view) {
         o << YAML::Key << "times_s" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-        for (double t : s.snapshots.times_s) o << shortest(t);
+        for (double t : s.snapshots.times_s) o << common::yaml_float_text(t);
         o << YAML::EndSeq;
       });
     } else if (key == "metrics") {

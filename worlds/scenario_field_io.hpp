@@ -100,7 +100,7 @@ void emit_field_value(YAML::Emitter& e, const Field<T>& f, const T& t) {
     case FieldType::Text: e << YAML::Value << YAML::DoubleQuoted << f.text(const_cast<T&>(t)); return;
     case FieldType::Pair: {
       const auto p = f.pair(const_cast<T&>(t));
-      e << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest(*p[0]) << shortest(*p[1]) << YAML::EndSeq;
+      e << YAML::Value << YAML::Flow << YAML::BeginSeq << common::yaml_float_text(*p[0]) << common::yaml_float_text(*p[1]) << YAML::EndSeq;
       return;
     }
     default: e << YAML::Value << field_value_text(f, t); return;

@@ -15,7 +15,7 @@ namespace {
 std::string plain(double v) { return common::shortest_text(v); }
 
 // A number as scenario.yaml writes it: with a '.' or exponent so that YAML readers see a float.
-std::string yaml_number(double v) { return shortest(v); }
+std::string yaml_number(double v) { return common::yaml_float_text(v); }
 
 std::string words(std::span<const std::string_view> choices) {
   std::string out;

@@ -38,10 +38,10 @@ void read_parameter(StrictYamlReader& r, const YAML::Node& n, const std::string&
   }
   if (!ok) return;
   if (out.min > out.max) {
-    r.error(n, path, "min " + shortest(out.min) + " is larger than max " + shortest(out.max));
+    r.error(n, path, "min " + common::yaml_float_text(out.min) + " is larger than max " + common::yaml_float_text(out.max));
   } else if (out.initial < out.min || out.initial > out.max) {
-    r.error(n, path, "initial " + shortest(out.initial) + " lies outside [min, max] = [" +
-                         shortest(out.min) + ", " + shortest(out.max) + "]");
+    r.error(n, path, "initial " + common::yaml_float_text(out.initial) + " lies outside [min, max] = [" +
+                         common::yaml_float_text(out.min) + ", " + common::yaml_float_text(out.max) + "]");
   }
 }
 
@@ -457,16 +457,16 @@ void read_timing(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
       const double whole = std::round(ratio);
       if (whole < 1 || std::abs(ratio - whole) > 1e-9 * ratio) {
         r.error(StrictYamlReader::get(n, "physics_dt_s"), "timing.physics_dt_s",
-                shortest(dt) + " s does not divide control_period_s " + shortest(t.control_period_s) +
-                    " s a whole number of times (ratio " + shortest(ratio) + ")");
+                common::yaml_float_text(dt) + " s does not divide control_period_s " + common::yaml_float_text(t.control_period_s) +
+                    " s a whole number of times (ratio " + common::yaml_float_text(ratio) + ")");
       } else {
         t.physics_substeps = static_cast<int>(whole);
       }
     }
   }
   if (t.control_period_s > t.duration_s) {
-    r.error(n, path, "control_period_s " + shortest(t.control_period_s) + " is longer than duration_s " +
-                         shortest(t.duration_s));
+    r.error(n, path, "control_period_s " + common::yaml_float_text(t.control_period_s) + " is longer than duration_s " +
+                         common::yaml_float_text(t.duration_s));
   }
   if (t.duration_s / t.control_period_s > 1e8) {
     r.error(n, path, "duration_s / control_period_s exceeds 1e8 ticks");
@@ -501,10 +501,10 @@ void read_disturbances(StrictYamlReader& r, const YAML::Node& root, Scenario& s)
     }
     if (std::hypot(d.impulse_x_Ns, d.impulse_y_Ns) > 10.0) {
       r.error(StrictYamlReader::get(list[i], "impulse_Ns"), child_path(dp, "impulse_Ns"),
-              "the impulse must be at most 10 N s, got " + shortest(std::hypot(d.impulse_x_Ns, d.impulse_y_Ns)));
+              "the impulse must be at most 10 N s, got " + common::yaml_float_text(std::hypot(d.impulse_x_Ns, d.impulse_y_Ns)));
     }
     if (d.t_s > s.timing.duration_s + 1e-9) {
-      s.load_warnings.push_back(format_warning(r.loc(list[i]), dp, "t_s " + shortest(d.t_s) +
+      s.load_warnings.push_back(format_warning(r.loc(list[i]), dp, "t_s " + common::yaml_float_text(d.t_s) +
                                                                        " s lies after the end of the run; the push never happens"));
     }
     s.disturbances.push_back(d);
@@ -565,12 +565,12 @@ void read_snapshots(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
       const std::string tp = item_path("snapshots.times_s", i);
       if (auto v = r.parse_double(t[i], tp)) {
         if (*v < 0) {
-          r.error(t[i], tp, "time " + shortest(*v) + " s is negative");
+          r.error(t[i], tp, "time " + common::yaml_float_text(*v) + " s is negative");
         } else if (*v > s.timing.duration_s + 1e-9) {
           // Not an error: a shorter run (e.g. --set timing.duration_s=...) just has fewer pictures.
           s.load_warnings.push_back(format_warning(r.loc(t[i]), tp,
-                                                   shortest(*v) + " s lies after the end of the run (" +
-                                                       shortest(s.timing.duration_s) + " s); no snapshot is taken then"));
+                                                   common::yaml_float_text(*v) + " s lies after the end of the run (" +
+                                                       common::yaml_float_text(s.timing.duration_s) + " s); no snapshot is taken then"));
         } else {
           sn.times_s.push_back(*v);
         }
@@ -653,7 +653,7 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
     if (!(T / step_s <= kMaxRunSteps)) {
       const std::string key = r.knows(step_key) ? step_key : "timing.duration_s";
       r.error(r.location(key), key,
-              what + " " + shortest(step_s) + " s gives duration_s / step = " + shortest(T / step_s) +
+              what + " " + common::yaml_float_text(step_s) + " s gives duration_s / step = " + common::yaml_float_text(T / step_s) +
                   " steps; a run takes at most 1e8 (a larger step or a shorter run)");
     }
   };
@@ -672,7 +672,7 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
       const std::string key = r.knows("timing.control_period_s") ? "timing.control_period_s" : "kinematic.integrator";
       r.error(r.location(key), key,
               "kinematic.integrator: robotarium steps at the Robotarium's TIME_STEP 0.033 s, but control_period_s is " +
-                  shortest(s.timing.control_period_s) + " s (use kinematic.integrator: sampled for other periods)");
+                  common::yaml_float_text(s.timing.control_period_s) + " s (use kinematic.integrator: sampled for other periods)");
     }
   }
   const double physics_dt = s.timing.control_period_s / s.timing.physics_substeps;
@@ -681,7 +681,7 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
                             : r.knows("timing.physics_dt_s")   ? "timing.physics_dt_s"
                                                                 : "timing.duration_s";
     r.error(r.location(key), key,
-            "the physics step " + shortest(physics_dt) + " s gives " + shortest(T / physics_dt) +
+            "the physics step " + common::yaml_float_text(physics_dt) + " s gives " + common::yaml_float_text(T / physics_dt) +
                 " physics steps; a run takes at most 1e8");
   }
 }
@@ -753,17 +753,17 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
     } else if (std::abs(b.caster_offset_m) + b.caster_radius_m > b.chassis_radius_m) {
       report(caster_key,
              who_for(caster_key) + ": the caster sphere must lie within the chassis footprint: |caster_offset_m| + caster_radius_m = " +
-                 shortest(std::abs(b.caster_offset_m) + b.caster_radius_m) + " m is more than chassis_radius_m = " +
-                 shortest(b.chassis_radius_m) + " m");
+                 common::yaml_float_text(std::abs(b.caster_offset_m) + b.caster_radius_m) + " m is more than chassis_radius_m = " +
+                 common::yaml_float_text(b.chassis_radius_m) + " m");
     } else {
       const bool same_side =
           b.chassis_com_x_m == 0.0 || ((b.chassis_com_x_m > 0.0) == (b.caster_offset_m > 0.0));
       if (!same_side || std::abs(b.chassis_com_x_m) >= std::abs(b.caster_offset_m)) {
         const std::string com_key = body_key("chassis_com_x_m");
         report(com_key,
-               who_for(com_key) + ": the centre of mass (chassis_com_x_m = " + shortest(b.chassis_com_x_m) +
+               who_for(com_key) + ": the centre of mass (chassis_com_x_m = " + common::yaml_float_text(b.chassis_com_x_m) +
                    " m) must lie between the wheel axle and the caster (caster_offset_m = " +
-                   shortest(b.caster_offset_m) + " m)");
+                   common::yaml_float_text(b.caster_offset_m) + " m)");
       }
     }
   }
@@ -794,22 +794,22 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
     const double R = rb.body.chassis_radius_m;
     axle[i] = Pose2{rb.initial.x_m - L * std::cos(rb.initial.theta_rad), rb.initial.y_m - L * std::sin(rb.initial.theta_rad),
                     rb.initial.theta_rad};
-    const std::string where = "its chassis (radius " + shortest(R) + " m) around the wheel axle at " +
+    const std::string where = "its chassis (radius " + common::yaml_float_text(R) + " m) around the wheel axle at " +
                               point_text(axle[i].x_m, axle[i].y_m) + " (P at " +
-                              point_text(rb.initial.x_m, rb.initial.y_m) + " minus the look-ahead " + shortest(L) +
+                              point_text(rb.initial.x_m, rb.initial.y_m) + " minus the look-ahead " + common::yaml_float_text(L) +
                               " m along the heading)";
     if (!std::isfinite(axle[i].x_m) || !std::isfinite(axle[i].y_m)) {
       report(first_known({rp + ".x_m", rp}), who + ": the wheel axle position " + point_text(axle[i].x_m, axle[i].y_m) +
                                                  " is not finite (P at " + point_text(rb.initial.x_m, rb.initial.y_m) +
-                                                 ", look-ahead " + shortest(L) + " m)");
+                                                 ", look-ahead " + common::yaml_float_text(L) + " m)");
       continue;
     }
     if (!(axle[i].x_m - R >= a.x_min_m && axle[i].x_m + R <= a.x_max_m && axle[i].y_m - R >= a.y_min_m &&
           axle[i].y_m + R <= a.y_max_m)) {
       const bool x_out = !(axle[i].x_m - R >= a.x_min_m && axle[i].x_m + R <= a.x_max_m);
       report(first_known({rp + (x_out ? ".x_m" : ".y_m"), rp}),
-             who + ": " + where + " is not inside the arena [" + shortest(a.x_min_m) + ", " + shortest(a.x_max_m) +
-                 "] x [" + shortest(a.y_min_m) + ", " + shortest(a.y_max_m) + "]");
+             who + ": " + where + " is not inside the arena [" + common::yaml_float_text(a.x_min_m) + ", " + common::yaml_float_text(a.x_max_m) +
+                 "] x [" + common::yaml_float_text(a.y_min_m) + ", " + common::yaml_float_text(a.y_max_m) + "]");
       continue;
     }
     placed[i] = true;
@@ -817,7 +817,7 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
       const double d = circle_obstacle_distance(axle[i].x_m, axle[i].y_m, R, s.obstacles[k].geometry);
       if (d < 0.0) {
         report(rp, who + ": " + where + " overlaps the body of obstacle '" + s.obstacles[k].name + "' (obstacles[" +
-                       std::to_string(k + 1) + "]) by " + shortest(-d) + " m");
+                       std::to_string(k + 1) + "]) by " + common::yaml_float_text(-d) + " m");
       }
     }
   }
@@ -852,7 +852,7 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
     report(item_path("robots", j),
            robot_label(s, i) + " and " + robot_label(s, j) + ": their chassis around the wheel axles at " +
                point_text(axle[i].x_m, axle[i].y_m) + " and " + point_text(axle[j].x_m, axle[j].y_m) +
-               " overlap by " + shortest(-d) + " m");
+               " overlap by " + common::yaml_float_text(-d) + " m");
   }
 }
 

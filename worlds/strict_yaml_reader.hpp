@@ -37,9 +37,6 @@ std::string child_path(const std::string& path, std::string_view key);
 std::string item_path(const std::string& path, std::size_t index0);
 /// What a node is, for messages: "'text'", "a list", "a map", "nothing (null)".
 std::string type_name(const YAML::Node& n);
-/// The shortest text that reads back to the same double, with a '.' or exponent
-/// (common::yaml_float_text, the scenario files' name for it).
-inline std::string shortest(double v) { return common::yaml_float_text(v); }
 
 /// Size bounds of one polynomial of a scenario (docs/scenarios.md, "Limits").
 inline constexpr std::size_t kMaxPolynomialTerms = 2000;
@@ -214,19 +211,19 @@ class StrictYamlReader {
       case NumberRule::Kind::Any: return true;
       case NumberRule::Kind::Positive:
         if (v > 0) return true;
-        error(n, path, "must be positive, got " + shortest(v));
+        error(n, path, "must be positive, got " + common::yaml_float_text(v));
         return false;
       case NumberRule::Kind::NonNegative:
         if (v >= 0) return true;
-        error(n, path, "must not be negative, got " + shortest(v));
+        error(n, path, "must not be negative, got " + common::yaml_float_text(v));
         return false;
       case NumberRule::Kind::Fraction01Open:
         if (v > 0 && v < 1) return true;
-        error(n, path, "must lie strictly between 0 and 1, got " + shortest(v));
+        error(n, path, "must lie strictly between 0 and 1, got " + common::yaml_float_text(v));
         return false;
       case NumberRule::Kind::AtLeastOne:
         if (v >= 1) return true;
-        error(n, path, "must be at least 1, got " + shortest(v));
+        error(n, path, "must be at least 1, got " + common::yaml_float_text(v));
         return false;
     }
     return true;

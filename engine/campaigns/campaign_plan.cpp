@@ -151,8 +151,8 @@ std::string CampaignPlan::canonical_text() const {
   put_field(t, "mode", to_string(spec.mode));
   put_field(t, "base_seed", std::to_string(spec.base_seed));
   put_field(t, "runs_per_cell", std::to_string(spec.runs_per_cell));
-  put_field(t, "perturb_pose_sigma_m", format_number(spec.perturb_pose_sigma_m));
-  put_field(t, "perturb_heading_sigma_rad", format_number(spec.perturb_heading_sigma_rad));
+  put_field(t, "perturb_pose_sigma_m", common::run_file_number(spec.perturb_pose_sigma_m));
+  put_field(t, "perturb_heading_sigma_rad", common::run_file_number(spec.perturb_heading_sigma_rad));
   put_field(t, "axes", std::to_string(spec.axes.size()));
   for (const auto& axis : spec.axes) {
     put_field(t, "key", axis.key);
@@ -366,10 +366,10 @@ std::vector<worlds::ScenarioOverride> perturbation_overrides(const worlds::Scena
     const auto& p = scenario.robots[i].initial;
     const std::string prefix = "robots[" + std::to_string(i + 1) + "].";
     if (pose_sigma_m > 0) {
-      out.push_back({prefix + "x_m", format_number(p.x_m + offsets[i].dx_m)});
-      out.push_back({prefix + "y_m", format_number(p.y_m + offsets[i].dy_m)});
+      out.push_back({prefix + "x_m", common::run_file_number(p.x_m + offsets[i].dx_m)});
+      out.push_back({prefix + "y_m", common::run_file_number(p.y_m + offsets[i].dy_m)});
     }
-    if (heading_sigma_rad > 0) out.push_back({prefix + "theta_rad", format_number(p.theta_rad + offsets[i].dtheta_rad)});
+    if (heading_sigma_rad > 0) out.push_back({prefix + "theta_rad", common::run_file_number(p.theta_rad + offsets[i].dtheta_rad)});
   }
   return out;
 }
