@@ -19,12 +19,12 @@
 //   build/bench/bench_controller
 
 #include "allocation_counter.hpp"
-#include "controller/baseline_controllers.hpp"
 #include "controller/barrier_certificate.hpp"
+#include "controller/baseline_controllers.hpp"
 #include "controller/controller_step.hpp"
+#include "controller/orca.hpp"
 #include "controller/pose_filter.hpp"
 #include "controller/wheel_calibration.hpp"
-#include "controller/orca.hpp"
 #include "navigation_test_problems.hpp"
 
 #include <benchmark/benchmark.h>
@@ -104,7 +104,8 @@ void BM_LocalBarrierGroupTick(benchmark::State& state) {
 
 std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const NavigationModel> m) {
   BaselineSettings b;
-  if (type == 1) return std::make_shared<const BarrierCertificateController>(m, CommandScaling{}, b, BarrierCertificateSettings{});
+  if (type == 1)
+    return std::make_shared<const BarrierCertificateController>(m, CommandScaling{}, b, BarrierCertificateSettings{});
   if (type == 2) {
     return std::make_shared<const OrcaController>(m, CommandScaling{}, b, OrcaSettings{}, 0.033);
   }
@@ -113,7 +114,8 @@ std::shared_ptr<const Controller> controller_of(int type, std::shared_ptr<const 
 
 void BM_ControllerTick(benchmark::State& state) {
   const NavigationProblem p = test::grid_problem(static_cast<std::size_t>(state.range(1)), 0.4);
-  const auto c = controller_of(static_cast<int>(state.range(0)), std::make_shared<const NavigationModel>(test::compile(p)));
+  const auto c =
+      controller_of(static_cast<int>(state.range(0)), std::make_shared<const NavigationModel>(test::compile(p)));
   const ControllerCommand cmd = time_ticks(state, *c, p.initial_state);
   state.SetLabel(std::string(to_string(c->type())));
   state.counters["active"] = static_cast<double>(cmd.active_constraints);
@@ -284,7 +286,8 @@ void BM_EstimationTick(benchmark::State& state) {
   for (int k = 0; k < 20000; ++k) {
     measured.push_back({p.x_m + jitter(), p.y_m + jitter(), p.theta_rad});
     commands.push_back({0.1, 0.3 + 0.4 * std::sin(0.011 * k)});
-    p = advance_point_pose(p, drive_motion(wheel_speeds(commands.back(), 0.016, 0.105), truth), fm.lookahead_m, fm.period_s);
+    p = advance_point_pose(p, drive_motion(wheel_speeds(commands.back(), 0.016, 0.105), truth), fm.lookahead_m,
+                           fm.period_s);
   }
   PoseFilterState f = make_pose_filter_state(fm, measured[0]);
   WheelCalibrationState c = make_wheel_calibration_state(cm);

@@ -32,7 +32,8 @@ std::string grid_scenario(int n, double duration_s) {
   const double half = 0.4 * side + 0.6;
   std::ostringstream y;
   y << "version: 1\nname: grid" << n << "\n";
-  y << "arena: {x_min_m: " << -half << ", x_max_m: " << half << ", y_min_m: " << -half << ", y_max_m: " << half << "}\n";
+  y << "arena: {x_min_m: " << -half << ", x_max_m: " << half << ", y_min_m: " << -half << ", y_max_m: " << half
+    << "}\n";
   y << "robots:\n";
   for (int i = 0; i < n; ++i) {
     const double cx = -half + 0.6 + 0.8 * (i % side) + 0.1;
@@ -150,7 +151,8 @@ void BM_BareBullet(benchmark::State& state) {
   for (auto _ : state) {
     robots::PhysicsWorld world(engine::physics_config(s));
     for (const auto& tick : rec.commands) {
-      for (std::size_t i = 0; i < world.robot_count(); ++i) world.robot(i).command_wheel_speeds(tick[i].first, tick[i].second);
+      for (std::size_t i = 0; i < world.robot_count(); ++i)
+        world.robot(i).command_wheel_speeds(tick[i].first, tick[i].second);
       for (int k = 0; k < s.timing.physics_substeps; ++k) world.step();
     }
     for (std::size_t i = 0; i < world.robot_count(); ++i) {
@@ -177,6 +179,9 @@ void loop_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_PhysicsLoop)->Apply(loop_args)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareBullet)->Apply(loop_args)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Args: robots, estimation (0 none, 1 pose filter and online calibration).
-BENCHMARK(BM_PhysicsLoopEstimation)->ArgsProduct({{3, 20}, {0, 1}})->ArgNames({"robots", "estimation"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PhysicsLoopEstimation)
+    ->ArgsProduct({{3, 20}, {0, 1}})
+    ->ArgNames({"robots", "estimation"})
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

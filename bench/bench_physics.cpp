@@ -52,15 +52,14 @@ void BM_PhysicsStep(benchmark::State& state) {
   hybridnav::robots::PhysicsWorldSettings config = grid_config(n);
   config.dt_s = 0.033 / static_cast<double>(state.range(1));
   config.solver_iterations = static_cast<int>(state.range(2));
-  config.ground.contact_model = state.range(3) == 0 ? hybridnav::worlds::WheelContactModel::Coulomb
-                                                    : hybridnav::worlds::WheelContactModel::Creep;
+  config.ground.contact_model =
+      state.range(3) == 0 ? hybridnav::worlds::WheelContactModel::Coulomb : hybridnav::worlds::WheelContactModel::Creep;
   using hybridnav::robots::BodyModel;
   config.body_model = state.range(4) == 0   ? BodyModel::Multibody
                       : state.range(4) == 1 ? BodyModel::Rigid
                                             : BodyModel::Planar;
   auto world = std::make_unique<hybridnav::robots::PhysicsWorld>(config);
-  for (std::size_t i = 0; i < world->robot_count(); ++i)
-    world->robot(i).command_wheel_speeds(4.0, 6.0);
+  for (std::size_t i = 0; i < world->robot_count(); ++i) world->robot(i).command_wheel_speeds(4.0, 6.0);
   for (int k = 0; k < 100; ++k) world->step();  // past the start-up transient
   std::size_t contacts = 0;
   for (auto _ : state) {
@@ -70,10 +69,9 @@ void BM_PhysicsStep(benchmark::State& state) {
   }
   const double dt = world->dt_s();
   state.counters["robots"] = n;
-  state.counters["us_per_robot_step"] = benchmark::Counter(
-      1e-6 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["real_time_factor"] =
-      benchmark::Counter(dt, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["us_per_robot_step"] =
+      benchmark::Counter(1e-6 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["real_time_factor"] = benchmark::Counter(dt, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["contacts_per_step"] =
       benchmark::Counter(static_cast<double>(contacts), benchmark::Counter::kAvgIterations);
 }

@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,7 +19,6 @@
 #include <filesystem>
 #include <numbers>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace r = hybridnav::render;

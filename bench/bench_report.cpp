@@ -29,8 +29,9 @@ const fs::path& run_of(double duration_s) {
   const int k = duration_s > 100.0 ? 1 : 0;
   if (made[k].empty()) {
     dirs[k] = root() / ("run-" + std::to_string(static_cast<int>(duration_s)));
-    sh(std::string("'") + HYBRIDNAV_BINARY + "' run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --quiet --force --out '" +
-       dirs[k].string() + "' --set timing.duration_s=" + std::to_string(duration_s) + " --set 'snapshots.times_s=[]'");
+    sh(std::string("'") + HYBRIDNAV_BINARY +
+       "' run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --quiet --force --out '" + dirs[k].string() +
+       "' --set timing.duration_s=" + std::to_string(duration_s) + " --set 'snapshots.times_s=[]'");
     made[k] = "yes";
   }
   return dirs[k];
@@ -38,8 +39,8 @@ const fs::path& run_of(double duration_s) {
 
 void BM_RenderPlots(benchmark::State& state) {
   const fs::path& run = run_of(400.0);
-  const std::string command = std::string("'") + HYBRIDNAV_BINARY + "' render '" + run.string() + "' --plots --quiet --out '" +
-                              (root() / "plots").string() + "'";
+  const std::string command = std::string("'") + HYBRIDNAV_BINARY + "' render '" + run.string() +
+                              "' --plots --quiet --out '" + (root() / "plots").string() + "'";
   for (auto _ : state) sh(command);
   state.counters["plots"] = 7;  // V, distances, gains, chi, wheels, saturation, slip
 }

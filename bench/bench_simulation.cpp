@@ -47,8 +47,10 @@ void BM_SimulationTick(benchmark::State& state) {
       session.reset();
       state.ResumeTiming();
     }
-    if (builtin) session.step(session.controller_wheel_speeds());
-    else session.step(fixed);
+    if (builtin)
+      session.step(session.controller_wheel_speeds());
+    else
+      session.step(fixed);
   }
   state.SetLabel(builtin ? "builtin controller" : "fixed wheel speeds");
 }

@@ -26,16 +26,17 @@ namespace {
 
 void run(benchmark::State& state, const char* file, engine::RunMode mode) {
   const bool live = state.range(0) != 0;
-  const worlds::Scenario s = worlds::load_scenario_file(std::string(HYBRIDNAV_SOURCE_DIR) + "/" + file,
-                                                        {worlds::parse_override("timing.duration_s=60"),
-                                                         worlds::parse_override("snapshots.times_s=[]")});
+  const worlds::Scenario s = worlds::load_scenario_file(
+      std::string(HYBRIDNAV_SOURCE_DIR) + "/" + file,
+      {worlds::parse_override("timing.duration_s=60"), worlds::parse_override("snapshots.times_s=[]")});
   const engine::ControllerSetup setup = engine::build_controller(s);
   std::size_t samples = 0;
   for (auto _ : state) {
     auto feed = std::make_shared<view::LiveFeed>();
     view::LiveObserver observer(feed);
     engine::RunSettings settings;
-    settings.out_dir = std::filesystem::temp_directory_path() / "hybridnav-bench-view";  // a run as `hybridnav run` writes it
+    settings.out_dir =
+        std::filesystem::temp_directory_path() / "hybridnav-bench-view";  // a run as `hybridnav run` writes it
     settings.force = true;
     if (live) settings.observers.push_back(&observer);
     const engine::RunResult r = engine::run_scenario(s, setup, mode, settings);
@@ -43,10 +44,13 @@ void run(benchmark::State& state, const char* file, engine::RunMode mode) {
     samples = feed->size();
   }
   state.counters["live_samples"] = static_cast<double>(samples);
-  state.counters["real_time_factor"] = benchmark::Counter(60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_Experiment3(benchmark::State& state) { run(state, "scenarios/paper/experiment3.yaml", engine::RunMode::Physics); }
+void BM_Experiment3(benchmark::State& state) {
+  run(state, "scenarios/paper/experiment3.yaml", engine::RunMode::Physics);
+}
 void BM_Circle20(benchmark::State& state) { run(state, "scenarios/scaling/circle20.yaml", engine::RunMode::Kinematic); }
 
 }  // namespace

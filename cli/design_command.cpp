@@ -28,8 +28,9 @@ void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
          "tuning: manual, which then runs the same):\n";
   out << "controller:\n  mu: " << shortest_text(t.mu) << "\n";
   auto range = [&](const controller::ParameterRange& r) {
-    out << "{min: " << shortest_text(r.min) << ", max: " << shortest_text(r.max) << ", initial: " << shortest_text(r.initial)
-        << ", weight: " << shortest_text(r.weight) << ", target: " << shortest_text(r.target) << "}";
+    out << "{min: " << shortest_text(r.min) << ", max: " << shortest_text(r.max)
+        << ", initial: " << shortest_text(r.initial) << ", weight: " << shortest_text(r.weight)
+        << ", target: " << shortest_text(r.target) << "}";
   };
   out << "  gamma1: ";
   range(t.k_ranges[0]);
@@ -48,10 +49,10 @@ void print_suggestion(const engine::ControllerSetup& setup, std::ostream& out) {
   }
   out << "  b_min: " << common::exp_text(t.log_b_min) << "\n";
   out << "  velocity_scaling: "
-      << (!setup.scaling.speed_up                  ? "slow_only"
-          : setup.scaling.barrier_bounded          ? "barrier_bounded"
-          : setup.scaling.rate_bound_per_s > 0.0   ? "rate_bounded"
-                                                   : "to_limit")
+      << (!setup.scaling.speed_up                ? "slow_only"
+          : setup.scaling.barrier_bounded        ? "barrier_bounded"
+          : setup.scaling.rate_bound_per_s > 0.0 ? "rate_bounded"
+                                                 : "to_limit")
       << "\n";
   if (m.barrier == controller::BarrierKind::Local) {
     out << "  barrier: local\n  local_barrier: {scope: " << (t.grouped_barrier ? "group" : "team")
@@ -73,7 +74,8 @@ nlohmann::json design_json(const worlds::Scenario& s, const engine::ControllerSe
   j["scenario"] = s.name;
   j["robots"] = s.robots.size();
   j["explicit"] = d.explicit_data;
-  for (std::size_t r = 0; r < d.p.size(); ++r) j["p"].push_back({{"label", d.p_labels[r]}, {"polynomial", poly(d.p[r])}});
+  for (std::size_t r = 0; r < d.p.size(); ++r)
+    j["p"].push_back({{"label", d.p_labels[r]}, {"polynomial", poly(d.p[r])}});
   for (std::size_t r = 0; r < d.jacobian.rows; ++r) {
     nlohmann::json row = nlohmann::json::array();
     for (std::size_t c = 0; c < d.jacobian.cols; ++c) row.push_back(poly(d.jacobian(r, c)));
@@ -95,8 +97,14 @@ nlohmann::json design_json(const worlds::Scenario& s, const engine::ControllerSe
   const auto& m = *setup.model;
   for (std::size_t i = 0; i < m.k_ranges.size(); ++i) {
     const auto& r = m.k_ranges[i];
-    j["k"].push_back({{"name", i == 0 ? "gamma1" : i == 1 ? "gamma2" : "chi" + std::to_string(i - 1)},
-                      {"min", r.min}, {"max", r.max}, {"initial", r.initial}, {"weight", r.weight}, {"target", r.target}});
+    j["k"].push_back({{"name", i == 0   ? "gamma1"
+                               : i == 1 ? "gamma2"
+                                        : "chi" + std::to_string(i - 1)},
+                      {"min", r.min},
+                      {"max", r.max},
+                      {"initial", r.initial},
+                      {"weight", r.weight},
+                      {"target", r.target}});
   }
   j["mu"] = m.hybrid.mu;
   j["barrier_factors"] = m.factor_count();
@@ -123,7 +131,8 @@ void print_design(const worlds::Scenario& s, const engine::ControllerSetup& setu
                           : "design: Algorithm 1 in closed form, Lambda = J W J^T, f_b = -W J^T p\n");
   out << "identities: J f_b + Lambda p == 0 and J g == 0 hold exactly (checked in rational arithmetic)\n\n";
   out << "p (target set V = {p = 0}):\n";
-  for (std::size_t r = 0; r < d.p.size(); ++r) out << "  p" << r + 1 << " = " << poly(d.p[r]) << "    [" << d.p_labels[r] << "]\n";
+  for (std::size_t r = 0; r < d.p.size(); ++r)
+    out << "  p" << r + 1 << " = " << poly(d.p[r]) << "    [" << d.p_labels[r] << "]\n";
   out << "\nJ = dp/dx (nonzero entries):\n";
   for (std::size_t r = 0; r < d.jacobian.rows; ++r) {
     out << "  row " << r + 1 << ":";
@@ -135,7 +144,8 @@ void print_design(const worlds::Scenario& s, const engine::ControllerSetup& setu
   out << "\nLambda (" << d.lambda.rows << " x " << d.lambda.cols << ", nonzero entries):\n";
   for (std::size_t r = 0; r < d.lambda.rows; ++r) {
     for (std::size_t c = 0; c < d.lambda.cols; ++c) {
-      if (!d.lambda(r, c).is_zero()) out << "  Lambda[" << r + 1 << "," << c + 1 << "] = " << poly(d.lambda(r, c)) << "\n";
+      if (!d.lambda(r, c).is_zero())
+        out << "  Lambda[" << r + 1 << "," << c + 1 << "] = " << poly(d.lambda(r, c)) << "\n";
     }
   }
   out << "\nf_b:\n";
@@ -151,8 +161,12 @@ void print_design(const worlds::Scenario& s, const engine::ControllerSetup& setu
   out << "\nhybrid parameter k, box A and Pi = sum w (kappa - c)^2; mu = " << m.hybrid.mu << ":\n";
   for (std::size_t i = 0; i < m.k_ranges.size(); ++i) {
     const auto& r = m.k_ranges[i];
-    out << "  " << (i == 0 ? "gamma1" : i == 1 ? "gamma2" : "chi" + std::to_string(i - 1)) << ": [" << r.min << ", "
-        << r.max << "], k(0) = " << r.initial << ", w = " << r.weight << ", c = " << r.target << "\n";
+    out << "  "
+        << (i == 0   ? "gamma1"
+            : i == 1 ? "gamma2"
+                     : "chi" + std::to_string(i - 1))
+        << ": [" << r.min << ", " << r.max << "], k(0) = " << r.initial << ", w = " << r.weight << ", c = " << r.target
+        << "\n";
   }
   const auto& f = setup.feasibility;
   out << "\nbarrier b: " << m.factor_count() << " factors (" << m.obstacle_names.size() << " obstacles x "
@@ -173,11 +187,11 @@ void print_design(const worlds::Scenario& s, const engine::ControllerSetup& setu
 
 CommandRunner add_design_command(CLI::App& app) {
   auto opts = std::make_shared<DesignOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "design",
-      "Run Algorithm 1 on a scenario and print p, J, Lambda, f_b and g, the parameter box and the\n"
-      "feasibility diagnostics (V not empty, Lambda + Lambda^T positive definite, Assumption 3,\n"
-      "collision-free start, jump condition at t = 0).");
+  CLI::App* cmd =
+      app.add_subcommand("design",
+                         "Run Algorithm 1 on a scenario and print p, J, Lambda, f_b and g, the parameter box and the\n"
+                         "feasibility diagnostics (V not empty, Lambda + Lambda^T positive definite, Assumption 3,\n"
+                         "collision-free start, jump condition at t = 0).");
   cmd->add_option("SCENARIO", opts->file, "scenario file")->required();
   cmd->add_flag("--json", opts->json, "print the same as JSON");
   cmd->add_flag("--suggest", opts->suggest,

@@ -1,8 +1,8 @@
-#include "pictures/campaign_plots.hpp"
 #include "cli/commands.hpp"
 #include "common/file_output.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
+#include "pictures/campaign_plots.hpp"
 
 #include <iostream>
 #include <memory>
@@ -69,8 +69,8 @@ CommandRunner add_merge_command(CLI::App& app) {
       }
       std::cerr << me << data.runs.size() << " runs from " << dirs.size() << " folder(s), plan hash " << data.plan.hash
                 << ": " << ok << " succeeded, " << failed << " failed\n  wrote " << out.string()
-                << "/campaign.csv, cells.csv, timings.csv, report.md" << (plots.enabled ? ", success_rate.png, min_distance.png" : "")
-                << "\n";
+                << "/campaign.csv, cells.csv, timings.csv, report.md"
+                << (plots.enabled ? ", success_rate.png, min_distance.png" : "") << "\n";
     }
     return static_cast<int>(kOk);
   };

@@ -34,7 +34,7 @@ struct RenderOptions {
   double scale{1.0};
   std::vector<double> at;
   bool overview{false};
-  double fps{0.0};                 // the frames' rate: --fps (or the old --frames FPS)
+  double fps{0.0};                        // the frames' rate: --fps (or the old --frames FPS)
   std::vector<std::string> frames_value;  // --frames' optional value (the old spelling --frames FPS)
   std::string size;
   std::string out;
@@ -76,11 +76,11 @@ render::Image panel_grid(const std::vector<render::Image>& panels) {
   return out;
 }
 
-
 // A path for a shell command line: quoted when it holds anything but safe characters.
 std::string shell_word(const std::string& s) {
-  const bool safe = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
-                                                      "_-./%+=:,@") == std::string::npos;
+  const bool safe = !s.empty() && s.find_first_not_of(
+                                      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                      "_-./%+=:,@") == std::string::npos;
   if (safe) return s;
   std::string q = "'";
   for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -98,8 +98,12 @@ std::string join_times(const std::vector<double>& times) {
 class Progress {
  public:
   Progress(std::string prefix, std::string what, bool quiet)
-      : prefix_(std::move(prefix)), what_(std::move(what)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0),
-        start_(std::chrono::steady_clock::now()), last_(start_) {}
+      : prefix_(std::move(prefix)),
+        what_(std::move(what)),
+        quiet_(quiet),
+        tty_(isatty(STDERR_FILENO) != 0),
+        start_(std::chrono::steady_clock::now()),
+        last_(start_) {}
   bool open() const { return open_; }
   void operator()(std::size_t done, std::size_t total) {
     if (quiet_) return;
@@ -141,8 +145,9 @@ CommandRunner add_render_command(CLI::App& app) {
       "the snapshots at the scenario's snapshot times, RUN_DIR/snapshots/t_010.00.png, ... Exits 0 when\n"
       "everything was written, 1 when drawing failed, 2 for invalid input, 3 when a file could not be\n"
       "written (each picture is whole or absent).");
-  cmd->add_option("RUN_DIR", opts->run_dirs,
-                  "run folder (scenario.yaml, trajectory.csv, timeseries.csv); with --plots several runs share each plot")
+  cmd->add_option(
+         "RUN_DIR", opts->run_dirs,
+         "run folder (scenario.yaml, trajectory.csv, timeseries.csv); with --plots several runs share each plot")
       ->required()
       ->expected(1, CLI::detail::expected_max_vector_size)
       ->type_name("DIR");
@@ -160,7 +165,8 @@ CommandRunner add_render_command(CLI::App& app) {
   cmd->add_option("--size", opts->size, "image size WxH in px (default: the scenario's snapshots size, 1280x800)")
       ->type_name("WxH");
   cmd->add_option("--out", opts->out, "write the pictures here instead of RUN_DIR")->type_name("DIR");
-  cmd->add_option("--trail", opts->trail_s, "trail length behind each robot (s; 0: the whole path; default: the scenario's)")
+  cmd->add_option("--trail", opts->trail_s,
+                  "trail length behind each robot (s; 0: the whole path; default: the scenario's)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("S");
   cmd->add_flag("--no-collision-circles", opts->no_collision_circles, "do not draw the collision radius around P");
@@ -168,15 +174,19 @@ CommandRunner add_render_command(CLI::App& app) {
   cmd->add_flag("--plots", opts->plots,
                 "plots of the run(s) over time into OUT/plots/: V (log axis, jumps), distances and thresholds, gains "
                 "and chi, wheel speeds, saturation, slip, the baselines' safety filter");
-  cmd->add_option("--video", opts->video, "an MP4 video (H.264 through ffmpeg) of the run at --fps, --speed times real time")
+  cmd->add_option("--video", opts->video,
+                  "an MP4 video (H.264 through ffmpeg) of the run at --fps, --speed times real time")
       ->type_name("FILE");
   cmd->add_option("--gif", opts->gif, "an animated GIF (through ffmpeg) like --video")->type_name("FILE");
   cmd->add_option("--fps", opts->video_fps, "frame rate of --frames, --video and --gif (default 30)")->type_name("FPS");
-  cmd->add_option("--speed", opts->speed, "simulated seconds per video second (default 1; 10 makes a 400 s run a 40 s clip)")
+  cmd->add_option("--speed", opts->speed,
+                  "simulated seconds per video second (default 1; 10 makes a 400 s run a 40 s clip)")
       ->type_name("X");
-  cmd->add_flag("--no-legend", opts->no_legend, "pictures without the legend band (caption in the corner, no scale bar)");
+  cmd->add_flag("--no-legend", opts->no_legend,
+                "pictures without the legend band (caption in the corner, no scale bar)");
   cmd->add_flag("--crop", opts->crop, "show the robots' extent over the run instead of the whole arena");
-  cmd->add_option("--scale", opts->scale, "line widths, markers and text times this (0.25..8; e.g. 2 for --size 2560x1600)")
+  cmd->add_option("--scale", opts->scale,
+                  "line widths, markers and text times this (0.25..8; e.g. 2 for --size 2560x1600)")
       ->check(CLI::Range(0.25, 8.0))
       ->type_name("X");
   cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
@@ -230,10 +240,10 @@ CommandRunner add_render_command(CLI::App& app) {
       constexpr long long kMaxDrawablePixels = common::kMaxImagePixels;
       const auto check_drawable = [&](render::ImageSize sz) {
         if (!common::frame_size_fits(sz.width, sz.height)) {
-          throw pictures::PictureInputError("cannot draw a " + std::to_string(sz.width) + "x" + std::to_string(sz.height) +
-                                  " px picture: each side must be at least " + std::to_string(kMinDrawableSide) +
-                                  " px and the picture at most " + std::to_string(kMaxDrawablePixels / 1'000'000) +
-                                  " million px");
+          throw pictures::PictureInputError("cannot draw a " + std::to_string(sz.width) + "x" +
+                                            std::to_string(sz.height) + " px picture: each side must be at least " +
+                                            std::to_string(kMinDrawableSide) + " px and the picture at most " +
+                                            std::to_string(kMaxDrawablePixels / 1'000'000) + " million px");
         }
       };
       if (!opts->size.empty()) {
@@ -249,11 +259,11 @@ CommandRunner add_render_command(CLI::App& app) {
       if (!opts->compare.empty()) {
         const render::ImageSize grid = compare_grid_size(size, opts->compare.size() + 1);
         if (!common::frame_size_fits(grid.width, grid.height)) {
-          throw pictures::PictureInputError("--compare with " + std::to_string(opts->compare.size() + 1) + " runs makes a " +
-                                            std::to_string(grid.width) + "x" + std::to_string(grid.height) +
-                                            " px picture, beyond " + std::to_string(kMaxDrawablePixels / 1'000'000) +
-                                            " million px or " + std::to_string(common::kMaxImageSidePx) +
-                                            " px a side: give a smaller --size");
+          throw pictures::PictureInputError(
+              "--compare with " + std::to_string(opts->compare.size() + 1) + " runs makes a " +
+              std::to_string(grid.width) + "x" + std::to_string(grid.height) + " px picture, beyond " +
+              std::to_string(kMaxDrawablePixels / 1'000'000) + " million px or " +
+              std::to_string(common::kMaxImageSidePx) + " px a side: give a smaller --size");
         }
       }
       bool overview = opts->overview;
@@ -263,8 +273,8 @@ CommandRunner add_render_command(CLI::App& app) {
         std::vector<double> skipped;
         for (double t : log.scenario.snapshots.times_s) (log.covers(t) ? times : skipped).push_back(t);
         if (!skipped.empty() && !opts->quiet) {
-          std::cerr << prefix << "note: the run ends at " << log.end_s() << " s; snapshot time(s) " << join_times(skipped)
-                    << " s left out\n";
+          std::cerr << prefix << "note: the run ends at " << log.end_s() << " s; snapshot time(s) "
+                    << join_times(skipped) << " s left out\n";
         }
         if (times.empty()) {
           if (!opts->quiet) std::cerr << prefix << "note: no snapshot times within the run: drawing the overview\n";
@@ -275,9 +285,10 @@ CommandRunner add_render_command(CLI::App& app) {
       if (want_frames) pictures::video_times(log, opts->fps);  // checks the frame rate
       if (want_video) {
         pictures::video_frame_times(log, opts->video_fps, opts->speed);  // checks --fps and --speed
-        if (pictures::find_program("ffmpeg").empty()) {  // before anything is written
-          throw pictures::PictureInputError("cannot make the video: ffmpeg is not installed (Debian: apt-get install ffmpeg, or "
-                                  "scripts/install-deps.sh); --frames FPS writes the frames as PNG files instead");
+        if (pictures::find_program("ffmpeg").empty()) {                  // before anything is written
+          throw pictures::PictureInputError(
+              "cannot make the video: ffmpeg is not installed (Debian: apt-get install ffmpeg, or "
+              "scripts/install-deps.sh); --frames FPS writes the frames as PNG files instead");
         }
       }
       out = opts->out.empty() ? std::filesystem::path(opts->run_dir) : std::filesystem::path(opts->out);
@@ -293,9 +304,11 @@ CommandRunner add_render_command(CLI::App& app) {
         const std::vector<std::filesystem::path> dirs(opts->run_dirs.begin(), opts->run_dirs.end());
         series = pictures::read_run_series(dirs);
       }
-      const bool need_pictures = !times.empty() || opts->overview || want_frames || want_video || !opts->compare.empty();
+      const bool need_pictures =
+          !times.empty() || opts->overview || want_frames || want_video || !opts->compare.empty();
       if (need_pictures) pictures = std::make_unique<pictures::RunPictures>(std::move(log), style);
-      for (const auto& dir : opts->compare) compared.push_back(std::make_unique<pictures::RunPictures>(engine::read_run_folder(dir), style));
+      for (const auto& dir : opts->compare)
+        compared.push_back(std::make_unique<pictures::RunPictures>(engine::read_run_folder(dir), style));
     } catch (const engine::RunFolderError& e) {
       return input_error(e);
     } catch (const pictures::PictureInputError& e) {
@@ -375,8 +388,8 @@ CommandRunner add_render_command(CLI::App& app) {
         const std::size_t total = pictures::video_frame_times(pictures->log(), v.fps, v.speed).size();
         if (!opts->quiet) {
           std::fprintf(stderr, "%s%s: %zu frames (%g s of simulation at %g x real time, %g fps): a %.1f s clip\n",
-                       prefix.c_str(), file.c_str(), total, pictures->log().end_s() - pictures->log().start_s(), v.speed,
-                       v.fps, static_cast<double>(total) / v.fps);
+                       prefix.c_str(), file.c_str(), total, pictures->log().end_s() - pictures->log().start_s(),
+                       v.speed, v.fps, static_cast<double>(total) / v.fps);
         }
         Progress progress(prefix, "video frame", opts->quiet);
         const pictures::FrameProgress report = [&](std::size_t done, std::size_t all) {
@@ -390,7 +403,8 @@ CommandRunner add_render_command(CLI::App& app) {
         const std::size_t total = pictures::video_times(pictures->log(), opts->fps).size();
         if (!opts->quiet) {
           std::fprintf(stderr, "%swriting %zu PNG frames (%g s at %g fps) into %s%s\n", prefix.c_str(), total,
-                       pictures->log().end_s() - pictures->log().start_s(), opts->fps, (out / "frames").string().c_str(),
+                       pictures->log().end_s() - pictures->log().start_s(), opts->fps,
+                       (out / "frames").string().c_str(),
                        total > 1000 ? "; --video FILE --speed X makes a shorter clip directly" : "");
         }
         Progress progress(prefix, "frame", opts->quiet);
@@ -401,8 +415,8 @@ CommandRunner add_render_command(CLI::App& app) {
         const std::size_t count = pictures::write_frames(*pictures, *renderer, opts->fps, out, report);
         if (!opts->quiet) {
           const std::filesystem::path frames_dir = out / "frames";
-          std::cout << "wrote " << count << " frames: " << (frames_dir / pictures::frame_file_name(0)).string() << " .. "
-                    << (frames_dir / pictures::frame_file_name(count - 1)).string() << "\n";
+          std::cout << "wrote " << count << " frames: " << (frames_dir / pictures::frame_file_name(0)).string()
+                    << " .. " << (frames_dir / pictures::frame_file_name(count - 1)).string() << "\n";
           std::ostringstream rate;
           rate << opts->fps;
           const bool odd = size.width % 2 != 0 || size.height % 2 != 0;

@@ -41,12 +41,12 @@ struct RunOptions {
 
 CommandRunner add_run_command(CLI::App& app) {
   auto opts = std::make_shared<RunOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "run",
-      "Run a scenario headless and write DIR/summary.json, trajectory.csv, events.csv and\n"
-      "scenario.yaml (the resolved scenario). Exits 0 when the run completed, 1 when it failed\n"
-      "(the summary says why), 2 for invalid input or an --out in use, 3 when a file could not be\n"
-      "written (--out is then left as it was).");
+  CLI::App* cmd =
+      app.add_subcommand("run",
+                         "Run a scenario headless and write DIR/summary.json, trajectory.csv, events.csv and\n"
+                         "scenario.yaml (the resolved scenario). Exits 0 when the run completed, 1 when it failed\n"
+                         "(the summary says why), 2 for invalid input or an --out in use, 3 when a file could not be\n"
+                         "written (--out is then left as it was).");
   cmd->add_option("SCENARIO", opts->file, "scenario file")->required();
   cmd->add_option("--mode", opts->mode, "physics (Bullet, the default) or kinematic (integrate f(x, k))")
       ->check(CLI::IsMember({"physics", "kinematic"}));
@@ -60,7 +60,8 @@ CommandRunner add_run_command(CLI::App& app) {
   cmd->add_flag("--live", opts->live,
                 "serve the browser view (as hybridnav view) while the run runs, following every output sample;\n"
                 "after the run it shows the finished run until Ctrl-C");
-  cmd->add_option("--live-wait", opts->live_wait_s, "with --live: wait up to this many seconds for a page to open before the run starts")
+  cmd->add_option("--live-wait", opts->live_wait_s,
+                  "with --live: wait up to this many seconds for a page to open before the run starts")
       ->check(finite_non_negative());
   cmd->add_option("--host", opts->host, "with --live: the address to listen on (default 127.0.0.1)");
   cmd->add_option("--port", opts->port, "with --live: the port (default: a free one)")->check(CLI::Range(1, 65535));
@@ -146,8 +147,8 @@ CommandRunner add_run_command(CLI::App& app) {
     const std::vector<std::filesystem::path>& snapshots = result.snapshots;
     const std::vector<std::filesystem::path>& plots = result.plots;
     if (!removed.empty() && !opts->quiet) {
-      std::cerr << "hybridnav run: --force replaced " << removed.size() << " file(s) of the previous run in " << opts->out
-                << "/:";
+      std::cerr << "hybridnav run: --force replaced " << removed.size() << " file(s) of the previous run in "
+                << opts->out << "/:";
       for (std::size_t i = 0; i < removed.size() && i < 12; ++i) std::cerr << " " << removed[i];
       if (removed.size() > 12) std::cerr << " ...";
       std::cerr << "\n";
@@ -162,7 +163,8 @@ CommandRunner add_run_command(CLI::App& app) {
                 << (j.final_V ? common::significant_text(*j.final_V, 3) : "null") << ", farthest from target "
                 << (j.final_target_distance_m ? common::distance_text(*j.final_target_distance_m) : std::string("null"))
                 << ", converged " << (j.converged ? "true" : "false")
-                << (j.convergence_tolerance_m ? " (tolerance " + common::distance_text(*j.convergence_tolerance_m) + ")" : std::string())
+                << (j.convergence_tolerance_m ? " (tolerance " + common::distance_text(*j.convergence_tolerance_m) + ")"
+                                              : std::string())
                 << "\n";
       if (mode == engine::RunMode::Kinematic && s.kinematic.model == worlds::KinematicSettings::Model::Point &&
           !engine::kinematic_loop_is_sampled(s, setup)) {

@@ -1,10 +1,10 @@
 #include "cli/commands.hpp"
 #include "common/file_output.hpp"
+#include "common/text_file.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 #include "pictures/campaign_plots.hpp"
-#include "common/text_file.hpp"
 
 #include <sched.h>
 #include <unistd.h>
@@ -153,14 +153,16 @@ CommandRunner add_sweep_command(CLI::App& app) {
       ->required()
       ->check(unsigned_64());
   cmd->add_option("--out", o->out, "campaign folder")->required();
-  cmd->add_option("-j,--jobs", o->jobs, "threads (default: the cores this process may use)")->check(CLI::Range(1, 4096));
+  cmd->add_option("-j,--jobs", o->jobs, "threads (default: the cores this process may use)")
+      ->check(CLI::Range(1, 4096));
   cmd->add_option("--shard", o->shard,
                   "run only the runs i, i+n, i+2n, ... (i from 0 to n-1); default: from SLURM_ARRAY_TASK_ID and "
                   "SLURM_ARRAY_TASK_COUNT when set, else all");
   cmd->add_option("--mode", o->mode, "physics (the default) or kinematic")
       ->check(CLI::IsMember({"physics", "kinematic"}));
-  cmd->add_option("--perturb-poses", o->perturb_poses_m,
-                  "add Gaussian noise of this sigma (m) to every robot's initial x_m and y_m, drawn from the run's seed")
+  cmd->add_option(
+         "--perturb-poses", o->perturb_poses_m,
+         "add Gaussian noise of this sigma (m) to every robot's initial x_m and y_m, drawn from the run's seed")
       ->check(finite_non_negative());
   cmd->add_option("--perturb-heading", o->perturb_heading_rad,
                   "add Gaussian noise of this sigma (rad) to every robot's initial theta_rad")
@@ -176,8 +178,8 @@ CommandRunner add_sweep_command(CLI::App& app) {
   cmd->add_flag("--no-plots", o->no_plots, "write no PNG plots");
   cmd->add_flag("--quiet", o->quiet, "no progress and no report lines");
   // A later --runs, --seed, --mode, ... wins (so that scripts/sweep.sbatch can take overrides).
-  for (const char* name : {"--runs", "--seed", "--jobs", "--mode", "--perturb-poses", "--perturb-heading", "--time-limit",
-                           "--plot-x", "--plot-size"}) {
+  for (const char* name : {"--runs", "--seed", "--jobs", "--mode", "--perturb-poses", "--perturb-heading",
+                           "--time-limit", "--plot-x", "--plot-size"}) {
     cmd->get_option(name)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   }
 
@@ -229,8 +231,8 @@ CommandRunner add_sweep_command(CLI::App& app) {
     std::ostream& info = o->dry_run ? std::cout : std::cerr;
     if (!o->quiet || o->dry_run) {
       info << me << plan.scenario_file << ", " << plan.cell_count << " cell(s) x " << plan.spec.runs_per_cell
-                << " run(s) = " << plan.run_count() << " runs, " << engine::to_string(plan.spec.mode)
-                << " mode, plan hash " << plan.hash << "\n";
+           << " run(s) = " << plan.run_count() << " runs, " << engine::to_string(plan.spec.mode) << " mode, plan hash "
+           << plan.hash << "\n";
       if (shard.count > 1) {
         info << "  shard " << shard.text() << " (from " << shard_source << "): " << shard_runs << " runs\n";
       }

@@ -70,10 +70,11 @@ void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
     if (c.type == controller::ControllerType::Hybrid) {
       out << "  tuning: "
           << (c.tuning == worlds::Tuning::Auto
-                  ? (c.tuning_defaulted ? "auto (the default: the file writes none of controller.tuning, gamma1, gamma2, "
-                                          "chi, chi_mode, b_min, mu, explicit; the values above are replaced by the "
-                                          "scales of the scenario, and kinematic.limit_speed is on unless written)"
-                                        : "auto (controller.tuning: auto)")
+                  ? (c.tuning_defaulted
+                         ? "auto (the default: the file writes none of controller.tuning, gamma1, gamma2, "
+                           "chi, chi_mode, b_min, mu, explicit; the values above are replaced by the "
+                           "scales of the scenario, and kinematic.limit_speed is on unless written)"
+                         : "auto (controller.tuning: auto)")
                   : "manual (the values written and the defaults)")
           << "\n";
     }
@@ -94,12 +95,12 @@ void describe_scenario(const worlds::Scenario& s, std::ostream& out) {
 
 CommandRunner add_validate_command(CLI::App& app) {
   auto opts = std::make_shared<ValidateOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "validate",
-      "Check scenario files strictly (unknown, missing, mistyped, duplicate or out-of-range keys,\n"
-      "polynomial syntax), then build each controller (Algorithm 1, the exact identity checks,\n"
-      "feasibility) and check its physics world. Exits 0 when every file is valid, 2 otherwise,\n"
-      "printing every error as file:line:col: error: key.path: message.");
+  CLI::App* cmd =
+      app.add_subcommand("validate",
+                         "Check scenario files strictly (unknown, missing, mistyped, duplicate or out-of-range keys,\n"
+                         "polynomial syntax), then build each controller (Algorithm 1, the exact identity checks,\n"
+                         "feasibility) and check its physics world. Exits 0 when every file is valid, 2 otherwise,\n"
+                         "printing every error as file:line:col: error: key.path: message.");
   cmd->add_option("FILE", opts->files, "scenario files (YAML, schema version 1)");
   cmd->add_flag("--describe", opts->describe,
                 "also describe each valid scenario: robots, targets, obstacles and every setting that differs from "

@@ -42,7 +42,8 @@ ViewSource read_source(const std::vector<std::string>& paths) {
   }
   for (const auto& d : s.dirs) {
     if (view::is_campaign_folder(d)) {
-      throw pictures::PictureInputError(d.string() + " is a campaign: view it alone (hybridnav view " + d.string() + ")");
+      throw pictures::PictureInputError(d.string() + " is a campaign: view it alone (hybridnav view " + d.string() +
+                                        ")");
     }
   }
   s.data = view::runs_view_json(s.dirs);
@@ -58,11 +59,13 @@ CommandRunner add_view_command(CLI::App& app) {
       "Show runs or a campaign in the browser: serves a page on 127.0.0.1 (the arena as the snapshots\n"
       "draw it, a time slider, the run plots; several runs side by side or overlaid; a campaign's\n"
       "cells) until Ctrl-C. With --html FILE, writes the same page with the data inside instead.");
-  cmd->add_option("RUN", opts->paths, "run folders (hybridnav run --out), or one campaign folder (hybridnav sweep --out)")
+  cmd->add_option("RUN", opts->paths,
+                  "run folders (hybridnav run --out), or one campaign folder (hybridnav sweep --out)")
       ->required();
   cmd->add_option("--html", opts->html, "write one self-contained HTML file (opens offline) instead of serving");
   cmd->add_option("--host", opts->host, "address to listen on (default 127.0.0.1: this machine only)");
-  cmd->add_option("--port", opts->port, "port (default: a free one; a port in use is an error)")->check(CLI::Range(1, 65535));
+  cmd->add_option("--port", opts->port, "port (default: a free one; a port in use is an error)")
+      ->check(CLI::Range(1, 65535));
   return [opts, cmd]() {
     ViewSource source;
     try {
@@ -88,7 +91,8 @@ CommandRunner add_view_command(CLI::App& app) {
       view::PageSettings config;
       config.served = false;
       common::write_file_atomically(opts->html, view::page_html(config, data));
-      std::cout << "hybridnav view: wrote " << opts->html << " (" << (source.campaign ? "a campaign" : std::to_string(source.dirs.size()) + " run(s)")
+      std::cout << "hybridnav view: wrote " << opts->html << " ("
+                << (source.campaign ? "a campaign" : std::to_string(source.dirs.size()) + " run(s)")
                 << ", self-contained: open it in any browser)\n";
       return static_cast<int>(kOk);
     }

@@ -34,24 +34,42 @@ bool is_storage_failure(int error_number) {
 
 std::string errno_name(int error_number) {
   switch (error_number) {
-    case ENOSPC: return "ENOSPC";
-    case EDQUOT: return "EDQUOT";
-    case EIO: return "EIO";
-    case EROFS: return "EROFS";
-    case EACCES: return "EACCES";
-    case EPERM: return "EPERM";
-    case EEXIST: return "EEXIST";
-    case ENOTEMPTY: return "ENOTEMPTY";
-    case ENOENT: return "ENOENT";
-    case ENOTDIR: return "ENOTDIR";
-    case EISDIR: return "EISDIR";
-    case EFBIG: return "EFBIG";
-    case ENXIO: return "ENXIO";
-    case EXDEV: return "EXDEV";
-    case ENAMETOOLONG: return "ENAMETOOLONG";
-    case EMFILE: return "EMFILE";
-    case EINVAL: return "EINVAL";
-    default: return "errno " + std::to_string(error_number);
+    case ENOSPC:
+      return "ENOSPC";
+    case EDQUOT:
+      return "EDQUOT";
+    case EIO:
+      return "EIO";
+    case EROFS:
+      return "EROFS";
+    case EACCES:
+      return "EACCES";
+    case EPERM:
+      return "EPERM";
+    case EEXIST:
+      return "EEXIST";
+    case ENOTEMPTY:
+      return "ENOTEMPTY";
+    case ENOENT:
+      return "ENOENT";
+    case ENOTDIR:
+      return "ENOTDIR";
+    case EISDIR:
+      return "EISDIR";
+    case EFBIG:
+      return "EFBIG";
+    case ENXIO:
+      return "ENXIO";
+    case EXDEV:
+      return "EXDEV";
+    case ENAMETOOLONG:
+      return "ENAMETOOLONG";
+    case EMFILE:
+      return "EMFILE";
+    case EINVAL:
+      return "EINVAL";
+    default:
+      return "errno " + std::to_string(error_number);
   }
 }
 

@@ -40,10 +40,12 @@ FolderLock::FolderLock(const fs::path& folder) : file_(lock_file(folder)) {
       if (e != EWOULDBLOCK) throw OutputError("lock", file_, e);
       if (n > 0) owner = std::string(text, static_cast<std::size_t>(n));
       while (!owner.empty() && (owner.back() == '\n' || owner.back() == ' ')) owner.pop_back();
-      throw FolderBusy(folder.string() + " is in use by " + (owner.empty() ? std::string("another process") : "PID " + owner) +
+      throw FolderBusy(folder.string() + " is in use by " +
+                       (owner.empty() ? std::string("another process") : "PID " + owner) +
                        " (another hybridnav writing there; wait for it to finish or choose another folder)");
     }
-    struct stat held {}, now {};
+    struct stat held {
+    }, now{};
     if (::fstat(fd, &held) == 0 && ::lstat(file_.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
         held.st_dev == now.st_dev) {
       const std::string pid = std::to_string(::getpid()) + "\n";

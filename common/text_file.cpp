@@ -25,7 +25,8 @@ struct FileDescriptor {
 
 std::string read_text_file(const std::filesystem::path& path, std::size_t max_bytes) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw TextFileError(TextFileError::Kind::Folder, path, "is a folder, not a file");
+  if (std::filesystem::is_directory(path, ec))
+    throw TextFileError(TextFileError::Kind::Folder, path, "is a folder, not a file");
   // O_NONBLOCK: opening a named pipe nobody writes to must not wait for a writer forever.
   FileDescriptor file;
   do {
@@ -33,7 +34,8 @@ std::string read_text_file(const std::filesystem::path& path, std::size_t max_by
   } while (file.fd < 0 && errno == EINTR);
   if (file.fd < 0) {
     if (errno == ENOENT) throw TextFileError(TextFileError::Kind::Missing, path, "there is no such file");
-    throw TextFileError(TextFileError::Kind::Unreadable, path, std::string("cannot open the file: ") + std::strerror(errno));
+    throw TextFileError(TextFileError::Kind::Unreadable, path,
+                        std::string("cannot open the file: ") + std::strerror(errno));
   }
   struct stat st {};
   if (::fstat(file.fd, &st) != 0) throw TextFileError(TextFileError::Kind::Unreadable, path, "cannot open the file");
@@ -51,13 +53,15 @@ std::string read_text_file(const std::filesystem::path& path, std::size_t max_by
     const ssize_t n = ::read(file.fd, chunk.data(), chunk.size());
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw TextFileError(TextFileError::Kind::Unreadable, path, std::string("cannot read the file: ") + std::strerror(errno));
+      throw TextFileError(TextFileError::Kind::Unreadable, path,
+                          std::string("cannot read the file: ") + std::strerror(errno));
     }
     if (n == 0) break;
     text.append(chunk.data(), static_cast<std::size_t>(n));
   }
   if (text.size() > max_bytes) {
-    throw TextFileError(TextFileError::Kind::TooLong, path, "the file is longer than " + std::to_string(max_bytes) + " bytes");
+    throw TextFileError(TextFileError::Kind::TooLong, path,
+                        "the file is longer than " + std::to_string(max_bytes) + " bytes");
   }
   if (pipe && text.empty()) {
     throw TextFileError(TextFileError::Kind::Unreadable, path, "is a named pipe (FIFO) with nothing written to it");

@@ -17,7 +17,8 @@ using Vector = std::vector<Polynomial>;
 Eigen::MatrixXd evaluate_matrix(const PolynomialMatrix& m, const std::vector<double>& x) {
   Eigen::MatrixXd out(m.rows, m.cols);
   for (std::size_t i = 0; i < m.rows; ++i) {
-    for (std::size_t j = 0; j < m.cols; ++j) out(i, j) = m(i, j).is_zero() ? 0.0 : m(i, j).evaluate(std::span<const double>(x));
+    for (std::size_t j = 0; j < m.cols; ++j)
+      out(i, j) = m(i, j).is_zero() ? 0.0 : m(i, j).evaluate(std::span<const double>(x));
   }
   return out;
 }
@@ -84,7 +85,8 @@ Eigen::Index blockwise_rank(const Eigen::MatrixXd& j0) {
     }
     Eigen::MatrixXd b(static_cast<Eigen::Index>(members.size()), static_cast<Eigen::Index>(used.size()));
     for (std::size_t i = 0; i < members.size(); ++i) {
-      for (std::size_t k = 0; k < used.size(); ++k) b(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = j0(members[i], used[k]);
+      for (std::size_t k = 0; k < used.size(); ++k)
+        b(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = j0(members[i], used[k]);
     }
     if (b.size() == 0) continue;
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(b).singularValues();
@@ -193,10 +195,8 @@ Polynomial primitive_part(const Polynomial& p) {
   return v[0];
 }
 
-PolynomialMatrix null_space_basis(const PolynomialMatrix& jac, std::size_t n_agents,
-                                  const std::vector<double>& x_probe,
-                                  const std::vector<std::string>& row_labels,
-                                  std::vector<std::string>& labels_out) {
+PolynomialMatrix null_space_basis(const PolynomialMatrix& jac, std::size_t n_agents, const std::vector<double>& x_probe,
+                                  const std::vector<std::string>& row_labels, std::vector<std::string>& labels_out) {
   const std::size_t n = jac.cols;
   if (n != 2 * n_agents || x_probe.size() != n) throw DesignError("null_space_basis: dimension mismatch");
   const Eigen::MatrixXd j0 = evaluate_matrix(jac, x_probe);
@@ -289,8 +289,9 @@ PolynomialMatrix null_space_basis(const PolynomialMatrix& jac, std::size_t n_age
       }
       work *= static_cast<double>(n - rank);  // one minor set per remaining column
       if (work > kMaxDesignTermProducts) {
-        throw DesignError("cannot complete g: tangents, rotations and translations give " + std::to_string(chosen.size()) +
-                          " of the " + std::to_string(h) + " null-space fields, and the minors of J that would give the "
+        throw DesignError("cannot complete g: tangents, rotations and translations give " +
+                          std::to_string(chosen.size()) + " of the " + std::to_string(h) +
+                          " null-space fields, and the minors of J that would give the "
                           "rest are too large to expand exactly; give controller.explicit (f_b, g, Lambda)");
       }
     }
@@ -312,8 +313,8 @@ PolynomialMatrix null_space_basis(const PolynomialMatrix& jac, std::size_t n_age
     }
   }
   if (chosen.size() < h) {
-    throw DesignError("cannot complete g: found " + std::to_string(chosen.size()) + " of the " +
-                      std::to_string(h) + " null-space fields of J; give controller.explicit (f_b, g, Lambda)");
+    throw DesignError("cannot complete g: found " + std::to_string(chosen.size()) + " of the " + std::to_string(h) +
+                      " null-space fields of J; give controller.explicit (f_b, g, Lambda)");
   }
   PolynomialMatrix g(n, chosen.size());
   for (std::size_t c = 0; c < chosen.size(); ++c) {
@@ -425,10 +426,11 @@ Design build_design(const NavigationProblem& problem) {
                             : "target " + std::to_string(work.worst_target + 1);
     if (label.size() > 80) label = label.substr(0, 77) + "...";
     throw DesignError("the exact design (Algorithm 1 and its identity checks) would take about " +
-                      common::significant_text(work.term_products, 3) + " term products of rational arithmetic, more than the limit " +
-                      common::significant_text(kMaxDesignTermProducts, 2) + "; the largest share is " +
-                      label + " (" + std::to_string(worst.term_count()) + " terms, degree " +
-                      std::to_string(worst.degree()) + "): use fewer terms or a lower degree");
+                      common::significant_text(work.term_products, 3) +
+                      " term products of rational arithmetic, more than the limit " +
+                      common::significant_text(kMaxDesignTermProducts, 2) + "; the largest share is " + label + " (" +
+                      std::to_string(worst.term_count()) + " terms, degree " + std::to_string(worst.degree()) +
+                      "): use fewer terms or a lower degree");
   }
   if (problem.initial_state.size() != n) throw DesignError("the initial state needs 2 coordinates per robot");
   Design d;
@@ -474,7 +476,8 @@ Design build_design(const NavigationProblem& problem) {
     d.lambda = PolynomialMatrix(s, s);
     d.f_b.assign(n, Polynomial());
     for (std::size_t k = 0; k < n; ++k) {
-      const Polynomial wkk = problem.weight_matrix.empty() ? Polynomial(1) : Polynomial(problem.weight_matrix[k * n + k]);
+      const Polynomial wkk =
+          problem.weight_matrix.empty() ? Polynomial(1) : Polynomial(problem.weight_matrix[k * n + k]);
       if (wkk.is_zero() || holders[k].empty()) continue;
       std::vector<Polynomial> wj;  // (W J^T)[k, j] for the rows j holding column k
       for (std::size_t j : holders[k]) wj.push_back(wkk * d.jacobian(j, k));

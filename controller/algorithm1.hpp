@@ -15,14 +15,14 @@ namespace hybridnav::controller {
 /// The output of Algorithm 1, exact.
 struct Design {
   std::size_t n_agents{0};
-  std::vector<Polynomial> p;               ///< s target polynomials
+  std::vector<Polynomial> p;  ///< s target polynomials
   std::vector<std::string> p_labels;
-  PolynomialMatrix jacobian;               ///< J, s x n
-  PolynomialMatrix lambda;                 ///< s x s
-  std::vector<Polynomial> f_b;             ///< n
-  PolynomialMatrix g;                      ///< n x h
-  std::vector<std::string> g_labels;       ///< what each column of g moves
-  bool explicit_data{false};               ///< g (and f_b, Lambda unless g alone was given) came from the scenario
+  PolynomialMatrix jacobian;          ///< J, s x n
+  PolynomialMatrix lambda;            ///< s x s
+  std::vector<Polynomial> f_b;        ///< n
+  PolynomialMatrix g;                 ///< n x h
+  std::vector<std::string> g_labels;  ///< what each column of g moves
+  bool explicit_data{false};          ///< g (and f_b, Lambda unless g alone was given) came from the scenario
 };
 
 /// A failed identity: the component and its nonzero residual polynomial.
@@ -65,8 +65,7 @@ std::vector<IdentityFailure> check_identities(const Design& design);
 /// (a point of R^n), row_labels name J's rows, labels_out receives what each column moves.
 /// Throws DesignError when the basis cannot be completed.
 PolynomialMatrix null_space_basis(const PolynomialMatrix& jacobian, std::size_t n_agents,
-                                  const std::vector<double>& x_probe,
-                                  const std::vector<std::string>& row_labels,
+                                  const std::vector<double>& x_probe, const std::vector<std::string>& row_labels,
                                   std::vector<std::string>& labels_out);
 
 /// p scaled to integer coefficients with gcd 1 and a positive leading coefficient.

@@ -1,5 +1,5 @@
-#include "common/number_text.hpp"
 #include "controller/auto_tuning.hpp"
+#include "common/number_text.hpp"
 
 #include "controller/controller_step.hpp"
 #include "controller/feasibility.hpp"
@@ -7,9 +7,9 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
-#include <cmath>
 
 namespace hybridnav::controller {
 
@@ -54,7 +54,8 @@ double max_agent_norm(const NavigationModel& m, std::span<const double> v) {
 // The robot pairs (i < j, sorted) whose pair factor |x_i - x_j|^2 - (r_i + r_j)^2 is not positive,
 // found on a grid of cells as wide as the largest contact distance (all pairs when a position is
 // not finite).
-std::vector<std::pair<std::size_t, std::size_t>> overlapping_pairs(const NavigationModel& m, std::span<const double> x) {
+std::vector<std::pair<std::size_t, std::size_t>> overlapping_pairs(const NavigationModel& m,
+                                                                   std::span<const double> x) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
   const std::size_t n = m.n_agents;
   const auto touching = [&](std::size_t i, std::size_t j) {
@@ -182,8 +183,8 @@ TuningCheck check_run(const NavigationModel& m, const CommandScaling& scaling, s
   c.passed = c.collisions == 0 && xi_ok && decreasing && c.stopped_s < 1.0;
   c.summary = "check run of " + fmt(duration_s) + " s: V " + fmt(c.V_start) + " -> " + fmt(c.V_end) + ", " +
               std::to_string(c.jumps) + " jumps (" + std::to_string(c.xi_empty) + " with Xi empty), " +
-              std::to_string(c.collisions) + " collisions, longest stop " + fmt(c.stopped_s) +
-              " s, mean top speed " + fmt(c.mean_speed_mps) + " m/s: " + (c.passed ? "passed" : "failed");
+              std::to_string(c.collisions) + " collisions, longest stop " + fmt(c.stopped_s) + " s, mean top speed " +
+              fmt(c.mean_speed_mps) + " m/s: " + (c.passed ? "passed" : "failed");
   return c;
 }
 
@@ -253,7 +254,8 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
       Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m.s), static_cast<Eigen::Index>(m.s));
       for (std::size_t z = 0; z < lam.size(); ++z) l(m.lambda_row[z], m.lambda_col[z]) += lam[z];
       const Eigen::MatrixXd sym = 0.5 * (l + l.transpose());
-      const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
+      const Eigen::VectorXd ev =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
       return ev.size() == 0 ? 0.0 : least ? ev.minCoeff() : ev.maxCoeff();
     };
     if (report.target_found) {
@@ -298,8 +300,9 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
     }
     log_b_typical_v = per_sample.empty() ? log_b_typical0 : median_of(per_sample);
   }
-  double log_g1 = grouped ? (std::isfinite(log_conv0) ? std::log(v) - log_conv0 : 0.0)
-                  : fb_max > 0 ? std::log(v / fb_max) - 2.0 * log_b0 : -2.0 * log_b0;
+  double log_g1 = grouped      ? (std::isfinite(log_conv0) ? std::log(v) - log_conv0 : 0.0)
+                  : fb_max > 0 ? std::log(v / fb_max) - 2.0 * log_b0
+                               : -2.0 * log_b0;
   if (lambda_min > 0 && dist0 > 0) {
     log_g1 = std::max(log_g1, std::log(v / std::max(dist0, 0.05) / lambda_min) - 2.0 * log_b_typical_v);
   }
@@ -349,7 +352,8 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
         // Every constraint is invariant under rotation about the origin: turning all robots at
         // one angular rate patrols without ever changing their spacing (no queueing).
         double r_max = 0.0;
-        const auto& xs = report.target_found ? report.target_samples.front() : std::vector<double>(x0.begin(), x0.end());
+        const auto& xs =
+            report.target_found ? report.target_samples.front() : std::vector<double>(x0.begin(), x0.end());
         for (std::size_t i = 0; i < m.n_agents; ++i) r_max = std::max(r_max, std::hypot(xs[2 * i], xs[2 * i + 1]));
         const double omega = v / std::max(r_max, 1e-3);
         const double k_rot = chi_gain * omega / ratio;
@@ -373,16 +377,19 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
         std::string arrival = "d0 = " + fmt(r.chi_arrival_distance_m) + " m as written";
         if (!in.arrival_distance_given && contact > r.chi_arrival_distance_m) {
           r.chi_arrival_distance_m = contact;
-          arrival = "d0 = " + fmt(contact) + " m, the largest contact distance r_i + r_j (a robot held off its curve by "
+          arrival = "d0 = " + fmt(contact) +
+                    " m, the largest contact distance r_i + r_j (a robot held off its curve by "
                     "a neighbour still patrols at half speed, so it does not stall a queue behind it)";
         }
         const double k = chi_gain * v;
         for (std::size_t c = 0; c < m.h; ++c) chi.push_back(ParameterRange{-100.0 * k, 100.0 * k, k, 1.0, k});
         r.reasons.push_back("chi: chi_mode arrive_then_patrol, every column " + fmt(k) + " = " + fmt(v) +
-                              " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" + fmt(log_b_typical0 / std::log(10.0)) +
+                            " m/s (speed_fraction x the smallest v_max) / (gamma1 b^2), b = 1e" +
+                            fmt(log_b_typical0 / std::log(10.0)) +
                             " at the start: robots on their curves move at equal speeds, " + fmt(v) +
                             " m/s where b is its value at the start, and slower until they have arrived, so that "
-                            "robots arriving side by side do not queue; " + arrival);
+                            "robots arriving side by side do not queue; " +
+                            arrival);
       }
     }
   }
@@ -454,22 +461,24 @@ TuningResult tune_for(const NavigationModel& model, const FeasibilityReport& rep
       spread *= 10.0;
     }
   }
-  r.reasons.insert(r.reasons.begin(),
-                   {"gamma1: k(0) = Pi's target = " + fmt(g1) + ", the larger of: gamma1 b^2 |f_b| = " + fmt(v) +
-                        " m/s for the fastest robot at the start, and p decaying near V at the rate v / l = " +
-                        fmt(v / std::max(dist0, 0.05)) + " /s (l = |p| / |J| = " + fmt(dist0) +
-                        " m at the start, Lambda's least eigenvalue on V " + fmt(lambda_min) + ") (|f_b| = " + fmt(fb_max) + ", b = 1e" +
-                        fmt(log_b_typical0 / std::log(10.0)) + "; median b on V 1e" + fmt(log_b_typical_v / std::log(10.0)) +
-                        (grouped ? "; b_G of each robot's group, the median robot's" : "") + ")" + stability + "; box x/" + fmt(spread) + "; Pi weighs relative deviations",
-                    "gamma2: k(0) = Pi's target = " + fmt(g2) +
-                        " so that the barrier term gamma2 a eta is a tenth of the convergence term at the start; box x/" +
-                        fmt(spread),
-                    "b_min = 1e" + fmt(log_b_min / std::log(10.0)) +
-                        " = (least b over the start and sampled points of V)^2" +
-                        (log_b_min < 2.0 * log_b_lo ? " x 1e-4 per widening" : "") +
-                        ": rho = 1/2 gamma1_min b_min p'Lambda p stays below the decrease gamma1_max b^2 can give "
-                        "(Xi not empty) while b is above 1/" + fmt(std::sqrt(4.0 * spread * spread)) + " of it",
-                    "mu = 0.01: any mu in (0, 1) keeps the decrease; a small one jumps least"});
+  r.reasons.insert(
+      r.reasons.begin(),
+      {"gamma1: k(0) = Pi's target = " + fmt(g1) + ", the larger of: gamma1 b^2 |f_b| = " + fmt(v) +
+           " m/s for the fastest robot at the start, and p decaying near V at the rate v / l = " +
+           fmt(v / std::max(dist0, 0.05)) + " /s (l = |p| / |J| = " + fmt(dist0) +
+           " m at the start, Lambda's least eigenvalue on V " + fmt(lambda_min) + ") (|f_b| = " + fmt(fb_max) +
+           ", b = 1e" + fmt(log_b_typical0 / std::log(10.0)) + "; median b on V 1e" +
+           fmt(log_b_typical_v / std::log(10.0)) + (grouped ? "; b_G of each robot's group, the median robot's" : "") +
+           ")" + stability + "; box x/" + fmt(spread) + "; Pi weighs relative deviations",
+       "gamma2: k(0) = Pi's target = " + fmt(g2) +
+           " so that the barrier term gamma2 a eta is a tenth of the convergence term at the start; box x/" +
+           fmt(spread),
+       "b_min = 1e" + fmt(log_b_min / std::log(10.0)) + " = (least b over the start and sampled points of V)^2" +
+           (log_b_min < 2.0 * log_b_lo ? " x 1e-4 per widening" : "") +
+           ": rho = 1/2 gamma1_min b_min p'Lambda p stays below the decrease gamma1_max b^2 can give "
+           "(Xi not empty) while b is above 1/" +
+           fmt(std::sqrt(4.0 * spread * spread)) + " of it",
+       "mu = 0.01: any mu in (0, 1) keeps the decrease; a small one jumps least"});
   return r;
 }
 
@@ -481,7 +490,8 @@ bool group_preferred(const TuningResult& group, const TuningResult& team) {
   const TuningCheck& cg = group.checks.back();
   const TuningCheck& ct = team.checks.back();
   if (cg.passed != ct.passed) return cg.passed;
-  if (cg.V_end < 1e-4 && ct.V_end < 1e-4) return cg.mean_speed_mps >= ct.mean_speed_mps;  // both arrived: the faster patrol
+  if (cg.V_end < 1e-4 && ct.V_end < 1e-4)
+    return cg.mean_speed_mps >= ct.mean_speed_mps;  // both arrived: the faster patrol
   return !(std::max(ct.V_end, 1e-4) < 0.5 * std::max(cg.V_end, 1e-4));
 }
 
@@ -500,14 +510,14 @@ TuningResult auto_tune(const NavigationModel& model, const FeasibilityReport& re
   TuningResult g = tune_for(grouped, report, x0, scaling, in);
   TuningResult& chosen = group_preferred(g, r) ? g : r;
   const TuningResult& other = &chosen == &g ? r : g;
-  chosen.reasons.push_back(std::string("barrier: b ") +
-                           (chosen.grouped_barrier ? "per robot group (each group's block of f uses b_G, the product of the factors that touch it)"
-                                                   : "of the whole team") +
-                           ": its check run ended at V = " + fmt(chosen.checks.back().V_end) + " against V = " +
-                           fmt(other.checks.back().V_end) + " with b " +
-                           (other.grouped_barrier ? "per robot group" : "of the whole team") +
-                           (chosen.grouped_barrier ? " (controller.local_barrier.scope: group asks for it with tuning: manual)"
-                                                   : ""));
+  chosen.reasons.push_back(
+      std::string("barrier: b ") +
+      (chosen.grouped_barrier
+           ? "per robot group (each group's block of f uses b_G, the product of the factors that touch it)"
+           : "of the whole team") +
+      ": its check run ended at V = " + fmt(chosen.checks.back().V_end) + " against V = " +
+      fmt(other.checks.back().V_end) + " with b " + (other.grouped_barrier ? "per robot group" : "of the whole team") +
+      (chosen.grouped_barrier ? " (controller.local_barrier.scope: group asks for it with tuning: manual)" : ""));
   return chosen;
 }
 

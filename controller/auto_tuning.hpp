@@ -17,10 +17,10 @@ namespace hybridnav::controller {
 
 /// The scales the derivation needs besides the model.
 struct TuningInputs {
-  double patrol_speed_mps{0.1};   ///< speed along g on V: speed_fraction * the smallest v_max
-  double control_period_s{0.033}; ///< the check run's tick
-  double check_duration_s{20.0};  ///< length of the check run (simulated s)
-  bool chi_given{false};          ///< the scenario wrote controller.chi: keep its signs and zeros
+  double patrol_speed_mps{0.1};    ///< speed along g on V: speed_fraction * the smallest v_max
+  double control_period_s{0.033};  ///< the check run's tick
+  double check_duration_s{20.0};   ///< length of the check run (simulated s)
+  bool chi_given{false};           ///< the scenario wrote controller.chi: keep its signs and zeros
   /// Local barrier: -1 tries b of the whole team and b per robot group and keeps the better
   /// check; 0 or 1 takes the one (1: per group).
   int grouped_barrier{-1};
@@ -35,11 +35,12 @@ struct TuningCheck {
   double V_end{0.0};
   std::size_t jumps{0};
   std::size_t xi_empty{0};
-  std::size_t collisions{0};     ///< factor sign changes
-  double stopped_s{0.0};         ///< longest stretch with every robot below 1 mm/s while it should move
-  double mean_speed_mps{0.0};    ///< the fastest robot's speed, averaged over the ticks with V < 1e-4 (at least 10), else over the last half
+  std::size_t collisions{0};   ///< factor sign changes
+  double stopped_s{0.0};       ///< longest stretch with every robot below 1 mm/s while it should move
+  double mean_speed_mps{0.0};  ///< the fastest robot's speed, averaged over the ticks with V < 1e-4 (at least 10), else
+                               ///< over the last half
   bool passed{false};
-  std::string summary;           ///< one line
+  std::string summary;  ///< one line
 };
 
 /// The derived settings and why.
@@ -48,11 +49,11 @@ struct TuningResult {
   ChiScaling chi_scaling{ChiScaling::Constant};
   double mu{0.01};
   double log_b_min{0.0};
-  bool grouped_barrier{false};           ///< local barrier: each robot group moves with its own b_G
-  double chi_arrival_distance_m{0.05};   ///< d0 of arrive_then_patrol (m)
-  double slide{0.0};                     ///< local barrier: kappa of the slide along the idle columns of g
-  std::vector<std::string> reasons;      ///< one line per derived value
-  std::vector<TuningCheck> checks;       ///< every check run, the last one decides
+  bool grouped_barrier{false};          ///< local barrier: each robot group moves with its own b_G
+  double chi_arrival_distance_m{0.05};  ///< d0 of arrive_then_patrol (m)
+  double slide{0.0};                    ///< local barrier: kappa of the slide along the idle columns of g
+  std::vector<std::string> reasons;     ///< one line per derived value
+  std::vector<TuningCheck> checks;      ///< every check run, the last one decides
 };
 
 /// Derives the parameters for model at x0 (report: its feasibility samples), runs the check,

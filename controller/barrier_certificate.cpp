@@ -10,11 +10,16 @@ namespace hybridnav::controller {
 
 const char* to_string(QpStatus status) {
   switch (status) {
-    case QpStatus::Solved: return "solved";
-    case QpStatus::Infeasible: return "infeasible";
-    case QpStatus::IterationLimit: return "iteration_limit";
-    case QpStatus::InvalidInput: return "invalid_input";
-    case QpStatus::Inaccurate: return "inaccurate";
+    case QpStatus::Solved:
+      return "solved";
+    case QpStatus::Infeasible:
+      return "infeasible";
+    case QpStatus::IterationLimit:
+      return "iteration_limit";
+    case QpStatus::InvalidInput:
+      return "invalid_input";
+    case QpStatus::Inaccurate:
+      return "inaccurate";
   }
   return "unknown";
 }
@@ -43,9 +48,7 @@ void speed_face_normal(std::size_t k, double& nx, double& ny, SpeedOctagon octag
   ny = face_y(octagon)[k];
 }
 
-double speed_face_offset(const BarrierCertificateSettings& settings) {
-  return settings.max_speed_mps * kC8;
-}
+double speed_face_offset(const BarrierCertificateSettings& settings) { return settings.max_speed_mps * kC8; }
 
 namespace {
 
@@ -526,9 +529,8 @@ BarrierCertificateResult barrier_certificate(const BarrierCertificateSettings& s
                                              BarrierCertificateWorkspace& workspace, std::span<double> u) {
   const std::size_t N = workspace.robots();
   const std::size_t W = workspace.obstacles();
-  if (positions.size() != 2 * N || u_nominal.size() != 2 * N || u.size() != 2 * N ||
-      obstacle_values.size() != N * W || obstacle_gradients.size() != 2 * N * W ||
-      (!obstacle_gains.empty() && obstacle_gains.size() != W))
+  if (positions.size() != 2 * N || u_nominal.size() != 2 * N || u.size() != 2 * N || obstacle_values.size() != N * W ||
+      obstacle_gradients.size() != 2 * N * W || (!obstacle_gains.empty() && obstacle_gains.size() != W))
     throw std::invalid_argument("barrier_certificate: span sizes do not match the workspace");
   for (double c : obstacle_gains) {
     if (!positive_finite(c)) throw std::invalid_argument("barrier_certificate: an obstacle gain is not positive");

@@ -88,9 +88,9 @@ struct BarrierCertificateSettings {
   /// for robotarium (rps's example passes [-1.7, 1.7, -1.1, 1.1]), 0 for robotarium_unicycle.
   std::optional<double> boundary_margin_m;
   double projection_distance_m{0.03};  ///< robotarium_unicycle: the projection distance d (m)
-  int max_iterations{0};         ///< add/drop steps per call; 0: 20 (2N) + 100
-  double tolerance{1e-12};       ///< primal tolerance on unit-normalised rows (m/s), times max(1, |u_nom|_inf)
-  double dependence_tolerance{1e-9};  ///< a unit row within this distance of the active rows' span counts as dependent
+  int max_iterations{0};               ///< add/drop steps per call; 0: 20 (2N) + 100
+  double tolerance{1e-12};             ///< primal tolerance on unit-normalised rows (m/s), times max(1, |u_nom|_inf)
+  double dependence_tolerance{1e-9};   ///< a unit row within this distance of the active rows' span counts as dependent
 };
 
 /// The number of speed faces per robot (the octagon).
@@ -148,10 +148,10 @@ struct ActiveConstraint {
 /// What one call produced besides u.
 struct BarrierCertificateResult {
   QpStatus status{QpStatus::Solved};
-  int iterations{0};               ///< add and drop steps taken
+  int iterations{0};                  ///< add and drop steps taken
   std::size_t active_constraints{0};  ///< rows in the final active set
-  std::size_t candidate_rows{0};   ///< rows kept after dropping those no speed-feasible u violates
-  double max_violation{0.0};       ///< max over candidate rows of (a u - b) / |a| at the returned u (m/s)
+  std::size_t candidate_rows{0};      ///< rows kept after dropping those no speed-feasible u violates
+  double max_violation{0.0};          ///< max over candidate rows of (a u - b) / |a| at the returned u (m/s)
 };
 
 /// Preallocated buffers for barrier_certificate, sized for a number of robots and obstacles.
@@ -182,7 +182,7 @@ class BarrierCertificateWorkspace {
 
   std::size_t robots_;
   std::size_t obstacles_;
-  std::vector<Row> rows_;            ///< candidate rows (capacity: every row)
+  std::vector<Row> rows_;  ///< candidate rows (capacity: every row)
   std::size_t row_count_{0};
   std::vector<unsigned char> is_active_;  ///< per candidate row
   std::vector<std::uint32_t> active_;     ///< candidate row of each active row (order of the factor)

@@ -46,7 +46,8 @@ void obstacle_data(const NavigationModel& m, std::span<const double> x, Baseline
   std::fill(ws.obstacle_gradients.begin(), ws.obstacle_gradients.end(), 0.0);
   for (std::size_t i = 0; i < m.n_agents; ++i) {
     m.obstacles.evaluate(x.subspan(2 * i, 2), ws.obstacle_point, ws.obstacle_jac);
-    for (std::size_t w = 0; w < W; ++w) ws.obstacle_values[i * W + w] = m.obstacle_sign[i * W + w] * ws.obstacle_point[w];
+    for (std::size_t w = 0; w < W; ++w)
+      ws.obstacle_values[i * W + w] = m.obstacle_sign[i * W + w] * ws.obstacle_point[w];
     for (std::size_t z = 0; z < ws.obstacle_jac.size(); ++z) {
       const std::size_t w = rows[z];
       ws.obstacle_gradients[2 * (i * W + w) + cols[z]] += m.obstacle_sign[i * W + w] * ws.obstacle_jac[z];
@@ -166,14 +167,19 @@ void BarrierCertificateController::step_robotarium(const ControllerObservation& 
         ws.walled_gradients[2 * row + 1] = g[k][1];
       }
     }
-    const BarrierCertificateResult r = barrier_certificate(qp, ws.points, ws.u_nominal, ws.walled_values,
-                                                           ws.walled_gradients, ws.walled_gains, ws.walled_qp, ws.u_safe);
+    const BarrierCertificateResult r = barrier_certificate(
+        qp, ws.points, ws.u_nominal, ws.walled_values, ws.walled_gradients, ws.walled_gains, ws.walled_qp, ws.u_safe);
     cmd.active_constraints = r.active_constraints;
     cmd.solver_iterations = static_cast<std::uint32_t>(r.iterations);
     switch (r.status) {
-      case QpStatus::Solved: break;
-      case QpStatus::Infeasible: status = SafetyStatus::Infeasible; break;
-      default: status = SafetyStatus::Failed; break;
+      case QpStatus::Solved:
+        break;
+      case QpStatus::Infeasible:
+        status = SafetyStatus::Infeasible;
+        break;
+      default:
+        status = SafetyStatus::Failed;
+        break;
     }
     if (status != SafetyStatus::Solved) std::fill(ws.u_safe.begin(), ws.u_safe.end(), 0.0);  // rps: zero on failure
   }
@@ -205,12 +211,18 @@ void BarrierCertificateController::step(const ControllerState&, const Controller
   }
   nominal_velocity(m, scaling_, baseline_, k0_, obs, ws, cmd);
   obstacle_data(m, obs.positions, ws);
-  const BarrierCertificateResult r =
-      barrier_certificate(settings_, obs.positions, ws.u_nominal, ws.obstacle_values, ws.obstacle_gradients, ws.qp, ws.u_safe);
+  const BarrierCertificateResult r = barrier_certificate(settings_, obs.positions, ws.u_nominal, ws.obstacle_values,
+                                                         ws.obstacle_gradients, ws.qp, ws.u_safe);
   switch (r.status) {
-    case QpStatus::Solved: cmd.safety = SafetyStatus::Solved; break;
-    case QpStatus::Infeasible: cmd.safety = SafetyStatus::Infeasible; break;
-    default: cmd.safety = SafetyStatus::Failed; break;
+    case QpStatus::Solved:
+      cmd.safety = SafetyStatus::Solved;
+      break;
+    case QpStatus::Infeasible:
+      cmd.safety = SafetyStatus::Infeasible;
+      break;
+    default:
+      cmd.safety = SafetyStatus::Failed;
+      break;
   }
   cmd.active_constraints = r.active_constraints;
   cmd.solver_iterations = static_cast<std::uint32_t>(r.iterations);
@@ -240,8 +252,8 @@ void OrcaController::step(const ControllerState& state, const ControllerObservat
   nominal_velocity(m, scaling_, baseline_, k0_, obs, ws, cmd);
   obstacle_data(m, obs.positions, ws);
   auto solve = [&] {
-    return orca_velocities(settings_.lp, obs.positions, radii_m_, state.velocity, ws.u_nominal,
-                           ws.obstacle_values, ws.obstacle_gradients, period_s_, ws.orca, ws.u_safe);
+    return orca_velocities(settings_.lp, obs.positions, radii_m_, state.velocity, ws.u_nominal, ws.obstacle_values,
+                           ws.obstacle_gradients, period_s_, ws.orca, ws.u_safe);
   };
   OrcaResult r = solve();
   std::size_t bound = 0;

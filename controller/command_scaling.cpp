@@ -13,8 +13,7 @@ void scale_velocities(const NavigationModel& model, const CommandScaling& scalin
   double log_limit = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < model.n_agents; ++i) {
     const UnicycleLimits& lim = model.unicycle[i];
-    const UnicycleCommand c = feedback_linearize(f_hat[2 * i], f_hat[2 * i + 1],
-                                                 headings[i], lim.lookahead_m);
+    const UnicycleCommand c = feedback_linearize(f_hat[2 * i], f_hat[2 * i + 1], headings[i], lim.lookahead_m);
     cmd.unicycle[i] = c;
     if (c.v_mps != 0.0) log_limit = std::min(log_limit, std::log(scaling.fraction * lim.v_max_mps / std::abs(c.v_mps)));
     if (c.omega_radps != 0.0) {

@@ -40,11 +40,9 @@ class CompiledPolynomials {
   /// values[i] = p_i(x). x.size() >= n_vars(), values.size() >= size().
   void evaluate(std::span<const double> x, std::span<double> values) const;
   /// Values and the Jacobian's nonzeros (in the order of jacobian_rows/cols).
-  void evaluate(std::span<const double> x, std::span<double> values,
-                std::span<double> jacobian_nonzeros) const;
+  void evaluate(std::span<const double> x, std::span<double> values, std::span<double> jacobian_nonzeros) const;
   /// Values and the dense row-major Jacobian (size() x n_vars()).
-  void evaluate_dense(std::span<const double> x, std::span<double> values,
-                      std::span<double> jacobian_dense) const;
+  void evaluate_dense(std::span<const double> x, std::span<double> values, std::span<double> jacobian_dense) const;
 
  private:
   std::size_t n_outputs_{0};

@@ -6,11 +6,16 @@ std::string_view to_string(ControllerType type) { return kControllerTypeNames[st
 
 std::string_view to_string(SafetyStatus status) {
   switch (status) {
-    case SafetyStatus::NotUsed: return "not_used";
-    case SafetyStatus::Solved: return "solved";
-    case SafetyStatus::Fallback: return "fallback";
-    case SafetyStatus::Infeasible: return "infeasible";
-    case SafetyStatus::Failed: return "failed";
+    case SafetyStatus::NotUsed:
+      return "not_used";
+    case SafetyStatus::Solved:
+      return "solved";
+    case SafetyStatus::Fallback:
+      return "fallback";
+    case SafetyStatus::Infeasible:
+      return "infeasible";
+    case SafetyStatus::Failed:
+      return "failed";
   }
   return "not_used";
 }

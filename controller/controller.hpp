@@ -69,9 +69,9 @@ struct ControllerCommand {
   double max_speed_mps{0.0};              ///< the fastest robot's commanded speed of P
   bool stalled{false};                    ///< see is_stalled
   SafetyStatus safety{SafetyStatus::NotUsed};
-  std::size_t active_constraints{0};      ///< barrier QP: active rows; ORCA: robots whose LP bound the velocity
-  std::size_t fallback_robots{0};         ///< ORCA: robots decided by the 3-D fallback LP
-  std::uint32_t solver_iterations{0};     ///< barrier QP: active-set iterations
+  std::size_t active_constraints{0};   ///< barrier QP: active rows; ORCA: robots whose LP bound the velocity
+  std::size_t fallback_robots{0};      ///< ORCA: robots decided by the 3-D fallback LP
+  std::uint32_t solver_iterations{0};  ///< barrier QP: active-set iterations
 };
 
 /// Scratch space a controller needs during a tick; made by the controller, reused every tick.

@@ -58,5 +58,4 @@ void controller_step(const NavigationModel& model, const CommandScaling& scaling
   cmd.stalled = is_stalled(model, cmd.field, next.k, cmd.max_speed_mps);
 }
 
-
 }  // namespace hybridnav::controller

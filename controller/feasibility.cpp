@@ -1,5 +1,5 @@
-#include "common/number_text.hpp"
 #include "controller/feasibility.hpp"
+#include "common/number_text.hpp"
 
 #include <Eigen/Dense>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <tuple>
 #include <random>
+#include <tuple>
 
 namespace hybridnav::controller {
 
@@ -114,8 +114,10 @@ bool project_by_components(const NavigationModel& m, const Components& c, std::v
       double block_worst = 0.0;
       for (std::size_t i : r) block_worst = std::max(block_worst, std::abs(vals[i]));
       if (block_worst < tol || c.cols[k].empty()) continue;
-      Eigen::MatrixXd j = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(r.size()), static_cast<Eigen::Index>(c.cols[k].size()));
-      for (std::size_t z : entries[k]) j(static_cast<Eigen::Index>(row_pos[rows[z]]), static_cast<Eigen::Index>(col_pos[cols[z]])) = nz[z];
+      Eigen::MatrixXd j =
+          Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(r.size()), static_cast<Eigen::Index>(c.cols[k].size()));
+      for (std::size_t z : entries[k])
+        j(static_cast<Eigen::Index>(row_pos[rows[z]]), static_cast<Eigen::Index>(col_pos[cols[z]])) = nz[z];
       Eigen::VectorXd p(static_cast<Eigen::Index>(r.size()));
       for (std::size_t q = 0; q < r.size(); ++q) p(static_cast<Eigen::Index>(q)) = vals[r[q]];
       const Eigen::VectorXd step = j.completeOrthogonalDecomposition().solve(p);
@@ -130,7 +132,8 @@ bool project_by_components(const NavigationModel& m, const Components& c, std::v
 }
 
 // Smallest and largest eigenvalue of Lambda + Lambda^T from its components' blocks.
-std::pair<double, double> lambda_eigen_range(const NavigationModel& m, const Components& c, const std::vector<double>& lam) {
+std::pair<double, double> lambda_eigen_range(const NavigationModel& m, const Components& c,
+                                             const std::vector<double>& lam) {
   std::vector<std::size_t> row_pos(m.s);
   for (const auto& r : c.rows) {
     for (std::size_t k = 0; k < r.size(); ++k) row_pos[r[k]] = k;
@@ -147,7 +150,8 @@ std::pair<double, double> lambda_eigen_range(const NavigationModel& m, const Com
   double emax = -std::numeric_limits<double>::infinity();
   for (const auto& l : blocks) {
     const Eigen::MatrixXd sym = l + l.transpose();
-    const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::VectorXd eig =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
     if (eig.size() == 0) continue;
     emin = std::min(emin, eig.minCoeff());
     emax = std::max(emax, eig.maxCoeff());
@@ -239,8 +243,8 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
   report.initial_collision_free = initial_ok;
   if (m.s == 0) return report;  // no target set (controller.type external): nothing on it to check
   if (initial_ok && std::abs(log_b0) > 30.0 * std::log(10.0)) {
-    report.warnings.push_back("b at the initial state is 1e" + fmt(log_b0 / std::log(10.0)) +
-                              ": the product of " + std::to_string(factors.size()) +
+    report.warnings.push_back("b at the initial state is 1e" + fmt(log_b0 / std::log(10.0)) + ": the product of " +
+                              std::to_string(factors.size()) +
                               " barrier factors spans so many decades that gamma1 b^2 and the barrier term "
                               "differ by far more than any gamma can balance; the method as printed does not scale "
                               "to this many robots: set controller.barrier: local (only factors within "
@@ -267,9 +271,10 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
     }
   }
   if (base.empty()) {
-    report.errors.push_back("the target set V = {p = 0} appears empty: Newton projection from the initial state "
-                            "(and 7 perturbed starts) does not reach p = 0 (smallest |p| " + fmt(best_residual) +
-                            "); the patrol and formation polynomials cannot all vanish together");
+    report.errors.push_back(
+        "the target set V = {p = 0} appears empty: Newton projection from the initial state "
+        "(and 7 perturbed starts) does not reach p = 0 (smallest |p| " +
+        fmt(best_residual) + "); the patrol and formation polynomials cannot all vanish together");
     return report;
   }
   report.target_found = true;
@@ -347,7 +352,8 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
       Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m.s), static_cast<Eigen::Index>(m.s));
       for (std::size_t z = 0; z < lam.size(); ++z) l(m.lambda_row[z], m.lambda_col[z]) += lam[z];
       const Eigen::MatrixXd sym = l + l.transpose();
-      const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
+      const Eigen::VectorXd eig =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues();
       emin = eig.size() ? eig.minCoeff() : 1.0;
       emax = eig.size() ? std::max(eig.maxCoeff(), 0.0) : 1.0;
     }
@@ -383,7 +389,8 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
                             "singular points or dependent rows");
   } else if (not_pd > 0) {
     report.warnings.push_back("Lambda + Lambda^T is not positive definite at " + std::to_string(not_pd) + " of " +
-                              std::to_string(total) + " sampled points of V (smallest eigenvalue " + fmt(worst_eig) + ")");
+                              std::to_string(total) + " sampled points of V (smallest eigenvalue " + fmt(worst_eig) +
+                              ")");
   }
   for (const auto& [f, v] : violations) {
     report.warnings.push_back("Assumption 3 fails at " + std::to_string(v.first) + " of " + std::to_string(total) +
@@ -391,15 +398,17 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
                               fmt(v.second) + ")");
   }
   if (collision_free == 0 && (m.hybrid.b_min_choice == BMinChoice::Target || m.n_agents <= 8)) {
-    report.errors.push_back("no sampled point of V is collision-free (Assumption 3): the targets put robots inside "
-                            "obstacles or closer than their collision radii allow");
+    report.errors.push_back(
+        "no sampled point of V is collision-free (Assumption 3): the targets put robots inside "
+        "obstacles or closer than their collision radii allow");
   } else if (collision_free == 0) {
     // Random moves along g rarely separate many robots projected onto one curve: with more than
     // 8 robots this is the sampler's limit more than evidence against Assumption 3.
     report.warnings.push_back("no sampled point of V is collision-free (Assumption 3 unconfirmed): the " +
-                              std::to_string(total) + " samples, projected from the initial state, leave some robots "
-                              "too close; with " + std::to_string(m.n_agents) +
-                              " robots V may still have free points the sampler missed");
+                              std::to_string(total) +
+                              " samples, projected from the initial state, leave some robots "
+                              "too close; with " +
+                              std::to_string(m.n_agents) + " robots V may still have free points the sampler missed");
   } else {
     report.min_log_b_on_target = min_log_b;
   }

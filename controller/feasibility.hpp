@@ -6,8 +6,8 @@
 #include "controller/navigation_model.hpp"
 
 #include <cstdint>
-#include <string>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -19,9 +19,9 @@ struct FeasibilityReport {
   std::vector<std::string> warnings;
   std::vector<std::vector<double>> target_samples;  ///< points of V found (2N coordinates each)
   std::vector<bool> sample_collision_free;          ///< per sample: every factor > 0
-  double min_log_b_on_target{0.0};  ///< log of the smallest b over collision-free samples
+  double min_log_b_on_target{0.0};                  ///< log of the smallest b over collision-free samples
   bool target_found{false};
-  double log_b_initial{0.0};        ///< log b(x0), when the initial state is collision-free
+  double log_b_initial{0.0};  ///< log b(x0), when the initial state is collision-free
   bool initial_collision_free{false};
 };
 

@@ -38,8 +38,7 @@ double clamp_target(const ParameterRange& r, double current) {
 // a_u = 0) within the box, writing u and v; false when the line misses the box. Zero weights
 // fall back to the current values (Pi does not decide there).
 bool minimise_on_active_line(double a_u, double a_v, double r, const ParameterRange& range_u,
-                             const ParameterRange& range_v, double current_u, double current_v, double& u,
-                             double& v) {
+                             const ParameterRange& range_v, double current_u, double current_v, double& u, double& v) {
   const double m = -a_u / a_v;  // v = b0 + m u
   const double b0 = -r / a_v;
   double lo = range_u.min;
@@ -83,9 +82,10 @@ GammaSolution solve_gamma_problem(const GammaProblem& p) {
   }
   // Otherwise the constraint is active: minimise along a1 g1 + a2 g2 = -r inside the box,
   // parametrised by the component with the smaller coefficient.
-  const bool ok = std::abs(p.a2) >= std::abs(p.a1)
-                      ? minimise_on_active_line(p.a1, p.a2, p.r, p.gamma1, p.gamma2, p.current_g1, p.current_g2, s.g1, s.g2)
-                      : minimise_on_active_line(p.a2, p.a1, p.r, p.gamma2, p.gamma1, p.current_g2, p.current_g1, s.g2, s.g1);
+  const bool ok =
+      std::abs(p.a2) >= std::abs(p.a1)
+          ? minimise_on_active_line(p.a1, p.a2, p.r, p.gamma1, p.gamma2, p.current_g1, p.current_g2, s.g1, s.g2)
+          : minimise_on_active_line(p.a2, p.a1, p.r, p.gamma2, p.gamma1, p.current_g2, p.current_g1, s.g2, s.g1);
   if (!ok) return corner;  // only round-off separates the line from the box
   // Round-off on the active line can leave l a hair above -r: then take the feasible corner.
   if (p.a1 * s.g1 + p.a2 * s.g2 > -p.r + 1e-12 * (std::abs(p.a1 * s.g1) + std::abs(p.a2 * s.g2) + p.r)) {

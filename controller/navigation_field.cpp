@@ -53,8 +53,8 @@ inline double use_factor(double value, std::size_t index, FieldEvaluation& e, do
 }
 
 // The obstacle factors of the local barrier: log sigma and grad log sigma for every robot.
-void local_obstacle_factors(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws,
-                            FieldEvaluation& e, double& log_b, std::span<double> log_b_group) {
+void local_obstacle_factors(const NavigationModel& m, std::span<const double> x, FieldWorkspace& ws, FieldEvaluation& e,
+                            double& log_b, std::span<double> log_b_group) {
   const std::size_t w_count = m.obstacle_names.size();
   if (w_count == 0) return;
   const auto orow = m.obstacles.jacobian_rows();
@@ -264,10 +264,10 @@ void release_pass(const NavigationModel& m, std::span<const double> x, FieldWork
     const auto yield = [&](std::size_t self, double dot_self, double dot_other, double v_norm, std::uint32_t g_other) {
       if (!(dot_self < 0.0) || !(v_norm > 0.0) || !(d > 0.0)) return 1.0;
       const double share = std::min(1.0, sigma / ws.sigma_behind[self]);
-      const bool arrived = ws.group_distance2[m.robot_group[self]] <= arrived2 && ws.group_distance2[g_other] <= arrived2;
-      const double credit = credit_log.empty() || !arrived
-                                ? 0.0
-                                : share * std::exp(credit_log[g_other]) * std::max(dot_other, 0.0);
+      const bool arrived =
+          ws.group_distance2[m.robot_group[self]] <= arrived2 && ws.group_distance2[g_other] <= arrived2;
+      const double credit =
+          credit_log.empty() || !arrived ? 0.0 : share * std::exp(credit_log[g_other]) * std::max(dot_other, 0.0);
       return release_yield(sigma, std::max(-dot_self - credit, 0.0) / (d * v_norm));
     };
     const double yi = yield(i, dot_i, dot_j, std::hypot(vix, viy), gj);
@@ -485,7 +485,8 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
     m.g.evaluate(x, ws.g_values);
     if (m.hybrid.chi_scaling == ChiScaling::UnitSpeed || m.hybrid.chi_scaling == ChiScaling::ArriveThenPatrol) {
       std::fill(ws.chi_effective.begin(), ws.chi_effective.end(), 0.0);
-      for (std::size_t z = 0; z < ws.g_values.size(); ++z) ws.chi_effective[m.g_col[z]] += ws.g_values[z] * ws.g_values[z];
+      for (std::size_t z = 0; z < ws.g_values.size(); ++z)
+        ws.chi_effective[m.g_col[z]] += ws.g_values[z] * ws.g_values[z];
       for (std::size_t c = 0; c < m.h; ++c) {
         ws.chi_effective[c] = k[2 + c] / std::max(std::sqrt(ws.chi_effective[c]), 1e-9);
       }
@@ -494,7 +495,8 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
         const double d0 = m.hybrid.chi_arrival_distance_m;
         for (std::size_t c = 0; c < m.h; ++c) {
           double D = 0.0;
-          for (std::uint32_t q = m.column_row_offsets[c]; q < m.column_row_offsets[c + 1]; ++q) D += ws.row_distance2[m.column_rows[q]];
+          for (std::uint32_t q = m.column_row_offsets[c]; q < m.column_row_offsets[c + 1]; ++q)
+            D += ws.row_distance2[m.column_rows[q]];
           ws.chi_effective[c] /= 1.0 + D / (d0 * d0);
         }
       }
@@ -502,7 +504,8 @@ FieldEvaluation evaluate_field(const NavigationModel& m, std::span<const double>
       for (std::size_t c = 0; c < m.h; ++c) ws.chi_effective[c] = k[2 + c];
     }
     if (m.barrier == BarrierKind::Local && m.local_slide > 0.0) add_slide(m, k, ws);
-    for (std::size_t z = 0; z < ws.g_values.size(); ++z) ws.h[m.g_row[z]] += ws.g_values[z] * ws.chi_effective[m.g_col[z]];
+    for (std::size_t z = 0; z < ws.g_values.size(); ++z)
+      ws.h[m.g_row[z]] += ws.g_values[z] * ws.chi_effective[m.g_col[z]];
   }
 
   // p^T Lambda p.

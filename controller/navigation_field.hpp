@@ -14,19 +14,20 @@ namespace hybridnav::controller {
 /// Scratch buffers for one evaluation; sized once per model, reused every tick.
 struct FieldWorkspace {
   explicit FieldWorkspace(const NavigationModel& model);
-  std::vector<double> p, jac, grad_a, grad_log_b, fb, g_values, lambda_values, h, chi_effective,
-      obstacle_values, obstacle_jac, f_hat;
-  std::vector<double> row_distance2;  ///< ArriveThenPatrol: p_r^2 / |grad p_r|^2 per target row (m^2)
+  std::vector<double> p, jac, grad_a, grad_log_b, fb, g_values, lambda_values, h, chi_effective, obstacle_values,
+      obstacle_jac, f_hat;
+  std::vector<double> row_distance2;             ///< ArriveThenPatrol: p_r^2 / |grad p_r|^2 per target row (m^2)
   std::vector<double> column_dot, column_norm2;  ///< the slide: g_c . grad log b and |g_c|^2 per column
-  std::vector<double> eta_direction;  ///< (I + kappa R)(grad a - a grad log b) = (I + kappa R) b eta; kappa: the swirl (0: b eta)
-  std::vector<double> log_b_group;    ///< local barrier: log b_G of each robot group
+  std::vector<double>
+      eta_direction;  ///< (I + kappa R)(grad a - a grad log b) = (I + kappa R) b eta; kappa: the swirl (0: b eta)
+  std::vector<double> log_b_group;      ///< local barrier: log b_G of each robot group
   std::vector<double> log_yield_group;  ///< b per group: log Y_G, the barrier weight of G's patrol term
   std::vector<double> yield_product;    ///< b per group: Y_G's running product (scratch)
   std::vector<double> group_distance2;  ///< b per group: summed p_r^2 / |grad p_r|^2 of each group's rows (m^2)
   /// b per group with the yield release: the fixed part of log Y_G, and Y_G of the iterations
   std::vector<double> log_yield_fixed, yield_below, yield_above, yield_next;
   std::vector<double> sigma_behind;  ///< yield release: per robot, the least sigma of the pairs closing on it
-  NeighborGrid grid;                  ///< local barrier: the near pairs, rebuilt every evaluation
+  NeighborGrid grid;                 ///< local barrier: the near pairs, rebuilt every evaluation
 };
 
 /// The results of one evaluation at (x, k). Scaled quantities are mantissas of e^scale.
@@ -35,10 +36,10 @@ struct FieldEvaluation {
   std::size_t collision_factor{0};  ///< the first such factor
   double min_factor{std::numeric_limits<double>::infinity()};  ///< smallest oriented factor
   std::size_t min_factor_index{0};
-  double V{0.0};            ///< V = a = |p|^2
-  double log_b{0.0};        ///< log b (b > 0 in free space)
-  double p_lambda_p{0.0};   ///< p^T Lambda p
-  double f_log_scale{0.0};  ///< f = exp(f_log_scale) * workspace.f_hat (m/s)
+  double V{0.0};              ///< V = a = |p|^2
+  double log_b{0.0};          ///< log b (b > 0 in free space)
+  double p_lambda_p{0.0};     ///< p^T Lambda p
+  double f_log_scale{0.0};    ///< f = exp(f_log_scale) * workspace.f_hat (m/s)
   double log_gamma1_b2{0.0};  ///< log(gamma1 b^2): the scale of the patrol/formation term
   /// b per group: -(the largest 2 log b_G over the groups not yet within chi_arrival_distance_m of
   /// their targets), 0 once all have arrived; the bound on log F of velocity_scaling barrier_bounded.
@@ -60,8 +61,8 @@ inline constexpr double kFactorFloor = 1e-12;
 
 /// Evaluates everything at (x, k); x = (x1, y1, ..., xN, yN) (m), k = (gamma1, gamma2, chi...).
 /// Leaves f / exp(f_log_scale) in workspace.f_hat. Never allocates.
-FieldEvaluation evaluate_field(const NavigationModel& model, std::span<const double> x,
-                               std::span<const double> k, FieldWorkspace& workspace);
+FieldEvaluation evaluate_field(const NavigationModel& model, std::span<const double> x, std::span<const double> k,
+                               FieldWorkspace& workspace);
 
 /// Local barrier, reference evaluation over all N (N - 1) / 2 pairs (O(N^2), for tests): writes
 /// grad log b (n entries) and returns log b. evaluate_field finds the same near pairs on a grid.

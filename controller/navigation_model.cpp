@@ -4,8 +4,8 @@
 #include "controller/local_barrier.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 
 namespace hybridnav::controller {
 
@@ -80,14 +80,16 @@ namespace {
 double default_obstacle_delta(const Polynomial& s, double sign, double margin, double median_grad) {
   const BoundaryShape shape = classify_boundary(s);
   switch (shape.kind) {
-    case BoundaryShape::Kind::Line: return margin * std::hypot(shape.a, shape.b);
+    case BoundaryShape::Kind::Line:
+      return margin * std::hypot(shape.a, shape.b);
     case BoundaryShape::Kind::Circle: {
       const double alpha = std::abs(shape.alpha);
       const double r = shape.radius;
-      if (sign * shape.alpha > 0) return alpha * margin * (2.0 * r + margin);  // free outside
+      if (sign * shape.alpha > 0) return alpha * margin * (2.0 * r + margin);   // free outside
       return margin < r ? alpha * margin * (2.0 * r - margin) : alpha * r * r;  // free inside
     }
-    case BoundaryShape::Kind::General: break;
+    case BoundaryShape::Kind::General:
+      break;
   }
   return margin * (median_grad > 0 ? median_grad : 1.0);
 }
@@ -222,7 +224,8 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
   }
   m.radii_m = problem.collision_radii_m;
   for (std::size_t i = 0; i < m.n_agents; ++i) {
-    if (!(m.radii_m[i] > 0)) throw DesignError("robot " + std::to_string(i + 1) + ": the collision radius must be positive");
+    if (!(m.radii_m[i] > 0))
+      throw DesignError("robot " + std::to_string(i + 1) + ": the collision radius must be positive");
   }
   // Orientation of every obstacle factor, per agent.
   const std::size_t w_count = problem.obstacles.size();
@@ -291,8 +294,8 @@ NavigationModel compile_model(const NavigationProblem& problem, const Design& de
   } else if (chi.size() == m.h) {
     m.k_ranges.insert(m.k_ranges.end(), chi.begin(), chi.end());
   } else {
-    throw DesignError("controller.chi has " + std::to_string(chi.size()) + " entries but g has " +
-                      std::to_string(m.h) + " columns: give one entry per column, or a single entry for all");
+    throw DesignError("controller.chi has " + std::to_string(chi.size()) + " entries but g has " + std::to_string(m.h) +
+                      " columns: give one entry per column, or a single entry for all");
   }
   for (std::size_t j = 0; j < 2; ++j) {
     if (!(m.k_ranges[j].min > 0)) throw DesignError("gamma" + std::to_string(j + 1) + " must be positive on A");

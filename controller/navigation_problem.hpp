@@ -99,8 +99,8 @@ struct HybridSettings {
   double chi_arrival_distance_m{0.05};  ///< d0 of ArriveThenPatrol (m)
   BMinChoice b_min_choice{BMinChoice::Initial};
   double b_min_value{0.0};
-  double dwell_time_s{0.1};       ///< least time between jumps (s)
-  double jump_v_tolerance{1e-10}; ///< no jumps while V = |p|^2 is below this
+  double dwell_time_s{0.1};        ///< least time between jumps (s)
+  double jump_v_tolerance{1e-10};  ///< no jumps while V = |p|^2 is below this
   BarrierKind barrier{BarrierKind::Product};
   LocalBarrierSettings local_barrier;  ///< used when barrier is Local
 };
@@ -111,10 +111,10 @@ struct NavigationProblem {
   std::vector<Polynomial> targets;         ///< p = (p_{1,1}, ..., p_{N,s_N}, q_1, ..., q_w) in x1..yN
   std::vector<std::string> target_labels;  ///< e.g. "robot 2 patrol 1", "formation 1"
   std::vector<ObstacleBoundary> obstacles;
-  std::vector<double> collision_radii_m;   ///< r_i
-  std::vector<double> initial_state;       ///< x(0) = (x1, y1, ..., xN, yN), positions of P (m)
+  std::vector<double> collision_radii_m;  ///< r_i
+  std::vector<double> initial_state;      ///< x(0) = (x1, y1, ..., xN, yN), positions of P (m)
   std::optional<ExplicitDesignData> explicit_design;
-  std::vector<Rational> weight_matrix;     ///< W, n x n row-major; empty means the identity
+  std::vector<Rational> weight_matrix;  ///< W, n x n row-major; empty means the identity
   HybridSettings hybrid;
 };
 

@@ -33,8 +33,8 @@ enum class Objective { Closest, Direction };
 // The 1-D LP on lines[k]: the best point of the line inside the disc and the half-planes of
 // lines[0..k). Writes result and returns true when that set is not empty. In Direction mode a tie
 // (the line perpendicular to target) keeps the point of the line nearest the current result.
-bool solve_on_line(std::span<const OrcaLine> lines, std::size_t k, double v_max, OrcaVec2 target,
-                   Objective objective, OrcaVec2& result) {
+bool solve_on_line(std::span<const OrcaLine> lines, std::size_t k, double v_max, OrcaVec2 target, Objective objective,
+                   OrcaVec2& result) {
   const OrcaLine& line = lines[k];
   const OrcaVec2 d = direction_of(line);
   // |point + t d|^2 <= v_max^2.
@@ -257,8 +257,7 @@ OrcaResult orca_velocities(const OrcaLpSettings& settings, std::span<const doubl
                            std::span<const double> obstacle_gradients, double period_s, OrcaWorkspace& workspace,
                            std::span<double> out) {
   const std::size_t n = radii_m.size();
-  if (positions.size() != 2 * n || velocities.size() != 2 * n || preferred.size() != 2 * n ||
-      out.size() != 2 * n) {
+  if (positions.size() != 2 * n || velocities.size() != 2 * n || preferred.size() != 2 * n || out.size() != 2 * n) {
     throw std::invalid_argument("orca_velocities: positions, velocities, preferred and out need 2 N entries for " +
                                 std::to_string(n) + " radii");
   }
@@ -332,9 +331,8 @@ OrcaResult orca_velocities(const OrcaLpSettings& settings, std::span<const doubl
     result.lines_total += m;
 
     OrcaVec2 v;
-    const OrcaSolveReport report =
-        solve_orca_lp(std::span<const OrcaLine>(lines.data(), m), hard, v_max,
-                      {preferred[2 * i], preferred[2 * i + 1]}, scratch, v);
+    const OrcaSolveReport report = solve_orca_lp(std::span<const OrcaLine>(lines.data(), m), hard, v_max,
+                                                 {preferred[2 * i], preferred[2 * i + 1]}, scratch, v);
     if (!report.feasible) ++result.infeasible_robots;
     if (report.hard_relaxed) ++result.obstacle_relaxed_robots;
     out[2 * i] = v.x;

@@ -65,10 +65,10 @@ struct OrcaLpSettings {
 
 /// What one call did.
 struct OrcaResult {
-  std::size_t infeasible_robots{0};   ///< robots where the 3-D fallback ran
+  std::size_t infeasible_robots{0};        ///< robots where the 3-D fallback ran
   std::size_t obstacle_relaxed_robots{0};  ///< of those, robots whose obstacle lines alone were infeasible
-  std::size_t lines_total{0};         ///< half-planes kept (neighbour and obstacle lines), all robots
-  std::size_t colliding_pairs{0};     ///< ordered pairs (i, j) already overlapping (|p| <= r_i + r_j)
+  std::size_t lines_total{0};              ///< half-planes kept (neighbour and obstacle lines), all robots
+  std::size_t colliding_pairs{0};          ///< ordered pairs (i, j) already overlapping (|p| <= r_i + r_j)
 };
 
 /// Preallocated buffers for orca_velocities: sized for a number of robots and obstacles.

@@ -66,8 +66,7 @@ Monomial Monomial::operator*(const Monomial& other) const {
   std::size_t i = 0;
   std::size_t j = 0;
   while (i < factors_.size() || j < other.factors_.size()) {
-    if (j == other.factors_.size() ||
-        (i < factors_.size() && factors_[i].first < other.factors_[j].first)) {
+    if (j == other.factors_.size() || (i < factors_.size() && factors_[i].first < other.factors_[j].first)) {
       out.factors_.push_back(factors_[i++]);
     } else if (i == factors_.size() || other.factors_[j].first < factors_[i].first) {
       out.factors_.push_back(other.factors_[j++]);

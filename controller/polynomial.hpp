@@ -68,7 +68,7 @@ class Polynomial {
 
   Polynomial() = default;
   /// The constant c.
-  Polynomial(const Rational& c);  // NOLINT(google-explicit-constructor): constants mix freely
+  Polynomial(const Rational& c);                   // NOLINT(google-explicit-constructor): constants mix freely
   Polynomial(long c) : Polynomial(Rational(c)) {}  // NOLINT
   /// The polynomial var (a single variable).
   static Polynomial variable(VarIndex var);

@@ -6,10 +6,9 @@
 
 namespace hybridnav::controller {
 
-PolynomialParseError::PolynomialParseError(std::string expression, std::size_t column,
-                                           std::string reason)
-    : std::runtime_error(reason + " at column " + std::to_string(column) + "\n  " + expression +
-                         "\n  " + std::string(column > 0 ? column - 1 : 0, ' ') + "^"),
+PolynomialParseError::PolynomialParseError(std::string expression, std::size_t column, std::string reason)
+    : std::runtime_error(reason + " at column " + std::to_string(column) + "\n  " + expression + "\n  " +
+                         std::string(column > 0 ? column - 1 : 0, ' ') + "^"),
       expression_(std::move(expression)),
       column_(column),
       reason_(std::move(reason)) {}
@@ -91,14 +90,22 @@ class Parser {
       next_ = i + 1;
     };
     switch (c) {
-      case '+': return single(TokenKind::Plus);
-      case '-': return single(TokenKind::Minus);
-      case '*': return single(TokenKind::Star);
-      case '/': return single(TokenKind::Slash);
-      case '^': return single(TokenKind::Caret);
-      case '(': return single(TokenKind::LParen);
-      case ')': return single(TokenKind::RParen);
-      default: break;
+      case '+':
+        return single(TokenKind::Plus);
+      case '-':
+        return single(TokenKind::Minus);
+      case '*':
+        return single(TokenKind::Star);
+      case '/':
+        return single(TokenKind::Slash);
+      case '^':
+        return single(TokenKind::Caret);
+      case '(':
+        return single(TokenKind::LParen);
+      case ')':
+        return single(TokenKind::RParen);
+      default:
+        break;
     }
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
       std::size_t j = i;
@@ -122,8 +129,7 @@ class Parser {
     }
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       std::size_t j = i;
-      while (j < text_.size() &&
-             (std::isalnum(static_cast<unsigned char>(text_[j])) || text_[j] == '_')) {
+      while (j < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[j])) || text_[j] == '_')) {
         ++j;
       }
       current_.kind = TokenKind::Identifier;
@@ -154,16 +160,18 @@ class Parser {
 
   Polynomial multiply_checked(const Polynomial& a, const Polynomial& b, std::size_t pos) {
     if (a.term_count() * b.term_count() > limits_.max_term_products) {
-      fail(pos, "polynomial too large to expand (more than " +
-                    std::to_string(limits_.max_term_products) + " term products)");
+      fail(pos, "polynomial too large to expand (more than " + std::to_string(limits_.max_term_products) +
+                    " term products)");
     }
     const std::size_t bits = coefficient_bits(a) + coefficient_bits(b);
     check_bits(bits, pos);
     const double words = (64.0 + static_cast<double>(bits)) / 64.0;
     work_ += static_cast<double>(a.term_count() * b.term_count()) * words * words;
     if (work_ > limits_.max_expansion_work) {
-      fail(pos, "polynomial too costly to expand exactly (term products weighted by the size of their coefficients: "
-                "more than " + shortest_work(limits_.max_expansion_work) + "); use smaller exponents or simpler coefficients");
+      fail(pos,
+           "polynomial too costly to expand exactly (term products weighted by the size of their coefficients: "
+           "more than " +
+               shortest_work(limits_.max_expansion_work) + "); use smaller exponents or simpler coefficients");
     }
     return a * b;
   }
@@ -234,21 +242,20 @@ class Parser {
     if (current_.kind != TokenKind::Caret) return base;
     const std::size_t caret_pos = current_.pos;
     advance();
-    if (current_.kind != TokenKind::Number ||
-        current_.text.find_first_not_of("0123456789") != std::string_view::npos) {
+    if (current_.kind != TokenKind::Number || current_.text.find_first_not_of("0123456789") != std::string_view::npos) {
       fail(current_.pos, "exponent must be a non-negative integer");
     }
     // Leading zeros do not count: x^0000000064 is x^64.
     std::string_view digits = current_.text;
     while (digits.size() > 1 && digits.front() == '0') digits.remove_prefix(1);
     if (digits.size() > 9) {
-      fail(current_.pos, "exponent " + std::string(digits) + " exceeds the limit " +
-                             std::to_string(limits_.max_exponent));
+      fail(current_.pos,
+           "exponent " + std::string(digits) + " exceeds the limit " + std::to_string(limits_.max_exponent));
     }
     const auto exponent = static_cast<std::uint32_t>(std::stoul(std::string(digits)));
     if (exponent > limits_.max_exponent) {
-      fail(current_.pos, "exponent " + std::to_string(exponent) + " exceeds the limit " +
-                             std::to_string(limits_.max_exponent));
+      fail(current_.pos,
+           "exponent " + std::to_string(exponent) + " exceeds the limit " + std::to_string(limits_.max_exponent));
     }
     advance();
     if (current_.kind == TokenKind::Caret) {
@@ -277,8 +284,8 @@ class Parser {
       case TokenKind::Identifier: {
         const long idx = vars_.find(t.text);
         if (idx < 0) {
-          fail(t.pos, "unknown variable '" + std::string(t.text) + "' (known: " +
-                          (vars_.size() ? vars_.joined() : std::string("none")) + ")");
+          fail(t.pos, "unknown variable '" + std::string(t.text) +
+                          "' (known: " + (vars_.size() ? vars_.joined() : std::string("none")) + ")");
         }
         advance();
         return Polynomial::variable(static_cast<VarIndex>(idx));
@@ -289,8 +296,8 @@ class Parser {
         if (current_.kind == TokenKind::RParen) fail(current_.pos, "unexpected ')'");
         Polynomial inner = parse_sum();
         if (current_.kind != TokenKind::RParen) {
-          fail(current_.pos, "expected ')' to close '(' at column " + std::to_string(t.pos + 1) +
-                                 ", found " + describe(current_));
+          fail(current_.pos,
+               "expected ')' to close '(' at column " + std::to_string(t.pos + 1) + ", found " + describe(current_));
         }
         advance();
         return inner;
@@ -313,8 +320,7 @@ class Parser {
 
 }  // namespace
 
-Polynomial parse_polynomial(std::string_view text, const VariableSet& vars,
-                            const PolynomialParseLimits& limits) {
+Polynomial parse_polynomial(std::string_view text, const VariableSet& vars, const PolynomialParseLimits& limits) {
   Parser parser(text, vars, limits);
   return parser.parse();
 }

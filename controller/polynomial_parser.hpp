@@ -31,10 +31,10 @@ class PolynomialParseError : public std::runtime_error {
 
 /// Bounds that keep hostile input from exhausting time or memory.
 struct PolynomialParseLimits {
-  std::uint32_t max_exponent{64};        ///< largest allowed exponent after '^'
-  std::size_t max_term_products{4000000};  ///< largest term-by-term product count of one multiply
-  std::size_t max_nesting{128};          ///< deepest allowed nesting of parentheses and signs
-  std::size_t max_length{65536};         ///< longest accepted expression, in characters
+  std::uint32_t max_exponent{64};           ///< largest allowed exponent after '^'
+  std::size_t max_term_products{4000000};   ///< largest term-by-term product count of one multiply
+  std::size_t max_nesting{128};             ///< deepest allowed nesting of parentheses and signs
+  std::size_t max_length{65536};            ///< longest accepted expression, in characters
   std::size_t max_coefficient_bits{16384};  ///< largest numerator or denominator of a coefficient, in bits
   /// Largest work of all the expression's products together: each product's term products times
   /// ((64 + the operands' coefficient bits) / 64)^2, the cost of exact rational arithmetic in 64-bit
@@ -48,7 +48,6 @@ std::size_t coefficient_bits(const Polynomial& p);
 /// Parses text as a polynomial in the given variables. Grammar: + - * / ^, parentheses, unary
 /// minus; decimals and scientific notation are read exactly; '/' divides by a nonzero constant;
 /// '^' takes a non-negative integer literal. Throws PolynomialParseError.
-Polynomial parse_polynomial(std::string_view text, const VariableSet& vars,
-                            const PolynomialParseLimits& limits = {});
+Polynomial parse_polynomial(std::string_view text, const VariableSet& vars, const PolynomialParseLimits& limits = {});
 
 }  // namespace hybridnav::controller

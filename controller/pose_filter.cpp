@@ -16,7 +16,9 @@ Eigen::Matrix3d measurement_covariance(const PoseFilterModel& m) {
   return Eigen::Vector3d(sp * sp, sp * sp, sh * sh).asDiagonal();
 }
 
-const WheelSpeeds& command_at(const PoseFilterState& s, std::uint64_t tick) { return s.commands[tick % s.commands.size()]; }
+const WheelSpeeds& command_at(const PoseFilterState& s, std::uint64_t tick) {
+  return s.commands[tick % s.commands.size()];
+}
 
 // The mean through one tick under the wheels sent then.
 PointPose predict_mean(const PoseFilterModel& m, const DriveGeometry& g, const PointPose& p, const WheelSpeeds& sent) {
@@ -25,7 +27,8 @@ PointPose predict_mean(const PoseFilterModel& m, const DriveGeometry& g, const P
 
 // The mean and covariance through one tick (first order: F the Jacobian of the arc in the pose,
 // G that in the two rim speeds).
-void predict(const PoseFilterModel& m, const DriveGeometry& g, PointPose& p, Eigen::Matrix3d& P, const WheelSpeeds& sent) {
+void predict(const PoseFilterModel& m, const DriveGeometry& g, PointPose& p, Eigen::Matrix3d& P,
+             const WheelSpeeds& sent) {
   const WheelSpeeds w = clip_wheels(sent, m.wheel_speed_max_radps);
   const PointPose next = advance_point_pose(p, drive_motion(w, g), m.lookahead_m, m.period_s);
   const double dx = next.x_m - p.x_m, dy = next.y_m - p.y_m;
@@ -36,9 +39,8 @@ void predict(const PoseFilterModel& m, const DriveGeometry& g, PointPose& p, Eig
   const double tm = 0.5 * (p.theta_rad + next.theta_rad);
   const double c = std::cos(tm), s = std::sin(tm);
   Eigen::Matrix<double, 3, 2> G;  // d(pose) / d(rim speeds left, right)
-  G << T * (0.5 * c + L * s / b), T * (0.5 * c - L * s / b),
-       T * (0.5 * s - L * c / b), T * (0.5 * s + L * c / b),
-       -T / b, T / b;
+  G << T * (0.5 * c + L * s / b), T * (0.5 * c - L * s / b), T * (0.5 * s - L * c / b), T * (0.5 * s + L * c / b),
+      -T / b, T / b;
   const double sl = m.wheel_speed_fraction * std::abs(g.left_wheel_radius_m * w.left_radps) + m.wheel_speed_sigma_mps;
   const double sr = m.wheel_speed_fraction * std::abs(g.right_wheel_radius_m * w.right_radps) + m.wheel_speed_sigma_mps;
   const double qp = m.position_walk_m_per_sqrts * m.position_walk_m_per_sqrts * T;
@@ -67,7 +69,8 @@ void pose_filter_update(const PoseFilterModel& m, const DriveGeometry& g, PoseFi
                         std::uint64_t measured_tick, const PointPose& z) {
   if (measured_tick > s.lagged_tick) {
     // Predict the lagged estimate to the measurement's tick (one tick when measurements come every tick).
-    for (std::uint64_t j = s.lagged_tick; j < measured_tick; ++j) predict(m, g, s.lagged, s.covariance, command_at(s, j));
+    for (std::uint64_t j = s.lagged_tick; j < measured_tick; ++j)
+      predict(m, g, s.lagged, s.covariance, command_at(s, j));
     s.lagged_tick = measured_tick;
     // Update with H = I (theta's innovation wrapped), Joseph form.
     const Eigen::Matrix3d R = measurement_covariance(m);

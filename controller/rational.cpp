@@ -63,8 +63,8 @@ Rational from_double(double d) {
 double to_double_nearest(const Rational& q) {
   double d = q.get_d();  // truncated towards zero
   if (!std::isfinite(d)) return d;
-  const double away = std::nextafter(d, q >= 0 ? std::numeric_limits<double>::infinity()
-                                               : -std::numeric_limits<double>::infinity());
+  const double away =
+      std::nextafter(d, q >= 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity());
   if (!std::isfinite(away)) return d;
   const Rational err_d = abs(q - from_double(d));
   const Rational err_away = abs(from_double(away) - q);

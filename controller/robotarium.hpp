@@ -19,12 +19,12 @@ namespace hybridnav::controller {
 
 /// rps's constants (ARobotarium).
 struct RobotariumConstants {
-  static constexpr double time_step_s = 0.033;                           ///< TIME_STEP
-  static constexpr double wheel_radius_m = 0.016;                        ///< WHEEL_RADIUS
-  static constexpr double base_length_m = 0.11;                          ///< BASE_LENGTH
-  static constexpr double max_linear_velocity_mps = 0.2;                 ///< MAX_LINEAR_VELOCITY
-  static constexpr double max_wheel_velocity_radps = 0.2 / 0.016;        ///< MAX_WHEEL_VELOCITY (12.5)
-  static constexpr double arena[4] = {-1.6, 1.6, -1.0, 1.0};             ///< BOUNDARIES x_min, x_max, y_min, y_max (m)
+  static constexpr double time_step_s = 0.033;                     ///< TIME_STEP
+  static constexpr double wheel_radius_m = 0.016;                  ///< WHEEL_RADIUS
+  static constexpr double base_length_m = 0.11;                    ///< BASE_LENGTH
+  static constexpr double max_linear_velocity_mps = 0.2;           ///< MAX_LINEAR_VELOCITY
+  static constexpr double max_wheel_velocity_radps = 0.2 / 0.016;  ///< MAX_WHEEL_VELOCITY (12.5)
+  static constexpr double arena[4] = {-1.6, 1.6, -1.0, 1.0};       ///< BOUNDARIES x_min, x_max, y_min, y_max (m)
 };
 
 /// rps's `_threshold`: (v, w) to wheel speeds (rps's wheel radius and base length), each wheel
@@ -61,7 +61,8 @@ inline void robotarium_euler_step(double& x_m, double& y_m, double& theta_rad, c
 
 /// rps's si_to_uni_dynamics: the world-frame velocity (ux, uy) (m/s) of the axle midpoint at
 /// heading theta to v = gain (e . u), w = w_lim atan2(e_perp . u, e . u) / (pi/2).
-inline UnicycleCommand robotarium_si_to_uni(double ux, double uy, double theta_rad, double gain, double angular_limit_radps) {
+inline UnicycleCommand robotarium_si_to_uni(double ux, double uy, double theta_rad, double gain,
+                                            double angular_limit_radps) {
   const double c = std::cos(theta_rad), s = std::sin(theta_rad);
   const double along = c * ux + s * uy;
   const double across = -s * ux + c * uy;

@@ -99,13 +99,15 @@ void wheel_calibration_update(const WheelCalibrationModel& m, WheelCalibrationSt
   const double sigma_t = std::sqrt(2.0 * (sp * sp + m.lookahead_m * m.lookahead_m * sh * sh) + 0.25 * lag * lag);
   const double sigma_r = std::sqrt(2.0 * sh * sh + lag * lag / (b * b));
   const double f = m.initial_sigma_fraction;
-  const double radii_trace = f * f * (m.nominal.left_wheel_radius_m * m.nominal.left_wheel_radius_m +
-                                      m.nominal.right_wheel_radius_m * m.nominal.right_wheel_radius_m);
+  const double radii_trace = f * f *
+                             (m.nominal.left_wheel_radius_m * m.nominal.left_wheel_radius_m +
+                              m.nominal.right_wheel_radius_m * m.nominal.right_wheel_radius_m);
   const double ratios_trace = radii_trace / (m.nominal.axle_length_m * m.nominal.axle_length_m);
   bool used = rls_row(s.radii, s.radii_covariance, {r.along_x_left - a.along_x_left, r.along_x_right - a.along_x_right},
                       r.axle_x_m - a.axle_x_m, sigma_t, m.gate_sigmas);
   used = rls_row(s.radii, s.radii_covariance, {r.along_y_left - a.along_y_left, r.along_y_right - a.along_y_right},
-                 r.axle_y_m - a.axle_y_m, sigma_t, m.gate_sigmas) && used;
+                 r.axle_y_m - a.axle_y_m, sigma_t, m.gate_sigmas) &&
+         used;
   used = rls_row(s.ratios, s.ratios_covariance, {-turn_l, turn_r}, r.theta_rad - a.theta_rad, sigma_r, m.gate_sigmas) &&
          used;
   forget(s.radii_covariance, m.forgetting, radii_trace);

@@ -13,8 +13,8 @@
 // deviations of its prediction (a push, a collision), and a window whose command changed is
 // trusted less (the wheels lag it); the covariance's trace never exceeds the initial one (no
 // wind-up while a direction is not excited), and the fusion keeps the nominal values as a weak
-// prior (initial_sigma_fraction), so that a direction no motion has excited stays near them. corrected_wheel_speeds turns the
-// controller's (v, w) into wheel speeds with the estimate, never beyond the wheel limit.
+// prior (initial_sigma_fraction), so that a direction no motion has excited stays near them. corrected_wheel_speeds
+// turns the controller's (v, w) into wheel speeds with the estimate, never beyond the wheel limit.
 //
 // A const model plus a copyable state; the steps allocate nothing.
 
@@ -48,24 +48,24 @@ struct WheelCalibrationModel {
 /// One measured tick of the window: the axle, the unwrapped heading and prefix sums of the regressors.
 struct CalibrationRecord {
   double axle_x_m{0.0}, axle_y_m{0.0}, theta_rad{0.0};
-  double turn_left{0.0}, turn_right{0.0};              ///< sum T w (rad of wheel rotation)
-  double along_x_left{0.0}, along_x_right{0.0};        ///< sum T w e_x / 2 (rad)
-  double along_y_left{0.0}, along_y_right{0.0};        ///< sum T w e_y / 2 (rad)
-  WheelSpeeds last;                                    ///< the command of the tick before (rad/s; 0 at the start)
+  double turn_left{0.0}, turn_right{0.0};        ///< sum T w (rad of wheel rotation)
+  double along_x_left{0.0}, along_x_right{0.0};  ///< sum T w e_x / 2 (rad)
+  double along_y_left{0.0}, along_y_right{0.0};  ///< sum T w e_y / 2 (rad)
+  WheelSpeeds last;                              ///< the command of the tick before (rad/s; 0 at the start)
 };
 
 /// The calibration's state.
 struct WheelCalibrationState {
-  Eigen::Vector2d radii{0.016, 0.016};   ///< [rL, rR] (m)
+  Eigen::Vector2d radii{0.016, 0.016};  ///< [rL, rR] (m)
   Eigen::Matrix2d radii_covariance{Eigen::Matrix2d::Identity()};
-  Eigen::Vector2d ratios{0.15, 0.15};    ///< [rL / b, rR / b]
+  Eigen::Vector2d ratios{0.15, 0.15};  ///< [rL / b, rR / b]
   Eigen::Matrix2d ratios_covariance{Eigen::Matrix2d::Identity()};
   std::vector<CalibrationRecord> records;  ///< ring: measured tick j at j % size (window + 1)
   std::vector<WheelSpeeds> commands;       ///< ring: the wheels sent at tick j at j % size (delay + 2)
   std::uint64_t last_measured_tick{0};
   bool started{false};
-  std::uint64_t samples{0};  ///< windows used
-  std::uint64_t rejected{0}; ///< windows refused by the gate
+  std::uint64_t samples{0};   ///< windows used
+  std::uint64_t rejected{0};  ///< windows refused by the gate
 };
 
 /// A calibration at the nominal geometry, with no measurement yet.
@@ -79,7 +79,8 @@ void wheel_calibration_update(const WheelCalibrationModel& model, WheelCalibrati
 void wheel_calibration_record_command(WheelCalibrationState& state, std::uint64_t tick, const WheelSpeeds& sent);
 
 /// The current estimate (m), each value kept within [0.5, 1.5] x nominal.
-[[nodiscard]] DriveGeometry calibration_estimate(const WheelCalibrationModel& model, const WheelCalibrationState& state);
+[[nodiscard]] DriveGeometry calibration_estimate(const WheelCalibrationModel& model,
+                                                 const WheelCalibrationState& state);
 
 /// Wheel speeds (rad/s) that make (v, w) on a drive of geometry g; when a wheel would exceed
 /// limit_radps both are scaled by one factor (the turn radius kept) so that it is exactly at it.

@@ -11,9 +11,11 @@ namespace hybridnav::engine {
 std::string hybrid_stall_message(const controller::NavigationModel& m, const controller::FieldEvaluation& e,
                                  std::span<const double> k, double max_speed_mps) {
   using controller::BarrierKind;
-  std::string text = "the robots have stopped (fastest " + common::run_file_number(max_speed_mps) + " m/s) with V = " +
-                     common::run_file_number(e.V) + ": gamma1 b^2 = e^" + common::run_file_number(e.log_gamma1_b2) + " and gamma2 / b = e^" +
-                     common::run_file_number(e.log_barrier_scale) + " freeze the field (b = e^" + common::run_file_number(e.log_b) + ")";
+  std::string text = "the robots have stopped (fastest " + common::run_file_number(max_speed_mps) +
+                     " m/s) with V = " + common::run_file_number(e.V) + ": gamma1 b^2 = e^" +
+                     common::run_file_number(e.log_gamma1_b2) + " and gamma2 / b = e^" +
+                     common::run_file_number(e.log_barrier_scale) + " freeze the field (b = e^" +
+                     common::run_file_number(e.log_b) + ")";
   bool patrol = false;
   for (std::size_t c = 2; c < k.size(); ++c) patrol = patrol || k[c] != 0.0;
   std::vector<std::string> tries;
@@ -38,7 +40,8 @@ std::string xi_empty_hint(const controller::NavigationModel& m) {
   if (m.barrier == controller::BarrierKind::Product && m.factor_count() > 10) {
     tries.push_back("controller.barrier: local (b no longer spans decades, so gamma1 b^2 can reach rho)");
   }
-  if (!m.auto_tuned) tries.push_back("controller.tuning: auto (b_min and the gamma boxes from b at the start and on V)");
+  if (!m.auto_tuned)
+    tries.push_back("controller.tuning: auto (b_min and the gamma boxes from b at the start and on V)");
   tries.push_back("a smaller controller.b_min than " + common::exp_text(m.log_b_min) +
                   " (rho = 1/2 gamma1_min b_min p'Lambda p must stay below what gamma1_max b^2 can give)");
   tries.push_back("a wider gamma1 box (max above " + common::run_file_number(m.k_ranges[0].max) + ", min below " +
@@ -64,14 +67,18 @@ std::string singular_field_text(const controller::NavigationModel& m, std::span<
       fastest = i;
     }
   }
-  std::string text = finite ? "robot " + std::to_string(fastest + 1) + " would move at " + common::run_file_number(speed) + " m/s"
-                            : "the field is not finite at robot " + std::to_string(fastest + 1);
+  std::string text =
+      finite ? "robot " + std::to_string(fastest + 1) + " would move at " + common::run_file_number(speed) + " m/s"
+             : "the field is not finite at robot " + std::to_string(fastest + 1);
   const bool barrier_dominates = e.log_barrier_scale > e.log_gamma1_b2;
-  text += std::string(": the ") + (barrier_dominates ? "collision term (gamma2 / b = e^" + common::run_file_number(e.log_barrier_scale)
-                                                      : "convergence and patrol term (gamma1 b^2 = e^" + common::run_file_number(e.log_gamma1_b2)) +
-          ") dominates, b = e^" + common::run_file_number(e.log_b);
+  text +=
+      std::string(": the ") +
+      (barrier_dominates ? "collision term (gamma2 / b = e^" + common::run_file_number(e.log_barrier_scale)
+                         : "convergence and patrol term (gamma1 b^2 = e^" + common::run_file_number(e.log_gamma1_b2)) +
+      ") dominates, b = e^" + common::run_file_number(e.log_b);
   if (m.factor_count() > 0 && std::isfinite(e.min_factor)) {
-    text += ", the smallest barrier factor is " + m.factor_name(e.min_factor_index) + " (" + common::run_file_number(e.min_factor) + ")";
+    text += ", the smallest barrier factor is " + m.factor_name(e.min_factor_index) + " (" +
+            common::run_file_number(e.min_factor) + ")";
   }
   return text;
 }
@@ -80,13 +87,15 @@ std::string stall_message(const controller::Controller& c, const controller::Con
   if (c.type() == controller::ControllerType::Hybrid) {
     return hybrid_stall_message(c.model(), cmd.field, std::span<const double>(), cmd.max_speed_mps);
   }
-  return "the robots have stopped (fastest " + common::run_file_number(cmd.max_speed_mps) + " m/s) with V = " +
-         common::run_file_number(cmd.field.V) + ": the " + std::string(controller::to_string(c.type())) +
+  return "the robots have stopped (fastest " + common::run_file_number(cmd.max_speed_mps) +
+         " m/s) with V = " + common::run_file_number(cmd.field.V) + ": the " +
+         std::string(controller::to_string(c.type())) +
          " safety filter cancels the nominal task (a deadlock between robots or against an obstacle)";
 }
 
-void ControllerEvents::record(double t, const controller::ControllerCommand& cmd, const controller::ControllerState& state,
-                              RunMetrics& metrics, std::vector<RunEvent>& events) {
+void ControllerEvents::record(double t, const controller::ControllerCommand& cmd,
+                              const controller::ControllerState& state, RunMetrics& metrics,
+                              std::vector<RunEvent>& events) {
   using controller::SafetyStatus;
   if (cmd.jumped) metrics.record_jump(JumpRecord{t, cmd.k_before, state.k, cmd.xi_empty}, events);
   if (cmd.jumped && cmd.xi_empty && !xi_hint_reported_ && controller_.type() == controller::ControllerType::Hybrid) {
@@ -95,9 +104,10 @@ void ControllerEvents::record(double t, const controller::ControllerCommand& cmd
   }
   if (cmd.stalled && !stall_reported_) {
     stall_reported_ = true;
-    events.push_back({t, "stall", controller_.type() == controller::ControllerType::Hybrid
-                                      ? hybrid_stall_message(controller_.model(), cmd.field, state.k, cmd.max_speed_mps)
-                                      : stall_message(controller_, cmd)});
+    events.push_back({t, "stall",
+                      controller_.type() == controller::ControllerType::Hybrid
+                          ? hybrid_stall_message(controller_.model(), cmd.field, state.k, cmd.max_speed_mps)
+                          : stall_message(controller_, cmd)});
   }
   if (cmd.field.collision != measured_collision_) {
     measured_collision_ = cmd.field.collision;
@@ -118,16 +128,21 @@ void ControllerEvents::record(double t, const controller::ControllerCommand& cmd
     const std::string name(controller::to_string(controller_.type()));
     switch (cmd.safety) {
       case SafetyStatus::Infeasible:
-        events.push_back({t, "safety_infeasible", "the " + name + " QP has no solution: its last iterate, scaled into the speed limit, is used"});
+        events.push_back(
+            {t, "safety_infeasible",
+             "the " + name + " QP has no solution: its last iterate, scaled into the speed limit, is used"});
         break;
       case SafetyStatus::Failed:
-        events.push_back({t, "safety_failed", "the " + name + " solver failed (iteration limit or inaccurate): its finite output is used"});
+        events.push_back({t, "safety_failed",
+                          "the " + name + " solver failed (iteration limit or inaccurate): its finite output is used"});
         break;
       case SafetyStatus::Fallback:
-        events.push_back({t, "orca_fallback", std::to_string(cmd.fallback_robots) +
-                                                  " robots' ORCA LP is infeasible: the 3-D fallback LP decides them"});
+        events.push_back(
+            {t, "orca_fallback",
+             std::to_string(cmd.fallback_robots) + " robots' ORCA LP is infeasible: the 3-D fallback LP decides them"});
         break;
-      default: break;
+      default:
+        break;
     }
   }
   last_safety_ = cmd.safety;

@@ -31,7 +31,8 @@ std::vector<Rational> weight_matrix(const worlds::WeightMatrixSettings& w, std::
   const std::size_t n = 2 * n_agents;
   std::vector<Rational> out;
   switch (w.kind) {
-    case K::Identity: return out;
+    case K::Identity:
+      return out;
     case K::Scalar:
       out.assign(n * n, Rational(0));
       for (std::size_t i = 0; i < n; ++i) out[i * n + i] = w.values.at(0);
@@ -48,7 +49,8 @@ std::vector<Rational> weight_matrix(const worlds::WeightMatrixSettings& w, std::
         }
       }
       return out;
-    case K::Full: return w.values;
+    case K::Full:
+      return w.values;
   }
   return out;
 }
@@ -179,16 +181,15 @@ controller::NavigationProblem make_navigation_problem(const worlds::Scenario& s)
   return p;
 }
 
-ControllerSetup build_controller(const worlds::Scenario& s) {
-  return build_controller(s, false);
-}
+ControllerSetup build_controller(const worlds::Scenario& s) { return build_controller(s, false); }
 
 ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuning) {
   ControllerSetup setup;
   std::vector<worlds::ScenarioDiagnostic> errors;
   setup.problem = make_navigation_problem(s);
   const bool auto_tuning = force_auto_tuning || s.controller.tuning == worlds::Tuning::Auto;
-  if (auto_tuning && s.controller.type == controller::ControllerType::Hybrid && !s.locations.count("controller.barrier")) {
+  if (auto_tuning && s.controller.type == controller::ControllerType::Hybrid &&
+      !s.locations.count("controller.barrier")) {
     // The product barrier spans many decades between the start and V, which no constant gamma
     // bridges: auto tuning uses the local barrier unless controller.barrier is written.
     setup.problem.hybrid.barrier = controller::BarrierKind::Local;
@@ -247,7 +248,7 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     const std::string what = e.what();
     const char* key = what.find("chi") != std::string::npos     ? "controller.chi"
                       : what.find("b_min") != std::string::npos ? "controller.b_min"
-                                                                 : "robots";
+                                                                : "robots";
     errors.push_back(diagnostic(s, key, what));
     throw worlds::ScenarioError(errors);
   }
@@ -276,9 +277,9 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
   if (auto_swirl) model.local_swirl = 1.0;
   // The yield release (b per group): on under tuning: auto unless controller.local_barrier.yield_release is written.
   const worlds::YieldRelease release = s.controller.local_barrier.yield_release;
-  model.local_yield_release = model.barrier == controller::BarrierKind::Local &&
-                              (release == worlds::YieldRelease::On ||
-                               (release == worlds::YieldRelease::Auto && auto_tuning));
+  model.local_yield_release =
+      model.barrier == controller::BarrierKind::Local &&
+      (release == worlds::YieldRelease::On || (release == worlds::YieldRelease::Auto && auto_tuning));
   if (auto_tuning) {
     controller::TuningInputs in;
     double v_min = std::numeric_limits<double>::infinity();
@@ -289,7 +290,7 @@ ControllerSetup build_controller(const worlds::Scenario& s, bool force_auto_tuni
     in.chi_given = !s.controller.hybrid.chi.empty();
     in.grouped_barrier = s.controller.local_barrier.scope == worlds::LocalBarrierScope::Auto    ? -1
                          : s.controller.local_barrier.scope == worlds::LocalBarrierScope::Group ? 1
-                                                                                                 : 0;
+                                                                                                : 0;
     in.arrival_distance_given = s.locations.count("controller.chi_arrival_distance_m") > 0;
     in.slide_given = s.controller.local_barrier.slide_kappa.has_value();
     setup.tuning = controller::auto_tune(model, setup.feasibility, x0, setup.scaling, in);

@@ -25,8 +25,8 @@ struct ControllerSetup {
   std::shared_ptr<const controller::NavigationModel> model;  ///< compiled once; shared by the controller
   controller::CommandScaling scaling;
   controller::FeasibilityReport feasibility;
-  bool starts_in_jump_set{false};  ///< the jump condition already holds at t = 0
-  std::optional<controller::TuningResult> tuning;  ///< controller.tuning: auto (or suggest_tuning)
+  bool starts_in_jump_set{false};                            ///< the jump condition already holds at t = 0
+  std::optional<controller::TuningResult> tuning;            ///< controller.tuning: auto (or suggest_tuning)
   std::shared_ptr<const controller::Controller> controller;  ///< the one controller.type picks
 };
 

@@ -23,9 +23,8 @@ std::vector<std::string> kinematic_trajectory_columns() {
 namespace {
 
 template <class Stepper>
-double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings,
-                 Stepper& stepper, CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics,
-                 TimeSeriesLog* series) {
+double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const RunSettings& settings, Stepper& stepper,
+                 CsvWriter& traj, std::vector<RunEvent>& events, RunMetrics& metrics, TimeSeriesLog* series) {
   const controller::NavigationModel& m = *setup.model;
   const bool unicycle = s.kinematic.model == worlds::KinematicSettings::Model::Unicycle;
   // kinematic.limit_speed: the points' velocity scaled by one factor to the speed limits.
@@ -67,8 +66,9 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
       controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
       return cmd.max_speed_mps;
     }
-    if (limit_points) return controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf,
-                                                                controller::speed_up_cap(setup.scaling, e));
+    if (limit_points)
+      return controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf,
+                                                controller::speed_up_cap(setup.scaling, e));
     controller::field_velocity(e, ws.field, fbuf);
     for (std::size_t i = 0; i < N; ++i) speed = std::max(speed, std::hypot(fbuf[2 * i], fbuf[2 * i + 1]));
     return speed;
@@ -114,11 +114,13 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
   double t_last = T;  // the last sample time (set below)
   auto write_rows = [&](double t, std::span<const double> x) {
     const controller::FieldEvaluation e = controller::evaluate_field(m, x.first(n), state.k, ws.field);
-    if (unicycle) controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
+    if (unicycle)
+      controller::scale_to_unicycle(m, setup.scaling, e, ws.field.f_hat, x.subspan(n, N), cmd);
     else if (limit_points) {
-      controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf, controller::speed_up_cap(setup.scaling, e));
-    }
-    else controller::field_velocity(e, ws.field, fbuf);
+      controller::scale_point_velocities(m, setup.scaling, e.f_log_scale, ws.field.f_hat, fbuf,
+                                         controller::speed_up_cap(setup.scaling, e));
+    } else
+      controller::field_velocity(e, ws.field, fbuf);
     for (std::size_t i = 0; i < N; ++i) {
       double theta = 0.0, v = 0.0, w = 0.0;
       if (unicycle) {
@@ -181,7 +183,8 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
     const double hl = stepper.last_step();
     const double t1 = stepper.t();
     // One evaluation at the step's end serves the jump test and the stall check.
-    const controller::FieldEvaluation end_eval = controller::evaluate_field(m, stepper.state().first(n), state.k, ws.field);
+    const controller::FieldEvaluation end_eval =
+        controller::evaluate_field(m, stepper.state().first(n), state.k, ws.field);
     const double end_speed = max_speed(end_eval, stepper.state());
     // Locate a jump inside [max(t0, last jump + dwell), t1].
     double t_jump = -1.0;
@@ -195,7 +198,10 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
         for (int it = 0; it < 80 && hi - lo > 1e-13 * std::max(1.0, hi); ++it) {
           const double mid = 0.5 * (lo + hi);
           stepper.interpolate((mid - t0) / hl, zi);
-          if (in_d(zi)) hi = mid; else lo = mid;
+          if (in_d(zi))
+            hi = mid;
+          else
+            lo = mid;
         }
         t_jump = hi;
       }
@@ -231,7 +237,6 @@ double integrate(const worlds::Scenario& s, const ControllerSetup& setup, const 
   return t;
 }
 
-
 }  // namespace
 
 SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& traj,
@@ -256,8 +261,8 @@ SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const Contro
 void SampledKinematicRun::measure_true() { metrics_.observe(t_, x_, events_); }
 
 RunTick SampledKinematicRun::tick_view(bool last) const {
-  return RunTick{RunMode::Kinematic, tick_, t_, last, x_, headings(), axle_, observed_positions(), observed_headings(),
-                 &cmd_, &state_, nullptr, nullptr};
+  return RunTick{RunMode::Kinematic,  tick_, t_,      last,    x_,     headings(), axle_, observed_positions(),
+                 observed_headings(), &cmd_, &state_, nullptr, nullptr};
 }
 
 void SampledKinematicRun::set_unicycle_command(std::size_t i, const controller::UnicycleCommand& c) {
@@ -291,7 +296,8 @@ void SampledKinematicRun::advance() {
     // rps thresholds the commands before it logs and applies them.
     for (std::size_t i = 0; i < n_; ++i) {
       cmd_.unicycle[i] = controller::robotarium_threshold(cmd_.unicycle[i]);
-      controller::point_velocity(cmd_.unicycle[i], theta_[i], s_.robots[i].lookahead_m, cmd_.u[2 * i], cmd_.u[2 * i + 1]);
+      controller::point_velocity(cmd_.unicycle[i], theta_[i], s_.robots[i].lookahead_m, cmd_.u[2 * i],
+                                 cmd_.u[2 * i + 1]);
     }
   }
   write_rows();

@@ -28,7 +28,8 @@ double run_continuous_kinematic_loop(const worlds::Scenario& scenario, const Con
                                      RunMetrics& metrics, TimeSeriesLog* series = nullptr);
 
 /// The sampled kinematic loop (kinematic.integrator: sampled, every baseline) as a run object
-/// (the SteppedRun shape of engine/stepped_run.hpp), one control tick at a time. Each tick (period T, zero-order hold, no noise, delay or wheel limit):
+/// (the SteppedRun shape of engine/stepped_run.hpp), one control tick at a time. Each tick (period T, zero-order hold,
+/// no noise, delay or wheel limit):
 ///   1. sense: the poses of the points P, the metrics, the (exact) sense step (sense_tick);
 ///   2. control: the scenario's controller at the observation (decide), or a caller's command;
 ///   3. log: the controller's events, the trajectory rows at the output period and snapshot ticks,

@@ -18,7 +18,13 @@ using OdeRhs = std::function<void(double t, std::span<const double> x, std::span
 class DormandPrince54 {
  public:
   DormandPrince54(std::size_t n, double rel_tol, double abs_tol, double max_step)
-      : n_(n), rtol_(rel_tol), atol_(abs_tol), hmax_(max_step), k_(7, std::vector<double>(n)), y_(n), ynew_(n),
+      : n_(n),
+        rtol_(rel_tol),
+        atol_(abs_tol),
+        hmax_(max_step),
+        k_(7, std::vector<double>(n)),
+        y_(n),
+        ynew_(n),
         rc_(5, std::vector<double>(n)) {}
 
   /// Starts (or restarts, after a jump) at (t, x).
@@ -133,8 +139,8 @@ class DormandPrince54 {
 /// Classical RK4 with a fixed step; cubic Hermite interpolation inside a step.
 class FixedStepRk4 {
  public:
-  FixedStepRk4(std::size_t n, double step) : n_(n), step_(step), k_(4, std::vector<double>(n)), y_(n), y0_(n), f0_(n),
-                                             f1_(n), tmp_(n) {}
+  FixedStepRk4(std::size_t n, double step)
+      : n_(n), step_(step), k_(4, std::vector<double>(n)), y_(n), y0_(n), f0_(n), f1_(n), tmp_(n) {}
 
   void reset(const OdeRhs& f, double t, std::span<const double> x) {
     std::copy(x.begin(), x.end(), y_.begin());

@@ -22,8 +22,8 @@ class PendingDecision {
   /// run's state and of base (fields a controller leaves alone keep their values): a throw leaves
   /// the pending decision as it was. std::logic_error when the run has finished.
   std::span<const controller::WheelSpeeds> decide(SteppedRun& run, std::span<const double> positions,
-                                                   std::span<const double> headings,
-                                                   const controller::ControllerCommand& base);
+                                                  std::span<const double> headings,
+                                                  const controller::ControllerCommand& base);
   /// Hands a pending decision to run (SteppedRun::adopt_decision); whether there was one.
   bool adopt(SteppedRun& run);
   /// Forgets the decision (the step that followed took it, or chose other commands).

@@ -10,11 +10,24 @@
 namespace hybridnav::engine {
 
 std::vector<std::string> physics_trajectory_columns() {
-  return {"t_s",          "robot",        "x_m",          "y_m",
-          "theta_rad",    "v_mps",        "omega_radps",  "axle_x_m",
-          "axle_y_m",     "measured_x_m", "measured_y_m", "measured_theta_rad",
-          "v_cmd_mps",    "omega_cmd_radps", "wheel_cmd_left_radps", "wheel_cmd_right_radps",
-          "wheel_left_radps", "wheel_right_radps"};
+  return {"t_s",
+          "robot",
+          "x_m",
+          "y_m",
+          "theta_rad",
+          "v_mps",
+          "omega_radps",
+          "axle_x_m",
+          "axle_y_m",
+          "measured_x_m",
+          "measured_y_m",
+          "measured_theta_rad",
+          "v_cmd_mps",
+          "omega_cmd_radps",
+          "wheel_cmd_left_radps",
+          "wheel_cmd_right_radps",
+          "wheel_left_radps",
+          "wheel_right_radps"};
 }
 
 robots::PhysicsWorldSettings physics_config(const worlds::Scenario& s) {
@@ -23,7 +36,8 @@ robots::PhysicsWorldSettings physics_config(const worlds::Scenario& s) {
   c.ground = s.ground;
   for (const auto& o : s.obstacles) c.obstacles.push_back(robots::NamedObstacle{o.name, o.geometry});
   for (std::size_t i = 0; i < s.segments.size(); ++i) {  // thin walls, after the scenario's obstacles
-    c.obstacles.push_back(robots::NamedObstacle{"segment " + std::to_string(i + 1), worlds::segment_geometry(s.segments[i])});
+    c.obstacles.push_back(
+        robots::NamedObstacle{"segment " + std::to_string(i + 1), worlds::segment_geometry(s.segments[i])});
   }
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
@@ -126,8 +140,8 @@ void PhysicsRun::measure_true() {
   counters_.too_close_steps += close ? 1 : 0;
   bool out = false;
   for (std::size_t i = 0; i < n_; ++i) {
-    out = out || axle_[2 * i] < s_.arena.x_min_m || axle_[2 * i] > s_.arena.x_max_m || axle_[2 * i + 1] < s_.arena.y_min_m ||
-          axle_[2 * i + 1] > s_.arena.y_max_m;
+    out = out || axle_[2 * i] < s_.arena.x_min_m || axle_[2 * i] > s_.arena.x_max_m ||
+          axle_[2 * i + 1] < s_.arena.y_min_m || axle_[2 * i + 1] > s_.arena.y_max_m;
   }
   counters_.outside_arena_steps += out ? 1 : 0;
   const robots::BodyDistance d = world_.min_body_distance();
@@ -160,7 +174,8 @@ void PhysicsRun::actuate(std::span<const controller::WheelSpeeds> wheels) {
     double right = wheel_cmd_[i].right_radps;
     if (s_.noise.actuation.wheel_gain_sigma > 0 || s_.noise.actuation.wheel_bias_sigma_radps > 0) {
       left = gain_noise_[2 * i].normal(1.0, s_.noise.actuation.wheel_gain_sigma) * (left + wheel_bias_[2 * i]);
-      right = gain_noise_[2 * i + 1].normal(1.0, s_.noise.actuation.wheel_gain_sigma) * (right + wheel_bias_[2 * i + 1]);
+      right =
+          gain_noise_[2 * i + 1].normal(1.0, s_.noise.actuation.wheel_gain_sigma) * (right + wheel_bias_[2 * i + 1]);
     }
     // The one clip, at the motor's wheel_speed_max_radps: of the noisy command, so a wheel that
     // the noise pushes over the limit is clipped and counted like any other.
@@ -193,7 +208,8 @@ void PhysicsRun::step_physics() {
                            "robots " + std::to_string(c.robot_a + 1) + " and " + std::to_string(c.robot_b + 1)});
       } else {
         ++counters_.contacts_robot_obstacle;
-        events_.push_back({tc, "contact_robot_obstacle", "robot " + std::to_string(c.robot_a + 1) + " / " + c.obstacle_name});
+        events_.push_back(
+            {tc, "contact_robot_obstacle", "robot " + std::to_string(c.robot_a + 1) + " / " + c.obstacle_name});
       }
     }
     std::swap(active_, now_);
@@ -214,7 +230,7 @@ void PhysicsRun::step_physics() {
 }
 
 RunTick PhysicsRun::tick_view(bool last) const {
-  return RunTick{RunMode::Physics, tick_, t_, last, p_true_, theta_true_, axle_, observed_positions(),
+  return RunTick{RunMode::Physics,    tick_, t_,      last,    p_true_,   theta_true_, axle_, observed_positions(),
                  observed_headings(), &cmd_, &state_, &world_, &counters_};
 }
 
@@ -255,15 +271,17 @@ void PhysicsRun::write_summary(RunSummary& summary) const {
   const robots::BodyDistance& m = c.min_body;
   if (std::isfinite(m.distance_m)) {
     p.min_body_distance_m = m.distance_m;
-    p.min_body_distance = BodyDistanceAt{m.kind == robots::PairKind::RobotRobot, m.robot_a + 1,
-                                         m.kind == robots::PairKind::RobotRobot ? "robot " + std::to_string(m.robot_b + 1)
-                                                                        : m.obstacle_name};
+    p.min_body_distance = BodyDistanceAt{
+        m.kind == robots::PairKind::RobotRobot, m.robot_a + 1,
+        m.kind == robots::PairKind::RobotRobot ? "robot " + std::to_string(m.robot_b + 1) : m.obstacle_name};
   }
   p.physics_dt_s = world_.dt_s();
   p.physics_substeps = substeps_;
   p.solver_iterations = s_.timing.solver_iterations;
   const robots::BodyModel body = world_.config().body_model;
-  p.physics_body = body == robots::BodyModel::Multibody ? "multibody" : body == robots::BodyModel::Rigid ? "rigid" : "planar";
+  p.physics_body = body == robots::BodyModel::Multibody ? "multibody"
+                   : body == robots::BodyModel::Rigid   ? "rigid"
+                                                        : "planar";
   p.robustness = robustness_summary(world_, slip_monitor_, pushes_applied_);
   controller_events_.write_summary(summary);
 }

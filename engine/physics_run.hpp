@@ -16,18 +16,18 @@
 //   5. step: physics_substeps Bullet steps of dt = T / substeps, contact onsets, slip.
 // Metrics from the true poses go to RunMetrics and the counters, identically for every controller.
 
+#include "common/random_streams.hpp"
 #include "controller/controller.hpp"
 #include "engine/controller_events.hpp"
 #include "engine/controller_setup.hpp"
-#include "common/random_streams.hpp"
-#include "robots/physics_world.hpp"
 #include "engine/robustness.hpp"
+#include "engine/run_metrics.hpp"
+#include "engine/run_output.hpp"
 #include "engine/run_settings.hpp"
 #include "engine/state_estimation.hpp"
 #include "engine/stepped_run.hpp"
-#include "engine/run_metrics.hpp"
-#include "engine/run_output.hpp"
 #include "engine/time_series_log.hpp"
+#include "robots/physics_world.hpp"
 #include "worlds/scenario.hpp"
 
 #include <cstdint>
@@ -118,7 +118,7 @@ class PhysicsRun final : public SteppedRun {
 
   PhysicsCounters counters_;
   std::set<ContactKey> active_, now_;
-  SlipMonitor slip_monitor_;           // realized slip ratios
+  SlipMonitor slip_monitor_;  // realized slip ratios
   std::vector<robots::ChassisPush> pushes_applied_;
 };
 

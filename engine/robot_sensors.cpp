@@ -137,8 +137,8 @@ std::span<const double> RobotSensors::distances(const robots::PhysicsWorld& worl
       const worlds::RangeRay ray = worlds::range_ray(range_, p.x_m, p.y_m, p.theta_rad, j);
       const double d = robots::ray_distance(world, i, ray.x_m, ray.y_m, z, ray.dx, ray.dy, range_.range_m);
       common::GaussianStream& g = range_noise_[i];
-      distances_[j * n_ + i] =
-          worlds::noisy_range(range_, d, [&] { return 1.0 - g.uniform(); }, [&] { return g.normal(); });
+      distances_[j * n_ + i] = worlds::noisy_range(
+          range_, d, [&] { return 1.0 - g.uniform(); }, [&] { return g.normal(); });
     }
   }
   distances_fresh_ = true;
@@ -190,8 +190,8 @@ std::span<const double> RobotSensors::distances() {
   for (std::size_t i = 0; i < n_; ++i) {
     common::GaussianStream& g = range_noise_[i];
     for (std::size_t j = 0; j < worlds::kRangeSensorCount; ++j) {
-      distances_[j * n_ + i] = worlds::noisy_range(range_, truth[j * n_ + i], [&] { return 1.0 - g.uniform(); },
-                                                   [&] { return g.normal(); });
+      distances_[j * n_ + i] = worlds::noisy_range(
+          range_, truth[j * n_ + i], [&] { return 1.0 - g.uniform(); }, [&] { return g.normal(); });
     }
   }
   distances_fresh_ = true;

@@ -8,8 +8,8 @@
 // own streams ("sensors/range/i", "sensors/encoder/i", "sensors/imu/i"), so sensors never change
 // any other stream and a run replays bit for bit. Layouts are rps's, row-major: 7 x N, 2 x N, 3 x N, N.
 
-#include "robots/physics_world.hpp"
 #include "common/random_streams.hpp"
+#include "robots/physics_world.hpp"
 #include "worlds/robotarium_sensors.hpp"
 #include "worlds/scenario.hpp"
 
@@ -63,15 +63,15 @@ class RobotSensors {
   worlds::RangeSensorModel range_;
   worlds::InertialSensorModel inertial_;
   std::size_t n_{0};
-  std::vector<worlds::WallSegment> segments_;  // kinematic: the scenario's segments and the arena's sides
+  std::vector<worlds::WallSegment> segments_;           // kinematic: the scenario's segments and the arena's sides
   std::vector<double> wheel_radius_m_, axle_length_m_;  // kinematic: the wheels from the motion
   std::vector<common::GaussianStream> range_noise_, encoder_noise_, imu_noise_;
   std::vector<double> distances_;
   bool distances_fresh_{false};
-  std::vector<double> poses_;  // kinematic: the last axle poses
+  std::vector<double> poses_;             // kinematic: the last axle poses
   std::vector<double> last_wheel_angle_;  // 2 per robot (rad)
   std::vector<double> last_velocity_;     // physics: the IMU point's world velocity; kinematic: v, w
-  std::vector<double> count_sum_;  // the counts with their noise, unrounded
+  std::vector<double> count_sum_;         // the counts with their noise, unrounded
   std::vector<std::int64_t> encoders_;
   std::vector<double> accelerations_, gyros_, magnetic_, orientations_;
 };

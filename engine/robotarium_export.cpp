@@ -690,7 +690,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     << (s.controller.type == controller::ControllerType::Orca
             ? "controller.type orca: ORCA on the points P with the nominal below, as hybridnav runs it (numpy only).\n"
         : s.controller.type == controller::ControllerType::BarrierCertificate
-            ? "controller.type barrier_certificate: the barrier certificates on the nominal below, as hybridnav runs them.\n"
+            ? "controller.type barrier_certificate: the barrier certificates on the nominal below, as hybridnav runs "
+              "them.\n"
             : "")
     << "The scenario's hybrid controller (Cen Cheng et al. 2023) as `hybridnav design` resolves it: the\n"
     << "polynomials p, f_b, g, Lambda and the obstacles s_w as hybridnav compiled them, the barrier b\n"
@@ -774,7 +775,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     << (setup.tuning && local && !s.locations.count("controller.barrier") ? " (chosen by tuning: auto)" : "") << "\n"
     << "BARRIER_BOUNDED = " << (setup.scaling.barrier_bounded ? "True" : "False")
     << "  # velocity_scaling: barrier_bounded\n"
-    << "RATE_BOUND_PER_S = " << num(setup.scaling.rate_bound_per_s) << "  # velocity_scaling: rate_bounded (1/s; 0: off)\n";
+    << "RATE_BOUND_PER_S = " << num(setup.scaling.rate_bound_per_s)
+    << "  # velocity_scaling: rate_bounded (1/s; 0: off)\n";
   if (local) {
     std::vector<double> deltas = m.obstacle_delta;
     o << "# The local barrier: each factor enters b through its saturation at delta (docs/controller.md).\n"
@@ -814,7 +816,10 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
     const bool uni = b.pipeline == controller::BarrierPipeline::RobotariumUnicycle;
     const double margin = b.boundary_margin_m.value_or(uni ? 0.0 : 0.1);
     const bool hn = b.pipeline == controller::BarrierPipeline::Hybridnav;
-    o << "PIPELINE = \"" << (hn ? "hybridnav" : uni ? "robotarium_unicycle" : "robotarium")
+    o << "PIPELINE = \""
+      << (hn    ? "hybridnav"
+          : uni ? "robotarium_unicycle"
+                : "robotarium")
       << "\"  # controller.barrier_certificate.pipeline\n"
       << "QP_TOLERANCE = " << num(b.tolerance) << "\n"
       << "QP_DEPENDENCE_TOLERANCE = " << num(b.dependence_tolerance) << "\n"
@@ -835,8 +840,8 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
   if (orca || barrier) o << export_python::kBaselinePython;
   if (orca) o << export_python::kOrcaPython;
   if (barrier) {
-    const bool rps_own = s.controller.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav &&
-                         m.obstacle_names.empty();
+    const bool rps_own =
+        s.controller.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav && m.obstacle_names.empty();
     if (rps_own) {
       o << kBarrierFunctions;  // rps's own barrier certificates
     } else {
@@ -856,8 +861,9 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
   o << kMainLoop;
   ex.main_py = o.str();
   if (setup.tuning) {
-    ex.notes.push_back("controller.tuning: auto derived the parameters from a check run of min(20 s, timing.duration_s = " +
-                       num(s.timing.duration_s) + " s): export with the duration the robots will run");
+    ex.notes.push_back(
+        "controller.tuning: auto derived the parameters from a check run of min(20 s, timing.duration_s = " +
+        num(s.timing.duration_s) + " s): export with the duration the robots will run");
   }
   if (s.kinematic.model != worlds::KinematicSettings::Model::Unicycle ||
       s.kinematic.integrator != worlds::KinematicSettings::Integrator::Robotarium) {

@@ -20,8 +20,10 @@ std::vector<robots::BodyCalibration> draw_calibration_errors(const worlds::Scena
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const std::string r = "calibration/" + std::to_string(i + 1);
     robots::BodyCalibration c;
-    c.left_wheel_radius_scale = factor(common::GaussianStream(common::stream_seed(s.seed, r + "/wheel_radius/left")), sr);
-    c.right_wheel_radius_scale = factor(common::GaussianStream(common::stream_seed(s.seed, r + "/wheel_radius/right")), sr);
+    c.left_wheel_radius_scale =
+        factor(common::GaussianStream(common::stream_seed(s.seed, r + "/wheel_radius/left")), sr);
+    c.right_wheel_radius_scale =
+        factor(common::GaussianStream(common::stream_seed(s.seed, r + "/wheel_radius/right")), sr);
     c.axle_length_scale = factor(common::GaussianStream(common::stream_seed(s.seed, r + "/axle_length")), sa);
     out.push_back(c);
   }
@@ -42,7 +44,8 @@ std::vector<robots::ChassisPush> plan_pushes(const worlds::Scenario& s) {
       }
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const robots::ChassisPush& a, const robots::ChassisPush& b) { return a.t_s < b.t_s; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const robots::ChassisPush& a, const robots::ChassisPush& b) { return a.t_s < b.t_s; });
   return out;
 }
 
@@ -96,7 +99,8 @@ RobustnessSummary robustness_summary(const robots::PhysicsWorld& world, const Sl
                              robot.actual_wheel_radius_m(1) / p.wheel_radius_m - 1.0,
                              robot.actual_axle_length_m() / p.axle_length_m - 1.0});
   }
-  for (const robots::ChassisPush& p : pushes) r.pushes.push_back({p.t_s, p.robot + 1, p.impulse_x_Ns, p.impulse_y_Ns, p.random});
+  for (const robots::ChassisPush& p : pushes)
+    r.pushes.push_back({p.t_s, p.robot + 1, p.impulse_x_Ns, p.impulse_y_Ns, p.random});
   return r;
 }
 

@@ -4,8 +4,8 @@
 // the chassis, and the realized wheel slip. Every random draw comes from its own stream of the
 // run's seed ("calibration/<robot>/...", "push/<robot>"), so runs replay bit for bit.
 
-#include "robots/physics_world.hpp"
 #include "engine/run_summary.hpp"
+#include "robots/physics_world.hpp"
 #include "worlds/scenario.hpp"
 
 #include <string>

@@ -3,12 +3,12 @@
 #include "engine/kinematic_loop.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/run_clock.hpp"
-#include "engine/run_observer.hpp"
-#include "engine/stepped_run.hpp"
-#include "engine/run_metrics.hpp"
 #include "engine/run_folder.hpp"
+#include "engine/run_metrics.hpp"
+#include "engine/run_observer.hpp"
 #include "engine/run_output.hpp"
 #include "engine/simulation.hpp"
+#include "engine/stepped_run.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <algorithm>

@@ -17,8 +17,8 @@ void RunClock::check(double t, double t_end, double V, std::uint64_t jumps) {
   const auto now = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(now - start_).count();
   if (settings_.wall_time_limit_s > 0 && wall > settings_.wall_time_limit_s) {
-    throw RunAborted("time limit of " + std::to_string(settings_.wall_time_limit_s) + " s exceeded at t = " +
-                     std::to_string(t) + " s");
+    throw RunAborted("time limit of " + std::to_string(settings_.wall_time_limit_s) +
+                     " s exceeded at t = " + std::to_string(t) + " s");
   }
   if (settings_.progress && std::chrono::duration<double>(now - last_print_).count() > 0.25) {
     last_print_ = now;

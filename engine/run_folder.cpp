@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* const kRunFiles[] = {"summary.json", "trajectory.csv", "timeseries.csv", "events.csv",
+const char* const kRunFiles[] = {"summary.json",  "trajectory.csv", "timeseries.csv", "events.csv",
                                  "scenario.yaml", "run.json",       "overview.png"};
 
 bool is_snapshot_name(const std::string& n) {  // t_012.50.png
@@ -75,7 +75,6 @@ fs::path resolve_out(const fs::path& out) {
   return target;
 }
 
-
 }  // namespace
 
 bool is_run_plot_file(std::string_view name) {
@@ -109,8 +108,8 @@ std::vector<std::string> foreign_entries(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
     if (n == kRunMarkerFile || std::find(ours.begin(), ours.end(), n) != ours.end()) continue;
-    const auto sub = std::find_if(std::begin(kRunSubfolders), std::end(kRunSubfolders),
-                                  [&](const auto& s) { return n == s.first; });
+    const auto sub =
+        std::find_if(std::begin(kRunSubfolders), std::end(kRunSubfolders), [&](const auto& s) { return n == s.first; });
     if (sub != std::end(kRunSubfolders) && fs::is_directory(e.symlink_status(ec))) {
       for (const auto& f : fs::directory_iterator(e.path(), ec)) {
         const std::string rel = n + "/" + f.path().filename().string();
@@ -128,7 +127,8 @@ void check_run_directory(const fs::path& dir, bool force) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(dir, ec);
   if (!fs::exists(st)) return;
-  if (!fs::is_directory(fs::status(dir, ec))) throw RunFolderRefused("--out " + dir.string() + " exists and is not a folder");
+  if (!fs::is_directory(fs::status(dir, ec)))
+    throw RunFolderRefused("--out " + dir.string() + " exists and is not a folder");
   if (fs::is_empty(dir, ec)) return;
   if (!force) throw RunFolderRefused("--out " + dir.string() + " is not empty; choose another folder or pass --force");
   if (is_hybridnav_run_folder(dir)) return;
@@ -137,8 +137,8 @@ void check_run_directory(const fs::path& dir, bool force) {
   std::string list;
   for (std::size_t i = 0; i < clash.size() && i < 6; ++i) list += (i ? ", " : "") + clash[i];
   if (clash.size() > 6) list += ", ...";
-  throw RunFolderRefused("--out " + dir.string() + " was not made by hybridnav (it has no " + std::string(kRunMarkerFile) +
-                         "), so --force replaces nothing in it: it holds " + list +
+  throw RunFolderRefused("--out " + dir.string() + " was not made by hybridnav (it has no " +
+                         std::string(kRunMarkerFile) + "), so --force replaces nothing in it: it holds " + list +
                          ". Nothing was changed; choose another folder or move those files away");
 }
 
@@ -219,7 +219,8 @@ std::vector<std::string> files_below(const fs::path& folder) {
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     const std::string n = e.path().filename().string();
     if (fs::is_directory(e.symlink_status(ec))) {
-      for (const auto& f : fs::directory_iterator(e.path(), ec)) files.push_back(n + "/" + f.path().filename().string());
+      for (const auto& f : fs::directory_iterator(e.path(), ec))
+        files.push_back(n + "/" + f.path().filename().string());
     } else {
       files.push_back(n);
     }
@@ -282,9 +283,8 @@ void commit_run_directory(const fs::path& staging, const fs::path& dir, std::vec
   const std::vector<std::string> old = ours ? run_output_names(dir) : std::vector<std::string>{};
   std::vector<std::string> fresh = files_below(staging);
   const auto rank = [&](const std::string& rel) { return rel == kRunMarkerFile ? 0 : rel == last_file ? 2 : 1; };
-  std::sort(fresh.begin(), fresh.end(), [&](const std::string& a, const std::string& b) {
-    return rank(a) != rank(b) ? rank(a) < rank(b) : a < b;
-  });
+  std::sort(fresh.begin(), fresh.end(),
+            [&](const std::string& a, const std::string& b) { return rank(a) != rank(b) ? rank(a) < rank(b) : a < b; });
   std::vector<std::string> moved_old, moved_new;
   try {
     if (!old.empty()) {

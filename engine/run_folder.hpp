@@ -28,7 +28,8 @@ class RunFolderRefused : public std::runtime_error {
 /// The file names of a run's plots in DIR/plots/ (hybridnav render --plots, snapshots.plots): the
 /// only names the plot writer may use, so that remove_run_outputs knows them.
 inline constexpr std::array<std::string_view, 10> kRunPlotFiles{
-    "V.png", "target_distance.png", "distances.png", "clearance.png", "gains.png", "chi.png", "wheels.png", "saturation.png", "slip.png", "safety.png"};
+    "V.png",   "target_distance.png", "distances.png",  "clearance.png", "gains.png",
+    "chi.png", "wheels.png",          "saturation.png", "slip.png",      "safety.png"};
 /// Whether name is one of kRunPlotFiles.
 bool is_run_plot_file(std::string_view name);
 

@@ -1,10 +1,10 @@
 #include "engine/run_folder_contents.hpp"
 
-#include "controller/controller.hpp"
 #include "common/number_text.hpp"
+#include "common/text_file.hpp"
+#include "controller/controller.hpp"
 #include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_loader.hpp"
-#include "common/text_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -178,7 +178,8 @@ RunFolderContents read_run_folder(const fs::path& dir) {
   const long c_ay = column("axle_y_m");
   for (const auto& [index, name] : {std::pair{c_t, "t_s"}, std::pair{c_robot, "robot"}, std::pair{c_x, "x_m"},
                                     std::pair{c_y, "y_m"}, std::pair{c_theta, "theta_rad"}}) {
-    if (index < 0) throw fail(std::string("the header has no column '") + name + "' (expected t_s,robot,x_m,y_m,theta_rad,...)");
+    if (index < 0)
+      throw fail(std::string("the header has no column '") + name + "' (expected t_s,robot,x_m,y_m,theta_rad,...)");
   }
   log.logged_axle = c_ax >= 0 && c_ay >= 0;
 
@@ -214,14 +215,16 @@ RunFolderContents read_run_folder(const fs::path& dir) {
     }
     auto number = [&](long c, const char* name) {
       const auto v = parse_double(fields[static_cast<std::size_t>(c)]);
-      if (!v) throw fail(std::string(name) + " '" + std::string(fields[static_cast<std::size_t>(c)]) + "' is not a finite number");
+      if (!v)
+        throw fail(std::string(name) + " '" + std::string(fields[static_cast<std::size_t>(c)]) +
+                   "' is not a finite number");
       return *v;
     };
     const double t = number(c_t, "t_s");
     const auto robot = parse_integer(fields[static_cast<std::size_t>(c_robot)]);
     if (!robot || *robot < 1 || static_cast<std::size_t>(*robot) > n) {
-      throw fail("robot '" + std::string(fields[static_cast<std::size_t>(c_robot)]) + "' is not a robot of the scenario (1.." +
-                 std::to_string(n) + ")");
+      throw fail("robot '" + std::string(fields[static_cast<std::size_t>(c_robot)]) +
+                 "' is not a robot of the scenario (1.." + std::to_string(n) + ")");
     }
     const std::size_t i = static_cast<std::size_t>(*robot - 1);
     if (!have_block || t != block_t) {
@@ -229,7 +232,7 @@ RunFolderContents read_run_folder(const fs::path& dir) {
         if (t < block_t) throw fail("time " + format_time(t) + " s comes after " + format_time(block_t) + " s");
         if (filled_count != n) {
           throw RunFolderError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
-                                  " s has no rows for robot(s) " + missing_robots());
+                               " s has no rows for robot(s) " + missing_robots());
         }
         finish_block();
       }
@@ -261,7 +264,7 @@ RunFolderContents read_run_folder(const fs::path& dir) {
                           missing_robots() + ": that time is left out");
     } else {
       throw RunFolderError(file + ":" + std::to_string(block_line) + ": time " + format_time(block_t) +
-                              " s has no rows for robot(s) " + missing_robots());
+                           " s has no rows for robot(s) " + missing_robots());
     }
   }
   if (log.times_s.empty()) throw RunFolderError(file + " has a header but no samples: the run wrote no trajectory");

@@ -21,7 +21,7 @@ class RunFolderError : public std::runtime_error {
 
 /// The pose of one robot at one time (world frame, m, rad).
 struct RobotSample {
-  double x_m{0.0};        ///< controlled point P
+  double x_m{0.0};  ///< controlled point P
   double y_m{0.0};
   double theta_rad{0.0};  ///< heading
   double axle_x_m{0.0};   ///< wheel-axle centre: the axle columns when logged, else P - L (cos, sin)
@@ -31,12 +31,12 @@ struct RobotSample {
 /// A run folder in memory.
 struct RunFolderContents {
   std::filesystem::path dir;
-  worlds::Scenario scenario;           ///< from scenario.yaml
-  std::vector<double> times_s;         ///< sample times, strictly increasing
+  worlds::Scenario scenario;    ///< from scenario.yaml
+  std::vector<double> times_s;  ///< sample times, strictly increasing
   std::size_t robot_count{0};
-  std::vector<RobotSample> samples;    ///< times_s.size() * robot_count, by time then robot
-  bool logged_axle{false};             ///< trajectory.csv had axle_x_m, axle_y_m (physics runs)
-  std::vector<std::string> notes;      ///< things worth telling the user (e.g. a dropped partial row block)
+  std::vector<RobotSample> samples;  ///< times_s.size() * robot_count, by time then robot
+  bool logged_axle{false};           ///< trajectory.csv had axle_x_m, axle_y_m (physics runs)
+  std::vector<std::string> notes;    ///< things worth telling the user (e.g. a dropped partial row block)
 
   double start_s() const { return times_s.front(); }
   double end_s() const { return times_s.back(); }

@@ -57,7 +57,8 @@ std::optional<RunHint> next_step_hint(const worlds::Scenario& s, const Controlle
              " from its target set (timing.convergence_tolerance_m is " +
              common::distance_text(j.convergence_tolerance_m.value_or(s.timing.convergence_tolerance_m)) + ")";
   }
-  const bool continuous_point = mode_name == "kinematic" && s.kinematic.model == worlds::KinematicSettings::Model::Point &&
+  const bool continuous_point = mode_name == "kinematic" &&
+                                s.kinematic.model == worlds::KinematicSettings::Model::Point &&
                                 (s.kinematic.integrator == worlds::KinematicSettings::Integrator::Adaptive ||
                                  s.kinematic.integrator == worlds::KinematicSettings::Integrator::FixedStep);
   // A run that ran cleanly and only ended short of the tolerance gets the longer run first; the

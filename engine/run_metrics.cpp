@@ -54,7 +54,8 @@ void RunMetrics::observe(double t, std::span<const double> x, std::vector<RunEve
     const char free = factors_[f] > 0 ? 1 : 0;
     if (factor_free_[f] && !free) {
       ++collisions_;
-      events.push_back({t, "collision", model_.factor_name(f) + ": barrier factor " + common::run_file_number(factors_[f])});
+      events.push_back(
+          {t, "collision", model_.factor_name(f) + ": barrier factor " + common::run_file_number(factors_[f])});
     }
     factor_free_[f] = free;
   }
@@ -169,9 +170,11 @@ ObservationWindow RunMetrics::measure(std::span<const double> x) const {
 void RunMetrics::record_jump(const JumpRecord& jump, std::vector<RunEvent>& events) {
   jumps_.push_back(jump);
   std::string detail = "k: (";
-  for (std::size_t i = 0; i < jump.k_before.size(); ++i) detail += (i ? " " : "") + common::run_file_number(jump.k_before[i]);
+  for (std::size_t i = 0; i < jump.k_before.size(); ++i)
+    detail += (i ? " " : "") + common::run_file_number(jump.k_before[i]);
   detail += ") -> (";
-  for (std::size_t i = 0; i < jump.k_after.size(); ++i) detail += (i ? " " : "") + common::run_file_number(jump.k_after[i]);
+  for (std::size_t i = 0; i < jump.k_after.size(); ++i)
+    detail += (i ? " " : "") + common::run_file_number(jump.k_after[i]);
   detail += ")";
   events.push_back({jump.t_s, "jump", detail});
   if (jump.xi_empty) {

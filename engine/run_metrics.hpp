@@ -21,11 +21,11 @@ namespace hybridnav::engine {
 
 /// The least pair distance and obstacle clearance over some observations (a row of timeseries.csv).
 struct ObservationWindow {
-  std::size_t observations{0};                     ///< how many observations it covers
+  std::size_t observations{0};                                          ///< how many observations it covers
   double min_pair_distance_m{std::numeric_limits<double>::infinity()};  ///< least |P_i - P_j| (m); inf: < 2 robots
-  std::size_t pair_a{0}, pair_b{0};                ///< 0-based robots of that pair (a < b)
-  double min_clearance_m{std::numeric_limits<double>::infinity()};  ///< least distance_m clearance (m); inf: none
-  std::size_t obstacle{0};                         ///< 0-based obstacle of that clearance
+  std::size_t pair_a{0}, pair_b{0};                                     ///< 0-based robots of that pair (a < b)
+  double min_clearance_m{std::numeric_limits<double>::infinity()};      ///< least distance_m clearance (m); inf: none
+  std::size_t obstacle{0};                                              ///< 0-based obstacle of that clearance
 };
 
 /// V and the least pair distance at every observation of a run (for plots; Python's run()).
@@ -79,12 +79,13 @@ class RunMetrics {
   std::size_t collisions() const { return collisions_; }
   const std::vector<JumpRecord>& jumps() const { return jumps_; }
   /// Every robot's target distance has been at most timing.convergence_tolerance_m at every
-  /// observation for at least the hold time (convergence_hold_s) up to the last observation. Says nothing about whether the run failed.
-  /// Never without targets (controller.type external with no patrol or formation: V is 0 always).
+  /// observation for at least the hold time (convergence_hold_s) up to the last observation. Says nothing about whether
+  /// the run failed. Never without targets (controller.type external with no patrol or formation: V is 0 always).
   bool converged() const { return has_targets() && below_ && last_t_ - converge_since_s_ >= hold_s_; }
   /// Whether the scenario has a target set (else V, final_V and convergence say nothing).
   bool has_targets() const { return model_.s > 0; }
-  /// The first time after which every target distance stayed within the tolerance (NaN-free: negative when not converged).
+  /// The first time after which every target distance stayed within the tolerance (NaN-free: negative when not
+  /// converged).
   double time_to_converge_s() const { return converged() ? converge_since_s_ : -1.0; }
   /// The hold time this run's convergence test needs (s).
   double hold_s() const { return hold_s_; }
@@ -95,8 +96,8 @@ class RunMetrics {
 
   /// Fills its part of the summary: jumps, min_pair_distance_m, min_pair_margin_m, obstacle
   /// clearances, collisions, final_V, final_target_distance_m, target_distance_m, converged,
-  /// convergence_tolerance_m, convergence_hold_s, time_to_converge_s, mean_speed_mps, laps. A run that did not complete (completed false:
-  /// status failed) has not converged, whatever V did.
+  /// convergence_tolerance_m, convergence_hold_s, time_to_converge_s, mean_speed_mps, laps. A run that did not complete
+  /// (completed false: status failed) has not converged, whatever V did.
   void write_summary(RunSummary& summary, double sim_time_s, bool completed) const;
 
  private:
@@ -116,7 +117,7 @@ class RunMetrics {
   double min_pair_margin_{std::numeric_limits<double>::infinity()};
   std::size_t min_pair_i_{0}, min_pair_j_{0};
   double min_pair_t_{0.0};
-  std::vector<double> min_clearance_;       // per obstacle
+  std::vector<double> min_clearance_;  // per obstacle
   std::vector<std::size_t> min_clearance_robot_;
   std::vector<double> min_clearance_t_;
   double last_V_{std::numeric_limits<double>::infinity()};

@@ -22,16 +22,16 @@ struct RunTick {
   RunMode mode{RunMode::Physics};
   std::uint64_t tick{0};
   double t_s{0.0};
-  bool last{false};                       ///< the final tick: sensed and logged, no command
-  std::span<const double> positions;      ///< true P (x1, y1, ...) (m, world frame)
-  std::span<const double> headings;       ///< true theta (rad; kinematic points: direction of travel)
-  std::span<const double> axles;          ///< true axle midpoints (m; physics, kinematic robotarium; else empty)
+  bool last{false};                            ///< the final tick: sensed and logged, no command
+  std::span<const double> positions;           ///< true P (x1, y1, ...) (m, world frame)
+  std::span<const double> headings;            ///< true theta (rad; kinematic points: direction of travel)
+  std::span<const double> axles;               ///< true axle midpoints (m; physics, kinematic robotarium; else empty)
   std::span<const double> measured_positions;  ///< what the controller read (m): the sense step's output
   std::span<const double> measured_headings;   ///< (rad)
   const controller::ControllerCommand* command{nullptr};  ///< the tick's command (last: the previous one)
   const controller::ControllerState* state{nullptr};
-  const robots::PhysicsWorld* world{nullptr};    ///< physics only (nullptr in kinematic mode)
-  const PhysicsCounters* counters{nullptr};      ///< physics only: the run's counters up to this tick
+  const robots::PhysicsWorld* world{nullptr};  ///< physics only (nullptr in kinematic mode)
+  const PhysicsCounters* counters{nullptr};    ///< physics only: the run's counters up to this tick
 };
 
 /// One output sample: a time of trajectory.csv (valid during the call only). In a stepped run

@@ -2,8 +2,8 @@
 // The files of a run directory: summary.json, trajectory.csv, events.csv, scenario.yaml. Numbers
 // are written in their shortest round-trip form, so equal runs give equal bytes.
 
-#include "common/number_text.hpp"
 #include "common/file_output.hpp"
+#include "common/number_text.hpp"
 
 #include <filesystem>
 #include <string>
@@ -12,14 +12,13 @@
 
 namespace hybridnav::engine {
 
-
 /// Writes content to path whole or not at all (common/file_output.hpp).
 using common::write_file_atomically;
 
 /// One line of events.csv.
 struct RunEvent {
   double t_s{0.0};
-  std::string kind;    ///< jump, xi_empty, collision, stall, converged, contact_robot_robot, ...
+  std::string kind;  ///< jump, xi_empty, collision, stall, converged, contact_robot_robot, ...
   std::string detail;
 };
 

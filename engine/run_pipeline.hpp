@@ -42,7 +42,7 @@ struct RunRequest {
   /// Check the physical setup (robots::validate_config) before any folder is made; a campaign
   /// turns it off: there a bad setup is a failed run, recorded in its folder.
   bool check_setup{true};
-  RunPictureStep pictures;    ///< nullptr: no snapshots or plots
+  RunPictureStep pictures;  ///< nullptr: no snapshots or plots
   /// Everything else (progress, time limit, cancel, tables, observers); its out_dir and force are
   /// set by the pipeline.
   RunSettings settings;

@@ -28,7 +28,8 @@ void finish_run_events(std::vector<RunEvent>& events, const worlds::Scenario& s,
   if (error.empty() && metrics.converged()) {
     events.push_back({metrics.time_to_converge_s(), "converged",
                       "every robot stays within " + common::run_file_number(s.timing.convergence_tolerance_m) +
-                          " m of its target set from here on (V " + common::run_file_number(metrics.last_V()) + " at the end)"});
+                          " m of its target set from here on (V " + common::run_file_number(metrics.last_V()) +
+                          " at the end)"});
   }
   std::stable_sort(events.begin(), events.end(), [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
 }

@@ -17,14 +17,14 @@ class RunObserver;
 
 /// How to run.
 struct RunSettings {
-  std::filesystem::path out_dir;      ///< empty: no run folder, nothing is written
+  std::filesystem::path out_dir;  ///< empty: no run folder, nothing is written
 
-  bool force{false};                  ///< allow a non-empty out_dir (previous outputs are replaced)
-  std::string scenario_path;          ///< recorded in summary.json
-  bool progress{false};               ///< a progress line on stderr
-  double wall_time_limit_s{0.0};      ///< 0: none; otherwise the run fails when it takes longer
+  bool force{false};                         ///< allow a non-empty out_dir (previous outputs are replaced)
+  std::string scenario_path;                 ///< recorded in summary.json
+  bool progress{false};                      ///< a progress line on stderr
+  double wall_time_limit_s{0.0};             ///< 0: none; otherwise the run fails when it takes longer
   const std::atomic<bool>* cancel{nullptr};  ///< set to stop the run (it then fails)
-  NumericTable* trajectory{nullptr};  ///< receives trajectory.csv's rows too (nullptr: not kept)
+  NumericTable* trajectory{nullptr};         ///< receives trajectory.csv's rows too (nullptr: not kept)
   NumericTable* timeseries{nullptr};  ///< receives timeseries.csv's rows too (text columns as NaN; nullptr: not kept)
   RunSeries* series{nullptr};         ///< receives V and the least pair distance at every observation
   /// See every control tick and output sample (engine/run_observer.hpp), after the run's own logs;

@@ -31,7 +31,8 @@ const char* kind_name(ClearanceKind k) { return k == ClearanceKind::DistanceM ? 
 // Reads one JSON object strictly: every key must be taken, with the right type.
 class ObjectReader {
  public:
-  ObjectReader(const json& j, std::string source, std::string path) : j_(j), source_(std::move(source)), path_(std::move(path)) {
+  ObjectReader(const json& j, std::string source, std::string path)
+      : j_(j), source_(std::move(source)), path_(std::move(path)) {
     if (!j_.is_object()) fail(path_.empty() ? "" : path_, "is not a JSON object (" + std::string(j_.type_name()) + ")");
   }
 
@@ -90,7 +91,8 @@ class ObjectReader {
   }
   std::vector<double> as_doubles(const json& v, const std::string& key) const {
     std::vector<double> out;
-    for (std::size_t i = 0; i < as_array(v, key).size(); ++i) out.push_back(as_double(v[i], key + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < as_array(v, key).size(); ++i)
+      out.push_back(as_double(v[i], key + "[" + std::to_string(i) + "]"));
     return out;
   }
 
@@ -137,11 +139,10 @@ class ObjectReader {
   std::set<std::string> taken_;
 };
 
-constexpr const char* kPhysicsKeys[] = {"contacts_robot_robot", "contacts_robot_obstacle", "max_penetration_m",
-                                        "too_close_steps",      "outside_arena_steps",     "wheel_over_limit_steps",
-                                        "saturation_fraction",  "slip_mean_mps",           "slip_max_mps",
-                                        "min_body_distance_m",  "physics_dt_s",            "physics_substeps",
-                                        "solver_iterations",    "physics_body",            "robustness"};
+constexpr const char* kPhysicsKeys[] = {
+    "contacts_robot_robot",   "contacts_robot_obstacle", "max_penetration_m", "too_close_steps", "outside_arena_steps",
+    "wheel_over_limit_steps", "saturation_fraction",     "slip_mean_mps",     "slip_max_mps",    "min_body_distance_m",
+    "physics_dt_s",           "physics_substeps",        "solver_iterations", "physics_body",    "robustness"};
 constexpr const char* kSafetyKeys[] = {"safety_infeasible_ticks", "safety_failed_ticks", "safety_fallback_ticks",
                                        "active_constraints_mean"};
 
@@ -150,14 +151,16 @@ template <std::size_t N>
 bool group_present(const ObjectReader& r, const char* const (&keys)[N], const char* what) {
   std::string present, missing;
   for (const char* k : keys) {
-    if (r.has(k)) present = present.empty() ? k : present;
-    else missing += (missing.empty() ? "" : ", ") + std::string(k);
+    if (r.has(k))
+      present = present.empty() ? k : present;
+    else
+      missing += (missing.empty() ? "" : ", ") + std::string(k);
   }
   if (present.empty()) return false;
-  if (!missing.empty()) r.fail(missing, std::string("missing although ") + present + " is there (" + what + " fields come together)");
+  if (!missing.empty())
+    r.fail(missing, std::string("missing although ") + present + " is there (" + what + " fields come together)");
   return true;
 }
-
 
 // The "robustness" object of a physics summary.
 RobustnessSummary read_robustness(const json& j, const std::string& source) {
@@ -212,7 +215,8 @@ RobustnessSummary read_robustness(const json& j, const std::string& source) {
     q.check_all_taken();
     out.pushes.push_back(pr);
   }
-  if (r.get_count("push_count") != out.pushes.size()) r.fail(r.path_of("push_count"), "does not match the pushes listed");
+  if (r.get_count("push_count") != out.pushes.size())
+    r.fail(r.path_of("push_count"), "does not match the pushes listed");
   r.check_all_taken();
   return out;
 }
@@ -234,7 +238,8 @@ json to_json(const RunSummary& s) {
   j["real_time_factor"] = s.real_time_factor;
   json jumps = json::array();
   for (const auto& r : s.jumps) {
-    jumps.push_back({{"t_s", r.t_s}, {"k_before", doubles(r.k_before)}, {"k_after", doubles(r.k_after)}, {"xi_empty", r.xi_empty}});
+    jumps.push_back(
+        {{"t_s", r.t_s}, {"k_before", doubles(r.k_before)}, {"k_after", doubles(r.k_after)}, {"xi_empty", r.xi_empty}});
   }
   j["jumps"] = jumps;
   j["jump_count"] = s.jump_count;
@@ -338,15 +343,21 @@ RunSummary from_json(const json& j, const std::string& source) {
   RunSummary s;
   // The keys every summary has, first: a file without them is not a run summary.
   const std::string status = r.get_string("status");
-  if (status == "ok") s.status = RunStatus::Ok;
-  else if (status == "failed") s.status = RunStatus::Failed;
-  else r.fail("status", "\"" + status + "\" is not a run status (\"ok\" or \"failed\")");
+  if (status == "ok")
+    s.status = RunStatus::Ok;
+  else if (status == "failed")
+    s.status = RunStatus::Failed;
+  else
+    r.fail("status", "\"" + status + "\" is not a run status (\"ok\" or \"failed\")");
   s.scenario = r.get_string("scenario");
   s.scenario_file = r.get_string("scenario_file");
   const std::string mode = r.get_string("mode");
-  if (mode == "kinematic") s.mode = RunMode::Kinematic;
-  else if (mode == "physics") s.mode = RunMode::Physics;
-  else r.fail("mode", "\"" + mode + "\" is not a mode (\"kinematic\" or \"physics\")");
+  if (mode == "kinematic")
+    s.mode = RunMode::Kinematic;
+  else if (mode == "physics")
+    s.mode = RunMode::Physics;
+  else
+    r.fail("mode", "\"" + mode + "\" is not a mode (\"kinematic\" or \"physics\")");
   if (const auto c = r.opt_string("controller")) {
     bool known = false;
     for (auto t : {controller::ControllerType::Hybrid, controller::ControllerType::BarrierCertificate,
@@ -356,7 +367,8 @@ RunSummary from_json(const json& j, const std::string& source) {
         known = true;
       }
     }
-    if (!known) r.fail("controller", "\"" + *c + "\" is not a controller (hybrid, barrier_certificate, orca or external)");
+    if (!known)
+      r.fail("controller", "\"" + *c + "\" is not a controller (hybrid, barrier_certificate, orca or external)");
   }
   s.seed = r.get_count("seed");
   s.error = r.opt_string("error");
@@ -402,9 +414,12 @@ RunSummary from_json(const json& j, const std::string& source) {
       ObstacleClearance c;
       c.obstacle = cr.get_string("obstacle");
       const std::string kind = cr.get_string("kind");
-      if (kind == "distance_m") c.kind = ClearanceKind::DistanceM;
-      else if (kind == "factor_value") c.kind = ClearanceKind::FactorValue;
-      else cr.fail(cr.path_of("kind"), "\"" + kind + "\" is not distance_m or factor_value");
+      if (kind == "distance_m")
+        c.kind = ClearanceKind::DistanceM;
+      else if (kind == "factor_value")
+        c.kind = ClearanceKind::FactorValue;
+      else
+        cr.fail(cr.path_of("kind"), "\"" + kind + "\" is not distance_m or factor_value");
       c.min = cr.opt_double("min");
       c.robot = cr.get_count("robot");
       c.t_s = cr.get_double("t_s");
@@ -427,7 +442,8 @@ RunSummary from_json(const json& j, const std::string& source) {
   s.starts_in_jump_set = r.opt_bool("starts_in_jump_set");
   if (const json* w = r.optional("warnings")) {
     r.as_array(*w, "warnings");
-    for (std::size_t i = 0; i < w->size(); ++i) s.warnings.push_back(r.as_string((*w)[i], "warnings[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < w->size(); ++i)
+      s.warnings.push_back(r.as_string((*w)[i], "warnings[" + std::to_string(i) + "]"));
   }
   s.control_ticks = r.opt_count("control_ticks");
   s.kinematic_integrator = r.opt_string("kinematic_integrator");

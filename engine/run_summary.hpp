@@ -42,7 +42,7 @@ struct JumpRecord {
 struct PairMarginAt {
   std::size_t robot_a{1};  ///< robots numbered from 1, robot_a < robot_b
   std::size_t robot_b{2};
-  double t_s{0.0};         ///< when (s)
+  double t_s{0.0};  ///< when (s)
 
   friend bool operator==(const PairMarginAt&, const PairMarginAt&) = default;
 };
@@ -55,11 +55,11 @@ enum class ClearanceKind {
 
 /// The least clearance of the robots' points P from one obstacle (an obstacle_clearance entry).
 struct ObstacleClearance {
-  std::string obstacle;                        ///< the obstacle's name
+  std::string obstacle;  ///< the obstacle's name
   ClearanceKind kind{ClearanceKind::DistanceM};
-  std::optional<double> min;                   ///< least value over the run (null: never observed)
-  std::size_t robot{1};                        ///< the robot that reached it (from 1)
-  double t_s{0.0};                             ///< when (s)
+  std::optional<double> min;  ///< least value over the run (null: never observed)
+  std::size_t robot{1};       ///< the robot that reached it (from 1)
+  double t_s{0.0};            ///< when (s)
 
   friend bool operator==(const ObstacleClearance&, const ObstacleClearance&) = default;
 };
@@ -104,7 +104,7 @@ struct PushRecord {
 
 /// What a physics run realized of the robustness model: contact model, slip, calibration, pushes.
 struct RobustnessSummary {
-  std::string contact_model;  ///< "creep" or "coulomb"
+  std::string contact_model;                       ///< "creep" or "coulomb"
   std::optional<double> slip_stiffness_N_per_mps;  ///< creep only
   std::vector<WheelSlipStats> slip;
   std::vector<RobotCalibration> calibration;
@@ -115,22 +115,22 @@ struct RobustnessSummary {
 
 /// The fields only physics runs have.
 struct PhysicsSummary {
-  std::uint64_t contacts_robot_robot{0};     ///< contact onsets between robots
-  std::uint64_t contacts_robot_obstacle{0};  ///< contact onsets of robots with walls or obstacles
-  double max_penetration_m{0.0};             ///< deepest penetration (m)
-  std::uint64_t too_close_steps{0};          ///< ticks with two robot centres too close (Robotarium)
-  std::uint64_t outside_arena_steps{0};      ///< ticks with a robot centre outside the arena
-  std::uint64_t wheel_over_limit_steps{0};   ///< ticks with a clipped wheel command
-  double saturation_fraction{0.0};           ///< clipped wheel commands / all wheel commands
-  double slip_mean_mps{0.0};                 ///< mean |rim speed - ground speed| of the wheels (m/s)
-  double slip_max_mps{0.0};                  ///< its maximum (m/s)
-  std::optional<double> min_body_distance_m; ///< least distance between bodies (m); null: none seen
+  std::uint64_t contacts_robot_robot{0};            ///< contact onsets between robots
+  std::uint64_t contacts_robot_obstacle{0};         ///< contact onsets of robots with walls or obstacles
+  double max_penetration_m{0.0};                    ///< deepest penetration (m)
+  std::uint64_t too_close_steps{0};                 ///< ticks with two robot centres too close (Robotarium)
+  std::uint64_t outside_arena_steps{0};             ///< ticks with a robot centre outside the arena
+  std::uint64_t wheel_over_limit_steps{0};          ///< ticks with a clipped wheel command
+  double saturation_fraction{0.0};                  ///< clipped wheel commands / all wheel commands
+  double slip_mean_mps{0.0};                        ///< mean |rim speed - ground speed| of the wheels (m/s)
+  double slip_max_mps{0.0};                         ///< its maximum (m/s)
+  std::optional<double> min_body_distance_m;        ///< least distance between bodies (m); null: none seen
   std::optional<BodyDistanceAt> min_body_distance;  ///< which bodies (with min_body_distance_m)
-  double physics_dt_s{0.0};                  ///< Bullet step (s)
-  std::int64_t physics_substeps{0};          ///< Bullet steps per control tick
-  std::int64_t solver_iterations{0};         ///< Bullet solver iterations
-  std::string physics_body;                  ///< "multibody", "rigid" or "planar" (docs/physics.md)
-  RobustnessSummary robustness;              ///< "robustness": slip, calibration, pushes
+  double physics_dt_s{0.0};                         ///< Bullet step (s)
+  std::int64_t physics_substeps{0};                 ///< Bullet steps per control tick
+  std::int64_t solver_iterations{0};                ///< Bullet solver iterations
+  std::string physics_body;                         ///< "multibody", "rigid" or "planar" (docs/physics.md)
+  RobustnessSummary robustness;                     ///< "robustness": slip, calibration, pushes
 
   friend bool operator==(const PhysicsSummary&, const PhysicsSummary&) = default;
 };
@@ -148,45 +148,47 @@ struct SafetySummary {
 /// summary.json of one run. Fields that every completed run has but a campaign's setup failure
 /// (failure_stage "setup") leaves null or out are optional.
 struct RunSummary {
-  std::string scenario;                        ///< the scenario's name
-  std::string scenario_file;                   ///< the file it was read from
+  std::string scenario;       ///< the scenario's name
+  std::string scenario_file;  ///< the file it was read from
   RunMode mode{RunMode::Physics};
   std::optional<controller::ControllerType> controller;  ///< controller.type (absent only in setup failures)
   std::uint64_t seed{0};
   RunStatus status{RunStatus::Ok};
-  std::optional<std::string> error;            ///< why it failed (failed runs only)
-  std::optional<std::string> failure_stage;    ///< "setup": a campaign run that could not start
+  std::optional<std::string> error;          ///< why it failed (failed runs only)
+  std::optional<std::string> failure_stage;  ///< "setup": a campaign run that could not start
   std::size_t robots{0};
-  double sim_time_s{0.0};                      ///< simulated time reached (s)
-  double wall_time_s{0.0};                     ///< wall-clock time of the run (s)
-  double real_time_factor{0.0};                ///< sim_time_s / wall_time_s
+  double sim_time_s{0.0};        ///< simulated time reached (s)
+  double wall_time_s{0.0};       ///< wall-clock time of the run (s)
+  double real_time_factor{0.0};  ///< sim_time_s / wall_time_s
   std::vector<JumpRecord> jumps;
   std::size_t jump_count{0};
-  std::optional<double> min_pair_distance_m;   ///< least distance between two points P (m)
-  std::optional<double> min_pair_margin_m;     ///< least distance minus r_i + r_j (m)
-  std::optional<PairMarginAt> min_pair_margin; ///< where (with min_pair_margin_m)
-  std::optional<double> min_obstacle_clearance_m;  ///< least distance_m clearance (m); null: no line or circle
+  std::optional<double> min_pair_distance_m;          ///< least distance between two points P (m)
+  std::optional<double> min_pair_margin_m;            ///< least distance minus r_i + r_j (m)
+  std::optional<PairMarginAt> min_pair_margin;        ///< where (with min_pair_margin_m)
+  std::optional<double> min_obstacle_clearance_m;     ///< least distance_m clearance (m); null: no line or circle
   std::vector<ObstacleClearance> obstacle_clearance;  ///< per obstacle
-  std::optional<std::uint64_t> collisions;     ///< barrier factor sign changes on the true state
-  std::optional<double> final_V;               ///< V = |p|^2 at the end
-  std::optional<double> final_target_distance_m;  ///< the largest robot's first-order distance to its targets at the end (m)
-  std::vector<double> target_distance_m;       ///< each robot's first-order distance to its targets at the end (m)
+  std::optional<std::uint64_t> collisions;            ///< barrier factor sign changes on the true state
+  std::optional<double> final_V;                      ///< V = |p|^2 at the end
+  std::optional<double>
+      final_target_distance_m;            ///< the largest robot's first-order distance to its targets at the end (m)
+  std::vector<double> target_distance_m;  ///< each robot's first-order distance to its targets at the end (m)
   /// completed, and every robot's target distance at most convergence_tolerance_m for the last
   /// convergence_hold_s or longer
   bool converged{false};
   std::optional<double> convergence_tolerance_m;  ///< timing.convergence_tolerance_m (m)
   std::optional<double> convergence_v_tolerance;  ///< older summaries only (the verdict was V < this); never written
-  std::optional<double> convergence_hold_s;    ///< the hold time converged needs (s): 5 % of timing.duration_s
-  std::optional<double> time_to_converge_s;    ///< from when every target distance stays within the tolerance (s; converged runs)
-  std::optional<double> mean_speed_mps;        ///< mean speed of the points P over robots and time (m/s)
-  std::vector<double> laps;                    ///< signed turns of each P about metrics.laps_center_m
-  std::vector<double> laps_per_minute;         ///< laps / simulated minutes
-  std::optional<bool> starts_in_jump_set;      ///< the jump condition holds at t = 0
-  std::vector<std::string> warnings;           ///< feasibility warnings of hybridnav design
-  std::optional<std::uint64_t> control_ticks;  ///< physics and sampled kinematic runs
+  std::optional<double> convergence_hold_s;       ///< the hold time converged needs (s): 5 % of timing.duration_s
+  std::optional<double>
+      time_to_converge_s;  ///< from when every target distance stays within the tolerance (s; converged runs)
+  std::optional<double> mean_speed_mps;             ///< mean speed of the points P over robots and time (m/s)
+  std::vector<double> laps;                         ///< signed turns of each P about metrics.laps_center_m
+  std::vector<double> laps_per_minute;              ///< laps / simulated minutes
+  std::optional<bool> starts_in_jump_set;           ///< the jump condition holds at t = 0
+  std::vector<std::string> warnings;                ///< feasibility warnings of hybridnav design
+  std::optional<std::uint64_t> control_ticks;       ///< physics and sampled kinematic runs
   std::optional<std::string> kinematic_integrator;  ///< "sampled" for sampled kinematic runs
-  std::optional<PhysicsSummary> physics;       ///< physics runs
-  std::optional<SafetySummary> safety;         ///< barrier_certificate and orca runs
+  std::optional<PhysicsSummary> physics;            ///< physics runs
+  std::optional<SafetySummary> safety;              ///< barrier_certificate and orca runs
 
   bool ok() const { return status == RunStatus::Ok; }
   friend bool operator==(const RunSummary&, const RunSummary&) = default;

@@ -6,8 +6,8 @@
 
 namespace hybridnav::engine {
 
-std::vector<std::string> write_session_run(const RunSession& session, const std::filesystem::path& dir,
-                                           bool force, const std::string& scenario_file) {
+std::vector<std::string> write_session_run(const RunSession& session, const std::filesystem::path& dir, bool force,
+                                           const std::string& scenario_file) {
   StagedRunFolder folder(dir, force);  // locked, staged, committed whole (or removed)
   const std::filesystem::path& staging = folder.staging();
   write_file_atomically(staging / "scenario.yaml", worlds::emit_scenario(session.scenario()));

@@ -14,7 +14,7 @@ namespace hybridnav::engine {
 /// through a StagedRunFolder, as `hybridnav run --out dir` does; scenario_file goes into the
 /// summary. Refuses a non-empty dir unless force. Returns the files of a previous run it replaced.
 /// Throws RunFolderRefused, common::FolderBusy or common::OutputError.
-std::vector<std::string> write_session_run(const RunSession& session, const std::filesystem::path& dir,
-                                           bool force, const std::string& scenario_file = "");
+std::vector<std::string> write_session_run(const RunSession& session, const std::filesystem::path& dir, bool force,
+                                           const std::string& scenario_file = "");
 
 }  // namespace hybridnav::engine

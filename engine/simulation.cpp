@@ -41,8 +41,8 @@ void check_wheels(std::span<const controller::WheelSpeeds> wheels, std::size_t n
 
 void check_unicycle(std::span<const controller::UnicycleCommand> commands, std::size_t n) {
   if (commands.size() != n) {
-    throw std::invalid_argument("unicycle commands for " + std::to_string(commands.size()) + " robots, the scenario has " +
-                                std::to_string(n));
+    throw std::invalid_argument("unicycle commands for " + std::to_string(commands.size()) +
+                                " robots, the scenario has " + std::to_string(n));
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(commands[i].v_mps) || !std::isfinite(commands[i].omega_radps)) {
@@ -53,8 +53,9 @@ void check_unicycle(std::span<const controller::UnicycleCommand> commands, std::
 
 void check_velocities(std::span<const double> u, std::size_t n) {
   if (u.size() != 2 * n) {
-    throw std::invalid_argument("velocities of " + std::to_string(u.size() / 2) + " points (" + std::to_string(u.size()) +
-                                " values), the scenario has " + std::to_string(n) + " robots");
+    throw std::invalid_argument("velocities of " + std::to_string(u.size() / 2) + " points (" +
+                                std::to_string(u.size()) + " values), the scenario has " + std::to_string(n) +
+                                " robots");
   }
   check_finite(u, "the velocity", 2);
 }
@@ -78,10 +79,7 @@ void check_observation(std::span<const double> positions, std::span<const double
 
 PhysicsRunStepper::PhysicsRunStepper(const worlds::Scenario& s, const ControllerSetup& setup,
                                      std::vector<RunEvent>& events, RunMetrics& metrics)
-    : s_(s),
-      n_(s.robots.size()),
-      run_(s, setup, events, metrics),
-      pending_(s, *setup.controller) {}
+    : s_(s), n_(s.robots.size()), run_(s, setup, events, metrics), pending_(s, *setup.controller) {}
 
 void PhysicsRunStepper::sense() {
   if (run_.finished()) return;
@@ -103,7 +101,8 @@ std::span<const controller::WheelSpeeds> PhysicsRunStepper::controller_wheel_spe
 void PhysicsRunStepper::step(std::span<const controller::WheelSpeeds> wheels) {
   check_wheels(wheels, n_);
   sense();
-  if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + common::run_file_number(run_.time_s()) + " s");
+  if (run_.finished())
+    throw std::logic_error("the simulation has ended at t = " + common::run_file_number(run_.time_s()) + " s");
   pending_.adopt(run_);
   pending_.clear();
   run_.advance(wheels);
@@ -137,10 +136,7 @@ std::vector<controller::WheelSpeeds> PhysicsRunStepper::single_integrator_wheel_
 
 KinematicRunStepper::KinematicRunStepper(const worlds::Scenario& s, const ControllerSetup& setup, CsvWriter& trajectory,
                                          std::vector<RunEvent>& events, RunMetrics& metrics)
-    : s_(s),
-      n_(s.robots.size()),
-      run_(s, setup, trajectory, events, metrics),
-      pending_(s, *setup.controller) {}
+    : s_(s), n_(s.robots.size()), run_(s, setup, trajectory, events, metrics), pending_(s, *setup.controller) {}
 
 void KinematicRunStepper::sense() {
   if (run_.finished()) return;
@@ -152,8 +148,8 @@ std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_s
   return pending_.decide(run_, run_.observed_positions(), run_.observed_headings(), run_.command());
 }
 
-std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_speeds(std::span<const double> positions,
-                                                                                      std::span<const double> headings) {
+std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_speeds(
+    std::span<const double> positions, std::span<const double> headings) {
   check_observation(positions, headings, n_);
   sense();
   return pending_.decide(run_, positions, headings, run_.command());
@@ -161,7 +157,8 @@ std::span<const controller::WheelSpeeds> KinematicRunStepper::controller_wheel_s
 
 bool KinematicRunStepper::begin_step() {
   sense();
-  if (run_.finished()) throw std::logic_error("the simulation has ended at t = " + common::run_file_number(run_.time_s()) + " s");
+  if (run_.finished())
+    throw std::logic_error("the simulation has ended at t = " + common::run_file_number(run_.time_s()) + " s");
   return pending_.adopt(run_);
 }
 
@@ -248,8 +245,10 @@ void RunSession::reset() {
   }
   for (RunObserver* o : observers_) stepped_run().add_observer(o);
   sensors_ = std::make_unique<RobotSensors>(scenario_);
-  if (kin_) sensors_->start(axle_poses());
-  else sensors_->start(sim_->run().world());
+  if (kin_)
+    sensors_->start(axle_poses());
+  else
+    sensors_->start(sim_->run().world());
   start_ = std::chrono::steady_clock::now();
 }
 
@@ -266,8 +265,10 @@ std::vector<double> RunSession::axle_poses() const {
 
 void RunSession::update_sensors() {
   const double period = scenario_.timing.control_period_s;
-  if (kin_) sensors_->update(axle_poses(), period);
-  else sensors_->update(sim_->run().world(), period);
+  if (kin_)
+    sensors_->update(axle_poses(), period);
+  else
+    sensors_->update(sim_->run().world(), period);
 }
 
 std::span<const double> RunSession::distances() {
@@ -311,8 +312,10 @@ const KinematicRunStepper& RunSession::kinematic() const {
 }
 
 void RunSession::sense() {
-  if (kin_) kin_->sense();
-  else sim_->sense();
+  if (kin_)
+    kin_->sense();
+  else
+    sim_->sense();
 }
 
 const SteppedRun& RunSession::stepped_run() const {
@@ -337,24 +340,30 @@ std::uint64_t RunSession::tick_count() const { return stepped_run().tick_count()
 
 void RunSession::step(std::span<const controller::WheelSpeeds> wheels) {
   guarded([&] {
-    if (kin_) kin_->step(wheels);
-    else sim_->step(wheels);
+    if (kin_)
+      kin_->step(wheels);
+    else
+      sim_->step(wheels);
     update_sensors();
   });
 }
 
 void RunSession::step_unicycle(std::span<const controller::UnicycleCommand> commands) {
   guarded([&] {
-    if (kin_) kin_->step_unicycle(commands);
-    else sim_->step(sim_->unicycle_wheel_speeds(commands));
+    if (kin_)
+      kin_->step_unicycle(commands);
+    else
+      sim_->step(sim_->unicycle_wheel_speeds(commands));
     update_sensors();
   });
 }
 
 void RunSession::step_single_integrator(std::span<const double> velocities) {
   guarded([&] {
-    if (kin_) kin_->step_single_integrator(velocities);
-    else sim_->step(sim_->single_integrator_wheel_speeds(velocities));
+    if (kin_)
+      kin_->step_single_integrator(velocities);
+    else
+      sim_->step(sim_->single_integrator_wheel_speeds(velocities));
     update_sensors();
   });
 }
@@ -364,15 +373,17 @@ std::span<const controller::WheelSpeeds> RunSession::controller_wheel_speeds() {
 }
 
 std::span<const controller::WheelSpeeds> RunSession::controller_wheel_speeds(std::span<const double> positions,
-                                                                                    std::span<const double> headings) {
+                                                                             std::span<const double> headings) {
   if (failed()) throw RunAborted("the simulation failed earlier (" + error_ + "); call reset() to start again");
   guarded([&] { sense(); });
   const SteppedRun& run = stepped_run();
-  const bool current = same_values(positions, run.observed_positions()) && same_values(headings, run.observed_headings());
+  const bool current =
+      same_values(positions, run.observed_positions()) && same_values(headings, run.observed_headings());
   if (current) return controller_wheel_speeds();  // the run's own measurement: as `hybridnav run`
   // Other poses are hypothetical: a controller that fails there changes nothing.
   try {
-    return kin_ ? kin_->controller_wheel_speeds(positions, headings) : sim_->controller_wheel_speeds(positions, headings);
+    return kin_ ? kin_->controller_wheel_speeds(positions, headings)
+                : sim_->controller_wheel_speeds(positions, headings);
   } catch (const RunAborted& e) {
     throw std::invalid_argument(std::string(e.what()) + " at the given observation (the run is unchanged)");
   }

@@ -22,8 +22,8 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace hybridnav::engine {
@@ -62,7 +62,8 @@ class PhysicsRunStepper {
   void step_controller();
 
   /// Wheel speeds for (v, w) per robot (m/s, rad/s), with each robot's wheel radius and axle.
-  std::vector<controller::WheelSpeeds> unicycle_wheel_speeds(std::span<const controller::UnicycleCommand> commands) const;
+  std::vector<controller::WheelSpeeds> unicycle_wheel_speeds(
+      std::span<const controller::UnicycleCommand> commands) const;
   /// Wheel speeds for velocities of the points P (ux1, uy1, ...; m/s, world frame) through (26) at
   /// the measured headings of the current tick and each robot's lookahead (no scaling, no clipping:
   /// the wheels saturate as usual). Throws std::invalid_argument for a wrong size or non-finite value.

@@ -84,9 +84,7 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
   filters_.reserve(n_);
 }
 
-controller::DriveGeometry StateEstimation::geometry(std::size_t i) const {
-  return geometry_[i];
-}
+controller::DriveGeometry StateEstimation::geometry(std::size_t i) const { return geometry_[i]; }
 
 void StateEstimation::estimate(const SenseInput& in, std::span<double> positions, std::span<double> headings) {
   const std::uint64_t tick = in.tick;

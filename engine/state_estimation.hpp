@@ -69,8 +69,8 @@ class StateEstimation final : public PoseEstimator {
   std::vector<controller::WheelCalibrationState> calibrations_;
   std::vector<controller::DriveGeometry> nominal_, truth_;
   std::vector<controller::DriveGeometry> geometry_;  // the calibration's estimate of this tick
-  std::vector<double> raw_positions_;  // the last raw measurement (m), for the logged measurement error
-  std::vector<double> estimates_;      // the last estimates of P (m)
+  std::vector<double> raw_positions_;                // the last raw measurement (m), for the logged measurement error
+  std::vector<double> estimates_;                    // the last estimates of P (m)
 };
 
 }  // namespace hybridnav::engine

@@ -6,8 +6,8 @@
 
 namespace hybridnav::engine {
 
-SteppedRun::SteppedRun(RunMode mode, const worlds::Scenario& s, const ControllerSetup& setup, const worlds::SensingNoise& noise,
-                       std::vector<RunEvent>& events, RunMetrics& metrics)
+SteppedRun::SteppedRun(RunMode mode, const worlds::Scenario& s, const ControllerSetup& setup,
+                       const worlds::SensingNoise& noise, std::vector<RunEvent>& events, RunMetrics& metrics)
     : s_(s),
       controller_(*setup.controller),
       events_(events),

@@ -83,8 +83,8 @@ class SteppedRun {
   virtual void write_summary(RunSummary& summary) const = 0;
 
  protected:
-  SteppedRun(RunMode mode, const worlds::Scenario& scenario, const ControllerSetup& setup, const worlds::SensingNoise& noise,
-             std::vector<RunEvent>& events, RunMetrics& metrics);
+  SteppedRun(RunMode mode, const worlds::Scenario& scenario, const ControllerSetup& setup,
+             const worlds::SensingNoise& noise, std::vector<RunEvent>& events, RunMetrics& metrics);
 
   /// Reads the true poses of tick() (true_positions/headings after it).
   virtual void read_true() = 0;

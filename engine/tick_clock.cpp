@@ -8,7 +8,8 @@ namespace hybridnav::engine {
 TickClock::TickClock(const worlds::Scenario& s)
     : period_(s.timing.control_period_s),
       ticks_(static_cast<std::uint64_t>(std::ceil(s.timing.duration_s / period_ - 1e-9))),
-      out_every_(std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period_)))) {
+      out_every_(
+          std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.timing.output_period_s / period_)))) {
   for (double t : s.snapshots.times_s) {
     const std::uint64_t k = tick_at(t);
     snapshot_ticks_.insert(std::min(k, ticks_));

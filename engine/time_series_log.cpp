@@ -88,9 +88,10 @@ void TimeSeriesLog::write_row(const TimeSeriesSample& sample, RunMetrics& metric
     if (sample.field != nullptr && !sample.k.empty()) {
       const double scaled = controller::jump_margin(controller_.model(), *sample.field, sample.k);
       // l + mu rho = scaled * exp(l_log_scale), computed in logs so that huge scales do not overflow.
-      margin = scaled == 0.0 ? 0.0
-                             : std::copysign(std::exp(std::min(700.0, std::log(std::abs(scaled)) + sample.field->l_log_scale)),
-                                             scaled);
+      margin = scaled == 0.0
+                   ? 0.0
+                   : std::copysign(std::exp(std::min(700.0, std::log(std::abs(scaled)) + sample.field->l_log_scale)),
+                                   scaled);
     }
     csv_.add(clamped(margin));
   }

@@ -29,9 +29,9 @@ struct WheelTotals {
 /// What one row reports of the controller at its time (all values at the row's time).
 struct TimeSeriesSample {
   double t_s{0.0};
-  double V{0.0};                                    ///< |p|^2 of the true state
-  const controller::FieldEvaluation* field{nullptr};  ///< the controller's field (log b, l, rho)
-  std::span<const double> k;                        ///< hybrid: (gamma1, gamma2, chi...) that flows
+  double V{0.0};                                          ///< |p|^2 of the true state
+  const controller::FieldEvaluation* field{nullptr};      ///< the controller's field (log b, l, rho)
+  std::span<const double> k;                              ///< hybrid: (gamma1, gamma2, chi...) that flows
   const controller::ControllerCommand* command{nullptr};  ///< sampled and physics runs: the tick's command
   std::span<const double> estimation;  ///< physics with `estimation`: the values of estimation_columns
 };

@@ -7,9 +7,9 @@
 #include "render/png_file.hpp"
 
 #include <algorithm>
-#include <exception>
 #include <charconv>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 
@@ -68,7 +68,8 @@ render::BoxPlot distance_plot(const engine::CampaignData& data, const std::vecto
   for (const auto& a : data.plan.spec.axes) {
     if (a.values.size() > 1) varying += (varying.empty() ? "" : ", ") + a.key;
   }
-  plot.axes.x_label = varying.empty() ? std::string("cell") : (data.plan.cell_count <= 8 ? varying : "cell (see report.md)");
+  plot.axes.x_label =
+      varying.empty() ? std::string("cell") : (data.plan.cell_count <= 8 ? varying : "cell (see report.md)");
   plot.axes.y_label = "min_pair_distance_m (m)";
   plot.axes.legend = render::LegendPlacement::None;
   for (const auto& s : samples) plot.groups.push_back({s.label, s.values, std::nullopt});
@@ -78,7 +79,8 @@ render::BoxPlot distance_plot(const engine::CampaignData& data, const std::vecto
 // A metric of the controllers' comparison against the other swept key, one series per controller.
 render::LinePlot controller_plot(const engine::CampaignData& data, const engine::ControllerPlotData& d) {
   render::LinePlot plot;
-  plot.axes.title = "Controllers: " + d.metric + " (" + std::to_string(data.plan.spec.runs_per_cell) + " runs per cell)";
+  plot.axes.title =
+      "Controllers: " + d.metric + " (" + std::to_string(data.plan.spec.runs_per_cell) + " runs per cell)";
   plot.axes.x_label = d.x_label;
   if (!d.numeric_x) {
     std::string values;
@@ -160,7 +162,8 @@ engine::CampaignData merge_campaign(const std::vector<fs::path>& dirs, const fs:
   engine::write_campaign_tables(data, out, figures);
   if (write_error) std::rethrow_exception(write_error);
   if (!plot_error.empty()) {
-    throw std::runtime_error("cannot draw the plots: " + plot_error + " (campaign.csv, cells.csv, timings.csv and "
+    throw std::runtime_error("cannot draw the plots: " + plot_error +
+                             " (campaign.csv, cells.csv, timings.csv and "
                              "report.md were written; --no-plots skips the plots)");
   }
   return data;

@@ -27,8 +27,8 @@ inline constexpr const char* kMinDistancePlotFile = "min_distance.png";
 
 /// Draws success_rate.png (one series per value of the other swept keys) and min_distance.png
 /// (a box plot per cell) into out, and, when controller.type is swept, the controllers_*.png plots
-/// of the side-by-side comparison (one series per controller); returns them as report figures. Throws std::invalid_argument
-/// for a bad x_key and std::runtime_error when rendering or writing fails.
+/// of the side-by-side comparison (one series per controller); returns them as report figures. Throws
+/// std::invalid_argument for a bad x_key and std::runtime_error when rendering or writing fails.
 std::vector<engine::ReportFigure> write_campaign_plots(const engine::CampaignData& data,
                                                        const std::vector<engine::CellStatistics>& stats,
                                                        const std::filesystem::path& out,

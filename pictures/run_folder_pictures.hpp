@@ -12,6 +12,7 @@ namespace hybridnav::pictures {
 /// Draws folder's snapshots (snapshots/t_*.png, when the scenario has snapshot times) and plots
 /// (plots/, with snapshots.plots). A picture that cannot be drawn is an entry of errors; one that
 /// cannot be written throws common::OutputError. Pass it as engine::RunRequest::pictures.
-engine::RunFolderPictures draw_run_folder_pictures(const std::filesystem::path& folder, const worlds::Scenario& scenario);
+engine::RunFolderPictures draw_run_folder_pictures(const std::filesystem::path& folder,
+                                                   const worlds::Scenario& scenario);
 
 }  // namespace hybridnav::pictures

@@ -3,8 +3,8 @@
 #include "common/file_output.hpp"
 #include "worlds/scenario_fields.hpp"
 
-#include "controller/controller.hpp"
 #include "common/number_text.hpp"
+#include "controller/controller.hpp"
 
 #include "pictures/zero_set.hpp"
 #include "render/palette.hpp"
@@ -12,13 +12,13 @@
 
 #include <algorithm>
 #include <array>
-#include <future>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <future>
 #include <set>
 #include <system_error>
 
@@ -97,7 +97,10 @@ bool clip_segment(r::Vec2& a, r::Vec2& b, const r::WorldBounds& w) {
       continue;
     }
     const double t = q[i] / p[i];
-    if (p[i] < 0.0) t0 = std::max(t0, t); else t1 = std::min(t1, t);
+    if (p[i] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
   }
   if (t0 > t1) return false;
   const r::Vec2 a0 = a;
@@ -222,9 +225,7 @@ RunPictures::RunPictures(engine::RunFolderContents log, PictureStyle style) : lo
   pairs_.assign(pairs.begin(), pairs.end());
 }
 
-double RunPictures::trail_s() const {
-  return style_.trail_s >= 0.0 ? style_.trail_s : log_.scenario.snapshots.trail_s;
-}
+double RunPictures::trail_s() const { return style_.trail_s >= 0.0 ? style_.trail_s : log_.scenario.snapshots.trail_s; }
 
 r::Frame RunPictures::static_frame() const {
   const worlds::Arena& a = log_.scenario.arena;
@@ -441,7 +442,6 @@ std::string frame_file_name(std::size_t index) {
   return buffer;
 }
 
-
 std::string controller_prefix(const engine::RunFolderContents& log) {
   const std::string controller = engine::controller_label(log);
   if (log.scenario.name.empty()) return controller + " \u00b7 ";
@@ -547,9 +547,8 @@ std::size_t write_frames(const RunPictures& pictures, r::FrameRenderer& renderer
     renderer.render_into(pictures.snapshot(times[k]), image);
     if (pending.valid()) pending.get();  // rethrows a write failure of frame k - 1
     if (progress && k > 0) progress(k, times.size());
-    pending = std::async(std::launch::async, [&image, path = (dir / frame_file_name(k)).string()]() {
-      r::write_png(path, image);
-    });
+    pending = std::async(std::launch::async,
+                         [&image, path = (dir / frame_file_name(k)).string()]() { r::write_png(path, image); });
   }
   if (pending.valid()) pending.get();
   if (progress) progress(times.size(), times.size());

@@ -30,7 +30,7 @@ class PictureInputError : public std::runtime_error {
 
 /// How run pictures look, on top of render::FrameStyle.
 struct PictureStyle {
-  render::Color patrol_curve{render::Color::rgb8(85, 85, 85)};       ///< patrol curves (solid)
+  render::Color patrol_curve{render::Color::rgb8(85, 85, 85)};  ///< patrol curves (solid)
   double patrol_width_px{2.0};
   render::Color workspace_bound{render::Color::rgb8(150, 150, 150)};  ///< obstacles without a body
   double workspace_width_px{1.5};
@@ -40,13 +40,13 @@ struct PictureStyle {
   double gap_px{5.0};
   double goal_size_px{18.0};
   double trail_width_px{2.0};
-  bool collision_circles{true};   ///< faint circle of the collision radius around each P
-  bool formation_links{true};     ///< dashed links between robots tied by a formation polynomial
-  double trail_s{-1.0};           ///< trail length (s); negative: the scenario's snapshots.trail_s (0: whole path)
-  double trail_spacing_m{5e-4};   ///< trail vertices closer than this to the previous one are skipped
-  bool legend{true};              ///< a band below the arena: caption, 0.5 m scale bar, arena bounds, legend
-  bool crop{false};               ///< show only the robots' extent over the run (plus a margin), not the arena
-  double scale{1.0};              ///< multiplies line widths and marker sizes (large figures; see scaled_frame_style)
+  bool collision_circles{true};  ///< faint circle of the collision radius around each P
+  bool formation_links{true};    ///< dashed links between robots tied by a formation polynomial
+  double trail_s{-1.0};          ///< trail length (s); negative: the scenario's snapshots.trail_s (0: whole path)
+  double trail_spacing_m{5e-4};  ///< trail vertices closer than this to the previous one are skipped
+  bool legend{true};             ///< a band below the arena: caption, 0.5 m scale bar, arena bounds, legend
+  bool crop{false};              ///< show only the robots' extent over the run (plus a margin), not the arena
+  double scale{1.0};             ///< multiplies line widths and marker sizes (large figures; see scaled_frame_style)
 };
 
 /// FrameStyle with every font size, border and margin multiplied by scale (0.25..8).
@@ -90,7 +90,7 @@ class RunPictures {
 
   engine::RunFolderContents log_;
   PictureStyle style_;
-  std::vector<render::Curve> curves_;             // obstacles' and patrol zero sets
+  std::vector<render::Curve> curves_;  // obstacles' and patrol zero sets
   std::vector<render::ObstacleBody> bodies_;
   std::vector<render::GoalMarker> goals_;
   std::vector<PatrolCurve> patrol_;

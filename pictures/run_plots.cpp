@@ -13,9 +13,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <stdexcept>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace hybridnav::pictures {
 
@@ -119,7 +119,8 @@ CsvTable read_csv_table(const fs::path& path) {
     std::size_t field = 0, start = 0;
     while (true) {
       const std::size_t comma = line.find(',', start);
-      const std::string_view text = std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const std::string_view text =
+          std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       if (field < t.columns.size()) {
         const double v = to_number(text);
         t.values[field].push_back(v);
@@ -155,7 +156,8 @@ std::vector<RunSeries> read_run_series(const std::vector<fs::path>& dirs) {
     run.log = engine::read_run_folder(dir);
     const fs::path ts = dir / "timeseries.csv";
     if (!fs::exists(ts)) {
-      throw PictureInputError(ts.string() + " does not exist: the run was made before timeseries.csv was written; "
+      throw PictureInputError(ts.string() +
+                              " does not exist: the run was made before timeseries.csv was written; "
                               "run it again with hybridnav run");
     }
     run.series = read_csv_table(ts);
@@ -206,7 +208,8 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
     p.axes.y_label = "V = |p|\u00b2 (log scale)";
     p.axes.y_scale = r::AxisScale::Log10;
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      p.series.push_back(line(single ? "V" : runs[k].label, runs[k].series.column("t_s"), runs[k].series.column("V"), k));
+      p.series.push_back(
+          line(single ? "V" : runs[k].label, runs[k].series.column("t_s"), runs[k].series.column("V"), k));
     }
     if (single) {
       for (double t : runs.front().jump_times_s) {
@@ -277,8 +280,8 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
     // Thresholds: in the colour of the distance they bound for one run, dark grey for several.
     const r::Color grey = r::Color::rgb8(70, 70, 70);
     if (any && std::isfinite(least_sum)) {
-      p.references.push_back({"pair collision: r_i + r_j = " + r::format_tick(least_sum, least_sum / 100.0) + " m", false,
-                              least_sum, single ? r::robot_color(0) : grey, 1.2, 3.0, 3.0});
+      p.references.push_back({"pair collision: r_i + r_j = " + r::format_tick(least_sum, least_sum / 100.0) + " m",
+                              false, least_sum, single ? r::robot_color(0) : grey, 1.2, 3.0, 3.0});
     }
     if (clearance) {
       clearance_plot.references.push_back(
@@ -332,7 +335,8 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
       const auto speeds = wheel_speeds(runs[k], times);
       for (const auto& robot : runs[k].log.scenario.robots) limit = std::max(limit, robot.body.wheel_speed_max_radps);
       if (single && speeds.size() <= 8) {
-        for (std::size_t i = 0; i < speeds.size(); ++i) p.series.push_back(line("robot " + std::to_string(i + 1), times, speeds[i], i));
+        for (std::size_t i = 0; i < speeds.size(); ++i)
+          p.series.push_back(line("robot " + std::to_string(i + 1), times, speeds[i], i));
       } else {
         std::vector<double> fastest(times.size(), 0.0);
         for (const auto& s : speeds) {
@@ -363,8 +367,8 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
     for (const RunSeries& run : runs) {
       for (const auto& [column, name] : columns) {
         if (!run.series.has(column)) continue;
-        p.series.push_back(line(single ? name : run.label + ": " + name, run.series.column("t_s"), run.series.column(column),
-                                colour++));
+        p.series.push_back(line(single ? name : run.label + ": " + name, run.series.column("t_s"),
+                                run.series.column(column), colour++));
       }
     }
     if (p.series.empty()) return;
@@ -386,8 +390,10 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
     }
     plots.emplace_back(file, std::move(p));
   };
-  simple("saturation.png", "wheel saturation", "clipped wheel commands (fraction)", {{"saturation_fraction", "saturated wheels"}});
-  simple("slip.png", "wheel slip", "|rim speed - ground speed| (m/s)", {{"slip_mean_mps", "mean slip"}, {"slip_max_mps", "max slip"}});
+  simple("saturation.png", "wheel saturation", "clipped wheel commands (fraction)",
+         {{"saturation_fraction", "saturated wheels"}});
+  simple("slip.png", "wheel slip", "|rim speed - ground speed| (m/s)",
+         {{"slip_mean_mps", "mean slip"}, {"slip_max_mps", "max slip"}});
   {  // The baselines' safety filter: active constraints (solid) and, for the QP, its iterations (dashed), per run.
     r::LinePlot p;
     p.axes.title = title_of(runs, "safety filter");
@@ -398,10 +404,11 @@ std::vector<std::pair<std::string, r::LinePlot>> run_plots(const std::vector<Run
       if (!run.series.has("active_constraints")) continue;
       const std::string pre = single ? "" : run.label + ": ";
       const bool orca = run.log.scenario.controller.type == controller::ControllerType::Orca;
-      p.series.push_back(line(pre + (orca ? "robots bound by their LP" : "active constraints"), run.series.column("t_s"),
-                              run.series.column("active_constraints"), k));
+      p.series.push_back(line(pre + (orca ? "robots bound by their LP" : "active constraints"),
+                              run.series.column("t_s"), run.series.column("active_constraints"), k));
       if (!orca) {
-        r::PlotSeries it = line(pre + "QP iterations", run.series.column("t_s"), run.series.column("solver_iterations"), k);
+        r::PlotSeries it =
+            line(pre + "QP iterations", run.series.column("t_s"), run.series.column("solver_iterations"), k);
         it.dash_px = 6.0;
         it.gap_px = 4.0;
         it.line_width_px = 1.5;
@@ -420,7 +427,8 @@ std::vector<fs::path> write_run_plots(const std::vector<RunSeries>& runs, const 
   std::vector<fs::path> written;
   for (const auto& [file, plot] : run_plots(runs)) {
     // run --force removes exactly these names again (engine::remove_run_outputs).
-    if (!engine::is_run_plot_file(file)) throw std::logic_error("plot file " + file + " is not in engine::kRunPlotFiles");
+    if (!engine::is_run_plot_file(file))
+      throw std::logic_error("plot file " + file + " is not in engine::kRunPlotFiles");
     const fs::path path = dir / file;
     r::write_png(path.string(), renderer.render(plot));
     written.push_back(path);

@@ -38,10 +38,10 @@ CsvTable read_csv_table(const std::filesystem::path& path);
 
 /// One run's data for plots.
 struct RunSeries {
-  std::string label;          ///< series name: the controller, or the folder when controllers repeat
+  std::string label;  ///< series name: the controller, or the folder when controllers repeat
   engine::RunFolderContents log;
-  CsvTable series;            ///< timeseries.csv
-  CsvTable trajectory;        ///< trajectory.csv (wheel speeds)
+  CsvTable series;                   ///< timeseries.csv
+  CsvTable trajectory;               ///< trajectory.csv (wheel speeds)
   std::vector<double> jump_times_s;  ///< from events.csv
 };
 
@@ -54,7 +54,8 @@ std::vector<RunSeries> read_run_series(const std::vector<std::filesystem::path>&
 std::vector<std::pair<std::string, render::LinePlot>> run_plots(const std::vector<RunSeries>& runs);
 
 /// Renders run_plots into out_dir/plots/ (size px) and returns the files written.
-std::vector<std::filesystem::path> write_run_plots(const std::vector<RunSeries>& runs, const std::filesystem::path& out_dir,
+std::vector<std::filesystem::path> write_run_plots(const std::vector<RunSeries>& runs,
+                                                   const std::filesystem::path& out_dir,
                                                    render::ImageSize size = {960, 600});
 
 }  // namespace hybridnav::pictures

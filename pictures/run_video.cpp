@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -13,7 +14,6 @@
 #include <cstring>
 #include <future>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace hybridnav::pictures {
 
@@ -49,14 +49,16 @@ std::vector<double> video_frame_times(const engine::RunFolderContents& log, doub
     throw PictureInputError("invalid video frame rate " + number(fps) + ": it must be in (0, 120] frames per second");
   }
   if (!std::isfinite(speed) || !(speed > 0.0) || speed > 10000.0) {
-    throw PictureInputError("invalid --speed " + number(speed) + ": it must be in (0, 10000] (simulated seconds per video second)");
+    throw PictureInputError("invalid --speed " + number(speed) +
+                            ": it must be in (0, 10000] (simulated seconds per video second)");
   }
   const double step = speed / fps;
   const double span = log.end_s() - log.start_s();
   const auto count = static_cast<std::size_t>(std::floor(span / step + 1e-9));
   std::vector<double> times;
   times.reserve(count + 1);
-  for (std::size_t k = 0; k <= count; ++k) times.push_back(std::min(log.end_s(), log.start_s() + static_cast<double>(k) * step));
+  for (std::size_t k = 0; k <= count; ++k)
+    times.push_back(std::min(log.end_s(), log.start_s() + static_cast<double>(k) * step));
   return times;
 }
 
@@ -88,8 +90,8 @@ std::size_t write_video(const RunPictures& pictures, r::FrameRenderer& renderer,
   // H.264 in yuv420p needs even sides: pad odd ones with a white column or row.
   const bool odd = size.width % 2 != 0 || size.height % 2 != 0;
   std::string command = quoted(ffmpeg) + " -hide_banner -loglevel error -nostdin -y -f rawvideo -pix_fmt rgba -s " +
-                        std::to_string(size.width) + "x" + std::to_string(size.height) + " -framerate " + number(v.fps) +
-                        " -i - ";
+                        std::to_string(size.width) + "x" + std::to_string(size.height) + " -framerate " +
+                        number(v.fps) + " -i - ";
   if (v.gif) {
     command += "-vf 'split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none' -loop 0 ";
   } else {
@@ -126,9 +128,10 @@ std::size_t write_video(const RunPictures& pictures, r::FrameRenderer& renderer,
   }
   const int status = ::pclose(pipe);
   if (!ok || status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("ffmpeg failed to write " + v.file.string() +
-                             (status != -1 && WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")" : "") +
-                             "; its messages are above");
+    throw std::runtime_error(
+        "ffmpeg failed to write " + v.file.string() +
+        (status != -1 && WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")" : "") +
+        "; its messages are above");
   }
   if (progress) progress(times.size(), times.size());
   return times.size();

@@ -13,10 +13,10 @@ namespace hybridnav::pictures {
 
 /// How a video is made.
 struct VideoSettings {
-  std::filesystem::path file;  ///< out.mp4 (H.264) or out.gif
-  bool gif{false};             ///< an animated GIF instead of MP4
-  double fps{30.0};            ///< video frames per second (0 < fps <= 120)
-  double speed{1.0};           ///< simulated seconds per video second (0 < speed <= 10000)
+  std::filesystem::path file;    ///< out.mp4 (H.264) or out.gif
+  bool gif{false};               ///< an animated GIF instead of MP4
+  double fps{30.0};              ///< video frames per second (0 < fps <= 120)
+  double speed{1.0};             ///< simulated seconds per video second (0 < speed <= 10000)
   std::string ffmpeg{"ffmpeg"};  ///< the program (searched on PATH when it has no '/')
 };
 

@@ -15,7 +15,8 @@ namespace hybridnav::pictures {
 // ---------------------------------------------------------------------------------------------
 // PlanarPolynomial
 
-PlanarPolynomial::PlanarPolynomial(const controller::Polynomial& s, controller::VarIndex x_var, controller::VarIndex y_var, std::span<const double> fixed) {
+PlanarPolynomial::PlanarPolynomial(const controller::Polynomial& s, controller::VarIndex x_var,
+                                   controller::VarIndex y_var, std::span<const double> fixed) {
   if (x_var == y_var) throw std::invalid_argument("zero set: the x and y variables must differ");
   // First pass: degrees in x and y.
   for (const auto& [mono, coeff] : s.terms()) {
@@ -63,7 +64,8 @@ PlanarPolynomial::PlanarPolynomial(const controller::Polynomial& s, controller::
     std::vector<double> trimmed(static_cast<std::size_t>(dx + 1) * (dy + 1));
     for (unsigned ey = 0; ey <= dy; ++ey) {
       for (unsigned ex = 0; ex <= dx; ++ex) {
-        trimmed[static_cast<std::size_t>(ey) * (dx + 1) + ex] = coeff_[static_cast<std::size_t>(ey) * (degree_x_ + 1) + ex];
+        trimmed[static_cast<std::size_t>(ey) * (dx + 1) + ex] =
+            coeff_[static_cast<std::size_t>(ey) * (degree_x_ + 1) + ex];
       }
     }
     coeff_ = std::move(trimmed);
@@ -295,7 +297,8 @@ void simplify(ZeroSetPolyline& line, double tol) {
 
 }  // namespace
 
-std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetSettings& options) {
+std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box,
+                                      const ZeroSetSettings& options) {
   return zero_set(PlanarPolynomial(s), box, options);
 }
 
@@ -352,8 +355,22 @@ std::vector<ZeroSetPolyline> zero_set(const PlanarPolynomial& s, const PlaneBox&
 
   // Segments per cell; corners 0 BL, 1 BR, 2 TR, 3 TL; edges 0 bottom, 1 right, 2 top, 3 left.
   static constexpr std::array<std::array<int, 2>, 16> kSegments{{
-      {-1, -1}, {3, 0}, {0, 1}, {3, 1}, {1, 2}, {-2, -1}, {0, 2}, {3, 2},
-      {2, 3},   {0, 2}, {-2, -1}, {1, 2}, {3, 1}, {0, 1}, {3, 0}, {-1, -1},
+      {-1, -1},
+      {3, 0},
+      {0, 1},
+      {3, 1},
+      {1, 2},
+      {-2, -1},
+      {0, 2},
+      {3, 2},
+      {2, 3},
+      {0, 2},
+      {-2, -1},
+      {1, 2},
+      {3, 1},
+      {0, 1},
+      {3, 0},
+      {-1, -1},
   }};
   fill_row(0, low, low_h);
   for (std::size_t j = 0; j < ny; ++j) {
@@ -410,8 +427,8 @@ std::vector<ZeroSetPolyline> zero_set(const PlanarPolynomial& s, const PlaneBox&
       cur = next;
     }
     // Merge vertices that refinement put on the same spot (a node where s is exactly 0).
-    const double eps = 1e-12 * (1.0 + std::abs(g.box.x_max) + std::abs(g.box.x_min) + std::abs(g.box.y_max) +
-                                std::abs(g.box.y_min));
+    const double eps =
+        1e-12 * (1.0 + std::abs(g.box.x_max) + std::abs(g.box.x_min) + std::abs(g.box.y_max) + std::abs(g.box.y_min));
     std::vector<PlanePoint> pts;
     for (const auto& p : line.points) {
       if (pts.empty() || point_distance(pts.back(), p) > eps) pts.push_back(p);
@@ -465,8 +482,8 @@ bool newton_pair(const PlanarPolynomial& p, const PlanarPolynomial& q, PlanePoin
 
 }  // namespace
 
-CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, const PlaneBox& box, const ZeroSetSettings& options,
-                              double point_tolerance) {
+CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, const PlaneBox& box,
+                              const ZeroSetSettings& options, double point_tolerance) {
   CommonZeroSet out;
   if (polys.empty()) return out;
   std::vector<PlanarPolynomial> planar;
@@ -539,7 +556,8 @@ CommonZeroSet common_zero_set(std::span<const controller::Polynomial> polys, con
           const double t = qa == qb ? 0.0 : qa / (qa - qb);
           PlanePoint z{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
           if (!newton_pair(planar[base], q, z)) continue;
-          if (z.x < box.x_min - slack || z.x > box.x_max + slack || z.y < box.y_min - slack || z.y > box.y_max + slack) {
+          if (z.x < box.x_min - slack || z.x > box.x_max + slack || z.y < box.y_min - slack ||
+              z.y > box.y_max + slack) {
             continue;
           }
           if (!on_all(z, point_tolerance)) continue;

@@ -87,7 +87,8 @@ class PlanarPolynomial {
 /// give several polylines; an empty zero set gives none; a constant s gives none. Every vertex v
 /// satisfies |s(v)| <= ~1e-12 |grad s(v)| (checked by the tests at 1e-9) unless grad s(v) is 0.
 /// Throws std::invalid_argument for an empty or non-finite box or a bad cell size.
-std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box, const ZeroSetSettings& options = {});
+std::vector<ZeroSetPolyline> zero_set(const controller::Polynomial& s, const PlaneBox& box,
+                                      const ZeroSetSettings& options = {});
 
 /// The same for an already converted polynomial (e.g. one variable pair of a multi-agent
 /// polynomial with the others fixed).

@@ -60,7 +60,8 @@ inline std::string lone_surrogate_text(const py::handle& value) {
 /// A str as UTF-8; ValueError naming `what` for a lone surrogate (and for a NUL unless allowed).
 inline std::string text_arg(const py::handle& value, const std::string& what, bool allow_nul = false) {
   if (!PyUnicode_Check(value.ptr())) {
-    throw py::type_error(what + " must be a str, got " + std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+    throw py::type_error(what + " must be a str, got " +
+                         std::string(py::str(py::type::handle_of(value).attr("__name__"))));
   }
   Py_ssize_t size = 0;
   const char* data = PyUnicode_AsUTF8AndSize(value.ptr(), &size);
@@ -91,8 +92,9 @@ inline std::string path_arg(const py::handle& value, const std::string& what) {
   const char* data = PyUnicode_AsUTF8AndSize(path.ptr(), &size);
   if (!data) {
     PyErr_Clear();
-    throw py::value_error(what + " is not a UTF-8 file name: " + lone_surrogate_text(path) +
-                          " (undecodable bytes?); hybridnav writes file names into UTF-8 text (summary.json, messages)");
+    throw py::value_error(
+        what + " is not a UTF-8 file name: " + lone_surrogate_text(path) +
+        " (undecodable bytes?); hybridnav writes file names into UTF-8 text (summary.json, messages)");
   }
   std::string text(data, static_cast<std::size_t>(size));
   if (text.find('\0') != std::string::npos) {
@@ -110,12 +112,14 @@ inline bool bool_arg(const py::handle& value, const std::string& what) {
       py::hasattr(value, "ndim") && value.attr("ndim").cast<int>() == 0) {
     return PyObject_IsTrue(value.ptr()) == 1;
   }
-  throw py::type_error(what + " must be True or False, got " + std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+  throw py::type_error(what + " must be True or False, got " +
+                       std::string(py::str(py::type::handle_of(value).attr("__name__"))));
 }
 
 /// A real number argument (int, float or a numpy real scalar; not bool, not complex), finite and
 /// in [lo, hi]; `rule` says the range in the message (e.g. "a finite number >= 0").
-inline double number_arg(const py::handle& value, const std::string& what, double lo, double hi, const std::string& rule) {
+inline double number_arg(const py::handle& value, const std::string& what, double lo, double hi,
+                         const std::string& rule) {
   double v = 0.0;
   if (PyBool_Check(value.ptr())) throw py::type_error(what + " must be a number, got a bool");
   if (PyFloat_Check(value.ptr())) {
@@ -137,11 +141,13 @@ inline double number_arg(const py::handle& value, const std::string& what, doubl
     const std::string kind = a.is_none() ? "" : std::string(py::str(a.attr("dtype").attr("kind")));
     if (kind == "c") throw py::type_error(what + " must be a real number, got a complex one");
     if (a.is_none() || a.attr("ndim").cast<int>() != 0 || (kind != "f" && kind != "i" && kind != "u")) {
-      throw py::type_error(what + " must be a number, got " + std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+      throw py::type_error(what + " must be a number, got " +
+                           std::string(py::str(py::type::handle_of(value).attr("__name__"))));
     }
     v = a.attr("__float__")().cast<double>();
   }
-  if (!std::isfinite(v) || v < lo || v > hi) throw py::value_error(what + " must be " + rule + ", got " + number_text(v));
+  if (!std::isfinite(v) || v < lo || v > hi)
+    throw py::value_error(what + " must be " + rule + ", got " + number_text(v));
   return v;
 }
 
@@ -149,7 +155,8 @@ inline double number_arg(const py::handle& value, const std::string& what, doubl
 inline std::uint64_t integer_arg(const py::handle& value, const std::string& what, std::uint64_t lo, std::uint64_t hi) {
   const std::string rule = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
   if (PyBool_Check(value.ptr()) || !PyIndex_Check(value.ptr()) || PyFloat_Check(value.ptr())) {
-    throw py::type_error(what + " must be " + rule + ", got " + std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+    throw py::type_error(what + " must be " + rule + ", got " +
+                         std::string(py::str(py::type::handle_of(value).attr("__name__"))));
   }
   py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
   if (!i) throw py::error_already_set();
@@ -166,7 +173,7 @@ inline std::uint64_t integer_arg(const py::handle& value, const std::string& wha
 /// text, bools or objects that are not numbers (numpy's forcecast would drop an imaginary part
 /// or parse text). The shape is the caller's to check.
 inline py::array_t<double, py::array::c_style | py::array::forcecast> real_array(const py::handle& value,
-                                                                                const std::string& what) {
+                                                                                 const std::string& what) {
   using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
   py::module_ np = py::module_::import("numpy");
   py::object a;
@@ -177,8 +184,9 @@ inline py::array_t<double, py::array::c_style | py::array::forcecast> real_array
   }
   const std::string kind = py::str(a.attr("dtype").attr("kind"));
   if (kind == "c") {
-    throw py::type_error(what + " must hold real numbers, got a complex array (its imaginary part would be lost; pass "
-                                ".real if that is meant)");
+    throw py::type_error(what +
+                         " must hold real numbers, got a complex array (its imaginary part would be lost; pass "
+                         ".real if that is meant)");
   }
   if (kind == "O") {  // a list mixing number types: each must be a real number (float() refuses complex)
     try {

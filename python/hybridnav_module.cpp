@@ -3,22 +3,22 @@
 // controller. Every call into the engine releases the GIL; a Simulation's lock is only ever taken
 // without the GIL (PySimulation::locked). docs/python.md describes the API.
 
+#include "common/file_output.hpp"
+#include "common/folder_lock.hpp"
 #include "common/image_limits.hpp"
-#include "engine/run_folder_contents.hpp"
-#include "python/argument_checks.hpp"
-#include "pictures/run_folder_pictures.hpp"
-#include "pictures/run_pictures.hpp"
-#include "pictures/run_plots.hpp"
 #include "controller/unicycle.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
-#include "common/file_output.hpp"
-#include "common/folder_lock.hpp"
 #include "engine/run.hpp"
-#include "engine/run_pipeline.hpp"
 #include "engine/run_folder.hpp"
+#include "engine/run_folder_contents.hpp"
+#include "engine/run_pipeline.hpp"
 #include "engine/session_output.hpp"
 #include "engine/simulation.hpp"
+#include "pictures/run_folder_pictures.hpp"
+#include "pictures/run_pictures.hpp"
+#include "pictures/run_plots.hpp"
+#include "python/argument_checks.hpp"
 #include "python/sensor_bindings.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_file.hpp"
@@ -45,10 +45,10 @@ namespace args = hybridnav::python;
 namespace {
 
 // Python exception types, created in the module init.
-PyObject* g_scenario_error = nullptr;    // hybridnav.ScenarioError(ValueError)
-PyObject* g_simulation_ended = nullptr;  // hybridnav.SimulationEnded(RuntimeError)
-PyObject* g_run_failed = nullptr;        // hybridnav.RunFailed(RuntimeError)
-PyObject* g_simulation_closed = nullptr; // hybridnav.SimulationClosed(RuntimeError)
+PyObject* g_scenario_error = nullptr;     // hybridnav.ScenarioError(ValueError)
+PyObject* g_simulation_ended = nullptr;   // hybridnav.SimulationEnded(RuntimeError)
+PyObject* g_run_failed = nullptr;         // hybridnav.RunFailed(RuntimeError)
+PyObject* g_simulation_closed = nullptr;  // hybridnav.SimulationClosed(RuntimeError)
 
 struct SimulationEnded : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -120,25 +120,27 @@ py::object summary_dict(const hn::engine::RunSummary& summary) {
 
 // An (N, 2) float64 array from any array-like, with a clear error for another shape.
 py::array_t<double, py::array::c_style | py::array::forcecast> pairs_array(const py::handle& value, std::size_t n,
-                                                                            const char* what) {
+                                                                           const char* what) {
   auto a = args::real_array(value, what);
   if (a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(n) || a.shape(1) != 2) {
     std::string shape = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
     shape += a.ndim() == 1 ? ",)" : ")";
-    throw py::value_error(std::string(what) + " must have shape (" + std::to_string(n) + ", 2) (one row per robot), got " +
-                          shape);
+    throw py::value_error(std::string(what) + " must have shape (" + std::to_string(n) +
+                          ", 2) (one row per robot), got " + shape);
   }
   return a;
 }
 
 py::array_t<double, py::array::c_style | py::array::forcecast> vector_array(const py::handle& value, std::size_t n,
-                                                                             const char* what) {
+                                                                            const char* what) {
   auto a = args::real_array(value, what);
-  if (a.ndim() == 0 && n == 1) return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a.attr("reshape")(1));
+  if (a.ndim() == 0 && n == 1)
+    return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a.attr("reshape")(1));
   if (a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(n)) {
-    throw py::value_error(std::string(what) + " must have shape (" + std::to_string(n) + ",) (one value per robot), got " +
-                          std::to_string(a.ndim()) + "-D with " + std::to_string(a.size()) + " values");
+    throw py::value_error(std::string(what) + " must have shape (" + std::to_string(n) +
+                          ",) (one value per robot), got " + std::to_string(a.ndim()) + "-D with " +
+                          std::to_string(a.size()) + " values");
   }
   return a;
 }
@@ -153,17 +155,24 @@ std::vector<hn::worlds::ScenarioOverride> to_overrides(const std::optional<py::d
     o.key_path = args::text_arg(k, "an overrides key");
     const std::string what = "overrides[\"" + o.key_path + "\"]";
     // Values are YAML text, as with --set; plain numbers and booleans are turned into that text.
-    if (py::isinstance<py::bool_>(v)) o.value = v.cast<bool>() ? "true" : "false";
-    else if (py::isinstance<py::str>(v)) o.value = args::text_arg(v, what);
-    else if (py::isinstance<py::int_>(v)) o.value = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
-    else if (py::isinstance<py::float_>(v)) o.value = args::number_text(args::number_arg(v, what, -HUGE_VAL, HUGE_VAL, "a finite number"));
+    if (py::isinstance<py::bool_>(v))
+      o.value = v.cast<bool>() ? "true" : "false";
+    else if (py::isinstance<py::str>(v))
+      o.value = args::text_arg(v, what);
+    else if (py::isinstance<py::int_>(v))
+      o.value = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
+    else if (py::isinstance<py::float_>(v))
+      o.value = args::number_text(args::number_arg(v, what, -HUGE_VAL, HUGE_VAL, "a finite number"));
     else if (py::hasattr(v, "dtype") && py::hasattr(v, "ndim") && v.attr("ndim").cast<int>() == 0) {  // a numpy scalar
       const std::string kind = py::str(v.attr("dtype").attr("kind"));
-      if (kind == "i" || kind == "u") o.value = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
-      else if (kind == "b") o.value = v.attr("item")().cast<bool>() ? "true" : "false";
-      else o.value = args::number_text(args::number_arg(v, what, -HUGE_VAL, HUGE_VAL, "a finite number"));
-    }
-    else throw py::type_error(what + ": the value must be YAML text (str), a number or a bool");
+      if (kind == "i" || kind == "u")
+        o.value = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
+      else if (kind == "b")
+        o.value = v.attr("item")().cast<bool>() ? "true" : "false";
+      else
+        o.value = args::number_text(args::number_arg(v, what, -HUGE_VAL, HUGE_VAL, "a finite number"));
+    } else
+      throw py::type_error(what + ": the value must be YAML text (str), a number or a bool");
     out.push_back(std::move(o));
   }
   return out;
@@ -221,7 +230,8 @@ py::dict run(const py::object& scenario_obj, const py::object& mode_name, const 
              const py::object& force, const py::object& time_limit_s) {
   const hn::engine::RunMode mode = mode_arg(mode_name);
   // As `hybridnav run --time-limit`: a finite number >= 0, 0 for none.
-  const double time_limit = args::number_arg(time_limit_s, "time_limit_s", 0.0, HUGE_VAL, "a finite number >= 0 (0: no limit)");
+  const double time_limit =
+      args::number_arg(time_limit_s, "time_limit_s", 0.0, HUGE_VAL, "a finite number >= 0 (0: no limit)");
   hn::engine::RunRequest request;
   request.mode = mode;
   if (out && !out->is_none()) request.out = args::path_arg(*out, "out");
@@ -310,10 +320,10 @@ class PySimulation {
     if (session_->integrator_replaced()) {
       // The continuous-time flow cannot take a command per tick: say that this is the sampled loop.
       if (PyErr_WarnEx(PyExc_UserWarning,
-                   "a kinematic Simulation steps the sampled loop (zero-order hold at the control period, exact "
-                   "motion between ticks), not the scenario's continuous-time kinematic.integrator; it reproduces "
-                   "`hybridnav run --mode kinematic --set kinematic.integrator=sampled`",
-                   1) < 0) {
+                       "a kinematic Simulation steps the sampled loop (zero-order hold at the control period, exact "
+                       "motion between ticks), not the scenario's continuous-time kinematic.integrator; it reproduces "
+                       "`hybridnav run --mode kinematic --set kinematic.integrator=sampled`",
+                       1) < 0) {
         throw py::error_already_set();  // warnings are errors here
       }
     }
@@ -356,7 +366,8 @@ class PySimulation {
     const bool given = !obs.is_none();
     if (given) {
       if (!py::hasattr(obs, "__getitem__")) {
-        throw py::type_error("obs must be an observation dict (with \"measured_positions\" and \"measured_headings\") or None");
+        throw py::type_error(
+            "obs must be an observation dict (with \"measured_positions\" and \"measured_headings\") or None");
       }
       static constexpr const char* xy[] = {"x position", "y position"};
       static constexpr const char* heading[] = {"heading"};
@@ -563,7 +574,8 @@ class PySimulation {
       return obs[key];
     } catch (const py::error_already_set& e) {
       if (!e.matches(PyExc_KeyError)) throw;
-      throw py::key_error(std::string("obs has no \"") + key + "\" (pass an observation dict, or None for the current one)");
+      throw py::key_error(std::string("obs has no \"") + key +
+                          "\" (pass an observation dict, or None for the current one)");
     }
   }
 
@@ -574,7 +586,8 @@ class PySimulation {
   void usable_check() const {
     open_check();
     if (session_->failed()) {
-      throw hn::engine::RunAborted("the simulation failed earlier (" + session_->error() + "); call reset() to start again");
+      throw hn::engine::RunAborted("the simulation failed earlier (" + session_->error() +
+                                   "); call reset() to start again");
     }
   }
   void ended_check() {
@@ -627,7 +640,8 @@ class PySimulation {
     }
     for (const auto& [kind, a, b] : run.active_contacts()) {
       const bool rr = kind == static_cast<int>(hn::robots::PairKind::RobotRobot);
-      o.contacts.emplace_back(static_cast<int>(a + 1), rr ? "robot " + std::to_string(b + 1) : run.world().static_bodies()[b].name);
+      o.contacts.emplace_back(static_cast<int>(a + 1),
+                              rr ? "robot " + std::to_string(b + 1) : run.world().static_bodies()[b].name);
     }
     o.V = session_->metrics().last_V();
     return o;
@@ -647,7 +661,8 @@ class PySimulation {
       o.axles.push_back(axle_x);
       o.axles.push_back(axle_y);
       const hn::controller::UnicycleCommand c = run.command().unicycle[i];
-      const hn::controller::WheelSpeeds w = hn::controller::wheel_speeds(c, robot.body.wheel_radius_m, robot.body.axle_length_m);
+      const hn::controller::WheelSpeeds w =
+          hn::controller::wheel_speeds(c, robot.body.wheel_radius_m, robot.body.axle_length_m);
       o.wheel_speeds.push_back(w.left_radps);
       o.wheel_speeds.push_back(w.right_radps);
       o.velocities.push_back(c.v_mps);
@@ -703,7 +718,8 @@ class PySimulation {
     // A sample of P and heading; the axle as logged (physics: columns 7, 8) or P - L (cos, sin).
     auto sample = [&](std::size_t i, double x, double y, double th, const double* axle) {
       const double L = sc.robots[i].lookahead_m;
-      return hn::engine::RobotSample{x, y, th, axle ? axle[0] : x - L * std::cos(th), axle ? axle[1] : y - L * std::sin(th)};
+      return hn::engine::RobotSample{x, y, th, axle ? axle[0] : x - L * std::cos(th),
+                                     axle ? axle[1] : y - L * std::sin(th)};
     };
     // Column indices of trajectory.csv: t_s robot x_m y_m theta_rad ... (physics: axle_x_m axle_y_m at 7, 8).
     const std::size_t rows = t.rows();
@@ -721,10 +737,12 @@ class PySimulation {
         if (physics) {
           const hn::engine::PhysicsRun& run = session_->simulation().run();
           const double* axle = run.axles().data() + 2 * i;
-          log.samples.push_back(sample(i, run.true_positions()[2 * i], run.true_positions()[2 * i + 1], run.true_headings()[i], axle));
+          log.samples.push_back(
+              sample(i, run.true_positions()[2 * i], run.true_positions()[2 * i + 1], run.true_headings()[i], axle));
         } else {
           const hn::engine::SampledKinematicRun& run = session_->kinematic().run();
-          log.samples.push_back(sample(i, run.positions()[2 * i], run.positions()[2 * i + 1], run.headings()[i], nullptr));
+          log.samples.push_back(
+              sample(i, run.positions()[2 * i], run.positions()[2 * i + 1], run.headings()[i], nullptr));
         }
       }
     }
@@ -735,7 +753,8 @@ class PySimulation {
   // Simulation still alive then is not freed before the interpreter's end otherwise).
   void announce_live() {
     py::module_ sys = py::module_::import("sys");
-    sys.attr("stdout").attr("write")("hybridnav: live view at " + live_->url() + " (Simulation(live=True): open it in a browser)\n");
+    sys.attr("stdout").attr("write")("hybridnav: live view at " + live_->url() +
+                                     " (Simulation(live=True): open it in a browser)\n");
     sys.attr("stdout").attr("flush")();
     std::weak_ptr<hn::view::LiveView> weak = live_;
     py::module_::import("atexit").attr("register")(py::cpp_function([weak] {
@@ -750,11 +769,11 @@ class PySimulation {
   hn::engine::RunMode mode_{hn::engine::RunMode::Physics};
   std::shared_ptr<hn::view::LiveView> live_;  // before session_: outlives the session, which observes into it
   std::unique_ptr<hn::engine::RunSession> session_;
-  std::size_t n_{0};               // robots (fixed at construction)
-  double control_period_s_{0.0};   // s
-  mutable std::mutex mutex_;       // taken only without the GIL (locked())
-  bool commanded_{false};  // controller_command ran in this tick
-  bool external_{false};   // some tick was commanded without the scenario's controller
+  std::size_t n_{0};              // robots (fixed at construction)
+  double control_period_s_{0.0};  // s
+  mutable std::mutex mutex_;      // taken only without the GIL (locked())
+  bool commanded_{false};         // controller_command ran in this tick
+  bool external_{false};          // some tick was commanded without the scenario's controller
 };
 
 void set_error_with_text(PyObject* type, const std::string& text) { PyErr_SetObject(type, args::text_str(text).ptr()); }
@@ -762,26 +781,28 @@ void set_error_with_text(PyObject* type, const std::string& text) { PyErr_SetObj
 }  // namespace
 
 PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (python/hybridnav/__init__.py)
-  m.doc() = "hybridnav: physics simulation of differential-drive robot teams (Bullet) with the hybrid navigation "
-            "controller; scenario loading, whole runs and a step-by-step Simulation (docs/python.md).";
+  m.doc() =
+      "hybridnav: physics simulation of differential-drive robot teams (Bullet) with the hybrid navigation "
+      "controller; scenario loading, whole runs and a step-by-step Simulation (docs/python.md).";
 
   py::handle value_error = PyExc_ValueError;
   py::handle runtime_error = PyExc_RuntimeError;
-  g_scenario_error = PyErr_NewExceptionWithDoc("hybridnav.ScenarioError",
-                                               "A scenario has errors; the message lists each as "
-                                               "file:line:col: error: key.path: message. .diagnostics has them as dicts.",
-                                               value_error.ptr(), nullptr);
-  g_simulation_ended = PyErr_NewExceptionWithDoc("hybridnav.SimulationEnded",
-                                                 "A command was given after the final tick (call reset()).",
-                                                 runtime_error.ptr(), nullptr);
+  g_scenario_error =
+      PyErr_NewExceptionWithDoc("hybridnav.ScenarioError",
+                                "A scenario has errors; the message lists each as "
+                                "file:line:col: error: key.path: message. .diagnostics has them as dicts.",
+                                value_error.ptr(), nullptr);
+  g_simulation_ended =
+      PyErr_NewExceptionWithDoc("hybridnav.SimulationEnded", "A command was given after the final tick (call reset()).",
+                                runtime_error.ptr(), nullptr);
   g_run_failed = PyErr_NewExceptionWithDoc("hybridnav.RunFailed",
                                            "The run failed inside the engine (e.g. a controller returned a non-finite "
                                            "velocity); every later step or controller_command raises it too until "
                                            "reset().",
                                            runtime_error.ptr(), nullptr);
-  g_simulation_closed = PyErr_NewExceptionWithDoc("hybridnav.SimulationClosed",
-                                                  "The simulation is closed (close() or a with block); create a new one.",
-                                                  runtime_error.ptr(), nullptr);
+  g_simulation_closed = PyErr_NewExceptionWithDoc(
+      "hybridnav.SimulationClosed", "The simulation is closed (close() or a with block); create a new one.",
+      runtime_error.ptr(), nullptr);
   m.attr("ScenarioError") = py::handle(g_scenario_error);
   m.attr("SimulationEnded") = py::handle(g_simulation_ended);
   m.attr("RunFailed") = py::handle(g_run_failed);
@@ -816,7 +837,7 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       // OSError(errno, message, filename): a full disk is ENOSPC as in Python's own I/O.
       py::gil_scoped_acquire gil;
       py::object exc = py::reinterpret_borrow<py::object>(PyExc_OSError)(e.error_number(), args::text_str(e.what()),
-                                                                        args::text_str(e.path().string()));
+                                                                         args::text_str(e.path().string()));
       PyErr_SetObject(PyExc_OSError, exc.ptr());
     } catch (const hn::common::FolderBusy& e) {
       set_error_with_text(PyExc_RuntimeError, e.what());
@@ -843,17 +864,19 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       .def_property_readonly("control_period_s", [](const PyScenario& s) { return s.scenario.timing.control_period_s; })
       .def_property_readonly("snapshot_times_s", [](const PyScenario& s) { return s.scenario.snapshots.times_s; })
       .def_property_readonly("warnings", [](const PyScenario& s) { return s.scenario.load_warnings; })
-      .def_property_readonly("lookahead_m", [](const PyScenario& s) {
-        std::vector<double> l;
-        for (const auto& r : s.scenario.robots) l.push_back(r.lookahead_m);
-        return l;
-      })
-      .def("yaml", [](const PyScenario& s) { return hn::worlds::emit_scenario(s.scenario); },
-           "The whole resolved scenario as YAML (every default written out).")
+      .def_property_readonly("lookahead_m",
+                             [](const PyScenario& s) {
+                               std::vector<double> l;
+                               for (const auto& r : s.scenario.robots) l.push_back(r.lookahead_m);
+                               return l;
+                             })
+      .def(
+          "yaml", [](const PyScenario& s) { return hn::worlds::emit_scenario(s.scenario); },
+          "The whole resolved scenario as YAML (every default written out).")
       .def("__repr__", [](const PyScenario& s) {
         return "<hybridnav.Scenario '" + s.scenario.name + "' from " + s.path + ": " +
-               std::to_string(s.scenario.robots.size()) + " robots, " + hn::common::run_file_number(s.scenario.timing.duration_s) +
-               " s>";
+               std::to_string(s.scenario.robots.size()) + " robots, " +
+               hn::common::run_file_number(s.scenario.timing.duration_s) + " s>";
       });
 
   m.def(
@@ -904,18 +927,20 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       "The checks of `hybridnav validate`: the file, then the controller (Algorithm 1, the exact identity checks, "
       "feasibility) and the physics world. Returns {'scenario', 'warnings'}; raises ScenarioError or ValueError.");
 
-  m.def("run", &run, py::arg("scenario"), py::arg("mode") = "physics", py::arg("out") = py::none(),
-        py::arg("force") = false, py::arg("time_limit_s") = 0.0,
-        "Runs a scenario (a Scenario or a path) as `hybridnav run` does. Returns a dict: ok, error, summary (the "
-        "summary.json dict), trajectory ({column: array}, the trajectory.csv columns), events ({t_s, kind, detail}), "
-        "series ({t_s, V, min_pair_distance_m} at every observation) and snapshots (files written). Writes a run folder "
-        "(with snapshots) only when out is given.");
+  m.def(
+      "run", &run, py::arg("scenario"), py::arg("mode") = "physics", py::arg("out") = py::none(),
+      py::arg("force") = false, py::arg("time_limit_s") = 0.0,
+      "Runs a scenario (a Scenario or a path) as `hybridnav run` does. Returns a dict: ok, error, summary (the "
+      "summary.json dict), trajectory ({column: array}, the trajectory.csv columns), events ({t_s, kind, detail}), "
+      "series ({t_s, V, min_pair_distance_m} at every observation) and snapshots (files written). Writes a run folder "
+      "(with snapshots) only when out is given.");
 
-  py::class_<PySimulation>(m, "Simulation",
-                           "A physics run stepped tick by tick: your controller sets the wheel speeds (docs/python.md).")
-      .def(py::init([](const py::object& scenario, const py::object& mode, const py::object& seed, const py::object& live) {
-             return std::make_unique<PySimulation>(scenario_arg(scenario), mode, seed, live);
-           }),
+  py::class_<PySimulation>(
+      m, "Simulation", "A physics run stepped tick by tick: your controller sets the wheel speeds (docs/python.md).")
+      .def(py::init(
+               [](const py::object& scenario, const py::object& mode, const py::object& seed, const py::object& live) {
+                 return std::make_unique<PySimulation>(scenario_arg(scenario), mode, seed, live);
+               }),
            py::arg("scenario"), py::arg("mode") = "physics", py::arg("seed") = py::none(), py::kw_only(),
            py::arg("live") = false)
       .def("reset", &PySimulation::reset, "Starts the run again from t = 0 (same seed); returns the first observation.")
@@ -954,7 +979,6 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       .def_property_readonly("live_url", &PySimulation::live_url,
                              "live=True: the live page's address (http://127.0.0.1:PORT/), else None.");
 
-  hn::python::register_sensor_bindings(m, m.attr("Simulation"), [](py::handle self, const auto& f) {
-    self.cast<PySimulation&>().with_session(f);
-  });
+  hn::python::register_sensor_bindings(
+      m, m.attr("Simulation"), [](py::handle self, const auto& f) { self.cast<PySimulation&>().with_session(f); });
 }

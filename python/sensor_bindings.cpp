@@ -120,7 +120,8 @@ void register_sensor_bindings(py::module_& m, py::object cls, SessionAccess acce
           py::gil_scoped_release nogil;
           worlds::range_geometry(worlds::RangeSensorModel{}, poses, segments, out);
         }
-        return array_of(std::move(out), {static_cast<py::ssize_t>(worlds::kRangeSensorCount), static_cast<py::ssize_t>(n)});
+        return array_of(std::move(out),
+                        {static_cast<py::ssize_t>(worlds::kRangeSensorCount), static_cast<py::ssize_t>(n)});
       },
       py::arg("poses"), py::arg("obstacles") = py::none(),
       "rps's range geometry before its noise: (7, N) true distances (m) along each sensor's ray to the nearest "
@@ -141,7 +142,8 @@ void register_sensor_bindings(py::module_& m, py::object cls, SessionAccess acce
   add_method(
       cls, "get_encoders",
       [access](py::handle self) {
-        auto [v, n] = read<std::int64_t>(access, self, [](engine::RunSession& s) { return copy(s.sensors().encoders()); });
+        auto [v, n] =
+            read<std::int64_t>(access, self, [](engine::RunSession& s) { return copy(s.sensors().encoders()); });
         std::vector<std::int32_t> counts(v.begin(), v.end());
         return array_of(std::move(counts), {2, static_cast<py::ssize_t>(n)});
       },
@@ -157,17 +159,19 @@ void register_sensor_bindings(py::module_& m, py::object cls, SessionAccess acce
         },
         doc);
   };
-  vector3("get_accelerations", &engine::RobotSensors::accelerations,
-          "Accelerometers, (3, N) m/s^2 in the body frame (x forward, y left, z up), rps's convention: z reads -9.81 at "
-          "rest.",
-          cls);
+  vector3(
+      "get_accelerations", &engine::RobotSensors::accelerations,
+      "Accelerometers, (3, N) m/s^2 in the body frame (x forward, y left, z up), rps's convention: z reads -9.81 at "
+      "rest.",
+      cls);
   vector3("get_gyros", &engine::RobotSensors::gyros, "Gyros, (3, N) rad/s in the body frame.", cls);
   vector3("get_magnetic_fields", &engine::RobotSensors::magnetic_fields,
           "Magnetometers, (3, N) uT in the body frame (rps's field: 6.0712 uT along world +x, -39.8594 uT on z).", cls);
   add_method(
       cls, "get_orientations",
       [access](py::handle self) {
-        auto [v, n] = read<double>(access, self, [](engine::RunSession& s) { return copy(s.sensors().orientations()); });
+        auto [v, n] =
+            read<double>(access, self, [](engine::RunSession& s) { return copy(s.sensors().orientations()); });
         return array_of(std::move(v), {static_cast<py::ssize_t>(n)});
       },
       "Headings, (N,) degrees in [0, 360), with rps's noise.");

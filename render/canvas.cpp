@@ -39,18 +39,30 @@ struct Offsets {
 
 Offsets anchor_offsets(TextAnchor anchor) {
   switch (anchor) {
-    case TextAnchor::TopLeft: return {0.0, 0};
-    case TextAnchor::Top: return {0.5, 0};
-    case TextAnchor::TopRight: return {1.0, 0};
-    case TextAnchor::Left: return {0.0, 1};
-    case TextAnchor::Center: return {0.5, 1};
-    case TextAnchor::Right: return {1.0, 1};
-    case TextAnchor::BottomLeft: return {0.0, 2};
-    case TextAnchor::Bottom: return {0.5, 2};
-    case TextAnchor::BottomRight: return {1.0, 2};
-    case TextAnchor::BaselineLeft: return {0.0, 3};
-    case TextAnchor::Baseline: return {0.5, 3};
-    case TextAnchor::BaselineRight: return {1.0, 3};
+    case TextAnchor::TopLeft:
+      return {0.0, 0};
+    case TextAnchor::Top:
+      return {0.5, 0};
+    case TextAnchor::TopRight:
+      return {1.0, 0};
+    case TextAnchor::Left:
+      return {0.0, 1};
+    case TextAnchor::Center:
+      return {0.5, 1};
+    case TextAnchor::Right:
+      return {1.0, 1};
+    case TextAnchor::BottomLeft:
+      return {0.0, 2};
+    case TextAnchor::Bottom:
+      return {0.5, 2};
+    case TextAnchor::BottomRight:
+      return {1.0, 2};
+    case TextAnchor::BaselineLeft:
+      return {0.0, 3};
+    case TextAnchor::Baseline:
+      return {0.5, 3};
+    case TextAnchor::BaselineRight:
+      return {1.0, 3};
   }
   return {0.0, 3};
 }
@@ -140,8 +152,8 @@ void Canvas::fill_polygon(std::span<const Vec2> polygon_px, Color color) {
 }
 
 void Canvas::fill_rect(const PixelRect& rect, Color color) {
-  const Vec2 corners[4] = {{rect.left, rect.top}, {rect.right, rect.top}, {rect.right, rect.bottom},
-                           {rect.left, rect.bottom}};
+  const Vec2 corners[4] = {
+      {rect.left, rect.top}, {rect.right, rect.top}, {rect.right, rect.bottom}, {rect.left, rect.bottom}};
   fill_convex(corners, color);
 }
 
@@ -152,8 +164,8 @@ void Canvas::fill_circle(Vec2 center_px, double radius_px, Color color) {
 }
 
 void Canvas::stroke_rect(const PixelRect& rect, const StrokeStyle& style) {
-  const Vec2 corners[4] = {{rect.left, rect.top}, {rect.right, rect.top}, {rect.right, rect.bottom},
-                           {rect.left, rect.bottom}};
+  const Vec2 corners[4] = {
+      {rect.left, rect.top}, {rect.right, rect.top}, {rect.right, rect.bottom}, {rect.left, rect.bottom}};
   StrokeStyle closed = style;
   closed.closed = true;
   stroke_polyline(corners, closed);
@@ -294,10 +306,18 @@ PixelRect Canvas::draw_text(Vec2 anchor_px, std::string_view text, const TextSty
   const double left = -o.x * block_width;
   double top = 0.0;
   switch (o.v) {
-    case 0: top = 0.0; break;
-    case 1: top = -0.5 * block_height; break;
-    case 2: top = -block_height; break;
-    default: top = -m.ascender; break;
+    case 0:
+      top = 0.0;
+      break;
+    case 1:
+      top = -0.5 * block_height;
+      break;
+    case 2:
+      top = -block_height;
+      break;
+    default:
+      top = -m.ascender;
+      break;
   }
   const Vec2 anchor{std::round(anchor_px.x), std::round(anchor_px.y)};
   auto to_pixel = [&](Vec2 local) {

@@ -15,8 +15,8 @@ struct Color {
 
   /// Colour from 8-bit components (0..255 each).
   static constexpr Color rgb8(int red, int green, int blue, int alpha = 255) {
-    return {static_cast<float>(red) / 255.0F, static_cast<float>(green) / 255.0F,
-            static_cast<float>(blue) / 255.0F, static_cast<float>(alpha) / 255.0F};
+    return {static_cast<float>(red) / 255.0F, static_cast<float>(green) / 255.0F, static_cast<float>(blue) / 255.0F,
+            static_cast<float>(alpha) / 255.0F};
   }
   /// Colour from "#rrggbb" or "#rrggbbaa" (the '#' is optional); throws std::invalid_argument otherwise.
   static Color from_hex(std::string_view hex);

@@ -64,8 +64,8 @@ FontAtlas::~FontAtlas() = default;
 
 int FontAtlas::face_size(FontWeight weight, double size_px) {
   const int index = weight == FontWeight::Bold ? 1 : 0;
-  const int size = std::clamp(static_cast<int>(std::lround(std::isfinite(size_px) ? size_px : 12.0)), min_font_px,
-                              max_font_px);
+  const int size =
+      std::clamp(static_cast<int>(std::lround(std::isfinite(size_px) ? size_px : 12.0)), min_font_px, max_font_px);
   if (faces_->current_size[index] != size) {
     if (const FT_Error error = FT_Set_Pixel_Sizes(faces_->face[index], 0, static_cast<FT_UInt>(size)); error != 0) {
       throw std::runtime_error("cannot set font size " + std::to_string(size) + " px: " + freetype_error(error));
@@ -77,8 +77,8 @@ int FontAtlas::face_size(FontWeight weight, double size_px) {
 
 const Glyph& FontAtlas::glyph(FontWeight weight, double size_px, char32_t codepoint) {
   const int index = weight == FontWeight::Bold ? 1 : 0;
-  const int size = std::clamp(static_cast<int>(std::lround(std::isfinite(size_px) ? size_px : 12.0)), min_font_px,
-                              max_font_px);
+  const int size =
+      std::clamp(static_cast<int>(std::lround(std::isfinite(size_px) ? size_px : 12.0)), min_font_px, max_font_px);
   const std::uint64_t key = (static_cast<std::uint64_t>(index) << 40) | (static_cast<std::uint64_t>(size) << 21) |
                             static_cast<std::uint64_t>(codepoint & 0x1FFFFFU);
   if (auto found = glyphs_.find(key); found != glyphs_.end()) return found->second;
@@ -116,7 +116,8 @@ const Glyph& FontAtlas::glyph(FontWeight weight, double size_px, char32_t codepo
     g.atlas_y = shelf_y_;
     for (int row = 0; row < g.height; ++row) {
       const std::uint8_t* src = bitmap.buffer + static_cast<std::ptrdiff_t>(row) * bitmap.pitch;
-      std::uint8_t* dst = pixels_.data() + static_cast<std::size_t>(g.atlas_y + row) * static_cast<std::size_t>(width_) +
+      std::uint8_t* dst = pixels_.data() +
+                          static_cast<std::size_t>(g.atlas_y + row) * static_cast<std::size_t>(width_) +
                           static_cast<std::size_t>(g.atlas_x);
       std::copy(src, src + g.width, dst);
     }
@@ -140,8 +141,8 @@ double FontAtlas::kerning(FontWeight weight, double size_px, char32_t left, char
   if (!FT_HAS_KERNING(face)) return 0.0;
   face_size(weight, size_px);
   FT_Vector delta{0, 0};
-  if (FT_Get_Kerning(face, FT_Get_Char_Index(face, left), FT_Get_Char_Index(face, right), FT_KERNING_DEFAULT,
-                     &delta) != 0) {
+  if (FT_Get_Kerning(face, FT_Get_Char_Index(face, left), FT_Get_Char_Index(face, right), FT_KERNING_DEFAULT, &delta) !=
+      0) {
     return 0.0;
   }
   return static_cast<double>(delta.x) / 64.0;

@@ -22,19 +22,19 @@ struct FontFiles {
 
 /// One rasterised glyph: its rectangle in the atlas and its placement relative to the pen (px, y down).
 struct Glyph {
-  int atlas_x{0};      ///< left column of the bitmap in the atlas
-  int atlas_y{0};      ///< top row of the bitmap in the atlas
-  int width{0};        ///< bitmap width (px)
-  int height{0};       ///< bitmap height (px)
-  int bearing_x{0};    ///< bitmap left edge minus pen x (px)
-  int bearing_y{0};    ///< baseline minus bitmap top edge (px, positive above the baseline)
+  int atlas_x{0};       ///< left column of the bitmap in the atlas
+  int atlas_y{0};       ///< top row of the bitmap in the atlas
+  int width{0};         ///< bitmap width (px)
+  int height{0};        ///< bitmap height (px)
+  int bearing_x{0};     ///< bitmap left edge minus pen x (px)
+  int bearing_y{0};     ///< baseline minus bitmap top edge (px, positive above the baseline)
   double advance{0.0};  ///< pen advance (px)
 };
 
 /// Vertical metrics of a face at one size (px).
 struct FontMetrics {
-  double ascender{0.0};    ///< baseline to the top of tall glyphs (px, positive)
-  double descender{0.0};   ///< baseline to the bottom of descenders (px, positive)
+  double ascender{0.0};     ///< baseline to the top of tall glyphs (px, positive)
+  double descender{0.0};    ///< baseline to the bottom of descenders (px, positive)
   double line_height{0.0};  ///< baseline-to-baseline distance (px)
 };
 

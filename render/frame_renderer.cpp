@@ -3,8 +3,8 @@
 #include "render/palette.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -50,7 +50,9 @@ void draw_obstacle(Canvas& canvas, const ObstacleBody& body, const ViewTransform
       outline_m = ellipse_outline(body.center_m, body.radius_x_m, body.radius_y_m, body.yaw_rad,
                                   circle_segments(view.to_pixels(std::max(body.radius_x_m, body.radius_y_m))));
       break;
-    case ObstacleBody::Shape::Polygon: outline_m = body.polygon_m; break;
+    case ObstacleBody::Shape::Polygon:
+      outline_m = body.polygon_m;
+      break;
   }
   if (outline_m.size() < 3) return;
   const std::vector<Vec2> outline = to_pixels(view, outline_m);
@@ -82,8 +84,9 @@ void draw_robot_body(Canvas& canvas, const RobotDrawing& robot, Color accent, co
   const double half_w = 0.5 * robot.wheel_width_m;
   for (const double side : {1.0, -1.0}) {
     const double yc = side * 0.5 * robot.axle_length_m;
-    const Vec2 quad[4] = {robot_point(view, robot, {half_len, yc - half_w}), robot_point(view, robot, {half_len, yc + half_w}),
-                          robot_point(view, robot, {-half_len, yc + half_w}), robot_point(view, robot, {-half_len, yc - half_w})};
+    const Vec2 quad[4] = {
+        robot_point(view, robot, {half_len, yc - half_w}), robot_point(view, robot, {half_len, yc + half_w}),
+        robot_point(view, robot, {-half_len, yc + half_w}), robot_point(view, robot, {-half_len, yc - half_w})};
     canvas.fill_convex(quad, dark);
   }
 
@@ -125,7 +128,9 @@ constexpr double item_gap_base_px = 22.0;
 // Legend symbols grow with the legend's font (FrameStyle::legend_size_px, 15 px by default).
 double legend_k(const FrameStyle& style) { return style.legend_size_px / 15.0; }
 
-double band_row_px(const FrameStyle& style) { return std::round(1.55 * std::max(style.legend_size_px, style.caption_size_px * 0.8)); }
+double band_row_px(const FrameStyle& style) {
+  return std::round(1.55 * std::max(style.legend_size_px, style.caption_size_px * 0.8));
+}
 
 // Legend entries in rows that fit `width` px: the index of each row's first entry.
 std::vector<std::size_t> legend_rows(Canvas& canvas, const Frame& frame, const FrameStyle& style, double width) {
@@ -133,7 +138,8 @@ std::vector<std::size_t> legend_rows(Canvas& canvas, const Frame& frame, const F
   double x = 0.0;
   for (std::size_t i = 0; i < frame.legend.size(); ++i) {
     const double k = legend_k(style);
-    const double w = k * (symbol_w_base_px + 6.0) + canvas.measure_text(frame.legend[i].text, style.legend_size_px).width_px;
+    const double w =
+        k * (symbol_w_base_px + 6.0) + canvas.measure_text(frame.legend[i].text, style.legend_size_px).width_px;
     if (starts.empty() || (x > 0.0 && x + w > width)) {
       starts.push_back(i);
       x = 0.0;
@@ -155,7 +161,8 @@ void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c, double k
     case LegendItem::Symbol::Ghost: {
       const float fade = item.symbol == LegendItem::Symbol::Ghost ? ghost_fade : 0.0F;
       canvas.fill_circle(c, 8.0 * k, faded(colors::robotarium_orange, fade));
-      canvas.stroke_circle(c, 8.0 * k, {faded(mix(colors::robotarium_orange, colors::black, 0.45F), fade), k, true, 0.0, 0.0});
+      canvas.stroke_circle(c, 8.0 * k,
+                           {faded(mix(colors::robotarium_orange, colors::black, 0.45F), fade), k, true, 0.0, 0.0});
       canvas.fill_circle({c.x - 3.5 * k, c.y}, 3.0 * k, faded(colors::white, fade));
       canvas.fill_circle({c.x - 3.5 * k, c.y}, 2.2 * k, faded(item.color, fade));
       break;
@@ -173,17 +180,18 @@ void draw_legend_symbol(Canvas& canvas, const LegendItem& item, Vec2 c, double k
     }
     case LegendItem::Symbol::Patch:
       canvas.fill_rect({c.x - 9.0 * k, c.y - 6.0 * k, c.x + 9.0 * k, c.y + 6.0 * k}, item.fill);
-      canvas.stroke_rect({c.x - 9.0 * k, c.y - 6.0 * k, c.x + 9.0 * k, c.y + 6.0 * k}, {item.color, 1.2 * k, true, 0.0, 0.0});
+      canvas.stroke_rect({c.x - 9.0 * k, c.y - 6.0 * k, c.x + 9.0 * k, c.y + 6.0 * k},
+                         {item.color, 1.2 * k, true, 0.0, 0.0});
       break;
   }
 }
 
 // Where the band's first rows put the scale bar and the note (rows counted from 0, the caption's).
 struct BandHead {
-  int bar_row{-1};   ///< row of the scale bar, right-aligned; -1: none
-  int note_row{-1};  ///< row of the note; -1: none
+  int bar_row{-1};           ///< row of the scale bar, right-aligned; -1: none
+  int note_row{-1};          ///< row of the note; -1: none
   bool note_centred{false};  ///< the note sits between the caption and the scale bar on row 0
-  int rows{1};       ///< rows before the legend
+  int rows{1};               ///< rows before the legend
 };
 
 std::string scale_bar_label(double length_m) {
@@ -197,11 +205,14 @@ std::string scale_bar_label(double length_m) {
 BandHead band_head(Canvas& canvas, const Frame& frame, const FrameStyle& style, double room_px, double bar_len_px) {
   constexpr double gap = 24.0;
   BandHead head;
-  const double caption_w = frame.caption.empty() ? 0.0
-                               : canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px;
-  const double bar_w = frame.scale_bar_m > 0.0
-                           ? bar_len_px + 8.0 + canvas.measure_text(scale_bar_label(frame.scale_bar_m), style.legend_size_px).width_px
-                           : 0.0;
+  const double caption_w =
+      frame.caption.empty()
+          ? 0.0
+          : canvas.measure_text(frame.caption, style.caption_size_px * 0.8, FontWeight::Bold).width_px;
+  const double bar_w =
+      frame.scale_bar_m > 0.0
+          ? bar_len_px + 8.0 + canvas.measure_text(scale_bar_label(frame.scale_bar_m), style.legend_size_px).width_px
+          : 0.0;
   const double note_w = frame.note.empty() ? 0.0 : canvas.measure_text(frame.note, style.legend_size_px * 0.9).width_px;
   if (frame.scale_bar_m > 0.0 && caption_w + gap + bar_w <= room_px) head.bar_row = 0;
   if (!frame.note.empty()) {
@@ -291,15 +302,16 @@ double legend_band_px(Canvas& canvas, const Frame& frame, const FrameStyle& styl
   if (!has_band(frame)) return 0.0;
   // The band is laid out over the arena's width, which depends on the band's height: iterate.
   const double margin = style.margin_px;
-  const double aspect = frame.view.width_m() > 0.0 && frame.view.height_m() > 0.0
-                            ? frame.view.width_m() / frame.view.height_m() : 1.6;
+  const double aspect =
+      frame.view.width_m() > 0.0 && frame.view.height_m() > 0.0 ? frame.view.width_m() / frame.view.height_m() : 1.6;
   double band = 0.0;
   for (int iteration = 0; iteration < 4; ++iteration) {
     const double room_x = static_cast<double>(width) - 2.0 * margin;
     const double room_y = static_cast<double>(height) - 2.0 * margin - band;
     const double arena_w = std::max(1.0, std::min(room_x, room_y * aspect));
     const double room = std::min(static_cast<double>(width) - 2.0 * band_pad_px, arena_w);
-    const double bar_len = frame.scale_bar_m > 0.0 ? arena_w / std::max(frame.view.width_m(), 1e-9) * frame.scale_bar_m : 0.0;
+    const double bar_len =
+        frame.scale_bar_m > 0.0 ? arena_w / std::max(frame.view.width_m(), 1e-9) * frame.scale_bar_m : 0.0;
     const double rows = static_cast<double>(band_head(canvas, frame, style, room, bar_len).rows) +
                         static_cast<double>(legend_rows(canvas, frame, style, room).size());
     const double next = std::ceil(rows * band_row_px(style) + band_pad_px + 0.5 * style.border_width_px);
@@ -382,7 +394,9 @@ void draw_frame(Canvas& canvas, const Frame& frame, const ViewTransform& view, c
         canvas.stroke_circle(c, h, {color, std::max(1.5, goal.size_px / 8.0), true, 0.0, 0.0});
         canvas.fill_circle(c, std::max(1.5, goal.size_px / 7.0), color);
         break;
-      case GoalMarker::Style::Dot: canvas.fill_circle(c, h, color); break;
+      case GoalMarker::Style::Dot:
+        canvas.fill_circle(c, h, color);
+        break;
     }
   }
 
@@ -430,7 +444,8 @@ void draw_frame(Canvas& canvas, const Frame& frame, const ViewTransform& view, c
     canvas.draw_text(view.to_pixel(free_label.position_m), free_label.text, label);
   }
 
-  if (style.border_width_px > 0.0) canvas.stroke_rect(arena, {style.border_color, style.border_width_px, true, 0.0, 0.0});
+  if (style.border_width_px > 0.0)
+    canvas.stroke_rect(arena, {style.border_color, style.border_width_px, true, 0.0, 0.0});
   if (has_band(frame)) {
     draw_band(canvas, frame, view, style);
   } else {
@@ -439,7 +454,9 @@ void draw_frame(Canvas& canvas, const Frame& frame, const ViewTransform& view, c
 }
 
 FrameRenderer::FrameRenderer(ImageSize size, FrameStyle style)
-    : size_(size), style_(std::move(style)), painter_(std::make_unique<OffscreenPainter>(size, style_.fonts, style_.msaa_samples)) {}
+    : size_(size),
+      style_(std::move(style)),
+      painter_(std::make_unique<OffscreenPainter>(size, style_.fonts, style_.msaa_samples)) {}
 
 FrameRenderer::~FrameRenderer() = default;
 
@@ -463,7 +480,8 @@ const Frame& FrameRenderer::fitted(const Frame& frame) {
 
 ViewTransform FrameRenderer::view_transform(const Frame& frame) {
   const Frame& f = fitted(frame);
-  return ViewTransform(f.view, size_, style_.margin_px, legend_band_px(painter_->canvas(), f, style_, size_.width, size_.height));
+  return ViewTransform(f.view, size_, style_.margin_px,
+                       legend_band_px(painter_->canvas(), f, style_, size_.width, size_.height));
 }
 
 Image FrameRenderer::render(const Frame& frame) {

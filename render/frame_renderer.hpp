@@ -20,14 +20,14 @@ struct FrameStyle {
   Color background{colors::white};  ///< letterbox colour outside the arena
   Color arena_fill{colors::white};
   Color border_color{colors::black};
-  double border_width_px{2.5};      ///< arena border line width (px), centred on the arena edge
-  double grid_spacing_m{0.0};       ///< faint grid every this many metres; 0 = no grid (m)
+  double border_width_px{2.5};  ///< arena border line width (px), centred on the arena edge
+  double grid_spacing_m{0.0};   ///< faint grid every this many metres; 0 = no grid (m)
   Color grid_color{Color::rgb8(235, 235, 235)};
-  double robot_label_size_px{15.0}; ///< robot number font size (px, bold)
-  double caption_size_px{20.0};     ///< caption font size (px)
-  double legend_size_px{15.0};      ///< legend, scale bar and note font size (px)
+  double robot_label_size_px{15.0};  ///< robot number font size (px, bold)
+  double caption_size_px{20.0};      ///< caption font size (px)
+  double legend_size_px{15.0};       ///< legend, scale bar and note font size (px)
   Color caption_color{Color::rgb8(20, 20, 20)};
-  int msaa_samples{4};              ///< multisample antialiasing samples per pixel (1 = off)
+  int msaa_samples{4};  ///< multisample antialiasing samples per pixel (1 = off)
   FontFiles fonts{};
 };
 

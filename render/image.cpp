@@ -7,9 +7,8 @@ namespace hybridnav::render {
 
 void validate_image_size(ImageSize size, int limit_px) {
   if (size.width < 1 || size.height < 1 || size.width > limit_px || size.height > limit_px) {
-    throw std::invalid_argument("invalid image size " + std::to_string(size.width) + "x" +
-                                std::to_string(size.height) + " px: width and height must be between 1 and " +
-                                std::to_string(limit_px) + " px");
+    throw std::invalid_argument("invalid image size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                                " px: width and height must be between 1 and " + std::to_string(limit_px) + " px");
   }
 }
 

@@ -36,11 +36,13 @@ struct Image {
   ImageSize size() const { return {width, height}; }
   /// Pointer to the 4 bytes of pixel (x px from the left, y px from the top); unchecked.
   const std::uint8_t* pixel(int x, int y) const {
-    return rgba.data() + 4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+    return rgba.data() +
+           4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
   }
   /// Mutable pointer to the 4 bytes of pixel (x, y) (px from the top-left corner); unchecked.
   std::uint8_t* pixel(int x, int y) {
-    return rgba.data() + 4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+    return rgba.data() +
+           4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
   }
   /// Whether (x, y) is inside the image (px).
   bool contains(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }

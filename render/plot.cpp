@@ -1,7 +1,7 @@
 #include "render/plot.hpp"
 
-#include "render/palette.hpp"
 #include "common/sample_quantile.hpp"
+#include "render/palette.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -131,9 +131,14 @@ Axes2D compute_layout(Canvas& canvas, const PlotAxes& axes, const std::string& y
   }
   const TextExtent tick_text = canvas.measure_text("0", style.tick_label_size_px);
   const TextExtent axis_text = canvas.measure_text("Ag", style.axis_label_size_px);
-  const double top = axes.title.empty() ? 18.0 : 14.0 + canvas.measure_text(axes.title, style.title_size_px, FontWeight::Bold).height_px + 10.0;
-  const double left = 12.0 + (y_label.empty() ? 0.0 : axis_text.height_px + 10.0) + y_label_width + 6.0 + tick_length_px;
-  const double bottom = 12.0 + (axes.x_label.empty() ? 0.0 : axis_text.height_px + 8.0) + tick_text.height_px + 4.0 + tick_length_px;
+  const double top =
+      axes.title.empty()
+          ? 18.0
+          : 14.0 + canvas.measure_text(axes.title, style.title_size_px, FontWeight::Bold).height_px + 10.0;
+  const double left =
+      12.0 + (y_label.empty() ? 0.0 : axis_text.height_px + 10.0) + y_label_width + 6.0 + tick_length_px;
+  const double bottom =
+      12.0 + (axes.x_label.empty() ? 0.0 : axis_text.height_px + 8.0) + tick_text.height_px + 4.0 + tick_length_px;
   const double right = 28.0 + extra_right_px;
   a.area = {std::round(left) + 0.5, std::round(top) + 0.5, std::round(size.width - right) + 0.5,
             std::round(size.height - bottom) + 0.5};
@@ -225,9 +230,14 @@ void finish_axes(Canvas& canvas, const Axes2D& a, const PlotAxes& axes, ImageSiz
 void draw_marker(Canvas& canvas, Vec2 c, MarkerShape shape, double size_px, Color color) {
   const double h = 0.5 * size_px;
   switch (shape) {
-    case MarkerShape::None: break;
-    case MarkerShape::Circle: canvas.fill_circle(c, h, color); break;
-    case MarkerShape::Square: canvas.fill_rect({c.x - 0.9 * h, c.y - 0.9 * h, c.x + 0.9 * h, c.y + 0.9 * h}, color); break;
+    case MarkerShape::None:
+      break;
+    case MarkerShape::Circle:
+      canvas.fill_circle(c, h, color);
+      break;
+    case MarkerShape::Square:
+      canvas.fill_rect({c.x - 0.9 * h, c.y - 0.9 * h, c.x + 0.9 * h, c.y + 0.9 * h}, color);
+      break;
     case MarkerShape::Triangle: {
       const Vec2 t[3] = {{c.x, c.y - 1.15 * h}, {c.x + 1.0 * h, c.y + 0.75 * h}, {c.x - 1.0 * h, c.y + 0.75 * h}};
       canvas.fill_convex(t, color);
@@ -415,7 +425,6 @@ std::vector<std::string> log_tick_labels(const std::vector<double>& ticks) {
   return labels;
 }
 
-
 std::vector<double> nice_ticks(double min, double max, int target_count) {
   std::vector<double> ticks;
   if (!std::isfinite(min) || !std::isfinite(max) || !(max > min)) return ticks;
@@ -524,7 +533,8 @@ PlotLayout draw_plot(Canvas& canvas, const LinePlot& plot, ImageSize size, const
                                   std::to_string(s.y.size()) + " y values");
     }
     if ((!s.y_low.empty() || !s.y_high.empty()) && (s.y_low.size() != s.x.size() || s.y_high.size() != s.x.size())) {
-      throw std::invalid_argument("plot series '" + s.name + "': error bars need as many y_low and y_high values as x values");
+      throw std::invalid_argument("plot series '" + s.name +
+                                  "': error bars need as many y_low and y_high values as x values");
     }
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(forward(s.x[i], xs)) || !std::isfinite(forward(s.y[i], ys))) continue;
@@ -556,8 +566,8 @@ PlotLayout draw_plot(Canvas& canvas, const LinePlot& plot, ImageSize size, const
     const PlotSeries& s = plot.series[si];
     colors_of.push_back(s.color.value_or(robot_color(si)));
     if (!s.name.empty()) {
-      legend.push_back({s.name, colors_of.back(), s.line, s.line_width_px, s.marker, s.marker_size_px, false, s.dash_px,
-                        s.gap_px});
+      legend.push_back(
+          {s.name, colors_of.back(), s.line, s.line_width_px, s.marker, s.marker_size_px, false, s.dash_px, s.gap_px});
     }
   }
   for (const ReferenceLine& r : plot.references) {
@@ -734,7 +744,8 @@ void draw_plot(Canvas& canvas, const Histogram& plot, ImageSize size, const Plot
     for (double n : c) max_count = std::max(max_count, n);
     counts.push_back(std::move(c));
   }
-  const AxisRange yr = plot.axes.y_range ? checked(*plot.axes.y_range, "y") : AxisRange{0.0, std::max(1.0, max_count * 1.08)};
+  const AxisRange yr =
+      plot.axes.y_range ? checked(*plot.axes.y_range, "y") : AxisRange{0.0, std::max(1.0, max_count * 1.08)};
   const std::string y_label = plot.axes.y_label.empty() ? std::string("count") : plot.axes.y_label;
   const Axes2D a = layout_axes(canvas, plot.axes, y_label, size, style, xr, yr, nullptr);
   std::vector<LegendEntry> legend;
@@ -754,7 +765,8 @@ void draw_plot(Canvas& canvas, const Histogram& plot, ImageSize size, const Plot
         for (double sx = bar.left; sx <= bar.right; sx += 4.0) samples.push_back({sx, sy});
       }
     }
-    if (!plot.series[si].name.empty()) legend.push_back({plot.series[si].name, color, false, 0.0, MarkerShape::None, 0.0, true});
+    if (!plot.series[si].name.empty())
+      legend.push_back({plot.series[si].name, color, false, 0.0, MarkerShape::None, 0.0, true});
   }
   finish_axes(canvas, a, plot.axes, size, style, y_label);
   draw_legend(canvas, a, plot.axes.legend, legend, style, samples);
@@ -805,7 +817,9 @@ void draw_plot(Canvas& canvas, const BoxPlot& plot, ImageSize size, const PlotSt
 }
 
 PlotRenderer::PlotRenderer(ImageSize size, PlotStyle style)
-    : size_(size), style_(std::move(style)), painter_(std::make_unique<OffscreenPainter>(size, style_.fonts, style_.msaa_samples)) {}
+    : size_(size),
+      style_(std::move(style)),
+      painter_(std::make_unique<OffscreenPainter>(size, style_.fonts, style_.msaa_samples)) {}
 
 PlotRenderer::~PlotRenderer() = default;
 

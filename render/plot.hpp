@@ -33,12 +33,12 @@ struct AxisRange {
 
 /// Titles, ranges and decorations shared by every plot kind.
 struct PlotAxes {
-  std::string title{};                  ///< above the plot; empty: none
-  std::string x_label{};                ///< below the x axis, e.g. "lookahead distance (m)"
-  std::string y_label{};                ///< left of the y axis, rotated
-  std::optional<AxisRange> x_range{};   ///< unset: the data range plus 5 % (ignored by box plots)
-  std::optional<AxisRange> y_range{};   ///< unset: the data range plus 5 % (histograms: 0 to max count)
-  bool grid{true};                    ///< light grid lines at the ticks
+  std::string title{};                 ///< above the plot; empty: none
+  std::string x_label{};               ///< below the x axis, e.g. "lookahead distance (m)"
+  std::string y_label{};               ///< left of the y axis, rotated
+  std::optional<AxisRange> x_range{};  ///< unset: the data range plus 5 % (ignored by box plots)
+  std::optional<AxisRange> y_range{};  ///< unset: the data range plus 5 % (histograms: 0 to max count)
+  bool grid{true};                     ///< light grid lines at the ticks
   LegendPlacement legend{LegendPlacement::Best};
   AxisScale x_scale{AxisScale::Linear};  ///< Log10: values <= 0 are left out (break the line)
   AxisScale y_scale{AxisScale::Linear};
@@ -48,29 +48,29 @@ struct PlotAxes {
 
 /// One line-plot series: points (x[i], y[i]); a non-finite value breaks the line there.
 struct PlotSeries {
-  std::string name{};                   ///< legend entry; empty: left out of the legend
+  std::string name{};  ///< legend entry; empty: left out of the legend
   std::vector<double> x{};
-  std::vector<double> y{};              ///< same length as x
-  std::optional<Color> color{};         ///< unset: robot_color(series index)
-  bool line{true};                    ///< connect the points
-  double line_width_px{2.0};          ///< (px)
+  std::vector<double> y{};       ///< same length as x
+  std::optional<Color> color{};  ///< unset: robot_color(series index)
+  bool line{true};               ///< connect the points
+  double line_width_px{2.0};     ///< (px)
   MarkerShape marker{MarkerShape::Circle};
-  double marker_size_px{7.0};         ///< marker width (px)
-  std::vector<double> y_low{};          ///< error bars from y_low[i] to y_high[i] (empty: none; same length as x)
+  double marker_size_px{7.0};   ///< marker width (px)
+  std::vector<double> y_low{};  ///< error bars from y_low[i] to y_high[i] (empty: none; same length as x)
   std::vector<double> y_high{};
-  double x_offset_px{0.0};            ///< shifts the whole series sideways (px), so equal series stay apart
-  double dash_px{0.0};                ///< dashed line (px); 0: solid
+  double x_offset_px{0.0};  ///< shifts the whole series sideways (px), so equal series stay apart
+  double dash_px{0.0};      ///< dashed line (px); 0: solid
   double gap_px{0.0};
 };
 
 /// A horizontal (threshold) or vertical (event) line across the plot area, drawn under the data.
 struct ReferenceLine {
-  std::string name{};                   ///< legend entry; lines sharing a name share one entry; empty: none
-  bool vertical{false};               ///< true: x = value; false: y = value
-  double value{0.0};                  ///< data units
+  std::string name{};    ///< legend entry; lines sharing a name share one entry; empty: none
+  bool vertical{false};  ///< true: x = value; false: y = value
+  double value{0.0};     ///< data units
   Color color{Color::rgb8(120, 120, 120)};
   double width_px{1.5};
-  double dash_px{6.0};                ///< 0: solid
+  double dash_px{6.0};  ///< 0: solid
   double gap_px{4.0};
 };
 
@@ -83,26 +83,26 @@ struct LinePlot {
 
 /// Where a line plot's data lands: the plot area (px) and the axes' ranges and scales.
 struct PlotLayout {
-  PixelRect area{};                     ///< inside the axis frame (px)
-  AxisRange x{}, y{};                   ///< data ranges shown
+  PixelRect area{};    ///< inside the axis frame (px)
+  AxisRange x{}, y{};  ///< data ranges shown
   AxisScale x_scale{AxisScale::Linear}, y_scale{AxisScale::Linear};
-  bool legend_outside{false};         ///< the legend sits right of the area
+  bool legend_outside{false};  ///< the legend sits right of the area
   /// Pixel position of a data point (px).
   Vec2 to_pixel(double x, double y) const;
 };
 
 /// A sample of values (histogram series or box-plot group).
 struct Distribution {
-  std::string name{};                   ///< legend entry (histogram) or category label (box plot)
-  std::vector<double> values{};         ///< non-finite values are ignored
-  std::optional<Color> color{};         ///< unset: robot_color(index)
+  std::string name{};            ///< legend entry (histogram) or category label (box plot)
+  std::vector<double> values{};  ///< non-finite values are ignored
+  std::optional<Color> color{};  ///< unset: robot_color(index)
 };
 
 /// Histograms of one or more samples over shared bins, drawn as translucent overlaid bars.
 struct Histogram {
-  PlotAxes axes{};                      ///< an empty y_label reads "count"
+  PlotAxes axes{};  ///< an empty y_label reads "count"
   std::vector<Distribution> series{};
-  int bins{20};                       ///< equal-width bins over axes.x_range or the data range (1..1000)
+  int bins{20};  ///< equal-width bins over axes.x_range or the data range (1..1000)
 };
 
 /// Box plots, one per group: box from first to third quartile, median line, whiskers to the furthest
@@ -118,9 +118,9 @@ struct BoxStatistics {
   double q1{0.0};
   double median{0.0};
   double q3{0.0};
-  double whisker_low{0.0};            ///< smallest value >= q1 - 1.5 IQR
-  double whisker_high{0.0};           ///< largest value <= q3 + 1.5 IQR
-  std::vector<double> outliers{};       ///< values beyond the whiskers, ascending
+  double whisker_low{0.0};         ///< smallest value >= q1 - 1.5 IQR
+  double whisker_high{0.0};        ///< largest value <= q3 + 1.5 IQR
+  std::vector<double> outliers{};  ///< values beyond the whiskers, ascending
 };
 
 /// Quartiles (linear interpolation between order statistics), whiskers and outliers of the finite values.

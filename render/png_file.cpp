@@ -48,8 +48,7 @@ bool is_opaque(const Image& image) {
 }
 
 // Runs the libpng calls; only trivially destructible locals live here because of setjmp.
-bool encode_rows(png_structp png, png_infop info, const Image& image, bool opaque, int zlib_level,
-                 png_bytepp rows) {
+bool encode_rows(png_structp png, png_infop info, const Image& image, bool opaque, int zlib_level, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
@@ -75,8 +74,8 @@ std::vector<std::uint8_t> encode_png(const Image& image, int zlib_level) {
   const std::size_t expected = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4;
   if (image.rgba.size() != expected) {
     throw std::invalid_argument("cannot encode PNG: image holds " + std::to_string(image.rgba.size()) +
-                                " bytes, expected " + std::to_string(expected) + " for " +
-                                std::to_string(image.width) + "x" + std::to_string(image.height) + " RGBA8");
+                                " bytes, expected " + std::to_string(expected) + " for " + std::to_string(image.width) +
+                                "x" + std::to_string(image.height) + " RGBA8");
   }
   std::vector<std::uint8_t> out;
   out.reserve(expected / 8 + 1024);

@@ -40,22 +40,33 @@ void main() {
 
 std::string gl_error_name(GLenum e) {
   switch (e) {
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    default: return "GL error " + std::to_string(e);
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "GL error " + std::to_string(e);
   }
 }
 
 std::string framebuffer_status_name(GLenum status) {
   switch (status) {
-    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT: return "incomplete attachment (out of memory?)";
-    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT: return "missing attachment";
-    case GL_FRAMEBUFFER_UNSUPPORTED: return "unsupported format";
-    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE: return "incomplete multisample";
-    default: return "framebuffer status " + std::to_string(status);
+    case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT:
+      return "incomplete attachment (out of memory?)";
+    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT:
+      return "missing attachment";
+    case GL_FRAMEBUFFER_UNSUPPORTED:
+      return "unsupported format";
+    case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE:
+      return "incomplete multisample";
+    default:
+      return "framebuffer status " + std::to_string(status);
   }
 }
 
@@ -96,7 +107,8 @@ struct Rasterizer::Impl {
 
   void check(const char* what) {
     const GLenum e = gl.GetError();
-    if (e != GL_NO_ERROR) throw std::runtime_error(std::string("OpenGL error during ") + what + ": " + gl_error_name(e));
+    if (e != GL_NO_ERROR)
+      throw std::runtime_error(std::string("OpenGL error during ") + what + ": " + gl_error_name(e));
   }
 
   GLuint compile(GLenum type, const char* source) {
@@ -262,8 +274,8 @@ void Rasterizer::rasterize(const DrawList& list, FontAtlas& atlas, ImageSize siz
     gl.Uniform2f(r.viewport_uniform, static_cast<float>(size.width), static_cast<float>(size.height));
     gl.BindVertexArray(r.vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(list.vertices.size() * sizeof(Vertex)),
-                  list.vertices.data(), GL_STREAM_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(list.vertices.size() * sizeof(Vertex)), list.vertices.data(),
+                  GL_STREAM_DRAW);
     gl.ActiveTexture(GL_TEXTURE0);
     gl.BindTexture(GL_TEXTURE_2D, r.atlas_texture);
     gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(list.vertices.size()));

@@ -10,8 +10,8 @@ namespace hybridnav::render {
 ViewTransform::ViewTransform(const WorldBounds& bounds, ImageSize size, double margin_px, double bottom_reserve_px)
     : bounds_(bounds), size_(size) {
   validate_image_size(size);
-  const bool finite = std::isfinite(bounds.x_min_m) && std::isfinite(bounds.x_max_m) &&
-                      std::isfinite(bounds.y_min_m) && std::isfinite(bounds.y_max_m);
+  const bool finite = std::isfinite(bounds.x_min_m) && std::isfinite(bounds.x_max_m) && std::isfinite(bounds.y_min_m) &&
+                      std::isfinite(bounds.y_max_m);
   if (!finite || !(bounds.width_m() > 0.0) || !(bounds.height_m() > 0.0)) {
     throw std::invalid_argument("invalid view bounds x [" + std::to_string(bounds.x_min_m) + ", " +
                                 std::to_string(bounds.x_max_m) + "] m, y [" + std::to_string(bounds.y_min_m) + ", " +

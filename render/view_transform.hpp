@@ -32,7 +32,8 @@ class ViewTransform {
 
   /// Pixel position (px, y down) of a world point (m, y up).
   Vec2 to_pixel(Vec2 world_m) const {
-    return {offset_x_px_ + (world_m.x - bounds_.x_min_m) * scale_, offset_y_px_ + (bounds_.y_max_m - world_m.y) * scale_};
+    return {offset_x_px_ + (world_m.x - bounds_.x_min_m) * scale_,
+            offset_y_px_ + (bounds_.y_max_m - world_m.y) * scale_};
   }
   /// World point (m, y up) at a pixel position (px, y down): the inverse of to_pixel.
   Vec2 to_world(Vec2 pixel) const {

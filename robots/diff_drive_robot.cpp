@@ -41,8 +41,7 @@ void require_positive_dt(double dt_s) {
   }
 }
 
-void configure_collider(btMultiBodyLinkCollider& collider, btCollisionShape* shape,
-                        double friction) {
+void configure_collider(btMultiBodyLinkCollider& collider, btCollisionShape* shape, double friction) {
   collider.setCollisionShape(shape);
   collider.setFriction(friction);
   collider.setRestitution(0.0);
@@ -62,8 +61,7 @@ constexpr double kWheelCapRadius_m = 0.002;
 class WheelCapShape : public btConvexInternalShape {
  public:
   WheelCapShape(double radius, double lateral)
-      : radius_(radius), lateral_(std::min(lateral, radius)),
-        rim_z_(std::sqrt(radius * radius - lateral_ * lateral_)) {
+      : radius_(radius), lateral_(std::min(lateral, radius)), rim_z_(std::sqrt(radius * radius - lateral_ * lateral_)) {
     m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
     setMargin(0.0);
   }
@@ -158,19 +156,15 @@ void validate_body_params(const worlds::RobotBodySettings& p) {
   }
   // Static stability on two wheels and one caster: the centre of mass must lie on the caster's
   // side of the axle (or on it), strictly before the caster.
-  const bool same_side =
-      p.chassis_com_x_m == 0.0 || ((p.chassis_com_x_m > 0.0) == (p.caster_offset_m > 0.0));
+  const bool same_side = p.chassis_com_x_m == 0.0 || ((p.chassis_com_x_m > 0.0) == (p.caster_offset_m > 0.0));
   if (!same_side || std::abs(p.chassis_com_x_m) >= std::abs(p.caster_offset_m)) {
-    fail("chassis_com_x_m", p.chassis_com_x_m,
-         "the centre of mass must lie between the wheel axle and the caster");
+    fail("chassis_com_x_m", p.chassis_com_x_m, "the centre of mass must lie between the wheel axle and the caster");
   }
 }
 
-DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
-                               const worlds::RobotBodySettings& params,
-                               const worlds::Pose2& axle_pose, double dt_s,
-                               const WheelTraction& traction, const BodyCalibration& actual,
-                               BodyModel model)
+DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world, const worlds::RobotBodySettings& params,
+                               const worlds::Pose2& axle_pose, double dt_s, const WheelTraction& traction,
+                               const BodyCalibration& actual, BodyModel model)
     : world_(&world), model_(model), params_(params), traction_(traction), actual_(actual) {
   validate_body_params(params_);
   require_positive_dt(dt_s);
@@ -188,8 +182,7 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   wheel_radius_ = {params_.wheel_radius_m * actual_.left_wheel_radius_scale,
                    params_.wheel_radius_m * actual_.right_wheel_radius_scale};
   axle_length_ = params_.axle_length_m * actual_.axle_length_scale;
-  if (!std::isfinite(axle_pose.x_m) || !std::isfinite(axle_pose.y_m) ||
-      !std::isfinite(axle_pose.theta_rad)) {
+  if (!std::isfinite(axle_pose.x_m) || !std::isfinite(axle_pose.y_m) || !std::isfinite(axle_pose.theta_rad)) {
     throw std::invalid_argument("robot pose is not finite (x = " + common::shortest_text(axle_pose.x_m) +
                                 ", y = " + common::shortest_text(axle_pose.y_m) +
                                 ", theta = " + common::shortest_text(axle_pose.theta_rad) + ")");
@@ -200,10 +193,9 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   // --- shapes -----------------------------------------------------------------------------
   // Convex margins are kept small (1 mm at most) and, for the cylinder, inside the shape, so
   // the collision geometry has the nominal dimensions (rounded edges of the margin radius).
-  chassis_cylinder_ = std::make_unique<btCylinderShapeZ>(
-      btVector3(p.chassis_radius_m, p.chassis_radius_m, 0.5 * p.chassis_height_m));
-  chassis_cylinder_->setMargin(
-      std::min({0.001, 0.1 * p.chassis_radius_m, 0.1 * p.chassis_height_m}));
+  chassis_cylinder_ =
+      std::make_unique<btCylinderShapeZ>(btVector3(p.chassis_radius_m, p.chassis_radius_m, 0.5 * p.chassis_height_m));
+  chassis_cylinder_->setMargin(std::min({0.001, 0.1 * p.chassis_radius_m, 0.1 * p.chassis_height_m}));
   chassis_shape_ = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false, 1);
   btTransform cylinder_in_com;
   cylinder_in_com.setIdentity();
@@ -223,11 +215,10 @@ DiffDriveRobot::DiffDriveRobot(btMultiBodyDynamicsWorld& world,
   const double half_axle = 0.5 * axle_length_;
   robot_mass_ = mc + 2.0 * mw;
   robot_com_x_ = mc * p.chassis_com_x_m / robot_mass_;
-  robot_yaw_inertia_ = 0.5 * mc * rc * rc + mc * (p.chassis_com_x_m - robot_com_x_) *
-                                                 (p.chassis_com_x_m - robot_com_x_);
+  robot_yaw_inertia_ =
+      0.5 * mc * rc * rc + mc * (p.chassis_com_x_m - robot_com_x_) * (p.chassis_com_x_m - robot_com_x_);
   for (double rw : wheel_radius_) {
-    robot_yaw_inertia_ +=
-        0.25 * mw * rw * rw + mw * (half_axle * half_axle + robot_com_x_ * robot_com_x_);
+    robot_yaw_inertia_ += 0.25 * mw * rw * rw + mw * (half_axle * half_axle + robot_com_x_ * robot_com_x_);
   }
 
   robot_com_z_ = (mc * chassis_z + mw * (wheel_radius_[0] + wheel_radius_[1])) / robot_mass_;
@@ -278,8 +269,7 @@ void DiffDriveRobot::build_rigid(const worlds::Pose2& axle_pose, double chassis_
     }
     inertia = btVector3(ixx, iyy, robot_yaw_inertia_);
   }
-  btRigidBody::btRigidBodyConstructionInfo info(robot_mass_, nullptr, chassis_shape_.get(),
-                                                inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(robot_mass_, nullptr, chassis_shape_.get(), inertia);
   const btQuaternion yaw(btVector3(0, 0, 1), axle_pose.theta_rad);
   const btTransform origin_tf(yaw, btVector3(axle_pose.x_m, axle_pose.y_m, 0.0));
   info.m_startWorldTransform = btTransform(yaw, origin_tf * com_in_body_);
@@ -297,12 +287,10 @@ void DiffDriveRobot::build_rigid(const worlds::Pose2& axle_pose, double chassis_
     // No gravity (the ground carries it; the wheel loads are computed) and no gyroscopic term
     // (the spin axis stays vertical).
     rigid_body_->setFlags(BT_DISABLE_WORLD_GRAVITY);
-    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis,
-                         collision_group::kPlanarChassisMask);
+    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis, collision_group::kPlanarChassisMask);
     rigid_body_->setGravity(btVector3(0.0, 0.0, 0.0));
   } else {
-    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis,
-                         collision_group::kChassisMask);
+    world_->addRigidBody(rigid_body_.get(), collision_group::kChassis, collision_group::kChassisMask);
   }
 }
 
@@ -314,8 +302,8 @@ void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chas
   const double mc = p.chassis_mass_kg;
   const double rc = p.chassis_radius_m;
   const double hc = p.chassis_height_m;
-  const btVector3 chassis_inertia(mc * (3.0 * rc * rc + hc * hc) / 12.0,
-                                  mc * (3.0 * rc * rc + hc * hc) / 12.0, 0.5 * mc * rc * rc);
+  const btVector3 chassis_inertia(mc * (3.0 * rc * rc + hc * hc) / 12.0, mc * (3.0 * rc * rc + hc * hc) / 12.0,
+                                  0.5 * mc * rc * rc);
   const double mw = p.wheel_mass_kg;
   const auto wheel_inertia = [mw](double rw) {
     return btVector3(0.25 * mw * rw * rw, 0.5 * mw * rw * rw, 0.25 * mw * rw * rw);
@@ -329,18 +317,16 @@ void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chas
   // Joint pivots (= wheel centres) relative to the chassis COM, in the chassis frame.
   const btVector3 left_pivot(-p.chassis_com_x_m, half_axle, wheel_radius_[0] - chassis_z);
   const btVector3 right_pivot(-p.chassis_com_x_m, -half_axle, wheel_radius_[1] - chassis_z);
-  const btVector3 caster_pivot(p.caster_offset_m - p.chassis_com_x_m, 0.0,
-                               p.caster_radius_m - chassis_z);
-  body_->setupRevolute(kLeftWheelLink, mw, wheel_inertia(wheel_radius_[0]), -1, identity,
-                       spin_axis, left_pivot, btVector3(0, 0, 0),
+  const btVector3 caster_pivot(p.caster_offset_m - p.chassis_com_x_m, 0.0, p.caster_radius_m - chassis_z);
+  body_->setupRevolute(kLeftWheelLink, mw, wheel_inertia(wheel_radius_[0]), -1, identity, spin_axis, left_pivot,
+                       btVector3(0, 0, 0),
                        /*disableParentCollision=*/true);
-  body_->setupRevolute(kRightWheelLink, mw, wheel_inertia(wheel_radius_[1]), -1, identity,
-                       spin_axis, right_pivot, btVector3(0, 0, 0),
+  body_->setupRevolute(kRightWheelLink, mw, wheel_inertia(wheel_radius_[1]), -1, identity, spin_axis, right_pivot,
+                       btVector3(0, 0, 0),
                        /*disableParentCollision=*/true);
   // Massless caster: its mass is part of chassis_mass_kg. A fixed joint has no degree of
   // freedom, so a zero-mass link only relays its contact impulses to the chassis.
-  body_->setupFixed(kCasterLink, 0.0, btVector3(0, 0, 0), -1, identity, caster_pivot,
-                    btVector3(0, 0, 0));
+  body_->setupFixed(kCasterLink, 0.0, btVector3(0, 0, 0), -1, identity, caster_pivot, btVector3(0, 0, 0));
   body_->finalizeMultiDof();
   body_->setLinearDamping(0.0);  // Bullet's default 0.04 would act as air drag on base and links
   body_->setAngularDamping(0.0);
@@ -362,8 +348,7 @@ void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chas
   colliders_[0] = std::make_unique<btMultiBodyLinkCollider>(body_.get(), -1);
   configure_collider(*colliders_[0], chassis_shape_.get(), p.chassis_friction);
   body_->setBaseCollider(colliders_[0].get());
-  const double wheel_friction =
-      traction_.model == worlds::WheelContactModel::Coulomb ? kWheelColliderFriction : 0.0;
+  const double wheel_friction = traction_.model == worlds::WheelContactModel::Coulomb ? kWheelColliderFriction : 0.0;
   colliders_[1] = std::make_unique<btMultiBodyLinkCollider>(body_.get(), kLeftWheelLink);
   configure_collider(*colliders_[1], wheel_shapes_[0].get(), wheel_friction);
   body_->getLink(kLeftWheelLink).m_collider = colliders_[1].get();
@@ -387,11 +372,9 @@ void DiffDriveRobot::build_multibody(const worlds::Pose2& axle_pose, double chas
 
   // --- add to the world -------------------------------------------------------------------
   world_->addMultiBody(body_.get());
-  world_->addCollisionObject(colliders_[0].get(), collision_group::kChassis,
-                             collision_group::kChassisMask);
+  world_->addCollisionObject(colliders_[0].get(), collision_group::kChassis, collision_group::kChassisMask);
   for (std::size_t i = 1; i < colliders_.size(); ++i) {
-    world_->addCollisionObject(colliders_[i].get(), collision_group::kRunningGear,
-                               collision_group::kRunningGearMask);
+    world_->addCollisionObject(colliders_[i].get(), collision_group::kRunningGear, collision_group::kRunningGearMask);
   }
   for (auto& motor : motors_) world_->addMultiBodyConstraint(motor.get());
 }
@@ -548,8 +531,8 @@ void DiffDriveRobot::add_ground_contact(int wheel, double normal_force_N, double
 }
 
 double DiffDriveRobot::static_wheel_load_N(double gravity_mps2) const {
-  const double caster = params_.chassis_mass_kg * gravity_mps2 * std::abs(params_.chassis_com_x_m) /
-                        std::abs(params_.caster_offset_m);
+  const double caster =
+      params_.chassis_mass_kg * gravity_mps2 * std::abs(params_.chassis_com_x_m) / std::abs(params_.caster_offset_m);
   return 0.5 * (robot_mass_ * gravity_mps2 - caster);
 }
 
@@ -565,8 +548,7 @@ std::array<double, 2> DiffDriveRobot::quasi_static_wheel_loads_N(double gravity_
   const double fy = total.dot(basis.getColumn(1));
   const double weight = robot_mass_ * gravity_mps2;
   const double xc = params_.caster_offset_m;
-  const double w_total =
-      std::clamp((weight * (xc - robot_com_x_) + robot_com_z_ * fx) / xc, 0.0, weight);
+  const double w_total = std::clamp((weight * (xc - robot_com_x_) + robot_com_z_ * fx) / xc, 0.0, weight);
   const double diff = -2.0 * robot_com_z_ * fy / axle_length_;
   const double left = std::clamp(0.5 * (w_total + diff), 0.0, w_total);
   return {left, w_total - left};
@@ -575,8 +557,7 @@ std::array<double, 2> DiffDriveRobot::quasi_static_wheel_loads_N(double gravity_
 void DiffDriveRobot::add_chassis_force(double fx_N, double fy_N, bool one_step) {
   if (rigid_body_) {
     // At the chassis centre of mass, as on the multibody's base.
-    const btVector3 at = com_transform().getBasis() *
-                         btVector3(params_.chassis_com_x_m - robot_com_x_, 0.0, 0.0);
+    const btVector3 at = com_transform().getBasis() * btVector3(params_.chassis_com_x_m - robot_com_x_, 0.0, 0.0);
     rigid_body_->applyForce(btVector3(fx_N, fy_N, 0.0), at);
   } else {
     body_->addBaseForce(btVector3(fx_N, fy_N, 0.0));
@@ -675,8 +656,8 @@ void DiffDriveRobot::apply_creep_traction() {
       for (int j = 0; j < 4; ++j) Af[i] += A[i][j] * applied[static_cast<std::size_t>(j / 2)][j % 2];
     }
     for (int i = 0; i < 4; ++i) {
-      a_other[i] = (vg[i] - previous_ground_vel_[static_cast<std::size_t>(i)]) / dt_s_ - Af[i] -
-                   one_step_force_[i % 2] * inv_m;
+      a_other[i] =
+          (vg[i] - previous_ground_vel_[static_cast<std::size_t>(i)]) / dt_s_ - Af[i] - one_step_force_[i % 2] * inv_m;
     }
   }
   for (int i = 0; i < 4; ++i) previous_ground_vel_[static_cast<std::size_t>(i)] = vg[i];
@@ -737,8 +718,7 @@ void DiffDriveRobot::apply_creep_traction() {
       const int w = i / 2;
       const int a = i % 2;
       for (int j = 0; j < 4; ++j) {
-        M[i][j] = (i == j ? 1.0 : 0.0) +
-                  h * (G[w][a][0] * A[2 * w][j] + G[w][a][1] * A[2 * w + 1][j]);
+        M[i][j] = (i == j ? 1.0 : 0.0) + h * (G[w][a][0] * A[2 * w][j] + G[w][a][1] * A[2 * w + 1][j]);
       }
       M[i][4] = -(F[i] + g[i]);
       residual = std::max(residual, std::abs(M[i][4]));
@@ -811,8 +791,7 @@ RobotState DiffDriveRobot::state() const {
 
 bool DiffDriveRobot::owns(const btCollisionObject* object) const {
   if (rigid_body_) return object == rigid_body_.get();
-  return std::any_of(colliders_.begin(), colliders_.end(),
-                     [object](const auto& c) { return c.get() == object; });
+  return std::any_of(colliders_.begin(), colliders_.end(), [object](const auto& c) { return c.get() == object; });
 }
 
 }  // namespace hybridnav::robots

@@ -33,11 +33,11 @@
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <BulletDynamics/Dynamics/btRigidBody.h>
 
 #include <array>
 #include <memory>
@@ -113,8 +113,7 @@ struct WheelSpeedCommand {
 /// Clips each wheel speed to [-max_radps, +max_radps] independently (the Robotarium's per-wheel
 /// saturation) and reports which wheel was clipped. Throws std::invalid_argument on a NaN command
 /// or a non-positive / non-finite limit.
-[[nodiscard]] WheelSpeedCommand saturate_wheel_speeds(double left_radps, double right_radps,
-                                                      double max_radps);
+[[nodiscard]] WheelSpeedCommand saturate_wheel_speeds(double left_radps, double right_radps, double max_radps);
 
 /// Checks every field of the body parameters; throws std::invalid_argument naming the first bad
 /// parameter and its value (non-positive masses, radii, axle length, speed or torque limits, ...).
@@ -122,12 +121,12 @@ void validate_body_params(const worlds::RobotBodySettings& params);
 
 /// State of one drive wheel, read back from the simulation.
 struct WheelState {
-  double omega_radps{0.0};       ///< wheel angular velocity relative to the chassis (encoder)
-  double rim_speed_mps{0.0};     ///< omega * actual wheel radius
-  double ground_speed_mps{0.0};  ///< velocity of the wheel centre along the robot's forward axis
+  double omega_radps{0.0};        ///< wheel angular velocity relative to the chassis (encoder)
+  double rim_speed_mps{0.0};      ///< omega * actual wheel radius
+  double ground_speed_mps{0.0};   ///< velocity of the wheel centre along the robot's forward axis
   double lateral_speed_mps{0.0};  ///< velocity of the wheel centre along the robot's left axis
-  double normal_load_N{0.0};     ///< ground normal force of the last step (impulse / dt)
-  double friction{0.0};          ///< mu of the surface under the wheel (load-weighted)
+  double normal_load_N{0.0};      ///< ground normal force of the last step (impulse / dt)
+  double friction{0.0};           ///< mu of the surface under the wheel (load-weighted)
   /// Creep model: traction force from the ground on the wheel in the last step, along the
   /// robot's forward and left axes (N); 0 under the Coulomb model.
   double traction_forward_N{0.0};
@@ -235,9 +234,7 @@ class DiffDriveRobot {
   [[nodiscard]] const WheelTraction& traction() const { return traction_; }
   [[nodiscard]] const BodyCalibration& calibration() const { return actual_; }
   /// Actual (built) wheel radius (0 left, 1 right) and axle length (m).
-  [[nodiscard]] double actual_wheel_radius_m(int wheel) const {
-    return wheel_radius_[static_cast<std::size_t>(wheel)];
-  }
+  [[nodiscard]] double actual_wheel_radius_m(int wheel) const { return wheel_radius_[static_cast<std::size_t>(wheel)]; }
   [[nodiscard]] double actual_axle_length_m() const { return axle_length_; }
 
   [[nodiscard]] const worlds::RobotBodySettings& params() const { return params_; }
@@ -253,9 +250,7 @@ class DiffDriveRobot {
   [[nodiscard]] btTransform chassis_cylinder_transform() const;
   /// Whether a collision object belongs to this robot, and whether it is its chassis.
   [[nodiscard]] bool owns(const btCollisionObject* object) const;
-  [[nodiscard]] bool is_chassis(const btCollisionObject* object) const {
-    return object == chassis_object();
-  }
+  [[nodiscard]] bool is_chassis(const btCollisionObject* object) const { return object == chassis_object(); }
 
  private:
   [[nodiscard]] WheelState wheel_state(int link) const;
@@ -288,11 +283,11 @@ class DiffDriveRobot {
   double axle_length_{0.0};               ///< actual axle length (m)
   double dt_s_{0.0};
   WheelSpeedCommand command_{};
-  btVector3 com_in_body_;  ///< chassis centre of mass in the body frame (m)
-  double robot_com_x_{0.0};    ///< whole robot's centre of mass along body x (m)
-  double robot_mass_{0.0};     ///< whole robot's mass (kg)
-  double robot_yaw_inertia_{0.0};  ///< whole robot's inertia about the vertical through its COM
-  double robot_com_z_{0.0};        ///< whole robot's centre-of-mass height (m)
+  btVector3 com_in_body_;                ///< chassis centre of mass in the body frame (m)
+  double robot_com_x_{0.0};              ///< whole robot's centre of mass along body x (m)
+  double robot_mass_{0.0};               ///< whole robot's mass (kg)
+  double robot_yaw_inertia_{0.0};        ///< whole robot's inertia about the vertical through its COM
+  double robot_com_z_{0.0};              ///< whole robot's centre-of-mass height (m)
   std::array<double, 2> wheel_omega_{};  ///< planar: wheel spin relative to the chassis (rad/s)
   std::array<double, 2> wheel_angle_{};  ///< rigid, planar: wheel_omega_ integrated over the steps (rad)
   std::array<GroundContact, 2> contacts_{};
@@ -308,11 +303,10 @@ class DiffDriveRobot {
   std::array<std::unique_ptr<btSphereShape>, 2> wheel_shapes_;
   std::unique_ptr<btSphereShape> caster_shape_;
   std::unique_ptr<btMultiBody> body_;
-  std::array<std::unique_ptr<btMultiBodyLinkCollider>, 4>
-      colliders_;                                                 ///< base, left, right, caster
-  std::array<std::unique_ptr<btMultiBodyJointMotor>, 2> motors_;  ///< left, right
-  std::array<std::unique_ptr<btConvexInternalShape>, 2> wheel_caps_;  ///< BodyModel::Rigid
-  std::unique_ptr<btRigidBody> rigid_body_;  ///< BodyModel::Rigid, Planar: the whole robot
+  std::array<std::unique_ptr<btMultiBodyLinkCollider>, 4> colliders_;  ///< base, left, right, caster
+  std::array<std::unique_ptr<btMultiBodyJointMotor>, 2> motors_;       ///< left, right
+  std::array<std::unique_ptr<btConvexInternalShape>, 2> wheel_caps_;   ///< BodyModel::Rigid
+  std::unique_ptr<btRigidBody> rigid_body_;                            ///< BodyModel::Rigid, Planar: the whole robot
 };
 
 }  // namespace hybridnav::robots

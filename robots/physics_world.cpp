@@ -69,22 +69,18 @@ void validate_obstacle(const NamedObstacle& o, std::size_t i) {
   if (!is_physical(g)) return;
   require(std::isfinite(g.center_x_m) && std::isfinite(g.center_y_m) && std::isfinite(g.yaw_rad),
           who + ": centre and yaw must be finite");
-  require(finite_positive(g.height_m),
-          who + ": height_m = " + num(g.height_m) + " must be positive");
+  require(finite_positive(g.height_m), who + ": height_m = " + num(g.height_m) + " must be positive");
   switch (g.kind) {
     case Kind::Box:
-      require(
-          finite_positive(g.size_x_m) && finite_positive(g.size_y_m),
-          who + ": box size (" + num(g.size_x_m) + " x " + num(g.size_y_m) + ") must be positive");
+      require(finite_positive(g.size_x_m) && finite_positive(g.size_y_m),
+              who + ": box size (" + num(g.size_x_m) + " x " + num(g.size_y_m) + ") must be positive");
       break;
     case Kind::Disc:
-      require(finite_positive(g.radius_m),
-              who + ": disc radius_m = " + num(g.radius_m) + " must be positive");
+      require(finite_positive(g.radius_m), who + ": disc radius_m = " + num(g.radius_m) + " must be positive");
       break;
     case Kind::Ellipse:
       require(finite_positive(g.radius_x_m) && finite_positive(g.radius_y_m),
-              who + ": ellipse semi-axes (" + num(g.radius_x_m) + ", " + num(g.radius_y_m) +
-                  ") must be positive");
+              who + ": ellipse semi-axes (" + num(g.radius_x_m) + ", " + num(g.radius_y_m) + ") must be positive");
       break;
     case Kind::None:
       break;
@@ -119,9 +115,7 @@ std::vector<StaticBody> make_walls(const worlds::Arena& a) {
   return walls;
 }
 
-double safe_margin(double smallest_half_extent) {
-  return std::min(kMaxMargin_m, 0.1 * smallest_half_extent);
-}
+double safe_margin(double smallest_half_extent) { return std::min(kMaxMargin_m, 0.1 * smallest_half_extent); }
 
 std::unique_ptr<btCollisionShape> make_obstacle_shape(const ObstacleGeometry& g) {
   const double hz = 0.5 * g.height_m;
@@ -167,20 +161,17 @@ btTransform obstacle_transform(const ObstacleGeometry& g) {
 }  // namespace
 
 void validate_config(const PhysicsWorldSettings& c) {
-  require(std::isfinite(c.dt_s) && c.dt_s > 0.0,
-          "physics dt_s = " + num(c.dt_s) + " s: must be positive");
-  require(c.body_model == robots::BodyModel::Multibody ||
-              c.ground.contact_model == worlds::WheelContactModel::Creep,
+  require(std::isfinite(c.dt_s) && c.dt_s > 0.0, "physics dt_s = " + num(c.dt_s) + " s: must be positive");
+  require(c.body_model == robots::BodyModel::Multibody || c.ground.contact_model == worlds::WheelContactModel::Creep,
           "the rigid and planar robot bodies need ground.contact_model = creep (their wheels "
           "have no Bullet friction)");
   require(c.solver_iterations >= 1,
           "physics solver_iterations = " + std::to_string(c.solver_iterations) + ": must be >= 1");
-  require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 &&
-              c.warmstarting_factor <= 1.0,
+  require(std::isfinite(c.warmstarting_factor) && c.warmstarting_factor >= 0.0 && c.warmstarting_factor <= 1.0,
           "physics warmstarting_factor = " + num(c.warmstarting_factor) + ": must be in [0, 1]");
   require(c.calibrations.empty() || c.calibrations.size() == c.robots.size(),
-          "physics calibrations: " + std::to_string(c.calibrations.size()) +
-              " given for " + std::to_string(c.robots.size()) + " robots (give none or one each)");
+          "physics calibrations: " + std::to_string(c.calibrations.size()) + " given for " +
+              std::to_string(c.robots.size()) + " robots (give none or one each)");
   require(std::isfinite(c.gravity_mps2) && c.gravity_mps2 >= 0.0,
           "gravity_mps2 = " + num(c.gravity_mps2) + ": must be finite and non-negative");
 
@@ -190,35 +181,31 @@ void validate_config(const PhysicsWorldSettings& c) {
   require(std::isfinite(a.y_min_m) && std::isfinite(a.y_max_m) && a.y_min_m < a.y_max_m,
           "arena y bounds [" + num(a.y_min_m) + ", " + num(a.y_max_m) + "] are empty");
   if (a.walls) {
-    require(finite_positive(a.wall_height_m),
-            "arena wall_height_m = " + num(a.wall_height_m) + ": must be positive");
+    require(finite_positive(a.wall_height_m), "arena wall_height_m = " + num(a.wall_height_m) + ": must be positive");
     require(finite_positive(a.wall_thickness_m),
             "arena wall_thickness_m = " + num(a.wall_thickness_m) + ": must be positive");
   }
 
-  const auto friction_ok = [](double mu) {
-    return std::isfinite(mu) && mu >= 0.0 && mu <= kBulletMaxFriction;
-  };
+  const auto friction_ok = [](double mu) { return std::isfinite(mu) && mu >= 0.0 && mu <= kBulletMaxFriction; };
   if (c.ground.contact_model == worlds::WheelContactModel::Creep) {
     require(finite_positive(c.ground.slip_stiffness_N_per_mps),
-            "ground slip_stiffness_N_per_mps = " + num(c.ground.slip_stiffness_N_per_mps) +
-                ": must be positive");
+            "ground slip_stiffness_N_per_mps = " + num(c.ground.slip_stiffness_N_per_mps) + ": must be positive");
   }
   require(friction_ok(c.ground.wheel_friction),
           "ground wheel_friction = " + num(c.ground.wheel_friction) + ": must be in [0, 10]");
   for (std::size_t i = 0; i < c.ground.patches.size(); ++i) {
     const auto& p = c.ground.patches[i];
     const std::string who = "friction patch " + std::to_string(i + 1);
-    require(std::isfinite(p.x_min_m) && std::isfinite(p.x_max_m) && p.x_min_m < p.x_max_m &&
-                std::isfinite(p.y_min_m) && std::isfinite(p.y_max_m) && p.y_min_m < p.y_max_m,
-            who + ": empty rectangle [" + num(p.x_min_m) + ", " + num(p.x_max_m) + "] x [" +
-                num(p.y_min_m) + ", " + num(p.y_max_m) + "]");
+    require(std::isfinite(p.x_min_m) && std::isfinite(p.x_max_m) && p.x_min_m < p.x_max_m && std::isfinite(p.y_min_m) &&
+                std::isfinite(p.y_max_m) && p.y_min_m < p.y_max_m,
+            who + ": empty rectangle [" + num(p.x_min_m) + ", " + num(p.x_max_m) + "] x [" + num(p.y_min_m) + ", " +
+                num(p.y_max_m) + "]");
     require(friction_ok(p.wheel_friction),
             who + ": wheel_friction = " + num(p.wheel_friction) + ": must be in [0, 10]");
     for (std::size_t j = 0; j < i; ++j) {
       const auto& q = c.ground.patches[j];
-      const bool overlap = p.x_min_m < q.x_max_m && q.x_min_m < p.x_max_m &&
-                           p.y_min_m < q.y_max_m && q.y_min_m < p.y_max_m;
+      const bool overlap =
+          p.x_min_m < q.x_max_m && q.x_min_m < p.x_max_m && p.y_min_m < q.y_max_m && q.y_min_m < p.y_max_m;
       require(!overlap, who + " overlaps friction patch " + std::to_string(j + 1) +
                             " (the wheel friction there would be ambiguous)");
     }
@@ -236,30 +223,26 @@ void validate_config(const PhysicsWorldSettings& c) {
     }
     if (i < c.calibrations.size()) {
       const auto& k = c.calibrations[i];
-      for (double scale :
-           {k.left_wheel_radius_scale, k.right_wheel_radius_scale, k.axle_length_scale}) {
-        require(finite_positive(scale), who + ": calibration factor " + num(scale) +
-                                            " must be positive (a wheel radius or axle length)");
+      for (double scale : {k.left_wheel_radius_scale, k.right_wheel_radius_scale, k.axle_length_scale}) {
+        require(finite_positive(scale),
+                who + ": calibration factor " + num(scale) + " must be positive (a wheel radius or axle length)");
       }
     }
     const auto& p = r.axle_pose;
-    require(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad),
-            who + ": pose is not finite");
+    require(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad), who + ": pose is not finite");
     const double R = r.body.chassis_radius_m;
-    require(p.x_m - R >= a.x_min_m && p.x_m + R <= a.x_max_m && p.y_m - R >= a.y_min_m &&
-                p.y_m + R <= a.y_max_m,
+    require(p.x_m - R >= a.x_min_m && p.x_m + R <= a.x_max_m && p.y_m - R >= a.y_min_m && p.y_m + R <= a.y_max_m,
             who + ": its wheel axle at (" + num(p.x_m) + ", " + num(p.y_m) + ") with chassis radius " + num(R) +
-                " m is not inside the arena [" + num(a.x_min_m) + ", " + num(a.x_max_m) + "] x [" +
-                num(a.y_min_m) + ", " + num(a.y_max_m) + "]");
+                " m is not inside the arena [" + num(a.x_min_m) + ", " + num(a.x_max_m) + "] x [" + num(a.y_min_m) +
+                ", " + num(a.y_max_m) + "]");
     for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
       const double d = circle_obstacle_distance(p.x_m, p.y_m, R, c.obstacles[k].geometry);
-      require(!(d < 0.0), who + " overlaps " + obstacle_label(c.obstacles[k].name, k) + " by " +
-                              num(-d) + " m");
+      require(!(d < 0.0), who + " overlaps " + obstacle_label(c.obstacles[k].name, k) + " by " + num(-d) + " m");
     }
     for (std::size_t j = 0; j < i; ++j) {
       const auto& q = c.robots[j];
-      const double d = circle_circle_distance(p.x_m, p.y_m, R, q.axle_pose.x_m, q.axle_pose.y_m,
-                                              q.body.chassis_radius_m);
+      const double d =
+          circle_circle_distance(p.x_m, p.y_m, R, q.axle_pose.x_m, q.axle_pose.y_m, q.body.chassis_radius_m);
       require(!(d < 0.0), robot_label(c, j) + " and " + who + " overlap by " + num(-d) + " m");
     }
   }
@@ -272,8 +255,8 @@ PhysicsWorld::PhysicsWorld(const PhysicsWorldSettings& config) : config_(config)
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                      solver_.get(), collision_config_.get());
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                      collision_config_.get());
   world_->setGravity(btVector3(0.0, 0.0, -config_.gravity_mps2));
   auto& info = world_->getSolverInfo();
   info.m_numIterations = config_.solver_iterations;
@@ -315,21 +298,18 @@ void PhysicsWorld::build_bodies() {
   // The rigid robot body's wheels, caster and chassis share one friction factor: its ground
   // contacts are made frictionless by the ground's factor 0 (the traction is the creep force).
   const bool rigid = config_.body_model == robots::BodyModel::Rigid;
-  add_static(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0),
-             btTransform::getIdentity(), rigid ? 0.0 : config_.ground.wheel_friction, cg::kGround,
-             cg::kGroundMask, -1);
+  add_static(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0), btTransform::getIdentity(),
+             rigid ? 0.0 : config_.ground.wheel_friction, cg::kGround, cg::kGroundMask, -1);
   // Friction patches: thin static boxes whose top is kFrictionPatchLift_m above the plane, so a
   // wheel on a patch rests on the patch (the plane contact stays separated and carries no load).
   for (const auto& p : config_.ground.patches) {
-    const btVector3 half(0.5 * (p.x_max_m - p.x_min_m), 0.5 * (p.y_max_m - p.y_min_m),
-                         0.5 * kPatchThickness_m);
+    const btVector3 half(0.5 * (p.x_max_m - p.x_min_m), 0.5 * (p.y_max_m - p.y_min_m), 0.5 * kPatchThickness_m);
     auto shape = std::make_unique<btBoxShape>(half);
     shape->setMargin(safe_margin(std::min({half.x(), half.y(), half.z()})));
-    const btTransform tf(btQuaternion::getIdentity(),
-                         btVector3(0.5 * (p.x_min_m + p.x_max_m), 0.5 * (p.y_min_m + p.y_max_m),
-                                   kFrictionPatchLift_m - half.z()));
-    add_static(std::move(shape), tf, rigid ? 0.0 : p.wheel_friction, cg::kGround,
-               cg::kGroundMask, -1);
+    const btTransform tf(
+        btQuaternion::getIdentity(),
+        btVector3(0.5 * (p.x_min_m + p.x_max_m), 0.5 * (p.y_min_m + p.y_max_m), kFrictionPatchLift_m - half.z()));
+    add_static(std::move(shape), tf, rigid ? 0.0 : p.wheel_friction, cg::kGround, cg::kGroundMask, -1);
   }
 
   for (std::size_t i = 0; i < config_.obstacles.size(); ++i) {
@@ -342,19 +322,17 @@ void PhysicsWorld::build_bodies() {
   }
   for (std::size_t k = 0; k < static_bodies_.size(); ++k) {
     const auto& g = static_bodies_[k].geometry;
-    add_static(make_obstacle_shape(g), obstacle_transform(g), kObstacleFriction, cg::kObstacle,
-               cg::kObstacleMask, static_cast<int>(k));
+    add_static(make_obstacle_shape(g), obstacle_transform(g), kObstacleFriction, cg::kObstacle, cg::kObstacleMask,
+               static_cast<int>(k));
   }
 
   robots_.reserve(config_.robots.size());
-  const robots::WheelTraction traction{config_.ground.contact_model,
-                                       config_.ground.slip_stiffness_N_per_mps};
+  const robots::WheelTraction traction{config_.ground.contact_model, config_.ground.slip_stiffness_N_per_mps};
   for (std::size_t i = 0; i < config_.robots.size(); ++i) {
     const auto& r = config_.robots[i];
     const robots::BodyCalibration actual =
         config_.calibrations.empty() ? robots::BodyCalibration{} : config_.calibrations[i];
-    robots_.push_back(std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_,
-                                                               traction, actual,
+    robots_.push_back(std::make_unique<robots::DiffDriveRobot>(*world_, r.body, r.axle_pose, dt_s_, traction, actual,
                                                                config_.body_model));
     auto& robot = *robots_.back();
     const std::size_t index = robots_.size() - 1;
@@ -393,8 +371,7 @@ void PhysicsWorld::update_planar_loads() {
     const std::array<double, 2> loads = r->quasi_static_wheel_loads_N(config_.gravity_mps2);
     for (int w = 0; w < 2; ++w) {
       const btVector3 contact = r->wheel_contact_point(w);
-      r->add_ground_contact(w, loads[static_cast<std::size_t>(w)],
-                            surface_friction_at(contact.x(), contact.y()));
+      r->add_ground_contact(w, loads[static_cast<std::size_t>(w)], surface_friction_at(contact.x(), contact.y()));
     }
   }
 }
@@ -409,8 +386,8 @@ void PhysicsWorld::teardown() noexcept {
   static_objects_.clear();
 }
 
-void PhysicsWorld::add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& transform,
-                              double friction, int group, int mask, int static_index) {
+void PhysicsWorld::add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& transform, double friction,
+                              int group, int mask, int static_index) {
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
   info.m_startWorldTransform = transform;
   info.m_friction = friction;
@@ -426,42 +403,35 @@ void PhysicsWorld::add_static(std::unique_ptr<btCollisionShape> shape, const btT
 }
 
 robots::DiffDriveRobot& PhysicsWorld::robot(std::size_t i) {
-  if (i >= robots_.size())
-    throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
+  if (i >= robots_.size()) throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
   return *robots_[i];
 }
 
 const robots::DiffDriveRobot& PhysicsWorld::robot(std::size_t i) const {
-  if (i >= robots_.size())
-    throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
+  if (i >= robots_.size()) throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
   return *robots_[i];
 }
 
 const std::string& PhysicsWorld::robot_name(std::size_t i) const {
-  if (i >= robots_.size())
-    throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
+  if (i >= robots_.size()) throw std::out_of_range("robot index " + std::to_string(i) + " out of range");
   return config_.robots[i].name;
 }
 
 int PhysicsWorld::solver_iterations() const { return world_->getSolverInfo().m_numIterations; }
 
 void PhysicsWorld::set_time_step(double dt_s) {
-  require(std::isfinite(dt_s) && dt_s > 0.0,
-          "physics dt_s = " + num(dt_s) + " s: must be positive");
+  require(std::isfinite(dt_s) && dt_s > 0.0, "physics dt_s = " + num(dt_s) + " s: must be positive");
   dt_s_ = dt_s;
   for (auto& r : robots_) r->set_time_step(dt_s_);
 }
 
 void PhysicsWorld::schedule_push(const ChassisPush& push) {
-  require(push.robot < robots_.size(),
-          "push: robot index " + std::to_string(push.robot) + " out of range");
-  require(std::isfinite(push.t_s) && std::isfinite(push.impulse_x_Ns) &&
-              std::isfinite(push.impulse_y_Ns),
+  require(push.robot < robots_.size(), "push: robot index " + std::to_string(push.robot) + " out of range");
+  require(std::isfinite(push.t_s) && std::isfinite(push.impulse_x_Ns) && std::isfinite(push.impulse_y_Ns),
           "push: time and impulse must be finite");
   // Insert after every push with t <= push.t (stable: equal times keep scheduling order).
-  const auto at = std::upper_bound(
-      pushes_.begin() + static_cast<std::ptrdiff_t>(next_push_), pushes_.end(), push.t_s,
-      [](double t, const ChassisPush& p) { return t < p.t_s; });
+  const auto at = std::upper_bound(pushes_.begin() + static_cast<std::ptrdiff_t>(next_push_), pushes_.end(), push.t_s,
+                                   [](double t, const ChassisPush& p) { return t < p.t_s; });
   pushes_.insert(at, push);
 }
 
@@ -530,8 +500,7 @@ void PhysicsWorld::collect_contacts() {
         const btCollisionObject* ground = ground0 ? o0 : o1;
         const btCollisionObject* other = ground0 ? o1 : o0;
         const auto it = robot_index_.find(other);
-        if (it != robot_index_.end() &&
-            robots_[it->second]->body_model() == robots::BodyModel::Rigid) {
+        if (it != robot_index_.end() && robots_[it->second]->body_model() == robots::BodyModel::Rigid) {
           // One body for the whole robot: each point's compound child tells the wheel (caster
           // and chassis points carry no traction). Bullet's ground friction is 0 for this body
           // (the wheels, the caster and the chassis slide freely on it); mu comes by position.
@@ -622,15 +591,13 @@ BodyDistance PhysicsWorld::min_body_distance() const {
       if (std::isfinite(reach) && reach > 0.0 && dx * dx + dy * dy > 1.000001 * reach * reach) {
         continue;
       }
-      const double d =
-          circle_circle_distance(poses[i].x_m, poses[i].y_m, ri, poses[j].x_m, poses[j].y_m, rj);
+      const double d = circle_circle_distance(poses[i].x_m, poses[i].y_m, ri, poses[j].x_m, poses[j].y_m, rj);
       if (d < best.distance_m) {
         best = BodyDistance{d, PairKind::RobotRobot, i, j, 0, {}};
       }
     }
     for (std::size_t k = 0; k < static_bodies_.size(); ++k) {
-      const double d =
-          circle_obstacle_distance(poses[i].x_m, poses[i].y_m, ri, static_bodies_[k].geometry);
+      const double d = circle_obstacle_distance(poses[i].x_m, poses[i].y_m, ri, static_bodies_[k].geometry);
       if (d < best.distance_m) {
         best = BodyDistance{d, PairKind::RobotObstacle, i, 0, k, static_bodies_[k].name};
       }

@@ -44,11 +44,11 @@ struct RobotPlacement {
 /// An impulse on a robot's chassis (a push), world frame: applied as the force impulse / dt
 /// during the step that starts closest to t_s.
 struct ChassisPush {
-  double t_s{0.0};          ///< when (s of simulated time)
-  std::size_t robot{0};     ///< robot index (0-based)
+  double t_s{0.0};       ///< when (s of simulated time)
+  std::size_t robot{0};  ///< robot index (0-based)
   double impulse_x_Ns{0.0};
   double impulse_y_Ns{0.0};
-  bool random{false};       ///< drawn by the random-push process (else scripted)
+  bool random{false};  ///< drawn by the random-push process (else scripted)
 };
 
 /// Everything the physics world is built from.
@@ -176,8 +176,8 @@ class PhysicsWorld {
  private:
   void build_bodies();
   void teardown() noexcept;
-  void add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& transform,
-                  double friction, int group, int mask, int static_index);
+  void add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& transform, double friction, int group,
+                  int mask, int static_index);
   void collect_contacts();
 
   PhysicsWorldSettings config_;

@@ -21,7 +21,7 @@ struct LiveSample {
   std::vector<double> headings;   ///< theta
   std::vector<double> v_mps;      ///< commanded unicycle speeds, when the sample has a command
   std::vector<double> omega_radps;
-  std::vector<double> k;          ///< hybrid: (gamma1, gamma2, chi_1, ...)
+  std::vector<double> k;  ///< hybrid: (gamma1, gamma2, chi_1, ...)
 };
 
 class LiveFeed {

@@ -12,7 +12,6 @@
 
 namespace hybridnav::view {
 
-
 std::string live_scene_json(const worlds::Scenario& scenario, const std::string& dir) {
   engine::RunFolderContents log;
   log.scenario = scenario;
@@ -58,8 +57,10 @@ void append_live_batch_json(std::string& out, const std::vector<LiveSample>& sam
     values.reserve(samples.size() * count);
     for (const LiveSample& s : samples) {
       const std::vector<double>& v = part(s);
-      if (v.size() == count) values.insert(values.end(), v.begin(), v.end());
-      else values.insert(values.end(), count, nan);
+      if (v.size() == count)
+        values.insert(values.end(), v.begin(), v.end());
+      else
+        values.insert(values.end(), count, nan);
     }
     out += ",\"";
     out += key;
@@ -91,9 +92,12 @@ void append_live_batch_json(std::string& out, const std::vector<LiveSample>& sam
   out += "{\"n\":" + std::to_string(samples.size()) + ",\"robots\":" + std::to_string(n) + ",\"t\":";
   out += float_array_json(t, false);
   out += ",\"x\":" + float_array_json(xs, true) + ",\"y\":" + float_array_json(ys, true);
-  column("th", n, true, [](const LiveSample& s) -> const std::vector<double>& { return s.headings; }, true);
-  column("v", n, true, [](const LiveSample& s) -> const std::vector<double>& { return s.v_mps; }, false);
-  column("w", n, true, [](const LiveSample& s) -> const std::vector<double>& { return s.omega_radps; }, false);
+  column(
+      "th", n, true, [](const LiveSample& s) -> const std::vector<double>& { return s.headings; }, true);
+  column(
+      "v", n, true, [](const LiveSample& s) -> const std::vector<double>& { return s.v_mps; }, false);
+  column(
+      "w", n, true, [](const LiveSample& s) -> const std::vector<double>& { return s.omega_radps; }, false);
   out += ",\"series\":{\"V\":" + float_array_json(V, false);
   out += ",\"min_pair_distance_m\":" + float_array_json(least, false);
   if (k_size >= 2) {

@@ -2,7 +2,8 @@
 
 namespace hybridnav::view {
 
-LiveView::LiveView(const worlds::Scenario& scenario, const std::string& dir, ViewContent content, ViewServerSettings options)
+LiveView::LiveView(const worlds::Scenario& scenario, const std::string& dir, ViewContent content,
+                   ViewServerSettings options)
     : scene_(live_scene_json(scenario, dir)), feed_(std::make_shared<LiveFeed>()), observer_(feed_) {
   feed_->set_scene(scene_);
   content.live = feed_;

@@ -21,7 +21,8 @@ bool refused_target(std::string_view raw) {
 
 std::optional<fs::path> served_file(const fs::path& root, std::string_view relative) {
   if (relative.empty() || relative.front() == '/') return std::nullopt;
-  if (relative.find('\\') != std::string_view::npos || relative.find('\0') != std::string_view::npos) return std::nullopt;
+  if (relative.find('\\') != std::string_view::npos || relative.find('\0') != std::string_view::npos)
+    return std::nullopt;
   fs::path rel;
   std::size_t start = 0;
   while (start <= relative.size()) {

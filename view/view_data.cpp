@@ -8,9 +8,9 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstring>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -136,19 +136,26 @@ json points_json(const std::vector<r::Vec2>& points) {
 
 const char* shape_name(r::ObstacleBody::Shape s) {
   switch (s) {
-    case r::ObstacleBody::Shape::Box: return "box";
-    case r::ObstacleBody::Shape::Disc: return "disc";
-    case r::ObstacleBody::Shape::Ellipse: return "ellipse";
-    case r::ObstacleBody::Shape::Polygon: return "polygon";
+    case r::ObstacleBody::Shape::Box:
+      return "box";
+    case r::ObstacleBody::Shape::Disc:
+      return "disc";
+    case r::ObstacleBody::Shape::Ellipse:
+      return "ellipse";
+    case r::ObstacleBody::Shape::Polygon:
+      return "polygon";
   }
   return "box";
 }
 
 const char* goal_style(r::GoalMarker::Style s) {
   switch (s) {
-    case r::GoalMarker::Style::Cross: return "cross";
-    case r::GoalMarker::Style::Target: return "target";
-    case r::GoalMarker::Style::Dot: return "dot";
+    case r::GoalMarker::Style::Cross:
+      return "cross";
+    case r::GoalMarker::Style::Target:
+      return "target";
+    case r::GoalMarker::Style::Dot:
+      return "dot";
   }
   return "cross";
 }
@@ -221,7 +228,10 @@ std::string plots_json(const std::vector<std::pair<std::string, r::LinePlot>>& p
     if (plot.axes.y_range) head["y_range"] = {plot.axes.y_range->min, plot.axes.y_range->max};
     json refs = json::array();
     for (const auto& ref : plot.references) {
-      refs.push_back({{"name", ref.name}, {"vertical", ref.vertical}, {"value", ref.value}, {"color", hex(ref.color)},
+      refs.push_back({{"name", ref.name},
+                      {"vertical", ref.vertical},
+                      {"value", ref.value},
+                      {"color", hex(ref.color)},
                       {"dash", ref.dash_px > 0.0}});
     }
     head["refs"] = refs;
@@ -297,10 +307,8 @@ std::string run_json(const pictures::RunSeries& run, const std::string& label) {
   }
   // Speeds and wheel speeds, when trajectory.csv has them and its rows match the samples.
   const pictures::CsvTable& t = run.trajectory;
-  const std::pair<const char*, const char*> extra[] = {{"v", "v_mps"},
-                                                       {"w", "omega_radps"},
-                                                       {"wl", "wheel_left_radps"},
-                                                       {"wr", "wheel_right_radps"}};
+  const std::pair<const char*, const char*> extra[] = {
+      {"v", "v_mps"}, {"w", "omega_radps"}, {"wl", "wheel_left_radps"}, {"wr", "wheel_right_radps"}};
   for (const auto& [key, column] : extra) {
     if (!t.has(column) || t.rows() < log.samples.size()) continue;
     const auto c = static_cast<std::size_t>(std::find(t.columns.begin(), t.columns.end(), column) - t.columns.begin());
@@ -336,9 +344,17 @@ json scene_json(const pictures::RunPictures& pictures) {
   scene["view"] = {f.view.x_min_m, f.view.x_max_m, f.view.y_min_m, f.view.y_max_m};
   json bodies = json::array();
   for (const auto& b : f.obstacles) {
-    json o{{"shape", shape_name(b.shape)}, {"cx", b.center_m.x},    {"cy", b.center_m.y},  {"yaw", b.yaw_rad},
-           {"sx", b.size_x_m},           {"sy", b.size_y_m},      {"r", b.radius_m},     {"rx", b.radius_x_m},
-           {"ry", b.radius_y_m},         {"fill", hex(b.fill)},   {"outline", hex(b.outline)},
+    json o{{"shape", shape_name(b.shape)},
+           {"cx", b.center_m.x},
+           {"cy", b.center_m.y},
+           {"yaw", b.yaw_rad},
+           {"sx", b.size_x_m},
+           {"sy", b.size_y_m},
+           {"r", b.radius_m},
+           {"rx", b.radius_x_m},
+           {"ry", b.radius_y_m},
+           {"fill", hex(b.fill)},
+           {"outline", hex(b.outline)},
            {"outline_px", b.outline_width_px}};
     if (!b.polygon_m.empty()) o["polygon"] = points_json(b.polygon_m);
     bodies.push_back(o);
@@ -357,8 +373,11 @@ json scene_json(const pictures::RunPictures& pictures) {
   json goals = json::array();
   for (const auto& g : f.goals) {
     const r::Color color = g.color ? *g.color : g.robot ? r::robot_color(*g.robot) : r::colors::black;
-    goals.push_back({{"x", g.position_m.x}, {"y", g.position_m.y}, {"style", goal_style(g.style)},
-                     {"size_px", g.size_px}, {"color", hex(color)}});
+    goals.push_back({{"x", g.position_m.x},
+                     {"y", g.position_m.y},
+                     {"style", goal_style(g.style)},
+                     {"size_px", g.size_px},
+                     {"color", hex(color)}});
   }
   scene["goals"] = goals;
   json links = json::array();
@@ -441,18 +460,18 @@ std::string campaign_view_json(const fs::path& campaign_dir) {
   c["axes"] = axes;
   json cells = json::array();
   for (const auto& s : stats) {
-    cells.push_back({{"cell", s.cell},
-                     {"values", s.values},
-                     {"runs", s.runs},
-                     {"successes", s.successes},
-                     {"success_rate", s.success_rate},
-                     {"wilson_low", s.wilson_low},
-                     {"wilson_high", s.wilson_high},
-                     {"failed", s.failed},
-                     {"converged", s.converged},
-                     {"collisions", s.collisions},
-                     {"min_pair_distance_median",
-                      s.min_pair_distance_m.n ? json(s.min_pair_distance_m.median) : json(nullptr)}});
+    cells.push_back(
+        {{"cell", s.cell},
+         {"values", s.values},
+         {"runs", s.runs},
+         {"successes", s.successes},
+         {"success_rate", s.success_rate},
+         {"wilson_low", s.wilson_low},
+         {"wilson_high", s.wilson_high},
+         {"failed", s.failed},
+         {"converged", s.converged},
+         {"collisions", s.collisions},
+         {"min_pair_distance_median", s.min_pair_distance_m.n ? json(s.min_pair_distance_m.median) : json(nullptr)}});
   }
   c["cells"] = cells;
   json runs = json::array();

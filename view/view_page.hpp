@@ -10,8 +10,8 @@ namespace hybridnav::view {
 
 /// How the page starts.
 struct PageSettings {
-  bool served{true};   ///< from the server: links to the run's files; false for --html
-  bool live{false};    ///< follow /live (server-sent events) instead of loading data.json
+  bool served{true};  ///< from the server: links to the run's files; false for --html
+  bool live{false};   ///< follow /live (server-sent events) instead of loading data.json
   std::string title{"hybridnav view"};
 };
 

@@ -123,7 +123,9 @@ ViewServer::ViewServer(ViewContent content, ViewServerSettings options) : impl_(
     const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
     return httplib::Server::HandlerResponse::Unhandled;
   });
-  s.Get("/", [page](const httplib::Request&, httplib::Response& res) { res.set_content(*page, "text/html; charset=utf-8"); });
+  s.Get("/", [page](const httplib::Request&, httplib::Response& res) {
+    res.set_content(*page, "text/html; charset=utf-8");
+  });
   s.Get("/index.html", [page](const httplib::Request&, httplib::Response& res) {
     res.set_content(*page, "text/html; charset=utf-8");
   });
@@ -174,7 +176,8 @@ ViewServer::ViewServer(ViewContent content, ViewServerSettings options) : impl_(
 
   if (options.port == 0) {
     port_ = s.bind_to_any_port(options.host);
-    if (port_ < 0) throw ViewServerError("cannot listen on " + options.host + " (no free port, or not an address of this machine)");
+    if (port_ < 0)
+      throw ViewServerError("cannot listen on " + options.host + " (no free port, or not an address of this machine)");
   } else {
     if (!s.bind_to_port(options.host, options.port)) {
       throw ViewServerError("cannot listen on " + options.host + ":" + std::to_string(options.port) +
@@ -193,7 +196,8 @@ ViewServer::ViewServer(ViewContent content, ViewServerSettings options) : impl_(
     impl_->server.listen_after_bind();
   });
   // stop() before the loop runs would not end it: wait until it does.
-  for (int i = 0; i < 2000 && !impl_->server.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 2000 && !impl_->server.is_running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 ViewServer::~ViewServer() { stop(); }

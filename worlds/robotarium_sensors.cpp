@@ -21,7 +21,8 @@ void range_geometry(const RangeSensorModel& m, std::span<const double> poses, st
   if (poses.size() % 3 != 0) throw std::invalid_argument("poses: 3 values (x, y, theta) per robot");
   const std::size_t n = poses.size() / 3;
   if (out.size() != kRangeSensorCount * n) {
-    throw std::invalid_argument("range_geometry: the output needs " + std::to_string(kRangeSensorCount * n) + " values");
+    throw std::invalid_argument("range_geometry: the output needs " + std::to_string(kRangeSensorCount * n) +
+                                " values");
   }
   // The poses moved forward by the centre offset (rps: poses[:2] += offset * [cos, sin]).
   std::vector<double> cx(n), cy(n);

@@ -34,12 +34,12 @@ struct RangeSensorModel {
                                                           {0.04, -0.05, -3.141592653589793 / 4},
                                                           {0.0, -0.06, -3.141592653589793 / 2},
                                                           {-0.04, -0.04, -3.141592653589793}}};
-  double center_offset_m{0.01};        ///< CENTER_OFFSET: the mounts' origin, ahead of the pose (m)
-  double range_m{1.2};                 ///< DISTANCE_SENSOR_RANGE (m): nothing nearer: no detection
-  double error_fraction{0.03};         ///< DISTANCE_SENSOR_ERROR: sigma = this x the true distance
-  double dropout_probability{0.035};   ///< DISTANCE_SENSOR_DROPOUT_PROB: a hit reads -1
-  double outlier_probability{0.014};   ///< DISTANCE_SENSOR_OUTLIER_PROB: a hit reads U(0, range)
-  double robot_diameter_m{0.11};       ///< ROBOT_DIAMETER: other robots as discs about their moved pose (geometry)
+  double center_offset_m{0.01};       ///< CENTER_OFFSET: the mounts' origin, ahead of the pose (m)
+  double range_m{1.2};                ///< DISTANCE_SENSOR_RANGE (m): nothing nearer: no detection
+  double error_fraction{0.03};        ///< DISTANCE_SENSOR_ERROR: sigma = this x the true distance
+  double dropout_probability{0.035};  ///< DISTANCE_SENSOR_DROPOUT_PROB: a hit reads -1
+  double outlier_probability{0.014};  ///< DISTANCE_SENSOR_OUTLIER_PROB: a hit reads U(0, range)
+  double robot_diameter_m{0.11};      ///< ROBOT_DIAMETER: other robots as discs about their moved pose (geometry)
 };
 
 /// The encoders and the IMU, with rps V2.0.0's values (body frame: x forward, y left, z up).
@@ -49,13 +49,13 @@ struct InertialSensorModel {
   /// ENCODER_NOISE_STD: each tick's count increment c gets N(0, (this sqrt(max(|c|, 1)))^2), then
   /// is rounded and summed (counts).
   double encoder_noise_counts{0.25};
-  double imu_x_m{0.0594 - 0.00319};      ///< IMU_ORIENTATION[0]: the IMU ahead of the axle midpoint (m)
-  double imu_y_m{0.0344628 - 0.0475};    ///< IMU_ORIENTATION[1]: to the left (m)
+  double imu_x_m{0.0594 - 0.00319};    ///< IMU_ORIENTATION[0]: the IMU ahead of the axle midpoint (m)
+  double imu_y_m{0.0344628 - 0.0475};  ///< IMU_ORIENTATION[1]: to the left (m)
   std::array<double, 3> accelerometer_sigma_mps2{0.012929, 0.012127, 0.052979};  ///< ACCELEROMETER_NOISE_STDS
   std::array<double, 3> gyro_sigma_radps{0.001663, 0.001216, 0.002372};          ///< GYRO_NOISE_STDS
   std::array<double, 3> magnetometer_sigma_uT{3.275843, 2.365798, 5.232685};     ///< MAGNETOMETER_NOISE_STDS
-  double magnetometer_xy_uT{6.0712};   ///< MAGNETOMETER_XY_AVG: the field's horizontal part, along world +x
-  double magnetometer_z_uT{-39.8594};  ///< MAGNETOMETER_Z_AVG
+  double magnetometer_xy_uT{6.0712};       ///< MAGNETOMETER_XY_AVG: the field's horizontal part, along world +x
+  double magnetometer_z_uT{-39.8594};      ///< MAGNETOMETER_Z_AVG
   double orientation_sigma_deg{0.310830};  ///< ORIENTATION_NOISE_STD (degrees)
   /// rps's accelerometer reads the acceleration plus (0, 0, -gravity): -9.81 m/s^2 on z at rest.
   double gravity_mps2{9.81};

@@ -39,13 +39,13 @@ struct ScenarioRobot {
   Pose2 initial;                    ///< initial pose of the controlled point P (m, m, rad)
   double collision_radius_m{0.15};  ///< r_i: pairs collide when |x_i - x_j| <= r_i + r_j
   double lookahead_m{0.1};          ///< L_i: distance of P ahead of the wheel axle
-  RobotBodySettings body;             ///< physical parameters (GRITSbot defaults)
+  RobotBodySettings body;           ///< physical parameters (GRITSbot defaults)
 };
 
 /// Patrol polynomials p_{i,j}(x, y), written in one robot's local x, y, for some robots.
 struct ScenarioPatrol {
-  std::vector<std::size_t> robots;           ///< 0-based robot indices the curve applies to
-  std::vector<PolynomialText> polynomials;   ///< in variables x, y
+  std::vector<std::size_t> robots;          ///< 0-based robot indices the curve applies to
+  std::vector<PolynomialText> polynomials;  ///< in variables x, y
 };
 
 /// Which side of an obstacle's boundary polynomial is free space.
@@ -98,8 +98,8 @@ struct LocalBarrierScenarioSettings {
   /// Distance beyond contact at which a factor stops counting (m); unset: 2 v_max (15 T), the
   /// distance two robots at the largest speed limit v_max close in 15 control periods T (0.198 m).
   std::optional<double> margin_m;
-  std::optional<double> pair_delta_m2;          ///< delta of every pair factor (m^2); unset: from the margin
-  std::map<std::string, double> obstacle_delta; ///< per obstacle name, in its polynomial's units
+  std::optional<double> pair_delta_m2;           ///< delta of every pair factor (m^2); unset: from the margin
+  std::map<std::string, double> obstacle_delta;  ///< per obstacle name, in its polynomial's units
   LocalBarrierScope scope{LocalBarrierScope::Auto};
   /// kappa of the swirl: the collision term -gamma2 a eta becomes -gamma2 a (eta + kappa R eta), R
   /// the quarter turn counterclockwise per robot; unset: 0, or 1 under tuning: auto.
@@ -119,7 +119,8 @@ enum class Tuning {
 /// Settings of the controllers.
 struct ControllerSettings {
   ControllerType type{ControllerType::Hybrid};
-  controller::BaselineSettings baseline;  ///< the baselines' nominal and unicycle map (task_gain, unicycle_map, si_to_uni)
+  controller::BaselineSettings
+      baseline;  ///< the baselines' nominal and unicycle map (task_gain, unicycle_map, si_to_uni)
   controller::BarrierCertificateSettings barrier_certificate;  ///< the solver's own tolerances keep their defaults
   controller::OrcaSettings orca;
   /// The hybrid controller's settings as the controller takes them: mu, gamma1, gamma2, chi (one
@@ -127,7 +128,7 @@ struct ControllerSettings {
   /// b_min, the dwell time, the jump tolerance and the barrier kind. Its local_barrier is derived
   /// by engine/ from local_barrier below (margins from the speed limits, deltas by obstacle name).
   controller::HybridSettings hybrid;
-  WeightMatrixSettings weight_matrix;    ///< W
+  WeightMatrixSettings weight_matrix;  ///< W
   std::optional<ExplicitDesignSettings> explicit_design;
   /// How the unicycle commands are scaled to the actuator limits (Section 5): velocity_scaling
   /// slow_only (speed_up false: F = min{1, s vmax / max|v_i|, s wmax / max|w_i|}) or to_limit,
@@ -141,8 +142,8 @@ struct ControllerSettings {
 
 /// The controller keys that make a scenario's tuning its own: with none of them written, a hybrid
 /// scenario gets controller.tuning: auto (and kinematic.limit_speed: true unless written).
-inline constexpr const char* kTuningKeys[] = {"tuning", "gamma1", "gamma2", "chi", "chi_mode", "b_min", "mu",
-                                              "explicit"};
+inline constexpr const char* kTuningKeys[] = {"tuning",   "gamma1", "gamma2", "chi",
+                                              "chi_mode", "b_min",  "mu",     "explicit"};
 
 /// Physics settings: `reference` (multibody robots, 16 substeps, 10 solver iterations) or `fast`
 /// (rigid-body robots under the creep contact, kFastSubsteps, kFastSolverIterations; accuracy
@@ -159,9 +160,9 @@ struct TimingSettings {
   double control_period_s{0.033};  ///< controller tick (zero-order hold between ticks)
   /// Sets the defaults of physics_substeps and solver_iterations (explicit keys win).
   PhysicsProfile physics_profile{PhysicsProfile::Fast};
-  int physics_substeps{kFastSubsteps};  ///< physics steps per control tick (dt = period / substeps)
+  int physics_substeps{kFastSubsteps};           ///< physics steps per control tick (dt = period / substeps)
   int solver_iterations{kFastSolverIterations};  ///< Bullet constraint-solver iterations per step
-  double output_period_s{0.033};   ///< trajectory.csv sample period
+  double output_period_s{0.033};                 ///< trajectory.csv sample period
   /// A run has converged when every robot's first-order distance to its target set stays at most
   /// this (m) for the hold time (docs/outputs.md): 5 mm, a twentieth of a GRITSbot's width and
   /// several times the pose noise of the Robotarium's tracking (about 1 mm).
@@ -180,10 +181,10 @@ struct KinematicSettings {
   enum class Integrator { Adaptive, FixedStep, Sampled, Robotarium };
   Model model{Model::Point};
   Integrator integrator{Integrator::Adaptive};
-  double rel_tol{1e-8};        ///< adaptive: relative error tolerance per step
-  double abs_tol{1e-10};       ///< adaptive: absolute error tolerance per step (m)
-  double max_step_s{0.01};     ///< adaptive: largest step
-  double fixed_step_s{1e-4};   ///< fixed-step: RK4 step
+  double rel_tol{1e-8};       ///< adaptive: relative error tolerance per step
+  double abs_tol{1e-10};      ///< adaptive: absolute error tolerance per step (m)
+  double max_step_s{0.01};    ///< adaptive: largest step
+  double fixed_step_s{1e-4};  ///< fixed-step: RK4 step
   /// Point model, adaptive or fixed-step: scale every P's velocity by one factor so that none
   /// exceeds speed_fraction x its v_max_mps (off: f unscaled, as in the paper's Section 4).
   bool limit_speed{false};
@@ -234,15 +235,15 @@ struct EstimationSettings {
   enum class WheelCalibration { None, Online };
   PoseFilter pose_filter{PoseFilter::None};
   WheelCalibration wheel_calibration{WheelCalibration::None};
-  std::optional<double> measurement_sigma_m;          ///< filter's measurement noise on P (m); unset: noise.pose_sigma_m
-  std::optional<double> measurement_heading_sigma_rad; ///< on theta (rad); unset: noise.heading_sigma_rad
+  std::optional<double> measurement_sigma_m;  ///< filter's measurement noise on P (m); unset: noise.pose_sigma_m
+  std::optional<double> measurement_heading_sigma_rad;  ///< on theta (rad); unset: noise.heading_sigma_rad
   /// Filter's process noise on each rim speed, a fraction of it; unset: the root sum of squares of
   /// noise.wheel_gain_sigma, wheel_radius_sigma and axle_length_sigma, at least 0.02.
   std::optional<double> process_wheel_fraction;
   double process_position_walk_m_per_sqrts{0.0005};  ///< random walk of P in the filter (m / sqrt(s))
   double process_heading_walk_rad_per_sqrts{0.005};  ///< and of theta (rad / sqrt(s))
-  double calibration_forgetting{0.999};  ///< RLS forgetting factor per control tick, (0, 1]
-  double calibration_window_s{2.0};      ///< the pose-increment window of the calibration (s)
+  double calibration_forgetting{0.999};              ///< RLS forgetting factor per control tick, (0, 1]
+  double calibration_window_s{2.0};                  ///< the pose-increment window of the calibration (s)
 };
 
 /// A scripted push: an impulse on a robot's chassis at a given time (world frame).
@@ -258,8 +259,8 @@ struct SnapshotSettings {
   std::vector<double> times_s;  ///< simulated times of the snapshots
   int width_px{1280};
   int height_px{800};
-  double trail_s{0.0};          ///< trail length behind each robot (0: the whole path)
-  bool plots{false};            ///< also write the run's plots (hybridnav render --plots) into plots/
+  double trail_s{0.0};  ///< trail length behind each robot (0: the whole path)
+  bool plots{false};    ///< also write the run's plots (hybridnav render --plots) into plots/
 };
 
 /// How a run is judged.
@@ -267,9 +268,9 @@ struct MetricsSettings {
   /// V = |p|^2 (the polynomials' units): the reference line of the V plot only; the verdict is
   /// timing.convergence_tolerance_m (m)
   double convergence_v_tolerance{1e-4};
-  double too_close_m{0.135};             ///< Robotarium check: robot centres closer than this...
-  double too_close_offset_m{0.025};      ///< ...each centre taken this far ahead of the axle
-  double laps_center_x_m{0.0};           ///< laps are counted as turns of P about this point
+  double too_close_m{0.135};         ///< Robotarium check: robot centres closer than this...
+  double too_close_offset_m{0.025};  ///< ...each centre taken this far ahead of the axle
+  double laps_center_x_m{0.0};       ///< laps are counted as turns of P about this point
   double laps_center_y_m{0.0};
 };
 
@@ -289,7 +290,7 @@ struct Scenario {
   TimingSettings timing;
   KinematicSettings kinematic;
   NoiseSettings noise;
-  EstimationSettings estimation;  ///< pose filter and wheel calibration (physics mode)
+  EstimationSettings estimation;           ///< pose filter and wheel calibration (physics mode)
   std::vector<ScriptedPush> disturbances;  ///< scripted pushes (physics mode)
   Ground ground;
   SnapshotSettings snapshots;

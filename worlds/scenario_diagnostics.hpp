@@ -15,7 +15,7 @@ struct ScenarioDiagnostic {
   SourceLocation location;
   std::string key_path;  ///< e.g. "controller.gamma1.min", "robots[2].x_m" (list items count from 1)
   std::string message;
-  std::string detail;    ///< extra lines (an expression with a caret), may be empty
+  std::string detail;  ///< extra lines (an expression with a caret), may be empty
 
   /// "file:line:col: error: key.path: message" plus the detail lines.
   std::string format() const;

@@ -2,8 +2,8 @@
 
 #include "worlds/scenario_field_io.hpp"
 
-#include <algorithm>
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
 
 namespace hybridnav::worlds {
 
@@ -105,7 +105,8 @@ void emit_controller(YAML::Emitter& e, const Scenario& s) {
       emit_section(out, local_barrier_fields(), lb, [&](YAML::Emitter& o, std::string_view) {
         if (lb.obstacle_delta.empty()) return;
         o << YAML::Key << "obstacle_delta" << YAML::Value << YAML::BeginMap;
-        for (const auto& [name, v] : lb.obstacle_delta) o << YAML::Key << name << YAML::Value << common::yaml_float_text(v);
+        for (const auto& [name, v] : lb.obstacle_delta)
+          o << YAML::Key << name << YAML::Value << common::yaml_float_text(v);
         o << YAML::EndMap;
       });
     } else if (key == "si_to_uni") {
@@ -200,8 +201,9 @@ std::string emit_scenario(const Scenario& s) {
       out << YAML::Key << "disturbances" << YAML::Value << YAML::BeginSeq;
       for (const auto& d : s.disturbances) {
         out << YAML::Flow;
-        emit_section(out, disturbance_fields(), d,
-                     [&](YAML::Emitter& o, std::string_view) { o << YAML::Key << "robot" << YAML::Value << d.robot + 1; });
+        emit_section(out, disturbance_fields(), d, [&](YAML::Emitter& o, std::string_view) {
+          o << YAML::Key << "robot" << YAML::Value << d.robot + 1;
+        });
       }
       out << YAML::EndSeq;
     } else if (key == "segments") {

@@ -29,8 +29,10 @@ bool read_field(StrictYamlReader& r, const YAML::Node& map, const std::string& p
     case FieldType::OptionalNumber: {
       double v = 0.0;
       if (!r.number(map, path, f.key, v) || !in_range(n, p, v, false)) return false;
-      if (f.type == FieldType::Number) f.number(out) = v;
-      else f.optional(out) = v;
+      if (f.type == FieldType::Number)
+        f.number(out) = v;
+      else
+        f.optional(out) = v;
       return true;
     }
     case FieldType::Angle: {
@@ -47,8 +49,10 @@ bool read_field(StrictYamlReader& r, const YAML::Node& map, const std::string& p
       f.integer(out) = static_cast<int>(v);
       return true;
     }
-    case FieldType::Boolean: return r.boolean(map, path, f.key, f.boolean(out));
-    case FieldType::Text: return r.string(map, path, f.key, f.text(out), f.max_bytes, f.one_line);
+    case FieldType::Boolean:
+      return r.boolean(map, path, f.key, f.boolean(out));
+    case FieldType::Text:
+      return r.string(map, path, f.key, f.text(out), f.max_bytes, f.one_line);
     case FieldType::Choice: {
       std::size_t index = 0;
       std::vector<std::pair<std::string_view, std::size_t>> options;
@@ -72,7 +76,8 @@ bool read_field(StrictYamlReader& r, const YAML::Node& map, const std::string& p
       *refs[1] = *b;
       return true;
     }
-    case FieldType::Custom: return false;
+    case FieldType::Custom:
+      return false;
   }
   return false;
 }
@@ -96,14 +101,21 @@ bool read_fields(StrictYamlReader& r, const YAML::Node& node, const std::string&
 template <class T>
 void emit_field_value(YAML::Emitter& e, const Field<T>& f, const T& t) {
   switch (f.type) {
-    case FieldType::Integer: e << YAML::Value << f.integer(const_cast<T&>(t)); return;
-    case FieldType::Text: e << YAML::Value << YAML::DoubleQuoted << f.text(const_cast<T&>(t)); return;
+    case FieldType::Integer:
+      e << YAML::Value << f.integer(const_cast<T&>(t));
+      return;
+    case FieldType::Text:
+      e << YAML::Value << YAML::DoubleQuoted << f.text(const_cast<T&>(t));
+      return;
     case FieldType::Pair: {
       const auto p = f.pair(const_cast<T&>(t));
-      e << YAML::Value << YAML::Flow << YAML::BeginSeq << common::yaml_float_text(*p[0]) << common::yaml_float_text(*p[1]) << YAML::EndSeq;
+      e << YAML::Value << YAML::Flow << YAML::BeginSeq << common::yaml_float_text(*p[0])
+        << common::yaml_float_text(*p[1]) << YAML::EndSeq;
       return;
     }
-    default: e << YAML::Value << field_value_text(f, t); return;
+    default:
+      e << YAML::Value << field_value_text(f, t);
+      return;
   }
 }
 

@@ -68,15 +68,24 @@ std::string FieldRange::violation(double v, bool integer) const {
 
 std::string field_type_text(FieldType type) {
   switch (type) {
-    case FieldType::Number: return "number";
-    case FieldType::OptionalNumber: return "number";
-    case FieldType::Angle: return "angle";
-    case FieldType::Integer: return "integer";
-    case FieldType::Boolean: return "true/false";
-    case FieldType::Text: return "text";
-    case FieldType::Choice: return "word";
-    case FieldType::Pair: return "[number, number]";
-    case FieldType::Custom: return "";
+    case FieldType::Number:
+      return "number";
+    case FieldType::OptionalNumber:
+      return "number";
+    case FieldType::Angle:
+      return "angle";
+    case FieldType::Integer:
+      return "integer";
+    case FieldType::Boolean:
+      return "true/false";
+    case FieldType::Text:
+      return "text";
+    case FieldType::Choice:
+      return "word";
+    case FieldType::Pair:
+      return "[number, number]";
+    case FieldType::Custom:
+      return "";
   }
   return "";
 }
@@ -86,17 +95,24 @@ std::string field_value_text(const Field<T>& f, const T& t) {
   T& m = const_cast<T&>(t);  // the accessors are shared with the reader; nothing is written here
   switch (f.type) {
     case FieldType::Number:
-    case FieldType::Angle: return yaml_number(f.number(m));
-    case FieldType::OptionalNumber: return f.optional(m) ? yaml_number(*f.optional(m)) : "";
-    case FieldType::Integer: return std::to_string(f.integer(m));
-    case FieldType::Boolean: return f.boolean(m) ? "true" : "false";
-    case FieldType::Text: return f.text(m);
-    case FieldType::Choice: return std::string(f.choices[f.get_choice(t)]);
+    case FieldType::Angle:
+      return yaml_number(f.number(m));
+    case FieldType::OptionalNumber:
+      return f.optional(m) ? yaml_number(*f.optional(m)) : "";
+    case FieldType::Integer:
+      return std::to_string(f.integer(m));
+    case FieldType::Boolean:
+      return f.boolean(m) ? "true" : "false";
+    case FieldType::Text:
+      return f.text(m);
+    case FieldType::Choice:
+      return std::string(f.choices[f.get_choice(t)]);
     case FieldType::Pair: {
       const auto p = f.pair(m);
       return "[" + yaml_number(*p[0]) + ", " + yaml_number(*p[1]) + "]";
     }
-    case FieldType::Custom: return "";
+    case FieldType::Custom:
+      return "";
   }
   return "";
 }
@@ -106,7 +122,7 @@ std::string markdown_table(const FieldTable<T>& table) {
   const T defaults{};
   std::string out = "| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& f : table) {
-    std::string type = f.type == FieldType::Custom ? std::string(f.custom_type)
+    std::string type = f.type == FieldType::Custom   ? std::string(f.custom_type)
                        : f.type == FieldType::Choice ? words(f.choices)
                                                      : field_type_text(f.type);
     std::string def(f.default_text);
@@ -120,18 +136,19 @@ std::string markdown_table(const FieldTable<T>& table) {
       if (f.type == FieldType::Choice) def = "`" + def + "`";
       if (f.type == FieldType::Text) def = "\"" + def + "\"";
     }
-    out += "| `" + std::string(f.key) + "`" + (f.required ? "*" : "") + " | " + cell(type) + " | " +
-           cell(f.unit) + " | " + cell(def) + " | " +
+    out += "| `" + std::string(f.key) + "`" + (f.required ? "*" : "") + " | " + cell(type) + " | " + cell(f.unit) +
+           " | " + cell(def) + " | " +
            cell(f.max_bytes > 0 ? "<= " + std::to_string(f.max_bytes) + " bytes" + (f.one_line ? ", one line" : "")
-                                : f.range.text(f.type == FieldType::Integer)) + " | " +
-           cell(f.doc) + " |\n";
+                                : f.range.text(f.type == FieldType::Integer)) +
+           " | " + cell(f.doc) + " |\n";
   }
   return out;
 }
 
 // ---------- the tables ----------
 
-#define FIELD_REF(T, member) [](T& item) -> auto& { return item.member; }
+#define FIELD_REF(T, member) \
+  [](T & item) -> auto& { return item.member; }
 #define FIELD_PAIR(T, a, b) [](T& item) { return std::array<double*, 2>{&item.a, &item.b}; }
 
 const FieldTable<Scenario>& top_level_fields() {
@@ -215,13 +232,15 @@ const FieldTable<RobotBodySettings>& body_fields() {
       number_field<B>("wheel_mass_kg", FIELD_REF(B, wheel_mass_kg), "kg", positive(), "mass of each drive wheel"),
       number_field<B>("axle_length_m", FIELD_REF(B, axle_length_m), "m", positive(),
                       "distance between the two wheel contact points"),
-      number_field<B>("caster_radius_m", FIELD_REF(B, caster_radius_m), "m", positive(), "passive caster sphere radius"),
+      number_field<B>("caster_radius_m", FIELD_REF(B, caster_radius_m), "m", positive(),
+                      "passive caster sphere radius"),
       number_field<B>("caster_offset_m", FIELD_REF(B, caster_offset_m), "m", {},
                       "caster position along the body's x (negative: behind the axle; not 0; the sphere within the "
                       "chassis footprint)"),
       number_field<B>("wheel_speed_max_radps", FIELD_REF(B, wheel_speed_max_radps), "rad/s", positive(),
                       "each wheel's speed command is clipped to it"),
-      number_field<B>("wheel_torque_max_Nm", FIELD_REF(B, wheel_torque_max_Nm), "N m", positive(), "motor torque limit"),
+      number_field<B>("wheel_torque_max_Nm", FIELD_REF(B, wheel_torque_max_Nm), "N m", positive(),
+                      "motor torque limit"),
       number_field<B>("v_max_mps", FIELD_REF(B, v_max_mps), "m/s", positive(),
                       "linear speed limit of the uniform scaling (Section 5)"),
       number_field<B>("omega_max_radps", FIELD_REF(B, omega_max_radps), "rad/s", positive(),
@@ -248,7 +267,8 @@ const FieldTable<ScenarioPatrol>& patrol_fields() {
 const FieldTable<ScenarioObstacle>& obstacle_fields() {
   using O = ScenarioObstacle;
   static const FieldTable<O> table = {
-      text_field<O>("name", FIELD_REF(O, name), "unique name used in messages", "\"obstacle i\"", kMaxObstacleNameBytes, true),
+      text_field<O>("name", FIELD_REF(O, name), "unique name used in messages", "\"obstacle i\"", kMaxObstacleNameBytes,
+                    true),
       custom_field<O>("boundary", "polynomial",
                       "s(x, y), whose zero set is the obstacle's boundary (enlarged by the robot's size, as in the "
                       "paper)",
@@ -268,7 +288,8 @@ const FieldTable<ObstacleGeometry>& geometry_fields() {
   static FieldTable<G> table = [&] {
     FieldTable<G> t = {
         required(choice_field<G, K>("type", FIELD_REF(G, kind), "the body's shape (`none`: for the controller only)")),
-        pair_field<G>("center_m", FIELD_PAIR(G, center_x_m, center_y_m), "m", {}, "[x, y] of the centre (required unless none)"),
+        pair_field<G>("center_m", FIELD_PAIR(G, center_x_m, center_y_m), "m", {},
+                      "[x, y] of the centre (required unless none)"),
         number_field<G>("height_m", FIELD_REF(G, height_m), "m", positive(), "extrusion height"),
         pair_field<G>("size_m", FIELD_PAIR(G, size_x_m, size_y_m), "m", positive(), "box: full extents [sx, sy]"),
         number_field<G>("radius_m", FIELD_REF(G, radius_m), "m", positive(), "disc: radius"),
@@ -359,16 +380,17 @@ const FieldTable<ControllerSettings>& controller_fields() {
           c.scaling.barrier_bounded = i == 2;
           c.scaling.rate_bound_per_s = i == 3 ? controller::kRateBoundPerS : 0.0;
         };
-        f.doc = "`slow_only`: F = min{1, s vmax / max\\|v_i\\|, s wmax / max\\|w_i\\|} (Section 5); `to_limit`: "
-                "without the 1, so also speeds up (same paths); `barrier_bounded` (local barrier, b per group): "
-                "F at most 1 / b_G^2 of the least slowed group still away from its targets, 1 once all have "
-                "arrived (docs/controller.md); `rate_bounded`: to the limit, but at most so fast that V decays at "
-                "2/s, -F l <= 2 V (the targets are approached at rate 1/s at most, as the barrier certificates' "
-                "task gain), so robots at their goals do not jitter";
+        f.doc =
+            "`slow_only`: F = min{1, s vmax / max\\|v_i\\|, s wmax / max\\|w_i\\|} (Section 5); `to_limit`: "
+            "without the 1, so also speeds up (same paths); `barrier_bounded` (local barrier, b per group): "
+            "F at most 1 / b_G^2 of the least slowed group still away from its targets, 1 once all have "
+            "arrived (docs/controller.md); `rate_bounded`: to the limit, but at most so fast that V decays at "
+            "2/s, -F l <= 2 V (the targets are approached at rate 1/s at most, as the barrier certificates' "
+            "task gain), so robots at their goals do not jitter";
         return f;
       }(),
-      number_field<C>("speed_fraction", FIELD_REF(C, scaling.fraction), "", FieldRange{0.0, 1.0, true, false, "a fraction of the limits"},
-                      "s in F (the paper's factor 1/2)"),
+      number_field<C>("speed_fraction", FIELD_REF(C, scaling.fraction), "",
+                      FieldRange{0.0, 1.0, true, false, "a fraction of the limits"}, "s in F (the paper's factor 1/2)"),
       choice_field<C, controller::BarrierKind>(
           "barrier", FIELD_REF(C, hybrid.barrier),
           "`product`: b = the product of every factor (the paper, Lemma 1); `local`: b = the product of "
@@ -384,11 +406,12 @@ const FieldTable<ControllerSettings>& controller_fields() {
       number_field<C>("task_gain", FIELD_REF(C, baseline.task_gain), "", positive(),
                       "baselines: nominal velocity u_nom = F task_gain (f_b + g chi(0)) with the hybrid's uniform "
                       "scaling F (1/s for point targets)"),
-      choice_field<C, controller::UnicycleMapping>("unicycle_map", FIELD_REF(C, baseline.mapping),
-                                   "baselines: `feedback_linearization`: (26) with each robot's `lookahead_m`; "
-                                   "`si_to_uni`: the Robotarium's si_to_uni_dynamics, a map of the axle midpoint's "
-                                   "velocity: refused where the safety filter acts on P (ORCA, the `hybridnav` barrier "
-                                   "pipeline); the `robotarium` pipelines map by it whatever this says"),
+      choice_field<C, controller::UnicycleMapping>(
+          "unicycle_map", FIELD_REF(C, baseline.mapping),
+          "baselines: `feedback_linearization`: (26) with each robot's `lookahead_m`; "
+          "`si_to_uni`: the Robotarium's si_to_uni_dynamics, a map of the axle midpoint's "
+          "velocity: refused where the safety filter acts on P (ORCA, the `hybridnav` barrier "
+          "pipeline); the `robotarium` pipelines map by it whatever this says"),
       custom_field<C>("si_to_uni", "map", "baselines: the si_to_uni map's gains, below"),
       custom_field<C>("barrier_certificate", "map", "the barrier certificates' settings, below"),
       custom_field<C>("orca", "map", "ORCA's settings, below"),
@@ -399,7 +422,8 @@ const FieldTable<ControllerSettings>& controller_fields() {
 const FieldTable<controller::ParameterRange>& parameter_fields() {
   using P = controller::ParameterRange;
   static const FieldTable<P> table = {
-      number_field<P>("min", FIELD_REF(P, min), "", {}, "lower end of its interval in A (gamma: positive)", "1e-3 (chi: -1e3)"),
+      number_field<P>("min", FIELD_REF(P, min), "", {}, "lower end of its interval in A (gamma: positive)",
+                      "1e-3 (chi: -1e3)"),
       number_field<P>("max", FIELD_REF(P, max), "", {}, "upper end (gamma: positive)", "1e3"),
       number_field<P>("initial", FIELD_REF(P, initial), "", {}, "its value in k(0), within [min, max]", "1"),
       number_field<P>("weight", FIELD_REF(P, weight), "", non_negative(), "w in its term w (kappa - c)^2 of Pi", "1"),
@@ -422,36 +446,39 @@ const FieldTable<controller::BarrierCertificateSettings>& barrier_certificate_fi
   using B = controller::BarrierCertificateSettings;
   static const FieldTable<B> table = [] {
     FieldTable<B> t = {
-      number_field<B>("gamma", FIELD_REF(B, gamma), "", positive(),
-                      "-2 (x_i - x_j).(u_i - u_j) <= gamma h_ij^3, grad s_w.u_i >= -gamma s_w^3"),
-      number_field<B>("safety_radius_m", FIELD_REF(B, safety_radius_m), "m", positive(),
-                      "r in h_ij = \\|x_i - x_j\\|^2 - r^2: the least distance between two P's (the Robotarium's "
-                      "default; set it to the scenario's pair threshold r_i + r_j to compare like with like)"),
-      number_field<B>("max_speed_mps", FIELD_REF(B, max_speed_mps), "m/s", positive(),
-                      "the octagon inscribed in \\|u_i\\| <= this bounds each P's velocity"),
-      choice_field<B, controller::BarrierPipeline>(
-          "pipeline", FIELD_REF(B, pipeline),
-          "`hybridnav`: the nominal scaled uniformly, the QP on P (octagon vertices on the axes), (26), the output "
-          "scaled uniformly; `robotarium`: as the Robotarium's si_barriers example (rps): all at the axle midpoint, "
-          "the nominal clipped per robot, the arena's boundary rows, rps's octagon, si_to_uni, rps's wheel "
-          "thresholding; `robotarium_unicycle`: as rps's uni_barriers example (its unicycle barrier certificate; "
-          "rps uses `gamma` 150, `safety_radius_m` 0.12 there) (docs/baselines.md)"),
-      number_field<B>("nominal_limit_mps", FIELD_REF(B, nominal_limit_mps), "m/s", positive(),
-                      "robotarium pipelines: each robot's nominal task_gain (f_b + g chi(0)) clipped to this norm (rps's "
-                      "velocity_magnitude_limit)"),
-      optional_field<B>("boundary_margin_m", FIELD_REF(B, boundary_margin_m), "m", non_negative(),
-                        "robotarium pipelines: the boundary rows keep each point r/2 inside the arena grown by this",
-                        "0.1 (`robotarium`: rps's [-1.7, 1.7, -1.1, 1.1]), 0 (`robotarium_unicycle`)"),
-      number_field<B>("projection_distance_m", FIELD_REF(B, projection_distance_m), "m", positive(),
-                      "`robotarium_unicycle`: the barrier acts on the points this far ahead of the axle midpoint, with "
-                      "radius `safety_radius_m` + 2 x this"),
+        number_field<B>("gamma", FIELD_REF(B, gamma), "", positive(),
+                        "-2 (x_i - x_j).(u_i - u_j) <= gamma h_ij^3, grad s_w.u_i >= -gamma s_w^3"),
+        number_field<B>("safety_radius_m", FIELD_REF(B, safety_radius_m), "m", positive(),
+                        "r in h_ij = \\|x_i - x_j\\|^2 - r^2: the least distance between two P's (the Robotarium's "
+                        "default; set it to the scenario's pair threshold r_i + r_j to compare like with like)"),
+        number_field<B>("max_speed_mps", FIELD_REF(B, max_speed_mps), "m/s", positive(),
+                        "the octagon inscribed in \\|u_i\\| <= this bounds each P's velocity"),
+        choice_field<B, controller::BarrierPipeline>(
+            "pipeline", FIELD_REF(B, pipeline),
+            "`hybridnav`: the nominal scaled uniformly, the QP on P (octagon vertices on the axes), (26), the output "
+            "scaled uniformly; `robotarium`: as the Robotarium's si_barriers example (rps): all at the axle midpoint, "
+            "the nominal clipped per robot, the arena's boundary rows, rps's octagon, si_to_uni, rps's wheel "
+            "thresholding; `robotarium_unicycle`: as rps's uni_barriers example (its unicycle barrier certificate; "
+            "rps uses `gamma` 150, `safety_radius_m` 0.12 there) (docs/baselines.md)"),
+        number_field<B>(
+            "nominal_limit_mps", FIELD_REF(B, nominal_limit_mps), "m/s", positive(),
+            "robotarium pipelines: each robot's nominal task_gain (f_b + g chi(0)) clipped to this norm (rps's "
+            "velocity_magnitude_limit)"),
+        optional_field<B>("boundary_margin_m", FIELD_REF(B, boundary_margin_m), "m", non_negative(),
+                          "robotarium pipelines: the boundary rows keep each point r/2 inside the arena grown by this",
+                          "0.1 (`robotarium`: rps's [-1.7, 1.7, -1.1, 1.1]), 0 (`robotarium_unicycle`)"),
+        number_field<B>(
+            "projection_distance_m", FIELD_REF(B, projection_distance_m), "m", positive(),
+            "`robotarium_unicycle`: the barrier acts on the points this far ahead of the axle midpoint, with "
+            "radius `safety_radius_m` + 2 x this"),
     };
     // The pipeline's keys are written back only when not at their defaults, so that older runs'
     // scenario files stay as they were.
     const B d{};
     for (auto& f : t) {
       if (f.key == "pipeline") f.emitted = [d](const B& b) { return b.pipeline != d.pipeline; };
-      if (f.key == "nominal_limit_mps") f.emitted = [d](const B& b) { return b.nominal_limit_mps != d.nominal_limit_mps; };
+      if (f.key == "nominal_limit_mps")
+        f.emitted = [d](const B& b) { return b.nominal_limit_mps != d.nominal_limit_mps; };
       if (f.key == "projection_distance_m") {
         f.emitted = [d](const B& b) { return b.projection_distance_m != d.projection_distance_m; };
       }
@@ -497,28 +524,31 @@ const FieldTable<LocalBarrierScenarioSettings>& local_barrier_fields() {
           "b_G of the factors that touch it, and its patrol slows only for the near robots it closes in on "
           "(docs/controller.md, \"b per robot group\"); `auto`: `tuning: auto` chooses by its check runs, "
           "`tuning: manual` takes `team`"),
-      optional_field<L>("swirl_kappa", FIELD_REF(L, swirl_kappa), "", non_negative(),
-                        "kappa: the collision term -gamma2 a eta becomes -gamma2 a (eta + kappa R eta), R the quarter "
-                        "turn counterclockwise in each robot's block, so that robots meeting head-on pass each other; R "
-                        "is skew, so a / b still decreases along it (docs/controller.md, \"The swirl\")",
-                        "0; 1 with `tuning: auto`"),
-      optional_field<L>("slide_kappa", FIELD_REF(L, slide_kappa), "", non_negative(),
-                        "kappa of the slide: along every column of g whose chi is 0 (a motion along V that does not "
-                        "patrol) chi gains kappa tanh(margin g_c . grad log b / \\|g_c\\|) / \\|g_c\\|, so robots free to "
-                        "move along V make way toward larger b (gamma1 b^2 kappa m/s at most; docs/controller.md, \"The "
-                        "slide\")",
-                        "0; with `tuning: auto`: v / (gamma1 b^2) when a column of g does not patrol"),
+      optional_field<L>(
+          "swirl_kappa", FIELD_REF(L, swirl_kappa), "", non_negative(),
+          "kappa: the collision term -gamma2 a eta becomes -gamma2 a (eta + kappa R eta), R the quarter "
+          "turn counterclockwise in each robot's block, so that robots meeting head-on pass each other; R "
+          "is skew, so a / b still decreases along it (docs/controller.md, \"The swirl\")",
+          "0; 1 with `tuning: auto`"),
+      optional_field<L>(
+          "slide_kappa", FIELD_REF(L, slide_kappa), "", non_negative(),
+          "kappa of the slide: along every column of g whose chi is 0 (a motion along V that does not "
+          "patrol) chi gains kappa tanh(margin g_c . grad log b / \\|g_c\\|) / \\|g_c\\|, so robots free to "
+          "move along V make way toward larger b (gamma1 b^2 kappa m/s at most; docs/controller.md, \"The "
+          "slide\")",
+          "0; with `tuning: auto`: v / (gamma1 b^2) when a column of g does not patrol"),
       choice_field<L, YieldRelease>(
           "yield_release", FIELD_REF(L, yield_release),
           "b per group: `on`: a robot that yields to a near robot ahead credits the gap's opening by that "
           "robot's own (yielded) patrol, so it goes on at full speed once the gap stops closing (a full ring "
           "patrols as a whole); `off`: it yields on its own patrol alone; `auto`: on with `tuning: auto`, off "
           "with `tuning: manual` (docs/controller.md, \"The yield release\")"),
-      custom_field<L>("obstacle_delta", "map",
-                      "`{obstacle name: delta}` in the obstacle polynomial's units; default: lines margin \\|grad s\\|, "
-                      "circles s at margin from the boundary on the free side, other polynomials margin x the median "
-                      "\\|grad s\\| at the robots' starts",
-                      "from the margin"),
+      custom_field<L>(
+          "obstacle_delta", "map",
+          "`{obstacle name: delta}` in the obstacle polynomial's units; default: lines margin \\|grad s\\|, "
+          "circles s at margin from the boundary on the free side, other polynomials margin x the median "
+          "\\|grad s\\| at the robots' starts",
+          "from the margin"),
   };
   return table;
 }
@@ -556,25 +586,28 @@ const FieldTable<KinematicSettings>& kinematic_fields() {
   using K = KinematicSettings;
   static const FieldTable<K> table = [] {
     FieldTable<K> t = {
-      choice_field<K, K::Model>("model", FIELD_REF(K, model),
-                                "`point`: dx/dt = f(x, k) (ideal points, Section 4; no speed limit unless "
-                                "`limit_speed`); `unicycle`: P, theta through (26) and the uniform scaling"),
-      choice_field<K, K::Integrator>("integrator", FIELD_REF(K, integrator),
-                                     "`adaptive`: Dormand-Prince 5(4) with error control and located jumps; "
-                                     "`fixed_step`: classical RK4, jumps at step ends; `sampled`: the control period, "
-                                     "zero-order hold (the scaled commands, also for points); `robotarium`: the control period as "
-                                     "the Robotarium simulator `rps` steps: wheels of (v, w) clipped to 12.5 rad/s with rps's "
-                                     "radius 0.016 m and base 0.11 m, forward Euler of the axle midpoint (P - `lookahead_m` "
-                                     "along the heading), heading wrapped to (-pi, pi]; `unicycle` model and "
-                                     "`control_period_s` 0.033 only (docs/baselines.md)"),
-      number_field<K>("rel_tol", FIELD_REF(K, rel_tol), "", positive(), "adaptive: relative error tolerance per step"),
-      number_field<K>("abs_tol", FIELD_REF(K, abs_tol), "m", positive(), "adaptive: absolute error tolerance per step"),
-      number_field<K>("max_step_s", FIELD_REF(K, max_step_s), "s", positive(), "adaptive: largest step"),
-      number_field<K>("fixed_step_s", FIELD_REF(K, fixed_step_s), "s", positive(), "fixed-step: the RK4 step"),
-      boolean_field<K>("limit_speed", FIELD_REF(K, limit_speed),
-                       "`point` with `adaptive` or `fixed_step`: scale every P's velocity by one factor so that none "
-                       "exceeds `speed_fraction` x its `v_max_mps` (as the unicycle scaling does, without the turn "
-                       "rate); off: f unscaled (the paper's Section 4), which can be very fast far from the target"),
+        choice_field<K, K::Model>("model", FIELD_REF(K, model),
+                                  "`point`: dx/dt = f(x, k) (ideal points, Section 4; no speed limit unless "
+                                  "`limit_speed`); `unicycle`: P, theta through (26) and the uniform scaling"),
+        choice_field<K, K::Integrator>(
+            "integrator", FIELD_REF(K, integrator),
+            "`adaptive`: Dormand-Prince 5(4) with error control and located jumps; "
+            "`fixed_step`: classical RK4, jumps at step ends; `sampled`: the control period, "
+            "zero-order hold (the scaled commands, also for points); `robotarium`: the control period as "
+            "the Robotarium simulator `rps` steps: wheels of (v, w) clipped to 12.5 rad/s with rps's "
+            "radius 0.016 m and base 0.11 m, forward Euler of the axle midpoint (P - `lookahead_m` "
+            "along the heading), heading wrapped to (-pi, pi]; `unicycle` model and "
+            "`control_period_s` 0.033 only (docs/baselines.md)"),
+        number_field<K>("rel_tol", FIELD_REF(K, rel_tol), "", positive(),
+                        "adaptive: relative error tolerance per step"),
+        number_field<K>("abs_tol", FIELD_REF(K, abs_tol), "m", positive(),
+                        "adaptive: absolute error tolerance per step"),
+        number_field<K>("max_step_s", FIELD_REF(K, max_step_s), "s", positive(), "adaptive: largest step"),
+        number_field<K>("fixed_step_s", FIELD_REF(K, fixed_step_s), "s", positive(), "fixed-step: the RK4 step"),
+        boolean_field<K>("limit_speed", FIELD_REF(K, limit_speed),
+                         "`point` with `adaptive` or `fixed_step`: scale every P's velocity by one factor so that none "
+                         "exceeds `speed_fraction` x its `v_max_mps` (as the unicycle scaling does, without the turn "
+                         "rate); off: f unscaled (the paper's Section 4), which can be very fast far from the target"),
     };
     t.back().emitted = [](const K& k) { return k.limit_speed; };  // only when set: older runs' files stay as they were
     return t;
@@ -612,24 +645,27 @@ const FieldTable<NoiseSettings>& noise_fields() {
 const FieldTable<EstimationSettings>& estimation_fields() {
   using E = EstimationSettings;
   static const FieldTable<E> table = {
-      choice_field<E, E::PoseFilter>("pose_filter", FIELD_REF(E, pose_filter),
-                                     "`kalman`: every controller reads each robot's pose from an extended Kalman filter "
-                                     "on the unicycle driven by the commanded wheel speeds, the measurement delay "
-                                     "predicted through the commands since ([estimation.md](estimation.md)); `none`: "
-                                     "the measured pose"),
-      choice_field<E, E::WheelCalibration>("wheel_calibration", FIELD_REF(E, wheel_calibration),
-                                           "`online`: recursive least squares of each robot's wheel radii and axle from "
-                                           "its pose increments, the wheel command corrected with the estimate (never "
-                                           "beyond the wheel limit); `none`: the nominal body"),
+      choice_field<E, E::PoseFilter>(
+          "pose_filter", FIELD_REF(E, pose_filter),
+          "`kalman`: every controller reads each robot's pose from an extended Kalman filter "
+          "on the unicycle driven by the commanded wheel speeds, the measurement delay "
+          "predicted through the commands since ([estimation.md](estimation.md)); `none`: "
+          "the measured pose"),
+      choice_field<E, E::WheelCalibration>(
+          "wheel_calibration", FIELD_REF(E, wheel_calibration),
+          "`online`: recursive least squares of each robot's wheel radii and axle from "
+          "its pose increments, the wheel command corrected with the estimate (never "
+          "beyond the wheel limit); `none`: the nominal body"),
       optional_field<E>("measurement_sigma_m", FIELD_REF(E, measurement_sigma_m), "m", non_negative(),
                         "the filter's and the calibration's noise on each measured coordinate of P",
                         "`noise.pose_sigma_m`"),
       optional_field<E>("measurement_heading_sigma_rad", FIELD_REF(E, measurement_heading_sigma_rad), "rad",
                         non_negative(), "their noise on the measured heading", "`noise.heading_sigma_rad`"),
-      optional_field<E>("process_wheel_fraction", FIELD_REF(E, process_wheel_fraction), "", between(0, 1),
-                        "the filter's process noise on each rim speed, a fraction of it",
-                        "root sum of squares of `noise.wheel_gain_sigma`, `wheel_radius_sigma`, `axle_length_sigma`, at "
-                        "least 0.02"),
+      optional_field<E>(
+          "process_wheel_fraction", FIELD_REF(E, process_wheel_fraction), "", between(0, 1),
+          "the filter's process noise on each rim speed, a fraction of it",
+          "root sum of squares of `noise.wheel_gain_sigma`, `wheel_radius_sigma`, `axle_length_sigma`, at "
+          "least 0.02"),
       number_field<E>("process_position_walk_m_per_sqrts", FIELD_REF(E, process_position_walk_m_per_sqrts), "m/sqrt(s)",
                       non_negative(), "the filter's random walk of P (slip, pushes, what the wheels do not say)"),
       number_field<E>("process_heading_walk_rad_per_sqrts", FIELD_REF(E, process_heading_walk_rad_per_sqrts),
@@ -646,8 +682,8 @@ const FieldTable<EstimationSettings>& estimation_fields() {
 const FieldTable<ScriptedPush>& disturbance_fields() {
   using D = ScriptedPush;
   static const FieldTable<D> table = {
-      required(number_field<D>("t_s", FIELD_REF(D, t_s), "s", non_negative(),
-                               "when (after the end of the run: a warning)")),
+      required(
+          number_field<D>("t_s", FIELD_REF(D, t_s), "s", non_negative(), "when (after the end of the run: a warning)")),
       custom_field<D>("robot", "integer", "the robot's number (from 1)", "", true),
       required(pair_field<D>("impulse_Ns", FIELD_PAIR(D, impulse_x_Ns, impulse_y_Ns), "N s", {},
                              "[x, y] impulse on the chassis, world frame (magnitude at most 10)")),
@@ -707,12 +743,15 @@ const FieldTable<SnapshotSettings>& snapshot_fields() {
                         "simulated times (s) of the snapshot PNGs written by `run` (`DIR/snapshots/t_010.00.png`); "
                         "after the end of the run: a warning",
                         "[]"),
-        integer_field<S>("width_px", FIELD_REF(S, width_px), "px", between(common::kMinFrameSidePx, common::kMaxImageSidePx),
+        integer_field<S>("width_px", FIELD_REF(S, width_px), "px",
+                         between(common::kMinFrameSidePx, common::kMaxImageSidePx),
                          "picture width (at most 40 million px in all)"),
         integer_field<S>("height_px", FIELD_REF(S, height_px), "px",
                          between(common::kMinFrameSidePx, common::kMaxImageSidePx), "picture height"),
-        number_field<S>("trail_s", FIELD_REF(S, trail_s), "s", non_negative(), "trail behind each robot (0: the whole path)"),
-        boolean_field<S>("plots", FIELD_REF(S, plots), "also write the run's plots (`render --plots`) into `DIR/plots/`"),
+        number_field<S>("trail_s", FIELD_REF(S, trail_s), "s", non_negative(),
+                        "trail behind each robot (0: the whole path)"),
+        boolean_field<S>("plots", FIELD_REF(S, plots),
+                         "also write the run's plots (`render --plots`) into `DIR/plots/`"),
     };
     t[4].emitted = [](const S& s) { return s.plots; };  // only when set: older runs' files stay as they were
     return t;
@@ -723,8 +762,9 @@ const FieldTable<SnapshotSettings>& snapshot_fields() {
 const FieldTable<MetricsSettings>& metrics_fields() {
   using M = MetricsSettings;
   static const FieldTable<M> table = {
-      number_field<M>("convergence_v_tolerance", FIELD_REF(M, convergence_v_tolerance), "", positive(),
-                      "the reference line of the V plot; no longer the verdict (that is `timing.convergence_tolerance_m`)"),
+      number_field<M>(
+          "convergence_v_tolerance", FIELD_REF(M, convergence_v_tolerance), "", positive(),
+          "the reference line of the V plot; no longer the verdict (that is `timing.convergence_tolerance_m`)"),
       number_field<M>("too_close_m", FIELD_REF(M, too_close_m), "m", non_negative(),
                       "Robotarium check: robot centres closer than this..."),
       number_field<M>("too_close_offset_m", FIELD_REF(M, too_close_offset_m), "m", {},
@@ -767,8 +807,8 @@ std::vector<SectionDoc> schema_markdown() {
   };
 }
 
-#define HYBRIDNAV_FIELD_TEMPLATES(T)                                            \
-  template std::string field_value_text<T>(const Field<T>&, const T&);          \
+#define HYBRIDNAV_FIELD_TEMPLATES(T)                                   \
+  template std::string field_value_text<T>(const Field<T>&, const T&); \
   template std::string markdown_table<T>(const FieldTable<T>&);
 HYBRIDNAV_FIELD_TEMPLATES(Scenario)
 HYBRIDNAV_FIELD_TEMPLATES(ScenarioRobot)

@@ -21,8 +21,8 @@ namespace hybridnav::worlds {
 struct FieldRange {
   std::optional<double> min;
   std::optional<double> max;
-  bool min_open{false};  ///< min itself is excluded
-  bool max_open{false};  ///< max itself is excluded
+  bool min_open{false};         ///< min itself is excluded
+  bool max_open{false};         ///< max itself is excluded
   std::string_view max_reason;  ///< why the upper end, e.g. "Bullet's friction cap" (may be empty)
 
   /// Whether v lies in the interval.
@@ -63,24 +63,24 @@ struct Field {
   FieldType type{FieldType::Number};
   std::string_view unit;  ///< "m", "s", "rad/s", ... ("" for none)
   FieldRange range;
-  std::string_view doc;   ///< one line for the docs (markdown)
+  std::string_view doc;  ///< one line for the docs (markdown)
   /// The default as the docs show it; empty: the value of a default-constructed T.
   std::string_view default_text;
   bool required{false};
 
   // Access to the value (the one matching type is set).
-  std::function<double&(T&)> number;                  ///< Number, Angle
-  std::function<std::optional<double>&(T&)> optional; ///< OptionalNumber
-  std::function<int&(T&)> integer;                    ///< Integer
-  std::function<bool&(T&)> boolean;                   ///< Boolean
-  std::function<std::string&(T&)> text;               ///< Text
-  std::function<std::array<double*, 2>(T&)> pair;     ///< Pair
-  std::span<const std::string_view> choices;          ///< Choice: the words, in enum order
-  std::function<std::size_t(const T&)> get_choice;    ///< Choice: the enum value's index
-  std::function<void(T&, std::size_t)> set_choice;    ///< Choice: set from an index
-  std::string_view custom_type;                       ///< Custom: the type as the docs show it
-  std::size_t max_bytes{0};  ///< Text: the longest value in bytes (0: no limit of its own)
-  bool one_line{false};      ///< Text: no line break or other control character (a name)
+  std::function<double&(T&)> number;                   ///< Number, Angle
+  std::function<std::optional<double>&(T&)> optional;  ///< OptionalNumber
+  std::function<int&(T&)> integer;                     ///< Integer
+  std::function<bool&(T&)> boolean;                    ///< Boolean
+  std::function<std::string&(T&)> text;                ///< Text
+  std::function<std::array<double*, 2>(T&)> pair;      ///< Pair
+  std::span<const std::string_view> choices;           ///< Choice: the words, in enum order
+  std::function<std::size_t(const T&)> get_choice;     ///< Choice: the enum value's index
+  std::function<void(T&, std::size_t)> set_choice;     ///< Choice: set from an index
+  std::string_view custom_type;                        ///< Custom: the type as the docs show it
+  std::size_t max_bytes{0};                            ///< Text: the longest value in bytes (0: no limit of its own)
+  bool one_line{false};                                ///< Text: no line break or other control character (a name)
 
   /// Written back into scenario.yaml only when this holds (unset: always).
   std::function<bool(const T&)> emitted;
@@ -202,11 +202,11 @@ inline std::span<const std::string_view> enum_names<controller::ControllerType>(
   return controller::kControllerTypeNames;
 }
 
-#define HYBRIDNAV_ENUM_NAMES(E, ...)                                                   \
-  template <>                                                                         \
-  inline std::span<const std::string_view> enum_names<E>() {                          \
-    static constexpr std::string_view kNames[] = {__VA_ARGS__};                       \
-    return kNames;                                                                    \
+#define HYBRIDNAV_ENUM_NAMES(E, ...)                            \
+  template <>                                                   \
+  inline std::span<const std::string_view> enum_names<E>() {    \
+    static constexpr std::string_view kNames[] = {__VA_ARGS__}; \
+    return kNames;                                              \
   }
 
 HYBRIDNAV_ENUM_NAMES(controller::BarrierKind, "product", "local")

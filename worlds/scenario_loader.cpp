@@ -1,9 +1,9 @@
 #include "worlds/scenario_loader.hpp"
 
+#include "common/text_file.hpp"
 #include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_sections.hpp"
 #include "worlds/strict_yaml_reader.hpp"
-#include "common/text_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -44,8 +44,10 @@ std::string kinematic_mode_warning(const Scenario& s) {
   for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
   SourceLocation at = *first;
   if (at.line == 0 && at.file == s.source_file) at = SourceLocation{s.source_file, 1, 1};
-  return format_warning(at, "", list + ": ignored in kinematic mode (noise, estimation, ground friction and pushes "
-                                       "act on the physics world only)");
+  return format_warning(at, "",
+                        list +
+                            ": ignored in kinematic mode (noise, estimation, ground friction and pushes "
+                            "act on the physics world only)");
 }
 
 Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_name,
@@ -54,8 +56,9 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
   s.source_file = file_name;
   std::vector<ScenarioDiagnostic> diags;
   if (yaml_text.size() > kMaxScenarioFileBytes) {  // files are refused at this size before reading
-    throw single_error(file_name, 0, 0, "", "the text is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
-                                                " MiB; a scenario is at most that long");
+    throw single_error(file_name, 0, 0, "",
+                       "the text is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
+                           " MiB; a scenario is at most that long");
   }
   // Text is UTF-8: an invalid byte would end up in names and messages that no JSON reader accepts.
   if (const std::size_t bad = first_invalid_utf8(yaml_text); bad != std::string_view::npos) {
@@ -76,16 +79,17 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
   for (const auto& o : overrides) {
     const std::string both = o.key_path + "=" + o.value;
     if (const std::size_t bad = first_invalid_utf8(both); bad != std::string_view::npos) {
-      throw single_error("--set", 0, 0, "", "invalid UTF-8 (byte 0x" + hex_byte(static_cast<unsigned char>(both[bad])) +
-                                                 ") in an override");
+      throw single_error(
+          "--set", 0, 0, "",
+          "invalid UTF-8 (byte 0x" + hex_byte(static_cast<unsigned char>(both[bad])) + ") in an override");
     }
   }
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml_text));
   } catch (const YAML::ParserException& e) {
-    throw single_error(file_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1,
-                       "", "YAML syntax: " + e.msg);
+    throw single_error(file_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1, "",
+                       "YAML syntax: " + e.msg);
   } catch (const std::exception& e) {
     throw single_error(file_name, 1, 1, "", std::string("cannot read YAML: ") + e.what());
   }
@@ -99,7 +103,8 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
   StrictYamlReader r(file_name, yaml_text, diags, s.locations, overrides);
   try {
     if (!root.IsDefined() || root.IsNull()) {
-      r.error(SourceLocation{file_name, 1, 1}, "", "the file is empty: expected a scenario (a map with 'version' and 'robots')");
+      r.error(SourceLocation{file_name, 1, 1}, "",
+              "the file is empty: expected a scenario (a map with 'version' and 'robots')");
       throw ScenarioError(diags);
     }
     if (!r.check_map(root, "", field_keys(top_level_fields()))) throw ScenarioError(diags);
@@ -114,10 +119,12 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
     read_scenario_sections(r, root, s);
     if (!s.robots.empty() && s.patrol.empty() && s.formation.empty() && diags.empty() &&
         s.controller.type != controller::ControllerType::External) {
-      r.error(root, "", "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set "
-                        "(controller.type: external drives the robots from Python without one)");
+      r.error(root, "",
+              "the scenario gives neither 'patrol' nor 'formation' polynomials: there is no target set "
+              "(controller.type: external drives the robots from Python without one)");
     }
-    if (s.noise.sensing.delay_ticks > 0 && s.noise.sensing.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
+    if (s.noise.sensing.delay_ticks > 0 &&
+        s.noise.sensing.delay_ticks * s.timing.control_period_s > s.timing.duration_s) {
       r.error(r.location("noise.delay_ticks"), "noise.delay_ticks", "the delay is longer than the run");
     }
     if (s.estimation.wheel_calibration == EstimationSettings::WheelCalibration::Online &&
@@ -144,12 +151,16 @@ Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioO
   } catch (const common::TextFileError& e) {
     using Kind = common::TextFileError::Kind;
     switch (e.kind()) {
-      case Kind::Folder: throw single_error(path, 0, 0, "", "is a folder, not a scenario file");
+      case Kind::Folder:
+        throw single_error(path, 0, 0, "", "is a folder, not a scenario file");
       case Kind::TooLong:
-        throw single_error(path, 0, 0, "", "the file is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
-                                               " MiB; a scenario file is at most that long");
-      case Kind::Missing: throw single_error(path, 0, 0, "", "cannot open the file");
-      case Kind::Unreadable: throw single_error(path, 0, 0, "", e.reason());
+        throw single_error(path, 0, 0, "",
+                           "the file is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
+                               " MiB; a scenario file is at most that long");
+      case Kind::Missing:
+        throw single_error(path, 0, 0, "", "cannot open the file");
+      case Kind::Unreadable:
+        throw single_error(path, 0, 0, "", e.reason());
     }
     throw;
   }

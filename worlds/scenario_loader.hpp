@@ -21,8 +21,7 @@ Scenario load_scenario_text(std::string_view yaml_text, const std::string& file_
                             const std::vector<ScenarioOverride>& overrides = {});
 
 /// Reads and loads a scenario file. Throws ScenarioError (also for an unreadable file).
-Scenario load_scenario_file(const std::string& path,
-                            const std::vector<ScenarioOverride>& overrides = {});
+Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides = {});
 
 /// The warning for the settings a kinematic run ignores (noise.*, ground.*, disturbances, written
 /// in the file or by --set): one "file:line:col: warning: ..." line at the first of them, or "".

@@ -29,7 +29,9 @@ void read_parameter(StrictYamlReader& r, const YAML::Node& n, const std::string&
   if (positive_values) {
     for (const char* key : {"min", "max", "initial"}) {
       const YAML::Node v = StrictYamlReader::get(n, key);
-      const double value = std::string_view(key) == "min" ? out.min : std::string_view(key) == "max" ? out.max : out.initial;
+      const double value = std::string_view(key) == "min"   ? out.min
+                           : std::string_view(key) == "max" ? out.max
+                                                            : out.initial;
       if (v.IsDefined() && !(value > 0)) {
         r.error(v, child_path(path, key), positive().violation(value));
         ok = false;
@@ -38,16 +40,18 @@ void read_parameter(StrictYamlReader& r, const YAML::Node& n, const std::string&
   }
   if (!ok) return;
   if (out.min > out.max) {
-    r.error(n, path, "min " + common::yaml_float_text(out.min) + " is larger than max " + common::yaml_float_text(out.max));
+    r.error(n, path,
+            "min " + common::yaml_float_text(out.min) + " is larger than max " + common::yaml_float_text(out.max));
   } else if (out.initial < out.min || out.initial > out.max) {
-    r.error(n, path, "initial " + common::yaml_float_text(out.initial) + " lies outside [min, max] = [" +
-                         common::yaml_float_text(out.min) + ", " + common::yaml_float_text(out.max) + "]");
+    r.error(n, path,
+            "initial " + common::yaml_float_text(out.initial) + " lies outside [min, max] = [" +
+                common::yaml_float_text(out.min) + ", " + common::yaml_float_text(out.max) + "]");
   }
 }
 
 // The fields of a robot (or of robot_defaults) and its body.
-void read_robot(StrictYamlReader& r, const YAML::Node& n, const std::string& path, const FieldTable<ScenarioRobot>& table,
-                ScenarioRobot& robot) {
+void read_robot(StrictYamlReader& r, const YAML::Node& n, const std::string& path,
+                const FieldTable<ScenarioRobot>& table, ScenarioRobot& robot) {
   if (!read_fields(r, n, path, table, robot)) return;
   const YAML::Node b = StrictYamlReader::get(n, "body");
   if (b.IsDefined()) read_fields(r, b, child_path(path, "body"), body_fields(), robot.body);
@@ -97,16 +101,16 @@ void read_patrol(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
           const std::string ipath = item_path(rpath, k);
           long long idx = 0;
           if (!rn.IsScalar() || rn.Tag() == "!") {
-            r.error(rn, ipath, "expected a robot number (1 to " + std::to_string(s.robots.size()) +
-                                   "), got " + type_name(rn));
+            r.error(rn, ipath,
+                    "expected a robot number (1 to " + std::to_string(s.robots.size()) + "), got " + type_name(rn));
             continue;
           }
           const std::string& t = rn.Scalar();
           const auto res = std::from_chars(t.data(), t.data() + t.size(), idx);
           if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size() || idx < 1 ||
               static_cast<std::size_t>(idx) > s.robots.size()) {
-            r.error(rn, ipath, "expected a robot number from 1 to " + std::to_string(s.robots.size()) +
-                                   ", got '" + t + "'");
+            r.error(rn, ipath,
+                    "expected a robot number from 1 to " + std::to_string(s.robots.size()) + ", got '" + t + "'");
             continue;
           }
           if (!seen.insert(static_cast<std::size_t>(idx - 1)).second) {
@@ -161,14 +165,28 @@ void read_geometry(StrictYamlReader& r, const YAML::Node& n, const std::string& 
   };
   auto forbid = [&](const char* key, const char* kind) {
     if (r.present(n, key)) {
-      r.error(StrictYamlReader::get(n, key), child_path(path, key), std::string("'") + key + "' does not apply to a " + kind);
+      r.error(StrictYamlReader::get(n, key), child_path(path, key),
+              std::string("'") + key + "' does not apply to a " + kind);
     }
   };
   switch (g.kind) {
-    case K::Box: need("size_m", "box"); forbid("radius_m", "box"); forbid("radii_m", "box"); break;
-    case K::Disc: need("radius_m", "disc"); forbid("size_m", "disc"); forbid("radii_m", "disc"); break;
-    case K::Ellipse: need("radii_m", "ellipse"); forbid("size_m", "ellipse"); forbid("radius_m", "ellipse"); break;
-    case K::None: break;
+    case K::Box:
+      need("size_m", "box");
+      forbid("radius_m", "box");
+      forbid("radii_m", "box");
+      break;
+    case K::Disc:
+      need("radius_m", "disc");
+      forbid("size_m", "disc");
+      forbid("radii_m", "disc");
+      break;
+    case K::Ellipse:
+      need("radii_m", "ellipse");
+      forbid("size_m", "ellipse");
+      forbid("radius_m", "ellipse");
+      break;
+    case K::None:
+      break;
   }
   if (g.kind != K::None) r.require(n, path, "center_m");
 }
@@ -197,16 +215,15 @@ void read_obstacles(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
     if (g.IsDefined()) read_geometry(r, g, child_path(path, "geometry"), o.geometry);
     const auto [it, inserted] = names.emplace(o.name, i);
     if (!inserted) {
-      r.error(n, child_path(path, "name"), "name '" + o.name + "' is already used by obstacles[" +
-                                               std::to_string(it->second + 1) + "]");
+      r.error(n, child_path(path, "name"),
+              "name '" + o.name + "' is already used by obstacles[" + std::to_string(it->second + 1) + "]");
     }
     s.obstacles.push_back(o);
   }
 }
 
 std::vector<std::vector<PolynomialText>> read_poly_matrix(StrictYamlReader& r, const YAML::Node& n,
-                                                          const std::string& path,
-                                                          const VariableSet& vars) {
+                                                          const std::string& path, const VariableSet& vars) {
   std::vector<std::vector<PolynomialText>> rows;
   if (!r.check_list(n, path)) return rows;
   for (std::size_t i = 0; i < n.size(); ++i) {
@@ -314,8 +331,8 @@ void read_explicit(StrictYamlReader& r, const YAML::Node& e, const Scenario& s, 
   const std::size_t n_state = 2 * s.robots.size();
   if (auto fb = StrictYamlReader::get(e, "f_b"); fb.IsDefined() && r.check_list(fb, ep + ".f_b")) {
     if (fb.size() != n_state) {
-      r.error(fb, ep + ".f_b", "expected " + std::to_string(n_state) + " entries (2 per robot), got " +
-                                   std::to_string(fb.size()));
+      r.error(fb, ep + ".f_b",
+              "expected " + std::to_string(n_state) + " entries (2 per robot), got " + std::to_string(fb.size()));
     }
     for (std::size_t i = 0; i < fb.size(); ++i) {
       auto p = r.polynomial(fb[i], item_path(ep + ".f_b", i), vars);
@@ -325,13 +342,13 @@ void read_explicit(StrictYamlReader& r, const YAML::Node& e, const Scenario& s, 
   if (auto g = StrictYamlReader::get(e, "g"); g.IsDefined()) {
     d.g = read_poly_matrix(r, g, ep + ".g", vars);
     if (g.IsSequence() && d.g.size() != n_state) {
-      r.error(g, ep + ".g", "expected " + std::to_string(n_state) + " rows (2 per robot), got " +
-                                std::to_string(d.g.size()));
+      r.error(g, ep + ".g",
+              "expected " + std::to_string(n_state) + " rows (2 per robot), got " + std::to_string(d.g.size()));
     }
     for (std::size_t i = 1; i < d.g.size(); ++i) {
       if (d.g[i].size() != d.g[0].size()) {
-        r.error(g[i], item_path(ep + ".g", i), "has " + std::to_string(d.g[i].size()) +
-                                                   " columns, row 1 has " + std::to_string(d.g[0].size()));
+        r.error(g[i], item_path(ep + ".g", i),
+                "has " + std::to_string(d.g[i].size()) + " columns, row 1 has " + std::to_string(d.g[0].size()));
       }
     }
   }
@@ -342,8 +359,9 @@ void read_explicit(StrictYamlReader& r, const YAML::Node& e, const Scenario& s, 
       bool square = d.lambda.size() == s_count;
       for (const auto& row : d.lambda) square = square && row.size() == s_count;
       if (!square) {
-        r.error(l, ep + ".Lambda", "expected a " + std::to_string(s_count) + " x " + std::to_string(s_count) +
-                                       " matrix (one row and column per target polynomial)");
+        r.error(l, ep + ".Lambda",
+                "expected a " + std::to_string(s_count) + " x " + std::to_string(s_count) +
+                    " matrix (one row and column per target polynomial)");
       }
     }
   }
@@ -385,11 +403,14 @@ void read_controller(StrictYamlReader& r, const YAML::Node& root, Scenario& s, b
   if (auto b = StrictYamlReader::get(n, "barrier_certificate"); b.IsDefined()) {
     read_fields(r, b, "controller.barrier_certificate", barrier_certificate_fields(), c.barrier_certificate);
   }
-  if (auto o = StrictYamlReader::get(n, "orca"); o.IsDefined()) read_fields(r, o, "controller.orca", orca_fields(), c.orca);
+  if (auto o = StrictYamlReader::get(n, "orca"); o.IsDefined())
+    read_fields(r, o, "controller.orca", orca_fields(), c.orca);
   if (auto lb = StrictYamlReader::get(n, "local_barrier"); lb.IsDefined()) read_local_barrier(r, lb, c.local_barrier);
   controller::HybridSettings& h = c.hybrid;
-  if (auto g = StrictYamlReader::get(n, "gamma1"); g.IsDefined()) read_parameter(r, g, "controller.gamma1", h.gamma1, true);
-  if (auto g = StrictYamlReader::get(n, "gamma2"); g.IsDefined()) read_parameter(r, g, "controller.gamma2", h.gamma2, true);
+  if (auto g = StrictYamlReader::get(n, "gamma1"); g.IsDefined())
+    read_parameter(r, g, "controller.gamma1", h.gamma1, true);
+  if (auto g = StrictYamlReader::get(n, "gamma2"); g.IsDefined())
+    read_parameter(r, g, "controller.gamma2", h.gamma2, true);
   if (auto chi = StrictYamlReader::get(n, "chi"); chi.IsDefined() && r.check_list(chi, "controller.chi")) {
     for (std::size_t i = 0; i < chi.size(); ++i) {
       controller::ParameterRange p{-1e3, 1e3, 1.0, 1.0, 1.0};
@@ -457,16 +478,18 @@ void read_timing(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
       const double whole = std::round(ratio);
       if (whole < 1 || std::abs(ratio - whole) > 1e-9 * ratio) {
         r.error(StrictYamlReader::get(n, "physics_dt_s"), "timing.physics_dt_s",
-                common::yaml_float_text(dt) + " s does not divide control_period_s " + common::yaml_float_text(t.control_period_s) +
-                    " s a whole number of times (ratio " + common::yaml_float_text(ratio) + ")");
+                common::yaml_float_text(dt) + " s does not divide control_period_s " +
+                    common::yaml_float_text(t.control_period_s) + " s a whole number of times (ratio " +
+                    common::yaml_float_text(ratio) + ")");
       } else {
         t.physics_substeps = static_cast<int>(whole);
       }
     }
   }
   if (t.control_period_s > t.duration_s) {
-    r.error(n, path, "control_period_s " + common::yaml_float_text(t.control_period_s) + " is longer than duration_s " +
-                         common::yaml_float_text(t.duration_s));
+    r.error(n, path,
+            "control_period_s " + common::yaml_float_text(t.control_period_s) + " is longer than duration_s " +
+                common::yaml_float_text(t.duration_s));
   }
   if (t.duration_s / t.control_period_s > 1e8) {
     r.error(n, path, "duration_s / control_period_s exceeds 1e8 ticks");
@@ -494,18 +517,20 @@ void read_disturbances(StrictYamlReader& r, const YAML::Node& root, Scenario& s)
     if (r.integer(list[i], dp, "robot", robot, 1, 1000000)) {
       if (static_cast<std::size_t>(robot) > s.robots.size()) {
         r.error(StrictYamlReader::get(list[i], "robot"), child_path(dp, "robot"),
-                "there is no robot " + std::to_string(robot) + " (the scenario has " +
-                    std::to_string(s.robots.size()) + ")");
+                "there is no robot " + std::to_string(robot) + " (the scenario has " + std::to_string(s.robots.size()) +
+                    ")");
       }
       d.robot = static_cast<std::size_t>(robot - 1);
     }
     if (std::hypot(d.impulse_x_Ns, d.impulse_y_Ns) > 10.0) {
       r.error(StrictYamlReader::get(list[i], "impulse_Ns"), child_path(dp, "impulse_Ns"),
-              "the impulse must be at most 10 N s, got " + common::yaml_float_text(std::hypot(d.impulse_x_Ns, d.impulse_y_Ns)));
+              "the impulse must be at most 10 N s, got " +
+                  common::yaml_float_text(std::hypot(d.impulse_x_Ns, d.impulse_y_Ns)));
     }
     if (d.t_s > s.timing.duration_s + 1e-9) {
-      s.load_warnings.push_back(format_warning(r.loc(list[i]), dp, "t_s " + common::yaml_float_text(d.t_s) +
-                                                                       " s lies after the end of the run; the push never happens"));
+      s.load_warnings.push_back(format_warning(
+          r.loc(list[i]), dp,
+          "t_s " + common::yaml_float_text(d.t_s) + " s lies after the end of the run; the push never happens"));
     }
     s.disturbances.push_back(d);
   }
@@ -570,7 +595,8 @@ void read_snapshots(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
           // Not an error: a shorter run (e.g. --set timing.duration_s=...) just has fewer pictures.
           s.load_warnings.push_back(format_warning(r.loc(t[i]), tp,
                                                    common::yaml_float_text(*v) + " s lies after the end of the run (" +
-                                                       common::yaml_float_text(s.timing.duration_s) + " s); no snapshot is taken then"));
+                                                       common::yaml_float_text(s.timing.duration_s) +
+                                                       " s); no snapshot is taken then"));
         } else {
           sn.times_s.push_back(*v);
         }
@@ -580,9 +606,9 @@ void read_snapshots(StrictYamlReader& r, const YAML::Node& root, Scenario& s) {
   }
   // What the renderer can draw (common/image_limits.hpp).
   if (static_cast<long long>(sn.width_px) * sn.height_px > common::kMaxImagePixels) {
-    r.error(n, path, "a " + std::to_string(sn.width_px) + "x" + std::to_string(sn.height_px) +
-                         " px snapshot is more than " + std::to_string(common::kMaxImagePixels / 1'000'000) +
-                         " million px");
+    r.error(n, path,
+            "a " + std::to_string(sn.width_px) + "x" + std::to_string(sn.height_px) + " px snapshot is more than " +
+                std::to_string(common::kMaxImagePixels / 1'000'000) + " million px");
   }
 }
 
@@ -653,7 +679,8 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
     if (!(T / step_s <= kMaxRunSteps)) {
       const std::string key = r.knows(step_key) ? step_key : "timing.duration_s";
       r.error(r.location(key), key,
-              what + " " + common::yaml_float_text(step_s) + " s gives duration_s / step = " + common::yaml_float_text(T / step_s) +
+              what + " " + common::yaml_float_text(step_s) +
+                  " s gives duration_s / step = " + common::yaml_float_text(T / step_s) +
                   " steps; a run takes at most 1e8 (a larger step or a shorter run)");
     }
   };
@@ -672,17 +699,18 @@ void check_step_counts(StrictYamlReader& r, const Scenario& s) {
       const std::string key = r.knows("timing.control_period_s") ? "timing.control_period_s" : "kinematic.integrator";
       r.error(r.location(key), key,
               "kinematic.integrator: robotarium steps at the Robotarium's TIME_STEP 0.033 s, but control_period_s is " +
-                  common::yaml_float_text(s.timing.control_period_s) + " s (use kinematic.integrator: sampled for other periods)");
+                  common::yaml_float_text(s.timing.control_period_s) +
+                  " s (use kinematic.integrator: sampled for other periods)");
     }
   }
   const double physics_dt = s.timing.control_period_s / s.timing.physics_substeps;
   if (!(T / physics_dt <= kMaxRunSteps)) {
     const std::string key = r.knows("timing.physics_substeps") ? "timing.physics_substeps"
                             : r.knows("timing.physics_dt_s")   ? "timing.physics_dt_s"
-                                                                : "timing.duration_s";
+                                                               : "timing.duration_s";
     r.error(r.location(key), key,
-            "the physics step " + common::yaml_float_text(physics_dt) + " s gives " + common::yaml_float_text(T / physics_dt) +
-                " physics steps; a run takes at most 1e8");
+            "the physics step " + common::yaml_float_text(physics_dt) + " s gives " +
+                common::yaml_float_text(T / physics_dt) + " physics steps; a run takes at most 1e8");
   }
 }
 
@@ -752,18 +780,18 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
       report(caster_key, who_for(caster_key) + ": the caster must be off the wheel axle (caster_offset_m = 0)");
     } else if (std::abs(b.caster_offset_m) + b.caster_radius_m > b.chassis_radius_m) {
       report(caster_key,
-             who_for(caster_key) + ": the caster sphere must lie within the chassis footprint: |caster_offset_m| + caster_radius_m = " +
-                 common::yaml_float_text(std::abs(b.caster_offset_m) + b.caster_radius_m) + " m is more than chassis_radius_m = " +
-                 common::yaml_float_text(b.chassis_radius_m) + " m");
+             who_for(caster_key) +
+                 ": the caster sphere must lie within the chassis footprint: |caster_offset_m| + caster_radius_m = " +
+                 common::yaml_float_text(std::abs(b.caster_offset_m) + b.caster_radius_m) +
+                 " m is more than chassis_radius_m = " + common::yaml_float_text(b.chassis_radius_m) + " m");
     } else {
-      const bool same_side =
-          b.chassis_com_x_m == 0.0 || ((b.chassis_com_x_m > 0.0) == (b.caster_offset_m > 0.0));
+      const bool same_side = b.chassis_com_x_m == 0.0 || ((b.chassis_com_x_m > 0.0) == (b.caster_offset_m > 0.0));
       if (!same_side || std::abs(b.chassis_com_x_m) >= std::abs(b.caster_offset_m)) {
         const std::string com_key = body_key("chassis_com_x_m");
-        report(com_key,
-               who_for(com_key) + ": the centre of mass (chassis_com_x_m = " + common::yaml_float_text(b.chassis_com_x_m) +
-                   " m) must lie between the wheel axle and the caster (caster_offset_m = " +
-                   common::yaml_float_text(b.caster_offset_m) + " m)");
+        report(com_key, who_for(com_key) +
+                            ": the centre of mass (chassis_com_x_m = " + common::yaml_float_text(b.chassis_com_x_m) +
+                            " m) must lie between the wheel axle and the caster (caster_offset_m = " +
+                            common::yaml_float_text(b.caster_offset_m) + " m)");
       }
     }
   }
@@ -775,8 +803,8 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
     for (std::size_t j = 0; j < i; ++j) {
       const FrictionPatch& q = s.ground.patches[j];
       if (p.x_min_m < q.x_max_m && q.x_min_m < p.x_max_m && p.y_min_m < q.y_max_m && q.y_min_m < p.y_max_m) {
-        report(pp, "overlaps ground.patches[" + std::to_string(j + 1) +
-                       "] (the wheel friction there would be ambiguous)");
+        report(pp,
+               "overlaps ground.patches[" + std::to_string(j + 1) + "] (the wheel friction there would be ambiguous)");
       }
     }
   }
@@ -792,12 +820,12 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
     const std::string who = robot_label(s, i);
     const double L = rb.lookahead_m;
     const double R = rb.body.chassis_radius_m;
-    axle[i] = Pose2{rb.initial.x_m - L * std::cos(rb.initial.theta_rad), rb.initial.y_m - L * std::sin(rb.initial.theta_rad),
-                    rb.initial.theta_rad};
+    axle[i] = Pose2{rb.initial.x_m - L * std::cos(rb.initial.theta_rad),
+                    rb.initial.y_m - L * std::sin(rb.initial.theta_rad), rb.initial.theta_rad};
     const std::string where = "its chassis (radius " + common::yaml_float_text(R) + " m) around the wheel axle at " +
                               point_text(axle[i].x_m, axle[i].y_m) + " (P at " +
-                              point_text(rb.initial.x_m, rb.initial.y_m) + " minus the look-ahead " + common::yaml_float_text(L) +
-                              " m along the heading)";
+                              point_text(rb.initial.x_m, rb.initial.y_m) + " minus the look-ahead " +
+                              common::yaml_float_text(L) + " m along the heading)";
     if (!std::isfinite(axle[i].x_m) || !std::isfinite(axle[i].y_m)) {
       report(first_known({rp + ".x_m", rp}), who + ": the wheel axle position " + point_text(axle[i].x_m, axle[i].y_m) +
                                                  " is not finite (P at " + point_text(rb.initial.x_m, rb.initial.y_m) +
@@ -808,8 +836,9 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
           axle[i].y_m + R <= a.y_max_m)) {
       const bool x_out = !(axle[i].x_m - R >= a.x_min_m && axle[i].x_m + R <= a.x_max_m);
       report(first_known({rp + (x_out ? ".x_m" : ".y_m"), rp}),
-             who + ": " + where + " is not inside the arena [" + common::yaml_float_text(a.x_min_m) + ", " + common::yaml_float_text(a.x_max_m) +
-                 "] x [" + common::yaml_float_text(a.y_min_m) + ", " + common::yaml_float_text(a.y_max_m) + "]");
+             who + ": " + where + " is not inside the arena [" + common::yaml_float_text(a.x_min_m) + ", " +
+                 common::yaml_float_text(a.x_max_m) + "] x [" + common::yaml_float_text(a.y_min_m) + ", " +
+                 common::yaml_float_text(a.y_max_m) + "]");
       continue;
     }
     placed[i] = true;
@@ -851,8 +880,8 @@ void check_physical_setup(StrictYamlReader& r, const Scenario& s) {
                                             axle[j].y_m, s.robots[j].body.chassis_radius_m);
     report(item_path("robots", j),
            robot_label(s, i) + " and " + robot_label(s, j) + ": their chassis around the wheel axles at " +
-               point_text(axle[i].x_m, axle[i].y_m) + " and " + point_text(axle[j].x_m, axle[j].y_m) +
-               " overlap by " + common::yaml_float_text(-d) + " m");
+               point_text(axle[i].x_m, axle[i].y_m) + " and " + point_text(axle[j].x_m, axle[j].y_m) + " overlap by " +
+               common::yaml_float_text(-d) + " m");
   }
 }
 

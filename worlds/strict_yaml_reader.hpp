@@ -56,7 +56,7 @@ using Keys = std::vector<std::string_view>;
 class StrictYamlReader {
  public:
   StrictYamlReader(std::string file, std::string_view text, std::vector<ScenarioDiagnostic>& diags,
-         std::map<std::string, SourceLocation>& locations, std::vector<ScenarioOverride> overrides = {})
+                   std::map<std::string, SourceLocation>& locations, std::vector<ScenarioOverride> overrides = {})
       : file_(std::move(file)), text_(text), diags_(diags), locations_(locations), overrides_(std::move(overrides)) {}
 
   /// The last --set override that wrote below key path (path itself a map it created), or nullptr.
@@ -123,8 +123,7 @@ class StrictYamlReader {
   }
 
   /// Checks that node is a map and that its keys are allowed and unique.
-  bool check_map(const YAML::Node& node, const std::string& path,
-                 const std::vector<std::string_view>& allowed) {
+  bool check_map(const YAML::Node& node, const std::string& path, const std::vector<std::string_view>& allowed) {
     if (!node.IsMap()) {
       error(node, path, "expected a map of keys, got " + type_name(node));
       return false;
@@ -157,9 +156,7 @@ class StrictYamlReader {
     return YAML::Node(YAML::NodeType::Undefined);
   }
 
-  bool present(const YAML::Node& map, std::string_view key) const {
-    return get(map, key).IsDefined();
-  }
+  bool present(const YAML::Node& map, std::string_view key) const { return get(map, key).IsDefined(); }
 
   void require(const YAML::Node& map, const std::string& path, std::string_view key) {
     if (!present(map, key)) error(map, path, "missing required key '" + std::string(key) + "'");
@@ -186,8 +183,7 @@ class StrictYamlReader {
 
   std::optional<double> parse_double(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar() || is_quoted(n)) {
-      error(n, path, "expected a number, got " + (n.IsScalar() ? "the string '" + n.Scalar() + "'"
-                                                                 : type_name(n)));
+      error(n, path, "expected a number, got " + (n.IsScalar() ? "the string '" + n.Scalar() + "'" : type_name(n)));
       return std::nullopt;
     }
     std::string s = n.Scalar();
@@ -208,7 +204,8 @@ class StrictYamlReader {
 
   bool check_rule(const YAML::Node& n, const std::string& path, double v, NumberRule rule) {
     switch (rule.kind) {
-      case NumberRule::Kind::Any: return true;
+      case NumberRule::Kind::Any:
+        return true;
       case NumberRule::Kind::Positive:
         if (v > 0) return true;
         error(n, path, "must be positive, got " + common::yaml_float_text(v));
@@ -230,8 +227,7 @@ class StrictYamlReader {
   }
 
   /// Reads map[key] as a number into out when present.
-  bool number(const YAML::Node& map, const std::string& path, std::string_view key, double& out,
-              NumberRule rule = {}) {
+  bool number(const YAML::Node& map, const std::string& path, std::string_view key, double& out, NumberRule rule = {}) {
     const YAML::Node n = get(map, key);
     if (!n.IsDefined()) return false;
     const std::string p = child_path(path, key);
@@ -260,24 +256,22 @@ class StrictYamlReader {
       return false;
     }
     if (v < min_value || v > max_value) {
-      error(n, p, "must be between " + std::to_string(min_value) + " and " + std::to_string(max_value) +
-                      ", got " + s);
+      error(n, p, "must be between " + std::to_string(min_value) + " and " + std::to_string(max_value) + ", got " + s);
       return false;
     }
     out = v;
     return true;
   }
 
-  bool integer(const YAML::Node& map, const std::string& path, std::string_view key, int& out,
-               int min_value, int max_value) {
+  bool integer(const YAML::Node& map, const std::string& path, std::string_view key, int& out, int min_value,
+               int max_value) {
     long long v = out;
     if (!integer(map, path, key, v, min_value, max_value)) return false;
     out = static_cast<int>(v);
     return true;
   }
 
-  bool unsigned64(const YAML::Node& map, const std::string& path, std::string_view key,
-                  std::uint64_t& out) {
+  bool unsigned64(const YAML::Node& map, const std::string& path, std::string_view key, std::uint64_t& out) {
     const YAML::Node n = get(map, key);
     if (!n.IsDefined()) return false;
     const std::string p = child_path(path, key);
@@ -323,10 +317,12 @@ class StrictYamlReader {
     }
     const std::string& text = n.Scalar();
     if (max_bytes > 0 && text.size() > max_bytes) {
-      error(n, p, "is " + std::to_string(text.size()) + " bytes long; at most " + std::to_string(max_bytes) + " are allowed");
+      error(n, p,
+            "is " + std::to_string(text.size()) + " bytes long; at most " + std::to_string(max_bytes) + " are allowed");
       return false;
     }
-    if (one_line && std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+    if (one_line && std::any_of(text.begin(), text.end(),
+                                [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
       error(n, p, "holds a line break or another control character; a name is one line");
       return false;
     }
@@ -374,8 +370,9 @@ class StrictYamlReader {
         out = *v;
         return true;
       }
-      error(n, p, "expected an angle in radians, a number or a multiple of pi like 'pi/2' or '-3*pi/4', got '" +
-                      n.Scalar() + "'");
+      error(n, p,
+            "expected an angle in radians, a number or a multiple of pi like 'pi/2' or '-3*pi/4', got '" + n.Scalar() +
+                "'");
       return false;
     }
     const auto v = parse_double(n, p);
@@ -447,21 +444,23 @@ class StrictYamlReader {
   /// evaluation of the controller in reach: terms, total degree, coefficients within double range.
   bool check_polynomial_size(const YAML::Node& n, const std::string& path, const PolynomialText& p) {
     if (p.polynomial.term_count() > kMaxPolynomialTerms) {
-      error(n, path, "polynomial '" + abbreviated(p.text) + "' has " + std::to_string(p.polynomial.term_count()) +
-                         " terms once expanded; at most " + std::to_string(kMaxPolynomialTerms) + " are supported");
+      error(n, path,
+            "polynomial '" + abbreviated(p.text) + "' has " + std::to_string(p.polynomial.term_count()) +
+                " terms once expanded; at most " + std::to_string(kMaxPolynomialTerms) + " are supported");
       return false;
     }
     if (p.polynomial.degree() > kMaxPolynomialDegree) {
-      error(n, path, "polynomial '" + abbreviated(p.text) + "' has total degree " +
-                         std::to_string(p.polynomial.degree()) + "; at most " + std::to_string(kMaxPolynomialDegree) +
-                         " is supported");
+      error(n, path,
+            "polynomial '" + abbreviated(p.text) + "' has total degree " + std::to_string(p.polynomial.degree()) +
+                "; at most " + std::to_string(kMaxPolynomialDegree) + " is supported");
       return false;
     }
     for (const auto& [m, c] : p.polynomial.terms()) {
       const double d = controller::to_double_nearest(c);
       if (!std::isfinite(d)) {
-        error(n, path, "polynomial '" + abbreviated(p.text) + "' has a coefficient beyond the range of a double (" +
-                           "about 1.8e308); the controller evaluates it in double precision");
+        error(n, path,
+              "polynomial '" + abbreviated(p.text) + "' has a coefficient beyond the range of a double (" +
+                  "about 1.8e308); the controller evaluates it in double precision");
         return false;
       }
     }

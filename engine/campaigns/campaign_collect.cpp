@@ -1,10 +1,10 @@
 #include "engine/campaigns/campaign_collect.hpp"
 
 #include "common/number_text.hpp"
-#include "engine/campaigns/campaign_runner.hpp"
-#include "engine/run_output.hpp"
 #include "common/sample_quantile.hpp"
 #include "common/text_file.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
+#include "engine/run_output.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -113,8 +113,8 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
       try {
         const auto pj = read_json_file(d / "plan.json");
         const std::string stored = pj.value("plan_hash", std::string());
-        CampaignPlan plan = make_plan(common::read_text_file(d / "scenario.yaml"), pj.value("scenario_file", std::string()),
-                                      spec_from_json(pj));
+        CampaignPlan plan = make_plan(common::read_text_file(d / "scenario.yaml"),
+                                      pj.value("scenario_file", std::string()), spec_from_json(pj));
         if (plan.hash != stored) {
           problems.push_back(d.string() + "/plan.json (plan hash " + stored + ") does not match " + d.string() +
                              "/scenario.yaml (which gives plan hash " + plan.hash + "): the folder was edited");
@@ -181,7 +181,8 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
         const auto rj = read_json_file(p / "run.json");
         const std::string h = rj.value("plan_hash", std::string());
         if (h != data.plan.hash) {
-          throw std::runtime_error("belongs to another campaign (plan hash " + h + ", expected " + data.plan.hash + ")");
+          throw std::runtime_error("belongs to another campaign (plan hash " + h + ", expected " + data.plan.hash +
+                                   ")");
         }
         if (!rj.contains("index") || !rj["index"].is_number_unsigned() || rj["index"].get<std::size_t>() != index) {
           throw std::runtime_error("run.json names another run index");
@@ -217,8 +218,10 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
     if (next < total) missing.emplace_back(next, total - 1);
   }
   if (!duplicated.empty()) {
-    problems.push_back(std::to_string(duplicated.size()) + " run(s) are present more than once (overlapping shards, "
-                       "or a shard's folder given twice): " + format_ranges(index_ranges(duplicated)));
+    problems.push_back(std::to_string(duplicated.size()) +
+                       " run(s) are present more than once (overlapping shards, "
+                       "or a shard's folder given twice): " +
+                       format_ranges(index_ranges(duplicated)));
     for (std::size_t k = 0; k < duplicated.size() && k < 10; ++k) {
       std::string line = "run " + std::to_string(duplicated[k]) + " is in";
       const auto& found = where[duplicated[k]];
@@ -234,11 +237,13 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
     if (!hint.empty()) line += " (" + hint + ")";
     problems.push_back(line);
     if (unfinished > 0) {
-      problems.push_back(std::to_string(unfinished) + " unfinished run folder(s) (*.tmp) were found: a sweep was "
+      problems.push_back(std::to_string(unfinished) +
+                         " unfinished run folder(s) (*.tmp) were found: a sweep was "
                          "interrupted or is still running");
     }
-    problems.push_back("finish the missing runs (rerun the shard's hybridnav sweep command: it resumes), or pass "
-                       "every shard's folder, then merge again");
+    problems.push_back(
+        "finish the missing runs (rerun the shard's hybridnav sweep command: it resumes), or pass "
+        "every shard's folder, then merge again");
   }
   if (!problems.empty()) fail("cannot merge the campaign (plan hash " + data.plan.hash + "):");
   for (auto& [i, r] : records) data.runs.push_back(std::move(r));

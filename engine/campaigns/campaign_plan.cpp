@@ -58,7 +58,8 @@ SweepAxis parse_sweep_axis(std::string_view text) {
   auto flush = [&]() {
     std::string v = trim(current);
     if (v.empty()) {
-      throw std::invalid_argument("--set '" + std::string(text) + "' has an empty value (values are separated by commas)");
+      throw std::invalid_argument("--set '" + std::string(text) +
+                                  "' has an empty value (values are separated by commas)");
     }
     axis.values.push_back(std::move(v));
     current.clear();
@@ -88,7 +89,6 @@ SweepAxis parse_sweep_axis(std::string_view text) {
 std::uint64_t campaign_run_seed(std::uint64_t base_seed, std::uint64_t index) {
   return common::splitmix64_mix(base_seed + (index + 1) * kGolden);
 }
-
 
 std::string hex64(std::uint64_t v) {
   static const char* digits = "0123456789abcdef";
@@ -172,8 +172,9 @@ CampaignPlan make_plan(std::string scenario_text, std::string scenario_file, Swe
   for (const auto& axis : spec.axes) {
     if (axis.key.empty()) throw std::invalid_argument("--set with an empty key");
     if (axis.key == "seed") {
-      throw std::invalid_argument("--set seed=...: the seed of each run is derived from --seed and the run index; "
-                                  "use --runs for more seeds per cell");
+      throw std::invalid_argument(
+          "--set seed=...: the seed of each run is derived from --seed and the run index; "
+          "use --runs for more seeds per cell");
     }
     if (!keys.insert(axis.key).second) {
       throw std::invalid_argument("--set " + axis.key + " is given twice; list all its values in one --set " +
@@ -325,9 +326,9 @@ std::optional<Shard> shard_from_slurm(const std::function<const char*(const char
   const std::uint64_t count = number("SLURM_ARRAY_TASK_COUNT", std::nullopt);
   const std::uint64_t min = number("SLURM_ARRAY_TASK_MIN", 0);
   const std::uint64_t step = number("SLURM_ARRAY_TASK_STEP", 1);
-  const std::string where = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + ", SLURM_ARRAY_TASK_MIN=" +
-                            std::to_string(min) + ", SLURM_ARRAY_TASK_STEP=" + std::to_string(step) +
-                            ", SLURM_ARRAY_TASK_COUNT=" + std::to_string(count);
+  const std::string where =
+      "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + ", SLURM_ARRAY_TASK_MIN=" + std::to_string(min) +
+      ", SLURM_ARRAY_TASK_STEP=" + std::to_string(step) + ", SLURM_ARRAY_TASK_COUNT=" + std::to_string(count);
   if (count < 1) throw std::invalid_argument("SLURM_ARRAY_TASK_COUNT must be at least 1 (" + where + ")");
   if (step < 1) throw std::invalid_argument("SLURM_ARRAY_TASK_STEP must be at least 1 (" + where + ")");
   if (id < min || (id - min) % step != 0 || (id - min) / step >= count) {
@@ -369,7 +370,8 @@ std::vector<worlds::ScenarioOverride> perturbation_overrides(const worlds::Scena
       out.push_back({prefix + "x_m", common::run_file_number(p.x_m + offsets[i].dx_m)});
       out.push_back({prefix + "y_m", common::run_file_number(p.y_m + offsets[i].dy_m)});
     }
-    if (heading_sigma_rad > 0) out.push_back({prefix + "theta_rad", common::run_file_number(p.theta_rad + offsets[i].dtheta_rad)});
+    if (heading_sigma_rad > 0)
+      out.push_back({prefix + "theta_rad", common::run_file_number(p.theta_rad + offsets[i].dtheta_rad)});
   }
   return out;
 }

@@ -32,12 +32,12 @@ SweepAxis parse_sweep_axis(std::string_view text);
 
 /// What a campaign sweeps. Everything here (and the scenario text) goes into the plan hash.
 struct SweepSettings {
-  std::vector<SweepAxis> axes;              ///< the grid; the first axis varies slowest
-  std::size_t runs_per_cell{1};             ///< K
-  std::uint64_t base_seed{1};               ///< S
+  std::vector<SweepAxis> axes;   ///< the grid; the first axis varies slowest
+  std::size_t runs_per_cell{1};  ///< K
+  std::uint64_t base_seed{1};    ///< S
   RunMode mode{RunMode::Physics};
-  double perturb_pose_sigma_m{0.0};         ///< sigma of the Gaussian added to each x_m and y_m
-  double perturb_heading_sigma_rad{0.0};    ///< sigma of the Gaussian added to each theta_rad
+  double perturb_pose_sigma_m{0.0};       ///< sigma of the Gaussian added to each x_m and y_m
+  double perturb_heading_sigma_rad{0.0};  ///< sigma of the Gaussian added to each theta_rad
 };
 
 /// One run of the plan: index = cell * K + replicate.
@@ -54,7 +54,7 @@ struct CampaignPlan {
   std::string scenario_file;  ///< its file name without folders (used in messages)
   SweepSettings spec;
   std::size_t cell_count{1};
-  std::string hash;           ///< 16 lowercase hex digits: FNV-1a 64 of canonical_text()
+  std::string hash;  ///< 16 lowercase hex digits: FNV-1a 64 of canonical_text()
 
   std::size_t run_count() const { return cell_count * spec.runs_per_cell; }
   PlannedRun run(std::size_t index) const;

@@ -1,10 +1,10 @@
 #include "engine/campaigns/campaign_report.hpp"
 
 #include "common/number_text.hpp"
-#include "engine/campaigns/campaign_runner.hpp"
-#include "engine/run_output.hpp"
 #include "common/sample_quantile.hpp"
 #include "common/text_file.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
+#include "engine/run_output.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -63,7 +63,9 @@ std::string md_cell(std::string_view text, std::size_t max_chars = 240) {
 const std::vector<SummaryColumn>& campaign_summary_columns() {
   static const std::vector<SummaryColumn> columns = {
       {"controller",
-       [](const RunSummary& s) { return s.controller ? std::string(controller::to_string(*s.controller)) : std::string(); }},
+       [](const RunSummary& s) {
+         return s.controller ? std::string(controller::to_string(*s.controller)) : std::string();
+       }},
       {"sim_time_s", summary_cell<&RunSummary::sim_time_s>},
       {"jump_count", summary_cell<&RunSummary::jump_count>},
       {"collisions", summary_cell<&RunSummary::collisions>},
@@ -180,7 +182,9 @@ std::string controller_table(const CampaignData& data, const ControllerCompariso
   std::ostringstream o;
   o << "## Controllers side by side\n\n";
   o << "One row per cell of the other swept keys, one group of columns per value of `controller.type`: successes "
-       "(n/N), " << (physics ? "runs with contacts, " : "") << "runs with barrier collisions, and medians over the "
+       "(n/N), "
+    << (physics ? "runs with contacts, " : "")
+    << "runs with barrier collisions, and medians over the "
        "completed runs of min_pair_distance_m, time_to_converge_s (converged runs), "
     << (physics ? "saturation_fraction " : "")
     << "mean_speed_mps (the mean speed of the points P) and the patrol rate (laps per minute of each P about "
@@ -198,7 +202,8 @@ std::string controller_table(const CampaignData& data, const ControllerCompariso
   }
   o << "\n|---:|";
   for (std::size_t k = 0; k < std::max<std::size_t>(1, cmp.other_axes.size()); ++k) o << "---:|";
-  for (std::size_t c = 0; c < cmp.controllers.size(); ++c) o << (physics ? "---:|---:|---:|---:|---:|---:|---:|---:|" : "---:|---:|---:|---:|---:|---:|");
+  for (std::size_t c = 0; c < cmp.controllers.size(); ++c)
+    o << (physics ? "---:|---:|---:|---:|---:|---:|---:|---:|" : "---:|---:|---:|---:|---:|---:|");
   o << "\n";
   for (std::size_t r = 0; r < cmp.rows.size(); ++r) {
     const auto& row = cmp.rows[r];
@@ -238,7 +243,8 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
     o << "- Swept:";
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
       o << (a ? ";" : "") << " `" << spec.axes[a].key << "` =";
-      for (std::size_t v = 0; v < spec.axes[a].values.size(); ++v) o << (v ? ", " : " ") << md_cell(spec.axes[a].values[v]);
+      for (std::size_t v = 0; v < spec.axes[a].values.size(); ++v)
+        o << (v ? ", " : " ") << md_cell(spec.axes[a].values[v]);
     }
     o << "\n";
   }
@@ -258,7 +264,8 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
   std::size_t v_verdict = 0;
   for (const auto& s : stats) v_verdict += s.v_verdict_runs;
   if (v_verdict > 0) {
-    o << "- **" << v_verdict << " run(s) were judged by an older hybridnav, on V < metrics.convergence_v_tolerance "
+    o << "- **" << v_verdict
+      << " run(s) were judged by an older hybridnav, on V < metrics.convergence_v_tolerance "
          "(the polynomials' units) rather than in metres: rerun them for a verdict "
          "in metres.**\n";
   }
@@ -278,9 +285,9 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
   for (const auto& s : stats) {
     o << "| " << s.cell << " |";
     for (const auto& v : s.values) o << " " << md_cell(v) << " |";
-    o << " " << s.runs << " | " << s.successes << " | " << percent1(s.success_rate) << " %" << " ("
-      << percent1(s.wilson_low) << "-" << percent1(s.wilson_high) << " %" << ") | " << s.failed << " | "
-      << s.converged << " | " << s.runs_with_collisions << " | " << s.collisions << " |";
+    o << " " << s.runs << " | " << s.successes << " | " << percent1(s.success_rate) << " %"
+      << " (" << percent1(s.wilson_low) << "-" << percent1(s.wilson_high) << " %"
+      << ") | " << s.failed << " | " << s.converged << " | " << s.runs_with_collisions << " | " << s.collisions << " |";
     if (physics) o << " " << s.runs_with_contacts << " |";
     o << "\n";
   }
@@ -289,21 +296,24 @@ std::string campaign_report(const CampaignData& data, const std::vector<CellStat
     o << "## Cell " << s.cell;
     if (!spec.axes.empty()) {
       o << ":";
-      for (std::size_t a = 0; a < spec.axes.size(); ++a) o << (a ? ", " : " ") << spec.axes[a].key << " = " << md_cell(s.values[a]);
+      for (std::size_t a = 0; a < spec.axes.size(); ++a)
+        o << (a ? ", " : " ") << spec.axes[a].key << " = " << md_cell(s.values[a]);
     }
     o << "\n\n";
-    o << s.runs << " run(s), " << s.successes << " success(es) (" << percent1(s.success_rate) << " %" << "), "
-      << s.failed << " failed, " << s.runs_with_collisions << " with collisions (" << s.collisions << " in all).\n\n";
+    o << s.runs << " run(s), " << s.successes << " success(es) (" << percent1(s.success_rate) << " %"
+      << "), " << s.failed << " failed, " << s.runs_with_collisions << " with collisions (" << s.collisions
+      << " in all).\n\n";
     o << "| metric | n | min | 10 % | median | 90 % | max |\n|---|---:|---:|---:|---:|---:|---:|\n";
-    for (const auto& [name, q] : {std::pair<const char*, const Quantiles*>{"min_pair_distance_m", &s.min_pair_distance_m},
-                                  {"time_to_converge_s", &s.time_to_converge_s},
-                                  {"final_target_distance_m", &s.final_target_distance_m}}) {
+    for (const auto& [name, q] :
+         {std::pair<const char*, const Quantiles*>{"min_pair_distance_m", &s.min_pair_distance_m},
+          {"time_to_converge_s", &s.time_to_converge_s},
+          {"final_target_distance_m", &s.final_target_distance_m}}) {
       o << "| " << name << " | " << q->n;
       if (q->n == 0) {
         o << " | - | - | - | - | - |\n";
       } else {
-        o << " | " << num4(q->min) << " | " << num4(q->p10) << " | " << num4(q->median) << " | " << num4(q->p90) << " | "
-          << num4(q->max) << " |\n";
+        o << " | " << num4(q->min) << " | " << num4(q->p10) << " | " << num4(q->median) << " | " << num4(q->p90)
+          << " | " << num4(q->max) << " |\n";
       }
     }
     o << "\n";

@@ -1,13 +1,13 @@
 #include "engine/campaigns/campaign_runner.hpp"
 
-#include "engine/controller_setup.hpp"
-#include "engine/run_pipeline.hpp"
-#include "engine/run_folder.hpp"
-#include "engine/run_output.hpp"
 #include "common/file_output.hpp"
 #include "common/folder_lock.hpp"
-#include "worlds/scenario_loader.hpp"
 #include "common/text_file.hpp"
+#include "engine/controller_setup.hpp"
+#include "engine/run_folder.hpp"
+#include "engine/run_output.hpp"
+#include "engine/run_pipeline.hpp"
+#include "worlds/scenario_loader.hpp"
 
 #include <unistd.h>
 
@@ -60,7 +60,8 @@ void remove_run_folders(const fs::path& runs, std::vector<std::string>& removed,
   for (const auto& e : fs::directory_iterator(runs, ec)) {
     std::string name = e.path().filename().string();
     if (name.ends_with(".tmp")) name.resize(name.size() - 4);
-    const bool digits = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const bool digits =
+        !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
     if (digits && e.is_directory(ec) && is_hybridnav_run_folder(e.path())) ours.push_back(e.path());
   }
   std::sort(ours.begin(), ours.end());
@@ -103,7 +104,8 @@ bool has_foreign_entries(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
     bool ours = name.starts_with("plan.json.tmp.") || name.starts_with("scenario.yaml.tmp.") ||
-                name.starts_with(std::string(kCampaignMarkerFile)) || (name.starts_with(".") && name.ends_with(".lock"));
+                name.starts_with(std::string(kCampaignMarkerFile)) ||
+                (name.starts_with(".") && name.ends_with(".lock"));
     for (const char* c : kCampaignEntries) ours = ours || name == c;
     if (!ours) return true;
   }
@@ -184,7 +186,8 @@ bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t 
   try {
     const auto rj = read_json_file(run_dir / "run.json");
     if (rj.value("plan_hash", std::string()) != plan.hash) return false;
-    if (!rj.contains("index") || !rj["index"].is_number_unsigned() || rj["index"].get<std::size_t>() != index) return false;
+    if (!rj.contains("index") || !rj["index"].is_number_unsigned() || rj["index"].get<std::size_t>() != index)
+      return false;
     if (retry_failed && !read_run_summary(run_dir / "summary.json").ok()) return false;
     return true;
   } catch (const std::exception&) {
@@ -193,7 +196,7 @@ bool run_is_finished(const CampaignPlan& plan, const fs::path& dir, std::size_t 
 }
 
 RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, const fs::path& out_dir,
-                                   double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text) {
+                               double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text) {
   const PlannedRun r = plan.run(index);
   prepare_run_directory(out_dir, false);
 
@@ -212,7 +215,9 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
 
   auto overrides = plan.run_overrides(index);
   const auto start = std::chrono::steady_clock::now();
-  const auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const auto elapsed = [&]() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   const bool perturbed = plan.spec.perturb_pose_sigma_m > 0 || plan.spec.perturb_heading_sigma_rad > 0;
   RunSummary summary;
   worlds::Scenario s;
@@ -233,8 +238,8 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
                       {"dtheta_rad", offsets[i].dtheta_rad}});
       }
       rj["perturbation"] = pj;
-      const auto extra = perturbation_overrides(s, offsets, plan.spec.perturb_pose_sigma_m,
-                                                plan.spec.perturb_heading_sigma_rad);
+      const auto extra =
+          perturbation_overrides(s, offsets, plan.spec.perturb_pose_sigma_m, plan.spec.perturb_heading_sigma_rad);
       overrides.insert(overrides.end(), extra.begin(), extra.end());
       worlds::Scenario unperturbed = std::move(s);
       try {
@@ -271,8 +276,8 @@ RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, cons
     RunRequest request;
     request.mode = plan.spec.mode;
     request.out = out_dir;
-    request.force = true;       // the folder was just made, with its marker
-    request.staged = false;     // runs/NNNNNN.tmp is the campaign's own staging folder
+    request.force = true;         // the folder was just made, with its marker
+    request.staged = false;       // runs/NNNNNN.tmp is the campaign's own staging folder
     request.check_setup = false;  // a setup Bullet refuses is a failed run, recorded in its folder
     request.settings.scenario_path = plan.scenario_file;
     request.settings.progress = false;
@@ -339,7 +344,8 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignSettings&
     }
     if (fs::exists(fs::symlink_status(final_dir, ec))) check_run_directory(final_dir, true);
     try {
-      const RunSummary summary = execute_planned_run(plan, index, tmp, options.time_limit_s, options.cancel, shard_text);
+      const RunSummary summary =
+          execute_planned_run(plan, index, tmp, options.time_limit_s, options.cancel, shard_text);
       if (cancelled()) {
         // Stopped from outside: not a result of the run. It runs again on resume.
         fs::remove_all(tmp, ec);
@@ -425,7 +431,8 @@ CampaignRunReport run_campaign(const CampaignPlan& plan, const CampaignSettings&
 
 bool run_succeeded(const RunSummary& summary) {
   if (!summary.ok() || !summary.converged || summary.collisions.value_or(1) != 0) return false;
-  if (summary.physics && (summary.physics->contacts_robot_robot != 0 || summary.physics->contacts_robot_obstacle != 0)) {
+  if (summary.physics &&
+      (summary.physics->contacts_robot_robot != 0 || summary.physics->contacts_robot_obstacle != 0)) {
     return false;
   }
   return true;

@@ -42,7 +42,7 @@ bool run_is_finished(const CampaignPlan& plan, const std::filesystem::path& dir,
 /// limit, a non-finite state or a cancel end in a summary with "status": "failed" and "error".
 /// Throws std::runtime_error only when out_dir cannot be written. Returns the summary.
 RunSummary execute_planned_run(const CampaignPlan& plan, std::size_t index, const std::filesystem::path& out_dir,
-                                   double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text);
+                               double time_limit_s, const std::atomic<bool>* cancel, const std::string& shard_text);
 
 /// What run_campaign reports as it goes (after each finished run, from one thread at a time).
 struct CampaignProgress {
@@ -61,9 +61,9 @@ struct CampaignSettings {
   std::filesystem::path dir;
   unsigned threads{1};
   Shard shard{};
-  double time_limit_s{0.0};   ///< per run, wall-clock seconds (0: none); not part of the plan
-  bool retry_failed{false};   ///< rerun failed runs instead of skipping them
-  bool keep_trajectories{true};  ///< false: trajectory.csv is deleted from each run folder
+  double time_limit_s{0.0};                  ///< per run, wall-clock seconds (0: none); not part of the plan
+  bool retry_failed{false};                  ///< rerun failed runs instead of skipping them
+  bool keep_trajectories{true};              ///< false: trajectory.csv is deleted from each run folder
   const std::atomic<bool>* cancel{nullptr};  ///< set (e.g. from a signal handler) to stop early
   std::function<void(const CampaignProgress&)> on_progress{};
 };
@@ -72,10 +72,10 @@ struct CampaignSettings {
 struct CampaignRunReport {
   std::size_t shard_runs{0};
   std::size_t already_done{0};
-  std::size_t ran{0};        ///< runs finished and committed now
-  std::size_t failed{0};     ///< of ran, failed
-  std::size_t abandoned{0};  ///< started but cancelled: not committed, they run again on resume
-  bool complete{false};      ///< every run of the shard is finished
+  std::size_t ran{0};             ///< runs finished and committed now
+  std::size_t failed{0};          ///< of ran, failed
+  std::size_t abandoned{0};       ///< started but cancelled: not committed, they run again on resume
+  bool complete{false};           ///< every run of the shard is finished
   std::vector<std::string> kept;  ///< a user's files in the run folders rerun now, left in place
 };
 

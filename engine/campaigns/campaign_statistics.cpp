@@ -1,10 +1,10 @@
 #include "engine/campaigns/campaign_statistics.hpp"
 
 #include "common/number_text.hpp"
-#include "engine/campaigns/campaign_runner.hpp"
-#include "engine/run_output.hpp"
 #include "common/sample_quantile.hpp"
 #include "common/text_file.hpp"
+#include "engine/campaigns/campaign_runner.hpp"
+#include "engine/run_output.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -23,9 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::optional<double> finite_value(const std::optional<double>& v) {
-  return v && std::isfinite(*v) ? v : std::nullopt;
-}
+std::optional<double> finite_value(const std::optional<double>& v) { return v && std::isfinite(*v) ? v : std::nullopt; }
 
 // The patrol rate of a run: |laps per minute| of each P, averaged over the robots (none: no laps).
 std::optional<double> patrol_rate_lpm(const RunSummary& j) {
@@ -139,7 +137,8 @@ int success_plot_axis(const CampaignPlan& plan, const std::string& x_key) {
     }
     std::string keys;
     for (const auto& a : axes) keys += (keys.empty() ? "" : ", ") + a.key;
-    throw std::invalid_argument("--plot-x " + x_key + " is not a swept key (swept: " + (keys.empty() ? "none" : keys) + ")");
+    throw std::invalid_argument("--plot-x " + x_key + " is not a swept key (swept: " + (keys.empty() ? "none" : keys) +
+                                ")");
   }
   for (std::size_t a = 0; a < axes.size(); ++a) {
     if (axes[a].values.size() > 1 && axes[a].key.starts_with("noise.")) return static_cast<int>(a);
@@ -285,7 +284,8 @@ std::optional<ControllerComparison> controller_comparison(const CampaignData& da
     const RunSummary& j = rec.summary;
     ++g.runs;
     if (run_succeeded(j)) ++g.successes;
-    if (j.physics && (j.physics->contacts_robot_robot > 0 || j.physics->contacts_robot_obstacle > 0)) ++g.runs_with_contacts;
+    if (j.physics && (j.physics->contacts_robot_robot > 0 || j.physics->contacts_robot_obstacle > 0))
+      ++g.runs_with_contacts;
     if (j.collisions && *j.collisions > 0) ++g.runs_with_collisions;
     if (!j.ok()) continue;
     if (const auto d = finite_value(j.min_pair_distance_m)) x.dist.push_back(*d);

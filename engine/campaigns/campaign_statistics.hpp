@@ -24,17 +24,17 @@ struct CellStatistics {
   double wilson_low{0.0}, wilson_high{0.0};  ///< 95 % Wilson score interval of the success rate
   std::size_t failed{0};                     ///< status "failed"
   std::size_t converged{0};
-  std::size_t runs_with_collisions{0};       ///< collisions > 0
-  std::size_t collisions{0};                 ///< sum of collisions
-  std::size_t runs_with_contacts{0};         ///< physics: robot-robot or robot-obstacle contacts > 0
-  Quantiles min_pair_distance_m;             ///< over the runs that completed (status ok)
-  Quantiles time_to_converge_s;              ///< over the runs that converged
-  Quantiles final_target_distance_m;         ///< over the completed runs: the farthest robot's distance at the end (m)
-  std::size_t v_verdict_runs{0};             ///< summaries from before the verdict in metres (converged meant V < tol)
-  Quantiles saturation_fraction;             ///< physics: over the completed runs
-  Quantiles mean_speed_mps;                  ///< over the completed runs
-  Quantiles final_V;                         ///< over the completed runs
-  Quantiles patrol_rate_lpm;                 ///< over the completed runs: |laps per minute|, mean over the robots
+  std::size_t runs_with_collisions{0};  ///< collisions > 0
+  std::size_t collisions{0};            ///< sum of collisions
+  std::size_t runs_with_contacts{0};    ///< physics: robot-robot or robot-obstacle contacts > 0
+  Quantiles min_pair_distance_m;        ///< over the runs that completed (status ok)
+  Quantiles time_to_converge_s;         ///< over the runs that converged
+  Quantiles final_target_distance_m;    ///< over the completed runs: the farthest robot's distance at the end (m)
+  std::size_t v_verdict_runs{0};        ///< summaries from before the verdict in metres (converged meant V < tol)
+  Quantiles saturation_fraction;        ///< physics: over the completed runs
+  Quantiles mean_speed_mps;             ///< over the completed runs
+  Quantiles final_V;                    ///< over the completed runs
+  Quantiles patrol_rate_lpm;            ///< over the completed runs: |laps per minute|, mean over the robots
   std::vector<std::pair<std::string, std::size_t>> failure_reasons;  ///< error text, count (most frequent first)
 };
 
@@ -50,8 +50,8 @@ int success_plot_axis(const CampaignPlan& plan, const std::string& x_key);
 
 /// Data of the success-rate plot: one series per combination of the other axes' values.
 struct SuccessSeries {
-  std::string name;        ///< "ground.wheel_friction=0.5" (empty for a single series)
-  std::vector<double> x;   ///< the axis value (or its position 1, 2, ... when not a number)
+  std::string name;       ///< "ground.wheel_friction=0.5" (empty for a single series)
+  std::vector<double> x;  ///< the axis value (or its position 1, 2, ... when not a number)
   std::vector<double> rate;
   std::vector<double> low, high;  ///< the 95 % Wilson interval of each rate
 };
@@ -89,9 +89,9 @@ struct ControllerComparisonRow {
   std::vector<ControllerGroup> groups;  ///< one per controller (controllers order)
 };
 struct ControllerComparison {
-  std::size_t axis{0};                  ///< index of the controller.type axis
-  std::vector<std::string> controllers; ///< its values, in sweep order
-  std::vector<std::size_t> other_axes;  ///< the other axes with several values
+  std::size_t axis{0};                   ///< index of the controller.type axis
+  std::vector<std::string> controllers;  ///< its values, in sweep order
+  std::vector<std::size_t> other_axes;   ///< the other axes with several values
   std::vector<ControllerComparisonRow> rows;
 };
 /// The comparison, or nullopt when controller.type is not swept over several values.
@@ -100,16 +100,16 @@ std::optional<ControllerComparison> controller_comparison(const CampaignData& da
 /// One plot of the comparison: a metric against the other swept axis (or the row number of the
 /// side-by-side table when several or none), one series per controller.
 struct ControllerPlotData {
-  std::string metric;        ///< "success rate", "min_pair_distance_m (median, m)", ...
-  std::string file;          ///< controllers_<metric>.png
-  bool fraction{false};      ///< the metric lies in [0, 1] (success rate, saturation fraction)
+  std::string metric;    ///< "success rate", "min_pair_distance_m (median, m)", ...
+  std::string file;      ///< controllers_<metric>.png
+  bool fraction{false};  ///< the metric lies in [0, 1] (success rate, saturation fraction)
   std::string x_label;
   bool numeric_x{true};
   std::vector<std::string> x_value_labels;  ///< what x = 1, 2, ... stand for when !numeric_x
   struct Series {
-    std::string name;        ///< the controller
+    std::string name;  ///< the controller
     std::vector<double> x;
-    std::vector<double> y;   ///< the metric (NaN where no run gives a value)
+    std::vector<double> y;  ///< the metric (NaN where no run gives a value)
   };
   std::vector<Series> series;
 };

@@ -74,8 +74,8 @@ r::Frame sample_frame() {
     robot.lookahead_m = 0.05;
     robot.collision_radius_m = 0.13;
     frame.robots.push_back(robot);
-    frame.goals.push_back({lemniscate(t_now + 0.5), r::GoalMarker::Style::Cross, 12.0, std::nullopt,
-                           static_cast<std::size_t>(k)});
+    frame.goals.push_back(
+        {lemniscate(t_now + 0.5), r::GoalMarker::Style::Cross, 12.0, std::nullopt, static_cast<std::size_t>(k)});
   }
   for (int k = 0; k < n; ++k) {  // ghosts at the start of the trails
     r::RobotDrawing ghost;
@@ -91,8 +91,13 @@ r::Frame sample_frame() {
   frame.links.push_back({0, 1});
   frame.links.push_back({1, 2});
   frame.links.push_back({2, 3});
-  frame.labels.push_back({{1.25, -0.85}, "obstacle 1 zero set", 13.0, r::FontWeight::Regular,
-                          r::Color::rgb8(200, 60, 60), r::TextAnchor::Center, true});
+  frame.labels.push_back({{1.25, -0.85},
+                          "obstacle 1 zero set",
+                          13.0,
+                          r::FontWeight::Regular,
+                          r::Color::rgb8(200, 60, 60),
+                          r::TextAnchor::Center,
+                          true});
   frame.caption = "t = 10.0 s";
   return frame;
 }
@@ -125,7 +130,8 @@ int main(int argc, char** argv) {
     std::printf("wrote %s\n", out.c_str());
     // Zoom on robot 1 (index 0), 4x.
     const r::Vec2 c = renderer.view_transform(frame.view).to_pixel(frame.robots[0].position_m);
-    r::write_png("/tmp/render-sample-zoom.png", zoom(image, static_cast<int>(c.x) - 70, static_cast<int>(c.y) - 50, 160, 100, 5));
+    r::write_png("/tmp/render-sample-zoom.png",
+                 zoom(image, static_cast<int>(c.x) - 70, static_cast<int>(c.y) - 50, 160, 100, 5));
 
     r::PlotRenderer plots({960, 600});
     r::LinePlot line;
@@ -171,7 +177,8 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 4; ++k) {
       r::Distribution d;
       d.name = "sweep " + std::to_string(k + 1);
-      for (int i = 0; i < 60; ++i) d.values.push_back(20.0 + 3.0 * k + 4.0 * (uniform() + uniform() - 1.0) + (i == 0 ? 9.0 : 0.0));
+      for (int i = 0; i < 60; ++i)
+        d.values.push_back(20.0 + 3.0 * k + 4.0 * (uniform() + uniform() - 1.0) + (i == 0 ? 9.0 : 0.0));
       box.groups.push_back(d);
     }
     r::write_png("/tmp/render-plot-box.png", plots.render(box));

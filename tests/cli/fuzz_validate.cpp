@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
     if ((i + 1) % 1000 == 0) std::cerr << "fuzz: " << i + 1 << " / " << count << "\n";
   }
   std::sort(times.begin(), times.end());
-  const auto quantile = [&](double q) { return times.empty() ? 0.0 : times[static_cast<std::size_t>(q * (times.size() - 1))]; };
+  const auto quantile = [&](double q) {
+    return times.empty() ? 0.0 : times[static_cast<std::size_t>(q * (times.size() - 1))];
+  };
   std::printf("mutants %ld (seed %llu): valid %ld, refused %ld; unlocated errors %ld; over %.1f s: %ld\n", count,
               static_cast<unsigned long long>(seed), valid, refused, unlocated, budget, over_budget);
   std::printf("wall time per mutant: median %.4f s, 99th percentile %.4f s, slowest %.3f s (%s); total %.1f s\n",

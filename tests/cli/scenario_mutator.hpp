@@ -7,8 +7,8 @@
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
 #include "robots/physics_world.hpp"
-#include "worlds/scenario_loader.hpp"
 #include "test_files.hpp"
+#include "worlds/scenario_loader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -134,18 +134,65 @@ class ScenarioMutator {
   }
 
   void mutate(Mutant& m) {
-    static const std::vector<std::string> hostile_numbers = {
-        "0", "-1", "1e308", "-1e308", "1e-320", "5e-324", "nan", ".nan", ".inf", "-.inf", "1e400", "99999999999",
-        "1e-12", "1e-9", "-0", "20", "1e4000", "18446744073709551616", "-18446744073709551617", "3.5", "0x10",
-        "1_000", "pi", "nan*pi", "1e308*pi", "pi/1e-320", "1000001", "0.0000001", "2147483648", "~", "[]", "{}"};
-    static const std::vector<std::string> hostile_polynomials = {
-        "(x1 + y1 + x2 + y2 + x3 + y3 + 1)^8 - 1", "(x + y + 1)^64", "0*((((1e4000)^64)^64)^64)",
-        "x^0000000064 - 1", "x - 1e309", "x - 1e4000", "x^2 + y^2 - 1e-4000", "x/0", "x^-1", "((((((x))))))^2 - 1",
-        "(x1 - x2)^50 - 1", "x1^32*y1^32 - 1", "x^2 + y^2", "1", "", "z", "x y", "x^99", "(x + y)^33 - 1",
-        "x1^2 + y1^2 - 1e308", "x^2 + y^2 - 1/1e-400", "((((((((((((((((((((x))))))))))))))))))))",
-        "x^2 + y^2 - 0.25\xff", "(x^2 + y^2)^16 - 1", "(1e300*x)^2 - 1"};
-    static const std::vector<std::string> stray = {"\x00", "\xff", "\xc3", ":", "[", "{", "\t", "\"", "&a", "*a",
-                                                   "!!str ", "%", "- ", "#", "\n", "? ", "|", ">", "'", ","};
+    static const std::vector<std::string> hostile_numbers = {"0",
+                                                             "-1",
+                                                             "1e308",
+                                                             "-1e308",
+                                                             "1e-320",
+                                                             "5e-324",
+                                                             "nan",
+                                                             ".nan",
+                                                             ".inf",
+                                                             "-.inf",
+                                                             "1e400",
+                                                             "99999999999",
+                                                             "1e-12",
+                                                             "1e-9",
+                                                             "-0",
+                                                             "20",
+                                                             "1e4000",
+                                                             "18446744073709551616",
+                                                             "-18446744073709551617",
+                                                             "3.5",
+                                                             "0x10",
+                                                             "1_000",
+                                                             "pi",
+                                                             "nan*pi",
+                                                             "1e308*pi",
+                                                             "pi/1e-320",
+                                                             "1000001",
+                                                             "0.0000001",
+                                                             "2147483648",
+                                                             "~",
+                                                             "[]",
+                                                             "{}"};
+    static const std::vector<std::string> hostile_polynomials = {"(x1 + y1 + x2 + y2 + x3 + y3 + 1)^8 - 1",
+                                                                 "(x + y + 1)^64",
+                                                                 "0*((((1e4000)^64)^64)^64)",
+                                                                 "x^0000000064 - 1",
+                                                                 "x - 1e309",
+                                                                 "x - 1e4000",
+                                                                 "x^2 + y^2 - 1e-4000",
+                                                                 "x/0",
+                                                                 "x^-1",
+                                                                 "((((((x))))))^2 - 1",
+                                                                 "(x1 - x2)^50 - 1",
+                                                                 "x1^32*y1^32 - 1",
+                                                                 "x^2 + y^2",
+                                                                 "1",
+                                                                 "",
+                                                                 "z",
+                                                                 "x y",
+                                                                 "x^99",
+                                                                 "(x + y)^33 - 1",
+                                                                 "x1^2 + y1^2 - 1e308",
+                                                                 "x^2 + y^2 - 1/1e-400",
+                                                                 "((((((((((((((((((((x))))))))))))))))))))",
+                                                                 "x^2 + y^2 - 0.25\xff",
+                                                                 "(x^2 + y^2)^16 - 1",
+                                                                 "(1e300*x)^2 - 1"};
+    static const std::vector<std::string> stray = {"\x00",   "\xff", "\xc3", ":", "[",  "{",  "\t", "\"", "&a", "*a",
+                                                   "!!str ", "%",    "- ",   "#", "\n", "? ", "|",  ">",  "'",  ","};
     std::string& t = m.text;
     switch (pick(11)) {
       case 0:
@@ -211,7 +258,8 @@ class ScenarioMutator {
         auto lines = split_lines(t);
         if (lines.empty()) break;
         const std::size_t i = pick(lines.size());
-        lines[i] = (pick(2) ? std::string("  ") : std::string()) + lines[i].substr(std::min<std::size_t>(lines[i].size(), pick(3)));
+        lines[i] = (pick(2) ? std::string("  ") : std::string()) +
+                   lines[i].substr(std::min<std::size_t>(lines[i].size(), pick(3)));
         t = join_lines(lines);
         m.what += "; indent line " + std::to_string(i + 1);
         break;

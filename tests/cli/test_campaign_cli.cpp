@@ -2,10 +2,10 @@
 // kinematic mode with tiny grids and short runs: shards, threads, GNU parallel, a SIGKILLed and
 // resumed campaign, refused merges, failed runs and the plots.
 
-#include "pictures/campaign_plots.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
+#include "pictures/campaign_plots.hpp"
 #include "render/png_file.hpp"
 #include "test_files.hpp"
 
@@ -39,8 +39,8 @@ using hybridnav::test::read_text;
 
 // Sweeps in these tests must not pick up the shard of a Slurm job the tests happen to run in.
 void clear_slurm_environment() {
-  for (const char* v : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN",
-                        "SLURM_ARRAY_TASK_MAX", "SLURM_ARRAY_TASK_STEP"}) {
+  for (const char* v : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_MAX",
+                        "SLURM_ARRAY_TASK_STEP"}) {
     ::unsetenv(v);
   }
 }
@@ -77,7 +77,9 @@ Result run_hybridnav(const std::string& args, const fs::path& tmp, const std::st
   return r;
 }
 
-std::string scenario() { return "'" + (fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml").string() + "'"; }
+std::string scenario() {
+  return "'" + (fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml").string() + "'";
+}
 
 // 2 cells x 3 runs of 3 s, perturbed starts so that every run differs.
 std::string small_sweep() {
@@ -181,15 +183,23 @@ TEST_CASE("sweep: -j 1 gives the same campaign.csv as -j 2", "[campaign][cli]") 
 TEST_CASE("sweep: a campaign killed midway resumes and reuses its finished runs and ends the same", "[campaign][cli]") {
   TempDir tmp;
   // Slower runs (fixed-step RK4) so that the kill lands in the middle: 10 runs of ~0.3 s, one thread.
-  const std::vector<std::string> args = {HYBRIDNAV_BINARY,     "sweep",
+  const std::vector<std::string> args = {HYBRIDNAV_BINARY,
+                                         "sweep",
                                          (fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml").string(),
-                                         "--mode",             "kinematic",
-                                         "--set",              "snapshots.times_s=[]",
-                                         "--set",              "timing.duration_s=5",
-                                         "--set",              "kinematic.integrator=fixed_step",
-                                         "--perturb-poses",    "0.02",
-                                         "--runs",             "10",
-                                         "--seed",             "9",
+                                         "--mode",
+                                         "kinematic",
+                                         "--set",
+                                         "snapshots.times_s=[]",
+                                         "--set",
+                                         "timing.duration_s=5",
+                                         "--set",
+                                         "kinematic.integrator=fixed_step",
+                                         "--perturb-poses",
+                                         "0.02",
+                                         "--runs",
+                                         "10",
+                                         "--seed",
+                                         "9",
                                          "--quiet"};
   auto shell_args = [&](const fs::path& out, const std::string& jobs) {
     std::string s;
@@ -248,7 +258,9 @@ TEST_CASE("merge refuses missing or duplicate or mismatched shards with clear me
   const fs::path s0 = tmp.path / "s0", s1 = tmp.path / "s1", s2 = tmp.path / "s2", other = tmp.path / "other";
   for (int i = 0; i < 3; ++i) {
     const fs::path d = tmp.path / ("s" + std::to_string(i));
-    REQUIRE(run_hybridnav(small_sweep() + " -j 2 --shard " + std::to_string(i) + "/3 --out " + d.string(), tmp.path).code == 0);
+    REQUIRE(
+        run_hybridnav(small_sweep() + " -j 2 --shard " + std::to_string(i) + "/3 --out " + d.string(), tmp.path).code ==
+        0);
   }
   // Another campaign: another --seed.
   std::string other_sweep = small_sweep();
@@ -258,7 +270,8 @@ TEST_CASE("merge refuses missing or duplicate or mismatched shards with clear me
   const std::string other_hash = hybridnav::engine::read_json_file(other / "plan.json")["plan_hash"];
   REQUIRE(hash != other_hash);
 
-  Result r = run_hybridnav("merge " + s0.string() + " " + s1.string() + " --out " + (tmp.path / "m").string(), tmp.path);
+  Result r =
+      run_hybridnav("merge " + s0.string() + " " + s1.string() + " --out " + (tmp.path / "m").string(), tmp.path);
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("2 of 6 planned runs are missing: 2, 5 (all runs of shard 2/3)"));
   CHECK_FALSE(fs::exists(tmp.path / "m/campaign.csv"));
@@ -268,8 +281,9 @@ TEST_CASE("merge refuses missing or duplicate or mismatched shards with clear me
   CHECK_THAT(r.err, Catch::Contains(s1.string() + " is given more than once"));
 
   fs::copy(s1, tmp.path / "s1-again", fs::copy_options::recursive);
-  r = run_hybridnav("merge " + s0.string() + " " + s1.string() + " " + s2.string() + " " + (tmp.path / "s1-again").string(),
-                tmp.path);
+  r = run_hybridnav(
+      "merge " + s0.string() + " " + s1.string() + " " + s2.string() + " " + (tmp.path / "s1-again").string(),
+      tmp.path);
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("2 run(s) are present more than once"));
   CHECK_THAT(r.err, Catch::Contains("run 1 is in " + (s1 / "runs/000001").string() + " and " +
@@ -287,13 +301,13 @@ TEST_CASE("merge refuses missing or duplicate or mismatched shards with clear me
   CHECK_THAT(r.err, Catch::Contains(tmp.path.string() + " has no plan.json"));
 
   r = run_hybridnav("merge " + s0.string() + " " + s1.string() + " " + s2.string() + " --plot-x no.such.key --out " +
-                    (tmp.path / "m").string(),
-                tmp.path);
+                        (tmp.path / "m").string(),
+                    tmp.path);
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("--plot-x no.such.key is not a swept key"));
 
-  r = run_hybridnav("merge " + s0.string() + " " + s1.string() + " " + s2.string() + " --out " + (tmp.path / "m").string(),
-                tmp.path);
+  r = run_hybridnav(
+      "merge " + s0.string() + " " + s1.string() + " " + s2.string() + " --out " + (tmp.path / "m").string(), tmp.path);
   CHECK(r.code == 0);
   CHECK(count_lines(read_text(tmp.path / "m/campaign.csv")) == 7);
 }
@@ -320,7 +334,7 @@ TEST_CASE("sweep refuses bad input with clear messages and takes its shard from 
 
   // A Slurm array task: the shard comes from its environment (array 4-5: task 5 is shard 1/2).
   r = run_hybridnav(small_sweep() + out, tmp.path,
-                "SLURM_ARRAY_TASK_ID=5 SLURM_ARRAY_TASK_MIN=4 SLURM_ARRAY_TASK_MAX=5 SLURM_ARRAY_TASK_COUNT=2 ");
+                    "SLURM_ARRAY_TASK_ID=5 SLURM_ARRAY_TASK_MIN=4 SLURM_ARRAY_TASK_MAX=5 SLURM_ARRAY_TASK_COUNT=2 ");
   REQUIRE(r.code == 0);
   CHECK(committed_runs(tmp.path / "c") == std::vector<std::string>{"000001", "000003", "000005"});
   CHECK(hybridnav::engine::read_json_file(tmp.path / "c/runs/000003/run.json")["shard"] == "1/2");
@@ -355,9 +369,9 @@ TEST_CASE("shards run by GNU parallel merge to the same campaign.csv", "[campaig
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 0);
   for (int i = 0; i < 3; ++i) CHECK(committed_runs(tmp.path / ("shard-" + std::to_string(i))).size() == 2);
-  const Result r = run_hybridnav("merge " + (tmp.path / "shard-0").string() + " " + (tmp.path / "shard-1").string() + " " +
-                                 (tmp.path / "shard-2").string() + " --out " + (tmp.path / "merged").string(),
-                             tmp.path);
+  const Result r = run_hybridnav("merge " + (tmp.path / "shard-0").string() + " " + (tmp.path / "shard-1").string() +
+                                     " " + (tmp.path / "shard-2").string() + " --out " + (tmp.path / "merged").string(),
+                                 tmp.path);
   REQUIRE(r.code == 0);
   CHECK(read_text(tmp.path / "merged/campaign.csv") == read_text(tmp.path / "one/campaign.csv"));
   CHECK(read_text(tmp.path / "merged/report.md") == read_text(tmp.path / "one/report.md"));
@@ -368,10 +382,10 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
   // Robot 1 at x = -1.42 is beyond the wall x = -1.4 (its chassis still inside the arena, which the
   // loader checks): that cell's controller cannot be built.
   Result r = run_hybridnav("sweep " + scenario() +
-                           " --mode kinematic --set 'snapshots.times_s=[]' --set timing.duration_s=3"
-                           " --set 'robots[1].x_m=-1.0,-1.42' --runs 2 --seed 1 --quiet --out " +
-                           (tmp.path / "grid").string(),
-                       tmp.path);
+                               " --mode kinematic --set 'snapshots.times_s=[]' --set timing.duration_s=3"
+                               " --set 'robots[1].x_m=-1.0,-1.42' --runs 2 --seed 1 --quiet --out " +
+                               (tmp.path / "grid").string(),
+                           tmp.path);
   REQUIRE(r.code == 0);
   std::string csv = read_text(tmp.path / "grid/campaign.csv");
   REQUIRE(count_lines(csv) == 5);
@@ -397,7 +411,8 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
   csv = read_text(tmp.path / "slow/campaign.csv");
   CHECK(count_lines(csv) == 7);
   std::size_t failed = 0;
-  for (std::size_t p = csv.find(",failed,time limit of"); p != std::string::npos; p = csv.find(",failed,time limit of", p + 1)) {
+  for (std::size_t p = csv.find(",failed,time limit of"); p != std::string::npos;
+       p = csv.find(",failed,time limit of", p + 1)) {
     ++failed;
   }
   CHECK(failed == 6);
@@ -411,7 +426,8 @@ TEST_CASE("failed runs are recorded with their reason and the sweep completes", 
   CHECK(count_lines(csv) == 7);
   failed = 0;
   // Located in the file, or at the perturbation's override when the loader refuses the start.
-  for (const std::string reason : {"setup failed (perturbed start): example3.yaml:", "setup failed (perturbed start): --set 'robots["}) {
+  for (const std::string reason :
+       {"setup failed (perturbed start): example3.yaml:", "setup failed (perturbed start): --set 'robots["}) {
     for (std::size_t p = csv.find(reason); p != std::string::npos; p = csv.find(reason, p + 1)) ++failed;
   }
   CHECK(failed == 6);
@@ -426,7 +442,8 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
   REQUIRE(run_hybridnav(small_sweep() + " --out " + one.string(), tmp.path).code == 0);
   check_png(one / "success_rate.png", 960, 600);
   check_png(one / "min_distance.png", 960, 600);
-  CHECK_THAT(read_text(one / "report.md"), Catch::Contains("](success_rate.png)") && Catch::Contains("](min_distance.png)"));
+  CHECK_THAT(read_text(one / "report.md"),
+             Catch::Contains("](success_rate.png)") && Catch::Contains("](min_distance.png)"));
 
   const fs::path m = tmp.path / "small";
   REQUIRE(run_hybridnav("merge " + one.string() + " --plot-size 640x400 --out " + m.string(), tmp.path).code == 0);
@@ -434,7 +451,8 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
   check_png(m / "min_distance.png", 640, 400);
   CHECK(read_text(m / "campaign.csv") == read_text(one / "campaign.csv"));
 
-  REQUIRE(run_hybridnav("merge " + one.string() + " --no-plots --out " + (tmp.path / "none").string(), tmp.path).code == 0);
+  REQUIRE(run_hybridnav("merge " + one.string() + " --no-plots --out " + (tmp.path / "none").string(), tmp.path).code ==
+          0);
   CHECK_FALSE(fs::exists(tmp.path / "none/success_rate.png"));
   CHECK(fs::exists(tmp.path / "none/report.md"));
   CHECK(run_hybridnav("merge " + one.string() + " --plot-size 12x5", tmp.path).code == 2);
@@ -447,16 +465,18 @@ TEST_CASE("the campaign plots are valid PNGs of the expected size", "[campaign][
                {"noise.pose_sigma_m", {"0", "0.01", "0.02"}}};
   spec.runs_per_cell = 1;
   spec.mode = hybridnav::engine::RunMode::Kinematic;
-  const auto plan = hybridnav::engine::make_plan(read_text(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml"),
-                                                 "example3.yaml", spec);
+  const auto plan = hybridnav::engine::make_plan(
+      read_text(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml"), "example3.yaml", spec);
   CHECK(hybridnav::engine::success_plot_axis(plan, "") == 3);  // the noise key, though not the first
   const fs::path g = tmp.path / "glue";
-  REQUIRE(run_hybridnav("sweep " + scenario() +
+  REQUIRE(
+      run_hybridnav("sweep " + scenario() +
                         " --mode kinematic --set 'snapshots.times_s=[]' --set timing.duration_s=3"
                         " --set controller.mu=0.01,0.02 --set noise.pose_sigma_m=0,0.01,0.02 --runs 1 --seed 1 --quiet"
-                        " --no-plots --out " + g.string(),
+                        " --no-plots --out " +
+                        g.string(),
                     tmp.path)
-              .code == 0);
+          .code == 0);
   const auto data = hybridnav::engine::collect_campaign({g});
   const auto stats = hybridnav::engine::cell_statistics(data);
   const auto sp = hybridnav::engine::success_plot_data(data, stats, 3);
@@ -477,7 +497,8 @@ TEST_CASE("a sweep over controller.type puts the controllers side by side", "[ca
   REQUIRE(run_hybridnav("sweep " + scenario() +
                             " --mode kinematic --set 'snapshots.times_s=[]' --set timing.duration_s=3"
                             " --set controller.type=hybrid,barrier_certificate,orca --set controller.mu=0.01,0.02"
-                            " --perturb-poses 0.02 --runs 2 --seed 3 --quiet --out " + dir.string(),
+                            " --perturb-poses 0.02 --runs 2 --seed 3 --quiet --out " +
+                            dir.string(),
                         tmp.path)
               .code == 0);
   const std::string report = read_text(dir / "report.md");
@@ -486,9 +507,9 @@ TEST_CASE("a sweep over controller.type puts the controllers side by side", "[ca
   CHECK_THAT(report, Catch::Contains("| orca: speed (m/s) | orca: laps/min |\n"));
   CHECK_THAT(report, Catch::Contains("| 2 | 0.02 | "));  // one row per value of the other axis
   CHECK_THAT(report, !Catch::Contains("saturation"));    // a physics column: not in kinematic mode
-  for (const char* f : {"controllers_success_rate.png", "controllers_min_pair_distance.png",
-                        "controllers_time_to_converge.png", "controllers_mean_speed.png",
-                        "controllers_patrol_rate.png"}) {
+  for (const char* f :
+       {"controllers_success_rate.png", "controllers_min_pair_distance.png", "controllers_time_to_converge.png",
+        "controllers_mean_speed.png", "controllers_patrol_rate.png"}) {
     check_png(dir / f, 960, 600);
     CHECK_THAT(report, Catch::Contains(std::string("](") + f + ")"));
   }

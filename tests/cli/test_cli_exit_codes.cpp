@@ -26,7 +26,8 @@ std::filesystem::path scratch(const std::string& name) {
 TEST_CASE("help describes the subcommands", "[cli]") {
   const CliOutcome top = run_hybridnav("--help");
   CHECK(top.status == 0);
-  for (const char* sub : {"validate", "design", "run", "render", "sweep", "merge"}) CHECK_THAT(top.output, Catch::Contains(sub));
+  for (const char* sub : {"validate", "design", "run", "render", "sweep", "merge"})
+    CHECK_THAT(top.output, Catch::Contains(sub));
   const CliOutcome v = run_hybridnav("validate --help");
   CHECK(v.status == 0);
   CHECK_THAT(v.output, Catch::Contains("FILE"));
@@ -34,22 +35,25 @@ TEST_CASE("help describes the subcommands", "[cli]") {
 }
 
 TEST_CASE("validate exits 0 for the paper's files and 2 with located messages otherwise", "[cli]") {
-  const CliOutcome ok = run_hybridnav("validate scenarios/paper/example1.yaml scenarios/paper/example2.yaml "
-                               "scenarios/paper/example3.yaml scenarios/paper/experiment1.yaml "
-                               "scenarios/paper/experiment2.yaml scenarios/paper/experiment3.yaml");
+  const CliOutcome ok = run_hybridnav(
+      "validate scenarios/paper/example1.yaml scenarios/paper/example2.yaml "
+      "scenarios/paper/example3.yaml scenarios/paper/experiment1.yaml "
+      "scenarios/paper/experiment2.yaml scenarios/paper/experiment3.yaml");
   CHECK(ok.status == 0);
   CHECK_THAT(ok.output, Catch::Contains("example2.yaml: ok (3 robots"));
-  const CliOutcome bad = run_hybridnav("validate scenarios/paper/example1.yaml tests/worlds/broken/several_errors.yaml");
+  const CliOutcome bad =
+      run_hybridnav("validate scenarios/paper/example1.yaml tests/worlds/broken/several_errors.yaml");
   CHECK(bad.status == 2);
-  CHECK_THAT(bad.output, Catch::Contains("several_errors.yaml:6:19: error: robots[1].y_m: expected a number, got 'up'"));
+  CHECK_THAT(bad.output,
+             Catch::Contains("several_errors.yaml:6:19: error: robots[1].y_m: expected a number, got 'up'"));
   CHECK_THAT(bad.output, Catch::Contains("several_errors.yaml:9:3: error: timing.duraton_s"));
   CHECK(run_hybridnav("validate /no/such/file.yaml").status == 2);
   // A file that parses but whose controller cannot be built is invalid too.
   const auto dir = scratch("validate");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "bad_design.yaml") << "version: 1\n"
-                                           "robots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
-                                           "patrol:\n  - {robots: [1], polynomials: [\"x - 1\", \"x - 2\"]}\n";
+                                            "robots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
+                                            "patrol:\n  - {robots: [1], polynomials: [\"x - 1\", \"x - 2\"]}\n";
   const CliOutcome design = run_hybridnav("validate " + (dir / "bad_design.yaml").string());
   CHECK(design.status == 2);
   CHECK_THAT(design.output, Catch::Contains("appears empty"));
@@ -74,41 +78,48 @@ TEST_CASE("run refuses bad input with exit 2 and writes nothing", "[cli]") {
   const auto out = scratch("bad-run");
   // An initial collision (robots 1 and 2 moved onto each other).
   const CliOutcome collide = run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() +
-                                    " --set 'robots[2].x_m=-0.45' --quiet");
+                                           " --set 'robots[2].x_m=-0.45' --quiet");
   CHECK(collide.status == 2);
   CHECK_THAT(collide.output, Catch::Contains("initial state is in collision: robots 1 and 2"));
   CHECK_FALSE(std::filesystem::exists(out));
   // Bodies that overlap in the physics world although the controller's points are apart: P 0.305 m
   // apart (threshold 0.3), robot 1 facing west and robot 2 east, so the axles are 0.105 m apart.
   // The robots are named without numbers, so only the 1-based numbers can match.
-  const CliOutcome overlap = run_hybridnav("run --set 'robots[1].x_m=0' --set 'robots[1].y_m=0' --set 'robots[1].theta_rad=pi'"
-                                    " --set 'robots[2].x_m=0.305' --set 'robots[2].y_m=0' --set 'robots[2].theta_rad=0'"
-                                    " --set robots[1].name=alice --set robots[2].name=bob --set robots[3].name=carol"
-                                    " scenarios/paper/experiment2.yaml --quiet --out " + out.string());
+  const CliOutcome overlap = run_hybridnav(
+      "run --set 'robots[1].x_m=0' --set 'robots[1].y_m=0' --set 'robots[1].theta_rad=pi'"
+      " --set 'robots[2].x_m=0.305' --set 'robots[2].y_m=0' --set 'robots[2].theta_rad=0'"
+      " --set robots[1].name=alice --set robots[2].name=bob --set robots[3].name=carol"
+      " scenarios/paper/experiment2.yaml --quiet --out " +
+      out.string());
   CHECK(overlap.status == 2);
   CHECK_THAT(overlap.output, Catch::Contains("robot 1 ('alice') and robot 2 ('bob')") && Catch::Contains("overlap") &&
                                  !Catch::Contains("robot 3") && !Catch::Contains("carol"));
   CHECK_FALSE(std::filesystem::exists(out));
   // A malformed override and an unknown mode.
-  CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --set nonsense --quiet").status == 2);
-  CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --mode warp --quiet").status == 2);
+  CHECK(
+      run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --set nonsense --quiet").status ==
+      2);
+  CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --out " + out.string() + " --mode warp --quiet").status ==
+        2);
   // A non-empty output folder without --force.
   std::filesystem::create_directories(out);
   { std::ofstream(out / "keep.txt") << "x"; }
   const CliOutcome busy = run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --out " + out.string() +
-                                 " --set timing.duration_s=1 --quiet");
+                                        " --set timing.duration_s=1 --quiet");
   CHECK(busy.status == 2);
   CHECK_THAT(busy.output, Catch::Contains("not empty"));
   CHECK(run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --out " + out.string() +
-                  " --set timing.duration_s=1 --force --quiet").status == 0);
+                      " --set timing.duration_s=1 --force --quiet")
+            .status == 0);
   CHECK(std::filesystem::exists(out / "summary.json"));
 }
 
 TEST_CASE("a run that fails inside exits 1 and keeps its outputs", "[cli]") {
   const auto out = scratch("failed-run");
   // Zero dwell time and a b_min that empties Xi: a Zeno burst stops the run with a reason.
-  const CliOutcome o = run_hybridnav("run scenarios/paper/example2.yaml --mode kinematic --out " + out.string() +
-                              " --set controller.b_min=0.2 --set controller.dwell_time_s=0 --set timing.duration_s=30");
+  const CliOutcome o =
+      run_hybridnav("run scenarios/paper/example2.yaml --mode kinematic --out " + out.string() +
+                    " --set controller.b_min=0.2 --set controller.dwell_time_s=0 --set timing.duration_s=30");
   CHECK(o.status == 1);
   CHECK_THAT(o.output, Catch::Contains("Zeno"));
   std::ifstream in(out / "summary.json");
@@ -132,7 +143,8 @@ TEST_CASE("design --suggest prints settings that, pasted with tuning: manual, ru
     REQUIRE(end != std::string::npos);
     const std::string block = design.output.substr(start, end - start);
     // Point targets (swap10) get rate_bounded, patrols barrier_bounded (docs/controller.md).
-    CHECK_THAT(block, Catch::Contains(name == "swap10" ? "velocity_scaling: rate_bounded" : "velocity_scaling: barrier_bounded"));
+    CHECK_THAT(block, Catch::Contains(name == "swap10" ? "velocity_scaling: rate_bounded"
+                                                       : "velocity_scaling: barrier_bounded"));
     CHECK_THAT(block, Catch::Contains("local_barrier: {scope: "));
     // The scenario with its controller block replaced by the suggestion and tuning: manual.
     std::string text = hybridnav::test::read_text(file);
@@ -144,7 +156,8 @@ TEST_CASE("design --suggest prints settings that, pasted with tuning: manual, ru
     std::filesystem::create_directories(dir);
     const auto manual_file = dir / "manual.yaml";
     std::ofstream(manual_file) << text;
-    const std::string common = " --mode kinematic --set timing.duration_s=20 --set 'snapshots.times_s=[]' --quiet --out ";
+    const std::string common =
+        " --mode kinematic --set timing.duration_s=20 --set 'snapshots.times_s=[]' --quiet --out ";
     REQUIRE(run_hybridnav("run " + file + common + (dir / "auto").string()).status == 0);
     const CliOutcome manual = run_hybridnav("run " + manual_file.string() + common + (dir / "manual").string());
     INFO(manual.output);

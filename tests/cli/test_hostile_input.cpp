@@ -63,7 +63,8 @@ std::string three_robots(const std::string& formation) {
          "  - {x_m: -0.5, y_m: 0.0, theta_rad: 0}\n"
          "  - {x_m: 0.0, y_m: 0.5, theta_rad: 0}\n"
          "  - {x_m: 0.5, y_m: 0.0, theta_rad: 0}\n"
-         "formation: [\"" + formation + "\"]\n";
+         "formation: [\"" +
+         formation + "\"]\n";
 }
 
 std::string one_robot(const std::string& extra, const std::string& patrol = "x^2 + y^2 - 0.25") {
@@ -71,7 +72,8 @@ std::string one_robot(const std::string& extra, const std::string& patrol = "x^2
          "robots:\n"
          "  - {name: a, x_m: 0.3, y_m: 0.1, theta_rad: 0}\n"
          "patrol:\n"
-         "  - {robots: [1], polynomials: [\"" + patrol + "\"]}\n" + extra;
+         "  - {robots: [1], polynomials: [\"" +
+         patrol + "\"]}\n" + extra;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -146,8 +148,9 @@ TEST_CASE("coefficients beyond double range are refused at load time", "[hostile
 }
 
 TEST_CASE("validate of 1000 robots on one circle succeeds and does not call V empty", "[hostile]") {
-  std::string text = "version: 1\narena: {x_min_m: -80, x_max_m: 80, y_min_m: -80, y_max_m: 80}\n"
-                     "robot_defaults: {collision_radius_m: 0.1, lookahead_m: 0.1}\nrobots:\n";
+  std::string text =
+      "version: 1\narena: {x_min_m: -80, x_max_m: 80, y_min_m: -80, y_max_m: 80}\n"
+      "robot_defaults: {collision_radius_m: 0.1, lookahead_m: 0.1}\nrobots:\n";
   const int n = 1000;
   const double radius = 0.45 * n / (2 * M_PI);
   for (int i = 0; i < n; ++i) {
@@ -158,7 +161,8 @@ TEST_CASE("validate of 1000 robots on one circle succeeds and does not call V em
     text += line;
   }
   char patrol[160];
-  std::snprintf(patrol, sizeof patrol, "patrol:\n  - {robots: all, polynomials: [\"x^2 + y^2 - %.4f\"]}\n", radius * radius);
+  std::snprintf(patrol, sizeof patrol, "patrol:\n  - {robots: all, polynomials: [\"x^2 + y^2 - %.4f\"]}\n",
+                radius * radius);
   text += patrol;
   text += "controller: {barrier: local}\n";
   CHECK(validate_errors(text).empty());
@@ -173,7 +177,8 @@ TEST_CASE("a step size that would take more than 1e8 steps is refused with its l
     CHECK(e[0].location.line == 6);
     CHECK_THAT(e[0].message, Catch::Contains("a run takes at most 1e8"));
   }
-  const auto e = load_errors(one_robot("timing: {duration_s: 100000, physics_dt_s: 0.0000001, control_period_s: 0.01}\n"));
+  const auto e =
+      load_errors(one_robot("timing: {duration_s: 100000, physics_dt_s: 0.0000001, control_period_s: 0.01}\n"));
   REQUIRE(!e.empty());
   CHECK_THAT(e.back().message, Catch::Contains("physics steps; a run takes at most 1e8"));
 }
@@ -193,12 +198,14 @@ TEST_CASE("the physics checks are located: arena, obstacles, robots, caster, pat
     REQUIRE(e.size() == 1);
     CHECK(e[0].key_path == "robots[1].x_m");
     CHECK(e[0].location.line == 3);
-    CHECK_THAT(e[0].message, Catch::Contains("robot 1 ('a'): its chassis (radius 0.055 m) around the wheel axle at (0.2, 0.1)"));
+    CHECK_THAT(e[0].message,
+               Catch::Contains("robot 1 ('a'): its chassis (radius 0.055 m) around the wheel axle at (0.2, 0.1)"));
     CHECK_THAT(e[0].message, Catch::Contains("(P at (0.3, 0.1) minus the look-ahead 0.1 m"));
   }
   SECTION("two robots overlapping") {
-    const std::string text = "version: 1\nrobots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n  - {x_m: 0.05, y_m: 0.01, theta_rad: 0}\n"
-                             "patrol:\n  - {robots: all, polynomials: [\"x^2 + y^2 - 0.25\"]}\n";
+    const std::string text =
+        "version: 1\nrobots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n  - {x_m: 0.05, y_m: 0.01, theta_rad: 0}\n"
+        "patrol:\n  - {robots: all, polynomials: [\"x^2 + y^2 - 0.25\"]}\n";
     const auto e = load_errors(text);
     REQUIRE(e.size() == 1);
     CHECK(e[0].key_path == "robots[2]");
@@ -206,16 +213,18 @@ TEST_CASE("the physics checks are located: arena, obstacles, robots, caster, pat
     CHECK_THAT(e[0].message, Catch::Contains("robot 1 and robot 2: their chassis around the wheel axles"));
   }
   SECTION("a robot on an obstacle body") {
-    const auto e = load_errors(one_robot("obstacles:\n  - {name: rock, boundary: \"(x - 0.2)^2 + y^2 - 0.01\", "
-                                         "geometry: {type: disc, center_m: [0.2, 0.1], radius_m: 0.1}}\n"));
+    const auto e =
+        load_errors(one_robot("obstacles:\n  - {name: rock, boundary: \"(x - 0.2)^2 + y^2 - 0.01\", "
+                              "geometry: {type: disc, center_m: [0.2, 0.1], radius_m: 0.1}}\n"));
     REQUIRE(e.size() == 1);
     CHECK(e[0].key_path == "robots[1]");
     CHECK_THAT(e[0].message, Catch::Contains("overlaps the body of obstacle 'rock' (obstacles[1])"));
   }
   SECTION("a caster outside the chassis, at robot_defaults once") {
-    const std::string text = "version: 1\nrobot_defaults:\n  body: {caster_offset_m: -0.06}\nrobots:\n"
-                             "  - {x_m: 0, y_m: 0, theta_rad: 0}\n  - {x_m: 0.5, y_m: 0, theta_rad: 0}\n"
-                             "patrol:\n  - {robots: all, polynomials: [\"x^2 + y^2 - 0.25\"]}\n";
+    const std::string text =
+        "version: 1\nrobot_defaults:\n  body: {caster_offset_m: -0.06}\nrobots:\n"
+        "  - {x_m: 0, y_m: 0, theta_rad: 0}\n  - {x_m: 0.5, y_m: 0, theta_rad: 0}\n"
+        "patrol:\n  - {robots: all, polynomials: [\"x^2 + y^2 - 0.25\"]}\n";
     const auto e = load_errors(text);
     REQUIRE(e.size() == 1);
     CHECK(e[0].key_path == "robot_defaults.body.caster_offset_m");
@@ -223,18 +232,20 @@ TEST_CASE("the physics checks are located: arena, obstacles, robots, caster, pat
     CHECK_THAT(e[0].message, Catch::Contains("the caster sphere must lie within the chassis footprint"));
   }
   SECTION("patches: friction and overlap") {
-    const auto e = load_errors(one_robot("ground:\n  patches:\n"
-                                         "    - {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 1, wheel_friction: 20}\n"
-                                         "    - {x_min_m: 0.5, x_max_m: 2, y_min_m: 0.5, y_max_m: 2, wheel_friction: 0.5}\n"));
+    const auto e =
+        load_errors(one_robot("ground:\n  patches:\n"
+                              "    - {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 1, wheel_friction: 20}\n"
+                              "    - {x_min_m: 0.5, x_max_m: 2, y_min_m: 0.5, y_max_m: 2, wheel_friction: 0.5}\n"));
     // The friction is a range of the field table, refused as the file is read; the overlap is a
     // check across patches, made once everything read cleanly.
     REQUIRE(e.size() == 1);
     CHECK(e[0].key_path == "ground.patches[1].wheel_friction");
     CHECK(e[0].location.line == 8);
     CHECK(e[0].message == "must be at most 10 (Bullet's friction cap), got 20.0");
-    const auto overlap = load_errors(one_robot("ground:\n  patches:\n"
-                                               "    - {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 1, wheel_friction: 2}\n"
-                                               "    - {x_min_m: 0.5, x_max_m: 2, y_min_m: 0.5, y_max_m: 2, wheel_friction: 0.5}\n"));
+    const auto overlap =
+        load_errors(one_robot("ground:\n  patches:\n"
+                              "    - {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 1, wheel_friction: 2}\n"
+                              "    - {x_min_m: 0.5, x_max_m: 2, y_min_m: 0.5, y_max_m: 2, wheel_friction: 0.5}\n"));
     REQUIRE(overlap.size() == 1);
     CHECK(overlap[0].key_path == "ground.patches[2]");
     CHECK_THAT(overlap[0].message, Catch::Contains("overlaps ground.patches[1]"));
@@ -246,9 +257,10 @@ TEST_CASE("the physics checks are located: arena, obstacles, robots, caster, pat
     CHECK(o.status == 2);
     CHECK_THAT(o.output, Catch::Contains("f.yaml:6:26: error: ground.wheel_friction: must be at most 10"));
     const CliOutcome run = run_hybridnav("run " + (dir / "f.yaml").string() + " --out " + (dir / "out").string() +
-                                  " --set ground.wheel_friction=30");
+                                         " --set ground.wheel_friction=30");
     CHECK(run.status == 2);
-    CHECK_THAT(run.output, Catch::Contains("--set 'ground.wheel_friction=30': error: ground.wheel_friction: must be at most 10"));
+    CHECK_THAT(run.output,
+               Catch::Contains("--set 'ground.wheel_friction=30': error: ground.wheel_friction: must be at most 10"));
     CHECK(!fs::exists(dir / "out"));
   }
 }
@@ -283,7 +295,8 @@ TEST_CASE("small messages: leading zeros of an exponent, a time just past the en
   CHECK(load_errors(one_robot("", "x^0000000002 + y^2 - 0.25")).empty());
   const fs::path dir = scratch("render-at");
   REQUIRE(run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --quiet --set timing.duration_s=5 --out " +
-                    (dir / "run").string()).status == 0);
+                        (dir / "run").string())
+              .status == 0);
   const CliOutcome at = run_hybridnav("render " + (dir / "run").string() + " --at 5.0000001");
   CHECK(at.status == 2);
   CHECK_THAT(at.output, Catch::Contains("time 5.0000001 s is outside the run"));
@@ -312,22 +325,23 @@ TEST_CASE("command lines: seeds out of range, a NaN time limit, image sizes that
   const fs::path dir = scratch("cli");
   for (const char* seed : {"-1", "18446744073709551616", "1.5"}) {
     const CliOutcome o = run_hybridnav("sweep scenarios/paper/example3.yaml --runs 1 --seed " + std::string(seed) +
-                                " --mode kinematic --out " + (dir / "sweep").string());
+                                       " --mode kinematic --out " + (dir / "sweep").string());
     INFO(seed);
     CHECK(o.status == 2);
     CHECK_THAT(o.output, Catch::Contains("expected an integer from 0 to 18446744073709551615"));
   }
   CHECK(!fs::exists(dir / "sweep"));
   for (const char* limit : {"nan", "inf", "-1"}) {
-    const CliOutcome o = run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --time-limit " + std::string(limit) +
-                                " --out " + (dir / "run").string());
+    const CliOutcome o = run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --time-limit " +
+                                       std::string(limit) + " --out " + (dir / "run").string());
     INFO(limit);
     CHECK(o.status == 2);
     CHECK_THAT(o.output, Catch::Contains("expected a finite number >= 0"));
   }
   CHECK(!fs::exists(dir / "run"));
   REQUIRE(run_hybridnav("run scenarios/paper/example3.yaml --mode kinematic --quiet --set timing.duration_s=1 --out " +
-                    (dir / "run").string()).status == 0);
+                        (dir / "run").string())
+              .status == 0);
   for (const char* size : {"1x1", "16x16", "31x200", "16384x16384"}) {
     const CliOutcome o = run_hybridnav("render " + (dir / "run").string() + " --overview --size " + size);
     INFO(size);
@@ -340,7 +354,9 @@ TEST_CASE("command lines: seeds out of range, a NaN time limit, image sizes that
 TEST_CASE("merge refuses a summary whose status is not a run status", "[hostile]") {
   const fs::path dir = scratch("merge");
   REQUIRE(run_hybridnav("sweep scenarios/paper/example3.yaml --runs 2 --seed 1 --mode kinematic --quiet "
-                    "--set timing.duration_s=1 --out " + (dir / "c").string()).status == 0);
+                        "--set timing.duration_s=1 --out " +
+                        (dir / "c").string())
+              .status == 0);
   const fs::path summary = dir / "c" / "runs" / "000000" / "summary.json";
   nlohmann::json j = nlohmann::json::parse(read_text(summary));
   j["status"] = "victorious";
@@ -353,8 +369,10 @@ TEST_CASE("merge refuses a summary whose status is not a run status", "[hostile]
 TEST_CASE("run and sweep with --force remove only what hybridnav wrote, and say so", "[hostile]") {
   const fs::path dir = scratch("force");
   const fs::path out = dir / "run";
-  const std::string run = "run scenarios/paper/example3.yaml --mode kinematic --set timing.duration_s=1 "
-                          "--set snapshots.times_s=[0,1] --out " + out.string();
+  const std::string run =
+      "run scenarios/paper/example3.yaml --mode kinematic --set timing.duration_s=1 "
+      "--set snapshots.times_s=[0,1] --out " +
+      out.string();
   REQUIRE(run_hybridnav(run).status == 0);
   REQUIRE(fs::exists(out / "snapshots" / "t_001.00.png"));
   std::ofstream(out / "notes.txt") << "mine";
@@ -374,8 +392,10 @@ TEST_CASE("run and sweep with --force remove only what hybridnav wrote, and say 
 
   // sweep --force over another campaign keeps a user's files under runs/.
   const fs::path c = dir / "campaign";
-  const std::string sweep = "sweep scenarios/paper/example3.yaml --runs 1 --mode kinematic --quiet "
-                            "--set timing.duration_s=1 --out " + c.string();
+  const std::string sweep =
+      "sweep scenarios/paper/example3.yaml --runs 1 --mode kinematic --quiet "
+      "--set timing.duration_s=1 --out " +
+      c.string();
   REQUIRE(run_hybridnav(sweep + " --seed 1").status == 0);
   std::ofstream(c / "runs" / "README.txt") << "mine";
   fs::create_directories(c / "runs" / "analysis");
@@ -410,12 +430,14 @@ TEST_CASE("kill tests: a single run killed at random moments leaves its folder a
     INFO("kill " << k);
     if (fs::exists(out)) {
       // Complete: every output, and a summary that reads.
-      for (const char* f : {"summary.json", "trajectory.csv", "events.csv", "scenario.yaml"}) CHECK(fs::exists(out / f));
+      for (const char* f : {"summary.json", "trajectory.csv", "events.csv", "scenario.yaml"})
+        CHECK(fs::exists(out / f));
       CHECK_NOTHROW(nlohmann::json::parse(read_text(out / "summary.json")));
     }
     // A rerun (no --force needed when the killed run left nothing) completes.
     if (!fs::exists(out)) {
-      CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --quiet --set timing.duration_s=0.2 --out " + out.string())
+      CHECK(run_hybridnav("run scenarios/paper/experiment2.yaml --quiet --set timing.duration_s=0.2 --out " +
+                          out.string())
                 .status == 0);
     }
     // The killed run's staging folder is gone (renamed into place, or removed by the rerun).

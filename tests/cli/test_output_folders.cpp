@@ -110,8 +110,8 @@ TEST_CASE("a robot name of a megabyte is refused with its place", "[cli][folders
   const auto start = std::chrono::steady_clock::now();
   const auto o = run_hybridnav("validate " + (dir / "s.yaml").string() + " 2>&1 | head -c 4000");
   CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 30.0);
-  CHECK_THAT(o.output, Catch::Contains("s.yaml:24:") && Catch::Contains("robots[1].name") &&
-                           Catch::Contains("at most 40"));
+  CHECK_THAT(o.output,
+             Catch::Contains("s.yaml:24:") && Catch::Contains("robots[1].name") && Catch::Contains("at most 40"));
   const auto line = run_hybridnav("run scenarios/paper/example2.yaml --out " + (dir / "never").string() +
                                   " --set 'robots[2].name=a\tb'" + kShort);
   CHECK(line.status == 2);

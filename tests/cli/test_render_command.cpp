@@ -27,9 +27,7 @@ using hybridnav::test::run_hybridnav;
 
 namespace {
 
-fs::path test_root() {
-  return fs::temp_directory_path() / ("hybridnav-test-render-" + std::to_string(getpid()));
-}
+fs::path test_root() { return fs::temp_directory_path() / ("hybridnav-test-render-" + std::to_string(getpid())); }
 
 // Removes this process's temporary folders when the tests end.
 struct RemoveAtExit {
@@ -53,8 +51,9 @@ const fs::path& real_run() {
     const fs::path d = test_root() / "run";
     fs::remove_all(test_root());
     fs::create_directories(test_root());
-    const CliOutcome run = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
-                                         q(d) + " --set timing.duration_s=3 --set 'snapshots.times_s=[0, 1.5, 3]'");
+    const CliOutcome run =
+        run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " + q(d) +
+                      " --set timing.duration_s=3 --set 'snapshots.times_s=[0, 1.5, 3]'");
     INFO(run.output);
     REQUIRE(run.status == 0);
     return d;
@@ -78,11 +77,13 @@ TEST_CASE("render command: hybridnav run writes the scenario's snapshots", "[ren
     CHECK(fs::exists(run / "snapshots" / name));
   }
   // The other outputs are there too.
-  for (const char* name : {"summary.json", "trajectory.csv", "events.csv", "scenario.yaml"}) CHECK(fs::exists(run / name));
+  for (const char* name : {"summary.json", "trajectory.csv", "events.csv", "scenario.yaml"})
+    CHECK(fs::exists(run / name));
   // The report lists them.
   const fs::path again = test_root() / "run-again";
-  const CliOutcome r2 = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
-                                      q(again) + " --set timing.duration_s=1 --set 'snapshots.times_s=[0, 1, 50]'");
+  const CliOutcome r2 =
+      run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+                    q(again) + " --set timing.duration_s=1 --set 'snapshots.times_s=[0, 1, 50]'");
   INFO(r2.output);
   CHECK(r2.status == 0);
   CHECK_THAT(r2.output, Catch::Contains("snapshot " + (again / "snapshots" / "t_001.00.png").string()));
@@ -128,7 +129,8 @@ TEST_CASE("render command: robots where the view transform puts them, sizes, let
 TEST_CASE("render command: snapshots, --at, --overview, --frames", "[render_command]") {
   const fs::path& run = real_run();
   const fs::path out = test_root() / "all";
-  const CliOutcome rc = run_hybridnav("render " + q(run) + " --out " + q(out) + " --at 0.5 2 --overview --frames --fps 10");
+  const CliOutcome rc =
+      run_hybridnav("render " + q(run) + " --out " + q(out) + " --at 0.5 2 --overview --frames --fps 10");
   INFO(rc.output);
   REQUIRE(rc.status == 0);
   CHECK(fs::exists(out / "snapshots" / "t_000.50.png"));
@@ -217,13 +219,14 @@ TEST_CASE("render command: errors give one message and exit code 2", "[render_co
 TEST_CASE("render command: --compare puts the controllers' overviews side by side", "[render_command]") {
   const fs::path& first = real_run();  // made first: it clears the test folder
   const fs::path orca = test_root() / "run-orca";
-  const CliOutcome run = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
-                                       q(orca) + " --set timing.duration_s=3 --set controller.type=orca");
+  const CliOutcome run =
+      run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
+                    q(orca) + " --set timing.duration_s=3 --set controller.type=orca");
   INFO(run.output);
   REQUIRE(run.status == 0);
   const fs::path out = test_root() / "compare";
-  const CliOutcome r = run_hybridnav("render " + q(first) + " --compare " + q(orca) + " --size 400x250 --out " +
-                                     q(out) + " --quiet");
+  const CliOutcome r =
+      run_hybridnav("render " + q(first) + " --compare " + q(orca) + " --size 400x250 --out " + q(out) + " --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
   const r::Image both = r::read_png((out / "overview_compare.png").string());
@@ -239,8 +242,8 @@ TEST_CASE("render command: --compare puts the controllers' overviews side by sid
   CHECK(differing > 100);
   // Three runs wrap onto a 2 x 2 grid instead of growing to three panels' width.
   const fs::path out3 = test_root() / "compare3";
-  const CliOutcome r3 = run_hybridnav("render " + q(first) + " --compare " + q(orca) + " " + q(first) + " --size 400x250 --out " +
-                                      q(out3) + " --quiet");
+  const CliOutcome r3 = run_hybridnav("render " + q(first) + " --compare " + q(orca) + " " + q(first) +
+                                      " --size 400x250 --out " + q(out3) + " --quiet");
   INFO(r3.output);
   REQUIRE(r3.status == 0);
   const r::Image three = r::read_png((out3 / "overview_compare.png").string());
@@ -260,7 +263,8 @@ TEST_CASE("render command: --compare puts the controllers' overviews side by sid
                                         " --size 8000x5000 --out " + q(test_root() / "compare-huge") + " --quiet");
   CHECK(huge.status == 2);
   CHECK_THAT(huge.output, Catch::Contains("--compare with 4 runs makes a 16000x10000 px picture"));
-  const CliOutcome missing = run_hybridnav("render " + q(real_run()) + " --compare " + q(test_root() / "nope") + " --quiet");
+  const CliOutcome missing =
+      run_hybridnav("render " + q(real_run()) + " --compare " + q(test_root() / "nope") + " --quiet");
   CHECK(missing.status == 2);
 }
 
@@ -281,11 +285,13 @@ TEST_CASE("render command: --plots of one run and of several runs", "[render_com
   // Same input, same bytes.
   const fs::path again = test_root() / "plots-again";
   REQUIRE(run_hybridnav("render " + q(run) + " --plots --quiet --out " + q(again)).status == 0);
-  for (const char* name : {"V.png", "distances.png", "wheels.png"}) CHECK(file_bytes(out / "plots" / name) == file_bytes(again / "plots" / name));
+  for (const char* name : {"V.png", "distances.png", "wheels.png"})
+    CHECK(file_bytes(out / "plots" / name) == file_bytes(again / "plots" / name));
   // Two runs on one plot: another controller.
   const fs::path orca = test_root() / "plots-orca";
-  REQUIRE(run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --quiet --out " +
-                     q(orca) + " --set timing.duration_s=3 --set controller.type=orca")
+  REQUIRE(run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR
+                        "/scenarios/paper/experiment3.yaml' --mode kinematic --quiet --out " +
+                        q(orca) + " --set timing.duration_s=3 --set controller.type=orca")
               .status == 0);
   const fs::path both = test_root() / "plots-both";
   const CliOutcome two = run_hybridnav("render " + q(run) + " " + q(orca) + " --plots --out " + q(both));
@@ -296,8 +302,9 @@ TEST_CASE("render command: --plots of one run and of several runs", "[render_com
   CHECK(file_bytes(both / "plots" / "V.png") != file_bytes(out / "plots" / "V.png"));
   // snapshots.plots: true makes `run` write them too.
   const fs::path with_plots = test_root() / "run-with-plots";
-  const CliOutcome ran = run_hybridnav("run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " +
-                                       q(with_plots) + " --set timing.duration_s=1 --set 'snapshots.times_s=[]' --set snapshots.plots=true");
+  const CliOutcome ran = run_hybridnav(
+      "run '" HYBRIDNAV_SOURCE_DIR "/scenarios/paper/experiment3.yaml' --mode kinematic --out " + q(with_plots) +
+      " --set timing.duration_s=1 --set 'snapshots.times_s=[]' --set snapshots.plots=true");
   INFO(ran.output);
   CHECK(ran.status == 0);
   CHECK(fs::exists(with_plots / "plots" / "V.png"));
@@ -322,8 +329,8 @@ TEST_CASE("render command: --video through ffmpeg, frame count and duration by f
   const fs::path out = test_root() / "video";
   fs::create_directories(out);
   // 3 s at speed 2 and 10 fps: frames at 0, 0.2, ..., 3.0 s of simulation: 16 frames, 1.6 s of video.
-  const CliOutcome rc = run_hybridnav("render " + q(run) + " --video " + q(out / "a.mp4") +
-                                      " --fps 10 --speed 2 --size 320x200");
+  const CliOutcome rc =
+      run_hybridnav("render " + q(run) + " --video " + q(out / "a.mp4") + " --fps 10 --speed 2 --size 320x200");
   INFO(rc.output);
   REQUIRE(rc.status == 0);
   CHECK_THAT(rc.output, Catch::Contains("16 frames"));
@@ -337,15 +344,20 @@ TEST_CASE("render command: --video through ffmpeg, frame count and duration by f
     pclose(pipe);
     return text;
   };
-  const std::string frames = probe("-count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + q(out / "a.mp4"));
+  const std::string frames =
+      probe("-count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + q(out / "a.mp4"));
   CHECK(std::stoi(frames) == 16);
   const std::string duration = probe("-show_entries format=duration -of csv=p=0 " + q(out / "a.mp4"));
   CHECK(std::stod(duration) == Approx(1.6).margin(0.05));
   // Same input, same bytes; and a GIF.
-  REQUIRE(run_hybridnav("render " + q(run) + " --video " + q(out / "b.mp4") + " --fps 10 --speed 2 --size 320x200 --quiet").status == 0);
+  REQUIRE(
+      run_hybridnav("render " + q(run) + " --video " + q(out / "b.mp4") + " --fps 10 --speed 2 --size 320x200 --quiet")
+          .status == 0);
   CHECK(file_bytes(out / "a.mp4") == file_bytes(out / "b.mp4"));
-  REQUIRE(run_hybridnav("render " + q(run) + " --gif " + q(out / "c.gif") + " --fps 5 --speed 3 --size 160x100 --quiet").status == 0);
-  const std::string gif_frames = probe("-count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + q(out / "c.gif"));
+  REQUIRE(run_hybridnav("render " + q(run) + " --gif " + q(out / "c.gif") + " --fps 5 --speed 3 --size 160x100 --quiet")
+              .status == 0);
+  const std::string gif_frames =
+      probe("-count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + q(out / "c.gif"));
   CHECK(std::stoi(gif_frames) == 6);  // 0, 0.6, ..., 3.0 s
   // A missing ffmpeg is a clear error.
   const std::string no_ffmpeg = std::string("env PATH=/nonexistent '") + HYBRIDNAV_BINARY + "' render " + q(run) +

@@ -37,7 +37,7 @@ TEST_CASE("exp_text writes e^x as a number inside a double's range and as e^x be
   CHECK(exp_text(0.0) == "1");
   CHECK(std::stod(exp_text(std::log(0.25))) == Approx(0.25).epsilon(1e-15));
   CHECK(std::stod(exp_text(-699.0)) > 0.0);
-  CHECK(exp_text(2284.5) == "e^2284.5");     // the product barrier's b(x0) on swap50 is about e^2284
+  CHECK(exp_text(2284.5) == "e^2284.5");  // the product barrier's b(x0) on swap50 is about e^2284
   CHECK(exp_text(-1000.25) == "e^-1000.25");
 }
 

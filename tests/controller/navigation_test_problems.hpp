@@ -99,7 +99,8 @@ inline NavigationProblem example3_problem(bool explicit_data) {
   if (explicit_data) {
     controller::ExplicitDesignData e;
     const char* fb[] = {
-        "-1/2*x1^3 - y1^2*x1 + 1/16*x1", "1/16*y1 - 1/2*y1^3",
+        "-1/2*x1^3 - y1^2*x1 + 1/16*x1",
+        "1/16*y1 - 1/2*y1^3",
         "-1/2*x2^3 + 3/2*x1*x2^2 - 3/2*x1^2*x2 - y1^2*x2 - y2^2*x2 + 2*y1*y2*x2 + 1/8*x2 + x1*y2^2 - 1/16*x1 - "
         "2*x1*y1*y2",
         "-1/2*y2^3 + 3/2*y1*y2^2 - 3/2*y1^2*y2 + 1/8*y2 - 1/16*y1",
@@ -107,8 +108,8 @@ inline NavigationProblem example3_problem(bool explicit_data) {
         "2*x1*y1*y3",
         "-1/2*y3^3 + 3/2*y1*y3^2 - 3/2*y1^2*y3 + 1/8*y3 - 1/16*y1"};
     for (const char* f : fb) e.f_b.push_back(agents_poly(f, 3));
-    const char* g[6][3] = {{"0", "0", "y1"},          {"0", "0", "-x1"},          {"0", "y1 - y2", "y2"},
-                           {"0", "x2 - x1", "-x2"},   {"y1 - y3", "0", "y3"},     {"x3 - x1", "0", "-x3"}};
+    const char* g[6][3] = {{"0", "0", "y1"},        {"0", "0", "-x1"},      {"0", "y1 - y2", "y2"},
+                           {"0", "x2 - x1", "-x2"}, {"y1 - y3", "0", "y3"}, {"x3 - x1", "0", "-x3"}};
     e.g = controller::PolynomialMatrix(6, 3);
     for (int r = 0; r < 6; ++r) {
       for (int c = 0; c < 3; ++c) e.g(r, c) = agents_poly(g[r][c], 3);
@@ -140,9 +141,8 @@ inline NavigationProblem grid_problem(std::size_t n_agents, double spacing = 1.0
     const double cx = spacing * static_cast<double>(i % side);
     const double cy = spacing * static_cast<double>(i / side);
     const std::string s = std::to_string(i + 1);
-    p.targets.push_back(agents_poly("(x" + s + " - " + std::to_string(cx) + ")^2 + (y" + s + " - " + std::to_string(cy) +
-                                        ")^2 - 1/16",
-                                    n_agents));
+    p.targets.push_back(agents_poly(
+        "(x" + s + " - " + std::to_string(cx) + ")^2 + (y" + s + " - " + std::to_string(cy) + ")^2 - 1/16", n_agents));
     p.target_labels.push_back("robot " + s + " circle");
     p.initial_state.push_back(cx + 0.3);
     p.initial_state.push_back(cy);

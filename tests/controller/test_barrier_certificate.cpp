@@ -337,7 +337,8 @@ TEST_CASE("barrier certificate: agrees with brute-force active-set enumeration a
   CHECK(nontrivial >= 10);
 }
 
-TEST_CASE("barrier certificate: dependent rows (collinear robots, the speed octagon's vertices)", "[barrier_certificate]") {
+TEST_CASE("barrier certificate: dependent rows (collinear robots, the speed octagon's vertices)",
+          "[barrier_certificate]") {
   // Three robots on a line: the three pair rows are linearly dependent. Two squeezed against the
   // third from both sides, with speed-limited nominals.
   const BarrierCertificateSettings st;
@@ -618,9 +619,9 @@ TEST_CASE("barrier certificate: closed-loop antipodal swap of 8 robots", "[barri
   CHECK(failures == 0);
   CHECK(closest >= st.safety_radius_m - 1e-9);
   CHECK(closest < st.safety_radius_m + 0.08);  // they did come close
-  CHECK(ticks_with_pair_active > 100);            // and the certificate steered them
+  CHECK(ticks_with_pair_active > 100);         // and the certificate steered them
   INFO("arrival " << arrival << " s, closest " << closest << " m, ticks with a pair row active "
-                    << ticks_with_pair_active);
+                  << ticks_with_pair_active);
   CHECK(arrival > 0.0);
   CHECK(arrival < 60.0);
 }

@@ -96,7 +96,7 @@ TEST_CASE("baselines: nominal is the scaled task field, commands are finite and 
         const double gx = ws.field.fb[2 * i], gy = ws.field.fb[2 * i + 1];
         const double nx = ws.u_nominal[2 * i], ny = ws.u_nominal[2 * i + 1];
         CHECK(gx * ny - gy * nx == Approx(0.0).margin(1e-12));  // parallel
-        CHECK(gx * nx + gy * ny > 0.0);                          // same direction
+        CHECK(gx * nx + gy * ny > 0.0);                         // same direction
       }
       CHECK(cmd.safety != SafetyStatus::NotUsed);
       for (std::size_t i = 0; i < 4; ++i) {

@@ -77,8 +77,8 @@ FilterFigures run_filter(const std::function<WheelSpeeds(double)>& wheels, const
   return {std::sqrt(raw / counted), std::sqrt(est / counted), std::sqrt(head / counted)};
 }
 
-WheelSpeeds straight(double) { return {6.0, 6.0}; }                // 0.096 m/s
-WheelSpeeds circle(double) { return {5.0, 7.0}; }                  // 0.096 m/s, radius 0.42 m
+WheelSpeeds straight(double) { return {6.0, 6.0}; }  // 0.096 m/s
+WheelSpeeds circle(double) { return {5.0, 7.0}; }    // 0.096 m/s, radius 0.42 m
 
 }  // namespace
 

@@ -95,7 +95,8 @@ TEST_CASE("sigma_delta: S(t) = t near 0, 1 beyond 1, increasing, with S, S', S''
     CHECK(s.value > previous);
     previous = s.value;
     CHECK(std::abs((saturation(t + h).value - saturation(t - h).value) / (2 * h) - s.d1) < 1e-6);
-    CHECK(std::abs((saturation(t + h).d1 - saturation(t - h).d1) / (2 * h) - s.d2) < 1e-4);  // O(h) at the knots, where S''' jumps
+    CHECK(std::abs((saturation(t + h).d1 - saturation(t - h).d1) / (2 * h) - s.d2) <
+          1e-4);  // O(h) at the knots, where S''' jumps
   }
 }
 
@@ -197,8 +198,10 @@ TEST_CASE("grouped local barrier: groups follow the target rows, l = grad V . f 
       const double l = scaled_l(e, k) * std::exp(e.l_log_scale);
       CHECK(l == Approx(l_direct).epsilon(1e-8).margin(1e-12 * std::abs(e.a1 * k[0]) * std::exp(e.l_log_scale)));
       CHECK(e.a1 <= 0.0);
-      if (trial == 0) l_first = l;
-      else CHECK(l == Approx(l_first).epsilon(1e-10));  // chi does not enter l
+      if (trial == 0)
+        l_first = l;
+      else
+        CHECK(l == Approx(l_first).epsilon(1e-10));  // chi does not enter l
     }
     const auto [lo, hi] = std::minmax_element(ws.log_b_group.begin(), ws.log_b_group.end());
     distinct += *hi - *lo > 0.1 ? 1 : 0;
@@ -210,19 +213,21 @@ TEST_CASE("patrol yield: 1 while the patrol opens a factor, sigma^2 head-on, C^1
           "[local_barrier]") {
   for (double sigma : {0.05, 0.3, 0.7, 0.95}) {
     const double s2 = sigma * sigma;
-    CHECK(patrol_yield(sigma, 1.0, 0.0, 1.0, 0.0) == 1.0);              // moving along grad h: opens
-    CHECK(patrol_yield(sigma, 1.0, 0.0, 0.0, 2.0) == 1.0);              // tangential (u = 0)
-    CHECK(patrol_yield(sigma, 1.0, 0.0, -1.0, 0.0) == Approx(s2));      // head-on
-    CHECK(patrol_yield(sigma, 1.0, 0.0, 0.0, 0.0) == Approx(s2));       // no patrol velocity
-    CHECK(patrol_yield(1.0, 1.0, 0.0, -1.0, 0.0) == 1.0);               // beyond delta
+    CHECK(patrol_yield(sigma, 1.0, 0.0, 1.0, 0.0) == 1.0);          // moving along grad h: opens
+    CHECK(patrol_yield(sigma, 1.0, 0.0, 0.0, 2.0) == 1.0);          // tangential (u = 0)
+    CHECK(patrol_yield(sigma, 1.0, 0.0, -1.0, 0.0) == Approx(s2));  // head-on
+    CHECK(patrol_yield(sigma, 1.0, 0.0, 0.0, 0.0) == Approx(s2));   // no patrol velocity
+    CHECK(patrol_yield(1.0, 1.0, 0.0, -1.0, 0.0) == 1.0);           // beyond delta
     // y at approach cosine u: a patrol velocity at angle acos(-u) to grad h = (1, 0).
-    const auto y_at = [&](double u) { return patrol_yield(sigma, 1.0, 0.0, -u, std::sqrt(std::max(0.0, 1.0 - u * u))); };
+    const auto y_at = [&](double u) {
+      return patrol_yield(sigma, 1.0, 0.0, -u, std::sqrt(std::max(0.0, 1.0 - u * u)));
+    };
     double previous = 1.0;
     for (double u = 0.0; u <= 1.0; u += 1e-3) {
       const double y = y_at(u);
       CHECK(y >= s2 - 1e-15);
       CHECK(y <= 1.0);
-      CHECK(y <= previous + 1e-15);  // more head-on never yields less
+      CHECK(y <= previous + 1e-15);   // more head-on never yields less
       CHECK(u * y <= sigma + 1e-12);  // the closing rate u y stays within sigma: O(h) near contact
       previous = y;
     }
@@ -236,9 +241,10 @@ TEST_CASE("patrol yield: 1 while the patrol opens a factor, sigma^2 head-on, C^1
   }
 }
 
-TEST_CASE("b per group: the robot whose patrol closes a near pair yields, the one ahead keeps its speed; Y_G from "
-          "the grid equals all pairs",
-          "[local_barrier]") {
+TEST_CASE(
+    "b per group: the robot whose patrol closes a near pair yields, the one ahead keeps its speed; Y_G from "
+    "the grid equals all pairs",
+    "[local_barrier]") {
   const NavigationProblem p = circle_patrol(8, 0.45, 5);
   NavigationModel m = grouped_circle8();
   m.hybrid.chi_scaling = ChiScaling::UnitSpeed;
@@ -256,7 +262,7 @@ TEST_CASE("b per group: the robot whose patrol closes a near pair yields, the on
   REQUIRE(free_speed > 0.0);
   const double behind = one_closes ? s1 : s2, ahead = one_closes ? s2 : s1;
   CHECK(ahead == Approx(free_speed).epsilon(1e-9));  // the robot ahead is not slowed
-  CHECK(behind < 0.5 * free_speed);                    // the one behind yields (sigma^2 on its patrol)
+  CHECK(behind < 0.5 * free_speed);                  // the one behind yields (sigma^2 on its patrol)
 
   // Y_G against an all-pairs reference on crowded random states.
   const auto states = test::random_free_states(m, p.initial_state, 0.5, 20, 3);
@@ -269,8 +275,10 @@ TEST_CASE("b per group: the robot whose patrol closes a near pair yields, the on
         const double r = m.radii_m[i] + m.radii_m[j];
         const double sigma = saturation((dx * dx + dy * dy - r * r) / pair_delta(m, i, j)).value;
         if (!(sigma < 1.0)) continue;
-        ref[m.robot_group[i]] += std::log(patrol_yield(sigma, dx, dy, ws.h[2 * i] - ws.fb[2 * i], ws.h[2 * i + 1] - ws.fb[2 * i + 1]));
-        ref[m.robot_group[j]] += std::log(patrol_yield(sigma, -dx, -dy, ws.h[2 * j] - ws.fb[2 * j], ws.h[2 * j + 1] - ws.fb[2 * j + 1]));
+        ref[m.robot_group[i]] +=
+            std::log(patrol_yield(sigma, dx, dy, ws.h[2 * i] - ws.fb[2 * i], ws.h[2 * i + 1] - ws.fb[2 * i + 1]));
+        ref[m.robot_group[j]] +=
+            std::log(patrol_yield(sigma, -dx, -dy, ws.h[2 * j] - ws.fb[2 * j], ws.h[2 * j + 1] - ws.fb[2 * j + 1]));
       }
     }
     for (std::size_t g = 0; g < m.n_groups; ++g) CHECK(ws.log_yield_group[g] == Approx(ref[g]).margin(1e-12));
@@ -446,12 +454,13 @@ SwapOutcome head_on_swap(double kappa) {
 
 }  // namespace
 
-TEST_CASE("swirl: robots meeting head-on pass each other; without it they stop facing each other", "[local_barrier][swirl]") {
+TEST_CASE("swirl: robots meeting head-on pass each other; without it they stop facing each other",
+          "[local_barrier][swirl]") {
   const SwapOutcome still = head_on_swap(0.0);
   const SwapOutcome swirl = head_on_swap(1.0);
   INFO("kappa 0: V " << still.V << ", kappa 1: V " << swirl.V << ", least distance " << swirl.min_distance);
-  CHECK(still.V > 1.0);     // the symmetric deadlock: both stop short of each other on the x axis
-  CHECK(swirl.V < 1e-4);    // both arrive
+  CHECK(still.V > 1.0);   // the symmetric deadlock: both stop short of each other on the x axis
+  CHECK(swirl.V < 1e-4);  // both arrive
   CHECK(swirl.sign_changes == 0);
   CHECK(swirl.min_distance > 0.2);
 }
@@ -489,9 +498,10 @@ TEST_CASE("swirl: the turned collision term keeps l = grad V . f and the decreas
   }
 }
 
-TEST_CASE("velocity_scaling barrier_bounded: F undoes b_G^2 of the groups still arriving, and is at most 1 once all "
-          "have arrived",
-          "[local_barrier][scaling]") {
+TEST_CASE(
+    "velocity_scaling barrier_bounded: F undoes b_G^2 of the groups still arriving, and is at most 1 once all "
+    "have arrived",
+    "[local_barrier][scaling]") {
   const NavigationModel m = grouped_circle8();
   ControllerWorkspace ws(m);
   ControllerCommand cmd = make_command(m);
@@ -514,6 +524,6 @@ TEST_CASE("velocity_scaling barrier_bounded: F undoes b_G^2 of the groups still 
   REQUIRE(lb1 < 0.0);
   CHECK(e.speed_up_cap == Approx(-2.0 * lb1));
   scale_to_unicycle(m, bounded, e, ws.field.f_hat, headings, cmd);
-  CHECK(cmd.log_scale > 1e-3);               // sped up ...
+  CHECK(cmd.log_scale > 1e-3);                     // sped up ...
   CHECK(cmd.log_scale <= e.speed_up_cap + 1e-12);  // ... by at most 1 / b_G^2 of the group still arriving
 }

@@ -205,7 +205,7 @@ TEST_CASE("the jump map is optimal against brute force", "[jump]") {
   int constrained = 0, empty = 0;
   for (int trial = 0; trial < 300; ++trial) {
     GammaProblem p;
-    p.a1 = -std::exp(4 * u(rng) - 2);           // l decreases with gamma1
+    p.a1 = -std::exp(4 * u(rng) - 2);  // l decreases with gamma1
     p.a2 = (u(rng) - 0.5) * std::exp(4 * u(rng) - 2);
     p.r = std::exp(6 * u(rng) - 3);
     p.gamma1 = {0.1 + u(rng), 2 + 3 * u(rng), 1.0, 0.5 + u(rng), 4 * u(rng) - 1};
@@ -235,7 +235,7 @@ TEST_CASE("the jump map is optimal against brute force", "[jump]") {
     CHECK(s.g2 <= p.gamma2.max);
     if (s.xi_empty) {
       ++empty;
-      CHECK(best_l > -p.r);              // no grid point is admissible either
+      CHECK(best_l > -p.r);                                       // no grid point is admissible either
       CHECK(l(s.g1, s.g2) <= best_l + 1e-12 * std::abs(best_l));  // the fallback minimises l
     } else {
       CHECK(l(s.g1, s.g2) <= -p.r * (1 - 1e-9));
@@ -249,7 +249,7 @@ TEST_CASE("the jump map is optimal against brute force", "[jump]") {
 }
 
 TEST_CASE("chi jumps to the minimiser of its own term of Pi", "[jump]") {
-  CHECK(jump_chi({-1, 1, 0.3, 1.0, 5.0}, 0.3) == 1.0);   // target clamped to the box
+  CHECK(jump_chi({-1, 1, 0.3, 1.0, 5.0}, 0.3) == 1.0);  // target clamped to the box
   CHECK(jump_chi({-1, 1, 0.3, 1.0, 0.25}, 0.3) == 0.25);
   CHECK(jump_chi({-1, 1, 0.3, 0.0, 0.25}, 0.7) == 0.7);  // zero weight: kept
 }
@@ -332,7 +332,8 @@ TEST_CASE("the field is finite for 100 robots at random collision-free states", 
     CHECK_FALSE(e.collision);
     CHECK(std::isfinite(e.log_b));
     CHECK(std::abs(e.log_b) > 50.0);  // b itself is not representable: 4950 pair factors
-    for (double v : {e.V, e.p_lambda_p, e.f_log_scale, e.l_log_scale, e.a1, e.a2, e.rho_scaled}) CHECK(std::isfinite(v));
+    for (double v : {e.V, e.p_lambda_p, e.f_log_scale, e.l_log_scale, e.a1, e.a2, e.rho_scaled})
+      CHECK(std::isfinite(v));
     for (double v : ws.field.f_hat) CHECK(std::isfinite(v));
     controller_step(m, CommandScaling{}, s, {0.0, x, headings}, s, cmd, ws);
     for (double v : cmd.u) CHECK(std::isfinite(v));

@@ -160,8 +160,8 @@ double min_pair_gap(const Sim& s) {  // min over pairs of |x_i - x_j| - (r_i + r
   double gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < s.radii.size(); ++i) {
     for (std::size_t j = i + 1; j < s.radii.size(); ++j) {
-      gap = std::min(gap, std::hypot(s.x[2 * i] - s.x[2 * j], s.x[2 * i + 1] - s.x[2 * j + 1]) -
-                              s.radii[i] - s.radii[j]);
+      gap =
+          std::min(gap, std::hypot(s.x[2 * i] - s.x[2 * j], s.x[2 * i + 1] - s.x[2 * j + 1]) - s.radii[i] - s.radii[j]);
     }
   }
   return gap;
@@ -381,7 +381,7 @@ TEST_CASE("orca: reciprocity, two robots head-on with a tiny lateral offset", "[
     max_lateral = std::max(max_lateral, std::abs(s.x[1] + 0.002));
   }
   CHECK(avoided);
-  CHECK(min_gap >= 0.0);     // never closer than r_i + r_j
+  CHECK(min_gap >= 0.0);      // never closer than r_i + r_j
   CHECK(max_lateral > 0.05);  // they really went around each other (sideways by > 5 cm each)
   CHECK(std::hypot(s.x[0] - 0.8, s.x[1] + 0.002) < 0.01);
   CHECK(std::hypot(s.x[2] + 0.8, s.x[3] - 0.002) < 0.01);
@@ -446,8 +446,8 @@ TEST_CASE("orca: 8 robots swap antipodal positions on a 0.8 m circle", "[orca][s
   const OrcaLpSettings settings;  // tau 2 s, v_max 0.2 m/s, neighbours within 1 m
   Sim s = antipodal_circle(8, 0.8, 0.08);
   const SwapOutcome o = run_swap(s, settings, 0.05, 60.0);
-  INFO("min gap " << o.min_gap_m << " m, fallback ticks " << o.fallback_ticks << ", all within 5 cm at "
-                  << o.arrived_s << " s");
+  INFO("min gap " << o.min_gap_m << " m, fallback ticks " << o.fallback_ticks << ", all within 5 cm at " << o.arrived_s
+                  << " s");
   // Tolerance: 1 mm below r_i + r_j (a velocity held for T = 33 ms; the measured gap stays >= 0).
   CHECK(o.min_gap_m > -1e-3);
   CHECK(o.arrived_s > 0.0);
@@ -482,8 +482,8 @@ TEST_CASE("orca: a robot driving at a disc obstacle stays outside", "[orca][sim]
       s.obstacle_values[0] = s.x[0] * s.x[0] + s.x[1] * s.x[1] - big_r * big_r;
       s.obstacle_gradients[0] = 2 * s.x[0];
       s.obstacle_gradients[1] = 2 * s.x[1];
-      const OrcaResult r = orca_velocities(settings, s.x, s.radii, s.v, s.pref, s.obstacle_values,
-                                           s.obstacle_gradients, kTick, ws, s.out);
+      const OrcaResult r = orca_velocities(settings, s.x, s.radii, s.v, s.pref, s.obstacle_values, s.obstacle_gradients,
+                                           kTick, ws, s.out);
       REQUIRE(r.infeasible_robots == 0);
       s.x[0] += s.out[0] * kTick;
       s.x[1] += s.out[1] * kTick;
@@ -530,8 +530,8 @@ TEST_CASE("orca: no heap allocations per call, fallback included", "[orca][alloc
   std::size_t fallbacks = 0, lines = 0;
   test::AllocationCounter counter;
   for (int tick = 0; tick < 100; ++tick) {
-    const OrcaResult r = orca_velocities(settings, s.x, s.radii, s.v, s.pref, s.obstacle_values,
-                                         s.obstacle_gradients, kTick, ws, s.out);
+    const OrcaResult r =
+        orca_velocities(settings, s.x, s.radii, s.v, s.pref, s.obstacle_values, s.obstacle_gradients, kTick, ws, s.out);
     fallbacks += r.infeasible_robots;
     lines += r.lines_total;
     s.x[0] += 1e-4;

@@ -43,10 +43,9 @@ TEST_CASE("exact rational arithmetic", "[polynomial]") {
 TEST_CASE("valid parses build the expected polynomials", "[polynomial]") {
   const Polynomial x = X();
   const Polynomial y = Y();
-  CHECK(P("x^4 - x^2 + y^2 - 1/100") ==
-        x.pow(4) - x.pow(2) + y.pow(2) - Polynomial(Rational(1, 100)));
+  CHECK(P("x^4 - x^2 + y^2 - 1/100") == x.pow(4) - x.pow(2) + y.pow(2) - Polynomial(Rational(1, 100)));
   CHECK(P("1.4 - x") == Polynomial(Rational(7, 5)) - x);
-  CHECK(P("-x^2") == -(x * x));          // unary minus binds looser than ^
+  CHECK(P("-x^2") == -(x * x));  // unary minus binds looser than ^
   CHECK(P("-(x + y)") == -x - y);
   CHECK(P("2*x*y - 3") == Polynomial(2) * x * y - Polynomial(3));
   CHECK(P("(x + 1)^0") == Polynomial(1));
@@ -65,10 +64,8 @@ TEST_CASE("valid parses build the expected polynomials", "[polynomial]") {
 TEST_CASE("invalid parses name the column and what was expected", "[polynomial]") {
   CHECK(parse_error("(x - 1)^2 + )") == std::make_pair<std::size_t, std::string>(13, "unexpected ')'"));
   CHECK(parse_error("x + y)") == std::make_pair<std::size_t, std::string>(6, "unexpected ')'"));
-  CHECK(parse_error("x + z") ==
-        std::make_pair<std::size_t, std::string>(5, "unknown variable 'z' (known: x, y)"));
-  CHECK(parse_error("x^-1") ==
-        std::make_pair<std::size_t, std::string>(3, "exponent must be a non-negative integer"));
+  CHECK(parse_error("x + z") == std::make_pair<std::size_t, std::string>(5, "unknown variable 'z' (known: x, y)"));
+  CHECK(parse_error("x^-1") == std::make_pair<std::size_t, std::string>(3, "exponent must be a non-negative integer"));
   CHECK(parse_error("x^1.5").second == "exponent must be a non-negative integer");
   CHECK(parse_error("x^y").second == "exponent must be a non-negative integer");
   CHECK(parse_error("").second == "empty expression");
@@ -81,8 +78,7 @@ TEST_CASE("invalid parses name the column and what was expected", "[polynomial]"
   CHECK(parse_error("x^2^3").second.find("chained") != std::string::npos);
   CHECK(parse_error("x^100000").second.find("exceeds the limit") != std::string::npos);
   CHECK(parse_error("1e99999").second.find("out-of-range number") != std::string::npos);
-  CHECK(parse_error(std::string(500, '(') + "x" + std::string(500, ')')).second.find("nested") !=
-        std::string::npos);
+  CHECK(parse_error(std::string(500, '(') + "x" + std::string(500, ')')).second.find("nested") != std::string::npos);
   CHECK(parse_error("(x + y + 1)^64 * (x + y + 2)^64").second.find("too large") != std::string::npos);
   // The message of what() carries the expression and a caret under the column.
   try {
@@ -96,8 +92,7 @@ TEST_CASE("invalid parses name the column and what was expected", "[polynomial]"
 TEST_CASE("canonical printing round-trips through the parser", "[polynomial]") {
   const VariableSet agents = VariableSet::agents(3);
   const char* samples[] = {
-      "x^4 - x^2 + y^2 - 1/100", "1.4 - x", "-x", "0", "x*y - 1/3*x^2*y + 7", "(x - 1/2)^3",
-      "-(2*x + 3*y)^2 + 0.125",
+      "x^4 - x^2 + y^2 - 1/100", "1.4 - x", "-x", "0", "x*y - 1/3*x^2*y + 7", "(x - 1/2)^3", "-(2*x + 3*y)^2 + 0.125",
   };
   for (const char* s : samples) {
     const Polynomial p = P(s);

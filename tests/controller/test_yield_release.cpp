@@ -93,7 +93,7 @@ TEST_CASE("yield release: a full ring patrolling as a whole is not slowed; witho
   REQUIRE(e_with.log_b < 0.0);  // the neighbours are near pairs
   for (std::size_t i = 0; i < 12; ++i) {
     INFO("robot " << i + 1);
-    CHECK(ws_with.log_yield_group[with.robot_group[i]] == 0.0);                    // full speed
+    CHECK(ws_with.log_yield_group[with.robot_group[i]] == 0.0);                 // full speed
     CHECK(ws_without.log_yield_group[without.robot_group[i]] < std::log(0.5));  // yields
     CHECK(patrol_speed(ws_with, i) == Approx(patrol_speed(ws_with, 0)));
   }

@@ -3,8 +3,8 @@
 // the CSV it wrote.
 
 #include "engine/controller_setup.hpp"
-#include "test_files.hpp"
 #include "engine/run.hpp"
+#include "test_files.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <unistd.h>
@@ -25,7 +25,8 @@ inline std::string paper_scenario(const std::string& name) {
 /// A fresh, empty folder under the system temp directory (named by the process: test programs
 /// running at once do not share it).
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hybridnav-test-" + std::to_string(::getpid()) + "-" + name);
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hybridnav-test-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
   return dir;
 }
@@ -43,7 +44,6 @@ inline engine::RunResult run(const worlds::Scenario& s, engine::RunMode mode, co
   settings.scenario_path = s.source_file;
   return engine::run_scenario(s, setup, mode, settings);
 }
-
 
 /// A CSV file as header names and rows of fields.
 struct Csv {

@@ -71,9 +71,9 @@ TEST_CASE("every barrier pipeline keeps its points its own radius apart on swap8
     const char* integrator;
     double projection_m;  // the barrier's points: axle + d e(theta) (robotarium_unicycle), else 0
   };
-  for (const Case c : {Case{"hybridnav", "sampled", 0.0}, Case{"robotarium", "sampled", 0.0},
-                       Case{"robotarium", "robotarium", 0.0}, Case{"robotarium_unicycle", "sampled", 0.03},
-                       Case{"robotarium_unicycle", "robotarium", 0.03}}) {
+  for (const Case c :
+       {Case{"hybridnav", "sampled", 0.0}, Case{"robotarium", "sampled", 0.0}, Case{"robotarium", "robotarium", 0.0},
+        Case{"robotarium_unicycle", "sampled", 0.03}, Case{"robotarium_unicycle", "robotarium", 0.03}}) {
     INFO(c.pipeline << " pipeline, " << c.integrator << " integrator");
     const auto s = swap8({"controller.type=barrier_certificate", "controller.barrier_certificate.safety_radius_m=0.15",
                           std::string("controller.barrier_certificate.pipeline=") + c.pipeline,

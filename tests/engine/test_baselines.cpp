@@ -97,7 +97,8 @@ TEST_CASE("a controller that throws or returns NaN fails the run with a clear er
       setup.controller = std::make_shared<const FaultyController>(setup.controller, throws);
       auto scenario = s;
       // The continuous hybrid flow does not call step(): sample it so the faulty step runs.
-      if (mode == engine::RunMode::Kinematic) scenario.kinematic.integrator = worlds::KinematicSettings::Integrator::Sampled;
+      if (mode == engine::RunMode::Kinematic)
+        scenario.kinematic.integrator = worlds::KinematicSettings::Integrator::Sampled;
       const auto dir = test::fresh_dir(std::string("faulty-") + (throws ? "throw" : "nan"));
       engine::RunSettings settings;
       settings.out_dir = dir;

@@ -4,9 +4,9 @@
 // timing.duration_s). A dip below the tolerance in the last ticks is not convergence, a failed run
 // never converged, and the verdict does not depend on the constant a polynomial is written with.
 
-#include "engine_test_support.hpp"
 #include "engine/run_metrics.hpp"
 #include "engine/run_metrics_distance.hpp"
+#include "engine_test_support.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <catch2/catch.hpp>
@@ -154,10 +154,10 @@ TEST_CASE("a run whose target distance dips below the tolerance only in its last
   // tolerance but held for less than 5 % of its duration: not converged.
   const auto summary_of = [](double duration_s, const std::string& tag) {
     const auto out = fresh_dir("convergence-" + tag);
-    const engine::RunResult r = run(load("example3.yaml", {"timing.duration_s=" + std::to_string(duration_s),
-                                                           "timing.convergence_tolerance_m=0.02",
-                                                           "snapshots.times_s=[]"}),
-                                    engine::RunMode::Kinematic, out);
+    const engine::RunResult r =
+        run(load("example3.yaml", {"timing.duration_s=" + std::to_string(duration_s),
+                                   "timing.convergence_tolerance_m=0.02", "snapshots.times_s=[]"}),
+            engine::RunMode::Kinematic, out);
     INFO(r.error);
     REQUIRE(r.ok);
     const nlohmann::json j = nlohmann::json::parse(read_text(out / "summary.json"));
@@ -202,7 +202,8 @@ robots:
   - {x_m: 0.1, y_m: -0.4, theta_rad: pi}
 patrol:
   - robots: [1, 2, 3, 4]
-    polynomials: [")" + polynomial + R"("]
+    polynomials: [")" +
+         polynomial + R"("]
 controller: {type: hybrid, tuning: auto}
 timing: {duration_s: 30}
 snapshots: {times_s: []}
@@ -265,7 +266,8 @@ TEST_CASE("multiplying every target polynomial by a constant changes no target d
   for (double c : {1e-3, 0.5, 7.0, 1e4}) {
     CAPTURE(c);
     std::vector<controller::Polynomial> scaled;
-    for (const auto& poly : setup.problem.targets) scaled.push_back(poly * controller::Polynomial(controller::from_double(c)));
+    for (const auto& poly : setup.problem.targets)
+      scaled.push_back(poly * controller::Polynomial(controller::from_double(c)));
     const controller::CompiledPolynomials p_scaled(scaled, 2 * n);
     engine::TargetDistance plain(m.p, n), other(p_scaled, n);
     std::vector<double> x(2 * n), d_plain(n), d_scaled(n);

@@ -3,8 +3,8 @@
 // the calibration finds each robot's wheels; wheels given from outside (Python, the Robotarium
 // facade) are corrected as well, within the wheel limit; kinematic mode warns that it ignores it.
 
-#include "engine_test_support.hpp"
 #include "engine/simulation.hpp"
+#include "engine_test_support.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -37,10 +37,11 @@ double column_mean(const test::Csv& t, const std::string& name, double from_s) {
 }  // namespace
 
 TEST_CASE("estimation none leaves a physics run byte-identical", "[physics][estimation]") {
-  const auto plain = test::load("experiment3.yaml", with(kShort, {"noise.pose_sigma_m=0.01", "noise.wheel_radius_sigma=0.05"}));
-  const auto none = test::load("experiment3.yaml", with(kShort, {"noise.pose_sigma_m=0.01", "noise.wheel_radius_sigma=0.05",
-                                                                "estimation.pose_filter=none",
-                                                                "estimation.wheel_calibration=none"}));
+  const auto plain =
+      test::load("experiment3.yaml", with(kShort, {"noise.pose_sigma_m=0.01", "noise.wheel_radius_sigma=0.05"}));
+  const auto none = test::load("experiment3.yaml",
+                               with(kShort, {"noise.pose_sigma_m=0.01", "noise.wheel_radius_sigma=0.05",
+                                             "estimation.pose_filter=none", "estimation.wheel_calibration=none"}));
   const auto a = test::fresh_dir("est-plain"), b = test::fresh_dir("est-none");
   REQUIRE(test::run(plain, engine::RunMode::Physics, a).ok);
   REQUIRE(test::run(none, engine::RunMode::Physics, b).ok);
@@ -95,8 +96,9 @@ TEST_CASE("estimation at zero noise: the filter returns the measurement", "[phys
 
 TEST_CASE("estimation: wheels from outside are corrected with the calibration, within the limit",
           "[physics][estimation]") {
-  const auto s = test::load("experiment3.yaml", with(kShort, {"noise.wheel_radius_sigma=0.05", "noise.axle_length_sigma=0.05",
-                                                             "estimation.wheel_calibration=online"}));
+  const auto s =
+      test::load("experiment3.yaml", with(kShort, {"noise.wheel_radius_sigma=0.05", "noise.axle_length_sigma=0.05",
+                                                   "estimation.wheel_calibration=online"}));
   std::vector<engine::RunEvent> events;
   const engine::ControllerSetup setup = engine::build_controller(s);
   engine::RunMetrics metrics(s, setup.controller->model());
@@ -105,7 +107,8 @@ TEST_CASE("estimation: wheels from outside are corrected with the calibration, w
   const std::vector<controller::WheelSpeeds> flat_out(3, {12.5, 12.5});
   bool corrected = false;
   for (int k = 0; k < 150 && !sim.finished(); ++k) {
-    sim.step(k % 2 ? std::span<const controller::WheelSpeeds>(ahead) : std::span<const controller::WheelSpeeds>(flat_out));
+    sim.step(k % 2 ? std::span<const controller::WheelSpeeds>(ahead)
+                   : std::span<const controller::WheelSpeeds>(flat_out));
     for (std::size_t i = 0; i < 3; ++i) {
       const auto& sent = sim.run().world().robot(i).last_command();
       CHECK(std::abs(sent.left_radps) <= 12.5);

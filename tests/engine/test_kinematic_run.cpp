@@ -1,9 +1,9 @@
 // The kinematic mode: the output contract, the paper's Examples 1-3, step-size convergence, bad
 // input.
 
-#include "engine_test_support.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
+#include "engine_test_support.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -15,7 +15,9 @@ using namespace hybridnav::test;
 
 namespace {
 
-nlohmann::json summary_of(const std::filesystem::path& dir) { return nlohmann::json::parse(read_text(dir / "summary.json")); }
+nlohmann::json summary_of(const std::filesystem::path& dir) {
+  return nlohmann::json::parse(read_text(dir / "summary.json"));
+}
 
 double laps_of(const nlohmann::json& s, std::size_t robot) { return std::abs(s["laps"][robot].get<double>()); }
 
@@ -30,8 +32,8 @@ TEST_CASE("a kinematic run writes the output contract", "[kinematic][outputs]") 
     CHECK(std::filesystem::exists(out / f));
   }
   const nlohmann::json j = summary_of(out);
-  for (const char* key : {"scenario", "mode", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "robots", "jumps",
-                          "min_pair_distance_m", "min_pair_margin_m", "min_obstacle_clearance_m", "collisions",
+  for (const char* key : {"scenario", "mode", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "robots",
+                          "jumps", "min_pair_distance_m", "min_pair_margin_m", "min_obstacle_clearance_m", "collisions",
                           "final_V", "converged", "time_to_converge_s"}) {
     CAPTURE(key);
     CHECK(j.contains(key));
@@ -85,8 +87,8 @@ TEST_CASE("force: replaces nothing in a folder hybridnav did not make", "[kinema
   const auto out = fresh_dir("force-foreign");
   std::filesystem::create_directories(out);
   { std::ofstream(out / "summary.json") << "the user's own"; }
-  CHECK_THROWS_WITH(engine::prepare_run_directory(out, true), Catch::Contains("was not made by hybridnav") &&
-                                                                  Catch::Contains("summary.json"));
+  CHECK_THROWS_WITH(engine::prepare_run_directory(out, true),
+                    Catch::Contains("was not made by hybridnav") && Catch::Contains("summary.json"));
   CHECK(read_text(out / "summary.json") == "the user's own");
   CHECK(engine::remove_run_outputs(out).empty());
   CHECK(std::filesystem::exists(out / "summary.json"));
@@ -116,14 +118,15 @@ TEST_CASE("Example 1: the robots reach their targets without collisions", "[kine
   }
 }
 
-TEST_CASE("Example 2: the robots reach the curve and patrol it, unit-speed chi keeps them going", "[kinematic][paper]") {
+TEST_CASE("Example 2: the robots reach the curve and patrol it, unit-speed chi keeps them going",
+          "[kinematic][paper]") {
   const auto out = fresh_dir("example2");
   const worlds::Scenario s = load("example2.yaml");
   REQUIRE(run(s, engine::RunMode::Kinematic, out).ok);
   const nlohmann::json j = summary_of(out);
   CHECK(j["collisions"] == 0);
   CHECK(j["min_pair_margin_m"].get<double>() > 0.0);
-  CHECK(j["final_V"].get<double>() < 1e-3);  // on the curve to within millimetres
+  CHECK(j["final_V"].get<double>() < 1e-3);                        // on the curve to within millimetres
   for (std::size_t i = 0; i < 3; ++i) CHECK(laps_of(j, i) > 0.2);  // each moves along it
   // With unit-speed chi they do not queue up: sustained patrol, wider spacing.
   const auto out_u = fresh_dir("example2-unit");
@@ -152,7 +155,8 @@ TEST_CASE("a frozen patrol is reported as a stall, not left silent", "[kinematic
   CHECK_THAT(read_text(out / "events.csv"), Catch::Contains("try controller.chi_mode: unit_speed"));
   const auto out_u = fresh_dir("stall-unit");
   REQUIRE(run(load("example2.yaml", {"timing.duration_s=600", "controller.chi_mode=unit_speed"}),
-              engine::RunMode::Kinematic, out_u).ok);
+              engine::RunMode::Kinematic, out_u)
+              .ok);
   CHECK(stall_events(out_u) == 0);
 }
 
@@ -190,8 +194,10 @@ TEST_CASE("the fixed-step scheme converges to the adaptive solution", "[kinemati
   }
   double err_coarse = 0.0, err_fine = 0.0;
   for (int i = 1; i <= 3; ++i) {
-    err_coarse = std::max(err_coarse, std::hypot(finals[1][i].first - finals[0][i].first, finals[1][i].second - finals[0][i].second));
-    err_fine = std::max(err_fine, std::hypot(finals[2][i].first - finals[0][i].first, finals[2][i].second - finals[0][i].second));
+    err_coarse = std::max(
+        err_coarse, std::hypot(finals[1][i].first - finals[0][i].first, finals[1][i].second - finals[0][i].second));
+    err_fine = std::max(err_fine,
+                        std::hypot(finals[2][i].first - finals[0][i].first, finals[2][i].second - finals[0][i].second));
   }
   CHECK(err_fine < 1e-6);
   CHECK(err_fine <= err_coarse);
@@ -203,7 +209,8 @@ TEST_CASE("the unicycle kinematic model follows the same paths as the points", "
   const auto out_p = fresh_dir("path-point");
   const auto out_u = fresh_dir("path-unicycle");
   REQUIRE(run(load("example3.yaml", {"timing.duration_s=20", "timing.output_period_s=0.002"}),
-              engine::RunMode::Kinematic, out_p).ok);
+              engine::RunMode::Kinematic, out_p)
+              .ok);
   REQUIRE(run(load("experiment3.yaml", {"timing.duration_s=60"}), engine::RunMode::Kinematic, out_u).ok);
   const Csv tp = read_csv(out_p / "trajectory.csv");
   const Csv tu = read_csv(out_u / "trajectory.csv");
@@ -255,9 +262,10 @@ TEST_CASE("bad input gives a clear error before any run", "[kinematic][errors]")
                              "formation: [\"(x1 - x2)^2 + (y1 - y2)^2 - 9\"]\n"),
              Catch::Contains("appears empty"));
   // An initial state in collision: 0.2 apart with a pair threshold of 0.3.
-  CHECK_THAT(error_of("version: 1\nrobots:\n  - {x_m: -0.1, y_m: 0, theta_rad: 0}\n  - {x_m: 0.1, y_m: 0, theta_rad: 0}\n"
-                      "patrol:\n  - {robots: [1, 2], polynomials: [\"x^2 + y^2 - 1\"]}\n"),
-             Catch::Contains("initial state is in collision: robots 1 and 2"));
+  CHECK_THAT(
+      error_of("version: 1\nrobots:\n  - {x_m: -0.1, y_m: 0, theta_rad: 0}\n  - {x_m: 0.1, y_m: 0, theta_rad: 0}\n"
+               "patrol:\n  - {robots: [1, 2], polynomials: [\"x^2 + y^2 - 1\"]}\n"),
+      Catch::Contains("initial state is in collision: robots 1 and 2"));
   // Explicit data that fail the identities: the message names the component and the residual.
   const std::string bad_explicit = base +
                                    "patrol:\n  - {robots: [1, 2], polynomials: [\"x - 1\"]}\n"
@@ -335,7 +343,8 @@ TEST_CASE("controller.explicit with g alone takes f_b and Lambda from the closed
       "  - {robots: [1], polynomials: [\"x^2 + y^2 - 1\"]}\n"
       "timing: {duration_s: 2}\n";
   // The tangent of the circle: J g = 2 x1 y1 - 2 y1 x1 = 0.
-  const worlds::Scenario s = worlds::load_scenario_text(head + "controller:\n  explicit: {g: [[\"y1\"], [\"-x1\"]]}\n", "g.yaml");
+  const worlds::Scenario s =
+      worlds::load_scenario_text(head + "controller:\n  explicit: {g: [[\"y1\"], [\"-x1\"]]}\n", "g.yaml");
   const engine::ControllerSetup setup = engine::build_controller(s);
   CHECK(setup.design.explicit_data);
   REQUIRE(setup.design.g.cols == 1);
@@ -349,7 +358,8 @@ TEST_CASE("controller.explicit with g alone takes f_b and Lambda from the closed
   CHECK(back.controller.explicit_design->g.size() == 2);
   // A g that is not tangent is refused by the exact check, at controller.explicit.g.
   try {
-    engine::build_controller(worlds::load_scenario_text(head + "controller:\n  explicit: {g: [[\"x1\"], [\"y1\"]]}\n", "bad.yaml"));
+    engine::build_controller(
+        worlds::load_scenario_text(head + "controller:\n  explicit: {g: [[\"x1\"], [\"y1\"]]}\n", "bad.yaml"));
     FAIL("a non-tangent g was accepted");
   } catch (const worlds::ScenarioError& e) {
     REQUIRE(!e.diagnostics().empty());

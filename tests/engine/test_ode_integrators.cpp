@@ -231,8 +231,10 @@ TEST_CASE("Dormand-Prince's error control rejects a too-long step and meets its 
     rejected = accepted = 0;
     while (a.t() < 5.0) {
       step = std::min(step, 5.0 - a.t());
-      if (a.try_step(kRhs, step)) ++accepted;
-      else ++rejected;
+      if (a.try_step(kRhs, step))
+        ++accepted;
+      else
+        ++rejected;
       REQUIRE(accepted + rejected < 100000);
     }
     return max_error(a.state(), a.t());

@@ -1,10 +1,10 @@
 // The physics mode: the paper's Examples 1-3 and Experiments 1-3 in Bullet with and without pose
 // noise, determinism, independent noise streams, bad input before any stepping.
 
-#include "engine_test_support.hpp"
 #include "common/random_streams.hpp"
 #include "engine/physics_run.hpp"
 #include "engine/simulation.hpp"
+#include "engine_test_support.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -63,7 +63,9 @@ void check_targets_reached(const char* file) {
 
 // The two long runs are separate test cases so that ctest can run them in parallel.
 TEST_CASE("physics: Example 1 reaches its targets", "[physics][paper]") { check_targets_reached("example1.yaml"); }
-TEST_CASE("physics: Experiment 1 reaches its targets", "[physics][paper]") { check_targets_reached("experiment1.yaml"); }
+TEST_CASE("physics: Experiment 1 reaches its targets", "[physics][paper]") {
+  check_targets_reached("experiment1.yaml");
+}
 
 TEST_CASE("physics: Example 2 and Experiment 2 reach the curve and move along it", "[physics][paper]") {
   for (const char* file : {"example2.yaml", "experiment2.yaml"}) {
@@ -94,9 +96,10 @@ TEST_CASE("physics: Example 3 and Experiment 3 keep the followers at 0.5", "[phy
 }
 
 TEST_CASE("physics: the same scenario and seed give byte-identical outputs", "[physics][determinism]") {
-  const std::vector<std::string> sets = {"timing.duration_s=15", "noise.pose_sigma_m=0.005", "noise.heading_sigma_rad=0.02",
-                                         "noise.wheel_gain_sigma=0.05", "noise.wheel_bias_sigma_radps=0.2",
-                                         "noise.delay_ticks=2", "ground.wheel_friction=0.4"};
+  const std::vector<std::string> sets = {
+      "timing.duration_s=15",        "noise.pose_sigma_m=0.005",         "noise.heading_sigma_rad=0.02",
+      "noise.wheel_gain_sigma=0.05", "noise.wheel_bias_sigma_radps=0.2", "noise.delay_ticks=2",
+      "ground.wheel_friction=0.4"};
   std::vector<std::filesystem::path> dirs;
   for (int i = 0; i < 2; ++i) {
     dirs.push_back(fresh_dir("determinism-" + std::to_string(i)));
@@ -149,7 +152,7 @@ TEST_CASE("physics: noise streams are independent per robot and per source", "[p
   for (std::size_t row = 0; row < 3; ++row) {  // t = 0, robots 1..3
     CHECK(a.trajectory.rows[row][mx] == b.trajectory.rows[row][mx]);
     CHECK(a.trajectory.rows[row][my] == b.trajectory.rows[row][my]);
-    CHECK(a.trajectory.rows[row][mx] != a.trajectory.rows[row][tx]);   // noise is there
+    CHECK(a.trajectory.rows[row][mx] != a.trajectory.rows[row][tx]);    // noise is there
     CHECK(a.trajectory.rows[row][mth] != b.trajectory.rows[row][mth]);  // heading noise only in b
   }
 }

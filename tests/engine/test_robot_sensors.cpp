@@ -69,7 +69,16 @@ TEST_CASE("rps's range geometry: a segment ahead and a robot's disc", "[sensors]
   CHECK(out[0 * 2 + 0] == m.range_m);
   // A reading beyond the range sees nothing, and the mixture is -1 there without any draw.
   int draws = 0;
-  const double r = worlds::noisy_range(m, m.range_m, [&] { ++draws; return 0.5; }, [&] { ++draws; return 0.0; });
+  const double r = worlds::noisy_range(
+      m, m.range_m,
+      [&] {
+        ++draws;
+        return 0.5;
+      },
+      [&] {
+        ++draws;
+        return 0.0;
+      });
   CHECK(r == worlds::kNoRangeReading);
   CHECK(draws == 0);
 }
@@ -108,7 +117,8 @@ TEST_CASE("range dropouts and outliers come at the configured rates", "[sensors]
   double sum = 0.0, sum2 = 0.0;
   const double truth = 0.5;
   for (int k = 0; k < n; ++k) {
-    const double r = worlds::noisy_range(m, truth, [&] { return 1.0 - g.uniform(); }, [&] { return g.normal(); });
+    const double r = worlds::noisy_range(
+        m, truth, [&] { return 1.0 - g.uniform(); }, [&] { return g.normal(); });
     if (r == worlds::kNoRangeReading) {
       ++dropouts;
     } else if (std::abs(r - truth) > 6 * m.error_fraction * truth) {
@@ -120,9 +130,11 @@ TEST_CASE("range dropouts and outliers come at the configured rates", "[sensors]
     }
   }
   const double p_drop = static_cast<double>(dropouts) / n;
-  CHECK(std::abs(p_drop - m.dropout_probability) < 4 * std::sqrt(m.dropout_probability * (1 - m.dropout_probability) / n));
+  CHECK(std::abs(p_drop - m.dropout_probability) <
+        4 * std::sqrt(m.dropout_probability * (1 - m.dropout_probability) / n));
   // Outliers are U(0, 1.2): the share farther than 6 sigma (0.09 m) from the truth is 1 - 0.18 / 1.2.
-  const double p_out = static_cast<double>(outliers) / (n - dropouts) / (1 - 2 * 6 * m.error_fraction * truth / m.range_m);
+  const double p_out =
+      static_cast<double>(outliers) / (n - dropouts) / (1 - 2 * 6 * m.error_fraction * truth / m.range_m);
   CHECK(std::abs(p_out - m.outlier_probability) < 4 * std::sqrt(m.outlier_probability / (n - dropouts)));
   const double mean = sum / noisy;
   const double sd = std::sqrt(sum2 / noisy - mean * mean);
@@ -241,8 +253,10 @@ TEST_CASE("a scenario driven from outside needs no target set and gives no V ver
 
 TEST_CASE("segments: located errors, a body in physics, a round trip through scenario.yaml", "[sensors][scenario]") {
   const auto located = [](const std::string& seg, const std::string& what) {
-    const std::string text = "version: 1\ncontroller: {type: external}\nrobots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
-                             "segments:\n  - " + seg + "\n";
+    const std::string text =
+        "version: 1\ncontroller: {type: external}\nrobots:\n  - {x_m: 0, y_m: 0, theta_rad: 0}\n"
+        "segments:\n  - " +
+        seg + "\n";
     CHECK_THROWS_WITH(worlds::load_scenario_text(text, "<text>"), Catch::Contains(what));
   };
   located("{from_m: [1, 0], to_m: [1, 0]}", "<text>:6:28: error: segments[1].to_m: the segment has no length");

@@ -42,7 +42,8 @@ TEST_CASE("physics run: a scripted push is logged, listed and moves the robot", 
   for (std::size_t r = 0; r < ta.rows.size(); ++r) {
     if (ta.rows[r][cr] != "2") continue;
     const double d = std::abs(std::stod(ta.rows[r][cy]) - std::stod(tb.rows[r][cy]));
-    (std::stod(ta.rows[r][ct]) < 0.95 ? before : after) = std::max(std::stod(ta.rows[r][ct]) < 0.95 ? before : after, d);
+    (std::stod(ta.rows[r][ct]) < 0.95 ? before : after) =
+        std::max(std::stod(ta.rows[r][ct]) < 0.95 ? before : after, d);
   }
   CHECK(before == 0.0);
   CHECK(after > 1e-3);
@@ -65,8 +66,7 @@ TEST_CASE("physics run: calibration errors are drawn from the seed, reported and
   for (const auto& c : cal) {
     largest = std::max({largest, std::abs(c["left_wheel_radius_error"].get<double>()),
                         std::abs(c["axle_length_error"].get<double>())});
-    CHECK(c["left_wheel_radius_m"].get<double>() ==
-          Approx(0.016 * (1.0 + c["left_wheel_radius_error"].get<double>())));
+    CHECK(c["left_wheel_radius_m"].get<double>() == Approx(0.016 * (1.0 + c["left_wheel_radius_error"].get<double>())));
   }
   CHECK(largest > 0.005);  // sigma 5 %: three robots' draws are not all tiny
   CHECK(summary_of(a)["robustness"]["calibration"][0]["left_wheel_radius_error"] == 0.0);

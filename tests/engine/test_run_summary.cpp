@@ -2,8 +2,8 @@
 // produced (every field), writes back the same bytes, and malformed files are refused with the
 // file and the key.
 
-#include "engine_test_support.hpp"
 #include "engine/run_summary.hpp"
+#include "engine_test_support.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -65,9 +65,9 @@ TEST_CASE("summary.json round-trips through RunSummary, every field equal", "[su
     CHECK(s.safety.has_value());
   }
   SECTION("physics, barrier certificates") {
-    const auto s = round_trip("experiment2.yaml", engine::RunMode::Physics,
-                              {"timing.duration_s=3", "snapshots.times_s=[]", "controller.type=barrier_certificate"},
-                              "physics");
+    const auto s =
+        round_trip("experiment2.yaml", engine::RunMode::Physics,
+                   {"timing.duration_s=3", "snapshots.times_s=[]", "controller.type=barrier_certificate"}, "physics");
     REQUIRE(s.physics.has_value());
     CHECK(s.physics->min_body_distance_m.has_value());
     CHECK(s.physics->min_body_distance.has_value());
@@ -101,7 +101,8 @@ TEST_CASE("mean_speed_mps is the mean over robots of path length over time", "[s
 
 TEST_CASE("from_json refuses what is not a run summary, naming the file and the key", "[summary]") {
   const auto out = fresh_dir("summary-refusals");
-  REQUIRE(run(load("example2.yaml", {"timing.duration_s=1", "snapshots.times_s=[]"}), engine::RunMode::Kinematic, out).ok);
+  REQUIRE(
+      run(load("example2.yaml", {"timing.duration_s=1", "snapshots.times_s=[]"}), engine::RunMode::Kinematic, out).ok);
   const nlohmann::json good = nlohmann::json::parse(read_text(out / "summary.json"));
   CHECK(refusal(good) == "(accepted)");
 
@@ -144,5 +145,6 @@ TEST_CASE("from_json refuses what is not a run summary, naming the file and the 
   // A file that is not JSON, or absent.
   { std::ofstream(out / "bad.json") << "{ half"; }
   CHECK_THROWS_WITH(engine::read_run_summary(out / "bad.json"), Catch::Contains("bad.json is not valid JSON"));
-  CHECK_THROWS_WITH(engine::read_run_summary(out / "none.json"), Catch::Contains("cannot read") && Catch::Contains("none.json"));
+  CHECK_THROWS_WITH(engine::read_run_summary(out / "none.json"),
+                    Catch::Contains("cannot read") && Catch::Contains("none.json"));
 }

@@ -2,8 +2,8 @@
 // observation changes nothing, even where it fails; a failure at the run's own measurement fails
 // the session until reset().
 
-#include "engine_test_support.hpp"
 #include "engine/simulation.hpp"
+#include "engine_test_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -18,7 +18,8 @@ namespace {
 // Obstacle s1 moved to |x| = 1 with a field that overflows beyond it: the hybrid controller
 // returns a non-finite velocity for a robot past x = 1.
 worlds::Scenario overflowing() {
-  return load("experiment2.yaml", {"timing.duration_s=10", "snapshots.times_s=[]", "obstacles[1].boundary=1e300*x^32 - 1e300"});
+  return load("experiment2.yaml",
+              {"timing.duration_s=10", "snapshots.times_s=[]", "obstacles[1].boundary=1e300*x^32 - 1e300"});
 }
 
 void step_builtin(engine::RunSession& s) {
@@ -27,12 +28,14 @@ void step_builtin(engine::RunSession& s) {
 }
 
 std::vector<double> measured_positions(const engine::RunSession& s) {
-  const auto p = s.mode() == engine::RunMode::Physics ? s.simulation().run().measured_positions() : s.kinematic().run().positions();
+  const auto p = s.mode() == engine::RunMode::Physics ? s.simulation().run().measured_positions()
+                                                      : s.kinematic().run().positions();
   return {p.begin(), p.end()};
 }
 
 std::vector<double> measured_headings(const engine::RunSession& s) {
-  const auto h = s.mode() == engine::RunMode::Physics ? s.simulation().run().measured_headings() : s.kinematic().run().headings();
+  const auto h =
+      s.mode() == engine::RunMode::Physics ? s.simulation().run().measured_headings() : s.kinematic().run().headings();
   return {h.begin(), h.end()};
 }
 

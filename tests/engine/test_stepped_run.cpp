@@ -2,11 +2,11 @@
 // every trajectory row, the same rows trajectory.csv has; the sense step's estimator is what the
 // controller reads; the tick clock counts as the loops do.
 
-#include "engine_test_support.hpp"
 #include "engine/run_observer.hpp"
 #include "engine/sense_stage.hpp"
 #include "engine/simulation.hpp"
 #include "engine/tick_clock.hpp"
+#include "engine_test_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -67,8 +67,8 @@ TEST_CASE("tick clock: whole ticks over the duration, rows at the output period 
 TEST_CASE("stepped run: the observers see every tick and the rows of trajectory.csv, in both modes", "[stepped]") {
   for (const auto mode : {engine::RunMode::Physics, engine::RunMode::Kinematic}) {
     CAPTURE(static_cast<int>(mode));
-    worlds::Scenario s = load("example1.yaml", {"timing.duration_s=3", "snapshots.times_s=[1.05]",
-                                                "kinematic.integrator=sampled"});
+    worlds::Scenario s =
+        load("example1.yaml", {"timing.duration_s=3", "snapshots.times_s=[1.05]", "kinematic.integrator=sampled"});
     const engine::ControllerSetup setup = engine::build_controller(s);
     Recorder rec;
     engine::NumericTable trajectory;

@@ -26,12 +26,14 @@ TEST_CASE("swap4 under the defaults converges within 1.5x the barrier certificat
           "[swaps][kinematic]") {
   const auto out_h = fresh_dir("swap4-hybrid");
   REQUIRE(run(load("../scaling/swap4.yaml", {"snapshots.times_s=[]", "timing.duration_s=45"}),
-              engine::RunMode::Kinematic, out_h).ok);
+              engine::RunMode::Kinematic, out_h)
+              .ok);
   const auto out_bc = fresh_dir("swap4-bc");
-  REQUIRE(run(load("../scaling/swap4.yaml", {"snapshots.times_s=[]", "timing.duration_s=45",
-                                             "controller.type=barrier_certificate",
-                                             "controller.barrier_certificate.safety_radius_m=0.2"}),
-              engine::RunMode::Kinematic, out_bc).ok);
+  REQUIRE(run(load("../scaling/swap4.yaml",
+                   {"snapshots.times_s=[]", "timing.duration_s=45", "controller.type=barrier_certificate",
+                    "controller.barrier_certificate.safety_radius_m=0.2"}),
+              engine::RunMode::Kinematic, out_bc)
+              .ok);
   const nlohmann::json h = summary_of(out_h), bc = summary_of(out_bc);
   REQUIRE(bc["converged"] == true);
   CHECK(h["converged"] == true);
@@ -46,7 +48,8 @@ TEST_CASE("two rings: the inner ring patrols at >= 80 % of the speed limit once 
   // once every inner robot is within 6 mm of its curve (at about 35 s), at 0.0995 m/s.
   const auto out = fresh_dir("two-rings");
   REQUIRE(run(load("../scaling/two_rings30.yaml", {"snapshots.times_s=[]", "timing.duration_s=50"}),
-              engine::RunMode::Kinematic, out).ok);
+              engine::RunMode::Kinematic, out)
+              .ok);
   CHECK(summary_of(out)["collisions"] == 0);
   // Mean speed of each inner-ring robot (1-12) over the last 8 s.
   const Csv t = read_csv(out / "trajectory.csv");

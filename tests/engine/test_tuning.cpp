@@ -17,7 +17,9 @@ using namespace hybridnav::test;
 
 namespace {
 
-nlohmann::json summary(const std::filesystem::path& dir) { return nlohmann::json::parse(read_text(dir / "summary.json")); }
+nlohmann::json summary(const std::filesystem::path& dir) {
+  return nlohmann::json::parse(read_text(dir / "summary.json"));
+}
 
 // The speed of every robot in the last trajectory row (m/s).
 std::vector<double> final_speeds(const std::filesystem::path& dir) {
@@ -38,7 +40,8 @@ TEST_CASE("tuning: auto converges and patrols where the manual defaults fail", "
     INFO(name);
     const std::string file = std::string("../tuning/") + name + ".yaml";
     const auto out_d = fresh_dir(std::string("tuning-default-") + name);
-    REQUIRE(run(load(file, {"snapshots.times_s=[]", "controller.tuning=manual"}), engine::RunMode::Kinematic, out_d).ok);
+    REQUIRE(
+        run(load(file, {"snapshots.times_s=[]", "controller.tuning=manual"}), engine::RunMode::Kinematic, out_d).ok);
     CHECK(summary(out_d)["converged"] == false);
     // Written without tuning keys, the file gets tuning: auto.
     CHECK(load(file, {}).controller.tuning == worlds::Tuning::Auto);
@@ -56,15 +59,18 @@ TEST_CASE("tuning: auto converges and patrols where the manual defaults fail", "
 
 TEST_CASE("tuning: auto on two circles and on the 5-robot circle in physics", "[tuning][physics]") {
   const auto out = fresh_dir("tuning-two-circles");
-  REQUIRE(run(load("../tuning/two_circles6.yaml", {"snapshots.times_s=[]", "controller.tuning=auto", "timing.duration_s=60"}),
-              engine::RunMode::Kinematic, out).ok);
+  REQUIRE(run(load("../tuning/two_circles6.yaml",
+                   {"snapshots.times_s=[]", "controller.tuning=auto", "timing.duration_s=60"}),
+              engine::RunMode::Kinematic, out)
+              .ok);
   const nlohmann::json j = summary(out);
   CHECK(j["converged"] == true);
   CHECK(j["collisions"] == 0);
   for (double v : final_speeds(out)) CHECK(v > 0.02);  // still patrolling at the end
   const auto out_p = fresh_dir("tuning-circle5-physics");
-  REQUIRE(run(load("../tuning/circle5.yaml", {"snapshots.times_s=[]", "controller.tuning=auto"}), engine::RunMode::Physics,
-              out_p).ok);
+  REQUIRE(run(load("../tuning/circle5.yaml", {"snapshots.times_s=[]", "controller.tuning=auto"}),
+              engine::RunMode::Physics, out_p)
+              .ok);
   const nlohmann::json jp = summary(out_p);
   CHECK(jp["converged"] == true);
   CHECK(jp["collisions"] == 0);
@@ -96,7 +102,8 @@ TEST_CASE("the stall and empty-Xi hints never suggest a setting that is already 
   CHECK_THAT(engine::xi_empty_hint(*c.model), !Catch::Contains("tuning"));
 }
 
-TEST_CASE("tuning: auto arrives, then patrols: the ring between two discs and 10 robots from a grid", "[tuning][kinematic]") {
+TEST_CASE("tuning: auto arrives, then patrols: the ring between two discs and 10 robots from a grid",
+          "[tuning][kinematic]") {
   // Both fail with the defaults (ring8: V = 1.16 and 17 barrier crossings; circle10 with the
   // product barrier: V = 1.8e-3 after 120 s). With auto (chi_mode arrive_then_patrol) the robot
   // still arriving falls behind the one already on the curve instead of riding beside it.
@@ -133,7 +140,8 @@ TEST_CASE("the scaling gallery's circles, 20 to 100 robots from a jittered grid,
     INFO(name);
     const auto out = fresh_dir(std::string("scaling-") + name);
     REQUIRE(run(load(std::string("../scaling/") + name + ".yaml", {"snapshots.times_s=[]"}), engine::RunMode::Kinematic,
-                out).ok);
+                out)
+                .ok);
     const nlohmann::json j = summary(out);
     CHECK(j["converged"] == true);
     CHECK(j["collisions"] == 0);
@@ -146,20 +154,24 @@ TEST_CASE("controller.local_barrier.scope: group with tuning: manual, team with 
   const worlds::Scenario manual =
       load("../scaling/circle10.yaml", {"controller.tuning=manual", "controller.local_barrier.scope=group"});
   CHECK(engine::build_controller(manual).model->grouped_barrier);
-  CHECK_FALSE(engine::build_controller(load("../scaling/circle10.yaml", {"controller.tuning=manual"})).model->grouped_barrier);
-  const engine::ControllerSetup team = engine::build_controller(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=team"}));
+  CHECK_FALSE(
+      engine::build_controller(load("../scaling/circle10.yaml", {"controller.tuning=manual"})).model->grouped_barrier);
+  const engine::ControllerSetup team =
+      engine::build_controller(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=team"}));
   CHECK_FALSE(team.model->grouped_barrier);
   REQUIRE(team.tuning);
   for (const auto& reason : team.tuning->reasons) CHECK_THAT(reason, !Catch::StartsWith("barrier: b per robot group"));
-  CHECK(engine::build_controller(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=group"})).model->grouped_barrier);
+  CHECK(engine::build_controller(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=group"}))
+            .model->grouped_barrier);
   CHECK_THROWS_WITH(load("../scaling/circle10.yaml", {"controller.local_barrier.scope=each"}),
                     Catch::Contains("controller.local_barrier.scope"));
 }
 
-TEST_CASE("the product barrier on swap50: b(x0) = 10^992 is named, not overflowed, and the run ends", "[tuning][diagnostics]") {
+TEST_CASE("the product barrier on swap50: b(x0) = 10^992 is named, not overflowed, and the run ends",
+          "[tuning][diagnostics]") {
   // Its first empty Xi (at 7.26 s) used to abort the run: the hint wrote b_min = exp(2284) (10^992).
-  const worlds::Scenario s =
-      load("../scaling/swap50.yaml", {"snapshots.times_s=[]", "controller.barrier=product", "controller.tuning=manual"});
+  const worlds::Scenario s = load("../scaling/swap50.yaml",
+                                  {"snapshots.times_s=[]", "controller.barrier=product", "controller.tuning=manual"});
   const engine::ControllerSetup setup = engine::build_controller(s);
   REQUIRE(setup.model->log_b_min > 700.0);
   const std::string hint = engine::xi_empty_hint(*setup.model);

@@ -130,8 +130,9 @@ TEST_CASE("a run whose n-th write fails leaves no --out at all, for every n", "[
 TEST_CASE("run --force over a complete run keeps it byte for byte when any write fails", "[faults]") {
   const fs::path root = fresh_root("force-run");
   const fs::path out = root / "run";
-  REQUIRE(hybridnav_with_fault(root, "run '" + kScenario + "' --out " + quoted(out) +
-                                         " --set timing.duration_s=0.4 --quiet", 0).status == 0);
+  REQUIRE(hybridnav_with_fault(
+              root, "run '" + kScenario + "' --out " + quoted(out) + " --set timing.duration_s=0.4 --quiet", 0)
+              .status == 0);
   const auto before = contents(out);
   REQUIRE(before.count("summary.json") == 1);
   const std::string args = "run '" + kScenario + "' --out " + quoted(out) + " --force" + kShortRun;
@@ -185,8 +186,8 @@ TEST_CASE("a render whose n-th write fails leaves every picture old or whole", "
 TEST_CASE("a sweep whose n-th write fails leaves every run folder complete or absent and resumes", "[faults]") {
   const fs::path root = fresh_root("sweep");
   const fs::path dir = root / "campaign";
-  const std::string args = "sweep '" + kScenario + "' --mode kinematic --runs 4 --seed 1 -j 1 --out " + quoted(dir) +
-                           kShortRun;
+  const std::string args =
+      "sweep '" + kScenario + "' --mode kinematic --runs 4 --seed 1 -j 1 --out " + quoted(dir) + kShortRun;
   const long calls = counted_calls(root, args);
   REQUIRE(calls > 20);
   std::vector<long> tried;
@@ -247,9 +248,9 @@ TEST_CASE("two runs into one --out at once: one complete result, 20 tries", "[co
     const std::string force = attempt % 2 == 0 ? "" : " --force";
     const std::string one = "'" + kBinary + "' run '" + kScenario + "' --out " + quoted(out) + force +
                             " --set timing.duration_s=40 --quiet";
-    const Outcome o = shell("(" + one + " > " + quoted(root / "a.log") + " 2>&1; echo $? > " + quoted(root / "a.rc") +
-                            ") & (" + one + " > " + quoted(root / "b.log") + " 2>&1; echo $? > " +
-                            quoted(root / "b.rc") + ") & wait");
+    const Outcome o =
+        shell("(" + one + " > " + quoted(root / "a.log") + " 2>&1; echo $? > " + quoted(root / "a.rc") + ") & (" + one +
+              " > " + quoted(root / "b.log") + " 2>&1; echo $? > " + quoted(root / "b.rc") + ") & wait");
     int a = -1, b = -1;
     std::ifstream(root / "a.rc") >> a;
     std::ifstream(root / "b.rc") >> b;

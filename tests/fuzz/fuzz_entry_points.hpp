@@ -22,8 +22,8 @@
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/run_folder_contents.hpp"
 #include "engine/run_summary.hpp"
-#include "pictures/run_plots.hpp"
 #include "pictures/run_pictures.hpp"
+#include "pictures/run_plots.hpp"
 #include "worlds/scenario_loader.hpp"
 
 #include <unistd.h>
@@ -256,8 +256,9 @@ inline void check_run_folder_input(std::string_view data, const std::filesystem:
     const engine::RunFolderContents log = engine::read_run_folder(dir);
     require(!log.times_s.empty(), "a run log without samples");
     require(all_finite(log.times_s), "a non-finite sample time was accepted");
-    require(std::adjacent_find(log.times_s.begin(), log.times_s.end(), std::greater_equal<double>()) == log.times_s.end(),
-            "sample times are not strictly increasing");
+    require(
+        std::adjacent_find(log.times_s.begin(), log.times_s.end(), std::greater_equal<double>()) == log.times_s.end(),
+        "sample times are not strictly increasing");
     require(log.samples.size() == log.times_s.size() * log.robot_count, "samples do not fill times x robots");
     for (const auto& s : log.samples) {
       require(std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.theta_rad) && std::isfinite(s.axle_x_m) &&
@@ -331,8 +332,8 @@ inline void check_plan_input(std::string_view data, const std::filesystem::path&
         engine::make_plan(campaign.plan.scenario_text, campaign.plan.scenario_file, engine::spec_from_json(pj));
     require(again.hash == campaign.plan.hash, "plan.json does not write back to the same plan hash");
     const auto stats = engine::cell_statistics(campaign);
-    for (const std::string& table : {engine::campaign_csv(campaign), engine::cells_csv(campaign, stats),
-                                     engine::timings_csv(campaign)}) {
+    for (const std::string& table :
+         {engine::campaign_csv(campaign), engine::cells_csv(campaign, stats), engine::timings_csv(campaign)}) {
       require(!has_non_finite_cell(table), "a merged table holds a non-finite number:\n" + table);
     }
     (void)engine::campaign_report(campaign, stats, {});

@@ -1,6 +1,6 @@
-// libFuzzer target: the run-folder readers of render and merge (engine::read_run_folder, pictures::read_run_series, engine::read_run_summary).
-// The input format and the contract: fuzz_entry_points.hpp. Built by tests/fuzz/clang/, run by
-// scripts/fuzz.sh run_folder SECONDS.
+// libFuzzer target: the run-folder readers of render and merge (engine::read_run_folder, pictures::read_run_series,
+// engine::read_run_summary). The input format and the contract: fuzz_entry_points.hpp. Built by tests/fuzz/clang/, run
+// by scripts/fuzz.sh run_folder SECONDS.
 
 #include "fuzz_entry_points.hpp"
 

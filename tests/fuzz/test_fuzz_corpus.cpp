@@ -55,21 +55,25 @@ void replay(const std::string& target, const std::function<void(const std::strin
 }  // namespace
 
 TEST_CASE("fuzz corpus: scenario loader with --set overrides", "[fuzz]") {
-  replay("scenario", [](const std::string& d) { hybridnav::fuzz::check_scenario_input(d); }, 20);
+  replay(
+      "scenario", [](const std::string& d) { hybridnav::fuzz::check_scenario_input(d); }, 20);
 }
 
 TEST_CASE("fuzz corpus: polynomial parser", "[fuzz]") {
-  replay("polynomial", [](const std::string& d) { hybridnav::fuzz::check_polynomial_input(d); }, 20);
+  replay(
+      "polynomial", [](const std::string& d) { hybridnav::fuzz::check_polynomial_input(d); }, 20);
 }
 
 TEST_CASE("fuzz corpus: run-folder readers of render and merge", "[fuzz]") {
   const hybridnav::fuzz::ScratchFolder scratch("replay-run");
-  replay("run_folder", [&](const std::string& d) { hybridnav::fuzz::check_run_folder_input(d, scratch.dir); }, 3);
+  replay(
+      "run_folder", [&](const std::string& d) { hybridnav::fuzz::check_run_folder_input(d, scratch.dir); }, 3);
 }
 
 TEST_CASE("fuzz corpus: plan.json and the campaign folder merge reads", "[fuzz]") {
   const hybridnav::fuzz::ScratchFolder scratch("replay-plan");
-  replay("plan", [&](const std::string& d) { hybridnav::fuzz::check_plan_input(d, scratch.dir); }, 3);
+  replay(
+      "plan", [&](const std::string& d) { hybridnav::fuzz::check_plan_input(d, scratch.dir); }, 3);
 }
 
 TEST_CASE("fuzz corpus: the input formats split as documented", "[fuzz]") {

@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // The tree's top-level folders a doc may point into.
-const std::vector<std::string> kRoots{"common", "controller", "worlds", "robots", "render", "engine", "pictures", "cli",
-                                      "python", "cmake", "scenarios", "tests", "bench", "docs", "scripts", "examples"};
+const std::vector<std::string> kRoots{"common",   "controller", "worlds",  "robots",  "render",    "engine",
+                                      "pictures", "cli",        "python",  "cmake",   "scenarios", "tests",
+                                      "bench",    "docs",       "scripts", "examples"};
 
 // The paths a doc cites: whitespace-separated words in `code spans` and link targets, without
 // trailing punctuation, "'s" or ":line"; only those under kRoots and without placeholders.
@@ -42,7 +43,8 @@ std::vector<std::string> cited_paths(const std::string& text, const fs::path& do
     while (!w.empty() && std::string("(\"'").find(w.front()) != std::string::npos) w.erase(0, 1);
     if (w.size() > 2 && w.ends_with("'s")) w.resize(w.size() - 2);
     w = std::regex_replace(w, std::regex(R"(:[0-9]+$)"), "");
-    const bool in_tree = std::any_of(kRoots.begin(), kRoots.end(), [&](const std::string& r) { return w.starts_with(r + "/"); });
+    const bool in_tree =
+        std::any_of(kRoots.begin(), kRoots.end(), [&](const std::string& r) { return w.starts_with(r + "/"); });
     if (in_tree && !std::regex_search(w, placeholder)) paths.push_back(w);
   }
   return paths;
@@ -51,9 +53,10 @@ std::vector<std::string> cited_paths(const std::string& text, const fs::path& do
 }  // namespace
 
 TEST_CASE("docs: the paths a doc cites are read from its code spans and links", "[docs]") {
-  const auto p = cited_paths("see `engine/run.cpp:12`, `tests/fuzz/corpus/TARGET/` and [x](../cli/main.cpp); "
-                             "`build/hybridnav run scenarios/paper/example1.yaml`, engine/run_folder's `StagedRunFolder`",
-                             "docs");
+  const auto p = cited_paths(
+      "see `engine/run.cpp:12`, `tests/fuzz/corpus/TARGET/` and [x](../cli/main.cpp); "
+      "`build/hybridnav run scenarios/paper/example1.yaml`, engine/run_folder's `StagedRunFolder`",
+      "docs");
   REQUIRE(p.size() == 3);
   CHECK(p[0] == "engine/run.cpp");
   CHECK(p[1] == "scenarios/paper/example1.yaml");

@@ -105,7 +105,8 @@ std::vector<std::string> graph_problems(const LayerGraph& graph, const std::vect
   for (const auto& [layer, uses] : graph) {
     if (rank(layer) == static_cast<long>(order.size())) found.push_back(layer + " is not added by CMakeLists.txt");
     for (const std::string& u : uses) {
-      if (!graph.count(u)) found.push_back(layer + " uses " + u + ", which is not a declared layer");
+      if (!graph.count(u))
+        found.push_back(layer + " uses " + u + ", which is not a declared layer");
       else if (u.find('/') == std::string::npos && rank(u) >= rank(layer) && u != layer.substr(0, layer.find('/')))
         found.push_back(layer + " uses " + u + ", which CMakeLists.txt adds after it");
     }
@@ -151,16 +152,16 @@ set(HYBRIDNAV_LAYER_GRAPH
   CHECK(graph.at("pictures").count("engine/campaigns"));
   const std::vector<SourceFile> files{
       {"controller/a.cpp", "#include \"controller/b.hpp\"\n#include <vector>\n#include \"common/x.hpp\"\n"},  // fine
-      {"controller/c.cpp", "#include \"worlds/scenario.hpp\"\n"},                                 // upward
-      {"render/d.cpp", "  #  include \"controller/polynomial.hpp\"\n"},                          // no arrow
-      {"robots/k.cpp", "#include \"controller/number_text.hpp\"\n"},                              // no arrow (downward)
-      {"common/l.cpp", "#include \"render/image.hpp\"\n"},                                        // upward
-      {"engine/e.cpp", "#include \"engine/campaigns/campaign_plan.hpp\"\n"},                     // campaigns
-      {"engine/m.cpp", "#include \"render/plot.hpp\"\n"},                                          // no arrow (downward)
+      {"controller/c.cpp", "#include \"worlds/scenario.hpp\"\n"},                                             // upward
+      {"render/d.cpp", "  #  include \"controller/polynomial.hpp\"\n"},       // no arrow
+      {"robots/k.cpp", "#include \"controller/number_text.hpp\"\n"},          // no arrow (downward)
+      {"common/l.cpp", "#include \"render/image.hpp\"\n"},                    // upward
+      {"engine/e.cpp", "#include \"engine/campaigns/campaign_plan.hpp\"\n"},  // campaigns
+      {"engine/m.cpp", "#include \"render/plot.hpp\"\n"},                     // no arrow (downward)
       {"engine/campaigns/f.cpp", "#include \"engine/run.hpp\"\n#include \"engine/campaigns/g.hpp\"\n"},  // fine
-      {"cli/h.cpp", "#include \"pictures/run_pictures.hpp\"\n#include \"render/frame.hpp\"\n"},  // fine
-      {"pictures/i.cpp", "#include \"cli/commands.hpp\"\n"},                                     // upward
-      {"tests/j.cpp", "#include \"cli/commands.hpp\"\n"},                                        // tests: free
+      {"cli/h.cpp", "#include \"pictures/run_pictures.hpp\"\n#include \"render/frame.hpp\"\n"},          // fine
+      {"pictures/i.cpp", "#include \"cli/commands.hpp\"\n"},                                             // upward
+      {"tests/j.cpp", "#include \"cli/commands.hpp\"\n"},                                                // tests: free
   };
   const auto found = layer_violations(graph, files);
   REQUIRE(found.size() == 7);
@@ -173,8 +174,8 @@ set(HYBRIDNAV_LAYER_GRAPH
   CHECK_THAT(found[5], Catch::Contains("no arrow render -> controller"));
   CHECK_THAT(found[6], Catch::Contains("no arrow robots -> controller"));
   // Against the build order: a layer added before one it uses, one not declared.
-  const auto problems = graph_problems(graph, {"common", "controller", "robots", "worlds", "render", "engine", "pictures",
-                                               "cli", "python"});
+  const auto problems = graph_problems(
+      graph, {"common", "controller", "robots", "worlds", "render", "engine", "pictures", "cli", "python"});
   REQUIRE(problems.size() == 2);
   CHECK_THAT(problems[0], Catch::Contains("robots uses worlds, which CMakeLists.txt adds after it"));
   CHECK_THAT(problems[1], Catch::Contains("python/ is added to the build but not in HYBRIDNAV_LAYER_GRAPH"));
@@ -186,7 +187,8 @@ TEST_CASE("layer graph: every #include of the sources has an arrow in CMakeLists
   const LayerGraph graph = declared_graph(cmake);
   const std::vector<std::string> order = build_order(cmake);
   // The layers the design names; a new layer must be declared deliberately.
-  const std::vector<std::string> expected{"common", "controller", "worlds", "robots", "render", "engine", "pictures", "view", "cli", "python"};
+  const std::vector<std::string> expected{"common", "controller", "worlds", "robots", "render",
+                                          "engine", "pictures",   "view",   "cli",    "python"};
   REQUIRE(order == expected);
   const auto problems = graph_problems(graph, order);
   for (const auto& p : problems) UNSCOPED_INFO(p);

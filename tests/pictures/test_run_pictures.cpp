@@ -13,8 +13,8 @@
 
 #include <unistd.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -23,11 +23,11 @@
 namespace fs = std::filesystem;
 namespace r = hybridnav::render;
 using namespace hybridnav::pictures;
+using hybridnav::engine::interpolate_angle;
 using hybridnav::engine::read_run_folder;
+using hybridnav::engine::RobotSample;
 using hybridnav::engine::RunFolderContents;
 using hybridnav::engine::RunFolderError;
-using hybridnav::engine::RobotSample;
-using hybridnav::engine::interpolate_angle;
 
 namespace {
 
@@ -184,14 +184,15 @@ TEST_CASE("run log: clear errors", "[pictures]") {
     std::string rows;
     std::string expected;
   };
-  for (const Bad& bad : {Bad{"0,1,0,0,0,0,0\n0,2,0,0\n", "trajectory.csv:3: expected 7 fields, got 4"},
-                         Bad{"0,1,0,zero,0,0,0\n", "trajectory.csv:2: y_m 'zero' is not a finite number"},
-                         Bad{"0,1,0,nan,0,0,0\n", "trajectory.csv:2: y_m 'nan' is not a finite number"},
-                         Bad{"0,3,0,0,0,0,0\n", "trajectory.csv:2: robot '3' is not a robot of the scenario (1..2)"},
-                         Bad{"0,1,0,0,0,0,0\n0,1,0,0,0,0,0\n", "trajectory.csv:3: robot 1 appears twice"},
-                         Bad{"1,1,0,0,0,0,0\n1,2,0,0,0,0,0\n0,1,0,0,0,0,0\n", "trajectory.csv:4: time 0 s comes after 1 s"},
-                         Bad{"0,1,0,0,0,0,0\n1,1,0,0,0,0,0\n1,2,0,0,0,0,0\n", "trajectory.csv:2: time 0 s has no rows for robot(s) 2"},
-                         Bad{"0,1,0,0,0,0,0\n\n0,2,0,0,0,0,0\n", "trajectory.csv:3: empty line"}}) {
+  for (const Bad& bad :
+       {Bad{"0,1,0,0,0,0,0\n0,2,0,0\n", "trajectory.csv:3: expected 7 fields, got 4"},
+        Bad{"0,1,0,zero,0,0,0\n", "trajectory.csv:2: y_m 'zero' is not a finite number"},
+        Bad{"0,1,0,nan,0,0,0\n", "trajectory.csv:2: y_m 'nan' is not a finite number"},
+        Bad{"0,3,0,0,0,0,0\n", "trajectory.csv:2: robot '3' is not a robot of the scenario (1..2)"},
+        Bad{"0,1,0,0,0,0,0\n0,1,0,0,0,0,0\n", "trajectory.csv:3: robot 1 appears twice"},
+        Bad{"1,1,0,0,0,0,0\n1,2,0,0,0,0,0\n0,1,0,0,0,0,0\n", "trajectory.csv:4: time 0 s comes after 1 s"},
+        Bad{"0,1,0,0,0,0,0\n1,1,0,0,0,0,0\n1,2,0,0,0,0,0\n", "trajectory.csv:2: time 0 s has no rows for robot(s) 2"},
+        Bad{"0,1,0,0,0,0,0\n\n0,2,0,0,0,0,0\n", "trajectory.csv:3: empty line"}}) {
     write_text(base / "trajectory.csv", header + bad.rows);
     CHECK_THAT(error_of(base), Catch::Contains(bad.expected));
   }
@@ -236,8 +237,8 @@ TEST_CASE("run pictures: what a snapshot holds", "[pictures]") {
   CHECK(f.obstacles[0].shape == r::ObstacleBody::Shape::Disc);
   CHECK(f.obstacles[0].radius_m == 0.1);
   REQUIRE(f.curves.size() == 2);
-  CHECK(f.curves[0].dash_px > 0.0);   // the obstacle's zero set, dashed
-  CHECK(f.curves[1].closed);          // the patrol circle, solid
+  CHECK(f.curves[0].dash_px > 0.0);  // the obstacle's zero set, dashed
+  CHECK(f.curves[1].closed);         // the patrol circle, solid
   CHECK(f.curves[1].dash_px == 0.0);
   CHECK(f.curves[1].color == pictures.style().patrol_curve);
   for (const auto& p : f.curves[1].points_m) CHECK(std::hypot(p.x, p.y) == Approx(0.5).epsilon(1e-10));
@@ -283,8 +284,8 @@ TEST_CASE("run pictures: the overview", "[pictures]") {
   REQUIRE(f.robots.size() == 4);  // end poses, then start poses as ghosts
   CHECK_FALSE(f.robots[0].ghost);
   CHECK(f.robots[2].ghost);
-  CHECK(f.robots[2].position_m.x == Approx(1.1));       // start axle of robot 1
-  CHECK(f.robots[0].position_m.y == Approx(0.5));       // end axle of robot 1: P (1, 0.4) heading -pi/2
+  CHECK(f.robots[2].position_m.x == Approx(1.1));        // start axle of robot 1
+  CHECK(f.robots[0].position_m.y == Approx(0.5));        // end axle of robot 1: P (1, 0.4) heading -pi/2
   CHECK(f.robots[2].accent_color == r::robot_color(0));  // ghosts keep their robot's colour
   REQUIRE(f.trails.size() == 2);
   CHECK(f.trails[0].points_m.size() == 3);
@@ -376,7 +377,8 @@ TEST_CASE("run pictures: patrol curve pixels lie on the polynomial's zero set", 
       // caption in the top-left corner and the arena border.
       bool skip = std::abs(w.x) > 1.55 || std::abs(w.y) > 0.95 || (w.x < -1.0 && w.y > 0.8) ||
                   std::hypot(w.x - 0.9, w.y + 0.6) < 0.15;
-      for (const auto& robot : f.robots) skip = skip || std::hypot(w.x - robot.position_m.x, w.y - robot.position_m.y) < 0.2;
+      for (const auto& robot : f.robots)
+        skip = skip || std::hypot(w.x - robot.position_m.x, w.y - robot.position_m.y) < 0.2;
       if (skip) continue;
       ++count;
       const double d = s.distance_estimate(w.x, w.y) / px_m;
@@ -386,7 +388,8 @@ TEST_CASE("run pictures: patrol curve pixels lie on the polynomial's zero set", 
       }
     }
   }
-  INFO("curve pixels " << count << ", worst distance " << worst_px << " px at (" << worst_at.x << ", " << worst_at.y << ") m");
+  INFO("curve pixels " << count << ", worst distance " << worst_px << " px at (" << worst_at.x << ", " << worst_at.y
+                       << ") m");
   // A 2 px line around a circle of 0.5 m: about 2 * 2 pi * 0.5 * scale core pixels (2400 at 384 px/m).
   CHECK(static_cast<double>(count) > 0.6 * 2.0 * 2.0 * std::numbers::pi * 0.5 * view.scale_px_per_m());
   CHECK(worst_px <= 2.0);
@@ -489,7 +492,8 @@ TEST_CASE("run pictures: zero sets of the paper's scenarios", "[pictures]") {
     const RunPictures p = pictures_of("example3");
     REQUIRE(p.patrol().size() == 1);
     REQUIRE(p.patrol()[0].lines.size() == 1);
-    for (const auto& v : p.patrol()[0].lines[0]) CHECK(std::hypot(v.x, v.y) == Approx(std::sqrt(1.0 / 8.0)).epsilon(1e-10));
+    for (const auto& v : p.patrol()[0].lines[0])
+      CHECK(std::hypot(v.x, v.y) == Approx(std::sqrt(1.0 / 8.0)).epsilon(1e-10));
     REQUIRE(p.formation_pairs().size() == 2);
     CHECK(p.formation_pairs()[0] == std::pair<std::size_t, std::size_t>{0, 1});
     CHECK(p.formation_pairs()[1] == std::pair<std::size_t, std::size_t>{0, 2});

@@ -22,8 +22,8 @@ namespace {
 
 worlds::Scenario short_example(bool plots) {
   std::vector<worlds::ScenarioOverride> o;
-  for (const char* set : {"timing.duration_s=2", "snapshots.times_s=[0, 1]", "snapshots.width_px=120",
-                          "snapshots.height_px=90"}) {
+  for (const char* set :
+       {"timing.duration_s=2", "snapshots.times_s=[0, 1]", "snapshots.width_px=120", "snapshots.height_px=90"}) {
     o.push_back(worlds::parse_override(set));
   }
   o.push_back(worlds::parse_override(plots ? "snapshots.plots=true" : "snapshots.plots=false"));

@@ -3,11 +3,11 @@
 
 #include "render/image.hpp"
 
+#include <unistd.h>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace hybridnav::render::test {
 

@@ -8,7 +8,6 @@
 
 using namespace hybridnav::render;
 
-
 namespace {
 
 double triangles_area(const DrawList& list) {

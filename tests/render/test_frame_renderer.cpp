@@ -77,7 +77,8 @@ Frame busy_frame() {
     frame.robots.push_back(robot);
     Trail trail;
     trail.robot = static_cast<std::size_t>(k);
-    for (int i = 0; i < 50; ++i) trail.points_m.push_back(robot.position_m - Vec2{0.01 * i, 0.004 * i * std::sin(0.2 * i)});
+    for (int i = 0; i < 50; ++i)
+      trail.points_m.push_back(robot.position_m - Vec2{0.01 * i, 0.004 * i * std::sin(0.2 * i)});
     frame.trails.push_back(trail);
   }
   frame.links.push_back({0, 1});
@@ -238,7 +239,8 @@ TEST_CASE("trails are drawn below robots, in the robot's colour", "[render][fram
   CHECK(pixel_near(image, ipx(c.x), ipx(c.y), to_byte(orange.r), to_byte(orange.g), to_byte(orange.b), 3));
   const Vec2 on_trail = view.to_pixel({-0.5, 0.0});
   const Color accent = robot_color(0);
-  CHECK(pixel_near(image, ipx(on_trail.x), ipx(on_trail.y), to_byte(accent.r), to_byte(accent.g), to_byte(accent.b), 3));
+  CHECK(
+      pixel_near(image, ipx(on_trail.x), ipx(on_trail.y), to_byte(accent.r), to_byte(accent.g), to_byte(accent.b), 3));
 }
 
 TEST_CASE("ghost robots are faded", "[render][frame]") {
@@ -308,7 +310,8 @@ TEST_CASE("bad sizes and bad output paths give messages, not crashes", "[render]
   CHECK_THROWS_AS(renderer.render(bad_view), std::invalid_argument);
   FrameStyle no_font;
   no_font.fonts.regular = "/nonexistent/hybridnav/Missing.ttf";
-  CHECK_THROWS_WITH(FrameRenderer({320, 200}, no_font), Catch::Contains("cannot load font /nonexistent/hybridnav/Missing.ttf"));
+  CHECK_THROWS_WITH(FrameRenderer({320, 200}, no_font),
+                    Catch::Contains("cannot load font /nonexistent/hybridnav/Missing.ttf"));
   // The renderer still works after the failures.
   CHECK(renderer.render(busy_frame()).rgba == image.rgba);
 }

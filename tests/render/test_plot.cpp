@@ -13,7 +13,6 @@
 using namespace hybridnav::render;
 using namespace hybridnav::render::test;
 
-
 namespace {
 
 // Longest run of dark pixels in row y / column x.
@@ -40,7 +39,8 @@ int dark_run_column(const Image& image, int x) {
 int count_color(const Image& image, Color c, int tol) {
   int n = 0;
   for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) n += pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), tol) ? 1 : 0;
+    for (int x = 0; x < image.width; ++x)
+      n += pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), tol) ? 1 : 0;
   }
   return n;
 }
@@ -245,8 +245,10 @@ TEST_CASE("histogram bars: one per bin, as high as the bin's count, over the bin
 
   for (const bool fixed_y : {true, false}) {
     INFO((fixed_y ? "y range 0..20" : "automatic y range (0 to 1.08 x the largest count)"));
-    if (fixed_y) hist.axes.y_range = AxisRange{0.0, 20.0};
-    else hist.axes.y_range.reset();
+    if (fixed_y)
+      hist.axes.y_range = AxisRange{0.0, 20.0};
+    else
+      hist.axes.y_range.reset();
     const double y_max = fixed_y ? 20.0 : 18.0 * 1.08;
     const Image image = renderer.render(hist);
     const FoundFrame f = find_frame(image);
@@ -355,7 +357,8 @@ TEST_CASE("plot pixels: series land within 2 px of their axis positions, linear 
     REQUIRE(f.right > f.left + 300);
     REQUIRE(f.bottom > f.top + 200);
     const auto map = [log](double v, const AxisRange& r) {
-      return log ? (std::log10(v) - std::log10(r.min)) / (std::log10(r.max) - std::log10(r.min)) : (v - r.min) / (r.max - r.min);
+      return log ? (std::log10(v) - std::log10(r.min)) / (std::log10(r.max) - std::log10(r.min))
+                 : (v - r.min) / (r.max - r.min);
     };
     // The frame lines are about 1 px wide at the area's edges: their centres.
     const double left = f.left + 0.5, right = f.right + 0.5, top = f.top + 0.5, bottom = f.bottom + 0.5;
@@ -382,7 +385,12 @@ TEST_CASE("plot legend: one entry per series, none over the data", "[render][plo
   const Color colours[3] = {kRed, kBlue, kGreen};
   for (int i = 0; i < 3; ++i) {
     // Short lines in the lower-left corner only.
-    plot.series.push_back({"series " + std::to_string(i), {0.5, 2.0}, {1.0 + 0.5 * i, 1.0 + 0.5 * i}, colours[i], true, 2.0,
+    plot.series.push_back({"series " + std::to_string(i),
+                           {0.5, 2.0},
+                           {1.0 + 0.5 * i, 1.0 + 0.5 * i},
+                           colours[i],
+                           true,
+                           2.0,
                            MarkerShape::Square});
   }
   plot.axes.legend = LegendPlacement::None;
@@ -393,7 +401,8 @@ TEST_CASE("plot legend: one entry per series, none over the data", "[render][plo
   const auto count_upper = [](const Image& image, Color c) {
     int n = 0;
     for (int y = 0; y < image.height / 2; ++y) {
-      for (int x = 0; x < image.width; ++x) n += pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), 40) ? 1 : 0;
+      for (int x = 0; x < image.width; ++x)
+        n += pixel_near(image, x, y, to_byte(c.r), to_byte(c.g), to_byte(c.b), 40) ? 1 : 0;
     }
     return n;
   };

@@ -44,7 +44,7 @@ TEST_CASE("geometry lands at its pixel coordinates, rows top to bottom, edges an
   canvas.fill_rect({10.5, 4.0, 30.0, 12.0}, colors::black);
   Image image;
   rasterizer.rasterize(canvas.draw_list(), fonts, {40, 30}, colors::white, image);
-  CHECK(pixel_near(image, 20, 8, 0, 0, 0, 0));      // inside
+  CHECK(pixel_near(image, 20, 8, 0, 0, 0, 0));        // inside
   CHECK(pixel_near(image, 20, 2, 255, 255, 255, 0));  // above: the image is not flipped
   CHECK(pixel_near(image, 20, 20, 255, 255, 255, 0));
   CHECK(pixel_near(image, 8, 8, 255, 255, 255, 0));

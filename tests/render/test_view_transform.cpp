@@ -6,7 +6,6 @@
 
 using namespace hybridnav::render;
 
-
 TEST_CASE("ViewTransform fits a 3.2 m x 2.0 m arena into 1280x800 px with margins", "[render][view]") {
   const WorldBounds arena{-1.6, 1.6, -1.0, 1.0};
   const ViewTransform view(arena, {1280, 800}, 16.0);

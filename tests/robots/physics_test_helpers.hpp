@@ -11,8 +11,7 @@
 namespace hybridnav::test {
 
 /// A world with one robot far from any wall (6 m x 6 m arena), default GRITSbot body.
-inline robots::PhysicsWorldSettings single_robot_config(double ground_friction = 1.0,
-                                                      worlds::Pose2 pose = {}) {
+inline robots::PhysicsWorldSettings single_robot_config(double ground_friction = 1.0, worlds::Pose2 pose = {}) {
   robots::PhysicsWorldSettings c;
   c.arena.x_min_m = -3.0;
   c.arena.x_max_m = 3.0;
@@ -39,8 +38,7 @@ struct MeanTwist {
   double omega_radps{0.0};
 };
 
-inline MeanTwist measure_mean_twist(robots::PhysicsWorld& world, std::size_t i, double settle_s,
-                                    double end_s) {
+inline MeanTwist measure_mean_twist(robots::PhysicsWorld& world, std::size_t i, double settle_s, double end_s) {
   while (world.time_s() < settle_s - 1e-12) world.step();
   const double t0 = world.time_s();
   worlds::Pose2 prev = world.robot(i).pose();

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "controller/unicycle.hpp"
-#include "robots/physics_world.hpp"
 #include "robots/diff_drive_robot.hpp"
+#include "robots/physics_world.hpp"
 #include "tests/robots/physics_test_helpers.hpp"
 
 using hybridnav::robots::PhysicsWorld;
@@ -102,8 +102,7 @@ TEST_CASE("body parameters are validated with the parameter's name and value", "
   CHECK_THROWS_WITH(validate_body_params(com_in_front), Catch::Contains("chassis_com_x_m"));
   RobotBodySettings negative_clearance;
   negative_clearance.chassis_clearance_m = -0.001;
-  CHECK_THROWS_WITH(validate_body_params(negative_clearance),
-                    Catch::Contains("chassis_clearance_m"));
+  CHECK_THROWS_WITH(validate_body_params(negative_clearance), Catch::Contains("chassis_clearance_m"));
 }
 
 TEST_CASE("the robot starts at the given axle pose and stays put without a command", "[robots]") {
@@ -139,10 +138,9 @@ TEST_CASE("the robot tracks unicycle commands within 1 % at the default dt", "[r
     const auto ws = unicycle_to_wheel_speeds(c.v, c.w, r.params());
     REQUIRE_FALSE(r.command_wheel_speeds(ws.left_radps, ws.right_radps).clipped());
     const auto m = test::measure_mean_twist(world, 0, 0.5, 5.0);
-    std::printf("tracking (v, w) = (%.2f, %.2f): mean v = %.6f m/s, mean w = %.6f rad/s\n", c.v,
-                c.w, m.v_mps, m.omega_radps);
-    INFO("command v = " << c.v << ", w = " << c.w << "; measured v = " << m.v_mps
-                        << ", w = " << m.omega_radps);
+    std::printf("tracking (v, w) = (%.2f, %.2f): mean v = %.6f m/s, mean w = %.6f rad/s\n", c.v, c.w, m.v_mps,
+                m.omega_radps);
+    INFO("command v = " << c.v << ", w = " << c.w << "; measured v = " << m.v_mps << ", w = " << m.omega_radps);
     if (c.v != 0.0) {
       CHECK(std::abs(m.v_mps - c.v) <= 0.01 * std::abs(c.v));
     } else {
@@ -156,8 +154,7 @@ TEST_CASE("the robot tracks unicycle commands within 1 % at the default dt", "[r
   }
 }
 
-TEST_CASE("a wheel command above the limit is clipped, reported, and the wheel obeys the limit",
-          "[robots]") {
+TEST_CASE("a wheel command above the limit is clipped, reported, and the wheel obeys the limit", "[robots]") {
   hybridnav::robots::PhysicsWorld world(test::single_robot_config());
   auto& r = world.robot(0);
   const auto cmd = r.command_wheel_speeds(20.0, -30.0);
@@ -203,8 +200,7 @@ SlipRun run_slip(const hybridnav::robots::PhysicsWorldSettings& config) {
   while (world.time_s() < 0.5) {
     world.step();
     const auto s = r.state();
-    const double slip =
-        0.5 * (std::abs(s.left.slip_speed_mps()) + std::abs(s.right.slip_speed_mps()));
+    const double slip = 0.5 * (std::abs(s.left.slip_speed_mps()) + std::abs(s.right.slip_speed_mps()));
     out.slip_distance_m += slip * world.dt_s();
     out.peak_slip_mps = std::max(out.peak_slip_mps, slip);
     if (t2 == 0.0 && world.time_s() >= 0.002) {
@@ -244,16 +240,13 @@ double coulomb_slip_acceleration(const RobotBodySettings& p, double mu, double g
 
 }  // namespace
 
-TEST_CASE("lower ground friction gives more wheel slip, as Coulomb friction predicts",
-          "[robots][slip]") {
+TEST_CASE("lower ground friction gives more wheel slip, as Coulomb friction predicts", "[robots][slip]") {
   const SlipRun high = run_slip(test::coulomb(test::single_robot_config(1.0)));
   const SlipRun low = run_slip(test::coulomb(test::single_robot_config(0.1)));
-  std::printf(
-      "slip mu=1.0: distance %.5f m, peak %.4f m/s, accel %.3f (2-12 ms) %.3f (20-60 ms) m/s^2\n",
-      high.slip_distance_m, high.peak_slip_mps, high.early_accel_mps2, high.accel_mps2);
-  std::printf(
-      "slip mu=0.1: distance %.5f m, peak %.4f m/s, accel %.3f (2-12 ms) %.3f (20-60 ms) m/s^2\n",
-      low.slip_distance_m, low.peak_slip_mps, low.early_accel_mps2, low.accel_mps2);
+  std::printf("slip mu=1.0: distance %.5f m, peak %.4f m/s, accel %.3f (2-12 ms) %.3f (20-60 ms) m/s^2\n",
+              high.slip_distance_m, high.peak_slip_mps, high.early_accel_mps2, high.accel_mps2);
+  std::printf("slip mu=0.1: distance %.5f m, peak %.4f m/s, accel %.3f (2-12 ms) %.3f (20-60 ms) m/s^2\n",
+              low.slip_distance_m, low.peak_slip_mps, low.early_accel_mps2, low.accel_mps2);
   CHECK(low.slip_distance_m > 3.0 * high.slip_distance_m);
   CHECK(low.slip_distance_m > 0.005);  // measurable: several millimetres of wheel slip
 

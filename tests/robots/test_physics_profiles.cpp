@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "robots/physics_world.hpp"
 #include "physics_test_helpers.hpp"
+#include "robots/physics_world.hpp"
 #include "worlds/scenario.hpp"
 
 using hybridnav::robots::PhysicsWorld;
@@ -26,7 +26,7 @@ constexpr double kPeriod = 0.033;
 constexpr double kDuration = 60.0;
 
 hybridnav::robots::PhysicsWorldSettings profile_world(int substeps, int iterations, worlds::WheelContactModel model,
-                                 hybridnav::robots::BodyModel body) {
+                                                      hybridnav::robots::BodyModel body) {
   hybridnav::robots::PhysicsWorldSettings c;
   c.body_model = body;
   c.arena = {-2.0, 2.0, -2.0, 2.0, 0.1, 0.05, true};
@@ -47,27 +47,37 @@ std::pair<double, double> command(std::size_t i, std::uint64_t k) {
   const double u = t / 3.0 - seg;
   if (i == 2) {
     switch (seg % 4) {
-      case 0: return {0.06, 0.0};          // towards the wall, then pushing against it
-      case 1: return {0.03, 0.0};
-      case 2: return {-0.04 * u, 0.3};     // ramp back, turning
-      default: return {-0.02, -0.3};
+      case 0:
+        return {0.06, 0.0};  // towards the wall, then pushing against it
+      case 1:
+        return {0.03, 0.0};
+      case 2:
+        return {-0.04 * u, 0.3};  // ramp back, turning
+      default:
+        return {-0.02, -0.3};
     }
   }
   const double sign = i == 0 ? 1.0 : -1.0;
   switch (seg % 6) {
-    case 0: return {0.15, 0.0};
-    case 1: return {0.1, sign * 1.0};
-    case 2: return {0.0, sign * 2.0};
-    case 3: return {0.2 * u, -sign * 0.8};  // ramp
-    case 4: return {-0.08, 0.0};
-    default: return {0.05 + 0.1 * std::sin(6.0 * u), sign * 0.5};
+    case 0:
+      return {0.15, 0.0};
+    case 1:
+      return {0.1, sign * 1.0};
+    case 2:
+      return {0.0, sign * 2.0};
+    case 3:
+      return {0.2 * u, -sign * 0.8};  // ramp
+    case 4:
+      return {-0.08, 0.0};
+    default:
+      return {0.05 + 0.1 * std::sin(6.0 * u), sign * 0.5};
   }
 }
 
 struct Replay {
   std::vector<hybridnav::worlds::Pose2> final_poses;
   std::vector<std::vector<std::pair<double, double>>> twist;  ///< [tick][robot] = (v, w)
-  std::vector<std::vector<bool>> impact;  ///< [tick][robot]: a contact began in the last 3 ticks
+  std::vector<std::vector<bool>> impact;                      ///< [tick][robot]: a contact began in the last 3 ticks
   int wall_contact_ticks{0};
 };
 
@@ -110,19 +120,18 @@ Replay replay(const hybridnav::robots::PhysicsWorldSettings& config) {
 
 }  // namespace
 
-TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
-          "[robots][profiles]") {
-  using worlds::WheelContactModel;
+TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed", "[robots][profiles]") {
   using hybridnav::robots::BodyModel;
+  using worlds::WheelContactModel;
   const Replay ref = replay(profile_world(worlds::kReferenceSubsteps, worlds::kReferenceSolverIterations,
                                           WheelContactModel::Creep, BodyModel::Multibody));
-  const Replay fast = replay(profile_world(worlds::kFastSubsteps, worlds::kFastSolverIterations,
-                                           WheelContactModel::Creep, BodyModel::Rigid));
+  const Replay fast = replay(
+      profile_world(worlds::kFastSubsteps, worlds::kFastSolverIterations, WheelContactModel::Creep, BodyModel::Rigid));
   REQUIRE(ref.wall_contact_ticks > 100);  // robot c really pushed against the wall
   double max_pose = 0.0;
   for (std::size_t i = 0; i < ref.final_poses.size(); ++i) {
-    const double d = std::hypot(ref.final_poses[i].x_m - fast.final_poses[i].x_m,
-                                ref.final_poses[i].y_m - fast.final_poses[i].y_m);
+    const double d =
+        std::hypot(ref.final_poses[i].x_m - fast.final_poses[i].x_m, ref.final_poses[i].y_m - fast.final_poses[i].y_m);
     std::printf("profiles: robot %zu final pose differs by %.2f mm, heading %.2e rad\n", i, 1e3 * d,
                 test::wrap_angle(ref.final_poses[i].theta_rad - fast.final_poses[i].theta_rad));
     max_pose = std::max(max_pose, d);
@@ -153,10 +162,11 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
       ++samples;
     }
   }
-  std::printf("profiles: max pose difference %.2f mm; per-tick speed error max %.3f %%, mean %.4f %%; "
-              "yaw-rate error max %.3f %%; at contact onsets max %.2f %%; wall-contact ticks %d / %d\n",
-              1e3 * max_pose, 100 * worst_v, 100 * sum_v / static_cast<double>(samples), 100 * worst_w,
-              100 * worst_impact, ref.wall_contact_ticks, fast.wall_contact_ticks);
+  std::printf(
+      "profiles: max pose difference %.2f mm; per-tick speed error max %.3f %%, mean %.4f %%; "
+      "yaw-rate error max %.3f %%; at contact onsets max %.2f %%; wall-contact ticks %d / %d\n",
+      1e3 * max_pose, 100 * worst_v, 100 * sum_v / static_cast<double>(samples), 100 * worst_w, 100 * worst_impact,
+      ref.wall_contact_ticks, fast.wall_contact_ticks);
   {
     const auto [k, i] = worst_v_at;
     std::printf("profiles: largest speed error at t = %.3f s, robot %zu: v %.5f (reference %.5f) m/s\n",
@@ -166,4 +176,3 @@ TEST_CASE("the fast profile replays the reference within 1 cm and 1 % of speed",
   CHECK(worst_v <= 0.01);
   CHECK(worst_w <= 0.01);
 }
-

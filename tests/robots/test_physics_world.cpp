@@ -3,24 +3,24 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <memory>
 #include <cstring>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "robots/physics_world.hpp"
-#include "worlds/scenario.hpp"
 #include "tests/robots/physics_test_helpers.hpp"
+#include "worlds/scenario.hpp"
 
 using hybridnav::robots::BodyDistance;
-using hybridnav::worlds::circle_obstacle_distance;
+using hybridnav::robots::BodyModel;
 using hybridnav::robots::ContactEvent;
 using hybridnav::robots::PairKind;
 using hybridnav::robots::PhysicsWorld;
-using hybridnav::robots::BodyModel;
 using hybridnav::robots::PhysicsWorldSettings;
+using hybridnav::worlds::circle_obstacle_distance;
 using hybridnav::worlds::ObstacleGeometry;
 using hybridnav::worlds::Pose2;
 using hybridnav::worlds::RobotBodySettings;
@@ -82,8 +82,8 @@ hybridnav::robots::PhysicsWorldSettings arena_config(BodyModel body) {
 
 // Drives every robot straight at `wheel_radps` until the first step with a contact event (or
 // `max_s`); returns that step's events.
-std::vector<hybridnav::robots::ContactEvent> drive_until_contact(hybridnav::robots::PhysicsWorld& world, double wheel_radps,
-                                              double max_s) {
+std::vector<hybridnav::robots::ContactEvent> drive_until_contact(hybridnav::robots::PhysicsWorld& world,
+                                                                 double wheel_radps, double max_s) {
   for (std::size_t i = 0; i < world.robot_count(); ++i) {
     world.robot(i).command_wheel_speeds(wheel_radps, wheel_radps);
   }
@@ -105,8 +105,7 @@ std::string message_of(const hybridnav::robots::PhysicsWorldSettings& c) {
 
 }  // namespace
 
-TEST_CASE("two robots driven into each other register robot-robot contacts",
-          "[physics][contacts]") {
+TEST_CASE("two robots driven into each other register robot-robot contacts", "[physics][contacts]") {
   auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.robots.push_back({"alice", {}, {-0.2, 0.0, 0.0}});
   c.robots.push_back({"bob", {}, {0.2, 0.0, kPi}});
@@ -145,8 +144,7 @@ TEST_CASE("two robots driven into each other register robot-robot contacts",
   CHECK(penetrating_steps > 0);
 }
 
-TEST_CASE("a robot driven into a wall registers a robot-obstacle contact with the wall",
-          "[physics][contacts]") {
+TEST_CASE("a robot driven into a wall registers a robot-obstacle contact with the wall", "[physics][contacts]") {
   auto c = arena_config(GENERATE(BodyModel::Multibody, BodyModel::Rigid));
   c.robots.push_back({"walker", {}, {1.3, 0.5, 0.0}});  // x_max = 1.6
   hybridnav::robots::PhysicsWorld world(c);
@@ -212,28 +210,23 @@ TEST_CASE("driving on open ground produces no contact events", "[physics][contac
 
 TEST_CASE("analytic chassis distances match the geometry", "[physics][distance]") {
   // Circle-box: axis-aligned, face and corner regions.
-  CHECK(circle_obstacle_distance(0.5, 0.0, kR, box(0.8, 0.0, 0.2, 0.4)) ==
-        Approx(0.8 - 0.1 - 0.5 - kR).margin(1e-12));
+  CHECK(circle_obstacle_distance(0.5, 0.0, kR, box(0.8, 0.0, 0.2, 0.4)) == Approx(0.8 - 0.1 - 0.5 - kR).margin(1e-12));
   CHECK(circle_obstacle_distance(0.0, 0.0, kR, box(0.4, 0.3, 0.2, 0.2)) ==
         Approx(std::hypot(0.3, 0.2) - kR).margin(1e-12));
   // A box rotated by 45 degrees presents its corner at half-diagonal distance.
   CHECK(circle_obstacle_distance(0.0, 0.0, kR, box(0.5, 0.0, 0.2, 0.2, kPi / 4.0)) ==
         Approx(0.5 - 0.1 * std::sqrt(2.0) - kR).margin(1e-12));
   // Inside a box: negative, depth to the nearest face.
-  CHECK(circle_obstacle_distance(0.0, 0.05, kR, box(0.0, 0.0, 1.0, 0.4)) ==
-        Approx(-(0.15) - kR).margin(1e-12));
+  CHECK(circle_obstacle_distance(0.0, 0.05, kR, box(0.0, 0.0, 1.0, 0.4)) == Approx(-(0.15) - kR).margin(1e-12));
   // Disc.
-  CHECK(circle_obstacle_distance(0.0, 0.0, kR, disc(0.3, 0.4, 0.1)) ==
-        Approx(0.5 - 0.1 - kR).margin(1e-12));
+  CHECK(circle_obstacle_distance(0.0, 0.0, kR, disc(0.3, 0.4, 0.1)) == Approx(0.5 - 0.1 - kR).margin(1e-12));
   // Ellipse on its axes.
-  CHECK(circle_obstacle_distance(1.0, 0.0, kR, ellipse(0.0, 0.0, 0.3, 0.1)) ==
-        Approx(0.7 - kR).margin(1e-12));
-  CHECK(circle_obstacle_distance(0.0, -1.0, kR, ellipse(0.0, 0.0, 0.3, 0.1)) ==
-        Approx(0.9 - kR).margin(1e-12));
+  CHECK(circle_obstacle_distance(1.0, 0.0, kR, ellipse(0.0, 0.0, 0.3, 0.1)) == Approx(0.7 - kR).margin(1e-12));
+  CHECK(circle_obstacle_distance(0.0, -1.0, kR, ellipse(0.0, 0.0, 0.3, 0.1)) == Approx(0.9 - kR).margin(1e-12));
   // Ellipse off-axis, rotated, inside and outside: against a dense boundary sampling.
   const ObstacleGeometry e = ellipse(0.2, -0.1, 0.3, 0.12, 0.7);
-  for (const auto& [px, py] : std::vector<std::pair<double, double>>{
-           {0.9, 0.4}, {-0.3, 0.2}, {0.25, -0.05}, {0.2, 0.3}, {0.41, 0.1}}) {
+  for (const auto& [px, py] :
+       std::vector<std::pair<double, double>>{{0.9, 0.4}, {-0.3, 0.2}, {0.25, -0.05}, {0.2, 0.3}, {0.41, 0.1}}) {
     double best = INFINITY;
     const int n = 200000;
     for (int i = 0; i < n; ++i) {
@@ -250,8 +243,7 @@ TEST_CASE("analytic chassis distances match the geometry", "[physics][distance]"
     const double ly = -std::sin(0.7) * dx + std::cos(0.7) * dy;
     const bool inside = (lx / 0.3) * (lx / 0.3) + (ly / 0.12) * (ly / 0.12) < 1.0;
     INFO("point (" << px << ", " << py << ")");
-    CHECK(circle_obstacle_distance(px, py, kR, e) ==
-          Approx((inside ? -best : best) - kR).margin(1e-6));
+    CHECK(circle_obstacle_distance(px, py, kR, e) == Approx((inside ? -best : best) - kR).margin(1e-6));
   }
   CHECK(std::isinf(circle_obstacle_distance(0.0, 0.0, kR, ObstacleGeometry{})));
 
@@ -364,8 +356,7 @@ TEST_CASE("bad configurations fail before stepping with clear messages", "[physi
   }
 }
 
-TEST_CASE("two worlds from the same config give bit-identical trajectories",
-          "[physics][determinism]") {
+TEST_CASE("two worlds from the same config give bit-identical trajectories", "[physics][determinism]") {
   auto c = arena_config();
   c.body_model = GENERATE(BodyModel::Multibody, BodyModel::Rigid);
   c.ground.patches.push_back({-0.3, 0.3, -0.6, 0.6, 0.2});

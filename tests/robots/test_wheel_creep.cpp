@@ -9,15 +9,15 @@
 #include <cstdio>
 #include <limits>
 
-#include "robots/physics_world.hpp"
 #include "physics_test_helpers.hpp"
+#include "robots/physics_world.hpp"
 
-using hybridnav::robots::ChassisPush;
-using hybridnav::robots::PhysicsWorld;
 using hybridnav::robots::BodyModel;
 using hybridnav::robots::brush_slip_mps;
 using hybridnav::robots::brush_traction_N;
 using hybridnav::robots::brush_traction_slope;
+using hybridnav::robots::ChassisPush;
+using hybridnav::robots::PhysicsWorld;
 namespace test = hybridnav::test;
 
 namespace {
@@ -26,8 +26,7 @@ const char* body_name(BodyModel b) { return b == BodyModel::Multibody ? "multibo
 
 }  // namespace
 
-TEST_CASE("the brush traction law: linear at small slip, saturating at mu N, and its inverse",
-          "[robots][creep]") {
+TEST_CASE("the brush traction law: linear at small slip, saturating at mu N, and its inverse", "[robots][creep]") {
   const double C = 5.0;
   const double muN = 1.0;
   CHECK(brush_traction_N(0.0, C, muN) == 0.0);
@@ -50,15 +49,14 @@ TEST_CASE("the brush traction law: linear at small slip, saturating at mu N, and
 namespace {
 
 struct SteadySlip {
-  double slip_mps{0.0};   ///< mean rim - ground speed of both wheels
-  double load_N{0.0};     ///< mean normal load per wheel
+  double slip_mps{0.0};  ///< mean rim - ground speed of both wheels
+  double load_N{0.0};    ///< mean normal load per wheel
   double lateral_mps{0.0};
 };
 
 // Straight driving at constant wheel speeds against a constant drag on the chassis (along
 // -heading): in steady state each wheel transmits drag / 2.
-SteadySlip steady_slip_under_drag(double stiffness, double mu, double drag_N, double dt_s,
-                                  BodyModel body) {
+SteadySlip steady_slip_under_drag(double stiffness, double mu, double drag_N, double dt_s, BodyModel body) {
   auto config = test::single_robot_config(mu);
   config.body_model = body;
   config.ground.slip_stiffness_N_per_mps = stiffness;
@@ -87,8 +85,7 @@ SteadySlip steady_slip_under_drag(double stiffness, double mu, double drag_N, do
 
 }  // namespace
 
-TEST_CASE("creep: the steady slip under a known load is the brush model's prediction",
-          "[robots][creep]") {
+TEST_CASE("creep: the steady slip under a known load is the brush model's prediction", "[robots][creep]") {
   struct Regime {
     const char* name;
     double mu;
@@ -103,9 +100,10 @@ TEST_CASE("creep: the steady slip under a known load is the brush model's predic
         const SteadySlip s = steady_slip_under_drag(C, g.mu, drag, dt, body);
         const double predicted = brush_slip_mps(0.5 * drag, C, g.mu * s.load_N);
         const double linear = 0.5 * drag / C;
-        std::printf("creep %-9s dt %.5f C %4.1f %-9s mu %.1f: load %.4f N, slip %.5f m/s, brush "
-                    "%.5f (linear %.5f)\n",
-                    body_name(body), dt, C, g.name, g.mu, s.load_N, s.slip_mps, predicted, linear);
+        std::printf(
+            "creep %-9s dt %.5f C %4.1f %-9s mu %.1f: load %.4f N, slip %.5f m/s, brush "
+            "%.5f (linear %.5f)\n",
+            body_name(body), dt, C, g.name, g.mu, s.load_N, s.slip_mps, predicted, linear);
         CAPTURE(body_name(body), dt, C, g.name, s.load_N);
         CHECK(s.slip_mps == Approx(predicted).epsilon(0.02));
         CHECK(s.load_N == Approx(static_load).epsilon(0.1));  // the drag pitches the robot
@@ -144,8 +142,7 @@ TEST_CASE("creep: a friction sweep gives graded slip", "[robots][creep]") {
   double previous = 0.0;
   for (double mu : {1.0, 0.5, 0.3, 0.1}) {
     const double slip = circle_slip(mu, body);
-    std::printf("circle (4, 12.5) rad/s, %s, mu %.1f: mean slip %.5f m/s\n", body_name(body), mu,
-                slip);
+    std::printf("circle (4, 12.5) rad/s, %s, mu %.1f: mean slip %.5f m/s\n", body_name(body), mu, slip);
     CHECK(slip > previous);
     if (previous > 0.0) CHECK(slip > 1.005 * previous);
     previous = slip;

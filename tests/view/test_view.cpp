@@ -14,8 +14,8 @@
 #include "worlds/scenario_loader.hpp"
 #include "worlds/scenario_overrides.hpp"
 
-#include <catch2/catch.hpp>
 #include <httplib.h>
+#include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -51,10 +51,10 @@ void write_text(const fs::path& path, const std::string& text) { std::ofstream(p
 // A short kinematic run of Experiment 3 into dir.
 fs::path short_run(const std::string& name, double duration_s) {
   const fs::path dir = fresh_dir(name);
-  const worlds::Scenario s = worlds::load_scenario_file(
-      std::string(HYBRIDNAV_SOURCE_DIR) + "/scenarios/paper/experiment3.yaml",
-      {worlds::parse_override("timing.duration_s=" + std::to_string(duration_s)),
-       worlds::parse_override("snapshots.times_s=[]")});
+  const worlds::Scenario s =
+      worlds::load_scenario_file(std::string(HYBRIDNAV_SOURCE_DIR) + "/scenarios/paper/experiment3.yaml",
+                                 {worlds::parse_override("timing.duration_s=" + std::to_string(duration_s)),
+                                  worlds::parse_override("snapshots.times_s=[]")});
   engine::RunSettings settings;
   settings.out_dir = dir;
   settings.force = true;
@@ -124,13 +124,13 @@ TEST_CASE("view: served files stay inside the named folder", "[view]") {
 }
 
 TEST_CASE("view: request targets with dots or encoded separators are refused", "[view]") {
-  for (const char* bad : {"/files/0/../x", "/files/0/%2e%2e/x", "/files/0/%2E%2e/x", "/files/0/.%2e/x", "/files/0/a%2fb",
-                          "/files/0/a%5Cb", "/files/0/a\\b", "/files/0/%00", "/.."}) {
+  for (const char* bad : {"/files/0/../x", "/files/0/%2e%2e/x", "/files/0/%2E%2e/x", "/files/0/.%2e/x",
+                          "/files/0/a%2fb", "/files/0/a%5Cb", "/files/0/a\\b", "/files/0/%00", "/.."}) {
     INFO(bad);
     CHECK(view::refused_target(bad));
   }
-  for (const char* good : {"/", "/data.json", "/files/0/summary.json", "/files/1/snapshots/t_010.00.png", "/data/cell/3.json",
-                           "/files/0/a%20b.json"}) {
+  for (const char* good : {"/", "/data.json", "/files/0/summary.json", "/files/1/snapshots/t_010.00.png",
+                           "/data/cell/3.json", "/files/0/a%20b.json"}) {
     INFO(good);
     CHECK_FALSE(view::refused_target(good));
   }
@@ -246,6 +246,7 @@ TEST_CASE("view: numbers in the page data", "[view]") {
   CHECK(view::base64("f") == "Zg==");
   CHECK(view::base64("fo") == "Zm8=");
   CHECK(view::base64("foobar") == "Zm9vYmFy");
-  CHECK(floats(json::parse(view::float_array_json({1.5, -2.25, 1e-300}, false))) == std::vector<double>{1.5, -2.25, 1e-300});
+  CHECK(floats(json::parse(view::float_array_json({1.5, -2.25, 1e-300}, false))) ==
+        std::vector<double>{1.5, -2.25, 1e-300});
   CHECK(floats(json::parse(view::float_array_json({0.1}, true))).front() == static_cast<double>(0.1F));
 }

@@ -1,6 +1,6 @@
 #include "controller/polynomial_parser.hpp"
-#include "worlds/scenario_loader.hpp"
 #include "test_files.hpp"
+#include "worlds/scenario_loader.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -212,10 +212,10 @@ TEST_CASE("the resolved scenario loads back to the same values", "[scenario]") {
 }
 
 TEST_CASE("overrides change values and are checked like the file", "[scenario]") {
-  const Scenario s = load_scenario_text(kMinimal, "m.yaml",
-                                        {parse_override("noise.pose_sigma_m=0.01"),
-                                         parse_override("robots[2].x_m=0.75"), parse_override("ground.wheel_friction=0.3"),
-                                         parse_override("timing.duration_s=5")});
+  const Scenario s =
+      load_scenario_text(kMinimal, "m.yaml",
+                         {parse_override("noise.pose_sigma_m=0.01"), parse_override("robots[2].x_m=0.75"),
+                          parse_override("ground.wheel_friction=0.3"), parse_override("timing.duration_s=5")});
   CHECK(s.noise.sensing.pose_sigma_m == 0.01);
   CHECK(s.robots[1].initial.x_m == 0.75);
   CHECK(s.ground.wheel_friction == 0.3);
@@ -275,8 +275,9 @@ TEST_CASE("the robustness keys load, default and round-trip", "[scenario][robust
   CHECK(again.disturbances[0].robot == 1);
   CHECK(again.disturbances[0].impulse_y_Ns == -0.02);
   // --set reaches the new keys.
-  const Scenario o = load_scenario_text(kMinimal, "m.yaml", {parse_override("ground.contact_model=coulomb"),
-                                                             parse_override("timing.physics_profile=reference")});
+  const Scenario o = load_scenario_text(
+      kMinimal, "m.yaml",
+      {parse_override("ground.contact_model=coulomb"), parse_override("timing.physics_profile=reference")});
   CHECK(o.ground.contact_model == WheelContactModel::Coulomb);
   CHECK(o.timing.physics_substeps == 16);
   CHECK(o.timing.solver_iterations == 10);
@@ -290,8 +291,8 @@ TEST_CASE("controller.barrier, local_barrier and tuning load, default and fail w
   CHECK(d.controller.tuning_defaulted);
   CHECK(d.kinematic.limit_speed);
   // One tuning key written: manual, and no speed limit unless asked for.
-  for (const char* key : {"mu: 0.5", "gamma1: {min: 1, max: 10, initial: 2, weight: 1, target: 2}", "chi_mode: unit_speed",
-                          "b_min: initial", "tuning: manual"}) {
+  for (const char* key : {"mu: 0.5", "gamma1: {min: 1, max: 10, initial: 2, weight: 1, target: 2}",
+                          "chi_mode: unit_speed", "b_min: initial", "tuning: manual"}) {
     INFO(key);
     const Scenario m = load_scenario_text(std::string(kMinimal) + "controller:\n  " + key + "\n", "m.yaml");
     CHECK(m.controller.tuning == Tuning::Manual);

@@ -1,9 +1,9 @@
 // The schema as one field table: docs/scenarios.md's key tables are the tables' markdown, every
 // scenario file round-trips through scenario.yaml, and mutated files end in located errors.
 
+#include "test_files.hpp"
 #include "worlds/scenario_fields.hpp"
 #include "worlds/scenario_loader.hpp"
-#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -92,7 +92,8 @@ TEST_CASE("a field's range refuses what it documents, with the key's place", "[s
         "r.yaml:7:19: error: ground.wheel_friction: must be at most 10 (Bullet's friction cap), got 20.0");
   // The same ranges are the docs' range column.
   const auto& ground = ground_fields();
-  const auto friction = std::find_if(ground.begin(), ground.end(), [](const auto& f) { return f.key == "wheel_friction"; });
+  const auto friction =
+      std::find_if(ground.begin(), ground.end(), [](const auto& f) { return f.key == "wheel_friction"; });
   REQUIRE(friction != ground.end());
   CHECK(friction->range.text() == "[0, 10]");
   CHECK(friction->range.contains(10.0));

@@ -66,7 +66,7 @@ TEST_CASE("the grid is the cartesian product with the first axis slowest and K r
   const CampaignPlan plan = make_plan(kText, "s.yaml", grid_spec());
   REQUIRE(plan.cell_count == 6);
   REQUIRE(plan.run_count() == 12);
-  const std::vector<std::vector<std::string>> expected = {{"0", "1"},    {"0", "0.5"},    {"0.01", "1"},
+  const std::vector<std::vector<std::string>> expected = {{"0", "1"},      {"0", "0.5"},  {"0.01", "1"},
                                                           {"0.01", "0.5"}, {"0.02", "1"}, {"0.02", "0.5"}};
   for (std::size_t c = 0; c < 6; ++c) CHECK(plan.cell_values(c) == expected[c]);
   std::set<std::vector<std::string>> distinct;
@@ -247,7 +247,9 @@ TEST_CASE("the shard of a Slurm array task comes from its environment", "[campai
   CHECK(s->index == 2);
   CHECK(s->count == 4);
   // --array=1-3: ids 1, 2, 3 are shards 0, 1, 2 of 3.
-  env = {{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "1"},
+  env = {{"SLURM_ARRAY_TASK_ID", "1"},
+         {"SLURM_ARRAY_TASK_COUNT", "3"},
+         {"SLURM_ARRAY_TASK_MIN", "1"},
          {"SLURM_ARRAY_TASK_MAX", "3"}};
   s = shard_from_slurm(getenv);
   REQUIRE(s);
@@ -256,8 +258,11 @@ TEST_CASE("the shard of a Slurm array task comes from its environment", "[campai
   env["SLURM_ARRAY_TASK_ID"] = "3";
   CHECK(shard_from_slurm(getenv)->index == 2);
   // --array=10-20:5: ids 10, 15, 20.
-  env = {{"SLURM_ARRAY_TASK_ID", "15"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "10"},
-         {"SLURM_ARRAY_TASK_MAX", "20"}, {"SLURM_ARRAY_TASK_STEP", "5"}};
+  env = {{"SLURM_ARRAY_TASK_ID", "15"},
+         {"SLURM_ARRAY_TASK_COUNT", "3"},
+         {"SLURM_ARRAY_TASK_MIN", "10"},
+         {"SLURM_ARRAY_TASK_MAX", "20"},
+         {"SLURM_ARRAY_TASK_STEP", "5"}};
   s = shard_from_slurm(getenv);
   REQUIRE(s);
   CHECK(s->index == 1);
@@ -276,7 +281,9 @@ TEST_CASE("the shard of a Slurm array task comes from its environment", "[campai
   refused("not a non-negative integer");
   env = {{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_COUNT", "3"}};  // --array=0,2,5 style lists
   refused("contiguous");
-  env = {{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "0"},
+  env = {{"SLURM_ARRAY_TASK_ID", "1"},
+         {"SLURM_ARRAY_TASK_COUNT", "3"},
+         {"SLURM_ARRAY_TASK_MIN", "0"},
          {"SLURM_ARRAY_TASK_MAX", "7"}};
   refused("contiguous");
   env = {{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "0"}};
@@ -368,7 +375,7 @@ TEST_CASE("quantiles and the success rule and run folder names", "[campaign]") {
   CHECK_FALSE(with([](RunSummary& s) { s.collisions = 1; }));
   CHECK_FALSE(with([](RunSummary& s) { s.physics.emplace().contacts_robot_robot = 2; }));
   CHECK_FALSE(with([](RunSummary& s) { s.physics.emplace().contacts_robot_obstacle = 1; }));
-  CHECK(with([](RunSummary& s) { s.physics.emplace(); }));  // physics, no contacts
+  CHECK(with([](RunSummary& s) { s.physics.emplace(); }));         // physics, no contacts
   CHECK_FALSE(with([](RunSummary& s) { s.collisions.reset(); }));  // a setup failure's null
 
   CHECK(run_dir_name(7, 12) == "000007");

@@ -28,9 +28,7 @@ namespace {
 
 using hybridnav::test::read_text;
 
-std::string scenario_text() {
-  return read_text(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml");
-}
+std::string scenario_text() { return read_text(fs::path(HYBRIDNAV_SOURCE_DIR) / "scenarios/paper/example3.yaml"); }
 
 struct TempDir {
   fs::path path;
@@ -58,7 +56,9 @@ SweepSettings small_spec(std::uint64_t seed = 11) {
   return s;
 }
 
-CampaignPlan small_plan(std::uint64_t seed = 11) { return make_plan(scenario_text(), "example3.yaml", small_spec(seed)); }
+CampaignPlan small_plan(std::uint64_t seed = 11) {
+  return make_plan(scenario_text(), "example3.yaml", small_spec(seed));
+}
 
 CampaignRunReport run_into(const CampaignPlan& plan, const fs::path& dir, Shard shard, unsigned threads,
                            double time_limit_s = 0.0, bool retry_failed = false) {
@@ -165,7 +165,8 @@ TEST_CASE("a campaign gives the same campaign.csv in one process and in shards a
     // The perturbed start was used: the run's resolved scenario has the perturbed pose.
     const double dx = rj["perturbation"][0]["dx_m"].get<double>();
     CHECK(dx != 0.0);
-    CHECK_THAT(read_text(from_full / "scenario.yaml"), Catch::Contains("seed: " + std::to_string(campaign_run_seed(11, i))));
+    CHECK_THAT(read_text(from_full / "scenario.yaml"),
+               Catch::Contains("seed: " + std::to_string(campaign_run_seed(11, i))));
   }
   CHECK(distances.size() == 6);  // every run had its own perturbation
 
@@ -382,7 +383,8 @@ TEST_CASE("a campaign folder of another plan is refused unless --force", "[campa
 TEST_CASE("cell statistics and report.md follow the runs", "[campaign]") {
   TempDir tmp;
   SweepSettings spec = small_spec();
-  spec.axes = {{"snapshots.times_s", {"[]"}}, {"timing.duration_s", {"20"}},
+  spec.axes = {{"snapshots.times_s", {"[]"}},
+               {"timing.duration_s", {"20"}},
                {"timing.convergence_tolerance_m", {"0.005", "0.3"}}};
   spec.runs_per_cell = 4;
   const CampaignPlan plan = make_plan(scenario_text(), "example3.yaml", spec);
