@@ -47,6 +47,9 @@ class GaussianStream {
   /// A uniform double in (0, 1].
   double uniform() { return (static_cast<double>(next() >> 11) + 1.0) * 0x1.0p-53; }
 
+  /// A uniform integer in [0, n) for n > 0 (by the remainder; the bias, n / 2^64, is negligible).
+  std::uint64_t below(std::uint64_t n) { return next() % n; }
+
   /// A draw from N(0, 1).
   double normal() {
     if (has_spare_) {

@@ -1,5 +1,6 @@
 #include "controller/feasibility.hpp"
 #include "common/number_text.hpp"
+#include "common/random_streams.hpp"
 
 #include <Eigen/Dense>
 
@@ -7,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <random>
 #include <tuple>
 
 namespace hybridnav::controller {
@@ -252,14 +252,13 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
   }
 
   // Points of V: Newton projection from x0, then from perturbed starts if needed.
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  common::GaussianStream rng(common::stream_seed(seed, "feasibility/target-samples"));
   std::vector<double> base;
   double best_residual = std::numeric_limits<double>::infinity();
   for (int attempt = 0; attempt < 8 && base.empty(); ++attempt) {
     std::vector<double> x = x0;
     if (attempt > 0) {
-      for (double& xi : x) xi += 0.2 * attempt * gauss(rng);
+      for (double& xi : x) xi += 0.2 * attempt * rng.normal();
     }
     if (project_onto_target(m, x)) {
       base = x;
@@ -283,11 +282,11 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
   if (m.h > 0) {
     std::vector<double> gvals(m.g.size());
     for (std::size_t tries = 0; report.target_samples.size() < max_samples && tries < 4 * max_samples; ++tries) {
-      std::vector<double> x = report.target_samples[rng() % report.target_samples.size()];
+      std::vector<double> x = report.target_samples[rng.below(report.target_samples.size())];
       m.g.evaluate(x, gvals);
       std::vector<double> dir(m.n, 0.0);
       std::vector<double> coef(m.h);
-      for (double& c : coef) c = gauss(rng);
+      for (double& c : coef) c = rng.normal();
       for (std::size_t z = 0; z < gvals.size(); ++z) dir[m.g_row[z]] += gvals[z] * coef[m.g_col[z]];
       double norm = 0.0;
       for (double d : dir) norm += d * d;
@@ -309,10 +308,9 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
   if (m.h > 0 && std::none_of(report.target_samples.begin(), report.target_samples.end(), collision_free_at)) {
     std::vector<double> gvals(m.g.size());
     std::vector<double> x = report.target_samples.front();
-    std::uniform_real_distribution<double> length(0.05, 1.0);
     for (int step = 0; step < 400; ++step) {
       m.g.evaluate(x, gvals);
-      const std::size_t c = rng() % m.h;
+      const std::size_t c = rng.below(m.h);
       std::vector<double> dir(m.n, 0.0);
       for (std::size_t z = 0; z < gvals.size(); ++z) {
         if (m.g_col[z] == c) dir[m.g_row[z]] += gvals[z];
@@ -321,7 +319,7 @@ FeasibilityReport check_feasibility(const NavigationModel& m, const std::vector<
       for (double d : dir) norm += d * d;
       norm = std::sqrt(norm);
       if (norm == 0.0) continue;
-      const double signed_step = (gauss(rng) < 0 ? -1.0 : 1.0) * length(rng) / norm;
+      const double signed_step = (rng.normal() < 0 ? -1.0 : 1.0) * (0.05 + 0.95 * rng.uniform()) / norm;
       std::vector<double> y = x;
       for (std::size_t i = 0; i < m.n; ++i) y[i] += signed_step * dir[i];
       if (!project_onto_target(m, y)) continue;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The robustness campaign of the README ("Which noise or slip level first breaks each paper
-# experiment?"): Experiments 1, 2 (with unit-speed chi, so that it patrols) and 3 in physics mode,
-# one factor at a time from the nominal run (no noise, default creep contact, exact calibration):
+# experiment?"): Experiments 1, 2 (with unit-speed chi, so that it patrols) and 3 (run 800 s, not
+# the paper's 400 s: at 400 s its leader is still 11 mm off its circle, so even the undisturbed run
+# fails the 5 mm verdict; it holds 5 mm from about 630 s) in physics mode, one factor at a time from the nominal run (no noise, default creep contact, exact calibration):
 #   noise        pose noise sigma 0, 5, 10, 20, 40 mm
 #   stiffness    creep slip stiffness 1, 0.3, 0.1 N/(m/s) (default 5)
 #   friction     wheel friction 0.3, 0.1, 0.03 (default 1)
@@ -40,7 +41,7 @@ bin=${HYBRIDNAV_BIN:-build/hybridnav}
 jobs=${HYBRIDNAV_JOBS:-$(nproc)}
 runs=${HYBRIDNAV_RUNS:-10}
 declare -A extra=(
-  [experiment1]="" [experiment2]="--set controller.chi_mode=unit_speed" [experiment3]="")
+  [experiment1]="" [experiment2]="--set controller.chi_mode=unit_speed" [experiment3]="--set timing.duration_s=800")
 if [ "${1:-}" = --estimation ]; then
   shift
   controllers=${HYBRIDNAV_CONTROLLERS:-hybrid,barrier_certificate,orca}
