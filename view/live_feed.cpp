@@ -57,8 +57,15 @@ LiveFeed::Batch LiveFeed::read(std::size_t from, std::uint64_t generation, std::
 void LiveFeed::stream_opened() {
   {
     std::lock_guard lock(mutex_);
-    viewer_ = true;
     ++open_streams_;
+  }
+  changed_.notify_all();
+}
+
+void LiveFeed::page_ready() {
+  {
+    std::lock_guard lock(mutex_);
+    viewer_ = true;
   }
   changed_.notify_all();
 }

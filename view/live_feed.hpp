@@ -55,7 +55,10 @@ class LiveFeed {
   /// or the page went away).
   void stream_opened();
   void stream_closed();
-  /// Waits until a page has opened the feed or timeout passes; true when one has.
+  /// A page has drawn the scene (its arena and plots laid out): GET /live/ready.
+  void page_ready();
+  /// Waits until a page has drawn the scene (page_ready) or timeout passes; true when one has. A
+  /// run started then is seen from t = 0, and the page's own start does not compete with it.
   bool wait_for_viewer(std::chrono::milliseconds timeout);
   /// Waits until no stream is open (every page took the end) or timeout passes; true when none is.
   bool wait_for_streams_closed(std::chrono::milliseconds timeout);

@@ -149,6 +149,14 @@ ViewServer::ViewServer(ViewContent content, ViewServerSettings options) : impl_(
     if (!c->live) return refuse(res, 404, "not a live run");
     serve_live(c->live, res);
   });
+  s.Get("/live/ready", [c](const httplib::Request&, httplib::Response& res) {
+    if (!c->live) return refuse(res, 404, "not a live run");
+    c->live->page_ready();
+    res.status = 204;
+    // The page's last request before the run: no keep-alive wait (a server thread polling the
+    // idle connection) while the run runs.
+    res.set_header("Connection", "close");
+  });
   s.Get(R"(/files/(\d{1,6})/(.+))", [c](const httplib::Request& req, httplib::Response& res) {
     const std::size_t k = std::stoul(req.matches[1].str());
     if (k >= c->folders.size()) return refuse(res, 404, "no folder " + req.matches[1].str());

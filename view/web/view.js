@@ -338,6 +338,11 @@
       }
     }
     draw() {
+      // A frame whose time, data, view and selection are those of the last draw repaints nothing
+      // (the read-out's own frames while following a live run).
+      const key = state.t + '|' + this.runs.map((r) => r.traj.t.length).join(',') + '|' + this.hover + '|' + this.pinned;
+      if (this.staticDrawn && key === this.drawnKey) return 0;
+      this.drawnKey = key;
       const t0 = performance.now();
       const tf = this.transform();
       const g = this.ctx;
@@ -480,8 +485,15 @@
     const following = state.live && !state.liveEnded && state.follow;
     if ((!state.playing && !following) || now - lastUi >= (following ? 250 : 100)) { lastUi = now; syncControls(); moveCursors(); }
     else if (following && !uiPending) { uiPending = true; setTimeout(() => { uiPending = false; requestDraw(); }, 260); }
-    if (state.plotsPending) { state.plotsPending = false; setTimeout(() => { buildPlots(); api.plotsReadyMs = performance.now(); }, 0); }
+    if (state.plotsPending) { state.plotsPending = false; setTimeout(() => { buildPlots(); api.plotsReadyMs = performance.now(); announceReady(); }, 0); }
     if (state.playing) requestDraw(); else lastWall = null;
+  }
+  // A live page tells the server once it has drawn the scene with its plots (after their paint):
+  // `run --live-wait` starts the run then, seen from t = 0 and not sharing the CPU with our start.
+  function announceReady() {
+    if (!state.readyPending) return;
+    state.readyPending = false;
+    requestAnimationFrame(() => setTimeout(() => { fetch('live/ready', { cache: 'no-store' }).then(() => { api.liveReady = true; }).catch(() => {}); }, 0));
   }
   function setPlaying(p) {
     state.playing = p;
@@ -659,6 +671,7 @@
               traj: { n: m.scene.robots.length, t: [], x: [], y: [], th: [], v: [], w: [], wl: [], wr: [] }, series: { t_s: [], V: [], min_pair_distance_m: [] } };
       run.plots = livePlots(run);
       state.follow = true;
+      state.readyPending = true;
       showRuns({ runs: [run] });
       api.liveScenes = (api.liveScenes || 0) + 1;
     });
