@@ -4,7 +4,8 @@
 //   play  - circle100 (100 robots, 300 s): frame intervals and draw times measured in the page while
 //           it plays;
 //   live  - the real-time factor of `hybridnav run --live` against a plain run, N = 3 (Experiment 3)
-//           and N = 20 (circle20), each the median of REPEAT runs, a page following the live run.
+//           and N = 20 (circle20), medians of REPEAT alternating plain / live pairs (after one
+//           pair not counted), a page following the live run from its first sample.
 // Usage: node bench/view_page.js build/hybridnav [open] [play] [live]   (WORK=/tmp/hybridnav-bench-view)
 'use strict';
 const fs = require('fs');
@@ -102,22 +103,30 @@ const pct = (a, p) => { const b = a.slice().sort((x, y) => x - y); return b[Math
       }
     }
     if (want('live')) {
-      // The page opens before the run starts (--live-wait: its load is not counted) unless
-      // LIVE_OPEN=during (the page then loads while the run runs, as without --live-wait).
+      // The page opens before the run starts (--live-wait: the run starts when the page has drawn
+      // the scene, GET /live/ready; its load is not counted) unless LIVE_OPEN=during (the page then
+      // loads while the run runs). Plain and live runs alternate (the machine is shared), REPEAT
+      // pairs, starting with either in turn. The page is watched by polling every 100 ms, not on
+      // every animation frame (Playwright's default keeps a frame loop going that no user has).
       const during = process.env.LIVE_OPEN === 'during';
+      const poll = { polling: 100, timeout: 300000 };
+      const ticking = () => { const h = window.hybridnav; return h && h.firstFrameMs !== null && (h.liveReady === undefined ? h.liveScenes >= 1 || h.liveSamples > 0 : h.liveReady) || (h && h.liveEnded); };
       for (const [name, scenario, extra] of [['N = 3 (experiment3, physics, 400 s)', 'scenarios/paper/experiment3.yaml', []],
                                              ['N = 20 (circle20, kinematic sampled, 300 s)', 'scenarios/scaling/circle20.yaml', []]]) {
         const plain = [], live = [], browserCpu = [], serverCpu = [], runCpu = [];
-        for (let i = 0; i < REPEAT; i++) {
-          const a = path.join(work, 'plain'), b = path.join(work, 'live');
+        const plainRun = () => {
+          const a = path.join(work, 'plain');
           runOnce(['run', scenario, '--out', a, '--force', '--quiet', '--set', 'snapshots.times_s=[]', ...extra]);
           plain.push(JSON.parse(fs.readFileSync(path.join(a, 'summary.json'))).real_time_factor);
+        };
+        const liveRun = async () => {
+          const b = path.join(work, 'live');
           const page = await context.newPage();
           const s = await serve(['run', scenario, '--out', b, '--force', '--quiet', '--live', ...(during ? [] : ['--live-wait', '30']), '--set', 'snapshots.times_s=[]', ...extra]);
           await page.goto(s.url);
-          if (!during) await page.waitForFunction(() => window.hybridnav && window.hybridnav.firstFrameMs !== null && (window.hybridnav.liveScenes >= 1 || window.hybridnav.liveSamples > 0 || window.hybridnav.liveEnded));
+          if (!during) await page.waitForFunction(ticking, null, poll);
           const c0 = cpuOf(profile), t0 = Date.now();
-          await page.waitForFunction(() => window.hybridnav && window.hybridnav.liveEnded, null, { timeout: 300000 });
+          await page.waitForFunction(() => window.hybridnav && window.hybridnav.liveEnded, null, poll);
           const wall = (Date.now() - t0) / 1000;
           browserCpu.push((cpuOf(profile) - c0) / wall);
           const threads = threadCpu(s.proc.pid);
@@ -125,10 +134,17 @@ const pct = (a, p) => { const b = a.slice().sort((x, y) => x - y); return b[Math
           live.push(JSON.parse(fs.readFileSync(path.join(b, 'summary.json'))).real_time_factor);
           await page.close();
           await stop(s);
+        };
+        // One pair first, not counted: Chromium's first live page of the profile costs it twice
+        // the CPU of the next ones.
+        plainRun(); await liveRun();
+        for (const a of [plain, live, browserCpu, serverCpu, runCpu]) a.length = 0;
+        for (let i = 0; i < REPEAT; i++) {
+          if (i % 2 === 0) { plainRun(); await liveRun(); } else { await liveRun(); plainRun(); }
         }
         const p = median(plain), l = median(live);
-        console.log('live ' + name + (during ? ' (page opened during the run)' : '') + ': real-time factor ' + p.toFixed(1) + ' plain, ' + l.toFixed(1) + ' with --live and a page following (' + (100 * (p - l) / p).toFixed(1) + ' % cost; runs: plain ' + plain.map((x) => x.toFixed(0)).join(', ') + ' / live ' + live.map((x) => x.toFixed(0)).join(', ') + ')' +
-          '; chromium CPU ' + browserCpu.map((x) => (100 * x).toFixed(0) + ' %').join(', ') + ' of a core while following; the server\'s threads ' + serverCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms CPU, the run thread ' + runCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms');
+        console.log('live ' + name + (during ? ' (page opened during the run)' : '') + ': real-time factor ' + p.toFixed(1) + ' plain, ' + l.toFixed(1) + ' with --live and a page following (' + (100 * (p - l) / p).toFixed(1) + ' % cost; medians of ' + REPEAT + ' alternating pairs; runs: plain ' + plain.map((x) => x.toFixed(0)).join(', ') + ' / live ' + live.map((x) => x.toFixed(0)).join(', ') + ')' +
+          '; chromium CPU ' + browserCpu.map((x) => (100 * x).toFixed(0) + ' %').join(', ') + ' of a core while following; the server\'s threads ' + serverCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms CPU, the run thread ' + runCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms; load average ' + os.loadavg().map((x) => x.toFixed(1)).join(' '));
       }
     }
   } finally {

@@ -20,10 +20,12 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 namespace fs = std::filesystem;
 using namespace hybridnav;
@@ -168,6 +170,28 @@ TEST_CASE("view: the server answers GET only, and a port in use is a clear error
   } catch (const view::ViewServerError& e) {
     CHECK(std::string(e.what()).find(std::to_string(server.port()) + ": the port is in use") != std::string::npos);
   }
+}
+
+TEST_CASE("view: --live-wait waits for a page that has drawn the scene, not for an open stream", "[view]") {
+  auto feed = std::make_shared<view::LiveFeed>();
+  feed->set_scene("{}");
+  view::ViewContent content;
+  content.live = feed;
+  view::ViewServer server(content, {});
+  httplib::Client client("127.0.0.1", server.port());
+  CHECK(client.Get("/live/ready")->status == 204);
+  CHECK(feed->wait_for_viewer(std::chrono::milliseconds(0)));
+
+  auto other = std::make_shared<view::LiveFeed>();
+  other->stream_opened();  // a reader of the stream alone (not a page that drew the scene)
+  CHECK_FALSE(other->wait_for_viewer(std::chrono::milliseconds(20)));
+  other->page_ready();
+  CHECK(other->wait_for_viewer(std::chrono::milliseconds(0)));
+  other->stream_closed();
+
+  view::ViewContent plain;
+  view::ViewServer no_live(plain, {});
+  CHECK(httplib::Client("127.0.0.1", no_live.port()).Get("/live/ready")->status == 404);
 }
 
 TEST_CASE("view: the page data mirrors the run folder, its snapshot scene and its plots", "[view]") {

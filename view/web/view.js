@@ -462,9 +462,22 @@
   // Time, play, readout
   let drawPending = false;
   function requestDraw() { if (!drawPending) { drawPending = true; requestAnimationFrame(frame); } }
-  let lastFrame = null, lastWall = null, lastUi = -Infinity, uiPending = false;
+  let lastFrame = null, lastWall = null, lastUi = -Infinity, uiPending = false, uiStale = false, lastFrameAt = -Infinity;
+  // While following a live run the read-out is brought up to date by the batches' own frames; a
+  // frame of its own only when none came for a while (the run stalled or ended).
+  function scheduleUi() {
+    if (uiPending) return;
+    uiPending = true;
+    setTimeout(function check() {
+      if (!uiStale) { uiPending = false; return; }
+      if (performance.now() - lastFrameAt < 200) { setTimeout(check, 200); return; }
+      uiPending = false;
+      requestDraw();
+    }, 300);
+  }
   function frame(now) {
     drawPending = false;
+    lastFrameAt = now;
     if (state.playing && lastWall !== null) {
       const dt = (now - lastWall) / 1000 * state.speed;
       let t = state.t + dt;
@@ -483,8 +496,8 @@
     // The slider, the read-out and the plot cursors follow at 10 Hz while playing, 4 Hz while
     // following a live run (each update lays out and repaints the page), at once otherwise.
     const following = state.live && !state.liveEnded && state.follow;
-    if ((!state.playing && !following) || now - lastUi >= (following ? 250 : 100)) { lastUi = now; syncControls(); moveCursors(); }
-    else if (following && !uiPending) { uiPending = true; setTimeout(() => { uiPending = false; requestDraw(); }, 260); }
+    if ((!state.playing && !following) || now - lastUi >= (following ? 250 : 100)) { lastUi = now; uiStale = false; syncControls(); moveCursors(); }
+    else if (following) { uiStale = true; scheduleUi(); }
     if (state.plotsPending) { state.plotsPending = false; setTimeout(() => { buildPlots(); api.plotsReadyMs = performance.now(); announceReady(); }, 0); }
     if (state.playing) requestDraw(); else lastWall = null;
   }
@@ -661,6 +674,7 @@
   // Live: the scene first, then one event per output sample, then "end" (the finished run).
   function startLive() {
     state.live = true;
+    api.liveReady = false;  // true once the server was told the scene is drawn (announceReady)
     const handlers = {};
     const es = { addEventListener: (name, f) => { handlers[name] = f; }, closed: false, close() { this.closed = true; } };
     let run = null, pendingPlots = false, lastPlotMs = 0;
