@@ -7,6 +7,8 @@
 //           and N = 20 (circle20), medians of REPEAT alternating plain / live pairs (after one
 //           pair not counted), a page following the live run from its first sample.
 // Usage: node bench/view_page.js build/hybridnav [open] [play] [live]   (WORK=/tmp/hybridnav-bench-view)
+//   live with BASE=OTHER_BINARY: that binary's live runs too, in the same rounds (plain, live, base
+//   live, in turn), to compare two builds on a shared machine.
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -27,10 +29,10 @@ function ensureRun(name, scenario, extra) {
   if (!fs.existsSync(path.join(dir, 'summary.json'))) runOnce(['run', scenario, '--out', dir, '--force', '--quiet', '--set', 'snapshots.times_s=[]', ...(extra || [])]);
   return dir;
 }
-function serve(args) {
+function serve(args, binary) {
   const t0 = Date.now();
   return new Promise((resolve, reject) => {
-    const proc = spawn(hybridnav, args, { cwd: repo, stdio: ['ignore', 'pipe', 'inherit'] });
+    const proc = spawn(binary || hybridnav, args, { cwd: repo, stdio: ['ignore', 'pipe', 'inherit'] });
     let out = '';
     proc.stdout.on('data', (d) => { out += d; const m = out.match(/http:\/\/[0-9.]+:\d+\//); if (m) resolve({ proc, url: m[0], readyMs: Date.now() - t0 }); });
     proc.on('exit', (c) => reject(new Error('exited ' + c)));
@@ -113,38 +115,46 @@ const pct = (a, p) => { const b = a.slice().sort((x, y) => x - y); return b[Math
       const ticking = () => { const h = window.hybridnav; return h && h.firstFrameMs !== null && (h.liveReady === undefined ? h.liveScenes >= 1 || h.liveSamples > 0 : h.liveReady) || (h && h.liveEnded); };
       for (const [name, scenario, extra] of [['N = 3 (experiment3, physics, 400 s)', 'scenarios/paper/experiment3.yaml', []],
                                              ['N = 20 (circle20, kinematic sampled, 300 s)', 'scenarios/scaling/circle20.yaml', []]]) {
-        const plain = [], live = [], browserCpu = [], serverCpu = [], runCpu = [];
+        const plain = [], live = [], browserCpu = [], serverCpu = [], runCpu = [], base = [], baseBrowserCpu = [];
         const plainRun = () => {
           const a = path.join(work, 'plain');
           runOnce(['run', scenario, '--out', a, '--force', '--quiet', '--set', 'snapshots.times_s=[]', ...extra]);
           plain.push(JSON.parse(fs.readFileSync(path.join(a, 'summary.json'))).real_time_factor);
         };
-        const liveRun = async () => {
+        const liveRun = async (binary) => {
           const b = path.join(work, 'live');
           const page = await context.newPage();
-          const s = await serve(['run', scenario, '--out', b, '--force', '--quiet', '--live', ...(during ? [] : ['--live-wait', '30']), '--set', 'snapshots.times_s=[]', ...extra]);
+          const s = await serve(['run', scenario, '--out', b, '--force', '--quiet', '--live', ...(during ? [] : ['--live-wait', '30']), '--set', 'snapshots.times_s=[]', ...extra], binary);
           await page.goto(s.url);
           if (!during) await page.waitForFunction(ticking, null, poll);
           const c0 = cpuOf(profile), t0 = Date.now();
           await page.waitForFunction(() => window.hybridnav && window.hybridnav.liveEnded, null, poll);
           const wall = (Date.now() - t0) / 1000;
-          browserCpu.push((cpuOf(profile) - c0) / wall);
-          const threads = threadCpu(s.proc.pid);
-          runCpu.push(threads.main); serverCpu.push(threads.others);
-          live.push(JSON.parse(fs.readFileSync(path.join(b, 'summary.json'))).real_time_factor);
+          (binary ? baseBrowserCpu : browserCpu).push((cpuOf(profile) - c0) / wall);
+          if (!binary) {
+            const threads = threadCpu(s.proc.pid);
+            runCpu.push(threads.main); serverCpu.push(threads.others);
+          }
+          (binary ? base : live).push(JSON.parse(fs.readFileSync(path.join(b, 'summary.json'))).real_time_factor);
           await page.close();
           await stop(s);
         };
+        const baseBinary = process.env.BASE ? path.resolve(process.env.BASE) : null;
+        const steps = [plainRun, () => liveRun(null), ...(baseBinary ? [() => liveRun(baseBinary)] : [])];
         // One pair first, not counted: Chromium's first live page of the profile costs it twice
         // the CPU of the next ones.
-        plainRun(); await liveRun();
+        plainRun(); await liveRun(null);
         for (const a of [plain, live, browserCpu, serverCpu, runCpu]) a.length = 0;
         for (let i = 0; i < REPEAT; i++) {
-          if (i % 2 === 0) { plainRun(); await liveRun(); } else { await liveRun(); plainRun(); }
+          for (let k = 0; k < steps.length; k++) await steps[(i + k) % steps.length]();
         }
         const p = median(plain), l = median(live);
         console.log('live ' + name + (during ? ' (page opened during the run)' : '') + ': real-time factor ' + p.toFixed(1) + ' plain, ' + l.toFixed(1) + ' with --live and a page following (' + (100 * (p - l) / p).toFixed(1) + ' % cost; medians of ' + REPEAT + ' alternating pairs; runs: plain ' + plain.map((x) => x.toFixed(0)).join(', ') + ' / live ' + live.map((x) => x.toFixed(0)).join(', ') + ')' +
           '; chromium CPU ' + browserCpu.map((x) => (100 * x).toFixed(0) + ' %').join(', ') + ' of a core while following; the server\'s threads ' + serverCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms CPU, the run thread ' + runCpu.map((x) => (1000 * x).toFixed(0)).join(', ') + ' ms; load average ' + os.loadavg().map((x) => x.toFixed(1)).join(' '));
+        if (base.length) {
+          const q = median(base);
+          console.log('  BASE ' + process.env.BASE + ' in the same rounds: ' + q.toFixed(1) + ' with --live (' + (100 * (p - q) / p).toFixed(1) + ' % cost; runs ' + base.map((x) => x.toFixed(0)).join(', ') + '); chromium CPU ' + baseBrowserCpu.map((x) => (100 * x).toFixed(0) + ' %').join(', '));
+        }
       }
     }
   } finally {
