@@ -17,11 +17,15 @@ struct PointPose {
   double theta_rad{0.0};
 };
 
-/// A differential drive's geometry: each wheel's effective radius and the axle length (m).
+/// A differential drive's geometry: each wheel's effective radius and the axle length (m), and
+/// the side slip of its axle on a curve, v_lat = -lateral_slip_s v w (m/s along the body's left
+/// axis; outward of the turn; 0: rolling without side slip). lateral_slip_s (s) is the lateral
+/// creep's time constant, the robot's mass over its wheels' total side-slip stiffness.
 struct DriveGeometry {
   double left_wheel_radius_m{0.016};
   double right_wheel_radius_m{0.016};
   double axle_length_m{0.105};
+  double lateral_slip_s{0.0};
 };
 
 /// (v, w) produced by wheel speeds (rad/s) on a drive with wheels of their own radii:
@@ -32,6 +36,21 @@ inline UnicycleCommand drive_motion(const WheelSpeeds& w, const DriveGeometry& g
   return UnicycleCommand{0.5 * (vl + vr), (vr - vl) / g.axle_length_m};
 }
 
+/// The axle's side slip (m/s, along the body's left axis) under (v, w) on drive g.
+inline double lateral_slip_mps(const UnicycleCommand& u, const DriveGeometry& g) {
+  return -g.lateral_slip_s * u.v_mps * u.omega_radps;
+}
+
+/// The command that moves P (lookahead_m ahead of the axle) as u would without side slip, on a
+/// drive that slips by g.lateral_slip_s: the same v, and w' with L w' + v_lat(v, w') = L w, i.e.
+/// w' = L w / (L - lateral_slip_s v) (the factor kept within [0.5, 2]). u itself at L = 0 or no slip.
+inline UnicycleCommand slip_compensated(const UnicycleCommand& u, const DriveGeometry& g, double lookahead_m) {
+  if (g.lateral_slip_s == 0.0 || !(lookahead_m > 0.0)) return u;
+  const double denominator = lookahead_m - g.lateral_slip_s * u.v_mps;
+  const double factor = denominator > 0.5 * lookahead_m ? std::fmin(2.0, lookahead_m / denominator) : 2.0;
+  return UnicycleCommand{u.v_mps, factor * u.omega_radps};
+}
+
 /// Each wheel clipped to +-limit (rad/s), as the motors do.
 inline WheelSpeeds clip_wheels(const WheelSpeeds& w, double limit_radps) {
   return WheelSpeeds{std::fmax(-limit_radps, std::fmin(limit_radps, w.left_radps)),
@@ -39,8 +58,10 @@ inline WheelSpeeds clip_wheels(const WheelSpeeds& w, double limit_radps) {
 }
 
 /// The pose of P after dt (s) under (v, w) held constant: the axle midpoint moves on the exact arc
-/// (a straight line when w dt is below 1e-9 rad), P stays L (m) ahead of it along the heading.
-inline PointPose advance_point_pose(const PointPose& p, const UnicycleCommand& u, double lookahead_m, double dt_s) {
+/// (a straight line when w dt is below 1e-9 rad), plus lateral_mps of side slip along the mid-tick
+/// left axis; P stays L (m) ahead of it along the heading.
+inline PointPose advance_point_pose(const PointPose& p, const UnicycleCommand& u, double lookahead_m, double dt_s,
+                                    double lateral_mps = 0.0) {
   const double dtheta = u.omega_radps * dt_s;
   const double theta1 = p.theta_rad + dtheta;
   const double c0 = std::cos(p.theta_rad), s0 = std::sin(p.theta_rad);
@@ -54,6 +75,11 @@ inline PointPose advance_point_pose(const PointPose& p, const UnicycleCommand& u
     const double radius = u.v_mps / u.omega_radps;
     dx = radius * (s1 - s0);
     dy = radius * (c0 - c1);
+  }
+  if (lateral_mps != 0.0) {
+    const double mid = p.theta_rad + 0.5 * dtheta;
+    dx -= lateral_mps * dt_s * std::sin(mid);
+    dy += lateral_mps * dt_s * std::cos(mid);
   }
   return PointPose{p.x_m + dx + lookahead_m * (c1 - c0), p.y_m + dy + lookahead_m * (s1 - s0), theta1};
 }

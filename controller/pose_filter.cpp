@@ -20,14 +20,16 @@ const WheelSpeeds& command_at(const PoseFilterState& s, std::uint64_t tick) { re
 
 // The mean through one tick under the wheels sent then.
 PointPose predict_mean(const PoseFilterModel& m, const DriveGeometry& g, const PointPose& p, const WheelSpeeds& sent) {
-  return advance_point_pose(p, drive_motion(clip_wheels(sent, m.wheel_speed_max_radps), g), m.lookahead_m, m.period_s);
+  const UnicycleCommand u = drive_motion(clip_wheels(sent, m.wheel_speed_max_radps), g);
+  return advance_point_pose(p, u, m.lookahead_m, m.period_s, lateral_slip_mps(u, g));
 }
 
 // The mean and covariance through one tick (first order: F the Jacobian of the arc in the pose,
 // G that in the two rim speeds).
 void predict(const PoseFilterModel& m, const DriveGeometry& g, PointPose& p, Eigen::Matrix3d& P, const WheelSpeeds& sent) {
   const WheelSpeeds w = clip_wheels(sent, m.wheel_speed_max_radps);
-  const PointPose next = advance_point_pose(p, drive_motion(w, g), m.lookahead_m, m.period_s);
+  const UnicycleCommand u = drive_motion(w, g);
+  const PointPose next = advance_point_pose(p, u, m.lookahead_m, m.period_s, lateral_slip_mps(u, g));
   const double dx = next.x_m - p.x_m, dy = next.y_m - p.y_m;
   Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
   F(0, 2) = -dy;

@@ -27,6 +27,17 @@ bool rls_row(Eigen::Vector2d& theta, Eigen::Matrix2d& P, const Eigen::Vector2d& 
   return true;
 }
 
+// The same for one parameter.
+bool rls_scalar(double& theta, double& P, double phi, double y, double sigma, double gate) {
+  const double Pphi = P * phi;
+  const double s = phi * Pphi + sigma * sigma;
+  const double e = y - phi * theta;
+  if (e * e > gate * gate * s) return false;
+  theta += Pphi / s * e;
+  P -= Pphi * Pphi / s;
+  return true;
+}
+
 void forget(Eigen::Matrix2d& P, double lambda, double max_trace) {
   P /= lambda;
   const double tr = P.trace();
@@ -47,6 +58,8 @@ WheelCalibrationState make_wheel_calibration_state(const WheelCalibrationModel& 
   s.radii_covariance = initial_covariance(m, s.radii(0), s.radii(1));
   s.ratios = {g.left_wheel_radius_m / g.axle_length_m, g.right_wheel_radius_m / g.axle_length_m};
   s.ratios_covariance = initial_covariance(m, s.ratios(0), s.ratios(1));
+  s.slip = 0.0;
+  s.slip_variance = m.slip_initial_sigma_s * m.slip_initial_sigma_s;
   s.records.assign(static_cast<std::size_t>(std::max(m.window_ticks, 1)) + 1, CalibrationRecord{});
   s.commands.assign(static_cast<std::size_t>(std::max(m.delay_ticks, 0)) + 2, WheelSpeeds{});
   return s;
@@ -81,6 +94,12 @@ void wheel_calibration_update(const WheelCalibrationModel& m, WheelCalibrationSt
   r.along_x_right = prev.along_x_right + tr * ex;
   r.along_y_left = prev.along_y_left + tl * ey;
   r.along_y_right = prev.along_y_right + tr * ey;
+  // The tick's (v, w) on the current estimate, for the side slip's regressor.
+  const double v = 0.5 * (s.radii(0) * w.left_radps + s.radii(1) * w.right_radps);
+  const double turn = s.ratios(1) * w.right_radps - s.ratios(0) * w.left_radps;
+  const double vw = m.period_s * v * turn;
+  r.lateral_x = prev.lateral_x - vw * std::sin(prev.theta_rad + half);
+  r.lateral_y = prev.lateral_y + vw * std::cos(prev.theta_rad + half);
   r.last = w;
   s.records[measured_tick % ring] = r;
   s.last_measured_tick = measured_tick;
@@ -102,14 +121,22 @@ void wheel_calibration_update(const WheelCalibrationModel& m, WheelCalibrationSt
   const double radii_trace = f * f * (m.nominal.left_wheel_radius_m * m.nominal.left_wheel_radius_m +
                                       m.nominal.right_wheel_radius_m * m.nominal.right_wheel_radius_m);
   const double ratios_trace = radii_trace / (m.nominal.axle_length_m * m.nominal.axle_length_m);
-  bool used = rls_row(s.radii, s.radii_covariance, {r.along_x_left - a.along_x_left, r.along_x_right - a.along_x_right},
-                      r.axle_x_m - a.axle_x_m, sigma_t, m.gate_sigmas);
-  used = rls_row(s.radii, s.radii_covariance, {r.along_y_left - a.along_y_left, r.along_y_right - a.along_y_right},
-                 r.axle_y_m - a.axle_y_m, sigma_t, m.gate_sigmas) && used;
+  // Translation: the radii on the displacement less the slip, then the slip on what the radii leave.
+  const Eigen::Vector2d phi_x(r.along_x_left - a.along_x_left, r.along_x_right - a.along_x_right);
+  const Eigen::Vector2d phi_y(r.along_y_left - a.along_y_left, r.along_y_right - a.along_y_right);
+  const double lat_x = -(r.lateral_x - a.lateral_x), lat_y = -(r.lateral_y - a.lateral_y);
+  const double dx = r.axle_x_m - a.axle_x_m, dy = r.axle_y_m - a.axle_y_m;
+  bool used = rls_row(s.radii, s.radii_covariance, phi_x, dx - s.slip * lat_x, sigma_t, m.gate_sigmas);
+  used = rls_row(s.radii, s.radii_covariance, phi_y, dy - s.slip * lat_y, sigma_t, m.gate_sigmas) && used;
+  if (used) {
+    rls_scalar(s.slip, s.slip_variance, lat_x, dx - phi_x.dot(s.radii), sigma_t, m.gate_sigmas);
+    rls_scalar(s.slip, s.slip_variance, lat_y, dy - phi_y.dot(s.radii), sigma_t, m.gate_sigmas);
+  }
   used = rls_row(s.ratios, s.ratios_covariance, {-turn_l, turn_r}, r.theta_rad - a.theta_rad, sigma_r, m.gate_sigmas) &&
          used;
   forget(s.radii_covariance, m.forgetting, radii_trace);
   forget(s.ratios_covariance, m.forgetting, ratios_trace);
+  s.slip_variance = std::min(s.slip_variance / m.slip_forgetting, m.slip_initial_sigma_s * m.slip_initial_sigma_s);
   ++(used ? s.samples : s.rejected);
 }
 
@@ -148,8 +175,9 @@ DriveGeometry calibration_estimate(const WheelCalibrationModel& m, const WheelCa
   const auto keep = [](double v, double nominal) {
     return std::isfinite(v) ? std::clamp(v, 0.5 * nominal, 1.5 * nominal) : nominal;
   };
+  const double slip = std::isfinite(s.slip) ? std::clamp(s.slip, 0.0, m.slip_max_s) : 0.0;
   return DriveGeometry{keep(q(0), n.left_wheel_radius_m), keep(q(1), n.right_wheel_radius_m),
-                       keep(q(2), n.axle_length_m)};
+                       keep(q(2), n.axle_length_m), slip};
 }
 
 WheelSpeeds corrected_wheel_speeds(const UnicycleCommand& u, const DriveGeometry& g, double limit_radps) {

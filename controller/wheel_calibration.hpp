@@ -1,13 +1,16 @@
 #pragma once
 // Online wheel calibration for one robot: recursive least squares, with a forgetting factor, of
-// the effective left and right wheel radii and the axle length, from the measured pose increments
-// over a sliding window against the wheel speeds commanded in it. Over a window of M ticks
-// (measured poses z_{m-M}, z_m; the axle midpoint a = P - L (cos theta, sin theta)):
+// the effective left and right wheel radii and the axle length, and of the axle's side slip on a
+// curve (v_lat = -k v w: the centripetal force m v w is carried by the wheels' lateral creep), from
+// the measured pose increments over a sliding window against the wheel speeds commanded in it. Over
+// a window of M ticks (measured poses z_{m-M}, z_m; the axle midpoint a = P - L (cos theta, sin theta)):
 //   theta_m - theta_{m-M} = (rR / b) sum T wR - (rL / b) sum T wL            (exact)
 //   a_m - a_{m-M}         = rL sum T wL e_j / 2 + rR sum T wR e_j / 2        (e_j: the mid-tick heading
-//                                                                             direction, the chord factor)
-// so two linear regressions: [rL, rR] from the two translation rows, [rL / b, rR / b] from the
-// rotation row, and b = (rL + rR) / (rL / b + rR / b). A window ends at every new measurement, so
+//                           - k sum T v_j w_j n_j                             direction, the chord factor;
+//                                                                             n_j its left normal)
+// so three linear regressions: [rL, rR] from the two translation rows less the slip, [rL / b, rR / b]
+// from the rotation row, and b = (rL + rR) / (rL / b + rR / b); k from the translation rows'
+// residual, with (v_j, w_j) from the wheels sent on the current estimate. A window ends at every new measurement, so
 // consecutive samples share no measurement. Samples with under min_travel_m of wheel travel are
 // skipped (a robot at rest says nothing), so are those whose residual exceeds gate_sigmas standard
 // deviations of its prediction (a push, a collision), and a window whose command changed is
@@ -43,6 +46,12 @@ struct WheelCalibrationModel {
   /// The wheels' response time (s): a window whose command changes by dw is trusted less by
   /// lag r dw (the wheels' rotation lags a commanded change by about that; the robot starts at rest).
   double wheel_lag_s{0.1};
+  /// The axle's side slip v_lat = -k v w (DriveGeometry::lateral_slip_s): its starting
+  /// uncertainty (s, 1 sigma; it starts at 0), its forgetting factor per tick (a property of the
+  /// robot and the floor: a longer memory than the radii's) and its largest value (s).
+  double slip_initial_sigma_s{0.05};
+  double slip_forgetting{0.9999};
+  double slip_max_s{0.2};
 };
 
 /// One measured tick of the window: the axle, the unwrapped heading and prefix sums of the regressors.
@@ -51,6 +60,7 @@ struct CalibrationRecord {
   double turn_left{0.0}, turn_right{0.0};              ///< sum T w (rad of wheel rotation)
   double along_x_left{0.0}, along_x_right{0.0};        ///< sum T w e_x / 2 (rad)
   double along_y_left{0.0}, along_y_right{0.0};        ///< sum T w e_y / 2 (rad)
+  double lateral_x{0.0}, lateral_y{0.0};               ///< sum T v w n (m/s; n the mid-tick left axis)
   WheelSpeeds last;                                    ///< the command of the tick before (rad/s; 0 at the start)
 };
 
@@ -60,6 +70,8 @@ struct WheelCalibrationState {
   Eigen::Matrix2d radii_covariance{Eigen::Matrix2d::Identity()};
   Eigen::Vector2d ratios{0.15, 0.15};    ///< [rL / b, rR / b]
   Eigen::Matrix2d ratios_covariance{Eigen::Matrix2d::Identity()};
+  double slip{0.0};            ///< k of v_lat = -k v w (s)
+  double slip_variance{0.0025};  ///< (s^2)
   std::vector<CalibrationRecord> records;  ///< ring: measured tick j at j % size (window + 1)
   std::vector<WheelSpeeds> commands;       ///< ring: the wheels sent at tick j at j % size (delay + 2)
   std::uint64_t last_measured_tick{0};

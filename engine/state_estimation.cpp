@@ -24,6 +24,7 @@ std::vector<std::string> estimation_columns(const worlds::Scenario& s) {
                                "calibration_error_" + r});
     }
     cols.push_back("calibration_error_max");
+    for (std::size_t i = 1; i <= s.robots.size(); ++i) cols.push_back("lateral_slip_s_" + std::to_string(i));
   }
   return cols;
 }
@@ -113,7 +114,9 @@ void StateEstimation::estimate(const SenseInput& in, std::span<double> positions
 controller::WheelSpeeds StateEstimation::wheels(std::size_t i, const controller::UnicycleCommand& u) const {
   const controller::DriveGeometry& n = nominal_[i];
   if (!calibrate_) return controller::wheel_speeds(u, n.left_wheel_radius_m, n.axle_length_m);
-  return controller::corrected_wheel_speeds(u, geometry_[i], calibration_models_[i].wheel_speed_max_radps);
+  const controller::WheelCalibrationModel& m = calibration_models_[i];
+  return controller::corrected_wheel_speeds(controller::slip_compensated(u, geometry_[i], m.lookahead_m), geometry_[i],
+                                            m.wheel_speed_max_radps);
 }
 
 void StateEstimation::record(std::uint64_t tick, std::size_t i, const controller::WheelSpeeds& sent) {
@@ -149,6 +152,7 @@ void StateEstimation::log_values(std::span<const double> p, std::span<double> ou
       worst = std::max(worst, e);
     }
     out[k++] = worst;
+    for (std::size_t i = 0; i < n_; ++i) out[k++] = geometry_[i].lateral_slip_s;
   }
 }
 

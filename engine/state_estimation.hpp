@@ -28,7 +28,8 @@ namespace hybridnav::engine {
 
 /// The timeseries.csv columns of the estimation (empty when none): filter_innovation_max_m,
 /// filter_error_max_m, measurement_error_max_m (filter); per robot i wheel_radius_left_m_i,
-/// wheel_radius_right_m_i, axle_length_m_i, calibration_error_i, then calibration_error_max.
+/// wheel_radius_right_m_i, axle_length_m_i, calibration_error_i, then calibration_error_max, then per robot
+/// lateral_slip_s_i (the side slip's estimate, s).
 [[nodiscard]] std::vector<std::string> estimation_columns(const worlds::Scenario& s);
 
 /// The filter and the calibration of every robot of a physics run.
