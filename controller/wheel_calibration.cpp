@@ -118,8 +118,9 @@ void wheel_calibration_update(const WheelCalibrationModel& m, WheelCalibrationSt
   const double sigma_t = std::sqrt(2.0 * (sp * sp + m.lookahead_m * m.lookahead_m * sh * sh) + 0.25 * lag * lag);
   const double sigma_r = std::sqrt(2.0 * sh * sh + lag * lag / (b * b));
   const double f = m.initial_sigma_fraction;
-  const double radii_trace = f * f * (m.nominal.left_wheel_radius_m * m.nominal.left_wheel_radius_m +
-                                      m.nominal.right_wheel_radius_m * m.nominal.right_wheel_radius_m);
+  const double radii_trace = f * f *
+                             (m.nominal.left_wheel_radius_m * m.nominal.left_wheel_radius_m +
+                              m.nominal.right_wheel_radius_m * m.nominal.right_wheel_radius_m);
   const double ratios_trace = radii_trace / (m.nominal.axle_length_m * m.nominal.axle_length_m);
   // Translation: the radii on the displacement less the slip, then the slip on what the radii leave.
   const Eigen::Vector2d phi_x(r.along_x_left - a.along_x_left, r.along_x_right - a.along_x_right);

@@ -16,8 +16,8 @@
 // deviations of its prediction (a push, a collision), and a window whose command changed is
 // trusted less (the wheels lag it); the covariance's trace never exceeds the initial one (no
 // wind-up while a direction is not excited), and the fusion keeps the nominal values as a weak
-// prior (initial_sigma_fraction), so that a direction no motion has excited stays near them. corrected_wheel_speeds turns the
-// controller's (v, w) into wheel speeds with the estimate, never beyond the wheel limit.
+// prior (initial_sigma_fraction), so that a direction no motion has excited stays near them. corrected_wheel_speeds
+// turns the controller's (v, w) into wheel speeds with the estimate, never beyond the wheel limit.
 //
 // A const model plus a copyable state; the steps allocate nothing.
 
@@ -66,9 +66,9 @@ struct CalibrationRecord {
 
 /// The calibration's state.
 struct WheelCalibrationState {
-  Eigen::Vector2d radii{0.016, 0.016};   ///< [rL, rR] (m)
+  Eigen::Vector2d radii{0.016, 0.016};  ///< [rL, rR] (m)
   Eigen::Matrix2d radii_covariance{Eigen::Matrix2d::Identity()};
-  Eigen::Vector2d ratios{0.15, 0.15};    ///< [rL / b, rR / b]
+  Eigen::Vector2d ratios{0.15, 0.15};  ///< [rL / b, rR / b]
   Eigen::Matrix2d ratios_covariance{Eigen::Matrix2d::Identity()};
   double slip{0.0};            ///< k of v_lat = -k v w (s)
   double slip_variance{0.0025};  ///< (s^2)
@@ -76,8 +76,8 @@ struct WheelCalibrationState {
   std::vector<WheelSpeeds> commands;       ///< ring: the wheels sent at tick j at j % size (delay + 2)
   std::uint64_t last_measured_tick{0};
   bool started{false};
-  std::uint64_t samples{0};  ///< windows used
-  std::uint64_t rejected{0}; ///< windows refused by the gate
+  std::uint64_t samples{0};   ///< windows used
+  std::uint64_t rejected{0};  ///< windows refused by the gate
 };
 
 /// A calibration at the nominal geometry, with no measurement yet.
@@ -91,7 +91,8 @@ void wheel_calibration_update(const WheelCalibrationModel& model, WheelCalibrati
 void wheel_calibration_record_command(WheelCalibrationState& state, std::uint64_t tick, const WheelSpeeds& sent);
 
 /// The current estimate (m), each value kept within [0.5, 1.5] x nominal.
-[[nodiscard]] DriveGeometry calibration_estimate(const WheelCalibrationModel& model, const WheelCalibrationState& state);
+[[nodiscard]] DriveGeometry calibration_estimate(const WheelCalibrationModel& model,
+                                                 const WheelCalibrationState& state);
 
 /// Wheel speeds (rad/s) that make (v, w) on a drive of geometry g; when a wheel would exceed
 /// limit_radps both are scaled by one factor (the turn radius kept) so that it is exactly at it.
