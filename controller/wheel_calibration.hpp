@@ -57,11 +57,11 @@ struct WheelCalibrationModel {
 /// One measured tick of the window: the axle, the unwrapped heading and prefix sums of the regressors.
 struct CalibrationRecord {
   double axle_x_m{0.0}, axle_y_m{0.0}, theta_rad{0.0};
-  double turn_left{0.0}, turn_right{0.0};              ///< sum T w (rad of wheel rotation)
-  double along_x_left{0.0}, along_x_right{0.0};        ///< sum T w e_x / 2 (rad)
-  double along_y_left{0.0}, along_y_right{0.0};        ///< sum T w e_y / 2 (rad)
-  double lateral_x{0.0}, lateral_y{0.0};               ///< sum T v w n (m/s; n the mid-tick left axis)
-  WheelSpeeds last;                                    ///< the command of the tick before (rad/s; 0 at the start)
+  double turn_left{0.0}, turn_right{0.0};        ///< sum T w (rad of wheel rotation)
+  double along_x_left{0.0}, along_x_right{0.0};  ///< sum T w e_x / 2 (rad)
+  double along_y_left{0.0}, along_y_right{0.0};  ///< sum T w e_y / 2 (rad)
+  double lateral_x{0.0}, lateral_y{0.0};         ///< sum T v w n (m/s; n the mid-tick left axis)
+  WheelSpeeds last;                              ///< the command of the tick before (rad/s; 0 at the start)
 };
 
 /// The calibration's state.
@@ -70,8 +70,8 @@ struct WheelCalibrationState {
   Eigen::Matrix2d radii_covariance{Eigen::Matrix2d::Identity()};
   Eigen::Vector2d ratios{0.15, 0.15};  ///< [rL / b, rR / b]
   Eigen::Matrix2d ratios_covariance{Eigen::Matrix2d::Identity()};
-  double slip{0.0};            ///< k of v_lat = -k v w (s)
-  double slip_variance{0.0025};  ///< (s^2)
+  double slip{0.0};                        ///< k of v_lat = -k v w (s)
+  double slip_variance{0.0025};            ///< (s^2)
   std::vector<CalibrationRecord> records;  ///< ring: measured tick j at j % size (window + 1)
   std::vector<WheelSpeeds> commands;       ///< ring: the wheels sent at tick j at j % size (delay + 2)
   std::uint64_t last_measured_tick{0};
