@@ -174,6 +174,65 @@ TEST_CASE("the online calibration converges within 0.5 % of the true radii and a
   }
 }
 
+namespace {
+
+// The side slip's estimate after duration_s of the patrol on a drive whose axle slips sideways by
+// truth.lateral_slip_s (the command compensated with the estimate, as the engine does).
+double estimated_slip(const DriveGeometry& truth, double sigma_m, double duration_s, std::uint64_t seed) {
+  WheelCalibrationModel m;
+  m.period_s = kT;
+  m.lookahead_m = kL;
+  m.nominal = kNominal;
+  m.position_sigma_m = sigma_m;
+  Normal noise(seed);
+  WheelCalibrationState s = make_wheel_calibration_state(m);
+  PointPose p{0.0, 0.0, 0.0};
+  const auto measure = [&](const PointPose& q) {
+    return PointPose{q.x_m + noise(sigma_m), q.y_m + noise(sigma_m), q.theta_rad};
+  };
+  const int ticks = static_cast<int>(duration_s / kT);
+  for (int k = 0; k < ticks; ++k) {
+    wheel_calibration_update(m, s, static_cast<std::uint64_t>(k), measure(p));
+    const DriveGeometry e = calibration_estimate(m, s);
+    const WheelSpeeds w = corrected_wheel_speeds(slip_compensated(patrol(k * kT), e, kL), e, 12.5);
+    wheel_calibration_record_command(s, static_cast<std::uint64_t>(k), w);
+    const UnicycleCommand u = drive_motion(w, truth);
+    p = advance_point_pose(p, u, kL, kT, lateral_slip_mps(u, truth));
+  }
+  return calibration_estimate(m, s).lateral_slip_s;
+}
+
+}  // namespace
+
+TEST_CASE("the online calibration finds the axle's side slip on a curve", "[estimation]") {
+  // A GRITSbot on the default creep contact: k = m / (2 C) = 0.27 kg / 10 N/(m/s) (docs/estimation.md).
+  const DriveGeometry truth{0.016 * 1.05, 0.016 * 0.96, 0.105 * 1.04, 0.027};
+  const double exact = estimated_slip(truth, 0.0, 60.0, 1);
+  INFO("no noise: " << exact << " s");
+  CHECK(exact == Approx(0.027).epsilon(0.02));
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const double noisy = estimated_slip(truth, 0.01, 120.0, seed);
+    INFO("10 mm of noise, seed " << seed << ": " << noisy << " s");
+    CHECK(noisy == Approx(0.027).epsilon(0.25));
+  }
+  // A drive that does not slip: the estimate stays near 0.
+  CHECK(estimated_slip(DriveGeometry{0.016 * 1.05, 0.016 * 0.96, 0.105 * 1.04}, 0.0, 60.0, 1) < 0.001);
+}
+
+TEST_CASE("the slip-compensated command moves P as the command would without slip", "[estimation]") {
+  const DriveGeometry g{0.015, 0.017, 0.11, 0.027};
+  for (double v : {-0.1, 0.05, 0.2}) {
+    for (double w : {-2.0, 0.0, 0.5}) {
+      const UnicycleCommand c = slip_compensated({v, w}, g, kL);
+      CHECK(c.v_mps == v);
+      // P's sideways speed: L w' plus the axle's slip under (v, w') is L w.
+      CHECK(kL * c.omega_radps + lateral_slip_mps(c, g) == Approx(kL * w).margin(1e-15));
+    }
+  }
+  const UnicycleCommand none = slip_compensated({0.1, 0.5}, kNominal, kL);
+  CHECK(none.omega_radps == 0.5);
+}
+
 TEST_CASE("the corrected wheel command never exceeds the wheel limit and keeps the turn radius", "[estimation]") {
   const DriveGeometry g{0.015, 0.017, 0.11};
   for (double v : {-0.3, -0.05, 0.0, 0.1, 0.25}) {

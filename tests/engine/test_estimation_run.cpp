@@ -86,6 +86,28 @@ TEST_CASE("estimation in physics: the filter beats the measurement, the calibrat
   }
 }
 
+TEST_CASE("estimation in physics: the calibration finds the creep contact's side slip, m / (2 C)",
+          "[physics][estimation]") {
+  // Experiment 2 patrols its curve (unit-speed chi): the side slip of every robot's axle is
+  // v_lat = -(m / 2C) v w under the default creep (docs/estimation.md).
+  const auto s =
+      test::load("experiment2.yaml", {"timing.duration_s=40", "snapshots.times_s=[]", "seed=5",
+                                      "controller.chi_mode=unit_speed", "noise.wheel_radius_sigma=0.05",
+                                      "noise.axle_length_sigma=0.05", "estimation.wheel_calibration=online"});
+  const auto dir = test::fresh_dir("est-slip");
+  REQUIRE(test::run(s, engine::RunMode::Physics, dir).ok);
+  const test::Csv t = test::read_csv(dir / "timeseries.csv");
+  const auto& body = s.robots[0].body;
+  const double expected = (body.chassis_mass_kg + 2.0 * body.wheel_mass_kg) / (2.0 * s.ground.slip_stiffness_N_per_mps);
+  for (const auto& row : t.rows) {
+    if (std::stod(row[t.column("t_s")]) < 20.0) continue;
+    for (const char* r : {"1", "2", "3"}) {
+      CAPTURE(r, row[t.column("t_s")]);
+      CHECK(std::stod(row[t.column(std::string("lateral_slip_s_") + r)]) == Approx(expected).epsilon(0.05));
+    }
+  }
+}
+
 TEST_CASE("estimation at zero noise: the filter returns the measurement", "[physics][estimation]") {
   const auto s = test::load("experiment3.yaml", with(kShort, {"estimation.pose_filter=kalman"}));
   const auto dir = test::fresh_dir("est-exact");
