@@ -1,7 +1,8 @@
 #pragma once
 // A pose filter for one robot: an extended Kalman filter on the pose of P (x, y, theta), predicted
 // with the unicycle's exact arc under the wheel speeds commanded each tick (clipped at the wheel
-// limit, turned into (v, w) with the drive geometry the caller believes), updated with each
+// limit, turned into (v, w) with the drive geometry the caller believes, plus that geometry's side
+// slip of the axle), updated with each
 // measured pose (H = I). A measurement taken delay_ticks ticks ago updates the filter at the tick
 // it was taken; the estimate of the current tick is that update predicted through the commands
 // sent since (the last delay_ticks of them, kept in the state).
