@@ -298,7 +298,8 @@ void BM_EstimationTick(benchmark::State& state) {
     wheel_calibration_update(cm, c, mt, z);
     const DriveGeometry g = calibration_estimate(cm, c);
     pose_filter_update(fm, g, f, k, mt, z);
-    const WheelSpeeds w = corrected_wheel_speeds(commands[k % commands.size()], g, 12.5);
+    const WheelSpeeds w =
+        corrected_wheel_speeds(slip_compensated(commands[k % commands.size()], g, cm.lookahead_m), g, 12.5);
     pose_filter_record_command(f, k, w);
     wheel_calibration_record_command(c, k, w);
     benchmark::DoNotOptimize(f.estimate);
