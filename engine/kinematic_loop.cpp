@@ -244,11 +244,15 @@ SampledKinematicRun::SampledKinematicRun(const worlds::Scenario& s, const Contro
       theta_(initial_headings(s)),
       heading_out_(theta_) {
   if (robotarium_) {
+    // rps's state is the axle pose: P is derived from it from the first tick on, as after each
+    // step (the scenario's P and this one can differ in the last bit).
     axle_.resize(2 * n_);
     for (std::size_t i = 0; i < n_; ++i) {
       const double L = s.robots[i].lookahead_m;
       axle_[2 * i] = x_[2 * i] - L * std::cos(theta_[i]);
       axle_[2 * i + 1] = x_[2 * i + 1] - L * std::sin(theta_[i]);
+      x_[2 * i] = axle_[2 * i] + L * std::cos(theta_[i]);
+      x_[2 * i + 1] = axle_[2 * i + 1] + L * std::sin(theta_[i]);
     }
   }
 }
