@@ -488,55 +488,6 @@ def controller_step(state, t, P, theta, poses):
     return dxu, row
 )PY";
 
-// controller.type barrier_certificate with a robotarium pipeline: rps's own barrier certificates and
-// si_to_uni around hybridnav's nominal (controller/baseline_controllers.hpp, step_robotarium).
-constexpr const char* kBarrierFunctions = R"PY(
-
-# =====================================================================================
-# The barrier certificates, as hybridnav's robotarium pipelines run them (rps's own functions)
-# =====================================================================================
-
-import rps.utilities.barrier_certificates as barrier_certificates  # noqa: E402
-from rps.utilities.transformations import create_si_to_uni_dynamics  # noqa: E402
-
-# rps stops cvxopt at reltol = feastol = 1e-2, which moves its path by millimetres; hybridnav solves
-# the QP exactly. Tightened as tests/python/test_rps_equivalence.py does (cvxopt comes with rps).
-barrier_certificates.options.update(reltol=1e-9, feastol=1e-9, abstol=1e-11, maxiters=200)
-
-if PIPELINE == "robotarium":
-    SAFETY = barrier_certificates.create_si_barrier_certificate_with_boundary(
-        safety_radius=SAFETY_RADIUS_M, barrier_gain=BARRIER_GAIN, magnitude_limit=MAX_SPEED_MPS,
-        boundary_points=np.array(BOUNDARY_POINTS))
-else:
-    SAFETY = barrier_certificates.create_uni_barrier_certificate_with_boundary(
-        safety_radius=SAFETY_RADIUS_M, barrier_gain=BARRIER_GAIN, projection_distance=PROJECTION_DISTANCE_M,
-        velocity_magnitude_limit=MAX_SPEED_MPS, boundary_points=np.array(BOUNDARY_POINTS))
-SI_TO_UNI = create_si_to_uni_dynamics(linear_velocity_gain=SI_TO_UNI_GAIN,
-                                      angular_velocity_limit=SI_TO_UNI_ANGULAR_LIMIT)
-
-
-def controller_step(state, t, P, theta, poses):
-    """One tick of the barrier certificates: the nominal task_gain (f_b + g chi(0)) at the axle
-    midpoints, clipped per robot to NOMINAL_LIMIT_MPS, then rps's barrier and si_to_uni."""
-    e = evaluate_field(poses[:2, :].T.reshape(-1), state.k)
-    h = e.h.tolist()
-    dxi = np.zeros((2, N))
-    for i in range(N):
-        ux = TASK_GAIN * h[2 * i]
-        uy = TASK_GAIN * h[2 * i + 1]
-        norm = math.sqrt(ux * ux + uy * uy)
-        if norm > NOMINAL_LIMIT_MPS:
-            ux = NOMINAL_LIMIT_MPS * ux / norm
-            uy = NOMINAL_LIMIT_MPS * uy / norm
-        dxi[0, i], dxi[1, i] = ux, uy
-    if PIPELINE == "robotarium":
-        dxu = SI_TO_UNI(SAFETY(dxi, poses[:2, :]), poses)
-    else:
-        dxu = SAFETY(SI_TO_UNI(dxi, poses), poses)
-    row = [t, 0.0, 0.0, e.V, e.log_b, math.nan, 0.0] + list(state.k)
-    return dxu, row
-)PY";
-
 // The Robotarium loop: rps's API, the poses and the log saved every iteration.
 constexpr const char* kMainLoop = R"PY(
 
@@ -835,16 +786,12 @@ RobotariumExport export_robotarium(const worlds::Scenario& s, const ControllerSe
   if (orca || barrier) o << export_python::kBaselinePython;
   if (orca) o << export_python::kOrcaPython;
   if (barrier) {
-    const bool rps_own = s.controller.barrier_certificate.pipeline != controller::BarrierPipeline::Hybridnav &&
-                         m.obstacle_names.empty();
-    if (rps_own) {
-      o << kBarrierFunctions;  // rps's own barrier certificates
-    } else {
-      o << export_python::kBarrierQpPython;
-      o << (s.controller.barrier_certificate.pipeline == controller::BarrierPipeline::Hybridnav
-                ? export_python::kBarrierHybridnavPython
-                : export_python::kBarrierWalledPython);
-    }
+    // hybridnav's QP step for step, also for the robotarium pipelines: rps's own (cvxopt) does not
+    // give hybridnav's bits.
+    o << export_python::kBarrierQpPython;
+    o << (s.controller.barrier_certificate.pipeline == controller::BarrierPipeline::Hybridnav
+              ? export_python::kBarrierHybridnavPython
+              : export_python::kBarrierWalledPython);
   }
   o << "\n\n# The compiled polynomials (hybridnav's monomial tables; coefficients are the exact ones rounded to\n"
     << "# the nearest double).\n"

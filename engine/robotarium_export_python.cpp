@@ -1030,7 +1030,7 @@ def controller_step(state, t, P, theta, poses):
     return dxu, row
 )PY";
 
-// barrier_certificate, robotarium pipelines with obstacles (step_robotarium)
+// barrier_certificate, robotarium pipelines (step_robotarium)
 const char* const kBarrierWalledPython = R"PY(
 
 def si_to_uni(ux, uy, theta):
@@ -1055,10 +1055,10 @@ def threshold(v, w):
 
 
 def controller_step(state, t, P, theta, poses):
-    """One tick of the barrier certificates, the robotarium pipelines with obstacles (rps's barrier has
-    no rows for them, so hybridnav's QP with rps's rows: its octagon, the boundary rows at gain 0.4 and
-    the obstacles' rows): the nominal task_gain (f_b + g chi(0)) at the axle midpoints clipped per
-    robot, si_to_uni, the unicycle pipeline's projected points."""
+    """One tick of the barrier certificates, the robotarium pipelines as hybridnav runs them: rps's
+    rows (its octagon, the boundary rows at gain 0.4) and the obstacles' rows in hybridnav's QP; the
+    nominal task_gain (f_b + g chi(0)) at the axle midpoints clipped per robot, si_to_uni, the
+    unicycle pipeline's projected points."""
     c_pts = poses[:2, :].T.reshape(-1).tolist()
     for i in range(N):
         c_pts[2 * i] = P[2 * i] - LOOKAHEAD_M[i] * math.cos(theta[i])

@@ -16,7 +16,7 @@ extern const char* const kOrcaPython;
 extern const char* const kBarrierQpPython;
 /// Python: barrier_certificate, pipeline: hybridnav (BarrierCertificateController::step).
 extern const char* const kBarrierHybridnavPython;
-/// Python: barrier_certificate, robotarium pipelines with obstacles (step_robotarium).
+/// Python: barrier_certificate, robotarium pipelines (step_robotarium).
 extern const char* const kBarrierWalledPython;
 
 }  // namespace hybridnav::engine::export_python

@@ -4,15 +4,16 @@
 # (hybrid, barrier_certificate, orca; the scenario as written first), plus the local barrier and the
 # barrier certificates' robotarium pipelines with obstacles: exported, run in rps (MPLBACKEND=Agg,
 # no real-time wait, from the exported initial poses) and compared with `hybridnav run --mode
-# kinematic` under the Robotarium integration, pose for pose within 1e-6 m and the jumps of k at the
-# same iterations; then Experiments 1-3 as the Robotarium runs them (rps's initialization drive
-# first) for rps's error counts. One JSON line per case; exits 1 when a case differs. About 20
-# minutes of CPU. Usage, from the repository:
-#   scripts/robotarium_export_equivalence.sh [build/hybridnav]
+# kinematic` under the Robotarium integration, pose for pose bit for bit (within 1e-6 m and the
+# jumps of k at the same iterations where numpy's own AVX-512 sin/cos/arctan2 are kept in rps:
+# CHECK_ARGS=--numpy-simd, see tests/python/robotarium_export_check.py); then Experiments 1-3 as
+# the Robotarium runs them (rps's initialization drive first) for rps's error counts. One JSON line
+# per case; exits 1 when a case differs. About 5 minutes. Usage, from the repository:
+#   [CHECK_ARGS=--numpy-simd] scripts/robotarium_export_equivalence.sh [build/hybridnav]
 set -eu
 BIN=${1:-build/hybridnav}
 export HYBRIDNAV_BINARY="$BIN" MPLBACKEND=Agg
-CHECK="/usr/bin/python3 tests/python/robotarium_export_check.py"
+CHECK="/usr/bin/python3 tests/python/robotarium_export_check.py ${CHECK_ARGS:-}"
 P=scenarios/paper
 B=scenarios/baselines
 HYBRID="$P/example2.yaml $P/example3.yaml $P/experiment1.yaml $P/experiment2.yaml $P/experiment3.yaml \

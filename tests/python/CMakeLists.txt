@@ -23,6 +23,12 @@ endforeach()
 if(TEST python.test_simulation_threads)
   set_tests_properties(python.test_simulation_threads PROPERTIES TIMEOUT 150)
 endif()
+# numpy's float64 sin/cos/arctan2 from glibc in rps, so that the export's cuts step as hybridnav
+# does bit for bit (tests/python/robotarium_export_check.py, GLIBC_ELEMENTARY_ENV).
+if(TEST python.test_robotarium_export AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_property(TEST python.test_robotarium_export APPEND PROPERTY ENVIRONMENT
+               "NPY_DISABLE_CPU_FEATURES=AVX512F AVX512_SKX")
+endif()
 if(TEST python.test_robotarium_examples)
   set_tests_properties(python.test_robotarium_examples PROPERTIES TIMEOUT 900)
 endif()

@@ -7,8 +7,11 @@ exported initial conditions (skip_initialization, so that both start at the same
 rps's initialization drive (--initialize: the submission as the Robotarium runs it, for the error
 counts); `hybridnav run --mode kinematic` runs the same scenario with the Robotarium integration
 (kinematic.model=unicycle, kinematic.integrator=robotarium) with a trajectory row every tick. The
-check: every iteration's pose of rps equals hybridnav's (the axle midpoint, P - L e(theta)) within
-the tolerance, and k jumps at the same iterations.
+check: at every iteration, rps's pose (the axle midpoint) moved lookahead_m ahead along its heading
+is hybridnav's P within the tolerance, and k jumps at the same iterations; first_bit_difference is
+the first iteration whose P or heading differs in any bit (None: none does). rps runs with numpy's
+float64 sin/cos/arctan2 taken from glibc (GLIBC_ELEMENTARY_ENV below; --numpy-simd keeps numpy's
+own).
 
     python3 tests/python/robotarium_export_check.py scenarios/paper/experiment2.yaml [--iterations 300]
 
@@ -23,6 +26,7 @@ import json
 import math
 import os
 import pathlib
+import platform
 import subprocess
 import sys
 import tempfile
@@ -34,6 +38,21 @@ SOURCE_DIR = pathlib.Path(os.environ.get("HYBRIDNAV_SOURCE_DIR", pathlib.Path(__
 BINARY = os.environ.get("HYBRIDNAV_BINARY", str(SOURCE_DIR / "build" / "hybridnav"))
 RPS_DIR = pathlib.Path(os.environ.get("HYBRIDNAV_RPS_DIR", SOURCE_DIR.parent / "shared" / "robotarium_python_simulator"))
 TIME_STEP = 0.033
+# numpy (1.24, bookworm) computes float64 sin, cos, arctan2, exp and log with its own AVX-512 code
+# (Intel's SVML) where the CPU has it: up to 3 ulp from glibc's, which hybridnav (std::) and the
+# script (math.) use. rps's own step calls np.cos, np.sin and np.arctan2, so on such a CPU rps
+# steps the same commands 1 ulp apart from hybridnav. Without that dispatch numpy calls glibc, as
+# on a CPU without AVX-512, and the two step alike bit for bit. docs/robotarium.md shows both.
+GLIBC_ELEMENTARY_ENV = {"NPY_DISABLE_CPU_FEATURES": "AVX512F AVX512_SKX"}
+
+
+def numpy_elementary_functions():
+    """"glibc" when numpy's float64 sin, cos and arctan2 give glibc's bits here (math.*), else
+    "numpy SIMD" (its own vectorised code)."""
+    x = np.linspace(-4.0, 4.0, 1001)
+    same = (np.array_equal(np.sin(x), [math.sin(v) for v in x]) and np.array_equal(np.cos(x), [math.cos(v) for v in x])
+            and np.array_equal(np.arctan2(x, x[::-1]), [math.atan2(a, b) for a, b in zip(x, x[::-1])]))
+    return "glibc" if same else "numpy SIMD"
 
 
 def rps_available():
@@ -111,7 +130,8 @@ def read_csv(path):
 
 def hybridnav_run(scenario, out_dir, iterations, sets=()):
     """hybridnav run --mode kinematic with the Robotarium integration, a trajectory row every tick:
-    (poses (iterations + 1) x 3 x N of the axle midpoints, jump iterations, summary)."""
+    (its rows (iterations + 1) x 3 x N of P and theta as written, each robot's lookahead (m), jump
+    iterations, summary)."""
     cmd = [BINARY, "run", str(scenario), "--mode", "kinematic", "--out", str(out_dir), "--force", "--quiet",
            "--set", "kinematic.model=unicycle", "--set", "kinematic.integrator=robotarium",
            "--set", f"timing.duration_s={iterations * TIME_STEP!r}", "--set", f"timing.output_period_s={TIME_STEP!r}",
@@ -131,18 +151,30 @@ def hybridnav_run(scenario, out_dir, iterations, sets=()):
     n = len(samples[ticks[0]])
     scenario_yaml = (pathlib.Path(out_dir) / "scenario.yaml").read_text()
     lookahead = lookaheads(scenario_yaml, n)
-    poses = np.full((ticks[-1] + 1, 3, n), np.nan)
+    points = np.full((ticks[-1] + 1, 3, n), np.nan)
     for tick in ticks:
-        for robot, (x, y, th) in samples[tick].items():
-            i = robot - 1
-            poses[tick, :, i] = (x - lookahead[i] * math.cos(th), y - lookahead[i] * math.sin(th), th)
+        for robot, pose in samples[tick].items():
+            points[tick, :, robot - 1] = pose
     jumps = []
     header, rows = read_csv(pathlib.Path(out_dir) / "events.csv")
     for r in rows:
         if r[1] == "jump":
             jumps.append(round(float(r[0]) / TIME_STEP))
     summary = json.loads((pathlib.Path(out_dir) / "summary.json").read_text())
-    return poses, jumps, summary
+    return points, lookahead, jumps, summary
+
+
+def points_of(poses, lookahead):
+    """rps's poses (axle midpoints) as hybridnav's trajectory rows (P, theta): P = axle + L e(theta),
+    in the order of operations hybridnav's Robotarium integration uses, so that equal poses give
+    equal bits."""
+    points = np.array(poses, dtype=float)
+    for k in range(points.shape[0]):
+        for i in range(points.shape[2]):
+            x, y, th = poses[k, :, i]
+            points[k, 0, i] = x + lookahead[i] * math.cos(th)
+            points[k, 1, i] = y + lookahead[i] * math.sin(th)
+    return points
 
 
 def lookaheads(scenario_yaml, n):
@@ -172,13 +204,16 @@ def compare(scenario, iterations=None, sets=(), work=None, initialize=False):
               "step_cpu_ms": round(1e3 * cpu_per_iteration, 3)}
     if initialize:
         return result
-    hn_poses, hn_jumps, summary = hybridnav_run(scenario, work / "run", count, sets)
-    m = min(hn_poses.shape[0], poses.shape[0])
-    gap = np.hypot(hn_poses[:m, 0, :] - poses[:m, 0, :], hn_poses[:m, 1, :] - poses[:m, 1, :])
+    hn_points, lookahead, hn_jumps, summary = hybridnav_run(scenario, work / "run", count, sets)
+    m = min(hn_points.shape[0], poses.shape[0])
+    mine, theirs = points_of(poses[:m], lookahead), hn_points[:m]
+    gap = np.hypot(theirs[:, 0, :] - mine[:, 0, :], theirs[:, 1, :] - mine[:, 1, :])
+    differs = np.flatnonzero((mine != theirs).any(axis=(1, 2)))
     result.update(max_deviation_m=float(np.nanmax(gap)), compared_iterations=int(m),
+                  first_bit_difference=int(differs[0]) if differs.size else None,
                   hybridnav_jumps=len(hn_jumps), same_jumps=hn_jumps == rps_jumps,
                   first_jump_difference=next((a for a, b in zip(hn_jumps + [None], rps_jumps + [None]) if a != b), None),
-                  hybridnav_status=summary.get("status"))
+                  hybridnav_status=summary.get("status"), numpy_elementary_functions=numpy_elementary_functions())
     return result
 
 
@@ -190,7 +225,13 @@ def main():
     parser.add_argument("--initialize", action="store_true",
                         help="rps's initialization drive first (as the Robotarium runs it); only rps's error counts")
     parser.add_argument("--tolerance", type=float, default=1e-6)
+    parser.add_argument("--numpy-simd", action="store_true",
+                        help="keep numpy's own AVX-512 sin/cos/arctan2 in rps (default: glibc's, see GLIBC_ELEMENTARY_ENV)")
     args = parser.parse_args()
+    if not args.numpy_simd and platform.machine() in ("x86_64", "AMD64") and any(
+            os.environ.get(k) != v for k, v in GLIBC_ELEMENTARY_ENV.items()):
+        # numpy reads the variable when it is imported: start over with it.
+        os.execve(sys.executable, [sys.executable] + sys.argv, {**os.environ, **GLIBC_ELEMENTARY_ENV})
     why = rps_available()
     if why:
         print("skipped: " + why)
@@ -200,7 +241,10 @@ def main():
         r = compare(s, args.iterations, args.set, initialize=args.initialize)
         # Equivalence is the poses and the jumps; rps's error counts (a property of the controller on
         # the scenario, e.g. ORCA's radius below rps's collision diameter) decide only with --initialize.
-        ok = not r["rps_errors"] if args.initialize else r["max_deviation_m"] <= args.tolerance and r["same_jumps"]
+        # Where numpy's elementary functions are glibc's, rps steps as hybridnav does bit for bit.
+        ok = not r["rps_errors"] if args.initialize else (
+            r["max_deviation_m"] <= args.tolerance and r["same_jumps"]
+            and (r["first_bit_difference"] is None or r["numpy_elementary_functions"] != "glibc"))
         failed += not ok
         print(json.dumps(r), flush=True)
     return 1 if failed else 0

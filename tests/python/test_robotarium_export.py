@@ -64,6 +64,8 @@ def test_the_exported_script_in_rps_steps_as_hybridnav(rps, scenario, kind, sets
     r = check.compare(scenario, cut, sets=sets, work=tmp_path)
     assert r["compared_iterations"] == cut + 1
     assert r["max_deviation_m"] <= 1e-6, r
+    if r["numpy_elementary_functions"] == "glibc":  # ctest runs rps so (robotarium_export_check.GLIBC_ELEMENTARY_ENV)
+        assert r["first_bit_difference"] is None, r
     assert r["same_jumps"], r
     assert r["rps_errors"] == {}, r
 
