@@ -228,10 +228,11 @@ def main():
     parser.add_argument("--numpy-simd", action="store_true",
                         help="keep numpy's own AVX-512 sin/cos/arctan2 in rps (default: glibc's, see GLIBC_ELEMENTARY_ENV)")
     args = parser.parse_args()
-    if not args.numpy_simd and platform.machine() in ("x86_64", "AMD64") and any(
-            os.environ.get(k) != v for k, v in GLIBC_ELEMENTARY_ENV.items()):
-        # numpy reads the variable when it is imported: start over with it.
-        os.execve(sys.executable, [sys.executable] + sys.argv, {**os.environ, **GLIBC_ELEMENTARY_ENV})
+    env = {k: v for k, v in os.environ.items() if k not in GLIBC_ELEMENTARY_ENV}
+    env.update({} if args.numpy_simd else GLIBC_ELEMENTARY_ENV)
+    if platform.machine() in ("x86_64", "AMD64") and env != dict(os.environ):
+        # numpy reads the variable when it is imported: start over with (or without) it.
+        os.execve(sys.executable, [sys.executable] + sys.argv, env)
     why = rps_available()
     if why:
         print("skipped: " + why)

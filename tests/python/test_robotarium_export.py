@@ -7,6 +7,7 @@ it, cvxopt or matplotlib the rps tests are skipped with the reason.
 """
 import json
 import math
+import os
 import pathlib
 import subprocess
 
@@ -68,6 +69,14 @@ def test_the_exported_script_in_rps_steps_as_hybridnav(rps, scenario, kind, sets
         assert r["first_bit_difference"] is None, r
     assert r["same_jumps"], r
     assert r["rps_errors"] == {}, r
+
+
+def test_numpy_gives_glibcs_elementary_functions_under_the_checkers_environment():
+    """ctest runs this file with GLIBC_ELEMENTARY_ENV (tests/python/CMakeLists.txt): numpy's float64
+    sin, cos and arctan2 are then glibc's, so the cuts above are compared bit for bit."""
+    if any(os.environ.get(k) != v for k, v in check.GLIBC_ELEMENTARY_ENV.items()):
+        pytest.skip("not run with robotarium_export_check.GLIBC_ELEMENTARY_ENV (ctest sets it on x86_64)")
+    assert check.numpy_elementary_functions() == "glibc"
 
 
 def test_the_jumps_of_k_equal_hybridnavs(rps, tmp_path):
