@@ -8,7 +8,7 @@
 # jumps of k at the same iterations where numpy's own AVX-512 sin/cos/arctan2 are kept in rps:
 # CHECK_ARGS=--numpy-simd, see tests/python/robotarium_export_check.py); then Experiments 1-3 as
 # the Robotarium runs them (rps's initialization drive first) for rps's error counts. One JSON line
-# per case; exits 1 when a case differs. About 5 minutes. Usage, from the repository:
+# per case; exits 1 when a case differs. About 8 minutes of wall time. Usage, from the repository:
 #   [CHECK_ARGS=--numpy-simd] scripts/robotarium_export_equivalence.sh [build/hybridnav]
 set -eu
 BIN=${1:-build/hybridnav}
