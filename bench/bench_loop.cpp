@@ -36,14 +36,16 @@ std::string grid_scenario(int n, double duration_s) {
     << "}\n";
   y << "robots:\n";
   for (int i = 0; i < n; ++i) {
+    const int row = i / side;  // a grid, row by row
     const double cx = -half + 0.6 + 0.8 * (i % side) + 0.1;
-    const double cy = -half + 0.6 + 0.8 * (i / side);
+    const double cy = -half + 0.6 + 0.8 * row;
     y << "  - {x_m: " << cx + 0.25 << ", y_m: " << cy << ", theta_rad: pi/2}\n";
   }
   y << "patrol:\n";
   for (int i = 0; i < n; ++i) {
+    const int row = i / side;  // a grid, row by row
     const double cx = -half + 0.6 + 0.8 * (i % side) + 0.1;
-    const double cy = -half + 0.6 + 0.8 * (i / side);
+    const double cy = -half + 0.6 + 0.8 * row;
     y << "  - {robots: [" << i + 1 << "], polynomials: [\"(x - " << cx << ")^2 + (y - " << cy << ")^2 - 1/16\"]}\n";
   }
   y << "controller: {gamma1: {min: 1, max: 1000, initial: 1}, gamma2: {min: 0.001, max: 1, initial: 0.01}}\n";

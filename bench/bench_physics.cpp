@@ -35,8 +35,9 @@ hybridnav::robots::PhysicsWorldSettings grid_config(int n) {
   c.arena.y_min_m = -half;
   c.arena.y_max_m = half;
   for (int i = 0; i < n; ++i) {
+    const int row = i / side;  // a grid, row by row
     const double x = -half + margin + spacing * (i % side);
-    const double y = -half + margin + spacing * (i / side);
+    const double y = -half + margin + spacing * row;
     std::string name = "r";
     name += std::to_string(i);
     c.robots.push_back({name, {}, {x, y, 0.0}});

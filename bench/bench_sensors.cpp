@@ -27,7 +27,8 @@ namespace {
 worlds::Scenario grid(int n) {
   std::string robots;
   for (int i = 0; i < n; ++i) {
-    robots += "  - {x_m: " + std::to_string(-1.2 + 0.6 * (i % 5)) + ", y_m: " + std::to_string(-0.6 + 0.4 * (i / 5)) +
+    const int row = i / 5;  // five robots a row
+    robots += "  - {x_m: " + std::to_string(-1.2 + 0.6 * (i % 5)) + ", y_m: " + std::to_string(-0.6 + 0.4 * row) +
               ", theta_rad: " + std::to_string(0.3 * i) + ", lookahead_m: 0.025}\n";
   }
   return worlds::load_scenario_text("version: 1\ncontroller: {type: external}\ntiming: {duration_s: 10}\nrobots:\n" +

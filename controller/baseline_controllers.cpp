@@ -232,7 +232,7 @@ void BarrierCertificateController::step(const ControllerState&, const Controller
 
 OrcaController::OrcaController(std::shared_ptr<const NavigationModel> model, const CommandScaling& scaling,
                                BaselineSettings baseline, OrcaSettings settings, double period_s)
-    : BaselineController(std::move(model), scaling, baseline), settings_(std::move(settings)), period_s_(period_s) {
+    : BaselineController(std::move(model), scaling, baseline), settings_(settings), period_s_(period_s) {
   settings_.lp.obstacle_margin_m = 0.0;  // the model's obstacle boundaries are those of P already
   radii_m_ = model_->radii_m;
   if (settings_.radius_m) radii_m_.assign(radii_m_.size(), *settings_.radius_m);

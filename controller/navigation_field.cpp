@@ -251,7 +251,8 @@ void release_pass(const NavigationModel& m, std::span<const double> x, FieldWork
   ws.grid.for_each_candidate_pair([&](std::size_t i, std::size_t j) {
     const std::uint32_t gi = m.robot_group[i], gj = m.robot_group[j];
     if (gi == gj) return;
-    const auto [dx, dy, sigma] = near_pair(m, x, i, j);
+    const auto pair = near_pair(m, x, i, j);
+    const double dx = pair.dx, dy = pair.dy, sigma = pair.sigma;  // named copies: a lambda below uses sigma
     if (!(sigma < 1.0)) return;
     const double vix = ws.h[2 * i] - ws.fb[2 * i], viy = ws.h[2 * i + 1] - ws.fb[2 * i + 1];
     const double vjx = ws.h[2 * j] - ws.fb[2 * j], vjy = ws.h[2 * j + 1] - ws.fb[2 * j + 1];

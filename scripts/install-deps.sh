@@ -9,7 +9,7 @@ packages=(
   libgmp-dev libcli11-dev nlohmann-json3-dev libfreetype-dev fonts-dejavu-core
   libbenchmark-dev parallel ffmpeg
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
-  clang lld libclang-rt-14-dev clang-format
+  clang lld libclang-rt-14-dev clang-format clang-tidy
   python3-cvxopt python3-venv python3-pip python3-setuptools python3-wheel
   libcpp-httplib-dev chromium
 )

@@ -5,3 +5,8 @@ hybridnav_add_test(test_layers SOURCES test_layer_order.cpp test_doc_paths.cpp L
 # without git, clang-format or the base commit. Nothing else of the tree is checked.
 add_test(NAME format_touched_lines COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-format.sh --ctest)
 set_tests_properties(format_touched_lines PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# The .cpp files the branch's change (or the last commit) touches pass .clang-tidy (about 15 s of CPU
+# a file); skipped (77) without clang-tidy, compile_commands.json or the base commit.
+add_test(NAME tidy_touched_files COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-format.sh --tidy-only --ctest
+                                         --build ${PROJECT_BINARY_DIR})
+set_tests_properties(tidy_touched_files PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
