@@ -1,4 +1,5 @@
 #include "cli/commands.hpp"
+#include "engine/campaigns/campaign_plan.hpp"
 #include "engine/controller_setup.hpp"
 #include "engine/physics_run.hpp"
 #include "worlds/scenario_fields.hpp"
@@ -16,6 +17,8 @@ struct ValidateOptions {
   bool describe{false};
   bool schema_only{false};
   bool keys{false};
+  bool summary_keys{false};
+  bool plan_keys{false};
 };
 
 // The settings of one section that differ from its defaults, from its field table: "key = value unit".
@@ -105,6 +108,9 @@ CommandRunner add_validate_command(CLI::App& app) {
                 "also describe each valid scenario: robots, targets, obstacles and every setting that differs from "
                 "its default");
   cmd->add_flag("--keys", opts->keys, "print the key tables of every section (docs/scenarios.md) and exit");
+  cmd->add_flag("--summary-keys", opts->summary_keys,
+                "print the key tables of summary.json (docs/outputs.md) and exit");
+  cmd->add_flag("--plan-keys", opts->plan_keys, "print the key tables of a campaign's plan.json (docs/campaigns.md) and exit");
   cmd->add_flag("--schema-only", opts->schema_only, "check the files only, without building the controllers");
   return [opts]() {
     if (opts->keys) {
@@ -113,8 +119,17 @@ CommandRunner add_validate_command(CLI::App& app) {
       }
       return static_cast<int>(kOk);
     }
+    if (opts->summary_keys || opts->plan_keys) {
+      std::vector<engine::JsonKeyDoc> tables;
+      if (opts->summary_keys) tables = engine::summary_key_docs();
+      if (opts->plan_keys) {
+        for (auto& t : engine::plan_key_docs()) tables.push_back(std::move(t));
+      }
+      for (const auto& table : tables) std::cout << "### " << table.heading << "\n\n" << table.markdown << "\n";
+      return static_cast<int>(kOk);
+    }
     if (opts->files.empty()) {
-      std::cerr << "hybridnav validate: FILE is required (or --keys)\n";
+      std::cerr << "hybridnav validate: FILE is required (or --keys, --summary-keys, --plan-keys)\n";
       return static_cast<int>(kInvalidInput);
     }
     int status = kOk;

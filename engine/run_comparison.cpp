@@ -2,6 +2,7 @@
 
 #include "common/number_text.hpp"
 #include "engine/run_folder_contents.hpp"
+#include "engine/run_summary.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,13 +19,12 @@ namespace {
 
 using common::significant_text;
 
+// summary.json read strictly through its table, as JSON for the rows below.
 nlohmann::json read_summary(const std::filesystem::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  if (!in) throw RunFolderError(dir.string() + "/summary.json cannot be read");
   try {
-    return nlohmann::json::parse(in);
+    return to_json(read_run_summary(dir / "summary.json"));
   } catch (const std::exception& e) {
-    throw RunFolderError(dir.string() + "/summary.json: " + e.what());
+    throw RunFolderError(e.what());
   }
 }
 

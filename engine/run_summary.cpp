@@ -2,482 +2,329 @@
 
 #include "common/text_file.hpp"
 
-#include <cmath>
-#include <fstream>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 
 namespace hybridnav::engine {
 
 using nlohmann::json;
 
-const char* to_string(RunMode mode) { return mode == RunMode::Kinematic ? "kinematic" : "physics"; }
+const char* to_string(RunMode mode) { return kRunModeNames[static_cast<std::size_t>(mode)].data(); }
 
-const char* to_string(RunStatus status) { return status == RunStatus::Ok ? "ok" : "failed"; }
+const char* to_string(RunStatus status) { return kRunStatusNames[static_cast<std::size_t>(status)].data(); }
+
+namespace {
+// The words of summary.json's enums and word-valued texts, in enum order.
+constexpr std::string_view kClearanceKindNames[] = {"distance_m", "factor_value"};
+constexpr std::string_view kContactModels[] = {"creep", "coulomb"};
+constexpr std::string_view kPhysicsBodies[] = {"multibody", "rigid", "planar"};
+constexpr std::string_view kBodyPairKinds[] = {"robot_robot", "robot_obstacle"};
+constexpr std::string_view kPushKinds[] = {"random", "scripted"};
+}  // namespace
+
+template <>
+struct JsonWords<ClearanceKind> {
+  static std::span<const std::string_view> names() { return kClearanceKindNames; }
+  static constexpr std::string_view what = "a clearance kind";
+};
+template <>
+struct JsonWords<controller::ControllerType> {
+  static std::span<const std::string_view> names() { return controller::kControllerTypeNames; }
+  static constexpr std::string_view what = "a controller";
+};
+
+// Every struct of summary.json with a table of its own (declared before the tables that hold them).
+template <> struct JsonTable<JumpRecord> { static const JsonFieldTable<JumpRecord>& get(); };
+template <> struct JsonTable<PairMarginAt> { static const JsonFieldTable<PairMarginAt>& get(); };
+template <> struct JsonTable<ObstacleClearance> { static const JsonFieldTable<ObstacleClearance>& get(); };
+template <> struct JsonTable<BodyDistanceAt> { static const JsonFieldTable<BodyDistanceAt>& get(); };
+template <> struct JsonTable<WheelSlipStats> { static const JsonFieldTable<WheelSlipStats>& get(); };
+template <> struct JsonTable<RobotCalibration> { static const JsonFieldTable<RobotCalibration>& get(); };
+template <> struct JsonTable<PushRecord> { static const JsonFieldTable<PushRecord>& get(); };
+template <> struct JsonTable<RobustnessSummary> { static const JsonFieldTable<RobustnessSummary>& get(); };
+template <> struct JsonTable<PhysicsSummary> { static const JsonFieldTable<PhysicsSummary>& get(); };
+template <> struct JsonTable<SafetySummary> { static const JsonFieldTable<SafetySummary>& get(); };
+template <> struct JsonTable<RunSummary> { static const JsonFieldTable<RunSummary>& get(); };
 
 namespace {
 
-json number_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+constexpr auto kRequired = JsonPresence::Required;
+constexpr auto kAlways = JsonPresence::Always;
+constexpr auto kWhenSet = JsonPresence::WhenSet;
 
-json doubles(const std::vector<double>& values) {
-  json a = json::array();
-  for (double v : values) a.push_back(v);
-  return a;
+// A bool written as one of two words (words[0]: true).
+template <class T>
+JsonField<T> two_word_field(std::string_view key, bool T::*member, std::span<const std::string_view> words,
+                            std::string_view what, std::string_view doc) {
+  return json_custom_field<T>(
+      key, json_detail::backticked_words(words), {}, kRequired, doc,
+      [member, words](const T& t) -> std::optional<json> { return std::string(words[t.*member ? 0 : 1]); },
+      [member, words, what](const json* v, const JsonPlace& at, T& t) {
+        t.*member = json_detail::read_word(*v, at, words, what) == 0;
+      });
 }
 
-const char* kind_name(ClearanceKind k) { return k == ClearanceKind::DistanceM ? "distance_m" : "factor_value"; }
-
-// Reads one JSON object strictly: every key must be taken, with the right type.
-class ObjectReader {
- public:
-  ObjectReader(const json& j, std::string source, std::string path) : j_(j), source_(std::move(source)), path_(std::move(path)) {
-    if (!j_.is_object()) fail(path_.empty() ? "" : path_, "is not a JSON object (" + std::string(j_.type_name()) + ")");
-  }
-
-  [[noreturn]] void fail(const std::string& key_path, const std::string& message) const {
-    throw std::runtime_error(source_ + ": " + (key_path.empty() ? "" : key_path + ": ") + message);
-  }
-  std::string path_of(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  bool has(const std::string& key) const { return j_.contains(key); }
-
-  // The value of a required key (not null).
-  const json& required(const std::string& key) {
-    taken_.insert(key);
-    const auto it = j_.find(key);
-    if (it == j_.end()) fail(path_of(key), "missing (not a run summary?)");
-    if (it->is_null()) fail(path_of(key), "is null");
-    return *it;
-  }
-  // The value of an optional key, or nullptr when absent or null.
-  const json* optional(const std::string& key) {
-    taken_.insert(key);
-    const auto it = j_.find(key);
-    if (it == j_.end() || it->is_null()) return nullptr;
-    return &*it;
-  }
-
-  double as_double(const json& v, const std::string& key) const {
-    if (!v.is_number()) fail(path_of(key), "must be a number, not " + std::string(v.type_name()));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(path_of(key), "must be finite");
-    return d;
-  }
-  std::uint64_t as_count(const json& v, const std::string& key) const {
-    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0)) {
-      fail(path_of(key), "must be a non-negative integer");
-    }
-    return v.get<std::uint64_t>();
-  }
-  std::int64_t as_int(const json& v, const std::string& key) const {
-    if (!v.is_number_integer()) fail(path_of(key), "must be an integer");
-    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) {
-      fail(path_of(key), "is too large");
-    }
-    return v.get<std::int64_t>();
-  }
-  bool as_bool(const json& v, const std::string& key) const {
-    if (!v.is_boolean()) fail(path_of(key), "must be true or false");
-    return v.get<bool>();
-  }
-  std::string as_string(const json& v, const std::string& key) const {
-    if (!v.is_string()) fail(path_of(key), "must be a string, not " + std::string(v.type_name()));
-    return v.get<std::string>();
-  }
-  const json& as_array(const json& v, const std::string& key) const {
-    if (!v.is_array()) fail(path_of(key), "must be a list, not " + std::string(v.type_name()));
-    return v;
-  }
-  std::vector<double> as_doubles(const json& v, const std::string& key) const {
-    std::vector<double> out;
-    for (std::size_t i = 0; i < as_array(v, key).size(); ++i) out.push_back(as_double(v[i], key + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-
-  double get_double(const std::string& key) { return as_double(required(key), key); }
-  std::uint64_t get_count(const std::string& key) { return as_count(required(key), key); }
-  std::int64_t get_int(const std::string& key) { return as_int(required(key), key); }
-  bool get_bool(const std::string& key) { return as_bool(required(key), key); }
-  std::string get_string(const std::string& key) { return as_string(required(key), key); }
-  std::optional<double> opt_double(const std::string& key) {
-    const json* v = optional(key);
-    return v ? std::optional<double>(as_double(*v, key)) : std::nullopt;
-  }
-  std::optional<std::uint64_t> opt_count(const std::string& key) {
-    const json* v = optional(key);
-    return v ? std::optional<std::uint64_t>(as_count(*v, key)) : std::nullopt;
-  }
-  std::optional<std::string> opt_string(const std::string& key) {
-    const json* v = optional(key);
-    return v ? std::optional<std::string>(as_string(*v, key)) : std::nullopt;
-  }
-  std::optional<bool> opt_bool(const std::string& key) {
-    const json* v = optional(key);
-    return v ? std::optional<bool>(as_bool(*v, key)) : std::nullopt;
-  }
-  // A list of doubles; absent or null: empty.
-  std::vector<double> opt_doubles(const std::string& key) {
-    const json* v = optional(key);
-    return v ? as_doubles(*v, key) : std::vector<double>{};
-  }
-
-  // Throws for a key nobody took.
-  void check_all_taken() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (!taken_.count(it.key())) fail(path_of(it.key()), "unknown key (not a field of a run summary)");
-    }
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  const json& j_;
-  std::string source_;
-  std::string path_;
-  std::set<std::string> taken_;
-};
-
-constexpr const char* kPhysicsKeys[] = {"contacts_robot_robot", "contacts_robot_obstacle", "max_penetration_m",
-                                        "too_close_steps",      "outside_arena_steps",     "wheel_over_limit_steps",
-                                        "saturation_fraction",  "slip_mean_mps",           "slip_max_mps",
-                                        "min_body_distance_m",  "physics_dt_s",            "physics_substeps",
-                                        "solver_iterations",    "physics_body",            "robustness"};
-constexpr const char* kSafetyKeys[] = {"safety_infeasible_ticks", "safety_failed_ticks", "safety_fallback_ticks",
-                                       "active_constraints_mean"};
-
-// Whether any of keys is present; if so, all of them must be (named in the error).
-template <std::size_t N>
-bool group_present(const ObjectReader& r, const char* const (&keys)[N], const char* what) {
-  std::string present, missing;
-  for (const char* k : keys) {
-    if (r.has(k)) present = present.empty() ? k : present;
-    else missing += (missing.empty() ? "" : ", ") + std::string(k);
-  }
-  if (present.empty()) return false;
-  if (!missing.empty()) r.fail(missing, std::string("missing although ") + present + " is there (" + what + " fields come together)");
-  return true;
+// Two numbers of a struct written as one list [a, b].
+template <class T, class V>
+JsonField<T> pair_field(std::string_view key, V T::*a, V T::*b, std::string type, std::string_view unit,
+                        std::string_view doc, std::string what_two) {
+  return json_custom_field<T>(
+      key, std::move(type), unit, kRequired, doc,
+      [a, b](const T& t) -> std::optional<json> { return json::array({t.*a, t.*b}); },
+      [a, b, what_two](const json* v, const JsonPlace& at, T& t) {
+        json_detail::require_list(*v, at);
+        if (v->size() != 2) at.fail(what_two);
+        t.*a = static_cast<V>(JsonValue<std::conditional_t<std::is_floating_point_v<V>, double, std::uint64_t>>::read(
+            (*v)[0], at.item(0)));
+        t.*b = static_cast<V>(JsonValue<std::conditional_t<std::is_floating_point_v<V>, double, std::uint64_t>>::read(
+            (*v)[1], at.item(1)));
+      });
 }
 
-
-// The "robustness" object of a physics summary.
-RobustnessSummary read_robustness(const json& j, const std::string& source) {
-  ObjectReader r(j, source, "robustness");
-  RobustnessSummary out;
-  out.contact_model = r.get_string("contact_model");
-  if (out.contact_model != "creep" && out.contact_model != "coulomb") {
-    r.fail(r.path_of("contact_model"), "\"" + out.contact_model + "\" is not creep or coulomb");
-  }
-  out.slip_stiffness_N_per_mps = r.opt_double("slip_stiffness_N_per_mps");
-  const json& slip = r.as_array(r.required("slip"), "slip");
-  for (std::size_t i = 0; i < slip.size(); ++i) {
-    ObjectReader w(slip[i], source, "robustness.slip[" + std::to_string(i) + "]");
-    WheelSlipStats st;
-    st.robot = w.get_count("robot");
-    st.slip_ratio_mean = w.get_double("slip_ratio_mean");
-    st.slip_ratio_max = w.get_double("slip_ratio_max");
-    st.lateral_slip_ratio_mean = w.get_double("lateral_slip_ratio_mean");
-    st.lateral_slip_ratio_max = w.get_double("lateral_slip_ratio_max");
-    st.samples = w.get_count("samples");
-    w.check_all_taken();
-    out.slip.push_back(st);
-  }
-  const json& cal = r.as_array(r.required("calibration"), "calibration");
-  for (std::size_t i = 0; i < cal.size(); ++i) {
-    ObjectReader c(cal[i], source, "robustness.calibration[" + std::to_string(i) + "]");
-    RobotCalibration rc;
-    rc.robot = c.get_count("robot");
-    rc.left_wheel_radius_m = c.get_double("left_wheel_radius_m");
-    rc.right_wheel_radius_m = c.get_double("right_wheel_radius_m");
-    rc.axle_length_m = c.get_double("axle_length_m");
-    rc.left_wheel_radius_error = c.get_double("left_wheel_radius_error");
-    rc.right_wheel_radius_error = c.get_double("right_wheel_radius_error");
-    rc.axle_length_error = c.get_double("axle_length_error");
-    c.check_all_taken();
-    out.calibration.push_back(rc);
-  }
-  const json& pushes = r.as_array(r.required("pushes"), "pushes");
-  for (std::size_t i = 0; i < pushes.size(); ++i) {
-    const std::string at = "robustness.pushes[" + std::to_string(i) + "]";
-    ObjectReader q(pushes[i], source, at);
-    PushRecord pr;
-    pr.t_s = q.get_double("t_s");
-    pr.robot = q.get_count("robot");
-    const std::vector<double> imp = q.as_doubles(q.required("impulse_Ns"), "impulse_Ns");
-    if (imp.size() != 2) q.fail(q.path_of("impulse_Ns"), "must be [x, y]");
-    pr.impulse_x_Ns = imp[0];
-    pr.impulse_y_Ns = imp[1];
-    const std::string kind = q.get_string("kind");
-    if (kind != "random" && kind != "scripted") q.fail(q.path_of("kind"), "\"" + kind + "\" is not random or scripted");
-    pr.random = kind == "random";
-    q.check_all_taken();
-    out.pushes.push_back(pr);
-  }
-  if (r.get_count("push_count") != out.pushes.size()) r.fail(r.path_of("push_count"), "does not match the pushes listed");
-  r.check_all_taken();
-  return out;
-}
 }  // namespace
 
-json to_json(const RunSummary& s) {
-  json j = json::object();
-  j["scenario"] = s.scenario;
-  j["scenario_file"] = s.scenario_file;
-  j["mode"] = to_string(s.mode);
-  if (s.controller) j["controller"] = std::string(controller::to_string(*s.controller));
-  j["seed"] = s.seed;
-  j["status"] = to_string(s.status);
-  if (s.error) j["error"] = *s.error;
-  if (s.failure_stage) j["failure_stage"] = *s.failure_stage;
-  j["robots"] = s.robots;
-  j["sim_time_s"] = s.sim_time_s;
-  j["wall_time_s"] = s.wall_time_s;
-  j["real_time_factor"] = s.real_time_factor;
-  json jumps = json::array();
-  for (const auto& r : s.jumps) {
-    jumps.push_back({{"t_s", r.t_s}, {"k_before", doubles(r.k_before)}, {"k_after", doubles(r.k_after)}, {"xi_empty", r.xi_empty}});
-  }
-  j["jumps"] = jumps;
-  j["jump_count"] = s.jump_count;
-  j["min_pair_distance_m"] = number_or_null(s.min_pair_distance_m);
-  j["min_pair_margin_m"] = number_or_null(s.min_pair_margin_m);
-  if (s.min_pair_margin) {
-    j["min_pair_margin"] = {{"robots", {s.min_pair_margin->robot_a, s.min_pair_margin->robot_b}},
-                            {"t_s", s.min_pair_margin->t_s}};
-  }
-  j["min_obstacle_clearance_m"] = number_or_null(s.min_obstacle_clearance_m);
-  json clearances = json::array();
-  for (const auto& c : s.obstacle_clearance) {
-    clearances.push_back({{"obstacle", c.obstacle},
-                          {"kind", kind_name(c.kind)},
-                          {"min", number_or_null(c.min)},
-                          {"robot", c.robot},
-                          {"t_s", c.t_s}});
-  }
-  j["obstacle_clearance"] = clearances;
-  j["collisions"] = s.collisions ? json(*s.collisions) : json(nullptr);
-  j["final_V"] = number_or_null(s.final_V);
-  j["final_target_distance_m"] = number_or_null(s.final_target_distance_m);
-  if (!s.target_distance_m.empty()) j["target_distance_m"] = doubles(s.target_distance_m);
-  j["converged"] = s.converged;
-  if (s.convergence_tolerance_m) j["convergence_tolerance_m"] = *s.convergence_tolerance_m;
-  if (s.convergence_v_tolerance) j["convergence_v_tolerance"] = *s.convergence_v_tolerance;
-  if (s.convergence_hold_s) j["convergence_hold_s"] = *s.convergence_hold_s;
-  j["time_to_converge_s"] = number_or_null(s.time_to_converge_s);
-  j["mean_speed_mps"] = number_or_null(s.mean_speed_mps);
-  j["laps"] = doubles(s.laps);
-  j["laps_per_minute"] = doubles(s.laps_per_minute);
-  if (s.starts_in_jump_set) j["starts_in_jump_set"] = *s.starts_in_jump_set;
-  j["warnings"] = s.warnings;
-  if (s.control_ticks) j["control_ticks"] = *s.control_ticks;
-  if (s.kinematic_integrator) j["kinematic_integrator"] = *s.kinematic_integrator;
-  if (s.physics) {
-    const PhysicsSummary& p = *s.physics;
-    j["contacts_robot_robot"] = p.contacts_robot_robot;
-    j["contacts_robot_obstacle"] = p.contacts_robot_obstacle;
-    j["max_penetration_m"] = p.max_penetration_m;
-    j["too_close_steps"] = p.too_close_steps;
-    j["outside_arena_steps"] = p.outside_arena_steps;
-    j["wheel_over_limit_steps"] = p.wheel_over_limit_steps;
-    j["saturation_fraction"] = p.saturation_fraction;
-    j["slip_mean_mps"] = p.slip_mean_mps;
-    j["slip_max_mps"] = p.slip_max_mps;
-    j["min_body_distance_m"] = number_or_null(p.min_body_distance_m);
-    if (p.min_body_distance) {
-      j["min_body_distance"] = {{"kind", p.min_body_distance->robot_robot ? "robot_robot" : "robot_obstacle"},
-                                {"robot", p.min_body_distance->robot},
-                                {"other", p.min_body_distance->other}};
-    }
-    j["physics_dt_s"] = p.physics_dt_s;
-    j["physics_substeps"] = p.physics_substeps;
-    j["solver_iterations"] = p.solver_iterations;
-    j["physics_body"] = p.physics_body;
-    const RobustnessSummary& rb = p.robustness;
-    json r;
-    r["contact_model"] = rb.contact_model;
-    if (rb.slip_stiffness_N_per_mps) r["slip_stiffness_N_per_mps"] = *rb.slip_stiffness_N_per_mps;
-    r["slip"] = json::array();
-    for (const auto& w : rb.slip) {
-      r["slip"].push_back({{"robot", w.robot},
-                           {"slip_ratio_mean", w.slip_ratio_mean},
-                           {"slip_ratio_max", w.slip_ratio_max},
-                           {"lateral_slip_ratio_mean", w.lateral_slip_ratio_mean},
-                           {"lateral_slip_ratio_max", w.lateral_slip_ratio_max},
-                           {"samples", w.samples}});
-    }
-    r["calibration"] = json::array();
-    for (const auto& c : rb.calibration) {
-      r["calibration"].push_back({{"robot", c.robot},
-                                  {"left_wheel_radius_m", c.left_wheel_radius_m},
-                                  {"right_wheel_radius_m", c.right_wheel_radius_m},
-                                  {"axle_length_m", c.axle_length_m},
-                                  {"left_wheel_radius_error", c.left_wheel_radius_error},
-                                  {"right_wheel_radius_error", c.right_wheel_radius_error},
-                                  {"axle_length_error", c.axle_length_error}});
-    }
-    r["pushes"] = json::array();
-    for (const auto& q : rb.pushes) {
-      r["pushes"].push_back({{"t_s", q.t_s},
-                             {"robot", q.robot},
-                             {"impulse_Ns", {q.impulse_x_Ns, q.impulse_y_Ns}},
-                             {"kind", q.random ? "random" : "scripted"}});
-    }
-    r["push_count"] = rb.pushes.size();
-    j["robustness"] = r;
-  }
-  if (s.safety) {
-    j["safety_infeasible_ticks"] = s.safety->safety_infeasible_ticks;
-    j["safety_failed_ticks"] = s.safety->safety_failed_ticks;
-    j["safety_fallback_ticks"] = s.safety->safety_fallback_ticks;
-    j["active_constraints_mean"] = s.safety->active_constraints_mean;
-  }
-  return j;
+const JsonFieldTable<JumpRecord>& JsonTable<JumpRecord>::get() {
+  using T = JumpRecord;
+  static const JsonFieldTable<T> table{{
+      json_field("t_s", &T::t_s, "s", kRequired, "when"),
+      json_field("k_before", &T::k_before, "", kRequired, "k just before the jump"),
+      json_field("k_after", &T::k_after, "", kRequired, "k just after"),
+      json_field("xi_empty", &T::xi_empty, "", kRequired,
+                 "Assumption 2 failed: the fallback corner of A was taken"),
+  }};
+  return table;
 }
 
+const JsonFieldTable<PairMarginAt>& JsonTable<PairMarginAt>::get() {
+  using T = PairMarginAt;
+  static const JsonFieldTable<T> table{{
+      pair_field("robots", &T::robot_a, &T::robot_b, "[integer, integer]", "", "the pair, robots numbered from 1",
+                 "must list two robots"),
+      json_field("t_s", &T::t_s, "s", kRequired, "when"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<ObstacleClearance>& JsonTable<ObstacleClearance>::get() {
+  using T = ObstacleClearance;
+  static const JsonFieldTable<T> table{{
+      json_field("obstacle", &T::obstacle, "", kRequired, "the obstacle's name"),
+      json_field("kind", &T::kind, "", kRequired,
+                 "`distance_m`: signed distance (m) to a line or circle boundary; `factor_value`: the oriented "
+                 "boundary polynomial's value (other shapes)"),
+      json_field("min", &T::min, "", kAlways, "least value over the run, in the unit of `kind` (null: never observed)"),
+      json_field("robot", &T::robot, "", kRequired, "the robot that reached it (from 1)"),
+      json_field("t_s", &T::t_s, "s", kRequired, "when"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<BodyDistanceAt>& JsonTable<BodyDistanceAt>::get() {
+  using T = BodyDistanceAt;
+  static const JsonFieldTable<T> table{{
+      two_word_field("kind", &T::robot_robot, kBodyPairKinds, "a body pair kind", "chassis to chassis, or chassis to wall or obstacle"),
+      json_field("robot", &T::robot, "", kRequired, "the robot (from 1)"),
+      json_field("other", &T::other, "", kRequired, "`robot N` or the obstacle's or wall's name"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<WheelSlipStats>& JsonTable<WheelSlipStats>::get() {
+  using T = WheelSlipStats;
+  static const JsonFieldTable<T> table{{
+      json_field("robot", &T::robot, "", kRequired, "the robot (from 1)"),
+      json_field("slip_ratio_mean", &T::slip_ratio_mean, "", kRequired,
+                 "mean of |rim - ground| / max(|rim|, |ground|) per wheel and tick, while that speed is at least "
+                 "0.01 m/s"),
+      json_field("slip_ratio_max", &T::slip_ratio_max, "", kRequired, "its maximum"),
+      json_field("lateral_slip_ratio_mean", &T::lateral_slip_ratio_mean, "", kRequired,
+                 "mean sideways speed of the wheel centre over the same speed"),
+      json_field("lateral_slip_ratio_max", &T::lateral_slip_ratio_max, "", kRequired, "its maximum"),
+      json_field("samples", &T::samples, "", kRequired, "wheel ticks counted"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<RobotCalibration>& JsonTable<RobotCalibration>::get() {
+  using T = RobotCalibration;
+  static const JsonFieldTable<T> table{{
+      json_field("robot", &T::robot, "", kRequired, "the robot (from 1)"),
+      json_field("left_wheel_radius_m", &T::left_wheel_radius_m, "m", kRequired,
+                 "the left wheel radius the Bullet body was built with"),
+      json_field("right_wheel_radius_m", &T::right_wheel_radius_m, "m", kRequired, "the right wheel radius"),
+      json_field("axle_length_m", &T::axle_length_m, "m", kRequired, "the axle length"),
+      json_field("left_wheel_radius_error", &T::left_wheel_radius_error, "", kRequired, "actual / nominal - 1"),
+      json_field("right_wheel_radius_error", &T::right_wheel_radius_error, "", kRequired, "actual / nominal - 1"),
+      json_field("axle_length_error", &T::axle_length_error, "", kRequired, "actual / nominal - 1"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<PushRecord>& JsonTable<PushRecord>::get() {
+  using T = PushRecord;
+  static const JsonFieldTable<T> table{{
+      json_field("t_s", &T::t_s, "s", kRequired, "start of the step that applied it"),
+      json_field("robot", &T::robot, "", kRequired, "the robot pushed (from 1)"),
+      pair_field("impulse_Ns", &T::impulse_x_Ns, &T::impulse_y_Ns, "[number, number]", "N s", "the impulse [x, y]",
+                 "must be [x, y]"),
+      two_word_field("kind", &T::random, kPushKinds, "a push kind",
+                     "`random` (`noise.push_rate_per_s`) or `scripted` (`disturbances`)"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<RobustnessSummary>& JsonTable<RobustnessSummary>::get() {
+  using T = RobustnessSummary;
+  static const JsonFieldTable<T> table{{
+      json_word_field("contact_model", &T::contact_model, kContactModels, "a contact model",
+                      "the wheel-ground model of the run"),
+      json_field("slip_stiffness_N_per_mps", &T::slip_stiffness_N_per_mps, "N/(m/s)", kWhenSet, "creep only"),
+      json_field("slip", &T::slip, "", kRequired, "realized wheel slip, per robot"),
+      json_field("calibration", &T::calibration, "", kRequired,
+                 "the wheel radii and axle each robot was built with, and their errors"),
+      json_field("pushes", &T::pushes, "", kRequired, "every push applied"),
+      json_custom_field<T>(
+          "push_count", JsonValue<std::uint64_t>::type(), "", kRequired, "their number",
+          [](const T& t) -> std::optional<json> { return t.pushes.size(); },
+          [](const json* v, const JsonPlace& at, T& t) {  // after pushes (table order)
+            if (JsonValue<std::uint64_t>::read(*v, at) != t.pushes.size()) at.fail("does not match the pushes listed");
+          }),
+  }};
+  return table;
+}
+
+const JsonFieldTable<PhysicsSummary>& JsonTable<PhysicsSummary>::get() {
+  using T = PhysicsSummary;
+  static const JsonFieldTable<T> table{{
+      json_field("contacts_robot_robot", &T::contacts_robot_robot, "", kRequired,
+                 "contact onsets between robots (Bullet manifolds with penetrating or loaded points); each is an event"),
+      json_field("contacts_robot_obstacle", &T::contacts_robot_obstacle, "", kRequired,
+                 "contact onsets of robots with walls or obstacle bodies"),
+      json_field("max_penetration_m", &T::max_penetration_m, "m", kRequired, "deepest penetration seen"),
+      json_field("too_close_steps", &T::too_close_steps, "", kRequired,
+                 "ticks in which two robot centres, each taken 0.025 m ahead, are closer than 0.135 m (Robotarium)"),
+      json_field("outside_arena_steps", &T::outside_arena_steps, "", kRequired,
+                 "ticks in which a robot's centre is outside the arena"),
+      json_field("wheel_over_limit_steps", &T::wheel_over_limit_steps, "", kRequired,
+                 "ticks in which a wheel command (after the wheel noise) exceeded its limit and was clipped"),
+      json_field("saturation_fraction", &T::saturation_fraction, "", kRequired,
+                 "clipped wheel commands / all wheel commands (each wheel is clipped once, at the motor)"),
+      json_field("slip_mean_mps", &T::slip_mean_mps, "m/s", kRequired,
+                 "mean |rim speed - ground speed| of the wheels, sampled every tick"),
+      json_field("slip_max_mps", &T::slip_max_mps, "m/s", kRequired, "its maximum"),
+      json_field("min_body_distance_m", &T::min_body_distance_m, "m", kAlways,
+                 "least distance between physical bodies (chassis to chassis, chassis to wall or obstacle); null: none "
+                 "seen"),
+      json_field("min_body_distance", &T::min_body_distance, "", kWhenSet, "which bodies (with `min_body_distance_m`)"),
+      json_field("physics_dt_s", &T::physics_dt_s, "s", kRequired, "the Bullet step"),
+      json_field("physics_substeps", &T::physics_substeps, "", kRequired, "Bullet steps per control tick"),
+      json_field("solver_iterations", &T::solver_iterations, "", kRequired, "Bullet solver iterations"),
+      json_word_field("physics_body", &T::physics_body, kPhysicsBodies, "a physics body",
+                      "the robots' Bullet body: `multibody` (reference profile, Coulomb contact), `rigid` (fast "
+                      "profile under creep) or `planar` (docs/physics.md)"),
+      json_field("robustness", &T::robustness, "", kRequired,
+                 "what the run realized of the robustness model: contact model, slip, calibration, pushes"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<SafetySummary>& JsonTable<SafetySummary>::get() {
+  using T = SafetySummary;
+  static const JsonFieldTable<T> table{{
+      json_field("safety_infeasible_ticks", &T::safety_infeasible_ticks, "", kRequired,
+                 "ticks whose barrier-certificate QP had no solution (its last iterate, scaled into the speed limit, "
+                 "was used)"),
+      json_field("safety_failed_ticks", &T::safety_failed_ticks, "", kRequired,
+                 "ticks whose solver failed (iteration limit or inaccurate)"),
+      json_field("safety_fallback_ticks", &T::safety_fallback_ticks, "", kRequired,
+                 "ORCA ticks in which some robot's LP was infeasible and the 3-D fallback LP decided it"),
+      json_field("active_constraints_mean", &T::active_constraints_mean, "", kRequired,
+                 "active constraints per tick, averaged over the ticks"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<RunSummary>& JsonTable<RunSummary>::get() {
+  using T = RunSummary;
+  static const JsonFieldTable<T> table{
+      {
+          // status first: a file without it is not a run summary (a campaign's run.json).
+          json_field("status", &T::status, "", kRequired, "`ok` or `failed` (then `error` says why)"),
+          json_field("scenario", &T::scenario, "", kRequired, "the scenario's name"),
+          json_field("scenario_file", &T::scenario_file, "", kRequired, "the file it was read from"),
+          json_field("mode", &T::mode, "", kRequired, "the run's mode"),
+          json_field("controller", &T::controller, "", kWhenSet,
+                     "`controller.type` (left out only by a campaign run whose scenario did not load)"),
+          json_field("seed", &T::seed, "", kRequired, "the run's seed"),
+          json_field("error", &T::error, "", kWhenSet, "why the run failed (failed runs only)"),
+          json_field("failure_stage", &T::failure_stage, "", kWhenSet,
+                     "`setup`: a campaign run that could not start (its metrics null or empty)"),
+          json_field("robots", &T::robots, "", kRequired, "the number of robots"),
+          json_field("sim_time_s", &T::sim_time_s, "s", kRequired, "simulated time reached"),
+          json_field("wall_time_s", &T::wall_time_s, "s", kRequired, "wall-clock time of the run"),
+          json_field("real_time_factor", &T::real_time_factor, "", kRequired, "`sim_time_s` / `wall_time_s`"),
+          json_field("jumps", &T::jumps, "", kRequired, "every jump of k"),
+          json_field("jump_count", &T::jump_count, "", kRequired, "their number"),
+          json_field("min_pair_distance_m", &T::min_pair_distance_m, "m", kAlways,
+                     "least distance between two robots' points P over the run"),
+          json_field("min_pair_margin_m", &T::min_pair_margin_m, "m", kAlways,
+                     "least distance minus (r_i + r_j)"),
+          json_field("min_pair_margin", &T::min_pair_margin, "", kWhenSet,
+                     "the pair and time of `min_pair_margin_m`"),
+          json_field("min_obstacle_clearance_m", &T::min_obstacle_clearance_m, "m", kAlways,
+                     "least signed distance of a P to a line or circle obstacle boundary (null when there is none)"),
+          json_field("obstacle_clearance", &T::obstacle_clearance, "", kAlways, "per obstacle, its least clearance"),
+          json_field("collisions", &T::collisions, "", kAlways,
+                     "sign changes of barrier factors (entering a collision), on the true state"),
+          json_field("final_V", &T::final_V, "", kAlways,
+                     "V = |p|^2 at the end, in the polynomials' own units (null for a scenario without targets: "
+                     "`controller.type: external`)"),
+          json_field("final_target_distance_m", &T::final_target_distance_m, "m", kAlways,
+                     "the verdict's measure at the end: the largest robot's first-order distance to its target set "
+                     "(see *Convergence*)"),
+          json_field("target_distance_m", &T::target_distance_m, "m", kWhenSet,
+                     "each robot's first-order distance to its targets at the end (from robot 1)"),
+          json_field("converged", &T::converged, "", kRequired,
+                     "completed, and every robot's target distance within the tolerance for the hold time (see "
+                     "*Convergence*)"),
+          json_field("convergence_tolerance_m", &T::convergence_tolerance_m, "m", kWhenSet,
+                     "`timing.convergence_tolerance_m`"),
+          json_field("convergence_v_tolerance", &T::convergence_v_tolerance, "", kWhenSet,
+                     "summaries written before the verdict in metres only (their `converged` meant V < this); never "
+                     "written now"),
+          json_field("convergence_hold_s", &T::convergence_hold_s, "s", kWhenSet,
+                     "the hold time `converged` needs: 5 % of `timing.duration_s`"),
+          json_field("time_to_converge_s", &T::time_to_converge_s, "s", kAlways,
+                     "since when every target distance stays within the tolerance (null when not converged)"),
+          json_field("mean_speed_mps", &T::mean_speed_mps, "m/s", kAlways,
+                     "mean speed of the points P over robots and time (null when nothing moved in time)"),
+          json_field("laps", &T::laps, "", kAlways,
+                     "signed turns of each P about `metrics.laps_center_m` (counter-clockwise positive)"),
+          json_field("laps_per_minute", &T::laps_per_minute, "1/min", kAlways, "`laps` / simulated minutes"),
+          json_field("starts_in_jump_set", &T::starts_in_jump_set, "", kWhenSet,
+                     "the jump condition already holds at t = 0"),
+          json_field("warnings", &T::warnings, "", kAlways, "the feasibility warnings of `hybridnav design`"),
+          json_field("control_ticks", &T::control_ticks, "", kWhenSet,
+                     "control ticks run (physics and sampled kinematic runs)"),
+          json_field("kinematic_integrator", &T::kinematic_integrator, "", kWhenSet,
+                     "`sampled` for kinematic runs sampled at the control period"),
+          json_group(&T::physics, "physics", "Physics runs add"),
+          json_group(&T::safety, "safety filter", "The baseline controllers add"),
+      },
+      [](const T& s, const JsonPlace& at) {
+        if (s.status == RunStatus::Failed && !s.error) at.child("error").fail("missing: a failed run says why");
+        if (s.status == RunStatus::Ok && s.error) at.child("error").fail("present although status is \"ok\"");
+      }};
+  return table;
+}
+
+json to_json(const RunSummary& s) { return write_json_object(JsonTable<RunSummary>::get(), s); }
+
 RunSummary from_json(const json& j, const std::string& source) {
-  ObjectReader r(j, source, "");
-  RunSummary s;
-  // The keys every summary has, first: a file without them is not a run summary.
-  const std::string status = r.get_string("status");
-  if (status == "ok") s.status = RunStatus::Ok;
-  else if (status == "failed") s.status = RunStatus::Failed;
-  else r.fail("status", "\"" + status + "\" is not a run status (\"ok\" or \"failed\")");
-  s.scenario = r.get_string("scenario");
-  s.scenario_file = r.get_string("scenario_file");
-  const std::string mode = r.get_string("mode");
-  if (mode == "kinematic") s.mode = RunMode::Kinematic;
-  else if (mode == "physics") s.mode = RunMode::Physics;
-  else r.fail("mode", "\"" + mode + "\" is not a mode (\"kinematic\" or \"physics\")");
-  if (const auto c = r.opt_string("controller")) {
-    bool known = false;
-    for (auto t : {controller::ControllerType::Hybrid, controller::ControllerType::BarrierCertificate,
-                   controller::ControllerType::Orca, controller::ControllerType::External}) {
-      if (*c == controller::to_string(t)) {
-        s.controller = t;
-        known = true;
-      }
-    }
-    if (!known) r.fail("controller", "\"" + *c + "\" is not a controller (hybrid, barrier_certificate, orca or external)");
-  }
-  s.seed = r.get_count("seed");
-  s.error = r.opt_string("error");
-  if (s.status == RunStatus::Failed && !s.error) r.fail("error", "missing: a failed run says why");
-  if (s.status == RunStatus::Ok && s.error) r.fail("error", "present although status is \"ok\"");
-  s.failure_stage = r.opt_string("failure_stage");
-  s.robots = r.get_count("robots");
-  s.sim_time_s = r.get_double("sim_time_s");
-  s.wall_time_s = r.get_double("wall_time_s");
-  s.real_time_factor = r.get_double("real_time_factor");
-  {
-    const json& jumps = r.as_array(r.required("jumps"), "jumps");
-    for (std::size_t i = 0; i < jumps.size(); ++i) {
-      ObjectReader jr(jumps[i], source, "jumps[" + std::to_string(i) + "]");
-      JumpRecord rec;
-      rec.t_s = jr.get_double("t_s");
-      rec.k_before = jr.as_doubles(jr.required("k_before"), "k_before");
-      rec.k_after = jr.as_doubles(jr.required("k_after"), "k_after");
-      rec.xi_empty = jr.get_bool("xi_empty");
-      jr.check_all_taken();
-      s.jumps.push_back(std::move(rec));
-    }
-  }
-  s.jump_count = r.get_count("jump_count");
-  s.min_pair_distance_m = r.opt_double("min_pair_distance_m");
-  s.min_pair_margin_m = r.opt_double("min_pair_margin_m");
-  if (const json* m = r.optional("min_pair_margin")) {
-    ObjectReader mr(*m, source, "min_pair_margin");
-    const json& robots = mr.as_array(mr.required("robots"), "robots");
-    if (robots.size() != 2) mr.fail("min_pair_margin.robots", "must list two robots");
-    PairMarginAt at;
-    at.robot_a = mr.as_count(robots[0], "robots[0]");
-    at.robot_b = mr.as_count(robots[1], "robots[1]");
-    at.t_s = mr.get_double("t_s");
-    mr.check_all_taken();
-    s.min_pair_margin = at;
-  }
-  s.min_obstacle_clearance_m = r.opt_double("min_obstacle_clearance_m");
-  if (const json* list = r.optional("obstacle_clearance")) {
-    r.as_array(*list, "obstacle_clearance");
-    for (std::size_t i = 0; i < list->size(); ++i) {
-      ObjectReader cr((*list)[i], source, "obstacle_clearance[" + std::to_string(i) + "]");
-      ObstacleClearance c;
-      c.obstacle = cr.get_string("obstacle");
-      const std::string kind = cr.get_string("kind");
-      if (kind == "distance_m") c.kind = ClearanceKind::DistanceM;
-      else if (kind == "factor_value") c.kind = ClearanceKind::FactorValue;
-      else cr.fail(cr.path_of("kind"), "\"" + kind + "\" is not distance_m or factor_value");
-      c.min = cr.opt_double("min");
-      c.robot = cr.get_count("robot");
-      c.t_s = cr.get_double("t_s");
-      cr.check_all_taken();
-      s.obstacle_clearance.push_back(std::move(c));
-    }
-  }
-  s.collisions = r.opt_count("collisions");
-  s.final_V = r.opt_double("final_V");
-  s.final_target_distance_m = r.opt_double("final_target_distance_m");
-  s.target_distance_m = r.opt_doubles("target_distance_m");
-  s.converged = r.get_bool("converged");
-  s.convergence_tolerance_m = r.opt_double("convergence_tolerance_m");
-  s.convergence_v_tolerance = r.opt_double("convergence_v_tolerance");
-  s.convergence_hold_s = r.opt_double("convergence_hold_s");
-  s.time_to_converge_s = r.opt_double("time_to_converge_s");
-  s.mean_speed_mps = r.opt_double("mean_speed_mps");
-  s.laps = r.opt_doubles("laps");
-  s.laps_per_minute = r.opt_doubles("laps_per_minute");
-  s.starts_in_jump_set = r.opt_bool("starts_in_jump_set");
-  if (const json* w = r.optional("warnings")) {
-    r.as_array(*w, "warnings");
-    for (std::size_t i = 0; i < w->size(); ++i) s.warnings.push_back(r.as_string((*w)[i], "warnings[" + std::to_string(i) + "]"));
-  }
-  s.control_ticks = r.opt_count("control_ticks");
-  s.kinematic_integrator = r.opt_string("kinematic_integrator");
-  if (group_present(r, kPhysicsKeys, "physics")) {
-    PhysicsSummary p;
-    p.contacts_robot_robot = r.get_count("contacts_robot_robot");
-    p.contacts_robot_obstacle = r.get_count("contacts_robot_obstacle");
-    p.max_penetration_m = r.get_double("max_penetration_m");
-    p.too_close_steps = r.get_count("too_close_steps");
-    p.outside_arena_steps = r.get_count("outside_arena_steps");
-    p.wheel_over_limit_steps = r.get_count("wheel_over_limit_steps");
-    p.saturation_fraction = r.get_double("saturation_fraction");
-    p.slip_mean_mps = r.get_double("slip_mean_mps");
-    p.slip_max_mps = r.get_double("slip_max_mps");
-    p.min_body_distance_m = r.opt_double("min_body_distance_m");
-    if (const json* m = r.optional("min_body_distance")) {
-      ObjectReader mr(*m, source, "min_body_distance");
-      BodyDistanceAt at;
-      const std::string kind = mr.get_string("kind");
-      if (kind != "robot_robot" && kind != "robot_obstacle") {
-        mr.fail(mr.path_of("kind"), "\"" + kind + "\" is not robot_robot or robot_obstacle");
-      }
-      at.robot_robot = kind == "robot_robot";
-      at.robot = mr.get_count("robot");
-      at.other = mr.get_string("other");
-      mr.check_all_taken();
-      p.min_body_distance = at;
-    }
-    p.physics_dt_s = r.get_double("physics_dt_s");
-    p.physics_substeps = r.get_int("physics_substeps");
-    p.solver_iterations = r.get_int("solver_iterations");
-    p.physics_body = r.get_string("physics_body");
-    if (p.physics_body != "multibody" && p.physics_body != "rigid" && p.physics_body != "planar") {
-      r.fail("physics_body", "\"" + p.physics_body + "\" is not multibody, rigid or planar");
-    }
-    p.robustness = read_robustness(r.required("robustness"), source);
-    s.physics = p;
-  } else if (r.has("min_body_distance")) {
-    r.fail("min_body_distance", "present without the physics fields");
-  }
-  if (group_present(r, kSafetyKeys, "safety filter")) {
-    SafetySummary f;
-    f.safety_infeasible_ticks = r.get_count("safety_infeasible_ticks");
-    f.safety_failed_ticks = r.get_count("safety_failed_ticks");
-    f.safety_fallback_ticks = r.get_count("safety_fallback_ticks");
-    f.active_constraints_mean = r.get_double("active_constraints_mean");
-    s.safety = f;
-  }
-  r.check_all_taken();
-  return s;
+  return read_json_object(JsonTable<RunSummary>::get(), j, JsonPlace{source, "", "a run summary"});
+}
+
+std::vector<JsonKeyDoc> summary_key_docs() {
+  return json_key_docs("`summary.json`: every run", JsonTable<RunSummary>::get());
 }
 
 RunSummary read_run_summary(const std::filesystem::path& path) {

@@ -1,10 +1,12 @@
 #pragma once
-// The typed run summary: every field of summary.json (docs/outputs.md) as a plain struct, with
-// the one conversion to JSON used to write it and a strict conversion back used to read run
-// folders (campaigns, merge). A value that does not exist (no obstacle, never converged, a field
-// of another mode) is std::nullopt here and null or absent in JSON.
+// The typed run summary: every field of summary.json (docs/outputs.md) as a plain struct, and its
+// field tables (engine/json_fields.hpp, in run_summary.cpp): the one conversion to JSON used to
+// write it, the strict conversion back used by every reader of run folders (campaigns, merge,
+// compare, view, Python), and the key tables of docs/outputs.md. A value that does not exist (no
+// obstacle, never converged, a field of another mode) is std::nullopt here and null or absent in JSON.
 
 #include "controller/controller.hpp"
+#include "engine/json_fields.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,15 +20,28 @@
 namespace hybridnav::engine {
 
 enum class RunMode { Kinematic, Physics };
+inline constexpr std::string_view kRunModeNames[] = {"kinematic", "physics"};
 
 /// "kinematic" or "physics".
 const char* to_string(RunMode mode);
 
 /// How a run ended.
 enum class RunStatus { Ok, Failed };
+inline constexpr std::string_view kRunStatusNames[] = {"ok", "failed"};
 
 /// "ok" or "failed".
 const char* to_string(RunStatus status);
+
+template <>
+struct JsonWords<RunMode> {
+  static std::span<const std::string_view> names() { return kRunModeNames; }
+  static constexpr std::string_view what = "a mode";
+};
+template <>
+struct JsonWords<RunStatus> {
+  static std::span<const std::string_view> names() { return kRunStatusNames; }
+  static constexpr std::string_view what = "a run status";
+};
 
 /// One jump of the hybrid parameter k.
 struct JumpRecord {
@@ -192,13 +207,19 @@ struct RunSummary {
   friend bool operator==(const RunSummary&, const RunSummary&) = default;
 };
 
-/// The summary as summary.json holds it (keys sorted; nulls for the null-able fields).
+/// The summary as summary.json holds it, written through its field table (keys sorted; nulls for
+/// the null-able fields).
 nlohmann::json to_json(const RunSummary& summary);
 
-/// Reads a summary back. Strict: a value that is not an object, a missing required key, an
-/// unknown key, a value of the wrong type, a status other than "ok" and "failed", or an
-/// inconsistent group throws std::runtime_error "<source>: <key>: what is wrong".
+/// Reads a summary back through the same table. Strict: a value that is not an object, a missing
+/// required key, an unknown key, a value of the wrong type, a word that is not one of its key's
+/// (status "ok" or "failed", ...), or an incomplete group (physics, safety) throws
+/// std::runtime_error "<source>: <key.path>: what is wrong".
 RunSummary from_json(const nlohmann::json& json, const std::string& source);
+
+/// summary.json's key tables (docs/outputs.md; `hybridnav validate --summary-keys` prints them):
+/// the top level, then each object and group below it.
+std::vector<JsonKeyDoc> summary_key_docs();
 
 /// Reads and checks a summary.json file (throws std::runtime_error naming the file and the key).
 RunSummary read_run_summary(const std::filesystem::path& path);

@@ -904,6 +904,22 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       "The checks of `hybridnav validate`: the file, then the controller (Algorithm 1, the exact identity checks, "
       "feasibility) and the physics world. Returns {'scenario', 'warnings'}; raises ScenarioError or ValueError.");
 
+  m.def(
+      "read_summary",
+      [](const py::object& path) {
+        const std::string p = args::path_arg(path, "path");
+        hn::engine::RunSummary s;
+        {
+          py::gil_scoped_release nogil;
+          s = hn::engine::read_run_summary(p);
+        }
+        return summary_dict(s);
+      },
+      py::arg("path"),
+      "Reads a run folder's summary.json strictly, as `hybridnav merge` does (docs/outputs.md's key tables), and "
+      "returns its dict. Raises RuntimeError naming the file and the key for an unknown key, a wrong type or a "
+      "missing required key.");
+
   m.def("run", &run, py::arg("scenario"), py::arg("mode") = "physics", py::arg("out") = py::none(),
         py::arg("force") = false, py::arg("time_limit_s") = 0.0,
         "Runs a scenario (a Scenario or a path) as `hybridnav run` does. Returns a dict: ok, error, summary (the "

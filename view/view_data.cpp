@@ -3,6 +3,7 @@
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 #include "engine/run_folder_contents.hpp"
+#include "engine/run_summary.hpp"
 #include "pictures/run_plots.hpp"
 #include "render/palette.hpp"
 
@@ -267,7 +268,7 @@ std::string run_json(const pictures::RunSeries& run, const std::string& label) {
   head["events"] = events_json(log.dir / "events.csv");
   head["jumps"] = run.jump_times_s;
   try {
-    head["summary"] = engine::read_json_file(log.dir / "summary.json");
+    head["summary"] = engine::to_json(engine::read_run_summary(log.dir / "summary.json"));
   } catch (const std::exception&) {
     head["summary"] = nullptr;
   }

@@ -111,10 +111,9 @@ CampaignData collect_campaign(const std::vector<fs::path>& dirs) {
       problems.push_back(d.string() + " has no plan.json: it is not a campaign folder written by hybridnav sweep");
     } else {
       try {
-        const auto pj = read_json_file(d / "plan.json");
-        const std::string stored = pj.value("plan_hash", std::string());
-        CampaignPlan plan = make_plan(common::read_text_file(d / "scenario.yaml"), pj.value("scenario_file", std::string()),
-                                      spec_from_json(pj));
+        const PlanFile pf = read_plan_file(d / "plan.json");
+        const std::string& stored = pf.plan_hash;
+        CampaignPlan plan = make_plan(common::read_text_file(d / "scenario.yaml"), pf.scenario_file, pf.spec());
         if (plan.hash != stored) {
           problems.push_back(d.string() + "/plan.json (plan hash " + stored + ") does not match " + d.string() +
                              "/scenario.yaml (which gives plan hash " + plan.hash + "): the folder was edited");

@@ -1,5 +1,6 @@
 #include "engine/campaigns/campaign_plan.hpp"
 
+#include "common/text_file.hpp"
 #include "engine/run_output.hpp"
 
 #include <charconv>
@@ -221,72 +222,160 @@ void validate_plan_scenarios(const CampaignPlan& plan) {
   }
 }
 
-nlohmann::json plan_to_json(const CampaignPlan& plan) {
-  nlohmann::json j;
-  j["format"] = "hybridnav-campaign-plan/1";
-  j["plan_hash"] = plan.hash;
-  j["hash_function"] = "FNV-1a 64 of the canonical plan text (docs/campaigns.md)";
-  j["scenario_file"] = plan.scenario_file;
-  j["scenario_fnv1a64"] = hex64(common::fnv1a64(plan.scenario_text));
-  j["mode"] = to_string(plan.spec.mode);
-  j["base_seed"] = plan.spec.base_seed;
-  j["seed_function"] = "seed(i) = splitmix64_mix(base_seed + (i + 1) * 0x9E3779B97F4A7C15) mod 2^64";
-  j["runs_per_cell"] = plan.spec.runs_per_cell;
-  j["perturb_pose_sigma_m"] = plan.spec.perturb_pose_sigma_m;
-  j["perturb_heading_sigma_rad"] = plan.spec.perturb_heading_sigma_rad;
-  nlohmann::json axes = nlohmann::json::array();
-  for (const auto& a : plan.spec.axes) axes.push_back({{"key", a.key}, {"values", a.values}});
-  j["axes"] = axes;
-  j["cell_count"] = plan.cell_count;
-  j["run_count"] = plan.run_count();
-  nlohmann::json cells = nlohmann::json::array();
-  for (std::size_t c = 0; c < plan.cell_count; ++c) {
-    nlohmann::json params = nlohmann::json::object();
-    const auto values = plan.cell_values(c);
-    for (std::size_t a = 0; a < values.size(); ++a) params[plan.spec.axes[a].key] = values[a];
-    cells.push_back({{"cell", c}, {"parameters", params}});
-  }
-  j["cells"] = cells;
-  // Every run (its seed is campaign_run_seed(base_seed, index) either way); left out of very large plans.
-  nlohmann::json runs = nlohmann::json::array();
-  for (std::size_t i = 0; i < plan.run_count() && plan.run_count() <= kMaxListedRuns; ++i) {
-    const PlannedRun r = plan.run(i);
-    runs.push_back({{"index", r.index}, {"cell", r.cell}, {"replicate", r.replicate}, {"seed", r.seed}});
-  }
-  j["runs"] = runs;
-  return j;
+template <>
+struct JsonTable<SweepAxis> {
+  static const JsonFieldTable<SweepAxis>& get();
+};
+template <>
+struct JsonTable<PlanCell> {
+  static const JsonFieldTable<PlanCell>& get();
+};
+template <>
+struct JsonTable<PlannedRun> {
+  static const JsonFieldTable<PlannedRun>& get();
+};
+template <>
+struct JsonTable<PlanFile> {
+  static const JsonFieldTable<PlanFile>& get();
+};
+
+namespace {
+constexpr std::string_view kPlanFormats[] = {"hybridnav-campaign-plan/1"};
+constexpr auto kRequired = JsonPresence::Required;
+}  // namespace
+
+const JsonFieldTable<SweepAxis>& JsonTable<SweepAxis>::get() {
+  using T = SweepAxis;
+  static const JsonFieldTable<T> table{{
+      json_field("key", &T::key, "", kRequired, "the swept scenario key (`--set KEY=...`)"),
+      json_field("values", &T::values, "", kRequired, "its values, as YAML text, in the order given"),
+  }};
+  return table;
 }
 
-SweepSettings spec_from_json(const nlohmann::json& j) {
-  // A count read as it was written: nlohmann's get<std::uint64_t> casts a float (1e30: undefined
-  // behaviour) and wraps a negative number.
-  const auto count = [&j](const char* key) {
-    const nlohmann::json& v = j.at(key);
-    if (!v.is_number_unsigned()) {
-      throw std::runtime_error(std::string(key) + " must be a non-negative integer, not " + v.dump().substr(0, 40));
-    }
-    return v.get<std::uint64_t>();
-  };
-  try {
-    if (j.value("format", std::string()) != "hybridnav-campaign-plan/1") {
-      throw std::runtime_error("unknown format '" + j.value("format", std::string()) + "'");
-    }
-    SweepSettings s;
-    const std::string mode = j.at("mode").get<std::string>();
-    if (mode != "kinematic" && mode != "physics") throw std::runtime_error("unknown mode '" + mode + "'");
-    s.mode = mode == "kinematic" ? RunMode::Kinematic : RunMode::Physics;
-    s.base_seed = count("base_seed");
-    s.runs_per_cell = count("runs_per_cell");
-    s.perturb_pose_sigma_m = j.at("perturb_pose_sigma_m").get<double>();
-    s.perturb_heading_sigma_rad = j.at("perturb_heading_sigma_rad").get<double>();
-    for (const auto& a : j.at("axes")) {
-      s.axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
-    }
-    return s;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(std::string("malformed plan: ") + e.what());
-  }
+const JsonFieldTable<PlanCell>& JsonTable<PlanCell>::get() {
+  using T = PlanCell;
+  static const JsonFieldTable<T> table{{
+      json_field("cell", &T::cell, "", kRequired, "the cell's index (the first axis varies slowest)"),
+      json_custom_field<T>(
+          "parameters", "object of texts", "", kRequired, "each swept key's value text in this cell",
+          [](const T& t) -> std::optional<nlohmann::json> {
+            nlohmann::json j = nlohmann::json::object();
+            for (const auto& [k, v] : t.parameters) j[k] = v;
+            return j;
+          },
+          [](const nlohmann::json* v, const JsonPlace& at, T& t) {
+            if (!v->is_object()) at.fail("is not a JSON object (" + std::string(v->type_name()) + ")");
+            for (auto it = v->begin(); it != v->end(); ++it) {
+              t.parameters[it.key()] = json_detail::read_text(it.value(), at.child(it.key()));
+            }
+          }),
+  }};
+  return table;
 }
+
+const JsonFieldTable<PlannedRun>& JsonTable<PlannedRun>::get() {
+  using T = PlannedRun;
+  static const JsonFieldTable<T> table{{
+      json_field("index", &T::index, "", kRequired, "the run's index: cell * runs_per_cell + replicate"),
+      json_field("cell", &T::cell, "", kRequired, "its cell"),
+      json_field("replicate", &T::replicate, "", kRequired, "its replicate within the cell"),
+      json_field("seed", &T::seed, "", kRequired, "its seed: seed_function of the index"),
+  }};
+  return table;
+}
+
+const JsonFieldTable<PlanFile>& JsonTable<PlanFile>::get() {
+  using T = PlanFile;
+  static const JsonFieldTable<T> table{
+      {
+          json_word_field("format", &T::format, kPlanFormats, "a plan format", "the file's format and version"),
+          json_field("plan_hash", &T::plan_hash, "", kRequired,
+                     "16 hex digits identifying the campaign (shards, resumed runs and merges check it)"),
+          json_field("hash_function", &T::hash_function, "", kRequired, "how plan_hash is taken"),
+          json_field("scenario_file", &T::scenario_file, "", kRequired, "the scenario's file name (without folders)"),
+          json_field("scenario_fnv1a64", &T::scenario_fnv1a64, "", kRequired,
+                     "16 hex digits: FNV-1a 64 of the scenario's bytes (scenario.yaml beside plan.json)"),
+          json_field("mode", &T::mode, "", kRequired, "the runs' mode"),
+          json_field("base_seed", &T::base_seed, "", kRequired, "`--seed`"),
+          json_field("seed_function", &T::seed_function, "", kRequired, "how each run's seed follows from base_seed"),
+          json_field("runs_per_cell", &T::runs_per_cell, "", kRequired, "`--runs`: seeds per cell"),
+          json_field("perturb_pose_sigma_m", &T::perturb_pose_sigma_m, "m", kRequired,
+                     "sigma of the Gaussian added to each robot's initial x_m and y_m"),
+          json_field("perturb_heading_sigma_rad", &T::perturb_heading_sigma_rad, "rad", kRequired,
+                     "sigma of the Gaussian added to each initial theta_rad"),
+          json_field("axes", &T::axes, "", kRequired, "the grid's axes, the first varying slowest"),
+          json_field("cell_count", &T::cell_count, "", kRequired, "the product of the axes' value counts"),
+          json_field("run_count", &T::run_count, "", kRequired, "cell_count * runs_per_cell"),
+          json_field("cells", &T::cells, "", kRequired, "every cell"),
+          json_field("runs", &T::runs, "", kRequired, "every run (empty for plans of more than 100000 runs)"),
+      },
+      [](const T& p, const JsonPlace& at) {
+        if (p.runs_per_cell < 1) at.child("runs_per_cell").fail("must be at least 1");
+        if (p.cell_count > kMaxRuns || p.runs_per_cell > kMaxRuns || p.run_count != p.cell_count * p.runs_per_cell) {
+          at.child("run_count").fail("is not cell_count * runs_per_cell");
+        }
+      }};
+  return table;
+}
+
+SweepSettings PlanFile::spec() const {
+  SweepSettings s;
+  s.axes = axes;
+  s.runs_per_cell = runs_per_cell;
+  s.base_seed = base_seed;
+  s.mode = mode;
+  s.perturb_pose_sigma_m = perturb_pose_sigma_m;
+  s.perturb_heading_sigma_rad = perturb_heading_sigma_rad;
+  return s;
+}
+
+PlanFile plan_file(const CampaignPlan& plan) {
+  PlanFile f;
+  f.format = std::string(kPlanFormats[0]);
+  f.plan_hash = plan.hash;
+  f.hash_function = "FNV-1a 64 of the canonical plan text (docs/campaigns.md)";
+  f.scenario_file = plan.scenario_file;
+  f.scenario_fnv1a64 = hex64(common::fnv1a64(plan.scenario_text));
+  f.mode = plan.spec.mode;
+  f.base_seed = plan.spec.base_seed;
+  f.seed_function = "seed(i) = splitmix64_mix(base_seed + (i + 1) * 0x9E3779B97F4A7C15) mod 2^64";
+  f.runs_per_cell = plan.spec.runs_per_cell;
+  f.perturb_pose_sigma_m = plan.spec.perturb_pose_sigma_m;
+  f.perturb_heading_sigma_rad = plan.spec.perturb_heading_sigma_rad;
+  f.axes = plan.spec.axes;
+  f.cell_count = plan.cell_count;
+  f.run_count = plan.run_count();
+  for (std::size_t c = 0; c < plan.cell_count; ++c) {
+    PlanCell cell{c, {}};
+    const auto values = plan.cell_values(c);
+    for (std::size_t a = 0; a < values.size(); ++a) cell.parameters[plan.spec.axes[a].key] = values[a];
+    f.cells.push_back(std::move(cell));
+  }
+  // Every run (its seed is campaign_run_seed(base_seed, index) either way); left out of very large plans.
+  for (std::size_t i = 0; i < plan.run_count() && plan.run_count() <= kMaxListedRuns; ++i) f.runs.push_back(plan.run(i));
+  return f;
+}
+
+nlohmann::json plan_to_json(const CampaignPlan& plan) { return write_json_object(JsonTable<PlanFile>::get(), plan_file(plan)); }
+
+PlanFile read_plan_file(const nlohmann::json& j, const std::string& source) {
+  return read_json_object(JsonTable<PlanFile>::get(), j, JsonPlace{source, "", "a campaign plan"});
+}
+
+PlanFile read_plan_file(const std::filesystem::path& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(common::read_text_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path.string() + " is not valid JSON: " + e.what());
+  }
+  return read_plan_file(j, path.string());
+}
+
+SweepSettings spec_from_json(const nlohmann::json& j) { return read_plan_file(j, "plan.json").spec(); }
+
+std::vector<JsonKeyDoc> plan_key_docs() { return json_key_docs("`plan.json`", JsonTable<PlanFile>::get()); }
 
 Shard parse_shard(std::string_view text) {
   const auto slash = text.find('/');

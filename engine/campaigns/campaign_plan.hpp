@@ -12,7 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -85,10 +87,48 @@ std::uint64_t campaign_run_seed(std::uint64_t base_seed, std::uint64_t index);
 /// 16 lowercase hex digits.
 std::string hex64(std::uint64_t v);
 
-/// plan.json: the spec, the hash, the counts, and every run (index, cell, replicate, seed).
+/// One cell of plan.json: its index and the value text of each swept key.
+struct PlanCell {
+  std::size_t cell{0};
+  std::map<std::string, std::string> parameters;  ///< key -> value text
+};
+
+/// plan.json as written and read, through its field table (campaign_plan.cpp; the key tables of
+/// docs/campaigns.md, `hybridnav validate --plan-keys`).
+struct PlanFile {
+  std::string format;            ///< "hybridnav-campaign-plan/1"
+  std::string plan_hash;         ///< CampaignPlan::hash
+  std::string hash_function;     ///< how the hash is taken (text for the reader)
+  std::string scenario_file;
+  std::string scenario_fnv1a64;  ///< 16 hex digits of the scenario text's FNV-1a 64
+  RunMode mode{RunMode::Physics};
+  std::uint64_t base_seed{1};
+  std::string seed_function;     ///< how the run seeds are derived (text for the reader)
+  std::size_t runs_per_cell{1};
+  double perturb_pose_sigma_m{0.0};
+  double perturb_heading_sigma_rad{0.0};
+  std::vector<SweepAxis> axes;
+  std::size_t cell_count{1};
+  std::size_t run_count{1};
+  std::vector<PlanCell> cells;
+  std::vector<PlannedRun> runs;  ///< every run; empty for plans of more than 100000 runs
+
+  /// The sweep settings it holds.
+  SweepSettings spec() const;
+};
+
+/// plan.json of a plan: the spec, the hash, the counts, and every run (index, cell, replicate, seed).
+PlanFile plan_file(const CampaignPlan& plan);
+/// plan_file(plan) written through the table.
 nlohmann::json plan_to_json(const CampaignPlan& plan);
-/// The spec stored in plan.json (throws std::runtime_error naming what is wrong).
+/// Reads plan.json strictly through the table (throws std::runtime_error "<source>: key: what is wrong").
+PlanFile read_plan_file(const nlohmann::json& plan_json, const std::string& source);
+/// Reads and checks a plan.json file.
+PlanFile read_plan_file(const std::filesystem::path& path);
+/// The spec stored in plan.json (read_plan_file(...).spec()).
 SweepSettings spec_from_json(const nlohmann::json& plan_json);
+/// plan.json's key tables (docs/campaigns.md).
+std::vector<JsonKeyDoc> plan_key_docs();
 
 /// Which runs a process executes: those with index % count == index.
 struct Shard {

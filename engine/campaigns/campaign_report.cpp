@@ -332,7 +332,7 @@ void prepare_merge_output(const CampaignData& data, const fs::path& out) {
   if (fs::exists(out / "plan.json", ec)) {
     std::string hash;
     try {
-      hash = read_json_file(out / "plan.json").value("plan_hash", std::string());
+      hash = read_plan_file(out / "plan.json").plan_hash;
     } catch (const std::exception&) {
       hash = "unreadable";
     }

@@ -134,7 +134,7 @@ std::vector<std::string> prepare_campaign_directory(const CampaignPlan& plan, co
     if (fs::exists(plan_file, ec)) {
       std::string hash;
       try {
-        hash = read_json_file(plan_file).value("plan_hash", std::string());
+        hash = read_plan_file(plan_file).plan_hash;
       } catch (const std::exception&) {
         hash = "unreadable";
       }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 
 using namespace hybridnav;
 using namespace hybridnav::test;
@@ -133,7 +134,7 @@ TEST_CASE("from_json refuses what is not a run summary, naming the file and the 
                              Catch::Contains("physics fields come together"));
   j = good;
   j["obstacle_clearance"] = {{{"obstacle", "w"}, {"kind", "area"}, {"min", 1.0}, {"robot", 1}, {"t_s", 0.0}}};
-  CHECK(refusal(j) == "runs/x/summary.json: obstacle_clearance[0].kind: \"area\" is not distance_m or factor_value");
+  CHECK(refusal(j) == "runs/x/summary.json: obstacle_clearance[0].kind: \"area\" is not a clearance kind (\"distance_m\" or \"factor_value\")");
 
   // Null values are std::nullopt.
   j = good;
@@ -145,4 +146,86 @@ TEST_CASE("from_json refuses what is not a run summary, naming the file and the 
   { std::ofstream(out / "bad.json") << "{ half"; }
   CHECK_THROWS_WITH(engine::read_run_summary(out / "bad.json"), Catch::Contains("bad.json is not valid JSON"));
   CHECK_THROWS_WITH(engine::read_run_summary(out / "none.json"), Catch::Contains("cannot read") && Catch::Contains("none.json"));
+}
+
+TEST_CASE("docs/outputs.md's summary.json key tables are the summary's field tables", "[summary][schema]") {
+  const std::string doc = read_text(std::string(HYBRIDNAV_SOURCE_DIR) + "/docs/outputs.md");
+  REQUIRE(!doc.empty());
+  const auto tables = engine::summary_key_docs();
+  // The top level, jumps, min_pair_margin, obstacle_clearance, the physics group and its three
+  // objects with robustness's three lists, the safety group.
+  CHECK(tables.size() == 11);
+  std::set<std::string> keys;
+  for (const auto& t : tables) {
+    CAPTURE(t.heading);
+    // On a mismatch the expected table is printed: paste it into the doc (`hybridnav validate
+    // --summary-keys` prints them all), or fix the field table.
+    CHECK(doc_table(doc, t.heading) == t.markdown);
+  }
+  // Every key a real summary holds is in a table: physics with barrier certificates and a push.
+  const auto out = fresh_dir("summary-doc-keys");
+  const auto r = run(load("experiment2.yaml", {"timing.duration_s=0.5", "snapshots.times_s=[]",
+                                               "controller.type=barrier_certificate", "noise.push_rate_per_s=50", "noise.push_impulse_Ns=0.0001"}),
+                     engine::RunMode::Physics, out);
+  REQUIRE(r.ok);
+  std::string all;
+  for (const auto& t : tables) all += t.markdown;
+  const auto walk = [&](const auto& self, const nlohmann::json& j) -> void {
+    if (j.is_array()) {
+      for (const auto& e : j) self(self, e);
+    } else if (j.is_object()) {
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        CAPTURE(it.key());
+        CHECK(all.find("| `" + it.key() + "` |") != std::string::npos);
+        self(self, it.value());
+      }
+    }
+  };
+  walk(walk, nlohmann::json::parse(read_text(out / "summary.json")));
+}
+
+TEST_CASE("the summary's field tables refuse wrong types and nested keys with the key path", "[summary]") {
+  const auto out = fresh_dir("summary-refusals-physics");
+  REQUIRE(run(load("experiment2.yaml", {"timing.duration_s=0.3", "snapshots.times_s=[]", "noise.push_rate_per_s=50", "noise.push_impulse_Ns=0.0001"}),
+              engine::RunMode::Physics, out)
+              .ok);
+  const nlohmann::json good = nlohmann::json::parse(read_text(out / "summary.json"));
+  CHECK(refusal(good) == "(accepted)");
+  REQUIRE(!good["robustness"]["slip"].empty());
+
+  nlohmann::json j = good;
+  j["robustness"]["slip"][0]["samples"] = 1.5;
+  CHECK(refusal(j) == "runs/x/summary.json: robustness.slip[0].samples: must be a non-negative integer");
+  j = good;
+  j["robustness"]["calibration"][0]["axle_m"] = 0.1;
+  CHECK(refusal(j) == "runs/x/summary.json: robustness.calibration[0].axle_m: unknown key (not a field of a run summary)");
+  j = good;
+  j["robustness"].erase("contact_model");
+  CHECK(refusal(j) == "runs/x/summary.json: robustness.contact_model: missing (not a run summary?)");
+  j = good;
+  j["robustness"]["contact_model"] = "ice";
+  CHECK(refusal(j) == "runs/x/summary.json: robustness.contact_model: \"ice\" is not a contact model (\"creep\" or \"coulomb\")");
+  j = good;
+  j["robustness"]["push_count"] = 1000;
+  CHECK(refusal(j) == "runs/x/summary.json: robustness.push_count: does not match the pushes listed");
+  j = good;
+  j["sim_time_s"] = "120";
+  CHECK(refusal(j) == "runs/x/summary.json: sim_time_s: must be a number, not string");
+  j = good;
+  j["scenario"] = nullptr;
+  CHECK(refusal(j) == "runs/x/summary.json: scenario: is null");
+  j = good;
+  j["laps"] = {1.0, true};
+  CHECK(refusal(j) == "runs/x/summary.json: laps[1]: must be a number, not boolean");
+  j = good;
+  j["controller"] = "pid";
+  CHECK_THAT(refusal(j), Catch::Contains("controller: \"pid\" is not a controller (\"hybrid\", \"barrier_certificate\""));
+  j = good;
+  j.erase("min_body_distance_m");
+  CHECK_THAT(refusal(j), Catch::StartsWith("runs/x/summary.json: min_body_distance_m: missing although contacts_robot_robot"));
+  // The safety group alone.
+  j = good;
+  j["safety_failed_ticks"] = 0;
+  CHECK_THAT(refusal(j), Catch::Contains("safety_infeasible_ticks, safety_fallback_ticks, active_constraints_mean: missing") &&
+                             Catch::Contains("safety filter fields come together"));
 }

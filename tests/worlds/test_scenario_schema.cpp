@@ -21,28 +21,8 @@ namespace {
 
 std::string source_dir() { return HYBRIDNAV_SOURCE_DIR; }
 
+using hybridnav::test::doc_table;
 using hybridnav::test::read_text;
-
-// The first table after the line "### heading..." (its contiguous lines starting with '|').
-std::string doc_table(const std::string& doc, const std::string& heading) {
-  const std::string marker = "\n### " + heading;
-  const auto at = doc.find(marker);
-  if (at == std::string::npos) return "(no heading " + marker.substr(1) + ")";
-  std::istringstream in(doc.substr(at + marker.size()));
-  std::string line, table;
-  bool inside = false;
-  std::getline(in, line);  // the rest of the heading line
-  while (std::getline(in, line)) {
-    if (line.starts_with("#")) break;  // the next heading: no table here
-    if (line.starts_with("|")) {
-      inside = true;
-      table += line + "\n";
-    } else if (inside) {
-      break;
-    }
-  }
-  return table;
-}
 
 std::vector<fs::path> scenario_files() {
   std::vector<fs::path> files;

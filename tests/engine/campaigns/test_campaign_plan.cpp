@@ -4,10 +4,13 @@
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_plan.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
+#include "test_files.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <map>
 #include <set>
 #include <string>
@@ -374,4 +377,64 @@ TEST_CASE("quantiles and the success rule and run folder names", "[campaign]") {
   CHECK(run_dir_name(7, 12) == "000007");
   CHECK(run_dir_name(123, 1000000) == "000123");
   CHECK(run_dir_name(123, 1000001) == "0000123");
+}
+
+TEST_CASE("plan.json goes through its field table both ways, strictly", "[campaign][schema]") {
+  const CampaignPlan a = make_plan(kText, "s.yaml", grid_spec());
+  const nlohmann::json written = plan_to_json(a);
+  const PlanFile back = read_plan_file(written, "c/plan.json");
+  CHECK(back.plan_hash == a.hash);
+  CHECK(back.cells.size() == a.cell_count);
+  CHECK(back.runs.size() == a.run_count());
+  CHECK(back.runs[5].seed == campaign_run_seed(42, 5));
+  CHECK(back.cells[1].parameters.at("ground.wheel_friction") == "0.5");
+  CHECK(make_plan(kText, back.scenario_file, back.spec()).hash == a.hash);
+  // Read back and written again, the same JSON.
+  CHECK(plan_to_json(make_plan(kText, back.scenario_file, back.spec())) == written);
+
+  const auto refusal = [](const nlohmann::json& j) -> std::string {
+    try {
+      (void)read_plan_file(j, "c/plan.json");
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  nlohmann::json j = written;
+  j["shard"] = 1;
+  CHECK(refusal(j) == "c/plan.json: shard: unknown key (not a field of a campaign plan)");
+  j = written;
+  j.erase("base_seed");
+  CHECK(refusal(j) == "c/plan.json: base_seed: missing (not a campaign plan?)");
+  j = written;
+  j["base_seed"] = 1e30;
+  CHECK(refusal(j) == "c/plan.json: base_seed: must be a non-negative integer");
+  j = written;
+  j["format"] = "hybridnav-campaign-plan/2";
+  CHECK(refusal(j) ==
+        "c/plan.json: format: \"hybridnav-campaign-plan/2\" is not a plan format (\"hybridnav-campaign-plan/1\")");
+  j = written;
+  j["axes"][1]["values"][0] = 1;
+  CHECK(refusal(j) == "c/plan.json: axes[1].values[0]: must be a string, not number");
+  j = written;
+  j["cells"][0]["parameters"]["noise.pose_sigma_m"] = 0;
+  CHECK(refusal(j) == "c/plan.json: cells[0].parameters.noise.pose_sigma_m: must be a string, not number");
+  j = written;
+  j["runs"][2].erase("seed");
+  CHECK(refusal(j) == "c/plan.json: runs[2].seed: missing (not a campaign plan?)");
+  j = written;
+  j["run_count"] = 7;
+  CHECK(refusal(j) == "c/plan.json: run_count: is not cell_count * runs_per_cell");
+}
+
+TEST_CASE("docs/campaigns.md's plan.json key tables are the plan's field tables", "[campaign][schema]") {
+  std::ifstream in(std::string(HYBRIDNAV_SOURCE_DIR) + "/docs/campaigns.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const auto tables = plan_key_docs();
+  CHECK(tables.size() == 4);  // plan.json, axes[i], cells[i], runs[i]
+  for (const auto& t : tables) {
+    CAPTURE(t.heading);
+    CHECK(hybridnav::test::doc_table(doc.str(), t.heading) == t.markdown);
+  }
 }

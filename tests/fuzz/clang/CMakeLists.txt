@@ -46,6 +46,7 @@ add_library(hybridnav_fuzz_readers STATIC
   ${HYBRIDNAV_ROOT}/common/folder_lock.cpp
   ${HYBRIDNAV_ROOT}/engine/run_folder.cpp
   ${HYBRIDNAV_ROOT}/engine/run_folder_contents.cpp
+  ${HYBRIDNAV_ROOT}/engine/json_fields.cpp
   ${HYBRIDNAV_ROOT}/engine/run_summary.cpp
   ${HYBRIDNAV_ROOT}/engine/run_output.cpp
   ${HYBRIDNAV_ROOT}/engine/campaigns/campaign_plan.cpp
