@@ -59,7 +59,8 @@ SweepAxis parse_sweep_axis(std::string_view text) {
   auto flush = [&]() {
     std::string v = trim(current);
     if (v.empty()) {
-      throw std::invalid_argument("--set '" + std::string(text) + "' has an empty value (values are separated by commas)");
+      throw std::invalid_argument("--set '" + std::string(text) +
+                                  "' has an empty value (values are separated by commas)");
     }
     axis.values.push_back(std::move(v));
     current.clear();
@@ -89,7 +90,6 @@ SweepAxis parse_sweep_axis(std::string_view text) {
 std::uint64_t campaign_run_seed(std::uint64_t base_seed, std::uint64_t index) {
   return common::splitmix64_mix(base_seed + (index + 1) * kGolden);
 }
-
 
 std::string hex64(std::uint64_t v) {
   static const char* digits = "0123456789abcdef";
@@ -152,8 +152,8 @@ std::string CampaignPlan::canonical_text() const {
   put_field(t, "mode", to_string(spec.mode));
   put_field(t, "base_seed", std::to_string(spec.base_seed));
   put_field(t, "runs_per_cell", std::to_string(spec.runs_per_cell));
-  put_field(t, "perturb_pose_sigma_m", format_number(spec.perturb_pose_sigma_m));
-  put_field(t, "perturb_heading_sigma_rad", format_number(spec.perturb_heading_sigma_rad));
+  put_field(t, "perturb_pose_sigma_m", common::run_file_number(spec.perturb_pose_sigma_m));
+  put_field(t, "perturb_heading_sigma_rad", common::run_file_number(spec.perturb_heading_sigma_rad));
   put_field(t, "axes", std::to_string(spec.axes.size()));
   for (const auto& axis : spec.axes) {
     put_field(t, "key", axis.key);
@@ -173,8 +173,9 @@ CampaignPlan make_plan(std::string scenario_text, std::string scenario_file, Swe
   for (const auto& axis : spec.axes) {
     if (axis.key.empty()) throw std::invalid_argument("--set with an empty key");
     if (axis.key == "seed") {
-      throw std::invalid_argument("--set seed=...: the seed of each run is derived from --seed and the run index; "
-                                  "use --runs for more seeds per cell");
+      throw std::invalid_argument(
+          "--set seed=...: the seed of each run is derived from --seed and the run index; "
+          "use --runs for more seeds per cell");
     }
     if (!keys.insert(axis.key).second) {
       throw std::invalid_argument("--set " + axis.key + " is given twice; list all its values in one --set " +
@@ -414,9 +415,9 @@ std::optional<Shard> shard_from_slurm(const std::function<const char*(const char
   const std::uint64_t count = number("SLURM_ARRAY_TASK_COUNT", std::nullopt);
   const std::uint64_t min = number("SLURM_ARRAY_TASK_MIN", 0);
   const std::uint64_t step = number("SLURM_ARRAY_TASK_STEP", 1);
-  const std::string where = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + ", SLURM_ARRAY_TASK_MIN=" +
-                            std::to_string(min) + ", SLURM_ARRAY_TASK_STEP=" + std::to_string(step) +
-                            ", SLURM_ARRAY_TASK_COUNT=" + std::to_string(count);
+  const std::string where =
+      "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + ", SLURM_ARRAY_TASK_MIN=" + std::to_string(min) +
+      ", SLURM_ARRAY_TASK_STEP=" + std::to_string(step) + ", SLURM_ARRAY_TASK_COUNT=" + std::to_string(count);
   if (count < 1) throw std::invalid_argument("SLURM_ARRAY_TASK_COUNT must be at least 1 (" + where + ")");
   if (step < 1) throw std::invalid_argument("SLURM_ARRAY_TASK_STEP must be at least 1 (" + where + ")");
   if (id < min || (id - min) % step != 0 || (id - min) / step >= count) {
@@ -455,10 +456,11 @@ std::vector<worlds::ScenarioOverride> perturbation_overrides(const worlds::Scena
     const auto& p = scenario.robots[i].initial;
     const std::string prefix = "robots[" + std::to_string(i + 1) + "].";
     if (pose_sigma_m > 0) {
-      out.push_back({prefix + "x_m", format_number(p.x_m + offsets[i].dx_m)});
-      out.push_back({prefix + "y_m", format_number(p.y_m + offsets[i].dy_m)});
+      out.push_back({prefix + "x_m", common::run_file_number(p.x_m + offsets[i].dx_m)});
+      out.push_back({prefix + "y_m", common::run_file_number(p.y_m + offsets[i].dy_m)});
     }
-    if (heading_sigma_rad > 0) out.push_back({prefix + "theta_rad", format_number(p.theta_rad + offsets[i].dtheta_rad)});
+    if (heading_sigma_rad > 0)
+      out.push_back({prefix + "theta_rad", common::run_file_number(p.theta_rad + offsets[i].dtheta_rad)});
   }
   return out;
 }
