@@ -111,7 +111,8 @@ CommandRunner add_validate_command(CLI::App& app) {
   cmd->add_flag("--keys", opts->keys, "print the key tables of every section (docs/scenarios.md) and exit");
   cmd->add_flag("--summary-keys", opts->summary_keys,
                 "print the key tables of summary.json (docs/outputs.md) and exit");
-  cmd->add_flag("--plan-keys", opts->plan_keys, "print the key tables of a campaign's plan.json (docs/campaigns.md) and exit");
+  cmd->add_flag("--plan-keys", opts->plan_keys,
+                "print the key tables of a campaign's plan.json (docs/campaigns.md) and exit");
   cmd->add_flag("--schema-only", opts->schema_only, "check the files only, without building the controllers");
   return [opts]() {
     if (opts->keys) {

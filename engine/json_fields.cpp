@@ -106,9 +106,12 @@ void require_list(const json& v, const JsonPlace& at) {
 
 std::string written_text(JsonPresence presence, bool optional, bool list) {
   switch (presence) {
-    case JsonPresence::Required: return "always";
-    case JsonPresence::Always: return optional ? "always (null when unset)" : "always";
-    case JsonPresence::WhenSet: return list ? "when not empty" : "when set";
+    case JsonPresence::Required:
+      return "always";
+    case JsonPresence::Always:
+      return optional ? "always (null when unset)" : "always";
+    case JsonPresence::WhenSet:
+      return list ? "when not empty" : "when set";
   }
   return "always";
 }
@@ -116,8 +119,10 @@ std::string written_text(JsonPresence presence, bool optional, bool list) {
 std::string markdown_cell(std::string_view text) {
   std::string out;
   for (char c : text) {
-    if (c == '|') out += "\\|";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else
+      out += c;
   }
   return out;
 }

@@ -99,7 +99,8 @@ struct JsonField {
 /// every row was read (may be empty).
 template <class T>
 struct JsonFieldTable {
-  explicit JsonFieldTable(std::vector<JsonField<T>> rows, std::function<void(const T&, const JsonPlace&)> check_all = {})
+  explicit JsonFieldTable(std::vector<JsonField<T>> rows,
+                          std::function<void(const T&, const JsonPlace&)> check_all = {})
       : fields(std::move(rows)), check(std::move(check_all)) {}
 
   std::vector<JsonField<T>> fields;
@@ -137,7 +138,7 @@ struct has_table : std::false_type {};
 template <class V>
 struct has_table<V, std::void_t<decltype(JsonTable<V>::get())>> : std::true_type {};
 
-std::string quoted_words(std::span<const std::string_view> words);  // "\"a\", \"b\" or \"c\""
+std::string quoted_words(std::span<const std::string_view> words);      // "\"a\", \"b\" or \"c\""
 std::string backticked_words(std::span<const std::string_view> words);  // "`a`, `b` or `c`"
 double read_double(const nlohmann::json& v, const JsonPlace& at);
 std::uint64_t read_count(const nlohmann::json& v, const JsonPlace& at);
@@ -211,8 +212,10 @@ struct JsonValue<std::vector<V>> {
     return out;
   }
   static std::string type() {
-    if constexpr (json_detail::has_table<V>::value) return "list of objects";
-    else return "list of " + plural(JsonValue<V>::type());
+    if constexpr (json_detail::has_table<V>::value)
+      return "list of objects";
+    else
+      return "list of " + plural(JsonValue<V>::type());
   }
   static std::string plural(const std::string& t) {
     if (t == "text") return "texts";
@@ -301,8 +304,10 @@ JsonField<T> json_field(std::string_view key, V T::*member, std::string_view uni
     f.written = json_detail::written_text(presence, true, false);
     f.write = [k, member, presence](const T& t, nlohmann::json& j) {
       const V& v = t.*member;
-      if (v) j[k] = JsonValue<U>::write(*v);
-      else if (presence != JsonPresence::WhenSet) j[k] = nullptr;
+      if (v)
+        j[k] = JsonValue<U>::write(*v);
+      else if (presence != JsonPresence::WhenSet)
+        j[k] = nullptr;
     };
     f.read = [key, member, presence](JsonObjectIn& in, T& t) {
       const nlohmann::json* v = in.take(key);
@@ -341,8 +346,7 @@ JsonField<T> json_field(std::string_view key, V T::*member, std::string_view uni
 /// value (nullptr when absent or null: then Required fails before read is called).
 template <class T>
 JsonField<T> json_custom_field(std::string_view key, std::string type, std::string_view unit, JsonPresence presence,
-                               std::string_view doc,
-                               std::function<std::optional<nlohmann::json>(const T&)> write,
+                               std::string_view doc, std::function<std::optional<nlohmann::json>(const T&)> write,
                                std::function<void(const nlohmann::json*, const JsonPlace&, T&)> read) {
   JsonField<T> f;
   f.key = key;

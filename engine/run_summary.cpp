@@ -33,17 +33,50 @@ struct JsonWords<controller::ControllerType> {
 };
 
 // Every struct of summary.json with a table of its own (declared before the tables that hold them).
-template <> struct JsonTable<JumpRecord> { static const JsonFieldTable<JumpRecord>& get(); };
-template <> struct JsonTable<PairMarginAt> { static const JsonFieldTable<PairMarginAt>& get(); };
-template <> struct JsonTable<ObstacleClearance> { static const JsonFieldTable<ObstacleClearance>& get(); };
-template <> struct JsonTable<BodyDistanceAt> { static const JsonFieldTable<BodyDistanceAt>& get(); };
-template <> struct JsonTable<WheelSlipStats> { static const JsonFieldTable<WheelSlipStats>& get(); };
-template <> struct JsonTable<RobotCalibration> { static const JsonFieldTable<RobotCalibration>& get(); };
-template <> struct JsonTable<PushRecord> { static const JsonFieldTable<PushRecord>& get(); };
-template <> struct JsonTable<RobustnessSummary> { static const JsonFieldTable<RobustnessSummary>& get(); };
-template <> struct JsonTable<PhysicsSummary> { static const JsonFieldTable<PhysicsSummary>& get(); };
-template <> struct JsonTable<SafetySummary> { static const JsonFieldTable<SafetySummary>& get(); };
-template <> struct JsonTable<RunSummary> { static const JsonFieldTable<RunSummary>& get(); };
+template <>
+struct JsonTable<JumpRecord> {
+  static const JsonFieldTable<JumpRecord>& get();
+};
+template <>
+struct JsonTable<PairMarginAt> {
+  static const JsonFieldTable<PairMarginAt>& get();
+};
+template <>
+struct JsonTable<ObstacleClearance> {
+  static const JsonFieldTable<ObstacleClearance>& get();
+};
+template <>
+struct JsonTable<BodyDistanceAt> {
+  static const JsonFieldTable<BodyDistanceAt>& get();
+};
+template <>
+struct JsonTable<WheelSlipStats> {
+  static const JsonFieldTable<WheelSlipStats>& get();
+};
+template <>
+struct JsonTable<RobotCalibration> {
+  static const JsonFieldTable<RobotCalibration>& get();
+};
+template <>
+struct JsonTable<PushRecord> {
+  static const JsonFieldTable<PushRecord>& get();
+};
+template <>
+struct JsonTable<RobustnessSummary> {
+  static const JsonFieldTable<RobustnessSummary>& get();
+};
+template <>
+struct JsonTable<PhysicsSummary> {
+  static const JsonFieldTable<PhysicsSummary>& get();
+};
+template <>
+struct JsonTable<SafetySummary> {
+  static const JsonFieldTable<SafetySummary>& get();
+};
+template <>
+struct JsonTable<RunSummary> {
+  static const JsonFieldTable<RunSummary>& get();
+};
 
 namespace {
 
@@ -69,7 +102,9 @@ JsonField<T> pair_field(std::string_view key, V T::*a, V T::*b, std::string type
                         std::string_view doc, std::string what_two) {
   return json_custom_field<T>(
       key, std::move(type), unit, kRequired, doc,
-      [a, b](const T& t) -> std::optional<json> { return json::array({t.*a, t.*b}); },
+      [a, b](const T& t) -> std::optional<json> {
+        return json::array({t.*a, t.*b});
+      },
       [a, b, what_two](const json* v, const JsonPlace& at, T& t) {
         json_detail::require_list(*v, at);
         if (v->size() != 2) at.fail(what_two);
@@ -88,8 +123,7 @@ const JsonFieldTable<JumpRecord>& JsonTable<JumpRecord>::get() {
       json_field("t_s", &T::t_s, "s", kRequired, "when"),
       json_field("k_before", &T::k_before, "", kRequired, "k just before the jump"),
       json_field("k_after", &T::k_after, "", kRequired, "k just after"),
-      json_field("xi_empty", &T::xi_empty, "", kRequired,
-                 "Assumption 2 failed: the fallback corner of A was taken"),
+      json_field("xi_empty", &T::xi_empty, "", kRequired, "Assumption 2 failed: the fallback corner of A was taken"),
   }};
   return table;
 }
@@ -121,7 +155,8 @@ const JsonFieldTable<ObstacleClearance>& JsonTable<ObstacleClearance>::get() {
 const JsonFieldTable<BodyDistanceAt>& JsonTable<BodyDistanceAt>::get() {
   using T = BodyDistanceAt;
   static const JsonFieldTable<T> table{{
-      two_word_field("kind", &T::robot_robot, kBodyPairKinds, "a body pair kind", "chassis to chassis, or chassis to wall or obstacle"),
+      two_word_field("kind", &T::robot_robot, kBodyPairKinds, "a body pair kind",
+                     "chassis to chassis, or chassis to wall or obstacle"),
       json_field("robot", &T::robot, "", kRequired, "the robot (from 1)"),
       json_field("other", &T::other, "", kRequired, "`robot N` or the obstacle's or wall's name"),
   }};
@@ -195,8 +230,9 @@ const JsonFieldTable<RobustnessSummary>& JsonTable<RobustnessSummary>::get() {
 const JsonFieldTable<PhysicsSummary>& JsonTable<PhysicsSummary>::get() {
   using T = PhysicsSummary;
   static const JsonFieldTable<T> table{{
-      json_field("contacts_robot_robot", &T::contacts_robot_robot, "", kRequired,
-                 "contact onsets between robots (Bullet manifolds with penetrating or loaded points); each is an event"),
+      json_field(
+          "contacts_robot_robot", &T::contacts_robot_robot, "", kRequired,
+          "contact onsets between robots (Bullet manifolds with penetrating or loaded points); each is an event"),
       json_field("contacts_robot_obstacle", &T::contacts_robot_obstacle, "", kRequired,
                  "contact onsets of robots with walls or obstacle bodies"),
       json_field("max_penetration_m", &T::max_penetration_m, "m", kRequired, "deepest penetration seen"),
@@ -266,10 +302,8 @@ const JsonFieldTable<RunSummary>& JsonTable<RunSummary>::get() {
           json_field("jump_count", &T::jump_count, "", kRequired, "their number"),
           json_field("min_pair_distance_m", &T::min_pair_distance_m, "m", kAlways,
                      "least distance between two robots' points P over the run"),
-          json_field("min_pair_margin_m", &T::min_pair_margin_m, "m", kAlways,
-                     "least distance minus (r_i + r_j)"),
-          json_field("min_pair_margin", &T::min_pair_margin, "", kWhenSet,
-                     "the pair and time of `min_pair_margin_m`"),
+          json_field("min_pair_margin_m", &T::min_pair_margin_m, "m", kAlways, "least distance minus (r_i + r_j)"),
+          json_field("min_pair_margin", &T::min_pair_margin, "", kWhenSet, "the pair and time of `min_pair_margin_m`"),
           json_field("min_obstacle_clearance_m", &T::min_obstacle_clearance_m, "m", kAlways,
                      "least signed distance of a P to a line or circle obstacle boundary (null when there is none)"),
           json_field("obstacle_clearance", &T::obstacle_clearance, "", kAlways, "per obstacle, its least clearance"),

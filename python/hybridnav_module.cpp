@@ -943,12 +943,13 @@ PYBIND11_MODULE(_hybridnav, m) {  // the extension of the package hybridnav (pyt
       "returns its dict. Raises RuntimeError naming the file and the key for an unknown key, a wrong type or a "
       "missing required key.");
 
-  m.def("run", &run, py::arg("scenario"), py::arg("mode") = "physics", py::arg("out") = py::none(),
-        py::arg("force") = false, py::arg("time_limit_s") = 0.0,
-        "Runs a scenario (a Scenario or a path) as `hybridnav run` does. Returns a dict: ok, error, summary (the "
-        "summary.json dict), trajectory ({column: array}, the trajectory.csv columns), events ({t_s, kind, detail}), "
-        "series ({t_s, V, min_pair_distance_m} at every observation) and snapshots (files written). Writes a run folder "
-        "(with snapshots) only when out is given.");
+  m.def(
+      "run", &run, py::arg("scenario"), py::arg("mode") = "physics", py::arg("out") = py::none(),
+      py::arg("force") = false, py::arg("time_limit_s") = 0.0,
+      "Runs a scenario (a Scenario or a path) as `hybridnav run` does. Returns a dict: ok, error, summary (the "
+      "summary.json dict), trajectory ({column: array}, the trajectory.csv columns), events ({t_s, kind, detail}), "
+      "series ({t_s, V, min_pair_distance_m} at every observation) and snapshots (files written). Writes a run folder "
+      "(with snapshots) only when out is given.");
 
   py::class_<PySimulation>(
       m, "Simulation", "A physics run stepped tick by tick: your controller sets the wheel speeds (docs/python.md).")

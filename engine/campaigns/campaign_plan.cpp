@@ -354,11 +354,14 @@ PlanFile plan_file(const CampaignPlan& plan) {
     f.cells.push_back(std::move(cell));
   }
   // Every run (its seed is campaign_run_seed(base_seed, index) either way); left out of very large plans.
-  for (std::size_t i = 0; i < plan.run_count() && plan.run_count() <= kMaxListedRuns; ++i) f.runs.push_back(plan.run(i));
+  for (std::size_t i = 0; i < plan.run_count() && plan.run_count() <= kMaxListedRuns; ++i)
+    f.runs.push_back(plan.run(i));
   return f;
 }
 
-nlohmann::json plan_to_json(const CampaignPlan& plan) { return write_json_object(JsonTable<PlanFile>::get(), plan_file(plan)); }
+nlohmann::json plan_to_json(const CampaignPlan& plan) {
+  return write_json_object(JsonTable<PlanFile>::get(), plan_file(plan));
+}
 
 PlanFile read_plan_file(const nlohmann::json& j, const std::string& source) {
   return read_json_object(JsonTable<PlanFile>::get(), j, JsonPlace{source, "", "a campaign plan"});

@@ -96,14 +96,14 @@ struct PlanCell {
 /// plan.json as written and read, through its field table (campaign_plan.cpp; the key tables of
 /// docs/campaigns.md, `hybridnav validate --plan-keys`).
 struct PlanFile {
-  std::string format;            ///< "hybridnav-campaign-plan/1"
-  std::string plan_hash;         ///< CampaignPlan::hash
-  std::string hash_function;     ///< how the hash is taken (text for the reader)
+  std::string format;         ///< "hybridnav-campaign-plan/1"
+  std::string plan_hash;      ///< CampaignPlan::hash
+  std::string hash_function;  ///< how the hash is taken (text for the reader)
   std::string scenario_file;
   std::string scenario_fnv1a64;  ///< 16 hex digits of the scenario text's FNV-1a 64
   RunMode mode{RunMode::Physics};
   std::uint64_t base_seed{1};
-  std::string seed_function;     ///< how the run seeds are derived (text for the reader)
+  std::string seed_function;  ///< how the run seeds are derived (text for the reader)
   std::size_t runs_per_cell{1};
   double perturb_pose_sigma_m{0.0};
   double perturb_heading_sigma_rad{0.0};

@@ -135,7 +135,9 @@ TEST_CASE("from_json refuses what is not a run summary, naming the file and the 
                              Catch::Contains("physics fields come together"));
   j = good;
   j["obstacle_clearance"] = {{{"obstacle", "w"}, {"kind", "area"}, {"min", 1.0}, {"robot", 1}, {"t_s", 0.0}}};
-  CHECK(refusal(j) == "runs/x/summary.json: obstacle_clearance[0].kind: \"area\" is not a clearance kind (\"distance_m\" or \"factor_value\")");
+  CHECK(refusal(j) ==
+        "runs/x/summary.json: obstacle_clearance[0].kind: \"area\" is not a clearance kind (\"distance_m\" or "
+        "\"factor_value\")");
 
   // Null values are std::nullopt.
   j = good;
@@ -166,9 +168,10 @@ TEST_CASE("docs/outputs.md's summary.json key tables are the summary's field tab
   }
   // Every key a real summary holds is in a table: physics with barrier certificates and a push.
   const auto out = fresh_dir("summary-doc-keys");
-  const auto r = run(load("experiment2.yaml", {"timing.duration_s=0.5", "snapshots.times_s=[]",
-                                               "controller.type=barrier_certificate", "noise.push_rate_per_s=50", "noise.push_impulse_Ns=0.0001"}),
-                     engine::RunMode::Physics, out);
+  const auto r = run(
+      load("experiment2.yaml", {"timing.duration_s=0.5", "snapshots.times_s=[]", "controller.type=barrier_certificate",
+                                "noise.push_rate_per_s=50", "noise.push_impulse_Ns=0.0001"}),
+      engine::RunMode::Physics, out);
   REQUIRE(r.ok);
   std::string all;
   for (const auto& t : tables) all += t.markdown;
@@ -188,7 +191,8 @@ TEST_CASE("docs/outputs.md's summary.json key tables are the summary's field tab
 
 TEST_CASE("the summary's field tables refuse wrong types and nested keys with the key path", "[summary]") {
   const auto out = fresh_dir("summary-refusals-physics");
-  REQUIRE(run(load("experiment2.yaml", {"timing.duration_s=0.3", "snapshots.times_s=[]", "noise.push_rate_per_s=50", "noise.push_impulse_Ns=0.0001"}),
+  REQUIRE(run(load("experiment2.yaml", {"timing.duration_s=0.3", "snapshots.times_s=[]", "noise.push_rate_per_s=50",
+                                        "noise.push_impulse_Ns=0.0001"}),
               engine::RunMode::Physics, out)
               .ok);
   const nlohmann::json good = nlohmann::json::parse(read_text(out / "summary.json"));
@@ -200,13 +204,15 @@ TEST_CASE("the summary's field tables refuse wrong types and nested keys with th
   CHECK(refusal(j) == "runs/x/summary.json: robustness.slip[0].samples: must be a non-negative integer");
   j = good;
   j["robustness"]["calibration"][0]["axle_m"] = 0.1;
-  CHECK(refusal(j) == "runs/x/summary.json: robustness.calibration[0].axle_m: unknown key (not a field of a run summary)");
+  CHECK(refusal(j) ==
+        "runs/x/summary.json: robustness.calibration[0].axle_m: unknown key (not a field of a run summary)");
   j = good;
   j["robustness"].erase("contact_model");
   CHECK(refusal(j) == "runs/x/summary.json: robustness.contact_model: missing (not a run summary?)");
   j = good;
   j["robustness"]["contact_model"] = "ice";
-  CHECK(refusal(j) == "runs/x/summary.json: robustness.contact_model: \"ice\" is not a contact model (\"creep\" or \"coulomb\")");
+  CHECK(refusal(j) ==
+        "runs/x/summary.json: robustness.contact_model: \"ice\" is not a contact model (\"creep\" or \"coulomb\")");
   j = good;
   j["robustness"]["push_count"] = 1000;
   CHECK(refusal(j) == "runs/x/summary.json: robustness.push_count: does not match the pushes listed");
@@ -221,13 +227,16 @@ TEST_CASE("the summary's field tables refuse wrong types and nested keys with th
   CHECK(refusal(j) == "runs/x/summary.json: laps[1]: must be a number, not boolean");
   j = good;
   j["controller"] = "pid";
-  CHECK_THAT(refusal(j), Catch::Contains("controller: \"pid\" is not a controller (\"hybrid\", \"barrier_certificate\""));
+  CHECK_THAT(refusal(j),
+             Catch::Contains("controller: \"pid\" is not a controller (\"hybrid\", \"barrier_certificate\""));
   j = good;
   j.erase("min_body_distance_m");
-  CHECK_THAT(refusal(j), Catch::StartsWith("runs/x/summary.json: min_body_distance_m: missing although contacts_robot_robot"));
+  CHECK_THAT(refusal(j),
+             Catch::StartsWith("runs/x/summary.json: min_body_distance_m: missing although contacts_robot_robot"));
   // The safety group alone.
   j = good;
   j["safety_failed_ticks"] = 0;
-  CHECK_THAT(refusal(j), Catch::Contains("safety_infeasible_ticks, safety_fallback_ticks, active_constraints_mean: missing") &&
-                             Catch::Contains("safety filter fields come together"));
+  CHECK_THAT(refusal(j),
+             Catch::Contains("safety_infeasible_ticks, safety_fallback_ticks, active_constraints_mean: missing") &&
+                 Catch::Contains("safety filter fields come together"));
 }

@@ -10,9 +10,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 
 using namespace hybridnav::engine;
