@@ -62,6 +62,19 @@ def test_run_writes_a_folder_only_when_asked(tmp_path, monkeypatch):
     assert (tmp_path / "mine" / "summary.json").read_text() == "the user's own"
 
 
+def test_read_summary_reads_a_run_folder_strictly(tmp_path):
+    s = hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": "0.5", "snapshots.times_s": "[]"})
+    r = hybridnav.run(s, out=tmp_path / "run", force=True)
+    summary = hybridnav.read_summary(tmp_path / "run" / "summary.json")
+    assert summary == r["summary"]
+    assert summary == json.loads((tmp_path / "run" / "summary.json").read_text())
+    # An unknown key is refused with the file and the key, as `hybridnav merge` refuses it.
+    summary["colisions"] = 0
+    (tmp_path / "bad.json").write_text(json.dumps(summary))
+    with pytest.raises(RuntimeError, match=r"bad\.json: colisions: unknown key"):
+        hybridnav.read_summary(tmp_path / "bad.json")
+
+
 def test_run_returns_the_time_series_of_timeseries_csv(tmp_path):
     s = hybridnav.load_scenario(EXPERIMENT2, {"timing.duration_s": "5", "snapshots.times_s": "[]"})
     r = hybridnav.run(s, out=tmp_path / "run", force=True)
