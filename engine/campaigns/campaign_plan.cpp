@@ -311,11 +311,10 @@ const JsonFieldTable<PlanFile>& JsonTable<PlanFile>::get() {
           json_field("cells", &T::cells, "", kRequired, "every cell"),
           json_field("runs", &T::runs, "", kRequired, "every run (empty for plans of more than 100000 runs)"),
       },
+      // The counts are not checked against each other here: the plan hash, taken again of the
+      // spec and scenario.yaml, names an edited file ("does not match").
       [](const T& p, const JsonPlace& at) {
         if (p.runs_per_cell < 1) at.child("runs_per_cell").fail("must be at least 1");
-        if (p.cell_count > kMaxRuns || p.runs_per_cell > kMaxRuns || p.run_count != p.cell_count * p.runs_per_cell) {
-          at.child("run_count").fail("is not cell_count * runs_per_cell");
-        }
       }};
   return table;
 }

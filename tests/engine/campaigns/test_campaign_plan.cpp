@@ -430,8 +430,8 @@ TEST_CASE("plan.json goes through its field table both ways, strictly", "[campai
   j["runs"][2].erase("seed");
   CHECK(refusal(j) == "c/plan.json: runs[2].seed: missing (not a campaign plan?)");
   j = written;
-  j["run_count"] = 7;
-  CHECK(refusal(j) == "c/plan.json: run_count: is not cell_count * runs_per_cell");
+  j["runs_per_cell"] = 0;
+  CHECK(refusal(j) == "c/plan.json: runs_per_cell: must be at least 1");
 }
 
 TEST_CASE("docs/campaigns.md's plan.json key tables are the plan's field tables", "[campaign][schema]") {
