@@ -1,5 +1,6 @@
 #include "engine/run_folder_contents.hpp"
 
+#include "common/csv_text.hpp"
 #include "common/number_text.hpp"
 #include "common/text_file.hpp"
 #include "controller/controller.hpp"
@@ -21,20 +22,6 @@ namespace hybridnav::engine {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    if (comma == std::string_view::npos) {
-      fields.push_back(line.substr(start));
-      return fields;
-    }
-    fields.push_back(line.substr(start, comma - start));
-    start = comma + 1;
-  }
-}
 
 std::optional<double> parse_double(std::string_view text) {
   double v = 0.0;
@@ -164,7 +151,7 @@ RunFolderContents read_run_folder(const fs::path& dir) {
   if (!next_line(header) || header.empty()) {
     throw RunFolderError(file + " is empty: the run wrote no trajectory");
   }
-  const std::vector<std::string_view> columns = split_fields(header);
+  const std::vector<std::string_view> columns = common::plain_csv_fields(header);
   auto column = [&](std::string_view name) -> long {
     const auto it = std::find(columns.begin(), columns.end(), name);
     return it == columns.end() ? -1 : static_cast<long>(it - columns.begin());
@@ -209,7 +196,7 @@ RunFolderContents read_run_folder(const fs::path& dir) {
       if (rest.empty()) break;
       throw fail("empty line");
     }
-    const std::vector<std::string_view> fields = split_fields(line);
+    const std::vector<std::string_view> fields = common::plain_csv_fields(line);
     if (fields.size() != columns.size()) {
       throw fail("expected " + std::to_string(columns.size()) + " fields, got " + std::to_string(fields.size()));
     }

@@ -10,27 +10,6 @@ namespace hybridnav::engine {
 
 namespace fs = std::filesystem;
 
-std::string csv_field(std::string_view text) {
-  std::string flat;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\r') continue;
-    if (c == '\n') {
-      if (i + 1 < text.size()) flat += " | ";
-      continue;
-    }
-    flat.push_back(c);
-  }
-  if (flat.find_first_of(",\"") == std::string::npos) return flat;
-  std::string quoted = "\"";
-  for (char c : flat) {
-    if (c == '"') quoted.push_back('"');
-    quoted.push_back(c);
-  }
-  quoted.push_back('"');
-  return quoted;
-}
-
 CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& columns, NumericTable* capture)
     : path_(path), columns_(columns.size()), capture_(capture), file_(!path.empty()) {
   if (capture_) {
@@ -49,7 +28,7 @@ CsvWriter::CsvWriter(std::string& text, const std::vector<std::string>& columns)
 
 void CsvWriter::write_header(const std::vector<std::string>& columns) {
   std::string header;
-  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + csv_field(columns[i]);
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + common::csv_field(columns[i]);
   header.push_back('\n');
   if (file_) out_.write(header);
   if (text_) *text_ += header;
@@ -76,7 +55,7 @@ CsvWriter& CsvWriter::add(std::size_t v) {
 CsvWriter& CsvWriter::add(std::string_view text) {
   separator();
   if (capture_) capture_->values.push_back(std::numeric_limits<double>::quiet_NaN());
-  if (writes_text()) line_ += csv_field(text);
+  if (writes_text()) line_ += common::csv_field(text);
   return *this;
 }
 

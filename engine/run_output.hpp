@@ -2,6 +2,7 @@
 // The files of a run directory: summary.json, trajectory.csv, events.csv, scenario.yaml. Numbers
 // are written in their shortest round-trip form, so equal runs give equal bytes.
 
+#include "common/csv_text.hpp"
 #include "common/file_output.hpp"
 #include "common/number_text.hpp"
 
@@ -31,9 +32,6 @@ struct NumericTable {
 
 /// A CSV file written row by row, with a fixed header; optionally the numbers also (or only) go
 /// to a NumericTable.
-/// One CSV field: text as is, or quoted (quotes doubled) when it holds a comma or a quote; line
-/// breaks inside become " | " (a trailing one is dropped, carriage returns too), so a row stays one line.
-std::string csv_field(std::string_view text);
 
 class CsvWriter {
  public:
@@ -46,7 +44,7 @@ class CsvWriter {
   /// Starts a row; fields are appended with add() and the row ends with end_row().
   CsvWriter& add(double v);
   CsvWriter& add(std::size_t v);
-  CsvWriter& add(std::string_view text);  ///< as csv_field(text) (not captured: NaN)
+  CsvWriter& add(std::string_view text);  ///< as common::csv_field(text) (not captured: NaN)
   void end_row();
   /// Writes out, fsyncs and closes the file; throws common::OutputError (a full disk shows here).
   void close();

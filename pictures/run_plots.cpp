@@ -2,6 +2,7 @@
 
 #include "pictures/run_pictures.hpp"
 
+#include "common/csv_text.hpp"
 #include "controller/controller.hpp"
 #include "engine/run_folder.hpp"
 #include "engine/run_output.hpp"
@@ -104,11 +105,8 @@ CsvTable read_csv_table(const fs::path& path) {
   t.path = path;
   std::string line;
   if (!std::getline(in, line) || line.empty()) throw PictureInputError(path.string() + " is empty (no header line)");
-  {
-    std::stringstream header(line);
-    std::string name;
-    while (std::getline(header, name, ',')) t.columns.push_back(name);
-  }
+  if (line.back() == '\r') line.pop_back();
+  for (const std::string_view name : common::plain_csv_fields(line)) t.columns.emplace_back(name);
   t.values.assign(t.columns.size(), {});
   t.not_numbers.assign(t.columns.size(), {});
   std::size_t line_no = 1;
@@ -116,21 +114,15 @@ CsvTable read_csv_table(const fs::path& path) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // as read_run_folder reads trajectory.csv
     if (line.empty()) continue;
-    std::size_t field = 0, start = 0;
-    while (true) {
-      const std::size_t comma = line.find(',', start);
-      const std::string_view text =
-          std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      if (field < t.columns.size()) {
-        const double v = to_number(text);
-        t.values[field].push_back(v);
-        if (std::isnan(v) && !text.empty() && t.not_numbers[field].empty()) {
-          t.not_numbers[field] = std::to_string(line_no) + ": '" + std::string(text.substr(0, 40)) + "'";
-        }
+    const std::vector<std::string_view> fields = common::plain_csv_fields(line);
+    const std::size_t field = fields.size();
+    for (std::size_t c = 0; c < std::min(field, t.columns.size()); ++c) {
+      const std::string_view text = fields[c];
+      const double v = to_number(text);
+      t.values[c].push_back(v);
+      if (std::isnan(v) && !text.empty() && t.not_numbers[c].empty()) {
+        t.not_numbers[c] = std::to_string(line_no) + ": '" + std::string(text.substr(0, 40)) + "'";
       }
-      ++field;
-      if (comma == std::string::npos) break;
-      start = comma + 1;
     }
     if (field != t.columns.size()) {
       // A run cut short while writing: drop the partial last line, refuse anything else.

@@ -1,5 +1,6 @@
 #include "view/view_data.hpp"
 
+#include "common/csv_text.hpp"
 #include "engine/campaigns/campaign_merge.hpp"
 #include "engine/campaigns/campaign_runner.hpp"
 #include "engine/run_folder_contents.hpp"
@@ -161,32 +162,6 @@ const char* goal_style(r::GoalMarker::Style s) {
   return "cross";
 }
 
-// Splits one CSV line (fields quoted with doubled quotes, as engine::csv_field writes them).
-std::vector<std::string> csv_fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        out.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        out.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back() += c;
-    }
-  }
-  return out;
-}
-
 // events.csv as [[t_s, kind, detail], ...]; an absent file gives [].
 json events_json(const fs::path& path) {
   json events = json::array();
@@ -198,7 +173,7 @@ json events_json(const fs::path& path) {
       header = false;
       continue;
     }
-    auto f = csv_fields(line);
+    auto f = common::csv_fields(line);
     if (f.size() < 2) continue;
     double t = 0.0;
     std::from_chars(f[0].data(), f[0].data() + f[0].size(), t);

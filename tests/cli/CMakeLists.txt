@@ -10,3 +10,4 @@ endif()
 # The long fuzzing run's driver (scripts/fuzz.sh mutants builds it on demand).
 add_executable(fuzz_validate EXCLUDE_FROM_ALL fuzz_validate.cpp)
 target_link_libraries(fuzz_validate PRIVATE hybridnav_engine hybridnav_options)
+target_include_directories(fuzz_validate PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # test_files.hpp
