@@ -1,7 +1,8 @@
 # The libFuzzer build (scripts/fuzz.sh, ctest's fuzz.* tests): clang with
 # -fsanitize=fuzzer,address,undefined, a project of its own (the main build may use gcc). It
-# compiles only what the four targets reach: worlds/ whole, four files of controller/, common/number_text and text_file, and from engine/,
-# engine/campaigns/ and pictures/ the readers of run folders and campaign folders, and from render/
+# compiles only what the four targets reach: worlds/ whole, four files of controller/, of common/
+# number_text and text_file (and csv_text, file_output and folder_lock with the readers), and from
+# engine/, engine/campaigns/ and pictures/ the readers of run folders and campaign folders, and from render/
 # the plot data the run plots are built into (palette, color, plot). No Bullet and no
 # OSMesa: lld drops the functions of those files that the readers never call (--gc-sections), and
 # the two calls into the run pipeline they leave, engine::build_controller and engine::run_pipeline
@@ -42,6 +43,7 @@ add_library(hybridnav_controller STATIC
 target_link_libraries(hybridnav_controller PUBLIC hybridnav_options PkgConfig::GMPXX Eigen3::Eigen)
 add_subdirectory(${HYBRIDNAV_ROOT}/worlds worlds)
 add_library(hybridnav_fuzz_readers STATIC
+  ${HYBRIDNAV_ROOT}/common/csv_text.cpp
   ${HYBRIDNAV_ROOT}/common/file_output.cpp
   ${HYBRIDNAV_ROOT}/common/folder_lock.cpp
   ${HYBRIDNAV_ROOT}/engine/run_folder.cpp
