@@ -480,11 +480,10 @@ std::string format_tick(double value, double step) {
 }
 
 BoxStatistics box_statistics(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
+  values = common::sorted_finite(std::move(values));
   BoxStatistics s;
   s.count = values.size();
   if (values.empty()) return s;
-  std::sort(values.begin(), values.end());
   s.q1 = common::quantile_sorted(values, 0.25);
   s.median = common::quantile_sorted(values, 0.5);
   s.q3 = common::quantile_sorted(values, 0.75);

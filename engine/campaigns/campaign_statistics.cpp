@@ -51,11 +51,10 @@ std::vector<std::size_t> varying_axes(const CampaignPlan& plan) {
 }  // namespace
 
 Quantiles quantiles(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }), values.end());
+  values = common::sorted_finite(std::move(values));
   Quantiles q;
   q.n = values.size();
   if (values.empty()) return q;
-  std::sort(values.begin(), values.end());
   q.min = values.front();
   q.p10 = common::quantile_sorted(values, 0.1);
   q.median = common::quantile_sorted(values, 0.5);
