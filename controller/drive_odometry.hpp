@@ -1,7 +1,8 @@
 #pragma once
 // The differential drive's odometry as the estimators see it: a robot's wheel geometry (each
-// wheel's own radius and the axle), the (v, w) its wheel speeds produce, and the exact motion of
-// the controlled point P (lookahead_m ahead of the axle) under (v, w) held over one tick.
+// wheel's own radius and the axle), the (v, w) its wheel speeds produce, the body's first-order
+// response to a change of the wheel command, and the exact motion of the controlled point P
+// (lookahead_m ahead of the axle) under (v, w) held over one tick.
 
 #include "controller/unicycle.hpp"
 
@@ -21,11 +22,15 @@ struct PointPose {
 /// the side slip of its axle on a curve, v_lat = -lateral_slip_s v w (m/s along the body's left
 /// axis; outward of the turn; 0: rolling without side slip). lateral_slip_s (s) is the lateral
 /// creep's time constant, the robot's mass over its wheels' total side-slip stiffness.
+/// speed_lag_s and turn_lag_s (s) are the time constants with which the body's speed and turn
+/// rate follow a change of the wheel command (0: at once; wheel_response below).
 struct DriveGeometry {
   double left_wheel_radius_m{0.016};
   double right_wheel_radius_m{0.016};
   double axle_length_m{0.105};
   double lateral_slip_s{0.0};
+  double speed_lag_s{0.0};
+  double turn_lag_s{0.0};
 };
 
 /// (v, w) produced by wheel speeds (rad/s) on a drive with wheels of their own radii:
@@ -82,6 +87,58 @@ inline PointPose advance_point_pose(const PointPose& p, const UnicycleCommand& u
     dy += lateral_mps * dt_s * std::cos(mid);
   }
   return PointPose{p.x_m + dx + lookahead_m * (c1 - c0), p.y_m + dy + lookahead_m * (s1 - s0), theta1};
+}
+
+/// What the body does with one tick's wheel command under its response lag: the wheel speeds it
+/// realizes on average over the tick (what moves it) and at the tick's end (rad/s).
+struct RealizedWheels {
+  WheelSpeeds mean;
+  WheelSpeeds end;
+};
+
+namespace detail {
+
+// One mode x of a first-order lag x' = (s - x) / tau over a tick of T: exp(-T / tau), and the mean
+// of x over the tick as x0 + (1 - beta) (s - x0) gives it, beta = (tau / T)(1 - exp(-T / tau)).
+struct LagFactors {
+  double decay{0.0};
+  double beta{0.0};
+};
+inline LagFactors lag_factors(double tau_s, double period_s) {
+  if (!(tau_s > 0.0) || !(period_s > 0.0)) return {};
+  const double decay = std::exp(-period_s / tau_s);
+  return {decay, tau_s / period_s * (1.0 - decay)};
+}
+
+}  // namespace detail
+
+/// The wheel speeds (rad/s) the body realizes over a tick of period_s when `sent` is held from
+/// `start` (the realized speeds at the end of the previous tick): their half sum (the speed)
+/// follows the command with time constant g.speed_lag_s, their half difference (the turn rate)
+/// with g.turn_lag_s, each a first-order lag. Without lags, mean = end = sent.
+inline RealizedWheels wheel_response(const WheelSpeeds& start, const WheelSpeeds& sent, const DriveGeometry& g,
+                                     double period_s) {
+  const detail::LagFactors fs = detail::lag_factors(g.speed_lag_s, period_s);
+  const detail::LagFactors fd = detail::lag_factors(g.turn_lag_s, period_s);
+  if (fs.beta == 0.0 && fd.beta == 0.0) return {sent, sent};
+  const double s0 = 0.5 * (start.left_radps + start.right_radps), d0 = 0.5 * (start.right_radps - start.left_radps);
+  const double s1 = 0.5 * (sent.left_radps + sent.right_radps), d1 = 0.5 * (sent.right_radps - sent.left_radps);
+  const double s_end = s1 + (s0 - s1) * fs.decay, d_end = d1 + (d0 - d1) * fd.decay;
+  const double s_mean = s1 + (s0 - s1) * fs.beta, d_mean = d1 + (d0 - d1) * fd.beta;
+  return {WheelSpeeds{s_mean - d_mean, s_mean + d_mean}, WheelSpeeds{s_end - d_end, s_end + d_end}};
+}
+
+/// The wheel command (rad/s) whose wheel_response from `start` has the mean `wanted` over the
+/// tick: the lead that cancels the body's lag. Without lags, `wanted` itself.
+inline WheelSpeeds wheel_lead(const WheelSpeeds& start, const WheelSpeeds& wanted, const DriveGeometry& g,
+                              double period_s) {
+  const detail::LagFactors fs = detail::lag_factors(g.speed_lag_s, period_s);
+  const detail::LagFactors fd = detail::lag_factors(g.turn_lag_s, period_s);
+  if (fs.beta == 0.0 && fd.beta == 0.0) return wanted;
+  const double s0 = 0.5 * (start.left_radps + start.right_radps), d0 = 0.5 * (start.right_radps - start.left_radps);
+  const double sw = 0.5 * (wanted.left_radps + wanted.right_radps), dw = 0.5 * (wanted.right_radps - wanted.left_radps);
+  const double s1 = (sw - fs.beta * s0) / (1.0 - fs.beta), d1 = (dw - fd.beta * d0) / (1.0 - fd.beta);
+  return WheelSpeeds{s1 - d1, s1 + d1};
 }
 
 /// An angle wrapped to (-pi, pi] (rad).

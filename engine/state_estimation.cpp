@@ -25,6 +25,9 @@ std::vector<std::string> estimation_columns(const worlds::Scenario& s) {
     }
     cols.push_back("calibration_error_max");
     for (std::size_t i = 1; i <= s.robots.size(); ++i) cols.push_back("lateral_slip_s_" + std::to_string(i));
+    for (std::size_t i = 1; i <= s.robots.size(); ++i) {
+      cols.insert(cols.end(), {"speed_lag_s_" + std::to_string(i), "turn_lag_s_" + std::to_string(i)});
+    }
   }
   return cols;
 }
@@ -70,6 +73,8 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
       m.period_s = T;
       m.lookahead_m = r.lookahead_m;
       m.nominal = nominal;
+      m.nominal.speed_lag_s = e.calibration_initial_speed_lag_s;
+      m.nominal.turn_lag_s = e.calibration_initial_turn_lag_s;
       m.wheel_speed_max_radps = r.body.wheel_speed_max_radps;
       m.delay_ticks = noise.sensing.delay_ticks;
       m.window_ticks = std::max(1, static_cast<int>(std::lround(e.calibration_window_s / T)));
@@ -82,6 +87,7 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
   }
   if (truth_.size() != n_) truth_ = nominal_;
   geometry_ = nominal_;
+  realized_.assign(n_, controller::WheelSpeeds{});
   filters_.reserve(n_);
 }
 
@@ -113,13 +119,26 @@ controller::WheelSpeeds StateEstimation::wheels(std::size_t i, const controller:
   const controller::DriveGeometry& n = nominal_[i];
   if (!calibrate_) return controller::wheel_speeds(u, n.left_wheel_radius_m, n.axle_length_m);
   const controller::WheelCalibrationModel& m = calibration_models_[i];
-  return controller::corrected_wheel_speeds(controller::slip_compensated(u, geometry_[i], m.lookahead_m), geometry_[i],
-                                            m.wheel_speed_max_radps);
+  const controller::DriveGeometry& g = geometry_[i];
+  const controller::WheelSpeeds wanted =
+      controller::corrected_wheel_speeds(controller::slip_compensated(u, g, m.lookahead_m), g, m.wheel_speed_max_radps);
+  if (g.speed_lag_s == 0.0 && g.turn_lag_s == 0.0) return wanted;
+  return controller::within_wheel_limit(controller::wheel_lead(realized_[i], wanted, g, m.period_s),
+                                        m.wheel_speed_max_radps);
 }
 
 void StateEstimation::record(std::uint64_t tick, std::size_t i, const controller::WheelSpeeds& sent) {
-  if (filter_ && i < filters_.size()) controller::pose_filter_record_command(filters_[i], tick, sent);
-  if (calibrate_) controller::wheel_calibration_record_command(calibrations_[i], tick, sent);
+  if (!calibrate_) {
+    if (filter_ && i < filters_.size()) controller::pose_filter_record_command(filters_[i], tick, sent);
+    return;
+  }
+  // The motors clip what is sent; the body realizes that through its lag (as the estimate has it).
+  const controller::WheelCalibrationModel& m = calibration_models_[i];
+  const controller::RealizedWheels r = controller::wheel_response(
+      realized_[i], controller::clip_wheels(sent, m.wheel_speed_max_radps), geometry_[i], m.period_s);
+  realized_[i] = r.end;
+  if (filter_ && i < filters_.size()) controller::pose_filter_record_command(filters_[i], tick, r.mean);
+  controller::wheel_calibration_record_command(calibrations_[i], tick, controller::CalibrationWheels{r.mean, r.end});
 }
 
 void StateEstimation::log_values(std::span<const double> p, std::span<double> out) const {
@@ -151,6 +170,10 @@ void StateEstimation::log_values(std::span<const double> p, std::span<double> ou
     }
     out[k++] = worst;
     for (std::size_t i = 0; i < n_; ++i) out[k++] = geometry_[i].lateral_slip_s;
+    for (std::size_t i = 0; i < n_; ++i) {
+      out[k++] = geometry_[i].speed_lag_s;
+      out[k++] = geometry_[i].turn_lag_s;
+    }
   }
 }
 

@@ -6,8 +6,10 @@
 //   estimate()  the sense step's estimator (engine/sense_stage.hpp): the raw (noisy, delayed)
 //               poses in, the poses the controller reads out;
 //   wheels()    when actuating: the wheel speeds a command of (v, w), or of nominal wheel speeds,
-//               becomes (corrected with the calibration estimate, within the wheel limit);
-//   record()    the wheel speeds sent, for the filter's and the calibration's models.
+//               becomes (corrected with the calibration estimate, led against the body's
+//               estimated response lag, within the wheel limit);
+//   record()    the wheel speeds sent, for the filter's and the calibration's models (as the body
+//               realizes them under the estimated lag, when calibrating).
 // Its figures (innovation, estimate errors, calibration estimates and their errors against the
 // true bodies, which only the simulator knows) go to timeseries.csv.
 
@@ -29,7 +31,8 @@ namespace hybridnav::engine {
 /// The timeseries.csv columns of the estimation (empty when none): filter_innovation_max_m,
 /// filter_error_max_m, measurement_error_max_m (filter); per robot i wheel_radius_left_m_i,
 /// wheel_radius_right_m_i, axle_length_m_i, calibration_error_i, then calibration_error_max, then per robot
-/// lateral_slip_s_i (the side slip's estimate, s).
+/// lateral_slip_s_i (the side slip's estimate, s), then per robot speed_lag_s_i and turn_lag_s_i (the
+/// response lags' estimates, s).
 [[nodiscard]] std::vector<std::string> estimation_columns(const worlds::Scenario& s);
 
 /// The filter and the calibration of every robot of a physics run.
@@ -47,7 +50,8 @@ class StateEstimation final : public PoseEstimator {
   void estimate(const SenseInput& input, std::span<double> positions, std::span<double> headings) override;
 
   /// The wheel speeds (rad/s) that make robot i's (v, w): the nominal conversion without a
-  /// calibration, else the estimate's, scaled within the wheel limit.
+  /// calibration, else the estimate's, led so that the body's mean over the tick is that under
+  /// the estimated response lag, and scaled within the wheel limit.
   [[nodiscard]] controller::WheelSpeeds wheels(std::size_t i, const controller::UnicycleCommand& u) const;
 
   /// Records the wheel speeds (rad/s) sent to robot i at tick `tick` (before the motors' noise and clip).
@@ -70,8 +74,9 @@ class StateEstimation final : public PoseEstimator {
   std::vector<controller::WheelCalibrationState> calibrations_;
   std::vector<controller::DriveGeometry> nominal_, truth_;
   std::vector<controller::DriveGeometry> geometry_;  // the calibration's estimate of this tick
-  std::vector<double> raw_positions_;                // the last raw measurement (m), for the logged measurement error
-  std::vector<double> estimates_;                    // the last estimates of P (m)
+  std::vector<controller::WheelSpeeds> realized_;  // the wheels at the end of the last tick, as the lag model has them
+  std::vector<double> raw_positions_;              // the last raw measurement (m), for the logged measurement error
+  std::vector<double> estimates_;                  // the last estimates of P (m)
 };
 
 }  // namespace hybridnav::engine

@@ -244,6 +244,10 @@ struct EstimationSettings {
   double process_heading_walk_rad_per_sqrts{0.005};  ///< and of theta (rad / sqrt(s))
   double calibration_forgetting{0.999};              ///< RLS forgetting factor per control tick, (0, 1]
   double calibration_window_s{2.0};                  ///< the pose-increment window of the calibration (s)
+  /// The body's response lags the calibration starts from (s): a GRITSbot's step responses on the
+  /// default creep floor (docs/estimation.md); the calibration then estimates them online.
+  double calibration_initial_speed_lag_s{0.028};
+  double calibration_initial_turn_lag_s{0.017};
 };
 
 /// A scripted push: an impulse on a robot's chassis at a given time (world frame).

@@ -653,8 +653,8 @@ const FieldTable<EstimationSettings>& estimation_fields() {
           "the measured pose"),
       choice_field<E, E::WheelCalibration>(
           "wheel_calibration", FIELD_REF(E, wheel_calibration),
-          "`online`: recursive least squares of each robot's wheel radii and axle from "
-          "its pose increments, the wheel command corrected with the estimate (never "
+          "`online`: recursive least squares of each robot's wheel radii and axle, its side slip on a curve and "
+          "its response lags from its pose increments, the wheel command corrected with the estimate (never "
           "beyond the wheel limit); `none`: the nominal body"),
       optional_field<E>("measurement_sigma_m", FIELD_REF(E, measurement_sigma_m), "m", non_negative(),
                         "the filter's and the calibration's noise on each measured coordinate of P",
@@ -675,6 +675,12 @@ const FieldTable<EstimationSettings>& estimation_fields() {
                       "the calibration's forgetting factor per control tick (memory about 1 / (1 - it) ticks)"),
       number_field<E>("calibration_window_s", FIELD_REF(E, calibration_window_s), "s", between(0.01, 60),
                       "the pose-increment window of the calibration (at least one control period)"),
+      number_field<E>("calibration_initial_speed_lag_s", FIELD_REF(E, calibration_initial_speed_lag_s), "s",
+                      between(0, 0.1),
+                      "the time constant with which the body's speed follows the wheel command, as the calibration "
+                      "starts (a GRITSbot's step response on the default floor); estimated online from there"),
+      number_field<E>("calibration_initial_turn_lag_s", FIELD_REF(E, calibration_initial_turn_lag_s), "s",
+                      between(0, 0.1), "and its turn rate's"),
   };
   return table;
 }

@@ -219,6 +219,97 @@ TEST_CASE("the online calibration finds the axle's side slip on a curve", "[esti
   CHECK(estimated_slip(DriveGeometry{0.016 * 1.05, 0.016 * 0.96, 0.105 * 1.04}, 0.0, 60.0, 1) < 0.001);
 }
 
+namespace {
+
+// A patrol whose speed changes too (the speed lag shows only when it does).
+UnicycleCommand varying_patrol(double t) {
+  return {0.1 + 0.05 * std::sin(2.0 * M_PI * t / 7.0), 0.3 + 0.4 * std::sin(2.0 * M_PI * t / 20.0)};
+}
+
+struct LagEstimate {
+  double speed_lag_s{0.0};
+  double turn_lag_s{0.0};
+};
+
+// The lags' estimates after duration_s of the patrol on a drive whose body follows the wheel
+// command with truth's lags; the command led with the estimate and the calibration told the
+// wheels as the estimate has the body realize them, as engine/state_estimation does.
+LagEstimate estimated_lags(const DriveGeometry& truth, double sigma_m, double duration_s, std::uint64_t seed) {
+  WheelCalibrationModel m;
+  m.period_s = kT;
+  m.lookahead_m = kL;
+  m.nominal = kNominal;
+  m.position_sigma_m = sigma_m;
+  Normal noise(seed);
+  WheelCalibrationState s = make_wheel_calibration_state(m);
+  PointPose p{0.0, 0.0, 0.0};
+  WheelSpeeds body{}, believed{};  // the true and the estimated realized wheels at the end of the last tick
+  const auto measure = [&](const PointPose& q) {
+    return PointPose{q.x_m + noise(sigma_m), q.y_m + noise(sigma_m), q.theta_rad};
+  };
+  const int ticks = static_cast<int>(duration_s / kT);
+  for (int k = 0; k < ticks; ++k) {
+    wheel_calibration_update(m, s, static_cast<std::uint64_t>(k), measure(p));
+    const DriveGeometry e = calibration_estimate(m, s);
+    const WheelSpeeds sent =
+        within_wheel_limit(wheel_lead(believed, corrected_wheel_speeds(varying_patrol(k * kT), e, 12.5), e, kT), 12.5);
+    const RealizedWheels model = wheel_response(believed, sent, e, kT);
+    believed = model.end;
+    wheel_calibration_record_command(s, static_cast<std::uint64_t>(k), CalibrationWheels{model.mean, model.end});
+    const RealizedWheels actual = wheel_response(body, sent, truth, kT);
+    body = actual.end;
+    p = advance_point_pose(p, drive_motion(actual.mean, truth), kL, kT);
+  }
+  const DriveGeometry e = calibration_estimate(m, s);
+  return {e.speed_lag_s, e.turn_lag_s};
+}
+
+}  // namespace
+
+TEST_CASE("the lead cancels the body's response lag: the realized mean is the wanted one", "[estimation]") {
+  const DriveGeometry g{0.016, 0.016, 0.105, 0.0, 0.025, 0.015};
+  const WheelSpeeds start{3.0, 5.0};
+  for (const WheelSpeeds wanted : {WheelSpeeds{6.0, 6.0}, WheelSpeeds{-2.0, 4.5}, WheelSpeeds{3.0, 5.0}}) {
+    const WheelSpeeds sent = wheel_lead(start, wanted, g, kT);
+    const RealizedWheels r = wheel_response(start, sent, g, kT);
+    CHECK(r.mean.left_radps == Approx(wanted.left_radps).margin(1e-12));
+    CHECK(r.mean.right_radps == Approx(wanted.right_radps).margin(1e-12));
+  }
+  // A held command: the body approaches it by exp(-T / tau) a tick, in the speed and the turn modes.
+  RealizedWheels r{start, start};
+  for (int k = 0; k < 40; ++k) r = wheel_response(r.end, WheelSpeeds{6.0, 6.0}, g, kT);
+  CHECK(r.end.left_radps == Approx(6.0).margin(1e-9));
+  CHECK(r.end.right_radps == Approx(6.0).margin(1e-9));
+  const RealizedWheels one = wheel_response(WheelSpeeds{5.0, 5.0}, WheelSpeeds{6.0, 6.0}, g, kT);
+  CHECK(one.end.left_radps == Approx(6.0 - std::exp(-kT / 0.025)).epsilon(1e-12));
+  // Without lags both are the command itself, bit for bit.
+  const RealizedWheels none = wheel_response(start, WheelSpeeds{6.0, 7.0}, kNominal, kT);
+  CHECK(none.mean.left_radps == 6.0);
+  CHECK(none.end.right_radps == 7.0);
+  CHECK(wheel_lead(start, WheelSpeeds{6.0, 7.0}, kNominal, kT).right_radps == 7.0);
+}
+
+TEST_CASE("the online calibration finds the body's response lags", "[estimation]") {
+  // The lags a GRITSbot shows on the default creep floor (docs/estimation.md), the wheels off too.
+  DriveGeometry truth{0.016 * 1.05, 0.016 * 0.96, 0.105 * 1.04};
+  truth.speed_lag_s = 0.025;
+  truth.turn_lag_s = 0.015;
+  const LagEstimate exact = estimated_lags(truth, 0.0, 60.0, 1);
+  INFO("no noise: speed " << exact.speed_lag_s << " s, turn " << exact.turn_lag_s << " s");
+  CHECK(exact.speed_lag_s == Approx(0.025).epsilon(0.05));
+  CHECK(exact.turn_lag_s == Approx(0.015).epsilon(0.05));
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const LagEstimate noisy = estimated_lags(truth, 0.01, 120.0, seed);
+    INFO("10 mm of noise, seed " << seed << ": speed " << noisy.speed_lag_s << " s, turn " << noisy.turn_lag_s << " s");
+    CHECK(noisy.turn_lag_s == Approx(0.015).epsilon(0.1));
+    CHECK(noisy.speed_lag_s == Approx(0.025).epsilon(0.5));
+  }
+  // A body without lag: both stay near 0.
+  const LagEstimate none = estimated_lags(DriveGeometry{0.016 * 1.05, 0.016 * 0.96, 0.105 * 1.04}, 0.0, 60.0, 1);
+  CHECK(none.speed_lag_s < 0.002);
+  CHECK(none.turn_lag_s < 0.002);
+}
+
 TEST_CASE("the slip-compensated command moves P as the command would without slip", "[estimation]") {
   const DriveGeometry g{0.015, 0.017, 0.11, 0.027};
   for (double v : {-0.1, 0.05, 0.2}) {

@@ -108,6 +108,69 @@ TEST_CASE("estimation in physics: the calibration finds the creep contact's side
   }
 }
 
+namespace {
+
+// The time constant (s) of a first-order step response sampled every period_s: least squares over tau.
+double fitted_lag_s(const std::vector<double>& x, double period_s) {
+  const double end = x.back(), start = x.front();
+  double best = 0.0, best_err = INFINITY;
+  for (double tau = 0.001; tau < 0.1; tau += 0.0001) {
+    double err = 0.0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double model = end + (start - end) * std::exp(-static_cast<double>(k) * period_s / tau);
+      err += (x[k] - model) * (x[k] - model);
+    }
+    if (err < best_err) best_err = err, best = tau;
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("estimation in physics: the calibration finds the body's response lags", "[physics][estimation]") {
+  // The truth: robot 1's forward speed and yaw rate after a step of its wheel command, on the
+  // default creep floor (docs/estimation.md, "The body's response lag").
+  const auto plain = test::load("experiment2.yaml", {"timing.duration_s=10", "snapshots.times_s=[]", "seed=5"});
+  std::vector<engine::RunEvent> events;
+  const engine::ControllerSetup setup = engine::build_controller(plain);
+  engine::RunMetrics metrics(plain, setup.controller->model());
+  engine::PhysicsRunStepper sim(plain, setup, events, metrics);
+  const auto hold = [&](controller::WheelSpeeds w, int ticks, bool yaw) {
+    std::vector<double> out;
+    const std::vector<controller::WheelSpeeds> wheels{w, {0.0, 0.0}, {0.0, 0.0}};
+    for (int k = 0; k < ticks; ++k) {
+      const auto st = sim.run().world().robot(0).state();
+      out.push_back(yaw ? st.yaw_rate_radps : st.forward_speed_mps);
+      sim.step(wheels);
+    }
+    return out;
+  };
+  const double T = plain.timing.control_period_s;
+  hold({4.0, 4.0}, 60, false);
+  const double speed_lag = fitted_lag_s(hold({6.0, 6.0}, 30, false), T);
+  const double turn_lag = fitted_lag_s(hold({5.0, 7.0}, 30, true), T);
+  INFO("step response: speed lag " << speed_lag << " s, turn lag " << turn_lag << " s");
+  // The scenario's default starting values are these, rounded (docs/estimation.md).
+  CHECK(speed_lag == Approx(worlds::EstimationSettings{}.calibration_initial_speed_lag_s).epsilon(0.05));
+  CHECK(turn_lag == Approx(worlds::EstimationSettings{}.calibration_initial_turn_lag_s).epsilon(0.05));
+  // The calibration on Experiment 2's patrol, from the nominal GRITSbot's starting values.
+  const auto s = test::load(
+      "experiment2.yaml",
+      {"timing.duration_s=60", "snapshots.times_s=[]", "seed=5", "controller.chi_mode=unit_speed",
+       "noise.wheel_radius_sigma=0.05", "noise.axle_length_sigma=0.05", "estimation.wheel_calibration=online",
+       "estimation.calibration_initial_speed_lag_s=0", "estimation.calibration_initial_turn_lag_s=0"});
+  const auto dir = test::fresh_dir("est-lags");
+  REQUIRE(test::run(s, engine::RunMode::Physics, dir).ok);
+  const test::Csv t = test::read_csv(dir / "timeseries.csv");
+  // From 0, the estimates come within 15 % (speed) and 30 % (turn rate) of the step responses
+  // (docs/estimation.md: 0.024-0.025 s and 0.013-0.017 s from 40 s on).
+  for (const char* r : {"1", "2", "3"}) {
+    CAPTURE(r);
+    CHECK(column_mean(t, std::string("speed_lag_s_") + r, 40.0) == Approx(speed_lag).epsilon(0.15));
+    CHECK(column_mean(t, std::string("turn_lag_s_") + r, 40.0) == Approx(turn_lag).epsilon(0.3));
+  }
+}
+
 TEST_CASE("estimation at zero noise: the filter returns the measurement", "[physics][estimation]") {
   const auto s = test::load("experiment3.yaml", with(kShort, {"estimation.pose_filter=kalman"}));
   const auto dir = test::fresh_dir("est-exact");
