@@ -263,7 +263,7 @@ void BM_Orca(benchmark::State& state) {
 
 // One robot's estimation per tick: the pose filter's update (delay 0 or 3 ticks: the prediction
 // through the commands since), the calibration's update and estimate, the corrected wheel command
-// and recording it, on a robot patrolling under 10 mm of noise.
+// led against the body's lag and recording its response, on a robot patrolling under 10 mm of noise.
 void BM_EstimationTick(benchmark::State& state) {
   using namespace hybridnav::controller;
   const int delay = static_cast<int>(state.range(0));
@@ -271,7 +271,7 @@ void BM_EstimationTick(benchmark::State& state) {
   fm.delay_ticks = delay;
   WheelCalibrationModel cm;
   cm.delay_ticks = delay;
-  cm.nominal = {0.016, 0.016, 0.105};
+  cm.nominal = {0.016, 0.016, 0.105, 0.0, 0.028, 0.017};  // the engine's starting lags (scenario defaults)
   // The measured path (precomputed: the loop times the estimation only): a patrol of varying
   // curvature on wheels 5 % off, with a deterministic jitter of about +-1 cm.
   const DriveGeometry truth{0.0168, 0.0152, 0.11};
@@ -292,16 +292,21 @@ void BM_EstimationTick(benchmark::State& state) {
   PoseFilterState f = make_pose_filter_state(fm, measured[0]);
   WheelCalibrationState c = make_wheel_calibration_state(cm);
   std::uint64_t k = 0;
+  WheelSpeeds realized{};
   for (auto _ : state) {
     const std::uint64_t mt = k > static_cast<std::uint64_t>(delay) ? k - static_cast<std::uint64_t>(delay) : 0;
     const PointPose& z = measured[mt % measured.size()];
     wheel_calibration_update(cm, c, mt, z);
     const DriveGeometry g = calibration_estimate(cm, c);
     pose_filter_update(fm, g, f, k, mt, z);
-    const WheelSpeeds w =
+    // As engine/state_estimation: the corrected command led against the lag, then the lag's response recorded.
+    const WheelSpeeds wanted =
         corrected_wheel_speeds(slip_compensated(commands[k % commands.size()], g, cm.lookahead_m), g, 12.5);
-    pose_filter_record_command(f, k, w);
-    wheel_calibration_record_command(c, k, w);
+    const WheelSpeeds w = within_wheel_limit(wheel_lead(realized, wanted, g, cm.period_s), 12.5);
+    const RealizedWheels r = wheel_response(realized, clip_wheels(w, 12.5), g, cm.period_s);
+    realized = r.end;
+    pose_filter_record_command(f, k, r.mean);
+    wheel_calibration_record_command(c, k, CalibrationWheels{r.mean, r.end});
     benchmark::DoNotOptimize(f.estimate);
     benchmark::DoNotOptimize(w);
     ++k;
