@@ -35,6 +35,15 @@ struct Normal {
   }
 };
 
+// P measured with Gaussian noise of sigma_m on each coordinate (the heading exact).
+struct NoisyMeasurement {
+  Normal noise;
+  double sigma_m;
+  PointPose operator()(const PointPose& q) {
+    return PointPose{q.x_m + noise(sigma_m), q.y_m + noise(sigma_m), q.theta_rad};
+  }
+};
+
 struct FilterFigures {
   double raw_rms_m{0.0};       // what the controller reads without the filter (delayed, noisy)
   double filtered_rms_m{0.0};  // the filter's estimate of the current P
@@ -49,12 +58,9 @@ FilterFigures run_filter(const std::function<WheelSpeeds(double)>& wheels, const
   m.lookahead_m = kL;
   m.delay_ticks = delay;
   m.position_sigma_m = sigma_m;
-  Normal noise(seed);
+  NoisyMeasurement measure{Normal(seed), sigma_m};
   std::vector<PointPose> truth_path{PointPose{0.0, 0.0, 0.3}};
   std::vector<PointPose> measured;
-  const auto measure = [&](const PointPose& p) {
-    return PointPose{p.x_m + noise(sigma_m), p.y_m + noise(sigma_m), p.theta_rad};
-  };
   measured.push_back(measure(truth_path[0]));
   PoseFilterState s = make_pose_filter_state(m, measured[0]);
   double raw = 0.0, est = 0.0, head = 0.0;
@@ -75,6 +81,17 @@ FilterFigures run_filter(const std::function<WheelSpeeds(double)>& wheels, const
     measured.push_back(measure(truth_path.back()));
   }
   return {std::sqrt(raw / counted), std::sqrt(est / counted), std::sqrt(head / counted)};
+}
+
+// The calibration's model of the simulated GRITSbot, under sigma_m of noise on each coordinate of P.
+WheelCalibrationModel simulated_calibration(double sigma_m, int delay = 0) {
+  WheelCalibrationModel m;
+  m.period_s = kT;
+  m.lookahead_m = kL;
+  m.nominal = kNominal;
+  m.delay_ticks = delay;
+  m.position_sigma_m = sigma_m;
+  return m;
 }
 
 WheelSpeeds straight(double) { return {6.0, 6.0}; }  // 0.096 m/s
@@ -124,19 +141,11 @@ struct CalibrationRun {
 
 CalibrationRun run_calibration(const DriveGeometry& truth, double sigma_m, int delay, double duration_s,
                                std::uint64_t seed) {
-  WheelCalibrationModel m;
-  m.period_s = kT;
-  m.lookahead_m = kL;
-  m.nominal = kNominal;
-  m.delay_ticks = delay;
-  m.position_sigma_m = sigma_m;
-  Normal noise(seed);
+  const WheelCalibrationModel m = simulated_calibration(sigma_m, delay);
+  NoisyMeasurement measure{Normal(seed), sigma_m};
   WheelCalibrationState s = make_wheel_calibration_state(m);
   std::vector<PointPose> measured;
   PointPose p{0.0, 0.0, 0.0};
-  const auto measure = [&](const PointPose& q) {
-    return PointPose{q.x_m + noise(sigma_m), q.y_m + noise(sigma_m), q.theta_rad};
-  };
   measured.push_back(measure(p));
   CalibrationRun out;
   const int ticks = static_cast<int>(duration_s / kT);
@@ -179,17 +188,10 @@ namespace {
 // The side slip's estimate after duration_s of the patrol on a drive whose axle slips sideways by
 // truth.lateral_slip_s (the command compensated with the estimate, as the engine does).
 double estimated_slip(const DriveGeometry& truth, double sigma_m, double duration_s, std::uint64_t seed) {
-  WheelCalibrationModel m;
-  m.period_s = kT;
-  m.lookahead_m = kL;
-  m.nominal = kNominal;
-  m.position_sigma_m = sigma_m;
-  Normal noise(seed);
+  const WheelCalibrationModel m = simulated_calibration(sigma_m);
+  NoisyMeasurement measure{Normal(seed), sigma_m};
   WheelCalibrationState s = make_wheel_calibration_state(m);
   PointPose p{0.0, 0.0, 0.0};
-  const auto measure = [&](const PointPose& q) {
-    return PointPose{q.x_m + noise(sigma_m), q.y_m + noise(sigma_m), q.theta_rad};
-  };
   const int ticks = static_cast<int>(duration_s / kT);
   for (int k = 0; k < ticks; ++k) {
     wheel_calibration_update(m, s, static_cast<std::uint64_t>(k), measure(p));
@@ -235,18 +237,11 @@ struct LagEstimate {
 // command with truth's lags; the command led with the estimate and the calibration told the
 // wheels as the estimate has the body realize them, as engine/state_estimation does.
 LagEstimate estimated_lags(const DriveGeometry& truth, double sigma_m, double duration_s, std::uint64_t seed) {
-  WheelCalibrationModel m;
-  m.period_s = kT;
-  m.lookahead_m = kL;
-  m.nominal = kNominal;
-  m.position_sigma_m = sigma_m;
-  Normal noise(seed);
+  const WheelCalibrationModel m = simulated_calibration(sigma_m);
+  NoisyMeasurement measure{Normal(seed), sigma_m};
   WheelCalibrationState s = make_wheel_calibration_state(m);
   PointPose p{0.0, 0.0, 0.0};
   WheelSpeeds body{}, believed{};  // the true and the estimated realized wheels at the end of the last tick
-  const auto measure = [&](const PointPose& q) {
-    return PointPose{q.x_m + noise(sigma_m), q.y_m + noise(sigma_m), q.theta_rad};
-  };
   const int ticks = static_cast<int>(duration_s / kT);
   for (int k = 0; k < ticks; ++k) {
     wheel_calibration_update(m, s, static_cast<std::uint64_t>(k), measure(p));
