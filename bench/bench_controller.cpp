@@ -302,8 +302,9 @@ void BM_EstimationTick(benchmark::State& state) {
     // As engine/state_estimation: the corrected command led against the lag, then the lag's response recorded.
     const WheelSpeeds wanted =
         corrected_wheel_speeds(slip_compensated(commands[k % commands.size()], g, cm.lookahead_m), g, 12.5);
-    const WheelSpeeds w = within_wheel_limit(wheel_lead(realized, wanted, g, cm.period_s), 12.5);
-    const RealizedWheels r = wheel_response(realized, clip_wheels(w, 12.5), g, cm.period_s);
+    const WheelResponseFactors lag = wheel_response_factors(g, cm.period_s);
+    const WheelSpeeds w = within_wheel_limit(wheel_lead(realized, wanted, lag), 12.5);
+    const RealizedWheels r = wheel_response(realized, clip_wheels(w, 12.5), lag);
     realized = r.end;
     pose_filter_record_command(f, k, r.mean);
     wheel_calibration_record_command(c, k, CalibrationWheels{r.mean, r.end});

@@ -96,48 +96,51 @@ struct RealizedWheels {
   WheelSpeeds end;
 };
 
-namespace detail {
-
-// One mode x of a first-order lag x' = (s - x) / tau over a tick of T: exp(-T / tau), and the mean
-// of x over the tick as x0 + (1 - beta) (s - x0) gives it, beta = (tau / T)(1 - exp(-T / tau)).
-struct LagFactors {
-  double decay{0.0};
-  double beta{0.0};
+/// One tick's factors of the body's first-order response (wheel_response, wheel_lead): per mode
+/// (the wheels' half sum, the speed, and half difference, the turn rate) exp(-T / tau), and beta =
+/// (tau / T)(1 - exp(-T / tau)), the mean over the tick being s + (x0 - s) beta. All 0 without lag.
+struct WheelResponseFactors {
+  double speed_decay{0.0}, speed_beta{0.0};
+  double turn_decay{0.0}, turn_beta{0.0};
+  [[nodiscard]] bool none() const { return speed_beta == 0.0 && turn_beta == 0.0; }
 };
-inline LagFactors lag_factors(double tau_s, double period_s) {
-  if (!(tau_s > 0.0) || !(period_s > 0.0)) return {};
-  const double decay = std::exp(-period_s / tau_s);
-  return {decay, tau_s / period_s * (1.0 - decay)};
+
+/// The factors of g's speed_lag_s and turn_lag_s over a tick of period_s (a lag of 0, or not
+/// positive, responds at once).
+inline WheelResponseFactors wheel_response_factors(const DriveGeometry& g, double period_s) {
+  WheelResponseFactors f;
+  if (!(period_s > 0.0)) return f;
+  if (g.speed_lag_s > 0.0) {
+    f.speed_decay = std::exp(-period_s / g.speed_lag_s);
+    f.speed_beta = g.speed_lag_s / period_s * (1.0 - f.speed_decay);
+  }
+  if (g.turn_lag_s > 0.0) {
+    f.turn_decay = std::exp(-period_s / g.turn_lag_s);
+    f.turn_beta = g.turn_lag_s / period_s * (1.0 - f.turn_decay);
+  }
+  return f;
 }
 
-}  // namespace detail
-
-/// The wheel speeds (rad/s) the body realizes over a tick of period_s when `sent` is held from
-/// `start` (the realized speeds at the end of the previous tick): their half sum (the speed)
-/// follows the command with time constant g.speed_lag_s, their half difference (the turn rate)
-/// with g.turn_lag_s, each a first-order lag. Without lags, mean = end = sent.
-inline RealizedWheels wheel_response(const WheelSpeeds& start, const WheelSpeeds& sent, const DriveGeometry& g,
-                                     double period_s) {
-  const detail::LagFactors fs = detail::lag_factors(g.speed_lag_s, period_s);
-  const detail::LagFactors fd = detail::lag_factors(g.turn_lag_s, period_s);
-  if (fs.beta == 0.0 && fd.beta == 0.0) return {sent, sent};
+/// The wheel speeds (rad/s) the body realizes over a tick when `sent` is held from `start` (the
+/// realized speeds at the end of the previous tick): their half sum follows the command with
+/// factors f's speed lag, their half difference with its turn lag, each a first-order lag.
+/// Without lags, mean = end = sent.
+inline RealizedWheels wheel_response(const WheelSpeeds& start, const WheelSpeeds& sent, const WheelResponseFactors& f) {
+  if (f.none()) return {sent, sent};
   const double s0 = 0.5 * (start.left_radps + start.right_radps), d0 = 0.5 * (start.right_radps - start.left_radps);
   const double s1 = 0.5 * (sent.left_radps + sent.right_radps), d1 = 0.5 * (sent.right_radps - sent.left_radps);
-  const double s_end = s1 + (s0 - s1) * fs.decay, d_end = d1 + (d0 - d1) * fd.decay;
-  const double s_mean = s1 + (s0 - s1) * fs.beta, d_mean = d1 + (d0 - d1) * fd.beta;
+  const double s_end = s1 + (s0 - s1) * f.speed_decay, d_end = d1 + (d0 - d1) * f.turn_decay;
+  const double s_mean = s1 + (s0 - s1) * f.speed_beta, d_mean = d1 + (d0 - d1) * f.turn_beta;
   return {WheelSpeeds{s_mean - d_mean, s_mean + d_mean}, WheelSpeeds{s_end - d_end, s_end + d_end}};
 }
 
 /// The wheel command (rad/s) whose wheel_response from `start` has the mean `wanted` over the
 /// tick: the lead that cancels the body's lag. Without lags, `wanted` itself.
-inline WheelSpeeds wheel_lead(const WheelSpeeds& start, const WheelSpeeds& wanted, const DriveGeometry& g,
-                              double period_s) {
-  const detail::LagFactors fs = detail::lag_factors(g.speed_lag_s, period_s);
-  const detail::LagFactors fd = detail::lag_factors(g.turn_lag_s, period_s);
-  if (fs.beta == 0.0 && fd.beta == 0.0) return wanted;
+inline WheelSpeeds wheel_lead(const WheelSpeeds& start, const WheelSpeeds& wanted, const WheelResponseFactors& f) {
+  if (f.none()) return wanted;
   const double s0 = 0.5 * (start.left_radps + start.right_radps), d0 = 0.5 * (start.right_radps - start.left_radps);
   const double sw = 0.5 * (wanted.left_radps + wanted.right_radps), dw = 0.5 * (wanted.right_radps - wanted.left_radps);
-  const double s1 = (sw - fs.beta * s0) / (1.0 - fs.beta), d1 = (dw - fd.beta * d0) / (1.0 - fd.beta);
+  const double s1 = (sw - f.speed_beta * s0) / (1.0 - f.speed_beta), d1 = (dw - f.turn_beta * d0) / (1.0 - f.turn_beta);
   return WheelSpeeds{s1 - d1, s1 + d1};
 }
 

@@ -88,6 +88,7 @@ StateEstimation::StateEstimation(const worlds::Scenario& s, std::vector<controll
   if (truth_.size() != n_) truth_ = nominal_;
   geometry_ = nominal_;
   realized_.assign(n_, controller::WheelSpeeds{});
+  response_.assign(n_, controller::WheelResponseFactors{});
   filters_.reserve(n_);
 }
 
@@ -102,6 +103,7 @@ void StateEstimation::estimate(const SenseInput& in, std::span<double> positions
     if (calibrate_) {
       controller::wheel_calibration_update(calibration_models_[i], calibrations_[i], measured_tick, z);
       geometry_[i] = controller::calibration_estimate(calibration_models_[i], calibrations_[i]);
+      response_[i] = controller::wheel_response_factors(geometry_[i], calibration_models_[i].period_s);
     }
     controller::PointPose out = z;
     if (filter_) {
@@ -122,8 +124,8 @@ controller::WheelSpeeds StateEstimation::wheels(std::size_t i, const controller:
   const controller::DriveGeometry& g = geometry_[i];
   const controller::WheelSpeeds wanted =
       controller::corrected_wheel_speeds(controller::slip_compensated(u, g, m.lookahead_m), g, m.wheel_speed_max_radps);
-  if (g.speed_lag_s == 0.0 && g.turn_lag_s == 0.0) return wanted;
-  return controller::within_wheel_limit(controller::wheel_lead(realized_[i], wanted, g, m.period_s),
+  if (response_[i].none()) return wanted;
+  return controller::within_wheel_limit(controller::wheel_lead(realized_[i], wanted, response_[i]),
                                         m.wheel_speed_max_radps);
 }
 
@@ -134,8 +136,8 @@ void StateEstimation::record(std::uint64_t tick, std::size_t i, const controller
   }
   // The motors clip what is sent; the body realizes that through its lag (as the estimate has it).
   const controller::WheelCalibrationModel& m = calibration_models_[i];
-  const controller::RealizedWheels r = controller::wheel_response(
-      realized_[i], controller::clip_wheels(sent, m.wheel_speed_max_radps), geometry_[i], m.period_s);
+  const controller::RealizedWheels r =
+      controller::wheel_response(realized_[i], controller::clip_wheels(sent, m.wheel_speed_max_radps), response_[i]);
   realized_[i] = r.end;
   if (filter_ && i < filters_.size()) controller::pose_filter_record_command(filters_[i], tick, r.mean);
   controller::wheel_calibration_record_command(calibrations_[i], tick, controller::CalibrationWheels{r.mean, r.end});

@@ -75,8 +75,9 @@ class StateEstimation final : public PoseEstimator {
   std::vector<controller::DriveGeometry> nominal_, truth_;
   std::vector<controller::DriveGeometry> geometry_;  // the calibration's estimate of this tick
   std::vector<controller::WheelSpeeds> realized_;  // the wheels at the end of the last tick, as the lag model has them
-  std::vector<double> raw_positions_;              // the last raw measurement (m), for the logged measurement error
-  std::vector<double> estimates_;                  // the last estimates of P (m)
+  std::vector<controller::WheelResponseFactors> response_;  // the lag's factors of this tick's estimate
+  std::vector<double> raw_positions_;  // the last raw measurement (m), for the logged measurement error
+  std::vector<double> estimates_;      // the last estimates of P (m)
 };
 
 }  // namespace hybridnav::engine

@@ -246,12 +246,13 @@ LagEstimate estimated_lags(const DriveGeometry& truth, double sigma_m, double du
   for (int k = 0; k < ticks; ++k) {
     wheel_calibration_update(m, s, static_cast<std::uint64_t>(k), measure(p));
     const DriveGeometry e = calibration_estimate(m, s);
+    const WheelResponseFactors lag = wheel_response_factors(e, kT);
     const WheelSpeeds sent =
-        within_wheel_limit(wheel_lead(believed, corrected_wheel_speeds(varying_patrol(k * kT), e, 12.5), e, kT), 12.5);
-    const RealizedWheels model = wheel_response(believed, sent, e, kT);
+        within_wheel_limit(wheel_lead(believed, corrected_wheel_speeds(varying_patrol(k * kT), e, 12.5), lag), 12.5);
+    const RealizedWheels model = wheel_response(believed, sent, lag);
     believed = model.end;
     wheel_calibration_record_command(s, static_cast<std::uint64_t>(k), CalibrationWheels{model.mean, model.end});
-    const RealizedWheels actual = wheel_response(body, sent, truth, kT);
+    const RealizedWheels actual = wheel_response(body, sent, wheel_response_factors(truth, kT));
     body = actual.end;
     p = advance_point_pose(p, drive_motion(actual.mean, truth), kL, kT);
   }
@@ -263,25 +264,28 @@ LagEstimate estimated_lags(const DriveGeometry& truth, double sigma_m, double du
 
 TEST_CASE("the lead cancels the body's response lag: the realized mean is the wanted one", "[estimation]") {
   const DriveGeometry g{0.016, 0.016, 0.105, 0.0, 0.025, 0.015};
+  const WheelResponseFactors lag = wheel_response_factors(g, kT);
   const WheelSpeeds start{3.0, 5.0};
   for (const WheelSpeeds wanted : {WheelSpeeds{6.0, 6.0}, WheelSpeeds{-2.0, 4.5}, WheelSpeeds{3.0, 5.0}}) {
-    const WheelSpeeds sent = wheel_lead(start, wanted, g, kT);
-    const RealizedWheels r = wheel_response(start, sent, g, kT);
+    const WheelSpeeds sent = wheel_lead(start, wanted, lag);
+    const RealizedWheels r = wheel_response(start, sent, lag);
     CHECK(r.mean.left_radps == Approx(wanted.left_radps).margin(1e-12));
     CHECK(r.mean.right_radps == Approx(wanted.right_radps).margin(1e-12));
   }
   // A held command: the body approaches it by exp(-T / tau) a tick, in the speed and the turn modes.
   RealizedWheels r{start, start};
-  for (int k = 0; k < 40; ++k) r = wheel_response(r.end, WheelSpeeds{6.0, 6.0}, g, kT);
+  for (int k = 0; k < 40; ++k) r = wheel_response(r.end, WheelSpeeds{6.0, 6.0}, lag);
   CHECK(r.end.left_radps == Approx(6.0).margin(1e-9));
   CHECK(r.end.right_radps == Approx(6.0).margin(1e-9));
-  const RealizedWheels one = wheel_response(WheelSpeeds{5.0, 5.0}, WheelSpeeds{6.0, 6.0}, g, kT);
+  const RealizedWheels one = wheel_response(WheelSpeeds{5.0, 5.0}, WheelSpeeds{6.0, 6.0}, lag);
   CHECK(one.end.left_radps == Approx(6.0 - std::exp(-kT / 0.025)).epsilon(1e-12));
   // Without lags both are the command itself, bit for bit.
-  const RealizedWheels none = wheel_response(start, WheelSpeeds{6.0, 7.0}, kNominal, kT);
+  const WheelResponseFactors no_lag = wheel_response_factors(kNominal, kT);
+  CHECK(no_lag.none());
+  const RealizedWheels none = wheel_response(start, WheelSpeeds{6.0, 7.0}, no_lag);
   CHECK(none.mean.left_radps == 6.0);
   CHECK(none.end.right_radps == 7.0);
-  CHECK(wheel_lead(start, WheelSpeeds{6.0, 7.0}, kNominal, kT).right_radps == 7.0);
+  CHECK(wheel_lead(start, WheelSpeeds{6.0, 7.0}, no_lag).right_radps == 7.0);
 }
 
 TEST_CASE("the online calibration finds the body's response lags", "[estimation]") {
